@@ -15,7 +15,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from osdag.bench import bench, format_table, scenario_files  # noqa: E402
+from osdag.analysis.bench import bench, format_table, scenario_files  # noqa: E402
 
 if __name__ == "__main__":
     folder = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "plans"

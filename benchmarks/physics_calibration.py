@@ -14,7 +14,7 @@ import argparse
 import tempfile
 from pathlib import Path
 
-from osdag.load import load_plan
+from osdag.files.load import load_plan
 from osdag.physics.calibrate import calibrate, table
 
 

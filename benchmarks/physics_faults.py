@@ -18,7 +18,7 @@ import statistics
 import time
 from pathlib import Path
 
-from osdag.load import load_plan
+from osdag.files.load import load_plan
 from osdag.physics.execute import execute
 
 

@@ -14,7 +14,7 @@ import statistics
 import time
 from pathlib import Path
 
-from osdag.load import load_plan
+from osdag.files.load import load_plan
 from osdag.physics.execute import execute
 from osdag.physics.scene import CONTROL_EVERY, TIMESTEP, build
 

@@ -27,9 +27,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from osdag.load import load_plan  # noqa: E402
-from osdag.sim import simulate  # noqa: E402
-from osdag.validate import validate  # noqa: E402
+from osdag.files.load import load_plan  # noqa: E402
+from osdag.run.sim import simulate  # noqa: E402
+from osdag.core.validate import validate  # noqa: E402
 
 ROBOTS = 100
 

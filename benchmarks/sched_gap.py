@@ -29,13 +29,13 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from osdag import policies  # noqa: E402,F401
-from osdag.bounds import best_bound, random_job_shop, toy_plan  # noqa: E402
-from osdag.importers import jssp_plan, stg_plan  # noqa: E402
+from osdag.policies import heuristics  # noqa: E402,F401
+from osdag.policies.bounds import best_bound, random_job_shop, toy_plan  # noqa: E402
+from osdag.files.importers import jssp_plan, stg_plan  # noqa: E402
 from osdag.model import Task  # noqa: E402
-from osdag.optimal import Optimal, finish_extra  # noqa: E402
-from osdag.policies import make  # noqa: E402
-from osdag.sim import simulate  # noqa: E402
+from osdag.policies.optimal import Optimal, finish_extra  # noqa: E402
+from osdag.policies.heuristics import make  # noqa: E402
+from osdag.run.sim import simulate  # noqa: E402
 
 SHARED = ROOT.parent / "shared" / "benchmarks"
 POLICIES = ("online", "fixed", "critical-path", "rollout", "optimal")

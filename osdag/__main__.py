@@ -1,3 +1,3 @@
-from .cli import main
+from osdag.cli.app import main
 
 main()

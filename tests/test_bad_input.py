@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from osdag.cli import app
+from osdag.cli.app import app
 
 HEAD = """osdag: 1
 name: bad

@@ -10,9 +10,9 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from osdag.cli import app
-from osdag.load import load_plan
-from osdag.sim import simulate
+from osdag.cli.app import app
+from osdag.files.load import load_plan
+from osdag.run.sim import simulate
 
 from conftest import ROOT, vector_root
 

@@ -14,9 +14,9 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from osdag.conform import conforms, unsupported_keywords
+from osdag.files.conform import conforms, unsupported_keywords
 from osdag.errors import OsdagError
-from osdag.load import load_plan, schema
+from osdag.files.load import load_plan, schema
 
 from conftest import ROOT
 

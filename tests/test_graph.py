@@ -7,7 +7,7 @@ import random
 import networkx as nx
 import pytest
 
-from osdag.graph import critical_path, find_cycle, tails, to_networkx, topological_order
+from osdag.core.graph import critical_path, find_cycle, tails, to_networkx, topological_order
 from osdag.model import Plan, Scene, Task
 
 

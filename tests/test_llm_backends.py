@@ -22,7 +22,7 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from osdag.cli import app
+from osdag.cli.app import app
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENE1 = ROOT / "examples" / "scenes" / "task1.yaml"
@@ -311,7 +311,7 @@ def test_llamacpp_refuses_a_model_name_it_cannot_load(fake_llama_cpp):
 def test_llamacpp_provenance_names_the_file_it_loaded(tmp_path, monkeypatch, fake_llama_cpp):
     from osdag.llm.backends import LlamaCppBackend, Reply, make_backend, settings
     from osdag.llm.planner import make_plan
-    from osdag.load import load_scene
+    from osdag.files.load import load_scene
 
     other = tmp_path / "other-model.gguf"
     other.write_bytes(b"GGUF" + bytes(range(256)) * 64)

@@ -14,10 +14,10 @@ from osdag.llm.compile import compile_moves
 from osdag.llm.planner import make_plan, parse_answer
 from osdag.llm.prompt import build_prompt, token_count
 from osdag.llm.schema import answer_schema, goals_schema, tasks_schema, to_gbnf
-from osdag.load import load_plan, load_scene
+from osdag.files.load import load_plan, load_scene
 from osdag.model import Plan, Task
-from osdag.sim import simulate
-from osdag.validate import validate
+from osdag.run.sim import simulate
+from osdag.core.validate import validate
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = {i: ROOT / "examples" / "scenes" / f"task{i}.yaml" for i in range(1, 6)}

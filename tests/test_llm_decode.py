@@ -17,7 +17,7 @@ np = pytest.importorskip("numpy")  # comes with llama-cpp-python (the llm extra)
 
 from osdag.llm.decode import ChoiceDecoder, public_schema
 from osdag.llm.schema import goals_schema, tasks_schema
-from osdag.load import load_scene
+from osdag.files.load import load_scene
 
 ROOT = Path(__file__).resolve().parents[1]
 

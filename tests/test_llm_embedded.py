@@ -19,9 +19,9 @@ from osdag.llm.backends import LlamaCppBackend, packaged_gguf  # noqa: E402
 from osdag.llm.decode import public_schema  # noqa: E402
 from osdag.llm.planner import make_plan  # noqa: E402
 from osdag.llm.schema import answer_schema, to_gbnf  # noqa: E402
-from osdag.load import load_scene  # noqa: E402
-from osdag.sim import simulate  # noqa: E402
-from osdag.validate import validate  # noqa: E402
+from osdag.files.load import load_scene  # noqa: E402
+from osdag.run.sim import simulate  # noqa: E402
+from osdag.core.validate import validate  # noqa: E402
 
 # model_file first: it is found with the real HOME, before the isolation swaps it
 pytestmark = [pytest.mark.llm, pytest.mark.slow,

@@ -76,7 +76,7 @@ def test_injected_fault_drops_the_object_and_fails():
 
 
 def _plan(name):
-    from osdag.load import load_plan
+    from osdag.files.load import load_plan
 
     p = PLANS / f"{name}.yaml"
     if not p.exists():

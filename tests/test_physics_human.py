@@ -121,7 +121,7 @@ class Scripted:
 
 
 def test_physics_agrees_with_what_the_person_reports():
-    from osdag.load import load_plan
+    from osdag.files.load import load_plan
     from osdag.physics.execute import execute
     from osdag.physics.scene import build
 
@@ -151,7 +151,7 @@ def test_physics_agrees_with_what_the_person_reports():
 
 
 def test_execute_without_humans_refuses_a_plan_with_a_person():
-    from osdag.load import load_plan
+    from osdag.files.load import load_plan
     from osdag.physics.execute import execute
 
     with pytest.raises(OsdagError, match="robot worker is a person"):
@@ -192,7 +192,7 @@ ONE_LINK = """<?xml version="1.0"?>
     ("this is not < xml", "not a valid URDF"),
 ])
 def test_an_unloadable_robot_model_is_an_osdag_error_naming_manifest_and_robot(tmp_path, text, why):
-    from osdag.load import load_plan
+    from osdag.files.load import load_plan
     from osdag.physics.scene import build
 
     try:
@@ -214,7 +214,7 @@ def test_an_unloadable_robot_model_is_an_osdag_error_naming_manifest_and_robot(t
 def test_a_missing_robot_model_is_an_osdag_error_at_build_time(tmp_path):
     import dataclasses
 
-    from osdag.load import load_plan
+    from osdag.files.load import load_plan
     from osdag.physics.scene import build
 
     plan = load_plan(_plan_with_model(tmp_path, None))

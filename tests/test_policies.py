@@ -8,10 +8,10 @@ from pathlib import Path
 
 import pytest
 
-from osdag.dispatch import Dispatcher, make_policy
-from osdag.load import load_plan
+from osdag.core.dispatch import Dispatcher, make_policy
+from osdag.files.load import load_plan
 from osdag.model import DurationModel, Plan, Robot, Scene, SceneObject, Skill, Task
-from osdag.sim import simulate
+from osdag.run.sim import simulate
 
 from conftest import vector_root
 import reference
@@ -97,7 +97,7 @@ def test_a_pool_never_hands_an_object_to_itself():
     # the handoff's receiver b is left out of its pool; a, who holds x, hands it over
     rows = {t.id: t.robot for t in simulate(plan, "online").tasks}
     assert rows[2] == "a"
-    from osdag.validate import validate
+    from osdag.core.validate import validate
     bad = make_plan([T(1, "a", "pick", "x"), T(2, ("a", "b"), "handoff", "x", "a", [1])])
     assert any("can never run" in p.message for p in validate(bad))
 
@@ -217,7 +217,7 @@ def test_an_instant_reached_by_different_float_sums_is_one_instant():
 
 
 def test_lower_bound_holds_when_pooled_tasks_move_objects():
-    from osdag.bounds import best_bound
+    from osdag.policies.bounds import best_bound
 
     skills = {n: Skill(n, k.needs_destination, DurationModel(2.0, 4.0), k.preconditions, k.effects)
               for n, k in SKILLS.items()}
@@ -239,7 +239,7 @@ def test_lower_bound_holds_when_pooled_tasks_move_objects():
 def test_scenarios_with_every_task_pooled_still_finish(workspace, name):
     import yaml as _yaml
 
-    from osdag.validate import validate
+    from osdag.core.validate import validate
 
     data = _yaml.safe_load((workspace / "plans" / f"{name}.yaml").read_text())
     for t in data["tasks"]:

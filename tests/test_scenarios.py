@@ -13,9 +13,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from osdag.load import load_plan
-from osdag.sim import simulate
-from osdag.validate import validate
+from osdag.files.load import load_plan
+from osdag.run.sim import simulate
+from osdag.core.validate import validate
 
 import reference
 from conftest import ROOT

@@ -11,13 +11,13 @@ from pathlib import Path
 
 import pytest
 
-from osdag import policies  # noqa: F401  (registers the policies)
-from osdag.bounds import best_bound, gap, jackson_preemptive, lower_bounds, random_job_shop, toy_plan
-from osdag.importers import import_jssp, import_stg, jssp_plan, parse_jssp, parse_stg, stg_plan
+from osdag.policies import heuristics  # noqa: F401  (registers the policies)
+from osdag.policies.bounds import best_bound, gap, jackson_preemptive, lower_bounds, random_job_shop, toy_plan
+from osdag.files.importers import import_jssp, import_stg, jssp_plan, parse_jssp, parse_stg, stg_plan
 from osdag.model import ANY, DurationModel, Plan, Robot, Scene, SceneObject, Skill, Task
-from osdag.optimal import Optimal, run_optimal, solve
-from osdag.policies import CriticalPath, Rollout, make
-from osdag.sim import simulate
+from osdag.policies.optimal import Optimal, run_optimal, solve
+from osdag.policies.heuristics import CriticalPath, Rollout, make
+from osdag.run.sim import simulate
 
 DATA = Path(__file__).parent / "data"
 
@@ -246,7 +246,7 @@ def test_bounds_are_below_every_optimum():
 
 
 def test_jssp_round_trip(tmp_path):
-    from osdag.load import load_plan
+    from osdag.files.load import load_plan
 
     path = import_jssp(DATA / "ft06.jss", tmp_path)
     plan = load_plan(path)
@@ -264,8 +264,8 @@ def test_jssp_round_trip(tmp_path):
 
 
 def test_stg_round_trip(tmp_path):
-    from osdag.load import load_plan
-    from osdag.validate import validate
+    from osdag.files.load import load_plan
+    from osdag.core.validate import validate
 
     path = import_stg(DATA / "rand0000.stg", 2, tmp_path)
     plan = load_plan(path)
@@ -299,7 +299,7 @@ def test_bad_instances_name_the_file_and_line(tmp_path):
 def app():
     import typer
 
-    from osdag.sched_cli import register
+    from osdag.cli.sched import register
 
     a = typer.Typer()
     a.command("noop")(lambda: None)

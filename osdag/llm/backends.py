@@ -46,7 +46,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..errors import OsdagError, Problem
+from osdag.errors import OsdagError, Problem
 
 DEFAULT_MODELS = {
     "ollama": "qwen2.5:7b",
@@ -194,7 +194,7 @@ class OllamaBackend(Backend):
             import ollama
         except ImportError:
             raise LLMError("the ollama backend needs the `ollama` package (pip install 'osdag[llm]')") from None
-        from .decode import public_schema
+        from osdag.llm.decode import public_schema
 
         client = ollama.Client(host=self.host, timeout=self.timeout)
         try:
@@ -239,7 +239,7 @@ class OpenAIBackend(Backend):
                                timeout=self.timeout, max_retries=0)
         kw: dict[str, Any] = {}
         if schema is not None:
-            from .decode import public_schema
+            from osdag.llm.decode import public_schema
 
             kw["response_format"] = {"type": "json_schema",
                                      "json_schema": {"name": "answer", "schema": public_schema(schema)}}
@@ -442,7 +442,7 @@ class LlamaCppBackend(Backend):
         if len(toks) + 64 > self.n_ctx:
             raise LLMError(f"the prompt has {len(toks)} tokens, more than the context of {self.n_ctx}")
         if schema is not None and self.decoder == "choice":
-            from .decode import ChoiceDecoder
+            from osdag.llm.decode import ChoiceDecoder
 
             dec = ChoiceDecoder(llm, temperature=self.temperature, seed=self.seed,
                                 max_tokens=self.max_tokens)

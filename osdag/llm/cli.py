@@ -18,7 +18,7 @@ from typing import Optional
 
 import typer
 
-from ..errors import OsdagError
+from osdag.errors import OsdagError
 
 
 def _die(msg: str, code: int = 1) -> None:
@@ -63,12 +63,12 @@ def register(app: typer.Typer) -> None:
         verbose: bool = typer.Option(False, "--verbose", "-v", help="Print each attempt's problems."),
     ):
         """Ask an LLM for a plan and write it as a plan file with provenance."""
-        from ..load import load_scene
-        from ..save import dumps, plan_to_data, write_plan
-        from .backends import LLMError, make_backend, settings
-        from .planner import make_plan
-        from .prompt import build_prompt
-        from .schema import answer_schema
+        from osdag.files.load import load_scene
+        from osdag.files.save import dumps, plan_to_data, write_plan
+        from osdag.llm.backends import LLMError, make_backend, settings
+        from osdag.llm.planner import make_plan
+        from osdag.llm.prompt import build_prompt
+        from osdag.llm.schema import answer_schema
 
         try:
             cfg = settings(backend=backend, model=model, mode=mode, attempts=attempts,
@@ -148,8 +148,8 @@ def register(app: typer.Typer) -> None:
         as_json: bool = typer.Option(False, "--json", help="One JSON object with every row."),
     ):
         """Score LLM planning over the five scenarios: SR, SSE, RT, MS (the paper's Table 1)."""
-        from .backends import LLMError, make_backend, settings
-        from .evaluate import evaluate, find_scenarios, table
+        from osdag.llm.backends import LLMError, make_backend, settings
+        from osdag.llm.evaluate import evaluate, find_scenarios, table
 
         try:
             cfg = settings(backend=backend, model=model, attempts=attempts, timeout=timeout,

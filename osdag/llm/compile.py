@@ -42,8 +42,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..model import Scene, Task, distance
-from .ground import Grounding
+from osdag.model import Scene, Task, distance
+from osdag.llm.ground import Grounding
 
 
 @dataclass

@@ -26,9 +26,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from ..model import Scene
-from .backends import Backend
-from .planner import make_plan
+from osdag.model import Scene
+from osdag.llm.backends import Backend
+from osdag.llm.planner import make_plan
 
 #: scenario → {"SR", "SSE", "RT", "MS"} as reported by the paper (Table 1, OSDAG row).
 # Each entry is meant for the OSDAG row of the paper's Table 1 (SR %, SSE, RT s, MS s,
@@ -76,7 +76,7 @@ def find_scenarios(scenes_dir: Path, plans_dir: Path, names: list[str] | None = 
     of `plans_dir/taskN.yaml`."""
     import yaml
 
-    from ..load import load_scene
+    from osdag.files.load import load_scene
 
     out = []
     for sp in sorted(scenes_dir.glob("task*.yaml")):

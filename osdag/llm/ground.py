@@ -20,7 +20,7 @@ from __future__ import annotations
 from collections import deque
 from functools import cached_property
 
-from ..model import Robot, Scene, distance
+from osdag.model import Robot, Scene, distance
 
 #: kinds that are places things go into, not things that move (used for schema enums
 #: only; the scene's goal always widens them so the goal stays representable).

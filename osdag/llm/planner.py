@@ -24,11 +24,11 @@ from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from typing import Any, Callable
 
-from ..model import Plan, Scene, Task
-from .backends import Backend, LLMError
-from .compile import compile_moves
-from .prompt import Prompt, build_prompt, feedback, token_count
-from .schema import answer_schema, to_gbnf
+from osdag.model import Plan, Scene, Task
+from osdag.llm.backends import Backend, LLMError
+from osdag.llm.compile import compile_moves
+from osdag.llm.prompt import Prompt, build_prompt, feedback, token_count
+from osdag.llm.schema import answer_schema, to_gbnf
 
 
 @dataclass
@@ -264,7 +264,7 @@ def order_pairs(instruction: str, scene: Scene) -> list[tuple[str, str]]:
     has_then = re.search(r"\bthen\b", low) is not None
     if not has_then and not re.search(r"in (?:that|this|the given) order", low):
         return []
-    from .ground import Grounding
+    from osdag.llm.ground import Grounding
 
     movable = set(Grounding(scene).movables)
     negated = {o for o, neg in _named(instruction, scene) if neg}
@@ -324,8 +324,8 @@ def _order_problems(plan: Plan, pairs, mode: str) -> list[str]:
 
 def check_plan(plan: Plan, instruction: str, touched: set[str], mode: str = "tasks") -> tuple[list[str], Any]:
     """Sentences for everything wrong with a candidate plan; and its dry-run schedule."""
-    from ..sim import simulate
-    from ..validate import validate
+    from osdag.run.sim import simulate
+    from osdag.core.validate import validate
 
     problems = [_sentence(p) for p in validate(plan)]
     missing = _left_out(plan.scene, instruction, touched)
@@ -468,7 +468,7 @@ def _refinements(text: str, problems: list[str], scene: Scene) -> tuple[set[str]
     """From a rejected goals answer: the movable objects named as left out (a container
     the instruction names is never required to move: that could not be satisfied), and
     the moves the scene's goal contradicts."""
-    from .ground import Grounding
+    from osdag.llm.ground import Grounding
 
     movable = set(Grounding(scene).movables)
     must = set()

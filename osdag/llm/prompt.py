@@ -22,8 +22,8 @@ import hashlib
 import re
 from dataclasses import dataclass
 
-from ..model import Scene
-from .ground import Grounding
+from osdag.model import Scene
+from osdag.llm.ground import Grounding
 
 
 def token_count(text: str) -> int:

@@ -26,8 +26,8 @@ from __future__ import annotations
 import json
 from typing import Any
 
-from ..model import Scene
-from .ground import Grounding
+from osdag.model import Scene
+from osdag.llm.ground import Grounding
 
 TASK_KEYS = ("id", "robot", "action", "object", "destination", "dependencies")
 

@@ -17,6 +17,6 @@ __all__ = ["execute"]
 
 def execute(*args, **kwargs):
     """Run a plan in physics; see `osdag.physics.execute.execute`."""
-    from .execute import execute as _execute
+    from osdag.physics.execute import execute as _execute
 
     return _execute(*args, **kwargs)

@@ -25,7 +25,7 @@ import itertools
 from pathlib import Path
 from typing import Any
 
-from ..model import DurationModel, Plan
+from osdag.model import DurationModel, Plan
 
 
 def fit(xs: list[float], ys: list[float]) -> tuple[float, float]:
@@ -64,7 +64,7 @@ MIN_SECONDS = 0.5
 
 
 def _errors(runs, models, policy) -> list[float]:
-    from ..sim import simulate
+    from osdag.run.sim import simulate
 
     return [100.0 * (simulate(with_models(p, models), policy).makespan - s.makespan) / s.makespan
             for p, s in runs if s.makespan > 0]
@@ -143,8 +143,8 @@ def calibrate(plans: list[Plan], out: Path | None, *, policy: str = "online",
               refine_makespans: bool = True) -> dict[str, Any]:
     import yaml
 
-    from ..sim import simulate
-    from .execute import execute
+    from osdag.run.sim import simulate
+    from osdag.physics.execute import execute
 
     samples: dict[str, list[tuple[float, float]]] = {}
     runs = []

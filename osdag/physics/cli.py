@@ -20,8 +20,8 @@ def _fail(msg: str, code: int = 2) -> None:
 
 
 def _load(path: Path):
-    from ..errors import OsdagError
-    from ..load import load_plan
+    from osdag.errors import OsdagError
+    from osdag.files.load import load_plan
 
     try:
         return load_plan(path)
@@ -55,7 +55,7 @@ def execute_cmd(
                                     "each is due (simulated time); the arms go on meanwhile."),
 ) -> None:
     """Run PLAN in the SAPIEN physics simulator: real motions, verified outcomes."""
-    from ..dispatch import POLICIES
+    from osdag.core.dispatch import POLICIES
 
     if policy not in POLICIES:
         _fail(f"unknown policy {policy!r} (known: {', '.join(sorted(POLICIES))})")
@@ -75,15 +75,15 @@ def execute_cmd(
     if ask_humans:
         if not people:
             _fail(f"{plan}: --ask-humans: the scene has no robot of kind human")
-        from ..human import TerminalHumans
+        from osdag.run.human import TerminalHumans
 
         humans = TerminalHumans(p, sys.stdin, sys.stderr if json_out else sys.stdout)
     _need_sapien()
-    from ..errors import OsdagError
-    from .execute import execute, summary
+    from osdag.errors import OsdagError
+    from osdag.physics.execute import execute, summary
 
     if record is not None:
-        from .scene import render_available
+        from osdag.physics.scene import render_available
 
         if not render_available():
             _fail("--record needs a render device (a GPU, or Mesa lavapipe: scripts/install-lavapipe.sh); "
@@ -121,7 +121,7 @@ def calibrate_cmd(
     """Measure every robot/skill pair in physics, fit base + per_metre, write skill manifests."""
     ps = [_load(p) for p in plans]
     _need_sapien()
-    from .calibrate import calibrate, table
+    from osdag.physics.calibrate import calibrate, table
 
     res = calibrate(ps, out, policy=policy)
     typer.echo(table(res))

@@ -44,10 +44,10 @@ import random
 import time
 from typing import Any, Callable
 
-from ..dispatch import Dispatcher, Policy
-from ..model import Plan
-from ..schedule import Schedule, ScheduledTask
-from ..world import too_far
+from osdag.core.dispatch import Dispatcher, Policy
+from osdag.model import Plan
+from osdag.core.schedule import Schedule, ScheduledTask
+from osdag.core.world import too_far
 
 #: a task whose handler runs longer than this (simulated seconds) fails as timed out
 TASK_TIMEOUT = 60.0
@@ -84,12 +84,12 @@ def execute(
     `osdag.human.TerminalHumans`) answers for the tasks of `kind: human` robots.
     """
     from . import skills
-    from .human import SETTLE, human_task
-    from .scene import build
+    from osdag.physics.human import SETTLE, human_task
+    from osdag.physics.scene import build
 
     people = {r.id for r in plan.scene.robots if r.kind == "human"}
     if people and humans is None:
-        from ..errors import OsdagError
+        from osdag.errors import OsdagError
 
         who = sorted(people)[0]
         raise OsdagError(f"robot {who} is a person (kind: human): run with --ask-humans "
@@ -99,14 +99,14 @@ def execute(
     recorder = None
     if world is None:
         if record is not None:
-            from .scene import render_available
+            from osdag.physics.scene import render_available
 
             if not render_available():
                 raise RuntimeError("--record needs a render device (a GPU, or Mesa lavapipe: "
                                    "scripts/install-lavapipe.sh); none was found")
         world = build(plan.scene, render=record is not None)
     if record is not None:
-        from .record import Recorder
+        from osdag.physics.record import Recorder
 
         recorder = Recorder(world, record, fps)
     d = Dispatcher(plan, policy)
@@ -144,7 +144,7 @@ def execute(
             o["attempts"] = d.attempts[t.id] + extra.get(t.id, 0)
             sk = plan.scene.skills.get(t.action)
             if sk is not None:
-                from ..model import distance
+                from osdag.model import distance
 
                 pt = d.world.target_point(s.robot, t, sk.needs_destination)
                 o["metres"] = round(distance(d.robots[s.robot].base, pt), 6)

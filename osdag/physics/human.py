@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from .skills import Outcome
+from osdag.physics.skills import Outcome
 
 #: where a person's held objects are parked: this high above their base (m), one above
 #: the other (out of reach of every arm: a Panda reaches ~1.2 m up from its base)
@@ -97,7 +97,7 @@ def set_down(world: Any, oid: str, x: float, y: float, bottom: float) -> None:
 
 def apply_report(world: Any, robot: str, action: str, oid: str, dest: str | None) -> str | None:
     """Make physics show what the person reports done; None, or why it cannot."""
-    from .scene import DRAWER_OPEN_TO
+    from osdag.physics.scene import DRAWER_OPEN_TO
 
     if action in ("open", "close"):
         b = world.bodies.get(oid)

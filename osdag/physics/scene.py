@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..model import Robot, Scene, SceneObject, distance
+from osdag.model import Robot, Scene, SceneObject, distance
 
 #: physics step (s) and how many steps one control tick spans: 125 Hz physics with the
 #: TGS solver holds a friction grasp as well as 250 Hz did, at half the cost
@@ -853,7 +853,7 @@ def build(scene: Scene, *, timestep: float = TIMESTEP, control_every: int = CONT
 
 def _model_error(r: Robot, path: Path, reason: str):
     """An OsdagError naming the robot manifest, the robot and why its model is unusable."""
-    from ..errors import OsdagError, Problem
+    from osdag.errors import OsdagError, Problem
 
     where = str(r.source) if r.source else (r.manifest_name or None)
     return OsdagError(Problem(where, f"robot {r.id}: model {path}: {reason}"))

@@ -34,7 +34,7 @@ import math
 from dataclasses import dataclass
 from typing import Generator
 
-from .scene import DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_OPEN_TO, Arm, PhysicsWorld
+from osdag.physics.scene import DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_OPEN_TO, Arm, PhysicsWorld
 
 #: arm motion limits: joint speed (rad/s) and Cartesian speed (m/s) for straight lines
 JOINT_SPEED = 1.5
@@ -278,7 +278,7 @@ def _fail(world: PhysicsWorld, arm: Arm, reason: str) -> Ticks:
 
 
 def _hand_yaw(arm: Arm) -> float:
-    from .scene import quat_yaw
+    from osdag.physics.scene import quat_yaw
 
     return quat_yaw(arm.ee_link.entity.pose.q) + math.pi / 2  # see scene.down_quat
 

@@ -17,9 +17,9 @@ they agree on who may do what.
 
 from __future__ import annotations
 
-from .graph import successors
-from .model import ANY, Plan, Scene, Task
-from .world import World
+from osdag.core.graph import successors
+from osdag.model import ANY, Plan, Scene, Task
+from osdag.core.world import World
 
 
 def listed(task: Task, scene: Scene) -> list[str]:

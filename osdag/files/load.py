@@ -27,9 +27,9 @@ from typing import Any
 
 import yaml
 
-from .conform import conforms
-from .errors import OsdagError, Problem
-from .model import (
+from osdag.files.conform import conforms
+from osdag.errors import OsdagError, Problem
+from osdag.model import (
     DurationModel,
     Goal,
     Handoff,
@@ -230,17 +230,17 @@ def read_document(path: Path | str, kind: str = "file") -> Any:
 
 def schema_dir() -> Path:
     """Where the JSON Schemas are: inside the installed wheel, or the source tree."""
-    packaged = Path(__file__).parent / "_data" / "schemas"
+    packaged = Path(__file__).resolve().parents[1] / "_data" / "schemas"
     if packaged.is_dir():
         return packaged
-    return Path(__file__).resolve().parent.parent / "schemas"
+    return Path(__file__).resolve().parents[2] / "schemas"
 
 
 def shipped_skills_dir() -> Path:
-    packaged = Path(__file__).parent / "_data" / "skills"
+    packaged = Path(__file__).resolve().parents[1] / "_data" / "skills"
     if packaged.is_dir():
         return packaged
-    return Path(__file__).resolve().parent.parent / "skills"
+    return Path(__file__).resolve().parents[2] / "skills"
 
 
 @lru_cache(maxsize=None)

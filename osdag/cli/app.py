@@ -21,7 +21,7 @@ from typing import Optional
 
 import typer
 
-from .errors import OsdagError, Problem
+from osdag.errors import OsdagError, Problem
 
 app = typer.Typer(
     name="osdag",
@@ -50,8 +50,8 @@ def fail(problems: list[Problem] | OsdagError, code: int = 1) -> None:
 
 def load_valid_plan(path: Path):
     """Load and validate a plan, or print every problem and exit 1."""
-    from .load import load_plan
-    from .validate import validate
+    from osdag.files.load import load_plan
+    from osdag.core.validate import validate
 
     try:
         plan = load_plan(path)
@@ -64,7 +64,7 @@ def load_valid_plan(path: Path):
 
 
 def policy_names() -> list[str]:
-    from .dispatch import POLICIES
+    from osdag.core.dispatch import POLICIES
 
     return sorted(POLICIES)
 
@@ -99,7 +99,7 @@ def validate(
 
 def _reach_table(scene) -> str:
     """R as text: one row per object or handoff point, one column per robot."""
-    from .world import reach_matrix
+    from osdag.core.world import reach_matrix
 
     R = reach_matrix(scene)
     robots = list(scene.robot_ids)
@@ -149,12 +149,12 @@ def simulate(
     Durations are each task's `duration`, else its skill's model × the robot's speed.
     Example:  osdag simulate plans/task4.yaml --policy fixed --gantt task4.png
     """
-    from .dispatch import make_policy
-    from .sim import simulate as run
+    from osdag.core.dispatch import make_policy
+    from osdag.run.sim import simulate as run
 
     p = load_valid_plan(plan)
     if skills is not None:
-        from .load import override_skills
+        from osdag.files.load import override_skills
 
         try:
             p = override_skills(p, skills)
@@ -162,7 +162,7 @@ def simulate(
             fail(e)
     hooks = {}
     if ask_humans:
-        from .human import TerminalHumans
+        from osdag.run.human import TerminalHumans
 
         people = TerminalHumans(p, sys.stdin, sys.stderr if as_json else sys.stdout)
         if not people.humans:
@@ -174,7 +174,7 @@ def simulate(
     except OsdagError as e:
         fail(e)
     if sched.complete:  # how far above the best lower bound (issue: bounds for every plan)
-        from .bounds import best_bound, gap
+        from osdag.policies.bounds import best_bound, gap
 
         lb, g = gap(sched.makespan, p, max(best_bound(p), sched.extra.get("lower_bound", 0.0)))
         sched.extra["lower_bound"] = round(lb, 9)
@@ -206,7 +206,7 @@ def simulate(
 def _monte_carlo(plan, policy, noise, runs, seed, quiet):
     from rich.progress import Progress
 
-    from .sim import monte_carlo
+    from osdag.run.sim import monte_carlo
 
     with Progress(transient=True, disable=quiet or not sys.stderr.isatty()) as bar:
         job = bar.add_task(f"{runs} noisy runs", total=runs)
@@ -218,7 +218,7 @@ def _monte_carlo(plan, policy, noise, runs, seed, quiet):
 
 def _write_gantt(schedules, path: Path) -> None:
     try:
-        from .report import save_gantt
+        from osdag.analysis.report import save_gantt
 
         save_gantt(schedules, path)
     except ImportError:
@@ -228,9 +228,9 @@ def _write_gantt(schedules, path: Path) -> None:
 
 
 def _print_schedule(plan, sched, dist, noise, seed) -> None:
-    from .graph import critical_path
-    from .report import summary_rows, terminal_gantt
-    from .validate import roll_forward
+    from osdag.core.graph import critical_path
+    from osdag.analysis.report import summary_rows, terminal_gantt
+    from osdag.core.validate import roll_forward
 
     est = {t.id: t.duration for t in sched.tasks}  # what this schedule really took
     if len(est) < len(plan.tasks):  # tasks that never ran: their estimated durations
@@ -275,8 +275,8 @@ def graph(
     Mermaid pastes into a pull request or an issue (GitHub renders it); DOT goes to
     Graphviz:  osdag graph plans/task5.yaml -f dot | dot -Tsvg > task5.svg
     """
-    from .graph import critical_path, to_dot, to_mermaid
-    from .validate import roll_forward
+    from osdag.core.graph import critical_path, to_dot, to_mermaid
+    from osdag.core.validate import roll_forward
 
     p = load_valid_plan(plan)
     crit = critical_path(p.tasks, roll_forward(p).durations)
@@ -284,7 +284,7 @@ def graph(
     if output is None:
         typer.echo(text)
     else:
-        from .save import write_text
+        from osdag.files.save import write_text
 
         write_text(text + "\n", output)
         typer.echo(f"{fmt.value} graph written to {output}")
@@ -296,7 +296,7 @@ def bench(
     as_json: bool = typer.Option(False, "--json", help="Print the rows as JSON."),
 ) -> None:
     """The paper's makespan table: online vs fixed vs sequential on each scenario."""
-    from .bench import bench as run, format_table, scenario_files
+    from osdag.analysis.bench import bench as run, format_table, scenario_files
 
     files = scenario_files(plans)
     if not files:
@@ -315,7 +315,7 @@ def bench(
 @app.command()
 def policies() -> None:
     """List the scheduling policies and what each does."""
-    from .dispatch import make_policy
+    from osdag.core.dispatch import make_policy
 
     for name in policy_names():
         pol = make_policy(name)
@@ -324,7 +324,7 @@ def policies() -> None:
 
 
 # Commands from other parts of OSDAG: module → its register(app) function.
-_EXTENSIONS = ("osdag.sched_cli", "osdag.llm.cli", "osdag.physics.cli")
+_EXTENSIONS = ("osdag.cli.sched", "osdag.llm.cli", "osdag.physics.cli")
 for _mod in _EXTENSIONS:
     try:
         _m = importlib.import_module(_mod)

@@ -32,10 +32,10 @@ import heapq
 from collections import deque
 from typing import Callable, Iterator, NamedTuple
 
-from .graph import successors, topological_order
-from .model import Plan, Task
-from .pools import pools, preconditions_for
-from .world import World, duration_of
+from osdag.core.graph import successors, topological_order
+from osdag.model import Plan, Task
+from osdag.core.pools import pools, preconditions_for
+from osdag.core.world import World, duration_of
 
 
 class Start(NamedTuple):
@@ -122,7 +122,7 @@ def make_policy(policy: str | Policy, **options) -> Policy:
     if isinstance(policy, Policy):
         return policy
     if policy not in POLICIES:
-        from . import policies  # noqa: F401 — registers critical-path, rollout, optimal
+        from osdag.policies import heuristics  # noqa: F401 — registers critical-path, rollout, optimal
     try:
         factory = POLICIES[policy]
     except KeyError:

@@ -16,8 +16,8 @@ from typing import Optional
 
 import typer
 
-from . import policies as _policies  # noqa: F401  (registers the policies)
-from .errors import OsdagError
+from osdag.policies import heuristics as _policies  # noqa: F401  (registers the policies)
+from osdag.errors import OsdagError
 
 import_app = typer.Typer(help="Write public scheduling benchmarks as OSDAG plan, scene, robot and skill files.",
                          no_args_is_help=True)
@@ -37,7 +37,7 @@ def import_jssp_cmd(
     out: Path = typer.Option(..., "-o", "--out", help="Folder to write plans/, scenes/, robots/, skills/ into."),
 ) -> None:
     """Import a job-shop instance: machine k → robot m{k}, job j → object job{j}."""
-    from .importers import import_jssp
+    from osdag.files.importers import import_jssp
 
     try:
         path = import_jssp(file, out)
@@ -55,7 +55,7 @@ def import_stg_cmd(
     out: Path = typer.Option(..., "-o", "--out", help="Folder to write plans/, scenes/, robots/, skills/ into."),
 ) -> None:
     """Import an STG graph on M identical robots (every task `robot: any`)."""
-    from .importers import import_stg
+    from osdag.files.importers import import_stg
 
     try:
         path = import_stg(file, robots, out)
@@ -74,9 +74,9 @@ def compare_cmd(
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
 ) -> None:
     """Makespan of each policy on PLAN, with the best lower bound and the gap to it."""
-    from .cli import load_valid_plan
-    from .compare import DEFAULT_POLICIES, compare, gantt_stack
-    from .dispatch import POLICIES
+    from osdag.cli.app import load_valid_plan
+    from osdag.analysis.compare import DEFAULT_POLICIES, compare, gantt_stack
+    from osdag.core.dispatch import POLICIES
 
     names = list(policy) if policy else [p for p in DEFAULT_POLICIES if p in POLICIES]
     if not policy:  # by default, leave out what this installation cannot run, and say so

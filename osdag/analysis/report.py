@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Sequence
 
-from .schedule import Schedule
+from osdag.core.schedule import Schedule
 
 _GLYPHS = "0123456789abcdefghijklmnopqrstuvwxyz"
 

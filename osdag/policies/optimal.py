@@ -36,9 +36,9 @@ import os
 import time
 from dataclasses import dataclass, field
 
-from .bounds import Instance, best_bound, estimate
-from .dispatch import Dispatcher, Policy
-from .model import Plan
+from osdag.policies.bounds import Instance, best_bound, estimate
+from osdag.core.dispatch import Dispatcher, Policy
+from osdag.model import Plan
 
 
 @dataclass
@@ -85,7 +85,7 @@ def solve(plan: Plan, time_limit: float = 10.0, *, inst: Instance | None = None,
     try:
         from ortools.sat.python import cp_model
     except ImportError:
-        from .errors import OsdagError
+        from osdag.errors import OsdagError
 
         raise OsdagError("the optimal policy needs OR-Tools: pip install 'osdag[opt]'") from None
 
@@ -196,7 +196,7 @@ def solve(plan: Plan, time_limit: float = 10.0, *, inst: Instance | None = None,
     name = solver.StatusName(status)
     secs = time.perf_counter() - t0
     if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-        from .errors import OsdagError
+        from osdag.errors import OsdagError
 
         raise OsdagError(f"CP-SAT found no schedule within {time_limit:g} s ({name}); "
                          "give it more time with --time-limit")
@@ -237,7 +237,7 @@ class Optimal(Policy):
         inst = estimate(d.plan)
         hint = None
         if self.hint:
-            from .sim import simulate
+            from osdag.run.sim import simulate
 
             try:
                 s = simulate(d.plan, "critical-path")
@@ -267,7 +267,7 @@ def run_optimal(plan: Plan, time_limit: float = 10.0, **kw):
 
     `optimal` is true only when the replayed makespan meets the proven bound.
     """
-    from .sim import simulate
+    from osdag.run.sim import simulate
 
     pol = Optimal(time_limit=time_limit, **kw)
     sched = simulate(plan, pol)

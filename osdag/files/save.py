@@ -15,7 +15,7 @@ from typing import Any
 
 import yaml
 
-from .model import Plan, Task
+from osdag.model import Plan, Task
 
 TASK_KEYS = ("id", "robot", "action", "object", "destination", "dependencies", "duration")
 PROVENANCE_KEYS = (

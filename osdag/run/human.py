@@ -14,8 +14,8 @@ from __future__ import annotations
 
 from typing import TextIO
 
-from .dispatch import Start
-from .model import Plan
+from osdag.core.dispatch import Start
+from osdag.model import Plan
 
 DONE = {"done", "d", "y", "yes", "ok"}
 FAILED = {"failed", "fail", "f", "n", "no"}

@@ -17,9 +17,9 @@ import statistics
 from dataclasses import dataclass
 from typing import Callable
 
-from .dispatch import Dispatcher, Policy, Start
-from .model import Plan
-from .schedule import Schedule, ScheduledTask
+from osdag.core.dispatch import Dispatcher, Policy, Start
+from osdag.model import Plan
+from osdag.core.schedule import Schedule, ScheduledTask
 
 # End times are rounded to this grid so that tasks finishing "at the same time" by
 # different sums of floats really do finish at the same instant.

@@ -26,10 +26,10 @@ import heapq
 from itertools import islice
 from typing import Iterator
 
-from .bounds import Instance, durations, estimate
-from .dispatch import POLICIES, Dispatcher, Policy, register
-from .graph import tails
-from .model import Task
+from osdag.policies.bounds import Instance, durations, estimate
+from osdag.core.dispatch import POLICIES, Dispatcher, Policy, register
+from osdag.core.graph import tails
+from osdag.model import Task
 
 
 class CriticalPath(Policy):
@@ -333,13 +333,13 @@ register("rollout", Rollout)
 
 
 def _optimal(**kw):
-    from .optimal import Optimal
+    from osdag.policies.optimal import Optimal
 
     return Optimal(**kw)
 
 
 try:  # the class itself imports no ortools until it solves
-    from .optimal import Optimal as _Opt
+    from osdag.policies.optimal import Optimal as _Opt
 
     register("optimal", _Opt)
 except ImportError:  # pragma: no cover

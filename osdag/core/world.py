@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from .model import Robot, Scene, Task, Vec3, distance
+from osdag.model import Robot, Scene, Task, Vec3, distance
 
 #: name → (kind, meaning). FORMATS.md fixes the first seven; the project adds the rest.
 VOCABULARY: dict[str, tuple[str, str]] = {

@@ -20,7 +20,7 @@ forward in dependency order, `estimate`). A pooled task counts at its fastest ca
 robot.
 
 >>> from osdag.model import Task
->>> from osdag.bounds import toy_plan
+>>> from osdag.policies.bounds import toy_plan
 >>> p = toy_plan([Task(1, "r1", "work", "a", duration=3.0),
 ...               Task(2, "r1", "work", "b", duration=2.0),
 ...               Task(3, "r2", "work", "c", dependencies=(1,), duration=4.0)])
@@ -37,9 +37,9 @@ import math
 from dataclasses import dataclass, field
 from typing import Mapping
 
-from .graph import successors, topological_order
-from .pools import capable
-from .model import ANY, DurationModel, Plan, Robot, Scene, SceneObject, Skill, Task
+from osdag.core.graph import successors, topological_order
+from osdag.core.pools import capable
+from osdag.model import ANY, DurationModel, Plan, Robot, Scene, SceneObject, Skill, Task
 
 
 @dataclass
@@ -84,7 +84,7 @@ def estimate(plan: Plan, *, hands: bool = True, relax: bool = False) -> Instance
     robot a candidate. Lower bounds use it when pooled tasks move objects, because
     then where an object ends up (and so every later distance) depends on who did it.
     """
-    from .world import World, duration_of
+    from osdag.core.world import World, duration_of
 
     scene = plan.scene
     robots = {r.id: r for r in scene.robots}

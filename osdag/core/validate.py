@@ -21,11 +21,11 @@ import heapq
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .errors import Problem
-from .graph import find_cycle, successors
-from .model import Plan, Task
-from .pools import listed, pools, preconditions_for
-from .world import PRECONDITIONS, VOCABULARY, World, duration_of
+from osdag.errors import Problem
+from osdag.core.graph import find_cycle, successors
+from osdag.model import Plan, Task
+from osdag.core.pools import listed, pools, preconditions_for
+from osdag.core.world import PRECONDITIONS, VOCABULARY, World, duration_of
 
 
 @dataclass
@@ -174,7 +174,7 @@ def _task_problems(plan: Plan, t: Task, file: str | None, robots: dict, objects:
 
 def validate(plan: Plan) -> list[Problem]:
     """Every problem found in the plan; an empty list means it is valid."""
-    from .load import with_task_lines  # JSON keeps no lines: find them in the text
+    from osdag.files.load import with_task_lines  # JSON keeps no lines: find them in the text
 
     return with_task_lines(_validate(plan), plan.source)
 

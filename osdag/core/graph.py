@@ -17,7 +17,7 @@ from __future__ import annotations
 import heapq
 from typing import Iterable, Mapping, Sequence
 
-from .model import Plan, Task
+from osdag.model import Plan, Task
 
 
 def successors(tasks: Iterable[Task]) -> dict[int, list[int]]:

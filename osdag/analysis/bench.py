@@ -10,8 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from .load import load_plan
-from .sim import simulate
+from osdag.files.load import load_plan
+from osdag.run.sim import simulate
 
 #: Table 2 of the paper: makespan (s) with / without online scheduling.
 PAPER_TABLE2 = {"task4": (15.2, 22.7), "task5": (26.0, 41.6)}

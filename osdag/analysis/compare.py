@@ -13,8 +13,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .bounds import lower_bounds
-from .model import Plan
+from osdag.policies.bounds import lower_bounds
+from osdag.model import Plan
 
 DEFAULT_POLICIES = ("online", "fixed", "sequential", "critical-path", "rollout", "optimal")
 
@@ -54,9 +54,9 @@ class Comparison:
 
 def compare(plan: Plan, policies=DEFAULT_POLICIES, *, time_limit: float | None = None) -> Comparison:
     """Run every policy in `policies` on `plan`; gaps against the best bound known."""
-    from .optimal import Optimal, finish_extra
-    from .policies import make
-    from .sim import simulate
+    from osdag.policies.optimal import Optimal, finish_extra
+    from osdag.policies.heuristics import make
+    from osdag.run.sim import simulate
 
     bounds = lower_bounds(plan)
     lb = max(bounds.values(), default=0.0)

@@ -1,0 +1,1 @@
+"""Analysis: reports and pictures of schedules, policy comparison, the paper's benchmark."""

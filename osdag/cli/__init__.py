@@ -1,0 +1,1 @@
+"""The command line: one Typer app (`app`) with commands registered by each area."""
