@@ -22,9 +22,9 @@ from osdag.load import load_plan
 from osdag.physics.execute import execute
 
 
-def false_dones(plan, s) -> int:
+def false_dones(plan, res) -> int:
     """Tasks reported done that the final physics state contradicts."""
-    w = s.world
+    w, s = res.world, res.schedule
     outs = {o["id"]: o for o in s.extra["outcomes"]}
     last: dict[str, object] = {}
     rows = s.by_id()
@@ -55,14 +55,14 @@ def main() -> None:
         fin, retries, recs, false, bad_seeds = 0, [], 0, 0, []
         t0 = time.perf_counter()
         for seed in range(a.seeds):
-            s = execute(plan, seed=seed, faults=a.faults, drops=a.drops)
-            outs = s.extra["outcomes"]
-            fin += bool(s.extra["success"])
-            if not s.extra["success"]:
+            res = execute(plan, seed=seed, faults=a.faults, drops=a.drops)
+            outs = res.outcomes
+            fin += res.success
+            if not res.success:
                 bad_seeds.append(seed)
             retries.append(sum(max(0, o["attempts"] - 1) for o in outs))
             recs += sum(len(o.get("recoveries", [])) for o in outs)
-            false += false_dones(plan, s)
+            false += false_dones(plan, res)
         wall = time.perf_counter() - t0
         print(f"{plan.name:<28} {a.seeds:>4} {100.0 * fin / a.seeds:7.0f}% {statistics.mean(retries):7.2f} "
               f"{recs:>6} {false:>10} {wall:6.1f}  {bad_seeds}", flush=True)

@@ -16,7 +16,8 @@ from pathlib import Path
 
 from osdag.load import load_plan
 from osdag.physics.execute import execute
-from osdag.physics.scene import CONTROL_EVERY, TIMESTEP, build
+from osdag.physics.build import build
+from osdag.physics.world import CONTROL_EVERY, TIMESTEP
 
 
 def main() -> None:
@@ -43,7 +44,7 @@ def main() -> None:
             rtfs.append(s.makespan / (t2 - t1))
         print(f"{plan.name:<28} {len(plan.scene.robots):>6} {len(plan.tasks):>5} {s.makespan:7.2f} "
               f"{min(builds):7.2f} {min(walls):6.2f} {max(rtfs):8.1f} {statistics.median(rtfs):7.1f}  "
-              f"{s.extra['success']}", flush=True)
+              f"{s.success}", flush=True)
 
 
 if __name__ == "__main__":

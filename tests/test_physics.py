@@ -11,7 +11,7 @@ pytest.importorskip("pybullet_data")
 
 from osdag.model import Robot, Scene, SceneObject, Skill, DurationModel, Task, Plan  # noqa: E402
 from osdag.physics import skills  # noqa: E402
-from osdag.physics.scene import build  # noqa: E402
+from osdag.physics.build import build  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 PLANS = ROOT / "plans"
@@ -90,7 +90,8 @@ def test_scenarios_execute_successfully(name):
     from osdag.physics.execute import execute
 
     plan = _plan(name)
-    s = execute(plan)
+    res = execute(plan)
+    s = res.schedule
     assert s.extra["success"], s.extra["outcomes"]
     assert s.complete and not s.unmet_goals
     js = s.to_json()
@@ -108,7 +109,7 @@ def test_scenarios_execute_successfully(name):
         for t in plan.tasks:
             if t.action == "place":
                 assert rows[t.id].start >= opened
-        assert s.world.is_open("drawer") is False
+        assert res.world.is_open("drawer") is False
 
 
 @pytest.mark.slow
@@ -116,8 +117,8 @@ def test_fault_injected_run_recovers_and_is_deterministic():
     from osdag.physics.execute import execute
 
     plan = _plan("task1")
-    a = execute(plan, seed=3, faults=0.3, max_retries=3)
-    b = execute(plan, seed=3, faults=0.3, max_retries=3)
+    a = execute(plan, seed=3, faults=0.3, max_retries=3).schedule
+    b = execute(plan, seed=3, faults=0.3, max_retries=3).schedule
     assert a.to_json() == b.to_json()  # one seed, one run
     faults = [f for o in a.extra["outcomes"] for f in o["failures"] if f["fault"]]
     assert faults, "seed 3 at P=0.3 injects at least one fault"
@@ -128,7 +129,7 @@ def test_fault_injected_run_recovers_and_is_deterministic():
 def test_failed_for_good_cancels_dependents_and_reports():
     from osdag.physics.execute import execute
 
-    s = execute(_one_arm_plan(), faults=1.0, max_retries=1)
+    s = execute(_one_arm_plan(), faults=1.0, max_retries=1).schedule
     assert not s.extra["success"]
     out = {o["id"]: o for o in s.extra["outcomes"]}
     assert out[1]["status"] == "failed" and out[1]["attempts"] == 2
@@ -172,7 +173,8 @@ def test_drop_during_carry_is_recovered_by_a_recovery_pick():
     in hand), picks it again itself and places it — one task, two attempts."""
     from osdag.physics.execute import execute
 
-    s = execute(_one_arm_plan(), seed=DROP_SEED, drops=0.5)
+    res = execute(_one_arm_plan(), seed=DROP_SEED, drops=0.5)
+    s = res.schedule
     out = {o["id"]: o for o in s.extra["outcomes"]}
     assert s.extra["success"], out
     assert out[2]["status"] == "done" and out[2]["attempts"] >= 2
@@ -180,19 +182,20 @@ def test_drop_during_carry_is_recovered_by_a_recovery_pick():
     rec = out[2]["recoveries"][0]
     assert rec["pick"] == "done"
     assert rec["object_at"][2] < 0.05  # it lay on the table when the recovery began
-    assert s.world.is_in("red_cube", "red_bowl")
+    assert res.world.is_in("red_cube", "red_bowl")
 
 
 def test_drop_with_no_retries_left_fails_with_the_reason_and_frees_the_hand():
     from osdag.physics.execute import execute
 
-    s = execute(_one_arm_plan(), drops=1.0, max_retries=0)
+    res = execute(_one_arm_plan(), drops=1.0, max_retries=0)
+    s = res.schedule
     out = {o["id"]: o for o in s.extra["outcomes"]}
     assert not s.extra["success"]
     assert out[2]["status"] == "failed"
     assert "dropped at" in s.by_id()[2].note and "no retries left" in s.by_id()[2].note
     # the hand is free and the cube lies on the table where it fell, not in the bowl
-    w = s.world
+    w = res.world
     assert not skills.holding(w, w.arms["arm_a"], "red_cube")
     assert w.contacts(w.arms["arm_a"].finger_names, "obj:red_cube") == 0
     assert float(w.position("red_cube")[2]) < 0.05
@@ -220,7 +223,7 @@ def test_a_fallen_cup_is_gripped_across_and_lifted():
 
 
 def _render_or_skip():
-    from osdag.physics.scene import render_available
+    from osdag.physics.render import render_available
 
     if not render_available():
         pytest.skip("no render device (a GPU, or Mesa lavapipe: scripts/install-lavapipe.sh): "
@@ -236,6 +239,8 @@ def test_record_saves_frames_and_a_gif_and_changes_nothing(tmp_path):
     plan = _one_arm_plan()
     a = execute(plan, seed=1, faults=0.5, record=tmp_path / "rec", fps=2)
     b = execute(plan, seed=1, faults=0.5)
+    assert a.frames and a.frames == sorted((tmp_path / "rec").glob("frame_*.png"))
+    a, b = a.schedule, b.schedule
     assert a.to_json() == b.to_json()  # recording changes nothing in the run
     frames = sorted((tmp_path / "rec").glob("frame_*.png"))
     assert len(frames) >= 0.8 * 2 * a.makespan
@@ -255,10 +260,10 @@ def test_record_without_a_render_device_is_a_clear_message(tmp_path, monkeypatch
     import typer
     from typer.testing import CliRunner
 
-    from osdag.physics import scene as sc
+    from osdag.physics import render
     from osdag.physics.cli import register
 
-    monkeypatch.setattr(sc, "_RENDER", [False])
+    monkeypatch.setattr(render, "_RENDER", [False])
     app = typer.Typer()
     register(app)
     r = CliRunner().invoke(app, ["execute", str(PLANS / "task1.yaml"), "--record", str(tmp_path / "r")])

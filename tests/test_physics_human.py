@@ -123,13 +123,15 @@ class Scripted:
 def test_physics_agrees_with_what_the_person_reports():
     from osdag.load import load_plan
     from osdag.physics.execute import execute
-    from osdag.physics.scene import build
+    from osdag.physics.build import build
 
     plan = load_plan(PLAN)
     people = Scripted(plan, ["done"] * 4)
     w = build(plan.scene)
     people.world = w
-    s = execute(plan, world=w, humans=people)
+    res = execute(plan, world=w, humans=people)
+    assert res.world is w
+    s = res.schedule
     assert s.extra["success"], s.extra["outcomes"]
     held = [e for e in people.seen if e[0] == "held at"]
     assert len(held) == 2
@@ -193,7 +195,7 @@ ONE_LINK = """<?xml version="1.0"?>
 ])
 def test_an_unloadable_robot_model_is_an_osdag_error_naming_manifest_and_robot(tmp_path, text, why):
     from osdag.load import load_plan
-    from osdag.physics.scene import build
+    from osdag.physics.build import build
 
     try:
         plan = load_plan(_plan_with_model(tmp_path, "bad.urdf", text))
@@ -215,7 +217,7 @@ def test_a_missing_robot_model_is_an_osdag_error_at_build_time(tmp_path):
     import dataclasses
 
     from osdag.load import load_plan
-    from osdag.physics.scene import build
+    from osdag.physics.build import build
 
     plan = load_plan(_plan_with_model(tmp_path, None))
     r = dataclasses.replace(plan.scene.robots[0], model=tmp_path / "robots" / "gone.urdf")

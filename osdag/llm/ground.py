@@ -31,7 +31,7 @@ CONTAINER_KINDS = frozenset(
 
 #: kinds a goals move may put things into: the container kinds above (the physics
 #: simulator builds bowl, box, drawer, basket, tray, plate and bin as open containers,
-#: `osdag.physics.scene.CONTAINERS`) and a cup (something can go into a cup, and the cup
+#: `osdag.physics.shapes.CONTAINERS`) and a cup (something can go into a cup, and the cup
 #: can still be carried). An object with an open/closed state, or one the scene's goal
 #: puts things into, holds things too whatever its kind (`Grounding.holders`).
 HOLDER_KINDS = CONTAINER_KINDS | {"cup"}

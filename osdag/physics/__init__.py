@@ -1,22 +1,25 @@
 """Physics execution: the same plan, run by real (simulated) robots in SAPIEN.
 
-`osdag.physics.scene` turns an osdag `Scene` into a SAPIEN world (supports, objects by
-kind, a drawer articulation, robot arms from URDF); `osdag.physics.skills` holds the
-skill handlers, small step-wise state machines whose durations emerge from the physics
-clock and whose outcomes are judged from the physics state; `osdag.physics.execute`
-drives the dispatcher core with them, all robots in one world, one step at a time.
+The parts, by concern:
+
+* `geometry` — quaternions and headings (pure math);
+* `shapes` — what each object kind is made of, the drawer's and stands' dimensions;
+* `urdf` — finding, rewriting and loading a robot's URDF;
+* `arm` — one arm: joints, drives, gripper, IK;
+* `world` — `PhysicsWorld`: the bodies, the clock, and the questions skills ask (poses,
+  contacts, "is it in", free spots, work zones, unmet goals);
+* `build` — an osdag `Scene` made into a `PhysicsWorld`, one builder per shape;
+* `colors`, `render`, `record` — pictures (`--record`), with no physical effect;
+* `skills` — the skill handlers, step-wise state machines whose durations emerge from
+  the physics clock and whose outcomes are judged from the physics state;
+* `human` — a person's tasks in a physics run;
+* `execute` — `PhysicsRun`: the dispatcher core driven by the handlers, all robots in
+  one world, one tick at a time; `execute()` returns a `PhysicsResult`;
+* `calibrate` — skill duration models measured in physics; `cli` — the commands.
+
+The entry points: `osdag.physics.execute.execute(plan)` (a `PhysicsResult`) and
+`summary`, `osdag.physics.calibrate.calibrate`, `osdag.physics.cli.register(app)`.
 
 Nothing here imports sapien at module import time: the core installs without the
 `sapien` extra, and these modules import it only when a world is built.
 """
-
-from __future__ import annotations
-
-__all__ = ["execute"]
-
-
-def execute(*args, **kwargs):
-    """Run a plan in physics; see `osdag.physics.execute.execute`."""
-    from .execute import execute as _execute
-
-    return _execute(*args, **kwargs)

@@ -149,7 +149,7 @@ def calibrate(plans: list[Plan], out: Path | None, *, policy: str = "online",
     samples: dict[str, list[tuple[float, float]]] = {}
     runs = []
     for p in plans:
-        s = execute(p, policy)
+        s = execute(p, policy).schedule
         runs.append((p, s))
         robots = {r.id: r for r in p.scene.robots}
         for o in s.extra["outcomes"]:

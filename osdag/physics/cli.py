@@ -83,7 +83,7 @@ def execute_cmd(
     from .execute import execute, summary
 
     if record is not None:
-        from .scene import render_available
+        from .render import render_available
 
         if not render_available():
             _fail("--record needs a render device (a GPU, or Mesa lavapipe: scripts/install-lavapipe.sh); "
@@ -93,22 +93,23 @@ def execute_cmd(
         typer.echo(f"{t:8.2f} s  {kind:<6} task {tid}: {text}", err=json_out)
 
     try:
-        sched = execute(p, policy, seed=seed, faults=faults, drops=drops, max_retries=max_retries,
+        res = execute(p, policy, seed=seed, faults=faults, drops=drops, max_retries=max_retries,
                         on_event=ev if verbose else None, record=record, fps=fps, humans=humans)
     except OsdagError as e:  # e.g. a robot model that cannot be loaded
         for pr in e.problems:
             typer.echo(str(pr), err=True)
         raise typer.Exit(2)
+    sched = res.schedule
     if json_out:
         sys.stdout.write(json.dumps(sched.to_json()) + "\n")
     else:
         for t in sched.tasks:
             typer.echo(f"task {t.id:>3}  {t.robot:<10} {t.start:8.2f} → {t.end:8.2f}  {t.status}")
         typer.echo(summary(sched))
-        typer.echo(f"wall {sched.wall_seconds:.1f} s, {sched.makespan / max(sched.wall_seconds, 1e-9):.1f}× real time")
+        typer.echo(f"wall {res.wall_seconds:.1f} s, {res.real_time_factor:.1f}× real time")
     if record is not None:
-        gif = getattr(sched, "gif", None)
-        typer.echo(f"recorded {len(sched.frames)} frames in {record}" + (f", {gif}" if gif else
+        gif = res.gif
+        typer.echo(f"recorded {len(res.frames)} frames in {record}" + (f", {gif}" if gif else
                    " (no GIF: Pillow is not installed)"), err=True)
     raise typer.Exit(0 if sched.extra.get("success") else 1)
 

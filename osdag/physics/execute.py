@@ -9,10 +9,14 @@ reports its outcome at the tick it ended on: a success becomes `complete(t)`, a 
 what depends on it while everything else goes on. Only after every outcome of an instant
 has been reported is the dispatcher asked what starts then (FORMATS.md).
 
-`execute` returns a `Schedule` whose times are simulated seconds; its `extra` carries
-`success` (every task done and the scene's goal holding in the final object poses, not in
-the symbolic world) and `outcomes`, per task: status, attempts and the reason of each
-failed attempt.
+`execute` runs one `PhysicsRun` (its steps: build the world, start what the dispatcher
+starts, advance the handlers one tick, finish each ended task — done, confirmed after a
+failure, recovered, retried or failed for good —, settle, collect) and returns a
+`PhysicsResult`: the `Schedule` (times in simulated seconds; its `extra` carries `success`
+— every task done and the scene's goal holding in the final object poses, not in the
+symbolic world — and `outcomes`, per task: status, attempts and the reason of each failed
+attempt) plus the physics facts that are not part of the schedule: the world, the wall
+time, the recorded frames and GIF.
 
 Fault injection: with `faults=P`, each pick attempt fails with probability P (the
 gripper opens mid-lift); with `drops=Q`, each place/handoff attempt fails with
@@ -42,10 +46,12 @@ from __future__ import annotations
 
 import random
 import time
-from typing import Any, Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Generator
 
 from ..dispatch import Dispatcher, Policy
-from ..model import Plan
+from ..model import Plan, distance
 from ..schedule import Schedule, ScheduledTask
 from ..world import too_far
 
@@ -55,6 +61,358 @@ TASK_TIMEOUT = 60.0
 MAX_RETRIES = 3
 #: skills that carry a held object (a failure after the grasp may drop it)
 CARRIES = ("place", "handoff")
+
+
+@dataclass
+class PhysicsResult:
+    """What a physics run gives: the schedule, and the physics facts beside it.
+
+    `schedule` is the FORMATS.md schedule (the same for the same plan and seed);
+    `world` the `PhysicsWorld` as the run left it (to inspect the final poses);
+    `wall_seconds` the wall time of the run (differs run to run, so not in the
+    schedule); `frames` and `gif` what `record` saved (empty / None without)."""
+
+    schedule: Schedule
+    world: Any
+    wall_seconds: float
+    frames: list[Path] = field(default_factory=list)
+    gif: Path | None = None
+
+    @property
+    def success(self) -> bool:
+        """Every task done and the scene's goal holding in the final poses."""
+        return bool(self.schedule.extra.get("success"))
+
+    @property
+    def outcomes(self) -> list[dict[str, Any]]:
+        return self.schedule.extra.get("outcomes", [])
+
+    @property
+    def makespan(self) -> float:
+        return self.schedule.makespan
+
+    @property
+    def real_time_factor(self) -> float:
+        """Simulated seconds per wall second."""
+        return self.makespan / max(self.wall_seconds, 1e-9)
+
+    def to_json(self) -> dict[str, Any]:
+        """The schedule's FORMATS.md JSON object."""
+        return self.schedule.to_json()
+
+
+@dataclass
+class _Running:
+    """A task's attempt in progress: its dispatch, its handler, whether a fault was drawn."""
+
+    start: Any  # osdag.dispatch.Start
+    handler: Generator
+    fault: bool
+    began: float  # when this attempt began (simulated s)
+
+
+class PhysicsRun:
+    """One run of a plan in physics: the dispatcher, the world and the handlers.
+
+    `run()` takes the steps in order: `start_ready` (what the dispatcher starts now),
+    then per tick `advance` (every running handler one tick, each ended task `finish`ed,
+    what that frees started, until nothing changes at this instant) and a world step;
+    at the end `settle` and `result`. `finish` decides an ended attempt: `_done`,
+    `_confirmed` (physics shows the object in place after a failure), `_recover` (the
+    executor picks a dropped object again itself), a retry, or `_give_up`.
+    """
+
+    def __init__(self, plan: Plan, policy: str | Policy = "online", *, seed: int = 0,
+                 faults: float = 0.0, drops: float = 0.0, max_retries: int = MAX_RETRIES,
+                 task_timeout: float = TASK_TIMEOUT,
+                 on_event: Callable[[str, float, int, str], None] | None = None,
+                 world: Any = None, record: Any = None, fps: float = 10.0, humans: Any = None):
+        self.plan = plan
+        self.seed, self.faults, self.drops = seed, faults, drops
+        self.max_retries, self.task_timeout = max_retries, task_timeout
+        self.on_event, self.humans = on_event, humans
+        self.people = {r.id for r in plan.scene.robots if r.kind == "human"}
+        self._refuse_people_without_humans()
+        self.wall0 = time.perf_counter()
+        self.world = world if world is not None else self._build(record is not None)
+        self.recorder = None
+        if record is not None:
+            from .record import Recorder
+
+            self.recorder = Recorder(self.world, record, fps)
+        self.d = Dispatcher(plan, policy)
+        self.rng = random.Random(seed)
+        self.running: dict[int, _Running] = {}
+        self.extra: dict[int, int] = {}  # id → attempts the executor ran itself (recoveries)
+        self.rows: dict[int, ScheduledTask] = {}
+        self.outcomes: dict[int, dict[str, Any]] = {}
+
+    # -- setting up -------------------------------------------------------------------
+
+    def _refuse_people_without_humans(self) -> None:
+        if self.people and self.humans is None:
+            from ..errors import OsdagError
+
+            who = sorted(self.people)[0]
+            raise OsdagError(f"robot {who} is a person (kind: human): run with --ask-humans "
+                             "(execute(..., humans=TerminalHumans(...)))",
+                             file=self.plan.source or self.plan.name)
+
+    def _build(self, render: bool):
+        from .build import build
+
+        if render:
+            from .render import render_available
+
+            if not render_available():
+                raise RuntimeError("--record needs a render device (a GPU, or Mesa lavapipe: "
+                                   "scripts/install-lavapipe.sh); none was found")
+        return build(self.plan.scene, render=render)
+
+    # -- the steps ----------------------------------------------------------------------
+
+    def run(self) -> PhysicsResult:
+        """Run the plan to its end; the result."""
+        self.start_ready(self.world.now)
+        while True:
+            self.advance(self.world.now)
+            if not self.running:
+                break
+            self.step()
+        self.settle()
+        return self.result()
+
+    def step(self) -> None:
+        """One control tick of the world (and a picture when one is due)."""
+        self.world.step()
+        if self.recorder is not None:
+            self.recorder.tick()
+
+    def start_ready(self, now: float) -> list[int]:
+        """Start every task the dispatcher starts at `now`; their ids."""
+        from . import skills
+        from .human import human_task
+
+        new = []
+        for s in self.d.dispatch(now):
+            t = s.task
+            human = s.robot in self.people
+            fault = False if human else self.draw(t.action)
+            arm = self.world.arms.get(s.robot)
+            if human:
+                self.humans.on_start(s)
+                gen = human_task(self.world, s, self.humans)
+            elif arm is None:
+                gen = skills._now(skills.Outcome(False, f"robot {s.robot} has no arm in the physics world"))
+            else:
+                gen = skills.handler(self.world, arm, t.action, t.object, t.destination, fault=fault)
+            self.running[t.id] = _Running(s, gen, fault, now)
+            self._note_start(s, now)
+            self.tell("start", now, t.id, f"{s.robot}: {t.label()}" + (" [fault injected]" if fault else ""))
+            new.append(t.id)
+        return new
+
+    def advance(self, now: float) -> None:
+        """At instant `now`: advance every running handler once, report what ended,
+        start what that frees (and advance those once too), until nothing changes."""
+        from . import skills
+
+        advanced: set[int] = set()
+        while True:
+            ended = []
+            for tid in sorted(self.running):
+                if tid in advanced:
+                    continue
+                advanced.add(tid)
+                r = self.running[tid]
+                try:
+                    next(r.handler)
+                except StopIteration as e:
+                    ended.append((tid, e.value))
+                    continue
+                # a person's task ends when due (its expected duration), whatever that is
+                if now - r.began > self.task_timeout and r.start.robot not in self.people:
+                    r.handler.close()
+                    ended.append((tid, skills.Outcome(False, f"timed out after {self.task_timeout:g} s")))
+            for tid, out in ended:
+                self.finish(tid, out, now)
+            if not ended:
+                return
+            self.start_ready(now)
+
+    def finish(self, tid: int, out, now: float) -> None:
+        """An attempt of task `tid` ended with `out`: done, confirmed, recovered, retried
+        or failed for good."""
+        r = self.running.pop(tid)
+        s = r.start
+        row, o = self.rows[tid], self.outcomes[tid]
+        row.end = now
+        tries = self.d.attempts[tid] + self.extra.get(tid, 0)
+        row.attempts = o["attempts"] = tries
+        if out.ok:
+            return self._done(s, now, human=s.robot in self.people)
+        o["failures"].append({"at": now, "reason": out.reason, "fault": r.fault})
+        if s.robot in self.people:
+            o["failures"][-1]["reported_by"] = s.robot
+        t = s.task
+        held, pos = self.reconcile(s)
+        if t.action in CARRIES and self.world.arms.get(s.robot) is not None and not held and pos is not None:
+            return self._after_drop(s, out.reason, pos, tries, now)
+        if tries <= self.max_retries:
+            self.d.fail(tid, now, out.reason, retry=True)
+            self.tell("retry", now, tid, out.reason)
+        else:
+            self._give_up(tid, out.reason, now)
+
+    def settle(self) -> None:
+        """What a person reported moved: let it settle before the goal is judged."""
+        from .human import SETTLE
+
+        if self.world.settle_after:
+            for _ in range(max(1, round(SETTLE / self.world.tick))):
+                self.step()
+
+    def result(self) -> PhysicsResult:
+        """The schedule and outcomes of the run as it stands."""
+        d, outcomes = self.d, self.outcomes
+        for tid, cause in d.cancelled.items():  # cancelled tasks: their ids and why
+            outcomes[tid] = {"id": tid, "status": "cancelled", "attempts": 0,
+                             "reason": f"depends on failed task {cause}", "failures": []}
+        for b in d.blocked():
+            outcomes.setdefault(b.task.id, {"id": b.task.id, "status": "blocked", "attempts": 0,
+                                            "reason": b.reason, "failures": []})
+        sched = Schedule(self.plan.name, d.policy.name, sorted(self.rows.values(), key=lambda t: t.id))
+        if not d.all_done:
+            sched.blocked = [{"id": b.task.id, "reason": b.reason} for b in d.blocked()]
+        sched.unmet_goals = self.world.goal_unmet()
+        sched.extra["success"] = d.all_done and not sched.unmet_goals
+        sched.extra["outcomes"] = [outcomes[k] for k in sorted(outcomes)]
+        sched.extra["executor"] = "sapien"
+        sched.extra["seed"] = self.seed
+        sched.extra["faults"] = self.faults
+        if self.drops:
+            sched.extra["drops"] = self.drops
+        wall = time.perf_counter() - self.wall0
+        res = PhysicsResult(sched, self.world, wall)
+        if self.recorder is not None:
+            res.gif = self.recorder.close()
+            res.frames = list(self.recorder.frames)
+        return res
+
+    # -- the parts ------------------------------------------------------------------------
+
+    def tell(self, kind: str, t: float, tid: int, text: str) -> None:
+        if self.on_event is not None:
+            self.on_event(kind, t, tid, text)
+
+    def draw(self, action: str) -> bool:
+        """Whether this attempt of `action` gets an injected fault (one draw per attempt)."""
+        if action == "pick":
+            return self.faults > 0 and self.rng.random() < self.faults
+        if action in CARRIES:
+            return self.drops > 0 and self.rng.random() < self.drops
+        return False
+
+    def _note_start(self, s, now: float) -> None:
+        """The outcome and schedule rows of a task whose attempt starts now."""
+        t = s.task
+        o = self.outcomes.setdefault(
+            t.id, {"id": t.id, "robot": s.robot, "status": "running", "attempts": 0,
+                   "expected": round(s.duration, 6), "failures": []}
+        )
+        o["attempts"] = self.d.attempts[t.id] + self.extra.get(t.id, 0)
+        sk = self.plan.scene.skills.get(t.action)
+        if sk is not None:
+            pt = self.d.world.target_point(s.robot, t, sk.needs_destination)
+            o["metres"] = round(distance(self.d.robots[s.robot].base, pt), 6)
+        o["robot"] = s.robot
+        if t.id not in self.rows:
+            self.rows[t.id] = ScheduledTask(t.id, s.robot, now, now, status="running")
+        self.rows[t.id].robot = s.robot
+
+    def _done(self, s, now: float, *, human: bool = False, confirmed_after: str | None = None) -> None:
+        tid = s.task.id
+        row, o = self.rows[tid], self.outcomes[tid]
+        if confirmed_after is not None:
+            o["confirmed_after_failure"] = True
+        self.d.complete(tid, now)
+        row.status = o["status"] = "done"
+        o["seconds"] = round(now - s.time, 6)
+        if human:  # the person's word: physics was made to agree, it did not confirm
+            o["reported_by"] = s.robot
+        label = f"{s.robot}: {s.task.label()}"
+        if confirmed_after is not None:
+            label += f" (confirmed by physics after: {confirmed_after})"
+        elif human:
+            label += " (reported by the person)"
+        self.tell("done", now, tid, label)
+
+    def _after_drop(self, s, reason: str, pos, tries: int, now: float) -> None:
+        """A carry failed and its object lies at `pos`, out of the hand: confirmed if it
+        rests where the task puts it, else a recovery pick (or failed for good)."""
+        from . import skills
+
+        t = s.task
+        tid = t.id
+        arm = self.world.arms[s.robot]
+        if skills.verify(self.world, arm, t.action, t.object, t.destination).ok:
+            # the object rests where the task puts it after all: physics confirms it
+            return self._done(s, now, confirmed_after=reason)
+        if tries > self.max_retries:
+            return self._give_up(tid, f"{reason}; {t.object} dropped at "
+                                 f"[{pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f}] and no retries left", now)
+        far = too_far(self.d.robots[s.robot], f"{t.object} where it fell", pos)
+        if far:
+            return self._give_up(tid, f"{reason}; {far}", now)
+        # the executor retries the carry itself: a recovery pick, then the carry again
+        self.extra[tid] = self.extra.get(tid, 0) + 1
+        rec = {"at": now, "object_at": list(pos), "pick": "running"}
+        o = self.outcomes[tid]
+        o.setdefault("recoveries", []).append(rec)
+        pf, dr = self.draw("pick"), self.draw(t.action)
+        self.running[tid] = _Running(s, self._recover(s, arm, pf, dr, rec), pf or dr, now)
+        o["attempts"] = self.rows[tid].attempts = tries + 1
+        self.tell("retry", now, tid, f"{reason}; recovery pick of {t.object} at "
+                  f"[{pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f}]" + (" [fault injected]" if pf or dr else ""))
+
+    def _recover(self, s, arm, pick_fault: bool, drop: bool, rec: dict):
+        """One executor-run attempt of a carry: pick the object where it lies, carry again."""
+        from . import skills
+
+        t = s.task
+        out = yield from skills.pick(self.world, arm, t.object, fault=pick_fault)
+        rec["pick"] = "done" if out.ok else out.reason
+        if not out.ok:
+            return skills.Outcome(False, f"recovery pick of {t.object} failed: {out.reason}")
+        self.d.world.apply(("grasp",), s.robot, t)  # physics confirmed the grasp
+        return (yield from skills.handler(self.world, arm, t.action, t.object, t.destination, fault=drop))
+
+    def reconcile(self, s) -> tuple[bool, Any]:
+        """After a failure: (whether the robot still holds the object, where it lies);
+        the symbolic world learns where physics left an object no one holds."""
+        from . import skills
+
+        t = s.task
+        w = self.world
+        body = w.bodies.get(t.object)
+        arm = w.arms.get(s.robot)
+        if body is None or not body.dynamic or arm is None:
+            return False, None
+        if skills.holding(w, arm, t.object):
+            return True, None
+        pos = tuple(round(float(v), 4) for v in w.position(t.object))
+        how, _who = self.d.world.where.get(t.object, (None, None))
+        if how == "held" or how == "at":
+            self.d.world.dropped(t.object, pos)
+        return False, pos
+
+    def _give_up(self, tid: int, reason: str, now: float) -> None:
+        """Task `tid` fails for good (what depends on it is cancelled)."""
+        self.d.fail(tid, now, reason)
+        row, o = self.rows[tid], self.outcomes[tid]
+        row.status = o["status"] = "failed"
+        row.note = reason
+        self.tell("failed", now, tid, reason)
 
 
 def execute(
@@ -71,248 +429,21 @@ def execute(
     record: Any = None,
     fps: float = 10.0,
     humans: Any = None,
-) -> Schedule:
-    """Run `plan` in physics under `policy`; return the schedule physics gave.
+) -> PhysicsResult:
+    """Run `plan` in physics under `policy`; the schedule physics gave, and the world.
 
     `on_event(kind, t, task_id, text)` is told of every start ("start"), success
     ("done"), failed attempt ("retry") and final failure ("failed"). `world` may be a
     prebuilt `PhysicsWorld` of the plan's scene (e.g. to inspect it afterwards).
     `record` (a folder) saves camera frames every `1 / fps` simulated seconds and a GIF
-    there (`osdag.physics.record`); it needs a render device (`scene.render_available()`)
+    there (`osdag.physics.record`); it needs a render device (`render_available()`)
     and changes nothing in the run.
     `humans` (an object with `on_start(start)` and `outcome(start, now)`, as
     `osdag.human.TerminalHumans`) answers for the tasks of `kind: human` robots.
     """
-    from . import skills
-    from .human import SETTLE, human_task
-    from .scene import build
-
-    people = {r.id for r in plan.scene.robots if r.kind == "human"}
-    if people and humans is None:
-        from ..errors import OsdagError
-
-        who = sorted(people)[0]
-        raise OsdagError(f"robot {who} is a person (kind: human): run with --ask-humans "
-                         "(execute(..., humans=TerminalHumans(...)))", file=plan.source or plan.name)
-
-    wall0 = time.perf_counter()
-    recorder = None
-    if world is None:
-        if record is not None:
-            from .scene import render_available
-
-            if not render_available():
-                raise RuntimeError("--record needs a render device (a GPU, or Mesa lavapipe: "
-                                   "scripts/install-lavapipe.sh); none was found")
-        world = build(plan.scene, render=record is not None)
-    if record is not None:
-        from .record import Recorder
-
-        recorder = Recorder(world, record, fps)
-    d = Dispatcher(plan, policy)
-    rng = random.Random(seed)
-    running: dict[int, tuple[Any, Any, bool]] = {}  # id → (Start, handler, fault)
-    began: dict[int, float] = {}  # id → when its current attempt began
-    extra: dict[int, int] = {}  # id → attempts the executor ran itself (recoveries)
-    rows: dict[int, ScheduledTask] = {}
-    outcomes: dict[int, dict[str, Any]] = {}
-
-    def tell(kind: str, t: float, tid: int, text: str) -> None:
-        if on_event is not None:
-            on_event(kind, t, tid, text)
-
-    def start(now: float) -> list[int]:
-        new = []
-        for s in d.dispatch(now):
-            t = s.task
-            human = s.robot in people
-            fault = False if human else draw(t.action)
-            arm = world.arms.get(s.robot)
-            if human:
-                humans.on_start(s)
-                gen = human_task(world, s, humans)
-            elif arm is None:
-                gen = skills._now(skills.Outcome(False, f"robot {s.robot} has no arm in the physics world"))
-            else:
-                gen = skills.handler(world, arm, t.action, t.object, t.destination, fault=fault)
-            running[t.id] = (s, gen, fault)
-            began[t.id] = now
-            o = outcomes.setdefault(
-                t.id, {"id": t.id, "robot": s.robot, "status": "running", "attempts": 0,
-                       "expected": round(s.duration, 6), "failures": []}
-            )
-            o["attempts"] = d.attempts[t.id] + extra.get(t.id, 0)
-            sk = plan.scene.skills.get(t.action)
-            if sk is not None:
-                from ..model import distance
-
-                pt = d.world.target_point(s.robot, t, sk.needs_destination)
-                o["metres"] = round(distance(d.robots[s.robot].base, pt), 6)
-            o["robot"] = s.robot
-            if t.id not in rows:
-                rows[t.id] = ScheduledTask(t.id, s.robot, now, now, status="running")
-            rows[t.id].robot = s.robot
-            tell("start", now, t.id, f"{s.robot}: {t.label()}" + (" [fault injected]" if fault else ""))
-            new.append(t.id)
-        return new
-
-    def draw(action: str) -> bool:
-        if action == "pick":
-            return faults > 0 and rng.random() < faults
-        if action in CARRIES:
-            return drops > 0 and rng.random() < drops
-        return False
-
-    def recover(s, arm, pick_fault: bool, drop: bool, rec: dict):
-        """One executor-run attempt of a carry: pick the object where it lies, carry again."""
-        t = s.task
-        out = yield from skills.pick(world, arm, t.object, fault=pick_fault)
-        rec["pick"] = "done" if out.ok else out.reason
-        if not out.ok:
-            return skills.Outcome(False, f"recovery pick of {t.object} failed: {out.reason}")
-        d.world.apply(("grasp",), s.robot, t)  # physics confirmed the grasp
-        return (yield from skills.handler(world, arm, t.action, t.object, t.destination, fault=drop))
-
-    def reconcile(s) -> tuple[bool, Any]:
-        """After a failure: (whether the robot still holds the object, where it lies)."""
-        t = s.task
-        body = world.bodies.get(t.object)
-        arm = world.arms.get(s.robot)
-        if body is None or not body.dynamic or arm is None:
-            return False, None
-        if skills.holding(world, arm, t.object):
-            return True, None
-        pos = tuple(round(float(v), 4) for v in world.position(t.object))
-        how, who = d.world.where.get(t.object, (None, None))
-        if how == "held" or how == "at":  # the symbolic world learns where physics left it
-            d.world.dropped(t.object, pos)
-        return False, pos
-
-    def give_up(tid: int, s, row, o, reason: str, now: float) -> None:
-        d.fail(tid, now, reason)
-        row.status = o["status"] = "failed"
-        row.note = reason
-        tell("failed", now, tid, reason)
-
-    def finish(tid: int, out, now: float) -> None:
-        s, _gen, fault = running.pop(tid)
-        row, o = rows[tid], outcomes[tid]
-        row.end = now
-        tries = d.attempts[tid] + extra.get(tid, 0)
-        row.attempts = o["attempts"] = tries
-        human = s.robot in people
-        if out.ok:
-            d.complete(tid, now)
-            row.status = o["status"] = "done"
-            o["seconds"] = round(now - s.time, 6)
-            if human:  # the person's word: physics was made to agree, it did not confirm
-                o["reported_by"] = s.robot
-            tell("done", now, tid, f"{s.robot}: {s.task.label()}" + (" (reported by the person)"
-                                                                     if human else ""))
-            return
-        o["failures"].append({"at": now, "reason": out.reason, "fault": fault})
-        if human:
-            o["failures"][-1]["reported_by"] = s.robot
-        t = s.task
-        held, pos = reconcile(s)
-        arm = world.arms.get(s.robot)
-        if t.action in CARRIES and arm is not None and not held and pos is not None:
-            if skills.verify(world, arm, t.action, t.object, t.destination).ok:
-                # the object rests where the task puts it after all: physics confirms it
-                o["confirmed_after_failure"] = True
-                d.complete(tid, now)
-                row.status = o["status"] = "done"
-                o["seconds"] = round(now - s.time, 6)
-                tell("done", now, tid, f"{s.robot}: {t.label()} (confirmed by physics after: {out.reason})")
-                return
-            if tries > max_retries:
-                return give_up(tid, s, row, o, f"{out.reason}; {t.object} dropped at "
-                               f"[{pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f}] and no retries left", now)
-            far = too_far(d.robots[s.robot], f"{t.object} where it fell", pos)
-            if far:
-                return give_up(tid, s, row, o, f"{out.reason}; {far}", now)
-            # the executor retries the carry itself: a recovery pick, then the carry again
-            extra[tid] = extra.get(tid, 0) + 1
-            rec = {"at": now, "object_at": list(pos), "pick": "running"}
-            o.setdefault("recoveries", []).append(rec)
-            pf, dr = draw("pick"), draw(t.action)
-            running[tid] = (s, recover(s, arm, pf, dr, rec), pf or dr)
-            began[tid] = now
-            o["attempts"] = row.attempts = tries + 1
-            tell("retry", now, tid, f"{out.reason}; recovery pick of {t.object} at "
-                 f"[{pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f}]" + (" [fault injected]" if pf or dr else ""))
-            return
-        if tries <= max_retries:
-            d.fail(tid, now, out.reason, retry=True)
-            tell("retry", now, tid, out.reason)
-        else:
-            give_up(tid, s, row, o, out.reason, now)
-
-    start(world.now)
-    while True:
-        now = world.now
-        advanced: set[int] = set()
-        while True:  # at this instant: advance, report, dispatch, until nothing changes
-            ended = []
-            for tid in sorted(running):
-                if tid in advanced:
-                    continue
-                advanced.add(tid)
-                s, gen, _f = running[tid]
-                try:
-                    next(gen)
-                except StopIteration as e:
-                    ended.append((tid, e.value))
-                    continue
-                if now - began[tid] > task_timeout and s.robot not in people:  # a person's
-                    # task ends when due (its expected duration), whatever that is
-                    gen.close()
-                    ended.append((tid, skills.Outcome(False, f"timed out after {task_timeout:g} s")))
-            for tid, out in ended:
-                finish(tid, out, now)
-            if not ended:
-                break
-            start(now)
-        if not running:
-            break
-        world.step()
-        if recorder is not None:
-            recorder.tick()
-
-    if world.settle_after:  # what a person reported moved: let it settle before judging
-        for _ in range(max(1, round(SETTLE / world.tick))):
-            world.step()
-            if recorder is not None:
-                recorder.tick()
-
-    # cancelled tasks: their ids and why
-    for tid, cause in d.cancelled.items():
-        outcomes[tid] = {"id": tid, "status": "cancelled", "attempts": 0,
-                         "reason": f"depends on failed task {cause}", "failures": []}
-    for b in d.blocked():
-        outcomes.setdefault(b.task.id, {"id": b.task.id, "status": "blocked", "attempts": 0,
-                                        "reason": b.reason, "failures": []})
-    sched = Schedule(plan.name, d.policy.name, sorted(rows.values(), key=lambda t: t.id))
-    if not d.all_done:
-        sched.blocked = [{"id": b.task.id, "reason": b.reason} for b in d.blocked()]
-    sched.unmet_goals = world.goal_unmet()
-    success = d.all_done and not sched.unmet_goals
-    sched.extra["success"] = success
-    sched.extra["outcomes"] = [outcomes[k] for k in sorted(outcomes)]
-    sched.extra["executor"] = "sapien"
-    sched.extra["seed"] = seed
-    sched.extra["faults"] = faults
-    if drops:
-        sched.extra["drops"] = drops
-    wall = time.perf_counter() - wall0
-    # not in extra: wall time differs run to run, the schedule must not
-    sched.wall_seconds = wall  # type: ignore[attr-defined]
-    sched.world = world  # type: ignore[attr-defined]
-    if recorder is not None:  # not in extra either: the schedule is the same without
-        gif = recorder.close()
-        sched.frames = recorder.frames  # type: ignore[attr-defined]
-        sched.gif = gif  # type: ignore[attr-defined]
-    return sched
+    return PhysicsRun(plan, policy, seed=seed, faults=faults, drops=drops, max_retries=max_retries,
+                      task_timeout=task_timeout, on_event=on_event, world=world, record=record,
+                      fps=fps, humans=humans).run()
 
 
 def summary(sched: Schedule) -> str:

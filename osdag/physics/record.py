@@ -1,7 +1,7 @@
 """Pictures of a physics run: camera frames (PNG) every few control ticks, and a GIF.
 
 `Recorder(world, folder, fps)` adds a camera to a world built with `render=True` (see
-`scene.render_available()`), looking at the table from above one long side; the
+`osdag.physics.render.render_available()`), looking at the table from above one long side; the
 executor calls `tick()` after every control tick, and the recorder takes a picture
 whenever `1 / fps` simulated seconds have passed. `close()` writes `run.gif` (with
 Pillow, if installed; else the frames are all there is). Rendering reads the world and

@@ -34,19 +34,29 @@ import math
 from dataclasses import dataclass
 from typing import Generator
 
-from .scene import DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_OPEN_TO, Arm, PhysicsWorld
+from .arm import Arm
+from .geometry import hand_yaw
+from .shapes import DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_OPEN_TO
+from .world import PhysicsWorld
 
 #: arm motion limits: joint speed (rad/s) and Cartesian speed (m/s) for straight lines
 JOINT_SPEED = 1.5
 LINE_SPEED = 0.30
+#: peak speed of a minimum-jerk move over its mean speed (15/8): a move of D in T
+#: seconds peaks at MINJERK_PEAK * D / T, so T = MINJERK_PEAK * D / limit keeps the limit
+MINJERK_PEAK = 1.875
+#: the shortest joint-space move and straight line (s), however short the way
+JOINT_MOVE_MIN = 0.4
+LINE_MIN = 0.3
 APPROACH = 0.10  # height of the approach point above a grasp (m)
+#: the held object's bottom this far above what it passes over (m)
 CARRY_CLEARANCE = 0.10
 #: IK spacing (m) of a planned descent onto a grasp, and the most any joint may move
 #: (rad) between two of its steps (more: IK jumped to another branch)
 DESCENT_STEP = 0.005
 MAX_JUMP = 0.25
 #: tilts (rad) of the hand tried for a grasp, straight down first
-GRASP_TILTS = (0.0, 0.3, -0.3, 0.5, -0.5)  # the held object's bottom this far above what it passes over
+GRASP_TILTS = (0.0, 0.3, -0.3, 0.5, -0.5)
 #: whether a failed arm goes home after letting go (off: a fold-back sweeps through the
 #: other arm's workspace in shared-container scenes and makes things worse)
 FAIL_HOME = False
@@ -110,19 +120,29 @@ def follow(world: PhysicsWorld, arm: Arm, waypoints, seconds: float, what: str =
     return Outcome(True)
 
 
-def move_to(world: PhysicsWorld, arm: Arm, pos, yaw: float, what: str) -> Ticks:
-    """Joint-space move to put the grasp frame at `pos`, pointing down."""
+def line_seconds(metres: float) -> float:
+    """How long a straight line of `metres` takes at `LINE_SPEED` (min-jerk peak)."""
+    return max(LINE_MIN, MINJERK_PEAK * metres / LINE_SPEED)
+
+
+def joint_move(world: PhysicsWorld, arm: Arm, q_goal, what: str = "its goal") -> Ticks:
+    """A joint-space move from where the arm is to arm joints `q_goal`, timed so that
+    no joint passes `JOINT_SPEED`."""
     import numpy as np
 
+    q0 = arm.arm_qpos()
+    span = float(np.max(np.abs(q_goal - q0)))
+    yield from follow(world, arm, [q0, q_goal], max(JOINT_MOVE_MIN, MINJERK_PEAK * span / JOINT_SPEED), what)
+    return Outcome(True)
+
+
+def move_to(world: PhysicsWorld, arm: Arm, pos, yaw: float, what: str) -> Ticks:
+    """Joint-space move to put the grasp frame at `pos`, pointing down."""
     q = arm.ik(pos, yaw)
     if q is None:
         raise SkillFailed(f"robot {arm.id} cannot reach {what} (no IK solution for "
                           f"[{pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f}])")
-    q0 = arm.qpos()[arm.arm_idx]
-    qa = q[arm.arm_idx]
-    span = float(np.max(np.abs(qa - q0)))
-    yield from follow(world, arm, [q0, qa], max(0.4, 1.875 * span / JOINT_SPEED), what)
-    return Outcome(True)
+    return (yield from joint_move(world, arm, q[arm.arm_idx], what))
 
 
 def plan_line(arm: Arm, q_start, start, end, yaw: float, step: float = 0.02, tilt: float = 0.0,
@@ -162,7 +182,7 @@ def line_to(world: PhysicsWorld, arm: Arm, pos, yaw: float, what: str, step: flo
     if qs is None:
         raise SkillFailed(f"robot {arm.id} cannot reach {what} (no IK solution for "
                           f"[{p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}] on a line)")
-    yield from follow(world, arm, qs, max(0.3, 1.875 * dist / LINE_SPEED), what)
+    yield from follow(world, arm, qs, line_seconds(dist), what)
     return Outcome(True)
 
 
@@ -179,10 +199,7 @@ def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0):
         yield arm.ik(above, yaw, tilt=tilt)
         yield arm.ik(above, yaw, seed=arm.home, tilt=tilt)
         for extra in arm.seed_poses[1:]:
-            h = arm.home.copy()
-            for k, v in enumerate(extra):
-                h[arm.arm_idx[k]] = v
-            yield arm.ik(above, yaw, seed=h, tilt=tilt)
+            yield arm.ik(above, yaw, seed=arm.seeded(extra), tilt=tilt)
     for q in cands():
         if q is None or any(float(abs(q - t).max()) < 1e-3 for t in tried):
             continue
@@ -202,12 +219,9 @@ def descend(world: PhysicsWorld, arm: Arm, above, grasp, plan, what: str) -> Tic
     import numpy as np
 
     q, qs = plan
-    q0 = arm.qpos()[arm.arm_idx]
-    qa = q[arm.arm_idx]
-    span = float(np.max(np.abs(qa - q0)))
-    yield from follow(world, arm, [q0, qa], max(0.4, 1.875 * span / JOINT_SPEED), what)
+    yield from joint_move(world, arm, q[arm.arm_idx], what)
     dist = float(np.linalg.norm(np.asarray(grasp, dtype=float) - np.asarray(above, dtype=float)))
-    yield from follow(world, arm, qs, max(0.3, 1.875 * dist / LINE_SPEED), what)
+    yield from follow(world, arm, qs, line_seconds(dist), what)
     return Outcome(True)
 
 
@@ -255,8 +269,6 @@ def holding(world: PhysicsWorld, arm: Arm, oid: str) -> bool:
 def _fail(world: PhysicsWorld, arm: Arm, reason: str) -> Ticks:
     """Let go and leave: the arm opens its hand, rises a little and goes home (out of
     the way of the other arms and ready for a fresh try) before failing."""
-    import numpy as np
-
     for z in [z for z, who in world.zones.items() if who == arm.id]:
         del world.zones[z]
     try:
@@ -268,24 +280,17 @@ def _fail(world: PhysicsWorld, arm: Arm, reason: str) -> Ticks:
     if not FAIL_HOME:
         return Outcome(False, reason)
     try:
-        q0 = arm.qpos()[arm.arm_idx]
-        qh = arm.home[arm.arm_idx]
-        span = float(np.max(np.abs(qh - q0)))
-        yield from follow(world, arm, [q0, qh], max(0.4, 1.875 * span / JOINT_SPEED), "home")
+        yield from joint_move(world, arm, arm.home[arm.arm_idx], "home")
     except SkillFailed:
         pass
     return Outcome(False, reason)
 
 
 def _hand_yaw(arm: Arm) -> float:
-    from .scene import quat_yaw
-
-    return quat_yaw(arm.ee_link.entity.pose.q) + math.pi / 2  # see scene.down_quat
+    return hand_yaw(arm.ee_link.entity.pose.q)
 
 
 def pick(world: PhysicsWorld, arm: Arm, oid: str, *, fault: bool = False) -> Ticks:
-    import numpy as np
-
     body = world.bodies.get(oid)
     if body is None or not body.dynamic:
         return Outcome(False, f"{oid} cannot be picked (kind {body.kind if body else '?'})")
@@ -353,7 +358,7 @@ def pick(world: PhysicsWorld, arm: Arm, oid: str, *, fault: bool = False) -> Tic
         up = [q for q in reversed(plan[1])] if plan is not None else None
         if up is not None and len(up) < 2:
             up = None
-        secs = max(0.3, 1.875 * rise / LINE_SPEED)
+        secs = line_seconds(rise)
         if fault:
             if up is not None:
                 half = len(up) // 2
@@ -384,7 +389,6 @@ def pick(world: PhysicsWorld, arm: Arm, oid: str, *, fault: bool = False) -> Tic
                 + (" [injected fault: gripper opened mid-lift]" if fault else ""),
             )
         )
-    del np
     return Outcome(True)
 
 
@@ -460,12 +464,7 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
         yield from grip(world, arm, 1.0)
         yield from line_to(world, arm, [x, y, carry], yaw, what)
         if home_after:
-            import numpy as np
-
-            q0 = arm.qpos()[arm.arm_idx]
-            qh = arm.tucked[arm.arm_idx]
-            span = float(np.max(np.abs(qh - q0)))
-            yield from follow(world, arm, [q0, qh], max(0.4, 1.875 * span / JOINT_SPEED))
+            yield from joint_move(world, arm, arm.tucked[arm.arm_idx])
         release_zone(world, arm, zone)
         yield from wait(world, 0.2)
     except SkillFailed as e:
@@ -530,8 +529,6 @@ def handoff(world: PhysicsWorld, arm: Arm, oid: str, receiver: str, *, drop: boo
 
 
 def _drawer_move(world: PhysicsWorld, arm: Arm, oid: str, opening: bool) -> Ticks:
-    import numpy as np
-
     b = world.bodies.get(oid)
     if b is None or b.kind != "drawer":
         return Outcome(False, f"{oid} is not a drawer")
@@ -558,7 +555,6 @@ def _drawer_move(world: PhysicsWorld, arm: Arm, oid: str, opening: bool) -> Tick
         return (yield from _fail(world, arm, str(e)))
     q = world.drawer_qpos(oid)
     ok = q >= DRAWER_OPEN_AT if opening else q <= DRAWER_CLOSED_AT
-    del np
     if not ok:
         return Outcome(False, f"{oid} did not {verb}: its slide is at {q * 100:.1f} cm")
     return Outcome(True)

@@ -1,0 +1,84 @@
+"""Rotations and headings: quaternions (w, x, y, z, as SAPIEN's), grasp frames, arm facing.
+
+Pure math, no sapien: what the arm, the world queries and the skills share about
+turning a frame. A grasp frame's z axis is the approach direction, its y axis the
+direction the fingers close along.
+"""
+
+from __future__ import annotations
+
+import math
+
+
+def qmul(a, b):
+    """The Hamilton product a·b of two quaternions (w, x, y, z)."""
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    )
+
+
+def yaw_quat(yaw: float):
+    """A turn by `yaw` rad about the world's z axis."""
+    return (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
+
+
+def down_quat(yaw: float):
+    """A gripper pointing straight down whose fingers close along direction `yaw`."""
+    # grasp frame: z = approach, y = closing direction; Rx(pi) points z down, then yaw
+    # turns y; y of Rz(yaw)·Rx(pi) is (-sin yaw, cos yaw, 0)·(-1) -> offset by pi/2
+    return qmul(yaw_quat(yaw - math.pi / 2), (0.0, 1.0, 0.0, 0.0))
+
+
+def grasp_quat(yaw: float, tilt: float = 0.0):
+    """`down_quat(yaw)` tilted by `tilt` rad about the fingers' closing direction (the
+    approach leans in the plane across it: a reach close to the arm's base)."""
+    if not tilt:
+        return down_quat(yaw)
+    return qmul(down_quat(yaw), (math.cos(tilt / 2), 0.0, math.sin(tilt / 2), 0.0))
+
+
+def quat_yaw(q) -> float:
+    """The heading (rad) of a quaternion's x axis in the horizontal plane.
+
+    >>> round(quat_yaw(yaw_quat(0.5)), 6)
+    0.5
+    """
+    w, x, y, z = q
+    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+def hand_yaw(q) -> float:
+    """The fingers' closing direction of a hand whose grasp frame has orientation `q`
+    (the inverse of `down_quat`'s offset)."""
+    return quat_yaw(q) + math.pi / 2
+
+
+def facing_yaw(base, points) -> float:
+    """The yaw that turns an arm's back into the widest empty angle between `points`.
+
+    >>> round(facing_yaw((0, 0, 0), [(1, 0, 0)]), 6)
+    0.0
+    >>> round(facing_yaw((0, 0, 0), [(1, 0, 0), (0, 1, 0)]), 4)  # between the two
+    0.7854
+    """
+    angs = sorted(
+        math.atan2(p[1] - base[1], p[0] - base[0])
+        for p in points
+        if math.hypot(p[0] - base[0], p[1] - base[1]) > 1e-6
+    )
+    if not angs:
+        return 0.0
+    if len(angs) == 1:
+        return angs[0]
+    best, back = -1.0, 0.0
+    for i, a in enumerate(angs):
+        b = angs[(i + 1) % len(angs)] + (2 * math.pi if i == len(angs) - 1 else 0.0)
+        if b - a > best:
+            best, back = b - a, (a + b) / 2
+    y = back + math.pi
+    return math.atan2(math.sin(y), math.cos(y))

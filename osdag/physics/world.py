@@ -1,0 +1,300 @@
+"""The physics world: a built SAPIEN scene and the questions the skills ask of it.
+
+`PhysicsWorld` holds the bodies (`Body`, one per scene object), the arms
+(`osdag.physics.arm.Arm`), the handoff stands, and the clock (control ticks of a few
+physics steps). Its queries read poses and contacts only: where an object is, its yaw,
+whether a cup lies on its side, a container's inside, whether an object is in one,
+free spots to set something down, whether a drawer is open, which fingers touch what,
+and which of the scene's goals the poses do not satisfy. Work zones (one robot at a
+time over a shared container or stand) are kept here too. `osdag.physics.build` makes
+one.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from ..model import Scene
+from .geometry import quat_yaw
+from .shapes import CAB_HALF, DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_WALL, STAND_CLUSTER, TRAY_HALF, TRAY_X, Shape
+
+if TYPE_CHECKING:
+    from .arm import Arm
+
+#: physics step (s) and how many steps one control tick spans: 125 Hz physics with the
+#: TGS solver holds a friction grasp as well as 250 Hz did, at half the cost
+TIMESTEP = 1.0 / 125.0
+CONTROL_EVERY = 2
+
+
+@dataclass
+class Body:
+    """One object of the scene in physics."""
+
+    id: str
+    kind: str
+    spec: Shape
+    entity: Any  # sapien.Entity (static or dynamic actor), None for a drawer
+    dynamic: bool
+    link: Any = None  # the drawer's tray link (PhysxArticulationLinkComponent)
+    joint: Any = None  # the drawer's prismatic joint
+    articulation: Any = None
+    yaw: float = 0.0  # the object's yaw; a drawer's pull direction
+    origin: tuple[float, float, float] = (0.0, 0.0, 0.0)  # a drawer's cabinet centre
+    handle: tuple[float, float, float] = (0.0, 0.0, 0.0)  # grasp point, in the tray frame
+
+
+class PhysicsWorld:
+    """A SAPIEN scene built from an osdag Scene, plus what the skills need to know."""
+
+    def __init__(self, scene: Scene, timestep: float = TIMESTEP, control_every: int = CONTROL_EVERY):
+        self.scene = scene
+        self.timestep = timestep
+        self.control_every = control_every
+        self.steps = 0
+        self.bodies: dict[str, Body] = {}
+        self.arms: dict[str, Arm] = {}
+        self.stands: dict[tuple[str, str], tuple[float, float, float]] = {}
+        #: a destination (container, handoff stand) → the robot working over it now
+        self.zones: dict[str, str] = {}
+        self.sapien_scene = None
+        self.render = False  # built with visual shapes (for cameras)
+        #: objects a person holds (`osdag.physics.human`): parked out of the scene
+        self.parked: dict[str, str] = {}
+        #: set when a person's report moved something: settle before judging the goal
+        self.settle_after = False
+
+    @property
+    def now(self) -> float:
+        return round(self.steps * self.timestep, 9)
+
+    @property
+    def tick(self) -> float:
+        return self.timestep * self.control_every
+
+    def step(self) -> None:
+        """One control tick: `control_every` physics steps."""
+        s = self.sapien_scene
+        for _ in range(self.control_every):
+            s.step()
+        self.steps += self.control_every
+
+    def _zone_name(self, x: float, y: float) -> str:
+        """One work zone per group of stands closer than `STAND_CLUSTER` to one another
+        (two arms working over two stands 40 cm apart meet in between), named by the
+        group's first stand."""
+        pts = sorted({(round(sx, 3), round(sy, 3)) for sx, sy, _t in self.stands.values()})
+        group = {(round(x, 3), round(y, 3))}
+        grew = True
+        while grew:
+            grew = False
+            for q in pts:
+                if q not in group and any(math.hypot(q[0] - g[0], q[1] - g[1]) < STAND_CLUSTER for g in group):
+                    group.add(q)
+                    grew = True
+        gx, gy = min(group)
+        return f"stand@{gx:.3f},{gy:.3f}"
+
+    def stand_zone(self, giver: str, receiver: str) -> str:
+        """The work zone of a handoff point: one name per physical stand (or group of
+        stands close together), whichever way the object goes, so two arms never work
+        over one stand at once."""
+        x, y, _top = self.stands.get((giver, receiver), self.scene.handoff_point(giver, receiver))
+        return self._zone_name(x, y)
+
+    def zone_at(self, p, radius: float = 0.20):
+        """The handoff stand zone that point `p` lies over (within `radius`), or None."""
+        for (x, y, _top) in self.stands.values():
+            if math.hypot(float(p[0]) - x, float(p[1]) - y) <= radius:
+                return self._zone_name(x, y)
+        return None
+
+    def zones_near(self, p, radius: float = 0.20, fallen_radius: float = 0.35) -> list[str]:
+        """The handoff stand zones a pick at `p` works in (sorted, to be taken in order):
+        the stand it lies on (within `radius`), and, for an object lying on the table
+        well below a stand's top (one that fell off it), every stand within
+        `fallen_radius` — the middle between two stands is where the arms meet."""
+        out = set()
+        for (x, y, top) in self.stands.values():
+            d = math.hypot(float(p[0]) - x, float(p[1]) - y)
+            if d <= radius or (d <= fallen_radius and float(p[2]) < top - 0.05):
+                out.add(self._zone_name(x, y))
+        return sorted(out)
+
+    # -- geometry ---------------------------------------------------------------------
+
+    def position(self, oid: str):
+        """Where an object is now (a drawer: its tray's centre)."""
+        import numpy as np
+
+        b = self.bodies[oid]
+        if b.link is not None:
+            return np.asarray(b.link.entity.pose.p)
+        return np.asarray(b.entity.pose.p)
+
+    def object_yaw(self, oid: str) -> float:
+        b = self.bodies[oid]
+        if b.entity is None:
+            return b.yaw
+        return quat_yaw(b.entity.pose.q)
+
+    def lying_axis(self, oid: str):
+        """The horizontal direction (yaw) of an upright-built cylinder's axis when it
+        has fallen over onto its side; None while it stands (or for other shapes)."""
+        b = self.bodies[oid]
+        if b.entity is None or b.spec.shape != "cylinder":
+            return None
+        w, x, y, z = (float(v) for v in b.entity.pose.q)
+        # the body's z axis in the world (third column of the rotation matrix)
+        ax, ay, az = 2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)
+        if abs(az) > 0.5:
+            return None
+        return math.atan2(ay, ax)
+
+    def drawer_qpos(self, oid: str) -> float:
+        b = self.bodies[oid]
+        return float(b.articulation.get_qpos()[0])
+
+    def handle_position(self, oid: str):
+        """The drawer handle's grasp point, in the world."""
+        import numpy as np
+        import sapien
+
+        b = self.bodies[oid]
+        return np.asarray((b.link.entity.pose * sapien.Pose(list(b.handle))).p)
+
+    def inner(self, cid: str):
+        """(centre, yaw, inner half x, inner half y, floor z, rim z) of a container."""
+        b = self.bodies[cid]
+        p = self.position(cid)
+        if b.kind == "drawer":
+            w = DRAWER_WALL
+            return (p, b.yaw, TRAY_HALF[0] - w, TRAY_HALF[1] - w,
+                    p[2] - TRAY_HALF[2] + w, p[2] + TRAY_HALF[2])
+        h = b.spec.half
+        if b.spec.shape == "open_box":
+            w = b.spec.wall
+            return (p, self.object_yaw(cid), h[0] - w, h[1] - w, p[2] - h[2] + w, p[2] + h[2])
+        # a plain object: "on" it
+        return (p, self.object_yaw(cid), h[0], h[1], p[2] + h[2], p[2] + h[2] + 0.05)
+
+    def is_in(self, oid: str, cid: str, slack: float = 0.01) -> bool:
+        """Whether object `oid` lies in (or on) container/object `cid`, judged by poses."""
+        p = self.position(oid)
+        c, yaw, hx, hy, floor, rim = self.inner(cid)
+        dx, dy = p[0] - c[0], p[1] - c[1]
+        lx = math.cos(yaw) * dx + math.sin(yaw) * dy
+        ly = -math.sin(yaw) * dx + math.cos(yaw) * dy
+        return (
+            abs(lx) <= hx + slack
+            and abs(ly) <= hy + slack
+            and floor - slack <= p[2] <= rim + 0.06
+        )
+
+    def footprint(self, oid: str) -> float:
+        """Radius of the circle an object covers on the floor of a container."""
+        h = self.bodies[oid].spec.half
+        return max(h[0], h[1])
+
+    def free_spot(self, oid: str, cid: str, near=None) -> tuple[float, float]:
+        return self.free_spots(oid, cid, near)[0]
+
+    def free_spots(self, oid: str, cid: str, near=None) -> list[tuple[float, float]]:
+        """Where in container `cid` to set `oid` down: clear of what lies there already.
+
+        The points of a grid over the container's floor that keep `oid` clear of the
+        walls and of the objects already in it, nearest the middle (leaning toward
+        `near`, the robot's base, so that two arms keep to their own sides) first, then
+        the others, most room first; in a drawer, only the part of the tray pulled out of
+        the cabinet counts.
+        """
+        c, yaw, hx, hy, _floor, _rim = self.inner(cid)
+        b = self.bodies[cid]
+        if b.spec.shape != "open_box" and b.kind != "drawer":
+            return [(float(c[0]), float(c[1]))]
+        r = self.footprint(oid)
+        ux, uy = max(hx - r - 0.005, 0.0), max(hy - r - 0.005, 0.0)
+        lo_x = -ux
+        if b.kind == "drawer":
+            # tray-frame x of the cabinet's front, plus room for the hand
+            q = self.drawer_qpos(cid)
+            lo_x = max(lo_x, CAB_HALF[0] + 0.04 - (TRAY_X + q) + r)
+        hi_x = max(ux, lo_x)
+        mid_x = (lo_x + hi_x) / 2
+        others = [
+            (self.position(k), self.footprint(k))
+            for k, ob in self.bodies.items()
+            if k != oid and ob.dynamic and self.is_in(k, cid)
+        ]
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        scored = []
+        n = 7
+        for i in range(n):
+            lx = lo_x + (hi_x - lo_x) * i / (n - 1)
+            for j in range(n):
+                ly = -uy + 2 * uy * j / (n - 1)
+                wx, wy = c[0] + cy * lx - sy * ly, c[1] + sy * lx + cy * ly
+                clear = min(
+                    (math.hypot(wx - p[0], wy - p[1]) - pr - r for p, pr in others),
+                    default=1.0,
+                )
+                mid = math.hypot(lx - mid_x, ly)
+                if near is not None:
+                    mid += 0.5 * math.hypot(wx - near[0], wy - near[1])
+                key = (0, round(mid, 6)) if clear >= 0.01 else (1, -clear)
+                scored.append((key, (float(wx), float(wy))))
+        scored.sort()
+        return [p for _k, p in scored]
+
+    def is_open(self, oid: str) -> bool | None:
+        b = self.bodies.get(oid)
+        if b is None or b.kind != "drawer":
+            return None
+        q = self.drawer_qpos(oid)
+        if q >= DRAWER_OPEN_AT:
+            return True
+        if q <= DRAWER_CLOSED_AT:
+            return False
+        return None  # half open: neither
+
+    def contacts(self, a_names: set[str], b_name: str) -> int:
+        """How many of the bodies named `a_names` touch the body named `b_name`."""
+        touching = set()
+        for c in self.sapien_scene.get_contacts():
+            n0, n1 = c.bodies[0].entity.name, c.bodies[1].entity.name
+            if n1 == b_name and n0 in a_names:
+                other = n0
+            elif n0 == b_name and n1 in a_names:
+                other = n1
+            else:
+                continue
+            if any(pt.separation < 0.002 for pt in c.points):
+                touching.add(other)
+        return len(touching)
+
+    def goal_unmet(self) -> list[str]:
+        """Sentences for each goal of the scene that the final poses do not satisfy."""
+        out = []
+        for g in self.scene.goal:
+            if g.object not in self.bodies:
+                out.append(f"{g.object} is not in the physics world")
+                continue
+            if g.inside is not None:
+                if g.inside not in self.bodies:
+                    out.append(f"{g.object} is not in {g.inside} ({g.inside} is not an object)")
+                elif not self.is_in(g.object, g.inside):
+                    p = self.position(g.object)
+                    out.append(
+                        f"{g.object} is not in {g.inside} (it is at "
+                        f"[{p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}])"
+                    )
+            for k, v in (g.state or {}).items():
+                if k == "open":
+                    have = self.is_open(g.object)
+                    if have is None and self.bodies[g.object].kind == "drawer":
+                        out.append(f"{g.object} is half open ({self.drawer_qpos(g.object):.3f} m)")
+                    elif have != v:
+                        out.append(f"{g.object}: open is {have!r}, goal {v!r}")
+        return out
