@@ -1,33 +1,135 @@
-"""Calibration: does `simulate` (with the measured skill models) predict `execute`?
+"""Calibration judged out of sample: does the dry run predict physics on plans left out?
 
-Runs `osdag.physics.calibrate.calibrate` over the five scenario plans and prints the
-models and, per plan, the physics makespan, the predicted one and the error: with the
-shared refined models (OUT/skills), with the plain per-task least-squares fit, and with
-the per-scene models (OUT/PLAN/skills). Target (issue 5): within 10% on each plan.
+Runs every shipped scenario plan and `--layouts N` perturbed layouts of each (objects
+moved by up to `--shift` m, `osdag.physics.layouts.perturbed`; three arms in task2,
+handoffs in task5, a drawer in task3) in physics, fault-free, and takes the samples of
+every run that succeeds (`osdag.physics.calibrate.samples_of`). Then, for each run:
 
-Run: python benchmarks/physics_calibration.py [-o OUT] [plans...]
+* plan out: the models are fitted (`fit_models`: non-negative, terms only where they
+  pay) to the samples of every *other* run, and the dry run predicts this one;
+* family out: fitted to the runs of the other four scenarios only (the held-out
+  scenario's skills and destinations may be new: open/close exist only in task3,
+  handoffs only in task5; a skill with no samples keeps its shipped model);
+* per_metre only: plan out, but `base + per_metre·metres` alone (the old form): does
+  what the new terms add pay?
+* uncalibrated: the shipped skill manifests (the control).
+
+Errors are (predicted − physics) / physics. Target (issue 15): every held-out plan
+within 10 %, mean within 5 %. Then the models fitted to all runs, with their samples
+and spread, and the noise check: per scenario, the physics makespans over its layouts
+against `simulate --noise calibrated` (400 runs) on the shipped layout.
+
+Run: python benchmarks/physics_calibration.py [--layouts 4] [--shift 0.05] [--policy online]
 """
 
 from __future__ import annotations
 
 import argparse
-import tempfile
+import random
+import statistics
+import time
 from pathlib import Path
 
+from osdag.errors import OsdagError
 from osdag.load import load_plan
-from osdag.physics.calibrate import calibrate, table
+from osdag.physics.calibrate import (
+    fit_models, fits_table, models_of, predict, samples_of, with_models,
+)
+from osdag.physics.execute import execute
+from osdag.physics.layouts import perturbed
+from osdag.sim import noisy_by_skill, simulate, skill_noise
+
+
+def pct(pred: float, real: float) -> float:
+    return 100.0 * (pred - real) / real
+
+
+def summary(label: str, errs: list[float]) -> str:
+    a = [abs(e) for e in errs]
+    return (f"{label:<16} mean |error| {statistics.fmean(a):5.1f}%   max |error| {max(a):5.1f}%   "
+            f"within 10%: {sum(x <= 10.0 for x in a)}/{len(a)}")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("plans", nargs="*")
-    ap.add_argument("-o", "--out", default=None)
+    ap.add_argument("--layouts", type=int, default=4, help="perturbed layouts per scenario")
+    ap.add_argument("--shift", type=float, default=0.05, help="largest object move (m)")
+    ap.add_argument("--policy", default="online")
     a = ap.parse_args()
-    paths = a.plans or sorted(str(p) for p in (Path(__file__).resolve().parents[1] / "plans").glob("task*.yaml"))
-    out = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="osdag-cal-"))
-    res = calibrate([load_plan(p) for p in paths], out)
-    print(table(res))
-    print(f"\nskill manifests written under {out}")
+    root = Path(__file__).resolve().parents[1] / "plans"
+    t0 = time.perf_counter()
+    runs = []  # (family, plan, schedule)
+    failed = []
+    for path in sorted(root.glob("task*.yaml")):
+        base = load_plan(path)
+        for k in range(a.layouts + 1):
+            p = base if k == 0 else perturbed(base, k, a.shift)
+            s = execute(p, a.policy).schedule
+            if s.extra.get("success"):
+                runs.append((path.stem, p, s))
+            else:
+                failed.append(p.name)
+    samples = {p.name: samples_of(p, s) for _f, p, s in runs}
+    print(f"{len(runs)} physics runs ({a.layouts} perturbed layouts per scenario, objects moved "
+          f"<= {a.shift * 100:.0f} cm), {sum(map(len, samples.values()))} samples, "
+          f"{time.perf_counter() - t0:.0f} s wall; failed in physics (left out): {failed or 'none'}")
+    print()
+    print(f"{'plan':<30} {'physics s':>9} {'plan out':>15} {'family out':>15} {'per_metre only':>15} "
+          f"{'uncalibrated':>15}")
+    cols: dict[str, list[float]] = {"plan out": [], "family out": [], "per_metre only": [], "uncalibrated": []}
+    for fam, p, s in runs:
+        others = [x for n, v in samples.items() if n != p.name for x in v]
+        other_fams = [x for f2, p2, _s in runs if f2 != fam for x in samples[p2.name]]
+        preds = {
+            "plan out": predict(p, models_of(fit_models(others)), a.policy),
+            "family out": predict(p, models_of(fit_models(other_fams)), a.policy),
+            "per_metre only": predict(p, models_of(fit_models(others, ("per_metre",))), a.policy),
+            "uncalibrated": predict(p, {}, a.policy),
+        }
+        cells = []
+        for k, v in preds.items():
+            e = pct(v, s.makespan)
+            cols[k].append(e)
+            cells.append(f"{v:7.2f} {e:+6.1f}%")
+        print(f"{p.name:<30} {s.makespan:9.2f} " + " ".join(f"{c:>15}" for c in cells), flush=True)
+    print()
+    for k, v in cols.items():
+        print(summary(k, v))
+    print()
+    print("models fitted to all runs (what `osdag calibrate` over these plans would write):")
+    fits = fit_models([x for v in samples.values() for x in v])
+    for line in fits_table(fits):
+        print("  " + line)
+    print()
+    print("noise check: physics makespans over each scenario's layouts against the dry run with "
+          "--noise calibrated (400 runs, shipped layout, models fitted to the other runs)")
+    print(f"  {'scenario':<26} {'physics mean':>12} {'sd':>5} {'n':>3}   {'dry run mean':>12} {'sd':>5} "
+          f"{'p5..p95':>15}  physics inside")
+    for fam in dict.fromkeys(f for f, _p, _s in runs):
+        mine = [(p, s) for f, p, s in runs if f == fam]
+        shipped = next((p for p, _s in mine if "~" not in p.name), mine[0][0])
+        others = [x for n, v in samples.items() if n != shipped.name for x in v]
+        plan = with_models(shipped, models_of(fit_models(others)))
+        try:
+            mc_spans = _spans(plan, a.policy)
+        except OsdagError as e:  # a skill with no calibrated noise (too few samples)
+            print(f"  {shipped.name:<26} {e}")
+            continue
+        phys = [s.makespan for _p, s in mine]
+        lo, hi = mc_spans["p5"], mc_spans["p95"]
+        inside = sum(lo <= x <= hi for x in phys)
+        sd = statistics.pstdev(phys) if len(phys) > 1 else 0.0
+        print(f"  {shipped.name:<26} {statistics.fmean(phys):12.2f} {sd:5.2f} {len(phys):>3}   "
+              f"{mc_spans['mean']:12.2f} {mc_spans['sd']:5.2f} {lo:7.2f}..{hi:<7.2f}  {inside}/{len(phys)}")
+
+
+def _spans(plan, policy, runs: int = 400) -> dict[str, float]:
+    """What `osdag simulate --noise calibrated --runs 400` draws (seed 0), with its sd and p5."""
+    rng = random.Random(0)
+    perturb = noisy_by_skill(skill_noise(plan), rng)
+    xs = sorted(simulate(plan, policy, perturb=perturb).makespan for _ in range(runs))
+    return {"mean": statistics.fmean(xs), "sd": statistics.pstdev(xs), "p5": xs[runs // 20],
+            "p95": xs[runs - 1 - runs // 20]}
 
 
 if __name__ == "__main__":

@@ -128,7 +128,9 @@ def simulate(
     ),
     as_json: bool = typer.Option(False, "--json", help="Print the FORMATS.md JSON object."),
     gantt: Optional[Path] = typer.Option(None, "--gantt", help="Also write a Gantt chart (.png/.svg)."),
-    noise: float = typer.Option(0.0, "--noise", min=0.0, help="Monte Carlo: duration noise, % (σ)."),
+    noise: str = typer.Option("0", "--noise", help="Monte Carlo: duration noise, % (σ) of every task; "
+                              "or 'calibrated': each skill's σ as physics showed it (`duration.noise_pct`, "
+                              "from `osdag calibrate`; use with --skills DIR)."),
     runs: int = typer.Option(0, "--runs", min=0, help="Monte Carlo: number of noisy runs."),
     seed: int = typer.Option(0, "--seed", help="Monte Carlo: random seed."),
     time_limit: Optional[float] = typer.Option(
@@ -152,6 +154,7 @@ def simulate(
     from .dispatch import make_policy
     from .sim import simulate as run
 
+    noise_v = _noise(noise)
     p = load_valid_plan(plan)
     if skills is not None:
         from .load import override_skills
@@ -181,16 +184,19 @@ def simulate(
         sched.extra["gap"] = round(g, 6) if g > 1e-9 else 0.0
     dist = None
     if runs > 0:
-        dist = _monte_carlo(p, policy, noise, runs, seed, quiet=as_json)
+        try:
+            dist = _monte_carlo(p, policy, noise_v, runs, seed, quiet=as_json)
+        except OsdagError as e:
+            fail(e)
     if gantt is not None:
         _write_gantt([sched], gantt)
     if as_json:
         out = sched.to_json()
         if dist is not None:
-            out["monte_carlo"] = {"noise_pct": noise, "seed": seed, **dist.__dict__}
+            out["monte_carlo"] = {"noise_pct": noise_v, "seed": seed, **dist.__dict__}
         typer.echo(json.dumps(out, indent=1))
     else:
-        _print_schedule(p, sched, dist, noise, seed)
+        _print_schedule(p, sched, dist, noise_v, seed)
         if gantt is not None:
             typer.echo(f"Gantt chart written to {gantt}")
     if not sched.complete:
@@ -201,6 +207,25 @@ def simulate(
             for b in sched.blocked:
                 typer.echo(f"{plan}: task {b['id']}: blocked: {b['reason']}", err=True)
         raise typer.Exit(1)
+
+
+def _noise(text: str) -> float | str:
+    """`--noise`: a σ in % (>= 0), or `calibrated`."""
+    from .sim import CALIBRATED
+
+    if text.strip().lower() == CALIBRATED:
+        return CALIBRATED
+    try:
+        v = float(text)
+    except ValueError:
+        v = -1.0
+    if not v >= 0.0 or v == float("inf"):
+        fail([Problem("--noise", f"must be a percentage >= 0 or 'calibrated', not {text!r}")])
+    return v
+
+
+def _noise_label(noise: float | str) -> str:
+    return f"{noise:g}%" if isinstance(noise, float) else "calibrated per skill"
 
 
 def _monte_carlo(plan, policy, noise, runs, seed, quiet):
@@ -253,7 +278,7 @@ def _print_schedule(plan, sched, dist, noise, seed) -> None:
         typer.echo("goal not reached: " + "; ".join(sched.unmet_goals))
     if dist is not None:
         typer.echo(
-            f"Monte Carlo, {dist.runs} runs, noise {noise:g}% (seed {seed}): mean {dist.mean:.2f} s, "
+            f"Monte Carlo, {dist.runs} runs, noise {_noise_label(noise)} (seed {seed}): mean {dist.mean:.2f} s, "
             f"p50 {dist.p50:.2f} s, p95 {dist.p95:.2f} s, min {dist.minimum:.2f} s, max {dist.maximum:.2f} s"
             + (f", {dist.incomplete} incomplete" if dist.incomplete else "")
         )

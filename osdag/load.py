@@ -373,19 +373,26 @@ def find_manifest(folder: Path, name: str) -> Path | None:
     return None
 
 
+#: a skill manifest's duration terms after `base`, in `DurationModel`'s order
+DURATION_TERMS = ("per_metre", "per_carry_metre", "per_radian", "per_lift_metre")
+
+
 @lru_cache(maxsize=256)
 def _load_skill_cached(path: Path, mtime: float) -> Skill:
     data = read_document(path, "skill manifest")
     _check(data, "skill", path)
     d = data["duration"]
     probs = _finite(d, "base", str(path), data.line if isinstance(data, LineDict) else None)
-    probs += _finite(d, "per_metre", str(path), None)
+    for key in DURATION_TERMS + ("noise_pct",):
+        probs += _finite(d, key, str(path), None)
     if probs:
         raise OsdagError(probs)
+    noise = d.get("noise_pct")
     return Skill(
         name=data["name"],
         needs_destination=data["needs_destination"],
-        duration=DurationModel(float(d["base"]), float(d.get("per_metre", 0.0))),
+        duration=DurationModel(float(d["base"]), *(float(d.get(k, 0.0)) for k in DURATION_TERMS),
+                               noise_pct=None if noise is None else float(noise)),
         preconditions=tuple(data["preconditions"]),
         effects=tuple(data["effects"]),
         source=path,

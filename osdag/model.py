@@ -33,13 +33,30 @@ def distance(a: Vec3, b: Vec3) -> float:
 
 @dataclass(frozen=True)
 class DurationModel:
-    """`base + per_metre * distance`, in seconds, before the robot's speed factor."""
+    """A skill's seconds, before the robot's speed factor: `base + per_metre * distance`
+    (robot base to the task's target), plus, for a carry (place, handoff),
+    `per_carry_metre * carry` (from where the object was picked to the target) and
+    `per_radian * turn` (the angle the arm turns about its base on the way), plus
+    `per_lift_metre * lift` (the target's height above the floor). The terms beyond
+    `per_metre` are 0 unless a manifest (e.g. `osdag calibrate`'s) gives them.
+    `noise_pct` is the spread (σ, % of the duration) physics shows around the model,
+    for `osdag simulate --noise calibrated`; None when unmeasured.
+    """
 
     base: float
     per_metre: float = 0.0
+    per_carry_metre: float = 0.0
+    per_radian: float = 0.0
+    per_lift_metre: float = 0.0
+    noise_pct: float | None = None
 
-    def seconds(self, metres: float) -> float:
-        return self.base + self.per_metre * metres
+    def seconds(self, metres: float, carry: float = 0.0, turn: float = 0.0, lift: float = 0.0) -> float:
+        """
+        >>> DurationModel(2.0, 1.0, per_radian=0.5).seconds(0.5, turn=2.0)
+        3.5
+        """
+        return (self.base + self.per_metre * metres + self.per_carry_metre * carry
+                + self.per_radian * turn + self.per_lift_metre * lift)
 
 
 @dataclass(frozen=True)

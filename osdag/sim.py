@@ -7,7 +7,8 @@ dispatcher is asked what starts at t. No process per robot and no polling: the c
 one SimPy event per task.
 
 `simulate` returns a `Schedule`; `monte_carlo` repeats it with noisy durations and
-returns the makespan distribution.
+returns the makespan distribution: one σ for every task, or each skill's own
+(`CALIBRATED`: the `noise_pct` that `osdag calibrate` measured in physics).
 """
 
 from __future__ import annotations
@@ -26,12 +27,41 @@ from .schedule import Schedule, ScheduledTask
 _GRID = 9
 
 
-def noisy(pct: float, rng: random.Random) -> Callable[[float], float]:
-    """Duration × (1 + ε), ε ~ Normal(0, pct/100), clipped so a task never takes < 10%."""
+#: `monte_carlo(noise_pct=CALIBRATED)`: each skill's own measured spread
+CALIBRATED = "calibrated"
+
+
+def noisy(pct: float, rng: random.Random) -> Callable[[Start], float]:
+    """A started task's duration × (1 + ε), ε ~ Normal(0, pct/100), clipped so a task
+    never takes < 10%."""
     sigma = pct / 100.0
 
-    def f(seconds: float) -> float:
-        return seconds * max(0.1, 1.0 + rng.gauss(0.0, sigma))
+    def f(s: Start) -> float:
+        return s.duration * max(0.1, 1.0 + rng.gauss(0.0, sigma))
+
+    return f
+
+
+def skill_noise(plan: Plan) -> dict[str, float]:
+    """Each skill's calibrated σ (%), from its manifest's `duration.noise_pct`; an
+    `OsdagError` naming the skills the plan's tasks use that have none."""
+    from .errors import OsdagError, Problem
+
+    used = {t.action for t in plan.tasks}
+    missing = [s for k, s in plan.scene.skills.items() if k in used and s.duration.noise_pct is None]
+    if missing:
+        raise OsdagError([Problem(str(s.source or plan.source or plan.name),
+                                  f"skill {s.name} has no calibrated noise (duration.noise_pct): "
+                                  "measure it with `osdag calibrate` and pass --skills DIR")
+                          for s in missing])
+    return {k: float(s.duration.noise_pct) for k, s in plan.scene.skills.items() if k in used}
+
+
+def noisy_by_skill(sigmas: dict[str, float], rng: random.Random) -> Callable[[Start], float]:
+    """As `noisy`, with each task's σ its skill's (`skill_noise`)."""
+
+    def f(s: Start) -> float:
+        return s.duration * max(0.1, 1.0 + rng.gauss(0.0, sigmas.get(s.task.action, 0.0) / 100.0))
 
     return f
 
@@ -40,7 +70,7 @@ def simulate(
     plan: Plan,
     policy: str | Policy = "online",
     *,
-    perturb: Callable[[float], float] | None = None,
+    perturb: Callable[[Start], float] | None = None,
     check_preconditions: bool = True,
     outcome: Callable[[Start, float], str | None] | None = None,
     on_start: Callable[[Start], None] | None = None,
@@ -52,6 +82,7 @@ def simulate(
     reason it failed (a person answering at a terminal, an injected fault). A failed
     task is retried up to `max_retries` times, then dropped with what depends on it.
     `on_start(start)` is told of every dispatch (e.g. to show it to a person).
+    `perturb(start)` gives a started task's duration instead of `start.duration` (noise).
     """
     import simpy
 
@@ -80,7 +111,7 @@ def simulate(
 
     def decide(now: float) -> None:
         for s in d.dispatch(now):
-            dur = s.duration if perturb is None else perturb(s.duration)
+            dur = s.duration if perturb is None else perturb(s)
             end = round(now + dur, _GRID)
             rows[s.task.id] = ScheduledTask(
                 s.task.id, s.robot, now, end, attempts=d.attempts[s.task.id]
@@ -133,16 +164,21 @@ def monte_carlo(
     plan: Plan,
     policy: str | Policy = "online",
     *,
-    noise_pct: float,
+    noise_pct: float | str,
     runs: int,
     seed: int = 0,
     progress: Callable[[int], None] | None = None,
 ) -> Distribution:
-    """`runs` dry runs with every duration scaled by (1 + Normal(0, noise_pct/100))."""
+    """`runs` dry runs with every duration scaled by (1 + Normal(0, noise_pct/100));
+    `noise_pct=CALIBRATED`: each skill's own σ (`skill_noise`)."""
     rng = random.Random(seed)
+    if noise_pct == CALIBRATED:
+        perturb = noisy_by_skill(skill_noise(plan), rng)
+    else:
+        perturb = noisy(float(noise_pct), rng)
     spans, incomplete = [], 0
     for i in range(runs):
-        s = simulate(plan, policy, perturb=noisy(noise_pct, rng))
+        s = simulate(plan, policy, perturb=perturb)
         spans.append(s.makespan)
         incomplete += not s.complete
         if progress:

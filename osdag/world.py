@@ -11,8 +11,9 @@ A `World` is mutable and cheap to copy; everything else here is a pure function.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 from .model import Robot, Scene, Task, Vec3, distance
 
@@ -85,7 +86,8 @@ class World:
     """σ: the mutable symbolic state of one run.
 
     `where[obj]` is ("at", position), ("in", container id) or ("held", robot id);
-    `handling[obj]` names the robot whose running task works on it (the dispatcher keeps it).
+    `handling[obj]` names the robot whose running task works on it (the dispatcher keeps it);
+    `picked[obj]` is where a held object was picked up (what a carry's duration measures).
     """
 
     scene: Scene
@@ -93,6 +95,7 @@ class World:
     where: dict[str, tuple[str, Any]] = field(default_factory=dict)
     state: dict[str, dict[str, Any]] = field(default_factory=dict)
     handling: dict[str, str] = field(default_factory=dict)
+    picked: dict[str, Vec3] = field(default_factory=dict)
 
     @classmethod
     def initial(cls, scene: Scene) -> "World":
@@ -110,6 +113,7 @@ class World:
             where=dict(self.where),
             state={k: dict(v) for k, v in self.state.items()},
             handling=dict(self.handling),
+            picked=dict(self.picked),
         )
 
     # -- where things are -------------------------------------------------------------
@@ -188,6 +192,7 @@ class World:
         """Make the task's effects true (called when the task completes)."""
         for name in effects:
             if name == "grasp":
+                self.picked[task.object] = self.position(task.object)
                 self.holding[robot] = task.object
                 self.where[task.object] = ("held", robot)
             elif name == "release":
@@ -232,14 +237,48 @@ class World:
         return out
 
 
+class Motion(NamedTuple):
+    """What a task's duration model measures (metres, radians)."""
+
+    metres: float  # robot base → the task's target point
+    carry: float  # a carry: where the object was picked → the target; else 0
+    turn: float  # a carry: the angle about the robot's base between the two; else 0
+    lift: float  # the target point's height above the floor
+
+
+def motion_of(task: Task, robot: Robot, world: World, needs_destination: bool) -> Motion:
+    """The geometry of `task` by `robot` in `world`, as its duration model sees it.
+
+    >>> from osdag.model import Scene, SceneObject
+    >>> r = Robot("a", "manipulator", (0.0, 0.0, 0.0), 1.0, ("pick", "place"))
+    >>> s = Scene("s", (r,), (SceneObject("c", "cube", (0.5, 0.0, 0.02)),
+    ...                       SceneObject("b", "bowl", (0.0, 0.5, 0.03))), {})
+    >>> w = World.initial(s)
+    >>> w.apply(("grasp",), "a", Task(1, "a", "pick", "c"))
+    >>> m = motion_of(Task(2, "a", "place", "c", "b"), r, w, True)
+    >>> round(m.metres, 4), round(m.carry, 4), round(m.turn, 4), m.lift
+    (0.5009, 0.7072, 1.5708, 0.03)
+    """
+    p = world.target_point(robot.id, task, needs_destination)
+    carry = turn = 0.0
+    src = world.picked.get(task.object) if needs_destination and task.destination else None
+    if src is not None and world.holding.get(robot.id) == task.object:
+        carry = distance(src, p)
+        b = robot.base
+        a = math.atan2(p[1] - b[1], p[0] - b[0]) - math.atan2(src[1] - b[1], src[0] - b[0])
+        turn = abs(math.atan2(math.sin(a), math.cos(a)))
+    return Motion(distance(robot.base, p), carry, turn, max(0.0, float(p[2])))
+
+
 def duration_of(task: Task, robot: Robot, world: World, scene: Scene) -> float:
     """A task's simulated duration: its `duration`, else the skill model × robot speed.
 
     The distance is from the robot's base to the object where it is now (pick, open,
-    close) or to the destination (place, handoff: the handoff point).
+    close) or to the destination (place, handoff: the handoff point); a model's carry,
+    turn and lift terms measure `motion_of`.
     """
     if task.duration is not None:
         return float(task.duration)
     skill = scene.skills[task.action]
-    p = world.target_point(robot.id, task, skill.needs_destination)
-    return skill.duration.seconds(distance(robot.base, p)) * robot.speed
+    m = motion_of(task, robot, world, skill.needs_destination)
+    return skill.duration.seconds(m.metres, m.carry, m.turn, m.lift) * robot.speed

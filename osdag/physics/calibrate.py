@@ -1,50 +1,203 @@
 """Calibration: measure each skill in physics and fit its duration model.
 
-`calibrate(plans, out)` executes every plan in physics, takes each task that succeeded
-at its first attempt as one measurement (seconds, metres from the robot's base to the
-point the skill measures, as `osdag.world.duration_of` does), fits `base + per_metre *
-metres` per skill by least squares (divided by the robot's speed), and writes
-`out/skills/NAME.yaml` — the shipped manifest with the measured `duration`. It then
-dry-runs each plan with those models (task `duration:` overrides dropped) and reports
-the predicted makespan against the physics one.
+`calibrate(plans, out)` executes every plan in physics and takes each task that
+succeeded at its first attempt (not a person's) as one sample: its seconds (divided by
+the robot's speed) and the geometry its duration model measures, as the dry run
+measures it (`osdag.world.motion_of`: metres from the base to the target; for a carry,
+the metres and the turn about the base from where the object was picked; the target's
+height). Per skill it fits
 
-A per-task fit alone misses what a task's duration model cannot see: a place's
-duration depends on how far the object is carried (pick spot to destination), not only
-on base-to-destination, and arms wait for one another at a shared container or handoff
-stand. So a second stage (`refine`) keeps the simulator's form, `(base + per_metre *
-distance) * speed` per skill, and adjusts those per-skill numbers, starting from the
-least-squares fit, to minimise the worst relative makespan error over the measured
-plans (a bounded pattern search, with a small pull toward the per-task fit so that
-the models stay physical: no negative terms). The table shows both stages.
+    seconds = base + per_metre·metres + per_carry_metre·carry + per_radian·turn
+              + per_lift_metre·lift
+
+with every coefficient >= 0 (non-negative least squares, exact: the least-squares fit
+on each subset of the terms, the best one whose coefficients are all >= 0), so a
+written model is valid by construction. Terms are added only when they pay: forward
+selection from `base` alone, a term kept only if it cuts the leave-one-out RMSE by at
+least `MIN_GAIN` and the model keeps `SAMPLES_PER_TERM` samples per coefficient. A
+skill with fewer than `MIN_SAMPLES` samples gets no model (its manifest is not
+written, so the shipped one stays), and the report says so. Each model carries its
+spread: the samples, their RMSE around it and `noise_pct` (σ of the relative
+residuals), which `osdag simulate --noise calibrated` uses.
+
+The makespans `calibrate` prints are in sample (the models were fitted to these very
+runs); `benchmarks/physics_calibration.py` judges out of sample.
+
+numpy is needed (the sapien extra brings it); no scipy.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterable
 
+from ..load import DURATION_TERMS
 from ..model import DurationModel, Plan
 
+#: a skill with fewer samples than this gets no model
+MIN_SAMPLES = 4
+#: a model with k coefficients needs SAMPLES_PER_TERM·k samples
+SAMPLES_PER_TERM = 3
+#: a term is added only if it cuts the leave-one-out RMSE by this fraction
+MIN_GAIN = 0.10
+#: the outcome keys of the terms' features, in `DURATION_TERMS` order
+FEATURES = ("metres", "carry", "turn", "lift")
 
-def fit(xs: list[float], ys: list[float]) -> tuple[float, float]:
-    """Least-squares line y = a + b x, with b >= 0 (a flat line for one point).
 
-    >>> fit([0.0, 1.0, 2.0], [1.0, 3.0, 5.0])
-    (1.0, 2.0)
+@dataclass(frozen=True)
+class Sample:
+    """One measured task: its skill, where it came from, its features and seconds."""
+
+    skill: str
+    plan: str
+    task: int
+    features: tuple[float, ...]  # FEATURES
+    seconds: float  # physics seconds / robot speed
+
+
+@dataclass(frozen=True)
+class Fit:
+    """A skill's fitted model and what it rests on (`model` None: refused, see `why`)."""
+
+    skill: str
+    samples: int
+    mean: float  # mean seconds of the samples
+    spread: float  # their standard deviation (s)
+    model: DurationModel | None
+    terms: tuple[str, ...] = ()
+    rmse: float = 0.0  # of the samples around the model (s)
+    loo_rmse: float = 0.0  # leave-one-out
+    why: str = ""
+
+
+def samples_of(plan: Plan, schedule) -> list[Sample]:
+    """The samples of one physics run: its tasks done at the first attempt by an arm."""
+    robots = {r.id: r for r in plan.scene.robots}
+    out = []
+    for o in schedule.extra.get("outcomes", []):
+        if o.get("status") != "done" or o.get("attempts") != 1 or "metres" not in o:
+            continue
+        if "reported_by" in o or o.get("confirmed_after_failure"):  # a person's word measures nothing
+            continue
+        t = plan.task(o["id"])
+        speed = robots[o["robot"]].speed or 1.0
+        feats = tuple(float(o.get(k, 0.0)) for k in FEATURES)
+        out.append(Sample(t.action, plan.name, t.id, feats, o["seconds"] / speed))
+    return out
+
+
+def nnls(X, y):
+    """Non-negative least squares for a few columns: argmin |X b - y| with b >= 0.
+
+    Exact for small column counts: the NNLS optimum is the unconstrained least-squares
+    fit on its own support, so the best feasible fit over all supports is it.
+
+    >>> import numpy as np
+    >>> X = np.array([[1.0, 0.0], [1.0, 1.0], [1.0, 2.0]])
+    >>> [round(float(v), 6) for v in nnls(X, np.array([3.0, 2.0, 1.0]))]  # slope would be -1
+    [2.0, 0.0]
     """
-    n = len(xs)
-    if n == 0:
-        return 0.0, 0.0
-    mx, my = sum(xs) / n, sum(ys) / n
-    sxx = sum((x - mx) ** 2 for x in xs)
-    if n < 2 or sxx < 1e-9:
-        return round(my, 3), 0.0
-    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx
-    if b < 0:
-        return round(my, 3), 0.0
-    return round(my - b * mx, 3), round(b, 3)
+    import numpy as np
+
+    X, y = np.asarray(X, dtype=float), np.asarray(y, dtype=float)
+    k = X.shape[1]
+    best, best_r = np.zeros(k), float(np.sum(y * y))
+    for support in itertools.product((False, True), repeat=k):
+        idx = [i for i in range(k) if support[i]]
+        if not idx:
+            continue
+        b, *_ = np.linalg.lstsq(X[:, idx], y, rcond=None)
+        if np.any(b < -1e-12):
+            continue
+        full = np.zeros(k)
+        full[idx] = np.maximum(b, 0.0)
+        r = float(np.sum((X @ full - y) ** 2))
+        if r < best_r - 1e-12:
+            best, best_r = full, r
+    return best
+
+
+def _design(samples: list[Sample], terms: Iterable[int]):
+    import numpy as np
+
+    cols = [np.ones(len(samples))] + [np.array([s.features[i] for s in samples]) for i in terms]
+    return np.column_stack(cols), np.array([s.seconds for s in samples])
+
+
+def _loo_rmse(X, y) -> float:
+    """Leave-one-out RMSE of the NNLS fit (each sample predicted by the others)."""
+    import numpy as np
+
+    n = len(y)
+    errs = []
+    for i in range(n):
+        keep = np.arange(n) != i
+        b = nnls(X[keep], y[keep])
+        errs.append(float(X[i] @ b - y[i]))
+    return math.sqrt(sum(e * e for e in errs) / n)
+
+
+def fit_skill(skill: str, samples: list[Sample], terms: Iterable[str] = DURATION_TERMS) -> Fit:
+    """The model of one skill from its samples: forward selection, among `terms`, of
+    those that pay."""
+    import numpy as np
+
+    n = len(samples)
+    ys = [s.seconds for s in samples]
+    mean = sum(ys) / n if n else 0.0
+    spread = math.sqrt(sum((y - mean) ** 2 for y in ys) / n) if n else 0.0
+    if n < MIN_SAMPLES:
+        return Fit(skill, n, mean, spread, None,
+                   why=f"{n} sample(s) < {MIN_SAMPLES}: no model written (the shipped one stays)")
+    allowed = set(terms)
+    chosen: list[int] = []
+    X, y = _design(samples, chosen)
+    score = _loo_rmse(X, y)
+    while True:
+        if n < SAMPLES_PER_TERM * (len(chosen) + 2):
+            break
+        trials = []
+        for i in range(len(FEATURES)):
+            if i in chosen or DURATION_TERMS[i] not in allowed:
+                continue
+            col = np.array([s.features[i] for s in samples])
+            if float(np.std(col)) < 1e-6:  # no spread: nothing to learn from it
+                continue
+            Xi, _ = _design(samples, chosen + [i])
+            trials.append((_loo_rmse(Xi, y), i))
+        if not trials:
+            break
+        best, i = min(trials)
+        if best > (1.0 - MIN_GAIN) * score:
+            break
+        chosen.append(i)
+        score = best
+    X, y = _design(samples, chosen)
+    b = nnls(X, y)
+    pred = X @ b
+    rmse = float(np.sqrt(np.mean((pred - y) ** 2)))
+    rel = (y - pred) / np.maximum(pred, 1e-9)
+    dof = max(1, n - 1 - len(chosen))
+    noise = 100.0 * math.sqrt(float(np.sum(rel ** 2)) / dof)
+    coef = dict.fromkeys(DURATION_TERMS, 0.0)
+    for k, i in enumerate(chosen):
+        coef[DURATION_TERMS[i]] = round(float(b[k + 1]), 4)
+    model = DurationModel(round(float(b[0]), 4), **coef, noise_pct=round(noise, 2))
+    return Fit(skill, n, mean, spread, model, tuple(DURATION_TERMS[i] for i in sorted(chosen)),
+               rmse, score)
+
+
+def fit_models(samples: list[Sample], terms: Iterable[str] = DURATION_TERMS) -> dict[str, Fit]:
+    """One `Fit` per skill seen in `samples` (terms chosen among `terms`)."""
+    by: dict[str, list[Sample]] = {}
+    for s in samples:
+        by.setdefault(s.skill, []).append(s)
+    terms = tuple(terms)
+    return {k: fit_skill(k, v, terms) for k, v in sorted(by.items())}
 
 
 def with_models(plan: Plan, models: dict[str, DurationModel]) -> Plan:
@@ -57,180 +210,104 @@ def with_models(plan: Plan, models: dict[str, DurationModel]) -> Plan:
     return dataclasses.replace(plan, scene=scene, tasks=tasks)
 
 
-#: refined models keep every duration >= MIN_SECONDS up to REACH_MAX metres: a
-#: per_metre may turn negative (an arm is slower near its base, where it must fold)
-REACH_MAX = 1.0
-MIN_SECONDS = 0.5
+def models_of(fits: dict[str, Fit]) -> dict[str, DurationModel]:
+    """The models the fits give (refused skills left out)."""
+    return {k: f.model for k, f in fits.items() if f.model is not None}
 
 
-def _errors(runs, models, policy) -> list[float]:
+def predict(plan: Plan, models: dict[str, DurationModel], policy: str = "online") -> float:
+    """The dry run's makespan of `plan` with `models` (and no task `duration:` overrides)."""
     from ..sim import simulate
 
-    return [100.0 * (simulate(with_models(p, models), policy).makespan - s.makespan) / s.makespan
-            for p, s in runs if s.makespan > 0]
+    return simulate(with_models(plan, models), policy).makespan
 
 
-def refine(runs, models: dict[str, DurationModel], policy: str = "online",
-           rounds: int = 200, counts: dict[str, int] | None = None) -> dict[str, DurationModel]:
-    """Adjust the per-skill models to minimise the worst makespan error (%) over `runs`.
-
-    A deterministic pattern search over (base, per_metre) of every skill, steps halving
-    when no move helps; then (given `counts`, samples per skill) a coarse grid over the
-    two skills with the most samples, and the pattern search again from its best point.
-    Cost = max |error| + 0.5 * mean |error| + a small penalty for leaving the per-task
-    fit (so that ties go to the physical numbers).
-    """
-    start = {k: (m.base, m.per_metre) for k, m in models.items()}
-
-    def cost(ps):
-        ms = {k: DurationModel(a, b) for k, (a, b) in ps.items()}
-        e = [abs(x) for x in _errors(runs, ms, policy)]
-        drift = sum(abs(ps[k][0] - start[k][0]) / (1 + start[k][0]) for k in ps)
-        return max(e) + 0.5 * sum(e) / len(e) + 0.1 * drift
-
-    def pattern(cur, best):
-        step = 0.5
-        for _ in range(rounds):
-            improved = False
-            for k in sorted(cur):
-                for i in (0, 1):
-                    for sgn in (1, -1):
-                        a, b = cur[k]
-                        delta = step * (1.0 + (a if i == 0 else b)) * sgn * 0.25
-                        cand = (max(a + delta, 0.0), b) if i == 0 else (a, b + delta)
-                        if cand[0] + min(cand[1], 0.0) * REACH_MAX < MIN_SECONDS:
-                            continue  # a duration must stay positive over the whole reach
-                        trial = dict(cur)
-                        trial[k] = cand
-                        c = cost(trial)
-                        if c < best - 1e-9:
-                            cur, best, improved = trial, c, True
-            if not improved:
-                step /= 2
-                if step < 0.02:
-                    break
-        return cur, best
-
-    def grid(cur, best):
-        """The best point of a coarse grid over the two most-used skills' (base,
-        per_metre), the other skills as they are."""
-        top = [k for k in sorted(cur, key=lambda k: (-counts.get(k, 0), k)) if counts.get(k, 0) >= 3][:2]
-
-        def axis(k):
-            a, b = start[k]
-            return [(round(a * f, 3), round(b + d, 3)) for f in (0.6, 0.8, 1.0, 1.2, 1.4, 1.6, 1.8)
-                    for d in (-4.0, -3.0, -2.0, -1.0, 0.0, 1.0)
-                    if a * f + min(b + d, 0.0) * REACH_MAX >= MIN_SECONDS]
-
-        for combo in itertools.product(*(axis(k) for k in top)) if top else ():
-            trial = dict(cur)
-            trial.update(zip(top, combo))
-            c = cost(trial)
-            if c < best - 1e-9:
-                cur, best = trial, c
-        return cur, best
-
-    cur, best = pattern(dict(start), cost(start))
-    # the pattern search alone stalls in a local minimum (task1 and task2 pull the
-    # shared pick/place models in opposite directions): a coarse grid over the two
-    # most-used skills, the others as the first search left them, then search again
-    if counts:
-        cur, best = pattern(*grid(cur, best))
-    return {k: DurationModel(round(a, 3), round(b, 3)) for k, (a, b) in cur.items()}
-
-
-def calibrate(plans: list[Plan], out: Path | None, *, policy: str = "online",
-              refine_makespans: bool = True) -> dict[str, Any]:
-    import yaml
-
-    from ..sim import simulate
+def calibrate(plans: list[Plan], out: Path | None, *, policy: str = "online") -> dict[str, Any]:
+    """Execute `plans` in physics, fit one model per skill, write `out/skills/NAME.yaml`
+    for every skill that got one; the fits and the (in-sample) makespans."""
     from .execute import execute
 
-    samples: dict[str, list[tuple[float, float]]] = {}
-    runs = []
+    runs, samples = [], []
     for p in plans:
         s = execute(p, policy).schedule
         runs.append((p, s))
-        robots = {r.id: r for r in p.scene.robots}
-        for o in s.extra["outcomes"]:
-            if (o["status"] == "done" and o["attempts"] == 1 and "metres" in o
-                    and "reported_by" not in o):  # a person's task measures nothing
-                t = p.task(o["id"])
-                speed = robots[o["robot"]].speed or 1.0
-                samples.setdefault(t.action, []).append((o["metres"], o["seconds"] / speed))
-    models = {}
-    for name, xy in sorted(samples.items()):
-        a, b = fit([x for x, _ in xy], [y for _, y in xy])
-        models[name] = DurationModel(a, b)
-    fitted = dict(models)
-    per_plan: dict[str, dict[str, DurationModel]] = {}
-    if refine_makespans:
-        counts = {k: len(v) for k, v in samples.items()}
-        models = refine(runs, models, policy, counts=counts)
-        for p, s in runs:  # one scene's own models: what `simulate --skills DIR/NAME` reads
-            used = {t.action for t in p.tasks}
-            per_plan[p.name] = {**models, **refine([(p, s)], {k: v for k, v in models.items()
-                                                               if k in used}, policy)}
+        if s.extra.get("success"):
+            samples += samples_of(p, s)
+    fits = fit_models(samples)
+    models = models_of(fits)
     if out is not None:
         skills = {}
         for p in plans:
             skills.update(p.scene.skills)
-        _write(Path(out) / "skills", models, skills, samples)
-        for pname, ms in per_plan.items():
-            _write(Path(out) / pname / "skills", ms, skills, samples)
+        write_manifests(Path(out) / "skills", fits, skills)
     rows = []
     for p, s in runs:
-        pred = simulate(with_models(p, models), policy).makespan
-        pred0 = simulate(with_models(p, fitted), policy).makespan
-        row = {"plan": p.name, "physics": s.makespan, "predicted": pred,
-               "error_pct": 100.0 * (pred - s.makespan) / s.makespan if s.makespan else 0.0,
-               "fit_predicted": pred0,
-               "fit_error_pct": 100.0 * (pred0 - s.makespan) / s.makespan if s.makespan else 0.0,
-               "success": s.extra["success"]}
-        if p.name in per_plan:
-            pp = simulate(with_models(p, per_plan[p.name]), policy).makespan
-            row["scene_predicted"] = pp
-            row["scene_error_pct"] = 100.0 * (pp - s.makespan) / s.makespan if s.makespan else 0.0
-        rows.append(row)
-    return {"models": {k: (m.base, m.per_metre, len(samples[k])) for k, m in models.items()},
-            "fitted": {k: (m.base, m.per_metre) for k, m in fitted.items()},
-            "rows": rows}
+        pred = predict(p, models, policy)
+        rows.append({"plan": p.name, "physics": s.makespan, "predicted": pred,
+                     "error_pct": 100.0 * (pred - s.makespan) / s.makespan if s.makespan else 0.0,
+                     "success": bool(s.extra.get("success"))})
+    return {"fits": fits, "rows": rows}
 
 
-def _write(folder: Path, models, skills, samples) -> None:
-    """Write one skill manifest per model into `folder` (the shipped one, measured duration)."""
+def manifest_doc(name: str, fit: Fit, skill) -> dict[str, Any]:
+    """The skill manifest of a fitted model (the shipped skill, measured duration)."""
+    m = fit.model
+    dur: dict[str, Any] = {"base": m.base}
+    for k in DURATION_TERMS:
+        v = getattr(m, k)
+        if v or k == "per_metre":
+            dur[k] = v
+    dur["noise_pct"] = m.noise_pct
+    dur["x-samples"] = fit.samples
+    dur["x-rmse"] = round(fit.rmse, 4)
+    return {
+        "osdag": 1,
+        "name": name,
+        "needs_destination": skill.needs_destination,
+        "duration": dur,
+        "preconditions": list(skill.preconditions),
+        "effects": list(skill.effects),
+    }
+
+
+def write_manifests(folder: Path, fits: dict[str, Fit], skills) -> None:
+    """One skill manifest per fitted model into `folder`; refused skills get none."""
     import yaml
 
     folder.mkdir(parents=True, exist_ok=True)
-    for name, m in models.items():
-        sk = skills[name]
-        doc = {
-            "osdag": 1,
-            "name": name,
-            "needs_destination": sk.needs_destination,
-            "duration": {"base": m.base, "per_metre": m.per_metre},
-            "preconditions": list(sk.preconditions),
-            "effects": list(sk.effects),
-        }
+    for name, fit in fits.items():
+        if fit.model is None or name not in skills:
+            continue
         with open(folder / f"{name}.yaml", "w") as f:
-            f.write(f"# measured by `osdag calibrate` over {len(samples[name])} physics samples\n")
-            yaml.safe_dump(doc, f, sort_keys=False)
+            f.write(f"# measured by `osdag calibrate`: {fit.samples} physics samples, "
+                    f"RMSE {fit.rmse:.2f} s around the model, terms: {', '.join(fit.terms) or 'base only'}\n")
+            yaml.safe_dump(manifest_doc(name, fit, skills[name]), f, sort_keys=False)
+
+
+def fits_table(fits: dict[str, Fit]) -> list[str]:
+    """One line per skill: samples, spread and the model (or why there is none)."""
+    lines = [f"{'skill':<9} {'n':>4} {'mean s':>7} {'sd s':>5}  {'model (s; per unit speed)':<58} "
+             f"{'rmse':>5} {'loo':>5} {'noise':>6}"]
+    for k, f in fits.items():
+        if f.model is None:
+            lines.append(f"{k:<9} {f.samples:>4} {f.mean:7.2f} {f.spread:5.2f}  {f.why}")
+            continue
+        m = f.model
+        parts = [f"{m.base:.2f}"] + [f"{getattr(m, t):.2f}·{FEATURES[DURATION_TERMS.index(t)]}"
+                                     for t in f.terms]
+        lines.append(f"{k:<9} {f.samples:>4} {f.mean:7.2f} {f.spread:5.2f}  {' + '.join(parts):<58} "
+                     f"{f.rmse:5.2f} {f.loo_rmse:5.2f} {m.noise_pct:5.1f}%")
+    return lines
 
 
 def table(res: dict[str, Any]) -> str:
-    fitted = res.get("fitted", {})
-    lines = ["skill      base s  per_metre s/m  samples   (per-task fit: base, per_metre)"]
-    for k, (a, b, n) in res["models"].items():
-        fa, fb = fitted.get(k, (a, b))
-        lines.append(f"{k:<10} {a:6.2f}  {b:13.2f}  {n:7d}   ({fa:.2f}, {fb:.2f})")
+    lines = fits_table(res["fits"])
     lines.append("")
-    lines.append(f"{'plan':<28} {'physics s':>9} {'predicted s':>11} {'error':>7} "
-                 f"{'fit only':>9} {'per scene':>9}  success")
+    lines.append(f"{'plan':<28} {'physics s':>9} {'predicted s':>11} {'error':>7}  success")
     for r in res["rows"]:
         lines.append(f"{r['plan']:<28} {r['physics']:9.2f} {r['predicted']:11.2f} "
-                     f"{r['error_pct']:6.1f}% {r.get('fit_error_pct', r['error_pct']):8.1f}% "
-                     f"{r.get('scene_error_pct', r['error_pct']):8.1f}%  {r['success']}")
+                     f"{r['error_pct']:6.1f}%  {r['success']}")
     lines.append("")
-    lines.append("error: the shared models of OUT/skills; fit only: the per-task least-squares fit; "
-                 "per scene: OUT/PLAN/skills, fitted to that plan alone")
+    lines.append("in sample: the models were fitted to these runs; benchmarks/physics_calibration.py "
+                 "judges plans left out of the fit")
     return "\n".join(lines)

@@ -119,13 +119,22 @@ def calibrate_cmd(
     out: Path = typer.Option(Path("calibrated"), "--out", "-o", help="folder for skills/*.yaml"),
     policy: str = typer.Option("online", "--policy", "-p"),
 ) -> None:
-    """Measure every robot/skill pair in physics, fit base + per_metre, write skill manifests."""
+    """Measure each skill in physics and write its fitted duration model as a skill manifest.
+
+    Every task done at its first attempt is one sample. Per skill, a non-negative
+    least-squares fit of base + per_metre·metres [+ per_carry_metre·carry +
+    per_radian·turn + per_lift_metre·lift, each only where it cuts the leave-one-out
+    error], with its spread (noise_pct, for `simulate --noise calibrated`). A skill
+    with too few samples gets no manifest. Then: osdag simulate PLAN --skills OUT
+    """
     ps = [_load(p) for p in plans]
     _need_sapien()
     from .calibrate import calibrate, table
 
     res = calibrate(ps, out, policy=policy)
     typer.echo(table(res))
+    written = sorted(k for k, f in res["fits"].items() if f.model is not None)
+    typer.echo(f"wrote {', '.join(f'{out}/skills/{k}.yaml' for k in written) or 'no manifest'}")
 
 
 def register(app: typer.Typer) -> None:

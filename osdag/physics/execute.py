@@ -51,9 +51,9 @@ from pathlib import Path
 from typing import Any, Callable, Generator
 
 from ..dispatch import Dispatcher, Policy
-from ..model import Plan, distance
+from ..model import Plan
 from ..schedule import Schedule, ScheduledTask
-from ..world import too_far
+from ..world import motion_of, too_far
 
 #: a task whose handler runs longer than this (simulated seconds) fails as timed out
 TASK_TIMEOUT = 60.0
@@ -322,9 +322,10 @@ class PhysicsRun:
         )
         o["attempts"] = self.d.attempts[t.id] + self.extra.get(t.id, 0)
         sk = self.plan.scene.skills.get(t.action)
-        if sk is not None:
-            pt = self.d.world.target_point(s.robot, t, sk.needs_destination)
-            o["metres"] = round(distance(self.d.robots[s.robot].base, pt), 6)
+        if sk is not None:  # what the skill's duration model measures (calibrate fits to it)
+            m = motion_of(t, self.d.robots[s.robot], self.d.world, sk.needs_destination)
+            o["metres"] = round(m.metres, 6)
+            o["carry"], o["turn"], o["lift"] = round(m.carry, 6), round(m.turn, 6), round(m.lift, 6)
         o["robot"] = s.robot
         if t.id not in self.rows:
             self.rows[t.id] = ScheduledTask(t.id, s.robot, now, now, status="running")
