@@ -33,7 +33,7 @@ from pathlib import Path
 from osdag.errors import OsdagError
 from osdag.load import load_plan
 from osdag.physics.calibrate import (
-    fit_models, fits_table, models_of, predict, samples_of, with_models,
+    FEATURES, fit_models, fits_table, models_of, predict, samples_of, with_models,
 )
 from osdag.physics.execute import execute
 from osdag.physics.layouts import perturbed
@@ -73,6 +73,8 @@ def main() -> None:
     print(f"{len(runs)} physics runs ({a.layouts} perturbed layouts per scenario, objects moved "
           f"<= {a.shift * 100:.0f} cm), {sum(map(len, samples.values()))} samples, "
           f"{time.perf_counter() - t0:.0f} s wall; failed in physics (left out): {failed or 'none'}")
+    print()
+    depends(runs)
     print()
     print(f"{'plan':<30} {'physics s':>9} {'plan out':>15} {'family out':>15} {'per_metre only':>15} "
           f"{'uncalibrated':>15}")
@@ -121,6 +123,29 @@ def main() -> None:
         sd = statistics.pstdev(phys) if len(phys) > 1 else 0.0
         print(f"  {shipped.name:<26} {statistics.fmean(phys):12.2f} {sd:5.2f} {len(phys):>3}   "
               f"{mc_spans['mean']:12.2f} {mc_spans['sd']:5.2f} {lo:7.2f}..{hi:<7.2f}  {inside}/{len(phys)}")
+
+
+def depends(runs) -> None:
+    """What a skill's physics time depends on: per skill, the correlation of its seconds
+    with each feature the dry run can see, and with the zone waits it cannot."""
+    keys = FEATURES + ("waited",)
+    by: dict[str, list[dict]] = {}
+    for _f, p, s in runs:
+        for o in s.extra["outcomes"]:
+            if o.get("status") == "done" and o.get("attempts") == 1 and "metres" in o:
+                by.setdefault(p.task(o["id"]).action, []).append(o)
+    print("what a skill's time depends on (correlation of its seconds with each feature):")
+    print(f"  {'skill':<8} {'n':>4} {'mean s':>6} {'sd':>5} " + " ".join(f"{k:>7}" for k in keys)
+          + "   mean wait s")
+    for k, os_ in sorted(by.items()):
+        y = [o["seconds"] for o in os_]
+        cells = []
+        for f in keys:
+            x = [o.get(f, 0.0) for o in os_]
+            sx, sy = statistics.pstdev(x), statistics.pstdev(y)
+            cells.append(f"{statistics.correlation(x, y):+7.2f}" if sx > 1e-9 and sy > 1e-9 else f"{'-':>7}")
+        print(f"  {k:<8} {len(y):>4} {statistics.fmean(y):6.2f} {statistics.pstdev(y):5.2f} "
+              + " ".join(cells) + f"   {statistics.fmean(o.get('waited', 0.0) for o in os_):.2f}")
 
 
 def _spans(plan, policy, runs: int = 400) -> dict[str, float]:

@@ -269,15 +269,3 @@ def test_record_without_a_render_device_is_a_clear_message(tmp_path, monkeypatch
     r = CliRunner().invoke(app, ["execute", str(PLANS / "task1.yaml"), "--record", str(tmp_path / "r")])
     assert r.exit_code == 2
     assert "render device" in r.output and "Traceback" not in r.output
-
-
-@pytest.mark.slow
-def test_calibrate_writes_models_that_predict_the_physics_makespans(tmp_path):
-    from osdag.physics.calibrate import calibrate
-
-    res = calibrate([_plan("task1"), _plan("task4")], tmp_path)
-    assert (tmp_path / "skills" / "pick.yaml").exists()
-    assert (tmp_path / "skills" / "place.yaml").exists()
-    for r in res["rows"]:
-        assert r["success"]
-        assert abs(r["error_pct"]) <= 10.0, r

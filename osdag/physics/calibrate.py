@@ -14,7 +14,8 @@ with every coefficient >= 0 (non-negative least squares, exact: the least-square
 on each subset of the terms, the best one whose coefficients are all >= 0), so a
 written model is valid by construction. Terms are added only when they pay: forward
 selection from `base` alone, a term kept only if it cuts the leave-one-out RMSE by at
-least `MIN_GAIN` and the model keeps `SAMPLES_PER_TERM` samples per coefficient. A
+least `MIN_GAIN`, its feature varies over the samples (`MIN_SPAN`) and the model keeps
+`SAMPLES_PER_TERM` samples per coefficient. A
 skill with fewer than `MIN_SAMPLES` samples gets no model (its manifest is not
 written, so the shipped one stays), and the report says so. Each model carries its
 spread: the samples, their RMSE around it and `noise_pct` (σ of the relative
@@ -38,12 +39,15 @@ from typing import Any, Iterable
 from ..load import DURATION_TERMS
 from ..model import DurationModel, Plan
 
-#: a skill with fewer samples than this gets no model
-MIN_SAMPLES = 4
+#: a skill with fewer samples than this gets no model (3: the least that gives a spread)
+MIN_SAMPLES = 3
 #: a model with k coefficients needs SAMPLES_PER_TERM·k samples
 SAMPLES_PER_TERM = 3
-#: a term is added only if it cuts the leave-one-out RMSE by this fraction
-MIN_GAIN = 0.10
+#: a term is added only if it cuts the leave-one-out RMSE by this fraction (0.10 and
+#: 0.05 were tried too: benchmarks/physics_calibration.py, docs/physics.md)
+MIN_GAIN = 0.02
+#: ... and only if its feature varies over the samples: std ≥ this fraction of its mean
+MIN_SPAN = 0.10
 #: the outcome keys of the terms' features, in `DURATION_TERMS` order
 FEATURES = ("metres", "carry", "turn", "lift")
 
@@ -165,8 +169,8 @@ def fit_skill(skill: str, samples: list[Sample], terms: Iterable[str] = DURATION
             if i in chosen or DURATION_TERMS[i] not in allowed:
                 continue
             col = np.array([s.features[i] for s in samples])
-            if float(np.std(col)) < 1e-6:  # no spread: nothing to learn from it
-                continue
+            if float(np.std(col)) < max(1e-6, MIN_SPAN * abs(float(np.mean(col)))):
+                continue  # the samples do not span it: nothing to learn from them
             Xi, _ = _design(samples, chosen + [i])
             trials.append((_loo_rmse(Xi, y), i))
         if not trials:

@@ -109,6 +109,7 @@ class _Running:
     handler: Generator
     fault: bool
     began: float  # when this attempt began (simulated s)
+    waited0: float = 0.0  # the robot's zone waits (s) before it began
 
 
 class PhysicsRun:
@@ -206,7 +207,7 @@ class PhysicsRun:
                 gen = skills._now(skills.Outcome(False, f"robot {s.robot} has no arm in the physics world"))
             else:
                 gen = skills.handler(self.world, arm, t.action, t.object, t.destination, fault=fault)
-            self.running[t.id] = _Running(s, gen, fault, now)
+            self.running[t.id] = _Running(s, gen, fault, now, self.world.waited.get(s.robot, 0.0))
             self._note_start(s, now)
             self.tell("start", now, t.id, f"{s.robot}: {t.label()}" + (" [fault injected]" if fault else ""))
             new.append(t.id)
@@ -250,6 +251,8 @@ class PhysicsRun:
         tries = self.d.attempts[tid] + self.extra.get(tid, 0)
         row.attempts = o["attempts"] = tries
         if out.ok:
+            # seconds of this attempt spent waiting for a zone another robot held
+            o["waited"] = round(self.world.waited.get(s.robot, 0.0) - r.waited0, 6)
             return self._done(s, now, human=s.robot in self.people)
         o["failures"].append({"at": now, "reason": out.reason, "fault": r.fault})
         if s.robot in self.people:
@@ -371,7 +374,8 @@ class PhysicsRun:
         o = self.outcomes[tid]
         o.setdefault("recoveries", []).append(rec)
         pf, dr = self.draw("pick"), self.draw(t.action)
-        self.running[tid] = _Running(s, self._recover(s, arm, pf, dr, rec), pf or dr, now)
+        self.running[tid] = _Running(s, self._recover(s, arm, pf, dr, rec), pf or dr, now,
+                                     self.world.waited.get(s.robot, 0.0))
         o["attempts"] = self.rows[tid].attempts = tries + 1
         self.tell("retry", now, tid, f"{reason}; recovery pick of {t.object} at "
                   f"[{pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f}]" + (" [fault injected]" if pf or dr else ""))

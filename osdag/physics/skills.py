@@ -400,6 +400,7 @@ def acquire(world: PhysicsWorld, arm: Arm, zone: str, limit: float = 30.0) -> Ti
             raise SkillFailed(f"waited {limit:g} s for robot {world.zones[zone]} to clear {zone}")
         yield
         waited += world.tick
+        world.waited[arm.id] = world.waited.get(arm.id, 0.0) + world.tick
     world.zones[zone] = arm.id
     return Outcome(True)
 

@@ -59,6 +59,8 @@ class PhysicsWorld:
         self.stands: dict[tuple[str, str], tuple[float, float, float]] = {}
         #: a destination (container, handoff stand) → the robot working over it now
         self.zones: dict[str, str] = {}
+        #: robot → seconds it has waited so far for a zone another robot held
+        self.waited: dict[str, float] = {}
         self.sapien_scene = None
         self.render = False  # built with visual shapes (for cameras)
         #: objects a person holds (`osdag.physics.human`): parked out of the scene
