@@ -269,3 +269,38 @@ def test_record_without_a_render_device_is_a_clear_message(tmp_path, monkeypatch
     r = CliRunner().invoke(app, ["execute", str(PLANS / "task1.yaml"), "--record", str(tmp_path / "r")])
     assert r.exit_code == 2
     assert "render device" in r.output and "Traceback" not in r.output
+
+
+def test_a_failed_attempt_never_tried_again_ends_failed_with_both_reasons(monkeypatch):
+    """The cube is knocked out of reach by a failed pick: the retry can never start. The
+    task ends failed (not `running`), saying why; what depends on it is cancelled."""
+    from osdag.physics.execute import execute
+
+    def knocked(world, arm, action, oid, dest, *, fault=False):
+        world.bodies[oid].entity.set_pose(sapien.Pose([2.0, 2.0, 0.02]))
+        yield
+        return skills.Outcome(False, "knocked away")
+
+    monkeypatch.setattr(skills, "handler", knocked)
+    s = execute(_one_arm_plan()).schedule
+    out = {o["id"]: o for o in s.extra["outcomes"]}
+    assert out[1]["status"] == "failed" and out[1]["attempts"] == 1
+    assert out[1]["reason"].startswith("knocked away; not tried again: robot arm_a cannot reach red_cube")
+    assert out[2]["status"] == "cancelled" and out[2]["reason"] == "never started: waits on task 1"
+    assert s.by_id()[1].status == "failed" and "not tried again" in s.by_id()[1].note
+    assert {o["status"] for o in out.values()} <= {"done", "failed", "cancelled"}
+    assert not s.extra["success"] and [b["id"] for b in s.blocked] == [1, 2]
+
+
+def test_a_task_that_can_never_start_is_cancelled_with_the_reason():
+    from osdag.physics.execute import execute
+
+    plan = _one_arm_plan()
+    far = tuple(SceneObject("red_bowl", "bowl", (0.0, 1.2, 0.03)) if o.id == "red_bowl" else o
+                for o in plan.scene.objects)
+    plan = Plan(plan.name, Scene(plan.scene.name, plan.scene.robots, far, plan.scene.skills), plan.tasks)
+    s = execute(plan).schedule
+    out = {o["id"]: o for o in s.extra["outcomes"]}
+    assert out[1]["status"] == "done"
+    assert out[2]["status"] == "cancelled"
+    assert out[2]["reason"].startswith("never started: robot arm_a cannot reach red_bowl")

@@ -281,9 +281,7 @@ class PhysicsRun:
         for tid, cause in d.cancelled.items():  # cancelled tasks: their ids and why
             outcomes[tid] = {"id": tid, "status": "cancelled", "attempts": 0,
                              "reason": f"depends on failed task {cause}", "failures": []}
-        for b in d.blocked():
-            outcomes.setdefault(b.task.id, {"id": b.task.id, "status": "blocked", "attempts": 0,
-                                            "reason": b.reason, "failures": []})
+        self._close_unfinished(d.blocked())
         sched = Schedule(self.plan.name, d.policy.name, sorted(self.rows.values(), key=lambda t: t.id))
         if not d.all_done:
             sched.blocked = [{"id": b.task.id, "reason": b.reason} for b in d.blocked()]
@@ -301,6 +299,25 @@ class PhysicsRun:
             res.gif = self.recorder.close()
             res.frames = list(self.recorder.frames)
         return res
+
+    def _close_unfinished(self, blocked) -> None:
+        """Every task ends done, failed or cancelled, with its reason: a task whose failed
+        attempt was never tried again fails (its last failure, and why no retry began);
+        one that never started is cancelled (why it could not)."""
+        for b in blocked:
+            tid = b.task.id
+            if tid in self.d.cancelled:
+                continue
+            o = self.outcomes.get(tid)
+            if o is not None and o["status"] == "running":
+                last = o["failures"][-1]["reason"] if o["failures"] else "no outcome"
+                reason = f"{last}; not tried again: {b.reason}"
+                o["status"], o["reason"] = "failed", reason
+                row = self.rows[tid]
+                row.status, row.note = "failed", reason
+            elif o is None:
+                self.outcomes[tid] = {"id": tid, "status": "cancelled", "attempts": 0,
+                                      "reason": f"never started: {b.reason}", "failures": []}
 
     # -- the parts ------------------------------------------------------------------------
 
@@ -456,7 +473,7 @@ def summary(sched: Schedule) -> str:
     lines = []
     for o in sched.extra.get("outcomes", []):
         tail = ""
-        if o["status"] in ("cancelled", "blocked"):
+        if o["status"] == "cancelled" or "reason" in o:
             tail = f" — {o['reason']}"
         elif o["failures"]:
             tail = " — " + "; ".join(f["reason"] for f in o["failures"])
