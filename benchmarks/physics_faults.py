@@ -33,7 +33,7 @@ def false_dones(plan, res) -> int:
             last[t.object] = t
     bad = 0
     for obj, t in last.items():
-        if t.action == "place" and t.destination in w.bodies and not w.is_in(obj, t.destination):
+        if t.action == "place" and t.destination in w.bodies and not w.rests_in(obj, t.destination):
             bad += 1
     if s.extra["success"] and (s.unmet_goals or not s.complete):
         bad += 1

@@ -47,7 +47,7 @@ def test_pick_really_lifts_the_cube():
     assert w.contacts(w.arms["arm_a"].finger_names, "obj:red_cube") == 2
     out = run(w, skills.place(w, w.arms["arm_a"], "red_cube", "red_bowl"))
     assert out.ok, out.reason
-    assert w.is_in("red_cube", "red_bowl")
+    assert w.rests_in("red_cube", "red_bowl")
     assert w.now > 3.0  # durations come from the physics clock, not from a table
 
 
@@ -182,7 +182,7 @@ def test_drop_during_carry_is_recovered_by_a_recovery_pick():
     rec = out[2]["recoveries"][0]
     assert rec["pick"] == "done"
     assert rec["object_at"][2] < 0.05  # it lay on the table when the recovery began
-    assert res.world.is_in("red_cube", "red_bowl")
+    assert res.world.rests_in("red_cube", "red_bowl")
 
 
 def test_drop_with_no_retries_left_fails_with_the_reason_and_frees_the_hand():
@@ -304,3 +304,47 @@ def test_a_task_that_can_never_start_is_cancelled_with_the_reason():
     assert out[1]["status"] == "done"
     assert out[2]["status"] == "cancelled"
     assert out[2]["reason"].startswith("never started: robot arm_a cannot reach red_bowl")
+
+
+def test_in_means_inside_the_walls_below_the_rim_and_at_rest():
+    w = build(one_arm_scene())
+    cube = w.bodies["red_cube"].entity
+    bx, by, _ = w.position("red_bowl")
+    rb = cube.find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
+    cube.set_pose(sapien.Pose([bx + 0.085, by, 0.08]))  # balanced on the rim wall
+    assert w.is_in("red_cube", "red_bowl") and not w.rests_in("red_cube", "red_bowl")
+    cube.set_pose(sapien.Pose([bx, by, 0.031]))  # on the bottom, in the middle
+    assert w.rests_in("red_cube", "red_bowl")
+    rb.set_linear_velocity([0.3, 0.0, 0.0])  # ... but sliding
+    assert not w.rests_in("red_cube", "red_bowl")
+
+
+def test_a_drop_from_above_into_the_bowl_is_no_place_recovery_sets_it_down(monkeypatch):
+    """The hand opens over the bowl at carry height and the cube falls in: not done
+    (`confirmed_after_failure` is only for objects set down at the release height);
+    the executor picks it up again and places it properly."""
+    from osdag.physics.execute import execute
+
+    real = skills.handler
+    calls = []
+
+    def drop_first(world, arm, action, oid, dest, *, fault=False):
+        calls.append(action)
+        if action != "place" or calls.count("place") > 1:
+            return (yield from real(world, arm, action, oid, dest, fault=fault))
+        bx, by, _ = world.position(dest)
+        yield from skills.move_to(world, arm, [bx, by, 0.25], skills._hand_yaw(arm), dest)
+        arm.set_gripper(1.0)
+        yield from skills.wait(world, 1.0)
+        return skills.Outcome(False, "let go from above")
+
+    monkeypatch.setattr(skills, "handler", drop_first)
+    res = execute(_one_arm_plan())
+    out = {o["id"]: o for o in res.outcomes}
+    assert out[2]["failures"][0]["reason"] == "let go from above"
+    assert "confirmed_after_failure" not in out[2]
+    rec = out[2]["recoveries"][0]
+    x, y, z = rec["object_at"]
+    assert rec["pick"] == "done" and abs(x - 0.0) < 0.08 and abs(y + 0.1) < 0.08 and z < 0.06  # in the bowl
+    assert out[2]["status"] == "done" and out[2]["attempts"] == 2
+    assert res.success and res.world.rests_in("red_cube", "red_bowl")

@@ -138,7 +138,7 @@ def test_physics_agrees_with_what_the_person_reports():
     for _k, _tid, z, dx, dy in held:
         assert z > 1.0 and abs(dx) < 1e-6 and abs(dy) < 1e-6
     for cube, bowl in (("green_cube", "green_bowl"), ("yellow_cube", "yellow_bowl")):
-        assert w.is_in(cube, bowl)
+        assert w.rests_in(cube, bowl)
         rb = w.bodies[cube].entity.find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
         assert not rb.kinematic  # a real body again, resting in the bowl
         assert float(rb.linear_velocity[2]) == pytest.approx(0.0, abs=0.02)

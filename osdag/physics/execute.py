@@ -376,8 +376,10 @@ class PhysicsRun:
         t = s.task
         tid = t.id
         arm = self.world.arms[s.robot]
-        if skills.verify(self.world, arm, t.action, t.object, t.destination).ok:
-            # the object rests where the task puts it after all: physics confirms it
+        if t.object in self.world.lowered and skills.verify(self.world, arm, t.action, t.object,
+                                                              t.destination).ok:
+            # set down where the task puts it, and resting there (e.g. only the retreat
+            # failed): physics confirms it. A drop from above is no place: recovery.
             return self._done(s, now, confirmed_after=reason)
         if tries > self.max_retries:
             return self._give_up(tid, f"{reason}; {t.object} dropped at "

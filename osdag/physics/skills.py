@@ -418,6 +418,7 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
 
     `drop` (fault injection) opens the hand as the carry begins: the object slips out."""
     body = world.bodies[oid]
+    world.lowered.discard(oid)
     if not holding(world, arm, oid):
         return Outcome(False, f"robot {arm.id} does not hold {oid}")
     ee = arm.ee_position()
@@ -463,6 +464,7 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
             return (yield from _fail(world, arm, f"{oid} was dropped on the way to {what}"))
         yield from line_to(world, arm, [x, y, release], yaw, what)
         yield from grip(world, arm, 1.0)
+        world.lowered.add(oid)  # let go at the release height: set down, not dropped
         yield from line_to(world, arm, [x, y, carry], yaw, what)
         if home_after:
             yield from joint_move(world, arm, arm.tucked[arm.arm_idx])
@@ -493,10 +495,10 @@ def verify(world: PhysicsWorld, arm: Arm, action: str, oid: str, dest: str | Non
     else:
         if dest not in world.bodies:
             return Outcome(False, f"destination {dest} is not in the physics world")
-        if not world.is_in(oid, dest):
+        if not world.rests_in(oid, dest):
             p = world.position(oid)
-            return Outcome(False, f"{oid} did not end up in {dest} (it is at "
-                                  f"[{p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}])")
+            return Outcome(False, f"{oid} did not come to rest in {dest} (it is at "
+                                  f"[{p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}], {world.speed(oid):.2f} m/s)")
     if world.contacts(arm.finger_names, f"obj:{oid}"):
         return Outcome(False, f"{oid} is still touching robot {arm.id}'s fingers")
     return Outcome(True)

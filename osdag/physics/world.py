@@ -23,6 +23,10 @@ from .shapes import CAB_HALF, DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_WALL, STA
 if TYPE_CHECKING:
     from .arm import Arm
 
+#: an object moving slower than this (m/s) is at rest
+RESTING_SPEED = 0.05
+#: an object is in a container when its bottom is at least this far below the rim (m)
+RIM_MARGIN = 0.005
 #: physics step (s) and how many steps one control tick spans: 125 Hz physics with the
 #: TGS solver holds a friction grasp as well as 250 Hz did, at half the cost
 TIMESTEP = 1.0 / 125.0
@@ -61,6 +65,9 @@ class PhysicsWorld:
         self.zones: dict[str, str] = {}
         #: robot → seconds it has waited so far for a zone another robot held
         self.waited: dict[str, float] = {}
+        #: objects the current carry let go of at the release height (set down, not
+        #: dropped from above): only those may be confirmed after a failed carry
+        self.lowered: set[str] = set()
         self.sapien_scene = None
         self.render = False  # built with visual shapes (for cameras)
         #: objects a person holds (`osdag.physics.human`): parked out of the scene
@@ -195,6 +202,36 @@ class PhysicsWorld:
             and floor - slack <= p[2] <= rim + 0.06
         )
 
+    def speed(self, oid: str) -> float:
+        """How fast an object moves now (m/s); 0 for static and articulated bodies."""
+        import numpy as np
+        import sapien
+
+        b = self.bodies[oid]
+        if b.entity is None or not b.dynamic:
+            return 0.0
+        rb = b.entity.find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
+        if rb is None or rb.kinematic:
+            return 0.0
+        return float(np.linalg.norm(rb.linear_velocity))
+
+    def rests_in(self, oid: str, cid: str) -> bool:
+        """Whether `oid` is *in* container `cid` as a goal means it: its centre inside the
+        walls, its bottom below the rim (not balanced on it), and at rest. On a plain
+        object (not a container): `is_in`, and at rest."""
+        if self.speed(oid) > RESTING_SPEED:
+            return False
+        b = self.bodies[cid]
+        if b.spec.shape != "open_box" and b.kind != "drawer":
+            return self.is_in(oid, cid)
+        p = self.position(oid)
+        c, yaw, hx, hy, floor, rim = self.inner(cid)
+        dx, dy = p[0] - c[0], p[1] - c[1]
+        lx = math.cos(yaw) * dx + math.sin(yaw) * dy
+        ly = -math.sin(yaw) * dx + math.cos(yaw) * dy
+        low = min(self.bodies[oid].spec.half)  # the bottom, however the object lies
+        return abs(lx) <= hx and abs(ly) <= hy and floor - 0.01 <= p[2] - low < rim - RIM_MARGIN
+
     def footprint(self, oid: str) -> float:
         """Radius of the circle an object covers on the floor of a container."""
         h = self.bodies[oid].spec.half
@@ -286,7 +323,7 @@ class PhysicsWorld:
             if g.inside is not None:
                 if g.inside not in self.bodies:
                     out.append(f"{g.object} is not in {g.inside} ({g.inside} is not an object)")
-                elif not self.is_in(g.object, g.inside):
+                elif not self.rests_in(g.object, g.inside):
                     p = self.position(g.object)
                     out.append(
                         f"{g.object} is not in {g.inside} (it is at "
