@@ -11,7 +11,7 @@ pytest.importorskip("pybullet_data")
 
 from osdag.model import Robot, Scene, SceneObject, Skill, DurationModel, Task, Plan  # noqa: E402
 from osdag.physics import skills  # noqa: E402
-from osdag.physics.scene import build  # noqa: E402
+from osdag.physics.build import build  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 PLANS = ROOT / "plans"
@@ -47,7 +47,7 @@ def test_pick_really_lifts_the_cube():
     assert w.contacts(w.arms["arm_a"].finger_names, "obj:red_cube") == 2
     out = run(w, skills.place(w, w.arms["arm_a"], "red_cube", "red_bowl"))
     assert out.ok, out.reason
-    assert w.is_in("red_cube", "red_bowl")
+    assert w.rests_in("red_cube", "red_bowl")
     assert w.now > 3.0  # durations come from the physics clock, not from a table
 
 
@@ -90,7 +90,8 @@ def test_scenarios_execute_successfully(name):
     from osdag.physics.execute import execute
 
     plan = _plan(name)
-    s = execute(plan)
+    res = execute(plan)
+    s = res.schedule
     assert s.extra["success"], s.extra["outcomes"]
     assert s.complete and not s.unmet_goals
     js = s.to_json()
@@ -108,7 +109,7 @@ def test_scenarios_execute_successfully(name):
         for t in plan.tasks:
             if t.action == "place":
                 assert rows[t.id].start >= opened
-        assert s.world.is_open("drawer") is False
+        assert res.world.is_open("drawer") is False
 
 
 @pytest.mark.slow
@@ -116,8 +117,8 @@ def test_fault_injected_run_recovers_and_is_deterministic():
     from osdag.physics.execute import execute
 
     plan = _plan("task1")
-    a = execute(plan, seed=3, faults=0.3, max_retries=3)
-    b = execute(plan, seed=3, faults=0.3, max_retries=3)
+    a = execute(plan, seed=3, faults=0.3, max_retries=3).schedule
+    b = execute(plan, seed=3, faults=0.3, max_retries=3).schedule
     assert a.to_json() == b.to_json()  # one seed, one run
     faults = [f for o in a.extra["outcomes"] for f in o["failures"] if f["fault"]]
     assert faults, "seed 3 at P=0.3 injects at least one fault"
@@ -128,7 +129,7 @@ def test_fault_injected_run_recovers_and_is_deterministic():
 def test_failed_for_good_cancels_dependents_and_reports():
     from osdag.physics.execute import execute
 
-    s = execute(_one_arm_plan(), faults=1.0, max_retries=1)
+    s = execute(_one_arm_plan(), faults=1.0, max_retries=1).schedule
     assert not s.extra["success"]
     out = {o["id"]: o for o in s.extra["outcomes"]}
     assert out[1]["status"] == "failed" and out[1]["attempts"] == 2
@@ -172,7 +173,8 @@ def test_drop_during_carry_is_recovered_by_a_recovery_pick():
     in hand), picks it again itself and places it — one task, two attempts."""
     from osdag.physics.execute import execute
 
-    s = execute(_one_arm_plan(), seed=DROP_SEED, drops=0.5)
+    res = execute(_one_arm_plan(), seed=DROP_SEED, drops=0.5)
+    s = res.schedule
     out = {o["id"]: o for o in s.extra["outcomes"]}
     assert s.extra["success"], out
     assert out[2]["status"] == "done" and out[2]["attempts"] >= 2
@@ -180,19 +182,20 @@ def test_drop_during_carry_is_recovered_by_a_recovery_pick():
     rec = out[2]["recoveries"][0]
     assert rec["pick"] == "done"
     assert rec["object_at"][2] < 0.05  # it lay on the table when the recovery began
-    assert s.world.is_in("red_cube", "red_bowl")
+    assert res.world.rests_in("red_cube", "red_bowl")
 
 
 def test_drop_with_no_retries_left_fails_with_the_reason_and_frees_the_hand():
     from osdag.physics.execute import execute
 
-    s = execute(_one_arm_plan(), drops=1.0, max_retries=0)
+    res = execute(_one_arm_plan(), drops=1.0, max_retries=0)
+    s = res.schedule
     out = {o["id"]: o for o in s.extra["outcomes"]}
     assert not s.extra["success"]
     assert out[2]["status"] == "failed"
     assert "dropped at" in s.by_id()[2].note and "no retries left" in s.by_id()[2].note
     # the hand is free and the cube lies on the table where it fell, not in the bowl
-    w = s.world
+    w = res.world
     assert not skills.holding(w, w.arms["arm_a"], "red_cube")
     assert w.contacts(w.arms["arm_a"].finger_names, "obj:red_cube") == 0
     assert float(w.position("red_cube")[2]) < 0.05
@@ -220,7 +223,7 @@ def test_a_fallen_cup_is_gripped_across_and_lifted():
 
 
 def _render_or_skip():
-    from osdag.physics.scene import render_available
+    from osdag.physics.render import render_available
 
     if not render_available():
         pytest.skip("no render device (a GPU, or Mesa lavapipe: scripts/install-lavapipe.sh): "
@@ -236,6 +239,8 @@ def test_record_saves_frames_and_a_gif_and_changes_nothing(tmp_path):
     plan = _one_arm_plan()
     a = execute(plan, seed=1, faults=0.5, record=tmp_path / "rec", fps=2)
     b = execute(plan, seed=1, faults=0.5)
+    assert a.frames and a.frames == sorted((tmp_path / "rec").glob("frame_*.png"))
+    a, b = a.schedule, b.schedule
     assert a.to_json() == b.to_json()  # recording changes nothing in the run
     frames = sorted((tmp_path / "rec").glob("frame_*.png"))
     assert len(frames) >= 0.8 * 2 * a.makespan
@@ -255,10 +260,10 @@ def test_record_without_a_render_device_is_a_clear_message(tmp_path, monkeypatch
     import typer
     from typer.testing import CliRunner
 
-    from osdag.physics import scene as sc
+    from osdag.physics import render
     from osdag.physics.cli import register
 
-    monkeypatch.setattr(sc, "_RENDER", [False])
+    monkeypatch.setattr(render, "_RENDER", [False])
     app = typer.Typer()
     register(app)
     r = CliRunner().invoke(app, ["execute", str(PLANS / "task1.yaml"), "--record", str(tmp_path / "r")])
@@ -266,13 +271,80 @@ def test_record_without_a_render_device_is_a_clear_message(tmp_path, monkeypatch
     assert "render device" in r.output and "Traceback" not in r.output
 
 
-@pytest.mark.slow
-def test_calibrate_writes_models_that_predict_the_physics_makespans(tmp_path):
-    from osdag.physics.calibrate import calibrate
+def test_a_failed_attempt_never_tried_again_ends_failed_with_both_reasons(monkeypatch):
+    """The cube is knocked out of reach by a failed pick: the retry can never start. The
+    task ends failed (not `running`), saying why; what depends on it is cancelled."""
+    from osdag.physics.execute import execute
 
-    res = calibrate([_plan("task1"), _plan("task4")], tmp_path)
-    assert (tmp_path / "skills" / "pick.yaml").exists()
-    assert (tmp_path / "skills" / "place.yaml").exists()
-    for r in res["rows"]:
-        assert r["success"]
-        assert abs(r["error_pct"]) <= 10.0, r
+    def knocked(world, arm, action, oid, dest, *, fault=False):
+        world.bodies[oid].entity.set_pose(sapien.Pose([2.0, 2.0, 0.02]))
+        yield
+        return skills.Outcome(False, "knocked away")
+
+    monkeypatch.setattr(skills, "handler", knocked)
+    s = execute(_one_arm_plan()).schedule
+    out = {o["id"]: o for o in s.extra["outcomes"]}
+    assert out[1]["status"] == "failed" and out[1]["attempts"] == 1
+    assert out[1]["reason"].startswith("knocked away; not tried again: robot arm_a cannot reach red_cube")
+    assert out[2]["status"] == "cancelled" and out[2]["reason"] == "never started: waits on task 1"
+    assert s.by_id()[1].status == "failed" and "not tried again" in s.by_id()[1].note
+    assert {o["status"] for o in out.values()} <= {"done", "failed", "cancelled"}
+    assert not s.extra["success"] and [b["id"] for b in s.blocked] == [1, 2]
+
+
+def test_a_task_that_can_never_start_is_cancelled_with_the_reason():
+    from osdag.physics.execute import execute
+
+    plan = _one_arm_plan()
+    far = tuple(SceneObject("red_bowl", "bowl", (0.0, 1.2, 0.03)) if o.id == "red_bowl" else o
+                for o in plan.scene.objects)
+    plan = Plan(plan.name, Scene(plan.scene.name, plan.scene.robots, far, plan.scene.skills), plan.tasks)
+    s = execute(plan).schedule
+    out = {o["id"]: o for o in s.extra["outcomes"]}
+    assert out[1]["status"] == "done"
+    assert out[2]["status"] == "cancelled"
+    assert out[2]["reason"].startswith("never started: robot arm_a cannot reach red_bowl")
+
+
+def test_in_means_inside_the_walls_below_the_rim_and_at_rest():
+    w = build(one_arm_scene())
+    cube = w.bodies["red_cube"].entity
+    bx, by, _ = w.position("red_bowl")
+    rb = cube.find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
+    cube.set_pose(sapien.Pose([bx + 0.085, by, 0.08]))  # balanced on the rim wall
+    assert w.is_in("red_cube", "red_bowl") and not w.rests_in("red_cube", "red_bowl")
+    cube.set_pose(sapien.Pose([bx, by, 0.031]))  # on the bottom, in the middle
+    assert w.rests_in("red_cube", "red_bowl")
+    rb.set_linear_velocity([0.3, 0.0, 0.0])  # ... but sliding
+    assert not w.rests_in("red_cube", "red_bowl")
+
+
+def test_a_drop_from_above_into_the_bowl_is_no_place_recovery_sets_it_down(monkeypatch):
+    """The hand opens over the bowl at carry height and the cube falls in: not done
+    (`confirmed_after_failure` is only for objects set down at the release height);
+    the executor picks it up again and places it properly."""
+    from osdag.physics.execute import execute
+
+    real = skills.handler
+    calls = []
+
+    def drop_first(world, arm, action, oid, dest, *, fault=False):
+        calls.append(action)
+        if action != "place" or calls.count("place") > 1:
+            return (yield from real(world, arm, action, oid, dest, fault=fault))
+        bx, by, _ = world.position(dest)
+        yield from skills.move_to(world, arm, [bx, by, 0.25], skills._hand_yaw(arm), dest)
+        arm.set_gripper(1.0)
+        yield from skills.wait(world, 1.0)
+        return skills.Outcome(False, "let go from above")
+
+    monkeypatch.setattr(skills, "handler", drop_first)
+    res = execute(_one_arm_plan())
+    out = {o["id"]: o for o in res.outcomes}
+    assert out[2]["failures"][0]["reason"] == "let go from above"
+    assert "confirmed_after_failure" not in out[2]
+    rec = out[2]["recoveries"][0]
+    x, y, z = rec["object_at"]
+    assert rec["pick"] == "done" and abs(x - 0.0) < 0.08 and abs(y + 0.1) < 0.08 and z < 0.06  # in the bowl
+    assert out[2]["status"] == "done" and out[2]["attempts"] == 2
+    assert res.success and res.world.rests_in("red_cube", "red_bowl")

@@ -123,20 +123,22 @@ class Scripted:
 def test_physics_agrees_with_what_the_person_reports():
     from osdag.files.load import load_plan
     from osdag.physics.execute import execute
-    from osdag.physics.scene import build
+    from osdag.physics.build import build
 
     plan = load_plan(PLAN)
     people = Scripted(plan, ["done"] * 4)
     w = build(plan.scene)
     people.world = w
-    s = execute(plan, world=w, humans=people)
+    res = execute(plan, world=w, humans=people)
+    assert res.world is w
+    s = res.schedule
     assert s.extra["success"], s.extra["outcomes"]
     held = [e for e in people.seen if e[0] == "held at"]
     assert len(held) == 2
     for _k, _tid, z, dx, dy in held:
         assert z > 1.0 and abs(dx) < 1e-6 and abs(dy) < 1e-6
     for cube, bowl in (("green_cube", "green_bowl"), ("yellow_cube", "yellow_bowl")):
-        assert w.is_in(cube, bowl)
+        assert w.rests_in(cube, bowl)
         rb = w.bodies[cube].entity.find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
         assert not rb.kinematic  # a real body again, resting in the bowl
         assert float(rb.linear_velocity[2]) == pytest.approx(0.0, abs=0.02)
@@ -193,7 +195,7 @@ ONE_LINK = """<?xml version="1.0"?>
 ])
 def test_an_unloadable_robot_model_is_an_osdag_error_naming_manifest_and_robot(tmp_path, text, why):
     from osdag.files.load import load_plan
-    from osdag.physics.scene import build
+    from osdag.physics.build import build
 
     try:
         plan = load_plan(_plan_with_model(tmp_path, "bad.urdf", text))
@@ -215,7 +217,7 @@ def test_a_missing_robot_model_is_an_osdag_error_at_build_time(tmp_path):
     import dataclasses
 
     from osdag.files.load import load_plan
-    from osdag.physics.scene import build
+    from osdag.physics.build import build
 
     plan = load_plan(_plan_with_model(tmp_path, None))
     r = dataclasses.replace(plan.scene.robots[0], model=tmp_path / "robots" / "gone.urdf")

@@ -83,7 +83,7 @@ def execute_cmd(
     from osdag.physics.execute import execute, summary
 
     if record is not None:
-        from osdag.physics.scene import render_available
+        from osdag.physics.render import render_available
 
         if not render_available():
             _fail("--record needs a render device (a GPU, or Mesa lavapipe: scripts/install-lavapipe.sh); "
@@ -93,22 +93,23 @@ def execute_cmd(
         typer.echo(f"{t:8.2f} s  {kind:<6} task {tid}: {text}", err=json_out)
 
     try:
-        sched = execute(p, policy, seed=seed, faults=faults, drops=drops, max_retries=max_retries,
+        res = execute(p, policy, seed=seed, faults=faults, drops=drops, max_retries=max_retries,
                         on_event=ev if verbose else None, record=record, fps=fps, humans=humans)
     except OsdagError as e:  # e.g. a robot model that cannot be loaded
         for pr in e.problems:
             typer.echo(str(pr), err=True)
         raise typer.Exit(2)
+    sched = res.schedule
     if json_out:
         sys.stdout.write(json.dumps(sched.to_json()) + "\n")
     else:
         for t in sched.tasks:
             typer.echo(f"task {t.id:>3}  {t.robot:<10} {t.start:8.2f} → {t.end:8.2f}  {t.status}")
         typer.echo(summary(sched))
-        typer.echo(f"wall {sched.wall_seconds:.1f} s, {sched.makespan / max(sched.wall_seconds, 1e-9):.1f}× real time")
+        typer.echo(f"wall {res.wall_seconds:.1f} s, {res.real_time_factor:.1f}× real time")
     if record is not None:
-        gif = getattr(sched, "gif", None)
-        typer.echo(f"recorded {len(sched.frames)} frames in {record}" + (f", {gif}" if gif else
+        gif = res.gif
+        typer.echo(f"recorded {len(res.frames)} frames in {record}" + (f", {gif}" if gif else
                    " (no GIF: Pillow is not installed)"), err=True)
     raise typer.Exit(0 if sched.extra.get("success") else 1)
 
@@ -118,13 +119,22 @@ def calibrate_cmd(
     out: Path = typer.Option(Path("calibrated"), "--out", "-o", help="folder for skills/*.yaml"),
     policy: str = typer.Option("online", "--policy", "-p"),
 ) -> None:
-    """Measure every robot/skill pair in physics, fit base + per_metre, write skill manifests."""
+    """Measure each skill in physics and write its fitted duration model as a skill manifest.
+
+    Every task done at its first attempt is one sample. Per skill, a non-negative
+    least-squares fit of base + per_metre·metres [+ per_carry_metre·carry +
+    per_radian·turn + per_lift_metre·lift, each only where it cuts the leave-one-out
+    error], with its spread (noise_pct, for `simulate --noise calibrated`). A skill
+    with too few samples gets no manifest. Then: osdag simulate PLAN --skills OUT
+    """
     ps = [_load(p) for p in plans]
     _need_sapien()
     from osdag.physics.calibrate import calibrate, table
 
     res = calibrate(ps, out, policy=policy)
     typer.echo(table(res))
+    written = sorted(k for k, f in res["fits"].items() if f.model is not None)
+    typer.echo(f"wrote {', '.join(f'{out}/skills/{k}.yaml' for k in written) or 'no manifest'}")
 
 
 def register(app: typer.Typer) -> None:
