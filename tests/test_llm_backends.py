@@ -272,30 +272,21 @@ def test_timeout_must_be_positive(value):
 # -- llamacpp: which model it loads, and the packaged model's cache ----------------------
 
 
-class FakeLlama:
-    """Enough of llama_cpp.Llama for the backend to load a file (no inference)."""
-
-    loaded: list = []
-
-    def __init__(self, model_path, **kw):
-        FakeLlama.loaded.append(model_path)
-        self.model_path = model_path
-
-    def close(self):
-        pass
-
-
 @pytest.fixture
 def fake_llama_cpp(monkeypatch):
-    from osdag.llm import backends
+    """llama-cpp-python "installed" (a stand-in module, so the backend goes on), and the
+    backend's worker hosting `worker_targets.FakeSession`, which loads any file that
+    starts with GGUF and answers FAKE_SESSION_ANSWER without a model."""
+    from osdag.llm import backends, worker
 
     mod = types.ModuleType("llama_cpp")
-    mod.Llama = FakeLlama
     monkeypatch.setitem(sys.modules, "llama_cpp", mod)
-    monkeypatch.setattr(backends, "_LLAMAS", {})
+    monkeypatch.setattr(backends, "_SHAS", {})
     monkeypatch.setattr(backends, "_VERIFIED", {}, raising=False)
-    FakeLlama.loaded = []
-    return mod
+    monkeypatch.setattr(backends.LlamaCppBackend, "session", "worker_targets:FakeSession")
+    monkeypatch.setenv("FAKE_SESSION_ANSWER", json.dumps(GOOD))
+    yield mod
+    worker.close_all()
 
 
 def test_llamacpp_refuses_a_model_name_it_cannot_load(fake_llama_cpp):
@@ -308,33 +299,56 @@ def test_llamacpp_refuses_a_model_name_it_cannot_load(fake_llama_cpp):
     assert not Path("p.yaml").exists()
 
 
+def fake_gguf(path: Path) -> Path:
+    path.write_bytes(b"GGUF" + bytes(range(256)) * 64)
+    return path
+
+
 def test_llamacpp_provenance_names_the_file_it_loaded(tmp_path, monkeypatch, fake_llama_cpp):
-    from osdag.llm.backends import LlamaCppBackend, Reply, make_backend, settings
+    from osdag.llm.backends import make_backend, settings
     from osdag.llm.planner import make_plan
     from osdag.load import load_scene
 
-    other = tmp_path / "other-model.gguf"
-    other.write_bytes(b"GGUF" + bytes(range(256)) * 64)
+    other = fake_gguf(tmp_path / "other-model.gguf")
     digest = hashlib.sha256(other.read_bytes()).hexdigest()[:16]
-
-    class Answering(LlamaCppBackend):  # loads the file, answers without a model
-        def _complete(self, messages, schema, grammar):
-            self.llama()
-            return Reply(json.dumps(GOOD), 0.0)
-
     for how in ({"env": str(other)}, {"model": str(other)}):
         if "env" in how:
             monkeypatch.setenv("OSDAG_LLM_GGUF", how["env"])
         cfg = settings(backend="llamacpp", model=how.get("model"))
         be = make_backend(cfg)
         assert be.gguf == other
-        be.__class__ = Answering
         res = make_plan(INSTR, load_scene(SCENE1), be, attempts=1)
         assert res.ok, res.problems
         prov = res.plan.provenance
         assert (prov["backend"], prov["model"], prov["model_sha256"]) == ("llamacpp", "other-model.gguf", digest)
-        assert FakeLlama.loaded[-1] == str(other)
+        assert be.worker_info["path"] == str(other) and be.worker_info["pid"] != os.getpid()
         monkeypatch.delenv("OSDAG_LLM_GGUF", raising=False)
+
+
+def test_llamacpp_a_crash_in_the_model_is_a_clean_error_then_a_fresh_worker(tmp_path, fake_llama_cpp):
+    from osdag.llm.backends import LLMError, LlamaCppBackend
+
+    be = LlamaCppBackend(str(fake_gguf(tmp_path / "m.gguf")))
+    schema = {"type": "object"}
+    ok = be.complete([{"role": "user", "content": "hello"}], schema)
+    first = be.call("pid")
+    with pytest.raises(LLMError) as e:  # the session faults in native code mid-request
+        be.complete([{"role": "user", "content": "CRASH now"}], schema)
+    msg = str(e.value)
+    assert msg.startswith("the llamacpp backend crashed running m.gguf: its worker process died of SIGSEGV")
+    assert "the next request starts a fresh worker" in msg
+    again = be.complete([{"role": "user", "content": "hello"}], schema)
+    assert again.text == ok.text == json.dumps(GOOD) and be.call("pid") != first
+
+
+def test_llamacpp_crash_in_the_cli_is_one_line_and_exit_1(tmp_path, fake_llama_cpp):
+    model = fake_gguf(tmp_path / "m.gguf")
+    out = tmp_path / "p.yaml"
+    r = run(["plan", "CRASH " + INSTR, "--scene", str(SCENE1), "-b", "llamacpp", "-m", str(model), "-o", str(out)], {})
+    assert r.exit_code == 1, r.output
+    assert "the llamacpp backend crashed running m.gguf" in r.output and "SIGSEGV" in r.output
+    assert "Traceback" not in r.output and not out.exists()
+    assert r.exception is None or isinstance(r.exception, SystemExit)
 
 
 def fake_package(monkeypatch, content: bytes):

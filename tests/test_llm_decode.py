@@ -139,3 +139,29 @@ def test_goals_answer_is_never_empty(i, temperature):
     data = json.loads(ChoiceDecoder(NullLover(i), temperature=temperature, seed=i).run(list(b"p"), schema))
     jsonschema.validate(data, public_schema(schema))  # minItems 1
     assert len(data["moves"]) == 1
+
+
+def test_the_internals_the_decoder_reads_are_checked(monkeypatch):
+    import sys
+    import types
+
+    from osdag.llm.decode import UnsupportedLlama, check_llama
+
+    check_llama(FakeLlama(0))  # has them all
+
+    class Older(FakeLlama):
+        def __init__(self, seed):
+            super().__init__(seed)
+            del self.input_ids  # a release without the attribute
+
+    with pytest.raises(UnsupportedLlama, match=r"has no Llama\.input_ids.*OSDAG_LLM_DECODER=grammar"):
+        check_llama(Older(0))
+
+    mod = types.ModuleType("llama_cpp")
+    mod.__version__ = "0.4.1"
+    monkeypatch.setitem(sys.modules, "llama_cpp", mod)
+    Later = type("Llama", (FakeLlama,), {"__module__": "llama_cpp.llama"})
+    with pytest.raises(UnsupportedLlama, match=r"supports llama-cpp-python 0\.3\.0 up to .*0\.4\.0, not 0\.4\.1"):
+        check_llama(Later(0))
+    mod.__version__ = "0.3.38"
+    check_llama(Later(0))

@@ -82,6 +82,53 @@ def public_schema(schema: Any) -> Any:
     return schema
 
 
+#: The llama-cpp-python releases whose internals the decoder is checked against.
+SUPPORTED = ((0, 3, 0), (0, 4, 0))  # from, up to (not including)
+
+
+def _version(mod) -> tuple[int, ...]:
+    parts = []
+    for p in str(getattr(mod, "__version__", "0")).split(".")[:3]:
+        digits = "".join(ch for ch in p if ch.isdigit())
+        parts.append(int(digits or 0))
+    return tuple(parts)
+
+
+class UnsupportedLlama(RuntimeError):
+    """The installed llama-cpp-python lacks an internal the decoder reads."""
+
+
+def check_llama(llm) -> None:
+    """Make sure `llm` has what the decoder uses beyond llama-cpp-python's public API:
+    `n_tokens` (read and set: how much of `input_ids` the model's cache holds),
+    `input_ids` (the tokens evaluated so far) and `_ctx.get_logits()` (the logits of
+    the last evaluated token). They exist, with these meanings, in the releases named in
+    `SUPPORTED` (0.3.x); another release is refused with a clear sentence
+    rather than decoded wrongly. Raises UnsupportedLlama."""
+    import sys
+
+    mod = sys.modules.get("llama_cpp")
+    if mod is not None and getattr(type(llm), "__module__", "").startswith("llama_cpp"):
+        v = _version(mod)
+        lo, hi = SUPPORTED
+        if not lo <= v < hi:
+            raise UnsupportedLlama(
+                f"the choice decoder supports llama-cpp-python {'.'.join(map(str, lo))} up to (not "
+                f"including) {'.'.join(map(str, hi))}, not {mod.__version__}: install a release in "
+                f"that range, or set OSDAG_LLM_DECODER=grammar (slower, public API only)")
+    missing = [name for name, ok in (
+        ("Llama.n_tokens", isinstance(getattr(llm, "n_tokens", None), int)),
+        ("Llama.input_ids", hasattr(getattr(llm, "input_ids", None), "__getitem__")),
+        ("Llama._ctx.get_logits", callable(getattr(getattr(llm, "_ctx", None), "get_logits", None))),
+        ("Llama.eval", callable(getattr(llm, "eval", None))),
+    ) if not ok]
+    if missing:
+        where = getattr(mod, "__version__", "?") if mod is not None else "?"
+        raise UnsupportedLlama(
+            f"llama-cpp-python {where} has no {', '.join(missing)}, which the choice decoder "
+            f"reads: install a 0.3.x release, or set OSDAG_LLM_DECODER=grammar")
+
+
 class _Item:
     """What the decoder knows about the array item being written (for x- constraints)."""
 

@@ -1,0 +1,194 @@
+"""The embedded model itself: one llama.cpp model, loaded once, and what can be asked of it.
+
+`LlamaSession(path, n_ctx, threads, seed)` loads a GGUF file with llama-cpp-python; its
+public methods are the operations the `llamacpp` backend runs. The backend does not call
+them in its own process: it runs the session in a worker process (`worker.py`), so a
+native crash costs a clean error, not the program. Every argument and result is plain
+data (lists, dicts, strings, numbers) that pickles.
+
+To give the planner a new model operation (say, scoring continuations by
+log-likelihood), add a method here and call it from the backend with
+`backend.call("name", ...)`; the worker host needs no change.
+
+Model parameters: llama.cpp's *extra buffer types* (weights repacked for AMX tiles or
+for wider SIMD kernels) are turned off. On CPUs that report AMX but fault when it is
+used (seen here: a general protection fault in `ggml_backend_amx_mul_mat`), they crash
+the process at the first matrix product; off, every CPU runs the plain CPU kernels.
+llama-cpp-python 0.3.x has no `Llama(...)` argument for this (unknown keyword
+arguments are silently ignored), so the switch is set in the model parameters the
+constructor builds, and read back afterwards to be sure it took (`info()["extra_bufts"]`);
+a version whose parameters have no such field runs with llama.cpp's defaults.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from typing import Any
+
+__all__ = ["LlamaSession", "LlamaFailure", "load_llama", "extra_bufts_switch"]
+
+
+class LlamaFailure(RuntimeError):
+    """llama.cpp refused something (a file, a grammar, a request): one sentence for users."""
+
+
+def extra_bufts_switch(llama_cpp) -> str | None:
+    """How this llama-cpp-python lets the caller turn extra buffer types off:
+    "argument" (a named `use_extra_bufts` parameter of `Llama`), "params" (a field of
+    the `llama_model_params` structure the constructor fills), or None (neither: the
+    bundled llama.cpp predates the switch)."""
+    import inspect
+
+    try:
+        if "use_extra_bufts" in inspect.signature(llama_cpp.Llama.__init__).parameters:
+            return "argument"
+    except (TypeError, ValueError):
+        pass
+    low = getattr(llama_cpp, "llama_cpp", None)
+    params = getattr(low, "llama_model_params", None)
+    fields = {f[0] for f in getattr(params, "_fields_", ())}
+    if "use_extra_bufts" in fields and callable(getattr(low, "llama_model_default_params", None)):
+        return "params"
+    return None
+
+
+def load_llama(path: str, *, n_ctx: int, threads: int, seed: int, extra_bufts: bool = False):
+    """A `llama_cpp.Llama` for the GGUF file `path`, with extra buffer types off unless
+    `extra_bufts`; raises LlamaFailure when llama.cpp cannot load it."""
+    import llama_cpp
+
+    kw: dict[str, Any] = dict(model_path=str(path), n_ctx=n_ctx, n_threads=threads,
+                              verbose=False, seed=seed)
+    how = extra_bufts_switch(llama_cpp)
+    low = llama_cpp.llama_cpp
+    original = low.llama_model_default_params
+    if how == "argument":
+        kw["use_extra_bufts"] = extra_bufts
+    elif how == "params":
+        def default_params():
+            p = original()
+            p.use_extra_bufts = extra_bufts
+            return p
+
+        low.llama_model_default_params = default_params
+    try:
+        return llama_cpp.Llama(**kw)
+    except (ValueError, RuntimeError) as e:
+        raise LlamaFailure(f"llama.cpp cannot load {path}: {e}") from None
+    finally:
+        low.llama_model_default_params = original
+
+
+class LlamaSession:
+    """One loaded model; each public method is an operation the worker runs."""
+
+    def __init__(self, path: str, n_ctx: int = 4096, threads: int = 1, seed: int = 0,
+                 extra_bufts: bool = False):
+        t0 = time.perf_counter()
+        self.llm = load_llama(path, n_ctx=n_ctx, threads=threads, seed=seed, extra_bufts=extra_bufts)
+        self.load_seconds = time.perf_counter() - t0
+        self.path = str(path)
+        self._decoder_checked = False
+
+    def info(self) -> dict[str, Any]:
+        """What was loaded, and how: versions, the extra-buffer-types switch as read
+        back from the model parameters (None: this version has none), load time."""
+        import llama_cpp
+
+        params = getattr(self.llm, "model_params", None)
+        return {"path": self.path, "pid": os.getpid(),
+                "llama_cpp": getattr(llama_cpp, "__version__", "?"),
+                "extra_bufts": getattr(params, "use_extra_bufts", None),
+                "n_ctx": self.llm.n_ctx(), "n_vocab": self.llm.n_vocab(),
+                "load_seconds": round(self.load_seconds, 3)}
+
+    # -- operations ----------------------------------------------------------------------
+
+    def chat_tokens(self, messages: list[dict]) -> list[int]:
+        """The conversation as prompt tokens, ending where the model's turn begins."""
+        llm = self.llm
+        template = (llm.metadata or {}).get("tokenizer.chat_template")
+        arch = (llm.metadata or {}).get("general.architecture", "")
+        if template:
+            from llama_cpp.llama_chat_format import Jinja2ChatFormatter
+
+            eos = llm.detokenize([llm.token_eos()], special=True).decode("utf-8", "replace")
+            bos = llm.detokenize([llm.token_bos()], special=True).decode("utf-8", "replace")
+            text = Jinja2ChatFormatter(template, eos, bos)(messages=messages).prompt
+            return llm.tokenize(text.encode("utf-8"), add_bos=not text.startswith(bos), special=True)
+        msgs = list(messages)
+        if arch.startswith("gemma"):
+            # Gemma's turns; it has no system role, so the system text leads the first user turn
+            if msgs and msgs[0]["role"] == "system" and len(msgs) > 1:
+                msgs = [{"role": "user", "content": msgs[0]["content"] + "\n\n" + msgs[1]["content"]}] + msgs[2:]
+            text = "".join(
+                f"<start_of_turn>{'model' if m['role'] == 'assistant' else 'user'}\n{m['content']}<end_of_turn>\n"
+                for m in msgs) + "<start_of_turn>model\n"
+        else:  # ChatML, which most instruction-tuned GGUFs without a template follow
+            text = "".join(f"<|im_start|>{m['role']}\n{m['content']}<|im_end|>\n" for m in msgs)
+            text += "<|im_start|>assistant\n"
+        return llm.tokenize(text.encode("utf-8"), add_bos=True, special=True)
+
+    def count_tokens(self, text: str) -> int:
+        return len(self.llm.tokenize(text.encode("utf-8"), add_bos=False))
+
+    def check_grammar(self, grammar: str, root: str = "root") -> bool:
+        """True when llama.cpp's own parser accepts the GBNF `grammar`; LlamaFailure
+        otherwise. (llama-cpp-python 0.3.x keeps a grammar as text until sampling, and a
+        grammar llama.cpp cannot parse then puts a null sampler in the chain, which
+        crashes: so it is parsed here first, with the public C API.)"""
+        import llama_cpp
+
+        low = llama_cpp.llama_cpp
+        if not all(hasattr(low, f) for f in ("llama_model_get_vocab", "llama_sampler_init_grammar",
+                                             "llama_sampler_free")):
+            return True  # an older API: llama-cpp-python parses grammars itself
+        vocab = low.llama_model_get_vocab(self.llm.model)
+        smpl = low.llama_sampler_init_grammar(vocab, grammar.encode("utf-8"), root.encode("utf-8"))
+        if not smpl:
+            raise LlamaFailure("llama.cpp rejected the answer grammar (its GBNF parser refused it)")
+        low.llama_sampler_free(smpl)
+        return True
+
+    def generate(self, prompt: list[int], *, grammar: str | None = None, temperature: float = 0.0,
+                 seed: int = 0, max_tokens: int = 768) -> dict[str, Any]:
+        """Free generation after `prompt` (tokens), under a GBNF `grammar` when given:
+        {"text", "prompt_tokens", "completion_tokens", "seconds"}."""
+        import llama_cpp
+
+        kw: dict[str, Any] = {}
+        if grammar:
+            self.check_grammar(grammar)
+            kw["grammar"] = llama_cpp.LlamaGrammar.from_string(grammar, verbose=False)
+        t0 = time.perf_counter()
+        try:
+            r = self.llm.create_completion(prompt=list(prompt), temperature=temperature, seed=seed,
+                                           max_tokens=max_tokens, **kw)
+        except (ValueError, RuntimeError) as e:
+            raise LlamaFailure(f"llama.cpp failed: {' '.join(str(e).split())[:200]}") from None
+        usage = r.get("usage") or {}
+        return {"text": r["choices"][0].get("text") or "", "prompt_tokens": usage.get("prompt_tokens"),
+                "completion_tokens": usage.get("completion_tokens"),
+                "seconds": time.perf_counter() - t0}
+
+    def decode(self, prompt: list[int], schema: dict, *, temperature: float = 0.0, seed: int = 0,
+               max_tokens: int = 768) -> dict[str, Any]:
+        """One JSON answer for `schema` by choice decoding (`decode.py`):
+        {"text", "generated", "evaluated", "error"}; `error` says why an answer was cut
+        off unfinished (too long), with the text written so far."""
+        from .decode import ChoiceDecoder, UnsupportedLlama, check_llama
+
+        if not self._decoder_checked:
+            try:
+                check_llama(self.llm)
+            except UnsupportedLlama as e:
+                raise LlamaFailure(str(e)) from None
+            self._decoder_checked = True
+        dec = ChoiceDecoder(self.llm, temperature=temperature, seed=seed, max_tokens=max_tokens)
+        try:
+            text = dec.run(list(prompt), schema)
+        except ValueError as e:  # too long: a rejected answer, not a broken backend
+            return {"text": dec.text, "generated": dec.generated, "evaluated": dec.evaluated,
+                    "error": f"the answer was cut off unfinished: {e}"}
+        return {"text": text, "generated": dec.generated, "evaluated": dec.evaluated, "error": None}
