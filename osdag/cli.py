@@ -30,13 +30,43 @@ app = typer.Typer(
         "A plan file lists robot subtasks and their dependencies; OSDAG checks it, "
         "schedules it online (a free robot starts its next dependency-ready task at once), "
         "and runs it as a dry run or in physics.\n\n"
-        "Start with:  osdag simulate plans/task1.yaml"
+        "\b\nStart with:\n"
+        "  osdag examples my-cell           # plans, scenes, robots, skills to edit\n"
+        "  cd my-cell\n"
+        "  osdag simulate plans/task1.yaml  # the schedule, as a Gantt chart\n"
+        "  osdag validate plans/task3.yaml  # every problem, by file, line and task\n"
+        "  osdag bench                      # the paper's makespan table\n\n"
+        "Every file kind, the --json outputs, the policies and the exit codes: formats.md "
+        "in that folder. Exit codes: 0 done, 1 a problem with the input or the run "
+        "(printed on stderr), 2 a usage error or an internal error, 130 interrupted."
     ),
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
 )
+
+
+def _version(value: bool) -> None:
+    if value:
+        from importlib.metadata import PackageNotFoundError, version
+
+        from . import __version__
+
+        try:
+            v = version("osdag")
+        except PackageNotFoundError:  # a source tree on sys.path, not installed
+            v = __version__
+        typer.echo(f"osdag {v}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(
+    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+                                 help="Print the version and exit."),
+) -> None:
+    pass
 
 
 def fail(problems: list[Problem] | OsdagError, code: int = 1) -> None:
@@ -292,12 +322,18 @@ def graph(
 
 @app.command()
 def bench(
-    plans: Path = typer.Option(Path("plans"), "--plans", help="Folder with task*.yaml scenario plans."),
+    plans: Optional[Path] = typer.Option(
+        None, "--plans", help="Folder with task*.yaml scenario plans [default: ./plans when it "
+        "has them, else the five scenarios OSDAG ships]."),
     as_json: bool = typer.Option(False, "--json", help="Print the rows as JSON."),
 ) -> None:
     """The paper's makespan table: online vs fixed vs sequential on each scenario."""
     from .bench import bench as run, format_table, scenario_files
 
+    if plans is None:
+        from .shipped import shipped
+
+        plans = Path("plans") if scenario_files("plans") else shipped("plans")
     files = scenario_files(plans)
     if not files:
         fail([Problem(str(plans), "no task*.yaml scenario plans in this folder")])
@@ -310,6 +346,33 @@ def bench(
              "paper": r.paper} for r in rows], indent=1))
     else:
         typer.echo(format_table(rows))
+
+
+@app.command()
+def examples(
+    folder: Path = typer.Argument(..., help="Where to write them (made when missing)."),
+    force: bool = typer.Option(False, "--force", help="Overwrite files that are already there."),
+) -> None:
+    """Write the shipped scenarios into FOLDER, ready to edit and run.
+
+    plans/ (the paper's five tasks and a human–robot one), examples/scenes/, robots/,
+    skills/ and formats.md (the reference of every file kind), with the relative paths
+    between them intact. Nothing is overwritten without --force.
+    Example:  osdag examples my-cell && cd my-cell && osdag simulate plans/task5.yaml
+    """
+    from .shipped import copy_examples
+
+    try:
+        written = copy_examples(folder, force=force)
+    except FileExistsError as e:
+        there = e.args[0]
+        more = f" (and {len(there) - 1} more)" if len(there) > 1 else ""
+        fail([Problem(there[0], f"already exists{more}; nothing was written (--force overwrites)")])
+    except OSError as e:
+        fail([Problem(str(folder), f"cannot write: {e.strerror or e}")])
+    typer.echo(f"wrote {len(written)} files into {folder}/: plans/, examples/scenes/, robots/, "
+               f"skills/, formats.md")
+    typer.echo(f"next:  cd {folder} && osdag simulate plans/task1.yaml")
 
 
 @app.command()

@@ -40,6 +40,7 @@ from .model import (
     Skill,
     Task,
 )
+from .shipped import shipped
 
 FORMAT_VERSION = 1
 EXTENSIONS = (".yaml", ".yml", ".json")
@@ -230,17 +231,11 @@ def read_document(path: Path | str, kind: str = "file") -> Any:
 
 def schema_dir() -> Path:
     """Where the JSON Schemas are: inside the installed wheel, or the source tree."""
-    packaged = Path(__file__).parent / "_data" / "schemas"
-    if packaged.is_dir():
-        return packaged
-    return Path(__file__).resolve().parent.parent / "schemas"
+    return shipped("schemas")
 
 
 def shipped_skills_dir() -> Path:
-    packaged = Path(__file__).parent / "_data" / "skills"
-    if packaged.is_dir():
-        return packaged
-    return Path(__file__).resolve().parent.parent / "skills"
+    return shipped("skills")
 
 
 @lru_cache(maxsize=None)
