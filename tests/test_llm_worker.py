@@ -137,3 +137,15 @@ def test_the_worker_exits_with_its_parent(tmp_path, mode):
     finally:
         parent.kill()
         parent.wait()
+
+
+def test_an_interrupted_call_stops_the_worker_so_no_stale_answer_remains(echo):
+    import threading
+
+    pid = echo.pid
+    threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT)).start()
+    with pytest.raises(KeyboardInterrupt):
+        echo.call("sleep", 30)
+    assert gone(pid)  # its answer can never be read as the answer to another call
+    fresh = worker.host("worker_targets:Echo", ("t",))
+    assert fresh.call("echo", 7)["x"] == 7

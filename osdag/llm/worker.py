@@ -226,6 +226,9 @@ class Worker:
             raise self._died() from None
         except Exception as e:  # noqa: BLE001 — a reply this side cannot unpickle
             raise WorkerError(f"the answer to {msg[0]!r} cannot be read here: {type(e).__name__}: {e}") from None
+        except BaseException:  # Ctrl-C while it works: its answer would come to the next call
+            self.kill()
+            raise
         if status == "ok":
             return value
         raise value
@@ -303,6 +306,7 @@ def _child_main(argv: list[str]) -> int:
     import faulthandler
 
     faulthandler.enable()  # a native crash leaves its Python stack in the parent's tail
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
     threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
     obj = None
     while True:
