@@ -148,7 +148,7 @@ def test_no_arguments_teaches():
 
 
 def test_startup_does_not_import_heavy_parts():
-    code = ("import sys, osdag.cli; heavy = [m for m in ('matplotlib', 'sapien', 'ortools', 'ollama', "
+    code = ("import sys, osdag.cli.app; heavy = [m for m in ('matplotlib', 'sapien', 'ortools', 'ollama', "
             "'openai', 'llama_cpp', 'jsonschema', 'networkx') if m in sys.modules]; print(heavy)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True).stdout.strip()
     assert out == "[]"
