@@ -46,7 +46,7 @@ def test_simulate_prints_gantt_idle_and_critical_path():
     r = run("simulate", TASK5)
     assert r.exit_code == 0
     assert "task5-cubes-handoff — policy online: makespan 22.57 s" in r.output
-    assert "arm_a |1" in r.output and "arm_b |5" in r.output
+    assert "arm_a |1 pick red_" in r.output and "arm_b #5 pick yell" in r.output  # # opens a critical bar
     assert "critical path" in r.output and "idle" in r.output
 
 
@@ -126,7 +126,7 @@ def test_human_who_stops_answering_fails_the_task_without_hanging():
     plan = str(ROOT / "plans" / "human-robot.yaml")
     r = subprocess.run([sys.executable, "-m", "osdag", "simulate", plan, "--ask-humans",
                         "--max-retries", "0"], input="done\n", capture_output=True, text=True, timeout=60)
-    assert r.returncode == 1
+    assert r.returncode == 3  # a run that ended short
     assert "task 4: failed: no answer from the person (input ended)" in r.stderr
     assert "Traceback" not in r.stderr
 
@@ -155,6 +155,8 @@ def test_startup_does_not_import_heavy_parts():
 
 
 def test_a_fixed_order_that_cannot_go_on_is_reported_not_hung(workspace: Path):
+    scene = workspace / "examples" / "scenes" / "task1.yaml"  # the goal names four cubes: drop it
+    scene.write_text(scene.read_text().split("goal:")[0])
     plan = workspace / "plans" / "stuck.yaml"
     plan.write_text("""osdag: 1
 name: stuck
@@ -168,7 +170,7 @@ tasks:
     assert run("validate", str(plan)).exit_code == 0  # online can finish it: 1, 3, 2, 4
     assert run("simulate", str(plan)).exit_code == 0
     r = run("simulate", str(plan), "--policy", "fixed")
-    assert r.exit_code == 1
+    assert r.exit_code == 3  # a run that ended short
     assert "task 2: blocked: robot arm_a still holds red_cube" in r.output
     out = json.loads(run("simulate", str(plan), "--policy", "fixed", "--json").output)
     assert out["complete"] is False and {b["id"] for b in out["blocked"]} == {2, 3, 4}

@@ -86,7 +86,7 @@ def test_a_failed_answer_is_retried_then_done():
 
 def test_end_of_input_fails_the_task_with_the_reason_and_does_not_hang():
     r = invoke(PLAN, "--ask-humans", "--json", "--max-retries", "1", input="done\n")
-    assert r.exit_code == 1, r.output
+    assert r.exit_code == 3, r.output  # the run ended short
     js = json.loads(r.stdout)
     assert js["success"] is False
     out = outcomes(js)

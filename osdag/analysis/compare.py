@@ -79,39 +79,21 @@ def compare(plan: Plan, policies=DEFAULT_POLICIES, *, time_limit: float | None =
     return Comparison(plan.name, lb, bounds, rows, proven)
 
 
-def gantt_stack(comp: Comparison, path: Path | str) -> None:
-    """One Gantt chart per policy, stacked, sharing the time axis; written to `path`."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def gantt_stack(comp: Comparison, path: Path | str, plan: Plan | None = None) -> Path:
+    """One Gantt chart per policy, stacked on one time axis, coloured by robot, with a
+    key; the lower bound dashed; with `plan`, bars say action and object and each
+    panel's critical path is outlined (`osdag.analysis.report.save_gantt`)."""
+    from osdag.analysis.report import save_gantt, schedule_critical_path
 
     rows = [r for r in comp.rows if r.schedule is not None]
-    robots: list[str] = []
-    for r in rows:
-        for rb in r.schedule.robots():
-            if rb not in robots:
-                robots.append(rb)
-    robots.sort()
-    height = max(1.2, 0.32 * len(robots) + 0.6)
-    fig, axes = plt.subplots(len(rows), 1, figsize=(10, height * len(rows)), sharex=True, squeeze=False)
-    cmap = plt.get_cmap("tab20")
-    for ax, row in zip(axes[:, 0], rows):
-        lane = {rb: i for i, rb in enumerate(robots)}
-        for t in row.schedule.tasks:
-            ax.broken_barh([(t.start, t.end - t.start)], (lane[t.robot] - 0.4, 0.8),
-                           facecolors=cmap(t.id % 20), edgecolor="black", linewidth=0.3)
-            if len(row.schedule.tasks) <= 60:
-                ax.text(t.start + (t.end - t.start) / 2, lane[t.robot], str(t.id), ha="center",
-                        va="center", fontsize=6)
-        ax.set_yticks(range(len(robots)))
-        ax.set_yticklabels(robots, fontsize=7)
-        ax.invert_yaxis()
-        gap = "" if row.gap is None else f", gap {100 * row.gap:.1f}%"
-        ax.set_title(f"{row.policy}: makespan {row.makespan:g}{gap}", fontsize=9, loc="left")
-        ax.axvline(comp.lower_bound, color="red", linestyle="--", linewidth=0.8)
-    axes[-1, 0].set_xlabel("time (s); dashed: lower bound")
-    fig.suptitle(f"{comp.plan}: lower bound {comp.lower_bound:g}", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    titles = [f"{r.policy}: makespan {r.makespan:g}" + ("" if r.gap is None else f", gap {100 * r.gap:.1f}%")
+              for r in rows]
+    labels = robots = None
+    critical = None
+    if plan is not None:
+        labels = {t.id: t.label() for t in plan.tasks}
+        robots = list(plan.scene.robot_ids)
+        deps = {t.id: t.dependencies for t in plan.tasks}
+        critical = [[t.id for t in schedule_critical_path(r.schedule, deps)] for r in rows]
+    return save_gantt([r.schedule for r in rows], path, titles=titles, labels=labels,
+                      critical=critical, robots=robots, lower_bound=comp.lower_bound)

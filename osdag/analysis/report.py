@@ -1,99 +1,293 @@
-"""Reports: what a schedule looks like to a person — a Gantt chart and a summary.
+"""Reports: what a schedule looks like to a person — Gantt charts, a histogram, a summary.
 
-* `terminal_gantt` draws one lane per robot in plain characters (any terminal, any log);
-* `save_gantt` writes a PNG or SVG with matplotlib (imported only here, only then),
-  one panel per schedule, so policies can be stacked and compared;
-* `summary_rows` gives makespan, busy and idle time per robot.
+* `schedule_critical_path` finds the chain of tasks that set the makespan of a schedule
+  (each starts the moment the one before it ends: a dependency, the same robot's
+  previous task, or the task whose end freed it); the longest *dependency* chain of the
+  plan (`osdag.core.graph.critical_path`) is only a lower bound on that;
+* `terminal_gantt` draws one lane per robot in plain characters (any terminal, any log),
+  each bar labelled `id action object`, as wide as the terminal, with a legend;
+* `save_gantt` writes a PNG, SVG or PDF with matplotlib (imported only here, only then):
+  one panel per schedule, bars coloured by robot with a key, the critical path outlined;
+* `save_histogram` draws a Monte Carlo makespan distribution;
+* `summary_rows` gives tasks, busy and idle time per robot.
 """
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
-from typing import Sequence
+from typing import Mapping, Sequence
 
-from osdag.core.schedule import Schedule
+from osdag.core.schedule import Schedule, ScheduledTask
 
-_GLYPHS = "0123456789abcdefghijklmnopqrstuvwxyz"
+_EPS = 1e-6
+PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
 
 
-def terminal_gantt(s: Schedule, width: int = 64, critical: Sequence[int] = ()) -> str:
-    """One text lane per robot; each task drawn as a bar labelled with its id.
+def schedule_critical_path(s: Schedule, dependencies: Mapping[int, Sequence[int]]) -> list[ScheduledTask]:
+    """The tasks (attempts) that set this schedule's makespan, first to last.
 
-    Tasks on the critical path are drawn with '=' instead of '-', failed attempts with 'x'.
+    Starting from the task that ends last, step back to what it waited for: a dependency
+    that ended when it started, else the same robot's previous attempt that did, else
+    any task that ended at that instant (a handoff, a freed object). The durations on
+    the chain add up to the makespan whenever tasks start at completion instants, as
+    every executor here starts them. `dependencies` maps a task id to its dependencies.
     """
+    items = [t for t in s.tasks + s.retried]
+    if not items:
+        return []
+    by_id: dict[int, list[ScheduledTask]] = {}
+    for t in items:
+        by_id.setdefault(t.id, []).append(t)
+    last = max(items, key=lambda t: (t.end, -t.id))
+    chain = [last]
+    seen = {id(last)}
+    node = last
+    while node.start > _EPS:
+        def ends_now(c: ScheduledTask) -> bool:
+            return abs(c.end - node.start) <= _EPS and id(c) not in seen
+
+        deps = [c for d in dependencies.get(node.id, ()) for c in by_id.get(d, ())]
+        same_robot = [c for c in items if c.robot == node.robot and c.end <= node.start + _EPS]
+        nxt = None
+        for group in (deps, same_robot, items):
+            hits = [c for c in group if ends_now(c)]
+            if hits:
+                nxt = min(hits, key=lambda c: c.id)
+                break
+        if nxt is None:  # it waited on something outside the schedule (a person, a clock)
+            break
+        chain.append(nxt)
+        seen.add(id(nxt))
+        node = nxt
+    return chain[::-1]
+
+
+def _robot_order(s: Schedule, robots: Sequence[str] | None) -> list[str]:
+    present = [t.robot for t in s.tasks + s.retried]
+    order = [r for r in (robots or ()) if r in present]
+    return order + sorted(set(present) - set(order))
+
+
+def terminal_gantt(
+    s: Schedule,
+    width: int | None = None,
+    critical: Sequence[int] = (),
+    labels: Mapping[int, str] | None = None,
+    robots: Sequence[str] | None = None,
+    legend: bool = True,
+) -> str:
+    """One text lane per robot; each task a bar `|id action object---|`.
+
+    `width` is the number of columns for the time axis (default: what the terminal
+    leaves after the robot names). Tasks whose ids are in `critical` open with '#'
+    instead of '|' and are filled with '=' instead of '-'; failed attempts with 'x'. A bar too short for its id keeps the
+    id on a line below its lane, under the bar's start. Rows follow `robots` (the
+    scene's order), then any other robot by name.
+    """
+    order = _robot_order(s, robots)
+    name_w = max((len(r) for r in order), default=5)
+    if width is None:
+        cols = shutil.get_terminal_size((100, 24)).columns
+        width = max(30, min(cols, 240) - name_w - 2)
     span = s.makespan or 1.0
     crit = set(critical)
     scale = width / span
     lines = []
-    robots = s.robots()
-    name_w = max((len(r) for r in robots), default=5)
-    for r in robots:
+    shorts = failed = False
+    for r in order:
         lane = [" "] * width
-        for t in sorted((t for t in s.tasks + s.retried if t.robot == r), key=lambda t: t.start):
+        below: list[tuple[int, str]] = []
+        for t in sorted((t for t in s.tasks + s.retried if t.robot == r), key=lambda t: (t.start, t.id)):
             a = min(width - 1, int(round(t.start * scale)))
             b = max(a + 1, min(width, int(round(t.end * scale))))
             fill = "x" if t.status != "done" else ("=" if t.id in crit else "-")
-            label = str(t.id)
             for i in range(a, b):
                 lane[i] = fill
-            lane[a] = "|"
-            if b - a - 1 >= len(label):
-                for j, ch in enumerate(label):
+            lane[a] = "#" if fill == "=" else "|"
+            room = b - a - 1
+            tid = str(t.id)
+            text = f"{tid} {labels[t.id]}" if labels and t.id in labels else tid
+            if room >= len(tid):
+                for j, ch in enumerate(text[:room]):
                     lane[a + 1 + j] = ch
+            else:
+                below.append((a, tid))
+            failed = failed or t.status != "done"
+        shorts = shorts or bool(below)
         lines.append(f"{r:>{name_w}} {''.join(lane)}|")
-    ticks = f"{'':>{name_w}} 0{'':{max(0, width - len(f'{span:.1f}') - 1)}}{span:.1f} s"
-    lines.append(ticks)
+        rows: list[list[str]] = []
+        for a, tid in below:  # ids of short bars, on as few lines as they fit
+            for row in rows:
+                if all(c == " " for c in row[max(0, a - 1):a + len(tid) + 1]):
+                    break
+            else:
+                row = [" "] * (width + 1)
+                rows.append(row)
+            row[a:a + len(tid)] = list(tid)
+        lines += [f"{'':>{name_w}} {''.join(row).rstrip()}" for row in rows]
+    lines.append(f"{'':>{name_w}} " + _axis(span, width))
+    if legend:
+        key = ["|id action object---| a task"]
+        if crit:
+            key.append("#id ...===| on the critical path")
+        if failed:
+            key.append("|xxx| a failed attempt")
+        if shorts:
+            key.append("an id under a lane: a task too short to hold it")
+        lines.append(f"{'':>{name_w}} " + "   ".join(key))
     return "\n".join(lines)
 
 
-def summary_rows(s: Schedule) -> list[tuple[str, float, float, float]]:
-    """(robot, tasks, busy s, idle s) per robot."""
+def _axis(span: float, width: int) -> str:
+    """Tick labels under the chart: 0, a few evenly spaced times, the makespan (s)."""
+    axis = [" "] * (width + 8)
+    n = max(1, width // 16)
+    for k in range(n + 1):
+        num = f"{span * k / n:.1f}"
+        if k == 0:
+            col, label = 0, "0"
+        elif k == n:
+            col, label = width + 1 - len(num), num + " s"  # under the closing '|'
+        else:
+            col, label = int(round(k / n * width)) - len(num) // 2, num
+        if col >= 0 and all(c == " " for c in axis[max(0, col - 1):col + len(label) + 1]):
+            axis[col:col + len(label)] = list(label)
+    return "".join(axis).rstrip()
+
+
+def summary_rows(s: Schedule, robots: Sequence[str] | None = None) -> list[tuple[str, int, float, float]]:
+    """(robot, tasks done, busy s, idle s) per robot, in `robots` order."""
     return [
         (r, sum(1 for t in s.tasks if t.robot == r and t.status == "done"), s.busy_time(r), s.idle_time(r))
-        for r in s.robots()
+        for r in _robot_order(s, robots)
     ]
+
+
+def _check_suffix(path: Path, what: str) -> None:
+    if path.suffix.lower() not in PICTURE_SUFFIXES:
+        got = f"'{path.suffix}'" if path.suffix else "no extension"
+        raise ValueError(f"{what} is written as .png, .svg or .pdf (the name has {got})")
 
 
 def save_gantt(
     schedules: Sequence[Schedule],
     path: Path | str,
     titles: Sequence[str] | None = None,
-    labels: dict[int, str] | None = None,
+    labels: Mapping[int, str] | None = None,
+    critical: Sequence[Sequence[int]] | None = None,
+    robots: Sequence[str] | None = None,
+    lower_bound: float | None = None,
 ) -> Path:
-    """Write the schedules' Gantt charts, stacked, to PNG/SVG/PDF (by the extension)."""
+    """Write the schedules' Gantt charts, stacked on one time axis, to PNG/SVG/PDF.
+
+    Bars are coloured by robot (the key names them), labelled `id action object` where
+    the bar is wide enough (`labels`: id → `action object`), else with the id; the
+    tasks of `critical[i]` are outlined in red on panel i; failed attempts hatched; the
+    makespan (and `lower_bound`, when given) drawn as dashed lines.
+    """
+    path = Path(path)
+    _check_suffix(path, "a Gantt chart")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    order: list[str] = []
+    for s in schedules:
+        order += [r for r in _robot_order(s, robots) if r not in order]
+    span = max((s.makespan for s in schedules), default=1.0) or 1.0
+    cmap = plt.get_cmap("tab10")
+    colour = {r: cmap(i % 10) for i, r in enumerate(order)}
+    height = 0.6 + 0.5 * len(order)
+    fig, axes = plt.subplots(len(schedules), 1, figsize=(12, 0.6 + height * len(schedules)),
+                             squeeze=False, sharex=True)
+    char = span / 130  # the width of one 7-pt character on this axis, roughly
+    for i, (ax, s) in enumerate(zip(axes[:, 0], schedules)):
+        crit = set(critical[i]) if critical and i < len(critical) else set()
+        many = len(s.tasks) > 80
+        for t in s.tasks + s.retried:
+            y = order.index(t.robot)
+            on_path = t.id in crit and t.status == "done"
+            ax.barh(y, t.duration, left=t.start, color=colour[t.robot], height=0.6,
+                    edgecolor="crimson" if on_path else "black", linewidth=2.2 if on_path else 0.5,
+                    hatch="//" if t.status != "done" else None)
+            text = _bar_label(t.id, labels.get(t.id) if labels else None, t.duration / char)
+            if not many and text:
+                ax.text(t.start + t.duration / 2, y, text, ha="center", va="center", fontsize=7)
+        ax.set_yticks(range(len(order)), order)
+        ax.invert_yaxis()
+        ax.set_xlim(0, span * 1.02)
+        ax.axvline(s.makespan, color="crimson", linestyle="--", linewidth=1)
+        if lower_bound is not None:
+            ax.axvline(lower_bound, color="grey", linestyle=":", linewidth=1.2)
+        title = titles[i] if titles and i < len(titles) else f"{s.plan} — {s.policy}: makespan {s.makespan:.2f} s"
+        ax.set_title(title, fontsize=10, loc="left")
+        ax.grid(axis="x", alpha=0.3)
+    key = [Patch(facecolor=colour[r], edgecolor="black", label=r) for r in order]
+    key.append(Patch(facecolor="white", edgecolor="crimson", linewidth=2.2, label="critical path"))
+    if any(t.status != "done" for s in schedules for t in s.tasks + s.retried):
+        key.append(Patch(facecolor="white", edgecolor="black", hatch="//", label="failed attempt"))
+    key.append(Line2D([], [], color="crimson", linestyle="--", label="makespan"))
+    if lower_bound is not None:
+        key.append(Line2D([], [], color="grey", linestyle=":", label=f"lower bound {lower_bound:g} s"))
+    axes[0, 0].legend(handles=key, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+    axes[-1, 0].set_xlabel("time (s)")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def _bar_label(tid: int, label: str | None, room: float) -> str:
+    """The text that fits a bar `room` characters wide: `id action object` on one line,
+    else `id action` over `object` (over `→ destination`), else the id alone (or nothing)."""
+    one = f"{tid} {label}" if label else str(tid)
+    if len(one) <= room:
+        return one
+    if label and " " in label:
+        action, rest = label.split(" ", 1)
+        for lines in ([f"{tid} {action}", rest], [f"{tid} {action}", *rest.replace(" → ", " \n→ ").split(" \n")]):
+            if max(map(len, lines)) <= room:
+                return "\n".join(lines)
+    return str(tid) if len(str(tid)) <= room * 1.2 else ""
+
+
+def save_histogram(
+    makespans: Sequence[float],
+    path: Path | str,
+    title: str = "",
+    dry_run: float | None = None,
+) -> Path:
+    """Draw a Monte Carlo makespan distribution: bars, mean, p50, p95, the dry run."""
+    path = Path(path)
+    _check_suffix(path, "a histogram")
+    if not makespans:
+        raise ValueError("no runs to draw")
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    path = Path(path)
-    if path.suffix.lower() not in (".png", ".svg", ".pdf"):
-        raise ValueError(f"{path}: a Gantt chart is written as .png, .svg or .pdf")
-    robots: list[str] = []
-    for s in schedules:
-        robots += [r for r in s.robots() if r not in robots]
-    span = max((s.makespan for s in schedules), default=1.0) or 1.0
-    cmap = plt.get_cmap("tab10")
-    colour = {r: cmap(i % 10) for i, r in enumerate(robots)}
-    fig, axes = plt.subplots(
-        len(schedules), 1, figsize=(10, 0.5 + 0.55 * len(robots) * len(schedules) + 0.6 * len(schedules)),
-        squeeze=False, sharex=True,
-    )
-    for ax, s, title in zip(axes[:, 0], schedules, titles or [None] * len(schedules)):
-        for t in s.tasks + s.retried:
-            y = robots.index(t.robot)
-            ax.barh(y, t.duration, left=t.start, color=colour[t.robot],
-                    edgecolor="black", hatch="//" if t.status != "done" else None, height=0.6)
-            text = labels.get(t.id, str(t.id)) if labels else str(t.id)
-            if t.duration > span * 0.02:
-                ax.text(t.start + t.duration / 2, y, text, ha="center", va="center", fontsize=7)
-        ax.set_yticks(range(len(robots)), robots)
-        ax.invert_yaxis()
-        ax.set_xlim(0, span * 1.02)
-        ax.axvline(s.makespan, color="crimson", linestyle="--", linewidth=1)
-        ax.set_title(title or f"{s.plan} — {s.policy}: makespan {s.makespan:.1f} s", fontsize=10)
-        ax.grid(axis="x", alpha=0.3)
-    axes[-1, 0].set_xlabel("time (s)")
+    from osdag.run.sim import percentile
+
+    xs = sorted(makespans)
+    fig, ax = plt.subplots(figsize=(8, 4))
+    bins = min(60, max(5, int(len(xs) ** 0.5)))
+    ax.hist(xs, bins=bins, color="#4e79a7", edgecolor="white")
+    marks = [("mean", sum(xs) / len(xs), "black", "-"), ("p50", percentile(xs, 50), "#59a14f", "--"),
+             ("p95", percentile(xs, 95), "#e15759", "--")]
+    if dry_run is not None:
+        marks.append(("dry run (no noise)", dry_run, "grey", ":"))
+    for name, x, c, ls in marks:
+        ax.axvline(x, color=c, linestyle=ls, linewidth=1.4, label=f"{name} {x:.2f} s")
+    ax.set_xlabel("makespan (s)")
+    ax.set_ylabel("runs")
+    ax.set_title(title or f"makespan over {len(xs)} runs", fontsize=10, loc="left")
+    ax.legend(fontsize=8, frameon=False)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)

@@ -21,6 +21,7 @@ from typing import Optional
 
 import typer
 
+from osdag.cli import exits
 from osdag.errors import OsdagError, Problem
 
 app = typer.Typer(
@@ -32,6 +33,7 @@ app = typer.Typer(
         "and runs it as a dry run or in physics.\n\n"
         "Start with:  osdag simulate plans/task1.yaml"
     ),
+    epilog=exits.EPILOG,
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
@@ -69,11 +71,33 @@ def policy_names() -> list[str]:
     return sorted(POLICIES)
 
 
-def _check_policy(name: str) -> str:
+def check_policy(name):
+    """Option callback: a known policy name (or a list of them), else a usage error (exit 2)."""
+    if name is None:
+        return name
     names = policy_names()
-    if name not in names:
-        raise typer.BadParameter(f"unknown policy {name!r}; choose one of: {', '.join(names)}")
+    for n in [name] if isinstance(name, str) else name:
+        if n not in names:
+            raise typer.BadParameter(f"unknown policy {n!r}; choose one of: {', '.join(names)}")
     return name
+
+
+_check_policy = check_policy
+
+
+def usage_error(message: str) -> None:
+    """Options that conflict or would do nothing: a usage error, exit 2."""
+    raise exits.UsageError(message)
+
+
+def picture_path(value: Optional[Path]) -> Optional[Path]:
+    """Option callback: a picture is written as .png, .svg or .pdf."""
+    from osdag.analysis.report import PICTURE_SUFFIXES
+
+    if value is not None and value.suffix.lower() not in PICTURE_SUFFIXES:
+        got = f"'{value.suffix}'" if value.suffix else "no extension"
+        raise typer.BadParameter(f"{value}: pictures are written as .png, .svg or .pdf (this name has {got})")
+    return value
 
 
 @app.command()
@@ -122,17 +146,25 @@ def _reach_table(scene) -> str:
 def simulate(
     plan: Path = typer.Argument(..., help="The plan file to dry-run."),
     policy: str = typer.Option(
-        "online", "--policy", "-p", callback=_check_policy,
+        "online", "--policy", "-p", callback=check_policy,
         help="Scheduling policy: online (the paper's Algorithm 1), fixed, sequential, and any "
         "added ones (osdag policies lists them).",
     ),
-    as_json: bool = typer.Option(False, "--json", help="Print the FORMATS.md JSON object."),
-    gantt: Optional[Path] = typer.Option(None, "--gantt", help="Also write a Gantt chart (.png/.svg)."),
-    noise: float = typer.Option(0.0, "--noise", min=0.0, help="Monte Carlo: duration noise, % (σ)."),
-    runs: int = typer.Option(0, "--runs", min=0, help="Monte Carlo: number of noisy runs."),
-    seed: int = typer.Option(0, "--seed", help="Monte Carlo: random seed."),
+    as_json: bool = typer.Option(False, "--json", help="Print the FORMATS.md JSON object instead of the chart."),
+    gantt: Optional[Path] = typer.Option(None, "--gantt", callback=picture_path,
+                                         help="Also draw the Gantt chart to this .png, .svg or .pdf."),
+    trace: Optional[Path] = typer.Option(None, "--trace", help="Also write the schedule as Chrome-trace / "
+                                         "Perfetto JSON (open it in ui.perfetto.dev or about://tracing)."),
+    csv_out: Optional[Path] = typer.Option(None, "--csv", help="Also write the schedule as CSV, one row per task."),
+    noise: Optional[float] = typer.Option(None, "--noise", min=0.0,
+                                          help="Monte Carlo (with --runs): duration noise σ, in % of each duration."),
+    runs: Optional[int] = typer.Option(None, "--runs", min=1, help="Monte Carlo: number of noisy runs (needs --noise)."),
+    seed: Optional[int] = typer.Option(None, "--seed", help="Monte Carlo (with --runs): random seed [default 0]."),
+    histogram: Optional[Path] = typer.Option(None, "--histogram", callback=picture_path,
+                                             help="Monte Carlo (with --runs): draw the makespan histogram "
+                                             "to this .png, .svg or .pdf."),
     time_limit: Optional[float] = typer.Option(
-        None, "--time-limit", min=0.01, help="Seconds the optimal policy may search."
+        None, "--time-limit", min=0.01, help="With --policy optimal: seconds CP-SAT may search [default 10]."
     ),
     skills: Optional[Path] = typer.Option(
         None, "--skills", help="A folder of skill manifests (e.g. from `osdag calibrate`) "
@@ -142,13 +174,30 @@ def simulate(
         False, "--ask-humans", help="Show the tasks of `kind: human` robots on the terminal "
         "and ask the person done/failed when each is due.",
     ),
-    max_retries: int = typer.Option(1, "--max-retries", min=0, help="With --ask-humans: retries of a failed task."),
+    max_retries: Optional[int] = typer.Option(None, "--max-retries", min=0,
+                                              help="With --ask-humans: retries of a failed task [default 1]."),
 ) -> None:
     """Dry-run a plan on a discrete-event clock: makespan, schedule, Gantt.
 
     Durations are each task's `duration`, else its skill's model × the robot's speed.
-    Example:  osdag simulate plans/task4.yaml --policy fixed --gantt task4.png
+    Exit 0 when every task finished and the scene's goal holds, 3 when the run ends short.
+
+    Examples:  osdag simulate plans/task4.yaml --policy fixed --gantt task4.png
+               osdag simulate plans/task5.yaml --noise 10 --runs 500 --histogram mc.png
+               osdag simulate plans/task5.yaml --trace task5.trace.json --csv task5.csv
     """
+    if noise is not None and runs is None:
+        usage_error("--noise does nothing without --runs N (the number of noisy runs)")
+    if runs is not None and noise is None:
+        usage_error("--runs needs --noise PCT: without noise every run is the same dry run")
+    for name, value in (("--seed", seed), ("--histogram", histogram)):
+        if value is not None and runs is None:
+            usage_error(f"{name} belongs to a Monte Carlo run: add --noise PCT --runs N")
+    if max_retries is not None and not ask_humans:
+        usage_error("--max-retries applies to --ask-humans only (a dry run's tasks do not fail)")
+    if time_limit is not None and policy != "optimal":
+        usage_error(f"--time-limit applies to --policy optimal only (this run uses {policy})")
+
     from osdag.core.dispatch import make_policy
     from osdag.run.sim import simulate as run
 
@@ -166,10 +215,11 @@ def simulate(
 
         people = TerminalHumans(p, sys.stdin, sys.stderr if as_json else sys.stdout)
         if not people.humans:
-            fail([Problem(str(plan), "--ask-humans: the scene has no robot of kind human")])
-        hooks = dict(on_start=people.on_start, outcome=people.outcome, max_retries=max_retries)
+            fail([Problem(str(plan), "--ask-humans: the scene has no robot of kind human")], exits.USAGE)
+        hooks = dict(on_start=people.on_start, outcome=people.outcome,
+                     max_retries=1 if max_retries is None else max_retries)
     try:
-        pol = make_policy(policy, time_limit=time_limit)
+        pol = make_policy(policy, **({} if time_limit is None else {"time_limit": time_limit}))
         sched = run(p, pol, **hooks)
     except OsdagError as e:
         fail(e)
@@ -179,28 +229,54 @@ def simulate(
         lb, g = gap(sched.makespan, p, max(best_bound(p), sched.extra.get("lower_bound", 0.0)))
         sched.extra["lower_bound"] = round(lb, 9)
         sched.extra["gap"] = round(g, 6) if g > 1e-9 else 0.0
+    from osdag.analysis.report import schedule_critical_path
+
+    crit = [t.id for t in schedule_critical_path(sched, {t.id: t.dependencies for t in p.tasks})]
     dist = None
-    if runs > 0:
-        dist = _monte_carlo(p, policy, noise, runs, seed, quiet=as_json)
+    if runs is not None:
+        dist = _monte_carlo(p, policy, noise, runs, seed or 0, quiet=as_json)
+    written = []
     if gantt is not None:
-        _write_gantt([sched], gantt)
+        _write_picture(lambda: _save_gantt(p, sched, crit, gantt), gantt)
+        written.append(f"Gantt chart written to {gantt}")
+    if histogram is not None:
+        from osdag.analysis.report import save_histogram
+
+        _write_picture(lambda: save_histogram(
+            dist.makespans, histogram, dry_run=sched.makespan,
+            title=f"{p.name} — {sched.policy}: makespan over {dist.runs} runs, noise {noise:g}% (seed {seed or 0})"),
+            histogram)
+        written.append(f"makespan histogram written to {histogram}")
+    if trace is not None or csv_out is not None:
+        from osdag.analysis.export import chrome_trace, schedule_csv
+
+        if trace is not None:
+            _write_file(json.dumps(chrome_trace(sched, p, crit), indent=1) + "\n", trace)
+            written.append(f"trace written to {trace} (open it in ui.perfetto.dev)")
+        if csv_out is not None:
+            _write_file(schedule_csv(sched, p, crit), csv_out)
+            written.append(f"CSV written to {csv_out}")
     if as_json:
         out = sched.to_json()
+        out["critical_path"] = crit
         if dist is not None:
-            out["monte_carlo"] = {"noise_pct": noise, "seed": seed, **dist.__dict__}
-        typer.echo(json.dumps(out, indent=1))
+            out["monte_carlo"] = {"noise_pct": noise, "seed": seed or 0, **dist.summary()}
+        typer.echo(json.dumps(out, indent=1))  # stdout is this object alone: no other line
     else:
-        _print_schedule(p, sched, dist, noise, seed)
-        if gantt is not None:
-            typer.echo(f"Gantt chart written to {gantt}")
-    if not sched.complete:
-        if not as_json:
-            for t in sched.tasks:
-                if t.status != "done":
-                    typer.echo(f"{plan}: task {t.id}: {t.status}: {t.note}", err=True)
-            for b in sched.blocked:
-                typer.echo(f"{plan}: task {b['id']}: blocked: {b['reason']}", err=True)
-        raise typer.Exit(1)
+        _print_schedule(p, sched, crit, dist, noise, seed or 0)
+        for w in written:
+            typer.echo(w)
+    if not sched.complete or sched.unmet_goals:
+        if as_json:  # the object says it: complete, blocked, unmet_goals
+            raise typer.Exit(exits.SHORT)
+        for t in sched.tasks:
+            if t.status != "done":
+                typer.echo(f"{plan}: task {t.id}: {t.status}: {t.note}", err=True)
+        for b in sched.blocked:
+            typer.echo(f"{plan}: task {b['id']}: blocked: {b['reason']}", err=True)
+        if sched.unmet_goals:
+            typer.echo(f"{plan}: goal not reached: " + "; ".join(sched.unmet_goals), err=True)
+        raise typer.Exit(exits.SHORT)
 
 
 def _monte_carlo(plan, policy, noise, runs, seed, quiet):
@@ -216,35 +292,59 @@ def _monte_carlo(plan, policy, noise, runs, seed, quiet):
         )
 
 
-def _write_gantt(schedules, path: Path) -> None:
+def _save_gantt(plan, sched, crit, path: Path):
+    from osdag.analysis.report import save_gantt
+
+    return save_gantt([sched], path, labels={t.id: t.label() for t in plan.tasks},
+                      critical=[crit], robots=list(plan.scene.robot_ids))
+
+
+def _write_picture(draw, path: Path) -> None:
+    """Run `draw()`; a missing matplotlib or an unwritable path is one clear line."""
     try:
-        from osdag.analysis.report import save_gantt
-
-        save_gantt(schedules, path)
+        draw()
     except ImportError:
-        fail([Problem(str(path), "writing a Gantt chart needs matplotlib: pip install 'osdag[plot]'")])
-    except (ValueError, OSError) as e:
+        fail([Problem(str(path), "drawing a picture needs matplotlib: pip install 'osdag[plot]'")])
+    except ValueError as e:
         fail([Problem(str(path), str(e))])
+    except OSError as e:
+        fail([Problem(str(path), f"cannot write: {e.strerror or e}")])
 
 
-def _print_schedule(plan, sched, dist, noise, seed) -> None:
+def _write_file(text: str, path: Path) -> None:
+    from osdag.files.save import write_text
+
+    try:
+        write_text(text, path)
+    except OSError as e:
+        fail([Problem(str(path), f"cannot write: {e.strerror or e}")])
+
+
+def _print_schedule(plan, sched, crit, dist, noise, seed) -> None:
     from osdag.core.graph import critical_path
     from osdag.analysis.report import summary_rows, terminal_gantt
     from osdag.core.validate import roll_forward
 
+    robots = list(plan.scene.robot_ids)
+    typer.echo(f"{plan.name} — policy {sched.policy}: makespan {sched.makespan:.2f} s")
+    typer.echo("")
+    typer.echo(terminal_gantt(sched, critical=crit, labels={t.id: t.label() for t in plan.tasks},
+                              robots=robots))
+    typer.echo("")
+    typer.echo(f"{'robot':<12} {'tasks':>5} {'busy':>8} {'idle':>8}")
+    for robot, n, busy, idle in summary_rows(sched, robots):
+        typer.echo(f"{robot:<12} {n:>5} {busy:>7.2f}s {idle:>7.2f}s")
+    done = {t.id: t for t in sched.tasks if t.status == "done"}
+    on_path = sum(done[i].duration for i in crit if i in done)
+    typer.echo(f"critical path of this schedule ({on_path:.2f} s, drawn = above; each task starts as the "
+               "one before it ends): " + " → ".join(map(str, crit)))
     est = {t.id: t.duration for t in sched.tasks}  # what this schedule really took
     if len(est) < len(plan.tasks):  # tasks that never ran: their estimated durations
         est = {**roll_forward(plan).durations, **est}
-    crit = critical_path(plan.tasks, est)
-    typer.echo(f"{plan.name} — policy {sched.policy}: makespan {sched.makespan:.2f} s")
-    typer.echo("")
-    typer.echo(terminal_gantt(sched, critical=crit))
-    typer.echo("")
-    typer.echo(f"{'robot':<12} {'tasks':>5} {'busy':>8} {'idle':>8}")
-    for robot, n, busy, idle in summary_rows(sched):
-        typer.echo(f"{robot:<12} {n:>5} {busy:>7.2f}s {idle:>7.2f}s")
-    cp_len = sum(est[i] for i in crit)
-    typer.echo(f"critical path ({cp_len:.2f} s): " + " → ".join(map(str, crit)))
+    if len(est) >= len(plan.by_id):
+        chain = critical_path(plan.tasks, est)
+        typer.echo(f"longest dependency chain ({sum(est[i] for i in chain):.2f} s, a lower bound on any "
+                   "schedule): " + " → ".join(map(str, chain)))
     if "lower_bound" in sched.extra:
         proven = " (proven optimal)" if sched.extra.get("optimal") else ""
         typer.echo(f"lower bound {sched.extra['lower_bound']:.2f} s; makespan is "
@@ -254,40 +354,64 @@ def _print_schedule(plan, sched, dist, noise, seed) -> None:
     if dist is not None:
         typer.echo(
             f"Monte Carlo, {dist.runs} runs, noise {noise:g}% (seed {seed}): mean {dist.mean:.2f} s, "
-            f"p50 {dist.p50:.2f} s, p95 {dist.p95:.2f} s, min {dist.minimum:.2f} s, max {dist.maximum:.2f} s"
-            + (f", {dist.incomplete} incomplete" if dist.incomplete else "")
+            f"p50 {dist.p50:.2f} s, p95 {dist.p95:.2f} s, minimum {dist.minimum:.2f} s, "
+            f"maximum {dist.maximum:.2f} s" + (f", {dist.incomplete} incomplete" if dist.incomplete else "")
         )
 
 
-class GraphFormat(str, Enum):
-    mermaid = "mermaid"
-    dot = "dot"
+GRAPH_FORMATS = ("mermaid", "dot")
+
+
+def _graph_format(value: str) -> str:
+    if value not in GRAPH_FORMATS:
+        hint = " (for a picture: osdag graph PLAN -f dot | dot -Tpng > plan.png)" if value in (
+            "png", "svg", "pdf", "jpg") else ""
+        raise typer.BadParameter(f"unknown format {value!r}; choose mermaid or dot{hint}")
+    return value
 
 
 @app.command()
 def graph(
     plan: Path = typer.Argument(..., help="The plan file."),
-    fmt: GraphFormat = typer.Option(GraphFormat.mermaid, "--format", "-f", help="mermaid or dot."),
+    fmt: str = typer.Option("mermaid", "--format", "-f", callback=_graph_format,
+                            help="mermaid (pastes into a GitHub issue or pull request) or dot (Graphviz)."),
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="Write here instead of stdout."),
 ) -> None:
-    """Draw the task graph: one colour per robot, the critical path marked.
+    """Draw the task graph: one colour per robot, the longest dependency chain thick.
 
     Mermaid pastes into a pull request or an issue (GitHub renders it); DOT goes to
     Graphviz:  osdag graph plans/task5.yaml -f dot | dot -Tsvg > task5.svg
-    """
-    from osdag.core.graph import critical_path, to_dot, to_mermaid
-    from osdag.core.validate import roll_forward
 
-    p = load_valid_plan(plan)
-    crit = critical_path(p.tasks, roll_forward(p).durations)
-    text = (to_mermaid if fmt == GraphFormat.mermaid else to_dot)(p, crit)
+    An invalid plan is drawn too, with the tasks that have problems and the wrong
+    dependency edges (cycles, missing tasks) in dashed red; its problems go to stderr
+    and the exit status is 1.
+    """
+    from osdag.core.graph import bad_edges, critical_path, mark_invalid, to_dot, to_mermaid
+    from osdag.core.validate import roll_forward, validate as check
+    from osdag.files.load import load_plan
+
+    try:
+        p = load_plan(plan)
+    except OsdagError as e:
+        fail(e)
+    problems = check(p)
+    if problems:
+        crit: list[int] = []
+    else:
+        crit = critical_path(p.tasks, roll_forward(p).durations)
+    text = (to_mermaid if fmt == "mermaid" else to_dot)(p, crit)
+    if problems:
+        ids = {t.id for t in p.tasks}
+        missing = {d for t in p.tasks for d in t.dependencies if d not in ids}
+        text = mark_invalid(text, fmt, {q.task for q in problems if q.task is not None},
+                            bad_edges(p.tasks), missing)
     if output is None:
         typer.echo(text)
     else:
-        from osdag.files.save import write_text
-
-        write_text(text + "\n", output)
-        typer.echo(f"{fmt.value} graph written to {output}")
+        _write_file(text + "\n", output)
+        typer.echo(f"{fmt} graph written to {output}", err=bool(problems))
+    if problems:
+        fail(problems)
 
 
 @app.command()

@@ -18,9 +18,19 @@ import typer
 
 from osdag.policies import heuristics as _policies  # noqa: F401  (registers the policies)
 from osdag.errors import OsdagError
+from osdag.cli.exits import UsageError
 
 import_app = typer.Typer(help="Write public scheduling benchmarks as OSDAG plan, scene, robot and skill files.",
                          no_args_is_help=True)
+
+
+def _output(output: Optional[Path], out: Optional[Path]) -> Path:
+    """`-o/--output`, or the old spelling `--out` (hidden, kept so scripts do not break)."""
+    if output is not None and out is not None and output != out:
+        raise UsageError("give the folder once: --output (or its old spelling --out)")
+    if output is None and out is None:
+        raise UsageError("Missing option '--output' / '-o': the folder to write into.")
+    return output or out
 
 
 def _fail(e: OsdagError | str, file: Path | None = None) -> None:
@@ -34,11 +44,14 @@ def _fail(e: OsdagError | str, file: Path | None = None) -> None:
 @import_app.command("jssp")
 def import_jssp_cmd(
     file: Path = typer.Argument(..., help="A job-shop instance (`jobs machines`, then `machine duration` pairs)."),
-    out: Path = typer.Option(..., "-o", "--out", help="Folder to write plans/, scenes/, robots/, skills/ into."),
+    output: Optional[Path] = typer.Option(None, "--output", "-o",
+                                          help="Folder to write plans/, scenes/, robots/, skills/ into."),
+    out_old: Optional[Path] = typer.Option(None, "--out", hidden=True, help="Old spelling of --output."),
 ) -> None:
     """Import a job-shop instance: machine k → robot m{k}, job j → object job{j}."""
     from osdag.files.importers import import_jssp
 
+    out = _output(output, out_old)
     try:
         path = import_jssp(file, out)
     except OsdagError as e:
@@ -51,12 +64,24 @@ def import_jssp_cmd(
 @import_app.command("stg")
 def import_stg_cmd(
     file: Path = typer.Argument(..., help="A Standard Task Graph Set file."),
-    robots: int = typer.Option(..., "--robots", "-m", min=1, help="Number of identical robots (a pool)."),
-    out: Path = typer.Option(..., "-o", "--out", help="Folder to write plans/, scenes/, robots/, skills/ into."),
+    robots: Optional[int] = typer.Option(None, "--robots", "-r", min=1, help="Number of identical robots (a pool)."),
+    robots_old: Optional[int] = typer.Option(None, "-m", min=1, hidden=True, help="Old spelling of --robots."),
+    output: Optional[Path] = typer.Option(None, "--output", "-o",
+                                          help="Folder to write plans/, scenes/, robots/, skills/ into."),
+    out_old: Optional[Path] = typer.Option(None, "--out", hidden=True, help="Old spelling of --output."),
 ) -> None:
-    """Import an STG graph on M identical robots (every task `robot: any`)."""
+    """Import an STG graph on N identical robots (every task `robot: any`).
+
+    Example:  osdag import stg rand0000.stg --robots 4 -o bench/rand0000
+    """
     from osdag.files.importers import import_stg
 
+    out = _output(output, out_old)
+    if robots is not None and robots_old is not None and robots != robots_old:
+        raise UsageError("give the number of robots once: --robots/-r")
+    robots = robots or robots_old
+    if robots is None:
+        raise UsageError("Missing option '--robots' / '-r': how many identical robots.")
     try:
         path = import_stg(file, robots, out)
     except OsdagError as e:
@@ -66,26 +91,44 @@ def import_stg_cmd(
     typer.echo(f"{file}: wrote {path}")
 
 
+def _check_policies(value):
+    from osdag.cli.app import check_policy
+
+    return check_policy(value)
+
+
+def _picture(value):
+    from osdag.cli.app import picture_path
+
+    return picture_path(value)
+
+
 def compare_cmd(
     plan: Path = typer.Argument(..., help="The plan file."),
-    policy: Optional[list[str]] = typer.Option(None, "--policy", "-p", help="Policies to compare (default: all)."),
-    gantt: Optional[Path] = typer.Option(None, "--gantt", help="Write the Gantt charts, stacked (.png/.svg/.pdf)."),
-    time_limit: float = typer.Option(10.0, "--time-limit", min=0.0, help="Seconds the optimal policy may search."),
+    policy: Optional[list[str]] = typer.Option(None, "--policy", "-p", callback=_check_policies,
+                                               help="A policy to compare; repeat for more (default: all installed)."),
+    gantt: Optional[Path] = typer.Option(None, "--gantt", callback=_picture,
+                                         help="Draw the policies' Gantt charts, stacked, to this .png, .svg or .pdf."),
+    time_limit: Optional[float] = typer.Option(None, "--time-limit", min=0.01,
+                                               help="Seconds the optimal policy may search [default 10]."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
 ) -> None:
-    """Makespan of each policy on PLAN, with the best lower bound and the gap to it."""
+    """Makespan of each policy on PLAN, with the best lower bound and the gap to it.
+
+    Example:  osdag compare plans/task5.yaml -p online -p fixed --gantt cmp.png
+    """
     from osdag.cli.app import load_valid_plan
     from osdag.analysis.compare import DEFAULT_POLICIES, compare, gantt_stack
     from osdag.core.dispatch import POLICIES
 
+    if time_limit is not None and policy and "optimal" not in policy:
+        raise UsageError("--time-limit applies to the optimal policy only: add -p optimal")
+    time_limit = 10.0 if time_limit is None else time_limit
     names = list(policy) if policy else [p for p in DEFAULT_POLICIES if p in POLICIES]
     if not policy:  # by default, leave out what this installation cannot run, and say so
         for n in [n for n in names if not POLICIES[n]().available()]:
             names.remove(n)
             typer.echo(f"note: policy {n} left out: pip install 'osdag[{POLICIES[n]().needs[1]}]'", err=True)
-    unknown = [n for n in names if n not in POLICIES]
-    if unknown:
-        _fail(f"unknown policy {unknown[0]!r}; choose from: {', '.join(sorted(POLICIES))}")
     p = load_valid_plan(plan)
     try:
         comp = compare(p, names, time_limit=time_limit)
@@ -97,11 +140,13 @@ def compare_cmd(
         _fail(f"{plan}: {e}")
     if gantt is not None:
         try:
-            gantt_stack(comp, gantt)
+            gantt_stack(comp, gantt, p)
         except ImportError:
             _fail(f"{gantt}: matplotlib is needed for --gantt (pip install 'osdag[plot]')")
-        except (OSError, ValueError) as e:
-            _fail(f"{gantt}: cannot write the chart: {e}")
+        except ValueError as e:
+            _fail(f"{gantt}: {e}")
+        except OSError as e:
+            _fail(f"{gantt}: cannot write the chart: {e.strerror or e}")
     if as_json:
         typer.echo(json.dumps(comp.to_json(), indent=1))
     else:
@@ -110,7 +155,7 @@ def compare_cmd(
 
         t = Table(title=f"{comp.plan}: lower bound {comp.lower_bound:g}"
                         + (" (optimum proven)" if comp.optimal else ""))
-        for col in ("policy", "makespan", "gap", "time (s)", "note"):
+        for col in ("policy", "makespan", "gap", "seconds", "note"):
             t.add_column(col, justify="left" if col in ("policy", "note") else "right")
         for r in comp.rows:
             note = []

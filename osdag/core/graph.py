@@ -207,3 +207,56 @@ def to_dot(plan: Plan, critical: Sequence[int] = ()) -> str:
             out.append(f"  t{d} -> t{t.id}{style};")
     out.append("}")
     return "\n".join(out)
+
+
+def bad_edges(tasks: Sequence[Task]) -> set[tuple[int, int]]:
+    """Dependency edges (dependency, task) that make a plan invalid: a task depending on
+    itself, on a task the plan does not have, or an edge of a dependency cycle."""
+    tasks = list(tasks)
+    ids = {t.id for t in tasks}
+    out = {(d, t.id) for t in tasks for d in t.dependencies if d == t.id or d not in ids}
+    real = {(d, t.id) for t in tasks for d in t.dependencies}
+    cyc = find_cycle(tasks) or []
+    for a, b in zip(cyc, cyc[1:]):
+        out |= {(a, b), (b, a)} & real
+    return out
+
+
+def mark_invalid(text: str, fmt: str, bad_tasks: Iterable[int], edges: Iterable[tuple[int, int]],
+                 missing: Iterable[int] = ()) -> str:
+    """Mark, in a drawing from `to_mermaid` or `to_dot`, the tasks that have problems
+    (red, dashed), the dependency edges that are wrong (red, dashed) and the tasks
+    depended on but missing from the plan (an empty red node)."""
+    bad, edges, missing = sorted(set(bad_tasks)), set(edges), sorted(set(missing))
+    lines = text.split("\n")
+    if fmt == "mermaid":
+        arrows = [ln.strip() for ln in lines if " --> " in ln or " ==> " in ln]
+        idx = [i for i, ln in enumerate(arrows)
+               if tuple(int(x.strip()[1:]) for x in ln.replace("==>", "-->").split(" --> ")) in edges]
+        for m in missing:
+            lines.append(f'  t{m}["{m} · not in the plan"]')
+        if bad or missing:
+            lines.append("  classDef bad fill:#fff0f0,color:#d62728,stroke:#d62728,"
+                         "stroke-width:3px,stroke-dasharray:5 5")
+            lines.append("  class " + ",".join(f"t{i}" for i in bad + missing) + " bad")
+        if idx:
+            lines.append("  linkStyle " + ",".join(map(str, idx))
+                         + " stroke:#d62728,stroke-width:3px,stroke-dasharray:5 5")
+        return "\n".join(lines)
+    if fmt != "dot":
+        raise ValueError(f"unknown graph format {fmt!r}")
+    out = []
+    for ln in lines[:-1]:  # the last line closes the graph
+        s = ln.strip()
+        if " -> " in s and s.startswith("t"):
+            d, t = (int(x) for x in s.split(" [")[0].rstrip(";").replace("t", "").split(" -> "))
+            if (d, t) in edges:
+                ln = f'  t{d} -> t{t} [color="#d62728", penwidth=3, style=dashed];'
+        out.append(ln)
+    for m in missing:
+        out.append(f'  t{m} [label="{m}: not in the plan", style=dashed, color="#d62728", fontcolor="#d62728"];')
+    for b in bad:
+        out.append(f'  t{b} [color="#d62728", penwidth=3, style="rounded,filled,dashed", fillcolor="#fff0f0", '
+                   'fontcolor="#d62728"];')
+    out.append(lines[-1])
+    return "\n".join(out)

@@ -52,8 +52,8 @@ def register(app: typer.Typer) -> None:
         attempts: Optional[int] = typer.Option(None, "--attempts", min=1, help="Ask again, naming the problems, up to this many times [default 3]."),
         show_prompt: bool = typer.Option(False, "--show-prompt", help="Print the prompt and the answer schema; ask no model."),
         timeout: Optional[float] = typer.Option(None, "--timeout", callback=_positive, help="Seconds per request (more than 0) [default 120]."),
-        temperature: Optional[float] = typer.Option(None, "--temperature"),
-        seed: Optional[int] = typer.Option(None, "--seed"),
+        temperature: Optional[float] = typer.Option(None, "--temperature", help="Sampling temperature (0: the most likely answer) [default: the backend's]."),
+        seed: Optional[int] = typer.Option(None, "--seed", help="Sampling seed, for a repeatable answer where the backend supports one."),
         no_repair: bool = typer.Option(False, "--no-repair", help="tasks mode: do not add implied dependencies."),
         no_grounding: bool = typer.Option(False, "--no-grounding", help="Leave reach and skills out of the prompt and schema (ablation)."),
         flat: bool = typer.Option(False, "--flat", help="tasks mode: ask for a list without dependencies, run in order (ablation)."),
@@ -132,10 +132,10 @@ def register(app: typer.Typer) -> None:
     @app.command("eval")
     def eval_cmd(
         backend: Optional[str] = typer.Option(None, "--backend", "-b", help="ollama, openai, llamacpp or replay."),
-        model: Optional[str] = typer.Option(None, "--model", "-m"),
+        model: Optional[str] = typer.Option(None, "--model", "-m", help="Model name (llamacpp: a GGUF path) [env OSDAG_LLM_MODEL]."),
         trials: int = typer.Option(10, "--trials", "-n", min=1, help="Plannings per scenario and mode."),
         mode: Optional[str] = typer.Option(None, "--mode", callback=_mode, help="Only this mode (default: both)."),
-        attempts: Optional[int] = typer.Option(None, "--attempts", min=1),
+        attempts: Optional[int] = typer.Option(None, "--attempts", min=1, help="Attempts per planning, each told the last one's problems [default 3]."),
         temperature: Optional[float] = typer.Option(None, "--temperature", help="[default 0.7 for eval: trials differ by seed]"),
         timeout: Optional[float] = typer.Option(None, "--timeout", callback=_positive, help="Seconds per request (more than 0)."),
         no_grounding: bool = typer.Option(False, "--no-grounding", help="Ablation: no reach/skill grounding."),
@@ -143,8 +143,8 @@ def register(app: typer.Typer) -> None:
         scenes: Path = typer.Option(Path("examples/scenes"), "--scenes", help="Folder of taskN.yaml scenes with goals."),
         plans: Path = typer.Option(Path("plans"), "--plans", help="Folder of taskN.yaml plans (for the instructions)."),
         only: Optional[str] = typer.Option(None, "--only", help="Comma-separated scenario names, e.g. task1,task3."),
-        replay: Optional[Path] = typer.Option(None, "--replay"),
-        record: Optional[Path] = typer.Option(None, "--record"),
+        replay: Optional[Path] = typer.Option(None, "--replay", help="replay backend: the recorded answers (JSONL)."),
+        record: Optional[Path] = typer.Option(None, "--record", help="Append every exchange to this JSONL file (for --backend replay later)."),
         as_json: bool = typer.Option(False, "--json", help="One JSON object with every row."),
     ):
         """Score LLM planning over the five scenarios: SR, SSE, RT, MS (the paper's Table 1)."""

@@ -31,6 +31,12 @@ def _load(path: Path):
         raise typer.Exit(2)
 
 
+def _check_policy(name: str) -> str:
+    from osdag.cli.app import check_policy
+
+    return check_policy(name)
+
+
 def _need_sapien() -> None:
     try:
         import sapien  # noqa: F401
@@ -40,7 +46,8 @@ def _need_sapien() -> None:
 
 def execute_cmd(
     plan: Path = typer.Argument(..., help="the plan file"),
-    policy: str = typer.Option("online", "--policy", "-p", help="online, fixed, sequential, ..."),
+    policy: str = typer.Option("online", "--policy", "-p", callback=_check_policy,
+                               help="Scheduling policy: online, fixed, sequential, … (osdag policies lists them)."),
     json_out: bool = typer.Option(False, "--json", help="print the schedule as JSON"),
     seed: int = typer.Option(0, "--seed", help="seed of the fault injection"),
     faults: float = typer.Option(0.0, "--faults", help="probability that a pick attempt fails"),
@@ -55,10 +62,7 @@ def execute_cmd(
                                     "each is due (simulated time); the arms go on meanwhile."),
 ) -> None:
     """Run PLAN in the SAPIEN physics simulator: real motions, verified outcomes."""
-    from osdag.core.dispatch import POLICIES
 
-    if policy not in POLICIES:
-        _fail(f"unknown policy {policy!r} (known: {', '.join(sorted(POLICIES))})")
     if not 0.0 <= faults <= 1.0:
         _fail(f"--faults must be a probability in [0, 1], not {faults}")
     if not 0.0 <= drops <= 1.0:
@@ -110,15 +114,20 @@ def execute_cmd(
         gif = getattr(sched, "gif", None)
         typer.echo(f"recorded {len(sched.frames)} frames in {record}" + (f", {gif}" if gif else
                    " (no GIF: Pillow is not installed)"), err=True)
-    raise typer.Exit(0 if sched.extra.get("success") else 1)
+    raise typer.Exit(0 if sched.extra.get("success") else 3)  # 3: the run ended short (osdag/cli/exits.py)
 
 
 def calibrate_cmd(
     plans: List[Path] = typer.Argument(..., help="plan files to measure (e.g. plans/task*.yaml)"),
-    out: Path = typer.Option(Path("calibrated"), "--out", "-o", help="folder for skills/*.yaml"),
-    policy: str = typer.Option("online", "--policy", "-p"),
+    output: Optional[Path] = typer.Option(None, "--output", "-o", help="Folder for skills/*.yaml [default calibrated]."),
+    out_old: Optional[Path] = typer.Option(None, "--out", hidden=True, help="Old spelling of --output."),
+    policy: str = typer.Option("online", "--policy", "-p", callback=_check_policy,
+                               help="Scheduling policy of the measured runs (osdag policies lists them)."),
 ) -> None:
     """Measure every robot/skill pair in physics, fit base + per_metre, write skill manifests."""
+    if output is not None and out_old is not None and output != out_old:
+        _fail("give the folder once: --output (or its old spelling --out)")
+    out = output or out_old or Path("calibrated")
     ps = [_load(p) for p in plans]
     _need_sapien()
     from osdag.physics.calibrate import calibrate, table

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import random
 import statistics
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, field
 from typing import Callable
 
 from osdag.core.dispatch import Dispatcher, Policy, Start
@@ -112,6 +112,11 @@ class Distribution:
     minimum: float
     maximum: float
     incomplete: int  # runs that did not finish every task
+    makespans: tuple[float, ...] = field(default=(), repr=False)  # every run's, in run order
+
+    def summary(self) -> dict:
+        """The numbers, without the list of every run's makespan."""
+        return {k: v for k, v in asdict(self).items() if k != "makespans"}
 
 
 def percentile(xs: list[float], q: float) -> float:
@@ -155,4 +160,5 @@ def monte_carlo(
         minimum=min(spans),
         maximum=max(spans),
         incomplete=incomplete,
+        makespans=tuple(spans),
     )

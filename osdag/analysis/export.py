@@ -1,0 +1,75 @@
+"""Exports: a schedule in formats other tools read.
+
+* `chrome_trace` — the Trace Event Format of Chrome's `about://tracing` and Perfetto
+  (ui.perfetto.dev opens it): one complete ("X") event per task attempt, one track
+  (thread) per robot, times in microseconds;
+* `schedule_csv` — one row per task attempt, for a spreadsheet or pandas.
+
+Both name each task by id, action, object and destination, and say whether it lies on
+the schedule's critical path. Writing the text to a file is the caller's business.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from typing import Collection, Sequence
+
+from osdag.core.schedule import Schedule, ScheduledTask
+from osdag.model import Plan
+
+CSV_COLUMNS = ("id", "robot", "action", "object", "destination", "start", "end", "duration",
+               "status", "attempt", "critical")
+
+
+def _attempts(s: Schedule) -> list[ScheduledTask]:
+    return sorted(s.tasks + s.retried, key=lambda t: (t.start, t.id))
+
+
+def chrome_trace(s: Schedule, plan: Plan, critical: Collection[int] = (),
+                 robots: Sequence[str] | None = None) -> dict:
+    """The schedule as a Trace Event Format object (`{"traceEvents": [...]}`)."""
+    order = [r for r in (robots or plan.scene.robot_ids)]
+    order += sorted({t.robot for t in s.tasks + s.retried} - set(order))
+    tid = {r: i + 1 for i, r in enumerate(order)}
+    events: list[dict] = [{"name": "process_name", "ph": "M", "pid": 1, "tid": 0,
+                           "args": {"name": f"{plan.name} — {s.policy}"}}]
+    for r in order:
+        events.append({"name": "thread_name", "ph": "M", "pid": 1, "tid": tid[r], "args": {"name": r}})
+        events.append({"name": "thread_sort_index", "ph": "M", "pid": 1, "tid": tid[r],
+                       "args": {"sort_index": tid[r]}})
+    tasks = plan.by_id
+    for t in _attempts(s):
+        task = tasks.get(t.id)
+        name = f"{t.id} {task.label()}" if task else str(t.id)
+        args = {"id": t.id, "status": t.status, "attempt": t.attempts,
+                "critical": t.id in critical and t.status == "done"}
+        if task is not None:
+            args.update(action=task.action, object=task.object, destination=task.destination,
+                        dependencies=list(task.dependencies))
+        if t.note:
+            args["note"] = t.note
+        events.append({"name": name, "cat": "critical" if args["critical"] else t.status, "ph": "X",
+                       "pid": 1, "tid": tid[t.robot], "ts": round(t.start * 1e6, 3),
+                       "dur": round(t.duration * 1e6, 3), "args": args})
+    return {"traceEvents": events, "displayTimeUnit": "ms",
+            "otherData": {"plan": plan.name, "policy": s.policy, "makespan_s": round(s.makespan, 9)}}
+
+
+def _num(x: float) -> str:
+    return repr(round(float(x), 6))
+
+
+def schedule_csv(s: Schedule, plan: Plan, critical: Collection[int] = ()) -> str:
+    """The schedule as CSV text, one row per task attempt, in start order (seconds)."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(CSV_COLUMNS)
+    tasks = plan.by_id
+    for t in _attempts(s):
+        task = tasks.get(t.id)
+        w.writerow([t.id, t.robot, task.action if task else "", task.object if task else "",
+                    (task.destination or "") if task else "", _num(t.start), _num(t.end),
+                    _num(t.duration), t.status, t.attempts,
+                    "yes" if t.id in critical and t.status == "done" else "no"])
+    return buf.getvalue()
