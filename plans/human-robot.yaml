@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/plan.schema.json
 # Task 1 with a person: arm_a sorts its half, the worker (kind: human) the other.
 osdag: 1
 name: human-robot-cubes

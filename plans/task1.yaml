@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/plan.schema.json
 # Each arm sorts the two cubes on its own half; the two arms work in parallel.
 osdag: 1
 name: task1-cubes-two-robots

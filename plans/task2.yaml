@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/plan.schema.json
 # Three arms, two cubes each, all independent: the work splits three ways.
 osdag: 1
 name: task2-cubes-three-robots

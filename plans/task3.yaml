@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/plan.schema.json
 # arm_a opens the drawer first; every place into the drawer waits for that,
 # and arm_a closes it once all four objects are in.
 osdag: 1

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/plan.schema.json
 # The order is a chain of places: apple, then banana, then cup. The picks are
 # free, so arm_b picks the banana while arm_a places the apple, and arm_a
 # picks the cup while arm_b places the banana.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/plan.schema.json
 # Two hand-overs, one each way, plus two direct cubes per arm. Ids follow the
 # LLM's narrative (the hand-overs first), so the `fixed` order makes each arm
 # wait for its incoming cube; `online` lets it sort its own cube meanwhile.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/robot.schema.json
 # A person working at the table beside the robots (the paper's human-robot
 # experiment). Shorter comfortable reach than the arm, and somewhat slower
 # at these scripted motions: speed multiplies every skill duration.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/skill.schema.json
 # Close an articulated object (a drawer, a lid): push it shut.
 osdag: 1
 name: close

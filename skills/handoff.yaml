@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/skill.schema.json
 # Give the held object to another robot: the destination is the receiving
 # robot's id; the object is released at the handoff point (the scene's
 # `handoffs:` entry, else the midpoint of the two bases), where the receiver

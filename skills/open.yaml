@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/skill.schema.json
 # Open an articulated object (a drawer, a lid): grasp the handle, pull, let go.
 osdag: 1
 name: open

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/skill.schema.json
 # Grasp an object: approach, close the gripper, lift.
 # Duration grows with the distance from the robot base to the object.
 osdag: 1

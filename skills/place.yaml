@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/skill.schema.json
 # Put the held object into/onto the destination (a bowl, a box, a drawer).
 # Duration grows with the distance from the robot base to the destination.
 osdag: 1

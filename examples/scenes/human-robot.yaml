@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scene.schema.json
 # The human-robot experiment: Task 1 with a person (robots/human.yaml) in
 # place of arm_b. The person sorts the cubes on their half of the table.
 osdag: 1

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scene.schema.json
 # Task 1: two arms face each other across a table (origin at the table
 # centre, z = 0 on the table top). Each cube lies within reach (0.85 m) of
 # one arm only, the one on its half, so the plan assigns every cube by reach.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scene.schema.json
 # Task 2: the cube sorting of task 1 with three arms: arm_a and arm_b on
 # the long sides, arm_c at the +x end. Each arm sorts the two cubes of its
 # own corner of the table.

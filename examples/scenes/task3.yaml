@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scene.schema.json
 # Task 3: clear the table into a drawer. The drawer is in a small cabinet
 # standing at the +x end of the table, between the two arms; it starts closed.
 # Its position is the drawer's opening (the handle), which both arms reach.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scene.schema.json
 # Task 4: pack the apple, then the banana, then the cup into the box.
 # The box sits between the arms (both reach it); the apple and the cup lie on
 # arm_a's half, the banana on arm_b's.

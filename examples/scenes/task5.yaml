@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scene.schema.json
 # Task 5: cube sorting that needs hand-overs. The red cube lies on arm_a's
 # half but its bowl on arm_b's; the yellow cube the other way round. Neither
 # arm reaches across (0.85 m), so each of those cubes is handed over above the

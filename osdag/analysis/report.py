@@ -237,7 +237,8 @@ def save_gantt(
     axes[-1, 0].set_xlabel("time (s)")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
+    with matplotlib.rc_context({"svg.fonttype": "none"}):  # SVG text stays text: selectable, searchable
+        fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
 
@@ -290,6 +291,7 @@ def save_histogram(
     ax.legend(fontsize=8, frameon=False)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
+    with matplotlib.rc_context({"svg.fonttype": "none"}):  # SVG text stays text: selectable, searchable
+        fig.savefig(path, dpi=120)
     plt.close(fig)
     return path

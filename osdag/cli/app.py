@@ -447,6 +447,37 @@ def policies() -> None:
         typer.echo(f"{name:<14} {pol.description}{note}")
 
 
+SCHEMA_KINDS = ("plan", "scene", "robot", "skill")
+
+
+def _schema_kind(value: str) -> str:
+    if value not in SCHEMA_KINDS:
+        raise typer.BadParameter(f"unknown kind {value!r}; choose one of: {', '.join(SCHEMA_KINDS)}")
+    return value
+
+
+@app.command()
+def schema(
+    kind: str = typer.Argument(..., callback=_schema_kind, help="plan, scene, robot or skill."),
+    output: Optional[Path] = typer.Option(None, "--output", "-o", help="Write the schema here instead of stdout."),
+) -> None:
+    """Print the JSON Schema (draft 2020-12) of a kind of file, for editors and CI.
+
+    An editor with the YAML language server (VS Code's YAML extension, neovim, …)
+    checks and completes a file whose first line names its schema, as the shipped
+    files do:   # yaml-language-server: $schema=../schemas/plan.schema.json
+    Example:    osdag schema plan -o plan.schema.json
+    """
+    from osdag.files.load import schema as load_schema
+
+    text = json.dumps(load_schema(kind), indent=2, ensure_ascii=False) + "\n"
+    if output is None:
+        typer.echo(text, nl=False)
+    else:
+        _write_file(text, output)
+        typer.echo(f"{kind} schema written to {output}")
+
+
 # Commands from other parts of OSDAG: module → its register(app) function.
 _EXTENSIONS = ("osdag.cli.sched", "osdag.llm.cli", "osdag.physics.cli")
 for _mod in _EXTENSIONS:

@@ -87,7 +87,7 @@ class Schedule:
         out["complete"] = self.complete
         if self.blocked:
             out["blocked"] = self.blocked
-        if self.unmet_goals:
-            out["unmet_goals"] = self.unmet_goals
+        out["goal_reached"] = not self.unmet_goals
+        out["unmet_goals"] = list(self.unmet_goals)  # always there, empty when the goal holds
         out.update(self.extra)
         return out

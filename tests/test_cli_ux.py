@@ -1,0 +1,297 @@
+"""The command line as a robotics engineer meets it (issue 11): consistent options,
+usage errors for options that do nothing, pictures and exports people use, editor
+schemas, and one validation pass that names every problem with a hint.
+
+Each test runs the CLI (arguments in) and checks what a person sees: the exit status
+AND the message, never only that it ran.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import re
+from pathlib import Path
+
+import pytest
+import typer
+from typer.testing import CliRunner
+
+from osdag.cli.app import app
+
+from conftest import ROOT
+
+runner = CliRunner()
+TASK1 = str(ROOT / "plans" / "task1.yaml")
+TASK5 = str(ROOT / "plans" / "task5.yaml")
+SCENE1 = str(ROOT / "examples" / "scenes" / "task1.yaml")
+
+
+def run(*args, env=None, input=None):
+    r = runner.invoke(app, [str(a) for a in args], env=env, input=input)
+    # a crash is never a pass: CliRunner swallows exceptions, so look
+    assert r.exception is None or isinstance(r.exception, SystemExit), repr(r.exception)
+    assert "Traceback" not in r.output
+    return r
+
+
+def sim_json(*args) -> dict:
+    r = run("simulate", *args, "--json")
+    return json.loads(r.stdout)
+
+
+# -- item 3: options, names, usage errors ------------------------------------------------
+
+
+def _commands():
+    def walk(c, path):
+        if hasattr(c, "commands"):
+            for n, sub in c.commands.items():
+                yield from walk(sub, path + [n])
+        else:
+            yield " ".join(path), c
+
+    return list(walk(typer.main.get_command(app), []))
+
+
+def test_every_option_and_argument_has_help_text():
+    missing = [(name, p.name) for name, c in _commands() for p in c.params
+               if not getattr(p, "hidden", False) and not getattr(p, "help", None)]
+    assert missing == []
+
+
+def test_output_is_dash_o_or_dash_dash_output_in_every_command_that_writes():
+    for name, c in _commands():
+        opts = {o for p in c.params for o in p.opts}
+        if "--output" in opts or "--out" in opts:
+            out = next(p for p in c.params if "--output" in p.opts)
+            assert "-o" in out.opts, name
+        if "--model" in opts:
+            assert "-m" in next(p for p in c.params if "--model" in p.opts).opts, name
+        if "-m" in opts:  # -m is --model, except as a hidden old spelling
+            p = next(p for p in c.params if "-m" in p.opts)
+            assert "--model" in p.opts or p.hidden, name
+
+
+def test_import_takes_output_and_keeps_the_old_out_spelling_hidden(tmp_path: Path):
+    jss = ROOT / "tests" / "data" / "ft06.jss"
+    r = run("import", "jssp", jss, "-o", tmp_path / "a")
+    assert r.exit_code == 0 and (tmp_path / "a" / "plans" / "ft06.yaml").is_file(), r.output
+    r = run("import", "jssp", jss, "--out", tmp_path / "b")  # scripts written before keep working
+    assert r.exit_code == 0 and (tmp_path / "b" / "plans" / "ft06.yaml").is_file(), r.output
+    help_text = run("import", "jssp", "--help").output
+    assert "--output" in help_text and "--out " not in help_text
+    r = run("import", "jssp", jss)
+    assert r.exit_code == 2 and "Missing option '--output' / '-o'" in r.output
+
+
+def test_import_stg_robots_is_dash_r_and_old_dash_m_still_works(tmp_path: Path):
+    stg = ROOT / "tests" / "data" / "rand0000.stg"
+    r = run("import", "stg", stg, "-r", "3", "-o", tmp_path / "a")
+    assert r.exit_code == 0, r.output
+    r2 = run("import", "stg", stg, "-m", "3", "--out", tmp_path / "b")
+    assert r2.exit_code == 0, r2.output
+    a = (tmp_path / "a" / "scenes").glob("*.yaml")
+    b = (tmp_path / "b" / "scenes").glob("*.yaml")
+    assert [f.read_text() for f in sorted(a)] == [f.read_text() for f in sorted(b)]
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--noise", "5"], "--noise does nothing without --runs N"),
+    (["--runs", "5"], "--runs needs --noise PCT"),
+    (["--seed", "3"], "--seed belongs to a Monte Carlo run"),
+    (["--histogram", "h.png"], "--histogram belongs to a Monte Carlo run"),
+    (["--time-limit", "2"], "--time-limit applies to --policy optimal only"),
+    (["--max-retries", "2"], "--max-retries applies to --ask-humans only"),
+])
+def test_options_that_would_do_nothing_are_usage_errors(args, message):
+    r = run("simulate", TASK1, *args)
+    assert r.exit_code == 2
+    assert message in r.output
+
+
+def test_an_unknown_policy_is_a_usage_error_in_every_command():
+    for cmd in (["simulate", TASK1, "-p", "fastest"], ["compare", TASK1, "-p", "online", "-p", "fastest"]):
+        r = run(*cmd)
+        assert r.exit_code == 2, cmd
+        assert "unknown policy 'fastest'; choose one of: critical-path, fixed, online" in r.output
+
+
+def test_an_unknown_graph_format_names_the_choices_in_plain_words():
+    r = run("graph", TASK1, "-f", "png")
+    assert r.exit_code == 2
+    assert "unknown format 'png'; choose mermaid or dot" in r.output and "dot -Tpng" in r.output
+    assert "Value error" not in r.output
+
+
+def test_a_picture_with_the_wrong_extension_is_named_once_before_any_work(tmp_path: Path):
+    bad = tmp_path / "line.jpg"
+    r = run("simulate", TASK1, "--gantt", bad)
+    assert r.exit_code == 2
+    assert r.output.count("line.jpg") == 1 and "written as .png, .svg or .pdf" in r.output
+    assert not bad.exists()
+
+
+def test_monte_carlo_text_uses_the_json_words_and_numbers():
+    js = sim_json(TASK5, "--noise", "10", "--runs", "30", "--seed", "2")["monte_carlo"]
+    text = run("simulate", TASK5, "--noise", "10", "--runs", "30", "--seed", "2").output
+    for word in ("mean", "p50", "p95", "minimum", "maximum"):
+        assert f"{word} {js[word]:.2f} s" in text
+    assert " min " not in text and " max " not in text
+
+
+def test_help_documents_the_exit_statuses():
+    r = run("--help")
+    assert r.exit_code == 0
+    flat = " ".join(r.output.split())
+    assert "0 ok" in flat and "1 problems in an input file" in flat and "2 usage" in flat
+    assert "3 a run that ended short of its goal" in flat
+
+
+# -- item 4: pictures and exports -------------------------------------------------------
+
+
+def _lanes(text: str) -> list[str]:
+    return [ln for ln in text.splitlines() if re.match(r"^\s*arm_[ab] [|#]", ln)]
+
+
+def test_terminal_gantt_is_as_wide_as_the_terminal_labelled_and_has_a_legend():
+    wide = run("simulate", TASK5, env={"COLUMNS": "200"}).output
+    narrow = run("simulate", TASK5, env={"COLUMNS": "80"}).output
+    assert [len(ln) for ln in _lanes(wide)] == [200, 200]
+    assert [len(ln) for ln in _lanes(narrow)] == [80, 80]
+    assert "|1 pick red_cube" in wide and "#5 pick yellow_cube" in wide  # id, action, object
+    assert "|id action object---| a task" in wide and "on the critical path" in wide
+    lanes = _lanes(wide)
+    assert lanes[0].lstrip().startswith("arm_a") and lanes[1].lstrip().startswith("arm_b")  # scene order
+
+
+def test_terminal_gantt_keeps_every_short_task_id():
+    out = run("simulate", TASK5, "--policy", "fixed", env={"COLUMNS": "38"}).output
+    chart = out.split("\n\n")[1].splitlines()
+    assert "an id under a lane: a task too short to hold it" in chart[-1]
+    body = "\n".join(chart[:-2])  # lanes and the id lines under them, not the axis or legend
+    shown = [int(x) for x in re.findall(r"\d+", body)]
+    assert sorted(shown) == list(range(1, 17))  # every id once
+    assert "                              10   14" in chart  # under the bars of tasks 10 and 14
+
+
+def test_the_critical_path_is_the_chain_that_sets_the_makespan():
+    js = sim_json(TASK5, "--policy", "fixed")
+    rows = {t["id"]: t for t in js["tasks"]}
+    chain = js["critical_path"]
+    assert rows[chain[0]]["start"] == 0.0 and rows[chain[-1]]["end"] == js["makespan"]
+    for a, b in zip(chain, chain[1:]):  # each starts the moment the one before it ends
+        assert rows[b]["start"] == pytest.approx(rows[a]["end"], abs=1e-9)
+    text = run("simulate", TASK5, "--policy", "fixed").output
+    assert f"critical path of this schedule ({js['makespan']:.2f} s" in text
+    assert " → ".join(map(str, chain)) in text
+    # the longest dependency chain is named as such: 5 → 6 → 7 → 8 = 2.81 + 3.09 + 3.23 + 2.77
+    assert "longest dependency chain (11.90 s, a lower bound on any schedule): 5 → 6 → 7 → 8" in text
+
+
+def test_svg_gantt_has_action_object_labels_a_robot_key_and_the_critical_path(tmp_path: Path):
+    pytest.importorskip("matplotlib")
+    svg = tmp_path / "g.svg"
+    r = run("simulate", TASK5, "--gantt", svg)
+    assert r.exit_code == 0 and f"Gantt chart written to {svg}" in r.output
+    text = svg.read_text()
+    for word in ("1 pick red_cube", "arm_a", "arm_b", "critical path", "makespan"):
+        assert word in text, word
+    assert text.count('stroke: #dc143c') >= 8  # the 8 tasks on the chain, outlined in crimson
+
+
+def test_compare_gantt_is_coloured_by_robot_with_a_key(tmp_path: Path):
+    pytest.importorskip("matplotlib")
+    svg = tmp_path / "c.svg"
+    r = run("compare", TASK5, "-p", "online", "-p", "fixed", "--gantt", svg)
+    assert r.exit_code == 0, r.output
+    text = svg.read_text()
+    assert "arm_a" in text and "arm_b" in text and "lower bound" in text and "critical path" in text
+    # two colours for two robots, the same in both panels: tab10's first two
+    fills = set(re.findall(r"fill: (#1f77b4|#ff7f0e)", text))
+    assert fills == {"#1f77b4", "#ff7f0e"}
+
+
+def test_monte_carlo_histogram(tmp_path: Path):
+    pytest.importorskip("matplotlib")
+    svg = tmp_path / "h.svg"
+    r = run("simulate", TASK5, "--noise", "10", "--runs", "50", "--histogram", svg)
+    assert r.exit_code == 0 and f"makespan histogram written to {svg}" in r.output
+    text = svg.read_text()
+    assert "p95" in text and "dry run (no noise) 22.57 s" in text and "makespan over 50 runs" in text
+
+
+def test_trace_and_csv_exports_match_the_json_schedule(tmp_path: Path):
+    trace, table = tmp_path / "t.json", tmp_path / "t.csv"
+    r = run("simulate", TASK5, "--trace", trace, "--csv", table)
+    assert r.exit_code == 0 and "ui.perfetto.dev" in r.output and f"CSV written to {table}" in r.output
+    js = sim_json(TASK5)
+    rows = {t["id"]: t for t in js["tasks"]}
+    ev = json.loads(trace.read_text())["traceEvents"]
+    names = {e["tid"]: e["args"]["name"] for e in ev if e["name"] == "thread_name"}
+    assert sorted(names.values()) == ["arm_a", "arm_b"]
+    xs = [e for e in ev if e["ph"] == "X"]
+    assert len(xs) == 16
+    for e in xs:
+        t = rows[e["args"]["id"]]
+        assert names[e["tid"]] == t["robot"]
+        assert e["ts"] == pytest.approx(t["start"] * 1e6) and e["dur"] == pytest.approx((t["end"] - t["start"]) * 1e6)
+    assert any(e["name"] == "2 handoff red_cube → arm_b" for e in xs)
+    got = list(csv.DictReader(io.StringIO(table.read_text())))
+    assert len(got) == 16
+    for g in got:
+        t = rows[int(g["id"])]
+        assert (g["robot"], float(g["start"]), float(g["end"])) == (t["robot"], pytest.approx(t["start"]),
+                                                                    pytest.approx(t["end"]))
+    assert {int(g["id"]) for g in got if g["critical"] == "yes"} == set(js["critical_path"])
+
+
+def _bad_plan(tmp: Path, body: str) -> Path:
+    p = tmp / "bad.yaml"
+    p.write_text(f"osdag: 1\nname: bad\nscene: {SCENE1}\ntasks:\n{body}")
+    return p
+
+
+def test_graph_draws_an_invalid_plan_with_the_bad_tasks_and_edges_marked(tmp_path: Path):
+    plan = _bad_plan(tmp_path, """\
+  - {id: 1, robot: arm_a, action: pick, object: red_cube, dependencies: [3]}
+  - {id: 2, robot: arm_a, action: place, object: red_cube, destination: red_bowl, dependencies: [1]}
+  - {id: 3, robot: arm_a, action: pick, object: blue_cube, dependencies: [2]}
+  - {id: 4, robot: arm_b, action: pick, object: green_cube, dependencies: [9]}
+""")
+    r = run("graph", plan)
+    assert r.exit_code == 1
+    assert r.stdout.startswith("flowchart LR")
+    assert 't9["9 · not in the plan"]' in r.stdout
+    assert re.search(r"class [t\d,]*t4[t\d,]* bad", r.stdout)
+    assert "linkStyle 0,1,2,3 stroke:#d62728" in r.stdout  # 3→1, 1→2, 2→3 (the cycle), 9→4
+    assert "task 4: depends on task 9, which the plan does not have" in r.stderr
+    d = run("graph", plan, "-f", "dot")
+    assert d.exit_code == 1 and 't9 -> t4 [color="#d62728", penwidth=3, style=dashed];' in d.stdout
+
+
+# -- item 5: schemas for editors ------------------------------------------------------------
+
+
+def test_schema_prints_each_kind():
+    for kind in ("plan", "scene", "robot", "skill"):
+        r = run("schema", kind)
+        assert r.exit_code == 0
+        assert json.loads(r.stdout) == json.loads((ROOT / "schemas" / f"{kind}.schema.json").read_text())
+    r = run("schema", "robots")
+    assert r.exit_code == 2 and "unknown kind 'robots'; choose one of: plan, scene, robot, skill" in r.output
+
+
+def test_every_shipped_file_names_its_schema_for_the_yaml_language_server():
+    kinds = {"plans": "plan", "examples/scenes": "scene", "robots": "robot", "skills": "skill"}
+    for folder, kind in kinds.items():
+        files = sorted((ROOT / folder).glob("*.yaml"))
+        assert files
+        for f in files:
+            first = f.read_text().splitlines()[0]
+            m = re.fullmatch(r"# yaml-language-server: \$schema=(\S+)", first)
+            assert m, f
+            target = (f.parent / m.group(1)).resolve()
+            assert target == (ROOT / "schemas" / f"{kind}.schema.json").resolve(), f
