@@ -14,17 +14,33 @@ from pathlib import Path
 
 @dataclass(frozen=True)
 class Problem:
+    """One thing wrong: where (file, line, column, task), what, and how to fix it.
+
+    `hint` is the fix in a few words ("did you mean arm_b?", "the scene has: …");
+    `code` a short stable name of the check (for SARIF rules and scripts).
+    """
+
     file: str | None
     message: str
     line: int | None = None
     task: int | None = None
+    column: int | None = None
+    hint: str | None = None
+    code: str | None = None
 
     def __str__(self) -> str:
         where = self.file or ("<input>" if self.line is not None or self.task is not None else "osdag")
         if self.line is not None:
             where += f":{self.line}"
+            if self.column is not None:
+                where += f":{self.column}"
         task = f" task {self.task}:" if self.task is not None else ""
-        return f"{where}:{task} {self.message}"
+        hint = f"; {self.hint}" if self.hint else ""
+        return f"{where}:{task} {self.message}{hint}"
+
+    def to_json(self) -> dict:
+        return {"file": self.file, "line": self.line, "column": self.column, "task": self.task,
+                "message": self.message, "hint": self.hint, "code": self.code}
 
 
 class OsdagError(Exception):

@@ -113,6 +113,9 @@ class Scene:
     handoffs: tuple[Handoff, ...] = ()
     goal: tuple[Goal, ...] = ()
     source: Path | None = None
+    # True: a handoff between robots with no declared point uses the midpoint of their
+    # bases; False (the default): `validate` requires every handoff point declared
+    handoff_defaults: bool = False
 
     @cached_property
     def _robot_index(self) -> dict[str, Robot]:

@@ -30,9 +30,9 @@ CASES = {
     "self-dependency": (HEAD + "  - {id: 1, robot: arm_a, action: pick, object: red_cube, dependencies: [1]}\n",
                         "bad.yaml:5: task 1: depends on itself"),
     "unknown-dependency": (HEAD + PICK1 + PLACE2.replace("[1]", "[1, 99]"),
-                           "bad.yaml:6: task 2: depends on task 99, which the plan does not have"),
+                           "bad.yaml:6:101: task 2: depends on task 99, which the plan does not have"),
     "duplicate-id": (HEAD + PICK1 + PICK1.replace("red_cube", "blue_cube"),
-                     "bad.yaml:6: task 1: duplicate task id 1 (first on line 5)"),
+                     "bad.yaml:6:10: task 1: duplicate task id 1 (first on line 5)"),
     "unknown-robot": (HEAD + PICK1.replace("arm_a", "arm_z"), "task 1: unknown robot 'arm_z'"),
     "unknown-object": (HEAD + PICK1.replace("red_cube", "purple_cube"), "task 1: unknown object 'purple_cube'"),
     "unknown-destination": (HEAD + PICK1 + PLACE2.replace("red_bowl", "purple_bowl"),
@@ -43,19 +43,19 @@ CASES = {
     "missing-field": (HEAD + "  - {id: 1, robot: arm_a, object: red_cube, dependencies: []}\n",
                       "bad.yaml:5: task 1: missing required field 'action'"),
     "wrong-type": (HEAD + "  - {id: one, robot: arm_a, action: pick, object: red_cube, dependencies: []}\n",
-                   "bad.yaml:5: 'id' must be integer, not \"one\""),
+                   "bad.yaml:5:6: 'id' must be integer, not \"one\""),
     "negative-duration": (HEAD + PICK1.replace("[]}", "[], duration: -2}"),
                           "task 1: 'duration' must be ≥ 0, not -2"),
     "nan-duration": (HEAD + PICK1.replace("[]}", "[], duration: .nan}"),
                      "task 1: 'duration' must be a finite number, not nan"),
     "empty-task-list": (HEAD.replace("tasks:\n", "tasks: []\n"), "'tasks' must not be empty"),
     "missing-scene": (HEAD.replace("task1.yaml", "nope.yaml") + PICK1,
-                      "bad.yaml: scene ../examples/scenes/nope.yaml not found"),
+                      "bad.yaml:3:8: scene ../examples/scenes/nope.yaml not found"),
     "wrong-scene": (HEAD.replace("../examples/scenes/task1.yaml", "../robots/arm.yaml") + PICK1,
                     "arm.yaml:", ),
     "unsupported-version": (HEAD.replace("osdag: 1", "osdag: 2") + PICK1,
                             "unsupported format version osdag: 2 (this release reads osdag: 1)"),
-    "yaml-syntax": (HEAD + "  - {id: 1, robot: arm_a, action: pick\n", "bad.yaml:6: YAML syntax error"),
+    "yaml-syntax": (HEAD + "  - {id: 1, robot: arm_a, action: pick\n", "bad.yaml:6:1: YAML syntax error"),
     "empty-file": ("\n\n", "bad.yaml: the plan is empty"),
     "not-a-mapping": ("- just\n- a list\n", "a plan must be a mapping (key: value), not a list"),
     "alias-bomb": (BOMB, "alias-expansion bomb"),
@@ -115,7 +115,7 @@ def test_json_plan_errors_name_the_line(workspace: Path):
     path = json_plan(workspace, '{"id": 2, "robot": "arm_a", "action": "place", "object": "red_cube", '
                                 '"dependencies": [1], "duration": -1}')
     out = run_validate(path).output
-    assert "bad.json:4: task 2: 'duration' must be ≥ 0, not -1" in out
+    assert "bad.json:4:94: task 2: 'duration' must be ≥ 0, not -1" in out
 
 
 def test_json_syntax_error_names_the_line(workspace: Path):
@@ -166,7 +166,7 @@ def test_skill_whose_name_differs_from_its_file(workspace: Path):
 def test_json_plan_semantic_problems_name_the_line(workspace: Path):
     path = json_plan(workspace, '{"id": 2, "robot": "zed", "action": "place", "object": "red_cube", '
                                 '"destination": "red_bowl", "dependencies": [1]}')
-    assert "bad.json:4: task 2: unknown robot 'zed'" in run_validate(path).output
+    assert "bad.json:4:23: task 2: unknown robot 'zed'" in run_validate(path).output
 
 
 def test_json_duplicate_keys_are_refused(workspace: Path):

@@ -57,8 +57,10 @@ def load_valid_plan(path: Path):
 
     try:
         plan = load_plan(path)
-    except OsdagError as e:
-        fail(e)
+    except OsdagError as e:  # the loader stops at the first stage that fails: say everything
+        from osdag.files.check import check_plan
+
+        fail(check_plan(path, goal=False)[1] or e.problems)
     problems = validate(plan)
     if problems:
         fail(problems)
@@ -100,25 +102,130 @@ def picture_path(value: Optional[Path]) -> Optional[Path]:
     return value
 
 
+VALIDATE_FORMATS = ("text", "json", "github", "sarif")
+
+
+def _validate_format(value: str) -> str:
+    if value not in VALIDATE_FORMATS:
+        raise typer.BadParameter(f"unknown format {value!r}; choose one of: {', '.join(VALIDATE_FORMATS)}")
+    return value
+
+
 @app.command()
 def validate(
-    plan: Path = typer.Argument(..., help="The plan file (.yaml, .yml or .json)."),
+    files: list[Path] = typer.Argument(..., help="Plan or scene files (.yaml, .yml or .json); a file "
+                                       "with robots/objects and no tasks is checked as a scene."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing when valid."),
     reach: bool = typer.Option(False, "--reach", help="Also print the reachability matrix R "
                                "(distance from each robot base to each object and handoff point)."),
+    fmt: str = typer.Option("text", "--format", "-f", callback=_validate_format,
+                            help="text (problems on stderr), json, github (workflow annotations) "
+                            "or sarif (code scanning), the last three on stdout."),
+    as_json: bool = typer.Option(False, "--json", help="The same as --format json."),
 ) -> None:
-    """Check a plan: every problem is printed, named by file, line and task.
+    """Check plans or scenes: every problem at once, in file order, with a fix hint.
 
-    Exit status 0 when the plan is valid, 1 otherwise. Checks the schema, that robots,
-    skills, objects and destinations exist and fit, reachability, dependency ids and
-    cycles, and rolls the plan forward symbolically to find tasks that can never run.
+    Each problem names the file, line and column, the task, what is wrong and how to
+    fix it:  plans/p.yaml:12:12: task 7: unknown robot 'arm_x' …; did you mean arm_b?
+    Checks YAML and the schema, that robots, skills, objects and destinations exist and
+    fit, reachability, dependency ids and cycles, handoffs (a declared point, the right
+    receiver), and rolls the plan forward symbolically to find tasks that can never
+    run and a goal the plan never reaches. Exit status 0 when every file is valid, 1
+    otherwise.
+
+    In CI:  osdag validate plans/*.yaml --format github   (or --format sarif > osdag.sarif)
     """
-    p = load_valid_plan(plan)
-    if reach:
-        typer.echo(_reach_table(p.scene))
-    if not quiet:
-        n_robots = len({t.robot if isinstance(t.robot, str) else tuple(t.robot) for t in p.tasks})
-        typer.echo(f"{plan}: valid — {len(p.tasks)} tasks, {n_robots} robot assignment(s), scene {p.scene.name}")
+    from osdag.files.check import check_file
+
+    if as_json:
+        if fmt not in ("text", "json"):
+            usage_error(f"--json and --format {fmt} ask for two outputs: give one")
+        fmt = "json"
+    if reach and fmt != "text":
+        usage_error("--reach prints a table for people: leave out --format/--json")
+    results = [(f, *check_file(f)) for f in files]
+    every = [p for *_, ps in results for p in ps]
+    if fmt == "json":
+        typer.echo(json.dumps({"valid": not every, "files": [
+            {"file": str(f), "kind": k, "valid": not ps} for f, k, _, ps in results],
+            "problems": [p.to_json() for p in every]}, indent=1))
+    elif fmt == "github":
+        for p in every:
+            typer.echo(_github_annotation(p))
+    elif fmt == "sarif":
+        typer.echo(json.dumps(_sarif(every), indent=1))
+    else:
+        for p in every:
+            typer.echo(str(p), err=True)
+        for f, kind, obj, problems in results:
+            if problems or obj is None:
+                continue
+            if quiet:
+                pass
+            elif kind == "scene":
+                typer.echo(f"{f}: valid scene — {len(obj.robots)} robots, {len(obj.objects)} objects, "
+                           f"{len(obj.handoffs)} handoff point(s), {len(obj.goal)} goal(s)")
+            else:
+                n_robots = len({t.robot if isinstance(t.robot, str) else tuple(t.robot) for t in obj.tasks})
+                typer.echo(f"{f}: valid — {len(obj.tasks)} tasks, {n_robots} robot assignment(s), "
+                           f"scene {obj.scene.name}")
+            if reach:
+                typer.echo(_reach_table(obj if kind == "scene" else obj.scene))
+    if every:
+        if fmt == "text" and len(every) > 1:
+            typer.echo(f"{len(every)} problems", err=True)
+        raise typer.Exit(exits.INPUT)
+
+
+def _github_annotation(p: Problem) -> str:
+    """A GitHub Actions workflow command: the problem shows on the line in the diff."""
+    def prop(v) -> str:
+        return str(v).replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A").replace(
+            ":", "%3A").replace(",", "%2C")
+
+    def data(v) -> str:
+        return str(v).replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
+
+    props = [f"file={prop(_relative(p.file))}"] if p.file else []
+    if p.line is not None:
+        props.append(f"line={p.line}")
+        if p.column is not None:
+            props.append(f"col={p.column}")
+    props.append(f"title={prop('osdag ' + (p.code or 'problem'))}")
+    task = f"task {p.task}: " if p.task is not None else ""
+    hint = f"; {p.hint}" if p.hint else ""
+    return f"::error {','.join(props)}::{data(task + p.message + hint)}"
+
+
+def _relative(file: str) -> str:
+    """A path as CI tools want it: relative to the working folder when inside it."""
+    try:
+        return Path(file).resolve().relative_to(Path.cwd().resolve()).as_posix()
+    except ValueError:
+        return Path(file).as_posix()
+
+
+def _sarif(problems: list[Problem]) -> dict:
+    """SARIF 2.1.0 (GitHub code scanning and other tools read it)."""
+    from osdag import __version__ as version
+
+    rules = sorted({p.code or "problem" for p in problems})
+    results = []
+    for p in problems:
+        task = f"task {p.task}: " if p.task is not None else ""
+        r: dict = {"ruleId": p.code or "problem", "level": "error",
+                   "message": {"text": task + p.message + (f"; {p.hint}" if p.hint else "")}}
+        if p.file:
+            loc: dict = {"artifactLocation": {"uri": _relative(p.file)}}
+            if p.line is not None:
+                loc["region"] = {"startLine": p.line, **({"startColumn": p.column} if p.column else {})}
+            r["locations"] = [{"physicalLocation": loc}]
+        results.append(r)
+    return {"$schema": "https://json.schemastore.org/sarif-2.1.0.json", "version": "2.1.0",
+            "runs": [{"tool": {"driver": {"name": "osdag", "version": version,
+                                          "informationUri": "https://osdag.dev",
+                                          "rules": [{"id": r} for r in rules]}},
+                      "results": results}]}
 
 
 def _reach_table(scene) -> str:

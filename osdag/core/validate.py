@@ -1,31 +1,41 @@
-"""Validation V: every reason a plan cannot run, as a list of `Problem`s.
+"""Validation V: every reason a plan cannot run, as a list of `Problem`s, in one pass.
 
-Checks, in order: unique ids; each task's robot, skill, object and destination exist and
-fit together; dependencies name real tasks, not the task itself, and form no cycle
-(the cycle is named); the skill manifests use only the documented vocabulary; the
-scene's goal names real things. Then a symbolic roll-forward (`roll_forward`) executes
-the plan in the world model, one task at a time, always taking the smallest-id task
-whose dependencies are done and whose preconditions hold. If that gets stuck, no order
-can finish the plan either for the tasks it names (a place whose robot can never hold
-the object, a robot whose hand stays full, an object out of reach where it will be):
-each such task is reported with the precondition that can never hold. With capability
-pools this is one allocation (the first capable robot, as `osdag.pools` binds them);
-the dispatcher allocates by who is free, so it may still find a run blocked.
+Checks: the scene (ids, skill vocabulary, robot models, goal names, declared handoff
+points within reach); unique task ids; each task's robot, skill, object and
+destination exist and fit together (with "did you mean" hints); dependencies name real
+tasks, not the task itself, and form no cycle (the cycle is named). Then a symbolic
+roll-forward (`roll_forward`) executes the plan in the world model, one task at a
+time, always taking the smallest-id task whose dependencies are done and whose
+preconditions hold. If that gets stuck, no order can finish the plan either for the
+tasks it names (a place whose robot can never hold the object, a robot whose hand
+stays full, an object out of reach where it will be): each such task is reported with
+the precondition that can never hold. The roll-forward runs even when other problems
+were found, over the tasks that have none (a task behind a bad one is not blamed for
+it), so one pass reports everything it can. Handoffs are checked on its order: the
+next robot to take a handed-over object must be the one it was handed to, and every
+handoff needs a declared point unless the scene says `handoff_defaults: true`.
+With `goal=True` (the `osdag validate` command) a plan whose rolled-forward end state
+misses the scene's goal is a problem too; the LLM planner's own checks leave the goal
+out (it is the judge's key). With capability pools the roll-forward is one allocation
+(the first capable robot, as `osdag.pools` binds them); the dispatcher allocates by
+who is free, so it may still find a run blocked.
 
 Nothing here raises for a bad plan; `validate` returns the problems (empty = valid).
 """
 
 from __future__ import annotations
 
+import dataclasses
+import difflib
 import heapq
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from osdag.errors import Problem
 from osdag.core.graph import find_cycle, successors
-from osdag.model import Plan, Task
+from osdag.model import Plan, Scene, Task
 from osdag.core.pools import listed, pools, preconditions_for
-from osdag.core.world import PRECONDITIONS, VOCABULARY, World, duration_of
+from osdag.core.world import EFFECTS, PRECONDITIONS, VOCABULARY, World, duration_of, too_far
 
 
 @dataclass
@@ -38,6 +48,7 @@ class RollForward:
     stuck: dict[int, str] = field(default_factory=dict)  # ready task → why it can never run
     waiting: list[int] = field(default_factory=list)  # tasks behind the stuck ones
     world: World | None = None
+    plan: Plan | None = None  # the plan rolled forward (validation may leave bad tasks out)
 
     @property
     def finished(self) -> bool:
@@ -95,119 +106,261 @@ def roll_forward(plan: Plan) -> RollForward:
     return out
 
 
-def _scene_problems(plan: Plan) -> list[Problem]:
-    scene = plan.scene
+def did_you_mean(word: str, choices, what: str = "") -> str:
+    """A fix hint: "did you mean arm_b?" when a choice is close, else "the scene has: …"."""
+    choices = [str(c) for c in choices]
+    close = difflib.get_close_matches(str(word), choices, n=1, cutoff=0.6)
+    if close:
+        return f"did you mean {close[0]}?"
+    shown = ", ".join(choices[:15]) + (", …" if len(choices) > 15 else "")
+    return f"the scene has{' ' + what if what else ''}: {shown}" if choices else ""
+
+
+def scene_problems(scene: Scene) -> list[Problem]:
+    """What is wrong in a scene alone: ids, the skill vocabulary, models, goal, handoff points."""
     sfile = str(scene.source) if scene.source else None
     out = []
     seen: dict[str, str] = {}
     for kind, ids in (("robot", scene.robot_ids), ("object", scene.object_ids)):
         for i in ids:
             if i in seen:
-                out.append(Problem(sfile, f"id {i!r} is used twice ({seen[i]} and {kind})"))
+                out.append(Problem(sfile, f"id {i!r} is used twice ({seen[i]} and {kind})", code="duplicate-id"))
             seen[i] = kind
     for skill in scene.skills.values():
         f = str(skill.source) if skill.source else None
         for name in skill.preconditions:
             if VOCABULARY.get(name, ("",))[0] != "precondition":
                 out.append(Problem(f, f"skill {skill.name}: unknown precondition {name!r} "
-                                      f"(known: {', '.join(sorted(PRECONDITIONS))})"))
+                                      f"(known: {', '.join(sorted(PRECONDITIONS))})", code="vocabulary",
+                                   hint=did_you_mean(name, sorted(PRECONDITIONS)).replace("the scene has", "known")))
         for name in skill.effects:
             if VOCABULARY.get(name, ("",))[0] != "effect":
-                out.append(Problem(f, f"skill {skill.name}: unknown effect {name!r}"))
+                out.append(Problem(f, f"skill {skill.name}: unknown effect {name!r}", code="vocabulary",
+                                   hint=did_you_mean(name, sorted(EFFECTS)).replace("the scene has", "known")))
     for r in scene.robots:
         if r.model is not None and not Path(r.model).is_file():
             out.append(Problem(str(r.source) if r.source else sfile,
-                               f"robot {r.id}: model {r.model} not found (the `model:` of its manifest)"))
-    objs = set(scene.object_ids)
+                               f"robot {r.id}: model {r.model} not found (the `model:` of its manifest)",
+                               code="missing-file"))
+    objs = list(scene.object_ids)
     for g in scene.goal:
         if g.object not in objs:
-            out.append(Problem(sfile, f"goal names unknown object {g.object!r}"))
+            out.append(Problem(sfile, f"goal names unknown object {g.object!r}", code="unknown-object",
+                               hint=did_you_mean(g.object, objs, "objects")))
         if g.inside is not None and g.inside not in objs:
-            out.append(Problem(sfile, f"goal: {g.object} in unknown object {g.inside!r}"))
+            out.append(Problem(sfile, f"goal: {g.object} in unknown object {g.inside!r}", code="unknown-object",
+                               hint=did_you_mean(g.inside, objs, "objects")))
+    robots = {r.id: r for r in scene.robots}
+    for h in scene.handoffs:
+        for rid in (h.giver, h.receiver):
+            why = too_far(robots[rid], f"its handoff point {h.giver}→{h.receiver}", h.position) if rid in robots else None
+            if why:
+                out.append(Problem(sfile, why, code="handoff-point",
+                                   hint="move the point within reach of both robots"))
     return out
 
 
-def _task_problems(plan: Plan, t: Task, file: str | None, robots: dict, objects: set) -> list[Problem]:
+def _scene_problems(plan: Plan) -> list[Problem]:
+    return scene_problems(plan.scene)
+
+
+def _task_problems(plan: Plan, t: Task, file: str | None, robots: dict, objects: set,
+                   duplicated: frozenset = frozenset()) -> list[Problem]:
     scene = plan.scene
 
-    def p(msg: str) -> Problem:
-        return Problem(file, msg, line=t.line, task=t.id)
+    def p(msg: str, hint: str | None = None, code: str | None = None) -> Problem:
+        return Problem(file, msg, line=t.line, task=t.id, hint=hint or None, code=code)
 
     out = []
     pool = listed(t, scene)
     unknown = [r for r in pool if r not in robots]
     for r in unknown:
-        out.append(p(f"unknown robot {r!r} (the scene has {', '.join(scene.robot_ids)})"))
+        out.append(p(f"unknown robot {r!r} (the scene has {', '.join(scene.robot_ids)})",
+                     did_you_mean(r, scene.robot_ids) if did_you_mean(r, scene.robot_ids).startswith("did")
+                     else None, "unknown-robot"))
     known = [robots[r] for r in pool if r in robots]
     if known and not any(t.action in r.skills for r in known):
+        skills = sorted({s for r in known for s in r.skills})
+        hint = did_you_mean(t.action, skills)
         if len(known) == 1:
             out.append(p(f"robot {known[0].id} has no skill {t.action!r} "
-                         f"(it has {', '.join(known[0].skills)})"))
+                         f"(it has {', '.join(known[0].skills)})", hint if hint.startswith("did") else None,
+                         "unknown-skill"))
         else:
-            out.append(p(f"no robot of the pool has the skill {t.action!r}"))
+            out.append(p(f"no robot of the pool has the skill {t.action!r}",
+                         hint.replace("the scene has", "the pool has"), "unknown-skill"))
     skill = scene.skills.get(t.action)
-    if skill is None and not any(t.action in r.skills for r in known):
-        pass  # reported above as a missing skill
     if t.object not in objects:
-        hint = " (that is a robot)" if t.object in robots else ""
-        out.append(p(f"unknown object {t.object!r}{hint}"))
+        if t.object in robots:
+            out.append(p(f"unknown object {t.object!r} (that is a robot)", code="unknown-object"))
+        else:
+            out.append(p(f"unknown object {t.object!r}", did_you_mean(t.object, scene.object_ids, "objects"),
+                         "unknown-object"))
     if skill is not None and skill.needs_destination and not t.destination:
-        out.append(p(f"{t.action} needs a destination"))
+        out.append(p(f"{t.action} needs a destination", "add destination: an object id, or a robot id for a handoff",
+                     "destination"))
     if skill is not None and not skill.needs_destination and t.destination:
-        out.append(p(f"{t.action} takes no destination (got {t.destination!r})"))
+        out.append(p(f"{t.action} takes no destination (got {t.destination!r})", "remove destination:",
+                     "destination"))
     if t.destination:
         if t.destination in robots:
             if t.destination in pool and len(pool) == 1:
-                out.append(p(f"robot {t.destination} cannot hand {t.object} to itself"))
+                out.append(p(f"robot {t.destination} cannot hand {t.object} to itself", code="handoff"))
         elif t.destination not in objects:
-            out.append(p(f"unknown destination {t.destination!r}"))
+            out.append(p(f"unknown destination {t.destination!r}",
+                         did_you_mean(t.destination, list(scene.object_ids) + list(scene.robot_ids),
+                                      "objects and robots"), "unknown-object"))
         elif t.destination == t.object:
-            out.append(p(f"{t.object} cannot go into itself"))
+            out.append(p(f"{t.object} cannot go into itself", code="destination"))
     ids = plan.by_id
     for d in t.dependencies:
         if d == t.id:
-            out.append(p("depends on itself"))
+            if t.id not in duplicated:  # a copied task whose id was not changed: the duplicate says it
+                out.append(p("depends on itself", "remove its own id from dependencies", "dependency"))
         elif d not in ids:
-            out.append(p(f"depends on task {d}, which the plan does not have"))
+            out.append(p(f"depends on task {d}, which the plan does not have",
+                         did_you_mean(str(d), [str(i) for i in sorted(ids)]).replace("did you mean ", "did you mean task ")
+                         if did_you_mean(str(d), [str(i) for i in sorted(ids)]).startswith("did") else None,
+                         "dependency"))
     return out
 
 
-def validate(plan: Plan) -> list[Problem]:
-    """Every problem found in the plan; an empty list means it is valid."""
+def handoff_problems(plan: Plan, rf: RollForward) -> list[Problem]:
+    """Handoffs: each needs a declared point (unless the scene has `handoff_defaults`),
+    and the next robot to take a handed-over object is the one it was handed to."""
+    scene = plan.scene
+    file = str(plan.source) if plan.source else None
+    robots = set(scene.robot_ids)
+    declared = {(h.giver, h.receiver) for h in scene.handoffs}
+    out = []
+    handed: dict[str, tuple[int, str]] = {}  # object → (handoff task, receiver)
+    for tid in rf.order + list(rf.stuck):  # a stuck pick after a handoff: often the wrong robot
+        t = plan.task(tid)
+        skill = scene.skills.get(t.action)
+        if skill is None:
+            continue
+        giver = rf.robot_of.get(tid)
+        if giver is None and tid in rf.stuck:
+            if "grasp" not in skill.effects:
+                continue
+        elif "release" in skill.effects and t.destination in robots:
+            if not scene.handoff_defaults and (giver, t.destination) not in declared:
+                a, b = scene.robot(giver).base, scene.robot(t.destination).base
+                mid = ", ".join(f"{(x + y) / 2:g}" for x, y in zip(a, b))
+                have = ", ".join(f"{g}→{r}" for g, r in sorted(declared)) or "none"
+                out.append(Problem(
+                    file, f"no handoff point is declared from {giver} to {t.destination} "
+                          f"(the scene declares: {have})", line=t.line, task=tid, code="handoff-point",
+                    hint=f"add to the scene's handoffs: {{from: {giver}, to: {t.destination}, position: [{mid}]}} "
+                         "(or handoff_defaults: true to use the midpoint of the bases)"))
+            handed[t.object] = (tid, t.destination)
+        if "release" in skill.effects and t.destination not in robots:
+            handed.pop(t.object, None)
+        if "grasp" in skill.effects and t.object in handed:
+            h, receiver = handed.pop(t.object)
+            pool = listed(t, scene)
+            if receiver not in pool:
+                who = pool[0] if len(pool) == 1 else "none of " + ", ".join(pool)
+                out.append(Problem(
+                    file, f"{who} takes {t.object}, but task {h} hands it to {receiver}",
+                    line=t.line, task=tid, code="handoff-receiver",
+                    hint=f"did you mean robot: {receiver}?" if len(pool) == 1
+                    else f"add {receiver} to the pool"))
+    return out
+
+
+def goal_problems(plan: Plan, rf: RollForward) -> list[Problem]:
+    """The scene's goal, in the world the roll-forward ends in: one problem per unmet part."""
+    if rf.world is None or not plan.scene.goal:
+        return []
+    file = str(plan.source) if plan.source else None
+    sfile = plan.scene.source
+    where = f" (the goal of {sfile.name})" if sfile else ""
+    return [Problem(file, f"the plan ends with the goal unmet: {why}{where}", code="goal",
+                    hint="add the tasks that reach it, or check the scene's goal")
+            for why in rf.world.unmet_goals()]
+
+
+def validate(plan: Plan, *, goal: bool = False) -> list[Problem]:
+    """Every problem found in the plan; an empty list means it is valid.
+
+    `goal=True` also checks that the rolled-forward end state meets the scene's goal
+    (what `osdag validate` does); the default leaves the goal out, so a planner's
+    feedback never reads the judge's key.
+    """
     from osdag.files.load import with_task_lines  # JSON keeps no lines: find them in the text
 
-    return with_task_lines(_validate(plan), plan.source)
+    return with_task_lines(_validate(plan, goal), plan.source)
 
 
-def _validate(plan: Plan) -> list[Problem]:
+def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
     file = str(plan.source) if plan.source else None
     out = _scene_problems(plan)
     seen: dict[int, int | None] = {}
+    duplicated = set()
     for t in plan.tasks:
         if t.id in seen:
             where = f" (first on line {seen[t.id]})" if seen[t.id] else ""
-            out.append(Problem(file, f"duplicate task id {t.id}{where}", line=t.line, task=t.id))
+            out.append(Problem(file, f"duplicate task id {t.id}{where}", line=t.line, task=t.id,
+                               code="duplicate-id", hint=f"give it an unused id, e.g. {max(plan.by_id) + 1}"
+                               if plan.by_id else None))
+            duplicated.add(t.id)
         else:
             seen[t.id] = t.line
     robots = {r.id: r for r in plan.scene.robots}
     objects = set(plan.scene.object_ids)
+    bad: set[int] = set(duplicated)
     for t in plan.tasks:
-        out.extend(_task_problems(plan, t, file, robots, objects))
-    if out:
-        return out  # the roll-forward would only restate these
-    rf = roll_forward(plan)
-    if not rf.finished:  # tasks left over: a cycle is the first thing to name
-        cyc = find_cycle(plan.tasks)
-        if cyc:
-            first = plan.task(cyc[0])
-            out.append(Problem(file, "dependency cycle " + " → ".join(map(str, cyc)),
-                               line=first.line, task=cyc[0]))
-            return out
+        found = _task_problems(plan, t, file, robots, objects, frozenset(duplicated))
+        out.extend(found)
+        if found:
+            bad.add(t.id)
+    cyc = find_cycle([t for t in plan.tasks if t.id not in duplicated])
+    if cyc and cyc[0] != cyc[1]:  # a self-dependency is named above
+        first = plan.task(cyc[0])
+        out.append(Problem(file, "dependency cycle " + " → ".join(map(str, cyc)), line=first.line, task=cyc[0],
+                           code="cycle", hint="remove one of these dependencies"))
+        bad |= set(cyc)
+    rf, tainted = _roll_forward_around(plan, bad)
     for tid, why in rf.stuck.items():
+        if tid in tainted:
+            continue
         t = plan.task(tid)
-        out.append(Problem(file, f"can never run: {why}", line=t.line, task=tid))
-    if rf.waiting:
-        shown = ", ".join(map(str, rf.waiting[:20])) + (" …" if len(rf.waiting) > 20 else "")
-        out.append(Problem(file, f"{len(rf.waiting)} more task(s) can never start because they "
-                                 f"wait on those: {shown}"))
+        out.append(Problem(file, f"can never run: {why}", line=t.line, task=tid, code="never-runs"))
+    waiting = [w for w in rf.waiting if w not in tainted]
+    if waiting:
+        shown = ", ".join(map(str, waiting[:20])) + (" …" if len(waiting) > 20 else "")
+        out.append(Problem(file, f"{len(waiting)} more task(s) can never start because they "
+                                 f"wait on those: {shown}", code="never-runs"))
+    out.extend(handoff_problems(rf.plan, rf))
+    if goal and not out and rf.finished:
+        out.extend(goal_problems(plan, rf))
     return out
+
+
+def _roll_forward_around(plan: Plan, bad: set[int]) -> tuple[RollForward, set[int]]:
+    """Roll forward the tasks that have no problem of their own (the first of each id),
+    their dependencies on the others dropped; return it and the tasks that wait, directly
+    or not, on a bad one (whose own troubles may be only that)."""
+    keep: dict[int, Task] = {}
+    for t in plan.tasks:
+        if t.id not in bad and t.id not in keep:
+            keep[t.id] = t
+    succ = successors(plan.tasks)
+    tainted: set[int] = set()
+    stack = [b for b in bad]
+    while stack:
+        for s in succ.get(stack.pop(), ()):
+            if s not in tainted:
+                tainted.add(s)
+                stack.append(s)
+    if not bad:
+        rf = roll_forward(plan)
+        rf.plan = plan
+        return rf, tainted
+    tasks = tuple(dataclasses.replace(t, dependencies=tuple(d for d in t.dependencies if d in keep))
+                  for t in keep.values())
+    sub = dataclasses.replace(plan, tasks=tasks)
+    rf = roll_forward(sub)
+    rf.plan = sub
+    return rf, tainted

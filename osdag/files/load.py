@@ -17,6 +17,7 @@ sense (robots exist, objects are reachable, it can finish) is `osdag.validate`'s
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -276,7 +277,7 @@ def with_task_lines(problems: list[Problem], path: Path | str | None) -> list[Pr
     if path is None or not any(p.line is None and p.task is not None for p in problems):
         return problems
     lines = json_task_lines(path)
-    return [Problem(p.file, p.message, lines.get(p.task), p.task)
+    return [dataclasses.replace(p, line=lines.get(p.task))
             if p.line is None and p.task is not None else p for p in problems]
 
 
@@ -539,6 +540,7 @@ def load_scene(path: Path | str) -> Scene:
         handoffs=tuple(handoffs),
         goal=goal,
         source=path,
+        handoff_defaults=bool(data.get("handoff_defaults", False)),
     )
 
 

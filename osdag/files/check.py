@@ -1,0 +1,348 @@
+"""Checking a file: every problem of a plan or a scene file in one pass, in file order.
+
+`osdag validate` reads through here rather than through `load_plan`, which stops at the
+first stage that fails. Here each stage goes on as far as it can:
+
+1. YAML: a syntax error gets its line, column and a hint in plain words; tabs in the
+   indentation are each reported, then the text is read again with them expanded, so
+   the problems behind a tab are found too;
+2. the JSON Schema: every error, each with its task and line; a quoted id or
+   dependency is read as the number it spells so the checks below still see the task;
+3. the scene it names (its path normalised, the `scene:` line and column given);
+4. the model checks of `osdag.core.validate` (references with "did you mean", cycles,
+   the roll-forward, handoffs, and — for `osdag validate` — the scene's goal).
+
+Problems come back sorted by file (the checked file first) and line, each with a
+column where one can be pointed at. Nothing here raises for bad input.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import os
+import re
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from osdag.errors import OsdagError, Problem
+from osdag.model import Plan, Scene, Task
+
+TAB_HINT = "tabs are not allowed in YAML: indent with spaces"
+
+
+# -- YAML ---------------------------------------------------------------------------------
+
+
+def _yaml_hint(problem: str, context: str, line_text: str) -> str | None:
+    p = f"{problem} {context}"
+    if "\t" in line_text or "'\\t'" in p:
+        return TAB_HINT
+    if "mapping values are not allowed" in p:
+        return "a value that holds ': ' needs quotes, or this line is indented too far"
+    if "could not find expected ':'" in p:
+        return "a key needs ': ' (a colon and a space) after it"
+    if "expected ',' or ']'" in p or "expected ',' or '}'" in p:
+        return "a [list] or {mapping} on one line needs commas between items and its closing bracket"
+    if "expected '-' indicator" in p or "expected <block end>" in p or "expected key" in p:
+        return "check the indentation: the entries of one list or mapping start in the same column"
+    if "quoted scalar" in p or "end of stream" in p:
+        return "a quote is not closed"
+    if "undefined alias" in p:
+        return "an alias *name needs an anchor &name earlier in the file"
+    return None
+
+
+def yaml_problem(text: str, file: str) -> Problem | None:
+    """The first YAML syntax error of `text`, with line, column and a hint (None if it parses)."""
+    try:
+        yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+        return None
+    except yaml.MarkedYAMLError as e:
+        mark = e.problem_mark or e.context_mark
+        line = mark.line + 1 if mark else None
+        col = mark.column + 1 if mark else None
+        lines = text.splitlines()
+        line_text = lines[line - 1] if line and line <= len(lines) else ""
+        what = (e.problem or "").strip() or str(e).splitlines()[0]
+        ctx = f" ({e.context.strip()})" if e.context else ""
+        return Problem(file, f"YAML syntax error: {what}{ctx}", line=line, column=col,
+                       hint=_yaml_hint(what, e.context or "", line_text), code="yaml")
+    except yaml.YAMLError as e:  # noqa: BLE001 — unmarked: no place to point at
+        return Problem(file, f"YAML syntax error: {e}", code="yaml")
+
+
+def _tab_problems(text: str, file: str) -> list[Problem]:
+    out = []
+    for i, ln in enumerate(text.splitlines(), 1):
+        lead = ln[:len(ln) - len(ln.lstrip(" \t"))]
+        if "\t" in lead:
+            out.append(Problem(file, "a tab in the indentation", line=i, column=lead.index("\t") + 1,
+                               hint=TAB_HINT, code="yaml-tab"))
+    return out
+
+
+def _expand_tabs(text: str, width: int) -> str:
+    out = []
+    for ln in text.split("\n"):
+        body = ln.lstrip(" \t")
+        out.append(ln[:len(ln) - len(body)].expandtabs(width) + body)
+    return "\n".join(out)
+
+
+def read_data(path: Path, kind: str) -> tuple[Any, str | None, list[Problem]]:
+    """The file's data (None when it cannot be read), its text, and the problems found."""
+    from osdag.files.load import _parse_yaml, read_document
+
+    file = str(path)
+    try:
+        return read_document(path, kind), path.read_text(encoding="utf-8-sig"), []
+    except OsdagError as e:
+        first = e.problems
+    if not any(p.message.startswith("YAML syntax error") for p in first):
+        return None, None, first
+    text = path.read_text(encoding="utf-8-sig")
+    tabs = _tab_problems(text, file)
+    syntax = yaml_problem(text, file)
+    if tabs:
+        for width in (2, 4, 8):
+            try:
+                data = _parse_yaml(_expand_tabs(text, width), file)
+            except OsdagError:
+                continue
+            if isinstance(data, dict):
+                return data, _expand_tabs(text, width), tabs  # go on: find what lies behind
+    if tabs and syntax is not None and syntax.line in {t.line for t in tabs}:
+        return None, text, tabs  # the tab is the syntax error: said once
+    return None, text, tabs + [syntax or first[0]]
+
+
+# -- pointing at a column --------------------------------------------------------------
+
+
+def _locate(text: str | None, p: Problem, start: int | None = None) -> Problem:
+    """Give `p` a column (and a line, from `start` on) where the token it quotes stands."""
+    if text is None or p.column is not None:
+        return p
+    m = re.search(r"'([^']+)'|\b(?:task|id) (\d+)\b", p.message)
+    if not m:
+        return p
+    token = m.group(1) or m.group(2)
+    lines = text.splitlines()
+    first = p.line or start
+    if first is None:
+        return p
+    for i in range(first - 1, min(len(lines), first + 12)):
+        k = _find_token(lines[i], token)
+        if k is not None:
+            return dataclasses.replace(p, line=i + 1, column=k + 1)
+        if p.line is not None and i > first - 1 and re.match(r"\s*-\s", lines[i]):
+            break  # the next task: not this one's
+    return p
+
+
+def _find_token(line: str, token: str) -> int | None:
+    for m in re.finditer(re.escape(token), line):
+        a, b = m.start(), m.end()
+        if (a == 0 or not (line[a - 1].isalnum() or line[a - 1] in "_-")) and (
+                b == len(line) or not (line[b].isalnum() or line[b] in "_-")):
+            return a
+    return None
+
+
+def _key_line(text: str | None, key: str) -> tuple[int | None, int | None]:
+    """Line and column of the value of a top-level `key:` (YAML or JSON)."""
+    if text is None:
+        return None, None
+    for i, ln in enumerate(text.splitlines(), 1):
+        m = re.match(rf'\s*"?{key}"?\s*:\s*', ln)
+        if m:
+            return i, m.end() + 1
+    return None, None
+
+
+# -- schema hints ---------------------------------------------------------------------
+
+
+def _field_names(schema: dict) -> set[str]:
+    out: set[str] = set()
+
+    def walk(s):
+        if isinstance(s, dict):
+            out.update(k for k in (s.get("properties") or {}))
+            for v in s.values():
+                walk(v)
+        elif isinstance(s, list):
+            for v in s:
+                walk(v)
+
+    walk(schema)
+    return out
+
+
+def _schema_hints(problems: list[Problem], kind: str) -> list[Problem]:
+    from osdag.files.load import schema
+
+    names = sorted(_field_names(schema(kind)))
+    out = []
+    for p in problems:
+        hint = None
+        m = re.match(r"'(\w+)' must be integer, not \"(-?\d+)\"", p.message)
+        if m:
+            hint = f"write the number without quotes: {m.group(1)}: {m.group(2)}"
+        m = re.match(r"unknown field '([^']+)'$", p.message)
+        if m:
+            close = difflib.get_close_matches(m.group(1), names, n=1, cutoff=0.6)
+            hint = f"did you mean {close[0]}?" if close else None
+        if p.message == "missing required field 'dependencies'":
+            hint = "write dependencies: [] for a task that waits on none"
+        out.append(dataclasses.replace(p, hint=hint, code=p.code or "schema") if hint or not p.code else p)
+    return out
+
+
+# -- a lenient reading of tasks --------------------------------------------------------
+
+
+def _int(v: Any) -> int | None:
+    if isinstance(v, bool):
+        return None
+    if isinstance(v, int):
+        return v
+    if isinstance(v, str) and re.fullmatch(r"\s*\d+\s*", v):
+        return int(v)
+    return None
+
+
+def _tasks(data: dict, file: str, problems: list[Problem]) -> list[Task]:
+    """The tasks that can be read at all, even past schema errors (reported already);
+    what the schema cannot say (a duration that is not finite) goes to `problems`."""
+    out = []
+    for t in data.get("tasks") or [] if isinstance(data.get("tasks"), list) else []:
+        if not isinstance(t, dict):
+            continue
+        tid = _int(t.get("id"))
+        robot = t.get("robot")
+        if isinstance(robot, list) and all(isinstance(r, str) for r in robot) and robot:
+            robot = tuple(robot)
+        ok = (tid is not None and isinstance(robot, (str, tuple)) and isinstance(t.get("action"), str)
+              and isinstance(t.get("object"), str))
+        if not ok:
+            continue
+        deps = t.get("dependencies") if isinstance(t.get("dependencies"), list) else []
+        dest = t.get("destination") if isinstance(t.get("destination"), str) else None
+        dur = t.get("duration")
+        if isinstance(dur, float) and not math.isfinite(dur):
+            problems.append(Problem(file, f"'duration' must be a finite number, not {dur}",
+                                    line=getattr(t, "line", None), task=tid, code="schema"))
+        dur = float(dur) if isinstance(dur, (int, float)) and not isinstance(dur, bool) and math.isfinite(dur) else None
+        out.append(Task(tid, robot, t["action"], t["object"], dest,
+                        tuple(d for d in map(_int, deps) if d is not None), dur, getattr(t, "line", None)))
+    return out
+
+
+# -- plans and scenes -----------------------------------------------------------------
+
+
+def check_scene(path: Path | str) -> tuple[Scene | None, list[Problem]]:
+    """Every problem of a scene file (and the manifests it names)."""
+    from osdag.core.validate import scene_problems
+    from osdag.files.load import load_scene, schema_problems
+
+    path = Path(path)
+    data, text, problems = read_data(path, "scene")
+    if data is None:
+        return None, _sorted(problems, path)
+    problems += _schema_hints(schema_problems(data, "scene", str(path), path), "scene")
+    if problems:
+        return None, _sorted([_locate(text, p) for p in problems], path)
+    try:
+        scene = load_scene(path) if not problems else None
+    except OsdagError as e:
+        return None, _sorted([_locate(text, p) for p in e.problems], path)
+    goal_line, _ = _key_line(text, "goal")
+    found = [_locate(text, p, goal_line if p.message.startswith("goal") else None)
+             for p in scene_problems(scene)]
+    return scene, _sorted(found, path)
+
+
+def check_plan(path: Path | str, *, goal: bool = True) -> tuple[Plan | None, list[Problem]]:
+    """Every problem of a plan file, its scene's and its manifests' included.
+
+    `goal`: also check that the plan's rolled-forward end state meets the scene's goal.
+    """
+    from osdag.core.validate import validate
+    from osdag.files.load import schema_problems
+
+    path = Path(path)
+    file = str(path)
+    data, text, problems = read_data(path, "plan")
+    if data is None:
+        return None, _sorted(problems, path)
+    problems += _schema_hints(schema_problems(data, "plan", file, path), "plan")
+    ref = data.get("scene")
+    if not isinstance(ref, str):
+        return None, _sorted([_locate(text, p) for p in problems], path)
+    spath = Path(os.path.normpath(path.parent / ref))
+    line, col = _key_line(text, "scene")
+    if not spath.is_file():
+        hint = None
+        if spath.parent.is_dir():
+            have = sorted(f.name for f in spath.parent.iterdir() if f.suffix in (".yaml", ".yml", ".json"))
+            close = difflib.get_close_matches(spath.name, have, n=1, cutoff=0.6)
+            hint = (f"did you mean {close[0]}?" if close else
+                    f"{spath.parent} has: {', '.join(have[:10])}" if have else None)
+        else:
+            hint = f"there is no folder {spath.parent} (paths are relative to the plan's folder)"
+        shown = f"scene {ref} not found" + (f" (no file {spath})" if str(spath) != ref else "")
+        problems.append(Problem(file, shown, line=line, column=col, hint=hint,
+                                code="missing-file"))
+        return None, _sorted([_locate(text, p) for p in problems], path)
+    scene, scene_probs = check_scene(spath)
+    if scene is None:
+        return None, _sorted([_locate(text, p) for p in problems] + scene_probs, path)
+    plan = Plan(name=str(data.get("name") or path.stem), scene=scene, tasks=tuple(_tasks(data, file, problems)),
+                instruction=data.get("instruction") if isinstance(data.get("instruction"), str) else None,
+                source=path, scene_ref=ref)
+    if plan.tasks:
+        # a scene's own problems come once, from check_scene
+        own = {str(p) for p in scene_probs}
+        problems += [p for p in validate(plan, goal=goal and not problems) if str(p) not in own]
+    problems += scene_probs
+    return (plan if not problems else None), _sorted([_locate(text, p) if p.file == file else p
+                                                      for p in problems], path)
+
+
+def looks_like_scene(path: Path) -> bool:
+    """A file that lists robots or objects and no tasks is a scene."""
+    try:
+        head = path.read_text(encoding="utf-8-sig", errors="replace")[:200_000]
+    except OSError:
+        return False
+    keys = set(re.findall(r'^"?(\w+)"?\s*:', head, flags=re.M)) | set(re.findall(r'"(\w+)"\s*:', head))
+    return "tasks" not in keys and ("robots" in keys or "objects" in keys)
+
+
+def check_file(path: Path | str, *, goal: bool = True) -> tuple[str, Plan | Scene | None, list[Problem]]:
+    """('plan' or 'scene', the plan or scene when valid, every problem) for a file."""
+    path = Path(path)
+    if looks_like_scene(path):
+        return ("scene", *check_scene(path))
+    return ("plan", *check_plan(path, goal=goal))
+
+
+def _sorted(problems: list[Problem], first: Path) -> list[Problem]:
+    """File order: the checked file first, then the others as met; by line and column."""
+    files: dict[str | None, int] = {str(first): 0}
+    for p in problems:
+        files.setdefault(p.file, len(files))
+    seen = set()
+    out = []
+    for p in sorted(problems, key=lambda p: (files[p.file], p.line is None, p.line or 0, p.column or 0)):
+        key = (p.file, p.line, p.task, p.message)
+        if key not in seen:
+            seen.add(key)
+            out.append(p)
+    return out
