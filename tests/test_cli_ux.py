@@ -295,3 +295,232 @@ def test_every_shipped_file_names_its_schema_for_the_yaml_language_server():
             assert m, f
             target = (f.parent / m.group(1)).resolve()
             assert target == (ROOT / "schemas" / f"{kind}.schema.json").resolve(), f
+
+
+# -- items 1 and 2: one validation pass, every problem, hints, goals, handoffs, CI -------
+
+SCENES = ROOT / "examples" / "scenes"
+
+
+def _plan(tmp: Path, tasks: str, scene: Path | str = SCENES / "task1.yaml", name: str = "p.yaml") -> Path:
+    p = tmp / name
+    p.write_text(f"osdag: 1\nname: p\nscene: {scene}\ntasks:\n{tasks}")
+    return p
+
+
+def _err_lines(r) -> list[str]:
+    return [ln for ln in r.stderr.splitlines() if ln and not re.fullmatch(r"\d+ problems", ln)]
+
+
+def test_one_pass_reports_a_quoted_id_a_robot_typo_and_an_unreachable_pick_in_file_order(tmp_path: Path):
+    plan = _plan(tmp_path, """\
+  - {id: 4, robot: arm_a, action: pick, object: green_cube, dependencies: []}
+  - {id: "1", robot: arm_b, action: pick, object: yellow_cube, dependencies: []}
+  - {id: 2, robot: arm_bb, action: pick, object: yellow_cube, dependencies: []}
+""")
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    f = str(plan)
+    assert _err_lines(r) == [
+        f"{f}:5: task 4: can never run: robot arm_a cannot reach green_cube (0.87 m > 0.85 m)",  # √(0.35² + 0.8² + 0.02²)
+        f"{f}:6:6: 'id' must be integer, not \"1\"; write the number without quotes: id: 1",
+        f"{f}:7:20: task 2: unknown robot 'arm_bb' (the scene has arm_a, arm_b); did you mean arm_b?",
+    ]
+    assert r.stderr.splitlines()[-1] == "3 problems"
+    # arm_bb is as close to arm_b as to nothing else; arm_x is as close to arm_a as to arm_b
+    assert "did you mean arm_a or arm_b?" in run("validate", _two_problem_plan(tmp_path)).stderr
+
+
+def test_a_tab_and_a_typo_are_both_reported(tmp_path: Path):
+    plan = tmp_path / "t.yaml"
+    plan.write_text(f"osdag: 1\nname: t\nscene: {SCENES / 'task1.yaml'}\ntasks:\n  - id: 1\n"
+                    "\trobot: arm_a\n    action: pick\n    object: red_cubee\n    dependencies: []\n")
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    assert _err_lines(r) == [
+        f"{plan}:6:1: a tab in the indentation; tabs are not allowed in YAML: indent with spaces",
+        f"{plan}:8:13: task 1: unknown object 'red_cubee'; did you mean red_cube?",
+    ]
+
+
+def test_a_yaml_error_gets_a_column_and_a_hint_in_plain_words(tmp_path: Path):
+    plan = tmp_path / "y.yaml"
+    plan.write_text("osdag: 1\nname: y\ntasks:\n  - id: 1\n    robot: arm_a\n   action: pick\n")
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    (line,) = _err_lines(r)
+    assert line.startswith(f"{plan}:6:4: YAML syntax error: ")
+    assert line.endswith("check the indentation: the entries of one list or mapping start in the same column")
+
+
+def test_an_unknown_object_lists_the_scene_and_a_near_miss_is_a_suggestion(tmp_path: Path):
+    plan = _plan(tmp_path, """\
+  - {id: 1, robot: arm_a, action: pick, object: hammer, dependencies: []}
+  - {id: 2, robot: arm_a, action: pick, object: blue_cub, dependencies: []}
+""")
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    assert (f"{plan}:5:49: task 1: unknown object 'hammer'; the scene has objects: red_cube, red_bowl, "
+            "blue_cube, blue_bowl, green_cube, green_bowl, yellow_cube, yellow_bowl") in r.stderr
+    assert f"{plan}:6:49: task 2: unknown object 'blue_cub'; did you mean blue_cube?" in r.stderr
+
+
+def test_a_duplicate_id_is_not_also_a_task_that_depends_on_itself(tmp_path: Path):
+    plan = _plan(tmp_path, """\
+  - {id: 1, robot: arm_a, action: pick, object: red_cube, dependencies: []}
+  - {id: 1, robot: arm_a, action: place, object: red_cube, destination: red_bowl, dependencies: [1]}
+""")
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    assert _err_lines(r) == [f"{plan}:6:10: task 1: duplicate task id 1 (first on line 5); "
+                             "give it an unused id, e.g. 2"]
+
+
+def test_a_missing_scene_names_the_line_and_the_normalised_path(tmp_path: Path):
+    (tmp_path / "plans").mkdir()
+    (tmp_path / "scenes").mkdir()
+    (tmp_path / "scenes" / "task1.yaml").write_text("x: 1\n")
+    plan = _plan(tmp_path / "plans", "  - {id: 1, robot: a, action: pick, object: b, dependencies: []}\n",
+                 scene="../scenes/tsak1.yaml")
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    assert _err_lines(r) == [f"{plan}:3:8: scene ../scenes/tsak1.yaml not found (no file "
+                             f"{tmp_path / 'scenes' / 'tsak1.yaml'}); did you mean task1.yaml?"]
+
+
+def test_a_plan_that_misses_the_goal_is_not_valid_and_its_run_exits_3(tmp_path: Path):
+    text = (ROOT / "plans" / "task3.yaml").read_text()
+    plan = tmp_path / "task3.yaml"  # without its last task, close the drawer
+    plan.write_text("\n".join(ln for ln in text.splitlines() if "id: 10," not in ln).replace(
+        "../examples/scenes/task3.yaml", str(SCENES / "task3.yaml")) + "\n")
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    assert _err_lines(r) == [f"{plan}: the plan ends with the goal unmet: drawer: open is True, goal False "
+                             "(the goal of task3.yaml); add the tasks that reach it, or check the scene's goal"]
+    s = run("simulate", plan)
+    assert s.exit_code == 3
+    assert f"{plan}: goal not reached: drawer: open is True, goal False" in s.stderr
+    js = runner.invoke(app, ["simulate", str(plan), "--json"])
+    assert js.exit_code == 3
+    out = json.loads(js.stdout)
+    assert out["goal_reached"] is False and out["unmet_goals"] == ["drawer: open is True, goal False"]
+    assert sim_json(TASK1)["goal_reached"] is True and sim_json(TASK1)["unmet_goals"] == []
+
+
+def test_the_next_holder_of_a_handed_over_object_must_be_its_receiver(tmp_path: Path):
+    scene = tmp_path / "scene.yaml"
+    scene.write_text((SCENES / "task2.yaml").read_text().replace("../../robots", str(ROOT / "robots"))
+                     + "handoffs:\n  - {from: arm_a, to: arm_c, position: [0.2, -0.3, 0.2]}\n")
+    plan = _plan(tmp_path, """\
+  - {id: 1, robot: arm_a, action: pick, object: blue_cube, dependencies: []}
+  - {id: 2, robot: arm_a, action: handoff, object: blue_cube, destination: arm_c, dependencies: [1]}
+  - {id: 3, robot: arm_b, action: pick, object: blue_cube, dependencies: [2]}
+""", scene=scene)
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    assert (f"{plan}:7:20: task 3: arm_b takes blue_cube, but task 2 hands it to arm_c; "
+            "did you mean robot: arm_c?") in r.stderr
+
+
+def test_a_handoff_needs_a_declared_point_unless_the_scene_opts_into_midpoints(tmp_path: Path):
+    scene = tmp_path / "scene.yaml"
+    base = (SCENES / "task2.yaml").read_text().replace("../../robots", str(ROOT / "robots"))
+    scene.write_text(base)
+    tasks = """\
+  - {id: 1, robot: arm_a, action: pick, object: blue_cube, dependencies: []}
+  - {id: 2, robot: arm_a, action: handoff, object: blue_cube, destination: arm_c, dependencies: [1]}
+  - {id: 3, robot: arm_c, action: pick, object: blue_cube, dependencies: [2]}
+"""
+    plan = _plan(tmp_path, tasks, scene=scene)
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    # the midpoint of the bases (-0.3, -0.55, 0) and (0.75, 0, 0), worked out by hand
+    assert _err_lines(r) == [
+        f"{plan}:6: task 2: no handoff point is declared from arm_a to arm_c (the scene declares: none); "
+        "add to the scene's handoffs: {from: arm_a, to: arm_c, position: [0.225, -0.275, 0]} "
+        "(or handoff_defaults: true to use the midpoint of the bases)"]
+    scene.write_text(base + "handoff_defaults: true\n")
+    r = run("validate", plan)
+    assert r.exit_code == 1  # valid now, but the goal (six cubes sorted) is far from reached
+    assert "no handoff point" not in r.stderr and "the plan ends with the goal unmet" in r.stderr
+
+
+def test_validate_checks_a_scene_alone(tmp_path: Path):
+    ok = run("validate", SCENE1)
+    assert ok.exit_code == 0
+    assert f"{SCENE1}: valid scene — 2 robots, 8 objects, 0 handoff point(s), 4 goal(s)" in ok.stdout
+    scene = tmp_path / "scene.yaml"
+    scene.write_text((SCENES / "task1.yaml").read_text().replace("../../robots", str(ROOT / "robots"))
+                     .replace("{object: red_cube, in: red_bowl}", "{object: red_cub, in: red_bowl}"))
+    r = run("validate", scene)
+    assert r.exit_code == 1
+    assert _err_lines(r) == [f"{scene}:22:14: goal names unknown object 'red_cub'; did you mean red_cube?"]
+
+
+def _two_problem_plan(tmp: Path) -> Path:
+    return _plan(tmp, """\
+  - {id: 1, robot: arm_x, action: pick, object: red_cube, dependencies: []}
+  - {id: 2, robot: arm_a, action: pick, object: red_cub, dependencies: [1]}
+""")
+
+
+def test_validate_json_lists_every_problem_with_its_place():
+    r = run("validate", TASK1, "--json")
+    assert r.exit_code == 0
+    assert json.loads(r.stdout) == {"valid": True, "files": [{"file": TASK1, "kind": "plan", "valid": True}],
+                                    "problems": []}
+
+
+def test_validate_json_on_a_bad_plan(tmp_path: Path):
+    plan = _two_problem_plan(tmp_path)
+    r = run("validate", plan, "--format", "json")
+    assert r.exit_code == 1
+    out = json.loads(r.stdout)
+    assert out["valid"] is False and out["files"] == [{"file": str(plan), "kind": "plan", "valid": False}]
+    assert [(p["line"], p["column"], p["task"], p["code"], p["message"], p["hint"]) for p in out["problems"]] == [
+        (5, 20, 1, "unknown-robot", "unknown robot 'arm_x' (the scene has arm_a, arm_b)", "did you mean arm_a or arm_b?"),
+        (6, 49, 2, "unknown-object", "unknown object 'red_cub'", "did you mean red_cube?"),
+    ]
+
+
+def test_validate_github_annotations(tmp_path: Path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    _two_problem_plan(tmp_path)
+    r = run("validate", "p.yaml", "--format", "github")
+    assert r.exit_code == 1
+    assert r.stdout.splitlines() == [
+        "::error file=p.yaml,line=5,col=20,title=osdag unknown-robot::task 1: unknown robot 'arm_x' "
+        "(the scene has arm_a, arm_b); did you mean arm_a or arm_b?",
+        "::error file=p.yaml,line=6,col=49,title=osdag unknown-object::task 2: unknown object 'red_cub'; "
+        "did you mean red_cube?",
+    ]
+
+
+def test_validate_sarif(tmp_path: Path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    _two_problem_plan(tmp_path)
+    r = run("validate", "p.yaml", "--format", "sarif")
+    assert r.exit_code == 1
+    sarif = json.loads(r.stdout)
+    assert sarif["version"] == "2.1.0"
+    run0 = sarif["runs"][0]
+    assert run0["tool"]["driver"]["name"] == "osdag"
+    assert {r["id"] for r in run0["tool"]["driver"]["rules"]} == {"unknown-robot", "unknown-object"}
+    locs = [(x["ruleId"], x["locations"][0]["physicalLocation"]["artifactLocation"]["uri"],
+             x["locations"][0]["physicalLocation"]["region"]) for x in run0["results"]]
+    assert locs == [("unknown-robot", "p.yaml", {"startLine": 5, "startColumn": 20}),
+                    ("unknown-object", "p.yaml", {"startLine": 6, "startColumn": 49})]
+
+
+def test_validate_format_usage_errors():
+    r = run("validate", TASK1, "--format", "xml")
+    assert r.exit_code == 2 and "unknown format 'xml'; choose one of: text, json, github, sarif" in r.output
+    r = run("validate", TASK1, "--json", "--format", "sarif")
+    assert r.exit_code == 2 and "--json and --format sarif ask for two outputs" in r.output
+
+
+def test_every_shipped_plan_and_scene_is_valid():
+    files = sorted((ROOT / "plans").glob("*.yaml")) + sorted(SCENES.glob("*.yaml"))
+    r = run("validate", *files, "--json")
+    assert r.exit_code == 0, r.stdout
+    assert json.loads(r.stdout)["valid"] is True and len(json.loads(r.stdout)["files"]) == len(files)

@@ -109,9 +109,10 @@ def roll_forward(plan: Plan) -> RollForward:
 def did_you_mean(word: str, choices, what: str = "") -> str:
     """A fix hint: "did you mean arm_b?" when a choice is close, else "the scene has: …"."""
     choices = [str(c) for c in choices]
-    close = difflib.get_close_matches(str(word), choices, n=1, cutoff=0.6)
-    if close:
-        return f"did you mean {close[0]}?"
+    score = {c: difflib.SequenceMatcher(None, str(word), c).ratio() for c in choices}
+    best = max(score.values(), default=0.0)
+    if best >= 0.6:  # every choice as close as the closest, in the scene's order
+        return "did you mean " + " or ".join(c for c in choices if score[c] == best) + "?"
     shown = ", ".join(choices[:15]) + (", …" if len(choices) > 15 else "")
     return f"the scene has{' ' + what if what else ''}: {shown}" if choices else ""
 
