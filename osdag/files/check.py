@@ -127,10 +127,10 @@ def _locate(text: str | None, p: Problem, start: int | None = None) -> Problem:
     """Give `p` a column (and a line, from `start` on) where the token it quotes stands."""
     if text is None or p.column is not None:
         return p
-    m = re.search(r"'([^']+)'|^duplicate task id (\d+)\b|^(\S+) takes ", p.message)
+    m = re.search(r"'([^']+)'|^duplicate task id (\d+)\b|^(\S+) takes |^depends on task (\d+),", p.message)
     if not m:
         return p
-    token = m.group(1) or m.group(2) or m.group(3)
+    token = next(g for g in m.groups() if g)
     lines = text.splitlines()
     first = p.line or start
     if first is None:
