@@ -524,3 +524,16 @@ def test_every_shipped_plan_and_scene_is_valid():
     r = run("validate", *files, "--json")
     assert r.exit_code == 0, r.stdout
     assert json.loads(r.stdout)["valid"] is True and len(json.loads(r.stdout)["files"]) == len(files)
+
+
+def test_exit_statuses_are_the_same_in_every_command(tmp_path: Path):
+    bad = _plan(tmp_path, "  - {id: 1, robot: arm_z, action: pick, object: red_cube, dependencies: []}\n")
+    for cmd in ("validate", "simulate", "graph", "compare", "execute"):
+        r = run(cmd, bad)
+        assert r.exit_code == 1, (cmd, r.output)  # a problem in an input file, named
+        assert f"{bad}:5:20: task 1: unknown robot 'arm_z'" in r.output, cmd
+    for cmd in ("simulate", "compare", "execute"):
+        r = run(cmd, TASK1, "--policy", "fastest")
+        assert r.exit_code == 2 and "unknown policy 'fastest'" in r.output, cmd  # usage
+    r = run("simulate", TASK1, "--no-such-option")
+    assert r.exit_code == 2 and "No such option: --no-such-option" in r.output

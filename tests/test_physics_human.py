@@ -206,7 +206,7 @@ def test_an_unloadable_robot_model_is_an_osdag_error_naming_manifest_and_robot(t
     assert "robot arm_a" in msg and "bad.urdf" in msg and why in msg
 
     r = invoke(tmp_path / "plan.yaml")
-    assert r.exit_code == 2
+    assert r.exit_code == 1  # a problem in an input file
     assert "robot arm_a" in r.output and why in r.output
     assert "internal error" not in r.output and "Traceback" not in r.output
 

@@ -63,7 +63,9 @@ def load_valid_plan(path: Path):
         fail(check_plan(path, goal=False)[1] or e.problems)
     problems = validate(plan)
     if problems:
-        fail(problems)
+        from osdag.files.check import with_columns
+
+        fail(with_columns(problems, path))
     return plan
 
 
@@ -501,7 +503,9 @@ def graph(
         p = load_plan(plan)
     except OsdagError as e:
         fail(e)
-    problems = check(p)
+    from osdag.files.check import with_columns
+
+    problems = with_columns(check(p), plan)
     if problems:
         crit: list[int] = []
     else:

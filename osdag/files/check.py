@@ -333,6 +333,17 @@ def check_file(path: Path | str, *, goal: bool = True) -> tuple[str, Plan | Scen
     return ("plan", *check_plan(path, goal=goal))
 
 
+def with_columns(problems: list[Problem], path: Path | str | None) -> list[Problem]:
+    """`problems` with columns where they point at a token of the file `path` (read once)."""
+    if path is None or not problems:
+        return problems
+    try:
+        text = Path(path).read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError):
+        return problems
+    return [_locate(text, p) if p.file == str(path) else p for p in problems]
+
+
 def _sorted(problems: list[Problem], first: Path) -> list[Problem]:
     """File order: the checked file first, then the others as met; by line and column."""
     files: dict[str | None, int] = {str(first): 0}

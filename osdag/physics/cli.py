@@ -20,15 +20,10 @@ def _fail(msg: str, code: int = 2) -> None:
 
 
 def _load(path: Path):
-    from osdag.errors import OsdagError
-    from osdag.files.load import load_plan
+    """The plan, checked as `osdag simulate` checks it; else its problems and exit 1."""
+    from osdag.cli.app import load_valid_plan
 
-    try:
-        return load_plan(path)
-    except OsdagError as e:
-        for p in e.problems:
-            typer.echo(str(p), err=True)
-        raise typer.Exit(2)
+    return load_valid_plan(path)
 
 
 def _check_policy(name: str) -> str:
@@ -102,7 +97,7 @@ def execute_cmd(
     except OsdagError as e:  # e.g. a robot model that cannot be loaded
         for pr in e.problems:
             typer.echo(str(pr), err=True)
-        raise typer.Exit(2)
+        raise typer.Exit(1)  # an input the physics cannot use
     if json_out:
         sys.stdout.write(json.dumps(sched.to_json()) + "\n")
     else:
