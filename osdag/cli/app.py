@@ -135,7 +135,9 @@ def validate(
     run and a goal the plan never reaches. Exit status 0 when every file is valid, 1
     otherwise.
 
-    In CI:  osdag validate plans/*.yaml --format github   (or --format sarif > osdag.sarif)
+    \b
+    In CI:  osdag validate plans/*.yaml --format github
+            osdag validate plans/*.yaml --format sarif > osdag.sarif
     """
     from osdag.files.check import check_file
 
@@ -291,6 +293,7 @@ def simulate(
     Durations are each task's `duration`, else its skill's model × the robot's speed.
     Exit 0 when every task finished and the scene's goal holds, 3 when the run ends short.
 
+    \b
     Examples:  osdag simulate plans/task4.yaml --policy fixed --gantt task4.png
                osdag simulate plans/task5.yaml --noise 10 --runs 500 --histogram mc.png
                osdag simulate plans/task5.yaml --trace task5.trace.json --csv task5.csv
