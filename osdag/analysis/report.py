@@ -32,26 +32,24 @@ def schedule_critical_path(s: Schedule, dependencies: Mapping[int, Sequence[int]
     any task that ended at that instant (a handoff, a freed object). The durations on
     the chain add up to the makespan whenever tasks start at completion instants, as
     every executor here starts them. `dependencies` maps a task id to its dependencies.
+    Linear in the number of tasks.
     """
-    items = [t for t in s.tasks + s.retried]
+    items = s.tasks + s.retried
     if not items:
         return []
-    by_id: dict[int, list[ScheduledTask]] = {}
+    ends: dict[float, list[ScheduledTask]] = {}
     for t in items:
-        by_id.setdefault(t.id, []).append(t)
+        ends.setdefault(round(t.end, 6), []).append(t)
     last = max(items, key=lambda t: (t.end, -t.id))
     chain = [last]
     seen = {id(last)}
     node = last
     while node.start > _EPS:
-        def ends_now(c: ScheduledTask) -> bool:
-            return abs(c.end - node.start) <= _EPS and id(c) not in seen
-
-        deps = [c for d in dependencies.get(node.id, ()) for c in by_id.get(d, ())]
-        same_robot = [c for c in items if c.robot == node.robot and c.end <= node.start + _EPS]
+        now = [c for c in ends.get(round(node.start, 6), ()) if id(c) not in seen]
+        deps = set(dependencies.get(node.id, ()))
         nxt = None
-        for group in (deps, same_robot, items):
-            hits = [c for c in group if ends_now(c)]
+        for ok in (lambda c: c.id in deps, lambda c: c.robot == node.robot, lambda c: True):
+            hits = [c for c in now if ok(c)]
             if hits:
                 nxt = min(hits, key=lambda c: c.id)
                 break
@@ -82,7 +80,8 @@ def terminal_gantt(
     `width` is the number of columns for the time axis (default: what the terminal
     leaves after the robot names). Tasks whose ids are in `critical` open with '#'
     instead of '|' and are filled with '=' instead of '-'; failed attempts with 'x'. A bar too short for its id keeps the
-    id on a line below its lane, under the bar's start. Rows follow `robots` (the
+    id on a line below its lane, under the bar's start (up to three such lines, and
+    only while a lane has few such bars; the legend says how many ids did not fit). Rows follow `robots` (the
     scene's order), then any other robot by name.
     """
     order = _robot_order(s, robots)
@@ -95,6 +94,7 @@ def terminal_gantt(
     scale = width / span
     lines = []
     shorts = failed = False
+    dropped = 0  # ids of short bars that did not fit under their lane
     for r in order:
         lane = [" "] * width
         below: list[tuple[int, str]] = []
@@ -114,18 +114,24 @@ def terminal_gantt(
             else:
                 below.append((a, tid))
             failed = failed or t.status != "done"
-        shorts = shorts or bool(below)
         lines.append(f"{r:>{name_w}} {''.join(lane)}|")
         rows: list[list[str]] = []
-        for a, tid in below:  # ids of short bars, on as few lines as they fit
+        if len(below) > width // 4:  # a lane of slivers: their ids would be noise
+            dropped += len(below)
+            below = []
+        for a, tid in below:  # ids of short bars, on as few lines as they fit (at most 3)
             for row in rows:
                 if all(c == " " for c in row[max(0, a - 1):a + len(tid) + 1]):
                     break
             else:
+                if len(rows) == 3:
+                    dropped += 1
+                    continue
                 row = [" "] * (width + 1)
                 rows.append(row)
             row[a:a + len(tid)] = list(tid)
         lines += [f"{'':>{name_w}} {''.join(row).rstrip()}" for row in rows]
+        shorts = shorts or bool(rows)
     lines.append(f"{'':>{name_w}} " + _axis(span, width))
     if legend:
         key = ["|id action object---| a task"]
@@ -135,6 +141,8 @@ def terminal_gantt(
             key.append("|xxx| a failed attempt")
         if shorts:
             key.append("an id under a lane: a task too short to hold it")
+        if dropped:
+            key.append(f"({dropped} ids of short tasks left out: a wider terminal shows more)")
         lines.append(f"{'':>{name_w}} " + "   ".join(key))
     return "\n".join(lines)
 

@@ -432,6 +432,15 @@ def _write_file(text: str, path: Path) -> None:
         fail([Problem(str(path), f"cannot write: {e.strerror or e}")])
 
 
+def _chain(ids: list[int], most: int = 40) -> str:
+    """A chain of task ids for people: all of it, or its ends and how many lie between."""
+    if len(ids) <= most:
+        return " → ".join(map(str, ids))
+    head, tail = ids[:most - 10], ids[-10:]
+    return (" → ".join(map(str, head)) + f" → … {len(ids) - len(head) - len(tail)} more … → "
+            + " → ".join(map(str, tail)) + f" ({len(ids)} tasks; --json has them all)")
+
+
 def _print_schedule(plan, sched, crit, dist, noise, seed) -> None:
     from osdag.core.graph import critical_path
     from osdag.analysis.report import summary_rows, terminal_gantt
@@ -449,14 +458,14 @@ def _print_schedule(plan, sched, crit, dist, noise, seed) -> None:
     done = {t.id: t for t in sched.tasks if t.status == "done"}
     on_path = sum(done[i].duration for i in crit if i in done)
     typer.echo(f"critical path of this schedule ({on_path:.2f} s, drawn = above; each task starts as the "
-               "one before it ends): " + " → ".join(map(str, crit)))
+               "one before it ends): " + _chain(crit))
     est = {t.id: t.duration for t in sched.tasks}  # what this schedule really took
     if len(est) < len(plan.tasks):  # tasks that never ran: their estimated durations
         est = {**roll_forward(plan).durations, **est}
     if len(est) >= len(plan.by_id):
         chain = critical_path(plan.tasks, est)
         typer.echo(f"longest dependency chain ({sum(est[i] for i in chain):.2f} s, a lower bound on any "
-                   "schedule): " + " → ".join(map(str, chain)))
+                   "schedule): " + _chain(chain))
     if "lower_bound" in sched.extra:
         proven = " (proven optimal)" if sched.extra.get("optimal") else ""
         typer.echo(f"lower bound {sched.extra['lower_bound']:.2f} s; makespan is "

@@ -316,13 +316,14 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
         out.extend(found)
         if found:
             bad.add(t.id)
-    cyc = find_cycle([t for t in plan.tasks if t.id not in duplicated])
-    if cyc and cyc[0] != cyc[1]:  # a self-dependency is named above
-        first = plan.task(cyc[0])
-        out.append(Problem(file, "dependency cycle " + " → ".join(map(str, cyc)), line=first.line, task=cyc[0],
-                           code="cycle", hint="remove one of these dependencies"))
-        bad |= set(cyc)
     rf, tainted = _roll_forward_around(plan, bad)
+    if not rf.finished:  # tasks left over: a cycle is the first thing to name
+        cyc = find_cycle([t for t in plan.tasks if t.id not in duplicated])
+        if cyc and cyc[0] != cyc[1]:  # a self-dependency is named above
+            first = plan.task(cyc[0])
+            out.append(Problem(file, "dependency cycle " + " → ".join(map(str, cyc)), line=first.line,
+                               task=cyc[0], code="cycle", hint="remove one of these dependencies"))
+            tainted |= set(cyc) | _behind(plan, set(cyc))
     for tid, why in rf.stuck.items():
         if tid in tainted:
             continue
@@ -339,26 +340,32 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
     return out
 
 
+def _behind(plan: Plan, ids: set[int]) -> set[int]:
+    """The tasks that wait, directly or not, on any of `ids`."""
+    succ = successors(plan.tasks)
+    out: set[int] = set()
+    stack = list(ids)
+    while stack:
+        for s in succ.get(stack.pop(), ()):
+            if s not in out:
+                out.add(s)
+                stack.append(s)
+    return out
+
+
 def _roll_forward_around(plan: Plan, bad: set[int]) -> tuple[RollForward, set[int]]:
     """Roll forward the tasks that have no problem of their own (the first of each id),
     their dependencies on the others dropped; return it and the tasks that wait, directly
     or not, on a bad one (whose own troubles may be only that)."""
+    if not bad:
+        rf = roll_forward(plan)
+        rf.plan = plan
+        return rf, set()
     keep: dict[int, Task] = {}
     for t in plan.tasks:
         if t.id not in bad and t.id not in keep:
             keep[t.id] = t
-    succ = successors(plan.tasks)
-    tainted: set[int] = set()
-    stack = [b for b in bad]
-    while stack:
-        for s in succ.get(stack.pop(), ()):
-            if s not in tainted:
-                tainted.add(s)
-                stack.append(s)
-    if not bad:
-        rf = roll_forward(plan)
-        rf.plan = plan
-        return rf, tainted
+    tainted = _behind(plan, bad)
     tasks = tuple(dataclasses.replace(t, dependencies=tuple(d for d in t.dependencies if d in keep))
                   for t in keep.values())
     sub = dataclasses.replace(plan, tasks=tasks)
