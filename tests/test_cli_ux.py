@@ -537,3 +537,14 @@ def test_exit_statuses_are_the_same_in_every_command(tmp_path: Path):
         assert r.exit_code == 2 and "unknown policy 'fastest'" in r.output, cmd  # usage
     r = run("simulate", TASK1, "--no-such-option")
     assert r.exit_code == 2 and "No such option: --no-such-option" in r.output
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--mode", "goals", "--no-repair"], "--no-repair is for --mode tasks"),
+    (["--show-prompt", "-o", "x.yaml"], "--show-prompt asks no model and writes no plan"),
+    (["--mode", "goals", "--flat"], "--flat is for --mode tasks"),
+])
+def test_plan_options_that_would_do_nothing_are_usage_errors(args, message, tmp_path: Path, no_user_llm_settings):
+    r = run("plan", "Put each cube into the bowl of its colour.", "--scene", SCENE1, *args)
+    assert r.exit_code == 2 and message in r.output
+    assert not (tmp_path / "x.yaml").exists()

@@ -15,7 +15,6 @@ import importlib
 import json
 import os
 import sys
-from enum import Enum
 from pathlib import Path
 from typing import Optional
 

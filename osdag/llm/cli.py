@@ -81,6 +81,10 @@ def register(app: typer.Typer) -> None:
             _die(f"unknown mode {cfg['mode']!r}; choose tasks or goals", 2)
         if flat and cfg["mode"] != "tasks":
             _die("--flat is for --mode tasks (goals are compiled with dependencies)", 2)
+        if no_repair and cfg["mode"] != "tasks":
+            _die("--no-repair is for --mode tasks (goals are compiled, nothing to repair)", 2)
+        if show_prompt and output is not None:
+            _die("--show-prompt asks no model and writes no plan: leave out -o/--output", 2)
         try:
             sc = load_scene(scene)
         except OsdagError as e:
