@@ -548,3 +548,29 @@ def test_plan_options_that_would_do_nothing_are_usage_errors(args, message, tmp_
     r = run("plan", "Put each cube into the bowl of its colour.", "--scene", SCENE1, *args)
     assert r.exit_code == 2 and message in r.output
     assert not (tmp_path / "x.yaml").exists()
+
+
+def test_schema_errors_come_in_line_order(tmp_path: Path):
+    plan = _plan(tmp_path, """\
+  - {id: 1, robot: arm_a, action: pick, object: red_cube, dependencies: [], duration: -1}
+  - {id: 2, robot: arm_a, action: place, object: red_cube, destination: red_bowl, dependencies: [1], robto: arm_a}
+  - {id: 3, robot: arm_a, object: red_cube, dependencies: [2]}
+""")
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    lines = _err_lines(r)
+    assert [int(ln.split(":")[1]) for ln in lines] == sorted(int(ln.split(":")[1]) for ln in lines)
+    assert [ln.split(": ", 1)[1] for ln in lines][:3] == [
+        "task 1: 'duration' must be ≥ 0, not -1",
+        "task 2: unknown field 'robto'; did you mean robot?",
+        "task 3: missing required field 'action'",
+    ]
+
+
+def test_a_tab_that_hides_the_structure_is_one_clear_message(tmp_path: Path):
+    plan = tmp_path / "t.yaml"
+    plan.write_text("osdag: 1\nname: t\ntasks:\n\t- id: 1\n\t\t  robot: [a\n")
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    assert _err_lines(r)[0] == f"{plan}:4:1: a tab in the indentation; {'tabs are not allowed in YAML: indent with spaces'}"
+    assert all("Traceback" not in ln for ln in _err_lines(r))
