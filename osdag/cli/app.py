@@ -510,11 +510,12 @@ def graph(
     from osdag.core.validate import roll_forward, validate as check
     from osdag.files.load import load_plan
 
+    from osdag.files.check import check_plan, with_columns
+
     try:
         p = load_plan(plan)
-    except OsdagError as e:
-        fail(e)
-    from osdag.files.check import with_columns
+    except OsdagError as e:  # nothing to draw: say every problem
+        fail(check_plan(plan, goal=False)[1] or e.problems)
 
     problems = with_columns(check(p), plan)
     if problems:

@@ -259,7 +259,7 @@ def check_scene(path: Path | str) -> tuple[Scene | None, list[Problem]]:
     if problems:
         return None, _sorted([_locate(text, p) for p in problems], path)
     try:
-        scene = load_scene(path) if not problems else None
+        scene = load_scene(path)
     except OsdagError as e:
         return None, _sorted([_locate(text, p) for p in e.problems], path)
     goal_line, _ = _key_line(text, "goal")
@@ -305,11 +305,13 @@ def check_plan(path: Path | str, *, goal: bool = True) -> tuple[Plan | None, lis
         return None, _sorted([_locate(text, p) for p in problems] + scene_probs, path)
     plan = Plan(name=str(data.get("name") or path.stem), scene=scene, tasks=tuple(_tasks(data, file, problems)),
                 instruction=data.get("instruction") if isinstance(data.get("instruction"), str) else None,
+                provenance=dict(data["provenance"]) if isinstance(data.get("provenance"), dict) else None,
                 source=path, scene_ref=ref)
     if plan.tasks:
         # a scene's own problems come once, from check_scene
-        own = {str(p) for p in scene_probs}
-        problems += [p for p in validate(plan, goal=goal and not problems) if str(p) not in own]
+        own = {(p.file, p.message) for p in scene_probs}
+        problems += [p for p in validate(plan, goal=goal and not problems and not scene_probs)
+                     if (p.file, p.message) not in own]
     problems += scene_probs
     return (plan if not problems else None), _sorted([_locate(text, p) if p.file == file else p
                                                       for p in problems], path)
