@@ -86,7 +86,7 @@ def test_a_failed_answer_is_retried_then_done():
 
 def test_end_of_input_fails_the_task_with_the_reason_and_does_not_hang():
     r = invoke(PLAN, "--ask-humans", "--json", "--max-retries", "1", input="done\n")
-    assert r.exit_code == 1, r.output
+    assert r.exit_code == 3, r.output  # the run ended short
     js = json.loads(r.stdout)
     assert js["success"] is False
     out = outcomes(js)
@@ -208,7 +208,7 @@ def test_an_unloadable_robot_model_is_an_osdag_error_naming_manifest_and_robot(t
     assert "robot arm_a" in msg and "bad.urdf" in msg and why in msg
 
     r = invoke(tmp_path / "plan.yaml")
-    assert r.exit_code == 2
+    assert r.exit_code == 1  # a problem in an input file
     assert "robot arm_a" in r.output and why in r.output
     assert "internal error" not in r.output and "Traceback" not in r.output
 

@@ -20,15 +20,16 @@ def _fail(msg: str, code: int = 2) -> None:
 
 
 def _load(path: Path):
-    from osdag.errors import OsdagError
-    from osdag.files.load import load_plan
+    """The plan, checked as `osdag simulate` checks it; else its problems and exit 1."""
+    from osdag.cli.app import load_valid_plan
 
-    try:
-        return load_plan(path)
-    except OsdagError as e:
-        for p in e.problems:
-            typer.echo(str(p), err=True)
-        raise typer.Exit(2)
+    return load_valid_plan(path)
+
+
+def _check_policy(name: str) -> str:
+    from osdag.cli.app import check_policy
+
+    return check_policy(name)
 
 
 def _need_sapien() -> None:
@@ -40,7 +41,8 @@ def _need_sapien() -> None:
 
 def execute_cmd(
     plan: Path = typer.Argument(..., help="the plan file"),
-    policy: str = typer.Option("online", "--policy", "-p", help="online, fixed, sequential, ..."),
+    policy: str = typer.Option("online", "--policy", "-p", callback=_check_policy,
+                               help="Scheduling policy: online, fixed, sequential, … (osdag policies lists them)."),
     json_out: bool = typer.Option(False, "--json", help="print the schedule as JSON"),
     seed: int = typer.Option(0, "--seed", help="seed of the fault injection"),
     faults: float = typer.Option(0.0, "--faults", help="probability that a pick attempt fails"),
@@ -55,10 +57,7 @@ def execute_cmd(
                                     "each is due (simulated time); the arms go on meanwhile."),
 ) -> None:
     """Run PLAN in the SAPIEN physics simulator: real motions, verified outcomes."""
-    from osdag.core.dispatch import POLICIES
 
-    if policy not in POLICIES:
-        _fail(f"unknown policy {policy!r} (known: {', '.join(sorted(POLICIES))})")
     if not 0.0 <= faults <= 1.0:
         _fail(f"--faults must be a probability in [0, 1], not {faults}")
     if not 0.0 <= drops <= 1.0:
@@ -98,7 +97,7 @@ def execute_cmd(
     except OsdagError as e:  # e.g. a robot model that cannot be loaded
         for pr in e.problems:
             typer.echo(str(pr), err=True)
-        raise typer.Exit(2)
+        raise typer.Exit(1)  # an input the physics cannot use
     sched = res.schedule
     if json_out:
         sys.stdout.write(json.dumps(sched.to_json()) + "\n")
@@ -111,13 +110,15 @@ def execute_cmd(
         gif = res.gif
         typer.echo(f"recorded {len(res.frames)} frames in {record}" + (f", {gif}" if gif else
                    " (no GIF: Pillow is not installed)"), err=True)
-    raise typer.Exit(0 if sched.extra.get("success") else 1)
+    raise typer.Exit(0 if sched.extra.get("success") else 3)  # 3: the run ended short (osdag/cli/exits.py)
 
 
 def calibrate_cmd(
     plans: List[Path] = typer.Argument(..., help="plan files to measure (e.g. plans/task*.yaml)"),
-    out: Path = typer.Option(Path("calibrated"), "--out", "-o", help="folder for skills/*.yaml"),
-    policy: str = typer.Option("online", "--policy", "-p"),
+    output: Optional[Path] = typer.Option(None, "--output", "-o", help="Folder for skills/*.yaml [default calibrated]."),
+    out_old: Optional[Path] = typer.Option(None, "--out", hidden=True, help="Old spelling of --output."),
+    policy: str = typer.Option("online", "--policy", "-p", callback=_check_policy,
+                               help="Scheduling policy of the measured runs (osdag policies lists them)."),
 ) -> None:
     """Measure each skill in physics and write its fitted duration model as a skill manifest.
 
@@ -127,6 +128,9 @@ def calibrate_cmd(
     error], with its spread (noise_pct, for `simulate --noise calibrated`). A skill
     with too few samples gets no manifest. Then: osdag simulate PLAN --skills OUT
     """
+    if output is not None and out_old is not None and output != out_old:
+        _fail("give the folder once: --output (or its old spelling --out)")
+    out = output or out_old or Path("calibrated")
     ps = [_load(p) for p in plans]
     _need_sapien()
     from osdag.physics.calibrate import calibrate, table
