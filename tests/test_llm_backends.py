@@ -146,8 +146,8 @@ def test_openai_compatible_second_request_names_the_problem(tmp_path):
     rf = first["body"]["response_format"]
     assert rf["type"] == "json_schema"
     branches = rf["json_schema"]["schema"]["properties"]["tasks"]["items"]["anyOf"]
-    b_place = [b for b in branches if b["properties"]["robot"] == {"const": "arm_b"}
-               and b["properties"]["action"] == {"const": "place"}][0]
+    b_place = [b for b in branches if b["properties"]["robot"]["enum"] == ["arm_b"]
+               and b["properties"]["action"]["enum"] == ["place"]][0]
     # arm_b can only write a place into the bowls within 0.85 m of its base (worked out here)
     scene = yaml.safe_load(scene5.read_text())
     near = [o["id"] for o in scene["objects"] if o["kind"] == "bowl"

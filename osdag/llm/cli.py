@@ -52,6 +52,7 @@ def register(app: typer.Typer) -> None:
         attempts: Optional[int] = typer.Option(None, "--attempts", min=1, help="Ask again, naming the problems, up to this many times [default 3]."),
         show_prompt: bool = typer.Option(False, "--show-prompt", help="Print the prompt and the answer schema; ask no model."),
         timeout: Optional[float] = typer.Option(None, "--timeout", callback=_positive, help="Seconds per request (more than 0) [default 120]."),
+        max_tokens: Optional[int] = typer.Option(None, "--max-tokens", min=1, help="openai: the most tokens an answer may have [env OSDAG_LLM_MAX_TOKENS; default the server's]."),
         temperature: Optional[float] = typer.Option(None, "--temperature"),
         seed: Optional[int] = typer.Option(None, "--seed"),
         no_repair: bool = typer.Option(False, "--no-repair", help="tasks mode: do not add implied dependencies."),
@@ -72,7 +73,7 @@ def register(app: typer.Typer) -> None:
 
         try:
             cfg = settings(backend=backend, model=model, mode=mode, attempts=attempts,
-                           timeout=timeout, temperature=temperature, seed=seed,
+                           timeout=timeout, temperature=temperature, seed=seed, max_tokens=max_tokens,
                            replay=str(replay) if replay else None,
                            record=str(record) if record else None)
         except LLMError as e:
@@ -138,6 +139,7 @@ def register(app: typer.Typer) -> None:
         attempts: Optional[int] = typer.Option(None, "--attempts", min=1),
         temperature: Optional[float] = typer.Option(None, "--temperature", help="[default 0.7 for eval: trials differ by seed]"),
         timeout: Optional[float] = typer.Option(None, "--timeout", callback=_positive, help="Seconds per request (more than 0)."),
+        max_tokens: Optional[int] = typer.Option(None, "--max-tokens", min=1, help="openai: the most tokens an answer may have."),
         no_grounding: bool = typer.Option(False, "--no-grounding", help="Ablation: no reach/skill grounding."),
         flat: bool = typer.Option(False, "--flat", help="Ablation (tasks mode): no dependencies, run in order."),
         scenes: Path = typer.Option(Path("examples/scenes"), "--scenes", help="Folder of taskN.yaml scenes with goals."),
@@ -153,6 +155,7 @@ def register(app: typer.Typer) -> None:
 
         try:
             cfg = settings(backend=backend, model=model, attempts=attempts, timeout=timeout,
+                           max_tokens=max_tokens,
                            temperature=0.7 if temperature is None else temperature,
                            replay=str(replay) if replay else None,
                            record=str(record) if record else None)

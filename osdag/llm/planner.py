@@ -29,6 +29,7 @@ from .backends import Backend, LLMError
 from .compile import compile_moves
 from .prompt import Prompt, build_prompt, feedback, token_count
 from .schema import answer_schema, to_gbnf
+from .structured import schema_problems
 
 
 @dataclass
@@ -416,7 +417,8 @@ def make_plan(
         if reply.error:
             problems, plan, repairs, sched = [reply.error], None, [], None
         else:
-            problems, plan, repairs, sched = _judge(reply.text, instruction, scene, mode, repair, flat, name)
+            problems, plan, repairs, sched = _judge(reply.text, instruction, scene, mode, repair, flat,
+                                                    name, schema)
         att = Attempt(reply.text, problems, reply.seconds)
         res.attempts.append(att)
         if on_attempt:
@@ -441,6 +443,8 @@ def make_plan(
             }
             if getattr(backend, "model_sha256", None):  # the file actually loaded
                 prov["model_sha256"] = backend.model_sha256
+            if schema is not None and getattr(backend, "structured_output", None):
+                prov["structured_output"] = backend.structured_output  # how the server was asked
             if not grounded:
                 prov["grounded"] = False
             if flat:
@@ -522,8 +526,12 @@ def _json_kind(v: Any) -> str:
     return "a string"
 
 
-def _judge(text, instruction, scene, mode, repair, flat, name):
-    """(problems, plan or None, repairs, schedule or None) for one answer."""
+def _judge(text, instruction, scene, mode, repair, flat, name, schema=None):
+    """(problems, plan or None, repairs, schedule or None) for one answer. An answer
+    the full answer `schema` does not allow (once repaired) is rejected, whatever the
+    backend enforced (`structured.schema_problems`); checked last, so that a problem
+    the plan checks explain (a robot as a destination, an unreachable object) is said
+    their way."""
     data, why = parse_answer(text)
     if why:
         return [why], None, [], None
@@ -550,7 +558,26 @@ def _judge(text, instruction, scene, mode, repair, flat, name):
         touched = _touched(tasks)
     plan = Plan(name or _slug(scene.name + "-llm"), scene, tuple(tasks), instruction=instruction)
     problems, sched = check_plan(plan, instruction, touched, mode)
+    if not problems and schema is not None:  # what the checks above do not say
+        problems = schema_problems(_repaired(data, tasks, scene, mode, flat), schema)
     return problems, plan, repairs, sched
+
+
+def _repaired(data: dict, tasks: list[Task], scene: Scene, mode: str, flat: bool) -> dict:
+    """The answer as the plan was made from it, after the repairs listed in provenance
+    (a duplicate move or a dangling dependency dropped, implied dependencies added)."""
+    if mode == "goals":
+        from .compile import Compiled, normalise_moves
+
+        return {"moves": normalise_moves(data, scene, Compiled())}
+    rows = []
+    for t in tasks:
+        row = {"id": t.id, "robot": t.robot, "action": t.action, "object": t.object,
+               "destination": t.destination}
+        if not flat:
+            row["dependencies"] = list(t.dependencies)
+        rows.append(row)
+    return {"tasks": rows}
 
 
 def _slug(s: str) -> str:
