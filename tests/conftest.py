@@ -29,14 +29,15 @@ def workspace(tmp_path: Path) -> Path:
 @pytest.fixture
 def no_user_llm_settings(tmp_path, monkeypatch):
     """The LLM tests see none of the user's settings: no OSDAG_LLM_* / OLLAMA_HOST /
-    OPENAI_* variables, a fresh HOME (no ~/.config/osdag/llm.yaml), and a working folder
-    without an osdag-llm.yaml."""
+    OPENAI_* variables, a fresh HOME (no ~/.config/osdag/llm.yaml, no remembered
+    structured-output modes in ~/.cache/osdag), and a working folder without an
+    osdag-llm.yaml."""
     import os
 
     for k in list(os.environ):
         if k.startswith("OSDAG_LLM_"):
             monkeypatch.delenv(k)
-    for k in ("OLLAMA_HOST", "OPENAI_BASE_URL", "OPENAI_API_KEY"):
+    for k in ("OLLAMA_HOST", "OPENAI_BASE_URL", "OPENAI_API_KEY", "XDG_CACHE_HOME"):
         monkeypatch.delenv(k, raising=False)
     home = tmp_path / "home"
     home.mkdir()

@@ -271,7 +271,7 @@ class OpenAIBackend(Backend):
                 r, self.structured_output = send(None), None
             else:
                 r, self.structured_output = structured.negotiate(
-                    f"{client.base_url} {self.model}", schema, send, refused)
+                    f"{str(client.base_url).rstrip('/')} {self.model}", schema, send, refused)
         except openai.APITimeoutError:
             raise LLMError(f"{where} did not answer within {self.timeout:g} s") from None
         except openai.APIConnectionError as e:

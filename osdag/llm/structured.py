@@ -9,10 +9,12 @@ a `uniqueItems`, a `not` is silently dropped. So:
 
 1. **What is sent** is the schema's *portable core* (`portable_schema`): `type`, `enum`
    (a `const` becomes a one-value `enum`), `properties`, `required`,
-   `additionalProperties`, `items`, `anyOf` — what every one of those servers turns into
-   a grammar. Everything else (`allOf`/`contains`, `not`, `minItems`/`maxItems`,
-   `uniqueItems`, `minimum`/`maximum`, patterns, the choice decoder's `x-` keywords) is
-   left out of the request.
+   `additionalProperties`, `items`, `anyOf`, and the array bounds `minItems`/`maxItems`
+   — what each of those servers turns into a grammar (the bounds included: without
+   `maxItems` a small model on llama-cpp-python's server wrote the four moves of task1
+   and then repeated them until the token limit). Everything else (`allOf`/`contains`,
+   `not`, `uniqueItems`, `minimum`/`maximum`, patterns, the choice decoder's `x-`
+   keywords) is left out of the request.
 2. **What is accepted** is checked here against the *full* schema (`schema_problems`):
    every standard keyword, and the `x-` keywords that say what an answer means —
    `x-distinct` (each object moved once), `x-exclude-sibling` (a move does not wait for
@@ -34,7 +36,7 @@ a `uniqueItems`, a `not` is silently dropped. So:
    base URL and the model), in memory and in a small file in the user's cache
    (`memory_file()`), and named in the plan's provenance as `structured_output`.
 
->>> portable_schema({"type": "array", "items": {"const": "a"}, "minItems": 1, "x-distinct": "id"})
+>>> portable_schema({"type": "array", "items": {"const": "a"}, "uniqueItems": True, "x-distinct": "id"})
 {'type': 'array', 'items': {'type': 'string', 'enum': ['a']}}
 """
 
@@ -52,7 +54,8 @@ __all__ = ["LADDER", "PORTABLE", "portable_schema", "strict_ready", "response_fo
            "is_refusal", "Memory", "memory_file", "negotiate", "schema_problems"]
 
 #: the keywords every server that takes a schema turns into a grammar
-PORTABLE = ("type", "enum", "properties", "required", "additionalProperties", "items", "anyOf")
+PORTABLE = ("type", "enum", "properties", "required", "additionalProperties", "items", "anyOf",
+            "minItems", "maxItems")
 
 #: the ways to ask for structured output, best first
 LADDER = ("json_schema_strict", "json_schema", "json_object_schema", "prompt")
@@ -369,7 +372,7 @@ def _say(e, data) -> list[str]:
         for b in branches:
             if _pinned(b, inst):
                 said = " with ".join(f'"{k}" {_j(x)}' for k, x in _consts(b).items())
-                return [f"{where}: {said} is ruled out (an earlier answer showed it contradicts the instruction)"]
+                return [f"{where}: {said} is ruled out (an earlier answer was rejected for it)"]
         return [f"{where} is ruled out"]
     return [f"{where}: {e.message}"]
 
