@@ -285,3 +285,26 @@ def test_a_server_that_dies_mid_request(gguf, tmp_path):
         assert "Traceback" not in stderr and not out.exists()
     finally:
         srv.stop()
+
+
+def test_the_launcher_turns_extra_buffer_types_off_and_teaches_its_options(tmp_path):
+    import llama_cpp.llama_cpp as lc
+
+    from osdag.llm.serve import extra_bufts
+
+    before = lc.llama_model_default_params
+    try:
+        assert before().use_extra_bufts is True  # llama.cpp's default
+        extra_bufts(False)
+        extra_bufts(False)  # wraps the original once, not the wrapper
+        assert lc.llama_model_default_params().use_extra_bufts is False
+        assert lc.llama_model_default_params._osdag_base is before
+        extra_bufts(True)
+        assert lc.llama_model_default_params().use_extra_bufts is True
+    finally:
+        lc.llama_model_default_params = before
+    r = subprocess.run([sys.executable, "-m", "osdag.llm.serve", "--help"], capture_output=True, text=True,
+                       env=_env(HOME=str(tmp_path)), timeout=120, stdin=subprocess.DEVNULL)
+    assert r.returncode == 0, r.stderr
+    assert "--use_extra_bufts" in r.stdout and "--model_alias" in r.stdout and "--n_ctx" in r.stdout
+    assert not (tmp_path / ".cache").exists()  # --help assembles no model

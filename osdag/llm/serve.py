@@ -60,7 +60,8 @@ def main(argv: list[str] | None = None) -> None:
     ours = argparse.ArgumentParser(add_help=False)
     ours.add_argument("--use_extra_bufts", type=_bool, default=False)
     known, rest = ours.parse_known_args(argv)
-    if any(a in ("-h", "--help") for a in rest):
+    asked_help = any(a in ("-h", "--help") for a in rest)
+    if asked_help:  # ours first, then the server's
         print(__doc__.strip() + "\n\nThe launcher's own option:\n  --use_extra_bufts "
               "{true,false}  llama.cpp's extra buffer types (default: false)\n\n"
               "llama-cpp-python's server options follow.\n")
@@ -70,7 +71,7 @@ def main(argv: list[str] | None = None) -> None:
         sys.exit(f"osdag.llm.serve: the server needs llama-cpp-python's server extra "
                  f"(pip install 'osdag[llm]'): {e}")
     given = {a.split("=", 1)[0] for a in rest if a.startswith("--")}
-    if "--model" not in given and "--config_file" not in given:
+    if "--model" not in given and "--config_file" not in given and not asked_help:
         from .backends import LLMError, packaged_gguf
 
         try:
