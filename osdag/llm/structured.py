@@ -51,7 +51,7 @@ from pathlib import Path
 from typing import Any, Callable, TypeVar
 
 __all__ = ["LADDER", "PORTABLE", "portable_schema", "strict_ready", "response_format",
-           "is_refusal", "Memory", "memory_file", "negotiate", "schema_problems"]
+           "is_refusal", "Memory", "memory", "memory_file", "negotiate", "schema_problems"]
 
 #: the keywords every server that takes a schema turns into a grammar
 PORTABLE = ("type", "enum", "properties", "required", "additionalProperties", "items", "anyOf",
@@ -184,17 +184,19 @@ class Memory:
             return
         ends = self._load()
         ends[key] = {"mode": mode, "at": int(time.time())}
-        try:
+        tmp = None
+        try:  # written whole, then renamed: a reader never sees half a file
             self.path.parent.mkdir(parents=True, exist_ok=True)
             fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=".structured-", suffix=".json")
             with os.fdopen(fd, "w", encoding="utf-8") as f:
                 json.dump({"endpoints": ends}, f, indent=1, sort_keys=True)
             os.replace(tmp, self.path)
         except OSError:
-            try:
-                os.unlink(tmp)  # type: ignore[possibly-undefined]
-            except (OSError, NameError):
-                pass
+            if tmp is not None:
+                try:
+                    os.unlink(tmp)
+                except OSError:
+                    pass
 
 
 _MEMORY: Memory | None = None
