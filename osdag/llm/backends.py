@@ -311,9 +311,9 @@ class OpenAIBackend(Backend):
             return
         try:
             ids = [m.id for m in client.models.list()]
-        except openai.AuthenticationError:
+        except (openai.APIConnectionError, openai.AuthenticationError):  # (timeouts included)
             raise
-        except openai.APIStatusError:
+        except openai.OpenAIError:  # no list here, or not one the client can read
             ids = []
         names = {self.model, f"{self.model}:latest", f"models/{self.model}"}
         if ids and not names & set(ids):
