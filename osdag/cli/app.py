@@ -23,6 +23,9 @@ import typer
 
 from osdag.errors import OsdagError, Problem
 
+#: where `--serve` alone puts the live view (osdag.live.session.DEFAULT_ADDRESS)
+SERVE_DEFAULT = "127.0.0.1:8765"
+
 app = typer.Typer(
     name="osdag",
     help=(
@@ -143,11 +146,21 @@ def simulate(
         "and ask the person done/failed when each is due.",
     ),
     max_retries: int = typer.Option(1, "--max-retries", min=0, help="With --ask-humans: retries of a failed task."),
+    serve: Optional[str] = typer.Option(
+        None, "--serve", metavar="[HOST:PORT]", help="Show the run live in the browser at "
+        f"HOST:PORT (default {SERVE_DEFAULT}; :0 picks a free port), paced at real time × "
+        "--speed; people (kind: human) answer on their worker pages instead of the terminal. "
+        "Off loopback every request needs the token printed at start.",
+    ),
+    speed: Optional[float] = typer.Option(
+        None, "--speed", min=0.001, help="With --serve: simulated seconds per wall second (default 1).",
+    ),
 ) -> None:
     """Dry-run a plan on a discrete-event clock: makespan, schedule, Gantt.
 
     Durations are each task's `duration`, else its skill's model × the robot's speed.
     Example:  osdag simulate plans/task4.yaml --policy fixed --gantt task4.png
+    Live:     osdag simulate plans/human-robot.yaml --serve --speed 2
     """
     from osdag.core.dispatch import make_policy
     from osdag.run.sim import simulate as run
@@ -168,11 +181,25 @@ def simulate(
         if not people.humans:
             fail([Problem(str(plan), "--ask-humans: the scene has no robot of kind human")])
         hooks = dict(on_start=people.on_start, outcome=people.outcome, max_retries=max_retries)
+    if speed is not None and serve is None:
+        fail([Problem(str(plan), "--speed paces a live run: use it with --serve")])
+    if serve is not None and runs > 0:
+        fail([Problem(str(plan), "--serve shows one run: leave out --runs")])
+    live = _open_live(p, serve, "dry run", policy, speed or 1.0) if serve is not None else None
+    if live is not None:
+        hooks = dict(feed=live.feed, realtime=speed or 1.0, max_retries=max_retries)
+        if live.people is not None:  # the worker pages replace the terminal prompt
+            people = live.people
+            hooks.update(on_start=people.on_start, outcome=people.outcome)
     try:
         pol = make_policy(policy, time_limit=time_limit)
         sched = run(p, pol, **hooks)
     except OsdagError as e:
+        _close_live(live)
         fail(e)
+    except BaseException:
+        _close_live(live)
+        raise
     if sched.complete:  # how far above the best lower bound (issue: bounds for every plan)
         from osdag.policies.bounds import best_bound, gap
 
@@ -184,15 +211,17 @@ def simulate(
         dist = _monte_carlo(p, policy, noise, runs, seed, quiet=as_json)
     if gantt is not None:
         _write_gantt([sched], gantt)
+    out = sched.to_json()
+    if dist is not None:
+        out["monte_carlo"] = {"noise_pct": noise, "seed": seed, **dist.__dict__}
     if as_json:
-        out = sched.to_json()
-        if dist is not None:
-            out["monte_carlo"] = {"noise_pct": noise, "seed": seed, **dist.__dict__}
         typer.echo(json.dumps(out, indent=1))
     else:
         _print_schedule(p, sched, dist, noise, seed)
         if gantt is not None:
             typer.echo(f"Gantt chart written to {gantt}")
+    if live is not None:
+        _linger_live(live, out)
     if not sched.complete:
         if not as_json:
             for t in sched.tasks:
@@ -201,6 +230,58 @@ def simulate(
             for b in sched.blocked:
                 typer.echo(f"{plan}: task {b['id']}: blocked: {b['reason']}", err=True)
         raise typer.Exit(1)
+
+
+def _open_live(plan, address: str, mode: str, policy: str, speed: float | None):
+    """Start the live view (`osdag.live`) of a run of `plan`, or exit with why not."""
+    try:
+        from osdag.live.session import open_live
+    except ImportError as e:
+        fail([Problem(str(plan.source or plan.name), f"--serve needs the web extra "
+                      f"(pip install 'osdag[web]'): {e.name or e} is missing")])
+    try:
+        return open_live(plan, address, mode=mode, policy=policy, speed=speed)
+    except OsdagError as e:
+        fail(e)
+
+
+def _close_live(live) -> None:
+    if live is not None:
+        live.close()
+
+
+def _linger_live(live, result: dict) -> None:
+    """Show the final figures on the page, keep it up until Ctrl-C, stop the server."""
+    try:
+        live.finish(result)
+        live.linger()
+    finally:
+        live.close()
+
+
+def optional_value(argv: list[str], option: str, default: str) -> list[str]:
+    """`--serve` alone (not followed by an address) means `--serve=DEFAULT`.
+
+    >>> optional_value(["simulate", "p.yaml", "--serve"], "--serve", "127.0.0.1:8765")
+    ['simulate', 'p.yaml', '--serve=127.0.0.1:8765']
+    >>> optional_value(["simulate", "--serve", ":0", "p.yaml"], "--serve", "x")
+    ['simulate', '--serve', ':0', 'p.yaml']
+    """
+    import re
+
+    address = re.compile(r"^(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.-]*)(:\d+)?$")
+    out = list(argv)
+    for i, a in enumerate(out):
+        if a == "--":
+            break
+        if a != option:
+            continue
+        nxt = out[i + 1] if i + 1 < len(out) else None
+        is_address = nxt is not None and bool(address.match(nxt)) and (
+            ":" in nxt or nxt.isdigit() or nxt == "localhost" or nxt.count(".") == 3)
+        if not is_address:
+            out[i] = f"{option}={default}"
+    return out
 
 
 def _monte_carlo(plan, policy, noise, runs, seed, quiet):
@@ -339,7 +420,7 @@ for _mod in _EXTENSIONS:
 def main() -> None:
     """Entry point: run the app; an unexpected error is one line, not a traceback."""
     try:
-        app()
+        app(args=optional_value(sys.argv[1:], "--serve", SERVE_DEFAULT))
     except KeyboardInterrupt:
         typer.echo("interrupted", err=True)
         sys.exit(130)

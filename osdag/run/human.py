@@ -1,4 +1,4 @@
-"""People in the loop: tasks of `kind: human` robots are shown on a terminal and answered.
+"""People in the loop: tasks of `kind: human` robots are shown to a person and answered.
 
 The paper's human–robot experiment gives some subtasks to a person. Here the person
 gets each of their dispatched tasks as a line ("Human worker: task 5 — pick
@@ -6,8 +6,11 @@ green_cube") and, when the task is due, answers `done` or `failed`; robots' task
 on meanwhile on the dry-run clock. A failed answer is handled like any failed skill:
 retried up to the retry limit, then dropped with what depends on it.
 
-`TerminalHumans` plugs into `osdag.sim.simulate` as its `on_start` / `outcome` hooks,
-so the same dispatcher decides what the person is asked to do, and when.
+`TerminalHumans` asks on a terminal; `FeedHumans` asks through the event feed
+(`osdag.run.events`), which the live view's worker page (`/worker/ROBOT_ID`) shows and
+answers. Both plug into `osdag.run.sim.simulate` and `osdag.physics.execute.execute` as
+their `on_start` / `outcome` hooks, so the same dispatcher decides what the person is asked
+to do, and when.
 """
 
 from __future__ import annotations
@@ -21,6 +24,11 @@ DONE = {"done", "d", "y", "yes", "ok"}
 FAILED = {"failed", "fail", "f", "n", "no"}
 
 
+def announce(s: Start) -> str:
+    """The line that gives a person a task: "Human worker: task 5 — pick green_cube ..."."""
+    return f"Human {s.robot}: task {s.task.id} — {s.task.label()}  (due at t={s.time + s.duration:.1f} s)"
+
+
 class TerminalHumans:
     """Asks a person at (`ask`, `tell`) streams about the tasks of human robots."""
 
@@ -31,8 +39,7 @@ class TerminalHumans:
 
     def on_start(self, s: Start) -> None:
         if s.robot in self.humans:
-            self.tell.write(f"Human {s.robot}: task {s.task.id} — {s.task.label()}"
-                            f"  (due at t={s.time + s.duration:.1f} s)\n")
+            self.tell.write(announce(s) + "\n")
             self.tell.flush()
 
     def outcome(self, s: Start, now: float) -> str | None:
@@ -55,3 +62,36 @@ class TerminalHumans:
                 self.answers.append((s.task.id, "failed"))
                 return f"{s.robot} reported the task failed"
             self.tell.write(f"  please answer 'done' or 'failed' (got {line.strip()!r})\n")
+
+
+class FeedHumans:
+    """Asks the people through a `Feed` (their worker pages answer it).
+
+    `on_start` puts a person's task on their screen (and, with `tell`, prints the line
+    for whoever watches the terminal); `outcome`, when the task is due, waits for the
+    person's answer — given early or late, it counts once for that task and attempt.
+    """
+
+    def __init__(self, plan: Plan, feed, tell: TextIO | None = None, where: str = ""):
+        self.humans = {r.id for r in plan.scene.robots if r.kind == "human"}
+        self.feed, self.tell, self.where = feed, tell, where
+        self.answers: list[tuple[int, str]] = []
+
+    def on_start(self, s: Start) -> None:
+        if s.robot in self.humans:
+            self.feed.ask(s)
+            if self.tell is not None:
+                self.tell.write(announce(s) + (f" — answer on {self.where}{s.robot}" if self.where else "")
+                                + "\n")
+                self.tell.flush()
+
+    def outcome(self, s: Start, now: float) -> str | None:
+        if s.robot not in self.humans:
+            return None
+        why = self.feed.await_answer(s, now)
+        self.answers.append((s.task.id, "done" if why is None else "failed"))
+        if self.tell is not None:
+            self.tell.write(f"[t={now:.1f} s] {s.robot}: task {s.task.id} "
+                            + ("done" if why is None else f"failed ({why})") + "\n")
+            self.tell.flush()
+        return why

@@ -45,6 +45,8 @@ def simulate(
     outcome: Callable[[Start, float], str | None] | None = None,
     on_start: Callable[[Start], None] | None = None,
     max_retries: int = 0,
+    feed=None,
+    realtime: float | None = None,
 ) -> Schedule:
     """Run `plan` under `policy` on a SimPy clock; return the schedule it gives.
 
@@ -52,10 +54,13 @@ def simulate(
     reason it failed (a person answering at a terminal, an injected fault). A failed
     task is retried up to `max_retries` times, then dropped with what depends on it.
     `on_start(start)` is told of every dispatch (e.g. to show it to a person).
+    `feed` (an `osdag.run.events.Feed`) is told every start, end and instant, for the
+    live view. `realtime` paces the clock at that many simulated seconds per wall second
+    (None: as fast as it goes); time spent waiting on `outcome` (a person) does not count.
     """
     import simpy
 
-    env = simpy.Environment()
+    env = simpy.Environment() if realtime is None else _paced(simpy, realtime)
     d = Dispatcher(plan, policy, check_preconditions=check_preconditions)
     rows: dict[int, ScheduledTask] = {}
     retried: list[ScheduledTask] = []
@@ -66,6 +71,8 @@ def simulate(
     def on_done(ev) -> None:
         s, end = ev.value
         why = outcome(s, end) if outcome is not None else None
+        if realtime is not None and outcome is not None:
+            env.resync()  # waiting on the outcome (a person) is not simulated time
         if why is None:
             d.complete(s.task.id, end)
         else:
@@ -75,6 +82,8 @@ def simulate(
             row.status, row.note = ("retried" if retry else "failed"), why
             if retry:
                 retried.append(row)
+        if feed is not None:
+            feed.ended(s.task.id, end, "done" if why is None else rows[s.task.id].status, why)
         if round(env.peek(), _GRID) > end:  # the last completion of this instant
             decide(end)
 
@@ -85,10 +94,14 @@ def simulate(
             rows[s.task.id] = ScheduledTask(
                 s.task.id, s.robot, now, end, attempts=d.attempts[s.task.id]
             )
+            if feed is not None:
+                feed.started(s, d.attempts[s.task.id], end)
             if on_start is not None:
                 on_start(s)
             ev = env.timeout(max(0.0, end - env.now), value=(s, end))
             ev.callbacks.append(on_done)
+        if feed is not None:
+            feed.sync(d, now)
 
     decide(0.0)
     env.run()
@@ -101,6 +114,30 @@ def simulate(
     if finish is not None:
         finish(sched)
     return sched
+
+
+def _paced(simpy, speed: float):
+    """A SimPy environment that steps no faster than `speed` simulated s per wall s."""
+    import time
+
+    class Paced(simpy.Environment):
+        def __init__(self) -> None:
+            super().__init__()
+            self.resync()
+
+        def resync(self) -> None:
+            """From now on, pace from this instant (time spent outside the clock is lost)."""
+            self.origin = (self.now, time.monotonic())
+
+        def step(self) -> None:
+            t = self.peek()
+            if t != float("inf"):
+                due = self.origin[1] + (t - self.origin[0]) / speed
+                while (wait := due - time.monotonic()) > 0:
+                    time.sleep(min(wait, 0.25))
+            super().step()
+
+    return Paced()
 
 
 @dataclass(frozen=True)
