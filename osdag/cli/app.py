@@ -194,12 +194,21 @@ def simulate(
     try:
         pol = make_policy(policy, time_limit=time_limit)
         sched = run(p, pol, **hooks)
-    except OsdagError as e:
-        _close_live(live)
-        fail(e)
-    except BaseException:
-        _close_live(live)
+    except BaseException as e:
+        if live is not None:
+            live.close()
+        if isinstance(e, OsdagError):
+            fail(e)
         raise
+    try:
+        _report(p, plan, sched, as_json, gantt, policy, noise, runs, seed, live)
+    finally:
+        if live is not None:
+            live.close()
+
+
+def _report(p, plan, sched, as_json, gantt, policy, noise, runs, seed, live) -> None:
+    """What `simulate` prints after the run (and shows on the live page), then its exit."""
     if sched.complete:  # how far above the best lower bound (issue: bounds for every plan)
         from osdag.policies.bounds import best_bound, gap
 
@@ -214,49 +223,34 @@ def simulate(
     out = sched.to_json()
     if dist is not None:
         out["monte_carlo"] = {"noise_pct": noise, "seed": seed, **dist.__dict__}
+    if live is not None:
+        live.finish(out)
     if as_json:
         typer.echo(json.dumps(out, indent=1))
     else:
         _print_schedule(p, sched, dist, noise, seed)
         if gantt is not None:
             typer.echo(f"Gantt chart written to {gantt}")
+    if not sched.complete and not as_json:
+        for t in sched.tasks:
+            if t.status != "done":
+                typer.echo(f"{plan}: task {t.id}: {t.status}: {t.note}", err=True)
+        for b in sched.blocked:
+            typer.echo(f"{plan}: task {b['id']}: blocked: {b['reason']}", err=True)
     if live is not None:
-        _linger_live(live, out)
+        live.linger()
     if not sched.complete:
-        if not as_json:
-            for t in sched.tasks:
-                if t.status != "done":
-                    typer.echo(f"{plan}: task {t.id}: {t.status}: {t.note}", err=True)
-            for b in sched.blocked:
-                typer.echo(f"{plan}: task {b['id']}: blocked: {b['reason']}", err=True)
         raise typer.Exit(1)
 
 
 def _open_live(plan, address: str, mode: str, policy: str, speed: float | None):
     """Start the live view (`osdag.live`) of a run of `plan`, or exit with why not."""
-    try:
-        from osdag.live.session import open_live
-    except ImportError as e:
-        fail([Problem(str(plan.source or plan.name), f"--serve needs the web extra "
-                      f"(pip install 'osdag[web]'): {e.name or e} is missing")])
+    from osdag.live.session import open_live
+
     try:
         return open_live(plan, address, mode=mode, policy=policy, speed=speed)
     except OsdagError as e:
         fail(e)
-
-
-def _close_live(live) -> None:
-    if live is not None:
-        live.close()
-
-
-def _linger_live(live, result: dict) -> None:
-    """Show the final figures on the page, keep it up until Ctrl-C, stop the server."""
-    try:
-        live.finish(result)
-        live.linger()
-    finally:
-        live.close()
 
 
 def optional_value(argv: list[str], option: str, default: str) -> list[str]:

@@ -1,10 +1,10 @@
 """Running the live view beside a run: the address, the token, the server thread, the end.
 
-`open_live(plan, "HOST:PORT", ...)` builds the run's `Feed`, binds the address (a clear
+`open_live(plan, "HOST:PORT", ...)` (an `OsdagError` that says why when it cannot) builds the run's `Feed`, binds the address (a clear
 `OsdagError` when it cannot), starts the web server (uvicorn, in a thread of its own) and
 prints where it is. The run then goes on in the calling thread with `live.feed` and `live.people`; at
-the end `live.finish(result)` shows the `--json` figures, `live.linger()` keeps the page
-up until Ctrl-C (or SIGTERM), and `live.close()` stops the server.
+the end `live.end(result)` shows the `--json` figures, keeps the page up until Ctrl-C
+(or SIGTERM) and stops the server; `live.close()` stops it at once (an interrupted run).
 
 Loopback (127.0.0.1, localhost, ::1) is the default and needs no token. Any other
 address gets a fresh random token, printed once in the address; every request must carry
@@ -152,18 +152,15 @@ class Live:
     """A live view opened for one run: the feed, the server, the people's hooks."""
 
     def __init__(self, plan: Plan, server: LiveServer, tell: TextIO):
-        self.plan, self.server, self.feed, self.tell = plan, server, server.feed, tell
-
-    @property
-    def people(self):
-        """The people's hooks (`on_start`, `outcome`), answered on their worker pages;
-        None when the scene has no `kind: human` robot."""
         from osdag.run.human import FeedHumans
 
-        if not self.feed.humans:
-            return None
-        base = self.server.url.partition("?")[0]
-        return FeedHumans(self.plan, self.feed, self.tell, where=base + "worker/")
+        self.plan, self.server, self.feed, self.tell = plan, server, server.feed, tell
+        #: the people's hooks (`on_start`, `outcome`), answered on their worker pages;
+        #: None when the scene has no `kind: human` robot
+        self.people = None
+        if self.feed.humans:
+            base = self.server.url.partition("?")[0]
+            self.people = FeedHumans(plan, self.feed, tell, where=base + "worker/")
 
     def finish(self, result: dict[str, Any]) -> None:
         self.feed.finish(result)
@@ -190,6 +187,14 @@ class Live:
         self.feed.stop()
         self.server.stop()
 
+    def end(self, result: dict[str, Any]) -> None:
+        """Show the final figures, keep the page up until Ctrl-C, stop the server."""
+        try:
+            self.finish(result)
+            self.linger()
+        finally:
+            self.close()
+
 
 def open_live(plan: Plan, address: str, *, mode: str, policy: str, speed: float | None = None,
               tell: TextIO | None = None) -> Live:
@@ -206,7 +211,11 @@ def open_live(plan: Plan, address: str, *, mode: str, policy: str, speed: float 
     except Exception:  # noqa: BLE001 — a bound is a nicety; the view works without one
         lb = None
     feed = Feed(plan, mode=mode, policy=policy, speed=speed, lower_bound=lb)
-    server = LiveServer(feed, host, port).start()
+    try:
+        server = LiveServer(feed, host, port).start()
+    except ImportError as e:
+        raise OsdagError(f"--serve needs the web extra (pip install 'osdag[web]'): "
+                         f"{e.name or e} is missing") from None
     tell.write(f"live view: {server.url}\n")
     for h in feed.humans:
         tell.write(f"  worker page for {h}: {server.worker_url(h)}\n")

@@ -53,8 +53,17 @@ def execute_cmd(
     ask_humans: bool = typer.Option(False, "--ask-humans", help="Show the tasks of `kind: human` "
                                     "robots on the terminal and ask the person done/failed when "
                                     "each is due (simulated time); the arms go on meanwhile."),
+    serve: Optional[str] = typer.Option(None, "--serve", metavar="[HOST:PORT]", help="Show the run "
+                                        "live in the browser at HOST:PORT (default 127.0.0.1:8765; "
+                                        ":0 picks a free port), with the latest rendered frame where "
+                                        "a render device exists; people (kind: human) answer on their "
+                                        "worker pages (implies --ask-humans). Off loopback every "
+                                        "request needs the token printed at start."),
 ) -> None:
-    """Run PLAN in the SAPIEN physics simulator: real motions, verified outcomes."""
+    """Run PLAN in the SAPIEN physics simulator: real motions, verified outcomes.
+
+    Live:  osdag execute plans/human-robot.yaml --serve   (then open the printed address)
+    """
     from osdag.core.dispatch import POLICIES
 
     if policy not in POLICIES:
@@ -70,6 +79,8 @@ def execute_cmd(
     p = _load(plan)
     people = [r.id for r in p.scene.robots if r.kind == "human"]
     humans = None
+    if serve is not None and people:
+        ask_humans = True  # the worker pages ask them
     if people and not ask_humans:
         _fail(f"{plan}: robot {people[0]} is a person (kind: human): run with --ask-humans")
     if ask_humans:
@@ -79,6 +90,16 @@ def execute_cmd(
 
         humans = TerminalHumans(p, sys.stdin, sys.stderr if json_out else sys.stdout)
     _need_sapien()
+    live = None
+    if serve is not None:
+        from osdag.errors import OsdagError
+        from osdag.live.session import open_live
+
+        try:
+            live = open_live(p, serve, mode="physics", policy=policy)
+        except OsdagError as e:
+            _fail("\n".join(map(str, e.problems)))
+        humans = live.people or humans
     from osdag.errors import OsdagError
     from osdag.physics.execute import execute, summary
 
@@ -94,11 +115,18 @@ def execute_cmd(
 
     try:
         sched = execute(p, policy, seed=seed, faults=faults, drops=drops, max_retries=max_retries,
-                        on_event=ev if verbose else None, record=record, fps=fps, humans=humans)
+                        on_event=ev if verbose else None, record=record, fps=fps, humans=humans,
+                        **({"feed": live.feed} if live is not None else {}))
     except OsdagError as e:  # e.g. a robot model that cannot be loaded
+        if live is not None:
+            live.close()
         for pr in e.problems:
             typer.echo(str(pr), err=True)
         raise typer.Exit(2)
+    except BaseException:
+        if live is not None:
+            live.close()
+        raise
     if json_out:
         sys.stdout.write(json.dumps(sched.to_json()) + "\n")
     else:
@@ -110,6 +138,8 @@ def execute_cmd(
         gif = getattr(sched, "gif", None)
         typer.echo(f"recorded {len(sched.frames)} frames in {record}" + (f", {gif}" if gif else
                    " (no GIF: Pillow is not installed)"), err=True)
+    if live is not None:
+        live.end(sched.to_json())
     raise typer.Exit(0 if sched.extra.get("success") else 1)
 
 

@@ -55,6 +55,9 @@ TASK_TIMEOUT = 60.0
 MAX_RETRIES = 3
 #: skills that carry a held object (a failure after the grasp may drop it)
 CARRIES = ("place", "handoff")
+#: with a live view and a renderer: a frame for the page every this many simulated s,
+#: and at most this many frames per wall second
+LIVE_FRAME_EVERY, LIVE_FRAMES_PER_S = 0.25, 4.0
 
 
 def execute(
@@ -71,6 +74,7 @@ def execute(
     record: Any = None,
     fps: float = 10.0,
     humans: Any = None,
+    feed: Any = None,
 ) -> Schedule:
     """Run `plan` in physics under `policy`; return the schedule physics gave.
 
@@ -82,6 +86,9 @@ def execute(
     and changes nothing in the run.
     `humans` (an object with `on_start(start)` and `outcome(start, now)`, as
     `osdag.human.TerminalHumans`) answers for the tasks of `kind: human` robots.
+    `feed` (an `osdag.run.events.Feed`) is told every start, end and instant for the
+    live view, and — where a render device exists — gets the latest camera frame
+    every `LIVE_FRAME_EVERY` simulated seconds.
     """
     from . import skills
     from osdag.physics.human import SETTLE, human_task
@@ -97,18 +104,36 @@ def execute(
 
     wall0 = time.perf_counter()
     recorder = None
+    live_frames = False
     if world is None:
-        if record is not None:
-            from osdag.physics.scene import render_available
+        from osdag.physics.scene import render_available
 
-            if not render_available():
-                raise RuntimeError("--record needs a render device (a GPU, or Mesa lavapipe: "
-                                   "scripts/install-lavapipe.sh); none was found")
-        world = build(plan.scene, render=record is not None)
+        if record is not None and not render_available():
+            raise RuntimeError("--record needs a render device (a GPU, or Mesa lavapipe: "
+                               "scripts/install-lavapipe.sh); none was found")
+        live_frames = feed is not None and render_available()
+        world = build(plan.scene, render=record is not None or live_frames)
     if record is not None:
         from osdag.physics.record import Recorder
 
         recorder = Recorder(world, record, fps)
+    camera = None
+    if feed is not None and getattr(world, "render", False):
+        from osdag.physics.record import Recorder
+
+        camera = recorder or Recorder(world, None)
+    frame_ticks = max(1, round(LIVE_FRAME_EVERY / world.tick))
+    last_frame = [-1.0]
+
+    def live_frame(ticks: int) -> None:
+        if camera is None or ticks % frame_ticks:
+            return
+        if time.perf_counter() - last_frame[0] < 1.0 / LIVE_FRAMES_PER_S:
+            return
+        from osdag.physics.record import png_bytes
+
+        last_frame[0] = time.perf_counter()
+        feed.frame(png_bytes(camera.picture()))
     d = Dispatcher(plan, policy)
     rng = random.Random(seed)
     running: dict[int, tuple[Any, Any, bool]] = {}  # id → (Start, handler, fault)
@@ -137,6 +162,8 @@ def execute(
                 gen = skills.handler(world, arm, t.action, t.object, t.destination, fault=fault)
             running[t.id] = (s, gen, fault)
             began[t.id] = now
+            if feed is not None:
+                feed.started(s, d.attempts[t.id] + extra.get(t.id, 0), now + s.duration)
             o = outcomes.setdefault(
                 t.id, {"id": t.id, "robot": s.robot, "status": "running", "attempts": 0,
                        "expected": round(s.duration, 6), "failures": []}
@@ -193,6 +220,8 @@ def execute(
         row.status = o["status"] = "failed"
         row.note = reason
         tell("failed", now, tid, reason)
+        if feed is not None:
+            feed.ended(tid, now, "failed", reason)
 
     def finish(tid: int, out, now: float) -> None:
         s, _gen, fault = running.pop(tid)
@@ -207,6 +236,8 @@ def execute(
             o["seconds"] = round(now - s.time, 6)
             if human:  # the person's word: physics was made to agree, it did not confirm
                 o["reported_by"] = s.robot
+            if feed is not None:
+                feed.ended(tid, now, "done")
             tell("done", now, tid, f"{s.robot}: {s.task.label()}" + (" (reported by the person)"
                                                                      if human else ""))
             return
@@ -221,6 +252,8 @@ def execute(
                 # the object rests where the task puts it after all: physics confirms it
                 o["confirmed_after_failure"] = True
                 d.complete(tid, now)
+                if feed is not None:
+                    feed.ended(tid, now, "done", f"confirmed by physics after: {out.reason}")
                 row.status = o["status"] = "done"
                 o["seconds"] = round(now - s.time, 6)
                 tell("done", now, tid, f"{s.robot}: {t.label()} (confirmed by physics after: {out.reason})")
@@ -239,18 +272,27 @@ def execute(
             running[tid] = (s, recover(s, arm, pf, dr, rec), pf or dr)
             began[tid] = now
             o["attempts"] = row.attempts = tries + 1
+            if feed is not None:  # the recovery is a new attempt: a new bar from now
+                feed.ended(tid, now, "retried", out.reason)
+                feed.started(s._replace(time=now), tries + 1, now + s.duration)
             tell("retry", now, tid, f"{out.reason}; recovery pick of {t.object} at "
                  f"[{pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f}]" + (" [fault injected]" if pf or dr else ""))
             return
         if tries <= max_retries:
             d.fail(tid, now, out.reason, retry=True)
             tell("retry", now, tid, out.reason)
+            if feed is not None:
+                feed.ended(tid, now, "retried", out.reason)
         else:
             give_up(tid, s, row, o, out.reason, now)
 
     start(world.now)
+    if feed is not None:
+        feed.sync(d, world.now)
+    ticks = 0
     while True:
         now = world.now
+        changed = False
         advanced: set[int] = set()
         while True:  # at this instant: advance, report, dispatch, until nothing changes
             ended = []
@@ -272,10 +314,18 @@ def execute(
                 finish(tid, out, now)
             if not ended:
                 break
+            changed = True
             start(now)
+        if feed is not None:
+            if changed:
+                feed.sync(d, now)
+            else:
+                feed.tick(now)
+            live_frame(ticks)
         if not running:
             break
         world.step()
+        ticks += 1
         if recorder is not None:
             recorder.tick()
 
@@ -284,6 +334,10 @@ def execute(
             world.step()
             if recorder is not None:
                 recorder.tick()
+    if camera is not None:  # the final picture
+        from osdag.physics.record import png_bytes
+
+        feed.frame(png_bytes(camera.picture()))
 
     # cancelled tasks: their ids and why
     for tid, cause in d.cancelled.items():

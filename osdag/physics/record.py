@@ -24,15 +24,20 @@ WIDTH, HEIGHT = 640, 480
 
 def _png(path: Path, rgb) -> None:
     """Write an (h, w, 3) uint8 array as a PNG (no Pillow needed)."""
+    with open(path, "wb") as f:
+        f.write(png_bytes(rgb))
+
+
+def png_bytes(rgb) -> bytes:
+    """An (h, w, 3) uint8 array as PNG bytes (no Pillow needed)."""
     h, w, _ = rgb.shape
     raw = b"".join(b"\x00" + rgb[y].tobytes() for y in range(h))
 
     def chunk(kind: bytes, data: bytes) -> bytes:
         return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
 
-    with open(path, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
-                + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+            + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
 
 
 def look_at(eye, target):
@@ -52,13 +57,16 @@ def look_at(eye, target):
 
 
 class Recorder:
-    def __init__(self, world: Any, folder: str | Path, fps: float = 10.0,
+    """`folder=None`: no files, only `picture()` (e.g. for the live view's latest frame)."""
+
+    def __init__(self, world: Any, folder: str | Path | None, fps: float = 10.0,
                  width: int = WIDTH, height: int = HEIGHT, gif: bool = True):
         if not getattr(world, "render", False):
             raise RuntimeError("the world was built without visual shapes (build(..., render=True))")
         self.world = world
-        self.dir = Path(folder)
-        self.dir.mkdir(parents=True, exist_ok=True)
+        self.dir = Path(folder) if folder is not None else None
+        if self.dir is not None:
+            self.dir.mkdir(parents=True, exist_ok=True)
         self.every = max(1, int(round(1.0 / (fps * world.tick)))) if fps > 0 else 1
         self.fps = 1.0 / (self.every * world.tick)
         self.gif = gif
@@ -79,14 +87,18 @@ class Recorder:
         self.camera = s.add_camera("osdag-recorder", width, height, math.radians(50), 0.02, 20.0)
         self.camera.entity.set_pose(look_at(eye, target))
 
-    def snap(self) -> Path:
+    def picture(self):
+        """The camera's view now: an (h, w, 3) uint8 array."""
         import numpy as np
 
         s = self.world.sapien_scene
         s.update_render()
         self.camera.take_picture()
         rgba = self.camera.get_picture("Color")
-        rgb = (np.clip(rgba[..., :3], 0.0, 1.0) * 255).astype(np.uint8)
+        return (np.clip(rgba[..., :3], 0.0, 1.0) * 255).astype(np.uint8)
+
+    def snap(self) -> Path:
+        rgb = self.picture()
         path = self.dir / f"frame_{len(self.frames):05d}.png"
         try:
             from PIL import Image
