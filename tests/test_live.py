@@ -417,3 +417,31 @@ def test_cli_serves_a_dry_run_until_interrupted():
     printed = json.loads(out)
     assert printed == res  # the page shows exactly what --json prints
     assert printed["makespan"] == pytest.approx(11.230219, abs=1e-6) and printed["complete"] is True
+
+
+@pytest.mark.physics
+def test_physics_publishes_to_the_same_feed_and_people_answer_through_the_app(plan):
+    pytest.importorskip("sapien")
+    pytest.importorskip("pybullet_data")
+    from osdag.physics.execute import execute
+    from osdag.physics.scene import render_available
+
+    feed = Feed(plan, mode="physics")
+    c = client(feed)
+    answering(feed, post=lambda robot, task, attempt, verdict, reason: c.post(
+        "/api/answer", json={"robot": robot, "task": task, "attempt": attempt, "verdict": verdict}))
+    people = FeedHumans(plan, feed)
+    sched = execute(plan, humans=people, feed=feed)
+    assert sched.extra["success"] is True
+    s = feed.snapshot()
+    assert {t["id"]: t["state"] for t in s["tasks"]} == {i: "done" for i in range(1, 9)}
+    rows = sched.by_id()
+    for b in s["bars"]:  # the bars are physics' own times
+        assert b["status"] == "done" and (b["start"], b["end"]) == (rows[b["id"]].start, rows[b["id"]].end)
+    assert len(s["bars"]) == 8 and [a["task"] for a in s["answers"]] == list(WORKER_TASKS)
+    assert s["now"] == pytest.approx(sched.makespan, abs=0.05)
+    if render_available():  # the latest frame is a picture of the final scene
+        r = c.get("/api/frame.png")
+        assert r.status_code == 200 and r.content[:8] == b"\x89PNG\r\n\x1a\n" and s["frame"] >= 2
+    else:
+        assert s["frame"] is None

@@ -55,9 +55,10 @@ TASK_TIMEOUT = 60.0
 MAX_RETRIES = 3
 #: skills that carry a held object (a failure after the grasp may drop it)
 CARRIES = ("place", "handoff")
-#: with a live view and a renderer: a frame for the page every this many simulated s,
-#: and at most this many frames per wall second
-LIVE_FRAME_EVERY, LIVE_FRAMES_PER_S = 0.25, 4.0
+#: with a live view and a renderer: a frame for the page every this many simulated s, at
+#: most this many per wall second, and rendering at most this share of the wall time
+#: (on a CPU renderer one frame takes ~0.4 s)
+LIVE_FRAME_EVERY, LIVE_FRAMES_PER_S, LIVE_RENDER_SHARE = 0.25, 4.0, 0.2
 
 
 def execute(
@@ -123,17 +124,17 @@ def execute(
 
         camera = recorder or Recorder(world, None)
     frame_ticks = max(1, round(LIVE_FRAME_EVERY / world.tick))
-    last_frame = [-1.0]
+    next_frame = [0.0]  # wall time (perf_counter) before which no live frame is taken
 
     def live_frame(ticks: int) -> None:
-        if camera is None or ticks % frame_ticks:
-            return
-        if time.perf_counter() - last_frame[0] < 1.0 / LIVE_FRAMES_PER_S:
+        if camera is None or ticks % frame_ticks or time.perf_counter() < next_frame[0]:
             return
         from osdag.physics.record import png_bytes
 
-        last_frame[0] = time.perf_counter()
+        t0 = time.perf_counter()
         feed.frame(png_bytes(camera.picture()))
+        took = time.perf_counter() - t0
+        next_frame[0] = t0 + max(1.0 / LIVE_FRAMES_PER_S, took / LIVE_RENDER_SHARE)
     d = Dispatcher(plan, policy)
     rng = random.Random(seed)
     running: dict[int, tuple[Any, Any, bool]] = {}  # id → (Start, handler, fault)
