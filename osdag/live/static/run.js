@@ -15,7 +15,7 @@
 
   // Columns by dependency depth; within a column, tasks near the rows of their dependencies.
   function drawDag(s) {
-    const W = 170, H = 46, GX = 60, GY = 14, PAD = 12;
+    const W = 215, H = 46, GX = 50, GY = 14, PAD = 12;
     const g = $("dag");
     g.replaceChildren();
     const cols = [];
@@ -55,7 +55,7 @@
       n.append(osdag.svg("rect", { width: W, height: H, rx: 6 }));
       const who = t.by && t.by !== t.robot ? `${t.robot} → ${t.by}` : t.robot;
       n.append(osdag.svg("text", { x: 8, y: 17, class: "id" }, `${t.id} · ${who}`));
-      const label = t.label.length > 26 ? t.label.slice(0, 25) + "…" : t.label;
+      const label = t.label.length > 33 ? t.label.slice(0, 32) + "…" : t.label;
       n.append(osdag.svg("text", { x: 8, y: 35 }, label));
       n.append(osdag.svg("title", {}, `task ${t.id}: ${t.label} — ${t.state}` + (t.attempt > 1 ? ` (attempt ${t.attempt})` : "")));
       g.append(n);
@@ -99,7 +99,10 @@
       g.append(osdag.svg("text", { x: x(b.start) + 4, y: y + h / 2 + 4 }, `${b.id}`));
     }
     const bottom = T + lanes.length * LANE;
-    if (s.lower_bound) g.append(osdag.svg("line", { class: "lb", x1: x(s.lower_bound), x2: x(s.lower_bound), y1: T, y2: bottom }));
+    if (s.lower_bound) {
+      g.append(osdag.svg("line", { class: "lb", x1: x(s.lower_bound), x2: x(s.lower_bound), y1: T, y2: bottom }));
+      g.append(osdag.svg("text", { class: "lb-label", x: x(s.lower_bound) - 3, y: T + 9, "text-anchor": "end" }, "lower bound"));
+    }
     if (s.status !== "finished") g.append(osdag.svg("line", { class: "clock", x1: x(now), x2: x(now), y1: T, y2: bottom }));
   }
 
