@@ -23,6 +23,9 @@ import typer
 from osdag.cli import exits
 from osdag.errors import OsdagError, Problem
 
+#: where `--serve` alone puts the live view (osdag.live.session.DEFAULT_ADDRESS)
+SERVE_DEFAULT = "127.0.0.1:8765"
+
 app = typer.Typer(
     name="osdag",
     help=(
@@ -318,6 +321,15 @@ def simulate(
     ),
     max_retries: Optional[int] = typer.Option(None, "--max-retries", min=0,
                                               help="With --ask-humans: retries of a failed task [default 1]."),
+    serve: Optional[str] = typer.Option(
+        None, "--serve", metavar="[HOST:PORT]", help="Show the run live in the browser at "
+        f"HOST:PORT (default {SERVE_DEFAULT}; :0 picks a free port), paced at real time × "
+        "--speed; people (kind: human) answer on their worker pages instead of the terminal. "
+        "Off loopback every request needs the token printed at start.",
+    ),
+    speed: Optional[float] = typer.Option(
+        None, "--speed", min=0.001, help="With --serve: simulated seconds per wall second (default 1).",
+    ),
 ) -> None:
     """Dry-run a plan on a discrete-event clock: makespan, schedule, Gantt.
 
@@ -328,6 +340,7 @@ def simulate(
     Examples:  osdag simulate plans/task4.yaml --policy fixed --gantt task4.png
                osdag simulate plans/task5.yaml --noise 10 --runs 500 --histogram mc.png
                osdag simulate plans/task5.yaml --trace task5.trace.json --csv task5.csv
+               osdag simulate plans/human-robot.yaml --serve --speed 2   # live, in the browser
     """
     if noise is not None and runs is None:
         usage_error("--noise does nothing without --runs N (the number of noisy runs)")
@@ -336,8 +349,12 @@ def simulate(
     for name, value in (("--seed", seed), ("--histogram", histogram)):
         if value is not None and runs is None:
             usage_error(f"{name} belongs to a Monte Carlo run: add --noise PCT --runs N")
-    if max_retries is not None and not ask_humans:
-        usage_error("--max-retries applies to --ask-humans only (a dry run's tasks do not fail)")
+    if max_retries is not None and not ask_humans and serve is None:
+        usage_error("--max-retries applies to --ask-humans only (or --serve; a dry run's tasks do not fail)")
+    if speed is not None and serve is None:
+        usage_error("--speed paces a live run: use it with --serve")
+    if serve is not None and runs is not None:
+        usage_error("--serve shows one run: leave out --runs")
     if time_limit is not None and policy != "optimal":
         usage_error(f"--time-limit applies to --policy optimal only (this run uses {policy})")
 
@@ -362,11 +379,33 @@ def simulate(
             fail([Problem(str(plan), "--ask-humans: the scene has no robot of kind human")], exits.USAGE)
         hooks = dict(on_start=people.on_start, outcome=people.outcome,
                      max_retries=1 if max_retries is None else max_retries)
+    live = _open_live(p, serve, "dry run", policy, speed or 1.0) if serve is not None else None
+    if live is not None:
+        hooks = dict(feed=live.feed, realtime=speed or 1.0,
+                     max_retries=1 if max_retries is None else max_retries)
+        if live.people is not None:  # the worker pages replace the terminal prompt
+            people = live.people
+            hooks.update(on_start=people.on_start, outcome=people.outcome)
     try:
         pol = make_policy(policy, **({} if time_limit is None else {"time_limit": time_limit}))
         sched = run(p, pol, **hooks)
-    except OsdagError as e:
-        fail(e)
+    except BaseException as e:
+        if live is not None:
+            live.close()
+        if isinstance(e, OsdagError):
+            fail(e)
+        raise
+    try:
+        _report(p, plan, sched, live, as_json=as_json, gantt=gantt, histogram=histogram, trace=trace,
+                csv_out=csv_out, policy=policy, noise=noise_v, runs=runs, seed=seed or 0)
+    finally:
+        if live is not None:
+            live.close()
+
+
+def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, policy, noise, runs,
+            seed) -> None:
+    """What `simulate` prints after the run (and shows on the live page), then its exit."""
     if sched.complete:  # how far above the best lower bound (issue: bounds for every plan)
         from osdag.policies.bounds import best_bound, gap
 
@@ -379,7 +418,7 @@ def simulate(
     dist = None
     if runs is not None:
         try:
-            dist = _monte_carlo(p, policy, noise_v, runs, seed or 0, quiet=as_json)
+            dist = _monte_carlo(p, policy, noise, runs, seed, quiet=as_json)
         except OsdagError as e:
             fail(e)
     written = []
@@ -391,7 +430,7 @@ def simulate(
 
         _write_picture(lambda: save_histogram(
             dist.makespans, histogram, dry_run=sched.makespan,
-            title=f"{p.name} — {sched.policy}: makespan over {dist.runs} runs, noise {_noise_label(noise_v)} (seed {seed or 0})"),
+            title=f"{p.name} — {sched.policy}: makespan over {dist.runs} runs, noise {_noise_label(noise)} (seed {seed})"),
             histogram)
         written.append(f"makespan histogram written to {histogram}")
     if trace is not None or csv_out is not None:
@@ -403,19 +442,20 @@ def simulate(
         if csv_out is not None:
             _write_file(schedule_csv(sched, p, crit), csv_out)
             written.append(f"CSV written to {csv_out}")
+    out = sched.to_json()
+    out["critical_path"] = crit
+    if dist is not None:
+        out["monte_carlo"] = {"noise_pct": noise, "seed": seed, **dist.summary()}
+    if live is not None:
+        live.finish(out)
     if as_json:
-        out = sched.to_json()
-        out["critical_path"] = crit
-        if dist is not None:
-            out["monte_carlo"] = {"noise_pct": noise_v, "seed": seed or 0, **dist.summary()}
         typer.echo(json.dumps(out, indent=1))  # stdout is this object alone: no other line
     else:
-        _print_schedule(p, sched, crit, dist, noise_v, seed or 0)
+        _print_schedule(p, sched, crit, dist, noise, seed)
         for w in written:
             typer.echo(w)
-    if not sched.complete or sched.unmet_goals:
-        if as_json:  # the object says it: complete, blocked, unmet_goals
-            raise typer.Exit(exits.SHORT)
+    short = not sched.complete or bool(sched.unmet_goals)
+    if short and not as_json:  # with --json the object says it: complete, blocked, unmet_goals
         for t in sched.tasks:
             if t.status != "done":
                 typer.echo(f"{plan}: task {t.id}: {t.status}: {t.note}", err=True)
@@ -423,6 +463,9 @@ def simulate(
             typer.echo(f"{plan}: task {b['id']}: blocked: {b['reason']}", err=True)
         if sched.unmet_goals:
             typer.echo(f"{plan}: goal not reached: " + "; ".join(sched.unmet_goals), err=True)
+    if live is not None:
+        live.linger()
+    if short:
         raise typer.Exit(exits.SHORT)
 
 
@@ -443,6 +486,41 @@ def _noise(text: str) -> float | str:
 
 def _noise_label(noise: float | str) -> str:
     return f"{noise:g}%" if isinstance(noise, float) else "calibrated per skill"
+
+
+def _open_live(plan, address: str, mode: str, policy: str, speed: float | None):
+    """Start the live view (`osdag.live`) of a run of `plan`, or exit with why not."""
+    from osdag.live.session import open_live
+
+    try:
+        return open_live(plan, address, mode=mode, policy=policy, speed=speed)
+    except OsdagError as e:
+        fail(e)
+
+
+def optional_value(argv: list[str], option: str, default: str) -> list[str]:
+    """`--serve` alone (not followed by an address) means `--serve=DEFAULT`.
+
+    >>> optional_value(["simulate", "p.yaml", "--serve"], "--serve", "127.0.0.1:8765")
+    ['simulate', 'p.yaml', '--serve=127.0.0.1:8765']
+    >>> optional_value(["simulate", "--serve", ":0", "p.yaml"], "--serve", "x")
+    ['simulate', '--serve', ':0', 'p.yaml']
+    """
+    import re
+
+    address = re.compile(r"^(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.-]*)(:\d+)?$")
+    out = list(argv)
+    for i, a in enumerate(out):
+        if a == "--":
+            break
+        if a != option:
+            continue
+        nxt = out[i + 1] if i + 1 < len(out) else None
+        is_address = nxt is not None and bool(address.match(nxt)) and (
+            ":" in nxt or nxt.isdigit() or nxt == "localhost" or nxt.count(".") == 3)
+        if not is_address:
+            out[i] = f"{option}={default}"
+    return out
 
 
 def _monte_carlo(plan, policy, noise, runs, seed, quiet):
@@ -705,7 +783,7 @@ for _mod in _EXTENSIONS:
 def main() -> None:
     """Entry point: run the app; an unexpected error is one line, not a traceback."""
     try:
-        app()
+        app(args=optional_value(sys.argv[1:], "--serve", SERVE_DEFAULT))
     except KeyboardInterrupt:
         typer.echo("interrupted", err=True)
         sys.exit(130)

@@ -61,6 +61,10 @@ TASK_TIMEOUT = 60.0
 MAX_RETRIES = 3
 #: skills that carry a held object (a failure after the grasp may drop it)
 CARRIES = ("place", "handoff")
+#: with a live view and a renderer: a frame for the page every this many simulated s, at
+#: most this many per wall second, and rendering at most this share of the wall time
+#: (on a CPU renderer one frame takes ~0.4 s)
+LIVE_FRAME_EVERY, LIVE_FRAMES_PER_S, LIVE_RENDER_SHARE = 0.25, 4.0, 0.2
 
 
 @dataclass
@@ -127,20 +131,35 @@ class PhysicsRun:
                  faults: float = 0.0, drops: float = 0.0, max_retries: int = MAX_RETRIES,
                  task_timeout: float = TASK_TIMEOUT,
                  on_event: Callable[[str, float, int, str], None] | None = None,
-                 world: Any = None, record: Any = None, fps: float = 10.0, humans: Any = None):
+                 world: Any = None, record: Any = None, fps: float = 10.0, humans: Any = None,
+                 feed: Any = None):
         self.plan = plan
+        self.feed = feed
         self.seed, self.faults, self.drops = seed, faults, drops
         self.max_retries, self.task_timeout = max_retries, task_timeout
         self.on_event, self.humans = on_event, humans
         self.people = {r.id for r in plan.scene.robots if r.kind == "human"}
         self._refuse_people_without_humans()
         self.wall0 = time.perf_counter()
-        self.world = world if world is not None else self._build(record is not None)
+        live = False  # live frames for the page, where a render device exists
+        if world is None and feed is not None:
+            from osdag.physics.render import render_available
+
+            live = render_available()
+        self.world = world if world is not None else self._build(record is not None, live)
         self.recorder = None
         if record is not None:
             from osdag.physics.record import Recorder
 
             self.recorder = Recorder(self.world, record, fps)
+        self.camera = None  # the live view's camera (the recorder's, when recording)
+        if feed is not None and getattr(self.world, "render", False):
+            from osdag.physics.record import Recorder
+
+            self.camera = self.recorder or Recorder(self.world, None)
+        self.ticks = 0
+        self._frame_ticks = max(1, round(LIVE_FRAME_EVERY / self.world.tick))
+        self._next_frame = 0.0  # wall time (perf_counter) before which no live frame is taken
         self.d = Dispatcher(plan, policy)
         self.rng = random.Random(seed)
         self.running: dict[int, _Running] = {}
@@ -159,7 +178,7 @@ class PhysicsRun:
                              "(execute(..., humans=TerminalHumans(...)))",
                              file=self.plan.source or self.plan.name)
 
-    def _build(self, render: bool):
+    def _build(self, render: bool, live: bool = False):
         from osdag.physics.build import build
 
         if render:
@@ -168,26 +187,52 @@ class PhysicsRun:
             if not render_available():
                 raise RuntimeError("--record needs a render device (a GPU, or Mesa lavapipe: "
                                    "scripts/install-lavapipe.sh); none was found")
-        return build(self.plan.scene, render=render)
+        return build(self.plan.scene, render=render or live)
 
     # -- the steps ----------------------------------------------------------------------
 
     def run(self) -> PhysicsResult:
         """Run the plan to its end; the result."""
         self.start_ready(self.world.now)
+        if self.feed is not None:
+            self.feed.sync(self.d, self.world.now)
         while True:
-            self.advance(self.world.now)
+            now = self.world.now
+            changed = self.advance(now)
+            if self.feed is not None:
+                if changed:
+                    self.feed.sync(self.d, now)
+                else:
+                    self.feed.tick(now)
+                self.live_frame()
             if not self.running:
                 break
             self.step()
         self.settle()
+        if self.camera is not None:  # the final picture
+            self.live_frame(final=True)
         return self.result()
 
     def step(self) -> None:
         """One control tick of the world (and a picture when one is due)."""
         self.world.step()
+        self.ticks += 1
         if self.recorder is not None:
             self.recorder.tick()
+
+    def live_frame(self, final: bool = False) -> None:
+        """Give the live view the latest camera picture, when one is due: every
+        `LIVE_FRAME_EVERY` simulated s, rendering at most `LIVE_RENDER_SHARE` of the wall time."""
+        if self.camera is None:
+            return
+        if not final and (self.ticks % self._frame_ticks or time.perf_counter() < self._next_frame):
+            return
+        from osdag.physics.record import png_bytes
+
+        t0 = time.perf_counter()
+        self.feed.frame(png_bytes(self.camera.picture()))
+        took = time.perf_counter() - t0
+        self._next_frame = t0 + max(1.0 / LIVE_FRAMES_PER_S, took / LIVE_RENDER_SHARE)
 
     def start_ready(self, now: float) -> list[int]:
         """Start every task the dispatcher starts at `now`; their ids."""
@@ -208,17 +253,21 @@ class PhysicsRun:
             else:
                 gen = skills.handler(self.world, arm, t.action, t.object, t.destination, fault=fault)
             self.running[t.id] = _Running(s, gen, fault, now, self.world.waited.get(s.robot, 0.0))
+            if self.feed is not None:
+                self.feed.started(s, self.d.attempts[t.id] + self.extra.get(t.id, 0), now + s.duration)
             self._note_start(s, now)
             self.tell("start", now, t.id, f"{s.robot}: {t.label()}" + (" [fault injected]" if fault else ""))
             new.append(t.id)
         return new
 
-    def advance(self, now: float) -> None:
+    def advance(self, now: float) -> bool:
         """At instant `now`: advance every running handler once, report what ended,
-        start what that frees (and advance those once too), until nothing changes."""
+        start what that frees (and advance those once too), until nothing changes.
+        Whether any task ended."""
         from . import skills
 
         advanced: set[int] = set()
+        changed = False
         while True:
             ended = []
             for tid in sorted(self.running):
@@ -238,7 +287,8 @@ class PhysicsRun:
             for tid, out in ended:
                 self.finish(tid, out, now)
             if not ended:
-                return
+                return changed
+            changed = True
             self.start_ready(now)
 
     def finish(self, tid: int, out, now: float) -> None:
@@ -264,6 +314,8 @@ class PhysicsRun:
         if tries <= self.max_retries:
             self.d.fail(tid, now, out.reason, retry=True)
             self.tell("retry", now, tid, out.reason)
+            if self.feed is not None:
+                self.feed.ended(tid, now, "retried", out.reason)
         else:
             self._give_up(tid, out.reason, now)
 
@@ -361,6 +413,9 @@ class PhysicsRun:
         o["seconds"] = round(now - s.time, 6)
         if human:  # the person's word: physics was made to agree, it did not confirm
             o["reported_by"] = s.robot
+        if self.feed is not None:
+            self.feed.ended(tid, now, "done", None if confirmed_after is None
+                            else f"confirmed by physics after: {confirmed_after}")
         label = f"{s.robot}: {s.task.label()}"
         if confirmed_after is not None:
             label += f" (confirmed by physics after: {confirmed_after})"
@@ -396,6 +451,9 @@ class PhysicsRun:
         self.running[tid] = _Running(s, self._recover(s, arm, pf, dr, rec), pf or dr, now,
                                      self.world.waited.get(s.robot, 0.0))
         o["attempts"] = self.rows[tid].attempts = tries + 1
+        if self.feed is not None:  # the recovery is a new attempt: a new bar from now
+            self.feed.ended(tid, now, "retried", reason)
+            self.feed.started(s._replace(time=now), tries + 1, now + s.duration)
         self.tell("retry", now, tid, f"{reason}; recovery pick of {t.object} at "
                   f"[{pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f}]" + (" [fault injected]" if pf or dr else ""))
 
@@ -437,6 +495,8 @@ class PhysicsRun:
         row.status = o["status"] = "failed"
         row.note = reason
         self.tell("failed", now, tid, reason)
+        if self.feed is not None:
+            self.feed.ended(tid, now, "failed", reason)
 
 
 def execute(
@@ -453,6 +513,7 @@ def execute(
     record: Any = None,
     fps: float = 10.0,
     humans: Any = None,
+    feed: Any = None,
 ) -> PhysicsResult:
     """Run `plan` in physics under `policy`; the schedule physics gave, and the world.
 
@@ -464,10 +525,13 @@ def execute(
     and changes nothing in the run.
     `humans` (an object with `on_start(start)` and `outcome(start, now)`, as
     `osdag.human.TerminalHumans`) answers for the tasks of `kind: human` robots.
+    `feed` (an `osdag.run.events.Feed`) is told every start, end and instant for the
+    live view, and — where a render device exists — gets the latest camera frame
+    every `LIVE_FRAME_EVERY` simulated seconds.
     """
     return PhysicsRun(plan, policy, seed=seed, faults=faults, drops=drops, max_retries=max_retries,
                       task_timeout=task_timeout, on_event=on_event, world=world, record=record,
-                      fps=fps, humans=humans).run()
+                      fps=fps, humans=humans, feed=feed).run()
 
 
 def summary(sched: Schedule) -> str:
