@@ -29,12 +29,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from osdag.policies import heuristics  # noqa: E402,F401
-from osdag.policies.bounds import best_bound, random_job_shop, toy_plan  # noqa: E402
 from osdag.files.importers import jssp_plan, stg_plan  # noqa: E402
-from osdag.model import Task  # noqa: E402
-from osdag.policies.optimal import Optimal, finish_extra  # noqa: E402
-from osdag.policies.heuristics import make  # noqa: E402
+from osdag.model import Task, toy_plan  # noqa: E402
+from osdag.policies import make_policy  # noqa: E402
+from osdag.policies.bounds import best_bound, random_job_shop  # noqa: E402
 from osdag.run.sim import simulate  # noqa: E402
 
 SHARED = ROOT.parent / "shared" / "benchmarks"
@@ -42,12 +40,10 @@ POLICIES = ("online", "fixed", "critical-path", "rollout", "optimal")
 
 
 def run(plan, name, time_limit):
-    pol = make(name, time_limit=time_limit)
+    pol = make_policy(name, time_limit=time_limit)
     t0 = time.perf_counter()
-    s = simulate(plan, pol)
+    s = simulate(plan, pol)  # optimal adds its proven bound to s.extra
     secs = time.perf_counter() - t0
-    if isinstance(pol, Optimal):
-        finish_extra(s, pol)
     assert s.complete, (plan.name, name, s.blocked[:3])
     return s, secs, getattr(pol, "decisions", 0)
 

@@ -1,15 +1,35 @@
-"""Problems: what is wrong with an input, as values, until the CLI prints them.
+"""Problems and errors: what is wrong with an input, as values, until the CLI prints them.
 
-Validators return lists of `Problem`; loaders raise `OsdagError`, which carries the
-same list. The CLI prints each problem on one line,
+Validators return lists of `Problem`; whatever cannot go on raises an `OsdagError`,
+which carries the same list. The CLI prints each problem on one line,
 `plans/p.yaml:12: task 7: robot arm_b cannot reach red_cube (0.93 m > 0.85 m)`,
-and exits non-zero. No other exception type should reach a user.
+and exits non-zero (`osdag.cli.exits` maps each kind to its exit status).
+
+Every error OSDAG raises on purpose is an `OsdagError`; catch that one to catch them all:
+
+* `FileError` — a file cannot be read, parsed or written, or does not follow its schema;
+* `PlanError` — a plan (with its scene and manifests) that cannot be run as written:
+  an unknown robot, object or skill, a dependency cycle, a task that can never start;
+  `ValidationError` is the one `validate` found, before anything ran;
+* `SchedulingError` — an unknown policy, one this installation cannot run (a missing
+  extra), or a solver that found no schedule;
+* `PhysicsError` — the physics simulator cannot run this plan (no sapien, a robot model
+  that does not load);
+* `LLMError` — a model could not be asked, or answered nothing usable. It lives with
+  the backends, `osdag.llm.backends.LLMError`, and is also `osdag.LLMError`.
+
+No other exception type should reach a user.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+
+__all__ = [
+    "Problem", "OsdagError", "FileError", "PlanError", "ValidationError", "SchedulingError",
+    "PhysicsError",
+]
 
 
 @dataclass(frozen=True)
@@ -28,7 +48,12 @@ class Problem:
 
 
 class OsdagError(Exception):
-    """An input OSDAG cannot use; `problems` says every reason found."""
+    """An input OSDAG cannot use, or work it cannot do; `problems` says every reason found.
+
+    >>> e = PlanError(Problem("p.yaml", "unknown robot 'arm_z'", line=4, task=2))
+    >>> isinstance(e, OsdagError), str(e)
+    (True, "p.yaml:4: task 2: unknown robot 'arm_z'")
+    """
 
     def __init__(self, problems: list[Problem] | Problem | str, file: str | Path | None = None):
         if isinstance(problems, str):
@@ -37,3 +62,23 @@ class OsdagError(Exception):
             problems = [problems]
         self.problems = list(problems)
         super().__init__("\n".join(str(p) for p in self.problems))
+
+
+class FileError(OsdagError):
+    """A file cannot be read, parsed or written, or does not follow its schema."""
+
+
+class PlanError(OsdagError):
+    """A plan that cannot be run as written (unknown robot, object or skill, a cycle, …)."""
+
+
+class ValidationError(PlanError):
+    """`validate` found these problems in the plan before anything ran."""
+
+
+class SchedulingError(OsdagError):
+    """An unknown policy, one this installation cannot run, or no schedule was found."""
+
+
+class PhysicsError(OsdagError):
+    """The physics simulator cannot run this plan here."""

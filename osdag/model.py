@@ -1,9 +1,9 @@
 """The data model: what a plan, a scene and the manifests say, as frozen dataclasses.
 
-Everything in OSDAG is a function of these values. They are built by `osdag.load`
+Everything in OSDAG is a function of these values. They are built by `osdag.files.load`
 (from YAML/JSON files) or directly in code, and never change once built; the
 mutable state of a run (who holds what, which task is done) lives in
-`osdag.world.World` and in the dispatcher.
+`osdag.core.world.World` and in the dispatcher.
 
 Positions are metres in one world frame; durations are seconds.
 """
@@ -187,3 +187,31 @@ class Plan:
     def by_id(self) -> dict[int, Task]:
         """id → task (with duplicate ids, the last one; `validate` reports them)."""
         return {t.id: t for t in self.tasks}
+
+
+def toy_plan(tasks, robots: int | tuple[str, ...] | None = None, name: str = "toy") -> Plan:
+    """A plan of tasks with explicit durations on robots that can all reach everything
+    and have every skill the tasks name (no preconditions, no effects): pure scheduling
+    problems, for tests, benchmarks and the importers.
+
+    `robots` names the robots (default: those the tasks mention, sorted; an int n:
+    r1..rn). Every task's object is added to the scene.
+
+    >>> p = toy_plan([Task(1, "r2", "work", "a", duration=1.0)], robots=2)
+    >>> p.scene.robot_ids, p.scene.object_ids
+    (('r1', 'r2'), ('a',))
+    """
+    tasks = tuple(tasks)
+    if robots is None:
+        ids = sorted({t.robot for t in tasks if isinstance(t.robot, str) and t.robot != ANY}
+                     | {r for t in tasks if not isinstance(t.robot, str) for r in t.robot})
+    elif isinstance(robots, int):
+        ids = [f"r{i}" for i in range(1, robots + 1)]
+    else:
+        ids = list(robots)
+    actions = sorted({t.action for t in tasks}) or ["work"]
+    rs = tuple(Robot(r, "manipulator", (float(i), 0.0, 0.0), 1e6, tuple(actions), manifest_name="worker")
+               for i, r in enumerate(ids))
+    objs = tuple(SceneObject(o, "station", (0.0, 1.0, 0.0)) for o in dict.fromkeys(t.object for t in tasks))
+    skills = {a: Skill(a, False, DurationModel(1.0)) for a in actions}
+    return Plan(name, Scene(name, rs, objs, skills), tasks)

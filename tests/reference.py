@@ -1,6 +1,6 @@
 """A second, deliberately naive implementation of the FORMATS.md policies.
 
-It shares no code with `osdag.dispatch`: at every event time it rescans every robot and
+It shares no code with `osdag.core.dispatch`: at every event time it rescans every robot and
 every task from scratch (O(n²) and proud of it), with its own one-hand world model for
 pick / place / handoff / work. Tests compare the real dispatcher against it.
 """

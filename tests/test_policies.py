@@ -8,7 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from osdag.core.dispatch import Dispatcher, make_policy
+from osdag.core.dispatch import Dispatcher
+from osdag.errors import SchedulingError
+from osdag.policies import make_policy
 from osdag.files.load import load_plan
 from osdag.model import DurationModel, Plan, Robot, Scene, SceneObject, Skill, Task
 from osdag.run.sim import simulate
@@ -128,7 +130,7 @@ def test_completion_at_t_counts_for_decisions_at_t():
 
 def test_failure_cancels_dependents_and_the_rest_goes_on():
     plan = make_plan([T(1, "a"), T(2, "a", deps=[1]), T(3, "b", obj="y")])
-    d = Dispatcher(plan, "online")
+    d = Dispatcher(plan, make_policy("online"))
     first = {s.task.id for s in d.dispatch(0.0)}
     assert first == {1, 3}
     d.fail(1, 1.0, "gripper slipped")
@@ -140,7 +142,7 @@ def test_failure_cancels_dependents_and_the_rest_goes_on():
 
 def test_retry_puts_the_task_back():
     plan = make_plan([T(1, "a"), T(2, "a", deps=[1])])
-    d = Dispatcher(plan, "online")
+    d = Dispatcher(plan, make_policy("online"))
     (s,) = d.dispatch(0.0)
     d.fail(1, 1.0, "missed", retry=True)
     (again,) = d.dispatch(1.0)
@@ -155,7 +157,7 @@ def test_capability_pool_goes_to_the_first_free_capable_robot():
 
 
 def test_unknown_policy_is_a_clear_error():
-    with pytest.raises(ValueError, match="unknown policy 'fastest'"):
+    with pytest.raises(SchedulingError, match="unknown policy 'fastest'"):
         make_policy("fastest")
 
 

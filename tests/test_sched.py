@@ -11,12 +11,12 @@ from pathlib import Path
 
 import pytest
 
-from osdag.policies import heuristics  # noqa: F401  (registers the policies)
-from osdag.policies.bounds import best_bound, gap, jackson_preemptive, lower_bounds, random_job_shop, toy_plan
 from osdag.files.importers import import_jssp, import_stg, jssp_plan, parse_jssp, parse_stg, stg_plan
-from osdag.model import ANY, DurationModel, Plan, Robot, Scene, SceneObject, Skill, Task
-from osdag.policies.optimal import Optimal, run_optimal, solve
-from osdag.policies.heuristics import CriticalPath, Rollout, make
+from osdag.model import ANY, DurationModel, Plan, Robot, Scene, SceneObject, Skill, Task, toy_plan
+from osdag.policies import make_policy as make
+from osdag.policies.bounds import best_bound, gap, jackson_preemptive, lower_bounds, random_job_shop
+from osdag.policies.heuristics import CriticalPath, Rollout
+from osdag.policies.optimal import Optimal, solve
 from osdag.run.sim import simulate
 
 DATA = Path(__file__).parent / "data"
@@ -28,6 +28,11 @@ def W(tid, robot, dur, *deps, obj=None):
 
 def starts(s):
     return {t.id: (t.robot, t.start) for t in s.tasks}
+
+
+def run_optimal(plan: Plan, time_limit: float):
+    """The dry run of the optimal policy (which adds its proven bound to `extra`)."""
+    return simulate(plan, Optimal(time_limit=time_limit))
 
 
 # -- critical-path ------------------------------------------------------------------

@@ -1,6 +1,6 @@
 """Compare policies on one plan: makespan by policy, the lower bound, the gap.
 
-`compare(plan)` runs each policy through the same dry run (`osdag.sim.simulate`) and
+`compare(plan)` runs each policy through the same dry run (`osdag.run.sim.simulate`) and
 returns one `Row` per policy; the `optimal` row also carries the solver's proven bound,
 which then tightens the bound every row is measured against. `gantt_stack` draws the
 policies' Gantt charts one above the other on a shared time axis (matplotlib, imported
@@ -54,8 +54,7 @@ class Comparison:
 
 def compare(plan: Plan, policies=DEFAULT_POLICIES, *, time_limit: float | None = None) -> Comparison:
     """Run every policy in `policies` on `plan`; gaps against the best bound known."""
-    from osdag.policies.optimal import Optimal, finish_extra
-    from osdag.policies.heuristics import make
+    from osdag.policies.registry import make_policy
     from osdag.run.sim import simulate
 
     bounds = lower_bounds(plan)
@@ -63,13 +62,12 @@ def compare(plan: Plan, policies=DEFAULT_POLICIES, *, time_limit: float | None =
     rows = []
     proven = False
     for name in policies:
-        pol = make(name, time_limit=time_limit)
+        pol = make_policy(name, time_limit=time_limit)
         t0 = time.perf_counter()
-        sched = simulate(plan, pol)
+        sched = simulate(plan, pol)  # `optimal` puts its proven bound into sched.extra
         secs = time.perf_counter() - t0
         extra = {}
-        if isinstance(pol, Optimal):
-            finish_extra(sched, pol)
+        if "optimal" in sched.extra:
             extra = {k: sched.extra[k] for k in ("lower_bound", "optimal") if k in sched.extra}
             lb = max(lb, extra.get("lower_bound", 0.0))
             proven = proven or bool(extra.get("optimal"))

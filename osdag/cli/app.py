@@ -64,9 +64,9 @@ def load_valid_plan(path: Path):
 
 
 def policy_names() -> list[str]:
-    from osdag.core.dispatch import POLICIES
+    from osdag.policies.registry import names
 
-    return sorted(POLICIES)
+    return names()
 
 
 def _check_policy(name: str) -> str:
@@ -149,7 +149,7 @@ def simulate(
     Durations are each task's `duration`, else its skill's model × the robot's speed.
     Example:  osdag simulate plans/task4.yaml --policy fixed --gantt task4.png
     """
-    from osdag.core.dispatch import make_policy
+    from osdag.policies.registry import make_policy
     from osdag.run.sim import simulate as run
 
     p = load_valid_plan(plan)
@@ -230,7 +230,7 @@ def _write_gantt(schedules, path: Path) -> None:
 def _print_schedule(plan, sched, dist, noise, seed) -> None:
     from osdag.core.graph import critical_path
     from osdag.analysis.report import summary_rows, terminal_gantt
-    from osdag.core.validate import roll_forward
+    from osdag.core.rollforward import roll_forward
 
     est = {t.id: t.duration for t in sched.tasks}  # what this schedule really took
     if len(est) < len(plan.tasks):  # tasks that never ran: their estimated durations
@@ -276,7 +276,7 @@ def graph(
     Graphviz:  osdag graph plans/task5.yaml -f dot | dot -Tsvg > task5.svg
     """
     from osdag.core.graph import critical_path, to_dot, to_mermaid
-    from osdag.core.validate import roll_forward
+    from osdag.core.rollforward import roll_forward
 
     p = load_valid_plan(plan)
     crit = critical_path(p.tasks, roll_forward(p).durations)
@@ -315,12 +315,11 @@ def bench(
 @app.command()
 def policies() -> None:
     """List the scheduling policies and what each does."""
-    from osdag.core.dispatch import make_policy
+    from osdag.policies.registry import POLICIES, available, needs_hint
 
     for name in policy_names():
-        pol = make_policy(name)
-        note = "" if pol.available() else f"  [needs: pip install 'osdag[{pol.needs[1]}]']"
-        typer.echo(f"{name:<14} {pol.description}{note}")
+        note = "" if available(name) else f"  [needs: {needs_hint(name)}]"
+        typer.echo(f"{name:<14} {POLICIES[name].description}{note}")
 
 
 # Commands from other parts of OSDAG: module → its register(app) function.

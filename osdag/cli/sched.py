@@ -1,7 +1,6 @@
 """The scheduling commands: `osdag import jssp|stg` and `osdag compare`.
 
-`register(app)` adds them to the main Typer app (osdag/cli.py calls it). Importing this
-module also registers the `critical-path`, `rollout` and `optimal` policies.
+`register(app)` adds them to the main Typer app (`osdag.cli.app` calls it).
 
     osdag import jssp ft06.jss -o bench/ft06
     osdag import stg rand0000.stg --robots 4 -o bench/rand0000
@@ -16,7 +15,6 @@ from typing import Optional
 
 import typer
 
-from osdag.policies import heuristics as _policies  # noqa: F401  (registers the policies)
 from osdag.errors import OsdagError
 
 import_app = typer.Typer(help="Write public scheduling benchmarks as OSDAG plan, scene, robot and skill files.",
@@ -76,16 +74,16 @@ def compare_cmd(
     """Makespan of each policy on PLAN, with the best lower bound and the gap to it."""
     from osdag.cli.app import load_valid_plan
     from osdag.analysis.compare import DEFAULT_POLICIES, compare, gantt_stack
-    from osdag.core.dispatch import POLICIES
+    from osdag.policies.registry import POLICIES, available, names as all_names, needs_hint
 
     names = list(policy) if policy else [p for p in DEFAULT_POLICIES if p in POLICIES]
     if not policy:  # by default, leave out what this installation cannot run, and say so
-        for n in [n for n in names if not POLICIES[n]().available()]:
+        for n in [n for n in names if not available(n)]:
             names.remove(n)
-            typer.echo(f"note: policy {n} left out: pip install 'osdag[{POLICIES[n]().needs[1]}]'", err=True)
+            typer.echo(f"note: policy {n} left out: {needs_hint(n)}", err=True)
     unknown = [n for n in names if n not in POLICIES]
     if unknown:
-        _fail(f"unknown policy {unknown[0]!r}; choose from: {', '.join(sorted(POLICIES))}")
+        _fail(f"unknown policy {unknown[0]!r}; choose from: {', '.join(all_names())}")
     p = load_valid_plan(plan)
     try:
         comp = compare(p, names, time_limit=time_limit)

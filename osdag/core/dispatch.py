@@ -1,7 +1,7 @@
 """The dispatcher: the paper's Algorithm 1, event-driven, with no I/O and no clock.
 
-An executor (the SimPy dry run, SAPIEN physics, a person at a terminal) drives it with
-four calls:
+An executor (the SimPy dry run, SAPIEN physics, a person at a terminal, the zero-time
+roll-forward) drives it with four calls:
 
 * `dispatch(now)` — "these robots may be free: what starts now?" It returns the
   `Start`s it decided (task, robot, time, expected duration); the executor begins them.
@@ -14,28 +14,44 @@ four calls:
 Tasks that complete at time t must all be reported before `dispatch(t)` is called, so
 that they count for every decision made at t (FORMATS.md).
 
-Which task a free robot gets is the policy's business (`Policy` below, and the
-registry `POLICIES`). The dispatcher keeps, per robot, the dependency-ready tasks in a
-heap keyed by the policy's priority, and on each completion touches only the finished
-task's successors, so a run costs O((tasks + edges) log tasks).
+Which task a free robot gets is the `Policy`'s business. A policy names its *ready
+set* — where the dispatcher keeps the tasks whose dependencies are done:
+
+* `ByPriority` — per robot, a heap keyed by the policy's `key`; a free robot starts the
+  first eligible task the policy's `choose` takes (online, critical-path, rollout);
+* `PerRobotOrder` — per robot, a fixed order; a robot waits whenever its next task is
+  not ready (fixed, optimal);
+* `OneAtATime` — one global order, one task running at a time (sequential).
+
+On each completion only the finished task's successors are touched, so a run costs
+O((tasks + edges) log tasks). Policies see the run through a `DispatcherView`, which
+can be read and not changed. The policies themselves, and the registry of their names,
+are in `osdag.policies`; the base `Policy` here is the online rule.
 
 Runtime checks at dispatch: the robot declares the skill, and the skill's
 preconditions hold in the world as it is now — among them `object_free`, which the
 shipped skills declare, so no two robots handle one object at once (the world's
 `handling` map is kept here, as tasks start and end). Who may do a pooled task is
-`osdag.pools`' answer; a pooled task also needs its robot to reach the object.
+`osdag.core.pools`' answer; a pooled task also needs its robot to reach the object.
 """
 
 from __future__ import annotations
 
 import heapq
 from collections import deque
-from typing import Callable, Iterator, NamedTuple
+from types import MappingProxyType
+from typing import Iterable, Iterator, Mapping, NamedTuple
 
-from osdag.core.graph import successors, topological_order
-from osdag.model import Plan, Task
+from osdag.core.graph import successors
 from osdag.core.pools import pools, preconditions_for
 from osdag.core.world import World, duration_of
+from osdag.errors import PlanError, Problem
+from osdag.model import Plan, Task
+
+__all__ = [
+    "Start", "Blocked", "Policy", "ReadySet", "ByPriority", "PerRobotOrder", "OneAtATime",
+    "DispatcherView", "Dispatcher",
+]
 
 
 class Start(NamedTuple):
@@ -50,110 +66,283 @@ class Blocked(NamedTuple):
     reason: str
 
 
-class Policy:
-    """How a free robot chooses among its tasks.
+# -- policies -------------------------------------------------------------------------
 
-    `mode` is one of
-      * "priority" — the robot starts the eligible task with the smallest `key(task)`
-        among all of its dependency-ready tasks (online scheduling);
-      * "sequence" — each robot runs the tasks of `sequences()` in that order, waiting
-        whenever the next one is not ready (fixed-order scheduling);
-      * "serial" — one task at a time in `sequences()[None]` order, whoever does it.
+
+class Policy:
+    """How a free robot chooses among its tasks. This base class is the online rule.
+
+    A policy may override:
+
+    * `bind(view)` — called once before the run; may read the plan and the estimates;
+    * `ready_set(view)` — where ready tasks wait (default `ByPriority()`);
+    * `key(task)` — the priority in `ByPriority` (smaller first; default the id);
+    * `choose(view, robot, now, candidates)` — pick one of `candidates` (eligible
+      tasks in `key` order) or None to leave the robot idle; default the first.
+
+    `name` is what a schedule reports. Policies are built by name with
+    `osdag.policies.make_policy`.
     """
 
     name = "online"
-    mode = "priority"
-    description = "a free robot starts its smallest-id ready task (the paper's Algorithm 1)"
-    needs: tuple[str, str] | None = None  # (module, extra) a policy cannot run without
 
-    @classmethod
-    def available(cls) -> bool:
-        import importlib.util
+    def bind(self, view: "DispatcherView") -> None:
+        """Called once, before the run."""
 
-        return cls.needs is None or importlib.util.find_spec(cls.needs[0]) is not None
-
-    def bind(self, d: "Dispatcher") -> None:
-        """Called once, before the run; may read the plan and the dispatcher's estimates."""
+    def ready_set(self, view: "DispatcherView") -> "ReadySet":
+        return ByPriority()
 
     def key(self, task: Task):
         return task.id
 
-    def sequences(self, d: "Dispatcher") -> dict[str | None, list[int]]:
-        raise NotImplementedError
-
-    def choose(self, d: "Dispatcher", robot: str, now: float, candidates: Iterator[Task]):
+    def choose(self, view: "DispatcherView", robot: str, now: float, candidates: Iterator[Task]):
         """Pick one task from `candidates` (eligible tasks in `key` order) or None."""
         return next(candidates, None)
 
 
-class Online(Policy):
-    pass
+# -- ready sets -----------------------------------------------------------------------
 
 
-class Fixed(Policy):
-    name = "fixed"
-    mode = "sequence"
-    description = "each robot runs its tasks in the plan's Kahn order (smallest ready id first)"
+class ReadySet:
+    """Where a dispatcher keeps its dependency-ready tasks, and which one a robot takes.
 
-    def sequences(self, d):
-        return {None: topological_order(d.plan.tasks)}
+    A policy returns a fresh one from `ready_set`; the dispatcher `attach`es it. The
+    dispatcher then calls `add` when a task's dependencies are done (or it is to be
+    retried), `take` for a free robot it asks, and `started` after a task starts.
+    """
+
+    #: why a ready task that no robot started did not start (for `blocked()`)
+    idle_reason = "it is not next in its robot's fixed order"
+    #: ask every free robot at each dispatch, not only those whose options changed
+    asks_everyone = False
+
+    def attach(self, d: "Dispatcher") -> None:
+        self.d = d
+
+    def add(self, task: Task) -> None:
+        """`task`'s dependencies are done: the robots that may do it look again."""
+        self.d._dirty.update(self.d.candidates(task))
+
+    def take(self, robot: str, now: float) -> Start | None:
+        raise NotImplementedError
+
+    def started(self, task: Task) -> None:
+        pass
 
 
-class Sequential(Fixed):
-    name = "sequential"
-    mode = "serial"
-    description = "one task at a time, in the plan's Kahn order"
+class ByPriority(ReadySet):
+    """Per robot, a heap of its ready tasks keyed by the policy's `key` (online scheduling)."""
+
+    idle_reason = "no robot of its pool became free"
+
+    def attach(self, d: "Dispatcher") -> None:
+        self.d = d
+        self.key = d.policy.key
+        self.choose = d.policy.choose
+        self.heaps: dict[str, list] = {r: [] for r in d.robots}
+
+    def add(self, task: Task) -> None:
+        entry = (self.key(task), task.id)
+        d = self.d
+        pool = d._pools.get(task.id)
+        if pool is None:
+            heapq.heappush(self.heaps[task.robot], entry)  # type: ignore[index]
+            d._dirty.add(task.robot)  # type: ignore[arg-type]
+            return
+        for r in pool:
+            heapq.heappush(self.heaps[r], entry)
+            d._dirty.add(r)
+
+    def _eligible(self, robot: str) -> Iterator[Task]:
+        d = self.d
+        heap = self.heaps[robot]
+        settled = d._settled
+        skipped = []
+        try:
+            while heap:
+                entry = heapq.heappop(heap)
+                tid = entry[1]
+                if settled(tid):
+                    continue  # taken by another robot of its pool, or cancelled
+                skipped.append(entry)
+                task = d.tasks[tid]
+                why = d._why_not(task, robot)
+                if why is None:
+                    yield task
+                else:
+                    d._why[tid] = why
+                    d._world_waiters.add(robot)
+        finally:
+            for e in skipped:
+                if not settled(e[1]):
+                    heapq.heappush(heap, e)
+
+    def take(self, robot: str, now: float) -> Start | None:
+        candidates = self._eligible(robot)
+        try:
+            task = self.choose(self.d.view, robot, now, candidates)
+            if task is not None:
+                return self.d._start(task, robot, now)
+        finally:
+            candidates.close()  # puts back what it looked at and did not start
+        if self.heaps[robot]:  # passed over: ask again on a change
+            self.d._world_waiters.add(robot)
+        return None
 
 
-#: policy name → factory. Other modules add theirs with `register`.
-POLICIES: dict[str, Callable[[], Policy]] = {
-    "online": Online,
-    "fixed": Fixed,
-    "sequential": Sequential,
-}
+class _Queued(ReadySet):
+    def _head(self, queue: deque, robot: str) -> Task | None:
+        """The head of `queue` when `robot` may start it now, else None."""
+        d = self.d
+        while queue and d._settled(queue[0]):
+            queue.popleft()
+        if not queue:
+            return None
+        task = d.tasks[queue[0]]
+        if d._missing[task.id] > 0:
+            return None
+        why = d._why_not(task, robot)
+        if why is not None:
+            d._why[task.id] = why
+            d._world_waiters.add(robot)
+            return None
+        return task
 
 
-def register(name: str, factory: Callable[[], Policy]) -> None:
-    POLICIES[name] = factory
+class PerRobotOrder(_Queued):
+    """Each robot runs its tasks in a fixed order, waiting whenever the next is not ready.
+
+    `orders` maps each robot to its task ids; or give `order`, one order for the whole
+    plan, which each robot follows for the tasks it may do (fixed-order scheduling).
+    """
+
+    def __init__(self, orders: Mapping[str, Iterable[int]] | None = None, *,
+                 order: Iterable[int] | None = None):
+        self.orders, self.order = orders, order
+
+    def attach(self, d: "Dispatcher") -> None:
+        self.d = d
+        self.queues: dict[str, deque] = {r: deque() for r in d.robots}
+        if self.order is not None:  # split one global order into per-robot queues
+            for tid in self.order:
+                for r in d.candidates(d.tasks[tid]):
+                    self.queues[r].append(tid)
+        else:
+            for r, ids in (self.orders or {}).items():
+                self.queues[r] = deque(ids)
+
+    def take(self, robot: str, now: float) -> Start | None:
+        task = self._head(self.queues[robot], robot)
+        return None if task is None else self.d._start(task, robot, now)
+
+    def started(self, task: Task) -> None:
+        if task.id in self.d._pools:  # the other robots of the pool see a new head
+            self.d._dirty.update(self.d.candidates(task))
 
 
-def make_policy(policy: str | Policy, **options) -> Policy:
-    """A policy by name; `options` (e.g. time_limit) go to the factories that take them."""
-    if isinstance(policy, Policy):
-        return policy
-    if policy not in POLICIES:
-        from osdag.policies import heuristics  # noqa: F401 — registers critical-path, rollout, optimal
-    try:
-        factory = POLICIES[policy]
-    except KeyError:
-        known = ", ".join(sorted(POLICIES))
-        raise ValueError(f"unknown policy {policy!r} (known: {known})") from None
-    import inspect
+class OneAtATime(_Queued):
+    """One task at a time, in one order for the whole plan, whoever does it."""
 
-    try:
-        params = inspect.signature(factory).parameters
-    except (TypeError, ValueError):
-        params = {}
-    return factory(**{k: v for k, v in options.items() if k in params and v is not None})
+    asks_everyone = True
+
+    def __init__(self, order: Iterable[int]):
+        self.order = order
+
+    def attach(self, d: "Dispatcher") -> None:
+        self.d = d
+        self.queue = deque(self.order)
+
+    def take(self, robot: str, now: float) -> Start | None:
+        d = self.d
+        if d.running:
+            return None
+        q = self.queue
+        while q and d._settled(q[0]):
+            q.popleft()
+        if not q or robot not in d.candidates(d.tasks[q[0]]):
+            return None
+        task = self._head(q, robot)
+        return None if task is None else d._start(task, robot, now)
+
+
+# -- what a policy may see ------------------------------------------------------------
+
+
+class DispatcherView:
+    """A read-only window on a running dispatcher, for policies.
+
+    The mappings are live (they follow the run) and cannot be changed through the
+    view; `world` is the dispatcher's own σ — read it, never change it.
+    """
+
+    __slots__ = ("_d", "plan", "scene", "tasks", "done", "running", "failed", "cancelled",
+                 "unfinished_dependencies")
+
+    def __init__(self, d: "Dispatcher"):
+        self._d = d
+        self.plan = d.plan
+        self.scene = d.scene
+        self.tasks: Mapping[int, Task] = MappingProxyType(d.tasks)
+        self.done: Mapping[int, float] = MappingProxyType(d.done)
+        self.running: Mapping[int, Start] = MappingProxyType(d.running)
+        self.failed: Mapping[int, str] = MappingProxyType(d.failed)
+        self.cancelled: Mapping[int, int] = MappingProxyType(d.cancelled)
+        #: id → how many of its dependencies have not completed yet
+        self.unfinished_dependencies: Mapping[int, int] = MappingProxyType(d._missing)
+
+    @property
+    def world(self) -> World:
+        return self._d.world
+
+    @property
+    def free(self) -> frozenset[str]:
+        return frozenset(self._d.free)
+
+    def settled(self, tid: int) -> bool:
+        """The task is done, running, failed or cancelled: nobody may start it now."""
+        return self._d._settled(tid)
+
+    def ready(self) -> Iterator[int]:
+        """Ids of the tasks whose dependencies are done and that nobody has started."""
+        settled = self._d._settled
+        return (t for t, m in self._d._missing.items() if m == 0 and not settled(t))
+
+    def candidates(self, task: Task) -> list[str]:
+        return list(self._d.candidates(task))
+
+    def expected_duration(self, task: Task, robot: str) -> float:
+        return self._d.expected_duration(task, robot)
+
+
+# -- the dispatcher -------------------------------------------------------------------
 
 
 class Dispatcher:
-    """The state of one run: what is done, running, ready; the world σ."""
+    """The state of one run: what is done, running, ready; the world σ.
+
+    `policy` is a `Policy` (build one by name with `osdag.policies.make_policy`);
+    None is the online rule. Raises `PlanError` for a task whose robot the scene lacks.
+    """
 
     def __init__(
         self,
         plan: Plan,
-        policy: str | Policy = "online",
+        policy: Policy | None = None,
         *,
         world: World | None = None,
         check_preconditions: bool = True,
     ):
+        if policy is None:
+            policy = Policy()
+        elif not isinstance(policy, Policy):
+            raise TypeError(f"Dispatcher takes a Policy, not {type(policy).__name__} "
+                            f"(build one by name with osdag.policies.make_policy({policy!r}))")
         self.plan = plan
         self.scene = plan.scene
         self.tasks = plan.by_id
         self.world = world if world is not None else World.initial(plan.scene)
         self.check_preconditions = check_preconditions
-        self.policy = make_policy(policy)
+        self.policy = policy
         self.robots = {r.id: r for r in plan.scene.robots}
         self._robot_order = {r.id: i for i, r in enumerate(plan.scene.robots)}
         self._pools = pools(plan)
@@ -162,6 +351,7 @@ class Dispatcher:
         self._missing = {
             t.id: sum(1 for d in set(t.dependencies) if d in self.tasks) for t in plan.tasks
         }
+        self._check_robots()
         self.done: dict[int, float] = {}  # id → completion time
         self.failed: dict[int, str] = {}  # id → reason
         self.cancelled: dict[int, int] = {}  # id → the failed task it depended on
@@ -172,29 +362,23 @@ class Dispatcher:
         # robots whose options may have changed since they were last asked
         self._dirty: set[str] = set(self.robots)
         self._world_waiters: set[str] = set()
-        self.policy.bind(self)
-        self._mode = self.policy.mode
-        if self._mode == "priority":
-            self._heaps: dict[str, list] = {r: [] for r in self.robots}
-            for t in plan.tasks:
-                if self._missing[t.id] == 0:
-                    self._push_ready(t)
-        else:
-            seqs = self.policy.sequences(self)
-            self._queues: dict[str | None, deque] = {}
-            if self._mode == "serial" or None in seqs:
-                order = seqs[None]
-                if self._mode == "serial":
-                    self._queues[None] = deque(order)
-                else:  # split one global order into per-robot queues
-                    for r in self.robots:
-                        self._queues[r] = deque()
-                    for tid in order:
-                        for r in self.candidates(self.tasks[tid]):
-                            self._queues[r].append(tid)
-            else:
-                for r in self.robots:
-                    self._queues[r] = deque(seqs.get(r, ()))
+        self.view = DispatcherView(self)
+        policy.bind(self.view)
+        self.ready = policy.ready_set(self.view)
+        self.ready.attach(self)
+        add = self.ready.add
+        for t in plan.tasks:
+            if self._missing[t.id] == 0:
+                add(t)
+
+    def _check_robots(self) -> None:
+        for t in self.plan.tasks:
+            if t.id not in self._pools and t.robot not in self.robots:
+                src = self.plan.source
+                raise PlanError(Problem(str(src) if src else None,
+                                        f"unknown robot {t.robot!r} (the scene has "
+                                        f"{', '.join(self.robots) or 'no robots'})",
+                                        line=t.line, task=t.id))
 
     # -- who may do a task ------------------------------------------------------------
 
@@ -204,20 +388,19 @@ class Dispatcher:
         return [task.robot] if pool is None else pool  # type: ignore[list-item]
 
     def expected_duration(self, task: Task, robot: str) -> float:
-        return duration_of(task, self.robots[robot], self.world, self.scene)
+        try:
+            return duration_of(task, self.robots[robot], self.world, self.scene)
+        except KeyError as e:
+            raise self._unknown(task, e) from None
 
-    # -- ready sets -------------------------------------------------------------------
+    def _unknown(self, task: Task, e: KeyError) -> PlanError:
+        """A name the scene does not have, met while running `task` (validate names them all)."""
+        src = self.plan.source
+        return PlanError(Problem(str(src) if src else None,
+                                 f"{task.action} {task.object}: the scene has no {e.args[0]!r} "
+                                 "(osdag validate names every such problem)", line=task.line, task=task.id))
 
-    def _push_ready(self, t: Task) -> None:
-        entry = (self.policy.key(t), t.id)
-        pool = self._pools.get(t.id)
-        if pool is None:
-            heapq.heappush(self._heaps[t.robot], entry)  # type: ignore[index]
-            self._dirty.add(t.robot)  # type: ignore[arg-type]
-            return
-        for r in pool:
-            heapq.heappush(self._heaps[r], entry)
-            self._dirty.add(r)
+    # -- the checks -------------------------------------------------------------------
 
     def _settled(self, tid: int) -> bool:
         return tid in self.done or tid in self.running or (
@@ -233,45 +416,11 @@ class Dispatcher:
                 skill = self.scene.skills.get(task.action)
                 pre = skill.preconditions if skill is not None else ()
             if pre:
-                return self.world.first_unmet(pre, robot, task)
+                try:
+                    return self.world.first_unmet(pre, robot, task)
+                except KeyError as e:
+                    raise self._unknown(task, e) from None
         return None
-
-    def _eligible_from_heap(self, robot: str) -> Iterator[Task]:
-        heap = self._heaps[robot]
-        skipped = []
-        try:
-            while heap:
-                entry = heapq.heappop(heap)
-                tid = entry[1]
-                if self._settled(tid):
-                    continue  # taken by another robot of its pool, or cancelled
-                skipped.append(entry)
-                task = self.tasks[tid]
-                why = self._why_not(task, robot)
-                if why is None:
-                    yield task
-                else:
-                    self._why[tid] = why
-                    self._world_waiters.add(robot)
-        finally:
-            for e in skipped:
-                if not self._settled(e[1]):
-                    heapq.heappush(heap, e)
-
-    def _next_in_queue(self, queue: deque, robot: str) -> Task | None:
-        while queue and self._settled(queue[0]):
-            queue.popleft()
-        if not queue:
-            return None
-        task = self.tasks[queue[0]]
-        if self._missing[task.id] > 0:
-            return None
-        why = self._why_not(task, robot)
-        if why is not None:
-            self._why[task.id] = why
-            self._world_waiters.add(robot)
-            return None
-        return task
 
     # -- the four calls ---------------------------------------------------------------
 
@@ -279,31 +428,7 @@ class Dispatcher:
         """Robot `robot` is free at `now`: start and return its next task, or None."""
         if robot not in self.free:
             return None
-        if self._mode == "priority":
-            candidates = self._eligible_from_heap(robot)
-            try:
-                task = self.policy.choose(self, robot, now, candidates)
-                if task is not None:
-                    return self._start(task, robot, now)
-            finally:
-                candidates.close()  # puts back what it looked at and did not start
-            if self._heaps[robot]:  # passed over: ask again on a change
-                self._world_waiters.add(robot)
-            return None
-        elif self._mode == "sequence":
-            task = self._next_in_queue(self._queues[robot], robot)
-        else:
-            if self.running:
-                return None
-            q = self._queues[None]
-            while q and self._settled(q[0]):
-                q.popleft()
-            task = None
-            if q and robot in self.candidates(self.tasks[q[0]]):
-                task = self._next_in_queue(q, robot)
-        if task is None:
-            return None
-        return self._start(task, robot, now)
+        return self.ready.take(robot, now)
 
     def _start(self, task: Task, robot: str, now: float) -> Start:
         dur = task.duration if task.duration is not None else self.expected_duration(task, robot)
@@ -314,23 +439,24 @@ class Dispatcher:
         self.attempts[task.id] = self.attempts.get(task.id, 0) + 1
         if self._why:
             self._why.pop(task.id, None)
-        if self._mode == "sequence" and task.id in self._pools:
-            # the other robots of the pool see a new head of their queue
-            self._dirty.update(self.candidates(task))
+        self.ready.started(task)
         return s
 
     def dispatch(self, now: float) -> list[Start]:
         """Ask every free robot whose options changed, in scene order; start what fits."""
-        if self._mode == "serial":
+        if self.ready.asks_everyone:
             asked = sorted(self.free, key=self._robot_order.__getitem__)
         else:
             asked = sorted(self._dirty & self.free, key=self._robot_order.__getitem__)
         self._dirty.clear()
         starts = []
+        take = self.ready.take
+        free = self.free
         for r in asked:
-            s = self.next_for(r, now)
-            if s is not None:
-                starts.append(s)
+            if r in free:
+                s = take(r, now)
+                if s is not None:
+                    starts.append(s)
         return starts
 
     def _release(self, tid: int) -> Start:
@@ -350,14 +476,11 @@ class Dispatcher:
         if skill is not None and skill.effects:
             self.world.apply(skill.effects, s.robot, s.task)
         self.done[tid] = now
+        missing = self._missing
         for succ in self._succ[tid]:
-            self._missing[succ] -= 1
-            if self._missing[succ] == 0:
-                t = self.tasks[succ]
-                if self._mode == "priority":
-                    self._push_ready(t)
-                else:
-                    self._dirty.update(self.candidates(t))
+            missing[succ] -= 1
+            if missing[succ] == 0:
+                self.ready.add(self.tasks[succ])
 
     def fail(self, tid: int, now: float, reason: str, retry: bool = False) -> None:
         """The task failed at `now`. Its effects do not happen.
@@ -365,11 +488,8 @@ class Dispatcher:
         With `retry`, it becomes ready again; else it and what depends on it are dropped.
         """
         s = self._release(tid)
-        if retry:
-            if self._mode == "priority":
-                self._push_ready(s.task)
-            else:  # a sequence keeps it at the head of its queue
-                self._dirty.update(self.candidates(s.task))
+        if retry:  # a fixed order keeps it at the head of its queue
+            self.ready.add(s.task)
             return
         self.failed[tid] = reason
         stack = list(self._succ[tid])
@@ -419,6 +539,4 @@ class Dispatcher:
         real = [r for r in reasons if r]
         if real:
             return real[0]
-        if self._mode != "priority":
-            return "it is not next in its robot's fixed order"
-        return "no robot of its pool became free"
+        return self.ready.idle_reason

@@ -3,96 +3,29 @@
 Checks, in order: unique ids; each task's robot, skill, object and destination exist and
 fit together; dependencies name real tasks, not the task itself, and form no cycle
 (the cycle is named); the skill manifests use only the documented vocabulary; the
-scene's goal names real things. Then a symbolic roll-forward (`roll_forward`) executes
-the plan in the world model, one task at a time, always taking the smallest-id task
-whose dependencies are done and whose preconditions hold. If that gets stuck, no order
-can finish the plan either for the tasks it names (a place whose robot can never hold
-the object, a robot whose hand stays full, an object out of reach where it will be):
-each such task is reported with the precondition that can never hold. With capability
-pools this is one allocation (the first capable robot, as `osdag.pools` binds them);
-the dispatcher allocates by who is free, so it may still find a run blocked.
+scene's goal names real things. Then the roll-forward engine
+(`osdag.core.rollforward`: the dispatcher itself, online, every task taking no time)
+runs the plan in the world model. A task it leaves ready but never starts is reported
+with the dispatcher's own reason (a place whose robot never holds the object, a robot
+whose hand stays full, an object out of reach where it will be), and the tasks behind
+it are counted. With capability pools this is the dispatcher's allocation when nobody
+is ever busy; real durations may allocate otherwise.
 
 Nothing here raises for a bad plan; `validate` returns the problems (empty = valid).
 """
 
 from __future__ import annotations
 
-import heapq
-from dataclasses import dataclass, field
 from pathlib import Path
 
+from osdag.core.graph import find_cycle
+from osdag.core.pools import listed
+from osdag.core.rollforward import RollForward, roll_forward
+from osdag.core.world import PRECONDITIONS, VOCABULARY
 from osdag.errors import Problem
-from osdag.core.graph import find_cycle, successors
 from osdag.model import Plan, Task
-from osdag.core.pools import listed, pools, preconditions_for
-from osdag.core.world import PRECONDITIONS, VOCABULARY, World, duration_of
 
-
-@dataclass
-class RollForward:
-    """One symbolic execution of a plan: the order, who did what, estimated durations."""
-
-    order: list[int] = field(default_factory=list)
-    robot_of: dict[int, str] = field(default_factory=dict)
-    durations: dict[int, float] = field(default_factory=dict)
-    stuck: dict[int, str] = field(default_factory=dict)  # ready task → why it can never run
-    waiting: list[int] = field(default_factory=list)  # tasks behind the stuck ones
-    world: World | None = None
-
-    @property
-    def finished(self) -> bool:
-        return not self.stuck and not self.waiting
-
-
-def roll_forward(plan: Plan) -> RollForward:
-    """Execute the plan symbolically, serially, smallest ready id first."""
-    scene = plan.scene
-    robots = {r.id: r for r in scene.robots}
-    tasks = plan.by_id
-    world = World.initial(scene)
-    succ = successors(plan.tasks)
-    missing = {t.id: sum(1 for d in set(t.dependencies) if d in tasks) for t in plan.tasks}
-    pooled = pools(plan)
-    ready = [tid for tid, n in missing.items() if n == 0]
-    heapq.heapify(ready)
-    out = RollForward(world=world)
-    blocked: dict[int, str] = {}  # ready, but a precondition does not hold
-    waiting_again: list[int] = []  # blocked since the world last changed
-    while ready:
-        tid = heapq.heappop(ready)
-        t = tasks[tid]
-        skill = scene.skills.get(t.action)
-        chosen, why = None, f"no robot of its pool may do it ({t.action} {t.object})"
-        pre = preconditions_for(t, scene)
-        for rid in pooled[tid] if tid in pooled else [t.robot]:
-            r = robots.get(rid)
-            if r is None or skill is None or t.action not in r.skills:
-                continue
-            why = world.first_unmet(pre, rid, t)
-            if why is None:
-                chosen = rid
-                break
-        if chosen is None:
-            blocked[tid] = why
-            waiting_again.append(tid)
-            continue
-        blocked.pop(tid, None)
-        out.durations[tid] = duration_of(t, robots[chosen], world, scene)
-        world.apply(skill.effects, chosen, t)
-        out.order.append(tid)
-        out.robot_of[tid] = chosen
-        for s in succ[tid]:
-            missing[s] -= 1
-            if missing[s] == 0:
-                heapq.heappush(ready, s)
-        if skill.effects:  # the world changed: what was blocked may run now
-            for w in waiting_again:
-                heapq.heappush(ready, w)
-            waiting_again = []
-    out.stuck = dict(sorted(blocked.items()))
-    done = set(out.order)
-    out.waiting = sorted(t for t in tasks if t not in done and t not in out.stuck)
-    return out
+__all__ = ["validate", "roll_forward", "RollForward"]
 
 
 def _scene_problems(plan: Plan) -> list[Problem]:

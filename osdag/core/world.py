@@ -236,10 +236,24 @@ def duration_of(task: Task, robot: Robot, world: World, scene: Scene) -> float:
     """A task's simulated duration: its `duration`, else the skill model × robot speed.
 
     The distance is from the robot's base to the object where it is now (pick, open,
-    close) or to the destination (place, handoff: the handoff point).
+    close) or to the destination (place, handoff: the handoff point). This is the one
+    duration formula of FORMATS.md: the dispatcher, the roll-forward and the bounds all
+    call it.
     """
     if task.duration is not None:
         return float(task.duration)
     skill = scene.skills[task.action]
     p = world.target_point(robot.id, task, skill.needs_destination)
     return skill.duration.seconds(distance(robot.base, p)) * robot.speed
+
+
+def least_duration(task: Task, robot: Robot, scene: Scene) -> float:
+    """The least `duration_of` can be for `task` on `robot`, wherever things are: its
+    `duration`, else the skill model at the nearer of distance 0 and the robot's reach
+    (a negative `per_metre` is fastest far away) × speed, never below 0. A relaxation for
+    lower bounds.
+    """
+    if task.duration is not None:
+        return float(task.duration)
+    m = scene.skills[task.action].duration
+    return max(0.0, min(m.seconds(0.0), m.seconds(robot.reach)) * robot.speed)

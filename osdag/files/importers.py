@@ -23,8 +23,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from osdag.errors import OsdagError, Problem
-from osdag.model import ANY, Task
+from osdag.errors import FileError as OsdagError, Problem  # every error raised here is a FileError
+from osdag.model import ANY, Task, toy_plan
 
 
 def _name(path: Path, suffix: str = "") -> str:
@@ -138,15 +138,11 @@ def stg_tasks(path: Path | str, robots: int) -> tuple[list[Task], list[str]]:
 
 
 def jssp_plan(path: Path | str):
-    from osdag.policies.bounds import toy_plan
-
     tasks, robots = jssp_tasks(path)
     return toy_plan(tasks, tuple(robots), _name(Path(path)))
 
 
 def stg_plan(path: Path | str, robots: int):
-    from osdag.policies.bounds import toy_plan
-
     tasks, rs = stg_tasks(path, robots)
     return toy_plan(tasks, tuple(rs), _name(Path(path), f"-m{robots}"))
 

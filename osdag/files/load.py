@@ -12,7 +12,7 @@ the same way:
 
 Whatever is wrong is raised as one `OsdagError` listing every problem found, each with
 the file, the line where the loader knows it, and the task id. Whether the plan makes
-sense (robots exist, objects are reachable, it can finish) is `osdag.validate`'s job.
+sense (robots exist, objects are reachable, it can finish) is `osdag.core.validate`'s job.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ from typing import Any
 import yaml
 
 from osdag.files.conform import conforms
-from osdag.errors import OsdagError, Problem
+from osdag.errors import FileError as OsdagError, Problem  # every error raised here is a FileError
 from osdag.model import (
     DurationModel,
     Goal,

@@ -55,7 +55,7 @@ def execute_cmd(
                                     "each is due (simulated time); the arms go on meanwhile."),
 ) -> None:
     """Run PLAN in the SAPIEN physics simulator: real motions, verified outcomes."""
-    from osdag.core.dispatch import POLICIES
+    from osdag.policies.registry import POLICIES
 
     if policy not in POLICIES:
         _fail(f"unknown policy {policy!r} (known: {', '.join(sorted(POLICIES))})")

@@ -45,6 +45,7 @@ import time
 from typing import Any, Callable
 
 from osdag.core.dispatch import Dispatcher, Policy
+from osdag.policies.registry import make_policy
 from osdag.model import Plan
 from osdag.core.schedule import Schedule, ScheduledTask
 from osdag.core.world import too_far
@@ -109,7 +110,7 @@ def execute(
         from osdag.physics.record import Recorder
 
         recorder = Recorder(world, record, fps)
-    d = Dispatcher(plan, policy)
+    d = Dispatcher(plan, make_policy(policy))
     rng = random.Random(seed)
     running: dict[int, tuple[Any, Any, bool]] = {}  # id → (Start, handler, fault)
     began: dict[int, float] = {}  # id → when its current attempt began

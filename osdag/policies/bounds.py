@@ -15,12 +15,10 @@ No schedule of a plan can finish before
 `gap(makespan, plan)` how far a makespan is above it ((makespan - bound) / bound).
 
 Durations are the plan's: a task's `duration` when given, else its skill's model for
-the robot, measured in the world as it will be when the task runs (a symbolic roll
-forward in dependency order, `estimate`). A pooled task counts at its fastest capable
-robot.
+the robot, measured in the world as it will be when the task runs (the roll-forward
+engine, `estimate`). A pooled task counts at its fastest capable robot.
 
->>> from osdag.model import Task
->>> from osdag.policies.bounds import toy_plan
+>>> from osdag.model import Task, toy_plan
 >>> p = toy_plan([Task(1, "r1", "work", "a", duration=3.0),
 ...               Task(2, "r1", "work", "b", duration=2.0),
 ...               Task(3, "r2", "work", "c", dependencies=(1,), duration=4.0)])
@@ -39,7 +37,12 @@ from typing import Mapping
 
 from osdag.core.graph import successors, topological_order
 from osdag.core.pools import capable
-from osdag.model import ANY, DurationModel, Plan, Robot, Scene, SceneObject, Skill, Task
+from osdag.core.rollforward import roll_forward
+from osdag.errors import PlanError, Problem
+from osdag.model import Plan, Task, toy_plan
+
+__all__ = ["Instance", "estimate", "durations", "lower_bounds", "best_bound", "gap",
+           "jackson_preemptive", "pooled_moves", "random_job_shop", "toy_plan"]
 
 
 @dataclass
@@ -71,20 +74,27 @@ _REACH = ("object_reachable", "destination_reachable")
 
 
 def estimate(plan: Plan, *, hands: bool = True, relax: bool = False) -> Instance:
-    """Roll the plan forward symbolically and return it as an `Instance`.
+    """The plan as an `Instance`, its durations measured by the roll-forward engine.
 
-    Each task is "run" in topological order on its robot (a pooled task on its first
-    capable robot that reaches the object) so that its duration is measured where the
-    object will be then (after a handoff, at the handoff point). A pooled task's
+    Unless every task has a `duration`, the plan is rolled forward
+    (`osdag.core.rollforward`: the dispatcher, online, with no time passing) and each
+    task's duration is measured as it starts, where its object is then (after a
+    handoff, at the handoff point), on each robot that may do it. A pooled task's
     candidates are the robots of its pool that declare the skill and reach the object
     and the destination there; when none does, every robot that declares the skill.
+    A task the roll-forward never starts (the plan cannot finish) is measured in the
+    world where the roll-forward ended.
 
-    `relax`: durations no allocation can undercut — the skill's `base` × the robot's
-    speed (distance 0) for every task without an explicit duration, and every capable
-    robot a candidate. Lower bounds use it when pooled tasks move objects, because
-    then where an object ends up (and so every later distance) depends on who did it.
+    `relax`: durations no allocation can undercut (`osdag.core.world.least_duration`:
+    the skill model at the nearest and farthest reachable distance, times the robot's
+    speed) for every task without an explicit duration, and every capable robot a
+    candidate. Lower bounds use it when pooled tasks move objects, because then where
+    an object ends up (and so every later distance) depends on who did it.
+
+    Raises `PlanError` (naming the task) when a duration cannot be measured because the
+    plan names a skill or object the scene lacks.
     """
-    from osdag.core.world import World, duration_of
+    from osdag.core.world import duration_of, least_duration
 
     scene = plan.scene
     robots = {r.id: r for r in scene.robots}
@@ -93,63 +103,65 @@ def estimate(plan: Plan, *, hands: bool = True, relax: bool = False) -> Instance
     succ = successors(plan.tasks)
     preds = {t.id: tuple(dict.fromkeys(d for d in t.dependencies if d in tasks)) for t in plan.tasks}
     inst = Instance(order, tasks, tuple(robots), {}, {}, succ, preds)
-    all_explicit = all(t.duration is not None for t in plan.tasks)
-    world = None if all_explicit else World.initial(scene)
     skills = scene.skills
-    for tid in order:
-        t = tasks[tid]
-        skill = skills.get(t.action)
-        if skill is not None and hands:
+    if hands:
+        for t in plan.tasks:
+            skill = skills.get(t.action)
+            if skill is None:
+                continue
             eff, pre = skill.effects, skill.preconditions
             if "grasp" in eff:
-                inst.grasp.add(tid)
+                inst.grasp.add(t.id)
             if "release" in eff:
-                inst.release.add(tid)
+                inst.release.add(t.id)
             if "hand_empty" in pre:
-                inst.needs_empty.add(tid)
+                inst.needs_empty.add(t.id)
             if "holding_object" in pre:
-                inst.needs_hold.add(tid)
+                inst.needs_hold.add(t.id)
+
+    def static_cands(t: Task) -> tuple[str, ...]:
         if not t.is_pooled:
-            cands = (t.robot,) if t.robot in robots else ()
-        else:
-            cands = tuple(capable(t, scene))
-            if world is not None and skill is not None and cands and not relax:
-                reach = [n for n in skill.preconditions if n in _REACH]
-                ok = tuple(r for r in cands if _reach_ok(world, reach, r, t))
-                cands = ok or cands
-        inst.cand[tid] = cands
-        if t.duration is not None:
-            inst.dur[tid] = {r: float(t.duration) for r in cands}
-            continue
-        if relax:
-            base = skill.duration.base if skill is not None else 0.0
-            inst.dur[tid] = {r: base * robots[r].speed for r in cands}
-            continue
-        ds = {}
-        for r in cands:
-            try:
-                ds[r] = duration_of(t, robots[r], world, scene)
-            except (KeyError, ValueError):
-                ds[r] = 0.0
-        inst.dur[tid] = ds
-        if world is not None and skill is not None and skill.effects and cands:
-            try:
-                world.apply(skill.effects, cands[0], t)
-            except (KeyError, ValueError):
-                pass
-    # tasks on a cycle are not in `order`; give them something so nothing KeyErrors
-    for t in plan.tasks:
+            return (t.robot,) if t.robot in robots else ()  # type: ignore[return-value]
+        return tuple(capable(t, scene))
+
+    def measure(t: Task, cands, world) -> dict[str, float]:
+        try:
+            return {r: duration_of(t, robots[r], world, scene) for r in cands}
+        except KeyError as e:
+            src = str(plan.source) if plan.source else None
+            raise PlanError(Problem(src, f"{t.action} {t.object}: the scene has no {e.args[0]!r}, "
+                                         "so its duration cannot be measured", line=t.line, task=t.id)) from None
+
+    if relax or all(t.duration is not None for t in plan.tasks):
+        for t in plan.tasks:
+            cands = static_cands(t)
+            inst.cand[t.id] = cands
+            if t.duration is not None:
+                inst.dur[t.id] = {r: float(t.duration) for r in cands}
+            else:
+                inst.dur[t.id] = {r: least_duration(t, robots[r], scene) for r in cands}
+        return inst
+
+    def on_start(view, s) -> None:
+        t = s.task
+        cands = static_cands(t)
+        skill = skills.get(t.action)
+        if t.is_pooled and skill is not None and cands:
+            reach = [n for n in skill.preconditions if n in _REACH]
+            ok = tuple(r for r in cands if view.world.first_unmet(reach, r, t) is None)
+            cands = ok or cands
+        inst.cand[t.id] = cands
+        inst.dur[t.id] = ({r: float(t.duration) for r in cands} if t.duration is not None
+                          else measure(t, cands, view.world))
+
+    rf = roll_forward(plan, on_start=on_start)
+    for t in plan.tasks:  # never started: measured where the roll-forward ended
         if t.id not in inst.cand:
-            inst.cand[t.id] = (t.robot,) if isinstance(t.robot, str) and t.robot in robots else ()
-            inst.dur[t.id] = {r: float(t.duration or 0.0) for r in inst.cand[t.id]}
+            cands = static_cands(t)
+            inst.cand[t.id] = cands
+            inst.dur[t.id] = ({r: float(t.duration) for r in cands} if t.duration is not None
+                              else measure(t, cands, rf.world))
     return inst
-
-
-def _reach_ok(world, names, robot: str, task: Task) -> bool:
-    try:
-        return all(world.unmet(n, robot, task) is None for n in names)
-    except (KeyError, ValueError):
-        return True
 
 
 def durations(plan: Plan) -> dict[int, float]:
@@ -258,29 +270,6 @@ def gap(makespan: float, plan: Plan, bound: float | None = None) -> tuple[float,
 
 
 # -- building pure scheduling plans in code -------------------------------------------
-
-
-def toy_plan(tasks, robots: int | tuple[str, ...] | None = None, name: str = "toy") -> Plan:
-    """A plan of `work` tasks with explicit durations on robots that can all reach
-    everything: for tests, benchmarks and the importers.
-
-    `robots` names the robots (default: those the tasks mention, sorted; an int n:
-    r1..rn). Every task's object is added to the scene.
-    """
-    tasks = tuple(tasks)
-    if robots is None:
-        ids = sorted({t.robot for t in tasks if isinstance(t.robot, str) and t.robot != ANY}
-                     | {r for t in tasks if not isinstance(t.robot, str) for r in t.robot})
-    elif isinstance(robots, int):
-        ids = [f"r{i}" for i in range(1, robots + 1)]
-    else:
-        ids = list(robots)
-    actions = sorted({t.action for t in tasks}) or ["work"]
-    rs = tuple(Robot(r, "manipulator", (float(i), 0.0, 0.0), 1e6, tuple(actions), manifest_name="worker")
-               for i, r in enumerate(ids))
-    objs = tuple(SceneObject(o, "station", (0.0, 1.0, 0.0)) for o in dict.fromkeys(t.object for t in tasks))
-    skills = {a: Skill(a, False, DurationModel(1.0)) for a in actions}
-    return Plan(name, Scene(name, rs, objs, skills), tasks)
 
 
 def random_job_shop(jobs: int, machines: int, seed: int, max_duration: int = 99,

@@ -14,10 +14,9 @@ in physics and with a person at a terminal:
   makespan is the smallest. With exact durations it never does worse than
   critical-path's own simulation of the remainder, and it replans at every decision, so
   it adapts when real durations differ from the expected ones.
-* `optimal` — OR-Tools CP-SAT (see `osdag.optimal`), replayed as per-robot orders.
 
-`make("rollout", width=4)` builds a policy with options; the registry (`POLICIES` in
-`osdag.dispatch`) gets the defaults when this module is imported.
+Both are named in `osdag.policies.registry` (`make_policy("rollout", width=4)`); a
+policy sees the run through a read-only `DispatcherView`.
 """
 
 from __future__ import annotations
@@ -26,10 +25,12 @@ import heapq
 from itertools import islice
 from typing import Iterator
 
-from osdag.policies.bounds import Instance, durations, estimate
-from osdag.core.dispatch import POLICIES, Dispatcher, Policy, register
+from osdag.core.dispatch import DispatcherView, Policy
 from osdag.core.graph import tails
 from osdag.model import Task
+from osdag.policies.bounds import Instance, durations, estimate
+
+__all__ = ["CriticalPath", "Rollout"]
 
 
 class CriticalPath(Policy):
@@ -40,10 +41,8 @@ class CriticalPath(Policy):
     """
 
     name = "critical-path"
-    mode = "priority"
-    description = "a free robot starts its ready task with the longest remaining path to the end"
 
-    def bind(self, d: Dispatcher) -> None:
+    def bind(self, d: DispatcherViewView) -> None:
         self.tail = tails(d.plan.tasks, durations(d.plan))
 
     def key(self, task: Task):
@@ -63,7 +62,6 @@ class Rollout(CriticalPath):
     """
 
     name = "rollout"
-    description = "tries its best few ready tasks in a simulated run of the rest; starts the best"
 
     def __init__(self, width: int = 6, max_tasks: int = 5000, wait: bool = True):
         self.width = width
@@ -74,7 +72,7 @@ class Rollout(CriticalPath):
         self.incumbent: tuple[float, dict] | None = None
         self._inc_next: dict = {}
 
-    def bind(self, d: Dispatcher) -> None:
+    def bind(self, d: DispatcherView) -> None:
         self.inst: Instance = estimate(d.plan)
         p = self.inst.min_dur()
         self.tail = tails(d.plan.tasks, p)
@@ -84,7 +82,7 @@ class Rollout(CriticalPath):
         self.incumbent = None
         self._inc_next = {}
 
-    def choose(self, d: Dispatcher, robot: str, now: float, candidates: Iterator[Task]):
+    def choose(self, d: DispatcherView, robot: str, now: float, candidates: Iterator[Task]):
         cands = list(islice(candidates, self.width))
         if not cands:
             return None
@@ -115,9 +113,8 @@ class Rollout(CriticalPath):
                 best, best_span = o, span
                 self.incumbent = (span, traj)
         self._index_incumbent()
-        if best[2] is None:
-            # wait for a task about to become ready; be asked again at the next completion
-            d._world_waiters.add(robot)
+        # None: wait for a task about to become ready (a robot passed over with ready
+        # tasks is asked again at the next completion)
         return best[2]
 
     # -- the incumbent: the best simulated run so far, followed while reality agrees --
@@ -133,7 +130,7 @@ class Rollout(CriticalPath):
             xs.sort(reverse=True)  # pop() gives the earliest
         self._inc_next = per
 
-    def _incumbent_move(self, d: Dispatcher, robot: str, now: float):
+    def _incumbent_move(self, d: DispatcherView, robot: str, now: float):
         """(task, start time) that the incumbent run does next on `robot`, or None when
         there is no incumbent or the real run has left it."""
         if self.incumbent is None:
@@ -155,7 +152,7 @@ class Rollout(CriticalPath):
             return None
         return tid, st
 
-    def _pending(self, d: Dispatcher, robot: str, now: float, cands: list[Task]):
+    def _pending(self, d: DispatcherView, robot: str, now: float, cands: list[Task]):
         """Tasks of `robot` that are not ready yet but whose unfinished dependencies are
         all running, or ready for another free robot, and are expected to end before the
         best ready candidate would (Giffler-Thompson: only those can make waiting pay):
@@ -165,12 +162,10 @@ class Rollout(CriticalPath):
         ends = {tid: max(s.time + s.duration, now) for tid, s in d.running.items()}
         others = [r for r in d.free if r != robot]
         if others:
-            settled = d._settled
-            for tid, m in d._missing.items():
-                if m == 0 and not settled(tid):
-                    ds = [inst.dur[tid][r] for r in others if r in inst.dur[tid]]
-                    if ds:
-                        ends[tid] = now + min(ds)
+            for tid in d.ready():
+                ds = [inst.dur[tid][r] for r in others if r in inst.dur[tid]]
+                if ds:
+                    ends[tid] = now + min(ds)
         seen, out = set(), []
         for tid in ends:
             for x in inst.succ[tid]:
@@ -192,7 +187,7 @@ class Rollout(CriticalPath):
 
     # -- the fast simulator -----------------------------------------------------------
 
-    def simulate_rest(self, d: Dispatcher, now: float, first: int, robot: str, at: float,
+    def simulate_rest(self, d: DispatcherView, now: float, first: int, robot: str, at: float,
                       record: bool = False):
         """Makespan of the run if `robot` starts `first` at time `at` (>= `now`: it waits
         for it) and every later decision follows the critical-path rule, with expected
@@ -205,7 +200,7 @@ class Rollout(CriticalPath):
         grasp, release = inst.grasp, inst.release
         done = d.done
         running = d.running
-        missing = dict(d._missing)
+        missing = dict(d.unfinished_dependencies)
         hold = dict(d.world.holding)
         heaps: dict[str, list] = {r: [] for r in self._order}
         taken: set[int] = set(done)
@@ -313,34 +308,3 @@ class Rollout(CriticalPath):
             span = float("inf")
         return (span, traj) if record else span
 
-
-def make(name: str, **options) -> Policy:
-    """A policy by name, with options (`time_limit=` for optimal, `width=` for rollout)."""
-    if name not in POLICIES:
-        known = ", ".join(sorted(POLICIES))
-        raise ValueError(f"unknown policy {name!r} (known: {known})")
-    factory = POLICIES[name]
-    if not options:
-        return factory()
-    import inspect
-
-    accepted = inspect.signature(factory).parameters
-    return factory(**{k: v for k, v in options.items() if k in accepted and v is not None})
-
-
-register("critical-path", CriticalPath)
-register("rollout", Rollout)
-
-
-def _optimal(**kw):
-    from osdag.policies.optimal import Optimal
-
-    return Optimal(**kw)
-
-
-try:  # the class itself imports no ortools until it solves
-    from osdag.policies.optimal import Optimal as _Opt
-
-    register("optimal", _Opt)
-except ImportError:  # pragma: no cover
-    register("optimal", _optimal)

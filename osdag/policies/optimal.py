@@ -20,11 +20,13 @@ that makes them all integral, else scaled by 10^3 and rounded *down*, so the sol
 bound is still a valid lower bound on the real plan (but then `optimal` can only be
 claimed when the replayed makespan meets that bound).
 
-The policy (`Optimal`, mode "sequence") solves in `bind` and hands the dispatcher each
-robot's task order; the dispatcher replays it, so the run obeys the same runtime checks
+The policy (`Optimal`) solves in `bind`, hinted with the critical-path schedule (the
+roll-forward engine, timed), and hands the dispatcher each robot's task order
+(`PerRobotOrder`); the dispatcher replays it, so the run obeys the same runtime checks
 as every other policy and absorbs duration noise by waiting. `policy.extra` holds
-`lower_bound` (max of the solver's bound and `osdag.bounds`), `optimal` (proven),
-`solver_status` and `solve_seconds`; `run_optimal` puts them into the Schedule.
+`lower_bound` (max of the solver's bound and `osdag.policies.bounds`), `optimal`
+(proven), `solver_status` and `solve_seconds`; the dry run calls `finish(schedule)`,
+which puts them into the Schedule.
 
 ortools is imported only when a plan is solved.
 """
@@ -36,9 +38,12 @@ import os
 import time
 from dataclasses import dataclass, field
 
-from osdag.policies.bounds import Instance, best_bound, estimate
-from osdag.core.dispatch import Dispatcher, Policy
+from osdag.core.dispatch import DispatcherView, PerRobotOrder, Policy
+from osdag.errors import SchedulingError
 from osdag.model import Plan
+from osdag.policies.bounds import Instance, best_bound, estimate
+
+__all__ = ["Optimal", "Solution", "solve", "hold_pairs", "finish_extra"]
 
 
 @dataclass
@@ -85,9 +90,7 @@ def solve(plan: Plan, time_limit: float = 10.0, *, inst: Instance | None = None,
     try:
         from ortools.sat.python import cp_model
     except ImportError:
-        from osdag.errors import OsdagError
-
-        raise OsdagError("the optimal policy needs OR-Tools: pip install 'osdag[opt]'") from None
+        raise SchedulingError("the optimal policy needs OR-Tools: pip install 'osdag[opt]'") from None
 
     t0 = time.perf_counter()
     inst = inst or estimate(plan)
@@ -105,7 +108,7 @@ def solve(plan: Plan, time_limit: float = 10.0, *, inst: Instance | None = None,
     for t in ids:
         ds = dur[t]
         if not ds:
-            raise ValueError(f"task {t}: no robot can do it")
+            raise SchedulingError(f"task {t}: no robot can do it", plan.source)
         s = m.NewIntVar(0, horizon, f"s{t}")
         e = m.NewIntVar(0, horizon, f"e{t}")
         lo, hi = min(ds.values()), max(ds.values())
@@ -196,9 +199,7 @@ def solve(plan: Plan, time_limit: float = 10.0, *, inst: Instance | None = None,
     name = solver.StatusName(status)
     secs = time.perf_counter() - t0
     if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-        from osdag.errors import OsdagError
-
-        raise OsdagError(f"CP-SAT found no schedule within {time_limit:g} s ({name}); "
+        raise SchedulingError(f"CP-SAT found no schedule within {time_limit:g} s ({name}); "
                          "give it more time with --time-limit")
     assign = {}
     for t in ids:
@@ -222,9 +223,6 @@ class Optimal(Policy):
     """CP-SAT's schedule as per-robot orders, replayed by the dispatcher."""
 
     name = "optimal"
-    mode = "sequence"
-    description = "OR-Tools CP-SAT schedule (proven optimal within the time limit), replayed"
-    needs = ("ortools", "opt")  # (module, extra): the policy is unavailable without it
 
     def __init__(self, time_limit: float = 10.0, workers: int | None = None, hint: bool = True):
         self.time_limit = time_limit
@@ -233,18 +231,16 @@ class Optimal(Policy):
         self.solution: Solution | None = None
         self.extra: dict = {}
 
-    def bind(self, d: Dispatcher) -> None:
+    def bind(self, d: DispatcherView) -> None:
         inst = estimate(d.plan)
         hint = None
         if self.hint:
-            from osdag.run.sim import simulate
+            from osdag.core.rollforward import roll_forward
+            from osdag.policies.heuristics import CriticalPath
 
-            try:
-                s = simulate(d.plan, "critical-path")
-                if s.complete:
-                    hint = {t.id: (t.robot, t.start) for t in s.tasks}
-            except Exception:  # a hint is only a hint
-                hint = None
+            rf = roll_forward(d.plan, CriticalPath(), timed=True)
+            if rf.finished:
+                hint = {t: (rf.robot_of[t], rf.start[t]) for t in rf.order}
         self.solution = sol = solve(d.plan, self.time_limit, inst=inst, workers=self.workers, hint=hint)
         self.extra = {
             "lower_bound": round(sol.lower_bound, 9),
@@ -257,29 +253,16 @@ class Optimal(Policy):
         """Add `lower_bound`, `optimal`, … to a finished Schedule (see `finish_extra`)."""
         finish_extra(sched, self)
 
-    def sequences(self, d: Dispatcher):
+    def ready_set(self, d: DispatcherView):
         assert self.solution is not None
-        return {r: list(ts) for r, ts in self.solution.orders.items()}
-
-
-def run_optimal(plan: Plan, time_limit: float = 10.0, **kw):
-    """`simulate(plan, Optimal(...))` with `lower_bound` and `optimal` in `extra`.
-
-    `optimal` is true only when the replayed makespan meets the proven bound.
-    """
-    from osdag.run.sim import simulate
-
-    pol = Optimal(time_limit=time_limit, **kw)
-    sched = simulate(plan, pol)
-    finish_extra(sched, pol)
-    return sched
+        return PerRobotOrder({r: list(ts) for r, ts in self.solution.orders.items()})
 
 
 def finish_extra(sched, pol: Optimal) -> None:
+    """Put the solver's `lower_bound` and `optimal` into `sched.extra`; `optimal` is
+    true only when the replayed makespan meets the proven bound."""
     extra = dict(pol.extra)
     if extra:
         lb = extra["lower_bound"]
-        extra["optimal"] = bool(extra["optimal"] and sched.complete and sched.makespan <= lb + 1e-6)
-        if not extra["optimal"] and sched.complete and sched.makespan <= lb + 1e-6:
-            extra["optimal"] = True  # the bound is met: optimal whatever the solver said
+        extra["optimal"] = bool(sched.complete and sched.makespan <= lb + 1e-6)
     sched.extra.update(extra)

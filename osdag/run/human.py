@@ -6,7 +6,7 @@ green_cube") and, when the task is due, answers `done` or `failed`; robots' task
 on meanwhile on the dry-run clock. A failed answer is handled like any failed skill:
 retried up to the retry limit, then dropped with what depends on it.
 
-`TerminalHumans` plugs into `osdag.sim.simulate` as its `on_start` / `outcome` hooks,
+`TerminalHumans` plugs into `osdag.run.sim.simulate` as its `on_start` / `outcome` hooks,
 so the same dispatcher decides what the person is asked to do, and when.
 """
 

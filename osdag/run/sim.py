@@ -18,8 +18,9 @@ from dataclasses import dataclass
 from typing import Callable
 
 from osdag.core.dispatch import Dispatcher, Policy, Start
-from osdag.model import Plan
 from osdag.core.schedule import Schedule, ScheduledTask
+from osdag.model import Plan
+from osdag.policies.registry import make_policy
 
 # End times are rounded to this grid so that tasks finishing "at the same time" by
 # different sums of floats really do finish at the same instant.
@@ -46,7 +47,8 @@ def simulate(
     on_start: Callable[[Start], None] | None = None,
     max_retries: int = 0,
 ) -> Schedule:
-    """Run `plan` under `policy` on a SimPy clock; return the schedule it gives.
+    """Run `plan` under `policy` (a name or a `Policy`) on a SimPy clock; return the
+    schedule it gives.
 
     `outcome(start, now)` may judge each task as it ends: None for done, else the
     reason it failed (a person answering at a terminal, an injected fault). A failed
@@ -56,7 +58,7 @@ def simulate(
     import simpy
 
     env = simpy.Environment()
-    d = Dispatcher(plan, policy, check_preconditions=check_preconditions)
+    d = Dispatcher(plan, make_policy(policy), check_preconditions=check_preconditions)
     rows: dict[int, ScheduledTask] = {}
     retried: list[ScheduledTask] = []
 

@@ -1,0 +1,117 @@
+"""The roll-forward: the dispatcher driven with no clock library, to see how a plan runs.
+
+One engine serves every place that needs to know how a plan would go without running
+it for real: validation (which tasks can never run, and why), the duration estimates
+behind the bounds and the critical-path policies, and the goals compiler's check of a
+candidate plan. It is the real `Dispatcher` — same policies, same preconditions, same
+pools — driven by a short event loop:
+
+* `roll_forward(plan)` — every task takes no time: each round, every free robot
+  starts what it may, then all of it completes (in id order). Durations are still
+  measured, as the dispatcher expects them when each task starts, in the world as it
+  is then (after a handoff, from the handoff point).
+* `roll_forward(plan, timed=True)` — every task takes its expected duration: the dry
+  run's schedule without SimPy (no noise, no failures).
+
+The result says the order, who did what, each duration, when each task started and
+ended, and for a run that could not finish, which ready tasks could never start (with
+the dispatcher's reason) and which waited on those. Raises `PlanError` when the plan
+names something the scene lacks (`osdag.core.validate` reports those first).
+
+>>> from osdag.model import toy_plan, Task
+>>> p = toy_plan([Task(1, "r1", "work", "a", duration=2.0),
+...               Task(2, "r2", "work", "b", dependencies=(1,), duration=3.0)])
+>>> rf = roll_forward(p)
+>>> rf.order, rf.durations, rf.finished
+([1, 2], {1: 2.0, 2: 3.0}, True)
+>>> roll_forward(p, timed=True).end
+{1: 2.0, 2: 5.0}
+"""
+
+from __future__ import annotations
+
+import heapq
+from dataclasses import dataclass, field
+from typing import Callable
+
+from osdag.core.dispatch import Dispatcher, DispatcherView, Policy, Start
+from osdag.core.world import World
+from osdag.model import Plan
+
+__all__ = ["RollForward", "roll_forward", "drive"]
+
+# End times are kept on this grid, as in the dry run, so that one instant reached by
+# different sums of floats stays one instant.
+_GRID = 9
+
+
+@dataclass
+class RollForward:
+    """One run of the plan by the roll-forward engine."""
+
+    order: list[int] = field(default_factory=list)  # tasks in the order they started
+    robot_of: dict[int, str] = field(default_factory=dict)
+    durations: dict[int, float] = field(default_factory=dict)  # expected, at start
+    start: dict[int, float] = field(default_factory=dict)
+    end: dict[int, float] = field(default_factory=dict)
+    stuck: dict[int, str] = field(default_factory=dict)  # ready task → why it never started
+    waiting: list[int] = field(default_factory=list)  # tasks behind the stuck ones
+    world: World | None = None  # σ at the end
+
+    @property
+    def finished(self) -> bool:
+        return not self.stuck and not self.waiting
+
+    @property
+    def makespan(self) -> float:
+        return max(self.end.values(), default=0.0)
+
+
+def drive(d: Dispatcher, *, timed: bool = False,
+          on_start: Callable[[DispatcherView, Start], None] | None = None) -> RollForward:
+    """Run `d` until nothing runs and nothing can start; return what happened.
+
+    `on_start(view, start)` is told of each start before anything else happens at
+    that instant (the world is as the task finds it).
+    """
+    out = RollForward(world=d.world)
+    events: list[tuple[float, int]] = []
+    now = 0.0
+    starts = d.dispatch(now)
+    view = d.view
+    while True:
+        for s in starts:
+            tid = s.task.id
+            if on_start is not None:
+                on_start(view, s)
+            out.order.append(tid)
+            out.robot_of[tid] = s.robot
+            out.durations[tid] = s.duration
+            out.start[tid] = now
+            end = round(now + s.duration, _GRID) if timed else now
+            out.end[tid] = end
+            heapq.heappush(events, (end, tid))
+        if not events:
+            break
+        now = events[0][0]
+        while events and events[0][0] <= now:
+            d.complete(heapq.heappop(events)[1], now)
+        starts = d.dispatch(now)
+    if d.all_done:
+        return out
+    for b in d.blocked():
+        if d.view.unfinished_dependencies[b.task.id] > 0:
+            out.waiting.append(b.task.id)
+        else:
+            out.stuck[b.task.id] = b.reason
+    return out
+
+
+def roll_forward(plan: Plan, policy: Policy | None = None, *, timed: bool = False,
+                 on_start: Callable[[DispatcherView, Start], None] | None = None) -> RollForward:
+    """Roll `plan` forward under `policy` (default: the online rule); see the module doc.
+
+    This is the function to call for "how would this plan go?" — validation, estimates
+    and plan checks all use it, so they agree with the dispatcher by construction.
+    """
+    return drive(Dispatcher(plan, policy), timed=timed, on_start=on_start)
