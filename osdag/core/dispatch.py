@@ -138,13 +138,20 @@ class ByPriority(ReadySet):
     def attach(self, d: "Dispatcher") -> None:
         self.d = d
         self.key = d.policy.key
+        self.by_id = type(d.policy).key is Policy.key  # the key is the id: no call
         self.choose = d.policy.choose
+        # a policy that takes the first eligible task (online, critical-path) needs no
+        # generator of candidates: `take` pops the heap itself (the hot path)
+        self.first_fit = type(d.policy).choose is Policy.choose
+        if self.first_fit:
+            self.take = self._take_first  # type: ignore[method-assign]
         self.heaps: dict[str, list] = {r: [] for r in d.robots}
 
     def add(self, task: Task) -> None:
-        entry = (self.key(task), task.id)
+        tid = task.id
+        entry = (tid, tid) if self.by_id else (self.key(task), tid)
         d = self.d
-        pool = d._pools.get(task.id)
+        pool = d._pools.get(tid) if d._pools else None
         if pool is None:
             heapq.heappush(self.heaps[task.robot], entry)  # type: ignore[index]
             d._dirty.add(task.robot)  # type: ignore[arg-type]
@@ -187,6 +194,38 @@ class ByPriority(ReadySet):
             candidates.close()  # puts back what it looked at and did not start
         if self.heaps[robot]:  # passed over: ask again on a change
             self.d._world_waiters.add(robot)
+        return None
+
+    def _take_first(self, robot: str, now: float) -> Start | None:
+        """`take` for `choose` = the first eligible task: `_eligible` and the default
+        `choose`, inlined."""
+        d = self.d
+        heap = self.heaps[robot]
+        done, running, failed = d.done, d.running, d.failed
+        skipped = None
+        task = None
+        while heap:
+            entry = heapq.heappop(heap)
+            tid = entry[1]
+            if tid in done or tid in running or (failed and (tid in failed or tid in d.cancelled)):
+                continue  # taken by another robot of its pool, or cancelled
+            t = d.tasks[tid]
+            why = d._why_not(t, robot)
+            if why is None:
+                task = t
+                break
+            d._why[tid] = why
+            if skipped is None:
+                skipped = [entry]
+            else:
+                skipped.append(entry)
+        if skipped is not None:
+            for e in skipped:
+                heapq.heappush(heap, e)
+        if task is not None:
+            return d._start(task, robot, now)
+        if heap:  # passed over (a precondition): ask again on a change
+            d._world_waiters.add(robot)
         return None
 
 
@@ -313,6 +352,12 @@ class DispatcherView:
     def expected_duration(self, task: Task, robot: str) -> float:
         return self._d.expected_duration(task, robot)
 
+    def fork(self, policy: Policy) -> "Dispatcher":
+        """An independent copy of the run as it stands, to drive on under `policy`
+        (a what-if: `Rollout` simulates the rest of the run on one). The original
+        does not change."""
+        return self._d.fork(policy)
+
 
 # -- the dispatcher -------------------------------------------------------------------
 
@@ -348,10 +393,11 @@ class Dispatcher:
         self._pools = pools(plan)
         self._pool_pre = {tid: preconditions_for(self.tasks[tid], self.scene) for tid in self._pools}
         self._succ = successors(plan.tasks)
-        self._missing = {
-            t.id: sum(1 for d in set(t.dependencies) if d in self.tasks) for t in plan.tasks
-        }
-        self._check_robots()
+        skills = plan.scene.skills
+        self._pre = {a: k.preconditions for a, k in skills.items() if k.preconditions}
+        self._effects = {a: k.effects for a, k in skills.items() if k.effects}
+        self._skills_of = {r.id: frozenset(r.skills) for r in plan.scene.robots}
+        self._missing = self._count_dependencies()
         self.done: dict[int, float] = {}  # id → completion time
         self.failed: dict[int, str] = {}  # id → reason
         self.cancelled: dict[int, int] = {}  # id → the failed task it depended on
@@ -362,23 +408,62 @@ class Dispatcher:
         # robots whose options may have changed since they were last asked
         self._dirty: set[str] = set(self.robots)
         self._world_waiters: set[str] = set()
+        self._take_up(policy)
+
+    def _take_up(self, policy: Policy) -> None:
+        """Bind `policy`, build its ready set and fill it with the ready tasks."""
+        self.policy = policy
         self.view = DispatcherView(self)
         policy.bind(self.view)
         self.ready = policy.ready_set(self.view)
         self.ready.attach(self)
-        add = self.ready.add
-        for t in plan.tasks:
-            if self._missing[t.id] == 0:
-                add(t)
+        self._add = add = self.ready.add
+        # None: the ready set does nothing when a task starts (saves a call per task)
+        self._started = None if type(self.ready).started is ReadySet.started else self.ready.started
+        tasks = self.tasks
+        if self.done or self.running or self.failed:  # a fork: skip what has begun
+            settled = self._settled
+            for tid, m in self._missing.items():
+                if m == 0 and not settled(tid):
+                    add(tasks[tid])
+        else:
+            for tid, m in self._missing.items():
+                if m == 0:
+                    add(tasks[tid])
 
-    def _check_robots(self) -> None:
+    def fork(self, policy: Policy) -> "Dispatcher":
+        """An independent copy of this run as it stands, driven on under `policy`.
+
+        The plan and what follows from it are shared; the world, what is done,
+        running, free and ready are copied. Every free robot will be asked at the next
+        `dispatch`."""
+        f = object.__new__(Dispatcher)
+        f.__dict__.update(self.__dict__)  # the static parts: plan, pools, successors, …
+        f.world = self.world.copy()
+        f.done, f.failed, f.cancelled = dict(self.done), dict(self.failed), dict(self.cancelled)
+        f.running, f.attempts = dict(self.running), dict(self.attempts)
+        f.free = set(self.free)
+        f._missing = dict(self._missing)
+        f._why = dict(self._why)
+        f._dirty = set(self.free)
+        f._world_waiters = set()
+        f._take_up(policy)
+        return f
+
+    def _count_dependencies(self) -> dict[int, int]:
+        """id → how many distinct tasks of the plan it depends on; checks each robot."""
+        tasks, robots, pooled = self.tasks, self.robots, self._pools
+        out = {}
         for t in self.plan.tasks:
-            if t.id not in self._pools and t.robot not in self.robots:
+            if t.robot not in robots and t.id not in pooled:
                 src = self.plan.source
                 raise PlanError(Problem(str(src) if src else None,
                                         f"unknown robot {t.robot!r} (the scene has "
-                                        f"{', '.join(self.robots) or 'no robots'})",
+                                        f"{', '.join(robots) or 'no robots'})",
                                         line=t.line, task=t.id))
+            deps = t.dependencies
+            out[t.id] = len({d for d in deps if d in tasks}) if deps else 0
+        return out
 
     # -- who may do a task ------------------------------------------------------------
 
@@ -408,13 +493,12 @@ class Dispatcher:
 
     def _why_not(self, task: Task, robot: str) -> str | None:
         """None when `robot` may start `task` right now, else the reason."""
-        if task.action not in self.robots[robot].skills:
+        if task.action not in self._skills_of[robot]:
             return f"robot {robot} has no skill {task.action}"
         if self.check_preconditions:
-            pre = self._pool_pre.get(task.id)
+            pre = self._pool_pre.get(task.id) if self._pool_pre else None
             if pre is None:
-                skill = self.scene.skills.get(task.action)
-                pre = skill.preconditions if skill is not None else ()
+                pre = self._pre.get(task.action)
             if pre:
                 try:
                     return self.world.first_unmet(pre, robot, task)
@@ -423,6 +507,19 @@ class Dispatcher:
         return None
 
     # -- the four calls ---------------------------------------------------------------
+
+    def start(self, tid: int, robot: str, now: float) -> Start:
+        """Start task `tid` on `robot` at `now`, as if the policy had chosen it (a
+        what-if on a `fork`). Raises `ValueError` when it may not start now."""
+        task = self.tasks[tid]
+        if robot not in self.free or self._settled(tid) or self._missing[tid] > 0:
+            raise ValueError(f"task {tid} cannot start now on robot {robot}")
+        if robot not in self.candidates(task):
+            raise ValueError(f"robot {robot} may not do task {tid}")
+        why = self._why_not(task, robot)
+        if why is not None:
+            raise ValueError(f"task {tid} cannot start now: {why}")
+        return self._start(task, robot, now)
 
     def next_for(self, robot: str, now: float) -> Start | None:
         """Robot `robot` is free at `now`: start and return its next task, or None."""
@@ -439,7 +536,8 @@ class Dispatcher:
         self.attempts[task.id] = self.attempts.get(task.id, 0) + 1
         if self._why:
             self._why.pop(task.id, None)
-        self.ready.started(task)
+        if self._started is not None:
+            self._started(task)
         return s
 
     def dispatch(self, now: float) -> list[Start]:
@@ -463,24 +561,35 @@ class Dispatcher:
         s = self.running.pop(tid)
         self.free.add(s.robot)
         self._dirty.add(s.robot)
-        if self.world.handling.get(s.task.object) == s.robot:
-            del self.world.handling[s.task.object]
+        handling = self.world.handling
+        if handling.get(s.task.object) == s.robot:
+            del handling[s.task.object]
         # the world (or a lock) changed: robots that waited on it may go on now
-        self._dirty |= self._world_waiters
-        self._world_waiters.clear()
+        if self._world_waiters:
+            self._dirty |= self._world_waiters
+            self._world_waiters.clear()
         return s
 
     def complete(self, tid: int, now: float) -> None:
-        s = self._release(tid)
-        skill = self.scene.skills.get(s.task.action)
-        if skill is not None and skill.effects:
-            self.world.apply(skill.effects, s.robot, s.task)
+        s = self.running.pop(tid)  # _release, inlined: this is the hot path
+        robot = s.robot
+        self.free.add(robot)
+        self._dirty.add(robot)
+        handling = self.world.handling
+        if handling.get(s.task.object) == robot:
+            del handling[s.task.object]
+        if self._world_waiters:
+            self._dirty |= self._world_waiters
+            self._world_waiters.clear()
+        effects = self._effects.get(s.task.action)
+        if effects:
+            self.world.apply(effects, s.robot, s.task)
         self.done[tid] = now
         missing = self._missing
         for succ in self._succ[tid]:
             missing[succ] -= 1
             if missing[succ] == 0:
-                self.ready.add(self.tasks[succ])
+                self._add(self.tasks[succ])
 
     def fail(self, tid: int, now: float, reason: str, retry: bool = False) -> None:
         """The task failed at `now`. Its effects do not happen.

@@ -47,13 +47,13 @@ _GRID = 9
 
 @dataclass
 class RollForward:
-    """One run of the plan by the roll-forward engine."""
+    """One run of the plan by the roll-forward engine.
 
-    order: list[int] = field(default_factory=list)  # tasks in the order they started
-    robot_of: dict[int, str] = field(default_factory=dict)
-    durations: dict[int, float] = field(default_factory=dict)  # expected, at start
-    start: dict[int, float] = field(default_factory=dict)
-    end: dict[int, float] = field(default_factory=dict)
+    `starts` holds every start with its end time, in the order they happened; `order`,
+    `robot_of`, `durations` (as expected at the start), `start` and `end` are views of it.
+    """
+
+    starts: list[tuple[Start, float]] = field(default_factory=list)
     stuck: dict[int, str] = field(default_factory=dict)  # ready task → why it never started
     waiting: list[int] = field(default_factory=list)  # tasks behind the stuck ones
     world: World | None = None  # σ at the end
@@ -63,39 +63,74 @@ class RollForward:
         return not self.stuck and not self.waiting
 
     @property
+    def order(self) -> list[int]:
+        return [s.task.id for s, _ in self.starts]
+
+    @property
+    def robot_of(self) -> dict[int, str]:
+        return {s.task.id: s.robot for s, _ in self.starts}
+
+    @property
+    def durations(self) -> dict[int, float]:
+        return {s.task.id: s.duration for s, _ in self.starts}
+
+    @property
+    def start(self) -> dict[int, float]:
+        return {s.task.id: s.time for s, _ in self.starts}
+
+    @property
+    def end(self) -> dict[int, float]:
+        return {s.task.id: e for s, e in self.starts}
+
+    @property
     def makespan(self) -> float:
-        return max(self.end.values(), default=0.0)
+        return max((e for _, e in self.starts), default=0.0)
 
 
-def drive(d: Dispatcher, *, timed: bool = False,
+def drive(d: Dispatcher, *, timed: bool = False, now: float = 0.0,
           on_start: Callable[[DispatcherView, Start], None] | None = None) -> RollForward:
-    """Run `d` until nothing runs and nothing can start; return what happened.
+    """Run `d` from time `now` until nothing runs and nothing can start; return what
+    happened (tasks already running when it is called are in `starts` too, ending at
+    their expected end, or at `now` if that has passed).
 
     `on_start(view, start)` is told of each start before anything else happens at
     that instant (the world is as the task finds it).
     """
     out = RollForward(world=d.world)
+    record = out.starts.append
     events: list[tuple[float, int]] = []
-    now = 0.0
-    starts = d.dispatch(now)
+    for tid, s in d.running.items():
+        e = max(round(s.time + s.duration, _GRID), now) if timed else now
+        record((s, e))
+        events.append((e, tid))
+    heapq.heapify(events)
     view = d.view
-    while True:
+    complete = d.complete
+    starts = d.dispatch(now)
+    while starts or events:
+        ids = []
         for s in starts:
-            tid = s.task.id
             if on_start is not None:
                 on_start(view, s)
-            out.order.append(tid)
-            out.robot_of[tid] = s.robot
-            out.durations[tid] = s.duration
-            out.start[tid] = now
-            end = round(now + s.duration, _GRID) if timed else now
-            out.end[tid] = end
-            heapq.heappush(events, (end, tid))
-        if not events:
-            break
-        now = events[0][0]
-        while events and events[0][0] <= now:
-            d.complete(heapq.heappop(events)[1], now)
+            if timed:
+                e = round(now + s.duration, _GRID)
+                record((s, e))
+                heapq.heappush(events, (e, s.task.id))
+            else:
+                record((s, now))
+                ids.append(s.task.id)
+        if timed:
+            if not events:
+                break
+            now = events[0][0]
+            while events and events[0][0] <= now:
+                complete(heapq.heappop(events)[1], now)
+        else:  # no time passes: all of this round ends at once, in id order
+            if events:
+                ids += [tid for _, tid in events]
+                events.clear()
+            for tid in sorted(ids):
+                complete(tid, now)
         starts = d.dispatch(now)
     if d.all_done:
         return out

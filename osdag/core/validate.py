@@ -9,7 +9,8 @@ runs the plan in the world model. A task it leaves ready but never starts is rep
 with the dispatcher's own reason (a place whose robot never holds the object, a robot
 whose hand stays full, an object out of reach where it will be), and the tasks behind
 it are counted. With capability pools this is the dispatcher's allocation when nobody
-is ever busy; real durations may allocate otherwise.
+is ever busy; real durations may allocate otherwise. When no task has a precondition, nothing
+but a cycle can stop a plan, and a topological sort stands in for the roll-forward.
 
 Nothing here raises for a bad plan; `validate` returns the problems (empty = valid).
 """
@@ -18,7 +19,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from osdag.core.graph import find_cycle
+from osdag.core.graph import find_cycle, topological_order
 from osdag.core.pools import listed
 from osdag.core.rollforward import RollForward, roll_forward
 from osdag.core.world import PRECONDITIONS, VOCABULARY
@@ -105,6 +106,14 @@ def _task_problems(plan: Plan, t: Task, file: str | None, robots: dict, objects:
     return out
 
 
+def _has_preconditions(plan: Plan) -> bool:
+    """Whether any task has a runtime precondition (a pooled task always has one: its
+    robot must reach the object)."""
+    skills = plan.scene.skills
+    with_pre = {a for a, k in skills.items() if k.preconditions}
+    return any(t.action in with_pre or t.is_pooled for t in plan.tasks)
+
+
 def validate(plan: Plan) -> list[Problem]:
     """Every problem found in the plan; an empty list means it is valid."""
     from osdag.files.load import with_task_lines  # JSON keeps no lines: find them in the text
@@ -128,14 +137,22 @@ def _validate(plan: Plan) -> list[Problem]:
         out.extend(_task_problems(plan, t, file, robots, objects))
     if out:
         return out  # the roll-forward would only restate these
-    rf = roll_forward(plan)
-    if not rf.finished:  # tasks left over: a cycle is the first thing to name
+    if not _has_preconditions(plan):
+        # nothing can hold a task back but its dependencies: only a cycle can stop the
+        # plan, and a topological sort finds that without rolling anything forward
+        if len(topological_order(plan.tasks)) == len(plan.tasks):
+            return out
+        rf = None
+    else:
+        rf = roll_forward(plan)
+    if rf is None or not rf.finished:  # tasks left over: a cycle is the first thing to name
         cyc = find_cycle(plan.tasks)
         if cyc:
             first = plan.task(cyc[0])
             out.append(Problem(file, "dependency cycle " + " → ".join(map(str, cyc)),
                                line=first.line, task=cyc[0]))
             return out
+    assert rf is not None
     for tid, why in rf.stuck.items():
         t = plan.task(tid)
         out.append(Problem(file, f"can never run: {why}", line=t.line, task=tid))

@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 from typing import Mapping
 
 from osdag.core.graph import successors, topological_order
-from osdag.core.pools import capable
+from osdag.core.pools import capable, preconditions_for
 from osdag.core.rollforward import roll_forward
 from osdag.errors import PlanError, Problem
 from osdag.model import Plan, Task, toy_plan
@@ -76,7 +76,7 @@ _REACH = ("object_reachable", "destination_reachable")
 def estimate(plan: Plan, *, hands: bool = True, relax: bool = False) -> Instance:
     """The plan as an `Instance`, its durations measured by the roll-forward engine.
 
-    Unless every task has a `duration`, the plan is rolled forward
+    Unless every task has a `duration` and a robot of its own, the plan is rolled forward
     (`osdag.core.rollforward`: the dispatcher, online, with no time passing) and each
     task's duration is measured as it starts, where its object is then (after a
     handoff, at the handoff point), on each robot that may do it. A pooled task's
@@ -132,7 +132,7 @@ def estimate(plan: Plan, *, hands: bool = True, relax: bool = False) -> Instance
             raise PlanError(Problem(src, f"{t.action} {t.object}: the scene has no {e.args[0]!r}, "
                                          "so its duration cannot be measured", line=t.line, task=t.id)) from None
 
-    if relax or all(t.duration is not None for t in plan.tasks):
+    if relax or all(t.duration is not None and not t.is_pooled for t in plan.tasks):
         for t in plan.tasks:
             cands = static_cands(t)
             inst.cand[t.id] = cands
@@ -145,9 +145,8 @@ def estimate(plan: Plan, *, hands: bool = True, relax: bool = False) -> Instance
     def on_start(view, s) -> None:
         t = s.task
         cands = static_cands(t)
-        skill = skills.get(t.action)
-        if t.is_pooled and skill is not None and cands:
-            reach = [n for n in skill.preconditions if n in _REACH]
+        if t.is_pooled and cands:  # the dispatcher's own preconditions for a pooled task
+            reach = [n for n in preconditions_for(t, scene) if n in _REACH]
             ok = tuple(r for r in cands if view.world.first_unmet(reach, r, t) is None)
             cands = ok or cands
         inst.cand[t.id] = cands

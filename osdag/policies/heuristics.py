@@ -21,12 +21,12 @@ policy sees the run through a read-only `DispatcherView`.
 
 from __future__ import annotations
 
-import heapq
 from itertools import islice
 from typing import Iterator
 
 from osdag.core.dispatch import DispatcherView, Policy
 from osdag.core.graph import tails
+from osdag.core.rollforward import drive
 from osdag.model import Task
 from osdag.policies.bounds import Instance, durations, estimate
 
@@ -42,7 +42,7 @@ class CriticalPath(Policy):
 
     name = "critical-path"
 
-    def bind(self, d: DispatcherViewView) -> None:
+    def bind(self, d: DispatcherView) -> None:
         self.tail = tails(d.plan.tasks, durations(d.plan))
 
     def key(self, task: Task):
@@ -55,10 +55,9 @@ class Rollout(CriticalPath):
     `width`: how many of the robot's eligible tasks (best critical-path keys first) are
     tried; `max_tasks`: with more unfinished tasks than this a decision falls back to the
     plain critical-path choice, so huge plans stay fast. A decision costs
-    `width` simulations of the unfinished part of the plan, O(width · n log n).
-    The simulations model dependencies, expected durations, one task per robot, one task
-    per object and the hand (grasp/release, hand_empty/holding_object); reach is not
-    re-checked (it is static between handoffs, which dependencies already order).
+    `width` simulations of the unfinished part of the plan, O(width · n log n). A
+    simulation is the dispatcher itself, forked from the real run and rolled forward
+    with expected durations, so it obeys every runtime check the real run does.
     """
 
     name = "rollout"
@@ -77,8 +76,6 @@ class Rollout(CriticalPath):
         p = self.inst.min_dur()
         self.tail = tails(d.plan.tasks, p)
         self._key = {t: (-self.tail[t], t) for t in self.tail}
-        self._obj = {t.id: t.object for t in d.plan.tasks}
-        self._order = list(self.inst.robots)
         self.incumbent = None
         self._inc_next = {}
 
@@ -185,126 +182,57 @@ class Rollout(CriticalPath):
         out.sort()
         return [(at, x) for _, at, x in out[: self.width]]
 
-    # -- the fast simulator -----------------------------------------------------------
+    # -- the simulations: the dispatcher itself, forked and driven without a clock ---
 
     def simulate_rest(self, d: DispatcherView, now: float, first: int, robot: str, at: float,
                       record: bool = False):
-        """Makespan of the run if `robot` starts `first` at time `at` (>= `now`: it waits
-        for it) and every later decision follows the critical-path rule, with expected
-        durations. With `record`, returns (makespan, {task: (robot, start)}) of every task
-        started from `now` on."""
-        inst = self.inst
-        traj: dict[int, tuple[str, float]] = {}
-        succ, cand, dur, key, obj = inst.succ, inst.cand, inst.dur, self._key, self._obj
-        needs_empty, needs_hold = inst.needs_empty, inst.needs_hold
-        grasp, release = inst.grasp, inst.release
-        done = d.done
-        running = d.running
-        missing = dict(d.unfinished_dependencies)
-        hold = dict(d.world.holding)
-        heaps: dict[str, list] = {r: [] for r in self._order}
-        taken: set[int] = set(done)
-        taken.update(running)
-        taken.update(d.failed)
-        taken.update(d.cancelled)
-        for tid, m in missing.items():
-            if m == 0 and tid not in taken:
-                k = key[tid]
-                for r in cand[tid]:
-                    heaps[r].append((k, tid))
-        for h in heaps.values():
-            heapq.heapify(h)
-        events = []
-        busy = set()
-        span = max(done.values(), default=0.0)
-        for tid, s in running.items():
-            traj[tid] = (s.robot, s.time)
-            end = max(s.time + s.duration, now)
-            events.append((end, tid, s.robot))
-            busy.add(obj[tid])
-        free = set(d.free)
-        pushev = heapq.heappush
-
-        def start(tid: int, r: str, t: float) -> None:
-            taken.add(tid)
-            free.discard(r)
-            busy.add(obj[tid])
-            traj[tid] = (r, t)
-            pushev(events, (t + dur[tid][r], tid, r))
-
-        heapq.heapify(events)
-        reserved = None
-        if at <= now:
-            start(first, robot, now)
+        """Makespan of the run if `robot` starts `first` at time `at` (>= `now`: it
+        waits for it) and every later decision follows the critical-path rule, with
+        expected durations: the real run forked (`DispatcherView.fork`) and rolled
+        forward (`osdag.core.rollforward.drive`). With `record`, returns (makespan,
+        {task: (robot, start)}) of every task running or started from `now` on."""
+        if at <= now + 1e-9:
+            f = d.fork(_ByKey(self._key))
+            f.start(first, robot, now)
         else:  # the robot idles until `first` is ready, then starts it
-            free.discard(robot)
-            taken.add(first)
-            reserved = (first, robot)
-        dirty = set(free)
-        waiting: set[str] = set()
-        t = now
-        order = self._order
-        while True:
-            if dirty:
-                for r in order:
-                    if r not in dirty or r not in free:
-                        continue
-                    h = heaps[r]
-                    skipped = []
-                    chosen = None
-                    while h:
-                        e = heapq.heappop(h)
-                        tid = e[1]
-                        if tid in taken:
-                            continue
-                        o = obj[tid]
-                        hr = hold.get(r)
-                        if (o in busy or (tid in needs_empty and hr is not None)
-                                or (tid in needs_hold and hr != o)):
-                            skipped.append(e)
-                            continue
-                        chosen = tid
-                        break
-                    for e in skipped:
-                        heapq.heappush(h, e)
-                    if skipped:
-                        waiting.add(r)
-                    if chosen is not None:
-                        start(chosen, r, t)
-                dirty.clear()
-            if not events:
-                break
-            t = events[0][0]
-            while events and events[0][0] <= t + 1e-9:
-                end, tid, r = heapq.heappop(events)
-                if end > span:
-                    span = end
-                free.add(r)
-                dirty.add(r)
-                o = obj[tid]
-                busy.discard(o)
-                if tid in grasp:
-                    hold[r] = o
-                if tid in release and hold.get(r) == o:
-                    hold[r] = None
-                for s in succ[tid]:
-                    missing[s] -= 1
-                    if missing[s] == 0:
-                        if reserved is not None and s == reserved[0]:
-                            pushev(events, (t + dur[s][reserved[1]], s, reserved[1]))
-                            traj[s] = (reserved[1], t)
-                            busy.add(obj[s])
-                            reserved = None
-                            continue
-                        k = key[s]
-                        for rr in cand[s]:
-                            heapq.heappush(heaps[rr], (k, s))
-                            dirty.add(rr)
-            if waiting:
-                dirty |= waiting
-                waiting = set()
-        if len(taken) < len(inst.tasks):
-            # something could not start in the simulation: a dead end
-            span = float("inf")
-        return (span, traj) if record else span
+            f = d.fork(_Reserved(self._key, first, robot))
+        rf = drive(f, timed=True, now=now)
+        if f.all_done:
+            span = max(max(f.done.values(), default=0.0), rf.makespan)
+        else:
+            span = float("inf")  # something could not start in the simulation: a dead end
+        if not record:
+            return span
+        return span, {s.task.id: (s.robot, s.time) for s, _ in rf.starts}
 
+
+class _ByKey(Policy):
+    """The critical-path rule with given keys (a rollout's simulations)."""
+
+    name = "critical-path"
+
+    def __init__(self, keys: dict):
+        self.keys = keys
+
+    def key(self, task: Task):
+        return self.keys[task.id]
+
+
+class _Reserved(_ByKey):
+    """`_ByKey`, with `robot` kept for task `first` until it starts (and nobody else
+    taking `first`)."""
+
+    def __init__(self, keys: dict, first: int, robot: str):
+        super().__init__(keys)
+        self.first, self.robot = first, robot
+
+    def choose(self, view, robot, now, candidates):
+        first = self.first
+        if first is None:
+            return next(candidates, None)
+        for t in candidates:
+            if (t.id == first) == (robot == self.robot):
+                if t.id == first:
+                    self.first = None
+                return t
+        return None

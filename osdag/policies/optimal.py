@@ -240,7 +240,7 @@ class Optimal(Policy):
 
             rf = roll_forward(d.plan, CriticalPath(), timed=True)
             if rf.finished:
-                hint = {t: (rf.robot_of[t], rf.start[t]) for t in rf.order}
+                hint = {s.task.id: (s.robot, s.time) for s, _ in rf.starts}
         self.solution = sol = solve(d.plan, self.time_limit, inst=inst, workers=self.workers, hint=hint)
         self.extra = {
             "lower_bound": round(sol.lower_bound, 9),
