@@ -126,7 +126,7 @@ def test_human_who_stops_answering_fails_the_task_without_hanging():
     plan = str(ROOT / "plans" / "human-robot.yaml")
     r = subprocess.run([sys.executable, "-m", "osdag", "simulate", plan, "--ask-humans",
                         "--max-retries", "0"], input="done\n", capture_output=True, text=True, timeout=60)
-    assert r.returncode == 1
+    assert r.returncode == 3  # the run ended short (osdag.cli.exits)
     assert "task 4: failed: no answer from the person (input ended)" in r.stderr
     assert "Traceback" not in r.stderr
 
@@ -166,9 +166,13 @@ tasks:
   - {id: 4, robot: arm_a, action: place, object: blue_cube, destination: blue_bowl, dependencies: [2]}
 """)
     assert run("validate", str(plan)).exit_code == 0  # online can finish it: 1, 3, 2, 4
-    assert run("simulate", str(plan)).exit_code == 0
+    r = run("simulate", str(plan), "--json")
+    done = json.loads(r.stdout)
+    assert done["complete"] is True  # every task ran; but arm_b's cubes stay out: status 3
+    assert done["unmet_goals"] == ["green_cube is not in green_bowl", "yellow_cube is not in yellow_bowl"]
+    assert r.exit_code == 3
     r = run("simulate", str(plan), "--policy", "fixed")
-    assert r.exit_code == 1
+    assert r.exit_code == 3 and isinstance(r.exception, SystemExit)
     assert "task 2: blocked: robot arm_a still holds red_cube" in r.output
     out = json.loads(run("simulate", str(plan), "--policy", "fixed", "--json").output)
     assert out["complete"] is False and {b["id"] for b in out["blocked"]} == {2, 3, 4}
@@ -180,3 +184,63 @@ def test_validate_reach_prints_the_matrix():
     row = next(line for line in r.output.splitlines() if line.startswith("red_cube "))
     # arm_a's base (0, -0.5, 0); red_cube (0.3, -0.25, 0.02): 0.39 m by hand
     assert "0.40 m✓" in row and "m✗" in row
+
+
+# -- exit statuses (osdag.cli.exits): one path, one meaning each ---------------------------
+
+
+def test_a_run_that_misses_the_goal_exits_3_and_still_prints_the_json(workspace: Path):
+    import yaml
+
+    data = yaml.safe_load((workspace / "plans" / "task3.yaml").read_text())
+    data["tasks"] = [t for t in data["tasks"] if t["action"] != "close"]  # the drawer stays open
+    plan = workspace / "plans" / "open-drawer.yaml"
+    plan.write_text(yaml.safe_dump(data))
+    r = run("simulate", str(plan))
+    assert r.exit_code == 3 and isinstance(r.exception, SystemExit)
+    assert f"{plan}: goal not reached: drawer: open is True, goal False" in r.output
+    r = run("simulate", str(plan), "--json")
+    assert r.exit_code == 3
+    out = json.loads(r.stdout)
+    assert out["complete"] is True and out["unmet_goals"] == ["drawer: open is True, goal False"]
+
+
+@pytest.mark.parametrize("args,code,says", [
+    (["simulate", "missing.yaml"], 1, "missing.yaml: no such plan"),
+    (["validate", "missing.yaml"], 1, "missing.yaml: no such plan"),
+    (["simulate", TASK1, "--noise", "-1"], 2, "Invalid value for '--noise'"),
+    (["simulate", TASK1, "--bogus"], 2, "No such option: --bogus"),
+    (["frobnicate"], 2, "No such command 'frobnicate'"),
+])
+def test_exit_statuses(args, code, says):
+    r = run(*args)
+    assert r.exit_code == code and says in r.output, r.output
+    assert isinstance(r.exception, SystemExit) and "Traceback" not in r.output
+
+
+def test_an_error_in_a_command_is_its_problems_and_status_1(monkeypatch):
+    # an OsdagError a command does not catch goes through the app's group: no traceback
+    from osdag.errors import PlanError, Problem
+    import osdag.run.sim as sim
+
+    def boom(*a, **k):
+        raise PlanError(Problem("p.yaml", "something the validator missed", line=3, task=2))
+
+    monkeypatch.setattr(sim, "simulate", boom)
+    r = run("simulate", TASK1)
+    assert r.exit_code == 1 and isinstance(r.exception, SystemExit)
+    assert "p.yaml:3: task 2: something the validator missed" in r.output
+
+
+def test_an_internal_error_is_one_line_and_status_4(monkeypatch, capsys):
+    import osdag.cli.app as cli
+
+    def app():
+        raise RuntimeError("a bug")
+
+    monkeypatch.setattr(cli, "app", app)
+    monkeypatch.delenv("OSDAG_DEBUG", raising=False)
+    with pytest.raises(SystemExit) as e:
+        cli.main()
+    assert e.value.code == 4
+    assert capsys.readouterr().err.startswith("osdag: internal error: RuntimeError: a bug")

@@ -4,6 +4,11 @@ Human-readable output goes to stdout (tables, Gantt charts); problems go to stde
 `file:line: task N: what is wrong`, with a non-zero exit and no traceback. `--json`
 prints the machine-readable object of FORMATS.md instead.
 
+Exit status (`osdag.cli.exits`, one path for every command): 0 done; 1 problems in the
+input (each printed); 2 usage (an unknown option, a bad value); 3 a run that ended
+short — a task failed or stayed blocked, or the goal does not hold; 4 an internal error;
+130 interrupted.
+
 Other parts of OSDAG add their commands through a `register(app)` function in their own
 module (see `_EXTENSIONS`), so heavy dependencies are imported only by the command
 that needs them.
@@ -21,10 +26,12 @@ from typing import Optional
 
 import typer
 
-from osdag.errors import OsdagError, Problem
+from osdag.cli.exits import INTERNAL, INTERRUPTED, SHORT, OsdagGroup, fail, report
+from osdag.errors import OsdagError, Problem, ValidationError
 
 app = typer.Typer(
     name="osdag",
+    cls=OsdagGroup,
     help=(
         "OSDAG — declarative multi-robot workflows.\n\n"
         "A plan file lists robot subtasks and their dependencies; OSDAG checks it, "
@@ -32,6 +39,8 @@ app = typer.Typer(
         "and runs it as a dry run or in physics.\n\n"
         "Start with:  osdag simulate plans/task1.yaml"
     ),
+    epilog="Exit status: 0 done, 1 problems in the input, 2 usage, 3 a run that ended short "
+           "of every task or of the goal, 4 internal error.",
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
@@ -39,27 +48,18 @@ app = typer.Typer(
 )
 
 
-def fail(problems: list[Problem] | OsdagError, code: int = 1) -> None:
-    """Print problems to stderr, one per line, and exit non-zero."""
-    if isinstance(problems, OsdagError):
-        problems = problems.problems
-    for p in problems:
-        typer.echo(str(p), err=True)
-    raise typer.Exit(code)
-
-
 def load_valid_plan(path: Path):
-    """Load and validate a plan, or print every problem and exit 1."""
-    from osdag.files.load import load_plan
+    """Load and validate a plan; raises `FileError` / `ValidationError` (exit 1)."""
     from osdag.core.validate import validate
+    from osdag.files.load import load_plan
 
     try:
         plan = load_plan(path)
-    except OsdagError as e:
+    except OsdagError as e:  # printed here too, for apps built without OsdagGroup
         fail(e)
     problems = validate(plan)
     if problems:
-        fail(problems)
+        fail(ValidationError(problems))
     return plan
 
 
@@ -85,7 +85,7 @@ def validate(
 ) -> None:
     """Check a plan: every problem is printed, named by file, line and task.
 
-    Exit status 0 when the plan is valid, 1 otherwise. Checks the schema, that robots,
+    Exit status 0 when the plan is valid, 1 otherwise (2: a bad option). Checks the schema, that robots,
     skills, objects and destinations exist and fit, reachability, dependency ids and
     cycles, and rolls the plan forward symbolically to find tasks that can never run.
     """
@@ -147,6 +147,8 @@ def simulate(
     """Dry-run a plan on a discrete-event clock: makespan, schedule, Gantt.
 
     Durations are each task's `duration`, else its skill's model × the robot's speed.
+    Exit status 0 when every task finished and the goal holds, 3 when the run ended
+    short of either (the schedule is still printed), 1 for problems in the plan.
     Example:  osdag simulate plans/task4.yaml --policy fixed --gantt task4.png
     """
     from osdag.policies.registry import make_policy
@@ -156,10 +158,7 @@ def simulate(
     if skills is not None:
         from osdag.files.load import override_skills
 
-        try:
-            p = override_skills(p, skills)
-        except OsdagError as e:
-            fail(e)
+        p = override_skills(p, skills)
     hooks = {}
     if ask_humans:
         from osdag.run.human import TerminalHumans
@@ -168,11 +167,7 @@ def simulate(
         if not people.humans:
             fail([Problem(str(plan), "--ask-humans: the scene has no robot of kind human")])
         hooks = dict(on_start=people.on_start, outcome=people.outcome, max_retries=max_retries)
-    try:
-        pol = make_policy(policy, time_limit=time_limit)
-        sched = run(p, pol, **hooks)
-    except OsdagError as e:
-        fail(e)
+    sched = run(p, make_policy(policy, time_limit=time_limit), **hooks)
     if sched.complete:  # how far above the best lower bound (issue: bounds for every plan)
         from osdag.policies.bounds import best_bound, gap
 
@@ -193,14 +188,16 @@ def simulate(
         _print_schedule(p, sched, dist, noise, seed)
         if gantt is not None:
             typer.echo(f"Gantt chart written to {gantt}")
-    if not sched.complete:
+    if not sched.complete or sched.unmet_goals:
         if not as_json:
             for t in sched.tasks:
                 if t.status != "done":
                     typer.echo(f"{plan}: task {t.id}: {t.status}: {t.note}", err=True)
             for b in sched.blocked:
                 typer.echo(f"{plan}: task {b['id']}: blocked: {b['reason']}", err=True)
-        raise typer.Exit(1)
+            for u in sched.unmet_goals:
+                typer.echo(f"{plan}: goal not reached: {u}", err=True)
+        raise typer.Exit(SHORT)
 
 
 def _monte_carlo(plan, policy, noise, runs, seed, quiet):
@@ -341,14 +338,13 @@ def main() -> None:
         app()
     except KeyboardInterrupt:
         typer.echo("interrupted", err=True)
-        sys.exit(130)
-    except OsdagError as e:
-        for p in e.problems:
-            typer.echo(str(p), err=True)
+        sys.exit(INTERRUPTED)
+    except OsdagError as e:  # raised outside a command (the group handles the rest)
+        report(e)
         sys.exit(1)
     except Exception as e:  # noqa: BLE001 — the last line of defence for users
         if os.environ.get("OSDAG_DEBUG"):
             raise
         typer.echo(f"osdag: internal error: {type(e).__name__}: {e} "
                    "(set OSDAG_DEBUG=1 for the traceback, and please report it)", err=True)
-        sys.exit(2)
+        sys.exit(INTERNAL)

@@ -15,18 +15,11 @@ from typing import Optional
 
 import typer
 
+from osdag.cli.exits import USAGE, fail as _fail
 from osdag.errors import OsdagError
 
 import_app = typer.Typer(help="Write public scheduling benchmarks as OSDAG plan, scene, robot and skill files.",
                          no_args_is_help=True)
-
-
-def _fail(e: OsdagError | str, file: Path | None = None) -> None:
-    if isinstance(e, str):
-        e = OsdagError(e, file)
-    for p in e.problems:
-        typer.echo(str(p), err=True)
-    raise typer.Exit(1)
 
 
 @import_app.command("jssp")
@@ -83,7 +76,7 @@ def compare_cmd(
             typer.echo(f"note: policy {n} left out: {needs_hint(n)}", err=True)
     unknown = [n for n in names if n not in POLICIES]
     if unknown:
-        _fail(f"unknown policy {unknown[0]!r}; choose from: {', '.join(all_names())}")
+        _fail(f"unknown policy {unknown[0]!r}; choose from: {', '.join(all_names())}", USAGE)
     p = load_valid_plan(plan)
     try:
         comp = compare(p, names, time_limit=time_limit)

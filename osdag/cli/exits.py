@@ -1,0 +1,58 @@
+"""Exit statuses of `osdag`, and the one path from an error to one.
+
+| status | meaning |
+| ---: | --- |
+| 0 | done: the plan is valid; the run finished every task and the goal holds |
+| 1 | problems in the input: a file, a plan, a scene, a policy that cannot run here, a model that cannot be asked — each printed on stderr as `file:line: task N: what is wrong` |
+| 2 | usage: an unknown command or option, a bad option value (Typer's own status) |
+| 3 | the run ended short: a task failed or stayed blocked, or the scene's goal does not hold at the end (`--json` is still printed in full) |
+| 4 | an internal error: a bug in OSDAG (`OSDAG_DEBUG=1` shows the traceback) |
+| 130 | interrupted (Ctrl-C) |
+
+Commands raise `OsdagError` (or call `fail`); `OsdagGroup`, the app's command group,
+turns every `OsdagError` into its problems on stderr and status 1, under `osdag` and
+under Typer's `CliRunner` alike; `osdag.cli.app.main` adds 4 and 130.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import NoReturn
+
+import typer
+from typer.core import TyperGroup
+
+from osdag.errors import OsdagError, Problem
+
+OK, INPUT, USAGE, SHORT, INTERNAL, INTERRUPTED = 0, 1, 2, 3, 4, 130
+
+__all__ = ["OK", "INPUT", "USAGE", "SHORT", "INTERNAL", "INTERRUPTED", "report", "fail", "OsdagGroup"]
+
+
+def report(problems: list[Problem] | OsdagError) -> None:
+    """Print problems to stderr, one per line."""
+    if isinstance(problems, OsdagError):
+        problems = problems.problems
+    for p in problems:
+        typer.echo(str(p), err=True)
+
+
+def fail(problems: list[Problem] | OsdagError | str, code: int = INPUT,
+         file: str | Path | None = None) -> NoReturn:
+    """Print problems (or one message about `file`) to stderr and exit with `code`."""
+    if isinstance(problems, str):
+        problems = OsdagError(problems, file)
+    report(problems)
+    raise typer.Exit(code)
+
+
+class OsdagGroup(TyperGroup):
+    """The `osdag` command group: an `OsdagError` from any command is its problems on
+    stderr and exit status 1, never a traceback."""
+
+    def invoke(self, ctx):
+        try:
+            return super().invoke(ctx)
+        except OsdagError as e:
+            report(e)
+            raise typer.Exit(INPUT) from None
