@@ -1,9 +1,13 @@
 """Start-up: how long a short command takes from the shell, best of several runs.
 
 Runs `python -m osdag ARGS` (default: `simulate plans/task1.yaml`) N times in fresh
-processes and prints the best and the median wall time, next to a bare `python -c pass`
+processes and prints the best and the median wall time and CPU time (on a shared
+machine the CPU time is the steadier number), next to a bare `python -c pass`
 and to importing the package's heavy pieces on their own, so a slow start can be traced
 to what it imports (for the detail: `python -X importtime -m osdag simulate ...`).
+
+As in an installed copy, bytecode is cached: PYTHONDONTWRITEBYTECODE is dropped for the
+runs and one untimed run first writes the `.pyc` files.
 
     python benchmarks/startup.py                 # 15 runs of `simulate plans/task1.yaml`
     python benchmarks/startup.py 30 validate plans/task3.yaml
@@ -12,6 +16,7 @@ to what it imports (for the detail: `python -X importtime -m osdag simulate ...`
 from __future__ import annotations
 
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -21,14 +26,20 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def wall(argv: list[str], runs: int) -> list[float]:
+def wall(argv: list[str], runs: int) -> tuple[list[float], list[float]]:
+    """Wall and CPU (user + system) seconds of each run."""
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    out = []
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    subprocess.run(argv, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    walls, cpus = [], []
     for _ in range(runs):
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         subprocess.run(argv, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        out.append(time.perf_counter() - t0)
-    return out
+        walls.append(time.perf_counter() - t0)
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
+    return walls, cpus
 
 
 def main(args: list[str]) -> None:
@@ -42,10 +53,11 @@ def main(args: list[str]) -> None:
         ("import yaml", [sys.executable, "-c", "import yaml"]),
         ("osdag " + " ".join(cmd), [sys.executable, "-m", "osdag", *cmd]),
     ]
-    print(f"{'command':<40} {'best':>8} {'median':>8}   ({runs} runs each)")
+    print(f"{'command':<40} {'wall best':>9} {'median':>7} {'cpu best':>9} {'median':>7}   ({runs} runs each)")
     for name, argv in rows:
-        ts = wall(argv, runs)
-        print(f"{name:<40} {min(ts) * 1e3:>6.0f}ms {statistics.median(ts) * 1e3:>6.0f}ms")
+        ts, cs = wall(argv, runs)
+        print(f"{name:<40} {min(ts) * 1e3:>7.0f}ms {statistics.median(ts) * 1e3:>5.0f}ms "
+              f"{min(cs) * 1e3:>7.0f}ms {statistics.median(cs) * 1e3:>5.0f}ms")
 
 
 if __name__ == "__main__":

@@ -97,21 +97,40 @@ def test_graph_dot_has_one_lane_per_robot(tmp_path: Path):
     assert text.count("subgraph") == 2 and 'label="arm_a"' in text and 't1 -> t2 [color="#d62728"' in text
 
 
-def test_bench_prints_the_paper_table():
+def test_bench_prints_each_scenarios_makespans_as_a_second_method_gives_them():
+    # the expected makespans come from test_scenarios' second method (the YAML read by
+    # its own code, durations by its own arithmetic, the naive scheduler of reference.py)
+    import reference
+    from test_scenarios import second_method
+
     r = run("bench", "--plans", str(ROOT / "plans"))
-    assert r.exit_code == 0
-    assert "26.0 / 41.6 s" in r.output and "15.2 / 22.7 s" in r.output
-    rows = json.loads(run("bench", "--plans", str(ROOT / "plans"), "--json").output)
-    t5 = next(x for x in rows if x["plan"] == "task5-cubes-handoff")
-    plan = load_plan(ROOT / "plans" / "task5.yaml")
-    assert t5["online"] == simulate(plan, "online").makespan
-    assert t5["reduction"] == pytest.approx(1 - t5["online"] / t5["fixed"])
+    assert r.exit_code == 0 and r.exception is None
+    rows = {line.split()[0]: line for line in r.output.splitlines()[2:]}
+    js = {x["plan"]: x for x in json.loads(run("bench", "--plans", str(ROOT / "plans"), "--json").output)}
+    assert len(rows) == len(js) == 5
+    for path in sorted((ROOT / "plans").glob("task*.yaml")):
+        name = load_plan(path).name
+        tasks, robots = second_method(path)
+        want = {p: max(e for _, e in reference.simulate(tasks, robots, p).values())
+                for p in ("online", "fixed", "sequential")}
+        for p, m in want.items():
+            assert js[name][p] == pytest.approx(m, abs=1e-6), (name, p)
+        cells = rows[name].split()
+        assert cells[1:4] == [f"{want['online']:.1f}s", f"{want['fixed']:.1f}s", f"{want['sequential']:.1f}s"]
+        assert cells[4] == f"{1 - want['online'] / want['fixed']:.0%}"
+    # and the paper's own numbers stand beside ours where it reports them
+    assert "26.0 / 41.6 s" in rows["task5-cubes-handoff"] and "15.2 / 22.7 s" in rows["task4-ordered-packing"]
 
 
-def test_policies_lists_the_three_spec_policies():
+def test_policies_lists_every_registered_policy_with_what_it_does():
+    from osdag.policies.registry import POLICIES
+
     r = run("policies")
-    for name in ("online", "fixed", "sequential"):
-        assert name in r.output
+    assert r.exit_code == 0 and r.exception is None
+    lines = r.output.splitlines()
+    assert [line.split()[0] for line in lines] == sorted(POLICIES)
+    for line, name in zip(lines, sorted(POLICIES)):
+        assert POLICIES[name].description in line
 
 
 def test_human_tasks_are_asked_on_the_terminal():
@@ -144,14 +163,25 @@ def test_skills_override_changes_durations(tmp_path: Path):
 
 def test_no_arguments_teaches():
     r = run()
-    assert "osdag simulate plans/task1.yaml" in r.output
+    assert r.exit_code == 2 and isinstance(r.exception, SystemExit)
+    assert "osdag simulate plans/task1.yaml" in r.output and "Exit status: 0 done" in r.output
+    for name in ("validate", "simulate", "import", "compare", "plan", "eval", "execute", "calibrate"):
+        assert f"  {name} " in r.output  # the lazily added commands are listed too
 
 
-def test_startup_does_not_import_heavy_parts():
-    code = ("import sys, osdag.cli; heavy = [m for m in ('matplotlib', 'sapien', 'ortools', 'ollama', "
-            "'openai', 'llama_cpp', 'jsonschema', 'networkx') if m in sys.modules]; print(heavy)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True).stdout.strip()
-    assert out == "[]"
+def test_simulate_imports_no_heavy_part_and_no_other_command():
+    # `osdag simulate` end to end, in a fresh interpreter: nothing heavy, and none of the
+    # modules of other commands (they are imported only when one of them runs)
+    code = ("import sys\n"
+            "from osdag.cli.app import app\n"
+            f"app(['simulate', {TASK1!r}], standalone_mode=False)\n"
+            "heavy = [m for m in sys.modules if m.split('.')[0] in ('matplotlib', 'sapien', 'ortools', "
+            "'ollama', 'openai', 'llama_cpp', 'jsonschema', 'networkx', 'rich')]\n"
+            "parts = [m for m in sys.modules if m.startswith(('osdag.llm', 'osdag.physics', 'osdag.cli.sched'))]\n"
+            "print('LOADED', heavy, parts)")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip().splitlines()[-1] == "LOADED [] []"
 
 
 def test_a_fixed_order_that_cannot_go_on_is_reported_not_hung(workspace: Path):

@@ -88,8 +88,71 @@ def test_tasks_mode_answer_is_schema_valid(backend):
     assert all(d < t["id"] for t in data["tasks"] for d in t["dependencies"])
 
 
+@pytest.fixture(scope="module")
+def grammar_check(model_file):
+    """`accepts(grammar, text)`: whether llama.cpp's own grammar engine lets the model
+    write `text` (every token allowed in turn, then the end). Loads only the model's
+    vocabulary: no weights, no decoding, so it is fast and deterministic."""
+    import ctypes
+    import math
+
+    llm = llama_cpp.Llama(model_path=str(model_file), vocab_only=True, verbose=False)
+    vocab = llama_cpp.llama_model_get_vocab(llm._model.model)
+    eos = llama_cpp.llama_vocab_eos(vocab)
+
+    def accepts(grammar: str, text: str) -> bool:
+        smpl = llama_cpp.llama_sampler_init_grammar(vocab, grammar.encode(), b"root")
+        assert smpl, "llama.cpp could not parse the grammar"
+        try:
+            cell = (llama_cpp.llama_token_data * 1)()
+            for tok in llm.tokenize(text.encode(), add_bos=False, special=False) + [eos]:
+                cell[0].id, cell[0].logit, cell[0].p = tok, 0.0, 0.0
+                arr = llama_cpp.llama_token_data_array(data=cell, size=1, selected=-1, sorted=False)
+                llama_cpp.llama_sampler_apply(smpl, ctypes.byref(arr))
+                if math.isinf(cell[0].logit):
+                    return False
+                if tok != eos:
+                    llama_cpp.llama_sampler_accept(smpl, tok)
+            return True
+        finally:
+            llama_cpp.llama_sampler_free(smpl)
+
+    return accepts
+
+
+def _answers(i: int, mode: str) -> dict:
+    """A right answer for scenario i, made from the shipped plan (not the goal): its
+    task list, or for goals mode each object's last destination."""
+    import yaml
+
+    tasks = yaml.safe_load((ROOT / "plans" / f"task{i}.yaml").read_text())["tasks"]
+    if mode == "tasks":
+        return {"tasks": [{"id": t["id"], "robot": t["robot"], "action": t["action"],
+                           "object": t["object"], "destination": t.get("destination"),
+                           "dependencies": t["dependencies"]} for t in tasks]}
+    robots = {t["robot"] for t in tasks}
+    last = {t["object"]: t["destination"] for t in tasks
+            if t["action"] == "place" and t.get("destination") not in robots}
+    return {"moves": [{"object": o, "destination": d, "after": []} for o, d in last.items()]}
+
+
 @pytest.mark.parametrize("i", [1, 2, 3, 4, 5])
-def test_gbnf_grammars_load_in_llama_cpp(i):
+def test_gbnf_grammars_admit_right_answers_and_refuse_wrong_ones(i, grammar_check):
+    # the grammar is what llama.cpp's sampler obeys: it must let through every answer
+    # the public schema accepts, and stop names the scene does not have
     sc = load_scene(ROOT / "examples" / "scenes" / f"task{i}.yaml")
     for mode in ("tasks", "goals"):
-        llama_cpp.LlamaGrammar.from_string(to_gbnf(answer_schema(sc, mode)), verbose=False)
+        schema = answer_schema(sc, mode)
+        grammar = to_gbnf(schema)
+        good = _answers(i, mode)
+        jsonschema.validate(good, public_schema(schema))  # the second judge agrees it is right
+        for text in (json.dumps(good), json.dumps(good, separators=(",", ":"))):
+            assert grammar_check(grammar, text), (mode, text)
+        key = "tasks" if mode == "tasks" else "moves"
+        wrong = json.loads(json.dumps(good))
+        wrong[key][0]["object"] = "no_such_object"
+        with pytest.raises(jsonschema.ValidationError):
+            jsonschema.validate(wrong, public_schema(schema))
+        assert not grammar_check(grammar, json.dumps(wrong)), mode
+        assert not grammar_check(grammar, json.dumps(good)[:-1]), mode  # unfinished
+        assert not grammar_check(grammar, "Sure! " + json.dumps(good)), mode  # chatter first

@@ -149,8 +149,12 @@ def test_cli_bad_plan_is_a_clear_message(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("osdag: 1\nname: x\n")
     r = CliRunner().invoke(app, ["execute", str(bad)])
-    assert r.exit_code != 0
-    assert "Traceback" not in (r.output or "")
+    # CliRunner catches every exception: a crash would also exit non-zero with no
+    # traceback in the output, so check that it exited on purpose, and said why
+    assert isinstance(r.exception, SystemExit), repr(r.exception)
+    assert r.exit_code == 2
+    assert r.output.splitlines() == [f"{bad}:1: missing required field 'scene'",
+                                     f"{bad}:1: missing required field 'tasks'"]
 
 
 def _one_arm_plan():

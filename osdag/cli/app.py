@@ -10,8 +10,8 @@ short — a task failed or stayed blocked, or the goal does not hold; 4 an inter
 130 interrupted.
 
 Other parts of OSDAG add their commands through a `register(app)` function in their own
-module (see `_EXTENSIONS`), so heavy dependencies are imported only by the command
-that needs them.
+module (`EXTENSIONS`); such a module is imported only when one of its commands runs
+or `--help` lists them, so `osdag simulate` loads none of them.
 """
 
 from __future__ import annotations
@@ -29,9 +29,46 @@ import typer
 from osdag.cli.exits import INTERNAL, INTERRUPTED, SHORT, OsdagGroup, fail, report
 from osdag.errors import OsdagError, Problem, ValidationError
 
+#: command → the module whose `register(app)` adds it (with its siblings)
+EXTENSIONS = {
+    "import": "osdag.cli.sched", "compare": "osdag.cli.sched",
+    "plan": "osdag.llm.cli", "eval": "osdag.llm.cli",
+    "execute": "osdag.physics.cli", "calibrate": "osdag.physics.cli",
+}
+
+
+class _Group(OsdagGroup):
+    """The app's commands, and those of `EXTENSIONS`, built when first asked for."""
+
+    def list_commands(self, ctx) -> list[str]:
+        return list(dict.fromkeys([*super().list_commands(ctx), *EXTENSIONS]))
+
+    def get_command(self, ctx, name: str):
+        cmd = super().get_command(ctx, name)
+        if cmd is None and name in EXTENSIONS:
+            for n, c in _extension_commands(EXTENSIONS[name]).items():
+                self.commands.setdefault(n, c)
+            cmd = super().get_command(ctx, name)
+        return cmd
+
+
+def _extension_commands(module: str) -> dict:
+    """The click commands `module.register` adds to an app (none when the part is
+    not installed)."""
+    try:
+        m = importlib.import_module(module)
+    except ModuleNotFoundError as e:
+        if e.name != module and not module.startswith(str(e.name)):
+            raise
+        return {}
+    part = typer.Typer(rich_markup_mode=None, pretty_exceptions_enable=False, add_completion=False)
+    m.register(part)
+    return dict(typer.main.get_command(part).commands)
+
+
 app = typer.Typer(
     name="osdag",
-    cls=OsdagGroup,
+    cls=_Group,
     help=(
         "OSDAG — declarative multi-robot workflows.\n\n"
         "A plan file lists robot subtasks and their dependencies; OSDAG checks it, "
@@ -317,19 +354,6 @@ def policies() -> None:
     for name in policy_names():
         note = "" if available(name) else f"  [needs: {needs_hint(name)}]"
         typer.echo(f"{name:<14} {POLICIES[name].description}{note}")
-
-
-# Commands from other parts of OSDAG: module → its register(app) function.
-_EXTENSIONS = ("osdag.cli.sched", "osdag.llm.cli", "osdag.physics.cli")
-for _mod in _EXTENSIONS:
-    try:
-        _m = importlib.import_module(_mod)
-    except ModuleNotFoundError as _e:
-        if _e.name != _mod and not _mod.startswith(str(_e.name)):
-            raise
-        continue
-    if hasattr(_m, "register"):
-        _m.register(app)
 
 
 def main() -> None:
