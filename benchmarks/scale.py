@@ -12,6 +12,7 @@ Prints a table; the issue's target is total ≤ 2× bare at 100k tasks, growing 
 
     python benchmarks/scale.py            # 10k and 100k
     python benchmarks/scale.py 1000 20000 # other sizes
+    python benchmarks/scale.py --cpu      # CPU seconds instead of wall (steadier on a shared machine)
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ from osdag.run.sim import simulate  # noqa: E402
 from osdag.core.validate import validate  # noqa: E402
 
 ROBOTS = 100
+CLOCK = time.perf_counter  # --cpu: time.process_time
 
 
 def write_instance(folder: Path, n: int, seed: int = 1) -> Path:
@@ -72,11 +74,11 @@ def bare_simpy(n: int) -> float:
         for d in durs[k::ROBOTS]:
             yield env.timeout(d)
 
-    t0 = time.perf_counter()
+    t0 = CLOCK()
     for k in range(ROBOTS):
         env.process(robot(k))
     env.run()
-    return time.perf_counter() - t0
+    return CLOCK() - t0
 
 
 def simpy_dag_model(plan) -> float:
@@ -97,18 +99,18 @@ def simpy_dag_model(plan) -> float:
             yield env.timeout(t.duration)
         done[t.id].succeed()
 
-    t0 = time.perf_counter()
+    t0 = CLOCK()
     for t in plan.tasks:
         env.process(proc(t))
     env.run()
-    return time.perf_counter() - t0
+    return CLOCK() - t0
 
 
 def timed(f):
     gc.collect()
-    t0 = time.perf_counter()
+    t0 = CLOCK()
     out = f()
-    return out, time.perf_counter() - t0
+    return out, CLOCK() - t0
 
 
 def main(sizes: list[int]) -> None:
@@ -130,4 +132,6 @@ def main(sizes: list[int]) -> None:
 
 
 if __name__ == "__main__":
-    main([int(a) for a in sys.argv[1:]] or [10_000, 100_000])
+    if "--cpu" in sys.argv:
+        CLOCK = time.process_time
+    main([int(a) for a in sys.argv[1:] if a != "--cpu"] or [10_000, 100_000])

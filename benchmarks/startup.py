@@ -11,6 +11,7 @@ runs and one untimed run first writes the `.pyc` files.
 
     python benchmarks/startup.py                 # 15 runs of `simulate plans/task1.yaml`
     python benchmarks/startup.py 30 validate plans/task3.yaml
+    python benchmarks/startup.py 40 --against ../other-checkout   # A/B, runs interleaved
 """
 
 from __future__ import annotations
@@ -26,25 +27,49 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def wall(argv: list[str], runs: int) -> tuple[list[float], list[float]]:
-    """Wall and CPU (user + system) seconds of each run."""
-    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+def wall(argv: list[str], runs: int, root: Path = ROOT) -> tuple[list[float], list[float]]:
+    """Wall and CPU (user + system) seconds of each run, in checkout `root`."""
+    env = dict(os.environ, PYTHONPATH=str(root))
     env.pop("PYTHONDONTWRITEBYTECODE", None)
-    subprocess.run(argv, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run(argv, cwd=root, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     walls, cpus = [], []
     for _ in range(runs):
         r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
-        subprocess.run(argv, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        subprocess.run(argv, cwd=root, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         walls.append(time.perf_counter() - t0)
         r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
         cpus.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
     return walls, cpus
 
 
+def against(other: Path, cmd: list[str], runs: int) -> None:
+    """This checkout and `other`, one run each in turn (so both see the same load)."""
+    trees = {"this checkout": ROOT, str(other): other.resolve()}
+    got: dict[str, tuple[list[float], list[float]]] = {k: ([], []) for k in trees}
+    for _ in range(runs):
+        for name, root in trees.items():
+            w, c = wall([sys.executable, "-m", "osdag", *cmd], 1, root)
+            got[name][0].extend(w)
+            got[name][1].extend(c)
+    print(f"osdag {' '.join(cmd)}, {runs} interleaved runs each")
+    print(f"{'checkout':<40} {'wall best':>9} {'median':>7} {'cpu best':>9} {'median':>7}")
+    for name, (ws, cs) in got.items():
+        print(f"{name:<40} {min(ws) * 1e3:>7.0f}ms {statistics.median(ws) * 1e3:>5.0f}ms "
+              f"{min(cs) * 1e3:>7.0f}ms {statistics.median(cs) * 1e3:>5.0f}ms")
+
+
 def main(args: list[str]) -> None:
+    other = None
+    if "--against" in args:
+        i = args.index("--against")
+        other = Path(args[i + 1])
+        args = args[:i] + args[i + 2:]
     runs = int(args[0]) if args and args[0].isdigit() else 15
     cmd = [a for a in args if not a.isdigit()] or ["simulate", "plans/task1.yaml"]
+    if other is not None:
+        against(other, cmd, runs)
+        return
     rows = [
         ("python -c pass", [sys.executable, "-c", "pass"]),
         ("import osdag", [sys.executable, "-c", "import osdag"]),
