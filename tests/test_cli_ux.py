@@ -145,7 +145,7 @@ def test_help_documents_the_exit_statuses():
     r = run("--help")
     assert r.exit_code == 0
     flat = " ".join(r.output.split())
-    assert "0 ok" in flat and "1 problems in an input file" in flat and "2 usage" in flat
+    assert "0 done" in flat and "1 problems in an input file" in flat and "2 usage" in flat
     assert "3 a run that ended short of its goal" in flat
 
 

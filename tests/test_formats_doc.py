@@ -108,8 +108,12 @@ def exit_codes() -> dict[int, list[str]]:
 
 
 def test_every_exit_code_of_the_cli_is_in_the_table():
+    from osdag.cli import exits
+
     codes = exit_codes()
-    assert {0, 1, 2, 130} <= set(codes), codes  # the walk sees the known ones
+    for name in ("OK", "INPUT", "USAGE", "SHORT", "INTERNAL", "INTERRUPTED"):  # the named ones
+        codes.setdefault(getattr(exits, name), []).append(f"osdag/cli/exits.py: {name}")
+    assert {0, 1, 2, 3, 4, 130} <= set(codes), codes
     table = section("Exit codes")
     documented = {int(n) for n in re.findall(r"^\| `(\d+)` \|", table, re.M)}
     missing = {c: codes[c] for c in codes if c not in documented}
@@ -117,7 +121,7 @@ def test_every_exit_code_of_the_cli_is_in_the_table():
 
 
 def test_every_vocabulary_name_and_policy_is_described():
-    from osdag.core.dispatch import POLICIES
+    from osdag.policies.registry import POLICIES
     from osdag.core.world import VOCABULARY
 
     vocab = section("Preconditions and effects")

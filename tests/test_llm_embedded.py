@@ -96,6 +96,29 @@ def test_tasks_mode_answer_is_schema_valid(backend):
     assert all(d < t["id"] for t in data["tasks"] for d in t["dependencies"])
 
 
+@pytest.fixture(scope="module")
+def grammar_check(backend):
+    """`accepts(grammar, text)`: whether llama.cpp's own grammar engine lets the model
+    write `text` (every token allowed in turn, then the end), asked in the worker."""
+    return lambda grammar, text: backend.call("grammar_accepts", grammar, text)
+
+
+def _answers(i: int, mode: str) -> dict:
+    """A right answer for scenario i, made from the shipped plan (not the goal): its
+    task list, or for goals mode each object's last destination."""
+    import yaml
+
+    tasks = yaml.safe_load((ROOT / "plans" / f"task{i}.yaml").read_text())["tasks"]
+    if mode == "tasks":
+        return {"tasks": [{"id": t["id"], "robot": t["robot"], "action": t["action"],
+                           "object": t["object"], "destination": t.get("destination"),
+                           "dependencies": t["dependencies"]} for t in tasks]}
+    robots = {t["robot"] for t in tasks}
+    last = {t["object"]: t["destination"] for t in tasks
+            if t["action"] == "place" and t.get("destination") not in robots}
+    return {"moves": [{"object": o, "destination": d, "after": []} for o, d in last.items()]}
+
+
 @pytest.mark.parametrize("i", [1, 2, 3, 4, 5])
 def test_gbnf_grammars_parse_in_llama_cpp(backend, i):
     # llama.cpp's own GBNF parser, in the worker (llama-cpp-python keeps grammars as text
@@ -134,3 +157,25 @@ def test_a_crash_of_the_real_model_is_a_clean_error_and_the_next_call_works(mode
     assert be.count_tokens("hello world") == 2  # a fresh worker, the model loaded again
     assert be.worker_info["pid"] != pid
     worker.close_all()
+
+
+@pytest.mark.parametrize("i", [1, 2, 3, 4, 5])
+def test_gbnf_grammars_admit_right_answers_and_refuse_wrong_ones(i, grammar_check):
+    # the grammar is what llama.cpp's sampler obeys: it must let through every answer
+    # the public schema accepts, and stop names the scene does not have
+    sc = load_scene(ROOT / "examples" / "scenes" / f"task{i}.yaml")
+    for mode in ("tasks", "goals"):
+        schema = answer_schema(sc, mode)
+        grammar = to_gbnf(schema)
+        good = _answers(i, mode)
+        jsonschema.validate(good, public_schema(schema))  # the second judge agrees it is right
+        for text in (json.dumps(good), json.dumps(good, separators=(",", ":"))):
+            assert grammar_check(grammar, text), (mode, text)
+        key = "tasks" if mode == "tasks" else "moves"
+        wrong = json.loads(json.dumps(good))
+        wrong[key][0]["object"] = "no_such_object"
+        with pytest.raises(jsonschema.ValidationError):
+            jsonschema.validate(wrong, public_schema(schema))
+        assert not grammar_check(grammar, json.dumps(wrong)), mode
+        assert not grammar_check(grammar, json.dumps(good)[:-1]), mode  # unfinished
+        assert not grammar_check(grammar, "Sure! " + json.dumps(good)), mode  # chatter first

@@ -21,7 +21,7 @@ pytestmark = pytest.mark.physics
 def _app():
     import typer
 
-    from osdag.physics.cli import register
+    from osdag.cli.physics import register
 
     app = typer.Typer()
     register(app)

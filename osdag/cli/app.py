@@ -4,9 +4,14 @@ Human-readable output goes to stdout (tables, Gantt charts); problems go to stde
 `file:line: task N: what is wrong`, with a non-zero exit and no traceback. `--json`
 prints the machine-readable object of FORMATS.md instead.
 
+Exit status (`osdag.cli.exits`, one path for every command): 0 done; 1 problems in the
+input (each printed); 2 usage (an unknown option, a bad value); 3 a run that ended
+short — a task failed or stayed blocked, or the goal does not hold; 4 an internal error;
+130 interrupted.
+
 Other parts of OSDAG add their commands through a `register(app)` function in their own
-module (see `_EXTENSIONS`), so heavy dependencies are imported only by the command
-that needs them.
+module (`EXTENSIONS`); such a module is imported only when one of its commands runs
+or `--help` lists them, so `osdag simulate` loads none of them.
 """
 
 from __future__ import annotations
@@ -21,13 +26,52 @@ from typing import Optional
 import typer
 
 from osdag.cli import exits
+from osdag.cli.exits import INTERNAL, INTERRUPTED, OsdagGroup, fail, report
 from osdag.errors import OsdagError, Problem
+
+#: command → the module whose `register(app)` adds it (with its siblings)
+EXTENSIONS = {
+    "import": "osdag.cli.sched", "compare": "osdag.cli.sched",
+    "plan": "osdag.cli.llm", "eval": "osdag.cli.llm",
+    "execute": "osdag.cli.physics", "calibrate": "osdag.cli.physics",
+}
+
+
+class _Group(OsdagGroup):
+    """The app's commands, and those of `EXTENSIONS`, built when first asked for."""
+
+    def list_commands(self, ctx) -> list[str]:
+        return list(dict.fromkeys([*super().list_commands(ctx), *EXTENSIONS]))
+
+    def get_command(self, ctx, name: str):
+        cmd = super().get_command(ctx, name)
+        if cmd is None and name in EXTENSIONS:
+            for n, c in _extension_commands(EXTENSIONS[name]).items():
+                self.commands.setdefault(n, c)
+            cmd = super().get_command(ctx, name)
+        return cmd
+
+
+def _extension_commands(module: str) -> dict:
+    """The click commands `module.register` adds to an app (none when the part is
+    not installed)."""
+    try:
+        m = importlib.import_module(module)
+    except ModuleNotFoundError as e:
+        if e.name != module and not module.startswith(str(e.name)):
+            raise
+        return {}
+    part = typer.Typer(rich_markup_mode=None, pretty_exceptions_enable=False, add_completion=False)
+    m.register(part)
+    return dict(typer.main.get_command(part).commands)
+
 
 #: where `--serve` alone puts the live view (osdag.live.session.DEFAULT_ADDRESS)
 SERVE_DEFAULT = "127.0.0.1:8765"
 
 app = typer.Typer(
     name="osdag",
+    cls=_Group,
     help=(
         "OSDAG — declarative multi-robot workflows.\n\n"
         "A plan file lists robot subtasks and their dependencies; OSDAG checks it, "
@@ -73,38 +117,29 @@ def _main(
     pass
 
 
-def fail(problems: list[Problem] | OsdagError, code: int = 1) -> None:
-    """Print problems to stderr, one per line, and exit non-zero."""
-    if isinstance(problems, OsdagError):
-        problems = problems.problems
-    for p in problems:
-        typer.echo(str(p), err=True)
-    raise typer.Exit(code)
-
-
 def load_valid_plan(path: Path):
-    """Load and validate a plan, or print every problem and exit 1."""
-    from osdag.files.load import load_plan
+    """Load and validate a plan; raises `FileError` / `ValidationError` (exit 1)."""
     from osdag.core.validate import validate
+    from osdag.files.load import load_plan
 
     try:
         plan = load_plan(path)
     except OsdagError as e:  # the loader stops at the first stage that fails: say everything
-        from osdag.files.check import check_plan
+        from osdag.cli.check import check_plan
 
         fail(check_plan(path, goal=False)[1] or e.problems)
     problems = validate(plan)
     if problems:
-        from osdag.files.check import with_columns
+        from osdag.cli.check import with_columns
 
         fail(with_columns(problems, path))
     return plan
 
 
 def policy_names() -> list[str]:
-    from osdag.core.dispatch import POLICIES
+    from osdag.policies.registry import names
 
-    return sorted(POLICIES)
+    return names()
 
 
 def check_policy(name):
@@ -171,7 +206,7 @@ def validate(
     In CI:  osdag validate plans/*.yaml --format github
             osdag validate plans/*.yaml --format sarif > osdag.sarif
     """
-    from osdag.files.check import check_file
+    from osdag.cli.check import check_file
 
     if as_json:
         if fmt not in ("text", "json"):
@@ -358,7 +393,7 @@ def simulate(
     if time_limit is not None and policy != "optimal":
         usage_error(f"--time-limit applies to --policy optimal only (this run uses {policy})")
 
-    from osdag.core.dispatch import make_policy
+    from osdag.policies.registry import make_policy
     from osdag.run.sim import simulate as run
 
     noise_v = _noise(noise) if noise is not None else None
@@ -366,10 +401,7 @@ def simulate(
     if skills is not None:
         from osdag.files.load import override_skills
 
-        try:
-            p = override_skills(p, skills)
-        except OsdagError as e:
-            fail(e)
+        p = override_skills(p, skills)
     hooks = {}
     if ask_humans:
         from osdag.run.human import TerminalHumans
@@ -576,7 +608,7 @@ def _chain(ids: list[int], most: int = 40) -> str:
 def _print_schedule(plan, sched, crit, dist, noise, seed) -> None:
     from osdag.core.graph import critical_path
     from osdag.analysis.report import summary_rows, terminal_gantt
-    from osdag.core.validate import roll_forward
+    from osdag.core.rollforward import roll_forward
 
     robots = list(plan.scene.robot_ids)
     typer.echo(f"{plan.name} — policy {sched.policy}: makespan {sched.makespan:.2f} s")
@@ -643,7 +675,7 @@ def graph(
     from osdag.core.validate import roll_forward, validate as check
     from osdag.files.load import load_plan
 
-    from osdag.files.check import check_plan, with_columns
+    from osdag.cli.check import check_plan, with_columns
 
     try:
         p = load_plan(plan)
@@ -728,12 +760,11 @@ def examples(
 @app.command()
 def policies() -> None:
     """List the scheduling policies and what each does."""
-    from osdag.core.dispatch import make_policy
+    from osdag.policies.registry import POLICIES, available, needs_hint
 
     for name in policy_names():
-        pol = make_policy(name)
-        note = "" if pol.available() else f"  [needs: pip install 'osdag[{pol.needs[1]}]']"
-        typer.echo(f"{name:<14} {pol.description}{note}")
+        note = "" if available(name) else f"  [needs: {needs_hint(name)}]"
+        typer.echo(f"{name:<14} {POLICIES[name].description}{note}")
 
 
 SCHEMA_KINDS = ("plan", "scene", "robot", "skill")
@@ -767,17 +798,6 @@ def schema(
         typer.echo(f"{kind} schema written to {output}")
 
 
-# Commands from other parts of OSDAG: module → its register(app) function.
-_EXTENSIONS = ("osdag.cli.sched", "osdag.llm.cli", "osdag.physics.cli")
-for _mod in _EXTENSIONS:
-    try:
-        _m = importlib.import_module(_mod)
-    except ModuleNotFoundError as _e:
-        if _e.name != _mod and not _mod.startswith(str(_e.name)):
-            raise
-        continue
-    if hasattr(_m, "register"):
-        _m.register(app)
 
 
 def main() -> None:
@@ -786,14 +806,13 @@ def main() -> None:
         app(args=optional_value(sys.argv[1:], "--serve", SERVE_DEFAULT))
     except KeyboardInterrupt:
         typer.echo("interrupted", err=True)
-        sys.exit(130)
-    except OsdagError as e:
-        for p in e.problems:
-            typer.echo(str(p), err=True)
+        sys.exit(INTERRUPTED)
+    except OsdagError as e:  # raised outside a command (the group handles the rest)
+        report(e)
         sys.exit(1)
     except Exception as e:  # noqa: BLE001 — the last line of defence for users
         if os.environ.get("OSDAG_DEBUG"):
             raise
         typer.echo(f"osdag: internal error: {type(e).__name__}: {e} "
                    "(set OSDAG_DEBUG=1 for the traceback, and please report it)", err=True)
-        sys.exit(2)
+        sys.exit(INTERNAL)

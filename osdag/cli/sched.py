@@ -1,7 +1,6 @@
 """The scheduling commands: `osdag import jssp|stg` and `osdag compare`.
 
-`register(app)` adds them to the main Typer app (osdag/cli.py calls it). Importing this
-module also registers the `critical-path`, `rollout` and `optimal` policies.
+`register(app)` adds them to the main Typer app (`osdag.cli.app` calls it).
 
     osdag import jssp ft06.jss -o bench/ft06
     osdag import stg rand0000.stg --robots 4 -o bench/rand0000
@@ -16,7 +15,7 @@ from typing import Optional
 
 import typer
 
-from osdag.policies import heuristics as _policies  # noqa: F401  (registers the policies)
+from osdag.cli.exits import USAGE, fail as _fail
 from osdag.errors import OsdagError
 from osdag.cli.exits import UsageError
 
@@ -31,14 +30,6 @@ def _output(output: Optional[Path], out: Optional[Path]) -> Path:
     if output is None and out is None:
         raise UsageError("Missing option '--output' / '-o': the folder to write into.")
     return output or out
-
-
-def _fail(e: OsdagError | str, file: Path | None = None) -> None:
-    if isinstance(e, str):
-        e = OsdagError(e, file)
-    for p in e.problems:
-        typer.echo(str(p), err=True)
-    raise typer.Exit(1)
 
 
 @import_app.command("jssp")
@@ -57,7 +48,7 @@ def import_jssp_cmd(
     except OsdagError as e:
         _fail(e)
     except OSError as e:
-        _fail(f"cannot write: {e.strerror or e}", out)
+        _fail(f"cannot write: {e.strerror or e}", file=out)
     typer.echo(f"{file}: wrote {path}")
 
 
@@ -87,7 +78,7 @@ def import_stg_cmd(
     except OsdagError as e:
         _fail(e)
     except OSError as e:
-        _fail(f"cannot write: {e.strerror or e}", out)
+        _fail(f"cannot write: {e.strerror or e}", file=out)
     typer.echo(f"{file}: wrote {path}")
 
 
@@ -119,16 +110,19 @@ def compare_cmd(
     """
     from osdag.cli.app import load_valid_plan
     from osdag.analysis.compare import DEFAULT_POLICIES, compare, gantt_stack
-    from osdag.core.dispatch import POLICIES
+    from osdag.policies.registry import POLICIES, available, names as all_names, needs_hint
 
     if time_limit is not None and policy and "optimal" not in policy:
         raise UsageError("--time-limit applies to the optimal policy only: add -p optimal")
     time_limit = 10.0 if time_limit is None else time_limit
     names = list(policy) if policy else [p for p in DEFAULT_POLICIES if p in POLICIES]
     if not policy:  # by default, leave out what this installation cannot run, and say so
-        for n in [n for n in names if not POLICIES[n]().available()]:
+        for n in [n for n in names if not available(n)]:
             names.remove(n)
-            typer.echo(f"note: policy {n} left out: pip install 'osdag[{POLICIES[n]().needs[1]}]'", err=True)
+            typer.echo(f"note: policy {n} left out: {needs_hint(n)}", err=True)
+    unknown = [n for n in names if n not in POLICIES]
+    if unknown:
+        _fail(f"unknown policy {unknown[0]!r}; choose from: {', '.join(all_names())}", USAGE)
     p = load_valid_plan(plan)
     try:
         comp = compare(p, names, time_limit=time_limit)

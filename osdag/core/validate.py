@@ -3,22 +3,19 @@
 Checks: the scene (ids, skill vocabulary, robot models, goal names, declared handoff
 points within reach); unique task ids; each task's robot, skill, object and
 destination exist and fit together (with "did you mean" hints); dependencies name real
-tasks, not the task itself, and form no cycle (the cycle is named). Then a symbolic
-roll-forward (`roll_forward`) executes the plan in the world model, one task at a
-time, always taking the smallest-id task whose dependencies are done and whose
-preconditions hold. If that gets stuck, no order can finish the plan either for the
-tasks it names (a place whose robot can never hold the object, a robot whose hand
-stays full, an object out of reach where it will be): each such task is reported with
-the precondition that can never hold. The roll-forward runs even when other problems
-were found, over the tasks that have none (a task behind a bad one is not blamed for
-it), so one pass reports everything it can. Handoffs are checked on its order: the
+tasks, not the task itself, and form no cycle (the cycle is named). Then the roll-forward
+engine (`osdag.core.rollforward`: the dispatcher itself, online, every task taking no
+time) runs the plan in the world model. A task it leaves ready but never starts is
+reported with the dispatcher's own reason (a place whose robot never holds the object, a
+robot whose hand stays full, an object out of reach where it will be). The roll-forward
+runs even when other problems were found, over the tasks that have none (a task behind a
+bad one is not blamed for it), so one pass reports everything it can. Handoffs are checked on its order: the
 next robot to take a handed-over object must be the one it was handed to, and every
 handoff needs a declared point unless the scene says `handoff_defaults: true`.
 With `goal=True` (the `osdag validate` command) a plan whose rolled-forward end state
 misses the scene's goal is a problem too; the LLM planner's own checks leave the goal
-out (it is the judge's key). With capability pools the roll-forward is one allocation
-(the first capable robot, as `osdag.pools` binds them); the dispatcher allocates by
-who is free, so it may still find a run blocked.
+out (it is the judge's key). With capability pools this is the dispatcher's allocation
+when nobody is ever busy; real durations may allocate otherwise.
 
 Nothing here raises for a bad plan; `validate` returns the problems (empty = valid).
 """
@@ -27,83 +24,16 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
-import heapq
-from dataclasses import dataclass, field
 from pathlib import Path
 
-from osdag.errors import Problem
 from osdag.core.graph import find_cycle, successors
+from osdag.core.pools import listed
+from osdag.core.rollforward import RollForward, roll_forward
+from osdag.core.world import EFFECTS, PRECONDITIONS, VOCABULARY, too_far
+from osdag.errors import Problem
 from osdag.model import Plan, Scene, Task
-from osdag.core.pools import listed, pools, preconditions_for
-from osdag.core.world import EFFECTS, PRECONDITIONS, VOCABULARY, World, duration_of, too_far
 
-
-@dataclass
-class RollForward:
-    """One symbolic execution of a plan: the order, who did what, estimated durations."""
-
-    order: list[int] = field(default_factory=list)
-    robot_of: dict[int, str] = field(default_factory=dict)
-    durations: dict[int, float] = field(default_factory=dict)
-    stuck: dict[int, str] = field(default_factory=dict)  # ready task → why it can never run
-    waiting: list[int] = field(default_factory=list)  # tasks behind the stuck ones
-    world: World | None = None
-    plan: Plan | None = None  # the plan rolled forward (validation may leave bad tasks out)
-
-    @property
-    def finished(self) -> bool:
-        return not self.stuck and not self.waiting
-
-
-def roll_forward(plan: Plan) -> RollForward:
-    """Execute the plan symbolically, serially, smallest ready id first."""
-    scene = plan.scene
-    robots = {r.id: r for r in scene.robots}
-    tasks = plan.by_id
-    world = World.initial(scene)
-    succ = successors(plan.tasks)
-    missing = {t.id: sum(1 for d in set(t.dependencies) if d in tasks) for t in plan.tasks}
-    pooled = pools(plan)
-    ready = [tid for tid, n in missing.items() if n == 0]
-    heapq.heapify(ready)
-    out = RollForward(world=world)
-    blocked: dict[int, str] = {}  # ready, but a precondition does not hold
-    waiting_again: list[int] = []  # blocked since the world last changed
-    while ready:
-        tid = heapq.heappop(ready)
-        t = tasks[tid]
-        skill = scene.skills.get(t.action)
-        chosen, why = None, f"no robot of its pool may do it ({t.action} {t.object})"
-        pre = preconditions_for(t, scene)
-        for rid in pooled[tid] if tid in pooled else [t.robot]:
-            r = robots.get(rid)
-            if r is None or skill is None or t.action not in r.skills:
-                continue
-            why = world.first_unmet(pre, rid, t)
-            if why is None:
-                chosen = rid
-                break
-        if chosen is None:
-            blocked[tid] = why
-            waiting_again.append(tid)
-            continue
-        blocked.pop(tid, None)
-        out.durations[tid] = duration_of(t, robots[chosen], world, scene)
-        world.apply(skill.effects, chosen, t)
-        out.order.append(tid)
-        out.robot_of[tid] = chosen
-        for s in succ[tid]:
-            missing[s] -= 1
-            if missing[s] == 0:
-                heapq.heappush(ready, s)
-        if skill.effects:  # the world changed: what was blocked may run now
-            for w in waiting_again:
-                heapq.heappush(ready, w)
-            waiting_again = []
-    out.stuck = dict(sorted(blocked.items()))
-    done = set(out.order)
-    out.waiting = sorted(t for t in tasks if t not in done and t not in out.stuck)
-    return out
+__all__ = ["validate", "roll_forward", "RollForward", "scene_problems", "handoff_problems", "goal_problems"]
 
 
 def did_you_mean(word: str, choices, what: str = "") -> str:
@@ -316,7 +246,7 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
         out.extend(found)
         if found:
             bad.add(t.id)
-    rf, tainted = _roll_forward_around(plan, bad)
+    rf, sub, tainted = _roll_forward_around(plan, bad)
     if not rf.finished:  # tasks left over: a cycle is the first thing to name
         cyc = find_cycle([t for t in plan.tasks if t.id not in duplicated])
         if cyc and cyc[0] != cyc[1]:  # a self-dependency is named above
@@ -334,7 +264,7 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
         shown = ", ".join(map(str, waiting[:20])) + (" …" if len(waiting) > 20 else "")
         out.append(Problem(file, f"{len(waiting)} more task(s) can never start because they "
                                  f"wait on those: {shown}", code="never-runs"))
-    out.extend(handoff_problems(rf.plan, rf))
+    out.extend(handoff_problems(sub, rf))
     if goal and not out and rf.finished:
         out.extend(goal_problems(plan, rf))
     return out
@@ -353,14 +283,12 @@ def _behind(plan: Plan, ids: set[int]) -> set[int]:
     return out
 
 
-def _roll_forward_around(plan: Plan, bad: set[int]) -> tuple[RollForward, set[int]]:
+def _roll_forward_around(plan: Plan, bad: set[int]) -> tuple[RollForward, Plan, set[int]]:
     """Roll forward the tasks that have no problem of their own (the first of each id),
-    their dependencies on the others dropped; return it and the tasks that wait, directly
-    or not, on a bad one (whose own troubles may be only that)."""
+    their dependencies on the others dropped; return it, the plan it rolled forward, and
+    the tasks that wait, directly or not, on a bad one (whose own troubles may be only that)."""
     if not bad:
-        rf = roll_forward(plan)
-        rf.plan = plan
-        return rf, set()
+        return roll_forward(plan), plan, set()
     keep: dict[int, Task] = {}
     for t in plan.tasks:
         if t.id not in bad and t.id not in keep:
@@ -369,6 +297,4 @@ def _roll_forward_around(plan: Plan, bad: set[int]) -> tuple[RollForward, set[in
     tasks = tuple(dataclasses.replace(t, dependencies=tuple(d for d in t.dependencies if d in keep))
                   for t in keep.values())
     sub = dataclasses.replace(plan, tasks=tasks)
-    rf = roll_forward(sub)
-    rf.plan = sub
-    return rf, tainted
+    return roll_forward(sub), sub, tainted

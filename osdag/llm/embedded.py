@@ -151,6 +151,34 @@ class LlamaSession:
         low.llama_sampler_free(smpl)
         return True
 
+    def grammar_accepts(self, grammar: str, text: str, root: str = "root") -> bool:
+        """Whether llama.cpp's own grammar engine lets the model write `text` under the
+        GBNF `grammar` (every token allowed in turn, then the end of text). No decoding:
+        each token is offered to the grammar sampler alone. For checking grammars."""
+        import ctypes
+        import math
+
+        import llama_cpp
+
+        self.check_grammar(grammar, root)
+        low = llama_cpp.llama_cpp
+        vocab = low.llama_model_get_vocab(self.llm.model)
+        eos = low.llama_vocab_eos(vocab)
+        smpl = low.llama_sampler_init_grammar(vocab, grammar.encode("utf-8"), root.encode("utf-8"))
+        try:
+            cell = (low.llama_token_data * 1)()
+            for tok in self.llm.tokenize(text.encode("utf-8"), add_bos=False, special=False) + [eos]:
+                cell[0].id, cell[0].logit, cell[0].p = tok, 0.0, 0.0
+                arr = low.llama_token_data_array(data=cell, size=1, selected=-1, sorted=False)
+                low.llama_sampler_apply(smpl, ctypes.byref(arr))
+                if math.isinf(cell[0].logit):
+                    return False
+                if tok != eos:
+                    low.llama_sampler_accept(smpl, tok)
+            return True
+        finally:
+            low.llama_sampler_free(smpl)
+
     def generate(self, prompt: list[int], *, grammar: str | None = None, temperature: float = 0.0,
                  seed: int = 0, max_tokens: int = 768) -> dict[str, Any]:
         """Free generation after `prompt` (tokens), under a GBNF `grammar` when given:

@@ -18,7 +18,7 @@ The parts, by concern:
 * `calibrate` — skill duration models measured in physics; `cli` — the commands.
 
 The entry points: `osdag.physics.execute.execute(plan)` (a `PhysicsResult`) and
-`summary`, `osdag.physics.calibrate.calibrate`, `osdag.physics.cli.register(app)`.
+`summary`, `osdag.physics.calibrate.calibrate`, `osdag.cli.physics.register(app)`.
 
 Nothing here imports sapien at module import time: the core installs without the
 `sapien` extra, and these modules import it only when a world is built.

@@ -51,6 +51,7 @@ from pathlib import Path
 from typing import Any, Callable, Generator
 
 from osdag.core.dispatch import Dispatcher, Policy
+from osdag.policies.registry import make_policy
 from osdag.model import Plan
 from osdag.core.schedule import Schedule, ScheduledTask
 from osdag.core.world import motion_of, too_far
@@ -160,7 +161,7 @@ class PhysicsRun:
         self.ticks = 0
         self._frame_ticks = max(1, round(LIVE_FRAME_EVERY / self.world.tick))
         self._next_frame = 0.0  # wall time (perf_counter) before which no live frame is taken
-        self.d = Dispatcher(plan, policy)
+        self.d = Dispatcher(plan, make_policy(policy))
         self.rng = random.Random(seed)
         self.running: dict[int, _Running] = {}
         self.extra: dict[int, int] = {}  # id → attempts the executor ran itself (recoveries)

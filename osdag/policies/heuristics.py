@@ -14,22 +14,23 @@ in physics and with a person at a terminal:
   makespan is the smallest. With exact durations it never does worse than
   critical-path's own simulation of the remainder, and it replans at every decision, so
   it adapts when real durations differ from the expected ones.
-* `optimal` — OR-Tools CP-SAT (see `osdag.optimal`), replayed as per-robot orders.
 
-`make("rollout", width=4)` builds a policy with options; the registry (`POLICIES` in
-`osdag.dispatch`) gets the defaults when this module is imported.
+Both are named in `osdag.policies.registry` (`make_policy("rollout", width=4)`); a
+policy sees the run through a read-only `DispatcherView`.
 """
 
 from __future__ import annotations
 
-import heapq
 from itertools import islice
 from typing import Iterator
 
-from osdag.policies.bounds import Instance, durations, estimate
-from osdag.core.dispatch import POLICIES, Dispatcher, Policy, register
+from osdag.core.dispatch import DispatcherView, Policy
 from osdag.core.graph import tails
+from osdag.core.rollforward import drive
 from osdag.model import Task
+from osdag.policies.bounds import Instance, durations, estimate
+
+__all__ = ["CriticalPath", "Rollout"]
 
 
 class CriticalPath(Policy):
@@ -40,10 +41,8 @@ class CriticalPath(Policy):
     """
 
     name = "critical-path"
-    mode = "priority"
-    description = "a free robot starts its ready task with the longest remaining path to the end"
 
-    def bind(self, d: Dispatcher) -> None:
+    def bind(self, d: DispatcherView) -> None:
         self.tail = tails(d.plan.tasks, durations(d.plan))
 
     def key(self, task: Task):
@@ -56,14 +55,12 @@ class Rollout(CriticalPath):
     `width`: how many of the robot's eligible tasks (best critical-path keys first) are
     tried; `max_tasks`: with more unfinished tasks than this a decision falls back to the
     plain critical-path choice, so huge plans stay fast. A decision costs
-    `width` simulations of the unfinished part of the plan, O(width · n log n).
-    The simulations model dependencies, expected durations, one task per robot, one task
-    per object and the hand (grasp/release, hand_empty/holding_object); reach is not
-    re-checked (it is static between handoffs, which dependencies already order).
+    `width` simulations of the unfinished part of the plan, O(width · n log n). A
+    simulation is the dispatcher itself, forked from the real run and rolled forward
+    with expected durations, so it obeys every runtime check the real run does.
     """
 
     name = "rollout"
-    description = "tries its best few ready tasks in a simulated run of the rest; starts the best"
 
     def __init__(self, width: int = 6, max_tasks: int = 5000, wait: bool = True):
         self.width = width
@@ -74,17 +71,15 @@ class Rollout(CriticalPath):
         self.incumbent: tuple[float, dict] | None = None
         self._inc_next: dict = {}
 
-    def bind(self, d: Dispatcher) -> None:
+    def bind(self, d: DispatcherView) -> None:
         self.inst: Instance = estimate(d.plan)
         p = self.inst.min_dur()
         self.tail = tails(d.plan.tasks, p)
         self._key = {t: (-self.tail[t], t) for t in self.tail}
-        self._obj = {t.id: t.object for t in d.plan.tasks}
-        self._order = list(self.inst.robots)
         self.incumbent = None
         self._inc_next = {}
 
-    def choose(self, d: Dispatcher, robot: str, now: float, candidates: Iterator[Task]):
+    def choose(self, d: DispatcherView, robot: str, now: float, candidates: Iterator[Task]):
         cands = list(islice(candidates, self.width))
         if not cands:
             return None
@@ -115,9 +110,8 @@ class Rollout(CriticalPath):
                 best, best_span = o, span
                 self.incumbent = (span, traj)
         self._index_incumbent()
-        if best[2] is None:
-            # wait for a task about to become ready; be asked again at the next completion
-            d._world_waiters.add(robot)
+        # None: wait for a task about to become ready (a robot passed over with ready
+        # tasks is asked again at the next completion)
         return best[2]
 
     # -- the incumbent: the best simulated run so far, followed while reality agrees --
@@ -133,7 +127,7 @@ class Rollout(CriticalPath):
             xs.sort(reverse=True)  # pop() gives the earliest
         self._inc_next = per
 
-    def _incumbent_move(self, d: Dispatcher, robot: str, now: float):
+    def _incumbent_move(self, d: DispatcherView, robot: str, now: float):
         """(task, start time) that the incumbent run does next on `robot`, or None when
         there is no incumbent or the real run has left it."""
         if self.incumbent is None:
@@ -155,7 +149,7 @@ class Rollout(CriticalPath):
             return None
         return tid, st
 
-    def _pending(self, d: Dispatcher, robot: str, now: float, cands: list[Task]):
+    def _pending(self, d: DispatcherView, robot: str, now: float, cands: list[Task]):
         """Tasks of `robot` that are not ready yet but whose unfinished dependencies are
         all running, or ready for another free robot, and are expected to end before the
         best ready candidate would (Giffler-Thompson: only those can make waiting pay):
@@ -165,12 +159,10 @@ class Rollout(CriticalPath):
         ends = {tid: max(s.time + s.duration, now) for tid, s in d.running.items()}
         others = [r for r in d.free if r != robot]
         if others:
-            settled = d._settled
-            for tid, m in d._missing.items():
-                if m == 0 and not settled(tid):
-                    ds = [inst.dur[tid][r] for r in others if r in inst.dur[tid]]
-                    if ds:
-                        ends[tid] = now + min(ds)
+            for tid in d.ready():
+                ds = [inst.dur[tid][r] for r in others if r in inst.dur[tid]]
+                if ds:
+                    ends[tid] = now + min(ds)
         seen, out = set(), []
         for tid in ends:
             for x in inst.succ[tid]:
@@ -190,157 +182,57 @@ class Rollout(CriticalPath):
         out.sort()
         return [(at, x) for _, at, x in out[: self.width]]
 
-    # -- the fast simulator -----------------------------------------------------------
+    # -- the simulations: the dispatcher itself, forked and driven without a clock ---
 
-    def simulate_rest(self, d: Dispatcher, now: float, first: int, robot: str, at: float,
+    def simulate_rest(self, d: DispatcherView, now: float, first: int, robot: str, at: float,
                       record: bool = False):
-        """Makespan of the run if `robot` starts `first` at time `at` (>= `now`: it waits
-        for it) and every later decision follows the critical-path rule, with expected
-        durations. With `record`, returns (makespan, {task: (robot, start)}) of every task
-        started from `now` on."""
-        inst = self.inst
-        traj: dict[int, tuple[str, float]] = {}
-        succ, cand, dur, key, obj = inst.succ, inst.cand, inst.dur, self._key, self._obj
-        needs_empty, needs_hold = inst.needs_empty, inst.needs_hold
-        grasp, release = inst.grasp, inst.release
-        done = d.done
-        running = d.running
-        missing = dict(d._missing)
-        hold = dict(d.world.holding)
-        heaps: dict[str, list] = {r: [] for r in self._order}
-        taken: set[int] = set(done)
-        taken.update(running)
-        taken.update(d.failed)
-        taken.update(d.cancelled)
-        for tid, m in missing.items():
-            if m == 0 and tid not in taken:
-                k = key[tid]
-                for r in cand[tid]:
-                    heaps[r].append((k, tid))
-        for h in heaps.values():
-            heapq.heapify(h)
-        events = []
-        busy = set()
-        span = max(done.values(), default=0.0)
-        for tid, s in running.items():
-            traj[tid] = (s.robot, s.time)
-            end = max(s.time + s.duration, now)
-            events.append((end, tid, s.robot))
-            busy.add(obj[tid])
-        free = set(d.free)
-        pushev = heapq.heappush
-
-        def start(tid: int, r: str, t: float) -> None:
-            taken.add(tid)
-            free.discard(r)
-            busy.add(obj[tid])
-            traj[tid] = (r, t)
-            pushev(events, (t + dur[tid][r], tid, r))
-
-        heapq.heapify(events)
-        reserved = None
-        if at <= now:
-            start(first, robot, now)
+        """Makespan of the run if `robot` starts `first` at time `at` (>= `now`: it
+        waits for it) and every later decision follows the critical-path rule, with
+        expected durations: the real run forked (`DispatcherView.fork`) and rolled
+        forward (`osdag.core.rollforward.drive`). With `record`, returns (makespan,
+        {task: (robot, start)}) of every task running or started from `now` on."""
+        if at <= now + 1e-9:
+            f = d.fork(_ByKey(self._key))
+            f.start(first, robot, now)
         else:  # the robot idles until `first` is ready, then starts it
-            free.discard(robot)
-            taken.add(first)
-            reserved = (first, robot)
-        dirty = set(free)
-        waiting: set[str] = set()
-        t = now
-        order = self._order
-        while True:
-            if dirty:
-                for r in order:
-                    if r not in dirty or r not in free:
-                        continue
-                    h = heaps[r]
-                    skipped = []
-                    chosen = None
-                    while h:
-                        e = heapq.heappop(h)
-                        tid = e[1]
-                        if tid in taken:
-                            continue
-                        o = obj[tid]
-                        hr = hold.get(r)
-                        if (o in busy or (tid in needs_empty and hr is not None)
-                                or (tid in needs_hold and hr != o)):
-                            skipped.append(e)
-                            continue
-                        chosen = tid
-                        break
-                    for e in skipped:
-                        heapq.heappush(h, e)
-                    if skipped:
-                        waiting.add(r)
-                    if chosen is not None:
-                        start(chosen, r, t)
-                dirty.clear()
-            if not events:
-                break
-            t = events[0][0]
-            while events and events[0][0] <= t + 1e-9:
-                end, tid, r = heapq.heappop(events)
-                if end > span:
-                    span = end
-                free.add(r)
-                dirty.add(r)
-                o = obj[tid]
-                busy.discard(o)
-                if tid in grasp:
-                    hold[r] = o
-                if tid in release and hold.get(r) == o:
-                    hold[r] = None
-                for s in succ[tid]:
-                    missing[s] -= 1
-                    if missing[s] == 0:
-                        if reserved is not None and s == reserved[0]:
-                            pushev(events, (t + dur[s][reserved[1]], s, reserved[1]))
-                            traj[s] = (reserved[1], t)
-                            busy.add(obj[s])
-                            reserved = None
-                            continue
-                        k = key[s]
-                        for rr in cand[s]:
-                            heapq.heappush(heaps[rr], (k, s))
-                            dirty.add(rr)
-            if waiting:
-                dirty |= waiting
-                waiting = set()
-        if len(taken) < len(inst.tasks):
-            # something could not start in the simulation: a dead end
-            span = float("inf")
-        return (span, traj) if record else span
+            f = d.fork(_Reserved(self._key, first, robot))
+        rf = drive(f, timed=True, now=now)
+        if f.all_done:
+            span = max(max(f.done.values(), default=0.0), rf.makespan)
+        else:
+            span = float("inf")  # something could not start in the simulation: a dead end
+        if not record:
+            return span
+        return span, {s.task.id: (s.robot, s.time) for s, _ in rf.starts}
 
 
-def make(name: str, **options) -> Policy:
-    """A policy by name, with options (`time_limit=` for optimal, `width=` for rollout)."""
-    if name not in POLICIES:
-        known = ", ".join(sorted(POLICIES))
-        raise ValueError(f"unknown policy {name!r} (known: {known})")
-    factory = POLICIES[name]
-    if not options:
-        return factory()
-    import inspect
+class _ByKey(Policy):
+    """The critical-path rule with given keys (a rollout's simulations)."""
 
-    accepted = inspect.signature(factory).parameters
-    return factory(**{k: v for k, v in options.items() if k in accepted and v is not None})
+    name = "critical-path"
+
+    def __init__(self, keys: dict):
+        self.keys = keys
+
+    def key(self, task: Task):
+        return self.keys[task.id]
 
 
-register("critical-path", CriticalPath)
-register("rollout", Rollout)
+class _Reserved(_ByKey):
+    """`_ByKey`, with `robot` kept for task `first` until it starts (and nobody else
+    taking `first`)."""
 
+    def __init__(self, keys: dict, first: int, robot: str):
+        super().__init__(keys)
+        self.first, self.robot = first, robot
 
-def _optimal(**kw):
-    from osdag.policies.optimal import Optimal
-
-    return Optimal(**kw)
-
-
-try:  # the class itself imports no ortools until it solves
-    from osdag.policies.optimal import Optimal as _Opt
-
-    register("optimal", _Opt)
-except ImportError:  # pragma: no cover
-    register("optimal", _optimal)
+    def choose(self, view, robot, now, candidates):
+        first = self.first
+        if first is None:
+            return next(candidates, None)
+        for t in candidates:
+            if (t.id == first) == (robot == self.robot):
+                if t.id == first:
+                    self.first = None
+                return t
+        return None
