@@ -20,9 +20,11 @@ def vector_root() -> Path:
 
 @pytest.fixture
 def workspace(tmp_path: Path) -> Path:
-    """A folder with robots/, skills/ and examples/scenes/ copied from the repository."""
+    """A folder with robots/, skills/ and examples/scenes/ copied from the repository,
+    marked as an OSDAG workspace (osdag.toml) as the repository is."""
     for d in ("robots", "skills", "examples", "plans"):
         shutil.copytree(ROOT / d, tmp_path / d)
+    shutil.copy(ROOT / "osdag.toml", tmp_path / "osdag.toml")
     return tmp_path
 
 

@@ -19,7 +19,7 @@ tasks:
 PICK1 = "  - {id: 1, robot: arm_a, action: pick, object: red_cube, dependencies: []}\n"
 PLACE2 = "  - {id: 2, robot: arm_a, action: place, object: red_cube, destination: red_bowl, dependencies: [1]}\n"
 
-BOMB = "a: &a [x, x, x, x, x, x, x, x, x, x]\n" + "".join(
+BOMB = "osdag: 1\na: &a [x, x, x, x, x, x, x, x, x, x]\n" + "".join(
     f"{c}: &{c} [{', '.join(['*' + p] * 10)}]\n" for p, c in zip("abcdefgh", "bcdefghi")
 )
 
@@ -57,7 +57,9 @@ CASES = {
                             "unsupported format version osdag: 2 (this release reads osdag: 1)"),
     "yaml-syntax": (HEAD + "  - {id: 1, robot: arm_a, action: pick\n", "bad.yaml:6: YAML syntax error"),
     "empty-file": ("\n\n", "bad.yaml: the plan is empty"),
-    "not-a-mapping": ("- just\n- a list\n", "a plan must be a mapping (key: value), not a list"),
+    "two-documents": ("osdag: 1\n---\n- just\n- a list\n", "YAML syntax error"),
+    "not-osdag": ("- just\n- a list\n", "bad.yaml: not an OSDAG plan: it has no `osdag:` key"),
+    "list-with-osdag": ("- osdag: 1\n- a list\n", "a plan must be a mapping (key: value), not a list"),
     "alias-bomb": (BOMB, "alias-expansion bomb"),
     "python-tag": (HEAD.replace("name: bad", "name: !!python/object/apply:os.system [echo hi]") + PICK1,
                    "python tags are refused"),
@@ -71,7 +73,8 @@ CASES = {
                                 "task 2: place needs a destination"),
     "unknown-field": (HEAD + PICK1.replace("robot:", "robto: arm_a, robot:"), "unknown field 'robto'"),
     "yaml-boolean": (HEAD + PICK1.replace("object: red_cube", "object: on"),
-                     "'object' must be string, not true (YAML reads yes/no/on/off/true/false as booleans"),
+                     "bad.yaml:5: 'on' is a YAML 1.1 boolean (yes/no/on/off): write true or false, "
+                     "or \"on\" in quotes"),
     "destination-on-pick": (HEAD + PICK1.replace("dependencies: []", "destination: red_bowl, dependencies: []"),
                             "task 1: pick takes no destination (got 'red_bowl')"),
 }

@@ -3,12 +3,17 @@
 Every kind of file of FORMATS.md (plan, scene, robot manifest, skill manifest) is read
 the same way:
 
-1. the bytes, with a size limit (`OSDAG_MAX_FILE_BYTES`, default 128 MiB);
-2. parsed: `.json` with the json module (fast for big generated plans), anything else
-   with a safe YAML loader that refuses python tags, duplicate keys and alias-expansion
-   bombs, and remembers the line of every mapping;
-3. checked against its JSON Schema (`schemas/*.schema.json`, draft 2020-12);
-4. turned into frozen dataclasses, with every path resolved relative to its file.
+1. the path is confined to the plan's workspace (`osdag.files.paths`: the folder with
+   `.git` or `osdag.toml` above the plan, plus the skills and robots OSDAG ships),
+   unless `allow_outside`; only regular files are read, the size capped while reading;
+2. parsed into JSON-typed data (`osdag.files.document`: YAML 1.1 quirks, non-JSON tags,
+   non-finite numbers and control characters refused; nodes and nesting bounded while
+   reading; a file without an `osdag:` key refused unread);
+3. checked against its JSON Schema (`schemas/*.schema.json`, draft 2020-12), in time
+   linear in the file: only the items that fail the fast check are explained;
+4. checked against `osdag.files.limits` (how many tasks, how long a duration, how far
+   a position) and turned into frozen dataclasses, every path resolved relative to
+   its file.
 
 Whatever is wrong is raised as one `OsdagError` listing every problem found, each with
 the file, the line where the loader knows it, and the task id. Whether the plan makes
@@ -17,18 +22,33 @@ sense (robots exist, objects are reachable, it can finish) is `osdag.validate`'s
 
 from __future__ import annotations
 
+import copy
 import json
 import math
-import os
 import re
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-import yaml
-
-from osdag.files.conform import conforms
 from osdag.errors import OsdagError, Problem
+from osdag.files.conform import compile_schema, conforms
+from osdag.files.document import (  # noqa: F401  (re-exported: the loader's public names)
+    EXTENSIONS,
+    LineDict,
+    json_task_lines,
+    read_document,
+    with_task_lines,
+)
+from osdag.files.limits import (
+    MAX_FILE_BYTES,  # noqa: F401
+    MAX_METRES,
+    MAX_OBJECTS,
+    MAX_ROBOTS,
+    MAX_SECONDS,
+    MAX_SPEED,
+    MAX_TASKS,
+)
+from osdag.files.paths import Workspace
 from osdag.model import (
     DurationModel,
     Goal,
@@ -42,187 +62,8 @@ from osdag.model import (
 )
 
 FORMAT_VERSION = 1
-EXTENSIONS = (".yaml", ".yml", ".json")
-MAX_FILE_BYTES = int(os.environ.get("OSDAG_MAX_FILE_BYTES", 128 * 1024 * 1024))
-MAX_EXPANDED_NODES = 2_000_000  # nodes after alias expansion; a plan has ~8 per task
-
-
-class LineDict(dict):
-    """A mapping that remembers the line (1-based) it started on in its file."""
-
-    line: int | None = None
-
-
-# -- safe YAML --------------------------------------------------------------------------
-
-_Base = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-
-
-class _Loader(_Base):  # type: ignore[misc, valid-type]
-    pass
-
-
-def _construct_mapping(loader, node, deep=False):
-    loader.flatten_mapping(node)
-    out = LineDict()
-    out.line = node.start_mark.line + 1
-    for knode, vnode in node.value:
-        key = loader.construct_object(knode, deep=True)
-        if not isinstance(key, str):
-            raise yaml.constructor.ConstructorError(
-                None, None, f"key {key!r} must be text (put it in quotes)", knode.start_mark
-            )
-        if key in out:
-            raise yaml.constructor.ConstructorError(
-                None, None, f"duplicate key {key!r}", knode.start_mark
-            )
-        out[key] = loader.construct_object(vnode, deep=deep)
-    return out
-
-
-_Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
-
-
-def _expanded_size(node, memo: dict[int, int], limit: int) -> int:
-    """Nodes the document has once every alias is expanded (memoised, so bombs are cheap)."""
-    key = id(node)
-    if key in memo:
-        return memo[key]
-    memo[key] = 1  # a recursive alias counts once; the constructor refuses it later
-    if isinstance(node, yaml.MappingNode):
-        n = 1 + sum(
-            _expanded_size(k, memo, limit) + _expanded_size(v, memo, limit) for k, v in node.value
-        )
-    elif isinstance(node, yaml.SequenceNode):
-        n = 1 + sum(_expanded_size(v, memo, limit) for v in node.value)
-    else:
-        n = 1
-    memo[key] = n
-    if n > limit:
-        raise _Bomb(n)
-    return n
-
-
-class _Bomb(Exception):
-    pass
-
-
-def _parse_yaml(text: str, file: str) -> Any:
-    loader = _Loader(text)
-    try:
-        node = loader.get_single_node()
-        if node is None:
-            return None
-        try:
-            _expanded_size(node, {}, MAX_EXPANDED_NODES)
-        except _Bomb:
-            raise OsdagError(
-                Problem(
-                    file,
-                    f"aliases expand to more than {MAX_EXPANDED_NODES:,} nodes "
-                    "(an alias-expansion bomb?); refused",
-                )
-            ) from None
-        except RecursionError:
-            raise OsdagError(Problem(file, "the document nests too deeply; refused")) from None
-        return loader.construct_document(node)
-    except yaml.constructor.ConstructorError as e:
-        mark = e.problem_mark or e.context_mark
-        line = mark.line + 1 if mark else None
-        msg = e.problem or str(e)
-        if "could not determine a constructor" in msg or "python/" in msg:
-            tag = re.search(r"'(tag:[^']*|![^']*)'", msg)
-            msg = (
-                f"tag {tag.group(1) if tag else ''} is not allowed: only plain YAML data "
-                "(python tags are refused)"
-            )
-        elif "found unconstructable recursive node" in msg:
-            msg = "a recursive alias is not allowed"
-        raise OsdagError(Problem(file, msg, line=line)) from None
-    except yaml.YAMLError as e:
-        mark = getattr(e, "problem_mark", None)
-        line = mark.line + 1 if mark else None
-        what = getattr(e, "problem", None) or str(e).splitlines()[0]
-        raise OsdagError(Problem(file, f"YAML syntax error: {what}", line=line)) from None
-    except RecursionError:
-        raise OsdagError(Problem(file, "the document nests too deeply; refused")) from None
-    finally:
-        loader.dispose()
-
-
-class _DuplicateKey(Exception):
-    pass
-
-
-def _no_duplicate_keys(pairs):
-    d = dict(pairs)
-    if len(d) != len(pairs):
-        seen = set()
-        for k, _ in pairs:
-            if k in seen:
-                raise _DuplicateKey(k)
-            seen.add(k)
-    return d
-
-
-def _json_key_line(text: str, key: str) -> int | None:
-    """The line of the second occurrence of `"key":` (good enough to point at it)."""
-    hits = [m.start() for m in re.finditer(re.escape(json.dumps(key)) + r"\s*:", text)]
-    return text.count("\n", 0, hits[1]) + 1 if len(hits) > 1 else None
-
-
-def read_document(path: Path | str, kind: str = "file") -> Any:
-    """Read one YAML/JSON file into plain data; refuse unsafe or unreadable input."""
-    path = Path(path)
-    file = str(path)
-    if path.suffix.lower() not in EXTENSIONS:
-        raise OsdagError(
-            Problem(file, f"a {kind} must be a .yaml, .yml or .json file")
-        )
-    try:
-        size = path.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise OsdagError(
-                Problem(file, f"file is {size:,} bytes, over the limit of {MAX_FILE_BYTES:,}")
-            )
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise OsdagError(Problem(file, f"no such {kind}")) from None
-    except IsADirectoryError:
-        raise OsdagError(Problem(file, f"is a directory, not a {kind}")) from None
-    except PermissionError:
-        raise OsdagError(Problem(file, f"cannot read this {kind}: permission denied")) from None
-    except OSError as e:
-        raise OsdagError(Problem(file, f"cannot read this {kind}: {e.strerror}")) from None
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        raise OsdagError(Problem(file, f"not UTF-8 text (byte {e.start})")) from None
-    if not text.strip():
-        raise OsdagError(Problem(file, f"the {kind} is empty"))
-    if path.suffix.lower() == ".json":
-        try:
-            data = json.loads(text, object_pairs_hook=_no_duplicate_keys)
-        except _DuplicateKey as e:
-            line = _json_key_line(text, e.args[0])
-            raise OsdagError(Problem(file, f"duplicate key {e.args[0]!r}", line=line)) from None
-        except json.JSONDecodeError as e:
-            raise OsdagError(Problem(file, f"JSON syntax error: {e.msg}", line=e.lineno)) from None
-        except RecursionError:
-            raise OsdagError(Problem(file, "the document nests too deeply; refused")) from None
-    else:
-        data = _parse_yaml(text, file)
-    if data is None:
-        raise OsdagError(Problem(file, f"the {kind} is empty"))
-    if not isinstance(data, dict):
-        raise OsdagError(
-            Problem(
-                file,
-                f"a {kind} must be a mapping (key: value), not a {type(data).__name__}",
-                line=1,
-            )
-        )
-    return data
+#: a skill name is also a file name: letters, digits, '-' and '_', nothing else
+SKILL_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]*\Z")
 
 
 # -- schemas ----------------------------------------------------------------------------
@@ -256,33 +97,52 @@ def validator(kind: str):
     return jsonschema.Draft202012Validator(schema(kind))
 
 
-def json_task_lines(path: Path | str) -> dict[int, int]:
-    """For JSON plans: the line of each `"id": N` (only computed when reporting)."""
-    lines: dict[int, int] = {}
-    path = Path(path)
-    if path.suffix.lower() != ".json":
-        return lines
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except OSError:
-        return lines
-    for m in re.finditer(r'"id"\s*:\s*(\d+)', text):
-        lines.setdefault(int(m.group(1)), text.count("\n", 0, m.start()) + 1)
-    return lines
+# -- schema problems, in time linear in the file --------------------------------------
+
+# the top-level lists whose items are checked one by one: a 100,000-task plan with one
+# bad task is explained by looking at that task, not by running jsonschema on all
+_ITEM_LISTS = {"plan": ("tasks",), "scene": ("robots", "objects", "handoffs", "goal")}
+_MAX_EXPLAINED = 100  # items explained in full; the rest are counted
 
 
-def with_task_lines(problems: list[Problem], path: Path | str | None) -> list[Problem]:
-    """Problems of a JSON plan that name a task but no line get the line of its `"id"`."""
-    if path is None or not any(p.line is None and p.task is not None for p in problems):
-        return problems
-    lines = json_task_lines(path)
-    return [Problem(p.file, p.message, lines.get(p.task), p.task)
-            if p.line is None and p.task is not None else p for p in problems]
+@lru_cache(maxsize=None)
+def _shallow_validator(kind: str):
+    """The kind's schema without the items of its big lists (those are checked apart)."""
+    import jsonschema
+
+    s = copy.deepcopy(schema(kind))
+    for prop in _ITEM_LISTS.get(kind, ()):
+        s["properties"][prop].pop("items", None)
+    return jsonschema.Draft202012Validator(s)
 
 
-def _describe(err) -> str:
+@lru_cache(maxsize=None)
+def _item_schema(kind: str, prop: str) -> dict:
+    s = schema(kind)
+    return {**s["properties"][prop]["items"], "$defs": s.get("$defs", {})}
+
+
+@lru_cache(maxsize=None)
+def _item_validator(kind: str, prop: str):
+    import jsonschema
+
+    return jsonschema.Draft202012Validator(_item_schema(kind, prop))
+
+
+def _brief(v: Any) -> str:
+    """A value as a message shows it: short, whatever its size."""
+    if isinstance(v, dict):
+        return "a mapping"
+    if isinstance(v, list):
+        return "a list"
+    if isinstance(v, str):
+        return json.dumps(v[:40] + ("…" if len(v) > 40 else ""), ensure_ascii=False)
+    return json.dumps(v)
+
+
+def _describe(err, path: tuple) -> str:
     """A jsonschema error in a user's words."""
-    names = [str(p) for p in err.absolute_path if not isinstance(p, int)]
+    names = [str(p) for p in path if not isinstance(p, int)]
     where = names[-1] if names else ""
     v = err.validator
     if v == "required":
@@ -295,19 +155,20 @@ def _describe(err) -> str:
             k for k in err.instance
             if k not in allowed and not any(re.search(p, str(k)) for p in patterns)
         )
-        return f"unknown field{'s' if len(extra) > 1 else ''} " + ", ".join(
-            f"'{x}'" for x in extra
-        )
+        shown = ", ".join(f"'{x[:40]}'" for x in extra[:10]) + (" …" if len(extra) > 10 else "")
+        return f"unknown field{'s' if len(extra) > 1 else ''} " + shown
     if v == "type":
         want = err.validator_value
         want = " or ".join(want) if isinstance(want, list) else want
         hint = ""
         if isinstance(err.instance, bool) and "string" in str(want):
-            hint = " (YAML reads yes/no/on/off/true/false as booleans: put it in quotes)"
-        return f"'{where or 'value'}' must be {want}, not {json.dumps(err.instance)[:40]}{hint}"
+            hint = " (put it in quotes: true and false are booleans)"
+        elif isinstance(err.instance, (int, float)) and "string" in str(want):
+            hint = " (put it in quotes to make it text)"
+        return f"'{where or 'value'}' must be {want}, not {_brief(err.instance)}{hint}"
     if v == "const" and where.endswith("osdag"):
         return (
-            f"unsupported format version osdag: {json.dumps(err.instance)} "
+            f"unsupported format version osdag: {_brief(err.instance)} "
             f"(this release reads osdag: {FORMAT_VERSION})"
         )
     if v == "minItems" and err.validator_value == 1:
@@ -315,23 +176,45 @@ def _describe(err) -> str:
     if v in ("minimum", "exclusiveMinimum"):
         return f"'{where}' must be ≥ {err.validator_value}, not {err.instance}"
     if v == "pattern" and where == "name":
-        return f"name {err.instance!r} must use only a-z, 0-9 and '-'"
+        return f"name {_brief(err.instance)} must use only a-z, 0-9 and '-'"
     if v == "oneOf" and where == "robot":
-        return f"'robot' must be a robot id, a list of robot ids, or 'any', not {json.dumps(err.instance)[:40]}"
-    return f"'{where or 'document'}': {err.message}"
+        return f"'robot' must be a robot id, a list of robot ids, or 'any', not {_brief(err.instance)}"
+    return f"'{where or 'document'}': {err.message[:200]}"
+
+
+def _schema_errors(data: Any, kind: str) -> list[tuple[tuple, Any]]:
+    """(path, jsonschema error) for everything wrong with `data`, explained item by item."""
+    out = [(tuple(e.absolute_path), e) for e in _shallow_validator(kind).iter_errors(data)]
+    if not isinstance(data, dict):
+        return out
+    for prop in _ITEM_LISTS.get(kind, ()):
+        items = data.get(prop)
+        if not isinstance(items, list):
+            continue
+        ok = compile_schema(_item_schema(kind, prop))[0]
+        bad = [i for i, x in enumerate(items) if not ok(x)]
+        for i in bad[:_MAX_EXPLAINED]:
+            out += [((prop, i, *e.absolute_path), e) for e in _item_validator(kind, prop).iter_errors(items[i])]
+        if len(bad) > _MAX_EXPLAINED:
+            out.append(((prop, bad[_MAX_EXPLAINED]), f"{len(bad) - _MAX_EXPLAINED:,} more item(s) of "
+                                                     f"'{prop}' do not match the format either"))
+    return out
+
+
+def _path_key(path: tuple) -> list:
+    return [(0, p, "") if isinstance(p, int) else (1, 0, str(p)) for p in path]
 
 
 def schema_problems(data: dict, kind: str, file: str, path: Path | None = None) -> list[Problem]:
     """Problems of `data` against the `kind` schema, each with its task id and line."""
     if conforms(schema(kind), data):  # the fast path: no jsonschema needed
         return []
-    errors = sorted(validator(kind).iter_errors(data), key=lambda e: list(map(str, e.path)))
     out = []
-    for err in errors:
+    for where, err in sorted(_schema_errors(data, kind), key=lambda e: _path_key(e[0])):
         line = getattr(data, "line", None)
         task = None
         obj: Any = data
-        for p in err.absolute_path:
+        for p in where:
             try:
                 obj = obj[p]
             except (KeyError, IndexError, TypeError):
@@ -341,7 +224,8 @@ def schema_problems(data: dict, kind: str, file: str, path: Path | None = None) 
             if kind == "plan" and isinstance(p, int) and isinstance(obj, dict):
                 tid = obj.get("id")
                 task = tid if isinstance(tid, int) and not isinstance(tid, bool) else None
-        out.append(Problem(file, _describe(err), line=line, task=task))
+        msg = err if isinstance(err, str) else _describe(err, where)
+        out.append(Problem(file, msg, line=line, task=task))
     return with_task_lines(out, path) if kind == "plan" else out
 
 
@@ -351,15 +235,38 @@ def _check(data: dict, kind: str, path: Path) -> None:
         raise OsdagError(problems)
 
 
+# -- numbers in range -------------------------------------------------------------------
+
+
+def _range(data: dict, key: str, lo: float, hi: float, file: str, line, task=None,
+           label: str | None = None) -> list[Problem]:
+    """A problem when `data[key]` (a number, by the schema) is not finite in [lo, hi]."""
+    v = data.get(key)
+    if v is None or isinstance(v, bool) or not isinstance(v, (int, float)):
+        return []
+    if isinstance(v, float) and not math.isfinite(v):
+        return [Problem(file, f"'{label or key}' must be a finite number, not {v}", line=line, task=task)]
+    if not lo <= v <= hi:
+        return [Problem(file, f"'{label or key}' must be between {lo:g} and {hi:g}, not {v:g}",
+                        line=line, task=task)]
+    return []
+
+
+def _point(v, key: str, file: str, line, what: str) -> list[Problem]:
+    bad = [x for x in v if not (isinstance(x, (int, float)) and math.isfinite(x) and abs(x) <= MAX_METRES)]
+    if bad:
+        return [Problem(file, f"{what}: '{key}' coordinates must be finite, within ±{MAX_METRES:g} m "
+                              f"(got {bad[0]})", line=line)]
+    return []
+
+
+def _count(items, limit: int, what: str, file: str) -> None:
+    if isinstance(items, list) and len(items) > limit:
+        raise OsdagError(Problem(file, f"{len(items):,} {what}, over the limit of {limit:,}"))
+
+
 def _vec(v) -> tuple[float, float, float]:
     return (float(v[0]), float(v[1]), float(v[2]))
-
-
-def _finite(data: dict, key: str, file: str, line, task=None) -> list[Problem]:
-    v = data.get(key)
-    if isinstance(v, float) and not math.isfinite(v):
-        return [Problem(file, f"'{key}' must be a finite number, not {v}", line=line, task=task)]
-    return []
 
 
 # -- manifests and scenes ---------------------------------------------------------------
@@ -378,8 +285,12 @@ def _load_skill_cached(path: Path, mtime: float) -> Skill:
     data = read_document(path, "skill manifest")
     _check(data, "skill", path)
     d = data["duration"]
-    probs = _finite(d, "base", str(path), data.line if isinstance(data, LineDict) else None)
-    probs += _finite(d, "per_metre", str(path), None)
+    line = data.line if isinstance(data, LineDict) else None
+    probs = _range(d, "base", 0.0, MAX_SECONDS, str(path), line, label="duration.base")
+    probs += _range(d, "per_metre", 0.0, MAX_SECONDS, str(path), line, label="duration.per_metre")
+    if not SKILL_NAME.match(data["name"]):
+        probs.append(Problem(str(path), f"skill name {data['name'][:40]!r} must use only letters, "
+                                        "digits, '-' and '_'", line=line))
     if probs:
         raise OsdagError(probs)
     return Skill(
@@ -401,40 +312,67 @@ def load_skill(path: Path | str) -> Skill:
     return _load_skill_cached(path, mtime)
 
 
-def resolve_skill(name: str, robot_manifest: Path) -> Path | None:
-    """`skills/NAME.yaml` beside the manifest's folder, else the skills OSDAG ships."""
-    return find_manifest(robot_manifest.parent.parent / "skills", name) or find_manifest(
-        shipped_skills_dir(), name
-    )
+def resolve_skill(name: str, robot_manifest: Path, workspace: Workspace | None = None) -> Path | None:
+    """`skills/NAME.yaml` beside the manifest's folder, else the skills OSDAG ships.
+
+    `name` must be a plain name (no '/', no '..'); the folder beside the manifest is
+    looked into only when it lies in the workspace.
+    """
+    if not SKILL_NAME.match(name):
+        return None
+    beside = robot_manifest.parent.parent / "skills"
+    if workspace is None or workspace.allow_outside or workspace.contains(beside.resolve()):
+        found = find_manifest(beside, name)
+        if found is not None and (workspace is None or workspace.allow_outside
+                                  or workspace.contains(found.resolve())):
+            return found
+    return find_manifest(shipped_skills_dir(), name)
 
 
 def load_robot_manifest(path: Path | str) -> dict:
     path = Path(path)
     data = read_document(path, "robot manifest")
     _check(data, "robot", path)
-    probs = _finite(data, "reach", str(path), data.line if isinstance(data, LineDict) else None)
-    probs += _finite(data, "speed", str(path), None)
+    line = data.line if isinstance(data, LineDict) else None
+    probs = _range(data, "reach", 0.0, MAX_METRES, str(path), line)
+    probs += _range(data, "speed", 1.0 / MAX_SPEED, MAX_SPEED, str(path), line)
+    for s in data["skills"]:
+        if not SKILL_NAME.match(s):
+            probs.append(Problem(str(path), f"skill name {s[:40]!r} must use only letters, digits, "
+                                            "'-' and '_' (it names the file skills/NAME.yaml)", line=line))
     if probs:
         raise OsdagError(probs)
     return data
 
 
-def load_scene(path: Path | str) -> Scene:
-    """Read a scene and every robot and skill manifest it names."""
+def load_scene(path: Path | str, *, workspace: Workspace | None = None,
+               allow_outside: bool = False) -> Scene:
+    """Read a scene and every robot and skill manifest it names.
+
+    Every manifest, skill and model must lie in the workspace (by default the scene's
+    own, see `osdag.files.paths`) unless `allow_outside`.
+    """
     path = Path(path)
     file = str(path)
+    ws = workspace or Workspace.of(path, allow_outside)
+    ws.check(path, "the scene")
     data = read_document(path, "scene")
+    _count(data.get("robots"), MAX_ROBOTS, "robots", file)
+    _count(data.get("objects"), MAX_OBJECTS, "objects", file)
     _check(data, "scene", path)
     problems: list[Problem] = []
     skills: dict[str, Skill] = {}
     robots = []
     for r in data["robots"]:
         line = getattr(r, "line", None)
-        mpath = (path.parent / r["manifest"]).resolve()
+        problems += _range(r, "reach", 0.0, MAX_METRES, file, line, label=f"robot {r['id']}: reach")
+        problems += _point(r["base"], "base", file, line, f"robot {r['id']}")
         try:
+            mpath = ws.check(path.parent / r["manifest"], f"robot {r['id']}: manifest", file,
+                             r["manifest"], line)
             m = load_robot_manifest(mpath)
         except OsdagError as e:
-            if any("no such" in p.message for p in e.problems):
+            if len(e.problems) == 1 and e.problems[0].message.startswith("no such"):
                 problems.append(
                     Problem(file, f"robot {r['id']}: manifest {r['manifest']} not found", line=line)
                 )
@@ -442,7 +380,7 @@ def load_scene(path: Path | str) -> Scene:
                 problems.extend(e.problems)
             continue
         for s in m["skills"]:
-            sp = resolve_skill(s, mpath)
+            sp = resolve_skill(s, mpath, ws)
             if sp is None:
                 problems.append(
                     Problem(
@@ -477,8 +415,15 @@ def load_scene(path: Path | str) -> Scene:
                     )
                 )
             skills[sk.name] = sk
-        problems += _finite(r, "reach", file, line)
         model = m.get("model")
+        model_path = None
+        if model:
+            try:
+                model_path = ws.check(mpath.parent / model, f"robot {r['id']}: model", str(mpath),
+                                      model, getattr(m, "line", None))
+            except OsdagError as e:
+                problems.extend(e.problems)
+                continue
         robots.append(
             Robot(
                 id=r["id"],
@@ -488,16 +433,17 @@ def load_scene(path: Path | str) -> Scene:
                 skills=tuple(m["skills"]),
                 speed=float(m.get("speed", 1.0)),
                 manifest_name=m["name"],
-                model=(mpath.parent / model).resolve() if model else None,
+                model=model_path,
                 source=mpath,
             )
         )
     objects = []
     for o in data["objects"]:
-        if any(not math.isfinite(float(x)) for x in o["position"]):
-            problems.append(
-                Problem(file, f"object {o['id']}: position must be finite", line=getattr(o, "line", None))
-            )
+        line = getattr(o, "line", None)
+        problems += _point(o["position"], "position", file, line, f"object {o['id']}")
+        problems += _range(o, "size", 0.0, MAX_METRES, file, line, label=f"object {o['id']}: size")
+        if problems:
+            continue
         objects.append(
             SceneObject(
                 id=o["id"],
@@ -517,6 +463,10 @@ def load_scene(path: Path | str) -> Scene:
             if h[end] not in rids:
                 problems.append(Problem(file, f"handoff {end}: unknown robot {h[end]!r}", line=line))
         if h.get("position") is not None:
+            bad = _point(h["position"], "position", file, line, f"handoff {h['from']} → {h['to']}")
+            if bad:
+                problems += bad
+                continue
             pos = _vec(h["position"])
         elif h["from"] in rids and h["to"] in rids:
             a = next(r.base for r in robots if r.id == h["from"])
@@ -545,35 +495,58 @@ def load_scene(path: Path | str) -> Scene:
 # -- plans ------------------------------------------------------------------------------
 
 
+def _plain_ids(t: dict, file: str, line) -> list[Problem]:
+    """Task ids and dependencies are plain integers (the schema lets 2.0 through)."""
+    out = []
+    tid = t["id"]
+    if type(tid) is not int:
+        out.append(Problem(file, f"task id {tid!r} must be a plain integer (write {int(tid)})", line=line))
+    bad = [d for d in t["dependencies"] if type(d) is not int]
+    if bad:
+        out.append(Problem(file, f"dependency {bad[0]!r} must be a plain integer task id", line=line,
+                           task=tid if type(tid) is int else None))
+    return out
+
+
 def plan_from_data(
-    data: dict, *, source: Path | str | None = None, scene: Scene | None = None
+    data: dict, *, source: Path | str | None = None, scene: Scene | None = None,
+    workspace: Workspace | None = None, allow_outside: bool = False,
 ) -> Plan:
-    """Turn already-parsed plan data into a Plan; load its scene unless one is given."""
+    """Turn already-parsed plan data into a Plan; load its scene unless one is given.
+
+    The scene must lie in the workspace (by default the plan's, see
+    `osdag.files.paths`) unless `allow_outside`.
+    """
     file = str(source) if source is not None else "<plan>"
     src = Path(source) if source is not None else None
     if not isinstance(data, dict):
         raise OsdagError(Problem(file, "a plan must be a mapping (key: value)"))
+    _count(data.get("tasks"), MAX_TASKS, "tasks", file)
     problems = schema_problems(data, "plan", file, src)
     if problems:
         raise OsdagError(problems)
     tasks = []
     for t in data["tasks"]:
         line = getattr(t, "line", None)
+        if type(t["id"]) is not int or not all(type(d) is int for d in t["dependencies"]):
+            problems += _plain_ids(t, file, line)
+            continue
         dur = t.get("duration")
         if dur is not None:
+            bad = _range(t, "duration", 0.0, MAX_SECONDS, file, line, task=t["id"])
+            if bad:
+                problems += bad
+                continue
             dur = float(dur)
-            if not math.isfinite(dur):
-                problems.append(Problem(file, f"'duration' must be a finite number, not {dur}",
-                                        line=line, task=t["id"]))
         robot = t["robot"]
         tasks.append(
             Task(
-                int(t["id"]),
+                t["id"],
                 tuple(robot) if isinstance(robot, list) else robot,
                 t["action"],
                 t["object"],
                 t.get("destination"),
-                tuple(map(int, t["dependencies"])),
+                tuple(t["dependencies"]),
                 dur,
                 line,
             )
@@ -582,11 +555,14 @@ def plan_from_data(
         raise OsdagError(with_task_lines(problems, src))
     if scene is None:
         base = src.parent if src is not None else Path.cwd()
+        ws = workspace or Workspace.of(src if src is not None else base / "plan.yaml", allow_outside)
         spath = base / data["scene"]
+        ws.check(spath, "scene", file, data["scene"], getattr(data, "line", None))
         try:
-            scene = load_scene(spath)
+            scene = load_scene(spath, workspace=ws)
         except OsdagError as e:
-            if len(e.problems) == 1 and e.problems[0].file == str(spath) and "no such" in e.problems[0].message:
+            if (len(e.problems) == 1 and e.problems[0].file == str(spath)
+                    and e.problems[0].message.startswith("no such")):
                 raise OsdagError(Problem(file, f"scene {data['scene']} not found")) from None
             raise
     return Plan(
@@ -600,11 +576,17 @@ def plan_from_data(
     )
 
 
-def load_plan(path: Path | str, *, scene: Scene | None = None) -> Plan:
-    """Read a plan file and the scene (and manifests) it names."""
+def load_plan(path: Path | str, *, scene: Scene | None = None, allow_outside: bool = False) -> Plan:
+    """Read a plan file and the scene (and manifests) it names.
+
+    Every file the plan names must lie in its workspace (`osdag.files.paths`) unless
+    `allow_outside`; a plan that is a link to a file outside it is refused too.
+    """
     path = Path(path)
+    ws = Workspace.of(path, allow_outside)
+    ws.check(path, "the plan")
     data = read_document(path, "plan")
-    return plan_from_data(data, source=path, scene=scene)
+    return plan_from_data(data, source=path, scene=scene, workspace=ws)
 
 
 def override_skills(plan: Plan, folder: Path | str) -> Plan:
