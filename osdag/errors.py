@@ -8,8 +8,28 @@ and exits non-zero. No other exception type should reach a user.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
+
+# C0/C1 controls (tab and newline aside), DEL, and the bidirectional overrides that make
+# text read differently from what it is ("Trojan source")
+_UNPRINTABLE = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]")
+
+
+def printable(text: str) -> str:
+    """`text` with every character that would act on a terminal written as an escape.
+
+    Anything printed from a file (an id, a name, a path) goes through this, so an ESC or
+    a BEL in a plan cannot clear a screen or set a window title.
+
+    >>> print(printable("arm\x1b]0;owned\x07 ok"))
+    arm\\x1b]0;owned\\x07 ok
+    """
+    if text.isprintable():
+        return text
+    return _UNPRINTABLE.sub(lambda m: f"\\x{ord(m.group()):02x}" if ord(m.group()) < 0x100
+                            else f"\\u{ord(m.group()):04x}", text)
 
 
 @dataclass(frozen=True)
@@ -24,7 +44,7 @@ class Problem:
         if self.line is not None:
             where += f":{self.line}"
         task = f" task {self.task}:" if self.task is not None else ""
-        return f"{where}:{task} {self.message}"
+        return printable(f"{where}:{task} {self.message}")
 
 
 class OsdagError(Exception):

@@ -36,10 +36,11 @@ def scenario_files(folder: Path | str = "plans") -> list[Path]:
     return sorted(Path(folder).glob("task*.y*ml")) + sorted(Path(folder).glob("task*.json"))
 
 
-def bench(files: list[Path]) -> list[BenchRow]:
+def bench(files: list[Path], plans=None) -> list[BenchRow]:
+    """One row per scenario file; `plans`, when given, are those files already loaded."""
     rows = []
-    for f in files:
-        plan = load_plan(f)
+    for i, f in enumerate(files):
+        plan = plans[i] if plans is not None else load_plan(f)
         spans = {p: simulate(plan, p).makespan for p in POLICIES}
         rows.append(BenchRow(plan.name, str(f), spans, PAPER_TABLE2.get(f.stem)))
     return rows

@@ -79,7 +79,7 @@ def compare(plan: Plan, policies=DEFAULT_POLICIES, *, time_limit: float | None =
     return Comparison(plan.name, lb, bounds, rows, proven)
 
 
-def gantt_stack(comp: Comparison, path: Path | str) -> None:
+def gantt_stack(comp: Comparison, path: Path | str, inputs=()) -> None:
     """One Gantt chart per policy, stacked, sharing the time axis; written to `path`."""
     import matplotlib
 
@@ -113,5 +113,9 @@ def gantt_stack(comp: Comparison, path: Path | str) -> None:
     axes[-1, 0].set_xlabel("time (s); dashed: lower bound")
     fig.suptitle(f"{comp.plan}: lower bound {comp.lower_bound:g}", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    from osdag.analysis.report import save_figure
+
+    try:
+        save_figure(fig, path, inputs)
+    finally:
+        plt.close(fig)

@@ -3,15 +3,22 @@
 * `terminal_gantt` draws one lane per robot in plain characters (any terminal, any log);
 * `save_gantt` writes a PNG or SVG with matplotlib (imported only here, only then),
   one panel per schedule, so policies can be stacked and compared;
-* `summary_rows` gives makespan, busy and idle time per robot.
+* `summary_rows` gives makespan, busy and idle time per robot;
+* `save_figure` writes any figure through `osdag.files.atomic` (whole files only, the
+  mode kept, never over an input, a link or a device).
+
+Robot ids and names come from files the loader has already refused control
+characters in; `terminal_gantt` escapes them once more, so nothing printed from a
+schedule can act on the terminal.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Sequence
+from typing import Iterable, Sequence
 
 from osdag.core.schedule import Schedule
+from osdag.errors import printable
 
 _GLYPHS = "0123456789abcdefghijklmnopqrstuvwxyz"
 
@@ -26,7 +33,8 @@ def terminal_gantt(s: Schedule, width: int = 64, critical: Sequence[int] = ()) -
     scale = width / span
     lines = []
     robots = s.robots()
-    name_w = max((len(r) for r in robots), default=5)
+    shown = {r: printable(r) for r in robots}
+    name_w = max((len(x) for x in shown.values()), default=5)
     for r in robots:
         lane = [" "] * width
         for t in sorted((t for t in s.tasks + s.retried if t.robot == r), key=lambda t: t.start):
@@ -40,7 +48,7 @@ def terminal_gantt(s: Schedule, width: int = 64, critical: Sequence[int] = ()) -
             if b - a - 1 >= len(label):
                 for j, ch in enumerate(label):
                     lane[a + 1 + j] = ch
-        lines.append(f"{r:>{name_w}} {''.join(lane)}|")
+        lines.append(f"{shown[r]:>{name_w}} {''.join(lane)}|")
     ticks = f"{'':>{name_w}} 0{'':{max(0, width - len(f'{span:.1f}') - 1)}}{span:.1f} s"
     lines.append(ticks)
     return "\n".join(lines)
@@ -54,11 +62,22 @@ def summary_rows(s: Schedule) -> list[tuple[str, float, float, float]]:
     ]
 
 
+def save_figure(fig, path: Path | str, inputs: Iterable[Path | str] = (), dpi: int = 120) -> Path:
+    """Write a matplotlib figure as .png/.svg/.pdf (by the extension), atomically."""
+    from osdag.files.atomic import write_file
+
+    path = Path(path)
+    fmt = path.suffix.lower().lstrip(".")
+    return write_file(path, lambda f: fig.savefig(f, format=fmt, dpi=dpi), inputs=inputs,
+                      what="chart")
+
+
 def save_gantt(
     schedules: Sequence[Schedule],
     path: Path | str,
     titles: Sequence[str] | None = None,
     labels: dict[int, str] | None = None,
+    inputs: Iterable[Path | str] = (),
 ) -> Path:
     """Write the schedules' Gantt charts, stacked, to PNG/SVG/PDF (by the extension)."""
     import matplotlib
@@ -95,7 +114,8 @@ def save_gantt(
         ax.grid(axis="x", alpha=0.3)
     axes[-1, 0].set_xlabel("time (s)")
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    try:
+        save_figure(fig, path, inputs)
+    finally:
+        plt.close(fig)
     return path

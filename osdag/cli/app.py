@@ -12,7 +12,6 @@ that needs them.
 from __future__ import annotations
 
 import importlib
-import json
 import os
 import sys
 from enum import Enum
@@ -21,7 +20,8 @@ from typing import Optional
 
 import typer
 
-from osdag.errors import OsdagError, Problem
+from osdag.errors import OsdagError, Problem, printable
+from osdag.files.limits import MAX_NOISE_PCT, MAX_RUNS, MAX_TIME_LIMIT
 
 app = typer.Typer(
     name="osdag",
@@ -48,13 +48,43 @@ def fail(problems: list[Problem] | OsdagError, code: int = 1) -> None:
     raise typer.Exit(code)
 
 
-def load_valid_plan(path: Path):
+ALLOW_OUTSIDE_HELP = ("Read files the plan names outside its workspace (the folder holding .git "
+                      "or osdag.toml above the plan, else the plan's own folder).")
+
+
+def allow_outside_option():
+    return typer.Option(False, "--allow-outside", help=ALLOW_OUTSIDE_HELP)
+
+
+def finite_option(default, flag: str, lo: float, hi: float, help: str):
+    """A float option that must be a finite number in [lo, hi] (click lets nan and inf by)."""
+    import math
+
+    def check(value):
+        if value is not None and not (math.isfinite(value) and lo <= value <= hi):
+            raise typer.BadParameter(f"must be a finite number from {lo:g} to {hi:g}, not {value}")
+        return value
+
+    return typer.Option(default, flag, callback=check, help=help)
+
+
+def write_output(text: str | bytes, path: Path, inputs=()) -> None:
+    """Write an output file safely (atomic, mode kept, never over an input), or fail."""
+    from osdag.files.atomic import write_file
+
+    try:
+        write_file(path, text, inputs=inputs)
+    except OsdagError as e:
+        fail(e)
+
+
+def load_valid_plan(path: Path, allow_outside: bool = False):
     """Load and validate a plan, or print every problem and exit 1."""
     from osdag.files.load import load_plan
     from osdag.core.validate import validate
 
     try:
-        plan = load_plan(path)
+        plan = load_plan(path, allow_outside=allow_outside)
     except OsdagError as e:
         fail(e)
     problems = validate(plan)
@@ -82,6 +112,7 @@ def validate(
     quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing when valid."),
     reach: bool = typer.Option(False, "--reach", help="Also print the reachability matrix R "
                                "(distance from each robot base to each object and handoff point)."),
+    allow_outside: bool = allow_outside_option(),
 ) -> None:
     """Check a plan: every problem is printed, named by file, line and task.
 
@@ -89,12 +120,13 @@ def validate(
     skills, objects and destinations exist and fit, reachability, dependency ids and
     cycles, and rolls the plan forward symbolically to find tasks that can never run.
     """
-    p = load_valid_plan(plan)
+    p = load_valid_plan(plan, allow_outside)
     if reach:
         typer.echo(_reach_table(p.scene))
     if not quiet:
         n_robots = len({t.robot if isinstance(t.robot, str) else tuple(t.robot) for t in p.tasks})
-        typer.echo(f"{plan}: valid — {len(p.tasks)} tasks, {n_robots} robot assignment(s), scene {p.scene.name}")
+        typer.echo(printable(f"{plan}: valid — {len(p.tasks)} tasks, {n_robots} robot assignment(s), "
+                             f"scene {p.scene.name}"))
 
 
 def _reach_table(scene) -> str:
@@ -128,11 +160,14 @@ def simulate(
     ),
     as_json: bool = typer.Option(False, "--json", help="Print the FORMATS.md JSON object."),
     gantt: Optional[Path] = typer.Option(None, "--gantt", help="Also write a Gantt chart (.png/.svg)."),
-    noise: float = typer.Option(0.0, "--noise", min=0.0, help="Monte Carlo: duration noise, % (σ)."),
-    runs: int = typer.Option(0, "--runs", min=0, help="Monte Carlo: number of noisy runs."),
+    noise: float = finite_option(0.0, "--noise", 0.0, MAX_NOISE_PCT,
+                                 f"Monte Carlo: duration noise, % (σ), at most {MAX_NOISE_PCT:g}."),
+    runs: int = typer.Option(0, "--runs", min=0, max=MAX_RUNS,
+                             help=f"Monte Carlo: number of noisy runs (at most {MAX_RUNS:,})."),
     seed: int = typer.Option(0, "--seed", help="Monte Carlo: random seed."),
-    time_limit: Optional[float] = typer.Option(
-        None, "--time-limit", min=0.01, help="Seconds the optimal policy may search."
+    time_limit: Optional[float] = finite_option(
+        None, "--time-limit", 0.01, MAX_TIME_LIMIT,
+        f"Seconds the optimal policy may search (at most {MAX_TIME_LIMIT:g})."
     ),
     skills: Optional[Path] = typer.Option(
         None, "--skills", help="A folder of skill manifests (e.g. from `osdag calibrate`) "
@@ -142,7 +177,9 @@ def simulate(
         False, "--ask-humans", help="Show the tasks of `kind: human` robots on the terminal "
         "and ask the person done/failed when each is due.",
     ),
-    max_retries: int = typer.Option(1, "--max-retries", min=0, help="With --ask-humans: retries of a failed task."),
+    max_retries: int = typer.Option(1, "--max-retries", min=0, max=1000,
+                                    help="With --ask-humans: retries of a failed task."),
+    allow_outside: bool = allow_outside_option(),
 ) -> None:
     """Dry-run a plan on a discrete-event clock: makespan, schedule, Gantt.
 
@@ -152,7 +189,7 @@ def simulate(
     from osdag.core.dispatch import make_policy
     from osdag.run.sim import simulate as run
 
-    p = load_valid_plan(plan)
+    p = load_valid_plan(plan, allow_outside)
     if skills is not None:
         from osdag.files.load import override_skills
 
@@ -183,12 +220,16 @@ def simulate(
     if runs > 0:
         dist = _monte_carlo(p, policy, noise, runs, seed, quiet=as_json)
     if gantt is not None:
-        _write_gantt([sched], gantt)
+        from osdag.files.atomic import inputs_of
+
+        _write_gantt([sched], gantt, inputs_of(p))
     if as_json:
+        from osdag.files.save import json_text
+
         out = sched.to_json()
         if dist is not None:
             out["monte_carlo"] = {"noise_pct": noise, "seed": seed, **dist.__dict__}
-        typer.echo(json.dumps(out, indent=1))
+        typer.echo(json_text(out))
     else:
         _print_schedule(p, sched, dist, noise, seed)
         if gantt is not None:
@@ -197,9 +238,9 @@ def simulate(
         if not as_json:
             for t in sched.tasks:
                 if t.status != "done":
-                    typer.echo(f"{plan}: task {t.id}: {t.status}: {t.note}", err=True)
+                    typer.echo(printable(f"{plan}: task {t.id}: {t.status}: {t.note}"), err=True)
             for b in sched.blocked:
-                typer.echo(f"{plan}: task {b['id']}: blocked: {b['reason']}", err=True)
+                typer.echo(printable(f"{plan}: task {b['id']}: blocked: {b['reason']}"), err=True)
         raise typer.Exit(1)
 
 
@@ -216,11 +257,13 @@ def _monte_carlo(plan, policy, noise, runs, seed, quiet):
         )
 
 
-def _write_gantt(schedules, path: Path) -> None:
+def _write_gantt(schedules, path: Path, inputs=()) -> None:
     try:
         from osdag.analysis.report import save_gantt
 
-        save_gantt(schedules, path)
+        save_gantt(schedules, path, inputs=inputs)
+    except OsdagError as e:
+        fail(e)
     except ImportError:
         fail([Problem(str(path), "writing a Gantt chart needs matplotlib: pip install 'osdag[plot]'")])
     except (ValueError, OSError) as e:
@@ -242,7 +285,7 @@ def _print_schedule(plan, sched, dist, noise, seed) -> None:
     typer.echo("")
     typer.echo(f"{'robot':<12} {'tasks':>5} {'busy':>8} {'idle':>8}")
     for robot, n, busy, idle in summary_rows(sched):
-        typer.echo(f"{robot:<12} {n:>5} {busy:>7.2f}s {idle:>7.2f}s")
+        typer.echo(f"{printable(robot):<12} {n:>5} {busy:>7.2f}s {idle:>7.2f}s")
     cp_len = sum(est[i] for i in crit)
     typer.echo(f"critical path ({cp_len:.2f} s): " + " → ".join(map(str, crit)))
     if "lower_bound" in sched.extra:
@@ -268,7 +311,9 @@ class GraphFormat(str, Enum):
 def graph(
     plan: Path = typer.Argument(..., help="The plan file."),
     fmt: GraphFormat = typer.Option(GraphFormat.mermaid, "--format", "-f", help="mermaid or dot."),
-    output: Optional[Path] = typer.Option(None, "--output", "-o", help="Write here instead of stdout."),
+    output: Optional[Path] = typer.Option(None, "--output", "-o", help="Write here instead of stdout "
+                                          "(atomically; never over the plan or a file it names)."),
+    allow_outside: bool = allow_outside_option(),
 ) -> None:
     """Draw the task graph: one colour per robot, the critical path marked.
 
@@ -278,36 +323,37 @@ def graph(
     from osdag.core.graph import critical_path, to_dot, to_mermaid
     from osdag.core.validate import roll_forward
 
-    p = load_valid_plan(plan)
+    p = load_valid_plan(plan, allow_outside)
     crit = critical_path(p.tasks, roll_forward(p).durations)
     text = (to_mermaid if fmt == GraphFormat.mermaid else to_dot)(p, crit)
     if output is None:
         typer.echo(text)
     else:
-        from osdag.files.save import write_text
+        from osdag.files.atomic import inputs_of
 
-        write_text(text + "\n", output)
-        typer.echo(f"{fmt.value} graph written to {output}")
+        write_output(text + "\n", output, inputs_of(p))
+        typer.echo(printable(f"{fmt.value} graph written to {output}"))
 
 
 @app.command()
 def bench(
     plans: Path = typer.Option(Path("plans"), "--plans", help="Folder with task*.yaml scenario plans."),
     as_json: bool = typer.Option(False, "--json", help="Print the rows as JSON."),
+    allow_outside: bool = allow_outside_option(),
 ) -> None:
     """The paper's makespan table: online vs fixed vs sequential on each scenario."""
     from osdag.analysis.bench import bench as run, format_table, scenario_files
+    from osdag.files.save import json_text
 
     files = scenario_files(plans)
     if not files:
         fail([Problem(str(plans), "no task*.yaml scenario plans in this folder")])
-    for f in files:
-        load_valid_plan(f)
-    rows = run(files)
+    loaded = [load_valid_plan(f, allow_outside) for f in files]
+    rows = run(files, plans=loaded)
     if as_json:
-        typer.echo(json.dumps([
+        typer.echo(json_text([
             {"plan": r.plan, "file": r.file, **r.makespans, "reduction": r.reduction,
-             "paper": r.paper} for r in rows], indent=1))
+             "paper": r.paper} for r in rows]))
     else:
         typer.echo(format_table(rows))
 

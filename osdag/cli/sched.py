@@ -10,7 +10,6 @@ module also registers the `critical-path`, `rollout` and `optimal` policies.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Optional
 
@@ -18,6 +17,7 @@ import typer
 
 from osdag.policies import heuristics as _policies  # noqa: F401  (registers the policies)
 from osdag.errors import OsdagError
+from osdag.files.limits import MAX_ROBOTS, MAX_TIME_LIMIT
 
 import_app = typer.Typer(help="Write public scheduling benchmarks as OSDAG plan, scene, robot and skill files.",
                          no_args_is_help=True)
@@ -51,7 +51,8 @@ def import_jssp_cmd(
 @import_app.command("stg")
 def import_stg_cmd(
     file: Path = typer.Argument(..., help="A Standard Task Graph Set file."),
-    robots: int = typer.Option(..., "--robots", "-m", min=1, help="Number of identical robots (a pool)."),
+    robots: int = typer.Option(..., "--robots", "-m", min=1, max=MAX_ROBOTS,
+                               help="Number of identical robots (a pool)."),
     out: Path = typer.Option(..., "-o", "--out", help="Folder to write plans/, scenes/, robots/, skills/ into."),
 ) -> None:
     """Import an STG graph on M identical robots (every task `robot: any`)."""
@@ -70,11 +71,18 @@ def compare_cmd(
     plan: Path = typer.Argument(..., help="The plan file."),
     policy: Optional[list[str]] = typer.Option(None, "--policy", "-p", help="Policies to compare (default: all)."),
     gantt: Optional[Path] = typer.Option(None, "--gantt", help="Write the Gantt charts, stacked (.png/.svg/.pdf)."),
-    time_limit: float = typer.Option(10.0, "--time-limit", min=0.0, help="Seconds the optimal policy may search."),
+    time_limit: float = typer.Option(10.0, "--time-limit", min=0.0, max=MAX_TIME_LIMIT,
+                                     help="Seconds the optimal policy may search."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    allow_outside: bool = typer.Option(False, "--allow-outside", help="Read files the plan names "
+                                       "outside its workspace."),
 ) -> None:
     """Makespan of each policy on PLAN, with the best lower bound and the gap to it."""
+    import math
+
     from osdag.cli.app import load_valid_plan
+    from osdag.files.atomic import inputs_of
+    from osdag.files.save import json_text
     from osdag.analysis.compare import DEFAULT_POLICIES, compare, gantt_stack
     from osdag.core.dispatch import POLICIES
 
@@ -86,7 +94,9 @@ def compare_cmd(
     unknown = [n for n in names if n not in POLICIES]
     if unknown:
         _fail(f"unknown policy {unknown[0]!r}; choose from: {', '.join(sorted(POLICIES))}")
-    p = load_valid_plan(plan)
+    if not math.isfinite(time_limit):
+        _fail(f"--time-limit must be a finite number of seconds, not {time_limit}")
+    p = load_valid_plan(plan, allow_outside)
     try:
         comp = compare(p, names, time_limit=time_limit)
     except OsdagError as e:
@@ -97,13 +107,15 @@ def compare_cmd(
         _fail(f"{plan}: {e}")
     if gantt is not None:
         try:
-            gantt_stack(comp, gantt)
+            gantt_stack(comp, gantt, inputs_of(p))
+        except OsdagError as e:
+            _fail(e)
         except ImportError:
             _fail(f"{gantt}: matplotlib is needed for --gantt (pip install 'osdag[plot]')")
         except (OSError, ValueError) as e:
             _fail(f"{gantt}: cannot write the chart: {e}")
     if as_json:
-        typer.echo(json.dumps(comp.to_json(), indent=1))
+        typer.echo(json_text(comp.to_json()))
     else:
         from rich.console import Console
         from rich.table import Table

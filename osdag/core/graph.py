@@ -139,6 +139,41 @@ PALETTE = ("#4e79a7", "#f28e2b", "#59a14f", "#e15759", "#76b7b2",
            "#edc948", "#b07aa1", "#ff9da7", "#9c755f", "#bab0ac")
 
 
+def mermaid_text(s: str) -> str:
+    r"""Text safe inside a mermaid `["..."]` label: quotes, brackets, markup, `#`, `;` and
+    control characters become entity codes, so no id can end the label and start a node,
+    an edge or a `click` line.
+
+    >>> mermaid_text('a"] --> x\nclick x "javascript:alert(1)"')
+    'a#34;#93; --#62; x#10;click x #34;javascript:alert(1)#34;'
+    """
+    return "".join(f"#{ord(c)};" if c in _MERMAID_SPECIAL or not c.isprintable() else c for c in s)
+
+
+_MERMAID_SPECIAL = frozenset('"#;<>&`[]{}|\\')
+
+
+def dot_text(s: str) -> str:
+    r"""Text safe inside a DOT double-quoted string: backslashes and quotes escaped, line
+    breaks and other control characters written out as text, so a label can never close
+    its string and add attributes (a `URL="javascript:..."`).
+
+    >>> print(dot_text('a", URL="javascript:x'))
+    a\", URL=\"javascript:x
+    """
+    out = []
+    for c in s:
+        if c in '\\"':
+            out.append("\\" + c)
+        elif c == "\n":
+            out.append("\\n")
+        elif not c.isprintable():
+            out.append(f"\\\\x{ord(c):02x}")
+        else:
+            out.append(c)
+    return "".join(out)
+
+
 def _robot_label(t: Task) -> str:
     return t.robot if isinstance(t.robot, str) else "|".join(t.robot)
 
@@ -172,7 +207,7 @@ def to_mermaid(plan: Plan, critical: Sequence[int] = ()) -> str:
     lines = ["flowchart LR"]
     tasks = sorted(plan.tasks, key=lambda t: t.id)
     for t in tasks:
-        lines.append(f'  t{t.id}["{t.id} · {_robot_label(t)}: {t.label()}"]')
+        lines.append(f'  t{t.id}["{t.id} · {mermaid_text(_robot_label(t))}: {mermaid_text(t.label())}"]')
     for t in tasks:
         for d in t.dependencies:
             arrow = "==>" if (d, t.id) in crit_edges else "-->"
@@ -188,18 +223,23 @@ def to_mermaid(plan: Plan, critical: Sequence[int] = ()) -> str:
 
 
 def to_dot(plan: Plan, critical: Sequence[int] = ()) -> str:
-    """Graphviz DOT: one cluster (lane) and colour per robot, the critical path in red."""
+    """Graphviz DOT: one cluster (lane) and colour per robot, the critical path in red.
+
+    Node ids are `t` and the task's integer id; every text from the plan is escaped
+    (`dot_text`), as in `to_mermaid` (`mermaid_text`).
+    """
     crit = list(critical)
     crit_edges = set(zip(crit, crit[1:]))
     lanes = _lanes(plan)
     tasks = sorted(plan.tasks, key=lambda t: t.id)
-    out = [f'digraph "{plan.name}" {{', "  rankdir=LR;", '  node [shape=box, style="rounded,filled", fontcolor=white];']
+    out = [f'digraph "{dot_text(plan.name)}" {{', "  rankdir=LR;",
+           '  node [shape=box, style="rounded,filled", fontcolor=white];']
     for i, (robot, colour) in enumerate(lanes.items()):
-        out.append(f'  subgraph "cluster_{i}" {{ label="{robot}"; color="{colour}";')
+        out.append(f'  subgraph "cluster_{i}" {{ label="{dot_text(robot)}"; color="{colour}";')
         for t in tasks:
             if _robot_label(t) == robot:
                 pen = ', penwidth=3, color="#d62728"' if t.id in crit else ""
-                out.append(f'    t{t.id} [label="{t.id}: {t.label()}", fillcolor="{colour}"{pen}];')
+                out.append(f'    t{t.id} [label="{t.id}: {dot_text(t.label())}", fillcolor="{colour}"{pen}];')
         out.append("  }")
     for t in tasks:
         for d in t.dependencies:

@@ -12,10 +12,14 @@
 
 Both write, under the output folder, `plans/NAME.yaml`, `scenes/NAME.yaml`,
 `robots/worker.yaml` and `skills/work.yaml` (a `work` skill with no preconditions and no
-effects; every task carries its own `duration`), in the FORMATS.md contract, and return
-the plan file's path. `jssp_plan` / `stg_plan` give the same plan in memory.
+effects; every task carries its own `duration`) and an `osdag.toml` marking the folder
+as a workspace, in the FORMATS.md contract, and return the plan file's path. The files
+are written together and atomically (`osdag.files.atomic`). `jssp_plan` / `stg_plan`
+give the same plan in memory.
 
-Malformed input raises `OsdagError` naming the file and the line.
+Malformed input raises `OsdagError` naming the file and the line: a header beyond the
+limits (`osdag.files.limits`: tasks, machines) before anything is allocated, and a
+task graph with a cycle, which no schedule could finish.
 """
 
 from __future__ import annotations
@@ -24,6 +28,8 @@ import re
 from pathlib import Path
 
 from osdag.errors import OsdagError, Problem
+from osdag.files.limits import MAX_FILE_BYTES, MAX_ROBOTS, MAX_SECONDS, MAX_TASKS
+from osdag.files.paths import read_text
 from osdag.model import ANY, Task
 
 
@@ -34,9 +40,10 @@ def _name(path: Path, suffix: str = "") -> str:
 
 def _data_lines(path: Path) -> list[tuple[int, list[str]]]:
     try:
-        text = Path(path).read_text()
-    except OSError as e:
-        raise OsdagError(f"cannot read: {e.strerror or e}", path) from None
+        text = read_text(path, "benchmark file", MAX_FILE_BYTES)
+    except OsdagError as e:
+        why = e.problems[0].message
+        raise OsdagError(f"cannot read: {'no such file' if why.startswith('no such') else why}", path) from None
     out = []
     for no, line in enumerate(text.splitlines(), 1):
         s = line.split("#", 1)[0].strip()
@@ -46,10 +53,15 @@ def _data_lines(path: Path) -> list[tuple[int, list[str]]]:
 
 
 def _ints(path: Path, no: int, fields: list[str], what: str) -> list[int]:
+    long = next((x for x in fields if len(x.lstrip("+-")) > 15), None)
+    if long is not None:
+        raise OsdagError(Problem(str(path), f"number {long[:20]!r}… is out of range", no))
     try:
         return [int(x) for x in fields]
     except ValueError:
-        raise OsdagError(Problem(str(path), f"expected integers ({what}), got {' '.join(fields)!r}", no)) from None
+        shown = " ".join(fields)
+        raise OsdagError(Problem(str(path), f"expected integers ({what}), got "
+                                 f"{shown[:60] + ('…' if len(shown) > 60 else '')!r}", no)) from None
 
 
 def _header(path: Path, lines, count: int, what: str, empty: str) -> list[int]:
@@ -68,6 +80,12 @@ def parse_jssp(path: Path | str) -> tuple[int, int, list[list[tuple[int, int]]]]
     path = Path(path)
     lines = _data_lines(path)
     n, m = _header(path, lines, 2, "`jobs machines` (two positive integers)", "empty job-shop file")
+    no = lines[0][0]
+    if m > MAX_ROBOTS:
+        raise OsdagError(Problem(str(path), f"{m:,} machines, over the limit of {MAX_ROBOTS:,} robots", no))
+    if n * m > MAX_TASKS:
+        raise OsdagError(Problem(str(path), f"{n:,} jobs × {m:,} machines is {n * m:,} tasks, over the "
+                                 f"limit of {MAX_TASKS:,}", no))
     if len(lines) - 1 < n:
         raise OsdagError(Problem(str(path), f"{n} jobs declared, {len(lines) - 1} job lines found"))
     jobs = []
@@ -84,6 +102,8 @@ def parse_jssp(path: Path | str) -> tuple[int, int, list[list[tuple[int, int]]]]
                 raise OsdagError(Problem(str(path), f"machine {mach} out of range 0..{m - 1}", no))
             if dur < 0:
                 raise OsdagError(Problem(str(path), f"negative duration {dur}", no))
+            if dur > MAX_SECONDS:
+                raise OsdagError(Problem(str(path), f"duration {dur} over the limit of {MAX_SECONDS:g} s", no))
         jobs.append(ops)
     return n, m, jobs
 
@@ -93,6 +113,8 @@ def parse_stg(path: Path | str) -> dict[int, tuple[int, tuple[int, ...]]]:
     path = Path(path)
     lines = _data_lines(path)
     (n,) = _header(path, lines, 1, "the task count", "empty STG file")
+    if n > MAX_TASKS:
+        raise OsdagError(Problem(str(path), f"{n:,} tasks, over the limit of {MAX_TASKS:,}", lines[0][0]))
     raw: dict[int, tuple[int, tuple[int, ...]]] = {}
     for no, fields in lines[1:]:
         v = _ints(path, no, fields, "id proc_time n_pred pred...")
@@ -103,6 +125,10 @@ def parse_stg(path: Path | str) -> dict[int, tuple[int, tuple[int, ...]]]:
             raise OsdagError(Problem(str(path), f"task {tid} defined twice", no))
         if proc < 0:
             raise OsdagError(Problem(str(path), f"negative processing time {proc}", no))
+        if proc > MAX_SECONDS:
+            raise OsdagError(Problem(str(path), f"processing time {proc} over the limit of {MAX_SECONDS:g}", no))
+        if len(raw) > n + 1:
+            raise OsdagError(Problem(str(path), f"more task lines than the {n} tasks (+ 2 dummies) declared", no))
         raw[tid] = (proc, tuple(preds))
     if set(raw) != set(range(n + 2)):
         missing = sorted(set(range(n + 2)) - set(raw))[:5]
@@ -114,7 +140,37 @@ def parse_stg(path: Path | str) -> dict[int, tuple[int, tuple[int, ...]]]:
         if bad:
             raise OsdagError(Problem(str(path), f"task {tid}: unknown predecessor {bad[0]}"))
         out[tid] = (proc, tuple(p for p in preds if p != 0))
+    cycle = _cycle(out)
+    if cycle:
+        raise OsdagError(Problem(str(path), "the task graph has a cycle: "
+                                 + " → ".join(map(str, cycle)) + "; no schedule can finish it"))
     return out
+
+
+def _cycle(graph: dict[int, tuple[int, tuple[int, ...]]]) -> list[int] | None:
+    """One cycle [a, b, …, a] of `task → predecessors`, in linear time, or None."""
+    missing = {t: len(set(p)) for t, (_, p) in graph.items()}
+    succ: dict[int, list[int]] = {t: [] for t in graph}
+    for t, (_, preds) in graph.items():
+        for p in set(preds):
+            succ[p].append(t)
+    ready = [t for t, k in missing.items() if k == 0]
+    while ready:
+        t = ready.pop()
+        for s in succ[t]:
+            missing[s] -= 1
+            if missing[s] == 0:
+                ready.append(s)
+    left = {t for t, k in missing.items() if k > 0}
+    if not left:
+        return None
+    # every task left waits on another task left: walk back until one repeats
+    node, seen = min(left), {}
+    while node not in seen:
+        seen[node] = len(seen)
+        node = next(p for p in graph[node][1] if p in left)
+    walk = list(seen)[seen[node]:]
+    return walk[::-1] + [walk[-1]] if len(walk) > 1 else [node, node]
 
 
 def jssp_tasks(path: Path | str) -> tuple[list[Task], list[str]]:
@@ -129,8 +185,8 @@ def jssp_tasks(path: Path | str) -> tuple[list[Task], list[str]]:
 
 
 def stg_tasks(path: Path | str, robots: int) -> tuple[list[Task], list[str]]:
-    if robots < 1:
-        raise OsdagError("--robots must be at least 1", path)
+    if not 1 <= robots <= MAX_ROBOTS:
+        raise OsdagError(f"--robots must be between 1 and {MAX_ROBOTS:,}, not {robots}", path)
     g = parse_stg(path)
     # one object per task: the dispatcher never runs two tasks on one object at once
     tasks = [Task(tid, ANY, "work", f"w{tid}", None, preds, float(p)) for tid, (p, preds) in g.items()]
@@ -154,18 +210,28 @@ def stg_plan(path: Path | str, robots: int):
 # -- writing the manifests ------------------------------------------------------------
 
 
-def _write(path: Path, data: dict) -> None:
+def _yaml(data: dict) -> str:
     import yaml
 
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(yaml.safe_dump(data, sort_keys=False, default_flow_style=None))
+    return yaml.safe_dump(data, sort_keys=False, default_flow_style=None)
+
+
+WORKSPACE_NOTE = ("# An OSDAG workspace (written by `osdag import`): the paths in its plans and\n"
+                  "# scenes stay inside this folder.\n")
 
 
 def write_instance(tasks: list[Task], robots: list[str], name: str, out_dir: Path | str,
-                   instruction: str) -> Path:
+                   instruction: str, inputs: tuple[Path | str, ...] = ()) -> Path:
     """Plan, scene, robot and skill manifests for a pure scheduling instance."""
+    from osdag.files.atomic import write_files
+
     out = Path(out_dir)
     objects = list(dict.fromkeys(t.object for t in tasks))
+    files: list[tuple[Path, str]] = []
+
+    def _write(path: Path, data: dict) -> None:
+        files.append((path, _yaml(data)))
+
     _write(out / "skills" / "work.yaml", {
         "osdag": 1, "name": "work", "needs_destination": False,
         "duration": {"base": 1.0}, "preconditions": [], "effects": [],
@@ -192,6 +258,9 @@ def write_instance(tasks: list[Task], robots: list[str], name: str, out_dir: Pat
     }
     p = out / "plans" / f"{name}.yaml"
     _write(p, plan)
+    if not (out / "osdag.toml").exists():
+        files.append((out / "osdag.toml", WORKSPACE_NOTE))
+    write_files(files, inputs=inputs, what="imported instance", base=out)
     return p
 
 
@@ -200,7 +269,7 @@ def import_jssp(file: Path | str, out_dir: Path | str) -> Path:
     file = Path(file)
     tasks, robots = jssp_tasks(file)
     return write_instance(tasks, robots, _name(file), out_dir,
-                          f"Job-shop instance {file.name}: {len(robots)} machines as robots.")
+                          f"Job-shop instance {file.name}: {len(robots)} machines as robots.", (file,))
 
 
 def import_stg(file: Path | str, robots: int, out_dir: Path | str) -> Path:
@@ -208,4 +277,4 @@ def import_stg(file: Path | str, robots: int, out_dir: Path | str) -> Path:
     file = Path(file)
     tasks, rs = stg_tasks(file, robots)
     return write_instance(tasks, rs, _name(file, f"-m{robots}"), out_dir,
-                          f"Standard Task Graph {file.name} on {robots} identical robots.")
+                          f"Standard Task Graph {file.name} on {robots} identical robots.", (file,))

@@ -1,20 +1,25 @@
 """Writing files: plans (and any manifest) as tidy, diff-friendly YAML or JSON.
 
 Keys come out in one stable order (the order of FORMATS.md), so two generated plans
-diff line by line in a pull request. Writes are atomic: the file is written beside
-its target and renamed into place, so a failure never leaves half a file.
+diff line by line in a pull request. Writes go through `osdag.files.atomic`: atomic,
+the mode kept, never over an input of the command, a link or a device.
+
+JSON is strict JSON, here and for every `--json` output (`json_text`): a number that
+is not finite — which no valid input produces — is written as `null`, never as the
+`NaN` or `Infinity` that JSON readers reject.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import os
-import tempfile
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterable
 
 import yaml
 
+from osdag.files.atomic import write_file
 from osdag.model import Plan, Task
 
 TASK_KEYS = ("id", "robot", "action", "object", "destination", "dependencies", "duration")
@@ -73,34 +78,50 @@ _Dumper.add_representer(list, _short_lists)
 _Dumper.add_representer(tuple, _short_lists)
 
 
+def finite(data: Any) -> Any:
+    """`data` with every non-finite float replaced by None (JSON has no NaN, no infinity).
+
+    >>> finite({"a": [1.0, float("inf")], "b": float("nan")})
+    {'a': [1.0, None], 'b': None}
+    """
+    if isinstance(data, float):
+        return data if math.isfinite(data) else None
+    if isinstance(data, dict):
+        return {k: finite(v) for k, v in data.items()}
+    if isinstance(data, (list, tuple)):
+        return [finite(v) for v in data]
+    return data
+
+
+def json_text(data: Any, indent: int | None = 1) -> str:
+    """Strict JSON text (non-finite numbers as null), for files and for `--json`."""
+    try:
+        return json.dumps(data, indent=indent, allow_nan=False, ensure_ascii=False)
+    except ValueError:
+        return json.dumps(finite(data), indent=indent, allow_nan=False, ensure_ascii=False)
+
+
 def dumps(data: Any, fmt: str = "yaml") -> str:
     if fmt == "json":
-        return json.dumps(data, indent=1) + "\n"
+        return json_text(data) + "\n"
     return yaml.dump(data, Dumper=_Dumper, sort_keys=False, allow_unicode=True, width=100)
 
 
-def write_document(data: Any, path: Path | str) -> Path:
+def write_document(data: Any, path: Path | str, *, inputs: Iterable[Path | str] = ()) -> Path:
     """Write `data` as YAML (or JSON for `.json`) atomically; return the path."""
     path = Path(path)
-    return write_text(dumps(data, "json" if path.suffix.lower() == ".json" else "yaml"), path)
+    return write_text(dumps(data, "json" if path.suffix.lower() == ".json" else "yaml"), path,
+                      inputs=inputs)
 
 
-def write_text(text: str, path: Path | str) -> Path:
-    """Write `text` to `path` atomically (a temporary file renamed into place)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+def write_text(text: str, path: Path | str, *, inputs: Iterable[Path | str] = (),
+               what: str = "output") -> Path:
+    """Write `text` to `path` through `osdag.files.atomic.write_file`."""
+    return write_file(path, text, inputs=inputs, what=what)
 
 
-def write_plan(plan: Plan, path: Path | str, scene_path: Path | str | None = None) -> Path:
+def write_plan(plan: Plan, path: Path | str, scene_path: Path | str | None = None, *,
+               inputs: Iterable[Path | str] = ()) -> Path:
     """Write a plan file; its `scene:` is made relative to the plan's folder."""
     path = Path(path)
     ref = plan.scene_ref
@@ -112,4 +133,4 @@ def write_plan(plan: Plan, path: Path | str, scene_path: Path | str | None = Non
     elif plan.source is not None and Path(plan.source).resolve().parent != path.resolve().parent:
         # the same scene, seen from the new folder
         ref = os.path.relpath((Path(plan.source).parent / ref).resolve(), path.resolve().parent)
-    return write_document(plan_to_data(plan, ref), path)
+    return write_document(plan_to_data(plan, ref), path, inputs=inputs)

@@ -485,10 +485,13 @@ class ReplayBackend(Backend):
         if not path:
             raise LLMError("the replay backend needs a recorded file (--replay FILE or OSDAG_LLM_REPLAY)")
         self.path = Path(path)
-        try:
-            lines = self.path.read_text(encoding="utf-8").splitlines()
-        except OSError as e:
-            raise LLMError(f"cannot read the replay file {self.path}: {e.strerror}") from None
+        from osdag.errors import OsdagError
+        from osdag.files.paths import read_text
+
+        try:  # a regular file, under the size limit (not a FIFO, not /dev/zero)
+            lines = read_text(self.path, "replay file").splitlines()
+        except OsdagError as e:
+            raise LLMError(f"cannot read the replay file: {e}") from None
         self.rows = []
         for n, line in enumerate(lines, 1):
             if not line.strip():
@@ -496,7 +499,7 @@ class ReplayBackend(Backend):
             try:
                 row = json.loads(line)
                 row["answer"]
-            except (json.JSONDecodeError, KeyError, TypeError):
+            except (json.JSONDecodeError, KeyError, TypeError, ValueError, RecursionError):
                 raise LLMError(f"{self.path}:{n}: not a recorded answer (a JSON object with \"answer\")") from None
             self.rows.append(row)
         self.used: set[int] = set()

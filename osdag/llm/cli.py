@@ -61,6 +61,8 @@ def register(app: typer.Typer) -> None:
         replay: Optional[Path] = typer.Option(None, "--replay", help="replay backend: the recorded answers (JSONL)."),
         record: Optional[Path] = typer.Option(None, "--record", help="Append every exchange to this JSONL file (for --backend replay later)."),
         verbose: bool = typer.Option(False, "--verbose", "-v", help="Print each attempt's problems."),
+        allow_outside: bool = typer.Option(False, "--allow-outside", help="Read manifests the scene "
+                                           "names outside its workspace."),
     ):
         """Ask an LLM for a plan and write it as a plan file with provenance."""
         from osdag.files.load import load_scene
@@ -82,7 +84,7 @@ def register(app: typer.Typer) -> None:
         if flat and cfg["mode"] != "tasks":
             _die("--flat is for --mode tasks (goals are compiled with dependencies)", 2)
         try:
-            sc = load_scene(scene)
+            sc = load_scene(scene, allow_outside=allow_outside)
         except OsdagError as e:
             for p in e.problems:
                 typer.echo(str(p), err=True)
@@ -120,10 +122,15 @@ def register(app: typer.Typer) -> None:
             data = plan_to_data(res.plan, str(Path(scene)))
             sys.stdout.write(dumps(data))
         else:
+            from osdag.files.atomic import inputs_of
+
             try:
-                write_plan(res.plan, output, scene_path=scene)
-            except OSError as e:
-                _die(f"cannot write {output}: {e.strerror}")
+                write_plan(res.plan, output, scene_path=scene,
+                           inputs=inputs_of(sc, replay, record))
+            except OsdagError as e:
+                for p in e.problems:
+                    typer.echo(str(p), err=True)
+                raise typer.Exit(1)
             prov = res.plan.provenance
             typer.echo(f"{output}: {len(res.plan.tasks)} tasks from {prov['backend']} {prov['model']} "
                        f"in {prov['attempts']} attempt(s), {prov['reasoning_seconds']:.1f} s"

@@ -80,8 +80,15 @@ def parse_answer(text: str) -> tuple[Any, str | None]:
         data, _end = json.JSONDecoder().raw_decode(s)
     except json.JSONDecodeError as e:
         return None, f"the answer is not valid JSON ({e.msg} at character {e.pos})"
+    except (RecursionError, ValueError):  # nested past Python's limit, or a 5,000-digit number
+        return None, "the answer nests too deeply or holds a number too long to read"
     if not isinstance(data, dict):
         return None, "the answer must be a JSON object"
+    from osdag.files.document import depth_exceeds
+    from osdag.files.limits import MAX_DEPTH
+
+    if depth_exceeds(data, MAX_DEPTH):  # later checks and the prompt would recurse into it
+        return None, f"the answer nests lists and objects more than {MAX_DEPTH} levels deep"
     return data, None
 
 

@@ -201,7 +201,9 @@ def _write(folder: Path, models, skills, samples) -> None:
     """Write one skill manifest per model into `folder` (the shipped one, measured duration)."""
     import yaml
 
-    folder.mkdir(parents=True, exist_ok=True)
+    from osdag.files.atomic import write_files
+
+    files = []
     for name, m in models.items():
         sk = skills[name]
         doc = {
@@ -212,9 +214,12 @@ def _write(folder: Path, models, skills, samples) -> None:
             "preconditions": list(sk.preconditions),
             "effects": list(sk.effects),
         }
-        with open(folder / f"{name}.yaml", "w") as f:
-            f.write(f"# measured by `osdag calibrate` over {len(samples[name])} physics samples\n")
-            yaml.safe_dump(doc, f, sort_keys=False)
+        files.append((folder / f"{name}.yaml",
+                      f"# measured by `osdag calibrate` over {len(samples[name])} physics samples\n"
+                      + yaml.safe_dump(doc, sort_keys=False)))
+    # atomic, and never over a manifest the plans were read with (e.g. --out .)
+    write_files(files, inputs=[s.source for s in skills.values() if s.source is not None],
+                what="skill manifest")
 
 
 def table(res: dict[str, Any]) -> str:

@@ -6,7 +6,6 @@ them runs. Bad input is a clear message on stderr and a non-zero exit, no traceb
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 from typing import List, Optional
@@ -19,12 +18,12 @@ def _fail(msg: str, code: int = 2) -> None:
     raise typer.Exit(code)
 
 
-def _load(path: Path):
+def _load(path: Path, allow_outside: bool = False):
     from osdag.errors import OsdagError
     from osdag.files.load import load_plan
 
     try:
-        return load_plan(path)
+        return load_plan(path, allow_outside=allow_outside)
     except OsdagError as e:
         for p in e.problems:
             typer.echo(str(p), err=True)
@@ -53,6 +52,8 @@ def execute_cmd(
     ask_humans: bool = typer.Option(False, "--ask-humans", help="Show the tasks of `kind: human` "
                                     "robots on the terminal and ask the person done/failed when "
                                     "each is due (simulated time); the arms go on meanwhile."),
+    allow_outside: bool = typer.Option(False, "--allow-outside", help="Read files the plan names "
+                                       "outside its workspace."),
 ) -> None:
     """Run PLAN in the SAPIEN physics simulator: real motions, verified outcomes."""
     from osdag.core.dispatch import POLICIES
@@ -67,7 +68,7 @@ def execute_cmd(
         _fail("--max-retries must be >= 0")
     if fps <= 0:
         _fail(f"--fps must be > 0, not {fps}")
-    p = _load(plan)
+    p = _load(plan, allow_outside)
     people = [r.id for r in p.scene.robots if r.kind == "human"]
     humans = None
     if people and not ask_humans:
@@ -100,7 +101,9 @@ def execute_cmd(
             typer.echo(str(pr), err=True)
         raise typer.Exit(2)
     if json_out:
-        sys.stdout.write(json.dumps(sched.to_json()) + "\n")
+        from osdag.files.save import json_text
+
+        sys.stdout.write(json_text(sched.to_json(), indent=None) + "\n")
     else:
         for t in sched.tasks:
             typer.echo(f"task {t.id:>3}  {t.robot:<10} {t.start:8.2f} → {t.end:8.2f}  {t.status}")
@@ -117,13 +120,31 @@ def calibrate_cmd(
     plans: List[Path] = typer.Argument(..., help="plan files to measure (e.g. plans/task*.yaml)"),
     out: Path = typer.Option(Path("calibrated"), "--out", "-o", help="folder for skills/*.yaml"),
     policy: str = typer.Option("online", "--policy", "-p"),
+    allow_outside: bool = typer.Option(False, "--allow-outside", help="Read files the plans name "
+                                       "outside their workspace."),
 ) -> None:
     """Measure every robot/skill pair in physics, fit base + per_metre, write skill manifests."""
-    ps = [_load(p) for p in plans]
+    ps = [_load(p, allow_outside) for p in plans]
+    from osdag.errors import OsdagError
+    from osdag.files.atomic import check_target, inputs_of
+
+    try:  # a --out that would overwrite an input (or a link, a device) fails now, not after the runs
+        inputs = [f for p in ps for f in inputs_of(p)]
+        for name in {n for p in ps for n in p.scene.skills}:
+            check_target(out / "skills" / f"{name}.yaml", inputs, "skill manifest")
+    except OsdagError as e:
+        for pr in e.problems:
+            typer.echo(str(pr), err=True)
+        raise typer.Exit(2)
     _need_sapien()
     from osdag.physics.calibrate import calibrate, table
 
-    res = calibrate(ps, out, policy=policy)
+    try:
+        res = calibrate(ps, out, policy=policy)
+    except OsdagError as e:
+        for pr in e.problems:
+            typer.echo(str(pr), err=True)
+        raise typer.Exit(2)
     typer.echo(table(res))
 
 
