@@ -23,6 +23,11 @@ from osdag.errors import printable
 _GLYPHS = "0123456789abcdefghijklmnopqrstuvwxyz"
 
 
+def one_line(text: str) -> str:
+    """`text` as it may appear in a table cell: printable, and on one line."""
+    return printable(text).replace("\n", "\\n").replace("\t", "\\t")
+
+
 def terminal_gantt(s: Schedule, width: int = 64, critical: Sequence[int] = ()) -> str:
     """One text lane per robot; each task drawn as a bar labelled with its id.
 
@@ -33,7 +38,7 @@ def terminal_gantt(s: Schedule, width: int = 64, critical: Sequence[int] = ()) -
     scale = width / span
     lines = []
     robots = s.robots()
-    shown = {r: printable(r) for r in robots}
+    shown = {r: one_line(r) for r in robots}
     name_w = max((len(x) for x in shown.values()), default=5)
     for r in robots:
         lane = [" "] * width

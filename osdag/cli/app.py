@@ -147,7 +147,7 @@ def _reach_table(scene) -> str:
             else:
                 cells.append(f"{'':>10}")
         lines.append(f"{t:<{w}}  " + "  ".join(cells))
-    return "\n".join(lines)
+    return printable("\n".join(lines))
 
 
 @app.command()
@@ -272,7 +272,7 @@ def _write_gantt(schedules, path: Path, inputs=()) -> None:
 
 def _print_schedule(plan, sched, dist, noise, seed) -> None:
     from osdag.core.graph import critical_path
-    from osdag.analysis.report import summary_rows, terminal_gantt
+    from osdag.analysis.report import one_line, summary_rows, terminal_gantt
     from osdag.core.validate import roll_forward
 
     est = {t.id: t.duration for t in sched.tasks}  # what this schedule really took
@@ -285,7 +285,7 @@ def _print_schedule(plan, sched, dist, noise, seed) -> None:
     typer.echo("")
     typer.echo(f"{'robot':<12} {'tasks':>5} {'busy':>8} {'idle':>8}")
     for robot, n, busy, idle in summary_rows(sched):
-        typer.echo(f"{printable(robot):<12} {n:>5} {busy:>7.2f}s {idle:>7.2f}s")
+        typer.echo(f"{one_line(robot):<12} {n:>5} {busy:>7.2f}s {idle:>7.2f}s")
     cp_len = sum(est[i] for i in crit)
     typer.echo(f"critical path ({cp_len:.2f} s): " + " → ".join(map(str, crit)))
     if "lower_bound" in sched.extra:

@@ -200,7 +200,9 @@ def _validate(plan: Plan) -> list[Problem]:
         cyc = find_cycle(plan.tasks)
         if cyc:
             first = plan.task(cyc[0])
-            out.append(Problem(file, "dependency cycle " + " → ".join(map(str, cyc)),
+            shown = cyc if len(cyc) <= 21 else cyc[:10] + ["…"] + cyc[-10:]  # a long one: its ends
+            size = f" of {len(cyc) - 1:,} tasks:" if len(cyc) > 21 else ""
+            out.append(Problem(file, f"dependency cycle{size} " + " → ".join(map(str, shown)),
                                line=first.line, task=cyc[0]))
             return out
     for tid, why in rf.stuck.items():

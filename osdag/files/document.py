@@ -126,12 +126,12 @@ def _line(node) -> int:
     return node.start_mark.line + 1
 
 
-def _check_text(s: str, line: int | None) -> str:
+def _check_text(s: str, node) -> str:
     if not s.isprintable():
         m = _CTRL.search(s)
         if m:
             raise _Refused(f"text contains the control character U+{ord(m.group()):04X}; "
-                           "only tab and newline are allowed", line)
+                           "only tab and newline are allowed", _line(node))
     return s
 
 
@@ -145,6 +145,7 @@ class _Loader(_Base):  # type: ignore[misc, valid-type]
         super().__init__(stream)
         self.nodes = 0
         self.depth = 0
+        self.tags: dict[str, str] = {}  # plain scalar → tag: ids and keys repeat a lot
 
     # the composer calls these for every node it builds (tagged or not) ...
     def descend_resolver(self, current_node, current_index):
@@ -162,7 +163,14 @@ class _Loader(_Base):  # type: ignore[misc, valid-type]
     # ... and this for every node without an explicit tag
     def resolve(self, kind, value, implicit):
         if kind is yaml.ScalarNode:
-            return plain_tag(value) if implicit[0] else STR
+            if not implicit[0]:
+                return STR
+            tag = self.tags.get(value)
+            if tag is None:
+                tag = plain_tag(value)
+                if len(self.tags) < 65536:
+                    self.tags[value] = tag
+            return tag
         return SEQ if kind is yaml.SequenceNode else MAP
 
 
@@ -211,7 +219,7 @@ class _NotFinite(_Refused):
 
 
 def _c_str(loader, node):
-    return _check_text(node.value, _line(node))
+    return _check_text(node.value, node)
 
 
 def _c_seq(loader, node):
@@ -230,7 +238,7 @@ def _c_map(loader, node):
                 raise _Refused(f"key {quirk_hint(knode.value)}", _line(knode))
             shown = repr(knode.value[:40]) if isinstance(knode, yaml.ScalarNode) else f"of {knode.id}s"
             raise _Refused(f"key {shown} must be text (put it in quotes)", _line(knode))
-        key = _check_text(knode.value, _line(knode))
+        key = _check_text(knode.value, knode)
         if key in out:
             raise _Refused(f"duplicate key {key!r}", _line(knode))
         try:
@@ -243,7 +251,7 @@ def _c_map(loader, node):
 
 
 def _c_merge_text(loader, node):
-    return _check_text(node.value, _line(node))  # `<<` as a value, not a merge key
+    return _check_text(node.value, node)  # `<<` as a value, not a merge key
 
 
 def _c_refuse(loader, node):

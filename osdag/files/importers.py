@@ -169,8 +169,10 @@ def _cycle(graph: dict[int, tuple[int, tuple[int, ...]]]) -> list[int] | None:
     while node not in seen:
         seen[node] = len(seen)
         node = next(p for p in graph[node][1] if p in left)
-    walk = list(seen)[seen[node]:]
-    return walk[::-1] + [walk[-1]] if len(walk) > 1 else [node, node]
+    walk = list(seen)[seen[node]:][::-1]  # in the order the tasks would have to run
+    i = walk.index(min(walk))
+    walk = walk[i:] + walk[:i]
+    return walk + [walk[0]]
 
 
 def jssp_tasks(path: Path | str) -> tuple[list[Task], list[str]]:

@@ -93,12 +93,15 @@ class Workspace:
         if self.allow_outside or self.contains(real):
             return real
         shown = ref if ref is not None else str(path)
+        lexical = Path(os.path.abspath(path))
+        via = (f" leads through a symbolic link to {real}, which is" if self.contains(lexical)
+               else " is")
         how = ("" if self.marked else
                "; with no .git or osdag.toml above it, the workspace is the plan's own folder: "
                "put an osdag.toml in the project's top folder")
         raise OsdagError(Problem(
             referrer or str(path),
-            f"{what} {shown} is outside the workspace {self.root}{how} "
+            f"{what} {shown}{via} outside the workspace {self.root}{how} "
             "(--allow-outside reads it anyway)",
             line=line,
         ))

@@ -1,0 +1,547 @@
+"""Hostile files, paths and outputs (issue 12), replayed as a user hits them.
+
+Each test runs the command line (Typer's runner, or the real `python -m osdag` where a
+hang or a traceback is the risk) and checks what the user sees: the exit status, a
+message naming the file and the reason, no traceback, no "internal error" — and that
+nothing was written or damaged. Speed is measured in benchmarks/hostile.py, not here.
+"""
+
+from __future__ import annotations
+
+import errno
+import json
+import os
+import re
+import stat
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from osdag.cli.app import app
+from osdag.errors import OsdagError
+
+from conftest import ROOT
+
+PLAN_HEAD = "osdag: 1\nname: bad\nscene: ../examples/scenes/task1.yaml\ntasks:\n"
+PICK = "  - {id: 1, robot: arm_a, action: pick, object: red_cube, dependencies: []}\n"
+PLACE = "  - {id: 2, robot: arm_a, action: place, object: red_cube, destination: red_bowl, dependencies: [1]}\n"
+
+
+def cli(*args, ok: bool = False, code: int | None = None):
+    """Run `osdag ARGS`; assert it did not crash and exited as expected; return the output."""
+    r = CliRunner().invoke(app, [str(a) for a in args])
+    assert r.exception is None or isinstance(r.exception, SystemExit), repr(r.exception)
+    out = r.output
+    assert "Traceback" not in out and "internal error" not in out, out
+    if ok:
+        assert r.exit_code == 0, out
+    else:
+        assert r.exit_code == (code if code is not None else r.exit_code) and r.exit_code != 0, out
+    return out
+
+
+def real(*args, cwd: Path | None = None, timeout: float = 60):
+    """The real entry point in a fresh process (a hang becomes a test failure, not a freeze)."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    return subprocess.run([sys.executable, "-m", "osdag", *map(str, args)], capture_output=True,
+                          text=True, timeout=timeout, cwd=cwd, env=env)
+
+
+def bad_plan(workspace: Path, text: str, name: str = "bad.yaml") -> Path:
+    p = workspace / "plans" / name
+    p.write_text(text)
+    return p
+
+
+# -- outputs ------------------------------------------------------------------------------
+
+
+def test_graph_output_never_replaces_a_device(workspace: Path):
+    target = workspace / "fake_null"
+    try:
+        os.mknod(target, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+    except PermissionError:
+        pytest.skip("mknod needs privileges here")
+    out = cli("graph", workspace / "plans" / "task1.yaml", "-o", target, code=1)
+    assert "fake_null: is a character device, not a regular file: not replaced" in out
+    assert stat.S_ISCHR(os.lstat(target).st_mode)
+
+
+def test_graph_output_never_replaces_a_fifo_or_a_folder(workspace: Path):
+    fifo = workspace / "pipe.mmd"
+    os.mkfifo(fifo)
+    out = cli("graph", workspace / "plans" / "task1.yaml", "-o", fifo, code=1)
+    assert "pipe.mmd: is a FIFO (named pipe), not a regular file: not replaced" in out
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
+    (workspace / "folder.mmd").mkdir()
+    out = cli("graph", workspace / "plans" / "task1.yaml", "-o", workspace / "folder.mmd", code=1)
+    assert "folder.mmd: is a directory, not a regular file" in out
+
+
+def test_an_existing_output_keeps_its_mode(workspace: Path):
+    target = workspace / "graph.mmd"
+    target.write_text("old\n")
+    os.chmod(target, 0o664)
+    cli("graph", workspace / "plans" / "task1.yaml", "-o", target, ok=True)
+    assert stat.S_IMODE(os.stat(target).st_mode) == 0o664
+    assert target.read_text().startswith("flowchart LR")
+    new = workspace / "new.mmd"
+    old = os.umask(0o022)
+    try:
+        cli("graph", workspace / "plans" / "task1.yaml", "-o", new, ok=True)
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(os.stat(new).st_mode) == 0o644  # 0666 less the umask, not mkstemp's 0600
+    assert not [p for p in workspace.iterdir() if p.name.endswith(".tmp")]  # no temporary left
+
+
+def test_graph_output_over_its_own_plan_is_refused(workspace: Path):
+    plan = workspace / "plans" / "task1.yaml"
+    before = plan.read_bytes()
+    out = cli("graph", plan, "-o", plan, code=1)
+    assert "task1.yaml: is an input of this command" in out
+    assert plan.read_bytes() == before
+    # the scene and a hard link to the plan are inputs too
+    scene = workspace / "examples" / "scenes" / "task1.yaml"
+    out = cli("graph", plan, "-o", scene, code=1)
+    assert "is an input of this command" in out
+    os.link(plan, workspace / "alias.yaml")
+    out = cli("graph", plan, "-o", workspace / "alias.yaml", code=1)
+    assert "is an input of this command" in out and plan.read_bytes() == before
+
+
+def test_outputs_do_not_follow_symbolic_links(workspace: Path, tmp_path_factory):
+    elsewhere = tmp_path_factory.mktemp("elsewhere") / "victim.txt"
+    elsewhere.write_text("precious\n")
+    link = workspace / "chart.svg"
+    link.symlink_to(elsewhere)
+    out = cli("graph", workspace / "plans" / "task1.yaml", "-o", link, code=1)
+    assert "chart.svg: is a symbolic link" in out
+    pytest.importorskip("matplotlib")
+    out = cli("simulate", workspace / "plans" / "task1.yaml", "--gantt", link, code=1)
+    assert "chart.svg: is a symbolic link" in out
+    assert elsewhere.read_text() == "precious\n" and link.is_symlink()
+
+
+def test_plan_output_over_its_own_scene_is_refused(workspace: Path, no_user_llm_settings):
+    scene = workspace / "examples" / "scenes" / "task1.yaml"
+    before = scene.read_bytes()
+    rec = workspace / "answers.jsonl"
+    good = {"moves": [{"object": c, "destination": c.replace("cube", "bowl"), "after": []}
+                      for c in ("red_cube", "blue_cube", "green_cube", "yellow_cube")]}
+    rec.write_text(json.dumps({"key": None, "answer": json.dumps(good)}) + "\n")
+    out = cli("plan", "Put each cube into the bowl of its colour", "--scene", scene,
+              "-b", "replay", "--replay", rec, "-o", scene, code=1)
+    assert "task1.yaml: is an input of this command" in out
+    assert scene.read_bytes() == before
+    out = cli("plan", "Put each cube into the bowl of its colour", "--scene", scene,
+              "-b", "replay", "--replay", rec, "-o", rec, code=1)
+    assert "answers.jsonl: is an input of this command" in out
+
+
+def test_a_deeply_nested_llm_answer_is_a_rejected_attempt(workspace: Path, no_user_llm_settings):
+    rec = workspace / "deep.jsonl"
+    rec.write_text(json.dumps({"key": None, "answer": '{"moves": ' + "[" * 50_000 + "]" * 50_000 + "}"})
+                   + "\n" + json.dumps({"key": None, "answer": '{"moves": ' + "[" * 100 + "]" * 100 + "}"})
+                   + "\n")
+    out = cli("plan", "Put each cube into the bowl of its colour", "--scene",
+              workspace / "examples" / "scenes" / "task1.yaml", "-b", "replay", "--replay", rec,
+              "--attempts", "2", code=1)
+    assert "no valid plan after 2 attempt(s)" in out
+    assert "nests too deeply" in out and "more than 64 levels deep" in out
+
+
+def test_import_writes_atomically_and_never_through_links(tmp_path: Path, monkeypatch):
+    jss = tmp_path / "ft.jss"
+    jss.write_text("2 2\n0 3 1 2\n1 2 0 5\n")
+    out_dir = tmp_path / "out"
+    cli("import", "jssp", jss, "-o", out_dir, ok=True)
+    plan = out_dir / "plans" / "ft.yaml"
+    good = plan.read_bytes()
+    assert (out_dir / "osdag.toml").is_file()
+    cli("validate", plan, ok=True)  # the imported folder is a workspace of its own
+    # a full disk half-way: nothing changes, no temporary file is left
+    import osdag.files.atomic as atomic
+
+    calls = {"n": 0}
+    real_fsync = os.fsync
+
+    def failing_fsync(fd):
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return real_fsync(fd)
+
+    monkeypatch.setattr(atomic.os, "fsync", failing_fsync)
+    jss.write_text("2 2\n0 9 1 9\n1 9 0 9\n")
+    out = cli("import", "jssp", jss, "-o", out_dir, code=1)
+    monkeypatch.undo()
+    assert "the disk is full; nothing was changed" in out
+    assert plan.read_bytes() == good
+    assert not list(out_dir.rglob("*.tmp"))
+    # a plan file that is a link, or a plans/ folder that is a link, is not written through
+    victim = tmp_path / "victim.yaml"
+    victim.write_text("precious\n")
+    plan.unlink()
+    plan.symlink_to(victim)
+    out = cli("import", "jssp", jss, "-o", out_dir, code=1)
+    assert "ft.yaml: is a symbolic link" in out and victim.read_text() == "precious\n"
+    plan.unlink()
+    (out_dir / "plans").rmdir()
+    (tmp_path / "real").mkdir()
+    (out_dir / "plans").symlink_to(tmp_path / "real")
+    out = cli("import", "jssp", jss, "-o", out_dir, code=1)
+    assert "plans: is a symbolic link" in out and not list((tmp_path / "real").iterdir())
+
+
+def test_two_runs_writing_one_svg_leave_a_whole_svg(workspace: Path):
+    pytest.importorskip("matplotlib")
+    svg = workspace / "both.svg"
+    plan = workspace / "plans" / "task5.yaml"
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    procs = [subprocess.Popen([sys.executable, "-m", "osdag", "simulate", str(plan), "--gantt", str(svg)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env) for _ in range(2)]
+    codes = [p.wait(timeout=120) for p in procs]
+    assert codes == [0, 0], [p.stderr.read() for p in procs]
+    import xml.etree.ElementTree as ET
+
+    assert ET.parse(svg).getroot().tag.endswith("svg")  # well-formed: one whole file won
+    assert not [p for p in workspace.iterdir() if p.name.endswith(".tmp")]
+
+
+def test_json_output_is_strict_json(workspace: Path):
+    out = cli("simulate", workspace / "plans" / "task5.yaml", "--noise", "inf", "--runs", "3", "--json", code=2)
+    assert "--noise" in out and "finite" in out
+    out = cli("simulate", workspace / "plans" / "task5.yaml", "--noise", "nan", "--runs", "3", code=2)
+    assert "finite" in out
+    out = cli("simulate", workspace / "plans" / "task5.yaml", "--noise", "5", "--runs", "3", "--json", ok=True)
+
+    def no_constants(s):
+        raise AssertionError(f"{s} is not JSON")
+
+    data = json.loads(out, parse_constant=no_constants)
+    assert data["monte_carlo"]["runs"] == 3
+    from osdag.files.save import json_text
+
+    assert json.loads(json_text({"a": float("inf"), "b": [float("nan"), 1.5]})) == {"a": None, "b": [None, 1.5]}
+
+
+@pytest.mark.parametrize("args, what", [
+    (["--runs", str(10**30)], "--runs"),
+    (["--time-limit", "1e300", "--policy", "sequential"], "--time-limit"),
+    (["--time-limit", "inf"], "--time-limit"),
+])
+def test_cli_numbers_are_finite_and_in_range(workspace: Path, args, what):
+    out = cli("simulate", workspace / "plans" / "task1.yaml", *args, code=2)
+    assert what in out
+
+
+# -- inputs: what is read -----------------------------------------------------------------
+
+
+@pytest.mark.parametrize("which", ["plan", "scene", "manifest"])
+def test_a_fifo_is_refused_not_waited_on(workspace: Path, which: str):
+    if which == "plan":
+        target = workspace / "plans" / "fifo.yaml"
+        os.mkfifo(target)
+        arg = target
+    elif which == "scene":
+        os.mkfifo(workspace / "examples" / "scenes" / "fifo.yaml")
+        arg = bad_plan(workspace, PLAN_HEAD.replace("task1.yaml", "fifo.yaml") + PICK)
+    else:
+        scene = workspace / "examples" / "scenes" / "task1.yaml"
+        scene.write_text(scene.read_text().replace("../../robots/arm.yaml", "../../robots/fifo.yaml"))
+        os.mkfifo(workspace / "robots" / "fifo.yaml")
+        arg = workspace / "plans" / "task1.yaml"
+    r = real("validate", arg, timeout=60)
+    assert r.returncode == 1, r.stderr
+    assert "fifo.yaml: is a FIFO (named pipe), not a regular file" in r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_a_scene_linked_to_dev_zero_is_refused(workspace: Path):
+    (workspace / "examples" / "scenes" / "zero.yaml").symlink_to("/dev/zero")
+    plan = bad_plan(workspace, PLAN_HEAD.replace("task1.yaml", "zero.yaml") + PICK)
+    out = cli("validate", plan, code=1)
+    assert "bad.yaml:1: scene ../examples/scenes/zero.yaml leads through a symbolic link to /dev/zero" in out
+    r = real("validate", plan, "--allow-outside", timeout=60)
+    assert r.returncode == 1 and "zero.yaml: is a character device, not a regular file" in r.stderr
+
+
+def test_a_file_growing_past_the_limit_is_refused_while_read(workspace: Path, monkeypatch):
+    from osdag.files import paths
+
+    plan = workspace / "plans" / "task1.yaml"
+    size = plan.stat().st_size
+    real_fstat = os.fstat
+
+    def lying_fstat(fd):  # a file that says it is small (as /proc files do), then is not
+        st = real_fstat(fd)
+        return os.stat_result((st.st_mode, *st[1:6], 0, *st[7:10]))
+
+    monkeypatch.setattr(paths.os, "fstat", lying_fstat)
+    with pytest.raises(OsdagError, match="grew past the limit of 100 bytes"):
+        paths.read_bytes(plan, "plan", limit=100)
+    assert len(paths.read_bytes(plan, "plan", limit=size)) == size
+
+
+def test_a_file_that_is_not_an_osdag_file_is_not_echoed(workspace: Path, tmp_path_factory):
+    secret = tmp_path_factory.mktemp("etc") / "shadow"
+    secret.write_text("root: $6$hunter2$hash\nadmin: swordfish\npassword: hunter2\n")
+    link = workspace / "plans" / "innocent.yaml"
+    link.symlink_to(secret)
+    out = cli("validate", link, code=1)
+    assert f"innocent.yaml: the plan {link} leads through a symbolic link to {secret}" in out
+    out = cli("validate", link, "--allow-outside", code=1)
+    assert "innocent.yaml: not an OSDAG plan: it has no `osdag:` key" in out
+    assert "hunter2" not in out and "swordfish" not in out and "unknown field" not in out
+
+
+@pytest.mark.parametrize("ref, shown", [
+    ("../../../../../../../../etc/hostname", "scene ../../../../../../../../etc/hostname is outside the workspace"),
+    ("/etc/hostname", "scene /etc/hostname is outside the workspace"),
+])
+def test_a_plan_cannot_name_files_outside_its_workspace(workspace: Path, ref: str, shown: str):
+    plan = bad_plan(workspace, PLAN_HEAD.replace("../examples/scenes/task1.yaml", ref) + PICK)
+    out = cli("validate", plan, code=1)
+    assert f"bad.yaml:1: {shown} {workspace}" in out and "--allow-outside" in out
+
+
+def test_manifests_models_and_skills_stay_inside(workspace: Path, tmp_path_factory):
+    outside = tmp_path_factory.mktemp("outside")
+    (outside / "arm.yaml").write_text((workspace / "robots" / "arm.yaml").read_text())
+    scene = workspace / "examples" / "scenes" / "task1.yaml"
+    text = scene.read_text()
+    scene.write_text(text.replace("../../robots/arm.yaml", str(outside / "arm.yaml")))
+    plan = workspace / "plans" / "task1.yaml"
+    out = cli("validate", plan, code=1)
+    assert f"task1.yaml:7: robot arm_a: manifest {outside / 'arm.yaml'} is outside the workspace" in out
+    cli("validate", plan, "--allow-outside", ok=True)  # the explicit way out
+    scene.write_text(text)
+    # a skill name with a path in it, and a model outside
+    arm = workspace / "robots" / "arm.yaml"
+    arm.write_text(arm.read_text().replace("handoff]", "handoff, ../../../etc/passwd]"))
+    out = cli("validate", plan, code=1)
+    assert "arm.yaml:" in out and "skill name '../../../etc/passwd' must use only letters" in out
+    arm.write_text(arm.read_text().replace(", ../../../etc/passwd]", "]") + "model: /etc/hostname\n")
+    out = cli("validate", plan, code=1)
+    assert "arm.yaml:" in out and "robot arm_a: model /etc/hostname is outside the workspace" in out
+
+
+def test_the_workspace_is_the_plans_folder_without_a_marker(workspace: Path):
+    (workspace / "osdag.toml").unlink()
+    out = cli("validate", workspace / "plans" / "task1.yaml", code=1)
+    assert "is outside the workspace" in out and "put an osdag.toml in the project's top folder" in out
+    (workspace / ".git").mkdir()  # a repository is a workspace too
+    cli("validate", workspace / "plans" / "task1.yaml", ok=True)
+
+
+# -- inputs: what the values mean ---------------------------------------------------------
+
+YAML_CASES = {
+    # YAML 1.1 quirks: refused with a hint, never read as another value
+    "octal-id": (PICK.replace("id: 1,", "id: 010,"),
+                 "bad.yaml:5: '010' has a leading zero: YAML 1.1 reads it as an octal number"),
+    "sexagesimal": (PICK.replace("[]}", "[], duration: 1:30}"),
+                    "bad.yaml:5: '1:30' is a base-60 number in YAML 1.1 (1:30 reads as 90)"),
+    "hex": (PICK.replace("id: 1,", "id: 0x1F,"), "bad.yaml:5: '0x1F' is a hexadecimal number"),
+    "digit-separators": (PICK.replace("id: 1,", "id: 1_000,"), "'1_000' has digit separators"),
+    "yes-no": (PICK.replace("object: red_cube", "object: yes"), "bad.yaml:5: 'yes' is a YAML 1.1 boolean"),
+    "boolean-key": (PICK.replace("{id: 1,", "{on: 1, id: 1,"), "bad.yaml:5: key 'on' is a YAML 1.1 boolean"),
+    # tags beyond the JSON types
+    "binary": (PICK.replace("object: red_cube", "object: !!binary aGVsbG8="),
+               "bad.yaml:5: tag !!binary is not allowed: only JSON types"),
+    "set": (PICK.replace("dependencies: []", "dependencies: !!set {1, 2}"), "tag !!set is not allowed"),
+    "timestamp": (PICK.replace("object: red_cube", "object: !!timestamp 2026-12-12"), "tag !!timestamp is not allowed"),
+    "omap": (PICK.replace("dependencies: []", "dependencies: !!omap [a: 1]"), "tag !!omap is not allowed"),
+    "custom-tag": (PICK.replace("object: red_cube", "object: !secret red_cube"), "tag !secret is not allowed"),
+    "python-tag": (PICK.replace("object: red_cube", "object: !!python/object/apply:os.system [ls]"),
+                   "python tags are refused"),
+    # numbers: finite and in range
+    "huge-float": (PICK.replace("[]}", "[], duration: 1e400}"), "bad.yaml:5: task 1: 'duration' must be a finite number, not inf"),
+    "huge-int": (PICK.replace("[]}", "[], duration: 1" + "0" * 400 + "}"), "bad.yaml:5: the integer 1000"),
+    "big-id": (PICK.replace("id: 1,", f"id: {2**53},"), "is out of range (at most ±9,007,199,254,740,991)"),
+    "long-duration": (PICK.replace("[]}", "[], duration: 1.0e+308}"),
+                      "task 1: 'duration' must be between 0 and 1e+09, not 1e+308"),
+    "float-id": (PICK.replace("id: 1,", "id: 1.0,"), "task id 1.0 must be a plain integer (write 1)"),
+    "infinity": (PICK.replace("[]}", "[], duration: .inf}"), "task 1: 'duration' must be a finite number, not inf"),
+    # text: no control characters
+    "escape-in-id": (PICK.replace("object: red_cube", 'object: "red\\e[2Jcube"'),
+                     "bad.yaml:5: text contains the control character U+001B"),
+    "bell-in-key": (PICK.replace("{id: 1,", '{"x-\\a": 1, id: 1,'), "control character U+0007"),
+    "deep": (PICK.replace("[]}", "[], x-deep: " + "[" * 80 + "]" * 80 + "}"), "nest more than 64 levels deep"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(YAML_CASES))
+def test_yaml_values_mean_what_they_say(workspace: Path, name: str):
+    line, expected = YAML_CASES[name]
+    plan = bad_plan(workspace, PLAN_HEAD + line)
+    out = cli("validate", plan, code=1)
+    assert expected in out, out
+    assert str(plan) in out  # the file is named
+
+
+def test_dates_are_text_and_json_numbers_are_numbers(workspace: Path):
+    # a date stays the text it is (YAML 1.1 would make it a datetime); 2.5e0 is a number
+    plan = bad_plan(workspace, PLAN_HEAD.replace("name: bad", "name: 2026-12-12") + PICK
+                    + PLACE.replace("[1]}", "[1], duration: 2.5e0}"))
+    cli("validate", plan, ok=True)
+    from osdag.files.load import load_plan
+
+    p = load_plan(plan)
+    assert p.name == "2026-12-12" and p.task(2).duration == 2.5
+
+
+JSON_CASES = {
+    "nan-literal": ('"duration": NaN', "bad.json:3: NaN is not a number JSON allows"),
+    "infinity-literal": ('"duration": -Infinity', "bad.json:3: -Infinity is not a number JSON allows"),
+    "overflow": ('"duration": 1e400', "bad.json:3: 1e400 is not a finite number"),
+    "huge-int": ('"duration": 1' + "0" * 5000, "bad.json:3: the integer 100000"),
+    "escape": ('"x-note": "\\u001b]0;owned\\u0007"', "bad.json: text contains the control character U+001B"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(JSON_CASES))
+def test_json_values_mean_what_they_say(workspace: Path, name: str):
+    field, expected = JSON_CASES[name]
+    plan = bad_plan(workspace, '{"osdag": 1, "name": "bad", "scene": "../examples/scenes/task1.yaml",\n'
+                    ' "tasks": [\n  {"id": 1, "robot": "arm_a", "action": "pick", "object": "red_cube", '
+                    f'"dependencies": [], {field}}}]}}\n', "bad.json")
+    out = cli("validate", plan, code=1)
+    assert expected in out, out
+
+
+def test_escape_sequences_never_reach_the_terminal(workspace: Path):
+    scene = workspace / "examples" / "scenes" / "task1.yaml"
+    scene.write_text(scene.read_text().replace("name: task1", 'name: "task1\\e]0;owned\\a\\e[2J"'))
+    r = real("validate", workspace / "plans" / "task1.yaml")
+    assert r.returncode == 1 and "\x1b" not in r.stdout + r.stderr and "\x07" not in r.stderr
+    assert "task1.yaml:5: text contains the control character U+001B" in r.stderr
+    # a file name with an escape in it is printed escaped
+    odd = workspace / "plans" / "x\x1b[2J.yaml"
+    odd.write_text("nothing")
+    r = real("validate", odd)
+    assert r.returncode == 1 and "\x1b" not in r.stderr and "x\\x1b[2J.yaml" in r.stderr
+
+
+def test_yaml_nodes_are_counted_while_composing(workspace: Path, monkeypatch):
+    from osdag.files import document
+
+    monkeypatch.setattr(document, "MAX_YAML_NODES", 500)
+    plan = bad_plan(workspace, "osdag: 1\nx: [" + "a, " * 1000 + "a]\n")
+    constructed = []
+    monkeypatch.setattr(document._Loader, "construct_document",
+                        lambda self, node: constructed.append(1))
+    out = cli("validate", plan, code=1)
+    assert "bad.yaml: more than 500 YAML nodes; refused while reading" in out
+    assert not constructed  # refused before the document was built
+    # a big plan without aliases is too big, not an "alias-expansion bomb"
+    assert "bomb" not in out
+
+
+def test_limits_are_enforced_before_work(workspace: Path, monkeypatch):
+    from osdag.files import load
+
+    monkeypatch.setattr(load, "MAX_TASKS", 3)
+    tasks = "".join(PICK.replace("id: 1", f"id: {i}") for i in range(1, 6))
+    out = cli("validate", bad_plan(workspace, PLAN_HEAD + tasks), code=1)
+    assert "bad.yaml: 5 tasks, over the limit of 3" in out
+
+
+# -- importers ------------------------------------------------------------------------------
+
+
+def test_import_refuses_a_cyclic_graph_and_huge_headers(tmp_path: Path):
+    stg = tmp_path / "cyclic.stg"
+    stg.write_text("3\n0 0 0\n1 2 1 3\n2 2 1 1\n3 2 1 2\n4 0 1 3\n")
+    out = cli("import", "stg", stg, "--robots", "2", "-o", tmp_path / "o", code=1)
+    assert "cyclic.stg: the task graph has a cycle: 1 → 2 → 3 → 1; no schedule can finish it" in out
+    assert not (tmp_path / "o").exists()
+    jss = tmp_path / "huge.jss"
+    jss.write_text("1000000000 1000000000\n0 1\n")
+    out = cli("import", "jssp", jss, "-o", tmp_path / "o", code=1)
+    assert "huge.jss:1: 1,000,000,000 machines, over the limit of 10,000 robots" in out
+    jss.write_text("1000000 100\n0 1\n")
+    out = cli("import", "jssp", jss, "-o", tmp_path / "o", code=1)
+    assert "huge.jss:1: 1,000,000 jobs × 100 machines is 100,000,000 tasks, over the limit of 1,000,000" in out
+    jss.write_text("1 1\n0 " + "9" * 5000 + "\n")
+    out = cli("import", "jssp", jss, "-o", tmp_path / "o", code=1)
+    assert "huge.jss:2: number '99999999999999999999'… is out of range" in out
+    out = cli("import", "stg", stg, "--robots", str(10**9), "-o", tmp_path / "o", code=2)
+    assert "--robots" in out
+
+
+# -- pictures of the graph ------------------------------------------------------------------
+
+INJECT = 'arm_a"]\n  click t1 "javascript:alert(1)"\n  x["'
+
+
+def test_mermaid_and_dot_escape_ids_and_labels(workspace: Path):
+    scene = workspace / "examples" / "scenes" / "task1.yaml"
+    text = scene.read_text().replace("{id: arm_a,", "{id: " + json.dumps(INJECT) + ",")
+    scene.write_text(text.replace("red_bowl", '"red_bowl --> t9"'))
+    plan = bad_plan(workspace, PLAN_HEAD + PICK.replace("robot: arm_a", "robot: " + json.dumps(INJECT))
+                    + PLACE.replace("robot: arm_a", "robot: " + json.dumps(INJECT))
+                    .replace("red_bowl", '"red_bowl --> t9"'))
+    cli("validate", plan, ok=True)
+    mermaid = cli("graph", plan, ok=True)
+    lines = mermaid.strip().splitlines()
+    assert [ln for ln in lines if ln.strip().startswith("t") and "[" in ln] == [
+        ln for ln in lines if re.fullmatch(r'  t\d+\["[^"]*"\]', ln)]  # every node: one quoted label
+    assert not any(ln.strip().startswith("click") for ln in lines)
+    assert sum("-->" in ln or "==>" in ln for ln in lines) == 1  # the one real edge
+    dot = cli("graph", plan, "-f", "dot", ok=True)
+    for ln in dot.splitlines():
+        # outside quoted strings there is nothing but DOT syntax: no URL, no extra attributes
+        bare = re.sub(r'"(?:[^"\\]|\\.)*"', '""', ln)
+        assert "URL" not in bare and "javascript" not in bare and "click" not in bare, ln
+
+
+# -- what must keep working -------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("plan", sorted(p.name for p in (ROOT / "plans").glob("*.yaml")))
+def test_every_shipped_plan_still_validates(plan: str):
+    cli("validate", ROOT / "plans" / plan, ok=True)
+
+
+def test_every_shipped_scene_and_manifest_still_loads():
+    from osdag.files.load import load_robot_manifest, load_scene, load_skill
+
+    for s in (ROOT / "examples" / "scenes").glob("*.yaml"):
+        assert load_scene(s).robots
+    for r in (ROOT / "robots").glob("*.yaml"):
+        load_robot_manifest(r)
+    for k in (ROOT / "skills").glob("*.yaml"):
+        load_skill(k)
+
+
+def test_limits_doc_states_every_limit():
+    from osdag.files import limits
+
+    doc = (ROOT / "docs" / "limits.md").read_text()
+    for name in dir(limits):
+        if name.startswith("MAX_"):
+            value = getattr(limits, name)
+            shown = {f"{value:,}"} if isinstance(value, int) else {f"{value:g}", f"{value:,.0f}"}
+            assert name in doc, name
+            assert any(s in doc for s in shown), (name, shown)
+
+
+def test_a_written_plan_reads_back_to_the_same_values(workspace: Path):
+    # what `osdag plan` writes reads back to the same values under the stricter loader
+    from osdag.files.load import load_plan
+    from osdag.files.save import write_plan
+
+    def values(plan):
+        return sorted((t.id, t.robot, t.action, t.object, t.destination, t.dependencies, t.duration)
+                      for t in plan.tasks)
+
+    p = load_plan(workspace / "plans" / "task5.yaml")
+    q = load_plan(write_plan(p, workspace / "plans" / "copy.yaml"))
+    assert values(q) == values(p) and q.scene.name == p.scene.name
