@@ -165,10 +165,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("sizes", nargs="*", type=int, default=[20_000, 100_000])
     ap.add_argument("--yaml-max", type=int, default=20_000, help="largest size also tried as YAML")
+    ap.add_argument("--no-attacks", action="store_true", help="only the plans table")
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         plans_table(Path(tmp), a.sizes, a.yaml_max)
-        attacks_table(Path(tmp) / "attacks")
+        if not a.no_attacks:
+            attacks_table(Path(tmp) / "attacks")
 
 
 if __name__ == "__main__":

@@ -73,8 +73,8 @@ def test_fast_check_agrees_with_jsonschema_on_anything(doc, kind):
 
 
 def _only_osdag_errors(path: Path):
-    try:
-        load_plan(path)
+    try:  # the generated plans name the repository's scene from a temporary folder
+        load_plan(path, allow_outside=True)
     except OsdagError as e:
         assert e.problems and all(str(p) for p in e.problems)
 

@@ -114,7 +114,7 @@ def _stage(path: Path, content: Content, st: os.stat_result | None, what: str) -
     else:  # pragma: no cover
         raise OsdagError(Problem(str(path), f"cannot write the {what}: no free temporary name"))
     try:
-        if st is not None:
+        if st is not None and hasattr(os, "fchmod"):
             os.fchmod(fd, stat.S_IMODE(st.st_mode))
             try:
                 os.fchown(fd, st.st_uid, st.st_gid)

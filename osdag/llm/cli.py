@@ -18,11 +18,11 @@ from typing import Optional
 
 import typer
 
-from osdag.errors import OsdagError
+from osdag.errors import OsdagError, printable
 
 
 def _die(msg: str, code: int = 1) -> None:
-    typer.echo(f"osdag: {msg}", err=True)
+    typer.echo(printable(f"osdag: {msg}"), err=True)
     raise typer.Exit(code)
 
 
@@ -102,8 +102,8 @@ def register(app: typer.Typer) -> None:
             if verbose or att.problems:
                 state = "rejected" if att.problems else "accepted"
                 typer.echo(f"attempt {n}: {state} ({att.seconds:.1f} s)", err=True)
-                for pr in att.problems[:10]:
-                    typer.echo(f"  - {pr}", err=True)
+                for pr in att.problems[:10]:  # words about the model's answer: escaped
+                    typer.echo(printable(f"  - {pr}"), err=True)
 
         try:
             be = make_backend(cfg)

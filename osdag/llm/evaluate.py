@@ -74,9 +74,7 @@ class Row:
 def find_scenarios(scenes_dir: Path, plans_dir: Path, names: list[str] | None = None) -> list[Scenario]:
     """The scenarios `taskN`: `scenes_dir/taskN.yaml` (with a goal) and the instruction
     of `plans_dir/taskN.yaml`."""
-    import yaml
-
-    from osdag.files.load import load_scene
+    from osdag.files.load import load_scene, read_document
 
     out = []
     for sp in sorted(scenes_dir.glob("task*.yaml")):
@@ -85,9 +83,8 @@ def find_scenarios(scenes_dir: Path, plans_dir: Path, names: list[str] | None = 
             continue
         pp = plans_dir / sp.name
         instruction = None
-        if pp.is_file():
-            data = yaml.safe_load(pp.read_text(encoding="utf-8")) or {}
-            instruction = data.get("instruction")
+        if pp.is_file():  # read as every plan is: a regular file, under the limits
+            instruction = read_document(pp, "plan").get("instruction")
         scene = load_scene(sp)
         if not scene.goal or not instruction:
             continue
