@@ -386,6 +386,30 @@ def test_yaml_values_mean_what_they_say(workspace: Path, name: str):
     assert str(plan) in out  # the file is named
 
 
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+_SOUP = ["osdag: 1\n", "a", "1", "010", "0x1F", "1:30", ".nan", "1e400", "on", "~", ": ", ", ", "- ",
+         "\n", "\n  ", "[", "]", "{", "}", "? ", "&x ", "*x ", "<<: ", "!!map ", "!!seq ", "!!str ",
+         "!!int ", "!!float ", "!!bool ", "!!null ", "!!binary ", "!!set ", "!!merge ", "!x ",
+         '"\\e"', "'q'", "|\n  t\n", "#c\n", "---\n", "1" * 30]
+
+
+@settings(max_examples=int(os.environ.get("OSDAG_FUZZ_EXAMPLES", 300)), deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.lists(st.sampled_from(_SOUP), max_size=30).map("".join))
+def test_any_yaml_gives_data_or_a_problem_naming_the_file(text):
+    from osdag.files.document import parse_yaml
+
+    try:
+        data = parse_yaml("osdag: 1\n" + text, "soup.yaml")
+    except OsdagError as e:
+        assert all(p.file == "soup.yaml" and p.message for p in e.problems)
+        return
+    # what comes out holds JSON types only
+    assert json.loads(json.dumps(data, allow_nan=False)) == data
+
+
 def test_dates_are_text_and_json_numbers_are_numbers(workspace: Path):
     # a date stays the text it is (YAML 1.1 would make it a datetime); 2.5e0 is a number
     plan = bad_plan(workspace, PLAN_HEAD.replace("name: bad", "name: 2026-12-12") + PICK

@@ -233,11 +233,12 @@ def _c_map(loader, node):
     out = LineDict()
     out.line = _line(node)
     for knode, vnode in node.value:
-        if knode.tag != STR:
+        if knode.tag != STR or not isinstance(knode, yaml.ScalarNode):
             if knode.tag == QUIRK:
                 raise _Refused(f"key {quirk_hint(knode.value)}", _line(knode))
-            shown = repr(knode.value[:40]) if isinstance(knode, yaml.ScalarNode) else f"of {knode.id}s"
-            raise _Refused(f"key {shown} must be text (put it in quotes)", _line(knode))
+            if isinstance(knode, yaml.ScalarNode):
+                raise _Refused(f"key {knode.value[:40]!r} must be text (put it in quotes)", _line(knode))
+            raise _Refused(f"a key must be text, not a {knode.id}", _line(knode))
         key = _check_text(knode.value, knode)
         if key in out:
             raise _Refused(f"duplicate key {key!r}", _line(knode))
@@ -256,17 +257,29 @@ def _c_merge_text(loader, node):
 
 def _c_refuse(loader, node):
     tag = node.tag
-    if tag == QUIRK:
+    if tag == QUIRK and isinstance(node, yaml.ScalarNode):
         raise _Refused(quirk_hint(node.value), _line(node))
     short = "!!" + tag[len(_T):] if tag.startswith(_T) else tag
     raise _Refused(f"tag {short} is not allowed: only JSON types (null, true/false, numbers, "
                    "text, lists, mappings; python tags are refused)", _line(node))
 
 
-for _tag, _f in ((NULL, _c_null), (BOOL, _c_bool), (INT, _c_int), (FLOAT, _c_float),
-                 (STR, _c_str), (SEQ, _c_seq), (MAP, _c_map), (MERGE, _c_merge_text),
-                 (None, _c_refuse)):
-    _Loader.add_constructor(_tag, _f)
+def _of_kind(kind, f):
+    """`f`, refusing an explicit tag on the wrong kind of node (`!!map [1, 2]`)."""
+    def construct(loader, node):
+        if not isinstance(node, kind):
+            short = "!!" + node.tag[len(_T):] if node.tag.startswith(_T) else node.tag
+            raise _Refused(f"tag {short} does not fit a {node.id}", _line(node))
+        return f(loader, node)
+    return construct
+
+
+for _tag, _kind, _f in ((NULL, yaml.ScalarNode, _c_null), (BOOL, yaml.ScalarNode, _c_bool),
+                        (INT, yaml.ScalarNode, _c_int), (FLOAT, yaml.ScalarNode, _c_float),
+                        (STR, yaml.ScalarNode, _c_str), (SEQ, yaml.SequenceNode, _c_seq),
+                        (MAP, yaml.MappingNode, _c_map), (MERGE, yaml.ScalarNode, _c_merge_text)):
+    _Loader.add_constructor(_tag, _of_kind(_kind, _f))
+_Loader.add_constructor(None, _c_refuse)
 for _tag in ("binary", "timestamp", "set", "omap", "pairs", "value"):
     _Loader.add_constructor(_T + _tag, _c_refuse)
 
