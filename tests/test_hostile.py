@@ -569,3 +569,21 @@ def test_a_written_plan_reads_back_to_the_same_values(workspace: Path):
     p = load_plan(workspace / "plans" / "task5.yaml")
     q = load_plan(write_plan(p, workspace / "plans" / "copy.yaml"))
     assert values(q) == values(p) and q.scene.name == p.scene.name
+
+
+def test_json_problems_get_the_right_line_in_one_pass(workspace: Path):
+    tasks = [{"id": i, "robot": "arm_a", "action": "pick" if i % 2 else "place", "object": "red_cube",
+              **({"destination": "red_bowl"} if i % 2 == 0 else {}),
+              "dependencies": [i - 1] if i > 1 else []} for i in range(1, 7)]
+    tasks[4]["robot"] = "arm_z"  # task 5, on line 7 (two header lines, one task a line)
+    text = ('{"osdag": 1, "name": "bad", "scene": "../examples/scenes/task1.yaml",\n "tasks": [\n'
+            + ",\n".join("  " + json.dumps(t) for t in tasks) + "\n]}\n")
+    plan = bad_plan(workspace, text, "lines.json")
+    out = cli("validate", plan, code=1)
+    assert "lines.json:7: task 5: unknown robot 'arm_z'" in out
+
+
+def test_an_output_whose_folder_is_a_file_is_a_message(workspace: Path):
+    (workspace / "afile").write_text("x")
+    out = cli("graph", workspace / "plans" / "task1.yaml", "-o", workspace / "afile" / "g.mmd", code=1)
+    assert "g.mmd: cannot write the output: Not a directory" in out
