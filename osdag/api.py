@@ -28,21 +28,24 @@ from osdag.model import Plan, Scene
 __all__ = ["load_plan", "load_scene", "validate", "simulate", "execute", "plan"]
 
 
-def load_plan(path: str | Path) -> Plan:
+def load_plan(path: str | Path, *, allow_outside: bool = False) -> Plan:
     """Read the plan file at `path`, with the scene and the manifests it names.
 
-    Raises `FileError` listing every problem found (file, line, what is wrong).
+    The paths it names stay inside its workspace (the folder holding `.git` or
+    `osdag.toml` above it, else its own folder) unless `allow_outside`. Raises
+    `FileError` listing every problem found (file, line, what is wrong).
     """
     from osdag.files.load import load_plan as _load
 
-    return _load(path)
+    return _load(path, allow_outside=allow_outside)
 
 
-def load_scene(path: str | Path) -> Scene:
-    """Read a scene file and every robot and skill manifest it names (`FileError`)."""
+def load_scene(path: str | Path, *, allow_outside: bool = False) -> Scene:
+    """Read a scene file and every robot and skill manifest it names (`FileError`);
+    the paths it names stay inside its workspace unless `allow_outside`."""
     from osdag.files.load import load_scene as _load
 
-    return _load(path)
+    return _load(path, allow_outside=allow_outside)
 
 
 def _plan(p: Plan | str | Path) -> Plan:

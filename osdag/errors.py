@@ -23,13 +23,33 @@ No other exception type should reach a user.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
 __all__ = [
     "Problem", "OsdagError", "FileError", "PlanError", "ValidationError", "SchedulingError",
-    "PhysicsError",
+    "PhysicsError", "printable",
 ]
+
+# C0/C1 controls (tab and newline aside), DEL, and the bidirectional overrides that make
+# text read differently from what it is ("Trojan source")
+_UNPRINTABLE = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]")
+
+
+def printable(text: str) -> str:
+    """`text` with every character that would act on a terminal written as an escape.
+
+    Anything printed from a file (an id, a name, a path) goes through this, so an ESC or
+    a BEL in a plan cannot clear a screen or set a window title.
+
+    >>> print(printable("arm\x1b]0;owned\x07 ok"))
+    arm\\x1b]0;owned\\x07 ok
+    """
+    if text.isprintable():
+        return text
+    return _UNPRINTABLE.sub(lambda m: f"\\x{ord(m.group()):02x}" if ord(m.group()) < 0x100
+                            else f"\\u{ord(m.group()):04x}", text)
 
 
 @dataclass(frozen=True)
@@ -56,7 +76,7 @@ class Problem:
                 where += f":{self.column}"
         task = f" task {self.task}:" if self.task is not None else ""
         hint = f"; {self.hint}" if self.hint else ""
-        return f"{where}:{task} {self.message}{hint}"
+        return printable(f"{where}:{task} {self.message}{hint}")
 
     def to_json(self) -> dict:
         return {"file": self.file, "line": self.line, "column": self.column, "task": self.task,

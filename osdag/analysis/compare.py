@@ -77,7 +77,7 @@ def compare(plan: Plan, policies=DEFAULT_POLICIES, *, time_limit: float | None =
     return Comparison(plan.name, lb, bounds, rows, proven)
 
 
-def gantt_stack(comp: Comparison, path: Path | str, plan: Plan | None = None) -> Path:
+def gantt_stack(comp: Comparison, path: Path | str, plan: Plan | None = None, inputs=()) -> Path:
     """One Gantt chart per policy, stacked on one time axis, coloured by robot, with a
     key; the lower bound dashed; with `plan`, bars say action and object and each
     panel's critical path is outlined (`osdag.analysis.report.save_gantt`)."""
@@ -94,4 +94,4 @@ def gantt_stack(comp: Comparison, path: Path | str, plan: Plan | None = None) ->
         deps = {t.id: t.dependencies for t in plan.tasks}
         critical = [[t.id for t in schedule_critical_path(r.schedule, deps)] for r in rows]
     return save_gantt([r.schedule for r in rows], path, titles=titles, labels=labels,
-                      critical=critical, robots=robots, lower_bound=comp.lower_bound)
+                      critical=critical, robots=robots, lower_bound=comp.lower_bound, inputs=inputs)

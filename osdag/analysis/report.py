@@ -9,19 +9,31 @@
 * `save_gantt` writes a PNG, SVG or PDF with matplotlib (imported only here, only then):
   one panel per schedule, bars coloured by robot with a key, the critical path outlined;
 * `save_histogram` draws a Monte Carlo makespan distribution;
-* `summary_rows` gives tasks, busy and idle time per robot.
+* `summary_rows` gives tasks, busy and idle time per robot;
+* `save_figure` writes any figure through `osdag.files.atomic` (whole files only, the
+  mode kept, never over an input, a link or a device).
+
+Robot ids and names come from files the loader has already refused control
+characters in; `terminal_gantt` escapes them once more, so nothing printed from a
+schedule can act on the terminal.
 """
 
 from __future__ import annotations
 
 import shutil
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import Iterable, Mapping, Sequence
 
 from osdag.core.schedule import Schedule, ScheduledTask
+from osdag.errors import printable
 
 _EPS = 1e-6
 PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
+
+
+def one_line(text: str) -> str:
+    """`text` as it may appear in a table cell: printable, and on one line."""
+    return printable(text).replace("\n", "\\n").replace("\t", "\\t")
 
 
 def schedule_critical_path(s: Schedule, dependencies: Mapping[int, Sequence[int]]) -> list[ScheduledTask]:
@@ -85,7 +97,10 @@ def terminal_gantt(
     scene's order), then any other robot by name.
     """
     order = _robot_order(s, robots)
-    name_w = max((len(r) for r in order), default=5)
+    shown = {r: one_line(r) for r in order}
+    name_w = max((len(x) for x in shown.values()), default=5)
+    if labels is not None:
+        labels = {k: one_line(v) for k, v in labels.items()}
     if width is None:
         cols = shutil.get_terminal_size((100, 24)).columns
         width = max(30, min(cols, 240) - name_w - 2)
@@ -114,7 +129,7 @@ def terminal_gantt(
             else:
                 below.append((a, tid))
             failed = failed or t.status != "done"
-        lines.append(f"{r:>{name_w}} {''.join(lane)}|")
+        lines.append(f"{shown[r]:>{name_w}} {''.join(lane)}|")
         rows: list[list[str]] = []
         if len(below) > width // 4:  # a lane of slivers: their ids would be noise
             dropped += len(below)
@@ -178,6 +193,23 @@ def _check_suffix(path: Path, what: str) -> None:
         raise ValueError(f"{what} is written as .png, .svg or .pdf (the name has {got})")
 
 
+def save_figure(fig, path: Path | str, inputs: Iterable[Path | str] = (), dpi: int = 120) -> Path:
+    """Write a matplotlib figure as .png/.svg/.pdf (by the extension), atomically; SVG
+    text stays text (selectable, searchable)."""
+    import matplotlib
+
+    from osdag.files.atomic import write_file
+
+    path = Path(path)
+    fmt = path.suffix.lower().lstrip(".")
+
+    def draw(f) -> None:
+        with matplotlib.rc_context({"svg.fonttype": "none"}):
+            fig.savefig(f, format=fmt, dpi=dpi)
+
+    return write_file(path, draw, inputs=inputs, what="chart")
+
+
 def save_gantt(
     schedules: Sequence[Schedule],
     path: Path | str,
@@ -186,6 +218,7 @@ def save_gantt(
     critical: Sequence[Sequence[int]] | None = None,
     robots: Sequence[str] | None = None,
     lower_bound: float | None = None,
+    inputs: Iterable[Path | str] = (),
 ) -> Path:
     """Write the schedules' Gantt charts, stacked on one time axis, to PNG/SVG/PDF.
 
@@ -244,10 +277,10 @@ def save_gantt(
     axes[0, 0].legend(handles=key, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
     axes[-1, 0].set_xlabel("time (s)")
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with matplotlib.rc_context({"svg.fonttype": "none"}):  # SVG text stays text: selectable, searchable
-        fig.savefig(path, dpi=120)
-    plt.close(fig)
+    try:
+        save_figure(fig, path, inputs)
+    finally:
+        plt.close(fig)
     return path
 
 
@@ -270,6 +303,7 @@ def save_histogram(
     path: Path | str,
     title: str = "",
     dry_run: float | None = None,
+    inputs: Iterable[Path | str] = (),
 ) -> Path:
     """Draw a Monte Carlo makespan distribution: bars, mean, p50, p95, the dry run."""
     path = Path(path)
@@ -298,8 +332,8 @@ def save_histogram(
     ax.set_title(title or f"makespan over {len(xs)} runs", fontsize=10, loc="left")
     ax.legend(fontsize=8, frameon=False)
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with matplotlib.rc_context({"svg.fonttype": "none"}):  # SVG text stays text: selectable, searchable
-        fig.savefig(path, dpi=120)
-    plt.close(fig)
+    try:
+        save_figure(fig, path, inputs)
+    finally:
+        plt.close(fig)
     return path

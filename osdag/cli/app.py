@@ -27,7 +27,8 @@ import typer
 
 from osdag.cli import exits
 from osdag.cli.exits import INTERNAL, INTERRUPTED, OsdagGroup, fail, report
-from osdag.errors import OsdagError, Problem
+from osdag.errors import OsdagError, Problem, printable
+from osdag.files.limits import MAX_NOISE_PCT, MAX_RUNS, MAX_TIME_LIMIT
 
 #: command → the module whose `register(app)` adds it (with its siblings)
 EXTENSIONS = {
@@ -117,17 +118,47 @@ def _main(
     pass
 
 
-def load_valid_plan(path: Path):
+ALLOW_OUTSIDE_HELP = ("Read files the plan names outside its workspace (the folder holding .git "
+                      "or osdag.toml above the plan, else the folder above the plan's).")
+
+
+def allow_outside_option():
+    return typer.Option(False, "--allow-outside", help=ALLOW_OUTSIDE_HELP)
+
+
+def finite_option(default, flag: str, lo: float, hi: float, help: str):
+    """A float option that must be a finite number in [lo, hi] (click lets nan and inf by)."""
+    import math
+
+    def check(value):
+        if value is not None and not (math.isfinite(value) and lo <= value <= hi):
+            raise typer.BadParameter(f"must be a finite number from {lo:g} to {hi:g}, not {value}")
+        return value
+
+    return typer.Option(default, flag, callback=check, help=help)
+
+
+def write_output(text: str | bytes, path: Path, inputs=()) -> None:
+    """Write an output file safely (atomic, mode kept, never over an input), or fail."""
+    from osdag.files.atomic import write_file
+
+    try:
+        write_file(path, text, inputs=inputs)
+    except OsdagError as e:
+        fail(e)
+
+
+def load_valid_plan(path: Path, allow_outside: bool = False):
     """Load and validate a plan; raises `FileError` / `ValidationError` (exit 1)."""
     from osdag.core.validate import validate
     from osdag.files.load import load_plan
 
     try:
-        plan = load_plan(path)
+        plan = load_plan(path, allow_outside=allow_outside)
     except OsdagError as e:  # the loader stops at the first stage that fails: say everything
         from osdag.cli.check import check_plan
 
-        fail(check_plan(path, goal=False)[1] or e.problems)
+        fail(check_plan(path, goal=False, allow_outside=allow_outside)[1] or e.problems)
     problems = validate(plan)
     if problems:
         from osdag.cli.check import with_columns
@@ -191,6 +222,7 @@ def validate(
                             help="text (problems on stderr), json, github (workflow annotations) "
                             "or sarif (code scanning), the last three on stdout."),
     as_json: bool = typer.Option(False, "--json", help="The same as --format json."),
+    allow_outside: bool = allow_outside_option(),
 ) -> None:
     """Check plans or scenes: every problem at once, in file order, with a fix hint.
 
@@ -214,7 +246,7 @@ def validate(
         fmt = "json"
     if reach and fmt != "text":
         usage_error("--reach prints a table for people: leave out --format/--json")
-    results = [(f, *check_file(f)) for f in files]
+    results = [(f, *check_file(f, allow_outside=allow_outside)) for f in files]
     every = [p for *_, ps in results for p in ps]
     if fmt == "json":
         typer.echo(json.dumps({"valid": not every, "files": [
@@ -232,14 +264,14 @@ def validate(
             if problems or obj is None:
                 continue
             if quiet:
-                pass
-            elif kind == "scene":
-                typer.echo(f"{f}: valid scene — {len(obj.robots)} robots, {len(obj.objects)} objects, "
-                           f"{len(obj.handoffs)} handoff point(s), {len(obj.goal)} goal(s)")
+                continue
+            if kind == "scene":
+                typer.echo(printable(f"{f}: valid scene — {len(obj.robots)} robots, {len(obj.objects)} objects, "
+                                     f"{len(obj.handoffs)} handoff point(s), {len(obj.goal)} goal(s)"))
             else:
                 n_robots = len({t.robot if isinstance(t.robot, str) else tuple(t.robot) for t in obj.tasks})
-                typer.echo(f"{f}: valid — {len(obj.tasks)} tasks, {n_robots} robot assignment(s), "
-                           f"scene {obj.scene.name}")
+                typer.echo(printable(f"{f}: valid — {len(obj.tasks)} tasks, {n_robots} robot assignment(s), "
+                                     f"scene {obj.scene.name}"))
             if reach:
                 typer.echo(_reach_table(obj if kind == "scene" else obj.scene))
     if every:
@@ -317,7 +349,7 @@ def _reach_table(scene) -> str:
             else:
                 cells.append(f"{'':>10}")
         lines.append(f"{t:<{w}}  " + "  ".join(cells))
-    return "\n".join(lines)
+    return printable("\n".join(lines))
 
 
 @app.command()
@@ -338,13 +370,15 @@ def simulate(
                                         help="Monte Carlo (with --runs): duration noise σ, in % of each duration; "
                                         "or 'calibrated': each skill's σ as physics showed it (`duration.noise_pct`, "
                                         "from `osdag calibrate`; use with --skills DIR)."),
-    runs: Optional[int] = typer.Option(None, "--runs", min=1, help="Monte Carlo: number of noisy runs (needs --noise)."),
+    runs: Optional[int] = typer.Option(None, "--runs", min=1, max=MAX_RUNS,
+                                       help=f"Monte Carlo: number of noisy runs (needs --noise; at most {MAX_RUNS:,})."),
     seed: Optional[int] = typer.Option(None, "--seed", help="Monte Carlo (with --runs): random seed [default 0]."),
     histogram: Optional[Path] = typer.Option(None, "--histogram", callback=picture_path,
                                              help="Monte Carlo (with --runs): draw the makespan histogram "
                                              "to this .png, .svg or .pdf."),
-    time_limit: Optional[float] = typer.Option(
-        None, "--time-limit", min=0.01, help="With --policy optimal: seconds CP-SAT may search [default 10]."
+    time_limit: Optional[float] = finite_option(
+        None, "--time-limit", 0.01, MAX_TIME_LIMIT,
+        f"With --policy optimal: seconds CP-SAT may search [default 10; at most {MAX_TIME_LIMIT:g}]."
     ),
     skills: Optional[Path] = typer.Option(
         None, "--skills", help="A folder of skill manifests (e.g. from `osdag calibrate`) "
@@ -354,7 +388,7 @@ def simulate(
         False, "--ask-humans", help="Show the tasks of `kind: human` robots on the terminal "
         "and ask the person done/failed when each is due.",
     ),
-    max_retries: Optional[int] = typer.Option(None, "--max-retries", min=0,
+    max_retries: Optional[int] = typer.Option(None, "--max-retries", min=0, max=1000,
                                               help="With --ask-humans: retries of a failed task [default 1]."),
     serve: Optional[str] = typer.Option(
         None, "--serve", metavar="[HOST:PORT]", help="Show the run live in the browser at "
@@ -362,9 +396,10 @@ def simulate(
         "--speed; people (kind: human) answer on their worker pages instead of the terminal. "
         "Off loopback every request needs the token printed at start.",
     ),
-    speed: Optional[float] = typer.Option(
-        None, "--speed", min=0.001, help="With --serve: simulated seconds per wall second (default 1).",
+    speed: Optional[float] = finite_option(
+        None, "--speed", 0.001, 1e6, "With --serve: simulated seconds per wall second (default 1).",
     ),
+    allow_outside: bool = allow_outside_option(),
 ) -> None:
     """Dry-run a plan on a discrete-event clock: makespan, schedule, Gantt.
 
@@ -397,7 +432,7 @@ def simulate(
     from osdag.run.sim import simulate as run
 
     noise_v = _noise(noise) if noise is not None else None
-    p = load_valid_plan(plan)
+    p = load_valid_plan(plan, allow_outside)
     if skills is not None:
         from osdag.files.load import override_skills
 
@@ -446,7 +481,11 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
         sched.extra["gap"] = round(g, 6) if g > 1e-9 else 0.0
     from osdag.analysis.report import schedule_critical_path
 
+    from osdag.files.atomic import inputs_of
+    from osdag.files.save import json_text
+
     crit = [t.id for t in schedule_critical_path(sched, {t.id: t.dependencies for t in p.tasks})]
+    inputs = inputs_of(p)  # no output may be written over one of these
     dist = None
     if runs is not None:
         try:
@@ -455,24 +494,25 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
             fail(e)
     written = []
     if gantt is not None:
-        _write_picture(lambda: _save_gantt(p, sched, crit, gantt), gantt)
+        _write_picture(lambda: _save_gantt(p, sched, crit, gantt, inputs), gantt)
         written.append(f"Gantt chart written to {gantt}")
     if histogram is not None:
         from osdag.analysis.report import save_histogram
 
         _write_picture(lambda: save_histogram(
             dist.makespans, histogram, dry_run=sched.makespan,
-            title=f"{p.name} — {sched.policy}: makespan over {dist.runs} runs, noise {_noise_label(noise)} (seed {seed})"),
+            title=f"{p.name} — {sched.policy}: makespan over {dist.runs} runs, noise {_noise_label(noise)} (seed {seed})",
+            inputs=inputs),
             histogram)
         written.append(f"makespan histogram written to {histogram}")
     if trace is not None or csv_out is not None:
         from osdag.analysis.export import chrome_trace, schedule_csv
 
         if trace is not None:
-            _write_file(json.dumps(chrome_trace(sched, p, crit), indent=1) + "\n", trace)
+            write_output(json_text(chrome_trace(sched, p, crit)) + "\n", trace, inputs)
             written.append(f"trace written to {trace} (open it in ui.perfetto.dev)")
         if csv_out is not None:
-            _write_file(schedule_csv(sched, p, crit), csv_out)
+            write_output(schedule_csv(sched, p, crit), csv_out, inputs)
             written.append(f"CSV written to {csv_out}")
     out = sched.to_json()
     out["critical_path"] = crit
@@ -481,7 +521,7 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
     if live is not None:
         live.finish(out)
     if as_json:
-        typer.echo(json.dumps(out, indent=1))  # stdout is this object alone: no other line
+        typer.echo(json_text(out))  # stdout is this object alone (strict JSON): no other line
     else:
         _print_schedule(p, sched, crit, dist, noise, seed)
         for w in written:
@@ -490,11 +530,11 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
     if short and not as_json:  # with --json the object says it: complete, blocked, unmet_goals
         for t in sched.tasks:
             if t.status != "done":
-                typer.echo(f"{plan}: task {t.id}: {t.status}: {t.note}", err=True)
+                typer.echo(printable(f"{plan}: task {t.id}: {t.status}: {t.note}"), err=True)
         for b in sched.blocked:
-            typer.echo(f"{plan}: task {b['id']}: blocked: {b['reason']}", err=True)
+            typer.echo(printable(f"{plan}: task {b['id']}: blocked: {b['reason']}"), err=True)
         if sched.unmet_goals:
-            typer.echo(f"{plan}: goal not reached: " + "; ".join(sched.unmet_goals), err=True)
+            typer.echo(printable(f"{plan}: goal not reached: " + "; ".join(sched.unmet_goals)), err=True)
     if live is not None:
         live.linger()
     if short:
@@ -511,8 +551,8 @@ def _noise(text: str) -> float | str:
         v = float(text)
     except ValueError:
         v = -1.0
-    if not v >= 0.0 or v == float("inf"):
-        usage_error(f"--noise must be a percentage >= 0 or 'calibrated', not {text!r}")
+    if not 0.0 <= v <= MAX_NOISE_PCT:  # nan and inf fail this too
+        usage_error(f"--noise must be a percentage from 0 to {MAX_NOISE_PCT:g} or 'calibrated', not {text!r}")
     return v
 
 
@@ -568,11 +608,11 @@ def _monte_carlo(plan, policy, noise, runs, seed, quiet):
         )
 
 
-def _save_gantt(plan, sched, crit, path: Path):
+def _save_gantt(plan, sched, crit, path: Path, inputs=()):
     from osdag.analysis.report import save_gantt
 
     return save_gantt([sched], path, labels={t.id: t.label() for t in plan.tasks},
-                      critical=[crit], robots=list(plan.scene.robot_ids))
+                      critical=[crit], robots=list(plan.scene.robot_ids), inputs=inputs)
 
 
 def _write_picture(draw, path: Path) -> None:
@@ -583,15 +623,6 @@ def _write_picture(draw, path: Path) -> None:
         fail([Problem(str(path), "drawing a picture needs matplotlib: pip install 'osdag[plot]'")])
     except ValueError as e:
         fail([Problem(str(path), str(e))])
-    except OSError as e:
-        fail([Problem(str(path), f"cannot write: {e.strerror or e}")])
-
-
-def _write_file(text: str, path: Path) -> None:
-    from osdag.files.save import write_text
-
-    try:
-        write_text(text, path)
     except OSError as e:
         fail([Problem(str(path), f"cannot write: {e.strerror or e}")])
 
@@ -607,7 +638,7 @@ def _chain(ids: list[int], most: int = 40) -> str:
 
 def _print_schedule(plan, sched, crit, dist, noise, seed) -> None:
     from osdag.core.graph import critical_path
-    from osdag.analysis.report import summary_rows, terminal_gantt
+    from osdag.analysis.report import one_line, summary_rows, terminal_gantt
     from osdag.core.rollforward import roll_forward
 
     robots = list(plan.scene.robot_ids)
@@ -618,7 +649,7 @@ def _print_schedule(plan, sched, crit, dist, noise, seed) -> None:
     typer.echo("")
     typer.echo(f"{'robot':<12} {'tasks':>5} {'busy':>8} {'idle':>8}")
     for robot, n, busy, idle in summary_rows(sched, robots):
-        typer.echo(f"{robot:<12} {n:>5} {busy:>7.2f}s {idle:>7.2f}s")
+        typer.echo(f"{one_line(robot):<12} {n:>5} {busy:>7.2f}s {idle:>7.2f}s")
     done = {t.id: t for t in sched.tasks if t.status == "done"}
     on_path = sum(done[i].duration for i in crit if i in done)
     typer.echo(f"critical path of this schedule ({on_path:.2f} s, drawn = above; each task starts as the "
@@ -660,7 +691,9 @@ def graph(
     plan: Path = typer.Argument(..., help="The plan file."),
     fmt: str = typer.Option("mermaid", "--format", "-f", callback=_graph_format,
                             help="mermaid (pastes into a GitHub issue or pull request) or dot (Graphviz)."),
-    output: Optional[Path] = typer.Option(None, "--output", "-o", help="Write here instead of stdout."),
+    output: Optional[Path] = typer.Option(None, "--output", "-o", help="Write here instead of stdout "
+                                          "(atomically; never over the plan or a file it names)."),
+    allow_outside: bool = allow_outside_option(),
 ) -> None:
     """Draw the task graph: one colour per robot, the longest dependency chain thick.
 
@@ -678,9 +711,9 @@ def graph(
     from osdag.cli.check import check_plan, with_columns
 
     try:
-        p = load_plan(plan)
+        p = load_plan(plan, allow_outside=allow_outside)
     except OsdagError as e:  # nothing to draw: say every problem
-        fail(check_plan(plan, goal=False)[1] or e.problems)
+        fail(check_plan(plan, goal=False, allow_outside=allow_outside)[1] or e.problems)
 
     problems = with_columns(check(p), plan)
     if problems:
@@ -696,8 +729,10 @@ def graph(
     if output is None:
         typer.echo(text)
     else:
-        _write_file(text + "\n", output)
-        typer.echo(f"{fmt} graph written to {output}", err=bool(problems))
+        from osdag.files.atomic import inputs_of
+
+        write_output(text + "\n", output, inputs_of(p))
+        typer.echo(printable(f"{fmt} graph written to {output}"), err=bool(problems))
     if problems:
         fail(problems)
 
@@ -708,9 +743,11 @@ def bench(
         None, "--plans", help="Folder with task*.yaml scenario plans [default: ./plans when it "
         "has them, else the five scenarios OSDAG ships]."),
     as_json: bool = typer.Option(False, "--json", help="Print the rows as JSON."),
+    allow_outside: bool = allow_outside_option(),
 ) -> None:
     """The paper's makespan table: online vs fixed vs sequential on each scenario."""
     from osdag.analysis.bench import bench as run, format_table, scenario_files
+    from osdag.files.save import json_text
 
     if plans is None:
         from osdag.shipped import shipped
@@ -719,13 +756,12 @@ def bench(
     files = scenario_files(plans)
     if not files:
         fail([Problem(str(plans), "no task*.yaml scenario plans in this folder")])
-    for f in files:
-        load_valid_plan(f)
-    rows = run(files)
+    loaded = [load_valid_plan(f, allow_outside) for f in files]
+    rows = run(files, plans=loaded)
     if as_json:
-        typer.echo(json.dumps([
+        typer.echo(json_text([
             {"plan": r.plan, "file": r.file, **r.makespans, "reduction": r.reduction,
-             "paper": r.paper} for r in rows], indent=1))
+             "paper": r.paper} for r in rows]))
     else:
         typer.echo(format_table(rows))
 
@@ -794,7 +830,7 @@ def schema(
     if output is None:
         typer.echo(text, nl=False)
     else:
-        _write_file(text, output)
+        write_output(text, output)
         typer.echo(f"{kind} schema written to {output}")
 
 

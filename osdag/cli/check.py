@@ -95,22 +95,23 @@ def _expand_tabs(text: str, width: int) -> str:
 
 def read_data(path: Path, kind: str) -> tuple[Any, str | None, list[Problem]]:
     """The file's data (None when it cannot be read), its text, and the problems found."""
-    from osdag.files.load import _parse_yaml, read_document
+    from osdag.files.document import parse_yaml, read_document
+    from osdag.files.paths import read_text
 
     file = str(path)
     try:
-        return read_document(path, kind), path.read_text(encoding="utf-8-sig"), []
+        return read_document(path, kind), read_text(path, kind), []
     except OsdagError as e:
         first = e.problems
     if not any(p.message.startswith("YAML syntax error") for p in first):
         return None, None, first
-    text = path.read_text(encoding="utf-8-sig")
+    text = read_text(path, kind)  # it was read once already: a regular file, within the cap
     tabs = _tab_problems(text, file)
     syntax = yaml_problem(text, file)
     if tabs:
         for width in (2, 4, 8):
             try:
-                data = _parse_yaml(_expand_tabs(text, width), file)
+                data = parse_yaml(_expand_tabs(text, width), file)
             except OsdagError:
                 continue
             if isinstance(data, dict):
@@ -246,8 +247,10 @@ def _tasks(data: dict, file: str, problems: list[Problem]) -> list[Task]:
 # -- plans and scenes -----------------------------------------------------------------
 
 
-def check_scene(path: Path | str) -> tuple[Scene | None, list[Problem]]:
-    """Every problem of a scene file (and the manifests it names)."""
+def check_scene(path: Path | str, *, allow_outside: bool = False,
+                workspace=None) -> tuple[Scene | None, list[Problem]]:
+    """Every problem of a scene file (and the manifests it names); the paths it names stay
+    inside `workspace` (default: the scene's own, `osdag.files.paths`) unless `allow_outside`."""
     from osdag.core.validate import scene_problems
     from osdag.files.load import load_scene, schema_problems
 
@@ -259,7 +262,7 @@ def check_scene(path: Path | str) -> tuple[Scene | None, list[Problem]]:
     if problems:
         return None, _sorted([_locate(text, p) for p in problems], path)
     try:
-        scene = load_scene(path)
+        scene = load_scene(path, workspace=workspace, allow_outside=allow_outside)
     except OsdagError as e:
         return None, _sorted([_locate(text, p) for p in e.problems], path)
     goal_line, _ = _key_line(text, "goal")
@@ -268,11 +271,15 @@ def check_scene(path: Path | str) -> tuple[Scene | None, list[Problem]]:
     return scene, _sorted(found, path)
 
 
-def check_plan(path: Path | str, *, goal: bool = True) -> tuple[Plan | None, list[Problem]]:
+def check_plan(path: Path | str, *, goal: bool = True,
+               allow_outside: bool = False) -> tuple[Plan | None, list[Problem]]:
     """Every problem of a plan file, its scene's and its manifests' included.
 
     `goal`: also check that the plan's rolled-forward end state meets the scene's goal.
+    The paths it names stay inside its workspace (`osdag.files.paths`) unless `allow_outside`.
     """
+    from osdag.files.paths import Workspace
+
     from osdag.core.validate import validate
     from osdag.files.load import schema_problems
 
@@ -287,6 +294,11 @@ def check_plan(path: Path | str, *, goal: bool = True) -> tuple[Plan | None, lis
         return None, _sorted([_locate(text, p) for p in problems], path)
     spath = Path(os.path.normpath(path.parent / ref))
     line, col = _key_line(text, "scene")
+    ws = Workspace.of(path, allow_outside)
+    try:
+        ws.check(spath, "scene", file, ref, line)
+    except OsdagError as e:
+        return None, _sorted([_locate(text, p) for p in problems] + e.problems, path)
     if not spath.is_file():
         hint = None
         if spath.parent.is_dir():
@@ -300,7 +312,7 @@ def check_plan(path: Path | str, *, goal: bool = True) -> tuple[Plan | None, lis
         problems.append(Problem(file, shown, line=line, column=col, hint=hint,
                                 code="missing-file"))
         return None, _sorted([_locate(text, p) for p in problems], path)
-    scene, scene_probs = check_scene(spath)
+    scene, scene_probs = check_scene(spath, workspace=ws, allow_outside=allow_outside)
     if scene is None:
         return None, _sorted([_locate(text, p) for p in problems] + scene_probs, path)
     plan = Plan(name=str(data.get("name") or path.stem), scene=scene, tasks=tuple(_tasks(data, file, problems)),
@@ -319,20 +331,23 @@ def check_plan(path: Path | str, *, goal: bool = True) -> tuple[Plan | None, lis
 
 def looks_like_scene(path: Path) -> bool:
     """A file that lists robots or objects and no tasks is a scene."""
-    try:
-        head = path.read_text(encoding="utf-8-sig", errors="replace")[:200_000]
-    except OSError:
-        return False
+    from osdag.files.paths import read_text
+
+    try:  # a regular file only (never a FIFO or a device), within the size cap
+        head = read_text(path)[:200_000]
+    except OsdagError:
+        return False  # read_document then says why
     keys = set(re.findall(r'^"?(\w+)"?\s*:', head, flags=re.M)) | set(re.findall(r'"(\w+)"\s*:', head))
     return "tasks" not in keys and ("robots" in keys or "objects" in keys)
 
 
-def check_file(path: Path | str, *, goal: bool = True) -> tuple[str, Plan | Scene | None, list[Problem]]:
+def check_file(path: Path | str, *, goal: bool = True,
+               allow_outside: bool = False) -> tuple[str, Plan | Scene | None, list[Problem]]:
     """('plan' or 'scene', the plan or scene when valid, every problem) for a file."""
     path = Path(path)
     if looks_like_scene(path):
-        return ("scene", *check_scene(path))
-    return ("plan", *check_plan(path, goal=goal))
+        return ("scene", *check_scene(path, allow_outside=allow_outside))
+    return ("plan", *check_plan(path, goal=goal, allow_outside=allow_outside))
 
 
 def with_columns(problems: list[Problem], path: Path | str | None) -> list[Problem]:

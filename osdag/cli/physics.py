@@ -6,24 +6,25 @@ them runs. Bad input is a clear message on stderr and a non-zero exit, no traceb
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 from typing import List, Optional
 
 import typer
 
-
-def _fail(msg: str, code: int = 2) -> None:
-    typer.echo(msg, err=True)
-    raise typer.Exit(code)
+from osdag.cli.exits import USAGE, fail
 
 
-def _load(path: Path):
+def _fail(msg: str, code: int = USAGE) -> None:
+    """A usage problem of these commands (status 2), said in one line."""
+    fail(msg, code)
+
+
+def _load(path: Path, allow_outside: bool = False):
     """The plan, checked as `osdag simulate` checks it; else its problems and exit 1."""
     from osdag.cli.app import load_valid_plan
 
-    return load_valid_plan(path)
+    return load_valid_plan(path, allow_outside=allow_outside)
 
 
 def _check_policy(name: str) -> str:
@@ -61,6 +62,8 @@ def execute_cmd(
                                         "a render device exists; people (kind: human) answer on their "
                                         "worker pages (implies --ask-humans). Off loopback every "
                                         "request needs the token printed at start."),
+    allow_outside: bool = typer.Option(False, "--allow-outside", help="Read files the plan names "
+                                       "outside its workspace."),
 ) -> None:
     """Run PLAN in the SAPIEN physics simulator: real motions, verified outcomes.
 
@@ -75,7 +78,7 @@ def execute_cmd(
         _fail("--max-retries must be >= 0")
     if fps <= 0:
         _fail(f"--fps must be > 0, not {fps}")
-    p = _load(plan)
+    p = _load(plan, allow_outside)
     people = [r.id for r in p.scene.robots if r.kind == "human"]
     humans = None
     if serve is not None and people:
@@ -128,7 +131,9 @@ def execute_cmd(
         raise
     sched = res.schedule
     if json_out:
-        sys.stdout.write(json.dumps(sched.to_json()) + "\n")
+        from osdag.files.save import json_text
+
+        sys.stdout.write(json_text(sched.to_json(), indent=None) + "\n")
     else:
         for t in sched.tasks:
             typer.echo(f"task {t.id:>3}  {t.robot:<10} {t.start:8.2f} → {t.end:8.2f}  {t.status}")
@@ -149,6 +154,8 @@ def calibrate_cmd(
     out_old: Optional[Path] = typer.Option(None, "--out", hidden=True, help="Old spelling of --output."),
     policy: str = typer.Option("online", "--policy", "-p", callback=_check_policy,
                                help="Scheduling policy of the measured runs (osdag policies lists them)."),
+    allow_outside: bool = typer.Option(False, "--allow-outside", help="Read files the plans name "
+                                       "outside their workspace."),
 ) -> None:
     """Measure each skill in physics and write its fitted duration model as a skill manifest.
 
@@ -161,11 +168,25 @@ def calibrate_cmd(
     if output is not None and out_old is not None and output != out_old:
         _fail("give the folder once: --output (or its old spelling --out)")
     out = output or out_old or Path("calibrated")
-    ps = [_load(p) for p in plans]
+    ps = [_load(p, allow_outside) for p in plans]
+    from osdag.errors import OsdagError
+    from osdag.files.atomic import check_target, inputs_of
+
+    try:  # a --output that would overwrite an input (or a link, a device) fails now, not after the runs
+        inputs = [f for p in ps for f in inputs_of(p)]
+        for name in {n for p in ps for n in p.scene.skills}:
+            check_target(out / "skills" / f"{name}.yaml", inputs, "skill manifest")
+    except OsdagError as e:
+        fail(e)
     _need_sapien()
     from osdag.physics.calibrate import calibrate, table
 
-    res = calibrate(ps, out, policy=policy)
+    try:
+        res = calibrate(ps, out, policy=policy)
+    except OsdagError as e:
+        for pr in e.problems:
+            typer.echo(str(pr), err=True)
+        raise typer.Exit(2)
     typer.echo(table(res))
     written = sorted(k for k, f in res["fits"].items() if f.model is not None)
     typer.echo(f"wrote {', '.join(f'{out}/skills/{k}.yaml' for k in written) or 'no manifest'}")

@@ -9,7 +9,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Optional
 
@@ -18,6 +17,7 @@ import typer
 from osdag.cli.exits import USAGE, fail as _fail
 from osdag.errors import OsdagError
 from osdag.cli.exits import UsageError
+from osdag.files.limits import MAX_ROBOTS, MAX_TIME_LIMIT
 
 import_app = typer.Typer(help="Write public scheduling benchmarks as OSDAG plan, scene, robot and skill files.",
                          no_args_is_help=True)
@@ -55,8 +55,8 @@ def import_jssp_cmd(
 @import_app.command("stg")
 def import_stg_cmd(
     file: Path = typer.Argument(..., help="A Standard Task Graph Set file."),
-    robots: Optional[int] = typer.Option(None, "--robots", "-r", min=1, help="Number of identical robots (a pool)."),
-    robots_old: Optional[int] = typer.Option(None, "-m", min=1, hidden=True, help="Old spelling of --robots."),
+    robots: Optional[int] = typer.Option(None, "--robots", "-r", min=1, max=MAX_ROBOTS, help="Number of identical robots (a pool)."),
+    robots_old: Optional[int] = typer.Option(None, "-m", min=1, max=MAX_ROBOTS, hidden=True, help="Old spelling of --robots."),
     output: Optional[Path] = typer.Option(None, "--output", "-o",
                                           help="Folder to write plans/, scenes/, robots/, skills/ into."),
     out_old: Optional[Path] = typer.Option(None, "--out", hidden=True, help="Old spelling of --output."),
@@ -100,15 +100,19 @@ def compare_cmd(
                                                help="A policy to compare; repeat for more (default: all installed)."),
     gantt: Optional[Path] = typer.Option(None, "--gantt", callback=_picture,
                                          help="Draw the policies' Gantt charts, stacked, to this .png, .svg or .pdf."),
-    time_limit: Optional[float] = typer.Option(None, "--time-limit", min=0.01,
+    time_limit: Optional[float] = typer.Option(None, "--time-limit", min=0.01, max=MAX_TIME_LIMIT,
                                                help="Seconds the optimal policy may search [default 10]."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    allow_outside: bool = typer.Option(False, "--allow-outside", help="Read files the plan names "
+                                       "outside its workspace."),
 ) -> None:
     """Makespan of each policy on PLAN, with the best lower bound and the gap to it.
 
     Example:  osdag compare plans/task5.yaml -p online -p fixed --gantt cmp.png
     """
     from osdag.cli.app import load_valid_plan
+    from osdag.files.atomic import inputs_of
+    from osdag.files.save import json_text
     from osdag.analysis.compare import DEFAULT_POLICIES, compare, gantt_stack
     from osdag.policies.registry import POLICIES, available, names as all_names, needs_hint
 
@@ -123,7 +127,7 @@ def compare_cmd(
     unknown = [n for n in names if n not in POLICIES]
     if unknown:
         _fail(f"unknown policy {unknown[0]!r}; choose from: {', '.join(all_names())}", USAGE)
-    p = load_valid_plan(plan)
+    p = load_valid_plan(plan, allow_outside=allow_outside)
     try:
         comp = compare(p, names, time_limit=time_limit)
     except OsdagError as e:
@@ -134,7 +138,9 @@ def compare_cmd(
         _fail(f"{plan}: {e}")
     if gantt is not None:
         try:
-            gantt_stack(comp, gantt, p)
+            gantt_stack(comp, gantt, p, inputs_of(p))
+        except OsdagError as e:
+            _fail(e)
         except ImportError:
             _fail(f"{gantt}: matplotlib is needed for --gantt (pip install 'osdag[plot]')")
         except ValueError as e:
@@ -142,7 +148,7 @@ def compare_cmd(
         except OSError as e:
             _fail(f"{gantt}: cannot write the chart: {e.strerror or e}")
     if as_json:
-        typer.echo(json.dumps(comp.to_json(), indent=1))
+        typer.echo(json_text(comp.to_json()))
     else:
         from rich.console import Console
         from rich.table import Table

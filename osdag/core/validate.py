@@ -251,8 +251,11 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
         cyc = find_cycle([t for t in plan.tasks if t.id not in duplicated])
         if cyc and cyc[0] != cyc[1]:  # a self-dependency is named above
             first = plan.task(cyc[0])
-            out.append(Problem(file, "dependency cycle " + " → ".join(map(str, cyc)), line=first.line,
-                               task=cyc[0], code="cycle", hint="remove one of these dependencies"))
+            shown = cyc if len(cyc) <= 21 else cyc[:10] + ["…"] + cyc[-10:]  # a long one: its ends
+            size = f" of {len(cyc) - 1:,} tasks:" if len(cyc) > 21 else ""
+            out.append(Problem(file, f"dependency cycle{size} " + " → ".join(map(str, shown)),
+                               line=first.line, task=cyc[0], code="cycle",
+                               hint="remove one of these dependencies"))
             tainted |= set(cyc) | _behind(plan, set(cyc))
     for tid, why in rf.stuck.items():
         if tid in tainted:

@@ -278,14 +278,19 @@ def write_manifests(folder: Path, fits: dict[str, Fit], skills) -> None:
     """One skill manifest per fitted model into `folder`; refused skills get none."""
     import yaml
 
-    folder.mkdir(parents=True, exist_ok=True)
+    from osdag.files.atomic import write_files
+
+    files = []
     for name, fit in fits.items():
         if fit.model is None or name not in skills:
             continue
-        with open(folder / f"{name}.yaml", "w") as f:
-            f.write(f"# measured by `osdag calibrate`: {fit.samples} physics samples, "
-                    f"RMSE {fit.rmse:.2f} s around the model, terms: {', '.join(fit.terms) or 'base only'}\n")
-            yaml.safe_dump(manifest_doc(name, fit, skills[name]), f, sort_keys=False)
+        files.append((folder / f"{name}.yaml",
+                      f"# measured by `osdag calibrate`: {fit.samples} physics samples, "
+                      f"RMSE {fit.rmse:.2f} s around the model, terms: {', '.join(fit.terms) or 'base only'}\n"
+                      + yaml.safe_dump(manifest_doc(name, fit, skills[name]), sort_keys=False)))
+    # atomic, and never over a manifest the plans were read with (e.g. --out .)
+    write_files(files, inputs=[s.source for s in skills.values() if s.source is not None],
+                what="skill manifest")
 
 
 def fits_table(fits: dict[str, Fit]) -> list[str]:
