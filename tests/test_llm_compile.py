@@ -147,8 +147,9 @@ def test_moves_go_into_containers_and_only_movable_things_move():
                           "container red_cube ends up in (handoffs are added by OSDAG)"]
     c = compile_moves({"moves": [{"object": "red_cube", "destination": "blue_cube", "after": []}]}, sc)
     assert c.problems == ["move 1 (red_cube): blue_cube (cube) cannot hold things; the destination must be a container"]
+    # a bowl is small: it can be carried (into another bowl, here); furniture cannot
     c = compile_moves({"moves": [{"object": "red_bowl", "destination": "blue_bowl", "after": []}]}, sc)
-    assert c.problems == ["move 1: red_bowl (bowl) is not something that moves; it stays where it is"]
+    assert c.problems == []
     sc3 = scene(3)
     c = compile_moves({"moves": [{"object": "drawer", "destination": "cup", "after": []}]}, sc3)
     assert c.problems == ["move 1: drawer (drawer) is not something that moves; it stays where it is"]
@@ -220,7 +221,7 @@ def test_goals_schema_enums():
     s = goals_schema(sc)
     item = s["properties"]["moves"]["items"]["properties"]
     assert item["object"]["enum"] == ["red_cube", "cup", "apple", "banana"]
-    assert item["destination"]["enum"] == ["drawer"]
+    assert item["destination"]["enum"] == ["drawer", "cup"]  # a cup holds things too (its kind)
 
 
 def test_tasks_schema_branches_follow_skills_and_reach():
@@ -301,7 +302,7 @@ def test_goals_mode_feedback_names_the_missing_object_and_the_grammar_is_sent():
     res = make_plan("Put the apple, then the banana, then the cup into the box, in that order.", sc, b)
     assert res.ok and res.plan.provenance["attempts"] == 2
     msgs, schema, grammar = b.requests[1]
-    assert "the answer leaves out cup, which the scene's goal needs in box" in msgs[-1]["content"]
+    assert "the answer leaves out cup, which the instruction names" in msgs[-1]["content"]
     assert grammar.startswith("root ::=")
     # the refined schema: cup must now be moved
     assert schema["properties"]["moves"]["x-must"] == ["cup"]

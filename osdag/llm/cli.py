@@ -43,7 +43,7 @@ def register(app: typer.Typer) -> None:
 
     @app.command("plan")
     def plan_cmd(
-        instruction: str = typer.Argument(..., help="What the robots should do, in plain words."),
+        instruction: Optional[str] = typer.Argument(None, help="What the robots should do, in plain words."),
         scene: Path = typer.Option(..., "--scene", "-s", help="The scene file (robots, objects, state)."),
         output: Optional[Path] = typer.Option(None, "--output", "-o", help="Write the plan here (else print it)."),
         backend: Optional[str] = typer.Option(None, "--backend", "-b", help="ollama, openai, llamacpp or replay [env OSDAG_LLM_BACKEND; default ollama]."),
@@ -61,10 +61,13 @@ def register(app: typer.Typer) -> None:
         replay: Optional[Path] = typer.Option(None, "--replay", help="replay backend: the recorded answers (JSONL)."),
         record: Optional[Path] = typer.Option(None, "--record", help="Append every exchange to this JSONL file (for --backend replay later)."),
         verbose: bool = typer.Option(False, "--verbose", "-v", help="Print each attempt's problems."),
+        from_goal: bool = typer.Option(False, "--from-goal", help="Compile the scene's `goal:` into a plan; no model, no instruction."),
     ):
-        """Ask an LLM for a plan and write it as a plan file with provenance."""
+        """Ask an LLM for a plan and write it as a plan file with provenance.
+
+        The planner never reads the scene's `goal:` (the judge's key); `--from-goal`
+        compiles that goal instead, with no model."""
         from ..load import load_scene
-        from ..save import dumps, plan_to_data, write_plan
         from .backends import LLMError, make_backend, settings
         from .planner import make_plan
         from .prompt import build_prompt
@@ -87,6 +90,11 @@ def register(app: typer.Typer) -> None:
             for p in e.problems:
                 typer.echo(str(p), err=True)
             raise typer.Exit(1)
+        if from_goal:
+            _write(_from_goal(sc, instruction, _plan_name(output, sc.name)), scene, output)
+            return
+        if instruction is None or not instruction.strip():
+            _die("give the instruction (what the robots should do), or --from-goal", 2)
         if show_prompt:
             p = build_prompt(instruction, sc, cfg["mode"], grounded=not no_grounding, flat=flat)
             typer.echo(p.text)
@@ -116,18 +124,7 @@ def register(app: typer.Typer) -> None:
             raise typer.Exit(1)
         if not res.ok:
             _die(f"no valid plan after {len(res.attempts)} attempt(s); nothing written")
-        if output is None:
-            data = plan_to_data(res.plan, str(Path(scene)))
-            sys.stdout.write(dumps(data))
-        else:
-            try:
-                write_plan(res.plan, output, scene_path=scene)
-            except OSError as e:
-                _die(f"cannot write {output}: {e.strerror}")
-            prov = res.plan.provenance
-            typer.echo(f"{output}: {len(res.plan.tasks)} tasks from {prov['backend']} {prov['model']} "
-                       f"in {prov['attempts']} attempt(s), {prov['reasoning_seconds']:.1f} s"
-                       + (f"; makespan {res.makespan:.1f} s" if res.makespan is not None else ""))
+        _write(res.plan, scene, output, res.makespan)
 
     @app.command("eval")
     def eval_cmd(
@@ -202,6 +199,51 @@ def register(app: typer.Typer) -> None:
                    f"{cfg['attempts']} attempt(s) max"
                    + (", no grounding" if no_grounding else "") + (", flat" if flat else ""))
         typer.echo(table(rows))
+
+
+def _write(plan, scene: Path, output: Optional[Path], makespan: Optional[float] = None) -> None:
+    from ..save import dumps, plan_to_data, write_plan
+
+    if output is None:
+        sys.stdout.write(dumps(plan_to_data(plan, str(Path(scene)))))
+        return
+    try:
+        write_plan(plan, output, scene_path=scene)
+    except OSError as e:
+        _die(f"cannot write {output}: {e.strerror}")
+    prov = plan.provenance
+    typer.echo(f"{output}: {len(plan.tasks)} tasks from {prov['backend']} {prov['model']} "
+               f"in {prov['attempts']} attempt(s), {prov['reasoning_seconds']:.1f} s"
+               + (f"; makespan {makespan:.1f} s" if makespan is not None else ""))
+
+
+def _from_goal(sc, instruction: Optional[str], name: str):
+    """The plan compiled from the scene's goal (no model), checked like any plan."""
+    from datetime import datetime, timezone
+
+    from ..model import Plan
+    from ..sim import simulate
+    from ..validate import validate
+    from .compile import compile_moves, goal_answer
+
+    where = str(sc.source) if sc.source else sc.name
+    if not sc.goal:
+        _die(f"{where}: the scene has no goal: to compile, --from-goal needs one", 2)
+    c = compile_moves(goal_answer(sc), sc)
+    if c.problems:
+        _die(f"{where}: the goal cannot be compiled: " + "; ".join(c.problems))
+    prov = {"backend": "from-goal", "model": "none", "mode": "goals",
+            "created": datetime.now(timezone.utc).replace(microsecond=0).isoformat().replace("+00:00", "Z"),
+            "attempts": 0, "reasoning_seconds": 0.0, "repairs": list(c.repairs)}
+    plan = Plan(name, sc, tuple(c.tasks), instruction=instruction, provenance=prov)
+    problems = [str(p) for p in validate(plan)]
+    if not problems:
+        s = simulate(plan, "online")
+        problems = [f"task {b['id']} never runs: {b['reason']}" for b in s.blocked]
+        problems += [f"the goal is not reached: {u}" for u in s.unmet_goals]
+    if problems:
+        _die(f"{where}: the plan compiled from the goal does not hold: " + "; ".join(problems))
+    return plan
 
 
 def _plan_name(output: Optional[Path], scene_name: str) -> str:

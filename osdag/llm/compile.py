@@ -412,3 +412,10 @@ def compile_moves(data: Any, scene: Scene, *, close_opened: bool = True) -> Comp
         b.close_opened()
     b.emit()
     return out
+
+
+def goal_answer(scene: Scene) -> dict:
+    """The scene's formal goal as a goals answer (`osdag plan --from-goal`: no model).
+    This is the judge's key, read on purpose; the LLM planner never calls it."""
+    return {"moves": [{"object": g.object, "destination": g.inside, "after": []}
+                      for g in scene.goal if g.inside is not None]}

@@ -28,6 +28,7 @@ from typing import Callable
 
 from ..model import Scene
 from .backends import Backend
+from ..sim import simulate
 from .planner import make_plan
 
 #: scenario → {"SR", "SSE", "RT", "MS"} as reported by the paper (Table 1, OSDAG row).
@@ -120,8 +121,11 @@ def evaluate(
                                 name=f"{sc.name}-llm")
                 row.rt.append(res.reasoning_seconds)
                 row.attempts.append(len(res.attempts))
-                row.sse.append(res.goals_met / res.goals_total if res.goals_total else float(res.ok))
-                if res.ok:
+                # judged here, with the scene's goal the planner never saw
+                unmet = simulate(res.plan, "online").unmet_goals if res.ok else None
+                n_goals = sum((1 if g.inside else 0) + len(g.state or {}) for g in sc.scene.goal)
+                row.sse.append(0.0 if unmet is None else 1 - len(unmet) / max(1, n_goals))
+                if res.ok and not unmet:
                     row.successes += 1
                     if res.makespan is not None:
                         row.ms.append(res.makespan)

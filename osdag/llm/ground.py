@@ -22,19 +22,18 @@ from functools import cached_property
 
 from ..model import Robot, Scene, distance
 
-#: kinds that are places things go into, not things that move (used for schema enums
-#: only; the scene's goal always widens them so the goal stays representable).
-CONTAINER_KINDS = frozenset(
+#: kinds that hold things (a move may put something into them): the physics simulator
+#: builds bowl, box, drawer, basket, tray, plate and bin as open containers
+#: (`osdag.physics.scene.CONTAINERS`); the rest are the usual words for such things. An
+#: object with an open/closed state holds things too, whatever its kind.
+HOLDER_KINDS = frozenset(
     "bowl box drawer basket bin tray plate shelf table cabinet container crate sink "
-    "bag rack pot".split()
+    "bag rack pot cup mug jar dish pan".split()
 )
 
-#: kinds a goals move may put things into: the container kinds above (the physics
-#: simulator builds bowl, box, drawer, basket, tray, plate and bin as open containers,
-#: `osdag.physics.scene.CONTAINERS`) and a cup (something can go into a cup, and the cup
-#: can still be carried). An object with an open/closed state, or one the scene's goal
-#: puts things into, holds things too whatever its kind (`Grounding.holders`).
-HOLDER_KINDS = CONTAINER_KINDS | {"cup"}
+#: kinds that stay where they are (furniture, fittings); an object with an open/closed
+#: state (a drawer, a cabinet door) stays too. Everything else is small enough to carry.
+FIXED_KINDS = frozenset("drawer cabinet shelf table sink rack counter".split())
 
 
 def _skills_with(scene: Scene, robot: Robot, effect: str, *, destination: bool | None = None):
@@ -175,35 +174,22 @@ class Grounding:
 
     @cached_property
     def movables(self) -> tuple[str, ...]:
-        """Objects that things are done to (not containers), widened by the goal."""
-        goal_objs = {g.object for g in self.scene.goal if g.inside is not None}
-        ids = [
-            o.id
-            for o in self.scene.objects
-            if (o.kind not in CONTAINER_KINDS and o.id not in self.openable) or o.id in goal_objs
-        ]
-        return tuple(ids) or self.scene.object_ids
-
-    @cached_property
-    def destinations(self) -> tuple[str, ...]:
-        """Objects that things go into, widened by the goal."""
-        goal_dest = {g.inside for g in self.scene.goal if g.inside is not None}
-        ids = [
-            o.id
-            for o in self.scene.objects
-            if o.kind in CONTAINER_KINDS or o.id in self.openable or o.id in goal_dest
-        ]
-        return tuple(ids) or self.scene.object_ids
+        """Objects that can be carried: not furniture (`FIXED_KINDS`) and without an
+        open/closed state. Read off the scene's objects only (never its goal)."""
+        return tuple(o.id for o in self.scene.objects
+                     if o.kind not in FIXED_KINDS and o.id not in self.openable)
 
     @cached_property
     def holders(self) -> tuple[str, ...]:
-        """Objects a move may put things into: a container kind (`HOLDER_KINDS`), an
-        openable object, or what the scene's goal puts things into."""
-        goal_dest = {g.inside for g in self.scene.goal if g.inside is not None}
-        return tuple(
-            o.id for o in self.scene.objects
-            if o.kind in HOLDER_KINDS or o.id in self.openable or o.id in goal_dest
-        )
+        """Objects a move may put things into: a kind that holds things (`HOLDER_KINDS`)
+        or an object with an open/closed state."""
+        return tuple(o.id for o in self.scene.objects
+                     if o.kind in HOLDER_KINDS or o.id in self.openable)
+
+    @property
+    def destinations(self) -> tuple[str, ...]:
+        """The places offered as destinations: the holders."""
+        return self.holders
 
     def distance(self, rid: str, oid: str) -> float:
         return distance(self.scene.robot(rid).base, self.point(oid))

@@ -46,8 +46,6 @@ class PlanResult:
     reasoning_seconds: float = 0.0
     repairs: list[str] = field(default_factory=list)
     makespan: float | None = None
-    goals_met: int = 0
-    goals_total: int = 0
 
     @property
     def ok(self) -> bool:
@@ -335,23 +333,17 @@ def check_plan(plan: Plan, instruction: str, touched: set[str], mode: str = "tas
     for b in sched.blocked:
         problems.append(f"task {b['id']} never runs in the dry run: {b['reason']}")
     problems += missing
-    unmet = [u for u in sched.unmet_goals if not any(u.split()[0] in m for m in missing)]
-    problems += [f"the goal is not reached: {u}" for u in unmet]
     problems += _order_problems(plan, order_pairs(instruction, plan.scene), mode)
     return problems, sched
 
 
 def _left_out(scene: Scene, instruction: str, touched: set) -> list[str]:
-    """Sentences for the objects the scene's goal or the instruction names that the
-    answer does not touch."""
+    """Sentences for the objects the instruction names that the answer does not touch."""
     missing = []
-    for g in scene.goal:
-        if g.inside is not None and g.object not in touched:
-            missing.append(f"the answer leaves out {g.object}, which the scene's goal needs in {g.inside}")
     for oid, negated in _named(instruction, scene):
         if negated:  # "do not touch the cup", "everything except the cup"
             continue
-        if oid not in touched and not any(f" {oid}," in m for m in missing):
+        if oid not in touched:
             missing.append(f"the answer leaves out {oid}, which the instruction names")
     return missing
 
@@ -363,10 +355,6 @@ def _sentence(p) -> str:
 
 def _touched(tasks: list[Task]) -> set[str]:
     return {t.object for t in tasks} | {t.destination for t in tasks if t.destination}
-
-
-def _goal_count(scene: Scene) -> int:
-    return sum((1 if g.inside is not None else 0) + len(g.state or {}) for g in scene.goal)
 
 
 # -- the loop -------------------------------------------------------------------------
@@ -394,8 +382,9 @@ def make_plan(
     rejected (its `attempts` say why)."""
     if attempts < 1:
         raise LLMError("attempts must be at least 1")
+    given, scene = scene, without_goal(scene)  # the one place: nothing below sees a goal
     prompt = build_prompt(instruction, scene, mode, grounded=grounded, flat=flat)
-    res = PlanResult(None, prompt=prompt, goals_total=_goal_count(scene))
+    res = PlanResult(None, prompt=prompt)
     extra = None
     p_tokens = c_tokens = 0
     must: set[str] = set()
@@ -421,12 +410,9 @@ def make_plan(
         res.attempts.append(att)
         if on_attempt:
             on_attempt(n, att)
-        if sched is not None:
-            res.goals_met = max(res.goals_met, res.goals_total - len(sched.unmet_goals))
         if not problems and plan is not None:
             res.repairs = repairs
             res.makespan = sched.makespan if sched is not None else None
-            res.goals_met = res.goals_total
             prov = {
                 "backend": backend.name,
                 "model": backend.model,
@@ -448,15 +434,14 @@ def make_plan(
             if backend.temperature:
                 prov["temperature"] = backend.temperature
                 prov["seed"] = backend.seed
-            res.plan = Plan(plan.name, scene, plan.tasks, instruction=instruction, provenance=prov)
+            # the plan is for the scene the caller gave (its goal, if any, judges it)
+            res.plan = Plan(plan.name, given, plan.tasks, instruction=instruction, provenance=prov)
             return res
         extra = feedback(problems, reply.text, echo=(mode == "tasks"))
         if refine and mode == "goals":
             # (tasks mode: forcing the left-out objects into the list made the 270M
             # model loop until the token limit; the problems in words remain)
-            m2, f2 = _refinements(reply.text, problems, scene)
-            must |= m2
-            forbid |= f2
+            must |= _refinements(problems, scene)
             for p in problems:
                 m = re.match(r"the instruction puts (\S+) before (\S+):", p)
                 if m:
@@ -464,10 +449,9 @@ def make_plan(
     return res
 
 
-def _refinements(text: str, problems: list[str], scene: Scene) -> tuple[set[str], set[tuple[str, str]]]:
+def _refinements(problems: list[str], scene: Scene) -> set[str]:
     """From a rejected goals answer: the movable objects named as left out (a container
-    the instruction names is never required to move: that could not be satisfied), and
-    the moves the scene's goal contradicts."""
+    the instruction names is never required to move: that could not be satisfied)."""
     from .ground import Grounding
 
     movable = set(Grounding(scene).movables)
@@ -476,16 +460,14 @@ def _refinements(text: str, problems: list[str], scene: Scene) -> tuple[set[str]
         m = re.match(r"the answer leaves out (\S+?),", p)
         if m and m.group(1) in movable:
             must.add(m.group(1))
-    forbid = set()
-    data, _ = parse_answer(text)
-    if data is None or goals_shape_problems(data):
-        return must, forbid
-    want = {g.object: g.inside for g in scene.goal if g.inside is not None}
-    for mv in data["moves"]:
-        o, d = mv["object"], mv["destination"]
-        if o in want and d != want[o]:
-            forbid.add((o, d))
-    return must, forbid
+    return must
+
+
+def without_goal(scene: Scene) -> Scene:
+    """The scene as the planner sees it: everything but its `goal` (the judge's key)."""
+    from dataclasses import replace
+
+    return replace(scene, goal=())
 
 
 def goals_shape_problems(data: Any) -> list[str]:
