@@ -1,0 +1,75 @@
+# Drawers left open or closed at the end.
+category: drawer
+cases:
+  - id: drawer-d1
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Put the banana into the drawer and leave the drawer open.
+    judge:
+      goal:
+        - {object: banana, in: drawer}
+        - {object: drawer, state: {open: true}}
+  - id: drawer-d2
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: Put the cup in the top drawer and close it.
+    judge:
+      goal:
+        - {object: cup, in: top_drawer}
+        - {object: top_drawer, state: {open: false}}
+  - id: drawer-d3
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: Put the spoon into the bottom drawer, then close the bottom drawer.
+    judge:
+      goal:
+        - {object: spoon, in: bottom_drawer}
+        - {object: bottom_drawer, state: {open: false}}
+  - id: drawer-d4
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Open the drawer.
+    judge:
+      goal:
+        - {object: drawer, state: {open: true}}
+  - id: drawer-t1
+    split: test
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Put the apple and the cup into the drawer, and keep the drawer open afterwards.
+    judge:
+      goal:
+        - {object: apple, in: drawer}
+        - {object: cup, in: drawer}
+        - {object: drawer, state: {open: true}}
+  - id: drawer-t2
+    split: test
+    scene: scenes/twodrawers.yaml
+    instruction: Put the red cube into the top drawer but don't close it.
+    judge:
+      goal:
+        - {object: red_cube, in: top_drawer}
+        - {object: top_drawer, state: {open: true}}
+  - id: drawer-t3
+    split: test
+    scene: scenes/kitchen.yaml
+    instruction: Put the pear in the drawer, then shut the drawer.
+    judge:
+      goal:
+        - {object: pear, in: drawer}
+        - {object: drawer, state: {open: false}}
+  - id: drawer-t4
+    split: test
+    scene: scenes/twodrawers.yaml
+    instruction: Close the bottom drawer.
+    judge:
+      goal:
+        - {object: bottom_drawer, state: {open: false}}
+  - id: drawer-t5
+    split: test
+    scene: scenes/twodrawers.yaml
+    instruction: Put the plate in the bottom drawer and leave both drawers as they are.
+    judge:
+      goal:
+        - {object: plate, in: bottom_drawer}
+        - {object: top_drawer, state: {open: false}}
+        - {object: bottom_drawer, state: {open: true}}

@@ -1,0 +1,71 @@
+# Moves the layout makes into hand-overs (no robot reaches both ends).
+category: handoff
+cases:
+  - id: handoff-d1
+    split: dev
+    scene: scenes/handoff2.yaml
+    instruction: Put the apple into the basket.
+    judge:
+      goal:
+        - {object: apple, in: basket}
+  - id: handoff-d2
+    split: dev
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Put the red cube into the red bowl.
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+  - id: handoff-d3
+    split: dev
+    scene: scenes/chain3.yaml
+    instruction: Put the blue cube into the basket.
+    judge:
+      goal:
+        - {object: blue_cube, in: basket}
+  - id: handoff-d4
+    split: dev
+    scene: scenes/handoff2.yaml
+    instruction: Put the cup into the box.
+    judge:
+      goal:
+        - {object: cup, in: box}
+  - id: handoff-t1
+    split: test
+    scene: scenes/handoff2.yaml
+    instruction: Put the apple and the banana into the basket.
+    judge:
+      goal:
+        - {object: apple, in: basket}
+        - {object: banana, in: basket}
+  - id: handoff-t2
+    split: test
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Put the yellow cube in the yellow bowl and the red cube in the red bowl.
+    judge:
+      goal:
+        - {object: yellow_cube, in: yellow_bowl}
+        - {object: red_cube, in: red_bowl}
+  - id: handoff-t3
+    split: test
+    scene: scenes/chain3.yaml
+    instruction: Move the red cube to the basket and the yellow cube to the bowl.
+    judge:
+      goal:
+        - {object: red_cube, in: basket}
+        - {object: yellow_cube, in: bowl}
+  - id: handoff-t4
+    split: test
+    scene: scenes/handoff2.yaml
+    instruction: Put the banana on the plate, then put the cup in the box.
+    judge:
+      goal:
+        - {object: banana, in: plate}
+        - {object: cup, in: box}
+      order: [[banana, cup]]
+  - id: handoff-t5
+    split: test
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Put the yellow cube into its bowl.
+    judge:
+      goal:
+        - {object: yellow_cube, in: yellow_bowl}

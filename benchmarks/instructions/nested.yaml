@@ -1,0 +1,85 @@
+# Containers inside containers: the inner move first, then the container moves.
+category: nested
+cases:
+  - id: nested-d1
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the apple into the cup, then put the cup into the drawer.
+    judge:
+      goal:
+        - {object: apple, in: cup}
+        - {object: cup, in: drawer}
+      order: [[apple, cup]]
+  - id: nested-d2
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Put the red cube in the cup and then the cup in the drawer; close the drawer.
+    judge:
+      goal:
+        - {object: red_cube, in: cup}
+        - {object: cup, in: drawer}
+        - {object: drawer, state: {open: false}}
+      order: [[red_cube, cup]]
+  - id: nested-d3
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the banana on the plate and then put the plate in the box.
+    judge:
+      goal:
+        - {object: banana, in: plate}
+        - {object: plate, in: box}
+      order: [[banana, plate]]
+  - id: nested-d4
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put the spoon in the cup, then put the cup in the basket.
+    judge:
+      goal:
+        - {object: spoon, in: cup}
+        - {object: cup, in: basket}
+      order: [[spoon, cup]]
+  - id: nested-t1
+    split: test
+    scene: scenes/kitchen.yaml
+    instruction: Put the pear in the bowl, then put the bowl into the drawer and leave the drawer open.
+    judge:
+      goal:
+        - {object: pear, in: bowl}
+        - {object: bowl, in: drawer}
+        - {object: drawer, state: {open: true}}
+      order: [[pear, bowl]]
+  - id: nested-t2
+    split: test
+    scene: scenes/twodrawers.yaml
+    instruction: Put the apple in the cup and put the cup into the bottom drawer.
+    judge:
+      goal:
+        - {object: apple, in: cup}
+        - {object: cup, in: bottom_drawer}
+  - id: nested-t3
+    split: test
+    scene: scenes/desk.yaml
+    instruction: Put the red cube into the red bowl, then put the red bowl in the box.
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: red_bowl, in: box}
+      order: [[red_cube, red_bowl]]
+  - id: nested-t4
+    split: test
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Put the apple into the cup, then put the cup into the drawer.
+    judge:
+      goal:
+        - {object: apple, in: cup}
+        - {object: cup, in: drawer}
+      order: [[apple, cup]]
+  - id: nested-t5
+    split: test
+    scene: scenes/kitchen.yaml
+    instruction: Put the red cube on the plate, and then the plate into the box.
+    judge:
+      goal:
+        - {object: red_cube, in: plate}
+        - {object: plate, in: box}
+      order: [[red_cube, plate]]
