@@ -224,12 +224,12 @@ def _from_goal(sc, instruction: Optional[str], name: str):
     from ..model import Plan
     from ..sim import simulate
     from ..validate import validate
-    from .compile import compile_moves, goal_answer
+    from .compile import compile_goal
 
     where = str(sc.source) if sc.source else sc.name
     if not sc.goal:
         _die(f"{where}: the scene has no goal: to compile, --from-goal needs one", 2)
-    c = compile_moves(goal_answer(sc), sc)
+    c = compile_goal(sc)
     if c.problems:
         _die(f"{where}: the goal cannot be compiled: " + "; ".join(c.problems))
     prov = {"backend": "from-goal", "model": "none", "mode": "goals",

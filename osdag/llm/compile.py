@@ -1,28 +1,28 @@
-"""The goals → tasks compiler: what must move where becomes a dependency-annotated DAG.
+"""The goals → tasks compiler: a meaning representation becomes a dependency-annotated DAG.
 
-In `--mode goals` the model only says which object goes where and after which others
-(`{"moves": [{"object", "destination", "after"}]}`); everything a symbolic planner can
+The planner says only what must be true (`osdag.llm.meaning`: moves with their order,
+objects left untouched, final open/closed states); everything a symbolic planner can
 work out is worked out here, deterministically:
 
 * **robots by reachability** — a move is carried by a chain of robots found on the reach
   graph: the first reaches the object and can grasp, each hands over to the next (both
   reach the handoff point), the last reaches the destination and can place. Among the
   shortest chains, the one that keeps the busiest robot least busy is taken (estimated
-  from the skills' duration models), so independent work spreads over the team.
+  from the skills' duration models), so independent work spreads over the team. A
+  move's `via` fixes the chain; `handoff: true` asks for a chain of two robots or more,
+  `handoff: false` for one robot (a problem in words when the layout cannot do that).
 * **handoffs** — when no single robot reaches both ends: `handoff` with the receiving
   robot's id as destination, then the receiver's `pick` (at the handoff point) depends
-  on it.
-* **opening** — a destination whose `state.open` is false gets an `open` task first,
-  and every place into it depends on it; once the last place into it is done, it is
-  closed again (the scene is left as it was found), unless `close_opened=False`.
+  on it. `Compiled.routes` says which chain each move got.
+* **opening and closing** — a destination whose `state.open` is false gets an `open`
+  task first, and every place into it depends on it. At the end each object is left as
+  the MR's `states` say (a close, or an open, after the last place into it); about an
+  object it says nothing of, what OSDAG opened is closed again (the scene is left as it
+  was found) and nothing else is touched.
 * **containers that move** — a move of X (a cup, say) waits for every earlier move
   whose destination is X: X's pick depends on those places, so nothing is dropped
-  into a container that has already left.
-* **what may move where** — the moved object must be movable (not a container or
-  something with an open/closed state, unless the scene's goal moves it) and the
-  destination an object that holds things (`ground.HOLDER_KINDS`: bowl, box, drawer,
-  basket, tray, plate, bin, cup, …; an openable object; a goal's container), never a
-  robot: anything else is a problem in words.
+  into a container that has already left, and what is in it travels with it.
+* **untouched objects** — never picked, opened or closed; a move of one is a problem.
 * **dependencies** — each place depends on the pick of its object; a robot's next
   grasp (or open/close) depends on its previous release so its hand is empty; a move's
   final place depends on the final places of its `after` objects (the picks stay free,
@@ -44,6 +44,7 @@ from typing import Any
 
 from ..model import Scene, Task, distance
 from .ground import Grounding
+from .meaning import Meaning, Move, parse
 
 
 @dataclass
@@ -51,16 +52,18 @@ class Compiled:
     tasks: list[Task] = field(default_factory=list)
     problems: list[str] = field(default_factory=list)
     repairs: list[str] = field(default_factory=list)
+    routes: dict[str, list[str]] = field(default_factory=dict)  # object → robots carrying it
+    meaning: Meaning | None = None
 
 
-def _order_moves(moves: list[dict], out: Compiled) -> list[dict]:
+def _order_moves(moves: list[Move], out: Compiled) -> list[Move]:
     """Stable topological order of moves by `after` (earliest listed first)."""
     need = [
-        {i for i, mi in enumerate(moves) if i != j and mi["object"] in mj["after"]}
+        {i for i, mi in enumerate(moves) if i != j and mi.object in mj.after}
         for j, mj in enumerate(moves)
     ]
     done: set[int] = set()
-    ordered: list[dict] = []
+    ordered: list[Move] = []
     while len(done) < len(moves):
         for j in range(len(moves)):
             if j not in done and need[j] <= done:
@@ -68,75 +71,10 @@ def _order_moves(moves: list[dict], out: Compiled) -> list[dict]:
                 ordered.append(moves[j])
                 break
         else:
-            names = ", ".join(sorted({moves[j]["object"] for j in range(len(moves)) if j not in done}))
+            names = ", ".join(sorted({moves[j].object for j in range(len(moves)) if j not in done}))
             out.problems.append(f'the moves of {names} wait on each other in a cycle (their "after" lists)')
             return ordered
     return ordered
-
-
-def normalise_moves(data: Any, scene: Scene, out: Compiled) -> list[dict]:
-    """The answer's moves as clean dicts; problems and repairs recorded in `out`."""
-    objs = set(scene.object_ids)
-    robots = set(scene.robot_ids)
-    g = Grounding(scene)
-    movable, holders = set(g.movables), set(g.holders)
-    kind = {o.id: o.kind for o in scene.objects}
-    if not isinstance(data, dict) or not isinstance(data.get("moves"), list):
-        out.problems.append('the answer must be a JSON object {"moves": [...]}')
-        return []
-    moves: list[dict] = []
-    seen: set[tuple[str, str]] = set()
-    for i, m in enumerate(data["moves"], 1):
-        if not isinstance(m, dict):
-            out.problems.append(f"move {i} is not an object with object, destination, after")
-            continue
-        o, d, after = m.get("object"), m.get("destination"), m.get("after", [])
-        if after is None:
-            after = []
-        if not isinstance(o, str) or o not in objs:
-            out.problems.append(f"move {i}: {o!r} is not an object of the scene")
-            continue
-        if isinstance(d, str) and d in robots:
-            out.problems.append(f"move {i} ({o}): destination {d} is a robot; a move names the "
-                                f"container {o} ends up in (handoffs are added by OSDAG)")
-            continue
-        if not isinstance(d, str) or d not in objs:
-            out.problems.append(f"move {i} ({o}): destination {d!r} is not an object of the scene")
-            continue
-        if o not in movable:
-            out.problems.append(f"move {i}: {o} ({kind[o]}) is not something that moves; "
-                                f"it stays where it is")
-            continue
-        if d != o and d not in holders:
-            out.problems.append(f"move {i} ({o}): {d} ({kind[d]}) cannot hold things; "
-                                f"the destination must be a container")
-            continue
-        if d == o:
-            out.problems.append(f"move {i}: {o} cannot go into itself")
-            continue
-        if not isinstance(after, list) or not all(isinstance(a, str) for a in after):
-            out.problems.append(f"move {i} ({o}): \"after\" must be a list of object ids")
-            continue
-        if (o, d) in seen:
-            out.repairs.append(f"dropped a second move of {o} into {d}")
-            continue
-        seen.add((o, d))
-        clean = []
-        for a in after:
-            if a == o:
-                out.repairs.append(f"dropped {o} from its own \"after\" list")
-            elif a not in objs:
-                out.problems.append(f"move {i} ({o}): \"after\" names {a!r}, not an object of the scene")
-            elif a not in clean:
-                clean.append(a)
-        moves.append({"object": o, "destination": d, "after": clean})
-    moved = {m["object"] for m in moves}
-    for m in moves:
-        for a in list(m["after"]):
-            if a not in moved:
-                m["after"].remove(a)
-                out.repairs.append(f"{m['object']}: dropped \"after\" {a}, which no move moves")
-    return moves
 
 
 @dataclass
@@ -211,7 +149,9 @@ class _Builder:
 
     # -- routing -----------------------------------------------------------------------
 
-    def routes(self, obj: str, dest: str) -> list[list[str]]:
+    def routes(self, obj: str, dest: str, min_len: int = 1, max_len: int | None = None) -> list[list[str]]:
+        """The shortest chains of robots (of `min_len` to `max_len` robots) that carry
+        `obj` from where it is to `dest`."""
         src = self.point_of(obj)
         starts = [r for r in self.load if self.g.pick_skill(r) and self.reaches(r, src)]
         if dest in self.load:  # a robot: it must receive the object by handoff
@@ -220,19 +160,29 @@ class _Builder:
             dp = self.point_of(dest)
             ends = {r for r in self.load if self.g.place_skill(r) and self.reaches(r, dp)}
         frontier = [[s] for s in starts]
-        seen: set[str] = set()
-        while frontier:
-            hits = [p for p in frontier if p[-1] in ends]
+        while frontier and (max_len is None or len(frontier[0]) <= max_len):
+            hits = [p for p in frontier if p[-1] in ends and len(p) >= min_len]
             if hits:
                 return hits
-            seen.update(p[-1] for p in frontier)
             frontier = [
                 p + [r]
                 for p in frontier
                 for r in self.g.handoff_edges.get(p[-1], ())
-                if r not in seen and r not in p
+                if r not in p
             ]
         return []
+
+    def check_via(self, obj: str, dest: str, via: tuple[str, ...]) -> str | None:
+        """Why the chain `via` cannot carry `obj` to `dest` (None when it can)."""
+        first, last = via[0], via[-1]
+        if not self.g.pick_skill(first) or not self.reaches(first, self.point_of(obj)):
+            return f"{first} cannot pick up {obj} where it is"
+        for a, b in zip(via, via[1:]):
+            if b not in self.g.handoff_edges.get(a, ()):
+                return f"{a} cannot hand {obj} to {b} (not both reach the handoff point)"
+        if not self.g.place_skill(last) or not self.reaches(last, self.point_of(dest)):
+            return f"{last} cannot reach {dest} to put {obj} there"
+        return None
 
     def why_unroutable(self, obj: str, dest: str) -> str:
         src = self.point_of(obj)
@@ -284,17 +234,38 @@ class _Builder:
         self.open_seg[container] = s.idx
         return s.idx
 
-    def move(self, m: dict) -> None:
-        obj, dest = m["object"], m["destination"]
+    def move(self, m: Move) -> None:
+        obj, dest = m.object, m.destination
         if dest not in self.load and self.inside(dest, obj):
             self.out.problems.append(f"{obj} cannot go into {dest}: {dest} would be inside {obj}")
             return
-        routes = self.routes(obj, dest)
+        if m.via is not None:
+            why = self.check_via(obj, dest, m.via)
+            if why:
+                self.out.problems.append(f"the move of {obj} into {dest} via {' -> '.join(m.via)}: {why}")
+                return
+            routes = [list(m.via)]
+        elif m.handoff is True:
+            routes = self.routes(obj, dest, min_len=2)
+            if not routes:
+                self.out.problems.append(f"{obj} cannot be handed over on its way to {dest}: "
+                                         f"no two robots that hand over reach both ends")
+                return
+        elif m.handoff is False:
+            routes = self.routes(obj, dest, max_len=1)
+            if not routes:
+                why = self.why_unroutable(obj, dest) if not self.routes(obj, dest) else \
+                    f"no one robot reaches both {obj} and {dest}: it needs a handoff"
+                self.out.problems.append(why)
+                return
+        else:
+            routes = self.routes(obj, dest)
         if not routes:
             self.out.problems.append(self.why_unroutable(obj, dest))
             return
         route = self.choose(routes, obj, dest)
-        waits = [self.final_seg[a] for a in m["after"] if a in self.final_seg]
+        self.out.routes[obj] = list(route)
+        waits = [self.final_seg[a] for a in m.after if a in self.final_seg]
         if dest not in self.load:
             op = self.ensure_open(dest, route[-1])
             if op is False:
@@ -326,18 +297,31 @@ class _Builder:
                 self.where[obj] = dest
                 self.places_into.setdefault(dest, []).append(s.idx)
 
-    def close_opened(self) -> None:
-        for container, op in self.open_seg.items():
-            p = self.point_of(container)
+    def finish_states(self, states: dict[str, bool], restore: bool = True) -> None:
+        """Leave each object as `states` says; with `restore`, close what was opened
+        here and `states` says nothing about."""
+        for o in self.scene.objects:
+            c = o.id
+            want = states.get(c)
+            if want is None and restore and c in self.open_seg:
+                want = False
+            if want is None or self.is_open.get(c) is None or self.is_open[c] == want:
+                continue
+            if want:  # open it (nothing went in: it was never opened)
+                self.ensure_open(c, prefer="")
+                continue
+            p = self.point_of(c)
             cands = [r for r in self.load if self.g.close_skill(r) and self.reaches(r, p)]
             if not cands:
-                self.out.problems.append(f"no robot that can close {container} reaches it")
+                self.out.problems.append(f"no robot that can close {c} reaches it")
                 continue
-            opener = self.segs[op].robot
+            op = self.open_seg.get(c)
+            opener = self.segs[op].robot if op is not None else ""
             rid = opener if opener in cands else min(cands, key=lambda r: self.load[r])
-            self.seg(robot=rid, obj=container, action=self.g.close_skill(rid), dest=None,
-                     point=p, waits=[op] + self.places_into.get(container, []))
-            self.is_open[container] = False
+            waits = ([op] if op is not None else []) + self.places_into.get(c, [])
+            self.seg(robot=rid, obj=c, action=self.g.close_skill(rid), dest=None,
+                     point=p, waits=waits)
+            self.is_open[c] = False
 
     # -- phase 2: emit in estimated time order ---------------------------------------------
 
@@ -398,24 +382,37 @@ def _deps(ids) -> tuple[int, ...]:
     return tuple(sorted({i for i in ids if i is not None}))
 
 
-def compile_moves(data: Any, scene: Scene, *, close_opened: bool = True) -> Compiled:
-    """Compile a goals-mode answer (`{"moves": [...]}`) into tasks for `scene`."""
-    out = Compiled()
-    moves = normalise_moves(data, scene, out)
-    if not moves and not out.problems:
-        out.problems.append("the answer has no moves")
-    moves = _order_moves(moves, out)
+def compile_meaning(m: Meaning, scene: Scene, *, restore: bool = True) -> Compiled:
+    """Compile an MR into tasks for `scene` (`restore`: close again what was opened
+    and the MR leaves unsaid)."""
+    out = Compiled(meaning=m)
+    for mv in m.moves:
+        if mv.object in m.untouched:
+            out.problems.append(f"{mv.object} must stay untouched, yet it is moved into {mv.destination}")
+    if out.problems:
+        return out
+    moves = _order_moves(list(m.moves), out)
     b = _Builder(scene, out)
-    for m in moves:
-        b.move(m)
-    if close_opened:
-        b.close_opened()
+    for mv in moves:
+        b.move(mv)
+    b.finish_states(dict(m.states), restore)
     b.emit()
     return out
 
 
-def goal_answer(scene: Scene) -> dict:
-    """The scene's formal goal as a goals answer (`osdag plan --from-goal`: no model).
-    This is the judge's key, read on purpose; the LLM planner never calls it."""
-    return {"moves": [{"object": g.object, "destination": g.inside, "after": []}
-                      for g in scene.goal if g.inside is not None]}
+def compile_moves(data: Any, scene: Scene, *, close_opened: bool = True) -> Compiled:
+    """Compile a goals-mode answer (`{"moves": [...]}`, an MR as JSON) into tasks."""
+    m, problems, repairs = parse(data, scene)
+    if problems:
+        return Compiled(problems=problems, repairs=repairs, meaning=m)
+    out = compile_meaning(m, scene, restore=close_opened)
+    out.repairs[:0] = repairs
+    return out
+
+
+def compile_goal(scene: Scene) -> Compiled:
+    """The scene's formal goal compiled (`osdag plan --from-goal`, the benchmark's
+    reference plans). The judge's key, read on purpose; the LLM planner never calls it."""
+    from .meaning import from_goal
+
+    return compile_meaning(from_goal(scene), scene)
