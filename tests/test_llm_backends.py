@@ -23,6 +23,7 @@ import yaml
 from typer.testing import CliRunner
 
 from osdag.cli import app
+from osdag.load import load_scene
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENE1 = ROOT / "examples" / "scenes" / "task1.yaml"
@@ -117,10 +118,12 @@ def test_ollama_second_request_names_the_problem(tmp_path):
     first, second = srv.requests
     # structured outputs: the scene's answer schema went in as `format`
     fmt = first["body"]["format"]
+    # what can be carried: the cubes, and the bowls (small things move too)
     assert fmt["properties"]["moves"]["items"]["properties"]["object"]["enum"] == [
-        "red_cube", "blue_cube", "green_cube", "yellow_cube"]
-    assert "yellow_cube" in messages_text(second) and "leaves out yellow_cube" in messages_text(second)
-    assert "leaves out" not in messages_text(first)
+        o.id for o in load_scene(SCENE1).objects]
+    # the instruction ("each cube") names yellow_cube; the first answer left it out
+    assert "the instruction asks to move yellow_cube, and the answer leaves it where it is" in messages_text(second)
+    assert "leaves it where it is" not in messages_text(first)
     plan = yaml.safe_load(out.read_text())
     prov = plan["provenance"]
     assert (prov["backend"], prov["model"], prov["attempts"], prov["mode"]) == ("ollama", "qwen2.5:7b", 2, "goals")
@@ -219,7 +222,7 @@ def test_record_then_replay_gives_the_same_plan(tmp_path):
     c = tmp_path / "c.yaml"
     r = run(["plan", INSTR, "--scene", str(SCENE1), "-b", "replay", "--replay", str(short), "-o", str(c)], {})
     assert r.exit_code == 1, r.output
-    assert "leaves out yellow_cube" in r.output  # attempt 1 was replayed and rejected
+    assert "asks to move yellow_cube" in r.output  # attempt 1 was replayed and rejected
     assert f"the replay file {short} has no more recorded answers for this prompt" in r.output
     assert "internal error" not in r.output and not c.exists()
     # a replay file that is not there says so
@@ -329,7 +332,7 @@ def test_llamacpp_provenance_names_the_file_it_loaded(tmp_path, monkeypatch, fak
         be = make_backend(cfg)
         assert be.gguf == other
         be.__class__ = Answering
-        res = make_plan(INSTR, load_scene(SCENE1), be, attempts=1)
+        res = make_plan(INSTR, load_scene(SCENE1), be, attempts=1, method="json")
         assert res.ok, res.problems
         prov = res.plan.provenance
         assert (prov["backend"], prov["model"], prov["model_sha256"]) == ("llamacpp", "other-model.gguf", digest)
@@ -386,8 +389,9 @@ def test_unwritable_home_is_a_clear_error(tmp_path, monkeypatch, fake_llama_cpp)
     monkeypatch.setenv("HOME", str(home))
     with pytest.raises(LLMError, match="cannot prepare the packaged GGUF model"):
         packaged_gguf()
-    r = run(["plan", INSTR, "--scene", str(SCENE1), "-b", "llamacpp", "-o", str(tmp_path / "p.yaml")],
-            {"HOME": str(home)})
+    # (the json method asks the model; the reader alone would not need it)
+    r = run(["plan", INSTR, "--scene", str(SCENE1), "-b", "llamacpp", "--method", "json",
+             "-o", str(tmp_path / "p.yaml")], {"HOME": str(home)})
     assert r.exit_code == 1, r.output
     assert "cannot prepare the packaged GGUF model" in r.output and "OSDAG_LLM_GGUF" in r.output
     assert "internal error" not in r.output

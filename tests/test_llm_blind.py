@@ -46,8 +46,8 @@ class Recording(Backend):
                                    sort_keys=True))
         return Reply(json.dumps(self.answers.pop(0)) if self.answers else "{}", 0.0)
 
-    def score(self, prefix, options):
-        self.log.append(json.dumps({"prefix": prefix, "options": options}))
+    def score(self, messages, prefix, options):
+        self.log.append(json.dumps({"messages": messages, "prefix": prefix, "options": options}))
         # a fixed preference that does not depend on anything but the text asked
         return [float(-len(o) + (sum(map(ord, o)) % 7) / 10) for o in options]
 

@@ -302,7 +302,7 @@ def test_goals_mode_feedback_names_the_missing_object_and_the_grammar_is_sent():
     res = make_plan("Put the apple, then the banana, then the cup into the box, in that order.", sc, b)
     assert res.ok and res.plan.provenance["attempts"] == 2
     msgs, schema, grammar = b.requests[1]
-    assert "the answer leaves out cup, which the instruction names" in msgs[-1]["content"]
+    assert "the instruction asks to move cup, and the answer leaves it where it is" in msgs[-1]["content"]
     assert grammar.startswith("root ::=")
     # the refined schema: cup must now be moved
     assert schema["properties"]["moves"]["x-must"] == ["cup"]
@@ -348,8 +348,14 @@ def test_instruction_order_is_checked_and_refined():
     ordered = {"moves": [{"object": "apple", "destination": "box", "after": []},
                          {"object": "banana", "destination": "box", "after": ["apple"]},
                          {"object": "cup", "destination": "box", "after": ["banana"]}]}
+    # what the words settle about order is repaired in, and said so in provenance
+    res = make_plan(instr, sc, Scripted([unordered]))
+    assert res.ok and len(res.attempts) == 1
+    assert res.plan.provenance["repairs"] == ['cup: added "after" banana (the instruction\'s order)',
+                                              'banana: added "after" apple (the instruction\'s order)']
+    # without repairs: named, and asked again with the order as a constraint
     b = Scripted([unordered, ordered])
-    res = make_plan(instr, sc, b)
+    res = make_plan(instr, sc, b, repair=False)
     assert res.ok and len(res.attempts) == 2
     assert res.attempts[0].problems == [
         'the instruction puts apple before banana: the move of banana needs "after": ["apple"]',
@@ -357,14 +363,16 @@ def test_instruction_order_is_checked_and_refined():
     assert b.requests[1][1]["properties"]["moves"]["x-order"] == [["apple", "banana"], ["banana", "cup"]]
     # tasks mode: the same check on the dependency graph
     plan = load_plan(ROOT / "plans" / "task4.yaml")
-    from osdag.llm.planner import _order_problems, order_pairs
-    assert _order_problems(plan, order_pairs(instr, sc), "tasks") == []
+    from osdag.llm.instruction import read
+    from osdag.llm.meaning import of_plan
+    r = read(instr, sc)
+    assert r.check(of_plan(plan), checks=["order"]) == []
     flat = Plan("x", sc, tuple(Task(t.id, t.robot, t.action, t.object, t.destination,
                                     tuple(d for d in t.dependencies if sc and plan.task(d).object == t.object))
                                for t in plan.tasks))
-    assert _order_problems(flat, order_pairs(instr, sc), "tasks") == [
-        "the instruction puts apple before banana: the place of banana must depend on the place of apple",
-        "the instruction puts banana before cup: the place of cup must depend on the place of banana"]
+    assert r.check(of_plan(flat), checks=["order"]) == [
+        ("order", 'the instruction puts apple before banana: the move of banana needs "after": ["apple"]'),
+        ("order", 'the instruction puts banana before cup: the move of cup needs "after": ["banana"]')]
 
 
 # -- answers with garbage fields, refinements, instruction checks ------------------------
@@ -418,9 +426,14 @@ def test_refined_schema_requires_only_movable_objects():
     b = Scripted([bad, good])
     res = make_plan(instr, sc, b)
     assert res.ok and len(res.attempts) == 2
-    assert any("leaves out box" in p for p in res.attempts[0].problems)  # said in words ...
-    must = b.requests[1][1]["properties"]["moves"]["x-must"]
-    assert "box" not in must and set(must) <= {"apple", "banana", "cup"}  # ... but never required
+    # the box is where things go: never required to move; the cup is named, so it must
+    assert res.attempts[0].problems == [
+        "the instruction asks to move cup, and the answer leaves it where it is",
+        "the instruction puts apple into box, not into cup",
+        "the instruction puts banana into box, not into cup"]
+    sch = b.requests[1][1]["properties"]["moves"]
+    assert sch["x-must"] == ["cup"]
+    assert ["apple", "cup"] in sch["x-forbid"] and ["banana", "cup"] in sch["x-forbid"]
 
 
 def without_goal(sc):
@@ -444,22 +457,23 @@ def test_objects_the_instruction_names_are_still_demanded():
     sc = without_goal(scene(4))
     ans = {"moves": [{"object": o, "destination": "box", "after": []} for o in ("apple", "banana")]}
     res = make_plan("Put the apple, the banana and the cup into the box.", sc, Scripted([ans]), attempts=1)
-    assert not res.ok and "the answer leaves out cup, which the instruction names" in res.problems
+    assert not res.ok and "the instruction asks to move cup, and the answer leaves it where it is" in res.problems
 
 
-def test_order_pairs_follow_the_clauses_around_then():
-    from osdag.llm.planner import order_pairs
+def test_order_follows_the_clauses_around_then():
+    from osdag.llm.instruction import read
 
     sc = scene(4)
-    assert order_pairs("Put the cup and the banana into the box, then the apple", sc) == [
+    order = lambda instr: read(instr, sc).order  # noqa: E731
+    assert order("Put the cup and the banana into the box, then the apple") == [
         ("cup", "apple"), ("banana", "apple")]
-    assert order_pairs("Put the apple, then the banana, then the cup into the box, in that order.", sc) == [
+    assert order("Put the apple, then the banana, then the cup into the box, in that order.") == [
         ("apple", "banana"), ("banana", "cup")]
-    assert order_pairs("Put the apple into the box, then close it.", sc) == []
-    assert order_pairs("Put the banana, the apple and the cup into the box, in that order.", sc) == [
+    assert order("Put the apple into the box, then close it.") == []
+    assert order("Put the banana, the apple and the cup into the box, in that order.") == [
         ("banana", "apple"), ("apple", "cup")]
-    assert order_pairs("Put the apple and the banana into the box.", sc) == []
-    assert order_pairs("Put the apple into the box, then the banana; do not touch the cup.", sc) == [
+    assert order("Put the apple and the banana into the box.") == []
+    assert order("Put the apple into the box, then the banana; do not touch the cup.") == [
         ("apple", "banana")]
 
 

@@ -357,6 +357,34 @@ def _default_threads() -> int:
     return 1 if n <= 2 and busy >= n - 0.5 else max(1, n)
 
 
+class _no_extra_buffer_types:
+    """Load llama.cpp models with its extra (repacking) buffer types off: on CPUs with
+    AMX, llama.cpp faults in that path (issue 8 moves the model into a worker process
+    and fixes this properly; this keeps the in-process model usable meanwhile)."""
+
+    def __init__(self, llama_cpp):
+        self.mod = getattr(llama_cpp, "llama_cpp", None)
+        self.orig = getattr(self.mod, "llama_model_default_params", None)
+
+    def __enter__(self):
+        orig = self.orig
+        if orig is None:  # not the real package (a test's stand-in)
+            return self
+
+        def params():
+            p = orig()
+            if hasattr(p, "use_extra_bufts"):
+                p.use_extra_bufts = False
+            return p
+
+        self.mod.llama_model_default_params = params
+        return self
+
+    def __exit__(self, *exc):
+        if self.orig is not None:
+            self.mod.llama_model_default_params = self.orig
+
+
 class LlamaCppBackend(Backend):
     name = "llamacpp"
 
@@ -396,9 +424,10 @@ class LlamaCppBackend(Backend):
         if key not in _LLAMAS:
             t0 = time.perf_counter()
             try:
-                _LLAMAS[key] = llama_cpp.Llama(model_path=str(path), n_ctx=self.n_ctx,
-                                               n_threads=self.threads, verbose=False,
-                                               seed=self.seed)
+                with _no_extra_buffer_types(llama_cpp):
+                    _LLAMAS[key] = llama_cpp.Llama(model_path=str(path), n_ctx=self.n_ctx,
+                                                   n_threads=self.threads, verbose=False,
+                                                   seed=self.seed)
             except (ValueError, RuntimeError) as e:
                 raise LLMError(f"llama.cpp cannot load {path}: {e}") from None
             self.load_seconds = time.perf_counter() - t0
@@ -471,6 +500,73 @@ class LlamaCppBackend(Backend):
 
     def count_tokens(self, text: str) -> int:
         return len(self.llama().tokenize(text.encode("utf-8"), add_bos=False))
+
+    def score(self, messages: list[dict] | None, prefix: str, options: list[str]) -> list[float]:
+        """The log-likelihood (natural log, summed over tokens) of each option as the
+        continuation of `prefix` in the model's turn after `messages` (None: `prefix`
+        is raw text after the start-of-text token). Plain data in and out. The model's
+        state for the longest prefix it already read is kept, so questions that share
+        a prompt read it once."""
+        import numpy as np
+
+        llm = self.llama()
+        t0 = time.perf_counter()
+        base = self.chat_tokens(messages) if messages else [llm.token_bos()]
+        if prefix:
+            base = base + llm.tokenize(prefix.encode("utf-8"), add_bos=False, special=False)
+        if len(base) + 64 > self.n_ctx:
+            raise LLMError(f"the question has {len(base)} tokens, more than the context of {self.n_ctx}")
+        first = self._logits_after(llm, base)
+        out = []
+        for opt in options:
+            toks = llm.tokenize(opt.encode("utf-8"), add_bos=False, special=False)
+            if not toks:
+                out.append(0.0)
+                continue
+            rows = [first] + (self._logits_of(llm, len(base), toks[:-1]) if len(toks) > 1 else [])
+            lp = 0.0
+            for row, t in zip(rows, toks):
+                m = float(row.max())
+                lp += float(row[t]) - m - float(np.log(np.exp(row - m).sum()))
+            out.append(lp)
+        self.score_seconds = getattr(self, "score_seconds", 0.0) + time.perf_counter() - t0
+        self.scored_tokens = getattr(self, "scored_tokens", 0) + sum(len(o) for o in options)
+        return out
+
+    def _logits_after(self, llm, toks: list[int]):
+        """Next-token logits after `toks`, reusing the model's cache of a shared prefix."""
+        import numpy as np
+
+        n = llm.n_tokens
+        m = min(n, len(toks))
+        cur = llm.input_ids[:m]
+        diff = np.nonzero(cur != np.asarray(toks[:m], dtype=cur.dtype))[0]
+        c = int(diff[0]) if len(diff) else m
+        cached = getattr(self, "_last_logits", None)
+        if c == len(toks) == n and cached is not None and cached[0] == n:
+            return cached[1]
+        c = min(c, len(toks) - 1)
+        llm.n_tokens = c
+        llm.eval(toks[c:])
+        row = np.ctypeslib.as_array(llm._ctx.get_logits(), shape=(llm.n_vocab(),)).copy()
+        self._last_logits = (llm.n_tokens, row)
+        return row
+
+    @staticmethod
+    def _logits_of(llm, at: int, toks: list[int]):
+        """Logits after each of `toks` placed at position `at` (one batch), leaving the
+        model's state at `at` tokens (what follows is overwritten by the next read)."""
+        import llama_cpp
+        import numpy as np
+
+        llm._ctx.kv_cache_seq_rm(-1, at, -1)
+        llm._batch.set_batch(batch=toks, n_past=at, logits_all=True)
+        llm._ctx.decode(llm._batch)
+        nv = llm.n_vocab()
+        rows = [np.ctypeslib.as_array(llama_cpp.llama_get_logits_ith(llm._ctx.ctx, i), shape=(nv,)).copy()
+                for i in range(len(toks))]
+        llm.n_tokens = at
+        return rows
 
 
 class ReplayBackend(Backend):

@@ -2,7 +2,8 @@
 
     osdag plan "Put each cube into the bowl of the same colour." --scene examples/scenes/task1.yaml -o plans/mine.yaml
     osdag plan "..." --scene S --show-prompt          # print Φ, ask nothing
-    osdag eval --backend llamacpp --trials 10         # Table 1 over the five scenarios
+    osdag plan --from-goal --scene S -o P             # the scene's goal compiled, no model
+    osdag eval                                        # the instruction benchmark (test split), controls, the paper's tables
 
 Every failure is one clear message on stderr and a non-zero exit (1: the model could
 not be asked or no answer held up; 2: bad usage); no plan file is written unless a
@@ -32,6 +33,12 @@ def _mode(mode: Optional[str]) -> Optional[str]:
     return mode
 
 
+def _method(method: Optional[str]) -> Optional[str]:
+    if method is not None and method not in ("read", "ask", "json"):
+        raise typer.BadParameter(f"unknown method {method!r}; choose read, ask or json")
+    return method
+
+
 def _positive(value: Optional[float]) -> Optional[float]:
     if value is not None and not value > 0:
         raise typer.BadParameter(f"must be more than 0 seconds, not {value:g}")
@@ -49,6 +56,7 @@ def register(app: typer.Typer) -> None:
         backend: Optional[str] = typer.Option(None, "--backend", "-b", help="ollama, openai, llamacpp or replay [env OSDAG_LLM_BACKEND; default ollama]."),
         model: Optional[str] = typer.Option(None, "--model", "-m", help="Model name (llamacpp: a GGUF path) [env OSDAG_LLM_MODEL]."),
         mode: Optional[str] = typer.Option(None, "--mode", callback=_mode, help="tasks: the model writes the task list; goals: it says what moves where and OSDAG compiles the tasks [default goals]."),
+        method: Optional[str] = typer.Option(None, "--method", callback=_method, help="goals mode: read (the instruction reader; the model answers what the words leave open), ask (the model alone, object by object) or json (the model writes the whole answer) [default read for llamacpp, json for the others]."),
         attempts: Optional[int] = typer.Option(None, "--attempts", min=1, help="Ask again, naming the problems, up to this many times [default 3]."),
         show_prompt: bool = typer.Option(False, "--show-prompt", help="Print the prompt and the answer schema; ask no model."),
         timeout: Optional[float] = typer.Option(None, "--timeout", callback=_positive, help="Seconds per request (more than 0) [default 120]."),
@@ -111,9 +119,13 @@ def register(app: typer.Typer) -> None:
                 for pr in att.problems[:10]:
                     typer.echo(f"  - {pr}", err=True)
 
+        if method is not None and cfg["mode"] == "tasks":
+            _die("--method is for --mode goals (tasks mode: the model writes the task list)", 2)
         try:
             be = make_backend(cfg)
-            res = make_plan(instruction, sc, be, mode=cfg["mode"], attempts=cfg["attempts"],
+            if method is None:
+                method = "read" if be.name == "llamacpp" else "json"
+            res = make_plan(instruction, sc, be, mode=cfg["mode"], method=method, attempts=cfg["attempts"],
                             repair=not no_repair, grounded=not no_grounding, flat=flat,
                             constrained=not unconstrained, name=name, on_attempt=show)
         except LLMError as e:
@@ -123,82 +135,100 @@ def register(app: typer.Typer) -> None:
                 typer.echo(str(p), err=True)
             raise typer.Exit(1)
         if not res.ok:
-            _die(f"no valid plan after {len(res.attempts)} attempt(s); nothing written")
+            failed = sorted({c for a in res.attempts for c in a.failed_checks})
+            _die(f"no valid plan after {len(res.attempts)} attempt(s)"
+                 + (f" (instruction checks failed: {', '.join(failed)})" if failed else "")
+                 + "; nothing written")
+        if sc.goal:  # judged here, after planning: the planner never saw the goal
+            from ..sim import simulate
+
+            unmet = simulate(res.plan, "online").unmet_goals
+            if unmet:
+                _die(f"the plan follows the instruction, but the scene's goal is not reached "
+                     f"({'; '.join(unmet)}); nothing written (the goal is the judge's: planning "
+                     f"never reads it)")
         _write(res.plan, scene, output, res.makespan)
 
     @app.command("eval")
     def eval_cmd(
-        backend: Optional[str] = typer.Option(None, "--backend", "-b", help="ollama, openai, llamacpp or replay."),
+        bench: Optional[Path] = typer.Option(None, "--bench", help="Folder of benchmark case files [default: benchmarks/instructions of this checkout]."),
+        split: str = typer.Option("test", "--split", help="test (the held-out cases, the default), dev (the tuning cases) or all."),
+        planners: str = typer.Option(",".join(("model", "random", "first", "overlap")), "--planners", "-p",
+                                     help="Comma-separated arms: model, reader, ask, ask-0shot, json, tasks, random, first, overlap."),
+        category: Optional[str] = typer.Option(None, "--category", help="Only these categories (comma-separated)."),
+        trials: int = typer.Option(5, "--trials", "-n", min=1, help="Seeds for the random control."),
+        model_trials: int = typer.Option(1, "--model-trials", min=1, help="Trials per case for the model arms (seed = trial; 1 when greedy)."),
+        backend: Optional[str] = typer.Option(None, "--backend", "-b", help="The model's backend [default llamacpp]."),
         model: Optional[str] = typer.Option(None, "--model", "-m"),
-        trials: int = typer.Option(10, "--trials", "-n", min=1, help="Plannings per scenario and mode."),
-        mode: Optional[str] = typer.Option(None, "--mode", callback=_mode, help="Only this mode (default: both)."),
+        temperature: Optional[float] = typer.Option(None, "--temperature", help="[default 0: greedy]"),
         attempts: Optional[int] = typer.Option(None, "--attempts", min=1),
-        temperature: Optional[float] = typer.Option(None, "--temperature", help="[default 0.7 for eval: trials differ by seed]"),
         timeout: Optional[float] = typer.Option(None, "--timeout", callback=_positive, help="Seconds per request (more than 0)."),
-        no_grounding: bool = typer.Option(False, "--no-grounding", help="Ablation: no reach/skill grounding."),
-        flat: bool = typer.Option(False, "--flat", help="Ablation (tasks mode): no dependencies, run in order."),
-        scenes: Path = typer.Option(Path("examples/scenes"), "--scenes", help="Folder of taskN.yaml scenes with goals."),
-        plans: Path = typer.Option(Path("plans"), "--plans", help="Folder of taskN.yaml plans (for the instructions)."),
-        only: Optional[str] = typer.Option(None, "--only", help="Comma-separated scenario names, e.g. task1,task3."),
         replay: Optional[Path] = typer.Option(None, "--replay"),
         record: Optional[Path] = typer.Option(None, "--record"),
-        as_json: bool = typer.Option(False, "--json", help="One JSON object with every row."),
+        no_paper: bool = typer.Option(False, "--no-paper", help="Leave out the paper's Table 1 and Table 2."),
+        verbose: bool = typer.Option(False, "--verbose", "-v", help="Print every case as it is judged."),
+        as_json: bool = typer.Option(False, "--json", help="One JSON object with every trial and row."),
     ):
-        """Score LLM planning over the five scenarios: SR, SSE, RT, MS (the paper's Table 1)."""
-        from .backends import LLMError, make_backend, settings
-        from .evaluate import evaluate, find_scenarios, table
+        """Score planners and controls on the instruction benchmark (strict SR, SSE, RT,
+        attempts per category), beside the paper's Table 1 and Table 2.
 
+        Each case is a goal-free scene, an instruction and a separate judge; planners
+        never see the judge. The model arms need a backend (the embedded llamacpp by
+        default); the reader and the controls need none."""
+        from .backends import LLMError, make_backend, settings
+        from .bench import default_folder, load_cases
+        from .evaluate import ARMS, evaluate, paper_tables, rows, table
+
+        arms = [a.strip() for a in planners.split(",") if a.strip()]
+        bad = [a for a in arms if a not in ARMS]
+        if bad:
+            _die(f"unknown planner(s) {', '.join(bad)} (known: {', '.join(ARMS)})", 2)
+        if split not in ("test", "dev", "all"):
+            _die(f"unknown split {split!r} (test, dev or all)", 2)
+        folder = bench or default_folder()
         try:
-            cfg = settings(backend=backend, model=model, attempts=attempts, timeout=timeout,
-                           temperature=0.7 if temperature is None else temperature,
-                           replay=str(replay) if replay else None,
-                           record=str(record) if record else None)
-        except LLMError as e:
-            _die(str(e), 2)
-        modes = (mode,) if mode else (("tasks",) if flat else ("goals", "tasks"))
-        if flat and "goals" in modes:
-            _die("--flat is for --mode tasks", 2)
-        if not scenes.is_dir():
-            _die(f"no scenes folder {scenes} (use --scenes)", 2)
-        try:
-            scs = find_scenarios(scenes, plans, only.split(",") if only else None)
+            cases = load_cases(folder, split=None if split == "all" else split,
+                               categories=category.split(",") if category else None)
         except OsdagError as e:
             for p in e.problems:
                 typer.echo(str(p), err=True)
             raise typer.Exit(1)
-        if not scs:
-            _die(f"no scenario with a goal and an instruction in {scenes} / {plans}", 2)
-        shared = {}
+        if not cases:
+            _die(f"no benchmark cases in {folder} (split {split})", 2)
+        try:
+            cfg = settings(backend=backend or "llamacpp", model=model, attempts=attempts, timeout=timeout,
+                           temperature=temperature, replay=str(replay) if replay else None,
+                           record=str(record) if record else None)
+        except LLMError as e:
+            _die(str(e), 2)
+        made = {}
 
         def backend_for(trial: int):
-            c = dict(cfg, seed=cfg["seed"] + trial)
-            if c["backend"] == "replay":  # one reader for the whole run: answers in order
-                if "b" not in shared:
-                    shared["b"] = make_backend(c)
-                return shared["b"]
-            return make_backend(c)
+            key = 0 if cfg["backend"] == "replay" or not cfg["temperature"] else trial
+            if key not in made:  # one backend (one loaded model) per seed
+                made[key] = make_backend(dict(cfg, seed=cfg["seed"] + trial))
+            return made[key]
 
         try:
-            rows = evaluate(scs, backend_for, modes=modes, trials=trials, attempts=cfg["attempts"],
-                            grounded=not no_grounding, flat=flat,
-                            progress=None if as_json else (lambda s: typer.echo(s, err=True)))
+            trs = evaluate(cases, arms, backend_for, trials=trials, model_trials=model_trials,
+                           progress=(lambda s: typer.echo(s, err=True)) if verbose else None)
         except LLMError as e:
             _die(str(e))
-        model = cfg["model"]
-        if cfg["backend"] == "llamacpp":  # the file it loads, not a name
-            try:
-                model = make_backend(cfg).model
-            except LLMError:
-                pass
+        rws = rows(trs)
+        model_name = next((b.model for b in made.values()), None)
         if as_json:
-            typer.echo(json.dumps({"backend": cfg["backend"], "model": model,
-                                   "trials": trials, "grounded": not no_grounding, "flat": flat,
-                                   "rows": [r.as_dict() for r in rows]}, indent=1))
+            import dataclasses
+
+            typer.echo(json.dumps({"bench": str(folder), "split": split, "backend": cfg["backend"],
+                                   "model": model_name, "rows": [r.as_dict() for r in rws],
+                                   "trials": [dataclasses.asdict(t) for t in trs]}, indent=1))
             return
-        typer.echo(f"backend {cfg['backend']}, model {model}, {trials} trial(s), "
-                   f"{cfg['attempts']} attempt(s) max"
-                   + (", no grounding" if no_grounding else "") + (", flat" if flat else ""))
-        typer.echo(table(rows))
+        typer.echo(f"{len(cases)} cases ({split}) from {folder}; model arms: {cfg['backend']} "
+                   f"{model_name or '(not used)'}, temperature {cfg['temperature']:g}")
+        typer.echo(table(rws))
+        if not no_paper:
+            typer.echo("")
+            typer.echo(paper_tables(trs, arm=next((a for a in arms if a in ("model", "json", "ask", "tasks", "reader")), "model")))
 
 
 def _write(plan, scene: Path, output: Optional[Path], makespan: Optional[float] = None) -> None:

@@ -1,161 +1,309 @@
-"""Evaluation: the paper's Table 1 columns over the five scenarios.
+"""Evaluation: planners and controls over the instruction benchmark, and the paper's tables.
 
-For each scenario (a scene with a `goal`, and the instruction of its plan file) and each
-mode, `trials` independent plannings (seed = trial number) are scored:
+Every planner ("arm") plans every case of the benchmark (`osdag.llm.bench`) from its
+instruction and its goal-free scene; the judge scores each plan strictly against the
+case's separate key. Per category and overall: **SR** (strict success rate), **SSE**
+(success-weighted step efficiency, as the paper defines it), **RT** (reasoning
+seconds: time spent asking the model, all attempts), and the mean attempts.
 
-* **SR** — success rate: the share of trials that produced a valid plan (within the
-  attempt limit) whose online dry run finishes every task and reaches the scene's goal
-  (and, where the instruction says "then" / "in that order", keeps that order);
-* **SSE** — sub-goal success: the share of the scene's goal conditions that hold after
-  the dry run of the trial's best checked plan (0 for a trial with none), averaged;
-* **RT** — reasoning time: seconds spent waiting for the model, all attempts, averaged;
-* **MS** — makespan of the successful plans in the online dry run, averaged;
+Arms:
 
-plus the mean number of attempts per trial. `--no-grounding` drops the reach and skill
-facts from the prompt and the feasibility constraints from the schema; `--flat` asks
-for a task list without dependencies (run one after another, the paper's "w/o Graph").
+* `model` — the default planner: the instruction reader, the embedded model for what
+  the words leave open, the instruction checks;
+* `reader` — the reader alone, open questions unanswered (no model);
+* `ask` — the model alone, asked per object where it goes, 3 worked examples from the
+  dev pool chosen by similarity; `ask-0shot` the same without examples;
+* `json` — the model writes the whole MR as one JSON answer (choice decoding under the
+  scene's schema), checked and asked again with refined constraints;
+* `tasks` — the paper's way: the model writes the whole task list;
+* controls, asked the same per-object questions as `ask` and run through the same
+  compiler, checks and judge: `random` (uniform, seeded per trial), `first` (always the
+  first option) and `overlap` (no model: the option sharing the most words with the
+  object's name; "stays" when the instruction does not name it).
 
-`PAPER` holds the paper's Table 1 numbers to print beside ours, per scenario; entries
-left None print as "—".
+`paper_tables(rows)` prints the paper's Table 1 and Table 2 (`data/table1.csv`,
+`data/table2.csv`) beside ours for its five tasks (the benchmark's `paper-t1`..`paper-t5`
+cases): SR, SSE, RT and MS (the dry-run makespan), and for Table 2 the same plans run
+without online scheduling (a fixed per-robot order) and without the graph (one task at a
+time, which the step count — SSE — and the makespan show).
 """
 
 from __future__ import annotations
 
+import csv
 import statistics
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from ..model import Scene
-from .backends import Backend
-from ..sim import simulate
-from .planner import make_plan
+from .bench import Case, judge, reference_steps, sse
+from .planner import PlanResult, make_plan
 
-#: scenario → {"SR", "SSE", "RT", "MS"} as reported by the paper (Table 1, OSDAG row).
-# Each entry is meant for the OSDAG row of the paper's Table 1 (SR %, SSE, RT s, MS s,
-# averaged over 10 trials). None are filled: no excerpt seen so far shows that table's
-# numbers (it is published as an image), so every value stays None and prints "—".
-PAPER: dict[str, dict[str, float | None]] = {
-    f"task{i}": {"SR": None, "SSE": None, "RT": None, "MS": None} for i in range(1, 6)
+DATA = Path(__file__).parent / "data"
+
+ARMS = {
+    "model": "reader + embedded model for open questions + checks",
+    "reader": "instruction reader alone, no model",
+    "ask": "model alone, per-object questions, 3 similar dev examples",
+    "ask-0shot": "model alone, per-object questions, no examples",
+    "json": "model writes the whole MR (one JSON), checks + regeneration",
+    "tasks": "model writes the whole task list (the paper's way)",
+    "random": "control: uniform random per-object choice (seeded)",
+    "first": "control: always the first option",
+    "overlap": "control: no model, option sharing most words with the object",
 }
+CONTROLS = ("random", "first", "overlap")
+DEFAULT_ARMS = ("model",) + CONTROLS
 
 
 @dataclass
-class Scenario:
-    name: str
-    scene: Scene
-    instruction: str
+class Trial:
+    case: str
+    category: str
+    arm: str
+    trial: int
+    success: bool
+    sse: float
+    rt: float
+    attempts: int
+    refused: bool
+    problems: list[str]
+    makespan: float | None = None
+    ms_fixed: float | None = None
+    ms_flat: float | None = None
+    sse_flat: float = 0.0
 
 
 @dataclass
 class Row:
-    scenario: str
-    mode: str
-    trials: int
-    successes: int = 0
-    sse: list[float] = field(default_factory=list)
-    rt: list[float] = field(default_factory=list)
-    ms: list[float] = field(default_factory=list)
-    attempts: list[int] = field(default_factory=list)
-    errors: list[str] = field(default_factory=list)
+    arm: str
+    category: str
+    trials: list[Trial] = field(default_factory=list)
+
+    @property
+    def n(self) -> int:
+        return len(self.trials)
+
+    @property
+    def successes(self) -> int:
+        return sum(t.success for t in self.trials)
 
     @property
     def sr(self) -> float:
-        return self.successes / self.trials if self.trials else 0.0
+        return self.successes / self.n if self.n else 0.0
 
     def as_dict(self) -> dict:
-        mean = lambda xs: round(statistics.fmean(xs), 3) if xs else None  # noqa: E731
-        return {"scenario": self.scenario, "mode": self.mode, "trials": self.trials,
-                "successes": self.successes, "SR": round(self.sr, 3), "SSE": mean(self.sse),
-                "RT": mean(self.rt), "RT_max": round(max(self.rt), 3) if self.rt else None,
-                "MS": mean(self.ms), "attempts": mean(self.attempts),
-                "errors": self.errors[:3]}
+        rts = [t.rt for t in self.trials]
+        f = lambda xs: round(statistics.fmean(xs), 3) if xs else None  # noqa: E731
+        return {"arm": self.arm, "category": self.category, "n": self.n, "successes": self.successes,
+                "SR": round(self.sr, 3), "SSE": f([t.sse for t in self.trials]),
+                "RT_mean": f(rts), "RT_median": round(statistics.median(rts), 3) if rts else None,
+                "RT_max": round(max(rts), 3) if rts else None,
+                "attempts": f([t.attempts for t in self.trials]),
+                "refused": sum(t.refused for t in self.trials)}
 
 
-def find_scenarios(scenes_dir: Path, plans_dir: Path, names: list[str] | None = None) -> list[Scenario]:
-    """The scenarios `taskN`: `scenes_dir/taskN.yaml` (with a goal) and the instruction
-    of `plans_dir/taskN.yaml`."""
-    import yaml
+def planner_for(arm: str, make_backend: Callable[[int], object]) -> Callable[[Case, int], PlanResult]:
+    """The planning function of an arm: (case, trial) → PlanResult. `make_backend(trial)`
+    gives the model backend (seeded for the trial); controls use none."""
+    from .ask import FirstChooser, ModelChooser, OverlapChooser, RandomChooser
 
-    from ..load import load_scene
+    def run(case: Case, trial: int) -> PlanResult:
+        sc, ins = case.scene, case.instruction
+        name = case.id
+        if arm == "model":
+            be = make_backend(trial)
+            return make_plan(ins, sc, be, method="read", name=name)
+        if arm == "reader":
+            return make_plan(ins, sc, None, method="read", chooser="none", name=name)
+        if arm in ("ask", "ask-0shot"):
+            be = make_backend(trial)
+            ch = ModelChooser(be, shots=3 if arm == "ask" else 0)
+            return make_plan(ins, sc, be, method="ask", chooser=ch, name=name)
+        if arm == "json":
+            return make_plan(ins, sc, make_backend(trial), method="json", name=name)
+        if arm == "tasks":
+            return make_plan(ins, sc, make_backend(trial), mode="tasks", name=name)
+        ch = {"random": lambda: RandomChooser(trial), "first": FirstChooser,
+              "overlap": OverlapChooser}[arm]()
+        return make_plan(ins, sc, None, method="ask", chooser=ch, name=name)
 
-    out = []
-    for sp in sorted(scenes_dir.glob("task*.yaml")):
-        name = sp.stem
-        if names and name not in names:
-            continue
-        pp = plans_dir / sp.name
-        instruction = None
-        if pp.is_file():
-            data = yaml.safe_load(pp.read_text(encoding="utf-8")) or {}
-            instruction = data.get("instruction")
-        scene = load_scene(sp)
-        if not scene.goal or not instruction:
-            continue
-        out.append(Scenario(name, scene, instruction))
+    return run
+
+
+def stochastic(arm: str) -> bool:
+    return arm == "random"
+
+
+def evaluate(cases: list[Case], arms: list[str], make_backend, *, trials: int = 1,
+             progress: Callable[[str], None] | None = None, model_trials: int = 1) -> list[Trial]:
+    """Every arm on every case: `trials` seeds for the random control, `model_trials`
+    for the model arms (1 when they decode greedily: the same answer every time)."""
+    from ..model import Plan
+    from ..sim import simulate
+
+    out: list[Trial] = []
+    refs = {c.id: reference_steps(c) for c in cases}
+    for arm in arms:
+        plan = planner_for(arm, make_backend)
+        n_tr = trials if stochastic(arm) else (1 if arm in ("reader", "first", "overlap") else model_trials)
+        for c in cases:
+            for t in range(n_tr):
+                res = plan(c, t)
+                v = judge(res.plan, c)
+                tr = Trial(c.id, c.category, arm, t, v.success, sse(v, refs[c.id]), res.reasoning_seconds,
+                           len(res.attempts), res.plan is None,
+                           (res.problems if res.plan is None else v.problems)[:4])
+                if v.success:
+                    p = Plan(c.id, c.scene, res.plan.tasks)
+                    tr.makespan = simulate(p, "online").makespan
+                    tr.ms_fixed = simulate(p, "fixed").makespan
+                    tr.ms_flat = simulate(p, "sequential").makespan
+                    flat_steps = simulate(p, "sequential", perturb=lambda _s: 1.0).makespan
+                    tr.sse_flat = refs[c.id] / max(refs[c.id], flat_steps)
+                out.append(tr)
+                if progress:
+                    progress(f"{arm} {c.id} trial {t + 1}/{n_tr}: "
+                             f"{'ok' if v.success else 'failed'} ({res.reasoning_seconds:.2f} s)"
+                             + ("" if v.success else f": {'; '.join(tr.problems[:2])}"))
     return out
 
 
-def evaluate(
-    scenarios: list[Scenario],
-    make_backend: Callable[[int], Backend],
-    *,
-    modes: tuple[str, ...] = ("goals", "tasks"),
-    trials: int = 10,
-    attempts: int = 3,
-    grounded: bool = True,
-    flat: bool = False,
-    progress: Callable[[str], None] | None = None,
-) -> list[Row]:
-    """Score every scenario × mode over `trials`; `make_backend(trial)` gives a backend
-    seeded for that trial."""
-    rows = []
-    for sc in scenarios:
-        for mode in modes:
-            row = Row(sc.name, mode, trials)
-            for trial in range(trials):
-                backend = make_backend(trial)
-                # a backend that cannot be asked (LLMError) stops the whole evaluation
-                res = make_plan(sc.instruction, sc.scene, backend, mode=mode,
-                                attempts=attempts, grounded=grounded, flat=flat,
-                                name=f"{sc.name}-llm")
-                row.rt.append(res.reasoning_seconds)
-                row.attempts.append(len(res.attempts))
-                # judged here, with the scene's goal the planner never saw
-                unmet = simulate(res.plan, "online").unmet_goals if res.ok else None
-                n_goals = sum((1 if g.inside else 0) + len(g.state or {}) for g in sc.scene.goal)
-                row.sse.append(0.0 if unmet is None else 1 - len(unmet) / max(1, n_goals))
-                if res.ok and not unmet:
-                    row.successes += 1
-                    if res.makespan is not None:
-                        row.ms.append(res.makespan)
-                if progress:
-                    progress(f"{sc.name} {mode} trial {trial + 1}/{trials}: "
-                             f"{'ok' if res.ok else 'failed'} after {len(res.attempts)} attempt(s), "
-                             f"{res.reasoning_seconds:.1f} s")
-            rows.append(row)
-    return rows
+def rows(trials: list[Trial]) -> list[Row]:
+    """Per arm: one row per category (in first-seen order) and an `all` row."""
+    out: dict[tuple[str, str], Row] = {}
+    for t in trials:
+        out.setdefault((t.arm, t.category), Row(t.arm, t.category)).trials.append(t)
+        out.setdefault((t.arm, "all"), Row(t.arm, "all")).trials.append(t)
+    return list(out.values())
 
 
 def _f(x, fmt="{:.2f}") -> str:
     return "—" if x is None else fmt.format(x)
 
 
-def table(rows: list[Row]) -> str:
-    """The rows as a text table, ours beside the paper's."""
-    head = (f"{'scenario':<9} {'mode':<6} {'SR':>6} {'SSE':>5} {'RT s':>6} {'MS s':>6} {'att':>4}"
-            f" | {'paper SR':>8} {'SSE':>5} {'RT s':>6} {'MS s':>6}")
+def table(rws: list[Row]) -> str:
+    """Per category: each arm's strict SR (successes/trials), then per arm SR, SSE, RT
+    and attempts over all categories."""
+    arms = list(dict.fromkeys(r.arm for r in rws))
+    cats = list(dict.fromkeys(r.category for r in rws if r.category != "all")) + ["all"]
+    by = {(r.arm, r.category): r for r in rws}
+    w = max(8, max(len(a) for a in arms) + 1)
+    head = f"{'category':<12}" + "".join(f"{a:>{w + 3}}" for a in arms)
+    lines = ["strict SR per category (successes/trials)", head, "-" * len(head)]
+    for c in cats:
+        cells = []
+        for a in arms:
+            r = by.get((a, c))
+            cells.append(f"{(f'{r.successes}/{r.n}' if r else '—'):>{w + 3}}")
+        lines.append(f"{c:<12}" + "".join(cells))
+    lines.append("")
+    head2 = f"{'arm':<{w}} {'SR':>6} {'SSE':>5} {'RT mean':>8} {'RT med':>7} {'RT max':>7} {'att':>4} {'refused':>7}  what"
+    lines += [head2, "-" * len(head2)]
+    for a in arms:
+        d = by[(a, "all")].as_dict()
+        lines.append(f"{a:<{w}} {d['SR'] * 100:>5.1f}% {_f(d['SSE']):>5} {_f(d['RT_mean'], '{:.2f}'):>8} "
+                     f"{_f(d['RT_median'], '{:.2f}'):>7} {_f(d['RT_max'], '{:.2f}'):>7} "
+                     f"{_f(d['attempts'], '{:.1f}'):>4} {d['refused']:>7}  {ARMS.get(a, '')}")
+    return "\n".join(lines)
+
+
+def read_paper(which: int) -> list[dict]:
+    """The paper's Table 1 or 2 as rows of strings ('' for its '--')."""
+    with (DATA / f"table{which}.csv").open(encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+def paper_tables(trials: list[Trial], arm: str = "model") -> str:
+    """The paper's Table 1 and Table 2 beside ours (the `paper-tN` cases, arm `arm`)."""
+    mine = {int(t.case.rsplit("t", 1)[1]): [] for t in trials
+            if t.arm == arm and t.case.startswith("paper-t")}
+    for t in trials:
+        if t.arm == arm and t.case.startswith("paper-t"):
+            mine[int(t.case.rsplit("t", 1)[1])].append(t)
+
+    def ours(task: int, ms_key: str = "makespan", sse_key: str = "sse") -> str:
+        ts = mine.get(task) or []
+        if not ts:
+            return f"{'—':>6} {'—':>5} {'—':>6} {'—':>6}"
+        sr = 100 * sum(t.success for t in ts) / len(ts)
+        ssev = statistics.fmean(getattr(t, sse_key) for t in ts)
+        rt = statistics.fmean(t.rt for t in ts)
+        ms = [getattr(t, ms_key) for t in ts if getattr(t, ms_key) is not None]
+        return f"{sr:>6.0f} {ssev:>5.2f} {rt:>6.2f} {(statistics.fmean(ms) if ms else float('nan')):>6.1f}"
+
+    def theirs(r: dict) -> str:
+        g = lambda k, fmt: (fmt.format(float(r[k])) if r.get(k) not in (None, "") else "—")  # noqa: E731
+        return f"{g('SR', '{:.0f}'):>6} {g('SSE', '{:.2f}'):>5} {g('RT', '{:.1f}'):>6} {g('MS', '{:.1f}'):>6}"
+
+    hdr = f"{'':<24} {'task':>4} | {'SR':>6} {'SSE':>5} {'RT s':>6} {'MS s':>6} | {'ours SR':>7} {'SSE':>5} {'RT s':>6} {'MS s':>6}"
+    out = [f"Paper Table 1 (Gemini Flash, PyBullet) beside ours (arm {arm}, the benchmark's paper-t1..t5; "
+           "MS: online dry-run makespan)", hdr, "-" * len(hdr)]
+    for r in read_paper(1):
+        task = int(r["task"])
+        mine_s = ours(task) if r["method"] == "OSDAG" else " " * 27
+        out.append(f"{r['method']:<24} {task:>4} | {theirs(r)} | {mine_s}")
+    out += ["", "Paper Table 2 (ablations) beside ours: the same plans without online scheduling "
+            "(fixed per-robot order) and without the graph (one task at a time)", hdr, "-" * len(hdr)]
+    keys = {"w/o Online Schedule": ("ms_fixed", "sse"), "w/o Graph": ("ms_flat", "sse_flat"),
+            "Full (OSDAG)": ("makespan", "sse")}
+    for r in read_paper(2):
+        task = int(r["task"])
+        k = keys.get(r["variant"])
+        mine_s = ours(task, *k) if k else f"{'(see the json / ask arms)':>27}"
+        out.append(f"{r['variant']:<24} {task:>4} | {theirs(r)} | {mine_s}")
+    return "\n".join(out)
+
+
+# -- the instruction checks' own precision and recall ------------------------------------
+
+
+def check_quality(cases: list[Case]) -> dict[str, dict[str, int]]:
+    """How right the instruction reader's claims are (no model: open questions count
+    as not claimed), against each case's judge. Per check: claims made (`claimed`),
+    claims the judge confirms (`right`), and the judge's facts (`truth`):
+
+    * named — objects the reading says must move / the judge's goal objects that move;
+    * negated — objects it says must stay / the judge's explicit `untouched`
+      (precision counts a claim right when the judge keeps the object still at all);
+    * place — (object, place) pairs / the goal's (object, in) pairs;
+    * order — ordered pairs, transitively closed on both sides;
+    * state — (object, open) final states / the goal's states."""
+    from ..llm.planner import without_goal
+    from .instruction import _closure, read
+
+    out = {k: {"claimed": 0, "right": 0, "truth": 0, "found": 0}
+           for k in ("named", "negated", "place", "order", "state")}
+
+    def add(k, claimed: set, truth: set, right_pool: set | None = None):
+        pool = truth if right_pool is None else right_pool
+        out[k]["claimed"] += len(claimed)
+        out[k]["right"] += len(claimed & pool)
+        out[k]["truth"] += len(truth)
+        out[k]["found"] += len(claimed & truth)
+
+    for c in cases:
+        r = read(c.instruction, without_goal(c.scene))
+        goal_moves = {(g.object, g.inside) for g in c.goal if g.inside}
+        moved = {o for o, _ in goal_moves}
+        stay = set(c.scene.object_ids) - moved
+        add("named", set(r.moved), moved)
+        add("negated", set(r.untouched), set(c.untouched), stay)
+        add("place", set(r.places.items()), goal_moves)
+        # the reading says a before b; closure over "b after a" pairs
+        mine = {(b, a) for a, b in r.order}
+        theirs = {(b, a) for a, b in c.order}
+        add("order", _closure(sorted(mine)), _closure(sorted(theirs)))
+        add("state", set(r.states.items()),
+            {(g.object, bool(g.state["open"])) for g in c.goal if g.state and "open" in g.state})
+    return out
+
+
+def check_quality_table(q: dict[str, dict[str, int]]) -> str:
+    head = f"{'check':<9} {'claimed':>7} {'right':>6} {'precision':>9} {'truth':>6} {'found':>6} {'recall':>7}"
     lines = [head, "-" * len(head)]
-    for r in rows:
-        d = r.as_dict()
-        p = PAPER.get(r.scenario, {})
-        lines.append(
-            f"{r.scenario:<9} {r.mode:<6} {r.successes:>3}/{r.trials:<2} {_f(d['SSE']):>5} "
-            f"{_f(d['RT'], '{:.1f}'):>6} {_f(d['MS'], '{:.1f}'):>6} {_f(d['attempts'], '{:.1f}'):>4}"
-            f" | {_f(p.get('SR')):>8} {_f(p.get('SSE')):>5} {_f(p.get('RT'), '{:.1f}'):>6} "
-            f"{_f(p.get('MS'), '{:.1f}'):>6}"
-        )
-    if all(v is None for p in PAPER.values() for v in p.values()):
-        lines.append("(paper columns: fill osdag/llm/evaluate.py PAPER from the paper's Table 1; "
-                     "the issue quotes its reasoning time as 9–14 s)")
+    for k, d in q.items():
+        p = d["right"] / d["claimed"] if d["claimed"] else float("nan")
+        r = d["found"] / d["truth"] if d["truth"] else float("nan")
+        lines.append(f"{k:<9} {d['claimed']:>7} {d['right']:>6} {p:>9.3f} {d['truth']:>6} {d['found']:>6} {r:>7.3f}")
     return "\n".join(lines)

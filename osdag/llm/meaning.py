@@ -261,3 +261,44 @@ def from_goal(scene: Scene) -> Meaning:
     states = {g.object: bool(g.state["open"]) for g in scene.goal
               if g.state and "open" in g.state}
     return Meaning(moves, (), states)
+
+
+def of_plan(plan) -> Meaning:
+    """What a task list does, as an MR: each object's final place (its last release
+    into something that is not a robot), in the order its dependencies force (an
+    object's `after` lists those whose final place its own final place waits on,
+    transitively), and the open/closed state each object with one ends in. Used to check tasks-mode answers against the instruction,
+    and by the judge."""
+    robots = set(plan.scene.robot_ids)
+    by = {t.id: t for t in plan.tasks}
+    last: dict[str, int] = {}
+    for t in sorted(plan.tasks, key=lambda t: t.id):
+        sk = plan.scene.skills.get(t.action)
+        if sk and "release" in sk.effects and t.destination and t.destination not in robots:
+            last[t.object] = t.id
+    ancestors: dict[int, set[int]] = {}
+
+    def anc(tid: int) -> set[int]:
+        if tid in ancestors:
+            return ancestors[tid]
+        ancestors[tid] = set()  # (a cycle is the validator's business)
+        out: set[int] = set()
+        for d in by[tid].dependencies if tid in by else ():
+            if d in by:
+                out.add(d)
+                out |= anc(d)
+        ancestors[tid] = out
+        return out
+
+    moves = []
+    for o, tid in last.items():
+        a = anc(tid)
+        after = tuple(x for x, xt in last.items() if x != o and xt in a)
+        moves.append(Move(o, by[tid].destination, after))
+    states = {ob.id: bool(ob.state["open"]) for ob in plan.scene.objects
+              if "open" in (ob.state or {})}
+    for t in sorted(plan.tasks, key=lambda t: t.id):
+        sk = plan.scene.skills.get(t.action)
+        if sk and ("open" in sk.effects or "close" in sk.effects):
+            states[t.object] = "open" in sk.effects
+    return Meaning(tuple(moves), (), states)

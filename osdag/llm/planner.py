@@ -1,34 +1,56 @@
-"""The planning loop: ask, check, ask again with the problems named, keep a valid plan.
+"""The planning loop: read, ask, check, ask again with the problems named, keep a valid plan.
 
-    answer text ──parse (JSON only)──▶ data ──schema / fields──▶ tasks (or moves ──compile──▶ tasks)
-        ──(optional deterministic repair)──▶ V(plan) ──▶ dry run: every task runs, the goal holds
+The planner sees the instruction and the scene, never the scene's `goal` (stripped at
+`make_plan`'s entry: nothing below can read it). In goals mode there are three ways to
+get the meaning representation (MR, `osdag.llm.meaning`) that the compiler turns into
+tasks:
 
-Any failure becomes a list of sentences, and the next request carries the rejected
-answer and those sentences (`prompt.feedback`), up to `attempts` requests. The checks
-also name what the answer leaves out: objects the scene's goal needs or the instruction
-names that no task/move touches.
+* `read` (the default): the instruction reader (`osdag.llm.instruction`) settles what
+  the words say; a model answers only what they leave open (`osdag.llm.ask`: which
+  objects "the fruit" means, where a thing goes when no place is named);
+* `ask`: no reader; a chooser (the model, or a control) answers, for every object in
+  turn, where it goes or that it stays (an ablation, and the controls' way);
+* `json`: the model writes the whole MR as one JSON answer (`{"moves": [...]}`,
+  constrained by the scene's answer schema), as external backends do.
+
+`--mode tasks` (the paper's way) asks for the whole task list instead.
+
+    answer ──parse (JSON only)──▶ MR / tasks ──compile / repair──▶ V(plan) ──▶ dry run ──▶ instruction checks
+
+Any failure becomes a list of sentences; the next request carries them
+(`prompt.feedback`), and, in goals mode, constraints refined from them (an object the
+instruction names must move, one it excepts may not, a wrong place is not offered
+again, an order it states is kept), up to `attempts`. What the reading settles about
+order and final states is repaired deterministically when an answer leaves it out;
+each repair is listed in provenance. After the last attempt, a plan that still fails
+the instruction checks is refused, its problems named.
 
 The model's text is only ever parsed as JSON; it is never executed or evaluated.
 
-`repair=True` adds the dependencies a task list implies but forgot (a place on the pick
-of its object, a receiver's pick on the handoff, a place into an opened container on
-the open, a robot's next pick on its previous release; dangling and self dependencies
-dropped); every repair is listed in provenance, so nothing changes silently.
+`repair=True` (tasks mode) adds the dependencies a task list implies but forgot (a place
+on the pick of its object, a receiver's pick on the handoff, a place into an opened
+container on the open, a robot's next pick on its previous release; dangling and self
+dependencies dropped).
 """
 
 from __future__ import annotations
 
 import json
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from datetime import datetime, timezone
 from typing import Any, Callable
 
 from ..model import Plan, Scene, Task
 from .backends import Backend, LLMError
-from .compile import compile_moves
+from .compile import compile_meaning
+from .instruction import Reading, read
+from .meaning import Meaning, Move, explain, of_plan, parse, shape_problems
 from .prompt import Prompt, build_prompt, feedback, token_count
 from .schema import answer_schema, to_gbnf
+
+METHODS = ("read", "ask", "json")
+CHECKS = ("named", "negated", "place", "order", "state", "extra")
 
 
 @dataclass
@@ -36,6 +58,7 @@ class Attempt:
     answer: str
     problems: list[str]
     seconds: float
+    failed_checks: list[str] = field(default_factory=list)
 
 
 @dataclass
@@ -46,6 +69,10 @@ class PlanResult:
     reasoning_seconds: float = 0.0
     repairs: list[str] = field(default_factory=list)
     makespan: float | None = None
+    meaning: Meaning | None = None
+    reading: Reading | None = None
+    asked: list = field(default_factory=list)
+    method: str = "read"
 
     @property
     def ok(self) -> bool:
@@ -54,8 +81,6 @@ class PlanResult:
     @property
     def problems(self) -> list[str]:
         return self.attempts[-1].problems if self.attempts else []
-
-
 # -- parsing --------------------------------------------------------------------------
 
 _FENCE = re.compile(r"```(?:json)?\s*(.*?)```", re.S)
@@ -189,163 +214,30 @@ def repair_tasks(tasks: list[Task], scene: Scene) -> tuple[list[Task], list[str]
 # -- checks ---------------------------------------------------------------------------
 
 
-def _mentions(instruction: str, scene: Scene) -> list[str]:
-    return [o for o, _neg in _named(instruction, scene)]
+# -- checks ---------------------------------------------------------------------------
 
 
-#: words that start a negated stretch of a clause: what follows them, up to the end of
-#: the clause, is not to be moved ("do not touch the cup", "everything except the cup")
-_NEGATION = re.compile(
-    r"\b(?:not|don\W?t|doesn\W?t|never|leave|leaving|except|excluding|without|"
-    r"other than|apart from|but not)\b")
-#: what ends a clause for the negation's scope: punctuation, or "then" / "but"
-_CLAUSE_END = re.compile(r"[,.;:!?]|\bthen\b|\bbut\b")
-
-
-def _named(instruction: str, scene: Scene) -> list[tuple[str, bool]]:
-    """(object id, negated) for each scene object the instruction names, in scene
-    order; negated when it is named only after a negation word in the same clause."""
-    low = instruction.lower()
-    clauses, start = [], 0
-    for m in _CLAUSE_END.finditer(low):
-        clauses.append(low[start:m.start()])
-        start = m.end()
-    clauses.append(low[start:])
-    found: dict[str, bool] = {}
-    for cl in clauses:
-        neg = _NEGATION.search(cl)
-        cut = neg.start() if neg else None
-        for oid, at in _positions(cl, scene):
-            negated = cut is not None and at >= _norm_pos(cl, cut)
-            found[oid] = found.get(oid, True) and negated
-    return [(o.id, found[o.id]) for o in scene.objects if o.id in found]
-
-
-def _norm_pos(text: str, i: int) -> int:
-    """The position in `_positions`' normalised text of character `i` of `text`."""
-    return len(" " + re.sub(r"[^a-z0-9]+", " ", text[:i]))
-
-
-def _positions(text: str, scene: Scene, ids=None) -> list[tuple[str, int]]:
-    """(object id, where) for the objects named in `text` (lower case), by id or by the
-    id's words ("red_cube" as "red cube"); `where` in the normalised text."""
-    norm = " " + re.sub(r"[^a-z0-9]+", " ", text) + " "
-    out = []
-    for o in scene.objects:
-        if ids is not None and o.id not in ids:
-            continue
-        words = " " + o.id.lower().replace("_", " ").replace("-", " ") + " "
-        i = norm.find(words)
-        if i < 0:
-            i = norm.find(f" {o.id.lower()} ")
-        if i >= 0:
-            out.append((o.id, i))
-    return out
-
-
-def order_pairs(instruction: str, scene: Scene) -> list[tuple[str, str]]:
-    """(a, b) pairs the instruction orders, following its clauses around "then": the
-    movable objects named before a "then" come before those named after it, group by
-    group ("A and B, then C" gives (A, C), (B, C); "A, then B, then C" gives (A, B),
-    (B, C)). Without "then", "in that order" orders the objects as they are named.
-    Objects in a negated stretch ("not the cup") are left out.
-
-    >>> from osdag.model import Scene, SceneObject
-    >>> s = Scene("s", (), tuple(SceneObject(i, k, (0.0, 0.0, 0.0)) for i, k in
-    ...     [("box", "box"), ("apple", "apple"), ("cup", "cup"), ("banana", "banana")]), {})
-    >>> order_pairs("Put the apple, then the banana, then the cup into the box.", s)
-    [('apple', 'banana'), ('banana', 'cup')]
-    >>> order_pairs("Put the cup and the banana into the box, then the apple.", s)
-    [('cup', 'apple'), ('banana', 'apple')]
-    """
-    low = instruction.lower()
-    has_then = re.search(r"\bthen\b", low) is not None
-    if not has_then and not re.search(r"in (?:that|this|the given) order", low):
-        return []
-    from .ground import Grounding
-
-    movable = set(Grounding(scene).movables)
-    negated = {o for o, neg in _named(instruction, scene) if neg}
-    ids = movable - negated
-    if has_then:
-        parts = re.split(r"\bthen\b", low)
-    else:  # "A, B and C, in that order": each object its own group
-        parts = [low]
-    groups: list[list[str]] = []
-    for part in parts:
-        named = [o for o, _ in sorted(_positions(part, scene, ids), key=lambda x: x[1])]
-        if not has_then:
-            groups += [[o] for o in named]
-        elif named:
-            groups.append(named)
-    pairs: list[tuple[str, str]] = []
-    for before, after in zip(groups, groups[1:]):
-        for b in after:
-            for a in before:
-                if a != b and (a, b) not in pairs:
-                    pairs.append((a, b))
-    return pairs
-
-
-def _order_problems(plan: Plan, pairs, mode: str) -> list[str]:
-    """Sentences for the ordered pairs whose places the plan does not order."""
-    if not pairs:
-        return []
-    robots = set(plan.scene.robot_ids)
-    by = plan.by_id
-    last_place: dict[str, int] = {}
-    for t in sorted(plan.tasks, key=lambda t: t.id):
-        sk = plan.scene.skills.get(t.action)
-        if sk and "release" in sk.effects and t.destination and t.destination not in robots:
-            last_place[t.object] = t.id
-    out = []
-    for a, b in pairs:
-        if a not in last_place or b not in last_place:
-            continue
-        seen, stack, found = set(), [last_place[b]], False
-        while stack and not found:
-            x = stack.pop()
-            for d in by[x].dependencies if x in by else ():
-                if d == last_place[a]:
-                    found = True
-                    break
-                if d not in seen:
-                    seen.add(d)
-                    stack.append(d)
-        if not found:
-            if mode == "goals":
-                out.append(f'the instruction puts {a} before {b}: the move of {b} needs "after": ["{a}"]')
-            else:
-                out.append(f"the instruction puts {a} before {b}: the place of {b} must depend on the place of {a}")
-    return out
-
-
-def check_plan(plan: Plan, instruction: str, touched: set[str], mode: str = "tasks") -> tuple[list[str], Any]:
-    """Sentences for everything wrong with a candidate plan; and its dry-run schedule."""
+def check_plan(plan: Plan, reading: Reading | None, meaning: Meaning | None = None,
+               checks=CHECKS) -> tuple[list[str], list[str], Any]:
+    """(problems, failed check names, dry-run schedule) for a candidate plan: the
+    validator's problems, tasks that never run in the dry run, then the instruction
+    checks on what the plan does (`meaning`, else read off its tasks)."""
     from ..sim import simulate
     from ..validate import validate
 
     problems = [_sentence(p) for p in validate(plan)]
-    missing = _left_out(plan.scene, instruction, touched)
     if problems:
-        return problems + missing, None
+        return problems, [], None
     sched = simulate(plan, "online")
     for b in sched.blocked:
         problems.append(f"task {b['id']} never runs in the dry run: {b['reason']}")
-    problems += missing
-    problems += _order_problems(plan, order_pairs(instruction, plan.scene), mode)
-    return problems, sched
-
-
-def _left_out(scene: Scene, instruction: str, touched: set) -> list[str]:
-    """Sentences for the objects the instruction names that the answer does not touch."""
-    missing = []
-    for oid, negated in _named(instruction, scene):
-        if negated:  # "do not touch the cup", "everything except the cup"
-            continue
-        if oid not in touched:
-            missing.append(f"the answer leaves out {oid}, which the instruction names")
-    return missing
+    failed: list[str] = []
+    if reading is not None and checks:
+        m = meaning if meaning is not None else of_plan(plan)
+        for name, sentence in reading.check(m, checks=checks):
+            problems.append(sentence)
+            failed.append(name)
+    return problems, failed, sched
 
 
 def _sentence(p) -> str:
@@ -357,42 +249,194 @@ def _touched(tasks: list[Task]) -> set[str]:
     return {t.object for t in tasks} | {t.destination for t in tasks if t.destination}
 
 
+def without_goal(scene: Scene) -> Scene:
+    """The scene as the planner sees it: everything but its `goal` (the judge's key)."""
+    return replace(scene, goal=())
+
+
 # -- the loop -------------------------------------------------------------------------
 
 
 def make_plan(
     instruction: str,
     scene: Scene,
-    backend: Backend,
+    backend: Backend | None,
     *,
     mode: str = "goals",
+    method: str | None = None,
     attempts: int = 3,
     repair: bool = True,
     grounded: bool = True,
     flat: bool = False,
     constrained: bool = True,
     refine: bool = True,
+    checks: tuple[str, ...] | bool = True,
+    chooser=None,
     name: str | None = None,
     on_attempt: Callable[[int, Attempt], None] | None = None,
 ) -> PlanResult:
-    """Ask `backend` for a plan until one holds up or `attempts` are used.
+    """Plan `instruction` in `scene` until a plan holds up or `attempts` are used.
+
+    `method` (goals mode): read, ask or json (default: read for the embedded llamacpp
+    backend or none, json for the others, which write the whole MR). `chooser` (ask method): a
+    `osdag.llm.ask.Chooser` answering the per-object questions (default: the model);
+    (read method) None asks `backend`, "none" leaves open questions unanswered (the
+    reader alone). `checks`: the instruction checks to run (True: all, False: none).
 
     Raises `LLMError` when the backend cannot be asked at all (server down, timeout,
     unknown model); returns a `PlanResult` whose `plan` is None when every answer was
     rejected (its `attempts` say why)."""
     if attempts < 1:
         raise LLMError("attempts must be at least 1")
+    if mode not in ("tasks", "goals"):
+        raise LLMError(f"unknown mode {mode!r} (tasks or goals)")
+    if method is None:  # the embedded small model answers small questions; others write the MR
+        method = "read" if getattr(backend, "name", None) in ("llamacpp", None) else "json"
+    if method not in METHODS:
+        raise LLMError(f"unknown method {method!r} (read, ask or json)")
     given, scene = scene, without_goal(scene)  # the one place: nothing below sees a goal
+    checks = CHECKS if checks is True else (tuple(checks) if checks else ())
+    reading = read(instruction, scene) if checks or method == "read" else None
+    name = name or _slug(scene.name + "-llm")
+    if mode == "goals" and method == "read":
+        res = _read_plan(instruction, scene, backend, reading, chooser, attempts, checks, name, on_attempt)
+    elif mode == "goals" and method == "ask":
+        res = _ask_plan(instruction, scene, backend, reading, chooser, checks, name, on_attempt)
+    else:
+        res = _answer_loop(instruction, scene, backend, reading, mode=mode, attempts=attempts,
+                           repair=repair, grounded=grounded, flat=flat, constrained=constrained,
+                           refine=refine, checks=checks, name=name, on_attempt=on_attempt)
+    res.reading = reading
+    if res.plan is not None:
+        prov = dict(res.plan.provenance)
+        prov["checks"] = list(checks)
+        if res.meaning is not None:
+            prov["meaning"] = explain(res.meaning)
+        # the plan is for the scene the caller gave (its goal, if any, judges it)
+        res.plan = Plan(res.plan.name, given, res.plan.tasks, instruction=instruction, provenance=prov)
+    return res
+
+
+def _provenance(backend, mode: str, method: str, n: int, seconds: float, repairs, **extra) -> dict:
+    prov = {
+        "backend": backend.name if backend is not None else "none",
+        "model": backend.model if backend is not None else "none",
+        "mode": mode,
+        "method": method,
+        "created": datetime.now(timezone.utc).replace(microsecond=0).isoformat().replace("+00:00", "Z"),
+        "attempts": n,
+        "reasoning_seconds": round(seconds, 3),
+    }
+    prov.update(extra)
+    prov["repairs"] = list(repairs)
+    if backend is not None and getattr(backend, "model_sha256", None):  # the file actually loaded
+        prov["model_sha256"] = backend.model_sha256
+    if backend is not None and backend.temperature:
+        prov["temperature"] = backend.temperature
+        prov["seed"] = backend.seed
+    return prov
+
+
+def _finish(res: PlanResult, mr: Meaning, scene: Scene, reading, checks, name, answer: str,
+            seconds: float, n: int, on_attempt, extra_problems=()) -> tuple[Plan | None, Any]:
+    """Compile `mr`, check the plan; record the attempt. (plan, schedule) when it holds."""
+    c = compile_meaning(mr, scene)
+    problems, failed, sched, plan = list(extra_problems) + list(c.problems), [], None, None
+    if not problems:
+        plan = Plan(name, scene, tuple(c.tasks))
+        problems, failed, sched = check_plan(plan, reading, mr, checks)
+    att = Attempt(answer, problems, seconds, failed)
+    res.attempts.append(att)
+    res.repairs += [r for r in c.repairs if r not in res.repairs]
+    if on_attempt:
+        on_attempt(n, att)
+    return (plan, sched) if not problems else (None, None)
+
+
+def _read_plan(instruction, scene, backend, reading: Reading, chooser, attempts, checks, name, on_attempt):
+    """The reader settles what the words say; the model answers the open questions."""
+    from .ask import ModelChooser
+
+    res = PlanResult(None, method="read")
+    ask = None
+    if reading.questions and chooser != "none":
+        ask = chooser if chooser is not None else ModelChooser(backend)
+    dropped: dict[str, set[str]] = {}
+    for n in range(1, attempts + 1):
+        answers: dict[str, tuple[str, ...]] = {}
+        seconds0 = ask.seconds if ask is not None else 0.0
+        for q in reading.questions if ask is not None else ():
+            opts = [o for o in q.options if o not in dropped.get(q.key, set())]
+            if not opts:
+                continue
+            if q.kind == "members":
+                answers[q.key] = ask.members(scene, q.phrase, opts, q.many)
+            else:
+                answers[q.key] = (ask.place(instruction, scene, q.theme, opts),)
+        secs = (ask.seconds - seconds0) if ask is not None else 0.0
+        res.reasoning_seconds += secs
+        mr = reading.meaning(answers)
+        res.meaning = mr
+        plan, sched = _finish(res, mr, scene, reading, checks, name, json.dumps(mr.to_data()),
+                              secs, n, on_attempt)
+        if plan is not None:
+            res.makespan = sched.makespan
+            res.asked = list(ask.log) if ask is not None else []
+            prov = _provenance(backend if ask is not None else None, "goals", "read", n,
+                               res.reasoning_seconds, res.repairs,
+                               questions=[{"ask": a.question, "answer": a.answer} for a in res.asked])
+            res.plan = Plan(name, scene, plan.tasks, provenance=prov)
+            return res
+        if ask is None:
+            break
+        # ask again without the objects the problems name
+        named = set(re.findall(r"[a-z][a-z0-9_]*", " ".join(res.attempts[-1].problems)))
+        for k, v in answers.items():
+            dropped.setdefault(k, set()).update(o for o in v if o in named)
+    res.asked = list(ask.log) if ask is not None else []
+    return res
+
+
+def _ask_plan(instruction, scene, backend, reading, chooser, checks, name, on_attempt):
+    """For every object in turn, the chooser says where it goes (or that it stays)."""
+    from .ask import STAY, ModelChooser, WhereItem
+    from .ground import Grounding
+
+    g = Grounding(scene)
+    ch = chooser if chooser is not None else ModelChooser(backend)
+    res = PlanResult(None, method="ask")
+    s0 = ch.seconds
+    done: list[tuple[str, str]] = []
+    for o in g.movables:
+        opts = [STAY] + [h for h in g.holders if h != o]
+        done.append((o, ch.where(WhereItem(instruction, scene, o, opts, list(done)))))
+    secs = ch.seconds - s0
+    res.reasoning_seconds = secs
+    mr = Meaning(tuple(Move(o, d) for o, d in done if d != STAY))
+    res.meaning = mr
+    plan, sched = _finish(res, mr, scene, reading, checks, name, json.dumps(mr.to_data()), secs, 1,
+                          on_attempt, () if not mr.is_empty else ["the answer has no moves"])
+    res.asked = list(ch.log)
+    if plan is not None:
+        res.makespan = sched.makespan
+        be = backend if getattr(ch, "name", "") == "model" else None
+        prov = _provenance(be, "goals", "ask", 1, secs, res.repairs, chooser=ch.name)
+        res.plan = Plan(name, scene, plan.tasks, provenance=prov)
+    return res
+
+
+def _answer_loop(instruction, scene, backend, reading, *, mode, attempts, repair, grounded, flat,
+                 constrained, refine, checks, name, on_attempt) -> PlanResult:
+    """The model writes the whole answer (an MR, or the task list); checked, asked again."""
     prompt = build_prompt(instruction, scene, mode, grounded=grounded, flat=flat)
-    res = PlanResult(None, prompt=prompt)
+    res = PlanResult(None, prompt=prompt, method="json" if mode == "goals" else "tasks")
     extra = None
     p_tokens = c_tokens = 0
     must: set[str] = set()
     forbid: set[tuple[str, str]] = set()
     order: set[tuple[str, str]] = set()
+    g = None
     for n in range(1, attempts + 1):
-        # refined constraints: what earlier rejections showed (left-out objects must
-        # move; a move the goal contradicts is not offered again)
         schema = answer_schema(scene, mode, grounded=grounded, flat=flat,
                                must=sorted(must), forbid=sorted(forbid),
                                order=sorted(order)) if constrained else None
@@ -403,136 +447,118 @@ def make_plan(
             "".join(m["content"] for m in prompt.messages(extra)))
         c_tokens += reply.completion_tokens if reply.completion_tokens is not None else token_count(reply.text)
         if reply.error:
-            problems, plan, repairs, sched = [reply.error], None, [], None
+            problems, failed, plan, repairs, sched, mr = [reply.error], [], None, [], None, None
         else:
-            problems, plan, repairs, sched = _judge(reply.text, instruction, scene, mode, repair, flat, name)
-        att = Attempt(reply.text, problems, reply.seconds)
+            problems, failed, plan, repairs, sched, mr = _judge(
+                reply.text, reading, scene, mode, repair, flat, name, checks)
+        att = Attempt(reply.text, problems, reply.seconds, failed)
         res.attempts.append(att)
         if on_attempt:
             on_attempt(n, att)
         if not problems and plan is not None:
             res.repairs = repairs
             res.makespan = sched.makespan if sched is not None else None
-            prov = {
-                "backend": backend.name,
-                "model": backend.model,
-                "mode": mode,
-                "created": datetime.now(timezone.utc).replace(microsecond=0).isoformat().replace("+00:00", "Z"),
-                "attempts": n,
-                "reasoning_seconds": round(res.reasoning_seconds, 3),
-                "prompt_sha256": prompt.sha256,
-                "prompt_tokens": p_tokens,
-                "completion_tokens": c_tokens,
-                "repairs": list(repairs),
-            }
-            if getattr(backend, "model_sha256", None):  # the file actually loaded
-                prov["model_sha256"] = backend.model_sha256
+            res.meaning = mr
+            prov = _provenance(backend, mode, res.method, n, res.reasoning_seconds, repairs,
+                               prompt_sha256=prompt.sha256, prompt_tokens=p_tokens,
+                               completion_tokens=c_tokens)
             if not grounded:
                 prov["grounded"] = False
             if flat:
                 prov["flat"] = True
-            if backend.temperature:
-                prov["temperature"] = backend.temperature
-                prov["seed"] = backend.seed
-            # the plan is for the scene the caller gave (its goal, if any, judges it)
-            res.plan = Plan(plan.name, given, plan.tasks, instruction=instruction, provenance=prov)
+            res.plan = Plan(plan.name, scene, plan.tasks, provenance=prov)
             return res
         extra = feedback(problems, reply.text, echo=(mode == "tasks"))
-        if refine and mode == "goals":
-            # (tasks mode: forcing the left-out objects into the list made the 270M
-            # model loop until the token limit; the problems in words remain)
-            must |= _refinements(problems, scene)
-            for p in problems:
-                m = re.match(r"the instruction puts (\S+) before (\S+):", p)
-                if m:
-                    order.add((m.group(1), m.group(2)))
+        if refine and mode == "goals" and reading is not None:
+            m2, f2, o2 = _refinements(reading, reply.text, failed, scene)
+            must |= m2
+            forbid |= f2
+            order |= o2
     return res
 
 
-def _refinements(problems: list[str], scene: Scene) -> set[str]:
-    """From a rejected goals answer: the movable objects named as left out (a container
-    the instruction names is never required to move: that could not be satisfied)."""
+def _refinements(reading: Reading, text: str, failed: list[str], scene: Scene):
+    """Constraints for the next goals answer, from the instruction checks that failed:
+    named objects must move; excepted ones (and ones the instruction does not ask to
+    move) are offered nowhere; a wrong place is not offered again; stated order kept."""
     from .ground import Grounding
 
-    movable = set(Grounding(scene).movables)
-    must = set()
-    for p in problems:
-        m = re.match(r"the answer leaves out (\S+?),", p)
-        if m and m.group(1) in movable:
-            must.add(m.group(1))
-    return must
+    g = Grounding(scene)
+    must: set[str] = set()
+    forbid: set[tuple[str, str]] = set()
+    order: set[tuple[str, str]] = set()
+    if not failed:
+        return must, forbid, order
+    data, _ = parse_answer(text)
+    dest = {}
+    if data is not None and not shape_problems(data):
+        dest = {m["object"]: m["destination"] for m in data["moves"]}
+    if "named" in failed:
+        must |= {o for o in reading.moved if o not in dest and o in g.movables}
+    stay = set(reading.untouched) if "negated" in failed else set()
+    if "extra" in failed:
+        stay |= {o for o in dest if o not in reading.moved}
+    for o in stay:
+        forbid |= {(o, h) for h in g.holders if h != o}
+    if "place" in failed:
+        forbid |= {(o, d) for o, d in dest.items() if o in reading.places and reading.places[o] != d}
+    if "order" in failed:
+        order |= set(reading.order)
+    return must, forbid, order
 
 
-def without_goal(scene: Scene) -> Scene:
-    """The scene as the planner sees it: everything but its `goal` (the judge's key)."""
-    from dataclasses import replace
-
-    return replace(scene, goal=())
-
-
-def goals_shape_problems(data: Any) -> list[str]:
-    """Sentences for a goals answer whose fields have the wrong JSON types (checked
-    before anything uses them): `{"moves": [{"object": str, "destination": str,
-    "after": [str, ...]}, ...]}` (`after` may be null or absent)."""
-    if not isinstance(data, dict) or not isinstance(data.get("moves"), list):
-        return ['the answer must be a JSON object {"moves": [...]}']
-    out = []
-    for i, m in enumerate(data["moves"], 1):
-        if not isinstance(m, dict):
-            out.append(f"move {i} is not an object with object, destination, after")
-            continue
-        for k in ("object", "destination"):
-            if not isinstance(m.get(k), str):
-                out.append(f"move {i}: \"{k}\" must be an object id (a string), not {_json_kind(m.get(k))}")
-        after = m.get("after")
-        if after is not None and (not isinstance(after, list) or not all(isinstance(a, str) for a in after)):
-            out.append(f"move {i}: \"after\" must be a list of object ids (strings)")
-    return out
-
-
-def _json_kind(v: Any) -> str:
-    if v is None:
-        return "null"
-    if isinstance(v, bool):
-        return "a boolean"
-    if isinstance(v, (int, float)):
-        return "a number"
-    if isinstance(v, list):
-        return "a list"
-    if isinstance(v, dict):
-        return "an object"
-    return "a string"
-
-
-def _judge(text, instruction, scene, mode, repair, flat, name):
-    """(problems, plan or None, repairs, schedule or None) for one answer."""
+def _judge(text, reading, scene, mode, repair, flat, name, checks):
+    """(problems, failed checks, plan or None, repairs, schedule or None, MR or None)."""
     data, why = parse_answer(text)
     if why:
-        return [why], None, [], None
+        return [why], [], None, [], None, None
     repairs: list[str] = []
+    mr = None
     if mode == "goals":
-        shape = goals_shape_problems(data)
-        if shape:
-            return shape, None, [], None
-        c = compile_moves(data, scene)
-        repairs = list(c.repairs)
+        mr, problems, repairs = parse(data, scene)
+        if problems:
+            return problems, [], None, repairs, None, None
+        if repair and reading is not None:
+            mr, more = _repair_meaning(mr, reading)
+            repairs += more
+        c = compile_meaning(mr, scene)
+        repairs += c.repairs
         if c.problems:
-            moved = set()
-            for m in data["moves"]:
-                moved |= {m["object"], m["destination"]}
-            return c.problems + _left_out(scene, instruction, moved), None, repairs, None
+            return c.problems, [], None, repairs, None, None
         tasks = c.tasks
-        touched = _touched(tasks)
     else:
         tasks, problems = tasks_from_data(data, scene, flat=flat)
         if problems or not tasks:
-            return problems or ["the answer has no tasks"], None, [], None
+            return problems or ["the answer has no tasks"], [], None, [], None, None
         if repair and not flat:  # a flat list is already a chain
             tasks, repairs = repair_tasks(tasks, scene)
-        touched = _touched(tasks)
-    plan = Plan(name or _slug(scene.name + "-llm"), scene, tuple(tasks), instruction=instruction)
-    problems, sched = check_plan(plan, instruction, touched, mode)
-    return problems, plan, repairs, sched
+    plan = Plan(name, scene, tuple(tasks))
+    problems, failed, sched = check_plan(plan, reading, mr if mode == "goals" else None, checks)
+    return problems, failed, plan, repairs, sched, mr
+
+
+def _repair_meaning(mr: Meaning, reading: Reading) -> tuple[Meaning, list[str]]:
+    """What the words settle about order and final states, added where the answer
+    leaves it out (each addition a repair in provenance)."""
+    notes = []
+    moved = {m.object for m in mr.moves}
+    before: dict[str, list[str]] = {}
+    for a, b in reading.order:
+        if a in moved and b in moved:
+            before.setdefault(b, []).append(a)
+    moves = []
+    for m in mr.moves:
+        add = [a for a in before.get(m.object, []) if a not in m.after]
+        if add:
+            notes.append(f"{m.object}: added \"after\" {', '.join(add)} (the instruction's order)")
+            m = Move(m.object, m.destination, m.after + tuple(add), m.handoff, m.via)
+        moves.append(m)
+    states = dict(mr.states)
+    for o, v in reading.states.items():
+        if o not in states:
+            states[o] = v
+            notes.append(f"{o}: left {'open' if v else 'closed'} (the instruction says so)")
+    return Meaning(tuple(moves), mr.untouched, states), notes
 
 
 def _slug(s: str) -> str:

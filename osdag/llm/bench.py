@@ -1,0 +1,228 @@
+"""The instruction benchmark: cases, and the judge that scores a plan against a case.
+
+A case file (`benchmarks/instructions/*.yaml`) holds one category of cases::
+
+    category: crossed
+    cases:
+      - id: cross-d1
+        split: dev                      # dev (tuning, worked examples) or test (reported)
+        scene: ../../examples/scenes/task1.yaml   # relative to the case file
+        instruction: Put the red cube in the blue bowl and the blue cube in the red bowl.
+        judge:
+          goal:                         # what must hold at the end (the scene's goal form)
+            - {object: red_cube, in: blue_bowl}
+            - {object: blue_cube, in: red_bowl}
+          untouched: [green_cube]       # optional: objects the instruction excepts
+          order: [[red_cube, blue_cube]]  # optional: a's final place before b's
+
+The scene's own `goal:` (if any) is ignored: the judge's goal replaces it, and the
+planner sees neither. A plan **succeeds** (strict) when, rolled forward, every task
+runs, the judge's goal holds, no object outside the goal was picked, opened, closed or
+moved (the explicit `untouched` list and every other object the goal does not name; a
+place the goal puts things into may be opened and closed, not moved), and
+each ordered pair is kept by the plan's dependencies (b's final place waits on a's, so
+every schedule keeps it).
+
+**SSE** (the paper's success-weighted step efficiency, after SPL): per trial,
+success × reference steps / max(reference steps, steps taken), where the steps of a
+plan are the makespan of its online dry run with every task taking one step (tasks
+that run side by side share a step: a flat sequence of 8 tasks takes 8 steps where
+the same work by two arms at once takes 4), and the reference is the plan compiled
+from the judge's goal and order (`osdag plan --from-goal`'s compiler).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from ..errors import OsdagError, Problem
+from ..model import Goal, Plan, Scene
+
+SPLITS = ("dev", "test")
+
+
+@dataclass(frozen=True)
+class Case:
+    id: str
+    category: str
+    split: str
+    instruction: str
+    scene: Scene  # the judge's scene: the case's scene with the judge's goal
+    untouched: tuple[str, ...] = ()
+    order: tuple[tuple[str, str], ...] = ()
+    source: Path | None = None
+
+    @property
+    def goal(self) -> tuple[Goal, ...]:
+        return self.scene.goal
+
+
+@dataclass
+class Verdict:
+    success: bool
+    goal_met: bool = False
+    untouched_kept: bool = False
+    order_kept: bool = False
+    problems: list[str] = field(default_factory=list)
+    steps: float | None = None
+
+
+def default_folder() -> Path:
+    """The benchmark shipped with the project (a source checkout)."""
+    return Path(__file__).resolve().parents[2] / "benchmarks" / "instructions"
+
+
+def load_cases(folder: Path, *, split: str | None = None, categories=None) -> list[Case]:
+    """Every case under `folder` (`*.yaml`), in file and case order; `split`: only dev
+    or only test. Bad files raise `OsdagError` naming the file, the case and why."""
+    import yaml
+
+    from ..load import load_scene
+
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise OsdagError(Problem(str(folder), "no such benchmark folder"))
+    scenes: dict[Path, Scene] = {}
+    out: list[Case] = []
+    seen: set[str] = set()
+    for f in sorted(folder.glob("*.yaml")):
+        try:
+            data = yaml.safe_load(f.read_text(encoding="utf-8")) or {}
+        except yaml.YAMLError as e:
+            raise OsdagError(Problem(str(f), f"not YAML: {e}")) from None
+        if not isinstance(data, dict) or "cases" not in data:
+            continue  # not a case file
+        cat = data.get("category") or f.stem
+        if categories and cat not in categories:
+            continue
+        for n, c in enumerate(data["cases"] or [], 1):
+            where = f"case {c.get('id', n)}" if isinstance(c, dict) else f"case {n}"
+
+            def bad(msg, where=where):
+                raise OsdagError(Problem(str(f), f"{where}: {msg}"))
+
+            if not isinstance(c, dict):
+                bad("must be a mapping with id, split, scene, instruction, judge")
+            for k in ("id", "split", "scene", "instruction", "judge"):
+                if k not in c:
+                    bad(f"missing {k!r}")
+            if c["id"] in seen:
+                bad("duplicate id")
+            seen.add(c["id"])
+            if c["split"] not in SPLITS:
+                bad(f"split must be dev or test, not {c['split']!r}")
+            if split and c["split"] != split:
+                continue
+            sp = (f.parent / c["scene"]).resolve()
+            if sp not in scenes:
+                if not sp.is_file():
+                    bad(f"no scene file {c['scene']}")
+                scenes[sp] = load_scene(sp)
+            sc = scenes[sp]
+            j = c["judge"] or {}
+            ids = set(sc.object_ids)
+            goal = []
+            for g in j.get("goal") or []:
+                if not isinstance(g, dict) or g.get("object") not in ids:
+                    bad(f"judge goal {g!r}: unknown object")
+                if "in" in g and g["in"] not in ids:
+                    bad(f"judge goal {g!r}: unknown destination")
+                goal.append(Goal(g["object"], inside=g.get("in"),
+                                 state=dict(g["state"]) if "state" in g else None))
+            if not goal:
+                bad("the judge has no goal")
+            unt = tuple(j.get("untouched") or ())
+            order = tuple(tuple(p) for p in (j.get("order") or ()))
+            for o in unt + tuple(x for p in order for x in p):
+                if o not in ids:
+                    bad(f"judge names unknown object {o!r}")
+            out.append(Case(c["id"], cat, c["split"], str(c["instruction"]),
+                            replace(sc, goal=tuple(goal)), unt, order, f))
+    return out
+
+
+def _unit_steps(plan: Plan) -> float | None:
+    """The plan's length in steps: its online dry run with every task one step long."""
+    from ..sim import simulate
+
+    s = simulate(plan, "online", perturb=lambda _secs: 1.0)
+    return s.makespan if not s.blocked else None
+
+
+def reference_steps(case: Case) -> float:
+    """Steps of the plan compiled from the judge's goal and order."""
+    from .compile import compile_meaning
+    from .meaning import Meaning, Move, from_goal
+
+    m = from_goal(case.scene)
+    before: dict[str, list[str]] = {}
+    for a, b in case.order:
+        before.setdefault(b, []).append(a)
+    m = Meaning(tuple(Move(x.object, x.destination, tuple(before.get(x.object, ()))) for x in m.moves),
+                (), m.states)
+    c = compile_meaning(m, case.scene)
+    if c.problems:
+        raise OsdagError(Problem(str(case.source), f"case {case.id}: its goal cannot be compiled: "
+                                 + "; ".join(c.problems)))
+    steps = _unit_steps(Plan(case.id, case.scene, tuple(c.tasks)))
+    if steps is None:
+        raise OsdagError(Problem(str(case.source), f"case {case.id}: the reference plan does not run"))
+    return steps
+
+
+def judge(plan: Plan | None, case: Case) -> Verdict:
+    """Score a plan (made for the case's scene, whatever goal it carried) strictly."""
+    from ..validate import roll_forward, validate
+    from .meaning import of_plan
+
+    if plan is None:
+        return Verdict(False, problems=["no plan"])
+    p = Plan(plan.name, case.scene, plan.tasks, instruction=plan.instruction)
+    probs = [str(x.message) for x in validate(p)]
+    if probs:
+        return Verdict(False, problems=probs)
+    rf = roll_forward(p)
+    v = Verdict(False)
+    if not rf.finished:
+        v.problems.append("not every task can run")
+        return v
+    w = rf.world
+    v.problems += w.unmet_goals()
+    v.goal_met = not v.problems
+    goal_objs = {g.object for g in case.goal}
+    places = {g.inside for g in case.goal if g.inside}
+    start = {o.id: o for o in case.scene.objects}
+    picked = {t.object for t in p.tasks if "grasp" in p.scene.skills[t.action].effects}
+    acted = {t.object for t in p.tasks}
+    moved_wrongly = []
+    for oid, o in start.items():
+        if oid in goal_objs and oid not in case.untouched:
+            continue
+        if oid in places and oid not in case.untouched:
+            # a place things go into may be opened (and closed) to do so; it must not move
+            if oid in picked or w.where[oid] != ("at", o.position):
+                moved_wrongly.append(oid)
+            continue
+        if oid in acted or w.where[oid] != ("at", o.position) or \
+                w.state.get(oid, {}).get("open") != (o.state or {}).get("open"):
+            moved_wrongly.append(oid)
+    v.untouched_kept = not moved_wrongly
+    if moved_wrongly:
+        v.problems.append(f"touched what should stay: {', '.join(moved_wrongly)}")
+    m = of_plan(p)
+    after = {mv.object: set(mv.after) for mv in m.moves}
+    broken = [(a, b) for a, b in case.order if a not in after.get(b, set())]
+    v.order_kept = not broken
+    if broken:
+        v.problems.append("order not kept: " + ", ".join(f"{a} before {b}" for a, b in broken))
+    v.success = v.goal_met and v.untouched_kept and v.order_kept
+    v.steps = _unit_steps(p)
+    return v
+
+
+def sse(verdict: Verdict, ref_steps: float) -> float:
+    """The paper's success-weighted step efficiency for one trial."""
+    if not verdict.success or not verdict.steps:
+        return 0.0
+    return ref_steps / max(ref_steps, verdict.steps)
