@@ -60,7 +60,8 @@ def strip_goal(src: Path, dst: Path) -> Path:
 
 
 def plan_bytes(plan) -> str:
-    prov = {k: v for k, v in (plan.provenance or {}).items() if k not in ("created",)}
+    # when and how long are clocks, not decisions
+    prov = {k: v for k, v in (plan.provenance or {}).items() if k not in ("created", "reasoning_seconds")}
     return json.dumps({"tasks": [[t.id, t.robot, t.action, t.object, t.destination,
                                   list(t.dependencies)] for t in plan.tasks],
                        "provenance": prov}, sort_keys=True)
@@ -72,9 +73,17 @@ def answers_for(i):
     return [{"moves": moves[:1]}, {"moves": moves}]
 
 
-@pytest.mark.parametrize("i, instruction", CASES)
-@pytest.mark.parametrize("mode", ["goals", "tasks"])
-def test_with_and_without_goal_the_planner_asks_and_answers_the_same(workspace, i, instruction, mode):
+# the read method asks the model only what the words leave open: these do
+OPEN = [
+    (3, "Put the fruit into the drawer."),
+    (4, "Put the fruit in the box and leave the cup."),
+]
+
+
+@pytest.mark.parametrize("i, instruction", CASES + OPEN)
+@pytest.mark.parametrize("mode, method", [("goals", "json"), ("goals", "read"), ("goals", "ask"),
+                                          ("tasks", None)])
+def test_with_and_without_goal_the_planner_asks_and_answers_the_same(workspace, i, instruction, mode, method):
     src = workspace / "examples" / "scenes" / f"task{i}.yaml"
     blind = strip_goal(src, src.with_name(f"task{i}-nogoal.yaml"))
     with_goal, no_goal = load_scene(src), load_scene(blind)
@@ -82,10 +91,12 @@ def test_with_and_without_goal_the_planner_asks_and_answers_the_same(workspace, 
     logs, plans = [], []
     for sc in (with_goal, no_goal):
         b = Recording(answers_for(i))
-        res = make_plan(instruction, sc, b, mode=mode, attempts=3, name="p")
+        res = make_plan(instruction, sc, b, mode=mode, method=method, attempts=3, name="p")
         logs.append(b.log)
         plans.append(plan_bytes(res.plan) if res.ok else repr([a.problems for a in res.attempts]))
-    assert logs[0] and logs[0] == logs[1]
+    if method != "read" or (i, instruction) in OPEN:
+        assert logs[0]  # the model was asked something
+    assert logs[0] == logs[1]
     assert plans[0] == plans[1]
 
 

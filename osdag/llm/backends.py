@@ -1,8 +1,10 @@
 """Backends: where the answer comes from.
 
-Every backend has one method, `complete(messages, schema, grammar) -> Reply`: it sends a
-chat (a list of `{"role", "content"}`) and returns the model's text, decoded under the
-answer schema where the backend can take one. Failures of the service (down, a timeout,
+Every backend has `complete(messages, schema, grammar) -> Reply`: it sends a chat (a
+list of `{"role", "content"}`) and returns the model's text, decoded under the answer
+schema where the backend can take one. Backends that can also score
+(`score(messages, prefix, options) -> [log-likelihood]`, the embedded model and replay)
+answer the instruction reader's small questions. Failures of the service (down, a timeout,
 an unknown model, an HTTP error) raise `LLMError` with a sentence a user can act on.
 
 * `ollama` — the official `ollama` client; the JSON Schema goes in as `format`
@@ -168,6 +170,24 @@ class Backend:
     def _complete(self, messages, schema, grammar) -> Reply:  # pragma: no cover
         raise NotImplementedError
 
+    def score(self, messages: list[dict] | None, prefix: str, options: list[str]) -> list[float]:
+        """The log-likelihood of each option continuing `prefix` in the model's turn
+        after `messages` (the `read` and `ask` methods' questions); recorded like answers.
+        Backends that cannot score raise `LLMError`."""
+        out = self._score(messages, prefix, options)
+        if self.record is not None:
+            row = {"key": score_key(messages, prefix, options), "backend": self.name,
+                   "model": self.model, "prefix": prefix[-200:], "options": options,
+                   "scores": [round(x, 6) for x in out], "answer": ""}
+            self.record.parent.mkdir(parents=True, exist_ok=True)
+            with self.record.open("a", encoding="utf-8") as f:
+                f.write(json.dumps(row) + "\n")
+        return out
+
+    def _score(self, messages, prefix, options) -> list[float]:
+        raise LLMError(f"the {self.name} backend cannot score options (use --method json, "
+                       f"or the llamacpp backend)")
+
     def _record(self, messages, reply: Reply, key: str | None) -> None:
         row = {"key": key, "backend": self.name, "model": self.model,
                "request": messages[-1]["content"][-400:], "answer": reply.text,
@@ -175,6 +195,14 @@ class Backend:
         self.record.parent.mkdir(parents=True, exist_ok=True)
         with self.record.open("a", encoding="utf-8") as f:
             f.write(json.dumps(row) + "\n")
+
+
+def score_key(messages, prefix, options) -> str:
+    """The key a scoring question is recorded and replayed under."""
+    import hashlib
+
+    return "score:" + hashlib.sha256(json.dumps([messages, prefix, options], sort_keys=True)
+                                      .encode("utf-8")).hexdigest()
 
 
 def _host_of_ollama() -> str:
@@ -501,7 +529,7 @@ class LlamaCppBackend(Backend):
     def count_tokens(self, text: str) -> int:
         return len(self.llama().tokenize(text.encode("utf-8"), add_bos=False))
 
-    def score(self, messages: list[dict] | None, prefix: str, options: list[str]) -> list[float]:
+    def _score(self, messages: list[dict] | None, prefix: str, options: list[str]) -> list[float]:
         """The log-likelihood (natural log, summed over tokens) of each option as the
         continuation of `prefix` in the model's turn after `messages` (None: `prefix`
         is raw text after the start-of-text token). Plain data in and out. The model's
@@ -510,7 +538,6 @@ class LlamaCppBackend(Backend):
         import numpy as np
 
         llm = self.llama()
-        t0 = time.perf_counter()
         base = self.chat_tokens(messages) if messages else [llm.token_bos()]
         if prefix:
             base = base + llm.tokenize(prefix.encode("utf-8"), add_bos=False, special=False)
@@ -529,8 +556,6 @@ class LlamaCppBackend(Backend):
                 m = float(row.max())
                 lp += float(row[t]) - m - float(np.log(np.exp(row - m).sum()))
             out.append(lp)
-        self.score_seconds = getattr(self, "score_seconds", 0.0) + time.perf_counter() - t0
-        self.scored_tokens = getattr(self, "scored_tokens", 0) + sum(len(o) for o in options)
         return out
 
     def _logits_after(self, llm, toks: list[int]):
@@ -599,15 +624,24 @@ class ReplayBackend(Backend):
         if self.rows and self.model == "replay":
             self.model = self.rows[0].get("model") or "replay"
 
+    def _score(self, messages, prefix, options) -> list[float]:
+        key = score_key(messages, prefix, options)
+        for i, row in enumerate(self.rows):
+            if row.get("key") == key and "scores" in row:
+                return [float(x) for x in row["scores"]]
+        raise LLMError(f"the replay file {self.path} has no recorded scores for this question "
+                       f"({prefix[-60:]!r})")
+
     def complete(self, messages, schema=None, grammar=None, *, key=None) -> Reply:
         pick = None
-        for i, row in enumerate(self.rows):
+        rows = [(i, r) for i, r in enumerate(self.rows) if "scores" not in r]
+        for i, row in rows:
             if i not in self.used and row.get("key") == key:
                 pick = i
                 break
         if pick is None:
-            for i, row in enumerate(self.rows):
-                if i not in self.used and not any(r.get("key") == key for r in self.rows):
+            for i, row in rows:
+                if i not in self.used and not any(r.get("key") == key for _, r in rows):
                     pick = i
                     break
         if pick is None:

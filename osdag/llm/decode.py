@@ -23,10 +23,15 @@ Beyond JSON Schema the decoder honours a few `x-` annotations the answer schemas
   except for the values the array lists in `x-must`, and except for the last object
   when every earlier one was left (an array with `minItems` ≥ 1 never comes out empty); `x-drop-null: KEY` on the array
   drops the items whose KEY came out null from the answer;
+* `x-not-sibling: KEY` on an enum — not the value the item already has at KEY (a
+  cup does not go into itself);
 * `x-order: [[a, b], ...]` on the array — b is not offered before a has its item, and
   b's `after` list starts with a (a refinement: the instruction's "then");
 * `x-forbid: [[object, destination], ...]` on the array — pairs not offered again (a
   refinement after a rejected answer);
+* `x-dest-of: {object: [destinations]}` (with `x-robots`) on an array of tasks — a
+  task's destination is one its object may go to, or a robot (a handoff): the
+  instruction's places, as constraints;
 * `x-must-cover: {"key": K, "values": [...]}` on an array of objects — the list does
   not end before every value has appeared at K (a refinement: the objects a rejected
   task list left out);
@@ -254,6 +259,7 @@ class ChoiceDecoder:
                 for p in props:
                     for v in ([p["const"]] if "const" in p else p.get("enum", [None])):
                         opts.setdefault(json.dumps(v), v)
+                opts = self._dest_of(opts, k, here)
                 texts = list(opts)
                 i = self.choose(texts)
                 v = opts[texts[i]]
@@ -268,6 +274,18 @@ class ChoiceDecoder:
         self.force("}")
         return out
 
+    def _dest_of(self, opts: dict, key: str, item: _Item) -> dict:
+        """`x-dest-of: {object: [destinations]}` on the array: the item's destination is
+        one of its object's (or a robot id, for a handoff); unrestricted objects and
+        empty results keep every option."""
+        arr = item.parent.values.get("__array__", {}) if item.parent is not None else {}
+        allowed = (arr.get("x-dest-of") or {}).get(item.values.get("object"))
+        if key != "destination" or not allowed:
+            return opts
+        robots = set(arr.get("x-robots") or ())
+        kept = {t: v for t, v in opts.items() if v in allowed or v in robots}
+        return kept or opts
+
     def _restrict(self, p: dict, key: str, item: _Item) -> dict:
         """Apply the x- constraints that depend on what was written already."""
         parent = item.parent.values if item.parent is not None else {}
@@ -275,6 +293,8 @@ class ChoiceDecoder:
         if "enum" not in p:
             return p
         vals = list(p["enum"])
+        if key == "destination":
+            vals = list(self._dest_of({json.dumps(v): v for v in vals}, key, item).values())
         used = parent.get("__distinct__", {}).get(key)
         if used:
             vals = [v for v in vals if v not in used] or vals
@@ -283,6 +303,9 @@ class ChoiceDecoder:
             blocked = {b for a, b in arr["x-order"] if a not in done and a in vals}
             vals = [v for v in vals if v not in blocked] or vals
         obj = item.values.get(arr.get("x-distinct", ""))
+        sib = p.get("x-not-sibling")
+        if sib and item.values.get(sib) is not None:
+            vals = [v for v in vals if v != item.values[sib]] or vals
         if obj is not None:
             bad = {d for o, d in arr.get("x-forbid", []) if o == obj}
             vals = [v for v in vals if v not in bad] or vals

@@ -222,7 +222,7 @@ class Reading:
                     out.append(("state", f"the instruction leaves {o} open: say so in \"states\""))
         if "extra" in checks and self.settled:
             for o in dest:
-                if o not in self.moved:
+                if o not in self.moved and o not in self.untouched:
                     out.append(("extra", f"the instruction does not ask to move {o}"))
         return out
 

@@ -428,18 +428,29 @@ def _ask_plan(instruction, scene, backend, reading, chooser, checks, name, on_at
 def _answer_loop(instruction, scene, backend, reading, *, mode, attempts, repair, grounded, flat,
                  constrained, refine, checks, name, on_attempt) -> PlanResult:
     """The model writes the whole answer (an MR, or the task list); checked, asked again."""
-    prompt = build_prompt(instruction, scene, mode, grounded=grounded, flat=flat)
+    # tasks mode: what the reader settled goes in as a hint and as constraints (tasks
+    # only about the objects it names, each put only where it says, every one covered)
+    hint, only, dest_of, must0 = None, None, None, set()
+    if mode == "tasks" and reading is not None and reading.settled and reading.moved and grounded:
+        from .ground import Grounding
+
+        g = Grounding(scene)
+        hint = explain(reading.meaning())
+        places = set(reading.places.values())
+        only = sorted(set(reading.moved) | {o for o in g.openable if o in places or o in reading.states})
+        dest_of = {o: [p] for o, p in reading.places.items()}
+        must0 = set(reading.moved)
+    prompt = build_prompt(instruction, scene, mode, grounded=grounded, flat=flat, hint=hint)
     res = PlanResult(None, prompt=prompt, method="json" if mode == "goals" else "tasks")
     extra = None
     p_tokens = c_tokens = 0
-    must: set[str] = set()
+    must: set[str] = set(must0)
     forbid: set[tuple[str, str]] = set()
     order: set[tuple[str, str]] = set()
-    g = None
     for n in range(1, attempts + 1):
         schema = answer_schema(scene, mode, grounded=grounded, flat=flat,
                                must=sorted(must), forbid=sorted(forbid),
-                               order=sorted(order)) if constrained else None
+                               order=sorted(order), only=only, dest_of=dest_of) if constrained else None
         grammar = to_gbnf(schema) if schema is not None else None
         reply = backend.complete(prompt.messages(extra), schema, grammar, key=prompt.sha256)
         res.reasoning_seconds += reply.seconds
@@ -524,7 +535,10 @@ def _judge(text, reading, scene, mode, repair, flat, name, checks):
         c = compile_meaning(mr, scene)
         repairs += c.repairs
         if c.problems:
-            return c.problems, [], None, repairs, None, None
+            # the instruction checks still say what the answer gets wrong (and refine)
+            found = reading.check(mr, checks=checks) if reading is not None and checks else []
+            return (c.problems + [x for _, x in found], [k for k, _ in found], None, repairs,
+                    None, None)
         tasks = c.tasks
     else:
         tasks, problems = tasks_from_data(data, scene, flat=flat)

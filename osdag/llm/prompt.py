@@ -174,15 +174,18 @@ def build_prompt(
     *,
     grounded: bool = True,
     flat: bool = False,
+    hint: str | None = None,
 ) -> Prompt:
-    """Φ for `instruction` in `scene`, asking for `mode` (`tasks` or `goals`)."""
+    """Φ for `instruction` in `scene`, asking for `mode` (`tasks` or `goals`); `hint`:
+    what the instruction reader made of the words, said after the instruction."""
     if mode not in ("tasks", "goals"):
         raise ValueError(f"unknown mode {mode!r} (tasks or goals)")
     if mode == "tasks":
         facts, rules = scene_facts(scene, grounded=grounded), _tasks_rules(flat)
     else:
         facts, rules = goal_facts(scene, grounded=grounded), GOALS_RULES
-    user = f"Instruction: {instruction.strip()}\n\n{facts}\n\n{rules}"
+    said = f"\nWhat it asks for (read from its words): {hint}." if hint else ""
+    user = f"Instruction: {instruction.strip()}{said}\n\n{facts}\n\n{rules}"
     return Prompt(SYSTEM, user, mode)
 
 

@@ -66,10 +66,14 @@ def _task_branch(robot, action, objects, destinations, flat: bool, max_id: int) 
 
 
 def tasks_schema(scene: Scene, *, grounded: bool = True, flat: bool = False,
-                 must: list[str] | None = None) -> dict:
+                 must: list[str] | None = None, only: list[str] | None = None,
+                 dest_of: dict[str, list[str]] | None = None) -> dict:
     """The `--mode tasks` answer schema: one branch per (robot, skill); with `must`
-    (objects a rejected answer left out), the list names each of them."""
+    (objects the instruction names, or a rejected answer left out), the list names
+    each of them; with `only`, tasks are about those objects alone; with `dest_of`,
+    an object is put only where it may go (a decoder annotation, `x-dest-of`)."""
     g = Grounding(scene)
+    keep = set(only) if only else None
     n_obj = max(1, len(scene.objects))
     max_tasks = min(64, 4 * n_obj + 4)
     branches = []
@@ -96,11 +100,16 @@ def tasks_schema(scene: Scene, *, grounded: bool = True, flat: bool = False,
             else:
                 objs = list(g.reach[r.id])
                 dests = (list(g.reach[r.id]) + list(g.handoff_edges[r.id])) if sk.needs_destination else None
+            if keep is not None:
+                objs = [o for o in objs if o in keep]
             if not objs or (dests is not None and not dests):
                 continue  # nothing this robot could do with this skill here
             branches.append(_task_branch(r.id, action, objs, dests, flat, max_tasks))
     item = branches[0] if len(branches) == 1 else {"anyOf": branches}
     arr: dict[str, Any] = {"type": "array", "items": item, "minItems": 1, "maxItems": max_tasks}
+    if dest_of:
+        arr["x-dest-of"] = {o: list(d) for o, d in sorted(dest_of.items())}
+        arr["x-robots"] = list(robot_ids)
     if must:
         arr["x-must-cover"] = {"key": "object", "values": sorted(must)}
         arr["allOf"] = [{"contains": {"type": "object", "properties": {"object": {"const": o}},
@@ -152,7 +161,7 @@ def goals_schema(scene: Scene, *, grounded: bool = True, must: list[str] | None 
                     "type": "object",
                     "properties": {
                         "object": _enum(movables),
-                        "destination": dict(_enum(dests), **{"x-or-null": True}),
+                        "destination": dict(_enum(dests), **{"x-or-null": True, "x-not-sibling": "object"}),
                         "after": {"type": "array", "items": _enum(movables),
                                   "maxItems": max(0, n - 1), "uniqueItems": True,
                                   "x-exclude-sibling": "object", "x-from-earlier": "object"},
@@ -172,9 +181,9 @@ def goals_schema(scene: Scene, *, grounded: bool = True, must: list[str] | None 
 
 
 def answer_schema(scene: Scene, mode: str, *, grounded: bool = True, flat: bool = False,
-                  must=None, forbid=None, order=None) -> dict:
+                  must=None, forbid=None, order=None, only=None, dest_of=None) -> dict:
     if mode == "tasks":
-        return tasks_schema(scene, grounded=grounded, flat=flat, must=must)
+        return tasks_schema(scene, grounded=grounded, flat=flat, must=must, only=only, dest_of=dest_of)
     if mode == "goals":
         return goals_schema(scene, grounded=grounded, must=must, forbid=forbid, order=order)
     raise ValueError(f"unknown mode {mode!r} (tasks or goals)")
