@@ -32,6 +32,8 @@ Beyond JSON Schema the decoder honours a few `x-` annotations the answer schemas
 * `x-dest-of: {object: [destinations]}` (with `x-robots`) on an array of tasks — a
   task's destination is one its object may go to, or a robot (a handoff): the
   instruction's places, as constraints;
+* `x-hands: {...}` on an array of tasks — the symbolic state as the list is written
+  (`_Hands`): every task feasible where it stands, the list done when the work is;
 * `x-must-cover: {"key": K, "values": [...]}` on an array of objects — the list does
   not end before every value has appeared at K (a refinement: the objects a rejected
   task list left out);
@@ -94,6 +96,125 @@ class _Item:
         self.index = index
         self.values: dict[str, Any] = {}
         self.parent = parent
+
+
+class _Hands:
+    """The symbolic state of a task list as it is written (`x-hands` on the array):
+    who holds what, what was handed to whom, what is placed, what is open. It keeps a
+    tasks answer feasible step by step: a robot with a full hand only puts down (a
+    place where it reaches the object's place, else a handoff), an empty one only picks
+    what it reaches (or was handed), or opens / closes; nothing goes into a closed
+    place; a container is carried only once what goes into it is in; an object waits
+    for the ones the instruction puts first; the list ends once every object is placed,
+    every hand is empty and what must be closed is closed."""
+
+    def __init__(self, spec: dict):
+        self.grasp = set(spec.get("grasp", ()))
+        self.place = set(spec.get("place", ()))
+        self.handoff = set(spec.get("handoff", ()))
+        self.opens = set(spec.get("open", ()))
+        self.closes = set(spec.get("close", ()))
+        self.place_of = dict(spec.get("place_of", {}))
+        self.reach = {r: set(v) for r, v in spec.get("reach", {}).items()}
+        self.order = [tuple(p) for p in spec.get("order", ())]
+        self.closed = set(spec.get("closed", ()))
+        self.close_at_end = set(spec.get("close_at_end", ()))
+        self.hold = {r: None for r in spec.get("robots", ())}
+        self.handed: dict[str, str] = {}
+        self.carried: dict[str, set[str]] = {}
+        self.placed: set[str] = set()
+
+    def pending(self) -> list[str]:
+        return [o for o in self.place_of if o not in self.placed]
+
+    def _held(self, o: str) -> bool:
+        return o in self.hold.values()
+
+    def can_grasp(self, r: str, o: str) -> bool:
+        if o in self.placed or self._held(o) or o not in self.place_of:
+            return False
+        if o in self.handed:
+            if self.handed[o] != r:
+                return False
+        elif o not in self.reach.get(r, ()):
+            return False
+        if self.place_of[o] in self.closed:
+            return False
+        if any(self.place_of.get(x) == o for x in self.pending()):  # what goes into it first
+            return False
+        return all(a in self.placed for a, b in self.order if b == o)
+
+    def needs_open(self, c: str) -> bool:
+        return c in self.closed and any(self.place_of[o] == c for o in self.pending())
+
+    def closable(self, r: str) -> list[str]:
+        return [c for c in self.close_at_end if c not in self.closed and c in self.reach.get(r, ())
+                and not any(self.place_of[o] == c for o in self.pending())]
+
+    def can_act(self, r: str) -> bool:
+        if self.hold.get(r) is not None:
+            return True
+        return (any(self.can_grasp(r, o) for o in self.pending())
+                or any(self.needs_open(c) and c in self.reach.get(r, ()) for c in self.closed)
+                or bool(self.closable(r)))
+
+    def done(self) -> bool:
+        return not self.pending() and all(v is None for v in self.hold.values()) and \
+            not any(c not in self.closed for c in self.close_at_end)
+
+    def allowed(self, key: str, vals: dict, v: Any) -> bool:
+        r, a, o = vals.get("robot"), vals.get("action"), vals.get("object")
+        if key == "robot":
+            return v in self.hold and self.can_act(v)
+        if key == "action":
+            held = self.hold.get(r)
+            if held is not None:  # put it in its place when in reach, else hand it on
+                dest = self.place_of.get(held)
+                near = dest is not None and dest in self.reach.get(r, ())
+                if v in self.place:
+                    return near and dest not in self.closed
+                return v in self.handoff and not near
+            if v in self.grasp:
+                return any(self.can_grasp(r, x) for x in self.pending())
+            if v in self.opens:
+                return any(self.needs_open(c) and c in self.reach.get(r, ()) for c in self.closed)
+            if v in self.closes:
+                return bool(self.closable(r))
+            return False
+        if key == "object":
+            if a in self.place or a in self.handoff:
+                return v == self.hold.get(r)
+            if a in self.grasp:
+                return self.can_grasp(r, v)
+            if a in self.opens:
+                return self.needs_open(v) and v in self.reach.get(r, ())
+            if a in self.closes:
+                return v in self.closable(r)
+            return False
+        if key == "destination":
+            if a in self.handoff:  # never back to a robot that already carried it
+                return v in self.hold and v != r and v not in self.carried.get(o, ())
+            if a in self.place:
+                return v == self.place_of.get(o)
+        return True
+
+    def apply(self, t: dict) -> None:
+        r, a, o, d = t.get("robot"), t.get("action"), t.get("object"), t.get("destination")
+        if a in self.grasp:
+            self.hold[r] = o
+            self.handed.pop(o, None)
+            self.carried.setdefault(o, set()).add(r)
+        elif a in self.handoff:
+            self.hold[r] = None
+            self.handed[o] = d
+        elif a in self.place:
+            self.hold[r] = None
+            self.placed.add(o)
+        elif a in self.opens:
+            self.closed.discard(o)
+        elif a in self.closes:
+            self.closed.add(o)
+            self.close_at_end.discard(o)
 
 
 class ChoiceDecoder:
@@ -260,6 +381,9 @@ class ChoiceDecoder:
                     for v in ([p["const"]] if "const" in p else p.get("enum", [None])):
                         opts.setdefault(json.dumps(v), v)
                 opts = self._dest_of(opts, k, here)
+                hands = here.parent.values.get("__hands__") if here.parent is not None else None
+                if hands is not None:
+                    opts = {t: x for t, x in opts.items() if hands.allowed(k, here.values, x)} or opts
                 texts = list(opts)
                 i = self.choose(texts)
                 v = opts[texts[i]]
@@ -295,6 +419,9 @@ class ChoiceDecoder:
         vals = list(p["enum"])
         if key == "destination":
             vals = list(self._dest_of({json.dumps(v): v for v in vals}, key, item).values())
+        hands = parent.get("__hands__")
+        if hands is not None:
+            vals = [v for v in vals if hands.allowed(key, item.values, v)] or vals
         used = parent.get("__distinct__", {}).get(key)
         if used:
             vals = [v for v in vals if v not in used] or vals
@@ -400,13 +527,18 @@ class ChoiceDecoder:
         self.force("[")
         enum = items.get("properties", {}).get(distinct, {}).get("enum") if distinct else None
         need = s.get("x-must-cover") or {}
+        hands = _Hands(s["x-hands"]) if s.get("x-hands") else None
+        holder.values["__hands__"] = hands
         while True:
             used = holder.values["__distinct__"].get(distinct, set())
-            if len(out) >= hi or (enum is not None and all(v in used for v in enum)):
+            if len(out) >= hi or (enum is not None and all(v in used for v in enum)) \
+                    or (hands is not None and out and hands.done()):
                 self.force("]")
                 return out
             seen = {it.get(need.get("key")) for it in out if isinstance(it, dict)}
             covered = all(v in seen for v in need.get("values", []))
+            if hands is not None:
+                covered = covered and hands.done()
             if len(out) >= lo and not cover and covered:
                 if self.choose(["]", "{"] if not out else ["]", ",{"]) == 0:
                     return out
@@ -415,6 +547,8 @@ class ChoiceDecoder:
             it = _Item(len(out), holder)
             v = self.value(items, it, None, opened=True)
             out.append(v)
+            if hands is not None and isinstance(v, dict):
+                hands.apply(v)
             if distinct:
                 holder.values["__distinct__"][distinct].add(v.get(distinct))
             drop = s.get("x-drop-null")

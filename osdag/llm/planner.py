@@ -430,27 +430,29 @@ def _answer_loop(instruction, scene, backend, reading, *, mode, attempts, repair
     """The model writes the whole answer (an MR, or the task list); checked, asked again."""
     # tasks mode: what the reader settled goes in as a hint and as constraints (tasks
     # only about the objects it names, each put only where it says, every one covered)
-    hint, only, dest_of, must0 = None, None, None, set()
+    hint, only, dest_of, hands = None, None, None, None
     if mode == "tasks" and reading is not None and reading.settled and reading.moved and grounded:
         from .ground import Grounding
+        from .schema import hands_spec
 
         g = Grounding(scene)
         hint = explain(reading.meaning())
         places = set(reading.places.values())
         only = sorted(set(reading.moved) | {o for o in g.openable if o in places or o in reading.states})
         dest_of = {o: [p] for o, p in reading.places.items()}
-        must0 = set(reading.moved)
+        hands = hands_spec(scene, reading.places, reading.order, reading.states)
     prompt = build_prompt(instruction, scene, mode, grounded=grounded, flat=flat, hint=hint)
     res = PlanResult(None, prompt=prompt, method="json" if mode == "goals" else "tasks")
     extra = None
     p_tokens = c_tokens = 0
-    must: set[str] = set(must0)
+    must: set[str] = set()
     forbid: set[tuple[str, str]] = set()
     order: set[tuple[str, str]] = set()
     for n in range(1, attempts + 1):
         schema = answer_schema(scene, mode, grounded=grounded, flat=flat,
                                must=sorted(must), forbid=sorted(forbid),
-                               order=sorted(order), only=only, dest_of=dest_of) if constrained else None
+                               order=sorted(order), only=only, dest_of=dest_of,
+                               hands=hands) if constrained else None
         grammar = to_gbnf(schema) if schema is not None else None
         reply = backend.complete(prompt.messages(extra), schema, grammar, key=prompt.sha256)
         res.reasoning_seconds += reply.seconds
@@ -546,9 +548,33 @@ def _judge(text, reading, scene, mode, repair, flat, name, checks):
             return problems or ["the answer has no tasks"], [], None, [], None, None
         if repair and not flat:  # a flat list is already a chain
             tasks, repairs = repair_tasks(tasks, scene)
+            if reading is not None and reading.order:
+                tasks, more = _order_deps(tasks, reading, scene)
+                repairs += more
     plan = Plan(name, scene, tuple(tasks))
     problems, failed, sched = check_plan(plan, reading, mr if mode == "goals" else None, checks)
     return problems, failed, plan, repairs, sched, mr
+
+
+def _order_deps(tasks: list[Task], reading: Reading, scene: Scene) -> tuple[list[Task], list[str]]:
+    """Tasks mode: the final place of b depends on the final place of a for each pair
+    (a, b) the instruction orders, when the list has a's before b's."""
+    robots = set(scene.robot_ids)
+    last: dict[str, Task] = {}
+    for t in sorted(tasks, key=lambda t: t.id):
+        sk = scene.skills.get(t.action)
+        if sk and "release" in sk.effects and t.destination and t.destination not in robots:
+            last[t.object] = t
+    add: dict[int, set[int]] = {}
+    notes = []
+    for a, b in reading.order:
+        ta, tb = last.get(a), last.get(b)
+        if ta and tb and ta.id < tb.id and ta.id not in tb.dependencies:
+            add.setdefault(tb.id, set()).add(ta.id)
+            notes.append(f"task {tb.id}: added dependency on task {ta.id} (the instruction puts {a} before {b})")
+    out = [Task(t.id, t.robot, t.action, t.object, t.destination,
+                tuple(sorted(set(t.dependencies) | add.get(t.id, set()))), t.duration) for t in tasks]
+    return out, notes
 
 
 def _repair_meaning(mr: Meaning, reading: Reading) -> tuple[Meaning, list[str]]:

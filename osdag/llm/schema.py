@@ -67,7 +67,7 @@ def _task_branch(robot, action, objects, destinations, flat: bool, max_id: int) 
 
 def tasks_schema(scene: Scene, *, grounded: bool = True, flat: bool = False,
                  must: list[str] | None = None, only: list[str] | None = None,
-                 dest_of: dict[str, list[str]] | None = None) -> dict:
+                 dest_of: dict[str, list[str]] | None = None, hands: dict | None = None) -> dict:
     """The `--mode tasks` answer schema: one branch per (robot, skill); with `must`
     (objects the instruction names, or a rejected answer left out), the list names
     each of them; with `only`, tasks are about those objects alone; with `dest_of`,
@@ -107,6 +107,8 @@ def tasks_schema(scene: Scene, *, grounded: bool = True, flat: bool = False,
             branches.append(_task_branch(r.id, action, objs, dests, flat, max_tasks))
     item = branches[0] if len(branches) == 1 else {"anyOf": branches}
     arr: dict[str, Any] = {"type": "array", "items": item, "minItems": 1, "maxItems": max_tasks}
+    if hands:
+        arr["x-hands"] = hands
     if dest_of:
         arr["x-dest-of"] = {o: list(d) for o, d in sorted(dest_of.items())}
         arr["x-robots"] = list(robot_ids)
@@ -180,10 +182,34 @@ def goals_schema(scene: Scene, *, grounded: bool = True, must: list[str] | None 
     return out
 
 
+def hands_spec(scene: Scene, places: dict[str, str], order, states: dict[str, bool]) -> dict:
+    """The `x-hands` annotation for a tasks answer that must carry each object of
+    `places` to its place, in `order`, leaving openable things as `states` says (what
+    is opened to put things in and `states` says nothing of is closed again)."""
+    g = Grounding(scene)
+    skills = {"grasp": set(), "place": set(), "handoff": set(), "open": set(), "close": set()}
+    for r in scene.robots:
+        for k, f in (("grasp", g.pick_skill), ("place", g.place_skill), ("handoff", g.handoff_skill),
+                     ("open", g.open_skill), ("close", g.close_skill)):
+            name = f(r.id)
+            if name:
+                skills[k].add(name)
+    closed = [o for o in g.closed]
+    into = set(places.values())
+    close_at_end = [o for o in g.openable
+                    if states.get(o) is False or (states.get(o) is None and o in closed and o in into)]
+    spec = {k: sorted(v) for k, v in skills.items()}
+    spec.update({"place_of": dict(places), "robots": list(scene.robot_ids),
+                 "reach": {r: list(v) for r, v in g.reach.items()},
+                 "order": [list(p) for p in order], "closed": closed, "close_at_end": close_at_end})
+    return spec
+
+
 def answer_schema(scene: Scene, mode: str, *, grounded: bool = True, flat: bool = False,
-                  must=None, forbid=None, order=None, only=None, dest_of=None) -> dict:
+                  must=None, forbid=None, order=None, only=None, dest_of=None, hands=None) -> dict:
     if mode == "tasks":
-        return tasks_schema(scene, grounded=grounded, flat=flat, must=must, only=only, dest_of=dest_of)
+        return tasks_schema(scene, grounded=grounded, flat=flat, must=must, only=only,
+                            dest_of=dest_of, hands=hands)
     if mode == "goals":
         return goals_schema(scene, grounded=grounded, must=must, forbid=forbid, order=order)
     raise ValueError(f"unknown mode {mode!r} (tasks or goals)")
