@@ -131,3 +131,50 @@ def test_from_goal_without_a_goal_is_a_clear_error(workspace):
     r = CliRunner().invoke(app, ["plan", "--from-goal", "-s", str(blind)], env={"OSDAG_LLM_CONFIG": ""})
     assert r.exit_code == 2
     assert "has no goal" in r.output and "Traceback" not in r.output
+
+
+def run_cli(args):
+    return CliRunner().invoke(app, args, env={"OSDAG_LLM_CONFIG": ""})
+
+
+def test_a_plan_that_keeps_failing_the_instruction_is_refused(workspace):
+    scene4 = strip_goal(workspace / "examples/scenes/task4.yaml", workspace / "examples/scenes/t4.yaml")
+    wrong = json.dumps({"moves": [{"object": o, "destination": "box", "after": []}
+                                  for o in ("apple", "cup", "banana")]})
+    rec = workspace / "answers.jsonl"
+    rec.write_text("".join(json.dumps({"key": None, "answer": wrong}) + "\n" for _ in range(3)))
+    out = workspace / "p.yaml"
+    r = run_cli(["plan", "Put everything except the banana into the box.", "-s", str(scene4),
+                 "-b", "replay", "--replay", str(rec), "-o", str(out)])
+    assert r.exit_code == 1, r.output
+    assert "the instruction says to leave banana alone, and the answer moves it into box" in r.output
+    assert "no valid plan after 3 attempt(s) (instruction checks failed: negated); nothing written" in r.output
+    assert not out.exists() and "Traceback" not in r.output
+
+
+def test_provenance_says_how_the_plan_was_read(workspace):
+    scene4 = strip_goal(workspace / "examples/scenes/task4.yaml", workspace / "examples/scenes/t4.yaml")
+    out = workspace / "p.yaml"
+    rec = workspace / "none.jsonl"
+    rec.write_text("")
+    r = run_cli(["plan", "Put everything except the banana into the box, the cup first.", "-s", str(scene4),
+                 "-b", "replay", "--replay", str(rec), "--method", "read", "-o", str(out)])
+    assert r.exit_code == 0, r.output
+    prov = load_plan(out).provenance
+    assert prov["method"] == "read" and prov["attempts"] == 1 and prov["questions"] == []
+    assert prov["checks"] == ["named", "negated", "place", "order", "state", "extra"]
+    assert prov["meaning"] == "apple into box after cup; cup into box; banana untouched"
+    assert prov["backend"] == "none"  # the words settled everything: no model was asked
+
+
+def test_the_scene_goal_judges_after_planning(workspace):
+    # the instruction contradicts the scene's goal: the plan follows the instruction,
+    # and is not written, since the scene says what must hold
+    out = workspace / "p.yaml"
+    rec = workspace / "none.jsonl"
+    rec.write_text("")
+    r = run_cli(["plan", "Put the red cube in the blue bowl.", "-s", str(workspace / "examples/scenes/task1.yaml"),
+                 "-b", "replay", "--replay", str(rec), "--method", "read", "-o", str(out)])
+    assert r.exit_code == 1, r.output
+    assert "the plan follows the instruction, but the scene's goal is not reached" in r.output
+    assert not out.exists()
