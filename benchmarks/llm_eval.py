@@ -32,7 +32,7 @@ from osdag.llm.bench import default_folder, load_cases  # noqa: E402
 from osdag.llm.evaluate import (ARMS, check_quality, check_quality_table, evaluate,  # noqa: E402
                                 paper_tables, rows, table)
 
-ALL = ("model", "reader", "ask", "ask-0shot", "json", "tasks", "random", "first", "overlap")
+ALL = ("model", "reader", "ask", "ask-0shot", "json", "tasks", "tasks-plain", "random", "first", "overlap")
 
 
 def load() -> str:

@@ -494,3 +494,17 @@ def test_built_in_defaults_whatever_the_user_has():
 def test_settings_out_of_range_are_refused(bad):
     with pytest.raises(LLMError):
         settings(**bad)
+
+
+def test_a_close_waits_for_what_goes_in():
+    from osdag.llm.planner import repair_tasks
+
+    sc = scene(3)
+    tasks = [Task(1, "arm_a", "open", "drawer"), Task(2, "arm_a", "pick", "cup"),
+             Task(3, "arm_a", "place", "cup", "drawer"), Task(4, "arm_b", "close", "drawer")]
+    fixed, notes = repair_tasks(tasks, sc)
+    deps = {t.id: t.dependencies for t in fixed}
+    assert deps == {1: (), 2: (), 3: (1, 2), 4: (3,)}
+    assert "task 4: added dependency on task 3 (what goes into drawer must be in before it is closed)" in notes
+    s = simulate(as_plan(sc, fixed))
+    assert s.complete

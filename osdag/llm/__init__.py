@@ -1,21 +1,28 @@
 """LLM planning: from an instruction and a scene to a plan file.
 
-The paper's first half. The LLM is asked once (and again, with the problems named in
-words, when its answer does not hold up) for either the whole task list (`tasks` mode,
-the paper's way) or only what must move where (`goals` mode, compiled into tasks by
-`osdag.llm.compile`). Every answer is parsed as data, checked against a JSON Schema
-made from the scene, validated, and rolled forward in the dry run; model output is never
-executed or evaluated as code.
+The paper's first half, with the scene's `goal` out of the loop: the planner reads the
+instruction and the scene only (the goal is the judge's key: `osdag eval`, the dry
+run's goal check, `osdag plan --from-goal`).
+
+    instruction ──read──▶ what the words settle ──(model: what they leave open)──▶ MR
+        ──compile──▶ tasks ──validate, dry run, instruction checks──▶ plan (or ask again)
 
 Modules:
 
+* `instruction` — the instruction reader and its checks (named, negated, place, order,
+  state, extra), from the words and the scene alone;
+* `ask` — small questions for a model (which objects "the fruit" means; where a thing
+  goes) answered by log-likelihood, and the choosers (model, random, first, overlap);
+* `meaning` — the meaning representation: moves with order, untouched objects,
+  final states, handoffs;
+* `compile` — the deterministic MR → tasks compiler;
 * `prompt`   — the grounded prompt Φ(I, {S(N_i)}, {A(N_i)}, σ) and its token count;
-* `schema`   — answer schemas made from the scene (feasibility-constrained decoding)
-  and their GBNF form for llama.cpp;
-* `compile`  — the deterministic goals → tasks compiler;
+* `schema` / `decode` — answer schemas made from the scene (feasibility-constrained
+  decoding), their GBNF form, and the choice decoder for the embedded model;
 * `backends` — ollama, openai-compatible, llama.cpp (embedded), replay;
-* `planner`  — the ask / check / ask-again loop and the plan's provenance;
-* `evaluate` — the paper's Table 1 (SR, SSE, RT, MS) over the five scenarios;
+* `planner`  — the read / ask / check / ask-again loop and the plan's provenance;
+* `bench`    — the instruction benchmark's cases and its strict judge (SR, SSE);
+* `evaluate` — planners, ablations and controls over the benchmark; the paper's tables;
 * `cli`      — `osdag plan` and `osdag eval` (`register(app)`).
 
 Heavy clients (ollama, openai, llama_cpp) are imported only when a backend is built.

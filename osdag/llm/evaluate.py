@@ -15,7 +15,9 @@ Arms:
   dev pool chosen by similarity; `ask-0shot` the same without examples;
 * `json` — the model writes the whole MR as one JSON answer (choice decoding under the
   scene's schema), checked and asked again with refined constraints;
-* `tasks` — the paper's way: the model writes the whole task list;
+* `tasks` — the paper's way: the model writes the whole task list, with the reading as
+  a hint and a decoder that tracks hands, handoffs and drawers as it writes;
+  `tasks-plain` the same with no reader (no hint, no state tracking, no checks);
 * controls, asked the same per-object questions as `ask` and run through the same
   compiler, checks and judge: `random` (uniform, seeded per trial), `first` (always the
   first option) and `overlap` (no model: the option sharing the most words with the
@@ -47,7 +49,8 @@ ARMS = {
     "ask": "model alone, per-object questions, 3 similar dev examples",
     "ask-0shot": "model alone, per-object questions, no examples",
     "json": "model writes the whole MR (one JSON), checks + regeneration",
-    "tasks": "model writes the whole task list (the paper's way)",
+    "tasks": "model writes the whole task list (the paper's way), reading as hint + state-tracking decoder",
+    "tasks-plain": "model writes the whole task list, no reader (no hint, no checks)",
     "random": "control: uniform random per-object choice (seeded)",
     "first": "control: always the first option",
     "overlap": "control: no model, option sharing most words with the object",
@@ -124,6 +127,8 @@ def planner_for(arm: str, make_backend: Callable[[int], object]) -> Callable[[Ca
             return make_plan(ins, sc, make_backend(trial), method="json", name=name)
         if arm == "tasks":
             return make_plan(ins, sc, make_backend(trial), mode="tasks", name=name)
+        if arm == "tasks-plain":
+            return make_plan(ins, sc, make_backend(trial), mode="tasks", checks=False, name=name)
         ch = {"random": lambda: RandomChooser(trial), "first": FirstChooser,
               "overlap": OverlapChooser}[arm]()
         return make_plan(ins, sc, None, method="ask", chooser=ch, name=name)

@@ -29,8 +29,8 @@ The model's text is only ever parsed as JSON; it is never executed or evaluated.
 
 `repair=True` (tasks mode) adds the dependencies a task list implies but forgot (a place
 on the pick of its object, a receiver's pick on the handoff, a place into an opened
-container on the open, a robot's next pick on its previous release; dangling and self
-dependencies dropped).
+container on the open, a close on the places listed before it into what it closes, a
+robot's next pick on its previous release; dangling and self dependencies dropped).
 """
 
 from __future__ import annotations
@@ -174,7 +174,7 @@ def repair_tasks(tasks: list[Task], scene: Scene) -> tuple[list[Task], list[str]
         sk = scene.skills.get(t.action)
         eff = set(sk.effects) if sk else set()
         kind[t.id] = ("grasp" if "grasp" in eff else "release" if "release" in eff
-                      else "open" if "open" in eff else "other")
+                      else "open" if "open" in eff else "close" if "close" in eff else "other")
     first_pick: dict[tuple[str, str], int] = {}
     for t in reversed(order):
         if kind[t.id] == "grasp" and isinstance(t.robot, str):
@@ -183,6 +183,7 @@ def repair_tasks(tasks: list[Task], scene: Scene) -> tuple[list[Task], list[str]
     handed: dict[tuple[str, str], int] = {}  # (receiver, object) → handoff id
     last_release: dict[str, int] = {}  # robot → its last release
     opened: dict[str, int] = {}
+    placed_into: dict[str, list[int]] = {}
     for t in order:
         r = t.robot if isinstance(t.robot, str) else None
         k = kind[t.id]
@@ -203,9 +204,14 @@ def repair_tasks(tasks: list[Task], scene: Scene) -> tuple[list[Task], list[str]
                 add(t, opened[t.destination], f"{t.destination} must be open")
             if t.destination in robots:
                 handed[(t.destination, t.object)] = t.id
+            else:
+                placed_into.setdefault(t.destination, []).append(t.id)
             last_release[r] = t.id
         elif k == "open":
             opened[t.object] = t.id
+        elif k == "close":
+            for p in placed_into.get(t.object, []):
+                add(t, p, f"what goes into {t.object} must be in before it is closed")
     out = [Task(t.id, t.robot, t.action, t.object, t.destination,
                 tuple(sorted(set(deps[t.id]))), t.duration) for t in tasks]
     return out, notes
