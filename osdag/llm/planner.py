@@ -302,7 +302,7 @@ def make_plan(
         raise LLMError(f"unknown method {method!r} (read, ask or json)")
     given, scene = scene, without_goal(scene)  # the one place: nothing below sees a goal
     checks = CHECKS if checks is True else (tuple(checks) if checks else ())
-    reading = read(instruction, scene) if checks or method == "read" else None
+    reading = read(instruction, scene) if checks or (mode == "goals" and method == "read") else None
     name = name or _slug(scene.name + "-llm")
     if mode == "goals" and method == "read":
         res = _read_plan(instruction, scene, backend, reading, chooser, attempts, checks, name, on_attempt)
