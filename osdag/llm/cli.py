@@ -108,6 +108,15 @@ def register(app: typer.Typer) -> None:
             typer.echo(p.text)
             typer.echo("\n# answer schema")
             typer.echo(json.dumps(answer_schema(sc, cfg["mode"], grounded=not no_grounding, flat=flat), indent=1))
+            from .instruction import read
+            from .meaning import explain
+            from .planner import without_goal
+
+            r = read(instruction, without_goal(sc))
+            typer.echo("\n# the instruction as the reader reads it (method read)")
+            typer.echo(explain(r.meaning()))
+            for q in r.questions:
+                typer.echo(f"# open question for the model: {q.kind} '{q.phrase}' among {', '.join(q.options)}")
             typer.echo(f"\n# about {p.tokens} tokens, sha256 {p.sha256}", err=True)
             return
         name = _plan_name(output, sc.name)
@@ -242,7 +251,9 @@ def _write(plan, scene: Path, output: Optional[Path], makespan: Optional[float] 
     except OSError as e:
         _die(f"cannot write {output}: {e.strerror}")
     prov = plan.provenance
-    typer.echo(f"{output}: {len(plan.tasks)} tasks from {prov['backend']} {prov['model']} "
+    who = "the instruction reader (no model asked)" if prov["backend"] == "none" else \
+        f"{prov['backend']} {prov['model']}"
+    typer.echo(f"{output}: {len(plan.tasks)} tasks from {who} "
                f"in {prov['attempts']} attempt(s), {prov['reasoning_seconds']:.1f} s"
                + (f"; makespan {makespan:.1f} s" if makespan is not None else ""))
 
