@@ -350,7 +350,8 @@ class ChoiceDecoder:
                 v = item.index + 1
                 self.force(str(v))
                 return v
-            lo, hi = int(s.get("minimum", 0)), int(s.get("maximum", lo + 9))
+            lo = int(s.get("minimum", 0))
+            hi = int(s.get("maximum", lo + 9))
             vals = list(range(lo, hi + 1))
             i = self.choose([str(v) for v in vals])
             return vals[i]
