@@ -133,6 +133,77 @@ class LlamaSession:
     def count_tokens(self, text: str) -> int:
         return len(self.llm.tokenize(text.encode("utf-8"), add_bos=False))
 
+    def score(self, messages: list[dict] | None, prefix: str, options: list[str]) -> list[float]:
+        """The log-likelihood (natural log, summed over tokens) of each option as the
+        continuation of `prefix` in the model's turn after `messages` (None: `prefix`
+        is raw text after the start-of-text token). Plain data in and out. The model's
+        state for the longest prefix it already read is kept, so questions that share
+        a prompt read it once."""
+        import numpy as np
+
+        from osdag.llm.decode import check_llama
+
+        llm = self.llm
+        try:
+            check_llama(llm)  # the internals read below
+        except Exception as e:  # noqa: BLE001 — UnsupportedLlama: said as the backend's error
+            raise LlamaFailure(str(e)) from None
+        base = self.chat_tokens(messages) if messages else [llm.token_bos()]
+        if prefix:
+            base = base + llm.tokenize(prefix.encode("utf-8"), add_bos=False, special=False)
+        if len(base) + 64 > llm.n_ctx():
+            raise LlamaFailure(f"the question has {len(base)} tokens, more than the context of {llm.n_ctx()}")
+        first = self._logits_after(base)
+        out = []
+        for opt in options:
+            toks = llm.tokenize(opt.encode("utf-8"), add_bos=False, special=False)
+            if not toks:
+                out.append(0.0)
+                continue
+            rows = [first] + (self._logits_of(len(base), toks[:-1]) if len(toks) > 1 else [])
+            lp = 0.0
+            for row, t in zip(rows, toks):
+                m = float(row.max())
+                lp += float(row[t]) - m - float(np.log(np.exp(row - m).sum()))
+            out.append(lp)
+        return out
+
+    def _logits_after(self, toks: list[int]):
+        """Next-token logits after `toks`, reusing the model's cache of a shared prefix."""
+        import numpy as np
+
+        llm = self.llm
+        n = llm.n_tokens
+        m = min(n, len(toks))
+        cur = llm.input_ids[:m]
+        diff = np.nonzero(cur != np.asarray(toks[:m], dtype=cur.dtype))[0]
+        c = int(diff[0]) if len(diff) else m
+        cached = getattr(self, "_last_logits", None)
+        if c == len(toks) == n and cached is not None and cached[0] == n:
+            return cached[1]
+        c = min(c, len(toks) - 1)
+        llm.n_tokens = c
+        llm.eval(toks[c:])
+        row = np.ctypeslib.as_array(llm._ctx.get_logits(), shape=(llm.n_vocab(),)).copy()
+        self._last_logits = (llm.n_tokens, row)
+        return row
+
+    def _logits_of(self, at: int, toks: list[int]):
+        """Logits after each of `toks` placed at position `at` (one batch), leaving the
+        model's state at `at` tokens (what follows is overwritten by the next read)."""
+        import llama_cpp
+        import numpy as np
+
+        llm = self.llm
+        llm._ctx.kv_cache_seq_rm(-1, at, -1)
+        llm._batch.set_batch(batch=toks, n_past=at, logits_all=True)
+        llm._ctx.decode(llm._batch)
+        nv = llm.n_vocab()
+        rows = [np.ctypeslib.as_array(llama_cpp.llama_get_logits_ith(llm._ctx.ctx, i), shape=(nv,)).copy()
+                for i in range(len(toks))]
+        llm.n_tokens = at
+        return rows
+
     def check_grammar(self, grammar: str, root: str = "root") -> bool:
         """True when llama.cpp's own parser accepts the GBNF `grammar`; LlamaFailure
         otherwise. (llama-cpp-python 0.3.x keeps a grammar as text until sampling, and a

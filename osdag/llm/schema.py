@@ -66,10 +66,14 @@ def _task_branch(robot, action, objects, destinations, flat: bool, max_id: int) 
 
 
 def tasks_schema(scene: Scene, *, grounded: bool = True, flat: bool = False,
-                 must: list[str] | None = None) -> dict:
+                 must: list[str] | None = None, only: list[str] | None = None,
+                 dest_of: dict[str, list[str]] | None = None, hands: dict | None = None) -> dict:
     """The `--mode tasks` answer schema: one branch per (robot, skill); with `must`
-    (objects a rejected answer left out), the list names each of them."""
+    (objects the instruction names, or a rejected answer left out), the list names
+    each of them; with `only`, tasks are about those objects alone; with `dest_of`,
+    an object is put only where it may go (a decoder annotation, `x-dest-of`)."""
     g = Grounding(scene)
+    keep = set(only) if only else None
     n_obj = max(1, len(scene.objects))
     max_tasks = min(64, 4 * n_obj + 4)
     branches = []
@@ -96,11 +100,18 @@ def tasks_schema(scene: Scene, *, grounded: bool = True, flat: bool = False,
             else:
                 objs = list(g.reach[r.id])
                 dests = (list(g.reach[r.id]) + list(g.handoff_edges[r.id])) if sk.needs_destination else None
+            if keep is not None:
+                objs = [o for o in objs if o in keep]
             if not objs or (dests is not None and not dests):
                 continue  # nothing this robot could do with this skill here
             branches.append(_task_branch(r.id, action, objs, dests, flat, max_tasks))
     item = branches[0] if len(branches) == 1 else {"anyOf": branches}
     arr: dict[str, Any] = {"type": "array", "items": item, "minItems": 1, "maxItems": max_tasks}
+    if hands:
+        arr["x-hands"] = hands
+    if dest_of:
+        arr["x-dest-of"] = {o: list(d) for o, d in sorted(dest_of.items())}
+        arr["x-robots"] = list(robot_ids)
     if must:
         arr["x-must-cover"] = {"key": "object", "values": sorted(must)}
         arr["allOf"] = [{"contains": {"type": "object", "properties": {"object": {"const": o}},
@@ -152,7 +163,7 @@ def goals_schema(scene: Scene, *, grounded: bool = True, must: list[str] | None 
                     "type": "object",
                     "properties": {
                         "object": _enum(movables),
-                        "destination": dict(_enum(dests), **{"x-or-null": True}),
+                        "destination": dict(_enum(dests), **{"x-or-null": True, "x-not-sibling": "object"}),
                         "after": {"type": "array", "items": _enum(movables),
                                   "maxItems": max(0, n - 1), "uniqueItems": True,
                                   "x-exclude-sibling": "object", "x-from-earlier": "object"},
@@ -171,10 +182,34 @@ def goals_schema(scene: Scene, *, grounded: bool = True, must: list[str] | None 
     return out
 
 
+def hands_spec(scene: Scene, places: dict[str, str], order, states: dict[str, bool]) -> dict:
+    """The `x-hands` annotation for a tasks answer that must carry each object of
+    `places` to its place, in `order`, leaving openable things as `states` says (what
+    is opened to put things in and `states` says nothing of is closed again)."""
+    g = Grounding(scene)
+    skills = {"grasp": set(), "place": set(), "handoff": set(), "open": set(), "close": set()}
+    for r in scene.robots:
+        for k, f in (("grasp", g.pick_skill), ("place", g.place_skill), ("handoff", g.handoff_skill),
+                     ("open", g.open_skill), ("close", g.close_skill)):
+            name = f(r.id)
+            if name:
+                skills[k].add(name)
+    closed = [o for o in g.closed]
+    into = set(places.values())
+    close_at_end = [o for o in g.openable
+                    if states.get(o) is False or (states.get(o) is None and o in closed and o in into)]
+    spec = {k: sorted(v) for k, v in skills.items()}
+    spec.update({"place_of": dict(places), "robots": list(scene.robot_ids),
+                 "reach": {r: list(v) for r, v in g.reach.items()},
+                 "order": [list(p) for p in order], "closed": closed, "close_at_end": close_at_end})
+    return spec
+
+
 def answer_schema(scene: Scene, mode: str, *, grounded: bool = True, flat: bool = False,
-                  must=None, forbid=None, order=None) -> dict:
+                  must=None, forbid=None, order=None, only=None, dest_of=None, hands=None) -> dict:
     if mode == "tasks":
-        return tasks_schema(scene, grounded=grounded, flat=flat, must=must)
+        return tasks_schema(scene, grounded=grounded, flat=flat, must=must, only=only,
+                            dest_of=dest_of, hands=hands)
     if mode == "goals":
         return goals_schema(scene, grounded=grounded, must=must, forbid=forbid, order=order)
     raise ValueError(f"unknown mode {mode!r} (tasks or goals)")
