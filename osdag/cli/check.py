@@ -1,7 +1,8 @@
 """Checking a file: every problem of a plan or a scene file in one pass, in file order.
 
-`osdag validate` reads through here rather than through `load_plan`, which stops at the
-first stage that fails. Here each stage goes on as far as it can:
+`osdag validate` reads a plan with `load_plan` and validates what it returns; only when
+the loader refuses the file (it stops at the first stage that fails) do the stages below
+run, each going on as far as it can, with the loader's own limit and value problems kept:
 
 1. YAML: a syntax error gets its line, column and a hint in plain words; tabs in the
    indentation are each reported, then the text is read again with them expanded, so
@@ -271,21 +272,82 @@ def check_scene(path: Path | str, *, allow_outside: bool = False,
     return scene, _sorted(found, path)
 
 
+#: codes of the loader's problems that only the loader finds (check.py has no stage for
+#: them): a count over `osdag.files.limits`, a number out of range or a float id
+_LOADER_ONLY = ("limit", "value")
+
+
 def check_plan(path: Path | str, *, goal: bool = True,
                allow_outside: bool = False) -> tuple[Plan | None, list[Problem]]:
     """Every problem of a plan file, its scene's and its manifests' included.
 
+    One path: the plan is read by the loader (`osdag.files.load.load_plan`) and the plan
+    it returns is validated. Only when the loader refuses the file do the stages of this
+    module run, to report every schema and model problem in one pass; the problems only
+    the loader finds (limits, values) are kept, in its words, and a file over a limit is
+    not looked at further.
+
     `goal`: also check that the plan's rolled-forward end state meets the scene's goal.
     The paths it names stay inside its workspace (`osdag.files.paths`) unless `allow_outside`.
     """
+    from osdag.core.validate import validate
+    from osdag.files.load import load_plan
     from osdag.files.paths import Workspace
 
+    path = Path(path)
+    try:
+        plan = load_plan(path, allow_outside=allow_outside)
+    except OsdagError as e:
+        refused = e.problems
+    else:
+        found = validate(plan, goal=goal)
+        return (plan if not found else None), _located(found, plan)
+    ws = Workspace.of(path, allow_outside)
+    try:  # the plan itself first, as the loader: a link out of the workspace is not read
+        ws.check(path, "the plan")
+    except OsdagError as e:
+        return None, _sorted(e.problems, path)
+    if any(p.code == "limit" for p in refused):  # limits before work
+        return None, _sorted(refused, path)
+    plan, found = _check_plan_stages(path, ws, [p for p in refused if p.code in _LOADER_ONLY], goal,
+                                     allow_outside)
+    # the stages look for less than the loader in places (e.g. a handoff naming an unknown
+    # robot is the loader's): never call a file the loader refused valid
+    return None, found or _sorted(refused, path)
+
+
+def _located(problems: list[Problem], plan: Plan) -> list[Problem]:
+    """`problems` of a loaded plan, with columns in the plan and lines of the scene's goal."""
+    from osdag.files.paths import read_text
+
+    texts: dict[str, str | None] = {}
+    for src in (plan.source, plan.scene.source):
+        if src is not None:
+            try:
+                texts[str(src)] = read_text(src)
+            except OsdagError:  # it was read a moment ago: changed since, leave it unlocated
+                texts[str(src)] = None
+    sfile = str(plan.scene.source) if plan.scene.source is not None else None
+    goal_line, _ = _key_line(texts.get(sfile), "goal")
+    out = []
+    for p in problems:
+        if p.file in texts:
+            start = goal_line if p.file == sfile and p.message.startswith("goal") else None
+            p = _locate(texts[p.file], p, start)
+        out.append(p)
+    return _sorted(out, plan.source or Path("<plan>"))
+
+
+def _check_plan_stages(path: Path, ws, problems: list[Problem], goal: bool,
+                       allow_outside: bool) -> tuple[Plan | None, list[Problem]]:
+    """The stages of the module docstring, for a plan the loader refused; `problems`:
+    what the loader found that these stages do not look for."""
     from osdag.core.validate import validate
     from osdag.files.load import schema_problems
 
-    path = Path(path)
     file = str(path)
-    data, text, problems = read_data(path, "plan")
+    data, text, read = read_data(path, "plan")
+    problems = problems + read
     if data is None:
         return None, _sorted(problems, path)
     problems += _schema_hints(schema_problems(data, "plan", file, path), "plan")
@@ -294,12 +356,11 @@ def check_plan(path: Path | str, *, goal: bool = True,
         return None, _sorted([_locate(text, p) for p in problems], path)
     spath = Path(os.path.normpath(path.parent / ref))
     line, col = _key_line(text, "scene")
-    ws = Workspace.of(path, allow_outside)
     try:
         ws.check(spath, "scene", file, ref, line)
     except OsdagError as e:
         return None, _sorted([_locate(text, p) for p in problems] + e.problems, path)
-    if not spath.is_file():
+    if not spath.exists():  # a FIFO or a device exists: the safe reader names it below
         hint = None
         if spath.parent.is_dir():
             have = sorted(f.name for f in spath.parent.iterdir() if f.suffix in (".yaml", ".yml", ".json"))
@@ -319,14 +380,11 @@ def check_plan(path: Path | str, *, goal: bool = True,
                 instruction=data.get("instruction") if isinstance(data.get("instruction"), str) else None,
                 provenance=dict(data["provenance"]) if isinstance(data.get("provenance"), dict) else None,
                 source=path, scene_ref=ref)
-    if plan.tasks:
-        # a scene's own problems come once, from check_scene
-        own = {(p.file, p.message) for p in scene_probs}
-        problems += [p for p in validate(plan, goal=goal and not problems and not scene_probs)
-                     if (p.file, p.message) not in own]
-    problems += scene_probs
-    return (plan if not problems else None), _sorted([_locate(text, p) if p.file == file else p
-                                                      for p in problems], path)
+    if plan.tasks:  # validate() includes the scene's own problems: scene_probs are among them
+        problems += _located(validate(plan, goal=goal and not problems), plan)
+    else:
+        problems += scene_probs
+    return None, _sorted([_locate(text, p) if p.file == file else p for p in problems], path)
 
 
 def looks_like_scene(path: Path) -> bool:

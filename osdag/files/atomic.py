@@ -27,7 +27,7 @@ import stat
 from pathlib import Path
 from typing import Callable, Iterable, Union
 
-from osdag.errors import OsdagError, Problem
+from osdag.errors import FileError as OsdagError, Problem  # every error raised here is a FileError
 from osdag.files.paths import file_kind
 
 Content = Union[str, bytes, Callable[[object], None]]  # a callable writes to a binary file

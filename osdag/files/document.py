@@ -35,7 +35,7 @@ from typing import Any
 
 import yaml
 
-from osdag.errors import OsdagError, Problem
+from osdag.errors import FileError as OsdagError, Problem  # every error raised here is a FileError
 from osdag.files.limits import MAX_DEPTH, MAX_INT, MAX_JSON_VALUES, MAX_YAML_NODES
 from osdag.files.paths import read_text
 

@@ -240,10 +240,11 @@ def _range(data: dict, key: str, lo: float, hi: float, file: str, line, task=Non
     if v is None or isinstance(v, bool) or not isinstance(v, (int, float)):
         return []
     if isinstance(v, float) and not math.isfinite(v):
-        return [Problem(file, f"'{label or key}' must be a finite number, not {v}", line=line, task=task)]
+        return [Problem(file, f"'{label or key}' must be a finite number, not {v}", line=line, task=task,
+                        code="value")]
     if not lo <= v <= hi:
         return [Problem(file, f"'{label or key}' must be between {lo:g} and {hi:g}, not {v:g}",
-                        line=line, task=task)]
+                        line=line, task=task, code="value")]
     return []
 
 
@@ -257,7 +258,7 @@ def _point(v, key: str, file: str, line, what: str) -> list[Problem]:
 
 def _count(items, limit: int, what: str, file: str) -> None:
     if isinstance(items, list) and len(items) > limit:
-        raise OsdagError(Problem(file, f"{len(items):,} {what}, over the limit of {limit:,}"))
+        raise OsdagError(Problem(file, f"{len(items):,} {what}, over the limit of {limit:,}", code="limit"))
 
 
 def _vec(v) -> tuple[float, float, float]:
@@ -504,11 +505,12 @@ def _plain_ids(t: dict, file: str, line) -> list[Problem]:
     out = []
     tid = t["id"]
     if type(tid) is not int:
-        out.append(Problem(file, f"task id {tid!r} must be a plain integer (write {int(tid)})", line=line))
+        out.append(Problem(file, f"task id {tid!r} must be a plain integer (write {int(tid)})", line=line,
+                           code="value"))
     bad = [d for d in t["dependencies"] if type(d) is not int]
     if bad:
         out.append(Problem(file, f"dependency {bad[0]!r} must be a plain integer task id", line=line,
-                           task=tid if type(tid) is int else None))
+                           task=tid if type(tid) is int else None, code="value"))
     return out
 
 

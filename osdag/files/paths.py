@@ -31,7 +31,7 @@ import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from osdag.errors import OsdagError, Problem
+from osdag.errors import FileError as OsdagError, Problem  # every error raised here is a FileError
 from osdag.files.limits import MAX_FILE_BYTES
 
 MARKERS = (".git", "osdag.toml")
