@@ -237,7 +237,7 @@ def test_a_run_that_misses_the_goal_exits_3_and_still_prints_the_json(workspace:
 @pytest.mark.parametrize("args,code,says", [
     (["simulate", "missing.yaml"], 1, "missing.yaml: no such plan"),
     (["validate", "missing.yaml"], 1, "missing.yaml: no such plan"),
-    (["simulate", TASK1, "--noise", "-1", "--runs", "3"], 2, "--noise must be a percentage >= 0"),
+    (["simulate", TASK1, "--noise", "-1", "--runs", "3"], 2, "--noise must be a percentage from 0 to 1000"),
     (["simulate", TASK1, "--bogus"], 2, "No such option: --bogus"),
     (["frobnicate"], 2, "No such command 'frobnicate'"),
 ])

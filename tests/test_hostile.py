@@ -51,6 +51,16 @@ def real(*args, cwd: Path | None = None, timeout: float = 60):
                           text=True, timeout=timeout, cwd=cwd, env=env)
 
 
+def without_goal(workspace: Path) -> Path:
+    """The workspace's task1 scene with its `goal:` taken out, so that a plan of a task or
+    two (PICK, PLACE) is valid: `osdag validate` checks a scene's goal."""
+    scene = workspace / "examples" / "scenes" / "task1.yaml"
+    text, n = re.subn(r"^goal:\n(?:  .*\n)*", "", scene.read_text(), flags=re.M)
+    assert n == 1
+    scene.write_text(text)
+    return scene
+
+
 def bad_plan(workspace: Path, text: str, name: str = "bad.yaml") -> Path:
     p = workspace / "plans" / name
     p.write_text(text)
@@ -267,7 +277,7 @@ def test_a_scene_linked_to_dev_zero_is_refused(workspace: Path):
     (workspace / "examples" / "scenes" / "zero.yaml").symlink_to("/dev/zero")
     plan = bad_plan(workspace, PLAN_HEAD.replace("task1.yaml", "zero.yaml") + PICK)
     out = cli("validate", plan, code=1)
-    assert "bad.yaml:1: scene ../examples/scenes/zero.yaml leads through a symbolic link to /dev/zero" in out
+    assert "bad.yaml:3: scene ../examples/scenes/zero.yaml leads through a symbolic link to /dev/zero" in out
     r = real("validate", plan, "--allow-outside", timeout=60)
     assert r.returncode == 1 and "zero.yaml: is a character device, not a regular file" in r.stderr
 
@@ -308,7 +318,7 @@ def test_a_file_that_is_not_an_osdag_file_is_not_echoed(workspace: Path, tmp_pat
 def test_a_plan_cannot_name_files_outside_its_workspace(workspace: Path, ref: str, shown: str):
     plan = bad_plan(workspace, PLAN_HEAD.replace("../examples/scenes/task1.yaml", ref) + PICK)
     out = cli("validate", plan, code=1)
-    assert f"bad.yaml:1: {shown} {workspace}" in out and "--allow-outside" in out
+    assert f"bad.yaml:3: {shown} {workspace}" in out and "--allow-outside" in out
 
 
 def test_manifests_models_and_skills_stay_inside(workspace: Path, tmp_path_factory):
@@ -319,7 +329,7 @@ def test_manifests_models_and_skills_stay_inside(workspace: Path, tmp_path_facto
     scene.write_text(text.replace("../../robots/arm.yaml", str(outside / "arm.yaml")))
     plan = workspace / "plans" / "task1.yaml"
     out = cli("validate", plan, code=1)
-    assert f"task1.yaml:7: robot arm_a: manifest {outside / 'arm.yaml'} is outside the workspace" in out
+    assert f"task1.yaml:8: robot arm_a: manifest {outside / 'arm.yaml'} is outside the workspace" in out
     cli("validate", plan, "--allow-outside", ok=True)  # the explicit way out
     scene.write_text(text)
     # a skill name with a path in it, and a model outside
@@ -332,12 +342,21 @@ def test_manifests_models_and_skills_stay_inside(workspace: Path, tmp_path_facto
     assert "arm.yaml:" in out and "robot arm_a: model /etc/hostname is outside the workspace" in out
 
 
-def test_the_workspace_is_the_plans_folder_without_a_marker(workspace: Path):
+def test_the_workspace_is_the_folder_above_the_plans_without_a_marker(workspace: Path):
     (workspace / "osdag.toml").unlink()
-    out = cli("validate", workspace / "plans" / "task1.yaml", code=1)
-    assert "is outside the workspace" in out and "put an osdag.toml in the project's top folder" in out
-    (workspace / ".git").mkdir()  # a repository is a workspace too
+    # plans/ beside examples/, robots/ and skills/: the folder above plans/ is the workspace
     cli("validate", workspace / "plans" / "task1.yaml", ok=True)
+    # two levels down, the folder above the plan's is plans/: the scene is outside it
+    deep = workspace / "plans" / "team"
+    deep.mkdir()
+    plan = deep / "task1.yaml"
+    plan.write_text((workspace / "plans" / "task1.yaml").read_text().replace(
+        "scene: ../examples/", "scene: ../../examples/"))
+    out = cli("validate", plan, code=1)
+    assert (f"scene ../../examples/scenes/task1.yaml is outside the workspace {workspace / 'plans'}"
+            in out and "put an osdag.toml in the project's top folder" in out), out
+    (workspace / ".git").mkdir()  # a repository is a workspace too
+    cli("validate", plan, ok=True)
 
 
 # -- inputs: what the values mean ---------------------------------------------------------
@@ -412,6 +431,7 @@ def test_any_yaml_gives_data_or_a_problem_naming_the_file(text):
 
 def test_dates_are_text_and_json_numbers_are_numbers(workspace: Path):
     # a date stays the text it is (YAML 1.1 would make it a datetime); 2.5e0 is a number
+    without_goal(workspace)
     plan = bad_plan(workspace, PLAN_HEAD.replace("name: bad", "name: 2026-12-12") + PICK
                     + PLACE.replace("[1]}", "[1], duration: 2.5e0}"))
     cli("validate", plan, ok=True)
@@ -445,7 +465,7 @@ def test_escape_sequences_never_reach_the_terminal(workspace: Path):
     scene.write_text(scene.read_text().replace("name: task1", 'name: "task1\\e]0;owned\\a\\e[2J"'))
     r = real("validate", workspace / "plans" / "task1.yaml")
     assert r.returncode == 1 and "\x1b" not in r.stdout + r.stderr and "\x07" not in r.stderr
-    assert "task1.yaml:5: text contains the control character U+001B" in r.stderr
+    assert "task1.yaml:6: text contains the control character U+001B" in r.stderr
     # a file name with an escape in it is printed escaped
     odd = workspace / "plans" / "x\x1b[2J.yaml"
     odd.write_text("nothing")
@@ -506,7 +526,7 @@ INJECT = 'arm_a"]\n  click t1 "javascript:alert(1)"\n  x["'
 
 
 def test_mermaid_and_dot_escape_ids_and_labels(workspace: Path):
-    scene = workspace / "examples" / "scenes" / "task1.yaml"
+    scene = without_goal(workspace)
     text = scene.read_text().replace("{id: arm_a,", "{id: " + json.dumps(INJECT) + ",")
     scene.write_text(text.replace("red_bowl", '"red_bowl --> t9"'))
     plan = bad_plan(workspace, PLAN_HEAD + PICK.replace("robot: arm_a", "robot: " + json.dumps(INJECT))
@@ -580,7 +600,7 @@ def test_json_problems_get_the_right_line_in_one_pass(workspace: Path):
             + ",\n".join("  " + json.dumps(t) for t in tasks) + "\n]}\n")
     plan = bad_plan(workspace, text, "lines.json")
     out = cli("validate", plan, code=1)
-    assert "lines.json:7: task 5: unknown robot 'arm_z'" in out
+    assert "lines.json:7:23: task 5: unknown robot 'arm_z'" in out
 
 
 def test_an_output_whose_folder_is_a_file_is_a_message(workspace: Path):

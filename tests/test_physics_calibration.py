@@ -90,7 +90,7 @@ def test_noise_calibrated_needs_measured_noise_and_says_which_skill(tmp_path):
     assert r.exit_code == 1 and (r.exception is None or isinstance(r.exception, SystemExit))
     assert "skill pick has no calibrated noise" in r.output and "Traceback" not in r.output
     r = CliRunner().invoke(app, ["simulate", str(PLANS / "task1.yaml"), "--noise", "lots", "--runs", "5"])
-    assert r.exit_code == 2 and "--noise must be a percentage >= 0 or 'calibrated', not 'lots'" in r.output  # usage
+    assert r.exit_code == 2 and "--noise must be a percentage from 0 to 1000 or 'calibrated', not 'lots'" in r.output  # usage
 
 
 def _manifests(folder, plan, sigmas):

@@ -542,7 +542,7 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
 
 
 def _noise(text: str) -> float | str:
-    """`--noise`: a σ in % (>= 0), or `calibrated`."""
+    """`--noise`: a σ in % (0 to MAX_NOISE_PCT), or `calibrated`."""
     from osdag.run.sim import CALIBRATED
 
     if text.strip().lower() == CALIBRATED:
@@ -552,7 +552,9 @@ def _noise(text: str) -> float | str:
     except ValueError:
         v = -1.0
     if not 0.0 <= v <= MAX_NOISE_PCT:  # nan and inf fail this too
-        usage_error(f"--noise must be a percentage from 0 to {MAX_NOISE_PCT:g} or 'calibrated', not {text!r}")
+        finite = " finite" if v != v or v in (float("inf"), float("-inf")) else ""
+        usage_error(f"--noise must be a{finite} percentage from 0 to {MAX_NOISE_PCT:g} or 'calibrated', "
+                    f"not {text!r}")
     return v
 
 
