@@ -248,9 +248,20 @@ def test_trace_and_csv_exports_match_the_json_schedule(tmp_path: Path):
     assert {int(g["id"]) for g in got if g["critical"] == "yes"} == set(js["critical_path"])
 
 
+def _scene(tmp: Path, name: str = "task1.yaml") -> Path:
+    """A copy of a shipped scene in `tmp`, marked a workspace (osdag.toml), so that a plan
+    written there may name it (a plan may name no file outside its workspace); its robots
+    are the ones OSDAG ships, which any plan may use."""
+    (tmp / "osdag.toml").write_text("")
+    (tmp / "scenes").mkdir(exist_ok=True)
+    p = tmp / "scenes" / name
+    p.write_text((ROOT / "examples" / "scenes" / name).read_text().replace("../../robots", str(ROOT / "robots")))
+    return p
+
+
 def _bad_plan(tmp: Path, body: str) -> Path:
     p = tmp / "bad.yaml"
-    p.write_text(f"osdag: 1\nname: bad\nscene: {SCENE1}\ntasks:\n{body}")
+    p.write_text(f"osdag: 1\nname: bad\nscene: {_scene(tmp)}\ntasks:\n{body}")
     return p
 
 
@@ -302,7 +313,8 @@ def test_every_shipped_file_names_its_schema_for_the_yaml_language_server():
 SCENES = ROOT / "examples" / "scenes"
 
 
-def _plan(tmp: Path, tasks: str, scene: Path | str = SCENES / "task1.yaml", name: str = "p.yaml") -> Path:
+def _plan(tmp: Path, tasks: str, scene: Path | str | None = None, name: str = "p.yaml") -> Path:
+    scene = _scene(tmp) if scene is None else scene
     p = tmp / name
     p.write_text(f"osdag: 1\nname: p\nscene: {scene}\ntasks:\n{tasks}")
     return p
@@ -333,7 +345,7 @@ def test_one_pass_reports_a_quoted_id_a_robot_typo_and_an_unreachable_pick_in_fi
 
 def test_a_tab_and_a_typo_are_both_reported(tmp_path: Path):
     plan = tmp_path / "t.yaml"
-    plan.write_text(f"osdag: 1\nname: t\nscene: {SCENES / 'task1.yaml'}\ntasks:\n  - id: 1\n"
+    plan.write_text(f"osdag: 1\nname: t\nscene: {_scene(tmp_path)}\ntasks:\n  - id: 1\n"
                     "\trobot: arm_a\n    action: pick\n    object: red_cubee\n    dependencies: []\n")
     r = run("validate", plan)
     assert r.exit_code == 1
@@ -392,7 +404,7 @@ def test_a_plan_that_misses_the_goal_is_not_valid_and_its_run_exits_3(tmp_path: 
     text = (ROOT / "plans" / "task3.yaml").read_text()
     plan = tmp_path / "task3.yaml"  # without its last task, close the drawer
     plan.write_text("\n".join(ln for ln in text.splitlines() if "id: 10," not in ln).replace(
-        "../examples/scenes/task3.yaml", str(SCENES / "task3.yaml")) + "\n")
+        "../examples/scenes/task3.yaml", str(_scene(tmp_path, "task3.yaml"))) + "\n")
     r = run("validate", plan)
     assert r.exit_code == 1
     assert _err_lines(r) == [f"{plan}: the plan ends with the goal unmet: drawer: open is True, goal False "
