@@ -13,11 +13,16 @@ from typing import List, Optional
 import typer
 
 from osdag.cli.exits import USAGE, fail
+from osdag.errors import printable
 
 
 def _fail(msg: str, code: int = USAGE) -> None:
-    """A usage problem of these commands (status 2), said in one line."""
-    fail(msg, code)
+    """A problem of these commands (status 2 unless `code`), printed as it is written.
+
+    Not `exits.fail`: that prefixes a message without a file with "osdag:", and many of
+    these messages already start with their file or are problems printed one a line."""
+    typer.echo(printable(msg), err=True)
+    raise typer.Exit(code)
 
 
 def _load(path: Path, allow_outside: bool = False):
