@@ -69,11 +69,14 @@ def test_bench_runs_the_shipped_scenarios_from_any_folder(tmp_path, monkeypatch)
     assert [row["plan"].split("-")[0] for row in rows] == ["task1", "task2", "task3", "task4", "task5"]
     t5 = rows[-1]
     assert abs(t5["online"] - 22.569377795) < 1e-6 and abs(t5["fixed"] - 34.466201868) < 1e-6
-    # a folder with its own plans/ benches those
+    # a folder with its own plans/ benches those; its plan names a scene of its own
+    # (plans/ beside scenes/: the folder above plans/ is the workspace, no marker needed)
     (tmp_path / "plans").mkdir()
+    (tmp_path / "scenes").mkdir()
+    (tmp_path / "scenes" / "task1.yaml").write_text(
+        (ROOT / "examples" / "scenes" / "task1.yaml").read_text().replace("../../robots", str(ROOT / "robots")))
     (tmp_path / "plans" / "task9.yaml").write_text(
-        (ROOT / "plans" / "task1.yaml").read_text().replace(
-            "../examples/scenes/task1.yaml", str(ROOT / "examples" / "scenes" / "task1.yaml")))
+        (ROOT / "plans" / "task1.yaml").read_text().replace("../examples/scenes/task1.yaml", "../scenes/task1.yaml"))
     r = run(["bench", "--json"])
     assert r.exit_code == 0, r.output
     assert [row["file"] for row in json.loads(r.output)] == ["plans/task9.yaml"]
