@@ -154,11 +154,17 @@ def osdag(url: str, *args, cwd: Path, timeout: float = 300.0) -> subprocess.Comp
     return r
 
 
-def test_plans_in_both_modes_through_the_real_server(server, tmp_path):
+def test_plans_in_both_modes_through_the_real_server(server, workspace):
+    # the plans are written in a workspace that holds their scenes (a plan may name no
+    # file outside its workspace, so `osdag validate` of them checks what was planned)
+    tmp_path = workspace
+    scene1 = workspace / "examples" / "scenes" / "task1.yaml"
+    one_cube = workspace / "examples" / "scenes" / "one-cube.yaml"
+    one_cube.write_text(ONE_CUBE.read_text().replace("../../../robots/", "../../robots/"))
     # goals mode: the server refuses json_schema (strict, then plain), takes json_object
     mark = server.mark()
     out = tmp_path / "goals.yaml"
-    r = osdag(server.url, "plan", INSTR, "--scene", SCENE1, "--backend", "openai", "--model", "gemma",
+    r = osdag(server.url, "plan", INSTR, "--scene", scene1, "--backend", "openai", "--model", "gemma",
               "--mode", "goals", "--attempts", "2", "--max-tokens", "200", "-o", out, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert server.refusals(mark) == 2
@@ -178,7 +184,7 @@ def test_plans_in_both_modes_through_the_real_server(server, tmp_path):
     # tasks mode, a second process: it asks the remembered way at once (no refusal)
     mark = server.mark()
     out2, rec = tmp_path / "tasks.yaml", tmp_path / "tasks.jsonl"
-    r = osdag(server.url, "plan", "Put the red cube into the red bowl.", "--scene", ONE_CUBE,
+    r = osdag(server.url, "plan", "Put the red cube into the red bowl.", "--scene", one_cube,
               "--backend", "openai", "--model", "gemma", "--mode", "tasks", "--attempts", "1",
               "--max-tokens", "120", "--record", rec, "-o", out2, cwd=tmp_path)
     assert server.refusals(mark) == 0
