@@ -213,6 +213,8 @@ def _int(v: Any) -> int | None:
         return None
     if isinstance(v, int):
         return v
+    if isinstance(v, float) and v.is_integer():  # 2.0: the loader says it must be 2; read as 2
+        return int(v)
     if isinstance(v, str) and re.fullmatch(r"\s*\d+\s*", v):
         return int(v)
     return None
@@ -220,11 +222,17 @@ def _int(v: Any) -> int | None:
 
 def _tasks(data: dict, file: str, problems: list[Problem]) -> list[Task]:
     """The tasks that can be read at all, even past schema errors (reported already);
-    what the schema cannot say (a duration that is not finite) goes to `problems`."""
+    what the schema cannot say (a float id, a duration out of range: the loader's
+    `task_value_problems`, for each task that follows the schema) goes to `problems`."""
+    from osdag.files.load import task_follows_schema, task_value_problems
+
     out = []
     for t in data.get("tasks") or [] if isinstance(data.get("tasks"), list) else []:
         if not isinstance(t, dict):
             continue
+        follows = task_follows_schema(t)
+        if follows:
+            problems += task_value_problems(t, file, getattr(t, "line", None))
         tid = _int(t.get("id"))
         robot = t.get("robot")
         if isinstance(robot, list) and all(isinstance(r, str) for r in robot) and robot:
@@ -236,7 +244,7 @@ def _tasks(data: dict, file: str, problems: list[Problem]) -> list[Task]:
         deps = t.get("dependencies") if isinstance(t.get("dependencies"), list) else []
         dest = t.get("destination") if isinstance(t.get("destination"), str) else None
         dur = t.get("duration")
-        if isinstance(dur, float) and not math.isfinite(dur):
+        if not follows and isinstance(dur, float) and not math.isfinite(dur):  # else said above
             problems.append(Problem(file, f"'duration' must be a finite number, not {dur}",
                                     line=getattr(t, "line", None), task=tid, code="schema"))
         dur = float(dur) if isinstance(dur, (int, float)) and not isinstance(dur, bool) and math.isfinite(dur) else None
@@ -272,11 +280,6 @@ def check_scene(path: Path | str, *, allow_outside: bool = False,
     return scene, _sorted(found, path)
 
 
-#: codes of the loader's problems that only the loader finds (check.py has no stage for
-#: them): a count over `osdag.files.limits`, a number out of range or a float id
-_LOADER_ONLY = ("limit", "value")
-
-
 def check_plan(path: Path | str, *, goal: bool = True,
                allow_outside: bool = False) -> tuple[Plan | None, list[Problem]]:
     """Every problem of a plan file, its scene's and its manifests' included.
@@ -307,10 +310,11 @@ def check_plan(path: Path | str, *, goal: bool = True,
         ws.check(path, "the plan")
     except OsdagError as e:
         return None, _sorted(e.problems, path)
-    if any(p.code == "limit" for p in refused):  # limits before work
+    if any(p.code == "limit" for p in refused):  # a count over `osdag.files.limits`: no more work
         return None, _sorted(refused, path)
-    plan, found = _check_plan_stages(path, ws, [p for p in refused if p.code in _LOADER_ONLY], goal,
-                                     allow_outside)
+    # the stages below find the rest again with the loader's own functions, in its words
+    # (`load.task_value_problems`, `load_scene`), so nothing is matched by its text
+    _, found = _check_plan_stages(path, ws, goal, allow_outside)
     # the stages look for less than the loader in places (e.g. a handoff naming an unknown
     # robot is the loader's): never call a file the loader refused valid
     return None, found or _sorted(refused, path)
@@ -338,16 +342,14 @@ def _located(problems: list[Problem], plan: Plan) -> list[Problem]:
     return _sorted(out, plan.source or Path("<plan>"))
 
 
-def _check_plan_stages(path: Path, ws, problems: list[Problem], goal: bool,
+def _check_plan_stages(path: Path, ws, goal: bool,
                        allow_outside: bool) -> tuple[Plan | None, list[Problem]]:
-    """The stages of the module docstring, for a plan the loader refused; `problems`:
-    what the loader found that these stages do not look for."""
+    """The stages of the module docstring, for a plan the loader refused."""
     from osdag.core.validate import validate
     from osdag.files.load import schema_problems
 
     file = str(path)
-    data, text, read = read_data(path, "plan")
-    problems = problems + read
+    data, text, problems = read_data(path, "plan")
     if data is None:
         return None, _sorted(problems, path)
     problems += _schema_hints(schema_problems(data, "plan", file, path), "plan")

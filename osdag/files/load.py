@@ -514,6 +514,21 @@ def _plain_ids(t: dict, file: str, line) -> list[Problem]:
     return out
 
 
+def task_follows_schema(t: Any) -> bool:
+    """Does one task (an item of a plan's `tasks`) follow the plan schema?"""
+    return compile_schema(_item_schema("plan", "tasks"))[0](t)
+
+
+def task_value_problems(t: dict, file: str, line: int | None = None) -> list[Problem]:
+    """What a task that follows the schema may still hold that the loader refuses: an id
+    or a dependency that is a float (2.0), a duration past `limits.MAX_SECONDS`."""
+    if type(t["id"]) is not int or not all(type(d) is int for d in t["dependencies"]):
+        return _plain_ids(t, file, line)
+    if t.get("duration") is not None:
+        return _range(t, "duration", 0.0, MAX_SECONDS, file, line, task=t["id"])
+    return []
+
+
 def plan_from_data(
     data: dict, *, source: Path | str | None = None, scene: Scene | None = None,
     workspace: Workspace | None = None, allow_outside: bool = False,
@@ -534,16 +549,12 @@ def plan_from_data(
     tasks = []
     for t in data["tasks"]:
         line = getattr(t, "line", None)
-        if type(t["id"]) is not int or not all(type(d) is int for d in t["dependencies"]):
-            problems += _plain_ids(t, file, line)
+        bad = task_value_problems(t, file, line)
+        if bad:
+            problems += bad
             continue
         dur = t.get("duration")
-        if dur is not None:
-            bad = _range(t, "duration", 0.0, MAX_SECONDS, file, line, task=t["id"])
-            if bad:
-                problems += bad
-                continue
-            dur = float(dur)
+        dur = float(dur) if dur is not None else None
         robot = t["robot"]
         tasks.append(
             Task(
