@@ -426,11 +426,6 @@ def _sorted(problems: list[Problem], first: Path) -> list[Problem]:
     files: dict[str | None, int] = {str(first): 0}
     for p in problems:
         files.setdefault(p.file, len(files))
-    seen = set()
-    out = []
-    for p in sorted(problems, key=lambda p: (files[p.file], p.line is None, p.line or 0, p.column or 0)):
-        key = (p.file, p.line, p.task, p.message)
-        if key not in seen:
-            seen.add(key)
-            out.append(p)
-    return out
+    # no de-duplication by text: each stage reports a problem once (a manifest that robots
+    # share is read once by `load_scene`)
+    return sorted(problems, key=lambda p: (files[p.file], p.line is None, p.line or 0, p.column or 0))

@@ -349,6 +349,21 @@ def load_robot_manifest(path: Path | str) -> dict:
     return data
 
 
+def _robot(r: dict, m: dict, mpath: Path, model_path: Path | None) -> Robot:
+    """A scene's robot entry `r` with its manifest `m` (read from `mpath`)."""
+    return Robot(
+        id=r["id"],
+        kind=m["kind"],
+        base=_vec(r["base"]),
+        reach=float(r.get("reach", m["reach"])),
+        skills=tuple(m["skills"]),
+        speed=float(m.get("speed", 1.0)),
+        manifest_name=m["name"],
+        model=model_path,
+        source=mpath,
+    )
+
+
 def load_scene(path: Path | str, *, workspace: Workspace | None = None,
                allow_outside: bool = False) -> Scene:
     """Read a scene and every robot and skill manifest it names.
@@ -367,6 +382,9 @@ def load_scene(path: Path | str, *, workspace: Workspace | None = None,
     problems: list[Problem] = []
     skills: dict[str, Skill] = {}
     robots = []
+    # robots that share a manifest: it is read, and its problems said, once
+    loaded: dict[Path, tuple[dict, Path | None]] = {}
+    failed: set[Path] = set()
     for r in data["robots"]:
         line = getattr(r, "line", None)
         problems += _range(r, "reach", 0.0, MAX_METRES, file, line, label=f"robot {r['id']}: reach")
@@ -374,6 +392,16 @@ def load_scene(path: Path | str, *, workspace: Workspace | None = None,
         try:
             mpath = ws.check(path.parent / r["manifest"], f"robot {r['id']}: manifest", file,
                              r["manifest"], line)
+        except OsdagError as e:
+            problems.extend(e.problems)
+            continue
+        if mpath in failed:
+            continue
+        if mpath in loaded:
+            m, model_path = loaded[mpath]
+            robots.append(_robot(r, m, mpath, model_path))
+            continue
+        try:
             m = load_robot_manifest(mpath)
         except OsdagError as e:
             if len(e.problems) == 1 and e.problems[0].message.startswith("no such"):
@@ -382,6 +410,7 @@ def load_scene(path: Path | str, *, workspace: Workspace | None = None,
                 )
             else:
                 problems.extend(e.problems)
+                failed.add(mpath)
             continue
         for s in m["skills"]:
             sp = resolve_skill(s, mpath, ws)
@@ -427,20 +456,10 @@ def load_scene(path: Path | str, *, workspace: Workspace | None = None,
                                       model, getattr(m, "line", None))
             except OsdagError as e:
                 problems.extend(e.problems)
+                failed.add(mpath)
                 continue
-        robots.append(
-            Robot(
-                id=r["id"],
-                kind=m["kind"],
-                base=_vec(r["base"]),
-                reach=float(r.get("reach", m["reach"])),
-                skills=tuple(m["skills"]),
-                speed=float(m.get("speed", 1.0)),
-                manifest_name=m["name"],
-                model=model_path,
-                source=mpath,
-            )
-        )
+        loaded[mpath] = (m, model_path)
+        robots.append(_robot(r, m, mpath, model_path))
     objects = []
     for o in data["objects"]:
         line = getattr(o, "line", None)
