@@ -148,6 +148,8 @@ def test_unknown_skill_file_is_named(workspace: Path):
     (workspace / "robots" / "arm.yaml").write_text("osdag: 1\nname: arm\nkind: manipulator\nreach: 0.85\nskills: [pick, place, warp]\n")
     out = run_validate(workspace / "plans" / "task1.yaml").output
     assert "skill 'warp': no file skills/warp.yaml" in out
+    # both arms of task1 use robots/arm.yaml: its problem is said once, not once per arm
+    assert out.count("skill 'warp': no file skills/warp.yaml") == 1, out
 
 
 def test_real_entry_point_prints_no_traceback(workspace: Path):

@@ -429,6 +429,21 @@ def test_any_yaml_gives_data_or_a_problem_naming_the_file(text):
     assert json.loads(json.dumps(data, allow_nan=False)) == data
 
 
+def test_validate_reports_the_loaders_value_problems_beside_schema_errors(workspace: Path):
+    # the loader stops at the schema; validate still says, in the loader's words, what
+    # it would refuse next (a float id, a duration past the limit), all in one pass
+    plan = bad_plan(workspace, PLAN_HEAD + PICK.replace("[]}", "[], colour: x}")
+                    + PLACE.replace("id: 2,", "id: 2.0,")
+                    + PICK.replace("id: 1,", "id: 3,").replace("red_cube", "blue_cube")
+                    .replace("[]}", "[], duration: 1.0e+308}"))
+    out = cli("validate", plan, code=1)
+    lines = [ln.split("bad.yaml:")[1] for ln in out.splitlines() if "bad.yaml:" in ln]
+    assert lines == ["5:77: task 1: unknown field 'colour'",
+                     "6: task id 2.0 must be a plain integer (write 2)",
+                     "7:78: task 3: 'duration' must be between 0 and 1e+09, not 1e+308"], out  # col of duration:
+    assert out.endswith("3 problems\n"), out
+
+
 def test_dates_are_text_and_json_numbers_are_numbers(workspace: Path):
     # a date stays the text it is (YAML 1.1 would make it a datetime); 2.5e0 is a number
     without_goal(workspace)
