@@ -440,7 +440,7 @@ def test_validate_reports_the_loaders_value_problems_beside_schema_errors(worksp
     lines = [ln.split("bad.yaml:")[1] for ln in out.splitlines() if "bad.yaml:" in ln]
     assert lines == ["5:77: task 1: unknown field 'colour'",
                      "6: task id 2.0 must be a plain integer (write 2)",
-                     "7:78: task 3: 'duration' must be between 0 and 1e+09, not 1e+308"], out  # col of duration:
+                     "7:78: task 3: 'duration' must be between 0 and 1e+09, not 1e+308"], out  # the column of duration:
     assert out.endswith("3 problems\n"), out
 
 
