@@ -264,16 +264,31 @@ def check_scene(path: Path | str, *, allow_outside: bool = False,
     from osdag.files.load import load_scene, schema_problems
 
     path = Path(path)
-    data, text, problems = read_data(path, "scene")
-    if data is None:
-        return None, _sorted(problems, path)
-    problems += _schema_hints(schema_problems(data, "scene", str(path), path), "scene")
-    if problems:
-        return None, _sorted([_locate(text, p) for p in problems], path)
-    try:
+    try:  # the loader first, as for a plan: limits before any work, its checks, its words
         scene = load_scene(path, workspace=workspace, allow_outside=allow_outside)
     except OsdagError as e:
-        return None, _sorted([_locate(text, p) for p in e.problems], path)
+        refused = e.problems
+        if any(p.code == "limit" for p in refused):
+            return None, _sorted(refused, path)
+        from osdag.files.paths import Workspace
+
+        try:  # as the loader: a scene linked out of the workspace is not read
+            (workspace or Workspace.of(path, allow_outside)).check(path, "the scene")
+        except OsdagError as outside:
+            return None, _sorted(outside.problems, path)
+        data, text, problems = read_data(path, "scene")
+        if data is None:
+            return None, _sorted(problems, path)
+        problems += _schema_hints(schema_problems(data, "scene", str(path), path), "scene")
+        # the schema's problems with hints where it is the schema that refused, else the loader's
+        return None, _sorted([_locate(text, p) for p in problems or refused], path)
+    text = None
+    try:
+        from osdag.files.paths import read_text
+
+        text = read_text(path, "scene")
+    except OsdagError:  # read a moment ago: changed since, leave the problems unlocated
+        pass
     goal_line, _ = _key_line(text, "goal")
     found = [_locate(text, p, goal_line if p.message.startswith("goal") else None)
              for p in scene_problems(scene)]
