@@ -508,8 +508,15 @@ def test_limits_are_enforced_before_work(workspace: Path, monkeypatch):
 
     monkeypatch.setattr(load, "MAX_TASKS", 3)
     tasks = "".join(PICK.replace("id: 1", f"id: {i}") for i in range(1, 6))
-    out = cli("validate", bad_plan(workspace, PLAN_HEAD + tasks), code=1)
-    assert "bad.yaml: 5 tasks, over the limit of 3" in out
+    plan = bad_plan(workspace, PLAN_HEAD + tasks)
+    out = cli("validate", plan, code=1)
+    assert out == f"{plan}: 5 tasks, over the limit of 3\n", out  # and nothing checked past it
+    monkeypatch.undo()
+    monkeypatch.setattr(load, "MAX_ROBOTS", 1)  # a scene alone, and the scene of a plan
+    scene = workspace / "examples" / "scenes" / "task1.yaml"
+    assert cli("validate", scene, code=1) == f"{scene}: 2 robots, over the limit of 1\n"
+    out = cli("validate", workspace / "plans" / "task1.yaml", code=1)
+    assert out.endswith("task1.yaml: 2 robots, over the limit of 1\n") and out.count("\n") == 1, out
 
 
 # -- importers ------------------------------------------------------------------------------
