@@ -66,7 +66,7 @@ class Workspace:
 
     root: Path
     allow_outside: bool = False
-    marked: bool = True  # False: no .git / osdag.toml was found, the root is the file's folder
+    marked: bool = True  # False: no .git / osdag.toml was found, the root is the folder above the file's
     extra: tuple[Path, ...] = field(default_factory=shipped_dirs)
 
     @classmethod
