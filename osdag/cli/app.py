@@ -90,6 +90,11 @@ def validate(
     cycles, and rolls the plan forward symbolically to find tasks that can never run.
     """
     p = load_valid_plan(plan)
+    from osdag.physics.footprint import scene_check
+
+    problems = scene_check(p.scene)  # pure geometry: runs without the physics extra
+    if problems:
+        fail(problems)
     if reach:
         typer.echo(_reach_table(p.scene))
     if not quiet:

@@ -1,6 +1,7 @@
 """Building the physics world: an osdag `Scene` made into one SAPIEN 3 world.
 
-`build(scene)` makes a `PhysicsWorld`: a ground plane; every object by its kind, one
+`build(scene)` makes a `PhysicsWorld`: a table (its top at z = 0, reaching
+`TABLE_MARGIN` beyond everything on it; the floor 72 cm below); every object by its kind, one
 builder per shape in `SHAPE_BUILDERS` (and a drawer by `_drawer`: a fixed cabinet with
 a tray on a prismatic joint and a handle bar); a support pad under everything that
 stands above the floor; a small stand at every handoff point above the floor; and the
@@ -31,10 +32,11 @@ from typing import Any, Callable
 from osdag.model import Robot, Scene, SceneObject
 from . import colors
 from osdag.physics.arm import Arm
+from osdag.physics.footprint import drawer_frame, object_centre, table_extent
 from osdag.physics.geometry import facing_yaw, yaw_quat
 from osdag.physics.shapes import (
     CAB_HALF, DEFAULT_SHAPE, DRAWER_OPEN_TO, DRAWER_WALL, HANDLE_GRIP_BELOW, HANDLE_HALF, HANDLE_OUT,
-    HANDLE_RISE, PEDESTAL_HALF, STAND_HALF, STAND_MAX, SUPPORT_MARGIN, SUPPORT_MIN, TRAY_HALF, TRAY_TRAVEL,
+    PEDESTAL_HALF, STAND_HALF, STAND_MAX, SUPPORT_MARGIN, SUPPORT_MIN, TRAY_HALF, TRAY_TRAVEL,
     TRAY_X, Shape, shape_of,
 )
 from osdag.physics.urdf import default_arm_urdf, load_arm, model_error
@@ -54,6 +56,10 @@ BOX_DENSITY = 500
 DENSITY = 300
 #: settle steps after building, before the clock starts
 SETTLE_TICKS = 10
+#: the table: its height above the floor, top thickness, leg half width (m)
+TABLE_HEIGHT = 0.72
+TABLE_TOP = 0.04
+TABLE_LEG = 0.03
 
 
 @dataclass
@@ -109,13 +115,46 @@ def _capsule(ctx: _Builder, b, spec: Shape, mat) -> None:
         b.add_capsule_visual(radius=r, half_length=spec.half[0] - r, material=mat)
 
 
+#: sides of the prism that stands in for a cylinder's collision shape
+PRISM_SIDES = 24
+_PRISMS: dict[tuple[float, float], str] = {}
+
+
+def prism_obj(radius: float, half_z: float, sides: int = PRISM_SIDES) -> str:
+    """An OBJ file (cached) of an upright prism of `sides` sides around a cylinder:
+    PhysX's own cylinder, lying on its side on a box (the table), rolls away by itself
+    (at a steady ~15 cm/s, damping or not); a convex mesh rests as on a plane."""
+    import os
+    import tempfile
+
+    key = (round(radius, 6), round(half_z, 6))
+    if key in _PRISMS and os.path.exists(_PRISMS[key]):
+        return _PRISMS[key]
+    lines = []
+    for z in (-half_z, half_z):
+        for k in range(sides):
+            a = 2 * math.pi * k / sides
+            lines.append(f"v {radius * math.cos(a):.6f} {radius * math.sin(a):.6f} {z:.6f}")
+    bottom = " ".join(str(k + 1) for k in reversed(range(sides)))
+    top = " ".join(str(sides + k + 1) for k in range(sides))
+    lines += [f"f {bottom}", f"f {top}"]
+    for k in range(sides):
+        a, b2 = k + 1, (k + 1) % sides + 1
+        lines.append(f"f {a} {b2} {b2 + sides} {a + sides}")
+    fd, out = tempfile.mkstemp(prefix="osdag-prism-", suffix=".obj")
+    with os.fdopen(fd, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    _PRISMS[key] = out
+    return out
+
+
 def _cylinder(ctx: _Builder, b, spec: Shape, mat) -> None:
     import sapien
 
+    b.add_convex_collision_from_file(prism_obj(spec.half[0], spec.half[2]), material=ctx.grip,
+                                     density=DENSITY)
     # SAPIEN's cylinder axis is x: turn it upright
     upright = sapien.Pose([0, 0, 0], [math.cos(math.pi / 4), 0, math.sin(math.pi / 4), 0])
-    b.add_cylinder_collision(upright, radius=spec.half[0], half_length=spec.half[2], material=ctx.grip,
-                             density=DENSITY)
     if mat is not None:
         b.add_cylinder_visual(upright, radius=spec.half[0], half_length=spec.half[2], material=mat)
 
@@ -152,12 +191,7 @@ def _object(ctx: _Builder, o: SceneObject, scene: Scene) -> Body:
     import sapien
 
     spec = shape_of(o.kind)
-    x, y, z = o.position
-    hz = spec.half[2]
-    cz = max(z, hz)
-    bottom = cz - hz
-    if bottom < SUPPORT_MIN:
-        cz, bottom = hz, 0.0
+    x, y, cz, bottom = object_centre(o)
     ctx.support(bottom, x, y, spec.half[0] + SUPPORT_MARGIN, spec.half[1] + SUPPORT_MARGIN,
                 f"support:{o.id}", "support")
     b = ctx.actor()
@@ -183,30 +217,11 @@ def _drawer(ctx: _Builder, o: SceneObject, scene: Scene) -> Body:
     import sapien
 
     s = ctx.scene
-    openers = [r for r in scene.robots if "open" in r.skills or "close" in r.skills] or list(
-        scene.robots
-    )
-    hx0, hy0, hz0 = o.position  # the handle's grasp point
-    if openers:  # the tray pulls out toward the robots that open it
-        mx = sum(r.base[0] for r in openers) / len(openers)
-        my = sum(r.base[1] for r in openers) / len(openers)
-        if math.hypot(mx - hx0, my - hy0) < 1e-6:
-            mx, my = openers[0].base[0], openers[0].base[1]
-        yaw = math.atan2(my - hy0, mx - hx0)
-    else:
-        yaw = 0.0
+    f = drawer_frame(o, scene)
+    x, y, zc, yaw, bottom, tray_z, top_rel = f.x, f.y, f.z, f.yaw, f.bottom, f.tray_z, f.top_rel
     cx, cy, cz = CAB_HALF
     t = DRAWER_WALL
     tz = TRAY_HALF[2]
-    tray_z = -cz + t + tz + 0.002  # tray centre height in the cabinet frame
-    top_rel = cz - tray_z + HANDLE_RISE  # handle top above the tray centre
-    front = TRAY_X + TRAY_HALF[0] + HANDLE_OUT  # handle axis ahead of the cabinet centre
-    x = hx0 - math.cos(yaw) * front
-    y = hy0 - math.sin(yaw) * front
-    zc = hz0 - (tray_z + top_rel - HANDLE_GRIP_BELOW)  # cabinet centre height
-    bottom = zc - cz
-    if bottom < SUPPORT_MIN:
-        zc, bottom = cz, 0.0
     ctx.support(bottom, x, y, cx, cy, f"support:{o.id}", "support")
     mat = ctx.material(colors.KIND_COLORS["drawer"])
     hmat = ctx.material(colors.HANDLE)
@@ -317,17 +332,38 @@ def _arms(ctx: _Builder, w: PhysicsWorld, scene: Scene) -> None:
             raise model_error(r, path, f"it is not a usable arm ({type(e).__name__}: {e})") from e
 
 
-def _stage(s, render: bool) -> None:
-    """The ground, and for a world that renders, its lights."""
+def _stage(ctx: _Builder, scene: Scene) -> None:
+    """The table under the scene (its top at z = 0, where the scene's heights start),
+    the floor below it, and for a world that renders, the lights."""
+    import sapien
+
+    s, render = ctx.scene, ctx.render
+    (x0, y0), (x1, y1) = table_extent(scene)
+    cx, cy, hx, hy = (x0 + x1) / 2, (y0 + y1) / 2, (x1 - x0) / 2, (y1 - y0) / 2
+    b = ctx.actor()
+    top = sapien.Pose([0, 0, -TABLE_TOP / 2])
+    b.add_box_collision(top, [hx, hy, TABLE_TOP / 2])
+    legs = [sapien.Pose([sx * (hx - TABLE_LEG), sy * (hy - TABLE_LEG), -(TABLE_HEIGHT + TABLE_TOP) / 2])
+            for sx in (-1, 1) for sy in (-1, 1)]
+    leg = [TABLE_LEG, TABLE_LEG, (TABLE_HEIGHT - TABLE_TOP) / 2]
+    for pose in legs:
+        b.add_box_collision(pose, leg)
+    if render:
+        m = ctx.material(colors.TABLE)
+        b.add_box_visual(top, [hx, hy, TABLE_TOP / 2], material=m)
+        for pose in legs:
+            b.add_box_visual(pose, leg, material=m)
+    e = b.build_static(name="table")
+    e.set_pose(sapien.Pose([cx, cy, 0.0]))
     if render:
         from osdag.physics.render import material
 
-        s.add_ground(0, render=True, render_material=material(colors.GROUND))
+        s.add_ground(-TABLE_HEIGHT, render=True, render_material=material(colors.GROUND))
         s.set_ambient_light([0.45, 0.45, 0.45])
         s.add_directional_light([0.4, 0.3, -1.0], [0.75, 0.75, 0.72], shadow=True)
         s.add_point_light([0.0, 0.0, 1.6], [0.6, 0.6, 0.6])
     else:
-        s.add_ground(0, render=False)
+        s.add_ground(-TABLE_HEIGHT, render=False)
 
 
 def build(scene: Scene, *, timestep: float = TIMESTEP, control_every: int = CONTROL_EVERY,
@@ -335,6 +371,12 @@ def build(scene: Scene, *, timestep: float = TIMESTEP, control_every: int = CONT
     """Build the physics world of `scene`; with `render` (only where `render_available()`)
     also its visual shapes — objects in the scene's colours, the arms' URDF meshes — and
     lights, for cameras. Visual shapes have no physical effect: the same run either way."""
+    from osdag.errors import OsdagError
+    from osdag.physics.footprint import scene_check
+
+    problems = scene_check(scene)
+    if problems:  # built overlapping, the solver would push things apart: refused
+        raise OsdagError(problems)
     import sapien
 
     sapien.set_log_level("error")
@@ -345,9 +387,9 @@ def build(scene: Scene, *, timestep: float = TIMESTEP, control_every: int = CONT
     s = sapien.Scene(systems)
     s.set_timestep(timestep)
     w.render = render
-    _stage(s, render)
     w.sapien_scene = s
     ctx = _Builder(s, render, sapien.physx.PhysxMaterial(*GRIP_FRICTION))
+    _stage(ctx, scene)
     for o in scene.objects:
         w.bodies[o.id] = KIND_BUILDERS.get(o.kind, _object)(ctx, o, scene)
     _stands(ctx, w, scene)

@@ -18,6 +18,7 @@ KIND_COLORS = {"apple": (0.80, 0.10, 0.10), "banana": (0.95, 0.85, 0.20), "cup":
 #: anything else
 DEFAULT_COLOR = (0.75, 0.75, 0.75)
 GROUND = (0.40, 0.34, 0.28)
+TABLE = (0.78, 0.70, 0.58)
 HANDLE = (0.25, 0.25, 0.28)
 
 

@@ -3,7 +3,8 @@
 `perturbed(plan, seed, shift)` moves every object except drawers by up to `shift`
 metres in x and y (uniform, `random.Random(seed)`), keeps the heights, and accepts the
 layout only if no two objects' footprints come closer than `CLEARANCE` and the plan
-still validates (reach included); else it draws again. For judging a model on layouts
+still validates (reach included) and builds true (`footprint.scene_problems`: no
+overlap, nothing in a drawer's travel); else it draws again. For judging a model on layouts
 nobody tuned (`benchmarks/physics_calibration.py`); the plan is named `NAME~SEED`.
 """
 
@@ -36,6 +37,7 @@ def perturbed(plan: Plan, seed: int, shift: float = 0.05) -> Plan:
     """`plan` with its scene's objects moved by up to `shift` m (see the module doc);
     ValueError when no valid layout turns up in `TRIES` draws."""
     from osdag.core.validate import validate
+    from osdag.physics.footprint import scene_problems
 
     rng = random.Random(seed)
     for _ in range(TRIES):
@@ -49,6 +51,6 @@ def perturbed(plan: Plan, seed: int, shift: float = 0.05) -> Plan:
             continue
         p = dataclasses.replace(plan, scene=dataclasses.replace(plan.scene, objects=objs),
                                 name=f"{plan.name}~{seed}")
-        if not validate(p):
+        if not validate(p) and not scene_problems(p.scene):
             return p
     raise ValueError(f"{plan.name}: no valid layout with objects moved by up to {shift} m in {TRIES} draws")
