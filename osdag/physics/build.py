@@ -32,7 +32,7 @@ from typing import Any, Callable
 from osdag.model import Robot, Scene, SceneObject
 from . import colors
 from osdag.physics.arm import Arm
-from osdag.physics.footprint import drawer_frame, object_centre, table_extent
+from osdag.physics.footprint import Box, drawer_frame, object_centre, robot_boxes, table_extent
 from osdag.physics.geometry import facing_yaw, yaw_quat
 from osdag.physics.shapes import (
     CAB_HALF, DEFAULT_SHAPE, DRAWER_OPEN_TO, DRAWER_WALL, HANDLE_GRIP_BELOW, HANDLE_HALF, HANDLE_OUT,
@@ -69,6 +69,7 @@ class _Builder:
     scene: Any  # sapien.Scene
     render: bool
     grip: Any  # sapien.physx.PhysxMaterial of pickable things
+    world: Any = None  # the PhysicsWorld being built
 
     def actor(self):
         return self.scene.create_actor_builder()
@@ -355,6 +356,7 @@ def _stage(ctx: _Builder, scene: Scene) -> None:
             b.add_box_visual(pose, leg, material=m)
     e = b.build_static(name="table")
     e.set_pose(sapien.Pose([cx, cy, 0.0]))
+    ctx.world.table_box = Box("table", "top", (cx, cy, -TABLE_TOP / 2), (hx, hy, TABLE_TOP / 2))
     if render:
         from osdag.physics.render import material
 
@@ -388,8 +390,9 @@ def build(scene: Scene, *, timestep: float = TIMESTEP, control_every: int = CONT
     s.set_timestep(timestep)
     w.render = render
     w.sapien_scene = s
-    ctx = _Builder(s, render, sapien.physx.PhysxMaterial(*GRIP_FRICTION))
+    ctx = _Builder(s, render, sapien.physx.PhysxMaterial(*GRIP_FRICTION), w)
     _stage(ctx, scene)
+    w.fixed_boxes = [b for r in scene.robots for b in robot_boxes(r) if b.what == "pedestal"]
     for o in scene.objects:
         w.bodies[o.id] = KIND_BUILDERS.get(o.kind, _object)(ctx, o, scene)
     _stands(ctx, w, scene)

@@ -10,9 +10,11 @@ succeeded:
 * pick — open, move above the object, descend, close; the grasp counts only if both
   fingers touch the object and have not closed on air; lift, and the pick is done only
   if the object really came up with the hand. The descent is planned before the arm
-  moves (`plan_descent`: IK from several seeds, the whole line at 5 mm steps, no IK
-  branch jumps; straight down first, else a hand tilted about the closing direction)
-  and the lift goes back up the same joint path;
+  moves: the first of the object's grasp candidates (`osdag.physics.grasps`: faces,
+  rim or body, across a long axis; tilts) whose open fingers meet nothing else and that
+  has a planned descent (`plan_descent`: IK from several seeds, the whole line at 5 mm
+  steps, no IK branch jumps); a grasp that failed on the object is tried last next
+  time. The lift goes back up the same joint path;
 * place — carry over the destination, lower into it, open, retreat; done only if the
   object now rests in/on the destination (by its pose) and no finger touches it;
 * handoff — the same onto the handoff stand between the two robots (or the floor when
@@ -36,6 +38,7 @@ from typing import Generator
 
 from osdag.physics.arm import Arm
 from osdag.physics.geometry import hand_yaw
+from osdag.physics.grasps import blocked_by, candidates
 from osdag.physics.shapes import DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_OPEN_TO
 from osdag.physics.world import PhysicsWorld
 
@@ -55,8 +58,6 @@ CARRY_CLEARANCE = 0.10
 #: (rad) between two of its steps (more: IK jumped to another branch)
 DESCENT_STEP = 0.005
 MAX_JUMP = 0.25
-#: tilts (rad) of the hand tried for a grasp, straight down first
-GRASP_TILTS = (0.0, 0.3, -0.3, 0.5, -0.5)
 #: whether a failed arm goes home after letting go (off: a fold-back sweeps through the
 #: other arm's workspace in shared-container scenes and makes things worse)
 FAIL_HOME = False
@@ -245,19 +246,6 @@ def wait(world: PhysicsWorld, seconds: float) -> Ticks:
     return Outcome(True)
 
 
-def grasp_yaw(world: PhysicsWorld, arm: Arm, oid: str) -> float:
-    """The finger closing direction for grasping `oid`: across a face, near the radial."""
-    p = world.position(oid)
-    b = world.bodies[oid]
-    radial = math.atan2(p[1] - arm.robot.base[1], p[0] - arm.robot.base[0]) + math.pi / 2
-    period = b.spec.symmetry
-    if period <= 0:
-        return radial
-    base = world.object_yaw(oid) + (math.pi / 2 if b.spec.shape == "capsule" else 0.0)
-    k = round((radial - base) / period)
-    return base + k * period
-
-
 def holding(world: PhysicsWorld, arm: Arm, oid: str) -> bool:
     """Both fingers touch the object, and it is close to the grasp frame."""
     import numpy as np
@@ -290,73 +278,80 @@ def _hand_yaw(arm: Arm) -> float:
     return hand_yaw(arm.ee_link.entity.pose.q)
 
 
+def choose_grasp(world: PhysicsWorld, arm: Arm, oid: str):
+    """The best grasp of `oid` for `arm` that is clear of everything else and has a
+    planned descent: (grasp, rise, plan), or (None, why not). Grasps that failed on
+    this object before come last (`PhysicsWorld.failed_grasps`)."""
+    body = world.bodies[oid]
+    p0 = world.position(oid)
+    cands = candidates(body.kind, p0, world.object_yaw(oid), world.lying_axis(oid), arm.robot.base)
+    banned = world.failed_grasps.get(oid, set())
+    cands = [g for g in cands if g.label not in banned] + [g for g in cands if g.label in banned]
+    obstacles = world.boxes(exclude=(oid,))
+    blocked: dict[str, int] = {}
+    unreached = 0
+    for g in cands:
+        hit = blocked_by(g, obstacles)
+        if hit is not None:
+            blocked[hit] = blocked.get(hit, 0) + 1
+            continue
+        if arm.ik(g.point, g.yaw, tilt=g.tilt) is None:
+            unreached += 1
+            continue
+        for h in RISES:
+            plan = plan_descent(arm, [g.point[0], g.point[1], g.point[2] + h], list(g.point), g.yaw, g.tilt)
+            if plan is not None:
+                return g, h, plan
+        unreached += 1
+    why = ", ".join(f"{n} blocked by {k}" for k, n in sorted(blocked.items()))
+    return None, (f"no grasp of {oid} for robot {arm.id}: of {len(cands)} candidates "
+                  + (why + ", " if why else "") + f"{unreached} with no IK solution or descent")
+
+
+#: heights (m) of the approach point above a grasp tried, highest first (near the base
+#: the arm cannot rise far above a low grasp)
+RISES = (APPROACH, 0.075, 0.055, 0.04, 0.03)
+
+
 def pick(world: PhysicsWorld, arm: Arm, oid: str, *, fault: bool = False) -> Ticks:
     body = world.bodies.get(oid)
     if body is None or not body.dynamic:
         return Outcome(False, f"{oid} cannot be picked (kind {body.kind if body else '?'})")
     p0 = world.position(oid).copy()
-    yaw = grasp_yaw(world, arm, oid)
-    half_z = body.spec.half[2]
-    period = body.spec.symmetry
-    axis = world.lying_axis(oid)
-    if axis is not None:  # a cup fallen on its side: close across it, as on a banana
-        half_z, period = body.spec.half[0], math.pi
-        radial = math.atan2(p0[1] - arm.robot.base[1], p0[0] - arm.robot.base[0]) + math.pi / 2
-        yaw = axis + math.pi / 2 + round((radial - axis - math.pi / 2) / math.pi) * math.pi
-    # the pads grip the middle of the object, but no deeper than 3 cm below its top
-    zg = max(p0[2], p0[2] + half_z - 0.03)
-    # near the base the arm cannot rise far above a low grasp: approach from lower
-    # (and from a little farther out, where it can rise higher)
-    bx, by = arm.robot.base[0], arm.robot.base[1]
-    rd = math.hypot(p0[0] - bx, p0[1] - by) or 1.0
-    ox, oy = (p0[0] - bx) / rd, (p0[1] - by) / rd
-    # the object's own grasp yaw first; round things (and a capsule, whose pads still
-    # meet its sides when turned a little) may be gripped at other yaws too, which
-    # matters where an object fell close to the base
-    turns = (0.0, 0.5, -0.5, 1.0, -1.0) if period == 0 else (
-        (0.0, 0.3, -0.3, 0.5, -0.5) if body.spec.shape == "capsule" or axis is not None else (0.0,))
-    grasp = [p0[0], p0[1], zg]
-    # straight down first; close to the base, where no straight-down grasp exists, a
-    # hand tilted about the closing direction (the pads still close level, across the
-    # object) before any turn of the yaw (which squeezes a banana at a slant)
-    rise, yaw, tilt, plan = next(
-        ((h, yaw + dy, tl, pl) for dy in turns for tl in GRASP_TILTS
-         for h in (APPROACH, 0.075, 0.055, 0.04, 0.03)
-         if (dy == 0.0 or arm.ik(grasp, yaw + dy, tilt=tl) is not None)
-         and (pl := plan_descent(arm, [p0[0], p0[1], zg + h], grasp, yaw + dy, tl)) is not None),
-        (APPROACH, yaw, 0.0, None),
-    )
-    out = 0.0
-    above = [p0[0], p0[1], zg + rise]
+    chosen = choose_grasp(world, arm, oid)
+    if chosen[0] is None:  # nothing clear and reachable: fail before moving
+        yield
+        return Outcome(False, chosen[1])
+    g, rise, plan = chosen
+    yaw, tilt = g.yaw, g.tilt
+    grasp = list(g.point)
+    zg = grasp[2]
+
+    def failed(reason: str) -> Ticks:
+        """This grasp failed on this object: a retry takes the next candidate."""
+        world.failed_grasps.setdefault(oid, set()).add(g.label)
+        return _fail(world, arm, f"{reason} (grasp {g.label})")
+    above = [grasp[0], grasp[1], zg + rise]
     # an object on a handoff stand: one arm at a time works over the stand
     zones = world.zones_near(p0)
     try:
         arm.set_gripper(1.0)
         for zone in zones:
             yield from acquire(world, arm, zone)
-        if plan is None:  # fails with the reason
-            yield from move_to(world, arm, above, yaw, oid)
-            yield from line_to(world, arm, grasp, yaw, oid)
-        else:
-            yield from descend(world, arm, above, grasp, plan, oid)
+        yield from descend(world, arm, above, grasp, plan, oid)
         yield from grip(world, arm, 0.0, least=0.3)
     except SkillFailed as e:
-        return (yield from _fail(world, arm, str(e)))
+        return (yield from failed(str(e)))
     gap = arm.finger_gap()
     touching = world.contacts(arm.finger_names, f"obj:{oid}")
     if touching < 2 or gap < 0.25 * body.spec.grip:
-        return (
-            yield from _fail(
-                world, arm,
-                f"grasp of {oid} missed: {touching} finger(s) touch it, gap {gap * 100:.1f} cm",
-            )
-        )
+        return (yield from failed(f"grasp of {oid} missed: {touching} finger(s) touch it, gap {gap * 100:.1f} cm"))
     # lift, confirming the object comes with the hand
     try:
         # back up the planned descent (a fresh line from where the fingers closed may
         # find no IK solution near the edge of the workspace)
-        up = [q for q in reversed(plan[1])] if plan is not None else None
-        if up is not None and len(up) < 2:
+        up = [q for q in reversed(plan[1])]
+        if len(up) < 2:
             up = None
         secs = line_seconds(rise)
         if fault:
@@ -365,8 +360,7 @@ def pick(world: PhysicsWorld, arm: Arm, oid: str, *, fault: bool = False) -> Tic
                 yield from follow(world, arm, [arm.qpos()[arm.arm_idx]] + up[1:half + 1], secs / 2, oid)
                 up = up[half:]
             else:
-                mid = [p0[0] + ox * out / 2, p0[1] + oy * out / 2, zg + rise * 0.5]
-                yield from line_to(world, arm, mid, yaw, oid, tilt=tilt)
+                yield from line_to(world, arm, [grasp[0], grasp[1], zg + rise * 0.5], yaw, oid, tilt=tilt)
             arm.set_gripper(1.0)  # the injected fault: the hand opens mid-lift
         if up is not None:
             yield from follow(world, arm, [arm.qpos()[arm.arm_idx]] + up[1:],
@@ -382,13 +376,11 @@ def pick(world: PhysicsWorld, arm: Arm, oid: str, *, fault: bool = False) -> Tic
     p1 = world.position(oid)
     rose = float(p1[2] - p0[2])
     if rose < 0.6 * rise or not holding(world, arm, oid):
-        return (
-            yield from _fail(
-                world, arm,
-                f"{oid} did not come up with the hand (rose {rose * 100:.1f} cm)"
-                + (" [injected fault: gripper opened mid-lift]" if fault else ""),
-            )
-        )
+        why = f"{oid} did not come up with the hand (rose {rose * 100:.1f} cm)"
+        if fault:  # the grasp was good: the injected fault opened the hand
+            return (yield from _fail(world, arm, why + " [injected fault: gripper opened mid-lift]"))
+        return (yield from failed(why))
+    world.failed_grasps.pop(oid, None)
     return Outcome(True)
 
 

@@ -74,6 +74,12 @@ class PhysicsWorld:
         self.parked: dict[str, str] = {}
         #: set when a person's report moved something: settle before judging the goal
         self.settle_after = False
+        #: the table top and the pedestals, as `footprint.Box`es (set by `build`)
+        self.table_box = None
+        self.fixed_boxes: list = []
+        #: object → grasp candidates that failed on it (not by an injected fault): a
+        #: retry takes the next candidate (`osdag.physics.grasps`)
+        self.failed_grasps: dict[str, set[str]] = {}
 
     @property
     def now(self) -> float:
@@ -312,6 +318,68 @@ class PhysicsWorld:
             if any(pt.separation < 0.002 for pt in c.points):
                 touching.add(other)
         return len(touching)
+
+    def boxes(self, exclude=()) -> list:
+        """What stands in the way of a hand or an arm now, as upright boxes
+        (`osdag.physics.footprint.Box`): the table top, every container's floor and
+        walls, a drawer's cabinet and tray (where its slide is now), the handoff
+        stands, the pedestals and every object not in `exclude` (by its pose)."""
+        from osdag.physics.footprint import Box
+        from osdag.physics.shapes import HANDLE_HALF, HANDLE_OUT
+
+        out = []
+        t = self.table_box
+        if t is not None:
+            out.append(t)
+
+        def parts(owner, p, yaw, items):
+            c, s_ = math.cos(yaw), math.sin(yaw)
+            for what, (lx, ly, lz), half in items:
+                out.append(Box(owner, what, (float(p[0]) + c * lx - s_ * ly, float(p[1]) + s_ * lx + c * ly,
+                                             float(p[2]) + lz), half, yaw))
+        for oid, b in self.bodies.items():
+            if oid in exclude or oid in self.parked:
+                continue
+            if b.kind == "drawer":
+                cab = b.articulation.links[0].entity.pose.p
+                w = DRAWER_WALL
+                cx, cy, cz = CAB_HALF
+                parts(oid, cab, b.yaw, [
+                    ("cabinet", (0, 0, -cz + w / 2), (cx, cy, w / 2)),
+                    ("cabinet", (0, 0, cz - w / 2), (cx, cy, w / 2)),
+                    ("cabinet", (-cx + w / 2, 0, 0), (w / 2, cy, cz)),
+                    ("cabinet", (0, cy - w / 2, 0), (cx, w / 2, cz)),
+                    ("cabinet", (0, -(cy - w / 2), 0), (cx, w / 2, cz))])
+                tx, ty, tz = TRAY_HALF
+                hx = tx + HANDLE_OUT
+                top = b.handle[2] + 0.02
+                parts(oid, self.position(oid), b.yaw, [
+                    ("tray", (0, 0, -tz + w / 2), (tx, ty, w / 2)),
+                    ("tray", (tx - w / 2, 0, 0), (w / 2, ty, tz)),
+                    ("tray", (-(tx - w / 2), 0, 0), (w / 2, ty, tz)),
+                    ("tray", (0, ty - w / 2, 0), (tx, w / 2, tz)),
+                    ("tray", (0, -(ty - w / 2), 0), (tx, w / 2, tz)),
+                    ("handle", (hx, 0, top / 2), (HANDLE_HALF, HANDLE_HALF, top / 2))])
+                continue
+            p = self.position(oid)
+            h = b.spec.half
+            if b.spec.shape == "open_box":
+                w = b.spec.wall
+                parts(oid, p, self.object_yaw(oid), [
+                    ("floor", (0, 0, -h[2] + w / 2), (h[0], h[1], w / 2)),
+                    ("wall", (h[0] - w / 2, 0, 0), (w / 2, h[1], h[2])),
+                    ("wall", (-(h[0] - w / 2), 0, 0), (w / 2, h[1], h[2])),
+                    ("wall", (0, h[1] - w / 2, 0), (h[0], w / 2, h[2])),
+                    ("wall", (0, -(h[1] - w / 2), 0), (h[0], w / 2, h[2]))])
+            else:
+                r = max(h) if self.lying_axis(oid) is not None else None
+                half = (r, r, h[0]) if r is not None else h
+                out.append(Box(oid, "body", tuple(float(v) for v in p), half, self.object_yaw(oid)))
+        for name, (x, y, top) in {f"stand {g}->{r}": v for (g, r), v in self.stands.items()}.items():
+            if top > 0:
+                out.append(Box(name, "stand", (x, y, top / 2), (0.045, 0.045, top / 2)))
+        out.extend(self.fixed_boxes)
+        return out
 
     def goal_unmet(self) -> list[str]:
         """Sentences for each goal of the scene that the final poses do not satisfy."""
