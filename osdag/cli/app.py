@@ -95,11 +95,33 @@ def validate(
     problems = scene_check(p.scene)  # pure geometry: runs without the physics extra
     if problems:
         fail(problems)
+    how = _ik_reach(p)
     if reach:
         typer.echo(_reach_table(p.scene))
     if not quiet:
         n_robots = len({t.robot if isinstance(t.robot, str) else tuple(t.robot) for t in p.tasks})
         typer.echo(f"{plan}: valid — {len(p.tasks)} tasks, {n_robots} robot assignment(s), scene {p.scene.name}")
+        typer.echo(f"checks: schema, references, dependencies, roll-forward, scene geometry (no overlaps, "
+                   f"nothing in a drawer's travel); reach {how}")
+
+
+def _ik_reach(p) -> str:
+    """Reach by the arms' kinematics where the physics extra is installed (exit 1 on a
+    problem); which check ran, in words."""
+    try:
+        import sapien  # noqa: F401
+        import pybullet_data  # noqa: F401
+    except ImportError:
+        return "by radius only (the IK check needs the physics extra: pip install 'osdag[sapien]')"
+    from osdag.physics.reach import reach_problems
+
+    try:
+        problems = reach_problems(p)
+    except OsdagError as e:  # a robot model that cannot be loaded
+        fail(e)
+    if problems:
+        fail(problems)
+    return "by IK for every grasp and set-down the plan asks for (physics extra)"
 
 
 def _reach_table(scene) -> str:

@@ -1,0 +1,101 @@
+"""Reach by the arm's kinematics: every grasp and set-down a plan will ask for, by IK.
+
+`reach_problems(plan)` rolls the (valid) plan forward symbolically
+(`osdag.core.validate.roll_forward`), builds its world once (no clock runs) and, task
+by task, asks the arm doing it what execution will ask: a pick needs a grasp candidate
+that is clear and has a planned descent (`osdag.physics.skills.choose_grasp`, the very
+function a pick uses) where the object will be by then; a place needs a free spot of
+the destination reachable at the carry height and at the release height; a handoff
+the same over the stand; open/close the handle. Objects are moved in this scratch
+world as the roll-forward moves them (into the destination's first free spot, onto the
+stand), so a later pick is checked where the object will lie. A `Problem` per task
+that fails, naming the robot, the object and where.
+
+`osdag validate` runs it where the physics extra is installed (and says so); without
+it, reach is the radius check of `osdag.core.world`.
+"""
+
+from __future__ import annotations
+
+from osdag.errors import Problem
+from osdag.model import Plan
+
+
+def _move(w, oid: str, pos) -> None:
+    import sapien
+
+    b = w.bodies[oid]
+    if b.entity is not None and b.dynamic:
+        b.entity.set_pose(sapien.Pose([float(v) for v in pos]))
+
+
+def reach_problems(plan: Plan) -> list[Problem]:
+    """A problem for every task whose arm cannot reach what the task asks of it."""
+    from osdag.core.validate import roll_forward
+    from osdag.physics import skills
+    from osdag.physics.build import build
+    from osdag.physics.shapes import DRAWER_OPEN_TO
+
+    rf = roll_forward(plan)
+    w = build(plan.scene)
+    file = str(plan.source) if plan.source else None
+    out: list[Problem] = []
+    for tid in rf.order:
+        t = plan.task(tid)
+        arm = w.arms.get(rf.robot_of[tid])
+
+        def bad(msg: str, who: bool = True) -> None:
+            msg = f"robot {rf.robot_of[tid]}: {msg}" if who else msg
+            out.append(Problem(file, f"{msg} (IK)", line=t.line, task=tid))
+        if t.action in ("open", "close") and t.object in w.bodies and w.bodies[t.object].kind == "drawer":
+            if arm is not None:
+                h = w.handle_position(t.object)
+                if arm.ik([h[0], h[1], h[2] + skills.APPROACH], w.bodies[t.object].yaw + 1.5707963) is None:
+                    bad(f"cannot reach {t.object}'s handle at [{h[0]:.3f}, {h[1]:.3f}, {h[2]:.3f}]")
+            b = w.bodies[t.object]
+            if t.action == "open":  # later places go into the open tray
+                b.articulation.set_qpos([DRAWER_OPEN_TO])
+            else:
+                b.articulation.set_qpos([0.0])
+            continue
+        if t.object not in w.bodies or not w.bodies[t.object].dynamic:
+            continue
+        half_z = w.bodies[t.object].spec.half[2]
+        if t.action == "pick":
+            if arm is not None:
+                g = skills.choose_grasp(w, arm, t.object)
+                if g[0] is None:
+                    p = w.position(t.object)
+                    bad(f"{g[1]} (it lies at [{p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}])", who=False)
+            continue
+        dest = t.destination
+        if dest in w.arms or dest in {r.id for r in plan.scene.robots}:  # a handoff
+            x, y, top = w.stands.get((rf.robot_of[tid], dest), plan.scene.handoff_point(rf.robot_of[tid], dest))
+            spots, floor, rim = [(x, y)], top, top
+        elif dest in w.bodies:
+            _c, _yaw, _hx, _hy, floor, rim = w.inner(dest)
+            spots = w.free_spots(t.object, dest, arm.robot.base if arm is not None else None)
+        else:
+            continue
+        if arm is not None:
+            carry = max(rim, floor) + skills.CARRY_CLEARANCE + half_z
+            release = floor + 0.012 + half_z
+            yaw = w.bodies[dest].yaw + 1.5707963 if dest in w.bodies and w.bodies[dest].kind == "drawer" else None
+            ok = [s for s in spots[:12]
+                  if all(arm.ik([s[0], s[1], z], yaw if yaw is not None else arm_yaw(arm, s)) is not None
+                         for z in (carry, release))]
+            if not ok:
+                bad(f"cannot set {t.object} down in {dest}: no spot of its {len(spots[:12])} reachable "
+                    f"at the carry height {carry:.3f} m and down at {release:.3f} m")
+                continue
+            spots = ok
+        _move(w, t.object, (spots[0][0], spots[0][1], floor + half_z + 0.002))
+    return out
+
+
+def arm_yaw(arm, spot) -> float:
+    """The closing direction across the arm's radial toward `spot` (how a carry
+    arrives when the destination does not set it)."""
+    import math
+
+    return math.atan2(spot[1] - arm.robot.base[1], spot[0] - arm.robot.base[0]) + math.pi / 2
