@@ -4,8 +4,12 @@
 arm's and which the fingers', the grasp frame (the end-effector link), joint drives
 (stiffness, damping, force limit), the home, tucked and IK-seed postures, and `ik`,
 which puts the grasp frame at a point pointing down (or tilted), trying several seeds.
-The links have no gravity: that stands in for a real arm controller's gravity
-compensation.
+Gravity acts on the links; the arm's controller compensates it, as a real one does:
+every physics step each joint gets the torque that holds the links up
+(`compensate`: gravity, Coriolis and centrifugal terms, `compute_passive_force`), and
+the joint drives (PD) track the motion on top, their force limited to the URDF's
+`effort` (the Panda: 87 N·m for joints 1–4, 12 N·m for 5–7) and their speed to its
+`velocity` (2.175 / 2.61 rad/s).
 """
 
 from __future__ import annotations
@@ -28,9 +32,13 @@ PANDA_SEEDS = (
     (0.0, -0.6, 0.0, -2.7, 0.0, 2.1, math.pi / 4),
     (0.0, 0.8, 0.0, -1.2, 0.0, 2.0, math.pi / 4),
 )
-#: joint drives (stiffness, damping, force limit) of the arm's joints and the fingers'
-ARM_DRIVE = (8000.0, 600.0, 500.0)
-FINGER_DRIVE = (1500.0, 80.0, 40.0)
+#: joint drives (stiffness, damping) of the arm's joints; their force limit is the
+#: URDF's effort (`DEFAULT_LIMITS` where it gives none). The fingers' drive (stiffness,
+#: damping, force limit): a gentle squeeze, below the URDF's 20 N per finger.
+ARM_DRIVE = (8000.0, 600.0)
+FINGER_DRIVE = (1500.0, 80.0, 20.0)
+#: (effort N·m, velocity rad/s) of a joint whose URDF gives no limit
+DEFAULT_LIMITS = (87.0, 2.0)
 #: end-effector link names tried in order (else the last link)
 GRASP_LINKS = ("panda_grasptarget", "tcp", "grasptarget", "ee_link")
 IK_ITERATIONS = 400
@@ -39,7 +47,8 @@ IK_ITERATIONS = 400
 class Arm:
     """One robot arm: its articulation, IK model and drives."""
 
-    def __init__(self, world: Any, robot: Robot, articulation, yaw: float):
+    def __init__(self, world: Any, robot: Robot, articulation, yaw: float,
+                 limits: dict[str, tuple[float, float]] | None = None):
         import numpy as np
         import sapien
 
@@ -63,10 +72,13 @@ class Arm:
         ]
         self.finger_names = {ln.entity.name for ln in self.finger_links}
         self.link_names = {ln.entity.name for ln in art.links}
-        for ln in art.links:
-            ln.disable_gravity = True  # gravity compensation, as a real arm's controller
-        for j in self.arm:
-            j.set_drive_properties(*ARM_DRIVE)
+        limits = limits or {}
+        #: per arm joint: the URDF's effort (N·m) and velocity (rad/s) limits
+        self.effort = [limits.get(j.name, DEFAULT_LIMITS)[0] for j in self.arm]
+        self.vmax = [limits.get(j.name, DEFAULT_LIMITS)[1] for j in self.arm]
+        for j, f, v in zip(self.arm, self.effort, self.vmax):
+            j.set_drive_properties(ARM_DRIVE[0], ARM_DRIVE[1], f)
+            j.set_max_velocity(v)
         self.finger_open = [float(j.limit[0][1]) for j in self.fingers]
         for j in self.fingers:
             j.set_drive_properties(*FINGER_DRIVE)
@@ -93,6 +105,12 @@ class Arm:
         self.target = q.copy()
         self.set_arm_target(q[self.arm_idx], None)
         self.set_gripper(1.0)
+
+    def compensate(self) -> None:
+        """The controller's gravity compensation: the joint torques that hold the links
+        against gravity (and the Coriolis and centrifugal terms), set before every
+        physics step. A held object's weight is not compensated: the drives carry it."""
+        self.art.set_qf(self.art.compute_passive_force(True, True))
 
     # -- state ----------------------------------------------------------------------
 

@@ -39,7 +39,7 @@ from osdag.physics.shapes import (
     PEDESTAL_HALF, STAND_HALF, STAND_MAX, SUPPORT_MARGIN, SUPPORT_MIN, TRAY_HALF, TRAY_TRAVEL,
     TRAY_X, Shape, shape_of,
 )
-from osdag.physics.urdf import default_arm_urdf, load_arm, model_error
+from osdag.physics.urdf import default_arm_urdf, joint_limits, load_arm, model_error
 from osdag.physics.world import CONTROL_EVERY, TIMESTEP, Body, PhysicsWorld
 
 #: PhysX solver iterations (position, velocity): the arms are driven by stiff joint
@@ -328,7 +328,7 @@ def _arms(ctx: _Builder, w: PhysicsWorld, scene: Scene) -> None:
             ln.entity.name = f"{r.id}:{ln.name}"
         yaw = facing_yaw(r.base, _work_points(scene, r))
         try:
-            w.arms[r.id] = Arm(w, r, art, yaw)
+            w.arms[r.id] = Arm(w, r, art, yaw, joint_limits(path))
         except Exception as e:  # noqa: BLE001 - a URDF that loads but is no usable arm
             raise model_error(r, path, f"it is not a usable arm ({type(e).__name__}: {e})") from e
 

@@ -54,11 +54,15 @@ from osdag.core.dispatch import Dispatcher, Policy
 from osdag.model import Plan
 from osdag.core.schedule import Schedule, ScheduledTask
 from osdag.core.world import motion_of, too_far
+from osdag.physics.world import RESTING_SPEED
 
 #: a task whose handler runs longer than this (simulated seconds) fails as timed out
 TASK_TIMEOUT = 60.0
 #: retries of a failed task (attempts = 1 + retries); 3 keeps a run at P = 0.2 finishing
 MAX_RETRIES = 3
+#: at most this long (simulated s) the world settles after the last task, before the
+#: goal is judged
+FINAL_SETTLE = 2.0
 #: skills that carry a held object (a failure after the grasp may drop it)
 CARRIES = ("place", "handoff")
 
@@ -268,12 +272,21 @@ class PhysicsRun:
             self._give_up(tid, out.reason, now)
 
     def settle(self) -> None:
-        """What a person reported moved: let it settle before the goal is judged."""
+        """Before the goal is judged, everything comes to rest (an apple rolling in a
+        drawer just shut is not yet "in" it): up to `FINAL_SETTLE` simulated seconds
+        until no object moves; what a person reported moved settles `SETTLE` first.
+        The schedule's times do not change (nothing runs)."""
         from osdag.physics.human import SETTLE
 
-        if self.world.settle_after:
-            for _ in range(max(1, round(SETTLE / self.world.tick))):
+        w = self.world
+        if w.settle_after:
+            for _ in range(max(1, round(SETTLE / w.tick))):
                 self.step()
+        moving = [k for k, b in w.bodies.items() if b.dynamic]
+        for _ in range(max(1, round(FINAL_SETTLE / w.tick))):
+            if all(w.speed(k) <= RESTING_SPEED / 5 for k in moving):
+                break
+            self.step()
 
     def result(self) -> PhysicsResult:
         """The schedule and outcomes of the run as it stands."""

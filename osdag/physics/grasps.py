@@ -148,12 +148,33 @@ def _rotate(q, v):
     return (vx + w * tx + (y * tz - z * ty), vy + w * ty + (z * tx - x * tz), vz + w * tz + (x * ty - y * tx))
 
 
+#: the hand's body (the Panda's: 21 cm across the fingers, 6 cm deep), as a box in the
+#: grasp frame: half extents (along, across, up) and its centre's height above the grasp
+HAND_HALF = (0.03, 0.105, 0.03)
+HAND_UP = 0.075
+
+
+def hand_box(point, yaw: float) -> Box:
+    """The hand's body when its grasp frame is at `point`, pointing down, the fingers
+    closing along `yaw`."""
+    return Box("hand", "body", (float(point[0]), float(point[1]), float(point[2]) + HAND_UP), HAND_HALF,
+               yaw - math.pi / 2)
+
+
+def first_hit(box: Box, obstacles: list[Box]) -> str | None:
+    """The first obstacle `box` overlaps (its name), or None."""
+    for b in obstacles:
+        if penetration(box, b) > TOLERANCE:
+            return f"{b.owner}'s {b.what}" if b.what not in ("body", "top") else b.owner
+    return None
+
+
 def blocked_by(g: Grasp, obstacles: list[Box]) -> str | None:
     """What the open pads at grasp `g` would meet (its name), or None when clear."""
     for pad in pad_boxes(g):
-        for b in obstacles:
-            if penetration(pad, b) > TOLERANCE:
-                return f"{b.owner}'s {b.what}" if b.what not in ("body", "top") else b.owner
+        hit = first_hit(pad, obstacles)
+        if hit is not None:
+            return hit
     return None
 
 

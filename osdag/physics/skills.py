@@ -38,12 +38,13 @@ from typing import Generator
 
 from osdag.physics.arm import Arm
 from osdag.physics.geometry import hand_yaw
-from osdag.physics.grasps import blocked_by, candidates
+from osdag.physics.grasps import blocked_by, candidates, first_hit, hand_box
+from osdag.physics.motion import body_of
 from osdag.physics.shapes import DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_OPEN_TO
 from osdag.physics.world import PhysicsWorld
 
-#: arm motion limits: joint speed (rad/s) and Cartesian speed (m/s) for straight lines
-JOINT_SPEED = 1.5
+#: Cartesian speed (m/s) of straight lines; joint speeds and accelerations are bounded
+#: by the URDF's velocity and effort limits (`osdag.physics.motion.path_seconds`)
 LINE_SPEED = 0.30
 #: peak speed of a minimum-jerk move over its mean speed (15/8): a move of D in T
 #: seconds peaks at MINJERK_PEAK * D / T, so T = MINJERK_PEAK * D / limit keeps the limit
@@ -109,15 +110,18 @@ def follow(world: PhysicsWorld, arm: Arm, waypoints, seconds: float, what: str =
         yield
     arm.set_arm_target(qs[-1], None)
     # settle: the arm has arrived when it tracks its target closely
-    err = 0.0
+    err, worst = 0.0, 0
     for _ in range(int(1.0 / dt)):
         q = arm.qpos()[arm.arm_idx]
-        err = float(np.max(np.abs(q - qs[-1])))
+        e = np.abs(q - qs[-1])
+        err, worst = float(np.max(e)), int(np.argmax(e))
         if err < 0.01:
             break
         yield
     if err > 0.12:  # something stops the arm: another arm, an object, the table
-        raise SkillFailed(f"robot {arm.id} was blocked on its way to {what} (joint error {err:.2f} rad)")
+        touch = [n for n in world.touched_by(arm.link_names - arm.finger_names)]
+        raise SkillFailed(f"robot {arm.id} was blocked on its way to {what} (joint error {err:.2f} rad "
+                          f"at joint {worst + 1}" + (f"; touching {', '.join(touch)}" if touch else "") + ")")
     return Outcome(True)
 
 
@@ -126,24 +130,34 @@ def line_seconds(metres: float) -> float:
     return max(LINE_MIN, MINJERK_PEAK * metres / LINE_SPEED)
 
 
-def joint_move(world: PhysicsWorld, arm: Arm, q_goal, what: str = "its goal") -> Ticks:
-    """A joint-space move from where the arm is to arm joints `q_goal`, timed so that
-    no joint passes `JOINT_SPEED`."""
-    import numpy as np
+def joint_move(world: PhysicsWorld, arm: Arm, q_goal, what: str = "its goal", *, exclude=(),
+               held=None) -> Ticks:
+    """A joint-space move from where the arm is to arm joints `q_goal`: the straight
+    line when it is clear, else a path around the obstacles (`motion.plan`; `exclude`
+    the objects it may touch, `held` the sphere of what it carries), timed within the
+    URDF's velocity and effort limits (`motion.path_seconds`)."""
+    from osdag.physics.motion import path_seconds, plan
 
-    q0 = arm.arm_qpos()
-    span = float(np.max(np.abs(q_goal - q0)))
-    yield from follow(world, arm, [q0, q_goal], max(JOINT_MOVE_MIN, MINJERK_PEAK * span / JOINT_SPEED), what)
+    path, _clear = plan(world, arm, q_goal, exclude=exclude, held=held)
+    yield from follow(world, arm, path, max(JOINT_MOVE_MIN, path_seconds(arm, path)), what)
     return Outcome(True)
 
 
-def move_to(world: PhysicsWorld, arm: Arm, pos, yaw: float, what: str) -> Ticks:
+def held_sphere(world: PhysicsWorld, arm: Arm, oid: str):
+    """What `arm` carries, as the planner sees it: (offset from the grasp frame, radius)."""
+    import numpy as np
+
+    off = np.asarray(world.position(oid), dtype=float) - np.asarray(arm.ee_position(), dtype=float)
+    return off, float(max(world.bodies[oid].spec.half))
+
+
+def move_to(world: PhysicsWorld, arm: Arm, pos, yaw: float, what: str, *, exclude=(), held=None) -> Ticks:
     """Joint-space move to put the grasp frame at `pos`, pointing down."""
     q = arm.ik(pos, yaw)
     if q is None:
         raise SkillFailed(f"robot {arm.id} cannot reach {what} (no IK solution for "
                           f"[{pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f}])")
-    return (yield from joint_move(world, arm, q[arm.arm_idx], what))
+    return (yield from joint_move(world, arm, q[arm.arm_idx], what, exclude=exclude, held=held))
 
 
 def plan_line(arm: Arm, q_start, start, end, yaw: float, step: float = 0.02, tilt: float = 0.0,
@@ -179,11 +193,13 @@ def line_to(world: PhysicsWorld, arm: Arm, pos, yaw: float, what: str, step: flo
     start = np.asarray(arm.ee_position(), dtype=float)
     end = np.asarray(pos, dtype=float)
     dist = float(np.linalg.norm(end - start))
+    from osdag.physics.motion import path_seconds
+
     qs, p = plan_line(arm, arm.qpos(), start, end, yaw, step, tilt)
     if qs is None:
         raise SkillFailed(f"robot {arm.id} cannot reach {what} (no IK solution for "
                           f"[{p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}] on a line)")
-    yield from follow(world, arm, qs, line_seconds(dist), what)
+    yield from follow(world, arm, qs, max(line_seconds(dist), path_seconds(arm, qs)), what)
     return Outcome(True)
 
 
@@ -208,7 +224,8 @@ def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0):
         # fine steps: close to the base a 2 cm step in joint space bows the line by a
         # centimetre or more, enough for a finger to knock the object away
         qs, _p = plan_line(arm, q, above, grasp, yaw, step=DESCENT_STEP, tilt=tilt, max_jump=MAX_JUMP)
-        if qs is not None:
+        # a descent that folds the wrist into the arm's own base column stalls there
+        if qs is not None and not any(body_of(None, arm).self_clash(v) for v in qs[::4] + [qs[-1]]):
             return q, qs
     return None
 
@@ -220,9 +237,11 @@ def descend(world: PhysicsWorld, arm: Arm, above, grasp, plan, what: str) -> Tic
     import numpy as np
 
     q, qs = plan
-    yield from joint_move(world, arm, q[arm.arm_idx], what)
+    yield from joint_move(world, arm, q[arm.arm_idx], what, exclude=(what,))
+    from osdag.physics.motion import path_seconds
+
     dist = float(np.linalg.norm(np.asarray(grasp, dtype=float) - np.asarray(above, dtype=float)))
-    yield from follow(world, arm, qs, line_seconds(dist), what)
+    yield from follow(world, arm, qs, max(line_seconds(dist), path_seconds(arm, qs)), what)
     return Outcome(True)
 
 
@@ -416,6 +435,7 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
     ee = arm.ee_position()
     offset = float(world.position(oid)[2] - ee[2])  # object centre relative to the grasp frame
     half_z = body.spec.half[2]
+    fixed_yaw = yaw is not None
     if yaw is None:
         yaw = _hand_yaw(arm)
     carry = max(pass_z, floor_z) + CARRY_CLEARANCE + half_z - offset
@@ -436,7 +456,8 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
                 try:
                     yield from line_to(world, arm, up, hy, "the carry height")
                 except SkillFailed:  # no straight line up from this grasp: a joint-space move
-                    yield from move_to(world, arm, up, hy, "the carry height")
+                    yield from move_to(world, arm, up, hy, "the carry height", exclude=(oid,),
+                                       held=held_sphere(world, arm, oid))
         if drop:
             arm.set_gripper(1.0)  # the injected fault: the object slips out of the hand
             yield from wait(world, 0.4)
@@ -444,14 +465,19 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
                                                  f"carry [injected fault: gripper opened]"))
         yield from acquire(world, arm, zone)
         spots = spot() if callable(spot) else [spot]
-        # the first spot the arm reaches, both above it and down at the release height
-        x, y = next(
-            (s for s in spots[:12]
-             if arm.ik([s[0], s[1], carry], yaw) is not None
-             and arm.ik([s[0], s[1], release], yaw) is not None),
-            spots[0],
-        )
-        yield from move_to(world, arm, [x, y, carry], yaw, what)
+        # the first spot the arm reaches, both above it and down at the release height,
+        # with the hand's body clear of the walls there (a hand 21 cm across lowered
+        # beside a box's wall meets it); the hand may turn a quarter turn to fit
+        yaws = [yaw] if fixed_yaw else [yaw, yaw + math.pi / 2]
+        obstacles = world.boxes(exclude=(oid,))
+        fits = [(s, yw) for s in spots[:12] for yw in yaws
+                if arm.ik([s[0], s[1], carry], yw) is not None
+                and arm.ik([s[0], s[1], release], yw) is not None]
+        (x, y), yaw = next(((s, yw) for s, yw in fits
+                            if first_hit(hand_box((s[0], s[1], release), yw), obstacles) is None),
+                           fits[0] if fits else (spots[0], yaw))
+        yield from move_to(world, arm, [x, y, carry], yaw, what, exclude=(oid,),
+                           held=held_sphere(world, arm, oid))
         if not holding(world, arm, oid):
             return (yield from _fail(world, arm, f"{oid} was dropped on the way to {what}"))
         yield from line_to(world, arm, [x, y, release], yaw, what)
@@ -459,7 +485,7 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
         world.lowered.add(oid)  # let go at the release height: set down, not dropped
         yield from line_to(world, arm, [x, y, carry], yaw, what)
         if home_after:
-            yield from joint_move(world, arm, arm.tucked[arm.arm_idx])
+            yield from joint_move(world, arm, arm.tucked[arm.arm_idx], exclude=(oid,))
         release_zone(world, arm, zone)
         yield from wait(world, 0.2)
     except SkillFailed as e:

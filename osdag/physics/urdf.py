@@ -99,3 +99,16 @@ def load_arm(loader, r: Robot, path: Path, *, keep_visuals: bool):
     if art is None or not hasattr(art, "get_active_joints"):
         raise model_error(r, path, "cannot be loaded: it holds no robot articulation")
     return art
+
+
+def joint_limits(urdf) -> dict[str, tuple[float, float]]:
+    """Each joint's (effort, velocity) limit as the URDF states it (N·m or N, rad/s or
+    m/s); joints without a `<limit>` are left out. SAPIEN's loader does not apply them."""
+    from xml.etree import ElementTree as ET
+
+    out = {}
+    for j in ET.parse(str(urdf)).getroot().iter("joint"):
+        lim = j.find("limit")
+        if lim is not None and lim.get("effort") and lim.get("velocity"):
+            out[j.get("name")] = (float(lim.get("effort")), float(lim.get("velocity")))
+    return out

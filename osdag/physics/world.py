@@ -77,6 +77,10 @@ class PhysicsWorld:
         #: the table top and the pedestals, as `footprint.Box`es (set by `build`)
         self.table_box = None
         self.fixed_boxes: list = []
+        #: how the arms' moves were found (`osdag.physics.motion`)
+        from osdag.physics.motion import MotionStats
+
+        self.motion = MotionStats()
         #: object → grasp candidates that failed on it (not by an injected fault): a
         #: retry takes the next candidate (`osdag.physics.grasps`)
         self.failed_grasps: dict[str, set[str]] = {}
@@ -92,7 +96,10 @@ class PhysicsWorld:
     def step(self) -> None:
         """One control tick: `control_every` physics steps."""
         s = self.sapien_scene
+        arms = list(self.arms.values())
         for _ in range(self.control_every):
+            for a in arms:  # each arm's controller holds its links up against gravity
+                a.compensate()
             s.step()
         self.steps += self.control_every
 
@@ -380,6 +387,19 @@ class PhysicsWorld:
                 out.append(Box(name, "stand", (x, y, top / 2), (0.045, 0.045, top / 2)))
         out.extend(self.fixed_boxes)
         return out
+
+    def touched_by(self, names: set[str]) -> list[str]:
+        """The bodies (by entity name) that the bodies named `names` touch now."""
+        out = set()
+        for c in self.sapien_scene.get_contacts():
+            n0, n1 = c.bodies[0].entity.name, c.bodies[1].entity.name
+            if not any(pt.separation < 0.002 for pt in c.points):
+                continue
+            if n0 in names and n1 not in names:
+                out.add(n1)
+            elif n1 in names and n0 not in names:
+                out.add(n0)
+        return sorted(out)
 
     def goal_unmet(self) -> list[str]:
         """Sentences for each goal of the scene that the final poses do not satisfy."""

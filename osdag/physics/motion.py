@@ -1,0 +1,384 @@
+"""Obstacle-aware arm motion: collision checks, RRT-Connect in joint space, timing.
+
+Why this planner: `mplib` (SAPIEN's own) needs numpy < 2 and SAPIEN 3.0.3 here runs
+on numpy 2; OMPL's and coal's Python wheels would add a second kinematics and mesh
+stack beside SAPIEN's pinocchio model, which the arms already use for IK. So the
+planner is a plain RRT-Connect (Kuffner & LaValle 2000) in the arm's joint space, with
+shortcutting, on that same pinocchio model: forward kinematics gives the link frames,
+and the arm is checked as spheres against the world as boxes.
+
+The collision model (`ArmBody`): spheres along the arm's skeleton (the segments
+between successive link origins, `LINK_RADIUS`), the hand's width (`HAND_SPHERES`) and
+its open fingers, and a held object as one sphere at its place in the hand. The world:
+`PhysicsWorld.boxes()` (the table top, bowl and box walls and floors, the drawer's
+cabinet and tray where its slide is now, the stands, pedestals, every object but the
+one being picked or carried) and the other arms' bodies where they are now (their
+spheres, base column included). Obstacles the arm already touches at the start of a
+move, or will touch at its end (the table under a grasp, the object being let go),
+are the contacts the move begins or ends with, not in its way: they are left out.
+Self-collision is not checked (the IK solutions and paths between them keep the
+Panda's links apart; PhysX would show a clash as tracking error, a failed move).
+
+`plan(world, arm, q_goal, ...)` returns the straight joint-space line when it is clear
+(most moves: no planning cost), else an RRT-Connect path (seeded per world tick, so a
+run is the same every time), else the straight line again with `planned=False` (the
+move is tried, physics judges it). `path_seconds` times a path so that no joint passes
+its URDF velocity limit (scaled by `VELOCITY_SHARE`) and, with the arm's mass matrix
+along the path, no joint needs more than `EFFORT_SHARE` of its URDF effort to
+accelerate (gravity is compensated separately, `Arm.compensate`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+#: radius (m) of the spheres along the arm's skeleton, and their spacing
+LINK_RADIUS = 0.06
+SPHERE_STEP = 0.05
+#: the hand: sphere centres in the hand link's frame (across the fingers, along the
+#: approach) and their radius; the open fingers as small spheres by the grasp point
+HAND_SPHERES = ((0.0, 0.0), (0.065, 0.0), (-0.065, 0.0))
+HAND_RADIUS = 0.035
+FINGER_RADIUS = 0.012
+FINGER_OUT = 0.045
+#: self-collision, as the Panda shows it folded close to its base: the wrist (links
+#: from the fifth on) nearer the base column's axis than this (m), below the column's
+#: top plus `COLUMN_ABOVE`, meets the column (PhysX holds it there, the joint stalls)
+WRIST_CLEAR = 0.2
+COLUMN_ABOVE = 0.1
+#: joint-space resolution (rad, max-norm) at which a path is checked
+CHECK_STEP = 0.04
+#: RRT-Connect: step (rad), iterations, wall-seconds budget, shortcut tries
+RRT_STEP = 0.25
+RRT_ITERS = 3000
+RRT_BUDGET = 0.6
+SHORTCUTS = 60
+#: share of the URDF velocity limit a planned motion may reach, and of its effort
+#: limit the acceleration may take (the rest: what the drives need to track, and what
+#: a held object weighs)
+VELOCITY_SHARE = 0.7
+EFFORT_SHARE = 0.5
+#: a minimum-jerk move's peak speed and acceleration over D/T and D/T²
+MINJERK_PEAK = 1.875
+MINJERK_ACCEL = 5.7735
+
+
+@dataclass
+class MotionStats:
+    """How the moves of a run were found: straight, planned, or not found."""
+
+    straight: int = 0
+    planned: int = 0
+    unplanned: int = 0  # straight line collides and no path was found: tried anyway
+    seconds: float = 0.0  # wall seconds spent planning
+    notes: list[str] = field(default_factory=list)
+
+
+def _rot(q):
+    """The rotation matrix of a quaternion (w, x, y, z)."""
+    import numpy as np
+
+    w, x, y, z = (float(v) for v in q)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+class ArmBody:
+    """An arm's collision spheres at given joint positions (world frame)."""
+
+    def __init__(self, arm):
+        import numpy as np
+
+        self.arm = arm
+        names = [ln.name for ln in arm.art.links]
+        fingers = {ln.name for ln in arm.finger_links}
+        self.chain = [i for i, n in enumerate(names[: arm.ee_index + 1]) if n not in fingers]
+        self.hand = next((i for i, n in enumerate(names) if n.endswith("hand")), arm.ee_index)
+        self.R = _rot(arm.base_pose.q)
+        self.t = np.asarray(arm.base_pose.p, dtype=float)
+
+    def self_clash(self, q_arm) -> bool:
+        """Whether the arm folds its wrist into its own base column at `q_arm` (see
+        `WRIST_CLEAR`); only for 7-joint arms (the Panda's layout)."""
+        import numpy as np
+
+        if self.arm.n_arm != 7 or len(self.chain) < 7:
+            return False
+        pin = self.arm.pin
+        pin.compute_forward_kinematics(self.arm.seeded(q_arm))
+        pts = [np.asarray(pin.get_link_pose(i).p, dtype=float) for i in self.chain]
+        top = pts[1][2] + COLUMN_ABOVE
+        return any(float(np.hypot(p[0], p[1])) < WRIST_CLEAR and p[2] < top for p in pts[5:])
+
+    def spheres(self, q_arm, base_column: bool = False, held=None):
+        """(centres (n, 3), radii (n,)) of the arm at arm joints `q_arm`; `held`: a
+        (offset from the grasp frame in world axes, radius) sphere carried along."""
+        import numpy as np
+
+        pin = self.arm.pin
+        full = self.arm.seeded(q_arm)
+        pin.compute_forward_kinematics(full)
+        pts = [np.asarray(pin.get_link_pose(i).p, dtype=float) for i in self.chain]
+        ee = pin.get_link_pose(self.arm.ee_index)
+        hand = pin.get_link_pose(self.hand)
+        cs, rs = [], []
+        start = 0 if base_column else 1
+        skel = [pts[0]]
+        for p in pts[1:]:
+            if np.linalg.norm(p - skel[-1]) > 1e-3:
+                skel.append(p)
+        # the skeleton up to the hand (the fingers are spheres of their own)
+        hand_p = np.asarray(hand.p, dtype=float)
+        for a, b in zip(skel[start:-1], skel[start + 1:]):
+            if np.linalg.norm(a - hand_p) < 1e-3:
+                break
+            n = max(1, int(math.ceil(np.linalg.norm(b - a) / SPHERE_STEP)))
+            for k in range(n + 1):
+                cs.append(a + (b - a) * k / n)
+                rs.append(LINK_RADIUS)
+        Rh = _rot(hand.q)
+        for across, up in HAND_SPHERES:
+            cs.append(hand_p + Rh @ np.array([0.0, across, up]))  # hand frame: y across, z out
+            rs.append(HAND_RADIUS)
+        Re = _rot(ee.q)
+        ee_p = np.asarray(ee.p, dtype=float)
+        for side in (-1, 1):
+            cs.append(ee_p + Re @ np.array([0.0, side * FINGER_OUT, -0.01]))
+            rs.append(FINGER_RADIUS)
+        c = np.asarray(cs) @ self.R.T + self.t
+        r = np.asarray(rs)
+        if held is not None:
+            off, rad = held
+            e = self.R @ ee_p + self.t
+            c = np.vstack([c, e + np.asarray(off)])
+            r = np.append(r, rad)
+        return c, r
+
+
+class Scene:
+    """The obstacles of one move, as arrays: boxes (centre, half, yaw) and spheres."""
+
+    def __init__(self, boxes, spheres=None):
+        import numpy as np
+
+        self.n = len(boxes)
+        self.c = np.array([b.centre for b in boxes], dtype=float).reshape(-1, 3)
+        self.h = np.array([b.half for b in boxes], dtype=float).reshape(-1, 3)
+        yaw = np.array([b.yaw for b in boxes], dtype=float)
+        self.cos, self.sin = np.cos(yaw), np.sin(yaw)
+        self.names = [f"{b.owner}'s {b.what}" if b.what not in ("body", "top") else b.owner for b in boxes]
+        self.sc, self.sr = spheres if spheres is not None else (np.zeros((0, 3)), np.zeros(0))
+        self.keep_boxes = np.ones(self.n, dtype=bool)
+        self.keep_spheres = np.ones(len(self.sr), dtype=bool)
+
+    def hits(self, c, r):
+        """(box mask, sphere mask): which obstacles the spheres (c, r) meet."""
+        import numpy as np
+
+        if self.n:
+            d = c[None, :, :] - self.c[:, None, :]  # (boxes, spheres, 3)
+            lx = self.cos[:, None] * d[..., 0] + self.sin[:, None] * d[..., 1]
+            ly = -self.sin[:, None] * d[..., 0] + self.cos[:, None] * d[..., 1]
+            ex = np.maximum(np.abs(lx) - self.h[:, None, 0], 0.0)
+            ey = np.maximum(np.abs(ly) - self.h[:, None, 1], 0.0)
+            ez = np.maximum(np.abs(d[..., 2]) - self.h[:, None, 2], 0.0)
+            box = ((ex * ex + ey * ey + ez * ez) < (r[None, :] ** 2)).any(axis=1)
+        else:
+            box = np.zeros(0, dtype=bool)
+        if len(self.sr):
+            dd = np.linalg.norm(c[None, :, :] - self.sc[:, None, :], axis=2)
+            sph = (dd < r[None, :] + self.sr[:, None]).any(axis=1)
+        else:
+            sph = np.zeros(0, dtype=bool)
+        return box, sph
+
+    def ignore_contacts(self, c, r) -> None:
+        """Leave out what these spheres touch already (a move's start or end contacts)."""
+        box, sph = self.hits(c, r)
+        self.keep_boxes &= ~box
+        self.keep_spheres &= ~sph
+
+    def collides(self, c, r) -> bool:
+        box, sph = self.hits(c, r)
+        return bool((box & self.keep_boxes).any() or (sph & self.keep_spheres).any())
+
+    def what(self, c, r) -> str:
+        box, sph = self.hits(c, r)
+        hit = [self.names[i] for i in range(self.n) if box[i] and self.keep_boxes[i]]
+        return hit[0] if hit else ("another arm" if (sph & self.keep_spheres).any() else "nothing")
+
+
+def move_scene(world, arm, exclude=(), held=None):
+    """The obstacles `arm` must avoid now: the world's boxes (less `exclude`, the arm's
+    own pedestal) and the other arms' bodies where they are."""
+    import numpy as np
+
+    boxes = [b for b in world.boxes(exclude=exclude) if b.owner != arm.id]
+    cs, rs = [], []
+    for other in world.arms.values():
+        if other is arm:
+            continue
+        c, r = body_of(world, other).spheres(other.arm_qpos(), base_column=True)
+        cs.append(c)
+        rs.append(r)
+    spheres = (np.vstack(cs), np.concatenate(rs)) if cs else None
+    return Scene(boxes, spheres)
+
+
+def body_of(world, arm) -> ArmBody:
+    """The arm's collision model (made once per arm)."""
+    if getattr(arm, "_body", None) is None:
+        arm._body = ArmBody(arm)
+    return arm._body
+
+
+def _edge_free(body, scene, a, b, held) -> bool:
+    import numpy as np
+
+    n = max(1, int(math.ceil(float(np.max(np.abs(b - a))) / CHECK_STEP)))
+    for k in range(1, n + 1):
+        q = a + (b - a) * k / n
+        c, r = body.spheres(q, held=held)
+        if scene.collides(c, r) or (k < n and body.self_clash(q)):
+            return False
+    return True
+
+
+def _rrt_connect(body, scene, q0, q1, lo, hi, rng, held, deadline):
+    """RRT-Connect between q0 and q1 (both collision-free); a list of waypoints or None."""
+    import numpy as np
+
+    trees = [([q0], [-1]), ([q1], [-1])]
+
+    def nearest(tree, q):
+        nodes = np.asarray(tree[0])
+        return int(np.argmin(np.max(np.abs(nodes - q), axis=1)))
+
+    def steer(a, b):
+        d = b - a
+        m = float(np.max(np.abs(d)))
+        return b if m <= RRT_STEP else a + d * (RRT_STEP / m)
+
+    def extend(tree, q):
+        i = nearest(tree, q)
+        new = steer(tree[0][i], q)
+        if not _edge_free(body, scene, tree[0][i], new, held):
+            return None, "trapped"
+        tree[0].append(new)
+        tree[1].append(i)
+        return len(tree[0]) - 1, ("reached" if np.allclose(new, q) else "advanced")
+
+    def connect(tree, q):
+        while True:
+            i, st = extend(tree, q)
+            if st != "advanced":
+                return i, st
+
+    def path(tree, i):
+        out = []
+        while i != -1:
+            out.append(tree[0][i])
+            i = tree[1][i]
+        return out
+
+    for it in range(RRT_ITERS):
+        if time.perf_counter() > deadline:
+            return None
+        a, b = trees[it % 2], trees[(it + 1) % 2]
+        sample = lo + rng.random(len(lo)) * (hi - lo)
+        i, st = extend(a, sample)
+        if st == "trapped":
+            continue
+        j, st2 = connect(b, a[0][i])
+        if st2 == "reached":
+            pa, pb = path(a, i), path(b, j)
+            p = pa[::-1] + pb[1:]
+            return p if it % 2 == 0 else p[::-1]
+    return None
+
+
+def _shortcut(body, scene, qs, rng, held):
+    import numpy as np
+
+    qs = list(qs)
+    for _ in range(SHORTCUTS):
+        if len(qs) <= 2:
+            break
+        i, j = sorted(rng.choice(len(qs), 2, replace=False))
+        if j - i < 2:
+            continue
+        if _edge_free(body, scene, qs[i], qs[j], held):
+            qs = qs[: i + 1] + qs[j:]
+    return [np.asarray(q) for q in qs]
+
+
+def plan(world, arm, q_goal, *, exclude=(), held=None):
+    """Joint waypoints from where `arm` is to `q_goal` avoiding the obstacles, and
+    whether they are collision-free by the model (see the module doc)."""
+    import numpy as np
+
+    stats = world.motion
+    q0 = np.asarray(arm.arm_qpos(), dtype=float)
+    q1 = np.asarray(q_goal, dtype=float)
+    body = body_of(world, arm)
+    scene = move_scene(world, arm, exclude, held)
+    for q in (q0, q1):
+        c, r = body.spheres(q, held=held)
+        scene.ignore_contacts(c, r)
+    if _edge_free(body, scene, q0, q1, held):
+        stats.straight += 1
+        return [q0, q1], True
+    t0 = time.perf_counter()
+    joints = arm.art.get_active_joints()
+    lim = np.array([joints[i].limit[0] for i in arm.arm_idx], dtype=float)
+    rng = np.random.default_rng([world.steps, sum(map(ord, arm.id))])
+    path = _rrt_connect(body, scene, q0, q1, lim[:, 0], lim[:, 1], rng, held, t0 + RRT_BUDGET)
+    if path is not None:
+        path = _shortcut(body, scene, path, rng, held)
+    stats.seconds += time.perf_counter() - t0
+    if path is None:
+        stats.unplanned += 1
+        # what the straight line would meet, for the notes
+        n = max(1, int(math.ceil(float(np.max(np.abs(q1 - q0))) / CHECK_STEP)))
+        for k in range(1, n + 1):
+            c, r = body.spheres(q0 + (q1 - q0) * k / n, held=held)
+            if scene.collides(c, r):
+                stats.notes.append(f"t={world.now:.2f} {arm.id}: no path around {scene.what(c, r)}")
+                break
+        return [q0, q1], False
+    stats.planned += 1
+    return path, True
+
+
+def path_seconds(arm, qs) -> float:
+    """The shortest time a minimum-jerk run along joint waypoints `qs` may take:
+    every joint under `VELOCITY_SHARE` of its URDF velocity limit, and the torque to
+    accelerate the arm (mass matrix at each waypoint) under `EFFORT_SHARE` of its
+    effort limit."""
+    import numpy as np
+
+    qs = [np.asarray(q, dtype=float) for q in qs]
+    seg = [b - a for a, b in zip(qs, qs[1:])]
+    total = sum(float(np.linalg.norm(s)) for s in seg)
+    if total <= 1e-9:
+        return 0.0
+    vmax = np.asarray(arm.vmax) * VELOCITY_SHARE
+    effort = np.asarray(arm.effort) * EFFORT_SHARE
+    t = 0.0
+    for a, s in zip(qs, seg):
+        n = float(np.linalg.norm(s))
+        if n <= 1e-12:
+            continue
+        u = np.abs(s) / n  # joint speed per unit of path speed
+        t = max(t, MINJERK_PEAK * total * float(np.max(u / vmax)))
+        full = arm.seeded(a)
+        M = np.asarray(arm.pin.compute_generalized_mass_matrix(full))[np.ix_(arm.arm_idx, arm.arm_idx)]
+        tau = np.abs(M @ (s / n))  # torque per unit of path acceleration
+        t = max(t, math.sqrt(MINJERK_ACCEL * total * float(np.max(tau / effort))))
+    return t
