@@ -9,7 +9,7 @@ may take an object, best first — pure geometry, no sapien:
   below it: less of the hand goes down, for a cup beside a wall), at yaws around the
   radial; a cup lying on its side: across its axis, at its middle or 1.5 cm either side;
 * fruit (a sphere): at its equator, any yaw (around the radial first);
-* a banana, a spoon, a fork (long things lying along their x axis): across the long
+* a banana, a spoon, a fork, a knife (long things lying along their x axis): across the long
   axis, at the middle or 2 cm either side, the hand turned a little at most;
 * containers (bowls, plates, boxes, the drawer) are never picked: they are where
   things go (a drawer is opened by its handle).
@@ -80,6 +80,10 @@ def candidates(kind: str, position, yaw: float, lying_axis: float | None, base) 
     x, y, z = (float(v) for v in position)
     rad = _radial((x, y), base)
     top = z + spec.half[2]
+    # the pads' lower edges stay clear of what the object lies on (a flat spoon is
+    # pinched by its upper part)
+    bottom = z - (spec.half[0] if lying_axis is not None else spec.half[2])
+    low = bottom + PAD_HALF[2] - PAD_UP + 0.004
     out: list[tuple[str, tuple[float, float, float], float, float, float]] = []
 
     def add(label, pt, yw, cost, width):
@@ -114,7 +118,7 @@ def candidates(kind: str, position, yaw: float, lying_axis: float | None, base) 
             for turn in (0.0, 0.5, -0.5, 1.0, -1.0, math.pi / 2):
                 add(f"{name}{turn:+.1f}", (x, y, zg), rad + turn, extra + abs(_wrap(turn)) * 0.3, spec.half[0])
     grasps = [
-        Grasp(f"{label} tilt{tilt:+.1f}", pt, yw, tilt, cost + abs(tilt) * 0.6, width)
+        Grasp(f"{label} tilt{tilt:+.1f}", (pt[0], pt[1], max(pt[2], low)), yw, tilt, cost + abs(tilt) * 0.6, width)
         for label, pt, yw, cost, width in out
         for tilt in GRASP_TILTS
     ]

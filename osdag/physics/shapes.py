@@ -1,6 +1,6 @@
 """What each kind of object is made of in physics, and the fixed dimensions (metres).
 
-A cube is a 4 cm box, a bowl a thin base with four low walls, a box a bigger open box,
+A cube is a 4 cm box, cutlery a flat bar, a bowl a thin base with four low walls, a box a bigger open box,
 an apple a sphere, a banana a capsule, a cup a cylinder; a drawer is an articulation (a
 fixed cabinet and a tray on a prismatic joint with a handle bar), its dimensions below.
 Things that stand above the floor get a support pad, handoff points a stand.
@@ -41,6 +41,10 @@ SHAPES: dict[str, Shape] = {
     "ball": Shape("sphere", (0.025, 0.025, 0.025), grip=0.05, symmetry=0.0),
     # a capsule lying along x: the fingers close across it (along y)
     "banana": Shape("capsule", (0.07, 0.018, 0.018), grip=0.036, symmetry=math.pi),
+    # cutlery: a flat bar lying along x (a spoon's handle, chunky enough to pinch)
+    "spoon": Shape("box", (0.075, 0.012, 0.01), grip=0.024, symmetry=math.pi),
+    "fork": Shape("box", (0.075, 0.012, 0.01), grip=0.024, symmetry=math.pi),
+    "knife": Shape("box", (0.08, 0.01, 0.01), grip=0.02, symmetry=math.pi),
     # an upright cylinder
     "cup": Shape("cylinder", (0.028, 0.028, 0.045), grip=0.056, symmetry=0.0),
     "can": Shape("cylinder", (0.028, 0.028, 0.045), grip=0.056, symmetry=0.0),
