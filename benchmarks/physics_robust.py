@@ -18,8 +18,9 @@ scene geometry check and reach by IK); the table says how many were drawn and re
 Every plan runs fault-free and with faults P (each pick's hand opens mid-lift with
 probability P; `--drops Q` also each carry's), seeds 0..S-1.
 
-Columns: runs, success (every task done and the goal holding in the final physics
-poses), mean recoveries per run (executor recovery picks), mean retries, mean
+Columns: P (fault probability), plans, refused (layouts drawn that validate refused),
+runs, success (every task done and the goal holding in the final physics poses),
+faults (failed attempts with an injected fault, per run), mean recoveries per run (executor recovery picks), mean retries, mean
 makespan (simulated s), real-time factor (simulated ÷ wall seconds, over the family),
 false done (a task reported done that the final physics state contradicts — see
 `benchmarks/physics_faults.false_dones` — plus runs reported successful with a goal
@@ -132,7 +133,9 @@ def shared(template: Plan, seed: int) -> Plan:
 
 
 def cups_cutlery(template: Plan, seed: int) -> Plan:
-    """Fruit onto a plate, a cup and a spoon into a drawer, the drawer closed (task3's arms)."""
+    """Fruit (an apple, an orange) onto a plate, a cup and a spoon into a drawer, the
+    drawer closed (task3's arms). (A banana 14 cm long and an apple do not fit side by
+    side on an 18 cm plate: the second set-down pushed the first off.)"""
     rng = random.Random(seed)
     a, b = _robots(template)
     drawer = SceneObject("drawer", "drawer", (0.55 + rng.uniform(-0.03, 0.03), rng.uniform(-0.05, 0.05), 0.15),
@@ -140,17 +143,17 @@ def cups_cutlery(template: Plan, seed: int) -> Plan:
     plate = SceneObject("plate", "plate", (rng.uniform(-0.35, -0.15), rng.uniform(-0.08, 0.08), 0.012))
     objs = [drawer, plate,
             SceneObject("apple", "apple", (rng.uniform(-0.1, 0.15), rng.uniform(0.25, 0.35), 0.035), color="red"),
-            SceneObject("banana", "banana", (rng.uniform(-0.45, -0.25), rng.uniform(0.25, 0.35), 0.018)),
+            SceneObject("orange", "orange", (rng.uniform(-0.45, -0.25), rng.uniform(0.25, 0.35), 0.03)),
             SceneObject("cup", "cup", (rng.uniform(0.0, 0.2), rng.uniform(-0.35, -0.25), 0.045)),
             SceneObject("spoon", "spoon", (rng.uniform(-0.3, -0.15), rng.uniform(-0.38, -0.28), 0.01))]
     T = Task
     tasks = (T(1, a.id, "open", "drawer", None, ()),
              T(2, b.id, "pick", "apple", None, ()), T(3, b.id, "place", "apple", "plate", (2,)),
-             T(4, b.id, "pick", "banana", None, ()), T(5, b.id, "place", "banana", "plate", (3, 4)),
+             T(4, b.id, "pick", "orange", None, ()), T(5, b.id, "place", "orange", "plate", (3, 4)),
              T(6, a.id, "pick", "cup", None, ()), T(7, a.id, "place", "cup", "drawer", (1, 6)),
              T(8, a.id, "pick", "spoon", None, (7,)), T(9, a.id, "place", "spoon", "drawer", (8,)),
              T(10, a.id, "close", "drawer", None, (9,)))
-    goal = (Goal("apple", inside="plate"), Goal("banana", inside="plate"), Goal("cup", inside="drawer"),
+    goal = (Goal("apple", inside="plate"), Goal("orange", inside="plate"), Goal("cup", inside="drawer"),
             Goal("spoon", inside="drawer"), Goal("drawer", state={"open": False}))
     scene = dataclasses.replace(template.scene, name=f"cups{seed}", objects=tuple(objs), goal=goal,
                                 handoffs=(), source=None)
@@ -197,14 +200,14 @@ def main() -> None:
     from osdag.physics.execute import execute
 
     print(f"layouts {a.layouts} per plan, seeds 0..{a.seeds - 1}, faults P = {a.faults}, drops Q = {a.drops}")
-    head = (f"{'family':<13} {'faults':>6} {'plans':>5} {'refused':>7} {'runs':>4} {'success':>8} "
-            f"{'recov.':>6} {'retries':>7} {'makespan':>8} {'RTF':>6} {'false done':>10} {'planned':>9}")
+    head = (f"{'family':<13} {'P':>4} {'plans':>5} {'refused':>7} {'runs':>4} {'success':>8} "
+            f"{'faults':>6} {'recov.':>6} {'retries':>7} {'makespan':>8} {'RTF':>6} {'false done':>10} {'planned':>9}")
     print(head)
     print("-" * len(head))
     three = []
     for fam, plans, drawn in families(a.layouts):
         for p_fault in (0.0, a.faults):
-            runs = ok = false = 0
+            runs = ok = false = injected = 0
             recs, retries, spans, sim, wall = [], [], [], 0.0, 0.0
             planned = moves = 0
             failed = []
@@ -216,6 +219,7 @@ def main() -> None:
                     false += false_dones(plan, res)
                     outs = res.outcomes
                     recs.append(sum(len(o.get("recoveries", [])) for o in outs))
+                    injected += sum(1 for o in outs for f in o["failures"] if f.get("fault"))
                     retries.append(sum(max(0, o["attempts"] - 1) for o in outs))
                     spans.append(res.makespan)
                     sim += res.makespan
@@ -230,10 +234,10 @@ def main() -> None:
                                for o in outs if o["status"] == "failed"] or res.schedule.unmet_goals
                         failed.append(f"{plan.name} seed {seed}: {why[0] if why else '?'}")
             if not runs:
-                print(f"{fam:<13} {p_fault:>6.2f} {len(plans):>5} {drawn - len(plans):>7}    0")
+                print(f"{fam:<13} {p_fault:>4.2f} {len(plans):>5} {drawn - len(plans):>7}    0")
                 continue
-            print(f"{fam:<13} {p_fault:>6.2f} {len(plans):>5} {drawn - len(plans):>7} {runs:>4} "
-                  f"{100 * ok / runs:>7.1f}% {statistics.mean(recs):>6.2f} {statistics.mean(retries):>7.2f} "
+            print(f"{fam:<13} {p_fault:>4.2f} {len(plans):>5} {drawn - len(plans):>7} {runs:>4} "
+                  f"{100 * ok / runs:>7.1f}% {injected / runs:>6.2f} {statistics.mean(recs):>6.2f} {statistics.mean(retries):>7.2f} "
                   f"{statistics.mean(spans):>7.1f}s {sim / max(wall, 1e-9):>5.1f}x {false:>10} "
                   f"{planned:>4}/{moves:<4}", flush=True)
             if a.verbose:

@@ -13,9 +13,10 @@ its open fingers, and a held object as one sphere at its place in the hand. The 
 `PhysicsWorld.boxes()` (the table top, bowl and box walls and floors, the drawer's
 cabinet and tray where its slide is now, the stands, pedestals, every object but the
 one being picked or carried) and the other arms' bodies where they are now (their
-spheres, base column included). Obstacles the arm already touches at the start of a
+spheres, base column included). Boxes the arm already touches at the start of a
 move, or will touch at its end (the table under a grasp, the object being let go),
-are the contacts the move begins or ends with, not in its way: they are left out.
+are the contacts the move begins or ends with, not in its way: they are left out;
+another arm never is.
 Self-collision is not checked (the IK solutions and paths between them keep the
 Panda's links apart; PhysX would show a clash as tracking error, a failed move).
 
@@ -54,7 +55,7 @@ CHECK_STEP = 0.04
 #: RRT-Connect: step (rad), iterations, wall-seconds budget, shortcut tries
 RRT_STEP = 0.25
 RRT_ITERS = 3000
-RRT_BUDGET = 0.6
+RRT_BUDGET = 0.3
 SHORTCUTS = 60
 #: share of the URDF velocity limit a planned motion may reach, and of its effort
 #: limit the acceleration may take (the rest: what the drives need to track, and what
@@ -199,10 +200,10 @@ class Scene:
         return box, sph
 
     def ignore_contacts(self, c, r) -> None:
-        """Leave out what these spheres touch already (a move's start or end contacts)."""
-        box, sph = self.hits(c, r)
+        """Leave out the boxes these spheres touch already (a move's start or end
+        contacts: the table under a grasp). Another arm is never left out."""
+        box, _sph = self.hits(c, r)
         self.keep_boxes &= ~box
-        self.keep_spheres &= ~sph
 
     def collides(self, c, r) -> bool:
         box, sph = self.hits(c, r)
@@ -335,6 +336,13 @@ def plan(world, arm, q_goal, *, exclude=(), held=None):
         stats.straight += 1
         return [q0, q1], True
     t0 = time.perf_counter()
+    for q in (q0, q1):  # an end the model has in collision (another arm): no search
+        c, r = body.spheres(q, held=held)
+        if scene.collides(c, r):
+            stats.unplanned += 1
+            stats.notes.append(f"t={world.now:.2f} {arm.id}: {'starts' if q is q0 else 'ends'} "
+                               f"touching {scene.what(c, r)}")
+            return [q0, q1], False
     joints = arm.art.get_active_joints()
     lim = np.array([joints[i].limit[0] for i in arm.arm_idx], dtype=float)
     rng = np.random.default_rng([world.steps, sum(map(ord, arm.id))])
