@@ -118,8 +118,9 @@ def shared(template: Plan, seed: int) -> Plan:
     colors = ["red", "green", "blue", "yellow"]
     for k, r in enumerate((a, a, b, b)):
         side = -1 if r is a else 1
-        x = rng.uniform(-0.4, 0.4)
-        y = side * rng.uniform(0.2, 0.38)
+        # in the arm's own half, 28–50 cm from its base (where a Panda grasps well)
+        ang, dist = rng.uniform(-1.1, 1.1), rng.uniform(0.28, 0.5)
+        x, y = r.base[0] + dist * math.sin(ang), r.base[1] - side * dist * math.cos(ang)
         cid = f"{colors[k]}_cube"
         cubes.append(SceneObject(cid, "cube", (x, y, 0.02), color=colors[k]))
         bowl = bowls[k % nb].id

@@ -75,7 +75,7 @@ def test_a_move_through_a_box_wall_goes_over_it():
     qb = arm.ik([0.45, -0.5, 0.07], 0.0)  # inside the box, below its rim (10 cm)
     assert qa is not None and qb is not None
     _run(w, skills.joint_move(w, arm, qa[arm.arm_idx]))
-    body = motion.body_of(w, arm)
+    body = motion.body_of(arm)
     scene = motion.move_scene(w, arm)
     q0, q1 = arm.arm_qpos(), qb[arm.arm_idx]
     assert not motion._edge_free(body, scene, q0, q1, None)  # the straight line meets the wall

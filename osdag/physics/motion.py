@@ -17,8 +17,10 @@ spheres, base column included). Boxes the arm already touches at the start of a
 move, or will touch at its end (the table under a grasp, the object being let go),
 are the contacts the move begins or ends with, not in its way: they are left out;
 another arm never is.
-Self-collision is not checked (the IK solutions and paths between them keep the
-Panda's links apart; PhysX would show a clash as tracking error, a failed move).
+Self-collision is checked only where it stalled the arm: a grasp's descent that
+folds the wrist (links 5–6) into the arm's own base column (`ArmBody.self_clash`,
+used by `skills.plan_descent`); elsewhere PhysX shows a clash as tracking error, a
+failed move.
 
 `plan(world, arm, q_goal, ...)` returns the straight joint-space line when it is clear
 (most moves: no planning cost), else an RRT-Connect path (seeded per world tick, so a
@@ -115,7 +117,7 @@ class ArmBody:
         pin.compute_forward_kinematics(self.arm.seeded(q_arm))
         pts = [np.asarray(pin.get_link_pose(i).p, dtype=float) for i in self.chain]
         top = pts[1][2] + COLUMN_ABOVE
-        return any(float(np.hypot(p[0], p[1])) < WRIST_CLEAR and p[2] < top for p in pts[5:])
+        return any(float(np.hypot(p[0], p[1])) < WRIST_CLEAR and p[2] < top for p in pts[5:7])
 
     def spheres(self, q_arm, base_column: bool = False, held=None):
         """(centres (n, 3), radii (n,)) of the arm at arm joints `q_arm`; `held`: a
@@ -225,14 +227,14 @@ def move_scene(world, arm, exclude=(), held=None):
     for other in world.arms.values():
         if other is arm:
             continue
-        c, r = body_of(world, other).spheres(other.arm_qpos(), base_column=True)
+        c, r = body_of(other).spheres(other.arm_qpos(), base_column=True)
         cs.append(c)
         rs.append(r)
     spheres = (np.vstack(cs), np.concatenate(rs)) if cs else None
     return Scene(boxes, spheres)
 
 
-def body_of(world, arm) -> ArmBody:
+def body_of(arm) -> ArmBody:
     """The arm's collision model (made once per arm)."""
     if getattr(arm, "_body", None) is None:
         arm._body = ArmBody(arm)
@@ -246,7 +248,7 @@ def _edge_free(body, scene, a, b, held) -> bool:
     for k in range(1, n + 1):
         q = a + (b - a) * k / n
         c, r = body.spheres(q, held=held)
-        if scene.collides(c, r) or (k < n and body.self_clash(q)):
+        if scene.collides(c, r):
             return False
     return True
 
@@ -327,7 +329,7 @@ def plan(world, arm, q_goal, *, exclude=(), held=None):
     stats = world.motion
     q0 = np.asarray(arm.arm_qpos(), dtype=float)
     q1 = np.asarray(q_goal, dtype=float)
-    body = body_of(world, arm)
+    body = body_of(arm)
     scene = move_scene(world, arm, exclude, held)
     for q in (q0, q1):
         c, r = body.spheres(q, held=held)
@@ -355,7 +357,8 @@ def plan(world, arm, q_goal, *, exclude=(), held=None):
         # what the straight line would meet, for the notes
         n = max(1, int(math.ceil(float(np.max(np.abs(q1 - q0))) / CHECK_STEP)))
         for k in range(1, n + 1):
-            c, r = body.spheres(q0 + (q1 - q0) * k / n, held=held)
+            q = q0 + (q1 - q0) * k / n
+            c, r = body.spheres(q, held=held)
             if scene.collides(c, r):
                 stats.notes.append(f"t={world.now:.2f} {arm.id}: no path around {scene.what(c, r)}")
                 break

@@ -17,6 +17,8 @@ it, reach is the radius check of `osdag.core.world`.
 
 from __future__ import annotations
 
+import math
+
 from osdag.errors import Problem
 from osdag.model import Plan
 
@@ -50,7 +52,7 @@ def reach_problems(plan: Plan) -> list[Problem]:
         if t.action in ("open", "close") and t.object in w.bodies and w.bodies[t.object].kind == "drawer":
             if arm is not None:
                 h = w.handle_position(t.object)
-                if arm.ik([h[0], h[1], h[2] + skills.APPROACH], w.bodies[t.object].yaw + 1.5707963) is None:
+                if arm.ik([h[0], h[1], h[2] + skills.APPROACH], w.bodies[t.object].yaw + math.pi / 2) is None:
                     bad(f"cannot reach {t.object}'s handle at [{h[0]:.3f}, {h[1]:.3f}, {h[2]:.3f}]")
             b = w.bodies[t.object]
             if t.action == "open":  # later places go into the open tray
@@ -80,7 +82,7 @@ def reach_problems(plan: Plan) -> list[Problem]:
         if arm is not None:
             carry = max(rim, floor) + skills.CARRY_CLEARANCE + half_z
             release = floor + 0.012 + half_z
-            yaw = w.bodies[dest].yaw + 1.5707963 if dest in w.bodies and w.bodies[dest].kind == "drawer" else None
+            yaw = w.bodies[dest].yaw + math.pi / 2 if dest in w.bodies and w.bodies[dest].kind == "drawer" else None
             ok = [s for s in spots[:12]
                   if all(arm.ik([s[0], s[1], z], yaw if yaw is not None else arm_yaw(arm, s)) is not None
                          for z in (carry, release))]
@@ -96,6 +98,4 @@ def reach_problems(plan: Plan) -> list[Problem]:
 def arm_yaw(arm, spot) -> float:
     """The closing direction across the arm's radial toward `spot` (how a carry
     arrives when the destination does not set it)."""
-    import math
-
     return math.atan2(spot[1] - arm.robot.base[1], spot[0] - arm.robot.base[0]) + math.pi / 2

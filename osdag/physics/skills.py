@@ -225,7 +225,7 @@ def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0):
         # centimetre or more, enough for a finger to knock the object away
         qs, _p = plan_line(arm, q, above, grasp, yaw, step=DESCENT_STEP, tilt=tilt, max_jump=MAX_JUMP)
         # a descent that folds the wrist into the arm's own base column stalls there
-        if qs is not None and not any(body_of(None, arm).self_clash(v) for v in qs[::4] + [qs[-1]]):
+        if qs is not None and not any(body_of(arm).self_clash(v) for v in qs[::4] + [qs[-1]]):
             return q, qs
     return None
 

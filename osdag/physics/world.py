@@ -332,7 +332,7 @@ class PhysicsWorld:
         walls, a drawer's cabinet and tray (where its slide is now), the handoff
         stands, the pedestals and every object not in `exclude` (by its pose)."""
         from osdag.physics.footprint import Box
-        from osdag.physics.shapes import HANDLE_HALF, HANDLE_OUT
+        from osdag.physics.shapes import HANDLE_HALF, HANDLE_OUT, STAND_HALF
 
         out = []
         t = self.table_box
@@ -384,7 +384,7 @@ class PhysicsWorld:
                 out.append(Box(oid, "body", tuple(float(v) for v in p), half, self.object_yaw(oid)))
         for name, (x, y, top) in {f"stand {g}->{r}": v for (g, r), v in self.stands.items()}.items():
             if top > 0:
-                out.append(Box(name, "stand", (x, y, top / 2), (0.045, 0.045, top / 2)))
+                out.append(Box(name, "stand", (x, y, top / 2), (STAND_HALF, STAND_HALF, top / 2)))
         out.extend(self.fixed_boxes)
         return out
 
