@@ -37,7 +37,6 @@ import math
 import random
 import statistics
 import sys
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -46,7 +45,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from osdag.core.validate import validate  # noqa: E402
 from osdag.files.load import load_plan  # noqa: E402
-from osdag.model import Goal, Handoff, Plan, Robot, Scene, SceneObject, Task  # noqa: E402
+from osdag.model import Goal, Plan, SceneObject, Task  # noqa: E402
 from osdag.physics.footprint import scene_problems  # noqa: E402
 from osdag.physics.layouts import perturbed  # noqa: E402
 from physics_faults import false_dones  # noqa: E402

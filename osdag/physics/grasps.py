@@ -66,7 +66,7 @@ def _wrap(a: float) -> float:
     return math.atan2(math.sin(a), math.cos(a))
 
 
-def _turn_cost(yaw: float, radial: float, period: float) -> float:
+def _turn_cost(yaw: float, radial: float) -> float:
     """How far `yaw` turns from the radial (mod the gripper's half-turn symmetry)."""
     d = abs(_wrap(yaw - radial)) % math.pi
     return min(d, math.pi - d)
@@ -93,7 +93,7 @@ def candidates(kind: str, position, yaw: float, lying_axis: float | None, base) 
         for k in (0, 1):
             yw = yaw + k * math.pi / 2
             yw = yw + round((rad - yw) / math.pi) * math.pi
-            add(f"faces{k}", (x, y, max(z, top - 0.03)), yw, _turn_cost(yw, rad, math.pi), spec.half[1])
+            add(f"faces{k}", (x, y, max(z, top - 0.03)), yw, _turn_cost(yw, rad), spec.half[1])
     elif spec.shape in ("capsule", "box"):  # long things lying along x: across the long axis
         across = yaw + math.pi / 2
         across += round((rad - across) / math.pi) * math.pi
@@ -101,7 +101,7 @@ def candidates(kind: str, position, yaw: float, lying_axis: float | None, base) 
         for off in (0.0, 0.02, -0.02):
             for turn in (0.0, 0.3, -0.3):
                 add(f"across{off:+.2f}{turn:+.1f}", (x + ux * off, y + uy * off, z), across + turn,
-                    abs(off) * 10 + abs(turn) * 0.5 + 0.3 * _turn_cost(across, rad, math.pi), spec.half[1])
+                    abs(off) * 10 + abs(turn) * 0.5 + 0.3 * _turn_cost(across, rad), spec.half[1])
     elif spec.shape == "cylinder" and lying_axis is not None:  # a cup on its side
         across = lying_axis + math.pi / 2
         across += round((rad - across) / math.pi) * math.pi

@@ -36,7 +36,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Any
 
 #: radius (m) of the spheres along the arm's skeleton, and their spacing
 LINK_RADIUS = 0.06

@@ -39,16 +39,14 @@ from typing import Generator
 from osdag.physics.arm import Arm
 from osdag.physics.geometry import hand_yaw
 from osdag.physics.grasps import blocked_by, candidates, first_hit, hand_box
-from osdag.physics.motion import body_of
+from osdag.physics import motion
+from osdag.physics.motion import MINJERK_PEAK, body_of, path_seconds
 from osdag.physics.shapes import DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_OPEN_TO
 from osdag.physics.world import PhysicsWorld
 
 #: Cartesian speed (m/s) of straight lines; joint speeds and accelerations are bounded
 #: by the URDF's velocity and effort limits (`osdag.physics.motion.path_seconds`)
 LINE_SPEED = 0.30
-#: peak speed of a minimum-jerk move over its mean speed (15/8): a move of D in T
-#: seconds peaks at MINJERK_PEAK * D / T, so T = MINJERK_PEAK * D / limit keeps the limit
-MINJERK_PEAK = 1.875
 #: the shortest joint-space move and straight line (s), however short the way
 JOINT_MOVE_MIN = 0.4
 LINE_MIN = 0.3
@@ -136,9 +134,7 @@ def joint_move(world: PhysicsWorld, arm: Arm, q_goal, what: str = "its goal", *,
     line when it is clear, else a path around the obstacles (`motion.plan`; `exclude`
     the objects it may touch, `held` the sphere of what it carries), timed within the
     URDF's velocity and effort limits (`motion.path_seconds`)."""
-    from osdag.physics.motion import path_seconds, plan
-
-    path, _clear = plan(world, arm, q_goal, exclude=exclude, held=held)
+    path, _clear = motion.plan(world, arm, q_goal, exclude=exclude, held=held)
     yield from follow(world, arm, path, max(JOINT_MOVE_MIN, path_seconds(arm, path)), what)
     return Outcome(True)
 
@@ -193,8 +189,6 @@ def line_to(world: PhysicsWorld, arm: Arm, pos, yaw: float, what: str, step: flo
     start = np.asarray(arm.ee_position(), dtype=float)
     end = np.asarray(pos, dtype=float)
     dist = float(np.linalg.norm(end - start))
-    from osdag.physics.motion import path_seconds
-
     qs, p = plan_line(arm, arm.qpos(), start, end, yaw, step, tilt)
     if qs is None:
         raise SkillFailed(f"robot {arm.id} cannot reach {what} (no IK solution for "
@@ -238,8 +232,6 @@ def descend(world: PhysicsWorld, arm: Arm, above, grasp, plan, what: str) -> Tic
 
     q, qs = plan
     yield from joint_move(world, arm, q[arm.arm_idx], what, exclude=(what,))
-    from osdag.physics.motion import path_seconds
-
     dist = float(np.linalg.norm(np.asarray(grasp, dtype=float) - np.asarray(above, dtype=float)))
     yield from follow(world, arm, qs, max(line_seconds(dist), path_seconds(arm, qs)), what)
     return Outcome(True)
