@@ -81,3 +81,17 @@ def test_reach_by_ik_refuses_a_cube_against_the_base_that_the_radius_lets_throug
     probs = reach_problems(near)
     assert len(probs) == 1 and probs[0].task == 1
     assert "no grasp of red_cube for robot arm_a" in probs[0].message and "-0.380, 0.020]" in probs[0].message
+
+
+def test_validate_says_which_reach_check_ran():
+    from pathlib import Path
+
+    from typer.testing import CliRunner
+
+    from osdag.cli.app import app
+
+    plan = Path(__file__).resolve().parents[1] / "plans" / "task3.yaml"
+    r = CliRunner().invoke(app, ["validate", str(plan)])
+    assert r.exit_code == 0, r.output
+    assert r.exception is None or isinstance(r.exception, SystemExit)
+    assert "reach by IK for every grasp and set-down" in r.output
