@@ -118,43 +118,58 @@ class ArmBody:
         top = pts[1][2] + COLUMN_ABOVE
         return any(float(np.hypot(p[0], p[1])) < WRIST_CLEAR and p[2] < top for p in pts[5:7])
 
-    def spheres(self, q_arm, base_column: bool = False, held=None):
-        """(centres (n, 3), radii (n,)) of the arm at arm joints `q_arm`; `held`: a
-        (offset from the grasp frame in world axes, radius) sphere carried along."""
+    def _layout(self):
+        """Which link origins make the skeleton's segments, and where along each the
+        spheres sit (fixed by the kinematics: worked out once, at the home posture)."""
         import numpy as np
 
         pin = self.arm.pin
-        full = self.arm.seeded(q_arm)
-        pin.compute_forward_kinematics(full)
+        pin.compute_forward_kinematics(self.arm.home)
         pts = [np.asarray(pin.get_link_pose(i).p, dtype=float) for i in self.chain]
+        hand_p = np.asarray(pin.get_link_pose(self.hand).p, dtype=float)
+        keep = [0]
+        for k in range(1, len(pts)):
+            if np.linalg.norm(pts[k] - pts[keep[-1]]) > 1e-3:
+                keep.append(k)
+        ia, ib, f = [], [], []
+        for seg, (u, v) in enumerate(zip(keep, keep[1:])):
+            if np.linalg.norm(pts[u] - hand_p) < 1e-3:
+                break  # the hand and fingers have spheres of their own
+            n = max(1, int(math.ceil(np.linalg.norm(pts[v] - pts[u]) / SPHERE_STEP)))
+            for k in range(n + 1):
+                ia.append(u)
+                ib.append(v)
+                f.append(k / n)
+        first = [i for i, u in enumerate(ia) if u != keep[0]]
+        self._ia, self._ib, self._f = np.array(ia), np.array(ib), np.array(f)[:, None]
+        self._upper = np.array(first)  # the spheres above the base column
+        self._hand = np.array([[0.0, across, up] for across, up in HAND_SPHERES])
+        self._fingers = np.array([[0.0, side * FINGER_OUT, -0.01] for side in (-1, 1)])
+        self._radii = np.concatenate([np.full(len(ia), LINK_RADIUS), np.full(len(HAND_SPHERES), HAND_RADIUS),
+                                      np.full(2, FINGER_RADIUS)])
+
+    def spheres(self, q_arm, base_column: bool = False, held=None):
+        """(centres (n, 3), radii (n,)) of the arm at arm joints `q_arm`, in the world;
+        `base_column` includes the column from the base (another arm's body); `held`: an
+        (offset from the grasp frame in world axes, radius) sphere carried along."""
+        import numpy as np
+
+        if getattr(self, "_ia", None) is None:
+            self._layout()
+        pin = self.arm.pin
+        pin.compute_forward_kinematics(self.arm.seeded(q_arm))
+        pts = np.array([pin.get_link_pose(i).p for i in self.chain], dtype=float)
         ee = pin.get_link_pose(self.arm.ee_index)
         hand = pin.get_link_pose(self.hand)
-        cs, rs = [], []
-        start = 0 if base_column else 1
-        skel = [pts[0]]
-        for p in pts[1:]:
-            if np.linalg.norm(p - skel[-1]) > 1e-3:
-                skel.append(p)
-        # the skeleton up to the hand (the fingers are spheres of their own)
-        hand_p = np.asarray(hand.p, dtype=float)
-        for a, b in zip(skel[start:-1], skel[start + 1:]):
-            if np.linalg.norm(a - hand_p) < 1e-3:
-                break
-            n = max(1, int(math.ceil(np.linalg.norm(b - a) / SPHERE_STEP)))
-            for k in range(n + 1):
-                cs.append(a + (b - a) * k / n)
-                rs.append(LINK_RADIUS)
-        Rh = _rot(hand.q)
-        for across, up in HAND_SPHERES:
-            cs.append(hand_p + Rh @ np.array([0.0, across, up]))  # hand frame: y across, z out
-            rs.append(HAND_RADIUS)
-        Re = _rot(ee.q)
+        skel = pts[self._ia] + (pts[self._ib] - pts[self._ia]) * self._f
+        hand_s = np.asarray(hand.p, dtype=float) + self._hand @ _rot(hand.q).T  # hand frame: y across
         ee_p = np.asarray(ee.p, dtype=float)
-        for side in (-1, 1):
-            cs.append(ee_p + Re @ np.array([0.0, side * FINGER_OUT, -0.01]))
-            rs.append(FINGER_RADIUS)
-        c = np.asarray(cs) @ self.R.T + self.t
-        r = np.asarray(rs)
+        fing = ee_p + self._fingers @ _rot(ee.q).T
+        c = np.vstack([skel, hand_s, fing]) @ self.R.T + self.t
+        r = self._radii
+        if not base_column:
+            keep = np.concatenate([self._upper, np.arange(len(skel), len(r))])
+            c, r = c[keep], r[keep]
         if held is not None:
             off, rad = held
             e = self.R @ ee_p + self.t

@@ -462,12 +462,16 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
         # beside a box's wall meets it); the hand may turn a quarter turn to fit
         yaws = [yaw] if fixed_yaw else [yaw, yaw + math.pi / 2]
         obstacles = world.boxes(exclude=(oid,))
-        fits = [(s, yw) for s in spots[:12] for yw in yaws
+        fits = ((s, yw) for s in spots[:12] for yw in yaws
                 if arm.ik([s[0], s[1], carry], yw) is not None
-                and arm.ik([s[0], s[1], release], yw) is not None]
-        (x, y), yaw = next(((s, yw) for s, yw in fits
-                            if first_hit(hand_box((s[0], s[1], release), yw), obstacles) is None),
-                           fits[0] if fits else (spots[0], yaw))
+                and arm.ik([s[0], s[1], release], yw) is not None)
+        first = None  # reachable, though the hand may touch a wall there
+        for s_, yw in fits:
+            first = first or (s_, yw)
+            if first_hit(hand_box((s_[0], s_[1], release), yw), obstacles) is None:
+                first = (s_, yw)
+                break
+        (x, y), yaw = first or (spots[0], yaw)
         yield from move_to(world, arm, [x, y, carry], yaw, what, exclude=(oid,),
                            held=held_sphere(world, arm, oid))
         if not holding(world, arm, oid):
