@@ -448,7 +448,7 @@ class PhysicsRun:
         self.d.fail(tid, now, reason)
         row, o = self.rows[tid], self.outcomes[tid]
         row.status = o["status"] = "failed"
-        row.note = reason
+        row.note = o["reason"] = reason
         self.tell("failed", now, tid, reason)
 
 
