@@ -246,11 +246,19 @@ def validate(
         fmt = "json"
     if reach and fmt != "text":
         usage_error("--reach prints a table for people: leave out --format/--json")
-    results = [(f, *check_file(f, allow_outside=allow_outside)) for f in files]
-    every = [p for *_, ps in results for p in ps]
+    results = []
+    for f in files:
+        kind, obj, problems = check_file(f, allow_outside=allow_outside)
+        how = None
+        if obj is not None and not problems:  # the physical checks: geometry, reach by IK
+            more, how = _physical_checks(kind, obj)
+            if more:
+                obj, problems = None, more
+        results.append((f, kind, obj, problems, how))
+    every = [p for _, _, _, ps, _ in results for p in ps]
     if fmt == "json":
         typer.echo(json.dumps({"valid": not every, "files": [
-            {"file": str(f), "kind": k, "valid": not ps} for f, k, _, ps in results],
+            {"file": str(f), "kind": k, "valid": not ps} for f, k, _, ps, _ in results],
             "problems": [p.to_json() for p in every]}, indent=1))
     elif fmt == "github":
         for p in every:
@@ -260,7 +268,7 @@ def validate(
     else:
         for p in every:
             typer.echo(str(p), err=True)
-        for f, kind, obj, problems in results:
+        for f, kind, obj, problems, how in results:
             if problems or obj is None:
                 continue
             if quiet:
@@ -272,6 +280,8 @@ def validate(
                 n_robots = len({t.robot if isinstance(t.robot, str) else tuple(t.robot) for t in obj.tasks})
                 typer.echo(printable(f"{f}: valid — {len(obj.tasks)} tasks, {n_robots} robot assignment(s), "
                                      f"scene {obj.scene.name}"))
+                typer.echo(f"  checks: schema, references, dependencies, roll-forward, handoffs, goal, scene "
+                           f"geometry (no overlaps, nothing in a drawer's travel); reach {how}")
             if reach:
                 typer.echo(_reach_table(obj if kind == "scene" else obj.scene))
     if every:
@@ -329,6 +339,30 @@ def _sarif(problems: list[Problem]) -> dict:
                                           "informationUri": "https://osdag.dev",
                                           "rules": [{"id": r} for r in rules]}},
                       "results": results}]}
+
+
+def _physical_checks(kind: str, obj) -> tuple[list[Problem], str]:
+    """The checks of a valid file that need shapes or kinematics: the scene's geometry
+    (pure Python: overlaps, objects in a drawer's travel) and, for a plan where the
+    physics extra is installed, reach by the arms' IK for every grasp and set-down.
+    The problems, and which reach check ran, in words."""
+    from osdag.physics.footprint import scene_check
+
+    scene = obj if kind == "scene" else obj.scene
+    problems = list(scene_check(scene))
+    if problems or kind == "scene":
+        return problems, "by radius"
+    try:
+        import pybullet_data  # noqa: F401
+        import sapien  # noqa: F401
+    except ImportError:
+        return [], "by radius only (the IK check needs the physics extra: pip install 'osdag[sapien]')"
+    from osdag.physics.reach import reach_problems
+
+    try:
+        return list(reach_problems(obj)), "by IK for every grasp and set-down the plan asks for (physics extra)"
+    except OsdagError as e:  # a robot model that cannot be loaded
+        return list(e.problems), "by IK (a robot model could not be loaded)"
 
 
 def _reach_table(scene) -> str:
