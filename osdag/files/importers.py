@@ -241,7 +241,10 @@ def write_instance(tasks: list[Task], robots: list[str], name: str, out_dir: Pat
         "osdag": 1, "name": name,
         "robots": [{"id": r, "manifest": "../robots/worker.yaml", "base": [float(i), 0.0, 0.0]}
                    for i, r in enumerate(robots)],
-        "objects": [{"id": o, "kind": "workpiece", "position": [0.0, 1.0, 0.0]} for o in objects],
+        # one spot each, 20 cm apart (a scene's objects may not overlap); the tasks carry
+        # their durations, so where a workpiece lies changes no schedule
+        "objects": [{"id": o, "kind": "workpiece", "position": [0.2 * (k % 50), 1.0 + 0.2 * (k // 50), 0.0]}
+                    for k, o in enumerate(objects)],
     })
     plan = {
         "osdag": 1, "name": name, "instruction": instruction,
