@@ -246,11 +246,19 @@ def validate(
         fmt = "json"
     if reach and fmt != "text":
         usage_error("--reach prints a table for people: leave out --format/--json")
-    results = [(f, *check_file(f, allow_outside=allow_outside)) for f in files]
-    every = [p for *_, ps in results for p in ps]
+    results = []
+    for f in files:
+        kind, obj, problems = check_file(f, allow_outside=allow_outside)
+        how = None
+        if obj is not None and not problems:  # the physical checks: geometry, reach by IK
+            more, how = _physical_checks(kind, obj)
+            if more:
+                obj, problems = None, more
+        results.append((f, kind, obj, problems, how))
+    every = [p for _, _, _, ps, _ in results for p in ps]
     if fmt == "json":
         typer.echo(json.dumps({"valid": not every, "files": [
-            {"file": str(f), "kind": k, "valid": not ps} for f, k, _, ps in results],
+            {"file": str(f), "kind": k, "valid": not ps} for f, k, _, ps, _ in results],
             "problems": [p.to_json() for p in every]}, indent=1))
     elif fmt == "github":
         for p in every:
@@ -260,7 +268,7 @@ def validate(
     else:
         for p in every:
             typer.echo(str(p), err=True)
-        for f, kind, obj, problems in results:
+        for f, kind, obj, problems, how in results:
             if problems or obj is None:
                 continue
             if quiet:
@@ -272,6 +280,8 @@ def validate(
                 n_robots = len({t.robot if isinstance(t.robot, str) else tuple(t.robot) for t in obj.tasks})
                 typer.echo(printable(f"{f}: valid — {len(obj.tasks)} tasks, {n_robots} robot assignment(s), "
                                      f"scene {obj.scene.name}"))
+                typer.echo(f"  checks: schema, references, dependencies, roll-forward, handoffs, goal, scene "
+                           f"geometry (no overlaps, nothing in a drawer's travel); reach {how}")
             if reach:
                 typer.echo(_reach_table(obj if kind == "scene" else obj.scene))
     if every:
@@ -329,6 +339,30 @@ def _sarif(problems: list[Problem]) -> dict:
                                           "informationUri": "https://osdag.dev",
                                           "rules": [{"id": r} for r in rules]}},
                       "results": results}]}
+
+
+def _physical_checks(kind: str, obj) -> tuple[list[Problem], str]:
+    """The checks of a valid file that need shapes or kinematics: the scene's geometry
+    (pure Python: overlaps, objects in a drawer's travel) and, for a plan where the
+    physics extra is installed, reach by the arms' IK for every grasp and set-down.
+    The problems, and which reach check ran, in words."""
+    from osdag.physics.footprint import scene_check
+
+    scene = obj if kind == "scene" else obj.scene
+    problems = list(scene_check(scene))
+    if problems or kind == "scene":
+        return problems, "by radius"
+    try:
+        import pybullet_data  # noqa: F401
+        import sapien  # noqa: F401
+    except ImportError:
+        return [], "by radius only (the IK check needs the physics extra: pip install 'osdag[sapien]')"
+    from osdag.physics.reach import reach_problems
+
+    try:
+        return list(reach_problems(obj)), "by IK for every grasp and set-down the plan asks for (physics extra)"
+    except OsdagError as e:  # a robot model that cannot be loaded
+        return list(e.problems), "by IK (a robot model could not be loaded)"
 
 
 def _reach_table(scene) -> str:
@@ -542,7 +576,7 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
 
 
 def _noise(text: str) -> float | str:
-    """`--noise`: a σ in % (>= 0), or `calibrated`."""
+    """`--noise`: a σ in % (0 to MAX_NOISE_PCT), or `calibrated`."""
     from osdag.run.sim import CALIBRATED
 
     if text.strip().lower() == CALIBRATED:
@@ -552,7 +586,9 @@ def _noise(text: str) -> float | str:
     except ValueError:
         v = -1.0
     if not 0.0 <= v <= MAX_NOISE_PCT:  # nan and inf fail this too
-        usage_error(f"--noise must be a percentage from 0 to {MAX_NOISE_PCT:g} or 'calibrated', not {text!r}")
+        finite = " finite" if v != v or v in (float("inf"), float("-inf")) else ""
+        usage_error(f"--noise must be a{finite} percentage from 0 to {MAX_NOISE_PCT:g} or 'calibrated', "
+                    f"not {text!r}")
     return v
 
 

@@ -1,7 +1,8 @@
 """Checking a file: every problem of a plan or a scene file in one pass, in file order.
 
-`osdag validate` reads through here rather than through `load_plan`, which stops at the
-first stage that fails. Here each stage goes on as far as it can:
+`osdag validate` reads a plan with `load_plan` and validates what it returns; only when
+the loader refuses the file (it stops at the first stage that fails) do the stages below
+run, each going on as far as it can, with the loader's own limit and value problems kept:
 
 1. YAML: a syntax error gets its line, column and a hint in plain words; tabs in the
    indentation are each reported, then the text is read again with them expanded, so
@@ -212,6 +213,8 @@ def _int(v: Any) -> int | None:
         return None
     if isinstance(v, int):
         return v
+    if isinstance(v, float) and v.is_integer():  # 2.0: the loader says it must be 2; read as 2
+        return int(v)
     if isinstance(v, str) and re.fullmatch(r"\s*\d+\s*", v):
         return int(v)
     return None
@@ -219,11 +222,17 @@ def _int(v: Any) -> int | None:
 
 def _tasks(data: dict, file: str, problems: list[Problem]) -> list[Task]:
     """The tasks that can be read at all, even past schema errors (reported already);
-    what the schema cannot say (a duration that is not finite) goes to `problems`."""
+    what the schema cannot say (a float id, a duration out of range: the loader's
+    `task_value_problems`, for each task that follows the schema) goes to `problems`."""
+    from osdag.files.load import task_follows_schema, task_value_problems
+
     out = []
     for t in data.get("tasks") or [] if isinstance(data.get("tasks"), list) else []:
         if not isinstance(t, dict):
             continue
+        follows = task_follows_schema(t)
+        if follows:
+            problems += task_value_problems(t, file, getattr(t, "line", None))
         tid = _int(t.get("id"))
         robot = t.get("robot")
         if isinstance(robot, list) and all(isinstance(r, str) for r in robot) and robot:
@@ -235,7 +244,7 @@ def _tasks(data: dict, file: str, problems: list[Problem]) -> list[Task]:
         deps = t.get("dependencies") if isinstance(t.get("dependencies"), list) else []
         dest = t.get("destination") if isinstance(t.get("destination"), str) else None
         dur = t.get("duration")
-        if isinstance(dur, float) and not math.isfinite(dur):
+        if not follows and isinstance(dur, float) and not math.isfinite(dur):  # else said above
             problems.append(Problem(file, f"'duration' must be a finite number, not {dur}",
                                     line=getattr(t, "line", None), task=tid, code="schema"))
         dur = float(dur) if isinstance(dur, (int, float)) and not isinstance(dur, bool) and math.isfinite(dur) else None
@@ -255,16 +264,31 @@ def check_scene(path: Path | str, *, allow_outside: bool = False,
     from osdag.files.load import load_scene, schema_problems
 
     path = Path(path)
-    data, text, problems = read_data(path, "scene")
-    if data is None:
-        return None, _sorted(problems, path)
-    problems += _schema_hints(schema_problems(data, "scene", str(path), path), "scene")
-    if problems:
-        return None, _sorted([_locate(text, p) for p in problems], path)
-    try:
+    try:  # the loader first, as for a plan: limits before any work, its checks, its words
         scene = load_scene(path, workspace=workspace, allow_outside=allow_outside)
     except OsdagError as e:
-        return None, _sorted([_locate(text, p) for p in e.problems], path)
+        refused = e.problems
+        if any(p.code == "limit" for p in refused):
+            return None, _sorted(refused, path)
+        from osdag.files.paths import Workspace
+
+        try:  # as the loader: a scene linked out of the workspace is not read
+            (workspace or Workspace.of(path, allow_outside)).check(path, "the scene")
+        except OsdagError as outside:
+            return None, _sorted(outside.problems, path)
+        data, text, problems = read_data(path, "scene")
+        if data is None:
+            return None, _sorted(problems, path)
+        problems += _schema_hints(schema_problems(data, "scene", str(path), path), "scene")
+        # the schema's problems with hints where it is the schema that refused, else the loader's
+        return None, _sorted([_locate(text, p) for p in problems or refused], path)
+    text = None
+    try:
+        from osdag.files.paths import read_text
+
+        text = read_text(path, "scene")
+    except OsdagError:  # read a moment ago: changed since, leave the problems unlocated
+        pass
     goal_line, _ = _key_line(text, "goal")
     found = [_locate(text, p, goal_line if p.message.startswith("goal") else None)
              for p in scene_problems(scene)]
@@ -275,15 +299,70 @@ def check_plan(path: Path | str, *, goal: bool = True,
                allow_outside: bool = False) -> tuple[Plan | None, list[Problem]]:
     """Every problem of a plan file, its scene's and its manifests' included.
 
+    One path: the plan is read by the loader (`osdag.files.load.load_plan`) and the plan
+    it returns is validated. Only when the loader refuses the file do the stages of this
+    module run, to report every schema and model problem in one pass; the problems only
+    the loader finds (limits, values) are kept, in its words, and a file over a limit is
+    not looked at further.
+
     `goal`: also check that the plan's rolled-forward end state meets the scene's goal.
     The paths it names stay inside its workspace (`osdag.files.paths`) unless `allow_outside`.
     """
+    from osdag.core.validate import validate
+    from osdag.files.load import load_plan
     from osdag.files.paths import Workspace
 
+    path = Path(path)
+    try:
+        plan = load_plan(path, allow_outside=allow_outside)
+    except OsdagError as e:
+        refused = e.problems
+    else:
+        found = validate(plan, goal=goal)
+        return (plan if not found else None), _located(found, plan)
+    ws = Workspace.of(path, allow_outside)
+    try:  # the plan itself first, as the loader: a link out of the workspace is not read
+        ws.check(path, "the plan")
+    except OsdagError as e:
+        return None, _sorted(e.problems, path)
+    if any(p.code == "limit" for p in refused):  # a count over `osdag.files.limits`: no more work
+        return None, _sorted(refused, path)
+    # the stages below find the rest again with the loader's own functions, in its words
+    # (`load.task_value_problems`, `load_scene`), so nothing is matched by its text
+    _, found = _check_plan_stages(path, ws, goal, allow_outside)
+    # the stages look for less than the loader in places (e.g. a handoff naming an unknown
+    # robot is the loader's): never call a file the loader refused valid
+    return None, found or _sorted(refused, path)
+
+
+def _located(problems: list[Problem], plan: Plan) -> list[Problem]:
+    """`problems` of a loaded plan, with columns in the plan and lines of the scene's goal."""
+    from osdag.files.paths import read_text
+
+    texts: dict[str, str | None] = {}
+    for src in (plan.source, plan.scene.source):
+        if src is not None:
+            try:
+                texts[str(src)] = read_text(src)
+            except OsdagError:  # it was read a moment ago: changed since, leave it unlocated
+                texts[str(src)] = None
+    sfile = str(plan.scene.source) if plan.scene.source is not None else None
+    goal_line, _ = _key_line(texts.get(sfile), "goal")
+    out = []
+    for p in problems:
+        if p.file in texts:
+            start = goal_line if p.file == sfile and p.message.startswith("goal") else None
+            p = _locate(texts[p.file], p, start)
+        out.append(p)
+    return _sorted(out, plan.source or Path("<plan>"))
+
+
+def _check_plan_stages(path: Path, ws, goal: bool,
+                       allow_outside: bool) -> tuple[Plan | None, list[Problem]]:
+    """The stages of the module docstring, for a plan the loader refused."""
     from osdag.core.validate import validate
     from osdag.files.load import schema_problems
 
-    path = Path(path)
     file = str(path)
     data, text, problems = read_data(path, "plan")
     if data is None:
@@ -294,12 +373,11 @@ def check_plan(path: Path | str, *, goal: bool = True,
         return None, _sorted([_locate(text, p) for p in problems], path)
     spath = Path(os.path.normpath(path.parent / ref))
     line, col = _key_line(text, "scene")
-    ws = Workspace.of(path, allow_outside)
     try:
         ws.check(spath, "scene", file, ref, line)
     except OsdagError as e:
         return None, _sorted([_locate(text, p) for p in problems] + e.problems, path)
-    if not spath.is_file():
+    if not spath.exists():  # a FIFO or a device exists: the safe reader names it below
         hint = None
         if spath.parent.is_dir():
             have = sorted(f.name for f in spath.parent.iterdir() if f.suffix in (".yaml", ".yml", ".json"))
@@ -319,14 +397,11 @@ def check_plan(path: Path | str, *, goal: bool = True,
                 instruction=data.get("instruction") if isinstance(data.get("instruction"), str) else None,
                 provenance=dict(data["provenance"]) if isinstance(data.get("provenance"), dict) else None,
                 source=path, scene_ref=ref)
-    if plan.tasks:
-        # a scene's own problems come once, from check_scene
-        own = {(p.file, p.message) for p in scene_probs}
-        problems += [p for p in validate(plan, goal=goal and not problems and not scene_probs)
-                     if (p.file, p.message) not in own]
-    problems += scene_probs
-    return (plan if not problems else None), _sorted([_locate(text, p) if p.file == file else p
-                                                      for p in problems], path)
+    if plan.tasks:  # validate() includes the scene's own problems: scene_probs are among them
+        problems += _located(validate(plan, goal=goal and not problems), plan)
+    else:
+        problems += scene_probs
+    return None, _sorted([_locate(text, p) if p.file == file else p for p in problems], path)
 
 
 def looks_like_scene(path: Path) -> bool:
@@ -366,11 +441,6 @@ def _sorted(problems: list[Problem], first: Path) -> list[Problem]:
     files: dict[str | None, int] = {str(first): 0}
     for p in problems:
         files.setdefault(p.file, len(files))
-    seen = set()
-    out = []
-    for p in sorted(problems, key=lambda p: (files[p.file], p.line is None, p.line or 0, p.column or 0)):
-        key = (p.file, p.line, p.task, p.message)
-        if key not in seen:
-            seen.add(key)
-            out.append(p)
-    return out
+    # no de-duplication by text: each stage reports a problem once (a manifest that robots
+    # share is read once by `load_scene`)
+    return sorted(problems, key=lambda p: (files[p.file], p.line is None, p.line or 0, p.column or 0))

@@ -240,10 +240,11 @@ def _range(data: dict, key: str, lo: float, hi: float, file: str, line, task=Non
     if v is None or isinstance(v, bool) or not isinstance(v, (int, float)):
         return []
     if isinstance(v, float) and not math.isfinite(v):
-        return [Problem(file, f"'{label or key}' must be a finite number, not {v}", line=line, task=task)]
+        return [Problem(file, f"'{label or key}' must be a finite number, not {v}", line=line, task=task,
+                        code="value")]
     if not lo <= v <= hi:
         return [Problem(file, f"'{label or key}' must be between {lo:g} and {hi:g}, not {v:g}",
-                        line=line, task=task)]
+                        line=line, task=task, code="value")]
     return []
 
 
@@ -257,7 +258,7 @@ def _point(v, key: str, file: str, line, what: str) -> list[Problem]:
 
 def _count(items, limit: int, what: str, file: str) -> None:
     if isinstance(items, list) and len(items) > limit:
-        raise OsdagError(Problem(file, f"{len(items):,} {what}, over the limit of {limit:,}"))
+        raise OsdagError(Problem(file, f"{len(items):,} {what}, over the limit of {limit:,}", code="limit"))
 
 
 def _vec(v) -> tuple[float, float, float]:
@@ -348,6 +349,21 @@ def load_robot_manifest(path: Path | str) -> dict:
     return data
 
 
+def _robot(r: dict, m: dict, mpath: Path, model_path: Path | None) -> Robot:
+    """A scene's robot entry `r` with its manifest `m` (read from `mpath`)."""
+    return Robot(
+        id=r["id"],
+        kind=m["kind"],
+        base=_vec(r["base"]),
+        reach=float(r.get("reach", m["reach"])),
+        skills=tuple(m["skills"]),
+        speed=float(m.get("speed", 1.0)),
+        manifest_name=m["name"],
+        model=model_path,
+        source=mpath,
+    )
+
+
 def load_scene(path: Path | str, *, workspace: Workspace | None = None,
                allow_outside: bool = False) -> Scene:
     """Read a scene and every robot and skill manifest it names.
@@ -366,6 +382,9 @@ def load_scene(path: Path | str, *, workspace: Workspace | None = None,
     problems: list[Problem] = []
     skills: dict[str, Skill] = {}
     robots = []
+    # robots that share a manifest: it is read, and its problems said, once
+    loaded: dict[Path, tuple[dict, Path | None]] = {}
+    failed: set[Path] = set()
     for r in data["robots"]:
         line = getattr(r, "line", None)
         problems += _range(r, "reach", 0.0, MAX_METRES, file, line, label=f"robot {r['id']}: reach")
@@ -373,6 +392,16 @@ def load_scene(path: Path | str, *, workspace: Workspace | None = None,
         try:
             mpath = ws.check(path.parent / r["manifest"], f"robot {r['id']}: manifest", file,
                              r["manifest"], line)
+        except OsdagError as e:
+            problems.extend(e.problems)
+            continue
+        if mpath in failed:
+            continue
+        if mpath in loaded:
+            m, model_path = loaded[mpath]
+            robots.append(_robot(r, m, mpath, model_path))
+            continue
+        try:
             m = load_robot_manifest(mpath)
         except OsdagError as e:
             if len(e.problems) == 1 and e.problems[0].message.startswith("no such"):
@@ -381,6 +410,7 @@ def load_scene(path: Path | str, *, workspace: Workspace | None = None,
                 )
             else:
                 problems.extend(e.problems)
+                failed.add(mpath)
             continue
         for s in m["skills"]:
             sp = resolve_skill(s, mpath, ws)
@@ -426,20 +456,10 @@ def load_scene(path: Path | str, *, workspace: Workspace | None = None,
                                       model, getattr(m, "line", None))
             except OsdagError as e:
                 problems.extend(e.problems)
+                failed.add(mpath)
                 continue
-        robots.append(
-            Robot(
-                id=r["id"],
-                kind=m["kind"],
-                base=_vec(r["base"]),
-                reach=float(r.get("reach", m["reach"])),
-                skills=tuple(m["skills"]),
-                speed=float(m.get("speed", 1.0)),
-                manifest_name=m["name"],
-                model=model_path,
-                source=mpath,
-            )
-        )
+        loaded[mpath] = (m, model_path)
+        robots.append(_robot(r, m, mpath, model_path))
     objects = []
     for o in data["objects"]:
         line = getattr(o, "line", None)
@@ -504,12 +524,28 @@ def _plain_ids(t: dict, file: str, line) -> list[Problem]:
     out = []
     tid = t["id"]
     if type(tid) is not int:
-        out.append(Problem(file, f"task id {tid!r} must be a plain integer (write {int(tid)})", line=line))
+        out.append(Problem(file, f"task id {tid!r} must be a plain integer (write {int(tid)})", line=line,
+                           code="value"))
     bad = [d for d in t["dependencies"] if type(d) is not int]
     if bad:
         out.append(Problem(file, f"dependency {bad[0]!r} must be a plain integer task id", line=line,
-                           task=tid if type(tid) is int else None))
+                           task=tid if type(tid) is int else None, code="value"))
     return out
+
+
+def task_follows_schema(t: Any) -> bool:
+    """Does one task (an item of a plan's `tasks`) follow the plan schema?"""
+    return compile_schema(_item_schema("plan", "tasks"))[0](t)
+
+
+def task_value_problems(t: dict, file: str, line: int | None = None) -> list[Problem]:
+    """What a task that follows the schema may still hold that the loader refuses: an id
+    or a dependency that is a float (2.0), a duration past `limits.MAX_SECONDS`."""
+    if type(t["id"]) is not int or not all(type(d) is int for d in t["dependencies"]):
+        return _plain_ids(t, file, line)
+    if t.get("duration") is not None:
+        return _range(t, "duration", 0.0, MAX_SECONDS, file, line, task=t["id"])
+    return []
 
 
 def plan_from_data(
@@ -532,16 +568,12 @@ def plan_from_data(
     tasks = []
     for t in data["tasks"]:
         line = getattr(t, "line", None)
-        if type(t["id"]) is not int or not all(type(d) is int for d in t["dependencies"]):
-            problems += _plain_ids(t, file, line)
+        bad = task_value_problems(t, file, line)
+        if bad:
+            problems += bad
             continue
         dur = t.get("duration")
-        if dur is not None:
-            bad = _range(t, "duration", 0.0, MAX_SECONDS, file, line, task=t["id"])
-            if bad:
-                problems += bad
-                continue
-            dur = float(dur)
+        dur = float(dur) if dur is not None else None
         robot = t["robot"]
         tasks.append(
             Task(

@@ -31,7 +31,7 @@ import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from osdag.errors import OsdagError, Problem
+from osdag.errors import FileError as OsdagError, Problem  # every error raised here is a FileError
 from osdag.files.limits import MAX_FILE_BYTES
 
 MARKERS = (".git", "osdag.toml")
@@ -66,7 +66,7 @@ class Workspace:
 
     root: Path
     allow_outside: bool = False
-    marked: bool = True  # False: no .git / osdag.toml was found, the root is the file's folder
+    marked: bool = True  # False: no .git / osdag.toml was found, the root is the folder above the file's
     extra: tuple[Path, ...] = field(default_factory=shipped_dirs)
 
     @classmethod
