@@ -31,7 +31,7 @@ sys.path.insert(0, str(ROOT))
 
 from osdag.files.importers import jssp_plan, stg_plan  # noqa: E402
 from osdag.model import Task, toy_plan  # noqa: E402
-from osdag.policies.heuristics import make_policy  # noqa: E402
+from osdag.policies import make_policy  # noqa: E402
 from osdag.policies.bounds import best_bound, random_job_shop  # noqa: E402
 from osdag.run.sim import simulate  # noqa: E402
 

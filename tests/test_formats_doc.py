@@ -108,7 +108,7 @@ def exit_codes() -> dict[int, list[str]]:
 
 
 def test_every_exit_code_of_the_cli_is_in_the_table():
-    from osdag.cli.app import exits
+    from osdag.cli import exits
 
     codes = exit_codes()
     for name in ("OK", "INPUT", "USAGE", "SHORT", "INTERNAL", "INTERRUPTED"):  # the named ones

@@ -119,8 +119,9 @@ def test_ollama_second_request_names_the_problem(tmp_path):
     # structured outputs: the scene's answer schema went in as `format`
     fmt = first["body"]["format"]
     # what can be carried: the cubes, and the bowls (small things move too)
+    # the instruction reader found the cubes to move: the answer is about them alone
     assert fmt["properties"]["moves"]["items"]["properties"]["object"]["enum"] == [
-        o.id for o in load_scene(SCENE1).objects]
+        o.id for o in load_scene(SCENE1).objects if o.kind == "cube"]
     # the instruction ("each cube") names yellow_cube; the first answer left it out
     assert "the instruction asks to move yellow_cube, and the answer leaves it where it is" in messages_text(second)
     assert "leaves it where it is" not in messages_text(first)
@@ -347,7 +348,10 @@ def test_llamacpp_a_crash_in_the_model_is_a_clean_error_then_a_fresh_worker(tmp_
 def test_llamacpp_crash_in_the_cli_is_one_line_and_exit_1(tmp_path, fake_llama_cpp):
     model = fake_gguf(tmp_path / "m.gguf")
     out = tmp_path / "p.yaml"
-    r = run(["plan", "CRASH " + INSTR, "--scene", str(SCENE1), "-b", "llamacpp", "-m", str(model), "-o", str(out)], {})
+    # --method json: the model writes the answer (the default reader settles this
+    # instruction without asking the model at all)
+    r = run(["plan", "CRASH " + INSTR, "--scene", str(SCENE1), "-b", "llamacpp", "-m", str(model),
+             "--method", "json", "-o", str(out)], {})
     assert r.exit_code == 1, r.output
     assert "the llamacpp backend crashed running m.gguf" in r.output and "SIGSEGV" in r.output
     assert "Traceback" not in r.output and not out.exists()

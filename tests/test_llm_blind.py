@@ -54,8 +54,9 @@ class Recording(Backend):
 
 def strip_goal(src: Path, dst: Path) -> Path:
     text = src.read_text(encoding="utf-8")
-    head = re.split(r"^goal:", text, flags=re.M)[0]
-    dst.write_text(head, encoding="utf-8")
+    # the goal block alone: `goal:` and its indented items; what follows it stays
+    blind = re.sub(r"^goal:[^\n]*\n(?:[ \t].*\n?)*", "", text, flags=re.M)
+    dst.write_text(blind, encoding="utf-8")
     return dst
 
 

@@ -3,6 +3,8 @@ on the five scenarios (no model needed)."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import json
 import math
 from pathlib import Path
@@ -33,7 +35,7 @@ def scene(i):
 def with_objects(sc, *objs):
     """`sc` with extra objects (id, kind, position)."""
     extra = tuple(sc.objects[0].__class__(i, k, p) for i, k, p in objs)
-    return sc.__class__(sc.name, sc.robots, sc.objects + extra, sc.skills, sc.handoffs, sc.goal, sc.source)
+    return dataclasses.replace(sc, objects=sc.objects + extra)
 
 
 def goal_moves(sc, chain=False):
@@ -181,7 +183,7 @@ def test_a_container_moves_only_after_what_goes_into_it():
 def test_unreachable_destination_is_named():
     sc = scene(1)
     far = sc.objects[0].__class__("far_bowl", "bowl", (5.0, 5.0, 0.0))
-    sc2 = sc.__class__(sc.name, sc.robots, sc.objects + (far,), sc.skills, sc.handoffs, (), sc.source)
+    sc2 = dataclasses.replace(sc, objects=sc.objects + (far,), goal=())
     c = compile_moves({"moves": [{"object": "red_cube", "destination": "far_bowl", "after": []}]}, sc2)
     assert c.problems == ["no robot can put red_cube into far_bowl: no robot that can place reaches far_bowl"]
 
@@ -307,7 +309,8 @@ def test_goals_mode_feedback_names_the_missing_object_and_the_grammar_is_sent():
     # the refined schema: cup must now be moved
     assert schema["properties"]["moves"]["x-must"] == ["cup"]
     assert schema["properties"]["moves"]["allOf"][0]["contains"]["properties"]["object"] == {"const": "cup"}
-    assert b.requests[0][1] == goals_schema(sc)
+    # the instruction names the apple, the banana and the cup: the answer is about them
+    assert b.requests[0][1] == goals_schema(sc, only=["apple", "banana", "cup"])
     assert res.makespan == pytest.approx(simulate(load_plan(ROOT / "plans" / "task4.yaml")).makespan)
 
 
@@ -437,7 +440,7 @@ def test_refined_schema_requires_only_movable_objects():
 
 
 def without_goal(sc):
-    return sc.__class__(sc.name, sc.robots, sc.objects, sc.skills, sc.handoffs, (), sc.source)
+    return dataclasses.replace(sc, goal=())
 
 
 @pytest.mark.parametrize("instr", [

@@ -5,6 +5,8 @@ scenes' coordinates (reach 0.85 m) and the compiler's rules in its docstring."""
 
 from __future__ import annotations
 
+import dataclasses
+
 from pathlib import Path
 
 import pytest
@@ -153,9 +155,8 @@ def test_the_mr_round_trips_and_reads_in_words():
 
 def test_from_goal_reads_the_goal_states():
     sc = scene("kitchen")
-    sc = sc.__class__(sc.name, sc.robots, sc.objects, sc.skills, sc.handoffs,
-                      (Goal("pear", "bowl"), Goal("bowl", "drawer"), Goal("drawer", None, {"open": True})),
-                      sc.source)
+    sc = dataclasses.replace(sc, goal=(Goal("pear", "bowl"), Goal("bowl", "drawer"),
+                                       Goal("drawer", None, {"open": True})))
     m = from_goal(sc)
     assert [(x.object, x.destination) for x in m.moves] == [("pear", "bowl"), ("bowl", "drawer")]
     assert m.states == {"drawer": True}

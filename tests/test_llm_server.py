@@ -197,7 +197,8 @@ def test_plans_in_both_modes_through_the_real_server(server, workspace):
     else:  # the 270M model rarely manages tasks mode: a clean rejection, nothing written
         assert r.returncode == 1, r.stderr
         assert "attempt 1: rejected" in r.stderr
-        assert "no valid plan after 1 attempt(s); nothing written" in r.stderr and not out2.exists()
+        assert "no valid plan after 1 attempt(s)" in r.stderr and "nothing written" in r.stderr
+        assert not out2.exists()
     if "cut off at the token limit" not in r.stderr:
         # what the server wrote keeps the schema core it was sent: its grammar held
         import jsonschema
@@ -210,27 +211,28 @@ def test_plans_in_both_modes_through_the_real_server(server, workspace):
 
 
 def test_eval_through_the_real_server_and_again_from_its_record(server, tmp_path):
+    # the paper's cases of the held-out split, the model writing each answer (json arm)
     rec = tmp_path / "eval.jsonl"
-    common = ["--only", "task1,task3", "--mode", "goals", "--trials", "1", "--attempts", "1",
-              "--temperature", "0", "--json", "--scenes", SCENES, "--plans", ROOT / "plans"]
+    common = ["--planners", "json", "--category", "paper", "--split", "test", "--attempts", "1",
+              "--temperature", "0", "--no-paper", "--json"]
     r = osdag(server.url, "eval", "--backend", "openai", "--model", "gemma", "--max-tokens", "200",
               "--record", rec, *common, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     got = json.loads(r.stdout)
-    assert (got["backend"], got["model"], got["trials"]) == ("openai", "gemma", 1)
-    rows = {row["scenario"]: row for row in got["rows"]}
-    assert set(rows) == {"task1", "task3"}
-    for row in rows.values():
-        assert row["mode"] == "goals" and row["attempts"] == 1.0 and row["RT"] > 0
-        assert row["successes"] == round(row["SR"]) and (row["MS"] is not None) == (row["successes"] == 1)
-    assert len(rec.read_text().splitlines()) == 2
-    # judged again from the recorded answers, no model: the same scores
+    assert (got["backend"], got["model"], got["split"]) == ("openai", "gemma", "test")
+    trials = got["trials"]
+    assert trials and {t["arm"] for t in trials} == {"json"} and {t["category"] for t in trials} == {"paper"}
+    for t in trials:
+        assert t["attempts"] == 1 and t["rt"] > 0
+        assert (t["makespan"] is not None) == t["success"]
+    assert len(rec.read_text().splitlines()) == len(trials)  # one exchange per case
+    # judged again from the recorded answers, no model: the same verdicts
     r = osdag(server.url, "eval", "--backend", "replay", "--replay", rec, *common, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    again = {row["scenario"]: row for row in json.loads(r.stdout)["rows"]}
-    for name, row in rows.items():
-        for k in ("successes", "SR", "SSE", "MS", "attempts"):
-            assert again[name][k] == row[k], (name, k)
+    again = {t["case"]: t for t in json.loads(r.stdout)["trials"]}
+    for t in trials:
+        for k in ("success", "sse", "attempts", "makespan"):
+            assert again[t["case"]][k] == t[k], (t["case"], k)
 
 
 def test_a_timeout_names_the_endpoint_and_writes_nothing(server, tmp_path):

@@ -165,6 +165,7 @@ def test_a_server_taking_json_schema_is_asked_strictly_with_the_portable_core(tm
     sent = srv.requests[0]["response_format"]["json_schema"]
     assert sent["strict"] is True and sent["name"] == "answer"
     assert keywords(sent["schema"]) <= set(PORTABLE)  # no x-, allOf, contains, not, uniqueItems
+    # the instruction names the cubes as what moves: the answer is about them alone
     assert sent["schema"]["properties"]["moves"]["items"]["properties"]["object"]["enum"] == list(CUBES)
     prov = yaml.safe_load((tmp_path / "p.yaml").read_text())["provenance"]
     assert prov["structured_output"] == "json_schema_strict"
@@ -332,8 +333,8 @@ def test_the_full_schema_names_what_the_portable_core_lets_through():
         'move 1 (red_cube): "after" names its own "object" red_cube',
     ]
     assert schema_problems({"moves": []}, full)[0] == '"moves" must have at least 1 item(s), not 0'
-    assert schema_problems({"moves": [{"object": "red_bowl", "destination": "red_bowl", "after": []}]},
-                           goals_schema(sc))[0].startswith('move 1 (red_bowl): "object" is red_bowl, not one of red_cube')
+    assert schema_problems({"moves": [{"object": "no_such_thing", "destination": "red_bowl", "after": []}]},
+                           goals_schema(sc))[0].startswith('move 1 (no_such_thing): "object" is no_such_thing, not one of red_cube')
     # tasks: the branch of the robot and skill says what is wrong inside it
     sc5 = load_scene(SCENES / "task5.yaml")
     t = {"tasks": [{"id": 1, "robot": "arm_b", "action": "place", "object": "red_cube",

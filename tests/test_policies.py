@@ -10,7 +10,7 @@ import pytest
 
 from osdag.core.dispatch import Dispatcher
 from osdag.errors import SchedulingError
-from osdag.policies.heuristics import make_policy
+from osdag.policies import make_policy
 from osdag.files.load import load_plan
 from osdag.model import DurationModel, Plan, Robot, Scene, SceneObject, Skill, Task
 from osdag.run.sim import simulate

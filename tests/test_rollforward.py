@@ -134,7 +134,7 @@ def test_simulate_rest_predicts_the_dispatchers_makespan_from_every_state(plan):
 def test_timed_roll_forward_is_the_dry_run(plan):
     # the engine with expected durations and SimPy give the same schedule
     for policy in ("online", "critical-path"):
-        from osdag.policies.heuristics import make_policy
+        from osdag.policies import make_policy
 
         rf = roll_forward(plan, make_policy(policy), timed=True)
         s = simulate(plan, policy)

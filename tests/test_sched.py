@@ -13,7 +13,7 @@ import pytest
 
 from osdag.files.importers import import_jssp, import_stg, jssp_plan, parse_jssp, parse_stg, stg_plan
 from osdag.model import ANY, DurationModel, Plan, Robot, Scene, SceneObject, Skill, Task, toy_plan
-from osdag.policies.heuristics import make_policy as make
+from osdag.policies import make_policy as make
 from osdag.policies.bounds import best_bound, gap, jackson_preemptive, lower_bounds, random_job_shop
 from osdag.policies.heuristics import CriticalPath, Rollout
 from osdag.policies.optimal import Optimal, solve

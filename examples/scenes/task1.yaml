@@ -23,3 +23,5 @@ goal:
   - {object: blue_cube, in: blue_bowl}
   - {object: green_cube, in: green_bowl}
   - {object: yellow_cube, in: yellow_bowl}
+# robots with no declared handoff point may hand over at the midpoint of their bases
+handoff_defaults: true

@@ -31,3 +31,5 @@ goal:
   - {object: yellow_cube, in: yellow_bowl}
   - {object: purple_cube, in: purple_bowl}
   - {object: orange_cube, in: orange_bowl}
+# robots with no declared handoff point may hand over at the midpoint of their bases
+handoff_defaults: true

@@ -21,3 +21,5 @@ goal:
   - {object: apple, in: drawer}
   - {object: banana, in: drawer}
   - {object: drawer, state: {open: false}}
+# robots with no declared handoff point may hand over at the midpoint of their bases
+handoff_defaults: true

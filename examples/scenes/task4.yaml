@@ -16,3 +16,5 @@ goal:
   - {object: apple, in: box}
   - {object: banana, in: box}
   - {object: cup, in: box}
+# robots with no declared handoff point may hand over at the midpoint of their bases
+handoff_defaults: true

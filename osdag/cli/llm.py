@@ -230,6 +230,7 @@ def register(app: typer.Typer) -> None:
 
         try:
             trs = evaluate(cases, arms, backend_for, trials=trials, model_trials=model_trials,
+                           attempts=cfg["attempts"],
                            progress=(lambda s: typer.echo(s, err=True)) if verbose else None)
         except LLMError as e:
             _die(str(e))

@@ -106,7 +106,8 @@ class Row:
                 "refused": sum(t.refused for t in self.trials)}
 
 
-def planner_for(arm: str, make_backend: Callable[[int], object]) -> Callable[[Case, int], PlanResult]:
+def planner_for(arm: str, make_backend: Callable[[int], object],
+                attempts: int = 3) -> Callable[[Case, int], PlanResult]:
     """The planning function of an arm: (case, trial) → PlanResult. `make_backend(trial)`
     gives the model backend (seeded for the trial); controls use none."""
     from osdag.llm.ask import FirstChooser, ModelChooser, OverlapChooser, RandomChooser
@@ -116,19 +117,20 @@ def planner_for(arm: str, make_backend: Callable[[int], object]) -> Callable[[Ca
         name = case.id
         if arm == "model":
             be = make_backend(trial)
-            return make_plan(ins, sc, be, method="read", name=name)
+            return make_plan(ins, sc, be, method="read", name=name, attempts=attempts)
         if arm == "reader":
             return make_plan(ins, sc, None, method="read", chooser="none", name=name)
         if arm in ("ask", "ask-0shot"):
             be = make_backend(trial)
             ch = ModelChooser(be, shots=3 if arm == "ask" else 0)
-            return make_plan(ins, sc, be, method="ask", chooser=ch, name=name)
+            return make_plan(ins, sc, be, method="ask", chooser=ch, name=name, attempts=attempts)
         if arm == "json":
-            return make_plan(ins, sc, make_backend(trial), method="json", name=name)
+            return make_plan(ins, sc, make_backend(trial), method="json", name=name, attempts=attempts)
         if arm == "tasks":
-            return make_plan(ins, sc, make_backend(trial), mode="tasks", name=name)
+            return make_plan(ins, sc, make_backend(trial), mode="tasks", name=name, attempts=attempts)
         if arm == "tasks-plain":
-            return make_plan(ins, sc, make_backend(trial), mode="tasks", checks=False, name=name)
+            return make_plan(ins, sc, make_backend(trial), mode="tasks", checks=False, name=name,
+                             attempts=attempts)
         ch = {"random": lambda: RandomChooser(trial), "first": FirstChooser,
               "overlap": OverlapChooser}[arm]()
         return make_plan(ins, sc, None, method="ask", chooser=ch, name=name)
@@ -141,7 +143,8 @@ def stochastic(arm: str) -> bool:
 
 
 def evaluate(cases: list[Case], arms: list[str], make_backend, *, trials: int = 1,
-             progress: Callable[[str], None] | None = None, model_trials: int = 1) -> list[Trial]:
+             progress: Callable[[str], None] | None = None, model_trials: int = 1,
+             attempts: int = 3) -> list[Trial]:
     """Every arm on every case: `trials` seeds for the random control, `model_trials`
     for the model arms (1 when they decode greedily: the same answer every time)."""
     from osdag.model import Plan
@@ -150,7 +153,7 @@ def evaluate(cases: list[Case], arms: list[str], make_backend, *, trials: int = 
     out: list[Trial] = []
     refs = {c.id: reference_steps(c) for c in cases}
     for arm in arms:
-        plan = planner_for(arm, make_backend)
+        plan = planner_for(arm, make_backend, attempts)
         n_tr = trials if stochastic(arm) else (1 if arm in ("reader", "first", "overlap") else model_trials)
         for c in cases:
             for t in range(n_tr):

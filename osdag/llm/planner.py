@@ -445,6 +445,10 @@ def _answer_loop(instruction, scene, backend, reading, *, mode, attempts, repair
     # tasks mode: what the reader settled goes in as a hint and as constraints (tasks
     # only about the objects it names, each put only where it says, every one covered)
     hint, only, dest_of, hands = None, None, None, None
+    if mode == "goals" and reading is not None and reading.settled and reading.moved and grounded:
+        # goals mode: the answer is about the objects the words say to move (a small
+        # model offered every movable thing moves the bowls too)
+        only = sorted(reading.moved)
     if mode == "tasks" and reading is not None and reading.settled and reading.moved and grounded:
         from osdag.llm.ground import Grounding
         from osdag.llm.schema import hands_spec

@@ -126,16 +126,21 @@ def tasks_schema(scene: Scene, *, grounded: bool = True, flat: bool = False,
 
 def goals_schema(scene: Scene, *, grounded: bool = True, must: list[str] | None = None,
                  forbid: list[tuple[str, str]] | None = None,
-                 order: list[tuple[str, str]] | None = None) -> dict:
+                 order: list[tuple[str, str]] | None = None, only: list[str] | None = None) -> dict:
     """The `--mode goals` answer schema: `{"moves": [{"object", "destination", "after"}]}`.
 
     The choice decoder (embedded backend) also reads its `x-` annotations: it goes
     through every movable object in the order the model picks, letting the model send it
     to a destination or leave it (null, dropped from the answer); objects in `must`
     (named by an earlier rejection as left out) cannot be left, and `forbid` pairs are
-    not offered again; an `order` pair (a, b) lists a before b, with a in b's `after`."""
+    not offered again; an `order` pair (a, b) lists a before b, with a in b's `after`.
+    With `only` (what the instruction reader found to move), moves are about those
+    objects alone."""
     g = Grounding(scene)
     movables = list(g.movables) if grounded else list(scene.object_ids)
+    if only:
+        keep = set(only)
+        movables = [o for o in movables if o in keep]
     dests = list(g.destinations) if grounded else list(scene.object_ids)
     n = len(movables)
     moves: dict[str, Any] = {}
@@ -211,7 +216,7 @@ def answer_schema(scene: Scene, mode: str, *, grounded: bool = True, flat: bool 
         return tasks_schema(scene, grounded=grounded, flat=flat, must=must, only=only,
                             dest_of=dest_of, hands=hands)
     if mode == "goals":
-        return goals_schema(scene, grounded=grounded, must=must, forbid=forbid, order=order)
+        return goals_schema(scene, grounded=grounded, must=must, forbid=forbid, order=order, only=only)
     raise ValueError(f"unknown mode {mode!r} (tasks or goals)")
 
 

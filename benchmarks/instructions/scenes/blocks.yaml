@@ -15,3 +15,5 @@ objects:
   - {id: blue_tray, kind: tray, color: blue, position: [-0.2, -0.1, 0.01]}
   - {id: green_tray, kind: tray, color: green, position: [0.2, 0.1, 0.01]}
   - {id: yellow_tray, kind: tray, color: yellow, position: [-0.15, 0.15, 0.01]}
+# robots with no declared handoff point may hand over at the midpoint of their bases
+handoff_defaults: true

@@ -16,3 +16,5 @@ objects:
   - {id: box, kind: box, position: [0.3, -0.45, 0.05]}
   - {id: yellow_cube, kind: cube, color: yellow, position: [1.2, 0.4, 0.02]}
   - {id: basket, kind: basket, position: [1.3, 0.0, 0.05]}
+# robots with no declared handoff point may hand over at the midpoint of their bases
+handoff_defaults: true

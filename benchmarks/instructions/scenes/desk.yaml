@@ -20,3 +20,5 @@ objects:
   - {id: basket, kind: basket, position: [-0.3, 0.0, 0.05]}
   - {id: red_bowl, kind: bowl, color: red, position: [0.15, -0.15, 0.03]}
   - {id: blue_bowl, kind: bowl, color: blue, position: [-0.15, 0.15, 0.03]}
+# robots with no declared handoff point may hand over at the midpoint of their bases
+handoff_defaults: true

@@ -14,3 +14,5 @@ objects:
   - {id: banana, kind: banana, color: yellow, position: [0.3, -0.6, 0.02]}
   - {id: box, kind: box, position: [-0.4, -0.45, 0.05]}
   - {id: plate, kind: plate, color: white, position: [0.0, 0.0, 0.01]}
+# robots with no declared handoff point may hand over at the midpoint of their bases
+handoff_defaults: true

@@ -18,3 +18,5 @@ objects:
   - {id: banana, kind: banana, color: yellow, position: [-0.25, 0.35, 0.02]}
   - {id: plate, kind: plate, color: white, position: [-0.1, 0.3, 0.01]}
   - {id: red_cube, kind: cube, color: red, position: [0.4, 0.4, 0.02]}
+# robots with no declared handoff point may hand over at the midpoint of their bases
+handoff_defaults: true

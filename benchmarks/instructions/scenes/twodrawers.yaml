@@ -14,3 +14,5 @@ objects:
   - {id: apple, kind: apple, color: red, position: [-0.3, -0.35, 0.04]}
   - {id: spoon, kind: spoon, position: [0.2, 0.4, 0.01]}
   - {id: red_cube, kind: cube, color: red, position: [-0.25, 0.35, 0.02]}
+# robots with no declared handoff point may hand over at the midpoint of their bases
+handoff_defaults: true
