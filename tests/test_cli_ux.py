@@ -437,6 +437,7 @@ def test_the_next_holder_of_a_handed_over_object_must_be_its_receiver(tmp_path: 
 def test_a_handoff_needs_a_declared_point_unless_the_scene_opts_into_midpoints(tmp_path: Path):
     scene = tmp_path / "scene.yaml"
     base = (SCENES / "task2.yaml").read_text().replace("../../robots", str(ROOT / "robots"))
+    base = base.replace("handoff_defaults: true\n", "")  # the shipped scene opts in: not here
     scene.write_text(base)
     tasks = """\
   - {id: 1, robot: arm_a, action: pick, object: blue_cube, dependencies: []}
