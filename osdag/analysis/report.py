@@ -193,9 +193,11 @@ def _check_suffix(path: Path, what: str) -> None:
         raise ValueError(f"{what} is written as .png, .svg or .pdf (the name has {got})")
 
 
-def save_figure(fig, path: Path | str, inputs: Iterable[Path | str] = (), dpi: int = 120) -> Path:
+def save_figure(fig, path: Path | str, inputs: Iterable[Path | str] = (), dpi: int = 120,
+                close: bool = False) -> Path:
     """Write a matplotlib figure as .png/.svg/.pdf (by the extension), atomically; SVG
-    text stays text (selectable, searchable)."""
+    text stays text (selectable, searchable). `close`: close the figure afterwards,
+    written or not."""
     import matplotlib
 
     from osdag.files.atomic import write_file
@@ -207,7 +209,13 @@ def save_figure(fig, path: Path | str, inputs: Iterable[Path | str] = (), dpi: i
         with matplotlib.rc_context({"svg.fonttype": "none"}):
             fig.savefig(f, format=fmt, dpi=dpi)
 
-    return write_file(path, draw, inputs=inputs, what="chart")
+    try:
+        return write_file(path, draw, inputs=inputs, what="chart")
+    finally:
+        if close:
+            import matplotlib.pyplot as plt
+
+            plt.close(fig)
 
 
 def save_gantt(
@@ -277,11 +285,7 @@ def save_gantt(
     axes[0, 0].legend(handles=key, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
     axes[-1, 0].set_xlabel("time (s)")
     fig.tight_layout()
-    try:
-        save_figure(fig, path, inputs)
-    finally:
-        plt.close(fig)
-    return path
+    return save_figure(fig, path, inputs, close=True)
 
 
 def _bar_label(tid: int, label: str | None, room: float) -> str:
@@ -332,8 +336,4 @@ def save_histogram(
     ax.set_title(title or f"makespan over {len(xs)} runs", fontsize=10, loc="left")
     ax.legend(fontsize=8, frameon=False)
     fig.tight_layout()
-    try:
-        save_figure(fig, path, inputs)
-    finally:
-        plt.close(fig)
-    return path
+    return save_figure(fig, path, inputs, close=True)

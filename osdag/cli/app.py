@@ -205,10 +205,17 @@ def picture_path(value: Optional[Path]) -> Optional[Path]:
 VALIDATE_FORMATS = ("text", "json", "github", "sarif")
 
 
-def _validate_format(value: str) -> str:
-    if value not in VALIDATE_FORMATS:
-        raise typer.BadParameter(f"unknown format {value!r}; choose one of: {', '.join(VALIDATE_FORMATS)}")
-    return value
+def _one_of(what: str, choices: tuple[str, ...]):
+    """An option callback: the value must be one of `choices` (a usage error names them)."""
+    def check(value: str) -> str:
+        if value not in choices:
+            raise typer.BadParameter(f"unknown {what} {value!r}; choose one of: {', '.join(choices)}")
+        return value
+
+    return check
+
+
+_validate_format = _one_of("format", VALIDATE_FORMATS)
 
 
 @app.command()
@@ -842,10 +849,7 @@ def policies() -> None:
 SCHEMA_KINDS = ("plan", "scene", "robot", "skill")
 
 
-def _schema_kind(value: str) -> str:
-    if value not in SCHEMA_KINDS:
-        raise typer.BadParameter(f"unknown kind {value!r}; choose one of: {', '.join(SCHEMA_KINDS)}")
-    return value
+_schema_kind = _one_of("kind", SCHEMA_KINDS)
 
 
 @app.command()
