@@ -3,9 +3,17 @@
 from __future__ import annotations
 
 import shutil
+import signal
 from pathlib import Path
 
 import pytest
+
+# A run started in the background by a non-interactive shell (as CI may start it)
+# inherits SIGINT ignored, and Python then never turns Ctrl-C into KeyboardInterrupt;
+# the tests of Ctrl-C (the model's worker, the live view) need the usual handler, in
+# this process and so in the processes it starts (a Python handler becomes the default
+# action across exec, an ignored signal would stay ignored).
+signal.signal(signal.SIGINT, signal.default_int_handler)
 
 ROOT = Path(__file__).resolve().parent.parent
 SHARED = ROOT.parent / "shared"
