@@ -12,16 +12,15 @@ import json
 import os
 import socket
 import sys
-import threading
 import time
 import types
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
 import pytest
 import yaml
 from typer.testing import CliRunner
 
+from loopback import JSONHandler, Loopback
 from osdag.cli.app import app
 from osdag.files.load import load_scene
 
@@ -36,7 +35,7 @@ PARTIAL = {"moves": GOOD["moves"][:3]}  # leaves out yellow_cube
 pytestmark = pytest.mark.usefixtures("no_user_llm_settings")
 
 
-class StandIn:
+class StandIn(Loopback):
     """A loopback HTTP server answering chat requests from a list of replies."""
 
     def __init__(self, kind: str, replies: list, delay: float = 0.0, status: int = 200):
@@ -44,10 +43,7 @@ class StandIn:
         self.requests: list[dict] = []
         outer = self
 
-        class H(BaseHTTPRequestHandler):
-            def log_message(self, *a):
-                pass
-
+        class H(JSONHandler):
             def do_POST(self):
                 body = json.loads(self.rfile.read(int(self.headers["Content-Length"])))
                 outer.requests.append({"path": self.path, "body": body})
@@ -73,25 +69,8 @@ class StandIn:
                 else:
                     self._send(404, {"error": "no such path"})
 
-            def _send(self, code, obj):
-                data = json.dumps(obj).encode()
-                self.send_response(code)
-                self.send_header("Content-Type", "application/json")
-                self.send_header("Content-Length", str(len(data)))
-                self.end_headers()
-                self.wfile.write(data)
-
-        self.server = ThreadingHTTPServer(("127.0.0.1", 0), H)
-        self.url = f"http://127.0.0.1:{self.server.server_address[1]}"
-        self.thread = threading.Thread(target=self.server.serve_forever, daemon=True)
-
-    def __enter__(self):
-        self.thread.start()
-        return self
-
-    def __exit__(self, *exc):
-        self.server.shutdown()
-        self.server.server_close()
+        self._serve(H)
+        self.url = f"http://127.0.0.1:{self.port}"
 
 
 def free_port() -> int:

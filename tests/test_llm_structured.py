@@ -12,14 +12,13 @@ from __future__ import annotations
 
 import json
 import socket
-import threading
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
 import pytest
 import yaml
 from typer.testing import CliRunner
 
+from loopback import JSONHandler, Loopback
 from osdag.cli.app import app
 from osdag.llm import structured
 from osdag.llm.schema import goals_schema, tasks_schema
@@ -52,7 +51,7 @@ def rung_of(body: dict) -> str:
     return "json_object_schema" if "schema" in rf else "json_object"
 
 
-class Picky:
+class Picky(Loopback):
     """A chat server that takes only the rungs in `takes`; answers from `replies`.
     `models`: the ids `GET /v1/models` lists (None: no such endpoint). `status`/`message`:
     a fixed error for every chat request. `hang_up`: read the request, close the socket."""
@@ -64,10 +63,7 @@ class Picky:
         self.requests: list[dict] = []
         outer = self
 
-        class H(BaseHTTPRequestHandler):
-            def log_message(self, *a):
-                pass
-
+        class H(JSONHandler):
             def do_GET(self):
                 if self.path == "/v1/models" and outer.models is not None:
                     self._send(200, {"object": "list", "data": [{"id": m, "object": "model"} for m in outer.models]})
@@ -99,25 +95,8 @@ class Picky:
                                               "message": {"role": "assistant", "content": text}}],
                                  "usage": {"prompt_tokens": 100, "completion_tokens": 20, "total_tokens": 120}})
 
-            def _send(self, code, obj):
-                data = json.dumps(obj).encode()
-                self.send_response(code)
-                self.send_header("Content-Type", "application/json")
-                self.send_header("Content-Length", str(len(data)))
-                self.end_headers()
-                self.wfile.write(data)
-
-        self.server = ThreadingHTTPServer(("127.0.0.1", 0), H)
-        self.url = f"http://127.0.0.1:{self.server.server_address[1]}/v1"
-        self.thread = threading.Thread(target=self.server.serve_forever, daemon=True)
-
-    def __enter__(self):
-        self.thread.start()
-        return self
-
-    def __exit__(self, *exc):
-        self.server.shutdown()
-        self.server.server_close()
+        self._serve(H)
+        self.url = f"http://127.0.0.1:{self.port}/v1"
 
     @property
     def rungs(self) -> list[str]:
