@@ -587,3 +587,14 @@ def test_a_tab_that_hides_the_structure_is_one_clear_message(tmp_path: Path):
     assert r.exit_code == 1
     assert _err_lines(r)[0] == f"{plan}:4:1: a tab in the indentation; {'tabs are not allowed in YAML: indent with spaces'}"
     assert all("Traceback" not in ln for ln in _err_lines(r))
+
+
+def test_out_of_reach_shows_enough_digits_to_tell_the_two_apart():
+    # the reviewer's "0.85 m > 0.85 m": a distance just past the reach keeps its digits
+    from osdag.core.world import too_far
+    from osdag.model import Robot
+
+    arm = Robot("arm_a", "manipulator", (0.0, 0.0, 0.0), 0.85, ("pick",))
+    assert too_far(arm, "x", (0.852, 0.0, 0.0)) == "robot arm_a cannot reach x (0.852 m > 0.850 m)"
+    assert too_far(arm, "x", (0.92, 0.0, 0.0)) == "robot arm_a cannot reach x (0.92 m > 0.85 m)"
+    assert too_far(arm, "x", (0.85, 0.0, 0.0)) is None  # on the boundary: reached

@@ -78,7 +78,10 @@ def too_far(robot: Robot, what: str, point: Vec3) -> str | None:
     d = distance(robot.base, point)
     if robot.reaches(point):
         return None
-    return f"robot {robot.id} cannot reach {what} ({d:.2f} m > {robot.reach:.2f} m)"
+    digits = 2  # as many as it takes to show the distance beyond the reach (0.851 m > 0.850 m)
+    while digits < 6 and round(d, digits) <= round(robot.reach, digits):
+        digits += 1
+    return f"robot {robot.id} cannot reach {what} ({d:.{digits}f} m > {robot.reach:.{digits}f} m)"
 
 
 @dataclass
