@@ -12,20 +12,13 @@ pytest.importorskip("pybullet_data")
 from osdag.model import Robot, Scene, SceneObject, Skill, DurationModel, Task, Plan  # noqa: E402
 from osdag.physics import skills  # noqa: E402
 from osdag.physics.build import build  # noqa: E402
+from physics_support import run  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 PLANS = ROOT / "plans"
 
 pytestmark = pytest.mark.physics
 
-
-def run(world, gen):
-    try:
-        while True:
-            next(gen)
-            world.step()
-    except StopIteration as e:
-        return e.value
 
 
 def one_arm_scene():

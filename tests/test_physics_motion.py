@@ -14,18 +14,11 @@ import numpy as np  # noqa: E402
 from osdag.model import Robot, Scene, SceneObject  # noqa: E402
 from osdag.physics import motion, skills  # noqa: E402
 from osdag.physics.build import build  # noqa: E402
+from physics_support import run as _run  # noqa: E402
 
 pytestmark = pytest.mark.physics
 ARM = Robot("arm_a", "manipulator", (0.0, -0.5, 0.0), 0.85, ("pick", "place"))
 
-
-def _run(w, gen):
-    try:
-        while True:
-            next(gen)
-            w.step()
-    except StopIteration as e:
-        return e.value
 
 
 def test_effort_and_velocity_limits_come_from_the_urdf_and_gravity_acts_on_the_links():
