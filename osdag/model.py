@@ -37,10 +37,18 @@ class DurationModel:
     (robot base to the task's target), plus, for a carry (place, handoff),
     `per_carry_metre * carry` (from where the object was picked to the target) and
     `per_radian * turn` (the angle the arm turns about its base on the way), plus
-    `per_lift_metre * lift` (the target's height above the floor). The terms beyond
+    `per_lift_metre * lift` (the target's height above the floor), plus
+    `per_heading_radian * heading` (the angle about the robot's base between its rest
+    heading, facing the middle of its work, and the target: an arm turns out from
+    rest to pick and back to rest after a place), plus `per_fold_metre` times how much
+    nearer the base than `fold_within` the target is (an arm folds to reach close in,
+    and is slower there). The terms beyond
     `per_metre` are 0 unless a manifest (e.g. `osdag calibrate`'s) gives them.
     `noise_pct` is the spread (σ, % of the duration) physics shows around the model,
-    for `osdag simulate --noise calibrated`; None when unmeasured.
+    for `osdag simulate --noise calibrated`; None when unmeasured. `zone`: a task of
+    the skill works over its target's zone one robot at a time (`core.world.zone_of`)
+    from share `zone[0]` of its duration to share `zone[1]`, and the dry run makes it
+    wait while another robot's task is there, as physics does; None: no zone.
     """
 
     base: float
@@ -48,15 +56,22 @@ class DurationModel:
     per_carry_metre: float = 0.0
     per_radian: float = 0.0
     per_lift_metre: float = 0.0
+    per_heading_radian: float = 0.0
     noise_pct: float | None = None
+    zone: tuple[float, float] | None = None
+    per_fold_metre: float = 0.0
+    fold_within: float = 0.0
 
-    def seconds(self, metres: float, carry: float = 0.0, turn: float = 0.0, lift: float = 0.0) -> float:
+    def seconds(self, metres: float, carry: float = 0.0, turn: float = 0.0, lift: float = 0.0,
+                heading: float = 0.0) -> float:
         """
         >>> DurationModel(2.0, 1.0, per_radian=0.5).seconds(0.5, turn=2.0)
         3.5
         """
         return (self.base + self.per_metre * metres + self.per_carry_metre * carry
-                + self.per_radian * turn + self.per_lift_metre * lift)
+                + self.per_radian * turn + self.per_lift_metre * lift
+                + self.per_heading_radian * heading
+                + self.per_fold_metre * max(0.0, self.fold_within - metres))
 
 
 @dataclass(frozen=True)

@@ -99,6 +99,8 @@ class World:
     state: dict[str, dict[str, Any]] = field(default_factory=dict)
     handling: dict[str, str] = field(default_factory=dict)
     picked: dict[str, Vec3] = field(default_factory=dict)
+    #: robot → its rest heading (`facing_yaw`), worked out once; shared by copies
+    facings: dict[str, float] = field(default_factory=dict)
 
     @classmethod
     def initial(cls, scene: Scene) -> "World":
@@ -117,6 +119,7 @@ class World:
             state={k: dict(v) for k, v in self.state.items()},
             handling=dict(self.handling),
             picked=dict(self.picked),
+            facings=self.facings,
         )
 
     # -- where things are -------------------------------------------------------------
@@ -240,6 +243,45 @@ class World:
         return out
 
 
+def facing_yaw(base, points) -> float:
+    """The yaw that turns an arm's back into the widest empty angle between `points`:
+    its rest heading, facing the middle of its work.
+
+    >>> round(facing_yaw((0, 0, 0), [(1, 0, 0)]), 6)
+    0.0
+    >>> round(facing_yaw((0, 0, 0), [(1, 0, 0), (0, 1, 0)]), 4)  # between the two
+    0.7854
+    """
+    angs = sorted(
+        math.atan2(p[1] - base[1], p[0] - base[0])
+        for p in points
+        if math.hypot(p[0] - base[0], p[1] - base[1]) > 1e-6
+    )
+    if not angs:
+        return 0.0
+    if len(angs) == 1:
+        return angs[0]
+    best, back = -1.0, 0.0
+    for i, a in enumerate(angs):
+        b = angs[(i + 1) % len(angs)] + (2 * math.pi if i == len(angs) - 1 else 0.0)
+        if b - a > best:
+            best, back = b - a, (a + b) / 2
+    y = back + math.pi
+    return math.atan2(math.sin(y), math.cos(y))
+
+
+def work_points(scene: Scene, robot: Robot) -> list:
+    """The objects and handoff points `robot` reaches: what its arm faces."""
+    pts = [o.position for o in scene.objects if robot.reaches(o.position)]
+    for other in scene.robots:
+        if other.id != robot.id:
+            for a, b in ((robot.id, other.id), (other.id, robot.id)):
+                p = scene.handoff_point(a, b)
+                if robot.reaches(p):
+                    pts.append(p)
+    return pts
+
+
 class Motion(NamedTuple):
     """What a task's duration model measures (metres, radians)."""
 
@@ -247,6 +289,7 @@ class Motion(NamedTuple):
     carry: float  # a carry: where the object was picked → the target; else 0
     turn: float  # a carry: the angle about the robot's base between the two; else 0
     lift: float  # the target point's height above the floor
+    heading: float = 0.0  # the angle about the base from the robot's rest heading to the target
 
 
 def motion_of(task: Task, robot: Robot, world: World, needs_destination: bool) -> Motion:
@@ -270,7 +313,93 @@ def motion_of(task: Task, robot: Robot, world: World, needs_destination: bool) -
         b = robot.base
         a = math.atan2(p[1] - b[1], p[0] - b[0]) - math.atan2(src[1] - b[1], src[0] - b[0])
         turn = abs(math.atan2(math.sin(a), math.cos(a)))
-    return Motion(distance(robot.base, p), carry, turn, max(0.0, float(p[2])))
+    rest = world.facings.get(robot.id)
+    if rest is None:
+        rest = world.facings[robot.id] = facing_yaw(robot.base, work_points(world.scene, robot))
+    h = math.atan2(p[1] - robot.base[1], p[0] - robot.base[0]) - rest
+    heading = abs(math.atan2(math.sin(h), math.cos(h))) if distance(robot.base, (p[0], p[1], robot.base[2])) > 1e-9 else 0.0
+    return Motion(distance(robot.base, p), carry, turn, max(0.0, float(p[2])), heading)
+
+
+#: handoff points closer than this (m) make one work zone (physics: two arms working
+#: over two stands 40 cm apart meet in between)
+STAND_CLUSTER = 0.5
+
+
+def stand_groups(scene: Scene) -> dict[tuple[float, float], str]:
+    """Each handoff point's (x, y), rounded to the mm, of the scene (declared, and the
+    default midpoint of every pair of robots) → the name of its work zone: one per
+    group of points closer than `STAND_CLUSTER` to one another, named by the group's
+    first point."""
+    pts = {(round(h.position[0], 3), round(h.position[1], 3)) for h in scene.handoffs}
+    for a in scene.robots:
+        for b in scene.robots:
+            if a.id != b.id:
+                p = scene.handoff_point(a.id, b.id)
+                pts.add((round(p[0], 3), round(p[1], 3)))
+    return zone_names(pts)
+
+
+def zone_names(pts) -> dict[tuple[float, float], str]:
+    """Points (x, y) → the name of their work zone: one per group of points closer than
+    `STAND_CLUSTER` to one another (transitively), named by the group's least point.
+
+    >>> zone_names({(0.2, 0.0), (-0.2, 0.0), (2.0, 0.0)})[(0.2, 0.0)]
+    'stand@-0.200,0.000'
+    """
+    out: dict[tuple[float, float], str] = {}
+    for q in sorted(pts):
+        if q in out:
+            continue
+        group, grew = {q}, True
+        while grew:
+            grew = False
+            for r in pts:
+                if r not in group and any(math.hypot(r[0] - g[0], r[1] - g[1]) < STAND_CLUSTER for g in group):
+                    group.add(r)
+                    grew = True
+        gx, gy = min(group)
+        for g in group:
+            out[g] = f"stand@{gx:.3f},{gy:.3f}"
+    return out
+
+
+def zone_of(task: Task, robot: str, world: World, stands: dict[tuple[float, float], str] | None = None) -> str | None:
+    """The work zone `task` by `robot` works over in `world` (as it is when the task
+    starts), for a skill whose model has `zone`: a place's destination container, a
+    handoff's stand (the handoff point: both directions of a pair share it), a pick of
+    an object lying at a handoff point; None for anything else. Physics lets one robot
+    at a time work over a zone (`physics.skills.acquire`). `stands`: `stand_groups` of
+    the scene (worked out when not given).
+
+    >>> from osdag.model import Scene, SceneObject
+    >>> a = Robot("a", "manipulator", (0.0, 0.0, 0.0), 1.0, ("pick", "place", "handoff"))
+    >>> b = Robot("b", "manipulator", (1.0, 0.0, 0.0), 1.0, ("pick", "place", "handoff"))
+    >>> w = World.initial(Scene("s", (a, b), (SceneObject("c", "cube", (0.3, 0.0, 0.02)),
+    ...                                       SceneObject("bowl", "bowl", (0.5, 0.3, 0.03))), {}))
+    >>> zone_of(Task(1, "a", "place", "c", "bowl"), "a", w)
+    'bowl'
+    >>> zone_of(Task(2, "a", "handoff", "c", "b"), "a", w)
+    'stand@0.500,0.000'
+    >>> zone_of(Task(3, "a", "pick", "c"), "a", w) is None
+    True
+    """
+    if stands is None:
+        stands = stand_groups(world.scene)
+    dest = task.destination
+    if dest is not None:
+        if dest in world.holding:  # a robot: the handoff point between the two
+            p = world.scene.handoff_point(robot, dest)
+            return stands.get((round(p[0], 3), round(p[1], 3)))
+        return dest
+    how, where = world.where.get(task.object, (None, None))
+    if how == "at":
+        for r in world.holding:
+            if r != robot:
+                p = world.scene.handoff_point(r, robot)
+                if distance(p, where) < 1e-6:
+                    return stands.get((round(p[0], 3), round(p[1], 3)))
+    return None
 
 
 def duration_of(task: Task, robot: Robot, world: World, scene: Scene) -> float:
@@ -285,7 +414,7 @@ def duration_of(task: Task, robot: Robot, world: World, scene: Scene) -> float:
         return float(task.duration)
     skill = scene.skills[task.action]
     m = motion_of(task, robot, world, skill.needs_destination)
-    return skill.duration.seconds(m.metres, m.carry, m.turn, m.lift) * robot.speed
+    return skill.duration.seconds(m.metres, m.carry, m.turn, m.lift, m.heading) * robot.speed
 
 
 def least_duration(task: Task, robot: Robot, scene: Scene) -> float:
@@ -297,4 +426,5 @@ def least_duration(task: Task, robot: Robot, scene: Scene) -> float:
     if task.duration is not None:
         return float(task.duration)
     m = scene.skills[task.action].duration
-    return max(0.0, min(m.seconds(0.0), m.seconds(robot.reach)) * robot.speed)
+    return max(0.0, min(m.seconds(0.0), m.seconds(robot.reach), m.seconds(min(m.fold_within, robot.reach)))
+               * robot.speed)

@@ -277,7 +277,7 @@ def find_manifest(folder: Path, name: str) -> Path | None:
 
 
 #: a skill manifest's duration terms after `base`, in `DurationModel`'s order
-DURATION_TERMS = ("per_metre", "per_carry_metre", "per_radian", "per_lift_metre")
+DURATION_TERMS = ("per_metre", "per_carry_metre", "per_radian", "per_lift_metre", "per_heading_radian")
 
 
 @lru_cache(maxsize=256)
@@ -290,6 +290,12 @@ def _load_skill_cached(path: Path, mtime: float) -> Skill:
     for key in DURATION_TERMS:
         probs += _range(d, key, 0.0, MAX_SECONDS, str(path), line, label=f"duration.{key}")
     probs += _range(d, "noise_pct", 0.0, 1000.0, str(path), line, label="duration.noise_pct")
+    probs += _range(d, "per_fold_metre", 0.0, MAX_SECONDS, str(path), line, label="duration.per_fold_metre")
+    probs += _range(d, "fold_within", 0.0, 100.0, str(path), line, label="duration.fold_within")
+    z = d.get("zone")
+    if isinstance(z, dict) and z["from"] > z["to"]:
+        probs.append(Problem(str(path), f"duration.zone: 'from' ({z['from']}) must not be after 'to' "
+                                        f"({z['to']})", line=line))
     if not SKILL_NAME.match(data["name"]):
         probs.append(Problem(str(path), f"skill name {data['name'][:40]!r} must use only letters, "
                                         "digits, '-' and '_'", line=line))
@@ -300,11 +306,23 @@ def _load_skill_cached(path: Path, mtime: float) -> Skill:
         name=data["name"],
         needs_destination=data["needs_destination"],
         duration=DurationModel(float(d["base"]), *(float(d.get(k, 0.0)) for k in DURATION_TERMS),
-                               noise_pct=None if noise is None else float(noise)),
+                               noise_pct=None if noise is None else float(noise),
+                               zone=_zone(d.get("zone")),
+                               per_fold_metre=float(d.get("per_fold_metre", 0.0)),
+                               fold_within=float(d.get("fold_within", 0.0))),
         preconditions=tuple(data["preconditions"]),
         effects=tuple(data["effects"]),
         source=path,
     )
+
+
+def _zone(v) -> tuple[float, float] | None:
+    """A skill's `duration.zone` (true, false or {from, to}) as (from, to) shares."""
+    if v is True:
+        return (0.0, 1.0)
+    if isinstance(v, dict):
+        return (float(v["from"]), float(v["to"]))
+    return None
 
 
 def load_skill(path: Path | str) -> Skill:

@@ -128,6 +128,15 @@ class Arm:
         q = self.art.get_qpos()
         return float(sum(q[i] for i in self.finger_idx))
 
+    def clashes(self, q_full) -> bool:
+        """Whether full joint positions `q_full` put the arm in self-collision
+        (`selfcollide.SelfModel`: its forearm or hand against its base column)."""
+        if getattr(self, "_self_model", None) is None:
+            from osdag.physics.selfcollide import SelfModel
+
+            self._self_model = SelfModel(self.art, self.pin)
+        return self._self_model.clashes(q_full)
+
     def seeded(self, posture):
         """Full joint positions: the home posture with the arm joints set to `posture`."""
         h = self.home.copy()
@@ -152,7 +161,8 @@ class Arm:
         """Joint positions putting the grasp frame at `position`, pointing down; or None.
 
         The gripper is symmetric, so yaw + pi is tried too (`flip`); of the solutions
-        found, the one nearest the current joint positions wins.
+        found, the one nearest the current joint positions wins. A solution that puts the
+        arm in self-collision (`clashes`) is none.
         """
         import numpy as np
         import sapien
@@ -185,8 +195,11 @@ class Arm:
                     continue
                 ref = seeds[0]
                 d = float(np.max(np.abs((q - ref)[self.arm_idx])))
-                if d < best_d:
-                    best, best_d = q, d
+                if d >= best_d:
+                    break  # the first seed that works for this yaw
+                if self.clashes(q):  # forearm against its own column: PhysX stalls there
+                    continue
+                best, best_d = q, d
                 break  # the first seed that works for this yaw
             if best is not None and seed is not None:
                 break  # a line keeps its yaw

@@ -33,7 +33,8 @@ from osdag.model import Robot, Scene, SceneObject
 from . import colors
 from osdag.physics.arm import Arm
 from osdag.physics.footprint import Box, drawer_frame, object_centre, robot_boxes, table_extent
-from osdag.physics.geometry import facing_yaw, yaw_quat
+from osdag.core.world import facing_yaw, work_points
+from osdag.physics.geometry import yaw_quat
 from osdag.physics.shapes import (
     CAB_HALF, DEFAULT_SHAPE, DRAWER_OPEN_TO, DRAWER_WALL, HANDLE_GRIP_BELOW, HANDLE_HALF, HANDLE_OUT,
     PEDESTAL_HALF, STAND_HALF, STAND_MAX, SUPPORT_MARGIN, SUPPORT_MIN, TRAY_HALF, TRAY_TRAVEL,
@@ -296,18 +297,6 @@ def _stands(ctx: _Builder, w: PhysicsWorld, scene: Scene) -> None:
             w.stands[(g.id, r.id)] = (x, y, top if top > 0.003 else 0.0)
 
 
-def _work_points(scene: Scene, robot: Robot) -> list:
-    """The objects and handoff points `robot` reaches: what its arm faces."""
-    pts = [o.position for o in scene.objects if robot.reaches(o.position)]
-    for other in scene.robots:
-        if other.id != robot.id:
-            for a, b in ((robot.id, other.id), (other.id, robot.id)):
-                p = scene.handoff_point(a, b)
-                if robot.reaches(p):
-                    pts.append(p)
-    return pts
-
-
 def _arms(ctx: _Builder, w: PhysicsWorld, scene: Scene) -> None:
     """Every robot arm (not the people), on a pedestal where its base is raised."""
     loader = ctx.scene.create_urdf_loader()
@@ -326,7 +315,7 @@ def _arms(ctx: _Builder, w: PhysicsWorld, scene: Scene) -> None:
         art.set_solver_velocity_iterations(ARM_SOLVER[1])
         for ln in art.links:
             ln.entity.name = f"{r.id}:{ln.name}"
-        yaw = facing_yaw(r.base, _work_points(scene, r))
+        yaw = facing_yaw(r.base, work_points(scene, r))
         try:
             w.arms[r.id] = Arm(w, r, art, yaw, joint_limits(path))
         except Exception as e:  # noqa: BLE001 - a URDF that loads but is no usable arm

@@ -3,7 +3,7 @@
 `calibrate(plans, out)` executes every plan in physics and takes each task that
 succeeded at its first attempt (not a person's) as one sample: its seconds (divided by
 the robot's speed) and the geometry its duration model measures, as the dry run
-measures it (`osdag.world.motion_of`: metres from the base to the target; for a carry,
+measures it (`osdag.core.world.motion_of`: metres from the base to the target; for a carry,
 the metres and the turn about the base from where the object was picked; the target's
 height). Per skill it fits
 
@@ -15,7 +15,11 @@ on each subset of the terms, the best one whose coefficients are all >= 0), so a
 written model is valid by construction. Terms are added only when they pay: forward
 selection from `base` alone, a term kept only if it cuts the leave-one-out RMSE by at
 least `MIN_GAIN`, its feature varies over the samples (`MIN_SPAN`) and the model keeps
-`SAMPLES_PER_TERM` samples per coefficient. A
+`SAMPLES_PER_TERM` samples per coefficient. A sample's seconds leave out the time the
+arm waited for a work zone another robot held; the models of the skills that take
+zones in physics (`ZONED`) get `zone`, the median shares of their duration between
+which the arm asked for the zone and let it go (`zone_window`), so the dry run adds
+those waits itself. A
 skill with fewer than `MIN_SAMPLES` samples gets no model (its manifest is not
 written, so the shipped one stays), and the report says so. Each model carries its
 spread: the samples, their RMSE around it and `noise_pct` (σ of the relative
@@ -32,6 +36,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+import statistics
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable
@@ -48,8 +53,18 @@ SAMPLES_PER_TERM = 3
 MIN_GAIN = 0.02
 #: ... and only if its feature varies over the samples: std ≥ this fraction of its mean
 MIN_SPAN = 0.10
+#: the skills whose physics handlers work over a zone one robot at a time
+#: (`physics.skills.acquire`: a place's destination, a handoff's stand, a pick from a
+#: stand): their models get `zone`, so the dry run adds the waits as physics has them
+ZONED = ("pick", "place", "handoff")
 #: the outcome keys of the terms' features, in `DURATION_TERMS` order
-FEATURES = ("metres", "carry", "turn", "lift")
+FEATURES = ("metres", "carry", "turn", "lift", "heading")
+#: the fold term (`per_fold_metre`: seconds per metre the target is nearer the base than
+#: `fold_within`: an arm folds to reach close in, and is slower there): the radii tried
+#: (m), one chosen by the leave-one-out RMSE of the training samples, like any term
+FOLD_RADII = (0.3, 0.35, 0.4, 0.45, 0.5)
+#: every term a fit may choose from
+ALL_TERMS = DURATION_TERMS + ("per_fold_metre",)
 
 
 @dataclass(frozen=True)
@@ -60,7 +75,9 @@ class Sample:
     plan: str
     task: int
     features: tuple[float, ...]  # FEATURES
-    seconds: float  # physics seconds / robot speed
+    seconds: float  # physics seconds / robot speed, less the zone wait
+    #: the shares of `seconds` at which the arm asked for a work zone and let it go
+    zone: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -90,15 +107,21 @@ def samples_of(plan: Plan, schedule) -> list[Sample]:
         t = plan.task(o["id"])
         speed = robots[o["robot"]].speed or 1.0
         feats = tuple(float(o.get(k, 0.0)) for k in FEATURES)
-        out.append(Sample(t.action, plan.name, t.id, feats, o["seconds"] / speed))
+        # the wait for a work zone is the dry run's to add (`zone`), not the skill's time
+        waited = float(o.get("waited", 0.0))
+        secs = o["seconds"] - waited
+        zone = None
+        if o.get("zone") and secs > 0:
+            asked, freed = o["zone"]
+            zone = (min(1.0, max(0.0, asked / secs)), min(1.0, max(0.0, (freed - waited) / secs)))
+        out.append(Sample(t.action, plan.name, t.id, feats, secs / speed, zone))
     return out
 
 
 def nnls(X, y):
-    """Non-negative least squares for a few columns: argmin |X b - y| with b >= 0.
-
-    Exact for small column counts: the NNLS optimum is the unconstrained least-squares
-    fit on its own support, so the best feasible fit over all supports is it.
+    """Non-negative least squares: argmin |X b - y| with b >= 0 (Lawson & Hanson's
+    active-set method, 1974; numpy only). The first column (the base) is free of the
+    sign constraint only in that it may be 0 like any other.
 
     >>> import numpy as np
     >>> X = np.array([[1.0, 0.0], [1.0, 1.0], [1.0, 2.0]])
@@ -109,26 +132,47 @@ def nnls(X, y):
 
     X, y = np.asarray(X, dtype=float), np.asarray(y, dtype=float)
     k = X.shape[1]
-    best, best_r = np.zeros(k), float(np.sum(y * y))
-    for support in itertools.product((False, True), repeat=k):
-        idx = [i for i in range(k) if support[i]]
-        if not idx:
-            continue
-        b, *_ = np.linalg.lstsq(X[:, idx], y, rcond=None)
-        if np.any(b < -1e-12):
-            continue
-        full = np.zeros(k)
-        full[idx] = np.maximum(b, 0.0)
-        r = float(np.sum((X @ full - y) ** 2))
-        if r < best_r - 1e-12:
-            best, best_r = full, r
-    return best
+    b = np.zeros(k)
+    passive = np.zeros(k, dtype=bool)
+    tol = 1e-10 * max(1.0, float(np.abs(X).max(initial=0.0)) * float(np.abs(y).max(initial=0.0)))
+    for _ in range(3 * k + 10):
+        w = X.T @ (y - X @ b)
+        if passive.all() or float(np.max(np.where(passive, -np.inf, w))) <= tol:
+            break
+        passive[int(np.argmax(np.where(passive, -np.inf, w)))] = True
+        while True:
+            z = np.zeros(k)
+            z[passive], *_ = np.linalg.lstsq(X[:, passive], y, rcond=None)
+            if np.all(z[passive] > 0):
+                b = z
+                break
+            neg = passive & (z <= 0)
+            alpha = float(np.min(b[neg] / (b[neg] - z[neg])))
+            b = b + alpha * (z - b)
+            passive &= b > 1e-12
+            b[~passive] = 0.0
+    return b
+
+
+def _column(samples: list[Sample], i: int):
+    """Term `i`'s feature over the samples: a `FEATURES` value, or (past them) the fold
+    below the `FOLD_RADII` radius it stands for: max(0, radius − metres)."""
+    import numpy as np
+
+    if i < len(FEATURES):
+        return np.array([s.features[i] for s in samples])
+    r = FOLD_RADII[i - len(FEATURES)]
+    return np.array([max(0.0, r - s.features[0]) for s in samples])
+
+
+def _term_name(i: int) -> str:
+    return DURATION_TERMS[i] if i < len(FEATURES) else "per_fold_metre"
 
 
 def _design(samples: list[Sample], terms: Iterable[int]):
     import numpy as np
 
-    cols = [np.ones(len(samples))] + [np.array([s.features[i] for s in samples]) for i in terms]
+    cols = [np.ones(len(samples))] + [_column(samples, i) for i in terms]
     return np.column_stack(cols), np.array([s.seconds for s in samples])
 
 
@@ -145,7 +189,7 @@ def _loo_rmse(X, y) -> float:
     return math.sqrt(sum(e * e for e in errs) / n)
 
 
-def fit_skill(skill: str, samples: list[Sample], terms: Iterable[str] = DURATION_TERMS) -> Fit:
+def fit_skill(skill: str, samples: list[Sample], terms: Iterable[str] = ALL_TERMS) -> Fit:
     """The model of one skill from its samples: forward selection, among `terms`, of
     those that pay."""
     import numpy as np
@@ -165,10 +209,11 @@ def fit_skill(skill: str, samples: list[Sample], terms: Iterable[str] = DURATION
         if n < SAMPLES_PER_TERM * (len(chosen) + 2):
             break
         trials = []
-        for i in range(len(FEATURES)):
-            if i in chosen or DURATION_TERMS[i] not in allowed:
+        folded = any(i >= len(FEATURES) for i in chosen)  # one fold radius at most
+        for i in range(len(FEATURES) + len(FOLD_RADII)):
+            if i in chosen or _term_name(i) not in allowed or (folded and i >= len(FEATURES)):
                 continue
-            col = np.array([s.features[i] for s in samples])
+            col = _column(samples, i)
             if float(np.std(col)) < max(1e-6, MIN_SPAN * abs(float(np.mean(col)))):
                 continue  # the samples do not span it: nothing to learn from them
             Xi, _ = _design(samples, chosen + [i])
@@ -187,15 +232,35 @@ def fit_skill(skill: str, samples: list[Sample], terms: Iterable[str] = DURATION
     rel = (y - pred) / np.maximum(pred, 1e-9)
     dof = max(1, n - 1 - len(chosen))
     noise = 100.0 * math.sqrt(float(np.sum(rel ** 2)) / dof)
-    coef = dict.fromkeys(DURATION_TERMS, 0.0)
+    coef = dict.fromkeys(ALL_TERMS, 0.0)
+    fold_within = 0.0
     for k, i in enumerate(chosen):
-        coef[DURATION_TERMS[i]] = round(float(b[k + 1]), 4)
-    model = DurationModel(round(float(b[0]), 4), **coef, noise_pct=round(noise, 2))
-    return Fit(skill, n, mean, spread, model, tuple(DURATION_TERMS[i] for i in sorted(chosen)),
+        coef[_term_name(i)] = round(float(b[k + 1]), 4)
+        if i >= len(FEATURES):
+            fold_within = FOLD_RADII[i - len(FEATURES)]
+    if not coef["per_fold_metre"]:
+        fold_within = 0.0
+    model = DurationModel(round(float(b[0]), 4), **coef, noise_pct=round(noise, 2),
+                          zone=zone_window(skill, samples), fold_within=fold_within)
+    return Fit(skill, n, mean, spread, model, tuple(_term_name(i) for i in sorted(chosen)),
                rmse, score)
 
 
-def fit_models(samples: list[Sample], terms: Iterable[str] = DURATION_TERMS) -> dict[str, Fit]:
+def zone_window(skill: str, samples: list[Sample]) -> tuple[float, float] | None:
+    """The shares of a task's duration between which a skill works over its zone: the
+    medians over its samples that took one (None: not a `ZONED` skill, or fewer than
+    `MIN_SAMPLES` such samples)."""
+    if skill not in ZONED:
+        return None
+    got = [s.zone for s in samples if s.zone is not None]
+    if len(got) < MIN_SAMPLES:
+        return None
+    a = round(statistics.median(z[0] for z in got), 3)
+    b = round(statistics.median(z[1] for z in got), 3)
+    return (a, max(a, b))
+
+
+def fit_models(samples: list[Sample], terms: Iterable[str] = ALL_TERMS) -> dict[str, Fit]:
     """One `Fit` per skill seen in `samples` (terms chosen among `terms`)."""
     by: dict[str, list[Sample]] = {}
     for s in samples:
@@ -257,11 +322,15 @@ def manifest_doc(name: str, fit: Fit, skill) -> dict[str, Any]:
     """The skill manifest of a fitted model (the shipped skill, measured duration)."""
     m = fit.model
     dur: dict[str, Any] = {"base": m.base}
-    for k in DURATION_TERMS:
+    for k in ALL_TERMS:
         v = getattr(m, k)
         if v or k == "per_metre":
             dur[k] = v
+    if m.per_fold_metre:
+        dur["fold_within"] = m.fold_within
     dur["noise_pct"] = m.noise_pct
+    if m.zone is not None:
+        dur["zone"] = {"from": m.zone[0], "to": m.zone[1]}
     dur["x-samples"] = fit.samples
     dur["x-rmse"] = round(fit.rmse, 4)
     return {
@@ -302,8 +371,9 @@ def fits_table(fits: dict[str, Fit]) -> list[str]:
             lines.append(f"{k:<9} {f.samples:>4} {f.mean:7.2f} {f.spread:5.2f}  {f.why}")
             continue
         m = f.model
-        parts = [f"{m.base:.2f}"] + [f"{getattr(m, t):.2f}·{FEATURES[DURATION_TERMS.index(t)]}"
-                                     for t in f.terms]
+        parts = [f"{m.base:.2f}"] + [
+            f"{getattr(m, t):.2f}·" + (FEATURES[DURATION_TERMS.index(t)] if t in DURATION_TERMS
+                                       else f"fold<{m.fold_within:.2f}") for t in f.terms]
         lines.append(f"{k:<9} {f.samples:>4} {f.mean:7.2f} {f.spread:5.2f}  {' + '.join(parts):<58} "
                      f"{f.rmse:5.2f} {f.loo_rmse:5.2f} {m.noise_pct:5.1f}%")
     return lines

@@ -308,6 +308,10 @@ class PhysicsRun:
         if out.ok:
             # seconds of this attempt spent waiting for a zone another robot held
             o["waited"] = round(self.world.waited.get(s.robot, 0.0) - r.waited0, 6)
+            # when, after the attempt began, the arm asked for a zone and let it go
+            asked, freed = self.world.zone_times.get(s.robot, (-1.0, -1.0))
+            if r.began <= asked <= freed <= now:
+                o["zone"] = [round(asked - r.began, 6), round(freed - r.began, 6)]
             return self._done(s, now, human=s.robot in self.people)
         o["failures"].append({"at": now, "reason": out.reason, "fault": r.fault})
         if s.robot in self.people:
@@ -412,6 +416,7 @@ class PhysicsRun:
             m = motion_of(t, self.d.robots[s.robot], self.d.world, sk.needs_destination)
             o["metres"] = round(m.metres, 6)
             o["carry"], o["turn"], o["lift"] = round(m.carry, 6), round(m.turn, 6), round(m.lift, 6)
+            o["heading"] = round(m.heading, 6)
         o["robot"] = s.robot
         if t.id not in self.rows:
             self.rows[t.id] = ScheduledTask(t.id, s.robot, now, now, status="running")

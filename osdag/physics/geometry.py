@@ -56,29 +56,3 @@ def hand_yaw(q) -> float:
     """The fingers' closing direction of a hand whose grasp frame has orientation `q`
     (the inverse of `down_quat`'s offset)."""
     return quat_yaw(q) + math.pi / 2
-
-
-def facing_yaw(base, points) -> float:
-    """The yaw that turns an arm's back into the widest empty angle between `points`.
-
-    >>> round(facing_yaw((0, 0, 0), [(1, 0, 0)]), 6)
-    0.0
-    >>> round(facing_yaw((0, 0, 0), [(1, 0, 0), (0, 1, 0)]), 4)  # between the two
-    0.7854
-    """
-    angs = sorted(
-        math.atan2(p[1] - base[1], p[0] - base[0])
-        for p in points
-        if math.hypot(p[0] - base[0], p[1] - base[1]) > 1e-6
-    )
-    if not angs:
-        return 0.0
-    if len(angs) == 1:
-        return angs[0]
-    best, back = -1.0, 0.0
-    for i, a in enumerate(angs):
-        b = angs[(i + 1) % len(angs)] + (2 * math.pi if i == len(angs) - 1 else 0.0)
-        if b - a > best:
-            best, back = b - a, (a + b) / 2
-    y = back + math.pi
-    return math.atan2(math.sin(y), math.cos(y))

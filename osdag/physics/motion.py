@@ -17,10 +17,12 @@ spheres, base column included). Boxes the arm already touches at the start of a
 move, or will touch at its end (the table under a grasp, the object being let go),
 are the contacts the move begins or ends with, not in its way: they are left out;
 another arm never is.
-Self-collision is checked only where it stalled the arm: a grasp's descent that
-folds the wrist (links 5–6) into the arm's own base column (`ArmBody.self_clash`,
-used by `skills.plan_descent`); elsewhere PhysX shows a clash as tracking error, a
-failed move.
+Self-collision is checked where it stalled the arm: the forearm or hand against the
+arm's own base column, on the collision hulls PhysX uses (`Arm.clashes`,
+`selfcollide`): IK returns no such posture and a path passes through none (unless
+the move starts or ends in one); a grasp's descent also may not fold the wrist
+(links 5–6) near the column's axis (`ArmBody.self_clash`, `skills.plan_descent`).
+Other self-contacts PhysX shows as tracking error, a failed move.
 
 `plan(world, arm, q_goal, ...)` returns the straight joint-space line when it is clear
 (most moves: no planning cost), else an RRT-Connect path (seeded per world tick, so a
@@ -193,6 +195,9 @@ class Scene:
         self.sc, self.sr = spheres if spheres is not None else (np.zeros((0, 3)), np.zeros(0))
         self.keep_boxes = np.ones(self.n, dtype=bool)
         self.keep_spheres = np.ones(len(self.sr), dtype=bool)
+        #: whether a path's postures are checked for self-collision (`Arm.clashes`):
+        #: not when the move starts or ends in one (nothing to plan around then)
+        self.self_check = False
 
     def hits(self, c, r):
         """(box mask, sphere mask): which obstacles the spheres (c, r) meet."""
@@ -262,7 +267,7 @@ def _edge_free(body, scene, a, b, held) -> bool:
     for k in range(1, n + 1):
         q = a + (b - a) * k / n
         c, r = body.spheres(q, held=held)
-        if scene.collides(c, r):
+        if scene.collides(c, r) or (scene.self_check and body.arm.clashes(body.arm.seeded(q))):
             return False
     return True
 
@@ -348,6 +353,7 @@ def plan(world, arm, q_goal, *, exclude=(), held=None):
     for q in (q0, q1):
         c, r = body.spheres(q, held=held)
         scene.ignore_contacts(c, r)
+    scene.self_check = not any(arm.clashes(arm.seeded(q)) for q in (q0, q1))
     if _edge_free(body, scene, q0, q1, held):
         stats.straight += 1
         return [q0, q1], True

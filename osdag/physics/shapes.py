@@ -88,5 +88,3 @@ PEDESTAL_HALF = 0.12
 #: handoff stands are no taller than this, so both arms reach their top
 STAND_MAX = 0.30
 STAND_HALF = 0.045
-#: handoff stands closer than this (m) share one work zone
-STAND_CLUSTER = 0.5

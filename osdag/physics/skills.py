@@ -398,6 +398,7 @@ def pick(world: PhysicsWorld, arm: Arm, oid: str, *, fault: bool = False) -> Tic
 def acquire(world: PhysicsWorld, arm: Arm, zone: str, limit: float = 30.0) -> Ticks:
     """Wait (holding still) until no other robot works over `zone`, then take it."""
     waited = 0.0
+    world.zone_times.setdefault(arm.id, [world.now, world.now])[0] = world.now
     while world.zones.get(zone, arm.id) != arm.id:
         if waited > limit:
             raise SkillFailed(f"waited {limit:g} s for robot {world.zones[zone]} to clear {zone}")
@@ -411,6 +412,7 @@ def acquire(world: PhysicsWorld, arm: Arm, zone: str, limit: float = 30.0) -> Ti
 def release_zone(world: PhysicsWorld, arm: Arm, zone: str) -> None:
     if world.zones.get(zone) == arm.id:
         del world.zones[zone]
+        world.zone_times.setdefault(arm.id, [world.now, world.now])[1] = world.now
 
 
 def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floor_z: float,

@@ -17,8 +17,9 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from osdag.model import Scene
+from osdag.core.world import zone_names
 from osdag.physics.geometry import quat_yaw
-from osdag.physics.shapes import CAB_HALF, DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_WALL, STAND_CLUSTER, TRAY_HALF, TRAY_X, Shape
+from osdag.physics.shapes import CAB_HALF, DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_WALL, TRAY_HALF, TRAY_X, Shape
 
 if TYPE_CHECKING:
     from osdag.physics.arm import Arm
@@ -65,6 +66,8 @@ class PhysicsWorld:
         self.zones: dict[str, str] = {}
         #: robot → seconds it has waited so far for a zone another robot held
         self.waited: dict[str, float] = {}
+        #: robot → (when it last asked for a zone, when it last let one go), simulated s
+        self.zone_times: dict[str, list[float]] = {}
         #: objects the current carry let go of at the release height (set down, not
         #: dropped from above): only those may be confirmed after a failed carry
         self.lowered: set[str] = set()
@@ -104,20 +107,12 @@ class PhysicsWorld:
         self.steps += self.control_every
 
     def _zone_name(self, x: float, y: float) -> str:
-        """One work zone per group of stands closer than `STAND_CLUSTER` to one another
+        """One work zone per group of stands closer than `core.world.STAND_CLUSTER` to one another
         (two arms working over two stands 40 cm apart meet in between), named by the
         group's first stand."""
-        pts = sorted({(round(sx, 3), round(sy, 3)) for sx, sy, _t in self.stands.values()})
-        group = {(round(x, 3), round(y, 3))}
-        grew = True
-        while grew:
-            grew = False
-            for q in pts:
-                if q not in group and any(math.hypot(q[0] - g[0], q[1] - g[1]) < STAND_CLUSTER for g in group):
-                    group.add(q)
-                    grew = True
-        gx, gy = min(group)
-        return f"stand@{gx:.3f},{gy:.3f}"
+        me = (round(x, 3), round(y, 3))
+        pts = {(round(sx, 3), round(sy, 3)) for sx, sy, _t in self.stands.values()} | {me}
+        return zone_names(pts)[me]
 
     def stand_zone(self, giver: str, receiver: str) -> str:
         """The work zone of a handoff point: one name per physical stand (or group of

@@ -1,0 +1,125 @@
+"""Self-collision of an arm, as PhysX sees it: its forearm and hand against its base column.
+
+Fault-free runs stalled where a Panda reached close to its base with the elbow folded
+(joint 4 near its limit): link 5 (the forearm) met link 1 (the column) and joint 5, at
+12 N·m, could not push through ("blocked on its way to the carry height (joint error
+0.20 rad at joint 5)"; 7 of 34 fault-free runs of `benchmarks/physics_calibration.py`).
+IK happily returned such postures, and the motion planner's sphere model did not see
+them.
+
+`SelfModel` checks exactly the collision shapes PhysX uses: the convex hulls of the
+URDF's collision meshes, read from the articulation (`link.collision_shapes`). A hull is
+kept as its vertices and its support function h(d) = max over vertices of d·v on
+`DIRECTIONS` fixed unit directions, so {x : d·x ≤ h(d) for every d} is a tight outer
+polytope of the hull. The gap of a pair is the least, over the vertices of one hull
+(put in the other's frame), of max_d (d·x − h(d)): negative when a vertex is inside.
+`gap(q)` is the least over `PAIRS` and both ways round, with a bounding-sphere test
+first, so postures far from a clash cost one forward kinematics and a few distances.
+
+Checked against PhysX on 8,494 postures of seven fault-free runs (every fourth control
+tick, all arms; 256 with the forearm or hand touching the column): every touching
+posture has a gap < 0 (largest −1.5 mm); 9 free ones do too (moments before PhysX
+reports the contact); with `MARGIN` = 1 cm, 33 free postures (0.4 %) are refused.
+
+Only arms whose links carry the Panda's names have pairs (`FOREARM`, `COLUMN`: matched
+by the end of the link's name); another arm gets no pairs and never clashes here.
+"""
+
+from __future__ import annotations
+
+#: the links that met the column in the runs above, and the column's links
+FOREARM = ("link5", "link6", "link7", "hand")
+COLUMN = ("link0", "link1")
+#: a posture whose gap is below this (m) is refused
+MARGIN = 0.01
+#: directions of the support function (a fixed spiral over the sphere)
+DIRECTIONS = 256
+
+
+def _directions(n: int):
+    """`n` unit vectors spread over the sphere (a Fibonacci spiral: the same every run)."""
+    import numpy as np
+
+    k = np.arange(n) + 0.5
+    z = 1.0 - 2.0 * k / n
+    r = np.sqrt(1.0 - z * z)
+    a = np.pi * (1.0 + 5 ** 0.5) * k
+    return np.column_stack([r * np.cos(a), r * np.sin(a), z])
+
+
+def _rot(q):
+    import numpy as np
+
+    w, x, y, z = (float(v) for v in q)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+class _Hull:
+    def __init__(self, index: int, verts, dirs):
+        import numpy as np
+
+        self.index = index
+        self.v = verts  # (n, 3) in the link frame
+        self.h = (verts @ dirs.T).max(axis=0)  # support values
+        self.centre = verts.mean(axis=0)
+        self.radius = float(np.linalg.norm(verts - self.centre, axis=1).max())
+
+
+class SelfModel:
+    """An arm's self-collision pairs from its articulation's collision hulls."""
+
+    def __init__(self, articulation, pin):
+        import numpy as np
+
+        self.pin = pin
+        self.dirs = _directions(DIRECTIONS)
+        hulls: dict[str, _Hull] = {}
+        for i, ln in enumerate(articulation.links):
+            vs = []
+            for s in ln.collision_shapes:
+                v = getattr(s, "vertices", None)
+                if v is None:
+                    continue
+                pose = s.get_local_pose()
+                v = np.asarray(v, dtype=float) * np.asarray(s.scale, dtype=float)
+                vs.append(v @ _rot(pose.q).T + np.asarray(pose.p, dtype=float))
+            if vs:
+                hulls[ln.name] = _Hull(i, np.vstack(vs), self.dirs)
+
+        def pick(ends):
+            return [h for n, h in hulls.items() if any(n.endswith(e) for e in ends)]
+        self.pairs = [(f, c) for f in pick(FOREARM) for c in pick(COLUMN)]
+
+    def gap(self, q_full) -> float:
+        """The least gap (m, negative: overlap) between the paired hulls at full joint
+        positions `q_full`; inf when the arm has no pairs."""
+        import numpy as np
+
+        if not self.pairs:
+            return float("inf")
+        self.pin.compute_forward_kinematics(np.asarray(q_full, dtype=float))
+        poses = {}
+
+        def pose(h):
+            if h.index not in poses:
+                p = self.pin.get_link_pose(h.index)
+                poses[h.index] = (_rot(p.q), np.asarray(p.p, dtype=float))
+            return poses[h.index]
+
+        best = float("inf")
+        for f, c in self.pairs:
+            (Rf, tf), (Rc, tc) = pose(f), pose(c)
+            if np.linalg.norm((Rf @ f.centre + tf) - (Rc @ c.centre + tc)) > f.radius + c.radius + MARGIN:
+                continue
+            for a, (Ra, ta), b, (Rb, tb) in ((f, (Rf, tf), c, (Rc, tc)), (c, (Rc, tc), f, (Rf, tf))):
+                x = (a.v @ Ra.T + ta - tb) @ Rb  # a's vertices in b's frame
+                best = min(best, float(((x @ self.dirs.T) - b.h).max(axis=1).min()))
+        return best
+
+    def clashes(self, q_full) -> bool:
+        """Whether the posture puts the forearm or hand within `MARGIN` of the column."""
+        return self.gap(q_full) < MARGIN
