@@ -13,8 +13,8 @@ kept as its vertices and its support function h(d) = max over vertices of d·v o
 `DIRECTIONS` fixed unit directions, so {x : d·x ≤ h(d) for every d} is a tight outer
 polytope of the hull. The gap of a pair is the least, over the vertices of one hull
 (put in the other's frame), of max_d (d·x − h(d)): negative when a vertex is inside.
-`gap(q)` is the least over `PAIRS` and both ways round, with a bounding-sphere test
-first, so postures far from a clash cost one forward kinematics and a few distances.
+`gap(q)` is the least over the pairs, both ways round (one forward kinematics, six
+matrix products).
 
 Checked against PhysX on 8,494 postures of seven fault-free runs (every fourth control
 tick, all arms; 256 with the forearm or hand touching the column): every touching
@@ -92,32 +92,42 @@ class SelfModel:
 
         def pick(ends):
             return [h for n, h in hulls.items() if any(n.endswith(e) for e in ends)]
-        self.pairs = [(f, c) for f in pick(FOREARM) for c in pick(COLUMN)]
+        self.fore, self.column = pick(FOREARM), pick(COLUMN)
+        self.pairs = [(f, c) for f in self.fore for c in self.column]
+        if self.pairs:
+            self._fore_v = np.vstack([f.v for f in self.fore])
+            self._fore_n = np.cumsum([0] + [len(f.v) for f in self.fore])
+            self._col_v = np.vstack([c.v for c in self.column])
+            self._col_n = np.cumsum([0] + [len(c.v) for c in self.column])
 
     def gap(self, q_full) -> float:
         """The least gap (m, negative: overlap) between the paired hulls at full joint
-        positions `q_full`; inf when the arm has no pairs."""
+        positions `q_full`, or `MARGIN` when every pair is at least that far apart (by
+        their bounding spheres); inf when the arm has no pairs."""
         import numpy as np
 
         if not self.pairs:
             return float("inf")
-        self.pin.compute_forward_kinematics(np.asarray(q_full, dtype=float))
-        poses = {}
-
-        def pose(h):
-            if h.index not in poses:
-                p = self.pin.get_link_pose(h.index)
-                poses[h.index] = (_rot(p.q), np.asarray(p.p, dtype=float))
-            return poses[h.index]
-
-        best = float("inf")
+        pin = self.pin
+        pin.compute_forward_kinematics(np.asarray(q_full, dtype=float))
+        frame = {}
+        for h in self.fore + self.column:
+            p = pin.get_link_pose(h.index)
+            R, t = _rot(p.q), np.asarray(p.p, dtype=float)
+            frame[h.index] = (R, t, R @ h.centre + t)
+        best = float(MARGIN)
         for f, c in self.pairs:
-            (Rf, tf), (Rc, tc) = pose(f), pose(c)
-            if np.linalg.norm((Rf @ f.centre + tf) - (Rc @ c.centre + tc)) > f.radius + c.radius + MARGIN:
-                continue
-            for a, (Ra, ta), b, (Rb, tb) in ((f, (Rf, tf), c, (Rc, tc)), (c, (Rc, tc), f, (Rf, tf))):
-                x = (a.v @ Ra.T + ta - tb) @ Rb  # a's vertices in b's frame
-                best = min(best, float(((x @ self.dirs.T) - b.h).max(axis=1).min()))
+            Rf, tf, cf = frame[f.index]
+            Rc, tc, cc = frame[c.index]
+            if float(np.linalg.norm(cf - cc)) >= f.radius + c.radius + MARGIN:
+                continue  # the bounding spheres are apart
+            fw, cw = f.v @ Rf.T + tf, c.v @ Rc.T + tc
+            for other, h, (R, t, ch) in ((fw, c, (Rc, tc, cc)), (cw, f, (Rf, tf, cf))):
+                # only vertices within h's bounding sphere (plus the margin) can be near it
+                near = np.einsum("ij,ij->i", other - ch, other - ch) < (h.radius + MARGIN) ** 2
+                if near.any():
+                    x = (other[near] - t) @ R
+                    best = min(best, float(((x @ self.dirs.T) - h.h).max(axis=1).min()))
         return best
 
     def clashes(self, q_full) -> bool:
