@@ -16,6 +16,7 @@ from typer.testing import CliRunner  # noqa: E402
 from osdag.cli.app import app  # noqa: E402
 from osdag.files.load import load_plan, load_skill  # noqa: E402
 from osdag.model import DurationModel  # noqa: E402
+from osdag.files.load import DURATION_TERMS  # noqa: E402
 from osdag.physics.calibrate import Sample, fit_skill, nnls, write_manifests  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -23,8 +24,8 @@ PLANS = ROOT / "plans"
 
 
 def samples(skill, rows):
-    """rows: (metres, carry, turn, lift, seconds)"""
-    return [Sample(skill, "p", i, tuple(r[:4]), r[4]) for i, r in enumerate(rows)]
+    """rows: (metres, carry, turn, lift, seconds); heading 0"""
+    return [Sample(skill, "p", i, tuple(r[:4]) + (0.0,), r[4]) for i, r in enumerate(rows)]
 
 
 def test_nnls_clips_a_negative_slope_to_zero_and_refits_the_rest():
@@ -48,16 +49,51 @@ def test_a_term_that_pays_is_found_with_its_coefficients():
 
 
 def test_a_skill_slower_near_the_base_gets_no_negative_term():
+    # slower near the base: 3.6 - 2·metres, a negative slope a valid model may not have
     rows = [(d, 0, 0, 0.02, 3.6 - 2.0 * d) for d in (0.2, 0.3, 0.4, 0.5, 0.6, 0.25, 0.35, 0.45, 0.55)]
-    f = fit_skill("pick", samples("pick", rows))
+    f = fit_skill("pick", samples("pick", rows), terms=DURATION_TERMS)
     m = f.model
     assert all(getattr(m, k) >= 0 for k in ("base", "per_metre", "per_carry_metre", "per_radian",
-                                            "per_lift_metre"))
+                                            "per_lift_metre", "per_heading_radian"))
     mean = sum(r[4] for r in rows) / len(rows)
     assert m.base == pytest.approx(mean, abs=1e-3) and f.terms == ()
     # its spread: sd of the relative residuals around the mean, in %
     rel = [(r[4] - mean) / mean for r in rows]
     assert m.noise_pct == pytest.approx(100 * math.sqrt(sum(x * x for x in rel) / (len(rows) - 1)), abs=0.01)
+
+
+def test_the_fold_term_models_a_skill_slower_near_the_base():
+    # 2.4 s, plus 4 s per metre nearer the base than 0.4 m; the fit finds the radius
+    rows = [(d, 0, 0, 0.02, 2.4 + 4.0 * max(0.0, 0.4 - d))
+            for d in (0.2, 0.3, 0.4, 0.5, 0.6, 0.25, 0.35, 0.45, 0.55, 0.22, 0.33, 0.58)]
+    f = fit_skill("pick", samples("pick", rows))
+    assert f.terms == ("per_fold_metre",) and f.model.fold_within == 0.4
+    assert f.model.base == pytest.approx(2.4) and f.model.per_fold_metre == pytest.approx(4.0)
+    assert f.model.seconds(0.3) == pytest.approx(2.8) and f.model.seconds(0.7) == pytest.approx(2.4)
+
+
+def test_nnls_matches_the_best_fit_over_every_support():
+    # second method: for few columns the NNLS optimum is the least-squares fit on its own
+    # support; try every support and keep the best feasible one
+    import itertools
+
+    rng = np.random.default_rng(7)
+    for _ in range(300):
+        n, k = int(rng.integers(5, 30)), int(rng.integers(1, 6))
+        X = np.column_stack([np.ones(n)] + [rng.random(n) * 3 for _ in range(k - 1)])
+        y = X @ rng.normal(size=k) + rng.normal(size=n) * 0.3
+        b = nnls(X, y)
+        assert (b >= 0).all()
+        best = float(y @ y)
+        for sup in itertools.product((0, 1), repeat=k):
+            idx = [i for i in range(k) if sup[i]]
+            if idx:
+                c, *_ = np.linalg.lstsq(X[:, idx], y, rcond=None)
+                if (c >= -1e-12).all():
+                    full = np.zeros(k)
+                    full[idx] = c
+                    best = min(best, float(((X @ full - y) ** 2).sum()))
+        assert float(((X @ b - y) ** 2).sum()) == pytest.approx(best, rel=1e-9, abs=1e-9)
 
 
 def test_too_few_samples_are_refused_and_no_manifest_is_written(tmp_path):

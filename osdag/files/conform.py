@@ -21,7 +21,7 @@ from typing import Any, Callable
 
 _HANDLED = {
     "$schema", "$id", "$defs", "title", "description", "type", "const", "enum", "pattern",
-    "minLength", "minimum", "exclusiveMinimum", "required", "properties", "patternProperties",
+    "minLength", "minimum", "exclusiveMinimum", "maximum", "required", "properties", "patternProperties",
     "additionalProperties", "items", "minItems", "maxItems", "uniqueItems", "oneOf", "anyOf", "$ref",
 }
 
@@ -109,6 +109,8 @@ class _Compiler:
             emit(f"if {_IS_NUM} and v < {s['minimum']!r}: return False")
         if "exclusiveMinimum" in s:
             emit(f"if {_IS_NUM} and v <= {s['exclusiveMinimum']!r}: return False")
+        if "maximum" in s:
+            emit(f"if {_IS_NUM} and v > {s['maximum']!r}: return False")
         if any(k in s for k in ("required", "properties", "patternProperties", "additionalProperties")):
             self._object(s, emit)
         if any(k in s for k in ("items", "minItems", "maxItems", "uniqueItems")):

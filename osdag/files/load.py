@@ -170,6 +170,8 @@ def _describe(err, path: tuple) -> str:
         return f"'{where}' must not be empty"
     if v in ("minimum", "exclusiveMinimum"):
         return f"'{where}' must be ≥ {err.validator_value}, not {err.instance}"
+    if v == "maximum":
+        return f"'{where}' must be ≤ {err.validator_value}, not {err.instance}"
     if v == "pattern" and where == "name":
         return f"name {_brief(err.instance)} must use only a-z, 0-9 and '-'"
     if v == "oneOf" and where == "robot":
