@@ -327,14 +327,14 @@ STAND_CLUSTER = 0.5
 
 
 def stand_groups(scene: Scene) -> dict[tuple[float, float], str]:
-    """Each handoff point's (x, y), rounded to the mm, of the scene (declared, and the
-    default midpoint of every pair of robots) → the name of its work zone: one per
-    group of points closer than `STAND_CLUSTER` to one another, named by the group's
-    first point."""
+    """Each handoff point's (x, y), rounded to the mm, of the scene → the name of its
+    work zone: one per group of points closer than `STAND_CLUSTER` to one another, named
+    by the group's least point. The points are where physics builds stands: the declared
+    ones, and the handoff point of every pair whose giver has the handoff skill."""
     pts = {(round(h.position[0], 3), round(h.position[1], 3)) for h in scene.handoffs}
     for a in scene.robots:
         for b in scene.robots:
-            if a.id != b.id:
+            if a.id != b.id and "handoff" in a.skills:
                 p = scene.handoff_point(a.id, b.id)
                 pts.add((round(p[0], 3), round(p[1], 3)))
     return zone_names(pts)

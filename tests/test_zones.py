@@ -1,0 +1,147 @@
+"""Work zones in the dry run (a skill model's `zone`), the heading and fold terms, and
+what calibration takes from physics for them; expected times worked out by hand."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from osdag.core.world import World, motion_of, stand_groups, zone_of
+from osdag.model import DurationModel, Handoff, Plan, Robot, Scene, SceneObject, Skill, Task
+from osdag.run.sim import simulate
+
+SKILLS = ("pick", "place", "handoff")
+
+
+def scene(place_zone=None, handoffs=(), pick=DurationModel(2.0), b_base=(0.0, 0.4, 0.0)):
+    a = Robot("a", "manipulator", (0.0, -0.4, 0.0), 1.0, SKILLS)
+    b = Robot("b", "manipulator", b_base, 1.0, SKILLS)
+    objs = (SceneObject("bowl", "bowl", (0.0, 0.0, 0.03)),
+            SceneObject("ca", "cube", (0.3, -0.3, 0.02)), SceneObject("cb", "cube", (0.3, 0.3, 0.02)))
+    skills = {
+        "pick": Skill("pick", False, pick, ("hand_empty", "object_reachable"), ("grasp",)),
+        "place": Skill("place", True, DurationModel(3.0, zone=place_zone),
+                       ("holding_object", "destination_reachable"), ("release",)),
+        "handoff": Skill("handoff", True, DurationModel(3.0, zone=place_zone),
+                         ("holding_object", "destination_reachable"), ("release",)),
+    }
+    return Scene("s", (a, b), objs, skills, tuple(handoffs))
+
+
+def both_into_the_bowl(sc) -> Plan:
+    return Plan("p", sc, (Task(1, "a", "pick", "ca"), Task(2, "a", "place", "ca", "bowl", (1,)),
+                          Task(3, "b", "pick", "cb"), Task(4, "b", "place", "cb", "bowl", (3,))))
+
+
+def ends(s):
+    return {t.id: (t.start, t.end) for t in s.tasks}
+
+
+def test_without_zones_both_places_overlap():
+    s = simulate(both_into_the_bowl(scene()))
+    assert ends(s)[2] == (2.0, 5.0) and ends(s)[4] == (2.0, 5.0) and s.makespan == 5.0
+
+
+def test_a_zone_for_the_whole_task_makes_the_second_robot_wait_inside_its_task():
+    # both places start at 2 (after 2 s picks); a's holds the bowl 2..5; b's starts at 2,
+    # waits 3 s and works 5..8
+    s = simulate(both_into_the_bowl(scene(place_zone=(0.0, 1.0))))
+    assert ends(s) == {1: (0.0, 2.0), 2: (2.0, 5.0), 3: (0.0, 2.0), 4: (2.0, 8.0)}
+    assert s.makespan == 8.0
+
+
+def test_a_zone_window_waits_only_for_the_shared_part():
+    # zone from 50 % to 90 % of a 3 s place: a asks at 3.5 and frees it at 4.7; b asks at
+    # 3.5 too, waits 1.2 s, and ends at 2 + 1.2 + 3 = 6.2
+    s = simulate(both_into_the_bowl(scene(place_zone=(0.5, 0.9))))
+    assert ends(s)[2] == (2.0, 5.0)
+    assert ends(s)[4] == (2.0, pytest.approx(6.2))
+
+
+def test_a_zone_already_free_when_asked_costs_nothing():
+    # b's pick takes 4 s: its place asks at 4 + 1.5 = 5.5, after a's freed the bowl at 4.7
+    p = both_into_the_bowl(scene(place_zone=(0.5, 0.9)))
+    tasks = tuple(t if t.id != 3 else Task(3, "b", "pick", "cb", duration=4.0) for t in p.tasks)
+    s = simulate(Plan("p", p.scene, tasks))
+    assert ends(s)[4] == (4.0, 7.0)
+
+
+def test_a_robot_never_waits_for_itself():
+    sc = scene(place_zone=(0.0, 1.0))
+    p = Plan("p", sc, (Task(1, "a", "pick", "ca"), Task(2, "a", "place", "ca", "bowl", (1,)),
+                       Task(3, "a", "pick", "cb"), Task(4, "a", "place", "cb", "bowl", (3,))))
+    # a reaches cb? 0.3, 0.3 from (0, -0.4): 0.76 m, within 1 m
+    assert simulate(p).makespan == 10.0  # 2 + 3 + 2 + 3, no wait
+
+
+def test_handoff_points_closer_than_half_a_metre_share_one_zone():
+    near = scene(handoffs=(Handoff("a", "b", (0.2, 0.0, 0.25)), Handoff("b", "a", (-0.2, 0.0, 0.25))))
+    far = scene(handoffs=(Handoff("a", "b", (0.3, 0.0, 0.25)), Handoff("b", "a", (-0.3, 0.0, 0.25))))
+    g = stand_groups(near)
+    assert g[(0.2, 0.0)] == g[(-0.2, 0.0)] == "stand@-0.200,0.000"
+    g = stand_groups(far)
+    assert g[(0.3, 0.0)] != g[(-0.3, 0.0)]
+    w = World.initial(near)
+    assert zone_of(Task(1, "a", "handoff", "ca", "b"), "a", w) == zone_of(Task(2, "b", "handoff", "cb", "a"), "b", w)
+    assert zone_of(Task(3, "a", "place", "ca", "bowl"), "a", w) == "bowl"
+    assert zone_of(Task(4, "a", "pick", "ca"), "a", w) is None  # on the table, not a stand
+
+
+def test_two_handoffs_over_one_stand_wait_for_each_other():
+    # a hands ca to b while b hands cb to a, over stands 40 cm apart: one zone, so the
+    # second handoff (b's, asked at 2 like a's) waits until 5 and ends at 8
+    sc = scene(place_zone=(0.0, 1.0),
+               handoffs=(Handoff("a", "b", (0.2, 0.0, 0.25)), Handoff("b", "a", (-0.2, 0.0, 0.25))))
+    p = Plan("p", sc, (Task(1, "a", "pick", "ca"), Task(2, "a", "handoff", "ca", "b", (1,)),
+                       Task(3, "b", "pick", "cb"), Task(4, "b", "handoff", "cb", "a", (3,))))
+    s = simulate(p)
+    assert ends(s)[2] == (2.0, 5.0) and ends(s)[4] == (2.0, 8.0)
+
+
+def test_a_pick_from_a_stand_takes_its_zone():
+    sc = scene(handoffs=(Handoff("a", "b", (0.2, 0.0, 0.25)),))
+    w = World.initial(sc)
+    w.apply(("grasp",), "a", Task(1, "a", "pick", "ca"))
+    w.apply(("release",), "a", Task(2, "a", "handoff", "ca", "b"))
+    # the stand a handed it over on (with b's default midpoint stand, 20 cm away: one zone)
+    z = zone_of(Task(3, "b", "pick", "ca"), "b", w)
+    assert z is not None and z == zone_of(Task(2, "a", "handoff", "ca", "b"), "a", w)
+
+
+def test_heading_is_the_turn_from_the_rest_heading_and_fold_counts_close_in():
+    # robot a at (0, -0.4) reaches everything in `scene`; seen from its base the bowl is
+    # at 90°, ca at atan(0.1/0.3) = 18.435° and cb at atan(0.7/0.3) = 66.801°. The widest
+    # empty angle runs from 90° round to 378.435°; its middle, 234.218°, is the arm's
+    # back, so it rests facing 54.218°, and ca is 35.782° = 0.62451 rad from there
+    sc = scene()
+    m = motion_of(Task(1, "a", "pick", "ca"), sc.robot("a"), World.initial(sc), False)
+    assert m.heading == pytest.approx(math.radians(35.782), abs=1e-4)
+    model = DurationModel(1.0, per_heading_radian=2.0, per_fold_metre=5.0, fold_within=0.4)
+    d = math.dist((0.0, -0.4, 0.0), (0.3, -0.3, 0.02))  # 0.31686 m
+    assert m.metres == pytest.approx(d)
+    assert model.seconds(m.metres, heading=m.heading) == pytest.approx(1 + 2 * m.heading + 5 * (0.4 - d))
+    assert model.seconds(0.5) == 1.0  # beyond the fold radius: no fold term
+
+
+def test_zone_windows_and_waits_taken_from_physics_outcomes():
+    from osdag.physics.calibrate import Sample, zone_window
+
+    got = [Sample("place", "p", i, (0.4, 0.3, 1.0, 0.03, 0.5), 4.0, (0.1 * i, 0.9)) for i in range(1, 4)]
+    assert zone_window("place", got) == (0.2, 0.9)  # the medians
+    assert zone_window("place", got[:2]) is None  # too few samples with a zone
+    assert zone_window("open", got) is None  # open takes no zone in physics
+
+
+def test_samples_leave_out_the_zone_wait():
+    from osdag.core.schedule import Schedule, ScheduledTask
+    from osdag.physics.calibrate import samples_of
+
+    p = both_into_the_bowl(scene())
+    sched = Schedule("p", "online", [ScheduledTask(4, "b", 2.0, 8.0)])
+    sched.extra = {"outcomes": [{"id": 4, "robot": "b", "status": "done", "attempts": 1, "seconds": 6.0,
+                                 "waited": 3.0, "zone": [0.5, 5.5], "metres": 0.4, "carry": 0.3,
+                                 "turn": 1.0, "lift": 0.03, "heading": 0.2}]}
+    (s,) = samples_of(p, sched)
+    # 6 s less the 3 s wait; asked 0.5 s in (of 3 s working), let go 5.5 − 3 = 2.5 s in
+    assert s.seconds == 3.0 and s.zone == pytest.approx((0.5 / 3, 2.5 / 3))
