@@ -6,7 +6,9 @@ handoffs in task5, a drawer in task3) in physics, fault-free, and takes the samp
 every run that succeeds (`osdag.physics.calibrate.samples_of`). Then, for each run:
 
 * plan out: the models are fitted (`fit_models`: non-negative, terms only where they
-  pay) to the samples of every *other* run, and the dry run predicts this one;
+  pay — carry, turn, lift, heading, fold — and, for pick/place/handoff, the share of
+  the task spent over a work zone, so the dry run waits there as physics does) to the
+  samples of every *other* run, and the dry run predicts this one;
 * family out: fitted to the runs of the other four scenarios only (the held-out
   scenario's skills and destinations may be new: open/close exist only in task3,
   handoffs only in task5; a skill with no samples keeps its shipped model);

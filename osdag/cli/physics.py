@@ -164,11 +164,14 @@ def calibrate_cmd(
 ) -> None:
     """Measure each skill in physics and write its fitted duration model as a skill manifest.
 
-    Every task done at its first attempt is one sample. Per skill, a non-negative
-    least-squares fit of base + per_metre·metres [+ per_carry_metre·carry +
-    per_radian·turn + per_lift_metre·lift, each only where it cuts the leave-one-out
-    error], with its spread (noise_pct, for `simulate --noise calibrated`). A skill
-    with too few samples gets no manifest. Then: osdag simulate PLAN --skills OUT
+    Every task done at its first attempt is one sample (less any wait for a work zone
+    another arm held). Per skill, a non-negative least-squares fit of base +
+    per_metre·metres [+ per_carry_metre·carry + per_radian·turn + per_lift_metre·lift
+    + per_heading_radian·heading + per_fold_metre·(fold_within − metres), each only
+    where it cuts the leave-one-out error], with its spread (noise_pct, for
+    `simulate --noise calibrated`) and, for pick/place/handoff, the share of the task
+    spent over a shared zone (zone: the dry run then waits there as physics does). A
+    skill with too few samples gets no manifest. Then: osdag simulate PLAN --skills OUT
     """
     if output is not None and out_old is not None and output != out_old:
         _fail("give the folder once: --output (or its old spelling --out)")

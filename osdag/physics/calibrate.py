@@ -242,8 +242,9 @@ def fit_skill(skill: str, samples: list[Sample], terms: Iterable[str] = ALL_TERM
         fold_within = 0.0
     model = DurationModel(round(float(b[0]), 4), **coef, noise_pct=round(noise, 2),
                           zone=zone_window(skill, samples), fold_within=fold_within)
-    return Fit(skill, n, mean, spread, model, tuple(_term_name(i) for i in sorted(chosen)),
-               rmse, score)
+    # a term NNLS set to 0 is not in the model
+    return Fit(skill, n, mean, spread, model,
+               tuple(_term_name(i) for i in sorted(chosen) if coef[_term_name(i)]), rmse, score)
 
 
 def zone_window(skill: str, samples: list[Sample]) -> tuple[float, float] | None:
