@@ -1,4 +1,4 @@
-"""Rotations and headings: quaternions (w, x, y, z, as SAPIEN's), grasp frames, arm facing.
+"""Rotations and headings: quaternions (w, x, y, z, as SAPIEN's), grasp frames.
 
 Pure math, no sapien: what the arm, the world queries and the skills share about
 turning a frame. A grasp frame's z axis is the approach direction, its y axis the
@@ -56,3 +56,19 @@ def hand_yaw(q) -> float:
     """The fingers' closing direction of a hand whose grasp frame has orientation `q`
     (the inverse of `down_quat`'s offset)."""
     return quat_yaw(q) + math.pi / 2
+
+
+def rotation_matrix(q):
+    """The rotation matrix (numpy) of a quaternion (w, x, y, z).
+
+    >>> [round(float(v), 6) for v in rotation_matrix(yaw_quat(math.pi / 2)) @ [1.0, 0.0, 0.0]]
+    [0.0, 1.0, 0.0]
+    """
+    import numpy as np
+
+    w, x, y, z = (float(v) for v in q)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])

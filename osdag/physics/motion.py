@@ -39,6 +39,8 @@ import math
 import time
 from dataclasses import dataclass, field
 
+from osdag.physics.geometry import rotation_matrix as _rot
+
 #: radius (m) of the spheres along the arm's skeleton, and their spacing
 LINK_RADIUS = 0.06
 SPHERE_STEP = 0.05
@@ -79,18 +81,6 @@ class MotionStats:
     unplanned: int = 0  # straight line collides and no path was found: tried anyway
     seconds: float = 0.0  # wall seconds spent planning
     notes: list[str] = field(default_factory=list)
-
-
-def _rot(q):
-    """The rotation matrix of a quaternion (w, x, y, z)."""
-    import numpy as np
-
-    w, x, y, z = (float(v) for v in q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
 
 
 class ArmBody:

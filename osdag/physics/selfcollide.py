@@ -27,6 +27,8 @@ by the end of the link's name); another arm gets no pairs and never clashes here
 
 from __future__ import annotations
 
+from osdag.physics.geometry import rotation_matrix as _rot
+
 #: the links that met the column in the runs above, and the column's links
 FOREARM = ("link5", "link6", "link7", "hand")
 COLUMN = ("link0", "link1")
@@ -45,17 +47,6 @@ def _directions(n: int):
     r = np.sqrt(1.0 - z * z)
     a = np.pi * (1.0 + 5 ** 0.5) * k
     return np.column_stack([r * np.cos(a), r * np.sin(a), z])
-
-
-def _rot(q):
-    import numpy as np
-
-    w, x, y, z = (float(v) for v in q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
 
 
 class _Hull:
