@@ -12,8 +12,8 @@ every run that succeeds (`osdag.physics.calibrate.samples_of`). Then, for each r
 * family out: fitted to the runs of the other four scenarios only (the held-out
   scenario's skills and destinations may be new: open/close exist only in task3,
   handoffs only in task5; a skill with no samples keeps its shipped model);
-* per_metre only: plan out, but `base + per_metre·metres` alone (the old form): does
-  what the new terms add pay?
+* per_metre only: plan out, but `base + per_metre·metres` alone (the old form of the
+  terms; the zone windows are fitted as for plan out): do the new terms pay?
 * uncalibrated: the shipped skill manifests (the control).
 
 Errors are (predicted − physics) / physics. Target (issue 15): every held-out plan

@@ -46,7 +46,7 @@ class DurationModel:
     `per_metre` are 0 unless a manifest (e.g. `osdag calibrate`'s) gives them.
     `noise_pct` is the spread (σ, % of the duration) physics shows around the model,
     for `osdag simulate --noise calibrated`; None when unmeasured. `zone`: a task of
-    the skill works over its target's zone one robot at a time (`core.world.zone_of`)
+    the skill works over its target's zone one robot at a time (`core.zones`)
     from share `zone[0]` of its duration to share `zone[1]`, and the dry run makes it
     wait while another robot's task is there, as physics does; None: no zone.
     """

@@ -7,7 +7,8 @@ import math
 
 import pytest
 
-from osdag.core.world import World, motion_of, stand_groups, zone_of
+from osdag.core.world import World, motion_of
+from osdag.core.zones import stand_groups, zone_of
 from osdag.model import DurationModel, Handoff, Plan, Robot, Scene, SceneObject, Skill, Task
 from osdag.run.sim import simulate
 

@@ -10,8 +10,10 @@ pools — driven by a short event loop:
   starts what it may, then all of it completes (in id order). Durations are still
   measured, as the dispatcher expects them when each task starts, in the world as it
   is then (after a handoff, from the handoff point).
-* `roll_forward(plan, timed=True)` — every task takes its expected duration: the dry
-  run's schedule without SimPy (no noise, no failures).
+* `roll_forward(plan, timed=True)` — every task takes its expected duration, plus any
+  wait for a work zone (`core.zones`): the dry run's schedule without SimPy (no noise,
+  no failures). A `drive` from the middle of a run (a fork) knows no zone windows
+  booked before it.
 
 The result says the order, who did what, each duration, when each task started and
 ended, and for a run that could not finish, which ready tasks could never start (with
@@ -36,6 +38,7 @@ from typing import Callable
 
 from osdag.core.dispatch import Dispatcher, DispatcherView, Policy, Start
 from osdag.core.world import World
+from osdag.core.zones import ZoneBook
 from osdag.model import Plan
 
 __all__ = ["RollForward", "roll_forward", "drive"]
@@ -104,6 +107,7 @@ def drive(d: Dispatcher, *, timed: bool = False, now: float = 0.0,
         record((s, e))
         events.append((e, tid))
     heapq.heapify(events)
+    zones = ZoneBook(d.plan) if timed else None
     view = d.view
     complete = d.complete
     starts = d.dispatch(now)
@@ -113,7 +117,7 @@ def drive(d: Dispatcher, *, timed: bool = False, now: float = 0.0,
             if on_start is not None:
                 on_start(view, s)
             if timed:
-                e = round(now + s.duration, _GRID)
+                e = round(now + zones.wait(s.task, s.robot, d.world, now, s.duration) + s.duration, _GRID)
                 record((s, e))
                 heapq.heappush(events, (e, s.task.id))
             else:

@@ -100,7 +100,7 @@ class World:
     handling: dict[str, str] = field(default_factory=dict)
     picked: dict[str, Vec3] = field(default_factory=dict)
     #: robot → its rest heading (`facing_yaw`), worked out once; shared by copies
-    facings: dict[str, float] = field(default_factory=dict)
+    facings: dict[str, float] = field(default_factory=dict, compare=False, repr=False)
 
     @classmethod
     def initial(cls, scene: Scene) -> "World":
@@ -321,87 +321,6 @@ def motion_of(task: Task, robot: Robot, world: World, needs_destination: bool) -
     return Motion(distance(robot.base, p), carry, turn, max(0.0, float(p[2])), heading)
 
 
-#: handoff points closer than this (m) make one work zone (physics: two arms working
-#: over two stands 40 cm apart meet in between)
-STAND_CLUSTER = 0.5
-
-
-def stand_groups(scene: Scene) -> dict[tuple[float, float], str]:
-    """Each handoff point's (x, y), rounded to the mm, of the scene → the name of its
-    work zone: one per group of points closer than `STAND_CLUSTER` to one another, named
-    by the group's least point. The points are where physics builds stands: the declared
-    ones, and the handoff point of every pair whose giver has the handoff skill."""
-    pts = {(round(h.position[0], 3), round(h.position[1], 3)) for h in scene.handoffs}
-    for a in scene.robots:
-        for b in scene.robots:
-            if a.id != b.id and "handoff" in a.skills:
-                p = scene.handoff_point(a.id, b.id)
-                pts.add((round(p[0], 3), round(p[1], 3)))
-    return zone_names(pts)
-
-
-def zone_names(pts) -> dict[tuple[float, float], str]:
-    """Points (x, y) → the name of their work zone: one per group of points closer than
-    `STAND_CLUSTER` to one another (transitively), named by the group's least point.
-
-    >>> zone_names({(0.2, 0.0), (-0.2, 0.0), (2.0, 0.0)})[(0.2, 0.0)]
-    'stand@-0.200,0.000'
-    """
-    out: dict[tuple[float, float], str] = {}
-    for q in sorted(pts):
-        if q in out:
-            continue
-        group, grew = {q}, True
-        while grew:
-            grew = False
-            for r in pts:
-                if r not in group and any(math.hypot(r[0] - g[0], r[1] - g[1]) < STAND_CLUSTER for g in group):
-                    group.add(r)
-                    grew = True
-        gx, gy = min(group)
-        for g in group:
-            out[g] = f"stand@{gx:.3f},{gy:.3f}"
-    return out
-
-
-def zone_of(task: Task, robot: str, world: World, stands: dict[tuple[float, float], str] | None = None) -> str | None:
-    """The work zone `task` by `robot` works over in `world` (as it is when the task
-    starts), for a skill whose model has `zone`: a place's destination container, a
-    handoff's stand (the handoff point: both directions of a pair share it), a pick of
-    an object lying at a handoff point; None for anything else. Physics lets one robot
-    at a time work over a zone (`physics.skills.acquire`). `stands`: `stand_groups` of
-    the scene (worked out when not given).
-
-    >>> from osdag.model import Scene, SceneObject
-    >>> a = Robot("a", "manipulator", (0.0, 0.0, 0.0), 1.0, ("pick", "place", "handoff"))
-    >>> b = Robot("b", "manipulator", (1.0, 0.0, 0.0), 1.0, ("pick", "place", "handoff"))
-    >>> w = World.initial(Scene("s", (a, b), (SceneObject("c", "cube", (0.3, 0.0, 0.02)),
-    ...                                       SceneObject("bowl", "bowl", (0.5, 0.3, 0.03))), {}))
-    >>> zone_of(Task(1, "a", "place", "c", "bowl"), "a", w)
-    'bowl'
-    >>> zone_of(Task(2, "a", "handoff", "c", "b"), "a", w)
-    'stand@0.500,0.000'
-    >>> zone_of(Task(3, "a", "pick", "c"), "a", w) is None
-    True
-    """
-    if stands is None:
-        stands = stand_groups(world.scene)
-    dest = task.destination
-    if dest is not None:
-        if dest in world.holding:  # a robot: the handoff point between the two
-            p = world.scene.handoff_point(robot, dest)
-            return stands.get((round(p[0], 3), round(p[1], 3)))
-        return dest
-    how, where = world.where.get(task.object, (None, None))
-    if how == "at":
-        for r in world.holding:
-            if r != robot:
-                p = world.scene.handoff_point(r, robot)
-                if distance(p, where) < 1e-6:
-                    return stands.get((round(p[0], 3), round(p[1], 3)))
-    return None
-
-
 def duration_of(task: Task, robot: Robot, world: World, scene: Scene) -> float:
     """A task's simulated duration: its `duration`, else the skill model × robot speed.
 
@@ -419,12 +338,12 @@ def duration_of(task: Task, robot: Robot, world: World, scene: Scene) -> float:
 
 def least_duration(task: Task, robot: Robot, scene: Scene) -> float:
     """The least `duration_of` can be for `task` on `robot`, wherever things are: its
-    `duration`, else the skill model at the nearer of distance 0 and the robot's reach
-    (a negative `per_metre` is fastest far away) × speed, never below 0. A relaxation for
-    lower bounds.
+    `duration`, else the least of the skill model at distance 0, at the robot's reach
+    and at its fold radius (the model is piecewise linear in the distance: a negative
+    `per_metre` is fastest far away, a fold term near its radius) × speed, never below
+    0. A relaxation for lower bounds.
     """
     if task.duration is not None:
         return float(task.duration)
     m = scene.skills[task.action].duration
-    return max(0.0, min(m.seconds(0.0), m.seconds(robot.reach), m.seconds(min(m.fold_within, robot.reach)))
-               * robot.speed)
+    return max(0.0, min(m.seconds(0.0), m.seconds(robot.reach), m.seconds(m.fold_within)) * robot.speed)

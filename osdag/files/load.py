@@ -174,6 +174,9 @@ def _describe(err, path: tuple) -> str:
         return f"'{where}' must be ≤ {err.validator_value}, not {err.instance}"
     if v == "pattern" and where == "name":
         return f"name {_brief(err.instance)} must use only a-z, 0-9 and '-'"
+    if v == "oneOf" and where == "zone":
+        return ("'duration.zone' must be true, false, or {from: SHARE, to: SHARE} with shares from 0 to 1, "
+                f"not {_brief(err.instance)}")
     if v == "oneOf" and where == "robot":
         return f"'robot' must be a robot id, a list of robot ids, or 'any', not {_brief(err.instance)}"
     return f"'{where or 'document'}': {err.message[:200]}"
@@ -298,6 +301,9 @@ def _load_skill_cached(path: Path, mtime: float) -> Skill:
     if isinstance(z, dict) and z["from"] > z["to"]:
         probs.append(Problem(str(path), f"duration.zone: 'from' ({z['from']}) must not be after 'to' "
                                         f"({z['to']})", line=line))
+    if d.get("per_fold_metre") and not d.get("fold_within"):
+        probs.append(Problem(str(path), "duration.per_fold_metre needs duration.fold_within (the radius, "
+                                        "in metres, inside which it counts)", line=line))
     if not SKILL_NAME.match(data["name"]):
         probs.append(Problem(str(path), f"skill name {data['name'][:40]!r} must use only letters, "
                                         "digits, '-' and '_'", line=line))

@@ -5,14 +5,16 @@ succeeded at its first attempt (not a person's) as one sample: its seconds (divi
 the robot's speed) and the geometry its duration model measures, as the dry run
 measures it (`osdag.core.world.motion_of`: metres from the base to the target; for a carry,
 the metres and the turn about the base from where the object was picked; the target's
-height). Per skill it fits
+height; the heading: the angle about the base from the arm's rest heading to the
+target). Per skill it fits
 
     seconds = base + per_metre·metres + per_carry_metre·carry + per_radian·turn
-              + per_lift_metre·lift
+              + per_lift_metre·lift + per_heading_radian·heading
+              + per_fold_metre·max(0, fold_within − metres)
 
-with every coefficient >= 0 (non-negative least squares, exact: the least-squares fit
-on each subset of the terms, the best one whose coefficients are all >= 0), so a
-written model is valid by construction. Terms are added only when they pay: forward
+with every coefficient >= 0 (non-negative least squares, Lawson–Hanson; the fold
+radius is one of `FOLD_RADII`, chosen like a term), so a written model is valid by
+construction. Terms are added only when they pay: forward
 selection from `base` alone, a term kept only if it cuts the leave-one-out RMSE by at
 least `MIN_GAIN`, its feature varies over the samples (`MIN_SPAN`) and the model keeps
 `SAMPLES_PER_TERM` samples per coefficient. A sample's seconds leave out the time the
@@ -34,7 +36,6 @@ numpy is needed (the sapien extra brings it); no scipy.
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import math
 import statistics
 from dataclasses import dataclass
@@ -120,8 +121,7 @@ def samples_of(plan: Plan, schedule) -> list[Sample]:
 
 def nnls(X, y):
     """Non-negative least squares: argmin |X b - y| with b >= 0 (Lawson & Hanson's
-    active-set method, 1974; numpy only). The first column (the base) is free of the
-    sign constraint only in that it may be 0 like any other.
+    active-set method, 1974; numpy only). Every coefficient, the base's too, is >= 0.
 
     >>> import numpy as np
     >>> X = np.array([[1.0, 0.0], [1.0, 1.0], [1.0, 2.0]])

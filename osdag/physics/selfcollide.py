@@ -18,8 +18,10 @@ matrix products).
 
 Checked against PhysX on 8,494 postures of seven fault-free runs (every fourth control
 tick, all arms; 256 with the forearm or hand touching the column): every touching
-posture has a gap < 0 (largest −1.5 mm); 9 free ones do too (moments before PhysX
-reports the contact); with `MARGIN` = 1 cm, 33 free postures (0.4 %) are refused.
+posture has a gap < 0 (largest −1.3 mm); with `MARGIN` = 1 cm, 27 free postures
+(0.3 %) are refused too (most of them moments before PhysX reports the contact). The
+test is of one hull's vertices inside the other's outer polytope, both ways round: two
+hulls crossing edge on edge with no vertex inside are missed (none were, above).
 
 Only arms whose links carry the Panda's names have pairs (`FOREARM`, `COLUMN`: matched
 by the end of the link's name); another arm gets no pairs and never clashes here.

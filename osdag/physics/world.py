@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from osdag.model import Scene
-from osdag.core.world import zone_names
+from osdag.core.zones import zone_names
 from osdag.physics.geometry import quat_yaw
 from osdag.physics.shapes import CAB_HALF, DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_WALL, TRAY_HALF, TRAY_X, Shape
 
@@ -107,7 +107,7 @@ class PhysicsWorld:
         self.steps += self.control_every
 
     def _zone_name(self, x: float, y: float) -> str:
-        """One work zone per group of stands closer than `core.world.STAND_CLUSTER` to one another
+        """One work zone per group of stands closer than `core.zones.STAND_CLUSTER` to one another
         (two arms working over two stands 40 cm apart meet in between), named by the
         group's first stand."""
         me = (round(x, 3), round(y, 3))

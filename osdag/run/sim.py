@@ -5,7 +5,7 @@ skill's model × the robot's speed, optionally with noise). When the last event 
 instant has been processed — so every task finishing at t has been reported — the
 dispatcher is asked what starts at t. No process per robot and no polling: the cost is
 one SimPy event per task. A skill whose model has `zone` works over a zone one robot
-at a time (`core.world.zone_of`), for the share of its duration the model gives: a task
+at a time (`core.zones`), for the share of its duration the model gives: a task
 that comes to its zone while another robot's task holds it waits inside the task, as
 the arm does in physics, and ends that much later.
 
@@ -23,7 +23,7 @@ from typing import Callable
 
 from osdag.core.dispatch import Dispatcher, Policy, Start
 from osdag.core.schedule import Schedule, ScheduledTask
-from osdag.core.world import stand_groups, zone_of
+from osdag.core.zones import ZoneBook
 from osdag.model import Plan
 from osdag.policies.registry import make_policy
 
@@ -124,26 +124,14 @@ def simulate(
         if round(env.peek(), _GRID) > end:  # the last completion of this instant
             decide(end)
 
-    # work zones (skills whose model has `zone`): zone -> (robot there, until when)
-    zones: dict[str, tuple[str, float]] = {}
-    windows = {k: sk.duration.zone for k, sk in plan.scene.skills.items() if sk.duration.zone}
-    stands = stand_groups(plan.scene) if windows else {}
+    zones = ZoneBook(plan)
 
     def decide(now: float) -> None:
         for s in d.dispatch(now):
             dur = s.duration if perturb is None else perturb(s)
-            wait = 0.0
-            win = windows.get(s.task.action)
-            z = zone_of(s.task, s.robot, d.world, stands) if win is not None else None
-            if z is not None:
-                # as in physics, the robot starts, and waits inside the task (when it
-                # comes to the zone) while another robot works over it; first come,
-                # first served, in the order the tasks started
-                ask = now + win[0] * dur
-                who, until = zones.get(z, (s.robot, ask))
-                if who != s.robot and until > ask:
-                    wait = until - ask
-                zones[z] = (s.robot, round(now + wait + win[1] * dur, _GRID))
+            # as in physics, a robot that comes to a zone another robot works over waits
+            # there, inside its task (`core.zones`)
+            wait = zones.wait(s.task, s.robot, d.world, now, dur)
             end = round(now + wait + dur, _GRID)
             rows[s.task.id] = ScheduledTask(
                 s.task.id, s.robot, now, end, attempts=d.attempts[s.task.id]
