@@ -129,7 +129,8 @@ def main() -> None:
 
 def depends(runs) -> None:
     """What a skill's physics time depends on: per skill, the correlation of its seconds
-    with each feature the dry run can see, and with the zone waits it cannot."""
+    (wait included) with each feature the dry run sees, and with the zone waits (which
+    the dry run adds where a skill's model has `zone`)."""
     keys = FEATURES + ("waited",)
     by: dict[str, list[dict]] = {}
     for _f, p, s in runs:

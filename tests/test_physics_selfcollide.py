@@ -62,4 +62,5 @@ def test_ik_does_not_return_a_posture_in_self_collision(world, monkeypatch):
         old = arm.ik(target, yaw, seed=arm.seeded(CLASH))
     assert old is not None and model(old)  # within the 1 cm margin of the column
     q = arm.ik(target, yaw, seed=arm.seeded(CLASH))
-    assert q is None or (not arm.clashes(q) and not physx_touches(world, arm, q[arm.arm_idx]))
+    assert q is not None  # another posture reaches the point
+    assert not arm.clashes(q) and not physx_touches(world, arm, q[arm.arm_idx])

@@ -146,3 +146,87 @@ def test_samples_leave_out_the_zone_wait():
     (s,) = samples_of(p, sched)
     # 6 s less the 3 s wait; asked 0.5 s in (of 3 s working), let go 5.5 − 3 = 2.5 s in
     assert s.seconds == 3.0 and s.zone == pytest.approx((0.5 / 3, 2.5 / 3))
+
+
+def test_a_later_task_done_before_a_booked_window_begins_does_not_wait():
+    # a's place takes 10 s from 2: over the bowl from 7 to 10 (zone 50 %..80 %); b's 3 s
+    # place starts at 2.5 and is over the bowl from 4.0 to 4.9: no overlap, no wait
+    p = both_into_the_bowl(scene(place_zone=(0.5, 0.8)))
+    tasks = {t.id: t for t in p.tasks}
+    tasks[2] = Task(2, "a", "place", "ca", "bowl", (1,), 10.0)
+    tasks[3] = Task(3, "b", "pick", "cb", duration=2.5)
+    s = simulate(Plan("p", p.scene, tuple(tasks.values())))
+    assert ends(s)[2] == (2.0, 12.0) and ends(s)[4] == (2.5, 5.5)
+
+
+def test_a_retried_task_books_its_zone_again():
+    # a's first place (2..5) fails; b's place waited for it (2..8); a's retry starts at 5,
+    # comes to the bowl at once, waits for b until 8 and ends at 11
+    p = both_into_the_bowl(scene(place_zone=(0.0, 1.0)))
+    failed = []
+
+    def outcome(start, now):
+        if start.task.id == 2 and not failed:
+            failed.append(now)
+            return "dropped"
+        return None
+    s = simulate(p, outcome=outcome, max_retries=1)
+    assert failed == [5.0]
+    assert ends(s)[4] == (2.0, 8.0) and ends(s)[2] == (5.0, 11.0) and s.makespan == 11.0
+
+
+def test_noisy_durations_scale_the_zone_windows():
+    # every duration doubled: picks 4 s, places 6 s; b's place waits the 6 s a's takes
+    s = simulate(both_into_the_bowl(scene(place_zone=(0.0, 1.0))), perturb=lambda st: 2 * st.duration)
+    assert ends(s)[2] == (4.0, 10.0) and ends(s)[4] == (4.0, 16.0)
+
+
+@pytest.mark.parametrize("zone", [(0.0, 1.0), (0.5, 0.9), (0.2, 0.4)])
+def test_the_timed_roll_forward_waits_as_the_dry_run_does(zone):
+    from osdag.core.rollforward import roll_forward
+
+    p = both_into_the_bowl(scene(place_zone=zone))
+    assert roll_forward(p, timed=True).end == {t.id: t.end for t in simulate(p).tasks}
+
+
+def test_least_duration_with_a_fold_is_a_lower_bound_everywhere():
+    from osdag.core.world import least_duration
+
+    # 1 s, plus 5 s per metre nearer than 2 m, on a robot that reaches 1 m: at 0 m 11 s,
+    # at 1 m 6 s, at 2 m (out of reach, but a bound must hold there too) 1 s
+    sk = Skill("work", False, DurationModel(1.0, per_fold_metre=5.0, fold_within=2.0))
+    r = Robot("r", "manipulator", (0.0, 0.0, 0.0), 1.0, ("work",))
+    sc = Scene("s", (r,), (SceneObject("o", "station", (1.5, 0.0, 0.0)),), {"work": sk})
+    least = least_duration(Task(1, "r", "work", "o"), r, sc)
+    assert least == 1.0
+    assert sk.duration.seconds(1.5) == 3.5 >= least
+
+
+@pytest.mark.parametrize("field, says", [
+    ("zone: 3", "'duration.zone' must be true, false, or {from: SHARE, to: SHARE} with shares from 0 to 1, not 3"),
+    ("zone: {from: 0.1, to: 1.5}", "'duration.zone' must be true, false, or {from: SHARE, to: SHARE}"),
+    ("zone: {from: 0.9, to: 0.2}", "duration.zone: 'from' (0.9) must not be after 'to' (0.2)"),
+    ("per_fold_metre: 2", "duration.per_fold_metre needs duration.fold_within"),
+    ("per_heading_radian: -1", "must be ≥ 0"),
+])
+def test_bad_zone_and_term_fields_are_refused_with_the_file_named(tmp_path, field, says):
+    from osdag.errors import OsdagError
+    from osdag.files.load import load_skill
+
+    f = tmp_path / "place.yaml"
+    f.write_text(f"osdag: 1\nname: place\nneeds_destination: true\nduration: {{base: 1, {field}}}\n"
+                 "preconditions: []\neffects: []\n")
+    with pytest.raises(OsdagError) as e:
+        load_skill(f)
+    assert says in str(e.value) and str(f) in str(e.value)
+
+
+def test_a_manifest_with_zone_true_works_over_the_whole_task(tmp_path):
+    from osdag.files.load import load_skill
+
+    f = tmp_path / "place.yaml"
+    f.write_text("osdag: 1\nname: place\nneeds_destination: true\n"
+                 "duration: {base: 3, zone: true, per_fold_metre: 1, fold_within: 0.3}\n"
+                 "preconditions: []\neffects: []\n")
+    d = load_skill(f).duration
+    assert d.zone == (0.0, 1.0) and d.per_fold_metre == 1.0 and d.fold_within == 0.3
