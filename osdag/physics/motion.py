@@ -372,6 +372,10 @@ def plan(world, arm, q_goal, *, exclude=(), held=None):
             if scene.collides(c, r):
                 stats.notes.append(f"t={world.now:.2f} {arm.id}: no path around {scene.what(c, r)}")
                 break
+            if scene.self_check and arm.clashes(arm.seeded(q)):
+                stats.notes.append(f"t={world.now:.2f} {arm.id}: no path that keeps its forearm off "
+                                   "its own base column")
+                break
         return [q0, q1], False
     stats.planned += 1
     return path, True
