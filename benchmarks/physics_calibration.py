@@ -22,6 +22,7 @@ and spread, and the noise check: per scenario, the physics makespans over its la
 against `simulate --noise calibrated` (400 runs) on the shipped layout.
 
 Run: python benchmarks/physics_calibration.py [--layouts 4] [--shift 0.05] [--policy online]
+     [--first-seed 1]
 """
 
 from __future__ import annotations
@@ -56,6 +57,8 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--layouts", type=int, default=4, help="perturbed layouts per scenario")
     ap.add_argument("--shift", type=float, default=0.05, help="largest object move (m)")
+    ap.add_argument("--first-seed", type=int, default=1,
+                    help="seed of the first perturbed layout (others follow): layouts nobody tuned on")
     ap.add_argument("--policy", default="online")
     a = ap.parse_args()
     root = Path(__file__).resolve().parents[1] / "plans"
@@ -65,7 +68,7 @@ def main() -> None:
     for path in sorted(root.glob("task*.yaml")):
         base = load_plan(path)
         for k in range(a.layouts + 1):
-            p = base if k == 0 else perturbed(base, k, a.shift)
+            p = base if k == 0 else perturbed(base, a.first_seed + k - 1, a.shift)
             s = execute(p, a.policy).schedule
             if s.extra.get("success"):
                 runs.append((path.stem, p, s))

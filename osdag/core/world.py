@@ -317,7 +317,7 @@ def motion_of(task: Task, robot: Robot, world: World, needs_destination: bool) -
     if rest is None:
         rest = world.facings[robot.id] = facing_yaw(robot.base, work_points(world.scene, robot))
     h = math.atan2(p[1] - robot.base[1], p[0] - robot.base[0]) - rest
-    heading = abs(math.atan2(math.sin(h), math.cos(h))) if distance(robot.base, (p[0], p[1], robot.base[2])) > 1e-9 else 0.0
+    heading = abs(math.atan2(math.sin(h), math.cos(h))) if math.hypot(p[0] - robot.base[0], p[1] - robot.base[1]) > 1e-9 else 0.0
     return Motion(distance(robot.base, p), carry, turn, max(0.0, float(p[2])), heading)
 
 

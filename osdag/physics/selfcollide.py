@@ -87,11 +87,6 @@ class SelfModel:
             return [h for n, h in hulls.items() if any(n.endswith(e) for e in ends)]
         self.fore, self.column = pick(FOREARM), pick(COLUMN)
         self.pairs = [(f, c) for f in self.fore for c in self.column]
-        if self.pairs:
-            self._fore_v = np.vstack([f.v for f in self.fore])
-            self._fore_n = np.cumsum([0] + [len(f.v) for f in self.fore])
-            self._col_v = np.vstack([c.v for c in self.column])
-            self._col_n = np.cumsum([0] + [len(c.v) for c in self.column])
 
     def gap(self, q_full) -> float:
         """The least gap (m, negative: overlap) between the paired hulls at full joint
@@ -108,14 +103,20 @@ class SelfModel:
             p = pin.get_link_pose(h.index)
             R, t = _rot(p.q), np.asarray(p.p, dtype=float)
             frame[h.index] = (R, t, R @ h.centre + t)
+        placed = {}  # hull index -> its vertices in the base frame, when a pair needs them
+
+        def world(h):
+            if h.index not in placed:
+                R, t, _c = frame[h.index]
+                placed[h.index] = h.v @ R.T + t
+            return placed[h.index]
         best = float(MARGIN)
         for f, c in self.pairs:
             Rf, tf, cf = frame[f.index]
             Rc, tc, cc = frame[c.index]
             if float(np.linalg.norm(cf - cc)) >= f.radius + c.radius + MARGIN:
                 continue  # the bounding spheres are apart
-            fw, cw = f.v @ Rf.T + tf, c.v @ Rc.T + tc
-            for other, h, (R, t, ch) in ((fw, c, (Rc, tc, cc)), (cw, f, (Rf, tf, cf))):
+            for other, h, (R, t, ch) in ((world(f), c, (Rc, tc, cc)), (world(c), f, (Rf, tf, cf))):
                 # only vertices within h's bounding sphere (plus the margin) can be near it
                 near = np.einsum("ij,ij->i", other - ch, other - ch) < (h.radius + MARGIN) ** 2
                 if near.any():

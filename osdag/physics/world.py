@@ -111,8 +111,11 @@ class PhysicsWorld:
         (two arms working over two stands 40 cm apart meet in between), named by the
         group's first stand."""
         me = (round(x, 3), round(y, 3))
-        pts = {(round(sx, 3), round(sy, 3)) for sx, sy, _t in self.stands.values()} | {me}
-        return zone_names(pts)[me]
+        pts = {(round(sx, 3), round(sy, 3)) for sx, sy, _t in self.stands.values()}
+        if getattr(self, "_stand_names", (None, None))[0] != pts:  # the stands are built once
+            self._stand_names = (pts, zone_names(pts))
+        names = self._stand_names[1]
+        return names[me] if me in names else zone_names(pts | {me})[me]
 
     def stand_zone(self, giver: str, receiver: str) -> str:
         """The work zone of a handoff point: one name per physical stand (or group of
