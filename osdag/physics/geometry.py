@@ -58,6 +58,21 @@ def hand_yaw(q) -> float:
     return quat_yaw(q) + math.pi / 2
 
 
+def hand_tilt(q) -> float:
+    """The tilt (rad) of a hand whose grasp frame has orientation `q` about its
+    fingers' closing direction (the inverse of `grasp_quat`'s tilt, given its yaw
+    `hand_yaw(q)`).
+
+    >>> round(hand_tilt(grasp_quat(0.7, -0.5)), 6), round(hand_tilt(down_quat(2.0)), 6)
+    (-0.5, 0.0)
+    """
+    w, x, y, z = down_quat(hand_yaw(q))
+    rw, _rx, ry, _rz = qmul((w, -x, -y, -z), tuple(float(v) for v in q))
+    if rw < 0:  # q and -q are one rotation
+        rw, ry = -rw, -ry
+    return 2 * math.atan2(ry, rw)
+
+
 def rotation_matrix(q):
     """The rotation matrix (numpy) of a quaternion (w, x, y, z).
 

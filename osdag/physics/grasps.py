@@ -19,8 +19,9 @@ ranked by a cost (tilt, turn from the radial, offset from the middle, rim after 
 `check_clear(world, cand, oid)` says whether the open fingers, at the grasp, would
 meet anything but the object (a bowl's wall, another object, the table, a stand) —
 by the world's obstacle boxes (`PhysicsWorld.boxes`). `osdag.physics.skills.pick`
-takes the first candidate that is clear and has a planned descent (IK), skipping those
-that failed on this object before (`PhysicsWorld.failed_grasps`): a retry takes the
+takes, of the candidates that are clear and have a planned descent (IK), the cheapest
+or one nearly as cheap with a much shorter joint move (`skills.choose_grasp`), trying
+those that failed on this object before last (`PhysicsWorld.failed_grasps`): a retry takes the
 next candidate, not the same motion.
 """
 

@@ -10,13 +10,16 @@ succeeded:
 * pick — open, move above the object, descend, close; the grasp counts only if both
   fingers touch the object and have not closed on air; lift, and the pick is done only
   if the object really came up with the hand. The descent is planned before the arm
-  moves: the first of the object's grasp candidates (`osdag.physics.grasps`: faces,
-  rim or body, across a long axis; tilts) whose open fingers meet nothing else and that
-  has a planned descent (`plan_descent`: IK from several seeds, the whole line at 5 mm
-  steps, no IK branch jumps); a grasp that failed on the object is tried last next
-  time. The lift goes back up the same joint path;
-* place — carry over the destination, lower into it, open, retreat; done only if the
-  object now rests in/on the destination (by its pose) and no finger touches it;
+  moves: of the object's grasp candidates (`osdag.physics.grasps`: faces, rim or body,
+  across a long axis; tilts) whose open fingers meet nothing else and that have a
+  planned descent (`plan_descent`: IK from several seeds, the whole line at 5 mm
+  steps, no IK branch jumps), the cheapest — or one nearly as cheap that the arm
+  reaches with a much shorter joint move (`choose_grasp`); a grasp that failed on the
+  object is tried last next time. The lift goes back up the same joint path;
+* place — carry over the destination, lower into it, open, retreat; the line down is
+  planned before the arm moves, as a pick's is, so the wrist never flips on the way;
+  done only if the object now rests in/on the destination (by its pose) and no finger
+  touches it;
 * handoff — the same onto the handoff stand between the two robots (or the floor when
   the handoff point is on it), then the giver goes home, clearing the way;
 * open / close — grasp the drawer's handle bar, pull (push) it along its slide, let go;
@@ -37,7 +40,7 @@ from dataclasses import dataclass
 from typing import Generator
 
 from osdag.physics.arm import Arm
-from osdag.physics.geometry import hand_yaw
+from osdag.physics.geometry import hand_tilt, hand_yaw
 from osdag.physics.grasps import blocked_by, candidates, first_hit, hand_box
 from osdag.physics import motion
 from osdag.physics.motion import MINJERK_PEAK, body_of, path_seconds
@@ -182,32 +185,37 @@ def plan_line(arm: Arm, q_start, start, end, yaw: float, step: float = 0.02, til
 
 
 def line_to(world: PhysicsWorld, arm: Arm, pos, yaw: float, what: str, step: float = 0.02,
-            tilt: float = 0.0) -> Ticks:
-    """A straight Cartesian line of the grasp frame to `pos` (IK at every `step` metres)."""
+            tilt: float = 0.0, max_jump: float | None = None) -> Ticks:
+    """A straight Cartesian line of the grasp frame to `pos` (IK at every `step` metres;
+    with `max_jump`, no joint moving more than that between two steps)."""
     import numpy as np
 
     start = np.asarray(arm.ee_position(), dtype=float)
     end = np.asarray(pos, dtype=float)
     dist = float(np.linalg.norm(end - start))
-    qs, p = plan_line(arm, arm.qpos(), start, end, yaw, step, tilt)
+    qs, p = plan_line(arm, arm.qpos(), start, end, yaw, step, tilt, max_jump=max_jump)
     if qs is None:
         raise SkillFailed(f"robot {arm.id} cannot reach {what} (no IK solution for "
-                          f"[{p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}] on a line)")
+                          f"[{p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}] on a line"
+                          + (", or a wrist flip" if max_jump is not None else "") + ")")
     yield from follow(world, arm, qs, max(line_seconds(dist), path_seconds(arm, qs)), what)
     return Outcome(True)
 
 
-def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0):
+def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, nearest_only: bool = False):
     """Joint positions above a grasp point and the joint path of the straight line
     down from there, planned before the arm moves; None when there is none.
 
     The IK solution above nearest the arm's current joints is tried first; when no
     straight line down exists from it (an arm left in an odd posture by a failed try),
-    the solution nearest the home posture, then ones from the other IK seeds."""
+    the solution nearest the home posture, then ones from the other IK seeds — unless
+    `nearest_only` (those may be far round from where the arm is)."""
     tried = []
 
     def cands():
         yield arm.ik(above, yaw, tilt=tilt)
+        if nearest_only:
+            return
         yield arm.ik(above, yaw, seed=arm.home, tilt=tilt)
         for extra in arm.seed_poses[1:]:
             yield arm.ik(above, yaw, seed=arm.seeded(extra), tilt=tilt)
@@ -291,32 +299,63 @@ def _hand_yaw(arm: Arm) -> float:
 
 def choose_grasp(world: PhysicsWorld, arm: Arm, oid: str):
     """The best grasp of `oid` for `arm` that is clear of everything else and has a
-    planned descent: (grasp, rise, plan), or (None, why not). Grasps that failed on
-    this object before come last (`PhysicsWorld.failed_grasps`)."""
+    planned descent: (grasp, rise, plan), or (None, why not).
+
+    Of the workable grasps costing at most `GRASP_SLACK` more than the cheapest one,
+    the one with the least `grasp_score` (its cost plus `TRAVEL_COST` per radian of the
+    largest joint move to above it) wins: of two grasps alike but for the sign of the
+    hand's tilt, the one the wrist turns 0.8 rad for, not 2.3 (the slow turn would be
+    made again on the way home). Grasps that failed on this object before come last
+    (`PhysicsWorld.failed_grasps`)."""
     body = world.bodies[oid]
     p0 = world.position(oid)
     cands = candidates(body.kind, p0, world.object_yaw(oid), world.lying_axis(oid), arm.robot.base)
     banned = world.failed_grasps.get(oid, set())
-    cands = [g for g in cands if g.label not in banned] + [g for g in cands if g.label in banned]
     obstacles = world.boxes(exclude=(oid,))
+    q_now = arm.arm_qpos()
     blocked: dict[str, int] = {}
     unreached = 0
-    for g in cands:
-        hit = blocked_by(g, obstacles)
-        if hit is not None:
-            blocked[hit] = blocked.get(hit, 0) + 1
-            continue
-        if arm.ik(g.point, g.yaw, tilt=g.tilt) is None:
-            unreached += 1
-            continue
-        for h in RISES:
-            plan = plan_descent(arm, [g.point[0], g.point[1], g.point[2] + h], list(g.point), g.yaw, g.tilt)
-            if plan is not None:
-                return g, h, plan
-        unreached += 1
+    for group in ([g for g in cands if g.label not in banned], [g for g in cands if g.label in banned]):
+        workable = []  # (score, order, grasp, rise, plan)
+        for g in group:
+            if workable and g.cost > workable[0][2].cost + GRASP_SLACK:
+                break
+            hit = blocked_by(g, obstacles)
+            if hit is not None:
+                blocked[hit] = blocked.get(hit, 0) + 1
+                continue
+            if arm.ik(g.point, g.yaw, tilt=g.tilt) is None:
+                unreached += 1
+                continue
+            for h in RISES:
+                plan = plan_descent(arm, [g.point[0], g.point[1], g.point[2] + h], list(g.point), g.yaw, g.tilt)
+                if plan is not None:
+                    workable.append((grasp_score(g, q_now, plan[0][arm.arm_idx]), len(workable), g, h, plan))
+                    break
+            else:
+                unreached += 1
+        if workable:
+            _score, _k, g, h, plan = min(workable, key=lambda w: w[:2])
+            return g, h, plan
     why = ", ".join(f"{n} blocked by {k}" for k, n in sorted(blocked.items()))
     return None, (f"no grasp of {oid} for robot {arm.id}: of {len(cands)} candidates "
                   + (why + ", " if why else "") + f"{unreached} with no IK solution or descent")
+
+
+#: how much costlier than the cheapest workable grasp another may be and still win by
+#: its shorter joint move, and what a radian of that move costs (a grasp's cost is
+#: about 0.6 per radian of tilt, 0.5 per radian of turn: `osdag.physics.grasps`)
+GRASP_SLACK = 0.25
+TRAVEL_COST = 0.3
+
+
+def grasp_score(g, q_now, q_above) -> float:
+    """Grasp `g`'s cost plus `TRAVEL_COST` per radian of the largest joint move from
+    arm joints `q_now` to `q_above` (the joint the move's time depends on)."""
+    import numpy as np
+
+    travel = float(np.max(np.abs(np.asarray(q_above, dtype=float) - np.asarray(q_now, dtype=float))))
+    return g.cost + TRAVEL_COST * travel
 
 
 #: heights (m) of the approach point above a grasp tried, highest first (near the base
@@ -437,20 +476,31 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
     release = floor_z + 0.012 + half_z - offset
     try:
         if carry > float(ee[2]) + 1e-3:
-            # straight up; close to the base, where the arm cannot rise straight up, up
-            # and out along the radial (so the held object never sweeps low through
-            # whatever stands between it and the destination)
+            # straight up, the hand keeping its tilt (a tilted grasp close to the base:
+            # the hand straightens on the joint move to the destination); else, where
+            # the arm cannot rise straight up, up and out along the radial (so the held
+            # object never sweeps low through whatever stands between it and the
+            # destination); a line with no wrist flip, else a joint-space move
             bx, by = arm.robot.base[0], arm.robot.base[1]
             rd = math.hypot(ee[0] - bx, ee[1] - by) or 1.0
             ox, oy = (ee[0] - bx) / rd, (ee[1] - by) / rd
-            hy = _hand_yaw(arm)
-            up = next(([ee[0] + ox * o, ee[1] + oy * o, carry] for o in (0.0, 0.04, 0.08, 0.12, 0.16)
-                       if arm.ik([ee[0] + ox * o, ee[1] + oy * o, carry], hy) is not None), None)
-            if up is not None:
-                try:
-                    yield from line_to(world, arm, up, hy, "the carry height")
-                except SkillFailed:  # no straight line up from this grasp: a joint-space move
-                    yield from move_to(world, arm, up, hy, "the carry height", exclude=(oid,),
+            hy, ht = _hand_yaw(arm), hand_tilt(arm.ee_link.entity.pose.q)
+            ways = ([(0.0, ht)] if abs(ht) > 0.05 else []) + [(o, 0.0) for o in (0.0, 0.04, 0.08, 0.12, 0.16)]
+            reached = None  # the first point up the arm reaches straight down
+            for o, t in ways:
+                up = [ee[0] + ox * o, ee[1] + oy * o, carry]
+                if arm.ik(up, hy, tilt=t) is None:
+                    continue
+                reached = reached or (up if t == 0.0 else None)
+                qs, _p = plan_line(arm, arm.qpos(), ee, up, hy, 0.02, t, max_jump=MAX_JUMP)
+                if qs is not None:
+                    dist = float(math.dist(up, ee))
+                    yield from follow(world, arm, qs, max(line_seconds(dist), path_seconds(arm, qs)),
+                                      "the carry height")
+                    break
+            else:
+                if reached is not None:
+                    yield from move_to(world, arm, reached, hy, "the carry height", exclude=(oid,),
                                        held=held_sphere(world, arm, oid))
         if drop:
             arm.set_gripper(1.0)  # the injected fault: the object slips out of the hand
@@ -467,21 +517,47 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
         fits = ((s, yw) for s in spots[:12] for yw in yaws
                 if arm.ik([s[0], s[1], carry], yw) is not None
                 and arm.ik([s[0], s[1], release], yw) is not None)
-        first = None  # reachable, though the hand may touch a wall there
+        # the line down is planned first (`plan_descent`: no wrist flip on the way):
+        # the first clear spot with a line down from the joints nearest the arm's (IK
+        # from other seeds may put the arm far round), else the first clear spot with
+        # any line down, else as it was: a line at 2 cm steps, planned as it goes
+        def line_at(sx: float, sy: float, yw: float, nearest_only: bool):
+            return plan_descent(arm, [sx, sy, carry], [sx, sy, release], yw, nearest_only=nearest_only)
+        seen, chosen = [], None  # (spot, yaw, clear); (spot, yaw, line)
         for s_, yw in fits:
-            first = first or (s_, yw)
-            if first_hit(hand_box((s_[0], s_[1], release), yw), obstacles) is None:
-                first = (s_, yw)
+            ok = first_hit(hand_box((s_[0], s_[1], release), yw), obstacles) is None
+            seen.append((s_, yw, ok))
+            line = line_at(s_[0], s_[1], yw, True) if ok else None
+            if line is not None:
+                chosen = (s_, yw, line)
                 break
-        (x, y), yaw = first or (spots[0], yaw)
-        yield from move_to(world, arm, [x, y, carry], yaw, what, exclude=(oid,),
-                           held=held_sphere(world, arm, oid))
+        for s_, yw, ok in (seen if chosen is None else ()):
+            line = line_at(s_[0], s_[1], yw, False) if ok else None
+            if line is not None:
+                chosen = (s_, yw, line)
+                break
+        if chosen is None:  # no line planned: the first clear spot, else the first reached
+            s_, yw, _ok = next((f for f in seen if f[2]), seen[0]) if seen else (spots[0], yaw, True)
+            chosen = (s_, yw, None)
+        (x, y), yaw, line = chosen
+        held = held_sphere(world, arm, oid)
+        if line is None:
+            yield from move_to(world, arm, [x, y, carry], yaw, what, exclude=(oid,), held=held)
+        else:
+            yield from joint_move(world, arm, line[0][arm.arm_idx], what, exclude=(oid,), held=held)
         if not holding(world, arm, oid):
             return (yield from _fail(world, arm, f"{oid} was dropped on the way to {what}"))
-        yield from line_to(world, arm, [x, y, release], yaw, what)
+        if line is None:
+            yield from line_to(world, arm, [x, y, release], yaw, what)
+        else:
+            secs = max(line_seconds(carry - release), path_seconds(arm, line[1]))
+            yield from follow(world, arm, line[1], secs, what)
         yield from grip(world, arm, 1.0)
         world.lowered.add(oid)  # let go at the release height: set down, not dropped
-        yield from line_to(world, arm, [x, y, carry], yaw, what)
+        if line is None:
+            yield from line_to(world, arm, [x, y, carry], yaw, what)
+        else:
+            yield from follow(world, arm, [arm.arm_qpos()] + line[1][::-1][1:], secs, what)
         if home_after:
             yield from joint_move(world, arm, arm.tucked[arm.arm_idx], exclude=(oid,))
         release_zone(world, arm, zone)

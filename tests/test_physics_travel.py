@@ -1,0 +1,123 @@
+"""Motion choices that keep physics time predictable: the grasp with the shorter joint
+move among near-equal ones, place descents planned with no wrist flip, a tilted hand
+rising to the carry height as it is.
+
+Each case is a layout where the earlier choice was slow: in layout 1 of task4 the
+banana's first workable grasp turns the wrist 2.3 rad (and back on the way home) while
+one alike but for the sign of its tilt turns it 0.8; in layout 6 the apple's line
+down into the box flipped the wrist mid-line (3.1 rad of joint travel over 18 cm)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+sapien = pytest.importorskip("sapien")
+pytest.importorskip("pybullet_data")
+
+from osdag.files.load import load_plan  # noqa: E402
+from osdag.physics import skills  # noqa: E402
+from osdag.physics.build import build  # noqa: E402
+from osdag.physics.grasps import blocked_by, candidates  # noqa: E402
+from osdag.physics.layouts import perturbed  # noqa: E402
+from physics_support import run  # noqa: E402
+
+pytestmark = pytest.mark.physics
+
+PLANS = Path(__file__).resolve().parents[1] / "plans"
+
+
+def _world(seed: int):
+    return build(perturbed(load_plan(PLANS / "task4.yaml"), seed, 0.05).scene)
+
+
+def test_the_grasp_with_the_least_score_among_the_workable_near_cheapest_wins():
+    """A second method: every candidate tried by hand (clear, IK, a planned descent);
+    of those within GRASP_SLACK of the cheapest workable one, the least cost plus
+    TRAVEL_COST per radian of the largest joint move is the one chosen."""
+    import numpy as np
+
+    w = _world(1)
+    arm = w.arms["arm_b"]
+    body = w.bodies["banana"]
+    cands = candidates(body.kind, w.position("banana"), w.object_yaw("banana"), w.lying_axis("banana"),
+                       arm.robot.base)
+    obstacles = w.boxes(exclude=("banana",))
+    q0 = np.asarray(arm.arm_qpos(), dtype=float)
+    workable = []  # (cost, travel, label)
+    for g in cands:
+        if blocked_by(g, obstacles) is not None or arm.ik(g.point, g.yaw, tilt=g.tilt) is None:
+            continue
+        for h in skills.RISES:
+            plan = skills.plan_descent(arm, [g.point[0], g.point[1], g.point[2] + h], list(g.point), g.yaw, g.tilt)
+            if plan is not None:
+                travel = float(np.max(np.abs(plan[0][arm.arm_idx] - q0)))
+                workable.append((g.cost, travel, g.label))
+                break
+    cheapest = workable[0][0]
+    near = [x for x in workable if x[0] <= cheapest + skills.GRASP_SLACK]
+    # the case this is about: the cheapest workable grasp is a long way round
+    assert max(t for _c, t, _l in near) > 2.0
+    best = min(near, key=lambda x: x[0] + skills.TRAVEL_COST * x[1])
+    g, _rise, plan = skills.choose_grasp(w, arm, "banana")
+    assert g.label == best[2]
+    travel = float(np.max(np.abs(plan[0][arm.arm_idx] - q0)))
+    assert travel < 1.0 and travel == pytest.approx(best[1], abs=1e-6)
+
+
+def test_a_place_lowers_into_the_box_with_no_wrist_flip(monkeypatch):
+    """The lines down into the box and back up (the last two paths over it, after the
+    joint-space move there) move no joint more than MAX_JUMP between two waypoints,
+    and the line down takes about its planned time."""
+    import numpy as np
+
+    w = _world(6)
+    arm = w.arms["arm_a"]
+    out = run(w, skills.pick(w, arm, "apple"))
+    assert out.ok, out.reason
+    paths = []
+    follow = skills.follow
+
+    def logged(world, a, waypoints, seconds, what="its goal"):
+        t0 = world.now
+        r = yield from follow(world, a, waypoints, seconds, what)
+        paths.append((np.asarray(waypoints, dtype=float), seconds, world.now - t0, what))
+        return r
+
+    monkeypatch.setattr(skills, "follow", logged)
+    out = run(w, skills.place(w, arm, "apple", "box"))
+    assert out.ok, out.reason
+    lines = [(qs, secs, took) for qs, secs, took, what in paths if what == "box"][-2:]
+    for qs, secs, took in lines:
+        assert float(np.max(np.abs(np.diff(qs, axis=0)))) <= skills.MAX_JUMP
+        assert float(np.abs(np.diff(qs, axis=0)).sum(axis=0).max()) < 1.0  # joint travel (rad)
+        assert took < secs + 0.3
+
+
+def test_a_tilted_grasp_near_the_base_rises_keeping_its_tilt(monkeypatch):
+    """task2 layout 1: the blue cube, close to arm_a's base, is grasped with the hand
+    tilted 0.5 rad. Straightening the hand on the way up to the carry height found no
+    line and made a joint move of 2.75 rad, then 4.3 rad over to the bowl; keeping the
+    tilt straight up, no path of the place turns a joint more than 1.5 rad."""
+    import numpy as np
+
+    w = build(perturbed(load_plan(PLANS / "task2.yaml"), 1, 0.05).scene)
+    arm = w.arms["arm_a"]
+    g, _rise, _plan = skills.choose_grasp(w, arm, "blue_cube")
+    assert abs(g.tilt) >= 0.3  # the case this is about
+    out = run(w, skills.pick(w, arm, "blue_cube"))
+    assert out.ok, out.reason
+    paths = []
+    follow = skills.follow
+
+    def logged(world, a, waypoints, seconds, what="its goal"):
+        paths.append((np.asarray(waypoints, dtype=float), what))
+        return (yield from follow(world, a, waypoints, seconds, what))
+
+    monkeypatch.setattr(skills, "follow", logged)
+    out = run(w, skills.place(w, arm, "blue_cube", "blue_bowl"))
+    assert out.ok, out.reason
+    assert paths[0][1] == "the carry height"
+    for qs, what in paths:
+        assert float(np.abs(np.diff(qs, axis=0)).sum(axis=0).max()) < 1.5, what
