@@ -2,8 +2,10 @@
 
 Runs every shipped scenario plan and `--layouts N` perturbed layouts of each (objects
 moved by up to `--shift` m, `osdag.physics.layouts.perturbed`; three arms in task2,
-handoffs in task5, a drawer in task3) in physics, fault-free, and takes the samples of
-every run that succeeds (`osdag.physics.calibrate.samples_of`). Then, for each run:
+handoffs in task5, a drawer in task3) in physics, fault-free — a layout the reach check
+of `osdag validate` refuses (an object no arm grasps, by IK) is listed and not run —
+and takes the samples of every run that succeeds (`osdag.physics.calibrate.samples_of`).
+Then, for each run:
 
 * plan out: the models are fitted (`fit_models`: non-negative, terms only where they
   pay — carry, turn, lift, heading, fold — and, for pick/place/handoff, the share of
@@ -40,6 +42,7 @@ from osdag.physics.calibrate import (
 )
 from osdag.physics.execute import execute
 from osdag.physics.layouts import perturbed
+from osdag.physics.reach import reach_problems
 from osdag.run.sim import noisy_by_skill, simulate, skill_noise
 
 
@@ -64,11 +67,14 @@ def main() -> None:
     root = Path(__file__).resolve().parents[1] / "plans"
     t0 = time.perf_counter()
     runs = []  # (family, plan, schedule)
-    failed = []
+    failed, refused = [], []
     for path in sorted(root.glob("task*.yaml")):
         base = load_plan(path)
         for k in range(a.layouts + 1):
             p = base if k == 0 else perturbed(base, a.first_seed + k - 1, a.shift)
+            if k and reach_problems(p):  # `osdag validate` would refuse it: no user runs it
+                refused.append(p.name)
+                continue
             s = execute(p, a.policy).schedule
             if s.extra.get("success"):
                 runs.append((path.stem, p, s))
@@ -77,7 +83,8 @@ def main() -> None:
     samples = {p.name: samples_of(p, s) for _f, p, s in runs}
     print(f"{len(runs)} physics runs ({a.layouts} perturbed layouts per scenario, objects moved "
           f"<= {a.shift * 100:.0f} cm), {sum(map(len, samples.values()))} samples, "
-          f"{time.perf_counter() - t0:.0f} s wall; failed in physics (left out): {failed or 'none'}")
+          f"{time.perf_counter() - t0:.0f} s wall; refused by the reach check (IK) of `osdag validate`: "
+          f"{refused or 'none'}; failed in physics (left out): {failed or 'none'}")
     print()
     depends(runs)
     print()

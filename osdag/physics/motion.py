@@ -45,8 +45,11 @@ from osdag.physics.geometry import rotation_matrix as _rot
 LINK_RADIUS = 0.06
 SPHERE_STEP = 0.05
 #: the hand: sphere centres in the hand link's frame (across the fingers, along the
-#: approach) and their radius; the open fingers as small spheres by the grasp point
-HAND_SPHERES = ((0.0, 0.0), (0.065, 0.0), (-0.065, 0.0))
+#: approach) and their radius; the open fingers as small spheres by the grasp point.
+#: Two rows of five: every vertex of the Panda hand's collision hull (21 cm across,
+#: 9 cm along the approach) lies inside one, 3 mm to spare (three spheres in one row
+#: left its lower corners 3.8 cm out: one met a handoff stand, task5 layout 103)
+HAND_SPHERES = tuple((across, up) for up in (0.0, 0.04) for across in (0.0, 0.045, -0.045, 0.08, -0.08))
 HAND_RADIUS = 0.035
 FINGER_RADIUS = 0.012
 FINGER_OUT = 0.045
@@ -241,6 +244,15 @@ def move_scene(world, arm, exclude=(), held=None):
         rs.append(r)
     spheres = (np.vstack(cs), np.concatenate(rs)) if cs else None
     return Scene(boxes, spheres)
+
+
+def postures_clear(world, arm, postures, exclude=()) -> bool:
+    """Whether the arm at each of arm joints `postures` is clear, by the model, of the
+    world's boxes less `exclude` (not of the other arms, which move): a place checks
+    its line down before it picks the spot."""
+    scene = Scene([b for b in world.boxes(exclude=exclude) if b.owner != arm.id])
+    body = body_of(arm)
+    return not any(scene.collides(*body.spheres(q)) for q in postures)
 
 
 def body_of(arm) -> ArmBody:

@@ -519,18 +519,31 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
                 and arm.ik([s[0], s[1], release], yw) is not None)
         # the line down is planned first (`plan_descent`: no wrist flip on the way):
         # the first clear spot with a line down from the joints nearest the arm's (IK
-        # from other seeds may put the arm far round), else the first clear spot with
-        # any line down, else as it was: a line at 2 cm steps, planned as it goes
+        # from other seeds may put the arm far round) along which the arm meets
+        # nothing but the destination and what lies in it (a stand beside a bowl:
+        # `motion.postures_clear`), else the first clear spot with such a line, else
+        # the first with any line down, else as it was: a line at 2 cm steps, planned
+        # as it goes
+        inside = (oid, zone, *(k for k in world.bodies if k != oid and world.is_in(k, zone))) \
+            if zone in world.bodies else (oid,)
+
         def line_at(sx: float, sy: float, yw: float, nearest_only: bool):
             return plan_descent(arm, [sx, sy, carry], [sx, sy, release], yw, nearest_only=nearest_only)
-        seen, chosen = [], None  # (spot, yaw, clear); (spot, yaw, line)
+
+        def free(line) -> bool:
+            return motion.postures_clear(world, arm, [line[0][arm.arm_idx], *line[1][::4], line[1][-1]],
+                                         exclude=inside)
+        seen, chosen, fallback = [], None, None  # (spot, yaw, clear); (spot, yaw, line) x2
         for s_, yw in fits:
             ok = first_hit(hand_box((s_[0], s_[1], release), yw), obstacles) is None
             seen.append((s_, yw, ok))
             line = line_at(s_[0], s_[1], yw, True) if ok else None
-            if line is not None:
+            if line is not None and free(line):
                 chosen = (s_, yw, line)
                 break
+            if line is not None and fallback is None:
+                fallback = (s_, yw, line)
+        chosen = chosen or fallback
         for s_, yw, ok in (seen if chosen is None else ()):
             line = line_at(s_[0], s_[1], yw, False) if ok else None
             if line is not None:
