@@ -88,3 +88,28 @@ def test_a_clear_move_is_not_planned():
     q = arm.ik([0.4, -0.3, 0.3], 0.0)
     path, clear = motion.plan(w, arm, q[arm.arm_idx])
     assert clear and len(path) == 2 and w.motion.straight == 1 and w.motion.planned == 0
+
+
+def test_the_hand_spheres_cover_every_vertex_of_the_hands_collision_hull():
+    """A second method: the hull PhysX collides the Panda hand with, read from the
+    articulation, against the planner's hand spheres at a posture away from home."""
+    from osdag.physics.geometry import rotation_matrix
+
+    w = build(Scene("s", (ARM,), (), {}))
+    arm = w.arms["arm_a"]
+    q = arm.home[arm.arm_idx] + np.array([0.4, 0.3, -0.2, 0.3, 0.5, -0.4, 1.0])
+    arm.art.set_qpos(arm.seeded(q))
+    hand = next(ln for ln in arm.art.links if ln.name.endswith("hand"))
+    pose = hand.entity.pose
+    verts = []
+    for s in hand.collision_shapes:
+        v = np.asarray(s.vertices, dtype=float) * np.asarray(s.scale, dtype=float)
+        lp = s.get_local_pose()
+        v = v @ rotation_matrix(lp.q).T + np.asarray(lp.p, dtype=float)
+        verts.append(v @ rotation_matrix(pose.q).T + np.asarray(pose.p, dtype=float))
+    verts = np.vstack(verts)
+    c, r = motion.body_of(arm).spheres(q)
+    hand_c, hand_r = c[-len(motion.HAND_SPHERES) - 2:-2], r[-len(motion.HAND_SPHERES) - 2:-2]
+    assert np.allclose(hand_r, motion.HAND_RADIUS)
+    gap = (np.linalg.norm(verts[:, None, :] - hand_c[None], axis=2) - hand_r).min(axis=1)
+    assert len(verts) > 20 and float(gap.max()) < 0.0

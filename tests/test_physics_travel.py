@@ -1,6 +1,6 @@
 """Motion choices that keep physics time predictable: the grasp with the shorter joint
-move among near-equal ones, place descents planned with no wrist flip, a tilted hand
-rising to the carry height as it is.
+move among near-equal ones, place descents planned with no wrist flip and clear of
+what stands beside the destination, a tilted hand rising to the carry height as it is.
 
 Each case is a layout where the earlier choice was slow: in layout 1 of task4 the
 banana's first workable grasp turns the wrist 2.3 rad (and back on the way home) while
@@ -121,3 +121,36 @@ def test_a_tilted_grasp_near_the_base_rises_keeping_its_tilt(monkeypatch):
     assert paths[0][1] == "the carry height"
     for qs, what in paths:
         assert float(np.abs(np.diff(qs, axis=0)).sum(axis=0).max()) < 1.5, what
+
+
+def test_a_place_beside_a_stand_takes_a_spot_whose_line_down_clears_it(monkeypatch):
+    """task5 layout 103: the green bowl stands beside the A→B handoff stand. The first
+    spot with a line down put arm_b's hand against the stand (PhysX stopped it there:
+    "blocked … touching stand:arm_a->arm_b", three retries, 64 s for a 42 s plan); the
+    place now takes a spot whose line down clears everything but the bowl and the cube,
+    by the arm's collision model, and the hand never touches the stand."""
+    import numpy as np
+
+    from osdag.physics import motion
+
+    w = build(perturbed(load_plan(PLANS / "task5.yaml"), 103, 0.05).scene)
+    arm = w.arms["arm_b"]
+    out = run(w, skills.pick(w, arm, "green_cube"))
+    assert out.ok, out.reason
+    paths, touched = [], set()
+    follow = skills.follow
+
+    def logged(world, a, waypoints, seconds, what="its goal"):
+        paths.append((np.asarray(waypoints, dtype=float), what))
+        for _ in follow(world, a, waypoints, seconds, what):
+            touched.update(n for n in world.touched_by(a.link_names) if n.startswith("stand"))
+            yield
+        return skills.Outcome(True)
+
+    monkeypatch.setattr(skills, "follow", logged)
+    out = run(w, skills.place(w, arm, "green_cube", "green_bowl"))
+    assert out.ok, out.reason
+    down = [qs for qs, what in paths if what == "green_bowl"][-2]  # the line down
+    assert motion.postures_clear(w, arm, list(down), exclude=("green_cube", "green_bowl"))
+    assert not touched
+    assert w.is_in("green_cube", "green_bowl")
