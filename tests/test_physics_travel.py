@@ -79,9 +79,9 @@ def test_a_place_lowers_into_the_box_with_no_wrist_flip(monkeypatch):
     paths = []
     follow = skills.follow
 
-    def logged(world, a, waypoints, seconds, what="its goal"):
+    def logged(world, a, waypoints, seconds, what="its goal", **kw):
         t0 = world.now
-        r = yield from follow(world, a, waypoints, seconds, what)
+        r = yield from follow(world, a, waypoints, seconds, what, **kw)
         paths.append((np.asarray(waypoints, dtype=float), seconds, world.now - t0, what))
         return r
 
@@ -111,9 +111,9 @@ def test_a_tilted_grasp_near_the_base_rises_keeping_its_tilt(monkeypatch):
     paths = []
     follow = skills.follow
 
-    def logged(world, a, waypoints, seconds, what="its goal"):
+    def logged(world, a, waypoints, seconds, what="its goal", **kw):
         paths.append((np.asarray(waypoints, dtype=float), what))
-        return (yield from follow(world, a, waypoints, seconds, what))
+        return (yield from follow(world, a, waypoints, seconds, what, **kw))
 
     monkeypatch.setattr(skills, "follow", logged)
     out = run(w, skills.place(w, arm, "blue_cube", "blue_bowl"))
@@ -140,9 +140,9 @@ def test_a_place_beside_a_stand_takes_a_spot_whose_line_down_clears_it(monkeypat
     paths, touched = [], set()
     follow = skills.follow
 
-    def logged(world, a, waypoints, seconds, what="its goal"):
+    def logged(world, a, waypoints, seconds, what="its goal", **kw):
         paths.append((np.asarray(waypoints, dtype=float), what))
-        for _ in follow(world, a, waypoints, seconds, what):
+        for _ in follow(world, a, waypoints, seconds, what, **kw):
             touched.update(n for n in world.touched_by(a.link_names) if n.startswith("stand"))
             yield
         return skills.Outcome(True)

@@ -60,6 +60,9 @@ CARRY_CLEARANCE = 0.10
 #: (rad) between two of its steps (more: IK jumped to another branch)
 DESCENT_STEP = 0.005
 MAX_JUMP = 0.25
+#: how long (s) the arm lowering an object to its release height waits to arrive there
+#: before it lets go (blocked by the floor a few millimetres early, it would wait 1 s)
+RELEASE_SETTLE = 0.25
 #: whether a failed arm goes home after letting go (off: a fold-back sweeps through the
 #: other arm's workspace in shared-container scenes and makes things worse)
 FAIL_HOME = False
@@ -84,8 +87,10 @@ def _minjerk(s: float) -> tuple[float, float]:
     return 10 * s**3 - 15 * s**4 + 6 * s**5, 30 * s**2 - 60 * s**3 + 30 * s**4
 
 
-def follow(world: PhysicsWorld, arm: Arm, waypoints, seconds: float, what: str = "its goal") -> Ticks:
-    """Track a piecewise-linear joint path through `waypoints` in `seconds`, min-jerk."""
+def follow(world: PhysicsWorld, arm: Arm, waypoints, seconds: float, what: str = "its goal",
+           settle: float = 1.0) -> Ticks:
+    """Track a piecewise-linear joint path through `waypoints` in `seconds`, min-jerk,
+    then wait up to `settle` seconds for the arm to arrive (within 0.01 rad)."""
     import numpy as np
 
     qs = np.asarray(waypoints, dtype=float)  # (n, n_arm)
@@ -112,7 +117,7 @@ def follow(world: PhysicsWorld, arm: Arm, waypoints, seconds: float, what: str =
     arm.set_arm_target(qs[-1], None)
     # settle: the arm has arrived when it tracks its target closely
     err, worst = 0.0, 0
-    for _ in range(int(1.0 / dt)):
+    for _ in range(int(settle / dt)):
         q = arm.qpos()[arm.arm_idx]
         e = np.abs(q - qs[-1])
         err, worst = float(np.max(e)), int(np.argmax(e))
@@ -564,7 +569,9 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
             yield from line_to(world, arm, [x, y, release], yaw, what)
         else:
             secs = max(line_seconds(carry - release), path_seconds(arm, line[1]))
-            yield from follow(world, arm, line[1], secs, what)
+            # what the hand holds may meet the floor (or what lies there) a little early:
+            # it lets go there, as a gripper that feels the contact would
+            yield from follow(world, arm, line[1], secs, what, settle=RELEASE_SETTLE)
         yield from grip(world, arm, 1.0)
         world.lowered.add(oid)  # let go at the release height: set down, not dropped
         if line is None:
