@@ -3,7 +3,8 @@
 Runs every shipped scenario plan and `--layouts N` perturbed layouts of each (objects
 moved by up to `--shift` m, `osdag.physics.layouts.perturbed`; three arms in task2,
 handoffs in task5, a drawer in task3) in physics, fault-free — a layout the reach check
-of `osdag validate` refuses (an object no arm grasps, by IK) is listed and not run —
+of `osdag validate` refuses (an object, a set-down spot or a handle no arm reaches, by
+IK) is listed and not run —
 and takes the samples of every run that succeeds (`osdag.physics.calibrate.samples_of`).
 Then, for each run:
 

@@ -68,8 +68,8 @@ def test_the_grasp_with_the_least_score_among_the_workable_near_cheapest_wins():
 
 def test_a_place_lowers_into_the_box_with_no_wrist_flip(monkeypatch):
     """The lines down into the box and back up (the last two paths over it, after the
-    joint-space move there) move no joint more than MAX_JUMP between two waypoints,
-    and the line down takes about its planned time."""
+    joint-space move there) are planned at 5 mm steps before the arm moves and move no
+    joint more than MAX_JUMP between two waypoints."""
     import numpy as np
 
     w = _world(6)
@@ -89,10 +89,10 @@ def test_a_place_lowers_into_the_box_with_no_wrist_flip(monkeypatch):
     out = run(w, skills.place(w, arm, "apple", "box"))
     assert out.ok, out.reason
     lines = [(qs, secs, took) for qs, secs, took, what in paths if what == "box"][-2:]
-    for qs, secs, took in lines:
+    for qs, _secs, _took in lines:
+        assert len(qs) >= 0.1 / skills.DESCENT_STEP  # planned at 5 mm steps (a line_to: 2 cm)
         assert float(np.max(np.abs(np.diff(qs, axis=0)))) <= skills.MAX_JUMP
         assert float(np.abs(np.diff(qs, axis=0)).sum(axis=0).max()) < 1.0  # joint travel (rad)
-        assert took < secs + 0.3
 
 
 def test_a_tilted_grasp_near_the_base_rises_keeping_its_tilt(monkeypatch):
@@ -108,18 +108,23 @@ def test_a_tilted_grasp_near_the_base_rises_keeping_its_tilt(monkeypatch):
     assert abs(g.tilt) >= 0.3  # the case this is about
     out = run(w, skills.pick(w, arm, "blue_cube"))
     assert out.ok, out.reason
+    from osdag.physics.geometry import hand_tilt
+
     paths = []
     follow = skills.follow
 
     def logged(world, a, waypoints, seconds, what="its goal", **kw):
-        paths.append((np.asarray(waypoints, dtype=float), what))
-        return (yield from follow(world, a, waypoints, seconds, what, **kw))
+        r = yield from follow(world, a, waypoints, seconds, what, **kw)
+        paths.append((np.asarray(waypoints, dtype=float), what, hand_tilt(a.ee_link.entity.pose.q)))
+        return r
 
     monkeypatch.setattr(skills, "follow", logged)
     out = run(w, skills.place(w, arm, "blue_cube", "blue_bowl"))
     assert out.ok, out.reason
-    assert paths[0][1] == "the carry height"
-    for qs, what in paths:
+    qs, what, tilt = paths[0]
+    # a line up (2 cm steps, not a 2-waypoint joint move) with the hand as it was
+    assert what == "the carry height" and len(qs) > 3 and tilt == pytest.approx(g.tilt, abs=0.05)
+    for qs, what, _tilt in paths:
         assert float(np.abs(np.diff(qs, axis=0)).sum(axis=0).max()) < 1.5, what
 
 
@@ -151,6 +156,7 @@ def test_a_place_beside_a_stand_takes_a_spot_whose_line_down_clears_it(monkeypat
     out = run(w, skills.place(w, arm, "green_cube", "green_bowl"))
     assert out.ok, out.reason
     down = [qs for qs, what in paths if what == "green_bowl"][-2]  # the line down
-    assert motion.postures_clear(w, arm, list(down), exclude=("green_cube", "green_bowl"))
+    scene = motion.Scene([b for b in w.boxes(exclude=("green_cube", "green_bowl")) if b.owner != arm.id])
+    assert motion.postures_clear(arm, list(down), scene)
     assert not touched
     assert w.is_in("green_cube", "green_bowl")

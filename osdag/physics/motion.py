@@ -246,11 +246,10 @@ def move_scene(world, arm, exclude=(), held=None):
     return Scene(boxes, spheres)
 
 
-def postures_clear(world, arm, postures, exclude=()) -> bool:
+def postures_clear(arm, postures, scene: Scene) -> bool:
     """Whether the arm at each of arm joints `postures` is clear, by the model, of the
-    world's boxes less `exclude` (not of the other arms, which move): a place checks
-    its line down before it picks the spot."""
-    scene = Scene([b for b in world.boxes(exclude=exclude) if b.owner != arm.id])
+    obstacles of `scene` (a place checks its line down against the world's boxes
+    before it picks the spot)."""
     body = body_of(arm)
     return not any(scene.collides(*body.spheres(q)) for q in postures)
 

@@ -14,10 +14,11 @@ succeeded:
   across a long axis; tilts) whose open fingers meet nothing else and that have a
   planned descent (`plan_descent`: IK from several seeds, the whole line at 5 mm
   steps, no IK branch jumps), the cheapest — or one nearly as cheap that the arm
-  reaches with a much shorter joint move (`choose_grasp`); a grasp that failed on the
+  reaches with a shorter joint move (`choose_grasp`); a grasp that failed on the
   object is tried last next time. The lift goes back up the same joint path;
 * place — carry over the destination, lower into it, open, retreat; the line down is
-  planned before the arm moves, as a pick's is, so the wrist never flips on the way;
+  planned before the arm moves, as a pick's is (no wrist flip on the way), at a spot
+  where the arm meets nothing but the destination on it, where there is one;
   done only if the object now rests in/on the destination (by its pose) and no finger
   touches it;
 * handoff — the same onto the handoff stand between the two robots (or the floor when
@@ -189,21 +190,25 @@ def plan_line(arm: Arm, q_start, start, end, yaw: float, step: float = 0.02, til
     return qs, None
 
 
+def follow_line(world: PhysicsWorld, arm: Arm, qs, metres: float, what: str, settle: float = 1.0) -> Ticks:
+    """Follow the joint path `qs` of a planned straight line `metres` long, at
+    `LINE_SPEED` or slower where the joints need it."""
+    return (yield from follow(world, arm, qs, max(line_seconds(metres), path_seconds(arm, qs)), what, settle=settle))
+
+
 def line_to(world: PhysicsWorld, arm: Arm, pos, yaw: float, what: str, step: float = 0.02,
-            tilt: float = 0.0, max_jump: float | None = None) -> Ticks:
-    """A straight Cartesian line of the grasp frame to `pos` (IK at every `step` metres;
-    with `max_jump`, no joint moving more than that between two steps)."""
+            tilt: float = 0.0, settle: float = 1.0) -> Ticks:
+    """A straight Cartesian line of the grasp frame to `pos` (IK at every `step` metres)."""
     import numpy as np
 
     start = np.asarray(arm.ee_position(), dtype=float)
     end = np.asarray(pos, dtype=float)
     dist = float(np.linalg.norm(end - start))
-    qs, p = plan_line(arm, arm.qpos(), start, end, yaw, step, tilt, max_jump=max_jump)
+    qs, p = plan_line(arm, arm.qpos(), start, end, yaw, step, tilt)
     if qs is None:
         raise SkillFailed(f"robot {arm.id} cannot reach {what} (no IK solution for "
-                          f"[{p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}] on a line"
-                          + (", or a wrist flip" if max_jump is not None else "") + ")")
-    yield from follow(world, arm, qs, max(line_seconds(dist), path_seconds(arm, qs)), what)
+                          f"[{p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}] on a line)")
+    yield from follow_line(world, arm, qs, dist, what, settle)
     return Outcome(True)
 
 
@@ -246,7 +251,7 @@ def descend(world: PhysicsWorld, arm: Arm, above, grasp, plan, what: str) -> Tic
     q, qs = plan
     yield from joint_move(world, arm, q[arm.arm_idx], what, exclude=(what,))
     dist = float(np.linalg.norm(np.asarray(grasp, dtype=float) - np.asarray(above, dtype=float)))
-    yield from follow(world, arm, qs, max(line_seconds(dist), path_seconds(arm, qs)), what)
+    yield from follow_line(world, arm, qs, dist, what)
     return Outcome(True)
 
 
@@ -482,30 +487,37 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
     try:
         if carry > float(ee[2]) + 1e-3:
             # straight up, the hand keeping its tilt (a tilted grasp close to the base:
-            # the hand straightens on the joint move to the destination); else, where
-            # the arm cannot rise straight up, up and out along the radial (so the held
-            # object never sweeps low through whatever stands between it and the
-            # destination); a line with no wrist flip, else a joint-space move
+            # the hand straightens on the joint move to the destination); where the arm
+            # cannot rise straight up, up and out along the radial (so the held object
+            # never sweeps low through whatever stands between it and the destination):
+            # a line with no wrist flip, else (none, or the arm blocked on it) a
+            # joint-space move to the first such point it reaches with the hand level
             bx, by = arm.robot.base[0], arm.robot.base[1]
             rd = math.hypot(ee[0] - bx, ee[1] - by) or 1.0
             ox, oy = (ee[0] - bx) / rd, (ee[1] - by) / rd
             hy, ht = _hand_yaw(arm), hand_tilt(arm.ee_link.entity.pose.q)
-            ways = ([(0.0, ht)] if abs(ht) > 0.05 else []) + [(o, 0.0) for o in (0.0, 0.04, 0.08, 0.12, 0.16)]
-            reached = None  # the first point up the arm reaches straight down
-            for o, t in ways:
-                up = [ee[0] + ox * o, ee[1] + oy * o, carry]
-                if arm.ik(up, hy, tilt=t) is None:
-                    continue
-                reached = reached or (up if t == 0.0 else None)
-                qs, _p = plan_line(arm, arm.qpos(), ee, up, hy, 0.02, t, max_jump=MAX_JUMP)
-                if qs is not None:
-                    dist = float(math.dist(up, ee))
-                    yield from follow(world, arm, qs, max(line_seconds(dist), path_seconds(arm, qs)),
-                                      "the carry height")
-                    break
-            else:
-                if reached is not None:
-                    yield from move_to(world, arm, reached, hy, "the carry height", exclude=(oid,),
+            tilts = (ht, 0.0) if abs(ht) > 0.05 else (0.0,)
+            ups = [[ee[0] + ox * o, ee[1] + oy * o, carry] for o in (0.0, 0.04, 0.08, 0.12, 0.16)]
+
+            def rise_line():
+                for u in ups:
+                    for t in tilts:
+                        if arm.ik(u, hy, tilt=t) is not None:
+                            qs, _p = plan_line(arm, arm.qpos(), ee, u, hy, 0.02, t, max_jump=MAX_JUMP)
+                            if qs is not None:
+                                return qs, u
+                return None
+            line, rose = rise_line(), False
+            if line is not None:
+                try:
+                    yield from follow_line(world, arm, line[0], math.dist(line[1], ee), "the carry height")
+                    rose = True
+                except SkillFailed:  # blocked on the way up
+                    pass
+            if not rose:
+                up = next((u for u in ups if arm.ik(u, hy) is not None), None)
+                if up is not None:
+                    yield from move_to(world, arm, up, hy, "the carry height", exclude=(oid,),
                                        held=held_sphere(world, arm, oid))
         if drop:
             arm.set_gripper(1.0)  # the injected fault: the object slips out of the hand
@@ -514,7 +526,7 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
                                                  f"carry [injected fault: gripper opened]"))
         yield from acquire(world, arm, zone)
         spots = spot() if callable(spot) else [spot]
-        # the first spot the arm reaches, both above it and down at the release height,
+        # the spots the arm reaches, both above them and down at the release height,
         # with the hand's body clear of the walls there (a hand 21 cm across lowered
         # beside a box's wall meets it); the hand may turn a quarter turn to fit
         yaws = [yaw] if fixed_yaw else [yaw, yaw + math.pi / 2]
@@ -522,22 +534,24 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
         fits = ((s, yw) for s in spots[:12] for yw in yaws
                 if arm.ik([s[0], s[1], carry], yw) is not None
                 and arm.ik([s[0], s[1], release], yw) is not None)
-        # the line down is planned first (`plan_descent`: no wrist flip on the way):
-        # the first clear spot with a line down from the joints nearest the arm's (IK
-        # from other seeds may put the arm far round) along which the arm meets
-        # nothing but the destination and what lies in it (a stand beside a bowl:
-        # `motion.postures_clear`), else the first clear spot with such a line, else
-        # the first with any line down, else as it was: a line at 2 cm steps, planned
-        # as it goes
-        inside = (oid, zone, *(k for k in world.bodies if k != oid and world.is_in(k, zone))) \
-            if zone in world.bodies else (oid,)
+        # the line down is planned first (`plan_descent`: no wrist flip on the way).
+        # Of the spots whose hand is clear: the first with a line down from the joints
+        # nearest the arm's (IK from other seeds may put the arm far round) along which
+        # the arm meets nothing but the destination container and what lies in it (a
+        # stand beside a bowl; a drawer's cabinet counts: `motion.postures_clear`), else
+        # the first with such a line, else the first with any line down; else as it
+        # was: the first clear spot (or the first reached) and a line at 2 cm steps,
+        # planned as it goes
+        inside = {oid, zone, *(k for k in world.bodies if k != oid and world.is_in(k, zone))} \
+            if zone in world.bodies else {oid}
+        blocks = motion.Scene([b for b in world.boxes() if b.owner != arm.id
+                               and not (b.owner in inside and b.what not in ("cabinet", "handle"))])
 
         def line_at(sx: float, sy: float, yw: float, nearest_only: bool):
             return plan_descent(arm, [sx, sy, carry], [sx, sy, release], yw, nearest_only=nearest_only)
 
         def free(line) -> bool:
-            return motion.postures_clear(world, arm, [line[0][arm.arm_idx], *line[1][::4], line[1][-1]],
-                                         exclude=inside)
+            return motion.postures_clear(arm, [line[0][arm.arm_idx], *line[1][::4], line[1][-1]], blocks)
         seen, chosen, fallback = [], None, None  # (spot, yaw, clear); (spot, yaw, line) x2
         for s_, yw in fits:
             ok = first_hit(hand_box((s_[0], s_[1], release), yw), obstacles) is None
@@ -565,19 +579,18 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
             yield from joint_move(world, arm, line[0][arm.arm_idx], what, exclude=(oid,), held=held)
         if not holding(world, arm, oid):
             return (yield from _fail(world, arm, f"{oid} was dropped on the way to {what}"))
+        # what the hand holds may meet the floor (or what lies there) a little early:
+        # it lets go there, as a gripper that feels the contact would
         if line is None:
-            yield from line_to(world, arm, [x, y, release], yaw, what)
+            yield from line_to(world, arm, [x, y, release], yaw, what, settle=RELEASE_SETTLE)
         else:
-            secs = max(line_seconds(carry - release), path_seconds(arm, line[1]))
-            # what the hand holds may meet the floor (or what lies there) a little early:
-            # it lets go there, as a gripper that feels the contact would
-            yield from follow(world, arm, line[1], secs, what, settle=RELEASE_SETTLE)
+            yield from follow_line(world, arm, line[1], carry - release, what, settle=RELEASE_SETTLE)
         yield from grip(world, arm, 1.0)
         world.lowered.add(oid)  # let go at the release height: set down, not dropped
         if line is None:
             yield from line_to(world, arm, [x, y, carry], yaw, what)
         else:
-            yield from follow(world, arm, [arm.arm_qpos()] + line[1][::-1][1:], secs, what)
+            yield from follow_line(world, arm, [arm.arm_qpos()] + line[1][::-1][1:], carry - release, what)
         if home_after:
             yield from joint_move(world, arm, arm.tucked[arm.arm_idx], exclude=(oid,))
         release_zone(world, arm, zone)
