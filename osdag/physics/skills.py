@@ -18,8 +18,8 @@ succeeded:
   object is tried last next time. The lift goes back up the same joint path;
 * place — carry over the destination, lower into it, open, retreat; the line down is
   planned before the arm moves, as a pick's is (no wrist flip on the way), at a spot
-  where the arm meets nothing but the destination on it, where there is one;
-  done only if the object now rests in/on the destination (by its pose) and no finger
+  where the arm on its way down meets nothing but the destination (where there is
+  such a spot); done only if the object now rests in/on the destination (by its pose) and no finger
   touches it;
 * handoff — the same onto the handoff stand between the two robots (or the floor when
   the handoff point is on it), then the giver goes home, clearing the way;
