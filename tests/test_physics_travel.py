@@ -5,7 +5,9 @@ what stands beside the destination, a tilted hand rising to the carry height as 
 Each case is a layout where the earlier choice was slow: in layout 1 of task4 the
 banana's first workable grasp turns the wrist 2.3 rad (and back on the way home) while
 one alike but for the sign of its tilt turns it 0.8; in layout 6 the apple's line
-down into the box flipped the wrist mid-line (3.1 rad of joint travel over 18 cm)."""
+down into the box flipped the wrist mid-line (3.1 rad of joint travel over 18 cm); in
+layout 1 of task2 a tilted hand straightened on its way up (2.75 rad, then 4.3); in
+layout 103 of task5 the hand met the handoff stand beside the bowl (three retries)."""
 
 from __future__ import annotations
 
