@@ -20,8 +20,8 @@ ranked by a cost (tilt, turn from the radial, offset from the middle, rim after 
 meet anything but the object (a bowl's wall, another object, the table, a stand) —
 by the world's obstacle boxes (`PhysicsWorld.boxes`). `osdag.physics.skills.pick`
 takes, of the candidates that are clear and have a planned descent (IK), the cheapest
-or one nearly as cheap with a much shorter joint move (`skills.choose_grasp`), trying
-those that failed on this object before last (`PhysicsWorld.failed_grasps`): a retry takes the
+or one nearly as cheap with a shorter joint move (`skills.choose_grasp`), trying those
+that failed on this object before last (`PhysicsWorld.failed_grasps`): a retry takes the
 next candidate, not the same motion.
 """
 
