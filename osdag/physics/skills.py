@@ -544,7 +544,7 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
         # planned as it goes
         inside = {oid, zone, *(k for k in world.bodies if k != oid and world.is_in(k, zone))} \
             if zone in world.bodies else {oid}
-        blocks = motion.Scene([b for b in world.boxes() if b.owner != arm.id
+        blocks = motion.Scene([b for b in obstacles if b.owner != arm.id
                                and not (b.owner in inside and b.what not in ("cabinet", "handle"))])
 
         def line_at(sx: float, sy: float, yw: float, nearest_only: bool):
