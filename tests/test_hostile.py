@@ -405,7 +405,7 @@ def test_yaml_values_mean_what_they_say(workspace: Path, name: str):
     assert str(plan) in out  # the file is named
 
 
-from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import HealthCheck, example, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 _SOUP = ["osdag: 1\n", "a", "1", "010", "0x1F", "1:30", ".nan", "1e400", "on", "~", ": ", ", ", "- ",
@@ -417,6 +417,7 @@ _SOUP = ["osdag: 1\n", "a", "1", "010", "0x1F", "1:30", ".nan", "1e400", "on", "
 @settings(max_examples=int(os.environ.get("OSDAG_FUZZ_EXAMPLES", 300)), deadline=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.lists(st.sampled_from(_SOUP), max_size=30).map("".join))
+@example("? !!merge {}")  # a merge key that is a mapping crashed PyYAML's flatten_mapping
 def test_any_yaml_gives_data_or_a_problem_naming_the_file(text):
     from osdag.files.document import parse_yaml
 

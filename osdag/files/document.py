@@ -231,6 +231,9 @@ def _c_seq(loader, node):
 
 
 def _c_map(loader, node):
+    for knode, _v in node.value:  # PyYAML's merge takes a `<<` key as text: a `? !!merge {}` crashes it
+        if knode.tag == "tag:yaml.org,2002:merge" and not isinstance(knode, yaml.ScalarNode):
+            raise _Refused(f"a merge key (<<) must be plain text, not a {knode.id}", _line(knode))
     loader.flatten_mapping(node)
     out = LineDict()
     out.line = _line(node)
