@@ -125,6 +125,27 @@ def test_heading_is_the_turn_from_the_rest_heading_and_fold_counts_close_in():
     assert model.seconds(0.5) == 1.0  # beyond the fold radius: no fold term
 
 
+def test_after_an_open_the_pick_turns_from_the_handle_not_from_rest():
+    # physics ends an open/close with the hand at the handle, not back at rest, so the
+    # next task's heading is the turn from there. Seen from a's base (0, -0.4) the drawer
+    # at (-0.3, -0.3) is at atan2(0.1, -0.3) = 161.565°, ca at 18.435°: 143.130° apart
+    sc = scene(pick=DurationModel(1.0, per_heading_radian=2.0))
+    a = Robot("a", "manipulator", (0.0, -0.4, 0.0), 1.0, SKILLS + ("open",))
+    sc = Scene("s", (a,) + sc.robots[1:], sc.objects + (SceneObject("drawer", "drawer", (-0.3, -0.3, 0.2)),),
+               {**sc.skills, "open": Skill("open", False, DurationModel(1.0), (), ("open",))})
+    turn = math.radians(143.130)
+    after_open = simulate(Plan("p", sc, (Task(1, "a", "open", "drawer"), Task(2, "a", "pick", "ca", None, (1,)))))
+    assert ends(after_open)[2] == pytest.approx((1.0, 2.0 + 2 * turn), abs=1e-4)
+    # a place ends back at rest: a pick after it turns from the rest heading again
+    w = World.initial(sc)
+    w.apply(("open",), "a", Task(1, "a", "open", "drawer"))
+    assert w.copy().hand_at == {"a": (-0.3, -0.3, 0.2)}  # a roll-forward's copy keeps it
+    w.apply(("grasp",), "a", Task(2, "a", "pick", "ca"))
+    w.apply(("release",), "a", Task(3, "a", "place", "ca", "bowl"))
+    from_rest = motion_of(Task(4, "a", "pick", "cb"), sc.robot("a"), w, False).heading
+    assert from_rest == pytest.approx(motion_of(Task(4, "a", "pick", "cb"), sc.robot("a"), World.initial(sc), False).heading)
+
+
 def test_zone_windows_and_waits_taken_from_physics_outcomes():
     from osdag.physics.calibrate import Sample, zone_window
 

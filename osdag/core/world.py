@@ -99,6 +99,9 @@ class World:
     state: dict[str, dict[str, Any]] = field(default_factory=dict)
     handling: dict[str, str] = field(default_factory=dict)
     picked: dict[str, Vec3] = field(default_factory=dict)
+    #: robot → where its last open/close left its hand (those end at the handle, not
+    #: back at rest); no entry: the arm starts its next task from rest
+    hand_at: dict[str, Vec3] = field(default_factory=dict)
     #: robot → its rest heading (`facing_yaw`), worked out once; shared by copies
     facings: dict[str, float] = field(default_factory=dict, compare=False, repr=False)
 
@@ -119,6 +122,7 @@ class World:
             state={k: dict(v) for k, v in self.state.items()},
             handling=dict(self.handling),
             picked=dict(self.picked),
+            hand_at=dict(self.hand_at),
             facings=self.facings,
         )
 
@@ -197,6 +201,10 @@ class World:
     def apply(self, effects, robot: str, task: Task) -> None:
         """Make the task's effects true (called when the task completes)."""
         for name in effects:
+            if name in ("open", "close"):
+                self.hand_at[robot] = self.position(task.object)
+            else:
+                self.hand_at.pop(robot, None)
             if name == "grasp":
                 self.picked[task.object] = self.position(task.object)
                 self.holding[robot] = task.object
@@ -289,7 +297,9 @@ class Motion(NamedTuple):
     carry: float  # a carry: where the object was picked → the target; else 0
     turn: float  # a carry: the angle about the robot's base between the two; else 0
     lift: float  # the target point's height above the floor
-    heading: float = 0.0  # the angle about the base from the robot's rest heading to the target
+    #: the angle about the base the arm turns to the target: from its rest heading, or
+    #: from where its last open/close left the hand; a carry: from the target back to rest
+    heading: float = 0.0
 
 
 def motion_of(task: Task, robot: Robot, world: World, needs_destination: bool) -> Motion:
@@ -304,6 +314,17 @@ def motion_of(task: Task, robot: Robot, world: World, needs_destination: bool) -
     >>> m = motion_of(Task(2, "a", "place", "c", "b"), r, w, True)
     >>> round(m.metres, 4), round(m.carry, 4), round(m.turn, 4), m.lift
     (0.5009, 0.7072, 1.5708, 0.03)
+    >>> m.heading == abs(math.atan2(0.5, 0.0) - w.facings["a"])  # the way back to rest
+    True
+
+    An open or close leaves the hand at the handle: the next pick turns from there.
+
+    >>> s2 = Scene("s", (r,), (SceneObject("c", "cube", (0.5, 0.0, 0.02)),
+    ...                        SceneObject("d", "drawer", (0.0, 0.5, 0.2))), {})
+    >>> w2 = World.initial(s2)
+    >>> w2.apply(("open",), "a", Task(1, "a", "open", "d"))
+    >>> round(motion_of(Task(2, "a", "pick", "c"), r, w2, False).heading, 4)  # 90° round
+    1.5708
     """
     p = world.target_point(robot.id, task, needs_destination)
     carry = turn = 0.0
@@ -316,7 +337,11 @@ def motion_of(task: Task, robot: Robot, world: World, needs_destination: bool) -
     rest = world.facings.get(robot.id)
     if rest is None:
         rest = world.facings[robot.id] = facing_yaw(robot.base, work_points(world.scene, robot))
-    h = math.atan2(p[1] - robot.base[1], p[0] - robot.base[0]) - rest
+    turns_from = rest
+    start = world.hand_at.get(robot.id) if src is None else None
+    if start is not None and math.hypot(start[0] - robot.base[0], start[1] - robot.base[1]) > 1e-9:
+        turns_from = math.atan2(start[1] - robot.base[1], start[0] - robot.base[0])
+    h = math.atan2(p[1] - robot.base[1], p[0] - robot.base[0]) - turns_from
     heading = abs(math.atan2(math.sin(h), math.cos(h))) if math.hypot(p[0] - robot.base[0], p[1] - robot.base[1]) > 1e-9 else 0.0
     return Motion(distance(robot.base, p), carry, turn, max(0.0, float(p[2])), heading)
 

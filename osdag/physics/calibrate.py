@@ -5,8 +5,8 @@ succeeded at its first attempt (not a person's) as one sample: its seconds (divi
 the robot's speed) and the geometry its duration model measures, as the dry run
 measures it (`osdag.core.world.motion_of`: metres from the base to the target; for a carry,
 the metres and the turn about the base from where the object was picked; the target's
-height; the heading: the angle about the base from the arm's rest heading to the
-target). Per skill it fits
+height; the heading: the angle about the base from the arm's rest heading — or from
+the handle its last open/close left the hand at — to the target). Per skill it fits
 
     seconds = base + per_metre·metres + per_carry_metre·carry + per_radian·turn
               + per_lift_metre·lift + per_heading_radian·heading
