@@ -25,12 +25,13 @@ and spread, and the noise check: per scenario, the physics makespans over its la
 against `simulate --noise calibrated` (400 runs) on the shipped layout.
 
 Run: python benchmarks/physics_calibration.py [--layouts 4] [--shift 0.05] [--policy online]
-     [--first-seed 1]
+     [--first-seed 1] [--save-runs FILE | --load-runs FILE]
 """
 
 from __future__ import annotations
 
 import argparse
+import pickle
 import random
 import statistics
 import time
@@ -64,9 +65,39 @@ def main() -> None:
     ap.add_argument("--first-seed", type=int, default=1,
                     help="seed of the first perturbed layout (others follow): layouts nobody tuned on")
     ap.add_argument("--policy", default="online")
+    keep = ap.add_mutually_exclusive_group()
+    keep.add_argument("--save-runs", type=Path, metavar="FILE",
+                      help="also write the physics runs to FILE (a pickle) for --load-runs")
+    keep.add_argument("--load-runs", type=Path, metavar="FILE",
+                      help="take the physics runs from FILE (your own --save-runs, with the same "
+                           "--layouts/--shift/--first-seed/--policy: a pickle runs code as it loads) "
+                           "instead of running physics, to try a change to the models or the fits; "
+                           "a change to physics needs the runs made again")
     a = ap.parse_args()
     root = Path(__file__).resolve().parents[1] / "plans"
     t0 = time.perf_counter()
+    if a.load_runs:
+        try:
+            with open(a.load_runs, "rb") as f:
+                saved = pickle.load(f)
+        except (OSError, pickle.UnpicklingError, EOFError) as e:
+            raise SystemExit(f"{a.load_runs}: cannot read saved runs: {getattr(e, 'strerror', None) or e}")
+        key = (a.layouts, a.shift, a.first_seed, a.policy)
+        if saved["key"] != key:
+            raise SystemExit(f"{a.load_runs}: saved with --layouts/--shift/--first-seed/--policy "
+                             f"{saved['key']}, not {key}")
+        runs, failed, refused = saved["runs"], saved["failed"], saved["refused"]
+    else:
+        runs, failed, refused = physics_runs(root, a)
+        if a.save_runs:
+            with open(a.save_runs, "wb") as f:
+                pickle.dump({"key": (a.layouts, a.shift, a.first_seed, a.policy), "runs": runs,
+                             "failed": failed, "refused": refused}, f)
+    report(runs, failed, refused, a, time.perf_counter() - t0)
+
+
+def physics_runs(root: Path, a):
+    """Every shipped plan and its perturbed layouts in physics: (runs, failed, refused)."""
     runs = []  # (family, plan, schedule)
     failed, refused = [], []
     for path in sorted(root.glob("task*.yaml")):
@@ -81,10 +112,15 @@ def main() -> None:
                 runs.append((path.stem, p, s))
             else:
                 failed.append(p.name)
+    return runs, failed, refused
+
+
+def report(runs, failed, refused, a, wall: float) -> None:
+    took = f"read from {a.load_runs}" if a.load_runs else f"{wall:.0f} s wall"
     samples = {p.name: samples_of(p, s) for _f, p, s in runs}
     print(f"{len(runs)} physics runs ({a.layouts} perturbed layouts per scenario, objects moved "
           f"<= {a.shift * 100:.0f} cm), {sum(map(len, samples.values()))} samples, "
-          f"{time.perf_counter() - t0:.0f} s wall; refused by the reach check (IK) of `osdag validate`: "
+          f"{took}; refused by the reach check (IK) of `osdag validate`: "
           f"{refused or 'none'}; failed in physics (left out): {failed or 'none'}")
     print()
     depends(runs)
