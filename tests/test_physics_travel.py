@@ -1,13 +1,15 @@
 """Motion choices that keep physics time predictable: the grasp with the shorter joint
-move among near-equal ones, place descents planned with no wrist flip and clear of
-what stands beside the destination, a tilted hand rising to the carry height as it is.
+move among near-equal ones, and none whose line down is slow where another's is quick,
+place descents planned with no wrist flip and clear of what stands beside the
+destination, a tilted hand rising to the carry height as it is.
 
 Each case is a layout where the earlier choice was slow: in layout 1 of task4 the
 banana's first workable grasp turns the wrist 2.3 rad (and back on the way home) while
 one alike but for the sign of its tilt turns it 0.8; in layout 6 the apple's line
 down into the box flipped the wrist mid-line (3.1 rad of joint travel over 18 cm); in
 layout 1 of task2 a tilted hand straightened on its way up (2.75 rad, then 4.3); in
-layout 103 of task5 the hand met the handoff stand beside the bowl (three retries)."""
+layout 103 of task5 the hand met the handoff stand beside the bowl (three retries); in
+the shipped task5 the blue cube's cheapest grasp took 2.2 s for its 10 cm line down."""
 
 from __future__ import annotations
 
@@ -37,7 +39,10 @@ def _world(seed: int):
 def test_the_grasp_with_the_least_score_among_the_workable_near_cheapest_wins():
     """A second method: every candidate tried by hand (clear, IK, a planned descent);
     of those within GRASP_SLACK of the cheapest workable one, the least cost plus
-    TRAVEL_COST per radian of the largest joint move is the one chosen."""
+    TRAVEL_COST per radian of the largest joint move plus SLOW_COST per second its line
+    down and back up is slower than SLOW_LINE × line_seconds is the one chosen."""
+    from osdag.physics.motion import path_seconds
+
     import numpy as np
 
     w = _world(1)
@@ -47,7 +52,7 @@ def test_the_grasp_with_the_least_score_among_the_workable_near_cheapest_wins():
                        arm.robot.base)
     obstacles = w.boxes(exclude=("banana",))
     q0 = np.asarray(arm.arm_qpos(), dtype=float)
-    workable = []  # (cost, travel, label)
+    workable = []  # (cost, travel, slow, label)
     for g in cands:
         if blocked_by(g, obstacles) is not None or arm.ik(g.point, g.yaw, tilt=g.tilt) is None:
             continue
@@ -55,17 +60,44 @@ def test_the_grasp_with_the_least_score_among_the_workable_near_cheapest_wins():
             plan = skills.plan_descent(arm, [g.point[0], g.point[1], g.point[2] + h], list(g.point), g.yaw, g.tilt)
             if plan is not None:
                 travel = float(np.max(np.abs(plan[0][arm.arm_idx] - q0)))
-                workable.append((g.cost, travel, g.label))
+                slow = max(0.0, path_seconds(arm, plan[1]) - skills.SLOW_LINE * skills.line_seconds(h))
+                workable.append((g.cost, travel, slow, g.label))
                 break
     cheapest = workable[0][0]
     near = [x for x in workable if x[0] <= cheapest + skills.GRASP_SLACK]
     # the case this is about: the cheapest workable grasp is a long way round
-    assert max(t for _c, t, _l in near) > 2.0
-    best = min(near, key=lambda x: x[0] + skills.TRAVEL_COST * x[1])
+    assert max(t for _c, t, _s, _l in near) > 2.0
+    best = min(near, key=lambda x: x[0] + skills.TRAVEL_COST * x[1] + 2 * skills.SLOW_COST * x[2])
     g, _rise, plan = skills.choose_grasp(w, arm, "banana")
-    assert g.label == best[2]
+    assert g.label == best[3]
     travel = float(np.max(np.abs(plan[0][arm.arm_idx] - q0)))
     assert travel < 1.0 and travel == pytest.approx(best[1], abs=1e-6)
+
+
+def test_close_in_a_pick_takes_a_grasp_whose_line_down_is_quick():
+    """task5's blue cube lies close in front of arm_a, far round from its rest heading.
+    Straight down from above it, the untilted (cheapest) grasp needs the arm to unfold
+    elbow and wrist: over 2 s for 10 cm, from every IK posture, and the lift goes back
+    the same way. A grasp a little costlier whose line is quick wins, and the pick is
+    quicker for it (6.3 s before)."""
+    from osdag.physics.motion import path_seconds
+
+    w = build(load_plan(PLANS / "task5.yaml").scene)
+    arm = w.arms["arm_a"]
+    body = w.bodies["blue_cube"]
+    g0 = candidates(body.kind, w.position("blue_cube"), w.object_yaw("blue_cube"),
+                    w.lying_axis("blue_cube"), arm.robot.base)[0]
+    rise0 = skills.RISES[0]
+    plan0 = skills.plan_descent(arm, [g0.point[0], g0.point[1], g0.point[2] + rise0], list(g0.point),
+                                g0.yaw, g0.tilt)
+    assert plan0 is not None and path_seconds(arm, plan0[1]) > 2.0  # the slow one
+    g, rise, plan = skills.choose_grasp(w, arm, "blue_cube")
+    assert g.label != g0.label and g.cost <= g0.cost + skills.GRASP_SLACK
+    assert path_seconds(arm, plan[1]) <= skills.SLOW_LINE * skills.line_seconds(rise)
+    t0 = w.now
+    out = run(w, skills.pick(w, arm, "blue_cube"))
+    assert out.ok, out.reason
+    assert w.now - t0 < 4.5
 
 
 def test_a_place_lowers_into_the_box_with_no_wrist_flip(monkeypatch):
@@ -95,6 +127,35 @@ def test_a_place_lowers_into_the_box_with_no_wrist_flip(monkeypatch):
         assert len(qs) >= 0.1 / skills.DESCENT_STEP  # planned at 5 mm steps (a line_to: 2 cm)
         assert float(np.max(np.abs(np.diff(qs, axis=0)))) <= skills.MAX_JUMP
         assert float(np.abs(np.diff(qs, axis=0)).sum(axis=0).max()) < 1.0  # joint travel (rad)
+
+
+def test_over_a_bowl_the_hand_turns_with_the_arm_not_back_against_it(monkeypatch):
+    """task2 layout 104: arm_a carries the blue cube round to its bowl. Keeping the
+    hand's yaw in the world, the wrist turned back 1.55 rad against the arm's turn on the
+    way (and 1.96 home again); in a bowl (or a box: its spots are worked out for the
+    circle the object covers) it does not matter how the cube lies, so the hand may turn
+    with the arm, and the wrist (the last joint) hardly moves."""
+    import numpy as np
+
+    w = build(perturbed(load_plan(PLANS / "task2.yaml"), 104, 0.05).scene)
+    arm = w.arms["arm_a"]
+    out = run(w, skills.pick(w, arm, "blue_cube"))
+    assert out.ok, out.reason
+    paths = []
+    follow = skills.follow
+
+    def logged(world, a, waypoints, seconds, what="its goal", **kw):
+        paths.append((np.asarray(waypoints, dtype=float), what))
+        return (yield from follow(world, a, waypoints, seconds, what, **kw))
+
+    monkeypatch.setattr(skills, "follow", logged)
+    out = run(w, skills.place(w, arm, "blue_cube", "blue_bowl"))
+    assert out.ok, out.reason
+    over = [qs for qs, what in paths if what == "blue_bowl"]
+    assert over, [what for _qs, what in paths]
+    move = over[0]  # the joint-space move over the bowl
+    assert float(abs(move[-1][-1] - move[0][-1])) < 0.3
+    assert float(abs(move[-1][0] - move[0][0])) > 0.8  # the arm did turn round to it
 
 
 def test_a_tilted_grasp_near_the_base_rises_keeping_its_tilt(monkeypatch):

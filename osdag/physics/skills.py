@@ -61,6 +61,9 @@ CARRY_CLEARANCE = 0.10
 #: (rad) between two of its steps (more: IK jumped to another branch)
 DESCENT_STEP = 0.005
 MAX_JUMP = 0.25
+#: a planned line down slower than this many times `line_seconds` sends `plan_descent`
+#: on to the other IK postures above the grasp for a quicker one
+SLOW_LINE = 1.5
 #: how long (s) the arm lowering an object to its release height waits to arrive there
 #: before it lets go (blocked by the floor a few millimetres early, it would wait 1 s)
 RELEASE_SETTLE = 0.25
@@ -212,14 +215,26 @@ def line_to(world: PhysicsWorld, arm: Arm, pos, yaw: float, what: str, step: flo
     return Outcome(True)
 
 
-def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, nearest_only: bool = False):
+def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, nearest_only: bool = False,
+                 quickest: bool = False):
     """Joint positions above a grasp point and the joint path of the straight line
     down from there, planned before the arm moves; None when there is none.
 
     The IK solution above nearest the arm's current joints is tried first; when no
     straight line down exists from it (an arm left in an odd posture by a failed try),
     the solution nearest the home posture, then ones from the other IK seeds — unless
-    `nearest_only` (those may be far round from where the arm is)."""
+    `nearest_only` (those may be far round from where the arm is). With `quickest` (a
+    pick), a workable line that is slow (more than `SLOW_LINE` times `line_seconds`: a
+    posture reached by a long turn can need a lot of joint travel to go straight down)
+    sends it on to the next posture too, and of those with a line the quickest wins: the
+    joint move there plus the line down and back up, each timed by `motion.path_seconds`.
+    (Not for a place: its posture above decides how the wrist meets the destination.)"""
+    import numpy as np
+
+    now = arm.qpos()[arm.arm_idx]
+    quick = SLOW_LINE * line_seconds(float(np.linalg.norm(np.asarray(above, dtype=float)
+                                                          - np.asarray(grasp, dtype=float))))
+    best = None  # (seconds, q, qs)
     tried = []
 
     def cands():
@@ -237,9 +252,15 @@ def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, neare
         # centimetre or more, enough for a finger to knock the object away
         qs, _p = plan_line(arm, q, above, grasp, yaw, step=DESCENT_STEP, tilt=tilt, max_jump=MAX_JUMP)
         # a descent that folds the wrist into the arm's own base column stalls there
-        if qs is not None and not any(body_of(arm).self_clash(v) for v in qs[::4] + [qs[-1]]):
-            return q, qs
-    return None
+        if qs is None or any(body_of(arm).self_clash(v) for v in qs[::4] + [qs[-1]]):
+            continue
+        line = path_seconds(arm, qs)
+        secs = path_seconds(arm, [now, q[arm.arm_idx]]) + 2 * line
+        if best is None or secs < best[0]:
+            best = (secs, q, qs)
+        if not quickest or line <= quick:  # the first workable posture, or a quick one
+            break
+    return None if best is None else best[1:]
 
 
 def descend(world: PhysicsWorld, arm: Arm, above, grasp, plan, what: str) -> Ticks:
@@ -338,9 +359,10 @@ def choose_grasp(world: PhysicsWorld, arm: Arm, oid: str):
                 unreached += 1
                 continue
             for h in RISES:
-                plan = plan_descent(arm, [g.point[0], g.point[1], g.point[2] + h], list(g.point), g.yaw, g.tilt)
+                plan = plan_descent(arm, [g.point[0], g.point[1], g.point[2] + h], list(g.point), g.yaw, g.tilt,
+                                    quickest=True)
                 if plan is not None:
-                    workable.append((grasp_score(g, q_now, plan[0][arm.arm_idx]), len(workable), g, h, plan))
+                    workable.append((grasp_score(arm, g, q_now, plan, h), len(workable), g, h, plan))
                     break
             else:
                 unreached += 1
@@ -357,15 +379,24 @@ def choose_grasp(world: PhysicsWorld, arm: Arm, oid: str):
 #: about 0.6 per radian of tilt, 0.5 per radian of turn: `osdag.physics.grasps`)
 GRASP_SLACK = 0.25
 TRAVEL_COST = 0.3
+#: ... and what a second costs by which its line down (and the lift back up it) is
+#: slower than `SLOW_LINE` × `line_seconds` (close in, an untilted hand can need the
+#: arm to unfold through its elbow and wrist to go straight down: 2.2 s for 10 cm,
+#: where the hand tilted 0.3 rad goes down in 1.0 s)
+SLOW_COST = 0.25
 
 
-def grasp_score(g, q_now, q_above) -> float:
+def grasp_score(arm: Arm, g, q_now, plan, rise: float) -> float:
     """Grasp `g`'s cost plus `TRAVEL_COST` per radian of the largest joint move from
-    arm joints `q_now` to `q_above` (the joint the move's time depends on)."""
+    arm joints `q_now` to above it (the joint the move's time depends on), plus
+    `SLOW_COST` per second its planned line down (`plan`, from `plan_descent`) is
+    slow, counted twice: the lift goes back up the same way."""
     import numpy as np
 
+    q_above = plan[0][arm.arm_idx]
     travel = float(np.max(np.abs(np.asarray(q_above, dtype=float) - np.asarray(q_now, dtype=float))))
-    return g.cost + TRAVEL_COST * travel
+    slow = max(0.0, path_seconds(arm, plan[1]) - SLOW_LINE * line_seconds(rise))
+    return g.cost + TRAVEL_COST * travel + SLOW_COST * 2 * slow
 
 
 #: heights (m) of the approach point above a grasp tried, highest first (near the base
@@ -413,7 +444,7 @@ def pick(world: PhysicsWorld, arm: Arm, oid: str, *, fault: bool = False) -> Tic
         up = [q for q in reversed(plan[1])]
         if len(up) < 2:
             up = None
-        secs = line_seconds(rise)
+        secs = max(line_seconds(rise), path_seconds(arm, plan[1]))
         if fault:
             if up is not None:
                 half = len(up) // 2
@@ -466,11 +497,15 @@ def release_zone(world: PhysicsWorld, arm: Arm, zone: str) -> None:
 
 def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floor_z: float,
                   pass_z: float, what: str, *, yaw: float | None = None,
-                  home_after: bool = True, drop: bool = False) -> Ticks:
+                  home_after: bool = True, drop: bool = False, turn_with: bool = False) -> Ticks:
     """Carry `oid` over `spot` (x, y, or a function giving it), lower its bottom to just
     above `floor_z`, open, retreat. Only one robot at a time works over `zone`.
 
-    `drop` (fault injection) opens the hand as the carry begins: the object slips out."""
+    `drop` (fault injection) opens the hand as the carry begins: the object slips out.
+    `turn_with` (a bowl or a box: which way the object lies there does not matter, its
+    spots are worked out for the circle it covers, `PhysicsWorld.footprint`): the hand
+    may also turn with the arm about its base, as far as the arm turns to the spot, so
+    the wrist need not turn back against it (and again on the way home)."""
     body = world.bodies[oid]
     world.lowered.discard(oid)
     if not holding(world, arm, oid):
@@ -530,8 +565,15 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
         # with the hand's body clear of the walls there (a hand 21 cm across lowered
         # beside a box's wall meets it); the hand may turn a quarter turn to fit
         yaws = [yaw] if fixed_yaw else [yaw, yaw + math.pi / 2]
+        bx0, by0 = arm.robot.base[0], arm.robot.base[1]
+
+        def yaws_at(s):
+            if not turn_with:
+                return yaws
+            a = math.atan2(s[1] - by0, s[0] - bx0) - math.atan2(ee[1] - by0, ee[0] - bx0)
+            return [yaw + math.atan2(math.sin(a), math.cos(a))] + yaws
         obstacles = world.boxes(exclude=(oid,))
-        fits = ((s, yw) for s in spots[:12] for yw in yaws
+        fits = ((s, yw) for s in spots[:12] for yw in yaws_at(s)
                 if arm.ik([s[0], s[1], carry], yw) is not None
                 and arm.ik([s[0], s[1], release], yw) is not None)
         # the line down is planned first (`plan_descent`: no wrist flip on the way).
@@ -540,8 +582,8 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
         # the arm meets nothing but the destination container and what lies in it (a
         # stand beside a bowl; a drawer's cabinet counts: `motion.postures_clear`), else
         # the first with such a line, else the first with any line down; else as it
-        # was: the first clear spot (or the first reached) and a line at 2 cm steps,
-        # planned as it goes
+        # was: the first clear spot (none: the first reached with a line down, else the
+        # first reached) and a line at 2 cm steps, planned as it goes
         inside = {oid, zone, *(k for k in world.bodies if k != oid and world.is_in(k, zone))} \
             if zone in world.bodies else {oid}
         blocks = motion.Scene([b for b in obstacles if b.owner != arm.id
@@ -568,6 +610,10 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
             if line is not None:
                 chosen = (s_, yw, line)
                 break
+        if chosen is None and seen and not any(f[2] for f in seen):
+            # no spot has the hand clear (none was tried): the first reached with a line down
+            chosen = next(((s_, yw, ln) for s_, yw, _ok in seen
+                           if (ln := line_at(s_[0], s_[1], yw, False)) is not None), None)
         if chosen is None:  # no line planned: the first clear spot, else the first reached
             s_, yw, _ok = next((f for f in seen if f[2]), seen[0]) if seen else (spots[0], yaw, True)
             chosen = (s_, yw, None)
@@ -641,7 +687,8 @@ def place(world: PhysicsWorld, arm: Arm, oid: str, dest: str, *, drop: bool = Fa
     spot = lambda: world.free_spots(oid, dest, arm.robot.base)  # noqa: E731 - once the zone is ours
     # over a drawer the hand's thin side faces the cabinet
     yaw = b.yaw + math.pi / 2 if b.kind == "drawer" else None
-    out = yield from _release_into(world, arm, oid, dest, spot, floor, rim, dest, yaw=yaw, drop=drop)
+    out = yield from _release_into(world, arm, oid, dest, spot, floor, rim, dest, yaw=yaw, drop=drop,
+                                   turn_with=yaw is None)
     if not out.ok:
         return out
     return verify(world, arm, "place", oid, dest)
