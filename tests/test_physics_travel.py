@@ -100,15 +100,14 @@ def test_close_in_a_pick_takes_a_grasp_whose_line_down_is_quick():
     assert w.now - t0 < 4.5
 
 
-def test_a_place_lowers_into_the_box_with_no_wrist_flip(monkeypatch):
-    """The lines down into the box and back up (the last two paths over it, after the
-    joint-space move there) are planned at 5 mm steps before the arm moves and move no
-    joint more than MAX_JUMP between two waypoints."""
+def _placed(monkeypatch, w, arm, oid: str, dest: str) -> list:
+    """Pick `oid` with `arm`, then place it in `dest`, both succeeding; every path the
+    place followed: (joint waypoints, seconds asked, seconds taken, what, hand tilt)."""
     import numpy as np
 
-    w = _world(6)
-    arm = w.arms["arm_a"]
-    out = run(w, skills.pick(w, arm, "apple"))
+    from osdag.physics.geometry import hand_tilt
+
+    out = run(w, skills.pick(w, arm, oid))
     assert out.ok, out.reason
     paths = []
     follow = skills.follow
@@ -116,13 +115,25 @@ def test_a_place_lowers_into_the_box_with_no_wrist_flip(monkeypatch):
     def logged(world, a, waypoints, seconds, what="its goal", **kw):
         t0 = world.now
         r = yield from follow(world, a, waypoints, seconds, what, **kw)
-        paths.append((np.asarray(waypoints, dtype=float), seconds, world.now - t0, what))
+        paths.append((np.asarray(waypoints, dtype=float), seconds, world.now - t0, what,
+                      hand_tilt(a.ee_link.entity.pose.q)))
         return r
 
     monkeypatch.setattr(skills, "follow", logged)
-    out = run(w, skills.place(w, arm, "apple", "box"))
+    out = run(w, skills.place(w, arm, oid, dest))
     assert out.ok, out.reason
-    lines = [(qs, secs, took) for qs, secs, took, what in paths if what == "box"][-2:]
+    return paths
+
+
+def test_a_place_lowers_into_the_box_with_no_wrist_flip(monkeypatch):
+    """The lines down into the box and back up (the last two paths over it, after the
+    joint-space move there) are planned at 5 mm steps before the arm moves and move no
+    joint more than MAX_JUMP between two waypoints."""
+    import numpy as np
+
+    w = _world(6)
+    paths = _placed(monkeypatch, w, w.arms["arm_a"], "apple", "box")
+    lines = [(qs, secs, took) for qs, secs, took, what, _t in paths if what == "box"][-2:]
     for qs, _secs, _took in lines:
         assert len(qs) >= 0.1 / skills.DESCENT_STEP  # planned at 5 mm steps (a line_to: 2 cm)
         assert float(np.max(np.abs(np.diff(qs, axis=0)))) <= skills.MAX_JUMP
@@ -135,24 +146,10 @@ def test_over_a_bowl_the_hand_turns_with_the_arm_not_back_against_it(monkeypatch
     way (and 1.96 home again); in a bowl (or a box: its spots are worked out for the
     circle the object covers) it does not matter how the cube lies, so the hand may turn
     with the arm, and the wrist (the last joint) hardly moves."""
-    import numpy as np
-
     w = build(perturbed(load_plan(PLANS / "task2.yaml"), 104, 0.05).scene)
-    arm = w.arms["arm_a"]
-    out = run(w, skills.pick(w, arm, "blue_cube"))
-    assert out.ok, out.reason
-    paths = []
-    follow = skills.follow
-
-    def logged(world, a, waypoints, seconds, what="its goal", **kw):
-        paths.append((np.asarray(waypoints, dtype=float), what))
-        return (yield from follow(world, a, waypoints, seconds, what, **kw))
-
-    monkeypatch.setattr(skills, "follow", logged)
-    out = run(w, skills.place(w, arm, "blue_cube", "blue_bowl"))
-    assert out.ok, out.reason
-    over = [qs for qs, what in paths if what == "blue_bowl"]
-    assert over, [what for _qs, what in paths]
+    paths = _placed(monkeypatch, w, w.arms["arm_a"], "blue_cube", "blue_bowl")
+    over = [qs for qs, _s, _t, what, _tilt in paths if what == "blue_bowl"]
+    assert over, [p[3] for p in paths]
     move = over[0]  # the joint-space move over the bowl
     assert float(abs(move[-1][-1] - move[0][-1])) < 0.3
     assert float(abs(move[-1][0] - move[0][0])) > 0.8  # the arm did turn round to it
@@ -169,25 +166,11 @@ def test_a_tilted_grasp_near_the_base_rises_keeping_its_tilt(monkeypatch):
     arm = w.arms["arm_a"]
     g, _rise, _plan = skills.choose_grasp(w, arm, "blue_cube")
     assert abs(g.tilt) >= 0.3  # the case this is about
-    out = run(w, skills.pick(w, arm, "blue_cube"))
-    assert out.ok, out.reason
-    from osdag.physics.geometry import hand_tilt
-
-    paths = []
-    follow = skills.follow
-
-    def logged(world, a, waypoints, seconds, what="its goal", **kw):
-        r = yield from follow(world, a, waypoints, seconds, what, **kw)
-        paths.append((np.asarray(waypoints, dtype=float), what, hand_tilt(a.ee_link.entity.pose.q)))
-        return r
-
-    monkeypatch.setattr(skills, "follow", logged)
-    out = run(w, skills.place(w, arm, "blue_cube", "blue_bowl"))
-    assert out.ok, out.reason
-    qs, what, tilt = paths[0]
+    paths = _placed(monkeypatch, w, arm, "blue_cube", "blue_bowl")
+    qs, _s, _t, what, tilt = paths[0]
     # a line up (2 cm steps, not a 2-waypoint joint move) with the hand as it was
     assert what == "the carry height" and len(qs) > 3 and tilt == pytest.approx(g.tilt, abs=0.05)
-    for qs, what, _tilt in paths:
+    for qs, _s, _t, what, _tilt in paths:
         assert float(np.abs(np.diff(qs, axis=0)).sum(axis=0).max()) < 1.5, what
 
 
