@@ -71,8 +71,9 @@ def main() -> None:
     keep.add_argument("--load-runs", type=Path, metavar="FILE",
                       help="take the physics runs from FILE (your own --save-runs, with the same "
                            "--layouts/--shift/--first-seed/--policy: a pickle runs code as it loads) "
-                           "instead of running physics, to try a change to the models or the fits; "
-                           "a change to physics needs the runs made again")
+                           "instead of running physics, to try a change to the fits; the samples' "
+                           "features are those recorded then: a change to physics or to what the dry "
+                           "run measures (`motion_of`) needs the runs made again")
     a = ap.parse_args()
     root = Path(__file__).resolve().parents[1] / "plans"
     t0 = time.perf_counter()
@@ -82,6 +83,8 @@ def main() -> None:
                 saved = pickle.load(f)
         except (OSError, pickle.UnpicklingError, EOFError) as e:
             raise SystemExit(f"{a.load_runs}: cannot read saved runs: {getattr(e, 'strerror', None) or e}")
+        if not isinstance(saved, dict) or not {"key", "runs", "failed", "refused"} <= saved.keys():
+            raise SystemExit(f"{a.load_runs}: not a file --save-runs wrote")
         key = (a.layouts, a.shift, a.first_seed, a.policy)
         if saved["key"] != key:
             raise SystemExit(f"{a.load_runs}: saved with --layouts/--shift/--first-seed/--policy "

@@ -40,7 +40,8 @@ class DurationModel:
     `per_lift_metre * lift` (the target's height above the floor), plus
     `per_heading_radian * heading` (the angle about the robot's base between its rest
     heading, facing the middle of its work, and the target: an arm turns out from
-    rest to pick and back to rest after a place), plus `per_fold_metre` times how much
+    rest to pick and back to rest after a place; after the robot's open or close, from
+    that handle), plus `per_fold_metre` times how much
     nearer the base than `fold_within` the target is (an arm folds to reach close in,
     and is slower there). The terms beyond
     `per_metre` are 0 unless a manifest (e.g. `osdag calibrate`'s) gives them.

@@ -57,7 +57,8 @@ def test_the_grasp_with_the_least_score_among_the_workable_near_cheapest_wins():
         if blocked_by(g, obstacles) is not None or arm.ik(g.point, g.yaw, tilt=g.tilt) is None:
             continue
         for h in skills.RISES:
-            plan = skills.plan_descent(arm, [g.point[0], g.point[1], g.point[2] + h], list(g.point), g.yaw, g.tilt)
+            plan = skills.plan_descent(arm, [g.point[0], g.point[1], g.point[2] + h], list(g.point), g.yaw, g.tilt,
+                                       quickest=True)
             if plan is not None:
                 travel = float(np.max(np.abs(plan[0][arm.arm_idx] - q0)))
                 slow = max(0.0, path_seconds(arm, plan[1]) - skills.SLOW_LINE * skills.line_seconds(h))
@@ -143,9 +144,9 @@ def test_a_place_lowers_into_the_box_with_no_wrist_flip(monkeypatch):
 def test_over_a_bowl_the_hand_turns_with_the_arm_not_back_against_it(monkeypatch):
     """task2 layout 104: arm_a carries the blue cube round to its bowl. Keeping the
     hand's yaw in the world, the wrist turned back 1.55 rad against the arm's turn on the
-    way (and 1.96 home again); in a bowl (or a box: its spots are worked out for the
-    circle the object covers) it does not matter how the cube lies, so the hand may turn
-    with the arm, and the wrist (the last joint) hardly moves."""
+    way (and 1.96 home again); in a bowl (or a box, whose spots keep the object's larger
+    half-size and 5 mm from the walls) it does not matter how the cube lies, so the hand
+    may turn with the arm, and the wrist (the last joint) hardly moves."""
     w = build(perturbed(load_plan(PLANS / "task2.yaml"), 104, 0.05).scene)
     paths = _placed(monkeypatch, w, w.arms["arm_a"], "blue_cube", "blue_bowl")
     over = [qs for qs, _s, _t, what, _tilt in paths if what == "blue_bowl"]

@@ -146,6 +146,23 @@ def test_after_an_open_the_pick_turns_from_the_handle_not_from_rest():
     assert from_rest == pytest.approx(motion_of(Task(4, "a", "pick", "cb"), sc.robot("a"), World.initial(sc), False).heading)
 
 
+def test_a_bound_takes_the_pick_at_its_quickest_start_whatever_order_rolled_forward():
+    # the same open and pick, now independent: the roll-forward opens first (the pick
+    # then turns 143.130° from the handle), but picking first turns only from rest, a
+    # smaller turn, so the bound (robot a's load: the open's 1 s and the pick's least)
+    # must count that one
+    from osdag.policies.bounds import lower_bounds
+
+    sc = scene(pick=DurationModel(1.0, per_heading_radian=2.0))
+    a = Robot("a", "manipulator", (0.0, -0.4, 0.0), 1.0, SKILLS + ("open",))
+    sc = Scene("s", (a,) + sc.robots[1:], sc.objects + (SceneObject("drawer", "drawer", (-0.3, -0.3, 0.2)),),
+               {**sc.skills, "open": Skill("open", False, DurationModel(1.0), (), ("open",))})
+    plan = Plan("p", sc, (Task(1, "a", "open", "drawer"), Task(2, "a", "pick", "ca")))
+    from_rest = motion_of(Task(2, "a", "pick", "ca"), sc.robot("a"), World.initial(sc), False).heading
+    assert from_rest < math.radians(143.130)
+    assert lower_bounds(plan)["robot_load"] == pytest.approx(1.0 + 1.0 + 2 * from_rest)
+
+
 def test_zone_windows_and_waits_taken_from_physics_outcomes():
     from osdag.physics.calibrate import Sample, zone_window
 

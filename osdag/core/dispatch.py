@@ -584,6 +584,8 @@ class Dispatcher:
         effects = self._effects.get(s.task.action)
         if effects:
             self.world.apply(effects, s.robot, s.task)
+        else:  # a task with no effects ends where it worked, not at an open/close's handle
+            self.world.hand_at.pop(robot, None)
         self.done[tid] = now
         missing = self._missing
         for succ in self._succ[tid]:
@@ -597,6 +599,7 @@ class Dispatcher:
         With `retry`, it becomes ready again; else it and what depends on it are dropped.
         """
         s = self._release(tid)
+        self.world.hand_at.pop(s.robot, None)  # the arm is where the failure left it, not at a handle
         if retry:  # a fixed order keeps it at the head of its queue
             self.ready.add(s.task)
             return

@@ -232,8 +232,7 @@ def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, neare
     import numpy as np
 
     now = arm.qpos()[arm.arm_idx]
-    quick = SLOW_LINE * line_seconds(float(np.linalg.norm(np.asarray(above, dtype=float)
-                                                          - np.asarray(grasp, dtype=float))))
+    least = line_seconds(float(np.linalg.norm(np.asarray(above, dtype=float) - np.asarray(grasp, dtype=float))))
     best = None  # (seconds, q, qs)
     tried = []
 
@@ -254,11 +253,13 @@ def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, neare
         # a descent that folds the wrist into the arm's own base column stalls there
         if qs is None or any(body_of(arm).self_clash(v) for v in qs[::4] + [qs[-1]]):
             continue
-        line = path_seconds(arm, qs)
+        if not quickest:
+            return q, qs
+        line = max(least, path_seconds(arm, qs))  # as `follow_line` times it
         secs = path_seconds(arm, [now, q[arm.arm_idx]]) + 2 * line
         if best is None or secs < best[0]:
             best = (secs, q, qs)
-        if not quickest or line <= quick:  # the first workable posture, or a quick one
+        if line <= SLOW_LINE * least:  # the first workable posture, or a quick one
             break
     return None if best is None else best[1:]
 
@@ -334,7 +335,8 @@ def choose_grasp(world: PhysicsWorld, arm: Arm, oid: str):
 
     Of the workable grasps costing at most `GRASP_SLACK` more than the cheapest one,
     the one with the least `grasp_score` (its cost plus `TRAVEL_COST` per radian of the
-    largest joint move to above it) wins: of two grasps alike but for the sign of the
+    largest joint move to above it plus `SLOW_COST` per second its line down and back up
+    is slow) wins: of two grasps alike but for the sign of the
     hand's tilt, the one the wrist turns 0.8 rad for, not 2.3 (the slow turn would be
     made again on the way home). Grasps that failed on this object before come last
     (`PhysicsWorld.failed_grasps`)."""
@@ -502,8 +504,9 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
     above `floor_z`, open, retreat. Only one robot at a time works over `zone`.
 
     `drop` (fault injection) opens the hand as the carry begins: the object slips out.
-    `turn_with` (a bowl or a box: which way the object lies there does not matter, its
-    spots are worked out for the circle it covers, `PhysicsWorld.footprint`): the hand
+    `turn_with` (a bowl or a box: which way the object lies there does not matter; a
+    box's spots keep the object's larger half-size and 5 mm from the walls,
+    `PhysicsWorld.free_spots`, whichever way it lies): the hand
     may also turn with the arm about its base, as far as the arm turns to the spot, so
     the wrist need not turn back against it (and again on the way home)."""
     body = world.bodies[oid]
@@ -688,7 +691,7 @@ def place(world: PhysicsWorld, arm: Arm, oid: str, dest: str, *, drop: bool = Fa
     # over a drawer the hand's thin side faces the cabinet
     yaw = b.yaw + math.pi / 2 if b.kind == "drawer" else None
     out = yield from _release_into(world, arm, oid, dest, spot, floor, rim, dest, yaw=yaw, drop=drop,
-                                   turn_with=yaw is None)
+                                   turn_with=b.kind in ("bowl", "box"))
     if not out.ok:
         return out
     return verify(world, arm, "place", oid, dest)

@@ -79,7 +79,9 @@ def estimate(plan: Plan, *, hands: bool = True, relax: bool = False) -> Instance
     Unless every task has a `duration` and a robot of its own, the plan is rolled forward
     (`osdag.core.rollforward`: the dispatcher, online, with no time passing) and each
     task's duration is measured as it starts, where its object is then (after a
-    handoff, at the handoff point), on each robot that may do it. A pooled task's
+    handoff, at the handoff point), on each robot that may do it, and from wherever
+    the robot may start it (at rest, or at the handle of any open/close in the plan:
+    the least of those, whatever order the roll-forward took). A pooled task's
     candidates are the robots of its pool that declare the skill and reach the object
     and the destination there; when none does, every robot that declares the skill.
     A task the roll-forward never starts (the plan cannot finish) is measured in the
@@ -124,9 +126,31 @@ def estimate(plan: Plan, *, hands: bool = True, relax: bool = False) -> Instance
             return (t.robot,) if t.robot in robots else ()  # type: ignore[return-value]
         return tuple(capable(t, scene))
 
+    # a task's heading depends on where the robot's previous task left its hand (an
+    # open/close leaves it at the handle, `World.hand_at`): a bound takes the least over
+    # every place it may start from, not the one the roll-forward's order gave
+    handles = list(dict.fromkeys(t.object for t in plan.tasks if t.action in skills
+                                 and {"open", "close"} & set(skills[t.action].effects)))
+
+    def least_over_starts(t: Task, r: str, world) -> float:
+        d = duration_of(t, robots[r], world, scene)
+        if not handles:
+            return d
+        had = world.hand_at.pop(r, None)
+        try:
+            d = min(d, duration_of(t, robots[r], world, scene))
+            for h in handles:
+                world.hand_at[r] = world.position(h)
+                d = min(d, duration_of(t, robots[r], world, scene))
+        finally:
+            world.hand_at.pop(r, None)
+            if had is not None:
+                world.hand_at[r] = had
+        return d
+
     def measure(t: Task, cands, world) -> dict[str, float]:
         try:
-            return {r: duration_of(t, robots[r], world, scene) for r in cands}
+            return {r: least_over_starts(t, r, world) for r in cands}
         except KeyError as e:
             src = str(plan.source) if plan.source else None
             raise PlanError(Problem(src, f"{t.action} {t.object}: the scene has no {e.args[0]!r}, "
