@@ -156,6 +156,21 @@ def test_over_a_bowl_the_hand_turns_with_the_arm_not_back_against_it(monkeypatch
     assert float(abs(move[-1][0] - move[0][0])) > 0.8  # the arm did turn round to it
 
 
+def test_a_drawer_place_takes_the_hand_the_way_round_that_moves_least_there_and_home():
+    """task3: over the drawer the hand has one yaw (its thin side to the cabinet), and
+    IK nearest the arm's joints put the wrist where it unwound most of a turn on the way
+    home: the apple's place took 9.15 s. Planned with the hand either way round (the
+    fingers do not care), the way whose joint moves there and home take least, it takes
+    about 7."""
+    from osdag.physics.execute import execute
+
+    s = execute(load_plan(PLANS / "task3.yaml"), "online").schedule
+    assert s.extra["success"]
+    apple = next(o for o in s.extra["outcomes"] if o["id"] == 3)  # arm_b places the apple
+    assert apple["status"] == "done" and apple["attempts"] == 1
+    assert apple["seconds"] - apple.get("waited", 0.0) < 8.0
+
+
 def test_a_tilted_grasp_near_the_base_rises_keeping_its_tilt(monkeypatch):
     """task2 layout 1: the blue cube, close to arm_a's base, is grasped with the hand
     tilted 0.5 rad. Straightening the hand on the way up to the carry height found no

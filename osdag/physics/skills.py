@@ -216,7 +216,7 @@ def line_to(world: PhysicsWorld, arm: Arm, pos, yaw: float, what: str, step: flo
 
 
 def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, nearest_only: bool = False,
-                 quickest: bool = False):
+                 quickest: bool = False, flip: bool = True):
     """Joint positions above a grasp point and the joint path of the straight line
     down from there, planned before the arm moves; None when there is none.
 
@@ -228,7 +228,8 @@ def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, neare
     posture reached by a long turn can need a lot of joint travel to go straight down)
     sends it on to the next posture too, and of those with a line the quickest wins: the
     joint move there plus the line down and back up, each timed by `motion.path_seconds`.
-    (Not for a place: its posture above decides how the wrist meets the destination.)"""
+    (Not for a place: its posture above decides how the wrist meets the destination.)
+    `flip` as for `Arm.ik`: the hand at `yaw` or half a turn round, whichever is nearer."""
     import numpy as np
 
     now = arm.qpos()[arm.arm_idx]
@@ -237,12 +238,12 @@ def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, neare
     tried = []
 
     def cands():
-        yield arm.ik(above, yaw, tilt=tilt)
+        yield arm.ik(above, yaw, flip=flip, tilt=tilt)
         if nearest_only:
             return
-        yield arm.ik(above, yaw, seed=arm.home, tilt=tilt)
+        yield arm.ik(above, yaw, seed=arm.home, flip=flip, tilt=tilt)
         for extra in arm.seed_poses[1:]:
-            yield arm.ik(above, yaw, seed=arm.seeded(extra), tilt=tilt)
+            yield arm.ik(above, yaw, seed=arm.seeded(extra), flip=flip, tilt=tilt)
     for q in cands():
         if q is None or any(float(abs(q - t).max()) < 1e-3 for t in tried):
             continue
@@ -580,8 +581,9 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
                 if arm.ik([s[0], s[1], carry], yw) is not None
                 and arm.ik([s[0], s[1], release], yw) is not None)
         # the line down is planned first (`plan_descent`: no wrist flip on the way).
-        # Of the spots whose hand is clear: the first with a line down from the joints
-        # nearest the arm's (IK from other seeds may put the arm far round) along which
+        # Of the spots whose hand is clear: the first with a line down (the hand either
+        # way round, `line_at`) from the joints nearest the arm's (IK from other seeds
+        # may put the arm far round) along which
         # the arm meets nothing but the destination container and what lies in it (a
         # stand beside a bowl; a drawer's cabinet counts: `motion.postures_clear`), else
         # the first with such a line, else the first with any line down; else as it
@@ -592,8 +594,24 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
         blocks = motion.Scene([b for b in obstacles if b.owner != arm.id
                                and not (b.owner in inside and b.what not in ("cabinet", "handle"))])
 
+        q_now = arm.arm_qpos()
+        q_home = arm.tucked[arm.arm_idx] if home_after else None
+
         def line_at(sx: float, sy: float, yw: float, nearest_only: bool):
-            return plan_descent(arm, [sx, sy, carry], [sx, sy, release], yw, nearest_only=nearest_only)
+            # the hand either way round (the fingers do not care): the one whose joint
+            # moves there and on home take least (nearest by IK, a wrist at its limit
+            # may have to unwind a whole turn on the way home)
+            best = None
+            for y in (yw, yw + math.pi):
+                ln = plan_descent(arm, [sx, sy, carry], [sx, sy, release], y, nearest_only=nearest_only,
+                                  flip=False)
+                if ln is None:
+                    continue
+                q = ln[0][arm.arm_idx]
+                secs = path_seconds(arm, [q_now, q]) + (0.0 if q_home is None else path_seconds(arm, [q, q_home]))
+                if best is None or secs < best[0]:
+                    best = (secs, ln)
+            return None if best is None else best[1]
 
         def free(line) -> bool:
             return motion.postures_clear(arm, [line[0][arm.arm_idx], *line[1][::4], line[1][-1]], blocks)
