@@ -248,6 +248,8 @@ def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, neare
         if q is None or any(float(abs(q - t).max()) < 1e-3 for t in tried):
             continue
         tried.append(q)
+        if best is not None and path_seconds(arm, [now, q[arm.arm_idx]]) + 2 * least >= best[0]:
+            continue  # even a quick line down could not make this posture the quickest
         # fine steps: close to the base a 2 cm step in joint space bows the line by a
         # centimetre or more, enough for a finger to knock the object away
         qs, _p = plan_line(arm, q, above, grasp, yaw, step=DESCENT_STEP, tilt=tilt, max_jump=MAX_JUMP)
