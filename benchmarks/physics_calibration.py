@@ -77,6 +77,7 @@ def main() -> None:
     a = ap.parse_args()
     root = Path(__file__).resolve().parents[1] / "plans"
     t0 = time.perf_counter()
+    key = (a.layouts, a.shift, a.first_seed, a.policy)
     if a.load_runs:
         try:
             with open(a.load_runs, "rb") as f:
@@ -85,7 +86,6 @@ def main() -> None:
             raise SystemExit(f"{a.load_runs}: cannot read saved runs: {getattr(e, 'strerror', None) or e}")
         if not isinstance(saved, dict) or not {"key", "runs", "failed", "refused"} <= saved.keys():
             raise SystemExit(f"{a.load_runs}: not a file --save-runs wrote")
-        key = (a.layouts, a.shift, a.first_seed, a.policy)
         if saved["key"] != key:
             raise SystemExit(f"{a.load_runs}: saved with --layouts/--shift/--first-seed/--policy "
                              f"{saved['key']}, not {key}")
@@ -94,8 +94,7 @@ def main() -> None:
         runs, failed, refused = physics_runs(root, a)
         if a.save_runs:
             with open(a.save_runs, "wb") as f:
-                pickle.dump({"key": (a.layouts, a.shift, a.first_seed, a.policy), "runs": runs,
-                             "failed": failed, "refused": refused}, f)
+                pickle.dump({"key": key, "runs": runs, "failed": failed, "refused": refused}, f)
     report(runs, failed, refused, a, time.perf_counter() - t0)
 
 

@@ -125,14 +125,20 @@ def test_heading_is_the_turn_from_the_rest_heading_and_fold_counts_close_in():
     assert model.seconds(0.5) == 1.0  # beyond the fold radius: no fold term
 
 
+def drawer_scene() -> Scene:
+    """`scene` with a drawer at (-0.3, -0.3) that robot a opens (1 s), and a pick of
+    1 s + 2 s per radian of heading."""
+    sc = scene(pick=DurationModel(1.0, per_heading_radian=2.0))
+    a = Robot("a", "manipulator", (0.0, -0.4, 0.0), 1.0, SKILLS + ("open",))
+    return Scene("s", (a,) + sc.robots[1:], sc.objects + (SceneObject("drawer", "drawer", (-0.3, -0.3, 0.2)),),
+                 {**sc.skills, "open": Skill("open", False, DurationModel(1.0), (), ("open",))})
+
+
 def test_after_an_open_the_pick_turns_from_the_handle_not_from_rest():
     # physics ends an open/close with the hand at the handle, not back at rest, so the
     # next task's heading is the turn from there. Seen from a's base (0, -0.4) the drawer
     # at (-0.3, -0.3) is at atan2(0.1, -0.3) = 161.565°, ca at 18.435°: 143.130° apart
-    sc = scene(pick=DurationModel(1.0, per_heading_radian=2.0))
-    a = Robot("a", "manipulator", (0.0, -0.4, 0.0), 1.0, SKILLS + ("open",))
-    sc = Scene("s", (a,) + sc.robots[1:], sc.objects + (SceneObject("drawer", "drawer", (-0.3, -0.3, 0.2)),),
-               {**sc.skills, "open": Skill("open", False, DurationModel(1.0), (), ("open",))})
+    sc = drawer_scene()
     turn = math.radians(143.130)
     after_open = simulate(Plan("p", sc, (Task(1, "a", "open", "drawer"), Task(2, "a", "pick", "ca", None, (1,)))))
     assert ends(after_open)[2] == pytest.approx((1.0, 2.0 + 2 * turn), abs=1e-4)
@@ -153,10 +159,7 @@ def test_a_bound_takes_the_pick_at_its_quickest_start_whatever_order_rolled_forw
     # must count that one
     from osdag.policies.bounds import lower_bounds
 
-    sc = scene(pick=DurationModel(1.0, per_heading_radian=2.0))
-    a = Robot("a", "manipulator", (0.0, -0.4, 0.0), 1.0, SKILLS + ("open",))
-    sc = Scene("s", (a,) + sc.robots[1:], sc.objects + (SceneObject("drawer", "drawer", (-0.3, -0.3, 0.2)),),
-               {**sc.skills, "open": Skill("open", False, DurationModel(1.0), (), ("open",))})
+    sc = drawer_scene()
     plan = Plan("p", sc, (Task(1, "a", "open", "drawer"), Task(2, "a", "pick", "ca")))
     from_rest = motion_of(Task(2, "a", "pick", "ca"), sc.robot("a"), World.initial(sc), False).heading
     assert from_rest < math.radians(143.130)

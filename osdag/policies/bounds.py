@@ -133,12 +133,11 @@ def estimate(plan: Plan, *, hands: bool = True, relax: bool = False) -> Instance
                                  and {"open", "close"} & set(skills[t.action].effects)))
 
     def least_over_starts(t: Task, r: str, world) -> float:
-        d = duration_of(t, robots[r], world, scene)
         if not handles:
-            return d
-        had = world.hand_at.pop(r, None)
+            return duration_of(t, robots[r], world, scene)
+        had = world.hand_at.pop(r, None)  # where it is now is one of these starts too
         try:
-            d = min(d, duration_of(t, robots[r], world, scene))
+            d = duration_of(t, robots[r], world, scene)  # from rest
             for h in handles:
                 world.hand_at[r] = world.position(h)
                 d = min(d, duration_of(t, robots[r], world, scene))
