@@ -43,7 +43,9 @@ class DurationModel:
     rest to pick and back to rest after a place; after the robot's open or close, from
     that handle), plus `per_fold_metre` times how much
     nearer the base than `fold_within` the target is (an arm folds to reach close in,
-    and is slower there). The terms beyond
+    and is slower there), plus, for a place, `per_depth_metre * depth` (how far the
+    destination's floor lies below its rim, `osdag.shapes.depth_of`: a box's line
+    down is longer than a bowl's). The terms beyond
     `per_metre` are 0 unless a manifest (e.g. `osdag calibrate`'s) gives them.
     `noise_pct` is the spread (σ, % of the duration) physics shows around the model,
     for `osdag simulate --noise calibrated`; None when unmeasured. `zone`: a task of
@@ -62,16 +64,17 @@ class DurationModel:
     zone: tuple[float, float] | None = None
     per_fold_metre: float = 0.0
     fold_within: float = 0.0
+    per_depth_metre: float = 0.0
 
     def seconds(self, metres: float, carry: float = 0.0, turn: float = 0.0, lift: float = 0.0,
-                heading: float = 0.0) -> float:
+                heading: float = 0.0, depth: float = 0.0) -> float:
         """
         >>> DurationModel(2.0, 1.0, per_radian=0.5).seconds(0.5, turn=2.0)
         3.5
         """
         return (self.base + self.per_metre * metres + self.per_carry_metre * carry
                 + self.per_radian * turn + self.per_lift_metre * lift
-                + self.per_heading_radian * heading
+                + self.per_heading_radian * heading + self.per_depth_metre * depth
                 + self.per_fold_metre * max(0.0, self.fold_within - metres))
 
 

@@ -1,6 +1,6 @@
 """The package's shape: imports run one way, and the light parts stay light.
 
-Layers, lowest first (DESIGN.md): `model`, `errors` → `files` → `core` → `policies` →
+Layers, lowest first (DESIGN.md): `model`, `errors`, `shapes` → `files` → `core` → `policies` →
 `run`, `physics`, `llm`, `analysis` → `cli` and the public API (`osdag/__init__.py`,
 `osdag/api.py`). A module may import its own subpackage and anything in a lower
 layer; between subpackages of one layer the imports may not form a cycle; nothing
@@ -20,7 +20,7 @@ from conftest import ROOT
 PKG = ROOT / "osdag"
 
 LAYER = {
-    "model": 0, "errors": 0, "shipped": 0,
+    "model": 0, "errors": 0, "shipped": 0, "shapes": 0,
     "files": 1,
     "core": 2,
     "policies": 3,

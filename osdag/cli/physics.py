@@ -167,7 +167,8 @@ def calibrate_cmd(
     Every task done at its first attempt is one sample (less any wait for a work zone
     another arm held). Per skill, a non-negative least-squares fit of base +
     per_metre·metres [+ per_carry_metre·carry + per_radian·turn + per_lift_metre·lift
-    + per_heading_radian·heading + per_fold_metre·(fold_within − metres), each only
+    + per_heading_radian·heading + per_depth_metre·depth (a place: the destination's
+    floor below its rim) + per_fold_metre·(fold_within − metres), each only
     where it cuts the leave-one-out error], with its spread (noise_pct, for
     `simulate --noise calibrated`) and, for pick/place/handoff, the share of the task
     spent over a shared zone (zone: the dry run then waits there as physics does). A

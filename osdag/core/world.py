@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 from osdag.model import Robot, Scene, Task, Vec3, distance
+from osdag.shapes import depth_of
 
 #: name → (kind, meaning). FORMATS.md fixes the first seven; the project adds the rest.
 VOCABULARY: dict[str, tuple[str, str]] = {
@@ -300,6 +301,9 @@ class Motion(NamedTuple):
     #: the angle about the base the arm turns to the target: from its rest heading, or
     #: from where its last open/close left the hand; a carry: from the target back to rest
     heading: float = 0.0
+    #: a place into (or onto) a scene object: how far its floor lies below its rim
+    #: (`osdag.shapes.depth_of`); else 0
+    depth: float = 0.0
 
 
 def motion_of(task: Task, robot: Robot, world: World, needs_destination: bool) -> Motion:
@@ -312,8 +316,8 @@ def motion_of(task: Task, robot: Robot, world: World, needs_destination: bool) -
     >>> w = World.initial(s)
     >>> w.apply(("grasp",), "a", Task(1, "a", "pick", "c"))
     >>> m = motion_of(Task(2, "a", "place", "c", "b"), r, w, True)
-    >>> round(m.metres, 4), round(m.carry, 4), round(m.turn, 4), m.lift
-    (0.5009, 0.7072, 1.5708, 0.03)
+    >>> round(m.metres, 4), round(m.carry, 4), round(m.turn, 4), m.lift, round(m.depth, 3)
+    (0.5009, 0.7072, 1.5708, 0.03, 0.05)
     >>> m.heading == abs(math.atan2(0.5, 0.0) - w.facings["a"])  # the way back to rest
     True
 
@@ -343,7 +347,10 @@ def motion_of(task: Task, robot: Robot, world: World, needs_destination: bool) -
         turns_from = math.atan2(start[1] - robot.base[1], start[0] - robot.base[0])
     h = math.atan2(p[1] - robot.base[1], p[0] - robot.base[0]) - turns_from
     heading = abs(math.atan2(math.sin(h), math.cos(h))) if math.hypot(p[0] - robot.base[0], p[1] - robot.base[1]) > 1e-9 else 0.0
-    return Motion(distance(robot.base, p), carry, turn, max(0.0, float(p[2])), heading)
+    depth = 0.0
+    if needs_destination and task.destination and task.destination not in world.holding:
+        depth = depth_of(world.scene.object(task.destination).kind)  # not a robot: an object
+    return Motion(distance(robot.base, p), carry, turn, max(0.0, float(p[2])), heading, depth)
 
 
 def duration_of(task: Task, robot: Robot, world: World, scene: Scene) -> float:
@@ -358,7 +365,7 @@ def duration_of(task: Task, robot: Robot, world: World, scene: Scene) -> float:
         return float(task.duration)
     skill = scene.skills[task.action]
     m = motion_of(task, robot, world, skill.needs_destination)
-    return skill.duration.seconds(m.metres, m.carry, m.turn, m.lift, m.heading) * robot.speed
+    return skill.duration.seconds(*m) * robot.speed
 
 
 def least_duration(task: Task, robot: Robot, scene: Scene) -> float:

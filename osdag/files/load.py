@@ -282,7 +282,8 @@ def find_manifest(folder: Path, name: str) -> Path | None:
 
 
 #: a skill manifest's duration terms after `base`, in `DurationModel`'s order
-DURATION_TERMS = ("per_metre", "per_carry_metre", "per_radian", "per_lift_metre", "per_heading_radian")
+DURATION_TERMS = ("per_metre", "per_carry_metre", "per_radian", "per_lift_metre", "per_heading_radian",
+                  "per_depth_metre")
 
 
 @lru_cache(maxsize=256)
@@ -313,7 +314,7 @@ def _load_skill_cached(path: Path, mtime: float) -> Skill:
     return Skill(
         name=data["name"],
         needs_destination=data["needs_destination"],
-        duration=DurationModel(float(d["base"]), *(float(d.get(k, 0.0)) for k in DURATION_TERMS),
+        duration=DurationModel(float(d["base"]), **{k: float(d.get(k, 0.0)) for k in DURATION_TERMS},
                                noise_pct=None if noise is None else float(noise),
                                zone=_zone(d.get("zone")),
                                per_fold_metre=float(d.get("per_fold_metre", 0.0)),

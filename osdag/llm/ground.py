@@ -24,7 +24,7 @@ from osdag.model import Robot, Scene, distance
 
 #: kinds that hold things (a move may put something into them): the physics simulator
 #: builds bowl, box, drawer, basket, tray, plate and bin as open containers
-#: (`osdag.physics.shapes.CONTAINERS`); the rest are the usual words for such things. An
+#: (`osdag.shapes.CONTAINERS`); the rest are the usual words for such things. An
 #: object with an open/closed state holds things too, whatever its kind.
 HOLDER_KINDS = frozenset(
     "bowl box drawer basket bin tray plate shelf table cabinet container crate sink "

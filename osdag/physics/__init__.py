@@ -1,9 +1,11 @@
 """Physics execution: the same plan, run by real (simulated) robots in SAPIEN.
 
+What each object kind is made of, the drawer's and the stands' dimensions, is
+`osdag.shapes` (pure data the dry run reads too: a container's depth).
+
 The parts, by concern:
 
 * `geometry` — quaternions and headings (pure math);
-* `shapes` — what each object kind is made of, the drawer's and stands' dimensions;
 * `urdf` — finding, rewriting and loading a robot's URDF;
 * `arm` — one arm: joints, drives, gripper, IK;
 * `world` — `PhysicsWorld`: the bodies, the clock, and the questions skills ask (poses,

@@ -35,7 +35,7 @@ from osdag.physics.arm import Arm
 from osdag.physics.footprint import Box, drawer_frame, object_centre, robot_boxes, table_extent
 from osdag.core.world import facing_yaw, work_points
 from osdag.physics.geometry import yaw_quat
-from osdag.physics.shapes import (
+from osdag.shapes import (
     CAB_HALF, DEFAULT_SHAPE, DRAWER_OPEN_TO, DRAWER_WALL, HANDLE_GRIP_BELOW, HANDLE_HALF, HANDLE_OUT,
     PEDESTAL_HALF, STAND_HALF, STAND_MAX, SUPPORT_MARGIN, SUPPORT_MIN, TRAY_HALF, TRAY_TRAVEL,
     TRAY_X, Shape, shape_of,

@@ -6,10 +6,11 @@ the robot's speed) and the geometry its duration model measures, as the dry run
 measures it (`osdag.core.world.motion_of`: metres from the base to the target; for a carry,
 the metres and the turn about the base from where the object was picked; the target's
 height; the heading: the angle about the base from the arm's rest heading — or from
-the handle its last open/close left the hand at — to the target). Per skill it fits
+the handle its last open/close left the hand at — to the target; a place's depth: how
+far the destination's floor lies below its rim, `osdag.shapes.depth_of`). Per skill it fits
 
     seconds = base + per_metre·metres + per_carry_metre·carry + per_radian·turn
-              + per_lift_metre·lift + per_heading_radian·heading
+              + per_lift_metre·lift + per_heading_radian·heading + per_depth_metre·depth
               + per_fold_metre·max(0, fold_within − metres)
 
 with every coefficient >= 0 (non-negative least squares, Lawson–Hanson; the fold
@@ -59,7 +60,7 @@ MIN_SPAN = 0.10
 #: stand): their models get `zone`, so the dry run adds the waits as physics has them
 ZONED = ("pick", "place", "handoff")
 #: the outcome keys of the terms' features, in `DURATION_TERMS` order
-FEATURES = ("metres", "carry", "turn", "lift", "heading")
+FEATURES = ("metres", "carry", "turn", "lift", "heading", "depth")
 #: the fold term (`per_fold_metre`: seconds per metre the target is nearer the base than
 #: `fold_within`: an arm folds to reach close in, and is slower there): the radii tried
 #: (m), one chosen by the leave-one-out RMSE of the training samples, like any term

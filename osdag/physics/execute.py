@@ -414,9 +414,7 @@ class PhysicsRun:
         sk = self.plan.scene.skills.get(t.action)
         if sk is not None:  # what the skill's duration model measures (calibrate fits to it)
             m = motion_of(t, self.d.robots[s.robot], self.d.world, sk.needs_destination)
-            o["metres"] = round(m.metres, 6)
-            o["carry"], o["turn"], o["lift"] = round(m.carry, 6), round(m.turn, 6), round(m.lift, 6)
-            o["heading"] = round(m.heading, 6)
+            o.update((k, round(v, 6)) for k, v in m._asdict().items())
         o["robot"] = s.robot
         if t.id not in self.rows:
             self.rows[t.id] = ScheduledTask(t.id, s.robot, now, now, status="running")

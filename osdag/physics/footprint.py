@@ -3,7 +3,7 @@
 No sapien, no numpy: `osdag validate` calls `scene_problems` whether or not the physics
 extra is installed, and `osdag.physics.build` refuses the same scenes. Each object is
 one or more oriented boxes (centre, half extents, yaw) from its shape's dimensions
-(`osdag.physics.shapes`), placed by the same conventions `build` uses
+(`osdag.shapes`), placed by the same conventions `build` uses
 (`object_centre`, `drawer_frame`): its body, its support pad when it stands above the
 table, a drawer's cabinet, its tray's whole travel (closed to open, handle included),
 a handoff stand, a raised robot's pedestal and every arm's base link.
@@ -21,7 +21,7 @@ import math
 from dataclasses import dataclass
 
 from osdag.model import Robot, Scene, SceneObject
-from osdag.physics.shapes import (
+from osdag.shapes import (
     CAB_HALF, DRAWER_OPEN_TO, DRAWER_WALL, HANDLE_GRIP_BELOW, HANDLE_HALF, HANDLE_OUT, HANDLE_RISE,
     PEDESTAL_HALF, STAND_HALF, STAND_MAX, SUPPORT_MARGIN, SUPPORT_MIN, TRAY_HALF, TRAY_X, shape_of,
 )

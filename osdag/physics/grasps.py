@@ -31,7 +31,7 @@ import math
 from dataclasses import dataclass
 
 from osdag.physics.footprint import TOLERANCE, Box, penetration
-from osdag.physics.shapes import shape_of
+from osdag.shapes import shape_of
 
 #: tilts (rad) of the hand about the fingers' closing direction, straight down first
 GRASP_TILTS = (0.0, 0.3, -0.3, 0.5, -0.5)

@@ -97,7 +97,7 @@ def set_down(world: Any, oid: str, x: float, y: float, bottom: float) -> None:
 
 def apply_report(world: Any, robot: str, action: str, oid: str, dest: str | None) -> str | None:
     """Make physics show what the person reports done; None, or why it cannot."""
-    from osdag.physics.shapes import DRAWER_OPEN_TO
+    from osdag.shapes import DRAWER_OPEN_TO
 
     if action in ("open", "close"):
         b = world.bodies.get(oid)

@@ -15,7 +15,7 @@ import math
 import random
 
 from osdag.model import Plan
-from osdag.physics.shapes import shape_of
+from osdag.shapes import shape_of
 
 #: the least gap (m) between two objects' footprints in a perturbed layout
 CLEARANCE = 0.015

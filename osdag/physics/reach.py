@@ -36,7 +36,7 @@ def reach_problems(plan: Plan) -> list[Problem]:
     from osdag.core.validate import roll_forward
     from osdag.physics import skills
     from osdag.physics.build import build
-    from osdag.physics.shapes import DRAWER_OPEN_TO
+    from osdag.shapes import DRAWER_OPEN_TO
 
     rf = roll_forward(plan)
     w = build(plan.scene)

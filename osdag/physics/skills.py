@@ -45,7 +45,7 @@ from osdag.physics.geometry import hand_tilt, hand_yaw
 from osdag.physics.grasps import blocked_by, candidates, first_hit, hand_box
 from osdag.physics import motion
 from osdag.physics.motion import MINJERK_PEAK, body_of, path_seconds
-from osdag.physics.shapes import DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_OPEN_TO
+from osdag.shapes import DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_OPEN_TO
 from osdag.physics.world import PhysicsWorld
 
 #: Cartesian speed (m/s) of straight lines; joint speeds and accelerations are bounded

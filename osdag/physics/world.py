@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any
 from osdag.model import Scene
 from osdag.core.zones import zone_names
 from osdag.physics.geometry import quat_yaw
-from osdag.physics.shapes import CAB_HALF, DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_WALL, TRAY_HALF, TRAY_X, Shape
+from osdag.shapes import CAB_HALF, DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_WALL, TRAY_HALF, TRAY_X, Shape, depth_of
 
 if TYPE_CHECKING:
     from osdag.physics.arm import Arm
@@ -190,15 +190,15 @@ class PhysicsWorld:
         b = self.bodies[cid]
         p = self.position(cid)
         if b.kind == "drawer":
-            w = DRAWER_WALL
-            return (p, b.yaw, TRAY_HALF[0] - w, TRAY_HALF[1] - w,
-                    p[2] - TRAY_HALF[2] + w, p[2] + TRAY_HALF[2])
+            w, rim = DRAWER_WALL, p[2] + TRAY_HALF[2]
+            return (p, b.yaw, TRAY_HALF[0] - w, TRAY_HALF[1] - w, rim - depth_of("drawer"), rim)
         h = b.spec.half
         if b.spec.shape == "open_box":
-            w = b.spec.wall
-            return (p, self.object_yaw(cid), h[0] - w, h[1] - w, p[2] - h[2] + w, p[2] + h[2])
+            w, rim = b.spec.wall, p[2] + h[2]
+            return (p, self.object_yaw(cid), h[0] - w, h[1] - w, rim - depth_of(b.kind), rim)
         # a plain object: "on" it
-        return (p, self.object_yaw(cid), h[0], h[1], p[2] + h[2], p[2] + h[2] + 0.05)
+        top = p[2] + h[2]
+        return (p, self.object_yaw(cid), h[0], h[1], top, top + depth_of(b.kind))
 
     def is_in(self, oid: str, cid: str, slack: float = 0.01) -> bool:
         """Whether object `oid` lies in (or on) container/object `cid`, judged by poses."""
@@ -330,7 +330,7 @@ class PhysicsWorld:
         walls, a drawer's cabinet and tray (where its slide is now), the handoff
         stands, the pedestals and every object not in `exclude` (by its pose)."""
         from osdag.physics.footprint import Box
-        from osdag.physics.shapes import HANDLE_HALF, HANDLE_OUT, STAND_HALF
+        from osdag.shapes import HANDLE_HALF, HANDLE_OUT, STAND_HALF
 
         out = []
         t = self.table_box

@@ -4,7 +4,9 @@ A cube is a 4 cm box, cutlery a flat bar, a bowl a thin base with four low walls
 an apple a sphere, a banana a capsule, a cup a cylinder; a drawer is an articulation (a
 fixed cabinet and a tray on a prismatic joint with a handle bar), its dimensions below.
 Things that stand above the floor get a support pad, handoff points a stand.
-Pure data: `osdag.physics.build` turns it into bodies.
+Pure data: `osdag.physics.build` turns it into bodies, and the dry run reads a
+destination's depth from it (`depth_of`: how far a place lowers the object below the
+rim, which its duration model may count).
 """
 
 from __future__ import annotations
@@ -62,6 +64,23 @@ def shape_of(kind: str) -> Shape:
     """The shape of an object kind (a small box for a kind not listed)."""
     return SHAPES.get(kind, DEFAULT_SHAPE)
 
+
+def depth_of(kind: str) -> float:
+    """How far a destination's floor lies below its rim (m): what a place lowers an
+    object through. A container's inner depth; for a plain object (placed on top) the
+    headroom `ON_TOP` a place keeps above it. `PhysicsWorld.inner` uses it too.
+
+    >>> round(depth_of("bowl"), 3), round(depth_of("box"), 3), round(depth_of("drawer"), 3)
+    (0.05, 0.09, 0.07)
+    """
+    if kind == "drawer":
+        return 2 * TRAY_HALF[2] - DRAWER_WALL
+    s = shape_of(kind)
+    return 2 * s.half[2] - s.wall if s.shape == "open_box" else ON_TOP
+
+
+#: a place on a plain object (not a container) keeps its "rim" this far above its top (m)
+ON_TOP = 0.05
 
 # the drawer, in its own frame (+x = the way the tray pulls out), metres
 CAB_HALF = (0.15, 0.17, 0.07)  # cabinet outer half extents (depth, width, height)
