@@ -23,9 +23,10 @@ ROOT = Path(__file__).resolve().parents[1]
 PLANS = ROOT / "plans"
 
 
-def samples(skill, rows):
-    """rows: (metres, carry, turn, lift, seconds); heading 0"""
-    return [Sample(skill, "p", i, tuple(r[:4]) + (0.0,), r[4]) for i, r in enumerate(rows)]
+def samples(skill, rows, depths=None):
+    """rows: (metres, carry, turn, lift, seconds); heading 0; depth 0 or `depths[i]`"""
+    return [Sample(skill, "p", i, tuple(r[:4]) + (0.0, depths[i] if depths else 0.0), r[4])
+            for i, r in enumerate(rows)]
 
 
 def test_nnls_clips_a_negative_slope_to_zero_and_refits_the_rest():
@@ -46,6 +47,18 @@ def test_a_term_that_pays_is_found_with_its_coefficients():
     assert f.model.base == pytest.approx(2.0) and f.model.per_carry_metre == pytest.approx(3.0)
     assert f.model.per_metre == 0.0 and f.model.per_radian == 0.0
     assert f.rmse == pytest.approx(0.0, abs=1e-9) and f.samples == 9
+
+
+def test_a_deeper_destination_is_found_as_the_depth_term_and_written():
+    # place seconds = 2 + 3·carry + 12·depth: bowls (0.05 m), boxes (0.09), drawers (0.07)
+    carries = [0.2, 0.35, 0.5, 0.65, 0.8, 0.3, 0.45, 0.7, 0.9, 0.25, 0.55, 0.6]
+    depths = [(0.05, 0.09, 0.07)[i % 3] for i in range(len(carries))]
+    rows = [(0.4, c, 0.5, 0.03, 2.0 + 3.0 * c + 12.0 * d) for c, d in zip(carries, depths)]
+    f = fit_skill("place", samples("place", rows, depths))
+    assert f.terms == ("per_carry_metre", "per_depth_metre")
+    assert f.model.per_depth_metre == pytest.approx(12.0) and f.model.base == pytest.approx(2.0)
+    without = fit_skill("place", samples("place", rows, depths), terms=("per_carry_metre",))
+    assert without.rmse > 0.1 and f.rmse == pytest.approx(0.0, abs=1e-9)
 
 
 def test_a_skill_slower_near_the_base_gets_no_negative_term():
@@ -112,6 +125,15 @@ def test_written_manifests_load_and_give_the_fitted_durations(tmp_path):
     sk = load_skill(tmp_path / "place.yaml")  # the schema check passes: every term >= 0
     assert sk.duration == fits["place"].model
     assert sk.duration.seconds(0.4, carry=0.5) == pytest.approx(3.5)
+    # with a depth term too (its key is in the schema; 12 samples: 3 per coefficient)
+    depths = [(0.05, 0.09)[i % 2] for i in range(12)]
+    rows = [(0.3, 0.2 + 0.08 * i, 0.5, 0.03, 2.0 + 3.0 * (0.2 + 0.08 * i) + 10.0 * d)
+            for i, d in enumerate(depths)]
+    fits = {"place": fit_skill("place", samples("place", rows, depths))}
+    write_manifests(tmp_path / "deep", fits, plan.scene.skills)
+    sk = load_skill(tmp_path / "deep" / "place.yaml")
+    assert sk.duration == fits["place"].model and sk.duration.per_depth_metre == pytest.approx(10.0)
+    assert sk.duration.seconds(0.4, carry=0.5, depth=0.09) == pytest.approx(4.4)
 
 
 def test_shipped_manifests_load_as_before():

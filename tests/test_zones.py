@@ -3,6 +3,7 @@ what calibration takes from physics for them; expected times worked out by hand.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -123,6 +124,29 @@ def test_heading_is_the_turn_from_the_rest_heading_and_fold_counts_close_in():
     assert m.metres == pytest.approx(d)
     assert model.seconds(m.metres, heading=m.heading) == pytest.approx(1 + 2 * m.heading + 5 * (0.4 - d))
     assert model.seconds(0.5) == 1.0  # beyond the fold radius: no fold term
+
+
+def test_a_place_into_a_box_counts_its_depth_a_handoff_none():
+    # a box's floor lies 2·0.05 − 0.01 = 0.09 m below its rim, a bowl's 2·0.03 − 0.01 =
+    # 0.05 m (osdag.shapes): with 10 s per metre of depth a place into the box takes
+    # 0.4 s longer than the same place into a bowl at the same spot
+    sc = scene()
+    box = SceneObject("box", "box", (0.0, 0.0, 0.05))
+    sc = Scene("s", sc.robots, sc.objects + (box,), sc.skills)
+    w = World.initial(sc)
+    w.apply(("grasp",), "a", Task(1, "a", "pick", "ca"))
+    into = {d: motion_of(Task(2, "a", "place", "ca", d), sc.robot("a"), w, True) for d in ("bowl", "box")}
+    assert into["bowl"].depth == pytest.approx(0.05) and into["box"].depth == pytest.approx(0.09)
+    assert motion_of(Task(2, "a", "handoff", "ca", "b"), sc.robot("a"), w, True).depth == 0.0
+    assert motion_of(Task(1, "a", "pick", "ca"), sc.robot("a"), World.initial(sc), False).depth == 0.0
+    from osdag.core.world import duration_of
+
+    place = dataclasses.replace(sc.skills["place"], duration=DurationModel(3.0, per_depth_metre=10.0))
+    sc2 = dataclasses.replace(sc, skills={**sc.skills, "place": place})
+    w2 = World.initial(sc2)
+    w2.apply(("grasp",), "a", Task(1, "a", "pick", "ca"))
+    secs = {d: duration_of(Task(2, "a", "place", "ca", d), sc2.robot("a"), w2, sc2) for d in ("bowl", "box")}
+    assert secs == pytest.approx({"bowl": 3.5, "box": 3.9})
 
 
 def drawer_scene() -> Scene:
@@ -249,6 +273,7 @@ def test_least_duration_with_a_fold_is_a_lower_bound_everywhere():
     ("zone: {from: 0.9, to: 0.2}", "duration.zone: 'from' (0.9) must not be after 'to' (0.2)"),
     ("per_fold_metre: 2", "duration.per_fold_metre needs duration.fold_within"),
     ("per_heading_radian: -1", "must be ≥ 0"),
+    ("per_depth_metre: -0.5", "'per_depth_metre' must be ≥ 0, not -0.5"),
 ])
 def test_bad_zone_and_term_fields_are_refused_with_the_file_named(tmp_path, field, says):
     from osdag.errors import OsdagError
