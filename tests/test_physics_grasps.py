@@ -9,7 +9,7 @@ import pytest
 
 from osdag.model import Robot, Scene, SceneObject
 from osdag.physics.footprint import Box
-from osdag.physics.grasps import GRASP_TILTS, blocked_by, candidates
+from osdag.physics.grasps import GRASP_TILTS, PAD_HALF, PAD_OUT, PAD_UP, blocked_by, candidates, first_hit
 
 BASE = (0.0, -0.5, 0.0)
 
@@ -49,6 +49,22 @@ def test_a_pad_that_would_land_on_a_wall_is_blocked():
     # the pads of a closing direction along x sit 4.8 cm out: inside the wall at 5.1 ± 0.5 cm
     assert blocked_by(across_x[0], [wall]) == "bowl's wall"
     assert blocked_by(along_x[0], [wall]) is None
+
+
+def test_a_wall_between_the_open_pad_and_the_cube_blocks_the_grasp():
+    """task2 layout 301: a cube 0.9 cm outside a bowl's wall. Closing along y, the open
+    pad (4.0–5.6 cm from the middle) lands inside the bowl, clear of the wall, but the
+    wall (2.9–3.9 cm out) stands between it and the cube's face (2 cm out): the finger
+    cannot close. Across x the pads close on nothing but the cube."""
+    wall = Box("bowl", "wall", (0.3, -0.5 - 0.034, 0.03), (0.09, 0.005, 0.03))
+    c = candidates("cube", (0.3, -0.5, 0.02), 0.0, None, BASE)
+    along_y = [g for g in c if abs(math.sin(g.yaw)) > 0.99 and g.tilt == 0.0]
+    along_x = [g for g in c if abs(math.cos(g.yaw)) > 0.99 and g.tilt == 0.0]
+    assert blocked_by(along_y[0], [wall]) == "bowl's wall"
+    assert blocked_by(along_x[0], [wall]) is None
+    # the open pad alone (4.8 cm out, 1.3 cm below the grasp point) is clear of the wall
+    open_pad = Box("hand", "pad", (0.3, -0.5 - PAD_OUT, along_y[0].point[2] - PAD_UP), PAD_HALF, 0.0)
+    assert first_hit(open_pad, [wall]) is None
 
 
 sapien = pytest.importorskip("sapien")

@@ -16,8 +16,8 @@ may take an object, best first — pure geometry, no sapien:
 
 Each candidate is tried at several hand tilts (`GRASP_TILTS`, straight down first),
 ranked by a cost (tilt, turn from the radial, offset from the middle, rim after body).
-`check_clear(world, cand, oid)` says whether the open fingers, at the grasp, would
-meet anything but the object (a bowl's wall, another object, the table, a stand) —
+`check_clear(world, cand, oid)` says whether the fingers, open at the grasp or closing
+on the object, would meet anything but the object (a bowl's wall, another object, the table, a stand) —
 by the world's obstacle boxes (`PhysicsWorld.boxes`). `osdag.physics.skills.pick`
 takes, of the candidates that are clear and have a planned descent (IK), the cheapest
 or one nearly as cheap with a shorter joint move (`skills.choose_grasp`), trying those
@@ -128,17 +128,22 @@ def candidates(kind: str, position, yaw: float, lying_axis: float | None, base) 
 
 
 def pad_boxes(g: Grasp, owner: str = "hand") -> list[Box]:
-    """The two open finger pads at grasp `g`, as upright boxes (a tilt moves their
-    centres; their boxes stay upright — a few millimetres of slack)."""
+    """The space each finger pad sweeps at grasp `g`, from open to where it meets the
+    object (`g.width` out from the middle), as upright boxes (a tilt moves their
+    centres; their boxes stay upright — a few millimetres of slack). An open pad clear
+    of a bowl's wall can still have the wall between it and the object."""
     from osdag.physics.geometry import grasp_quat
 
     q = grasp_quat(g.yaw, g.tilt)
+    outer = PAD_OUT + PAD_HALF[1]  # the open pad's outer face
+    inner = min(g.width, PAD_OUT - PAD_HALF[1])  # the closed pad's inner face
+    half = (PAD_HALF[0], (outer - inner) / 2, PAD_HALF[2])
     out = []
     for side in (-1, 1):
         # in the grasp frame: y = closing direction, z = approach (down into the object)
-        local = (0.0, side * PAD_OUT, -PAD_UP)
+        local = (0.0, side * (outer + inner) / 2, -PAD_UP)
         wx, wy, wz = _rotate(q, local)
-        out.append(Box(owner, "pad", (g.point[0] + wx, g.point[1] + wy, g.point[2] + wz), PAD_HALF,
+        out.append(Box(owner, "pad", (g.point[0] + wx, g.point[1] + wy, g.point[2] + wz), half,
                        g.yaw - math.pi / 2))
     return out
 
@@ -175,7 +180,8 @@ def first_hit(box: Box, obstacles: list[Box]) -> str | None:
 
 
 def blocked_by(g: Grasp, obstacles: list[Box]) -> str | None:
-    """What the open pads at grasp `g` would meet (its name), or None when clear."""
+    """What the pads at grasp `g` would meet, open or closing (its name), or None when
+    clear."""
     for pad in pad_boxes(g):
         hit = first_hit(pad, obstacles)
         if hit is not None:
