@@ -412,7 +412,14 @@ def simulate(
                                         "or 'calibrated': each skill's σ as physics showed it (`duration.noise_pct`, "
                                         "from `osdag calibrate`; use with --skills DIR)."),
     runs: Optional[int] = typer.Option(None, "--runs", min=1, max=MAX_RUNS,
-                                       help=f"Monte Carlo: number of noisy runs (needs --noise; at most {MAX_RUNS:,})."),
+                                       help=f"Monte Carlo: number of noisy runs (needs --noise or --faults; at "
+                                       f"most {MAX_RUNS:,})."),
+    faults: Optional[float] = finite_option(
+        None, "--faults", 0.0, 1.0,
+        "Monte Carlo (with --runs): the probability that a pick attempt fails and is tried again, "
+        "as `osdag execute --faults P` injects in physics (a failed attempt takes its whole duration; "
+        "retries: --max-retries, default 3).",
+    ),
     seed: Optional[int] = typer.Option(None, "--seed", help="Monte Carlo (with --runs): random seed [default 0]."),
     histogram: Optional[Path] = typer.Option(None, "--histogram", callback=picture_path,
                                              help="Monte Carlo (with --runs): draw the makespan histogram "
@@ -430,7 +437,8 @@ def simulate(
         "and ask the person done/failed when each is due.",
     ),
     max_retries: Optional[int] = typer.Option(None, "--max-retries", min=0, max=1000,
-                                              help="With --ask-humans: retries of a failed task [default 1]."),
+                                              help="With --ask-humans: retries of a failed task [default 1]; "
+                                              "with --faults: [default 3, as osdag execute]."),
     serve: Optional[str] = typer.Option(
         None, "--serve", metavar="[HOST:PORT]", help="Show the run live in the browser at "
         f"HOST:PORT (default {SERVE_DEFAULT}; :0 picks a free port), paced at real time × "
@@ -450,18 +458,21 @@ def simulate(
     \b
     Examples:  osdag simulate plans/task4.yaml --policy fixed --gantt task4.png
                osdag simulate plans/task5.yaml --noise 10 --runs 500 --histogram mc.png
+               osdag simulate plans/task1.yaml --skills cal/skills --noise calibrated --faults 0.2 --runs 500
                osdag simulate plans/task5.yaml --trace task5.trace.json --csv task5.csv
                osdag simulate plans/human-robot.yaml --serve --speed 2   # live, in the browser
     """
     if noise is not None and runs is None:
         usage_error("--noise does nothing without --runs N (the number of noisy runs)")
-    if runs is not None and noise is None:
-        usage_error("--runs needs --noise PCT: without noise every run is the same dry run")
-    for name, value in (("--seed", seed), ("--histogram", histogram)):
+    if runs is not None and noise is None and faults is None:
+        usage_error("--runs needs --noise PCT (or --faults P): without either every run is the same dry run")
+    for name, value in (("--seed", seed), ("--histogram", histogram), ("--faults", faults)):
         if value is not None and runs is None:
-            usage_error(f"{name} belongs to a Monte Carlo run: add --noise PCT --runs N")
-    if max_retries is not None and not ask_humans and serve is None:
-        usage_error("--max-retries applies to --ask-humans only (or --serve; a dry run's tasks do not fail)")
+            usage_error(f"{name} belongs to a Monte Carlo run: add "
+                        + ("--runs N" if name == "--faults" else "--noise PCT --runs N"))
+    if max_retries is not None and not ask_humans and serve is None and faults is None:
+        usage_error("--max-retries applies to --ask-humans, --serve or --faults only (otherwise a dry "
+                    "run's tasks do not fail)")
     if speed is not None and serve is None:
         usage_error("--speed paces a live run: use it with --serve")
     if serve is not None and runs is not None:
@@ -472,7 +483,7 @@ def simulate(
     from osdag.policies.registry import make_policy
     from osdag.run.sim import simulate as run
 
-    noise_v = _noise(noise) if noise is not None else None
+    noise_v = _noise(noise) if noise is not None else (0.0 if faults is not None else None)
     p = load_valid_plan(plan, allow_outside)
     if skills is not None:
         from osdag.files.load import override_skills
@@ -505,14 +516,15 @@ def simulate(
         raise
     try:
         _report(p, plan, sched, live, as_json=as_json, gantt=gantt, histogram=histogram, trace=trace,
-                csv_out=csv_out, policy=policy, noise=noise_v, runs=runs, seed=seed or 0)
+                csv_out=csv_out, policy=policy, noise=noise_v, runs=runs, seed=seed or 0,
+                faults=(faults or 0.0, 3 if max_retries is None else max_retries))
     finally:
         if live is not None:
             live.close()
 
 
 def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, policy, noise, runs,
-            seed) -> None:
+            seed, faults=(0.0, 3)) -> None:
     """What `simulate` prints after the run (and shows on the live page), then its exit."""
     if sched.complete:  # how far above the best lower bound (issue: bounds for every plan)
         from osdag.policies.bounds import best_bound, gap
@@ -530,7 +542,7 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
     dist = None
     if runs is not None:
         try:
-            dist = _monte_carlo(p, policy, noise, runs, seed, quiet=as_json)
+            dist = _monte_carlo(p, policy, noise, runs, seed, quiet=as_json, faults=faults)
         except OsdagError as e:
             fail(e)
     written = []
@@ -542,7 +554,8 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
 
         _write_picture(lambda: save_histogram(
             dist.makespans, histogram, dry_run=sched.makespan,
-            title=f"{p.name} — {sched.policy}: makespan over {dist.runs} runs, noise {_noise_label(noise)} (seed {seed})",
+            title=f"{p.name} — {sched.policy}: makespan over {dist.runs} runs, noise {_noise_label(noise)}"
+                  + _faults_label(faults) + f" (seed {seed})",
             inputs=inputs),
             histogram)
         written.append(f"makespan histogram written to {histogram}")
@@ -559,12 +572,14 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
     out["critical_path"] = crit
     if dist is not None:
         out["monte_carlo"] = {"noise_pct": noise, "seed": seed, **dist.summary()}
+        if faults[0]:
+            out["monte_carlo"].update(faults=faults[0], max_retries=faults[1])
     if live is not None:
         live.finish(out)
     if as_json:
         typer.echo(json_text(out))  # stdout is this object alone (strict JSON): no other line
     else:
-        _print_schedule(p, sched, crit, dist, noise, seed)
+        _print_schedule(p, sched, crit, dist, noise, seed, faults)
         for w in written:
             typer.echo(w)
     short = not sched.complete or bool(sched.unmet_goals)
@@ -603,6 +618,11 @@ def _noise_label(noise: float | str) -> str:
     return f"{noise:g}%" if isinstance(noise, float) else "calibrated per skill"
 
 
+def _faults_label(faults: tuple[float, int]) -> str:
+    """', pick faults P (R retries)' for a Monte Carlo run with --faults, else ''."""
+    return f", pick faults {faults[0]:g} ({faults[1]} retries)" if faults[0] else ""
+
+
 def _open_live(plan, address: str, mode: str, policy: str, speed: float | None):
     """Start the live view (`osdag.live`) of a run of `plan`, or exit with why not."""
     from osdag.live.session import open_live
@@ -638,7 +658,7 @@ def optional_value(argv: list[str], option: str, default: str) -> list[str]:
     return out
 
 
-def _monte_carlo(plan, policy, noise, runs, seed, quiet):
+def _monte_carlo(plan, policy, noise, runs, seed, quiet, faults=(0.0, 3)):
     from rich.progress import Progress
 
     from osdag.run.sim import monte_carlo
@@ -647,7 +667,7 @@ def _monte_carlo(plan, policy, noise, runs, seed, quiet):
         job = bar.add_task(f"{runs} noisy runs", total=runs)
         return monte_carlo(
             plan, policy, noise_pct=noise, runs=runs, seed=seed,
-            progress=lambda i: bar.update(job, completed=i),
+            progress=lambda i: bar.update(job, completed=i), faults=faults[0], max_retries=faults[1],
         )
 
 
@@ -679,7 +699,7 @@ def _chain(ids: list[int], most: int = 40) -> str:
             + " → ".join(map(str, tail)) + f" ({len(ids)} tasks; --json has them all)")
 
 
-def _print_schedule(plan, sched, crit, dist, noise, seed) -> None:
+def _print_schedule(plan, sched, crit, dist, noise, seed, faults=(0.0, 3)) -> None:
     from osdag.core.graph import critical_path
     from osdag.analysis.report import one_line, summary_rows, terminal_gantt
     from osdag.core.rollforward import roll_forward
@@ -712,9 +732,12 @@ def _print_schedule(plan, sched, crit, dist, noise, seed) -> None:
         typer.echo("goal not reached: " + "; ".join(sched.unmet_goals))
     if dist is not None:
         typer.echo(
-            f"Monte Carlo, {dist.runs} runs, noise {_noise_label(noise)} (seed {seed}): mean {dist.mean:.2f} s, "
+            f"Monte Carlo, {dist.runs} runs, noise {_noise_label(noise)}{_faults_label(faults)} (seed {seed}): "
+            f"mean {dist.mean:.2f} s, "
             f"p50 {dist.p50:.2f} s, p95 {dist.p95:.2f} s, minimum {dist.minimum:.2f} s, "
             f"maximum {dist.maximum:.2f} s" + (f", {dist.incomplete} incomplete" if dist.incomplete else "")
+            + (f", {dist.faulted} failed pick attempts ({dist.faulted / dist.runs:.2f} per run)"
+               if faults[0] else "")
         )
 
 

@@ -11,7 +11,9 @@ the arm does in physics, and ends that much later.
 
 `simulate` returns a `Schedule`; `monte_carlo` repeats it with noisy durations and
 returns the makespan distribution: one σ for every task, or each skill's own
-(`CALIBRATED`: the `noise_pct` that `osdag calibrate` measured in physics).
+(`CALIBRATED`: the `noise_pct` that `osdag calibrate` measured in physics); with
+`faults=P`, each pick attempt also fails with probability P and is retried, as
+`osdag execute --faults P` injects faults in physics (`with_faults`).
 """
 
 from __future__ import annotations
@@ -34,6 +36,12 @@ _GRID = 9
 
 #: `monte_carlo(noise_pct=CALIBRATED)`: each skill's own measured spread
 CALIBRATED = "calibrated"
+#: `monte_carlo(faults=P)`: the skills whose attempts fail with probability P — those
+#: `osdag execute --faults P` injects faults into (a pick's hand opens mid-lift)
+FAULTY = ("pick",)
+#: ... the reason a failed attempt gives, and the retries a task has (as `execute`'s)
+INJECTED = "injected fault: the hand opened mid-lift"
+FAULT_RETRIES = 3
 
 
 def noisy(pct: float, rng: random.Random) -> Callable[[Start], float]:
@@ -69,6 +77,26 @@ def noisy_by_skill(sigmas: dict[str, float], rng: random.Random) -> Callable[[St
         return s.duration * max(0.1, 1.0 + rng.gauss(0.0, sigmas.get(s.task.action, 0.0) / 100.0))
 
     return f
+
+
+def with_faults(p: float, rng: random.Random, perturb: Callable[[Start], float] | None = None):
+    """Fault injection for the dry run, as physics' `--faults P`: (perturb, outcome) for
+    `simulate`. Each attempt of a `FAULTY` skill fails with probability `p`, drawn from
+    `rng` as it starts (after its noise, from `perturb`); a failed attempt takes its
+    whole duration — in physics the pick goes on to mid-lift, lets go and goes home
+    (`benchmarks/physics_calibration.py` measures that against a clean attempt) — and
+    `simulate` retries it while its `max_retries` last."""
+    pending: dict[int, bool] = {}
+
+    def start(s: Start) -> float:
+        d = s.duration if perturb is None else perturb(s)
+        pending[s.task.id] = s.task.action in FAULTY and p > 0 and rng.random() < p
+        return d
+
+    def outcome(s: Start, _now: float) -> str | None:
+        return INJECTED if pending.pop(s.task.id, False) else None
+
+    return start, outcome
 
 
 def simulate(
@@ -192,6 +220,7 @@ class Distribution:
     maximum: float
     incomplete: int  # runs that did not finish every task
     makespans: tuple[float, ...] = field(default=(), repr=False)  # every run's, in run order
+    faulted: int = 0  # attempts failed by an injected fault, over all runs
 
     def summary(self) -> dict:
         """The numbers, without the list of every run's makespan."""
@@ -221,28 +250,42 @@ def monte_carlo(
     runs: int,
     seed: int = 0,
     progress: Callable[[int], None] | None = None,
+    faults: float = 0.0,
+    max_retries: int = FAULT_RETRIES,
 ) -> Distribution:
     """`runs` dry runs with every duration scaled by (1 + Normal(0, noise_pct/100));
-    `noise_pct=CALIBRATED`: each skill's own σ (`skill_noise`)."""
+    `noise_pct=CALIBRATED`: each skill's own σ (`skill_noise`); `faults`: each pick
+    attempt fails with that probability and is retried up to `max_retries` times
+    (`with_faults`), a run whose task fails for good counts as incomplete. The mean,
+    percentiles and extremes are over the runs that finished every task (over all runs
+    when none did: an incomplete run's makespan is when it stopped, not a finish);
+    `makespans` keeps every run's."""
     rng = random.Random(seed)
     if noise_pct == CALIBRATED:
         perturb = noisy_by_skill(skill_noise(plan), rng)
     else:
         perturb = noisy(float(noise_pct), rng)
-    spans, incomplete = [], 0
+    hooks: dict = {"perturb": perturb}
+    if faults:
+        start, outcome = with_faults(faults, rng, perturb)
+        hooks = {"perturb": start, "outcome": outcome, "max_retries": max_retries}
+    spans, finished, faulted = [], [], 0
     for i in range(runs):
-        s = simulate(plan, policy, perturb=perturb)
+        s = simulate(plan, policy, **hooks)
         spans.append(s.makespan)
-        incomplete += not s.complete
+        finished.append(s.complete)
+        faulted += len(s.retried) + sum(t.status == "failed" for t in s.tasks)
         if progress:
             progress(i + 1)
+    done = [x for x, ok in zip(spans, finished) if ok] or spans
     return Distribution(
         runs=runs,
-        mean=statistics.fmean(spans),
-        p50=percentile(spans, 50),
-        p95=percentile(spans, 95),
-        minimum=min(spans),
-        maximum=max(spans),
-        incomplete=incomplete,
+        mean=statistics.fmean(done),
+        p50=percentile(done, 50),
+        p95=percentile(done, 95),
+        minimum=min(done),
+        maximum=max(done),
+        incomplete=finished.count(False),
         makespans=tuple(spans),
+        faulted=faulted,
     )
