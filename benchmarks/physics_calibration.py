@@ -22,17 +22,22 @@ Then, for each run:
 Errors are (predicted − physics) / physics. Target (issue 15): every held-out plan
 within 10 %, mean within 5 %. Then the models fitted to all runs, with their samples
 and spread, and the noise check: per scenario, the physics makespans over its layouts
-against `simulate --noise calibrated` (400 runs) on the shipped layout.
+against `simulate --noise calibrated` (400 runs) on the shipped layout. Last, the fault
+check: each shipped plan run in physics with `--faults P` (`--faults`, default 0.2:
+each pick attempt's hand opens mid-lift with that probability) for `--fault-seeds N`
+seeds, against `simulate --noise calibrated --faults P` (400 runs; the models fitted,
+as for the noise check, to the fault-free runs but the plan's own): the makespan
+distributions, the failed pick attempts per run, and what a failed attempt costs in
+physics against the same task's clean one (the dry run charges one whole attempt).
 
 Run: python benchmarks/physics_calibration.py [--layouts 4] [--shift 0.05] [--policy online]
-     [--first-seed 1] [--save-runs FILE | --load-runs FILE]
+     [--first-seed 1] [--faults 0.2] [--fault-seeds 5] [--save-runs FILE | --load-runs FILE]
 """
 
 from __future__ import annotations
 
 import argparse
 import pickle
-import random
 import statistics
 import time
 from pathlib import Path
@@ -45,7 +50,7 @@ from osdag.physics.calibrate import (
 from osdag.physics.execute import execute
 from osdag.physics.layouts import perturbed
 from osdag.physics.reach import reach_problems
-from osdag.run.sim import noisy_by_skill, simulate, skill_noise
+from osdag.run.sim import CALIBRATED, monte_carlo
 
 
 def pct(pred: float, real: float) -> float:
@@ -65,6 +70,9 @@ def main() -> None:
     ap.add_argument("--first-seed", type=int, default=1,
                     help="seed of the first perturbed layout (others follow): layouts nobody tuned on")
     ap.add_argument("--policy", default="online")
+    ap.add_argument("--faults", type=float, default=0.2,
+                    help="the fault check's probability that a pick attempt fails (0: no fault check)")
+    ap.add_argument("--fault-seeds", type=int, default=5, help="the fault check's physics runs per plan")
     keep = ap.add_mutually_exclusive_group()
     keep.add_argument("--save-runs", type=Path, metavar="FILE",
                       help="also write the physics runs to FILE (a pickle) for --load-runs")
@@ -78,6 +86,7 @@ def main() -> None:
     root = Path(__file__).resolve().parents[1] / "plans"
     t0 = time.perf_counter()
     key = (a.layouts, a.shift, a.first_seed, a.policy)
+    fault_key = (a.faults, a.fault_seeds, a.policy)
     if a.load_runs:
         try:
             with open(a.load_runs, "rb") as f:
@@ -90,12 +99,19 @@ def main() -> None:
             raise SystemExit(f"{a.load_runs}: saved with --layouts/--shift/--first-seed/--policy "
                              f"{saved['key']}, not {key}")
         runs, failed, refused = saved["runs"], saved["failed"], saved["refused"]
+        # runs saved before the fault check (or with other --faults/--fault-seeds) have none
+        faulty = saved.get("fault_runs") if saved.get("fault_key") == fault_key else None
     else:
         runs, failed, refused = physics_runs(root, a)
+        faulty = fault_runs(root, a) if a.faults > 0 else None
         if a.save_runs:
             with open(a.save_runs, "wb") as f:
-                pickle.dump({"key": key, "runs": runs, "failed": failed, "refused": refused}, f)
+                pickle.dump({"key": key, "runs": runs, "failed": failed, "refused": refused,
+                             "fault_key": fault_key, "fault_runs": faulty}, f)
     report(runs, failed, refused, a, time.perf_counter() - t0)
+    if a.faults > 0:
+        print()
+        fault_check(runs, faulty, a)
 
 
 def physics_runs(root: Path, a):
@@ -115,6 +131,71 @@ def physics_runs(root: Path, a):
             else:
                 failed.append(p.name)
     return runs, failed, refused
+
+
+def fault_runs(root: Path, a) -> dict[str, list]:
+    """Each shipped plan in physics with pick faults: {plan name: [schedule per seed]}."""
+    return {p.name: [execute(p, a.policy, seed=k, faults=a.faults).schedule for k in range(a.fault_seeds)]
+            for p in (load_plan(path) for path in sorted(root.glob("task*.yaml")))}
+
+
+def attempt_costs(schedules) -> list[float]:
+    """Per pick that failed by an injected fault and then was done: its failed attempts'
+    mean seconds over its clean attempt's (a retry starts as the failed attempt ends)."""
+    out = []
+    for s in schedules:
+        rows = s.by_id()
+        for o in s.extra["outcomes"]:
+            fs = o.get("failures") or []
+            if o.get("status") != "done" or not fs or not all(f["fault"] for f in fs) or o.get("recoveries"):
+                continue
+            ends = [rows[o["id"]].start] + [f["at"] for f in fs]
+            failed = [b - a for a, b in zip(ends, ends[1:])]
+            clean = rows[o["id"]].end - ends[-1]
+            if clean > 0:
+                out.append(statistics.fmean(failed) / clean)
+    return out
+
+
+def fault_check(runs, faulty, a) -> None:
+    """Physics with pick faults against the dry run's calibrated Monte Carlo with the
+    same faults (`simulate --noise calibrated --faults P`)."""
+    print(f"fault check: each shipped plan in physics with --faults {a.faults:g}, seeds 0..{a.fault_seeds - 1}, "
+          f"against simulate --noise calibrated --faults {a.faults:g} (400 runs, models fitted to the "
+          "fault-free runs but the plan's own)")
+    if faulty is None:
+        print("  (the saved runs have no fault runs with these --faults/--fault-seeds: run physics again "
+              "with --save-runs)")
+        return
+    samples = {p.name: samples_of(p, s) for _f, p, s in runs}
+    print(f"  {'plan':<26} {'physics mean':>12} {'sd':>5} {'done':>5} {'fails/run':>9}   {'dry run mean':>12} "
+          f"{'sd':>5} {'fails/run':>9} {'p5..p95':>15}  physics inside")
+    costs, inside_all, n_all = [], 0, 0
+    for _f, plan, _s in runs:
+        if "~" in plan.name or plan.name not in faulty:
+            continue
+        scheds = faulty[plan.name]
+        costs += attempt_costs(scheds)
+        others = [x for n, v in samples.items() if n != plan.name for x in v]
+        try:
+            d = _spans(with_models(plan, models_of(fit_models(others))), a.policy, faults=a.faults)
+        except OsdagError as e:
+            print(f"  {plan.name:<26} {e}")
+            continue
+        done = [s for s in scheds if s.extra.get("success")]
+        phys = [s.makespan for s in done]
+        fails = statistics.fmean(sum(len(o.get("failures") or []) for o in s.extra["outcomes"]) for s in scheds)
+        inside = sum(d["p5"] <= x <= d["p95"] for x in phys)
+        inside_all, n_all = inside_all + inside, n_all + len(phys)
+        sd = statistics.pstdev(phys) if len(phys) > 1 else 0.0
+        mean = f"{statistics.fmean(phys):12.2f}" if phys else f"{'-':>12}"
+        print(f"  {plan.name:<26} {mean} {sd:5.2f} {len(done):>2}/{len(scheds):<2} {fails:9.2f}   "
+              f"{d['mean']:12.2f} {d['sd']:5.2f} {d['fails']:9.2f} {d['p5']:7.2f}..{d['p95']:<7.2f}  "
+              f"{inside}/{len(phys)}")
+    print(f"  physics inside the dry run's p5..p95: {inside_all}/{n_all}")
+    if costs:
+        print(f"  a failed pick attempt in physics costs {statistics.fmean(costs):.2f}× the same task's clean "
+              f"attempt (median {statistics.median(costs):.2f}, {len(costs)} picks); the dry run charges 1.00×")
 
 
 def report(runs, failed, refused, a, wall: float) -> None:
@@ -200,13 +281,14 @@ def depends(runs) -> None:
               + " ".join(cells) + f"   {statistics.fmean(o.get('waited', 0.0) for o in os_):.2f}")
 
 
-def _spans(plan, policy, runs: int = 400) -> dict[str, float]:
-    """What `osdag simulate --noise calibrated --runs 400` draws (seed 0), with its sd and p5."""
-    rng = random.Random(0)
-    perturb = noisy_by_skill(skill_noise(plan), rng)
-    xs = sorted(simulate(plan, policy, perturb=perturb).makespan for _ in range(runs))
-    return {"mean": statistics.fmean(xs), "sd": statistics.pstdev(xs), "p5": xs[runs // 20],
-            "p95": xs[runs - 1 - runs // 20]}
+def _spans(plan, policy, runs: int = 400, faults: float = 0.0) -> dict[str, float]:
+    """What `osdag simulate --noise calibrated --runs 400 [--faults P]` draws (seed 0):
+    over the runs that finished, the mean, sd, p5 and p95; and failed attempts per run."""
+    d = monte_carlo(plan, policy, noise_pct=CALIBRATED, runs=runs, faults=faults)
+    xs = sorted(d.finished_makespans())
+    n = len(xs)
+    return {"mean": statistics.fmean(xs), "sd": statistics.pstdev(xs), "p5": xs[n // 20],
+            "p95": xs[n - 1 - n // 20], "fails": d.faulted / runs}
 
 
 if __name__ == "__main__":

@@ -221,10 +221,21 @@ class Distribution:
     incomplete: int  # runs that did not finish every task
     makespans: tuple[float, ...] = field(default=(), repr=False)  # every run's, in run order
     faulted: int = 0  # attempts failed by an injected fault, over all runs
+    finished: tuple[bool, ...] = field(default=(), repr=False)  # whether each run finished every task
 
     def summary(self) -> dict:
-        """The numbers, without the list of every run's makespan."""
-        return {k: v for k, v in asdict(self).items() if k != "makespans"}
+        """The numbers, without the lists of every run's makespan and finish."""
+        return {k: v for k, v in asdict(self).items() if k not in ("makespans", "finished")}
+
+    def finished_makespans(self) -> list[float]:
+        """What the statistics are over (`over_finished`)."""
+        return over_finished(self.makespans, self.finished)
+
+
+def over_finished(makespans, finished) -> list[float]:
+    """The makespans of the runs that finished every task, or every run's when none
+    did (an incomplete run's makespan is when it stopped, not a finish)."""
+    return [x for x, ok in zip(makespans, finished) if ok] or list(makespans)
 
 
 def percentile(xs: list[float], q: float) -> float:
@@ -277,7 +288,7 @@ def monte_carlo(
         faulted += len(s.retried) + sum(t.status == "failed" for t in s.tasks)
         if progress:
             progress(i + 1)
-    done = [x for x, ok in zip(spans, finished) if ok] or spans
+    done = over_finished(spans, finished)
     return Distribution(
         runs=runs,
         mean=statistics.fmean(done),
@@ -288,4 +299,5 @@ def monte_carlo(
         incomplete=finished.count(False),
         makespans=tuple(spans),
         faulted=faulted,
+        finished=tuple(finished),
     )
