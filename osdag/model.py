@@ -167,6 +167,10 @@ class Scene:
     def object(self, oid: str) -> SceneObject:
         return self._object_index[oid]
 
+    def find_object(self, oid: str) -> SceneObject | None:
+        """The object named `oid`, or None (e.g. a robot's id, a handoff's destination)."""
+        return self._object_index.get(oid)
+
     @property
     def robot_ids(self) -> tuple[str, ...]:
         return tuple(r.id for r in self.robots)

@@ -147,6 +147,11 @@ def test_a_place_into_a_box_counts_its_depth_a_handoff_none():
     w2.apply(("grasp",), "a", Task(1, "a", "pick", "ca"))
     secs = {d: duration_of(Task(2, "a", "place", "ca", d), sc2.robot("a"), w2, sc2) for d in ("bowl", "box")}
     assert secs == pytest.approx({"bowl": 3.5, "box": 3.9})
+    # the lower bounds' relaxation keeps the depth: the scene fixes it
+    from osdag.core.world import least_duration
+
+    assert least_duration(Task(2, "a", "place", "ca", "box"), sc2.robot("a"), sc2) == pytest.approx(3.9)
+    assert least_duration(Task(2, "a", "handoff", "ca", "b"), sc2.robot("a"), sc2) == pytest.approx(3.0)
 
 
 def drawer_scene() -> Scene:

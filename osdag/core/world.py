@@ -347,10 +347,15 @@ def motion_of(task: Task, robot: Robot, world: World, needs_destination: bool) -
         turns_from = math.atan2(start[1] - robot.base[1], start[0] - robot.base[0])
     h = math.atan2(p[1] - robot.base[1], p[0] - robot.base[0]) - turns_from
     heading = abs(math.atan2(math.sin(h), math.cos(h))) if math.hypot(p[0] - robot.base[0], p[1] - robot.base[1]) > 1e-9 else 0.0
-    depth = 0.0
-    if needs_destination and task.destination and task.destination not in world.holding:
-        depth = depth_of(world.scene.object(task.destination).kind)  # not a robot: an object
-    return Motion(distance(robot.base, p), carry, turn, max(0.0, float(p[2])), heading, depth)
+    return Motion(distance(robot.base, p), carry, turn, max(0.0, float(p[2])), heading,
+                  destination_depth(task, world.scene, needs_destination))
+
+
+def destination_depth(task: Task, scene: Scene, needs_destination: bool) -> float:
+    """How far the floor of the scene object a task places into lies below its rim
+    (`osdag.shapes.depth_of`); 0 for a task with no destination or one that is a robot."""
+    dest = scene.find_object(task.destination) if needs_destination and task.destination else None
+    return depth_of(dest.kind) if dest is not None else 0.0
 
 
 def duration_of(task: Task, robot: Robot, world: World, scene: Scene) -> float:
@@ -372,10 +377,12 @@ def least_duration(task: Task, robot: Robot, scene: Scene) -> float:
     """The least `duration_of` can be for `task` on `robot`, wherever things are: its
     `duration`, else the least of the skill model at distance 0, at the robot's reach
     and at its fold radius (the model is piecewise linear in the distance: a negative
-    `per_metre` is fastest far away, a fold term near its radius) × speed, never below
-    0. A relaxation for lower bounds.
+    `per_metre` is fastest far away, a fold term near its radius), with the depth of
+    its destination (fixed by the scene), × speed, never below 0. A relaxation for
+    lower bounds.
     """
     if task.duration is not None:
         return float(task.duration)
-    m = scene.skills[task.action].duration
-    return max(0.0, min(m.seconds(0.0), m.seconds(robot.reach), m.seconds(m.fold_within)) * robot.speed)
+    sk = scene.skills[task.action]
+    m, depth = sk.duration, destination_depth(task, scene, sk.needs_destination)
+    return max(0.0, min(m.seconds(r, depth=depth) for r in (0.0, robot.reach, m.fold_within)) * robot.speed)
