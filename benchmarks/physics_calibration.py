@@ -27,8 +27,9 @@ check: each shipped plan run in physics with `--faults P` (`--faults`, default 0
 each pick attempt's hand opens mid-lift with that probability) for `--fault-seeds N`
 seeds, against `simulate --noise calibrated --faults P` (400 runs; the models fitted,
 as for the noise check, to the fault-free runs but the plan's own): the makespan
-distributions, the failed pick attempts per run, and what a failed attempt costs in
-physics against the same task's clean one (the dry run charges one whole attempt).
+distributions, the injected faults per run, the dry run replaying each physics run's
+own failures (the same attempts failing), and what a failed attempt costs in physics
+against the same task's clean one (the dry run charges one whole attempt).
 
 Run: python benchmarks/physics_calibration.py [--layouts 4] [--shift 0.05] [--policy online]
      [--first-seed 1] [--faults 0.2] [--fault-seeds 5] [--save-runs FILE | --load-runs FILE]
@@ -50,7 +51,7 @@ from osdag.physics.calibrate import (
 from osdag.physics.execute import execute
 from osdag.physics.layouts import perturbed
 from osdag.physics.reach import reach_problems
-from osdag.run.sim import CALIBRATED, monte_carlo
+from osdag.run.sim import CALIBRATED, FAULT_RETRIES, monte_carlo, simulate
 
 
 def pct(pred: float, real: float) -> float:
@@ -157,6 +158,19 @@ def attempt_costs(schedules) -> list[float]:
     return out
 
 
+def replayed(plan, sched, policy: str) -> float:
+    """The dry run's makespan of `plan` with the very attempts failing that failed in the
+    physics run `sched` (each task's first k attempts, k its failures there)."""
+    fails = {o["id"]: len(o.get("failures") or []) for o in sched.extra["outcomes"]}
+    seen: dict[int, int] = {}
+
+    def outcome(s, _now):
+        k = seen[s.task.id] = seen.get(s.task.id, 0) + 1
+        return "failed in physics" if k <= fails.get(s.task.id, 0) else None
+
+    return simulate(plan, policy, outcome=outcome, max_retries=FAULT_RETRIES).makespan
+
+
 def fault_check(runs, faulty, a) -> None:
     """Physics with pick faults against the dry run's calibrated Monte Carlo with the
     same faults (`simulate --noise calibrated --faults P`)."""
@@ -168,31 +182,40 @@ def fault_check(runs, faulty, a) -> None:
               "with --save-runs)")
         return
     samples = {p.name: samples_of(p, s) for _f, p, s in runs}
-    print(f"  {'plan':<26} {'physics mean':>12} {'sd':>5} {'done':>5} {'fails/run':>9}   {'dry run mean':>12} "
-          f"{'sd':>5} {'fails/run':>9} {'p5..p95':>15}  physics inside")
-    costs, inside_all, n_all = [], 0, 0
+    print(f"  {'plan':<26} {'physics mean':>12} {'sd':>5} {'done':>5} {'faults/run':>10}   {'dry run mean':>12} "
+          f"{'sd':>5} {'faults/run':>10} {'p5..p95':>15}  physics inside  replayed error")
+    costs, inside_all, n_all, replay_errs = [], 0, 0, []
     for _f, plan, _s in runs:
         if "~" in plan.name or plan.name not in faulty:
             continue
         scheds = faulty[plan.name]
         costs += attempt_costs(scheds)
         others = [x for n, v in samples.items() if n != plan.name for x in v]
+        model_plan = with_models(plan, models_of(fit_models(others)))
         try:
-            d = _spans(with_models(plan, models_of(fit_models(others))), a.policy, faults=a.faults)
+            d = _spans(model_plan, a.policy, faults=a.faults)
         except OsdagError as e:
             print(f"  {plan.name:<26} {e}")
             continue
         done = [s for s in scheds if s.extra.get("success")]
         phys = [s.makespan for s in done]
-        fails = statistics.fmean(sum(len(o.get("failures") or []) for o in s.extra["outcomes"]) for s in scheds)
+        errs = [pct(replayed(model_plan, s, a.policy), s.makespan) for s in done]
+        replay_errs += errs
+        # the injected faults only (a grasp can also miss by itself), as the dry run counts
+        fails = statistics.fmean(sum(f["fault"] for o in s.extra["outcomes"] for f in o.get("failures") or [])
+                                 for s in scheds)
         inside = sum(d["p5"] <= x <= d["p95"] for x in phys)
         inside_all, n_all = inside_all + inside, n_all + len(phys)
         sd = statistics.pstdev(phys) if len(phys) > 1 else 0.0
         mean = f"{statistics.fmean(phys):12.2f}" if phys else f"{'-':>12}"
-        print(f"  {plan.name:<26} {mean} {sd:5.2f} {len(done):>2}/{len(scheds):<2} {fails:9.2f}   "
-              f"{d['mean']:12.2f} {d['sd']:5.2f} {d['fails']:9.2f} {d['p5']:7.2f}..{d['p95']:<7.2f}  "
-              f"{inside}/{len(phys)}")
+        rep = " ".join(f"{e:+.1f}%" for e in errs)
+        print(f"  {plan.name:<26} {mean} {sd:5.2f} {len(done):>2}/{len(scheds):<2} {fails:10.2f}   "
+              f"{d['mean']:12.2f} {d['sd']:5.2f} {d['fails']:10.2f} {d['p5']:7.2f}..{d['p95']:<7.2f}  "
+              f"{inside}/{len(phys):<13} {rep}")
     print(f"  physics inside the dry run's p5..p95: {inside_all}/{n_all}")
+    if replay_errs:
+        print(f"  replayed (the dry run with the attempts failing that failed in physics): mean error "
+              f"{statistics.fmean(replay_errs):+.1f}%, mean |error| {statistics.fmean(map(abs, replay_errs)):.1f}%")
     if costs:
         print(f"  a failed pick attempt in physics costs {statistics.fmean(costs):.2f}× the same task's clean "
               f"attempt (median {statistics.median(costs):.2f}, {len(costs)} picks); the dry run charges 1.00×")

@@ -43,7 +43,8 @@ class DurationModel:
     rest to pick and back to rest after a place; after the robot's open or close, from
     that handle), plus `per_fold_metre` times how much
     nearer the base than `fold_within` the target is (an arm folds to reach close in,
-    and is slower there), plus, for a place, `per_depth_metre * depth` (how far the
+    and is slower there), plus, for a skill with a destination object (a place),
+    `per_depth_metre * depth` (how far the
     destination's floor lies below its rim, `osdag.shapes.depth_of`: a box's line
     down is longer than a bowl's). The terms beyond
     `per_metre` are 0 unless a manifest (e.g. `osdag calibrate`'s) gives them.

@@ -68,7 +68,7 @@ def shape_of(kind: str) -> Shape:
 def depth_of(kind: str) -> float:
     """How far a destination's floor lies below its rim (m): what a place lowers an
     object through. A container's inner depth; for a plain object (placed on top) the
-    headroom `ON_TOP` a place keeps above it. `PhysicsWorld.inner` uses it too.
+    headroom `ON_TOP` a place keeps above it — the rim − floor of `PhysicsWorld.inner`.
 
     >>> round(depth_of("bowl"), 3), round(depth_of("box"), 3), round(depth_of("drawer"), 3)
     (0.05, 0.09, 0.07)

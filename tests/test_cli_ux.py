@@ -103,7 +103,7 @@ def test_import_stg_robots_is_dash_r_and_old_dash_m_still_works(tmp_path: Path):
     (["--seed", "3"], "--seed belongs to a Monte Carlo run"),
     (["--histogram", "h.png"], "--histogram belongs to a Monte Carlo run"),
     (["--time-limit", "2"], "--time-limit applies to --policy optimal only"),
-    (["--max-retries", "2"], "--max-retries applies to --ask-humans, --serve or --faults only"),
+    (["--max-retries", "2"], "--max-retries applies to --ask-humans, --serve or --faults P above 0 only"),
 ])
 def test_options_that_would_do_nothing_are_usage_errors(args, message):
     r = run("simulate", TASK1, *args)

@@ -111,3 +111,16 @@ def test_validate_says_which_reach_check_ran():
     assert r.exit_code == 0, r.output
     assert r.exception is None or isinstance(r.exception, SystemExit)
     assert "reach by IK for every grasp and set-down" in r.output
+
+
+def test_what_physics_places_through_is_the_depth_the_dry_run_counts():
+    """`PhysicsWorld.inner`'s rim − floor is `osdag.shapes.depth_of` for every container
+    kind, the drawer and a plain object (placed on top)."""
+    from osdag.physics.build import build
+    from osdag.shapes import CONTAINERS, depth_of
+
+    r = Robot("arm_a", "manipulator", BASE, 0.85, ("pick", "place"))
+    for k in sorted(CONTAINERS) + ["cube"]:  # one world each: a drawer's travel stays clear
+        w = build(Scene("s", (r,), (SceneObject(k, k, (0.0, 0.15, 0.2 if k == "drawer" else 0.05)),), {}))
+        _c, _yaw, _hx, _hy, floor, rim = w.inner(k)
+        assert rim - floor == pytest.approx(depth_of(k), abs=1e-6), k  # poses are float32

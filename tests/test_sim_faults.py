@@ -36,20 +36,17 @@ def test_no_faults_is_the_plain_dry_run():
 
 
 def test_the_makespans_match_the_same_draws_replayed_by_hand():
-    # the second method: the draws `monte_carlo` makes, in its order — per start one
-    # Gaussian for the noise (σ 0: no effect), then, for a pick only, one uniform for the
-    # fault — replayed without the simulator
+    # the second method: the draws `monte_carlo` makes — per pick start one uniform from
+    # the faults' own stream — replayed without the simulator
     p, runs, seed = 0.4, 300, 11
     d = monte_carlo(pick_then_work(), noise_pct=0.0, runs=runs, seed=seed, faults=p)
-    rng = random.Random(seed)
+    rng = random.Random(f"osdag-faults-{seed}")
     want, finished = [], []
     for _ in range(runs):
         attempts = 0
         while True:
             attempts += 1
-            rng.gauss(0.0, 0.0)
             if not rng.random() < p:
-                rng.gauss(0.0, 0.0)  # the work's start
                 want.append(2.0 * attempts + 3.0)
                 finished.append(True)
                 break
@@ -59,10 +56,42 @@ def test_the_makespans_match_the_same_draws_replayed_by_hand():
                 break
     assert list(d.makespans) == pytest.approx(want)
     assert d.incomplete == finished.count(False) and d.incomplete > 0  # 0.4⁴: a few of 300
-    done = [x for x, ok in zip(want, finished) if ok]
-    assert d.mean == pytest.approx(sum(done) / len(done))
+    done = sorted(x for x, ok in zip(want, finished) if ok)
+    assert d.mean == pytest.approx(sum(done) / len(done))  # over the runs that finished
+    assert (d.minimum, d.maximum) == (done[0], done[-1]) and d.maximum <= 11.0  # 4 attempts: 8 + 3
+    assert d.finished_makespans() == pytest.approx([x for x, ok in zip(want, finished) if ok])
     assert d.faulted == sum(round((x - 3.0) / 2.0) - 1 if ok else round(x / 2.0)
                             for x, ok in zip(want, finished))
+
+
+def test_faults_leave_the_noise_draws_as_they_were():
+    # the faults draw from their own stream: with faults that never fire (P tiny, one run)
+    # the noisy makespans are those without faults
+    a = monte_carlo(pick_then_work(), noise_pct=10.0, runs=20, seed=4)
+    b = monte_carlo(pick_then_work(), noise_pct=10.0, runs=20, seed=4, faults=1e-12)
+    assert a.makespans == b.makespans and b.faulted == 0
+
+
+def test_a_persons_pick_is_never_faulted_as_in_physics():
+    # physics injects no fault into a person's task (`execute`: fault = False if human)
+    from osdag.files.load import load_plan
+
+    plan = load_plan(ROOT / "plans" / "human-robot.yaml")
+    people = {r.id for r in plan.scene.robots if r.kind == "human"}
+    picks = [t for t in plan.tasks if t.action == "pick"]
+    assert people and any(t.robot in people for t in picks) and any(t.robot not in people for t in picks)
+    d = monte_carlo(plan, noise_pct=0.0, runs=3, faults=1.0, max_retries=0)
+    start, outcome = with_faults(1.0, random.Random(0), people=frozenset(people))
+    s = simulate(plan, perturb=start, outcome=outcome, max_retries=0)
+    failed = {t.id for t in s.tasks if t.status == "failed"}
+    assert failed and all(plan.task(i).robot not in people for i in failed)
+    assert d.faulted == 3 * len(failed)
+
+
+def test_the_fault_retries_are_executes():
+    from osdag.physics.execute import MAX_RETRIES
+
+    assert FAULT_RETRIES == MAX_RETRIES
 
 
 def test_a_failed_pick_is_retried_in_the_schedule_with_its_reason():
@@ -81,6 +110,12 @@ def test_simulate_faults_on_the_command_line():
     assert mc["faulted"] > 0 and mc["mean"] > json.loads(r.output)["makespan"]
     text = CliRunner().invoke(app, ["simulate", task1, "--faults", "0.2", "--runs", "50", "--seed", "1"]).output
     assert "pick faults 0.2 (3 retries)" in text and "failed pick attempts" in text
+    one = json.loads(CliRunner().invoke(app, ["simulate", task1, "--json", "--faults", "1", "--runs", "2",
+                                              "--max-retries", "1"]).output)["monte_carlo"]
+    # 4 picks, each tried twice and failing; no run finishes
+    assert one["max_retries"] == 1 and one["faulted"] == 2 * 4 * 2 and one["incomplete"] == 2
+    bad = CliRunner().invoke(app, ["simulate", task1, "--faults", "0", "--runs", "3"])
+    assert bad.exit_code == 2 and "--runs needs --noise PCT (or --faults P above 0)" in bad.output
     bad = CliRunner().invoke(app, ["simulate", task1, "--faults", "0.2"])
     assert bad.exit_code == 2 and "--faults belongs to a Monte Carlo run: add --runs N" in bad.output
     bad = CliRunner().invoke(app, ["simulate", task1, "--faults", "1.5", "--runs", "3"])

@@ -464,15 +464,16 @@ def simulate(
     """
     if noise is not None and runs is None:
         usage_error("--noise does nothing without --runs N (the number of noisy runs)")
-    if runs is not None and noise is None and faults is None:
-        usage_error("--runs needs --noise PCT (or --faults P): without either every run is the same dry run")
+    if runs is not None and noise is None and not faults:
+        usage_error("--runs needs --noise PCT (or --faults P above 0): without either every run is the same "
+                    "dry run")
     for name, value in (("--seed", seed), ("--histogram", histogram), ("--faults", faults)):
         if value is not None and runs is None:
             usage_error(f"{name} belongs to a Monte Carlo run: add "
-                        + ("--runs N" if name == "--faults" else "--noise PCT --runs N"))
-    if max_retries is not None and not ask_humans and serve is None and faults is None:
-        usage_error("--max-retries applies to --ask-humans, --serve or --faults only (otherwise a dry "
-                    "run's tasks do not fail)")
+                        + ("--runs N" if name == "--faults" else "--noise PCT (or --faults P) --runs N"))
+    if max_retries is not None and not ask_humans and serve is None and not faults:
+        usage_error("--max-retries applies to --ask-humans, --serve or --faults P above 0 only (otherwise a "
+                    "dry run's tasks do not fail)")
     if speed is not None and serve is None:
         usage_error("--speed paces a live run: use it with --serve")
     if serve is not None and runs is not None:
@@ -481,7 +482,7 @@ def simulate(
         usage_error(f"--time-limit applies to --policy optimal only (this run uses {policy})")
 
     from osdag.policies.registry import make_policy
-    from osdag.run.sim import simulate as run
+    from osdag.run.sim import FAULT_RETRIES, simulate as run
 
     noise_v = _noise(noise) if noise is not None else (0.0 if faults is not None else None)
     p = load_valid_plan(plan, allow_outside)
@@ -517,14 +518,14 @@ def simulate(
     try:
         _report(p, plan, sched, live, as_json=as_json, gantt=gantt, histogram=histogram, trace=trace,
                 csv_out=csv_out, policy=policy, noise=noise_v, runs=runs, seed=seed or 0,
-                faults=(faults or 0.0, 3 if max_retries is None else max_retries))
+                faults=None if faults is None else (faults, FAULT_RETRIES if max_retries is None else max_retries))
     finally:
         if live is not None:
             live.close()
 
 
 def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, policy, noise, runs,
-            seed, faults=(0.0, 3)) -> None:
+            seed, faults=None) -> None:
     """What `simulate` prints after the run (and shows on the live page), then its exit."""
     if sched.complete:  # how far above the best lower bound (issue: bounds for every plan)
         from osdag.policies.bounds import best_bound, gap
@@ -553,8 +554,8 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
         from osdag.analysis.report import save_histogram
 
         _write_picture(lambda: save_histogram(
-            dist.makespans, histogram, dry_run=sched.makespan,
-            title=f"{p.name} — {sched.policy}: makespan over {dist.runs} runs, noise {_noise_label(noise)}"
+            dist.finished_makespans(), histogram, dry_run=sched.makespan,
+            title=f"{p.name} — {sched.policy}: makespan over {_runs_label(dist)}, noise {_noise_label(noise)}"
                   + _faults_label(faults) + f" (seed {seed})",
             inputs=inputs),
             histogram)
@@ -572,7 +573,7 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
     out["critical_path"] = crit
     if dist is not None:
         out["monte_carlo"] = {"noise_pct": noise, "seed": seed, **dist.summary()}
-        if faults[0]:
+        if faults is not None:
             out["monte_carlo"].update(faults=faults[0], max_retries=faults[1])
     if live is not None:
         live.finish(out)
@@ -618,9 +619,20 @@ def _noise_label(noise: float | str) -> str:
     return f"{noise:g}%" if isinstance(noise, float) else "calibrated per skill"
 
 
-def _faults_label(faults: tuple[float, int]) -> str:
+def _faults_label(faults: tuple[float, int] | None) -> str:
     """', pick faults P (R retries)' for a Monte Carlo run with --faults, else ''."""
-    return f", pick faults {faults[0]:g} ({faults[1]} retries)" if faults[0] else ""
+    if faults is None:
+        return ""
+    return f", pick faults {faults[0]:g} ({faults[1]} {'retry' if faults[1] == 1 else 'retries'})"
+
+
+def _runs_label(dist) -> str:
+    """'N runs', or what the statistics are over when some runs did not finish."""
+    if not dist.incomplete:
+        return f"{dist.runs} runs"
+    done = dist.runs - dist.incomplete
+    return (f"the {done} of {dist.runs} runs that finished" if done
+            else f"{dist.runs} runs (none finished: when each stopped)")
 
 
 def _open_live(plan, address: str, mode: str, policy: str, speed: float | None):
@@ -658,7 +670,7 @@ def optional_value(argv: list[str], option: str, default: str) -> list[str]:
     return out
 
 
-def _monte_carlo(plan, policy, noise, runs, seed, quiet, faults=(0.0, 3)):
+def _monte_carlo(plan, policy, noise, runs, seed, quiet, faults=None):
     from rich.progress import Progress
 
     from osdag.run.sim import monte_carlo
@@ -667,7 +679,8 @@ def _monte_carlo(plan, policy, noise, runs, seed, quiet, faults=(0.0, 3)):
         job = bar.add_task(f"{runs} noisy runs", total=runs)
         return monte_carlo(
             plan, policy, noise_pct=noise, runs=runs, seed=seed,
-            progress=lambda i: bar.update(job, completed=i), faults=faults[0], max_retries=faults[1],
+            progress=lambda i: bar.update(job, completed=i),
+            **({} if faults is None else {"faults": faults[0], "max_retries": faults[1]}),
         )
 
 
@@ -699,7 +712,7 @@ def _chain(ids: list[int], most: int = 40) -> str:
             + " → ".join(map(str, tail)) + f" ({len(ids)} tasks; --json has them all)")
 
 
-def _print_schedule(plan, sched, crit, dist, noise, seed, faults=(0.0, 3)) -> None:
+def _print_schedule(plan, sched, crit, dist, noise, seed, faults=None) -> None:
     from osdag.core.graph import critical_path
     from osdag.analysis.report import one_line, summary_rows, terminal_gantt
     from osdag.core.rollforward import roll_forward
@@ -735,9 +748,10 @@ def _print_schedule(plan, sched, crit, dist, noise, seed, faults=(0.0, 3)) -> No
             f"Monte Carlo, {dist.runs} runs, noise {_noise_label(noise)}{_faults_label(faults)} (seed {seed}): "
             f"mean {dist.mean:.2f} s, "
             f"p50 {dist.p50:.2f} s, p95 {dist.p95:.2f} s, minimum {dist.minimum:.2f} s, "
-            f"maximum {dist.maximum:.2f} s" + (f", {dist.incomplete} incomplete" if dist.incomplete else "")
+            f"maximum {dist.maximum:.2f} s"
+            + (f" over {_runs_label(dist)}, {dist.incomplete} incomplete" if dist.incomplete else "")
             + (f", {dist.faulted} failed pick attempts ({dist.faulted / dist.runs:.2f} per run)"
-               if faults[0] else "")
+               if faults is not None else "")
         )
 
 

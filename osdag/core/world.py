@@ -370,7 +370,7 @@ def duration_of(task: Task, robot: Robot, world: World, scene: Scene) -> float:
         return float(task.duration)
     skill = scene.skills[task.action]
     m = motion_of(task, robot, world, skill.needs_destination)
-    return skill.duration.seconds(*m) * robot.speed
+    return skill.duration.seconds(**m._asdict()) * robot.speed
 
 
 def least_duration(task: Task, robot: Robot, scene: Scene) -> float:

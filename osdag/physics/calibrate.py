@@ -43,6 +43,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable
 
+from osdag.core.world import destination_depth
 from osdag.files.load import DURATION_TERMS
 from osdag.model import DurationModel, Plan
 
@@ -108,6 +109,9 @@ def samples_of(plan: Plan, schedule) -> list[Sample]:
             continue
         t = plan.task(o["id"])
         speed = robots[o["robot"]].speed or 1.0
+        if "depth" not in o:  # recorded before the depth term: the scene fixes it
+            sk = plan.scene.skills.get(t.action)
+            o = {**o, "depth": destination_depth(t, plan.scene, sk.needs_destination) if sk else 0.0}
         feats = tuple(float(o.get(k, 0.0)) for k in FEATURES)
         # the wait for a work zone is the dry run's to add (`zone`), not the skill's time
         waited = float(o.get("waited", 0.0))

@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any
 from osdag.model import Scene
 from osdag.core.zones import zone_names
 from osdag.physics.geometry import quat_yaw
-from osdag.shapes import CAB_HALF, DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_WALL, TRAY_HALF, TRAY_X, Shape, depth_of
+from osdag.shapes import CAB_HALF, DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_WALL, TRAY_HALF, TRAY_X, ON_TOP, Shape
 
 if TYPE_CHECKING:
     from osdag.physics.arm import Arm
@@ -189,16 +189,18 @@ class PhysicsWorld:
         """(centre, yaw, inner half x, inner half y, floor z, rim z) of a container."""
         b = self.bodies[cid]
         p = self.position(cid)
+        # rim − floor is `osdag.shapes.depth_of(kind)`, which the dry run reads (a test
+        # keeps them equal)
         if b.kind == "drawer":
-            w, rim = DRAWER_WALL, p[2] + TRAY_HALF[2]
-            return (p, b.yaw, TRAY_HALF[0] - w, TRAY_HALF[1] - w, rim - depth_of("drawer"), rim)
+            w = DRAWER_WALL
+            return (p, b.yaw, TRAY_HALF[0] - w, TRAY_HALF[1] - w,
+                    p[2] - TRAY_HALF[2] + w, p[2] + TRAY_HALF[2])
         h = b.spec.half
         if b.spec.shape == "open_box":
-            w, rim = b.spec.wall, p[2] + h[2]
-            return (p, self.object_yaw(cid), h[0] - w, h[1] - w, rim - depth_of(b.kind), rim)
+            w = b.spec.wall
+            return (p, self.object_yaw(cid), h[0] - w, h[1] - w, p[2] - h[2] + w, p[2] + h[2])
         # a plain object: "on" it
-        top = p[2] + h[2]
-        return (p, self.object_yaw(cid), h[0], h[1], top, top + depth_of(b.kind))
+        return (p, self.object_yaw(cid), h[0], h[1], p[2] + h[2], p[2] + h[2] + ON_TOP)
 
     def is_in(self, oid: str, cid: str, slack: float = 0.01) -> bool:
         """Whether object `oid` lies in (or on) container/object `cid`, judged by poses."""

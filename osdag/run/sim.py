@@ -39,7 +39,8 @@ CALIBRATED = "calibrated"
 #: `monte_carlo(faults=P)`: the skills whose attempts fail with probability P — those
 #: `osdag execute --faults P` injects faults into (a pick's hand opens mid-lift)
 FAULTY = ("pick",)
-#: ... the reason a failed attempt gives, and the retries a task has (as `execute`'s)
+#: ... the reason a failed attempt gives, and the retries a task has (as
+#: `osdag.physics.execute.MAX_RETRIES`; a test keeps them equal)
 INJECTED = "injected fault: the hand opened mid-lift"
 FAULT_RETRIES = 3
 
@@ -79,18 +80,21 @@ def noisy_by_skill(sigmas: dict[str, float], rng: random.Random) -> Callable[[St
     return f
 
 
-def with_faults(p: float, rng: random.Random, perturb: Callable[[Start], float] | None = None):
+def with_faults(p: float, rng: random.Random, perturb: Callable[[Start], float] | None = None,
+                people: frozenset[str] = frozenset()):
     """Fault injection for the dry run, as physics' `--faults P`: (perturb, outcome) for
-    `simulate`. Each attempt of a `FAULTY` skill fails with probability `p`, drawn from
-    `rng` as it starts (after its noise, from `perturb`); a failed attempt takes its
-    whole duration — in physics the pick goes on to mid-lift, lets go and goes home
+    `simulate`. Each attempt of a `FAULTY` skill by a robot not in `people` (physics
+    injects no fault into a person's task) fails with probability `p`, drawn from `rng`
+    as it starts; its duration is `perturb`'s. A failed attempt takes its whole
+    duration — in physics the pick goes on to mid-lift, lets go and goes home
     (`benchmarks/physics_calibration.py` measures that against a clean attempt) — and
     `simulate` retries it while its `max_retries` last."""
     pending: dict[int, bool] = {}
 
     def start(s: Start) -> float:
         d = s.duration if perturb is None else perturb(s)
-        pending[s.task.id] = s.task.action in FAULTY and p > 0 and rng.random() < p
+        pending[s.task.id] = (s.task.action in FAULTY and s.robot not in people and p > 0
+                              and rng.random() < p)
         return d
 
     def outcome(s: Start, _now: float) -> str | None:
@@ -267,7 +271,9 @@ def monte_carlo(
     """`runs` dry runs with every duration scaled by (1 + Normal(0, noise_pct/100));
     `noise_pct=CALIBRATED`: each skill's own σ (`skill_noise`); `faults`: each pick
     attempt fails with that probability and is retried up to `max_retries` times
-    (`with_faults`), a run whose task fails for good counts as incomplete. The mean,
+    (`with_faults`; the faults are drawn from their own random stream, so adding them
+    leaves the noise draws as they were), a run whose task fails for good counts as
+    incomplete. The mean,
     percentiles and extremes are over the runs that finished every task (over all runs
     when none did: an incomplete run's makespan is when it stopped, not a finish);
     `makespans` keeps every run's."""
@@ -278,7 +284,8 @@ def monte_carlo(
         perturb = noisy(float(noise_pct), rng)
     hooks: dict = {"perturb": perturb}
     if faults:
-        start, outcome = with_faults(faults, rng, perturb)
+        people = frozenset(r.id for r in plan.scene.robots if r.kind == "human")
+        start, outcome = with_faults(faults, random.Random(f"osdag-faults-{seed}"), perturb, people)
         hooks = {"perturb": start, "outcome": outcome, "max_retries": max_retries}
     spans, finished, faulted = [], [], 0
     for i in range(runs):
