@@ -194,3 +194,29 @@ def test_a_job_shop_with_too_many_operations_is_refused(tmp_path: Path):
     assert r.exit_code == 1
     assert "bad.jss:2: a job of 3 operations on 2 machines" in r.output
     assert not (tmp_path / "out").exists()
+
+
+def test_a_typo_in_a_skills_vocabulary_is_a_validation_error_not_a_crash(workspace: Path):
+    # the roll-forward cannot judge a check nobody knows: validate stops at the problem
+    place = workspace / "skills" / "place.yaml"
+    place.write_text(place.read_text().replace("holding_object", "holding_objct"))
+    for cmd in ("validate", "simulate"):
+        r = CliRunner().invoke(app, [cmd, str(workspace / "plans" / "task4.yaml")])
+        assert r.exit_code == 1, r.output
+        assert "skill place: unknown precondition 'holding_objct'" in r.output
+        assert "did you mean holding_object?" in r.output and "internal error" not in r.output
+
+
+def test_a_skills_folder_is_checked_as_the_workspace_skills_are(workspace: Path):
+    cal = workspace / "cal"
+    cal.mkdir()
+    text = (workspace / "skills" / "place.yaml").read_text()
+    plan = str(workspace / "plans" / "task4.yaml")
+    (cal / "place.yaml").write_text(text.replace("name: place", "name: put"))
+    r = CliRunner().invoke(app, ["simulate", plan, "--skills", str(cal)])
+    assert r.exit_code == 1 and "the file for skill 'place' says name: 'put'" in r.output
+    # the plan is validated again with the skills it will run with
+    (cal / "place.yaml").write_text(text.replace("release", "relase"))
+    r = CliRunner().invoke(app, ["simulate", plan, "--skills", str(cal)])
+    assert r.exit_code == 1 and "skill place: unknown effect 'relase'" in r.output
+    assert "internal error" not in r.output

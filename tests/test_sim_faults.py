@@ -111,7 +111,7 @@ def test_simulate_faults_on_the_command_line():
     text = CliRunner().invoke(app, ["simulate", task1, "--faults", "0.2", "--runs", "50", "--seed", "1"]).output
     assert "pick faults 0.2 (3 retries)" in text and "failed pick attempts" in text
     one = json.loads(CliRunner().invoke(app, ["simulate", task1, "--json", "--faults", "1", "--runs", "2",
-                                              "--max-retries", "1"]).output)["monte_carlo"]
+                                              "--max-retries", "1"]).stdout)["monte_carlo"]  # stderr warns
     # 4 picks, each tried twice and failing; no run finishes
     assert one["max_retries"] == 1 and one["faulted"] == 2 * 4 * 2 and one["incomplete"] == 2
     bad = CliRunner().invoke(app, ["simulate", task1, "--faults", "0", "--runs", "3"])
@@ -120,3 +120,10 @@ def test_simulate_faults_on_the_command_line():
     assert bad.exit_code == 2 and "--faults belongs to a Monte Carlo run: add --runs N" in bad.output
     bad = CliRunner().invoke(app, ["simulate", task1, "--faults", "1.5", "--runs", "3"])
     assert bad.exit_code == 2 and "must be a finite number from 0 to 1" in bad.output
+
+
+def test_runs_that_did_not_finish_are_warned_of():
+    task1 = str(ROOT / "plans" / "task1.yaml")
+    r = CliRunner().invoke(app, ["simulate", task1, "--faults", "0.3", "--runs", "40", "--max-retries", "0"])
+    assert r.exit_code == 0  # the plan is sound: the draws failed its tasks
+    assert "Monte Carlo runs did not finish" in r.output and "over the " in r.output

@@ -333,7 +333,9 @@ def save_histogram(
         ax.axvline(x, color=c, linestyle=ls, linewidth=1.4, label=f"{name} {x:.2f} s")
     ax.set_xlabel("makespan (s)")
     ax.set_ylabel("runs")
-    ax.set_title(title or f"makespan over {len(xs)} runs", fontsize=10, loc="left")
+    import textwrap
+
+    ax.set_title(textwrap.fill(title or f"makespan over {len(xs)} runs", 95), fontsize=10, loc="left")
     ax.legend(fontsize=8, frameon=False)
     fig.tight_layout()
     return save_figure(fig, path, inputs, close=True)

@@ -413,7 +413,9 @@ def simulate(
                                         "from `osdag calibrate`; use with --skills DIR)."),
     runs: Optional[int] = typer.Option(None, "--runs", min=1, max=MAX_RUNS,
                                        help=f"Monte Carlo: number of noisy runs (needs --noise or --faults; at "
-                                       f"most {MAX_RUNS:,})."),
+                                       f"most {MAX_RUNS:,}). Its mean and percentiles are over the runs that "
+                                       "finished every task; those that did not (a pick failed for good) are "
+                                       "counted and warned of."),
     faults: Optional[float] = finite_option(
         None, "--faults", 0.0, 1.0,
         "Monte Carlo (with --runs): the probability that a pick attempt fails and is tried again, "
@@ -490,6 +492,12 @@ def simulate(
         from osdag.files.load import override_skills
 
         p = override_skills(p, skills)
+        from osdag.core.validate import validate
+
+        if problems := validate(p):  # the plan again, with the skills it will run with
+            from osdag.cli.check import with_columns
+
+            fail(with_columns(problems, plan))
     hooks = {}
     if ask_humans:
         from osdag.run.human import TerminalHumans
@@ -546,6 +554,11 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
             dist = _monte_carlo(p, policy, noise, runs, seed, quiet=as_json, faults=faults)
         except OsdagError as e:
             fail(e)
+        if dist.incomplete:  # not the plan's fault: the draws failed a task for good
+            typer.echo(f"warning: {dist.incomplete} of {dist.runs} Monte Carlo runs did not finish (a task "
+                       "failed for good after its retries); the statistics are over "
+                       + ("the rest: the lucky ones" if dist.incomplete < dist.runs else
+                          "all runs, when each stopped: none finished"), err=True)
     written = []
     if gantt is not None:
         _write_picture(lambda: _save_gantt(p, sched, crit, gantt, inputs), gantt)

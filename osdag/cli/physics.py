@@ -177,7 +177,10 @@ def calibrate_cmd(
     if output is not None and out_old is not None and output != out_old:
         _fail("give the folder once: --output (or its old spelling --out)")
     out = output or out_old or Path("calibrated")
-    ps = [_load(p, allow_outside) for p in plans]
+    unique = list(dict.fromkeys(p.resolve() for p in plans))
+    if len(unique) < len(plans):  # a plan twice would be its own leave-one-out sample
+        typer.echo(f"note: {len(plans) - len(unique)} plan file(s) given twice, measured once", err=True)
+    ps = [_load(p, allow_outside) for p in unique]
     from osdag.errors import OsdagError
     from osdag.files.atomic import check_target, inputs_of
 

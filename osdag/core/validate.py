@@ -246,6 +246,10 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
         out.extend(found)
         if found:
             bad.add(t.id)
+    if any(p.code == "vocabulary" for p in out):
+        # a skill names a check or effect nobody knows: the roll-forward cannot judge
+        # any task of it, so the problems so far are the answer
+        return out
     rf, sub, tainted = _roll_forward_around(plan, bad)
     if not rf.finished:  # tasks left over: a cycle is the first thing to name
         cyc = find_cycle([t for t in plan.tasks if t.id not in duplicated])

@@ -452,18 +452,9 @@ def load_scene(path: Path | str, *, workspace: Workspace | None = None,
                 )
                 continue
             try:
-                sk = load_skill(sp)
+                sk = load_named_skill(sp, s)
             except OsdagError as e:
                 problems.extend(e.problems)
-                continue
-            if sk.name != s:
-                problems.append(
-                    Problem(
-                        str(sp),
-                        f"the file for skill {s!r} says name: {sk.name!r}; "
-                        "a skill's name and its file name must match",
-                    )
-                )
                 continue
             if sk.name in skills and skills[sk.name].source != sk.source:
                 problems.append(
@@ -652,11 +643,22 @@ def load_plan(path: Path | str, *, scene: Scene | None = None, allow_outside: bo
     return plan_from_data(data, source=path, scene=scene, workspace=ws)
 
 
+def load_named_skill(path: Path, name: str) -> Skill:
+    """`load_skill(path)`, refused unless the manifest's name is `name` (its file's)."""
+    sk = load_skill(path)
+    if sk.name != name:
+        raise OsdagError(Problem(str(path), f"the file for skill {name!r} says name: {sk.name!r}; "
+                                            "a skill's name and its file name must match"))
+    return sk
+
+
 def override_skills(plan: Plan, folder: Path | str) -> Plan:
     """The plan with the scene's skills replaced by the manifests found in `folder`.
 
     `folder` holds NAME.yaml files (or a `skills/` subfolder of them), e.g. written by
-    `osdag calibrate`; skills it does not have are kept as they were.
+    `osdag calibrate`; skills it does not have are kept as they were. Each manifest's
+    name must be its file's; the caller validates the plan again with them (`osdag
+    simulate --skills`).
     """
     import dataclasses
 
@@ -669,6 +671,6 @@ def override_skills(plan: Plan, folder: Path | str) -> Plan:
     for name in list(skills):
         p = find_manifest(folder, name)
         if p is not None:
-            skills[name] = load_skill(p)
+            skills[name] = load_named_skill(p, name)
     scene = dataclasses.replace(plan.scene, skills=skills)
     return dataclasses.replace(plan, scene=scene)

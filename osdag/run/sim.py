@@ -66,7 +66,8 @@ def skill_noise(plan: Plan) -> dict[str, float]:
     if missing:
         raise OsdagError([Problem(str(s.source or plan.source or plan.name),
                                   f"skill {s.name} has no calibrated noise (duration.noise_pct): "
-                                  "measure it with `osdag calibrate` and pass --skills DIR")
+                                  f"measure it with `osdag calibrate` over plans that use {s.name} "
+                                  "(a skill with fewer than 3 samples gets no manifest) and pass --skills DIR")
                           for s in missing])
     return {k: float(s.duration.noise_pct) for k, s in plan.scene.skills.items() if k in used}
 
