@@ -345,3 +345,22 @@ def test_a_drop_from_above_into_the_bowl_is_no_place_recovery_sets_it_down(monke
     assert rec["pick"] == "done" and abs(x - 0.0) < 0.08 and abs(y + 0.1) < 0.08 and z < 0.06  # in the bowl
     assert out[2]["status"] == "done" and out[2]["attempts"] == 2
     assert res.success and res.world.rests_in("red_cube", "red_bowl")
+
+
+def test_execute_json_is_the_object_of_simulate_with_physics_keys():
+    import json
+
+    from typer.testing import CliRunner
+
+    from osdag.cli.app import app
+
+    r = CliRunner().invoke(app, ["execute", str(PLANS / "task1.yaml"), "--json"])
+    assert r.exit_code == 0, r.output
+    d = json.loads(r.stdout)
+    assert d["success"] and d["executor"] == "sapien" and (d["seed"], d["faults"], d["drops"]) == (0, 0.0, 0.0)
+    # the schedule's critical path: a chain of tasks each starting as the one before ends
+    rows = {t["id"]: t for t in d["tasks"]}
+    path = d["critical_path"]
+    assert path and rows[path[-1]]["end"] == pytest.approx(d["makespan"])
+    assert all(rows[b]["start"] == pytest.approx(rows[a]["end"]) for a, b in zip(path, path[1:]))
+    assert "lower_bound" not in d and "gap" not in d  # the dry run's bound is no bound on physics

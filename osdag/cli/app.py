@@ -532,21 +532,27 @@ def simulate(
             live.close()
 
 
+def critical_path_ids(p, sched) -> list[int]:
+    """The ids of the critical path of a run's schedule (`simulate` and `execute`
+    report it)."""
+    from osdag.analysis.report import schedule_critical_path
+
+    return [t.id for t in schedule_critical_path(sched, {t.id: t.dependencies for t in p.tasks})]
+
+
 def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, policy, noise, runs,
             seed, faults=None) -> None:
     """What `simulate` prints after the run (and shows on the live page), then its exit."""
+    from osdag.files.atomic import inputs_of
+    from osdag.files.save import json_text
+
     if sched.complete:  # how far above the best lower bound (issue: bounds for every plan)
         from osdag.policies.bounds import best_bound, gap
 
         lb, g = gap(sched.makespan, p, max(best_bound(p), sched.extra.get("lower_bound", 0.0)))
         sched.extra["lower_bound"] = round(lb, 9)
         sched.extra["gap"] = round(g, 6) if g > 1e-9 else 0.0
-    from osdag.analysis.report import schedule_critical_path
-
-    from osdag.files.atomic import inputs_of
-    from osdag.files.save import json_text
-
-    crit = [t.id for t in schedule_critical_path(sched, {t.id: t.dependencies for t in p.tasks})]
+    crit = critical_path_ids(p, sched)
     inputs = inputs_of(p)  # no output may be written over one of these
     dist = None
     if runs is not None:

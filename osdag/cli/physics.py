@@ -136,9 +136,13 @@ def execute_cmd(
         raise
     sched = res.schedule
     if json_out:
+        from osdag.cli.app import critical_path_ids
         from osdag.files.save import json_text
 
-        sys.stdout.write(json_text(sched.to_json(), indent=None) + "\n")
+        # the object of `simulate`, physics' keys added; no lower_bound/gap: a bound of the
+        # dry run's duration models is no bound on physics' time
+        out = {**sched.to_json(), "critical_path": critical_path_ids(p, sched)}
+        sys.stdout.write(json_text(out, indent=None) + "\n")
     else:
         for t in sched.tasks:
             typer.echo(f"task {t.id:>3}  {t.robot:<10} {t.start:8.2f} → {t.end:8.2f}  {t.status}")

@@ -361,8 +361,7 @@ class PhysicsRun:
         sched.extra["executor"] = "sapien"
         sched.extra["seed"] = self.seed
         sched.extra["faults"] = self.faults
-        if self.drops:
-            sched.extra["drops"] = self.drops
+        sched.extra["drops"] = self.drops
         wall = time.perf_counter() - self.wall0
         res = PhysicsResult(sched, self.world, wall)
         if self.recorder is not None:
