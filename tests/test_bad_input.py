@@ -220,3 +220,20 @@ def test_a_skills_folder_is_checked_as_the_workspace_skills_are(workspace: Path)
     r = CliRunner().invoke(app, ["simulate", plan, "--skills", str(cal)])
     assert r.exit_code == 1 and "skill place: unknown effect 'relase'" in r.output
     assert "internal error" not in r.output
+
+
+@pytest.mark.parametrize("value, says", [
+    ("-3", "'per_depth_metre' must be ≥ 0, not -3"),
+    ("1e308", "'duration.per_depth_metre' must be between 0 and 1e+09"),
+    ("fast", "'per_depth_metre'"),
+])
+def test_a_bad_duration_term_is_named_at_its_own_line(tmp_path: Path, value: str, says: str):
+    from osdag.errors import OsdagError
+    from osdag.files.load import load_skill
+
+    f = tmp_path / "place.yaml"
+    f.write_text("osdag: 1\nname: place\nneeds_destination: true\nduration:\n  base: 1\n  per_metre: 2\n"
+                 f"  per_carry_metre: 0\n  per_depth_metre: {value}\npreconditions: []\neffects: []\n")
+    with pytest.raises(OsdagError) as e:
+        load_skill(f)
+    assert f"{f}:8: " in str(e.value) and says in str(e.value)

@@ -43,9 +43,15 @@ EXTENSIONS = (".yaml", ".yml", ".json")
 
 
 class LineDict(dict):
-    """A mapping that remembers the line (1-based) it started on in its file."""
+    """A mapping that remembers the line (1-based) it started on in its file, and the
+    line of each of its keys (`key_line`)."""
 
     line: int | None = None
+    key_lines: dict | None = None
+
+    def key_line(self, key) -> int | None:
+        """The line of `key` in the file, else the mapping's own."""
+        return (self.key_lines or {}).get(key, self.line)
 
 
 class _Refused(Exception):
@@ -237,6 +243,7 @@ def _c_map(loader, node):
     loader.flatten_mapping(node)
     out = LineDict()
     out.line = _line(node)
+    out.key_lines = {}
     for knode, vnode in node.value:
         if knode.tag != STR or not isinstance(knode, yaml.ScalarNode):
             if knode.tag == QUIRK:
@@ -247,6 +254,7 @@ def _c_map(loader, node):
         key = _check_text(knode.value, knode)
         if key in out:
             raise _Refused(f"duplicate key {key!r}", _line(knode))
+        out.key_lines[key] = _line(knode)
         try:
             out[key] = loader.construct_object(vnode, deep=False)
         except _NotFinite as e:

@@ -215,6 +215,8 @@ def schema_problems(data: dict, kind: str, file: str, path: Path | None = None) 
         task = None
         obj: Any = data
         for p in where:
+            if isinstance(obj, LineDict):  # the line of the key that holds what is wrong
+                line = obj.key_line(p)
             try:
                 obj = obj[p]
             except (KeyError, IndexError, TypeError):
@@ -240,7 +242,10 @@ def _check(data: dict, kind: str, path: Path) -> None:
 
 def _range(data: dict, key: str, lo: float, hi: float, file: str, line, task=None,
            label: str | None = None) -> list[Problem]:
-    """A problem when `data[key]` (a number, by the schema) is not finite in [lo, hi]."""
+    """A problem when `data[key]` (a number, by the schema) is not finite in [lo, hi]
+    (at the key's own line where the file gives it)."""
+    if isinstance(data, LineDict):
+        line = data.key_line(key) or line
     v = data.get(key)
     if v is None or isinstance(v, bool) or not isinstance(v, (int, float)):
         return []
