@@ -671,7 +671,9 @@ def override_skills(plan: Plan, folder: Path | str) -> Plan:
     if (folder / "skills").is_dir():
         folder = folder / "skills"
     if not folder.is_dir():
-        raise OsdagError(Problem(str(folder), "no such folder of skill manifests"))
+        raise OsdagError(Problem(str(folder), "is a file, not a folder of skill manifests (NAME.yaml files, "
+                                              "e.g. osdag calibrate's OUT/skills)" if folder.exists()
+                                 else "no such folder of skill manifests"))
     skills = dict(plan.scene.skills)
     for name in list(skills):
         p = find_manifest(folder, name)

@@ -382,6 +382,14 @@ def fits_table(fits: dict[str, Fit]) -> list[str]:
                                        else f"fold<{m.fold_within:.2f}") for t in f.terms]
         lines.append(f"{k:<9} {f.samples:>4} {f.mean:7.2f} {f.spread:5.2f}  {' + '.join(parts):<58} "
                      f"{f.rmse:5.2f} {f.loo_rmse:5.2f} {m.noise_pct:5.1f}%")
+    import textwrap
+
+    lines += textwrap.wrap(
+        f"(n samples, their mean and sd; rmse: seconds around the model, loo: leave-one-out; noise: "
+        f"σ of the relative residuals. Tried for each: {', '.join(FEATURES)} and the fold radii "
+        f"{', '.join(f'{r:g}' for r in FOLD_RADII)} m; a term is kept only where it cuts the "
+        f"leave-one-out RMSE by {MIN_GAIN:.0%} or more, its feature varies and there are "
+        f"{SAMPLES_PER_TERM} samples per coefficient)", 100)
     return lines
 
 
