@@ -29,10 +29,11 @@ seeds, against `simulate --noise calibrated --faults P` (400 runs; the models fi
 as for the noise check, to the fault-free runs but the plan's own): the makespan
 distributions, the injected faults per run, the dry run replaying each physics run's
 own failures (the same attempts failing), and what a failed attempt costs in physics
-against the same task's clean one (the dry run charges one whole attempt).
+against the same task's clean one (the dry run charges `--fault-cost`, osdag's FAULT_COST).
 
 Run: python benchmarks/physics_calibration.py [--layouts 4] [--shift 0.05] [--policy online]
-     [--first-seed 1] [--faults 0.2] [--fault-seeds 5] [--save-runs FILE | --load-runs FILE]
+     [--first-seed 1] [--faults 0.2] [--fault-seeds 5] [--first-fault-seed 0] [--fault-cost C]
+     [--save-runs FILE | --load-runs FILE]
 """
 
 from __future__ import annotations
@@ -51,7 +52,7 @@ from osdag.physics.calibrate import (
 from osdag.physics.execute import execute
 from osdag.physics.layouts import perturbed
 from osdag.physics.reach import reach_problems
-from osdag.run.sim import CALIBRATED, FAULT_RETRIES, monte_carlo, simulate
+from osdag.run.sim import CALIBRATED, FAULT_COST, FAULT_RETRIES, monte_carlo, simulate
 
 
 def pct(pred: float, real: float) -> float:
@@ -74,6 +75,10 @@ def main() -> None:
     ap.add_argument("--faults", type=float, default=0.2,
                     help="the fault check's probability that a pick attempt fails (0: no fault check)")
     ap.add_argument("--fault-seeds", type=int, default=5, help="the fault check's physics runs per plan")
+    ap.add_argument("--first-fault-seed", type=int, default=0, help="the fault check's first seed")
+    ap.add_argument("--fault-cost", type=float, default=FAULT_COST,
+                    help="what the dry run charges a failed attempt, × its duration (to try another "
+                         f"value than osdag's {FAULT_COST:g})")
     keep = ap.add_mutually_exclusive_group()
     keep.add_argument("--save-runs", type=Path, metavar="FILE",
                       help="also write the physics runs to FILE (a pickle) for --load-runs")
@@ -87,7 +92,7 @@ def main() -> None:
     root = Path(__file__).resolve().parents[1] / "plans"
     t0 = time.perf_counter()
     key = (a.layouts, a.shift, a.first_seed, a.policy)
-    fault_key = (a.faults, a.fault_seeds, a.policy)
+    fault_key = (a.faults, a.fault_seeds, a.policy) + ((a.first_fault_seed,) if a.first_fault_seed else ())
     if a.load_runs:
         try:
             with open(a.load_runs, "rb") as f:
@@ -136,7 +141,8 @@ def physics_runs(root: Path, a):
 
 def fault_runs(root: Path, a) -> dict[str, list]:
     """Each shipped plan in physics with pick faults: {plan name: [schedule per seed]}."""
-    return {p.name: [execute(p, a.policy, seed=k, faults=a.faults).schedule for k in range(a.fault_seeds)]
+    seeds = range(a.first_fault_seed, a.first_fault_seed + a.fault_seeds)
+    return {p.name: [execute(p, a.policy, seed=k, faults=a.faults).schedule for k in seeds]
             for p in (load_plan(path) for path in sorted(root.glob("task*.yaml")))}
 
 
@@ -158,23 +164,28 @@ def attempt_costs(schedules) -> list[float]:
     return out
 
 
-def replayed(plan, sched, policy: str) -> float:
+def replayed(plan, sched, policy: str, cost: float = FAULT_COST) -> float:
     """The dry run's makespan of `plan` with the very attempts failing that failed in the
-    physics run `sched` (each task's first k attempts, k its failures there)."""
+    physics run `sched` (each task's first k attempts, k its failures there), a failed
+    attempt charged `cost` × its duration."""
     fails = {o["id"]: len(o.get("failures") or []) for o in sched.extra["outcomes"]}
     seen: dict[int, int] = {}
 
-    def outcome(s, _now):
+    def start(s):
         k = seen[s.task.id] = seen.get(s.task.id, 0) + 1
-        return "failed in physics" if k <= fails.get(s.task.id, 0) else None
+        return s.duration * (cost if k <= fails.get(s.task.id, 0) else 1.0)
 
-    return simulate(plan, policy, outcome=outcome, max_retries=FAULT_RETRIES).makespan
+    def outcome(s, _now):
+        return "failed in physics" if seen[s.task.id] <= fails.get(s.task.id, 0) else None
+
+    return simulate(plan, policy, perturb=start, outcome=outcome, max_retries=FAULT_RETRIES).makespan
 
 
 def fault_check(runs, faulty, a) -> None:
     """Physics with pick faults against the dry run's calibrated Monte Carlo with the
     same faults (`simulate --noise calibrated --faults P`)."""
-    print(f"fault check: each shipped plan in physics with --faults {a.faults:g}, seeds 0..{a.fault_seeds - 1}, "
+    print(f"fault check: each shipped plan in physics with --faults {a.faults:g}, seeds {a.first_fault_seed}.."
+          f"{a.first_fault_seed + a.fault_seeds - 1}, a failed attempt charged {a.fault_cost:g}× in the dry run, "
           f"against simulate --noise calibrated --faults {a.faults:g} (400 runs, models fitted to the "
           "fault-free runs but the plan's own)")
     if faulty is None:
@@ -193,13 +204,13 @@ def fault_check(runs, faulty, a) -> None:
         others = [x for n, v in samples.items() if n != plan.name for x in v]
         model_plan = with_models(plan, models_of(fit_models(others)))
         try:
-            d = _spans(model_plan, a.policy, faults=a.faults)
+            d = _spans(model_plan, a.policy, faults=a.faults, fault_cost=a.fault_cost)
         except OsdagError as e:
             print(f"  {plan.name:<26} {e}")
             continue
         done = [s for s in scheds if s.extra.get("success")]
         phys = [s.makespan for s in done]
-        errs = [pct(replayed(model_plan, s, a.policy), s.makespan) for s in done]
+        errs = [pct(replayed(model_plan, s, a.policy, a.fault_cost), s.makespan) for s in done]
         replay_errs += errs
         # the injected faults only (a grasp can also miss by itself), as the dry run counts
         fails = statistics.fmean(sum(f["fault"] for o in s.extra["outcomes"] for f in o.get("failures") or [])
@@ -218,7 +229,8 @@ def fault_check(runs, faulty, a) -> None:
               f"{statistics.fmean(replay_errs):+.1f}%, mean |error| {statistics.fmean(map(abs, replay_errs)):.1f}%")
     if costs:
         print(f"  a failed pick attempt in physics costs {statistics.fmean(costs):.2f}× the same task's clean "
-              f"attempt (median {statistics.median(costs):.2f}, {len(costs)} picks); the dry run charges 1.00×")
+              f"attempt (median {statistics.median(costs):.2f}, {len(costs)} picks); the dry run charges "
+              f"{a.fault_cost:.2f}×")
 
 
 def report(runs, failed, refused, a, wall: float) -> None:
@@ -304,10 +316,10 @@ def depends(runs) -> None:
               + " ".join(cells) + f"   {statistics.fmean(o.get('waited', 0.0) for o in os_):.2f}")
 
 
-def _spans(plan, policy, runs: int = 400, faults: float = 0.0) -> dict[str, float]:
+def _spans(plan, policy, runs: int = 400, faults: float = 0.0, fault_cost: float = FAULT_COST) -> dict[str, float]:
     """What `osdag simulate --noise calibrated --runs 400 [--faults P]` draws (seed 0):
     over the runs that finished, the mean, sd, p5 and p95; and failed attempts per run."""
-    d = monte_carlo(plan, policy, noise_pct=CALIBRATED, runs=runs, faults=faults)
+    d = monte_carlo(plan, policy, noise_pct=CALIBRATED, runs=runs, faults=faults, fault_cost=fault_cost)
     xs = sorted(d.finished_makespans())
     n = len(xs)
     return {"mean": statistics.fmean(xs), "sd": statistics.pstdev(xs), "p5": xs[n // 20],

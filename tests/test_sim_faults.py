@@ -12,7 +12,7 @@ from typer.testing import CliRunner
 
 from osdag.cli.app import app
 from osdag.model import Task, toy_plan
-from osdag.run.sim import FAULT_RETRIES, INJECTED, monte_carlo, simulate, with_faults
+from osdag.run.sim import FAULT_COST, FAULT_RETRIES, INJECTED, monte_carlo, simulate, with_faults
 
 from conftest import ROOT
 
@@ -25,9 +25,12 @@ def pick_then_work():
 
 def test_every_attempt_failing_spends_the_retries_and_the_run_is_incomplete():
     d = monte_carlo(pick_then_work(), noise_pct=0.0, runs=5, faults=1.0, max_retries=2)
-    # 1 + 2 attempts of 2 s each, all failed; the work never starts
+    # 1 + 2 attempts of 2 s each, all failed (each charged FAULT_COST × 2 s); the work never starts
     assert d.incomplete == 5 and d.faulted == 15
-    assert d.makespans == (6.0,) * 5 and d.mean == 6.0  # none finished: over all runs
+    assert d.makespans == pytest.approx((3 * 2.0 * FAULT_COST,) * 5)
+    assert d.mean == pytest.approx(3 * 2.0 * FAULT_COST)  # none finished: over all runs
+    once = monte_carlo(pick_then_work(), noise_pct=0.0, runs=1, faults=1.0, max_retries=2, fault_cost=1.0)
+    assert once.makespans == (6.0,)
 
 
 def test_no_faults_is_the_plain_dry_run():
@@ -42,26 +45,28 @@ def test_the_makespans_match_the_same_draws_replayed_by_hand():
     d = monte_carlo(pick_then_work(), noise_pct=0.0, runs=runs, seed=seed, faults=p)
     rng = random.Random(f"osdag-faults-{seed}")
     want, finished = [], []
+    failures = []
     for _ in range(runs):
-        attempts = 0
+        failed = 0
         while True:
-            attempts += 1
-            if not rng.random() < p:
-                want.append(2.0 * attempts + 3.0)
+            if not rng.random() < p:  # this attempt holds: then the work
+                want.append(2.0 * FAULT_COST * failed + 2.0 + 3.0)
                 finished.append(True)
                 break
-            if attempts > FAULT_RETRIES:
-                want.append(2.0 * attempts)
+            failed += 1
+            if failed > FAULT_RETRIES:
+                want.append(2.0 * FAULT_COST * failed)
                 finished.append(False)
                 break
+        failures.append(failed)
     assert list(d.makespans) == pytest.approx(want)
     assert d.incomplete == finished.count(False) and d.incomplete > 0  # 0.4⁴: a few of 300
     done = sorted(x for x, ok in zip(want, finished) if ok)
     assert d.mean == pytest.approx(sum(done) / len(done))  # over the runs that finished
-    assert (d.minimum, d.maximum) == (done[0], done[-1]) and d.maximum <= 11.0  # 4 attempts: 8 + 3
+    assert (d.minimum, d.maximum) == pytest.approx((done[0], done[-1]))
+    assert d.maximum <= 3 * 2.0 * FAULT_COST + 5.0 + 1e-9  # at most 3 failed attempts, then 2 + 3 s
     assert d.finished_makespans() == pytest.approx([x for x, ok in zip(want, finished) if ok])
-    assert d.faulted == sum(round((x - 3.0) / 2.0) - 1 if ok else round(x / 2.0)
-                            for x, ok in zip(want, finished))
+    assert d.faulted == sum(failures)
 
 
 def test_faults_leave_the_noise_draws_as_they_were():
@@ -97,7 +102,8 @@ def test_the_fault_retries_are_executes():
 def test_a_failed_pick_is_retried_in_the_schedule_with_its_reason():
     start, outcome = with_faults(1.0, random.Random(0))
     s = simulate(pick_then_work(), perturb=start, outcome=outcome, max_retries=1)
-    assert [(t.start, t.end, t.status, t.note) for t in s.retried] == [(0.0, 2.0, "retried", INJECTED)]
+    assert [(t.start, t.end, t.status, t.note) for t in s.retried] == [
+        (0.0, pytest.approx(2.0 * FAULT_COST), "retried", INJECTED)]
     assert not s.complete
 
 

@@ -419,8 +419,8 @@ def simulate(
     faults: Optional[float] = finite_option(
         None, "--faults", 0.0, 1.0,
         "Monte Carlo (with --runs): the probability that a pick attempt fails and is tried again, "
-        "as `osdag execute --faults P` injects in physics (a failed attempt takes its whole duration; "
-        "retries: --max-retries, default 3).",
+        "as `osdag execute --faults P` injects in physics (a failed attempt takes 1.17× its duration, "
+        "as measured there; retries: --max-retries, default 3).",
     ),
     seed: Optional[int] = typer.Option(None, "--seed", help="Monte Carlo (with --runs): random seed [default 0]."),
     histogram: Optional[Path] = typer.Option(None, "--histogram", callback=picture_path,

@@ -43,6 +43,12 @@ FAULTY = ("pick",)
 #: `osdag.physics.execute.MAX_RETRIES`; a test keeps them equal)
 INJECTED = "injected fault: the hand opened mid-lift"
 FAULT_RETRIES = 3
+#: ... and what a failed attempt costs, × its duration: in physics a faulted pick goes
+#: on to mid-lift, lets go, rises and goes home. 1.17: the mean over 26 faulted picks
+#: (5 plans × seeds 0–4, `benchmarks/physics_calibration.py --first-seed 601`); judged
+#: on seeds 5–9 with other layouts' models, the dry run replaying physics' own failures
+#: erred −2.1 % (mean |error| 4.1 %) against −4.0 % (5.6 %) charging 1× (docs/physics.md)
+FAULT_COST = 1.17
 
 
 def noisy(pct: float, rng: random.Random) -> Callable[[Start], float]:
@@ -82,21 +88,21 @@ def noisy_by_skill(sigmas: dict[str, float], rng: random.Random) -> Callable[[St
 
 
 def with_faults(p: float, rng: random.Random, perturb: Callable[[Start], float] | None = None,
-                people: frozenset[str] = frozenset()):
+                people: frozenset[str] = frozenset(), cost: float = FAULT_COST):
     """Fault injection for the dry run, as physics' `--faults P`: (perturb, outcome) for
     `simulate`. Each attempt of a `FAULTY` skill by a robot not in `people` (physics
     injects no fault into a person's task) fails with probability `p`, drawn from `rng`
-    as it starts; its duration is `perturb`'s. A failed attempt takes its whole
-    duration — in physics the pick goes on to mid-lift, lets go and goes home
+    as it starts; its duration is `perturb`'s, × `cost` for a failed attempt — in
+    physics the pick goes on to mid-lift, lets go and goes home
     (`benchmarks/physics_calibration.py` measures that against a clean attempt) — and
     `simulate` retries it while its `max_retries` last."""
     pending: dict[int, bool] = {}
 
     def start(s: Start) -> float:
         d = s.duration if perturb is None else perturb(s)
-        pending[s.task.id] = (s.task.action in FAULTY and s.robot not in people and p > 0
-                              and rng.random() < p)
-        return d
+        fails = pending[s.task.id] = (s.task.action in FAULTY and s.robot not in people and p > 0
+                                      and rng.random() < p)
+        return d * cost if fails else d
 
     def outcome(s: Start, _now: float) -> str | None:
         return INJECTED if pending.pop(s.task.id, False) else None
@@ -268,6 +274,7 @@ def monte_carlo(
     progress: Callable[[int], None] | None = None,
     faults: float = 0.0,
     max_retries: int = FAULT_RETRIES,
+    fault_cost: float = FAULT_COST,
 ) -> Distribution:
     """`runs` dry runs with every duration scaled by (1 + Normal(0, noise_pct/100));
     `noise_pct=CALIBRATED`: each skill's own σ (`skill_noise`); `faults`: each pick
@@ -286,7 +293,7 @@ def monte_carlo(
     hooks: dict = {"perturb": perturb}
     if faults:
         people = frozenset(r.id for r in plan.scene.robots if r.kind == "human")
-        start, outcome = with_faults(faults, random.Random(f"osdag-faults-{seed}"), perturb, people)
+        start, outcome = with_faults(faults, random.Random(f"osdag-faults-{seed}"), perturb, people, fault_cost)
         hooks = {"perturb": start, "outcome": outcome, "max_retries": max_retries}
     spans, finished, faulted = [], [], 0
     for i in range(runs):
