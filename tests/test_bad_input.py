@@ -237,3 +237,15 @@ def test_a_bad_duration_term_is_named_at_its_own_line(tmp_path: Path, value: str
     with pytest.raises(OsdagError) as e:
         load_skill(f)
     assert f"{f}:8: " in str(e.value) and says in str(e.value)
+
+
+def test_an_unknown_manifest_key_is_named_at_its_line_with_the_near_one(tmp_path: Path):
+    from osdag.errors import OsdagError
+    from osdag.files.load import load_skill
+
+    f = tmp_path / "place.yaml"
+    f.write_text("osdag: 1\nname: place\nneeds_destination: true\nduration:\n  base: 1\n  per_metre: 2\n"
+                 "  per_depht_metre: 3\npreconditions: []\neffects: []\n")
+    with pytest.raises(OsdagError) as e:
+        load_skill(f)
+    assert str(e.value) == f"{f}:7: unknown field 'per_depht_metre'; did you mean per_depth_metre?"

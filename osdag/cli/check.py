@@ -191,12 +191,12 @@ def _schema_hints(problems: list[Problem], kind: str) -> list[Problem]:
     names = sorted(_field_names(schema(kind)))
     out = []
     for p in problems:
-        hint = None
+        hint = p.hint  # an unknown key's "did you mean" comes with it (`files.load`)
         m = re.match(r"'(\w+)' must be integer, not \"(-?\d+)\"", p.message)
         if m:
             hint = f"write the number without quotes: {m.group(1)}: {m.group(2)}"
         m = re.match(r"unknown field '([^']+)'$", p.message)
-        if m:
+        if m and hint is None:  # a key the files layer found no near match for, at its level
             close = difflib.get_close_matches(m.group(1), names, n=1, cutoff=0.6)
             hint = f"did you mean {close[0]}?" if close else None
         if p.message == "missing required field 'dependencies'":

@@ -135,6 +135,24 @@ def _brief(v: Any) -> str:
     return json.dumps(v)
 
 
+def _extra_keys(err) -> list:
+    """The keys an `additionalProperties` error is about: those its schema does not name."""
+    allowed = set(err.schema.get("properties", {}))
+    patterns = list(err.schema.get("patternProperties", {}))
+    return sorted(k for k in err.instance if k not in allowed and not any(re.search(p, str(k)) for p in patterns))
+
+
+def _unknown_key_hint(err) -> str | None:
+    """'did you mean per_depth_metre?' for one unknown key close to a known one."""
+    import difflib
+
+    extra = _extra_keys(err)
+    if len(extra) != 1:
+        return None
+    close = difflib.get_close_matches(str(extra[0]), sorted(err.schema.get("properties", {})), n=1, cutoff=0.6)
+    return f"did you mean {close[0]}?" if close else None
+
+
 def _describe(err, path: tuple) -> str:
     """A jsonschema error in a user's words."""
     names = [str(p) for p in path if not isinstance(p, int)]
@@ -144,12 +162,7 @@ def _describe(err, path: tuple) -> str:
         missing = re.search(r"'([^']+)' is a required property", err.message)
         return f"missing required field '{missing.group(1) if missing else err.message}'"
     if v == "additionalProperties":
-        allowed = set(err.schema.get("properties", {}))
-        patterns = list(err.schema.get("patternProperties", {}))
-        extra = sorted(
-            k for k in err.instance
-            if k not in allowed and not any(re.search(p, str(k)) for p in patterns)
-        )
+        extra = _extra_keys(err)
         shown = ", ".join(f"'{x[:40]}'" for x in extra[:10]) + (" …" if len(extra) > 10 else "")
         return f"unknown field{'s' if len(extra) > 1 else ''} " + shown
     if v == "type":
@@ -227,7 +240,13 @@ def schema_problems(data: dict, kind: str, file: str, path: Path | None = None) 
                 tid = obj.get("id")
                 task = tid if isinstance(tid, int) and not isinstance(tid, bool) else None
         msg = err if isinstance(err, str) else _describe(err, where)
-        out.append(Problem(file, msg, line=line, task=task))
+        hint = None
+        if not isinstance(err, str) and err.validator == "additionalProperties" and isinstance(err.instance, dict):
+            extra = _extra_keys(err)
+            if extra and isinstance(obj, LineDict) and obj is err.instance:
+                line = obj.key_line(extra[0])  # the (first) unknown key's own line
+            hint = _unknown_key_hint(err)
+        out.append(Problem(file, msg, line=line, task=task, hint=hint))
     return with_task_lines(out, path) if kind == "plan" else out
 
 
