@@ -630,3 +630,17 @@ def test_an_output_whose_folder_is_a_file_is_a_message(workspace: Path):
     (workspace / "afile").write_text("x")
     out = cli("graph", workspace / "plans" / "task1.yaml", "-o", workspace / "afile" / "g.mmd", code=1)
     assert "g.mmd: cannot write the output: Not a directory" in out
+
+
+def test_several_refused_outputs_are_all_named_and_none_is_written(tmp_path):
+    from osdag.errors import OsdagError
+    from osdag.files.atomic import write_files
+
+    a, b, new = tmp_path / "pick.yaml", tmp_path / "place.yaml", tmp_path / "open.yaml"
+    a.write_text("a")
+    b.write_text("b")
+    with pytest.raises(OsdagError) as e:
+        write_files([(a, "x"), (b, "y"), (new, "z")], inputs=[a, b], what="skill manifest")
+    said = str(e.value)
+    assert f"{a}: is an input of this command" in said and f"{b}: is an input of this command" in said
+    assert a.read_text() == "a" and b.read_text() == "b" and not new.exists()

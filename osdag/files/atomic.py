@@ -179,7 +179,14 @@ def write_files(items: list[tuple[Path, Content]], *, inputs: Iterable[Path | st
                 if folder.is_symlink():
                     raise OsdagError(Problem(str(folder), f"is a symbolic link: OSDAG does not write "
                                                           f"the {what} through links"))
-    stats = [check_target(p, inputs, what) for p, _ in targets]
+    stats, refused = [], []
+    for p, _ in targets:  # every refusal at once, not the first the order met
+        try:
+            stats.append(check_target(p, inputs, what))
+        except OsdagError as e:
+            refused += e.problems
+    if refused:
+        raise OsdagError(refused)
     staged: list[tuple[Path, Path]] = []
     try:
         for (p, c), st in zip(targets, stats):
