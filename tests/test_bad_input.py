@@ -249,3 +249,21 @@ def test_an_unknown_manifest_key_is_named_at_its_line_with_the_near_one(tmp_path
     with pytest.raises(OsdagError) as e:
         load_skill(f)
     assert str(e.value) == f"{f}:7: unknown field 'per_depht_metre'; did you mean per_depth_metre?"
+
+
+def test_a_typo_in_a_skill_no_task_uses_hides_nothing_and_a_cycle_is_still_named(workspace: Path):
+    # a typo in open.yaml (task4 opens nothing): the plan's own problems are all reported
+    opener = workspace / "skills" / "open.yaml"
+    opener.write_text(opener.read_text().replace("hand_empty", "hand_emty"))
+    plan = workspace / "plans" / "cyc.yaml"
+    plan.write_text(HEAD + "  - {id: 1, robot: arm_a, action: pick, object: red_cube, dependencies: [2]}\n"
+                    "  - {id: 2, robot: arm_a, action: place, object: red_cube, destination: red_bowl, "
+                    "dependencies: [1]}\n")
+    r = CliRunner().invoke(app, ["validate", str(plan)])
+    assert r.exit_code == 1 and "skill open: unknown precondition 'hand_emty'" in r.output
+    assert "dependency cycle 1 → 2 → 1" in r.output
+    # a typo in a skill the plan does use: the cycle is still named beside it
+    place = workspace / "skills" / "place.yaml"
+    place.write_text(place.read_text().replace("holding_object", "holding_objct"))
+    r = CliRunner().invoke(app, ["validate", str(plan)])
+    assert "unknown precondition 'holding_objct'" in r.output and "dependency cycle 1 → 2 → 1" in r.output

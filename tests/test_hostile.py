@@ -644,3 +644,19 @@ def test_several_refused_outputs_are_all_named_and_none_is_written(tmp_path):
     said = str(e.value)
     assert f"{a}: is an input of this command" in said and f"{b}: is an input of this command" in said
     assert a.read_text() == "a" and b.read_text() == "b" and not new.exists()
+
+
+def test_calibrate_checks_a_linked_plan_as_given_and_measures_a_repeated_one_once(workspace: Path,
+                                                                                  tmp_path_factory):
+    # the workspace check sees the path as the user wrote it (not the link's target), as
+    # for every other command, before any physics runs
+    other = tmp_path_factory.mktemp("other")
+    (other / "osdag.toml").write_text("")
+    (other / "plans").mkdir()
+    target = other / "plans" / "task1.yaml"
+    target.write_text((workspace / "plans" / "task1.yaml").read_text())
+    link = workspace / "plans" / "link.yaml"
+    link.symlink_to(target)
+    out = cli("calibrate", link, link, "-o", workspace / "cal", code=1)
+    assert f"the plan {link} leads through a symbolic link to {target}" in out
+    assert "1 repeated plan file(s) left out" in out

@@ -133,3 +133,15 @@ def test_runs_that_did_not_finish_are_warned_of():
     r = CliRunner().invoke(app, ["simulate", task1, "--faults", "0.3", "--runs", "40", "--max-retries", "0"])
     assert r.exit_code == 0  # the plan is sound: the draws failed its tasks
     assert "Monte Carlo runs did not finish" in r.output and "over the " in r.output
+
+
+def test_the_words_say_the_numbers_the_code_uses():
+    # the help and a message spell out FAULT_COST and calibrate's MIN_SAMPLES: keep them so
+    import inspect
+
+    from osdag.physics.calibrate import MIN_SAMPLES
+    from osdag.run import sim
+
+    text = CliRunner().invoke(app, ["simulate", "--help"], terminal_width=400).output
+    assert f"takes {FAULT_COST:g}× its duration" in " ".join(text.split())
+    assert f"fewer than {MIN_SAMPLES} samples" in inspect.getsource(sim.skill_noise)

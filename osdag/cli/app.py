@@ -432,7 +432,8 @@ def simulate(
     ),
     skills: Optional[Path] = typer.Option(
         None, "--skills", help="A folder of skill manifests (e.g. from `osdag calibrate`) "
-        "that replace the scene's duration models.",
+        "that replace the scene's skills of the same names (their duration models, preconditions "
+        "and effects); the plan is checked again with them.",
     ),
     ask_humans: bool = typer.Option(
         False, "--ask-humans", help="Show the tasks of `kind: human` robots on the terminal "

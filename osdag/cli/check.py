@@ -169,36 +169,13 @@ def _key_line(text: str | None, key: str) -> tuple[int | None, int | None]:
 # -- schema hints ---------------------------------------------------------------------
 
 
-def _field_names(schema: dict) -> set[str]:
-    out: set[str] = set()
-
-    def walk(s):
-        if isinstance(s, dict):
-            out.update(k for k in (s.get("properties") or {}))
-            for v in s.values():
-                walk(v)
-        elif isinstance(s, list):
-            for v in s:
-                walk(v)
-
-    walk(schema)
-    return out
-
-
-def _schema_hints(problems: list[Problem], kind: str) -> list[Problem]:
-    from osdag.files.load import schema
-
-    names = sorted(_field_names(schema(kind)))
+def _schema_hints(problems: list[Problem]) -> list[Problem]:
     out = []
     for p in problems:
         hint = p.hint  # an unknown key's "did you mean" comes with it (`files.load`)
         m = re.match(r"'(\w+)' must be integer, not \"(-?\d+)\"", p.message)
         if m:
             hint = f"write the number without quotes: {m.group(1)}: {m.group(2)}"
-        m = re.match(r"unknown field '([^']+)'$", p.message)
-        if m and hint is None:  # a key the files layer found no near match for, at its level
-            close = difflib.get_close_matches(m.group(1), names, n=1, cutoff=0.6)
-            hint = f"did you mean {close[0]}?" if close else None
         if p.message == "missing required field 'dependencies'":
             hint = "write dependencies: [] for a task that waits on none"
         out.append(dataclasses.replace(p, hint=hint, code=p.code or "schema") if hint or not p.code else p)
@@ -279,7 +256,7 @@ def check_scene(path: Path | str, *, allow_outside: bool = False,
         data, text, problems = read_data(path, "scene")
         if data is None:
             return None, _sorted(problems, path)
-        problems += _schema_hints(schema_problems(data, "scene", str(path), path), "scene")
+        problems += _schema_hints(schema_problems(data, "scene", str(path), path))
         # the schema's problems with hints where it is the schema that refused, else the loader's
         return None, _sorted([_locate(text, p) for p in problems or refused], path)
     text = None
@@ -367,7 +344,7 @@ def _check_plan_stages(path: Path, ws, goal: bool,
     data, text, problems = read_data(path, "plan")
     if data is None:
         return None, _sorted(problems, path)
-    problems += _schema_hints(schema_problems(data, "plan", file, path), "plan")
+    problems += _schema_hints(schema_problems(data, "plan", file, path))
     ref = data.get("scene")
     if not isinstance(ref, str):
         return None, _sorted([_locate(text, p) for p in problems], path)

@@ -181,19 +181,27 @@ def calibrate_cmd(
     if output is not None and out_old is not None and output != out_old:
         _fail("give the folder once: --output (or its old spelling --out)")
     out = output or out_old or Path("calibrated")
-    unique = list(dict.fromkeys(p.resolve() for p in plans))
-    if len(unique) < len(plans):  # a plan twice would be its own leave-one-out sample
-        typer.echo(f"note: {len(plans) - len(unique)} plan file(s) given twice, measured once", err=True)
-    ps = [_load(p, allow_outside) for p in unique]
+    seen: dict[Path, Path] = {}
+    for p in plans:  # the same file once (as the user wrote its path: the workspace checks see that)
+        seen.setdefault(p.resolve(), p)
+    if len(seen) < len(plans):  # a plan twice would be its own leave-one-out sample
+        typer.echo(f"note: {len(plans) - len(seen)} repeated plan file(s) left out: each plan is measured once",
+                   err=True)
+    ps = [_load(p, allow_outside) for p in seen.values()]
     from osdag.errors import OsdagError
     from osdag.files.atomic import check_target, inputs_of
 
-    try:  # a --output that would overwrite an input (or a link, a device) fails now, not after the runs
-        inputs = [f for p in ps for f in inputs_of(p)]
-        for name in {n for p in ps for n in p.scene.skills}:
+    # a --output that would overwrite an input (or a link, a device) fails now, not after
+    # the runs, naming every such file
+    inputs = [f for p in ps for f in inputs_of(p)]
+    refused = []
+    for name in sorted({n for p in ps for n in p.scene.skills}):
+        try:
             check_target(out / "skills" / f"{name}.yaml", inputs, "skill manifest")
-    except OsdagError as e:
-        fail(e)
+        except OsdagError as e:
+            refused += e.problems
+    if refused:
+        fail(OsdagError(refused))
     _need_sapien()
     from osdag.physics.calibrate import calibrate, table
 

@@ -59,15 +59,14 @@ def scene_problems(scene: Scene) -> list[Problem]:
             seen[i] = kind
     for skill in scene.skills.values():
         f = str(skill.source) if skill.source else None
-        for name in skill.preconditions:
-            if VOCABULARY.get(name, ("",))[0] != "precondition":
-                out.append(Problem(f, f"skill {skill.name}: unknown precondition {name!r} "
-                                      f"(known: {', '.join(sorted(PRECONDITIONS))})", code="vocabulary",
-                                   hint=did_you_mean(name, sorted(PRECONDITIONS)).replace("the scene has", "known")))
-        for name in skill.effects:
-            if VOCABULARY.get(name, ("",))[0] != "effect":
-                out.append(Problem(f, f"skill {skill.name}: unknown effect {name!r}", code="vocabulary",
-                                   hint=did_you_mean(name, sorted(EFFECTS)).replace("the scene has", "known")))
+        pre, eff = _unknown_names(skill)
+        for name in pre:
+            out.append(Problem(f, f"skill {skill.name}: unknown precondition {name!r} "
+                                  f"(known: {', '.join(sorted(PRECONDITIONS))})", code="vocabulary",
+                               hint=did_you_mean(name, sorted(PRECONDITIONS)).replace("the scene has", "known")))
+        for name in eff:
+            out.append(Problem(f, f"skill {skill.name}: unknown effect {name!r}", code="vocabulary",
+                               hint=did_you_mean(name, sorted(EFFECTS)).replace("the scene has", "known")))
     for r in scene.robots:
         if r.model is not None and not Path(r.model).is_file():
             out.append(Problem(str(r.source) if r.source else sfile,
@@ -224,6 +223,25 @@ def validate(plan: Plan, *, goal: bool = False) -> list[Problem]:
     return with_task_lines(_validate(plan, goal), plan.source)
 
 
+def _unknown_names(skill) -> tuple[list[str], list[str]]:
+    """The preconditions and the effects of `skill` that are not in the vocabulary."""
+    return ([n for n in skill.preconditions if VOCABULARY.get(n, ("",))[0] != "precondition"],
+            [n for n in skill.effects if VOCABULARY.get(n, ("",))[0] != "effect"])
+
+
+def _cycle_problem(plan: Plan, duplicated: set, file) -> tuple[Problem | None, list[int]]:
+    """The plan's first dependency cycle as a problem (None: none, or a self-dependency,
+    named with the task), and the ids on it."""
+    cyc = find_cycle([t for t in plan.tasks if t.id not in duplicated])
+    if not cyc or cyc[0] == cyc[1]:
+        return None, []
+    first = plan.task(cyc[0])
+    shown = cyc if len(cyc) <= 21 else cyc[:10] + ["…"] + cyc[-10:]  # a long one: its ends
+    size = f" of {len(cyc) - 1:,} tasks:" if len(cyc) > 21 else ""
+    return (Problem(file, f"dependency cycle{size} " + " → ".join(map(str, shown)), line=first.line,
+                    task=cyc[0], code="cycle", hint="remove one of these dependencies"), cyc)
+
+
 def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
     file = str(plan.source) if plan.source else None
     out = _scene_problems(plan)
@@ -246,20 +264,17 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
         out.extend(found)
         if found:
             bad.add(t.id)
-    if any(p.code == "vocabulary" for p in out):
-        # a skill names a check or effect nobody knows: the roll-forward cannot judge
-        # any task of it, so the problems so far are the answer
-        return out
+    unjudged = {s.name for s in plan.scene.skills.values() if any(_unknown_names(s))}
+    if any(t.action in unjudged for t in plan.tasks):
+        # a task's skill names a check or effect nobody knows: the roll-forward cannot
+        # judge it, so what can still be said is a cycle
+        cycle, _ids = _cycle_problem(plan, duplicated, file)
+        return out + ([cycle] if cycle else [])
     rf, sub, tainted = _roll_forward_around(plan, bad)
     if not rf.finished:  # tasks left over: a cycle is the first thing to name
-        cyc = find_cycle([t for t in plan.tasks if t.id not in duplicated])
-        if cyc and cyc[0] != cyc[1]:  # a self-dependency is named above
-            first = plan.task(cyc[0])
-            shown = cyc if len(cyc) <= 21 else cyc[:10] + ["…"] + cyc[-10:]  # a long one: its ends
-            size = f" of {len(cyc) - 1:,} tasks:" if len(cyc) > 21 else ""
-            out.append(Problem(file, f"dependency cycle{size} " + " → ".join(map(str, shown)),
-                               line=first.line, task=cyc[0], code="cycle",
-                               hint="remove one of these dependencies"))
+        cycle, cyc = _cycle_problem(plan, duplicated, file)  # a self-dependency is named above
+        if cycle is not None:
+            out.append(cycle)
             tainted |= set(cyc) | _behind(plan, set(cyc))
     for tid, why in rf.stuck.items():
         if tid in tainted:

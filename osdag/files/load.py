@@ -244,7 +244,7 @@ def schema_problems(data: dict, kind: str, file: str, path: Path | None = None) 
         if not isinstance(err, str) and err.validator == "additionalProperties" and isinstance(err.instance, dict):
             extra = _extra_keys(err)
             if extra and isinstance(obj, LineDict) and obj is err.instance:
-                line = obj.key_line(extra[0])  # the (first) unknown key's own line
+                line = min(obj.key_line(k) or 0 for k in extra) or line  # the first unknown key's line
             hint = _unknown_key_hint(err)
         out.append(Problem(file, msg, line=line, task=task, hint=hint))
     return with_task_lines(out, path) if kind == "plan" else out
@@ -323,12 +323,13 @@ def _load_skill_cached(path: Path, mtime: float) -> Skill:
     probs += _range(d, "per_fold_metre", 0.0, MAX_SECONDS, str(path), line, label="duration.per_fold_metre")
     probs += _range(d, "fold_within", 0.0, 100.0, str(path), line, label="duration.fold_within")
     z = d.get("zone")
+    at = d.key_line if isinstance(d, LineDict) else (lambda _k: line)
     if isinstance(z, dict) and z["from"] > z["to"]:
         probs.append(Problem(str(path), f"duration.zone: 'from' ({z['from']}) must not be after 'to' "
-                                        f"({z['to']})", line=line))
+                                        f"({z['to']})", line=at("zone") or line))
     if d.get("per_fold_metre") and not d.get("fold_within"):
         probs.append(Problem(str(path), "duration.per_fold_metre needs duration.fold_within (the radius, "
-                                        "in metres, inside which it counts)", line=line))
+                                        "in metres, inside which it counts)", line=at("per_fold_metre") or line))
     if not SKILL_NAME.match(data["name"]):
         probs.append(Problem(str(path), f"skill name {data['name'][:40]!r} must use only letters, "
                                         "digits, '-' and '_'", line=line))
