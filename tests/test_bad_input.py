@@ -267,3 +267,18 @@ def test_a_typo_in_a_skill_no_task_uses_hides_nothing_and_a_cycle_is_still_named
     place.write_text(place.read_text().replace("holding_object", "holding_objct"))
     r = CliRunner().invoke(app, ["validate", str(plan)])
     assert "unknown precondition 'holding_objct'" in r.output and "dependency cycle 1 → 2 → 1" in r.output
+
+
+def test_a_key_written_after_a_merge_overrides_it_but_one_written_twice_is_refused(tmp_path: Path):
+    from osdag.errors import OsdagError
+    from osdag.files.load import load_skill
+
+    f = tmp_path / "place.yaml"
+    body = ("osdag: 1\nname: place\nneeds_destination: true\nx-defaults: &d {base: 1, per_metre: 2}\n"
+            "duration:\n  <<: *d\n  base: 2.5\npreconditions: []\neffects: []\n")
+    f.write_text(body)
+    d = load_skill(f).duration
+    assert (d.base, d.per_metre) == (2.5, 2.0)  # YAML's merge: the key written here wins
+    f.write_text(body.replace("  base: 2.5\n", "  base: 2.5\n  base: 3\n"))
+    with pytest.raises(OsdagError, match="place.yaml:8: duplicate key 'base'"):
+        load_skill(f)

@@ -240,10 +240,12 @@ def _c_map(loader, node):
     for knode, _v in node.value:  # PyYAML's merge takes a `<<` key as text: a `? !!merge {}` crashes it
         if knode.tag == "tag:yaml.org,2002:merge" and not isinstance(knode, yaml.ScalarNode):
             raise _Refused(f"a merge key (<<) must be plain text, not a {knode.id}", _line(knode))
+    own = {id(k) for k, _v in node.value if k.tag != MERGE}  # keys written here, not merged in
     loader.flatten_mapping(node)
     out = LineDict()
     out.line = _line(node)
     out.key_lines = {}
+    written: set[str] = set()
     for knode, vnode in node.value:
         if knode.tag != STR or not isinstance(knode, yaml.ScalarNode):
             if knode.tag == QUIRK:
@@ -252,8 +254,12 @@ def _c_map(loader, node):
                 raise _Refused(f"key {knode.value[:40]!r} must be text (put it in quotes)", _line(knode))
             raise _Refused(f"a key must be text, not a {knode.id}", _line(knode))
         key = _check_text(knode.value, knode)
-        if key in out:
+        # a key written twice is refused; one written here overrides one merged in (`<<`,
+        # which flatten_mapping puts first), as YAML's merge says
+        if key in written and id(knode) in own:
             raise _Refused(f"duplicate key {key!r}", _line(knode))
+        if id(knode) in own:
+            written.add(key)
         out.key_lines[key] = _line(knode)
         try:
             out[key] = loader.construct_object(vnode, deep=False)
