@@ -48,6 +48,9 @@ VOCABULARY: dict[str, tuple[str, str]] = {
     "close": ("effect", "the object's state.open becomes false"),
 }
 
+#: the effects whose task ends with the hand at the object's handle (`World.hand_at`)
+AT_HANDLE = frozenset({"open", "close"})
+
 PRECONDITIONS = frozenset(k for k, (kind, _) in VOCABULARY.items() if kind == "precondition")
 EFFECTS = frozenset(k for k, (kind, _) in VOCABULARY.items() if kind == "effect")
 
@@ -202,7 +205,7 @@ class World:
     def apply(self, effects, robot: str, task: Task) -> None:
         """Make the task's effects true (called when the task completes)."""
         for name in effects:
-            if name in ("open", "close"):
+            if name in AT_HANDLE:
                 self.hand_at[robot] = self.position(task.object)
             else:
                 self.hand_at.pop(robot, None)

@@ -96,7 +96,7 @@ def estimate(plan: Plan, *, hands: bool = True, relax: bool = False) -> Instance
     Raises `PlanError` (naming the task) when a duration cannot be measured because the
     plan names a skill or object the scene lacks.
     """
-    from osdag.core.world import duration_of, least_duration
+    from osdag.core.world import AT_HANDLE, duration_of, least_duration
 
     scene = plan.scene
     robots = {r.id: r for r in scene.robots}
@@ -130,7 +130,7 @@ def estimate(plan: Plan, *, hands: bool = True, relax: bool = False) -> Instance
     # open/close leaves it at the handle, `World.hand_at`): a bound takes the least over
     # every place it may start from, not the one the roll-forward's order gave
     handles = list(dict.fromkeys(t.object for t in plan.tasks if t.action in skills
-                                 and {"open", "close"} & set(skills[t.action].effects)))
+                                 and AT_HANDLE & set(skills[t.action].effects)))
 
     def least_over_starts(t: Task, r: str, world) -> float:
         if not handles:
