@@ -37,6 +37,7 @@ _LAZY = {
     "ValidationError": ("osdag.errors", "ValidationError"),
     "SchedulingError": ("osdag.errors", "SchedulingError"),
     "PhysicsError": ("osdag.errors", "PhysicsError"),
+    "NeedsAnswer": ("osdag.errors", "NeedsAnswer"),
     "LLMError": ("osdag.llm.backends", "LLMError"),
 }
 
@@ -46,7 +47,7 @@ if _typing.TYPE_CHECKING:  # for type checkers and editors; at run time, __getat
     from osdag.api import execute, load_plan, load_scene, plan, simulate, validate  # noqa: F401
     from osdag.core.schedule import Schedule  # noqa: F401
     from osdag.errors import (  # noqa: F401
-        FileError, OsdagError, PhysicsError, PlanError, Problem, SchedulingError, ValidationError,
+        FileError, NeedsAnswer, OsdagError, PhysicsError, PlanError, Problem, SchedulingError, ValidationError,
     )
     from osdag.llm.backends import LLMError  # noqa: F401
     from osdag.model import Plan, Scene, Task  # noqa: F401

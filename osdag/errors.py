@@ -16,7 +16,9 @@ Every error OSDAG raises on purpose is an `OsdagError`; catch that one to catch 
 * `PhysicsError` — the physics simulator cannot run this plan (no sapien, a robot model
   that does not load);
 * `LLMError` — a model could not be asked, or answered nothing usable. It lives with
-  the backends, `osdag.llm.backends.LLMError`, and is also `osdag.LLMError`.
+  the backends, `osdag.llm.backends.LLMError`, and is also `osdag.LLMError`;
+* `NeedsAnswer` — the planner cannot resolve a phrase of the instruction and asks
+  instead of guessing: `questions` holds `osdag.llm.questions.Question`s (exit 5).
 
 No other exception type should reach a user.
 """
@@ -29,7 +31,7 @@ from pathlib import Path
 
 __all__ = [
     "Problem", "OsdagError", "FileError", "PlanError", "ValidationError", "SchedulingError",
-    "PhysicsError", "printable",
+    "PhysicsError", "NeedsAnswer", "printable",
 ]
 
 # C0/C1 controls (tab and newline aside), DEL, and the bidirectional overrides that make
@@ -118,3 +120,16 @@ class SchedulingError(OsdagError):
 
 class PhysicsError(OsdagError):
     """The physics simulator cannot run this plan here."""
+
+
+class NeedsAnswer(OsdagError):
+    """The planner cannot resolve a phrase and asks rather than guess; nothing is written.
+
+    `questions` is a list of `osdag.llm.questions.Question` (phrase, kind, candidates,
+    text); each is also a problem, so a caller that only knows `OsdagError` prints them.
+    """
+
+    def __init__(self, questions: list, file: str | Path | None = None):
+        self.questions = list(questions)
+        super().__init__([Problem(str(file) if file else None, str(q), code=f"question-{q.kind}")
+                          for q in self.questions] or [Problem(None, "the planner needs an answer")])

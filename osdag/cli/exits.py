@@ -7,6 +7,7 @@
 | 2 | usage: an unknown command or option, a bad option value (Typer's own status) |
 | 3 | the run ended short: a task failed or stayed blocked, or the scene's goal does not hold at the end (`--json` is still printed in full) |
 | 4 | an internal error: a bug in OSDAG (`OSDAG_DEBUG=1` shows the traceback) |
+| 5 | the planner needs an answer: a phrase of the instruction could mean several things or nothing here; each question on stderr (`--json`: `{"questions": [...]}`); nothing written |
 | 130 | interrupted (Ctrl-C) |
 
 Commands raise `OsdagError` (or call `fail`); `OsdagGroup`, the app's command group,
@@ -26,7 +27,7 @@ from typer.core import TyperGroup
 
 from osdag.errors import OsdagError, Problem
 
-OK, INPUT, USAGE, SHORT, INTERNAL, INTERRUPTED = 0, 1, 2, 3, 4, 130
+OK, INPUT, USAGE, SHORT, INTERNAL, QUESTION, INTERRUPTED = 0, 1, 2, 3, 4, 5, 130
 
 # typer's own UsageError (typer may vendor click): raised in a command, it prints
 # "Usage: …  Error: <message>" and exits 2
@@ -38,10 +39,11 @@ EPILOG = (
     "2 usage (unknown option or value, options that conflict or do nothing); "
     "3 a run that ended short of its goal (a task never finished or the scene's goal "
     "does not hold; --json is still printed); 4 an internal error (a bug: OSDAG_DEBUG=1 "
-    "shows the traceback); 130 interrupted."
+    "shows the traceback); 5 the planner needs an answer (each question printed; "
+    "nothing written); 130 interrupted."
 )
 
-__all__ = ["OK", "INPUT", "USAGE", "SHORT", "INTERNAL", "INTERRUPTED", "EPILOG", "UsageError", "report", "fail",
+__all__ = ["OK", "INPUT", "USAGE", "SHORT", "INTERNAL", "QUESTION", "INTERRUPTED", "EPILOG", "UsageError", "report", "fail",
            "OsdagGroup"]
 
 
