@@ -12,6 +12,7 @@ import pytest
 from typer.testing import CliRunner
 
 from osdag.cli.app import app
+from osdag.errors import NeedsAnswer
 from osdag.llm.backends import Backend, Reply
 from osdag.llm.planner import make_plan
 from osdag.files.load import load_plan, load_scene
@@ -92,7 +93,12 @@ def test_with_and_without_goal_the_planner_asks_and_answers_the_same(workspace, 
     logs, plans = [], []
     for sc in (with_goal, no_goal):
         b = Recording(answers_for(i))
-        res = make_plan(instruction, sc, b, mode=mode, method=method, attempts=3, name="p")
+        try:
+            res = make_plan(instruction, sc, b, mode=mode, method=method, attempts=3, name="p")
+        except NeedsAnswer as e:  # the model was unsure: the same questions for the user
+            logs.append(b.log)
+            plans.append(repr(e.questions))
+            continue
         logs.append(b.log)
         plans.append(plan_bytes(res.plan) if res.ok else repr([a.problems for a in res.attempts]))
     if method != "read" or (i, instruction) in OPEN:
@@ -168,14 +174,18 @@ def test_provenance_says_how_the_plan_was_read(workspace):
     assert prov["backend"] == "none"  # the words settled everything: no model was asked
 
 
-def test_the_scene_goal_judges_after_planning(workspace):
-    # the instruction contradicts the scene's goal: the plan follows the instruction,
-    # and is not written, since the scene says what must hold
+def test_a_plan_that_misses_the_scene_goal_is_written_with_a_warning(workspace):
+    # the instruction differs from the scene's goal: the instruction is what the user
+    # wants now, so the plan is written; the unmet goal is a warning on stderr, not a refusal
     out = workspace / "p.yaml"
     rec = workspace / "none.jsonl"
     rec.write_text("")
     r = run_cli(["plan", "Put the red cube in the blue bowl.", "-s", str(workspace / "examples/scenes/task1.yaml"),
                  "-b", "replay", "--replay", str(rec), "--method", "read", "-o", str(out)])
-    assert r.exit_code == 1, r.output
-    assert "the plan follows the instruction, but the scene's goal is not reached" in r.output
-    assert not out.exists()
+    assert r.exit_code == 0, r.output
+    assert "warning: the plan follows the instruction; the scene's goal is not reached" in r.output
+    assert "red_cube is not in red_bowl" in r.output
+    plan = load_plan(out)
+    # one pick and one place: the red cube into the blue bowl, nothing else
+    assert [(t.action, t.object, t.destination) for t in sorted(plan.tasks, key=lambda t: t.id)] == \
+        [("pick", "red_cube", None), ("place", "red_cube", "blue_bowl")]

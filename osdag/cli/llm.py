@@ -6,8 +6,8 @@
     osdag eval                                        # the instruction benchmark (test split), controls, the paper's tables
 
 Every failure is one clear message on stderr and a non-zero exit (1: the model could
-not be asked or no answer held up; 2: bad usage); no plan file is written unless a
-plan passed every check.
+not be asked or no answer held up; 2: bad usage; 5: the planner needs an answer, each
+question on stderr); no plan file is written unless a plan passed every check.
 """
 
 from __future__ import annotations
@@ -73,11 +73,23 @@ def register(app: typer.Typer) -> None:
         from_goal: bool = typer.Option(False, "--from-goal", help="Compile the scene's `goal:` into a plan; no model, no instruction."),
         allow_outside: bool = typer.Option(False, "--allow-outside", help="Read manifests the scene "
                                            "names outside its workspace."),
+        no_input: bool = typer.Option(False, "--no-input", help="Never ask: when a phrase could mean "
+                                      "several things or nothing here, print the questions and exit 5 "
+                                      "(also when stdin is not a terminal)."),
+        as_json: bool = typer.Option(False, "--json", help="When the planner needs an answer, print "
+                                     '{"questions": [...]} on stdout (and exit 5).'),
     ):
         """Ask an LLM for a plan and write it as a plan file with provenance.
 
         The planner never reads the scene's `goal:` (the judge's key); `--from-goal`
-        compiles that goal instead, with no model."""
+        compiles that goal instead, with no model. A scene's goal that the plan misses
+        is a warning: the instruction is what you want now.
+
+        When a phrase could mean several things ("the cube" among four) or nothing in the
+        scene ("the shelf"), the planner asks: in a terminal, the question is put to you
+        and planning goes on with your answer (kept in the plan's provenance); with
+        --no-input or no terminal, the questions go to stderr, nothing is written and the
+        exit status is 5."""
         from osdag.files.atomic import inputs_of
         from osdag.files.load import load_scene
         from osdag.llm.backends import LLMError, make_backend, settings
@@ -139,13 +151,28 @@ def register(app: typer.Typer) -> None:
 
         if method is not None and cfg["mode"] == "tasks":
             _die("--method is for --mode goals (tasks mode: the model writes the task list)", 2)
+        from osdag.errors import NeedsAnswer
+
+        answers: dict[str, list[str]] = {}
         try:
             be = make_backend(cfg)
             if method is None:
                 method = "read" if be.name == "llamacpp" else "json"
-            res = make_plan(instruction, sc, be, mode=cfg["mode"], method=method, attempts=cfg["attempts"],
-                            repair=not no_repair, grounded=not no_grounding, flat=flat,
-                            constrained=not unconstrained, name=name, on_attempt=show)
+            for _round in range(8):
+                try:
+                    res = make_plan(instruction, sc, be, mode=cfg["mode"], method=method,
+                                    attempts=cfg["attempts"], repair=not no_repair,
+                                    grounded=not no_grounding, flat=flat,
+                                    constrained=not unconstrained, name=name, on_attempt=show,
+                                    answers=answers or None)
+                    break
+                except NeedsAnswer as q:
+                    if no_input or as_json or not _stdin_is_terminal():
+                        _questions_out(q.questions, as_json)
+                    for question in q.questions:
+                        answers[question.text] = _ask(question)
+            else:
+                _die("still unresolved after 8 rounds of answers; nothing written")
         except LLMError as e:
             _die(str(e))
         except OsdagError as e:
@@ -161,10 +188,10 @@ def register(app: typer.Typer) -> None:
             from osdag.run.sim import simulate
 
             unmet = simulate(res.plan, "online").unmet_goals
-            if unmet:
-                _die(f"the plan follows the instruction, but the scene's goal is not reached "
-                     f"({'; '.join(unmet)}); nothing written (the goal is the judge's: planning "
-                     f"never reads it)")
+            if unmet:  # a warning: the instruction is what the user wants now
+                typer.echo(printable(f"osdag: warning: the plan follows the instruction; the scene's goal "
+                                     f"is not reached ({'; '.join(unmet)}) — planning never reads it"),
+                           err=True)
         _write(res.plan, scene, output, res.makespan, inputs=inputs_of(sc, replay, record))
 
     @app.command("eval")
@@ -249,6 +276,51 @@ def register(app: typer.Typer) -> None:
         if not no_paper:
             typer.echo("")
             typer.echo(paper_tables(trs, arm=next((a for a in arms if a in ("model", "json", "ask", "tasks", "reader")), "model")))
+
+
+def _stdin_is_terminal() -> bool:
+    """Whether a person can be asked (stdin is a terminal); tests replace this."""
+    try:
+        return sys.stdin.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+def _questions_out(questions, as_json: bool) -> None:
+    """The planner's open questions: on stderr (and as JSON on stdout); exit 5."""
+    from osdag.cli.exits import QUESTION
+
+    for q in questions:
+        typer.echo(printable(f"osdag: question: {q.text}"), err=True)
+    if as_json:
+        typer.echo(json.dumps({"questions": [q.to_json() for q in questions]}, indent=1))
+    typer.echo("osdag: the planner needs an answer; nothing written (run in a terminal to answer, "
+               "or reword the instruction)", err=True)
+    raise typer.Exit(QUESTION)
+
+
+def _ask(question) -> list[str]:
+    """Put one question to the person at the terminal: ids or numbers, or 'none'."""
+    cands = list(question.candidates)
+    typer.echo(printable(question.text), err=True)
+    for i, c in enumerate(cands, 1):
+        typer.echo(printable(f"  {i}. {c}"), err=True)
+    while True:
+        raw = typer.prompt("answer (ids or numbers, comma-separated; 'none' for none of these)",
+                           err=True).strip()
+        if raw.lower() in ("none", "none of these", "nothing", "-"):
+            return []
+        picked, bad = [], []
+        for part in [p for p in raw.replace(",", " ").split() if p and p.lower() != "and"]:
+            if part.isdigit() and 1 <= int(part) <= len(cands):
+                picked.append(cands[int(part) - 1])
+            elif part in cands or not cands:
+                picked.append(part)
+            else:
+                bad.append(part)
+        if picked and not bad:
+            return list(dict.fromkeys(picked))
+        typer.echo(printable(f"  not one of the choices: {' '.join(bad) or raw}"), err=True)
 
 
 def _write(plan, scene: Path, output: Optional[Path], makespan: Optional[float] = None,

@@ -85,6 +85,15 @@ class WhereItem:
 # -- the model ------------------------------------------------------------------------
 
 
+#: the widest gap in log-likelihood (nats) between what a phrase names and the rest, or
+#: between the best place and the next, below which the model is unsure and the user
+#: is asked. Gemma 3 270M on the dev split's open phrases: "fruit" 4.0 (banana -0.8 vs
+#: red bowl -4.8), "toy" 3.1; near ties of a wrong answer are under 1.
+MARGIN = 1.0
+#: the best option's log-likelihood below which none of the options fits ("none of these")
+NONE_BELOW = -5.0
+
+
 def _gap_split(scores: list[float]) -> int:
     """How many of the (descending) scores lie above the widest gap between neighbours."""
     if len(scores) < 2:
@@ -111,24 +120,37 @@ class ModelChooser(Chooser):
         self.seconds += time.perf_counter() - t0
         return out
 
-    def members(self, scene: Scene, phrase: str, options: list[str], many: bool) -> tuple[str, ...]:
+    def members(self, scene: Scene, phrase: str, options: list[str], many: bool) -> tuple[str, ...] | None:
+        """The options the phrase names; () for "none of these" (no option scores above
+        `NONE_BELOW`); None when unsure (the gap between members and the rest is under
+        `MARGIN`): then the user is asked."""
         head = phrase.split()[-1]
         scored = []
         for o in options:
             w = words_of(scene, o)
             scored.append((self._score(None, f"{_article(w)} {w} is a kind of", [f" {head}"])[0], o))
         scored.sort(key=lambda x: -x[0])
-        k = _gap_split([s for s, _ in scored]) if many else 1
-        got = tuple(o for _, o in scored[:k])
-        self.log.append(Asked("members", f"which objects are '{phrase}'?", list(options),
-                              list(got), [s for s, _ in scored]))
-        return tuple(o for o in options if o in got)
+        vals = [s for s, _ in scored]
+        k = _gap_split(vals) if many else 1
+        got: tuple[str, ...] | None = tuple(o for _, o in scored[:k])
+        if not vals or vals[0] < NONE_BELOW:
+            got = ()  # none of these
+        elif k < len(vals) and vals[k - 1] - vals[k] < MARGIN:
+            got = None  # unsure
+        self.log.append(Asked("members", f"which objects are '{phrase}' (or none of these)?", list(options),
+                              list(got) if got is not None else "unsure", vals))
+        return got if got is None else tuple(o for o in options if o in got)
 
-    def place(self, instruction: str, scene: Scene, obj: str, options: list[str]) -> str:
+    def place(self, instruction: str, scene: Scene, obj: str, options: list[str]) -> str | None:
+        """The holder `obj` goes into, or None when the best is not `MARGIN` above the next."""
         msgs = [{"role": "user", "content": f"Instruction: {instruction}\nWhere does the {words_of(scene, obj)} go?"}]
         s = self._score(msgs, f"The {words_of(scene, obj)} goes into the",
                         [f" {words_of(scene, o)}." for o in options])
-        best = options[max(range(len(options)), key=lambda i: s[i])]
+        ranked = sorted(range(len(options)), key=lambda i: -s[i])
+        best = options[ranked[0]]
+        if len(ranked) > 1 and s[ranked[0]] - s[ranked[1]] < MARGIN:
+            self.log.append(Asked("place", f"where does {obj} go?", list(options), "unsure", s))
+            return None
         self.log.append(Asked("place", f"where does {obj} go?", list(options), best, s))
         return best
 

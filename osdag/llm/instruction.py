@@ -81,8 +81,6 @@ VERBS_MOVE = frozenset("put place move drop sort pack bring carry take set go go
 NEGATORS = ("except for", "except", "apart from", "other than", "but not", "excluding",
             "without", "do not touch", "do not move", "do not put", "never move", "never touch",
             "not the", "not", "nothing else")
-STAY_AFTER_LEAVE = ("where it is", "where they are", "alone", "as it is", "as they are",
-                    "in place", "untouched", "be", "there")
 
 
 @dataclass
@@ -130,6 +128,22 @@ class Question:
     options: tuple[str, ...]
     many: bool = True
     theme: str | None = None
+    #: for the user, not the model: why the words cannot be settled (`ambiguous`,
+    #: `missing`, `count`, `unknown`, as `osdag.llm.questions.Question.kind`); None: a
+    #: model may answer it (word knowledge: is an apple a fruit?)
+    user: str | None = None
+    text: str = ""
+
+    def for_user(self, why: str | None = None):
+        """This question as the planner asks it of a person (`osdag.llm.questions.Question`)."""
+        from osdag.llm.questions import Question as UserQuestion, either
+
+        kind = self.user or why or ("ambiguous" if self.kind == "place" else "unknown")
+        text = self.text
+        if not text:
+            text = (f"where should {self.theme} go: {either(list(self.options))}?" if self.kind == "place"
+                    else f"which objects are '{self.phrase}': {either(list(self.options))}, or none of these?")
+        return UserQuestion(self.phrase, kind, list(self.options), text)
 
 
 @dataclass
@@ -145,6 +159,8 @@ class Reading:
     order: list[tuple[str, str]] = field(default_factory=list)
     states: dict[str, bool] = field(default_factory=dict)
     names_everything: bool = False
+    #: words read as a near word of the lexicon (a typo): (as written, as read)
+    matched: list[tuple[str, str]] = field(default_factory=list)
     _ref_pairs: list[tuple[int, int]] = field(default_factory=list)
     _place_of: dict[int, int] = field(default_factory=dict)  # theme ref → place ref
     _implicit_place: str | None = None  # "colour" when "sort" names no place
@@ -162,7 +178,8 @@ class Reading:
         out = Reading(self.instruction, self.scene,
                       [Ref(**{k: getattr(r, k) for k in r.__dataclass_fields__}) for r in self.refs],
                       [], _ref_pairs=list(self._ref_pairs), _place_of=dict(self._place_of),
-                      _implicit_place=self._implicit_place, names_everything=self.names_everything)
+                      _implicit_place=self._implicit_place, names_everything=self.names_everything,
+                      matched=list(self.matched))
         extra_places: dict[str, str] = {}
         for q in self.questions:
             got = tuple(answers.get(q.key, ()))
@@ -368,7 +385,7 @@ def read(instruction: str, scene: Scene) -> Reading:
     rd.refs = refs
     _pair_places(rd, words, lex, marks)
     _order(rd, words, marks, sentence, step, clause_of)
-    _questions(rd, lex)
+    _questions(rd, lex, words)
     _settle(rd, {})
     return rd
 
@@ -517,21 +534,21 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
                 if neg in ("not",) and words[i + 1:i + 2] and words[i + 1] in ("close", "shut", "open"):
                     break  # "do not close it": a state, below
                 j = i + len(ws)
-                while j < n and words[j] not in (",", ";", ".", ":", "!", "?") and marks.get(j) != "then":
+                while j < n and words[j] not in (",", ";", ".", ":", "!", "?") and marks.get(j) != "then" \
+                        and not _next_command(words, j):
                     negated_at[j] = True
                     j += 1
                 break
         if words[i] == "leave" or words[i] == "keep":
-            # leave X where it is / alone: negated; leave X open/closed: a state
+            # leave X (where it is / alone): negated, up to the next command ("leave the
+            # cup and put the apple into the box"); leave X open/closed: a state
             j = i + 1
             while j < n and words[j] not in (",", ";", ".", "!", "?", "open", "closed", "shut", "opened") \
-                    and marks.get(j) != "then":
+                    and marks.get(j) != "then" and not _next_command(words, j):
                 j += 1
             if not (j < n and words[j] in ("open", "closed", "shut", "opened")):
-                tail = " ".join(words[i + 1:j])
-                if any(tail.endswith(x) or f" {x} " in f" {tail} " for x in STAY_AFTER_LEAVE) or j == n or True:
-                    for k in range(i + 1, j):
-                        negated_at[k] = True
+                for k in range(i + 1, j):
+                    negated_at[k] = True
         i += 1
     # "the cubes on arm_b's side": what that robot reaches
     for r in refs:
@@ -585,6 +602,12 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
         for r in refs:
             if r.role == "place" and not r._colours:
                 r.relation = "colour"
+
+
+def _next_command(words, j: int) -> bool:
+    """Whether a new command starts at `j`: "and put ...", "but move ...", "and then"."""
+    return words[j] in ("and", "but", "or") and j + 1 < len(words) and (
+        words[j + 1] in VERBS_MOVE or words[j + 1] in ("then", "close", "shut", "open", "leave", "keep"))
 
 
 def _resolve_context(refs: list[Ref], words, lex: _Lexicon) -> None:
@@ -686,20 +709,89 @@ def _order(rd: Reading, words, marks, sentence, step, clause_of) -> None:
     rd._ref_pairs = pairs
 
 
-def _questions(rd: Reading, lex: _Lexicon) -> None:
+NUMBERS = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
+           "nine": 9, "ten": 10, "a couple": 2, "a pair": 2}
+
+
+def _verbatim(instruction: str, text: str) -> str:
+    """The words `text` (lowered, tokenised) as the instruction writes them."""
+    ws = [w for w in text.split() if w]
+    if not ws:
+        return text
+    pat = r"\W+".join(re.escape(w) + ("(?:'s)?" if w.isalpha() else "") for w in ws)
+    m = re.search(r"(?<![a-z0-9_])" + pat + r"(?![a-z0-9_])", instruction, re.I)
+    return m.group(0) if m else text
+
+
+def _plural_of(kind: str) -> str:
+    return kind + ("es" if kind.endswith(("s", "x", "ch", "sh")) else "s")
+
+
+def _count_before(words, r: Ref) -> int | None:
+    """N in "two of the cubes", "two cubes", "3 cubes"."""
+    k = r.first - 1
+    if k >= 1 and words[k] == "of":
+        k -= 1
+    if k < 0:
+        return None
+    w = words[k]
+    if w.isdigit():
+        return int(w)
+    if w in NUMBERS and (w != "one" or words[k + 1:k + 2] == ["of"]):
+        return NUMBERS[w]
+    if k >= 1 and f"{words[k - 1]} {w}" in NUMBERS and words[k + 1:k + 2] == ["of"]:
+        return NUMBERS[f"{words[k - 1]} {w}"]
+    return None
+
+
+def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
+    """What the words leave open. A phrase with a head no kind of the scene has ("the
+    fruit") is for a model (word knowledge); a singular phrase several objects fit ("the
+    cube" among four), one that fits nothing here ("the purple cube", "the shelf"), or a
+    count that does not say which ("two of the cubes") is for the user."""
+    from osdag.llm.questions import either
+
     places_named = {o for r in rd.refs if r.role == "place" for o in r.objects}
+    holders = tuple(o for o in lex.scene.object_ids if o in lex.holders)
     for i, r in enumerate(rd.refs):
-        if r.how == "open" and r.role in ("theme", "negated", "place"):
-            pool = lex.holders if r.role == "place" else lex.movables
-            cands = tuple(o for o in lex.scene.object_ids if o in pool and o not in places_named)
+        if r.role not in ("theme", "negated", "place"):
+            continue
+        phrase = _verbatim(rd.instruction, r.text)
+        n = _count_before(words, r) if words else None
+        pool = list(r.objects or r.candidates)
+        if n is not None and r.how in ("kind", "synonym", "context") and r.plural and len(pool) != n:
+            k = r.first - (2 if words[r.first - 1:r.first] == ["of"] else 1)
+            phrase = _verbatim(rd.instruction, " ".join(words[k:r.last + 1]))
+            if len(pool) > n:
+                rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(pool), many=True, user="count",
+                                             text=f"'{phrase}': which {words[k]} of {either(pool, 'and')}?"))
+            else:
+                rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(pool), many=True, user="missing",
+                                             text=f"there are only {len(pool)} {_plural_of(r.head)} here ({either(pool, 'and')}), "
+                                                  f"not {n}: which?"))
+            r.objects = ()
+            continue
+        if r.how == "open":
             if r.role == "place":
-                cands = tuple(o for o in lex.scene.object_ids if o in lex.holders)
-            r.candidates = cands
-            rd.questions.append(Question(f"ref:{i}", "members", r.head, cands,
-                                         many=r.role != "place"))
-        elif r.role in ("theme", "negated", "place") and not r.objects and len(r.candidates) > 1 \
-                and r.relation is None:
-            rd.questions.append(Question(f"ref:{i}", "members", r.text, r.candidates, many=False))
+                r.candidates = holders
+                rd.questions.append(Question(f"ref:{i}", "members", phrase, holders, many=False, user="missing",
+                                             text=f"there is no {r.head} here; the places are {either(list(holders), 'and')}: which?"))
+            else:
+                cands = tuple(o for o in lex.scene.object_ids if o in lex.movables and o not in places_named)
+                r.candidates = cands
+                rd.questions.append(Question(f"ref:{i}", "members", r.head, cands, many=True,
+                                             text=f"which objects are '{phrase}': {either(list(cands))}, or none of these?"))
+        elif not r.objects and len(r.candidates) > 1 and r.relation is None:
+            rd.questions.append(Question(f"ref:{i}", "members", phrase, r.candidates, many=False, user="ambiguous",
+                                         text=f"'{phrase}' could be {either(list(r.candidates))}: which?"))
+        elif not r.objects and not r.candidates and r.relation is None and r.how in ("kind", "synonym", "context"):
+            same = (lex.by_kind(tuple(r.head.split())) or ([], ""))[0] if r.head and r.head not in ("one", "ones") else []
+            if not same:
+                same = list(holders) if r.role == "place" else [o for o in lex.scene.object_ids if o in lex.movables]
+            what = " ".join(w for w in r.text.split() if w not in DETERMINERS and w not in QUANTIFIERS)
+            kinds = _plural_of(r.head) if r.head and r.head not in ("one", "ones") else "things"
+            rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(same), many=r.plural, user="missing",
+                                         text=f"there is no {what} here (the {kinds} are {either(same, 'and')}): which did you mean?"))
 
 
 def _settle(rd: Reading, extra_places: dict[str, str]) -> None:
@@ -741,10 +833,14 @@ def _settle(rd: Reading, extra_places: dict[str, str]) -> None:
     # themes whose place the words do not settle: questions
     if not rd.questions or all(q.kind != "place" for q in rd.questions):
         for o in moved:
-            if o not in places and not any(q.theme == o for q in rd.questions):
+            if o not in places and not any(q.theme == o for q in rd.questions) and not any(
+                    o in objs and rd._place_of.get(i) is not None and f"ref:{rd._place_of[i]}" in
+                    {q.key for q in rd.questions} for i, objs in theme_objs.items()):
                 opts = tuple(h for h in rd.scene.object_ids if h in lex.holders and h != o)
-                if opts and not extra_places:
-                    rd.questions.append(Question(f"place:{o}", "place", o, opts, many=False, theme=o))
+                if opts:
+                    ref = next((refs[i] for i, objs in theme_objs.items() if o in objs), None)
+                    phrase = _verbatim(rd.instruction, ref.text) if ref is not None else o
+                    rd.questions.append(Question(f"place:{o}", "place", phrase, opts, many=False, theme=o))
     # order, as objects
     order: list[tuple[str, str]] = []
 

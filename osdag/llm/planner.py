@@ -74,6 +74,8 @@ class PlanResult:
     reading: Reading | None = None
     asked: list = field(default_factory=list)
     method: str = "read"
+    #: the questions the planner asked the user instead of planning (`NeedsAnswer`)
+    questions: list | None = None
 
     @property
     def ok(self) -> bool:
@@ -288,6 +290,7 @@ def make_plan(
     chooser=None,
     name: str | None = None,
     on_attempt: Callable[[int, Attempt], None] | None = None,
+    answers: dict[str, list[str]] | None = None,
 ) -> PlanResult:
     """Plan `instruction` in `scene` until a plan holds up or `attempts` are used.
 
@@ -296,6 +299,11 @@ def make_plan(
     `osdag.llm.ask.Chooser` answering the per-object questions (default: the model);
     (read method) None asks `backend`, "none" leaves open questions unanswered (the
     reader alone). `checks`: the instruction checks to run (True: all, False: none).
+    `answers`: the user's answers to earlier questions (question text or phrase → ids).
+
+    Raises `osdag.errors.NeedsAnswer` (read, json and tasks methods) when a phrase of the
+    instruction cannot be resolved to the scene — ambiguous, missing, a count without
+    which, nothing to do — and nothing is planned.
 
     Raises `LLMError` when the backend cannot be asked at all (server down, timeout,
     unknown model); returns a `PlanResult` whose `plan` is None when every answer was
@@ -312,15 +320,19 @@ def make_plan(
     checks = CHECKS if checks is True else (tuple(checks) if checks else ())
     reading = read(instruction, scene) if checks or (mode == "goals" and method == "read") else None
     name = name or _slug(scene.name + "-llm")
+    if reading is not None and not (mode == "goals" and method in ("read", "ask")):
+        _ask_user_first(reading, answers)
     if mode == "goals" and method == "read":
-        res = _read_plan(instruction, scene, backend, reading, chooser, attempts, checks, name, on_attempt)
+        res = _read_plan(instruction, scene, backend, reading, chooser, attempts, checks, name, on_attempt,
+                         answers)
     elif mode == "goals" and method == "ask":
         res = _ask_plan(instruction, scene, backend, reading, chooser, checks, name, on_attempt)
     else:
         res = _answer_loop(instruction, scene, backend, reading, mode=mode, attempts=attempts,
                            repair=repair, grounded=grounded, flat=flat, constrained=constrained,
                            refine=refine, checks=checks, name=name, on_attempt=on_attempt)
-    res.reading = reading
+    if res.reading is None:
+        res.reading = reading
     if res.plan is not None:
         prov = dict(res.plan.provenance)
         prov["checks"] = list(checks)
@@ -329,6 +341,16 @@ def make_plan(
         # the plan is for the scene the caller gave (its goal, if any, judges it)
         res.plan = Plan(res.plan.name, given, res.plan.tasks, instruction=instruction, provenance=prov)
     return res
+
+
+def _ask_user_first(reading: Reading, answers) -> None:
+    """json / tasks: a phrase only the user can settle (ambiguous, missing, a count) is
+    asked before any model writes an answer."""
+    from osdag.errors import NeedsAnswer
+
+    open_qs = [q.for_user() for q in reading.questions if q.user is not None and _user_answer(answers, q) is None]
+    if open_qs:
+        raise NeedsAnswer(open_qs)
 
 
 def _provenance(backend, mode: str, method: str, n: int, seconds: float, repairs, **extra) -> dict:
@@ -367,45 +389,104 @@ def _finish(res: PlanResult, mr: Meaning, scene: Scene, reading, checks, name, a
     return (plan, sched) if not problems else (None, None)
 
 
-def _read_plan(instruction, scene, backend, reading: Reading, chooser, attempts, checks, name, on_attempt):
-    """The reader settles what the words say; the model answers the open questions."""
+def _user_answer(answers: dict, q) -> tuple[str, ...] | None:
+    """The user's answer to the reader's question `q` (by its text, its key or its phrase)."""
+    if not answers:
+        return None
+    text = q.for_user().text
+    for k in (text, q.key, q.phrase):
+        for key, v in answers.items():
+            if key == k or key.strip().lower() == k.strip().lower():
+                return tuple(v) if not isinstance(v, str) else (v,)
+    return None
+
+
+def _nothing_to_do(instruction: str, scene: Scene):
+    from osdag.llm.ground import Grounding
+    from osdag.llm.questions import Question as UserQuestion, either
+
+    g = Grounding(scene)
+    movable = [o for o in scene.object_ids if o in g.movables]
+    return UserQuestion(instruction, "unknown", movable,
+                        f"I cannot tell what should move or change in '{instruction}': which of "
+                        f"{either(movable)} go where?")
+
+
+def _read_plan(instruction, scene, backend, reading: Reading, chooser, attempts, checks, name, on_attempt,
+               answers=None):
+    """The reader settles what the words say; the model answers the open questions it
+    can (word knowledge, with "none of these" and a margin); the user answers the rest
+    (`answers`, else `NeedsAnswer`)."""
+    from osdag.errors import NeedsAnswer
     from osdag.llm.ask import ModelChooser
 
     res = PlanResult(None, method="read")
     ask = None
-    if reading.questions and chooser != "none":
+    model_may = any(q.user is None for q in reading.questions) or any(q.kind == "place" for q in reading.questions)
+    if chooser != "none" and (chooser is not None or backend is not None):
         ask = chooser if chooser is not None else ModelChooser(backend)
     dropped: dict[str, set[str]] = {}
+    given: list[dict] = []
     for n in range(1, attempts + 1):
-        answers: dict[str, tuple[str, ...]] = {}
+        got: dict[str, tuple[str, ...]] = {}
         seconds0 = ask.seconds if ask is not None else 0.0
-        for q in reading.questions if ask is not None else ():
-            opts = [o for o in q.options if o not in dropped.get(q.key, set())]
-            if not opts:
-                continue
-            if q.kind == "members":
-                answers[q.key] = ask.members(scene, q.phrase, opts, q.many)
-            else:
-                answers[q.key] = (ask.place(instruction, scene, q.theme, opts),)
+        pending = list(reading.questions)
+        resolved = reading
+        for _round in range(4):  # an answer can open a question (where the fruit goes)
+            open_qs = []
+            for q in pending:
+                if q.key in got:
+                    continue
+                mine = _user_answer(answers, q)
+                if mine is not None:
+                    got[q.key] = tuple(o for o in mine if o in q.options)
+                    if n == 1:
+                        given.append({"question": q.for_user().text, "answer": list(got[q.key])})
+                    continue
+                opts = [o for o in q.options if o not in dropped.get(q.key, set())]
+                ans = None
+                if ask is not None and q.user is None and opts:
+                    if q.kind == "members":
+                        ans = ask.members(scene, q.phrase, opts, q.many)
+                    else:
+                        p = ask.place(instruction, scene, q.theme, opts)
+                        ans = (p,) if p is not None else None
+                if ans:  # None: unsure (below the margin); (): none of these
+                    got[q.key] = tuple(ans)
+                else:
+                    open_qs.append(q.for_user("missing" if ans == () else None))
+            if open_qs:
+                raise NeedsAnswer(open_qs)
+            resolved = reading.resolve(got)
+            pending = [q for q in resolved.questions if q.key not in got]
+            if not pending:
+                break
         secs = (ask.seconds - seconds0) if ask is not None else 0.0
         res.reasoning_seconds += secs
-        mr = reading.meaning(answers)
+        mr = resolved.meaning()
         res.meaning = mr
-        plan, sched = _finish(res, mr, scene, reading, checks, name, json.dumps(mr.to_data()),
+        res.reading = resolved
+        if mr.is_empty and not mr.states:  # an empty plan is never written
+            raise NeedsAnswer([_nothing_to_do(instruction, scene)])
+        plan, sched = _finish(res, mr, scene, resolved, checks, name, json.dumps(mr.to_data()),
                               secs, n, on_attempt)
         if plan is not None:
             res.makespan = sched.makespan
             res.asked = list(ask.log) if ask is not None else []
-            prov = _provenance(backend if ask is not None else None, "goals", "read", n,
-                               res.reasoning_seconds, res.repairs,
-                               questions=[{"ask": a.question, "answer": a.answer} for a in res.asked])
+            extra = {"questions": [{"ask": a.question, "answer": a.answer} for a in res.asked]}
+            if given:
+                extra["answers"] = given
+            if reading.matched:
+                extra["matched"] = [{"word": w, "as": m} for w, m in reading.matched]
+            prov = _provenance(backend if res.asked else None, "goals", "read", n,
+                               res.reasoning_seconds, res.repairs, **extra)
             res.plan = Plan(name, scene, plan.tasks, provenance=prov)
             return res
-        if ask is None:
+        if ask is None or not model_may:
             break
         # ask again without the objects the problems name
         named = set(re.findall(r"[a-z][a-z0-9_]*", " ".join(res.attempts[-1].problems)))
-        for k, v in answers.items():
+        for k, v in got.items():
             dropped.setdefault(k, set()).update(o for o in v if o in named)
     res.asked = list(ask.log) if ask is not None else []
     return res

@@ -1,0 +1,202 @@
+"""The planner asks instead of guessing: a phrase that could mean several things, that
+names nothing in the scene, or a count without which, is a question (`NeedsAnswer`,
+exit 5, nothing written); in a terminal the person answers and the plan records it."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from osdag.cli.app import app
+from osdag.errors import NeedsAnswer, OsdagError
+from osdag.files.load import load_plan, load_scene
+from osdag.llm.meaning import explain
+from osdag.llm.planner import make_plan
+from osdag.llm.questions import Question
+
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+pytestmark = pytest.mark.usefixtures("no_user_llm_settings")
+
+CUBES = "red_cube, blue_cube, green_cube or yellow_cube"
+
+
+def plan_cli(workspace, instruction, *more, scene="task1", input=None):
+    rec = workspace / "none.jsonl"
+    rec.write_text("")
+    out = workspace / "p.yaml"
+    r = CliRunner().invoke(app, ["plan", instruction, "-s", str(workspace / f"examples/scenes/{scene}.yaml"),
+                                 "-b", "replay", "--replay", str(rec), "--method", "read", "-o", str(out),
+                                 *more], env={"OSDAG_LLM_CONFIG": ""}, input=input)
+    return r, out
+
+
+def asked(instruction, scene="task1", **kw) -> list[Question]:
+    sc = load_scene(ROOT / f"examples/scenes/{scene}.yaml")
+    with pytest.raises(NeedsAnswer) as e:
+        make_plan(instruction, sc, None, method="read", chooser="none", **kw)
+    assert isinstance(e.value, OsdagError)
+    return e.value.questions
+
+
+def test_a_singular_phrase_four_objects_fit_is_asked_about():
+    (q,) = asked("Put the cube into the red bowl.")
+    assert (q.phrase, q.kind) == ("the cube", "ambiguous")
+    assert q.candidates == ["red_cube", "blue_cube", "green_cube", "yellow_cube"]
+    assert q.text == f"'the cube' could be {CUBES}: which?"
+
+
+def test_a_colour_the_scene_lacks_is_missing_with_the_objects_of_that_kind():
+    (q,) = asked("Put the purple cube in the red bowl.")
+    assert (q.phrase, q.kind) == ("the purple cube", "missing")
+    assert q.text.startswith("there is no purple cube here (the cubes are red_cube, blue_cube, green_cube and yellow_cube)")
+
+
+def test_a_place_the_scene_lacks_names_the_places_and_nothing_else():
+    (q,) = asked("Put the cup on the shelf.", scene="task4")
+    assert (q.phrase, q.kind) == ("the shelf", "missing")
+    assert q.candidates == ["box", "cup"]  # what holds things in task4
+    assert q.text.startswith("there is no shelf here; the places are")
+
+
+@pytest.mark.parametrize("instruction, phrase", [
+    ("Sort two of the cubes by colour.", "two of the cubes"),
+    ("Put two cubes in the red bowl.", "two cubes"),
+    ("Move three of the cubes into the yellow bowl.", "three of the cubes"),
+])
+def test_a_count_without_which_is_a_count_question(instruction, phrase):
+    (q,) = asked(instruction)
+    assert (q.phrase, q.kind) == (phrase, "count")
+    assert len(q.candidates) == 4 and f"'{phrase}': which" in q.text
+
+
+def test_an_answer_resolves_the_question_and_is_kept_in_provenance():
+    sc = load_scene(ROOT / "examples/scenes/task1.yaml")
+    (q,) = asked("Put the cube into the red bowl.")
+    res = make_plan("Put the cube into the red bowl.", sc, None, method="read", chooser="none",
+                    answers={q.text: ["blue_cube"]})
+    assert explain(res.meaning) == "blue_cube into red_bowl"
+    assert res.plan.provenance["answers"] == [{"question": q.text, "answer": ["blue_cube"]}]
+
+
+def test_a_count_answered_with_two_moves_those_two():
+    sc = load_scene(ROOT / "examples/scenes/task1.yaml")
+    res = make_plan("Sort two of the cubes by colour.", sc, None, method="read", chooser="none",
+                    answers={"two of the cubes": ["green_cube", "red_cube"]})
+    assert sorted(res.meaning.moved) == ["green_cube", "red_cube"]
+    assert {m.object: m.destination for m in res.meaning.moves} == {"red_cube": "red_bowl", "green_cube": "green_bowl"}
+
+
+def test_without_a_terminal_the_cli_exits_5_prints_the_question_and_writes_nothing(workspace):
+    r, out = plan_cli(workspace, "Put the cube into the red bowl.")
+    assert r.exit_code == 5, r.output
+    assert f"question: 'the cube' could be {CUBES}: which?" in r.output
+    assert "nothing written" in r.output and not out.exists() and "Traceback" not in r.output
+
+
+def test_json_gives_the_questions_as_data(workspace):
+    r, out = plan_cli(workspace, "Put the purple cube in the red bowl.", "--json")
+    assert r.exit_code == 5
+    data = json.loads(r.stdout)
+    assert [(q["phrase"], q["kind"]) for q in data["questions"]] == [("the purple cube", "missing")]
+    assert set(data["questions"][0]) == {"phrase", "kind", "candidates", "text"}
+    assert not out.exists()
+
+
+def test_in_a_terminal_the_question_is_asked_and_the_answer_planned(workspace, monkeypatch):
+    import osdag.cli.llm as cli
+
+    monkeypatch.setattr(cli, "_stdin_is_terminal", lambda: True)
+    # a wrong answer first (not a choice), then the number of blue_cube
+    r, out = plan_cli(workspace, "Put the cube into the red bowl.", input="purple_cube\n2\n")
+    assert r.exit_code == 0, r.output
+    assert "not one of the choices: purple_cube" in r.output
+    plan = load_plan(out)
+    assert [(t.action, t.object, t.destination) for t in sorted(plan.tasks, key=lambda t: t.id)] == \
+        [("pick", "blue_cube", None), ("place", "blue_cube", "red_bowl")]
+    assert plan.provenance["answers"] == [{"question": f"'the cube' could be {CUBES}: which?",
+                                           "answer": ["blue_cube"]}]
+
+
+def test_no_input_refuses_even_in_a_terminal(workspace, monkeypatch):
+    import osdag.cli.llm as cli
+
+    monkeypatch.setattr(cli, "_stdin_is_terminal", lambda: True)
+    r, out = plan_cli(workspace, "Put the cube into the red bowl.", "--no-input", input="2\n")
+    assert r.exit_code == 5 and not out.exists()
+
+
+def test_an_empty_plan_is_never_written(workspace):
+    # nothing this reader can tie to a move: a question, exit 5, no file
+    r, out = plan_cli(workspace, "Hurry up, please.")
+    assert r.exit_code == 5, r.output
+    assert "I cannot tell what should move" in r.output and not out.exists()
+
+
+def test_leave_x_and_put_y_moves_y():
+    # the old reader let "leave" negate to the end of the clause (a condition `or True`)
+    sc = load_scene(ROOT / "examples/scenes/task4.yaml")
+    res = make_plan("Leave the cup and put the apple into the box.", sc, None, method="read", chooser="none")
+    assert explain(res.meaning) == "apple into box; cup untouched"
+
+
+class Fruit:
+    """A chooser that knows which objects are fruit (as the model's scores say)."""
+
+    name = "fruit"
+    seconds = 0.0
+
+    def __init__(self):
+        self.log = []
+
+    def members(self, scene, phrase, options, many):
+        return tuple(o for o in options if o in ("apple", "banana"))
+
+    def place(self, instruction, scene, obj, options):
+        return None
+
+
+def test_everything_except_the_fruit_is_checked_against_the_answered_reading():
+    # the checks used to run against the reading before the answer: "named" failed for
+    # the fruit the answer had correctly kept still
+    sc = load_scene(ROOT / "examples/scenes/task4.yaml")
+    res = make_plan("Put everything except the fruit into the box.", sc, None, method="read", chooser=Fruit())
+    assert res.ok, res.problems
+    assert explain(res.meaning) == "cup into box; apple, banana untouched"
+
+
+def test_an_unsure_model_hands_the_question_to_the_user():
+    sc = load_scene(ROOT / "examples/scenes/task4.yaml")
+
+    class Unsure(Fruit):
+        def members(self, scene, phrase, options, many):
+            return None
+
+    with pytest.raises(NeedsAnswer) as e:
+        make_plan("Put the fruit into the box.", sc, None, method="read", chooser=Unsure())
+    (q,) = e.value.questions
+    assert q.phrase == "fruit" and "none of these" in q.text
+
+
+def test_the_model_chooser_says_none_or_unsure_by_its_scores():
+    from osdag.llm.ask import MARGIN, NONE_BELOW, ModelChooser
+
+    sc = load_scene(ROOT / "examples/scenes/task4.yaml")
+
+    class Scores:
+        def __init__(self, table):
+            self.table = table
+
+        def score(self, messages, prefix, options):
+            return [self.table[prefix.split(" is a")[0].split(" ", 1)[1]]]
+
+    clear = ModelChooser(Scores({"apple": -0.7, "banana": -0.8, "cup": -6.6}), pool=[])
+    assert clear.members(sc, "fruit", ["apple", "banana", "cup"], True) == ("apple", "banana")
+    close = ModelChooser(Scores({"apple": -0.7, "banana": -0.8, "cup": -0.8 - MARGIN / 2}), pool=[])
+    assert close.members(sc, "fruit", ["apple", "banana", "cup"], True) is None
+    none = ModelChooser(Scores({"apple": NONE_BELOW - 1, "banana": NONE_BELOW - 2, "cup": NONE_BELOW - 6}), pool=[])
+    assert none.members(sc, "but", ["apple", "banana", "cup"], True) == ()
