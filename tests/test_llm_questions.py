@@ -200,3 +200,24 @@ def test_the_model_chooser_says_none_or_unsure_by_its_scores():
     assert close.members(sc, "fruit", ["apple", "banana", "cup"], True) is None
     none = ModelChooser(Scores({"apple": NONE_BELOW - 1, "banana": NONE_BELOW - 2, "cup": NONE_BELOW - 6}), pool=[])
     assert none.members(sc, "but", ["apple", "banana", "cup"], True) == ()
+
+
+@pytest.mark.parametrize("instruction, meaning, matched", [
+    ("Put teh red cube in the yelow bowl.", "red_cube into yellow_bowl", [("teh", "the"), ("yelow", "yellow")]),
+    ("Put the gren blcok into the bleu bowl.", "green_cube into blue_bowl",
+     [("gren", "green"), ("blcok", "block"), ("bleu", "blue")]),
+])
+def test_typos_are_read_as_the_near_word_of_the_lexicon_and_named(instruction, meaning, matched):
+    sc = load_scene(ROOT / "examples/scenes/task1.yaml")
+    res = make_plan(instruction, sc, None, method="read", chooser="none")
+    assert explain(res.meaning) == meaning
+    assert res.plan.provenance["matched"] == [{"word": w, "as": m} for w, m in matched]
+
+
+def test_a_word_near_two_words_or_none_is_not_guessed():
+    from osdag.llm.lexicon import Lexicon
+
+    lex = Lexicon(load_scene(ROOT / "examples/scenes/task4.yaml"))
+    assert lex.correct("fruit") is None  # no word of the lexicon within one edit
+    assert lex.correct("warm") is None  # a word people write (not 'arm')
+    assert lex.correct("aple") == "apple" and lex.correct("bananna") == "banana"

@@ -48,47 +48,11 @@ from dataclasses import dataclass, field
 from typing import Iterable
 
 from osdag.model import Scene
-from osdag.llm.ground import Grounding
+from osdag.llm.lexicon import (  # noqa: F401  (the word classes, re-exported)
+    ADJECTIVES, COLOURS, DETERMINERS, HOLDER_WORDS, NEGATORS, NOT_HEADS, QUANTIFIERS, SPATIAL,
+    SYNONYMS, THING_WORDS, VERBS_MOVE, Lexicon as _Lexicon, Tok, _is_plural, _sing, _tokens, _words,
+)
 from osdag.llm.meaning import Meaning, Move
-
-COLOURS = frozenset(
-    "red blue green yellow purple orange white black brown pink grey gray violet cyan "
-    "magenta gold silver beige".split())
-
-#: words for the same kind of thing; used only when the scene has no object of the
-#: word's own kind ("block" names the cubes of a scene without blocks)
-SYNONYMS: tuple[frozenset[str], ...] = tuple(frozenset(g.split("|")) for g in (
-    "cube|block|brick", "bowl|tray|dish|basin|plate", "box|crate|case|carton",
-    "basket|bin|hamper", "cup|mug|glass", "teddy bear|teddy|bear|stuffed animal",
-    "toy car|car", "drawer", "ball|sphere",
-))
-#: words for "anything that holds things"
-HOLDER_WORDS = frozenset("container receptacle holder".split())
-#: words for "any of the things" (with all / every / the ... s)
-THING_WORDS = frozenset("thing item object stuff".split())
-#: words that follow a determiner but name no object
-NOT_HEADS = frozenset(
-    "same other others rest colour color colours colors table order way end left right "
-    "side half middle time one ones first last next whole robot robots arm arms bowl's "
-    "work job task tasks place places spot shape size number".split())
-#: words that can stand between a determiner and a head noun
-ADJECTIVES = frozenset("small big large little empty full matching own other same".split())
-DETERMINERS = frozenset("the a an all each every any some both your its their this that these those".split())
-QUANTIFIERS = frozenset("all each every both".split())
-SPATIAL = frozenset("in into on onto inside to".split())
-VERBS_MOVE = frozenset("put place move drop sort pack bring carry take set go goes belong belongs "
-                       "clear tidy stack load match pair".split())
-NEGATORS = ("except for", "except", "apart from", "other than", "but not", "excluding",
-            "without", "do not touch", "do not move", "do not put", "never move", "never touch",
-            "not the", "not", "nothing else")
-
-
-@dataclass
-class Tok:
-    text: str
-    start: int
-    end: int
-
 
 @dataclass
 class Ref:
@@ -244,91 +208,18 @@ class Reading:
         return out
 
 
-# -- tokens ---------------------------------------------------------------------------
-
-_REWRITES = [
-    (r"\bdon'?t\b", "do not"), (r"\bdoesn'?t\b", "does not"), (r"\bshouldn'?t\b", "should not"),
-    (r"\bmustn'?t\b", "must not"), (r"\bnever\b", "never"), (r"\bsame[- ]colou?red\b", "same colour"),
-    (r"\bcolor\b", "colour"), (r"\bcolors\b", "colours"), (r"\bhand[- ]over\b", "handover"),
-    (r"\bin to\b", "into"), (r"\bon to\b", "onto"),
-]
-
-
-def _tokens(text: str) -> list[Tok]:
-    low = text.lower()
-    # rewrite with the same length where possible is not needed: spans are informative only
-    for pat, rep in _REWRITES:
-        low = re.sub(pat, rep, low)
-    out = []
-    for m in re.finditer(r"[a-z0-9_]+(?:'s)?|[,;:.!?]", low):
-        t = m.group(0)
-        if t.endswith("'s"):
-            t = t[:-2]
-        out.append(Tok(t, m.start(), m.end()))
-    return out
-
-
-def _sing(w: str) -> str:
-    if len(w) > 3 and w.endswith("ies"):
-        return w[:-3] + "y"
-    if len(w) > 3 and w.endswith(("ches", "shes", "xes", "sses")):
-        return w[:-2]
-    if len(w) > 2 and w.endswith("s") and not w.endswith("ss"):
-        return w[:-1]
-    return w
-
-
-def _is_plural(w: str) -> bool:
-    return _sing(w) != w
-
-
-def _words(oid: str) -> tuple[str, ...]:
-    return tuple(w for w in re.split(r"[_\-\s]+", oid.lower()) if w)
-
-
-# -- the reader -----------------------------------------------------------------------
-
-
-class _Lexicon:
-    def __init__(self, scene: Scene):
-        self.scene = scene
-        g = Grounding(scene)
-        self.g = g
-        self.movables = set(g.movables)
-        self.holders = set(g.holders)
-        self.openable = set(g.openable)
-        self.kind = {o.id: o.kind.lower() for o in scene.objects}
-        self.colour = {o.id: (o.color or "").lower() for o in scene.objects}
-        self.ids = {o.id.lower(): o.id for o in scene.objects}
-        self.id_words = {o.id: _words(o.id) for o in scene.objects}
-        self.kinds = {}
-        for o in scene.objects:
-            self.kinds.setdefault(tuple(self.kind[o.id].split()), []).append(o.id)
-        self.robots = {r.lower(): r for r in scene.robot_ids}
-
-    def by_kind(self, head: tuple[str, ...]) -> tuple[list[str], str] | None:
-        """Objects of a kind named by `head` (singular words): the scene's own kind,
-        else a synonym's; None when the word names no kind here."""
-        if head in self.kinds:
-            return list(self.kinds[head]), "kind"
-        word = " ".join(head)
-        if word in HOLDER_WORDS:
-            return [o.id for o in self.scene.objects if o.id in self.holders], "synonym"
-        for grp in SYNONYMS:
-            if word in grp:
-                found = [o.id for o in self.scene.objects if self.kind[o.id] in grp]
-                if found:
-                    return found, "synonym"
-        return None
-
-
 def read(instruction: str, scene: Scene) -> Reading:
     """What the instruction says about the scene's objects (see the module's docstring)."""
     lex = _Lexicon(scene)
     toks = _tokens(instruction)
     words = [t.text for t in toks]
-    n = len(words)
     rd = Reading(instruction, scene)
+    for k, w in enumerate(words):  # typos: the near word of the lexicon, named in provenance
+        hit = lex.correct(w)
+        if hit is not None:
+            rd.matched.append((w, hit))
+            words[k] = hit
+    n = len(words)
 
     # sentence and step numbers, markers
     sentence = [0] * n

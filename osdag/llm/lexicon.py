@@ -1,0 +1,205 @@
+"""The words of a scene: what each word of an instruction can mean there, and near misses.
+
+The reader (`osdag.llm.instruction`) reads words against this lexicon: the scene's ids,
+kinds and colours, the synonyms of its kinds, its robots, and the closed classes of
+words the grammar uses (determiners, quantifiers, prepositions, verbs of moving,
+negators, order words, numbers). A word in none of them that is one edit (two, for
+long words) from exactly one word of the lexicon — a typo, "teh", "yelow", "blcok" —
+is read as that word (`Lexicon.correct`, RapidFuzz's optimal-string-alignment
+distance), and the reading lists each such match (`Reading.matched`, in provenance).
+
+>>> from osdag.model import Scene, SceneObject
+>>> s = Scene("s", (), (SceneObject("yellow_cube", "cube", (0.0, 0.0, 0.0), "yellow"),), {})
+>>> Lexicon(s).correct("yelow"), Lexicon(s).correct("teh"), Lexicon(s).correct("fruit")
+('yellow', 'the', None)
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from osdag.model import Scene
+from osdag.llm.ground import Grounding
+
+COLOURS = frozenset(
+    "red blue green yellow purple orange white black brown pink grey gray violet cyan "
+    "magenta gold silver beige".split())
+
+#: words for the same kind of thing; used only when the scene has no object of the
+#: word's own kind ("block" names the cubes of a scene without blocks)
+SYNONYMS: tuple[frozenset[str], ...] = tuple(frozenset(g.split("|")) for g in (
+    "cube|block|brick", "bowl|tray|dish|basin|plate", "box|crate|case|carton",
+    "basket|bin|hamper", "cup|mug|glass", "teddy bear|teddy|bear|stuffed animal",
+    "toy car|car", "drawer", "ball|sphere",
+))
+#: words for "anything that holds things"
+HOLDER_WORDS = frozenset("container receptacle holder".split())
+#: words for "any of the things" (with all / every / the ... s)
+THING_WORDS = frozenset("thing item object stuff".split())
+#: words that follow a determiner but name no object
+NOT_HEADS = frozenset(
+    "same other others rest colour color colours colors table order way end left right "
+    "side half middle time one ones first last next whole robot robots arm arms bowl's "
+    "work job task tasks place places spot shape size number".split())
+#: words that can stand between a determiner and a head noun
+ADJECTIVES = frozenset("small big large little empty full matching own other same".split())
+DETERMINERS = frozenset("the a an all each every any some both your its their this that these those".split())
+QUANTIFIERS = frozenset("all each every both".split())
+SPATIAL = frozenset("in into on onto inside to".split())
+VERBS_MOVE = frozenset("put place move drop sort pack bring carry take set go goes belong belongs "
+                       "clear tidy stack load match pair".split())
+NEGATORS = ("except for", "except", "apart from", "other than", "but not", "excluding",
+            "without", "do not touch", "do not move", "do not put", "never move", "never touch",
+            "not the", "not", "nothing else")
+
+
+#: words of order and structure the reader knows (read, never corrected into others)
+ORDER_WORDS = frozenset("then after before first last next finally afterwards once done finished "
+                        "order sequence starting finishing ending end start begin with".split())
+#: everyday words that are none of the above but must never be "corrected"
+COMMON = frozenset("""
+    a about above actually again also am an and anything are as at away back be been being below
+    beside besides between but by can could cool colour coloured colours do does done down each else
+    everything except few for from get give go goes going gone got had has have he her here him his
+    how i if i'm in instead is it its just keep kind leave let like lying make me mean mine more most
+    much my near nearest need never no none nope not nothing now of off ok okay on one only onto or
+    other others our out over own please pick rather really rest right same scratch see she should
+    side sit sitting so some sorry standing stays still such take than thank thanks that the their
+    them then there these they thing things this those through to too top under up us use very wait
+    want warm was we well were what when where which while who why will with would yes you your
+    bottom left middle front behind closest furthest farthest remaining whatever goal table
+    one two three four five six seven eight nine ten couple pair both either neither
+    """.split())
+
+
+@dataclass
+class Tok:
+    text: str
+    start: int
+    end: int
+
+
+# -- tokens ---------------------------------------------------------------------------
+
+_REWRITES = [
+    (r"\bdon'?t\b", "do not"), (r"\bdoesn'?t\b", "does not"), (r"\bshouldn'?t\b", "should not"),
+    (r"\bmustn'?t\b", "must not"), (r"\bnever\b", "never"), (r"\bsame[- ]colou?red\b", "same colour"),
+    (r"\bcolor\b", "colour"), (r"\bcolors\b", "colours"), (r"\bhand[- ]over\b", "handover"),
+    (r"\bin to\b", "into"), (r"\bon to\b", "onto"),
+]
+
+
+def _tokens(text: str) -> list[Tok]:
+    low = text.lower()
+    # rewrite with the same length where possible is not needed: spans are informative only
+    for pat, rep in _REWRITES:
+        low = re.sub(pat, rep, low)
+    out = []
+    for m in re.finditer(r"[a-z0-9_]+(?:'s)?|[,;:.!?]", low):
+        t = m.group(0)
+        if t.endswith("'s"):
+            t = t[:-2]
+        out.append(Tok(t, m.start(), m.end()))
+    return out
+
+
+def _sing(w: str) -> str:
+    if len(w) > 3 and w.endswith("ies"):
+        return w[:-3] + "y"
+    if len(w) > 3 and w.endswith(("ches", "shes", "xes", "sses")):
+        return w[:-2]
+    if len(w) > 2 and w.endswith("s") and not w.endswith("ss"):
+        return w[:-1]
+    return w
+
+
+def _is_plural(w: str) -> bool:
+    return _sing(w) != w
+
+
+def _words(oid: str) -> tuple[str, ...]:
+    return tuple(w for w in re.split(r"[_\-\s]+", oid.lower()) if w)
+
+
+class Lexicon:
+    def __init__(self, scene: Scene):
+        self.scene = scene
+        g = Grounding(scene)
+        self.g = g
+        self.movables = set(g.movables)
+        self.holders = set(g.holders)
+        self.openable = set(g.openable)
+        self.kind = {o.id: o.kind.lower() for o in scene.objects}
+        self.colour = {o.id: (o.color or "").lower() for o in scene.objects}
+        self.ids = {o.id.lower(): o.id for o in scene.objects}
+        self.id_words = {o.id: _words(o.id) for o in scene.objects}
+        self.kinds = {}
+        for o in scene.objects:
+            self.kinds.setdefault(tuple(self.kind[o.id].split()), []).append(o.id)
+        self.robots = {r.lower(): r for r in scene.robot_ids}
+        scene_words = {w for ws in self.id_words.values() for w in ws} | {
+            w for k in self.kinds for w in k} | {c for c in self.colour.values() if c}
+        syn = {w for g in SYNONYMS for x in g for w in x.split()} | set(HOLDER_WORDS) | set(THING_WORDS)
+        closed = (set(DETERMINERS) | set(QUANTIFIERS) | set(SPATIAL) | set(VERBS_MOVE) | set(ADJECTIVES)
+                  | {w for n in NEGATORS for w in n.split()} | set(ORDER_WORDS) | set(NOT_HEADS)
+                  | set(COLOURS) | {"close", "shut", "open", "opened", "closed", "leave", "keep", "touch"})
+        #: every word the lexicon knows; a word outside it may be a typo of one inside
+        self.known = scene_words | syn | closed | set(COMMON) | set(self.robots)
+        # candidates for a typo: the scene's own words first (a tie with one of them is
+        # no tie: "yelow" is yellow in a scene with yellow things, whatever else is near)
+        self._scene_vocab = tuple(sorted(scene_words | set(self.robots)))
+        self._other_vocab = tuple(sorted((syn | closed) - scene_words))
+
+    def knows(self, word: str) -> bool:
+        return word in self.known or _sing(word) in self.known or not word.isalpha()
+
+    def correct(self, word: str) -> str | None:
+        """The lexicon's word that `word` is a typo of, or None (known, or no clear match)."""
+        if len(word) < 3 or self.knows(word):
+            return None
+        for vocab in (self._scene_vocab, self._other_vocab):
+            hit = _near(word, vocab)
+            if hit is None and _sing(word) != word:
+                hit = _near(_sing(word), vocab)
+                if hit is not None:
+                    hit = hit + "s"
+            if hit is not None:
+                return hit
+        return None
+
+    def by_kind(self, head: tuple[str, ...]) -> tuple[list[str], str] | None:
+        """Objects of a kind named by `head` (singular words): the scene's own kind,
+        else a synonym's; None when the word names no kind here."""
+        if head in self.kinds:
+            return list(self.kinds[head]), "kind"
+        word = " ".join(head)
+        if word in HOLDER_WORDS:
+            return [o.id for o in self.scene.objects if o.id in self.holders], "synonym"
+        for grp in SYNONYMS:
+            if word in grp:
+                found = [o.id for o in self.scene.objects if self.kind[o.id] in grp]
+                if found:
+                    return found, "synonym"
+        return None
+
+
+
+_VOCAB_CACHE: dict = {}
+
+
+def _near(word: str, vocab: tuple[str, ...]) -> str | None:
+    """The one word of `vocab` within one edit of `word` (two for words of 7 letters or
+    more), keeping its first letter (or swapping the first two); None when none or two
+    tie."""
+    from rapidfuzz.distance import OSA
+    from rapidfuzz import process
+
+    limit = 2 if len(word) >= 7 else 1
+    best = process.extract(word, vocab, scorer=OSA.distance, score_cutoff=limit, limit=4)
+    best = [(w, d) for w, d, _ in best if w[0] == word[0] or w[:2] == word[1::-1]]
+    if not best:
+        return None
+    top = min(d for _, d in best)
+    hits = [w for w, d in best if d == top]
+    return hits[0] if len(hits) == 1 else None
