@@ -125,6 +125,8 @@ class Reading:
     names_everything: bool = False
     #: words read as a near word of the lexicon (a typo): (as written, as read)
     matched: list[tuple[str, str]] = field(default_factory=list)
+    #: how the clause structure was put in plain order (`osdag.llm.parse`)
+    rewrites: list[str] = field(default_factory=list)
     _ref_pairs: list[tuple[int, int]] = field(default_factory=list)
     _place_of: dict[int, int] = field(default_factory=dict)  # theme ref → place ref
     _implicit_place: str | None = None  # "colour" when "sort" names no place
@@ -143,7 +145,7 @@ class Reading:
                       [Ref(**{k: getattr(r, k) for k in r.__dataclass_fields__}) for r in self.refs],
                       [], _ref_pairs=list(self._ref_pairs), _place_of=dict(self._place_of),
                       _implicit_place=self._implicit_place, names_everything=self.names_everything,
-                      matched=list(self.matched))
+                      matched=list(self.matched), rewrites=list(self.rewrites))
         extra_places: dict[str, str] = {}
         for q in self.questions:
             got = tuple(answers.get(q.key, ()))
@@ -219,6 +221,9 @@ def read(instruction: str, scene: Scene) -> Reading:
         if hit is not None:
             rd.matched.append((w, hit))
             words[k] = hit
+    from osdag.llm.parse import restructure
+
+    words, rd.rewrites = restructure(words, lex)
     n = len(words)
 
     # sentence and step numbers, markers

@@ -70,6 +70,10 @@ COMMON = frozenset("""
     want warm was we well were what when where which while who why will with would yes you your
     bottom left middle front behind closest furthest farthest remaining whatever goal table
     one two three four five six seven eight nine ten couple pair both either neither
+    fill stash stow grab hand give bring lift hold clean empty swap trade switch arrange organise
+    organize collect gather return remove tidy toss throw lay shift carry pass deliver store hide
+    pile fetch insert unload unpack person human robot worker operator care goes belongs stays
+    should must shall may might lie lies sits stands contents inside outside top bottom
     """.split())
 
 

@@ -1,0 +1,320 @@
+"""The clause structure of an instruction: corrections, ellipses, relative clauses, verbs made of nouns.
+
+Before the reader (`osdag.llm.instruction`) chunks noun phrases and gives them roles, the
+token list is put in its plain order, by rules over the lexicon's word classes (never
+over the scene's goal):
+
+* **corrections and retractions** — "…, no wait, the yellow bowl", "…, sorry, the red
+  cube, …", "…, no, in the orange one", "Actually no, put the apple in instead": the
+  words after the marker replace the last constituent of their kind before it (a place
+  when they start with a preposition or name a holder, a thing otherwise; a whole
+  command when they start with a verb), "one" taking the head of what it replaces;
+* **ellipses** — a preposition with nothing after it ("put the apple in too", "… in
+  instead") takes the last place named;
+* **relative clauses** — "the cube that is green", "the bowl which is purple": the
+  colour goes before its head ("the green cube");
+* **nouns as verbs** — "Box the apple and the pear": put them into the box (only when
+  the scene has exactly one thing of that kind);
+* **exception and order words** — "all but" / "everything but" / "save for" / "aside
+  from" / "forget" / "never mind" / "skip" read as "except"; "once that's done", "when
+  that is done", "after that's done", "afterwards" before a command read as "then";
+  "starting with X" as "X first", "finishing/ending with Y" as "Y last".
+
+`restructure(words, lex)` returns the new words and a note per change (for provenance:
+the reading lists them as `rewrites`).
+
+>>> from osdag.model import Scene, SceneObject
+>>> objs = [SceneObject(i, k, (0.0, 0.0, 0.0), c) for i, k, c in
+...         (("green_cube", "cube", "green"), ("red_bowl", "bowl", "red"), ("yellow_bowl", "bowl", "yellow"))]
+>>> from osdag.llm.lexicon import Lexicon
+>>> lex = Lexicon(Scene("s", (), tuple(objs), {}))
+>>> w, notes = restructure("put the green cube in the red bowl , no wait , the yellow bowl .".split(), lex)
+>>> " ".join(w)
+'put the green cube in the yellow bowl .'
+"""
+
+from __future__ import annotations
+
+from osdag.llm.lexicon import COLOURS, DETERMINERS, SPATIAL, VERBS_MOVE, Lexicon, _sing
+
+__all__ = ["restructure"]
+
+PUNCT = frozenset(",;:.!?")
+ENDS = frozenset(".;!?")
+#: words that take a correction back: what follows replaces what came before
+MARKERS = (("no", "wait"), ("wait", "no"), ("oh", "no"), ("no", "sorry"), ("sorry",), ("i", "mean"),
+           ("actually", "no"), ("actually",), ("or", "rather"), ("rather",), ("make", "that"),
+           ("oops",), ("no",), ("wait",), ("correction",))
+VERBS = VERBS_MOVE | {"close", "shut", "open", "leave", "keep", "stash", "stow", "drop", "toss", "throw",
+                      "chuck", "pop", "stick", "transfer", "relocate", "return", "swap"}
+PREPS = frozenset(SPATIAL - {"to"}) | {"inside"}
+FILLERS = frozenset("instead too also as well please".split())
+NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["everything", "except"],
+            ("anything", "but"): ["everything", "except"], ("save", "for"): ["except"],
+            ("aside", "from"): ["except"], ("never", "mind"): ["except"], ("forget", "about"): ["except"],
+            ("with", "the", "exception", "of"): ["except"]}
+
+
+def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
+    """The words in plain order (see the module's docstring), and a note per change."""
+    w = list(words)
+    notes: list[str] = []
+    w = _phrases(w, notes)
+    w = _corrections(w, lex, notes)
+    w = _relative(w, lex, notes)
+    w = _ellipsis(w, lex, notes)
+    w = _noun_verbs(w, lex, notes)
+    w = _order_words(w, notes)
+    return w, notes
+
+
+def _phrases(w: list[str], notes: list[str]) -> list[str]:
+    out: list[str] = []
+    i = 0
+    while i < len(w):
+        for key, rep in NEGATING.items():
+            if tuple(w[i:i + len(key)]) == key:
+                if key[0] == "all" and i + 2 < len(w) and w[i + 2] not in DETERMINERS and w[i + 2] not in COLOURS:
+                    continue
+                notes.append(f"'{' '.join(key)}' read as '{' '.join(rep)}'")
+                if rep[0] == "everything" and out and out[-1] == "put":
+                    pass
+                out += rep
+                i += len(key)
+                break
+        else:
+            if w[i] in ("forget", "skip") and i + 1 < len(w) and w[i + 1] in DETERMINERS:
+                notes.append(f"'{w[i]}' read as 'except'")
+                out.append("except")
+            else:
+                out.append(w[i])
+            i += 1
+    return out
+
+
+def _clause_start(w: list[str], i: int) -> bool:
+    return i == 0 or w[i - 1] in PUNCT
+
+
+def _marker_at(w: list[str], i: int) -> int:
+    """The length of the correction marker at `i` (0: none)."""
+    if not _clause_start(w, i):
+        return 0
+    for m in MARKERS:
+        if tuple(w[i:i + len(m)]) == m:
+            k = i + len(m)
+            nxt = w[k] if k < len(w) else ""
+            if m in (("no",), ("wait",), ("actually",), ("rather",)) and nxt not in PUNCT | VERBS | DETERMINERS | PREPS:
+                return 0
+            if m == ("no",) and nxt in DETERMINERS and nxt not in ("the", "a", "an"):
+                return 0  # "no other cube"
+            return len(m)
+    return 0
+
+
+def _span_end(w: list[str], k: int) -> int:
+    j = k
+    while j < len(w) and w[j] not in PUNCT:
+        j += 1
+    return j
+
+
+def _kind_of(lex: Lexicon, phrase: list[str]) -> str:
+    """'place' when the phrase starts with a preposition or its head is a holder that
+    does not move, 'thing' otherwise."""
+    if phrase and phrase[0] in PREPS:
+        return "place"
+    for x in reversed(phrase):
+        s = _sing(x)
+        found = lex.by_kind((s,))
+        if found:
+            objs = found[0]
+            if objs and all(o in lex.holders and o not in lex.movables for o in objs):
+                return "place"
+            if objs and all(o in lex.holders for o in objs) and not any(o in lex.movables for o in objs):
+                return "place"
+            return "thing"
+    return "thing"
+
+
+def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    i = 0
+    while i < len(w):
+        m = _marker_at(w, i)
+        if not m:
+            i += 1
+            continue
+        k = i + m
+        while k < len(w) and w[k] == ",":
+            k += 1
+        end = _span_end(w, k)
+        new = [x for x in w[k:end] if x not in ("instead",)]
+        if not new:
+            i += 1
+            continue
+        # what came before the marker: the clause or sentence it corrects
+        j = i
+        while j > 0 and w[j - 1] in PUNCT:
+            j -= 1
+        if j == 0:
+            i += 1
+            continue
+        if new[0] in VERBS:  # a whole command again: it replaces the last one
+            s0 = j
+            while s0 > 0 and not (w[s0 - 1] in ENDS or (w[s0 - 1] == "," and s0 < len(w) and w[s0] in VERBS)):
+                s0 -= 1
+            old = w[s0:j]
+            new = _fill_place(new, old, lex)
+            notes.append(f"'{' '.join(w[i:end])}' replaces '{' '.join(old)}'")
+            w = w[:s0] + new + w[end:]
+            i = s0 + len(new)
+            continue
+        kind = _kind_of(lex, new)
+        if kind == "place":
+            p = j - 1
+            while p >= 0 and w[p] not in PREPS and w[p] not in ENDS:
+                p -= 1
+            if p < 0 or w[p] in ENDS:
+                i += 1
+                continue
+            old = w[p:j]
+            rep = (new if new[0] in PREPS else [w[p]] + new)
+        else:
+            p = j
+            while p > 0 and w[p - 1] not in PUNCT and w[p - 1] not in VERBS and w[p - 1] not in PREPS:
+                p -= 1
+            old = w[p:j]
+            rep = new
+        if not old:
+            i += 1
+            continue
+        if rep[-1] in ("one", "ones") and old[-1] not in ("one", "ones"):
+            rep = rep[:-1] + [old[-1]]
+        notes.append(f"'{' '.join(rep)}' replaces '{' '.join(old)}'")
+        w = w[:p] + rep + w[end:]
+        i = p + len(rep)
+    return w
+
+
+def _fill_place(new: list[str], old: list[str], lex: Lexicon) -> list[str]:
+    """A command's missing place from the command it replaces ("put the apple in instead")."""
+    p = next((k for k in range(len(old)) if old[k] in PREPS), None)
+    if p is None:
+        return new
+    place = old[p:]
+    q = next((k for k in range(len(new)) if new[k] in PREPS), None)
+    if q is None:
+        return new + place
+    if q + 1 >= len(new) or new[q + 1] in FILLERS or new[q + 1] in PUNCT:
+        return new[:q] + place + [x for x in new[q + 1:] if x not in FILLERS]
+    return new
+
+
+def _relative(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'the cube that is green' → 'the green cube'."""
+    out = list(w)
+    i = 0
+    while i < len(out) - 2:
+        head = out[i]
+        if lex.by_kind((_sing(head),)) and out[i + 1] in ("that", "which", "who"):
+            k = i + 2
+            if k < len(out) and out[k] in ("is", "are"):
+                k += 1
+            cols = []
+            while k < len(out) and (out[k] in COLOURS or (out[k] in ("and", "or") and cols)):
+                if out[k] in COLOURS:
+                    cols.append(out[k])
+                k += 1
+            if cols:
+                notes.append(f"'{' '.join(out[i:k])}' read as '{' '.join(cols + [head])}'")
+                out = out[:i] + cols + [head] + out[k:]
+                i += len(cols) + 1
+                continue
+        i += 1
+    return out
+
+
+def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'put the apple in too': the last place named."""
+    out: list[str] = []
+    last_place: list[str] | None = None
+    i = 0
+    while i < len(w):
+        x = w[i]
+        if x in PREPS:
+            j = i + 1
+            while j < len(w) and w[j] not in PUNCT and w[j] not in PREPS and w[j] not in ("and", "then", "but") \
+                    and w[j] not in FILLERS:
+                j += 1
+            if j == i + 1 and last_place and (j == len(w) or w[j] in PUNCT or w[j] in FILLERS or w[j] in ("and", "then")):
+                notes.append(f"'{x}' with nothing after it: '{' '.join(last_place)}'")
+                out += last_place
+                i += 1
+                while i < len(w) and w[i] in FILLERS:
+                    i += 1
+                continue
+            if j > i + 1:
+                last_place = w[i:j]
+        out.append(x)
+        i += 1
+    return out
+
+
+def _noun_verbs(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'Box the apple and the pear.': put them into the box (a kind with one object)."""
+    out = list(w)
+    i = 0
+    while i < len(out) - 1:
+        x = out[i]
+        if _clause_start(out, i) and out[i + 1] in DETERMINERS and x not in VERBS:
+            found = lex.by_kind((x,))
+            if found and len(found[0]) == 1 and found[0][0] in lex.holders:
+                end = _span_end(out, i + 1)
+                notes.append(f"'{x}' as a verb: put … into the {x}")
+                out = out[:i] + ["put"] + out[i + 1:end] + ["into", "the", x] + out[end:]
+                i = end + 3
+                continue
+        i += 1
+    return out
+
+
+def _order_words(w: list[str], notes: list[str]) -> list[str]:
+    out: list[str] = []
+    i = 0
+    n = len(w)
+    while i < n:
+        x = w[i]
+        # once that's done / once that is done / when that is done / after that is done
+        if x in ("once", "when", "after") and i + 1 < n and w[i + 1] in ("that", "this", "it"):
+            k = i + 2
+            if k < n and w[k] in ("is", "has", "been"):
+                k += 1
+            if k < n and w[k] == "been":
+                k += 1
+            if k < n and w[k] in ("done", "finished", "over", "complete", "there", "in"):
+                notes.append(f"'{' '.join(w[i:k + 1])}' read as 'then'")
+                out.append("then")
+                i = k + 1
+                continue
+        if x in ("starting", "beginning", "start", "begin") and i + 1 < n and w[i + 1] == "with":
+            end = _span_end_word(w, i + 2)
+            notes.append(f"'{' '.join(w[i:end])}' read as '{' '.join(w[i + 2:end])} first'")
+            out += w[i + 2:end] + ["first"]
+            i = end
+            continue
+        if x in ("finishing", "ending", "finish", "end") and i + 1 < n and w[i + 1] == "with":
+            end = _span_end_word(w, i + 2)
+            notes.append(f"'{' '.join(w[i:end])}' read as '{' '.join(w[i + 2:end])} last'")
+            out += w[i + 2:end] + ["last"]
+            i = end
+            continue
+        out.append(x)
+        i += 1
+    return out
+
+
+def _span_end_word(w: list[str], k: int) -> int:
+    j = k
+    while j < len(w) and w[j] not in PUNCT and w[j] not in ("and", "then"):
+        j += 1
+    return j

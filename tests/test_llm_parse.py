@@ -1,0 +1,64 @@
+"""The clause structure the reader puts in plain order (`osdag.llm.parse`): corrections,
+retractions, ellipses, relative clauses, nouns as verbs, exception and order words.
+Sentences written for these tests (not the benchmark's)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from osdag.files.load import load_scene
+from osdag.llm.meaning import explain
+from osdag.llm.planner import make_plan
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def meaning(instruction: str, scene: str) -> str:
+    sc = load_scene(ROOT / f"examples/scenes/{scene}.yaml")
+    res = make_plan(instruction, sc, None, method="read", chooser="none")
+    assert res.ok, res.problems
+    return explain(res.meaning)
+
+
+@pytest.mark.parametrize("instruction, scene, expected", [
+    # corrections: a place, a thing, a place with "one", a whole command
+    ("Put the red cube in the green bowl, no wait, the blue bowl.", "task1", "red_cube into blue_bowl"),
+    ("Put the yellow cube, sorry, the green cube, into the red bowl.", "task1", "green_cube into red_bowl"),
+    ("Put the blue cube in the red bowl, no, in the blue one.", "task1", "blue_cube into blue_bowl"),
+    ("Put the apple in the box. Actually no, put the banana in instead.", "task4", "banana into box"),
+    # relative clauses
+    ("Put the cube that is yellow into the bowl that is green.", "task1", "yellow_cube into green_bowl"),
+    # ellipsis: a preposition with nothing after it takes the last place
+    ("Put the apple in the box, then put the banana in too.", "task4", "apple into box; banana into box after apple"),
+    ("Put the cup into the box. When that's done, put the apple in as well.", "task4",
+     "cup into box; apple into box after cup"),
+    # a noun as a verb
+    ("Box the banana.", "task4", "banana into box"),
+    # exception words
+    ("Put all but the red cube into their bowls.", "task1",
+     "blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl; red_cube untouched"),
+    ("Forget the cup; put the apple and the banana in the box.", "task4", "apple into box; banana into box; cup untouched"),
+    # order words
+    ("Fill the box, starting with the cup and finishing with the apple.", "task4", "cup into box; apple into box after cup"),
+])
+def test_each_construct_is_read_in_plain_order(instruction, scene, expected):
+    assert meaning(instruction, scene) == expected
+
+
+def test_the_rewrites_are_listed_on_the_reading():
+    from osdag.llm.instruction import read
+
+    r = read("Put the red cube in the green bowl, no wait, the blue bowl.", load_scene(ROOT / "examples/scenes/task1.yaml"))
+    assert r.rewrites == ["'the blue bowl' replaces 'the green bowl'"]
+
+
+def test_no_as_a_determiner_is_no_correction():
+    # "no other cube": not a marker; the words keep their order
+    from osdag.llm.lexicon import Lexicon
+    from osdag.llm.parse import restructure
+
+    lex = Lexicon(load_scene(ROOT / "examples/scenes/task1.yaml"))
+    words = "put the red cube in the red bowl , no other cube moves .".split()
+    assert restructure(words, lex)[0] == words
