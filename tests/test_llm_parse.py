@@ -41,7 +41,23 @@ def meaning(instruction: str, scene: str) -> str:
      "blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl; red_cube untouched"),
     ("Forget the cup; put the apple and the banana in the box.", "task4", "apple into box; banana into box; cup untouched"),
     # order words
-    ("Fill the box, starting with the cup and finishing with the apple.", "task4", "cup into box; apple into box after cup"),
+    # a clause that names only the holder to fill: everything goes in, in the order said
+    ("Fill the box, starting with the cup and finishing with the apple.", "task4",
+     "apple into box after cup, banana; cup into box; banana into box after cup"),
+    ("Put the apple into the box, then put the cup in the box, and finally put the banana in it.", "task4",
+     "apple into box; cup into box after apple; banana into box after cup"),
+    # "it" after a verb of moving: the last thing named
+    ("Take the cup and put it in the box.", "task4", "cup into box"),
+    # the rest, a landmark, a summary, a reciprocal
+    ("Put the apple in the cup and everything else in the box.", "task4", "apple into cup; banana into box"),
+    ("Put the green cube into the yellow bowl and the others into the red bowl.", "task1",
+     "green_cube into yellow_bowl; red_cube into red_bowl; blue_cube into red_bowl; yellow_cube into red_bowl"),
+    ("Put three things in the box: the apple, the banana and the cup.", "task4",
+     "apple into box; banana into box; cup into box"),
+    ("Put the red and green cubes in each other's bowls.", "task1",
+     "red_cube into green_bowl; green_cube into red_bowl"),
+    # blue_cube is 0.25 m from the blue bowl, the next cube (yellow) 0.46 m: clearly nearest
+    ("Put the cube next to the blue bowl into the green bowl.", "task1", "blue_cube into green_bowl"),
 ])
 def test_each_construct_is_read_in_plain_order(instruction, scene, expected):
     assert meaning(instruction, scene) == expected

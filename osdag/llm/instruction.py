@@ -73,6 +73,7 @@ class Ref:
     sentence: int = 0
     first_mark: bool = False
     last_mark: bool = False
+    others: bool = False  # "everything else", "the other cubes": less what is named elsewhere
 
     @property
     def is_open_question(self) -> bool:
@@ -273,9 +274,13 @@ def read(instruction: str, scene: Scene) -> Reading:
             if any(words[k] in ("when", "if", "where", "whenever") for k in cl):
                 policy_clauses.add(clause_of[i])
 
-    refs = _find_refs(words, lex, policy_clauses, clause_of, marks)
+    from osdag.llm.refer import drop_summaries, landmarks, mark_others
+
+    refs = drop_summaries(words, _find_refs(words, lex, policy_clauses, clause_of, marks))
+    mark_others(words, refs)
     for r in refs:
         r.sentence, r.step = sentence[r.first], step[r.first]
+    landmarks(words, refs, scene, [])
     _roles(words, refs, lex, marks, clause_of)
     _resolve_context(refs, words, lex)
     rd.refs = refs
@@ -340,6 +345,9 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
             hit = (i, i, None, "everything", (w,))
         if hit is None and w in ("one", "ones") and i and (words[i - 1] in COLOURS or words[i - 1] in ("other",)):
             hit = (i, i, None, "context", (w,))
+        if hit is None and w in ("rest", "others", "remainder") and i and words[i - 1] == "the" \
+                and words[i + 1:i + 2] != ["of"]:
+            hit = (i, i, None, "everything", (w,))
         if hit is None and w in ("it", "them"):
             hit = (i, i, None, "pronoun", (w,))
         if hit is None and i and words[i - 1] in DETERMINERS | COLOURS and w.isalpha() \
@@ -454,7 +462,10 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
             if r.objects:
                 r.objects = tuple(o for o in r.objects if o in lex.g.reach[rid])
     last_openable: str | None = None
+    last_theme: tuple[str, ...] = ()
     for idx, r in enumerate(refs):
+        if r.role == "landmark":  # "next to the blue bowl": neither moved nor a place
+            continue
         before = words[r.first - 1] if r.first else ""
         before2 = words[r.first - 2] if r.first >= 2 else ""
         after = words[r.last + 1] if r.last + 1 < n else ""
@@ -474,15 +485,20 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
             st = after in ("open", "opened")
         if st is not None and (r.objects or r.candidates) and all(o in lex.openable for o in (r.objects or r.candidates)):
             r.role, r.state = "state", st
+        elif r.how == "pronoun" and before in VERBS_MOVE and last_theme:
+            r.role, r.objects = "theme", last_theme  # "take the cup and put it in the box"
         elif r.how == "pronoun":
             r.role = "pronoun"
         elif negated_at[r.first] and before not in SPATIAL:
             r.role = "negated"
         elif before in SPATIAL or (before == "with" and any(w in ("match", "pair") for w in words[:r.first])) \
-                or verb_before in ("pack", "fill", "load") or before in ("pack", "fill", "load"):
+                or ((verb_before in ("pack", "fill", "load") or before in ("pack", "fill", "load"))
+                    and after not in SPATIAL):
             r.role = "place"
         else:
             r.role = "theme"
+        if r.role == "theme" and r.objects and r.how != "pronoun":
+            last_theme = r.objects
         objs = r.objects or r.candidates
         if objs and all(o in lex.openable for o in objs):
             last_openable = objs[-1]
@@ -491,8 +507,12 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
             mods = " ".join(words[r.first:r.last + 1])
             if (any(x in mods.split() for x in ("its", "their", "matching", "own")) and not r._colours) \
                     or re.match(r"(of|with|in|that has) (the )?(same|its|their|matching|own)\b", tail) \
-                    or tail.startswith("whose colour") or tail.startswith("that match"):
+                    or tail.startswith("whose colour") or tail.startswith("that match") \
+                    or words[max(0, r.first - 2):r.first] == ["same", "colour"] \
+                    or words[r.first:r.first + 3] in (["the", "same", "colour"], ["same", "colour"]):
                 r.relation = "colour"
+            if "each other" in mods or words[max(0, r.first - 2):r.first] == ["each", "other"]:
+                r.relation = "swap"  # "each other's bowls": the holder of the other's colour
     # "by colour" anywhere in a sentence: its places are colour relations
     if "by colour" in text or "by their colour" in text or "by its colour" in text:
         for r in refs:
@@ -692,16 +712,19 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
 
 def _settle(rd: Reading, extra_places: dict[str, str]) -> None:
     """Objects from references: moved, untouched, places, order, states."""
+    from osdag.llm.refer import subtract_named
+
     lex = _Lexicon(rd.scene)
     refs = rd.refs
     places_named = {o for r in refs if r.role == "place" for o in r.objects}
+    subtract_named(refs, [o for o in rd.scene.object_ids if o in lex.movables], places_named, lex.containers)
     negated = [o for r in refs if r.role == "negated" for o in r.objects]
     theme_objs: dict[int, list[str]] = {}
     for i, r in enumerate(refs):
         if r.role != "theme":
             continue
         if r.how == "everything":
-            objs = [o for o in rd.scene.object_ids if o in lex.movables and o not in places_named]
+            objs = _everything(rd.scene, lex, places_named)
             rd.names_everything = True
         else:
             objs = [o for o in r.objects if o in lex.movables]
@@ -712,9 +735,23 @@ def _settle(rd: Reading, extra_places: dict[str, str]) -> None:
             if o not in moved:
                 moved.append(o)
     places: dict[str, str] = {}
+    swapped: dict[int, list[str]] = {}
+    for i, objs in theme_objs.items():
+        p = rd._place_of.get(i)
+        if p is not None and refs[p].relation == "swap":
+            swapped.setdefault(p, []).extend(objs)
+    for p, objs in swapped.items():  # two themes, each into the holder of the other's colour
+        pool = list(refs[p].objects or refs[p].candidates)
+        if len(objs) == 2:
+            for o, other in (objs, objs[::-1]):
+                match = [h for h in pool if lex.colour[h] and lex.colour[h] == lex.colour[other]]
+                if len(match) == 1:
+                    places.setdefault(o, match[0])
     for i, objs in theme_objs.items():
         p = rd._place_of.get(i)
         pref = refs[p] if p is not None else None
+        if pref is not None and pref.relation == "swap":
+            continue
         for o in objs:
             if pref is not None and pref.relation == "colour" or pref is None and rd._implicit_place == "colour":
                 pool = list(pref.objects or pref.candidates) if pref is not None and (pref.objects or pref.candidates) \
@@ -767,6 +804,14 @@ def _settle(rd: Reading, extra_places: dict[str, str]) -> None:
     # a negated openable stays as it is: no state to set for it
     rd.moved, rd.untouched, rd.places = tuple(moved), tuple(dict.fromkeys(untouched)), places
     rd.order, rd.states = order, states
+
+
+def _everything(scene: Scene, lex: _Lexicon, places_named) -> list[str]:
+    """What "everything" moves: the small things, not the containers (a bowl or a box that
+    could be carried; a cup is a thing) unless the scene has nothing else to move."""
+    small = [o for o in scene.object_ids if o in lex.movables and o not in places_named
+             and o not in lex.containers]
+    return small or [o for o in scene.object_ids if o in lex.movables and o not in places_named]
 
 
 def _closure(pairs: list[tuple[str, str]]) -> set[tuple[str, str]]:

@@ -134,6 +134,10 @@ class Lexicon:
         self.movables = set(g.movables)
         self.holders = set(g.holders)
         self.openable = set(g.openable)
+        from osdag.shapes import CONTAINERS
+
+        #: holders that are containers (bowls, boxes, trays), not things ("everything" leaves them)
+        self.containers = {o.id for o in scene.objects if o.id in self.holders and o.kind.lower() in CONTAINERS}
         self.kind = {o.id: o.kind.lower() for o in scene.objects}
         self.colour = {o.id: (o.color or "").lower() for o in scene.objects}
         self.ids = {o.id.lower(): o.id for o in scene.objects}

@@ -64,6 +64,7 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _relative(w, lex, notes)
     w = _ellipsis(w, lex, notes)
     w = _noun_verbs(w, lex, notes)
+    w = _pack_alone(w, lex, notes)
     w = _order_words(w, notes)
     return w, notes
 
@@ -275,6 +276,24 @@ def _noun_verbs(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
                 i = end + 3
                 continue
         i += 1
+    return out
+
+
+def _pack_alone(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'Pack the box, starting with …' — a clause that names only the holder to fill:
+    everything goes into it."""
+    out = list(w)
+    for i in range(len(out) - 2):
+        if out[i] in ("pack", "fill", "load") and _clause_start(out, i) and out[i + 1] == "the":
+            k = i + 2
+            while k < len(out) and out[k] not in PUNCT:
+                k += 1
+            head = out[k - 1] if k - 1 > i + 1 else ""
+            found = lex.by_kind((_sing(head),)) if head else None
+            if k - i <= 4 and found and all(o in lex.holders for o in found[0]) and \
+                    (k == len(out) or out[k] in PUNCT):
+                notes.append(f"'{' '.join(out[i:k])}' read as 'put everything into {' '.join(out[i + 1:k])}'")
+                return out[:i] + ["put", "everything", "into"] + out[i + 1:k] + out[k:]
     return out
 
 

@@ -1,0 +1,109 @@
+"""What a noun phrase refers to, beyond its own words: the rest, a landmark, a summary, "it".
+
+Passes over the reader's references (`osdag.llm.instruction.Ref`), each from the
+instruction's words and the scene's objects (positions included), never its goal:
+
+* **the rest** — "everything else", "the rest", "the others", "the other cubes", "the
+  remaining cubes": what the phrase would name, less what the instruction names elsewhere
+  (`others`, settled in `subtract_named`);
+* **landmarks** — "the cube next to / near / beside / closest to the blue bowl": the
+  candidate nearest the landmark, when it is clearly nearest (under `CLEAR` × the next
+  one's distance); the landmark itself is neither moved nor a place (role `landmark`);
+* **summaries** — "two things: the spoon and the cup": the phrase before the colon is
+  what the list after it says (dropped);
+* **reciprocals** — "the blue and yellow cubes go in each other's bowls": a place of
+  relation `swap` (each theme into the holder of the other's colour).
+"""
+
+from __future__ import annotations
+
+from osdag.model import distance
+
+__all__ = ["mark_others", "landmarks", "drop_summaries", "subtract_named", "CLEAR"]
+
+#: how much nearer the nearest candidate must be than the next to be "the one next to" it
+CLEAR = 0.75
+NEAR = (("next", "to"), ("close", "to"), ("closest", "to"), ("nearest", "to"), ("near", "to"), ("near",),
+        ("beside",), ("by",), ("nearest",), ("closest",), ("against",))
+FILL = frozenset("lying sitting standing placed that which is are the one".split())
+
+
+def mark_others(words, refs) -> None:
+    """Flag 'everything else', 'the rest', 'the others', 'the other cubes' (`others`)."""
+    n = len(words)
+    for r in refs:
+        after = words[r.last + 1] if r.last + 1 < n else ""
+        mods = words[r.first:r.last]
+        pre = words[max(0, r.first - 3):r.first]
+        if r.how == "everything" and after == "else":
+            r.others = True
+        elif any(m in ("other", "remaining") for m in mods) and "each" not in mods:
+            r.others = True
+        elif pre[-2:] == ["rest", "of"] or pre[-3:-1] == ["rest", "of"]:
+            r.others = True
+
+
+def subtract_named(refs, movables, places_named, containers=()) -> None:
+    """The objects of each `others` phrase, less those named by the instruction's other phrases."""
+    named = {o for r in refs if not r.others and r.how != "everything" for o in r.objects}
+    for r in refs:
+        if not r.others:
+            continue
+        if r.how in ("everything", "rest"):  # the small things, as "everything" (not the containers)
+            base = [o for o in movables if o not in places_named and o not in containers] or \
+                [o for o in movables if o not in places_named]
+        else:
+            base = list(r.objects or r.candidates)
+        r.objects = tuple(o for o in base if o not in named)
+        r.candidates = ()
+        if r.how == "everything":
+            r.how = "rest"
+
+
+def landmarks(words, refs, scene, questions_out: list) -> None:
+    """'the cube next to the blue bowl': the candidate nearest the landmark."""
+    from osdag.llm.questions import either
+
+    n = len(words)
+    for i, r in enumerate(refs[:-1]):
+        k = r.last + 1
+        while k < n and words[k] in FILL:
+            k += 1
+        rel = next((m for m in NEAR if tuple(words[k:k + len(m)]) == m), None)
+        if rel is None:
+            continue
+        k += len(rel)
+        while k < n and words[k] in ("the", "a", "an"):
+            k += 1
+        land = next((x for x in refs[i + 1:] if x.first <= k <= x.last), None)
+        if land is None or len(land.objects) != 1:
+            continue
+        pool = [o for o in (r.objects or r.candidates) if o != land.objects[0]]
+        if not pool:
+            continue
+        at = scene.object(land.objects[0]).position
+        ranked = sorted(pool, key=lambda o: distance(scene.object(o).position, at))
+        land.role = "landmark"
+        d0 = distance(scene.object(ranked[0]).position, at)
+        d1 = distance(scene.object(ranked[1]).position, at) if len(ranked) > 1 else float("inf")
+        if d0 < CLEAR * d1:
+            r.objects, r.candidates = (ranked[0],), ()
+        else:
+            r.objects, r.candidates = (), tuple(ranked[:2])
+            questions_out.append((i, f"'{r.text} {' '.join(rel)} {land.text}': {ranked[0]} and {ranked[1]} "
+                                     f"are about as near: {either(ranked[:2])}?"))
+
+
+def drop_summaries(words, refs) -> list:
+    """'two things: the spoon and the cup': the phrase before the colon says what follows."""
+    out = []
+    n = len(words)
+    for i, r in enumerate(refs):
+        if r.how == "everything":
+            k = r.last + 1
+            while k < n and words[k] not in (":", ".", ";", "!", "?"):
+                k += 1
+            if k < n and words[k] == ":" and any(x.first > k for x in refs[i + 1:]):
+                continue
+        out.append(r)
+    return out
