@@ -78,3 +78,33 @@ def test_no_as_a_determiner_is_no_correction():
     lex = Lexicon(load_scene(ROOT / "examples/scenes/task1.yaml"))
     words = "put the red cube in the red bowl , no other cube moves .".split()
     assert restructure(words, lex)[0] == words
+
+
+def plan_of(instruction: str, scene: str):
+    sc = load_scene(ROOT / f"examples/scenes/{scene}.yaml")
+    res = make_plan(instruction, sc, None, method="read", chooser="none")
+    assert res.ok, res.problems
+    return res
+
+
+def test_who_does_what_fixes_the_robot_that_carries_each_thing():
+    res = plan_of("Have the worker put the yellow cube in the yellow bowl, and arm_a can do the red one "
+                  "in the red bowl.", "human-robot")
+    assert explain(res.meaning) == "yellow_cube into yellow_bowl via worker; red_cube into red_bowl via arm_a"
+    by = {t.object: t.robot for t in res.plan.tasks if t.action == "place"}
+    assert by == {"yellow_cube": "worker", "red_cube": "arm_a"}
+
+
+def test_a_person_in_a_scene_without_one_is_a_question():
+    from osdag.errors import NeedsAnswer
+
+    sc = load_scene(ROOT / "examples/scenes/task1.yaml")
+    with pytest.raises(NeedsAnswer) as e:
+        make_plan("The person puts the red cube in the red bowl.", sc, None, method="read", chooser="none")
+    (q,) = e.value.questions
+    assert (q.phrase, q.kind, q.candidates) == ("The person", "missing", ["arm_a", "arm_b"])
+
+
+def test_the_robot_among_two_arms_leaves_it_to_reach():
+    res = plan_of("The robot puts the red cube in the red bowl.", "task1")
+    assert explain(res.meaning) == "red_cube into red_bowl"

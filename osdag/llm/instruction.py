@@ -74,6 +74,8 @@ class Ref:
     first_mark: bool = False
     last_mark: bool = False
     others: bool = False  # "everything else", "the other cubes": less what is named elsewhere
+    by: tuple[str, ...] = ()  # the robots the clause's subject can mean ("the person should put …")
+    by_words: str = ""
 
     @property
     def is_open_question(self) -> bool:
@@ -123,6 +125,8 @@ class Reading:
     places: dict[str, str] = field(default_factory=dict)
     order: list[tuple[str, str]] = field(default_factory=list)
     states: dict[str, bool] = field(default_factory=dict)
+    #: who carries what, when the instruction says ("the person should put …"): object → robot
+    agents: dict[str, str] = field(default_factory=dict)
     names_everything: bool = False
     #: words read as a near word of the lexicon (a typo): (as written, as read)
     matched: list[tuple[str, str]] = field(default_factory=list)
@@ -150,7 +154,9 @@ class Reading:
         extra_places: dict[str, str] = {}
         for q in self.questions:
             got = tuple(answers.get(q.key, ()))
-            if q.kind == "members":
+            if q.kind == "members" and q.key.startswith("by:"):
+                out.refs[int(q.key.split(":")[1])].by = got[:1]
+            elif q.kind == "members":
                 i = int(q.key.split(":")[1])
                 out.refs[i].objects = got
             elif q.kind == "place" and got:
@@ -165,7 +171,8 @@ class Reading:
         before: dict[str, list[str]] = {}
         for a, b in r.order:
             before.setdefault(b, []).append(a)
-        moves = tuple(Move(o, r.places[o], tuple(dict.fromkeys(before.get(o, ()))))
+        moves = tuple(Move(o, r.places[o], tuple(dict.fromkeys(before.get(o, ()))),
+                           via=(r.agents[o],) if o in r.agents else None)
                       for o in r.moved if o in r.places)
         return Meaning(moves, r.untouched, dict(r.states))
 
@@ -283,6 +290,10 @@ def read(instruction: str, scene: Scene) -> Reading:
     landmarks(words, refs, scene, [])
     _roles(words, refs, lex, marks, clause_of)
     _resolve_context(refs, words, lex)
+    from osdag.llm.refer import agents
+
+    for k, who, said in agents(words, refs, scene):
+        refs[k].by, refs[k].by_words = who, said
     rd.refs = refs
     _pair_places(rd, words, lex, marks)
     _order(rd, words, marks, sentence, step, clause_of)
@@ -670,6 +681,13 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     places_named = {o for r in rd.refs if r.role == "place" for o in r.objects}
     holders = tuple(o for o in lex.scene.object_ids if o in lex.holders)
     for i, r in enumerate(rd.refs):
+        if len(r.by) != 1 and r.by_words:
+            phrase = _verbatim(rd.instruction, r.by_words)
+            text = (f"'{phrase}' could be {either(list(r.by))}: which?" if r.by else
+                    f"there is no one here that '{phrase}' can mean; the robots are "
+                    f"{either(list(lex.scene.robot_ids), 'and')}: which?")
+            rd.questions.append(Question(f"by:{i}", "members", phrase, tuple(r.by or lex.scene.robot_ids),
+                                         many=False, user="ambiguous" if r.by else "missing", text=text))
         if r.role not in ("theme", "negated", "place"):
             continue
         phrase = _verbatim(rd.instruction, r.text)
@@ -804,6 +822,7 @@ def _settle(rd: Reading, extra_places: dict[str, str]) -> None:
     # a negated openable stays as it is: no state to set for it
     rd.moved, rd.untouched, rd.places = tuple(moved), tuple(dict.fromkeys(untouched)), places
     rd.order, rd.states = order, states
+    rd.agents = {o: r.by[0] for i, r in enumerate(refs) if len(r.by) == 1 for o in theme_objs.get(i, [])}
 
 
 def _everything(scene: Scene, lex: _Lexicon, places_named) -> list[str]:

@@ -41,7 +41,8 @@ THING_WORDS = frozenset("thing item object stuff".split())
 NOT_HEADS = frozenset(
     "same other others rest colour color colours colors table order way end left right "
     "side half middle time one ones first last next whole robot robots arm arms bowl's "
-    "work job task tasks place places spot shape size number".split())
+    "work job task tasks place places spot shape size number person human worker operator someone "
+    "somebody colleague machine care".split())
 #: words that can stand between a determiner and a head noun
 ADJECTIVES = frozenset("small big large little empty full matching own other same".split())
 DETERMINERS = frozenset("the a an all each every any some both your its their this that these those".split())

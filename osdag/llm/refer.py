@@ -107,3 +107,50 @@ def drop_summaries(words, refs) -> list:
                 continue
         out.append(r)
     return out
+
+
+#: words for a person, and for a robot, as the subject of a clause ("the person should put …")
+PERSON_WORDS = frozenset("person human worker operator someone somebody colleague".split())
+ROBOT_WORDS = frozenset("robot arm machine".split())
+_CLAUSE_END = frozenset(".;!?")
+
+
+def agents(words, refs, scene) -> list[tuple[int, tuple[str, ...], str]]:
+    """Who does what: for each theme in a clause whose subject is a person ("the person
+    should put …"), a robot ("the robot takes care of …", when the scene has one) or a
+    robot's id, the robots that word can mean: (ref index, robot ids, the words). One id:
+    that robot carries it (`via`); several people, or none: a question. "The robot" among
+    several arms fixes nothing (reach decides)."""
+    humans = tuple(r.id for r in scene.robots if r.kind.lower() == "human")
+    machines = tuple(r.id for r in scene.robots if r.kind.lower() != "human")
+    ids = {r.id.lower(): r.id for r in scene.robots}
+    n = len(words)
+    subjects = []  # (start, position, robots)
+    for i, w in enumerate(words):
+        det = i and words[i - 1] in ("the", "a", "one")
+        if w in PERSON_WORDS and (i == 0 or det or words[i - 1] in _CLAUSE_END | {","}):
+            who = humans
+        elif w in ROBOT_WORDS and (i == 0 or det or words[i - 1] in _CLAUSE_END | {","}):
+            if len(machines) != 1:
+                continue  # several: reach decides which
+            who = machines
+        elif w in ids:
+            who = (ids[w],)
+        else:
+            continue
+        start = i - 1 if det else i
+        # the subject of its clause: nothing but a determiner (or "have", "let") before it
+        if start > 0 and words[start - 1] not in _CLAUSE_END | {",", "and", "then", "while", "have", "let",
+                                                                 "get", "ask", "tell"}:
+            continue
+        subjects.append((start, i, who))
+    out = []
+    for k, (start, i, who) in enumerate(subjects):
+        j = i + 1
+        stop = subjects[k + 1][0] if k + 1 < len(subjects) else n
+        while j < min(n, stop) and words[j] not in _CLAUSE_END:
+            j += 1
+        for x, r in enumerate(refs):
+            if r.role == "theme" and i < r.first < j:
+                out.append((x, who, " ".join(words[start:i + 1])))
+    return out
