@@ -221,3 +221,23 @@ def test_a_word_near_two_words_or_none_is_not_guessed():
     assert lex.correct("fruit") is None  # no word of the lexicon within one edit
     assert lex.correct("warm") is None  # a word people write (not 'arm')
     assert lex.correct("aple") == "apple" and lex.correct("bananna") == "banana"
+
+
+def test_unknown_words_before_a_kind_are_asked_with_the_whole_phrase():
+    (q,) = asked("Put the warm-coloured cubes in their own bowls.", scene="task2")
+    assert (q.phrase, q.kind) == ("the warm-coloured cubes", "unknown")
+    assert len(q.candidates) == 6  # the six cubes of task2
+
+
+def test_an_unknown_place_is_named_whole():
+    (q,) = asked("Set the cup on the top shelf.", scene="task4")
+    assert (q.phrase, q.kind) == ("the top shelf", "missing")
+
+
+def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
+    (q,) = asked("Put the apple in the box and leave the apple where it is.", scene="task4")
+    assert (q.phrase, q.kind, q.candidates) == ("the apple", "ambiguous", ["apple"])
+    sc = load_scene(ROOT / "examples/scenes/task4.yaml")
+    res = make_plan("Put the apple in the box and leave the apple where it is.", sc, None, method="read",
+                    chooser="none", answers={q.text: ["apple"]})
+    assert explain(res.meaning) == "apple into box"

@@ -154,7 +154,13 @@ class Reading:
         extra_places: dict[str, str] = {}
         for q in self.questions:
             got = tuple(answers.get(q.key, ()))
-            if q.kind == "members" and q.key.startswith("by:"):
+            if q.kind == "members" and q.key.startswith("contra:"):  # the answer: what moves after all
+                i = int(q.key.split(":")[1])
+                for r in out.refs:
+                    if r.role == "negated":
+                        r.objects = tuple(o for o in r.objects if o not in got)
+                out.refs[i].objects = got
+            elif q.kind == "members" and q.key.startswith("by:"):
                 out.refs[int(q.key.split(":")[1])].by = got[:1]
             elif q.kind == "members":
                 i = int(q.key.split(":")[1])
@@ -302,6 +308,12 @@ def read(instruction: str, scene: Scene) -> Reading:
     return rd
 
 
+#: words that end a noun phrase the lexicon does not know
+_NOT_IN_NP = DETERMINERS | SPATIAL | VERBS_MOVE | COLOURS | frozenset(
+    "and or of with is are be that which to from then first last next before after except but not "
+    "it them too also instead please where there here so".split())
+
+
 def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[Ref]:
     n = len(words)
     refs: list[Ref] = []
@@ -365,8 +377,16 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
                 and w not in NOT_HEADS and w not in DETERMINERS and w not in COLOURS \
                 and w not in SPATIAL and w not in VERBS_MOVE and w not in ADJECTIVES \
                 and w not in ("and", "or", "of", "with", "is", "are", "be", "other", "same", "rest"):
-            # a head noun the scene has no kind for: "the fruit", "the toys"
-            hit = (i, i, None, "open", (_sing(w),))
+            # a head noun the scene has no kind for: "the fruit", "the toys", "the top
+            # shelf"; or words it does not know before a kind ("the warm-coloured cubes")
+            j, kind_head = i, None
+            while j + 1 < n and words[j + 1].isalpha() and words[j + 1] not in _NOT_IN_NP \
+                    and words[j + 1] not in NOT_HEADS:
+                j += 1
+                if lex.by_kind((_sing(words[j]),)):
+                    kind_head = _sing(words[j])
+                    break
+            hit = (i, j, None, "open-mod", (kind_head,)) if kind_head else (i, j, None, "open", (_sing(words[j]),))
         if hit is None or any(used[k] for k in range(hit[0], hit[1] + 1)):
             i += 1
             continue
@@ -680,7 +700,15 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
 
     places_named = {o for r in rd.refs if r.role == "place" for o in r.objects}
     holders = tuple(o for o in lex.scene.object_ids if o in lex.holders)
+    kept = {o for r in rd.refs if r.role == "negated" and r.how in ("id", "kind", "synonym", "context")
+            for o in r.objects}
     for i, r in enumerate(rd.refs):
+        if r.role == "theme" and r.how in ("id", "kind", "synonym", "context") and r.objects \
+                and set(r.objects) <= kept:  # "put the banana in … and leave the banana where it is"
+            phrase = _verbatim(rd.instruction, r.text)
+            rd.questions.append(Question(f"contra:{i}", "members", phrase, r.objects, many=True, user="ambiguous",
+                                         text=f"'{phrase}' is both to move and to leave where it is: move "
+                                              f"{either(list(r.objects), 'and')}, or none of these?"))
         if len(r.by) != 1 and r.by_words:
             phrase = _verbatim(rd.instruction, r.by_words)
             text = (f"'{phrase}' could be {either(list(r.by))}: which?" if r.by else
@@ -704,6 +732,11 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
                                              text=f"there are only {len(pool)} {_plural_of(r.head)} here ({either(pool, 'and')}), "
                                                   f"not {n}: which?"))
             r.objects = ()
+            continue
+        if r.how == "open-mod":  # known head, unknown words before it: the user says which
+            same = (lex.by_kind((r.head,)) or ([], ""))[0]
+            rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(same), many=r.plural, user="unknown",
+                                         text=f"'{phrase}': which of {either(same)}?"))
             continue
         if r.how == "open":
             if r.role == "place":
