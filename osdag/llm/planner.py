@@ -321,7 +321,7 @@ def make_plan(
     reading = read(instruction, scene) if checks or (mode == "goals" and method == "read") else None
     name = name or _slug(scene.name + "-llm")
     if reading is not None and not (mode == "goals" and method in ("read", "ask")):
-        _ask_user_first(reading, answers)
+        reading = _ask_user_first(reading, answers)
     if mode == "goals" and method == "read":
         res = _read_plan(instruction, scene, backend, reading, chooser, attempts, checks, name, on_attempt,
                          answers)
@@ -336,6 +336,9 @@ def make_plan(
     if res.plan is not None:
         prov = dict(res.plan.provenance)
         prov["checks"] = list(checks)
+        if answers and "answers" not in prov:  # what the user said, as asked
+            prov["answers"] = [{"question": k, "answer": [v] if isinstance(v, str) else list(v)}
+                               for k, v in answers.items()]
         if res.meaning is not None:
             prov["meaning"] = explain(res.meaning)
         # the plan is for the scene the caller gave (its goal, if any, judges it)
@@ -343,14 +346,18 @@ def make_plan(
     return res
 
 
-def _ask_user_first(reading: Reading, answers) -> None:
+def _ask_user_first(reading: Reading, answers) -> Reading:
     """json / tasks: a phrase only the user can settle (ambiguous, missing, a count) is
-    asked before any model writes an answer."""
+    asked before any model writes an answer; the reading with the user's answers."""
     from osdag.errors import NeedsAnswer
 
     open_qs = [q.for_user() for q in reading.questions if q.user is not None and _user_answer(answers, q) is None]
     if open_qs:
         raise NeedsAnswer(open_qs)
+    got = {q.key: _user_answer(answers, q) for q in reading.questions}
+    if reading.questions and all(v is not None for v in got.values()):  # every one answered: settled
+        return reading.resolve({k: tuple(o for o in v) for k, v in got.items()})
+    return reading
 
 
 def _provenance(backend, mode: str, method: str, n: int, seconds: float, repairs, **extra) -> dict:
