@@ -1,0 +1,185 @@
+# Reference in everyday words, written before any rule that reads it (issue 23):
+# "the rest", "the others", "everything else", reciprocals ("each other's"),
+# spatial references (next to, nearest, on arm_b's side), counts that agree with
+# a list, and who does what (`by`: the agent that puts the object in its place).
+category: reference
+cases:
+  - id: reference-d1
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the banana on the plate and everything else into the box.
+    judge:
+      goal:
+        - {object: banana, in: plate}
+        - {object: apple, in: box}
+        - {object: pear, in: box}
+        - {object: cup, in: box}
+        - {object: red_cube, in: box}
+  - id: reference-d2
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: The blue and yellow cubes go in each other's bowls.
+    judge:
+      goal:
+        - {object: blue_cube, in: yellow_bowl}
+        - {object: yellow_cube, in: blue_bowl}
+      untouched: [red_cube, green_cube]
+  - id: reference-d3
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Put the cube lying next to the blue bowl into the red bowl.
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+      untouched: [blue_cube, green_cube, yellow_cube, purple_cube, orange_cube]
+  - id: reference-d4
+    split: dev
+    scene: ../../examples/scenes/human-robot.yaml
+    instruction: The person should put the green cube in its bowl; the robot takes care of the blue one.
+    judge:
+      goal:
+        - {object: green_cube, in: green_bowl}
+        - {object: blue_cube, in: blue_bowl}
+      untouched: [red_cube, yellow_cube]
+      by: {green_cube: worker, blue_cube: arm_a}
+  - id: reference-d5
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: "Put two things in the box: the spoon and the cup."
+    judge:
+      goal:
+        - {object: spoon, in: box}
+        - {object: cup, in: box}
+  - id: reference-t1
+    split: test
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the cubes on arm_b's side in the red bowl.
+    judge:
+      goal:
+        - {object: green_cube, in: red_bowl}
+        - {object: yellow_cube, in: red_bowl}
+      untouched: [red_cube, blue_cube]
+  - id: reference-t2
+    split: test
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Red and green swap bowls, each going into the other's; leave the rest alone.
+    judge:
+      goal:
+        - {object: red_cube, in: green_bowl}
+        - {object: green_cube, in: red_bowl}
+      untouched: [blue_cube, yellow_cube, purple_cube, orange_cube]
+  - id: reference-t3
+    split: test
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Put the cube nearest the purple bowl into it.
+    judge:
+      goal:
+        - {object: red_cube, in: purple_bowl}
+      untouched: [purple_cube, blue_cube, yellow_cube, green_cube, orange_cube]
+  - id: reference-t4
+    split: test
+    scene: scenes/kitchen.yaml
+    instruction: Put the fruit next to the plate into the bowl.
+    judge:
+      goal:
+        - {object: banana, in: bowl}
+      untouched: [apple, pear]
+  - id: reference-t5
+    split: test
+    scene: scenes/desk.yaml
+    instruction: Everything on arm_a's side that isn't a cube goes into the basket.
+    judge:
+      goal:
+        - {object: banana, in: basket}
+        - {object: spoon, in: basket}
+        - {object: teddy, in: basket}
+      untouched: [red_cube, blue_cube]
+  - id: reference-t6
+    split: test
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Put the apple in the box, and then the others too.
+    judge:
+      goal:
+        - {object: apple, in: box}
+        - {object: banana, in: box}
+        - {object: cup, in: box}
+      order: [[apple, banana], [apple, cup]]
+  - id: reference-t7
+    split: test
+    scene: ../../examples/scenes/human-robot.yaml
+    instruction: Let the person sort the cubes on their side; the robot handles the red one only.
+    judge:
+      goal:
+        - {object: green_cube, in: green_bowl}
+        - {object: yellow_cube, in: yellow_bowl}
+        - {object: red_cube, in: red_bowl}
+      untouched: [blue_cube]
+      by: {green_cube: worker, yellow_cube: worker, red_cube: arm_a}
+  - id: reference-t8
+    split: test
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Have arm_b put the red cube in the yellow bowl.
+    judge:
+      goal:
+        - {object: red_cube, in: yellow_bowl}
+      untouched: [blue_cube, green_cube, yellow_cube]
+      by: {red_cube: arm_b}
+  - id: reference-t9
+    split: test
+    scene: scenes/blocks.yaml
+    instruction: Move the two blocks on arm_a's side onto the yellow tray.
+    judge:
+      goal:
+        - {object: red_block, in: yellow_tray}
+        - {object: blue_block, in: yellow_tray}
+      untouched: [green_block, yellow_block]
+  - id: reference-t10
+    split: test
+    scene: scenes/chain3.yaml
+    instruction: Put the cube nearest the basket into it, and the other cubes into the bowl.
+    judge:
+      goal:
+        - {object: yellow_cube, in: basket}
+        - {object: red_cube, in: bowl}
+        - {object: blue_cube, in: bowl}
+        - {object: green_cube, in: bowl}
+  - id: reference-t11
+    split: test
+    scene: scenes/twodrawers.yaml
+    instruction: Put the cup in the closed drawer and the apple in the other one.
+    judge:
+      goal:
+        - {object: cup, in: top_drawer}
+        - {object: apple, in: bottom_drawer}
+      untouched: [spoon, red_cube]
+  - id: reference-t12
+    split: test
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Put all the things into the drawer except the cube, and shut it.
+    judge:
+      goal:
+        - {object: cup, in: drawer}
+        - {object: apple, in: drawer}
+        - {object: banana, in: drawer}
+        - {object: drawer, state: {open: false}}
+      untouched: [red_cube]
+  - id: reference-t13
+    split: test
+    scene: ../../examples/scenes/task2.yaml
+    instruction: "Sort three of the cubes by colour: the red, the blue and the green ones."
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: blue_bowl}
+        - {object: green_cube, in: green_bowl}
+      untouched: [yellow_cube, purple_cube, orange_cube]
+  - id: reference-t14
+    split: test
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Put each of the cubes on arm_b's side in its own bowl, and leave the rest.
+    judge:
+      goal:
+        - {object: yellow_cube, in: yellow_bowl}
+        - {object: green_cube, in: green_bowl}
+        - {object: orange_cube, in: orange_bowl}
+      untouched: [red_cube, blue_cube, purple_cube]

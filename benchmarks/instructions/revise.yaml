@@ -1,0 +1,102 @@
+# Corrections and retractions, written before any rule that reads them (issue 23):
+# the speaker changes their mind mid-sentence or in a second sentence; only the
+# last word counts, and what was retracted must stay where it is.
+category: revise
+cases:
+  - id: revise-d1
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the green cube in the red bowl, no wait, the yellow bowl.
+    judge:
+      goal:
+        - {object: green_cube, in: yellow_bowl}
+      untouched: [red_cube, blue_cube, yellow_cube]
+  - id: revise-d2
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Put the cup in the box. Actually no, put the apple in instead.
+    judge:
+      goal:
+        - {object: apple, in: box}
+      untouched: [cup, banana]
+  - id: revise-d3
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put the blue cube, sorry, the red cube, in the basket.
+    judge:
+      goal:
+        - {object: red_cube, in: basket}
+      untouched: [blue_cube, green_cube]
+  - id: revise-d4
+    split: dev
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Put the orange cube in the green bowl, no, in the orange one.
+    judge:
+      goal:
+        - {object: orange_cube, in: orange_bowl}
+      untouched: [green_cube, red_cube, yellow_cube, blue_cube, purple_cube]
+  - id: revise-t1
+    split: test
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Put the apple in the drawer (scratch that, the banana) and close the drawer.
+    judge:
+      goal:
+        - {object: banana, in: drawer}
+        - {object: drawer, state: {open: false}}
+      untouched: [apple, red_cube, cup]
+  - id: revise-t2
+    split: test
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Put the purple cube in the orange bowl. No, I meant the purple bowl.
+    judge:
+      goal:
+        - {object: purple_cube, in: purple_bowl}
+      untouched: [orange_cube, red_cube, blue_cube, green_cube, yellow_cube]
+  - id: revise-t3
+    split: test
+    scene: scenes/kitchen.yaml
+    instruction: Put the pear on the plate, or rather in the bowl.
+    judge:
+      goal:
+        - {object: pear, in: bowl}
+      untouched: [apple, banana, cup, red_cube]
+  - id: revise-t4
+    split: test
+    scene: scenes/blocks.yaml
+    instruction: Move the yellow block onto the green tray... actually, make that the blue tray.
+    judge:
+      goal:
+        - {object: yellow_block, in: blue_tray}
+      untouched: [red_block, blue_block, green_block]
+  - id: revise-t5
+    split: test
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the red and blue cubes in the green bowl. Wait, not the blue one, leave it.
+    judge:
+      goal:
+        - {object: red_cube, in: green_bowl}
+      untouched: [blue_cube, green_cube, yellow_cube]
+  - id: revise-t6
+    split: test
+    scene: scenes/handoff2.yaml
+    instruction: Put the cup in the box, no sorry, in the basket.
+    judge:
+      goal:
+        - {object: cup, in: basket}
+      untouched: [apple, banana]
+  - id: revise-t7
+    split: test
+    scene: scenes/desk.yaml
+    instruction: Put the teddy in the box. Never mind the teddy, put the toy car in the box.
+    judge:
+      goal:
+        - {object: toy_car, in: box}
+      untouched: [teddy]
+  - id: revise-t8
+    split: test
+    scene: scenes/kitchen.yaml
+    instruction: Put the banana in the drawer... on second thought, put it on the plate.
+    judge:
+      goal:
+        - {object: banana, in: plate}
+      untouched: [drawer, apple, pear, cup, red_cube]

@@ -1,0 +1,130 @@
+# Order in everyday words, written before any rule that reads it (issue 23):
+# "start with", "... last", "once that's done", "afterwards", "before you ...",
+# and "trade places" (two objects swap where they would go).
+category: sequence
+cases:
+  - id: sequence-d1
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Pack the box, starting with the banana and finishing with the cup.
+    judge:
+      goal:
+        - {object: banana, in: box}
+        - {object: apple, in: box}
+        - {object: cup, in: box}
+      order: [[banana, apple], [banana, cup], [apple, cup]]
+  - id: sequence-d2
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Sort the cubes by colour, red one last.
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: blue_bowl}
+        - {object: green_cube, in: green_bowl}
+        - {object: yellow_cube, in: yellow_bowl}
+      order: [[blue_cube, red_cube], [green_cube, red_cube], [yellow_cube, red_cube]]
+  - id: sequence-d3
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Put the cup in the drawer. Once that's done, put the apple in too, and close it afterwards.
+    judge:
+      goal:
+        - {object: cup, in: drawer}
+        - {object: apple, in: drawer}
+        - {object: drawer, state: {open: false}}
+      untouched: [red_cube, banana]
+      order: [[cup, apple]]
+  - id: sequence-t1
+    split: test
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Sort the cubes by colour, except that red and blue trade places.
+    judge:
+      goal:
+        - {object: red_cube, in: blue_bowl}
+        - {object: blue_cube, in: red_bowl}
+        - {object: green_cube, in: green_bowl}
+        - {object: yellow_cube, in: yellow_bowl}
+  - id: sequence-t2
+    split: test
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Before you put the apple in the box, put the cup in.
+    judge:
+      goal:
+        - {object: cup, in: box}
+        - {object: apple, in: box}
+      untouched: [banana]
+      order: [[cup, apple]]
+  - id: sequence-t3
+    split: test
+    scene: ../../examples/scenes/task2.yaml
+    instruction: "Start with the orange cube, then do the rest: every cube into its own bowl."
+    judge:
+      goal:
+        - {object: orange_cube, in: orange_bowl}
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: blue_bowl}
+        - {object: green_cube, in: green_bowl}
+        - {object: yellow_cube, in: yellow_bowl}
+        - {object: purple_cube, in: purple_bowl}
+      order: [[orange_cube, red_cube], [orange_cube, blue_cube], [orange_cube, green_cube],
+              [orange_cube, yellow_cube], [orange_cube, purple_cube]]
+  - id: sequence-t4
+    split: test
+    scene: scenes/kitchen.yaml
+    instruction: Put the apple in the bowl; afterwards, the pear goes in the box.
+    judge:
+      goal:
+        - {object: apple, in: bowl}
+        - {object: pear, in: box}
+      untouched: [cup, banana, red_cube]
+      order: [[apple, pear]]
+  - id: sequence-t5
+    split: test
+    scene: scenes/desk.yaml
+    instruction: Put the banana into the basket, and once it's in, add the spoon.
+    judge:
+      goal:
+        - {object: banana, in: basket}
+        - {object: spoon, in: basket}
+      order: [[banana, spoon]]
+  - id: sequence-t6
+    split: test
+    scene: scenes/blocks.yaml
+    instruction: Put the green block on its tray last, after the other three are on theirs.
+    judge:
+      goal:
+        - {object: red_block, in: red_tray}
+        - {object: blue_block, in: blue_tray}
+        - {object: yellow_block, in: yellow_tray}
+        - {object: green_block, in: green_tray}
+      order: [[red_block, green_block], [blue_block, green_block], [yellow_block, green_block]]
+  - id: sequence-t7
+    split: test
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Open the drawer, put the red cube inside, and afterwards shut it.
+    judge:
+      goal:
+        - {object: red_cube, in: drawer}
+        - {object: drawer, state: {open: false}}
+      untouched: [cup, apple, banana]
+  - id: sequence-t8
+    split: test
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Put the purple cube in its bowl first, then do the same with the blue one.
+    judge:
+      goal:
+        - {object: purple_cube, in: purple_bowl}
+        - {object: blue_cube, in: blue_bowl}
+      untouched: [red_cube, yellow_cube, green_cube, orange_cube]
+      order: [[purple_cube, blue_cube]]
+  - id: sequence-t9
+    split: test
+    scene: ../../examples/scenes/human-robot.yaml
+    instruction: The yellow and green cubes trade bowls; the others go where their colour matches.
+    judge:
+      goal:
+        - {object: yellow_cube, in: green_bowl}
+        - {object: green_cube, in: yellow_bowl}
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: blue_bowl}
