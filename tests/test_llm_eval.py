@@ -49,6 +49,9 @@ def test_the_benchmark_is_big_enough_and_split(cases):
 def test_every_judge_is_reachable(cases):
     # the plan compiled from each judge's goal passes that judge: no case asks the impossible
     for c in cases:
+        if c.expect == "question":  # the right answer is a question: there is no goal
+            assert c.phrases and reference_steps(c) is None, c.id
+            continue
         comp = compile_goal(c.scene)
         assert comp.problems == [], c.id
         v = judge(Plan(c.id, c.scene, tuple(comp.tasks)), c)
@@ -172,3 +175,133 @@ def test_check_quality_counts(cases):
     assert q["named"] == {"claimed": 5, "right": 5, "truth": 5, "found": 5}
     assert q["negated"] == {"claimed": 1, "right": 1, "truth": 1, "found": 1}
     assert q["order"]["claimed"] == 3 and q["order"]["found"] == 3
+
+
+# -- the question judge, who does what, and wrong plans written ---------------------------
+
+
+def _bench(tmp_path, text: str) -> Path:
+    (tmp_path / "c.yaml").write_text(text.replace("SCENES", str(ROOT / "examples" / "scenes")), encoding="utf-8")
+    return tmp_path
+
+
+Q_CASES = """
+category: q
+cases:
+  - {id: q1, split: test, scene: SCENES/task1.yaml, instruction: Put the cube in the red bowl.,
+     judge: {expect: question, phrase: the cube}}
+  - {id: q2, split: test, scene: SCENES/task1.yaml, instruction: Put the cube in the bowl.,
+     judge: {expect: question, phrase: [cube, bowl]}}
+  - id: p1
+    split: test
+    scene: SCENES/task1.yaml
+    instruction: Have arm_b put the red cube in the yellow bowl.
+    judge:
+      goal: [{object: red_cube, in: yellow_bowl}]
+      by: {red_cube: arm_b}
+"""
+
+
+class _Q:  # the fields of osdag.llm.questions.Question the judge reads
+    def __init__(self, phrase):
+        self.phrase, self.kind, self.candidates, self.text = phrase, "ambiguous", [], ""
+
+
+def test_a_question_case_passes_only_by_asking_about_its_phrase(tmp_path):
+    cs = {c.id: c for c in load_cases(_bench(tmp_path, Q_CASES))}
+    q1, q2 = cs["q1"], cs["q2"]
+    assert q1.expect == "question" and q1.phrases == ("the cube",) and q1.goal == ()
+    assert reference_steps(q1) is None
+    v = judge(None, q1, [_Q("The Cube")])  # case-insensitive, contained
+    assert v.success and v.asked_right and not v.wrong_plan
+    v = judge(None, q1, [_Q("the red bowl")])
+    assert not v.success and v.asked and not v.wrong_plan
+    assert v.problems == ["asked about 'the red bowl', not 'the cube'"]
+    assert judge(None, q1).problems == ["no question asked about 'the cube'"]
+    # any phrase of a list will do; the JSON form of a question too
+    assert judge(None, q2, [{"phrase": "the bowl", "kind": "ambiguous"}]).success
+    # any plan written for a question case is a wrong plan, even one that "works"
+    plan = Plan("p", q1.scene, tuple(compile_moves(
+        {"moves": [{"object": "red_cube", "destination": "red_bowl"}]}, q1.scene).tasks))
+    v = judge(plan, q1, [_Q("the cube")])
+    assert not v.success and v.wrong_plan
+    assert sse(v, 4) == 0.0
+
+
+def test_a_question_for_an_ordinary_case_is_a_miss_and_an_empty_plan_is_wrong(tmp_path):
+    c = {c.id: c for c in load_cases(_bench(tmp_path, Q_CASES))}["p1"]
+    v = judge(None, c, [_Q("arm_b")])
+    assert not v.success and v.asked and not v.wrong_plan
+    assert v.problems == ["asked instead of planning: 'arm_b'"]
+    v = judge(Plan("p", c.scene, ()), c)
+    assert not v.success and v.wrong_plan and v.problems == ["an empty plan was written"]
+
+
+def test_by_checks_who_puts_the_object_in_its_place(tmp_path):
+    c = {c.id: c for c in load_cases(_bench(tmp_path, Q_CASES))}["p1"]
+    assert c.by == (("red_cube", "arm_b"),)
+    # arm_a reaches both the red cube and the yellow bowl: the goal's own plan is arm_a's
+    v = judge(Plan("p", c.scene, tuple(compile_goal(c.scene).tasks)), c)
+    assert v.goal_met and v.untouched_kept and not v.agents_kept and not v.success and v.wrong_plan
+    assert v.problems == ["red_cube is put in yellow_bowl by arm_a, not arm_b"]
+    handed = (Task(1, "arm_a", "pick", "red_cube"), Task(2, "arm_a", "handoff", "red_cube", "arm_b", (1,)),
+              Task(3, "arm_b", "pick", "red_cube", None, (2,)),
+              Task(4, "arm_b", "place", "red_cube", "yellow_bowl", (3,)))
+    v = judge(Plan("p", c.scene, handed), c)
+    assert v.success and v.agents_kept, v.problems
+
+
+@pytest.mark.parametrize("judge_text, why", [
+    ("{expect: question}", "a question judge needs phrase: the words asked about (a string or a list)"),
+    ("{expect: question, phrase: cube, goal: [{object: red_cube, in: red_bowl}]}",
+     "a question judge has only expect and phrase, not goal"),
+    ("{expect: maybe, phrase: cube}", "judge expect must be plan or question, not 'maybe'"),
+    ("{goal: [{object: red_cube, in: red_bowl}], by: {red_cube: arm_z}}", "judge by names unknown agent 'arm_z'"),
+    ("{goal: [{object: red_cube, in: red_bowl}], by: {blue_cube: arm_a}}",
+     "judge by names 'blue_cube', which the goal does not put anywhere"),
+])
+def test_bad_question_and_by_judges_are_named(tmp_path, judge_text, why):
+    from osdag.errors import OsdagError
+
+    folder = _bench(tmp_path, "cases:\n  - {id: x1, split: dev, scene: SCENES/task1.yaml, "
+                              f"instruction: Put it there., judge: {judge_text}}}\n")
+    with pytest.raises(OsdagError) as e:
+        load_cases(folder)
+    assert str(e.value) == f"{folder / 'c.yaml'}: case x1: {why}"
+
+
+def test_evaluate_counts_questions_and_wrong_plans(tmp_path, monkeypatch):
+    """A planner that asks (NeedsAnswer: an OsdagError carrying questions) is caught as
+    an answer: right for a question case, a miss for an ordinary one; a plan written
+    for a question case counts as a wrong plan written."""
+    import osdag.llm.evaluate as ev
+    from osdag.errors import OsdagError
+    from osdag.llm.planner import PlanResult
+
+    class Asks(OsdagError):
+        def __init__(self, questions):
+            self.questions = questions
+            super().__init__("needs an answer")
+
+    cs = load_cases(_bench(tmp_path, Q_CASES))
+
+    def fake(arm, make_backend, attempts=3):
+        def run(case, trial):
+            if arm == "asker":
+                raise Asks([_Q("the cube")])
+            if arm == "crash":
+                raise OsdagError("a bug, not a question")
+            return PlanResult(Plan(case.id, case.scene, tuple(compile_moves(
+                {"moves": [{"object": "red_cube", "destination": "red_bowl"}]}, case.scene).tasks)))
+        return run
+
+    monkeypatch.setattr(ev, "planner_for", fake)
+    trs = ev.evaluate(cs, ["asker", "guesser"], lambda t: None)
+    d = {r.arm: r.as_dict() for r in rows(trs) if r.category == "all"}
+    # the asker: q1 right ('the cube'), q2 right ('cube' is in 'the cube'), p1 a miss, no plan
+    assert (d["asker"]["successes"], d["asker"]["asked"], d["asker"]["wrong_plans"]) == (2, 3, 0)
+    assert (d["asker"]["questions_n"], d["asker"]["questions_right"]) == (2, 2)
+    # the guesser writes red_cube → red_bowl three times: all three are wrong plans
+    assert (d["guesser"]["successes"], d["guesser"]["wrong_plans"], d["guesser"]["questions_right"]) == (0, 3, 0)
+    with pytest.raises(OsdagError, match="a bug"):
+        ev.evaluate(cs, ["crash"], lambda t: None)

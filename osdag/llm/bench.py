@@ -14,6 +14,18 @@ A case file (`benchmarks/instructions/*.yaml`) holds one category of cases::
             - {object: blue_cube, in: red_bowl}
           untouched: [green_cube]       # optional: objects the instruction excepts
           order: [[red_cube, blue_cube]]  # optional: a's final place before b's
+          by: {red_cube: arm_a}         # optional: who puts the object in its place
+
+A case whose right answer is a question (an ambiguous reference, a thing the scene
+lacks, a count the words leave open, a contradiction) has instead::
+
+        judge: {expect: question, phrase: the cube}   # or phrase: [cube, bowl] (any of)
+
+It succeeds when the planner raises `osdag.errors.NeedsAnswer` with a question whose
+phrase contains the text (case-insensitive) and writes no plan; any plan written for it
+is a **wrong plan written**. For every other case a question is a miss but not a wrong
+plan, and a plan written that misses the instruction is a wrong plan, an empty plan
+(no tasks) always.
 
 The scene's own `goal:` (if any) is ignored: the judge's goal replaces it, and the
 planner sees neither. A plan **succeeds** (strict) when, rolled forward, every task
@@ -40,6 +52,8 @@ from osdag.errors import OsdagError, Problem
 from osdag.model import Goal, Plan, Scene
 
 SPLITS = ("dev", "test")
+#: what a judge may expect: a plan (the goal, untouched, order, by) or a question
+EXPECTS = ("plan", "question")
 
 
 @dataclass(frozen=True)
@@ -52,6 +66,9 @@ class Case:
     untouched: tuple[str, ...] = ()
     order: tuple[tuple[str, str], ...] = ()
     source: Path | None = None
+    expect: str = "plan"  # or "question": the right answer is a question, no plan
+    phrases: tuple[str, ...] = ()  # expect question: the phrase asked about (any of)
+    by: tuple[tuple[str, str], ...] = ()  # (object, agent): who puts it in its place
 
     @property
     def goal(self) -> tuple[Goal, ...]:
@@ -66,6 +83,10 @@ class Verdict:
     order_kept: bool = False
     problems: list[str] = field(default_factory=list)
     steps: float | None = None
+    wrong_plan: bool = False  # a plan was written (exit 0) that misses the instruction
+    asked: bool = False  # the planner asked instead of planning
+    asked_right: bool = False  # a question case, asked about its phrase, no plan
+    agents_kept: bool = True  # every `by` object put in place by its agent
 
 
 def default_folder() -> Path:
@@ -121,6 +142,22 @@ def load_cases(folder: Path, *, split: str | None = None, categories=None) -> li
                 scenes[sp] = load_scene(sp)
             sc = scenes[sp]
             j = c["judge"] or {}
+            if not isinstance(j, dict):
+                bad("the judge must be a mapping")
+            expect = j.get("expect", "plan")
+            if expect not in EXPECTS:
+                bad(f"judge expect must be plan or question, not {expect!r}")
+            if expect == "question":
+                ph = j.get("phrase")
+                ph = [ph] if isinstance(ph, str) else ph
+                if not ph or not isinstance(ph, list) or not all(isinstance(x, str) and x.strip() for x in ph):
+                    bad("a question judge needs phrase: the words asked about (a string or a list)")
+                extra = sorted(set(j) - {"expect", "phrase"})
+                if extra:
+                    bad(f"a question judge has only expect and phrase, not {', '.join(extra)}")
+                out.append(Case(c["id"], cat, c["split"], str(c["instruction"]), replace(sc, goal=()),
+                                source=f, expect="question", phrases=tuple(x.strip() for x in ph)))
+                continue
             ids = set(sc.object_ids)
             goal = []
             for g in j.get("goal") or []:
@@ -137,8 +174,19 @@ def load_cases(folder: Path, *, split: str | None = None, categories=None) -> li
             for o in unt + tuple(x for p in order for x in p):
                 if o not in ids:
                     bad(f"judge names unknown object {o!r}")
+            by_ = j.get("by") or {}
+            if not isinstance(by_, dict):
+                bad("judge by must map objects to agents")
+            placed = {g.object for g in goal if g.inside}
+            agents = {r.id for r in sc.robots}
+            for o, a in by_.items():
+                if o not in placed:
+                    bad(f"judge by names {o!r}, which the goal does not put anywhere")
+                if a not in agents:
+                    bad(f"judge by names unknown agent {a!r}")
             out.append(Case(c["id"], cat, c["split"], str(c["instruction"]),
-                            replace(sc, goal=tuple(goal)), unt, order, f))
+                            replace(sc, goal=tuple(goal)), unt, order, f,
+                            by=tuple((str(o), str(a)) for o, a in by_.items())))
     return out
 
 
@@ -150,11 +198,15 @@ def _unit_steps(plan: Plan) -> float | None:
     return s.makespan if not s.blocked else None
 
 
-def reference_steps(case: Case) -> float:
-    """Steps of the plan compiled from the judge's goal and order."""
+def reference_steps(case: Case) -> float | None:
+    """Steps of the plan compiled from the judge's goal and order (None for a case
+    whose right answer is a question)."""
     from osdag.llm.compile import compile_meaning
+
     from osdag.llm.meaning import Meaning, Move, from_goal
 
+    if case.expect == "question":
+        return None
     m = from_goal(case.scene)
     before: dict[str, list[str]] = {}
     for a, b in case.order:
@@ -171,13 +223,42 @@ def reference_steps(case: Case) -> float:
     return steps
 
 
-def judge(plan: Plan | None, case: Case) -> Verdict:
-    """Score a plan (made for the case's scene, whatever goal it carried) strictly."""
+def phrase_of(q) -> str:
+    """The phrase a question is about (a `Question`, or its JSON form)."""
+    return str(q.get("phrase", "") if isinstance(q, dict) else getattr(q, "phrase", ""))
+
+
+def judge(plan: Plan | None, case: Case, questions=None) -> Verdict:
+    """Score what a planner did for a case strictly: the plan it wrote (made for the
+    case's scene, whatever goal it carried; None when it wrote none) and the questions
+    it asked instead (`NeedsAnswer.questions`, None when it asked none)."""
+    asked = bool(questions)
+    phrases = [phrase_of(q) for q in questions or ()]
+    if case.expect == "question":
+        if plan is not None:
+            return Verdict(False, wrong_plan=True, asked=asked,
+                           problems=[f"a plan was written; the right answer is a question about "
+                                     f"{' or '.join(repr(x) for x in case.phrases)}"])
+        hit = any(w.lower() in p.lower() for w in case.phrases for p in phrases)
+        if hit:
+            return Verdict(True, asked=True, asked_right=True)
+        return Verdict(False, asked=asked, problems=[
+            (f"asked about {', '.join(repr(p) for p in phrases)}, not " if asked else "no question asked about ")
+            + " or ".join(repr(x) for x in case.phrases)])
+    if plan is None:
+        return Verdict(False, asked=asked, problems=(
+            [f"asked instead of planning: {', '.join(repr(p) for p in phrases)}"] if asked else ["no plan"]))
+    if not plan.tasks:
+        return Verdict(False, wrong_plan=True, problems=["an empty plan was written"])
+    v = _judge_plan(plan, case)
+    v.wrong_plan = not v.success
+    return v
+
+
+def _judge_plan(plan: Plan, case: Case) -> Verdict:
     from osdag.core.validate import roll_forward, validate
     from osdag.llm.meaning import of_plan
 
-    if plan is None:
-        return Verdict(False, problems=["no plan"])
     p = Plan(plan.name, case.scene, plan.tasks, instruction=plan.instruction)
     probs = [str(x.message) for x in validate(p)]
     if probs:
@@ -216,13 +297,20 @@ def judge(plan: Plan | None, case: Case) -> Verdict:
     v.order_kept = not broken
     if broken:
         v.problems.append("order not kept: " + ", ".join(f"{a} before {b}" for a, b in broken))
-    v.success = v.goal_met and v.untouched_kept and v.order_kept
+    dest = {g.object: g.inside for g in case.goal if g.inside}
+    for o, agent in case.by:
+        doers = [t.robot for t in p.tasks if t.object == o and t.destination == dest[o]]
+        if agent not in doers:
+            v.agents_kept = False
+            v.problems.append(f"{o} is put in {dest[o]} by {', '.join(map(str, doers)) or 'no one'}, "
+                              f"not {agent}")
+    v.success = v.goal_met and v.untouched_kept and v.order_kept and v.agents_kept
     v.steps = _unit_steps(p)
     return v
 
 
 def sse(verdict: Verdict, ref_steps: float) -> float:
     """The paper's success-weighted step efficiency for one trial."""
-    if not verdict.success or not verdict.steps:
+    if not verdict.success or not verdict.steps or not ref_steps:
         return 0.0
     return ref_steps / max(ref_steps, verdict.steps)

@@ -75,6 +75,11 @@ class Trial:
     ms_fixed: float | None = None
     ms_flat: float | None = None
     sse_flat: float = 0.0
+    split: str = "test"
+    expect: str = "plan"  # the case's judge: a plan, or a question
+    wrong_plan: bool = False  # wrote a plan (exit 0) that misses the instruction; empty plans too
+    asked: bool = False  # raised NeedsAnswer instead of planning
+    asked_right: bool = False  # a question case: asked about its phrase, wrote nothing
 
 
 @dataclass
@@ -98,12 +103,19 @@ class Row:
     def as_dict(self) -> dict:
         rts = [t.rt for t in self.trials]
         f = lambda xs: round(statistics.fmean(xs), 3) if xs else None  # noqa: E731
+        qs = [t for t in self.trials if t.expect == "question"]
         return {"arm": self.arm, "category": self.category, "n": self.n, "successes": self.successes,
-                "SR": round(self.sr, 3), "SSE": f([t.sse for t in self.trials]),
+                "SR": round(self.sr, 3),
+                # SSE weighs plans' steps: a question case has no plan to weigh
+                "SSE": f([t.sse for t in self.trials if t.expect != "question"]),
                 "RT_mean": f(rts), "RT_median": round(statistics.median(rts), 3) if rts else None,
                 "RT_max": round(max(rts), 3) if rts else None,
                 "attempts": f([t.attempts for t in self.trials]),
-                "refused": sum(t.refused for t in self.trials)}
+                "refused": sum(t.refused for t in self.trials),
+                "wrong_plans": sum(t.wrong_plan for t in self.trials),
+                "empty_plans": sum("an empty plan was written" in t.problems for t in self.trials),
+                "asked": sum(t.asked for t in self.trials),
+                "questions_n": len(qs), "questions_right": sum(t.asked_right for t in qs)}
 
 
 def planner_for(arm: str, make_backend: Callable[[int], object],
@@ -138,6 +150,25 @@ def planner_for(arm: str, make_backend: Callable[[int], object],
     return run
 
 
+def _asks(e: BaseException) -> bool:
+    """Is this the planner asking (`osdag.errors.NeedsAnswer`: an `OsdagError` that
+    carries `questions`), rather than failing?"""
+    from osdag.errors import OsdagError
+
+    return isinstance(e, OsdagError) and isinstance(getattr(e, "questions", None), list)
+
+
+def attempt(plan: Callable[[Case, int], PlanResult], case: Case, trial: int):
+    """(PlanResult or None, the questions asked or None): one planning of a case, a
+    question caught as the planner's answer (nothing written)."""
+    try:
+        return plan(case, trial), None
+    except Exception as e:  # noqa: BLE001 - only a question is an answer; anything else goes on up
+        if not _asks(e):
+            raise
+        return None, list(e.questions)
+
+
 def stochastic(arm: str) -> bool:
     return arm == "random"
 
@@ -157,13 +188,19 @@ def evaluate(cases: list[Case], arms: list[str], make_backend, *, trials: int = 
         n_tr = trials if stochastic(arm) else (1 if arm in ("reader", "first", "overlap") else model_trials)
         for c in cases:
             for t in range(n_tr):
-                res = plan(c, t)
-                v = judge(res.plan, c)
-                tr = Trial(c.id, c.category, arm, t, v.success, sse(v, refs[c.id]), res.reasoning_seconds,
-                           len(res.attempts), res.plan is None,
-                           (res.problems if res.plan is None else v.problems)[:4])
-                if v.success:
-                    p = Plan(c.id, c.scene, res.plan.tasks)
+                res, questions = attempt(plan, c, t)
+                written = res.plan if res is not None else None
+                v = judge(written, c, questions)
+                refused = res is not None and written is None
+                probs = v.problems + (res.problems if refused else [])
+                if refused and c.expect == "plan" and not questions:
+                    probs = res.problems or v.problems  # the planner's own reasons say more
+                tr = Trial(c.id, c.category, arm, t, v.success, sse(v, refs[c.id]),
+                           res.reasoning_seconds if res else 0.0, len(res.attempts) if res else 0,
+                           written is None, probs[:4], split=c.split, expect=c.expect,
+                           wrong_plan=v.wrong_plan, asked=v.asked, asked_right=v.asked_right)
+                if v.success and written is not None:
+                    p = Plan(c.id, c.scene, written.tasks)
                     tr.makespan = simulate(p, "online").makespan
                     tr.ms_fixed = simulate(p, "fixed").makespan
                     tr.ms_flat = simulate(p, "sequential").makespan
@@ -172,7 +209,7 @@ def evaluate(cases: list[Case], arms: list[str], make_backend, *, trials: int = 
                 out.append(tr)
                 if progress:
                     progress(f"{arm} {c.id} trial {t + 1}/{n_tr}: "
-                             f"{'ok' if v.success else 'failed'} ({res.reasoning_seconds:.2f} s)"
+                             f"{'ok' if v.success else 'failed'} ({tr.rt:.2f} s)"
                              + ("" if v.success else f": {'; '.join(tr.problems[:2])}"))
     return out
 
