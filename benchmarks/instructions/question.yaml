@@ -1,0 +1,148 @@
+# Requests whose right answer is a question, written before any rule that asks
+# (issue 23): a reference that fits several objects, an object or place the
+# scene lacks, a count the words leave open, a contradiction. The judge
+# `{expect: question, phrase: P}` passes when the planner raises NeedsAnswer
+# with a question whose phrase contains P (case-insensitive; a list: any of
+# them) and writes no plan; any plan written for these is a wrong plan.
+category: question
+cases:
+  - id: question-d1
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the cube in the red bowl.
+    judge: {expect: question, phrase: cube}
+  - id: question-d2
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the purple cube in the red bowl.
+    judge: {expect: question, phrase: purple}
+  - id: question-d3
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Set the cup on the top shelf.
+    judge: {expect: question, phrase: shelf}
+  - id: question-d4
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Sort two of the cubes into their bowls.
+    judge: {expect: question, phrase: two}
+  - id: question-d5
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Put the banana in the drawer and leave the banana where it is.
+    judge: {expect: question, phrase: banana}
+  - id: question-d6
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put the cube in the basket.
+    judge: {expect: question, phrase: cube}
+  - id: question-d7
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the orange in the bowl.
+    judge: {expect: question, phrase: orange}
+  - id: question-t1
+    split: test
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Place the cube in the bowl, please.
+    judge: {expect: question, phrase: [cube, bowl]}
+  - id: question-t2
+    split: test
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the pink cube in the blue bowl.
+    judge: {expect: question, phrase: pink}
+  - id: question-t3
+    split: test
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Put the apple in the fridge.
+    judge: {expect: question, phrase: fridge}
+  - id: question-t4
+    split: test
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Put two of the things in the box.
+    judge: {expect: question, phrase: two}
+  - id: question-t5
+    split: test
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Put the cube on arm_a's side in the red bowl.
+    judge: {expect: question, phrase: cube}
+  - id: question-t6
+    split: test
+    scene: scenes/desk.yaml
+    instruction: Put the fork in the basket.
+    judge: {expect: question, phrase: fork}
+  - id: question-t7
+    split: test
+    scene: scenes/kitchen.yaml
+    instruction: Put the pear in the bowl and in the box.
+    judge: {expect: question, phrase: [pear, bowl, box]}
+  - id: question-t8
+    split: test
+    scene: scenes/blocks.yaml
+    instruction: Put the block on the tray.
+    judge: {expect: question, phrase: [block, tray]}
+  - id: question-t9
+    split: test
+    scene: scenes/twodrawers.yaml
+    instruction: Put the cup in the drawer.
+    judge: {expect: question, phrase: drawer}
+  - id: question-t10
+    split: test
+    scene: scenes/chain3.yaml
+    instruction: Drop the cube into the basket.
+    judge: {expect: question, phrase: cube}
+  - id: question-t11
+    split: test
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Put the black cube in the orange bowl.
+    judge: {expect: question, phrase: black}
+  - id: question-t12
+    split: test
+    scene: scenes/kitchen.yaml
+    instruction: Put a few things on the plate.
+    judge: {expect: question, phrase: few}
+  - id: question-t13
+    split: test
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put some of the cubes in the green bowl.
+    judge: {expect: question, phrase: some}
+  - id: question-t14
+    split: test
+    scene: scenes/desk.yaml
+    instruction: Put the ball in the box.
+    judge: {expect: question, phrase: ball}
+  - id: question-t15
+    split: test
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Put the cup in the sink.
+    judge: {expect: question, phrase: sink}
+  - id: question-t16
+    split: test
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Put the banana in the box, but don't touch the banana.
+    judge: {expect: question, phrase: banana}
+  - id: question-t17
+    split: test
+    scene: scenes/twodrawers.yaml
+    instruction: Put the spoon in the middle drawer.
+    judge: {expect: question, phrase: middle}
+  - id: question-t18
+    split: test
+    scene: scenes/desk.yaml
+    instruction: Put the red thing in the blue bowl.
+    judge: {expect: question, phrase: red}
+  - id: question-t19
+    split: test
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Put the blue cube in the bowl.
+    judge: {expect: question, phrase: bowl}
+  - id: question-t20
+    split: test
+    scene: scenes/kitchen.yaml
+    instruction: Put the cup in the green bowl.
+    judge: {expect: question, phrase: green}
+  - id: question-t21
+    split: test
+    scene: scenes/blocks.yaml
+    instruction: Put the three blocks on the red tray.
+    judge: {expect: question, phrase: three}
