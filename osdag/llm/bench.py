@@ -51,7 +51,10 @@ from pathlib import Path
 from osdag.errors import OsdagError, Problem
 from osdag.model import Goal, Plan, Scene
 
-SPLITS = ("dev", "test")
+SPLITS = ("dev", "test", "reworded")
+#: the reworded split is generated (`python benchmarks/reword.py --seed 0`) into this
+#: folder of the benchmark; it is read only when that split is asked for
+GENERATED = "generated"
 #: what a judge may expect: a plan (the goal, untouched, order, by) or a question
 EXPECTS = ("plan", "question")
 
@@ -95,8 +98,10 @@ def default_folder() -> Path:
 
 
 def load_cases(folder: Path, *, split: str | None = None, categories=None) -> list[Case]:
-    """Every case under `folder` (`*.yaml`), in file and case order; `split`: only dev
-    or only test. Bad files raise `OsdagError` naming the file, the case and why."""
+    """Every case under `folder` (`*.yaml`), in file and case order; `split`: only dev,
+    only test (None: both), or only `reworded` (the generated `folder/generated/*.yaml`,
+    each case keeping its original's category). Bad files raise `OsdagError` naming the
+    file, the case and why."""
     import yaml
 
     from osdag.files.load import load_scene
@@ -107,16 +112,19 @@ def load_cases(folder: Path, *, split: str | None = None, categories=None) -> li
     scenes: dict[Path, Scene] = {}
     out: list[Case] = []
     seen: set[str] = set()
-    for f in sorted(folder.glob("*.yaml")):
+    generated = split == "reworded"
+    files = sorted((folder / GENERATED).glob("*.yaml")) if generated else sorted(folder.glob("*.yaml"))
+    if generated and not files:
+        raise OsdagError(Problem(str(folder / GENERATED), "no reworded cases here: make them with "
+                                 "`python benchmarks/reword.py --seed 0`"))
+    for f in files:
         try:
             data = yaml.safe_load(f.read_text(encoding="utf-8")) or {}
         except yaml.YAMLError as e:
             raise OsdagError(Problem(str(f), f"not YAML: {e}")) from None
         if not isinstance(data, dict) or "cases" not in data:
             continue  # not a case file
-        cat = data.get("category") or f.stem
-        if categories and cat not in categories:
-            continue
+        file_cat = data.get("category") or f.stem
         for n, c in enumerate(data["cases"] or [], 1):
             where = f"case {c.get('id', n)}" if isinstance(c, dict) else f"case {n}"
 
@@ -131,8 +139,11 @@ def load_cases(folder: Path, *, split: str | None = None, categories=None) -> li
             if c["id"] in seen:
                 bad("duplicate id")
             seen.add(c["id"])
-            if c["split"] not in SPLITS:
-                bad(f"split must be dev or test, not {c['split']!r}")
+            if c["split"] != "reworded" if generated else c["split"] not in ("dev", "test"):
+                bad(f"split must be {'reworded' if generated else 'dev or test'}, not {c['split']!r}")
+            cat = str(c.get("category") or file_cat) if generated else file_cat
+            if categories and cat not in categories:
+                continue
             if split and c["split"] != split:
                 continue
             sp = (f.parent / c["scene"]).resolve()
@@ -187,6 +198,32 @@ def load_cases(folder: Path, *, split: str | None = None, categories=None) -> li
             out.append(Case(c["id"], cat, c["split"], str(c["instruction"]),
                             replace(sc, goal=tuple(goal)), unt, order, f,
                             by=tuple((str(o), str(a)) for o, a in by_.items())))
+    return out
+
+
+def parse_splits(text: str) -> list[str]:
+    """The splits a `--split` value names: dev, test, reworded, all (dev and test), or
+    several joined by commas ("test,reworded"); ValueError saying why for anything else."""
+    out: list[str] = []
+    for part in (x.strip() for x in str(text).split(",")):
+        names = ["dev", "test"] if part == "all" else [part]
+        for n in names:
+            if n not in SPLITS:
+                raise ValueError(f"unknown split {part!r} (dev, test, reworded or all; several joined by commas)")
+            if n not in out:
+                out.append(n)
+    if not out:
+        raise ValueError("no split named")
+    return out
+
+
+def load_splits(folder: Path, splits: list[str], categories=None) -> list[Case]:
+    """The cases of every split named, split after split (dev and test in file order)."""
+    both = {"dev", "test"} <= set(splits)  # together: in file order, as `all` always was
+    out = load_cases(folder, categories=categories) if both else []
+    for s in splits:
+        if not (both and s in ("dev", "test")):
+            out += load_cases(folder, split=s, categories=categories)
     return out
 
 
