@@ -305,3 +305,34 @@ def test_evaluate_counts_questions_and_wrong_plans(tmp_path, monkeypatch):
     assert (d["guesser"]["successes"], d["guesser"]["wrong_plans"], d["guesser"]["questions_right"]) == (0, 3, 0)
     with pytest.raises(OsdagError, match="a bug"):
         ev.evaluate(cs, ["crash"], lambda t: None)
+
+
+def test_eval_puts_the_reworded_split_beside_the_test_split():
+    r = CliRunner().invoke(app, ["eval", "--split", "test,reworded", "--category", "paper,question",
+                                 "-p", "first", "--no-paper"], env={"OSDAG_LLM_CONFIG": ""})
+    assert r.exit_code == 0, r.output
+    assert "strict successes/trials per category, split beside split" in r.output
+    # "first" always leaves everything: nothing succeeds, no plan is written, no question asked
+    assert "paper             0/5 w0      0/5 w0" in r.output
+    assert "question         0/21 w0     0/21 w0" in r.output
+    assert "first     reworded    26   0.0%           0     0            0/21                  0" in r.output
+    r = CliRunner().invoke(app, ["eval", "--split", "reworded", "--category", "paper", "-p", "first",
+                                 "--no-paper", "--json"], env={"OSDAG_LLM_CONFIG": ""})
+    out = json.loads(r.output)
+    assert {(x["split"], x["category"], x["n"]) for x in out["split_rows"]} == \
+        {("reworded", "paper", 5), ("reworded", "all", 5)}
+    assert {t["case"] for t in out["trials"]} == {f"paper-t{i}-rw" for i in range(1, 6)}
+    bad = CliRunner().invoke(app, ["eval", "--split", "tset"], env={"OSDAG_LLM_CONFIG": ""})
+    assert bad.exit_code == 2 and "unknown split 'tset'" in bad.output
+
+
+def test_splits_are_parsed_and_loaded_in_order():
+    from osdag.llm.bench import load_splits, parse_splits
+
+    assert parse_splits("all") == ["dev", "test"]
+    assert parse_splits("test, reworded,test") == ["test", "reworded"]
+    with pytest.raises(ValueError, match="unknown split 'held-out'"):
+        parse_splits("held-out")
+    cs = load_splits(default_folder(), ["test", "reworded"], categories=["order"])
+    assert [c.split for c in cs] == ["test"] * 5 + ["reworded"] * 5
+    assert [c.id for c in cs][5:] == [f"order-t{i}-rw" for i in range(1, 6)]

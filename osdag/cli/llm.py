@@ -170,7 +170,7 @@ def register(app: typer.Typer) -> None:
     @app.command("eval")
     def eval_cmd(
         bench: Optional[Path] = typer.Option(None, "--bench", help="Folder of benchmark case files [default: benchmarks/instructions of this checkout]."),
-        split: str = typer.Option("test", "--split", help="test (the held-out cases, the default), dev (the tuning cases) or all."),
+        split: str = typer.Option("test", "--split", help="test (the held-out cases, the default), dev (the tuning cases), all (both), reworded (the test cases reworded by benchmarks/reword.py), or several joined by commas: test,reworded prints them side by side."),
         planners: str = typer.Option(",".join(("model", "random", "first", "overlap")), "--planners", "-p",
                                      help="Comma-separated arms: model, reader, ask, ask-0shot, json, tasks, random, first, overlap."),
         category: Optional[str] = typer.Option(None, "--category", help="Only these categories (comma-separated)."),
@@ -195,19 +195,20 @@ def register(app: typer.Typer) -> None:
         never see the judge. The model arms need a backend (the embedded llamacpp by
         default); the reader and the controls need none."""
         from osdag.llm.backends import LLMError, make_backend, settings
-        from osdag.llm.bench import default_folder, load_cases
-        from osdag.llm.evaluate import ARMS, evaluate, paper_tables, rows, table
+        from osdag.llm.bench import default_folder, load_splits, parse_splits
+        from osdag.llm.evaluate import ARMS, evaluate, paper_tables, rows, side_by_side, split_rows, table
 
         arms = [a.strip() for a in planners.split(",") if a.strip()]
         bad = [a for a in arms if a not in ARMS]
         if bad:
             _die(f"unknown planner(s) {', '.join(bad)} (known: {', '.join(ARMS)})", 2)
-        if split not in ("test", "dev", "all"):
-            _die(f"unknown split {split!r} (test, dev or all)", 2)
+        try:
+            splits = parse_splits(split)
+        except ValueError as e:
+            _die(str(e), 2)
         folder = bench or default_folder()
         try:
-            cases = load_cases(folder, split=None if split == "all" else split,
-                               categories=category.split(",") if category else None)
+            cases = load_splits(folder, splits, categories=category.split(",") if category else None)
         except OsdagError as e:
             for p in e.problems:
                 typer.echo(str(p), err=True)
@@ -241,11 +242,14 @@ def register(app: typer.Typer) -> None:
 
             typer.echo(json.dumps({"bench": str(folder), "split": split, "backend": cfg["backend"],
                                    "model": model_name, "rows": [r.as_dict() for r in rws],
+                                   "split_rows": [r.as_dict() for r in split_rows(trs)],
                                    "trials": [dataclasses.asdict(t) for t in trs]}, indent=1))
             return
         typer.echo(f"{len(cases)} cases ({split}) from {folder}; model arms: {cfg['backend']} "
                    f"{model_name or '(not used)'}, temperature {cfg['temperature']:g}")
-        typer.echo(table(rws))
+        typer.echo(table(rws, per_category=len(splits) == 1))
+        typer.echo("")
+        typer.echo(side_by_side(trs))
         if not no_paper:
             typer.echo("")
             typer.echo(paper_tables(trs, arm=next((a for a in arms if a in ("model", "json", "ask", "tasks", "reader")), "model")))

@@ -33,6 +33,7 @@ time, which the step count — SSE — and the makespan show).
 from __future__ import annotations
 
 import csv
+import re
 import statistics
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -87,6 +88,7 @@ class Row:
     arm: str
     category: str
     trials: list[Trial] = field(default_factory=list)
+    split: str = "all"  # the split its trials come from (`split_rows`), "all" when mixed
 
     @property
     def n(self) -> int:
@@ -104,7 +106,8 @@ class Row:
         rts = [t.rt for t in self.trials]
         f = lambda xs: round(statistics.fmean(xs), 3) if xs else None  # noqa: E731
         qs = [t for t in self.trials if t.expect == "question"]
-        return {"arm": self.arm, "category": self.category, "n": self.n, "successes": self.successes,
+        return {"arm": self.arm, "category": self.category, "split": self.split, "n": self.n,
+                "successes": self.successes,
                 "SR": round(self.sr, 3),
                 # SSE weighs plans' steps: a question case has no plan to weigh
                 "SSE": f([t.sse for t in self.trials if t.expect != "question"]),
@@ -223,26 +226,77 @@ def rows(trials: list[Trial]) -> list[Row]:
     return list(out.values())
 
 
+def split_rows(trials: list[Trial]) -> list[Row]:
+    """Per arm and split: one row per category (in first-seen order) and an `all` row."""
+    out: dict[tuple[str, str, str], Row] = {}
+    for t in trials:
+        for cat in (t.category, "all"):
+            out.setdefault((t.arm, t.split, cat), Row(t.arm, cat, split=t.split)).trials.append(t)
+    return list(out.values())
+
+
+def side_by_side(trials: list[Trial]) -> str:
+    """Per category and arm, each split's strict successes/trials and wrong plans
+    written (`w`: exit 0 with a plan that misses the instruction, empty plans included;
+    for a question case any plan); then per arm and split: SR, wrong plans, empty plans,
+    questions asked correctly, and questions asked where a plan was wanted."""
+    rws = split_rows(trials)
+    arms = list(dict.fromkeys(r.arm for r in rws))
+    splits = list(dict.fromkeys(r.split for r in rws))
+    cats = list(dict.fromkeys(r.category for r in rws if r.category != "all")) + ["all"]
+    by = {(r.arm, r.split, r.category): r for r in rws}
+    cw = 12
+    head1 = f"{'':<12}" + "".join(f"{a:^{cw * len(splits)}}" for a in arms)
+    head2 = f"{'category':<12}" + "".join(f"{sp:>{cw}}" for _ in arms for sp in splits)
+    lines = ["strict successes/trials per category, split beside split (w: wrong plans written)",
+             head1, head2, "-" * len(head2)]
+    for c in cats:
+        cells = []
+        for a in arms:
+            for sp in splits:
+                r = by.get((a, sp, c))
+                cells.append(f"{(f'{r.successes}/{r.n} w{sum(t.wrong_plan for t in r.trials)}' if r else '—'):>{cw}}")
+        lines.append(f"{c:<12}" + "".join(cells))
+    lines.append("")
+    h = (f"{'arm':<9} {'split':<9} {'n':>4} {'SR':>6} {'wrong plans':>11} {'empty':>5} "
+         f"{'questions right':>15} {'asked, plan wanted':>18}")
+    lines += [h, "-" * len(h)]
+    for a in arms:
+        for sp in splits:
+            r = by.get((a, sp, "all"))
+            if not r:
+                continue
+            d = r.as_dict()
+            qs = f"{d['questions_right']}/{d['questions_n']}" if d["questions_n"] else "—"
+            asked_plan = sum(t.asked for t in r.trials if t.expect == "plan")
+            lines.append(f"{a:<9} {sp:<9} {d['n']:>4} {d['SR'] * 100:>5.1f}% {d['wrong_plans']:>11} "
+                         f"{d['empty_plans']:>5} {qs:>15} {asked_plan:>18}")
+    return "\n".join(lines)
+
+
 def _f(x, fmt="{:.2f}") -> str:
     return "—" if x is None else fmt.format(x)
 
 
-def table(rws: list[Row]) -> str:
+def table(rws: list[Row], per_category: bool = True) -> str:
     """Per category: each arm's strict SR (successes/trials), then per arm SR, SSE, RT
-    and attempts over all categories."""
+    and attempts over all categories (only those with `per_category` false: the side-by-
+    side table gives the categories split by split)."""
     arms = list(dict.fromkeys(r.arm for r in rws))
     cats = list(dict.fromkeys(r.category for r in rws if r.category != "all")) + ["all"]
     by = {(r.arm, r.category): r for r in rws}
     w = max(8, max(len(a) for a in arms) + 1)
     head = f"{'category':<12}" + "".join(f"{a:>{w + 3}}" for a in arms)
-    lines = ["strict SR per category (successes/trials)", head, "-" * len(head)]
-    for c in cats:
-        cells = []
-        for a in arms:
-            r = by.get((a, c))
-            cells.append(f"{(f'{r.successes}/{r.n}' if r else '—'):>{w + 3}}")
-        lines.append(f"{c:<12}" + "".join(cells))
-    lines.append("")
+    lines = []
+    if per_category:
+        lines += ["strict SR per category (successes/trials)", head, "-" * len(head)]
+        for c in cats:
+            cells = []
+            for a in arms:
+                r = by.get((a, c))
+                cells.append(f"{(f'{r.successes}/{r.n}' if r else '—'):>{w + 3}}")
+            lines.append(f"{c:<12}" + "".join(cells))
+        lines.append("")
     head2 = f"{'arm':<{w}} {'SR':>6} {'SSE':>5} {'RT mean':>8} {'RT med':>7} {'RT max':>7} {'att':>4} {'refused':>7}  what"
     lines += [head2, "-" * len(head2)]
     for a in arms:
@@ -261,11 +315,11 @@ def read_paper(which: int) -> list[dict]:
 
 def paper_tables(trials: list[Trial], arm: str = "model") -> str:
     """The paper's Table 1 and Table 2 beside ours (the `paper-tN` cases, arm `arm`)."""
-    mine = {int(t.case.rsplit("t", 1)[1]): [] for t in trials
-            if t.arm == arm and t.case.startswith("paper-t")}
-    for t in trials:
-        if t.arm == arm and t.case.startswith("paper-t"):
-            mine[int(t.case.rsplit("t", 1)[1])].append(t)
+    mine: dict[int, list[Trial]] = {}
+    for t in trials:  # the cases as written (a reworded paper-t1-rw is not the paper's task)
+        m = re.fullmatch(r"paper-t(\d+)", t.case)
+        if t.arm == arm and m:
+            mine.setdefault(int(m.group(1)), []).append(t)
 
     def ours(task: int, ms_key: str = "makespan", sse_key: str = "sse") -> str:
         ts = mine.get(task) or []
