@@ -34,6 +34,13 @@ def case(cases, cid):
 def test_the_benchmark_is_big_enough_and_split(cases):
     cats = {c.category for c in cases}
     assert len(cases) >= 60 and len(cats) >= 10
+    # issue 23: 110 cases in 6 categories written outside the reader's phrasing, 28 of them
+    # requests whose right answer is a question (no goal: the judge names the phrase)
+    new = ("everyday", "revise", "sequence", "reference", "peer", "question")
+    assert [sum(c.category == k for c in cases) for k in new] == [19, 12, 12, 19, 20, 28]
+    qs = [c for c in cases if c.expect == "question"]
+    assert {c.category for c in qs} == {"question"} and all(c.phrases and not c.goal for c in qs)
+    assert (sum(c.split == "dev" for c in cases), sum(c.split == "test" for c in cases)) == (77, 140)
     for cat in cats:
         splits = {c.split for c in cases if c.category == cat}
         assert splits == {"dev", "test"}, cat
