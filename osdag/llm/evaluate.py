@@ -150,24 +150,7 @@ def planner_for(arm: str, make_backend: Callable[[int], object],
               "overlap": OverlapChooser}[arm]()
         return make_plan(ins, sc, None, method="ask", chooser=ch, name=name)
 
-    return _asks(run)
-
-
-def _asks(run: Callable[[Case, int], PlanResult]) -> Callable[[Case, int], PlanResult]:
-    """`run`, with a planner's questions (`NeedsAnswer`) as a result with no plan whose
-    `questions` are those asked (a miss, never a wrong plan, unless the case wants one)."""
-    from osdag.errors import NeedsAnswer
-
-    def asking(case: Case, trial: int) -> PlanResult:
-        try:
-            return run(case, trial)
-        except NeedsAnswer as e:
-            from osdag.llm.planner import Attempt
-
-            return PlanResult(None, [Attempt("", [f"asked: {q.text}" for q in e.questions], 0.0)],
-                              questions=list(e.questions))
-
-    return asking
+    return run
 
 
 def _asks(e: BaseException) -> bool:
