@@ -56,6 +56,17 @@ def meaning(instruction: str, scene: str) -> str:
      "apple into box; banana into box; cup into box"),
     ("Put the red and green cubes in each other's bowls.", "task1",
      "red_cube into green_bowl; green_cube into red_bowl"),
+    # more order, state and correction words
+    ("Put the banana in the box prior to the apple.", "task4", "banana into box; apple into box after banana"),
+    ("Put the apple, the banana and the cup into the box, in this sequence.", "task4",
+     "apple into box; banana into box after apple; cup into box after banana"),
+    ("Put the blue cube in the blue bowl once the red cube is in the red bowl.", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl after red_cube"),
+    ("Put the apple in the drawer and leave the drawer ajar.", "task3", "apple into drawer; drawer left open"),
+    ("Put the red cube in the blue bowl. Never mind, put it in the green bowl.", "task1", "red_cube into green_bowl"),
+    ("Put the red cube in the blue bowl - scratch that - in the yellow bowl.", "task1", "red_cube into yellow_bowl"),
+    ("Every cube goes into the bowl that matches its colour.", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
     # blue_cube is 0.25 m from the blue bowl, the next cube (yellow) 0.46 m: clearly nearest
     ("Put the cube next to the blue bowl into the green bowl.", "task1", "blue_cube into green_bowl"),
 ])

@@ -241,3 +241,14 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     res = make_plan("Put the apple in the box and leave the apple where it is.", sc, None, method="read",
                     chooser="none", answers={q.text: ["apple"]})
     assert explain(res.meaning) == "apple into box"
+
+
+@pytest.mark.parametrize("instruction, scene, phrase, kind", [
+    ("Put the red cube in the red bowl or the blue bowl.", "task1", "the blue bowl", "ambiguous"),
+    ("Put the big cubes in the red bowl.", "task1", "the big cubes", "unknown"),
+    ("Put the drawer into the box.", "task4", "the drawer", "missing"),  # task4 has no drawer
+    ("Put the cup and the drawer in the drawer.", "task3", "the drawer", "missing"),
+])
+def test_what_the_scene_cannot_settle_is_asked(instruction, scene, phrase, kind):
+    qs = asked(instruction, scene=scene)
+    assert any(q.phrase == phrase and (kind is None or q.kind == kind) for q in qs), qs

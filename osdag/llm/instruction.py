@@ -76,6 +76,8 @@ class Ref:
     others: bool = False  # "everything else", "the other cubes": less what is named elsewhere
     by: tuple[str, ...] = ()  # the robots the clause's subject can mean ("the person should put …")
     by_words: str = ""
+    vague: tuple[str, ...] = ()  # sizes or sides the scene does not record ("the big cube")
+    also_place: int | None = None  # a place coordinated with another ("in the red bowl or the blue bowl")
 
     @property
     def is_open_question(self) -> bool:
@@ -154,6 +156,14 @@ class Reading:
         extra_places: dict[str, str] = {}
         for q in self.questions:
             got = tuple(answers.get(q.key, ()))
+            if q.key.startswith("twoplaces:"):  # the one place the user chose
+                p = int(q.key.split(":")[1])
+                for t in [t for t, x in out._place_of.items() if x == p]:
+                    for o in (out.refs[t].objects or ()):
+                        if got:
+                            extra_places[o] = got[0]
+                    del out._place_of[t]
+                continue
             if q.kind == "members" and q.key.startswith("contra:"):  # the answer: what moves after all
                 i = int(q.key.split(":")[1])
                 for r in out.refs:
@@ -308,6 +318,21 @@ def read(instruction: str, scene: Scene) -> Reading:
     return rd
 
 
+def _concrete() -> frozenset[str]:
+    from osdag.llm.ground import FIXED_KINDS, HOLDER_KINDS
+
+    return frozenset({w for g in SYNONYMS for w in g} | HOLDER_KINDS | FIXED_KINDS
+                     | set("cube block ball apple banana pear orange lemon spoon fork knife bottle can "
+                           "pen pencil book phone toy".split()))
+
+
+#: words for one kind of thing (not a category like "fruit"): one the scene lacks is missing
+_CONCRETE = _concrete()
+
+#: sizes and sides a scene does not record ("the big cube", "the left bowl"): asked
+VAGUE = frozenset("small big large little tiny huge biggest smallest largest left right top bottom "
+                  "upper lower front back middle near far nearer farther closer".split())
+
 #: words that end a noun phrase the lexicon does not know
 _NOT_IN_NP = DETERMINERS | SPATIAL | VERBS_MOVE | COLOURS | frozenset(
     "and or of with is are be that which to from then first last next before after except but not "
@@ -373,7 +398,9 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
             hit = (i, i, None, "everything", (w,))
         if hit is None and w in ("it", "them"):
             hit = (i, i, None, "pronoun", (w,))
-        if hit is None and i and words[i - 1] in DETERMINERS | COLOURS and w.isalpha() \
+        relative = i >= 2 and words[i - 1] in ("that", "which") and words[i - 2].isalpha() \
+            and words[i - 2] not in DETERMINERS | SPATIAL | VERBS_MOVE  # "the bowl that matches"
+        if hit is None and i and not relative and words[i - 1] in DETERMINERS | COLOURS and w.isalpha() \
                 and w not in NOT_HEADS and w not in DETERMINERS and w not in COLOURS \
                 and w not in SPATIAL and w not in VERBS_MOVE and w not in ADJECTIVES \
                 and w not in ("and", "or", "of", "with", "is", "are", "be", "other", "same", "rest"):
@@ -395,11 +422,14 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
         start = a
         colours: list[str] = []
         quant = False
+        vague: list[str] = []
         j = a - 1
         while j >= 0 and not used[j]:
             x = words[j]
             if x in COLOURS:
                 colours.append(x)
+            elif x in VAGUE and how != "id":  # the scene says no sizes or sides: asked
+                vague.append(x)
             elif x in QUANTIFIERS or x in ("only", "just"):
                 quant = quant or x in QUANTIFIERS
             elif x in DETERMINERS or x in ADJECTIVES or x in (",", "and", "or"):
@@ -413,6 +443,7 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
             start += 1
         plural = _is_plural(words[b]) or quant or words[b] == "ones" or len(colours) > 1
         r = Ref(start, b, " ".join(words[start:b + 1]), head=" ".join(head), plural=plural, how=how)
+        r.vague = tuple(reversed(vague))
         if objs is not None:
             r.objects = objs
         elif how == "kind":
@@ -538,7 +569,8 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
             mods = " ".join(words[r.first:r.last + 1])
             if (any(x in mods.split() for x in ("its", "their", "matching", "own")) and not r._colours) \
                     or re.match(r"(of|with|in|that has) (the )?(same|its|their|matching|own)\b", tail) \
-                    or tail.startswith("whose colour") or tail.startswith("that match") \
+                    or tail.startswith("whose colour") or tail.startswith(("that match", "which match")) \
+                    or re.match(r"(that|which) (is|are) the same colour", tail) \
                     or words[max(0, r.first - 2):r.first] == ["same", "colour"] \
                     or words[r.first:r.first + 3] in (["the", "same", "colour"], ["same", "colour"]):
                 r.relation = "colour"
@@ -578,6 +610,13 @@ def _pair_places(rd: Reading, words, lex: _Lexicon, marks) -> None:
     pending: list[int] = []
     last_place = None
     for i, r in enumerate(rd.refs):
+        prev = rd.refs[i - 1] if i else None
+        if r.role == "theme" and prev is not None and prev.role == "place" and not pending \
+                and r.objects and all(o in lex.holders for o in r.objects) \
+                and all(w in ("and", "or", ",", "the", "a", "an") for w in words[prev.last + 1:r.first]) \
+                and any(w in ("and", "or") for w in words[prev.last + 1:r.first]):
+            r.role, r.also_place = "place", prev.also_place if prev.also_place is not None else i - 1
+            continue  # "in the red bowl and the blue bowl": two places for one thing, asked
         if r.role == "theme":
             pending.append(i)
         elif r.role == "place":
@@ -703,6 +742,32 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     kept = {o for r in rd.refs if r.role == "negated" and r.how in ("id", "kind", "synonym", "context")
             for o in r.objects}
     for i, r in enumerate(rd.refs):
+        if r.also_place is not None:
+            first = rd.refs[r.also_place]
+            themes = [t for t, p in rd._place_of.items() if p == r.also_place]
+            opts = tuple(dict.fromkeys(list(first.objects) + list(r.objects)))
+            what = " and ".join(_verbatim(rd.instruction, rd.refs[t].text) for t in themes) or "it"
+            rd.questions.append(Question(f"twoplaces:{r.also_place}", "members", _verbatim(rd.instruction, r.text),
+                                         opts, many=False, user="ambiguous",
+                                         text=f"'{what}' is to go into {either(list(opts), 'and')}: which one?"))
+            continue
+        if r.vague and r.role in ("theme", "negated", "place") and (r.objects or r.candidates):
+            pool = list(r.objects or r.candidates)
+            phrase = _verbatim(rd.instruction, r.text)
+            rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(pool), many=r.plural, user="unknown",
+                                         text=f"the scene does not say which things are {' or '.join(r.vague)}: "
+                                              f"'{phrase}' is which of {either(pool)}?"))
+            r.objects, r.candidates = (), tuple(pool)
+            continue
+        if r.role == "theme" and r.how in ("id", "kind", "synonym") and r.objects \
+                and not any(o in lex.movables for o in r.objects):
+            movable = [o for o in lex.scene.object_ids if o in lex.movables]
+            phrase = _verbatim(rd.instruction, r.text)
+            rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(movable), many=r.plural,
+                                         user="missing",
+                                         text=f"'{phrase}' cannot be moved (it stays where it is); the things that "
+                                              f"move are {either(movable, 'and')}: which did you mean?"))
+            continue
         if r.role == "theme" and r.how in ("id", "kind", "synonym", "context") and r.objects \
                 and set(r.objects) <= kept:  # "put the banana in … and leave the banana where it is"
             phrase = _verbatim(rd.instruction, r.text)
@@ -743,6 +808,11 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
                 r.candidates = holders
                 rd.questions.append(Question(f"ref:{i}", "members", phrase, holders, many=False, user="missing",
                                              text=f"there is no {r.head} here; the places are {either(list(holders), 'and')}: which?"))
+            elif r.head in _CONCRETE:  # a kind of thing, not a category: the scene has none
+                cands = tuple(o for o in lex.scene.object_ids if o in lex.movables and o not in places_named)
+                rd.questions.append(Question(f"ref:{i}", "members", phrase, cands, many=r.plural, user="missing",
+                                             text=f"there is no {r.head} here (the things are "
+                                                  f"{either(list(cands), 'and')}): which did you mean?"))
             else:
                 cands = tuple(o for o in lex.scene.object_ids if o in lex.movables and o not in places_named)
                 r.candidates = cands

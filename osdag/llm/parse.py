@@ -51,8 +51,15 @@ PREPS = frozenset(SPATIAL - {"to"}) | {"inside"}
 FILLERS = frozenset("instead too also as well please".split())
 NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["everything", "except"],
             ("anything", "but"): ["everything", "except"], ("save", "for"): ["except"],
-            ("aside", "from"): ["except"], ("never", "mind"): ["except"], ("forget", "about"): ["except"],
-            ("with", "the", "exception", "of"): ["except"]}
+            ("aside", "from"): ["except"], ("forget", "about"): ["except"],
+            ("with", "the", "exception", "of"): ["except"], ("prior", "to"): ["before"],
+            ("ahead", "of"): ["before"], ("followed", "by"): ["then"], ("after", "which"): ["then"],
+            ("subsequently",): ["then"], ("lastly",): ["finally"], ("ajar",): ["open"],
+            ("in", "this", "sequence"): ["in", "that", "order"], ("in", "that", "sequence"): ["in", "that", "order"],
+            ("in", "sequence"): ["in", "that", "order"], ("in", "the", "order", "given"): ["in", "that", "order"],
+            ("in", "the", "order", "listed"): ["in", "that", "order"]}
+#: markers that take back what came before wherever they stand
+ANYWHERE = (("scratch", "that"), ("forget", "that"), ("never", "mind"), ("no", "wait"))
 
 
 def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
@@ -65,6 +72,7 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _ellipsis(w, lex, notes)
     w = _noun_verbs(w, lex, notes)
     w = _pack_alone(w, lex, notes)
+    w = _condition(w, notes)
     w = _order_words(w, notes)
     return w, notes
 
@@ -84,7 +92,10 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
                 i += len(key)
                 break
         else:
-            if w[i] in ("forget", "skip") and i + 1 < len(w) and w[i + 1] in DETERMINERS:
+            if (w[i] in ("forget", "skip") and i + 1 < len(w) and w[i + 1] in DETERMINERS) or (
+                    w[i:i + 2] == ["never", "mind"] and w[i + 2:i + 3] and w[i + 2] in ("the", "a", "an")):
+                if w[i] == "never":
+                    i += 1
                 notes.append(f"'{w[i]}' read as 'except'")
                 out.append("except")
             else:
@@ -99,6 +110,12 @@ def _clause_start(w: list[str], i: int) -> bool:
 
 def _marker_at(w: list[str], i: int) -> int:
     """The length of the correction marker at `i` (0: none)."""
+    for m in ANYWHERE:
+        if tuple(w[i:i + len(m)]) == m and i > 0 and (i + len(m) == len(w) or w[i + len(m)] in PUNCT | VERBS | PREPS
+                                                      | {"the", "a", "an"}):
+            if m == ("never", "mind") and w[i + 2:i + 3] and w[i + 2] in ("the", "a", "an"):
+                return 0  # "never mind the cup": an exception
+            return len(m)
     if not _clause_start(w, i):
         return 0
     for m in MARKERS:
@@ -166,6 +183,7 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
                 s0 -= 1
             old = w[s0:j]
             new = _fill_place(new, old, lex)
+            new = _fill_pronoun(new, old)
             notes.append(f"'{' '.join(w[i:end])}' replaces '{' '.join(old)}'")
             w = w[:s0] + new + w[end:]
             i = s0 + len(new)
@@ -209,6 +227,18 @@ def _fill_place(new: list[str], old: list[str], lex: Lexicon) -> list[str]:
     if q + 1 >= len(new) or new[q + 1] in FILLERS or new[q + 1] in PUNCT:
         return new[:q] + place + [x for x in new[q + 1:] if x not in FILLERS]
     return new
+
+
+def _fill_pronoun(new: list[str], old: list[str]) -> list[str]:
+    """'Never mind, put it in the green bowl': "it" is the thing of the command replaced."""
+    if not any(x in ("it", "them") for x in new) or not old or old[0] not in VERBS:
+        return new
+    p = next((k for k in range(1, len(old)) if old[k] in PREPS), len(old))
+    thing = [x for x in old[1:p] if x not in PUNCT]
+    if not thing:
+        return new
+    k = next(k for k, x in enumerate(new) if x in ("it", "them"))
+    return new[:k] + thing + new[k + 1:]
 
 
 def _relative(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
@@ -295,6 +325,35 @@ def _pack_alone(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
                 notes.append(f"'{' '.join(out[i:k])}' read as 'put everything into {' '.join(out[i + 1:k])}'")
                 return out[:i] + ["put", "everything", "into"] + out[i + 1:k] + out[k:]
     return out
+
+
+def _condition(w: list[str], notes: list[str]) -> list[str]:
+    """'Put the blue cube in the blue bowl once the red cube is in the red bowl': the
+    condition is a step of its own, first."""
+    for i, x in enumerate(w):
+        if x not in ("once", "when", "after") or i == 0:
+            continue
+        k = i + 1
+        while k < len(w) and w[k] not in ("is", "are", "has", "have") and w[k] not in PUNCT:
+            k += 1
+        if k >= len(w) or w[k] not in ("is", "are") or k == i + 1:
+            continue
+        m = k + 1
+        if m < len(w) and w[m] in ("already", "safely", "now"):
+            m += 1
+        if m >= len(w) or w[m] not in PREPS:
+            continue
+        end = _span_end(w, m)
+        s0 = i
+        while s0 > 0 and w[s0 - 1] not in ENDS:
+            s0 -= 1
+        main = w[s0:i]
+        cond = ["put"] + w[i + 1:k] + w[m:end]
+        if not main or main[0] not in VERBS:
+            continue
+        notes.append(f"'{' '.join(w[i:end])}' read as a step before '{' '.join(main)}'")
+        return w[:s0] + cond + [",", "then"] + [x for x in main if x != ","] + w[end:]
+    return w
 
 
 def _order_words(w: list[str], notes: list[str]) -> list[str]:
