@@ -212,3 +212,20 @@ def _near(word: str, vocab: tuple[str, ...]) -> str | None:
     top = min(d for _, d in best)
     hits = [w for w, d in best if d == top]
     return hits[0] if len(hits) == 1 else None
+
+
+def _concrete() -> frozenset[str]:
+    from osdag.llm.ground import FIXED_KINDS, HOLDER_KINDS
+
+    return frozenset({w for g in SYNONYMS for w in g} | HOLDER_KINDS | FIXED_KINDS
+                     | set("cube block ball apple banana pear orange lemon spoon fork knife bottle can "
+                           "pen pencil book phone toy".split()))
+
+
+#: words for one kind of thing (not a category like "fruit"): one the scene lacks is missing
+_CONCRETE = _concrete()
+
+
+#: sizes and sides a scene does not record ("the big cube", "the left bowl"): asked
+VAGUE = frozenset("small big large little tiny huge biggest smallest largest left right top bottom "
+                  "upper lower front back middle near far nearer farther closer".split())

@@ -47,6 +47,8 @@ from osdag.llm.compile import compile_meaning
 from osdag.llm.instruction import Reading, read
 from osdag.llm.meaning import Meaning, Move, explain, of_plan, parse, shape_problems
 from osdag.llm.prompt import Prompt, build_prompt, feedback, token_count
+from osdag.llm.read_plan import _ask_user_first, _read_plan
+from osdag.llm.tasks import _order_deps, repair_tasks, tasks_from_data  # noqa: F401  (re-exported)
 from osdag.llm.schema import answer_schema, to_gbnf
 from osdag.llm.structured import schema_problems
 
@@ -119,112 +121,6 @@ def parse_answer(text: str) -> tuple[Any, str | None]:
 
 
 # -- tasks mode -----------------------------------------------------------------------
-
-
-def tasks_from_data(data: dict, scene: Scene, *, flat: bool = False) -> tuple[list[Task], list[str]]:
-    """The answer's `tasks` as Task values; problems for fields that are not usable."""
-    items = data.get("tasks")
-    if not isinstance(items, list) or not items:
-        return [], ['the answer must be {"tasks": [...]} with at least one task']
-    tasks, problems = [], []
-    for n, t in enumerate(items, 1):
-        if not isinstance(t, dict):
-            problems.append(f"item {n} of tasks is not an object")
-            continue
-        tid = t.get("id", n if flat else None)
-        label = f"task {tid}" if isinstance(tid, int) else f"item {n} of tasks"
-        if not isinstance(tid, int) or isinstance(tid, bool) or tid < 1:
-            problems.append(f"{label}: id must be a positive integer")
-            continue
-        bad = [k for k in ("robot", "action", "object") if not isinstance(t.get(k), str) or not t.get(k)]
-        if bad:
-            problems.append(f"{label}: {', '.join(bad)} missing")
-            continue
-        dest = t.get("destination")
-        if dest is not None and not isinstance(dest, str):
-            problems.append(f"{label}: destination must be an id or null")
-            continue
-        deps = t.get("dependencies", [])
-        if deps is None:
-            deps = []
-        if not isinstance(deps, list) or not all(isinstance(d, int) and not isinstance(d, bool) for d in deps):
-            problems.append(f"{label}: dependencies must be a list of task ids")
-            continue
-        tasks.append(Task(tid, t["robot"], t["action"], t["object"], dest or None, tuple(deps)))
-    if flat and tasks:
-        tasks = [Task(t.id, t.robot, t.action, t.object, t.destination,
-                      (tasks[i - 1].id,) if i else ()) for i, t in enumerate(tasks)]
-    return tasks, problems
-
-
-def repair_tasks(tasks: list[Task], scene: Scene) -> tuple[list[Task], list[str]]:
-    """Add the dependencies a task list implies; drop dangling ones. Deterministic."""
-    ids = {t.id for t in tasks}
-    robots = set(scene.robot_ids)
-    order = sorted(tasks, key=lambda t: t.id)
-    notes: list[str] = []
-    deps = {t.id: list(t.dependencies) for t in tasks}
-    for t in order:
-        for d in list(deps[t.id]):
-            if d == t.id:
-                deps[t.id].remove(d)
-                notes.append(f"task {t.id}: dropped its dependency on itself")
-            elif d not in ids:
-                deps[t.id].remove(d)
-                notes.append(f"task {t.id}: dropped dependency on task {d}, which does not exist")
-
-    def add(t: Task, d: int, why: str) -> None:
-        if d not in deps[t.id]:
-            deps[t.id].append(d)
-            notes.append(f"task {t.id}: added dependency on task {d} ({why})")
-
-    by_id = {t.id: t for t in tasks}
-    kind = {}
-    for t in tasks:
-        sk = scene.skills.get(t.action)
-        eff = set(sk.effects) if sk else set()
-        kind[t.id] = ("grasp" if "grasp" in eff else "release" if "release" in eff
-                      else "open" if "open" in eff else "close" if "close" in eff else "other")
-    first_pick: dict[tuple[str, str], int] = {}
-    for t in reversed(order):
-        if kind[t.id] == "grasp" and isinstance(t.robot, str):
-            first_pick[(t.robot, t.object)] = t.id
-    last_pick: dict[tuple[str, str], int] = {}  # (robot, object) → pick id
-    handed: dict[tuple[str, str], int] = {}  # (receiver, object) → handoff id
-    last_release: dict[str, int] = {}  # robot → its last release
-    opened: dict[str, int] = {}
-    placed_into: dict[str, list[int]] = {}
-    for t in order:
-        r = t.robot if isinstance(t.robot, str) else None
-        k = kind[t.id]
-        if r is None:
-            continue
-        if k == "grasp":
-            if (r, t.object) in handed:
-                add(t, handed[(r, t.object)], f"the handoff of {t.object} to {r}")
-            if r in last_release and by_id[last_release[r]].object != t.object:
-                add(t, last_release[r], f"{r}'s hand must be empty first")
-            last_pick[(r, t.object)] = t.id
-        elif k == "release":
-            if (r, t.object) in last_pick:
-                add(t, last_pick[(r, t.object)], f"the pick of {t.object}")
-            elif (r, t.object) in first_pick:  # listed after its place: still its pick
-                add(t, first_pick[(r, t.object)], f"the pick of {t.object}")
-            if t.destination in opened:
-                add(t, opened[t.destination], f"{t.destination} must be open")
-            if t.destination in robots:
-                handed[(t.destination, t.object)] = t.id
-            else:
-                placed_into.setdefault(t.destination, []).append(t.id)
-            last_release[r] = t.id
-        elif k == "open":
-            opened[t.object] = t.id
-        elif k == "close":
-            for p in placed_into.get(t.object, []):
-                add(t, p, f"what goes into {t.object} must be in before it is closed")
-    out = [Task(t.id, t.robot, t.action, t.object, t.destination,
-                tuple(sorted(set(deps[t.id]))), t.duration) for t in tasks]
-    return out, notes
 
 
 # -- checks ---------------------------------------------------------------------------
@@ -346,20 +242,6 @@ def make_plan(
     return res
 
 
-def _ask_user_first(reading: Reading, answers) -> Reading:
-    """json / tasks: a phrase only the user can settle (ambiguous, missing, a count) is
-    asked before any model writes an answer; the reading with the user's answers."""
-    from osdag.errors import NeedsAnswer
-
-    open_qs = [q.for_user() for q in reading.questions if q.user is not None and _user_answer(answers, q) is None]
-    if open_qs:
-        raise NeedsAnswer(open_qs)
-    got = {q.key: _user_answer(answers, q) for q in reading.questions}
-    if reading.questions and all(v is not None for v in got.values()):  # every one answered: settled
-        return reading.resolve({k: tuple(o for o in v) for k, v in got.items()})
-    return reading
-
-
 def _provenance(backend, mode: str, method: str, n: int, seconds: float, repairs, **extra) -> dict:
     prov = {
         "backend": backend.name if backend is not None else "none",
@@ -394,109 +276,6 @@ def _finish(res: PlanResult, mr: Meaning, scene: Scene, reading, checks, name, a
     if on_attempt:
         on_attempt(n, att)
     return (plan, sched) if not problems else (None, None)
-
-
-def _user_answer(answers: dict, q) -> tuple[str, ...] | None:
-    """The user's answer to the reader's question `q` (by its text, its key or its phrase)."""
-    if not answers:
-        return None
-    text = q.for_user().text
-    for k in (text, q.key, q.phrase):
-        for key, v in answers.items():
-            if key == k or key.strip().lower() == k.strip().lower():
-                return tuple(v) if not isinstance(v, str) else (v,)
-    return None
-
-
-def _nothing_to_do(instruction: str, scene: Scene):
-    from osdag.llm.ground import Grounding
-    from osdag.llm.questions import Question as UserQuestion, either
-
-    g = Grounding(scene)
-    movable = [o for o in scene.object_ids if o in g.movables]
-    return UserQuestion(instruction, "unknown", movable,
-                        f"I cannot tell what should move or change in '{instruction}': which of "
-                        f"{either(movable)} go where?")
-
-
-def _read_plan(instruction, scene, backend, reading: Reading, chooser, attempts, checks, name, on_attempt,
-               answers=None):
-    """The reader settles what the words say; the model answers the open questions it
-    can (word knowledge, with "none of these" and a margin); the user answers the rest
-    (`answers`, else `NeedsAnswer`)."""
-    from osdag.errors import NeedsAnswer
-    from osdag.llm.ask import ModelChooser
-
-    res = PlanResult(None, method="read")
-    ask = None
-    model_may = any(q.user is None for q in reading.questions) or any(q.kind == "place" for q in reading.questions)
-    if chooser != "none" and (chooser is not None or backend is not None):
-        ask = chooser if chooser is not None else ModelChooser(backend)
-    dropped: dict[str, set[str]] = {}
-    given: list[dict] = []
-    for n in range(1, attempts + 1):
-        got: dict[str, tuple[str, ...]] = {}
-        seconds0 = ask.seconds if ask is not None else 0.0
-        pending = list(reading.questions)
-        resolved = reading
-        for _round in range(4):  # an answer can open a question (where the fruit goes)
-            open_qs = []
-            for q in pending:
-                if q.key in got:
-                    continue
-                mine = _user_answer(answers, q)
-                if mine is not None:
-                    got[q.key] = tuple(o for o in mine if o in q.options)
-                    if n == 1:
-                        given.append({"question": q.for_user().text, "answer": list(got[q.key])})
-                    continue
-                opts = [o for o in q.options if o not in dropped.get(q.key, set())]
-                ans = None
-                if ask is not None and q.user is None and opts:
-                    if q.kind == "members":
-                        ans = ask.members(scene, q.phrase, opts, q.many)
-                    else:
-                        p = ask.place(instruction, scene, q.theme, opts)
-                        ans = (p,) if p is not None else None
-                if ans:  # None: unsure (below the margin); (): none of these
-                    got[q.key] = tuple(ans)
-                else:
-                    open_qs.append(q.for_user("missing" if ans == () else None))
-            if open_qs:
-                raise NeedsAnswer(open_qs)
-            resolved = reading.resolve(got)
-            pending = [q for q in resolved.questions if q.key not in got]
-            if not pending:
-                break
-        secs = (ask.seconds - seconds0) if ask is not None else 0.0
-        res.reasoning_seconds += secs
-        mr = resolved.meaning()
-        res.meaning = mr
-        res.reading = resolved
-        if mr.is_empty and not mr.states:  # an empty plan is never written
-            raise NeedsAnswer([_nothing_to_do(instruction, scene)])
-        plan, sched = _finish(res, mr, scene, resolved, checks, name, json.dumps(mr.to_data()),
-                              secs, n, on_attempt)
-        if plan is not None:
-            res.makespan = sched.makespan
-            res.asked = list(ask.log) if ask is not None else []
-            extra = {"questions": [{"ask": a.question, "answer": a.answer} for a in res.asked]}
-            if given:
-                extra["answers"] = given
-            if reading.matched:
-                extra["matched"] = [{"word": w, "as": m} for w, m in reading.matched]
-            prov = _provenance(backend if res.asked else None, "goals", "read", n,
-                               res.reasoning_seconds, res.repairs, **extra)
-            res.plan = Plan(name, scene, plan.tasks, provenance=prov)
-            return res
-        if ask is None or not model_may:
-            break
-        # ask again without the objects the problems name
-        named = set(re.findall(r"[a-z][a-z0-9_]*", " ".join(res.attempts[-1].problems)))
-        for k, v in got.items():
-            dropped.setdefault(k, set()).update(o for o in v if o in named)
-    res.asked = list(ask.log) if ask is not None else []
-    return res
 
 
 def _ask_plan(instruction, scene, backend, reading, chooser, checks, name, on_attempt):
@@ -685,27 +464,6 @@ def _repaired(mr: Meaning | None, tasks: list[Task], mode: str, flat: bool) -> d
             row["dependencies"] = list(t.dependencies)
         rows.append(row)
     return {"tasks": rows}
-
-
-def _order_deps(tasks: list[Task], reading: Reading, scene: Scene) -> tuple[list[Task], list[str]]:
-    """Tasks mode: the final place of b depends on the final place of a for each pair
-    (a, b) the instruction orders, when the list has a's before b's."""
-    robots = set(scene.robot_ids)
-    last: dict[str, Task] = {}
-    for t in sorted(tasks, key=lambda t: t.id):
-        sk = scene.skills.get(t.action)
-        if sk and "release" in sk.effects and t.destination and t.destination not in robots:
-            last[t.object] = t
-    add: dict[int, set[int]] = {}
-    notes = []
-    for a, b in reading.order:
-        ta, tb = last.get(a), last.get(b)
-        if ta and tb and ta.id < tb.id and ta.id not in tb.dependencies:
-            add.setdefault(tb.id, set()).add(ta.id)
-            notes.append(f"task {tb.id}: added dependency on task {ta.id} (the instruction puts {a} before {b})")
-    out = [Task(t.id, t.robot, t.action, t.object, t.destination,
-                tuple(sorted(set(t.dependencies) | add.get(t.id, set()))), t.duration) for t in tasks]
-    return out, notes
 
 
 def _repair_meaning(mr: Meaning, reading: Reading) -> tuple[Meaning, list[str]]:

@@ -1,0 +1,152 @@
+"""What the words leave open: the questions of a reading, for the model or for the user.
+
+A phrase with a head no kind of the scene has and no concrete kind either ("the fruit")
+is for a model (word knowledge: is an apple a fruit?); a singular phrase several objects
+fit ("the cube" among four), one that fits nothing here ("the purple cube", "the shelf"),
+a count that does not say which ("two of the cubes"), sizes or sides the scene does not
+record, a thing that cannot move, a thing both to move and to leave, two places for one
+thing, or a person the scene lacks is for the user.
+"""
+
+from __future__ import annotations
+
+import re
+
+from osdag.llm.lexicon import _CONCRETE, DETERMINERS, QUANTIFIERS, Lexicon as _Lexicon
+from osdag.llm.reading import Question, Reading, Ref
+
+
+NUMBERS = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
+           "nine": 9, "ten": 10, "a couple": 2, "a pair": 2}
+
+
+def _verbatim(instruction: str, text: str) -> str:
+    """The words `text` (lowered, tokenised) as the instruction writes them."""
+    ws = [w for w in text.split() if w]
+    if not ws:
+        return text
+    pat = r"\W+".join(re.escape(w) + ("(?:'s)?" if w.isalpha() else "") for w in ws)
+    m = re.search(r"(?<![a-z0-9_])" + pat + r"(?![a-z0-9_])", instruction, re.I)
+    return m.group(0) if m else text
+
+
+def _plural_of(kind: str) -> str:
+    return kind + ("es" if kind.endswith(("s", "x", "ch", "sh")) else "s")
+
+
+def _count_before(words, r: Ref) -> int | None:
+    """N in "two of the cubes", "two cubes", "3 cubes"."""
+    k = r.first - 1
+    if k >= 1 and words[k] == "of":
+        k -= 1
+    if k < 0:
+        return None
+    w = words[k]
+    if w.isdigit():
+        return int(w)
+    if w in NUMBERS and (w != "one" or words[k + 1:k + 2] == ["of"]):
+        return NUMBERS[w]
+    if k >= 1 and f"{words[k - 1]} {w}" in NUMBERS and words[k + 1:k + 2] == ["of"]:
+        return NUMBERS[f"{words[k - 1]} {w}"]
+    return None
+
+
+def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
+    """What the words leave open. A phrase with a head no kind of the scene has ("the
+    fruit") is for a model (word knowledge); a singular phrase several objects fit ("the
+    cube" among four), one that fits nothing here ("the purple cube", "the shelf"), or a
+    count that does not say which ("two of the cubes") is for the user."""
+    from osdag.llm.questions import either
+
+    places_named = {o for r in rd.refs if r.role == "place" for o in r.objects}
+    holders = tuple(o for o in lex.scene.object_ids if o in lex.holders)
+    kept = {o for r in rd.refs if r.role == "negated" and r.how in ("id", "kind", "synonym", "context")
+            for o in r.objects}
+    for i, r in enumerate(rd.refs):
+        if r.also_place is not None:
+            first = rd.refs[r.also_place]
+            themes = [t for t, p in rd._place_of.items() if p == r.also_place]
+            opts = tuple(dict.fromkeys(list(first.objects) + list(r.objects)))
+            what = " and ".join(_verbatim(rd.instruction, rd.refs[t].text) for t in themes) or "it"
+            rd.questions.append(Question(f"twoplaces:{r.also_place}", "members", _verbatim(rd.instruction, r.text),
+                                         opts, many=False, user="ambiguous",
+                                         text=f"'{what}' is to go into {either(list(opts), 'and')}: which one?"))
+            continue
+        if r.vague and r.role in ("theme", "negated", "place") and (r.objects or r.candidates):
+            pool = list(r.objects or r.candidates)
+            phrase = _verbatim(rd.instruction, r.text)
+            rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(pool), many=r.plural, user="unknown",
+                                         text=f"the scene does not say which things are {' or '.join(r.vague)}: "
+                                              f"'{phrase}' is which of {either(pool)}?"))
+            r.objects, r.candidates = (), tuple(pool)
+            continue
+        if r.role == "theme" and r.how in ("id", "kind", "synonym") and r.objects \
+                and not any(o in lex.movables for o in r.objects):
+            movable = [o for o in lex.scene.object_ids if o in lex.movables]
+            phrase = _verbatim(rd.instruction, r.text)
+            rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(movable), many=r.plural,
+                                         user="missing",
+                                         text=f"'{phrase}' cannot be moved (it stays where it is); the things that "
+                                              f"move are {either(movable, 'and')}: which did you mean?"))
+            continue
+        if r.role == "theme" and r.how in ("id", "kind", "synonym", "context") and r.objects \
+                and set(r.objects) <= kept:  # "put the banana in … and leave the banana where it is"
+            phrase = _verbatim(rd.instruction, r.text)
+            rd.questions.append(Question(f"contra:{i}", "members", phrase, r.objects, many=True, user="ambiguous",
+                                         text=f"'{phrase}' is both to move and to leave where it is: move "
+                                              f"{either(list(r.objects), 'and')}, or none of these?"))
+        if len(r.by) != 1 and r.by_words:
+            phrase = _verbatim(rd.instruction, r.by_words)
+            text = (f"'{phrase}' could be {either(list(r.by))}: which?" if r.by else
+                    f"there is no one here that '{phrase}' can mean; the robots are "
+                    f"{either(list(lex.scene.robot_ids), 'and')}: which?")
+            rd.questions.append(Question(f"by:{i}", "members", phrase, tuple(r.by or lex.scene.robot_ids),
+                                         many=False, user="ambiguous" if r.by else "missing", text=text))
+        if r.role not in ("theme", "negated", "place"):
+            continue
+        phrase = _verbatim(rd.instruction, r.text)
+        n = _count_before(words, r) if words else None
+        pool = list(r.objects or r.candidates)
+        if n is not None and r.how in ("kind", "synonym", "context") and r.plural and len(pool) != n:
+            k = r.first - (2 if words[r.first - 1:r.first] == ["of"] else 1)
+            phrase = _verbatim(rd.instruction, " ".join(words[k:r.last + 1]))
+            if len(pool) > n:
+                rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(pool), many=True, user="count",
+                                             text=f"'{phrase}': which {words[k]} of {either(pool, 'and')}?"))
+            else:
+                rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(pool), many=True, user="missing",
+                                             text=f"there are only {len(pool)} {_plural_of(r.head)} here ({either(pool, 'and')}), "
+                                                  f"not {n}: which?"))
+            r.objects = ()
+            continue
+        if r.how == "open-mod":  # known head, unknown words before it: the user says which
+            same = (lex.by_kind((r.head,)) or ([], ""))[0]
+            rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(same), many=r.plural, user="unknown",
+                                         text=f"'{phrase}': which of {either(same)}?"))
+            continue
+        if r.how == "open":
+            if r.role == "place":
+                r.candidates = holders
+                rd.questions.append(Question(f"ref:{i}", "members", phrase, holders, many=False, user="missing",
+                                             text=f"there is no {r.head} here; the places are {either(list(holders), 'and')}: which?"))
+            elif r.head in _CONCRETE:  # a kind of thing, not a category: the scene has none
+                cands = tuple(o for o in lex.scene.object_ids if o in lex.movables and o not in places_named)
+                rd.questions.append(Question(f"ref:{i}", "members", phrase, cands, many=r.plural, user="missing",
+                                             text=f"there is no {r.head} here (the things are "
+                                                  f"{either(list(cands), 'and')}): which did you mean?"))
+            else:
+                cands = tuple(o for o in lex.scene.object_ids if o in lex.movables and o not in places_named)
+                r.candidates = cands
+                rd.questions.append(Question(f"ref:{i}", "members", r.head, cands, many=True,
+                                             text=f"which objects are '{phrase}': {either(list(cands))}, or none of these?"))
+        elif not r.objects and len(r.candidates) > 1 and r.relation is None:
+            rd.questions.append(Question(f"ref:{i}", "members", phrase, r.candidates, many=False, user="ambiguous",
+                                         text=f"'{phrase}' could be {either(list(r.candidates))}: which?"))
+        elif not r.objects and not r.candidates and r.relation is None and r.how in ("kind", "synonym", "context"):
+            same = (lex.by_kind(tuple(r.head.split())) or ([], ""))[0] if r.head and r.head not in ("one", "ones") else []
+            if not same:
+                same = list(holders) if r.role == "place" else [o for o in lex.scene.object_ids if o in lex.movables]
+            what = " ".join(w for w in r.text.split() if w not in DETERMINERS and w not in QUANTIFIERS)
+            kinds = _plural_of(r.head) if r.head and r.head not in ("one", "ones") else "things"
+            rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(same), many=r.plural, user="missing",
+                                         text=f"there is no {what} here (the {kinds} are {either(same, 'and')}): which did you mean?"))
