@@ -156,9 +156,6 @@ class Fruit:
     def members(self, scene, phrase, options, many):
         return tuple(o for o in options if o in ("apple", "banana"))
 
-    def place(self, instruction, scene, obj, options):
-        return None
-
 
 def test_everything_except_the_fruit_is_checked_against_the_answered_reading():
     # the checks used to run against the reading before the answer: "named" failed for

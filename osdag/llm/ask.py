@@ -8,10 +8,9 @@ among options the scene allows (never free text):
   fruit", "the toys")? The model scores "An apple is a kind of fruit." for each
   candidate (the log-likelihood of the phrase's head word after the object's name);
   the candidates above the widest gap in those scores are the members (one, the best,
-  for a singular phrase).
-* **place** — where does an object go when the words name no place for it? The model
-  scores each holder as the continuation of "the apple goes into the ..." after the
-  instruction.
+  for a singular phrase) — "none of these" when no candidate scores above `NONE_BELOW`,
+  and unsure (the user is asked) when that gap is under `MARGIN`. Where a thing goes
+  when no place is named is not the model's to say: the user is asked.
 * **where** — the per-object question of the `ask` method (no reader: the model alone,
   or a control): for each object in turn, where it goes, "stays" included, after a few
   worked examples from the dev pool chosen by similarity to the instruction.
@@ -85,9 +84,8 @@ class WhereItem:
 # -- the model ------------------------------------------------------------------------
 
 
-#: the widest gap in log-likelihood (nats) between what a phrase names and the rest, or
-#: between the best place and the next, below which the model is unsure and the user
-#: is asked. Gemma 3 270M on the dev split's open phrases: "fruit" 4.0 (banana -0.8 vs
+#: the widest gap in log-likelihood (nats) between what a phrase names and the rest,
+#: below which the model is unsure and the user is asked. Gemma 3 270M on the dev split's open phrases: "fruit" 4.0 (banana -0.8 vs
 #: red bowl -4.8), "toy" 3.1; near ties of a wrong answer are under 1.
 MARGIN = 1.0
 #: the best option's log-likelihood below which none of the options fits ("none of these")
@@ -140,19 +138,6 @@ class ModelChooser(Chooser):
         self.log.append(Asked("members", f"which objects are '{phrase}' (or none of these)?", list(options),
                               list(got) if got is not None else "unsure", vals))
         return got if got is None else tuple(o for o in options if o in got)
-
-    def place(self, instruction: str, scene: Scene, obj: str, options: list[str]) -> str | None:
-        """The holder `obj` goes into, or None when the best is not `MARGIN` above the next."""
-        msgs = [{"role": "user", "content": f"Instruction: {instruction}\nWhere does the {words_of(scene, obj)} go?"}]
-        s = self._score(msgs, f"The {words_of(scene, obj)} goes into the",
-                        [f" {words_of(scene, o)}." for o in options])
-        ranked = sorted(range(len(options)), key=lambda i: -s[i])
-        best = options[ranked[0]]
-        if len(ranked) > 1 and s[ranked[0]] - s[ranked[1]] < MARGIN:
-            self.log.append(Asked("place", f"where does {obj} go?", list(options), "unsure", s))
-            return None
-        self.log.append(Asked("place", f"where does {obj} go?", list(options), best, s))
-        return best
 
     def where(self, item: WhereItem) -> str:
         msgs = [{"role": "user", "content": where_prompt(item, self.examples(item))}]

@@ -71,12 +71,11 @@ def _read_plan(instruction, scene, backend, reading: Reading, chooser, attempts,
                     continue
                 opts = [o for o in q.options if o not in dropped.get(q.key, set())]
                 ans = None
-                if ask is not None and q.user is None and opts:
-                    if q.kind == "members":
-                        ans = ask.members(scene, q.phrase, opts, q.many)
-                    else:
-                        p = ask.place(instruction, scene, q.theme, opts)
-                        ans = (p,) if p is not None else None
+                # the model answers word knowledge only (which objects are 'the fruit');
+                # where a thing goes when no place is named is the user's to say (the
+                # 270M model's place answers were wrong where it was tried: para-t4)
+                if ask is not None and q.user is None and opts and q.kind == "members":
+                    ans = ask.members(scene, q.phrase, opts, q.many)
                 if ans:  # None: unsure (below the margin); (): none of these
                     got[q.key] = tuple(ans)
                 else:
