@@ -164,3 +164,22 @@ def test_from_goal_reads_the_goal_states():
     assert c.problems == [] and "close" not in [t.action for t in c.tasks]
     s = runs(sc, c)
     assert s.unmet_goals == []
+
+
+def test_of_plan_reads_the_roll_forward_not_the_task_ids():
+    # task ids out of dependency order: the cube goes into the blue bowl first (tasks 5,
+    # 6) and then into the red bowl (tasks 1, 2, which wait on 6). The roll-forward ends
+    # with it in the red bowl; the last release by id (6) would say the blue one.
+    from pathlib import Path
+
+    from osdag.files.load import load_scene
+    from osdag.llm.meaning import of_plan
+    from osdag.model import Plan, Task
+
+    sc = load_scene(Path(__file__).resolve().parents[1] / "examples/scenes/task1.yaml")
+    tasks = (Task(5, "arm_a", "pick", "red_cube", None, ()),
+             Task(6, "arm_a", "place", "red_cube", "blue_bowl", (5,)),
+             Task(1, "arm_a", "pick", "red_cube", None, (6,)),
+             Task(2, "arm_a", "place", "red_cube", "red_bowl", (1,)))
+    m = of_plan(Plan("p", sc, tasks))
+    assert [(mv.object, mv.destination) for mv in m.moves] == [("red_cube", "red_bowl")]

@@ -264,18 +264,34 @@ def from_goal(scene: Scene) -> Meaning:
 
 
 def of_plan(plan) -> Meaning:
-    """What a task list does, as an MR: each object's final place (its last release
-    into something that is not a robot), in the order its dependencies force (an
+    """What a task list does, as an MR, read off the roll-forward (`osdag.core.rollforward`,
+    the world model the dispatcher runs): each moved object's final place (where the
+    world has it at the end, inside something), in the order its dependencies force (an
     object's `after` lists those whose final place its own final place waits on,
-    transitively), and the open/closed state each object with one ends in. Used to check tasks-mode answers against the instruction,
-    and by the judge."""
+    transitively), and the open/closed state each object with one ends in. Tasks the
+    roll-forward could not run count in id order after those it ran (their problem is
+    the dry run's to name). Used to check tasks-mode answers against the instruction, and
+    by the judge."""
+    from osdag.core.rollforward import roll_forward
+    from osdag.core.world import World
+
     robots = set(plan.scene.robot_ids)
     by = {t.id: t for t in plan.tasks}
+    try:
+        rf = roll_forward(plan)
+        ran, world = rf.order, rf.world
+    except Exception:  # noqa: BLE001 - a plan the validator refuses: read the list as written
+        ran, world = [], None
+    order = list(ran) + sorted(t for t in by if t not in set(ran))
     last: dict[str, int] = {}
-    for t in sorted(plan.tasks, key=lambda t: t.id):
+    for tid in order:
+        t = by[tid]
         sk = plan.scene.skills.get(t.action)
         if sk and "release" in sk.effects and t.destination and t.destination not in robots:
-            last[t.object] = t.id
+            last[t.object] = tid
+    if world is not None and not (set(by) - set(ran)):  # it all ran: the world says where things are
+        last = {o: tid for o, tid in last.items()
+                if world.where.get(o, ("", None))[0] == "in" and world.where[o][1] == by[tid].destination}
     ancestors: dict[int, set[int]] = {}
 
     def anc(tid: int) -> set[int]:
@@ -295,10 +311,13 @@ def of_plan(plan) -> Meaning:
         a = anc(tid)
         after = tuple(x for x, xt in last.items() if x != o and xt in a)
         moves.append(Move(o, by[tid].destination, after))
-    states = {ob.id: bool(ob.state["open"]) for ob in plan.scene.objects
-              if "open" in (ob.state or {})}
-    for t in sorted(plan.tasks, key=lambda t: t.id):
-        sk = plan.scene.skills.get(t.action)
-        if sk and ("open" in sk.effects or "close" in sk.effects):
-            states[t.object] = "open" in sk.effects
+    end = world if world is not None and not (set(by) - set(ran)) else None
+    if end is None:  # roll the states along the list as written
+        end = World.initial(plan.scene)
+        for tid in order:
+            t = by[tid]
+            sk = plan.scene.skills.get(t.action)
+            if sk and ("open" in sk.effects or "close" in sk.effects):
+                end.state.setdefault(t.object, {})["open"] = "open" in sk.effects
+    states = {o: bool(st["open"]) for o, st in end.state.items() if "open" in st}
     return Meaning(tuple(moves), (), states)
