@@ -217,7 +217,7 @@ def make_plan(
     reading = read(instruction, scene) if checks or (mode == "goals" and method == "read") else None
     name = name or _slug(scene.name + "-llm")
     if reading is not None and not (mode == "goals" and method in ("read", "ask")):
-        reading = _ask_user_first(reading, answers)
+        reading = _ask_user_first(reading, answers, backend, scene, ask_model=mode == "tasks")
     if mode == "goals" and method == "read":
         res = _read_plan(instruction, scene, backend, reading, chooser, attempts, checks, name, on_attempt,
                          answers)

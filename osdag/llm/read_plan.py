@@ -117,15 +117,33 @@ def _read_plan(instruction, scene, backend, reading: Reading, chooser, attempts,
     return res
 
 
-def _ask_user_first(reading: Reading, answers) -> Reading:
+def _ask_user_first(reading: Reading, answers, backend=None, scene: Scene | None = None,
+                    ask_model: bool = False) -> Reading:
     """json / tasks: a phrase only the user can settle (ambiguous, missing, a count) is
-    asked before any model writes an answer; the reading with the user's answers."""
+    asked before any model writes an answer; with `ask_model` (tasks mode, a backend
+    that scores) the word-knowledge questions ("the fruit") are put to the model first,
+    as in the read method, so that the task list is checked against them. The reading
+    with the answers (unchanged when some stay open)."""
     from osdag.errors import NeedsAnswer
+    from osdag.llm.ask import ModelChooser
+    from osdag.llm.backends import LLMError
 
     open_qs = [q.for_user() for q in reading.questions if q.user is not None and _user_answer(answers, q) is None]
     if open_qs:
         raise NeedsAnswer(open_qs)
     got = {q.key: _user_answer(answers, q) for q in reading.questions}
+    if ask_model and backend is not None and any(v is None for v in got.values()):
+        ask = ModelChooser(backend)
+        for q in reading.questions:
+            if got[q.key] is not None or q.user is not None or q.kind != "members":
+                continue
+            try:
+                ans = ask.members(scene, q.phrase, list(q.options), q.many)
+            except LLMError:  # a backend that cannot score: the model writes it all
+                break
+            if not ans:
+                raise NeedsAnswer([q.for_user("missing" if ans == () else None)])
+            got[q.key] = ans
     if reading.questions and all(v is not None for v in got.values()):  # every one answered: settled
         return reading.resolve({k: tuple(o for o in v) for k, v in got.items()})
     return reading
