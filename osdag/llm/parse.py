@@ -356,6 +356,10 @@ def _condition(w: list[str], notes: list[str]) -> list[str]:
     return w
 
 
+_ENDS_WITH = {"starting": "first", "beginning": "first", "start": "first", "begin": "first",
+              "finishing": "last", "ending": "last", "finish": "last", "end": "last"}
+
+
 def _order_words(w: list[str], notes: list[str]) -> list[str]:
     out: list[str] = []
     i = 0
@@ -374,16 +378,11 @@ def _order_words(w: list[str], notes: list[str]) -> list[str]:
                 out.append("then")
                 i = k + 1
                 continue
-        if x in ("starting", "beginning", "start", "begin") and i + 1 < n and w[i + 1] == "with":
+        mark = _ENDS_WITH.get(x) if i + 1 < n and w[i + 1] == "with" else None
+        if mark:  # "starting with the banana": the banana first; "finishing with …": last
             end = _span_end_word(w, i + 2)
-            notes.append(f"'{' '.join(w[i:end])}' read as '{' '.join(w[i + 2:end])} first'")
-            out += w[i + 2:end] + ["first"]
-            i = end
-            continue
-        if x in ("finishing", "ending", "finish", "end") and i + 1 < n and w[i + 1] == "with":
-            end = _span_end_word(w, i + 2)
-            notes.append(f"'{' '.join(w[i:end])}' read as '{' '.join(w[i + 2:end])} last'")
-            out += w[i + 2:end] + ["last"]
+            notes.append(f"'{' '.join(w[i:end])}' read as '{' '.join(w[i + 2:end])} {mark}'")
+            out += w[i + 2:end] + [mark]
             i = end
             continue
         out.append(x)
