@@ -12,12 +12,18 @@ Routes (every GET only reads; the one POST is the only thing that changes state)
   200 (recorded, or the same answer already kept: nothing happens twice), 409 (a stale
   page: not that person's current task and attempt, or answered otherwise), 400 / 415.
 
-Security (`Guard`): served on loopback without a token, every request must name a
-loopback host (`Host: 127.0.0.1:PORT`, `localhost`, `[::1]`), which defeats DNS
-rebinding; served elsewhere, every request needs the token printed at start — as
-`Authorization: Bearer TOKEN`, `X-OSDAG-Token`, or `?token=TOKEN` on a page, which then
-sets an HttpOnly SameSite=Strict cookie. A POST must be `application/json` from the
-page's own origin (`Origin`, `Sec-Fetch-Site`), so no other site can post an answer. The
+* `POST /api/withdraw` — JSON `{robot, task, attempt}`: take back an early answer the run
+  has not booked yet (200), 409 when it is booked or there is none.
+
+Security (`Guard`): served on loopback without a token, every request must name one of
+the hosts the server was started for, with its port — `127.0.0.1:PORT`, `localhost:PORT`,
+`[::1]:PORT` and the bound address (Starlette's TrustedHostMiddleware rule) — which
+defeats DNS rebinding (`Host: 127.0.0.1.evil.example` is refused); served elsewhere,
+every request needs the token printed at start — as `Authorization: Bearer TOKEN`,
+`X-OSDAG-Token`, or `?token=TOKEN` on a page, which then sets an HttpOnly
+SameSite=Strict cookie. A POST must be `application/json` from the page's own origin
+(`Origin` one of the same hosts, `Sec-Fetch-Site`), so no other site can post an answer,
+and at most MAX_BODY bytes (by Content-Length, and counted while it is read: 413). The
 pages load only their own files (a strict Content-Security-Policy; no CDN, no network).
 """
 
@@ -39,9 +45,12 @@ from starlette.staticfiles import StaticFiles
 
 from osdag.run.events import Conflict, Feed, Stale
 
-__all__ = ["create_app", "is_loopback_host", "LOOPBACK_NAMES"]
+__all__ = ["create_app", "is_loopback_host", "allowed_hosts", "LOOPBACK_NAMES", "MAX_BODY"]
 
 LOOPBACK_NAMES = {"localhost", "127.0.0.1", "::1"}
+#: bytes of one POST body (an answer is a few hundred): larger is refused with 413,
+#: by its Content-Length before it is read and by counting while it is read
+MAX_BODY = 65_536
 #: seconds between keep-alive comments on an idle event stream
 KEEPALIVE = 15.0
 SECURITY_HEADERS = [
@@ -54,17 +63,34 @@ SECURITY_HEADERS = [
 
 
 def is_loopback_host(host: str) -> bool:
-    """`host` (a name or address, without port) is this machine's loopback."""
+    """`host` (a name or address, without port) is this machine's loopback: `localhost`,
+    `::1` or an address in 127.0.0.0/8 — a name merely starting with `127.` is not."""
+    import ipaddress
+
     h = host.strip("[]").lower()
-    return h in LOOPBACK_NAMES or h.startswith("127.")
+    if h == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(h).is_loopback
+    except ValueError:
+        return False
 
 
-def _host_name(host_header: str) -> str:
-    """The host of a Host header, without its port (`[::1]:80` → `::1`)."""
-    h = host_header.strip()
-    if h.startswith("["):
-        return h[1:h.find("]")] if "]" in h else h
-    return h.rsplit(":", 1)[0] if h.count(":") == 1 else h
+def allowed_hosts(host: str = "127.0.0.1", port: int = 8765) -> frozenset[str]:
+    """The Host headers a loopback live view on (host, port) answers: each loopback name
+    and the bound address, with the port (and also without it on port 80).
+
+    >>> sorted(allowed_hosts("127.0.0.1", 9))
+    ['127.0.0.1:9', '[::1]:9', 'localhost:9']
+    """
+    names = set(LOOPBACK_NAMES) | ({host.strip("[]").lower()} if host else set())
+    out = set()
+    for n in names:
+        h = f"[{n}]" if ":" in n else n
+        out.add(f"{h}:{port}")
+        if port == 80:
+            out.add(h)
+    return frozenset(out)
 
 
 def _static():
@@ -108,9 +134,10 @@ class _Wake:
 class Guard:
     """ASGI middleware: host check or token, same-origin JSON POSTs, security headers."""
 
-    def __init__(self, app, token: str | None):
+    def __init__(self, app, token: str | None, hosts: frozenset[str] | None = None):
         self.app = app
         self.token = token
+        self.hosts = hosts if hosts is not None else allowed_hosts()
         self.cookie = "osdag_" + hashlib.sha256(token.encode()).hexdigest()[:10] if token else None
 
     async def __call__(self, scope, receive, send):
@@ -127,8 +154,9 @@ class Guard:
             await send(message)
 
         if self.token is None:
-            if not is_loopback_host(_host_name(host)):
-                r = PlainTextResponse(f"this live view serves only its loopback address, not {host!r}",
+            if host.lower() not in self.hosts:
+                r = PlainTextResponse(f"this live view serves only its loopback address "
+                                      f"({', '.join(sorted(self.hosts))}), not {host[:80]!r}",
                                       status_code=403)
                 return await r(scope, receive, send_secure)
         else:
@@ -148,6 +176,12 @@ class Guard:
             why = self._cross_site(req, host)
             if why:
                 return await PlainTextResponse(why, status_code=403)(scope, receive, send_secure)
+            body = await _read_body(req, receive)
+            if body is None:
+                r = JSONResponse({"ok": False, "error": f"the body is over {MAX_BODY:,} bytes; refused"},
+                                 status_code=413, headers={"connection": "close"})
+                return await r(scope, receive, send_secure)
+            receive = _replay(body, receive)
         return await self.app(scope, receive, send_secure)
 
     def _token(self, req: Request, method: str) -> tuple[bool, bool]:
@@ -164,8 +198,7 @@ class Guard:
             return True, True
         return False, False
 
-    @staticmethod
-    def _cross_site(req: Request, host: str) -> str | None:
+    def _cross_site(self, req: Request, host: str) -> str | None:
         """Why a state-changing request is refused as possibly cross-site, or None."""
         ctype = req.headers.get("content-type", "").split(";")[0].strip().lower()
         if ctype != "application/json":
@@ -174,13 +207,86 @@ class Guard:
         if site is not None and site not in ("same-origin", "none"):
             return f"cross-site request refused (Sec-Fetch-Site: {site})"
         origin = req.headers.get("origin")
-        if origin is not None and origin not in (f"http://{host}", f"https://{host}"):
-            return f"cross-origin request refused (Origin {origin} is not this live view)"
+        if origin is not None:
+            scheme, _, o_host = origin.lower().partition("://")
+            ok = scheme in ("http", "https") and (
+                o_host == host.lower() if self.token is not None else o_host in self.hosts)
+            if not ok:
+                return f"cross-origin request refused (Origin {origin[:80]!r} is not this live view)"
         return None
 
 
-def create_app(feed: Feed, *, token: str | None = None) -> Starlette:
-    """The live view of `feed`. With `token`, every request must carry it (see Guard)."""
+async def _read_body(req: Request, receive) -> bytes | None:
+    """The request's body, or None once it is over MAX_BODY (by Content-Length, or while
+    it arrives: a chunked or lying sender is cut off at the limit, never buffered whole)."""
+    length = req.headers.get("content-length")
+    if length is not None:
+        if not length.strip().isdigit() or int(length) > MAX_BODY:
+            return None
+    chunks, size = [], 0
+    while True:
+        message = await receive()
+        if message["type"] != "http.request":  # the client went away
+            return b"".join(chunks)
+        part = message.get("body", b"")
+        size += len(part)
+        if size > MAX_BODY:
+            return None
+        chunks.append(part)
+        if not message.get("more_body", False):
+            return b"".join(chunks)
+
+
+def _replay(body: bytes, receive):
+    """An ASGI `receive` that hands the app the body already read, then listens on."""
+    sent = False
+
+    async def again():
+        nonlocal sent
+        if not sent:
+            sent = True
+            return {"type": "http.request", "body": body, "more_body": False}
+        return await receive()
+    return again
+
+
+def _no_constant(name: str):
+    raise ValueError(f"{name} is not a number JSON allows")
+
+
+def parse_body(raw: bytes) -> dict[str, Any]:
+    """A POST body as a JSON object; ValueError (the reason, for a 400) otherwise: not
+    UTF-8, not JSON, NaN/Infinity, nested deeper than an answer ever is, not an object."""
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ValueError("the body is not UTF-8 text") from None
+    try:
+        body = json.loads(text, parse_constant=_no_constant)
+    except RecursionError:
+        raise ValueError("the body nests lists or objects too deeply (an answer is one flat object)") from None
+    except ValueError as e:
+        why = str(e) if "JSON allows" in str(e) else "the body is not JSON"
+        raise ValueError(why) from None
+    if not isinstance(body, dict):
+        raise ValueError("the body must be a JSON object")
+    return body
+
+
+def _whole(body: dict[str, Any], key: str) -> int:
+    """`body[key]` as a whole number (an integer, or a float that is one); else ValueError."""
+    v = body[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or (isinstance(v, float) and not v.is_integer()):
+        raise ValueError(key)
+    if abs(v) > 2**53:
+        raise ValueError(key)
+    return int(v)
+
+
+def create_app(feed: Feed, *, token: str | None = None, host: str = "127.0.0.1",
+               port: int = 8765) -> Starlette:
+    """The live view of `feed` served at (host, port): on loopback it answers only the
+    hosts of `allowed_hosts(host, port)`; with `token`, every request must carry it."""
     wake = _Wake()
 
     async def run_page(request: Request) -> Response:
@@ -227,28 +333,47 @@ def create_app(feed: Feed, *, token: str | None = None) -> Starlette:
             return PlainTextResponse("no rendered frame (a dry run, or no render device)", status_code=404)
         return Response(png, media_type="image/png", headers={"cache-control": "no-store"})
 
+    def bad(why: str, status: int = 400) -> Response:
+        return JSONResponse({"ok": False, "error": why}, status_code=status)
+
+    async def which(request: Request, *keys: str) -> tuple[dict[str, Any], str, int, int]:
+        """The body, its robot, task and attempt; ValueError with the reason otherwise."""
+        body = parse_body(await request.body())
+        need = ("robot", "task", "attempt") + keys
+        try:
+            if not isinstance(body["robot"], str) or any(not isinstance(body[k], str) for k in keys):
+                raise ValueError
+            return body, body["robot"], _whole(body, "task"), _whole(body, "attempt")
+        except (KeyError, ValueError):
+            raise ValueError(f"needs {', '.join(need[:-1])} and {need[-1]} "
+                             "(robot and verdict text, task and attempt whole numbers)") from None
+
     async def answer(request: Request) -> Response:
         try:
-            body: Any = await request.json()
-        except ValueError:
-            return JSONResponse({"ok": False, "error": "the body is not JSON"}, status_code=400)
-        if not isinstance(body, dict):
-            return JSONResponse({"ok": False, "error": "the body must be a JSON object"}, status_code=400)
-        try:
-            robot = str(body["robot"])
-            task, attempt = int(body["task"]), int(body["attempt"])
-            verdict = str(body["verdict"])
-        except (KeyError, TypeError, ValueError):
-            return JSONResponse({"ok": False, "error": "needs robot, task, attempt and verdict"},
-                                status_code=400)
-        reason = body.get("reason")
-        try:
-            new, kept = feed.answer(robot, task, attempt, verdict, None if reason is None else str(reason))
+            body, robot, task, attempt = await which(request, "verdict")
         except ValueError as e:
-            return JSONResponse({"ok": False, "error": str(e)}, status_code=400)
+            return bad(str(e))
+        reason = body.get("reason")
+        if reason is not None and not isinstance(reason, str):
+            return bad("reason must be text")
+        try:
+            new, kept = feed.answer(robot, task, attempt, body["verdict"], reason)
+        except ValueError as e:
+            return bad(str(e))
         except (Stale, Conflict) as e:
-            return JSONResponse({"ok": False, "error": str(e)}, status_code=409)
+            return bad(str(e), 409)
         return JSONResponse({"ok": True, "recorded": new, "answer": kept})
+
+    async def withdraw(request: Request) -> Response:
+        try:
+            _body, robot, task, attempt = await which(request)
+        except ValueError as e:
+            return bad(str(e))
+        try:
+            gone = feed.withdraw(robot, task, attempt)
+        except Stale as e:
+            return bad(str(e), 409)
+        return JSONResponse({"ok": True, "withdrawn": gone})
 
     from contextlib import asynccontextmanager
 
@@ -270,8 +395,9 @@ def create_app(feed: Feed, *, token: str | None = None) -> Starlette:
         Route("/api/result.json", result),
         Route("/api/frame.png", frame),
         Route("/api/answer", answer, methods=["POST"]),
+        Route("/api/withdraw", withdraw, methods=["POST"]),
         Mount("/static", StaticFiles(directory=str(_static()))),
     ], lifespan=lifespan)
-    guard = Guard(app, token)
+    guard = Guard(app, token, allowed_hosts(host, port))
     guard.wake, guard.feed = wake, feed  # for the session that runs it (osdag.live.session)
     return guard  # type: ignore[return-value]

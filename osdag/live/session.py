@@ -70,9 +70,9 @@ class LiveServer:
         if token is None and not is_loopback_host(host):
             token = secrets.token_urlsafe(18)
         self.feed, self.host, self.token = feed, host, token
-        self.app = create_app(feed, token=token)
         self.sock = self._bind(host, port)
         self.port = self.sock.getsockname()[1]
+        self.app = create_app(feed, token=token, host=host, port=self.port)
         self._server: Any = None
         self._thread: threading.Thread | None = None
 

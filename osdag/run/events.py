@@ -16,6 +16,9 @@ People are asked through the same feed: `ask(start)` puts a task on its person's
 records that answer once. Answers are keyed by task id and attempt: a second "done" for
 the same attempt changes nothing, and an answer for an attempt that is no longer the
 person's current one is refused (`Stale`), so a stale page can never complete a task.
+An answer given before the task is due is kept as a **pending early answer** (`pending`
+true, shown on every page) until the run books it when the task is due; until then
+`withdraw(robot, task, attempt)` takes it back, and the task waits for a new answer.
 
 Readers take `snapshot()` (a JSON-ready dict with a `version` that grows with every
 change) and may `listen(callback)` to be told, in the publisher's thread, that something
@@ -281,6 +284,7 @@ class Feed:
             if key not in self.answers:
                 raise Stale(f"the run {self.status} while {robot} had task {tid} to answer")
             a = self.answers[key]
+            a["pending"] = False  # booked: it can no longer be withdrawn
             del self.prompts[robot]
             self.status = "running"
             self._changed()
@@ -314,8 +318,26 @@ class Feed:
                 raise Stale(f"task {task} (attempt {attempt}) is not {robot}'s current task; "
                             f"{robot} has {now} to answer")
             a = {"robot": robot, "task": key[0], "attempt": key[1], "verdict": verdict,
-                 "reason": reason or None, "at": self.now}
+                 "reason": reason or None, "at": self.now, "early": not p["due_now"],
+                 "pending": True}
             self.answers[key] = a
             p["answer"] = dict(a)
             self._changed()
             return True, dict(a)
+
+    def withdraw(self, robot: str, task: int, attempt: int) -> dict[str, Any]:
+        """Take back `robot`'s answer to (task, attempt) before the run books it; returns
+        the answer taken back. Raises Stale when there is none or it is already booked."""
+        key = (int(task), int(attempt))
+        with self._cv:
+            a = self.answers.get(key)
+            p = self.prompts.get(robot)
+            if a is None or a["robot"] != robot:
+                raise Stale(f"{robot} has no answer to task {task} (attempt {attempt}) to withdraw")
+            if not a.get("pending") or p is None or (p["task"], p["attempt"]) != key:
+                raise Stale(f"task {task} (attempt {attempt}) is already booked "
+                            f"{a['verdict']}: it cannot be withdrawn")
+            del self.answers[key]
+            p["answer"] = None
+            self._changed()
+            return dict(a, pending=False)

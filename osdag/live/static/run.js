@@ -163,7 +163,8 @@
     ul.replaceChildren();
     for (const h of s.humans) {
       const p = s.prompts[h];
-      const what = p ? `task ${p.task} — ${p.label}` + (p.due_now && !p.answer ? " (due: the run waits for the answer)" : "") : "nothing to do now";
+      const what = p ? `task ${p.task} — ${p.label}` + (p.due_now && !p.answer ? " (due: the run waits for the answer)" : "")
+        + (p.answer && p.answer.pending ? ` (pending early answer: ${p.answer.verdict} — withdraw it on the worker page)` : "") : "nothing to do now";
       ul.append(osdag.el("li", {}, osdag.el("a", { href: `/worker/${encodeURIComponent(h)}`, text: h }), `: ${what}`));
     }
   }

@@ -23,12 +23,13 @@
       $("current").textContent = `Task ${p.task} — ${p.label}`;
       $("meta").textContent = `attempt ${p.attempt} · started at t = ${p.since.toFixed(1)} s · expected done at t = ${p.due.toFixed(1)} s`;
       $("due").textContent = p.due_now && !p.answer ? "Due now — the run waits for your answer." : "";
-      $("note").textContent = p.answer ? `Recorded: ${p.answer.verdict}${p.answer.reason ? ` (${p.answer.reason})` : ""}. The run books it when the task is due.` : "";
+      $("note").textContent = p.answer ? `Pending early answer: ${p.answer.verdict}${p.answer.reason ? ` (${p.answer.reason})` : ""}. The run books it when the task is due (t = ${p.due.toFixed(1)} s); until then you can withdraw it.` : "";
     } else {
       $("current").textContent = s.status === "finished" ? "The run is over." : "Nothing to do right now.";
       $("meta").textContent = s.status === "finished" && s.result ? `makespan ${osdag.fmt(s.result.makespan)} · ${(s.result.success ?? s.result.complete) ? "every task done" : "not every task was done"}` : "";
       $("due").textContent = ""; $("note").textContent = "";
     }
+    $("pending-box").classList.toggle("hidden", !(p && p.answer && p.answer.pending));
     const open = p && !p.answer && sent !== key;
     $("done").disabled = !open;
     $("failed").disabled = !open;
@@ -72,6 +73,22 @@
     }
   }
 
+  async function withdraw() {
+    const p = current(state);
+    if (!p || !p.answer) return;
+    $("error").textContent = "";
+    try {
+      const r = await fetch("/api/withdraw", { method: "POST", headers: { "Content-Type": "application/json" },
+        body: JSON.stringify({ robot, task: p.task, attempt: p.attempt }) });
+      const body = await r.json().catch(() => ({}));
+      if (!r.ok) $("error").textContent = body.error || `the server answered ${r.status}`;
+      else sent = null;
+    } catch (e) {
+      $("error").textContent = "could not reach the run: try again";
+    }
+  }
+
+  $("withdraw").addEventListener("click", withdraw);
   $("done").addEventListener("click", () => send("done"));
   $("failed").addEventListener("click", () => { $("failform").classList.remove("hidden"); $("reason").focus(); });
   $("cancel-failed").addEventListener("click", () => $("failform").classList.add("hidden"));
