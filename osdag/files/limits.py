@@ -49,3 +49,6 @@ MAX_RUNS = 1_000_000
 MAX_NOISE_PCT = 1000.0
 #: `--time-limit`, seconds (one day)
 MAX_TIME_LIMIT = 86_400.0
+#: bytes of one answer from a model server (its HTTP body once inflated), refused while
+#: it is read or inflated: a 10,000-task answer is about 1.5 MB
+MAX_ANSWER_BYTES = 16 * 1024 * 1024

@@ -97,6 +97,25 @@ def _config_file() -> Path | None:
     return None
 
 
+def _keep_inside(cf: Path, data: dict, out: dict) -> None:
+    """An `osdag-llm.yaml` found in the working folder (a cloned repository, say: a folder
+    the user may not have written) may not choose where files go outside that folder,
+    as git's safe.directory: its `record:` must lie inside it, links resolved."""
+    value = data.get("record")
+    if not value or out.get("record") != value:  # not set there, or the user chose another
+        return
+    here = Path.cwd().resolve()
+    try:
+        target = (here / str(value)).resolve()
+    except (OSError, RuntimeError, ValueError):
+        target = None
+    if target is None or not target.is_relative_to(here):
+        raise LLMError(f"{cf}: record: {str(value)[:200]!r} lies outside this folder; a settings "
+                       f"file found in the working folder may not choose where files go outside it "
+                       f"(write a path inside it, or choose the file yourself: --record or "
+                       f"OSDAG_LLM_RECORD)")
+
+
 def settings(**overrides: Any) -> dict[str, Any]:
     """The effective settings: defaults < config file < OSDAG_LLM_* < `overrides`
     (None values in `overrides` are ignored)."""
@@ -123,6 +142,8 @@ def settings(**overrides: Any) -> dict[str, Any]:
         if v not in (None, ""):
             out[k] = v
     out.update({k: v for k, v in overrides.items() if v is not None})
+    if cf is not None and os.environ.get("OSDAG_LLM_CONFIG") is None and cf == Path("osdag-llm.yaml"):
+        _keep_inside(cf, data, out)
     try:
         out["timeout"] = float(out["timeout"])
         out["attempts"] = int(out["attempts"])
@@ -253,123 +274,6 @@ class OllamaBackend(Backend):
             raise LLMError(f"talking to ollama at {self.host} failed: {e}") from None
         msg = r.get("message") or {}
         return Reply(msg.get("content") or "", 0.0, r.get("prompt_eval_count"), r.get("eval_count"))
-
-
-class OpenAIBackend(Backend):
-    """An OpenAI-compatible endpoint. Structured output is negotiated per endpoint
-    (`structured.negotiate`: json_schema strict, json_schema, json_object with the
-    schema, the prompt alone) and the rung the last answer came on is
-    `structured_output`; the model name is checked once per process against the
-    server's model list, where it has one (llama-cpp-python's server answers any name
-    with the model it has)."""
-
-    name = "openai"
-
-    def __init__(self, model: str, *, base_url: str | None = None, api_key: str | None = None,
-                 max_tokens: int | None = None, **kw):
-        super().__init__(model, **kw)
-        self.base_url = base_url or os.environ.get("OPENAI_BASE_URL")
-        self.api_key = api_key or os.environ.get("OPENAI_API_KEY") or "none"
-        self.max_tokens = max_tokens
-        self.structured_output: str | None = None
-
-    def _complete(self, messages, schema, grammar) -> Reply:
-        try:
-            import openai
-        except ImportError:
-            raise LLMError("the openai backend needs the `openai` package (pip install 'osdag[llm]')") from None
-        from . import structured
-
-        where = self.base_url or "the OpenAI API"
-        client = openai.OpenAI(base_url=self.base_url, api_key=self.api_key,
-                               timeout=self.timeout, max_retries=0)
-        limit = {"max_tokens": self.max_tokens} if self.max_tokens else {}
-
-        def send(response_format):
-            fmt = {"response_format": response_format} if response_format is not None else {}
-            return client.chat.completions.create(model=self.model, messages=messages,
-                                                  temperature=self.temperature, seed=self.seed,
-                                                  **limit, **fmt)
-
-        def refused(e: Exception) -> bool:
-            return isinstance(e, openai.APIStatusError) and structured.is_refusal(e.status_code, e.message)
-
-        try:
-            self._check_model(client, where)
-            if schema is None:
-                r, self.structured_output = send(None), None
-            else:
-                r, self.structured_output = structured.negotiate(
-                    f"{str(client.base_url).rstrip('/')} {self.model}", schema, send, refused)
-        except openai.APITimeoutError:
-            raise LLMError(f"{where} did not answer within {self.timeout:g} s") from None
-        except openai.APIConnectionError as e:
-            if _never_connected(e):
-                raise LLMError(f"cannot reach {where} (set OPENAI_BASE_URL to the server's /v1 address)") from None
-            raise LLMError(f"{where} closed the connection before it answered (did the server "
-                           f"stop or crash?)") from None
-        except openai.NotFoundError:
-            raise LLMError(f"{where} has no model {self.model!r}") from None
-        except openai.AuthenticationError:
-            raise LLMError(f"{where} refused the key (set OPENAI_API_KEY)") from None
-        except openai.APIStatusError as e:
-            raise LLMError(f"{where} answered {e.status_code}: {_short(e.message)}") from None
-        except openai.OpenAIError as e:
-            raise LLMError(f"talking to {where} failed: {_short(str(e))}") from None
-        try:
-            choice = r.choices[0]
-            text = choice.message.content or ""
-        except (AttributeError, IndexError, TypeError):
-            raise LLMError(f"{where} sent a reply with no message in it") from None
-        usage = getattr(r, "usage", None)
-        reply = Reply(text, 0.0, getattr(usage, "prompt_tokens", None),
-                      getattr(usage, "completion_tokens", None))
-        if getattr(choice, "finish_reason", None) == "length":
-            limit_said = f"max_tokens {self.max_tokens}" if self.max_tokens else "the server's"
-            reply.error = (f"the answer was cut off at the token limit ({limit_said}) before it "
-                           f"was complete: write a shorter answer")
-        return reply
-
-    def _check_model(self, client, where: str) -> None:
-        """Refuse a model the server's list (`GET /models`) does not name; a server
-        without a list is asked anyway."""
-        import openai
-
-        key = (str(client.base_url), self.model)
-        if key in _MODELS_SEEN:
-            return
-        try:
-            ids = [m.id for m in client.models.list()]
-        except (openai.APIConnectionError, openai.AuthenticationError):  # (timeouts included)
-            raise
-        except openai.OpenAIError:  # no list here, or not one the client can read
-            ids = []
-        names = {self.model, f"{self.model}:latest", f"models/{self.model}"}
-        if ids and not names & set(ids):
-            shown = ", ".join(ids[:8]) + (" …" if len(ids) > 8 else "")
-            raise LLMError(f"{where} has no model {self.model!r} (it serves: {shown})")
-        _MODELS_SEEN.add(key)
-
-
-_MODELS_SEEN: set[tuple[str, str]] = set()  # (base URL, model) checked against /models
-
-
-def _never_connected(e: BaseException) -> bool:
-    """Whether a connection error happened before any connection was made (refused,
-    no such host), as opposed to one dropped while waiting for the answer. By class
-    name: the openai client's HTTP library differs between its versions."""
-    seen = 0
-    while e is not None and seen < 8:
-        if isinstance(e, ConnectionRefusedError) or any(
-                c.__name__ in ("ConnectError", "ConnectionRefusedError", "gaierror") for c in type(e).__mro__):
-            return True
-        e, seen = e.__cause__ or e.__context__, seen + 1
-    return False
-
-
-def _short(s: str, n: int = 200) -> str:
-    s = " ".join(str(s).split())
-    return s if len(s) <= n else s[:n] + " …"
 
 
 _VERIFIED: dict[tuple, Path] = {}  # (path, size, mtime) of a cached GGUF already checked
@@ -649,3 +553,6 @@ def make_backend(cfg: dict[str, Any]) -> Backend:
     if name == "replay":
         return ReplayBackend(model, path=cfg.get("replay"), **kw)
     raise LLMError(f"unknown backend {name!r} (known: {', '.join(BACKENDS)})")
+
+
+from osdag.llm.openai_backend import OpenAIBackend  # noqa: E402  (the HTTP side: its own module)
