@@ -164,12 +164,13 @@ def handoff_problems(plan: Plan, rf: RollForward) -> list[Problem]:
     declared = {(h.giver, h.receiver) for h in scene.handoffs}
     out = []
     handed: dict[str, tuple[int, str]] = {}  # object → (handoff task, receiver)
+    robot_of = rf.robot_of  # (a property that builds the mapping: once, not per task)
     for tid in rf.order + list(rf.stuck):  # a stuck pick after a handoff: often the wrong robot
         t = plan.task(tid)
         skill = scene.skills.get(t.action)
         if skill is None:
             continue
-        giver = rf.robot_of.get(tid)
+        giver = robot_of.get(tid)
         if giver is None and tid in rf.stuck:
             if "grasp" not in skill.effects:
                 continue

@@ -276,25 +276,38 @@ def of_plan(plan) -> Meaning:
         sk = plan.scene.skills.get(t.action)
         if sk and "release" in sk.effects and t.destination and t.destination not in robots:
             last[t.object] = t.id
-    ancestors: dict[int, set[int]] = {}
+    # which last tasks each task follows, transitively: a bit per object's last task, one
+    # pass in dependency order with an explicit stack (a model's answer may chain 10,000
+    # tasks: no recursion, and no set of every ancestor of every task)
+    bit = {tid: 1 << k for k, tid in enumerate(last.values())}
+    mask: dict[int, int] = {}
 
-    def anc(tid: int) -> set[int]:
-        if tid in ancestors:
-            return ancestors[tid]
-        ancestors[tid] = set()  # (a cycle is the validator's business)
-        out: set[int] = set()
-        for d in by[tid].dependencies if tid in by else ():
-            if d in by:
-                out.add(d)
-                out |= anc(d)
-        ancestors[tid] = out
-        return out
+    def follows(tid: int) -> int:
+        stack = [(tid, False)]
+        while stack:
+            t, ready = stack.pop()
+            if ready:
+                m = 0
+                for d in by[t].dependencies if t in by else ():
+                    if d in by:
+                        m |= bit.get(d, 0) | mask.get(d, 0)
+                mask[t] = m
+            elif t not in mask:
+                mask[t] = 0  # visiting (a cycle stops here; it is the validator's business)
+                stack.append((t, True))
+                stack.extend((d, False) for d in (by[t].dependencies if t in by else ())
+                             if d in by and d not in mask)
+        return mask[tid]
 
+    objs = list(last)
     moves = []
-    for o, tid in last.items():
-        a = anc(tid)
-        after = tuple(x for x, xt in last.items() if x != o and xt in a)
-        moves.append(Move(o, by[tid].destination, after))
+    for k, (o, tid) in enumerate(last.items()):
+        a, after = follows(tid) & ~(1 << k), []
+        while a:  # the objects whose bits are set, in the order of `last`
+            low = a & -a
+            after.append(objs[low.bit_length() - 1])
+            a ^= low
+        moves.append(Move(o, by[tid].destination, tuple(after)))
     states = {ob.id: bool(ob.state["open"]) for ob in plan.scene.objects
               if "open" in (ob.state or {})}
     for t in sorted(plan.tasks, key=lambda t: t.id):
