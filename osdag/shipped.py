@@ -5,7 +5,8 @@ In a source tree they lie beside the package (`schemas/`, `skills/`, `robots/`, 
 `osdag/_data/` with the same layout (pyproject.toml's `force-include`), so the relative
 paths inside them (`scene: ../examples/scenes/task1.yaml`, `manifest:
 ../../robots/arm.yaml`) work in both. `shipped(name)` is the one place that knows where;
-`copy_examples(folder)` writes the editable copy `osdag examples` makes.
+`example_files()` lists what `osdag examples` copies (written by the CLI with the one
+atomic, no-follow writer every output uses: `osdag.files.atomic.write_files`).
 
 >>> (shipped("plans") / "task1.yaml").is_file()
 True
@@ -17,7 +18,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["shipped", "EXAMPLE_PARTS", "copy_examples"]
+__all__ = ["shipped", "EXAMPLE_PARTS", "example_files"]
 
 _PACKAGE = Path(__file__).resolve().parent
 #: What a user's folder gets from `osdag examples`: the shipped trees and the reference.
@@ -33,7 +34,7 @@ def shipped(name: str) -> Path:
     return _PACKAGE.parent / name
 
 
-def _example_files() -> list[tuple[Path, Path]]:
+def example_files() -> list[tuple[Path, Path]]:
     """(source, path relative to the user's folder) of every file `osdag examples` writes."""
     out = []
     for part in EXAMPLE_PARTS:
@@ -46,27 +47,3 @@ def _example_files() -> list[tuple[Path, Path]]:
                     and "__pycache__" not in f.parts:
                 out.append((f, Path(part) / f.relative_to(src)))
     return out
-
-
-def copy_examples(folder: Path | str, *, force: bool = False) -> list[Path]:
-    """Write the shipped plans, scenes, robots and skills (and `formats.md`) into
-    `folder`, keeping their layout so every relative path in them works; returns the
-    files written. Unless `force`, raises FileExistsError whose `args[0]` lists the files
-    that are already there, before anything is written."""
-    folder = Path(folder)
-    files = _example_files()
-    if not files:
-        raise FileNotFoundError(f"this installation of OSDAG ships no example files ({shipped('plans')})")
-    if not force:
-        there = [str(folder / rel) for _src, rel in files if (folder / rel).exists()]
-        if there:
-            raise FileExistsError(there)
-    written = []
-    for src, rel in files:
-        dest = folder / rel
-        dest.parent.mkdir(parents=True, exist_ok=True)
-        tmp = dest.with_name(dest.name + ".tmp")
-        tmp.write_bytes(src.read_bytes())
-        tmp.replace(dest)
-        written.append(dest)
-    return written

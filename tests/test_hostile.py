@@ -188,7 +188,7 @@ def test_import_writes_atomically_and_never_through_links(tmp_path: Path, monkey
 
     monkeypatch.setattr(atomic.os, "fsync", failing_fsync)
     jss.write_text("2 2\n0 9 1 9\n1 9 0 9\n")
-    out = cli("import", "jssp", jss, "-o", out_dir, code=1)
+    out = cli("import", "jssp", jss, "-o", out_dir, "--force", code=1)
     monkeypatch.undo()
     assert "the disk is full; nothing was changed" in out
     assert plan.read_bytes() == good
@@ -198,13 +198,13 @@ def test_import_writes_atomically_and_never_through_links(tmp_path: Path, monkey
     victim.write_text("precious\n")
     plan.unlink()
     plan.symlink_to(victim)
-    out = cli("import", "jssp", jss, "-o", out_dir, code=1)
+    out = cli("import", "jssp", jss, "-o", out_dir, "--force", code=1)
     assert "ft.yaml: is a symbolic link" in out and victim.read_text() == "precious\n"
     plan.unlink()
     (out_dir / "plans").rmdir()
     (tmp_path / "real").mkdir()
     (out_dir / "plans").symlink_to(tmp_path / "real")
-    out = cli("import", "jssp", jss, "-o", out_dir, code=1)
+    out = cli("import", "jssp", jss, "-o", out_dir, "--force", code=1)
     assert "plans: is a symbolic link" in out and not list((tmp_path / "real").iterdir())
 
 
@@ -660,3 +660,104 @@ def test_calibrate_checks_a_linked_plan_as_given_and_measures_a_repeated_one_onc
     out = cli("calibrate", link, link, "-o", workspace / "cal", code=1)
     assert f"the plan {link} leads through a symbolic link to {target}" in out
     assert "1 repeated plan file(s) left out" in out
+
+
+# -- issue 24: files written through links, two outputs on one path, import over edits ---
+
+
+def test_examples_never_writes_through_a_planted_link(tmp_path: Path):
+    dest = tmp_path / "cell"
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    victim = outside / "victim.yaml"
+    victim.write_text("precious\n")
+    (dest / "plans").mkdir(parents=True)
+    (dest / "plans" / "task1.yaml.tmp").symlink_to(victim)  # the old writer's temporary name
+    cli("examples", dest, ok=True)
+    assert victim.read_text() == "precious\n"
+    assert (dest / "plans" / "task1.yaml").is_file() and not (dest / "plans" / "task1.yaml").is_symlink()
+    # a plan that is a link to a file outside: refused even with --force, nothing replaced
+    (dest / "plans" / "task2.yaml").unlink()
+    (dest / "plans" / "task2.yaml").symlink_to(victim)
+    out = cli("examples", dest, code=1)
+    assert "already exists" in out and victim.read_text() == "precious\n"
+    out = cli("examples", dest, "--force", code=1)
+    assert "task2.yaml: is a symbolic link" in out and victim.read_text() == "precious\n"
+
+
+def test_examples_never_writes_into_a_linked_folder(tmp_path: Path):
+    dest, outside = tmp_path / "cell", tmp_path / "outside"
+    dest.mkdir()
+    outside.mkdir()
+    (dest / "robots").symlink_to(outside, target_is_directory=True)
+    out = cli("examples", dest, "--force", code=1)
+    assert "robots: is a symbolic link" in out
+    assert list(outside.iterdir()) == []
+    assert not (dest / "plans").exists()  # all or nothing: no other file was written either
+
+
+@pytest.mark.parametrize("first, second", [("--trace", "--csv"), ("--gantt", "--trace"),
+                                           ("--histogram", "--csv")])
+def test_two_outputs_on_one_path_are_refused(workspace: Path, first: str, second: str):
+    plan = workspace / "plans" / "task1.yaml"
+    target = workspace / "out.svg"
+    args = ["simulate", plan, first, target, second, target]
+    if "--histogram" in args:
+        args += ["--noise", "5", "--runs", "3"]
+    out = cli(*args, code=2)
+    assert f"{first} and {second} name one file" in out
+    assert not target.exists()
+    # two names of one file: ./x and x, a link to it
+    (workspace / "real.svg").write_text("keep\n")
+    (workspace / "alias.svg").symlink_to(workspace / "real.svg")
+    args = ["simulate", plan, first, workspace / "real.svg", second, workspace / "alias.svg"]
+    if "--histogram" in args:
+        args += ["--noise", "5", "--runs", "3"]
+    out = cli(*args, code=2)
+    assert "name one file" in out and (workspace / "real.svg").read_text() == "keep\n"
+
+
+def test_plan_output_and_record_on_one_path_are_refused(workspace: Path, no_user_llm_settings):
+    target = workspace / "plans" / "mine.yaml"
+    out = cli("plan", "Put each cube into the bowl of its colour", "--scene",
+              workspace / "examples" / "scenes" / "task1.yaml", "-b", "replay", "--replay",
+              workspace / "none.jsonl", "-o", target, "--record", target, code=2)
+    assert "--output and --record name one file" in out and not target.exists()
+
+
+def test_import_over_an_edited_instance_needs_force(tmp_path: Path):
+    jss = tmp_path / "ft.jss"
+    jss.write_text("2 2\n0 3 1 2\n1 2 0 5\n")
+    out_dir = tmp_path / "out"
+    cli("import", "jssp", jss, "-o", out_dir, ok=True)
+    cli("import", "jssp", jss, "-o", out_dir, ok=True)  # the same files again: nothing to lose
+    plan = out_dir / "plans" / "ft.yaml"
+    plan.write_text(plan.read_text().replace("duration: 3", "duration: 4"))  # the user's edit
+    edited = plan.read_text()
+    out = cli("import", "jssp", jss, "-o", out_dir, code=1)
+    assert "ft.yaml: already exists with other contents" in out and "--force" in out
+    assert plan.read_text() == edited
+    # a second instance into the same folder shares skills/ and robots/: no clash
+    jss2 = tmp_path / "la.jss"
+    jss2.write_text("1 2\n0 1 1 1\n")
+    cli("import", "jssp", jss2, "-o", out_dir, ok=True)
+    assert plan.read_text() == edited
+    cli("import", "jssp", jss, "-o", out_dir, "--force", ok=True)
+    assert "duration: 3" in plan.read_text()
+
+
+def test_an_import_past_the_yaml_limit_is_written_as_json(tmp_path: Path, monkeypatch):
+    from osdag.files import importers, limits
+    from osdag.files.load import load_plan
+
+    jss = tmp_path / "big.jss"
+    n = 30  # 30 × 30 = 900 tasks: about 13,500 YAML nodes; the limit lowered to 10,000
+    rows = [" ".join(f"{(j + k) % n} {1 + (j * k) % 9}" for k in range(n)) for j in range(n)]
+    jss.write_text(f"{n} {n}\n" + "\n".join(rows) + "\n")
+    monkeypatch.setattr(limits, "MAX_YAML_NODES", 10_000)
+    path = importers.import_jssp(jss, tmp_path / "out")
+    assert path.suffix == ".json" and not (tmp_path / "out" / "plans" / "big.yaml").exists()
+    plan = load_plan(path)  # reads back, past the YAML limit
+    assert len(plan.tasks) == 900
+    # the mapping, its 2 keys, the list and its 2 items, the inner mapping, its key, its value
+    assert importers.yaml_nodes({"a": [1, 2], "b": {"c": None}}) == 9

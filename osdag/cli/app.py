@@ -483,6 +483,11 @@ def simulate(
         usage_error("--serve shows one run: leave out --runs")
     if time_limit is not None and policy != "optimal":
         usage_error(f"--time-limit applies to --policy optimal only (this run uses {policy})")
+    from osdag.files.atomic import one_path_each
+
+    if clash := one_path_each([("--gantt", gantt), ("--histogram", histogram), ("--trace", trace),
+                               ("--csv", csv_out)]):
+        usage_error(clash)
 
     from osdag.policies.registry import make_policy
     from osdag.run.sim import FAULT_RETRIES, simulate as run
@@ -878,14 +883,24 @@ def examples(
     between them intact. Nothing is overwritten without --force.
     Example:  osdag examples my-cell && cd my-cell && osdag simulate plans/task5.yaml
     """
-    from osdag.shipped import copy_examples
+    import os
 
-    try:
-        written = copy_examples(folder, force=force)
-    except FileExistsError as e:
-        there = e.args[0]
-        more = f" (and {len(there) - 1} more)" if len(there) > 1 else ""
-        fail([Problem(there[0], f"already exists{more}; nothing was written (--force overwrites)")])
+    from osdag.files.atomic import write_files
+    from osdag.shipped import example_files, shipped
+
+    files = example_files()
+    if not files:
+        fail([Problem(str(shipped("plans")), "this installation of OSDAG ships no example files")])
+    if not force:  # a link counts as there, even one that points nowhere
+        there = [str(folder / rel) for _src, rel in files if os.path.lexists(folder / rel)]
+        if there:
+            more = f" (and {len(there) - 1} more)" if len(there) > 1 else ""
+            fail([Problem(there[0], f"already exists{more}; nothing was written (--force overwrites)")])
+    try:  # atomic, never through a link (a planted file or a linked folder), all or none
+        written = write_files([(folder / rel, src.read_bytes()) for src, rel in files],
+                              what="example file", base=folder)
+    except OsdagError as e:
+        fail(e.problems)
     except OSError as e:
         fail([Problem(str(folder), f"cannot write: {e.strerror or e}")])
     typer.echo(f"wrote {len(written)} files into {folder}/: plans/, examples/scenes/, robots/, "

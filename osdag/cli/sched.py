@@ -38,13 +38,14 @@ def import_jssp_cmd(
     output: Optional[Path] = typer.Option(None, "--output", "-o",
                                           help="Folder to write plans/, scenes/, robots/, skills/ into."),
     out_old: Optional[Path] = typer.Option(None, "--out", hidden=True, help="Old spelling of --output."),
+    force: bool = typer.Option(False, "--force", help="Replace an instance's files that are already there with other contents."),
 ) -> None:
     """Import a job-shop instance: machine k → robot m{k}, job j → object job{j}."""
     from osdag.files.importers import import_jssp
 
     out = _output(output, out_old)
     try:
-        path = import_jssp(file, out)
+        path = import_jssp(file, out, force=force)
     except OsdagError as e:
         _fail(e)
     except OSError as e:
@@ -60,6 +61,7 @@ def import_stg_cmd(
     output: Optional[Path] = typer.Option(None, "--output", "-o",
                                           help="Folder to write plans/, scenes/, robots/, skills/ into."),
     out_old: Optional[Path] = typer.Option(None, "--out", hidden=True, help="Old spelling of --output."),
+    force: bool = typer.Option(False, "--force", help="Replace an instance's files that are already there with other contents."),
 ) -> None:
     """Import an STG graph on N identical robots (every task `robot: any`).
 
@@ -74,7 +76,7 @@ def import_stg_cmd(
     if robots is None:
         raise UsageError("Missing option '--robots' / '-r': how many identical robots.")
     try:
-        path = import_stg(file, robots, out)
+        path = import_stg(file, robots, out, force=force)
     except OsdagError as e:
         _fail(e)
     except OSError as e:

@@ -90,6 +90,28 @@ def check_target(path: Path | str, inputs: Iterable[Path | str] = (), what: str 
     return st
 
 
+def one_path_each(outputs: Iterable[tuple[str, Path | str | None]]) -> str | None:
+    """Why two of the named outputs (option, path) would land in one file — the same
+    path, or two names of one file (a link, `./x` and `x`) — or None when each has its
+    own. One would silently replace the other, so a command refuses them up front."""
+    seen: dict[str, str] = {}
+    for option, path in outputs:
+        if path is None:
+            continue
+        p = Path(path)
+        key = os.path.realpath(p)
+        try:
+            st = os.stat(p)
+            key = f"{st.st_dev}:{st.st_ino}"  # an existing file: its identity (hard links too)
+        except OSError:
+            pass
+        if key in seen:
+            return (f"{seen[key]} and {option} name one file ({p}): each output needs a path "
+                    f"of its own, or one would replace the other")
+        seen[key] = option
+    return None
+
+
 def _mkdirs(folder: Path, what: str) -> None:
     try:
         folder.mkdir(parents=True, exist_ok=True)

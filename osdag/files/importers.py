@@ -218,10 +218,47 @@ WORKSPACE_NOTE = ("# An OSDAG workspace (written by `osdag import`): the paths i
                   "# scenes stay inside this folder.\n")
 
 
+def yaml_nodes(data) -> int:
+    """The YAML nodes `data` takes (a mapping: itself, each key and each value), counted
+    without recursion: what the reader counts against MAX_YAML_NODES."""
+    n, stack = 0, [data]
+    while stack:
+        v = stack.pop()
+        n += 1
+        if isinstance(v, dict):
+            n += len(v)  # the keys
+            stack.extend(v.values())
+        elif isinstance(v, list):
+            stack.extend(v)
+    return n
+
+
+def _changed(files: list[tuple[Path, str]]) -> list[Path]:
+    """The targets that exist with other contents than `files` would give them (a user's
+    edits, another instance): an import does not replace them without force."""
+    import os
+
+    out = []
+    for path, text in files:
+        if not os.path.lexists(path):
+            continue
+        try:
+            same = path.is_file() and not path.is_symlink() and path.stat().st_size == len(text.encode()) \
+                and path.read_text(encoding="utf-8") == text
+        except (OSError, UnicodeDecodeError):
+            same = False
+        if not same:
+            out.append(path)
+    return out
+
+
 def write_instance(tasks: list[Task], robots: list[str], name: str, out_dir: Path | str,
-                   instruction: str, inputs: tuple[Path | str, ...] = ()) -> Path:
-    """Plan, scene, robot and skill manifests for a pure scheduling instance."""
+                   instruction: str, inputs: tuple[Path | str, ...] = (), *, force: bool = False) -> Path:
+    """Plan, scene, robot and skill manifests for a pure scheduling instance. The plan is
+    YAML, or JSON when YAML would hold more than MAX_YAML_NODES nodes (which the YAML
+    reader refuses). Unless `force`, files that exist with other contents are refused."""
     from osdag.files.atomic import write_files
+    from osdag.files.limits import MAX_YAML_NODES
 
     out = Path(out_dir)
     objects = list(dict.fromkeys(t.object for t in tasks))
@@ -257,25 +294,38 @@ def write_instance(tasks: list[Task], robots: list[str], name: str, out_dir: Pat
             "duration": int(t.duration) if t.duration is not None and float(t.duration).is_integer() else t.duration,
         } for t in tasks],
     }
-    p = out / "plans" / f"{name}.yaml"
-    _write(p, plan)
+    if yaml_nodes(plan) > MAX_YAML_NODES:  # past what the YAML reader takes: JSON, read ten times faster
+        import json
+
+        p = out / "plans" / f"{name}.json"
+        files.append((p, json.dumps(plan, separators=(",", ":")).replace(',{"id"', ',\n{"id"') + "\n"))
+    else:
+        p = out / "plans" / f"{name}.yaml"
+        _write(p, plan)
     if not (out / "osdag.toml").exists():
         files.append((out / "osdag.toml", WORKSPACE_NOTE))
+    if not force and (there := _changed(files)):
+        more = f" (and {len(there) - 1} more)" if len(there) > 1 else ""
+        raise OsdagError(f"already exists with other contents{more}: an import does not replace "
+                         f"an instance's files (your edits?); nothing was written (--force replaces them)",
+                         there[0])
     write_files(files, inputs=inputs, what="imported instance", base=out)
     return p
 
 
-def import_jssp(file: Path | str, out_dir: Path | str) -> Path:
+def import_jssp(file: Path | str, out_dir: Path | str, *, force: bool = False) -> Path:
     """Write the job-shop instance `file` as OSDAG manifests under `out_dir`."""
     file = Path(file)
     tasks, robots = jssp_tasks(file)
     return write_instance(tasks, robots, _name(file), out_dir,
-                          f"Job-shop instance {file.name}: {len(robots)} machines as robots.", (file,))
+                          f"Job-shop instance {file.name}: {len(robots)} machines as robots.", (file,),
+                          force=force)
 
 
-def import_stg(file: Path | str, robots: int, out_dir: Path | str) -> Path:
+def import_stg(file: Path | str, robots: int, out_dir: Path | str, *, force: bool = False) -> Path:
     """Write the STG graph `file` on `robots` identical robots (a pool) under `out_dir`."""
     file = Path(file)
     tasks, rs = stg_tasks(file, robots)
     return write_instance(tasks, rs, _name(file, f"-m{robots}"), out_dir,
-                          f"Standard Task Graph {file.name} on {robots} identical robots.", (file,))
+                          f"Standard Task Graph {file.name} on {robots} identical robots.", (file,),
+                          force=force)
