@@ -255,3 +255,29 @@ def test_a_cloned_folders_settings_may_record_inside_it_and_the_user_may_choose_
     monkeypatch.delenv("OSDAG_LLM_RECORD")
     monkeypatch.setenv("OSDAG_LLM_CONFIG", str(cfg))
     assert settings()["record"] == str(tmp_path / "anywhere.jsonl")
+
+
+def test_an_instruction_that_is_not_utf8_is_refused_before_the_model_is_asked(tmp_path):
+    asked = []
+
+    def behave(h):  # would answer, and note it was asked
+        asked.append(1)
+        body = json.dumps(CHAT).encode()
+        h.send_response(200)
+        h.send_header("Content-Type", "application/json")
+        h.send_header("Content-Length", str(len(body)))
+        h.end_headers()
+        h.wfile.write(body)
+
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("OSDAG_LLM_", "OPENAI_"))}
+    with Hostile(behave) as srv:
+        env.update(PYTHONPATH=str(ROOT), HOME=str(tmp_path), OSDAG_LLM_CONFIG="", OPENAI_BASE_URL=srv.url,
+                   OPENAI_API_KEY="test", LC_ALL="C.UTF-8")
+        r = subprocess.run([sys.executable, "-m", "osdag", "plan", b"Put the red cube \xff in the bowl",
+                            "--scene", str(SCENE1), "-b", "openai", "-m", "m", "-o", str(tmp_path / "p.yaml")],
+                           capture_output=True, timeout=60, cwd=tmp_path, env=env)
+    said = (r.stdout + r.stderr).decode("utf-8", "replace")
+    assert r.returncode == 2, said
+    assert "the instruction is not UTF-8 text (a byte 0xff at character 18)" in said, said
+    assert "Traceback" not in said and "internal error" not in said
+    assert asked == [] and not (tmp_path / "p.yaml").exists()

@@ -84,7 +84,16 @@ def register(app: typer.Typer) -> None:
         from osdag.llm.planner import make_plan
         from osdag.llm.prompt import build_prompt
         from osdag.llm.schema import answer_schema
+        from osdag.files.atomic import one_path_each
 
+        if instruction is not None:  # before any model is asked
+            try:
+                instruction.encode("utf-8")
+            except UnicodeEncodeError as e:
+                _die(f"the instruction is not UTF-8 text (a byte 0x{ord(instruction[e.start]) & 0xFF:02x} "
+                     f"at character {e.start + 1}): write it in UTF-8; no model was asked", 2)
+        if clash := one_path_each([("--output", output), ("--record", record)]):
+            _die(clash, 2)
         try:
             cfg = settings(backend=backend, model=model, mode=mode, attempts=attempts,
                            timeout=timeout, temperature=temperature, seed=seed, max_tokens=max_tokens,
