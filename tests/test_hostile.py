@@ -761,3 +761,79 @@ def test_an_import_past_the_yaml_limit_is_written_as_json(tmp_path: Path, monkey
     assert len(plan.tasks) == 900
     # the mapping, its 2 keys, the list and its 2 items, the inner mapping, its key, its value
     assert importers.yaml_nodes({"a": [1, 2], "b": {"c": None}}) == 9
+
+
+# -- issue 24: one rule for control characters; CSV cells that start like formulas ------
+
+
+@pytest.mark.parametrize("raw, code", [("\u009b2J", "U+009B"), ("\u0085", "U+0085"), ("\u007f", "U+007F"),
+                                       ("\\u009b2J", "U+009B")])
+def test_c1_control_characters_are_refused_in_json_as_in_yaml(workspace: Path, raw: str, code: str):
+    text = ('{"osdag": 1, "name": "bad", "scene": "../examples/scenes/task1.yaml",\n "tasks": [\n'
+            '  {"id": 1, "robot": "arm_a%s", "action": "pick", "object": "red_cube", "dependencies": []}]}\n' % raw)
+    plan = bad_plan(workspace, text, "bad.json")
+    out = cli("validate", plan, code=1)
+    assert f"bad.json: text contains the control character {code}" in out, out
+    # the YAML reader says the same of the same id
+    yplan = bad_plan(workspace, PLAN_HEAD + '  - {id: 1, robot: "arm_a\\x9b2J", action: pick, object: red_cube, '
+                     "dependencies: []}\n")
+    assert "text contains the control character U+009B" in cli("validate", yplan, code=1)
+
+
+def test_the_ask_humans_prompt_prints_no_control_character(workspace: Path):
+    from osdag.core.dispatch import Start
+    from osdag.model import Task
+    from osdag.run.human import TerminalHumans, announce
+    import io
+
+    task = Task(5, "worker", "pick", "cube\x9b2J\x1b]0;owned\x07", None, (), 1.0)
+    s = Start(task, "worker", 0.0, 1.0)
+    assert "\x9b" not in announce(s) and "\\x9b2J" in announce(s) and "\x1b" not in announce(s)
+
+    class P:
+        scene = type("S", (), {"robots": [type("R", (), {"id": "worker", "kind": "human"})()]})()
+
+    tell = io.StringIO()
+    people = TerminalHumans(P(), io.StringIO("done\n"), tell)
+    people.on_start(s)
+    assert people.outcome(s, 1.0) is None
+    said = tell.getvalue()
+    assert "task 5" in said and not any(0x80 <= ord(c) <= 0x9f or c in "\x1b\x07" for c in said), said
+
+
+def test_an_imported_files_name_with_escapes_is_printed_escaped(tmp_path: Path):
+    jss = tmp_path / "ft\x1b]0;owned\x07\x9b2J.jss"
+    jss.write_text("2 2\n0 3 1 2\n1 2 0 5\n")
+    r = real("import", "jssp", jss, "-o", tmp_path / "out")
+    said = r.stdout + r.stderr
+    assert r.returncode == 0, said
+    assert "wrote" in said and not any(c in said for c in "\x1b\x07\x9b"), said
+    assert "\\x1b]0;owned\\x07\\x9b2J" in said
+    bad = tmp_path / "bad\x1b[2J.jss"
+    bad.write_text("x y\n")
+    r = real("import", "jssp", bad, "-o", tmp_path / "out2")
+    assert r.returncode == 1 and "\x1b" not in r.stdout + r.stderr and "bad\\x1b[2J.jss" in r.stderr
+
+
+def test_csv_cells_that_start_like_formulas_are_neutralised(workspace: Path):
+    import csv as csvmod
+
+    scene = without_goal(workspace)
+    text = scene.read_text()
+    for old, new in (("red_cube", "=HYPERLINK(\"http://evil.example\",\"x\")"), ("arm_a", "@arm"),
+                     ("red_bowl", "-2+3")):
+        text = text.replace(f"id: {old}", f"id: '{new}'")
+    scene.write_text(text)
+    plan = bad_plan(workspace, "osdag: 1\nname: csv\nscene: ../examples/scenes/task1.yaml\ntasks:\n"
+                    "  - {id: 1, robot: '@arm', action: pick, object: '=HYPERLINK(\"http://evil.example\",\"x\")', dependencies: []}\n"
+                    "  - {id: 2, robot: '@arm', action: place, object: '=HYPERLINK(\"http://evil.example\",\"x\")', "
+                    "destination: '-2+3', dependencies: [1]}\n")
+    out_csv = workspace / "s.csv"
+    cli("simulate", plan, "--csv", out_csv, ok=True)
+    rows = list(csvmod.DictReader(out_csv.read_text().splitlines()))
+    assert [r["robot"] for r in rows] == ["'@arm", "'@arm"]
+    assert rows[0]["object"] == "'=HYPERLINK(\"http://evil.example\",\"x\")"
+    assert rows[1]["destination"] == "'-2+3"
+    assert float(rows[1]["start"]) > 0 and not rows[1]["start"].startswith("'")  # numbers stay numbers
+    for r in rows:
+        assert not any(v.startswith(("=", "+", "-", "@", "\t", "\r")) for v in r.values()), r

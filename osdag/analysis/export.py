@@ -60,16 +60,34 @@ def _num(x: float) -> str:
     return repr(round(float(x), 6))
 
 
+#: what a spreadsheet reads as the start of a formula (OWASP, "CSV injection")
+FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
+
+
+def cell(text) -> str:
+    """A text cell a spreadsheet shows as text: one that starts like a formula (`=`, `+`,
+    `-`, `@`, a tab or a carriage return) gets a leading `'`, as OWASP's guidance on CSV
+    injection says (the csv module then quotes it where needed).
+
+    >>> [cell(x) for x in ("arm_a", "=HYPERLINK(1)", "-2+3", "@SUM(A1)")]
+    ['arm_a', "'=HYPERLINK(1)", "'-2+3", "'@SUM(A1)"]
+    """
+    text = "" if text is None else str(text)
+    return "'" + text if text.startswith(FORMULA_START) else text
+
+
 def schedule_csv(s: Schedule, plan: Plan, critical: Collection[int] = ()) -> str:
-    """The schedule as CSV text, one row per task attempt, in start order (seconds)."""
+    """The schedule as CSV text, one row per task attempt, in start order (seconds). Text
+    cells (robot, action, object, destination) that start like a formula are neutralised
+    (`cell`); numbers are written as numbers."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(CSV_COLUMNS)
     tasks = plan.by_id
     for t in _attempts(s):
         task = tasks.get(t.id)
-        w.writerow([t.id, t.robot, task.action if task else "", task.object if task else "",
-                    (task.destination or "") if task else "", _num(t.start), _num(t.end),
+        w.writerow([t.id, cell(t.robot), cell(task.action) if task else "", cell(task.object) if task else "",
+                    cell(task.destination or "") if task else "", _num(t.start), _num(t.end),
                     _num(t.duration), t.status, t.attempts,
                     "yes" if t.id in critical and t.status == "done" else "no"])
     return buf.getvalue()

@@ -607,7 +607,7 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
     else:
         _print_schedule(p, sched, crit, dist, noise, seed, faults)
         for w in written:
-            typer.echo(w)
+            typer.echo(printable(w))
     short = not sched.complete or bool(sched.unmet_goals)
     if short and not as_json:  # with --json the object says it: complete, blocked, unmet_goals
         for t in sched.tasks:
@@ -743,7 +743,7 @@ def _print_schedule(plan, sched, crit, dist, noise, seed, faults=None) -> None:
     from osdag.core.rollforward import roll_forward
 
     robots = list(plan.scene.robot_ids)
-    typer.echo(f"{plan.name} — policy {sched.policy}: makespan {sched.makespan:.2f} s")
+    typer.echo(printable(f"{plan.name} — policy {sched.policy}: makespan {sched.makespan:.2f} s"))
     typer.echo("")
     typer.echo(terminal_gantt(sched, critical=crit, labels={t.id: t.label() for t in plan.tasks},
                               robots=robots))
@@ -903,9 +903,9 @@ def examples(
         fail(e.problems)
     except OSError as e:
         fail([Problem(str(folder), f"cannot write: {e.strerror or e}")])
-    typer.echo(f"wrote {len(written)} files into {folder}/: plans/, examples/scenes/, robots/, "
-               f"skills/, formats.md")
-    typer.echo(f"next:  cd {folder} && osdag simulate plans/task1.yaml")
+    typer.echo(printable(f"wrote {len(written)} files into {folder}/: plans/, examples/scenes/, robots/, "
+                         f"skills/, formats.md"))
+    typer.echo(printable(f"next:  cd {folder} && osdag simulate plans/task1.yaml"))
 
 
 @app.command()
@@ -943,7 +943,7 @@ def schema(
         typer.echo(text, nl=False)
     else:
         write_output(text, output)
-        typer.echo(f"{kind} schema written to {output}")
+        typer.echo(printable(f"{kind} schema written to {output}"))
 
 
 

@@ -277,9 +277,9 @@ def _write(plan, scene: Path, output: Optional[Path], makespan: Optional[float] 
     prov = plan.provenance
     who = "the instruction reader (no model asked)" if prov["backend"] == "none" else \
         f"{prov['backend']} {prov['model']}"
-    typer.echo(f"{output}: {len(plan.tasks)} tasks from {who} "
-               f"in {prov['attempts']} attempt(s), {prov['reasoning_seconds']:.1f} s"
-               + (f"; makespan {makespan:.1f} s" if makespan is not None else ""))
+    typer.echo(printable(f"{output}: {len(plan.tasks)} tasks from {who} "
+                         f"in {prov['attempts']} attempt(s), {prov['reasoning_seconds']:.1f} s"
+                         + (f"; makespan {makespan:.1f} s" if makespan is not None else "")))
 
 
 def _from_goal(sc, instruction: Optional[str], name: str):

@@ -15,7 +15,7 @@ from typing import Optional
 import typer
 
 from osdag.cli.exits import USAGE, fail as _fail
-from osdag.errors import OsdagError
+from osdag.errors import OsdagError, printable
 from osdag.cli.exits import UsageError
 from osdag.files.limits import MAX_ROBOTS, MAX_TIME_LIMIT
 
@@ -50,7 +50,7 @@ def import_jssp_cmd(
         _fail(e)
     except OSError as e:
         _fail(f"cannot write: {e.strerror or e}", file=out)
-    typer.echo(f"{file}: wrote {path}")
+    typer.echo(printable(f"{file}: wrote {path}"))
 
 
 @import_app.command("stg")
@@ -81,7 +81,7 @@ def import_stg_cmd(
         _fail(e)
     except OSError as e:
         _fail(f"cannot write: {e.strerror or e}", file=out)
-    typer.echo(f"{file}: wrote {path}")
+    typer.echo(printable(f"{file}: wrote {path}"))
 
 
 def _check_policies(value):
@@ -168,7 +168,7 @@ def compare_cmd(
             t.add_row(r.policy, f"{r.makespan:g}", f"{100 * r.gap:.1f}%", f"{r.seconds:.3f}", ", ".join(note))
         Console().print(t)
         if gantt is not None:
-            typer.echo(f"Gantt charts written to {gantt}")
+            typer.echo(printable(f"Gantt charts written to {gantt}"))
 
 
 def register(app: typer.Typer) -> None:

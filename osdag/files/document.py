@@ -386,6 +386,7 @@ def _pairs(pairs):
     return d
 
 
+_RAW_C1 = re.compile("[\x7f-\x9f]")
 _JSON_CTRL_ESCAPE = re.compile(r"\\u00(?:[01][0-9a-fA-F]|7[fF]|[89][0-9a-fA-F])|\\[bf]")
 
 
@@ -441,7 +442,7 @@ def parse_json(text: str, file: str) -> Any:
         raise OsdagError(Problem(file, "lists and mappings nest too deeply to read; refused")) from None
     except ValueError as e:  # e.g. an integer literal of more than 4,300 digits
         raise OsdagError(Problem(file, f"JSON value refused: {str(e)[:80]}")) from None
-    if _JSON_CTRL_ESCAPE.search(text):
+    if _JSON_CTRL_ESCAPE.search(text) or _RAW_C1.search(text):  # JSON's reader lets DEL and C1 through
         for s in _walk_strings(data):
             m = _CTRL.search(s)
             if m:

@@ -18,6 +18,7 @@ from __future__ import annotations
 from typing import TextIO
 
 from osdag.core.dispatch import Start
+from osdag.errors import printable
 from osdag.model import Plan
 
 DONE = {"done", "d", "y", "yes", "ok"}
@@ -26,7 +27,7 @@ FAILED = {"failed", "fail", "f", "n", "no"}
 
 def announce(s: Start) -> str:
     """The line that gives a person a task: "Human worker: task 5 — pick green_cube ..."."""
-    return f"Human {s.robot}: task {s.task.id} — {s.task.label()}  (due at t={s.time + s.duration:.1f} s)"
+    return printable(f"Human {s.robot}: task {s.task.id} — {s.task.label()}  (due at t={s.time + s.duration:.1f} s)")
 
 
 class TerminalHumans:
@@ -46,8 +47,8 @@ class TerminalHumans:
         if s.robot not in self.humans:
             return None
         while True:
-            self.tell.write(f"[t={now:.1f} s] {s.robot}, is task {s.task.id} ({s.task.label()}) "
-                            "done? [done/failed]: ")
+            self.tell.write(printable(f"[t={now:.1f} s] {s.robot}, is task {s.task.id} ({s.task.label()}) "
+                                      "done? [done/failed]: "))
             self.tell.flush()
             line = self.ask.readline()
             if not line:
@@ -81,7 +82,7 @@ class FeedHumans:
         if s.robot in self.humans:
             self.feed.ask(s)
             if self.tell is not None:
-                self.tell.write(announce(s) + (f" — answer on {self.where}{s.robot}" if self.where else "")
+                self.tell.write(announce(s) + printable(f" — answer on {self.where}{s.robot}" if self.where else "")
                                 + "\n")
                 self.tell.flush()
 
@@ -91,7 +92,7 @@ class FeedHumans:
         why = self.feed.await_answer(s, now)
         self.answers.append((s.task.id, "done" if why is None else "failed"))
         if self.tell is not None:
-            self.tell.write(f"[t={now:.1f} s] {s.robot}: task {s.task.id} "
-                            + ("done" if why is None else f"failed ({why})") + "\n")
+            self.tell.write(printable(f"[t={now:.1f} s] {s.robot}: task {s.task.id} "
+                                      + ("done" if why is None else f"failed ({why})")) + "\n")
             self.tell.flush()
         return why
