@@ -494,6 +494,11 @@ def test_yaml_nodes_are_counted_while_composing(workspace: Path, monkeypatch):
 
     monkeypatch.setattr(document, "MAX_YAML_NODES", 500)
     plan = bad_plan(workspace, "osdag: 1\nx: [" + "a, " * 1000 + "a]\n")
+    # the separators show it before parsing (issue 24) ...
+    out = cli("validate", plan, code=1)
+    assert "bad.yaml: more than 500 YAML nodes (at least 1,000 from its separators); refused before parsing" in out
+    # ... and the composer counts them too, where the separators could not tell
+    monkeypatch.setattr(document, "yaml_nodes_at_least", lambda text: 0)
     constructed = []
     monkeypatch.setattr(document._Loader, "construct_document",
                         lambda self, node: constructed.append(1))
@@ -837,3 +842,58 @@ def test_csv_cells_that_start_like_formulas_are_neutralised(workspace: Path):
     assert float(rows[1]["start"]) > 0 and not rows[1]["start"].startswith("'")  # numbers stay numbers
     for r in rows:
         assert not any(v.startswith(("=", "+", "-", "@", "\t", "\r")) for v in r.values()), r
+
+
+# -- issue 24: slow inputs refused by size and token length before parsing ---------------
+
+
+@pytest.mark.parametrize("name", ["flow list of 3.2M scalars", "flow list one per line", "block list",
+                                  "mapping of 1.6M keys", "60 MB key", "5 MB robot id", "5 MB id in JSON"])
+def test_slow_inputs_are_refused_before_parsing_naming_the_file(workspace: Path, name: str):
+    head = "osdag: 1\nname: big\nscene: ../examples/scenes/task1.yaml\n"
+    ext = ".yaml"
+    if name == "flow list of 3.2M scalars":
+        text, said = head + "x: [" + ",".join(["1"] * 3_200_000) + "]\ntasks: []\n", "line is longer than 1,048,576"
+    elif name == "flow list one per line":
+        text, said = head + "x: [\n" + ",\n".join(["1"] * 3_200_000) + "]\n", "more than 3,000,000 YAML nodes (at least"
+    elif name == "block list":
+        text, said = head + "x:\n" + "  - 1\n" * 3_200_000, "more than 3,000,000 YAML nodes (at least"
+    elif name == "mapping of 1.6M keys":
+        text, said = head + "x:\n" + "".join(f"  k{i}: 1\n" for i in range(1_600_000)), "more than 3,000,000 YAML"
+    elif name == "60 MB key":
+        text, said = head + "k" * 60_000_000 + ": 1\n", "big.yaml:4: the line is longer than 1,048,576 characters"
+    elif name == "5 MB robot id":
+        text, said = head + "tasks:\n  - {id: 1, robot: " + "r" * 5_000_000 + ", action: pick, object: red_cube, " \
+            "dependencies: []}\n", "big.yaml:5: the line is longer than 1,048,576 characters"
+    else:
+        ext = ".json"
+        text = ('{"osdag": 1, "name": "big", "scene": "../examples/scenes/task1.yaml",\n "tasks": [\n'
+                '  {"id": 1, "robot": "' + "r" * 5_000_000 + '", "action": "pick", "object": "red_cube", '
+                '"dependencies": []}]}\n')
+        said = "big.json:3: a text is longer than 1,048,576 characters"
+    plan = bad_plan(workspace, text, "big" + ext)
+    out = cli("validate", plan, code=1)
+    assert said in out, out[:300]
+    assert len(out) < 2000  # the id is not echoed back
+
+
+def test_the_separator_bound_is_a_lower_bound_on_real_plans():
+    """Every shipped plan and scene: the bound from the separators never passes the nodes
+    the composer counts (so no valid file is refused by it)."""
+    from osdag.files import document
+
+    files = sorted((ROOT / "plans").glob("*.yaml")) + sorted((ROOT / "examples" / "scenes").glob("*.yaml"))
+    assert len(files) >= 8
+    for f in files:
+        text = f.read_text()
+        loader = document._Loader(text)
+        loader.get_single_node()
+        saved = document.MAX_YAML_NODES
+        try:
+            document.MAX_YAML_NODES = 0  # count every part, whatever its size
+            bound = document.yaml_nodes_at_least(text)
+        finally:
+            document.MAX_YAML_NODES = saved
+        assert 0 < bound <= loader.nodes, (f.name, bound, loader.nodes)
+        loader.dispose()
+    assert document.long_line("a\n" + "b" * 11 + "\nc", 10) == 2 and document.long_line("a\n" + "b" * 10, 10) is None

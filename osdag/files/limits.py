@@ -31,6 +31,9 @@ MAX_OBJECTS = 1_000_000
 #: YAML nodes of one document, counted while it is composed (about 390 bytes each:
 #: ~1.2 GB at the limit; a plan takes ~14 per task, so ~200,000 tasks; use JSON above)
 MAX_YAML_NODES = 3_000_000
+#: characters of one line of a YAML file, and of one JSON text (an id, a label, a key),
+#: checked before parsing: a token that long is no id or label
+MAX_LINE_CHARS = 1024 * 1024
 #: JSON values of one document, bounded from its commas and brackets before parsing
 MAX_JSON_VALUES = 16_000_000
 #: nesting of lists and mappings
