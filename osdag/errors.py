@@ -52,6 +52,27 @@ def printable(text: str) -> str:
                             else f"\\u{ord(m.group()):04x}", text)
 
 
+#: the longest run of characters without a space a printed problem keeps (a 1 MB id
+#: is cut to its start and how much was left out)
+MAX_SHOWN_TOKEN = 400
+_LONG_TOKEN = re.compile(r"\S{%d,}" % (MAX_SHOWN_TOKEN + 1))
+
+
+def short_id(text: str, n: int = MAX_SHOWN_TOKEN) -> str:
+    """`text`, or its first characters and how many were left out when it is longer than `n`.
+
+    >>> short_id("r" * 500, 8)
+    'rrrrrrrr…(492 more characters)'
+    """
+    return text if len(text) <= n else f"{text[:n]}…({len(text) - n:,} more characters)"
+
+
+def _cut_long_tokens(text: str) -> str:
+    if len(text) <= MAX_SHOWN_TOKEN:
+        return text
+    return _LONG_TOKEN.sub(lambda m: short_id(m.group()), text)
+
+
 @dataclass(frozen=True)
 class Problem:
     """One thing wrong: where (file, line, column, task), what, and how to fix it.
@@ -76,7 +97,7 @@ class Problem:
                 where += f":{self.column}"
         task = f" task {self.task}:" if self.task is not None else ""
         hint = f"; {self.hint}" if self.hint else ""
-        return printable(f"{where}:{task} {self.message}{hint}")
+        return printable(f"{where}:{task} {_cut_long_tokens(self.message)}{_cut_long_tokens(hint)}")
 
     def to_json(self) -> dict:
         return {"file": self.file, "line": self.line, "column": self.column, "task": self.task,

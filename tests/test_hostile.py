@@ -897,3 +897,34 @@ def test_the_separator_bound_is_a_lower_bound_on_real_plans():
         assert 0 < bound <= loader.nodes, (f.name, bound, loader.nodes)
         loader.dispose()
     assert document.long_line("a\n" + "b" * 11 + "\nc", 10) == 2 and document.long_line("a\n" + "b" * 10, 10) is None
+
+
+# -- issue 24: the did-you-mean hint is bounded, long ids are cut in messages ------------
+
+
+@pytest.mark.parametrize("fuzzy", ["rapidfuzz", "difflib"])
+def test_did_you_mean_over_200000_ids_names_the_close_ones(monkeypatch, fuzzy):
+    from osdag.core.validate import did_you_mean
+
+    if fuzzy == "difflib":
+        monkeypatch.setitem(sys.modules, "rapidfuzz", None)  # not installed: the bounded fallback
+    else:
+        pytest.importorskip("rapidfuzz")
+    ids = [f"part_{i:06d}" for i in range(200_000)] + ["gripper_left"]
+    hint = did_you_mean("part_001234x", ids)
+    assert hint.startswith("did you mean part_001234"), hint
+    assert did_you_mean("griper_left", ids) == "did you mean gripper_left?"
+    assert did_you_mean("arm_c", ["arm_a", "arm_b", "worker"]) == "did you mean arm_a or arm_b?"
+    far = did_you_mean("r" * 1_000_000, ["arm_a", "arm_b"])
+    assert far == "the scene has: arm_a, arm_b"
+    assert len(did_you_mean("x", ["y" * 10_000])) < 600  # a long id is cut in the hint
+
+
+def test_ten_tasks_with_1mb_robot_ids_print_a_few_lines(workspace: Path):
+    rid = "r" * 1_000_000
+    tasks = "".join(f"  - {{id: {i}, robot: {rid}, action: pick, object: red_cube, dependencies: []}}\n"
+                    for i in range(1, 11))
+    plan = bad_plan(workspace, PLAN_HEAD + tasks)
+    out = cli("validate", plan, code=1)
+    assert out.count("unknown robot") >= 10, out[:500]
+    assert "more characters)" in out and len(out) < 20_000, len(out)

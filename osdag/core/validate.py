@@ -30,20 +30,53 @@ from osdag.core.graph import find_cycle, successors
 from osdag.core.pools import listed
 from osdag.core.rollforward import RollForward, roll_forward
 from osdag.core.world import EFFECTS, PRECONDITIONS, VOCABULARY, too_far
-from osdag.errors import Problem
+from osdag.errors import Problem, short_id
 from osdag.model import Plan, Scene, Task
 
 __all__ = ["validate", "roll_forward", "RollForward", "scene_problems", "handoff_problems", "goal_problems"]
 
 
+def _near(word: str, choices: list[str], cutoff: float, keep: int = 32) -> list[str]:
+    """The `keep` choices that may be closest to `word` (difflib's ratio at least
+    `cutoff`), in the scene's order, found without a sequence match per choice:
+    rapidfuzz's Indel ratio (never below difflib's, so no close choice is missed for a
+    far one) where it is installed, else difflib's length and letter bounds (on the
+    20,000 likeliest: same first letter, then length, in a scene bigger than that)."""
+    import heapq
+
+    longest = max(map(len, choices), default=0)
+    if len(word) * cutoff > (2 - cutoff) * longest:  # longer than any close choice could be
+        return []
+    try:
+        from rapidfuzz import fuzz, process
+    except ImportError:  # difflib, bounded: a length bound for all, letters for the 20,000 likeliest
+        lw, first = len(word), word[:1]
+        likely = [(c[:1] == first, 2 * min(lw, len(c)) / (lw + len(c)), -i)
+                  for i, c in enumerate(choices) if lw + len(c)]
+        sm = difflib.SequenceMatcher(None)
+        sm.set_seq2(word)
+        scored = []
+        for _f, _r, i in heapq.nlargest(20_000, (x for x in likely if x[1] >= cutoff)):
+            sm.set_seq1(choices[-i])
+            if (q := sm.quick_ratio()) >= cutoff:
+                scored.append((q, i))
+        return [choices[-i] for _q, i in sorted(heapq.nlargest(keep, scored), key=lambda x: -x[1])]
+    hits = process.extract(word, choices, scorer=fuzz.ratio, score_cutoff=cutoff * 100 - 1e-6, limit=keep)
+    return [choices[i] for i in sorted(i for _c, _s, i in hits)]
+
+
 def did_you_mean(word: str, choices, what: str = "") -> str:
-    """A fix hint: "did you mean arm_b?" when a choice is close, else "the scene has: …"."""
+    """A fix hint: "did you mean arm_b?" when a choice is close, else "the scene has: …".
+    Bounded: a 200,000-object scene or a 1 MB id costs milliseconds (`_near`), and long
+    ids are cut in what it says."""
     choices = [str(c) for c in choices]
-    score = {c: difflib.SequenceMatcher(None, str(word), c).ratio() for c in choices}
+    word = str(word)
+    score = {c: difflib.SequenceMatcher(None, word, c).ratio() for c in _near(word, choices, 0.6)}
     best = max(score.values(), default=0.0)
-    if best >= 0.6:  # every choice as close as the closest, in the scene's order
-        return "did you mean " + " or ".join(c for c in choices if score[c] == best) + "?"
-    shown = ", ".join(choices[:15]) + (", …" if len(choices) > 15 else "")
+    if best >= 0.6:  # every choice as close as the closest, in the scene's order (five at most)
+        same = [short_id(c) for c in choices if score.get(c) == best]
+        return "did you mean " + " or ".join(same[:5]) + (" or …" if len(same) > 5 else "") + "?"
+    shown = ", ".join(short_id(c) for c in choices[:15]) + (", …" if len(choices) > 15 else "")
     return f"the scene has{' ' + what if what else ''}: {shown}" if choices else ""
 
 
