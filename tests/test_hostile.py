@@ -188,7 +188,7 @@ def test_import_writes_atomically_and_never_through_links(tmp_path: Path, monkey
 
     monkeypatch.setattr(atomic.os, "fsync", failing_fsync)
     jss.write_text("2 2\n0 9 1 9\n1 9 0 9\n")
-    out = cli("import", "jssp", jss, "-o", out_dir, code=1)
+    out = cli("import", "jssp", jss, "-o", out_dir, "--force", code=1)
     monkeypatch.undo()
     assert "the disk is full; nothing was changed" in out
     assert plan.read_bytes() == good
@@ -198,13 +198,13 @@ def test_import_writes_atomically_and_never_through_links(tmp_path: Path, monkey
     victim.write_text("precious\n")
     plan.unlink()
     plan.symlink_to(victim)
-    out = cli("import", "jssp", jss, "-o", out_dir, code=1)
+    out = cli("import", "jssp", jss, "-o", out_dir, "--force", code=1)
     assert "ft.yaml: is a symbolic link" in out and victim.read_text() == "precious\n"
     plan.unlink()
     (out_dir / "plans").rmdir()
     (tmp_path / "real").mkdir()
     (out_dir / "plans").symlink_to(tmp_path / "real")
-    out = cli("import", "jssp", jss, "-o", out_dir, code=1)
+    out = cli("import", "jssp", jss, "-o", out_dir, "--force", code=1)
     assert "plans: is a symbolic link" in out and not list((tmp_path / "real").iterdir())
 
 
@@ -494,6 +494,11 @@ def test_yaml_nodes_are_counted_while_composing(workspace: Path, monkeypatch):
 
     monkeypatch.setattr(document, "MAX_YAML_NODES", 500)
     plan = bad_plan(workspace, "osdag: 1\nx: [" + "a, " * 1000 + "a]\n")
+    # the separators show it before parsing (issue 24) ...
+    out = cli("validate", plan, code=1)
+    assert "bad.yaml: more than 500 YAML nodes (at least 1,000 from its separators); refused before parsing" in out
+    # ... and the composer counts them too, where the separators could not tell
+    monkeypatch.setattr(document, "yaml_nodes_at_least", lambda text: 0)
     constructed = []
     monkeypatch.setattr(document._Loader, "construct_document",
                         lambda self, node: constructed.append(1))
@@ -660,3 +665,266 @@ def test_calibrate_checks_a_linked_plan_as_given_and_measures_a_repeated_one_onc
     out = cli("calibrate", link, link, "-o", workspace / "cal", code=1)
     assert f"the plan {link} leads through a symbolic link to {target}" in out
     assert "1 repeated plan file(s) left out" in out
+
+
+# -- issue 24: files written through links, two outputs on one path, import over edits ---
+
+
+def test_examples_never_writes_through_a_planted_link(tmp_path: Path):
+    dest = tmp_path / "cell"
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    victim = outside / "victim.yaml"
+    victim.write_text("precious\n")
+    (dest / "plans").mkdir(parents=True)
+    (dest / "plans" / "task1.yaml.tmp").symlink_to(victim)  # the old writer's temporary name
+    cli("examples", dest, ok=True)
+    assert victim.read_text() == "precious\n"
+    assert (dest / "plans" / "task1.yaml").is_file() and not (dest / "plans" / "task1.yaml").is_symlink()
+    # a plan that is a link to a file outside: refused even with --force, nothing replaced
+    (dest / "plans" / "task2.yaml").unlink()
+    (dest / "plans" / "task2.yaml").symlink_to(victim)
+    out = cli("examples", dest, code=1)
+    assert "already exists" in out and victim.read_text() == "precious\n"
+    out = cli("examples", dest, "--force", code=1)
+    assert "task2.yaml: is a symbolic link" in out and victim.read_text() == "precious\n"
+
+
+def test_examples_never_writes_into_a_linked_folder(tmp_path: Path):
+    dest, outside = tmp_path / "cell", tmp_path / "outside"
+    dest.mkdir()
+    outside.mkdir()
+    (dest / "robots").symlink_to(outside, target_is_directory=True)
+    out = cli("examples", dest, "--force", code=1)
+    assert "robots: is a symbolic link" in out
+    assert list(outside.iterdir()) == []
+    assert not (dest / "plans").exists()  # all or nothing: no other file was written either
+
+
+@pytest.mark.parametrize("first, second", [("--trace", "--csv"), ("--gantt", "--trace"),
+                                           ("--histogram", "--csv")])
+def test_two_outputs_on_one_path_are_refused(workspace: Path, first: str, second: str):
+    plan = workspace / "plans" / "task1.yaml"
+    target = workspace / "out.svg"
+    args = ["simulate", plan, first, target, second, target]
+    if "--histogram" in args:
+        args += ["--noise", "5", "--runs", "3"]
+    out = cli(*args, code=2)
+    assert f"{first} and {second} name one file" in out
+    assert not target.exists()
+    # two names of one file: ./x and x, a link to it
+    (workspace / "real.svg").write_text("keep\n")
+    (workspace / "alias.svg").symlink_to(workspace / "real.svg")
+    args = ["simulate", plan, first, workspace / "real.svg", second, workspace / "alias.svg"]
+    if "--histogram" in args:
+        args += ["--noise", "5", "--runs", "3"]
+    out = cli(*args, code=2)
+    assert "name one file" in out and (workspace / "real.svg").read_text() == "keep\n"
+
+
+def test_plan_output_and_record_on_one_path_are_refused(workspace: Path, no_user_llm_settings):
+    target = workspace / "plans" / "mine.yaml"
+    out = cli("plan", "Put each cube into the bowl of its colour", "--scene",
+              workspace / "examples" / "scenes" / "task1.yaml", "-b", "replay", "--replay",
+              workspace / "none.jsonl", "-o", target, "--record", target, code=2)
+    assert "--output and --record name one file" in out and not target.exists()
+
+
+def test_import_over_an_edited_instance_needs_force(tmp_path: Path):
+    jss = tmp_path / "ft.jss"
+    jss.write_text("2 2\n0 3 1 2\n1 2 0 5\n")
+    out_dir = tmp_path / "out"
+    cli("import", "jssp", jss, "-o", out_dir, ok=True)
+    cli("import", "jssp", jss, "-o", out_dir, ok=True)  # the same files again: nothing to lose
+    plan = out_dir / "plans" / "ft.yaml"
+    plan.write_text(plan.read_text().replace("duration: 3", "duration: 4"))  # the user's edit
+    edited = plan.read_text()
+    out = cli("import", "jssp", jss, "-o", out_dir, code=1)
+    assert "ft.yaml: already exists with other contents" in out and "--force" in out
+    assert plan.read_text() == edited
+    # a second instance into the same folder shares skills/ and robots/: no clash
+    jss2 = tmp_path / "la.jss"
+    jss2.write_text("1 2\n0 1 1 1\n")
+    cli("import", "jssp", jss2, "-o", out_dir, ok=True)
+    assert plan.read_text() == edited
+    cli("import", "jssp", jss, "-o", out_dir, "--force", ok=True)
+    assert "duration: 3" in plan.read_text()
+
+
+def test_an_import_past_the_yaml_limit_is_written_as_json(tmp_path: Path, monkeypatch):
+    from osdag.files import importers, limits
+    from osdag.files.load import load_plan
+
+    jss = tmp_path / "big.jss"
+    n = 30  # 30 × 30 = 900 tasks: about 13,500 YAML nodes; the limit lowered to 10,000
+    rows = [" ".join(f"{(j + k) % n} {1 + (j * k) % 9}" for k in range(n)) for j in range(n)]
+    jss.write_text(f"{n} {n}\n" + "\n".join(rows) + "\n")
+    monkeypatch.setattr(limits, "MAX_YAML_NODES", 10_000)
+    path = importers.import_jssp(jss, tmp_path / "out")
+    assert path.suffix == ".json" and not (tmp_path / "out" / "plans" / "big.yaml").exists()
+    plan = load_plan(path)  # reads back, past the YAML limit
+    assert len(plan.tasks) == 900
+    # the mapping, its 2 keys, the list and its 2 items, the inner mapping, its key, its value
+    assert importers.yaml_nodes({"a": [1, 2], "b": {"c": None}}) == 9
+
+
+# -- issue 24: one rule for control characters; CSV cells that start like formulas ------
+
+
+@pytest.mark.parametrize("raw, code", [("\u009b2J", "U+009B"), ("\u0085", "U+0085"), ("\u007f", "U+007F"),
+                                       ("\\u009b2J", "U+009B")])
+def test_c1_control_characters_are_refused_in_json_as_in_yaml(workspace: Path, raw: str, code: str):
+    text = ('{"osdag": 1, "name": "bad", "scene": "../examples/scenes/task1.yaml",\n "tasks": [\n'
+            '  {"id": 1, "robot": "arm_a%s", "action": "pick", "object": "red_cube", "dependencies": []}]}\n' % raw)
+    plan = bad_plan(workspace, text, "bad.json")
+    out = cli("validate", plan, code=1)
+    assert f"bad.json: text contains the control character {code}" in out, out
+    # the YAML reader says the same of the same id
+    yplan = bad_plan(workspace, PLAN_HEAD + '  - {id: 1, robot: "arm_a\\x9b2J", action: pick, object: red_cube, '
+                     "dependencies: []}\n")
+    assert "text contains the control character U+009B" in cli("validate", yplan, code=1)
+
+
+def test_the_ask_humans_prompt_prints_no_control_character(workspace: Path):
+    from osdag.core.dispatch import Start
+    from osdag.model import Task
+    from osdag.run.human import TerminalHumans, announce
+    import io
+
+    task = Task(5, "worker", "pick", "cube\x9b2J\x1b]0;owned\x07", None, (), 1.0)
+    s = Start(task, "worker", 0.0, 1.0)
+    assert "\x9b" not in announce(s) and "\\x9b2J" in announce(s) and "\x1b" not in announce(s)
+
+    class P:
+        scene = type("S", (), {"robots": [type("R", (), {"id": "worker", "kind": "human"})()]})()
+
+    tell = io.StringIO()
+    people = TerminalHumans(P(), io.StringIO("done\n"), tell)
+    people.on_start(s)
+    assert people.outcome(s, 1.0) is None
+    said = tell.getvalue()
+    assert "task 5" in said and not any(0x80 <= ord(c) <= 0x9f or c in "\x1b\x07" for c in said), said
+
+
+def test_an_imported_files_name_with_escapes_is_printed_escaped(tmp_path: Path):
+    jss = tmp_path / "ft\x1b]0;owned\x07\x9b2J.jss"
+    jss.write_text("2 2\n0 3 1 2\n1 2 0 5\n")
+    r = real("import", "jssp", jss, "-o", tmp_path / "out")
+    said = r.stdout + r.stderr
+    assert r.returncode == 0, said
+    assert "wrote" in said and not any(c in said for c in "\x1b\x07\x9b"), said
+    assert "\\x1b]0;owned\\x07\\x9b2J" in said
+    bad = tmp_path / "bad\x1b[2J.jss"
+    bad.write_text("x y\n")
+    r = real("import", "jssp", bad, "-o", tmp_path / "out2")
+    assert r.returncode == 1 and "\x1b" not in r.stdout + r.stderr and "bad\\x1b[2J.jss" in r.stderr
+
+
+def test_csv_cells_that_start_like_formulas_are_neutralised(workspace: Path):
+    import csv as csvmod
+
+    scene = without_goal(workspace)
+    text = scene.read_text()
+    for old, new in (("red_cube", "=HYPERLINK(\"http://evil.example\",\"x\")"), ("arm_a", "@arm"),
+                     ("red_bowl", "-2+3")):
+        text = text.replace(f"id: {old}", f"id: '{new}'")
+    scene.write_text(text)
+    plan = bad_plan(workspace, "osdag: 1\nname: csv\nscene: ../examples/scenes/task1.yaml\ntasks:\n"
+                    "  - {id: 1, robot: '@arm', action: pick, object: '=HYPERLINK(\"http://evil.example\",\"x\")', dependencies: []}\n"
+                    "  - {id: 2, robot: '@arm', action: place, object: '=HYPERLINK(\"http://evil.example\",\"x\")', "
+                    "destination: '-2+3', dependencies: [1]}\n")
+    out_csv = workspace / "s.csv"
+    cli("simulate", plan, "--csv", out_csv, ok=True)
+    rows = list(csvmod.DictReader(out_csv.read_text().splitlines()))
+    assert [r["robot"] for r in rows] == ["'@arm", "'@arm"]
+    assert rows[0]["object"] == "'=HYPERLINK(\"http://evil.example\",\"x\")"
+    assert rows[1]["destination"] == "'-2+3"
+    assert float(rows[1]["start"]) > 0 and not rows[1]["start"].startswith("'")  # numbers stay numbers
+    for r in rows:
+        assert not any(v.startswith(("=", "+", "-", "@", "\t", "\r")) for v in r.values()), r
+
+
+# -- issue 24: slow inputs refused by size and token length before parsing ---------------
+
+
+@pytest.mark.parametrize("name", ["flow list of 3.2M scalars", "flow list one per line", "block list",
+                                  "mapping of 1.6M keys", "60 MB key", "5 MB robot id", "5 MB id in JSON"])
+def test_slow_inputs_are_refused_before_parsing_naming_the_file(workspace: Path, name: str):
+    head = "osdag: 1\nname: big\nscene: ../examples/scenes/task1.yaml\n"
+    ext = ".yaml"
+    if name == "flow list of 3.2M scalars":
+        text, said = head + "x: [" + ",".join(["1"] * 3_200_000) + "]\ntasks: []\n", "line is longer than 1,048,576"
+    elif name == "flow list one per line":
+        text, said = head + "x: [\n" + ",\n".join(["1"] * 3_200_000) + "]\n", "more than 3,000,000 YAML nodes (at least"
+    elif name == "block list":
+        text, said = head + "x:\n" + "  - 1\n" * 3_200_000, "more than 3,000,000 YAML nodes (at least"
+    elif name == "mapping of 1.6M keys":
+        text, said = head + "x:\n" + "".join(f"  k{i}: 1\n" for i in range(1_600_000)), "more than 3,000,000 YAML"
+    elif name == "60 MB key":
+        text, said = head + "k" * 60_000_000 + ": 1\n", "big.yaml:4: the line is longer than 1,048,576 characters"
+    elif name == "5 MB robot id":
+        text, said = head + "tasks:\n  - {id: 1, robot: " + "r" * 5_000_000 + ", action: pick, object: red_cube, " \
+            "dependencies: []}\n", "big.yaml:5: the line is longer than 1,048,576 characters"
+    else:
+        ext = ".json"
+        text = ('{"osdag": 1, "name": "big", "scene": "../examples/scenes/task1.yaml",\n "tasks": [\n'
+                '  {"id": 1, "robot": "' + "r" * 5_000_000 + '", "action": "pick", "object": "red_cube", '
+                '"dependencies": []}]}\n')
+        said = "big.json:3: a text is longer than 1,048,576 characters"
+    plan = bad_plan(workspace, text, "big" + ext)
+    out = cli("validate", plan, code=1)
+    assert said in out, out[:300]
+    assert len(out) < 2000  # the id is not echoed back
+
+
+def test_the_separator_bound_is_a_lower_bound_on_real_plans():
+    """Every shipped plan and scene: the bound from the separators never passes the nodes
+    the composer counts (so no valid file is refused by it)."""
+    from osdag.files import document
+
+    files = sorted((ROOT / "plans").glob("*.yaml")) + sorted((ROOT / "examples" / "scenes").glob("*.yaml"))
+    assert len(files) >= 8
+    for f in files:
+        text = f.read_text()
+        loader = document._Loader(text)
+        loader.get_single_node()
+        saved = document.MAX_YAML_NODES
+        try:
+            document.MAX_YAML_NODES = 0  # count every part, whatever its size
+            bound = document.yaml_nodes_at_least(text)
+        finally:
+            document.MAX_YAML_NODES = saved
+        assert 0 < bound <= loader.nodes, (f.name, bound, loader.nodes)
+        loader.dispose()
+    assert document.long_line("a\n" + "b" * 11 + "\nc", 10) == 2 and document.long_line("a\n" + "b" * 10, 10) is None
+
+
+# -- issue 24: the did-you-mean hint is bounded, long ids are cut in messages ------------
+
+
+@pytest.mark.parametrize("fuzzy", ["rapidfuzz", "difflib"])
+def test_did_you_mean_over_200000_ids_names_the_close_ones(monkeypatch, fuzzy):
+    from osdag.core.validate import did_you_mean
+
+    if fuzzy == "difflib":
+        monkeypatch.setitem(sys.modules, "rapidfuzz", None)  # not installed: the bounded fallback
+    else:
+        pytest.importorskip("rapidfuzz")
+    ids = [f"part_{i:06d}" for i in range(200_000)] + ["gripper_left"]
+    hint = did_you_mean("part_001234x", ids)
+    assert hint.startswith("did you mean part_001234"), hint
+    assert did_you_mean("griper_left", ids) == "did you mean gripper_left?"
+    assert did_you_mean("arm_c", ["arm_a", "arm_b", "worker"]) == "did you mean arm_a or arm_b?"
+    far = did_you_mean("r" * 1_000_000, ["arm_a", "arm_b"])
+    assert far == "the scene has: arm_a, arm_b"
+    assert len(did_you_mean("x", ["y" * 10_000])) < 600  # a long id is cut in the hint
+
+
+def test_ten_tasks_with_1mb_robot_ids_print_a_few_lines(workspace: Path):
+    rid = "r" * 1_000_000
+    tasks = "".join(f"  - {{id: {i}, robot: {rid}, action: pick, object: red_cube, dependencies: []}}\n"
+                    for i in range(1, 11))
+    plan = bad_plan(workspace, PLAN_HEAD + tasks)
+    out = cli("validate", plan, code=1)
+    assert out.count("unknown robot") >= 10, out[:500]
+    assert "more characters)" in out and len(out) < 20_000, len(out)

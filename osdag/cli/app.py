@@ -483,6 +483,11 @@ def simulate(
         usage_error("--serve shows one run: leave out --runs")
     if time_limit is not None and policy != "optimal":
         usage_error(f"--time-limit applies to --policy optimal only (this run uses {policy})")
+    from osdag.files.atomic import one_path_each
+
+    if clash := one_path_each([("--gantt", gantt), ("--histogram", histogram), ("--trace", trace),
+                               ("--csv", csv_out)]):
+        usage_error(clash)
 
     from osdag.policies.registry import make_policy
     from osdag.run.sim import FAULT_RETRIES, simulate as run
@@ -602,7 +607,7 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
     else:
         _print_schedule(p, sched, crit, dist, noise, seed, faults)
         for w in written:
-            typer.echo(w)
+            typer.echo(printable(w))
     short = not sched.complete or bool(sched.unmet_goals)
     if short and not as_json:  # with --json the object says it: complete, blocked, unmet_goals
         for t in sched.tasks:
@@ -738,7 +743,7 @@ def _print_schedule(plan, sched, crit, dist, noise, seed, faults=None) -> None:
     from osdag.core.rollforward import roll_forward
 
     robots = list(plan.scene.robot_ids)
-    typer.echo(f"{plan.name} — policy {sched.policy}: makespan {sched.makespan:.2f} s")
+    typer.echo(printable(f"{plan.name} — policy {sched.policy}: makespan {sched.makespan:.2f} s"))
     typer.echo("")
     typer.echo(terminal_gantt(sched, critical=crit, labels={t.id: t.label() for t in plan.tasks},
                               robots=robots))
@@ -878,19 +883,29 @@ def examples(
     between them intact. Nothing is overwritten without --force.
     Example:  osdag examples my-cell && cd my-cell && osdag simulate plans/task5.yaml
     """
-    from osdag.shipped import copy_examples
+    import os
 
-    try:
-        written = copy_examples(folder, force=force)
-    except FileExistsError as e:
-        there = e.args[0]
-        more = f" (and {len(there) - 1} more)" if len(there) > 1 else ""
-        fail([Problem(there[0], f"already exists{more}; nothing was written (--force overwrites)")])
+    from osdag.files.atomic import write_files
+    from osdag.shipped import example_files, shipped
+
+    files = example_files()
+    if not files:
+        fail([Problem(str(shipped("plans")), "this installation of OSDAG ships no example files")])
+    if not force:  # a link counts as there, even one that points nowhere
+        there = [str(folder / rel) for _src, rel in files if os.path.lexists(folder / rel)]
+        if there:
+            more = f" (and {len(there) - 1} more)" if len(there) > 1 else ""
+            fail([Problem(there[0], f"already exists{more}; nothing was written (--force overwrites)")])
+    try:  # atomic, never through a link (a planted file or a linked folder), all or none
+        written = write_files([(folder / rel, src.read_bytes()) for src, rel in files],
+                              what="example file", base=folder)
+    except OsdagError as e:
+        fail(e.problems)
     except OSError as e:
         fail([Problem(str(folder), f"cannot write: {e.strerror or e}")])
-    typer.echo(f"wrote {len(written)} files into {folder}/: plans/, examples/scenes/, robots/, "
-               f"skills/, formats.md")
-    typer.echo(f"next:  cd {folder} && osdag simulate plans/task1.yaml")
+    typer.echo(printable(f"wrote {len(written)} files into {folder}/: plans/, examples/scenes/, robots/, "
+                         f"skills/, formats.md"))
+    typer.echo(printable(f"next:  cd {folder} && osdag simulate plans/task1.yaml"))
 
 
 @app.command()
@@ -928,7 +943,7 @@ def schema(
         typer.echo(text, nl=False)
     else:
         write_output(text, output)
-        typer.echo(f"{kind} schema written to {output}")
+        typer.echo(printable(f"{kind} schema written to {output}"))
 
 
 

@@ -96,7 +96,16 @@ def register(app: typer.Typer) -> None:
         from osdag.llm.planner import make_plan
         from osdag.llm.prompt import build_prompt
         from osdag.llm.schema import answer_schema
+        from osdag.files.atomic import one_path_each
 
+        if instruction is not None:  # before any model is asked
+            try:
+                instruction.encode("utf-8")
+            except UnicodeEncodeError as e:
+                _die(f"the instruction is not UTF-8 text (a byte 0x{ord(instruction[e.start]) & 0xFF:02x} "
+                     f"at character {e.start + 1}): write it in UTF-8; no model was asked", 2)
+        if clash := one_path_each([("--output", output), ("--record", record)]):
+            _die(clash, 2)
         try:
             cfg = settings(backend=backend, model=model, mode=mode, attempts=attempts,
                            timeout=timeout, temperature=temperature, seed=seed, max_tokens=max_tokens,
@@ -344,9 +353,9 @@ def _write(plan, scene: Path, output: Optional[Path], makespan: Optional[float] 
     prov = plan.provenance
     who = "the instruction reader (no model asked)" if prov["backend"] == "none" else \
         f"{prov['backend']} {prov['model']}"
-    typer.echo(f"{output}: {len(plan.tasks)} tasks from {who} "
-               f"in {prov['attempts']} attempt(s), {prov['reasoning_seconds']:.1f} s"
-               + (f"; makespan {makespan:.1f} s" if makespan is not None else ""))
+    typer.echo(printable(f"{output}: {len(plan.tasks)} tasks from {who} "
+                         f"in {prov['attempts']} attempt(s), {prov['reasoning_seconds']:.1f} s"
+                         + (f"; makespan {makespan:.1f} s" if makespan is not None else "")))
 
 
 def _from_goal(sc, instruction: Optional[str], name: str):

@@ -15,7 +15,7 @@ from typing import Optional
 import typer
 
 from osdag.cli.exits import USAGE, fail as _fail
-from osdag.errors import OsdagError
+from osdag.errors import OsdagError, printable
 from osdag.cli.exits import UsageError
 from osdag.files.limits import MAX_ROBOTS, MAX_TIME_LIMIT
 
@@ -38,18 +38,19 @@ def import_jssp_cmd(
     output: Optional[Path] = typer.Option(None, "--output", "-o",
                                           help="Folder to write plans/, scenes/, robots/, skills/ into."),
     out_old: Optional[Path] = typer.Option(None, "--out", hidden=True, help="Old spelling of --output."),
+    force: bool = typer.Option(False, "--force", help="Replace an instance's files that are already there with other contents."),
 ) -> None:
     """Import a job-shop instance: machine k → robot m{k}, job j → object job{j}."""
     from osdag.files.importers import import_jssp
 
     out = _output(output, out_old)
     try:
-        path = import_jssp(file, out)
+        path = import_jssp(file, out, force=force)
     except OsdagError as e:
         _fail(e)
     except OSError as e:
         _fail(f"cannot write: {e.strerror or e}", file=out)
-    typer.echo(f"{file}: wrote {path}")
+    typer.echo(printable(f"{file}: wrote {path}"))
 
 
 @import_app.command("stg")
@@ -60,6 +61,7 @@ def import_stg_cmd(
     output: Optional[Path] = typer.Option(None, "--output", "-o",
                                           help="Folder to write plans/, scenes/, robots/, skills/ into."),
     out_old: Optional[Path] = typer.Option(None, "--out", hidden=True, help="Old spelling of --output."),
+    force: bool = typer.Option(False, "--force", help="Replace an instance's files that are already there with other contents."),
 ) -> None:
     """Import an STG graph on N identical robots (every task `robot: any`).
 
@@ -74,12 +76,12 @@ def import_stg_cmd(
     if robots is None:
         raise UsageError("Missing option '--robots' / '-r': how many identical robots.")
     try:
-        path = import_stg(file, robots, out)
+        path = import_stg(file, robots, out, force=force)
     except OsdagError as e:
         _fail(e)
     except OSError as e:
         _fail(f"cannot write: {e.strerror or e}", file=out)
-    typer.echo(f"{file}: wrote {path}")
+    typer.echo(printable(f"{file}: wrote {path}"))
 
 
 def _check_policies(value):
@@ -166,7 +168,7 @@ def compare_cmd(
             t.add_row(r.policy, f"{r.makespan:g}", f"{100 * r.gap:.1f}%", f"{r.seconds:.3f}", ", ".join(note))
         Console().print(t)
         if gantt is not None:
-            typer.echo(f"Gantt charts written to {gantt}")
+            typer.echo(printable(f"Gantt charts written to {gantt}"))
 
 
 def register(app: typer.Typer) -> None:

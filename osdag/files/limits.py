@@ -31,6 +31,9 @@ MAX_OBJECTS = 1_000_000
 #: YAML nodes of one document, counted while it is composed (about 390 bytes each:
 #: ~1.2 GB at the limit; a plan takes ~14 per task, so ~200,000 tasks; use JSON above)
 MAX_YAML_NODES = 3_000_000
+#: characters of one line of a YAML file, and of one JSON text (an id, a label, a key),
+#: checked before parsing: a token that long is no id or label
+MAX_LINE_CHARS = 1024 * 1024
 #: JSON values of one document, bounded from its commas and brackets before parsing
 MAX_JSON_VALUES = 16_000_000
 #: nesting of lists and mappings
@@ -49,3 +52,6 @@ MAX_RUNS = 1_000_000
 MAX_NOISE_PCT = 1000.0
 #: `--time-limit`, seconds (one day)
 MAX_TIME_LIMIT = 86_400.0
+#: bytes of one answer from a model server (its HTTP body once inflated), refused while
+#: it is read or inflated: a 10,000-task answer is about 1.5 MB
+MAX_ANSWER_BYTES = 16 * 1024 * 1024

@@ -282,36 +282,50 @@ def of_plan(plan) -> Meaning:
         ran, world = rf.order, rf.world
     except Exception:  # noqa: BLE001 - a plan the validator refuses: read the list as written
         ran, world = [], None
-    order = list(ran) + sorted(t for t in by if t not in set(ran))
+    ran_set = set(ran)
+    order = list(ran) + sorted(t for t in by if t not in ran_set)
     last: dict[str, int] = {}
     for tid in order:
         t = by[tid]
         sk = plan.scene.skills.get(t.action)
         if sk and "release" in sk.effects and t.destination and t.destination not in robots:
             last[t.object] = tid
-    if world is not None and not (set(by) - set(ran)):  # it all ran: the world says where things are
+    if world is not None and not (set(by) - ran_set):  # it all ran: the world says where things are
         last = {o: tid for o, tid in last.items()
                 if world.where.get(o, ("", None))[0] == "in" and world.where[o][1] == by[tid].destination}
-    ancestors: dict[int, set[int]] = {}
+    # which last tasks each task follows, transitively: a bit per object's last task, one
+    # pass in dependency order with an explicit stack (a model's answer may chain 10,000
+    # tasks: no recursion, and no set of every ancestor of every task)
+    bit = {tid: 1 << k for k, tid in enumerate(last.values())}
+    mask: dict[int, int] = {}
 
-    def anc(tid: int) -> set[int]:
-        if tid in ancestors:
-            return ancestors[tid]
-        ancestors[tid] = set()  # (a cycle is the validator's business)
-        out: set[int] = set()
-        for d in by[tid].dependencies if tid in by else ():
-            if d in by:
-                out.add(d)
-                out |= anc(d)
-        ancestors[tid] = out
-        return out
+    def follows(tid: int) -> int:
+        stack = [(tid, False)]
+        while stack:
+            t, ready = stack.pop()
+            if ready:
+                m = 0
+                for d in by[t].dependencies if t in by else ():
+                    if d in by:
+                        m |= bit.get(d, 0) | mask.get(d, 0)
+                mask[t] = m
+            elif t not in mask:
+                mask[t] = 0  # visiting (a cycle stops here; it is the validator's business)
+                stack.append((t, True))
+                stack.extend((d, False) for d in (by[t].dependencies if t in by else ())
+                             if d in by and d not in mask)
+        return mask[tid]
 
+    objs = list(last)
     moves = []
-    for o, tid in last.items():
-        a = anc(tid)
-        after = tuple(x for x, xt in last.items() if x != o and xt in a)
-        moves.append(Move(o, by[tid].destination, after))
-    end = world if world is not None and not (set(by) - set(ran)) else None
+    for k, (o, tid) in enumerate(last.items()):
+        a, after = follows(tid) & ~(1 << k), []
+        while a:  # the objects whose bits are set, in the order of `last`
+            low = a & -a
+            after.append(objs[low.bit_length() - 1])
+            a ^= low
+        moves.append(Move(o, by[tid].destination, tuple(after)))
+    end = world if world is not None and not (set(by) - ran_set) else None
     if end is None:  # roll the states along the list as written
         end = World.initial(plan.scene)
         for tid in order:
