@@ -74,9 +74,19 @@ def schedule_critical_path(s: Schedule, dependencies: Mapping[int, Sequence[int]
 
 
 def _robot_order(s: Schedule, robots: Sequence[str] | None) -> list[str]:
-    present = [t.robot for t in s.tasks + s.retried]
+    present = {t.robot for t in s.tasks} | {t.robot for t in s.retried}
     order = [r for r in (robots or ()) if r in present]
-    return order + sorted(set(present) - set(order))
+    return order + sorted(present - set(order))
+
+
+def _lanes(s: Schedule) -> dict[str, list[ScheduledTask]]:
+    """Each robot's tasks and failed attempts, by start (one pass over the schedule)."""
+    out: dict[str, list[ScheduledTask]] = {}
+    for t in s.tasks + s.retried:
+        out.setdefault(t.robot, []).append(t)
+    for ts in out.values():
+        ts.sort(key=lambda t: (t.start, t.id))
+    return out
 
 
 def terminal_gantt(
@@ -110,10 +120,11 @@ def terminal_gantt(
     lines = []
     shorts = failed = False
     dropped = 0  # ids of short bars that did not fit under their lane
+    lanes = _lanes(s)
     for r in order:
         lane = [" "] * width
         below: list[tuple[int, str]] = []
-        for t in sorted((t for t in s.tasks + s.retried if t.robot == r), key=lambda t: (t.start, t.id)):
+        for t in lanes.get(r, ()):
             a = min(width - 1, int(round(t.start * scale)))
             b = max(a + 1, min(width, int(round(t.end * scale))))
             fill = "x" if t.status != "done" else ("=" if t.id in crit else "-")
@@ -181,10 +192,14 @@ def _axis(span: float, width: int) -> str:
 
 def summary_rows(s: Schedule, robots: Sequence[str] | None = None) -> list[tuple[str, int, float, float]]:
     """(robot, tasks done, busy s, idle s) per robot, in `robots` order."""
-    return [
-        (r, sum(1 for t in s.tasks if t.robot == r and t.status == "done"), s.busy_time(r), s.idle_time(r))
-        for r in _robot_order(s, robots)
-    ]
+    done: dict[str, int] = {}
+    busy: dict[str, float] = {}
+    for t in s.tasks:
+        done[t.robot] = done.get(t.robot, 0) + (t.status == "done")
+    for t in s.tasks + s.retried:  # as `Schedule.busy_time`: failed attempts included
+        busy[t.robot] = busy.get(t.robot, 0.0) + t.duration
+    span = s.makespan
+    return [(r, done.get(r, 0), busy.get(r, 0.0), span - busy.get(r, 0.0)) for r in _robot_order(s, robots)]
 
 
 def _check_suffix(path: Path, what: str) -> None:

@@ -65,25 +65,35 @@ class RollForward:
     def finished(self) -> bool:
         return not self.stuck and not self.waiting
 
+    _views: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    def _view(self, name: str, make: Callable[[], object]):
+        """A view of `starts`, built once per length of it: looked up per task (as
+        validation and the reach check do), it costs O(1), not a pass over every start."""
+        got = self._views.get(name)
+        if got is None or got[0] != len(self.starts):
+            got = self._views[name] = (len(self.starts), make())
+        return got[1]
+
     @property
     def order(self) -> list[int]:
-        return [s.task.id for s, _ in self.starts]
+        return self._view("order", lambda: [s.task.id for s, _ in self.starts])
 
     @property
     def robot_of(self) -> dict[int, str]:
-        return {s.task.id: s.robot for s, _ in self.starts}
+        return self._view("robot_of", lambda: {s.task.id: s.robot for s, _ in self.starts})
 
     @property
     def durations(self) -> dict[int, float]:
-        return {s.task.id: s.duration for s, _ in self.starts}
+        return self._view("durations", lambda: {s.task.id: s.duration for s, _ in self.starts})
 
     @property
     def start(self) -> dict[int, float]:
-        return {s.task.id: s.time for s, _ in self.starts}
+        return self._view("start", lambda: {s.task.id: s.time for s, _ in self.starts})
 
     @property
     def end(self) -> dict[int, float]:
-        return {s.task.id: e for s, e in self.starts}
+        return self._view("end", lambda: {s.task.id: e for s, e in self.starts})
 
     @property
     def makespan(self) -> float:

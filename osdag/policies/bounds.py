@@ -259,7 +259,9 @@ def lower_bounds(plan: Plan, inst: Instance | None = None) -> dict[str, float]:
             groups.setdefault(frozenset(c), []).append(tid)
     load = hlt = 0.0
     for P in groups:
-        members = [t for g, ts in groups.items() if g <= P for t in ts]
+        # the tasks only robots of P may do: for one robot, its own group (a pass over
+        # every group per robot is quadratic in a scene of thousands of robots)
+        members = groups[P] if len(P) == 1 else [t for g, ts in groups.items() if g <= P for t in ts]
         if not members:
             continue
         m = len(P)
