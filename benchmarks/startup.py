@@ -4,7 +4,9 @@ Runs `python -m osdag ARGS` (default: `simulate plans/task1.yaml`) N times in fr
 processes and prints the best and the median wall time and CPU time (on a shared
 machine the CPU time is the steadier number), next to a bare `python -c pass`
 and to importing the package's heavy pieces on their own, so a slow start can be traced
-to what it imports (for the detail: `python -X importtime -m osdag simulate ...`).
+to what it imports (for the detail: `python -X importtime -m osdag simulate ...`). The
+`× yaml` column is CPU time over the bare `python -c "import yaml"` start of the same
+run; the last line says whether the command met the issue's 0.15 s.
 
 As in an installed copy, bytecode is cached: PYTHONDONTWRITEBYTECODE is dropped for the
 runs and one untimed run first writes the `.pyc` files.
@@ -25,6 +27,8 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+#: issue 25: `osdag simulate plans/task1.yaml` starts and finishes in under this (s)
+TARGET = 0.15
 
 
 def wall(argv: list[str], runs: int, root: Path = ROOT) -> tuple[list[float], list[float]]:
@@ -78,11 +82,18 @@ def main(args: list[str]) -> None:
         ("import yaml", [sys.executable, "-c", "import yaml"]),
         ("osdag " + " ".join(cmd), [sys.executable, "-m", "osdag", *cmd]),
     ]
-    print(f"{'command':<40} {'wall best':>9} {'median':>7} {'cpu best':>9} {'median':>7}   ({runs} runs each)")
+    print(f"{'command':<40} {'wall best':>9} {'median':>7} {'cpu best':>9} {'median':>7} {'× yaml':>6}"
+          f"   ({runs} runs each)")
+    got = {}
     for name, argv in rows:
         ts, cs = wall(argv, runs)
+        got[name] = (min(ts), min(cs))
+        base = got.get("import yaml", (min(ts), min(cs)))[1]
         print(f"{name:<40} {min(ts) * 1e3:>7.0f}ms {statistics.median(ts) * 1e3:>5.0f}ms "
-              f"{min(cs) * 1e3:>7.0f}ms {statistics.median(cs) * 1e3:>5.0f}ms")
+              f"{min(cs) * 1e3:>7.0f}ms {statistics.median(cs) * 1e3:>5.0f}ms {min(cs) / base:>5.1f}×")
+    w, c = got[rows[-1][0]]
+    print(f"target: {rows[-1][0]} under {TARGET * 1e3:.0f} ms wall: best {w * 1e3:.0f} ms wall, {c * 1e3:.0f} ms "
+          f"CPU ({'met' if w < TARGET else 'not met' if c >= TARGET else 'met in CPU time; wall waits on a busy machine'})")
 
 
 if __name__ == "__main__":

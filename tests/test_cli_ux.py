@@ -45,10 +45,14 @@ def sim_json(*args) -> dict:
 
 
 def _commands():
+    """Every command `osdag --help` lists (each built as when it runs: they are lazy)."""
     def walk(c, path):
-        if hasattr(c, "commands"):
-            for n, sub in c.commands.items():
-                yield from walk(sub, path + [n])
+        if hasattr(c, "list_commands"):
+            ctx = c.make_context("osdag", [], resilient_parsing=True)
+            for n in c.list_commands(ctx):
+                sub = c.get_command(ctx, n)
+                if sub is not None:  # an extension whose extra is not installed
+                    yield from walk(sub, path + [n])
         else:
             yield " ".join(path), c
 

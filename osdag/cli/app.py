@@ -25,7 +25,7 @@ from typing import Optional
 
 import typer
 
-from osdag.cli import exits
+from osdag.cli import exits, lazy
 from osdag.cli.exits import INTERNAL, INTERRUPTED, OsdagGroup, fail, report
 from osdag.errors import OsdagError, Problem, printable
 from osdag.files.limits import MAX_NOISE_PCT, MAX_RUNS, MAX_TIME_LIMIT
@@ -39,16 +39,23 @@ EXTENSIONS = {
 
 
 class _Group(OsdagGroup):
-    """The app's commands, and those of `EXTENSIONS`, built when first asked for."""
+    """The app's commands, and those of `EXTENSIONS`, each built when first asked for
+    (`osdag.cli.lazy`: `osdag simulate` builds no other command)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        lazy.cheap(self)  # the group's own options (--version)
 
     def list_commands(self, ctx) -> list[str]:
-        return list(dict.fromkeys([*super().list_commands(ctx), *EXTENSIONS]))
+        return list(dict.fromkeys([*super().list_commands(ctx), *_DEFERRED, *EXTENSIONS]))
 
     def get_command(self, ctx, name: str):
         cmd = super().get_command(ctx, name)
+        if cmd is None and name in _DEFERRED:
+            cmd = self.commands[name] = lazy.build(_DEFERRED[name], app)
         if cmd is None and name in EXTENSIONS:
             for n, c in _extension_commands(EXTENSIONS[name]).items():
-                self.commands.setdefault(n, c)
+                self.commands.setdefault(n, lazy.cheap(c))
             cmd = super().get_command(ctx, name)
         return cmd
 
@@ -931,6 +938,9 @@ def schema(
         typer.echo(f"{kind} schema written to {output}")
 
 
+
+#: the commands above, built when asked for (`_Group.get_command`)
+_DEFERRED = lazy.defer(app)
 
 
 def main() -> None:
