@@ -137,10 +137,12 @@ def write_instance(folder: Path, n: int, seed: int = 1) -> Path:
     return path
 
 
-def write_shape(folder: Path, shape: str, n: int, seed: int = 1) -> tuple[Path, int]:
-    """The plan file of `shape` with `n` tasks, and its number of robots."""
+def write_shape(folder: Path, shape: str, n: int, seed: int = 1, robots: int | None = None) -> tuple[Path, int]:
+    """The plan file of `shape` with `n` tasks, and its number of robots (`robots` sets
+    it for the shapes on `work` robots; default 100, 5,000 for `robots`)."""
     rng = random.Random(seed)
-    robots = 100
+    many = robots or 5000
+    robots = robots or 100
     if shape == "chains":
         tasks = _work_tasks(n, robots, lambda i: [i - robots] if i > robots else [], lambda i: i % robots, rng)
     elif shape == "chain":
@@ -152,7 +154,7 @@ def write_shape(folder: Path, shape: str, n: int, seed: int = 1) -> tuple[Path, 
         tasks = _work_tasks(n, robots, lambda i: [] if i == 1 else [1] if i < n else list(range(2, n)),
                             lambda i: rng.randrange(robots), rng)
     elif shape == "robots":
-        robots = 5000
+        robots = many
         tasks = _work_tasks(n, robots, lambda i: sorted({rng.randrange(max(1, i - 50), i)
                                                          for _ in range(rng.randint(0, 2))}) if i > 1 else [],
                             lambda i: rng.randrange(robots), rng)
