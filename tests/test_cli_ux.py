@@ -153,6 +153,26 @@ def test_help_documents_the_exit_statuses():
     assert "3 a run that ended short of its goal" in flat
 
 
+def test_help_says_each_exit_status_once_as_the_one_table_does():
+    """`osdag --help` (read as a person reads it) lists every status of exits.CODES with
+    its meaning, in order, once; no other sentence of the help names exit codes, and the
+    README and docs/formats.md list the same statuses."""
+    from osdag.cli.exits import CODES
+
+    flat = " ".join(run("--help").output.split())
+    assert flat.count("Exit status:") == 1 and "Exit codes:" not in flat
+    said = flat[flat.index("Exit status:"):]
+    at = [said.index(f" {code} {' '.join(text.split())}") for code, text in CODES.items()]
+    assert at == sorted(at)
+    assert [int(n) for n in re.findall(r"(?:: |; )(\d+) ", said)] == list(CODES)
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    line = readme[readme.index("Exit status: 0 done"):].split(".")[0]
+    assert [int(n) for n in re.findall(r"(?:: |, )(\d+) ", line)] == [c for c in CODES if c != 130]
+    doc = (ROOT / "docs" / "formats.md").read_text()
+    table = doc[doc.index("## Exit codes"):].split("\n## ")[0]
+    assert [int(n) for n in re.findall(r"^\| `(\d+)` \|", table, re.M)] == list(CODES)
+
+
 # -- item 4: pictures and exports -------------------------------------------------------
 
 

@@ -4,10 +4,7 @@ Human-readable output goes to stdout (tables, Gantt charts); problems go to stde
 `file:line: task N: what is wrong`, with a non-zero exit and no traceback. `--json`
 prints the machine-readable object of FORMATS.md instead.
 
-Exit status (`osdag.cli.exits`, one path for every command): 0 done; 1 problems in the
-input (each printed); 2 usage (an unknown option, a bad value); 3 a run that ended
-short — a task failed or stayed blocked, or the goal does not hold; 4 an internal error;
-130 interrupted.
+Exit status: `osdag.cli.exits.CODES` (one table, one path for every command).
 
 Other parts of OSDAG add their commands through a `register(app)` function in their own
 module (`EXTENSIONS`); such a module is imported only when one of its commands runs
@@ -92,8 +89,7 @@ app = typer.Typer(
         "  osdag validate plans/task3.yaml  # every problem, by file, line and task\n"
         "  osdag bench                      # the paper's makespan table\n\n"
         "Every file kind, the --json outputs, the policies and the exit codes: formats.md "
-        "in that folder. Exit codes: 0 done, 1 a problem with the input or the run "
-        "(printed on stderr), 2 a usage error or an internal error, 130 interrupted."
+        "in that folder; the exit codes also below."
     ),
     epilog=exits.EPILOG,
     no_args_is_help=True,

@@ -1,19 +1,24 @@
 """Exit statuses of `osdag`, and the one path from an error to one.
 
+`CODES` is the one table of them: `osdag --help` prints it (`EPILOG`), the README and
+docs/formats.md say the same (tests/test_cli_ux.py and tests/test_formats_doc.py check):
+
 | status | meaning |
 | ---: | --- |
 | 0 | done: the plan is valid; the run finished every task and the goal holds |
-| 1 | problems in the input: a file, a plan, a scene, a policy that cannot run here, a model that cannot be asked — each printed on stderr as `file:line: task N: what is wrong` |
-| 2 | usage: an unknown command or option, a bad option value (Typer's own status) |
+| 1 | problems in the input: a file, a plan, a scene, a policy or an extra that cannot run here, a model that cannot be asked — each printed on stderr as `file:line: task N: what is wrong` |
+| 2 | usage: an unknown command or option, a bad option value, options that conflict or do nothing (Typer's own status) |
 | 3 | the run ended short: a task failed or stayed blocked, or the scene's goal does not hold at the end (`--json` is still printed in full) |
 | 4 | an internal error: a bug in OSDAG (`OSDAG_DEBUG=1` shows the traceback) |
+| 5 | the planner needs an answer (`osdag plan`): its questions are printed; nothing written |
 | 130 | interrupted (Ctrl-C) |
 
-Commands raise `OsdagError` (or call `fail`); `OsdagGroup`, the app's command group,
-turns every `OsdagError` into its problems on stderr and status 1, under `osdag` and
-under Typer's `CliRunner` alike; `osdag.cli.app.main` adds 4 and 130.
+Commands raise `OsdagError` or call `fail` (the one way to print problems and exit);
+`OsdagGroup`, the app's command group, turns every `OsdagError` into its problems on
+stderr and status 1, under `osdag` and under Typer's `CliRunner` alike;
+`osdag.cli.app.main` adds 4 and 130.
 
-`EPILOG` is that table for `osdag --help`; `UsageError` is what a command raises for 2.
+`UsageError` is what a command raises for 2.
 """
 
 from __future__ import annotations
@@ -26,23 +31,29 @@ from typer.core import TyperGroup
 
 from osdag.errors import OsdagError, Problem
 
-OK, INPUT, USAGE, SHORT, INTERNAL, INTERRUPTED = 0, 1, 2, 3, 4, 130
+OK, INPUT, USAGE, SHORT, INTERNAL, NEEDS_ANSWER, INTERRUPTED = 0, 1, 2, 3, 4, 5, 130
+
+#: status → what it means, in the words `osdag --help` prints
+CODES: dict[int, str] = {
+    OK: "done (valid; a run that finished every task and reached the goal; the file was written)",
+    INPUT: "problems in an input file, each printed as file:line: task N: reason (also a policy "
+           "or an extra that is not installed here, a model that cannot be asked)",
+    USAGE: "usage (unknown option or value, options that conflict or do nothing)",
+    SHORT: "a run that ended short of its goal (a task never finished or the scene's goal does not "
+           "hold; --json is still printed)",
+    INTERNAL: "an internal error (a bug: OSDAG_DEBUG=1 shows the traceback)",
+    NEEDS_ANSWER: "the planner needs an answer (osdag plan prints its questions); nothing written",
+    INTERRUPTED: "interrupted",
+}
 
 # typer's own UsageError (typer may vendor click): raised in a command, it prints
 # "Usage: …  Error: <message>" and exits 2
 UsageError = typer.BadParameter.__mro__[1]
 
-EPILOG = (
-    "Exit status: 0 done (valid; a run that finished every task and reached the goal); "
-    "1 problems in an input file, each printed as file:line: task N: reason; "
-    "2 usage (unknown option or value, options that conflict or do nothing); "
-    "3 a run that ended short of its goal (a task never finished or the scene's goal "
-    "does not hold; --json is still printed); 4 an internal error (a bug: OSDAG_DEBUG=1 "
-    "shows the traceback); 130 interrupted."
-)
+EPILOG = "Exit status: " + "; ".join(f"{code} {text}" for code, text in CODES.items()) + "."
 
-__all__ = ["OK", "INPUT", "USAGE", "SHORT", "INTERNAL", "INTERRUPTED", "EPILOG", "UsageError", "report", "fail",
-           "OsdagGroup"]
+__all__ = ["OK", "INPUT", "USAGE", "SHORT", "INTERNAL", "NEEDS_ANSWER", "INTERRUPTED", "CODES", "EPILOG",
+           "UsageError", "report", "fail", "OsdagGroup"]
 
 
 def report(problems: list[Problem] | OsdagError) -> None:

@@ -19,12 +19,10 @@ from typing import Optional
 
 import typer
 
+from osdag.cli.exits import fail
 from osdag.errors import OsdagError, printable
 
 
-def _die(msg: str, code: int = 1) -> None:
-    typer.echo(printable(f"osdag: {msg}"), err=True)
-    raise typer.Exit(code)
 
 
 def _mode(mode: Optional[str]) -> Optional[str]:
@@ -91,15 +89,15 @@ def register(app: typer.Typer) -> None:
                            replay=str(replay) if replay else None,
                            record=str(record) if record else None)
         except LLMError as e:
-            _die(str(e), 2)
+            fail(str(e), 2)
         if cfg["mode"] not in ("tasks", "goals"):
-            _die(f"unknown mode {cfg['mode']!r}; choose tasks or goals", 2)
+            fail(f"unknown mode {cfg['mode']!r}; choose tasks or goals", 2)
         if flat and cfg["mode"] != "tasks":
-            _die("--flat is for --mode tasks (goals are compiled with dependencies)", 2)
+            fail("--flat is for --mode tasks (goals are compiled with dependencies)", 2)
         if no_repair and cfg["mode"] != "tasks":
-            _die("--no-repair is for --mode tasks (goals are compiled, nothing to repair)", 2)
+            fail("--no-repair is for --mode tasks (goals are compiled, nothing to repair)", 2)
         if show_prompt and output is not None:
-            _die("--show-prompt asks no model and writes no plan: leave out -o/--output", 2)
+            fail("--show-prompt asks no model and writes no plan: leave out -o/--output", 2)
         try:
             sc = load_scene(scene, allow_outside=allow_outside)
         except OsdagError as e:
@@ -111,7 +109,7 @@ def register(app: typer.Typer) -> None:
                    inputs=inputs_of(sc))
             return
         if instruction is None or not instruction.strip():
-            _die("give the instruction (what the robots should do), or --from-goal", 2)
+            fail("give the instruction (what the robots should do), or --from-goal", 2)
         if show_prompt:
             p = build_prompt(instruction, sc, cfg["mode"], grounded=not no_grounding, flat=flat)
             typer.echo(p.text)
@@ -138,7 +136,7 @@ def register(app: typer.Typer) -> None:
                     typer.echo(printable(f"  - {pr}"), err=True)
 
         if method is not None and cfg["mode"] == "tasks":
-            _die("--method is for --mode goals (tasks mode: the model writes the task list)", 2)
+            fail("--method is for --mode goals (tasks mode: the model writes the task list)", 2)
         try:
             be = make_backend(cfg)
             if method is None:
@@ -147,14 +145,14 @@ def register(app: typer.Typer) -> None:
                             repair=not no_repair, grounded=not no_grounding, flat=flat,
                             constrained=not unconstrained, name=name, on_attempt=show)
         except LLMError as e:
-            _die(str(e))
+            fail(str(e))
         except OsdagError as e:
             for p in e.problems:
                 typer.echo(str(p), err=True)
             raise typer.Exit(1)
         if not res.ok:
             failed = sorted({c for a in res.attempts for c in a.failed_checks})
-            _die(f"no valid plan after {len(res.attempts)} attempt(s)"
+            fail(f"no valid plan after {len(res.attempts)} attempt(s)"
                  + (f" (instruction checks failed: {', '.join(failed)})" if failed else "")
                  + "; nothing written")
         if sc.goal:  # judged here, after planning: the planner never saw the goal
@@ -162,7 +160,7 @@ def register(app: typer.Typer) -> None:
 
             unmet = simulate(res.plan, "online").unmet_goals
             if unmet:
-                _die(f"the plan follows the instruction, but the scene's goal is not reached "
+                fail(f"the plan follows the instruction, but the scene's goal is not reached "
                      f"({'; '.join(unmet)}); nothing written (the goal is the judge's: planning "
                      f"never reads it)")
         _write(res.plan, scene, output, res.makespan, inputs=inputs_of(sc, replay, record))
@@ -201,9 +199,9 @@ def register(app: typer.Typer) -> None:
         arms = [a.strip() for a in planners.split(",") if a.strip()]
         bad = [a for a in arms if a not in ARMS]
         if bad:
-            _die(f"unknown planner(s) {', '.join(bad)} (known: {', '.join(ARMS)})", 2)
+            fail(f"unknown planner(s) {', '.join(bad)} (known: {', '.join(ARMS)})", 2)
         if split not in ("test", "dev", "all"):
-            _die(f"unknown split {split!r} (test, dev or all)", 2)
+            fail(f"unknown split {split!r} (test, dev or all)", 2)
         folder = bench or default_folder()
         try:
             cases = load_cases(folder, split=None if split == "all" else split,
@@ -213,13 +211,13 @@ def register(app: typer.Typer) -> None:
                 typer.echo(str(p), err=True)
             raise typer.Exit(1)
         if not cases:
-            _die(f"no benchmark cases in {folder} (split {split})", 2)
+            fail(f"no benchmark cases in {folder} (split {split})", 2)
         try:
             cfg = settings(backend=backend or "llamacpp", model=model, attempts=attempts, timeout=timeout,
                            temperature=temperature, max_tokens=max_tokens, replay=str(replay) if replay else None,
                            record=str(record) if record else None)
         except LLMError as e:
-            _die(str(e), 2)
+            fail(str(e), 2)
         made = {}
 
         def backend_for(trial: int):
@@ -233,7 +231,7 @@ def register(app: typer.Typer) -> None:
                            attempts=cfg["attempts"],
                            progress=(lambda s: typer.echo(s, err=True)) if verbose else None)
         except LLMError as e:
-            _die(str(e))
+            fail(str(e))
         rws = rows(trs)
         model_name = next((b.model for b in made.values()), None)
         if as_json:
@@ -284,10 +282,10 @@ def _from_goal(sc, instruction: Optional[str], name: str):
 
     where = str(sc.source) if sc.source else sc.name
     if not sc.goal:
-        _die(f"{where}: the scene has no goal: to compile, --from-goal needs one", 2)
+        fail(f"{where}: the scene has no goal: to compile, --from-goal needs one", 2)
     c = compile_goal(sc)
     if c.problems:
-        _die(f"{where}: the goal cannot be compiled: " + "; ".join(c.problems))
+        fail(f"{where}: the goal cannot be compiled: " + "; ".join(c.problems))
     prov = {"backend": "from-goal", "model": "none", "mode": "goals",
             "created": datetime.now(timezone.utc).replace(microsecond=0).isoformat().replace("+00:00", "Z"),
             "attempts": 0, "reasoning_seconds": 0.0, "repairs": list(c.repairs)}
@@ -298,7 +296,7 @@ def _from_goal(sc, instruction: Optional[str], name: str):
         problems = [f"task {b['id']} never runs: {b['reason']}" for b in s.blocked]
         problems += [f"the goal is not reached: {u}" for u in s.unmet_goals]
     if problems:
-        _die(f"{where}: the plan compiled from the goal does not hold: " + "; ".join(problems))
+        fail(f"{where}: the plan compiled from the goal does not hold: " + "; ".join(problems))
     return plan
 
 

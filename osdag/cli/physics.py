@@ -12,17 +12,8 @@ from typing import List, Optional
 
 import typer
 
-from osdag.cli.exits import USAGE, fail
+from osdag.cli.exits import INPUT, SHORT, USAGE, fail
 from osdag.errors import printable
-
-
-def _fail(msg: str, code: int = USAGE) -> None:
-    """A problem of these commands (status 2 unless `code`), printed as it is written.
-
-    Not `exits.fail`: that prefixes a message without a file with "osdag:", and many of
-    these messages already start with their file or are problems printed one a line."""
-    typer.echo(printable(msg), err=True)
-    raise typer.Exit(code)
 
 
 def _load(path: Path, allow_outside: bool = False):
@@ -42,7 +33,7 @@ def _need_sapien() -> None:
     try:
         import sapien  # noqa: F401
     except ImportError:
-        _fail("physics needs the sapien extra: pip install 'osdag[sapien]'")
+        fail("physics needs the sapien extra: pip install 'osdag[sapien]'", INPUT)
 
 
 def execute_cmd(
@@ -76,23 +67,23 @@ def execute_cmd(
     """
 
     if not 0.0 <= faults <= 1.0:
-        _fail(f"--faults must be a probability in [0, 1], not {faults}")
+        fail(f"--faults must be a probability in [0, 1], not {faults}", USAGE)
     if not 0.0 <= drops <= 1.0:
-        _fail(f"--drops must be a probability in [0, 1], not {drops}")
+        fail(f"--drops must be a probability in [0, 1], not {drops}", USAGE)
     if max_retries < 0:
-        _fail("--max-retries must be >= 0")
+        fail("--max-retries must be >= 0", USAGE)
     if fps <= 0:
-        _fail(f"--fps must be > 0, not {fps}")
+        fail(f"--fps must be > 0, not {fps}", USAGE)
     p = _load(plan, allow_outside)
     people = [r.id for r in p.scene.robots if r.kind == "human"]
     humans = None
     if serve is not None and people:
         ask_humans = True  # the worker pages ask them
     if people and not ask_humans:
-        _fail(f"{plan}: robot {people[0]} is a person (kind: human): run with --ask-humans")
+        fail(f"robot {people[0]} is a person (kind: human): run with --ask-humans", USAGE, file=plan)
     if ask_humans:
         if not people:
-            _fail(f"{plan}: --ask-humans: the scene has no robot of kind human")
+            fail("--ask-humans: the scene has no robot of kind human", USAGE, file=plan)
         from osdag.run.human import TerminalHumans
 
         humans = TerminalHumans(p, sys.stdin, sys.stderr if json_out else sys.stdout)
@@ -105,7 +96,7 @@ def execute_cmd(
         try:
             live = open_live(p, serve, mode="physics", policy=policy)
         except OsdagError as e:
-            _fail("\n".join(map(str, e.problems)))
+            fail(e, USAGE)
         humans = live.people or humans
     from osdag.errors import OsdagError
     from osdag.physics.execute import execute, summary
@@ -114,8 +105,8 @@ def execute_cmd(
         from osdag.physics.render import render_available
 
         if not render_available():
-            _fail("--record needs a render device (a GPU, or Mesa lavapipe: scripts/install-lavapipe.sh); "
-                  "none was found")
+            fail("--record needs a render device (a GPU, or Mesa lavapipe: scripts/install-lavapipe.sh); "
+                  "none was found", USAGE)
 
     def ev(kind, t, tid, text):
         typer.echo(f"{t:8.2f} s  {kind:<6} task {tid}: {text}", err=json_out)
@@ -127,9 +118,7 @@ def execute_cmd(
     except OsdagError as e:  # e.g. a robot model that cannot be loaded
         if live is not None:
             live.close()
-        for pr in e.problems:
-            typer.echo(str(pr), err=True)
-        raise typer.Exit(1)  # an input the physics cannot use
+        fail(e, INPUT)  # an input the physics cannot use
     except BaseException:
         if live is not None:
             live.close()
@@ -144,8 +133,10 @@ def execute_cmd(
         out = {**sched.to_json(), "critical_path": critical_path_ids(p, sched)}
         sys.stdout.write(json_text(out, indent=None) + "\n")
     else:
+        what = {t.id: t.label() for t in p.tasks}  # "pick red_cube", "place red_cube → red_bowl"
         for t in sched.tasks:
-            typer.echo(f"task {t.id:>3}  {t.robot:<10} {t.start:8.2f} → {t.end:8.2f}  {t.status}")
+            typer.echo(printable(f"task {t.id:>3}  {t.robot:<10} {t.start:8.2f} → {t.end:8.2f}  {t.status:<7} "
+                                 f"{what.get(t.id, '')}").rstrip())
         typer.echo(summary(sched))
         typer.echo(f"wall {res.wall_seconds:.1f} s, {res.real_time_factor:.1f}× real time")
     if record is not None:
@@ -154,7 +145,7 @@ def execute_cmd(
                    " (no GIF: Pillow is not installed)"), err=True)
     if live is not None:
         live.end(sched.to_json())
-    raise typer.Exit(0 if sched.extra.get("success") else 3)  # 3: the run ended short (osdag/cli/exits.py)
+    raise typer.Exit(0 if sched.extra.get("success") else SHORT)
 
 
 def calibrate_cmd(
@@ -179,7 +170,7 @@ def calibrate_cmd(
     skill with too few samples gets no manifest. Then: osdag simulate PLAN --skills OUT
     """
     if output is not None and out_old is not None and output != out_old:
-        _fail("give the folder once: --output (or its old spelling --out)")
+        fail("give the folder once: --output (or its old spelling --out)", USAGE)
     out = output or out_old or Path("calibrated")
     seen: dict[Path, Path] = {}
     for p in plans:  # the same file once (as the user wrote its path: the workspace checks see that)
@@ -208,9 +199,7 @@ def calibrate_cmd(
     try:
         res = calibrate(ps, out, policy=policy)
     except OsdagError as e:
-        for pr in e.problems:
-            typer.echo(str(pr), err=True)
-        raise typer.Exit(2)
+        fail(e, USAGE)
     typer.echo(table(res))
     written = sorted(k for k, f in res["fits"].items() if f.model is not None)
     typer.echo(f"wrote {', '.join(f'{out}/skills/{k}.yaml' for k in written) or 'no manifest'}")
