@@ -45,10 +45,14 @@ def sim_json(*args) -> dict:
 
 
 def _commands():
+    """Every command `osdag --help` lists (each built as when it runs: they are lazy)."""
     def walk(c, path):
-        if hasattr(c, "commands"):
-            for n, sub in c.commands.items():
-                yield from walk(sub, path + [n])
+        if hasattr(c, "list_commands"):
+            ctx = c.make_context("osdag", [], resilient_parsing=True)
+            for n in c.list_commands(ctx):
+                sub = c.get_command(ctx, n)
+                if sub is not None:  # an extension whose extra is not installed
+                    yield from walk(sub, path + [n])
         else:
             yield " ".join(path), c
 
@@ -147,6 +151,26 @@ def test_help_documents_the_exit_statuses():
     flat = " ".join(r.output.split())
     assert "0 done" in flat and "1 problems in an input file" in flat and "2 usage" in flat
     assert "3 a run that ended short of its goal" in flat
+
+
+def test_help_says_each_exit_status_once_as_the_one_table_does():
+    """`osdag --help` (read as a person reads it) lists every status of exits.CODES with
+    its meaning, in order, once; no other sentence of the help names exit codes, and the
+    README and docs/formats.md list the same statuses."""
+    from osdag.cli.exits import CODES
+
+    flat = " ".join(run("--help").output.split())
+    assert flat.count("Exit status:") == 1 and "Exit codes:" not in flat
+    said = flat[flat.index("Exit status:"):]
+    at = [said.index(f" {code} {' '.join(text.split())}") for code, text in CODES.items()]
+    assert at == sorted(at)
+    assert [int(n) for n in re.findall(r"(?:: |; )(\d+) ", said)] == list(CODES)
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    line = readme[readme.index("Exit status: 0 done"):].split(".")[0]
+    assert [int(n) for n in re.findall(r"(?:: |, )(\d+) ", line)] == [c for c in CODES if c != 130]
+    doc = (ROOT / "docs" / "formats.md").read_text()
+    table = doc[doc.index("## Exit codes"):].split("\n## ")[0]
+    assert [int(n) for n in re.findall(r"^\| `(\d+)` \|", table, re.M)] == list(CODES)
 
 
 # -- item 4: pictures and exports -------------------------------------------------------

@@ -4,10 +4,7 @@ Human-readable output goes to stdout (tables, Gantt charts); problems go to stde
 `file:line: task N: what is wrong`, with a non-zero exit and no traceback. `--json`
 prints the machine-readable object of FORMATS.md instead.
 
-Exit status (`osdag.cli.exits`, one path for every command): 0 done; 1 problems in the
-input (each printed); 2 usage (an unknown option, a bad value); 3 a run that ended
-short — a task failed or stayed blocked, or the goal does not hold; 4 an internal error;
-130 interrupted.
+Exit status: `osdag.cli.exits.CODES` (one table, one path for every command).
 
 Other parts of OSDAG add their commands through a `register(app)` function in their own
 module (`EXTENSIONS`); such a module is imported only when one of its commands runs
@@ -25,7 +22,7 @@ from typing import Optional
 
 import typer
 
-from osdag.cli import exits
+from osdag.cli import exits, lazy
 from osdag.cli.exits import INTERNAL, INTERRUPTED, OsdagGroup, fail, report
 from osdag.errors import OsdagError, Problem, printable
 from osdag.files.limits import MAX_NOISE_PCT, MAX_RUNS, MAX_TIME_LIMIT
@@ -39,16 +36,23 @@ EXTENSIONS = {
 
 
 class _Group(OsdagGroup):
-    """The app's commands, and those of `EXTENSIONS`, built when first asked for."""
+    """The app's commands, and those of `EXTENSIONS`, each built when first asked for
+    (`osdag.cli.lazy`: `osdag simulate` builds no other command)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        lazy.cheap(self)  # the group's own options (--version)
 
     def list_commands(self, ctx) -> list[str]:
-        return list(dict.fromkeys([*super().list_commands(ctx), *EXTENSIONS]))
+        return list(dict.fromkeys([*super().list_commands(ctx), *_DEFERRED, *EXTENSIONS]))
 
     def get_command(self, ctx, name: str):
         cmd = super().get_command(ctx, name)
+        if cmd is None and name in _DEFERRED:
+            cmd = self.commands[name] = lazy.build(_DEFERRED[name], app)
         if cmd is None and name in EXTENSIONS:
             for n, c in _extension_commands(EXTENSIONS[name]).items():
-                self.commands.setdefault(n, c)
+                self.commands.setdefault(n, lazy.cheap(c))
             cmd = super().get_command(ctx, name)
         return cmd
 
@@ -85,8 +89,7 @@ app = typer.Typer(
         "  osdag validate plans/task3.yaml  # every problem, by file, line and task\n"
         "  osdag bench                      # the paper's makespan table\n\n"
         "Every file kind, the --json outputs, the policies and the exit codes: formats.md "
-        "in that folder. Exit codes: 0 done, 1 a problem with the input or the run "
-        "(printed on stderr), 2 a usage error or an internal error, 130 interrupted."
+        "in that folder; the exit codes also below."
     ),
     epilog=exits.EPILOG,
     no_args_is_help=True,
@@ -946,6 +949,9 @@ def schema(
         typer.echo(printable(f"{kind} schema written to {output}"))
 
 
+
+#: the commands above, built when asked for (`_Group.get_command`)
+_DEFERRED = lazy.defer(app)
 
 
 def main() -> None:

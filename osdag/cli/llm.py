@@ -19,12 +19,10 @@ from typing import Optional
 
 import typer
 
+from osdag.cli.exits import fail
 from osdag.errors import OsdagError, printable
 
 
-def _die(msg: str, code: int = 1) -> None:
-    typer.echo(printable(f"osdag: {msg}"), err=True)
-    raise typer.Exit(code)
 
 
 def _mode(mode: Optional[str]) -> Optional[str]:
@@ -102,25 +100,25 @@ def register(app: typer.Typer) -> None:
             try:
                 instruction.encode("utf-8")
             except UnicodeEncodeError as e:
-                _die(f"the instruction is not UTF-8 text (a byte 0x{ord(instruction[e.start]) & 0xFF:02x} "
+                fail(f"the instruction is not UTF-8 text (a byte 0x{ord(instruction[e.start]) & 0xFF:02x} "
                      f"at character {e.start + 1}): write it in UTF-8; no model was asked", 2)
         if clash := one_path_each([("--output", output), ("--record", record)]):
-            _die(clash, 2)
+            fail(clash, 2)
         try:
             cfg = settings(backend=backend, model=model, mode=mode, attempts=attempts,
                            timeout=timeout, temperature=temperature, seed=seed, max_tokens=max_tokens,
                            replay=str(replay) if replay else None,
                            record=str(record) if record else None)
         except LLMError as e:
-            _die(str(e), 2)
+            fail(str(e), 2)
         if cfg["mode"] not in ("tasks", "goals"):
-            _die(f"unknown mode {cfg['mode']!r}; choose tasks or goals", 2)
+            fail(f"unknown mode {cfg['mode']!r}; choose tasks or goals", 2)
         if flat and cfg["mode"] != "tasks":
-            _die("--flat is for --mode tasks (goals are compiled with dependencies)", 2)
+            fail("--flat is for --mode tasks (goals are compiled with dependencies)", 2)
         if no_repair and cfg["mode"] != "tasks":
-            _die("--no-repair is for --mode tasks (goals are compiled, nothing to repair)", 2)
+            fail("--no-repair is for --mode tasks (goals are compiled, nothing to repair)", 2)
         if show_prompt and output is not None:
-            _die("--show-prompt asks no model and writes no plan: leave out -o/--output", 2)
+            fail("--show-prompt asks no model and writes no plan: leave out -o/--output", 2)
         try:
             sc = load_scene(scene, allow_outside=allow_outside)
         except OsdagError as e:
@@ -132,7 +130,7 @@ def register(app: typer.Typer) -> None:
                    inputs=inputs_of(sc))
             return
         if instruction is None or not instruction.strip():
-            _die("give the instruction (what the robots should do), or --from-goal", 2)
+            fail("give the instruction (what the robots should do), or --from-goal", 2)
         if show_prompt:
             p = build_prompt(instruction, sc, cfg["mode"], grounded=not no_grounding, flat=flat)
             typer.echo(p.text)
@@ -159,7 +157,7 @@ def register(app: typer.Typer) -> None:
                     typer.echo(printable(f"  - {pr}"), err=True)
 
         if method is not None and cfg["mode"] == "tasks":
-            _die("--method is for --mode goals (tasks mode: the model writes the task list)", 2)
+            fail("--method is for --mode goals (tasks mode: the model writes the task list)", 2)
         from osdag.errors import NeedsAnswer
 
         answers: dict[str, list[str]] = {}
@@ -181,16 +179,16 @@ def register(app: typer.Typer) -> None:
                     for question in q.questions:
                         answers[question.text] = _ask(question)
             else:
-                _die("still unresolved after 8 rounds of answers; nothing written")
+                fail("still unresolved after 8 rounds of answers; nothing written")
         except LLMError as e:
-            _die(str(e))
+            fail(str(e))
         except OsdagError as e:
             for p in e.problems:
                 typer.echo(str(p), err=True)
             raise typer.Exit(1)
         if not res.ok:
             failed = sorted({c for a in res.attempts for c in a.failed_checks})
-            _die(f"no valid plan after {len(res.attempts)} attempt(s)"
+            fail(f"no valid plan after {len(res.attempts)} attempt(s)"
                  + (f" (instruction checks failed: {', '.join(failed)})" if failed else "")
                  + "; nothing written")
         if sc.goal:  # judged here, after planning: the planner never saw the goal
@@ -237,11 +235,11 @@ def register(app: typer.Typer) -> None:
         arms = [a.strip() for a in planners.split(",") if a.strip()]
         bad = [a for a in arms if a not in ARMS]
         if bad:
-            _die(f"unknown planner(s) {', '.join(bad)} (known: {', '.join(ARMS)})", 2)
+            fail(f"unknown planner(s) {', '.join(bad)} (known: {', '.join(ARMS)})", 2)
         try:
             splits = parse_splits(split)
         except ValueError as e:
-            _die(str(e), 2)
+            fail(str(e), 2)
         folder = bench or default_folder()
         try:
             cases = load_splits(folder, splits, categories=category.split(",") if category else None)
@@ -250,13 +248,13 @@ def register(app: typer.Typer) -> None:
                 typer.echo(str(p), err=True)
             raise typer.Exit(1)
         if not cases:
-            _die(f"no benchmark cases in {folder} (split {split})", 2)
+            fail(f"no benchmark cases in {folder} (split {split})", 2)
         try:
             cfg = settings(backend=backend or "llamacpp", model=model, attempts=attempts, timeout=timeout,
                            temperature=temperature, max_tokens=max_tokens, replay=str(replay) if replay else None,
                            record=str(record) if record else None)
         except LLMError as e:
-            _die(str(e), 2)
+            fail(str(e), 2)
         made = {}
 
         def backend_for(trial: int):
@@ -270,7 +268,7 @@ def register(app: typer.Typer) -> None:
                            attempts=cfg["attempts"],
                            progress=(lambda s: typer.echo(s, err=True)) if verbose else None)
         except LLMError as e:
-            _die(str(e))
+            fail(str(e))
         rws = rows(trs)
         model_name = next((b.model for b in made.values()), None)
         if as_json:
@@ -369,10 +367,10 @@ def _from_goal(sc, instruction: Optional[str], name: str):
 
     where = str(sc.source) if sc.source else sc.name
     if not sc.goal:
-        _die(f"{where}: the scene has no goal: to compile, --from-goal needs one", 2)
+        fail(f"{where}: the scene has no goal: to compile, --from-goal needs one", 2)
     c = compile_goal(sc)
     if c.problems:
-        _die(f"{where}: the goal cannot be compiled: " + "; ".join(c.problems))
+        fail(f"{where}: the goal cannot be compiled: " + "; ".join(c.problems))
     prov = {"backend": "from-goal", "model": "none", "mode": "goals",
             "created": datetime.now(timezone.utc).replace(microsecond=0).isoformat().replace("+00:00", "Z"),
             "attempts": 0, "reasoning_seconds": 0.0, "repairs": list(c.repairs)}
@@ -383,7 +381,7 @@ def _from_goal(sc, instruction: Optional[str], name: str):
         problems = [f"task {b['id']} never runs: {b['reason']}" for b in s.blocked]
         problems += [f"the goal is not reached: {u}" for u in s.unmet_goals]
     if problems:
-        _die(f"{where}: the plan compiled from the goal does not hold: " + "; ".join(problems))
+        fail(f"{where}: the plan compiled from the goal does not hold: " + "; ".join(problems))
     return plan
 
 
