@@ -117,17 +117,20 @@ def zone_of(task: Task, robot: str, world: World, stands: dict[tuple[float, floa
 class ZoneBook:
     """The work zones of one run: which skills take one, and the windows booked."""
 
-    def __init__(self, plan: Plan):
+    def __init__(self, plan: Plan, per_task: dict[int, tuple[float, float]] | None = None):
         self.windows = {k: sk.duration.zone for k, sk in plan.scene.skills.items()
                         if sk.duration.zone is not None}
-        self.stands = stand_groups(plan.scene) if self.windows else {}
+        #: task id → its own window, where a duration source measured them (kinematic:
+        #: the executor's motions), in place of the skills' (a task not in it takes none)
+        self.per_task = None if per_task is None else dict(per_task)
+        self.stands = stand_groups(plan.scene) if self.windows or self.per_task else {}
         self.booked: dict[str, list[tuple[str, float, float]]] = {}
 
     def wait(self, task: Task, robot: str, world: World, now: float, duration: float) -> float:
         """`task`, started by `robot` at `now` for `duration` s of work in `world`, books
         its zone's window; the seconds it waits for it (0 when its skill takes no zone,
         or the zone is free when it comes)."""
-        win = self.windows.get(task.action)
+        win = self.windows.get(task.action) if self.per_task is None else self.per_task.get(task.id)
         if win is None:
             return 0.0
         z = zone_of(task, robot, world, self.stands)

@@ -14,6 +14,11 @@ returns the makespan distribution: one σ for every task, or each skill's own
 (`CALIBRATED`: the `noise_pct` that `osdag calibrate` measured in physics); with
 `faults=P`, each pick attempt also fails with probability P and is retried, as
 `osdag execute --faults P` injects faults in physics (`with_faults`).
+
+`durations` (a `Timed`) replaces the skill models' durations with another source's
+per task — `osdag.physics.kinematic`'s, the motions the executor would run — and its
+per-task zone shares; the CLI injects it (this layer imports no physics), and the
+schedule's `extra["durations"]` names the model that timed the run.
 """
 
 from __future__ import annotations
@@ -49,6 +54,23 @@ FAULT_RETRIES = 3
 #: on seeds 5–9 with other layouts' models, the dry run replaying physics' own failures
 #: erred −2.1 % (mean |error| 4.1 %) against −4.0 % (5.6 %) charging 1× (docs/physics.md)
 FAULT_COST = 1.17
+
+
+@dataclass(frozen=True)
+class Timed:
+    """Task durations from a source other than the skill manifests: `model` names it
+    ("kinematic"); `seconds` task id → seconds of work (zone waits not included; a
+    task not in it keeps its manifest duration); `zones` task id → (from, to), the
+    shares of those seconds it works over its work zone (`core.zones`)."""
+
+    model: str
+    seconds: dict[int, float]
+    zones: dict[int, tuple[float, float]] = field(default_factory=dict)
+
+    def start(self, s: Start) -> Start:
+        """`s` with this source's duration for its task (× the robot's speed is in it)."""
+        d = self.seconds.get(s.task.id)
+        return s if d is None or s.task.duration is not None else s._replace(duration=d)
 
 
 def noisy(pct: float, rng: random.Random) -> Callable[[Start], float]:
@@ -121,6 +143,7 @@ def simulate(
     max_retries: int = 0,
     feed=None,
     realtime: float | None = None,
+    durations: Timed | None = None,
 ) -> Schedule:
     """Run `plan` under `policy` (a name or a `Policy`) on a SimPy clock; return the
     schedule it gives.
@@ -133,6 +156,9 @@ def simulate(
     `feed` (an `osdag.run.events.Feed`) is told every start, end and instant, for the
     live view. `realtime` paces the clock at that many simulated seconds per wall second
     (None: as fast as it goes); time spent waiting on `outcome` (a person) does not count.
+    `durations` (a `Timed`): each task's duration from that source instead of its skill
+    model (before `perturb`), and its zone share; `extra["durations"]` says which
+    model timed the run ("manifest" without).
     """
     import simpy
 
@@ -163,10 +189,12 @@ def simulate(
         if round(env.peek(), _GRID) > end:  # the last completion of this instant
             decide(end)
 
-    zones = ZoneBook(plan)
+    zones = ZoneBook(plan, None if durations is None else durations.zones)
 
     def decide(now: float) -> None:
         for s in d.dispatch(now):
+            if durations is not None:
+                s = durations.start(s)
             dur = s.duration if perturb is None else perturb(s)
             # as in physics, a robot that comes to a zone another robot works over waits
             # there, inside its task (`core.zones`)
@@ -191,6 +219,7 @@ def simulate(
     if not d.all_done:
         sched.blocked = [{"id": b.task.id, "reason": b.reason} for b in d.blocked()]
     sched.unmet_goals = d.world.unmet_goals()
+    sched.extra["durations"] = "manifest" if durations is None else durations.model
     finish = getattr(d.policy, "finish", None)  # e.g. `optimal` adds its proven bound
     if finish is not None:
         finish(sched)
@@ -275,6 +304,7 @@ def monte_carlo(
     faults: float = 0.0,
     max_retries: int = FAULT_RETRIES,
     fault_cost: float = FAULT_COST,
+    durations: Timed | None = None,
 ) -> Distribution:
     """`runs` dry runs with every duration scaled by (1 + Normal(0, noise_pct/100));
     `noise_pct=CALIBRATED`: each skill's own σ (`skill_noise`); `faults`: each pick
@@ -290,11 +320,11 @@ def monte_carlo(
         perturb = noisy_by_skill(skill_noise(plan), rng)
     else:
         perturb = noisy(float(noise_pct), rng)
-    hooks: dict = {"perturb": perturb}
+    hooks: dict = {"perturb": perturb, "durations": durations}
     if faults:
         people = frozenset(r.id for r in plan.scene.robots if r.kind == "human")
         start, outcome = with_faults(faults, random.Random(f"osdag-faults-{seed}"), perturb, people, fault_cost)
-        hooks = {"perturb": start, "outcome": outcome, "max_retries": max_retries}
+        hooks = {"perturb": start, "outcome": outcome, "max_retries": max_retries, "durations": durations}
     spans, finished, faulted = [], [], 0
     for i in range(runs):
         s = simulate(plan, policy, **hooks)

@@ -1,0 +1,199 @@
+"""The kinematic dry run against physics, per plan, with no calibration.
+
+For every shipped plan (online, and fixed for the online/fixed ratio) and the perturbed
+layout families of `benchmarks/physics_robust.py` (shift, rotate, near-reach, shared
+bowls, cups+cutlery; `--layouts N` each), the plan is run once in physics
+(`osdag execute`, fault-free) and dry-run with kinematic durations
+(`osdag simulate --durations kinematic`: each task timed by the motion the executor
+would run, `osdag.physics.kinematic`) and with the shipped manifests (the control).
+Errors are (dry − physics) / physics. Targets (issue 26): every plan within 5 %, mean
+within 3 %; the online/fixed makespan ratio within 0.03 of physics' on task4 and task5;
+a kinematic dry run of a shipped plan ≤ 2 s cold (a fresh `osdag simulate` process, no
+cache) and ≤ 0.3 s warm (the cache filled; in-process, and the CLI process too).
+
+Physics is the expensive part (minutes on 2 shared cores): `--save-runs FILE` keeps the
+runs, `--load-runs FILE` compares against them again (a change to the dry run only;
+a change to physics needs the runs made again).
+
+Run: python benchmarks/kinematic_vs_physics.py [--layouts 1] [--save-runs F | --load-runs F]
+     [--families shipped,shift,...] [--no-timing] [--noise]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import pickle
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from osdag.files.load import load_plan  # noqa: E402
+
+PLANS = sorted(ROOT.glob("plans/task*.yaml"))
+#: the plans whose online/fixed ratio is judged, and the targets
+RATIO_PLANS = ("task4", "task5")
+PER_PLAN, MEAN, RATIO, COLD, WARM = 5.0, 3.0, 0.03, 2.0, 0.3
+
+
+def plans_to_run(layouts: int, only: set[str] | None):
+    """(family, plan, policy) of every run: the shipped plans online and fixed, the
+    families' layouts online."""
+    out = []
+    shipped = [load_plan(p) for p in PLANS]
+    if only is None or "shipped" in only:
+        for p in shipped:
+            out.append(("shipped", p, "online"))
+            out.append(("shipped", p, "fixed"))
+    if layouts > 0 and (only is None or only - {"shipped"}):
+        from physics_robust import families
+
+        for fam, plans, _drawn in families(layouts)[1:]:
+            if only is not None and fam not in only:
+                continue
+            out += [(fam, p, "online") for p in plans]
+    return out
+
+
+def physics_runs(todo, verbose: bool = True):
+    from osdag.physics.execute import execute
+
+    runs = []
+    for k, (fam, p, pol) in enumerate(todo, 1):
+        t0 = time.perf_counter()
+        s = execute(p, pol).schedule
+        if verbose:
+            print(f"[{k}/{len(todo)}] {fam} {p.name} {pol}: {s.makespan:.2f} s "
+                  f"{'ok' if s.extra.get('success') else 'FAILED'} ({time.perf_counter() - t0:.0f} s wall)",
+                  file=sys.stderr, flush=True)
+        runs.append((fam, p, pol, s))
+    return runs
+
+
+def pct(dry: float, real: float) -> float:
+    return 100.0 * (dry - real) / real
+
+
+def timing(plan_path: Path) -> dict[str, float]:
+    """Seconds of a kinematic dry run of `plan_path`: cold and warm, in a fresh CLI
+    process each (with an empty cache, then the cache it left), and in-process warm."""
+    from osdag.physics.kinematic import kinematic_durations
+
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    out = {}
+    with tempfile.TemporaryDirectory() as cache:
+        env["OSDAG_CACHE"] = cache
+        for label in ("cold", "warm"):
+            t0 = time.perf_counter()
+            r = subprocess.run([sys.executable, "-m", "osdag", "simulate", str(plan_path), "--json"],
+                               env=env, capture_output=True, text=True)
+            out[f"cli {label}"] = time.perf_counter() - t0
+            if r.returncode != 0:
+                raise SystemExit(f"simulate {plan_path} failed: {r.stderr[-400:]}")
+    plan = load_plan(plan_path)
+    kinematic_durations(plan, "online")  # fill the in-process cache
+    t0 = time.perf_counter()
+    from osdag.physics.kinematic import kinematic_simulate
+
+    kinematic_simulate(plan, "online")
+    out["in-process warm"] = time.perf_counter() - t0
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--layouts", type=int, default=1,
+                    help="layouts per shipped plan in each family (x3 for the generated families)")
+    ap.add_argument("--families", default=None,
+                    help="comma-separated families to run (shipped, shift, rotate, near-reach, shared, "
+                         "cups+cutlery); default all")
+    keep = ap.add_mutually_exclusive_group()
+    keep.add_argument("--save-runs", type=Path, metavar="FILE", help="also write the physics runs to FILE")
+    keep.add_argument("--load-runs", type=Path, metavar="FILE",
+                      help="take the physics runs from FILE (your own --save-runs: a pickle runs code as "
+                           "it loads) instead of running physics")
+    ap.add_argument("--no-timing", action="store_true", help="skip the cold/warm timing")
+    a = ap.parse_args()
+    only = None if a.families is None else set(a.families.split(","))
+    if a.load_runs:
+        try:
+            with open(a.load_runs, "rb") as f:
+                saved = pickle.load(f)
+        except (OSError, pickle.UnpicklingError, EOFError) as e:
+            raise SystemExit(f"{a.load_runs}: cannot read saved runs: {getattr(e, 'strerror', None) or e}")
+        if not isinstance(saved, dict) or "kinematic_runs" not in saved:
+            raise SystemExit(f"{a.load_runs}: not a file this benchmark's --save-runs wrote")
+        runs = [r for r in saved["kinematic_runs"] if only is None or r[0] in only]
+    else:
+        t0 = time.perf_counter()
+        runs = physics_runs(plans_to_run(a.layouts, only))
+        print(f"physics: {len(runs)} runs in {time.perf_counter() - t0:.0f} s wall", file=sys.stderr)
+        if a.save_runs:
+            with open(a.save_runs, "wb") as f:
+                pickle.dump({"kinematic_runs": runs, "layouts": a.layouts}, f)
+    report(runs)
+    if not a.no_timing:
+        print()
+        t = timing(ROOT / "plans" / "task5.yaml")
+        print("| task5, kinematic dry run | seconds | target |")
+        print("| --- | --- | --- |")
+        print(f"| cold (fresh `osdag simulate` process, empty cache) | {t['cli cold']:.2f} | ≤ {COLD:g} |")
+        print(f"| warm (fresh process, cache filled) | {t['cli warm']:.2f} | |")
+        print(f"| warm (in-process, cache filled) | {t['in-process warm']:.3f} | ≤ {WARM:g} |")
+
+
+def report(runs) -> None:
+    from osdag.physics.kinematic import kinematic_simulate
+    from osdag.run.sim import simulate
+
+    print("| family | plan | policy | physics s | kinematic dry s | error | manifest dry s | error |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    errs: list[float] = []
+    ctrl: list[float] = []
+    spans: dict[tuple[str, str, str], tuple[float, float]] = {}
+    failed = []
+    for fam, p, pol, s in runs:
+        if not s.extra.get("success"):
+            failed.append(f"{p.name} ({pol})")
+            continue
+        kin = kinematic_simulate(p, pol).makespan
+        man = simulate(p, pol).makespan
+        e, c = pct(kin, s.makespan), pct(man, s.makespan)
+        if pol == "online":
+            errs.append(e)
+            ctrl.append(c)
+        spans[(fam, p.name, pol)] = (s.makespan, kin)
+        print(f"| {fam} | {p.name} | {pol} | {s.makespan:.2f} | {kin:.2f} | {e:+.1f} % | {man:.2f} | {c:+.1f} % |")
+    if failed:
+        print(f"\nnot compared (physics did not succeed): {', '.join(failed)}")
+    a = [abs(x) for x in errs]
+    print()
+    print("| online runs | mean abs. error | max abs. error | within 5 % |")
+    print("| --- | --- | --- | --- |")
+    if a:
+        print(f"| kinematic dry run ({len(a)}) | {statistics.fmean(a):.1f} % (≤ {MEAN:g}) | {max(a):.1f} % "
+              f"(≤ {PER_PLAN:g}) | {sum(x <= PER_PLAN for x in a)}/{len(a)} |")
+        c = [abs(x) for x in ctrl]
+        print(f"| manifest dry run, the control ({len(c)}) | {statistics.fmean(c):.1f} % | {max(c):.1f} % | "
+              f"{sum(x <= PER_PLAN for x in c)}/{len(c)} |")
+    print()
+    print("| plan | physics online/fixed | kinematic dry online/fixed | difference |")
+    print("| --- | --- | --- | --- |")
+    for name in RATIO_PLANS:
+        on, fx = spans.get(("shipped", name, "online")), spans.get(("shipped", name, "fixed"))
+        if on is None or fx is None:
+            print(f"| {name} | – | – | not run |")
+            continue
+        rp, rd = on[0] / fx[0], on[1] / fx[1]
+        print(f"| {name} | {rp:.3f} | {rd:.3f} | {rd - rp:+.3f} (≤ {RATIO:g}) |")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,294 @@
+"""Kinematic durations: each task timed by the motion the executor would run, with no
+physics stepping.
+
+The dry run's skill manifests are a per-metre story; physics is the executor's skill
+handlers (`osdag.physics.skills`) choosing grasps, IK postures, straight or planned
+paths and set-down spots, each motion timed within the URDF's limits, plus the fixed
+phases (approach, close, lift, release, retreat). This module runs those very handlers
+under the executor's own loop (`execute.PhysicsRun`, same dispatcher and policy) in a
+`KinematicWorld`: the SAPIEN scene as `build` makes it, but a control tick moves
+nothing by dynamics — each arm stands where its joint drives were told to be
+(`Arm.target`), a closing hand stops at what lies between its fingers and carries it
+rigidly, an opening one sets it down on what is under it, a hand closed on a drawer's
+handle drags the tray (and what lies in it) along the slide. So every choice the
+executor makes (grasp, posture, path, spot, zone waits) and every timed phase is the
+executor's, by construction; what physics adds on top — the drives' tracking lag
+before an arm counts as arrived, fingers closing on an object at their drive's pace —
+is the drive model here (`DriveLag`), from the executor's own drive constants
+(`arm.ARM_DRIVE`, `arm.FINGER_DRIVE`) and the links' masses, not fitted to runs.
+
+`kinematic_durations(plan, policy)` gives a `run.sim.Timed` (per task: seconds of work
+without zone waits, and the share of them spent over a work zone), cached by what
+determines the motion — the plan's scene, tasks and skills, the policy and the
+physics code — in memory and on disk (`$OSDAG_CACHE`, else `~/.cache/osdag`), so a
+Monte Carlo of 500 dry runs costs one kinematic run. The arm's start pose is where its
+previous task left it, as in physics: durations follow the schedule the executor's
+loop gives (the same dispatcher), not a per-task constant.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+from osdag.model import Plan
+from osdag.physics.world import PhysicsWorld
+
+#: a closing hand takes hold of a body whose centre is this near its grasp frame (m)
+HOLD_REACH = 0.06
+#: ... or a drawer's handle this near
+HANDLE_REACH = 0.04
+#: the skills the executor has handlers for (`skills.handler`)
+MOVES = ("pick", "place", "handoff", "open", "close")
+#: bump when the model changes what it gives for the same inputs (invalidates caches)
+MODEL_VERSION = 1
+
+_MEMO: dict[str, Any] = {}
+
+
+class KinematicWorld(PhysicsWorld):
+    """A built `PhysicsWorld` whose ticks move things kinematically (see the module doc).
+
+    Made from a built world by `of` (the class of that very object changes: the scene,
+    arms and bodies stay as `build` made them)."""
+
+    @classmethod
+    def of(cls, world: PhysicsWorld) -> "KinematicWorld":
+        world.__class__ = cls
+        world._kin_init()
+        return world  # type: ignore[return-value]
+
+    def _kin_init(self) -> None:
+        import sapien
+
+        #: arm id → (object id, the object's pose in the grasp frame)
+        self.held: dict[str, tuple[str, Any]] = {}
+        #: arm id → (drawer id, grasp point, slide position then, riders and their poses)
+        self.dragging: dict[str, tuple[str, Any, float, list]] = {}
+        self._pose = sapien.Pose
+
+    # -- the tick -------------------------------------------------------------------
+
+    def step(self) -> None:
+        import numpy as np
+
+        for a in self.arms.values():
+            q = np.array(a.art.get_qpos(), dtype=float)
+            q[a.arm_idx] = a.target[a.arm_idx]
+            want = [float(j.drive_target[0]) if hasattr(j.drive_target, "__len__") else float(j.drive_target)
+                    for j in a.fingers]
+            gap_now = sum(q[i] for i in a.finger_idx)
+            closing = sum(want) < gap_now - 1e-6
+            opening = sum(want) > gap_now + 1e-6
+            a.art.set_qpos(q)  # the arm where it was told to be, fingers as they were
+            if opening:
+                self._let_go(a)
+                for k, i in enumerate(a.finger_idx):
+                    q[i] = want[k]
+            elif closing and a.id not in self.held and a.id not in self.dragging:
+                width = self._take_hold(a)
+                for k, i in enumerate(a.finger_idx):
+                    q[i] = max(want[k], min(a.finger_open[k], width / 2)) if width is not None else want[k]
+            a.art.set_qpos(q)
+            self._carry(a)
+        self.steps += self.control_every
+
+    def _take_hold(self, a) -> float | None:
+        """What closing fingers meet: the nearest object (held from now on) or drawer
+        handle (dragged); the width the fingers stop at, None when they meet nothing."""
+        import numpy as np
+
+        ee = np.asarray(a.ee_position(), dtype=float)
+        best = None
+        for oid, b in self.bodies.items():
+            if b.kind == "drawer":
+                d = float(np.linalg.norm(self.handle_position(oid) - ee))
+                if d <= HANDLE_REACH and (best is None or d < best[0]):
+                    best = (d, oid, True)
+            elif b.dynamic and oid not in self.parked and not any(h[0] == oid for h in self.held.values()):
+                d = float(np.linalg.norm(self.position(oid) - ee))
+                if d <= HOLD_REACH and (best is None or d < best[0]):
+                    best = (d, oid, False)
+        if best is None:
+            return None
+        _d, oid, handle = best
+        if handle:
+            riders = [(k, self.bodies[k].entity.pose) for k, ob in self.bodies.items()
+                      if ob.dynamic and k not in self.parked and self.is_in(k, oid)]
+            self.dragging[a.id] = (oid, ee.copy(), self.drawer_qpos(oid), riders)
+            from osdag.shapes import HANDLE_HALF
+
+            return 2 * HANDLE_HALF
+        ee_pose = a.ee_link.entity.pose
+        self.held[a.id] = (oid, ee_pose.inv() * self.bodies[oid].entity.pose)
+        return float(self.bodies[oid].spec.grip)
+
+    def _carry(self, a) -> None:
+        """The held object moves with the hand; a dragged tray follows it along its slide."""
+        import numpy as np
+
+        if a.id in self.held:
+            oid, rel = self.held[a.id]
+            self.bodies[oid].entity.set_pose(a.ee_link.entity.pose * rel)
+        if a.id in self.dragging:
+            oid, p0, q0, riders = self.dragging[a.id]
+            b = self.bodies[oid]
+            d = np.asarray(a.ee_position(), dtype=float) - p0
+            lo, hi = (float(v) for v in b.joint.limit[0])
+            q = min(max(q0 + math.cos(b.yaw) * d[0] + math.sin(b.yaw) * d[1], lo), hi)
+            b.articulation.set_qpos([q])
+            dx, dy = (q - q0) * math.cos(b.yaw), (q - q0) * math.sin(b.yaw)
+            for k, pose in riders:
+                self.bodies[k].entity.set_pose(self._pose([pose.p[0] + dx, pose.p[1] + dy, pose.p[2]], pose.q))
+
+    def _let_go(self, a) -> None:
+        """An opening hand drops what it holds onto what lies under it, and leaves a handle."""
+        self.dragging.pop(a.id, None)
+        held = self.held.pop(a.id, None)
+        if held is None:
+            return
+        oid = held[0]
+        e = self.bodies[oid].entity
+        p = e.pose.p
+        e.set_pose(self._pose([p[0], p[1], self._support(oid, p) + self.bodies[oid].spec.half[2]], e.pose.q))
+
+    def _support(self, oid: str, p) -> float:
+        """The height of what an object let go at `p` comes to rest on: a container's
+        floor (or a plain object's top) under it, a handoff stand, else the table."""
+        best = 0.0
+        low = float(p[2]) - self.bodies[oid].spec.half[2] + 0.005
+        for k, b in self.bodies.items():
+            if k == oid or k in self.parked:
+                continue
+            c, yaw, hx, hy, floor, _rim = self.inner(k)
+            dx, dy = float(p[0]) - c[0], float(p[1]) - c[1]
+            lx = math.cos(yaw) * dx + math.sin(yaw) * dy
+            ly = -math.sin(yaw) * dx + math.cos(yaw) * dy
+            if abs(lx) <= hx + 0.01 and abs(ly) <= hy + 0.01 and floor <= low:
+                best = max(best, float(floor))
+        for (x, y, top) in self.stands.values():
+            from osdag.shapes import STAND_HALF
+
+            if abs(float(p[0]) - x) <= STAND_HALF and abs(float(p[1]) - y) <= STAND_HALF and top <= low:
+                best = max(best, top)
+        return best
+
+    # -- what the skills read ---------------------------------------------------------
+
+    def contacts(self, a_names: set[str], b_name: str) -> int:
+        for a in self.arms.values():
+            if a_names != a.finger_names:
+                continue
+            held = self.held.get(a.id)
+            drag = self.dragging.get(a.id)
+            if (held and b_name == f"obj:{held[0]}") or (drag and b_name == f"obj:{drag[0]}"):
+                return len(a.finger_names)
+        return 0
+
+    def speed(self, oid: str) -> float:
+        return 0.0
+
+    def touched_by(self, names: set[str]) -> list[str]:
+        return []
+
+
+def fingerprint(plan: Plan, policy: str) -> str:
+    """A key for everything that determines the kinematic run of `plan` under `policy`:
+    the scene, the tasks and skills (as the plan's JSON gives them), the policy, the
+    model's version and the physics code's source."""
+    from osdag.files.save import plan_to_json
+
+    h = hashlib.sha256()
+    doc = plan_to_json(plan)
+    doc.pop("name", None)
+    h.update(json.dumps(doc, sort_keys=True, default=str).encode())
+    h.update(f"|{policy}|{MODEL_VERSION}|".encode())
+    here = Path(__file__).resolve().parent
+    for f in sorted(here.glob("*.py")):
+        h.update(f.read_bytes())
+    return h.hexdigest()[:32]
+
+
+def cache_dir() -> Path:
+    base = os.environ.get("OSDAG_CACHE") or os.path.join(os.path.expanduser("~"), ".cache", "osdag")
+    return Path(base) / "kinematic"
+
+
+def kinematic_run(plan: Plan, policy: str = "online"):
+    """The executor's loop over `plan` in a `KinematicWorld`: its `PhysicsResult`."""
+    from osdag.physics.build import build
+    from osdag.physics.execute import PhysicsRun
+
+    world = KinematicWorld.of(build(plan.scene))
+    return PhysicsRun(plan, policy, world=world).run()
+
+
+def timed_of(plan: Plan, schedule) -> "Any":
+    """The per-task durations (less zone waits) and zone shares a kinematic run gave."""
+    from osdag.run.sim import Timed
+
+    secs, zones = {}, {}
+    for o in schedule.extra.get("outcomes", []):
+        if o.get("status") != "done" or "seconds" not in o:
+            continue
+        s = float(o["seconds"]) - float(o.get("waited", 0.0))
+        secs[o["id"]] = s
+        z = o.get("zone")
+        if z is not None and s > 0:
+            w = float(o.get("waited", 0.0))
+            # the window physics measured includes the wait before it was granted
+            zones[o["id"]] = (max(0.0, (z[0]) / s), min(1.0, (z[1] - w) / s))
+    return Timed("kinematic", secs, zones)
+
+
+def kinematic_durations(plan: Plan, policy: str = "online", *, use_disk: bool = True):
+    """`run.sim.Timed` durations of `plan`'s tasks under `policy` by the kinematic run,
+    cached (see the module doc). An `OsdagError` when the run does not finish every task
+    (the executor would not either: its reason is named)."""
+    from osdag.errors import OsdagError, Problem
+    from osdag.run.sim import Timed
+
+    key = fingerprint(plan, policy)
+    if key in _MEMO:
+        return _MEMO[key]
+    path = cache_dir() / f"{key}.json"
+    if use_disk and path.is_file():
+        try:
+            doc = json.loads(path.read_text())
+            t = Timed(doc["model"], {int(k): float(v) for k, v in doc["seconds"].items()},
+                      {int(k): (float(v[0]), float(v[1])) for k, v in doc["zones"].items()})
+            _MEMO[key] = t
+            return t
+        except (OSError, ValueError, KeyError, TypeError, IndexError):
+            pass  # a broken cache entry is made again
+    res = kinematic_run(plan, policy)
+    undone = [o for o in res.outcomes if o.get("status") != "done"]
+    if undone:
+        o = undone[0]
+        why = o.get("reason") or "; ".join(f["reason"] for f in o.get("failures", [])) or o.get("status")
+        raise OsdagError([Problem(str(plan.source or plan.name),
+                                  f"task {o['id']}: the kinematic run of the executor's motions did not "
+                                  f"finish it ({why}); use --durations manifest")])
+    t = timed_of(plan, res.schedule)
+    _MEMO[key] = t
+    if use_disk:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_suffix(".tmp")
+            tmp.write_text(json.dumps({"model": t.model, "seconds": t.seconds,
+                                       "zones": {k: list(v) for k, v in t.zones.items()}}))
+            os.replace(tmp, path)
+        except OSError:
+            pass  # no cache where none can be written: the next run times it again
+    return t
+
+
+def kinematic_simulate(plan: Plan, policy: str = "online", **kw):
+    """The dry run (`run.sim.simulate`) with kinematic durations."""
+    from osdag.run.sim import simulate
+
+    return simulate(plan, policy, durations=kinematic_durations(plan, policy), **kw)
