@@ -169,7 +169,7 @@ def report(runs) -> None:
         if pol == "online":
             errs.append(e)
             ctrl.append(c)
-        spans[(fam, p.name, pol)] = (s.makespan, kin)
+        spans[(fam, p.name.split("-")[0], pol)] = (s.makespan, kin)
         print(f"| {fam} | {p.name} | {pol} | {s.makespan:.2f} | {kin:.2f} | {e:+.1f} % | {man:.2f} | {c:+.1f} % |")
     if failed:
         print(f"\nnot compared (physics did not succeed): {', '.join(failed)}")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import shutil
 import signal
 from pathlib import Path
@@ -14,6 +15,12 @@ import pytest
 # this process and so in the processes it starts (a Python handler becomes the default
 # action across exec, an ignored signal would stay ignored).
 signal.signal(signal.SIGINT, signal.default_int_handler)
+
+# `osdag simulate` times a plan with physics geometry by the executor's motions
+# (`--durations kinematic`) by default; the tests that quote FORMATS.md's manifest
+# makespans (22.57 s for task5, ...) keep the manifests unless they ask otherwise, as
+# subprocesses they start do (tests/test_kinematic.py clears it to test the default)
+os.environ.setdefault("OSDAG_DURATIONS", "manifest")
 
 ROOT = Path(__file__).resolve().parent.parent
 SHARED = ROOT.parent / "shared"

@@ -393,6 +393,13 @@ def _reach_table(scene) -> str:
     return printable("\n".join(lines))
 
 
+def _durations_choice(value: Optional[str]) -> Optional[str]:
+    """`--durations`: kinematic, manifest or calibrated."""
+    from osdag.cli.durations import check_choice
+
+    return check_choice(value)
+
+
 @app.command()
 def simulate(
     plan: Path = typer.Argument(..., help="The plan file to dry-run."),
@@ -451,11 +458,21 @@ def simulate(
     speed: Optional[float] = finite_option(
         None, "--speed", 0.001, 1e6, "With --serve: simulated seconds per wall second (default 1).",
     ),
+    durations: Optional[str] = typer.Option(
+        None, "--durations", callback=_durations_choice, metavar="kinematic|manifest|calibrated",
+        help="What times each task: kinematic (the motions `osdag execute` would run — grasps, IK, "
+        "paths, phases — timed without physics; cached), manifest (the skill manifests' models), "
+        "calibrated (the models in --skills DIR). Default: calibrated with --skills, else kinematic "
+        "where every task is a physics skill and the physics extra is installed, else manifest. "
+        "The output says which timed the run.",
+    ),
     allow_outside: bool = allow_outside_option(),
 ) -> None:
     """Dry-run a plan on a discrete-event clock: makespan, schedule, Gantt.
 
-    Durations are each task's `duration`, else its skill's model × the robot's speed.
+    Durations are each task's `duration`, else the motion the executor would run
+    (`--durations kinematic`, where the physics extra is installed) or its skill's model ×
+    the robot's speed (`--durations manifest`).
     Exit 0 when every task finished and the scene's goal holds, 3 when the run ends short.
 
     \b
@@ -508,6 +525,10 @@ def simulate(
             fail([Problem(str(plan), "--ask-humans: the scene has no robot of kind human")], exits.USAGE)
         hooks = dict(on_start=people.on_start, outcome=people.outcome,
                      max_retries=1 if max_retries is None else max_retries)
+    from osdag.cli.durations import resolve
+
+    model, timed, note = resolve(p, durations, skills, policy,
+                                 {} if time_limit is None else {"time_limit": time_limit})
     live = _open_live(p, serve, "dry run", policy, speed or 1.0) if serve is not None else None
     if live is not None:
         hooks = dict(feed=live.feed, realtime=speed or 1.0,
@@ -517,7 +538,10 @@ def simulate(
             hooks.update(on_start=people.on_start, outcome=people.outcome)
     try:
         pol = make_policy(policy, **({} if time_limit is None else {"time_limit": time_limit}))
-        sched = run(p, pol, **hooks)
+        sched = run(p, pol, durations=timed, **hooks)
+        sched.extra["durations"] = model
+        if note:
+            sched.extra["durations_note"] = note
     except BaseException as e:
         if live is not None:
             live.close()
@@ -527,7 +551,8 @@ def simulate(
     try:
         _report(p, plan, sched, live, as_json=as_json, gantt=gantt, histogram=histogram, trace=trace,
                 csv_out=csv_out, policy=policy, noise=noise_v, runs=runs, seed=seed or 0,
-                faults=None if faults is None else (faults, FAULT_RETRIES if max_retries is None else max_retries))
+                faults=None if faults is None else (faults, FAULT_RETRIES if max_retries is None else max_retries),
+                durations=timed)
     finally:
         if live is not None:
             live.close()
@@ -542,7 +567,7 @@ def critical_path_ids(p, sched) -> list[int]:
 
 
 def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, policy, noise, runs,
-            seed, faults=None) -> None:
+            seed, faults=None, durations=None) -> None:
     """What `simulate` prints after the run (and shows on the live page), then its exit."""
     from osdag.files.atomic import inputs_of
     from osdag.files.save import json_text
@@ -558,7 +583,7 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
     dist = None
     if runs is not None:
         try:
-            dist = _monte_carlo(p, policy, noise, runs, seed, quiet=as_json, faults=faults)
+            dist = _monte_carlo(p, policy, noise, runs, seed, quiet=as_json, faults=faults, durations=durations)
         except OsdagError as e:
             fail(e)
         if dist.incomplete:  # not the plan's fault: the draws failed a task for good
@@ -690,7 +715,7 @@ def optional_value(argv: list[str], option: str, default: str) -> list[str]:
     return out
 
 
-def _monte_carlo(plan, policy, noise, runs, seed, quiet, faults=None):
+def _monte_carlo(plan, policy, noise, runs, seed, quiet, faults=None, durations=None):
     from rich.progress import Progress
 
     from osdag.run.sim import monte_carlo
@@ -699,7 +724,7 @@ def _monte_carlo(plan, policy, noise, runs, seed, quiet, faults=None):
         job = bar.add_task(f"{runs} noisy runs", total=runs)
         return monte_carlo(
             plan, policy, noise_pct=noise, runs=runs, seed=seed,
-            progress=lambda i: bar.update(job, completed=i),
+            progress=lambda i: bar.update(job, completed=i), durations=durations,
             **({} if faults is None else {"faults": faults[0], "max_retries": faults[1]}),
         )
 
@@ -739,6 +764,12 @@ def _print_schedule(plan, sched, crit, dist, noise, seed, faults=None) -> None:
 
     robots = list(plan.scene.robot_ids)
     typer.echo(f"{plan.name} — policy {sched.policy}: makespan {sched.makespan:.2f} s")
+    if "durations" in sched.extra:
+        from osdag.cli.durations import WHAT
+
+        model = sched.extra["durations"]
+        note = sched.extra.get("durations_note")
+        typer.echo(printable(f"durations: {model} ({WHAT.get(model, model)})" + (f"; {note}" if note else "")))
     typer.echo("")
     typer.echo(terminal_gantt(sched, critical=crit, labels={t.id: t.label() for t in plan.tasks},
                               robots=robots))

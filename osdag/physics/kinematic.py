@@ -44,6 +44,9 @@ HOLD_REACH = 0.06
 HANDLE_REACH = 0.04
 #: the skills the executor has handlers for (`skills.handler`)
 MOVES = ("pick", "place", "handoff", "open", "close")
+#: a plan with more tasks than this is timed by its manifests (a kinematic run plans
+#: every motion: seconds per task)
+KINEMATIC_MOST = 2000
 #: bump when the model changes what it gives for the same inputs (invalidates caches)
 MODEL_VERSION = 1
 
@@ -196,21 +199,60 @@ class KinematicWorld(PhysicsWorld):
         return []
 
 
+#: fields that name or locate things but change no motion (left out of the key)
+_NOT_MOTION = frozenset({"source", "line", "manifest_name", "instruction", "provenance", "scene_ref"})
+
+
+def _motion_data(x):
+    """`x` (plan data, `dataclasses.asdict`) without the fields in `_NOT_MOTION`."""
+    if isinstance(x, dict):
+        return {k: _motion_data(v) for k, v in x.items() if k not in _NOT_MOTION}
+    if isinstance(x, (list, tuple)):
+        return [_motion_data(v) for v in x]
+    return x
+
+
 def fingerprint(plan: Plan, policy: str) -> str:
     """A key for everything that determines the kinematic run of `plan` under `policy`:
-    the scene, the tasks and skills (as the plan's JSON gives them), the policy, the
-    model's version and the physics code's source."""
-    from osdag.files.save import plan_to_json
+    the scene (robots, their URDFs' bytes, objects, stands), the tasks and skills, the
+    policy, the model's version and the physics code's source — not the plan's or the
+    scene's name or where their files lie."""
+    import dataclasses
 
     h = hashlib.sha256()
-    doc = plan_to_json(plan)
+    doc = _motion_data(dataclasses.asdict(plan))
     doc.pop("name", None)
+    doc["scene"].pop("name", None)
     h.update(json.dumps(doc, sort_keys=True, default=str).encode())
     h.update(f"|{policy}|{MODEL_VERSION}|".encode())
+    for r in plan.scene.robots:
+        if r.model is not None and Path(r.model).is_file():
+            h.update(Path(r.model).read_bytes())
     here = Path(__file__).resolve().parent
     for f in sorted(here.glob("*.py")):
         h.update(f.read_bytes())
     return h.hexdigest()[:32]
+
+
+def why_not(plan: Plan) -> str | None:
+    """Why `plan` cannot be timed kinematically (the reason, for a person), or None.
+    Cheap: it imports nothing heavy (sapien is only looked for)."""
+    import importlib.util
+
+    if len(plan.tasks) > KINEMATIC_MOST:
+        return f"{len(plan.tasks):,} tasks, more than the {KINEMATIC_MOST:,} a kinematic run times"
+    for r in plan.scene.robots:
+        if r.kind == "human":
+            return f"robot {r.id} is a person (kind: human): the executor has no motion to time for a person"
+    for t in plan.tasks:
+        if t.action not in MOVES:
+            return (f"task {t.id}'s skill {t.action} has no motion in physics (the executor moves "
+                    f"{', '.join(MOVES)})")
+    if all(t.duration is not None for t in plan.tasks):
+        return "every task gives its own duration"
+    if importlib.util.find_spec("sapien") is None:
+        return "the physics extra is not installed (pip install 'osdag[sapien]')"
+    return None
 
 
 def cache_dir() -> Path:
@@ -218,7 +260,7 @@ def cache_dir() -> Path:
     return Path(base) / "kinematic"
 
 
-def kinematic_run(plan: Plan, policy: str = "online"):
+def kinematic_run(plan: Plan, policy="online"):
     """The executor's loop over `plan` in a `KinematicWorld`: its `PhysicsResult`."""
     from osdag.physics.build import build
     from osdag.physics.execute import PhysicsRun
@@ -245,14 +287,15 @@ def timed_of(plan: Plan, schedule) -> "Any":
     return Timed("kinematic", secs, zones)
 
 
-def kinematic_durations(plan: Plan, policy: str = "online", *, use_disk: bool = True):
-    """`run.sim.Timed` durations of `plan`'s tasks under `policy` by the kinematic run,
-    cached (see the module doc). An `OsdagError` when the run does not finish every task
-    (the executor would not either: its reason is named)."""
+def kinematic_durations(plan: Plan, policy="online", *, key: str | None = None, use_disk: bool = True):
+    """`run.sim.Timed` durations of `plan`'s tasks under `policy` (a name, or a fresh
+    `Policy` with `key` naming it and its settings) by the kinematic run, cached (see
+    the module doc). An `OsdagError` when the run does not finish every task (the
+    executor would not either: its reason is named)."""
     from osdag.errors import OsdagError, Problem
     from osdag.run.sim import Timed
 
-    key = fingerprint(plan, policy)
+    key = fingerprint(plan, key or (policy if isinstance(policy, str) else policy.name))
     if key in _MEMO:
         return _MEMO[key]
     path = cache_dir() / f"{key}.json"

@@ -1,0 +1,85 @@
+"""`osdag simulate --durations`: which model times a dry run.
+
+* `kinematic` — each task timed by the motion the executor would run
+  (`osdag.physics.kinematic`: the same grasps, IK, paths and phases as `osdag execute`,
+  no physics stepping; cached, so repeated and Monte Carlo runs cost one). The default
+  where the plan's tasks are all physics skills and the physics extra is installed.
+* `manifest` — the skill manifests' duration models (FORMATS.md's formula). The default
+  otherwise: a plan of skills physics has no motion for (a 100k-task `work` plan) never
+  imports sapien.
+* `calibrated` — the models in `--skills DIR` (what `osdag calibrate` wrote); the default
+  with `--skills`.
+
+`OSDAG_DURATIONS` (one of the three) sets the default instead, for scripts that want
+FORMATS.md's manifest durations whatever the plan (the test suite sets `manifest`).
+
+The run lies in this layer because `run/` may not import `physics/`: the CLI asks
+physics for the durations and hands them to the dry run (`run.sim.Timed`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+CHOICES = ("kinematic", "manifest", "calibrated")
+#: the environment variable that sets the default model
+ENV = "OSDAG_DURATIONS"
+#: what each model is, in the text output
+WHAT = {
+    "kinematic": "the motions the executor would run, timed without physics",
+    "manifest": "the skill manifests' duration models",
+    "calibrated": "the models fitted in physics (--skills)",
+}
+
+
+def check_choice(value: str | None) -> str | None:
+    """typer callback: one of `CHOICES`, case-insensitive."""
+    if value is None:
+        return None
+    v = value.strip().lower()
+    if v not in CHOICES:
+        import typer
+
+        raise typer.BadParameter(f"choose kinematic, manifest or calibrated, not {value!r}")
+    return v
+
+
+def resolve(plan, choice: str | None, skills: Path | None, policy: str, settings: dict[str, Any] | None = None):
+    """(model, durations, note): the model that times the run, the `run.sim.Timed` for
+    `simulate` (None for the manifests'), and, where `kinematic` was passed over by
+    default, why. A usage error (exit 2) when the model asked for cannot time this plan."""
+    import os
+
+    from osdag.cli.app import usage_error
+
+    if choice is None and os.environ.get(ENV):
+        env = os.environ[ENV].strip().lower()
+        if env not in CHOICES:
+            usage_error(f"{ENV}={os.environ[ENV]!r}: choose kinematic, manifest or calibrated")
+        choice = env if env != "calibrated" or skills is not None else None
+    if choice == "calibrated" and skills is None:
+        usage_error("--durations calibrated times the run by the models in --skills DIR (what "
+                    "`osdag calibrate` wrote): add --skills DIR, or choose kinematic or manifest")
+    if choice in ("manifest", "calibrated"):
+        return choice, None, None
+    if choice is None and skills is not None:
+        return "calibrated", None, None
+    from osdag.physics.kinematic import why_not
+
+    why = why_not(plan)
+    if why is not None:
+        if choice == "kinematic":
+            usage_error(f"--durations kinematic cannot time {plan.source or plan.name}: {why}")
+        return "manifest", None, f"not kinematic: {why}"
+    from osdag.errors import OsdagError
+    from osdag.physics.kinematic import kinematic_durations
+    from osdag.policies.registry import make_policy
+
+    key = policy + "".join(f";{k}={v}" for k, v in sorted((settings or {}).items()))
+    try:
+        return "kinematic", kinematic_durations(plan, make_policy(policy, **(settings or {})), key=key), None
+    except OsdagError as e:
+        if choice == "kinematic":
+            raise
+        return "manifest", None, f"not kinematic: {e}"

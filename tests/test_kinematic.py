@@ -1,0 +1,197 @@
+"""Kinematic durations: the executor's motions timed without physics, in the dry run.
+
+The worked examples: a pick's kinematic duration is its planned trajectory's own timing
+(the joint move above the grasp, the planned line down, the gripper closing, the lift
+back up, the pause) added up tick by tick; the cache gives the same durations without a
+second run; `osdag simulate` says which model timed it, and a plan of skills physics
+has no motion for keeps the manifests without importing sapien.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import subprocess
+import sys
+
+import pytest
+from typer.testing import CliRunner
+
+from osdag.cli.app import app
+from osdag.core.zones import ZoneBook
+from osdag.files.load import load_plan
+from osdag.model import Task
+from osdag.run.sim import Timed, simulate
+
+from conftest import ROOT
+
+TASK1 = ROOT / "plans" / "task1.yaml"
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    """A fresh kinematic cache (memory and disk), and `--durations` left to its default."""
+    monkeypatch.setenv("OSDAG_CACHE", str(tmp_path / "cache"))
+    monkeypatch.delenv("OSDAG_DURATIONS", raising=False)
+    from osdag.physics import kinematic
+
+    monkeypatch.setattr(kinematic, "_MEMO", {})
+    return tmp_path / "cache" / "kinematic"
+
+
+def _ticks(seconds: float, dt: float) -> int:
+    """Control ticks `skills.follow` takes for a motion of `seconds` (speed 1)."""
+    return max(1, int(math.ceil(seconds / dt)))
+
+
+def test_a_pick_lasts_its_planned_trajectory_tick_by_tick(cache):
+    pytest.importorskip("sapien")
+    from osdag.physics import skills
+    from osdag.physics.build import build
+    from osdag.physics.kinematic import KinematicWorld, kinematic_run
+    from osdag.physics.motion import path_seconds
+
+    base = load_plan(TASK1)
+    plan = dataclasses.replace(base, tasks=(Task(1, "arm_a", "pick", "red_cube"),))
+    res = kinematic_run(plan)
+    (o,) = res.outcomes
+    assert o["status"] == "done" and o["waited"] == 0.0
+    # the second way: plan the same pick in a fresh world and time its pieces
+    w = KinematicWorld.of(build(plan.scene))
+    arm = w.arms["arm_a"]
+    g, rise, (q, qs) = skills.choose_grasp(w, arm, "red_cube")
+    path, _clear = skills.motion.plan(w, arm, q[arm.arm_idx], exclude=("red_cube",))
+    dt = w.tick
+    move = _ticks(max(skills.JOINT_MOVE_MIN, path_seconds(arm, path)), dt)
+    line = max(skills.line_seconds(rise), path_seconds(arm, qs))
+    down = up = _ticks(line, dt)
+    close = int(math.ceil(0.3 / dt)) + 1  # `grip(least=0.3)`: at least 0.3 s, then one tick still
+    pause = round(0.1 / dt)  # `wait(0.1)`
+    expected = (move + down + close + up + pause) * dt
+    assert o["seconds"] == pytest.approx(expected, abs=1e-6)
+    assert 2.0 < o["seconds"] < 4.0  # a pick by hand: ~1 s over, ~0.6 s down, 0.3 closing, up
+
+
+def test_durations_are_cached_in_memory_and_on_disk(cache, monkeypatch):
+    pytest.importorskip("sapien")
+    from osdag.physics import kinematic
+
+    plan = load_plan(TASK1)
+    first = kinematic.kinematic_durations(plan)
+    assert sorted(first.seconds) == [1, 2, 3, 4, 5, 6, 7, 8]
+    assert first.model == "kinematic" and set(first.zones) == {2, 4, 6, 8}  # the places, over their bowls
+
+    def no_run(*_a, **_k):
+        raise AssertionError("the cache should have answered")
+
+    monkeypatch.setattr(kinematic, "kinematic_run", no_run)
+    assert kinematic.kinematic_durations(plan) is first  # memory
+    monkeypatch.setattr(kinematic, "_MEMO", {})
+    again = kinematic.kinematic_durations(plan)  # disk
+    assert again.seconds == first.seconds and again.zones == first.zones
+    assert len(list(cache.glob("*.json"))) == 1
+    # the key is what moves: a renamed plan hits, an object moved 2 cm misses
+    renamed = dataclasses.replace(plan, name="other")
+    assert kinematic.fingerprint(renamed, "online") == kinematic.fingerprint(plan, "online")
+    objs = tuple(dataclasses.replace(o, position=(o.position[0] + 0.02, *o.position[1:]))
+                 if o.id == "red_cube" else o for o in plan.scene.objects)
+    moved = dataclasses.replace(plan, scene=dataclasses.replace(plan.scene, objects=objs))
+    assert kinematic.fingerprint(moved, "online") != kinematic.fingerprint(plan, "online")
+    assert kinematic.fingerprint(plan, "fixed") != kinematic.fingerprint(plan, "online")
+
+
+def test_the_dry_run_with_kinematic_durations_is_the_kinematic_schedule(cache):
+    pytest.importorskip("sapien")
+    from osdag.physics.kinematic import kinematic_durations, kinematic_run
+
+    plan = load_plan(TASK1)
+    run = kinematic_run(plan).schedule
+    dry = simulate(plan, durations=kinematic_durations(plan))
+    assert dry.extra["durations"] == "kinematic"
+    assert [(t.id, t.robot) for t in dry.tasks] == [(t.id, t.robot) for t in run.tasks]
+    for a, b in zip(dry.tasks, run.tasks):
+        assert (a.start, a.end) == pytest.approx((b.start, b.end), abs=1e-6)
+    # a Monte Carlo of 200 runs costs no second kinematic run, and spreads around it
+    from osdag.run.sim import monte_carlo
+
+    d = monte_carlo(plan, noise_pct=5, runs=200, durations=kinematic_durations(plan))
+    assert abs(d.mean - run.makespan) / run.makespan < 0.03
+
+
+def test_simulate_says_which_model_timed_it(cache):
+    pytest.importorskip("sapien")
+    r = CliRunner().invoke(app, ["simulate", str(TASK1), "--json"])
+    assert r.exit_code == 0, r.output
+    kin = json.loads(r.output)
+    assert kin["durations"] == "kinematic"
+    man = json.loads(CliRunner().invoke(app, ["simulate", str(TASK1), "--json", "--durations", "manifest"]).output)
+    assert man["durations"] == "manifest"
+    # FORMATS.md's formula: task 1 is a pick 0.25 m... by its manifest, as before
+    plain = simulate(load_plan(TASK1))
+    assert man["makespan"] == pytest.approx(plain.makespan) and plain.extra["durations"] == "manifest"
+    assert kin["makespan"] > man["makespan"] + 1.0  # the executor's motions take longer
+    text = CliRunner().invoke(app, ["simulate", str(TASK1)]).output
+    assert "durations: kinematic (the motions the executor would run" in text
+    r = CliRunner().invoke(app, ["simulate", str(TASK1), "--durations", "calibrated"])
+    assert r.exit_code == 2 and "--durations calibrated times the run by the models in --skills DIR" in r.output
+
+
+def _work_plan(folder):
+    """Two tasks of a `work` skill (no motion in physics), as the scale benchmark writes them."""
+    (folder / "skills").mkdir()
+    (folder / "skills" / "work.yaml").write_text(
+        "osdag: 1\nname: work\nneeds_destination: false\nduration: {base: 1.5}\npreconditions: []\neffects: []\n")
+    (folder / "robots").mkdir()
+    (folder / "robots" / "r.yaml").write_text(
+        "osdag: 1\nname: r\nkind: manipulator\nreach: 1.0\nskills: [work]\n")
+    (folder / "scene.yaml").write_text(
+        "osdag: 1\nname: s\nrobots:\n  - {id: a, manifest: robots/r.yaml, base: [0, 0, 0]}\n"
+        "objects:\n  - {id: x, kind: cube, position: [0.3, 0, 0.02]}\n")
+    (folder / "osdag.toml").write_text("")
+    (folder / "plan.yaml").write_text(
+        "osdag: 1\nname: w\nscene: scene.yaml\ntasks:\n  - {id: 1, robot: a, action: work, object: x, dependencies: []}\n"
+        "  - {id: 2, robot: a, action: work, object: x, dependencies: [1]}\n")
+    return folder / "plan.yaml"
+
+
+def test_a_plan_without_motions_keeps_the_manifests_and_never_imports_sapien(cache, tmp_path):
+    plan = _work_plan(tmp_path)
+    r = CliRunner().invoke(app, ["simulate", str(plan), "--json"])
+    assert r.exit_code == 0, r.output
+    out = json.loads(r.output)
+    assert out["durations"] == "manifest" and out["makespan"] == 3.0  # 2 × base 1.5
+    assert "task 1's skill work has no motion in physics" in out["durations_note"]
+    r = CliRunner().invoke(app, ["simulate", str(plan), "--durations", "kinematic"])
+    assert r.exit_code == 2 and "--durations kinematic cannot time" in r.output and "work" in r.output
+    code = ("import sys\nfrom osdag.cli.app import app\n"
+            f"app(['simulate', {str(plan)!r}], standalone_mode=False)\n"
+            "print('LOADED', [m for m in sys.modules if m.split('.')[0] in ('sapien', 'numpy')])")
+    env = {k: v for k, v in os.environ.items() if k != "OSDAG_DURATIONS"}
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,
+                       env=dict(env, PYTHONPATH=str(ROOT)), cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip().splitlines()[-1] == "LOADED []"
+
+
+def test_zone_windows_per_task_by_hand():
+    # two robots' places into one bowl: task 2 (arm_b) comes to the bowl 1 s into its 4 s
+    # and holds it for 2; task 1 (arm_a) holds it from 0.5 s to 3.5 s of its own 4 s
+    plan = load_plan(TASK1)
+    book = ZoneBook(plan, {1: (0.125, 0.875), 2: (0.25, 0.75)})
+    from osdag.core.world import World
+
+    w = World.initial(plan.scene)
+    t1 = Task(1, "arm_a", "place", "red_cube", "red_bowl")
+    t2 = Task(2, "arm_b", "place", "green_cube", "red_bowl")
+    assert book.wait(t1, "arm_a", w, 0.0, 4.0) == 0.0  # books 0.5..3.5
+    assert book.wait(t2, "arm_b", w, 0.0, 4.0) == pytest.approx(2.5)  # asks at 1.0, gets it at 3.5
+    assert book.wait(Task(3, "arm_a", "pick", "red_cube"), "arm_a", w, 0.0, 4.0) == 0.0  # no window of its own
+    # a Timed keeps a task's own `duration` and replaces the rest
+    from osdag.core.dispatch import Start
+
+    timed = Timed("kinematic", {1: 7.0, 2: 9.0})
+    assert timed.start(Start(t1, "arm_a", 0.0, 3.0)).duration == 7.0
+    fixed = dataclasses.replace(t2, duration=2.0)
+    assert timed.start(Start(fixed, "arm_b", 0.0, 2.0)).duration == 2.0
