@@ -11,7 +11,19 @@ Families of plans (each layout a plan of its own; none of them was tuned on):
 * shared — two arms, one or two bowls in the middle that both arms fill (a shared
   zone), cubes near each arm, everything drawn at random;
 * cups+cutlery — the original authors' Task 3, shrunk to a Panda's reach: fruit onto
-  a plate, a cup and a spoon into a drawer, then the drawer closed (random layout).
+  a plate, a cup and a spoon into a drawer, then the drawer closed (random layout);
+
+and, written for issue 27 before any change was tuned on them (arms sharing space,
+hands near walls):
+
+* crossing2 / crossing3 — every arm (task1's two, task2's three) carries a cube from
+  its own side to a bowl on the next arm's side, all at once: the carries cross;
+* walls — a cube, an apple and a banana lying 0.5–2.5 cm outside a box's or a bowl's
+  wall, sorted into them by two arms;
+* crowded — five things (fruit, a banana, cubes) into one box from both arms;
+* diag-drawer — a drawer pulled out diagonally (35–55° off the arms' axis), a banana
+  and a cube put in, closed;
+* near-base — things 18–22 cm from their picker's base (the Panda folds there).
 
 A layout is run only if `osdag validate` would accept it (schema, roll-forward, the
 scene geometry check and reach by IK); the table says how many were drawn and refused.
@@ -26,7 +38,12 @@ false done (a task reported done that the final physics state contradicts — se
 `benchmarks/physics_faults.false_dones` — plus runs reported successful with a goal
 unmet), planned moves (RRT-Connect) / all joint moves.
 
+RTF: the family's simulated over wall seconds, then the median and the lowest per run.
+The last lines: success over every family, fault-free and faulted, and the real-time
+factor per run (median, lowest) over all.
+
 Run: python benchmarks/physics_robust.py [--layouts 3] [--seeds 2] [--faults 0.2]
+     [--families all|old|new|crossing2,walls,...] [--first-layout 100]
 """
 
 from __future__ import annotations
@@ -160,15 +177,210 @@ def cups_cutlery(template: Plan, seed: int) -> Plan:
     return Plan(f"cups+cutlery~{seed}", scene, tasks)
 
 
-def families(n: int):
-    """(family name, plans accepted, layouts drawn) for each family."""
+def _base_dir(r, target):
+    """Unit vector from robot `r`'s base toward the point `target` (x, y)."""
+    dx, dy = target[0] - r.base[0], target[1] - r.base[1]
+    d = math.hypot(dx, dy) or 1.0
+    return dx / d, dy / d
+
+
+def _pick_place(tasks, robot, oid, dest, after=()):
+    n = len(tasks)
+    tasks += [Task(n + 1, robot, "pick", oid, None, tuple(after)),
+              Task(n + 2, robot, "place", oid, dest, (n + 1,))]
+    return n + 2
+
+
+def crossing(template: Plan, seed: int) -> Plan:
+    """Carries that cross: every arm picks a cube on its own side and puts it into a
+    bowl on the next arm's side, all at once (two arms: task1's, facing each other;
+    three: task2's). The wrists meet over the middle unless the arms wait or detour."""
+    rng = random.Random(seed)
+    rs = template.scene.robots
+    cx = sum(r.base[0] for r in rs) / len(rs)
+    cy = sum(r.base[1] for r in rs) / len(rs)
+    colors = ["red", "green", "blue", "yellow", "purple", "orange"]
+    objs, tasks, goal = [], [], []
+
+    def free(x, y, r):
+        return all(math.hypot(x - o.position[0], y - o.position[1]) > r + (0.09 if o.kind == "bowl" else 0.03) + 0.05
+                   for o in objs)
+    for k, r in enumerate(rs):
+        nxt = rs[(k + 1) % len(rs)]
+        ux, uy = _base_dir(r, (cx, cy))
+        for _ in range(100):  # the cube: 28–42 cm out, up to 0.6 rad off the line to the middle
+            a = math.atan2(uy, ux) + rng.uniform(-0.6, 0.6)
+            d = rng.uniform(0.28, 0.42)
+            x, y = r.base[0] + d * math.cos(a), r.base[1] + d * math.sin(a)
+            if free(x, y, 0.03):
+                break
+        cube = SceneObject(f"{colors[k]}_cube", "cube", (x, y, 0.02), color=colors[k])
+        objs.append(cube)
+        vx, vy = _base_dir(nxt, (cx, cy))
+        for _ in range(100):  # the bowl: on the next arm's side of the middle, 12–20 cm from it
+            e, side = rng.uniform(0.12, 0.20), rng.uniform(-0.10, 0.10)
+            x, y = cx - vx * e - vy * side, cy - vy * e + vx * side
+            if free(x, y, 0.09) and math.hypot(x - r.base[0], y - r.base[1]) < NEAR_REACH:
+                break
+        bowl = SceneObject(f"{colors[k]}_bowl", "bowl", (x, y, 0.03), color=colors[k])
+        objs.append(bowl)
+        _pick_place(tasks, r.id, cube.id, bowl.id)
+        goal.append(Goal(cube.id, inside=bowl.id))
+    scene = dataclasses.replace(template.scene, name=f"cross{len(rs)}-{seed}", objects=tuple(objs),
+                                goal=tuple(goal), handoffs=(), source=None)
+    return Plan(f"crossing{len(rs)}~{seed}", scene, tuple(tasks))
+
+
+def near_walls(template: Plan, seed: int) -> Plan:
+    """Hands near walls: a box and a bowl, and things lying 0.5–2.5 cm outside their
+    walls (a cube, an apple, a banana along the wall), sorted into them by two arms."""
+    rng = random.Random(seed)
+    a, b = _robots(template)
+    box = SceneObject("box", "box", (rng.uniform(0.10, 0.30), rng.uniform(-0.08, 0.08), 0.05))
+    bowl = SceneObject("bowl", "bowl", (rng.uniform(-0.35, -0.15), rng.uniform(-0.08, 0.08), 0.03))
+    bh, wh = 0.14, 0.09
+
+    def beside(c, half, r_half, side_y):
+        """A point `r_half` + a gap outside container `c`'s wall on side `side_y` (±1),
+        somewhere along that wall."""
+        gap = rng.uniform(0.005, 0.025)
+        return (c.position[0] + rng.uniform(-half + 0.03, half - 0.03), c.position[1] + side_y * (half + gap + r_half))
+    objs = [box, bowl]
+    tasks, goal = [], []
+    x, y = beside(box, bh, 0.02, -1)
+    objs.append(SceneObject("red_cube", "cube", (x, y, 0.02), color="red"))
+    _pick_place(tasks, a.id, "red_cube", "bowl")
+    x, y = beside(bowl, wh, 0.035, -1)
+    objs.append(SceneObject("apple", "apple", (x, y, 0.035), color="red"))
+    _pick_place(tasks, a.id, "apple", "box", after=(2,))
+    # the banana lies along x: its end toward the box's +x wall (the fingers close across it)
+    gap = rng.uniform(0.005, 0.025)
+    objs.append(SceneObject("banana", "banana", (box.position[0] + bh + gap + 0.07,
+                                                 box.position[1] + rng.uniform(0.0, bh - 0.03), 0.018),
+                            color="yellow"))
+    _pick_place(tasks, b.id, "banana", "box", after=(4,))
+    x, y = beside(bowl, wh, 0.02, 1)
+    objs.append(SceneObject("green_cube", "cube", (x, y, 0.02), color="green"))
+    _pick_place(tasks, b.id, "green_cube", "bowl", after=(2,))
+    goal = [Goal("red_cube", inside="bowl"), Goal("apple", inside="box"), Goal("banana", inside="box"),
+            Goal("green_cube", inside="bowl")]
+    scene = dataclasses.replace(template.scene, name=f"walls{seed}", objects=tuple(objs), goal=tuple(goal),
+                                handoffs=(), source=None)
+    return Plan(f"walls~{seed}", scene, tuple(tasks))
+
+
+def crowded(template: Plan, seed: int) -> Plan:
+    """A crowded destination: five things (an apple, an orange, a banana, two cubes)
+    into one box from both arms, in turn; the last go where the first left room."""
+    rng = random.Random(seed)
+    a, b = _robots(template)
+    box = SceneObject("box", "box", (rng.uniform(-0.10, 0.10), rng.uniform(-0.05, 0.05), 0.05))
+    things = [("apple", "apple", 0.035, a), ("red_cube", "cube", 0.02, a), ("orange", "orange", 0.03, b),
+              ("banana", "banana", 0.018, b), ("blue_cube", "cube", 0.02, a)]
+    objs, tasks, goal = [box], [], []
+    used = [(box.position[0], box.position[1], 0.16)]
+    last = {}
+    for oid, kind, hz, r in things:
+        side = -1 if r is a else 1
+        for _ in range(50):
+            ang, dist = rng.uniform(-1.0, 1.0), rng.uniform(0.30, 0.50)
+            x, y = r.base[0] + dist * math.sin(ang), r.base[1] - side * dist * math.cos(ang)
+            if all(math.hypot(x - u, y - v) > rr + 0.08 for u, v, rr in used):
+                break
+        used.append((x, y, 0.0))
+        objs.append(SceneObject(oid, kind, (x, y, hz)))
+        end = _pick_place(tasks, r.id, oid, "box", after=(last[r.id],) if r.id in last else ())
+        last[r.id] = end
+        goal.append(Goal(oid, inside="box"))
+    scene = dataclasses.replace(template.scene, name=f"crowded{seed}", objects=tuple(objs), goal=tuple(goal),
+                                handoffs=(), source=None)
+    return Plan(f"crowded~{seed}", scene, tuple(tasks))
+
+
+def diagonal_drawer(template: Plan, seed: int) -> Plan:
+    """A drawer in a corner whose tray pulls out diagonally (toward the arms' middle,
+    35–55° off their axis), opened by the arm near it, a banana and a cube put in, closed
+    (task3's arms; the other arm's cube goes into a bowl meanwhile)."""
+    rng = random.Random(seed)
+    a, b = _robots(template)
+    sgn = rng.choice((-1, 1))
+    ang = sgn * rng.uniform(math.radians(35), math.radians(55))
+    dist = rng.uniform(0.48, 0.56)
+    cx = (a.base[0] + b.base[0]) / 2
+    cy = (a.base[1] + b.base[1]) / 2
+    drawer = SceneObject("drawer", "drawer", (cx + dist * math.cos(ang), cy + dist * math.sin(ang), 0.15),
+                         state={"open": False})
+    near = b if ang > 0 else a
+    far = a if near is b else b
+    sb = 1 if near is b else -1
+    objs = [drawer,
+            SceneObject("banana", "banana", (rng.uniform(-0.35, -0.15), near.base[1] - sb * rng.uniform(0.28, 0.38),
+                                             0.018), color="yellow"),
+            SceneObject("red_cube", "cube", (rng.uniform(-0.05, 0.10), near.base[1] - sb * rng.uniform(0.30, 0.40),
+                                             0.02), color="red"),
+            SceneObject("blue_cube", "cube", (rng.uniform(-0.1, 0.2), far.base[1] + sb * rng.uniform(0.28, 0.38),
+                                              0.02), color="blue"),
+            SceneObject("bowl", "bowl", (rng.uniform(-0.4, -0.25), far.base[1] + sb * rng.uniform(0.3, 0.4), 0.03))]
+    T = Task
+    tasks = (T(1, near.id, "open", "drawer", None, ()),
+             T(2, near.id, "pick", "banana", None, (1,)), T(3, near.id, "place", "banana", "drawer", (2,)),
+             T(4, near.id, "pick", "red_cube", None, (3,)), T(5, near.id, "place", "red_cube", "drawer", (4,)),
+             T(6, near.id, "close", "drawer", None, (5,)),
+             T(7, far.id, "pick", "blue_cube", None, ()), T(8, far.id, "place", "blue_cube", "bowl", (7,)))
+    goal = (Goal("banana", inside="drawer"), Goal("red_cube", inside="drawer"), Goal("drawer", state={"open": False}),
+            Goal("blue_cube", inside="bowl"))
+    scene = dataclasses.replace(template.scene, name=f"diagonal{seed}", objects=tuple(objs), goal=goal,
+                                handoffs=(), source=None)
+    return Plan(f"diag-drawer~{seed}", scene, tasks)
+
+
+def near_base(template: Plan, seed: int) -> Plan:
+    """Objects 18–22 cm from their picker's base (where the Panda folds), put into a
+    bowl 35–50 cm out; two arms."""
+    rng = random.Random(seed)
+    a, b = _robots(template)
+    objs, tasks, goal = [], [], []
+    for k, (r, oid, kind, hz) in enumerate(((a, "red_cube", "cube", 0.02), (b, "apple", "apple", 0.035),
+                                            (a, "banana", "banana", 0.018), (b, "green_cube", "cube", 0.02))):
+        side = -1 if r is a else 1
+        for _ in range(100):
+            ang, dist = rng.uniform(-1.2, 1.2), rng.uniform(0.18, 0.22)
+            x, y = r.base[0] + dist * math.sin(ang), r.base[1] - side * dist * math.cos(ang)
+            if all(math.hypot(x - o.position[0], y - o.position[1]) > 0.10 for o in objs):
+                break
+        objs.append(SceneObject(oid, kind, (x, y, hz)))
+    bowls = [SceneObject("bowl_a", "bowl", (rng.uniform(-0.30, -0.05), a.base[1] + rng.uniform(0.35, 0.45), 0.03)),
+             SceneObject("bowl_b", "bowl", (rng.uniform(0.05, 0.30), b.base[1] - rng.uniform(0.35, 0.45), 0.03))]
+    last = {}
+    for o, r, bowl in zip(objs, (a, b, a, b), ("bowl_a", "bowl_b", "bowl_a", "bowl_b")):
+        last[r.id] = _pick_place(tasks, r.id, o.id, bowl, after=(last[r.id],) if r.id in last else ())
+        goal.append(Goal(o.id, inside=bowl))
+    scene = dataclasses.replace(template.scene, name=f"nearbase{seed}", objects=tuple(bowls + objs),
+                                goal=tuple(goal), handoffs=(), source=None)
+    return Plan(f"near-base~{seed}", scene, tuple(tasks))
+
+
+OLD_FAMILIES = ("shipped", "shift", "rotate", "near-reach", "shared", "cups+cutlery")
+NEW_FAMILIES = ("crossing2", "crossing3", "walls", "crowded", "diag-drawer", "near-base")
+
+
+def families(n: int, only=OLD_FAMILIES + NEW_FAMILIES, first: int = 100):
+    """(family name, plans accepted, layouts drawn) for each family in `only`; the
+    generated layouts are drawn with seeds from `first` + 1 on."""
     shipped = [load_plan(p) for p in PLANS]
     t1 = next(p for p in shipped if p.name.startswith("task1"))
+    t2 = next(p for p in shipped if p.name.startswith("task2"))
     t3 = next(p for p in shipped if p.name.startswith("task3"))
-    out = [("shipped", shipped, len(shipped))]
+    out = [("shipped", shipped, len(shipped))] if "shipped" in only else []
     for name, make, bases in (("shift", lambda p, k: perturbed(p, k), shipped),
                               ("rotate", rotated, shipped), ("near-reach", near_reach, shipped),
-                              ("shared", shared, [t1]), ("cups+cutlery", cups_cutlery, [t3])):
+                              ("shared", shared, [t1]), ("cups+cutlery", cups_cutlery, [t3]),
+                              # issue 27: shared space and walls (written before any tuning on them)
+                              ("crossing2", crossing, [t1]), ("crossing3", crossing, [t2]),
+                              ("walls", near_walls, [t1]), ("crowded", crowded, [t1]),
+                              ("diag-drawer", diagonal_drawer, [t3]), ("near-base", near_base, [t1])):
+        if name not in only:
+            continue
         plans, drawn = [], 0
         for bi, base in enumerate(bases):
             per = n if len(bases) > 1 else n * 3
@@ -178,7 +390,7 @@ def families(n: int):
                 k += 1
                 drawn += 1
                 try:
-                    p = make(base, 100 + k + 1000 * bi)
+                    p = make(base, first + k + 1000 * bi)
                 except ValueError:
                     continue
                 if accepted(p):
@@ -195,20 +407,31 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=2)
     ap.add_argument("--faults", type=float, default=0.2)
     ap.add_argument("--drops", type=float, default=0.0)
+    ap.add_argument("--families", default="all", help="comma-separated families to run (all; old: "
+                    + ",".join(OLD_FAMILIES) + "; new: " + ",".join(NEW_FAMILIES) + ")")
+    ap.add_argument("--first-layout", type=int, default=100, help="the generated layouts' seeds start "
+                    "after this (another value: layouts nobody has run)")
     ap.add_argument("-v", "--verbose", action="store_true", help="print every failed run's reasons")
     a = ap.parse_args()
     from osdag.physics.execute import execute
 
     print(f"layouts {a.layouts} per plan, seeds 0..{a.seeds - 1}, faults P = {a.faults}, drops Q = {a.drops}")
     head = (f"{'family':<13} {'P':>4} {'plans':>5} {'refused':>7} {'runs':>4} {'success':>8} "
-            f"{'faults':>6} {'recov.':>6} {'retries':>7} {'makespan':>8} {'RTF':>6} {'false done':>10} {'planned':>9}")
+            f"{'faults':>6} {'recov.':>6} {'retries':>7} {'makespan':>8} {'RTF':>6} {'med':>5} {'min':>5} {'false done':>10} {'planned':>9}")
     print(head)
     print("-" * len(head))
     three = []
-    for fam, plans, drawn in families(a.layouts):
+    every = {False: [], True: []}  # fault-free / faulted: (success, real-time factor, plan)
+    false_total = 0
+    only = (OLD_FAMILIES + NEW_FAMILIES if a.families == "all" else OLD_FAMILIES if a.families == "old"
+            else NEW_FAMILIES if a.families == "new" else tuple(a.families.split(",")))
+    unknown = [f for f in only if f not in OLD_FAMILIES + NEW_FAMILIES]
+    if unknown:
+        ap.error(f"unknown family {unknown[0]!r} (known: {', '.join(OLD_FAMILIES + NEW_FAMILIES)})")
+    for fam, plans, drawn in families(a.layouts, only, a.first_layout):
         for p_fault in (0.0, a.faults):
             runs = ok = false = injected = 0
-            recs, retries, spans, sim, wall = [], [], [], 0.0, 0.0
+            recs, retries, spans, sim, wall, rtfs = [], [], [], 0.0, 0.0, []
             planned = moves = 0
             failed = []
             for plan in plans:
@@ -224,6 +447,8 @@ def main() -> None:
                     spans.append(res.makespan)
                     sim += res.makespan
                     wall += res.wall_seconds
+                    rtfs.append(res.makespan / max(res.wall_seconds, 1e-9))
+                    every[p_fault > 0].append((res.success, rtfs[-1], plan.name))
                     m = res.world.motion
                     planned += m.planned
                     moves += m.planned + m.straight + m.unplanned
@@ -238,14 +463,26 @@ def main() -> None:
                 continue
             print(f"{fam:<13} {p_fault:>4.2f} {len(plans):>5} {drawn - len(plans):>7} {runs:>4} "
                   f"{100 * ok / runs:>7.1f}% {injected / runs:>6.2f} {statistics.mean(recs):>6.2f} {statistics.mean(retries):>7.2f} "
-                  f"{statistics.mean(spans):>7.1f}s {sim / max(wall, 1e-9):>5.1f}x {false:>10} "
+                  f"{statistics.mean(spans):>7.1f}s {sim / max(wall, 1e-9):>5.1f}x {statistics.median(rtfs):>4.1f}x "
+                  f"{min(rtfs):>4.1f}x {false:>10} "
                   f"{planned:>4}/{moves:<4}", flush=True)
+            false_total += false
             if a.verbose:
                 for f in failed:
                     print(f"    {f}")
     if three:
         s, w = sum(x for x, _ in three), sum(y for _, y in three)
         print(f"three arms (task2 and its layouts): {len(three)} runs, real-time factor {s / w:.1f}x")
+    for faulted, name in ((False, "fault-free"), (True, f"faults P = {a.faults}")):
+        runs = every[faulted]
+        if runs:
+            print(f"all families, {name}: {sum(r[0] for r in runs)}/{len(runs)} succeeded "
+                  f"({100 * sum(r[0] for r in runs) / len(runs):.1f} %)")
+    allr = every[False] + every[True]
+    if allr:
+        worst = min(allr, key=lambda r: r[1])
+        print(f"real-time factor per run: median {statistics.median(r[1] for r in allr):.1f}x, "
+              f"lowest {worst[1]:.1f}x ({worst[2]}); false done {false_total}")
 
 
 if __name__ == "__main__":
