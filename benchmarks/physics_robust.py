@@ -27,8 +27,9 @@ hands near walls):
 
 A layout is run only if `osdag validate` would accept it (schema, roll-forward, the
 scene geometry check and reach by IK); the table says how many were drawn and refused.
-Every plan runs fault-free and with faults P (each pick's hand opens mid-lift with
-probability P; `--drops Q` also each carry's), seeds 0..S-1.
+Every plan runs fault-free (once: the seed draws only the faults) and with faults P
+(each pick's hand opens mid-lift with probability P; `--drops Q` also each carry's),
+seeds 0..S-1.
 
 Columns: P (fault probability), plans, refused (layouts drawn that validate refused),
 runs, success (every task done and the goal holding in the final physics poses),
@@ -435,7 +436,8 @@ def main() -> None:
             planned = moves = 0
             failed = []
             for plan in plans:
-                for seed in range(a.seeds):
+                # fault-free, the seed changes nothing (it draws only the faults): one run
+                for seed in range(a.seeds if p_fault else 1):
                     res = execute(plan, seed=seed, faults=p_fault, drops=a.drops if p_fault else 0.0)
                     runs += 1
                     ok += res.success
