@@ -42,28 +42,20 @@ from typing import Generator
 
 from osdag.physics.arm import Arm
 from osdag.physics.geometry import hand_tilt, hand_yaw
-from osdag.physics.grasps import blocked_by, candidates, first_hit, hand_box
 from osdag.physics import motion
-from osdag.physics.motion import MINJERK_PEAK, body_of, path_seconds
+from osdag.physics.motion import path_seconds
+# the planning halves, re-exported: skills.plan_descent, skills.choose_grasp, ... as before
+from osdag.physics.lines import (  # noqa: F401
+    APPROACH, DESCENT_STEP, LINE_MIN, LINE_SPEED, MAX_JUMP, SLOW_LINE, line_seconds, plan_descent, plan_line)
+from osdag.physics.choose import (  # noqa: F401
+    GRASP_SLACK, RISES, SLOW_COST, TRAVEL_COST, choose_grasp, choose_setdown, grasp_score)
 from osdag.shapes import DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_OPEN_TO
 from osdag.physics.world import PhysicsWorld
 
-#: Cartesian speed (m/s) of straight lines; joint speeds and accelerations are bounded
-#: by the URDF's velocity and effort limits (`osdag.physics.motion.path_seconds`)
-LINE_SPEED = 0.30
-#: the shortest joint-space move and straight line (s), however short the way
+#: the shortest joint-space move (s), however short the way
 JOINT_MOVE_MIN = 0.4
-LINE_MIN = 0.3
-APPROACH = 0.10  # height of the approach point above a grasp (m)
 #: the held object's bottom this far above what it passes over (m)
 CARRY_CLEARANCE = 0.10
-#: IK spacing (m) of a planned descent onto a grasp, and the most any joint may move
-#: (rad) between two of its steps (more: IK jumped to another branch)
-DESCENT_STEP = 0.005
-MAX_JUMP = 0.25
-#: a planned line down slower than this many times `line_seconds` sends `plan_descent`
-#: on to the other IK postures above the grasp for a quicker one
-SLOW_LINE = 1.5
 #: how long (s) the arm lowering an object to its release height waits to arrive there
 #: before it lets go (blocked by the floor a few millimetres early, it would wait 1 s)
 RELEASE_SETTLE = 0.25
@@ -135,11 +127,6 @@ def follow(world: PhysicsWorld, arm: Arm, waypoints, seconds: float, what: str =
     return Outcome(True)
 
 
-def line_seconds(metres: float) -> float:
-    """How long a straight line of `metres` takes at `LINE_SPEED` (min-jerk peak)."""
-    return max(LINE_MIN, MINJERK_PEAK * metres / LINE_SPEED)
-
-
 def joint_move(world: PhysicsWorld, arm: Arm, q_goal, what: str = "its goal", *, exclude=(),
                held=None) -> Ticks:
     """A joint-space move from where the arm is to arm joints `q_goal`: the straight
@@ -168,31 +155,6 @@ def move_to(world: PhysicsWorld, arm: Arm, pos, yaw: float, what: str, *, exclud
     return (yield from joint_move(world, arm, q[arm.arm_idx], what, exclude=exclude, held=held))
 
 
-def plan_line(arm: Arm, q_start, start, end, yaw: float, step: float = 0.02, tilt: float = 0.0,
-              max_jump: float | None = None):
-    """The joint path of a straight Cartesian line of the grasp frame from `start` (where
-    full joint positions `q_start` put it) to `end`: (path, None), or (None, the first
-    point on the line with no IK solution — or, with `max_jump`, where a joint would
-    jump by more than that between two steps: IK switching branches, a wrist flip)."""
-    import numpy as np
-
-    start = np.asarray(start, dtype=float)
-    end = np.asarray(end, dtype=float)
-    dist = float(np.linalg.norm(end - start))
-    n = max(1, int(math.ceil(dist / step)))
-    seed = np.asarray(q_start, dtype=float)
-    qs = [seed[arm.arm_idx]]
-    for k in range(1, n + 1):
-        p = start + (end - start) * k / n
-        q = arm.ik(p, yaw, seed=seed, tilt=tilt)
-        if q is None or (max_jump is not None
-                         and float(np.max(np.abs(q[arm.arm_idx] - qs[-1]))) > max_jump):
-            return None, p
-        seed = q
-        qs.append(q[arm.arm_idx])
-    return qs, None
-
-
 def follow_line(world: PhysicsWorld, arm: Arm, qs, metres: float, what: str, settle: float = 1.0) -> Ticks:
     """Follow the joint path `qs` of a planned straight line `metres` long, at
     `LINE_SPEED` or slower where the joints need it."""
@@ -213,58 +175,6 @@ def line_to(world: PhysicsWorld, arm: Arm, pos, yaw: float, what: str, step: flo
                           f"[{p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}] on a line)")
     yield from follow_line(world, arm, qs, dist, what, settle)
     return Outcome(True)
-
-
-def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, nearest_only: bool = False,
-                 quickest: bool = False, flip: bool = True):
-    """Joint positions above a grasp point and the joint path of the straight line
-    down from there, planned before the arm moves; None when there is none.
-
-    The IK solution above nearest the arm's current joints is tried first; when no
-    straight line down exists from it (an arm left in an odd posture by a failed try),
-    the solution nearest the home posture, then ones from the other IK seeds — unless
-    `nearest_only` (those may be far round from where the arm is). With `quickest` (a
-    pick), a workable line that is slow (more than `SLOW_LINE` times `line_seconds`: a
-    posture reached by a long turn can need a lot of joint travel to go straight down)
-    sends it on to the next posture too, and of those with a line the quickest wins: the
-    joint move there plus the line down and back up, each timed by `motion.path_seconds`.
-    (Not for a place: its posture above decides how the wrist meets the destination.)
-    `flip` as for `Arm.ik`: the hand at `yaw` or half a turn round, whichever is nearer."""
-    import numpy as np
-
-    now = arm.qpos()[arm.arm_idx]
-    least = line_seconds(float(np.linalg.norm(np.asarray(above, dtype=float) - np.asarray(grasp, dtype=float))))
-    best = None  # (seconds, q, qs)
-    tried = []
-
-    def cands():
-        yield arm.ik(above, yaw, flip=flip, tilt=tilt)
-        if nearest_only:
-            return
-        yield arm.ik(above, yaw, seed=arm.home, flip=flip, tilt=tilt)
-        for extra in arm.seed_poses[1:]:
-            yield arm.ik(above, yaw, seed=arm.seeded(extra), flip=flip, tilt=tilt)
-    for q in cands():
-        if q is None or any(float(abs(q - t).max()) < 1e-3 for t in tried):
-            continue
-        tried.append(q)
-        if best is not None and path_seconds(arm, [now, q[arm.arm_idx]]) + 2 * least >= best[0]:
-            continue  # even a quick line down could not make this posture the quickest
-        # fine steps: close to the base a 2 cm step in joint space bows the line by a
-        # centimetre or more, enough for a finger to knock the object away
-        qs, _p = plan_line(arm, q, above, grasp, yaw, step=DESCENT_STEP, tilt=tilt, max_jump=MAX_JUMP)
-        # a descent that folds the wrist into the arm's own base column stalls there
-        if qs is None or any(body_of(arm).self_clash(v) for v in qs[::4] + [qs[-1]]):
-            continue
-        if not quickest:
-            return q, qs
-        line = max(least, path_seconds(arm, qs))  # as `follow_line` times it
-        secs = path_seconds(arm, [now, q[arm.arm_idx]]) + 2 * line
-        if best is None or secs < best[0]:
-            best = (secs, q, qs)
-        if line <= SLOW_LINE * least:  # the first workable posture, or a quick one
-            break
-    return None if best is None else best[1:]
 
 
 def descend(world: PhysicsWorld, arm: Arm, above, grasp, plan, what: str) -> Ticks:
@@ -331,82 +241,6 @@ def _fail(world: PhysicsWorld, arm: Arm, reason: str) -> Ticks:
 def _hand_yaw(arm: Arm) -> float:
     return hand_yaw(arm.ee_link.entity.pose.q)
 
-
-def choose_grasp(world: PhysicsWorld, arm: Arm, oid: str):
-    """The best grasp of `oid` for `arm` that is clear of everything else and has a
-    planned descent: (grasp, rise, plan), or (None, why not).
-
-    Of the workable grasps costing at most `GRASP_SLACK` more than the cheapest one,
-    the one with the least `grasp_score` (its cost plus `TRAVEL_COST` per radian of the
-    largest joint move to above it plus `SLOW_COST` per second its line down and back up
-    is slow) wins: of two grasps alike but for the sign of the
-    hand's tilt, the one the wrist turns 0.8 rad for, not 2.3 (the slow turn would be
-    made again on the way home). Grasps that failed on this object before come last
-    (`PhysicsWorld.failed_grasps`)."""
-    body = world.bodies[oid]
-    p0 = world.position(oid)
-    cands = candidates(body.kind, p0, world.object_yaw(oid), world.lying_axis(oid), arm.robot.base)
-    banned = world.failed_grasps.get(oid, set())
-    obstacles = world.boxes(exclude=(oid,))
-    q_now = arm.arm_qpos()
-    blocked: dict[str, int] = {}
-    unreached = 0
-    for group in ([g for g in cands if g.label not in banned], [g for g in cands if g.label in banned]):
-        workable = []  # (score, order, grasp, rise, plan)
-        for g in group:
-            if workable and g.cost > workable[0][2].cost + GRASP_SLACK:
-                break
-            hit = blocked_by(g, obstacles)
-            if hit is not None:
-                blocked[hit] = blocked.get(hit, 0) + 1
-                continue
-            if arm.ik(g.point, g.yaw, tilt=g.tilt) is None:
-                unreached += 1
-                continue
-            for h in RISES:
-                plan = plan_descent(arm, [g.point[0], g.point[1], g.point[2] + h], list(g.point), g.yaw, g.tilt,
-                                    quickest=True)
-                if plan is not None:
-                    workable.append((grasp_score(arm, g, q_now, plan, h), len(workable), g, h, plan))
-                    break
-            else:
-                unreached += 1
-        if workable:
-            _score, _k, g, h, plan = min(workable, key=lambda w: w[:2])
-            return g, h, plan
-    why = ", ".join(f"{n} blocked by {k}" for k, n in sorted(blocked.items()))
-    return None, (f"no grasp of {oid} for robot {arm.id}: of {len(cands)} candidates "
-                  + (why + ", " if why else "") + f"{unreached} with no IK solution or descent")
-
-
-#: how much costlier than the cheapest workable grasp another may be and still win by
-#: its shorter joint move, and what a radian of that move costs (a grasp's cost is
-#: about 0.6 per radian of tilt, 0.5 per radian of turn: `osdag.physics.grasps`)
-GRASP_SLACK = 0.25
-TRAVEL_COST = 0.3
-#: ... and what a second costs by which its line down (and the lift back up it) is
-#: slower than `SLOW_LINE` × `line_seconds` (close in, an untilted hand can need the
-#: arm to unfold through its elbow and wrist to go straight down: 2.2 s for 10 cm,
-#: where the hand tilted 0.3 rad goes down in 1.0 s)
-SLOW_COST = 0.25
-
-
-def grasp_score(arm: Arm, g, q_now, plan, rise: float) -> float:
-    """Grasp `g`'s cost plus `TRAVEL_COST` per radian of the largest joint move from
-    arm joints `q_now` to above it (the joint the move's time depends on), plus
-    `SLOW_COST` per second its planned line down (`plan`, from `plan_descent`) is
-    slow, counted twice: the lift goes back up the same way."""
-    import numpy as np
-
-    q_above = plan[0][arm.arm_idx]
-    travel = float(np.max(np.abs(np.asarray(q_above, dtype=float) - np.asarray(q_now, dtype=float))))
-    slow = max(0.0, path_seconds(arm, plan[1]) - SLOW_LINE * line_seconds(rise))
-    return g.cost + TRAVEL_COST * travel + SLOW_COST * 2 * slow
-
-
-#: heights (m) of the approach point above a grasp tried, highest first (near the base
-#: the arm cannot rise far above a low grasp)
-RISES = (APPROACH, 0.075, 0.055, 0.04, 0.03)
 
 
 def pick(world: PhysicsWorld, arm: Arm, oid: str, *, fault: bool = False) -> Ticks:
@@ -567,79 +401,8 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
                                                  f"carry [injected fault: gripper opened]"))
         yield from acquire(world, arm, zone)
         spots = spot() if callable(spot) else [spot]
-        # the spots the arm reaches, both above them and down at the release height,
-        # with the hand's body clear of the walls there (a hand 21 cm across lowered
-        # beside a box's wall meets it); the hand may turn a quarter turn to fit
-        yaws = [yaw] if fixed_yaw else [yaw, yaw + math.pi / 2]
-        bx0, by0 = arm.robot.base[0], arm.robot.base[1]
-
-        def yaws_at(s):
-            if not turn_with:
-                return yaws
-            a = math.atan2(s[1] - by0, s[0] - bx0) - math.atan2(ee[1] - by0, ee[0] - bx0)
-            return [yaw + math.atan2(math.sin(a), math.cos(a))] + yaws
-        obstacles = world.boxes(exclude=(oid,))
-        fits = ((s, yw) for s in spots[:12] for yw in yaws_at(s)
-                if arm.ik([s[0], s[1], carry], yw) is not None
-                and arm.ik([s[0], s[1], release], yw) is not None)
-        # the line down is planned first (`plan_descent`: no wrist flip on the way).
-        # Of the spots whose hand is clear: the first with a line down (the hand either
-        # way round, `line_at`) from the joints nearest the arm's (IK from other seeds
-        # may put the arm far round) along which
-        # the arm meets nothing but the destination container and what lies in it (a
-        # stand beside a bowl; a drawer's cabinet counts: `motion.postures_clear`), else
-        # the first with such a line, else the first with any line down; else as it
-        # was: the first clear spot (none: the first reached with a line down, else the
-        # first reached) and a line at 2 cm steps, planned as it goes
-        inside = {oid, zone, *(k for k in world.bodies if k != oid and world.is_in(k, zone))} \
-            if zone in world.bodies else {oid}
-        blocks = motion.Scene([b for b in obstacles if b.owner != arm.id
-                               and not (b.owner in inside and b.what not in ("cabinet", "handle"))])
-
-        q_now = arm.arm_qpos()
-        q_home = arm.tucked[arm.arm_idx] if home_after else None
-
-        def line_at(sx: float, sy: float, yw: float, nearest_only: bool):
-            # the hand either way round (the fingers do not care): the one whose joint
-            # moves there and on home take least (nearest by IK, a wrist at its limit
-            # may have to unwind a whole turn on the way home)
-            best = None
-            for y in (yw, yw + math.pi):
-                ln = plan_descent(arm, [sx, sy, carry], [sx, sy, release], y, nearest_only=nearest_only,
-                                  flip=False)
-                if ln is None:
-                    continue
-                q = ln[0][arm.arm_idx]
-                secs = path_seconds(arm, [q_now, q]) + (0.0 if q_home is None else path_seconds(arm, [q, q_home]))
-                if best is None or secs < best[0]:
-                    best = (secs, ln)
-            return None if best is None else best[1]
-
-        def free(line) -> bool:
-            return motion.postures_clear(arm, [line[0][arm.arm_idx], *line[1][::4], line[1][-1]], blocks)
-        seen, chosen, fallback = [], None, None  # (spot, yaw, clear); (spot, yaw, line) x2
-        for s_, yw in fits:
-            ok = first_hit(hand_box((s_[0], s_[1], release), yw), obstacles) is None
-            seen.append((s_, yw, ok))
-            line = line_at(s_[0], s_[1], yw, True) if ok else None
-            if line is not None and free(line):
-                chosen = (s_, yw, line)
-                break
-            if line is not None and fallback is None:
-                fallback = (s_, yw, line)
-        chosen = chosen or fallback
-        for s_, yw, ok in (seen if chosen is None else ()):
-            line = line_at(s_[0], s_[1], yw, False) if ok else None
-            if line is not None:
-                chosen = (s_, yw, line)
-                break
-        if chosen is None and seen and not any(f[2] for f in seen):
-            # no spot has the hand clear (none was tried): the first reached with a line down
-            chosen = next(((s_, yw, ln) for s_, yw, _ok in seen
-                           if (ln := line_at(s_[0], s_[1], yw, False)) is not None), None)
-        if chosen is None:  # no line planned: the first clear spot, else the first reached
-            s_, yw, _ok = next((f for f in seen if f[2]), seen[0]) if seen else (spots[0], yaw, True)
-            chosen = (s_, yw, None)
+        chosen = choose_setdown(world, arm, oid, zone, spots, carry, release, yaw, fixed_yaw=fixed_yaw,
+                                turn_with=turn_with, home_after=home_after, ee=ee)
         (x, y), yaw, line = chosen
         held = held_sphere(world, arm, oid)
         if line is None:
