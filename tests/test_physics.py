@@ -316,35 +316,8 @@ def test_in_means_inside_the_walls_below_the_rim_and_at_rest():
     assert not w.rests_in("red_cube", "red_bowl")
 
 
-def test_a_drop_from_above_into_the_bowl_is_no_place_recovery_sets_it_down(monkeypatch):
-    """The hand opens over the bowl at carry height and the cube falls in: not done
-    (`confirmed_after_failure` is only for objects set down at the release height);
-    the executor picks it up again and places it properly."""
-    from osdag.physics.execute import execute
-
-    real = skills.handler
-    calls = []
-
-    def drop_first(world, arm, action, oid, dest, *, fault=False):
-        calls.append(action)
-        if action != "place" or calls.count("place") > 1:
-            return (yield from real(world, arm, action, oid, dest, fault=fault))
-        bx, by, _ = world.position(dest)
-        yield from skills.move_to(world, arm, [bx, by, 0.25], skills._hand_yaw(arm), dest)
-        arm.set_gripper(1.0)
-        yield from skills.wait(world, 1.0)
-        return skills.Outcome(False, "let go from above")
-
-    monkeypatch.setattr(skills, "handler", drop_first)
-    res = execute(_one_arm_plan())
-    out = {o["id"]: o for o in res.outcomes}
-    assert out[2]["failures"][0]["reason"] == "let go from above"
-    assert "confirmed_after_failure" not in out[2]
-    rec = out[2]["recoveries"][0]
-    x, y, z = rec["object_at"]
-    assert rec["pick"] == "done" and abs(x - 0.0) < 0.08 and abs(y + 0.1) < 0.08 and z < 0.06  # in the bowl
-    assert out[2]["status"] == "done" and out[2]["attempts"] == 2
-    assert res.success and res.world.rests_in("red_cube", "red_bowl")
+# a drop from above into the bowl that rests there is a place now (issue 27):
+# tests/test_physics_shared.py::test_an_object_that_fell_into_its_destination_and_rests_there_is_placed
 
 
 def test_execute_json_is_the_object_of_simulate_with_physics_keys():

@@ -14,7 +14,7 @@ import math
 
 from osdag.physics.arm import Arm
 from osdag.physics import motion
-from osdag.physics.grasps import blocked_by, candidates, first_hit, hand_box
+from osdag.physics.grasps import Grasp, blocked_by, candidates, first_hit, hand_box
 from osdag.physics.lines import APPROACH, SLOW_LINE, line_seconds, plan_descent
 from osdag.physics.motion import path_seconds
 from osdag.physics.world import PhysicsWorld
@@ -36,6 +36,10 @@ def choose_grasp(world: PhysicsWorld, arm: Arm, oid: str):
     cands = candidates(body.kind, p0, world.object_yaw(oid), world.lying_axis(oid), arm.robot.base)
     banned = world.failed_grasps.get(oid, set())
     obstacles = world.boxes(exclude=(oid,))
+    # the hand and arm on their way down, by the planner's sphere model: against the
+    # walls, trays, stands and other objects (not the table or a floor under the object:
+    # the pads' boxes keep the fingers off those)
+    around = motion.Scene([b for b in obstacles if b.owner != arm.id and b.owner != "table" and b.what != "floor"])
     q_now = arm.arm_qpos()
     blocked: dict[str, int] = {}
     unreached = 0
@@ -55,6 +59,11 @@ def choose_grasp(world: PhysicsWorld, arm: Arm, oid: str):
                 plan = plan_descent(arm, [g.point[0], g.point[1], g.point[2] + h], list(g.point), g.yaw, g.tilt,
                                     quickest=True)
                 if plan is not None:
+                    hit = motion.first_blocked(arm, [plan[0][arm.arm_idx], *plan[1][::4], plan[1][-1]], around,
+                                               fingers=False)
+                    if hit is not None:
+                        blocked[hit] = blocked.get(hit, 0) + 1
+                        break
                     workable.append((grasp_score(arm, g, q_now, plan, h), len(workable), g, h, plan))
                     break
             else:
@@ -139,8 +148,11 @@ def choose_setdown(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spots, ca
     # first reached) and a line at 2 cm steps, planned as it goes
     inside = {oid, zone, *(k for k in world.bodies if k != oid and world.is_in(k, zone))} \
         if zone in world.bodies else {oid}
+    # ... and the other arms where they stand (one parked over the destination)
     blocks = motion.Scene([b for b in obstacles if b.owner != arm.id
-                           and not (b.owner in inside and b.what not in ("cabinet", "handle"))])
+                           and not (b.owner in inside and b.what not in ("cabinet", "handle", "wall"))],
+                          motion.move_scene(world, arm).spheres_now())
+    grip_half = float(min(world.bodies[oid].spec.half[:2]))
 
     q_now = arm.arm_qpos()
     q_home = arm.tucked[arm.arm_idx] if home_after else None
@@ -165,7 +177,13 @@ def choose_setdown(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spots, ca
         return motion.postures_clear(arm, [line[0][arm.arm_idx], *line[1][::4], line[1][-1]], blocks)
     seen, chosen, fallback = [], None, None  # (spot, yaw, clear); (spot, yaw, line) x2
     for s_, yw in fits:
-        ok = first_hit(hand_box((s_[0], s_[1], release), yw), obstacles) is None
+        # the hand's body and the fingers opening at the release point (a finger on
+        # the rim tips the object) clear of the walls
+        # (the pads' boxes raised 6 mm off the floor they are lowered to)
+        at = (s_[0], s_[1], release)
+        ok = first_hit(hand_box(at, yw), obstacles) is None \
+            and blocked_by(Grasp("set-down", (at[0], at[1], at[2] + 0.006), yw, 0.0, 0.0, grip_half),
+                           obstacles) is None
         seen.append((s_, yw, ok))
         line = line_at(s_[0], s_[1], yw, True) if ok else None
         if line is not None and free(line):

@@ -32,8 +32,9 @@ retries it itself, inside the same task and its retry budget: a *recovery pick* 
 object where it lies, then the place/handoff again (one attempt = both). Each recovery is
 listed in the task's outcome (`recoveries`). If the object fell out of the robot's reach,
 or the budget is spent, the task fails for good with the reason, and what depends on it
-is cancelled. If physics shows the object already resting in its destination after a
-failed attempt (e.g. it was let go a little early), the task is done: physics confirms it.
+is cancelled. If physics shows the object resting in its destination after a failed
+attempt, however it got there (let go a little early, or fallen a few cm into it), the
+task is done: physics confirms it.
 
 People (`kind: human` robots) need `humans` (e.g. `osdag.human.TerminalHumans`): their
 tasks are shown when dispatched and asked done/failed when due at simulated time, while
@@ -447,10 +448,10 @@ class PhysicsRun:
         t = s.task
         tid = t.id
         arm = self.world.arms[s.robot]
-        if t.object in self.world.lowered and skills.verify(self.world, arm, t.action, t.object,
-                                                              t.destination).ok:
-            # set down where the task puts it, and resting there (e.g. only the retreat
-            # failed): physics confirms it. A drop from above is no place: recovery.
+        if skills.verify(self.world, arm, t.action, t.object, t.destination).ok:
+            # resting where the task puts it, however it got there (set down and only the
+            # retreat failed, or it slipped from the hand a few cm above the floor and
+            # lay still there): physics confirms it; a recovery would pick it out again
             return self._done(s, now, confirmed_after=reason)
         if tries > self.max_retries:
             return self._give_up(tid, f"{reason}; {t.object} dropped at "

@@ -24,6 +24,13 @@ the move starts or ends in one); a grasp's descent also may not fold the wrist
 (links 5–6) near the column's axis (`ArmBody.self_clash`, `skills.plan_descent`).
 Other self-contacts PhysX shows as tracking error, a failed move.
 
+Arms that share space (issue 27): every motion an arm follows is committed while it
+runs (`PhysicsWorld.sweeps`: its joint waypoints); before a joint-space move starts,
+`in_the_way` checks it against the swept volume of every other arm's committed motion
+and against an arm working where it ends, and the move waits until the way is clear
+(`skills.joint_move`); a move that starts or ends touching another arm by the model
+leaves out just the spheres touched and is searched around the rest.
+
 `plan(world, arm, q_goal, ...)` returns the straight joint-space line when it is clear
 (most moves: no planning cost), else an RRT-Connect path (seeded per world tick, so a
 run is the same every time), else the straight line again with `planned=False` (the
@@ -84,6 +91,8 @@ class MotionStats:
     unplanned: int = 0  # straight line collides and no path was found: tried anyway
     seconds: float = 0.0  # wall seconds spent planning
     notes: list[str] = field(default_factory=list)
+    #: what the last move found no path around ("another arm", a box's name), or ""
+    last_block: str = ""
 
 
 class ArmBody:
@@ -143,7 +152,7 @@ class ArmBody:
         self._radii = np.concatenate([np.full(len(ia), LINK_RADIUS), np.full(len(HAND_SPHERES), HAND_RADIUS),
                                       np.full(2, FINGER_RADIUS)])
 
-    def spheres(self, q_arm, base_column: bool = False, held=None):
+    def spheres(self, q_arm, base_column: bool = False, held=None, fingers: bool = True):
         """(centres (n, 3), radii (n,)) of the arm at arm joints `q_arm`, in the world;
         `base_column` includes the column from the base (another arm's body); `held`: an
         (offset from the grasp frame in world axes, radius) sphere carried along."""
@@ -160,8 +169,8 @@ class ArmBody:
         hand_s = np.asarray(hand.p, dtype=float) + self._hand @ _rot(hand.q).T  # hand frame: y across
         ee_p = np.asarray(ee.p, dtype=float)
         fing = ee_p + self._fingers @ _rot(ee.q).T
-        c = np.vstack([skel, hand_s, fing]) @ self.R.T + self.t
-        r = self._radii
+        c = np.vstack([skel, hand_s, fing] if fingers else [skel, hand_s]) @ self.R.T + self.t
+        r = self._radii if fingers else self._radii[:-2]
         if not base_column:
             keep = np.concatenate([self._upper, np.arange(len(skel), len(r))])
             c, r = c[keep], r[keep]
@@ -219,6 +228,16 @@ class Scene:
         box, _sph = self.hits(c, r)
         self.keep_boxes &= ~box
 
+    def spheres_now(self):
+        """(centres, radii) of the sphere obstacles (the other arms)."""
+        return self.sc, self.sr
+
+    def ignore_spheres(self, c, r) -> None:
+        """Leave out the other arms' spheres these spheres touch (a move that starts or
+        ends touching another arm by the model: the rest of that arm still counts)."""
+        _box, sph = self.hits(c, r)
+        self.keep_spheres &= ~sph
+
     def collides(self, c, r) -> bool:
         box, sph = self.hits(c, r)
         return bool((box & self.keep_boxes).any() or (sph & self.keep_spheres).any())
@@ -246,12 +265,125 @@ def move_scene(world, arm, exclude=(), held=None):
     return Scene(boxes, spheres)
 
 
-def postures_clear(arm, postures, scene: Scene) -> bool:
+#: the other arms' committed motions are checked at this joint-space step (rad)
+SWEEP_STEP = 0.04
+
+
+def sweep_spheres(world, other):
+    """The spheres `other` arm sweeps along the motion it follows now (its committed
+    joint waypoints, `PhysicsWorld.sweeps`), base column included, merged on a 2 cm grid;
+    None when it stands still. Worked out once per motion."""
+    import numpy as np
+
+    qs = world.sweeps.get(other.id)
+    if qs is None:
+        return None
+    cache = getattr(world, "_sweep_cache", {})
+    world._sweep_cache = cache
+    hit = cache.get(other.id)
+    if hit is not None and hit[0] is qs:
+        return hit[1]
+    out = _merged(path_spheres(other, qs, base_column=True, first=True))
+    cache[other.id] = (qs, out)
+    return out
+
+
+def _merged(cr):
+    """Spheres (c, r) merged on a 2 cm grid: one per cell, the largest radius, grown by
+    the cell's half diagonal."""
+    import numpy as np
+
+    c, r = cr
+    keys = np.round(c / 0.02).astype(np.int64)
+    _u, idx, inv = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    rr = np.zeros(len(idx))
+    np.maximum.at(rr, inv.ravel(), r)
+    return _u * 0.02, rr + 0.0175
+
+
+def path_spheres(arm, path, held=None, base_column: bool = False, first: bool = False):
+    """Every sphere of `arm` along the joint path `path` sampled at `SWEEP_STEP` (from the
+    first step on; `first` includes the start), stacked: (centres, radii)."""
+    import numpy as np
+
+    body = body_of(arm)
+    qs = [np.asarray(q, dtype=float) for q in path]
+    steps = qs[:1] if first or len(qs) < 2 else []
+    for a, b in zip(qs, qs[1:]):
+        n = max(1, int(math.ceil(float(np.max(np.abs(b - a))) / SWEEP_STEP)))
+        steps += [a + (b - a) * k / n for k in range(1, n + 1)]
+    cr = [body.spheres(q, base_column=base_column, held=held) for q in steps]
+    return np.vstack([c for c, _ in cr]), np.concatenate([r for _, r in cr])
+
+
+def _meets(c, r, sc, sr) -> bool:
+    """Whether spheres (c, r) meet any of spheres (sc, sr) (a box prefilter, then
+    squared distances by one matrix product per block)."""
+    import numpy as np
+
+    lo, hi = sc.min(axis=0) - 0.15, sc.max(axis=0) + 0.15
+    near = np.all((c >= lo) & (c <= hi), axis=1)
+    if not near.any():
+        return False
+    c, r = c[near], r[near]
+    cc = (c * c).sum(axis=1)
+    ss = (sc * sc).sum(axis=1)
+    for k in range(0, len(c), 1024):
+        d2 = cc[k:k + 1024, None] + ss[None, :] - 2.0 * (c[k:k + 1024] @ sc.T)
+        lim = r[k:k + 1024, None] + sr[None, :]
+        if (d2 < lim * lim).any():
+            return True
+    return False
+
+
+def in_the_way(world, arm, path, held=None, mine=None):
+    """The other arm whose committed motion (`sweep_spheres`) the joint path `path` of
+    `arm` would meet, or whose body stands where the path ends while it works (it is
+    away from its rest posture and not itself waiting: no two arms wait for each
+    other); None when no arm is
+    in the way. `mine`: the path's `path_spheres`, when known. `osdag.physics.skills.
+    joint_move` waits while one is."""
+    import numpy as np
+
+    if len(world.arms) < 2:
+        return None
+    c_all, r_all = mine if mine is not None else path_spheres(arm, path, held)
+    c_end, r_end = None, None
+    for other in world.arms.values():
+        if other is arm:
+            continue
+        sw = sweep_spheres(world, other)
+        if sw is not None and _meets(c_all, r_all, *sw):
+            return other.id
+        if sw is None and other.id not in world.waiting_for:  # a waiting arm is not waited for
+            q_o = np.asarray(other.arm_qpos(), dtype=float)
+            if float(np.max(np.abs(q_o - other.tucked[other.arm_idx]))) > 0.1 \
+                    and float(np.max(np.abs(q_o - other.home[other.arm_idx]))) > 0.1:
+                if c_end is None:
+                    c_end, r_end = body_of(arm).spheres(np.asarray(path[-1], dtype=float), held=held)
+                oc, orr = body_of(other).spheres(q_o, base_column=True)
+                if _meets(c_end, r_end, oc, orr):
+                    return other.id
+    return None
+
+
+def postures_clear(arm, postures, scene: Scene, fingers: bool = True) -> bool:
     """Whether the arm at each of arm joints `postures` is clear, by the model, of the
     obstacles of `scene` (a place checks its line down against the world's boxes
-    before it picks the spot)."""
+    before it picks the spot); `fingers=False` leaves the open fingers' spheres out
+    (a grasp checks its pads on their own boxes, `grasps.pad_boxes`)."""
+    return first_blocked(arm, postures, scene, fingers) is None
+
+
+def first_blocked(arm, postures, scene: Scene, fingers: bool = True) -> str | None:
+    """What the arm at the first of `postures` that meets an obstacle of `scene`
+    meets (its name), or None when every posture is clear."""
     body = body_of(arm)
-    return not any(scene.collides(*body.spheres(q)) for q in postures)
+    for q in postures:
+        c, r = body.spheres(q, fingers=fingers)
+        if scene.collides(c, r):
+            return scene.what(c, r)
+    return None
 
 
 def body_of(arm) -> ArmBody:
@@ -347,6 +479,7 @@ def plan(world, arm, q_goal, *, exclude=(), held=None):
     import numpy as np
 
     stats = world.motion
+    stats.last_block = ""
     q0 = np.asarray(arm.arm_qpos(), dtype=float)
     q1 = np.asarray(q_goal, dtype=float)
     body = body_of(arm)
@@ -359,13 +492,15 @@ def plan(world, arm, q_goal, *, exclude=(), held=None):
         stats.straight += 1
         return [q0, q1], True
     t0 = time.perf_counter()
-    for q in (q0, q1):  # an end the model has in collision (another arm): no search
-        c, r = body.spheres(q, held=held)
-        if scene.collides(c, r):
-            stats.unplanned += 1
+    for q in (q0, q1):  # an end the model has touching another arm: those spheres of it
+        c, r = body.spheres(q, held=held)  # are left out (as a box touched at an end), the
+        if scene.collides(c, r):           # rest of that arm still counts: searched, not skipped
             stats.notes.append(f"t={world.now:.2f} {arm.id}: {'starts' if q is q0 else 'ends'} "
                                f"touching {scene.what(c, r)}")
-            return [q0, q1], False
+            scene.ignore_spheres(c, r)
+    if _edge_free(body, scene, q0, q1, held):
+        stats.straight += 1
+        return [q0, q1], True
     joints = arm.art.get_active_joints()
     lim = np.array([joints[i].limit[0] for i in arm.arm_idx], dtype=float)
     rng = np.random.default_rng([world.steps, sum(map(ord, arm.id))])
@@ -381,7 +516,8 @@ def plan(world, arm, q_goal, *, exclude=(), held=None):
             q = q0 + (q1 - q0) * k / n
             c, r = body.spheres(q, held=held)
             if scene.collides(c, r):
-                stats.notes.append(f"t={world.now:.2f} {arm.id}: no path around {scene.what(c, r)}")
+                stats.last_block = scene.what(c, r)
+                stats.notes.append(f"t={world.now:.2f} {arm.id}: no path around {stats.last_block}")
                 break
             if scene.self_check and arm.clashes(arm.seeded(q)):
                 stats.notes.append(f"t={world.now:.2f} {arm.id}: no path that keeps its forearm off "

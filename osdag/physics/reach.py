@@ -82,15 +82,21 @@ def reach_problems(plan: Plan) -> list[Problem]:
         if arm is not None:
             carry = max(rim, floor) + skills.CARRY_CLEARANCE + half_z
             release = floor + 0.012 + half_z
-            yaw = w.bodies[dest].yaw + math.pi / 2 if dest in w.bodies and w.bodies[dest].kind == "drawer" else None
-            ok = [s for s in spots[:12]
-                  if all(arm.ik([s[0], s[1], z], yaw if yaw is not None else arm_yaw(arm, s)) is not None
-                         for z in (carry, release))]
-            if not ok:
+            drawer = dest in w.bodies and w.bodies[dest].kind == "drawer"
+            yaw = w.bodies[dest].yaw + math.pi / 2 if drawer else arm_yaw(arm, spots[0])
+            # the question the place asks (`choose.choose_setdown`: a spot, the hand's
+            # yaw and its line down); where it plans no line, the place lowers on a line
+            # or, where the line has no IK solution, by a joint move: IK at both heights
+            p0 = w.position(t.object)
+            spot, yw, line = skills.choose_setdown(
+                w, arm, t.object, dest if dest in w.bodies else "", spots, carry, release, yaw,
+                fixed_yaw=drawer, turn_with=dest in w.bodies and w.bodies[dest].kind in ("bowl", "box"),
+                home_after=True, ee=(float(p0[0]), float(p0[1]), carry))
+            if line is None and any(arm.ik([spot[0], spot[1], z], yw) is None for z in (carry, release)):
                 bad(f"cannot set {t.object} down in {dest}: no spot of its {len(spots[:12])} reachable "
                     f"at the carry height {carry:.3f} m and down at {release:.3f} m")
                 continue
-            spots = ok
+            spots = [spot]
         _move(w, t.object, (spots[0][0], spots[0][1], floor + half_z + 0.002))
     return out
 

@@ -59,9 +59,16 @@ CARRY_CLEARANCE = 0.10
 #: how long (s) the arm lowering an object to its release height waits to arrive there
 #: before it lets go (blocked by the floor a few millimetres early, it would wait 1 s)
 RELEASE_SETTLE = 0.25
-#: whether a failed arm goes home after letting go (off: a fold-back sweeps through the
-#: other arm's workspace in shared-container scenes and makes things worse)
-FAIL_HOME = False
+#: whether a failed arm goes home after letting go, before the retry (it was off while
+#: arms planned only against where the others stood: a fold-back swept through the other
+#: arm's workspace in shared-container scenes; now its move waits for the others'
+#: committed motions, `joint_move`)
+FAIL_HOME = True
+#: the longest a joint-space move waits (s) for another arm to clear its way, and how
+#: often it looks again
+SHARE_WAIT = 8.0
+SHARE_RECHECK = 0.2
+SHARE_REPLAN = 0.6
 
 
 @dataclass
@@ -97,6 +104,40 @@ def follow(world: PhysicsWorld, arm: Arm, waypoints, seconds: float, what: str =
     seconds *= arm.robot.speed
     dt = world.tick
     n = max(1, int(math.ceil(seconds / dt)))
+    if len(world.arms) > 1 and arm.id not in world.waiting_for:  # a line, too, waits for the way
+        yield from _wait_clear(world, arm, list(qs))
+    world.sweeps[arm.id] = list(qs)  # committed: other arms' moves keep out of its way
+    try:
+        return (yield from _track(world, arm, qs, seg, cum, total, n, what, settle))
+    finally:
+        if world.sweeps.get(arm.id) is not None:
+            del world.sweeps[arm.id]
+
+
+def _wait_clear(world: PhysicsWorld, arm: Arm, path, held=None) -> Ticks:
+    """Hold still while another arm's committed motion is in the way of `path`
+    (`motion.in_the_way`), at most `SHARE_WAIT` s."""
+    mine = motion.path_spheres(arm, path, held)
+    waited, every = 0.0, max(1, round(SHARE_RECHECK / world.tick))
+    try:
+        while waited < SHARE_WAIT:
+            who = motion.in_the_way(world, arm, path, held, mine=mine)
+            if who is None:
+                return
+            world.waiting_for[arm.id] = who
+            for _ in range(every):
+                yield
+                waited += world.tick
+                world.waited[arm.id] = world.waited.get(arm.id, 0.0) + world.tick
+    finally:
+        world.waiting_for.pop(arm.id, None)
+
+
+def _track(world, arm, qs, seg, cum, total, n, what, settle) -> Ticks:
+    """`follow`'s tracking: the min-jerk run over `n` ticks, then the settle."""
+    import numpy as np
+
+    dt = world.tick
     for k in range(1, n + 1):
         s, ds = _minjerk(k / n)
         if total <= 1e-9:
@@ -133,7 +174,39 @@ def joint_move(world: PhysicsWorld, arm: Arm, q_goal, what: str = "its goal", *,
     line when it is clear, else a path around the obstacles (`motion.plan`; `exclude`
     the objects it may touch, `held` the sphere of what it carries), timed within the
     URDF's velocity and effort limits (`motion.path_seconds`)."""
-    path, _clear = motion.plan(world, arm, q_goal, exclude=exclude, held=held)
+    import numpy as np
+
+    # arms that share space: wait while another arm's committed motion is in the way of
+    # this one (or another arm works where it ends), then plan around the others as
+    # they stand (`motion.in_the_way`; at most `SHARE_WAIT` s, rechecked every
+    # `SHARE_RECHECK` s)
+    waited, straight = 0.0, [np.asarray(arm.arm_qpos(), dtype=float), np.asarray(q_goal, dtype=float)]
+    every = max(1, round(SHARE_RECHECK / world.tick))
+    mine = motion.path_spheres(arm, straight, held) if len(world.arms) > 1 else None
+    try:
+        while waited < SHARE_WAIT:
+            who, pause = motion.in_the_way(world, arm, straight, held, mine=mine), every
+            if who is None:
+                path, clear = motion.plan(world, arm, q_goal, exclude=exclude, held=held)
+                who = motion.in_the_way(world, arm, path, held) if len(path) > 2 else None
+                if who is None and not clear and world.motion.last_block == "another arm":
+                    # no way round the other arms as they stand: wait for them to move on
+                    # (planned again every `SHARE_REPLAN` s, a search costs up to 0.3 s)
+                    who, pause = "another arm", max(every, round(SHARE_REPLAN / world.tick))
+                    world.motion.unplanned -= 1  # counted once, when it goes
+                if who is None:
+                    break
+            world.waiting_for[arm.id] = who
+            for _ in range(pause):
+                yield
+                waited += world.tick
+                world.waited[arm.id] = world.waited.get(arm.id, 0.0) + world.tick
+        else:
+            world.motion.notes.append(f"t={world.now:.2f} {arm.id}: waited {SHARE_WAIT:g} s for "
+                                      f"{world.waiting_for.get(arm.id)} to clear the way")
+            path, _clear = motion.plan(world, arm, q_goal, exclude=exclude, held=held)
+    finally:
+        world.waiting_for.pop(arm.id, None)
     yield from follow(world, arm, path, max(JOINT_MOVE_MIN, path_seconds(arm, path)), what)
     return Outcome(True)
 
@@ -162,14 +235,24 @@ def follow_line(world: PhysicsWorld, arm: Arm, qs, metres: float, what: str, set
 
 
 def line_to(world: PhysicsWorld, arm: Arm, pos, yaw: float, what: str, step: float = 0.02,
-            tilt: float = 0.0, settle: float = 1.0) -> Ticks:
-    """A straight Cartesian line of the grasp frame to `pos` (IK at every `step` metres)."""
+            tilt: float = 0.0, settle: float = 1.0, *, joint_ok: bool = False, exclude=(), held=None) -> Ticks:
+    """A straight Cartesian line of the grasp frame to `pos` (IK at every `step` metres).
+    `joint_ok`: where the line has no IK solution somewhere, a joint-space move to `pos`
+    instead (`exclude`, `held` as for `joint_move`; not for a drawer's pull)."""
     import numpy as np
 
     start = np.asarray(arm.ee_position(), dtype=float)
     end = np.asarray(pos, dtype=float)
     dist = float(np.linalg.norm(end - start))
     qs, p = plan_line(arm, arm.qpos(), start, end, yaw, step, tilt)
+    if qs is None and joint_ok:
+        # no IK solution somewhere on the straight line: a joint-space move to the end
+        # (planned around what is in the way, `joint_move`), as `reach` assumed
+        q = arm.ik(end, yaw, seed=arm.qpos(), tilt=tilt)
+        if q is not None:
+            world.motion.notes.append(f"t={world.now:.2f} {arm.id}: no line to {what} "
+                                      f"([{p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}] has no IK solution): a joint move")
+            return (yield from joint_move(world, arm, q[arm.arm_idx], what, exclude=exclude, held=held))
     if qs is None:
         raise SkillFailed(f"robot {arm.id} cannot reach {what} (no IK solution for "
                           f"[{p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}] on a line)")
@@ -269,6 +352,11 @@ def pick(world: PhysicsWorld, arm: Arm, oid: str, *, fault: bool = False) -> Tic
         for zone in zones:
             yield from acquire(world, arm, zone)
         yield from descend(world, arm, above, grasp, plan, oid)
+        short = grasp_shortfall(arm, grasp)
+        if short > STALL_SHORT:  # held up short of the grasp (a wall, the tray) under
+            touch = world.touched_by(arm.link_names)  # the joint error a block shows as
+            raise SkillFailed(f"robot {arm.id} stalled {short * 100:.1f} cm short of the grasp of {oid}"
+                              + (f" (touching {', '.join(touch)})" if touch else ""))
         yield from grip(world, arm, 0.0, least=0.3)
     except SkillFailed as e:
         return (yield from failed(str(e)))
@@ -312,6 +400,17 @@ def pick(world: PhysicsWorld, arm: Arm, oid: str, *, fault: bool = False) -> Tic
         return (yield from failed(why))
     world.failed_grasps.pop(oid, None)
     return Outcome(True)
+
+
+#: a pick's hand this far (m) from its grasp point after the line down has stalled
+#: short of it (a hand held up 1.1–1.7 cm by a box's wall showed a joint error under the
+#: 0.12 rad that counts as blocked); it fails before closing, and the grasp goes last
+STALL_SHORT = 0.008
+
+
+def grasp_shortfall(arm: Arm, grasp) -> float:
+    """How far (m) the grasp frame is from the grasp point `grasp` now."""
+    return math.dist([float(v) for v in arm.ee_position()], [float(v) for v in grasp])
 
 
 def acquire(world: PhysicsWorld, arm: Arm, zone: str, limit: float = 30.0) -> Ticks:
@@ -414,13 +513,14 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
         # what the hand holds may meet the floor (or what lies there) a little early:
         # it lets go there, as a gripper that feels the contact would
         if line is None:
-            yield from line_to(world, arm, [x, y, release], yaw, what, settle=RELEASE_SETTLE)
+            yield from line_to(world, arm, [x, y, release], yaw, what, settle=RELEASE_SETTLE, joint_ok=True,
+                               exclude=(oid,), held=held)
         else:
             yield from follow_line(world, arm, line[1], carry - release, what, settle=RELEASE_SETTLE)
         yield from grip(world, arm, 1.0)
         world.lowered.add(oid)  # let go at the release height: set down, not dropped
         if line is None:
-            yield from line_to(world, arm, [x, y, carry], yaw, what)
+            yield from line_to(world, arm, [x, y, carry], yaw, what, joint_ok=True, exclude=(oid,))
         else:
             yield from follow_line(world, arm, [arm.arm_qpos()] + line[1][::-1][1:], carry - release, what)
         if home_after:

@@ -80,6 +80,11 @@ class PhysicsWorld:
         #: the table top and the pedestals, as `footprint.Box`es (set by `build`)
         self.table_box = None
         self.fixed_boxes: list = []
+        #: robot → the arm joints' waypoints of the motion it follows now (committed:
+        #: other arms' moves wait until it is out of their way, `motion.in_the_way`)
+        self.sweeps: dict[str, list] = {}
+        #: robot → the robot it waits for now (two arms never wait for each other)
+        self.waiting_for: dict[str, str] = {}
         #: how the arms' moves were found (`osdag.physics.motion`)
         from osdag.physics.motion import MotionStats
 
