@@ -157,6 +157,31 @@ class Arm:
         for k, j in enumerate(self.fingers):
             j.set_drive_target(self.finger_open[k] * fraction)
 
+    def ik_step(self, position, yaw: float, seed, tilt: float = 0.0, check: bool = True):
+        """One IK solve from `seed` (full joint positions) for the grasp frame at
+        `position`, pointing down at `yaw` (no flip, no other seed): the next step of a
+        line, whose solution must stay near the last one (`lines.plan_line` with a
+        jump limit: a solution from another seed would be a jump, refused anyway). None
+        when it does not converge, leaves the joint limits or clashes (`clashes`; not
+        checked with `check=False`: the caller checks the steps of a line it needs)."""
+        import numpy as np
+        import sapien
+
+        if getattr(self, "_lims", None) is None:
+            joints = self.art.get_active_joints()
+            self._lims = [joints[i].limit[0] for i in self.arm_idx]
+        target = self.base_inv * sapien.Pose(list(map(float, position)), list(grasp_quat(yaw, tilt)))
+        q, ok, _err = self.pin.compute_inverse_kinematics(
+            self.ee_index, target, initial_qpos=np.asarray(seed, dtype=float), active_qmask=self.mask,
+            max_iterations=IK_ITERATIONS,
+        )
+        if not ok:
+            return None
+        q = np.asarray(q)
+        if not all(lo - 1e-3 <= q[i] <= hi + 1e-3 for i, (lo, hi) in zip(self.arm_idx, self._lims)):
+            return None
+        return None if check and self.clashes(q) else q
+
     def ik(self, position, yaw: float, seed=None, flip: bool = True, tilt: float = 0.0):
         """Joint positions putting the grasp frame at `position`, pointing down; or None.
 

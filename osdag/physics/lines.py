@@ -51,7 +51,12 @@ def plan_line(arm: Arm, q_start, start, end, yaw: float, step: float = 0.02, til
     qs = [seed[arm.arm_idx]]
     for k in range(1, n + 1):
         p = start + (end - start) * k / n
-        q = arm.ik(p, yaw, seed=seed, tilt=tilt)
+        # with a jump limit, one solve from the last step (`Arm.ik_step`): a solution
+        # from any other seed would be a jump (a failed step cost every seed twice over)
+        # (self-collision checked every other 5 mm step and at the end: the check keeps a
+        # 1 cm margin, and half the time went into it)
+        q = arm.ik(p, yaw, seed=seed, tilt=tilt) if max_jump is None else \
+            arm.ik_step(p, yaw, seed, tilt, check=k % 2 == 0 or k == n)
         if q is None or (max_jump is not None
                          and float(np.max(np.abs(q[arm.arm_idx] - qs[-1]))) > max_jump):
             return None, p
@@ -82,13 +87,23 @@ def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, neare
     best = None  # (seconds, q, qs)
     tried = []
 
+    def from_seed(seed):
+        # one solve per hand yaw from this seed alone, the nearest to it (`Arm.ik` would
+        # fall back to every other seed: the postures the first call found already)
+        import numpy as np
+
+        got = [q for y in ((yaw, yaw + math.pi) if flip else (yaw,))
+               if (q := arm.ik_step(above, y, seed, tilt)) is not None]
+        return min(got, key=lambda q: float(np.max(np.abs((q - seed)[arm.arm_idx]))), default=None)
+
     def cands():
-        yield arm.ik(above, yaw, flip=flip, tilt=tilt)
-        if nearest_only:
+        first = arm.ik(above, yaw, flip=flip, tilt=tilt)  # every seed: none, no posture above
+        yield first
+        if nearest_only or first is None:
             return
-        yield arm.ik(above, yaw, seed=arm.home, flip=flip, tilt=tilt)
+        yield from_seed(arm.home)
         for extra in arm.seed_poses[1:]:
-            yield arm.ik(above, yaw, seed=arm.seeded(extra), flip=flip, tilt=tilt)
+            yield from_seed(arm.seeded(extra))
     for q in cands():
         if q is None or any(float(abs(q - t).max()) < 1e-3 for t in tried):
             continue
