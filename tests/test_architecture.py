@@ -23,11 +23,11 @@ LAYER = {
     "model": 0, "errors": 0, "shipped": 0, "shapes": 0,
     "files": 1,
     "core": 2,
-    "policies": 3,
+    "policies": 3, "sweep": 3,
     "run": 4, "physics": 4, "llm": 4, "analysis": 4, "live": 4,
     "cli": 5, "api": 5, "__main__": 5,
 }
-HEAVY = ("simpy", "sapien", "ortools", "matplotlib", "llama_cpp", "ollama", "openai", "typer", "rich")
+HEAVY = ("simpy", "sapien", "ortools", "matplotlib", "llama_cpp", "ollama", "openai", "typer", "rich", "ray")
 
 
 def part_of(module: str) -> str:

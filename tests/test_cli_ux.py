@@ -287,16 +287,17 @@ def test_graph_draws_an_invalid_plan_with_the_bad_tasks_and_edges_marked(tmp_pat
 
 
 def test_schema_prints_each_kind():
-    for kind in ("plan", "scene", "robot", "skill"):
+    for kind in ("plan", "scene", "robot", "skill", "sweep"):
         r = run("schema", kind)
         assert r.exit_code == 0
         assert json.loads(r.stdout) == json.loads((ROOT / "schemas" / f"{kind}.schema.json").read_text())
     r = run("schema", "robots")
-    assert r.exit_code == 2 and "unknown kind 'robots'; choose one of: plan, scene, robot, skill" in r.output
+    assert r.exit_code == 2 and "unknown kind 'robots'; choose one of: plan, scene, robot, skill, sweep" in r.output
 
 
 def test_every_shipped_file_names_its_schema_for_the_yaml_language_server():
-    kinds = {"plans": "plan", "examples/scenes": "scene", "robots": "robot", "skills": "skill"}
+    kinds = {"plans": "plan", "examples/scenes": "scene", "robots": "robot", "skills": "skill",
+             "examples/sweeps": "sweep"}
     for folder, kind in kinds.items():
         files = sorted((ROOT / folder).glob("*.yaml"))
         assert files

@@ -35,6 +35,7 @@ EXTENSIONS = {
     "import": "osdag.cli.sched", "compare": "osdag.cli.sched",
     "plan": "osdag.cli.llm", "eval": "osdag.cli.llm",
     "execute": "osdag.cli.physics", "calibrate": "osdag.cli.physics",
+    "sweep": "osdag.cli.sweep",
 }
 
 
@@ -64,7 +65,7 @@ def _extension_commands(module: str) -> dict:
         return {}
     part = typer.Typer(rich_markup_mode=None, pretty_exceptions_enable=False, add_completion=False)
     m.register(part)
-    return dict(typer.main.get_command(part).commands)
+    return dict(typer.main.get_group(part).commands)  # a group even for one command
 
 
 #: where `--serve` alone puts the live view (osdag.live.session.DEFAULT_ADDRESS)
@@ -903,7 +904,7 @@ def policies() -> None:
         typer.echo(f"{name:<14} {POLICIES[name].description}{note}")
 
 
-SCHEMA_KINDS = ("plan", "scene", "robot", "skill")
+SCHEMA_KINDS = ("plan", "scene", "robot", "skill", "sweep")
 
 
 _schema_kind = _one_of("kind", SCHEMA_KINDS)
@@ -911,7 +912,7 @@ _schema_kind = _one_of("kind", SCHEMA_KINDS)
 
 @app.command()
 def schema(
-    kind: str = typer.Argument(..., callback=_schema_kind, help="plan, scene, robot or skill."),
+    kind: str = typer.Argument(..., callback=_schema_kind, help="plan, scene, robot, skill or sweep."),
     output: Optional[Path] = typer.Option(None, "--output", "-o", help="Write the schema here instead of stdout."),
 ) -> None:
     """Print the JSON Schema (draft 2020-12) of a kind of file, for editors and CI.

@@ -264,6 +264,25 @@ def percentile(xs: list[float], q: float) -> float:
     return s[lo] + (s[hi] - s[lo]) * (k - lo)
 
 
+def noisy_hooks(plan: Plan, noise_pct: float | str, seed: int, *, faults: float = 0.0,
+                max_retries: int = FAULT_RETRIES, fault_cost: float = FAULT_COST) -> dict:
+    """The `simulate` keywords of a Monte Carlo run seeded by `seed`: its noise
+    (`noise_pct` %, or `CALIBRATED`) and, with `faults`, its injected pick failures
+    (their own random stream, so adding them leaves the noise draws as they were). The
+    hooks hold their random streams: run after run they draw on (`monte_carlo`); fresh
+    hooks for each seed make each run a function of its seed alone (`osdag sweep`)."""
+    rng = random.Random(seed)
+    if noise_pct == CALIBRATED:
+        perturb = noisy_by_skill(skill_noise(plan), rng)
+    else:
+        perturb = noisy(float(noise_pct), rng)
+    if not faults:
+        return {"perturb": perturb}
+    people = frozenset(r.id for r in plan.scene.robots if r.kind == "human")
+    start, outcome = with_faults(faults, random.Random(f"osdag-faults-{seed}"), perturb, people, fault_cost)
+    return {"perturb": start, "outcome": outcome, "max_retries": max_retries}
+
+
 def monte_carlo(
     plan: Plan,
     policy: str | Policy = "online",
@@ -285,16 +304,7 @@ def monte_carlo(
     percentiles and extremes are over the runs that finished every task (over all runs
     when none did: an incomplete run's makespan is when it stopped, not a finish);
     `makespans` keeps every run's."""
-    rng = random.Random(seed)
-    if noise_pct == CALIBRATED:
-        perturb = noisy_by_skill(skill_noise(plan), rng)
-    else:
-        perturb = noisy(float(noise_pct), rng)
-    hooks: dict = {"perturb": perturb}
-    if faults:
-        people = frozenset(r.id for r in plan.scene.robots if r.kind == "human")
-        start, outcome = with_faults(faults, random.Random(f"osdag-faults-{seed}"), perturb, people, fault_cost)
-        hooks = {"perturb": start, "outcome": outcome, "max_retries": max_retries}
+    hooks = noisy_hooks(plan, noise_pct, seed, faults=faults, max_retries=max_retries, fault_cost=fault_cost)
     spans, finished, faulted = [], [], 0
     for i in range(runs):
         s = simulate(plan, policy, **hooks)

@@ -1,0 +1,211 @@
+"""What one run of a sweep is: a row of `osdag.sweep.grid` → the JSON its command prints.
+
+`JOBS[kind](context, row)` runs one row — `simulate` (the dry run, as `osdag simulate
+--json`), `execute` (SAPIEN physics, as `osdag execute --json`), `compare` (every
+policy, as `osdag compare --json`) or `eval` (one benchmark case planned by one arm, as
+a trial of `osdag eval`) — and `measures(kind, json)` gives the results table's columns
+of its answer. Each is a pure function of its row: every random draw is seeded from the
+row's `seed` (the dry run's noise and faults as `monte_carlo`'s run of that seed; a
+perturbed layout by `osdag.physics.layouts.perturbed(plan, seed, shift)`; physics'
+faults and drops as `execute --seed`), wall times are left out of the answer, so a row
+gives the same JSON on any worker.
+
+A worker process keeps what it loaded: plans (with their skills folder and layout)
+and, for physics, the built SAPIEN world of the last scene when it can be reused
+(`_world`) — rows of one plan are neighbours in the grid, so a worker builds a scene
+once for its run of them.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+from osdag.errors import OsdagError
+
+#: kinds of run that take seconds each (sent to workers one row at a time)
+SLOW = ("execute", "eval")
+
+
+@lru_cache(maxsize=64)
+def _base_plan(root: str, plan: str, durations: str | None):
+    """The plan file, validated as `osdag simulate` does (with `durations`: the skill
+    manifests of that folder, as `--skills`)."""
+    from osdag.core.validate import validate
+    from osdag.files.load import load_plan, override_skills
+
+    p = load_plan(Path(root) / plan)
+    if durations is not None:
+        p = override_skills(p, Path(root) / durations)
+    problems = validate(p)
+    if problems:
+        raise OsdagError(problems)
+    return p
+
+
+def plan_of(context: dict, row: dict):
+    """The row's plan: its file, skills folder and layout (objects moved by up to
+    `layout` m, drawn from the row's seed)."""
+    p = _base_plan(context.get("root", "."), row["plan"], row.get("durations"))
+    shift = row.get("layout") or 0.0
+    if shift:
+        from osdag.physics.layouts import perturbed
+
+        try:
+            p = perturbed(p, int(row["seed"]), float(shift))
+        except ValueError as e:
+            raise _refused(str(e)) from None
+    return p
+
+
+def _refused(message: str) -> OsdagError:
+    from osdag.errors import Problem
+
+    return OsdagError(Problem(None, message))
+
+
+def _with_bound(plan, sched, out: dict) -> dict:
+    """`simulate --json`'s lower bound and gap for a complete run, and the critical path."""
+    from osdag.analysis.report import schedule_critical_path
+
+    if sched.complete:
+        from osdag.policies.bounds import best_bound, gap
+
+        lb, g = gap(sched.makespan, plan, max(best_bound(plan), sched.extra.get("lower_bound", 0.0)))
+        out["lower_bound"] = round(lb, 9)
+        out["gap"] = round(g, 6) if g > 1e-9 else 0.0
+    deps = {t.id: t.dependencies for t in plan.tasks}
+    out["critical_path"] = [t.id for t in schedule_critical_path(sched, deps)]
+    return out
+
+
+def simulate_row(context: dict, row: dict) -> dict:
+    """One dry run: `osdag simulate PLAN --policy P --json`, with the noise and faults of
+    the row's seed (as the run of that seed in `monte_carlo`)."""
+    from osdag.policies.registry import make_policy
+    from osdag.run.sim import FAULT_RETRIES, noisy_hooks, simulate
+
+    plan = plan_of(context, row)
+    settings = row.get("settings") or {}
+    noise, faults = row.get("noise") or 0.0, row.get("faults") or 0.0
+    hooks = {}
+    if noise or faults:
+        hooks = noisy_hooks(plan, noise, int(row["seed"]), faults=faults,
+                            max_retries=settings.get("max_retries", FAULT_RETRIES))
+    tl = settings.get("time_limit")
+    pol = make_policy(row["policy"], **({"time_limit": tl} if tl is not None and row["policy"] == "optimal" else {}))
+    sched = simulate(plan, pol, **hooks)
+    out = sched.to_json()
+    out.pop("solve_seconds", None)  # a wall time
+    return _with_bound(plan, sched, out)
+
+
+#: the last scene a physics worker built, to reuse: (plan name, world)
+_WORLD: dict[str, Any] = {}
+
+
+def execute_row(context: dict, row: dict) -> dict:
+    """One physics run: `osdag execute PLAN --policy P --seed S --faults F --drops D --json`."""
+    from osdag.physics.execute import MAX_RETRIES, execute
+
+    plan = plan_of(context, row)
+    settings = row.get("settings") or {}
+    res = execute(plan, row["policy"], seed=int(row["seed"]), faults=float(row.get("faults") or 0.0),
+                  drops=float(row.get("drops") or 0.0), max_retries=settings.get("max_retries", MAX_RETRIES),
+                  world=_world(plan))
+    out = res.to_json()
+    out.pop("wall_seconds", None)
+    deps = {t.id: t.dependencies for t in plan.tasks}
+    from osdag.analysis.report import schedule_critical_path
+
+    out["critical_path"] = [t.id for t in schedule_critical_path(res.schedule, deps)]
+    return out
+
+
+def _world(plan):
+    """A world for `plan`'s scene, or None (execute builds one). Reusing a world needs its
+    state put back as the build left it; `osdag.physics` has no such reset today, so
+    each run builds its own — the plan, its scene and manifests are still read once per
+    worker (`_base_plan`)."""
+    return None
+
+
+def compare_row(context: dict, row: dict) -> dict:
+    """`osdag compare PLAN --json` (each policy's `seconds`, a wall time, left out)."""
+    from osdag.analysis.compare import DEFAULT_POLICIES, compare
+
+    plan = plan_of(context, row)
+    settings = row.get("settings") or {}
+    comp = compare(plan, tuple(settings.get("policies", DEFAULT_POLICIES)), time_limit=settings.get("time_limit"))
+    out = comp.to_json()
+    for p in out["policies"]:
+        p.pop("seconds", None)
+        p.pop("solve_seconds", None)
+    return out
+
+
+@lru_cache(maxsize=8)
+def _cases(folder: str, split: str) -> dict:
+    from osdag.llm.bench import load_cases
+
+    return {c.id: c for c in load_cases(Path(folder), split=None if split == "all" else split)}
+
+
+@lru_cache(maxsize=4)
+def _backend(name: str, seed: int):
+    from osdag.llm.backends import make_backend, settings
+
+    return make_backend(dict(settings(backend=name), seed=seed))
+
+
+def eval_row(context: dict, row: dict) -> dict:
+    """One trial of `osdag eval`: the row's arm plans the row's case (trial = the seed);
+    the judge scores it; a successful plan's dry-run makespan. The reasoning time is a
+    wall time: it stays out of the answer."""
+    from osdag.llm.bench import judge, reference_steps, sse
+    from osdag.llm.evaluate import planner_for
+    from osdag.model import Plan
+    from osdag.run.sim import simulate
+
+    cases = _cases(context["cases_folder"], context.get("split", "test"))
+    case = cases[row["case"]]
+    seed = int(row["seed"])
+    settings = row.get("settings") or {}
+    plan = planner_for(row["arm"], lambda trial: _backend(row["backend"], trial),
+                       settings.get("attempts", 3))
+    res = plan(case, seed)
+    v = judge(res.plan, case)
+    out: dict[str, Any] = {"case": case.id, "category": case.category, "arm": row["arm"], "trial": seed,
+                           "success": v.success, "SSE": sse(v, reference_steps(case)),
+                           "attempts": len(res.attempts), "refused": res.plan is None,
+                           "problems": (res.problems if res.plan is None else v.problems)[:4]}
+    if v.success:
+        out["makespan"] = simulate(Plan(case.id, case.scene, res.plan.tasks), "online").makespan
+    return out
+
+
+JOBS = {"simulate": simulate_row, "execute": execute_row, "compare": compare_row, "eval": eval_row}
+#: the results table's columns beyond `osdag.sweep.table.MEASURES`, per kind
+EXTRA = {"simulate": (), "execute": (), "compare": ("best_policy",), "eval": ("category", "SSE", "attempts")}
+
+
+def measures(kind: str, out: dict) -> dict:
+    """The results table's columns of one run's JSON."""
+    if kind == "compare":
+        done = [p for p in out["policies"] if p["complete"]]
+        best = min(done, key=lambda p: (p["makespan"], p["policy"])) if done else None
+        return {"complete": bool(done), "success": bool(done), "lower_bound": out["lower_bound"],
+                "makespan": best and best["makespan"], "gap": best and best["gap"],
+                "best_policy": best and best["policy"]}
+    if kind == "eval":
+        return {"complete": out["success"], "success": out["success"], "makespan": out.get("makespan"),
+                "category": out["category"], "SSE": out["SSE"], "attempts": out["attempts"]}
+    complete = bool(out["complete"])
+    success = out["success"] if "success" in out else complete and not out.get("unmet_goals")
+    if kind == "execute":
+        retried = sum(max(0, o.get("attempts", 1) - 1) for o in out.get("outcomes", []))
+    else:
+        retried = len(out.get("retried", []))
+    return {"complete": complete, "success": bool(success), "makespan": out["makespan"],
+            "lower_bound": out.get("lower_bound"), "gap": out.get("gap"), "retried": retried}

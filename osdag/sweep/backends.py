@@ -1,0 +1,209 @@
+"""Where the runs run: in this process, in a pool of local worker processes, or on Ray.
+
+Every backend takes the same three things — a job (a module-level function
+`job(context, row) -> dict`, so any process can import it by name), a context (plain
+data every run shares, e.g. the workspace root) and the rows — and yields
+`(row number, outcome)` as runs finish, in whatever order they finish. An outcome is
+`{"result": {...}}` or `{"error": "what went wrong"}`: a failing run is one row's
+failure and the sweep goes on (`call`).
+
+* `Serial` — one after the other, here: for debugging, and the reference the others
+  must equal.
+* `Pool` — `workers` local processes (default: the cores). Rows go out in contiguous
+  chunks (one row at a time for slow kinds of run, a few dozen for dry runs, so the
+  overhead per run stays a fraction of a millisecond); the workers ignore Ctrl-C, and
+  the sweep's Ctrl-C ends them at once.
+* `Ray` — the same chunks as Ray tasks (`ray` is an extra, imported only here, only
+  when used): `address=None` starts a local Ray with `workers` CPUs, an address
+  (`HOST:PORT` of `ray start --head`) joins that cluster. The workspace is shipped to
+  every worker as Ray's `working_dir`, so the machines need OSDAG and its extras
+  installed, not the files.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+from typing import Any, Callable, Iterable, Iterator
+
+Job = Callable[[dict, dict], dict]
+Outcome = dict[str, Any]
+
+
+def call(job: Job, context: dict, row: dict) -> Outcome:
+    """`job(context, row)` as an outcome: its result, or the reason it failed (an
+    OsdagError's problems as they print, any other error as `Type: message`)."""
+    from osdag.errors import OsdagError
+
+    try:
+        return {"result": job(context, row)}
+    except OsdagError as e:
+        return {"error": "; ".join(str(p) for p in e.problems)[:2000] or str(e)}
+    except Exception as e:  # noqa: BLE001 — a run's crash is that run's failure, not the sweep's
+        return {"error": f"{type(e).__name__}: {e}"[:2000]}
+
+
+def run_chunk(job: Job, context: dict, rows: list[dict]) -> list[tuple[int, Outcome]]:
+    """A few rows, one after the other (what a worker is sent)."""
+    return [(r["row"], call(job, context, r)) for r in rows]
+
+
+def chunks(rows: list[dict], size: int) -> list[list[dict]]:
+    return [rows[i:i + size] for i in range(0, len(rows), size)]
+
+
+def chunk_size(n: int, workers: int, slow: bool) -> int:
+    """One row at a time for slow runs (physics, models: the load stays balanced); else
+    about eight chunks per worker, at most 250 rows each.
+
+    >>> chunk_size(24, 2, slow=True), chunk_size(2000, 2, slow=False), chunk_size(10, 4, slow=False)
+    (1, 125, 1)
+    """
+    if slow:
+        return 1
+    return max(1, min(250, math.ceil(n / max(1, workers * 8))))
+
+
+class Serial:
+    name = "serial"
+    workers = 1
+
+    def map(self, job: Job, context: dict, rows: list[dict], *, slow: bool = False) -> Iterator[tuple[int, Outcome]]:
+        for r in rows:
+            yield r["row"], call(job, context, r)
+
+    def close(self) -> None:
+        pass
+
+
+def _ignore_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class Pool:
+    """`workers` local processes (`concurrent.futures`, forked: they start in ms)."""
+
+    name = "pool"
+
+    def __init__(self, workers: int | None = None):
+        self.workers = workers or os.cpu_count() or 1
+        self._ex = None
+
+    def map(self, job: Job, context: dict, rows: list[dict], *, slow: bool = False) -> Iterator[tuple[int, Outcome]]:
+        import multiprocessing as mp
+        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+        from concurrent.futures.process import BrokenProcessPool
+
+        size = chunk_size(len(rows), self.workers, slow)
+        pending = {}
+        self._ex = ProcessPoolExecutor(self.workers, mp_context=mp.get_context("fork"), initializer=_ignore_sigint)
+        for part in chunks(rows, size):
+            pending[self._ex.submit(run_chunk, job, context, part)] = part
+        while pending:
+            done, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for f in done:
+                part = pending.pop(f)
+                try:
+                    yield from f.result()
+                except BrokenProcessPool:  # a worker died (killed, out of memory, a crash in C)
+                    for r in part:
+                        yield r["row"], {"error": "the worker process died during this run"}
+                    self.close()
+                    rest = [r for p in pending.values() for r in p]
+                    pending.clear()
+                    if rest:
+                        yield from Pool(self.workers).map(job, context, rest, slow=slow)
+                    return
+        self.close()
+
+    def close(self) -> None:
+        ex, self._ex = self._ex, None
+        if ex is None:
+            return
+        procs = list((getattr(ex, "_processes", None) or {}).values())
+        ex.shutdown(wait=False, cancel_futures=True)
+        for p in procs:  # Ctrl-C: what runs now is dropped, not waited for
+            if p.is_alive():
+                p.terminate()
+        for p in procs:
+            p.join(timeout=5)
+
+
+def _excludes(root: str, extra: Iterable[str]) -> list[str]:
+    out = [".git", ".venv", "venv", "__pycache__", "*.pyc", ".pytest_cache", "node_modules"]
+    for e in extra:
+        rel = os.path.relpath(e, root)
+        if not rel.startswith(".."):
+            out.append(rel)
+    return out
+
+
+class Ray:
+    """Ray tasks: a local cluster (`address=None`) or the one at `address`."""
+
+    name = "ray"
+
+    def __init__(self, address: str | None = None, workers: int | None = None, *, root: str | None = None,
+                 exclude: Iterable[str] = ()):
+        try:
+            import ray  # noqa: F401
+        except ImportError:
+            from osdag.errors import OsdagError, Problem
+
+            raise OsdagError(Problem(None, "--ray needs the ray extra: pip install 'osdag[ray]'")) from None
+        self.address = address
+        self.workers = workers or os.cpu_count() or 1
+        self.root = root
+        self.exclude = list(exclude)
+        self._refs: list = []
+
+    def _init(self):
+        import ray
+
+        if ray.is_initialized():
+            return ray
+        env = {}
+        if self.root is not None:  # every worker gets the workspace (plans, scenes, skills)
+            env = {"working_dir": self.root, "excludes": _excludes(self.root, self.exclude)}
+        kw: dict[str, Any] = dict(runtime_env=env or None, include_dashboard=False, log_to_driver=False,
+                                  configure_logging=False)
+        if self.address is None:
+            ray.init(num_cpus=self.workers, **kw)
+        else:
+            ray.init(address=self.address, **kw)
+            self.workers = int(ray.cluster_resources().get("CPU", self.workers))
+        return ray
+
+    def map(self, job: Job, context: dict, rows: list[dict], *, slow: bool = False) -> Iterator[tuple[int, Outcome]]:
+        ray = self._init()
+        task = ray.remote(num_cpus=1, max_retries=0)(run_chunk)
+        ctx = dict(context, root=".") if self.root is not None else context
+        size = chunk_size(len(rows), self.workers, slow)
+        job_ref = ray.put(job)
+        self._refs = [task.remote(job_ref, ctx, part) for part in chunks(rows, size)]
+        parts = dict(zip(self._refs, chunks(rows, size)))
+        while self._refs:
+            done, self._refs = ray.wait(self._refs, num_returns=1)
+            for ref in done:
+                try:
+                    yield from ray.get(ref)
+                except Exception as e:  # noqa: BLE001 — the task's worker died or was lost
+                    for r in parts[ref]:
+                        yield r["row"], {"error": f"ray: {type(e).__name__}: {str(e).splitlines()[0][:300]}"}
+        self.close()
+
+    def close(self) -> None:
+        try:
+            import ray
+        except ImportError:
+            return
+        if self._refs:
+            for ref in self._refs:
+                try:
+                    ray.cancel(ref, force=True)
+                except Exception:  # noqa: BLE001 — already finished or gone
+                    pass
+            self._refs = []
+        if ray.is_initialized():
+            ray.shutdown()

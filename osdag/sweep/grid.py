@@ -1,0 +1,51 @@
+"""Grid expansion: a sweep → its rows, one per run, in a fixed order.
+
+A row is plain data — the kind of run, the plan (or benchmark case) and one value of
+every axis its kind reads — and its `key`, a hash of exactly that data. A run is a
+pure function of its row (every random draw is seeded from the row's `seed`), so the
+same row gives the same result on any worker, in any order; `--resume` matches rows
+by key, so adding a value to an axis keeps every run already done.
+
+The order is plans (or cases) outermost, then the axes in `spec.AXES` order, seed
+innermost: rows of one plan are neighbours, which lets a physics worker that builds
+the plan's scene once reuse it for the next rows it gets.
+
+>>> from pathlib import Path
+>>> from osdag.sweep.spec import Sweep
+>>> sw = Sweep("demo", "simulate", Path("s.yaml"), Path("."), plans=("plans/task1.yaml",),
+...            axes={"policy": ("online", "fixed"), "seed": (0, 1)}, given=("policy", "seed"))
+>>> [(r["policy"], r["seed"]) for r in rows(sw)]
+[('online', 0), ('online', 1), ('fixed', 0), ('fixed', 1)]
+>>> rows(sw)[0]["key"] == rows(sw)[0]["key"] != rows(sw)[1]["key"]
+True
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+from typing import Any
+
+from osdag.sweep.spec import AXES, Sweep
+
+
+def row_key(params: dict[str, Any]) -> str:
+    """12 hex digits of the SHA-256 of the row's parameters (canonical JSON)."""
+    text = json.dumps(params, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:12]
+
+
+def rows(sweep: Sweep, cases: list[str] | None = None) -> list[dict[str, Any]]:
+    """Every run of `sweep` as a row: `row` (its number), `key`, `run`, `plan` or
+    `case`, and one value per axis of its kind. `cases`: the eval cases' ids (the
+    caller reads the benchmark)."""
+    names = AXES[sweep.run]
+    where = ("case", list(cases or [])) if sweep.run == "eval" else ("plan", list(sweep.plans))
+    out = []
+    for target in where[1]:
+        for values in itertools.product(*(sweep.axes[a] for a in names)):
+            params = {"run": sweep.run, where[0]: target, **dict(zip(names, values)),
+                      **({"settings": sweep.settings} if sweep.settings else {})}
+            out.append({"row": len(out), "key": row_key(params), **params})
+    return out
