@@ -27,7 +27,7 @@ import itertools
 import json
 from typing import Any
 
-from osdag.sweep.spec import AXES, Sweep
+from osdag.sweep.spec import AXES, DEFAULTS, Sweep
 
 
 def row_key(params: dict[str, Any]) -> str:
@@ -44,7 +44,7 @@ def rows(sweep: Sweep, cases: list[str] | None = None) -> list[dict[str, Any]]:
     where = ("case", list(cases or [])) if sweep.run == "eval" else ("plan", list(sweep.plans))
     out = []
     for target in where[1]:
-        for values in itertools.product(*(sweep.axes[a] for a in names)):
+        for values in itertools.product(*(sweep.axes.get(a, (DEFAULTS[a],)) for a in names)):
             params = {"run": sweep.run, where[0]: target, **dict(zip(names, values)),
                       **({"settings": sweep.settings} if sweep.settings else {})}
             out.append({"row": len(out), "key": row_key(params), **params})

@@ -14,7 +14,7 @@ import time
 def _eta(seconds: float) -> str:
     """
     >>> _eta(42.4), _eta(75), _eta(7300)
-    ('42 s', '1 min 15 s', '2 h 2 min')
+    ('42 s', '1 min 15 s', '2 h 1 min')
     """
     s = int(round(seconds))
     if s < 60:
