@@ -10,10 +10,8 @@ perturbed layout by `osdag.physics.layouts.perturbed(plan, seed, shift)`; physic
 faults and drops as `execute --seed`), wall times are left out of the answer, so a row
 gives the same JSON on any worker.
 
-A worker process keeps what it loaded: plans (with their skills folder and layout)
-and, for physics, the built SAPIEN world of the last scene when it can be reused
-(`_world`) — rows of one plan are neighbours in the grid, so a worker builds a scene
-once for its run of them.
+A worker process keeps what it loaded: plans (with their skills folder), and for
+physics SAPIEN, the robot models and their stripped URDFs (`execute_row`).
 """
 
 from __future__ import annotations
@@ -101,34 +99,39 @@ def simulate_row(context: dict, row: dict) -> dict:
     return _with_bound(plan, sched, out)
 
 
-#: the last scene a physics worker built, to reuse: (plan name, world)
-_WORLD: dict[str, Any] = {}
+def deterministic_motion() -> None:
+    """Make the arms' motion search end by its iteration cap alone. `osdag.physics.motion`
+    gives a search a wall-clock budget (`RRT_BUDGET`, 0.3 s): on a loaded machine it
+    runs out sooner, and the same plan and seed take another path — a physics run is
+    then no function of its row (task3, seed 0: 36.656 s or 37.648 s by the machine's
+    load). Without the budget every run searches as an unhurried machine does; the
+    searches stop at `RRT_ITERS` all the same."""
+    import osdag.physics.motion as motion
+
+    motion.RRT_BUDGET = float("inf")
 
 
 def execute_row(context: dict, row: dict) -> dict:
-    """One physics run: `osdag execute PLAN --policy P --seed S --faults F --drops D --json`."""
+    """One physics run: `osdag execute PLAN --policy P --seed S --faults F --drops D --json`.
+
+    Each run builds its world (`execute` does): what is slow to build is built once
+    per worker process — SAPIEN and the robot models load, the URDFs are stripped and
+    cached, the first build takes 1.2 s and later ones 0.07 s (task5) — and the plan,
+    scene and manifests are read once (`_base_plan`). Reusing the built world itself
+    would need its every state put back as the build left it, which
+    `osdag.physics` has no way to do."""
+    from osdag.analysis.report import schedule_critical_path
     from osdag.physics.execute import MAX_RETRIES, execute
 
+    deterministic_motion()
     plan = plan_of(context, row)
     settings = row.get("settings") or {}
     res = execute(plan, row["policy"], seed=int(row["seed"]), faults=float(row.get("faults") or 0.0),
-                  drops=float(row.get("drops") or 0.0), max_retries=settings.get("max_retries", MAX_RETRIES),
-                  world=_world(plan))
+                  drops=float(row.get("drops") or 0.0), max_retries=settings.get("max_retries", MAX_RETRIES))
     out = res.to_json()
-    out.pop("wall_seconds", None)
     deps = {t.id: t.dependencies for t in plan.tasks}
-    from osdag.analysis.report import schedule_critical_path
-
     out["critical_path"] = [t.id for t in schedule_critical_path(res.schedule, deps)]
     return out
-
-
-def _world(plan):
-    """A world for `plan`'s scene, or None (execute builds one). Reusing a world needs its
-    state put back as the build left it; `osdag.physics` has no such reset today, so
-    each run builds its own — the plan, its scene and manifests are still read once per
-    worker (`_base_plan`)."""
-    return None
 
 
 def compare_row(context: dict, row: dict) -> dict:
