@@ -63,14 +63,31 @@ def _refused(message: str) -> OsdagError:
     return OsdagError(Problem(None, message))
 
 
-def _with_bound(plan, sched, out: dict) -> dict:
+_BOUNDS: dict[tuple, float] = {}
+
+
+def _bound(plan, context: dict, row: dict) -> float:
+    """The plan's best lower bound, worked out once per worker for each plan, skills
+    folder and layout (a dry run's noise and faults do not change it)."""
+    from osdag.policies.bounds import best_bound
+
+    key = (context.get("root", "."), row["plan"], row.get("durations"), row.get("layout") or 0.0,
+           row.get("seed") if row.get("layout") else None)
+    if key not in _BOUNDS:
+        if len(_BOUNDS) > 4096:
+            _BOUNDS.clear()
+        _BOUNDS[key] = best_bound(plan)
+    return _BOUNDS[key]
+
+
+def _with_bound(plan, sched, out: dict, context: dict, row: dict) -> dict:
     """`simulate --json`'s lower bound and gap for a complete run, and the critical path."""
     from osdag.analysis.report import schedule_critical_path
 
     if sched.complete:
-        from osdag.policies.bounds import best_bound, gap
+        from osdag.policies.bounds import gap
 
-        lb, g = gap(sched.makespan, plan, max(best_bound(plan), sched.extra.get("lower_bound", 0.0)))
+        lb, g = gap(sched.makespan, plan, max(_bound(plan, context, row), sched.extra.get("lower_bound", 0.0)))
         out["lower_bound"] = round(lb, 9)
         out["gap"] = round(g, 6) if g > 1e-9 else 0.0
     deps = {t.id: t.dependencies for t in plan.tasks}
@@ -96,7 +113,7 @@ def simulate_row(context: dict, row: dict) -> dict:
     sched = simulate(plan, pol, **hooks)
     out = sched.to_json()
     out.pop("solve_seconds", None)  # a wall time
-    return _with_bound(plan, sched, out)
+    return _with_bound(plan, sched, out, context, row)
 
 
 def deterministic_motion() -> None:

@@ -44,9 +44,17 @@ def call(job: Job, context: dict, row: dict) -> Outcome:
         return {"error": f"{type(e).__name__}: {e}"[:2000]}
 
 
-def run_chunk(job: Job, context: dict, rows: list[dict]) -> list[tuple[int, Outcome]]:
-    """A few rows, one after the other (what a worker is sent)."""
-    return [(r["row"], call(job, context, r)) for r in rows]
+def run_chunk(job: Job, context: dict, rows: list[dict], finish=None) -> list[tuple[int, Any]]:
+    """A few rows, one after the other (what a worker is sent); `finish(row, outcome)`,
+    when given, turns each outcome into what the caller keeps (done in the worker: the
+    sweep's journal line and table row)."""
+    done = ((r, call(job, context, r)) for r in rows)
+    return [(r["row"], o if finish is None else finish(r, o)) for r, o in done]
+
+
+def _died(row: dict, why: str, finish):
+    """The outcome of a run whose worker was lost."""
+    return {"error": why} if finish is None else finish(row, {"error": why})
 
 
 def chunks(rows: list[dict], size: int) -> list[list[dict]]:
@@ -69,9 +77,10 @@ class Serial:
     name = "serial"
     workers = 1
 
-    def map(self, job: Job, context: dict, rows: list[dict], *, slow: bool = False) -> Iterator[tuple[int, Outcome]]:
+    def map(self, job: Job, context: dict, rows: list[dict], *, slow: bool = False,
+            finish=None) -> Iterator[tuple[int, Any]]:
         for r in rows:
-            yield r["row"], call(job, context, r)
+            yield from run_chunk(job, context, [r], finish)
 
     def close(self) -> None:
         pass
@@ -90,7 +99,8 @@ class Pool:
         self.workers = workers or os.cpu_count() or 1
         self._ex = None
 
-    def map(self, job: Job, context: dict, rows: list[dict], *, slow: bool = False) -> Iterator[tuple[int, Outcome]]:
+    def map(self, job: Job, context: dict, rows: list[dict], *, slow: bool = False,
+            finish=None) -> Iterator[tuple[int, Any]]:
         import multiprocessing as mp
         from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
         from concurrent.futures.process import BrokenProcessPool
@@ -99,7 +109,7 @@ class Pool:
         pending = {}
         self._ex = ProcessPoolExecutor(self.workers, mp_context=mp.get_context("fork"), initializer=_ignore_sigint)
         for part in chunks(rows, size):
-            pending[self._ex.submit(run_chunk, job, context, part)] = part
+            pending[self._ex.submit(run_chunk, job, context, part, finish)] = part
         while pending:
             done, _ = wait(pending, return_when=FIRST_COMPLETED)
             for f in done:
@@ -108,12 +118,12 @@ class Pool:
                     yield from f.result()
                 except BrokenProcessPool:  # a worker died (killed, out of memory, a crash in C)
                     for r in part:
-                        yield r["row"], {"error": "the worker process died during this run"}
+                        yield r["row"], _died(r, "the worker process died during this run", finish)
                     self.close()
                     rest = [r for p in pending.values() for r in p]
                     pending.clear()
                     if rest:
-                        yield from Pool(self.workers).map(job, context, rest, slow=slow)
+                        yield from Pool(self.workers).map(job, context, rest, slow=slow, finish=finish)
                     return
         self.close()
 
@@ -175,13 +185,13 @@ class Ray:
             self.workers = int(ray.cluster_resources().get("CPU", self.workers))
         return ray
 
-    def map(self, job: Job, context: dict, rows: list[dict], *, slow: bool = False) -> Iterator[tuple[int, Outcome]]:
+    def map(self, job: Job, context: dict, rows: list[dict], *, slow: bool = False,
+            finish=None) -> Iterator[tuple[int, Any]]:
         ray = self._init()
         task = ray.remote(num_cpus=1, max_retries=0)(run_chunk)
         ctx = dict(context, root=".") if self.root is not None else context
         size = chunk_size(len(rows), self.workers, slow)
-        job_ref = ray.put(job)
-        self._refs = [task.remote(job_ref, ctx, part) for part in chunks(rows, size)]
+        self._refs = [task.remote(job, ctx, part, finish) for part in chunks(rows, size)]
         parts = dict(zip(self._refs, chunks(rows, size)))
         while self._refs:
             done, self._refs = ray.wait(self._refs, num_returns=1)
@@ -189,8 +199,9 @@ class Ray:
                 try:
                     yield from ray.get(ref)
                 except Exception as e:  # noqa: BLE001 — the task's worker died or was lost
+                    why = f"ray: {type(e).__name__}: {(str(e).splitlines() or [''])[0][:300]}"
                     for r in parts[ref]:
-                        yield r["row"], {"error": f"ray: {type(e).__name__}: {str(e).splitlines()[0][:300]}"}
+                        yield r["row"], _died(r, why, finish)
         self.close()
 
     def close(self) -> None:

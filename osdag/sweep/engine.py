@@ -15,6 +15,7 @@ The engine knows nothing of what a run is: the caller gives the job (a function
 from __future__ import annotations
 
 import time
+from functools import partial
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
@@ -23,7 +24,16 @@ from osdag.errors import FileError, Problem
 from osdag.files.atomic import write_files
 from osdag.sweep import summary as summ
 from osdag.sweep.progress import Progress
-from osdag.sweep.table import JOURNAL, Journal, columns, read_journal, table_rows, write_tables
+from osdag.sweep.table import (
+    JOURNAL,
+    Journal,
+    columns,
+    read_journal,
+    record_from_journal,
+    record_of,
+    table_rows,
+    write_tables,
+)
 
 
 @dataclass
@@ -64,24 +74,20 @@ def run_sweep(
     records: dict[int, dict] = {}
     for key, rec in known.items():
         if key in by_key and "json" in rec:
-            r = by_key[key]
-            records[r["row"]] = dict(rec, row=r["row"])
-    others = [rec for key, rec in known.items() if key not in by_key]  # rows of an earlier grid: kept
+            i = by_key[key]["row"]
+            records[i] = record_from_journal(measures, rec, i)
+    kept = [record_from_journal(measures, rec)["line"] for key, rec in known.items() if key not in by_key]
     todo = [r for r in rows if r["row"] not in records]
     res = SweepResult(folder, len(rows), skipped=len(records))
     journal = Journal(folder)
     t0 = time.perf_counter()
     try:
         with Progress(len(todo), label, quiet=quiet) as bar:
-            for i, outcome in backend.map(job, dict(context or {}), todo, slow=slow):
-                rec_row = rows[i]
-                journal.add(rec_row, outcome)
-                params = {k: v for k, v in rec_row.items() if k not in ("row", "key")}
-                rec = {"row": i, "key": rec_row["key"], "params": params}
-                rec.update({"error": outcome["error"]} if "error" in outcome else {"json": outcome["result"]})
+            for i, rec in backend.map(job, dict(context or {}), todo, slow=slow, finish=partial(record_of, measures)):
+                journal.add(rec["line"])
                 records[i] = rec
                 res.ran += 1
-                bar.update("error" not in outcome)
+                bar.update(rec["ok"])
     except KeyboardInterrupt:
         res.interrupted = True
     finally:
@@ -90,11 +96,9 @@ def run_sweep(
         res.seconds = time.perf_counter() - t0
     cols = columns(target, axes, extra)
     ordered = [records[i] for i in sorted(records)]
-    res.rows = table_rows(ordered, cols, measures)
+    res.rows = table_rows(ordered, cols)
     res.failed = sum(r["status"] == "error" for r in res.rows)
     res.summary = summ.summarise(res.rows, [target, *axes])
-    res.written = write_tables(folder, ordered + sorted(others, key=lambda r: r.get("row", 0)), cols, measures,
-                               keep=len(ordered))
+    res.written = write_tables(folder, ordered, res.rows, cols, kept)
     res.written += write_files(summ.outputs(folder, res.summary, title or label), what="sweep summary")
     return res
-

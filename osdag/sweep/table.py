@@ -51,6 +51,14 @@ def cell(v: Any) -> str:
     return str(v)
 
 
+def _line(rec: dict) -> str:
+    """One JSON line, strict (a non-finite number, which JSON has not, as null)."""
+    try:
+        return json.dumps(rec, ensure_ascii=False, allow_nan=False) + "\n"
+    except ValueError:
+        return json.dumps(finite(rec), ensure_ascii=False, allow_nan=False) + "\n"
+
+
 def journal_line(row: dict, outcome: dict) -> str:
     params = {k: v for k, v in row.items() if k not in ("row", "key")}
     rec: dict[str, Any] = {"row": row["row"], "key": row["key"], "params": params}
@@ -58,7 +66,35 @@ def journal_line(row: dict, outcome: dict) -> str:
         rec["error"] = outcome["error"]
     else:
         rec["json"] = outcome["result"]
-    return json.dumps(finite(rec), ensure_ascii=False, allow_nan=False, sort_keys=False) + "\n"
+    return _line(rec)
+
+
+def _table_row(rec: dict, measures) -> dict[str, Any]:
+    row = {"row": rec["row"], "key": rec["key"], **rec["params"]}
+    if "error" in rec:
+        row.update(status="error", error=rec["error"])
+    else:
+        row.update(status="ok", **measures(rec["params"]["run"], rec["json"]))
+    return row
+
+
+def record_of(measures, row: dict, outcome: dict) -> dict[str, Any]:
+    """A finished run as the engine keeps it: its journal line (text) and its table row.
+    Worked out where the run ran, so the sweep's own process only writes text."""
+    params = {k: v for k, v in row.items() if k not in ("row", "key")}
+    rec = {"row": row["row"], "key": row["key"], "params": params, **(
+        {"error": outcome["error"]} if "error" in outcome else {"json": outcome["result"]})}
+    return {"row": row["row"], "key": row["key"], "ok": "error" not in outcome, "line": _line(rec),
+            "table": _table_row(rec, measures)}
+
+
+def record_from_journal(measures, rec: dict, row: int | None = None) -> dict[str, Any]:
+    """A journal record read back (`--resume`), as `record_of` gives it; `row`: its
+    number in the grid now (a grown grid numbers rows anew)."""
+    if row is not None and row != rec.get("row"):
+        rec = dict(rec, row=row)
+    return {"row": rec["row"], "key": rec["key"], "ok": "error" not in rec, "line": _line(rec),
+            "table": _table_row(rec, measures) if "params" in rec else {}}
 
 
 def read_journal(folder: Path) -> dict[str, dict]:
@@ -87,8 +123,8 @@ class Journal:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._f = open(self.path, "a", encoding="utf-8")
 
-    def add(self, row: dict, outcome: dict) -> None:
-        self._f.write(journal_line(row, outcome))
+    def add(self, line: str) -> None:
+        self._f.write(line)
         self._f.flush()
 
     def close(self) -> None:
@@ -99,17 +135,9 @@ def columns(target: str, axes: Iterable[str], extra: Iterable[str] = ()) -> list
     return ["row", "key", "run", target, *axes, *MEASURES, *extra, "error"]
 
 
-def table_rows(records: list[dict], cols: list[str], measures) -> list[dict[str, Any]]:
-    """Each journal record as a table row: its parameters, then `measures(kind, json)`."""
-    out = []
-    for rec in sorted(records, key=lambda r: r["row"]):
-        row = {"row": rec["row"], "key": rec["key"], **rec["params"]}
-        if "error" in rec:
-            row.update(status="error", error=rec["error"])
-        else:
-            row.update(status="ok", **measures(rec["params"]["run"], rec["json"]))
-        out.append({c: row.get(c) for c in cols})
-    return out
+def table_rows(records: list[dict], cols: list[str]) -> list[dict[str, Any]]:
+    """The table rows of records (`record_of`), in row order, with the columns `cols`."""
+    return [{c: rec["table"].get(c) for c in cols} for rec in sorted(records, key=lambda r: r["row"])]
 
 
 def csv_text(rows: list[dict[str, Any]], cols: list[str]) -> str:
@@ -134,15 +162,15 @@ def _parquet(rows: list[dict[str, Any]], cols: list[str]):
     return write
 
 
-def write_tables(folder: Path, records: list[dict], cols: list[str], measures, keep: int | None = None) -> list[Path]:
-    """`results.csv` (and `.parquet` where pyarrow is) of the first `keep` records (all
-    by default), and the journal of every record, in the order given."""
+def write_tables(folder: Path, records: list[dict], rows: list[dict[str, Any]], cols: list[str],
+                 kept: Iterable[str] = ()) -> list[Path]:
+    """`results.csv` (and `.parquet` where pyarrow is) of the table `rows`, and the
+    journal: the lines of `records` in the order given, then the `kept` lines (runs of
+    an earlier grid, kept as they were)."""
     folder = Path(folder)
-    rows = table_rows(records[:keep], cols, measures)
     items: list[tuple[Path, Any]] = [
         (folder / TABLE, csv_text(rows, cols)),
-        (folder / JOURNAL, "".join(json.dumps(finite(r), ensure_ascii=False, allow_nan=False) + "\n"
-                                   for r in records)),
+        (folder / JOURNAL, "".join(r["line"] for r in records) + "".join(kept)),
     ]
     pq = _parquet(rows, cols)
     if pq is not None:
