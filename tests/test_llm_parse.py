@@ -67,6 +67,17 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the red cube in the blue bowl - scratch that - in the yellow bowl.", "task1", "red_cube into yellow_bowl"),
     ("Every cube goes into the bowl that matches its colour.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
+    ("Put the red cube in the blue bowl... actually, make it the green bowl.", "task1", "red_cube into green_bowl"),
+    ("Put the blue cube into the red bowl. Wait, no: the yellow bowl.", "task1", "blue_cube into yellow_bowl"),
+    ("Put the red cube in the green bowl. Sorry, I meant the blue bowl.", "task1", "red_cube into blue_bowl"),
+    ("Put the apple in the box. On second thought, put the banana in the box instead.", "task4", "banana into box"),
+    ("Put the cup in the box, or rather the apple.", "task4", "apple into box"),
+    ("Put the banana in the box and, when you have done that, the apple.", "task4",
+     "banana into box; apple into box after banana"),
+    ("Put the red cube into the blue bowl and the remaining cubes into their own bowls.", "task1",
+     "red_cube into blue_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
+    # "the red one" with no kind before: the red thing, not the red bowl
+    ("Drop the red one in the blue bowl.", "task1", "red_cube into blue_bowl"),
     # blue_cube is 0.25 m from the blue bowl, the next cube (yellow) 0.46 m: clearly nearest
     ("Put the cube next to the blue bowl into the green bowl.", "task1", "blue_cube into green_bowl"),
 ])
@@ -78,7 +89,7 @@ def test_the_rewrites_are_listed_on_the_reading():
     from osdag.llm.instruction import read
 
     r = read("Put the red cube in the green bowl, no wait, the blue bowl.", load_scene(ROOT / "examples/scenes/task1.yaml"))
-    assert r.rewrites == ["'the blue bowl' replaces 'the green bowl'"]
+    assert r.rewrites == ["'in the blue bowl' replaces 'in the green bowl'"]
 
 
 def test_no_as_a_determiner_is_no_correction():

@@ -403,12 +403,18 @@ def _resolve_context(refs: list[Ref], words, lex: _Lexicon) -> None:
             last_kind = tuple(r.head.split())
         if r.how == "context":
             if last_kind is None:
-                # no kind named before: the movable objects of these colours
+                # no kind named before: the movable things of these colours (a bowl of
+                # that colour only when no smaller thing has it)
                 found = [o for o in lex.scene.object_ids if o in lex.movables and lex.colour[o] in r._colours]
+                things = [o for o in found if o not in lex.containers]
+                found = things if r.role == "theme" and things else found
             else:
                 found, _ = lex.by_kind(last_kind) or ([], "")
                 found = [o for o in found if lex.colour[o] in r._colours]
-            r.objects = tuple(found)
+            if not r.plural and len(found) > 1:  # "the red one" and two red things: asked
+                r.objects, r.candidates = (), tuple(found)
+            else:
+                r.objects = tuple(found)
 
 
 def _pair_places(rd: Reading, words, lex: _Lexicon, marks) -> None:

@@ -44,7 +44,7 @@ NOT_HEADS = frozenset(
     "work job task tasks place places spot shape size number person human worker operator someone "
     "somebody colleague machine care".split())
 #: words that can stand between a determiner and a head noun
-ADJECTIVES = frozenset("small big large little empty full matching own other same".split())
+ADJECTIVES = frozenset("small big large little empty full matching own other same remaining".split())
 DETERMINERS = frozenset("the a an all each every any some both your its their this that these those".split())
 QUANTIFIERS = frozenset("all each every both".split())
 SPATIAL = frozenset("in into on onto inside to".split())

@@ -42,7 +42,9 @@ __all__ = ["restructure"]
 PUNCT = frozenset(",;:.!?")
 ENDS = frozenset(".;!?")
 #: words that take a correction back: what follows replaces what came before
-MARKERS = (("no", "wait"), ("wait", "no"), ("oh", "no"), ("no", "sorry"), ("sorry",), ("i", "mean"),
+MARKERS = (("on", "second", "thought"), ("second", "thought"), ("change", "of", "plan"),
+           ("i", "changed", "my", "mind"), ("no", "wait"), ("wait", "no"), ("oh", "no"), ("no", "sorry"),
+           ("sorry",), ("i", "mean"),
            ("actually", "no"), ("actually",), ("or", "rather"), ("rather",), ("make", "that"),
            ("oops",), ("no",), ("wait",), ("correction",))
 VERBS = VERBS_MOVE | {"close", "shut", "open", "leave", "keep", "stash", "stow", "drop", "toss", "throw",
@@ -155,16 +157,37 @@ def _kind_of(lex: Lexicon, phrase: list[str]) -> str:
     return "thing"
 
 
+#: words after a marker that only introduce the correction ("sorry, I meant the blue bowl")
+LEAD_INS = (("i", "meant"), ("i", "mean"), ("make", "it"), ("make", "that"), ("it", "should", "be"),
+            ("it", "is"), ("use",))
+
+
+def _head(words: list[str]) -> str:
+    return _sing(next((x for x in reversed(words) if x.isalpha() and x not in ("one", "ones")), ""))
+
+
 def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     i = 0
     while i < len(w):
         m = _marker_at(w, i)
-        if not m:
+        if not m and w[i] in VERBS and i > 0 and w[i - 1] in ENDS and "instead" in w[i:_span_end(w, i)]:
+            m = 0  # "… . Put the banana in the box instead.": a command that replaces the last
+        elif not m:
             i += 1
             continue
         k = i + m
-        while k < len(w) and w[k] == ",":
-            k += 1
+        while True:  # "Wait, no: …": one marker after another
+            while k < len(w) and w[k] in (",", ":"):
+                k += 1
+            more = next((len(x) for x in MARKERS + ANYWHERE if tuple(w[k:k + len(x)]) == x
+                         and k + len(x) < len(w) and w[k + len(x)] in (",", ":")), 0)
+            if not more:
+                break
+            k += more
+        for lead in LEAD_INS:
+            if tuple(w[k:k + len(lead)]) == lead:
+                k += len(lead)
+                break
         end = _span_end(w, k)
         new = [x for x in w[k:end] if x not in ("instead",)]
         if not new:
@@ -188,29 +211,43 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             w = w[:s0] + new + w[end:]
             i = s0 + len(new)
             continue
-        kind = _kind_of(lex, new)
+        # the last place phrase (a preposition and what follows it) and the thing before it
+        pp = j - 1
+        while pp >= 0 and w[pp] not in PREPS and w[pp] not in ENDS:
+            pp -= 1
+        has_place = pp >= 0 and w[pp] in PREPS
+        head = _head(new)
+        if new[0] in PREPS:
+            kind = "place"
+        elif has_place and head and head == _head(w[pp + 1:j]):
+            kind = "place"  # "the yellow bowl" after "in the red bowl"
+        elif has_place and head and head == _head(w[:pp]):
+            kind = "thing"
+        else:
+            kind = _kind_of(lex, new)
         if kind == "place":
-            p = j - 1
-            while p >= 0 and w[p] not in PREPS and w[p] not in ENDS:
-                p -= 1
-            if p < 0 or w[p] in ENDS:
+            if not has_place:
                 i += 1
                 continue
+            p = pp
             old = w[p:j]
             rep = (new if new[0] in PREPS else [w[p]] + new)
+            stop = j
         else:
-            p = j
+            t_end = pp if has_place else j  # skip the place phrase: the thing is before it
+            p = t_end
             while p > 0 and w[p - 1] not in PUNCT and w[p - 1] not in VERBS and w[p - 1] not in PREPS:
                 p -= 1
-            old = w[p:j]
+            old = w[p:t_end]
             rep = new
+            stop = t_end
         if not old:
             i += 1
             continue
         if rep[-1] in ("one", "ones") and old[-1] not in ("one", "ones"):
             rep = rep[:-1] + [old[-1]]
         notes.append(f"'{' '.join(rep)}' replaces '{' '.join(old)}'")
-        w = w[:p] + rep + w[end:]
+        w = w[:p] + rep + w[stop:j] + w[end:]
         i = p + len(rep)
     return w
 
@@ -366,6 +403,19 @@ def _order_words(w: list[str], notes: list[str]) -> list[str]:
     n = len(w)
     while i < n:
         x = w[i]
+        # when you have done that / once you are done / after you've finished
+        if x in ("once", "when", "after") and i + 1 < n and w[i + 1] == "you":
+            k = i + 2
+            while k < n and w[k] in ("have", "ve", "are", "re", "had"):
+                k += 1
+            if k < n and w[k] in ("done", "finished", "completed"):
+                k += 1
+                if k < n and w[k] in ("that", "this", "it", "so", "with"):
+                    k += 1
+                notes.append(f"'{' '.join(w[i:k])}' read as 'then'")
+                out.append("then")
+                i = k
+                continue
         # once that's done / once that is done / when that is done / after that is done
         if x in ("once", "when", "after") and i + 1 < n and w[i + 1] in ("that", "this", "it"):
             k = i + 2
