@@ -76,6 +76,16 @@ def meaning(instruction: str, scene: str) -> str:
      "banana into box; apple into box after banana"),
     ("Put the red cube into the blue bowl and the remaining cubes into their own bowls.", "task1",
      "red_cube into blue_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
+    ("Can you move the yellow cube to the red bowl without touching the other cubes?", "task1",
+     "yellow_cube into red_bowl; red_cube, blue_cube, green_cube untouched"),
+    ("Put all four cubes into the red bowl.", "task1",
+     "red_cube into red_bowl; blue_cube into red_bowl; green_cube into red_bowl; yellow_cube into red_bowl"),
+    ("Place each block in the dish whose colour matches it.", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
+    ("Open the drawer, put the cup in, and close it again.", "task3", "cup into drawer; drawer left closed"),
+    ("Please put the red cube into the blue bowl and the blue cube into the red one.", "task1",
+     "red_cube into blue_bowl; blue_cube into red_bowl"),
+    ("Put the red cube in the blue bowl and vice versa.", "task1", "red_cube into blue_bowl; blue_cube into red_bowl"),
     # "the red one" with no kind before: the red thing, not the red bowl
     ("Drop the red one in the blue bowl.", "task1", "red_cube into blue_bowl"),
     # blue_cube is 0.25 m from the blue bowl, the next cube (yellow) 0.46 m: clearly nearest

@@ -134,6 +134,10 @@ def read(instruction: str, scene: Scene) -> Reading:
     rd.refs = refs
     _pair_places(rd, words, lex, marks)
     _order(rd, words, marks, sentence, step, clause_of)
+    from osdag.llm.refer import subtract_named
+
+    subtract_named(refs, [o for o in scene.object_ids if o in lex.movables],
+                   {o for r in refs if r.role == "place" for o in r.objects}, lex.containers)
     _questions(rd, lex, words)
     _settle(rd, {})
     return rd
@@ -142,7 +146,8 @@ def read(instruction: str, scene: Scene) -> Reading:
 #: words that end a noun phrase the lexicon does not know
 _NOT_IN_NP = DETERMINERS | SPATIAL | VERBS_MOVE | COLOURS | frozenset(
     "and or of with is are be that which to from then first last next before after except but not "
-    "it them too also instead please where there here so".split())
+    "it them too also instead please where there here so one two three four five six seven eight "
+    "nine ten both".split())
 
 
 def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[Ref]:
@@ -209,7 +214,8 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
         if hit is None and i and not relative and words[i - 1] in DETERMINERS | COLOURS and w.isalpha() \
                 and w not in NOT_HEADS and w not in DETERMINERS and w not in COLOURS \
                 and w not in SPATIAL and w not in VERBS_MOVE and w not in ADJECTIVES \
-                and w not in ("and", "or", "of", "with", "is", "are", "be", "other", "same", "rest"):
+                and w not in ("and", "or", "of", "with", "is", "are", "be", "other", "same", "rest") \
+                and w not in _NOT_IN_NP:
             # a head noun the scene has no kind for: "the fruit", "the toys", "the top
             # shelf"; or words it does not know before a kind ("the warm-coloured cubes")
             j, kind_head = i, None
@@ -398,9 +404,18 @@ def _next_command(words, j: int) -> bool:
 def _resolve_context(refs: list[Ref], words, lex: _Lexicon) -> None:
     """'the red one', 'green, orange and yellow': the kind of the last theme named."""
     last_kind: tuple[str, ...] | None = None
+    last_place_kind: tuple[str, ...] | None = None
     for r in refs:
         if r.how in ("kind", "synonym") and r.role in ("theme", "negated"):
             last_kind = tuple(r.head.split())
+        if r.how in ("kind", "synonym") and r.role == "place":
+            last_place_kind = tuple(r.head.split())
+        if r.how == "context" and r.role == "place" and last_place_kind is not None:
+            # "… into the red one": the kind of the last place named
+            found, _ = lex.by_kind(last_place_kind) or ([], "")
+            found = [o for o in found if lex.colour[o] in r._colours]
+            r.objects, r.candidates = (tuple(found), ()) if r.plural or len(found) <= 1 else ((), tuple(found))
+            continue
         if r.how == "context":
             if last_kind is None:
                 # no kind named before: the movable things of these colours (a bowl of
@@ -423,8 +438,9 @@ def _pair_places(rd: Reading, words, lex: _Lexicon, marks) -> None:
     last_place = None
     for i, r in enumerate(rd.refs):
         prev = rd.refs[i - 1] if i else None
+        after = words[r.last + 1] if r.last + 1 < len(words) else ""
         if r.role == "theme" and prev is not None and prev.role == "place" and not pending \
-                and r.objects and all(o in lex.holders for o in r.objects) \
+                and after not in SPATIAL and r.objects and all(o in lex.holders for o in r.objects) \
                 and all(w in ("and", "or", ",", "the", "a", "an") for w in words[prev.last + 1:r.first]) \
                 and any(w in ("and", "or") for w in words[prev.last + 1:r.first]):
             r.role, r.also_place = "place", prev.also_place if prev.also_place is not None else i - 1

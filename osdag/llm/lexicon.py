@@ -74,6 +74,7 @@ COMMON = frozenset("""
     fill stash stow grab hand give bring lift hold clean empty swap trade switch arrange organise
     organize collect gather return remove tidy toss throw lay shift carry pass deliver store hide
     pile fetch insert unload unpack person human robot worker operator care goes belongs stays
+    whose whom itself themselves each every vice versa respectively otherwise sure ends end up want
     should must shall may might lie lies sits stands contents inside outside top bottom
     """.split())
 

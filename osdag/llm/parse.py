@@ -71,6 +71,7 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _phrases(w, notes)
     w = _corrections(w, lex, notes)
     w = _relative(w, lex, notes)
+    w = _vice_versa(w, lex, notes)
     w = _ellipsis(w, lex, notes)
     w = _noun_verbs(w, lex, notes)
     w = _pack_alone(w, lex, notes)
@@ -309,6 +310,11 @@ def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     i = 0
     while i < len(w):
         x = w[i]
+        if x in ("open", "opened") and i + 2 < len(w) and w[i + 1] in ("the", "a"):
+            j = i + 2
+            while j < len(w) and w[j] not in PUNCT and w[j] not in ("and", "then"):
+                j += 1
+            last_place = ["into"] + w[i + 1:j]  # "open the drawer, put the cup in"
         if x in PREPS:
             j = i + 1
             while j < len(w) and w[j] not in PUNCT and w[j] not in PREPS and w[j] not in ("and", "then", "but") \
@@ -326,6 +332,27 @@ def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
         out.append(x)
         i += 1
     return out
+
+
+def _vice_versa(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'Put the red cube in the blue bowl and vice versa': the blue cube into the red bowl too."""
+    for i in range(len(w) - 1):
+        if w[i:i + 2] != ["vice", "versa"]:
+            continue
+        s0 = i
+        while s0 > 0 and w[s0 - 1] not in ENDS:
+            s0 -= 1
+        cmd = w[s0:i]
+        cols = [(k, x) for k, x in enumerate(cmd) if x in COLOURS and k + 1 < len(cmd) and cmd[k + 1].isalpha()]
+        if len(cols) == 2:
+            (a, c1), (b, c2) = cols
+            k1, k2 = cmd[a + 1], cmd[b + 1]
+            p = next((x for x in cmd[a + 2:b] if x in PREPS), None)
+            if p is not None and cmd[a - 1:a] == ["the"] and cmd[b - 1:b] == ["the"]:
+                extra = ["the", c2, k1, p, "the", c1, k2]
+                notes.append(f"'vice versa' read as '{' '.join(extra)}'")
+                return w[:i] + extra + w[i + 2:]
+    return w
 
 
 def _noun_verbs(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
