@@ -249,3 +249,13 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
 def test_what_the_scene_cannot_settle_is_asked(instruction, scene, phrase, kind):
     qs = asked(instruction, scene=scene)
     assert any(q.phrase == phrase and (kind is None or q.kind == kind) for q in qs), qs
+
+
+def test_findings_are_typed_values():
+    from osdag.llm.instruction import read
+    from osdag.llm.meaning import Meaning, Move
+
+    r = read("Put the apple into the box.", load_scene(ROOT / "examples/scenes/task4.yaml"))
+    (f,) = r.check(Meaning((Move("apple", "cup"),)), checks=["place"])
+    assert (f.check, f.object, f.expected, f.got) == ("place", "apple", "box", "cup")
+    assert f == ("place", "the instruction puts apple into box, not into cup")

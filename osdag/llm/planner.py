@@ -62,6 +62,8 @@ class Attempt:
     problems: list[str]
     seconds: float
     failed_checks: list[str] = field(default_factory=list)
+    #: the instruction checks' findings, typed (`osdag.llm.reading.Finding`)
+    findings: list = field(default_factory=list)
 
 
 @dataclass
@@ -130,7 +132,7 @@ def parse_answer(text: str) -> tuple[Any, str | None]:
 
 
 def check_plan(plan: Plan, reading: Reading | None, meaning: Meaning | None = None,
-               checks=CHECKS) -> tuple[list[str], list[str], Any]:
+               checks=CHECKS, findings: list | None = None) -> tuple[list[str], list[str], Any]:
     """(problems, failed check names, dry-run schedule) for a candidate plan: the
     validator's problems, tasks that never run in the dry run, then the instruction
     checks on what the plan does (`meaning`, else read off its tasks)."""
@@ -146,9 +148,11 @@ def check_plan(plan: Plan, reading: Reading | None, meaning: Meaning | None = No
     failed: list[str] = []
     if reading is not None and checks:
         m = meaning if meaning is not None else of_plan(plan)
-        for name, sentence in reading.check(m, checks=checks):
-            problems.append(sentence)
-            failed.append(name)
+        for f in reading.check(m, checks=checks):
+            problems.append(f.text)
+            failed.append(f.check)
+            if findings is not None:
+                findings.append(f)
     return problems, failed, sched
 
 
@@ -267,10 +271,11 @@ def _finish(res: PlanResult, mr: Meaning, scene: Scene, reading, checks, name, a
     """Compile `mr`, check the plan; record the attempt. (plan, schedule) when it holds."""
     c = compile_meaning(mr, scene)
     problems, failed, sched, plan = list(extra_problems) + list(c.problems), [], None, None
+    findings: list = []
     if not problems:
         plan = Plan(name, scene, tuple(c.tasks))
-        problems, failed, sched = check_plan(plan, reading, mr, checks)
-    att = Attempt(answer, problems, seconds, failed)
+        problems, failed, sched = check_plan(plan, reading, mr, checks, findings)
+    att = Attempt(answer, problems, seconds, failed, findings)
     res.attempts.append(att)
     res.repairs += [r for r in c.repairs if r not in res.repairs]
     if on_attempt:

@@ -8,7 +8,6 @@ is planned: never a guess, never an empty plan.
 from __future__ import annotations
 
 import json
-import re
 
 from osdag.model import Plan, Scene
 from osdag.llm.reading import Reading
@@ -109,8 +108,8 @@ def _read_plan(instruction, scene, backend, reading: Reading, chooser, attempts,
             return res
         if ask is None or not model_may:
             break
-        # ask again without the objects the problems name
-        named = set(re.findall(r"[a-z][a-z0-9_]*", " ".join(res.attempts[-1].problems)))
+        # ask again without the objects the findings name (typed: never the sentences)
+        named = {x for f in res.attempts[-1].findings for x in (f.object, f.got) if isinstance(x, str)}
         for k, v in got.items():
             dropped.setdefault(k, set()).update(o for o in v if o in named)
     res.asked = list(ask.log) if ask is not None else []

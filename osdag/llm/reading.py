@@ -16,6 +16,29 @@ from osdag.llm.lexicon import Lexicon as _Lexicon
 from osdag.llm.meaning import Meaning, Move
 
 
+class Finding(tuple):
+    """One way an answer disagrees with the words: a (check, sentence) pair — it compares
+    and unpacks as one — carrying the typed parts: `object`, `expected`, `got`.
+
+    >>> f = Finding("place", "the instruction puts apple into box, not into cup", "apple", "box", "cup")
+    >>> f == ("place", "the instruction puts apple into box, not into cup"), f.object, f.got
+    (True, 'apple', 'cup')
+    """
+
+    def __new__(cls, check: str, text: str, object: str, expected=None, got=None):
+        self = super().__new__(cls, (check, text))
+        self.object, self.expected, self.got = object, expected, got
+        return self
+
+    @property
+    def check(self) -> str:
+        return self[0]
+
+    @property
+    def text(self) -> str:
+        return self[1]
+
+
 @dataclass
 class Ref:
     """A noun phrase that names scene objects (or might: an open question)."""
@@ -157,42 +180,47 @@ class Reading:
     # -- checks -----------------------------------------------------------------------
 
     def check(self, m: Meaning, *, checks: Iterable[str] = ("named", "negated", "place", "order",
-                                                              "state", "extra")) -> list[tuple[str, str]]:
-        """(check, sentence) for each way the MR `m` disagrees with what the words say.
-        Only what the words settle is checked (an open question is not)."""
+                                                              "state", "extra")) -> list[Finding]:
+        """A `Finding` (check, sentence; object, expected, got) for each way the MR `m`
+        disagrees with what the words say. Only what the words settle is checked (an open
+        question is not)."""
         checks = set(checks)
         dest = {}
         for mv in m.moves:
             dest[mv.object] = mv.destination
-        out: list[tuple[str, str]] = []
+        out: list[Finding] = []
         if "named" in checks:
             for o in self.moved:
                 if o not in dest:
-                    out.append(("named", f"the instruction asks to move {o}, and the answer leaves it where it is"))
+                    out.append(Finding("named", f"the instruction asks to move {o}, and the answer leaves it where "
+                                                f"it is", o, self.places.get(o), None))
         if "negated" in checks:
             for o in self.untouched:
                 if o in dest:
-                    out.append(("negated", f"the instruction says to leave {o} alone, and the answer moves it into {dest[o]}"))
+                    out.append(Finding("negated", f"the instruction says to leave {o} alone, and the answer moves it "
+                                                  f"into {dest[o]}", o, None, dest[o]))
         if "place" in checks:
             for o, p in self.places.items():
                 if o in dest and dest[o] != p:
-                    out.append(("place", f"the instruction puts {o} into {p}, not into {dest[o]}"))
+                    out.append(Finding("place", f"the instruction puts {o} into {p}, not into {dest[o]}", o, p, dest[o]))
         if "order" in checks:
             closure = _closure([(mv.object, a) for mv in m.moves for a in mv.after])
             for a, b in self.order:
                 if a in dest and b in dest and (b, a) not in closure:
-                    out.append(("order", f'the instruction puts {a} before {b}: the move of {b} needs "after": ["{a}"]'))
+                    out.append(Finding("order", f'the instruction puts {a} before {b}: the move of {b} needs '
+                                                f'"after": ["{a}"]', b, a, None))
         if "state" in checks:
             for o, v in self.states.items():
                 if m.states.get(o, None) is not None and m.states[o] != v:
-                    out.append(("state", f"the instruction leaves {o} {'open' if v else 'closed'}, "
-                                         f"and the answer leaves it {'open' if m.states[o] else 'closed'}"))
+                    out.append(Finding("state", f"the instruction leaves {o} {'open' if v else 'closed'}, "
+                                                f"and the answer leaves it {'open' if m.states[o] else 'closed'}",
+                                       o, v, m.states[o]))
                 elif o not in m.states and v:  # the compiler would close what it opens
-                    out.append(("state", f"the instruction leaves {o} open: say so in \"states\""))
+                    out.append(Finding("state", f"the instruction leaves {o} open: say so in \"states\"", o, v, None))
         if "extra" in checks and self.settled:
             for o in dest:
                 if o not in self.moved and o not in self.untouched:
-                    out.append(("extra", f"the instruction does not ask to move {o}"))
+                    out.append(Finding("extra", f"the instruction does not ask to move {o}", o, None, dest[o]))
         return out
 
 
