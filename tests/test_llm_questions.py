@@ -245,6 +245,12 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     ("Put the big cubes in the red bowl.", "task1", "the big cubes", "unknown"),
     ("Put the drawer into the box.", "task4", "the drawer", "missing"),  # task4 has no drawer
     ("Put the cup and the drawer in the drawer.", "task3", "the drawer", "missing"),
+    ("Put the cup into the apple.", "task4", "the apple", "missing"),  # an apple holds nothing
+    ("Put some cubes in the red bowl.", "task1", "some cubes", "count"),
+    ("Put most of the cubes in the red bowl.", "task1", "most of the cubes", "count"),
+    ("Put the red cube in the blue bowl, unless it is full.", "task1", "unless it is full", "unknown"),
+    ("Put the red cube in the blue bowl or the green cube in the yellow bowl.", "task1",
+     "the red cube in the blue bowl or the green cube", "ambiguous"),
 ])
 def test_what_the_scene_cannot_settle_is_asked(instruction, scene, phrase, kind):
     qs = asked(instruction, scene=scene)
@@ -259,3 +265,11 @@ def test_findings_are_typed_values():
     (f,) = r.check(Meaning((Move("apple", "cup"),)), checks=["place"])
     assert (f.check, f.object, f.expected, f.got) == ("place", "apple", "box", "cup")
     assert f == ("place", "the instruction puts apple into box, not into cup")
+
+
+def test_one_or_the_other_answered_moves_only_the_chosen():
+    sc = load_scene(ROOT / "examples/scenes/task1.yaml")
+    ins = "Put the red cube in the blue bowl or the green cube in the yellow bowl."
+    (q,) = asked(ins)
+    res = make_plan(ins, sc, None, method="read", chooser="none", answers={q.text: ["green_cube"]})
+    assert explain(res.meaning) == "green_cube into yellow_bowl"

@@ -51,6 +51,43 @@ def _count_before(words, r: Ref) -> int | None:
     return None
 
 
+#: amounts that say neither how many nor which ("some of the cubes")
+VAGUE_AMOUNTS = frozenset("some most several few many couple".split())
+#: conditions the planner cannot check ("unless it is full")
+CONDITIONS = (("unless",), ("if",), ("provided",), ("in", "case"), ("as", "long", "as"), ("only", "if"))
+
+
+def _vague_amount(words, r: Ref) -> str | None:
+    """'some' in "some cubes", "some of the cubes", "a few of the cubes"."""
+    if words[r.first] in VAGUE_AMOUNTS:  # "some cubes": the determiner is in the phrase
+        return words[r.first]
+    k = r.first - 1
+    if k >= 1 and words[k] == "of":
+        k -= 1
+    if k >= 0 and words[k] in VAGUE_AMOUNTS:
+        return " ".join(words[k - 1:k + 1]) if k >= 1 and words[k - 1] in ("a", "the") else words[k]
+    return None
+
+
+def _conditions(rd: Reading, words, policy_clauses=()) -> None:
+    """'…, unless it is full': a condition nothing here can check; the user says."""
+    for k in range(len(words)):
+        for c in CONDITIONS:
+            if tuple(words[k:k + len(c)]) == c and (k == 0 or words[k - 1] in (",", ";", ".") or words[k - 1].isalpha()):
+                end = k
+                while end < len(words) and words[end] not in (",", ".", ";", "!", "?"):
+                    end += 1
+                if any(w in ("hand", "handover", "handoff", "pass") for w in words[k:end]):
+                    continue  # how to hand over: the compiler's business
+                clause = _verbatim(rd.instruction, " ".join(words[k:end]))
+                key = f"if:{k}"
+                if not any(q.key == key for q in rd.questions):
+                    rd.questions.append(Question(key, "members", clause, (), many=True, user="unknown",
+                                                 text=f"I cannot check '{clause}' here: answer 'none' to plan "
+                                                      f"without it, or say it another way"))
+                break
+
+
 def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     """What the words leave open. A phrase with a head no kind of the scene has ("the
     fruit") is for a model (word knowledge); a singular phrase several objects fit ("the
@@ -62,7 +99,36 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     holders = tuple(o for o in lex.scene.object_ids if o in lex.holders)
     kept = {o for r in rd.refs if r.role == "negated" and r.how in ("id", "kind", "synonym", "context")
             for o in r.objects}
+    _conditions(rd, words)
     for i, r in enumerate(rd.refs):
+        prev = rd.refs[i - 1] if i else None
+        if prev is not None and prev.role == "place" and r.role == "theme" and words \
+                and "or" in words[prev.last + 1:r.first] and "rather" not in words[prev.last + 1:r.first + 1]:
+            # "… in the blue bowl or the green cube in …": one or the other, the user says which
+            first = [t for t in range(i) if rd.refs[t].role == "theme" and rd._place_of.get(t) == i - 1]
+            opts = tuple(dict.fromkeys([o for t in first for o in rd.refs[t].objects] + list(r.objects)))
+            phrase = _verbatim(rd.instruction, " ".join(words[rd.refs[first[0]].first if first else prev.first:r.last + 1]))
+            rd.questions.append(Question(f"either:{i}", "members", phrase, opts, many=True, user="ambiguous",
+                                         text=f"'{phrase}': one or the other — which of {either(list(opts))} "
+                                              f"should move?"))
+        if r.role == "place" and r.how in ("id", "kind", "synonym") and r.objects \
+                and not any(o in lex.holders for o in r.objects):  # "put the cup into the apple"
+            phrase = _verbatim(rd.instruction, r.text)
+            rd.questions.append(Question(f"ref:{i}", "members", phrase, holders, many=False, user="missing",
+                                         text=f"'{phrase}' cannot hold things; the places are "
+                                              f"{either(list(holders), 'and')}: which?"))
+            r.objects = ()
+            continue
+        amount = _vague_amount(words, r) if words and r.role in ("theme", "negated") else None
+        if amount and (r.objects or r.candidates):
+            pool = list(r.objects or r.candidates)
+            k = r.first if words[r.first] in VAGUE_AMOUNTS else r.first - (2 if words[r.first - 1:r.first] == ["of"] else 1)
+            k -= 1 if amount.startswith(("a ", "the ")) else 0
+            phrase = _verbatim(rd.instruction, " ".join(words[k:r.last + 1]))
+            rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(pool), many=True, user="count",
+                                         text=f"'{phrase}': which of {either(pool, 'and')}?"))
+            r.objects, r.candidates = (), tuple(pool)
+            continue
         if r.also_place is not None:
             first = rd.refs[r.also_place]
             themes = [t for t, p in rd._place_of.items() if p == r.also_place]

@@ -141,6 +141,13 @@ class Reading:
         extra_places: dict[str, str] = {}
         for q in self.questions:
             got = tuple(answers.get(q.key, ()))
+            if q.key.startswith("if:"):  # the user said: plan without the condition
+                continue
+            if q.key.startswith("either:"):  # one or the other: only what the user chose moves
+                for r in out.refs:
+                    if r.role == "theme":
+                        r.objects = tuple(o for o in r.objects if o in got)
+                continue
             if q.key.startswith("twoplaces:"):  # the one place the user chose
                 p = int(q.key.split(":")[1])
                 for t in [t for t, x in out._place_of.items() if x == p]:
