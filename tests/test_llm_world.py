@@ -1,5 +1,5 @@
 """llm/ reads the world from core: no new private copy of where things are or what each
-hand holds. Two copies remain (the compiler's `_Builder`, the tasks decoder's `_Hands`):
+hand holds. Two copies remain (the compiler's `_Builder`, the tasks decoder's `Hands`):
 this list may only shrink, and `meaning.of_plan` (the checks' and the judge's reading of a
 plan) goes through the roll-forward."""
 
@@ -13,7 +13,7 @@ LLM = ROOT / "osdag" / "llm"
 #: attributes that hold a world: where each object is, what each robot holds
 WORLD_ATTRS = {"where", "holding", "hands", "held", "handed", "in_hand", "positions"}
 #: the copies still to go (issue 23, item 4)
-KNOWN = {("compile.py", "_Builder"), ("decode.py", "_Hands")}
+KNOWN = {("compile.py", "_Builder"), ("hands.py", "Hands")}
 
 
 def world_classes() -> set[tuple[str, str]]:
