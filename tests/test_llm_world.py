@@ -43,3 +43,10 @@ def test_of_plan_reads_the_roll_forward():
     fn = next(n for n in ast.walk(ast.parse(src)) if isinstance(n, ast.FunctionDef) and n.name == "of_plan")
     names = {a.name for n in ast.walk(fn) if isinstance(n, ast.ImportFrom) for a in n.names}
     assert "roll_forward" in names
+
+
+def test_no_module_of_llm_over_500_lines():
+    # backends.py is issue 24's to split (its HTTP side is being hardened there)
+    long = {p.name: n for p in LLM.glob("*.py")
+            if (n := len(p.read_text(encoding="utf-8").splitlines())) > 500 and p.name != "backends.py"}
+    assert long == {}
