@@ -86,6 +86,14 @@ def meaning(instruction: str, scene: str) -> str:
     ("Please put the red cube into the blue bowl and the blue cube into the red one.", "task1",
      "red_cube into blue_bowl; blue_cube into red_bowl"),
     ("Put the red cube in the blue bowl and vice versa.", "task1", "red_cube into blue_bowl; blue_cube into red_bowl"),
+    ("Load the cup and the banana into the box.", "task4", "cup into box; banana into box"),
+    ("The box should hold the apple and the cup.", "task4", "apple into box; cup into box"),
+    ("The banana goes in the box first, the cup second, the apple third.", "task4",
+     "banana into box; cup into box after banana; apple into box after cup, banana"),
+    ("Put the apple in the box. Next, the banana. Last of all, the cup.", "task4",
+     "apple into box; banana into box after apple; cup into box after apple, banana"),
+    # green_cube (0.35, 0.3) is 0.25 m from the green bowl (0.2, 0.1); the next, red_cube, 0.47 m
+    ("Whichever cube is nearest to the green bowl goes into it.", "task1", "green_cube into green_bowl"),
     # "the red one" with no kind before: the red thing, not the red bowl
     ("Drop the red one in the blue bowl.", "task1", "red_cube into blue_bowl"),
     # blue_cube is 0.25 m from the blue bowl, the next cube (yellow) 0.46 m: clearly nearest

@@ -337,7 +337,10 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
                 r.objects = tuple(o for o in r.objects if o in lex.g.reach[rid])
     last_openable: str | None = None
     last_theme: tuple[str, ...] = ()
+    last_holder: tuple[str, ...] = ()
     for idx, r in enumerate(refs):
+        if r.objects and r.how != "pronoun" and all(o in lex.holders for o in r.objects):
+            last_holder = r.objects
         if r.role == "landmark":  # "next to the blue bowl": neither moved nor a place
             continue
         before = words[r.first - 1] if r.first else ""
@@ -361,13 +364,15 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
             r.role, r.state = "state", st
         elif r.how == "pronoun" and before in VERBS_MOVE and last_theme:
             r.role, r.objects = "theme", last_theme  # "take the cup and put it in the box"
+        elif r.how == "pronoun" and before in SPATIAL and not r.objects and last_holder:
+            r.role, r.objects = "place", last_holder  # "… nearest to the green bowl goes into it"
         elif r.how == "pronoun":
             r.role = "pronoun"
         elif negated_at[r.first] and before not in SPATIAL:
             r.role = "negated"
         elif before in SPATIAL or (before == "with" and any(w in ("match", "pair") for w in words[:r.first])) \
                 or ((verb_before in ("pack", "fill", "load") or before in ("pack", "fill", "load"))
-                    and after not in SPATIAL):
+                    and not _place_follows(words, r.last + 1)):
             r.role = "place"
         else:
             r.role = "theme"
@@ -393,6 +398,16 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
         for r in refs:
             if r.role == "place" and not r._colours:
                 r.relation = "colour"
+
+
+def _place_follows(words, j: int) -> bool:
+    """Whether a place phrase (in / into / on …) follows in the clause from `j`:
+    "load the cup and the banana into the box" loads the box, not the cup."""
+    while j < len(words) and words[j] not in (",", ";", ".", "!", "?"):
+        if words[j] in SPATIAL and words[j] != "to":
+            return True
+        j += 1
+    return False
 
 
 def _next_command(words, j: int) -> bool:

@@ -59,7 +59,8 @@ NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["e
             ("subsequently",): ["then"], ("lastly",): ["finally"], ("ajar",): ["open"],
             ("in", "this", "sequence"): ["in", "that", "order"], ("in", "that", "sequence"): ["in", "that", "order"],
             ("in", "sequence"): ["in", "that", "order"], ("in", "the", "order", "given"): ["in", "that", "order"],
-            ("in", "the", "order", "listed"): ["in", "that", "order"]}
+            ("in", "the", "order", "listed"): ["in", "that", "order"], ("last", "of", "all"): ["last"],
+            ("first", "of", "all"): ["first"], ("after", "all"): [], ("at", "the", "end"): ["last"]}
 #: markers that take back what came before wherever they stand
 ANYWHERE = (("scratch", "that"), ("forget", "that"), ("never", "mind"), ("no", "wait"))
 
@@ -76,6 +77,8 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _noun_verbs(w, lex, notes)
     w = _pack_alone(w, lex, notes)
     w = _condition(w, notes)
+    w = _ordinals(w, notes)
+    w = _holder_subject(w, lex, notes)
     w = _order_words(w, notes)
     return w, notes
 
@@ -422,6 +425,49 @@ def _condition(w: list[str], notes: list[str]) -> list[str]:
 
 _ENDS_WITH = {"starting": "first", "beginning": "first", "start": "first", "begin": "first",
               "finishing": "last", "ending": "last", "finish": "last", "end": "last"}
+
+
+ORDINALS = ("second", "third", "fourth", "fifth", "sixth")
+
+
+def _ordinals(w: list[str], notes: list[str]) -> list[str]:
+    """'the banana first, the cup second, the apple third': each ranked clause a step."""
+    out = list(w)
+    k = 0
+    while k < len(out):
+        if out[k] in ORDINALS and (k + 1 == len(out) or out[k + 1] in PUNCT) and k > 0:
+            s0 = k
+            while s0 > 0 and out[s0 - 1] not in PUNCT:
+                s0 -= 1
+            if s0 > 0:
+                notes.append(f"'{' '.join(out[s0:k + 1])}' read as 'then {' '.join(out[s0:k])}'")
+                out = out[:s0] + ["then"] + out[s0:k] + out[k + 1:]
+                k += 1
+                continue
+        k += 1
+    return out
+
+
+def _holder_subject(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'The box should hold the apple and the cup': put them into the box."""
+    for i in range(len(w) - 3):
+        if not _clause_start(w, i) or w[i] != "the":
+            continue
+        head = w[i + 1]
+        found = lex.by_kind((_sing(head),))
+        if not found or not all(o in lex.holders for o in found[0]):
+            continue
+        k = i + 2
+        if k < len(w) and w[k] in ("should", "must", "will", "can", "has", "needs"):
+            k += 1
+            if k < len(w) and w[k] == "to":
+                k += 1
+        if k < len(w) and w[k] in ("hold", "holds", "contain", "contains", "get", "gets", "receive",
+                                   "receives", "take", "takes"):
+            end = _span_end(w, k + 1)
+            notes.append(f"'{' '.join(w[i:end])}' read as 'put … into the {head}'")
+            return w[:i] + ["put"] + w[k + 1:end] + ["into", "the", head] + w[end:]
+    return w
 
 
 def _order_words(w: list[str], notes: list[str]) -> list[str]:
