@@ -94,6 +94,8 @@ def meaning(instruction: str, scene: str) -> str:
      "apple into box; banana into box after apple; cup into box after apple, banana"),
     # green_cube (0.35, 0.3) is 0.25 m from the green bowl (0.2, 0.1); the next, red_cube, 0.47 m
     ("Whichever cube is nearest to the green bowl goes into it.", "task1", "green_cube into green_bowl"),
+    ("First open the drawer, then put the banana in it, then close it.", "task3", "banana into drawer; drawer left closed"),
+    ("Put the apple into the box. Afterwards, put the cup into the box.", "task4", "apple into box; cup into box after apple"),
     # "the red one" with no kind before: the red thing, not the red bowl
     ("Drop the red one in the blue bowl.", "task1", "red_cube into blue_bowl"),
     # blue_cube is 0.25 m from the blue bowl, the next cube (yellow) 0.46 m: clearly nearest

@@ -84,8 +84,8 @@ def read(instruction: str, scene: Scene) -> Reading:
         if w in (".", "!", "?", ";"):
             s += 1
         if w == "then" or (w == "after" and nxt == "that") or w in ("finally", "next", "afterwards"):
-            if w != "afterwards":
-                st += 1
+            if w != "afterwards" or i == 0 or words[i - 1] in (".", "!", "?", ";", ",", "and"):
+                st += 1  # "afterwards" ending a clause ("close it afterwards") starts nothing
             marks[i] = "then"
             if w == "after":
                 marks[i + 1] = "then"
@@ -364,8 +364,9 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
             r.role, r.state = "state", st
         elif r.how == "pronoun" and before in VERBS_MOVE and last_theme:
             r.role, r.objects = "theme", last_theme  # "take the cup and put it in the box"
-        elif r.how == "pronoun" and before in SPATIAL and not r.objects and last_holder:
-            r.role, r.objects = "place", last_holder  # "… nearest to the green bowl goes into it"
+        elif r.how == "pronoun" and before in SPATIAL and (r.objects or last_holder):
+            # "… nearest to the green bowl goes into it", "open the drawer, put the banana in it"
+            r.role, r.objects = "place", (r.objects or last_holder)
         elif r.how == "pronoun":
             r.role = "pronoun"
         elif negated_at[r.first] and before not in SPATIAL:
