@@ -137,7 +137,11 @@ def register(app: typer.Typer) -> None:
             typer.echo("\n# the instruction as the reader reads it (method read)")
             typer.echo(explain(r.meaning()))
             for q in r.questions:
-                typer.echo(f"# open question for the model: {q.kind} '{q.phrase}' among {', '.join(q.options)}")
+                if q.user is None:
+                    typer.echo(printable(f"# open question for the model: {q.kind} '{q.phrase}' among "
+                                         f"{', '.join(q.options)}"))
+                else:
+                    typer.echo(printable(f"# question for you ({q.user}): {q.for_user().text}"))
             typer.echo(f"\n# about {p.tokens} tokens, sha256 {p.sha256}", err=True)
             return
         name = _plan_name(output, sc.name)
