@@ -251,6 +251,9 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     ("Put the red cube in the blue bowl, unless it is full.", "task1", "unless it is full", "unknown"),
     ("Put the red cube in the blue bowl or the green cube in the yellow bowl.", "task1",
      "the red cube in the blue bowl or the green cube", "ambiguous"),
+    ("Put the red cube in the blue bowl and in the green bowl.", "task1", "the green bowl", "ambiguous"),
+    ("Sort the cubes by size.", "task1", "by size", "unknown"),
+    ("Put half of the things in the box.", "task4", "half of the things", "count"),
 ])
 def test_what_the_scene_cannot_settle_is_asked(instruction, scene, phrase, kind):
     qs = asked(instruction, scene=scene)

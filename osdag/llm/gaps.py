@@ -52,7 +52,9 @@ def _count_before(words, r: Ref) -> int | None:
 
 
 #: amounts that say neither how many nor which ("some of the cubes")
-VAGUE_AMOUNTS = frozenset("some most several few many couple".split())
+VAGUE_AMOUNTS = frozenset("some most several few many couple half".split())
+#: what a scene records to sort by: colours (kinds are the objects' own, not an order)
+SORT_BY = ("colour", "color", "colours", "their", "its", "matching")
 #: conditions the planner cannot check ("unless it is full")
 CONDITIONS = (("unless",), ("if",), ("provided",), ("in", "case"), ("as", "long", "as"), ("only", "if"))
 
@@ -100,6 +102,13 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     kept = {o for r in rd.refs if r.role == "negated" and r.how in ("id", "kind", "synonym", "context")
             for o in r.objects}
     _conditions(rd, words)
+    for k in range(len(words) - 1):  # "sort the cubes by size": the scene records no sizes
+        if words[k] == "by" and words[k + 1].isalpha() and words[k + 1] not in SORT_BY \
+                and any(w in ("sort", "sorted", "sorting", "order", "arrange", "group") for w in words[:k]):
+            phrase = _verbatim(rd.instruction, " ".join(words[k:k + 2]))
+            rd.questions.append(Question(f"sortby:{words[k + 1]}", "members", phrase, (), many=True, user="unknown",
+                                         text=f"the scene does not say the things' {words[k + 1]}: sort "
+                                              f"'{phrase}' how? (the scene has colours)"))
     for i, r in enumerate(rd.refs):
         prev = rd.refs[i - 1] if i else None
         if prev is not None and prev.role == "place" and r.role == "theme" and words \
@@ -120,6 +129,10 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
             r.objects = ()
             continue
         amount = _vague_amount(words, r) if words and r.role in ("theme", "negated") else None
+        if amount and r.how == "everything":
+            r.objects = tuple(o for o in lex.scene.object_ids if o in lex.movables and o not in lex.containers
+                              and o not in places_named)
+            r.how = "kind"
         if amount and (r.objects or r.candidates):
             pool = list(r.objects or r.candidates)
             k = r.first if words[r.first] in VAGUE_AMOUNTS else r.first - (2 if words[r.first - 1:r.first] == ["of"] else 1)

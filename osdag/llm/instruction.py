@@ -461,6 +461,11 @@ def _pair_places(rd: Reading, words, lex: _Lexicon, marks) -> None:
                 and any(w in ("and", "or") for w in words[prev.last + 1:r.first]):
             r.role, r.also_place = "place", prev.also_place if prev.also_place is not None else i - 1
             continue  # "in the red bowl and the blue bowl": two places for one thing, asked
+        if r.role == "place" and not pending and prev is not None and prev.role == "place" \
+                and all(w in ("and", "or", ",", "the", "a", "an") or w in SPATIAL for w in words[prev.last + 1:r.first]) \
+                and any(w in ("and", "or") for w in words[prev.last + 1:r.first]):
+            r.also_place = prev.also_place if prev.also_place is not None else i - 1
+            continue  # "in the blue bowl and in the green bowl": two places, asked
         if r.role == "theme":
             pending.append(i)
         elif r.role == "place":

@@ -141,7 +141,7 @@ class Reading:
         extra_places: dict[str, str] = {}
         for q in self.questions:
             got = tuple(answers.get(q.key, ()))
-            if q.key.startswith("if:"):  # the user said: plan without the condition
+            if q.key.startswith(("if:", "sortby:")):  # the user said: plan without it
                 continue
             if q.key.startswith("either:"):  # one or the other: only what the user chose moves
                 for r in out.refs:
