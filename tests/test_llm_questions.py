@@ -276,3 +276,22 @@ def test_one_or_the_other_answered_moves_only_the_chosen():
     (q,) = asked(ins)
     res = make_plan(ins, sc, None, method="read", chooser="none", answers={q.text: ["green_cube"]})
     assert explain(res.meaning) == "green_cube into yellow_bowl"
+
+
+def test_where_a_thing_was_is_asked_and_the_answer_is_its_place():
+    sc = load_scene(ROOT / "examples/scenes/task1.yaml")
+    ins = "Put the red cube in the blue bowl and the blue cube where the red cube was."
+    qs = asked(ins)
+    q = next(q for q in qs if q.phrase == "where the red cube was")
+    assert q.kind == "unknown"
+    res = make_plan(ins, sc, None, method="read", chooser="none", answers={q.text: ["green_bowl"]})
+    assert explain(res.meaning) == "red_cube into blue_bowl; blue_cube into green_bowl"
+
+
+@pytest.mark.parametrize("instruction, expected", [
+    ("red cube -> blue bowl", "red_cube into blue_bowl"),
+    ("Green cube: yellow bowl. Yellow cube: green bowl.", "green_cube into yellow_bowl; yellow_cube into green_bowl"),
+])
+def test_terse_notations(instruction, expected):
+    sc = load_scene(ROOT / "examples/scenes/task1.yaml")
+    assert explain(make_plan(instruction, sc, None, method="read", chooser="none").meaning) == expected

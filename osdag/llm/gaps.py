@@ -102,6 +102,16 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     kept = {o for r in rd.refs if r.role == "negated" and r.how in ("id", "kind", "synonym", "context")
             for o in r.objects}
     _conditions(rd, words)
+    for k in range(len(words) - 1):  # "where the red cube was": a place the scene does not name
+        if words[k] == "where" and words[k + 1] in ("the", "a", "an") and k and words[k - 1] not in ("leave", "keep"):
+            end = k
+            while end < len(words) and words[end] not in (",", ".", ";", "!", "?"):
+                end += 1
+            phrase = _verbatim(rd.instruction, " ".join(words[k:end]))
+            rd.questions.append(Question(f"where:{k}:{end}", "members", phrase,
+                                         tuple(o for o in lex.scene.object_ids if o in lex.holders), many=False,
+                                         user="unknown", text=f"'{phrase}' is no place I can find: which of "
+                                         f"{either([o for o in lex.scene.object_ids if o in lex.holders])}?"))
     for k in range(len(words) - 1):  # "sort the cubes by size": the scene records no sizes
         if words[k] == "by" and words[k + 1].isalpha() and words[k + 1] not in SORT_BY \
                 and any(w in ("sort", "sorted", "sorting", "order", "arrange", "group") for w in words[:k]):

@@ -72,6 +72,7 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _phrases(w, notes)
     w = _corrections(w, lex, notes)
     w = _relative(w, lex, notes)
+    w = _colon_pairs(w, lex, notes)
     w = _vice_versa(w, lex, notes)
     w = _ellipsis(w, lex, notes)
     w = _noun_verbs(w, lex, notes)
@@ -337,6 +338,28 @@ def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     return out
 
 
+def _colon_pairs(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'Green cube: yellow bowl.': a thing, a colon, a holder, and nothing else — put it there."""
+    out = list(w)
+    for k in range(1, len(out) - 1):
+        if out[k] != ":":
+            continue
+        s0 = k
+        while s0 > 0 and out[s0 - 1] not in PUNCT:
+            s0 -= 1
+        e = k + 1
+        while e < len(out) and out[e] not in PUNCT:
+            e += 1
+        left, right = out[s0:k], out[k + 1:e]
+        if not left or not right or len(left) > 4 or len(right) > 4 or any(x in VERBS for x in left + right):
+            continue
+        lk, rk = lex.by_kind((_sing(left[-1]),)), lex.by_kind((_sing(right[-1]),))
+        if lk and rk and not all(o in lex.holders for o in lk[0]) and all(o in lex.holders for o in rk[0]):
+            notes.append(f"'{' '.join(out[s0:e])}' read as 'put {' '.join(left)} into {' '.join(right)}'")
+            out = out[:s0] + ["put"] + left + ["into"] + right + out[e:]
+    return out
+
+
 def _vice_versa(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     """'Put the red cube in the blue bowl and vice versa': the blue cube into the red bowl too."""
     for i in range(len(w) - 1):
@@ -364,7 +387,8 @@ def _noun_verbs(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     i = 0
     while i < len(out) - 1:
         x = out[i]
-        if _clause_start(out, i) and out[i + 1] in DETERMINERS and x not in VERBS:
+        starts = _clause_start(out, i) or out[i - 1] in ("then", "and")
+        if starts and out[i + 1] in DETERMINERS and x not in VERBS:
             found = lex.by_kind((x,))
             if found and len(found[0]) == 1 and found[0][0] in lex.holders:
                 end = _span_end(out, i + 1)

@@ -141,6 +141,17 @@ class Reading:
         extra_places: dict[str, str] = {}
         for q in self.questions:
             got = tuple(answers.get(q.key, ()))
+            if q.key.startswith("where:"):  # "… where the red cube was": the place the user named
+                _, k, end = q.key.split(":")
+                inside = [r for r in out.refs if int(k) < r.first < int(end)]
+                for r in inside:  # the words of the where-clause name no thing to move
+                    r.objects, r.role = (), "landmark"
+                before = [t for t, r in enumerate(out.refs) if r.role == "theme" and r.last < int(k)]
+                if got and before:
+                    for o in out.refs[before[-1]].objects:
+                        extra_places[o] = got[0]
+                    out._place_of.pop(before[-1], None)
+                continue
             if q.key.startswith(("if:", "sortby:")):  # the user said: plan without it
                 continue
             if q.key.startswith("either:"):  # one or the other: only what the user chose moves
