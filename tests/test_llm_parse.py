@@ -96,6 +96,15 @@ def meaning(instruction: str, scene: str) -> str:
     ("Whichever cube is nearest to the green bowl goes into it.", "task1", "green_cube into green_bowl"),
     ("First open the drawer, then put the banana in it, then close it.", "task3", "banana into drawer; drawer left closed"),
     ("Put the apple into the box. Afterwards, put the cup into the box.", "task4", "apple into box; cup into box after apple"),
+    ("Put the red cube in the blue bowl, I mean the green one.", "task1", "red_cube into green_bowl"),
+    ("Put the red cube, er, the blue cube, in the red bowl.", "task1", "blue_cube into red_bowl"),
+    ("Put the yellow cube in the green bowl. Correction: the red bowl.", "task1", "yellow_cube into red_bowl"),
+    ("Put the red cube in the blue bowl. Scratch that, leave the red cube where it is and put the green cube "
+     "in the blue bowl.", "task1", "green_cube into blue_bowl; red_cube untouched"),
+    ("Put the apple and the banana in the box. Actually, leave the banana.", "task4", "apple into box; banana untouched"),
+    ("Put the cup and the apple in the box. Oh, not the cup.", "task4", "apple into box; cup untouched"),
+    ("Put the banana in the box. Wait, put the apple in the box too.", "task4", "banana into box; apple into box"),
+    ("Put everything in the box, not the cup.", "task4", "apple into box; banana into box; cup untouched"),
     # "the red one" with no kind before: the red thing, not the red bowl
     ("Drop the red one in the blue bowl.", "task1", "red_cube into blue_bowl"),
     # blue_cube is 0.25 m from the blue bowl, the next cube (yellow) 0.46 m: clearly nearest

@@ -311,7 +311,7 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
             if words[i:i + len(ws)] == ws:
                 if neg in ("not",) and words[i + 1:i + 2] and words[i + 1] in ("close", "shut", "open"):
                     break  # "do not close it": a state, below
-                j = i + len(ws)
+                j = i + len(ws) - (1 if ws[-1] == "the" else 0)  # "not the cup": the phrase starts at "the"
                 while j < n and words[j] not in (",", ";", ".", ":", "!", "?") and marks.get(j) != "then" \
                         and not _next_command(words, j):
                     negated_at[j] = True

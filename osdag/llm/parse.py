@@ -44,7 +44,7 @@ ENDS = frozenset(".;!?")
 #: words that take a correction back: what follows replaces what came before
 MARKERS = (("on", "second", "thought"), ("second", "thought"), ("change", "of", "plan"),
            ("i", "changed", "my", "mind"), ("no", "wait"), ("wait", "no"), ("oh", "no"), ("no", "sorry"),
-           ("sorry",), ("i", "mean"),
+           ("sorry",), ("i", "mean"), ("er",), ("erm",), ("um",), ("uh",), ("oh",),
            ("actually", "no"), ("actually",), ("or", "rather"), ("rather",), ("make", "that"),
            ("oops",), ("no",), ("wait",), ("correction",))
 VERBS = VERBS_MOVE | {"close", "shut", "open", "leave", "keep", "stash", "stow", "drop", "toss", "throw",
@@ -129,7 +129,8 @@ def _marker_at(w: list[str], i: int) -> int:
         if tuple(w[i:i + len(m)]) == m:
             k = i + len(m)
             nxt = w[k] if k < len(w) else ""
-            if m in (("no",), ("wait",), ("actually",), ("rather",)) and nxt not in PUNCT | VERBS | DETERMINERS | PREPS:
+            if m in (("no",), ("wait",), ("actually",), ("rather",), ("oh",)) \
+                    and nxt not in PUNCT | VERBS | DETERMINERS | PREPS | {"not"}:
                 return 0
             if m == ("no",) and nxt in DETERMINERS and nxt not in ("the", "a", "an"):
                 return 0  # "no other cube"
@@ -205,11 +206,25 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
         if j == 0:
             i += 1
             continue
-        if new[0] in VERBS:  # a whole command again: it replaces the last one
+        if new[0] in VERBS or new[0] == "not" or new[:2] == ["do", "not"]:
             s0 = j
             while s0 > 0 and not (w[s0 - 1] in ENDS or (w[s0 - 1] == "," and s0 < len(w) and w[s0] in VERBS)):
                 s0 -= 1
             old = w[s0:j]
+            if any(x in ("too", "also") for x in new) or "as well" in " ".join(new):
+                # "Wait, put the apple in the box too": more, not instead — the marker goes
+                notes.append(f"'{' '.join(w[i:k])}' before an addition: nothing taken back")
+                w = w[:i] + w[k:]
+                continue
+            if new[0] in ("leave", "keep", "not") or new[:2] == ["do", "not"]:
+                # "Actually, leave the banana." / "Oh, not the cup.": take that thing back out
+                thing = _np_after(new)
+                old2 = _without(old, thing)
+                notes.append(f"'{' '.join(w[i:end])}' takes '{' '.join(thing)}' out of '{' '.join(old)}'")
+                w = w[:s0] + old2 + w[j:i] + (new if new[0] != "not" else ["leave"] + new[1:]) + w[end:]
+                i = s0 + len(old2) + (i - j) + len(new) + 1
+                continue
+            # a whole command again: it replaces the last one
             new = _fill_place(new, old, lex)
             new = _fill_pronoun(new, old)
             notes.append(f"'{' '.join(w[i:end])}' replaces '{' '.join(old)}'")
@@ -222,8 +237,11 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             pp -= 1
         has_place = pp >= 0 and w[pp] in PREPS
         head = _head(new)
+        headless = new[-1] in ("one", "ones") or not lex.by_kind((head,))
         if new[0] in PREPS:
             kind = "place"
+        elif headless and has_place:
+            kind = "place"  # "…, I mean the green one": what was said last, the place
         elif has_place and head and head == _head(w[pp + 1:j]):
             kind = "place"  # "the yellow bowl" after "in the red bowl"
         elif has_place and head and head == _head(w[:pp]):
@@ -279,8 +297,37 @@ def _fill_pronoun(new: list[str], old: list[str]) -> list[str]:
     thing = [x for x in old[1:p] if x not in PUNCT]
     if not thing:
         return new
-    k = next(k for k, x in enumerate(new) if x in ("it", "them"))
+    k = next((k for k, x in enumerate(new) if x in ("it", "them") and k and new[k - 1] in VERBS), None)
+    if k is None:  # "… where it is": not the thing the verb takes
+        return new
     return new[:k] + thing + new[k + 1:]
+
+
+def _np_after(new: list[str]) -> list[str]:
+    """The thing a 'leave' / 'not' correction names: "leave the banana (where it is)"."""
+    k = 2 if new[:2] == ["do", "not"] else 1
+    if new[k:k + 1] and new[k] in VERBS:
+        k += 1
+    out = []
+    for x in new[k:]:
+        if x in ("where", "alone", "there", "out", "as", "in", "on", "untouched") or x in PUNCT:
+            break
+        out.append(x)
+    return out
+
+
+def _without(old: list[str], thing: list[str]) -> list[str]:
+    """`old` with the phrase `thing` (and the "and" or comma joining it) taken out."""
+    n = len(thing)
+    for k in range(len(old) - n + 1):
+        if n and old[k:k + n] == thing:
+            a, b = k, k + n
+            if b < len(old) and old[b] in ("and", ","):
+                b += 1
+            elif a > 0 and old[a - 1] in ("and", ","):
+                a -= 1
+            return old[:a] + old[b:]
+    return old
 
 
 def _relative(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
