@@ -105,6 +105,12 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the cup and the apple in the box. Oh, not the cup.", "task4", "apple into box; cup untouched"),
     ("Put the banana in the box. Wait, put the apple in the box too.", "task4", "banana into box; apple into box"),
     ("Put everything in the box, not the cup.", "task4", "apple into box; banana into box; cup untouched"),
+    ("The blue bowl gets the red cube.", "task1", "red_cube into blue_bowl"),
+    ("Put the apple in the drawer; the drawer must stay open afterwards.", "task3", "apple into drawer; drawer left open"),
+    ("Place the cubes in the bowls matching their colours.", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
+    ("Place each of the cubes into its own colour's bowl.", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
     # "the red one" with no kind before: the red thing, not the red bowl
     ("Drop the red one in the blue bowl.", "task1", "red_cube into blue_bowl"),
     # blue_cube is 0.25 m from the blue bowl, the next cube (yellow) 0.46 m: clearly nearest

@@ -242,6 +242,8 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
                 colours.append(x)
             elif x in VAGUE and how != "id":  # the scene says no sizes or sides: asked
                 vague.append(x)
+            elif x == "colour" and j > 0 and words[j - 1] in ("own", "its", "their", "same", "matching"):
+                pass  # "its own colour's bowl": part of the phrase
             elif x in QUANTIFIERS or x in ("only", "just"):
                 quant = quant or x in QUANTIFIERS
             elif x in DETERMINERS or x in ADJECTIVES or x in (",", "and", "or"):
@@ -360,6 +362,14 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
         elif after in ("open", "opened", "closed", "shut") and any(
                 w in ("leave", "keep", "left", "stay", "stays", "remain") for w in words[max(0, r.first - 4):r.first] + [words[r.last + 2] if r.last + 2 < n else ""]):
             st = after in ("open", "opened")
+        elif st is None:  # "the drawer must stay open", "the drawer should be left closed"
+            tail3 = words[r.last + 1:r.last + 5]
+            k = next((x for x in range(len(tail3)) if tail3[x] in ("open", "opened", "closed", "shut")), None)
+            if k is not None and k > 0 and all(w in ("must", "should", "has", "to", "stay", "stays", "remain",
+                                                     "remains", "be", "is", "left", "kept", "can")
+                                               for w in tail3[:k]) \
+                    and any(w in ("stay", "stays", "remain", "remains", "left", "kept", "be") for w in tail3[:k]):
+                st = tail3[k] in ("open", "opened")
         if st is not None and (r.objects or r.candidates) and all(o in lex.openable for o in (r.objects or r.candidates)):
             r.role, r.state = "state", st
         elif r.how == "pronoun" and before in VERBS_MOVE and last_theme:
@@ -390,6 +400,9 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
                     or tail.startswith("whose colour") or tail.startswith(("that match", "which match")) \
                     or re.match(r"(that|which) (is|are) the same colour", tail) \
                     or words[max(0, r.first - 2):r.first] == ["same", "colour"] \
+                    or (words[r.first - 1:r.first] == ["colour"] and words[r.first - 2:r.first - 1]
+                        and words[r.first - 2] in ("own", "its", "their", "matching")) \
+                    or tail.startswith(("matching", "that match", "which match")) \
                     or words[r.first:r.first + 3] in (["the", "same", "colour"], ["same", "colour"]):
                 r.relation = "colour"
             if "each other" in mods or words[max(0, r.first - 2):r.first] == ["each", "other"]:

@@ -524,11 +524,12 @@ def _holder_subject(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     for i in range(len(w) - 3):
         if not _clause_start(w, i) or w[i] != "the":
             continue
-        head = w[i + 1]
+        c = 1 if w[i + 1] in COLOURS else 0  # "the blue bowl gets the red cube"
+        head = w[i + 1 + c]
         found = lex.by_kind((_sing(head),))
         if not found or not all(o in lex.holders for o in found[0]):
             continue
-        k = i + 2
+        k = i + 2 + c
         if k < len(w) and w[k] in ("should", "must", "will", "can", "has", "needs"):
             k += 1
             if k < len(w) and w[k] == "to":
@@ -536,8 +537,8 @@ def _holder_subject(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
         if k < len(w) and w[k] in ("hold", "holds", "contain", "contains", "get", "gets", "receive",
                                    "receives", "take", "takes"):
             end = _span_end(w, k + 1)
-            notes.append(f"'{' '.join(w[i:end])}' read as 'put … into the {head}'")
-            return w[:i] + ["put"] + w[k + 1:end] + ["into", "the", head] + w[end:]
+            notes.append(f"'{' '.join(w[i:end])}' read as 'put … into {' '.join(w[i:i + 2 + c])}'")
+            return w[:i] + ["put"] + w[k + 1:end] + ["into"] + w[i:i + 2 + c] + w[end:]
     return w
 
 
