@@ -111,6 +111,9 @@ def meaning(instruction: str, scene: str) -> str:
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
     ("Place each of the cubes into its own colour's bowl.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
+    ("Put the red cube into the blue bowl and make sure the green cube stays where it is.", "task1",
+     "red_cube into blue_bowl; green_cube untouched"),
+    ("Put the red cube in the blue bowl, thanks a lot!", "task1", "red_cube into blue_bowl"),
     # "the red one" with no kind before: the red thing, not the red bowl
     ("Drop the red one in the blue bowl.", "task1", "red_cube into blue_bowl"),
     # blue_cube is 0.25 m from the blue bowl, the next cube (yellow) 0.46 m: clearly nearest

@@ -218,6 +218,7 @@ def test_a_word_near_two_words_or_none_is_not_guessed():
     assert lex.correct("fruit") is None  # no word of the lexicon within one edit
     assert lex.correct("warm") is None  # a word people write (not 'arm')
     assert lex.correct("aple") == "apple" and lex.correct("bananna") == "banana"
+    assert lex.correct("bx") == "box" and lex.correct("ot") is None  # two letters: scene words only
 
 
 def test_unknown_words_before_a_kind_are_asked_with_the_whole_phrase():

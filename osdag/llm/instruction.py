@@ -381,6 +381,9 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
             r.role = "pronoun"
         elif negated_at[r.first] and before not in SPATIAL:
             r.role = "negated"
+        elif after in ("stays", "stay", "remains", "remain") and r.last + 2 < n \
+                and words[r.last + 2] in ("where", "put", "there", "untouched", "alone", "in"):
+            r.role = "negated"  # "make sure the green cube stays where it is"
         elif before in SPATIAL or (before == "with" and any(w in ("match", "pair") for w in words[:r.first])) \
                 or ((verb_before in ("pack", "fill", "load") or before in ("pack", "fill", "load"))
                     and not _place_follows(words, r.last + 1)):

@@ -42,7 +42,7 @@ NOT_HEADS = frozenset(
     "same other others rest colour color colours colors table order way end left right "
     "side half middle time one ones first last next whole robot robots arm arms bowl's "
     "work job task tasks place places spot shape size number person human worker operator someone "
-    "somebody colleague machine care".split())
+    "somebody colleague machine care lot bunch favour favor moment minute bit".split())
 #: words that can stand between a determiner and a head noun
 ADJECTIVES = frozenset("small big large little empty full matching own other same remaining".split())
 DETERMINERS = frozenset("the a an all each every any some both your its their this that these those".split())
@@ -166,8 +166,10 @@ class Lexicon:
 
     def correct(self, word: str) -> str | None:
         """The lexicon's word that `word` is a typo of, or None (known, or no clear match)."""
-        if len(word) < 3 or self.knows(word):
+        if len(word) < 2 or self.knows(word):
             return None
+        if len(word) == 2:  # "bx": only a scene word, one edit away
+            return _near(word, self._scene_vocab)
         for vocab in (self._scene_vocab, self._other_vocab):
             hit = _near(word, vocab)
             if hit is None and _sing(word) != word:
