@@ -15,8 +15,13 @@ from osdag.llm.planner import make_plan
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def scene_path(scene: str) -> Path:
+    shipped = ROOT / f"examples/scenes/{scene}.yaml"
+    return shipped if shipped.exists() else ROOT / f"benchmarks/instructions/scenes/{scene}.yaml"
+
+
 def meaning(instruction: str, scene: str) -> str:
-    sc = load_scene(ROOT / f"examples/scenes/{scene}.yaml")
+    sc = load_scene(scene_path(scene))
     res = make_plan(instruction, sc, None, method="read", chooser="none")
     assert res.ok, res.problems
     return explain(res.meaning)
@@ -114,6 +119,9 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the red cube into the blue bowl and make sure the green cube stays where it is.", "task1",
      "red_cube into blue_bowl; green_cube untouched"),
     ("Put the red cube in the blue bowl, thanks a lot!", "task1", "red_cube into blue_bowl"),
+    # "the bottom one": the one id whose first word it is
+    ("Put the spoon in the top drawer and the apple in the bottom one.", "twodrawers",
+     "spoon into top_drawer; apple into bottom_drawer"),
     # "the red one" with no kind before: the red thing, not the red bowl
     ("Drop the red one in the blue bowl.", "task1", "red_cube into blue_bowl"),
     # blue_cube is 0.25 m from the blue bowl, the next cube (yellow) 0.46 m: clearly nearest

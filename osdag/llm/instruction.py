@@ -202,6 +202,10 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
                 hit = (i, i, None, "everything", (w,))
         if hit is None and w == "table" and i >= 2 and words[i - 2] in ("clear", "tidy") and words[i - 1] == "the":
             hit = (i, i, None, "everything", (w,))
+        if hit is None and i + 1 < n and words[i + 1] == "one":  # "the bottom one": bottom_drawer
+            named = [o for o, ws in lex.id_words.items() if len(ws) > 1 and w == ws[0]]
+            if len(named) == 1:
+                hit = (i, i + 1, (named[0],), "id", (w, "one"))
         if hit is None and w in ("one", "ones") and i and (words[i - 1] in COLOURS or words[i - 1] in ("other",)):
             hit = (i, i, None, "context", (w,))
         if hit is None and w in ("rest", "others", "remainder") and i and words[i - 1] == "the" \

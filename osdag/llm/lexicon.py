@@ -222,7 +222,7 @@ def _concrete() -> frozenset[str]:
 
     return frozenset({w for g in SYNONYMS for w in g} | HOLDER_KINDS | FIXED_KINDS
                      | set("cube block ball apple banana pear orange lemon spoon fork knife bottle can "
-                           "pen pencil book phone toy".split()))
+                           "pen pencil book phone".split()))
 
 
 #: words for one kind of thing (not a category like "fruit"): one the scene lacks is missing
