@@ -118,7 +118,7 @@ def read(instruction: str, scene: Scene) -> Reading:
             if any(words[k] in ("when", "if", "where", "whenever") for k in cl):
                 policy_clauses.add(clause_of[i])
 
-    from osdag.llm.refer import drop_summaries, landmarks, mark_others
+    from osdag.llm.refer import drop_summaries, landmarks, mark_others, resolve_context
 
     refs = drop_summaries(words, _find_refs(words, lex, policy_clauses, clause_of, marks))
     mark_others(words, refs)
@@ -126,7 +126,7 @@ def read(instruction: str, scene: Scene) -> Reading:
         r.sentence, r.step = sentence[r.first], step[r.first]
     landmarks(words, refs, scene, [])
     _roles(words, refs, lex, marks, clause_of)
-    _resolve_context(refs, words, lex)
+    resolve_context(refs, words, lex)
     from osdag.llm.refer import agents
 
     for k, who, said in agents(words, refs, scene):
@@ -435,37 +435,6 @@ def _next_command(words, j: int) -> bool:
     """Whether a new command starts at `j`: "and put ...", "but move ...", "and then"."""
     return words[j] in ("and", "but", "or") and j + 1 < len(words) and (
         words[j + 1] in VERBS_MOVE or words[j + 1] in ("then", "close", "shut", "open", "leave", "keep"))
-
-
-def _resolve_context(refs: list[Ref], words, lex: _Lexicon) -> None:
-    """'the red one', 'green, orange and yellow': the kind of the last theme named."""
-    last_kind: tuple[str, ...] | None = None
-    last_place_kind: tuple[str, ...] | None = None
-    for r in refs:
-        if r.how in ("kind", "synonym") and r.role in ("theme", "negated"):
-            last_kind = tuple(r.head.split())
-        if r.how in ("kind", "synonym") and r.role == "place":
-            last_place_kind = tuple(r.head.split())
-        if r.how == "context" and r.role == "place" and last_place_kind is not None:
-            # "… into the red one": the kind of the last place named
-            found, _ = lex.by_kind(last_place_kind) or ([], "")
-            found = [o for o in found if lex.colour[o] in r._colours]
-            r.objects, r.candidates = (tuple(found), ()) if r.plural or len(found) <= 1 else ((), tuple(found))
-            continue
-        if r.how == "context":
-            if last_kind is None:
-                # no kind named before: the movable things of these colours (a bowl of
-                # that colour only when no smaller thing has it)
-                found = [o for o in lex.scene.object_ids if o in lex.movables and lex.colour[o] in r._colours]
-                things = [o for o in found if o not in lex.containers]
-                found = things if r.role == "theme" and things else found
-            else:
-                found, _ = lex.by_kind(last_kind) or ([], "")
-                found = [o for o in found if lex.colour[o] in r._colours]
-            if not r.plural and len(found) > 1:  # "the red one" and two red things: asked
-                r.objects, r.candidates = (), tuple(found)
-            else:
-                r.objects = tuple(found)
 
 
 def _pair_places(rd: Reading, words, lex: _Lexicon, marks) -> None:

@@ -12,14 +12,16 @@ instruction's words and the scene's objects (positions included), never its goal
 * **summaries** — "two things: the spoon and the cup": the phrase before the colon is
   what the list after it says (dropped);
 * **reciprocals** — "the blue and yellow cubes go in each other's bowls": a place of
-  relation `swap` (each theme into the holder of the other's colour).
+  relation `swap` (each theme into the holder of the other's colour);
+* **"the red one"** — the kind of the last thing (or, for a place, the last place) named
+  (`resolve_context`).
 """
 
 from __future__ import annotations
 
 from osdag.model import distance
 
-__all__ = ["mark_others", "landmarks", "drop_summaries", "subtract_named", "CLEAR"]
+__all__ = ["mark_others", "landmarks", "drop_summaries", "subtract_named", "resolve_context", "agents", "CLEAR"]
 
 #: how much nearer the nearest candidate must be than the next to be "the one next to" it
 CLEAR = 0.75
@@ -154,3 +156,34 @@ def agents(words, refs, scene) -> list[tuple[int, tuple[str, ...], str]]:
             if r.role == "theme" and i < r.first < j:
                 out.append((x, who, " ".join(words[start:i + 1])))
     return out
+
+
+def resolve_context(refs, words, lex) -> None:
+    """'the red one', 'green, orange and yellow': the kind of the last theme named."""
+    last_kind: tuple[str, ...] | None = None
+    last_place_kind: tuple[str, ...] | None = None
+    for r in refs:
+        if r.how in ("kind", "synonym") and r.role in ("theme", "negated"):
+            last_kind = tuple(r.head.split())
+        if r.how in ("kind", "synonym") and r.role == "place":
+            last_place_kind = tuple(r.head.split())
+        if r.how == "context" and r.role == "place" and last_place_kind is not None:
+            # "… into the red one": the kind of the last place named
+            found, _ = lex.by_kind(last_place_kind) or ([], "")
+            found = [o for o in found if lex.colour[o] in r._colours]
+            r.objects, r.candidates = (tuple(found), ()) if r.plural or len(found) <= 1 else ((), tuple(found))
+            continue
+        if r.how == "context":
+            if last_kind is None:
+                # no kind named before: the movable things of these colours (a bowl of
+                # that colour only when no smaller thing has it)
+                found = [o for o in lex.scene.object_ids if o in lex.movables and lex.colour[o] in r._colours]
+                things = [o for o in found if o not in lex.containers]
+                found = things if r.role == "theme" and things else found
+            else:
+                found, _ = lex.by_kind(last_kind) or ([], "")
+                found = [o for o in found if lex.colour[o] in r._colours]
+            if not r.plural and len(found) > 1:  # "the red one" and two red things: asked
+                r.objects, r.candidates = (), tuple(found)
+            else:
+                r.objects = tuple(found)

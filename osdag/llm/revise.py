@@ -1,0 +1,249 @@
+"""Corrections and retractions: the words after "no wait", "sorry", "actually" take back what came before.
+
+"…, no wait, the yellow bowl", "the blue cube, sorry, the red cube", "no, in the orange
+one", "Actually no, put the apple in instead", "Never mind, put it in …", "scratch
+that", "I mean the green one": the words after the marker replace the last constituent
+of their kind — a place when they start with a preposition or share the place's head, a
+thing when they share the thing's head, a whole command when they start with a verb
+("one" takes the replaced head, "it" the replaced thing). A correction that adds ("…
+too") takes nothing back; one that leaves or negates a thing ("Actually, leave the
+banana", "Oh, not the cup") takes that thing out of the last command.
+
+Also the token classes the clause passes (`osdag.llm.parse`) share.
+"""
+
+from __future__ import annotations
+
+from osdag.llm.lexicon import DETERMINERS, SPATIAL, VERBS_MOVE, Lexicon, _sing
+
+PUNCT = frozenset(",;:.!?")
+ENDS = frozenset(".;!?")
+#: words that take a correction back: what follows replaces what came before
+MARKERS = (("on", "second", "thought"), ("second", "thought"), ("change", "of", "plan"),
+           ("i", "changed", "my", "mind"), ("no", "wait"), ("wait", "no"), ("oh", "no"), ("no", "sorry"),
+           ("sorry",), ("i", "mean"), ("er",), ("erm",), ("um",), ("uh",), ("oh",),
+           ("actually", "no"), ("actually",), ("or", "rather"), ("rather",), ("make", "that"),
+           ("oops",), ("no",), ("wait",), ("correction",))
+VERBS = VERBS_MOVE | {"close", "shut", "open", "leave", "keep", "stash", "stow", "drop", "toss", "throw",
+                      "chuck", "pop", "stick", "transfer", "relocate", "return", "swap"}
+PREPS = frozenset(SPATIAL - {"to"}) | {"inside"}
+FILLERS = frozenset("instead too also as well please".split())
+#: markers that take back what came before wherever they stand
+ANYWHERE = (("scratch", "that"), ("forget", "that"), ("never", "mind"), ("no", "wait"))
+#: words after a marker that only introduce the correction ("sorry, I meant the blue bowl")
+LEAD_INS = (("i", "meant"), ("i", "mean"), ("make", "it"), ("make", "that"), ("it", "should", "be"),
+            ("it", "is"), ("use",))
+
+
+def _clause_start(w: list[str], i: int) -> bool:
+    return i == 0 or w[i - 1] in PUNCT
+
+
+def _marker_at(w: list[str], i: int) -> int:
+    """The length of the correction marker at `i` (0: none)."""
+    for m in ANYWHERE:
+        if tuple(w[i:i + len(m)]) == m and i > 0 and (i + len(m) == len(w) or w[i + len(m)] in PUNCT | VERBS | PREPS
+                                                      | {"the", "a", "an"}):
+            if m == ("never", "mind") and w[i + 2:i + 3] and w[i + 2] in ("the", "a", "an"):
+                return 0  # "never mind the cup": an exception
+            return len(m)
+    if not _clause_start(w, i):
+        return 0
+    for m in MARKERS:
+        if tuple(w[i:i + len(m)]) == m:
+            k = i + len(m)
+            nxt = w[k] if k < len(w) else ""
+            if m in (("no",), ("wait",), ("actually",), ("rather",), ("oh",)) \
+                    and nxt not in PUNCT | VERBS | DETERMINERS | PREPS | {"not"}:
+                return 0
+            if m == ("no",) and nxt in DETERMINERS and nxt not in ("the", "a", "an"):
+                return 0  # "no other cube"
+            return len(m)
+    return 0
+
+
+def _span_end(w: list[str], k: int) -> int:
+    j = k
+    while j < len(w) and w[j] not in PUNCT:
+        j += 1
+    return j
+
+
+def _kind_of(lex: Lexicon, phrase: list[str]) -> str:
+    """'place' when the phrase starts with a preposition or its head is a holder that
+    does not move, 'thing' otherwise."""
+    if phrase and phrase[0] in PREPS:
+        return "place"
+    for x in reversed(phrase):
+        s = _sing(x)
+        found = lex.by_kind((s,))
+        if found:
+            objs = found[0]
+            if objs and all(o in lex.holders and o not in lex.movables for o in objs):
+                return "place"
+            if objs and all(o in lex.holders for o in objs) and not any(o in lex.movables for o in objs):
+                return "place"
+            return "thing"
+    return "thing"
+
+
+def _head(words: list[str]) -> str:
+    return _sing(next((x for x in reversed(words) if x.isalpha() and x not in ("one", "ones")), ""))
+
+
+def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    i = 0
+    while i < len(w):
+        m = _marker_at(w, i)
+        if not m and w[i] in VERBS and i > 0 and w[i - 1] in ENDS and "instead" in w[i:_span_end(w, i)]:
+            m = 0  # "… . Put the banana in the box instead.": a command that replaces the last
+        elif not m:
+            i += 1
+            continue
+        k = i + m
+        while True:  # "Wait, no: …": one marker after another
+            while k < len(w) and w[k] in (",", ":"):
+                k += 1
+            more = next((len(x) for x in MARKERS + ANYWHERE if tuple(w[k:k + len(x)]) == x
+                         and k + len(x) < len(w) and w[k + len(x)] in (",", ":")), 0)
+            if not more:
+                break
+            k += more
+        for lead in LEAD_INS:
+            if tuple(w[k:k + len(lead)]) == lead:
+                k += len(lead)
+                break
+        end = _span_end(w, k)
+        new = [x for x in w[k:end] if x not in ("instead",)]
+        if not new:
+            i += 1
+            continue
+        # what came before the marker: the clause or sentence it corrects
+        j = i
+        while j > 0 and w[j - 1] in PUNCT:
+            j -= 1
+        if j == 0:
+            i += 1
+            continue
+        if new[0] in VERBS or new[0] == "not" or new[:2] == ["do", "not"]:
+            s0 = j
+            while s0 > 0 and not (w[s0 - 1] in ENDS or (w[s0 - 1] == "," and s0 < len(w) and w[s0] in VERBS)):
+                s0 -= 1
+            old = w[s0:j]
+            if any(x in ("too", "also") for x in new) or "as well" in " ".join(new):
+                # "Wait, put the apple in the box too": more, not instead — the marker goes
+                notes.append(f"'{' '.join(w[i:k])}' before an addition: nothing taken back")
+                w = w[:i] + w[k:]
+                continue
+            if new[0] in ("leave", "keep", "not") or new[:2] == ["do", "not"]:
+                # "Actually, leave the banana." / "Oh, not the cup.": take that thing back out
+                thing = _np_after(new)
+                old2 = _without(old, thing)
+                notes.append(f"'{' '.join(w[i:end])}' takes '{' '.join(thing)}' out of '{' '.join(old)}'")
+                w = w[:s0] + old2 + w[j:i] + (new if new[0] != "not" else ["leave"] + new[1:]) + w[end:]
+                i = s0 + len(old2) + (i - j) + len(new) + 1
+                continue
+            # a whole command again: it replaces the last one
+            new = _fill_place(new, old, lex)
+            new = _fill_pronoun(new, old)
+            notes.append(f"'{' '.join(w[i:end])}' replaces '{' '.join(old)}'")
+            w = w[:s0] + new + w[end:]
+            i = s0 + len(new)
+            continue
+        # the last place phrase (a preposition and what follows it) and the thing before it
+        pp = j - 1
+        while pp >= 0 and w[pp] not in PREPS and w[pp] not in ENDS:
+            pp -= 1
+        has_place = pp >= 0 and w[pp] in PREPS
+        head = _head(new)
+        headless = new[-1] in ("one", "ones") or not lex.by_kind((head,))
+        if new[0] in PREPS:
+            kind = "place"
+        elif headless and has_place:
+            kind = "place"  # "…, I mean the green one": what was said last, the place
+        elif has_place and head and head == _head(w[pp + 1:j]):
+            kind = "place"  # "the yellow bowl" after "in the red bowl"
+        elif has_place and head and head == _head(w[:pp]):
+            kind = "thing"
+        else:
+            kind = _kind_of(lex, new)
+        if kind == "place":
+            if not has_place:
+                i += 1
+                continue
+            p = pp
+            old = w[p:j]
+            rep = (new if new[0] in PREPS else [w[p]] + new)
+            stop = j
+        else:
+            t_end = pp if has_place else j  # skip the place phrase: the thing is before it
+            p = t_end
+            while p > 0 and w[p - 1] not in PUNCT and w[p - 1] not in VERBS and w[p - 1] not in PREPS:
+                p -= 1
+            old = w[p:t_end]
+            rep = new
+            stop = t_end
+        if not old:
+            i += 1
+            continue
+        if rep[-1] in ("one", "ones") and old[-1] not in ("one", "ones"):
+            rep = rep[:-1] + [old[-1]]
+        notes.append(f"'{' '.join(rep)}' replaces '{' '.join(old)}'")
+        w = w[:p] + rep + w[stop:j] + w[end:]
+        i = p + len(rep)
+    return w
+
+
+def _fill_place(new: list[str], old: list[str], lex: Lexicon) -> list[str]:
+    """A command's missing place from the command it replaces ("put the apple in instead")."""
+    p = next((k for k in range(len(old)) if old[k] in PREPS), None)
+    if p is None:
+        return new
+    place = old[p:]
+    q = next((k for k in range(len(new)) if new[k] in PREPS), None)
+    if q is None:
+        return new + place
+    if q + 1 >= len(new) or new[q + 1] in FILLERS or new[q + 1] in PUNCT:
+        return new[:q] + place + [x for x in new[q + 1:] if x not in FILLERS]
+    return new
+
+
+def _fill_pronoun(new: list[str], old: list[str]) -> list[str]:
+    """'Never mind, put it in the green bowl': "it" is the thing of the command replaced."""
+    if not any(x in ("it", "them") for x in new) or not old or old[0] not in VERBS:
+        return new
+    p = next((k for k in range(1, len(old)) if old[k] in PREPS), len(old))
+    thing = [x for x in old[1:p] if x not in PUNCT]
+    if not thing:
+        return new
+    k = next((k for k, x in enumerate(new) if x in ("it", "them") and k and new[k - 1] in VERBS), None)
+    if k is None:  # "… where it is": not the thing the verb takes
+        return new
+    return new[:k] + thing + new[k + 1:]
+
+
+def _np_after(new: list[str]) -> list[str]:
+    """The thing a 'leave' / 'not' correction names: "leave the banana (where it is)"."""
+    k = 2 if new[:2] == ["do", "not"] else 1
+    if new[k:k + 1] and new[k] in VERBS:
+        k += 1
+    out = []
+    for x in new[k:]:
+        if x in ("where", "alone", "there", "out", "as", "in", "on", "untouched") or x in PUNCT:
+            break
+        out.append(x)
+    return out
+
+
+def _without(old: list[str], thing: list[str]) -> list[str]:
+    """`old` with the phrase `thing` (and the "and" or comma joining it) taken out."""
+    n = len(thing)
+    for k in range(len(old) - n + 1):
+        if n and old[k:k + n] == thing:
+            a, b = k, k + n
+            if b < len(old) and old[b] in ("and", ","):
+                b += 1
+            elif a > 0 and old[a - 1] in ("and", ","):
+                a -= 1
+            return old[:a] + old[b:]
+    return old
