@@ -374,7 +374,9 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
                                                for w in tail3[:k]) \
                     and any(w in ("stay", "stays", "remain", "remains", "left", "kept", "be") for w in tail3[:k]):
                 st = tail3[k] in ("open", "opened")
-        if st is not None and (r.objects or r.candidates) and all(o in lex.openable for o in (r.objects or r.candidates)):
+        if st is True and vb and ("first" in words[max(0, r.first - 3):r.first] or words[r.last + 1:r.last + 2] == ["first"]):
+            r.role = "landmark"  # "but first open it": a step on the way, not how to leave it
+        elif st is not None and (r.objects or r.candidates) and all(o in lex.openable for o in (r.objects or r.candidates)):
             r.role, r.state = "state", st
         elif r.how == "pronoun" and before in VERBS_MOVE and last_theme:
             r.role, r.objects = "theme", last_theme  # "take the cup and put it in the box"
