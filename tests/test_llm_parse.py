@@ -15,8 +15,13 @@ from osdag.llm.planner import make_plan
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def scene_path(scene: str) -> Path:
+    shipped = ROOT / f"examples/scenes/{scene}.yaml"
+    return shipped if shipped.exists() else ROOT / f"benchmarks/instructions/scenes/{scene}.yaml"
+
+
 def meaning(instruction: str, scene: str) -> str:
-    sc = load_scene(ROOT / f"examples/scenes/{scene}.yaml")
+    sc = load_scene(scene_path(scene))
     res = make_plan(instruction, sc, None, method="read", chooser="none")
     assert res.ok, res.problems
     return explain(res.meaning)
@@ -67,6 +72,60 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the red cube in the blue bowl - scratch that - in the yellow bowl.", "task1", "red_cube into yellow_bowl"),
     ("Every cube goes into the bowl that matches its colour.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
+    ("Put the red cube in the blue bowl... actually, make it the green bowl.", "task1", "red_cube into green_bowl"),
+    ("Put the blue cube into the red bowl. Wait, no: the yellow bowl.", "task1", "blue_cube into yellow_bowl"),
+    ("Put the red cube in the green bowl. Sorry, I meant the blue bowl.", "task1", "red_cube into blue_bowl"),
+    ("Put the apple in the box. On second thought, put the banana in the box instead.", "task4", "banana into box"),
+    ("Put the cup in the box, or rather the apple.", "task4", "apple into box"),
+    ("Put the banana in the box and, when you have done that, the apple.", "task4",
+     "banana into box; apple into box after banana"),
+    ("Put the red cube into the blue bowl and the remaining cubes into their own bowls.", "task1",
+     "red_cube into blue_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
+    ("Can you move the yellow cube to the red bowl without touching the other cubes?", "task1",
+     "yellow_cube into red_bowl; red_cube, blue_cube, green_cube untouched"),
+    ("Put all four cubes into the red bowl.", "task1",
+     "red_cube into red_bowl; blue_cube into red_bowl; green_cube into red_bowl; yellow_cube into red_bowl"),
+    ("Place each block in the dish whose colour matches it.", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
+    ("Open the drawer, put the cup in, and close it again.", "task3", "cup into drawer; drawer left closed"),
+    ("Please put the red cube into the blue bowl and the blue cube into the red one.", "task1",
+     "red_cube into blue_bowl; blue_cube into red_bowl"),
+    ("Put the red cube in the blue bowl and vice versa.", "task1", "red_cube into blue_bowl; blue_cube into red_bowl"),
+    ("Load the cup and the banana into the box.", "task4", "cup into box; banana into box"),
+    ("The box should hold the apple and the cup.", "task4", "apple into box; cup into box"),
+    ("The banana goes in the box first, the cup second, the apple third.", "task4",
+     "banana into box; cup into box after banana; apple into box after cup, banana"),
+    ("Put the apple in the box. Next, the banana. Last of all, the cup.", "task4",
+     "apple into box; banana into box after apple; cup into box after apple, banana"),
+    # green_cube (0.35, 0.3) is 0.25 m from the green bowl (0.2, 0.1); the next, red_cube, 0.47 m
+    ("Whichever cube is nearest to the green bowl goes into it.", "task1", "green_cube into green_bowl"),
+    ("First open the drawer, then put the banana in it, then close it.", "task3", "banana into drawer; drawer left closed"),
+    ("Put the apple into the box. Afterwards, put the cup into the box.", "task4", "apple into box; cup into box after apple"),
+    ("Put the red cube in the blue bowl, I mean the green one.", "task1", "red_cube into green_bowl"),
+    ("Put the red cube, er, the blue cube, in the red bowl.", "task1", "blue_cube into red_bowl"),
+    ("Put the yellow cube in the green bowl. Correction: the red bowl.", "task1", "yellow_cube into red_bowl"),
+    ("Put the red cube in the blue bowl. Scratch that, leave the red cube where it is and put the green cube "
+     "in the blue bowl.", "task1", "green_cube into blue_bowl; red_cube untouched"),
+    ("Put the apple and the banana in the box. Actually, leave the banana.", "task4", "apple into box; banana untouched"),
+    ("Put the cup and the apple in the box. Oh, not the cup.", "task4", "apple into box; cup untouched"),
+    ("Put the banana in the box. Wait, put the apple in the box too.", "task4", "banana into box; apple into box"),
+    ("Put everything in the box, not the cup.", "task4", "apple into box; banana into box; cup untouched"),
+    ("The blue bowl gets the red cube.", "task1", "red_cube into blue_bowl"),
+    ("Put the apple in the drawer; the drawer must stay open afterwards.", "task3", "apple into drawer; drawer left open"),
+    ("Place the cubes in the bowls matching their colours.", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
+    ("Place each of the cubes into its own colour's bowl.", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
+    ("Put the red cube into the blue bowl and make sure the green cube stays where it is.", "task1",
+     "red_cube into blue_bowl; green_cube untouched"),
+    ("Put the red cube in the blue bowl, thanks a lot!", "task1", "red_cube into blue_bowl"),
+    # "the bottom one": the one id whose first word it is
+    ("Put the spoon in the top drawer and the apple in the bottom one.", "twodrawers",
+     "spoon into top_drawer; apple into bottom_drawer"),
+    # opening first is a step, not how to leave the drawer (the compiler closes what it opened)
+    ("Put the cup into the drawer, but first open it.", "task3", "cup into drawer"),
+    # "the red one" with no kind before: the red thing, not the red bowl
+    ("Drop the red one in the blue bowl.", "task1", "red_cube into blue_bowl"),
     # blue_cube is 0.25 m from the blue bowl, the next cube (yellow) 0.46 m: clearly nearest
     ("Put the cube next to the blue bowl into the green bowl.", "task1", "blue_cube into green_bowl"),
 ])
@@ -78,7 +137,7 @@ def test_the_rewrites_are_listed_on_the_reading():
     from osdag.llm.instruction import read
 
     r = read("Put the red cube in the green bowl, no wait, the blue bowl.", load_scene(ROOT / "examples/scenes/task1.yaml"))
-    assert r.rewrites == ["'the blue bowl' replaces 'the green bowl'"]
+    assert r.rewrites == ["'in the blue bowl' replaces 'in the green bowl'"]
 
 
 def test_no_as_a_determiner_is_no_correction():

@@ -218,6 +218,7 @@ def test_a_word_near_two_words_or_none_is_not_guessed():
     assert lex.correct("fruit") is None  # no word of the lexicon within one edit
     assert lex.correct("warm") is None  # a word people write (not 'arm')
     assert lex.correct("aple") == "apple" and lex.correct("bananna") == "banana"
+    assert lex.correct("bx") == "box" and lex.correct("ot") is None  # two letters: scene words only
 
 
 def test_unknown_words_before_a_kind_are_asked_with_the_whole_phrase():
@@ -245,7 +246,53 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     ("Put the big cubes in the red bowl.", "task1", "the big cubes", "unknown"),
     ("Put the drawer into the box.", "task4", "the drawer", "missing"),  # task4 has no drawer
     ("Put the cup and the drawer in the drawer.", "task3", "the drawer", "missing"),
+    ("Put the cup into the apple.", "task4", "the apple", "missing"),  # an apple holds nothing
+    ("Put some cubes in the red bowl.", "task1", "some cubes", "count"),
+    ("Put most of the cubes in the red bowl.", "task1", "most of the cubes", "count"),
+    ("Put the red cube in the blue bowl, unless it is full.", "task1", "unless it is full", "unknown"),
+    ("Put the red cube in the blue bowl or the green cube in the yellow bowl.", "task1",
+     "the red cube in the blue bowl or the green cube", "ambiguous"),
+    ("Put the red cube in the blue bowl and in the green bowl.", "task1", "the green bowl", "ambiguous"),
+    ("Sort the cubes by size.", "task1", "by size", "unknown"),
+    ("Put half of the things in the box.", "task4", "half of the things", "count"),
 ])
 def test_what_the_scene_cannot_settle_is_asked(instruction, scene, phrase, kind):
     qs = asked(instruction, scene=scene)
     assert any(q.phrase == phrase and (kind is None or q.kind == kind) for q in qs), qs
+
+
+def test_findings_are_typed_values():
+    from osdag.llm.instruction import read
+    from osdag.llm.meaning import Meaning, Move
+
+    r = read("Put the apple into the box.", load_scene(ROOT / "examples/scenes/task4.yaml"))
+    (f,) = r.check(Meaning((Move("apple", "cup"),)), checks=["place"])
+    assert (f.check, f.object, f.expected, f.got) == ("place", "apple", "box", "cup")
+    assert f == ("place", "the instruction puts apple into box, not into cup")
+
+
+def test_one_or_the_other_answered_moves_only_the_chosen():
+    sc = load_scene(ROOT / "examples/scenes/task1.yaml")
+    ins = "Put the red cube in the blue bowl or the green cube in the yellow bowl."
+    (q,) = asked(ins)
+    res = make_plan(ins, sc, None, method="read", chooser="none", answers={q.text: ["green_cube"]})
+    assert explain(res.meaning) == "green_cube into yellow_bowl"
+
+
+def test_where_a_thing_was_is_asked_and_the_answer_is_its_place():
+    sc = load_scene(ROOT / "examples/scenes/task1.yaml")
+    ins = "Put the red cube in the blue bowl and the blue cube where the red cube was."
+    qs = asked(ins)
+    q = next(q for q in qs if q.phrase == "where the red cube was")
+    assert q.kind == "unknown"
+    res = make_plan(ins, sc, None, method="read", chooser="none", answers={q.text: ["green_bowl"]})
+    assert explain(res.meaning) == "red_cube into blue_bowl; blue_cube into green_bowl"
+
+
+@pytest.mark.parametrize("instruction, expected", [
+    ("red cube -> blue bowl", "red_cube into blue_bowl"),
+    ("Green cube: yellow bowl. Yellow cube: green bowl.", "green_cube into yellow_bowl; yellow_cube into green_bowl"),
+])
+def test_terse_notations(instruction, expected):
+    sc = load_scene(ROOT / "examples/scenes/task1.yaml")
+    assert explain(make_plan(instruction, sc, None, method="read", chooser="none").meaning) == expected

@@ -84,8 +84,8 @@ def read(instruction: str, scene: Scene) -> Reading:
         if w in (".", "!", "?", ";"):
             s += 1
         if w == "then" or (w == "after" and nxt == "that") or w in ("finally", "next", "afterwards"):
-            if w != "afterwards":
-                st += 1
+            if w != "afterwards" or i == 0 or words[i - 1] in (".", "!", "?", ";", ",", "and"):
+                st += 1  # "afterwards" ending a clause ("close it afterwards") starts nothing
             marks[i] = "then"
             if w == "after":
                 marks[i + 1] = "then"
@@ -118,7 +118,7 @@ def read(instruction: str, scene: Scene) -> Reading:
             if any(words[k] in ("when", "if", "where", "whenever") for k in cl):
                 policy_clauses.add(clause_of[i])
 
-    from osdag.llm.refer import drop_summaries, landmarks, mark_others
+    from osdag.llm.refer import drop_summaries, landmarks, mark_others, resolve_context
 
     refs = drop_summaries(words, _find_refs(words, lex, policy_clauses, clause_of, marks))
     mark_others(words, refs)
@@ -126,7 +126,7 @@ def read(instruction: str, scene: Scene) -> Reading:
         r.sentence, r.step = sentence[r.first], step[r.first]
     landmarks(words, refs, scene, [])
     _roles(words, refs, lex, marks, clause_of)
-    _resolve_context(refs, words, lex)
+    resolve_context(refs, words, lex)
     from osdag.llm.refer import agents
 
     for k, who, said in agents(words, refs, scene):
@@ -134,6 +134,10 @@ def read(instruction: str, scene: Scene) -> Reading:
     rd.refs = refs
     _pair_places(rd, words, lex, marks)
     _order(rd, words, marks, sentence, step, clause_of)
+    from osdag.llm.refer import subtract_named
+
+    subtract_named(refs, [o for o in scene.object_ids if o in lex.movables],
+                   {o for r in refs if r.role == "place" for o in r.objects}, lex.containers)
     _questions(rd, lex, words)
     _settle(rd, {})
     return rd
@@ -142,7 +146,8 @@ def read(instruction: str, scene: Scene) -> Reading:
 #: words that end a noun phrase the lexicon does not know
 _NOT_IN_NP = DETERMINERS | SPATIAL | VERBS_MOVE | COLOURS | frozenset(
     "and or of with is are be that which to from then first last next before after except but not "
-    "it them too also instead please where there here so".split())
+    "it them too also instead please where there here so one two three four five six seven eight "
+    "nine ten both".split())
 
 
 def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[Ref]:
@@ -197,6 +202,10 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
                 hit = (i, i, None, "everything", (w,))
         if hit is None and w == "table" and i >= 2 and words[i - 2] in ("clear", "tidy") and words[i - 1] == "the":
             hit = (i, i, None, "everything", (w,))
+        if hit is None and i + 1 < n and words[i + 1] == "one":  # "the bottom one": bottom_drawer
+            named = [o for o, ws in lex.id_words.items() if len(ws) > 1 and w == ws[0]]
+            if len(named) == 1:
+                hit = (i, i + 1, (named[0],), "id", (w, "one"))
         if hit is None and w in ("one", "ones") and i and (words[i - 1] in COLOURS or words[i - 1] in ("other",)):
             hit = (i, i, None, "context", (w,))
         if hit is None and w in ("rest", "others", "remainder") and i and words[i - 1] == "the" \
@@ -209,7 +218,8 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
         if hit is None and i and not relative and words[i - 1] in DETERMINERS | COLOURS and w.isalpha() \
                 and w not in NOT_HEADS and w not in DETERMINERS and w not in COLOURS \
                 and w not in SPATIAL and w not in VERBS_MOVE and w not in ADJECTIVES \
-                and w not in ("and", "or", "of", "with", "is", "are", "be", "other", "same", "rest"):
+                and w not in ("and", "or", "of", "with", "is", "are", "be", "other", "same", "rest") \
+                and w not in _NOT_IN_NP:
             # a head noun the scene has no kind for: "the fruit", "the toys", "the top
             # shelf"; or words it does not know before a kind ("the warm-coloured cubes")
             j, kind_head = i, None
@@ -236,6 +246,8 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
                 colours.append(x)
             elif x in VAGUE and how != "id":  # the scene says no sizes or sides: asked
                 vague.append(x)
+            elif x == "colour" and j > 0 and words[j - 1] in ("own", "its", "their", "same", "matching"):
+                pass  # "its own colour's bowl": part of the phrase
             elif x in QUANTIFIERS or x in ("only", "just"):
                 quant = quant or x in QUANTIFIERS
             elif x in DETERMINERS or x in ADJECTIVES or x in (",", "and", "or"):
@@ -305,7 +317,7 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
             if words[i:i + len(ws)] == ws:
                 if neg in ("not",) and words[i + 1:i + 2] and words[i + 1] in ("close", "shut", "open"):
                     break  # "do not close it": a state, below
-                j = i + len(ws)
+                j = i + len(ws) - (1 if ws[-1] == "the" else 0)  # "not the cup": the phrase starts at "the"
                 while j < n and words[j] not in (",", ";", ".", ":", "!", "?") and marks.get(j) != "then" \
                         and not _next_command(words, j):
                     negated_at[j] = True
@@ -331,7 +343,10 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
                 r.objects = tuple(o for o in r.objects if o in lex.g.reach[rid])
     last_openable: str | None = None
     last_theme: tuple[str, ...] = ()
+    last_holder: tuple[str, ...] = ()
     for idx, r in enumerate(refs):
+        if r.objects and r.how != "pronoun" and all(o in lex.holders for o in r.objects):
+            last_holder = r.objects
         if r.role == "landmark":  # "next to the blue bowl": neither moved nor a place
             continue
         before = words[r.first - 1] if r.first else ""
@@ -351,17 +366,33 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
         elif after in ("open", "opened", "closed", "shut") and any(
                 w in ("leave", "keep", "left", "stay", "stays", "remain") for w in words[max(0, r.first - 4):r.first] + [words[r.last + 2] if r.last + 2 < n else ""]):
             st = after in ("open", "opened")
-        if st is not None and (r.objects or r.candidates) and all(o in lex.openable for o in (r.objects or r.candidates)):
+        elif st is None:  # "the drawer must stay open", "the drawer should be left closed"
+            tail3 = words[r.last + 1:r.last + 5]
+            k = next((x for x in range(len(tail3)) if tail3[x] in ("open", "opened", "closed", "shut")), None)
+            if k is not None and k > 0 and all(w in ("must", "should", "has", "to", "stay", "stays", "remain",
+                                                     "remains", "be", "is", "left", "kept", "can")
+                                               for w in tail3[:k]) \
+                    and any(w in ("stay", "stays", "remain", "remains", "left", "kept", "be") for w in tail3[:k]):
+                st = tail3[k] in ("open", "opened")
+        if st is True and vb and ("first" in words[max(0, r.first - 3):r.first] or words[r.last + 1:r.last + 2] == ["first"]):
+            r.role = "landmark"  # "but first open it": a step on the way, not how to leave it
+        elif st is not None and (r.objects or r.candidates) and all(o in lex.openable for o in (r.objects or r.candidates)):
             r.role, r.state = "state", st
         elif r.how == "pronoun" and before in VERBS_MOVE and last_theme:
             r.role, r.objects = "theme", last_theme  # "take the cup and put it in the box"
+        elif r.how == "pronoun" and before in SPATIAL and (r.objects or last_holder):
+            # "… nearest to the green bowl goes into it", "open the drawer, put the banana in it"
+            r.role, r.objects = "place", (r.objects or last_holder)
         elif r.how == "pronoun":
             r.role = "pronoun"
         elif negated_at[r.first] and before not in SPATIAL:
             r.role = "negated"
+        elif after in ("stays", "stay", "remains", "remain") and r.last + 2 < n \
+                and words[r.last + 2] in ("where", "put", "there", "untouched", "alone", "in"):
+            r.role = "negated"  # "make sure the green cube stays where it is"
         elif before in SPATIAL or (before == "with" and any(w in ("match", "pair") for w in words[:r.first])) \
                 or ((verb_before in ("pack", "fill", "load") or before in ("pack", "fill", "load"))
-                    and after not in SPATIAL):
+                    and not _place_follows(words, r.last + 1)):
             r.role = "place"
         else:
             r.role = "theme"
@@ -378,6 +409,9 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
                     or tail.startswith("whose colour") or tail.startswith(("that match", "which match")) \
                     or re.match(r"(that|which) (is|are) the same colour", tail) \
                     or words[max(0, r.first - 2):r.first] == ["same", "colour"] \
+                    or (words[r.first - 1:r.first] == ["colour"] and words[r.first - 2:r.first - 1]
+                        and words[r.first - 2] in ("own", "its", "their", "matching")) \
+                    or tail.startswith(("matching", "that match", "which match")) \
                     or words[r.first:r.first + 3] in (["the", "same", "colour"], ["same", "colour"]):
                 r.relation = "colour"
             if "each other" in mods or words[max(0, r.first - 2):r.first] == ["each", "other"]:
@@ -389,26 +423,20 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
                 r.relation = "colour"
 
 
+def _place_follows(words, j: int) -> bool:
+    """Whether a place phrase (in / into / on …) follows in the clause from `j`:
+    "load the cup and the banana into the box" loads the box, not the cup."""
+    while j < len(words) and words[j] not in (",", ";", ".", "!", "?"):
+        if words[j] in SPATIAL and words[j] != "to":
+            return True
+        j += 1
+    return False
+
+
 def _next_command(words, j: int) -> bool:
     """Whether a new command starts at `j`: "and put ...", "but move ...", "and then"."""
     return words[j] in ("and", "but", "or") and j + 1 < len(words) and (
         words[j + 1] in VERBS_MOVE or words[j + 1] in ("then", "close", "shut", "open", "leave", "keep"))
-
-
-def _resolve_context(refs: list[Ref], words, lex: _Lexicon) -> None:
-    """'the red one', 'green, orange and yellow': the kind of the last theme named."""
-    last_kind: tuple[str, ...] | None = None
-    for r in refs:
-        if r.how in ("kind", "synonym") and r.role in ("theme", "negated"):
-            last_kind = tuple(r.head.split())
-        if r.how == "context":
-            if last_kind is None:
-                # no kind named before: the movable objects of these colours
-                found = [o for o in lex.scene.object_ids if o in lex.movables and lex.colour[o] in r._colours]
-            else:
-                found, _ = lex.by_kind(last_kind) or ([], "")
-                found = [o for o in found if lex.colour[o] in r._colours]
-            r.objects = tuple(found)
 
 
 def _pair_places(rd: Reading, words, lex: _Lexicon, marks) -> None:
@@ -417,12 +445,18 @@ def _pair_places(rd: Reading, words, lex: _Lexicon, marks) -> None:
     last_place = None
     for i, r in enumerate(rd.refs):
         prev = rd.refs[i - 1] if i else None
+        after = words[r.last + 1] if r.last + 1 < len(words) else ""
         if r.role == "theme" and prev is not None and prev.role == "place" and not pending \
-                and r.objects and all(o in lex.holders for o in r.objects) \
+                and after not in SPATIAL and r.objects and all(o in lex.holders for o in r.objects) \
                 and all(w in ("and", "or", ",", "the", "a", "an") for w in words[prev.last + 1:r.first]) \
                 and any(w in ("and", "or") for w in words[prev.last + 1:r.first]):
             r.role, r.also_place = "place", prev.also_place if prev.also_place is not None else i - 1
             continue  # "in the red bowl and the blue bowl": two places for one thing, asked
+        if r.role == "place" and not pending and prev is not None and prev.role == "place" \
+                and all(w in ("and", "or", ",", "the", "a", "an") or w in SPATIAL for w in words[prev.last + 1:r.first]) \
+                and any(w in ("and", "or") for w in words[prev.last + 1:r.first]):
+            r.also_place = prev.also_place if prev.also_place is not None else i - 1
+            continue  # "in the blue bowl and in the green bowl": two places, asked
         if r.role == "theme":
             pending.append(i)
         elif r.role == "place":

@@ -42,9 +42,9 @@ NOT_HEADS = frozenset(
     "same other others rest colour color colours colors table order way end left right "
     "side half middle time one ones first last next whole robot robots arm arms bowl's "
     "work job task tasks place places spot shape size number person human worker operator someone "
-    "somebody colleague machine care".split())
+    "somebody colleague machine care lot bunch favour favor moment minute bit".split())
 #: words that can stand between a determiner and a head noun
-ADJECTIVES = frozenset("small big large little empty full matching own other same".split())
+ADJECTIVES = frozenset("small big large little empty full matching own other same remaining".split())
 DETERMINERS = frozenset("the a an all each every any some both your its their this that these those".split())
 QUANTIFIERS = frozenset("all each every both".split())
 SPATIAL = frozenset("in into on onto inside to".split())
@@ -74,6 +74,7 @@ COMMON = frozenset("""
     fill stash stow grab hand give bring lift hold clean empty swap trade switch arrange organise
     organize collect gather return remove tidy toss throw lay shift carry pass deliver store hide
     pile fetch insert unload unpack person human robot worker operator care goes belongs stays
+    whose whom itself themselves each every vice versa respectively otherwise sure ends end up want
     should must shall may might lie lies sits stands contents inside outside top bottom
     """.split())
 
@@ -91,7 +92,7 @@ _REWRITES = [
     (r"\bdon'?t\b", "do not"), (r"\bdoesn'?t\b", "does not"), (r"\bshouldn'?t\b", "should not"),
     (r"\bmustn'?t\b", "must not"), (r"\bnever\b", "never"), (r"\bsame[- ]colou?red\b", "same colour"),
     (r"\bcolor\b", "colour"), (r"\bcolors\b", "colours"), (r"\bhand[- ]over\b", "handover"),
-    (r"\bin to\b", "into"), (r"\bon to\b", "onto"),
+    (r"\bin to\b", "into"), (r"\bon to\b", "onto"), (r"\s*(?:->|=>|\u2192)\s*", " into "),
 ]
 
 
@@ -165,8 +166,10 @@ class Lexicon:
 
     def correct(self, word: str) -> str | None:
         """The lexicon's word that `word` is a typo of, or None (known, or no clear match)."""
-        if len(word) < 3 or self.knows(word):
+        if len(word) < 2 or self.knows(word):
             return None
+        if len(word) == 2:  # "bx": only a scene word, one edit away
+            return _near(word, self._scene_vocab)
         for vocab in (self._scene_vocab, self._other_vocab):
             hit = _near(word, vocab)
             if hit is None and _sing(word) != word:
@@ -219,7 +222,7 @@ def _concrete() -> frozenset[str]:
 
     return frozenset({w for g in SYNONYMS for w in g} | HOLDER_KINDS | FIXED_KINDS
                      | set("cube block ball apple banana pear orange lemon spoon fork knife bottle can "
-                           "pen pencil book phone toy".split()))
+                           "pen pencil book phone".split()))
 
 
 #: words for one kind of thing (not a category like "fruit"): one the scene lacks is missing

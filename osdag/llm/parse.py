@@ -35,20 +35,13 @@ the reading lists them as `rewrites`).
 
 from __future__ import annotations
 
-from osdag.llm.lexicon import COLOURS, DETERMINERS, SPATIAL, VERBS_MOVE, Lexicon, _sing
+from osdag.llm.lexicon import COLOURS, DETERMINERS, Lexicon, _sing
+from osdag.llm.revise import (
+    ENDS, FILLERS, PREPS, PUNCT, VERBS, _clause_start, _corrections, _span_end,
+)
 
 __all__ = ["restructure"]
 
-PUNCT = frozenset(",;:.!?")
-ENDS = frozenset(".;!?")
-#: words that take a correction back: what follows replaces what came before
-MARKERS = (("no", "wait"), ("wait", "no"), ("oh", "no"), ("no", "sorry"), ("sorry",), ("i", "mean"),
-           ("actually", "no"), ("actually",), ("or", "rather"), ("rather",), ("make", "that"),
-           ("oops",), ("no",), ("wait",), ("correction",))
-VERBS = VERBS_MOVE | {"close", "shut", "open", "leave", "keep", "stash", "stow", "drop", "toss", "throw",
-                      "chuck", "pop", "stick", "transfer", "relocate", "return", "swap"}
-PREPS = frozenset(SPATIAL - {"to"}) | {"inside"}
-FILLERS = frozenset("instead too also as well please".split())
 NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["everything", "except"],
             ("anything", "but"): ["everything", "except"], ("save", "for"): ["except"],
             ("aside", "from"): ["except"], ("forget", "about"): ["except"],
@@ -57,9 +50,8 @@ NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["e
             ("subsequently",): ["then"], ("lastly",): ["finally"], ("ajar",): ["open"],
             ("in", "this", "sequence"): ["in", "that", "order"], ("in", "that", "sequence"): ["in", "that", "order"],
             ("in", "sequence"): ["in", "that", "order"], ("in", "the", "order", "given"): ["in", "that", "order"],
-            ("in", "the", "order", "listed"): ["in", "that", "order"]}
-#: markers that take back what came before wherever they stand
-ANYWHERE = (("scratch", "that"), ("forget", "that"), ("never", "mind"), ("no", "wait"))
+            ("in", "the", "order", "listed"): ["in", "that", "order"], ("last", "of", "all"): ["last"],
+            ("first", "of", "all"): ["first"], ("after", "all"): [], ("at", "the", "end"): ["last"]}
 
 
 def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
@@ -69,10 +61,14 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _phrases(w, notes)
     w = _corrections(w, lex, notes)
     w = _relative(w, lex, notes)
+    w = _colon_pairs(w, lex, notes)
+    w = _vice_versa(w, lex, notes)
     w = _ellipsis(w, lex, notes)
     w = _noun_verbs(w, lex, notes)
     w = _pack_alone(w, lex, notes)
     w = _condition(w, notes)
+    w = _ordinals(w, notes)
+    w = _holder_subject(w, lex, notes)
     w = _order_words(w, notes)
     return w, notes
 
@@ -102,143 +98,6 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
                 out.append(w[i])
             i += 1
     return out
-
-
-def _clause_start(w: list[str], i: int) -> bool:
-    return i == 0 or w[i - 1] in PUNCT
-
-
-def _marker_at(w: list[str], i: int) -> int:
-    """The length of the correction marker at `i` (0: none)."""
-    for m in ANYWHERE:
-        if tuple(w[i:i + len(m)]) == m and i > 0 and (i + len(m) == len(w) or w[i + len(m)] in PUNCT | VERBS | PREPS
-                                                      | {"the", "a", "an"}):
-            if m == ("never", "mind") and w[i + 2:i + 3] and w[i + 2] in ("the", "a", "an"):
-                return 0  # "never mind the cup": an exception
-            return len(m)
-    if not _clause_start(w, i):
-        return 0
-    for m in MARKERS:
-        if tuple(w[i:i + len(m)]) == m:
-            k = i + len(m)
-            nxt = w[k] if k < len(w) else ""
-            if m in (("no",), ("wait",), ("actually",), ("rather",)) and nxt not in PUNCT | VERBS | DETERMINERS | PREPS:
-                return 0
-            if m == ("no",) and nxt in DETERMINERS and nxt not in ("the", "a", "an"):
-                return 0  # "no other cube"
-            return len(m)
-    return 0
-
-
-def _span_end(w: list[str], k: int) -> int:
-    j = k
-    while j < len(w) and w[j] not in PUNCT:
-        j += 1
-    return j
-
-
-def _kind_of(lex: Lexicon, phrase: list[str]) -> str:
-    """'place' when the phrase starts with a preposition or its head is a holder that
-    does not move, 'thing' otherwise."""
-    if phrase and phrase[0] in PREPS:
-        return "place"
-    for x in reversed(phrase):
-        s = _sing(x)
-        found = lex.by_kind((s,))
-        if found:
-            objs = found[0]
-            if objs and all(o in lex.holders and o not in lex.movables for o in objs):
-                return "place"
-            if objs and all(o in lex.holders for o in objs) and not any(o in lex.movables for o in objs):
-                return "place"
-            return "thing"
-    return "thing"
-
-
-def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
-    i = 0
-    while i < len(w):
-        m = _marker_at(w, i)
-        if not m:
-            i += 1
-            continue
-        k = i + m
-        while k < len(w) and w[k] == ",":
-            k += 1
-        end = _span_end(w, k)
-        new = [x for x in w[k:end] if x not in ("instead",)]
-        if not new:
-            i += 1
-            continue
-        # what came before the marker: the clause or sentence it corrects
-        j = i
-        while j > 0 and w[j - 1] in PUNCT:
-            j -= 1
-        if j == 0:
-            i += 1
-            continue
-        if new[0] in VERBS:  # a whole command again: it replaces the last one
-            s0 = j
-            while s0 > 0 and not (w[s0 - 1] in ENDS or (w[s0 - 1] == "," and s0 < len(w) and w[s0] in VERBS)):
-                s0 -= 1
-            old = w[s0:j]
-            new = _fill_place(new, old, lex)
-            new = _fill_pronoun(new, old)
-            notes.append(f"'{' '.join(w[i:end])}' replaces '{' '.join(old)}'")
-            w = w[:s0] + new + w[end:]
-            i = s0 + len(new)
-            continue
-        kind = _kind_of(lex, new)
-        if kind == "place":
-            p = j - 1
-            while p >= 0 and w[p] not in PREPS and w[p] not in ENDS:
-                p -= 1
-            if p < 0 or w[p] in ENDS:
-                i += 1
-                continue
-            old = w[p:j]
-            rep = (new if new[0] in PREPS else [w[p]] + new)
-        else:
-            p = j
-            while p > 0 and w[p - 1] not in PUNCT and w[p - 1] not in VERBS and w[p - 1] not in PREPS:
-                p -= 1
-            old = w[p:j]
-            rep = new
-        if not old:
-            i += 1
-            continue
-        if rep[-1] in ("one", "ones") and old[-1] not in ("one", "ones"):
-            rep = rep[:-1] + [old[-1]]
-        notes.append(f"'{' '.join(rep)}' replaces '{' '.join(old)}'")
-        w = w[:p] + rep + w[end:]
-        i = p + len(rep)
-    return w
-
-
-def _fill_place(new: list[str], old: list[str], lex: Lexicon) -> list[str]:
-    """A command's missing place from the command it replaces ("put the apple in instead")."""
-    p = next((k for k in range(len(old)) if old[k] in PREPS), None)
-    if p is None:
-        return new
-    place = old[p:]
-    q = next((k for k in range(len(new)) if new[k] in PREPS), None)
-    if q is None:
-        return new + place
-    if q + 1 >= len(new) or new[q + 1] in FILLERS or new[q + 1] in PUNCT:
-        return new[:q] + place + [x for x in new[q + 1:] if x not in FILLERS]
-    return new
-
-
-def _fill_pronoun(new: list[str], old: list[str]) -> list[str]:
-    """'Never mind, put it in the green bowl': "it" is the thing of the command replaced."""
-    if not any(x in ("it", "them") for x in new) or not old or old[0] not in VERBS:
-        return new
-    p = next((k for k in range(1, len(old)) if old[k] in PREPS), len(old))
-    thing = [x for x in old[1:p] if x not in PUNCT]
-    if not thing:
-        return new
-    k = next(k for k, x in enumerate(new) if x in ("it", "them"))
-    return new[:k] + thing + new[k + 1:]
 
 
 def _relative(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
@@ -272,6 +131,11 @@ def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     i = 0
     while i < len(w):
         x = w[i]
+        if x in ("open", "opened") and i + 2 < len(w) and w[i + 1] in ("the", "a"):
+            j = i + 2
+            while j < len(w) and w[j] not in PUNCT and w[j] not in ("and", "then"):
+                j += 1
+            last_place = ["into"] + w[i + 1:j]  # "open the drawer, put the cup in"
         if x in PREPS:
             j = i + 1
             while j < len(w) and w[j] not in PUNCT and w[j] not in PREPS and w[j] not in ("and", "then", "but") \
@@ -291,13 +155,57 @@ def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     return out
 
 
+def _colon_pairs(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'Green cube: yellow bowl.': a thing, a colon, a holder, and nothing else — put it there."""
+    out = list(w)
+    for k in range(1, len(out) - 1):
+        if out[k] != ":":
+            continue
+        s0 = k
+        while s0 > 0 and out[s0 - 1] not in PUNCT:
+            s0 -= 1
+        e = k + 1
+        while e < len(out) and out[e] not in PUNCT:
+            e += 1
+        left, right = out[s0:k], out[k + 1:e]
+        if not left or not right or len(left) > 4 or len(right) > 4 or any(x in VERBS for x in left + right):
+            continue
+        lk, rk = lex.by_kind((_sing(left[-1]),)), lex.by_kind((_sing(right[-1]),))
+        if lk and rk and not all(o in lex.holders for o in lk[0]) and all(o in lex.holders for o in rk[0]):
+            notes.append(f"'{' '.join(out[s0:e])}' read as 'put {' '.join(left)} into {' '.join(right)}'")
+            out = out[:s0] + ["put"] + left + ["into"] + right + out[e:]
+    return out
+
+
+def _vice_versa(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'Put the red cube in the blue bowl and vice versa': the blue cube into the red bowl too."""
+    for i in range(len(w) - 1):
+        if w[i:i + 2] != ["vice", "versa"]:
+            continue
+        s0 = i
+        while s0 > 0 and w[s0 - 1] not in ENDS:
+            s0 -= 1
+        cmd = w[s0:i]
+        cols = [(k, x) for k, x in enumerate(cmd) if x in COLOURS and k + 1 < len(cmd) and cmd[k + 1].isalpha()]
+        if len(cols) == 2:
+            (a, c1), (b, c2) = cols
+            k1, k2 = cmd[a + 1], cmd[b + 1]
+            p = next((x for x in cmd[a + 2:b] if x in PREPS), None)
+            if p is not None and cmd[a - 1:a] == ["the"] and cmd[b - 1:b] == ["the"]:
+                extra = ["the", c2, k1, p, "the", c1, k2]
+                notes.append(f"'vice versa' read as '{' '.join(extra)}'")
+                return w[:i] + extra + w[i + 2:]
+    return w
+
+
 def _noun_verbs(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     """'Box the apple and the pear.': put them into the box (a kind with one object)."""
     out = list(w)
     i = 0
     while i < len(out) - 1:
         x = out[i]
-        if _clause_start(out, i) and out[i + 1] in DETERMINERS and x not in VERBS:
+        starts = _clause_start(out, i) or out[i - 1] in ("then", "and")
+        if starts and out[i + 1] in DETERMINERS and x not in VERBS:
             found = lex.by_kind((x,))
             if found and len(found[0]) == 1 and found[0][0] in lex.holders:
                 end = _span_end(out, i + 1)
@@ -360,12 +268,69 @@ _ENDS_WITH = {"starting": "first", "beginning": "first", "start": "first", "begi
               "finishing": "last", "ending": "last", "finish": "last", "end": "last"}
 
 
+ORDINALS = ("second", "third", "fourth", "fifth", "sixth")
+
+
+def _ordinals(w: list[str], notes: list[str]) -> list[str]:
+    """'the banana first, the cup second, the apple third': each ranked clause a step."""
+    out = list(w)
+    k = 0
+    while k < len(out):
+        if out[k] in ORDINALS and (k + 1 == len(out) or out[k + 1] in PUNCT) and k > 0:
+            s0 = k
+            while s0 > 0 and out[s0 - 1] not in PUNCT:
+                s0 -= 1
+            if s0 > 0:
+                notes.append(f"'{' '.join(out[s0:k + 1])}' read as 'then {' '.join(out[s0:k])}'")
+                out = out[:s0] + ["then"] + out[s0:k] + out[k + 1:]
+                k += 1
+                continue
+        k += 1
+    return out
+
+
+def _holder_subject(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'The box should hold the apple and the cup': put them into the box."""
+    for i in range(len(w) - 3):
+        if not _clause_start(w, i) or w[i] != "the":
+            continue
+        c = 1 if w[i + 1] in COLOURS else 0  # "the blue bowl gets the red cube"
+        head = w[i + 1 + c]
+        found = lex.by_kind((_sing(head),))
+        if not found or not all(o in lex.holders for o in found[0]):
+            continue
+        k = i + 2 + c
+        if k < len(w) and w[k] in ("should", "must", "will", "can", "has", "needs"):
+            k += 1
+            if k < len(w) and w[k] == "to":
+                k += 1
+        if k < len(w) and w[k] in ("hold", "holds", "contain", "contains", "get", "gets", "receive",
+                                   "receives", "take", "takes"):
+            end = _span_end(w, k + 1)
+            notes.append(f"'{' '.join(w[i:end])}' read as 'put … into {' '.join(w[i:i + 2 + c])}'")
+            return w[:i] + ["put"] + w[k + 1:end] + ["into"] + w[i:i + 2 + c] + w[end:]
+    return w
+
+
 def _order_words(w: list[str], notes: list[str]) -> list[str]:
     out: list[str] = []
     i = 0
     n = len(w)
     while i < n:
         x = w[i]
+        # when you have done that / once you are done / after you've finished
+        if x in ("once", "when", "after") and i + 1 < n and w[i + 1] == "you":
+            k = i + 2
+            while k < n and w[k] in ("have", "ve", "are", "re", "had"):
+                k += 1
+            if k < n and w[k] in ("done", "finished", "completed"):
+                k += 1
+                if k < n and w[k] in ("that", "this", "it", "so", "with"):
+                    k += 1
+                notes.append(f"'{' '.join(w[i:k])}' read as 'then'")
+                out.append("then")
+                i = k
+                continue
         # once that's done / once that is done / when that is done / after that is done
         if x in ("once", "when", "after") and i + 1 < n and w[i + 1] in ("that", "this", "it"):
             k = i + 2
