@@ -383,12 +383,22 @@ def yaml_nodes_at_least(text: str) -> int:
             return flow
     if 2 * colons + dashes <= MAX_YAML_NODES:
         return 0
-    n = 2 * (s.count(": ") + s.count(":\n") + s.count(":\t"))  # a key and its value: two nodes
-    for w in range(0, 17, 2):  # block items at the usual indents
-        if n > MAX_YAML_NODES:
+    pairs = items = 0  # a key and its value are two nodes; an item at a line's start one
+
+    def count_pairs() -> int:
+        return s.count(": ") + s.count(":\n") + s.count(":\t")
+
+    if 2 * colons > MAX_YAML_NODES:  # the part that may pass the limit alone goes first
+        pairs = count_pairs()
+        if 2 * pairs > MAX_YAML_NODES:
+            return 2 * pairs
+    for w in (2, 0, 4, 6, 8, 10, 12, 14, 16):  # block items at the usual indents, likeliest first
+        if 2 * pairs + items > MAX_YAML_NODES or 2 * pairs + dashes <= MAX_YAML_NODES:
             break
-        n += s.count("\n" + " " * w + "- ")
-    return n
+        items += s.count("\n" + " " * w + "- ")
+    if 2 * colons <= MAX_YAML_NODES and 2 * pairs + items <= MAX_YAML_NODES < 2 * colons + items:
+        pairs = count_pairs()
+    return 2 * pairs + items
 
 
 def _prescan_yaml(text: str, file: str) -> None:
@@ -492,13 +502,16 @@ def _walk_strings(data: Any):
 
 def depth_exceeds(data: Any, limit: int = MAX_DEPTH) -> bool:
     """Do lists and mappings in `data` nest deeper than `limit`? (no recursion)"""
+    if not isinstance(data, (dict, list)):
+        return False
     stack = [(data, 1)]
-    while stack:
+    while stack:  # only containers go on the stack (a scene's 200,000 objects' numbers do not)
         v, d = stack.pop()
-        if isinstance(v, (dict, list)):
-            if d > limit:
-                return True
-            stack.extend((x, d + 1) for x in (v.values() if isinstance(v, dict) else v))
+        if d > limit:
+            return True
+        for x in (v.values() if isinstance(v, dict) else v):
+            if isinstance(x, (dict, list)):
+                stack.append((x, d + 1))
     return False
 
 
@@ -556,7 +569,7 @@ def read_document(path: Path | str, kind: str = "file") -> dict:
     if path.suffix.lower() not in EXTENSIONS:
         raise OsdagError(Problem(file, f"a {kind} must be a .yaml, .yml or .json file"))
     text = read_text(path, kind)
-    if not text.strip():
+    if not text or text.isspace():  # (no copy of a 60 MB text)
         raise OsdagError(Problem(file, f"the {kind} is empty"))
     if not _OSDAG_KEY.search(text):
         raise OsdagError(Problem(file, f"not an OSDAG {kind}: it has no `osdag:` key "
