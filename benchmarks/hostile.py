@@ -220,8 +220,11 @@ def second_pass_files(folder: Path) -> list[tuple[str, str, str]]:
     put("JSON robot id of 5 MB", "rid.json", '{"osdag": 1, "name": "big", "scene": "../examples/scenes/task1.yaml",'
         ' "tasks": [{"id": 1, "robot": "' + "r" * 5_000_000 + '", "action": "pick", "object": "red_cube", '
         '"dependencies": []}]}')
-    rid = "r" * 1_000_000
-    put("10 tasks, 1 MB robot ids", "rids.yaml", HEAD + "tasks:\n" + "".join(
+    rid = "r" * 200_000
+    put("10 tasks, 1 MB robot ids", "rids1m.yaml", HEAD + "tasks:\n" + "".join(
+        f"  - {{id: {i}, robot: {'r' * 1_000_000}, action: pick, object: red_cube, dependencies: []}}\n"
+        for i in range(1, 11)))
+    put("10 tasks, 200 KB robot ids", "rids.yaml", HEAD + "tasks:\n" + "".join(
         f"  - {{id: {i}, robot: {rid}, action: pick, object: red_cube, dependencies: []}}\n" for i in range(1, 11)))
     put("JSON text with raw C1 (CSI)", "c1.json", '{"osdag": 1, "name": "big", "scene": "../examples/scenes/task1.yaml",'
         ' "tasks": [{"id": 1, "robot": "arm_a\u009b2J", "action": "pick", "object": "red_cube", "dependencies": []}]}')
@@ -230,6 +233,9 @@ def second_pass_files(folder: Path) -> list[tuple[str, str, str]]:
              "objects": [{"id": f"part_{k:06d}", "kind": "cube", "position": [0.2 * (k % 500), 0.5 + 0.2 * (k // 500),
                                                                              0.0]} for k in range(200_000)]}
     (folder / "examples" / "scenes" / "many.json").write_text(json.dumps(scene))
+    put("200,000-object scene, valid (baseline)", "many-ok.json", json.dumps({
+        "osdag": 1, "name": "many", "scene": "../examples/scenes/many.json", "tasks": [
+            {"id": 1, "robot": "arm_a", "action": "pick", "object": "part_001234", "dependencies": []}]}))
     put("200,000-object scene, one typo", "many.json", json.dumps({
         "osdag": 1, "name": "many", "scene": "../examples/scenes/many.json", "tasks": [
             {"id": 1, "robot": "arm_a", "action": "pick", "object": "part_01234x", "dependencies": []}]}))
@@ -351,7 +357,7 @@ def child(kind: str, arg: str) -> None:
         t0 = time.perf_counter()
         try:
             problems = validate(load_plan(path, allow_outside=True))
-            msg = str(problems[0]) if problems else "accepted (!)"
+            msg = str(problems[0]) if problems else "valid"
         except OsdagError as e:
             msg = str(e.problems[0])
         secs = time.perf_counter() - t0

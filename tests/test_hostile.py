@@ -853,7 +853,7 @@ def test_slow_inputs_are_refused_before_parsing_naming_the_file(workspace: Path,
     head = "osdag: 1\nname: big\nscene: ../examples/scenes/task1.yaml\n"
     ext = ".yaml"
     if name == "flow list of 3.2M scalars":
-        text, said = head + "x: [" + ",".join(["1"] * 3_200_000) + "]\ntasks: []\n", "line is longer than 1,048,576"
+        text, said = head + "x: [" + ",".join(["1"] * 3_200_000) + "]\ntasks: []\n", "line is longer than 262,144"
     elif name == "flow list one per line":
         text, said = head + "x: [\n" + ",\n".join(["1"] * 3_200_000) + "]\n", "more than 3,000,000 YAML nodes (at least"
     elif name == "block list":
@@ -861,16 +861,16 @@ def test_slow_inputs_are_refused_before_parsing_naming_the_file(workspace: Path,
     elif name == "mapping of 1.6M keys":
         text, said = head + "x:\n" + "".join(f"  k{i}: 1\n" for i in range(1_600_000)), "more than 3,000,000 YAML"
     elif name == "60 MB key":
-        text, said = head + "k" * 60_000_000 + ": 1\n", "big.yaml:4: the line is longer than 1,048,576 characters"
+        text, said = head + "k" * 60_000_000 + ": 1\n", "big.yaml:4: the line is longer than 262,144 characters"
     elif name == "5 MB robot id":
         text, said = head + "tasks:\n  - {id: 1, robot: " + "r" * 5_000_000 + ", action: pick, object: red_cube, " \
-            "dependencies: []}\n", "big.yaml:5: the line is longer than 1,048,576 characters"
+            "dependencies: []}\n", "big.yaml:5: the line is longer than 262,144 characters"
     else:
         ext = ".json"
         text = ('{"osdag": 1, "name": "big", "scene": "../examples/scenes/task1.yaml",\n "tasks": [\n'
                 '  {"id": 1, "robot": "' + "r" * 5_000_000 + '", "action": "pick", "object": "red_cube", '
                 '"dependencies": []}]}\n')
-        said = "big.json:3: a text is longer than 1,048,576 characters"
+        said = "big.json:3: a text is longer than 262,144 characters"
     plan = bad_plan(workspace, text, "big" + ext)
     out = cli("validate", plan, code=1)
     assert said in out, out[:300]
@@ -920,11 +920,15 @@ def test_did_you_mean_over_200000_ids_names_the_close_ones(monkeypatch, fuzzy):
     assert len(did_you_mean("x", ["y" * 10_000])) < 600  # a long id is cut in the hint
 
 
-def test_ten_tasks_with_1mb_robot_ids_print_a_few_lines(workspace: Path):
-    rid = "r" * 1_000_000
+def test_ten_tasks_with_long_robot_ids_print_a_few_lines(workspace: Path):
+    rid = "r" * 200_000  # under MAX_LINE_CHARS: read, and each message cuts it
     tasks = "".join(f"  - {{id: {i}, robot: {rid}, action: pick, object: red_cube, dependencies: []}}\n"
                     for i in range(1, 11))
     plan = bad_plan(workspace, PLAN_HEAD + tasks)
     out = cli("validate", plan, code=1)
     assert out.count("unknown robot") >= 10, out[:500]
     assert "more characters)" in out and len(out) < 20_000, len(out)
+    # 1 MB ids: the first such line is refused before parsing
+    plan = bad_plan(workspace, PLAN_HEAD + tasks.replace(rid, "r" * 1_000_000))
+    out = cli("validate", plan, code=1)
+    assert "bad.yaml:5: the line is longer than 262,144 characters" in out and len(out) < 1000

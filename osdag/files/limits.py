@@ -32,8 +32,9 @@ MAX_OBJECTS = 1_000_000
 #: ~1.2 GB at the limit; a plan takes ~14 per task, so ~200,000 tasks; use JSON above)
 MAX_YAML_NODES = 3_000_000
 #: characters of one line of a YAML file, and of one JSON text (an id, a label, a key),
-#: checked before parsing: a token that long is no id or label
-MAX_LINE_CHARS = 1024 * 1024
+#: checked before parsing: a token that long is no id or label (a task depending on
+#: 30,000 others still fits its `dependencies: [...]` on one line)
+MAX_LINE_CHARS = 256 * 1024
 #: JSON values of one document, bounded from its commas and brackets before parsing
 MAX_JSON_VALUES = 16_000_000
 #: nesting of lists and mappings
