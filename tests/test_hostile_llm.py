@@ -202,7 +202,15 @@ def test_an_answer_of_10000_chained_tasks_is_a_clear_refusal(tmp_path):
 
     with Hostile(behave) as srv:
         r, _s, out = plan_cmd(tmp_path, srv.url, "--mode", "tasks")
-    clean_refusal(r, out, "no valid plan")
+    clean_refusal(r, out, "no valid plan", "the answer has 10,000 tasks; a plan for this scene needs at most")
+    # just under the bound, the answer is judged like any other (iteratively: no recursion)
+    from osdag.files.load import load_scene
+    from osdag.llm.planner import MAX_TASKS_PER_THING, tasks_from_data
+
+    scene = load_scene(SCENE1)
+    cap = MAX_TASKS_PER_THING * (len(scene.objects) + len(scene.robots)) + 100
+    got, problems = tasks_from_data({"tasks": tasks[:cap]}, scene)
+    assert len(got) == cap and problems == []
 
 
 # -- settings found in the working folder do not choose where files go ------------------
@@ -281,3 +289,25 @@ def test_an_instruction_that_is_not_utf8_is_refused_before_the_model_is_asked(tm
     assert "the instruction is not UTF-8 text (a byte 0xff at character 18)" in said, said
     assert "Traceback" not in said and "internal error" not in said
     assert asked == [] and not (tmp_path / "p.yaml").exists()
+
+
+def test_the_meaning_of_a_10000_task_chain_is_read_without_recursion():
+    """meaning.of_plan (the tasks-mode check and the judge) on a chain of 10,000 tasks
+    moving four cubes in turn: each cube's final place waits on the ones placed before."""
+    from osdag.files.load import load_scene
+    from osdag.llm.meaning import of_plan
+    from osdag.model import Plan, Task
+
+    scene = load_scene(SCENE1)
+    cubes = ["red_cube", "blue_cube", "green_cube", "yellow_cube"]
+    tasks = []
+    for i in range(1, 10_001):
+        cube = cubes[((i - 1) // 2) % 4]
+        pick = i % 2 == 1
+        tasks.append(Task(i, "arm_a", "pick" if pick else "place", cube,
+                          None if pick else cube.replace("cube", "bowl"), (i - 1,) if i > 1 else ()))
+    m = of_plan(Plan("chain", scene, tuple(tasks)))
+    after = {mv.object: set(mv.after) for mv in m.moves}
+    # the last places: yellow at 10,000, green 9,998, blue 9,996, red 9,994 — each after the earlier
+    assert after == {"red_cube": set(), "blue_cube": {"red_cube"}, "green_cube": {"red_cube", "blue_cube"},
+                     "yellow_cube": {"red_cube", "blue_cube", "green_cube"}}

@@ -119,11 +119,21 @@ def parse_answer(text: str) -> tuple[Any, str | None]:
 # -- tasks mode -----------------------------------------------------------------------
 
 
+#: a tasks-mode answer holds at most this many tasks per object and robot of the scene
+#: (plus 100): a pick and a place per handoff along every robot leaves room to spare
+MAX_TASKS_PER_THING = 20
+
+
 def tasks_from_data(data: dict, scene: Scene, *, flat: bool = False) -> tuple[list[Task], list[str]]:
     """The answer's `tasks` as Task values; problems for fields that are not usable."""
     items = data.get("tasks")
     if not isinstance(items, list) or not items:
         return [], ['the answer must be {"tasks": [...]} with at least one task']
+    cap = MAX_TASKS_PER_THING * (len(scene.objects) + len(scene.robots)) + 100
+    if len(items) > cap:  # judged, 10,000 tasks take seconds: no plan for this scene needs them
+        return [], [f"the answer has {len(items):,} tasks; a plan for this scene needs at most {cap:,} "
+                    f"({MAX_TASKS_PER_THING} per object and robot, and 100): write only the tasks the "
+                    f"instruction asks for"]
     tasks, problems = [], []
     for n, t in enumerate(items, 1):
         if not isinstance(t, dict):
