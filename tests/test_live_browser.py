@@ -176,3 +176,57 @@ def test_failed_asks_for_a_reason_and_the_task_is_tried_again(served):
     assert js["complete"] is True
     assert js["retried"][0]["id"] == 3
     assert js["retried"][0]["reason"] == "worker reported the task failed: the cube rolled off the table"
+
+
+def test_an_early_done_is_pending_on_every_page_and_can_be_withdrawn():
+    """Done pressed before the task is due (a second device, a page one task ahead): every
+    page shows it as a pending early answer, and the person withdraws it before the run
+    books it; the task then waits for a new answer."""
+    p = subprocess.Popen([sys.executable, "-m", "osdag", "simulate", "plans/human-robot.yaml",
+                          "--serve", "127.0.0.1:0", "--speed", "0.02", "--json"], cwd=ROOT, text=True,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL)
+    lines: list[str] = []
+    started = threading.Event()
+
+    def read():
+        for line in p.stderr:
+            lines.append(line)
+            if line.startswith("live view:"):
+                started.set()
+
+    threading.Thread(target=read, daemon=True).start()
+    try:
+        assert started.wait(30), "".join(lines)
+        url = re.search(r"live view: (\S+)", "".join(lines)).group(1)
+        with sync_api.sync_playwright() as pw:
+            browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+            try:
+                run = browser.new_page()
+                run.goto(url)
+                device = browser.new_context().new_page()
+                device.goto(url + "worker/worker")
+                device.wait_for_selector("#current-box[data-task='3']")
+                device.wait_for_selector("#done:enabled")
+                assert "Due now" not in device.inner_text("#due")  # 3.65 s at 1/50 speed: minutes away
+                device.click("#done")
+                device.wait_for_selector("#pending-box:not(.hidden)")
+                assert "Pending early answer: done" in device.inner_text("#note")
+                run.wait_for_selector("#workers:has-text('pending early answer: done')")
+                device.click("#withdraw")
+                device.wait_for_selector("#pending-box.hidden", state="attached")
+                device.wait_for_selector("#done:enabled")
+                run.wait_for_selector("#workers:not(:has-text('pending early answer'))")
+                # taken back: the run has no answer to book when the task is due
+                state = device.evaluate("async () => (await fetch('/api/state')).json()")
+                assert state["answers"] == [] and state["prompts"]["worker"]["answer"] is None
+                assert "Task 3" not in device.inner_text("#answered")
+            finally:
+                browser.close()
+    finally:
+        p.send_signal(signal.SIGINT)
+        try:
+            p.communicate(timeout=15)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.communicate()
+    assert "Traceback" not in "".join(lines)

@@ -82,7 +82,7 @@
         body: JSON.stringify({ robot, task: p.task, attempt: p.attempt }) });
       const body = await r.json().catch(() => ({}));
       if (!r.ok) $("error").textContent = body.error || `the server answered ${r.status}`;
-      else sent = null;
+      else { sent = null; draw(); } // the page's own Done is open again (the feed may have told us first)
     } catch (e) {
       $("error").textContent = "could not reach the run: try again";
     }
