@@ -311,3 +311,18 @@ def test_the_meaning_of_a_10000_task_chain_is_read_without_recursion():
     # the last places: yellow at 10,000, green 9,998, blue 9,996, red 9,994 — each after the earlier
     assert after == {"red_cube": set(), "blue_cube": {"red_cube"}, "green_cube": {"red_cube", "blue_cube"},
                      "yellow_cube": {"red_cube", "blue_cube", "green_cube"}}
+
+
+def test_ollama_too_is_cut_off_at_the_timeout(tmp_path):
+    out = tmp_path / "out.yaml"
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("OSDAG_LLM_", "OPENAI_", "OLLAMA_"))}
+    with Hostile(drip_body) as srv:
+        env.update(PYTHONPATH=str(ROOT), HOME=str(tmp_path), OSDAG_LLM_CONFIG="",
+                   OLLAMA_HOST=srv.url.removesuffix("/v1"))
+        t0 = time.monotonic()
+        r = subprocess.run([sys.executable, "-m", "osdag", "plan", INSTR, "--scene", str(SCENE1), "-b", "ollama",
+                            "--attempts", "1", "--timeout", "3", "-o", str(out)],
+                           capture_output=True, text=True, timeout=60, cwd=tmp_path, env=env)
+        seconds = time.monotonic() - t0
+    clean_refusal(r, out, "did not answer within 3 s")
+    assert seconds < 3 + 15, seconds

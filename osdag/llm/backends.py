@@ -251,15 +251,17 @@ class OllamaBackend(Backend):
             raise LLMError("the ollama backend needs the `ollama` package (pip install 'osdag[llm]')") from None
         from osdag.llm.decode import public_schema
 
+        from osdag.llm.openai_backend import within
+
         client = ollama.Client(host=self.host, timeout=self.timeout)
-        try:
-            r = client.chat(
+        try:  # the timeout bounds the whole answer, not each read (a server dripping a byte a second)
+            r = within(self.timeout, f"ollama at {self.host}", lambda: client.chat(
                 model=self.model,
                 messages=messages,
                 format=public_schema(schema) if schema is not None else None,
                 options={"temperature": self.temperature, "seed": self.seed},
                 stream=False,
-            )
+            ))
         except ollama.ResponseError as e:
             if e.status_code == 404:
                 raise LLMError(f"ollama at {self.host} has no model {self.model!r} "
