@@ -251,7 +251,7 @@ class OllamaBackend(Backend):
             raise LLMError("the ollama backend needs the `ollama` package (pip install 'osdag[llm]')") from None
         from osdag.llm.decode import public_schema
 
-        from osdag.llm.openai_backend import within
+        from osdag.llm.deadline import within
 
         client = ollama.Client(host=self.host, timeout=self.timeout)
         try:  # the timeout bounds the whole answer, not each read (a server dripping a byte a second)

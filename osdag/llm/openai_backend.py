@@ -17,13 +17,13 @@ transport bounds what a server that misbehaves can cost:
 from __future__ import annotations
 
 import os
-import threading
 import time
 import zlib
 from typing import Any
 
 from osdag.files.limits import MAX_ANSWER_BYTES
 from osdag.llm.backends import Backend, LLMError, Reply
+from osdag.llm.deadline import within
 
 __all__ = ["OpenAIBackend", "MAX_ANSWER_BYTES"]
 
@@ -102,28 +102,6 @@ def _cause(e: BaseException | None, kind: type) -> BaseException | None:
             return e
         e, seen = e.__cause__ or e.__context__, seen + 1
     return None
-
-
-def within(seconds: float, what: str, fn):
-    """`fn()` in a worker thread, waited for at most `seconds`: its result, or its
-    exception re-raised here; LLMError (`what` did not answer) past the deadline."""
-    box: dict[str, Any] = {}
-
-    def run():
-        try:
-            box["value"] = fn()
-        except BaseException as e:  # noqa: BLE001 — handed to the caller's thread
-            box["error"] = e
-
-    t = threading.Thread(target=run, name="osdag-openai", daemon=True)
-    t.start()
-    t.join(seconds)
-    if t.is_alive():
-        raise LLMError(f"{what} did not answer within {seconds:g} s (the timeout bounds the whole "
-                       f"answer; --timeout or OSDAG_LLM_TIMEOUT sets it)")
-    if "error" in box:
-        raise box["error"]
-    return box["value"]
 
 
 class OpenAIBackend(Backend):
