@@ -299,6 +299,10 @@ def _model_case(ans: str) -> tuple[float, str, float]:
     from test_hostile_llm import CHAT, INSTR, SCENE1, Hostile, drip_body, gzip_bomb  # noqa: E402
 
     from osdag.cli.app import app
+    import openai  # noqa: F401  (imported before the clock starts: the row is the answer, not start-up)
+    import osdag.cli.llm  # noqa: F401
+    import osdag.llm.openai_backend  # noqa: F401
+    import osdag.llm.planner  # noqa: F401
 
     if ans.startswith("drip"):
         behave = drip_body
