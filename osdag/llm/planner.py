@@ -48,7 +48,7 @@ from osdag.llm.instruction import Reading, read
 from osdag.llm.meaning import Meaning, Move, explain, of_plan, parse, shape_problems
 from osdag.llm.prompt import Prompt, build_prompt, feedback, token_count
 from osdag.llm.read_plan import _ask_user_first, _read_plan
-from osdag.llm.tasks import _order_deps, repair_tasks, tasks_from_data  # noqa: F401  (re-exported)
+from osdag.llm.tasks import MAX_TASKS_PER_THING, _order_deps, repair_tasks, tasks_from_data  # noqa: F401  (re-exported)
 from osdag.llm.schema import answer_schema, to_gbnf
 from osdag.llm.structured import schema_problems
 
