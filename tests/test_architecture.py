@@ -158,4 +158,4 @@ def test_physics_cli_alone_knows_every_policy():
         "app = typer.Typer(); register(app)\n"
         "r = CliRunner().invoke(app, ['execute', 'plans/task1.yaml', '--policy', 'critical-path', '--fps', '0'])\n"
         "print(r.exit_code, repr(r.output.strip()), type(r.exception).__name__)")
-    assert out == "2 '--fps must be > 0, not 0.0' SystemExit"
+    assert out == "2 'osdag: --fps must be > 0, not 0.0' SystemExit"

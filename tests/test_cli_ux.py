@@ -358,7 +358,8 @@ def test_one_pass_reports_a_quoted_id_a_robot_typo_and_an_unreachable_pick_in_fi
     assert r.exit_code == 1
     f = str(plan)
     assert _err_lines(r) == [
-        f"{f}:5: task 4: can never run: robot arm_a cannot reach green_cube (0.87 m > 0.85 m)",  # √(0.35² + 0.8² + 0.02²)
+        f"{f}:5: task 4: can never run: robot arm_a cannot reach green_cube (0.87 m > 0.85 m)"  # √(0.35² + 0.8² + 0.02²)
+        "; arm_b (0.40 m) reaches green_cube: write robot: arm_b",  # √(0.35² + 0.2² + 0.02²)
         f"{f}:6:6: 'id' must be integer, not \"1\"; write the number without quotes: id: 1",
         f"{f}:7:20: task 2: unknown robot 'arm_bb' (the scene has arm_a, arm_b); did you mean arm_b?",
     ]
@@ -504,8 +505,8 @@ def _two_problem_plan(tmp: Path) -> Path:
 def test_validate_json_lists_every_problem_with_its_place():
     r = run("validate", TASK1, "--json")
     assert r.exit_code == 0
-    assert json.loads(r.stdout) == {"valid": True, "files": [{"file": TASK1, "kind": "plan", "valid": True}],
-                                    "problems": []}
+    assert json.loads(r.stdout) == {"valid": True, "for": "physics",
+                                    "files": [{"file": TASK1, "kind": "plan", "valid": True}], "problems": []}
 
 
 def test_validate_json_on_a_bad_plan(tmp_path: Path):

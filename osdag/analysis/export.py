@@ -3,19 +3,26 @@
 * `chrome_trace` — the Trace Event Format of Chrome's `about://tracing` and Perfetto
   (ui.perfetto.dev opens it): one complete ("X") event per task attempt, one track
   (thread) per robot, times in microseconds;
-* `schedule_csv` — one row per task attempt, for a spreadsheet or pandas.
+* `schedule_csv` — one row per task attempt, for a spreadsheet or pandas;
 
-Both name each task by id, action, object and destination, and say whether it lies on
-the schedule's critical path. Writing the text to a file is the caller's business.
+both name each task by id, action, object and destination, and say whether it lies on
+the schedule's critical path; and problems (`osdag validate --format`) for CI:
+
+* `github_annotation` — a GitHub Actions workflow command per problem;
+* `sarif` — SARIF 2.1.0, for GitHub code scanning and other tools.
+
+Writing the text to a file is the caller's business.
 """
 
 from __future__ import annotations
 
 import csv
 import io
+from pathlib import Path
 from typing import Collection, Sequence
 
 from osdag.core.schedule import Schedule, ScheduledTask
+from osdag.errors import Problem
 from osdag.model import Plan
 
 CSV_COLUMNS = ("id", "robot", "action", "object", "destination", "start", "end", "duration",
@@ -73,3 +80,57 @@ def schedule_csv(s: Schedule, plan: Plan, critical: Collection[int] = ()) -> str
                     _num(t.duration), t.status, t.attempts,
                     "yes" if t.id in critical and t.status == "done" else "no"])
     return buf.getvalue()
+
+
+# -- problems, for CI -------------------------------------------------------------------
+
+
+def github_annotation(p: Problem, level: str = "error") -> str:
+    """A GitHub Actions workflow command (`::error` or `::warning`): the problem shows on
+    its line in the diff."""
+    def prop(v) -> str:
+        return str(v).replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A").replace(
+            ":", "%3A").replace(",", "%2C")
+
+    def data(v) -> str:
+        return str(v).replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
+
+    props = [f"file={prop(relative_path(p.file))}"] if p.file else []
+    if p.line is not None:
+        props.append(f"line={p.line}")
+        if p.column is not None:
+            props.append(f"col={p.column}")
+    props.append(f"title={prop('osdag ' + (p.code or 'problem'))}")
+    task = f"task {p.task}: " if p.task is not None else ""
+    hint = f"; {p.hint}" if p.hint else ""
+    return f"::{level} {','.join(props)}::{data(task + p.message + hint)}"
+
+
+def relative_path(file: str) -> str:
+    """A path as CI tools want it: relative to the working folder when inside it."""
+    try:
+        return Path(file).resolve().relative_to(Path.cwd().resolve()).as_posix()
+    except ValueError:
+        return Path(file).as_posix()
+
+
+def sarif(problems: list[Problem], version: str, warnings: Collection[int] = ()) -> dict:
+    """SARIF 2.1.0 (GitHub code scanning and other tools read it) from OSDAG `version`;
+    the problems at the indexes in `warnings` are of level "warning", the others "error"."""
+    rules = sorted({p.code or "problem" for p in problems})
+    results = []
+    for i, p in enumerate(problems):
+        task = f"task {p.task}: " if p.task is not None else ""
+        r: dict = {"ruleId": p.code or "problem", "level": "warning" if i in warnings else "error",
+                   "message": {"text": task + p.message + (f"; {p.hint}" if p.hint else "")}}
+        if p.file:
+            loc: dict = {"artifactLocation": {"uri": relative_path(p.file)}}
+            if p.line is not None:
+                loc["region"] = {"startLine": p.line, **({"startColumn": p.column} if p.column else {})}
+            r["locations"] = [{"physicalLocation": loc}]
+        results.append(r)
+    return {"$schema": "https://json.schemastore.org/sarif-2.1.0.json", "version": "2.1.0",
+            "runs": [{"tool": {"driver": {"name": "osdag", "version": version,
+                                          "informationUri": "https://osdag.dev",
+                                          "rules": [{"id": r} for r in rules]}},
+                      "results": results}]}

@@ -13,6 +13,7 @@ or `--help` lists them, so `osdag simulate` loads none of them.
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import json
 import os
@@ -206,6 +207,8 @@ def picture_path(value: Optional[Path]) -> Optional[Path]:
 
 
 VALIDATE_FORMATS = ("text", "json", "github", "sarif")
+#: what `validate --for` checks a plan for; the first is the default
+VALIDATE_TARGETS = ("physics", "dry-run")
 
 
 def _one_of(what: str, choices: tuple[str, ...]):
@@ -219,6 +222,7 @@ def _one_of(what: str, choices: tuple[str, ...]):
 
 
 _validate_format = _one_of("format", VALIDATE_FORMATS)
+_validate_target = _one_of("target", VALIDATE_TARGETS)
 
 
 @app.command()
@@ -227,11 +231,17 @@ def validate(
                                        "with robots/objects and no tasks is checked as a scene."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing when valid."),
     reach: bool = typer.Option(False, "--reach", help="Also print the reachability matrix R "
-                               "(distance from each robot base to each object and handoff point)."),
+                               "(distance from each robot base to each object and handoff point), "
+                               "for an invalid file too when its scene could be read."),
     fmt: str = typer.Option("text", "--format", "-f", callback=_validate_format,
                             help="text (problems on stderr), json, github (workflow annotations) "
                             "or sarif (code scanning), the last three on stdout."),
     as_json: bool = typer.Option(False, "--json", help="The same as --format json."),
+    target: str = typer.Option(VALIDATE_TARGETS[0], "--for", callback=_validate_target,
+                               help="What the exit status is for: physics (the default: every check; "
+                               "the plan runs in physics and in the dry run) or dry-run (what `osdag "
+                               "simulate` needs: a problem that matters only in physics — the scene's "
+                               "geometry, reach by IK — is printed as a warning and does not fail)."),
     allow_outside: bool = allow_outside_option(),
 ) -> None:
     """Check plans or scenes: every problem at once, in file order, with a fix hint.
@@ -241,12 +251,14 @@ def validate(
     Checks YAML and the schema, that robots, skills, objects and destinations exist and
     fit, reachability, dependency ids and cycles, handoffs (a declared point, the right
     receiver), and rolls the plan forward symbolically to find tasks that can never
-    run and a goal the plan never reaches. Exit status 0 when every file is valid, 1
-    otherwise.
+    run and a goal the plan never reaches; then what only physics needs (the scene's
+    geometry; reach by IK with the physics extra), each such problem said "for physics".
+    Exit status 0 when every file is valid for --for (default physics), 1 otherwise.
 
     \b
     In CI:  osdag validate plans/*.yaml --format github
             osdag validate plans/*.yaml --format sarif > osdag.sarif
+            osdag validate plans/*.yaml --for dry-run    # physics-only problems warn
     """
     from osdag.cli.check import check_file
 
@@ -259,108 +271,71 @@ def validate(
     results = []
     for f in files:
         kind, obj, problems = check_file(f, allow_outside=allow_outside)
-        how = None
-        if obj is not None and not problems:  # the physical checks: geometry, reach by IK
-            more, how = _physical_checks(kind, obj)
-            if more:
-                obj, problems = None, more
-        results.append((f, kind, obj, problems, how))
-    every = [p for _, _, _, ps, _ in results for p in ps]
+        phys, how = _physical_checks(kind, obj, plan_ok=not problems) if obj is not None else ([], None)
+        phys = [dataclasses.replace(p, message="for physics: " + p.message, code=p.code or "physics")
+                for p in phys]
+        results.append((f, kind, obj, problems, phys, how))
+    every = [p for r in results for p in r[3] + r[4]]
+    warn = {i for i, p in enumerate(every) if target == "dry-run" and p.message.startswith("for physics: ")}
+    failing = [p for i, p in enumerate(every) if i not in warn]
     if fmt == "json":
-        typer.echo(json.dumps({"valid": not every, "files": [
-            {"file": str(f), "kind": k, "valid": not ps} for f, k, _, ps, _ in results],
-            "problems": [p.to_json() for p in every]}, indent=1))
-    elif fmt == "github":
-        for p in every:
-            typer.echo(_github_annotation(p))
-    elif fmt == "sarif":
-        typer.echo(json.dumps(_sarif(every), indent=1))
+        typer.echo(json.dumps({"valid": not failing, "for": target, "files": [
+            {"file": str(f), "kind": k, "valid": not ps and (target == "dry-run" or not ph)}
+            for f, k, _, ps, ph, _ in results],
+            "problems": [{**p.to_json(), "target": "physics" if p.message.startswith("for physics: ")
+                          else "dry-run and physics", "fails": i not in warn}
+                         for i, p in enumerate(every)]}, indent=1))
+    elif fmt in ("github", "sarif"):
+        from osdag.analysis.export import github_annotation, sarif
+
+        if fmt == "github":
+            for i, p in enumerate(every):
+                typer.echo(github_annotation(p, "warning" if i in warn else "error"))
+        else:
+            from osdag import __version__
+
+            typer.echo(json.dumps(sarif(every, __version__, warn), indent=1))
     else:
         for p in every:
             typer.echo(str(p), err=True)
-        for f, kind, obj, problems, how in results:
-            if problems or obj is None:
-                continue
-            if quiet:
-                continue
-            if kind == "scene":
-                typer.echo(printable(f"{f}: valid scene — {len(obj.robots)} robots, {len(obj.objects)} objects, "
-                                     f"{len(obj.handoffs)} handoff point(s), {len(obj.goal)} goal(s)"))
-            else:
-                n_robots = len({t.robot if isinstance(t.robot, str) else tuple(t.robot) for t in obj.tasks})
-                typer.echo(printable(f"{f}: valid — {len(obj.tasks)} tasks, {n_robots} robot assignment(s), "
-                                     f"scene {obj.scene.name}"))
-                typer.echo(f"  checks: schema, references, dependencies, roll-forward, handoffs, goal, scene "
-                           f"geometry (no overlaps, nothing in a drawer's travel); reach {how}")
-            if reach:
-                typer.echo(_reach_table(obj if kind == "scene" else obj.scene))
-    if every:
+        for f, kind, obj, problems, phys, how in results:
+            scene = (obj if kind == "scene" else obj.scene) if obj is not None else None
+            if not problems and phys:
+                verdict = ("passes" if target == "dry-run" else "fails: validate --for dry-run passes it")
+                typer.echo(printable(f"{f}: the dry run is fine (osdag simulate runs it); for physics: "
+                                     f"{len(phys)} problem(s) above; --for {target} {verdict}"),
+                           err=target == "physics")
+            elif not problems and not quiet:
+                if kind == "scene":
+                    typer.echo(printable(f"{f}: valid scene — {len(obj.robots)} robots, {len(obj.objects)} "
+                                         f"objects, {len(obj.handoffs)} handoff point(s), {len(obj.goal)} goal(s)"))
+                else:
+                    n_robots = len({t.robot if isinstance(t.robot, str) else tuple(t.robot) for t in obj.tasks})
+                    typer.echo(printable(f"{f}: valid — {len(obj.tasks)} tasks, {n_robots} robot assignment(s), "
+                                         f"scene {obj.scene.name}"))
+                    typer.echo(f"  checks: schema, references, dependencies, roll-forward, handoffs, goal, scene "
+                               f"geometry (no overlaps, nothing in a drawer's travel); reach {how}")
+            if reach and scene is not None and (problems or phys or not quiet):
+                typer.echo(_reach_table(scene))
+            elif reach and scene is None:
+                typer.echo(printable(f"{f}: no reach matrix: the scene could not be read"), err=True)
+    if failing:
         if fmt == "text" and len(every) > 1:
-            typer.echo(f"{len(every)} problems", err=True)
+            typer.echo(f"{len(every)} problems" + (f" ({len(warn)} for physics only: warnings with --for "
+                                                   "dry-run)" if warn else ""), err=True)
         raise typer.Exit(exits.INPUT)
 
 
-def _github_annotation(p: Problem) -> str:
-    """A GitHub Actions workflow command: the problem shows on the line in the diff."""
-    def prop(v) -> str:
-        return str(v).replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A").replace(
-            ":", "%3A").replace(",", "%2C")
-
-    def data(v) -> str:
-        return str(v).replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
-
-    props = [f"file={prop(_relative(p.file))}"] if p.file else []
-    if p.line is not None:
-        props.append(f"line={p.line}")
-        if p.column is not None:
-            props.append(f"col={p.column}")
-    props.append(f"title={prop('osdag ' + (p.code or 'problem'))}")
-    task = f"task {p.task}: " if p.task is not None else ""
-    hint = f"; {p.hint}" if p.hint else ""
-    return f"::error {','.join(props)}::{data(task + p.message + hint)}"
-
-
-def _relative(file: str) -> str:
-    """A path as CI tools want it: relative to the working folder when inside it."""
-    try:
-        return Path(file).resolve().relative_to(Path.cwd().resolve()).as_posix()
-    except ValueError:
-        return Path(file).as_posix()
-
-
-def _sarif(problems: list[Problem]) -> dict:
-    """SARIF 2.1.0 (GitHub code scanning and other tools read it)."""
-    from osdag import __version__ as version
-
-    rules = sorted({p.code or "problem" for p in problems})
-    results = []
-    for p in problems:
-        task = f"task {p.task}: " if p.task is not None else ""
-        r: dict = {"ruleId": p.code or "problem", "level": "error",
-                   "message": {"text": task + p.message + (f"; {p.hint}" if p.hint else "")}}
-        if p.file:
-            loc: dict = {"artifactLocation": {"uri": _relative(p.file)}}
-            if p.line is not None:
-                loc["region"] = {"startLine": p.line, **({"startColumn": p.column} if p.column else {})}
-            r["locations"] = [{"physicalLocation": loc}]
-        results.append(r)
-    return {"$schema": "https://json.schemastore.org/sarif-2.1.0.json", "version": "2.1.0",
-            "runs": [{"tool": {"driver": {"name": "osdag", "version": version,
-                                          "informationUri": "https://osdag.dev",
-                                          "rules": [{"id": r} for r in rules]}},
-                      "results": results}]}
-
-
-def _physical_checks(kind: str, obj) -> tuple[list[Problem], str]:
-    """The checks of a valid file that need shapes or kinematics: the scene's geometry
-    (pure Python: overlaps, objects in a drawer's travel) and, for a plan where the
-    physics extra is installed, reach by the arms' IK for every grasp and set-down.
-    The problems, and which reach check ran, in words."""
+def _physical_checks(kind: str, obj, plan_ok: bool = True) -> tuple[list[Problem], str]:
+    """The checks that need shapes or kinematics: the scene's geometry (pure Python:
+    overlaps, objects in a drawer's travel; whatever else is wrong with the plan) and,
+    for a plan with no other problem where the physics extra is installed, reach by the
+    arms' IK for every grasp and set-down. The problems, and which reach check ran, in words."""
     from osdag.physics.footprint import scene_check
 
     scene = obj if kind == "scene" else obj.scene
     problems = list(scene_check(scene))
-    if problems or kind == "scene":
+    if problems or kind == "scene" or not plan_ok:
         return problems, "by radius"
     try:
         import pybullet_data  # noqa: F401

@@ -138,11 +138,11 @@ def _locate(text: str | None, p: Problem, start: int | None = None) -> Problem:
     if first is None:
         return p
     for i in range(first - 1, min(len(lines), first + 12)):
+        if p.line is not None and i > first - 1 and re.match(r"\s*-\s", lines[i]):
+            break  # the next task: not this one's (its token is not this problem's)
         k = _find_token(lines[i], token)
         if k is not None:
             return dataclasses.replace(p, line=i + 1, column=k + 1)
-        if p.line is not None and i > first - 1 and re.match(r"\s*-\s", lines[i]):
-            break  # the next task: not this one's
     return p
 
 
@@ -171,13 +171,26 @@ def _key_line(text: str | None, key: str) -> tuple[int | None, int | None]:
 
 def _schema_hints(problems: list[Problem]) -> list[Problem]:
     out = []
+    # a misspelled key makes the right one missing: that follow-on is said at the
+    # misspelled key's line (where the fix goes), not at the task's first line
+    unknown = {(p.file, p.task, m.group(1)): p for p in problems if p.task is not None
+               for m in [re.match(r"unknown field '([^']+)'$", p.message)] if m}
+    for i, p in enumerate(problems):
+        m = re.match(r"missing required field '([^']+)'$", p.message)
+        if m and p.task is not None:
+            close = [(key, q) for (f, t, key), q in unknown.items() if f == p.file and t == p.task
+                     and difflib.SequenceMatcher(None, key, m.group(1)).ratio() >= 0.6]
+            if close:
+                key, q = close[0]
+                problems[i] = dataclasses.replace(p, line=q.line, hint=f"'{key}' on this line is not a field: "
+                                                                      f"did you mean {m.group(1)}?")
     for p in problems:
         hint = p.hint  # an unknown key's "did you mean" comes with it (`files.load`)
         m = re.match(r"'(\w+)' must be integer, not \"(-?\d+)\"", p.message)
         if m:
             hint = f"write the number without quotes: {m.group(1)}: {m.group(2)}"
         if p.message == "missing required field 'dependencies'":
-            hint = "write dependencies: [] for a task that waits on none"
+            hint = hint or "write dependencies: [] for a task that waits on none"
         out.append(dataclasses.replace(p, hint=hint, code=p.code or "schema") if hint or not p.code else p)
     return out
 
@@ -274,7 +287,9 @@ def check_scene(path: Path | str, *, allow_outside: bool = False,
 
 def check_plan(path: Path | str, *, goal: bool = True,
                allow_outside: bool = False) -> tuple[Plan | None, list[Problem]]:
-    """Every problem of a plan file, its scene's and its manifests' included.
+    """Every problem of a plan file, its scene's and its manifests' included, and the plan
+    as far as it could be read (its scene loaded; None when it could not be): a plan
+    with problems is returned too, for what can still be shown (the reach matrix).
 
     One path: the plan is read by the loader (`osdag.files.load.load_plan`) and the plan
     it returns is validated. Only when the loader refuses the file do the stages of this
@@ -296,7 +311,7 @@ def check_plan(path: Path | str, *, goal: bool = True,
         refused = e.problems
     else:
         found = validate(plan, goal=goal)
-        return (plan if not found else None), _located(found, plan)
+        return plan, _located(found, plan)
     ws = Workspace.of(path, allow_outside)
     try:  # the plan itself first, as the loader: a link out of the workspace is not read
         ws.check(path, "the plan")
@@ -306,10 +321,10 @@ def check_plan(path: Path | str, *, goal: bool = True,
         return None, _sorted(refused, path)
     # the stages below find the rest again with the loader's own functions, in its words
     # (`load.task_value_problems`, `load_scene`), so nothing is matched by its text
-    _, found = _check_plan_stages(path, ws, goal, allow_outside)
     # the stages look for less than the loader in places (e.g. a handoff naming an unknown
     # robot is the loader's): never call a file the loader refused valid
-    return None, found or _sorted(refused, path)
+    plan, found = _check_plan_stages(path, ws, goal, allow_outside)
+    return plan, found or _sorted(refused, path)
 
 
 def _located(problems: list[Problem], plan: Plan) -> list[Problem]:
@@ -378,7 +393,7 @@ def _check_plan_stages(path: Path, ws, goal: bool,
         problems += _located(validate(plan, goal=goal and not problems), plan)
     else:
         problems += scene_probs
-    return None, _sorted([_locate(text, p) if p.file == file else p for p in problems], path)
+    return plan, _sorted([_locate(text, p) if p.file == file else p for p in problems], path)
 
 
 def looks_like_scene(path: Path) -> bool:

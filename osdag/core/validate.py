@@ -29,7 +29,7 @@ from pathlib import Path
 from osdag.core.graph import find_cycle, successors
 from osdag.core.pools import listed
 from osdag.core.rollforward import RollForward, roll_forward
-from osdag.core.world import EFFECTS, PRECONDITIONS, VOCABULARY, too_far
+from osdag.core.world import EFFECTS, PRECONDITIONS, VOCABULARY, distance, too_far
 from osdag.errors import Problem
 from osdag.model import Plan, Scene, Task
 
@@ -280,7 +280,8 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
         if tid in tainted:
             continue
         t = plan.task(tid)
-        out.append(Problem(file, f"can never run: {why}", line=t.line, task=tid, code="never-runs"))
+        out.append(Problem(file, f"can never run: {why}", line=t.line, task=tid, code="never-runs",
+                           hint=_who_reaches(plan, rf, t, why)))
     waiting = [w for w in rf.waiting if w not in tainted]
     if waiting:
         shown = ", ".join(map(str, waiting[:20])) + (" …" if len(waiting) > 20 else "")
@@ -290,6 +291,26 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
     if goal and not out and rf.finished:
         out.extend(goal_problems(plan, rf))
     return out
+
+
+def _who_reaches(plan: Plan, rf: RollForward, t: Task, why: str) -> str | None:
+    """For a task stuck because its robot cannot reach its object or destination: which
+    robots with its skill do reach it, where it lies when the task is due."""
+    import re
+
+    m = re.match(r"robot (\S+) cannot reach (\S+) \(", why)
+    if m is None or rf.world is None or m.group(2) not in (t.object, t.destination):
+        return None
+    target = m.group(2)
+    try:
+        point = rf.world.position(target)
+    except KeyError:
+        return None
+    able = [r for r in plan.scene.robots if r.id != m.group(1) and t.action in r.skills and r.reaches(point)]
+    if not able:
+        return f"no robot with the skill {t.action} reaches {target} where it is"
+    near = ", ".join(f"{r.id} ({distance(r.base, point):.2f} m)" for r in able)
+    return f"{near} reach{'es' if len(able) == 1 else ''} {target}: write robot: {able[0].id}"
 
 
 def _behind(plan: Plan, ids: set[int]) -> set[int]:

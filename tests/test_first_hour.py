@@ -1,0 +1,122 @@
+"""A new user's first hour (issue 25): validation says everything at once, at the right
+line, with a reach matrix for an invalid plan, and `--for` says which target a problem
+concerns. Each test runs the CLI and checks what a person reads."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+from osdag.cli.app import app
+
+from conftest import ROOT
+
+runner = CliRunner()
+
+
+def run(*args):
+    r = runner.invoke(app, [str(a) for a in args])
+    assert "Traceback" not in r.output and (r.exception is None or isinstance(r.exception, SystemExit)), r.output
+    return r
+
+
+def _cell(tmp: Path) -> Path:
+    """A workspace with the shipped task1 scene, robots and skills."""
+    for d in ("examples", "robots", "skills"):
+        shutil.copytree(ROOT / d, tmp / d)
+    (tmp / "osdag.toml").write_text("")
+    (tmp / "plans").mkdir()
+    return tmp
+
+
+HEAD = "osdag: 1\nname: p\nscene: ../examples/scenes/task1.yaml\ntasks:\n"
+
+
+def test_a_typo_and_a_cycle_hide_no_unreachable_task_and_its_hint_names_who_reaches(tmp_path):
+    cell = _cell(tmp_path)
+    plan = cell / "plans" / "p.yaml"
+    plan.write_text(HEAD + """\
+  - {id: 1, robot: arm_c, action: pick, object: red_cube, dependencies: []}
+  - {id: 2, robot: arm_a, action: place, object: red_cube, destination: red_bowl, dependencies: [1]}
+  - {id: 3, robot: arm_b, action: pick, object: green_cube, dependencies: [4]}
+  - {id: 4, robot: arm_b, action: place, object: green_cube, destination: green_bowl, dependencies: [3]}
+  - {id: 5, robot: arm_b, action: pick, object: blue_cube, dependencies: []}
+""")
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    err = r.stderr.splitlines()
+    assert any(":5:20: task 1: unknown robot 'arm_c'" in ln for ln in err)
+    assert any(":7: task 3: dependency cycle 3 → 4 → 3" in ln for ln in err)
+    # blue_cube at (-0.35, -0.3, 0.02): arm_b at (0, 0.5) is √(0.35² + 0.8² + 0.02²) = 0.87 m off,
+    # arm_a at (0, -0.5) √(0.35² + 0.2² + 0.02²) = 0.40 m
+    assert any(ln.endswith(":9: task 5: can never run: robot arm_b cannot reach blue_cube (0.87 m > 0.85 m); "
+                           "arm_a (0.40 m) reaches blue_cube: write robot: arm_a") for ln in err), err
+
+
+def test_a_misspelled_key_and_its_missing_field_are_said_at_the_misspelled_line(tmp_path):
+    cell = _cell(tmp_path)
+    plan = cell / "plans" / "p.yaml"
+    plan.write_text(HEAD + """\
+  - {id: 1, robot: arm_a, action: pick, object: red_cube, dependencies: []}
+  - id: 2
+    dependecies: [1]
+    robot: arm_a
+    action: place
+    object: red_cube
+    destination: red_bowl
+  - {id: 3, robot: arm_b, action: pick, object: green_cube, dependencies: []}
+""")
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    err = [ln for ln in r.stderr.splitlines() if "task 2" in ln]
+    assert err == [f"{plan}:7: task 2: missing required field 'dependencies'; 'dependecies' on this line is "
+                   "not a field: did you mean dependencies?",
+                   f"{plan}:7:5: task 2: unknown field 'dependecies'; did you mean dependencies?"]
+
+
+def test_reach_prints_the_matrix_for_an_invalid_plan(tmp_path):
+    cell = _cell(tmp_path)
+    plan = cell / "plans" / "p.yaml"
+    plan.write_text(HEAD + "  - {id: 1, robot: arm_b, action: pick, object: red_cube, dependencies: []}\n")
+    r = run("validate", plan, "--reach")
+    assert r.exit_code == 1 and "cannot reach red_cube" in r.stderr
+    rows = {ln.split()[0]: ln.split()[1:] for ln in r.stdout.splitlines() if ln.strip()}
+    # red_cube (0.35, -0.35, 0.02): arm_a √(0.35² + 0.15² + 0.02²) = 0.38, arm_b √(0.35² + 0.85² + 0.02²) = 0.92
+    assert rows["red_cube"] == ["0.38", "m✓", "0.92", "m✗"]
+
+
+def _clash(tmp: Path) -> Path:
+    arm = ROOT / "robots" / "arm.yaml"
+    (tmp / "scene.yaml").write_text(
+        "osdag: 1\nname: clash\nrobots:\n"
+        f"  - {{id: arm_a, manifest: {arm}, base: [0.0, -0.5, 0.0]}}\n"
+        "objects:\n"
+        "  - {id: box, kind: box, position: [0.3, 0.0, 0.05]}\n"
+        "  - {id: cup, kind: cup, position: [0.3, -0.15, 0.05]}\n"
+        "goal:\n  - {object: cup, in: box}\n")
+    (tmp / "plan.yaml").write_text(
+        "osdag: 1\nname: clash\nscene: scene.yaml\ntasks:\n"
+        "  - {id: 1, robot: arm_a, action: pick, object: cup, dependencies: []}\n"
+        "  - {id: 2, robot: arm_a, action: place, object: cup, destination: box, dependencies: [1]}\n")
+    return tmp / "plan.yaml"
+
+
+def test_a_physics_only_problem_says_its_target_and_for_dry_run_passes(tmp_path):
+    plan = _clash(tmp_path)
+    strict = run("validate", plan, "--allow-outside")
+    assert strict.exit_code == 1
+    assert "for physics: scene clash: box at [0.300, 0.000, 0.050] overlaps cup" in strict.stderr
+    assert f"{plan}: the dry run is fine (osdag simulate runs it); for physics: 1 problem(s) above; " \
+           "--for physics fails: validate --for dry-run passes it" in strict.stderr
+    loose = run("validate", plan, "--allow-outside", "--for", "dry-run")
+    assert loose.exit_code == 0 and "for physics: scene clash" in loose.stderr
+    js = json.loads(run("validate", plan, "--allow-outside", "--for", "dry-run", "--json").stdout)
+    assert js["valid"] is True and js["for"] == "dry-run"
+    assert [(p["target"], p["fails"]) for p in js["problems"]] == [("physics", False)]
+    assert run("simulate", plan, "--allow-outside").exit_code == 0  # what --for dry-run promised
+    gh = run("validate", plan, "--allow-outside", "--for", "dry-run", "--format", "github").stdout
+    assert gh.startswith("::warning ")
+    assert run("validate", plan, "--allow-outside", "--for", "both").exit_code == 2
