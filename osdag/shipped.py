@@ -21,7 +21,9 @@ __all__ = ["shipped", "EXAMPLE_PARTS", "copy_examples"]
 
 _PACKAGE = Path(__file__).resolve().parent
 #: What a user's folder gets from `osdag examples`: the shipped trees and the reference.
-EXAMPLE_PARTS = ("plans", "examples", "robots", "skills", "docs/formats.md")
+#: `osdag.toml` marks the folder as one workspace (`osdag.files.paths`), so a scene or a
+#: plan anywhere in it may name the robots and skills beside it.
+EXAMPLE_PARTS = ("plans", "examples", "robots", "skills", "docs/formats.md", "osdag.toml")
 
 
 def shipped(name: str) -> Path:

@@ -160,7 +160,7 @@ def test_help_says_each_exit_status_once_as_the_one_table_does():
     from osdag.cli.exits import CODES
 
     flat = " ".join(run("--help").output.split())
-    assert flat.count("Exit status:") == 1 and "Exit codes:" not in flat
+    assert flat.count("Exit status:") == 1 and not re.search(r"Exit codes:? \d", flat)
     said = flat[flat.index("Exit status:"):]
     at = [said.index(f" {code} {' '.join(text.split())}") for code, text in CODES.items()]
     assert at == sorted(at)

@@ -120,3 +120,27 @@ def test_a_physics_only_problem_says_its_target_and_for_dry_run_passes(tmp_path)
     gh = run("validate", plan, "--allow-outside", "--for", "dry-run", "--format", "github").stdout
     assert gh.startswith("::warning ")
     assert run("validate", plan, "--allow-outside", "--for", "both").exit_code == 2
+
+
+def test_examples_make_one_workspace_so_a_scene_there_validates(tmp_path, monkeypatch):
+    r = run("examples", tmp_path / "cell")
+    assert r.exit_code == 0 and "osdag.toml" in r.output
+    monkeypatch.chdir(tmp_path / "cell")
+    r = run("validate", "examples/scenes/task1.yaml")  # its robots lie in ../../robots
+    assert r.exit_code == 0 and "valid scene — 2 robots" in r.output, r.output
+
+
+def test_plan_refuses_up_front_an_output_whose_scene_reference_it_would_refuse(tmp_path, monkeypatch):
+    run("examples", tmp_path / "cell")
+    monkeypatch.chdir(tmp_path / "cell")
+    words = ["plan", "Put each cube in the bowl of its colour", "--scene", "examples/scenes/task1.yaml",
+             "--mode", "goals", "--method", "read"]  # the instruction reader: no model is asked
+    out = tmp_path / "away" / "sub" / "p.yaml"  # its workspace would be away/, without the scene
+    r = run(*words, "-o", out)
+    assert r.exit_code == 1 and not out.exists()
+    assert f"{out}: a plan written here would name its scene examples/scenes/task1.yaml outside its " \
+           f"workspace {tmp_path / 'away'}" in r.stderr
+    r = run(*words, "-o", "elsewhere/p.yaml")  # inside the workspace: a reference that works from there
+    assert r.exit_code == 0, r.output
+    assert "scene: ../examples/scenes/task1.yaml" in (tmp_path / "cell" / "elsewhere" / "p.yaml").read_text()
+    assert run("validate", "elsewhere/p.yaml").exit_code == 0

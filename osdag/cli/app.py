@@ -90,7 +90,7 @@ app = typer.Typer(
         "  osdag validate plans/task3.yaml  # every problem, by file, line and task\n"
         "  osdag bench                      # the paper's makespan table\n\n"
         "Every file kind, the --json outputs, the policies and the exit codes: formats.md "
-        "in that folder; the exit codes also below."
+        "in that folder. Exit codes: at the end of this help."
     ),
     epilog=exits.EPILOG,
     no_args_is_help=True,
@@ -852,8 +852,8 @@ def examples(
     """Write the shipped scenarios into FOLDER, ready to edit and run.
 
     plans/ (the paper's five tasks and a human–robot one), examples/scenes/, robots/,
-    skills/ and formats.md (the reference of every file kind), with the relative paths
-    between them intact. Nothing is overwritten without --force.
+    skills/, formats.md (the reference of every file kind) and osdag.toml (which makes
+    the folder one workspace), with the relative paths between them intact. Nothing is overwritten without --force.
     Example:  osdag examples my-cell && cd my-cell && osdag simulate plans/task5.yaml
     """
     from osdag.shipped import copy_examples
@@ -867,7 +867,7 @@ def examples(
     except OSError as e:
         fail([Problem(str(folder), f"cannot write: {e.strerror or e}")])
     typer.echo(f"wrote {len(written)} files into {folder}/: plans/, examples/scenes/, robots/, "
-               f"skills/, formats.md")
+               f"skills/, formats.md, osdag.toml (the folder is one workspace)")
     typer.echo(f"next:  cd {folder} && osdag simulate plans/task1.yaml")
 
 

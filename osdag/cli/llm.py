@@ -100,10 +100,12 @@ def register(app: typer.Typer) -> None:
             fail("--show-prompt asks no model and writes no plan: leave out -o/--output", 2)
         try:
             sc = load_scene(scene, allow_outside=allow_outside)
+            if output is not None:  # a plan its own `validate` would refuse: say so before asking
+                from osdag.files.save import scene_reference
+
+                scene_reference(output, scene, allow_outside)
         except OsdagError as e:
-            for p in e.problems:
-                typer.echo(str(p), err=True)
-            raise typer.Exit(1)
+            fail(e)
         if from_goal:
             _write(_from_goal(sc, instruction, _plan_name(output, sc.name)), scene, output,
                    inputs=inputs_of(sc))

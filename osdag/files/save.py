@@ -120,6 +120,27 @@ def write_text(text: str, path: Path | str, *, inputs: Iterable[Path | str] = ()
     return write_file(path, text, inputs=inputs, what=what)
 
 
+def scene_reference(plan_path: Path | str, scene_path: Path | str, allow_outside: bool = False) -> str:
+    """The `scene:` a plan written to `plan_path` needs to name `scene_path`: the path
+    relative to the plan's folder. Raises FileError, before anything is written, when
+    the scene lies outside the workspace the plan would have there (`osdag.files.paths`:
+    then the plan's own `osdag validate` would refuse it), unless `allow_outside`."""
+    from osdag.errors import FileError, Problem
+    from osdag.files.paths import Workspace
+
+    plan_path, scene_path = Path(plan_path), Path(scene_path)
+    ws = Workspace.of(plan_path, allow_outside)
+    real = Path(os.path.realpath(scene_path))
+    if not allow_outside and not ws.contains(real):
+        how = ("" if ws.marked else ", the folder above the plan's (no .git or osdag.toml above it)")
+        raise FileError(Problem(str(plan_path), f"a plan written here would name its scene {scene_path} outside "
+                                                f"its workspace {ws.root}{how}, and be refused when read; nothing "
+                                                "was asked or written",
+                                hint="write the plan inside the scene's project (e.g. its plans/ folder), or put "
+                                     "an osdag.toml in a folder above both"))
+    return os.path.relpath(real, Path(os.path.realpath(plan_path.parent if str(plan_path.parent) else ".")))
+
+
 def write_plan(plan: Plan, path: Path | str, scene_path: Path | str | None = None, *,
                inputs: Iterable[Path | str] = ()) -> Path:
     """Write a plan file; its `scene:` is made relative to the plan's folder."""
