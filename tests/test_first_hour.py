@@ -144,3 +144,23 @@ def test_plan_refuses_up_front_an_output_whose_scene_reference_it_would_refuse(t
     assert r.exit_code == 0, r.output
     assert "scene: ../examples/scenes/task1.yaml" in (tmp_path / "cell" / "elsewhere" / "p.yaml").read_text()
     assert run("validate", "elsewhere/p.yaml").exit_code == 0
+
+
+def test_compare_prints_makespans_to_two_decimals_and_json_keeps_them_exact():
+    plan = ROOT / "plans" / "task5.yaml"
+    text = run("compare", plan, "-p", "online", "-p", "fixed").stdout
+    assert "lower bound 22.57 s" in text and "22.57 s" in text and "34.47 s" in text
+    assert "22.5694" not in text
+    js = json.loads(run("compare", plan, "-p", "online", "-p", "fixed", "--json").stdout)
+    assert abs(js["lower_bound"] - 22.569377795) < 1e-9
+
+
+def test_a_terminal_gantt_label_that_does_not_fit_is_marked_cut():
+    from osdag.analysis.report import _fit
+
+    assert _fit("2 place red_cube → red_bowl", 40) == "2 place red_cube → red_bowl"
+    assert _fit("2 place red_cube → red_bowl", 20) == "2 place red_cube…"  # no bare arrow before the mark
+    assert _fit("2 place red_cube → red_bowl", 22) == "2 place red_cube → re…"
+    lanes = [ln for ln in run("simulate", ROOT / "plans" / "task1.yaml").stdout.splitlines()
+             if ln.startswith("arm_")]
+    assert lanes and all("→ re|" not in ln and "→ |" not in ln for ln in lanes)

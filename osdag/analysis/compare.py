@@ -84,7 +84,7 @@ def gantt_stack(comp: Comparison, path: Path | str, plan: Plan | None = None, in
     from osdag.analysis.report import save_gantt, schedule_critical_path
 
     rows = [r for r in comp.rows if r.schedule is not None]
-    titles = [f"{r.policy}: makespan {r.makespan:g}" + ("" if r.gap is None else f", gap {100 * r.gap:.1f}%")
+    titles = [f"{r.policy}: makespan {r.makespan:.2f} s" + ("" if r.gap is None else f", gap {100 * r.gap:.1f}%")
               for r in rows]
     labels = robots = None
     critical = None

@@ -135,7 +135,7 @@ def terminal_gantt(
             tid = str(t.id)
             text = f"{tid} {labels[t.id]}" if labels and t.id in labels else tid
             if room >= len(tid):
-                for j, ch in enumerate(text[:room]):
+                for j, ch in enumerate(_fit(text, room)):
                     lane[a + 1 + j] = ch
             else:
                 below.append((a, tid))
@@ -171,6 +171,17 @@ def terminal_gantt(
             key.append(f"({dropped} ids of short tasks left out: a wider terminal shows more)")
         lines.append(f"{'':>{name_w}} " + "   ".join(key))
     return "\n".join(lines)
+
+
+def _fit(text: str, room: int) -> str:
+    """`text` (`id action object`) in `room` characters: whole, else cut and marked with
+    '…' (so 'place red_cube → red' is never read as a whole destination), never ending on
+    a space or a bare arrow; the id alone when no more of it fits (`room` ≥ its length)."""
+    if len(text) <= room:
+        return text
+    tid = text.split(" ", 1)[0]
+    cut = text[:room - 1].rstrip(" →")
+    return cut + "…" if len(cut) > len(tid) else tid  # the id is never cut
 
 
 def _axis(span: float, width: int) -> str:
@@ -296,7 +307,7 @@ def save_gantt(
         key.append(Patch(facecolor="white", edgecolor="black", hatch="//", label="failed attempt"))
     key.append(Line2D([], [], color="crimson", linestyle="--", label="makespan"))
     if lower_bound is not None:
-        key.append(Line2D([], [], color="grey", linestyle=":", label=f"lower bound {lower_bound:g} s"))
+        key.append(Line2D([], [], color="grey", linestyle=":", label=f"lower bound {lower_bound:.2f} s"))
     axes[0, 0].legend(handles=key, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
     axes[-1, 0].set_xlabel("time (s)")
     fig.tight_layout()

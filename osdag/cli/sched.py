@@ -153,7 +153,7 @@ def compare_cmd(
         from rich.console import Console
         from rich.table import Table
 
-        t = Table(title=f"{comp.plan}: lower bound {comp.lower_bound:g}"
+        t = Table(title=f"{comp.plan}: lower bound {comp.lower_bound:.2f} s"
                         + (" (optimum proven)" if comp.optimal else ""))
         for col in ("policy", "makespan", "gap", "seconds", "note"):
             t.add_column(col, justify="left" if col in ("policy", "note") else "right")
@@ -163,7 +163,7 @@ def compare_cmd(
                 note.append("optimal")
             if not r.complete:
                 note.append("INCOMPLETE")
-            t.add_row(r.policy, f"{r.makespan:g}", f"{100 * r.gap:.1f}%", f"{r.seconds:.3f}", ", ".join(note))
+            t.add_row(r.policy, f"{r.makespan:.2f} s", f"{100 * r.gap:.1f}%", f"{r.seconds:.3f}", ", ".join(note))
         Console().print(t)
         if gantt is not None:
             typer.echo(f"Gantt charts written to {gantt}")
