@@ -279,7 +279,7 @@ def save_gantt(
     height = 0.6 + 0.5 * len(order)
     fig, axes = plt.subplots(len(schedules), 1, figsize=(12, 0.6 + height * len(schedules)),
                              squeeze=False, sharex=True)
-    char = span / 130  # the width of one 7-pt character on this axis, roughly
+    char = span / 150  # the width of one 7-pt character on this axis, roughly (12-inch figure)
     for i, (ax, s) in enumerate(zip(axes[:, 0], schedules)):
         crit = set(critical[i]) if critical and i < len(critical) else set()
         many = len(s.tasks) > 80
@@ -316,13 +316,17 @@ def save_gantt(
 
 def _bar_label(tid: int, label: str | None, room: float) -> str:
     """The text that fits a bar `room` characters wide: `id action object` on one line,
-    else `id action` over `object` (over `→ destination`), else the id alone (or nothing)."""
+    else `id action` over `object` (over `→ destination`), else `id action` over
+    `object…` (the destination left out), else `id` over `object`, else the id alone
+    (or nothing)."""
     one = f"{tid} {label}" if label else str(tid)
     if len(one) <= room:
         return one
     if label and " " in label:
         action, rest = label.split(" ", 1)
-        for lines in ([f"{tid} {action}", rest], [f"{tid} {action}", *rest.replace(" → ", " \n→ ").split(" \n")]):
+        obj = rest.split(" → ", 1)[0]
+        for lines in ([f"{tid} {action}", rest], [f"{tid} {action}", *rest.replace(" → ", " \n→ ").split(" \n")],
+                      [f"{tid} {action}", obj + ("…" if obj != rest else "")], [str(tid), obj]):
             if max(map(len, lines)) <= room:
                 return "\n".join(lines)
     return str(tid) if len(str(tid)) <= room * 1.2 else ""
