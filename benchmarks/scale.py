@@ -199,7 +199,7 @@ def floor(path: Path, n: int, robots: int) -> float:
 
 def stages(path: Path) -> dict[str, float]:
     """Seconds of each stage of `osdag simulate PLAN` (and of `--json`), in this process."""
-    from osdag.cli import app as cli
+    from osdag.cli import simulate as cli
     from osdag.core.validate import validate
     from osdag.files.load import load_plan
     from osdag.run.sim import simulate

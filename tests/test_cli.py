@@ -46,7 +46,8 @@ def test_simulate_prints_gantt_idle_and_critical_path():
     r = run("simulate", TASK5)
     assert r.exit_code == 0
     assert "task5-cubes-handoff — policy online: makespan 22.57 s" in r.output
-    assert "arm_a |1 pick red_" in r.output and "arm_b #5 pick yell" in r.output  # # opens a critical bar
+    assert "arm_a |1 pick red" in r.output and "arm_b #5 pick yel" in r.output  # # opens a critical bar
+    assert "red…" in r.output  # a label cut to its bar says so
     assert "critical path" in r.output and "idle" in r.output
 
 

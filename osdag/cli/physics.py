@@ -125,7 +125,7 @@ def execute_cmd(
         raise
     sched = res.schedule
     if json_out:
-        from osdag.cli.app import critical_path_ids
+        from osdag.cli.simulate import critical_path_ids
         from osdag.files.save import json_text
 
         # the object of `simulate`, physics' keys added; no lower_bound/gap: a bound of the

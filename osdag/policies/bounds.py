@@ -293,6 +293,15 @@ def gap(makespan: float, plan: Plan, bound: float | None = None) -> tuple[float,
     return lb, (makespan - lb) / lb
 
 
+def attach_gap(sched, plan: Plan) -> None:
+    """Put into a finished schedule's `extra` the best lower bound on `plan` (or the one
+    the policy proved, when higher: `optimal`'s) as `lower_bound`, and the makespan's
+    relative `gap` above it, as `osdag simulate --json` reports them."""
+    lb, g = gap(sched.makespan, plan, max(best_bound(plan), sched.extra.get("lower_bound", 0.0)))
+    sched.extra["lower_bound"] = round(lb, 9)
+    sched.extra["gap"] = round(g, 6) if g > 1e-9 else 0.0
+
+
 # -- building pure scheduling plans in code -------------------------------------------
 
 
