@@ -148,11 +148,27 @@ def _task_problems(plan: Plan, t: Task, file: str | None, robots: dict, objects:
             if t.id not in duplicated:  # a copied task whose id was not changed: the duplicate says it
                 out.append(p("depends on itself", "remove its own id from dependencies", "dependency"))
         elif d not in ids:
+            near = did_you_mean(str(d), _near_ids(d, ids))
             out.append(p(f"depends on task {d}, which the plan does not have",
-                         did_you_mean(str(d), [str(i) for i in sorted(ids)]).replace("did you mean ", "did you mean task ")
-                         if did_you_mean(str(d), [str(i) for i in sorted(ids)]).startswith("did") else None,
+                         near.replace("did you mean ", "did you mean task ") if near.startswith("did") else None,
                          "dependency"))
     return out
+
+
+def _near_ids(d: int, ids) -> list[int]:
+    """The plan's task ids one digit edit away from `d` (a typo of it), in id order: the
+    candidates of a "did you mean", found without a pass over every id.
+
+    >>> _near_ids(21, {1: 0, 2: 0, 12: 0, 210: 0, 33: 0})
+    [1, 2, 12, 210]
+    """
+    s = str(d)
+    digits = "0123456789"
+    edits = {s[:i] + s[i + 1:] for i in range(len(s))}  # a digit too many
+    edits |= {s[:i] + c + s[i:] for i in range(len(s) + 1) for c in digits}  # one too few
+    edits |= {s[:i] + c + s[i + 1:] for i in range(len(s)) for c in digits}  # one wrong
+    edits |= {s[:i] + s[i + 1] + s[i] + s[i + 2:] for i in range(len(s) - 1)}  # two swapped
+    return sorted(int(e) for e in edits if e and not e.startswith("0") and int(e) in ids and int(e) != d)
 
 
 def handoff_problems(plan: Plan, rf: RollForward) -> list[Problem]:
@@ -247,12 +263,12 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
     out = _scene_problems(plan)
     seen: dict[int, int | None] = {}
     duplicated = set()
+    unused = max(plan.by_id, default=0) + 1
     for t in plan.tasks:
         if t.id in seen:
             where = f" (first on line {seen[t.id]})" if seen[t.id] else ""
             out.append(Problem(file, f"duplicate task id {t.id}{where}", line=t.line, task=t.id,
-                               code="duplicate-id", hint=f"give it an unused id, e.g. {max(plan.by_id) + 1}"
-                               if plan.by_id else None))
+                               code="duplicate-id", hint=f"give it an unused id, e.g. {unused}"))
             duplicated.add(t.id)
         else:
             seen[t.id] = t.line
