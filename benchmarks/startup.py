@@ -75,11 +75,11 @@ def main(args: list[str]) -> None:
         against(other, cmd, runs)
         return
     rows = [
+        ("import yaml", [sys.executable, "-c", "import yaml"]),  # the bare start: first, the × column's base
         ("python -c pass", [sys.executable, "-c", "pass"]),
         ("import osdag", [sys.executable, "-c", "import osdag"]),
         ("import typer", [sys.executable, "-c", "import typer"]),
         ("import simpy", [sys.executable, "-c", "import simpy"]),
-        ("import yaml", [sys.executable, "-c", "import yaml"]),
         ("osdag " + " ".join(cmd), [sys.executable, "-m", "osdag", *cmd]),
     ]
     print(f"{'command':<40} {'wall best':>9} {'median':>7} {'cpu best':>9} {'median':>7} {'× yaml':>6}"
@@ -88,7 +88,7 @@ def main(args: list[str]) -> None:
     for name, argv in rows:
         ts, cs = wall(argv, runs)
         got[name] = (min(ts), min(cs))
-        base = got.get("import yaml", (min(ts), min(cs)))[1]
+        base = got["import yaml"][1]
         print(f"{name:<40} {min(ts) * 1e3:>7.0f}ms {statistics.median(ts) * 1e3:>5.0f}ms "
               f"{min(cs) * 1e3:>7.0f}ms {statistics.median(cs) * 1e3:>5.0f}ms {min(cs) / base:>5.1f}×")
     w, c = got[rows[-1][0]]
