@@ -136,7 +136,12 @@ def _physical_checks(kind: str, obj, plan_ok: bool = True) -> tuple[list[Problem
     from osdag.physics.footprint import scene_check
 
     scene = obj if kind == "scene" else obj.scene
-    problems = list(scene_check(scene))
+    try:
+        problems = list(scene_check(scene))
+    except (KeyError, ValueError, TypeError):
+        if plan_ok:
+            raise
+        return [], "by radius"  # a scene whose own problems (said above) leave no geometry to check
     if problems or kind == "scene" or not plan_ok:
         return problems, "by radius"
     try:
