@@ -130,19 +130,22 @@ def test_examples_make_one_workspace_so_a_scene_there_validates(tmp_path, monkey
     assert r.exit_code == 0 and "valid scene — 2 robots" in r.output, r.output
 
 
-def test_plan_refuses_up_front_an_output_whose_scene_reference_it_would_refuse(tmp_path, monkeypatch):
+def test_plan_says_up_front_when_its_output_would_need_allow_outside(tmp_path, monkeypatch):
     run("examples", tmp_path / "cell")
     monkeypatch.chdir(tmp_path / "cell")
     words = ["plan", "Put each cube in the bowl of its colour", "--scene", "examples/scenes/task1.yaml",
              "--mode", "goals", "--method", "read"]  # the instruction reader: no model is asked
     out = tmp_path / "away" / "sub" / "p.yaml"  # its workspace would be away/, without the scene
     r = run(*words, "-o", out)
-    assert r.exit_code == 1 and not out.exists()
-    assert f"{out}: a plan written here would name its scene examples/scenes/task1.yaml outside its " \
-           f"workspace {tmp_path / 'away'}" in r.stderr
+    assert r.exit_code == 0 and out.exists()
+    assert r.stderr.startswith(f"note: {out}: this plan names its scene examples/scenes/task1.yaml outside its "
+                               f"workspace {tmp_path / 'away'}")
+    assert "reading it needs --allow-outside" in r.stderr
+    assert run("validate", out).exit_code == 1 and run("validate", out, "--allow-outside").exit_code == 0
     r = run(*words, "-o", "elsewhere/p.yaml")  # inside the workspace: a reference that works from there
     assert r.exit_code == 0, r.output
     assert "scene: ../examples/scenes/task1.yaml" in (tmp_path / "cell" / "elsewhere" / "p.yaml").read_text()
+    assert "note:" not in r.stderr
     assert run("validate", "elsewhere/p.yaml").exit_code == 0
 
 

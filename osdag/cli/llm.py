@@ -100,12 +100,16 @@ def register(app: typer.Typer) -> None:
             fail("--show-prompt asks no model and writes no plan: leave out -o/--output", 2)
         try:
             sc = load_scene(scene, allow_outside=allow_outside)
-            if output is not None:  # a plan its own `validate` would refuse: say so before asking
-                from osdag.files.save import scene_reference
-
-                scene_reference(output, scene, allow_outside)
         except OsdagError as e:
             fail(e)
+        if output is not None:  # a plan that reading will refuse without --allow-outside: say so first
+            from osdag.files.save import scene_reference
+
+            try:
+                scene_reference(output, scene, allow_outside)
+            except OsdagError as e:
+                for p in e.problems:
+                    typer.echo(printable(f"note: {p}"), err=True)
         if from_goal:
             _write(_from_goal(sc, instruction, _plan_name(output, sc.name)), scene, output,
                    inputs=inputs_of(sc))

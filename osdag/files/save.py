@@ -122,9 +122,9 @@ def write_text(text: str, path: Path | str, *, inputs: Iterable[Path | str] = ()
 
 def scene_reference(plan_path: Path | str, scene_path: Path | str, allow_outside: bool = False) -> str:
     """The `scene:` a plan written to `plan_path` needs to name `scene_path`: the path
-    relative to the plan's folder. Raises FileError, before anything is written, when
-    the scene lies outside the workspace the plan would have there (`osdag.files.paths`:
-    then the plan's own `osdag validate` would refuse it), unless `allow_outside`."""
+    relative to the plan's folder. Raises FileError when the scene lies outside the
+    workspace the plan would have there (`osdag.files.paths`: reading the plan would then
+    need --allow-outside), unless `allow_outside`; a caller may refuse or warn with it."""
     from osdag.errors import FileError, Problem
     from osdag.files.paths import Workspace
 
@@ -133,9 +133,8 @@ def scene_reference(plan_path: Path | str, scene_path: Path | str, allow_outside
     real = Path(os.path.realpath(scene_path))
     if not allow_outside and not ws.contains(real):
         how = ("" if ws.marked else ", the folder above the plan's (no .git or osdag.toml above it)")
-        raise FileError(Problem(str(plan_path), f"a plan written here would name its scene {scene_path} outside "
-                                                f"its workspace {ws.root}{how}, and be refused when read; nothing "
-                                                "was asked or written",
+        raise FileError(Problem(str(plan_path), f"this plan names its scene {scene_path} outside its workspace "
+                                                f"{ws.root}{how}: reading it needs --allow-outside",
                                 hint="write the plan inside the scene's project (e.g. its plans/ folder), or put "
                                      "an osdag.toml in a folder above both"))
     return os.path.relpath(real, Path(os.path.realpath(plan_path.parent if str(plan_path.parent) else ".")))
