@@ -135,7 +135,7 @@ def terminal_gantt(
             tid = str(t.id)
             text = f"{tid} {labels[t.id]}" if labels and t.id in labels else tid
             if room >= len(tid):
-                for j, ch in enumerate(text[:room]):
+                for j, ch in enumerate(_fit(text, room)):
                     lane[a + 1 + j] = ch
             else:
                 below.append((a, tid))
@@ -171,6 +171,17 @@ def terminal_gantt(
             key.append(f"({dropped} ids of short tasks left out: a wider terminal shows more)")
         lines.append(f"{'':>{name_w}} " + "   ".join(key))
     return "\n".join(lines)
+
+
+def _fit(text: str, room: int) -> str:
+    """`text` (`id action object`) in `room` characters: whole, else cut and marked with
+    '…' (so 'place red_cube → red' is never read as a whole destination), never ending on
+    a space or a bare arrow; the id alone when no more of it fits (`room` ≥ its length)."""
+    if len(text) <= room:
+        return text
+    tid = text.split(" ", 1)[0]
+    cut = text[:room - 1].rstrip(" →")
+    return cut + "…" if len(cut) > len(tid) else tid  # the id is never cut
 
 
 def _axis(span: float, width: int) -> str:
@@ -268,7 +279,7 @@ def save_gantt(
     height = 0.6 + 0.5 * len(order)
     fig, axes = plt.subplots(len(schedules), 1, figsize=(12, 0.6 + height * len(schedules)),
                              squeeze=False, sharex=True)
-    char = span / 130  # the width of one 7-pt character on this axis, roughly
+    char = span / 150  # the width of one 7-pt character on this axis, roughly (12-inch figure)
     for i, (ax, s) in enumerate(zip(axes[:, 0], schedules)):
         crit = set(critical[i]) if critical and i < len(critical) else set()
         many = len(s.tasks) > 80
@@ -296,7 +307,7 @@ def save_gantt(
         key.append(Patch(facecolor="white", edgecolor="black", hatch="//", label="failed attempt"))
     key.append(Line2D([], [], color="crimson", linestyle="--", label="makespan"))
     if lower_bound is not None:
-        key.append(Line2D([], [], color="grey", linestyle=":", label=f"lower bound {lower_bound:g} s"))
+        key.append(Line2D([], [], color="grey", linestyle=":", label=f"lower bound {lower_bound:.2f} s"))
     axes[0, 0].legend(handles=key, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
     axes[-1, 0].set_xlabel("time (s)")
     fig.tight_layout()
@@ -305,13 +316,17 @@ def save_gantt(
 
 def _bar_label(tid: int, label: str | None, room: float) -> str:
     """The text that fits a bar `room` characters wide: `id action object` on one line,
-    else `id action` over `object` (over `→ destination`), else the id alone (or nothing)."""
+    else `id action` over `object` (over `→ destination`), else `id action` over
+    `object…` (the destination left out), else `id` over `object`, else the id alone
+    (or nothing)."""
     one = f"{tid} {label}" if label else str(tid)
     if len(one) <= room:
         return one
     if label and " " in label:
         action, rest = label.split(" ", 1)
-        for lines in ([f"{tid} {action}", rest], [f"{tid} {action}", *rest.replace(" → ", " \n→ ").split(" \n")]):
+        obj = rest.split(" → ", 1)[0]
+        for lines in ([f"{tid} {action}", rest], [f"{tid} {action}", *rest.replace(" → ", " \n→ ").split(" \n")],
+                      [f"{tid} {action}", obj + ("…" if obj != rest else "")], [str(tid), obj]):
             if max(map(len, lines)) <= room:
                 return "\n".join(lines)
     return str(tid) if len(str(tid)) <= room * 1.2 else ""

@@ -122,9 +122,15 @@ def register(app: typer.Typer) -> None:
         try:
             sc = load_scene(scene, allow_outside=allow_outside)
         except OsdagError as e:
-            for p in e.problems:
-                typer.echo(str(p), err=True)
-            raise typer.Exit(1)
+            fail(e)
+        if output is not None:  # a plan that reading will refuse without --allow-outside: say so first
+            from osdag.files.save import scene_reference
+
+            try:
+                scene_reference(output, scene, allow_outside)
+            except OsdagError as e:
+                for p in e.problems:
+                    typer.echo(printable(f"note: {p}"), err=True)
         if from_goal:
             _write(_from_goal(sc, instruction, _plan_name(output, sc.name)), scene, output,
                    inputs=inputs_of(sc))

@@ -29,7 +29,7 @@ from pathlib import Path
 from osdag.core.graph import find_cycle, successors
 from osdag.core.pools import listed
 from osdag.core.rollforward import RollForward, roll_forward
-from osdag.core.world import EFFECTS, PRECONDITIONS, VOCABULARY, too_far
+from osdag.core.world import EFFECTS, PRECONDITIONS, VOCABULARY, distance, too_far
 from osdag.errors import Problem, short_id
 from osdag.model import Plan, Scene, Task
 
@@ -181,11 +181,27 @@ def _task_problems(plan: Plan, t: Task, file: str | None, robots: dict, objects:
             if t.id not in duplicated:  # a copied task whose id was not changed: the duplicate says it
                 out.append(p("depends on itself", "remove its own id from dependencies", "dependency"))
         elif d not in ids:
+            near = did_you_mean(str(d), _near_ids(d, ids))
             out.append(p(f"depends on task {d}, which the plan does not have",
-                         did_you_mean(str(d), [str(i) for i in sorted(ids)]).replace("did you mean ", "did you mean task ")
-                         if did_you_mean(str(d), [str(i) for i in sorted(ids)]).startswith("did") else None,
+                         near.replace("did you mean ", "did you mean task ") if near.startswith("did") else None,
                          "dependency"))
     return out
+
+
+def _near_ids(d: int, ids) -> list[int]:
+    """The plan's task ids one digit edit away from `d` (a typo of it), in id order: the
+    candidates of a "did you mean", found without a pass over every id.
+
+    >>> _near_ids(21, {1: 0, 2: 0, 12: 0, 210: 0, 33: 0})
+    [1, 2, 12, 210]
+    """
+    s = str(d)
+    digits = "0123456789"
+    edits = {s[:i] + s[i + 1:] for i in range(len(s))}  # a digit too many
+    edits |= {s[:i] + c + s[i:] for i in range(len(s) + 1) for c in digits}  # one too few
+    edits |= {s[:i] + c + s[i + 1:] for i in range(len(s)) for c in digits}  # one wrong
+    edits |= {s[:i] + s[i + 1] + s[i] + s[i + 2:] for i in range(len(s) - 1)}  # two swapped
+    return sorted(int(e) for e in edits if e and not e.startswith("0") and int(e) in ids and int(e) != d)
 
 
 def handoff_problems(plan: Plan, rf: RollForward) -> list[Problem]:
@@ -281,12 +297,12 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
     out = _scene_problems(plan)
     seen: dict[int, int | None] = {}
     duplicated = set()
+    unused = max(plan.by_id, default=0) + 1
     for t in plan.tasks:
         if t.id in seen:
             where = f" (first on line {seen[t.id]})" if seen[t.id] else ""
             out.append(Problem(file, f"duplicate task id {t.id}{where}", line=t.line, task=t.id,
-                               code="duplicate-id", hint=f"give it an unused id, e.g. {max(plan.by_id) + 1}"
-                               if plan.by_id else None))
+                               code="duplicate-id", hint=f"give it an unused id, e.g. {unused}"))
             duplicated.add(t.id)
         else:
             seen[t.id] = t.line
@@ -314,7 +330,8 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
         if tid in tainted:
             continue
         t = plan.task(tid)
-        out.append(Problem(file, f"can never run: {why}", line=t.line, task=tid, code="never-runs"))
+        out.append(Problem(file, f"can never run: {why}", line=t.line, task=tid, code="never-runs",
+                           hint=_who_reaches(plan, rf, t, why)))
     waiting = [w for w in rf.waiting if w not in tainted]
     if waiting:
         shown = ", ".join(map(str, waiting[:20])) + (" …" if len(waiting) > 20 else "")
@@ -324,6 +341,26 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
     if goal and not out and rf.finished:
         out.extend(goal_problems(plan, rf))
     return out
+
+
+def _who_reaches(plan: Plan, rf: RollForward, t: Task, why: str) -> str | None:
+    """For a task stuck because its robot cannot reach its object or destination: which
+    robots with its skill do reach it, where it lies when the task is due."""
+    import re
+
+    m = re.match(r"robot (\S+) cannot reach (\S+) \(", why)
+    if m is None or rf.world is None or m.group(2) not in (t.object, t.destination):
+        return None
+    target = m.group(2)
+    try:
+        point = rf.world.position(target)
+    except KeyError:
+        return None
+    able = [r for r in plan.scene.robots if r.id != m.group(1) and t.action in r.skills and r.reaches(point)]
+    if not able:
+        return f"no robot with the skill {t.action} reaches {target} where it is"
+    near = ", ".join(f"{r.id} ({distance(r.base, point):.2f} m)" for r in able)
+    return f"{near} reach{'es' if len(able) == 1 else ''} {target}: write robot: {able[0].id}"
 
 
 def _behind(plan: Plan, ids: set[int]) -> set[int]:
