@@ -62,11 +62,17 @@ def plans_to_run(layouts: int, only: set[str] | None):
     return out
 
 
-def physics_runs(todo, verbose: bool = True):
+def physics_runs(todo, verbose: bool = True, reuse=()):
+    """Each (family, plan, policy) of `todo` run in physics (fault-free, seed 0), or taken
+    from `reuse` (saved runs of the same plan and policy)."""
     from osdag.physics.execute import execute
 
+    have = {(r[1].name, r[2]): r for r in reuse}
     runs = []
     for k, (fam, p, pol) in enumerate(todo, 1):
+        if (p.name, pol) in have:
+            runs.append(have[(p.name, pol)])
+            continue
         t0 = time.perf_counter()
         s = execute(p, pol).schedule
         if verbose:
@@ -81,72 +87,80 @@ def pct(dry: float, real: float) -> float:
     return 100.0 * (dry - real) / real
 
 
-def timing(plan_path: Path) -> dict[str, float]:
-    """Seconds of a kinematic dry run of `plan_path`: cold and warm, in a fresh CLI
-    process each (with an empty cache, then the cache it left), and in-process warm."""
-    from osdag.physics.kinematic import kinematic_durations
+def timing(plan_path: Path) -> dict[str, tuple[float, float]]:
+    """(wall, CPU) seconds of a kinematic dry run of `plan_path`: cold and warm, each in a
+    fresh `osdag simulate` process (an empty cache, then the cache it left), and warm
+    in-process (the dry run alone, its durations cached)."""
+    import resource
 
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    from osdag.physics.kinematic import kinematic_durations, kinematic_simulate
+
+    def cpu() -> float:
+        r = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return r.ru_utime + r.ru_stime
+    env = {k: v for k, v in os.environ.items() if k != "OSDAG_DURATIONS"}
+    env["PYTHONPATH"] = str(ROOT)
     out = {}
     with tempfile.TemporaryDirectory() as cache:
         env["OSDAG_CACHE"] = cache
         for label in ("cold", "warm"):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), cpu()
             r = subprocess.run([sys.executable, "-m", "osdag", "simulate", str(plan_path), "--json"],
                                env=env, capture_output=True, text=True)
-            out[f"cli {label}"] = time.perf_counter() - t0
-            if r.returncode != 0:
-                raise SystemExit(f"simulate {plan_path} failed: {r.stderr[-400:]}")
+            out[f"cli {label}"] = (time.perf_counter() - t0, cpu() - c0)
+            if r.returncode != 0 or '"durations": "kinematic"' not in r.stdout:
+                raise SystemExit(f"simulate {plan_path} failed or was not kinematic: {r.stderr[-400:]}")
     plan = load_plan(plan_path)
-    kinematic_durations(plan, "online")  # fill the in-process cache
-    t0 = time.perf_counter()
-    from osdag.physics.kinematic import kinematic_simulate
-
+    kinematic_durations(plan, "online", use_disk=False)  # fill the in-process cache
+    t0, c0 = time.perf_counter(), time.process_time()
     kinematic_simulate(plan, "online")
-    out["in-process warm"] = time.perf_counter() - t0
+    out["in-process warm"] = (time.perf_counter() - t0, time.process_time() - c0)
     return out
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--layouts", type=int, default=1,
-                    help="layouts per shipped plan in each family (x3 for the generated families)")
-    ap.add_argument("--families", default=None,
-                    help="comma-separated families to run (shipped, shift, rotate, near-reach, shared, "
-                         "cups+cutlery); default all")
-    keep = ap.add_mutually_exclusive_group()
-    keep.add_argument("--save-runs", type=Path, metavar="FILE", help="also write the physics runs to FILE")
-    keep.add_argument("--load-runs", type=Path, metavar="FILE",
-                      help="take the physics runs from FILE (your own --save-runs: a pickle runs code as "
-                           "it loads) instead of running physics")
-    ap.add_argument("--no-timing", action="store_true", help="skip the cold/warm timing")
-    a = ap.parse_args()
-    only = None if a.families is None else set(a.families.split(","))
-    if a.load_runs:
-        try:
-            with open(a.load_runs, "rb") as f:
-                saved = pickle.load(f)
-        except (OSError, pickle.UnpicklingError, EOFError) as e:
-            raise SystemExit(f"{a.load_runs}: cannot read saved runs: {getattr(e, 'strerror', None) or e}")
-        if not isinstance(saved, dict) or "kinematic_runs" not in saved:
-            raise SystemExit(f"{a.load_runs}: not a file this benchmark's --save-runs wrote")
-        runs = [r for r in saved["kinematic_runs"] if only is None or r[0] in only]
-    else:
-        t0 = time.perf_counter()
-        runs = physics_runs(plans_to_run(a.layouts, only))
-        print(f"physics: {len(runs)} runs in {time.perf_counter() - t0:.0f} s wall", file=sys.stderr)
-        if a.save_runs:
-            with open(a.save_runs, "wb") as f:
-                pickle.dump({"kinematic_runs": runs, "layouts": a.layouts}, f)
-    report(runs)
-    if not a.no_timing:
-        print()
-        t = timing(ROOT / "plans" / "task5.yaml")
-        print("| task5, kinematic dry run | seconds | target |")
-        print("| --- | --- | --- |")
-        print(f"| cold (fresh `osdag simulate` process, empty cache) | {t['cli cold']:.2f} | ≤ {COLD:g} |")
-        print(f"| warm (fresh process, cache filled) | {t['cli warm']:.2f} | |")
-        print(f"| warm (in-process, cache filled) | {t['in-process warm']:.3f} | ≤ {WARM:g} |")
+def noise_check(runs, n: int, fitted: set) -> None:
+    """Does `--noise calibrated` spread like physics? Per online run, where physics'
+    makespan falls in the kinematic Monte Carlo's distribution (its PIT: uniform on
+    0..1 when the spread is right), and inside p5..p95 (90 % when right); the control:
+    a flat 10 % σ on every task."""
+    from osdag.physics.kinematic import kinematic_durations
+    from osdag.run.sim import CALIBRATED, monte_carlo
+
+    rows: dict[str, list[tuple[float, bool, float]]] = {}
+    for _fam, p, pol, s in runs:
+        if pol != "online" or not s.extra.get("success"):
+            continue
+        t = kinematic_durations(p, pol)
+        for label, noise in (("calibrated", CALIBRATED), ("flat 10 %", 10.0)):
+            d = monte_carlo(p, pol, noise_pct=noise, runs=n, seed=1, durations=t)
+            xs = sorted(d.makespans)
+            pit = sum(x <= s.makespan for x in xs) / len(xs)
+            lo, hi = xs[int(0.05 * (len(xs) - 1))], xs[int(0.95 * (len(xs) - 1))]
+            part = "fitted on" if (p.name, pol) in fitted else ("held out" if fitted else "all")
+            rows.setdefault(f"{label}|{part}", []).append((pit, lo <= s.makespan <= hi, (hi - lo) / s.makespan))
+    print("| noise | runs | physics inside p5..p95 | PIT mean (0.5) | PIT in each third | KS D vs uniform | "
+          "band width / physics |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
+    for key, r in sorted(rows.items()):
+        label, part = key.split("|")
+        pits = sorted(x[0] for x in r)
+        m = len(pits)
+        ks = max(max(abs((i + 1) / m - v), abs(i / m - v)) for i, v in enumerate(pits))
+        thirds = [sum(lo <= v < hi for v in pits) for lo, hi in ((0, 1 / 3), (1 / 3, 2 / 3), (2 / 3, 1.01))]
+        print(f"| {label} ({part}) | {m} | {sum(x[1] for x in r)}/{m} | {statistics.fmean(pits):.2f} | "
+              f"{'/'.join(map(str, thirds))} | {ks:.2f} | {statistics.fmean(x[2] for x in r) * 100:.1f} % |")
+
+
+def _load(path: Path):
+    """The runs a `--save-runs` FILE holds."""
+    try:
+        with open(path, "rb") as f:
+            saved = pickle.load(f)
+    except (OSError, pickle.UnpicklingError, EOFError) as e:
+        raise SystemExit(f"{path}: cannot read saved runs: {getattr(e, 'strerror', None) or e}")
+    if not isinstance(saved, dict) or "kinematic_runs" not in saved:
+        raise SystemExit(f"{path}: not a file this benchmark's --save-runs wrote")
+    return saved["kinematic_runs"]
 
 
 def report(runs) -> None:

@@ -47,6 +47,15 @@ MOVES = ("pick", "place", "handoff", "open", "close")
 #: a plan with more tasks than this is timed by its manifests (a kinematic run plans
 #: every motion: seconds per task)
 KINEMATIC_MOST = 2000
+#: σ (%) per skill of physics' task durations about the kinematic ones (what
+#: `simulate --durations kinematic --noise calibrated` draws with): the RMS relative
+#: residual over the 25 fault-free physics runs of `benchmarks/kinematic_vs_physics.py
+#: --layouts 1` (the shipped plans and one layout per family; 118 picks, 110 places, 8
+#: handoffs, 7 opens, 7 closes). Most tasks match to the tick; a place differs when
+#: physics' object came to rest a little elsewhere and the set-down took another spot
+#: or posture (a third of the places, up to +27 %). Judged on the layouts of
+#: `--layouts 2` that set did not have (docs/physics.md).
+NOISE_PCT = {"pick": 0.8, "place": 5.4, "handoff": 0.0, "open": 0.4, "close": 0.4}
 #: bump when the model changes what it gives for the same inputs (invalidates caches)
 MODEL_VERSION = 1
 
@@ -284,7 +293,7 @@ def timed_of(plan: Plan, schedule) -> "Any":
             w = float(o.get("waited", 0.0))
             # the window physics measured includes the wait before it was granted
             zones[o["id"]] = (max(0.0, (z[0]) / s), min(1.0, (z[1] - w) / s))
-    return Timed("kinematic", secs, zones)
+    return Timed("kinematic", secs, zones, dict(NOISE_PCT))
 
 
 def kinematic_durations(plan: Plan, policy="online", *, key: str | None = None, use_disk: bool = True):
@@ -303,7 +312,7 @@ def kinematic_durations(plan: Plan, policy="online", *, key: str | None = None, 
         try:
             doc = json.loads(path.read_text())
             t = Timed(doc["model"], {int(k): float(v) for k, v in doc["seconds"].items()},
-                      {int(k): (float(v[0]), float(v[1])) for k, v in doc["zones"].items()})
+                      {int(k): (float(v[0]), float(v[1])) for k, v in doc["zones"].items()}, dict(NOISE_PCT))
             _MEMO[key] = t
             return t
         except (OSError, ValueError, KeyError, TypeError, IndexError):

@@ -61,11 +61,14 @@ class Timed:
     """Task durations from a source other than the skill manifests: `model` names it
     ("kinematic"); `seconds` task id → seconds of work (zone waits not included; a
     task not in it keeps its manifest duration); `zones` task id → (from, to), the
-    shares of those seconds it works over its work zone (`core.zones`)."""
+    shares of those seconds it works over its work zone (`core.zones`); `noise_pct`
+    skill → σ (%) of physics' durations about this source's, which `monte_carlo`
+    draws with for `noise_pct=CALIBRATED` (in place of the manifests' `noise_pct`)."""
 
     model: str
     seconds: dict[int, float]
     zones: dict[int, tuple[float, float]] = field(default_factory=dict)
+    noise_pct: dict[str, float] = field(default_factory=dict)
 
     def start(self, s: Start) -> Start:
         """`s` with this source's duration for its task (× the robot's speed is in it)."""
@@ -307,7 +310,8 @@ def monte_carlo(
     durations: Timed | None = None,
 ) -> Distribution:
     """`runs` dry runs with every duration scaled by (1 + Normal(0, noise_pct/100));
-    `noise_pct=CALIBRATED`: each skill's own σ (`skill_noise`); `faults`: each pick
+    `noise_pct=CALIBRATED`: each skill's own σ (`skill_noise`; with `durations`, that
+    source's own `noise_pct` where it has one); `faults`: each pick
     attempt fails with that probability and is retried up to `max_retries` times
     (`with_faults`; the faults are drawn from their own random stream, so adding them
     leaves the noise draws as they were), a run whose task fails for good counts as
@@ -316,7 +320,9 @@ def monte_carlo(
     when none did: an incomplete run's makespan is when it stopped, not a finish);
     `makespans` keeps every run's."""
     rng = random.Random(seed)
-    if noise_pct == CALIBRATED:
+    if noise_pct == CALIBRATED and durations is not None and durations.noise_pct:
+        perturb = noisy_by_skill(durations.noise_pct, rng)
+    elif noise_pct == CALIBRATED:
         perturb = noisy_by_skill(skill_noise(plan), rng)
     else:
         perturb = noisy(float(noise_pct), rng)
