@@ -118,6 +118,54 @@ def timing(plan_path: Path) -> dict[str, tuple[float, float]]:
     return out
 
 
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--layouts", type=int, default=1,
+                    help="layouts per shipped plan in each family (x3 for the generated families)")
+    ap.add_argument("--families", default=None,
+                    help="comma-separated families to run (shipped, shift, rotate, near-reach, shared, "
+                         "cups+cutlery); default all")
+    keep = ap.add_mutually_exclusive_group()
+    keep.add_argument("--save-runs", type=Path, metavar="FILE", help="also write the physics runs to FILE")
+    keep.add_argument("--load-runs", type=Path, metavar="FILE",
+                      help="take the physics runs from FILE (your own --save-runs: a pickle runs code as "
+                           "it loads) instead of running physics")
+    ap.add_argument("--reuse", type=Path, metavar="FILE",
+                    help="with --save-runs: take the runs FILE (an earlier --save-runs) has, run only the rest")
+    ap.add_argument("--no-timing", action="store_true", help="skip the cold/warm timing")
+    ap.add_argument("--noise-runs", type=int, default=400,
+                    help="the noise check's Monte Carlo runs per plan (0: no noise check)")
+    ap.add_argument("--fitted-on", type=Path, metavar="FILE",
+                    help="saved runs the noise σ (osdag.physics.kinematic.NOISE_PCT) were measured on: "
+                         "the noise check reports those and the others (held out) apart")
+    a = ap.parse_args()
+    only = None if a.families is None else set(a.families.split(","))
+    if a.load_runs:
+        runs = [r for r in _load(a.load_runs) if only is None or r[0] in only]
+    else:
+        t0 = time.perf_counter()
+        reuse = _load(a.reuse) if a.reuse else ()
+        runs = physics_runs(plans_to_run(a.layouts, only), reuse=reuse)
+        print(f"physics: {len(runs)} runs in {time.perf_counter() - t0:.0f} s wall", file=sys.stderr)
+        if a.save_runs:
+            with open(a.save_runs, "wb") as f:
+                pickle.dump({"kinematic_runs": runs, "layouts": a.layouts}, f)
+    report(runs)
+    if a.noise_runs:
+        print()
+        fitted = {(r[1].name, r[2]) for r in _load(a.fitted_on)} if a.fitted_on else set()
+        noise_check(runs, a.noise_runs, fitted)
+    if not a.no_timing:
+        print()
+        print(f"| kinematic dry run, wall / CPU s | cold: fresh `osdag simulate`, empty cache (≤ {COLD:g}) | "
+              f"warm: fresh process, cache filled | warm: in-process (≤ {WARM:g}) |")
+        print("| --- | --- | --- | --- |")
+        for path in PLANS:
+            t = timing(path)
+            cells = " | ".join(f"{t[k][0]:.2f} / {t[k][1]:.2f}" for k in ("cli cold", "cli warm", "in-process warm"))
+            print(f"| {path.stem} | {cells} |", flush=True)
+
+
 def noise_check(runs, n: int, fitted: set) -> None:
     """Does `--noise calibrated` spread like physics? Per online run, where physics'
     makespan falls in the kinematic Monte Carlo's distribution (its PIT: uniform on

@@ -195,3 +195,20 @@ def test_zone_windows_per_task_by_hand():
     assert timed.start(Start(t1, "arm_a", 0.0, 3.0)).duration == 7.0
     fixed = dataclasses.replace(t2, duration=2.0)
     assert timed.start(Start(fixed, "arm_b", 0.0, 2.0)).duration == 2.0
+
+
+def test_calibrated_noise_with_kinematic_durations_is_that_models_own_spread():
+    from osdag.run.sim import CALIBRATED, monte_carlo, skill_noise
+
+    plan = load_plan(TASK1)
+    with pytest.raises(Exception, match="no calibrated noise"):
+        skill_noise(plan)  # the shipped manifests carry no noise_pct: --noise calibrated needs --skills
+    secs = {t.id: 3.0 if t.action == "pick" else 4.0 for t in plan.tasks}
+    still = Timed("kinematic", secs, noise_pct={"pick": 0.0, "place": 0.0})
+    d = monte_carlo(plan, noise_pct=CALIBRATED, runs=30, durations=still)
+    assert d.minimum == d.maximum == 14.0  # each arm: pick 3 + place 4, twice; no spread
+    spread = Timed("kinematic", secs, noise_pct={"pick": 0.0, "place": 10.0})
+    d = monte_carlo(plan, noise_pct=CALIBRATED, runs=300, seed=2, durations=spread)
+    # each arm's two places: σ = 0.4·√2 = 0.57 s; the makespan is the later of two such
+    # arms, E[max] = 14 + σ/√π = 14.32 s (standard error over 300 runs ~0.03 s)
+    assert d.maximum > d.minimum + 1.0 and 14.15 < d.mean < 14.5
