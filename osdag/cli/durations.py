@@ -72,11 +72,16 @@ def resolve(plan, choice: str | None, skills: Path | None, policy: str, settings
         if choice == "kinematic":
             usage_error(f"--durations kinematic cannot time {plan.source or plan.name}: {why}")
         return "manifest", None, f"not kinematic: {why}"
+    import sys
+
     from osdag.errors import OsdagError
-    from osdag.physics.kinematic import kinematic_durations
+    from osdag.physics.kinematic import is_cached, kinematic_durations
     from osdag.policies.registry import make_policy
 
     key = policy + "".join(f";{k}={v}" for k, v in sorted((settings or {}).items()))
+    if sys.stderr.isatty() and not is_cached(plan, key):
+        print(f"timing {len(plan.tasks)} tasks by the motions the executor would run (kinematic; "
+              "cached for the next run) …", file=sys.stderr, flush=True)
     try:
         return "kinematic", kinematic_durations(plan, make_policy(policy, **(settings or {})), key=key), None
     except OsdagError as e:

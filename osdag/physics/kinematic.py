@@ -45,8 +45,8 @@ HANDLE_REACH = 0.04
 #: the skills the executor has handlers for (`skills.handler`)
 MOVES = ("pick", "place", "handoff", "open", "close")
 #: a plan with more tasks than this is timed by its manifests (a kinematic run plans
-#: every motion: seconds per task)
-KINEMATIC_MOST = 2000
+#: every motion, about 0.2 s of CPU a task)
+KINEMATIC_MOST = 200
 #: σ (%) per skill of physics' task durations about the kinematic ones (what
 #: `simulate --durations kinematic --noise calibrated` draws with): the RMS relative
 #: residual over the 25 fault-free physics runs of `benchmarks/kinematic_vs_physics.py
@@ -294,6 +294,12 @@ def timed_of(plan: Plan, schedule) -> "Any":
             # the window physics measured includes the wait before it was granted
             zones[o["id"]] = (max(0.0, (z[0]) / s), min(1.0, (z[1] - w) / s))
     return Timed("kinematic", secs, zones, dict(NOISE_PCT))
+
+
+def is_cached(plan: Plan, key: str) -> bool:
+    """Whether `kinematic_durations(plan, ..., key=key)` would answer from a cache."""
+    k = fingerprint(plan, key)
+    return k in _MEMO or (cache_dir() / f"{k}.json").is_file()
 
 
 def kinematic_durations(plan: Plan, policy="online", *, key: str | None = None, use_disk: bool = True):
