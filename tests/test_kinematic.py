@@ -132,6 +132,14 @@ def test_simulate_says_which_model_timed_it(cache):
     plain = simulate(load_plan(TASK1))
     assert man["makespan"] == pytest.approx(plain.makespan) and plain.extra["durations"] == "manifest"
     assert kin["makespan"] > man["makespan"] + 1.0  # the executor's motions take longer
+    # the lower bound is the one under the durations that timed the run: here the busier
+    # arm's four tasks back to back (each arm works alone: no zone is shared)
+    from osdag.physics.kinematic import kinematic_durations
+
+    secs = kinematic_durations(load_plan(TASK1)).seconds
+    busiest = max(sum(secs[t.id] for t in load_plan(TASK1).tasks if t.robot == r) for r in ("arm_a", "arm_b"))
+    assert kin["lower_bound"] == pytest.approx(busiest) and kin["makespan"] == pytest.approx(busiest)
+    assert kin["gap"] == 0.0 and man["lower_bound"] == pytest.approx(man["makespan"])
     text = CliRunner().invoke(app, ["simulate", str(TASK1)]).output
     assert "durations: kinematic (the motions the executor would run" in text
     r = CliRunner().invoke(app, ["simulate", str(TASK1), "--durations", "calibrated"])

@@ -478,6 +478,8 @@ def simulate(
     \b
     Examples:  osdag simulate plans/task4.yaml --policy fixed --gantt task4.png
                osdag simulate plans/task5.yaml --noise 10 --runs 500 --histogram mc.png
+               osdag simulate plans/task5.yaml --noise calibrated --runs 500   # kinematic: physics' own spread
+               osdag simulate plans/task5.yaml --durations manifest   # the skill manifests' times
                osdag simulate plans/task1.yaml --skills cal/skills --noise calibrated --faults 0.2 --runs 500
                osdag simulate plans/task5.yaml --trace task5.trace.json --csv task5.csv
                osdag simulate plans/human-robot.yaml --serve --speed 2   # live, in the browser
@@ -575,7 +577,15 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
     if sched.complete:  # how far above the best lower bound (issue: bounds for every plan)
         from osdag.policies.bounds import best_bound, gap
 
-        lb, g = gap(sched.makespan, p, max(best_bound(p), sched.extra.get("lower_bound", 0.0)))
+        if durations is None:
+            lb, g = gap(sched.makespan, p, max(best_bound(p), sched.extra.get("lower_bound", 0.0)))
+        else:  # the bound under the durations that timed the run (each task's own, as measured)
+            import dataclasses
+
+            timed_plan = dataclasses.replace(p, tasks=tuple(
+                dataclasses.replace(t, duration=durations.seconds[t.id]) if t.duration is None
+                and t.id in durations.seconds else t for t in p.tasks))
+            lb, g = gap(sched.makespan, timed_plan, best_bound(timed_plan))
         sched.extra["lower_bound"] = round(lb, 9)
         sched.extra["gap"] = round(g, 6) if g > 1e-9 else 0.0
     crit = critical_path_ids(p, sched)
