@@ -12,10 +12,13 @@ nothing by dynamics — each arm stands where its joint drives were told to be
 rigidly, an opening one sets it down on what is under it, a hand closed on a drawer's
 handle drags the tray (and what lies in it) along the slide. So every choice the
 executor makes (grasp, posture, path, spot, zone waits) and every timed phase is the
-executor's, by construction; what physics adds on top — the drives' tracking lag
-before an arm counts as arrived, fingers closing on an object at their drive's pace —
-is the drive model here (`DriveLag`), from the executor's own drive constants
-(`arm.ARM_DRIVE`, `arm.FINGER_DRIVE`) and the links' masses, not fitted to runs.
+executor's, by construction. What physics could add on top — the drives' tracking lag
+before an arm counts as arrived, fingers closing at their drive's pace — measured
+nothing: in physics runs of task1, task3 and task4 every `skills.follow` ended in its
+commanded ticks (no settle tick in 96 moves) and every `skills.grip` in its least time,
+as they do here. What differs is where physics lets things come to rest (a released
+object dragged a few millimetres by the opening fingers), which can tip a later choice
+(docs/physics.md, "Kinematic durations").
 
 `kinematic_durations(plan, policy)` gives a `run.sim.Timed` (per task: seconds of work
 without zone waits, and the share of them spent over a work zone), cached by what
