@@ -102,22 +102,36 @@ def test_durations_are_cached_in_memory_and_on_disk(cache, monkeypatch):
     assert kinematic.fingerprint(plan, "fixed") != kinematic.fingerprint(plan, "online")
 
 
-def test_the_dry_run_with_kinematic_durations_is_the_kinematic_schedule(cache):
+def test_the_dry_run_with_kinematic_durations_is_the_kinematic_schedule(cache, monkeypatch):
     pytest.importorskip("sapien")
     from osdag.physics.kinematic import kinematic_durations, kinematic_run
 
-    plan = load_plan(TASK1)
-    run = kinematic_run(plan).schedule
-    dry = simulate(plan, durations=kinematic_durations(plan))
+    # task5: arm_b's handoff (task 6) waits at the shared stand while arm_a picks there
+    plan = load_plan(ROOT / "plans" / "task5.yaml")
+    res = kinematic_run(plan)
+    run = res.schedule
+    timed = kinematic_durations(plan)
+    dry = simulate(plan, durations=timed)
     assert dry.extra["durations"] == "kinematic"
     assert [(t.id, t.robot) for t in dry.tasks] == [(t.id, t.robot) for t in run.tasks]
     for a, b in zip(dry.tasks, run.tasks):
         assert (a.start, a.end) == pytest.approx((b.start, b.end), abs=1e-6)
+    waited = {o["id"]: o["waited"] for o in res.outcomes}
+    assert waited[6] > 3.0 and 6 in timed.zones  # the wait the executor's acquire measured ...
+    six = next(t for t in dry.tasks if t.id == 6)  # ... the dry run's ZoneBook gives again
+    assert six.end - six.start == pytest.approx(timed.seconds[6] + waited[6], abs=1e-6)
     # a Monte Carlo of 200 runs costs no second kinematic run, and spreads around it
+    from osdag.physics import kinematic
     from osdag.run.sim import monte_carlo
 
+    one = simulate(plan, durations=kinematic_durations(plan)).makespan
+
+    def no_run(*_a, **_k):
+        raise AssertionError("a second kinematic run")
+
+    monkeypatch.setattr(kinematic, "kinematic_run", no_run)
     d = monte_carlo(plan, noise_pct=5, runs=200, durations=kinematic_durations(plan))
-    assert abs(d.mean - run.makespan) / run.makespan < 0.03
+    assert d.runs == 200 and abs(d.mean - one) / one < 0.03 and d.maximum > d.minimum
 
 
 def test_simulate_says_which_model_timed_it(cache):
