@@ -15,8 +15,14 @@ Physics is the expensive part (minutes on 2 shared cores): `--save-runs FILE` ke
 runs, `--load-runs FILE` compares against them again (a change to the dry run only;
 a change to physics needs the runs made again).
 
-Run: python benchmarks/kinematic_vs_physics.py [--layouts 1] [--save-runs F | --load-runs F]
-     [--families shipped,shift,...] [--no-timing] [--noise]
+The noise check: where each physics makespan falls in `--noise calibrated`'s Monte
+Carlo (its PIT, uniform when the spread is right; inside p5..p95 90 % of the time), the
+runs the σ were measured on (`--fitted-on`) and the others apart, against a flat 10 %.
+
+Run: python benchmarks/kinematic_vs_physics.py [--layouts 1] [--save-runs F [--reuse F0] | --load-runs F]
+     [--families shipped,shift,...] [--no-timing] [--noise-runs 400] [--fitted-on F0]
+(docs/physics.md's numbers: --layouts 1 --save-runs F0, then --layouts 2 --reuse F0
+--save-runs F, then --load-runs F --noise-runs 200 --fitted-on F0)
 """
 
 from __future__ import annotations
