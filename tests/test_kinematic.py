@@ -234,3 +234,52 @@ def test_calibrated_noise_with_kinematic_durations_is_that_models_own_spread():
     # each arm's two places: σ = 0.4·√2 = 0.57 s; the makespan is the later of two such
     # arms, E[max] = 14 + σ/√π = 14.32 s (standard error over 300 runs ~0.03 s)
     assert d.maximum > d.minimum + 1.0 and 14.15 < d.mean < 14.5
+
+
+def test_a_place_lasts_the_sum_of_its_motions_each_timed_from_its_own_waypoints(cache, monkeypatch):
+    pytest.importorskip("sapien")
+    import numpy as np
+
+    from osdag.physics import skills
+    from osdag.physics.kinematic import kinematic_run
+    from osdag.physics.motion import path_seconds
+
+    base = load_plan(TASK1)
+    plan = dataclasses.replace(base, tasks=(Task(1, "arm_a", "pick", "red_cube"),
+                                            Task(2, "arm_a", "place", "red_cube", "red_bowl", (1,))))
+    moves, grips = [], []
+    follow, grip = skills.follow, skills.grip
+
+    def record_follow(world, arm, waypoints, seconds, what="its goal", settle=1.0):
+        moves.append((world.now, arm, [np.asarray(q, dtype=float) for q in waypoints], seconds))
+        return (yield from follow(world, arm, waypoints, seconds, what, settle))
+
+    def record_grip(world, arm, fraction, least=0.25):
+        grips.append((world.now, least))
+        return (yield from grip(world, arm, fraction, least))
+
+    monkeypatch.setattr(skills, "follow", record_follow)
+    monkeypatch.setattr(skills, "grip", record_grip)
+    res = kinematic_run(plan)
+    place = next(o for o in res.outcomes if o["id"] == 2)
+    assert place["status"] == "done" and place["waited"] == 0.0
+    began = next(t.start for t in res.schedule.tasks if t.id == 2)
+    dt = res.world.tick
+
+    def hand_at(arm, q):  # the grasp frame where joints `q` put it (forward kinematics)
+        arm.pin.compute_forward_kinematics(arm.seeded(q))
+        return np.asarray(arm.pin.get_link_pose(arm.ee_index).p, dtype=float)
+    ticks = 0
+    for _t, arm, qs, seconds in (m for m in moves if m[0] >= began - 1e-9):
+        joint = path_seconds(arm, qs)
+        metres = float(np.linalg.norm(hand_at(arm, qs[-1]) - hand_at(arm, qs[0])))
+        # a joint move (`joint_move`) or a straight line (`follow_line`), timed the second way
+        ways = (max(skills.JOINT_MOVE_MIN, joint), max(skills.line_seconds(metres), joint))
+        assert min(abs(seconds - w) for w in ways) < 0.02, (seconds, ways)
+        ticks += _ticks(seconds, dt)
+    opening = [g for g in grips if g[0] >= began - 1e-9]
+    assert len(opening) == 1  # the release: at least 0.25 s, then one tick more
+    ticks += int(math.ceil(opening[0][1] / dt)) + 1
+    ticks += round(0.2 / dt)  # the pause before the place reports
+    assert place["seconds"] == pytest.approx(ticks * dt, abs=1e-6)
+    assert len([m for m in moves if m[0] >= began - 1e-9]) >= 4  # rise?, over, down, up, home
