@@ -102,22 +102,36 @@ def test_durations_are_cached_in_memory_and_on_disk(cache, monkeypatch):
     assert kinematic.fingerprint(plan, "fixed") != kinematic.fingerprint(plan, "online")
 
 
-def test_the_dry_run_with_kinematic_durations_is_the_kinematic_schedule(cache):
+def test_the_dry_run_with_kinematic_durations_is_the_kinematic_schedule(cache, monkeypatch):
     pytest.importorskip("sapien")
     from osdag.physics.kinematic import kinematic_durations, kinematic_run
 
-    plan = load_plan(TASK1)
-    run = kinematic_run(plan).schedule
-    dry = simulate(plan, durations=kinematic_durations(plan))
+    # task5: arm_b's handoff (task 6) waits at the shared stand while arm_a picks there
+    plan = load_plan(ROOT / "plans" / "task5.yaml")
+    res = kinematic_run(plan)
+    run = res.schedule
+    timed = kinematic_durations(plan)
+    dry = simulate(plan, durations=timed)
     assert dry.extra["durations"] == "kinematic"
     assert [(t.id, t.robot) for t in dry.tasks] == [(t.id, t.robot) for t in run.tasks]
     for a, b in zip(dry.tasks, run.tasks):
         assert (a.start, a.end) == pytest.approx((b.start, b.end), abs=1e-6)
+    waited = {o["id"]: o["waited"] for o in res.outcomes}
+    assert waited[6] > 3.0 and 6 in timed.zones  # the wait the executor's acquire measured ...
+    six = next(t for t in dry.tasks if t.id == 6)  # ... the dry run's ZoneBook gives again
+    assert six.end - six.start == pytest.approx(timed.seconds[6] + waited[6], abs=1e-6)
     # a Monte Carlo of 200 runs costs no second kinematic run, and spreads around it
+    from osdag.physics import kinematic
     from osdag.run.sim import monte_carlo
 
+    one = simulate(plan, durations=kinematic_durations(plan)).makespan
+
+    def no_run(*_a, **_k):
+        raise AssertionError("a second kinematic run")
+
+    monkeypatch.setattr(kinematic, "kinematic_run", no_run)
     d = monte_carlo(plan, noise_pct=5, runs=200, durations=kinematic_durations(plan))
-    assert abs(d.mean - run.makespan) / run.makespan < 0.03
+    assert d.runs == 200 and abs(d.mean - one) / one < 0.03 and d.maximum > d.minimum
 
 
 def test_simulate_says_which_model_timed_it(cache):
@@ -132,6 +146,14 @@ def test_simulate_says_which_model_timed_it(cache):
     plain = simulate(load_plan(TASK1))
     assert man["makespan"] == pytest.approx(plain.makespan) and plain.extra["durations"] == "manifest"
     assert kin["makespan"] > man["makespan"] + 1.0  # the executor's motions take longer
+    # the lower bound is the one under the durations that timed the run: here the busier
+    # arm's four tasks back to back (each arm works alone: no zone is shared)
+    from osdag.physics.kinematic import kinematic_durations
+
+    secs = kinematic_durations(load_plan(TASK1)).seconds
+    busiest = max(sum(secs[t.id] for t in load_plan(TASK1).tasks if t.robot == r) for r in ("arm_a", "arm_b"))
+    assert kin["lower_bound"] == pytest.approx(busiest) and kin["makespan"] == pytest.approx(busiest)
+    assert kin["gap"] == 0.0 and man["lower_bound"] == pytest.approx(man["makespan"])
     text = CliRunner().invoke(app, ["simulate", str(TASK1)]).output
     assert "durations: kinematic (the motions the executor would run" in text
     r = CliRunner().invoke(app, ["simulate", str(TASK1), "--durations", "calibrated"])
@@ -195,3 +217,69 @@ def test_zone_windows_per_task_by_hand():
     assert timed.start(Start(t1, "arm_a", 0.0, 3.0)).duration == 7.0
     fixed = dataclasses.replace(t2, duration=2.0)
     assert timed.start(Start(fixed, "arm_b", 0.0, 2.0)).duration == 2.0
+
+
+def test_calibrated_noise_with_kinematic_durations_is_that_models_own_spread():
+    from osdag.run.sim import CALIBRATED, monte_carlo, skill_noise
+
+    plan = load_plan(TASK1)
+    with pytest.raises(Exception, match="no calibrated noise"):
+        skill_noise(plan)  # the shipped manifests carry no noise_pct: --noise calibrated needs --skills
+    secs = {t.id: 3.0 if t.action == "pick" else 4.0 for t in plan.tasks}
+    still = Timed("kinematic", secs, noise_pct={"pick": 0.0, "place": 0.0})
+    d = monte_carlo(plan, noise_pct=CALIBRATED, runs=30, durations=still)
+    assert d.minimum == d.maximum == 14.0  # each arm: pick 3 + place 4, twice; no spread
+    spread = Timed("kinematic", secs, noise_pct={"pick": 0.0, "place": 10.0})
+    d = monte_carlo(plan, noise_pct=CALIBRATED, runs=300, seed=2, durations=spread)
+    # each arm's two places: σ = 0.4·√2 = 0.57 s; the makespan is the later of two such
+    # arms, E[max] = 14 + σ/√π = 14.32 s (standard error over 300 runs ~0.03 s)
+    assert d.maximum > d.minimum + 1.0 and 14.15 < d.mean < 14.5
+
+
+def test_a_place_lasts_the_sum_of_its_motions_each_timed_from_its_own_waypoints(cache, monkeypatch):
+    pytest.importorskip("sapien")
+    import numpy as np
+
+    from osdag.physics import skills
+    from osdag.physics.kinematic import kinematic_run
+    from osdag.physics.motion import path_seconds
+
+    base = load_plan(TASK1)
+    plan = dataclasses.replace(base, tasks=(Task(1, "arm_a", "pick", "red_cube"),
+                                            Task(2, "arm_a", "place", "red_cube", "red_bowl", (1,))))
+    moves, grips = [], []
+    follow, grip = skills.follow, skills.grip
+
+    def record_follow(world, arm, waypoints, seconds, what="its goal", settle=1.0):
+        moves.append((world.now, arm, [np.asarray(q, dtype=float) for q in waypoints], seconds))
+        return (yield from follow(world, arm, waypoints, seconds, what, settle))
+
+    def record_grip(world, arm, fraction, least=0.25):
+        grips.append((world.now, least))
+        return (yield from grip(world, arm, fraction, least))
+
+    monkeypatch.setattr(skills, "follow", record_follow)
+    monkeypatch.setattr(skills, "grip", record_grip)
+    res = kinematic_run(plan)
+    place = next(o for o in res.outcomes if o["id"] == 2)
+    assert place["status"] == "done" and place["waited"] == 0.0
+    began = next(t.start for t in res.schedule.tasks if t.id == 2)
+    dt = res.world.tick
+
+    def hand_at(arm, q):  # the grasp frame where joints `q` put it (forward kinematics)
+        arm.pin.compute_forward_kinematics(arm.seeded(q))
+        return np.asarray(arm.pin.get_link_pose(arm.ee_index).p, dtype=float)
+    ticks = 0
+    for _t, arm, qs, seconds in (m for m in moves if m[0] >= began - 1e-9):
+        joint = path_seconds(arm, qs)
+        metres = float(np.linalg.norm(hand_at(arm, qs[-1]) - hand_at(arm, qs[0])))
+        # a joint move (`joint_move`) or a straight line (`follow_line`), timed the second way
+        ways = (max(skills.JOINT_MOVE_MIN, joint), max(skills.line_seconds(metres), joint))
+        assert min(abs(seconds - w) for w in ways) < 0.02, (seconds, ways)
+        ticks += _ticks(seconds, dt)
+    opening = [g for g in grips if g[0] >= began - 1e-9]
+    assert len(opening) == 1  # the release: at least 0.25 s, then one tick more
+    ticks += int(math.ceil(opening[0][1] / dt)) + 1
+    ticks += round(0.2 / dt)  # the pause before the place reports
+    assert place["seconds"] == pytest.approx(ticks * dt, abs=1e-6)
+    assert len([m for m in moves if m[0] >= began - 1e-9]) >= 4  # rise?, over, down, up, home

@@ -12,10 +12,13 @@ nothing by dynamics — each arm stands where its joint drives were told to be
 rigidly, an opening one sets it down on what is under it, a hand closed on a drawer's
 handle drags the tray (and what lies in it) along the slide. So every choice the
 executor makes (grasp, posture, path, spot, zone waits) and every timed phase is the
-executor's, by construction; what physics adds on top — the drives' tracking lag
-before an arm counts as arrived, fingers closing on an object at their drive's pace —
-is the drive model here (`DriveLag`), from the executor's own drive constants
-(`arm.ARM_DRIVE`, `arm.FINGER_DRIVE`) and the links' masses, not fitted to runs.
+executor's, by construction. What physics could add on top — the drives' tracking lag
+before an arm counts as arrived, fingers closing at their drive's pace — measured
+nothing: in physics runs of task1, task3 and task4 every `skills.follow` ended in its
+commanded ticks (no settle tick in 96 moves) and every `skills.grip` in its least time,
+as they do here. What differs is where physics lets things come to rest (a released
+object dragged a few millimetres by the opening fingers), which can tip a later choice
+(docs/physics.md, "Kinematic durations").
 
 `kinematic_durations(plan, policy)` gives a `run.sim.Timed` (per task: seconds of work
 without zone waits, and the share of them spent over a work zone), cached by what
@@ -45,8 +48,17 @@ HANDLE_REACH = 0.04
 #: the skills the executor has handlers for (`skills.handler`)
 MOVES = ("pick", "place", "handoff", "open", "close")
 #: a plan with more tasks than this is timed by its manifests (a kinematic run plans
-#: every motion: seconds per task)
-KINEMATIC_MOST = 2000
+#: every motion, about 0.2 s of CPU a task)
+KINEMATIC_MOST = 200
+#: σ (%) per skill of physics' task durations about the kinematic ones (what
+#: `simulate --durations kinematic --noise calibrated` draws with): the RMS relative
+#: residual over the 25 fault-free physics runs of `benchmarks/kinematic_vs_physics.py
+#: --layouts 1` (the shipped plans and one layout per family; 118 picks, 110 places, 8
+#: handoffs, 7 opens, 7 closes). Most tasks match to the tick; a place differs when
+#: physics' object came to rest a little elsewhere and the set-down took another spot
+#: or posture (a third of the places, up to +27 %). Judged on the layouts of
+#: `--layouts 2` that set did not have (docs/physics.md).
+NOISE_PCT = {"pick": 0.8, "place": 5.4, "handoff": 0.0, "open": 0.4, "close": 0.4}
 #: bump when the model changes what it gives for the same inputs (invalidates caches)
 MODEL_VERSION = 1
 
@@ -284,7 +296,13 @@ def timed_of(plan: Plan, schedule) -> "Any":
             w = float(o.get("waited", 0.0))
             # the window physics measured includes the wait before it was granted
             zones[o["id"]] = (max(0.0, (z[0]) / s), min(1.0, (z[1] - w) / s))
-    return Timed("kinematic", secs, zones)
+    return Timed("kinematic", secs, zones, dict(NOISE_PCT))
+
+
+def is_cached(plan: Plan, key: str) -> bool:
+    """Whether `kinematic_durations(plan, ..., key=key)` would answer from a cache."""
+    k = fingerprint(plan, key)
+    return k in _MEMO or (cache_dir() / f"{k}.json").is_file()
 
 
 def kinematic_durations(plan: Plan, policy="online", *, key: str | None = None, use_disk: bool = True):
@@ -303,7 +321,7 @@ def kinematic_durations(plan: Plan, policy="online", *, key: str | None = None, 
         try:
             doc = json.loads(path.read_text())
             t = Timed(doc["model"], {int(k): float(v) for k, v in doc["seconds"].items()},
-                      {int(k): (float(v[0]), float(v[1])) for k, v in doc["zones"].items()})
+                      {int(k): (float(v[0]), float(v[1])) for k, v in doc["zones"].items()}, dict(NOISE_PCT))
             _MEMO[key] = t
             return t
         except (OSError, ValueError, KeyError, TypeError, IndexError):
