@@ -16,11 +16,9 @@ import pytest
 # action across exec, an ignored signal would stay ignored).
 signal.signal(signal.SIGINT, signal.default_int_handler)
 
-# `osdag simulate` times a plan with physics geometry by the executor's motions
-# (`--durations kinematic`) by default; the tests that quote FORMATS.md's manifest
-# makespans (22.57 s for task5, ...) keep the manifests unless they ask otherwise, as
-# subprocesses they start do (tests/test_kinematic.py clears it to test the default)
-os.environ.setdefault("OSDAG_DURATIONS", "manifest")
+# a user's OSDAG_DURATIONS=kinematic must not change the makespans the tests work out
+# by FORMATS.md's formula (tests/test_kinematic.py sets it where it tests it)
+os.environ.pop("OSDAG_DURATIONS", None)
 
 ROOT = Path(__file__).resolve().parent.parent
 SHARED = ROOT.parent / "shared"

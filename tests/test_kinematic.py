@@ -136,12 +136,15 @@ def test_the_dry_run_with_kinematic_durations_is_the_kinematic_schedule(cache, m
 
 def test_simulate_says_which_model_timed_it(cache):
     pytest.importorskip("sapien")
-    r = CliRunner().invoke(app, ["simulate", str(TASK1), "--json"])
+    r = CliRunner().invoke(app, ["simulate", str(TASK1), "--json", "--durations", "kinematic"])
     assert r.exit_code == 0, r.output
     kin = json.loads(r.output)
     assert kin["durations"] == "kinematic"
     man = json.loads(CliRunner().invoke(app, ["simulate", str(TASK1), "--json", "--durations", "manifest"]).output)
     assert man["durations"] == "manifest"
+    # the default is the contract's formula (FORMATS.md), whatever is installed
+    default = json.loads(CliRunner().invoke(app, ["simulate", str(TASK1), "--json"]).output)
+    assert default["durations"] == "manifest" and default["makespan"] == man["makespan"]
     # FORMATS.md's formula: task 1 is a pick 0.25 m... by its manifest, as before
     plain = simulate(load_plan(TASK1))
     assert man["makespan"] == pytest.approx(plain.makespan) and plain.extra["durations"] == "manifest"
@@ -154,7 +157,7 @@ def test_simulate_says_which_model_timed_it(cache):
     busiest = max(sum(secs[t.id] for t in load_plan(TASK1).tasks if t.robot == r) for r in ("arm_a", "arm_b"))
     assert kin["lower_bound"] == pytest.approx(busiest) and kin["makespan"] == pytest.approx(busiest)
     assert kin["gap"] == 0.0 and man["lower_bound"] == pytest.approx(man["makespan"])
-    text = CliRunner().invoke(app, ["simulate", str(TASK1)]).output
+    text = CliRunner().invoke(app, ["simulate", str(TASK1)], env={"OSDAG_DURATIONS": "kinematic"}).output
     assert "durations: kinematic (the motions the executor would run" in text
     r = CliRunner().invoke(app, ["simulate", str(TASK1), "--durations", "calibrated"])
     assert r.exit_code == 2 and "--durations calibrated times the run by the models in --skills DIR" in r.output
@@ -180,7 +183,7 @@ def _work_plan(folder):
 
 def test_a_plan_without_motions_keeps_the_manifests_and_never_imports_sapien(cache, tmp_path):
     plan = _work_plan(tmp_path)
-    r = CliRunner().invoke(app, ["simulate", str(plan), "--json"])
+    r = CliRunner().invoke(app, ["simulate", str(plan), "--json"], env={"OSDAG_DURATIONS": "kinematic"})
     assert r.exit_code == 0, r.output
     out = json.loads(r.output)
     assert out["durations"] == "manifest" and out["makespan"] == 3.0  # 2 × base 1.5

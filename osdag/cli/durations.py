@@ -2,16 +2,15 @@
 
 * `kinematic` — each task timed by the motion the executor would run
   (`osdag.physics.kinematic`: the same grasps, IK, paths and phases as `osdag execute`,
-  no physics stepping; cached, so repeated and Monte Carlo runs cost one). The default
-  where the plan's tasks are all physics skills and the physics extra is installed.
-* `manifest` — the skill manifests' duration models (FORMATS.md's formula). The default
-  otherwise: a plan of skills physics has no motion for (a 100k-task `work` plan) never
-  imports sapien.
+  no physics stepping; cached, so repeated and Monte Carlo runs cost one). Asked for
+  with `--durations kinematic`, or made the default with `OSDAG_DURATIONS=kinematic`
+  (then a plan it cannot time — skills with no motion in physics, a person, no sapien —
+  falls back to the manifests, and the output says why).
+* `manifest` — the skill manifests' duration models: the formula of the file and CLI
+  contract (a task's `duration`, else `(base + per_metre × distance) × speed`), which
+  scripts outside the project rely on, so it is the default; it never imports sapien.
 * `calibrated` — the models in `--skills DIR` (what `osdag calibrate` wrote); the default
   with `--skills`.
-
-`OSDAG_DURATIONS` (one of the three) sets the default instead, for scripts that want
-FORMATS.md's manifest durations whatever the plan (the test suite sets `manifest`).
 
 The run lies in this layer because `run/` may not import `physics/`: the CLI asks
 physics for the durations and hands them to the dry run (`run.sim.Timed`).
@@ -53,11 +52,15 @@ def resolve(plan, choice: str | None, skills: Path | None, policy: str, settings
 
     from osdag.cli.app import usage_error
 
+    preferred = None  # a default asked for by OSDAG_DURATIONS: falls back where it cannot time the plan
     if choice is None and os.environ.get(ENV):
         env = os.environ[ENV].strip().lower()
         if env not in CHOICES:
             usage_error(f"{ENV}={os.environ[ENV]!r}: choose kinematic, manifest or calibrated")
-        choice = env if env != "calibrated" or skills is not None else None
+        if env == "kinematic":
+            preferred = env
+        elif env != "calibrated" or skills is not None:
+            choice = env
     if choice == "calibrated" and skills is None:
         usage_error("--durations calibrated times the run by the models in --skills DIR (what "
                     "`osdag calibrate` wrote): add --skills DIR, or choose kinematic or manifest")
@@ -65,6 +68,8 @@ def resolve(plan, choice: str | None, skills: Path | None, policy: str, settings
         return choice, None, None
     if choice is None and skills is not None:
         return "calibrated", None, None
+    if choice is None and preferred is None:  # the contract's formula
+        return "manifest", None, None
     from osdag.physics.kinematic import why_not
 
     why = why_not(plan)
