@@ -90,6 +90,48 @@ def _conditions(rd: Reading, words, policy_clauses=()) -> None:
                 break
 
 
+#: verbs that take things out or repeat an action the words do not spell out
+OUT_VERBS = frozenset("remove unpack unload empty".split())
+
+
+def _unplannable(rd: Reading, words) -> None:
+    """'take it out again', 'remove the apple', 'do the same for the others': nothing here
+    plans taking things out, or repeats an action the words do not spell out."""
+    for k, w in enumerate(words):
+        what = None
+        if w in OUT_VERBS or (w in ("take", "get", "pull", "lift") and "out" in words[k + 1:k + 5]):
+            what = "taking things out"
+        elif w == "same" and k and words[k - 1] == "the" and words[k + 1:k + 2] and words[k + 1] in ("for", "with", "to", ".", ",") \
+                or (w == "same" and words[k - 2:k] == ["do", "the"]):
+            what = "repeating what 'the same' means"
+        if what is None:
+            continue
+        end = k
+        while end < len(words) and words[end] not in (",", ".", ";", "!", "?"):
+            end += 1
+        phrase = _verbatim(rd.instruction, " ".join(words[max(0, k - 1) if w == "same" else k:end]))
+        rd.questions.append(Question(f"if:{k}", "members", phrase, (), many=True, user="unknown",
+                                     text=f"I cannot plan {what} ('{phrase}'): answer 'none' to plan "
+                                          f"without it, or say it another way"))
+        return
+
+
+def _conflicting_places(rd: Reading) -> None:
+    """'the red cube in the blue bowl and the red cube in the green bowl': which one?"""
+    seen: dict[str, str] = {}
+    for t, p in rd._place_of.items():
+        place = rd.refs[p]
+        if rd.refs[t].role != "theme" or len(place.objects) != 1 or place.relation:
+            continue
+        for o in rd.refs[t].objects:
+            if o in seen and seen[o] != place.objects[0]:
+                opts = (seen[o], place.objects[0])
+                rd.questions.append(Question(f"conflict:{o}", "members", o, opts, many=False, user="ambiguous",
+                                             text=f"{o} is to go into {opts[0]} and into {opts[1]}: which one?"))
+                return
+            seen.setdefault(o, place.objects[0])
+
+
 def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     """What the words leave open. A phrase with a head no kind of the scene has ("the
     fruit") is for a model (word knowledge); a singular phrase several objects fit ("the
@@ -102,6 +144,8 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     kept = {o for r in rd.refs if r.role == "negated" and r.how in ("id", "kind", "synonym", "context")
             for o in r.objects}
     _conditions(rd, words)
+    _unplannable(rd, words)
+    _conflicting_places(rd)
     for k in range(len(words) - 1):  # "where the red cube was": a place the scene does not name
         if words[k] == "where" and words[k + 1] in ("the", "a", "an") and k and words[k - 1] not in ("leave", "keep"):
             end = k

@@ -262,7 +262,10 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
         plural = _is_plural(words[b]) or quant or words[b] == "ones" or len(colours) > 1
         r = Ref(start, b, " ".join(words[start:b + 1]), head=" ".join(head), plural=plural, how=how)
         r.vague = tuple(reversed(vague))
-        if objs is not None:
+        if objs is not None and colours and any(lex.colour[o] and lex.colour[o] not in colours for o in objs):
+            # "the green apple" where the apple is red: no such thing here (asked)
+            r.how, r.head, r.objects, r.candidates = "kind", lex.kind[objs[0]], (), ()
+        elif objs is not None:
             r.objects = objs
         elif how == "kind":
             found, r.how = lex.by_kind(head)

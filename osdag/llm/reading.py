@@ -141,6 +141,13 @@ class Reading:
         extra_places: dict[str, str] = {}
         for q in self.questions:
             got = tuple(answers.get(q.key, ()))
+            if q.key.startswith("conflict:"):  # the one place the user chose for it
+                o = q.key.split(":", 1)[1]
+                for t in [t for t in list(out._place_of) if o in out.refs[t].objects]:
+                    del out._place_of[t]
+                if got:
+                    extra_places[o] = got[0]
+                continue
             if q.key.startswith("where:"):  # "… where the red cube was": the place the user named
                 _, k, end = q.key.split(":")
                 inside = [r for r in out.refs if int(k) < r.first < int(end)]
