@@ -326,3 +326,11 @@ def test_ollama_too_is_cut_off_at_the_timeout(tmp_path):
         seconds = time.monotonic() - t0
     clean_refusal(r, out, "did not answer within 3 s")
     assert seconds < 3 + 15, seconds
+
+
+@pytest.mark.parametrize("first", ["osdag.llm.openai_backend", "osdag.llm.deadline", "osdag.llm.backends"])
+def test_the_backend_modules_import_in_any_order(first):
+    r = subprocess.run([sys.executable, "-c", f"import {first}; from osdag.llm.backends import OpenAIBackend, "
+                        "make_backend; print(OpenAIBackend.__module__)"], capture_output=True, text=True,
+                       timeout=60, env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    assert r.returncode == 0 and r.stdout.strip() == "osdag.llm.openai_backend", r.stderr

@@ -548,6 +548,8 @@ def make_backend(cfg: dict[str, Any]) -> Backend:
     if name == "ollama":
         return OllamaBackend(model, **kw)
     if name == "openai":
+        from osdag.llm.openai_backend import OpenAIBackend
+
         return OpenAIBackend(model, max_tokens=cfg.get("max_tokens"), **kw)
     if name == "llamacpp":
         return LlamaCppBackend(model, gguf=cfg.get("gguf"), threads=cfg.get("threads"),
@@ -557,4 +559,11 @@ def make_backend(cfg: dict[str, Any]) -> Backend:
     raise LLMError(f"unknown backend {name!r} (known: {', '.join(BACKENDS)})")
 
 
-from osdag.llm.openai_backend import OpenAIBackend  # noqa: E402  (the HTTP side: its own module)
+def __getattr__(name: str):
+    """`OpenAIBackend` lives in `osdag.llm.openai_backend` (the HTTP side); imported when
+    asked for, so that either module may be imported first."""
+    if name == "OpenAIBackend":
+        from osdag.llm.openai_backend import OpenAIBackend
+
+        return OpenAIBackend
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
