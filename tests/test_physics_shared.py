@@ -159,3 +159,14 @@ def test_a_grasp_whose_hand_meets_a_wall_is_refused():
     g, rise, plan = skills.choose_grasp(w, arm, "red_cube")
     assert g is not None and g.label != straight.label
     assert motion.first_blocked(arm, [plan[0][arm.arm_idx], *plan[1]], around, fingers=False) is None
+
+
+def test_a_cube_17_cm_from_the_base_is_grasped_with_the_hand_tilted_more():
+    """near-base~102 at P = 0.2: a faulted lift dragged the cube to 16.6 cm from arm_a's
+    base, where no grasp tilted 0.5 rad or less has IK and a descent: three retries
+    "no grasp ... 10 with no IK solution or descent", the task failed. The hand may
+    tilt 0.7 rad too (tried last, by cost), and the cube is taken."""
+    r = Robot("arm_a", "manipulator", (0.0, -0.5, 0.0), 0.85, ("pick", "place"))
+    w = build(Scene("near", (r,), (SceneObject("red_cube", "cube", (-0.1223, -0.3877, 0.02)),), {}))
+    g, _rise, _plan = skills.choose_grasp(w, w.arms["arm_a"], "red_cube")
+    assert g is not None and abs(g.tilt) == pytest.approx(0.7)

@@ -34,7 +34,8 @@ from osdag.physics.footprint import TOLERANCE, Box, penetration
 from osdag.shapes import shape_of
 
 #: tilts (rad) of the hand about the fingers' closing direction, straight down first
-GRASP_TILTS = (0.0, 0.3, -0.3, 0.5, -0.5)
+#: (0.7: a cube 16.6 cm from the base has no grasp tilted less, issue 27's near-base layouts)
+GRASP_TILTS = (0.0, 0.3, -0.3, 0.5, -0.5, 0.7, -0.7)
 #: a finger pad, in the grasp frame: its half extents (along the hand, across it, up),
 #: its centre's height above the grasp point and its distance out from the middle when
 #: the hand is open (the Panda: 4 cm per finger)
