@@ -12,6 +12,8 @@ The parts, by concern:
   contacts, "is it in", free spots, work zones, unmet goals);
 * `build` — an osdag `Scene` made into a `PhysicsWorld`, one builder per shape;
 * `colors`, `render`, `record` — pictures (`--record`), with no physical effect;
+* `motion`, `lines`, `choose`, `share` — collision-aware joint motion, planned straight
+  lines, the choice of a grasp and a set-down spot, arms that wait for each other;
 * `skills` — the skill handlers, step-wise state machines whose durations emerge from
   the physics clock and whose outcomes are judged from the physics state;
 * `human` — a person's tasks in a physics run;

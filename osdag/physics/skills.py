@@ -44,6 +44,7 @@ from osdag.physics.arm import Arm
 from osdag.physics.geometry import hand_tilt, hand_yaw
 from osdag.physics import motion
 from osdag.physics.motion import path_seconds
+from osdag.physics.share import SHARE_WAIT, clear_path, wait_clear  # noqa: F401
 # the planning halves, re-exported: skills.plan_descent, skills.choose_grasp, ... as before
 from osdag.physics.lines import (  # noqa: F401
     APPROACH, DESCENT_STEP, LINE_MIN, LINE_SPEED, MAX_JUMP, SLOW_LINE, line_seconds, plan_descent, plan_line)
@@ -59,16 +60,10 @@ CARRY_CLEARANCE = 0.10
 #: how long (s) the arm lowering an object to its release height waits to arrive there
 #: before it lets go (blocked by the floor a few millimetres early, it would wait 1 s)
 RELEASE_SETTLE = 0.25
-#: whether a failed arm goes home after letting go, before the retry (it was off while
-#: arms planned only against where the others stood: a fold-back swept through the other
-#: arm's workspace in shared-container scenes; now its move waits for the others'
-#: committed motions, `joint_move`)
+#: whether a failed arm goes home after letting go, before the retry (off while arms
+#: planned only against where the others stood: a fold-back swept through the other
+#: arm's workspace; now the move waits for the others' motions, `share.clear_path`)
 FAIL_HOME = True
-#: the longest a joint-space move waits (s) for another arm to clear its way, and how
-#: often it looks again
-SHARE_WAIT = 8.0
-SHARE_RECHECK = 0.2
-SHARE_REPLAN = 0.6
 
 
 @dataclass
@@ -105,32 +100,13 @@ def follow(world: PhysicsWorld, arm: Arm, waypoints, seconds: float, what: str =
     dt = world.tick
     n = max(1, int(math.ceil(seconds / dt)))
     if len(world.arms) > 1 and arm.id not in world.waiting_for:  # a line, too, waits for the way
-        yield from _wait_clear(world, arm, list(qs))
+        yield from wait_clear(world, arm, list(qs))
     world.sweeps[arm.id] = list(qs)  # committed: other arms' moves keep out of its way
     try:
         return (yield from _track(world, arm, qs, seg, cum, total, n, what, settle))
     finally:
         if world.sweeps.get(arm.id) is not None:
             del world.sweeps[arm.id]
-
-
-def _wait_clear(world: PhysicsWorld, arm: Arm, path, held=None) -> Ticks:
-    """Hold still while another arm's committed motion is in the way of `path`
-    (`motion.in_the_way`), at most `SHARE_WAIT` s."""
-    mine = motion.path_spheres(arm, path, held)
-    waited, every = 0.0, max(1, round(SHARE_RECHECK / world.tick))
-    try:
-        while waited < SHARE_WAIT:
-            who = motion.in_the_way(world, arm, path, held, mine=mine)
-            if who is None:
-                return
-            world.waiting_for[arm.id] = who
-            for _ in range(every):
-                yield
-                waited += world.tick
-                world.waited[arm.id] = world.waited.get(arm.id, 0.0) + world.tick
-    finally:
-        world.waiting_for.pop(arm.id, None)
 
 
 def _track(world, arm, qs, seg, cum, total, n, what, settle) -> Ticks:
@@ -173,40 +149,9 @@ def joint_move(world: PhysicsWorld, arm: Arm, q_goal, what: str = "its goal", *,
     """A joint-space move from where the arm is to arm joints `q_goal`: the straight
     line when it is clear, else a path around the obstacles (`motion.plan`; `exclude`
     the objects it may touch, `held` the sphere of what it carries), timed within the
-    URDF's velocity and effort limits (`motion.path_seconds`)."""
-    import numpy as np
-
-    # arms that share space: wait while another arm's committed motion is in the way of
-    # this one (or another arm works where it ends), then plan around the others as
-    # they stand (`motion.in_the_way`; at most `SHARE_WAIT` s, rechecked every
-    # `SHARE_RECHECK` s)
-    waited, straight = 0.0, [np.asarray(arm.arm_qpos(), dtype=float), np.asarray(q_goal, dtype=float)]
-    every = max(1, round(SHARE_RECHECK / world.tick))
-    mine = motion.path_spheres(arm, straight, held) if len(world.arms) > 1 else None
-    try:
-        while waited < SHARE_WAIT:
-            who, pause = motion.in_the_way(world, arm, straight, held, mine=mine), every
-            if who is None:
-                path, clear = motion.plan(world, arm, q_goal, exclude=exclude, held=held)
-                who = motion.in_the_way(world, arm, path, held) if len(path) > 2 else None
-                if who is None and not clear and world.motion.last_block == "another arm":
-                    # no way round the other arms as they stand: wait for them to move on
-                    # (planned again every `SHARE_REPLAN` s, a search costs up to 0.3 s)
-                    who, pause = "another arm", max(every, round(SHARE_REPLAN / world.tick))
-                    world.motion.unplanned -= 1  # counted once, when it goes
-                if who is None:
-                    break
-            world.waiting_for[arm.id] = who
-            for _ in range(pause):
-                yield
-                waited += world.tick
-                world.waited[arm.id] = world.waited.get(arm.id, 0.0) + world.tick
-        else:
-            world.motion.notes.append(f"t={world.now:.2f} {arm.id}: waited {SHARE_WAIT:g} s for "
-                                      f"{world.waiting_for.get(arm.id)} to clear the way")
-            path, _clear = motion.plan(world, arm, q_goal, exclude=exclude, held=held)
-    finally:
-        world.waiting_for.pop(arm.id, None)
+    URDF's velocity and effort limits (`motion.path_seconds`), once no other arm is
+    in its way (`share.clear_path`: it may wait first)."""
+    path = yield from clear_path(world, arm, q_goal, exclude=exclude, held=held)
     yield from follow(world, arm, path, max(JOINT_MOVE_MIN, path_seconds(arm, path)), what)
     return Outcome(True)
 
