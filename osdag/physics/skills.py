@@ -53,8 +53,8 @@ from osdag.physics.choose import (  # noqa: F401
 from osdag.shapes import DRAWER_CLOSED_AT, DRAWER_OPEN_AT, DRAWER_OPEN_TO
 from osdag.physics.world import PhysicsWorld
 
-#: the shortest joint-space move (s), however short the way
-JOINT_MOVE_MIN = 0.4
+SWEEP_UPDATE = 12  # every this many ticks a motion's commitment shrinks to what is left
+JOINT_MOVE_MIN = 0.4  # the shortest joint-space move (s), however short the way
 #: the held object's bottom this far above what it passes over (m)
 CARRY_CLEARANCE = 0.10
 #: how long (s) the arm lowering an object to its release height waits to arrive there
@@ -105,14 +105,12 @@ def follow(world: PhysicsWorld, arm: Arm, waypoints, seconds: float, what: str =
     try:
         return (yield from _track(world, arm, qs, seg, cum, total, n, what, settle))
     finally:
-        if world.sweeps.get(arm.id) is not None:
-            del world.sweeps[arm.id]
+        world.sweeps.pop(arm.id, None)
 
 
 def _track(world, arm, qs, seg, cum, total, n, what, settle) -> Ticks:
     """`follow`'s tracking: the min-jerk run over `n` ticks, then the settle."""
     import numpy as np
-
     dt = world.tick
     for k in range(1, n + 1):
         s, ds = _minjerk(k / n)
@@ -125,6 +123,8 @@ def _track(world, arm, qs, seg, cum, total, n, what, settle) -> Ticks:
             q = qs[i] + f * (qs[i + 1] - qs[i])
             direction = (qs[i + 1] - qs[i]) / max(seg[i], 1e-12)
             qd = direction * ds * total / (n * dt)
+            if k % SWEEP_UPDATE == 0 and arm.id in world.sweeps:  # what is left of it
+                world.sweeps[arm.id] = [q] + list(qs[i + 1:])
         arm.set_arm_target(q, qd)
         yield
     arm.set_arm_target(qs[-1], None)
