@@ -14,10 +14,12 @@ from __future__ import annotations
 
 from osdag.physics import motion
 
-#: the longest a motion waits (s) for another arm to clear its way, how often it looks
+#: the longest a motion waits (s) for another arm to clear its way (8 s was short:
+#: crossing3~101's arm_b gave up waiting for arm_a's 10 s place and went, into arm_c),
+#: how often it looks
 #: again, and how often a joint move with no way round the others is planned again (a
 #: search costs up to `motion.RRT_BUDGET`)
-SHARE_WAIT = 8.0
+SHARE_WAIT = 15.0
 SHARE_RECHECK = 0.2
 SHARE_REPLAN = 0.6
 
