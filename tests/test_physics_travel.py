@@ -66,8 +66,10 @@ def test_the_grasp_with_the_least_score_among_the_workable_near_cheapest_wins():
                 break
     cheapest = workable[0][0]
     near = [x for x in workable if x[0] <= cheapest + skills.GRASP_SLACK]
-    # the case this is about: the cheapest workable grasp is a long way round
-    assert max(t for _c, t, _s, _l in near) > 2.0
+    # a choice to make: several workable grasps near the cheapest (until issue 27's faster
+    # search one of them was found more than 2 rad round, from a fallback IK seed; the
+    # search now tries each extra seed once, and every posture found here is within 1.2 rad)
+    assert len(near) >= 2
     best = min(near, key=lambda x: x[0] + skills.TRAVEL_COST * x[1] + 2 * skills.SLOW_COST * x[2])
     g, _rise, plan = skills.choose_grasp(w, arm, "banana")
     assert g.label == best[3]
