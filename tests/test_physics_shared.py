@@ -170,3 +170,37 @@ def test_a_cube_17_cm_from_the_base_is_grasped_with_the_hand_tilted_more():
     w = build(Scene("near", (r,), (SceneObject("red_cube", "cube", (-0.1223, -0.3877, 0.02)),), {}))
     g, _rise, _plan = skills.choose_grasp(w, w.arms["arm_a"], "red_cube")
     assert g is not None and abs(g.tilt) == pytest.approx(0.7)
+
+
+def test_no_wait_for_an_arm_parked_at_rest(monkeypatch):
+    """walls~202: arm_b stood parked at home (its tasks waited on arm_a's), the search
+    found no way round it, and arm_a waited 15 s for it to move on, each time. A move
+    with no way round arms that are all at rest goes at once (as planned, noted); one
+    round an arm that works (away from rest) still waits."""
+    import numpy as np
+
+    from osdag.physics import share
+
+    w = build(_two_arms([]))
+    a = w.arms["arm_a"]
+
+    def no_way(world, arm, q_goal, exclude=(), held=None):
+        world.motion.last_block = "another arm"
+        return [np.asarray(arm.arm_qpos(), dtype=float), np.asarray(q_goal, dtype=float)], False
+    monkeypatch.setattr(motion, "plan", no_way)
+    goal = a.ik([0.2, -0.2, 0.2], 0.0)[a.arm_idx]
+    gen = share.clear_path(w, a, goal)
+    ticks = 0
+    try:
+        while True:
+            next(gen)
+            ticks += 1
+    except StopIteration:
+        pass
+    assert ticks == 0  # arm_b is at home: no use waiting for it
+    w.arms["arm_b"].art.set_qpos(w.arms["arm_b"].seeded(w.arms["arm_b"].ik([0.0, 0.1, 0.2], 0.0)[
+        w.arms["arm_b"].arm_idx]))
+    gen = share.clear_path(w, a, goal)
+    for _ in range(20):
+        next(gen)  # arm_b works away from rest: a holds still, waiting for it
+    assert w.waiting_for.get("arm_a") == "another arm"

@@ -336,6 +336,20 @@ def _meets(c, r, sc, sr) -> bool:
     return False
 
 
+def at_rest(arm) -> bool:
+    """Whether `arm` stands at (within `AT_REST` rad of) its home or tucked posture
+    (parked: waiting for it to move is no use)."""
+    import numpy as np
+
+    q = np.asarray(arm.arm_qpos(), dtype=float)
+    return any(float(np.max(np.abs(q - rest[arm.arm_idx]))) <= AT_REST for rest in (arm.tucked, arm.home))
+
+
+#: how near its home or tucked posture (rad, any joint) an arm counts as parked (an arm
+#: just built sags 0.17 rad from home at joint 6 before its drives settle)
+AT_REST = 0.25
+
+
 def in_the_way(world, arm, path, held=None, mine=None):
     """The other arm whose committed motion (`sweep_spheres`) the joint path `path` of
     `arm` would meet, or whose body stands where the path ends while it works (it is
@@ -357,8 +371,7 @@ def in_the_way(world, arm, path, held=None, mine=None):
             return other.id
         if sw is None and other.id not in world.waiting_for:  # a waiting arm is not waited for
             q_o = np.asarray(other.arm_qpos(), dtype=float)
-            if float(np.max(np.abs(q_o - other.tucked[other.arm_idx]))) > 0.1 \
-                    and float(np.max(np.abs(q_o - other.home[other.arm_idx]))) > 0.1:
+            if not at_rest(other):
                 if c_end is None:
                     c_end, r_end = body_of(arm).spheres(np.asarray(path[-1], dtype=float), held=held)
                 oc, orr = body_of(other).spheres(q_o, base_column=True)

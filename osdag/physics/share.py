@@ -65,8 +65,10 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
             if who is None:
                 path, clear = motion.plan(world, arm, q_goal, exclude=exclude, held=held)
                 who = motion.in_the_way(world, arm, path, held) if len(path) > 2 else None
-                if who is None and not clear and world.motion.last_block == "another arm":
-                    # no way round the other arms as they stand: wait for them to move on
+                if who is None and not clear and world.motion.last_block == "another arm" and any(
+                        o is not arm and (o.id in world.sweeps or not motion.at_rest(o)) for o in world.arms.values()):
+                    # no way round the other arms as they stand, and one of them works:
+                    # wait for it to move on (waiting for a parked arm is no use: walls~202)
                     who, pause = "another arm", max(every, round(SHARE_REPLAN / world.tick))
                     world.motion.unplanned -= 1  # counted once, when it goes
                 if who is None:
