@@ -14,7 +14,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = (ROOT / "docs" / "formats.md").read_text(encoding="utf-8")
-SECTION_OF = {"plan": "Plan", "scene": "Scene", "robot": "Robot manifest", "skill": "Skill manifest"}
+SECTION_OF = {"plan": "Plan", "scene": "Scene", "robot": "Robot manifest", "skill": "Skill manifest",
+              "sweep": "Sweep"}
 
 
 def section(title: str) -> str:
