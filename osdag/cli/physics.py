@@ -165,6 +165,8 @@ def calibrate_cmd(
                                help="Scheduling policy of the measured runs (osdag policies lists them)."),
     allow_outside: bool = typer.Option(False, "--allow-outside", help="Read files the plans name "
                                        "outside their workspace."),
+    workers: int = typer.Option(1, "--workers", "-w", min=1, max=4096,
+                                help="Run the plans on this many local processes (the same fits)."),
 ) -> None:
     """Measure each skill in physics and write its fitted duration model as a skill manifest.
 
@@ -206,7 +208,7 @@ def calibrate_cmd(
     from osdag.physics.calibrate import calibrate, table
 
     try:
-        res = calibrate(ps, out, policy=policy)
+        res = calibrate(ps, out, policy=policy, workers=workers)
     except OsdagError as e:
         for pr in e.problems:
             typer.echo(str(pr), err=True)

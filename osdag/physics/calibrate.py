@@ -297,14 +297,34 @@ def predict(plan: Plan, models: dict[str, DurationModel], policy: str = "online"
     return simulate(with_models(plan, models), policy).makespan
 
 
-def calibrate(plans: list[Plan], out: Path | None, *, policy: str = "online") -> dict[str, Any]:
-    """Execute `plans` in physics, fit one model per skill, write `out/skills/NAME.yaml`
-    for every skill that got one; the fits and the (in-sample) makespans."""
+def measured_run(context: dict, row: dict):
+    """The physics schedule of plan `row["row"]` of `context["plans"]` (a sweep job)."""
     from osdag.physics.execute import execute
 
+    return execute(context["plans"][row["row"]], context["policy"]).schedule
+
+
+def calibrate(plans: list[Plan], out: Path | None, *, policy: str = "online", workers: int = 1) -> dict[str, Any]:
+    """Execute `plans` in physics, fit one model per skill, write `out/skills/NAME.yaml`
+    for every skill that got one; the fits and the (in-sample) makespans. The runs go
+    through the sweep engine: in this process, or on `workers` local processes (one
+    plan each; the samples are fitted in plan order either way)."""
+    from osdag.errors import OsdagError, Problem
+    from osdag.sweep.backends import Pool, Serial
+
+    backend = Serial() if workers <= 1 else Pool(workers)
+    got: dict[int, Any] = {}
+    try:
+        for i, o in backend.map(measured_run, {"plans": list(plans), "policy": policy},
+                                [{"row": i} for i in range(len(plans))], slow=True):
+            if "error" in o:
+                raise OsdagError(Problem(None, o["error"]))  # the message names its file
+            got[i] = o["result"]
+    finally:
+        backend.close()
     runs, samples = [], []
-    for p in plans:
-        s = execute(p, policy).schedule
+    for i, p in enumerate(plans):
+        s = got[i]
         runs.append((p, s))
         if s.extra.get("success"):
             samples += samples_of(p, s)
