@@ -20,8 +20,10 @@ from pathlib import Path
 __all__ = ["shipped", "EXAMPLE_PARTS", "copy_examples"]
 
 _PACKAGE = Path(__file__).resolve().parent
-#: What a user's folder gets from `osdag examples`: the shipped trees and the reference.
-EXAMPLE_PARTS = ("plans", "examples", "robots", "skills", "docs/formats.md")
+#: What a user's folder gets from `osdag examples`: the shipped trees, the reference, and
+#: `osdag.toml`, which marks the folder as one workspace (a sweep in examples/sweeps/
+#: names the plans in plans/)
+EXAMPLE_PARTS = ("plans", "examples", "robots", "skills", "docs/formats.md", "osdag.toml")
 
 
 def shipped(name: str) -> Path:

@@ -317,3 +317,17 @@ def test_a_physics_sweep_is_the_same_in_this_process_and_on_a_pool(workspace):
     assert (workspace / "serial" / "runs.jsonl").read_bytes() == (workspace / "pool" / "runs.jsonl").read_bytes()
     head, *rows = csv_rows(workspace / "serial")
     assert [dict(zip(head, r))["success"] for r in rows] == ["true", "true"]
+
+
+def test_the_shipped_example_runs_in_an_osdag_examples_copy(tmp_path):
+    r = osdag("examples", tmp_path / "cell")
+    assert r.returncode == 0 and (tmp_path / "cell" / "osdag.toml").is_file()  # one workspace
+    t0 = time.monotonic()
+    r = osdag("sweep", "examples/sweeps/policies.yaml", "-o", tmp_path / "out", "--workers", "2", "--json",
+              cwd=tmp_path / "cell")
+    assert r.returncode == 0, r.stderr
+    assert time.monotonic() - t0 < 60  # seconds on a free machine
+    out = json.loads(r.stdout)
+    assert (out["runs"], out["failed"]) == (60, 0)  # 2 plans × 3 policies × 2 noise levels × 5 seeds
+    mean = {s["value"]: s["mean"] for s in out["summary"] if s["axis"] == "policy"}
+    assert mean["online"] < mean["fixed"] < mean["sequential"]  # the paper's order, under noise too

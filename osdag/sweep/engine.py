@@ -52,6 +52,9 @@ class SweepResult:
 
 def check_folder(folder: Path, *, resume: bool, force: bool) -> None:
     """Refuse to start over a folder that holds a sweep's results, unless told how."""
+    if Path(folder).exists() and not Path(folder).is_dir():
+        raise FileError(Problem(str(folder), "is a file, not a folder: the results folder of a sweep holds "
+                                             "results.csv, runs.jsonl and the summary"))
     journal = Path(folder) / JOURNAL
     if journal.exists() and not resume and not force:
         raise FileError(Problem(str(folder), "already holds a sweep's results (runs.jsonl): --resume goes on "

@@ -68,13 +68,15 @@ def text_table(summary: list[dict]) -> str:
     def f(x, spec):
         return "—" if x is None else format(x, spec)
 
+    def pct(x, spec):
+        return "—" if x is None else format(100 * x, spec) + "%"
+
     for s in summary:
         value = str(s["value"])
         value = value if len(value) <= 26 else "…" + value[-25:]
         lines.append(f"{s['axis']:<10} {value:<26} {s['runs']:>5} {s['errors']:>4} "
-                     f"{f(None if s['success_rate'] is None else 100 * s['success_rate'], '7.1f'):>7}% "
-                     f"{f(s['mean'], '9.3f')} {f(s['sd'], '8.3f')} {f(s['min'], '9.3f')} {f(s['max'], '9.3f')} "
-                     f"{f(None if s['gap'] is None else 100 * s['gap'], '6.1f'):>6}%")
+                     f"{pct(s['success_rate'], '.1f'):>8} {f(s['mean'], '9.3f'):>9} {f(s['sd'], '8.3f'):>8} "
+                     f"{f(s['min'], '9.3f'):>9} {f(s['max'], '9.3f'):>9} {pct(s['gap'], '.1f'):>7}")
     return "\n".join(lines)
 
 
