@@ -331,3 +331,16 @@ def test_the_shipped_example_runs_in_an_osdag_examples_copy(tmp_path):
     assert (out["runs"], out["failed"]) == (60, 0)  # 2 plans × 3 policies × 2 noise levels × 5 seeds
     mean = {s["value"]: s["mean"] for s in out["summary"] if s["axis"] == "policy"}
     assert mean["online"] < mean["fixed"] < mean["sequential"]  # the paper's order, under noise too
+
+
+def test_a_worker_that_dies_fails_only_the_row_it_ran():
+    from worker_targets import sweep_job
+
+    from osdag.sweep.backends import Pool, Serial
+
+    rows = [{"row": i} for i in range(12)]
+    got = dict(Pool(2).map(sweep_job, {"crash": 5, "sleep": 0.05}, rows, slow=True))
+    assert sorted(got) == list(range(12))
+    assert got[5] == {"error": "the worker process died during this run"}
+    assert all(got[i] == {"result": {"square": i * i}} for i in range(12) if i != 5)
+    assert dict(Serial().map(sweep_job, {}, rows)) == {i: {"result": {"square": i * i}} for i in range(12)}

@@ -64,3 +64,12 @@ class FakeSession:
 
     def pid(self):
         return os.getpid()
+
+
+def sweep_job(context, row):
+    """A sweep job (osdag.sweep.backends): the row's square; the worker process dies on
+    the row `context["crash"]`, as a crash in native code would end it."""
+    if row["row"] == context.get("crash"):
+        os._exit(3)
+    time.sleep(context.get("sleep", 0.0))
+    return {"square": row["row"] ** 2}

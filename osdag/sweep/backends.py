@@ -5,14 +5,18 @@ Every backend takes the same three things — a job (a module-level function
 data every run shares, e.g. the workspace root) and the rows — and yields
 `(row number, outcome)` as runs finish, in whatever order they finish. An outcome is
 `{"result": {...}}` or `{"error": "what went wrong"}`: a failing run is one row's
-failure and the sweep goes on (`call`).
+failure and the sweep goes on (`call`). With `finish(row, outcome)` (a module-level
+function, or a `functools.partial` of one) the worker turns each outcome into what the
+caller keeps, and that is yielded instead (the sweep engine: the journal line and the
+table row, so its own process only writes text).
 
 * `Serial` — one after the other, here: for debugging, and the reference the others
   must equal.
 * `Pool` — `workers` local processes (default: the cores). Rows go out in contiguous
-  chunks (one row at a time for slow kinds of run, a few dozen for dry runs, so the
+  chunks (one row at a time for slow kinds of run, up to 250 for dry runs, so the
   overhead per run stays a fraction of a millisecond); the workers ignore Ctrl-C, and
-  the sweep's Ctrl-C ends them at once.
+  the sweep's Ctrl-C ends them at once. A worker that dies (killed, a crash in C) is
+  its runs' error; the rest go on on a fresh pool.
 * `Ray` — the same chunks as Ray tasks (`ray` is an extra, imported only here, only
   when used): `address=None` starts a local Ray with `workers` CPUs, an address
   (`HOST:PORT` of `ray start --head`) joins that cluster. The workspace is shipped to
@@ -48,8 +52,34 @@ def run_chunk(job: Job, context: dict, rows: list[dict], finish=None) -> list[tu
     """A few rows, one after the other (what a worker is sent); `finish(row, outcome)`,
     when given, turns each outcome into what the caller keeps (done in the worker: the
     sweep's journal line and table row)."""
-    done = ((r, call(job, context, r)) for r in rows)
-    return [(r["row"], o if finish is None else finish(r, o)) for r, o in done]
+    out = []
+    for r in rows:
+        _mark(r["row"])
+        o = call(job, context, r)
+        out.append((r["row"], o if finish is None else finish(r, o)))
+    _mark(-1)
+    return out
+
+
+#: in a pool's worker: (the pool's shared array of [pid, row now] per worker, this worker's slot)
+_TRACK: tuple | None = None
+
+
+def _mark(row: int) -> None:
+    """Tell the pool which row this worker runs now (so a crash is that row's)."""
+    if _TRACK is not None:
+        _TRACK[0][2 * _TRACK[1] + 1] = row
+
+
+def _start_worker(track, counter) -> None:
+    global _TRACK
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the sweep's process handles Ctrl-C
+    with counter.get_lock():
+        slot = counter.value
+        counter.value += 1
+    if 2 * slot + 1 < len(track):
+        track[2 * slot], track[2 * slot + 1] = os.getpid(), -1
+        _TRACK = (track, slot)
 
 
 def _died(row: dict, why: str, finish):
@@ -86,10 +116,6 @@ class Serial:
         pass
 
 
-def _ignore_sigint() -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
 class Pool:
     """`workers` local processes (`concurrent.futures`, forked: they start in ms)."""
 
@@ -105,26 +131,38 @@ class Pool:
         from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
         from concurrent.futures.process import BrokenProcessPool
 
-        size = chunk_size(len(rows), self.workers, slow)
-        pending = {}
-        self._ex = ProcessPoolExecutor(self.workers, mp_context=mp.get_context("fork"), initializer=_ignore_sigint)
-        for part in chunks(rows, size):
-            pending[self._ex.submit(run_chunk, job, context, part, finish)] = part
+        ctx = mp.get_context("fork")
+        track = ctx.Array("q", [0, -1] * self.workers, lock=False)
+        self._ex = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_start_worker,
+                                       initargs=(track, ctx.Value("i", 0)))
+        pending = {self._ex.submit(run_chunk, job, context, part, finish): part
+                   for part in chunks(rows, chunk_size(len(rows), self.workers, slow))}
+        procs: dict = {}
         while pending:
             done, _ = wait(pending, return_when=FIRST_COMPLETED)
+            procs.update(getattr(self._ex, "_processes", None) or {})
+            lost: list[dict] = []
             for f in done:
                 part = pending.pop(f)
                 try:
                     yield from f.result()
                 except BrokenProcessPool:  # a worker died (killed, out of memory, a crash in C)
-                    for r in part:
-                        yield r["row"], _died(r, "the worker process died during this run", finish)
-                    self.close()
-                    rest = [r for p in pending.values() for r in p]
-                    pending.clear()
-                    if rest:
-                        yield from Pool(self.workers).map(job, context, rest, slow=slow, finish=finish)
-                    return
+                    lost += part
+            if not lost:
+                continue
+            lost += [r for part in pending.values() for r in part]
+            pending.clear()
+            self.close()
+            # the row a worker that died was running (the others the pool ended: SIGTERM)
+            dead = {track[i + 1] for i in range(0, len(track), 2)
+                    if track[i] in procs and procs[track[i]].exitcode not in (0, None, -signal.SIGTERM)}
+            culprits = [r for r in lost if r["row"] in dead] or lost[:1]  # unknown: the first lost row
+            for r in culprits:
+                yield r["row"], _died(r, "the worker process died during this run", finish)
+            rest = [r for r in lost if r not in culprits]
+            if rest:  # pure rows: run again on a fresh pool
+                yield from Pool(self.workers).map(job, context, rest, slow=slow, finish=finish)
+            return
         self.close()
 
     def close(self) -> None:
