@@ -14,11 +14,13 @@
 
 The machine may be shared: every phase prints the load average before it starts and
 the CPU seconds its processes used (this process and its workers), so a wall time
-stretched by other work shows as CPU time that did not grow. Each phase writes its
+stretched by other work shows as CPU time that did not grow. Linux's autogroup
+scheduling shares a busy CPU between sessions: the pool is measured with its workers in
+the sweep's session (the default) and in sessions of their own (as Ray's workers are). Each phase writes its
 results into a temporary folder; the tables are compared byte for byte.
 
 Run: nice python benchmarks/sweep_speed.py [--workers 2] [--plans task1,task2,task3,task4]
-     [--seeds 3] [--faults 0,0.2] [--mc-runs 2000] [--repeats 3] [--no-ray] [--ray-address HOST:PORT]
+     [--seeds 3] [--faults 0,0.2] [--mc-runs 2000] [--repeats 3] [--backends pool,pool-sessions,ray] [--ray-address HOST:PORT]
      [--skip-physics] [--skip-dry]
 """
 
@@ -75,25 +77,32 @@ def physics(a, out: Path) -> None:
     n = len(grid.rows(sw))
     print(f"\n1. physics sweep: {len(plans)} plans × {a.seeds} seeds × faults {list(faults)} = {n} runs "
           f"(osdag execute), {a.workers} workers, {os.cpu_count()} cores")
-    print(f"{'backend':<22} {'wall s':>8} {'CPU s':>8} {'speed-up':>8}  {'load avg before':<16} rows vs serial")
+    print(f"{'backend':<30} {'wall s':>8} {'CPU s':>8} {'speed-up':>8}  {'load avg before':<16} rows vs serial")
+    want = a.backends.split(",")
     w_s, c_s, r_s, l_s = timed(sw, Serial(), out / "phys-serial")
-    print(f"{'serial (this process)':<22} {w_s:8.1f} {c_s:8.1f} {1.0:8.2f}  {l_s:<16} —  "
+    print(f"{'serial (this process)':<30} {w_s:8.1f} {c_s:8.1f} {1.0:8.2f}  {l_s:<16} —  "
           f"({r_s.failed} failed, {sum(r['success'] is True for r in r_s.rows)} succeeded)", flush=True)
-    w_p, c_p, r_p, l_p = timed(sw, Pool(a.workers), out / "phys-pool")
-    print(f"{f'pool, {a.workers} workers':<22} {w_p:8.1f} {c_p:8.1f} {w_s / w_p:8.2f}  {l_p:<16} "
-          f"{same(out / 'phys-serial', out / 'phys-pool')}", flush=True)
-    if not a.no_ray:
-        try:
-            backend = Ray(a.ray_address, a.workers, root=str(ROOT), exclude=[str(out)])
-        except Exception as e:  # noqa: BLE001 — the extra is not installed
-            print(f"{'ray':<22} skipped: {e}")
-        else:
-            w_r, c_r, r_r, l_r = timed(sw, backend, out / "phys-ray")
+    speed = {}
+    for name in want:
+        if name in ("pool", "pool-sessions"):
+            w_p, c_p, _, l_p = timed(sw, Pool(a.workers, own_sessions=name == "pool-sessions"), out / f"phys-{name}")
+            label = f"pool, {a.workers} workers" + (", own sessions" if name == "pool-sessions" else "")
+            speed[name] = w_s / w_p
+            print(f"{label:<30} {w_p:8.1f} {c_p:8.1f} {w_s / w_p:8.2f}  {l_p:<16} "
+                  f"{same(out / 'phys-serial', out / f'phys-{name}')}", flush=True)
+        elif name == "ray":
+            try:
+                backend = Ray(a.ray_address, a.workers, root=str(ROOT), exclude=[str(out)])
+            except Exception as e:  # noqa: BLE001 — the extra is not installed
+                print(f"{'ray':<22} skipped: {e}")
+                continue
+            w_r, c_r, _, l_r = timed(sw, backend, out / "phys-ray")
             label = "ray, local" if a.ray_address is None else f"ray {a.ray_address}"
-            print(f"{label:<22} {w_r:8.1f} {c_r:8.1f} {w_s / w_r:8.2f}  {l_r:<16} "
+            print(f"{label:<30} {w_r:8.1f} {c_r:8.1f} {w_s / w_r:8.2f}  {l_r:<16} "
                   f"{same(out / 'phys-serial', out / 'phys-ray')}  (Ray workers' CPU is not counted)", flush=True)
-    print(f"target: pool ≥ 1.7× serial on 2 cores → {'met' if w_s / w_p >= 1.7 else 'NOT met'} "
-          f"({w_s / w_p:.2f}×); load average after: {load()}")
+    for name, x in speed.items():
+        print(f"target: {name} ≥ 1.7× serial on 2 cores → {'met' if x >= 1.7 else 'NOT met'} ({x:.2f}×)")
+    print(f"load average after: {load()}")
 
 
 def dry_runs(a, out: Path) -> None:
@@ -105,7 +114,7 @@ def dry_runs(a, out: Path) -> None:
                axes={"noise": (10.0,), "seed": tuple(range(n))}, given=("noise", "seed"))
     print(f"\n2. dry runs: a {n:,}-run Monte Carlo of task5 (noise 10 %), {a.workers} workers")
     plan = load_plan(ROOT / "plans" / "task5.yaml")
-    mc, ser, pool = [], [], []
+    mc, ser, pool, pools = [], [], [], []
     for k in range(a.repeats):  # interleaved: a burst of other work on the machine hits each alike
         before, c0, t0 = load(), cpu_seconds(), time.perf_counter()
         monte_carlo(plan, noise_pct=10.0, runs=n, seed=0)
@@ -114,16 +123,22 @@ def dry_runs(a, out: Path) -> None:
         ser.append((w, c, l_))
         w, c, _, l_ = timed(sw, Pool(a.workers), out / f"mc-pool-{k}")
         pool.append((w, c, l_))
+        w, c, _, l_ = timed(sw, Pool(a.workers, own_sessions=True), out / f"mc-pools-{k}")
+        pools.append((w, c, l_))
     best = lambda xs: min(xs, key=lambda x: x[0])  # noqa: E731 — the run least slowed by others
     (w_mc, c_mc, l_mc), (w_s, c_s, l_s), (w_p, c_p, l_p) = best(mc), best(ser), best(pool)
+    w_q, c_q, l_q = best(pools)
     print(f"{'what (best of ' + str(a.repeats) + ')':<34} {'wall s':>8} {'CPU s':>7} {'ms/run':>7}  load avg before")
     print(f"{'monte_carlo loop (dry runs alone)':<34} {w_mc:8.2f} {c_mc:7.2f} {1000 * w_mc / n:7.2f}  {l_mc}")
     print(f"{'sweep, serial (this process)':<34} {w_s:8.2f} {c_s:7.2f} {1000 * w_s / n:7.2f}  {l_s}")
     print(f"{f'sweep, pool of {a.workers}':<34} {w_p:8.2f} {c_p:7.2f} {1000 * w_p / n:7.2f}  {l_p}  "
           f"rows {same(out / 'mc-serial-0', out / 'mc-pool-0')}")
+    print(f"{f'sweep, pool of {a.workers}, own sessions':<34} {w_q:8.2f} {c_q:7.2f} {1000 * w_q / n:7.2f}  {l_q}  "
+          f"rows {same(out / 'mc-serial-0', out / 'mc-pools-0')}")
     bound = 1.3 * w_s / a.workers
-    print(f"target: pool ≤ 1.3 × serial / workers = {bound:.2f} s → {'met' if w_p <= bound else 'NOT met'} "
-          f"({w_p / (w_s / a.workers):.2f}× serial/workers)")
+    for label, w in (("pool", w_p), ("pool, own sessions", w_q)):
+        print(f"target: {label} ≤ 1.3 × serial / workers = {bound:.2f} s → {'met' if w <= bound else 'NOT met'} "
+              f"({w / (w_s / a.workers):.2f}× serial/workers)")
     print(f"pool overhead per run, in CPU (pool CPU − serial CPU) / runs = {1000 * (c_p - c_s) / n:.2f} ms; "
           f"in wall time (pool × workers − serial) / runs = {1000 * (w_p * a.workers - w_s) / n:.2f} ms "
           f"(target ≤ 50 ms)")
@@ -140,7 +155,8 @@ def main() -> None:
     ap.add_argument("--faults", default="0,0.2")
     ap.add_argument("--mc-runs", type=int, default=2000)
     ap.add_argument("--repeats", type=int, default=3, help="dry-run phases, interleaved (the best counts)")
-    ap.add_argument("--no-ray", action="store_true")
+    ap.add_argument("--backends", default="pool,pool-sessions,ray",
+                    help="physics: what to run beside serial (pool, pool-sessions, ray)")
     ap.add_argument("--ray-address", default=None)
     ap.add_argument("--skip-physics", action="store_true")
     ap.add_argument("--skip-dry", action="store_true")

@@ -71,9 +71,11 @@ def _mark(row: int) -> None:
         _TRACK[0][2 * _TRACK[1] + 1] = row
 
 
-def _start_worker(track, counter) -> None:
+def _start_worker(track, counter, own_session: bool = False) -> None:
     global _TRACK
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the sweep's process handles Ctrl-C
+    if own_session:
+        os.setsid()
     with counter.get_lock():
         slot = counter.value
         counter.value += 1
@@ -117,12 +119,18 @@ class Serial:
 
 
 class Pool:
-    """`workers` local processes (`concurrent.futures`, forked: they start in ms)."""
+    """`workers` local processes (`concurrent.futures`, forked: they start in ms).
+
+    `own_sessions`: each worker in a session of its own, as Ray's workers are. Linux's
+    autogroup scheduling shares a busy CPU between sessions, not processes: a pool in
+    the sweep's session then gets one session's share however many workers it has,
+    while workers in sessions of their own get one share each."""
 
     name = "pool"
 
-    def __init__(self, workers: int | None = None):
+    def __init__(self, workers: int | None = None, *, own_sessions: bool = False):
         self.workers = workers or os.cpu_count() or 1
+        self.own_sessions = own_sessions
         self._ex = None
 
     def map(self, job: Job, context: dict, rows: list[dict], *, slow: bool = False,
@@ -134,7 +142,7 @@ class Pool:
         ctx = mp.get_context("fork")
         track = ctx.Array("q", [0, -1] * self.workers, lock=False)
         self._ex = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_start_worker,
-                                       initargs=(track, ctx.Value("i", 0)))
+                                       initargs=(track, ctx.Value("i", 0), self.own_sessions))
         pending = {self._ex.submit(run_chunk, job, context, part, finish): part
                    for part in chunks(rows, chunk_size(len(rows), self.workers, slow))}
         procs: dict = {}
@@ -161,7 +169,8 @@ class Pool:
                 yield r["row"], _died(r, "the worker process died during this run", finish)
             rest = [r for r in lost if r not in culprits]
             if rest:  # pure rows: run again on a fresh pool
-                yield from Pool(self.workers).map(job, context, rest, slow=slow, finish=finish)
+                yield from Pool(self.workers, own_sessions=self.own_sessions).map(
+                    job, context, rest, slow=slow, finish=finish)
             return
         self.close()
 
