@@ -131,8 +131,8 @@ def sweep_cmd(
     if resume and force:
         fail("--resume and --force contradict each other: go on with the results, or start afresh", USAGE)
     folder = output or sweep.output or Path(f"sweep-{sweep.name}")
+    backend = _backend(workers, ray, sweep.root, folder)  # a missing extra stops here, before the folder
     check_folder(folder, resume=resume, force=force)
-    backend = _backend(workers, ray, sweep.root, folder)
     where = {"serial": "in this process", "pool": f"{backend.workers} local workers",
              "ray": "Ray" + ("" if ray == LOCAL else f" at {ray}")}[backend.name]
     if not quiet and not as_json:
