@@ -103,12 +103,16 @@ def sweep_cmd(
     command prints it), summary.csv and summary.png (per axis: runs, failures, success
     rate, mean makespan, spread, gap to the lower bound). A failing run is recorded
     with its message and the sweep goes on; Ctrl-C stops at once and keeps what
-    finished; --resume goes on from there.
+    finished; --resume goes on from there. Many machines: docs/sweep.md.
+
+    \b
     Example:  osdag sweep examples/sweeps/policies.yaml --workers 2
-    Ray:      ray start --head --port 6379   (then on each other machine: ray start --address HEAD:6379)
+    Ray:      ray start --head --port 6379            (on the head)
+              ray start --address HEAD:6379           (on each other machine)
               osdag sweep big.yaml --ray HEAD:6379
-    Exit status: 0 every run ran; 3 some runs failed (their messages are in the table);
-    130 interrupted (what finished is written).
+
+    Exit status: 0 every run ran; 3 some runs failed (their messages are in the
+    table); 130 interrupted (what finished is written).
     """
     from osdag.analysis.jobs import EXTRA, JOBS, SLOW, measures
     from osdag.files.save import json_text
