@@ -21,9 +21,10 @@ from pathlib import Path
 __all__ = ["shipped", "EXAMPLE_PARTS", "example_files"]
 
 _PACKAGE = Path(__file__).resolve().parent
-#: What a user's folder gets from `osdag examples`: the shipped trees and the reference.
-#: `osdag.toml` marks the folder as one workspace (`osdag.files.paths`), so a scene or a
-#: plan anywhere in it may name the robots and skills beside it.
+#: What a user's folder gets from `osdag examples`: the shipped trees, the reference, and
+#: `osdag.toml`, which marks the folder as one workspace (`osdag.files.paths`), so a scene
+#: or a plan anywhere in it may name the robots and skills beside it, and a sweep in
+#: examples/sweeps/ the plans in plans/.
 EXAMPLE_PARTS = ("plans", "examples", "robots", "skills", "docs/formats.md", "osdag.toml")
 
 
