@@ -300,3 +300,23 @@ def test_where_a_thing_was_is_asked_and_the_answer_is_its_place():
 def test_terse_notations(instruction, expected):
     sc = load_scene(ROOT / "examples/scenes/task1.yaml")
     assert explain(make_plan(instruction, sc, None, method="read", chooser="none").meaning) == expected
+
+
+@pytest.mark.parametrize("instruction,phrase", [
+    ("Have arm_c put the red cube in the blue bowl.", "arm_c"),
+    ("Have the robot arm_c put the red cube in the blue bowl.", "the robot arm_c"),
+    ("Robot3 should put the red cube in the blue bowl.", "Robot3"),
+])
+def test_a_robot_id_the_scene_lacks_is_asked_about_never_dropped(instruction, phrase):
+    # task1 has arm_a and arm_b: writing the plan for arm_a would do what nobody asked
+    (q,) = asked(instruction)
+    assert (q.phrase, q.kind) == (phrase, "missing")
+    assert q.candidates == ["arm_a", "arm_b"]
+    assert q.text == f"there is no one here that '{phrase}' can mean; the robots are arm_a and arm_b: which?"
+
+
+def test_a_robot_id_the_scene_has_picks_that_robot():
+    sc = load_scene(ROOT / "examples/scenes/task1.yaml")
+    res = make_plan("Have the robot arm_a put the red cube in the blue bowl.", sc, None, method="read",
+                    chooser="none")
+    assert {t.robot for t in res.plan.tasks} == {"arm_a"} and len(res.plan.tasks) == 2

@@ -101,24 +101,24 @@ def simulate(
         None, "--durations", callback=_durations_choice, metavar="kinematic|manifest|calibrated",
         help="What times each task: kinematic (the motions `osdag execute` would run — grasps, IK, "
         "paths, phases — timed without physics; cached), manifest (the skill manifests' models), "
-        "calibrated (the models in --skills DIR). Default: calibrated with --skills, else kinematic "
-        "where every task is a physics skill and the physics extra is installed, else manifest. "
-        "The output says which timed the run.",
+        "calibrated (the models in --skills DIR). Default: manifest (the formula of docs/formats.md), "
+        "calibrated with --skills; OSDAG_DURATIONS=kinematic makes kinematic the default where it "
+        "can time the plan. The output says which timed the run.",
     ),
     allow_outside: bool = allow_outside_option(),
 ) -> None:
     """Dry-run a plan on a discrete-event clock: makespan, schedule, Gantt.
 
-    Durations are each task's `duration`, else the motion the executor would run
-    (`--durations kinematic`, where the physics extra is installed) or its skill's model ×
-    the robot's speed (`--durations manifest`).
+    Durations are each task's `duration`, else its skill's model × the robot's speed
+    (`--durations manifest`, the default), or the motion the executor would run
+    (`--durations kinematic`, with the physics extra).
     Exit 0 when every task finished and the scene's goal holds, 3 when the run ends short.
 
     \b
     Examples:  osdag simulate plans/task4.yaml --policy fixed --gantt task4.png
                osdag simulate plans/task5.yaml --noise 10 --runs 500 --histogram mc.png
-               osdag simulate plans/task5.yaml --noise calibrated --runs 500   # kinematic: physics' own spread
-               osdag simulate plans/task5.yaml --durations manifest   # the skill manifests' times
+               osdag simulate plans/task5.yaml --durations kinematic   # the executor's motions, no physics
+               osdag simulate plans/task5.yaml --durations kinematic --noise calibrated --runs 500
                osdag simulate plans/task1.yaml --skills cal/skills --noise calibrated --faults 0.2 --runs 500
                osdag simulate plans/task5.yaml --trace task5.trace.json --csv task5.csv
                osdag simulate plans/human-robot.yaml --serve --speed 2   # live, in the browser

@@ -213,13 +213,12 @@ def handoff_problems(plan: Plan, rf: RollForward) -> list[Problem]:
     declared = {(h.giver, h.receiver) for h in scene.handoffs}
     out = []
     handed: dict[str, tuple[int, str]] = {}  # object → (handoff task, receiver)
-    robot_of = rf.robot_of  # (a property that builds the mapping: once, not per task)
     for tid in rf.order + list(rf.stuck):  # a stuck pick after a handoff: often the wrong robot
         t = plan.task(tid)
         skill = scene.skills.get(t.action)
         if skill is None:
             continue
-        giver = robot_of.get(tid)
+        giver = rf.robot_of.get(tid)  # a view the roll-forward builds once (tests/test_scale.py)
         if giver is None and tid in rf.stuck:
             if "grasp" not in skill.effects:
                 continue

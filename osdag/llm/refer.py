@@ -117,15 +117,22 @@ ROBOT_WORDS = frozenset("robot arm machine".split())
 _CLAUSE_END = frozenset(".;!?")
 
 
+def _looks_like_an_id(word: str) -> bool:
+    """A word written as an id (a letter and an underscore or a digit: arm_c, robot3)."""
+    return any(c.isalpha() for c in word) and ("_" in word or any(c.isdigit() for c in word))
+
+
 def agents(words, refs, scene) -> list[tuple[int, tuple[str, ...], str]]:
     """Who does what: for each theme in a clause whose subject is a person ("the person
     should put …"), a robot ("the robot takes care of …", when the scene has one) or a
     robot's id, the robots that word can mean: (ref index, robot ids, the words). One id:
-    that robot carries it (`via`); several people, or none: a question. "The robot" among
+    that robot carries it (`via`); several people, or none, or an id of no robot here
+    ("have arm_c put …"): a question. "The robot" among
     several arms fixes nothing (reach decides)."""
     humans = tuple(r.id for r in scene.robots if r.kind.lower() == "human")
     machines = tuple(r.id for r in scene.robots if r.kind.lower() != "human")
     ids = {r.id.lower(): r.id for r in scene.robots}
+    objects = {o.lower() for o in scene.object_ids}
     n = len(words)
     subjects = []  # (start, position, robots)
     for i, w in enumerate(words):
@@ -138,9 +145,13 @@ def agents(words, refs, scene) -> list[tuple[int, tuple[str, ...], str]]:
             who = machines
         elif w in ids:
             who = (ids[w],)
+        elif _looks_like_an_id(w) and w not in objects:
+            who = ()  # "Have arm_c put …" with no arm_c here: asked, never dropped
         else:
             continue
         start = i - 1 if det else i
+        if who is not None and w not in PERSON_WORDS | ROBOT_WORDS and i and words[i - 1] in ROBOT_WORDS:
+            start = i - 2 if i > 1 and words[i - 2] in ("the", "a", "one") else i - 1  # "the robot arm_b"
         # the subject of its clause: nothing but a determiner (or "have", "let") before it
         if start > 0 and words[start - 1] not in _CLAUSE_END | {",", "and", "then", "while", "have", "let",
                                                                  "get", "ask", "tell"}:
