@@ -271,7 +271,8 @@ class OllamaBackend(Backend):
             raise LLMError(f"ollama at {self.host} did not answer within {self.timeout:g} s") from None
         except (httpx.ConnectError, ConnectionError):
             raise LLMError(f"cannot reach ollama at {self.host}: is `ollama serve` running? "
-                           "(set OLLAMA_HOST to its address)") from None
+                           "(set OLLAMA_HOST to its address; or plan with no server: --method read "
+                           "reads the instruction with rules, --backend llamacpp runs the embedded model)") from None
         except httpx.HTTPError as e:
             raise LLMError(f"talking to ollama at {self.host} failed: {e}") from None
         msg = r.get("message") or {}
