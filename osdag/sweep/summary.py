@@ -77,6 +77,9 @@ def text_table(summary: list[dict]) -> str:
         lines.append(f"{s['axis']:<10} {value:<26} {s['runs']:>5} {s['errors']:>4} "
                      f"{pct(s['success_rate'], '.1f'):>8} {f(s['mean'], '9.3f'):>9} {f(s['sd'], '8.3f'):>8} "
                      f"{f(s['min'], '9.3f'):>9} {f(s['max'], '9.3f'):>9} {pct(s['gap'], '.1f'):>7}")
+    if any(s["errors"] for s in summary):  # a reader took 100 % with errors for all of them
+        lines.append("success is over the runs that ran; err counts the runs that failed to run "
+                     "(their messages are in results.csv)")
     return "\n".join(lines)
 
 
