@@ -286,3 +286,13 @@ def test_a_place_lasts_the_sum_of_its_motions_each_timed_from_its_own_waypoints(
     ticks += round(0.2 / dt)  # the pause before the place reports
     assert place["seconds"] == pytest.approx(ticks * dt, abs=1e-6)
     assert len([m for m in moves if m[0] >= began - 1e-9]) >= 4  # rise?, over, down, up, home
+
+
+def test_manifest_durations_and_replaced_skills_contradict_each_other(tmp_path):
+    # --skills replaces the manifests, so "timed by the manifests" would be a false label
+    r = CliRunner().invoke(app, ["simulate", str(TASK1), "--durations", "manifest", "--skills", str(ROOT / "skills")])
+    assert r.exit_code == 2 and "--durations manifest times the run by the skill manifests" in r.output
+    r = CliRunner().invoke(app, ["simulate", str(TASK1), "--json"], env={"OSDAG_DURATIONS": "calibrated"})
+    out = json.loads(r.output)
+    assert r.exit_code == 0 and out["durations"] == "manifest"
+    assert out["durations_note"].startswith("OSDAG_DURATIONS=calibrated needs --skills DIR")

@@ -69,6 +69,8 @@ axes:
     ("run: simulate\nplans: [../plans/task1.yaml]\naxes:\n  faults: [1.5]\n", "s.yaml:6: 'faults' must be ≤ 1, not 1.5"),
     ("run: execute\n", "s.yaml:1: run: execute needs `plans`"),
     ("run: simulate\nplans: [../plans/task1.yaml]\ncases: [paper]\n", "s.yaml:5: 'cases' belongs to run: eval"),
+    ("run: simulate\nplans: [../plans/task1.yaml]\noutput: ../../../../../../../tmp/osdag-escape\n",
+     "s.yaml:5: output folder ../../../../../../../tmp/osdag-escape is outside the workspace"),
 ])
 def test_a_bad_sweep_file_is_refused_with_file_line_and_key(workspace, body, expected):
     f = write(workspace / "sweeps" / "s.yaml", "osdag: 1\nname: bad\n" + body)
@@ -344,3 +346,15 @@ def test_a_worker_that_dies_fails_only_the_row_it_ran():
     assert got[5] == {"error": "the worker process died during this run"}
     assert all(got[i] == {"result": {"square": i * i}} for i in range(12) if i != 5)
     assert dict(Serial().map(sweep_job, {}, rows)) == {i: {"result": {"square": i * i}} for i in range(12)}
+
+
+def test_a_torn_journal_line_does_not_swallow_the_next_record(tmp_path):
+    # a sweep killed mid-write leaves a last line without its end; the next record is
+    # written on a line of its own, so --resume finds it
+    from osdag.sweep.table import JOURNAL, Journal, read_journal
+
+    (tmp_path / JOURNAL).write_text('{"key": "aaa", "status": "ok"}\n{"key": "bb')
+    j = Journal(tmp_path)
+    j.add('{"key": "ccc", "status": "ok"}\n')
+    j.close()
+    assert set(read_journal(tmp_path)) == {"aaa", "ccc"}

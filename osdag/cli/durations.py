@@ -53,14 +53,20 @@ def resolve(plan, choice: str | None, skills: Path | None, policy: str, settings
     from osdag.cli.app import usage_error
 
     preferred = None  # a default asked for by OSDAG_DURATIONS: falls back where it cannot time the plan
+    env_note = None
     if choice is None and os.environ.get(ENV):
         env = os.environ[ENV].strip().lower()
         if env not in CHOICES:
             usage_error(f"{ENV}={os.environ[ENV]!r}: choose kinematic, manifest or calibrated")
         if env == "kinematic":
             preferred = env
-        elif env != "calibrated" or skills is not None:
+        elif env == "calibrated" and skills is None:
+            env_note = f"{ENV}=calibrated needs --skills DIR (the fitted models): the manifests timed the run"
+        elif skills is None:  # with --skills, the models given time the run (calibrated)
             choice = env
+    if choice == "manifest" and skills is not None:
+        usage_error("--durations manifest times the run by the skill manifests, and --skills DIR replaces "
+                    "them: leave out --skills, or use --durations calibrated")
     if choice == "calibrated" and skills is None:
         usage_error("--durations calibrated times the run by the models in --skills DIR (what "
                     "`osdag calibrate` wrote): add --skills DIR, or choose kinematic or manifest")
@@ -69,7 +75,7 @@ def resolve(plan, choice: str | None, skills: Path | None, policy: str, settings
     if choice is None and skills is not None:
         return "calibrated", None, None
     if choice is None and preferred is None:  # the contract's formula
-        return "manifest", None, None
+        return "manifest", None, env_note
     from osdag.physics.kinematic import why_not
 
     why = why_not(plan)

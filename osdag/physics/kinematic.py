@@ -241,8 +241,15 @@ def fingerprint(plan: Plan, policy: str) -> str:
         if r.model is not None and Path(r.model).is_file():
             h.update(Path(r.model).read_bytes())
     here = Path(__file__).resolve().parent
-    for f in sorted(here.glob("*.py")):
-        h.update(f.read_bytes())
+    for folder in (here, here.parent / "core", here.parent / "policies"):  # the motions, the dispatcher
+        for f in sorted(folder.glob("*.py")):
+            h.update(f.read_bytes())
+    try:
+        from importlib.metadata import version
+
+        h.update(f"|sapien {version('sapien')}|".encode())
+    except Exception:  # noqa: BLE001 - not installed: no kinematic run is made anyway
+        pass
     return h.hexdigest()[:32]
 
 

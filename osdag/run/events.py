@@ -319,7 +319,7 @@ class Feed:
                             f"{robot} has {now} to answer")
             a = {"robot": robot, "task": key[0], "attempt": key[1], "verdict": verdict,
                  "reason": reason or None, "at": self.now, "early": not p["due_now"],
-                 "pending": True}
+                 "pending": not p["due_now"]}  # due now: the run books it at once
             self.answers[key] = a
             p["answer"] = dict(a)
             self._changed()

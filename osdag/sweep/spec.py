@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from osdag.errors import FileError, Problem
+from osdag.errors import FileError, OsdagError, Problem
 from osdag.files.document import LineDict, read_document
 from osdag.files.load import schema_problems
 from osdag.files.paths import Workspace
@@ -188,11 +188,18 @@ def load_sweep(path: Path | str, *, allow_outside: bool = False) -> Sweep:
                                               f"{', '.join(known)})",
                                         line=_line(axes_in, "policy") or _line(data, "settings"),
                                         hint=f"did you mean {close[0]}?" if close else None))
+    output = None
+    if "output" in data:  # results are written there: a sweep from a pull request may not aim outside
+        try:
+            output = ws.check(path.parent / str(data["output"]), "output folder", file, str(data["output"]),
+                              _line(data, "output"))
+        except OsdagError as e:
+            problems.extend(e.problems)
     if problems:
         raise FileError(problems)
     sw = Sweep(name=data["name"], run=kind, source=path, root=ws.root, plans=tuple(plans),
                cases=tuple(data.get("cases", ())), split=data.get("split", "test"), axes=axes,
-               settings=settings, output=(path.parent / data["output"]) if "output" in data else None,
+               settings=settings, output=output,
                description=data.get("description"), given=tuple(a for a in AXES[kind] if a in axes_in))
     if sw.size > MAX_RUNS:
         raise FileError(Problem(file, f"the grid has {sw.size:,} runs, over the limit of {MAX_RUNS:,}",

@@ -121,7 +121,14 @@ class Journal:
     def __init__(self, folder: Path):
         self.path = Path(folder) / JOURNAL
         self.path.parent.mkdir(parents=True, exist_ok=True)
+        torn = False
+        if self.path.exists() and self.path.stat().st_size:
+            with open(self.path, "rb") as f:  # a run killed mid-write leaves a line without its end
+                f.seek(-1, 2)
+                torn = f.read(1) != b"\n"
         self._f = open(self.path, "a", encoding="utf-8")
+        if torn:
+            self._f.write("\n")
 
     def add(self, line: str) -> None:
         self._f.write(line)
