@@ -89,6 +89,17 @@ def clean_refusal(r, out: Path, *words: str) -> None:
 # -- time: the timeout bounds the whole answer -------------------------------------------
 
 
+def send_json(h, body: bytes, encoding: str | None = None) -> None:
+    """Answer 200 with `body` as the JSON it claims to be (`encoding`: a Content-Encoding)."""
+    h.send_response(200)
+    h.send_header("Content-Type", "application/json")
+    if encoding:
+        h.send_header("Content-Encoding", encoding)
+    h.send_header("Content-Length", str(len(body)))
+    h.end_headers()
+    h.wfile.write(body)
+
+
 def drip_body(h):
     body = json.dumps(CHAT).encode()
     h.send_response(200)
@@ -142,12 +153,7 @@ def test_a_gzip_bomb_is_refused_while_inflating(tmp_path):
     assert len(bomb) < (1 << 20)
 
     def behave(h):
-        h.send_response(200)
-        h.send_header("Content-Type", "application/json")
-        h.send_header("Content-Encoding", "gzip")
-        h.send_header("Content-Length", str(len(bomb)))
-        h.end_headers()
-        h.wfile.write(bomb)
+        send_json(h, bomb, "gzip")
 
     with Hostile(behave) as srv:
         r, seconds, out = plan_cmd(tmp_path, srv.url)
@@ -156,12 +162,7 @@ def test_a_gzip_bomb_is_refused_while_inflating(tmp_path):
 
 def test_an_unknown_encoding_is_refused(tmp_path):
     def behave(h):
-        h.send_response(200)
-        h.send_header("Content-Type", "application/json")
-        h.send_header("Content-Encoding", "br")
-        h.send_header("Content-Length", "4")
-        h.end_headers()
-        h.wfile.write(b"\x0b\x02\x80{")
+        send_json(h, b"\x0b\x02\x80{", "br")
 
     with Hostile(behave) as srv:
         r, _s, out = plan_cmd(tmp_path, srv.url)
@@ -174,11 +175,7 @@ def test_an_unknown_encoding_is_refused(tmp_path):
 def test_a_truncated_json_body_with_200_is_a_clear_refusal(tmp_path):
     def behave(h):
         body = json.dumps(CHAT).encode()[:37]
-        h.send_response(200)
-        h.send_header("Content-Type", "application/json")
-        h.send_header("Content-Length", str(len(body)))
-        h.end_headers()
-        h.wfile.write(body)
+        send_json(h, body)
 
     with Hostile(behave) as srv:
         r, _s, out = plan_cmd(tmp_path, srv.url)
@@ -194,11 +191,7 @@ def test_an_answer_of_10000_chained_tasks_is_a_clear_refusal(tmp_path):
 
     def behave(h):
         body = json.dumps(answer).encode()
-        h.send_response(200)
-        h.send_header("Content-Type", "application/json")
-        h.send_header("Content-Length", str(len(body)))
-        h.end_headers()
-        h.wfile.write(body)
+        send_json(h, body)
 
     with Hostile(behave) as srv:
         r, _s, out = plan_cmd(tmp_path, srv.url, "--mode", "tasks")
@@ -271,11 +264,7 @@ def test_an_instruction_that_is_not_utf8_is_refused_before_the_model_is_asked(tm
     def behave(h):  # would answer, and note it was asked
         asked.append(1)
         body = json.dumps(CHAT).encode()
-        h.send_response(200)
-        h.send_header("Content-Type", "application/json")
-        h.send_header("Content-Length", str(len(body)))
-        h.end_headers()
-        h.wfile.write(body)
+        send_json(h, body)
 
     env = {k: v for k, v in os.environ.items() if not k.startswith(("OSDAG_LLM_", "OPENAI_"))}
     with Hostile(behave) as srv:
