@@ -11,6 +11,7 @@ Debian's chromium: .ci/run). The browser is the system one: nothing is downloade
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import re
@@ -38,11 +39,12 @@ pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="no Chromium installed 
 WORKER_TASKS = (3, 4, 7, 8)
 
 
-@pytest.fixture
-def served():
-    """The CLI serving a dry run of the human-robot plan; yields (process, url, stderr lines)."""
+@contextlib.contextmanager
+def serving(speed: str):
+    """The CLI serving a dry run of the human-robot plan at `speed`; yields (process, url,
+    stderr lines) and stops it with Ctrl-C afterwards."""
     p = subprocess.Popen([sys.executable, "-m", "osdag", "simulate", "plans/human-robot.yaml",
-                          "--serve", "127.0.0.1:0", "--speed", "8", "--json"], cwd=ROOT, text=True,
+                          "--serve", "127.0.0.1:0", "--speed", speed, "--json"], cwd=ROOT, text=True,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL)
     lines: list[str] = []
     started = threading.Event()
@@ -68,6 +70,13 @@ def served():
             except subprocess.TimeoutExpired:
                 p.kill()
                 p.wait()
+
+
+@pytest.fixture
+def served():
+    """The CLI serving a dry run of the human-robot plan; yields (process, url, stderr lines)."""
+    with serving("8") as got:
+        yield got
 
 
 def test_a_worker_answers_in_the_browser_and_the_run_page_follows(served):
@@ -182,22 +191,7 @@ def test_an_early_done_is_pending_on_every_page_and_can_be_withdrawn():
     """Done pressed before the task is due (a second device, a page one task ahead): every
     page shows it as a pending early answer, and the person withdraws it before the run
     books it; the task then waits for a new answer."""
-    p = subprocess.Popen([sys.executable, "-m", "osdag", "simulate", "plans/human-robot.yaml",
-                          "--serve", "127.0.0.1:0", "--speed", "0.02", "--json"], cwd=ROOT, text=True,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL)
-    lines: list[str] = []
-    started = threading.Event()
-
-    def read():
-        for line in p.stderr:
-            lines.append(line)
-            if line.startswith("live view:"):
-                started.set()
-
-    threading.Thread(target=read, daemon=True).start()
-    try:
-        assert started.wait(30), "".join(lines)
-        url = re.search(r"live view: (\S+)", "".join(lines)).group(1)
+    with serving("0.02") as (p, url, lines):
         with sync_api.sync_playwright() as pw:
             browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
             try:
@@ -222,11 +216,4 @@ def test_an_early_done_is_pending_on_every_page_and_can_be_withdrawn():
                 assert "Task 3" not in device.inner_text("#answered")
             finally:
                 browser.close()
-    finally:
-        p.send_signal(signal.SIGINT)
-        try:
-            p.communicate(timeout=15)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            p.communicate()
     assert "Traceback" not in "".join(lines)
