@@ -13,6 +13,7 @@ from typer.testing import CliRunner
 from osdag.cli.app import app
 
 from conftest import ROOT
+from physics_support import write_clash
 
 runner = CliRunner()
 
@@ -88,24 +89,8 @@ def test_reach_prints_the_matrix_for_an_invalid_plan(tmp_path):
     assert rows["red_cube"] == ["0.38", "m✓", "0.92", "m✗"]
 
 
-def _clash(tmp: Path) -> Path:
-    arm = ROOT / "robots" / "arm.yaml"
-    (tmp / "scene.yaml").write_text(
-        "osdag: 1\nname: clash\nrobots:\n"
-        f"  - {{id: arm_a, manifest: {arm}, base: [0.0, -0.5, 0.0]}}\n"
-        "objects:\n"
-        "  - {id: box, kind: box, position: [0.3, 0.0, 0.05]}\n"
-        "  - {id: cup, kind: cup, position: [0.3, -0.15, 0.05]}\n"
-        "goal:\n  - {object: cup, in: box}\n")
-    (tmp / "plan.yaml").write_text(
-        "osdag: 1\nname: clash\nscene: scene.yaml\ntasks:\n"
-        "  - {id: 1, robot: arm_a, action: pick, object: cup, dependencies: []}\n"
-        "  - {id: 2, robot: arm_a, action: place, object: cup, destination: box, dependencies: [1]}\n")
-    return tmp / "plan.yaml"
-
-
 def test_a_physics_only_problem_says_its_target_and_for_dry_run_passes(tmp_path):
-    plan = _clash(tmp_path)
+    plan = write_clash(tmp_path)
     strict = run("validate", plan, "--allow-outside")
     assert strict.exit_code == 1
     assert "for physics: scene clash: box at [0.300, 0.000, 0.050] overlaps cup" in strict.stderr

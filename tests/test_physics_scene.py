@@ -14,6 +14,7 @@ from osdag.cli.app import app
 from osdag.files.load import load_plan
 from osdag.model import Robot, Scene, SceneObject
 from osdag.physics.footprint import Box, drawer_frame, penetration, scene_problems
+from physics_support import write_clash
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -71,18 +72,7 @@ def test_an_object_in_the_drawers_travel_is_refused():
 
 
 def test_validate_refuses_an_overlapping_scene(tmp_path):
-    arm = ROOT / "robots" / "arm.yaml"
-    (tmp_path / "scene.yaml").write_text(
-        "osdag: 1\nname: clash\nrobots:\n"
-        f"  - {{id: arm_a, manifest: {arm}, base: [0.0, -0.5, 0.0]}}\n"
-        "objects:\n"
-        "  - {id: box, kind: box, position: [0.3, 0.0, 0.05]}\n"
-        "  - {id: cup, kind: cup, position: [0.3, -0.15, 0.05]}\n"
-        "goal:\n  - {object: cup, in: box}\n")
-    (tmp_path / "plan.yaml").write_text(
-        "osdag: 1\nname: clash\nscene: scene.yaml\ntasks:\n"
-        "  - {id: 1, robot: arm_a, action: pick, object: cup, dependencies: []}\n"
-        "  - {id: 2, robot: arm_a, action: place, object: cup, destination: box, dependencies: [1]}\n")
+    write_clash(tmp_path)
     r = CliRunner().invoke(app, ["validate", str(tmp_path / "plan.yaml")])
     assert r.exit_code == 1, r.output
     assert r.exception is None or isinstance(r.exception, SystemExit)
