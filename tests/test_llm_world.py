@@ -15,7 +15,7 @@ LLM = ROOT / "osdag" / "llm"
 #: attributes that hold a world: where each object is, what each robot holds
 WORLD_ATTRS = {"where", "holding", "hands", "held", "handed", "in_hand", "positions"}
 #: the copies still to go (issue 23, item 4)
-KNOWN = {("compile.py", "_Builder"), ("hands.py", "Hands")}
+KNOWN = {("hands.py", "Hands")}
 
 
 def world_classes() -> set[tuple[str, str]]:

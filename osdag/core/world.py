@@ -141,6 +141,30 @@ class World:
             return self.position(arg)
         return self.scene.robot(arg).base
 
+    def inside(self, obj: str, container: str) -> bool:
+        """Whether `obj` is `container` or lies (transitively) inside it.
+
+        >>> from osdag.model import Scene, SceneObject
+        >>> s = Scene("s", (), (SceneObject("apple", "apple", (0.0, 0.0, 0.0)),
+        ...                     SceneObject("cup", "cup", (0.5, 0.0, 0.0))), {})
+        >>> w = World.initial(s)
+        >>> w.where["apple"] = ("in", "cup")
+        >>> w.inside("apple", "cup"), w.inside("cup", "apple"), w.inside("cup", "cup")
+        (True, False, True)
+        """
+        x, seen = obj, set()
+        while x != container:
+            how, arg = self.where.get(x, (None, None))
+            if how != "in" or x in seen:
+                return False
+            seen.add(x)
+            x = arg
+        return True
+
+    def is_open(self, obj: str) -> bool | None:
+        """The object's open state now; None for one that has no open/closed state."""
+        return self.state.get(obj, {}).get("open")
+
     def destination_point(self, robot: str, dest: str) -> Vec3:
         """The point a place/handoff by `robot` goes to: an object, or a handoff point."""
         if dest in self.holding:  # a robot: hand over at the handoff point

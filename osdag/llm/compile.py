@@ -42,6 +42,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from osdag.core.world import World
 from osdag.model import Scene, Task, distance
 from osdag.llm.ground import Grounding
 from osdag.llm.meaning import Meaning, Move, parse
@@ -103,8 +104,9 @@ class _Builder:
         self.g = Grounding(scene)
         self.out = out
         self.load = {r.id: 0.0 for r in scene.robots}  # estimated busy seconds
-        self.where: dict[str, Any] = {o.id: o.position for o in scene.objects}
-        self.is_open = {o.id: (o.state or {}).get("open") for o in scene.objects}
+        #: σ as the moves made so far leave it (`osdag.core.world`): where each object
+        #: is, what is open; each segment's effects are applied as it is made
+        self.world = World.initial(scene)
         self.segs: list[_Seg] = []
         self.open_seg: dict[str, int] = {}  # container → its open segment
         self.places_into: dict[str, list[int]] = {}  # container → place segments
@@ -133,19 +135,12 @@ class _Builder:
         return self.scene.robot(rid).reaches(point)
 
     def point_of(self, oid: str):
-        p = self.where[oid]
-        while isinstance(p, str):  # inside a container: where the container is
-            p = self.where[p]
-        return p
+        """Where `oid` is now (inside a container: where the container is)."""
+        return self.world.position(oid)
 
-    def inside(self, oid: str, container: str) -> bool:
-        """Whether `oid` is `container` or (transitively) inside it."""
-        x = oid
-        while isinstance(x, str):
-            if x == container:
-                return True
-            x = self.where.get(x)
-        return False
+    def did(self, rid: str, effects: tuple[str, ...], obj: str, dest: str | None = None) -> None:
+        """Make the world as `rid` doing `effects` on `obj` (into `dest`) leaves it."""
+        self.world.apply(effects, rid, Task(0, rid, "", obj, dest))
 
     # -- routing -----------------------------------------------------------------------
 
@@ -221,7 +216,7 @@ class _Builder:
 
     def ensure_open(self, container: str, prefer: str) -> int | None | bool:
         """The segment that opens `container` (None: open already; False: cannot)."""
-        if self.is_open.get(container) is not False:
+        if self.world.is_open(container) is not False:
             return self.open_seg.get(container)
         p = self.point_of(container)
         cands = [r for r in self.load if self.g.open_skill(r) and self.reaches(r, p)]
@@ -230,13 +225,13 @@ class _Builder:
             return False
         rid = prefer if prefer in cands else min(cands, key=lambda r: self.load[r])
         s = self.seg(robot=rid, obj=container, action=self.g.open_skill(rid), dest=None, point=p)
-        self.is_open[container] = True
+        self.did(rid, ("open",), container)
         self.open_seg[container] = s.idx
         return s.idx
 
     def move(self, m: Move) -> None:
         obj, dest = m.object, m.destination
-        if dest not in self.load and self.inside(dest, obj):
+        if dest not in self.load and self.world.inside(dest, obj):
             self.out.problems.append(f"{obj} cannot go into {dest}: {dest} would be inside {obj}")
             return
         if m.via is not None:
@@ -282,6 +277,7 @@ class _Builder:
                 hp = self.scene.handoff_point(rid, route[i + 1])
                 s = self.seg(robot=rid, obj=obj, action=self.g.handoff_skill(rid),
                              dest=route[i + 1], point=hp, start=p, pred=pred, grasp_waits=gw)
+                self.did(rid, ("grasp", "release"), obj, route[i + 1])
                 pred, p = s.idx, hp
                 continue
             if dest in self.load:
@@ -291,10 +287,8 @@ class _Builder:
             s = self.seg(robot=rid, obj=obj, action=act, dest=dest, point=dp, start=p,
                          pred=pred, waits=waits, final_of=obj, grasp_waits=gw)
             self.final_seg[obj] = s.idx
-            if dest in self.load:
-                self.where[obj] = dp
-            else:
-                self.where[obj] = dest
+            self.did(rid, ("grasp", "release"), obj, dest)
+            if dest not in self.load:
                 self.places_into.setdefault(dest, []).append(s.idx)
 
     def finish_states(self, states: dict[str, bool], restore: bool = True) -> None:
@@ -305,7 +299,7 @@ class _Builder:
             want = states.get(c)
             if want is None and restore and c in self.open_seg:
                 want = False
-            if want is None or self.is_open.get(c) is None or self.is_open[c] == want:
+            if want is None or self.world.is_open(c) is None or self.world.is_open(c) == want:
                 continue
             if want:  # open it (nothing went in: it was never opened)
                 self.ensure_open(c, prefer="")
@@ -321,7 +315,7 @@ class _Builder:
             waits = ([op] if op is not None else []) + self.places_into.get(c, [])
             self.seg(robot=rid, obj=c, action=self.g.close_skill(rid), dest=None,
                      point=p, waits=waits)
-            self.is_open[c] = False
+            self.did(rid, ("close",), c)
 
     # -- phase 2: emit in estimated time order ---------------------------------------------
 
