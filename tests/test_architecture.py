@@ -159,3 +159,21 @@ def test_physics_cli_alone_knows_every_policy():
         "r = CliRunner().invoke(app, ['execute', 'plans/task1.yaml', '--policy', 'critical-path', '--fps', '0'])\n"
         "print(r.exit_code, repr(r.output.strip()), type(r.exception).__name__)")
     assert out == "2 'osdag: --fps must be > 0, not 0.0' SystemExit"
+
+
+def test_the_world_model_is_core_s_one_class():
+    # σ (where each object is, what each hand holds) is `osdag.core.world.World`; no
+    # other class in the package keeps both (the LLM layer's own guard, with the
+    # attributes it forbids there, is tests/test_llm_world.py)
+    def keeps(cls: ast.ClassDef) -> set[str]:
+        names = {n.target.id for n in cls.body if isinstance(n, ast.AnnAssign) and isinstance(n.target, ast.Name)}
+        names |= {n.attr for n in ast.walk(cls) if isinstance(n, ast.Attribute) and isinstance(n.ctx, ast.Store)
+                  and isinstance(n.value, ast.Name) and n.value.id == "self"}
+        return names
+
+    owners = []
+    for mod, path in modules().items():
+        for cls in [n for n in ast.walk(ast.parse(path.read_text(encoding="utf-8"))) if isinstance(n, ast.ClassDef)]:
+            if {"where", "holding"} <= keeps(cls):
+                owners.append(f"{mod}.{cls.name}")
+    assert owners == ["osdag.core.world.World"]

@@ -1,7 +1,18 @@
-"""llm/ reads the world from core: no new private copy of where things are or what each
-hand holds. Two copies remain (the compiler's `_Builder`, the tasks decoder's `Hands`):
-this list may only shrink, and `meaning.of_plan` (the checks' and the judge's reading of a
-plan) goes through the roll-forward."""
+"""llm/ reads the world from core and keeps no copy of it.
+
+One world model: where each object is, what each hand holds and what is open are
+`osdag.core.world.World` (σ), and how a plan goes is `osdag.core.rollforward`. The
+guard below checks three things over every module of osdag/llm:
+
+* no class stores a world on `self`: no attribute named for one (`WORLD_ATTRS`:
+  where, holding, hold, held, handed, hands, in_hand, positions, is_open, closed,
+  opened, placed, carried, picked);
+* no code builds its own table of the scene's object positions or open states
+  (a dict comprehension over `*.objects` whose values are `.position`, `.state` or
+  `.state.get("open")`): the moment one is updated, it is a second world;
+* the modules that follow a world as it changes (the compiler, the tasks decoder's
+  `Hands`, the schema's `x-hands`, `meaning.of_plan`) import it from `osdag.core`.
+"""
 
 from __future__ import annotations
 
@@ -12,32 +23,86 @@ import pytest
 from conftest import ROOT
 
 LLM = ROOT / "osdag" / "llm"
-#: attributes that hold a world: where each object is, what each robot holds
-WORLD_ATTRS = {"where", "holding", "hands", "held", "handed", "in_hand", "positions"}
-#: the copies still to go (issue 23, item 4)
-KNOWN = {("hands.py", "Hands")}
+#: attributes that hold a world: where each object is, what each robot holds, what is open
+WORLD_ATTRS = {"where", "holding", "hold", "held", "handed", "hands", "in_hand", "positions",
+               "is_open", "closed", "opened", "placed", "carried", "picked"}
+#: module → what it must import from core to follow the world
+FROM_CORE = {"compile.py": {"World"}, "hands.py": {"World"}, "schema.py": {"scene_facts"},
+             "meaning.py": {"roll_forward", "World"}}
 
 
-def world_classes() -> set[tuple[str, str]]:
+def _trees():
+    return [(p.name, ast.parse(p.read_text(encoding="utf-8"))) for p in sorted(LLM.glob("*.py"))]
+
+
+def world_classes(trees=None) -> set[tuple[str, str]]:
+    """(module, class) for each class of llm/ that stores a world attribute on self."""
     out = set()
-    for path in sorted(LLM.glob("*.py")):
-        tree = ast.parse(path.read_text(encoding="utf-8"))
+    for name, tree in trees if trees is not None else _trees():
         for cls in [n for n in ast.walk(tree) if isinstance(n, ast.ClassDef)]:
             for node in ast.walk(cls):
                 if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) \
                         and node.value.id == "self" and isinstance(node.ctx, ast.Store) and node.attr in WORLD_ATTRS:
-                    out.add((path.name, cls.name))
+                    out.add((name, cls.name))
     return out
 
 
-def test_no_new_copy_of_the_world_in_llm():
+def _is_scene_fact(v: ast.AST) -> bool:
+    """`o.position`, `o.state`, `(o.state or {}).get("open")`, `o.state.get("open")`."""
+    if isinstance(v, ast.Attribute) and v.attr in ("position", "state"):
+        return True
+    if isinstance(v, ast.Call) and isinstance(v.func, ast.Attribute) and v.func.attr == "get":
+        return _is_scene_fact(v.func.value) or (isinstance(v.func.value, ast.BoolOp)
+                                                 and any(_is_scene_fact(x) for x in v.func.value.values))
+    return False
+
+
+def world_tables(trees=None) -> set[tuple[str, int]]:
+    """(module, line) of each dict built from the scene's object positions or states."""
+    out = set()
+    for name, tree in trees if trees is not None else _trees():
+        for node in ast.walk(tree):
+            if isinstance(node, ast.DictComp) and _is_scene_fact(node.value) and any(
+                    isinstance(g.iter, ast.Attribute) and g.iter.attr == "objects" for g in node.generators):
+                out.add((name, node.lineno))
+    return out
+
+
+def test_no_class_in_llm_keeps_a_world():
     found = world_classes()
-    assert found <= KNOWN, f"a new copy of the world in llm/: {sorted(found - KNOWN)} (use osdag.core.world)"
+    assert found == set(), f"a copy of the world in llm/: {sorted(found)} (use osdag.core.world.World)"
 
 
-def test_the_known_copies_are_still_there_or_the_list_shrinks():
-    # when one goes, take it off KNOWN so it cannot come back
-    assert world_classes() == KNOWN
+def test_no_table_of_positions_or_open_states_in_llm():
+    found = world_tables()
+    assert found == set(), f"a world table in llm/: {sorted(found)} (use osdag.core.world.World)"
+
+
+def test_the_modules_that_follow_the_world_import_it_from_core():
+    for name, tree in _trees():
+        if name not in FROM_CORE:
+            continue
+        got = {a.name for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)
+               and (n.module or "").startswith("osdag.core") for a in n.names}
+        assert FROM_CORE[name] <= got, f"{name} imports {sorted(got)} from core, not {sorted(FROM_CORE[name])}"
+
+
+def test_the_guard_sees_the_copies_it_forbids():
+    # the two copies this issue removed, as they were written: the guard catches both
+    # (so the tests above do not pass by seeing nothing)
+    old = ast.parse("""
+class _Builder:
+    def __init__(self, scene):
+        self.where = {o.id: o.position for o in scene.objects}
+        self.is_open = {o.id: (o.state or {}).get("open") for o in scene.objects}
+
+class Hands:
+    def __init__(self, spec):
+        self.hold = {r: None for r in spec.get("robots", ())}
+        self.closed = set(spec.get("closed", ()))
+""")
+    assert world_classes([("old.py", old)]) == {("old.py", "_Builder"), ("old.py", "Hands")}
+    assert world_tables([("old.py", old)]) == {("old.py", 4), ("old.py", 5)}
 
 
 def test_of_plan_reads_the_roll_forward():
@@ -156,3 +221,67 @@ def _scene(name):
 
     p = ROOT / "benchmarks" / "instructions" / "scenes" / f"{name}.yaml"
     return load_scene(p if p.exists() else ROOT / "examples" / "scenes" / f"{name}.yaml")
+
+
+# -- the tasks decoder's Hands run on the core world ------------------------------------
+
+def _walk(hands, scene, spec):
+    """The task list `hands` lets be written, taking the first allowed value each time."""
+    robots, objs = list(scene.robot_ids), list(scene.object_ids)
+    acts = sorted(set().union(*(spec[k] for k in ("grasp", "place", "handoff", "open", "close"))))
+    out = []
+    while not hands.done() and len(out) < 40:
+        vals = {}
+        for key, cands in (("robot", robots), ("action", acts), ("object", objs), ("destination", objs + robots)):
+            ok = [x for x in cands if hands.allowed(key, vals, x)]
+            vals[key] = ok[0] if ok and not (key == "destination" and vals["action"] not in
+                                             spec["place"] + spec["handoff"]) else None
+        hands.apply(vals)
+        out.append(vals)
+    return out
+
+
+def test_hands_writes_a_list_the_roll_forward_runs_to_the_places_asked():
+    # kitchen: the apple (arm_a's half) into the closed drawer, the banana (arm_b's
+    # half) into the box; the drawer closed again at the end. The list Hands allows,
+    # its implied dependencies added, runs to the end with both in place.
+    from osdag.core.rollforward import roll_forward
+    from osdag.llm.hands import Hands
+    from osdag.llm.schema import hands_spec
+    from osdag.llm.tasks import repair_tasks
+    from osdag.model import Plan, Task
+
+    sc = _scene("kitchen")
+    spec = hands_spec(sc, {"apple": "drawer", "banana": "box"}, [], {})
+    h = Hands(spec)
+    rows = _walk(h, sc, spec)
+    assert h.done() and h.world.holding == {"arm_a": None, "arm_b": None}
+    assert [(r["action"], r["object"]) for r in rows][0] == ("open", "drawer")  # nothing goes into it closed
+    steps = [(r["action"], r["object"]) for r in rows]
+    assert steps.index(("close", "drawer")) > steps.index(("place", "apple"))  # closed once it is in
+    assert len(steps) == 6  # open, pick, place, close; pick, place: nothing else written
+    tasks = [Task(i, r["robot"], r["action"], r["object"], r["destination"]) for i, r in enumerate(rows, 1)]
+    fixed, _ = repair_tasks(tasks, sc)
+    rf = roll_forward(Plan("p", sc, tuple(fixed)))
+    assert rf.finished
+    assert rf.world.where["apple"] == ("in", "drawer") and rf.world.where["banana"] == ("in", "box")
+    assert rf.world.is_open("drawer") is False
+    assert h.world.where == {o: w for o, w in rf.world.where.items()}  # the same world, step by step
+
+
+def test_a_task_the_world_cannot_run_changes_nothing_in_hands():
+    # the decoder writes a task Hands did not allow only when nothing was allowed: a
+    # place of something not in the hand, a pick into a full hand: the world stays
+    from osdag.llm.hands import Hands
+    from osdag.llm.schema import hands_spec
+
+    sc = _scene("kitchen")
+    h = Hands(hands_spec(sc, {"apple": "bowl"}, [], {}))
+    before = (dict(h.world.holding), dict(h.world.where))
+    h.apply({"robot": "arm_a", "action": "place", "object": "apple", "destination": "bowl"})
+    assert (h.world.holding, h.world.where) == before and not h.placed("apple")
+    h.apply({"robot": "arm_a", "action": "pick", "object": "apple", "destination": None})
+    h.apply({"robot": "arm_a", "action": "pick", "object": "cup", "destination": None})
+    assert h.world.holding["arm_a"] == "apple" and h.world.where["cup"][0] == "at"
+    h.apply({"robot": "arm_a", "action": "place", "object": "apple", "destination": "apple"})  # into itself
+    assert h.world.holding["arm_a"] == "apple"

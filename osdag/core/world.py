@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
-from osdag.model import Robot, Scene, Task, Vec3, distance
+from osdag.model import Handoff, Robot, Scene, SceneObject, Task, Vec3, distance
 from osdag.shapes import depth_of
 
 #: name → (kind, meaning). FORMATS.md fixes the first seven; the project adds the rest.
@@ -117,6 +117,21 @@ class World:
             where={o.id: ("at", o.position) for o in scene.objects},
             state={o.id: dict(o.state) for o in scene.objects},
         )
+
+    @classmethod
+    def from_facts(cls, facts: dict) -> "World":
+        """The initial σ of the scene `scene_facts` wrote down (in a process that was
+        given data, not the `Scene`: the embedded model's decoder)."""
+        vec = lambda v: tuple(float(x) for x in v)  # noqa: E731
+        scene = Scene(
+            name=facts["name"],
+            robots=tuple(Robot(i, k, vec(b), float(reach), tuple(sk)) for i, k, b, reach, sk in facts["robots"]),
+            objects=tuple(SceneObject(i, k, vec(p), None, dict(st)) for i, k, p, st in facts["objects"]),
+            skills={},
+            handoffs=tuple(Handoff(g, r, vec(p)) for g, r, p in facts["handoffs"]),
+            handoff_defaults=bool(facts["handoff_defaults"]),
+        )
+        return cls.initial(scene)
 
     def copy(self) -> "World":
         return World(
@@ -277,6 +292,27 @@ class World:
                 if have != v:
                     out.append(f"{g.object}: {k} is {have!r}, goal {v!r}")
         return out
+
+
+def scene_facts(scene: Scene) -> dict:
+    """What a `World` reads of `scene`, as plain JSON data: the robots (bases, reach,
+    skills), the objects (where they lie, their states) and the handoff points.
+    `World.from_facts` makes the world from it again.
+
+    >>> from osdag.model import Scene, SceneObject
+    >>> r = Robot("a", "manipulator", (0.0, 0.0, 0.0), 1.0, ("pick", "place"))
+    >>> s = Scene("s", (r,), (SceneObject("d", "drawer", (0.5, 0.0, 0.2), state={"open": False}),), {})
+    >>> w = World.from_facts(scene_facts(s))
+    >>> w.is_open("d"), w.holding, w.position("d"), w.scene.robot("a").reaches((0.9, 0.0, 0.0))
+    (False, {'a': None}, (0.5, 0.0, 0.2), True)
+    """
+    return {
+        "name": scene.name,
+        "robots": [[r.id, r.kind, list(r.base), r.reach, list(r.skills)] for r in scene.robots],
+        "objects": [[o.id, o.kind, list(o.position), dict(o.state)] for o in scene.objects],
+        "handoffs": [[h.giver, h.receiver, list(h.position)] for h in scene.handoffs],
+        "handoff_defaults": scene.handoff_defaults,
+    }
 
 
 def facing_yaw(base, points) -> float:

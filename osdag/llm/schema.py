@@ -26,6 +26,7 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from osdag.core.world import scene_facts
 from osdag.model import Scene
 from osdag.llm.ground import Grounding
 
@@ -199,14 +200,13 @@ def hands_spec(scene: Scene, places: dict[str, str], order, states: dict[str, bo
             name = f(r.id)
             if name:
                 skills[k].add(name)
-    closed = [o for o in g.closed]
     into = set(places.values())
     close_at_end = [o for o in g.openable
-                    if states.get(o) is False or (states.get(o) is None and o in closed and o in into)]
+                    if states.get(o) is False or (states.get(o) is None and o in g.closed and o in into)]
     spec = {k: sorted(v) for k, v in skills.items()}
-    spec.update({"place_of": dict(places), "robots": list(scene.robot_ids),
-                 "reach": {r: list(v) for r, v in g.reach.items()},
-                 "order": [list(p) for p in order], "closed": closed, "close_at_end": close_at_end})
+    spec.update({"place_of": dict(places), "reach": {r: list(v) for r, v in g.reach.items()},
+                 "order": [list(p) for p in order], "close_at_end": close_at_end,
+                 "world": scene_facts(scene)})  # σ itself: `Hands` makes a core World of it
     return spec
 
 
