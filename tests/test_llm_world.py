@@ -11,7 +11,8 @@ guard below checks three things over every module of osdag/llm:
   (a dict comprehension over `*.objects` whose values are `.position`, `.state` or
   `.state.get("open")`): the moment one is updated, it is a second world;
 * the modules that follow a world as it changes (the compiler, the tasks decoder's
-  `Hands`, the schema's `x-hands`, `meaning.of_plan`) import it from `osdag.core`.
+  `Hands`, the schema's `x-hands`, `tasks.repair_tasks`, `meaning.of_plan`) import it
+  from `osdag.core`.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ WORLD_ATTRS = {"where", "holding", "hold", "held", "handed", "hands", "in_hand",
                "is_open", "closed", "opened", "placed", "carried", "picked"}
 #: module → what it must import from core to follow the world
 FROM_CORE = {"compile.py": {"World"}, "hands.py": {"World"}, "schema.py": {"scene_facts"},
-             "meaning.py": {"roll_forward", "World"}}
+             "meaning.py": {"roll_forward", "World", "effect_of"}, "tasks.py": {"World", "effect_of"}}
 
 
 def _trees():

@@ -294,6 +294,15 @@ class World:
         return out
 
 
+def effect_of(scene: Scene, task: Task) -> str | None:
+    """What `task` does to σ, by its skill's effects: "grasp", "release", "open" or
+    "close" (the first a skill lists of these, in that order); None for a skill with
+    none of them or one the scene lacks."""
+    sk = scene.skills.get(task.action)
+    eff = set(sk.effects) if sk else set()
+    return next((e for e in ("grasp", "release", "open", "close") if e in eff), None)
+
+
 def scene_facts(scene: Scene) -> dict:
     """What a `World` reads of `scene`, as plain JSON data: the robots (bases, reach,
     skills), the objects (where they lie, their states) and the handoff points.

@@ -273,7 +273,7 @@ def of_plan(plan) -> Meaning:
     the dry run's to name). Used to check tasks-mode answers against the instruction, and
     by the judge."""
     from osdag.core.rollforward import roll_forward
-    from osdag.core.world import World
+    from osdag.core.world import World, effect_of
 
     robots = set(plan.scene.robot_ids)
     by = {t.id: t for t in plan.tasks}
@@ -287,8 +287,7 @@ def of_plan(plan) -> Meaning:
     last: dict[str, int] = {}
     for tid in order:
         t = by[tid]
-        sk = plan.scene.skills.get(t.action)
-        if sk and "release" in sk.effects and t.destination and t.destination not in robots:
+        if effect_of(plan.scene, t) == "release" and t.destination and t.destination not in robots:
             last[t.object] = tid
     if world is not None and not (set(by) - ran_set):  # it all ran: the world says where things are
         last = {o: tid for o, tid in last.items()
@@ -330,8 +329,8 @@ def of_plan(plan) -> Meaning:
         end = World.initial(plan.scene)
         for tid in order:
             t = by[tid]
-            sk = plan.scene.skills.get(t.action)
-            if sk and ("open" in sk.effects or "close" in sk.effects):
-                end.state.setdefault(t.object, {})["open"] = "open" in sk.effects
+            e = effect_of(plan.scene, t)
+            if e in ("open", "close") and t.object in end.where:  # (an unknown one: the validator names it)
+                end.apply((e,), t.robot, t)
     states = {o: bool(st["open"]) for o, st in end.state.items() if "open" in st}
     return Meaning(tuple(moves), (), states)

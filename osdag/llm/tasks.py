@@ -9,6 +9,7 @@ self dependencies dropped); `_order_deps` the order the instruction states.
 
 from __future__ import annotations
 
+from osdag.core.world import World, effect_of
 from osdag.model import Scene, Task
 from osdag.llm.reading import Reading
 
@@ -81,48 +82,51 @@ def repair_tasks(tasks: list[Task], scene: Scene) -> tuple[list[Task], list[str]
             notes.append(f"task {t.id}: added dependency on task {d} ({why})")
 
     by_id = {t.id: t for t in tasks}
-    kind = {}
-    for t in tasks:
-        sk = scene.skills.get(t.action)
-        eff = set(sk.effects) if sk else set()
-        kind[t.id] = ("grasp" if "grasp" in eff else "release" if "release" in eff
-                      else "open" if "open" in eff else "close" if "close" in eff else "other")
+    kind = {t.id: effect_of(scene, t) for t in tasks}
     first_pick: dict[tuple[str, str], int] = {}
     for t in reversed(order):
         if kind[t.id] == "grasp" and isinstance(t.robot, str):
             first_pick[(t.robot, t.object)] = t.id
+    # σ along the list as written, in id order (`osdag.core.world`): where each object
+    # lies (handed over to whom, inside what) and what is open; beside it, which task
+    # did each thing last (the ids the added dependencies point to)
+    w = World.initial(scene)
     last_pick: dict[tuple[str, str], int] = {}  # (robot, object) → pick id
-    handed: dict[tuple[str, str], int] = {}  # (receiver, object) → handoff id
     last_release: dict[str, int] = {}  # robot → its last release
-    opened: dict[str, int] = {}
-    placed_into: dict[str, list[int]] = {}
+    put_by: dict[str, int] = {}  # object → the release that put it where it lies
+    opened_by: dict[str, int] = {}  # container → the task that opened it
     for t in order:
         r = t.robot if isinstance(t.robot, str) else None
         k = kind[t.id]
         if r is None:
             continue
         if k == "grasp":
-            if (r, t.object) in handed:
-                add(t, handed[(r, t.object)], f"the handoff of {t.object} to {r}")
+            how = w.where.get(t.object, ("",))[0]
+            if how == "at" and t.object in put_by and by_id[put_by[t.object]].destination == r:
+                # it lies at the handoff point where it was handed to r
+                add(t, put_by[t.object], f"the handoff of {t.object} to {r}")
             if r in last_release and by_id[last_release[r]].object != t.object:
                 add(t, last_release[r], f"{r}'s hand must be empty first")
             last_pick[(r, t.object)] = t.id
+            if r in w.holding and t.object in w.where:
+                w.apply(("grasp",), r, t)
         elif k == "release":
             if (r, t.object) in last_pick:
                 add(t, last_pick[(r, t.object)], f"the pick of {t.object}")
             elif (r, t.object) in first_pick:  # listed after its place: still its pick
                 add(t, first_pick[(r, t.object)], f"the pick of {t.object}")
-            if t.destination in opened:
-                add(t, opened[t.destination], f"{t.destination} must be open")
-            if t.destination in robots:
-                handed[(t.destination, t.object)] = t.id
-            else:
-                placed_into.setdefault(t.destination, []).append(t.id)
+            if t.destination in opened_by:
+                add(t, opened_by[t.destination], f"{t.destination} must be open")
             last_release[r] = t.id
+            if r in w.holding and t.object in w.where and (
+                    t.destination in robots or (t.destination in w.where and not w.inside(t.destination, t.object))):
+                w.apply(("release",), r, t)
+                put_by[t.object] = t.id
         elif k == "open":
-            opened[t.object] = t.id
+            opened_by[t.object] = t.id
         elif k == "close":
-            for p in placed_into.get(t.object, []):
+            for p in sorted(put_by[o] for o, (how, arg) in w.where.items() if how == "in" and arg == t.object
+                            and o in put_by):
                 add(t, p, f"what goes into {t.object} must be in before it is closed")
     out = [Task(t.id, t.robot, t.action, t.object, t.destination,
                 tuple(sorted(set(deps[t.id]))), t.duration) for t in tasks]
@@ -135,8 +139,7 @@ def _order_deps(tasks: list[Task], reading: Reading, scene: Scene) -> tuple[list
     robots = set(scene.robot_ids)
     last: dict[str, Task] = {}
     for t in sorted(tasks, key=lambda t: t.id):
-        sk = scene.skills.get(t.action)
-        if sk and "release" in sk.effects and t.destination and t.destination not in robots:
+        if effect_of(scene, t) == "release" and t.destination and t.destination not in robots:
             last[t.object] = t
     add: dict[int, set[int]] = {}
     notes = []
