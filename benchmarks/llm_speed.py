@@ -1,7 +1,19 @@
-"""How fast the embedded model runs here, with llama.cpp's extra buffer types off and on.
+"""How fast the embedded model runs here, with llama.cpp's extra buffer types off and on,
+and how long `osdag plan` takes with it on the benchmark's cases.
 
     python benchmarks/llm_speed.py                 # 1 and 2 threads, 3 repeats each
     python benchmarks/llm_speed.py --threads 2 --repeats 5
+    python benchmarks/llm_speed.py --plans         # plan time over the dev+test cases, 2 threads
+    python benchmarks/llm_speed.py --plans --split dev --threads 1
+
+`--plans` (issue 23's target: median plan time ≤ 1 s, max ≤ 5 s with the embedded
+model on 2 cores): every case of the splits is planned as `osdag eval`'s model arm
+plans it (`evaluate.planner_for("model")`: the reader, the model asked only about real
+unresolved nouns; a question is an answer too), with the model loaded once beforehand
+(its load time is a row of its own: a fresh `osdag plan` process pays it once). Per
+case: wall seconds, and CPU seconds of this process and of the model's worker process
+together. The table: median, p90, max of both, the load average before and after (the
+machine may be shared: wall time is an upper bound there, CPU seconds are not).
 
 For each setting of the model parameter `use_extra_bufts` (off: OSDAG's choice, see
 docs/llm.md; on: llama.cpp's default) and each thread count, in a fresh worker process
@@ -78,11 +90,83 @@ class ProbeSession(LlamaSession):
         super().__init__(path, n_ctx, threads, 0, True)
 
 
+def _cpu_of(pid: int | None) -> float:
+    """CPU seconds (user + system) of process `pid` so far (Linux /proc; else 0)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError, TypeError):
+        return 0.0
+
+
+def _q(xs: list[float], q: float) -> float:
+    xs = sorted(xs)
+    return xs[min(len(xs) - 1, max(0, round(q * (len(xs) - 1))))]
+
+
+def plan_times(splits: list[str], threads: int, verbose: bool = False) -> int:
+    """The `--plans` table: plan time per case with the embedded model (module doc)."""
+    from osdag.errors import NeedsAnswer
+    from osdag.llm.bench import load_splits
+    from osdag.llm.evaluate import planner_for
+
+    path = packaged_gguf()
+    cases = load_splits(ROOT / "benchmarks" / "instructions", splits)
+    be = LlamaCppBackend("gemma-3-270m-q4_k_m", gguf=path, threads=threads, temperature=0.0)
+    load0 = os.getloadavg()
+    t0 = time.perf_counter()
+    be.count_tokens("start")  # the model loaded (a fresh worker)
+    load_s = time.perf_counter() - t0
+    pid = next((w.pid for w in worker._WORKERS.values() if w.alive), None)
+    run = planner_for("model", lambda trial: be)
+    rows = []
+    for c in cases:
+        c0, w0, t0 = time.process_time(), _cpu_of(pid), time.perf_counter()
+        try:
+            res = run(c, 0)
+            how = "plan" if res.ok else "refused"
+        except NeedsAnswer:
+            how = "question"
+        wall = time.perf_counter() - t0
+        cpu = time.process_time() - c0 + _cpu_of(pid) - w0
+        rows.append((c.id, c.split, wall, cpu, how))
+        if verbose:
+            print(f"{c.split:<5} {c.id:<28} {wall:6.2f} s wall {cpu:6.2f} s CPU  {how}", flush=True)
+    load1 = os.getloadavg()
+    worker.close_all()
+    from importlib.metadata import version
+
+    walls, cpus = [r[2] for r in rows], [r[3] for r in rows]
+    print(f"Plan time, model arm, Gemma 3 270M Q4_K_M ({path.name}), llama-cpp-python "
+          f"{version('llama-cpp-python')}, {threads} threads, {os.cpu_count()} CPUs; "
+          f"{len(rows)} cases ({'+'.join(splits)}); "
+          f"load average {load0[0]:.1f} before, {load1[0]:.1f} after")
+    head = f"{'':<22} {'median':>8} {'p90':>8} {'max':>8} {'total':>9}"
+    print(head)
+    print("-" * len(head))
+    for name, xs in (("wall seconds", walls), ("CPU seconds", cpus)):
+        print(f"{name:<22} {statistics.median(xs):>8.3f} {_q(xs, 0.9):>8.3f} {max(xs):>8.3f} {sum(xs):>9.1f}")
+    print(f"{'model load (once)':<22} {load_s:>8.3f}")
+    kinds = {k: sum(1 for r in rows if r[4] == k) for k in ("plan", "question", "refused")}
+    print("answers: " + ", ".join(f"{v} {k}" for k, v in kinds.items()))
+    slow = sorted(rows, key=lambda r: -r[2])[:3]
+    print("slowest: " + ", ".join(f"{r[0]} ({r[1]}) {r[2]:.2f} s" for r in slow))
+    ok = statistics.median(walls) <= 1.0 and max(walls) <= 5.0
+    print(f"target (median <= 1 s, max <= 5 s, wall): {'met' if ok else 'NOT met'}")
+    return 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--threads", default="1,2", help="comma-separated thread counts")
+    ap.add_argument("--threads", default=None, help="comma-separated thread counts [1,2; --plans: 2]")
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--plans", action="store_true", help="plan time over the benchmark's cases instead")
+    ap.add_argument("--split", default="dev,test", help="--plans: the splits (comma-separated)")
+    ap.add_argument("-v", "--verbose", action="store_true", help="--plans: a line per case")
     a = ap.parse_args()
+    if a.plans:
+        return plan_times([s for s in a.split.split(",") if s], int((a.threads or "2").split(",")[0]), a.verbose)
+    a.threads = a.threads or "1,2"
     path = packaged_gguf()
     threads = [int(t) for t in a.threads.split(",") if t]
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
