@@ -67,6 +67,7 @@ class Probe(LlamaSession):
 
 
 def goals_answer_seconds(path: Path, threads: int, extra_bufts: bool) -> float:
+    from osdag.llm.answerer import Answerer
     from osdag.llm.planner import make_plan
     from osdag.files.load import load_scene
 
@@ -77,7 +78,7 @@ def goals_answer_seconds(path: Path, threads: int, extra_bufts: bool) -> float:
     sc = load_scene(ROOT / "examples" / "scenes" / "task1.yaml")
     be.count_tokens("start")  # a fresh worker with the model loaded, nothing cached
     t0 = time.perf_counter()
-    make_plan("Put each cube into the bowl of the same colour.", sc, be, attempts=1)
+    make_plan("Put each cube into the bowl of the same colour.", sc, Answerer.model(be, attempts=1))
     seconds = time.perf_counter() - t0
     worker.close_all()
     return seconds

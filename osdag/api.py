@@ -124,11 +124,12 @@ def plan(instruction: str, scene: Scene | str | Path, *, backend: str | None = N
     answer held up within `attempts`.
     """
     from osdag.llm.backends import LLMError, make_backend, settings as llm_settings
+    from osdag.llm.answerer import Answerer
     from osdag.llm.planner import make_plan
 
     sc = scene if isinstance(scene, Scene) else load_scene(scene)
     cfg = llm_settings(backend=backend, model=model, mode=mode, attempts=attempts, **settings)
-    res = make_plan(instruction, sc, make_backend(cfg), mode=cfg["mode"], attempts=cfg["attempts"])
+    res = make_plan(instruction, sc, Answerer.of(make_backend(cfg), mode=cfg["mode"], attempts=cfg["attempts"]))
     if res.plan is None:
         why = "; ".join(res.problems[:3]) or "no answer"
         raise LLMError(f"no valid plan after {len(res.attempts)} attempt(s): {why}")

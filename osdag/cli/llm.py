@@ -91,6 +91,7 @@ def register(app: typer.Typer) -> None:
         from osdag.files.atomic import inputs_of
         from osdag.files.load import load_scene
         from osdag.llm.backends import LLMError, make_backend, settings
+        from osdag.llm.answerer import Answerer
         from osdag.llm.planner import make_plan
         from osdag.llm.prompt import build_prompt
         from osdag.llm.schema import answer_schema
@@ -175,12 +176,12 @@ def register(app: typer.Typer) -> None:
             be = make_backend(cfg)
             if method is None:
                 method = "read" if be.name == "llamacpp" else "json"
+            answerer = Answerer.of(be, mode=cfg["mode"], method=method, attempts=cfg["attempts"],
+                                   repair=not no_repair, grounded=not no_grounding, flat=flat,
+                                   constrained=not unconstrained)
             for _round in range(8):
                 try:
-                    res = make_plan(instruction, sc, be, mode=cfg["mode"], method=method,
-                                    attempts=cfg["attempts"], repair=not no_repair,
-                                    grounded=not no_grounding, flat=flat,
-                                    constrained=not unconstrained, name=name, on_attempt=show,
+                    res = make_plan(instruction, sc, answerer, name=name, on_attempt=show,
                                     answers=answers or None)
                     break
                 except NeedsAnswer as q:

@@ -64,12 +64,22 @@ class Asked:
 
 @dataclass
 class Chooser:
+    """The one chooser protocol (`osdag.llm.answerer.Answerer.chooser`): the model's
+    (`ModelChooser`) and the controls answer through it. `where(item)`: where an object
+    goes, or `STAY`; `members(scene, phrase, options, many)`: which options a phrase
+    means — () for none of them, None when unsure (then the user is asked: the default
+    for a chooser without word knowledge). `log` keeps every answer, `seconds` the time
+    spent answering."""
+
     name: str = "?"
     log: list[Asked] = field(default_factory=list)
     seconds: float = 0.0
 
     def where(self, item: "WhereItem") -> str:  # pragma: no cover - interface
         raise NotImplementedError
+
+    def members(self, scene: Scene, phrase: str, options: list[str], many: bool) -> tuple[str, ...] | None:
+        return None
 
 
 @dataclass

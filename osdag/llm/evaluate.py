@@ -125,30 +125,28 @@ def planner_for(arm: str, make_backend: Callable[[int], object],
                 attempts: int = 3) -> Callable[[Case, int], PlanResult]:
     """The planning function of an arm: (case, trial) → PlanResult. `make_backend(trial)`
     gives the model backend (seeded for the trial); controls use none."""
+    from osdag.llm.answerer import Answerer
     from osdag.llm.ask import FirstChooser, ModelChooser, OverlapChooser, RandomChooser
 
-    def run(case: Case, trial: int) -> PlanResult:
-        sc, ins = case.scene, case.instruction
-        name = case.id
+    def answerer(trial: int) -> Answerer:
         if arm == "model":
-            be = make_backend(trial)
-            return make_plan(ins, sc, be, method="read", name=name, attempts=attempts)
+            return Answerer.model(make_backend(trial), attempts=attempts)
         if arm == "reader":
-            return make_plan(ins, sc, None, method="read", chooser="none", name=name)
+            return Answerer.reader()
         if arm in ("ask", "ask-0shot"):
             be = make_backend(trial)
-            ch = ModelChooser(be, shots=3 if arm == "ask" else 0)
-            return make_plan(ins, sc, be, method="ask", chooser=ch, name=name, attempts=attempts)
+            return Answerer.choosing(ModelChooser(be, shots=3 if arm == "ask" else 0), be, attempts=attempts)
         if arm == "json":
-            return make_plan(ins, sc, make_backend(trial), method="json", name=name, attempts=attempts)
+            return Answerer.json(make_backend(trial), attempts=attempts)
         if arm == "tasks":
-            return make_plan(ins, sc, make_backend(trial), mode="tasks", name=name, attempts=attempts)
+            return Answerer.tasks(make_backend(trial), attempts=attempts)
         if arm == "tasks-plain":
-            return make_plan(ins, sc, make_backend(trial), mode="tasks", checks=False, name=name,
-                             attempts=attempts)
-        ch = {"random": lambda: RandomChooser(trial), "first": FirstChooser,
-              "overlap": OverlapChooser}[arm]()
-        return make_plan(ins, sc, None, method="ask", chooser=ch, name=name)
+            return Answerer.tasks(make_backend(trial), attempts=attempts, checks=())
+        return Answerer.choosing({"random": lambda: RandomChooser(trial), "first": FirstChooser,
+                                  "overlap": OverlapChooser}[arm]())
+
+    def run(case: Case, trial: int) -> PlanResult:
+        return make_plan(case.instruction, case.scene, answerer(trial), name=case.id)
 
     return run
 

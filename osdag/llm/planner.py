@@ -42,7 +42,8 @@ from datetime import datetime, timezone
 from typing import Any, Callable
 
 from osdag.model import Plan, Scene, Task
-from osdag.llm.backends import Backend, LLMError
+from osdag.llm.answerer import CHECKS, Answerer
+from osdag.llm.backends import Backend
 from osdag.llm.compile import compile_meaning
 from osdag.llm.instruction import Reading, read
 from osdag.llm.meaning import Meaning, Move, explain, of_plan, parse, shape_problems
@@ -51,9 +52,6 @@ from osdag.llm.read_plan import _ask_user_first, _read_plan
 from osdag.llm.tasks import MAX_TASKS_PER_THING, _order_deps, repair_tasks, tasks_from_data  # noqa: F401  (re-exported)
 from osdag.llm.schema import answer_schema, to_gbnf
 from osdag.llm.structured import schema_problems
-
-METHODS = ("read", "ask", "json")
-CHECKS = ("named", "negated", "place", "order", "state", "extra")
 
 
 @dataclass
@@ -173,33 +171,18 @@ def without_goal(scene: Scene) -> Scene:
 # -- the loop -------------------------------------------------------------------------
 
 
-def make_plan(
-    instruction: str,
-    scene: Scene,
-    backend: Backend | None,
-    *,
-    mode: str = "goals",
-    method: str | None = None,
-    attempts: int = 3,
-    repair: bool = True,
-    grounded: bool = True,
-    flat: bool = False,
-    constrained: bool = True,
-    refine: bool = True,
-    checks: tuple[str, ...] | bool = True,
-    chooser=None,
-    name: str | None = None,
-    on_attempt: Callable[[int, Attempt], None] | None = None,
-    answers: dict[str, list[str]] | None = None,
-) -> PlanResult:
-    """Plan `instruction` in `scene` until a plan holds up or `attempts` are used.
+def make_plan(instruction: str, scene: Scene, answerer: "Answerer | Backend | None" = None, *,
+              name: str | None = None, on_attempt: Callable[[int, Attempt], None] | None = None,
+              answers: dict[str, list[str]] | None = None, **options) -> PlanResult:
+    """Plan `instruction` in `scene` until a plan holds up or the answerer's attempts
+    are used.
 
-    `method` (goals mode): read, ask or json (default: read for the embedded llamacpp
-    backend or none, json for the others, which write the whole MR). `chooser` (ask method): a
-    `osdag.llm.ask.Chooser` answering the per-object questions (default: the model);
-    (read method) None asks `backend`, "none" leaves open questions unanswered (the
-    reader alone). `checks`: the instruction checks to run (True: all, False: none).
-    `answers`: the user's answers to earlier questions (question text or phrase → ids).
+    `answerer` (`osdag.llm.answerer.Answerer`) says who answers what the words leave
+    open and how; a backend (or None) with `options` is the keyword form of
+    `Answerer.of(backend, mode=..., method=..., attempts=..., chooser=..., checks=...,
+    repair=..., grounded=..., flat=..., constrained=..., refine=...)`. `answers`: the
+    user's answers to earlier questions (question text or phrase → ids); `name`: the
+    plan's; `on_attempt(n, attempt)` is told of each attempt.
 
     Raises `osdag.errors.NeedsAnswer` (read, json and tasks methods) when a phrase of the
     instruction cannot be resolved to the scene — ambiguous, missing, a count without
@@ -208,29 +191,26 @@ def make_plan(
     Raises `LLMError` when the backend cannot be asked at all (server down, timeout,
     unknown model); returns a `PlanResult` whose `plan` is None when every answer was
     rejected (its `attempts` say why)."""
-    if attempts < 1:
-        raise LLMError("attempts must be at least 1")
-    if mode not in ("tasks", "goals"):
-        raise LLMError(f"unknown mode {mode!r} (tasks or goals)")
-    if method is None:  # the embedded small model answers small questions; others write the MR
-        method = "read" if getattr(backend, "name", None) in ("llamacpp", None) else "json"
-    if method not in METHODS:
-        raise LLMError(f"unknown method {method!r} (read, ask or json)")
+    if not isinstance(answerer, Answerer):
+        answerer = Answerer.of(answerer, **options)
+    elif options:
+        raise TypeError(f"make_plan: {', '.join(sorted(options))} belong to the Answerer given")
+    a, backend = answerer, answerer.backend
+    mode, method, checks, chooser = a.mode, a.method, a.checks, a.chooser
     given, scene = scene, without_goal(scene)  # the one place: nothing below sees a goal
-    checks = CHECKS if checks is True else (tuple(checks) if checks else ())
-    reading = read(instruction, scene) if checks or (mode == "goals" and method == "read") else None
+    reading = read(instruction, scene) if checks or method == "read" else None
     name = name or _slug(scene.name + "-llm")
-    if reading is not None and not (mode == "goals" and method in ("read", "ask")):
+    if reading is not None and method not in ("read", "ask"):
         reading = _ask_user_first(reading, answers, backend, scene, ask_model=mode == "tasks")
-    if mode == "goals" and method == "read":
-        res = _read_plan(instruction, scene, backend, reading, chooser, attempts, checks, name, on_attempt,
+    if method == "read":
+        res = _read_plan(instruction, scene, backend, reading, chooser, a.attempts, checks, name, on_attempt,
                          answers)
-    elif mode == "goals" and method == "ask":
+    elif method == "ask":
         res = _ask_plan(instruction, scene, backend, reading, chooser, checks, name, on_attempt)
     else:
-        res = _answer_loop(instruction, scene, backend, reading, mode=mode, attempts=attempts,
-                           repair=repair, grounded=grounded, flat=flat, constrained=constrained,
-                           refine=refine, checks=checks, name=name, on_attempt=on_attempt)
+        res = _answer_loop(instruction, scene, backend, reading, mode=mode, attempts=a.attempts,
+                           repair=a.repair, grounded=a.grounded, flat=a.flat, constrained=a.constrained,
+                           refine=a.refine, checks=checks, name=name, on_attempt=on_attempt)
     if res.reading is None:
         res.reading = reading
     if res.plan is not None:
