@@ -79,3 +79,29 @@ def test_a_chooser_answers_object_by_object():
         (f"{c}_{k}", f"{c}_bowl" if k == "cube" else "stays")
         for c in ("red", "blue", "green", "yellow") for k in ("cube", "bowl")]
     assert over.ok and len(over.plan.tasks) == 8
+
+
+def test_a_compiled_plan_that_does_not_do_its_meaning_is_refused(monkeypatch):
+    # goals mode checks the compiled plan read back through the roll-forward
+    # (`meaning.of_plan`) against the meaning it was compiled from: a compiler that
+    # swapped two places would otherwise write a wrong plan with every instruction check
+    # passing (those judge the meaning)
+    import osdag.llm.planner as planner
+    from osdag.llm.compile import compile_meaning
+    from osdag.model import Task
+
+    def swapped(mr, scene, **kw):
+        c = compile_meaning(mr, scene, **kw)
+        swap = {"red_bowl": "blue_bowl", "blue_bowl": "red_bowl"}
+        c.tasks = [Task(t.id, t.robot, t.action, t.object, swap.get(t.destination, t.destination),
+                        t.dependencies) for t in c.tasks]
+        return c
+
+    monkeypatch.setattr(planner, "compile_meaning", swapped)
+    res = make_plan(INSTR, load_scene(TASK1), Answerer.reader())
+    assert res.plan is None
+    att = res.attempts[-1]
+    assert set(att.failed_checks) == {"meaning"}
+    assert "the plan puts red_cube into blue_bowl; the meaning puts it into red_bowl" in att.problems
+    assert {(f.object, f.expected, f.got) for f in att.findings} == {
+        ("red_cube", "red_bowl", "blue_bowl"), ("blue_cube", "blue_bowl", "red_bowl")}

@@ -263,6 +263,43 @@ def from_goal(scene: Scene) -> Meaning:
     return Meaning(moves, (), states)
 
 
+def shortfalls(asked: Meaning, done: Meaning) -> list[tuple[str, str, Any, Any]]:
+    """Where a plan (`done`, read off it by `of_plan`) does not do the MR it was compiled
+    from (`asked`): (sentence, object, expected, got) for each object it leaves
+    somewhere else, each order it does not keep, each state it leaves otherwise, each
+    untouched object it moves and each object it moves unasked.
+
+    >>> asked = Meaning((Move("apple", "box"), Move("cup", "box", ("apple",))), ("pear",))
+    >>> shortfalls(asked, Meaning((Move("apple", "box"), Move("cup", "box", ("apple",)))))
+    []
+    >>> [s[0] for s in shortfalls(asked, Meaning((Move("cup", "bowl"), Move("pear", "box"))))]
+    ['the plan leaves apple where it is; the meaning puts it into box', 'the plan puts cup into bowl; the meaning puts it into box', 'the plan moves pear, which the meaning leaves untouched']
+    """
+    out: list[tuple[str, str, Any, Any]] = []
+    dest = {m.object: m.destination for m in done.moves}
+    after = {m.object: set(m.after) for m in done.moves}
+    for m in asked.moves:
+        got = dest.get(m.object)
+        if got != m.destination:
+            where = f"puts {m.object} into {got}" if got else f"leaves {m.object} where it is"
+            out.append((f"the plan {where}; the meaning puts it into {m.destination}", m.object, m.destination, got))
+            continue
+        for a in m.after:
+            if a in dest and a not in after.get(m.object, ()):
+                out.append((f"the plan does not put {a} in before {m.object}", m.object, a, None))
+    asked_moved = {m.object for m in asked.moves}
+    for o, d in dest.items():
+        if o in asked.untouched:
+            out.append((f"the plan moves {o}, which the meaning leaves untouched", o, None, d))
+        elif o not in asked_moved:
+            out.append((f"the plan moves {o} into {d}, which the meaning does not move", o, None, d))
+    for o, v in asked.states.items():
+        if done.states.get(o) != v:
+            out.append((f"the plan leaves {o} {'open' if done.states.get(o) else 'closed'}; the meaning "
+                        f"leaves it {'open' if v else 'closed'}", o, v, done.states.get(o)))
+    return out
+
+
 def of_plan(plan) -> Meaning:
     """What a task list does, as an MR, read off the roll-forward (`osdag.core.rollforward`,
     the world model the dispatcher runs): each moved object's final place (where the

@@ -46,7 +46,8 @@ from osdag.llm.answerer import CHECKS, Answerer
 from osdag.llm.backends import Backend
 from osdag.llm.compile import compile_meaning
 from osdag.llm.instruction import Reading, read
-from osdag.llm.meaning import Meaning, Move, explain, of_plan, parse, shape_problems
+from osdag.llm.reading import Finding
+from osdag.llm.meaning import Meaning, Move, explain, of_plan, parse, shape_problems, shortfalls
 from osdag.llm.prompt import Prompt, build_prompt, feedback, token_count
 from osdag.llm.read_plan import _ask_user_first, _read_plan
 from osdag.llm.tasks import MAX_TASKS_PER_THING, _order_deps, repair_tasks, tasks_from_data  # noqa: F401  (re-exported)
@@ -133,7 +134,9 @@ def check_plan(plan: Plan, reading: Reading | None, meaning: Meaning | None = No
                checks=CHECKS, findings: list | None = None) -> tuple[list[str], list[str], Any]:
     """(problems, failed check names, dry-run schedule) for a candidate plan: the
     validator's problems, tasks that never run in the dry run, then the instruction
-    checks on what the plan does (`meaning`, else read off its tasks)."""
+    checks on what the plan does (`meaning`, else read off its tasks); a plan compiled
+    from `meaning` is read back (`of_plan`, the roll-forward) and must do it (check
+    "meaning": where each object ends, the order, the states)."""
     from osdag.run.sim import simulate
     from osdag.core.validate import validate
 
@@ -144,6 +147,12 @@ def check_plan(plan: Plan, reading: Reading | None, meaning: Meaning | None = No
     for b in sched.blocked:
         problems.append(f"task {b['id']} never runs in the dry run: {b['reason']}")
     failed: list[str] = []
+    if meaning is not None:  # the compiled plan does what the MR says (`of_plan`: the roll-forward)
+        for text, obj, want, got in shortfalls(meaning, of_plan(plan)):
+            problems.append(text)
+            failed.append("meaning")
+            if findings is not None:
+                findings.append(Finding("meaning", text, obj, want, got))
     if reading is not None and checks:
         m = meaning if meaning is not None else of_plan(plan)
         for f in reading.check(m, checks=checks):
