@@ -266,7 +266,7 @@ def from_goal(scene: Scene) -> Meaning:
 def shortfalls(asked: Meaning, done: Meaning) -> list[tuple[str, str, Any, Any]]:
     """Where a plan (`done`, read off it by `of_plan`) does not do the MR it was compiled
     from (`asked`): (sentence, object, expected, got) for each object it leaves
-    somewhere else, each order it does not keep, each state it leaves otherwise, each
+    somewhere else than the last move of it says, each order it does not keep, each state it leaves otherwise, each
     untouched object it moves and each object it moves unasked.
 
     >>> asked = Meaning((Move("apple", "box"), Move("cup", "box", ("apple",))), ("pear",))
@@ -278,7 +278,8 @@ def shortfalls(asked: Meaning, done: Meaning) -> list[tuple[str, str, Any, Any]]
     out: list[tuple[str, str, Any, Any]] = []
     dest = {m.object: m.destination for m in done.moves}
     after = {m.object: set(m.after) for m in done.moves}
-    for m in asked.moves:
+    final = {m.object: m for m in asked.moves}  # an object moved twice ends where the last move puts it
+    for m in final.values():
         got = dest.get(m.object)
         if got != m.destination:
             where = f"puts {m.object} into {got}" if got else f"leaves {m.object} where it is"
