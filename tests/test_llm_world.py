@@ -114,9 +114,7 @@ def test_of_plan_reads_the_roll_forward():
 
 
 def test_no_module_of_llm_over_500_lines():
-    # backends.py is issue 24's to split (its HTTP side is being hardened there)
-    long = {p.name: n for p in LLM.glob("*.py")
-            if (n := len(p.read_text(encoding="utf-8").splitlines())) > 500 and p.name != "backends.py"}
+    long = {p.name: n for p in LLM.glob("*.py") if (n := len(p.read_text(encoding="utf-8").splitlines())) > 500}
     assert long == {}
 
 

@@ -232,53 +232,6 @@ def score_key(messages, prefix, options) -> str:
                                       .encode("utf-8")).hexdigest()
 
 
-def _host_of_ollama() -> str:
-    return os.environ.get("OLLAMA_HOST") or "http://127.0.0.1:11434"
-
-
-class OllamaBackend(Backend):
-    name = "ollama"
-
-    def __init__(self, model: str, *, host: str | None = None, **kw):
-        super().__init__(model, **kw)
-        self.host = host or _host_of_ollama()
-
-    def _complete(self, messages, schema, grammar) -> Reply:
-        try:
-            import httpx
-            import ollama
-        except ImportError:
-            raise LLMError("the ollama backend needs the `ollama` package (pip install 'osdag[llm]')") from None
-        from osdag.llm.decode import public_schema
-
-        from osdag.llm.deadline import within
-
-        client = ollama.Client(host=self.host, timeout=self.timeout)
-        try:  # the timeout bounds the whole answer, not each read (a server dripping a byte a second)
-            r = within(self.timeout, f"ollama at {self.host}", lambda: client.chat(
-                model=self.model,
-                messages=messages,
-                format=public_schema(schema) if schema is not None else None,
-                options={"temperature": self.temperature, "seed": self.seed},
-                stream=False,
-            ))
-        except ollama.ResponseError as e:
-            if e.status_code == 404:
-                raise LLMError(f"ollama at {self.host} has no model {self.model!r} "
-                               f"(pull it with: ollama pull {self.model})") from None
-            raise LLMError(f"ollama at {self.host} answered {e.status_code}: {e.error}") from None
-        except httpx.TimeoutException:
-            raise LLMError(f"ollama at {self.host} did not answer within {self.timeout:g} s") from None
-        except (httpx.ConnectError, ConnectionError):
-            raise LLMError(f"cannot reach ollama at {self.host}: is `ollama serve` running? "
-                           "(set OLLAMA_HOST to its address; or plan with no server: --method read "
-                           "reads the instruction with rules, --backend llamacpp runs the embedded model)") from None
-        except httpx.HTTPError as e:
-            raise LLMError(f"talking to ollama at {self.host} failed: {e}") from None
-        msg = r.get("message") or {}
-        return Reply(msg.get("content") or "", 0.0, r.get("prompt_eval_count"), r.get("eval_count"))
-
-
 _VERIFIED: dict[tuple, Path] = {}  # (path, size, mtime) of a cached GGUF already checked
 
 
@@ -481,72 +434,14 @@ class LlamaCppBackend(Backend):
         return self.call("score", messages, prefix, list(options))
 
 
-class ReplayBackend(Backend):
-    """Answers from a JSONL file written with `record=`: per `key` (the prompt's hash),
-    the recorded answers in their order; a key never recorded falls back to the file's
-    rows in order."""
-
-    name = "replay"
-
-    def __init__(self, model: str = "replay", *, path: str | Path | None = None, **kw):
-        super().__init__(model, **kw)
-        if not path:
-            raise LLMError("the replay backend needs a recorded file (--replay FILE or OSDAG_LLM_REPLAY)")
-        self.path = Path(path)
-        from osdag.errors import OsdagError
-        from osdag.files.paths import read_text
-
-        try:  # a regular file, under the size limit (not a FIFO, not /dev/zero)
-            lines = read_text(self.path, "replay file").splitlines()
-        except OsdagError as e:
-            raise LLMError(f"cannot read the replay file: {e}") from None
-        self.rows = []
-        for n, line in enumerate(lines, 1):
-            if not line.strip():
-                continue
-            try:
-                row = json.loads(line)
-                row["answer"]
-            except (json.JSONDecodeError, KeyError, TypeError, ValueError, RecursionError):
-                raise LLMError(f"{self.path}:{n}: not a recorded answer (a JSON object with \"answer\")") from None
-            self.rows.append(row)
-        self.used: set[int] = set()
-        if self.rows and self.model == "replay":
-            self.model = self.rows[0].get("model") or "replay"
-
-    def _score(self, messages, prefix, options) -> list[float]:
-        key = score_key(messages, prefix, options)
-        for i, row in enumerate(self.rows):
-            if row.get("key") == key and "scores" in row:
-                return [float(x) for x in row["scores"]]
-        raise LLMError(f"the replay file {self.path} has no recorded scores for this question "
-                       f"({prefix[-60:]!r})")
-
-    def complete(self, messages, schema=None, grammar=None, *, key=None) -> Reply:
-        pick = None
-        rows = [(i, r) for i, r in enumerate(self.rows) if "scores" not in r]
-        for i, row in rows:
-            if i not in self.used and row.get("key") == key:
-                pick = i
-                break
-        if pick is None:
-            for i, row in rows:
-                if i not in self.used and not any(r.get("key") == key for _, r in rows):
-                    pick = i
-                    break
-        if pick is None:
-            raise LLMError(f"the replay file {self.path} has no more recorded answers for this prompt")
-        self.used.add(pick)
-        row = self.rows[pick]
-        return Reply(str(row["answer"]), float(row.get("seconds") or 0.0))
-
-
 def make_backend(cfg: dict[str, Any]) -> Backend:
     """A backend from `settings()`."""
     kw = dict(timeout=cfg["timeout"], temperature=cfg["temperature"], seed=cfg["seed"],
               record=cfg.get("record"))
     name, model = cfg["backend"], cfg["model"]
     if name == "ollama":
+        from osdag.llm.ollama_backend import OllamaBackend
+
         return OllamaBackend(model, **kw)
     if name == "openai":
         from osdag.llm.openai_backend import OpenAIBackend
@@ -556,15 +451,26 @@ def make_backend(cfg: dict[str, Any]) -> Backend:
         return LlamaCppBackend(model, gguf=cfg.get("gguf"), threads=cfg.get("threads"),
                                decoder=cfg.get("decoder") or "choice", **kw)
     if name == "replay":
+        from osdag.llm.replay_backend import ReplayBackend
+
         return ReplayBackend(model, path=cfg.get("replay"), **kw)
     raise LLMError(f"unknown backend {name!r} (known: {', '.join(BACKENDS)})")
 
 
 def __getattr__(name: str):
-    """`OpenAIBackend` lives in `osdag.llm.openai_backend` (the HTTP side); imported when
-    asked for, so that either module may be imported first."""
+    """`OpenAIBackend`, `OllamaBackend` and `ReplayBackend` live in modules of their own
+    (`osdag.llm.openai_backend`, `ollama_backend`, `replay_backend`); imported when asked
+    for, so that either module may be imported first."""
     if name == "OpenAIBackend":
         from osdag.llm.openai_backend import OpenAIBackend
 
         return OpenAIBackend
+    if name == "OllamaBackend":
+        from osdag.llm.ollama_backend import OllamaBackend
+
+        return OllamaBackend
+    if name == "ReplayBackend":
+        from osdag.llm.replay_backend import ReplayBackend
+
+        return ReplayBackend
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
