@@ -284,3 +284,22 @@ def test_a_task_the_world_cannot_run_changes_nothing_in_hands():
     assert h.world.holding["arm_a"] == "apple" and h.world.where["cup"][0] == "at"
     h.apply({"robot": "arm_a", "action": "place", "object": "apple", "destination": "apple"})  # into itself
     assert h.world.holding["arm_a"] == "apple"
+
+
+def test_repair_reads_the_handoff_and_the_drawer_from_the_world():
+    # a tasks answer with no dependencies: arm_a picks the apple and hands it to arm_b,
+    # which puts it in the basket (handoff2); the receiver's pick waits on the handoff
+    # because the world has the apple lying at the handoff point for arm_b, and the list
+    # then runs to the end with the apple in the basket
+    from osdag.core.rollforward import roll_forward
+    from osdag.llm.tasks import repair_tasks
+    from osdag.model import Plan, Task
+
+    sc = _scene("handoff2")
+    tasks = [Task(1, "arm_a", "pick", "apple"), Task(2, "arm_a", "handoff", "apple", "arm_b"),
+             Task(3, "arm_b", "pick", "apple"), Task(4, "arm_b", "place", "apple", "basket")]
+    fixed, notes = repair_tasks(tasks, sc)
+    assert {t.id: t.dependencies for t in fixed} == {1: (), 2: (1,), 3: (2,), 4: (3,)}
+    assert "task 3: added dependency on task 2 (the handoff of apple to arm_b)" in notes
+    rf = roll_forward(Plan("p", sc, tuple(fixed)))
+    assert rf.finished and rf.world.where["apple"] == ("in", "basket")
