@@ -22,6 +22,8 @@ unsure), with their `name`, `log` and `seconds`.
 ('read', 'goals', 3)
 >>> Answerer.tasks(None, repair=False).mode
 'tasks'
+>>> Answerer.reader(checks=False).checks, Answerer.reader(checks=["order"]).checks
+((), ('order',))
 """
 
 from __future__ import annotations
@@ -68,6 +70,8 @@ class Answerer:
     refine: bool = True
 
     def __post_init__(self):
+        if not isinstance(self.checks, tuple):  # True: all of them; False or None: none
+            object.__setattr__(self, "checks", CHECKS if self.checks is True else tuple(self.checks or ()))
         if self.method not in METHODS:
             raise LLMError(f"unknown method {self.method!r} (read, ask, json or tasks)")
         if self.attempts < 1:
@@ -117,7 +121,7 @@ class Answerer:
             method = "read" if getattr(backend, "name", None) in ("llamacpp", None) else "json"
         elif method not in ("read", "ask", "json"):
             raise LLMError(f"unknown method {method!r} (read, ask or json)")
-        return cls(method, backend, checks=CHECKS if checks is True else tuple(checks or ()), **kw)
+        return cls(method, backend, checks=checks, **kw)
 
     def but(self, **kw) -> "Answerer":
         """This answerer with some fields changed."""
