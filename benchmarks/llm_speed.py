@@ -5,6 +5,7 @@ and how long `osdag plan` takes with it on the benchmark's cases.
     python benchmarks/llm_speed.py --threads 2 --repeats 5
     python benchmarks/llm_speed.py --plans         # plan time over the dev+test cases, 2 threads
     python benchmarks/llm_speed.py --plans --split dev --threads 1
+    python benchmarks/llm_speed.py --plans --fresh 10  # and 10 cases as fresh `osdag plan` runs
 
 `--plans` (issue 23's target: median plan time ≤ 1 s, max ≤ 5 s with the embedded
 model on 2 cores): every case of the splits is planned as `osdag eval`'s model arm
@@ -105,7 +106,7 @@ def _q(xs: list[float], q: float) -> float:
     return xs[min(len(xs) - 1, max(0, round(q * (len(xs) - 1))))]
 
 
-def plan_times(splits: list[str], threads: int, verbose: bool = False) -> int:
+def plan_times(splits: list[str], threads: int, verbose: bool = False, fresh: int = 0) -> int:
     """The `--plans` table: plan time per case with the embedded model (module doc)."""
     from osdag.errors import NeedsAnswer
     from osdag.llm.bench import load_splits
@@ -154,7 +155,33 @@ def plan_times(splits: list[str], threads: int, verbose: bool = False) -> int:
     print("slowest: " + ", ".join(f"{r[0]} ({r[1]}) {r[2]:.2f} s" for r in slow))
     ok = statistics.median(walls) <= 1.0 and max(walls) <= 5.0
     print(f"target (median <= 1 s, max <= 5 s, wall): {'met' if ok else 'NOT met'}")
+    if fresh:
+        fresh_processes(cases[:: max(1, len(cases) // fresh)][:fresh], threads)
     return 0
+
+
+def fresh_processes(cases, threads: int) -> None:
+    """What a user waits for: `osdag plan` as a new process per case (Python start,
+    imports, the model loaded, the plan), wall and CPU seconds (its worker included)."""
+    import resource
+    import subprocess
+
+    env = dict(os.environ, OSDAG_LLM_THREADS=str(threads), PYTHONPATH=str(ROOT))
+    walls, cpus, codes = [], [], []
+    for c in cases:
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.perf_counter()
+        p = subprocess.run([sys.executable, "-m", "osdag", "plan", c.instruction, "--scene", str(c.scene.source),
+                            "--backend", "llamacpp", "--method", "read", "--no-input"],
+                           capture_output=True, text=True, env=env, cwd=ROOT, timeout=300)
+        walls.append(time.perf_counter() - t0)
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
+        codes.append(p.returncode)
+    print(f"fresh `osdag plan` processes ({len(cases)} cases, spread over the list; exit codes "
+          f"{dict(sorted((k, codes.count(k)) for k in set(codes)))}):")
+    for name, xs in (("wall seconds", walls), ("CPU seconds", cpus)):
+        print(f"{name:<22} {statistics.median(xs):>8.3f} {_q(xs, 0.9):>8.3f} {max(xs):>8.3f} {sum(xs):>9.1f}")
 
 
 def main() -> int:
@@ -164,9 +191,12 @@ def main() -> int:
     ap.add_argument("--plans", action="store_true", help="plan time over the benchmark's cases instead")
     ap.add_argument("--split", default="dev,test", help="--plans: the splits (comma-separated)")
     ap.add_argument("-v", "--verbose", action="store_true", help="--plans: a line per case")
+    ap.add_argument("--fresh", type=int, default=0, metavar="N",
+                    help="--plans: also time N cases (spread over the list) as fresh `osdag plan` processes")
     a = ap.parse_args()
     if a.plans:
-        return plan_times([s for s in a.split.split(",") if s], int((a.threads or "2").split(",")[0]), a.verbose)
+        return plan_times([s for s in a.split.split(",") if s], int((a.threads or "2").split(",")[0]), a.verbose,
+                          a.fresh)
     a.threads = a.threads or "1,2"
     path = packaged_gguf()
     threads = [int(t) for t in a.threads.split(",") if t]
