@@ -105,3 +105,31 @@ def test_a_compiled_plan_that_does_not_do_its_meaning_is_refused(monkeypatch):
     assert "the plan puts red_cube into blue_bowl; the meaning puts it into red_bowl" in att.problems
     assert {(f.object, f.expected, f.got) for f in att.findings} == {
         ("red_cube", "red_bowl", "blue_bowl"), ("blue_cube", "blue_bowl", "red_bowl")}
+
+
+def test_a_written_answers_attempts_carry_typed_findings():
+    # json method: the model's first answer puts the red cube into the blue bowl; the
+    # attempt carries the place finding as data (object, expected, got), the second
+    # answer is right and becomes the plan
+    import json
+
+    from osdag.llm.backends import Backend, Reply
+
+    class Scripted(Backend):
+        name = "scripted"
+
+        def __init__(self, answers):
+            super().__init__("m")
+            self.answers = [json.dumps(a) for a in answers]
+
+        def _complete(self, messages, schema, grammar):
+            return Reply(self.answers.pop(0), 0.0)
+
+    cubes = ("red", "blue", "green", "yellow")
+    good = {"moves": [{"object": f"{c}_cube", "destination": f"{c}_bowl", "after": []} for c in cubes]}
+    bad = {"moves": [dict(m, destination="blue_bowl") if m["object"] == "red_cube" else m for m in good["moves"]]}
+    res = make_plan(INSTR, load_scene(TASK1), Answerer.json(Scripted([bad, good])))
+    assert res.ok and len(res.attempts) == 2
+    assert [(f.check, f.object, f.expected, f.got) for f in res.attempts[0].findings] == [
+        ("place", "red_cube", "red_bowl", "blue_bowl")]
+    assert res.attempts[1].findings == []

@@ -338,12 +338,13 @@ def _answer_loop(instruction, scene, backend, reading, *, mode, attempts, repair
         p_tokens += reply.prompt_tokens if reply.prompt_tokens is not None else token_count(
             "".join(m["content"] for m in prompt.messages(extra)))
         c_tokens += reply.completion_tokens if reply.completion_tokens is not None else token_count(reply.text)
+        findings: list = []
         if reply.error:
             problems, failed, plan, repairs, sched, mr = [reply.error], [], None, [], None, None
         else:
             problems, failed, plan, repairs, sched, mr = _judge(
-                reply.text, reading, scene, mode, repair, flat, name, checks, schema)
-        att = Attempt(reply.text, problems, reply.seconds, failed)
+                reply.text, reading, scene, mode, repair, flat, name, checks, schema, findings)
+        att = Attempt(reply.text, problems, reply.seconds, failed, findings)
         res.attempts.append(att)
         if on_attempt:
             on_attempt(n, att)
@@ -401,8 +402,9 @@ def _refinements(reading: Reading, text: str, failed: list[str], scene: Scene):
     return must, forbid, order
 
 
-def _judge(text, reading, scene, mode, repair, flat, name, checks, schema=None):
-    """(problems, failed checks, plan or None, repairs, schedule or None, MR or None).
+def _judge(text, reading, scene, mode, repair, flat, name, checks, schema=None, findings=None):
+    """(problems, failed checks, plan or None, repairs, schedule or None, MR or None);
+    the typed findings of the plan's checks go into `findings` when given.
 
     An answer the full answer `schema` does not allow (once repaired) is rejected,
     whatever the backend enforced (`structured.schema_problems`); checked last, so that a
@@ -425,6 +427,8 @@ def _judge(text, reading, scene, mode, repair, flat, name, checks, schema=None):
         if c.problems:
             # the instruction checks still say what the answer gets wrong (and refine)
             found = reading.check(mr, checks=checks) if reading is not None and checks else []
+            if findings is not None:
+                findings += found
             return (c.problems + [x for _, x in found], [k for k, _ in found], None, repairs,
                     None, None)
         tasks = c.tasks
@@ -438,7 +442,7 @@ def _judge(text, reading, scene, mode, repair, flat, name, checks, schema=None):
                 tasks, more = _order_deps(tasks, reading, scene)
                 repairs += more
     plan = Plan(name, scene, tuple(tasks))
-    problems, failed, sched = check_plan(plan, reading, mr if mode == "goals" else None, checks)
+    problems, failed, sched = check_plan(plan, reading, mr if mode == "goals" else None, checks, findings)
     if not problems and schema is not None:  # what the checks above do not say
         problems = schema_problems(_repaired(mr, tasks, mode, flat), schema)
     return problems, failed, plan, repairs, sched, mr
