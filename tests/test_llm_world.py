@@ -10,6 +10,8 @@ guard below checks three things over every module of osdag/llm:
 * no code builds its own table of the scene's object positions or open states
   (a dict comprehension over `*.objects` whose values are `.position`, `.state` or
   `.state.get("open")`): the moment one is updated, it is a second world;
+* nothing assigns into a world's `where`, `holding` or `state`: σ changes through
+  `World.apply` (the skill vocabulary's effects) only;
 * the modules that follow a world as it changes (the compiler, the tasks decoder's
   `Hands`, the schema's `x-hands`, `tasks.repair_tasks`, `meaning.of_plan`) import it
   from `osdag.core`.
@@ -77,6 +79,34 @@ def test_no_class_in_llm_keeps_a_world():
 def test_no_table_of_positions_or_open_states_in_llm():
     found = world_tables()
     assert found == set(), f"a world table in llm/: {sorted(found)} (use osdag.core.world.World)"
+
+
+def world_writes(trees=None) -> set[tuple[str, int]]:
+    """(module, line) of each assignment into a world's `where`, `holding` or `state`
+    (`w.where[o] = ...`, `w.state.setdefault(o, {})["open"] = ...`): σ is changed by
+    `World.apply` (the vocabulary's effects) or not at all."""
+    out = set()
+    for name, tree in trees if trees is not None else _trees():
+        for node in ast.walk(tree):
+            if not isinstance(node, ast.Subscript) or not isinstance(node.ctx, ast.Store):
+                continue
+            v = node.value
+            while isinstance(v, (ast.Subscript, ast.Call)):  # w.state[o]["open"], w.state.setdefault(o, {})[...]
+                v = v.value if isinstance(v, ast.Subscript) else getattr(v.func, "value", v.func)
+            if isinstance(v, ast.Attribute) and v.attr in ("where", "holding", "state"):
+                out.add((name, node.lineno))
+    return out
+
+
+def test_llm_changes_the_world_only_through_its_effects():
+    assert world_writes() == set()
+    old = ast.parse("""
+def of_plan(plan, end):
+    end.state.setdefault("drawer", {})["open"] = True
+    end.where["apple"] = ("in", "box")
+    seen["apple"] = 1
+""")
+    assert world_writes([("old.py", old)]) == {("old.py", 3), ("old.py", 4)}
 
 
 def test_the_modules_that_follow_the_world_import_it_from_core():
