@@ -19,11 +19,18 @@ Modules:
 * `prompt`   — the grounded prompt Φ(I, {S(N_i)}, {A(N_i)}, σ) and its token count;
 * `schema` / `decode` — answer schemas made from the scene (feasibility-constrained
   decoding), their GBNF form, and the choice decoder for the embedded model;
-* `backends` — ollama, openai-compatible, llama.cpp (embedded), replay;
+* `backends` — the settings and llama.cpp (embedded); `ollama_backend`,
+  `openai_backend`, `replay_backend` the others;
+* `answerer` — who answers what the words leave open (reader, model, a chooser, the
+  model's JSON or task list): the one object `make_plan` is given;
+* `hands`    — the tasks decoder's view of a list as it is written, on core's world;
 * `planner`  — the read / ask / check / ask-again loop and the plan's provenance;
 * `bench`    — the instruction benchmark's cases and its strict judge (SR, SSE);
 * `evaluate` — planners, ablations and controls over the benchmark; the paper's tables;
 * `cli`      — `osdag plan` and `osdag eval` (`register(app)`).
 
-Heavy clients (ollama, openai, llama_cpp) are imported only when a backend is built.
+Where things are, what each hand holds and what is open are core's world
+(`osdag.core.world.World`, `osdag.core.rollforward`): llm/ keeps no copy of it
+(tests/test_llm_world.py). Heavy clients (ollama, openai, llama_cpp) are imported only
+when a backend is built.
 """
