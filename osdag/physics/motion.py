@@ -32,8 +32,9 @@ and against an arm working where it ends, and the move waits until the way is cl
 leaves out just the spheres touched and is searched around the rest.
 
 `plan(world, arm, q_goal, ...)` returns the straight joint-space line when it is clear
-(most moves: no planning cost), else an RRT-Connect path (seeded per world tick, so a
-run is the same every time), else the straight line again with `planned=False` (the
+(most moves: no planning cost), else an RRT-Connect path (seeded per world tick and
+budgeted in posture checks, `RRT_CHECKS`, not seconds: a run is the same every time,
+however loaded the machine), else the straight line again with `planned=False` (the
 move is tried, physics judges it). `path_seconds` times a path so that no joint passes
 its URDF velocity limit (scaled by `VELOCITY_SHARE`) and, with the arm's mass matrix
 along the path, no joint needs more than `EFFORT_SHARE` of its URDF effort to
@@ -67,10 +68,15 @@ WRIST_CLEAR = 0.2
 COLUMN_ABOVE = 0.1
 #: joint-space resolution (rad, max-norm) at which a path is checked
 CHECK_STEP = 0.04
-#: RRT-Connect: step (rad), iterations, wall-seconds budget, shortcut tries
+#: RRT-Connect: step (rad), iterations, and its budget in posture checks (one check:
+#: the arm's spheres against the scene plus its self-collision test, the planner's unit
+#: of work). A count, not wall seconds, so that a run is a pure function of the plan,
+#: the scene and the seed however loaded the machine is (a wall-clock budget let a busy
+#: CPU cut a search short: a different path, or none). A check costs 0.25-0.45 ms of
+#: CPU, so 1000 are about the 0.3 s the wall budget allowed on a quiet core; shortcut tries
 RRT_STEP = 0.25
 RRT_ITERS = 3000
-RRT_BUDGET = 0.3
+RRT_CHECKS = 1000
 SHORTCUTS = 60
 #: share of the URDF velocity limit a planned motion may reach, and of its effort
 #: limit the acceleration may take (the rest: what the drives need to track, and what
@@ -90,6 +96,8 @@ class MotionStats:
     planned: int = 0
     unplanned: int = 0  # straight line collides and no path was found: tried anyway
     seconds: float = 0.0  # wall seconds spent planning
+    cpu: float = 0.0  # CPU seconds of this process spent planning
+    checks: int = 0  # RRT posture checks spent (the search's budget is `RRT_CHECKS` each)
     notes: list[str] = field(default_factory=list)
     #: what the last move found no path around ("another arm", a box's name), or ""
     last_block: str = ""
@@ -406,11 +414,22 @@ def body_of(arm) -> ArmBody:
     return arm._body
 
 
-def _edge_free(body, scene, a, b, held) -> bool:
+class _OutOfChecks(Exception):
+    """The search spent its `RRT_CHECKS`."""
+
+
+def _edge_free(body, scene, a, b, held, budget=None) -> bool:
+    """Whether the straight joint line a -> b is clear (checked every `CHECK_STEP`);
+    `budget` (a one-item list: the posture checks left) is spent one per posture, and
+    `_OutOfChecks` raised when none is left."""
     import numpy as np
 
     n = max(1, int(math.ceil(float(np.max(np.abs(b - a))) / CHECK_STEP)))
     for k in range(1, n + 1):
+        if budget is not None:
+            if budget[0] <= 0:
+                raise _OutOfChecks
+            budget[0] -= 1
         q = a + (b - a) * k / n
         c, r = body.spheres(q, held=held)
         if scene.collides(c, r) or (scene.self_check and body.arm.clashes(body.arm.seeded(q))):
@@ -418,8 +437,17 @@ def _edge_free(body, scene, a, b, held) -> bool:
     return True
 
 
-def _rrt_connect(body, scene, q0, q1, lo, hi, rng, held, deadline):
-    """RRT-Connect between q0 and q1 (both collision-free); a list of waypoints or None."""
+def _rrt_connect(body, scene, q0, q1, lo, hi, rng, held, budget):
+    """RRT-Connect between q0 and q1 (both collision-free); a list of waypoints, or None
+    when none is found within `RRT_ITERS` iterations and the posture checks `budget`
+    (a one-item list, spent by `_edge_free`)."""
+    try:
+        return _rrt_search(body, scene, q0, q1, lo, hi, rng, held, budget)
+    except _OutOfChecks:
+        return None
+
+
+def _rrt_search(body, scene, q0, q1, lo, hi, rng, held, budget):
     import numpy as np
 
     trees = [([q0], [-1]), ([q1], [-1])]
@@ -436,7 +464,7 @@ def _rrt_connect(body, scene, q0, q1, lo, hi, rng, held, deadline):
     def extend(tree, q):
         i = nearest(tree, q)
         new = steer(tree[0][i], q)
-        if not _edge_free(body, scene, tree[0][i], new, held):
+        if not _edge_free(body, scene, tree[0][i], new, held, budget):
             return None, "trapped"
         tree[0].append(new)
         tree[1].append(i)
@@ -456,8 +484,6 @@ def _rrt_connect(body, scene, q0, q1, lo, hi, rng, held, deadline):
         return out
 
     for it in range(RRT_ITERS):
-        if time.perf_counter() > deadline:
-            return None
         a, b = trees[it % 2], trees[(it + 1) % 2]
         sample = lo + rng.random(len(lo)) * (hi - lo)
         i, st = extend(a, sample)
@@ -504,7 +530,7 @@ def plan(world, arm, q_goal, *, exclude=(), held=None):
     if _edge_free(body, scene, q0, q1, held):
         stats.straight += 1
         return [q0, q1], True
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for q in (q0, q1):  # an end the model has touching another arm: those spheres of it
         c, r = body.spheres(q, held=held)  # are left out (as a box touched at an end), the
         if scene.collides(c, r):           # rest of that arm still counts: searched, not skipped
@@ -517,10 +543,13 @@ def plan(world, arm, q_goal, *, exclude=(), held=None):
     joints = arm.art.get_active_joints()
     lim = np.array([joints[i].limit[0] for i in arm.arm_idx], dtype=float)
     rng = np.random.default_rng([world.steps, sum(map(ord, arm.id))])
-    path = _rrt_connect(body, scene, q0, q1, lim[:, 0], lim[:, 1], rng, held, t0 + RRT_BUDGET)
+    budget = [RRT_CHECKS]
+    path = _rrt_connect(body, scene, q0, q1, lim[:, 0], lim[:, 1], rng, held, budget)
+    stats.checks += RRT_CHECKS - budget[0]
     if path is not None:
         path = _shortcut(body, scene, path, rng, held)
     stats.seconds += time.perf_counter() - t0
+    stats.cpu += time.process_time() - c0
     if path is None:
         stats.unplanned += 1
         # what the straight line would meet, for the notes

@@ -18,7 +18,7 @@ from osdag.physics import motion
 #: crossing3~101's arm_b gave up waiting for arm_a's 10 s place and went, into arm_c),
 #: how often it looks
 #: again, and how often a joint move with no way round the others is planned again (a
-#: search costs up to `motion.RRT_BUDGET`)
+#: search costs up to `motion.RRT_CHECKS` posture checks)
 SHARE_WAIT = 15.0
 SHARE_RECHECK = 0.2
 SHARE_REPLAN = 0.6
