@@ -23,7 +23,17 @@ hands near walls):
 * crowded — five things (fruit, a banana, cubes) into one box from both arms;
 * diag-drawer — a drawer pulled out diagonally (35–55° off the arms' axis), a banana
   and a cube put in, closed;
-* near-base — things 18–22 cm from their picker's base (the Panda folds there).
+* near-base — things 18–22 cm from their picker's base (the Panda folds there);
+
+and, for issue 27's second round, written before any tuning on it:
+
+* idle-arm — one of task1's arms sorts three things into a box and a bowl in the
+  middle of the table, right under where the other, idle arm parks its hand (both
+  hands park 4–5 cm from the middle at 40 cm): the idle arm is in the way and has
+  no task of its own that would move it.
+
+Held-out draw: `--first-layout 300` was first run only for the final measurement of
+issue 27's second round (the draws 100 and 200 were looked at while tuning).
 
 A layout is run only if `osdag validate` would accept it (schema, roll-forward, the
 scene geometry check and reach by IK); the table says how many were drawn and refused.
@@ -39,7 +49,9 @@ false done (a task reported done that the final physics state contradicts — se
 `benchmarks/physics_faults.false_dones` — plus runs reported successful with a goal
 unmet), planned moves (RRT-Connect) / all joint moves.
 
-RTF: the family's simulated over wall seconds, then the median and the lowest per run.
+RTF: the family's simulated over wall seconds, then the median and the lowest per run;
+cRTF: simulated seconds per CPU second of this process (`time.process_time`, the world's
+build included), median and lowest per run — what a loaded machine does not change.
 The last lines: success over every family, fault-free and faulted, and the real-time
 factor per run (median, lowest) over all.
 
@@ -55,6 +67,7 @@ import math
 import random
 import statistics
 import sys
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -361,8 +374,41 @@ def near_base(template: Plan, seed: int) -> Plan:
     return Plan(f"near-base~{seed}", scene, tuple(tasks))
 
 
+def idle_arm(template: Plan, seed: int) -> Plan:
+    """One arm works under the other's parked hand: arm_a (or arm_b, drawn) puts a cube,
+    an apple and a cube into a box and a bowl, all of them in the middle band of the
+    table (|y| < 0.16 m from the middle line), while the other arm has no task."""
+    rng = random.Random(seed)
+    a, b = _robots(template)
+    worker = rng.choice((a, b))
+    cy = (a.base[1] + b.base[1]) / 2
+    objs: list = []
+
+    def spot(rad):
+        for _ in range(200):
+            x, y = rng.uniform(-0.32, 0.32), cy + rng.uniform(-0.16, 0.16)
+            if all(math.hypot(x - o.position[0], y - o.position[1]) >
+                   rad + (0.14 if o.kind == "box" else 0.09 if o.kind == "bowl" else 0.035) + 0.04 for o in objs):
+                return x, y
+        raise ValueError("no room")
+    x, y = spot(0.14)
+    objs.append(SceneObject("box", "box", (x, y, 0.05)))
+    x, y = spot(0.09)
+    objs.append(SceneObject("bowl", "bowl", (x, y, 0.03)))
+    things = (("red_cube", "cube", 0.02, "bowl"), ("apple", "apple", 0.035, "box"), ("blue_cube", "cube", 0.02, "box"))
+    tasks, goal, last = [], [], ()
+    for oid, kind, hz, dest in things:
+        x, y = spot(0.035)
+        objs.append(SceneObject(oid, kind, (x, y, hz)))
+        last = (_pick_place(tasks, worker.id, oid, dest, after=last),)
+        goal.append(Goal(oid, inside=dest))
+    scene = dataclasses.replace(template.scene, name=f"idle{seed}", objects=tuple(objs), goal=tuple(goal),
+                                handoffs=(), source=None)
+    return Plan(f"idle-arm~{seed}", scene, tuple(tasks))
+
+
 OLD_FAMILIES = ("shipped", "shift", "rotate", "near-reach", "shared", "cups+cutlery")
-NEW_FAMILIES = ("crossing2", "crossing3", "walls", "crowded", "diag-drawer", "near-base")
+NEW_FAMILIES = ("crossing2", "crossing3", "walls", "crowded", "diag-drawer", "near-base", "idle-arm")
 
 
 def families(n: int, only=OLD_FAMILIES + NEW_FAMILIES, first: int = 100):
@@ -379,7 +425,8 @@ def families(n: int, only=OLD_FAMILIES + NEW_FAMILIES, first: int = 100):
                               # issue 27: shared space and walls (written before any tuning on them)
                               ("crossing2", crossing, [t1]), ("crossing3", crossing, [t2]),
                               ("walls", near_walls, [t1]), ("crowded", crowded, [t1]),
-                              ("diag-drawer", diagonal_drawer, [t3]), ("near-base", near_base, [t1])):
+                              ("diag-drawer", diagonal_drawer, [t3]), ("near-base", near_base, [t1]),
+                              ("idle-arm", idle_arm, [t1])):
         if name not in only:
             continue
         plans, drawn = [], 0
@@ -418,11 +465,12 @@ def main() -> None:
 
     print(f"layouts {a.layouts} per plan, seeds 0..{a.seeds - 1}, faults P = {a.faults}, drops Q = {a.drops}")
     head = (f"{'family':<13} {'P':>4} {'plans':>5} {'refused':>7} {'runs':>4} {'success':>8} "
-            f"{'faults':>6} {'recov.':>6} {'retries':>7} {'makespan':>8} {'RTF':>6} {'med':>5} {'min':>5} {'false done':>10} {'planned':>9}")
+            f"{'faults':>6} {'recov.':>6} {'retries':>7} {'makespan':>8} {'RTF':>6} {'med':>5} {'min':>5} "
+            f"{'cRTF med':>8} {'min':>5} {'false done':>10} {'planned':>9}")
     print(head)
     print("-" * len(head))
     three = []
-    every = {False: [], True: []}  # fault-free / faulted: (success, real-time factor, plan)
+    every = {False: [], True: []}  # fault-free / faulted: (success, real-time factor, plan, CPU RTF)
     false_total = 0
     only = (OLD_FAMILIES + NEW_FAMILIES if a.families == "all" else OLD_FAMILIES if a.families == "old"
             else NEW_FAMILIES if a.families == "new" else tuple(a.families.split(",")))
@@ -432,13 +480,15 @@ def main() -> None:
     for fam, plans, drawn in families(a.layouts, only, a.first_layout):
         for p_fault in (0.0, a.faults):
             runs = ok = false = injected = 0
-            recs, retries, spans, sim, wall, rtfs = [], [], [], 0.0, 0.0, []
+            recs, retries, spans, sim, wall, rtfs, crtfs = [], [], [], 0.0, 0.0, [], []
             planned = moves = 0
             failed = []
             for plan in plans:
                 # fault-free, the seed changes nothing (it draws only the faults): one run
                 for seed in range(a.seeds if p_fault else 1):
+                    c0 = time.process_time()
                     res = execute(plan, seed=seed, faults=p_fault, drops=a.drops if p_fault else 0.0)
+                    crtfs.append(res.makespan / max(time.process_time() - c0, 1e-9))
                     runs += 1
                     ok += res.success
                     false += false_dones(plan, res)
@@ -450,7 +500,7 @@ def main() -> None:
                     sim += res.makespan
                     wall += res.wall_seconds
                     rtfs.append(res.makespan / max(res.wall_seconds, 1e-9))
-                    every[p_fault > 0].append((res.success, rtfs[-1], plan.name))
+                    every[p_fault > 0].append((res.success, rtfs[-1], plan.name, crtfs[-1]))
                     m = res.world.motion
                     planned += m.planned
                     moves += m.planned + m.straight + m.unplanned
@@ -466,7 +516,7 @@ def main() -> None:
             print(f"{fam:<13} {p_fault:>4.2f} {len(plans):>5} {drawn - len(plans):>7} {runs:>4} "
                   f"{100 * ok / runs:>7.1f}% {injected / runs:>6.2f} {statistics.mean(recs):>6.2f} {statistics.mean(retries):>7.2f} "
                   f"{statistics.mean(spans):>7.1f}s {sim / max(wall, 1e-9):>5.1f}x {statistics.median(rtfs):>4.1f}x "
-                  f"{min(rtfs):>4.1f}x {false:>10} "
+                  f"{min(rtfs):>4.1f}x {statistics.median(crtfs):>7.1f}x {min(crtfs):>4.1f}x {false:>10} "
                   f"{planned:>4}/{moves:<4}", flush=True)
             false_total += false
             if a.verbose:
@@ -483,8 +533,11 @@ def main() -> None:
     allr = every[False] + every[True]
     if allr:
         worst = min(allr, key=lambda r: r[1])
-        print(f"real-time factor per run: median {statistics.median(r[1] for r in allr):.1f}x, "
+        cworst = min(allr, key=lambda r: r[3])
+        print(f"real-time factor per run (wall): median {statistics.median(r[1] for r in allr):.1f}x, "
               f"lowest {worst[1]:.1f}x ({worst[2]}); false done {false_total}")
+        print(f"real-time factor per run (CPU seconds of this process): median "
+              f"{statistics.median(r[3] for r in allr):.1f}x, lowest {cworst[3]:.1f}x ({cworst[2]})")
 
 
 if __name__ == "__main__":
