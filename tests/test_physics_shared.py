@@ -204,3 +204,91 @@ def test_no_wait_for_an_arm_parked_at_rest(monkeypatch):
     for _ in range(20):
         next(gen)  # arm_b works away from rest: a holds still, waiting for it
     assert w.waiting_for.get("arm_a") == "another arm"
+
+
+def test_an_idle_arm_parked_in_the_way_is_moved_aside():
+    """walls~202 and the idle-arm family: arm_b has no task and stands parked at home,
+    its hand 40 cm over the middle; arm_a's move ends right under it (its hand at 20
+    cm over the middle). arm_a moves arm_b to its tucked posture first, then goes; once
+    arm_b is tucked the two arms do not touch (parked at home they already do: arm_b's
+    link 6 rests on arm_a's hand in PhysX)."""
+    import numpy as np
+
+    w = build(_two_arms([]))
+    a, b = w.arms["arm_a"], w.arms["arm_b"]
+    assert motion.at_rest(b) and not motion.tucked(b)
+    goal = a.ik([0.0, 0.0, 0.2], 0.0)[a.arm_idx]
+    touched = set()
+    gen = skills.joint_move(w, a, goal, "the middle")
+    try:
+        while True:
+            next(gen)
+            w.step()
+            if "arm_b" not in w.aside:
+                touched |= set(w.touched_by(a.link_names)) & b.link_names
+    except StopIteration as e:
+        assert e.value.ok
+    assert motion.tucked(b), b.arm_qpos()
+    assert float(np.max(np.abs(a.arm_qpos() - goal))) < 0.02
+    assert not touched
+    assert any("moves idle arm_b aside" in n for n in w.motion.notes)
+
+
+def test_an_arm_with_a_task_running_is_not_moved_aside():
+    """The same move while arm_b has a task running (`PhysicsWorld.busy`): arm_b is
+    not another arm's to move; it stays where it stands."""
+    import numpy as np
+
+    from osdag.physics import share
+
+    w = build(_two_arms([]))
+    a, b = w.arms["arm_a"], w.arms["arm_b"]
+    goal = a.ik([0.0, 0.0, 0.2], 0.0)[a.arm_idx]
+    path = [a.arm_qpos(), goal]
+    assert [o.id for o in share._idle_in_the_way(w, a, path)] == ["arm_b"]
+    w.busy.add("arm_b")
+    assert share._idle_in_the_way(w, a, path) == []
+    q_b = b.arm_qpos().copy()
+    assert float(np.max(np.abs(q_b - b.home[b.arm_idx]))) < 0.25
+
+
+def test_two_arms_with_no_way_round_each_other_do_not_both_wait(monkeypatch):
+    """Each arm's search finds no way round the other, which works away from rest. Before,
+    both held the full `SHARE_WAIT` (15 s). Now, once one of them waits with no way round
+    (`PhysicsWorld.no_way`), the other does not wait on it: the one with the larger id
+    (arm_b) retreats to its tucked posture at once, the smaller (arm_a) waits."""
+    import numpy as np
+
+    from osdag.physics import share
+
+    w = build(_two_arms([]))
+    a, b = w.arms["arm_a"], w.arms["arm_b"]
+
+    def no_way(world, arm, q_goal, exclude=(), held=None):
+        world.motion.last_block = "another arm"
+        return [np.asarray(arm.arm_qpos(), dtype=float), np.asarray(q_goal, dtype=float)], False
+    monkeypatch.setattr(motion, "plan", no_way)
+    for arm, p in ((a, [0.1, -0.15, 0.25]), (b, [-0.1, 0.15, 0.25])):  # both away from rest
+        arm.art.set_qpos(arm.seeded(arm.ik(p, 0.0)[arm.arm_idx]))
+        arm.set_arm_target(arm.arm_qpos(), None)
+    # arm_a first: arm_b works and does not wait: arm_a waits (no way round), noted
+    ga = share.clear_path(w, a, a.ik([0.35, -0.2, 0.2], 0.0)[a.arm_idx])
+    for _ in range(5):
+        next(ga)
+        w.step()
+    assert w.waiting_for.get("arm_a") == "another arm" and "arm_a" in w.no_way
+    # arm_b now: the only arm that works (arm_a) waits with no way round: arm_b retreats
+    gb = share.clear_path(w, b, b.ik([-0.35, 0.2, 0.2], 0.0)[b.arm_idx])
+    ticks = 0
+    while not motion.tucked(b) and ticks < round(3.0 / w.tick):
+        next(gb)
+        try:
+            next(ga)
+        except StopIteration:
+            pass
+        w.step()
+        ticks += 1
+    assert motion.tucked(b), "arm_b did not retreat"
+    assert ticks * w.tick < 3.0  # not the 15 s hold
+    assert any("arm_b: no way round arm_a, which wait too: retreats" in n for n in w.motion.notes)
+    assert "arm_a" in w.no_way and not motion.tucked(a)  # the smaller id waits on

@@ -258,7 +258,10 @@ class PhysicsRun:
                 gen = skills._now(skills.Outcome(False, f"robot {s.robot} has no arm in the physics world"))
             else:
                 gen = skills.handler(self.world, arm, t.action, t.object, t.destination, fault=fault)
+                if s.robot in self.world.aside:  # another arm moves it out of its way first
+                    gen = skills.while_aside(self.world, arm, gen)
             self.running[t.id] = _Running(s, gen, fault, now, self.world.waited.get(s.robot, 0.0))
+            self.world.busy.add(s.robot)
             if self.feed is not None:
                 self.feed.started(s, self.d.attempts[t.id] + self.extra.get(t.id, 0), now + s.duration)
             self._note_start(s, now)
@@ -302,6 +305,7 @@ class PhysicsRun:
         or failed for good."""
         r = self.running.pop(tid)
         s = r.start
+        self.world.busy = {x.start.robot for x in self.running.values()}
         row, o = self.rows[tid], self.outcomes[tid]
         row.end = now
         tries = self.d.attempts[tid] + self.extra.get(tid, 0)
@@ -467,6 +471,7 @@ class PhysicsRun:
         pf, dr = self.draw("pick"), self.draw(t.action)
         self.running[tid] = _Running(s, self._recover(s, arm, pf, dr, rec), pf or dr, now,
                                      self.world.waited.get(s.robot, 0.0))
+        self.world.busy.add(s.robot)
         o["attempts"] = self.rows[tid].attempts = tries + 1
         if self.feed is not None:  # the recovery is a new attempt: a new bar from now
             self.feed.ended(tid, now, "retried", reason)

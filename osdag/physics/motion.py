@@ -256,15 +256,16 @@ class Scene:
         return hit[0] if hit else ("another arm" if (sph & self.keep_spheres).any() else "nothing")
 
 
-def move_scene(world, arm, exclude=(), held=None):
+def move_scene(world, arm, exclude=(), held=None, others: bool = True):
     """The obstacles `arm` must avoid now: the world's boxes (less `exclude`, the arm's
-    own pedestal) and the other arms' bodies where they are."""
+    own pedestal) and the other arms' bodies where they are (not with `others=False`:
+    `osdag.physics.reach` asks about the world alone, the other arms move at run time)."""
     import numpy as np
 
     boxes = [b for b in world.boxes(exclude=exclude) if b.owner != arm.id]
     cs, rs = [], []
     for other in world.arms.values():
-        if other is arm:
+        if other is arm or not others:
             continue
         c, r = body_of(other).spheres(other.arm_qpos(), base_column=True)
         cs.append(c)
@@ -351,6 +352,30 @@ def at_rest(arm) -> bool:
 
     q = np.asarray(arm.arm_qpos(), dtype=float)
     return any(float(np.max(np.abs(q - rest[arm.arm_idx]))) <= AT_REST for rest in (arm.tucked, arm.home))
+
+
+def tucked(arm) -> bool:
+    """Whether `arm` stands within `AT_REST` rad of its tucked posture."""
+    import numpy as np
+
+    q = np.asarray(arm.arm_qpos(), dtype=float)
+    return float(np.max(np.abs(q - arm.tucked[arm.arm_idx]))) <= AT_REST
+
+
+def meets_arm(other, spheres, start=None) -> bool:
+    """Whether `other` arm's body where it stands now (base column included) meets
+    `spheres` (centres, radii: `path_spheres` of another arm's path); with `start` (the
+    spheres of that path's first posture) those of its spheres the start already
+    touches are left out (as `plan` leaves out the contacts a move begins with)."""
+    import numpy as np
+
+    c, r = body_of(other).spheres(other.arm_qpos(), base_column=True)
+    if start is not None:
+        keep = np.array([not _meets(start[0], start[1], c[i:i + 1], r[i:i + 1]) for i in range(len(c))])
+        c, r = c[keep], r[keep]
+        if not len(c):
+            return False
+    return _meets(*spheres, c, r)
 
 
 #: how near its home or tucked posture (rad, any joint) an arm counts as parked (an arm
@@ -512,17 +537,18 @@ def _shortcut(body, scene, qs, rng, held):
     return [np.asarray(q) for q in qs]
 
 
-def plan(world, arm, q_goal, *, exclude=(), held=None):
-    """Joint waypoints from where `arm` is to `q_goal` avoiding the obstacles, and
-    whether they are collision-free by the model (see the module doc)."""
+def plan(world, arm, q_goal, *, exclude=(), held=None, others: bool = True, q_start=None):
+    """Joint waypoints from where `arm` is (or arm joints `q_start`) to `q_goal` avoiding
+    the obstacles, and whether they are collision-free by the model (see the module
+    doc); `others=False` leaves the other arms out."""
     import numpy as np
 
     stats = world.motion
     stats.last_block = ""
-    q0 = np.asarray(arm.arm_qpos(), dtype=float)
+    q0 = np.asarray(arm.arm_qpos() if q_start is None else q_start, dtype=float)
     q1 = np.asarray(q_goal, dtype=float)
     body = body_of(arm)
-    scene = move_scene(world, arm, exclude, held)
+    scene = move_scene(world, arm, exclude, held, others)
     for q in (q0, q1):
         c, r = body.spheres(q, held=held)
         scene.ignore_contacts(c, r)

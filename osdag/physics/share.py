@@ -8,6 +8,12 @@ would go, or one that works where it ends; a joint move with no way round the ot
 arms as they stand waits for them too and is planned again. Two arms never wait for
 each other (a waiting arm is not waited for: `PhysicsWorld.waiting_for`); the wait is
 at most `SHARE_WAIT` s, and counts in the robot's `PhysicsWorld.waited`.
+
+An arm in the way that has no task running (`PhysicsWorld.busy`; parked at home, which
+for facing arms is over the middle of the table) is moved aside, to its tucked posture,
+by the arm it is in the way of (`make_way`; its own next task waits until it is tucked).
+Two working arms that each find no way round the other (`PhysicsWorld.no_way`) do not
+both wait: the one with the larger id retreats to its tucked posture first.
 """
 
 from __future__ import annotations
@@ -36,6 +42,9 @@ def wait_clear(world, arm, path, held=None):
     """Hold still while another arm is in the way of the joint path `path`, at most
     `SHARE_WAIT` s (a generator over control ticks)."""
     mine = motion.path_spheres(arm, path, held)
+    idle = _idle_in_the_way(world, arm, path, held)
+    if idle:
+        yield from make_way(world, arm, idle)
     every = max(1, round(SHARE_RECHECK / world.tick))
     waited = 0.0
     try:
@@ -49,6 +58,50 @@ def wait_clear(world, arm, path, held=None):
         world.waiting_for.pop(arm.id, None)
 
 
+def _idle_in_the_way(world, arm, path, held=None):
+    """The other arms with no task running, parked (home, not tucked) and not moving,
+    whose bodies meet `arm` where its joint path `path` ends (but for what they meet of
+    it where it starts: facing arms parked at home already overlap by the sphere model)."""
+    out = []
+    body = motion.body_of(arm)
+    start, end = body.spheres(path[0], held=held), body.spheres(path[-1], held=held)
+    for other in world.arms.values():
+        if (other is arm or other.id in world.busy or other.id in world.sweeps or other.id in world.aside
+                or other.id in world.waiting_for or not motion.at_rest(other) or motion.tucked(other)):
+            continue
+        if motion.meets_arm(other, end, start):
+            out.append(other)
+    return out
+
+
+def make_way(world, arm, others):
+    """Move each arm of `others` (idle, in the way of `arm`) to its tucked posture, one
+    after the other, `arm` holding still meanwhile (a generator over control ticks)."""
+    from osdag.physics.skills import JOINT_MOVE_MIN, SkillFailed, follow
+
+    for other in others:
+        world.aside[other.id] = arm.id
+        world.waiting_for[arm.id] = other.id
+        world.motion.notes.append(f"t={world.now:.2f} {arm.id}: moves idle {other.id} aside (tucked)")
+        try:
+            goal = other.tucked[other.arm_idx]
+            path, _clear = motion.plan(world, other, goal)
+            yield from follow(world, other, path, max(JOINT_MOVE_MIN, motion.path_seconds(other, path)),
+                              "its tucked posture")
+        except SkillFailed:
+            pass
+        finally:
+            world.aside.pop(other.id, None)
+            world.waiting_for.pop(arm.id, None)
+
+
+def while_aside(world, arm, gen):
+    """Task generator `gen` of `arm`, started once `arm` is no longer being moved aside."""
+    while arm.id in world.aside:
+        yield
+    return (yield from gen)
+
+
 def clear_path(world, arm, q_goal, *, exclude=(), held=None):
     """The joint waypoints of a move of `arm` to arm joints `q_goal` (`motion.plan`),
     once no other arm is in its way: its generator returns them. After `SHARE_WAIT` s
@@ -58,25 +111,56 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
     straight = [np.asarray(arm.arm_qpos(), dtype=float), np.asarray(q_goal, dtype=float)]
     every = max(1, round(SHARE_RECHECK / world.tick))
     mine = motion.path_spheres(arm, straight, held) if len(world.arms) > 1 else None
-    waited = 0.0
+    t0 = world.now
     try:
-        while waited < SHARE_WAIT:
+        while world.now - t0 < SHARE_WAIT:
             who, pause = motion.in_the_way(world, arm, straight, held, mine=mine), every
             if who is None:
                 path, clear = motion.plan(world, arm, q_goal, exclude=exclude, held=held)
                 who = motion.in_the_way(world, arm, path, held) if len(path) > 2 else None
-                if who is None and not clear and world.motion.last_block == "another arm" and any(
-                        o is not arm and (o.id in world.sweeps or not motion.at_rest(o)) for o in world.arms.values()):
-                    # no way round the other arms as they stand, and one of them works:
-                    # wait for it to move on (waiting for a parked arm is no use: walls~202)
-                    who, pause = "another arm", max(every, round(SHARE_REPLAN / world.tick))
-                    world.motion.unplanned -= 1  # counted once, when it goes
+                if who is None and not clear and world.motion.last_block == "another arm":
+                    idle = _idle_in_the_way(world, arm, straight, held)
+                    if idle:  # a parked arm with nothing to do: moved aside, then plan again
+                        world.motion.unplanned -= 1
+                        yield from make_way(world, arm, idle)
+                        continue
+                    working = [o for o in world.arms.values()
+                               if o is not arm and (o.id in world.sweeps or not motion.at_rest(o))]
+                    stuck = [o for o in working if o.id in world.no_way and o.id in world.waiting_for]
+                    if (working and len(stuck) == len(working) and arm.id > min(o.id for o in stuck)
+                            and not motion.tucked(arm)):
+                        # every arm that works waits with no way round, as this one would:
+                        # the one with the larger id retreats (tucked), the others wait for it
+                        world.motion.unplanned -= 1
+                        world.motion.notes.append(f"t={world.now:.2f} {arm.id}: no way round "
+                                                  f"{', '.join(o.id for o in stuck)}, which wait too: retreats")
+                        world.no_way.discard(arm.id)
+                        yield from _retreat(world, arm, held)
+                        continue
+                    if working:
+                        # no way round the other arms as they stand, and one of them works:
+                        # wait for it to move on (waiting for a parked arm is no use: walls~202)
+                        who, pause = "another arm", max(every, round(SHARE_REPLAN / world.tick))
+                        world.motion.unplanned -= 1  # counted once, when it goes
+                        world.no_way.add(arm.id)
                 if who is None:
                     return path
             yield from _hold(world, arm, who, pause)
-            waited += pause * world.tick
         world.motion.notes.append(f"t={world.now:.2f} {arm.id}: waited {SHARE_WAIT:g} s for "
                                   f"{world.waiting_for.get(arm.id)} to clear the way")
         return motion.plan(world, arm, q_goal, exclude=exclude, held=held)[0]
     finally:
         world.waiting_for.pop(arm.id, None)
+        world.no_way.discard(arm.id)
+
+
+def _retreat(world, arm, held=None):
+    """`arm` to its tucked posture (planned round the others as they stand; tried as
+    planned when no path is found), for a deadlock of two arms with no way round."""
+    from osdag.physics.skills import JOINT_MOVE_MIN, SkillFailed, follow
+
+    path, _clear = motion.plan(world, arm, arm.tucked[arm.arm_idx], held=held)
+    try:
+        yield from follow(world, arm, path, max(JOINT_MOVE_MIN, motion.path_seconds(arm, path)), "a retreat")
+    except SkillFailed:
+        pass

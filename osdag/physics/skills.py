@@ -44,7 +44,7 @@ from osdag.physics.arm import Arm
 from osdag.physics.geometry import hand_tilt, hand_yaw
 from osdag.physics import motion
 from osdag.physics.motion import path_seconds
-from osdag.physics.share import SHARE_WAIT, clear_path, wait_clear  # noqa: F401
+from osdag.physics.share import SHARE_WAIT, clear_path, wait_clear, while_aside  # noqa: F401
 # the planning halves, re-exported: skills.plan_descent, skills.choose_grasp, ... as before
 from osdag.physics.lines import (  # noqa: F401
     APPROACH, DESCENT_STEP, LINE_MIN, LINE_SPEED, MAX_JUMP, SLOW_LINE, line_seconds, plan_descent, plan_line)

@@ -85,6 +85,14 @@ class PhysicsWorld:
         self.sweeps: dict[str, list] = {}
         #: robot → the robot it waits for now (two arms never wait for each other)
         self.waiting_for: dict[str, str] = {}
+        #: robots with a task running now (set by the executor): an arm not among
+        #: them that stands in another's way is moved aside (`share.make_way`)
+        self.busy: set[str] = set()
+        #: robot being moved aside → the robot moving it (its own next task waits)
+        self.aside: dict[str, str] = {}
+        #: robots waiting with no way round the other arms as they stand
+        #: (`share.clear_path`): two such wait no longer, one of them retreats
+        self.no_way: set[str] = set()
         #: how the arms' moves were found (`osdag.physics.motion`)
         from osdag.physics.motion import MotionStats
 
