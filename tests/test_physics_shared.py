@@ -183,6 +183,7 @@ def test_no_wait_for_an_arm_parked_at_rest(monkeypatch):
 
     w = build(_two_arms([]))
     a = w.arms["arm_a"]
+    w.busy.add("arm_b")  # it has a task (waiting on arm_a's): not another arm's to move aside
 
     def no_way(world, arm, q_goal, exclude=(), held=None):
         world.motion.last_block = "another arm"

@@ -52,6 +52,12 @@ from osdag.physics.geometry import rotation_matrix as _rot
 #: radius (m) of the spheres along the arm's skeleton, and their spacing
 LINK_RADIUS = 0.06
 SPHERE_STEP = 0.05
+#: the links as spheres fitted to their own collision hulls (`ArmBody._hull_layout`),
+#: not the skeleton between link origins: on the Panda, the skeleton's 6 cm spheres
+#: left hull vertices of links 1–5 up to 7 cm outside (the forearm's elbow end lies
+#: 8 cm off the line between link origins; walls~202: a carried apple met the other
+#: arm's link 5 where the model saw 5 cm to spare)
+HULL_SPHERES = True
 #: the hand: sphere centres in the hand link's frame (across the fingers, along the
 #: approach) and their radius; the open fingers as small spheres by the grasp point.
 #: Two rows of five: every vertex of the Panda hand's collision hull (21 cm across,
@@ -132,8 +138,12 @@ class ArmBody:
 
     def _layout(self):
         """Which link origins make the skeleton's segments, and where along each the
-        spheres sit (fixed by the kinematics: worked out once, at the home posture)."""
+        spheres sit (fixed by the kinematics: worked out once, at the home posture);
+        with `HULL_SPHERES` the links' own spheres instead (`_hull_layout`)."""
         import numpy as np
+
+        if HULL_SPHERES and self._hull_layout():
+            return
 
         pin = self.arm.pin
         pin.compute_forward_kinematics(self.arm.home)
@@ -160,20 +170,78 @@ class ArmBody:
         self._radii = np.concatenate([np.full(len(ia), LINK_RADIUS), np.full(len(HAND_SPHERES), HAND_RADIUS),
                                       np.full(2, FINGER_RADIUS)])
 
+    def _hull_layout(self) -> bool:
+        """Spheres fitted to each link's collision hulls (what PhysX collides), in the
+        link's frame: along the hull's principal axis every `SPHERE_STEP`, each as big as
+        the farthest hull vertex nearest to it; the base and first link are the base
+        column. False when the links carry no hull vertices (then the skeleton)."""
+        import numpy as np
+
+        arm = self.arm
+        fingers = {ln.name for ln in arm.finger_links}
+        links = arm.art.links
+        names = [ln.name for ln in links]
+        per_link, column = [], []
+        for i in self.chain:
+            if i == self.hand or names[i] in fingers:
+                continue
+            vs = []
+            for sh in links[i].collision_shapes:
+                v = getattr(sh, "vertices", None)
+                if v is None:
+                    continue
+                pose = sh.get_local_pose()
+                v = np.asarray(v, dtype=float) * np.asarray(sh.scale, dtype=float)
+                vs.append(v @ _rot(pose.q).T + np.asarray(pose.p, dtype=float))
+            if not vs:
+                continue
+            V = np.vstack(vs)
+            mid = V.mean(axis=0)
+            axis = np.linalg.svd(V - mid, full_matrices=False)[2][0]
+            t = (V - mid) @ axis
+            n = max(1, int(math.ceil((t.max() - t.min()) / SPHERE_STEP)))
+            cs = mid + np.outer(np.linspace(t.min(), t.max(), n + 1) if n else [0.0], axis)
+            near = np.argmin(np.linalg.norm(V[:, None, :] - cs[None], axis=2), axis=1)
+            rs = np.array([float(np.linalg.norm(V[near == k] - cs[k], axis=1).max()) if (near == k).any()
+                           else 0.0 for k in range(len(cs))])
+            keep = rs > 0
+            per_link.append((i, cs[keep], rs[keep]))
+            column.append(len(column) < 2)  # the base and the first link: the column
+        if not per_link:
+            return False
+        self._links = [(i, c) for i, c, _r in per_link]
+        counts = [len(c) for _i, c, _r in per_link]
+        skel_r = np.concatenate([r for _i, _c, r in per_link])
+        col = np.concatenate([np.full(k, flag) for k, flag in zip(counts, column)])
+        self._ia = None
+        self._upper = np.flatnonzero(~col)
+        self._n_skel = len(skel_r)
+        self._hand = np.array([[0.0, across, up] for across, up in HAND_SPHERES])
+        self._fingers = np.array([[0.0, side * FINGER_OUT, -0.01] for side in (-1, 1)])
+        self._radii = np.concatenate([skel_r, np.full(len(HAND_SPHERES), HAND_RADIUS), np.full(2, FINGER_RADIUS)])
+        return True
+
     def spheres(self, q_arm, base_column: bool = False, held=None, fingers: bool = True):
         """(centres (n, 3), radii (n,)) of the arm at arm joints `q_arm`, in the world;
         `base_column` includes the column from the base (another arm's body); `held`: an
         (offset from the grasp frame in world axes, radius) sphere carried along."""
         import numpy as np
 
-        if getattr(self, "_ia", None) is None:
+        if not hasattr(self, "_radii"):
             self._layout()
         pin = self.arm.pin
         pin.compute_forward_kinematics(self.arm.seeded(q_arm))
-        pts = np.array([pin.get_link_pose(i).p for i in self.chain], dtype=float)
+        if self._ia is None:  # the links' own spheres (`_hull_layout`)
+            parts = []
+            for i, cl in self._links:
+                m = pin.get_link_pose(i).to_transformation_matrix()
+                parts.append(cl @ m[:3, :3].T + m[:3, 3])
+            skel = np.vstack(parts)
+        else:
+            pts = np.array([pin.get_link_pose(i).p for i in self.chain], dtype=float)
+            skel = pts[self._ia] + (pts[self._ib] - pts[self._ia]) * self._f
         ee = pin.get_link_pose(self.arm.ee_index)
         hand = pin.get_link_pose(self.hand)
-        skel = pts[self._ia] + (pts[self._ib] - pts[self._ia]) * self._f
         hand_s = np.asarray(hand.p, dtype=float) + self._hand @ _rot(hand.q).T  # hand frame: y across
         ee_p = np.asarray(ee.p, dtype=float)
         fing = ee_p + self._fingers @ _rot(ee.q).T
@@ -267,7 +335,7 @@ def move_scene(world, arm, exclude=(), held=None, others: bool = True):
     for other in world.arms.values():
         if other is arm or not others:
             continue
-        c, r = body_of(other).spheres(other.arm_qpos(), base_column=True)
+        c, r = body_of(other).spheres(other.arm_qpos(), base_column=True, held=world.carrying.get(other.id))
         cs.append(c)
         rs.append(r)
     spheres = (np.vstack(cs), np.concatenate(rs)) if cs else None
@@ -292,7 +360,7 @@ def sweep_spheres(world, other):
     hit = cache.get(other.id)
     if hit is not None and hit[0] is qs:
         return hit[1]
-    out = _merged(path_spheres(other, qs, base_column=True, first=True))
+    out = _merged(path_spheres(other, qs, held=world.carrying.get(other.id), base_column=True, first=True))
     cache[other.id] = (qs, out)
     return out
 
@@ -335,6 +403,18 @@ def _meets(c, r, sc, sr) -> bool:
     if not near.any():
         return False
     c, r = c[near], r[near]
+    # two meet only where every coordinate differs by less than their radii: keep the
+    # spheres of each set within the other set's bounding box grown by those (exact)
+    g = float(sr.max())
+    near = np.all((c >= sc.min(axis=0) - r[:, None] - g) & (c <= sc.max(axis=0) + r[:, None] + g), axis=1)
+    if not near.any():
+        return False
+    c, r = c[near], r[near]
+    g = float(r.max())
+    near = np.all((sc >= c.min(axis=0) - sr[:, None] - g) & (sc <= c.max(axis=0) + sr[:, None] + g), axis=1)
+    if not near.any():
+        return False
+    sc, sr = sc[near], sr[near]
     cc = (c * c).sum(axis=1)
     ss = (sc * sc).sum(axis=1)
     for k in range(0, len(c), 1024):
@@ -407,7 +487,7 @@ def in_the_way(world, arm, path, held=None, mine=None):
             if not at_rest(other):
                 if c_end is None:
                     c_end, r_end = body_of(arm).spheres(np.asarray(path[-1], dtype=float), held=held)
-                oc, orr = body_of(other).spheres(q_o, base_column=True)
+                oc, orr = body_of(other).spheres(q_o, base_column=True, held=world.carrying.get(other.id))
                 if _meets(c_end, r_end, oc, orr):
                     return other.id
     return None

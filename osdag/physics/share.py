@@ -58,13 +58,16 @@ def wait_clear(world, arm, path, held=None):
         world.waiting_for.pop(arm.id, None)
 
 
-def _idle_in_the_way(world, arm, path, held=None):
+def _idle_in_the_way(world, arm, path, held=None, along=None):
     """The other arms with no task running, parked (home, not tucked) and not moving,
-    whose bodies meet `arm` where its joint path `path` ends (but for what they meet of
-    it where it starts: facing arms parked at home already overlap by the sphere model)."""
+    whose bodies meet `arm` where its joint path `path` ends, or anywhere along it
+    (`along`: its `motion.path_spheres`, where the search found no way round another
+    arm) — but for what they meet of it where it starts (facing arms parked at home
+    already overlap by the sphere model)."""
     out = []
     body = motion.body_of(arm)
-    start, end = body.spheres(path[0], held=held), body.spheres(path[-1], held=held)
+    start = body.spheres(path[0], held=held)
+    end = along if along is not None else body.spheres(path[-1], held=held)
     for other in world.arms.values():
         if (other is arm or other.id in world.busy or other.id in world.sweeps or other.id in world.aside
                 or other.id in world.waiting_for or not motion.at_rest(other) or motion.tucked(other)):
@@ -112,6 +115,7 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
     every = max(1, round(SHARE_RECHECK / world.tick))
     mine = motion.path_spheres(arm, straight, held) if len(world.arms) > 1 else None
     t0 = world.now
+    moved: set[str] = set()  # the idle arms this move has moved aside already
     try:
         while world.now - t0 < SHARE_WAIT:
             who, pause = motion.in_the_way(world, arm, straight, held, mine=mine), every
@@ -119,8 +123,10 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
                 path, clear = motion.plan(world, arm, q_goal, exclude=exclude, held=held)
                 who = motion.in_the_way(world, arm, path, held) if len(path) > 2 else None
                 if who is None and not clear and world.motion.last_block == "another arm":
-                    idle = _idle_in_the_way(world, arm, straight, held)
-                    if idle:  # a parked arm with nothing to do: moved aside, then plan again
+                    idle = [o for o in _idle_in_the_way(world, arm, straight, held, along=mine)
+                            if o.id not in moved]
+                    if idle:  # a parked arm with nothing to do: moved aside (once), then plan again
+                        moved.update(o.id for o in idle)
                         world.motion.unplanned -= 1
                         yield from make_way(world, arm, idle)
                         continue

@@ -251,6 +251,7 @@ def _fail(world: PhysicsWorld, arm: Arm, reason: str) -> Ticks:
     the way of the other arms and ready for a fresh try) before failing."""
     for z in [z for z, who in world.zones.items() if who == arm.id]:
         del world.zones[z]
+    world.carrying.pop(arm.id, None)
     try:
         yield from grip(world, arm, 1.0)
         p = arm.ee_position()
@@ -344,6 +345,7 @@ def pick(world: PhysicsWorld, arm: Arm, oid: str, *, fault: bool = False) -> Tic
             return (yield from _fail(world, arm, why + " [injected fault: gripper opened mid-lift]"))
         return (yield from failed(why))
     world.failed_grasps.pop(oid, None)
+    world.carrying[arm.id] = held_sphere(world, arm, oid)  # the other arms keep clear of it too
     return Outcome(True)
 
 
@@ -463,6 +465,7 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
         else:
             yield from follow_line(world, arm, line[1], carry - release, what, settle=RELEASE_SETTLE)
         yield from grip(world, arm, 1.0)
+        world.carrying.pop(arm.id, None)
         world.lowered.add(oid)  # let go at the release height: set down, not dropped
         if line is None:
             yield from line_to(world, arm, [x, y, carry], yaw, what, joint_ok=True, exclude=(oid,))

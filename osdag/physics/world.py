@@ -90,6 +90,10 @@ class PhysicsWorld:
         self.busy: set[str] = set()
         #: robot being moved aside → the robot moving it (its own next task waits)
         self.aside: dict[str, str] = {}
+        #: robot → what its hand carries, as the planner sees it (`skills.held_sphere`:
+        #: offset from the grasp frame, radius), from a pick's lift to the release: the
+        #: other arms keep clear of it as of the arm (`motion.sweep_spheres`, `move_scene`)
+        self.carrying: dict[str, tuple] = {}
         #: robots waiting with no way round the other arms as they stand
         #: (`share.clear_path`): two such wait no longer, one of them retreats
         self.no_way: set[str] = set()
