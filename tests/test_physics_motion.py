@@ -113,3 +113,36 @@ def test_the_hand_spheres_cover_every_vertex_of_the_hands_collision_hull():
     assert np.allclose(hand_r, motion.HAND_RADIUS)
     gap = (np.linalg.norm(verts[:, None, :] - hand_c[None], axis=2) - hand_r).min(axis=1)
     assert len(verts) > 20 and float(gap.max()) < 0.0
+
+
+def test_the_arm_spheres_cover_every_vertex_of_every_links_collision_hull():
+    """A second method, as for the hand: each link's hulls as PhysX has them (read from
+    the articulation, placed by the simulated link poses, not the planner's kinematics)
+    against the planner's spheres (base column included) at three postures. The
+    skeleton model before left vertices of links 1–5 up to 7 cm outside."""
+    from osdag.physics.geometry import rotation_matrix
+
+    w = build(Scene("s", (ARM,), (), {}))
+    arm = w.arms["arm_a"]
+    fingers = {ln.name for ln in arm.finger_links}
+    for dq in (np.zeros(7), np.array([0.4, 0.3, -0.2, 0.3, 0.5, -0.4, 1.0]),
+               np.array([-1.0, 0.9, 0.6, 0.8, -1.2, -0.9, -0.5])):
+        q = arm.home[arm.arm_idx] + dq
+        arm.art.set_qpos(arm.seeded(q))
+        c, r = motion.body_of(arm).spheres(q, base_column=True)
+        n = 0
+        for link in arm.art.links:
+            if link.name in fingers:
+                continue
+            pose = link.entity.pose
+            for s in link.collision_shapes:
+                if getattr(s, "vertices", None) is None:
+                    continue
+                v = np.asarray(s.vertices, dtype=float) * np.asarray(s.scale, dtype=float)
+                lp = s.get_local_pose()
+                v = v @ rotation_matrix(lp.q).T + np.asarray(lp.p, dtype=float)
+                v = v @ rotation_matrix(pose.q).T + np.asarray(pose.p, dtype=float)
+                gap = (np.linalg.norm(v[:, None, :] - c[None], axis=2) - r).min(axis=1)
+                assert float(gap.max()) < 1e-3, (link.name, float(gap.max()))
+                n += len(v)
+        assert n > 500
