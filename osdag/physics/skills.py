@@ -44,7 +44,7 @@ from osdag.physics.arm import Arm
 from osdag.physics.geometry import hand_tilt, hand_yaw
 from osdag.physics import motion
 from osdag.physics.motion import path_seconds
-from osdag.physics.share import SHARE_WAIT, clear_path, wait_clear  # noqa: F401
+from osdag.physics.share import SHARE_WAIT, clear_path, wait_clear, while_aside  # noqa: F401
 # the planning halves, re-exported: skills.plan_descent, skills.choose_grasp, ... as before
 from osdag.physics.lines import (  # noqa: F401
     APPROACH, DESCENT_STEP, LINE_MIN, LINE_SPEED, MAX_JUMP, SLOW_LINE, line_seconds, plan_descent, plan_line)
@@ -251,6 +251,7 @@ def _fail(world: PhysicsWorld, arm: Arm, reason: str) -> Ticks:
     the way of the other arms and ready for a fresh try) before failing."""
     for z in [z for z, who in world.zones.items() if who == arm.id]:
         del world.zones[z]
+    world.carrying.pop(arm.id, None)
     try:
         yield from grip(world, arm, 1.0)
         p = arm.ee_position()
@@ -344,6 +345,7 @@ def pick(world: PhysicsWorld, arm: Arm, oid: str, *, fault: bool = False) -> Tic
             return (yield from _fail(world, arm, why + " [injected fault: gripper opened mid-lift]"))
         return (yield from failed(why))
     world.failed_grasps.pop(oid, None)
+    world.carrying[arm.id] = held_sphere(world, arm, oid)  # the other arms keep clear of it too
     return Outcome(True)
 
 
@@ -463,6 +465,7 @@ def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floo
         else:
             yield from follow_line(world, arm, line[1], carry - release, what, settle=RELEASE_SETTLE)
         yield from grip(world, arm, 1.0)
+        world.carrying.pop(arm.id, None)
         world.lowered.add(oid)  # let go at the release height: set down, not dropped
         if line is None:
             yield from line_to(world, arm, [x, y, carry], yaw, what, joint_ok=True, exclude=(oid,))
