@@ -81,9 +81,17 @@ def rotation_matrix(q):
     """
     import numpy as np
 
+    return np.array(rotation_rows(q))
+
+
+def rotation_rows(q) -> tuple[tuple[float, float, float], ...]:
+    """`rotation_matrix(q)` as three rows of plain floats (the same numbers: quicker
+    than numpy where a handful of points are turned).
+
+    >>> rotation_rows(yaw_quat(0.0))
+    ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+    """
     w, x, y, z = (float(v) for v in q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
+    return ((1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)),
+            (2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)),
+            (2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)))

@@ -29,7 +29,10 @@ by the end of the link's name); another arm gets no pairs and never clashes here
 
 from __future__ import annotations
 
+import math
+
 from osdag.physics.geometry import rotation_matrix as _rot
+from osdag.physics.geometry import rotation_rows as _rows
 
 #: the links that met the column in the runs above, and the column's links
 FOREARM = ("link5", "link6", "link7", "hand")
@@ -38,6 +41,8 @@ COLUMN = ("link0", "link1")
 MARGIN = 0.01
 #: directions of the support function (a fixed spiral over the sphere)
 DIRECTIONS = 256
+#: `gap` first bounds each vertex by every FEW-th direction (16 of the 256)
+FEW = 16
 
 
 def _directions(n: int):
@@ -60,6 +65,7 @@ class _Hull:
         self.h = (verts @ dirs.T).max(axis=0)  # support values
         self.centre = verts.mean(axis=0)
         self.radius = float(np.linalg.norm(verts - self.centre, axis=1).max())
+        self.centre_xyz = tuple(float(v) for v in self.centre)
 
 
 class SelfModel:
@@ -70,6 +76,7 @@ class SelfModel:
 
         self.pin = pin
         self.dirs = _directions(DIRECTIONS)
+        self._few = self.dirs[::FEW]
         hulls: dict[str, _Hull] = {}
         for i, ln in enumerate(articulation.links):
             vs = []
@@ -98,30 +105,43 @@ class SelfModel:
             return float("inf")
         pin = self.pin
         pin.compute_forward_kinematics(np.asarray(q_full, dtype=float))
-        frame = {}
+        # the links' frames and the hulls' centres in plain floats (a numpy call on three
+        # numbers costs more than the sums): most pairs end at the bounding spheres
+        rows, centre = {}, {}
         for h in self.fore + self.column:
             p = pin.get_link_pose(h.index)
-            R, t = _rot(p.q), np.asarray(p.p, dtype=float)
-            frame[h.index] = (R, t, R @ h.centre + t)
+            R, t = _rows(p.q), p.p.tolist()
+            rows[h.index] = (R, t)
+            cx, cy, cz = h.centre_xyz
+            centre[h.index] = tuple(r[0] * cx + r[1] * cy + r[2] * cz + t[k] for k, r in enumerate(R))
+        frame = {}  # hull index -> (R, t, centre) as arrays, when a pair needs them
         placed = {}  # hull index -> its vertices in the base frame, when a pair needs them
+
+        def framed(h):
+            if h.index not in frame:
+                R, t = rows[h.index]
+                frame[h.index] = (np.array(R), np.array(t, dtype=float), np.array(centre[h.index]))
+            return frame[h.index]
 
         def world(h):
             if h.index not in placed:
-                R, t, _c = frame[h.index]
+                R, t, _c = framed(h)
                 placed[h.index] = h.v @ R.T + t
             return placed[h.index]
         best = float(MARGIN)
         for f, c in self.pairs:
-            Rf, tf, cf = frame[f.index]
-            Rc, tc, cc = frame[c.index]
-            if float(np.linalg.norm(cf - cc)) >= f.radius + c.radius + MARGIN:
+            if math.dist(centre[f.index], centre[c.index]) >= f.radius + c.radius + MARGIN:
                 continue  # the bounding spheres are apart
-            for other, h, (R, t, ch) in ((world(f), c, (Rc, tc, cc)), (world(c), f, (Rf, tf, cf))):
+            for other, h, (R, t, ch) in ((world(f), c, framed(c)), (world(c), f, framed(f))):
                 # only vertices within h's bounding sphere (plus the margin) can be near it
                 near = np.einsum("ij,ij->i", other - ch, other - ch) < (h.radius + MARGIN) ** 2
                 if near.any():
                     x = (other[near] - t) @ R
-                    best = min(best, float(((x @ self.dirs.T) - h.h).max(axis=1).min()))
+                    # a vertex's value over every FEW-th direction bounds its value over
+                    # all from below: one not below `best` there cannot lower it
+                    x = x[((x @ self._few.T) - h.h[::FEW]).max(axis=1) < best + 1e-9]
+                    if len(x):
+                        best = min(best, float(((x @ self.dirs.T) - h.h).max(axis=1).min()))
         return best
 
     def clashes(self, q_full) -> bool:
