@@ -49,7 +49,7 @@ RATIO_PLANS = ("task4", "task5")
 PER_PLAN, MEAN, RATIO, COLD, WARM = 5.0, 3.0, 0.03, 2.0, 0.3
 
 
-def plans_to_run(layouts: int, only: set[str] | None):
+def plans_to_run(layouts: int, only: set[str] | None, first: int = 100):
     """(family, plan, policy) of every run: the shipped plans online and fixed, the
     families' layouts online."""
     out = []
@@ -61,7 +61,7 @@ def plans_to_run(layouts: int, only: set[str] | None):
     if layouts > 0 and (only is None or only - {"shipped"}):
         from physics_robust import families
 
-        for fam, plans, _drawn in families(layouts)[1:]:
+        for fam, plans, _drawn in families(layouts, first=first)[1:]:
             if only is not None and fam not in only:
                 continue
             out += [(fam, p, "online") for p in plans]
@@ -79,12 +79,12 @@ def physics_runs(todo, verbose: bool = True, reuse=()):
         if (p.name, pol) in have:
             runs.append(have[(p.name, pol)])
             continue
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         s = execute(p, pol).schedule
         if verbose:
             print(f"[{k}/{len(todo)}] {fam} {p.name} {pol}: {s.makespan:.2f} s "
-                  f"{'ok' if s.extra.get('success') else 'FAILED'} ({time.perf_counter() - t0:.0f} s wall)",
-                  file=sys.stderr, flush=True)
+                  f"{'ok' if s.extra.get('success') else 'FAILED'} ({time.perf_counter() - t0:.0f} s wall, "
+                  f"{time.process_time() - c0:.0f} s CPU)", file=sys.stderr, flush=True)
         runs.append((fam, p, pol, s))
     return runs
 
@@ -138,6 +138,12 @@ def main() -> None:
                            "it loads) instead of running physics")
     ap.add_argument("--reuse", type=Path, metavar="FILE",
                     help="with --save-runs: take the runs FILE (an earlier --save-runs) has, run only the rest")
+    ap.add_argument("--first-layout", type=int, default=100,
+                    help="draw the generated layouts from seed FIRST+1 on (physics_robust's --first-layout)")
+    ap.add_argument("--per-task", type=int, default=3, metavar="K",
+                    help="print physics and kinematic seconds task by task for the K plans furthest apart")
+    ap.add_argument("--fit-noise", action="store_true",
+                    help="print the per-skill quantiles of physics ÷ kinematic task seconds (kinematic.SPREAD)")
     ap.add_argument("--no-timing", action="store_true", help="skip the cold/warm timing")
     ap.add_argument("--noise-runs", type=int, default=400,
                     help="the noise check's Monte Carlo runs per plan (0: no noise check)")
@@ -151,15 +157,23 @@ def main() -> None:
     else:
         t0 = time.perf_counter()
         reuse = _load(a.reuse) if a.reuse else ()
-        runs = physics_runs(plans_to_run(a.layouts, only), reuse=reuse)
+        runs = physics_runs(plans_to_run(a.layouts, only, a.first_layout), reuse=reuse)
         print(f"physics: {len(runs)} runs in {time.perf_counter() - t0:.0f} s wall", file=sys.stderr)
         if a.save_runs:
             with open(a.save_runs, "wb") as f:
                 pickle.dump({"kinematic_runs": runs, "layouts": a.layouts}, f)
-    report(runs)
+    worst = report(runs)
+    rows = task_ratios(runs)
+    if a.per_task:
+        per_task(runs, rows, worst[:a.per_task])
+    if a.fit_noise:
+        print()
+        fit_noise(rows)
     if a.noise_runs:
         print()
         fitted = {(r[1].name, r[2]) for r in _load(a.fitted_on)} if a.fitted_on else set()
+        task_noise_check(rows, fitted)
+        print()
         noise_check(runs, a.noise_runs, fitted)
     if not a.no_timing:
         print()
@@ -172,11 +186,90 @@ def main() -> None:
             print(f"| {path.stem} | {cells} |", flush=True)
 
 
+def task_ratios(runs):
+    """(family, plan, task id, skill, physics s, kinematic s) for every task of every
+    online run physics finished: each side's seconds of work, zone waits left out."""
+    from osdag.physics.kinematic import kinematic_durations, share_waits, timed_of
+
+    out = []
+    for fam, p, pol, s in runs:
+        if pol != "online" or not s.extra.get("success"):
+            continue
+        phys = timed_of(p, s, all_waits=True).seconds
+        kept = share_waits(p, pol)  # the kinematic seconds keep waits for other arms: leave them out
+        kin = {k: x - kept.get(k, 0.0) for k, x in kinematic_durations(p, pol).seconds.items()}
+        act = {t.id: t.action for t in p.tasks}
+        out += [(fam, p.name, k, act[k], x, kin[k]) for k, x in sorted(phys.items()) if kin.get(k, 0) > 0]
+    return out
+
+
+def fit_noise(rows, points: int = 21) -> None:
+    """Print, per skill, physics ÷ kinematic task seconds as `points` quantiles and
+    their RMS relative residual: what `kinematic.SPREAD` / `NOISE_PCT` hold."""
+    from osdag.run.sim import percentile
+
+    by: dict[str, list[float]] = {}
+    for r in rows:
+        by.setdefault(r[3], []).append(r[4] / r[5])
+    print(f"# fitted on {len(rows)} tasks: " + ", ".join(f"{k} {len(v)}" for k, v in sorted(by.items())))
+    print("SPREAD = {")
+    for k, v in sorted(by.items()):
+        q = ", ".join(f"{percentile(v, 100.0 * i / (points - 1)):.3f}" for i in range(points))
+        print(f'    "{k}": ({q}),')
+    print("}")
+    print("NOISE_PCT = {" + ", ".join(f'"{k}": {100 * statistics.fmean((x - 1) ** 2 for x in v) ** 0.5:.1f}'
+                                      for k, v in sorted(by.items())) + "}")
+
+
+def ks_two(a, b) -> float:
+    """The two-sample Kolmogorov–Smirnov statistic: the largest gap between the two
+    samples' empirical CDFs (ties counted together)."""
+    import numpy as np
+
+    a, b = np.sort(np.asarray(a, dtype=float)), np.sort(np.asarray(b, dtype=float))
+    xs = np.union1d(a, b)
+    return float(np.max(np.abs(np.searchsorted(a, xs, side="right") / len(a)
+                               - np.searchsorted(b, xs, side="right") / len(b))))
+
+
+def task_noise_check(rows, fitted: set) -> None:
+    """Per skill: physics' task ratios (physics ÷ kinematic seconds) against what each
+    noise model draws (20,000 draws), by KS statistic and quantiles; the runs the table
+    was fitted on and the others apart. Controls: no noise (every ratio 1) and a flat
+    10 % σ."""
+    import random
+
+    from osdag.physics.kinematic import NOISE_PCT, SPREAD
+    from osdag.run.sim import percentile
+
+    rng = random.Random(7)
+    draws = {"quantiles (calibrated)": lambda k: [percentile(list(SPREAD[k]), 100 * rng.random())
+                                                  for _ in range(20000)] if k in SPREAD else [1.0],
+             "normal σ (round 1)": lambda k: [max(0.1, 1 + rng.gauss(0, NOISE_PCT.get(k, 0) / 100))
+                                              for _ in range(20000)],
+             "flat 10 %": lambda k: [max(0.1, 1 + rng.gauss(0, 0.1)) for _ in range(20000)],
+             "none (ratio 1)": lambda k: [1.0]}
+    groups: dict[tuple[str, str], list[float]] = {}
+    for fam, name, _k, skill, x, kin in rows:
+        part = "fitted on" if (name, "online") in fitted else ("held out" if fitted else "all")
+        groups.setdefault((part, skill), []).append(x / kin)
+    print("| tasks | skill | n | physics p50 / p90 / p99 / max | model | model p50 / p90 / p99 | KS D |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
+    for (part, skill), xs in sorted(groups.items()):
+        pq = " / ".join(f"{percentile(xs, q):.3f}" for q in (50, 90, 99, 100))
+        for label, draw in draws.items():
+            d = draw(skill)
+            mq = " / ".join(f"{percentile(d, q):.3f}" for q in (50, 90, 99))
+            print(f"| {part} | {skill} | {len(xs)} | {pq} | {label} | {mq} | {ks_two(xs, d):.2f} |")
+
+
 def noise_check(runs, n: int, fitted: set) -> None:
     """Does `--noise calibrated` spread like physics? Per online run, where physics'
     makespan falls in the kinematic Monte Carlo's distribution (its PIT: uniform on
-    0..1 when the spread is right), and inside p5..p95 (90 % when right); the control:
-    a flat 10 % σ on every task."""
+    0..1 when the spread is right), and inside p5..p95 (90 % when right); the
+    controls: last round's normal σ per skill, and a flat 10 % σ on every task."""
+    import dataclasses
+
     from osdag.physics.kinematic import kinematic_durations
     from osdag.run.sim import CALIBRATED, monte_carlo
 
@@ -185,8 +278,10 @@ def noise_check(runs, n: int, fitted: set) -> None:
         if pol != "online" or not s.extra.get("success"):
             continue
         t = kinematic_durations(p, pol)
-        for label, noise in (("calibrated", CALIBRATED), ("flat 10 %", 10.0)):
-            d = monte_carlo(p, pol, noise_pct=noise, runs=n, seed=1, durations=t)
+        for label, noise, tt in (("calibrated", CALIBRATED, t),
+                                 ("normal σ (round 1)", CALIBRATED, dataclasses.replace(t, spread={})),
+                                 ("flat 10 %", 10.0, t)):
+            d = monte_carlo(p, pol, noise_pct=noise, runs=n, seed=1, durations=tt)
             xs = sorted(d.makespans)
             pit = sum(x <= s.makespan for x in xs) / len(xs)
             lo, hi = xs[int(0.05 * (len(xs) - 1))], xs[int(0.95 * (len(xs) - 1))]
@@ -225,6 +320,7 @@ def report(runs) -> None:
     print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     errs: list[float] = []
     ctrl: list[float] = []
+    worst: list[tuple[float, str]] = []
     spans: dict[tuple[str, str, str], tuple[float, float]] = {}
     failed = []
     for fam, p, pol, s in runs:
@@ -238,6 +334,8 @@ def report(runs) -> None:
             errs.append(e)
             ctrl.append(c)
         spans[(fam, p.name.split("-")[0], pol)] = (s.makespan, kin)
+        if pol == "online":
+            worst.append((abs(e), p.name))
         print(f"| {fam} | {p.name} | {pol} | {s.makespan:.2f} | {kin:.2f} | {e:+.1f} % | {man:.2f} | {c:+.1f} % |")
     if failed:
         print(f"\nnot compared (physics did not succeed): {', '.join(failed)}")
@@ -261,6 +359,33 @@ def report(runs) -> None:
             continue
         rp, rd = on[0] / fx[0], on[1] / fx[1]
         print(f"| {name} | {rp:.3f} | {rd:.3f} | {rd - rp:+.3f} (≤ {RATIO:g}) |")
+    return [name for _e, name in sorted(worst, reverse=True)]
+
+
+def per_task(runs, rows, names) -> None:
+    """Where the two part: for each plan of `names`, every task's physics and kinematic
+    seconds of work (waits left out) and its start and end in physics and in the
+    kinematic dry run."""
+    from osdag.physics.kinematic import kinematic_simulate
+
+    by_plan = {}
+    for fam, name, k, skill, x, kin in rows:
+        by_plan.setdefault(name, {})[k] = (skill, x, kin)
+    for fam, p, pol, s in runs:
+        if pol != "online" or p.name not in names:
+            continue
+        dry = {t.id: t for t in kinematic_simulate(p, pol).tasks}
+        phys = {t.id: t for t in s.tasks}
+        what = {t.id: t for t in p.tasks}
+        print(f"\n{p.name} (online): physics {s.makespan:.2f} s, kinematic dry {max(t.end for t in dry.values()):.2f} s")
+        print("| task | robot | skill | object | physics s | kinematic s | diff s | physics start–end | dry start–end |")
+        print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+        for k in sorted(phys, key=lambda k: phys[k].start):
+            skill, x, kin = by_plan.get(p.name, {}).get(k, ("?", float("nan"), float("nan")))
+            pt, dt = phys[k], dry.get(k)
+            obj = what[k].object + (f" → {what[k].destination}" if what[k].destination else "")
+            print(f"| {k} | {pt.robot} | {skill} | {obj} | {x:.2f} | {kin:.2f} | {x - kin:+.2f} | "
+                  f"{pt.start:.2f}–{pt.end:.2f} | " + (f"{dt.start:.2f}–{dt.end:.2f} |" if dt else "– |"))
 
 
 if __name__ == "__main__":

@@ -296,3 +296,48 @@ def test_manifest_durations_and_replaced_skills_contradict_each_other(tmp_path):
     out = json.loads(r.output)
     assert r.exit_code == 0 and out["durations"] == "manifest"
     assert out["durations_note"].startswith("OSDAG_DURATIONS=calibrated needs --skills DIR")
+
+
+def test_calibrated_noise_draws_the_shape_of_the_spread_not_only_its_width():
+    """`Timed.spread`: ratios drawn from a skill's quantiles (inverse CDF). With the
+    place's quantiles (1.0, 1.0, 1.5) half the places take exactly their time and half
+    take 1 to 1.5 times it (uniform): each arm's two places both exact with chance 1/4,
+    both arms 1/16 — the makespan is then exactly 14 s (pick 3 + place 4, twice); never
+    more than 3 + 6 + 3 + 6 = 18 s. A normal σ of the same width never gives 14.0 exactly."""
+    from osdag.run.sim import CALIBRATED, monte_carlo
+
+    plan = load_plan(TASK1)
+    secs = {t.id: 3.0 if t.action == "pick" else 4.0 for t in plan.tasks}
+    shaped = Timed("kinematic", secs, noise_pct={"pick": 0.0, "place": 15.0},
+                   spread={"pick": (1.0, 1.0), "place": (1.0, 1.0, 1.5)})
+    d = monte_carlo(plan, noise_pct=CALIBRATED, runs=2000, seed=3, durations=shaped)
+    exact = sum(abs(m - 14.0) < 1e-9 for m in d.makespans) / len(d.makespans)
+    assert 0.04 < exact < 0.085  # 1/16 = 0.0625, standard error 0.0054
+    assert d.minimum == 14.0 and d.maximum <= 18.0 + 1e-9
+    normal = dataclasses.replace(shaped, spread={})  # the σ alone: no point mass at 1
+    d = monte_carlo(plan, noise_pct=CALIBRATED, runs=500, seed=3, durations=normal)
+    assert not any(abs(m - 14.0) < 1e-9 for m in d.makespans)
+
+
+def test_waits_for_another_arm_in_the_way_stay_in_the_durations(cache):
+    """A wait for another arm's swept volume (`share`) is no work zone the dry run books
+    again: it stays in the task's kinematic seconds, so the dry run still gives the
+    kinematic run's schedule (taking them out, as before, makes the dry run of this
+    three-arm crossing more than 3 s shorter than the kinematic run itself)."""
+    pytest.importorskip("sapien")
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from physics_robust import crossing
+
+    from osdag.physics.kinematic import kinematic_run, timed_of
+
+    plan = crossing(load_plan(ROOT / "plans" / "task2.yaml"), 102)
+    res = kinematic_run(plan)
+    kept = res.schedule.extra["share_waited"]
+    assert sum(kept.values()) > 5.0  # the arms held still for each other
+    waited = {o["id"]: o["waited"] for o in res.outcomes}
+    assert all(kept[k] <= waited[k] + 1e-9 for k in kept)  # a part of what the executor counted
+    dry = simulate(plan, durations=timed_of(plan, res.schedule))
+    for a, b in zip(sorted(dry.tasks, key=lambda t: t.id), sorted(res.schedule.tasks, key=lambda t: t.id)):
+        assert (a.start, a.end) == pytest.approx((b.start, b.end), abs=1e-6)
+    leave_out = simulate(plan, durations=timed_of(plan, res.schedule, all_waits=True))
+    assert leave_out.makespan < res.schedule.makespan - 3.0

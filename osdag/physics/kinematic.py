@@ -59,10 +59,15 @@ KINEMATIC_MOST = 200
 #: or posture (a third of the places, up to +27 %). Judged on the layouts of
 #: `--layouts 2` that set did not have (docs/physics.md).
 NOISE_PCT = {"pick": 0.8, "place": 5.4, "handoff": 0.0, "open": 0.4, "close": 0.4}
+#: the shape of that spread (what `--noise calibrated` draws from where a skill has
+#: it; `run.sim.Timed.spread`): per skill, physics' task seconds ÷ the kinematic ones
+#: at the quantiles 0, 5, …, 100 % (`benchmarks/kinematic_vs_physics.py --fit-noise`)
+SPREAD: dict[str, tuple[float, ...]] = {}
 #: bump when the model changes what it gives for the same inputs (invalidates caches)
-MODEL_VERSION = 1
+MODEL_VERSION = 2
 
 _MEMO: dict[str, Any] = {}
+_SHARE: dict[str, dict[int, float]] = {}
 
 
 class KinematicWorld(PhysicsWorld):
@@ -84,6 +89,9 @@ class KinematicWorld(PhysicsWorld):
         self.held: dict[str, tuple[str, Any]] = {}
         #: arm id → (drawer id, grasp point, slide position then, riders and their poses)
         self.dragging: dict[str, tuple[str, Any, float, list]] = {}
+        #: arm id → the times of the ticks it held still for another arm in its way
+        #: (`share`: `waiting_for` is set while it does), not for a work zone
+        self.share_ticks: dict[str, list[float]] = {}
         self._pose = sapien.Pose
 
     # -- the tick -------------------------------------------------------------------
@@ -91,6 +99,8 @@ class KinematicWorld(PhysicsWorld):
     def step(self) -> None:
         import numpy as np
 
+        for aid in self.waiting_for:
+            self.share_ticks.setdefault(aid, []).append(self.now)
         for a in self.arms.values():
             q = np.array(a.art.get_qpos(), dtype=float)
             q[a.arm_idx] = a.target[a.arm_idx]
@@ -285,25 +295,36 @@ def kinematic_run(plan: Plan, policy="online"):
     from osdag.physics.execute import PhysicsRun
 
     world = KinematicWorld.of(build(plan.scene))
-    return PhysicsRun(plan, policy, world=world).run()
+    res = PhysicsRun(plan, policy, world=world).run()
+    ticks = world.share_ticks
+    res.schedule.extra["share_waited"] = {
+        t.id: sum(t.start - 1e-9 <= x < t.end - 1e-9 for x in ticks.get(t.robot, ())) * world.tick
+        for t in res.schedule.tasks if t.status == "done"}
+    return res
 
 
-def timed_of(plan: Plan, schedule) -> "Any":
-    """The per-task durations (less zone waits) and zone shares a kinematic run gave."""
+def timed_of(plan: Plan, schedule, *, all_waits: bool = False) -> "Any":
+    """The per-task durations and zone shares a kinematic run gave: each task's
+    seconds less its waits for a work zone (the dry run's `ZoneBook` makes those
+    again); the ticks it held still for another arm in its way (`share`; the run's
+    `share_waited`) stay in — the dry run has no model of swept volumes, and the same
+    dispatcher gives the same order, so those waits come back where they were. With
+    `all_waits` (or a schedule without `share_waited`: physics') every wait is left out."""
     from osdag.run.sim import Timed
 
     secs, zones = {}, {}
+    kept = {} if all_waits else schedule.extra.get("share_waited", {})
     for o in schedule.extra.get("outcomes", []):
         if o.get("status") != "done" or "seconds" not in o:
             continue
-        s = float(o["seconds"]) - float(o.get("waited", 0.0))
+        w = max(0.0, float(o.get("waited", 0.0)) - float(kept.get(o["id"], 0.0)))  # the zone waits
+        s = float(o["seconds"]) - w
         secs[o["id"]] = s
         z = o.get("zone")
         if z is not None and s > 0:
-            w = float(o.get("waited", 0.0))
             # the window physics measured includes the wait before it was granted
             zones[o["id"]] = (max(0.0, (z[0]) / s), min(1.0, (z[1] - w) / s))
-    return Timed("kinematic", secs, zones, dict(NOISE_PCT))
+    return Timed("kinematic", secs, zones, dict(NOISE_PCT), dict(SPREAD))
 
 
 def is_cached(plan: Plan, key: str) -> bool:
@@ -328,8 +349,10 @@ def kinematic_durations(plan: Plan, policy="online", *, key: str | None = None, 
         try:
             doc = json.loads(path.read_text())
             t = Timed(doc["model"], {int(k): float(v) for k, v in doc["seconds"].items()},
-                      {int(k): (float(v[0]), float(v[1])) for k, v in doc["zones"].items()}, dict(NOISE_PCT))
+                      {int(k): (float(v[0]), float(v[1])) for k, v in doc["zones"].items()}, dict(NOISE_PCT),
+                      dict(SPREAD))
             _MEMO[key] = t
+            _SHARE[key] = {int(k): float(v) for k, v in doc.get("share_waited", {}).items()}
             return t
         except (OSError, ValueError, KeyError, TypeError, IndexError):
             pass  # a broken cache entry is made again
@@ -343,16 +366,25 @@ def kinematic_durations(plan: Plan, policy="online", *, key: str | None = None, 
                                   f"finish it ({why}); use --durations manifest")])
     t = timed_of(plan, res.schedule)
     _MEMO[key] = t
+    _SHARE[key] = dict(res.schedule.extra["share_waited"])
     if use_disk:
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             tmp = path.with_suffix(".tmp")
             tmp.write_text(json.dumps({"model": t.model, "seconds": t.seconds,
-                                       "zones": {k: list(v) for k, v in t.zones.items()}}))
+                                       "zones": {k: list(v) for k, v in t.zones.items()},
+                                       "share_waited": _SHARE[key]}))
             os.replace(tmp, path)
         except OSError:
             pass  # no cache where none can be written: the next run times it again
     return t
+
+
+def share_waits(plan: Plan, policy: str = "online") -> dict[int, float]:
+    """Task id → the seconds of its kinematic duration spent holding still for another
+    arm in its way (`timed_of`: they stay in the duration)."""
+    kinematic_durations(plan, policy)
+    return dict(_SHARE.get(fingerprint(plan, policy), {}))
 
 
 def kinematic_simulate(plan: Plan, policy: str = "online", **kw):

@@ -63,12 +63,16 @@ class Timed:
     task not in it keeps its manifest duration); `zones` task id → (from, to), the
     shares of those seconds it works over its work zone (`core.zones`); `noise_pct`
     skill → σ (%) of physics' durations about this source's, which `monte_carlo`
-    draws with for `noise_pct=CALIBRATED` (in place of the manifests' `noise_pct`)."""
+    draws with for `noise_pct=CALIBRATED` (in place of the manifests' `noise_pct`);
+    `spread` skill → the quantiles (at 0, 1/(n−1), …, 1) of physics' duration ÷ this
+    source's, which `CALIBRATED` draws from instead where a skill has them (a shape,
+    not only a width: most tasks match to the tick, a few take much longer)."""
 
     model: str
     seconds: dict[int, float]
     zones: dict[int, tuple[float, float]] = field(default_factory=dict)
     noise_pct: dict[str, float] = field(default_factory=dict)
+    spread: dict[str, tuple[float, ...]] = field(default_factory=dict)
 
     def start(self, s: Start) -> Start:
         """`s` with this source's duration for its task (× the robot's speed is in it)."""
@@ -107,6 +111,21 @@ def noisy_by_skill(sigmas: dict[str, float], rng: random.Random) -> Callable[[St
     """As `noisy`, with each task's σ its skill's (`skill_noise`)."""
 
     def f(s: Start) -> float:
+        return s.duration * max(0.1, 1.0 + rng.gauss(0.0, sigmas.get(s.task.action, 0.0) / 100.0))
+
+    return f
+
+
+def noisy_by_quantiles(spread: dict[str, tuple[float, ...]], sigmas: dict[str, float],
+                       rng: random.Random) -> Callable[[Start], float]:
+    """A started task's duration × a ratio drawn from its skill's quantiles in `spread`
+    (inverse CDF: `percentile` of the table at a uniform draw); a skill not in it as
+    `noisy_by_skill` with `sigmas`. One uniform draw per task either way."""
+
+    def f(s: Start) -> float:
+        q = spread.get(s.task.action)
+        if q:
+            return s.duration * max(0.1, percentile(list(q), 100.0 * rng.random()))
         return s.duration * max(0.1, 1.0 + rng.gauss(0.0, sigmas.get(s.task.action, 0.0) / 100.0))
 
     return f
@@ -306,7 +325,9 @@ def noisy_hooks(plan: Plan, noise_pct: float | str, seed: int, *, faults: float 
     hooks for each seed make each run a function of its seed alone (`osdag sweep`). With
     `durations` that carry a measured spread (kinematic), `CALIBRATED` draws that spread."""
     rng = random.Random(seed)
-    if noise_pct == CALIBRATED and durations is not None and durations.noise_pct:
+    if noise_pct == CALIBRATED and durations is not None and durations.spread:
+        perturb = noisy_by_quantiles(durations.spread, durations.noise_pct, rng)  # the source's own shape
+    elif noise_pct == CALIBRATED and durations is not None and durations.noise_pct:
         perturb = noisy_by_skill(durations.noise_pct, rng)  # the source's own spread about its times
     elif noise_pct == CALIBRATED:
         perturb = noisy_by_skill(skill_noise(plan), rng)
