@@ -111,7 +111,8 @@ def timing(plan_path: Path) -> dict[str, tuple[float, float]]:
         env["OSDAG_CACHE"] = cache
         for label in ("cold", "warm"):
             t0, c0 = time.perf_counter(), cpu()
-            r = subprocess.run([sys.executable, "-m", "osdag", "simulate", str(plan_path), "--json"],
+            r = subprocess.run([sys.executable, "-m", "osdag", "simulate", str(plan_path), "--durations", "kinematic",
+                                "--json"],
                                env=env, capture_output=True, text=True)
             out[f"cli {label}"] = (time.perf_counter() - t0, cpu() - c0)
             if r.returncode != 0 or '"durations": "kinematic"' not in r.stdout:
@@ -203,7 +204,7 @@ def task_ratios(runs):
     return out
 
 
-def fit_noise(rows, points: int = 21) -> None:
+def fit_noise(rows, points: int = 101) -> None:
     """Print, per skill, physics ÷ kinematic task seconds as `points` quantiles and
     their RMS relative residual: what `kinematic.SPREAD` / `NOISE_PCT` hold."""
     from osdag.run.sim import percentile
@@ -214,8 +215,9 @@ def fit_noise(rows, points: int = 21) -> None:
     print(f"# fitted on {len(rows)} tasks: " + ", ".join(f"{k} {len(v)}" for k, v in sorted(by.items())))
     print("SPREAD = {")
     for k, v in sorted(by.items()):
-        q = ", ".join(f"{percentile(v, 100.0 * i / (points - 1)):.3f}" for i in range(points))
-        print(f'    "{k}": ({q}),')
+        q = [f"{percentile(v, 100.0 * i / (points - 1)):.3f}" for i in range(points)]
+        rows_of = [", ".join(q[i:i + 10]) for i in range(0, len(q), 10)]
+        print(f'    "{k}": (' + ",\n        ".join(rows_of) + "),")
     print("}")
     print("NOISE_PCT = {" + ", ".join(f'"{k}": {100 * statistics.fmean((x - 1) ** 2 for x in v) ** 0.5:.1f}'
                                       for k, v in sorted(by.items())) + "}")
@@ -239,13 +241,13 @@ def task_noise_check(rows, fitted: set) -> None:
     10 % σ."""
     import random
 
-    from osdag.physics.kinematic import NOISE_PCT, SPREAD
+    from osdag.physics.spread import NOISE_PCT, SPREAD
     from osdag.run.sim import percentile
 
     rng = random.Random(7)
     draws = {"quantiles (calibrated)": lambda k: [percentile(list(SPREAD[k]), 100 * rng.random())
                                                   for _ in range(20000)] if k in SPREAD else [1.0],
-             "normal σ (round 1)": lambda k: [max(0.1, 1 + rng.gauss(0, NOISE_PCT.get(k, 0) / 100))
+             "normal σ (same fit)": lambda k: [max(0.1, 1 + rng.gauss(0, NOISE_PCT.get(k, 0) / 100))
                                               for _ in range(20000)],
              "flat 10 %": lambda k: [max(0.1, 1 + rng.gauss(0, 0.1)) for _ in range(20000)],
              "none (ratio 1)": lambda k: [1.0]}
@@ -267,7 +269,7 @@ def noise_check(runs, n: int, fitted: set) -> None:
     """Does `--noise calibrated` spread like physics? Per online run, where physics'
     makespan falls in the kinematic Monte Carlo's distribution (its PIT: uniform on
     0..1 when the spread is right), and inside p5..p95 (90 % when right); the
-    controls: last round's normal σ per skill, and a flat 10 % σ on every task."""
+    controls: a normal draw of each skill's fitted σ (`spread.NOISE_PCT`), and a flat 10 % σ."""
     import dataclasses
 
     from osdag.physics.kinematic import kinematic_durations
@@ -279,7 +281,7 @@ def noise_check(runs, n: int, fitted: set) -> None:
             continue
         t = kinematic_durations(p, pol)
         for label, noise, tt in (("calibrated", CALIBRATED, t),
-                                 ("normal σ (round 1)", CALIBRATED, dataclasses.replace(t, spread={})),
+                                 ("normal σ (same fit)", CALIBRATED, dataclasses.replace(t, spread={})),
                                  ("flat 10 %", 10.0, t)):
             d = monte_carlo(p, pol, noise_pct=noise, runs=n, seed=1, durations=tt)
             xs = sorted(d.makespans)
@@ -321,6 +323,7 @@ def report(runs) -> None:
     errs: list[float] = []
     ctrl: list[float] = []
     worst: list[tuple[float, str]] = []
+    fams: dict[str, list[tuple[float, float]]] = {}
     spans: dict[tuple[str, str, str], tuple[float, float]] = {}
     failed = []
     for fam, p, pol, s in runs:
@@ -333,6 +336,7 @@ def report(runs) -> None:
         if pol == "online":
             errs.append(e)
             ctrl.append(c)
+            fams.setdefault(fam, []).append((e, c))
         spans[(fam, p.name.split("-")[0], pol)] = (s.makespan, kin)
         if pol == "online":
             worst.append((abs(e), p.name))
@@ -349,6 +353,13 @@ def report(runs) -> None:
         c = [abs(x) for x in ctrl]
         print(f"| manifest dry run, the control ({len(c)}) | {statistics.fmean(c):.1f} % | {max(c):.1f} % | "
               f"{sum(x <= PER_PLAN for x in c)}/{len(c)} |")
+    print()
+    print("| family | online runs | kinematic: mean abs. error | max | within 5 % | manifest: mean abs. error |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    for fam, xs in fams.items():
+        k = [abs(x[0]) for x in xs]
+        print(f"| {fam} | {len(xs)} | {statistics.fmean(k):.1f} % | {max(k):.1f} % | "
+              f"{sum(x <= PER_PLAN for x in k)}/{len(k)} | {statistics.fmean(abs(x[1]) for x in xs):.1f} % |")
     print()
     print("| plan | physics online/fixed | kinematic dry online/fixed | difference |")
     print("| --- | --- | --- | --- |")

@@ -39,6 +39,7 @@ from pathlib import Path
 from typing import Any
 
 from osdag.model import Plan
+from osdag.physics.spread import NOISE_PCT, SPREAD  # noqa: F401 - kinematic.NOISE_PCT, as before
 from osdag.physics.world import PhysicsWorld
 
 #: a closing hand takes hold of a body whose centre is this near its grasp frame (m)
@@ -50,19 +51,6 @@ MOVES = ("pick", "place", "handoff", "open", "close")
 #: a plan with more tasks than this is timed by its manifests (a kinematic run plans
 #: every motion, about 0.2 s of CPU a task)
 KINEMATIC_MOST = 200
-#: σ (%) per skill of physics' task durations about the kinematic ones (what
-#: `simulate --durations kinematic --noise calibrated` draws with): the RMS relative
-#: residual over the 25 fault-free physics runs of `benchmarks/kinematic_vs_physics.py
-#: --layouts 1` (the shipped plans and one layout per family; 118 picks, 110 places, 8
-#: handoffs, 7 opens, 7 closes). Most tasks match to the tick; a place differs when
-#: physics' object came to rest a little elsewhere and the set-down took another spot
-#: or posture (a third of the places, up to +27 %). Judged on the layouts of
-#: `--layouts 2` that set did not have (docs/physics.md).
-NOISE_PCT = {"pick": 0.8, "place": 5.4, "handoff": 0.0, "open": 0.4, "close": 0.4}
-#: the shape of that spread (what `--noise calibrated` draws from where a skill has
-#: it; `run.sim.Timed.spread`): per skill, physics' task seconds ÷ the kinematic ones
-#: at the quantiles 0, 5, …, 100 % (`benchmarks/kinematic_vs_physics.py --fit-noise`)
-SPREAD: dict[str, tuple[float, ...]] = {}
 #: bump when the model changes what it gives for the same inputs (invalidates caches)
 MODEL_VERSION = 2
 
@@ -253,7 +241,8 @@ def fingerprint(plan: Plan, policy: str) -> str:
     here = Path(__file__).resolve().parent
     for folder in (here, here.parent / "core", here.parent / "policies"):  # the motions, the dispatcher
         for f in sorted(folder.glob("*.py")):
-            h.update(f.read_bytes())
+            if f.name != "spread.py":  # the noise tables time no motion
+                h.update(f.read_bytes())
     try:
         from importlib.metadata import version
 
