@@ -1,8 +1,10 @@
 """The kinematic dry run against physics, per plan, with no calibration.
 
 For every shipped plan (online, and fixed for the online/fixed ratio) and the perturbed
-layout families of `benchmarks/physics_robust.py` (shift, rotate, near-reach, shared
-bowls, cups+cutlery; `--layouts N` each), the plan is run once in physics
+layout families of `benchmarks/physics_robust.py` (all of them, old and new: shift,
+rotate, near-reach, shared bowls, cups+cutlery, crossing2/3, walls, crowded,
+diag-drawer, near-base, idle-arm; `--layouts N` each, drawn from seed
+`--first-layout`+1 on), the plan is run once in physics
 (`osdag execute`, fault-free) and dry-run with kinematic durations
 (`osdag simulate --durations kinematic`: each task timed by the motion the executor
 would run, `osdag.physics.kinematic`) and with the shipped manifests (the control).
@@ -19,10 +21,17 @@ The noise check: where each physics makespan falls in `--noise calibrated`'s Mon
 Carlo (its PIT, uniform when the spread is right; inside p5..p95 90 % of the time), the
 runs the σ were measured on (`--fitted-on`) and the others apart, against a flat 10 %.
 
-Run: python benchmarks/kinematic_vs_physics.py [--layouts 1] [--save-runs F [--reuse F0] | --load-runs F]
-     [--families shipped,shift,...] [--no-timing] [--noise-runs 400] [--fitted-on F0]
-(docs/physics.md's numbers: --layouts 1 --save-runs F0, then --layouts 2 --reuse F0
---save-runs F, then --load-runs F --noise-runs 200 --fitted-on F0)
+Where the two part: `--per-task K` prints each task's physics and kinematic seconds
+side by side for the K plans furthest apart. `--fit-noise` prints the per-skill
+quantiles of physics ÷ kinematic task seconds that `osdag/physics/spread.py` holds.
+
+Run: python benchmarks/kinematic_vs_physics.py [--layouts 1] [--first-layout 100]
+     [--save-runs F [--reuse F0] | --load-runs F] [--families shipped,shift,...] [--no-timing]
+     [--noise-runs 400] [--fitted-on F0] [--per-task 3] [--fit-noise]
+(docs/physics.md's numbers: --save-runs A; --first-layout 200 --reuse A --save-runs B;
+A + B in one file AB; --load-runs A --fit-noise (spread.py); --load-runs AB --fitted-on A
+--noise-runs 200 --per-task 4. The timing alone, on the shipped plans:
+--families shipped --noise-runs 0 --per-task 0)
 """
 
 from __future__ import annotations
