@@ -29,8 +29,8 @@ Run: python benchmarks/kinematic_vs_physics.py [--layouts 1] [--first-layout 100
      [--save-runs F [--reuse F0] | --load-runs F] [--families shipped,shift,...] [--no-timing]
      [--noise-runs 400] [--fitted-on F0] [--per-task 3] [--fit-noise]
 (docs/physics.md's numbers: --save-runs A; --first-layout 200 --reuse A --save-runs B;
-A + B in one file AB; --load-runs A --fit-noise (spread.py); --load-runs AB --fitted-on A
---noise-runs 200 --per-task 4. The timing alone, on the shipped plans:
+--load-runs A --fit-noise (spread.py); --load-runs A B --fitted-on A --noise-runs 200
+--per-task 4. The timing alone, on the shipped plans:
 --families shipped --noise-runs 0 --per-task 0)
 """
 
@@ -143,9 +143,9 @@ def main() -> None:
                          "cups+cutlery); default all")
     keep = ap.add_mutually_exclusive_group()
     keep.add_argument("--save-runs", type=Path, metavar="FILE", help="also write the physics runs to FILE")
-    keep.add_argument("--load-runs", type=Path, metavar="FILE",
-                      help="take the physics runs from FILE (your own --save-runs: a pickle runs code as "
-                           "it loads) instead of running physics")
+    keep.add_argument("--load-runs", type=Path, metavar="FILE", nargs="+",
+                      help="take the physics runs from FILE... (your own --save-runs: a pickle runs code as "
+                           "it loads; a plan and policy in several files is taken once) instead of running physics")
     ap.add_argument("--reuse", type=Path, metavar="FILE",
                     help="with --save-runs: take the runs FILE (an earlier --save-runs) has, run only the rest")
     ap.add_argument("--first-layout", type=int, default=100,
@@ -163,7 +163,12 @@ def main() -> None:
     a = ap.parse_args()
     only = None if a.families is None else set(a.families.split(","))
     if a.load_runs:
-        runs = [r for r in _load(a.load_runs) if only is None or r[0] in only]
+        runs, seen = [], set()
+        for f in a.load_runs:
+            for r in _load(f):
+                if (r[1].name, r[2]) not in seen and (only is None or r[0] in only):
+                    seen.add((r[1].name, r[2]))
+                    runs.append(r)
     else:
         t0 = time.perf_counter()
         reuse = _load(a.reuse) if a.reuse else ()
