@@ -341,3 +341,30 @@ def test_waits_for_another_arm_in_the_way_stay_in_the_durations(cache):
         assert (a.start, a.end) == pytest.approx((b.start, b.end), abs=1e-6)
     leave_out = simulate(plan, durations=timed_of(plan, res.schedule, all_waits=True))
     assert leave_out.makespan < res.schedule.makespan - 3.0
+
+
+def test_a_zone_wait_is_never_counted_as_a_wait_for_an_arm(cache, monkeypatch):
+    """Task5's handoff waits 3.57 s for the shared stand (a work zone, booked again by
+    the dry run). Were `skills.acquire` to mark that wait with `waiting_for` too (as a
+    wait for the zone's holder), the kinematic world must still count it as a zone wait
+    and not keep it in the task's seconds as well (it would count twice)."""
+    pytest.importorskip("sapien")
+    from osdag.physics import skills
+    from osdag.physics.kinematic import kinematic_run, timed_of
+
+    plan = load_plan(ROOT / "plans" / "task5.yaml")
+    plain = timed_of(plan, kinematic_run(plan).schedule)
+    orig = skills.acquire
+
+    def marked(world, arm, zone, limit=30.0):
+        world.waiting_for[arm.id] = "the zone's holder"
+        try:
+            return (yield from orig(world, arm, zone, limit))
+        finally:
+            world.waiting_for.pop(arm.id, None)
+
+    monkeypatch.setattr(skills, "acquire", marked)
+    res = kinematic_run(plan)
+    assert sum(o["waited"] for o in res.outcomes) > 3.0  # the stand wait is there ...
+    assert not any(res.schedule.extra["share_waited"].values())  # ... and no arm-in-the-way wait
+    assert timed_of(plan, res.schedule).seconds == pytest.approx(plain.seconds, abs=1e-9)

@@ -58,6 +58,23 @@ _MEMO: dict[str, Any] = {}
 _SHARE: dict[str, dict[int, float]] = {}
 
 
+class _Zones(dict):
+    """The world's work-zone holders (zone → arm id), noting when an arm asks for a zone
+    another holds (`skills.acquire` asks `zones.get(zone, arm)` each tick it waits), so
+    that a zone wait is never counted as a wait for an arm in the way, whether or not
+    the waiting arm also sets `waiting_for`."""
+
+    def __init__(self, held, world):
+        super().__init__(held)
+        self._world = world
+
+    def get(self, key, default=None):
+        v = super().get(key, default)
+        if isinstance(default, str) and default in self._world.arms and v != default:
+            self._world.zone_refused[default] = self._world.now
+        return v
+
+
 class KinematicWorld(PhysicsWorld):
     """A built `PhysicsWorld` whose ticks move things kinematically (see the module doc).
 
@@ -80,6 +97,9 @@ class KinematicWorld(PhysicsWorld):
         #: arm id → the times of the ticks it held still for another arm in its way
         #: (`share`: `waiting_for` is set while it does), not for a work zone
         self.share_ticks: dict[str, list[float]] = {}
+        #: arm id → the last time it asked for a work zone and was refused (`_Zones`)
+        self.zone_refused: dict[str, float] = {}
+        self.zones = _Zones(self.zones, self)
         self._pose = sapien.Pose
 
     # -- the tick -------------------------------------------------------------------
@@ -88,7 +108,8 @@ class KinematicWorld(PhysicsWorld):
         import numpy as np
 
         for aid in self.waiting_for:
-            self.share_ticks.setdefault(aid, []).append(self.now)
+            if self.zone_refused.get(aid) != self.now:  # held still for an arm, not for a zone
+                self.share_ticks.setdefault(aid, []).append(self.now)
         for a in self.arms.values():
             q = np.array(a.art.get_qpos(), dtype=float)
             q[a.arm_idx] = a.target[a.arm_idx]
