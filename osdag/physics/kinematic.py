@@ -39,6 +39,7 @@ from pathlib import Path
 from typing import Any
 
 from osdag.model import Plan
+from osdag.physics.spread import NOISE_PCT, SPREAD  # noqa: F401 - kinematic.NOISE_PCT, as before
 from osdag.physics.world import PhysicsWorld
 
 #: a closing hand takes hold of a body whose centre is this near its grasp frame (m)
@@ -50,19 +51,28 @@ MOVES = ("pick", "place", "handoff", "open", "close")
 #: a plan with more tasks than this is timed by its manifests (a kinematic run plans
 #: every motion, about 0.2 s of CPU a task)
 KINEMATIC_MOST = 200
-#: σ (%) per skill of physics' task durations about the kinematic ones (what
-#: `simulate --durations kinematic --noise calibrated` draws with): the RMS relative
-#: residual over the 25 fault-free physics runs of `benchmarks/kinematic_vs_physics.py
-#: --layouts 1` (the shipped plans and one layout per family; 118 picks, 110 places, 8
-#: handoffs, 7 opens, 7 closes). Most tasks match to the tick; a place differs when
-#: physics' object came to rest a little elsewhere and the set-down took another spot
-#: or posture (a third of the places, up to +27 %). Judged on the layouts of
-#: `--layouts 2` that set did not have (docs/physics.md).
-NOISE_PCT = {"pick": 0.8, "place": 5.4, "handoff": 0.0, "open": 0.4, "close": 0.4}
 #: bump when the model changes what it gives for the same inputs (invalidates caches)
-MODEL_VERSION = 1
+MODEL_VERSION = 2
 
 _MEMO: dict[str, Any] = {}
+_SHARE: dict[str, dict[int, float]] = {}
+
+
+class _Zones(dict):
+    """The world's work-zone holders (zone → arm id), noting when an arm asks for a zone
+    another holds (`skills.acquire` asks `zones.get(zone, arm)` each tick it waits), so
+    that a zone wait is never counted as a wait for an arm in the way, whether or not
+    the waiting arm also sets `waiting_for`."""
+
+    def __init__(self, held, world):
+        super().__init__(held)
+        self._world = world
+
+    def get(self, key, default=None):
+        v = super().get(key, default)
+        if isinstance(default, str) and default in self._world.arms and v != default:
+            self._world.zone_refused[default] = self._world.now
+        return v
 
 
 class KinematicWorld(PhysicsWorld):
@@ -84,6 +94,12 @@ class KinematicWorld(PhysicsWorld):
         self.held: dict[str, tuple[str, Any]] = {}
         #: arm id → (drawer id, grasp point, slide position then, riders and their poses)
         self.dragging: dict[str, tuple[str, Any, float, list]] = {}
+        #: arm id → the times of the ticks it held still for another arm in its way
+        #: (`share`: `waiting_for` is set while it does), not for a work zone
+        self.share_ticks: dict[str, list[float]] = {}
+        #: arm id → the last time it asked for a work zone and was refused (`_Zones`)
+        self.zone_refused: dict[str, float] = {}
+        self.zones = _Zones(self.zones, self)
         self._pose = sapien.Pose
 
     # -- the tick -------------------------------------------------------------------
@@ -91,6 +107,9 @@ class KinematicWorld(PhysicsWorld):
     def step(self) -> None:
         import numpy as np
 
+        for aid in self.waiting_for:
+            if self.zone_refused.get(aid) != self.now:  # held still for an arm, not for a zone
+                self.share_ticks.setdefault(aid, []).append(self.now)
         for a in self.arms.values():
             q = np.array(a.art.get_qpos(), dtype=float)
             q[a.arm_idx] = a.target[a.arm_idx]
@@ -243,7 +262,8 @@ def fingerprint(plan: Plan, policy: str) -> str:
     here = Path(__file__).resolve().parent
     for folder in (here, here.parent / "core", here.parent / "policies"):  # the motions, the dispatcher
         for f in sorted(folder.glob("*.py")):
-            h.update(f.read_bytes())
+            if f.name != "spread.py":  # the noise tables time no motion
+                h.update(f.read_bytes())
     try:
         from importlib.metadata import version
 
@@ -285,25 +305,36 @@ def kinematic_run(plan: Plan, policy="online"):
     from osdag.physics.execute import PhysicsRun
 
     world = KinematicWorld.of(build(plan.scene))
-    return PhysicsRun(plan, policy, world=world).run()
+    res = PhysicsRun(plan, policy, world=world).run()
+    ticks = world.share_ticks
+    res.schedule.extra["share_waited"] = {
+        t.id: sum(t.start - 1e-9 <= x < t.end - 1e-9 for x in ticks.get(t.robot, ())) * world.tick
+        for t in res.schedule.tasks if t.status == "done"}
+    return res
 
 
-def timed_of(plan: Plan, schedule) -> "Any":
-    """The per-task durations (less zone waits) and zone shares a kinematic run gave."""
+def timed_of(plan: Plan, schedule, *, all_waits: bool = False) -> "Any":
+    """The per-task durations and zone shares a kinematic run gave: each task's
+    seconds less its waits for a work zone (the dry run's `ZoneBook` makes those
+    again); the ticks it held still for another arm in its way (`share`; the run's
+    `share_waited`) stay in — the dry run has no model of swept volumes, and the same
+    dispatcher gives the same order, so those waits come back where they were. With
+    `all_waits` (or a schedule without `share_waited`: physics') every wait is left out."""
     from osdag.run.sim import Timed
 
     secs, zones = {}, {}
+    kept = {} if all_waits else schedule.extra.get("share_waited", {})
     for o in schedule.extra.get("outcomes", []):
         if o.get("status") != "done" or "seconds" not in o:
             continue
-        s = float(o["seconds"]) - float(o.get("waited", 0.0))
+        w = max(0.0, float(o.get("waited", 0.0)) - float(kept.get(o["id"], 0.0)))  # the zone waits
+        s = float(o["seconds"]) - w
         secs[o["id"]] = s
         z = o.get("zone")
         if z is not None and s > 0:
-            w = float(o.get("waited", 0.0))
             # the window physics measured includes the wait before it was granted
             zones[o["id"]] = (max(0.0, (z[0]) / s), min(1.0, (z[1] - w) / s))
-    return Timed("kinematic", secs, zones, dict(NOISE_PCT))
+    return Timed("kinematic", secs, zones, dict(NOISE_PCT), dict(SPREAD))
 
 
 def is_cached(plan: Plan, key: str) -> bool:
@@ -328,8 +359,10 @@ def kinematic_durations(plan: Plan, policy="online", *, key: str | None = None, 
         try:
             doc = json.loads(path.read_text())
             t = Timed(doc["model"], {int(k): float(v) for k, v in doc["seconds"].items()},
-                      {int(k): (float(v[0]), float(v[1])) for k, v in doc["zones"].items()}, dict(NOISE_PCT))
+                      {int(k): (float(v[0]), float(v[1])) for k, v in doc["zones"].items()}, dict(NOISE_PCT),
+                      dict(SPREAD))
             _MEMO[key] = t
+            _SHARE[key] = {int(k): float(v) for k, v in doc.get("share_waited", {}).items()}
             return t
         except (OSError, ValueError, KeyError, TypeError, IndexError):
             pass  # a broken cache entry is made again
@@ -343,16 +376,25 @@ def kinematic_durations(plan: Plan, policy="online", *, key: str | None = None, 
                                   f"finish it ({why}); use --durations manifest")])
     t = timed_of(plan, res.schedule)
     _MEMO[key] = t
+    _SHARE[key] = dict(res.schedule.extra["share_waited"])
     if use_disk:
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             tmp = path.with_suffix(".tmp")
             tmp.write_text(json.dumps({"model": t.model, "seconds": t.seconds,
-                                       "zones": {k: list(v) for k, v in t.zones.items()}}))
+                                       "zones": {k: list(v) for k, v in t.zones.items()},
+                                       "share_waited": _SHARE[key]}))
             os.replace(tmp, path)
         except OSError:
             pass  # no cache where none can be written: the next run times it again
     return t
+
+
+def share_waits(plan: Plan, policy: str = "online") -> dict[int, float]:
+    """Task id → the seconds of its kinematic duration spent holding still for another
+    arm in its way (`timed_of`: they stay in the duration)."""
+    kinematic_durations(plan, policy)
+    return dict(_SHARE.get(fingerprint(plan, policy), {}))
 
 
 def kinematic_simulate(plan: Plan, policy: str = "online", **kw):
