@@ -358,3 +358,22 @@ def test_a_torn_journal_line_does_not_swallow_the_next_record(tmp_path):
     j.add('{"key": "ccc", "status": "ok"}\n')
     j.close()
     assert set(read_journal(tmp_path)) == {"aaa", "ccc"}
+
+
+def test_ctrl_c_after_a_crash_ends_the_fresh_pools_workers_too():
+    # a worker died, its rows go on on a fresh pool; Ctrl-C (the engine closes the
+    # backend) must end that pool's workers as well, not leave them running the rest
+    from worker_targets import sweep_job
+
+    from osdag.sweep.backends import Pool
+
+    pool = Pool(2)
+    it = pool.map(sweep_job, {"crash": 1, "sleep": 0.3}, [{"row": i} for i in range(40)], slow=True)
+    got = [next(it) for _ in range(4)]  # the crash is seen by then: the rest run on the fresh pool
+    assert (1, {"error": "the worker process died during this run"}) in got
+    assert pool._inner is not None
+    procs = list(pool._inner._ex._processes.values())
+    assert procs and all(p.is_alive() for p in procs)
+    pool.close()
+    assert not any(p.is_alive() for p in procs)
+    assert pool._inner is None and pool._ex is None

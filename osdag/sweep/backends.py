@@ -132,6 +132,7 @@ class Pool:
         self.workers = workers or os.cpu_count() or 1
         self.own_sessions = own_sessions
         self._ex = None
+        self._inner: Pool | None = None  # the fresh pool after a worker died (closed with this one)
 
     def map(self, job: Job, context: dict, rows: list[dict], *, slow: bool = False,
             finish=None) -> Iterator[tuple[int, Any]]:
@@ -169,12 +170,15 @@ class Pool:
                 yield r["row"], _died(r, "the worker process died during this run", finish)
             rest = [r for r in lost if r not in culprits]
             if rest:  # pure rows: run again on a fresh pool
-                yield from Pool(self.workers, own_sessions=self.own_sessions).map(
-                    job, context, rest, slow=slow, finish=finish)
+                self._inner = Pool(self.workers, own_sessions=self.own_sessions)
+                yield from self._inner.map(job, context, rest, slow=slow, finish=finish)
             return
         self.close()
 
     def close(self) -> None:
+        inner, self._inner = self._inner, None
+        if inner is not None:  # Ctrl-C after a crash: the fresh pool's workers end too
+            inner.close()
         ex, self._ex = self._ex, None
         if ex is None:
             return
