@@ -254,6 +254,30 @@ def test_resume_runs_only_the_rows_the_table_lacks(workspace):
     assert (out["runs"], out["ran"], out["skipped"]) == (64, 16, 48)
 
 
+def test_resume_runs_again_the_rows_whose_files_changed(workspace):
+    # a row's key covers its plan, scene and manifests: after an edit --resume reruns
+    # exactly the rows that read the edited file, and their results follow the edit
+    f = write(workspace / "sweeps" / "g.yaml", GRID)
+    out = workspace / "out"
+    assert osdag("sweep", f, "-o", out, "--workers", "2").returncode == 0
+    before = {r[0]: r for r in csv_rows(out)[1:]}
+    plan4 = workspace / "plans" / "task4.yaml"
+    plan4.write_text(plan4.read_text() + "# edited: the same tasks\n")
+    res = json.loads(osdag("sweep", f, "-o", out, "--resume", "--json").stdout)
+    assert (res["ran"], res["skipped"]) == (24, 24)  # task4's 24 rows; task1's kept
+    head, *after = csv_rows(out)
+    key, span = head.index("key"), head.index("makespan")
+    for r in after:  # a comment: same makespans, new keys for task4's rows only
+        assert r[span] == before[r[0]][span]
+        assert (r[key] == before[r[0]][key]) == (r[head.index("plan")] == "plans/task1.yaml")
+    pick = workspace / "skills" / "pick.yaml"
+    pick.write_text(pick.read_text().replace("base: 2.0", "base: 3.0"))
+    res = json.loads(osdag("sweep", f, "-o", out, "--resume", "--json").stdout)
+    assert (res["ran"], res["skipped"]) == (48, 0)  # every plan picks
+    noiseless = [r for r in csv_rows(out)[1:] if r[head.index("noise")] == "0" and r[head.index("faults")] == "0"]
+    assert noiseless and all(float(r[span]) > float(before[r[0]][span]) for r in noiseless)
+
+
 def test_ctrl_c_stops_at_once_keeps_what_finished_and_resume_finishes(workspace):
     n = 3000
     f = write(workspace / "sweeps" / "big.yaml", "osdag: 1\nname: big\nrun: simulate\nplans: [../plans/task5.yaml]\n"

@@ -16,6 +16,7 @@ physics SAPIEN, the robot models and their stripped URDFs (`execute_row`).
 
 from __future__ import annotations
 
+import os
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -40,6 +41,56 @@ def _base_plan(root: str, plan: str, durations: str | None):
     if problems:
         raise OsdagError(problems)
     return p
+
+
+def _files_of(plan) -> set[Path]:
+    """Every file a run of `plan` reads: the plan, its scene, the robots' manifests and
+    models, the skills' manifests (those of a `durations` folder where it overrides)."""
+    files = {plan.source, plan.scene.source}
+    for r in plan.scene.robots:
+        files |= {r.source, r.model}
+    files |= {s.source for s in plan.scene.skills.values()}
+    return {Path(f) for f in files if f is not None}
+
+
+@lru_cache(maxsize=256)
+def _digest(root: str, plan: str, durations: str | None) -> str:
+    import hashlib
+
+    try:
+        files = _files_of(_base_plan(root, plan, durations))
+    except OsdagError:  # the run fails with its message; its key still follows the file
+        files = {Path(root) / plan}
+    h = hashlib.sha256()
+    for f in sorted(files, key=str):
+        try:
+            data = f.read_bytes()
+        except OSError:
+            data = b"(unreadable)"
+        h.update(f"{os.path.relpath(f, root)}\0{len(data)}\0".encode())
+        h.update(data)
+    return h.hexdigest()[:16]
+
+
+def inputs(context: dict):
+    """`params → digest` of the files the row's run reads (`osdag.sweep.grid.rows`
+    hashes it into the row's key, so `--resume` reruns a row after an edit to its plan,
+    scene, manifests, robot models or skills folder). Eval rows: the case's file."""
+    root = context.get("root", ".")
+
+    def digest(params: dict) -> str | None:
+        if "plan" in params:
+            return _digest(str(root), params["plan"], params.get("durations"))
+        if "case" in params and "cases_folder" in context:
+            case = _cases(context["cases_folder"], context.get("split", "test")).get(params["case"])
+            src = getattr(case, "source", None)
+            if src is not None and Path(src).is_file():
+                import hashlib
+
+                return hashlib.sha256(Path(src).read_bytes()).hexdigest()[:16]
+        return None
+
+    return digest
 
 
 def plan_of(context: dict, row: dict):

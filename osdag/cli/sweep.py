@@ -114,7 +114,7 @@ def sweep_cmd(
     Exit status: 0 every run ran; 3 some runs failed (their messages are in the
     table); 130 interrupted (what finished is written).
     """
-    from osdag.analysis.jobs import EXTRA, JOBS, SLOW, measures
+    from osdag.analysis.jobs import EXTRA, JOBS, SLOW, inputs, measures
     from osdag.files.save import json_text
     from osdag.sweep import grid
     from osdag.sweep.engine import check_folder, run_sweep
@@ -127,7 +127,7 @@ def sweep_cmd(
     if sweep.run == "eval":
         cases, more = _cases(sweep)
         context.update(more)
-    rows = grid.rows(sweep, cases)
+    rows = grid.rows(sweep, cases, inputs(context))
     if list_rows:
         for r in rows:
             typer.echo(json_text(r, indent=None))

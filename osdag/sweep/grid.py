@@ -6,6 +6,10 @@ pure function of its row (every random draw is seeded from the row's `seed`), so
 same row gives the same result on any worker, in any order; `--resume` matches rows
 by key, so adding a value to an axis keeps every run already done.
 
+A row's key also covers the files it reads (`inputs`, given by the caller: a digest
+of the plan, its scene, robot and skill manifests and models, the skills folder):
+after an edit to any of them, `--resume` runs the rows that read it again.
+
 The order is plans (or cases) outermost, then the axes in `spec.AXES` order, seed
 innermost: rows of one plan are neighbours, which lets a physics worker that builds
 the plan's scene once reuse it for the next rows it gets.
@@ -25,7 +29,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
-from typing import Any
+from typing import Any, Callable
 
 from osdag.sweep.spec import AXES, DEFAULTS, Sweep
 
@@ -36,10 +40,12 @@ def row_key(params: dict[str, Any]) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:12]
 
 
-def rows(sweep: Sweep, cases: list[str] | None = None) -> list[dict[str, Any]]:
+def rows(sweep: Sweep, cases: list[str] | None = None,
+         inputs: Callable[[dict[str, Any]], str | None] | None = None) -> list[dict[str, Any]]:
     """Every run of `sweep` as a row: `row` (its number), `key`, `run`, `plan` or
     `case`, and one value per axis of its kind. `cases`: the eval cases' ids (the
-    caller reads the benchmark)."""
+    caller reads the benchmark). `inputs(params)`: a digest of the files the row's run
+    reads, hashed into its key (not a column: the table stays the same wherever it runs)."""
     names = AXES[sweep.run]
     where = ("case", list(cases or [])) if sweep.run == "eval" else ("plan", list(sweep.plans))
     out = []
@@ -47,5 +53,7 @@ def rows(sweep: Sweep, cases: list[str] | None = None) -> list[dict[str, Any]]:
         for values in itertools.product(*(sweep.axes.get(a, (DEFAULTS[a],)) for a in names)):
             params = {"run": sweep.run, where[0]: target, **dict(zip(names, values)),
                       **({"settings": sweep.settings} if sweep.settings else {})}
-            out.append({"row": len(out), "key": row_key(params), **params})
+            digest = inputs(params) if inputs is not None else None
+            key = row_key(params if digest is None else {**params, "inputs": digest})
+            out.append({"row": len(out), "key": key, **params})
     return out
