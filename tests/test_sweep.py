@@ -401,3 +401,24 @@ def test_ctrl_c_after_a_crash_ends_the_fresh_pools_workers_too():
     pool.close()
     assert not any(p.is_alive() for p in procs)
     assert pool._inner is None and pool._ex is None
+
+
+def test_optimal_rows_are_the_same_run_after_run():
+    # CP-SAT's search threads race (and its wall-clock limit depends on the load): task5
+    # has several optimal schedules, and the default solve returned two of them in six
+    # runs (not every time: it is a race). A sweep row solves by work done, with one
+    # search worker: one answer.
+    pytest.importorskip("ortools", reason="the opt extra is not installed")
+    from osdag.analysis.jobs import simulate_row
+    from osdag.files.load import load_plan
+    from osdag.run.sim import simulate
+
+    row = {"run": "simulate", "plan": "plans/task5.yaml", "policy": "optimal", "seed": 0, "noise": 0.0,
+           "faults": 0.0, "layout": 0.0, "durations": None}
+    outs = {json.dumps(simulate_row({"root": str(ROOT)}, row), sort_keys=True) for _ in range(6)}
+    assert len(outs) == 1
+    out = json.loads(outs.pop())
+    assert out["solver_status"] == "OPTIMAL" and out["gap"] == 0.0
+    # the optimum itself is the one the default (parallel, wall-clock) solve proves
+    free = simulate(load_plan(ROOT / "plans" / "task5.yaml"), "optimal")
+    assert free.extra["solver_status"] == "OPTIMAL" and abs(out["makespan"] - free.makespan) < 1e-6

@@ -52,8 +52,10 @@ class Comparison:
         }
 
 
-def compare(plan: Plan, policies=DEFAULT_POLICIES, *, time_limit: float | None = None) -> Comparison:
-    """Run every policy in `policies` on `plan`; gaps against the best bound known."""
+def compare(plan: Plan, policies=DEFAULT_POLICIES, *, time_limit: float | None = None,
+            deterministic: bool = False) -> Comparison:
+    """Run every policy in `policies` on `plan`; gaps against the best bound known.
+    `deterministic`: `optimal` searches by work done, not wall time (`osdag sweep`)."""
     from osdag.policies.registry import make_policy
     from osdag.run.sim import simulate
 
@@ -62,7 +64,7 @@ def compare(plan: Plan, policies=DEFAULT_POLICIES, *, time_limit: float | None =
     rows = []
     proven = False
     for name in policies:
-        pol = make_policy(name, time_limit=time_limit)
+        pol = make_policy(name, time_limit=time_limit, deterministic=deterministic or None)
         t0 = time.perf_counter()
         sched = simulate(plan, pol)  # `optimal` puts its proven bound into sched.extra
         secs = time.perf_counter() - t0

@@ -159,8 +159,7 @@ def simulate_row(context: dict, row: dict) -> dict:
     if noise or faults:
         hooks = noisy_hooks(plan, noise, int(row["seed"]), faults=faults,
                             max_retries=settings.get("max_retries", FAULT_RETRIES))
-    tl = settings.get("time_limit")
-    pol = make_policy(row["policy"], **({"time_limit": tl} if tl is not None and row["policy"] == "optimal" else {}))
+    pol = make_policy(row["policy"], time_limit=settings.get("time_limit"), deterministic=True)
     sched = simulate(plan, pol, **hooks)
     out = sched.to_json()
     out.pop("solve_seconds", None)  # a wall time
@@ -208,7 +207,8 @@ def compare_row(context: dict, row: dict) -> dict:
 
     plan = plan_of(context, row)
     settings = row.get("settings") or {}
-    comp = compare(plan, tuple(settings.get("policies", DEFAULT_POLICIES)), time_limit=settings.get("time_limit"))
+    comp = compare(plan, tuple(settings.get("policies", DEFAULT_POLICIES)), time_limit=settings.get("time_limit"),
+                   deterministic=True)
     out = comp.to_json()
     for p in out["policies"]:
         p.pop("seconds", None)

@@ -85,8 +85,14 @@ def hold_pairs(inst: Instance) -> list[tuple[int, int | None]]:
 
 
 def solve(plan: Plan, time_limit: float = 10.0, *, inst: Instance | None = None,
-          workers: int | None = None, hint: dict[int, tuple[str, float]] | None = None) -> Solution:
-    """Solve the plan with CP-SAT (see the module docstring)."""
+          workers: int | None = None, hint: dict[int, tuple[str, float]] | None = None,
+          deterministic: bool = False) -> Solution:
+    """Solve the plan with CP-SAT (see the module docstring). `deterministic`: one
+    search worker and `time_limit` in CP-SAT's deterministic time (work done, about
+    seconds on a quiet machine) instead of wall seconds, so the same plan gives the same
+    schedule however loaded the machine is (`osdag sweep`: a row is a pure function;
+    several search threads racing each other, or a wall-clock limit, pick one of several
+    optimal schedules by timing)."""
     try:
         from ortools.sat.python import cp_model
     except ImportError:
@@ -193,8 +199,13 @@ def solve(plan: Plan, time_limit: float = 10.0, *, inst: Instance | None = None,
                     m.AddHint(x, 1)
     m.Minimize(mk)
     solver = cp_model.CpSolver()
-    solver.parameters.max_time_in_seconds = float(time_limit)
-    solver.parameters.num_workers = workers or max(8, os.cpu_count() or 1)
+    if deterministic:
+        solver.parameters.num_workers = 1
+        solver.parameters.random_seed = 0
+        solver.parameters.max_deterministic_time = float(time_limit)
+    else:
+        solver.parameters.max_time_in_seconds = float(time_limit)
+        solver.parameters.num_workers = workers or max(8, os.cpu_count() or 1)
     status = solver.Solve(m)
     name = solver.StatusName(status)
     secs = time.perf_counter() - t0
@@ -224,10 +235,12 @@ class Optimal(Policy):
 
     name = "optimal"
 
-    def __init__(self, time_limit: float = 10.0, workers: int | None = None, hint: bool = True):
+    def __init__(self, time_limit: float = 10.0, workers: int | None = None, hint: bool = True,
+                 deterministic: bool = False):
         self.time_limit = time_limit
         self.workers = workers
         self.hint = hint
+        self.deterministic = deterministic
         self.solution: Solution | None = None
         self.extra: dict = {}
 
@@ -241,7 +254,8 @@ class Optimal(Policy):
             rf = roll_forward(d.plan, CriticalPath(), timed=True)
             if rf.finished:
                 hint = {s.task.id: (s.robot, s.time) for s, _ in rf.starts}
-        self.solution = sol = solve(d.plan, self.time_limit, inst=inst, workers=self.workers, hint=hint)
+        self.solution = sol = solve(d.plan, self.time_limit, inst=inst, workers=self.workers, hint=hint,
+                                    deterministic=self.deterministic)
         self.extra = {
             "lower_bound": round(sol.lower_bound, 9),
             "optimal": sol.optimal,
