@@ -422,3 +422,39 @@ def test_optimal_rows_are_the_same_run_after_run():
     # the optimum itself is the one the default (parallel, wall-clock) solve proves
     free = simulate(load_plan(ROOT / "plans" / "task5.yaml"), "optimal")
     assert free.extra["solver_status"] == "OPTIMAL" and abs(out["makespan"] - free.makespan) < 1e-6
+
+
+# -- the loops that run through the engine -------------------------------------------------
+
+
+def test_simulate_runs_on_workers_prints_the_same_numbers():
+    # `simulate --runs` on 2 workers: the blocks start from the stream as monte_carlo's
+    # one loop leaves it, so every number is the one-process run's
+    args = ("simulate", "plans/task5.yaml", "--noise", "10", "--runs", "600", "--seed", "4", "--json")
+    one, two = osdag(*args), osdag(*args, "--workers", "2")
+    assert one.returncode == two.returncode == 0, two.stderr
+    a, b = json.loads(one.stdout)["monte_carlo"], json.loads(two.stdout)["monte_carlo"]
+    assert a == b and a["runs"] == 600
+    r = osdag("simulate", "plans/task5.yaml", "--workers", "2")
+    assert r.returncode == 2 and "--workers belongs to a Monte Carlo run" in r.stderr
+
+
+def test_monte_carlo_blocks_with_a_wrong_prediction_run_again_and_agree(monkeypatch):
+    # a block given a wrong start (as after a run that drew less) is run again from the
+    # real state: the same makespans, in the same order, as one loop
+    from osdag.files.load import load_plan
+    from osdag.run import blocks
+    from osdag.run.sim import monte_carlo, streams
+
+    plan = load_plan(ROOT / "plans" / "task1.yaml")
+    want = monte_carlo(plan, noise_pct=20.0, runs=300, seed=9)
+    kw = dict(noise_pct=20.0, runs=300, seed=9, progress=None, faults=0.0, max_retries=3, fault_cost=1.17,
+              durations=None, workers=2)
+    spans, finished, faulted, again = blocks.block_runs(plan, "online", **kw)
+    assert (tuple(spans), tuple(finished), again) == (want.makespans, want.finished, 0)  # every guess right
+    real = blocks.predicted
+    wrong = tuple(s.getstate() for s in streams(1234))
+    monkeypatch.setattr(blocks, "predicted", lambda *a: [st if k % 2 == 0 else wrong for k, st in enumerate(real(*a))])
+    spans, finished, faulted, again = blocks.block_runs(plan, "online", **kw)
+    assert (tuple(spans), tuple(finished)) == (want.makespans, want.finished)
+    assert again == 6  # 12 blocks of 25 runs, every second one guessed wrong

@@ -69,6 +69,10 @@ def simulate(
         "as measured there; retries: --max-retries, default 3).",
     ),
     seed: Optional[int] = typer.Option(None, "--seed", help="Monte Carlo (with --runs): random seed [default 0]."),
+    workers: Optional[int] = typer.Option(None, "--workers", "-w", min=1, max=4096,
+                                          help="Monte Carlo (with --runs): share the runs among this many local "
+                                          "processes (the sweep engine's pool); the same draws, so the same "
+                                          "numbers as one process [default 1]."),
     histogram: Optional[Path] = typer.Option(None, "--histogram", callback=picture_path,
                                              help="Monte Carlo (with --runs): draw the makespan histogram "
                                              "to this .png, .svg or .pdf."),
@@ -128,7 +132,7 @@ def simulate(
     if runs is not None and noise is None and not faults:
         usage_error("--runs needs --noise PCT (or --faults P above 0): without either every run is the same "
                     "dry run")
-    for name, value in (("--seed", seed), ("--histogram", histogram), ("--faults", faults)):
+    for name, value in (("--seed", seed), ("--histogram", histogram), ("--faults", faults), ("--workers", workers)):
         if value is not None and runs is None:
             usage_error(f"{name} belongs to a Monte Carlo run: add "
                         + ("--runs N" if name == "--faults" else "--noise PCT (or --faults P) --runs N"))
@@ -198,7 +202,7 @@ def simulate(
         _report(p, plan, sched, live, as_json=as_json, gantt=gantt, histogram=histogram, trace=trace,
                 csv_out=csv_out, policy=policy, noise=noise_v, runs=runs, seed=seed or 0,
                 faults=None if faults is None else (faults, FAULT_RETRIES if max_retries is None else max_retries),
-                durations=timed)
+                durations=timed, workers=workers or 1)
     finally:
         if live is not None:
             live.close()
@@ -213,7 +217,7 @@ def critical_path_ids(p, sched) -> list[int]:
 
 
 def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, policy, noise, runs,
-            seed, faults=None, durations=None) -> None:
+            seed, faults=None, durations=None, workers=1) -> None:
     """What `simulate` prints after the run (and shows on the live page), then its exit."""
     from osdag.files.atomic import inputs_of
     from osdag.files.save import json_text
@@ -234,7 +238,8 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
     dist = None
     if runs is not None:
         try:
-            dist = _monte_carlo(p, policy, noise, runs, seed, quiet=as_json, faults=faults, durations=durations)
+            dist = _monte_carlo(p, policy, noise, runs, seed, quiet=as_json, faults=faults, durations=durations,
+                                workers=workers)
         except OsdagError as e:
             fail(e)
         if dist.incomplete:  # not the plan's fault: the draws failed a task for good
@@ -341,7 +346,7 @@ def _open_live(plan, address: str, mode: str, policy: str, speed: float | None):
         fail(e)
 
 
-def _monte_carlo(plan, policy, noise, runs, seed, quiet, faults=None, durations=None):
+def _monte_carlo(plan, policy, noise, runs, seed, quiet, faults=None, durations=None, workers=1):
     from rich.progress import Progress
 
     from osdag.run.sim import monte_carlo
@@ -350,7 +355,7 @@ def _monte_carlo(plan, policy, noise, runs, seed, quiet, faults=None, durations=
         job = bar.add_task(f"{runs} noisy runs", total=runs)
         return monte_carlo(
             plan, policy, noise_pct=noise, runs=runs, seed=seed,
-            progress=lambda i: bar.update(job, completed=i), durations=durations,
+            progress=lambda i: bar.update(job, completed=i), durations=durations, workers=workers,
             **({} if faults is None else {"faults": faults[0], "max_retries": faults[1]}),
         )
 

@@ -296,16 +296,23 @@ def percentile(xs: list[float], q: float) -> float:
     return s[lo] + (s[hi] - s[lo]) * (k - lo)
 
 
+def streams(seed: int) -> tuple[random.Random, random.Random]:
+    """A Monte Carlo's two random streams for `seed`: the durations' noise, the faults."""
+    return random.Random(seed), random.Random(f"osdag-faults-{seed}")
+
+
 def noisy_hooks(plan: Plan, noise_pct: float | str, seed: int, *, faults: float = 0.0,
                 max_retries: int = FAULT_RETRIES, fault_cost: float = FAULT_COST,
-                durations: Timed | None = None) -> dict:
+                durations: Timed | None = None,
+                rngs: tuple[random.Random, random.Random] | None = None) -> dict:
     """The `simulate` keywords of a Monte Carlo run seeded by `seed`: its noise
     (`noise_pct` %, or `CALIBRATED`) and, with `faults`, its injected pick failures
     (their own random stream, so adding them leaves the noise draws as they were). The
     hooks hold their random streams: run after run they draw on (`monte_carlo`); fresh
     hooks for each seed make each run a function of its seed alone (`osdag sweep`). With
-    `durations` that carry a measured spread (kinematic), `CALIBRATED` draws that spread."""
-    rng = random.Random(seed)
+    `durations` that carry a measured spread (kinematic), `CALIBRATED` draws that spread.
+    `rngs`: the two streams to draw from (default `streams(seed)`)."""
+    rng, fault_rng = rngs or streams(seed)
     if noise_pct == CALIBRATED and durations is not None and durations.noise_pct:
         perturb = noisy_by_skill(durations.noise_pct, rng)  # the source's own spread about its times
     elif noise_pct == CALIBRATED:
@@ -315,8 +322,23 @@ def noisy_hooks(plan: Plan, noise_pct: float | str, seed: int, *, faults: float 
     if not faults:
         return {"perturb": perturb}
     people = frozenset(r.id for r in plan.scene.robots if r.kind == "human")
-    start, outcome = with_faults(faults, random.Random(f"osdag-faults-{seed}"), perturb, people, fault_cost)
+    start, outcome = with_faults(faults, fault_rng, perturb, people, fault_cost)
     return {"perturb": start, "outcome": outcome, "max_retries": max_retries}
+
+
+def noisy_runs(plan: Plan, policy: str | Policy, hooks: dict, runs: int, *, durations: Timed | None = None,
+               progress: Callable[[int], None] | None = None, done: int = 0) -> tuple[list, list, int]:
+    """`runs` dry runs, one after the other, drawing on `hooks`' streams (`noisy_hooks`):
+    every run's makespan, whether it finished, and the attempts that failed."""
+    spans, finished, faulted = [], [], 0
+    for i in range(runs):
+        s = simulate(plan, policy, durations=durations, **hooks)
+        spans.append(s.makespan)
+        finished.append(s.complete)
+        faulted += len(s.retried) + sum(t.status == "failed" for t in s.tasks)
+        if progress:
+            progress(done + i + 1)
+    return spans, finished, faulted
 
 
 def monte_carlo(
@@ -331,6 +353,7 @@ def monte_carlo(
     max_retries: int = FAULT_RETRIES,
     fault_cost: float = FAULT_COST,
     durations: Timed | None = None,
+    workers: int = 1,
 ) -> Distribution:
     """`runs` dry runs with every duration scaled by (1 + Normal(0, noise_pct/100));
     `noise_pct=CALIBRATED`: each skill's own σ (`skill_noise`; with `durations`, that
@@ -341,18 +364,20 @@ def monte_carlo(
     incomplete. The mean,
     percentiles and extremes are over the runs that finished every task (over all runs
     when none did: an incomplete run's makespan is when it stopped, not a finish);
-    `makespans` keeps every run's."""
-    hooks = noisy_hooks(plan, noise_pct, seed, faults=faults, max_retries=max_retries, fault_cost=fault_cost,
-                        durations=durations)
-    hooks["durations"] = durations
-    spans, finished, faulted = [], [], 0
-    for i in range(runs):
-        s = simulate(plan, policy, **hooks)
-        spans.append(s.makespan)
-        finished.append(s.complete)
-        faulted += len(s.retried) + sum(t.status == "failed" for t in s.tasks)
-        if progress:
-            progress(i + 1)
+    `makespans` keeps every run's.
+
+    `workers` > 1: the runs go to that many local processes in blocks, through the sweep
+    engine's pool (`osdag.run.blocks`), with the same draws, so the same numbers."""
+    if workers > 1:
+        from osdag.run.blocks import block_runs
+
+        spans, finished, faulted, _ = block_runs(
+            plan, policy, noise_pct=noise_pct, runs=runs, seed=seed, progress=progress, faults=faults,
+            max_retries=max_retries, fault_cost=fault_cost, durations=durations, workers=workers)
+    else:
+        hooks = noisy_hooks(plan, noise_pct, seed, faults=faults, max_retries=max_retries,
+                            fault_cost=fault_cost, durations=durations)
+        spans, finished, faulted = noisy_runs(plan, policy, hooks, runs, durations=durations, progress=progress)
     done = over_finished(spans, finished)
     return Distribution(
         runs=runs,
