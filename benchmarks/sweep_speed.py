@@ -1,27 +1,30 @@
 """How fast `osdag sweep` runs a grid: one process vs a pool of local workers vs Ray.
 
-1. A physics sweep (issue 28: shipped plans × seeds × pick faults, 24 runs by
-   default): the same rows in this process (`Serial`), on a pool of `--workers` local
-   processes, and on a local Ray (`ray.init()` with as many CPUs) — or the cluster at
-   `--ray-address`. Target: the pool ≥ 1.7× faster than serial on 2 cores; Ray's and
-   the pool's result rows byte-identical to serial's.
-2. Per-run overhead of the pool for dry runs: a 2,000-run Monte Carlo of task5
-   (noise 10 %, seeds 0..1999) as a sweep, serially and on the pool. Target: the pool
-   takes ≤ 1.3 × (the serial in-process time) / workers. The serial time is given
-   twice: the same sweep's rows run in this process (the same job: each row's dry run,
-   its lower bound and critical path, as `simulate --json` prints them, and the same
-   tables written), and `monte_carlo`'s own loop (the dry runs alone).
+The one command to measure issue 28's targets (on a quiet 2-core machine):
 
-The machine may be shared: every phase prints the load average before it starts and
-the CPU seconds its processes used (this process and its workers), so a wall time
-stretched by other work shows as CPU time that did not grow. Linux's autogroup
-scheduling shares a busy CPU between sessions: the pool is measured with its workers in
-the sweep's session (the default) and in sessions of their own (as Ray's workers are). Each phase writes its
-results into a temporary folder; the tables are compared byte for byte.
+    python benchmarks/sweep_speed.py
 
-Run: nice python benchmarks/sweep_speed.py [--workers 2] [--plans task1,task2,task3,task4]
-     [--seeds 3] [--faults 0,0.2] [--mc-runs 2000] [--repeats 3] [--backends pool,pool-sessions,ray] [--ray-address HOST:PORT]
-     [--skip-physics] [--skip-dry]
+1. Dry runs, the pool's per-run overhead: a 2,000-run Monte Carlo of task5 (noise
+   10 %), as `osdag simulate --runs` does it (`monte_carlo`, one process) against
+   `simulate --runs --workers 2` (the same numbers, in blocks on the engine's pool),
+   and as a sweep over 2,000 seeds, serial against the pool. Target: pooled ≤ 1.3 ×
+   serial / workers, i.e. ≤ 50 ms of overhead a run (it is a fraction of a ms).
+2. A physics sweep (shipped plans task1–task4 × seeds 0–2 × pick faults 0 and 0.2,
+   24 runs, `osdag execute`): serial (this process), the pool of 2 workers (the
+   default: each worker in a session of its own), the pool with its workers in this
+   process's session (`pool-shared`, to show what Linux's autogroup scheduling does on
+   a busy machine), and a local Ray (or the cluster at `--ray-address`). Target: the
+   pool ≥ 1.7× faster than serial; every backend's rows byte-identical to serial's.
+
+Every phase prints the load average before it and the CPU seconds its processes used
+(this process and the pool's workers; Ray's are not its children), total and per run:
+on a shared machine the wall times stretch with the others' work, the CPU seconds do
+not. Each phase writes its results into a temporary folder; the tables are compared
+byte for byte.
+
+Options: [--workers 2] [--plans task1,task2,task3,task4] [--seeds 3] [--faults 0,0.2]
+[--mc-runs 2000] [--repeats 3] [--backends pool,pool-shared,ray] [--ray-address HOST:PORT]
+[--skip-physics] [--skip-dry]
 """
 
 from __future__ import annotations
@@ -33,7 +36,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from osdag.analysis.jobs import EXTRA, JOBS, SLOW, measures
+from osdag.analysis.jobs import EXTRA, JOBS, SLOW, cost, measures
 from osdag.sweep import grid
 from osdag.sweep.backends import Pool, Ray, Serial
 from osdag.sweep.engine import run_sweep
@@ -57,9 +60,10 @@ def timed(sweep: Sweep, backend, folder: Path) -> tuple[float, float, object, st
     rows = grid.rows(sweep)
     before = load()
     c0, t0 = cpu_seconds(), time.perf_counter()
-    res = run_sweep(rows, JOBS[sweep.run], backend, folder, context={"root": str(ROOT)}, axes=sweep.crossed,
+    ctx = {"root": str(ROOT)}
+    res = run_sweep(rows, JOBS[sweep.run], backend, folder, context=ctx, axes=sweep.crossed,
                     measures=measures, extra=EXTRA[sweep.run], slow=sweep.run in SLOW, quiet=True,
-                    label=sweep.name)
+                    label=sweep.name, cost=cost(ctx) if sweep.run == "execute" else None)
     wall = time.perf_counter() - t0
     return wall, cpu_seconds() - c0, res, before
 
@@ -77,31 +81,32 @@ def physics(a, out: Path) -> None:
     n = len(grid.rows(sw))
     print(f"\n1. physics sweep: {len(plans)} plans × {a.seeds} seeds × faults {list(faults)} = {n} runs "
           f"(osdag execute), {a.workers} workers, {os.cpu_count()} cores")
-    print(f"{'backend':<30} {'wall s':>8} {'CPU s':>8} {'speed-up':>8}  {'load avg before':<16} rows vs serial")
-    want = a.backends.split(",")
+    print(f"{'backend':<34} {'wall s':>8} {'CPU s':>8} {'CPU s/run':>9} {'speed-up':>8}  {'load avg before':<16} "
+          "rows vs serial")
     w_s, c_s, r_s, l_s = timed(sw, Serial(), out / "phys-serial")
-    print(f"{'serial (this process)':<30} {w_s:8.1f} {c_s:8.1f} {1.0:8.2f}  {l_s:<16} —  "
+    print(f"{'serial (this process)':<34} {w_s:8.1f} {c_s:8.1f} {c_s / n:9.2f} {1.0:8.2f}  {l_s:<16} —  "
           f"({r_s.failed} failed, {sum(r['success'] is True for r in r_s.rows)} succeeded)", flush=True)
     speed = {}
-    for name in want:
-        if name in ("pool", "pool-sessions"):
-            w_p, c_p, _, l_p = timed(sw, Pool(a.workers, own_sessions=name == "pool-sessions"), out / f"phys-{name}")
-            label = f"pool, {a.workers} workers" + (", own sessions" if name == "pool-sessions" else "")
-            speed[name] = w_s / w_p
-            print(f"{label:<30} {w_p:8.1f} {c_p:8.1f} {w_s / w_p:8.2f}  {l_p:<16} "
+    for name in a.backends.split(","):
+        if name in ("pool", "pool-shared"):
+            label = f"pool, {a.workers} workers" + (" (one session)" if name == "pool-shared" else "")
+            w_p, c_p, _, l_p = timed(sw, Pool(a.workers, own_sessions=name == "pool"), out / f"phys-{name}")
+            speed[label] = w_s / w_p
+            print(f"{label:<34} {w_p:8.1f} {c_p:8.1f} {c_p / n:9.2f} {w_s / w_p:8.2f}  {l_p:<16} "
                   f"{same(out / 'phys-serial', out / f'phys-{name}')}", flush=True)
         elif name == "ray":
             try:
                 backend = Ray(a.ray_address, a.workers, root=str(ROOT), exclude=[str(out)])
             except Exception as e:  # noqa: BLE001 — the extra is not installed
-                print(f"{'ray':<22} skipped: {e}")
+                print(f"{'ray':<34} skipped: {e}")
                 continue
             w_r, c_r, _, l_r = timed(sw, backend, out / "phys-ray")
             label = "ray, local" if a.ray_address is None else f"ray {a.ray_address}"
-            print(f"{label:<30} {w_r:8.1f} {c_r:8.1f} {w_s / w_r:8.2f}  {l_r:<16} "
-                  f"{same(out / 'phys-serial', out / 'phys-ray')}  (Ray workers' CPU is not counted)", flush=True)
-    for name, x in speed.items():
-        print(f"target: {name} ≥ 1.7× serial on 2 cores → {'met' if x >= 1.7 else 'NOT met'} ({x:.2f}×)")
+            print(f"{label:<34} {w_r:8.1f} {'—':>8} {'—':>9} {w_s / w_r:8.2f}  {l_r:<16} "
+                  f"{same(out / 'phys-serial', out / 'phys-ray')}  (Ray's workers are not this "
+                  "process's children: their CPU is not counted)", flush=True)
+    for label, x in speed.items():
+        print(f"target: {label} ≥ 1.7× serial on 2 cores → {'met' if x >= 1.7 else 'NOT met'} ({x:.2f}×)")
     print(f"load average after: {load()}")
 
 
@@ -114,37 +119,41 @@ def dry_runs(a, out: Path) -> None:
                axes={"noise": (10.0,), "seed": tuple(range(n))}, given=("noise", "seed"))
     print(f"\n2. dry runs: a {n:,}-run Monte Carlo of task5 (noise 10 %), {a.workers} workers")
     plan = load_plan(ROOT / "plans" / "task5.yaml")
-    mc, ser, pool, pools = [], [], [], []
+    kinds = ("mc", "mc-pool", "sweep", "sweep-pool")
+    got: dict[str, list] = {k: [] for k in kinds}
+    dists = {}
     for k in range(a.repeats):  # interleaved: a burst of other work on the machine hits each alike
-        before, c0, t0 = load(), cpu_seconds(), time.perf_counter()
-        monte_carlo(plan, noise_pct=10.0, runs=n, seed=0)
-        mc.append((time.perf_counter() - t0, cpu_seconds() - c0, before))
+        for kind, workers in (("mc", 1), ("mc-pool", a.workers)):
+            before, c0, t0 = load(), cpu_seconds(), time.perf_counter()
+            dists[kind] = monte_carlo(plan, noise_pct=10.0, runs=n, seed=0, workers=workers)
+            got[kind].append((time.perf_counter() - t0, cpu_seconds() - c0, before))
         w, c, _, l_ = timed(sw, Serial(), out / f"mc-serial-{k}")
-        ser.append((w, c, l_))
+        got["sweep"].append((w, c, l_))
         w, c, _, l_ = timed(sw, Pool(a.workers), out / f"mc-pool-{k}")
-        pool.append((w, c, l_))
-        w, c, _, l_ = timed(sw, Pool(a.workers, own_sessions=True), out / f"mc-pools-{k}")
-        pools.append((w, c, l_))
-    best = lambda xs: min(xs, key=lambda x: x[0])  # noqa: E731 — the run least slowed by others
-    (w_mc, c_mc, l_mc), (w_s, c_s, l_s), (w_p, c_p, l_p) = best(mc), best(ser), best(pool)
-    w_q, c_q, l_q = best(pools)
-    print(f"{'what (best of ' + str(a.repeats) + ')':<34} {'wall s':>8} {'CPU s':>7} {'ms/run':>7}  load avg before")
-    print(f"{'monte_carlo loop (dry runs alone)':<34} {w_mc:8.2f} {c_mc:7.2f} {1000 * w_mc / n:7.2f}  {l_mc}")
-    print(f"{'sweep, serial (this process)':<34} {w_s:8.2f} {c_s:7.2f} {1000 * w_s / n:7.2f}  {l_s}")
-    print(f"{f'sweep, pool of {a.workers}':<34} {w_p:8.2f} {c_p:7.2f} {1000 * w_p / n:7.2f}  {l_p}  "
-          f"rows {same(out / 'mc-serial-0', out / 'mc-pool-0')}")
-    print(f"{f'sweep, pool of {a.workers}, own sessions':<34} {w_q:8.2f} {c_q:7.2f} {1000 * w_q / n:7.2f}  {l_q}  "
-          f"rows {same(out / 'mc-serial-0', out / 'mc-pools-0')}")
-    bound = 1.3 * w_s / a.workers
-    for label, w in (("pool", w_p), ("pool, own sessions", w_q)):
-        print(f"target: {label} ≤ 1.3 × serial / workers = {bound:.2f} s → {'met' if w <= bound else 'NOT met'} "
-              f"({w / (w_s / a.workers):.2f}× serial/workers)")
-    print(f"pool overhead per run, in CPU (pool CPU − serial CPU) / runs = {1000 * (c_p - c_s) / n:.2f} ms; "
-          f"in wall time (pool × workers − serial) / runs = {1000 * (w_p * a.workers - w_s) / n:.2f} ms "
-          f"(target ≤ 50 ms)")
-    print(f"   against the monte_carlo loop: 1.3 × {w_mc:.2f} / {a.workers} = {1.3 * w_mc / a.workers:.2f} s → "
-          f"{'met' if w_p <= 1.3 * w_mc / a.workers else 'NOT met'} (a sweep's row also works out the run's "
-          f"critical path and writes its JSON; the plan's lower bound once per worker)")
+        got["sweep-pool"].append((w, c, l_))
+    best = {k: min(v, key=lambda x: x[0]) for k, v in got.items()}  # the run least slowed by others
+    print(f"{'what (best of ' + str(a.repeats) + ')':<44} {'wall s':>8} {'CPU s':>7} {'CPU ms/run':>10}  "
+          "load avg before")
+    labels = {"mc": "simulate --runs: monte_carlo, one process",
+              "mc-pool": f"simulate --runs --workers {a.workers}",
+              "sweep": "osdag sweep, serial (this process)",
+              "sweep-pool": f"osdag sweep, pool of {a.workers}"}
+    for kind in kinds:
+        w, c, l_ = best[kind]
+        extra = ""
+        if kind == "mc-pool":
+            extra = "  numbers " + ("identical" if dists["mc"] == dists["mc-pool"] else "DIFFER")
+        if kind == "sweep-pool":
+            extra = f"  rows {same(out / 'mc-serial-0', out / 'mc-pool-0')}"
+        print(f"{labels[kind]:<44} {w:8.2f} {c:7.2f} {1000 * c / n:10.3f}  {l_}{extra}")
+    for serial, pooled in (("mc", "mc-pool"), ("sweep", "sweep-pool")):
+        (w_s, c_s, _), (w_p, c_p, _) = best[serial], best[pooled]
+        bound = 1.3 * w_s / a.workers
+        print(f"target: {labels[pooled]} ≤ 1.3 × serial / workers = {bound:.2f} s → "
+              f"{'met' if w_p <= bound else 'NOT met'} ({w_p / (w_s / a.workers):.2f}× serial/workers); "
+              f"overhead per run: CPU (pooled − serial) / runs = {1000 * (c_p - c_s) / n:.3f} ms, "
+              f"wall (pooled × workers − serial) / runs = {1000 * (w_p * a.workers - w_s) / n:.3f} ms "
+              "(target ≤ 50 ms)")
 
 
 def main() -> None:
@@ -155,8 +164,9 @@ def main() -> None:
     ap.add_argument("--faults", default="0,0.2")
     ap.add_argument("--mc-runs", type=int, default=2000)
     ap.add_argument("--repeats", type=int, default=3, help="dry-run phases, interleaved (the best counts)")
-    ap.add_argument("--backends", default="pool,pool-sessions,ray",
-                    help="physics: what to run beside serial (pool, pool-sessions, ray)")
+    ap.add_argument("--backends", default="pool,pool-shared,ray",
+                    help="physics: what to run beside serial (pool: the default pool, each worker in a session "
+                    "of its own; pool-shared: the workers in this process's session; ray)")
     ap.add_argument("--ray-address", default=None)
     ap.add_argument("--skip-physics", action="store_true")
     ap.add_argument("--skip-dry", action="store_true")

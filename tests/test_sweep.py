@@ -458,3 +458,35 @@ def test_monte_carlo_blocks_with_a_wrong_prediction_run_again_and_agree(monkeypa
     spans, finished, faulted, again = blocks.block_runs(plan, "online", **kw)
     assert (tuple(spans), tuple(finished)) == (want.makespans, want.finished)
     assert again == 6  # 12 blocks of 25 runs, every second one guessed wrong
+
+
+def test_the_pools_workers_end_when_the_sweep_is_killed():
+    # the workers sit in sessions of their own (a fair share of a busy CPU): a signal
+    # to the sweep's process group misses them, so they end with their parent itself
+    code = ("import sys, time\nsys.path.insert(0, 'tests')\nfrom worker_targets import sweep_job\n"
+            "from osdag.sweep.backends import Pool\np = Pool(2)\n"
+            "it = p.map(sweep_job, {'sleep': 30}, [{'row': i} for i in range(4)], slow=True)\n"
+            "import threading\nthreading.Thread(target=lambda: next(it), daemon=True).start()\n"
+            "while not getattr(p, '_ex', None) or len(p._ex._processes) < 2: time.sleep(0.05)\n"
+            "print(' '.join(map(str, p._ex._processes)), flush=True)\ntime.sleep(60)\n")
+    proc = subprocess.Popen([PY, "-c", code], cwd=ROOT, env=dict(os.environ, PYTHONPATH=str(ROOT)),
+                            stdout=subprocess.PIPE, text=True)
+    pids = [int(x) for x in proc.stdout.readline().split()]
+    assert len(pids) == 2
+    assert all(os.getsid(p) == p for p in pids)  # each its own session
+    proc.kill()
+    proc.wait(timeout=10)
+    deadline = time.monotonic() + 10
+    alive = pids
+    while alive and time.monotonic() < deadline:
+        time.sleep(0.1)
+        alive = [p for p in alive if _alive(p)]
+    assert not alive, f"workers {alive} outlived the sweep"
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().split(") ")[1][0] != "Z"
+    except (FileNotFoundError, IndexError):
+        return False

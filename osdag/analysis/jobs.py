@@ -93,6 +93,27 @@ def inputs(context: dict):
     return digest
 
 
+def cost(context: dict):
+    """`row → an estimate of its run's time` for the slow kinds (the engine sends the
+    longest runs first): physics takes about as long as the plan's dry run lasts, in
+    simulated seconds (the row's layout moves little). None for the other kinds."""
+    root = str(context.get("root", "."))
+
+    @lru_cache(maxsize=256)
+    def dry(plan: str) -> float:
+        from osdag.run.sim import simulate
+
+        try:
+            return float(simulate(_base_plan(root, plan, None), "online").makespan)
+        except OsdagError:  # the run fails at once
+            return 0.0
+
+    def estimate(row: dict) -> float:
+        return dry(row["plan"]) if row.get("run") == "execute" else 0.0
+
+    return estimate
+
+
 def plan_of(context: dict, row: dict):
     """The row's plan: its file, skills folder and layout (objects moved by up to
     `layout` m, drawn from the row's seed)."""
@@ -166,18 +187,6 @@ def simulate_row(context: dict, row: dict) -> dict:
     return _with_bound(plan, sched, out, context, row)
 
 
-def deterministic_motion() -> None:
-    """Make the arms' motion search end by its iteration cap alone. `osdag.physics.motion`
-    gives a search a wall-clock budget (`RRT_BUDGET`, 0.3 s): on a loaded machine it
-    runs out sooner, and the same plan and seed take another path — a physics run is
-    then no function of its row (task3, seed 0: 36.656 s or 37.648 s by the machine's
-    load). Without the budget every run searches as an unhurried machine does; the
-    searches stop at `RRT_ITERS` all the same."""
-    import osdag.physics.motion as motion
-
-    motion.RRT_BUDGET = float("inf")
-
-
 def execute_row(context: dict, row: dict) -> dict:
     """One physics run: `osdag execute PLAN --policy P --seed S --faults F --drops D --json`.
 
@@ -190,7 +199,6 @@ def execute_row(context: dict, row: dict) -> dict:
     from osdag.analysis.report import schedule_critical_path
     from osdag.physics.execute import MAX_RETRIES, execute
 
-    deterministic_motion()
     plan = plan_of(context, row)
     settings = row.get("settings") or {}
     res = execute(plan, row["policy"], seed=int(row["seed"]), faults=float(row.get("faults") or 0.0),

@@ -114,7 +114,7 @@ def sweep_cmd(
     Exit status: 0 every run ran; 3 some runs failed (their messages are in the
     table); 130 interrupted (what finished is written).
     """
-    from osdag.analysis.jobs import EXTRA, JOBS, SLOW, inputs, measures
+    from osdag.analysis.jobs import EXTRA, JOBS, SLOW, cost, inputs, measures
     from osdag.files.save import json_text
     from osdag.sweep import grid
     from osdag.sweep.engine import check_folder, run_sweep
@@ -144,7 +144,8 @@ def sweep_cmd(
     target = "case" if sweep.run == "eval" else "plan"
     res = run_sweep(rows, JOBS[sweep.run], backend, folder, context=context, target=target, axes=sweep.crossed,
                     measures=measures, extra=EXTRA[sweep.run], slow=sweep.run in SLOW, resume=resume,
-                    quiet=quiet or as_json, label=sweep.name, title=f"{sweep.name}: {sweep.run}, {len(rows)} runs")
+                    quiet=quiet or as_json, label=sweep.name, title=f"{sweep.name}: {sweep.run}, {len(rows)} runs",
+                    cost=cost(context) if sweep.run == "execute" else None)
     if as_json:
         typer.echo(json_text({"sweep": sweep.name, "run": sweep.run, "folder": str(folder), "runs": res.total,
                               "ran": res.ran, "skipped": res.skipped, "failed": res.failed,

@@ -298,6 +298,8 @@ def percentile(xs: list[float], q: float) -> float:
 
 def streams(seed: int) -> tuple[random.Random, random.Random]:
     """A Monte Carlo's two random streams for `seed`: the durations' noise, the faults."""
+    import random
+
     return random.Random(seed), random.Random(f"osdag-faults-{seed}")
 
 

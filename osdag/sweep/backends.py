@@ -12,7 +12,8 @@ table row, so its own process only writes text).
 
 * `Serial` — one after the other, here: for debugging, and the reference the others
   must equal.
-* `Pool` — `workers` local processes (default: the cores). Rows go out in contiguous
+* `Pool` — `workers` local processes (default: the cores), each in a session of its
+  own (see `Pool`). Rows go out in contiguous
   chunks (one row at a time for slow kinds of run, up to 250 for dry runs, so the
   overhead per run stays a fraction of a millisecond); the workers ignore Ctrl-C, and
   the sweep's Ctrl-C ends them at once. A worker that dies (killed, a crash in C) is
@@ -71,9 +72,25 @@ def _mark(row: int) -> None:
         _TRACK[0][2 * _TRACK[1] + 1] = row
 
 
-def _start_worker(track, counter, own_session: bool = False) -> None:
+def _die_with(parent: int) -> None:
+    """End this worker when the sweep's process ends, however it ends (kill -9 too):
+    Linux's parent-death signal. A worker in a session of its own is out of reach of a
+    signal to the sweep's process group, and an idle one would wait for work forever."""
+    try:
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # not Linux: the process group's signals still reach it
+        return
+    if os.getppid() != parent:  # the parent ended before the signal was set
+        os._exit(1)
+
+
+def _start_worker(track, counter, own_session: bool = True, parent: int | None = None) -> None:
     global _TRACK
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the sweep's process handles Ctrl-C
+    if parent is not None:
+        _die_with(parent)
     if own_session:
         os.setsid()
     with counter.get_lock():
@@ -121,14 +138,17 @@ class Serial:
 class Pool:
     """`workers` local processes (`concurrent.futures`, forked: they start in ms).
 
-    `own_sessions`: each worker in a session of its own, as Ray's workers are. Linux's
-    autogroup scheduling shares a busy CPU between sessions, not processes: a pool in
-    the sweep's session then gets one session's share however many workers it has,
-    while workers in sessions of their own get one share each."""
+    `own_sessions` (the default): each worker in a session of its own, as Ray's workers
+    are. Linux's autogroup scheduling (on in most desktop and server kernels) shares a
+    busy CPU between sessions, not processes: a pool in the sweep's session gets one
+    session's share however many workers it has (on a 2-core machine with other work,
+    24 physics runs on 2 workers: 0.93× serial in the sweep's session, 1.46× in their
+    own). The workers end with the sweep's process (`_die_with`), also when it is
+    killed."""
 
     name = "pool"
 
-    def __init__(self, workers: int | None = None, *, own_sessions: bool = False):
+    def __init__(self, workers: int | None = None, *, own_sessions: bool = True):
         self.workers = workers or os.cpu_count() or 1
         self.own_sessions = own_sessions
         self._ex = None
@@ -143,7 +163,7 @@ class Pool:
         ctx = mp.get_context("fork")
         track = ctx.Array("q", [0, -1] * self.workers, lock=False)
         self._ex = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_start_worker,
-                                       initargs=(track, ctx.Value("i", 0), self.own_sessions))
+                                       initargs=(track, ctx.Value("i", 0), self.own_sessions, os.getpid()))
         pending = {self._ex.submit(run_chunk, job, context, part, finish): part
                    for part in chunks(rows, chunk_size(len(rows), self.workers, slow))}
         procs: dict = {}

@@ -68,8 +68,12 @@ def run_sweep(
     context: dict | None = None, target: str = "plan", axes: tuple[str, ...] = (),
     measures: Callable[[str, dict], dict], extra: tuple[str, ...] = (), slow: bool = False,
     resume: bool = False, quiet: bool = False, label: str = "sweep", title: str = "",
+    cost: Callable[[dict], float] | None = None,
 ) -> SweepResult:
-    """Run `rows` on `backend` into `folder` (see the module docstring)."""
+    """Run `rows` on `backend` into `folder` (see the module docstring). `cost(row)`:
+    an estimate of a run's time; the runs go out longest first (the workers finish
+    together instead of one waiting on the last long run), the table is in row order
+    all the same."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     known = read_journal(folder) if resume else {}
@@ -81,6 +85,8 @@ def run_sweep(
             records[i] = record_from_journal(measures, rec, i)
     kept = [record_from_journal(measures, rec)["line"] for key, rec in known.items() if key not in by_key]
     todo = [r for r in rows if r["row"] not in records]
+    if cost is not None:
+        todo.sort(key=lambda r: -cost(r))  # stable: equal estimates keep the grid's order
     res = SweepResult(folder, len(rows), skipped=len(records))
     journal = Journal(folder)
     t0 = time.perf_counter()
