@@ -490,3 +490,21 @@ def _alive(pid: int) -> bool:
             return f.read().split(") ")[1][0] != "Z"
     except (FileNotFoundError, IndexError):
         return False
+
+
+def test_eval_trials_on_workers_are_the_trials_of_one_process():
+    # `osdag eval --workers 2`: the arms without a model run on the engine's pool; every
+    # trial (but its reasoning time, a wall time) is the one-process trial, in its order
+    import dataclasses
+
+    from osdag.llm.bench import default_folder, load_cases
+    from osdag.llm.evaluate import evaluate
+
+    cases = load_cases(default_folder(), split="test")
+    arms = ["reader", "random", "first", "overlap"]
+    plain = lambda trs: [dict(dataclasses.asdict(t), rt=None) for t in trs]  # noqa: E731
+    one = evaluate(cases, arms, lambda t: None, trials=2)
+    two = evaluate(cases, arms, lambda t: None, trials=2, workers=2)
+    assert len(one) == len(cases) * (1 + 2 + 1 + 1)
+    assert plain(one) == plain(two)
+    assert 0 < sum(t.success for t in one) < len(one)  # the controls fail some, the reader passes some

@@ -239,28 +239,22 @@ def _backend(name: str, seed: int):
 
 
 def eval_row(context: dict, row: dict) -> dict:
-    """One trial of `osdag eval`: the row's arm plans the row's case (trial = the seed);
-    the judge scores it; a successful plan's dry-run makespan. The reasoning time is a
-    wall time: it stays out of the answer."""
-    from osdag.llm.bench import judge, reference_steps, sse
-    from osdag.llm.evaluate import planner_for
-    from osdag.model import Plan
-    from osdag.run.sim import simulate
+    """One trial of `osdag eval` (`osdag.llm.evaluate.trial`): the row's arm plans the
+    row's case (trial = the seed); the judge scores it; a successful plan's dry-run
+    makespan. The reasoning time is a wall time: it stays out of the answer."""
+    from osdag.llm.bench import reference_steps
+    from osdag.llm.evaluate import planner_for, trial
 
     cases = _cases(context["cases_folder"], context.get("split", "test"))
     case = cases[row["case"]]
-    seed = int(row["seed"])
     settings = row.get("settings") or {}
-    plan = planner_for(row["arm"], lambda trial: _backend(row["backend"], trial),
-                       settings.get("attempts", 3))
-    res = plan(case, seed)
-    v = judge(res.plan, case)
-    out: dict[str, Any] = {"case": case.id, "category": case.category, "arm": row["arm"], "trial": seed,
-                           "success": v.success, "SSE": sse(v, reference_steps(case)),
-                           "attempts": len(res.attempts), "refused": res.plan is None,
-                           "problems": (res.problems if res.plan is None else v.problems)[:4]}
-    if v.success:
-        out["makespan"] = simulate(Plan(case.id, case.scene, res.plan.tasks), "online").makespan
+    plan = planner_for(row["arm"], lambda t: _backend(row["backend"], t), settings.get("attempts", 3))
+    tr = trial(plan, row["arm"], case, int(row["seed"]), reference_steps(case))
+    out: dict[str, Any] = {"case": case.id, "category": case.category, "arm": row["arm"], "trial": tr.trial,
+                           "success": tr.success, "SSE": tr.sse, "attempts": tr.attempts,
+                           "refused": tr.refused, "problems": tr.problems}
+    if tr.makespan is not None:
+        out["makespan"] = tr.makespan
     return out
 
 

@@ -231,6 +231,9 @@ def register(app: typer.Typer) -> None:
         no_paper: bool = typer.Option(False, "--no-paper", help="Leave out the paper's Table 1 and Table 2."),
         verbose: bool = typer.Option(False, "--verbose", "-v", help="Print every case as it is judged."),
         as_json: bool = typer.Option(False, "--json", help="One JSON object with every trial and row."),
+        workers: int = typer.Option(1, "--workers", "-w", min=1, max=4096, help="Run the trials of the arms that "
+                                    "use no model (reader, random, first, overlap) on this many local processes "
+                                    "(the same trials); the model arms run here, on the one model [default 1]."),
     ):
         """Score planners and controls on the instruction benchmark (strict SR, SSE, RT,
         attempts per category), beside the paper's Table 1 and Table 2.
@@ -275,7 +278,7 @@ def register(app: typer.Typer) -> None:
 
         try:
             trs = evaluate(cases, arms, backend_for, trials=trials, model_trials=model_trials,
-                           attempts=cfg["attempts"],
+                           attempts=cfg["attempts"], workers=workers,
                            progress=(lambda s: typer.echo(s, err=True)) if verbose else None)
         except LLMError as e:
             fail(str(e))

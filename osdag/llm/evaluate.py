@@ -176,44 +176,93 @@ def stochastic(arm: str) -> bool:
     return arm == "random"
 
 
-def evaluate(cases: list[Case], arms: list[str], make_backend, *, trials: int = 1,
-             progress: Callable[[str], None] | None = None, model_trials: int = 1,
-             attempts: int = 3) -> list[Trial]:
-    """Every arm on every case: `trials` seeds for the random control, `model_trials`
-    for the model arms (1 when they decode greedily: the same answer every time)."""
+#: the arms that use no model: with `evaluate(workers=N)` their trials run on N processes
+NO_MODEL = ("reader",) + CONTROLS
+
+
+def trial(plan: Callable[[Case, int], PlanResult], arm: str, c: Case, t: int, ref: float) -> Trial:
+    """One trial: `arm`'s planner (`planner_for`) plans case `c` (trial `t`), the judge
+    scores it; a successful plan's dry-run makespans (online, fixed, sequential).
+    `ref`: the case's reference step count (`reference_steps`)."""
     from osdag.model import Plan
     from osdag.run.sim import simulate
 
-    out: list[Trial] = []
+    res, questions = attempt(plan, c, t)
+    written = res.plan if res is not None else None
+    v = judge(written, c, questions)
+    refused = res is not None and written is None
+    probs = v.problems + (res.problems if refused else [])
+    if refused and c.expect == "plan" and not questions:
+        probs = res.problems or v.problems  # the planner's own reasons say more
+    tr = Trial(c.id, c.category, arm, t, v.success, sse(v, ref),
+               res.reasoning_seconds if res else 0.0, len(res.attempts) if res else 0,
+               written is None, probs[:4], split=c.split, expect=c.expect,
+               wrong_plan=v.wrong_plan, asked=v.asked, asked_right=v.asked_right)
+    if v.success and written is not None:
+        p = Plan(c.id, c.scene, written.tasks)
+        tr.makespan = simulate(p, "online").makespan
+        tr.ms_fixed = simulate(p, "fixed").makespan
+        tr.ms_flat = simulate(p, "sequential").makespan
+        flat_steps = simulate(p, "sequential", perturb=lambda _s: 1.0).makespan
+        tr.sse_flat = ref / max(ref, flat_steps)
+    return tr
+
+
+#: what a forked worker of `evaluate(workers=N)` reads: token → (planners, cases, refs)
+_SHARED: dict[int, tuple] = {}
+
+
+def trial_job(context: dict, row: dict) -> Trial:
+    """A trial on a pool's worker (`osdag.sweep.backends`): the row names the arm, the
+    case (its index) and the trial; the planners and cases were there when it forked."""
+    planners, cases, refs = _SHARED[context["token"]]
+    c = cases[row["case"]]
+    return trial(planners[row["arm"]], row["arm"], c, row["trial"], refs[c.id])
+
+
+def _pooled(items: list[tuple[str, int, int]], planners, cases, refs, workers: int) -> dict[int, Trial]:
+    """The trials of `items` (arm, case index, trial) of the arms that use no model, on
+    `workers` local processes (the sweep engine's pool): item number → its Trial. One
+    that failed there is left out (it runs again here, where its error is raised)."""
+    from osdag.sweep.backends import Pool
+
+    rows = [{"row": k, "arm": arm, "case": i, "trial": t} for k, (arm, i, t) in enumerate(items)
+            if arm in NO_MODEL]
+    if not rows:
+        return {}
+    token = id(rows)
+    _SHARED[token] = (planners, cases, refs)
+    pool = Pool(workers)
+    try:
+        return {k: o["result"] for k, o in pool.map(trial_job, {"token": token}, rows) if "result" in o}
+    finally:
+        pool.close()
+        _SHARED.pop(token, None)
+
+
+def evaluate(cases: list[Case], arms: list[str], make_backend, *, trials: int = 1,
+             progress: Callable[[str], None] | None = None, model_trials: int = 1,
+             attempts: int = 3, workers: int = 1) -> list[Trial]:
+    """Every arm on every case: `trials` seeds for the random control, `model_trials`
+    for the model arms (1 when they decode greedily: the same answer every time).
+    `workers` > 1: the trials of the arms that use no model (`NO_MODEL`) run on that
+    many local processes first, through the sweep engine's pool (the same trials, the
+    same order); the model arms' run here, on the one model."""
     refs = {c.id: reference_steps(c) for c in cases}
-    for arm in arms:
-        plan = planner_for(arm, make_backend, attempts)
-        n_tr = trials if stochastic(arm) else (1 if arm in ("reader", "first", "overlap") else model_trials)
-        for c in cases:
-            for t in range(n_tr):
-                res, questions = attempt(plan, c, t)
-                written = res.plan if res is not None else None
-                v = judge(written, c, questions)
-                refused = res is not None and written is None
-                probs = v.problems + (res.problems if refused else [])
-                if refused and c.expect == "plan" and not questions:
-                    probs = res.problems or v.problems  # the planner's own reasons say more
-                tr = Trial(c.id, c.category, arm, t, v.success, sse(v, refs[c.id]),
-                           res.reasoning_seconds if res else 0.0, len(res.attempts) if res else 0,
-                           written is None, probs[:4], split=c.split, expect=c.expect,
-                           wrong_plan=v.wrong_plan, asked=v.asked, asked_right=v.asked_right)
-                if v.success and written is not None:
-                    p = Plan(c.id, c.scene, written.tasks)
-                    tr.makespan = simulate(p, "online").makespan
-                    tr.ms_fixed = simulate(p, "fixed").makespan
-                    tr.ms_flat = simulate(p, "sequential").makespan
-                    flat_steps = simulate(p, "sequential", perturb=lambda _s: 1.0).makespan
-                    tr.sse_flat = refs[c.id] / max(refs[c.id], flat_steps)
-                out.append(tr)
-                if progress:
-                    progress(f"{arm} {c.id} trial {t + 1}/{n_tr}: "
-                             f"{'ok' if v.success else 'failed'} ({tr.rt:.2f} s)"
-                             + ("" if v.success else f": {'; '.join(tr.problems[:2])}"))
+    planners = {arm: planner_for(arm, make_backend, attempts) for arm in arms}
+    n_tr = {arm: trials if stochastic(arm) else (1 if arm in ("reader", "first", "overlap") else model_trials)
+            for arm in arms}
+    items = [(arm, i, t) for arm in arms for i in range(len(cases)) for t in range(n_tr[arm])]
+    done = _pooled(items, planners, cases, refs, workers) if workers > 1 else {}
+    out: list[Trial] = []
+    for k, (arm, i, t) in enumerate(items):
+        c = cases[i]
+        tr = done.get(k) or trial(planners[arm], arm, c, t, refs[c.id])
+        out.append(tr)
+        if progress:
+            progress(f"{arm} {c.id} trial {t + 1}/{n_tr[arm]}: "
+                     f"{'ok' if tr.success else 'failed'} ({tr.rt:.2f} s)"
+                     + ("" if tr.success else f": {'; '.join(tr.problems[:2])}"))
     return out
 
 
