@@ -31,7 +31,7 @@ distributions, the injected faults per run, the dry run replaying each physics r
 own failures (the same attempts failing), and what a failed attempt costs in physics
 against the same task's clean one (the dry run charges `--fault-cost`, osdag's FAULT_COST).
 
-Run: python benchmarks/physics_calibration.py [--layouts 4] [--shift 0.05] [--policy online]
+Run: python benchmarks/physics_calibration.py [--layouts 4] [--shift 0.05] [--policy online] [--workers 2]
      [--first-seed 1] [--faults 0.2] [--fault-seeds 5] [--first-fault-seed 0] [--fault-cost C]
      [--save-runs FILE | --load-runs FILE]
 """
@@ -47,12 +47,12 @@ from pathlib import Path
 from osdag.errors import OsdagError
 from osdag.files.load import load_plan
 from osdag.physics.calibrate import (
-    FEATURES, fit_models, fits_table, models_of, predict, samples_of, with_models,
+    FEATURES, fit_models, fits_table, measured_run, models_of, predict, samples_of, with_models,
 )
-from osdag.physics.execute import execute
 from osdag.physics.layouts import perturbed
 from osdag.physics.reach import reach_problems
 from osdag.run.sim import CALIBRATED, FAULT_COST, FAULT_RETRIES, monte_carlo, simulate
+from osdag.sweep.backends import run_all
 
 
 def pct(pred: float, real: float) -> float:
@@ -72,6 +72,8 @@ def main() -> None:
     ap.add_argument("--first-seed", type=int, default=1,
                     help="seed of the first perturbed layout (others follow): layouts nobody tuned on")
     ap.add_argument("--policy", default="online")
+    ap.add_argument("--workers", type=int, default=1,
+                    help="physics runs on this many local processes (the sweep engine's pool; the same runs)")
     ap.add_argument("--faults", type=float, default=0.2,
                     help="the fault check's probability that a pick attempt fails (0: no fault check)")
     ap.add_argument("--fault-seeds", type=int, default=5, help="the fault check's physics runs per plan")
@@ -121,9 +123,10 @@ def main() -> None:
 
 
 def physics_runs(root: Path, a):
-    """Every shipped plan and its perturbed layouts in physics: (runs, failed, refused)."""
-    runs = []  # (family, plan, schedule)
-    failed, refused = [], []
+    """Every shipped plan and its perturbed layouts in physics: (runs, failed, refused).
+    The runs go through the sweep engine (`--workers`: on that many local processes)."""
+    todo = []  # (family, plan)
+    refused = []
     for path in sorted(root.glob("task*.yaml")):
         base = load_plan(path)
         for k in range(a.layouts + 1):
@@ -131,19 +134,28 @@ def physics_runs(root: Path, a):
             if k and reach_problems(p):  # `osdag validate` would refuse it: no user runs it
                 refused.append(p.name)
                 continue
-            s = execute(p, a.policy).schedule
-            if s.extra.get("success"):
-                runs.append((path.stem, p, s))
-            else:
-                failed.append(p.name)
+            todo.append((path.stem, p))
+    got = run_all(measured_run, {"plans": [p for _f, p in todo], "policy": a.policy},
+                  [{"row": i} for i in range(len(todo))], workers=a.workers)
+    runs = []  # (family, plan, schedule)
+    failed = []
+    for i, (fam, p) in enumerate(todo):
+        s = got[i]
+        if s.extra.get("success"):
+            runs.append((fam, p, s))
+        else:
+            failed.append(p.name)
     return runs, failed, refused
 
 
 def fault_runs(root: Path, a) -> dict[str, list]:
     """Each shipped plan in physics with pick faults: {plan name: [schedule per seed]}."""
-    seeds = range(a.first_fault_seed, a.first_fault_seed + a.fault_seeds)
-    return {p.name: [execute(p, a.policy, seed=k, faults=a.faults).schedule for k in seeds]
-            for p in (load_plan(path) for path in sorted(root.glob("task*.yaml")))}
+    seeds = list(range(a.first_fault_seed, a.first_fault_seed + a.fault_seeds))
+    plans = [load_plan(path) for path in sorted(root.glob("task*.yaml"))]
+    rows = [{"row": j * len(seeds) + n, "plan": j, "seed": k, "faults": a.faults}
+            for j in range(len(plans)) for n, k in enumerate(seeds)]
+    got = run_all(measured_run, {"plans": plans, "policy": a.policy}, rows, workers=a.workers)
+    return {p.name: [got[j * len(seeds) + n] for n in range(len(seeds))] for j, p in enumerate(plans)}
 
 
 def attempt_costs(schedules) -> list[float]:

@@ -56,7 +56,7 @@ def fault_run(context: dict, row: dict) -> dict:
 
 
 def main() -> None:
-    from osdag.sweep.backends import Pool, Serial
+    from osdag.sweep.backends import local
 
     ap = argparse.ArgumentParser()
     ap.add_argument("plans", nargs="*")
@@ -70,7 +70,7 @@ def main() -> None:
     print(f"{'plan':<28} {'runs':>4} {'finished':>8} {'retries':>7} {'recov.':>6} {'false done':>10} {'wall s':>6}  failed seeds")
     rows = [{"row": i * a.seeds + seed, "plan": path, "seed": seed} for i, path in enumerate(paths)
             for seed in range(a.seeds)]
-    backend = Serial() if a.workers <= 1 else Pool(a.workers)
+    backend = local(a.workers)
     got: dict[int, dict] = {}
     want = 0  # print each plan's line as soon as its runs are in
     t0 = time.perf_counter()

@@ -47,15 +47,14 @@ class _SweepCommand(TyperCommand):
 
 def _backend(workers: Optional[int], ray: Optional[str], root: Path, folder: Path):
     from osdag.errors import OsdagError
-    from osdag.sweep.backends import Pool, Ray, Serial
+    from osdag.sweep.backends import Ray, local
 
     if ray is not None:
         try:
             return Ray(None if ray == LOCAL else ray, workers, root=str(root), exclude=[str(folder.resolve())])
         except OsdagError as e:
             fail(e, USAGE)
-    n = workers or os.cpu_count() or 1
-    return Serial() if n == 1 else Pool(n)
+    return local(workers or os.cpu_count() or 1)
 
 
 def _cases(sweep) -> tuple[list[str], dict]:

@@ -298,10 +298,13 @@ def predict(plan: Plan, models: dict[str, DurationModel], policy: str = "online"
 
 
 def measured_run(context: dict, row: dict):
-    """The physics schedule of plan `row["row"]` of `context["plans"]` (a sweep job)."""
+    """The physics schedule of plan `row["plan"]` (an index; default `row["row"]`) of
+    `context["plans"]` under `context["policy"]`, with the row's `seed` and `faults`
+    where it has them (a sweep job)."""
     from osdag.physics.execute import execute
 
-    return execute(context["plans"][row["row"]], context["policy"]).schedule
+    plan = context["plans"][row.get("plan", row["row"])]
+    return execute(plan, context["policy"], seed=row.get("seed", 0), faults=row.get("faults", 0.0)).schedule
 
 
 def calibrate(plans: list[Plan], out: Path | None, *, policy: str = "online", workers: int = 1) -> dict[str, Any]:
@@ -309,19 +312,10 @@ def calibrate(plans: list[Plan], out: Path | None, *, policy: str = "online", wo
     for every skill that got one; the fits and the (in-sample) makespans. The runs go
     through the sweep engine: in this process, or on `workers` local processes (one
     plan each; the samples are fitted in plan order either way)."""
-    from osdag.errors import OsdagError, Problem
-    from osdag.sweep.backends import Pool, Serial
+    from osdag.sweep.backends import run_all
 
-    backend = Serial() if workers <= 1 else Pool(workers)
-    got: dict[int, Any] = {}
-    try:
-        for i, o in backend.map(measured_run, {"plans": list(plans), "policy": policy},
-                                [{"row": i} for i in range(len(plans))], slow=True):
-            if "error" in o:
-                raise OsdagError(Problem(None, o["error"]))  # the message names its file
-            got[i] = o["result"]
-    finally:
-        backend.close()
+    got = run_all(measured_run, {"plans": list(plans), "policy": policy},
+                  [{"row": i} for i in range(len(plans))], workers=workers)
     runs, samples = [], []
     for i, p in enumerate(plans):
         s = got[i]

@@ -211,6 +211,31 @@ class Pool:
             p.join(timeout=5)
 
 
+def local(workers: int | None) -> "Serial | Pool":
+    """In this process (`workers` 1 or None) or on a pool of that many local processes."""
+    return Serial() if not workers or workers <= 1 else Pool(workers)
+
+
+def run_all(job: Job, context: dict, rows: list[dict], *, workers: int | None = 1,
+            slow: bool = True) -> dict[int, Any]:
+    """Every row's result, row number → result, in this process or on `workers` local
+    processes (`local`): a loop of runs that all must succeed (`osdag calibrate`, the
+    physics benchmarks). The first run that fails raises an `OsdagError` with its
+    message (the pool is ended at once)."""
+    from osdag.errors import OsdagError, Problem
+
+    backend = local(workers)
+    got: dict[int, Any] = {}
+    try:
+        for i, o in backend.map(job, context, rows, slow=slow):
+            if "error" in o:
+                raise OsdagError(Problem(None, o["error"]))  # the message names its file
+            got[i] = o["result"]
+    finally:
+        backend.close()
+    return got
+
+
 def _excludes(root: str, extra: Iterable[str]) -> list[str]:
     out = [".git", ".venv", "venv", "__pycache__", "*.pyc", ".pytest_cache", "node_modules"]
     for e in extra:
