@@ -79,6 +79,7 @@ from osdag.files.load import load_plan  # noqa: E402
 from osdag.model import Goal, Plan, SceneObject, Task  # noqa: E402
 from osdag.physics.footprint import scene_problems  # noqa: E402
 from osdag.physics.layouts import perturbed  # noqa: E402
+from osdag.sweep.backends import local  # noqa: E402
 from physics_faults import false_dones  # noqa: E402
 
 PLANS = sorted(ROOT.glob("plans/task*.yaml"))
@@ -448,6 +449,28 @@ def families(n: int, only=OLD_FAMILIES + NEW_FAMILIES, first: int = 100):
     return out
 
 
+def robust_run(context: dict, row: dict) -> dict:
+    """One physics run of the table (a sweep job): what its columns need of it."""
+    from osdag.physics.execute import execute
+
+    plan = row["plan"]
+    c0 = time.process_time()
+    res = execute(plan, seed=row["seed"], faults=row["faults"], drops=row["drops"])
+    cpu = time.process_time() - c0
+    outs = res.outcomes
+    m = res.world.motion
+    why = None
+    if not res.success:
+        why = [f"task {o['id']}: {o.get('reason') or o['failures'][-1]['reason']}"
+               for o in outs if o["status"] == "failed"] or list(res.schedule.unmet_goals)
+    return {"success": res.success, "false": false_dones(plan, res), "cpu": cpu,
+            "recs": sum(len(o.get("recoveries", [])) for o in outs),
+            "injected": sum(1 for o in outs for f in o["failures"] if f.get("fault")),
+            "retries": sum(max(0, o["attempts"] - 1) for o in outs),
+            "makespan": res.makespan, "wall": res.wall_seconds,
+            "planned": m.planned, "moves": m.planned + m.straight + m.unplanned, "why": why}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--layouts", type=int, default=2, help="layouts per shipped plan and family (x3 for "
@@ -460,8 +483,10 @@ def main() -> None:
     ap.add_argument("--first-layout", type=int, default=100, help="the generated layouts' seeds start "
                     "after this (another value: layouts nobody has run)")
     ap.add_argument("-v", "--verbose", action="store_true", help="print every failed run's reasons")
+    ap.add_argument("--workers", type=int, default=1, help="runs on this many local processes (the sweep "
+                    "engine's pool; the same runs; the RTF columns time each run in its own process: use no "
+                    "more workers than idle cores)")
     a = ap.parse_args()
-    from osdag.physics.execute import execute
 
     print(f"layouts {a.layouts} per plan, seeds 0..{a.seeds - 1}, faults P = {a.faults}, drops Q = {a.drops}")
     head = (f"{'family':<13} {'P':>4} {'plans':>5} {'refused':>7} {'runs':>4} {'success':>8} "
@@ -477,51 +502,78 @@ def main() -> None:
     unknown = [f for f in only if f not in OLD_FAMILIES + NEW_FAMILIES]
     if unknown:
         ap.error(f"unknown family {unknown[0]!r} (known: {', '.join(OLD_FAMILIES + NEW_FAMILIES)})")
+    # every run of every family first (the sweep engine runs them: --workers), each
+    # family's lines printed as soon as its runs are in
+    groups: list[tuple] = []  # (family, P, plans, drawn, its rows)
+    rows: list[dict] = []
     for fam, plans, drawn in families(a.layouts, only, a.first_layout):
         for p_fault in (0.0, a.faults):
-            runs = ok = false = injected = 0
-            recs, retries, spans, sim, wall, rtfs, crtfs = [], [], [], 0.0, 0.0, [], []
-            planned = moves = 0
-            failed = []
+            mine = []
             for plan in plans:
                 # fault-free, the seed changes nothing (it draws only the faults): one run
                 for seed in range(a.seeds if p_fault else 1):
-                    c0 = time.process_time()
-                    res = execute(plan, seed=seed, faults=p_fault, drops=a.drops if p_fault else 0.0)
-                    crtfs.append(res.makespan / max(time.process_time() - c0, 1e-9))
-                    runs += 1
-                    ok += res.success
-                    false += false_dones(plan, res)
-                    outs = res.outcomes
-                    recs.append(sum(len(o.get("recoveries", [])) for o in outs))
-                    injected += sum(1 for o in outs for f in o["failures"] if f.get("fault"))
-                    retries.append(sum(max(0, o["attempts"] - 1) for o in outs))
-                    spans.append(res.makespan)
-                    sim += res.makespan
-                    wall += res.wall_seconds
-                    rtfs.append(res.makespan / max(res.wall_seconds, 1e-9))
-                    every[p_fault > 0].append((res.success, rtfs[-1], plan.name, crtfs[-1]))
-                    m = res.world.motion
-                    planned += m.planned
-                    moves += m.planned + m.straight + m.unplanned
-                    if len(plan.scene.robots) == 3:
-                        three.append((res.makespan, res.wall_seconds))
-                    if not res.success:
-                        why = [f"task {o['id']}: {o.get('reason') or o['failures'][-1]['reason']}"
-                               for o in outs if o["status"] == "failed"] or res.schedule.unmet_goals
-                        failed.append(f"{plan.name} seed {seed}: {why[0] if why else '?'}")
-            if not runs:
-                print(f"{fam:<13} {p_fault:>4.2f} {len(plans):>5} {drawn - len(plans):>7}    0")
-                continue
-            print(f"{fam:<13} {p_fault:>4.2f} {len(plans):>5} {drawn - len(plans):>7} {runs:>4} "
-                  f"{100 * ok / runs:>7.1f}% {injected / runs:>6.2f} {statistics.mean(recs):>6.2f} {statistics.mean(retries):>7.2f} "
-                  f"{statistics.mean(spans):>7.1f}s {sim / max(wall, 1e-9):>5.1f}x {statistics.median(rtfs):>4.1f}x "
-                  f"{min(rtfs):>4.1f}x {statistics.median(crtfs):>7.1f}x {min(crtfs):>4.1f}x {false:>10} "
-                  f"{planned:>4}/{moves:<4}", flush=True)
-            false_total += false
-            if a.verbose:
-                for f in failed:
-                    print(f"    {f}")
+                    mine.append(len(rows))
+                    rows.append({"row": len(rows), "plan": plan, "seed": seed, "faults": p_fault,
+                                 "drops": a.drops if p_fault else 0.0})
+            groups.append((fam, p_fault, plans, drawn, mine))
+
+    def report(fam, p_fault, plans, drawn, recs_of) -> int:
+        runs = ok = false = injected = 0
+        recs, retries, spans, sim, wall, rtfs, crtfs = [], [], [], 0.0, 0.0, [], []
+        planned = moves = 0
+        failed = []
+        for row, r in recs_of:
+            plan = row["plan"]
+            crtfs.append(r["makespan"] / max(r["cpu"], 1e-9))
+            runs += 1
+            ok += r["success"]
+            false += r["false"]
+            recs.append(r["recs"])
+            injected += r["injected"]
+            retries.append(r["retries"])
+            spans.append(r["makespan"])
+            sim += r["makespan"]
+            wall += r["wall"]
+            rtfs.append(r["makespan"] / max(r["wall"], 1e-9))
+            every[p_fault > 0].append((r["success"], rtfs[-1], plan.name, crtfs[-1]))
+            planned += r["planned"]
+            moves += r["moves"]
+            if len(plan.scene.robots) == 3:
+                three.append((r["makespan"], r["wall"]))
+            if not r["success"]:
+                why = r["why"]
+                failed.append(f"{plan.name} seed {row['seed']}: {why[0] if why else '?'}")
+        if not runs:
+            print(f"{fam:<13} {p_fault:>4.2f} {len(plans):>5} {drawn - len(plans):>7}    0")
+            return 0
+        print(f"{fam:<13} {p_fault:>4.2f} {len(plans):>5} {drawn - len(plans):>7} {runs:>4} "
+              f"{100 * ok / runs:>7.1f}% {injected / runs:>6.2f} {statistics.mean(recs):>6.2f} {statistics.mean(retries):>7.2f} "
+              f"{statistics.mean(spans):>7.1f}s {sim / max(wall, 1e-9):>5.1f}x {statistics.median(rtfs):>4.1f}x "
+              f"{min(rtfs):>4.1f}x {statistics.median(crtfs):>7.1f}x {min(crtfs):>4.1f}x {false:>10} "
+              f"{planned:>4}/{moves:<4}", flush=True)
+        if a.verbose:
+            for f in failed:
+                print(f"    {f}")
+        return false
+
+    got: dict[int, dict] = {}
+    shown = 0
+    backend = local(a.workers)
+    try:
+        for i, o in backend.map(robust_run, {}, rows, slow=True):
+            if "error" in o:
+                raise SystemExit(f"{rows[i]['plan'].name} seed {rows[i]['seed']}: {o['error']}")
+            got[i] = o["result"]
+            while shown < len(groups) and all(k in got for k in groups[shown][4]):
+                fam, p_fault, plans, drawn, mine = groups[shown]
+                false_total += report(fam, p_fault, plans, drawn, [(rows[k], got[k]) for k in mine])
+                shown += 1
+    finally:
+        backend.close()
+    while shown < len(groups):  # families with no runs
+        fam, p_fault, plans, drawn, mine = groups[shown]
+        false_total += report(fam, p_fault, plans, drawn, [])
+        shown += 1
     if three:
         s, w = sum(x for x, _ in three), sum(y for _, y in three)
         print(f"three arms (task2 and its layouts): {len(three)} runs, real-time factor {s / w:.1f}x")
