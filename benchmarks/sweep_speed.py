@@ -79,7 +79,7 @@ def physics(a, out: Path) -> None:
     sw = Sweep("physics-speed", "execute", ROOT / "sweep.yaml", ROOT, plans=plans,
                axes={"faults": faults, "seed": tuple(range(a.seeds))}, given=("faults", "seed"))
     n = len(grid.rows(sw))
-    print(f"\n1. physics sweep: {len(plans)} plans × {a.seeds} seeds × faults {list(faults)} = {n} runs "
+    print(f"\n2. physics sweep: {len(plans)} plans × {a.seeds} seeds × faults {list(faults)} = {n} runs "
           f"(osdag execute), {a.workers} workers, {os.cpu_count()} cores")
     print(f"{'backend':<34} {'wall s':>8} {'CPU s':>8} {'CPU s/run':>9} {'speed-up':>8}  {'load avg before':<16} "
           "rows vs serial")
@@ -117,7 +117,7 @@ def dry_runs(a, out: Path) -> None:
     n = a.mc_runs
     sw = Sweep("mc-speed", "simulate", ROOT / "sweep.yaml", ROOT, plans=("plans/task5.yaml",),
                axes={"noise": (10.0,), "seed": tuple(range(n))}, given=("noise", "seed"))
-    print(f"\n2. dry runs: a {n:,}-run Monte Carlo of task5 (noise 10 %), {a.workers} workers")
+    print(f"\n1. dry runs: a {n:,}-run Monte Carlo of task5 (noise 10 %), {a.workers} workers")
     plan = load_plan(ROOT / "plans" / "task5.yaml")
     kinds = ("mc", "mc-pool", "sweep", "sweep-pool")
     got: dict[str, list] = {k: [] for k in kinds}
