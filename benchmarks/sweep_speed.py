@@ -19,7 +19,11 @@ The one command to measure issue 28's targets (on a quiet 2-core machine):
 Every phase prints the load average before it and the CPU seconds its processes used
 (this process and the pool's workers; Ray's are not its children), total and per run:
 on a shared machine the wall times stretch with the others' work, the CPU seconds do
-not. Each phase writes its results into a temporary folder; the tables are compared
+not. For the physics pool it also prints what the speed-up would be with a core per
+worker: the serial run's CPU seconds over the busiest worker's (each worker notes its
+own CPU seconds after every run). SAPIEN is loaded and a first world built before the
+phase, untimed, so the serial run and the pools' workers (forked from this process)
+start equally warm (`osdag sweep` loads it in each worker: about 1.3 s, side by side). Each phase writes its results into a temporary folder; the tables are compared
 byte for byte.
 
 Options: [--workers 2] [--plans task1,task2,task3,task4] [--seeds 3] [--faults 0,0.2]
@@ -55,13 +59,33 @@ def load() -> str:
     return " ".join(f"{x:.1f}" for x in os.getloadavg())
 
 
-def timed(sweep: Sweep, backend, folder: Path) -> tuple[float, float, object, str]:
-    """(wall s, CPU s, result, load average before) of the sweep on `backend`."""
+def metered(context: dict, row: dict) -> dict:
+    """The row's job, then this process's CPU seconds so far noted in `context["meter"]`
+    (a file per process): what each worker has cost when the sweep ends. Not in the row's
+    result, so the tables stay comparable byte for byte."""
+    out = JOBS[row["run"]](context, row)
+    m = resource.getrusage(resource.RUSAGE_SELF)
+    Path(context["meter"], str(os.getpid())).write_text(repr(m.ru_utime + m.ru_stime))
+    return out
+
+
+def busiest(meter: Path) -> float:
+    """The CPU seconds of the process that worked longest (`metered`'s notes)."""
+    return max((float(f.read_text()) for f in meter.iterdir()), default=0.0)
+
+
+def timed(sweep: Sweep, backend, folder: Path, meter: Path | None = None) -> tuple[float, float, object, str]:
+    """(wall s, CPU s, result, load average before) of the sweep on `backend`; with
+    `meter` (a folder), each process notes its CPU seconds there (`metered`)."""
     rows = grid.rows(sweep)
     before = load()
     c0, t0 = cpu_seconds(), time.perf_counter()
     ctx = {"root": str(ROOT)}
-    res = run_sweep(rows, JOBS[sweep.run], backend, folder, context=ctx, axes=sweep.crossed,
+    if meter is not None:
+        meter.mkdir(parents=True)
+        ctx["meter"] = str(meter)
+    res = run_sweep(rows, JOBS[sweep.run] if meter is None else metered, backend, folder, context=ctx,
+                    axes=sweep.crossed,
                     measures=measures, extra=EXTRA[sweep.run], slow=sweep.run in SLOW, quiet=True,
                     label=sweep.name, cost=cost(ctx) if sweep.run == "execute" else None)
     wall = time.perf_counter() - t0
@@ -81,17 +105,27 @@ def physics(a, out: Path) -> None:
     n = len(grid.rows(sw))
     print(f"\n2. physics sweep: {len(plans)} plans × {a.seeds} seeds × faults {list(faults)} = {n} runs "
           f"(osdag execute), {a.workers} workers, {os.cpu_count()} cores")
+    from osdag.files.load import load_plan
+    from osdag.physics.build import build
+
+    t0 = time.perf_counter()  # SAPIEN loaded and a first world built, untimed: every backend starts warm
+    build(load_plan(ROOT / plans[0]).scene)
+    print(f"(warm-up: SAPIEN loaded and a first world built in {time.perf_counter() - t0:.1f} s, not counted; "
+          "the pools fork from this process)")
     print(f"{'backend':<34} {'wall s':>8} {'CPU s':>8} {'CPU s/run':>9} {'speed-up':>8}  {'load avg before':<16} "
           "rows vs serial")
     w_s, c_s, r_s, l_s = timed(sw, Serial(), out / "phys-serial")
+    idle = {}  # backend → serial CPU s / the busiest worker's CPU s: the speed-up when each has a core
     print(f"{'serial (this process)':<34} {w_s:8.1f} {c_s:8.1f} {c_s / n:9.2f} {1.0:8.2f}  {l_s:<16} —  "
           f"({r_s.failed} failed, {sum(r['success'] is True for r in r_s.rows)} succeeded)", flush=True)
     speed = {}
     for name in a.backends.split(","):
         if name in ("pool", "pool-shared"):
             label = f"pool, {a.workers} workers" + (" (one session)" if name == "pool-shared" else "")
-            w_p, c_p, _, l_p = timed(sw, Pool(a.workers, own_sessions=name == "pool"), out / f"phys-{name}")
+            w_p, c_p, _, l_p = timed(sw, Pool(a.workers, own_sessions=name == "pool"), out / f"phys-{name}",
+                                     meter=out / f"meter-{name}")
             speed[label] = w_s / w_p
+            idle[label] = c_s / busiest(out / f"meter-{name}")
             print(f"{label:<34} {w_p:8.1f} {c_p:8.1f} {c_p / n:9.2f} {w_s / w_p:8.2f}  {l_p:<16} "
                   f"{same(out / 'phys-serial', out / f'phys-{name}')}", flush=True)
         elif name == "ray":
@@ -106,7 +140,9 @@ def physics(a, out: Path) -> None:
                   f"{same(out / 'phys-serial', out / 'phys-ray')}  (Ray's workers are not this "
                   "process's children: their CPU is not counted)", flush=True)
     for label, x in speed.items():
-        print(f"target: {label} ≥ 1.7× serial on 2 cores → {'met' if x >= 1.7 else 'NOT met'} ({x:.2f}×)")
+        print(f"target: {label} ≥ 1.7× serial on 2 cores → {'met' if x >= 1.7 else 'NOT met'} ({x:.2f}×); "
+              f"with a core per worker it would be serial CPU s / the busiest worker's CPU s = "
+              f"{idle[label]:.2f}× (each worker's CPU seconds from its fork)")
     print(f"load average after: {load()}")
 
 
