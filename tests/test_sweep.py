@@ -254,6 +254,30 @@ def test_resume_runs_only_the_rows_the_table_lacks(workspace):
     assert (out["runs"], out["ran"], out["skipped"]) == (64, 16, 48)
 
 
+def test_resume_runs_again_the_rows_whose_files_changed(workspace):
+    # a row's key covers its plan, scene and manifests: after an edit --resume reruns
+    # exactly the rows that read the edited file, and their results follow the edit
+    f = write(workspace / "sweeps" / "g.yaml", GRID)
+    out = workspace / "out"
+    assert osdag("sweep", f, "-o", out, "--workers", "2").returncode == 0
+    before = {r[0]: r for r in csv_rows(out)[1:]}
+    plan4 = workspace / "plans" / "task4.yaml"
+    plan4.write_text(plan4.read_text() + "# edited: the same tasks\n")
+    res = json.loads(osdag("sweep", f, "-o", out, "--resume", "--json").stdout)
+    assert (res["ran"], res["skipped"]) == (24, 24)  # task4's 24 rows; task1's kept
+    head, *after = csv_rows(out)
+    key, span = head.index("key"), head.index("makespan")
+    for r in after:  # a comment: same makespans, new keys for task4's rows only
+        assert r[span] == before[r[0]][span]
+        assert (r[key] == before[r[0]][key]) == (r[head.index("plan")] == "plans/task1.yaml")
+    pick = workspace / "skills" / "pick.yaml"
+    pick.write_text(pick.read_text().replace("base: 2.0", "base: 3.0"))
+    res = json.loads(osdag("sweep", f, "-o", out, "--resume", "--json").stdout)
+    assert (res["ran"], res["skipped"]) == (48, 0)  # every plan picks
+    noiseless = [r for r in csv_rows(out)[1:] if r[head.index("noise")] == "0" and r[head.index("faults")] == "0"]
+    assert noiseless and all(float(r[span]) > float(before[r[0]][span]) for r in noiseless)
+
+
 def test_ctrl_c_stops_at_once_keeps_what_finished_and_resume_finishes(workspace):
     n = 3000
     f = write(workspace / "sweeps" / "big.yaml", "osdag: 1\nname: big\nrun: simulate\nplans: [../plans/task5.yaml]\n"
@@ -358,3 +382,129 @@ def test_a_torn_journal_line_does_not_swallow_the_next_record(tmp_path):
     j.add('{"key": "ccc", "status": "ok"}\n')
     j.close()
     assert set(read_journal(tmp_path)) == {"aaa", "ccc"}
+
+
+def test_ctrl_c_after_a_crash_ends_the_fresh_pools_workers_too():
+    # a worker died, its rows go on on a fresh pool; Ctrl-C (the engine closes the
+    # backend) must end that pool's workers as well, not leave them running the rest
+    from worker_targets import sweep_job
+
+    from osdag.sweep.backends import Pool
+
+    pool = Pool(2)
+    it = pool.map(sweep_job, {"crash": 1, "sleep": 0.3}, [{"row": i} for i in range(40)], slow=True)
+    got = [next(it) for _ in range(4)]  # the crash is seen by then: the rest run on the fresh pool
+    assert (1, {"error": "the worker process died during this run"}) in got
+    assert pool._inner is not None
+    procs = list(pool._inner._ex._processes.values())
+    assert procs and all(p.is_alive() for p in procs)
+    pool.close()
+    assert not any(p.is_alive() for p in procs)
+    assert pool._inner is None and pool._ex is None
+
+
+def test_optimal_rows_are_the_same_run_after_run():
+    # CP-SAT's search threads race (and its wall-clock limit depends on the load): task5
+    # has several optimal schedules, and the default solve returned two of them in six
+    # runs (not every time: it is a race). A sweep row solves by work done, with one
+    # search worker: one answer.
+    pytest.importorskip("ortools", reason="the opt extra is not installed")
+    from osdag.analysis.jobs import simulate_row
+    from osdag.files.load import load_plan
+    from osdag.run.sim import simulate
+
+    row = {"run": "simulate", "plan": "plans/task5.yaml", "policy": "optimal", "seed": 0, "noise": 0.0,
+           "faults": 0.0, "layout": 0.0, "durations": None}
+    outs = {json.dumps(simulate_row({"root": str(ROOT)}, row), sort_keys=True) for _ in range(6)}
+    assert len(outs) == 1
+    out = json.loads(outs.pop())
+    assert out["solver_status"] == "OPTIMAL" and out["gap"] == 0.0
+    # the optimum itself is the one the default (parallel, wall-clock) solve proves
+    free = simulate(load_plan(ROOT / "plans" / "task5.yaml"), "optimal")
+    assert free.extra["solver_status"] == "OPTIMAL" and abs(out["makespan"] - free.makespan) < 1e-6
+
+
+# -- the loops that run through the engine -------------------------------------------------
+
+
+def test_simulate_runs_on_workers_prints_the_same_numbers():
+    # `simulate --runs` on 2 workers: the blocks start from the stream as monte_carlo's
+    # one loop leaves it, so every number is the one-process run's
+    args = ("simulate", "plans/task5.yaml", "--noise", "10", "--runs", "600", "--seed", "4", "--json")
+    one, two = osdag(*args), osdag(*args, "--workers", "2")
+    assert one.returncode == two.returncode == 0, two.stderr
+    a, b = json.loads(one.stdout)["monte_carlo"], json.loads(two.stdout)["monte_carlo"]
+    assert a == b and a["runs"] == 600
+    r = osdag("simulate", "plans/task5.yaml", "--workers", "2")
+    assert r.returncode == 2 and "--workers belongs to a Monte Carlo run" in r.stderr
+
+
+def test_monte_carlo_blocks_with_a_wrong_prediction_run_again_and_agree(monkeypatch):
+    # a block given a wrong start (as after a run that drew less) is run again from the
+    # real state: the same makespans, in the same order, as one loop
+    from osdag.files.load import load_plan
+    from osdag.run import blocks
+    from osdag.run.sim import monte_carlo, streams
+
+    plan = load_plan(ROOT / "plans" / "task1.yaml")
+    want = monte_carlo(plan, noise_pct=20.0, runs=300, seed=9)
+    kw = dict(noise_pct=20.0, runs=300, seed=9, progress=None, faults=0.0, max_retries=3, fault_cost=1.17,
+              durations=None, workers=2)
+    spans, finished, faulted, again = blocks.block_runs(plan, "online", **kw)
+    assert (tuple(spans), tuple(finished), again) == (want.makespans, want.finished, 0)  # every guess right
+    real = blocks.predicted
+    wrong = tuple(s.getstate() for s in streams(1234))
+    monkeypatch.setattr(blocks, "predicted", lambda *a: [st if k % 2 == 0 else wrong for k, st in enumerate(real(*a))])
+    spans, finished, faulted, again = blocks.block_runs(plan, "online", **kw)
+    assert (tuple(spans), tuple(finished)) == (want.makespans, want.finished)
+    assert again == 6  # 12 blocks of 25 runs, every second one guessed wrong
+
+
+def test_the_pools_workers_end_when_the_sweep_is_killed():
+    # the workers sit in sessions of their own (a fair share of a busy CPU): a signal
+    # to the sweep's process group misses them, so they end with their parent itself
+    code = ("import sys, time\nsys.path.insert(0, 'tests')\nfrom worker_targets import sweep_job\n"
+            "from osdag.sweep.backends import Pool\np = Pool(2)\n"
+            "it = p.map(sweep_job, {'sleep': 30}, [{'row': i} for i in range(4)], slow=True)\n"
+            "import threading\nthreading.Thread(target=lambda: next(it), daemon=True).start()\n"
+            "while not getattr(p, '_ex', None) or len(p._ex._processes) < 2: time.sleep(0.05)\n"
+            "print(' '.join(map(str, p._ex._processes)), flush=True)\ntime.sleep(60)\n")
+    proc = subprocess.Popen([PY, "-c", code], cwd=ROOT, env=dict(os.environ, PYTHONPATH=str(ROOT)),
+                            stdout=subprocess.PIPE, text=True)
+    pids = [int(x) for x in proc.stdout.readline().split()]
+    assert len(pids) == 2
+    assert all(os.getsid(p) == p for p in pids)  # each its own session
+    proc.kill()
+    proc.wait(timeout=10)
+    deadline = time.monotonic() + 10
+    alive = pids
+    while alive and time.monotonic() < deadline:
+        time.sleep(0.1)
+        alive = [p for p in alive if _alive(p)]
+    assert not alive, f"workers {alive} outlived the sweep"
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().split(") ")[1][0] != "Z"
+    except (FileNotFoundError, IndexError):
+        return False
+
+
+def test_eval_trials_on_workers_are_the_trials_of_one_process():
+    # `osdag eval --workers 2`: the arms without a model run on the engine's pool; every
+    # trial (but its reasoning time, a wall time) is the one-process trial, in its order
+    import dataclasses
+
+    from osdag.llm.bench import default_folder, load_cases
+    from osdag.llm.evaluate import evaluate
+
+    cases = load_cases(default_folder(), split="test")
+    arms = ["reader", "random", "first", "overlap"]
+    plain = lambda trs: [dict(dataclasses.asdict(t), rt=None) for t in trs]  # noqa: E731
+    one = evaluate(cases, arms, lambda t: None, trials=2)
+    two = evaluate(cases, arms, lambda t: None, trials=2, workers=2)
+    assert len(one) == len(cases) * (1 + 2 + 1 + 1)
+    assert plain(one) == plain(two)
+    assert 0 < sum(t.success for t in one) < len(one)  # the controls fail some, the reader passes some

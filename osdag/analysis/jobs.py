@@ -16,6 +16,7 @@ physics SAPIEN, the robot models and their stripped URDFs (`execute_row`).
 
 from __future__ import annotations
 
+import os
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -40,6 +41,77 @@ def _base_plan(root: str, plan: str, durations: str | None):
     if problems:
         raise OsdagError(problems)
     return p
+
+
+def _files_of(plan) -> set[Path]:
+    """Every file a run of `plan` reads: the plan, its scene, the robots' manifests and
+    models, the skills' manifests (those of a `durations` folder where it overrides)."""
+    files = {plan.source, plan.scene.source}
+    for r in plan.scene.robots:
+        files |= {r.source, r.model}
+    files |= {s.source for s in plan.scene.skills.values()}
+    return {Path(f) for f in files if f is not None}
+
+
+@lru_cache(maxsize=256)
+def _digest(root: str, plan: str, durations: str | None) -> str:
+    import hashlib
+
+    try:
+        files = _files_of(_base_plan(root, plan, durations))
+    except OsdagError:  # the run fails with its message; its key still follows the file
+        files = {Path(root) / plan}
+    h = hashlib.sha256()
+    for f in sorted(files, key=str):
+        try:
+            data = f.read_bytes()
+        except OSError:
+            data = b"(unreadable)"
+        h.update(f"{os.path.relpath(f, root)}\0{len(data)}\0".encode())
+        h.update(data)
+    return h.hexdigest()[:16]
+
+
+def inputs(context: dict):
+    """`params → digest` of the files the row's run reads (`osdag.sweep.grid.rows`
+    hashes it into the row's key, so `--resume` reruns a row after an edit to its plan,
+    scene, manifests, robot models or skills folder). Eval rows: the case's file."""
+    root = context.get("root", ".")
+
+    def digest(params: dict) -> str | None:
+        if "plan" in params:
+            return _digest(str(root), params["plan"], params.get("durations"))
+        if "case" in params and "cases_folder" in context:
+            case = _cases(context["cases_folder"], context.get("split", "test")).get(params["case"])
+            src = getattr(case, "source", None)
+            if src is not None and Path(src).is_file():
+                import hashlib
+
+                return hashlib.sha256(Path(src).read_bytes()).hexdigest()[:16]
+        return None
+
+    return digest
+
+
+def cost(context: dict):
+    """`row → an estimate of its run's time` for the slow kinds (the engine sends the
+    longest runs first): physics takes about as long as the plan's dry run lasts, in
+    simulated seconds (the row's layout moves little). None for the other kinds."""
+    root = str(context.get("root", "."))
+
+    @lru_cache(maxsize=256)
+    def dry(plan: str) -> float:
+        from osdag.run.sim import simulate
+
+        try:
+            return float(simulate(_base_plan(root, plan, None), "online").makespan)
+        except OsdagError:  # the run fails at once
+            return 0.0
+
+    def estimate(row: dict) -> float:
+        return dry(row["plan"]) if row.get("run") == "execute" else 0.0
+
+    return estimate
 
 
 def plan_of(context: dict, row: dict):
@@ -108,24 +180,11 @@ def simulate_row(context: dict, row: dict) -> dict:
     if noise or faults:
         hooks = noisy_hooks(plan, noise, int(row["seed"]), faults=faults,
                             max_retries=settings.get("max_retries", FAULT_RETRIES))
-    tl = settings.get("time_limit")
-    pol = make_policy(row["policy"], **({"time_limit": tl} if tl is not None and row["policy"] == "optimal" else {}))
+    pol = make_policy(row["policy"], time_limit=settings.get("time_limit"), deterministic=True)
     sched = simulate(plan, pol, **hooks)
     out = sched.to_json()
     out.pop("solve_seconds", None)  # a wall time
     return _with_bound(plan, sched, out, context, row)
-
-
-def deterministic_motion() -> None:
-    """Make the arms' motion search end by its iteration cap alone. `osdag.physics.motion`
-    gives a search a wall-clock budget (`RRT_BUDGET`, 0.3 s): on a loaded machine it
-    runs out sooner, and the same plan and seed take another path — a physics run is
-    then no function of its row (task3, seed 0: 36.656 s or 37.648 s by the machine's
-    load). Without the budget every run searches as an unhurried machine does; the
-    searches stop at `RRT_ITERS` all the same."""
-    import osdag.physics.motion as motion
-
-    motion.RRT_BUDGET = float("inf")
 
 
 def execute_row(context: dict, row: dict) -> dict:
@@ -140,7 +199,6 @@ def execute_row(context: dict, row: dict) -> dict:
     from osdag.analysis.report import schedule_critical_path
     from osdag.physics.execute import MAX_RETRIES, execute
 
-    deterministic_motion()
     plan = plan_of(context, row)
     settings = row.get("settings") or {}
     res = execute(plan, row["policy"], seed=int(row["seed"]), faults=float(row.get("faults") or 0.0),
@@ -157,7 +215,8 @@ def compare_row(context: dict, row: dict) -> dict:
 
     plan = plan_of(context, row)
     settings = row.get("settings") or {}
-    comp = compare(plan, tuple(settings.get("policies", DEFAULT_POLICIES)), time_limit=settings.get("time_limit"))
+    comp = compare(plan, tuple(settings.get("policies", DEFAULT_POLICIES)), time_limit=settings.get("time_limit"),
+                   deterministic=True)
     out = comp.to_json()
     for p in out["policies"]:
         p.pop("seconds", None)
@@ -180,28 +239,22 @@ def _backend(name: str, seed: int):
 
 
 def eval_row(context: dict, row: dict) -> dict:
-    """One trial of `osdag eval`: the row's arm plans the row's case (trial = the seed);
-    the judge scores it; a successful plan's dry-run makespan. The reasoning time is a
-    wall time: it stays out of the answer."""
-    from osdag.llm.bench import judge, reference_steps, sse
-    from osdag.llm.evaluate import planner_for
-    from osdag.model import Plan
-    from osdag.run.sim import simulate
+    """One trial of `osdag eval` (`osdag.llm.evaluate.trial`): the row's arm plans the
+    row's case (trial = the seed); the judge scores it; a successful plan's dry-run
+    makespan. The reasoning time is a wall time: it stays out of the answer."""
+    from osdag.llm.bench import reference_steps
+    from osdag.llm.evaluate import planner_for, trial
 
     cases = _cases(context["cases_folder"], context.get("split", "test"))
     case = cases[row["case"]]
-    seed = int(row["seed"])
     settings = row.get("settings") or {}
-    plan = planner_for(row["arm"], lambda trial: _backend(row["backend"], trial),
-                       settings.get("attempts", 3))
-    res = plan(case, seed)
-    v = judge(res.plan, case)
-    out: dict[str, Any] = {"case": case.id, "category": case.category, "arm": row["arm"], "trial": seed,
-                           "success": v.success, "SSE": sse(v, reference_steps(case)),
-                           "attempts": len(res.attempts), "refused": res.plan is None,
-                           "problems": (res.problems if res.plan is None else v.problems)[:4]}
-    if v.success:
-        out["makespan"] = simulate(Plan(case.id, case.scene, res.plan.tasks), "online").makespan
+    plan = planner_for(row["arm"], lambda t: _backend(row["backend"], t), settings.get("attempts", 3))
+    tr = trial(plan, row["arm"], case, int(row["seed"]), reference_steps(case))
+    out: dict[str, Any] = {"case": case.id, "category": case.category, "arm": row["arm"], "trial": tr.trial,
+                           "success": tr.success, "SSE": tr.sse, "attempts": tr.attempts,
+                           "refused": tr.refused, "problems": tr.problems}
+    if tr.makespan is not None:
+        out["makespan"] = tr.makespan
     return out
 
 

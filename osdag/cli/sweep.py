@@ -47,15 +47,14 @@ class _SweepCommand(TyperCommand):
 
 def _backend(workers: Optional[int], ray: Optional[str], root: Path, folder: Path):
     from osdag.errors import OsdagError
-    from osdag.sweep.backends import Pool, Ray, Serial
+    from osdag.sweep.backends import Ray, local
 
     if ray is not None:
         try:
             return Ray(None if ray == LOCAL else ray, workers, root=str(root), exclude=[str(folder.resolve())])
         except OsdagError as e:
             fail(e, USAGE)
-    n = workers or os.cpu_count() or 1
-    return Serial() if n == 1 else Pool(n)
+    return local(workers or os.cpu_count() or 1)
 
 
 def _cases(sweep) -> tuple[list[str], dict]:
@@ -114,7 +113,7 @@ def sweep_cmd(
     Exit status: 0 every run ran; 3 some runs failed (their messages are in the
     table); 130 interrupted (what finished is written).
     """
-    from osdag.analysis.jobs import EXTRA, JOBS, SLOW, measures
+    from osdag.analysis.jobs import EXTRA, JOBS, SLOW, cost, inputs, measures
     from osdag.files.save import json_text
     from osdag.sweep import grid
     from osdag.sweep.engine import check_folder, run_sweep
@@ -127,7 +126,7 @@ def sweep_cmd(
     if sweep.run == "eval":
         cases, more = _cases(sweep)
         context.update(more)
-    rows = grid.rows(sweep, cases)
+    rows = grid.rows(sweep, cases, inputs(context))
     if list_rows:
         for r in rows:
             typer.echo(json_text(r, indent=None))
@@ -144,7 +143,8 @@ def sweep_cmd(
     target = "case" if sweep.run == "eval" else "plan"
     res = run_sweep(rows, JOBS[sweep.run], backend, folder, context=context, target=target, axes=sweep.crossed,
                     measures=measures, extra=EXTRA[sweep.run], slow=sweep.run in SLOW, resume=resume,
-                    quiet=quiet or as_json, label=sweep.name, title=f"{sweep.name}: {sweep.run}, {len(rows)} runs")
+                    quiet=quiet or as_json, label=sweep.name, title=f"{sweep.name}: {sweep.run}, {len(rows)} runs",
+                    cost=cost(context) if sweep.run == "execute" else None)
     if as_json:
         typer.echo(json_text({"sweep": sweep.name, "run": sweep.run, "folder": str(folder), "runs": res.total,
                               "ran": res.ran, "skipped": res.skipped, "failed": res.failed,
