@@ -23,7 +23,6 @@ Nothing here raises for a bad plan; `validate` returns the problems (empty = val
 from __future__ import annotations
 
 import dataclasses
-import difflib
 from pathlib import Path
 
 from osdag.core.graph import find_cycle, successors
@@ -53,6 +52,8 @@ def _near(word: str, choices: list[str], cutoff: float, keep: int = 32) -> list[
         lw, first = len(word), word[:1]
         likely = [(c[:1] == first, 2 * min(lw, len(c)) / (lw + len(c)), -i)
                   for i, c in enumerate(choices) if lw + len(c)]
+        import difflib
+
         sm = difflib.SequenceMatcher(None)
         sm.set_seq2(word)
         scored = []
@@ -71,6 +72,8 @@ def did_you_mean(word: str, choices, what: str = "") -> str:
     ids are cut in what it says."""
     choices = [str(c) for c in choices]
     word = str(word)
+    import difflib
+
     score = {c: difflib.SequenceMatcher(None, word, c).ratio() for c in _near(word, choices, 0.6)}
     best = max(score.values(), default=0.0)
     if best >= 0.6:  # every choice as close as the closest, in the scene's order (five at most)

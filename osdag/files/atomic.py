@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import errno
 import os
-import secrets
 import stat
 from pathlib import Path
 from typing import Callable, Iterable, Union
@@ -125,7 +124,7 @@ def _stage(path: Path, content: Content, st: os.stat_result | None, what: str) -
     """Write `content` to a new temporary file beside `path`; return its path."""
     _mkdirs(path.parent, what)
     for _ in range(100):
-        tmp = path.parent / f".{path.name}.{secrets.token_hex(4)}.tmp"
+        tmp = path.parent / f".{path.name}.{os.urandom(4).hex()}.tmp"
         try:
             fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0), 0o666)
             break

@@ -1,10 +1,12 @@
-"""The dry run: the dispatcher driven by a SimPy discrete-event clock.
+"""The dry run: the dispatcher driven by a discrete-event clock.
 
-Each started task is one SimPy timeout of its duration (the task's `duration`, or its
+Each started task is one timed event of its duration (the task's `duration`, or its
 skill's model × the robot's speed, optionally with noise). When the last event of an
 instant has been processed — so every task finishing at t has been reported — the
 dispatcher is asked what starts at t. No process per robot and no polling: the cost is
-one SimPy event per task. A skill whose model has `zone` works over a zone one robot
+one event per task. The clock (`osdag.run.clock`) orders events as SimPy's
+`Environment` does, which this module drove until it was found to be a third of
+`osdag simulate`'s start-up and half of its dry run's time. A skill whose model has `zone` works over a zone one robot
 at a time (`core.zones`), for the share of its duration the model gives: a task
 that comes to its zone while another robot's task holds it waits inside the task, as
 the arm does in physics, and ends that much later.
@@ -23,16 +25,18 @@ schedule's `extra["durations"]` names the model that timed the run.
 
 from __future__ import annotations
 
-import random
-import statistics
 from dataclasses import asdict, dataclass, field
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 from osdag.core.dispatch import Dispatcher, Policy, Start
+from osdag.run.clock import Clock, Paced
 from osdag.core.schedule import Schedule, ScheduledTask
 from osdag.core.zones import ZoneBook
 from osdag.model import Plan
 from osdag.policies.registry import make_policy
+
+if TYPE_CHECKING:
+    import random
 
 # End times are rounded to this grid so that tasks finishing "at the same time" by
 # different sums of floats really do finish at the same instant.
@@ -147,9 +151,10 @@ def simulate(
     feed=None,
     realtime: float | None = None,
     durations: Timed | None = None,
+    clock: Callable[[], Clock] | None = None,
 ) -> Schedule:
-    """Run `plan` under `policy` (a name or a `Policy`) on a SimPy clock; return the
-    schedule it gives.
+    """Run `plan` under `policy` (a name or a `Policy`) on a discrete-event clock;
+    return the schedule it gives.
 
     `outcome(start, now)` may judge each task as it ends: None for done, else the
     reason it failed (a person answering at a terminal, an injected fault). A failed
@@ -161,20 +166,20 @@ def simulate(
     (None: as fast as it goes); time spent waiting on `outcome` (a person) does not count.
     `durations` (a `Timed`): each task's duration from that source instead of its skill
     model (before `perturb`), and its zone share; `extra["durations"]` says which
-    model timed the run ("manifest" without).
+    model timed the run ("manifest" without). `clock` makes the event clock (default
+    `osdag.run.clock.Clock`, or `Paced` with `realtime`; tests/test_clock.py passes one
+    on SimPy's `Environment`).
     """
-    import simpy
-
-    env = simpy.Environment() if realtime is None else _paced(simpy, realtime)
+    env = clock() if clock is not None else Clock() if realtime is None else Paced(realtime)
     d = Dispatcher(plan, make_policy(policy), check_preconditions=check_preconditions)
     rows: dict[int, ScheduledTask] = {}
     retried: list[ScheduledTask] = []
 
     # Every instant is kept on a 1e-9 grid (`end` is rounded when a task starts), and
-    # the dispatcher is told that grid value, never SimPy's float sum now + delay, which
-    # can miss it by one unit in the last place and split one instant into two.
-    def on_done(ev) -> None:
-        s, end = ev.value
+    # the dispatcher is told that grid value, never the clock's float sum now + delay,
+    # which can miss it by one unit in the last place and split one instant into two.
+    def on_done(value) -> None:
+        s, end = value
         why = outcome(s, end) if outcome is not None else None
         if realtime is not None and outcome is not None:
             env.resync()  # waiting on the outcome (a person) is not simulated time
@@ -210,13 +215,12 @@ def simulate(
                 feed.started(s, d.attempts[s.task.id], end)
             if on_start is not None:
                 on_start(s)
-            ev = env.timeout(max(0.0, end - env.now), value=(s, end))
-            ev.callbacks.append(on_done)
+            env.schedule(max(0.0, end - env.now), (s, end))
         if feed is not None:
             feed.sync(d, now)
 
     decide(0.0)
-    env.run()
+    env.run(on_done)
     sched = Schedule(plan.name, d.policy.name, sorted(rows.values(), key=lambda t: t.id))
     sched.retried = retried
     if not d.all_done:
@@ -227,30 +231,6 @@ def simulate(
     if finish is not None:
         finish(sched)
     return sched
-
-
-def _paced(simpy, speed: float):
-    """A SimPy environment that steps no faster than `speed` simulated s per wall s."""
-    import time
-
-    class Paced(simpy.Environment):
-        def __init__(self) -> None:
-            super().__init__()
-            self.resync()
-
-        def resync(self) -> None:
-            """From now on, pace from this instant (time spent outside the clock is lost)."""
-            self.origin = (self.now, time.monotonic())
-
-        def step(self) -> None:
-            t = self.peek()
-            if t != float("inf"):
-                due = self.origin[1] + (t - self.origin[0]) / speed
-                while (wait := due - time.monotonic()) > 0:
-                    time.sleep(min(wait, 0.25))
-            super().step()
-
-    return Paced()
 
 
 @dataclass(frozen=True)
@@ -305,6 +285,8 @@ def noisy_hooks(plan: Plan, noise_pct: float | str, seed: int, *, faults: float 
     hooks hold their random streams: run after run they draw on (`monte_carlo`); fresh
     hooks for each seed make each run a function of its seed alone (`osdag sweep`). With
     `durations` that carry a measured spread (kinematic), `CALIBRATED` draws that spread."""
+    import random  # (here: `osdag simulate` without noise does without it)
+
     rng = random.Random(seed)
     if noise_pct == CALIBRATED and durations is not None and durations.noise_pct:
         perturb = noisy_by_skill(durations.noise_pct, rng)  # the source's own spread about its times
@@ -342,6 +324,8 @@ def monte_carlo(
     percentiles and extremes are over the runs that finished every task (over all runs
     when none did: an incomplete run's makespan is when it stopped, not a finish);
     `makespans` keeps every run's."""
+    import statistics
+
     hooks = noisy_hooks(plan, noise_pct, seed, faults=faults, max_retries=max_retries, fault_cost=fault_cost,
                         durations=durations)
     hooks["durations"] = durations
