@@ -490,15 +490,16 @@ def test_escape_sequences_never_reach_the_terminal(workspace: Path):
 
 
 def test_yaml_nodes_are_counted_while_composing(workspace: Path, monkeypatch):
-    from osdag.files import document
+    from osdag.files import document, limits, prescan
 
-    monkeypatch.setattr(document, "MAX_YAML_NODES", 500)
+    monkeypatch.setattr(document, "MAX_YAML_NODES", 500)  # the composer's count ...
+    monkeypatch.setattr(limits, "MAX_YAML_NODES", 500)  # ... and the separators' bound
     plan = bad_plan(workspace, "osdag: 1\nx: [" + "a, " * 1000 + "a]\n")
     # the separators show it before parsing (issue 24) ...
     out = cli("validate", plan, code=1)
     assert "bad.yaml: more than 500 YAML nodes (at least 1,000 from its separators); refused before parsing" in out
     # ... and the composer counts them too, where the separators could not tell
-    monkeypatch.setattr(document, "yaml_nodes_at_least", lambda text: 0)
+    monkeypatch.setattr(prescan, "yaml_nodes_at_least", lambda text: 0)
     constructed = []
     monkeypatch.setattr(document._Loader, "construct_document",
                         lambda self, node: constructed.append(1))
@@ -880,7 +881,7 @@ def test_slow_inputs_are_refused_before_parsing_naming_the_file(workspace: Path,
 def test_the_separator_bound_is_a_lower_bound_on_real_plans():
     """Every shipped plan and scene: the bound from the separators never passes the nodes
     the composer counts (so no valid file is refused by it)."""
-    from osdag.files import document
+    from osdag.files import document, limits, prescan
 
     files = sorted((ROOT / "plans").glob("*.yaml")) + sorted((ROOT / "examples" / "scenes").glob("*.yaml"))
     assert len(files) >= 8
@@ -888,15 +889,15 @@ def test_the_separator_bound_is_a_lower_bound_on_real_plans():
         text = f.read_text()
         loader = document._Loader(text)
         loader.get_single_node()
-        saved = document.MAX_YAML_NODES
+        saved = limits.MAX_YAML_NODES
         try:
-            document.MAX_YAML_NODES = 0  # count every part, whatever its size
-            bound = document.yaml_nodes_at_least(text)
+            limits.MAX_YAML_NODES = 0  # count every part, whatever its size
+            bound = prescan.yaml_nodes_at_least(text)
         finally:
-            document.MAX_YAML_NODES = saved
+            limits.MAX_YAML_NODES = saved
         assert 0 < bound <= loader.nodes, (f.name, bound, loader.nodes)
         loader.dispose()
-    assert document.long_line("a\n" + "b" * 11 + "\nc", 10) == 2 and document.long_line("a\n" + "b" * 10, 10) is None
+    assert prescan.long_line("a\n" + "b" * 11 + "\nc", 10) == 2 and prescan.long_line("a\n" + "b" * 10, 10) is None
 
 
 # -- issue 24: the did-you-mean hint is bounded, long ids are cut in messages ------------

@@ -78,3 +78,22 @@ def test_the_measure_catches_a_quadratic_path(tmp_path, monkeypatch):
             validate(plan)
             t[n] = min(t[n], time.process_time() - t0)
     assert t[big] / t[small] > FACTOR * big * math.log(big) / (small * math.log(small)), t
+
+
+def test_a_fan_in_longer_than_a_line_is_read_and_a_text_that_long_is_refused(tmp_path, monkeypatch):
+    """The fan shape's last task lists every other task: on one line of JSON that list
+    passes MAX_LINE_CHARS at 100k tasks. Only a string that long is refused (the check
+    once took the run after a key's closing quote for a string)."""
+    from osdag.errors import OsdagError
+    from osdag.files import limits
+    from osdag.files.load import load_plan
+
+    monkeypatch.setattr(limits, "MAX_LINE_CHARS", 1000)
+    path, _ = scale.write_shape(tmp_path, "fan", 400)  # the last task's list: ~2,000 characters
+    assert max(map(len, path.read_text().splitlines())) > 1000
+    plan = load_plan(path)
+    assert len(plan.tasks) == 400 and len(plan.tasks[-1].dependencies) == 398
+    text = path.read_text().replace('"robot": "r', '"robot": "' + "r" * 1500, 1)
+    path.write_text(text)
+    with pytest.raises(OsdagError, match="a text is longer than 1,000 characters"):
+        load_plan(path)

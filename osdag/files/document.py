@@ -26,7 +26,6 @@ line of each task from `json_task_lines`, in one pass over the text.
 from __future__ import annotations
 
 import dataclasses
-
 import json
 import math
 import re
@@ -36,8 +35,9 @@ from typing import Any
 import yaml
 
 from osdag.errors import FileError as OsdagError, Problem  # every error raised here is a FileError
-from osdag.files.limits import MAX_DEPTH, MAX_INT, MAX_JSON_VALUES, MAX_LINE_CHARS, MAX_YAML_NODES
+from osdag.files.limits import MAX_DEPTH, MAX_INT, MAX_YAML_NODES
 from osdag.files.paths import read_text
+from osdag.files.prescan import long_line, prescan_json, prescan_yaml, yaml_nodes_at_least  # noqa: F401
 
 EXTENSIONS = (".yaml", ".yml", ".json")
 
@@ -321,104 +321,9 @@ def _expanded_size(node, memo: dict[int, int], limit: int) -> int:
     return n
 
 
-def long_line(text: str, limit: int = MAX_LINE_CHARS) -> int | None:
-    """The 1-based number of a line of `text` longer than `limit` characters, or None.
-
-    A line that long spans a multiple of `limit`, so only the lines around each multiple
-    are measured (with C string search): `len(text) / limit` look-ups, whatever the
-    number of lines."""
-    for i in range(limit, len(text), limit):
-        a = text.rfind("\n", 0, i)
-        b = text.find("\n", i)
-        if (b if b >= 0 else len(text)) - a - 1 > limit:
-            return text.count("\n", 0, a + 1) + 1
-    return None
-
-
-_QUOTED = re.compile(r'"(?:[^"\\]|\\.)*"|\'(?:[^\']|\'\')*\'')
-_COMMENT = re.compile(r"(?m)(^|[ \t])#[^\n]*")
-_FLOW_BRACKET = re.compile(r"[\[\]{}]")
-
-
-def _flow_commas(s: str) -> int:
-    """Commas inside flow collections (`[a, b]`, `{a: 1, b: 2}`) of quote-free YAML text:
-    each separates two nodes. A bracket opens a flow collection only where a node may
-    start (after `:`, `-`, `,`, `?`, `[`, `{` or at a line's start), as in YAML."""
-    total, depth, start = 0, 0, 0
-    for m in _FLOW_BRACKET.finditer(s):
-        i, c = m.start(), m.group()
-        if depth == 0:
-            if c in "[{":
-                j = i - 1
-                while j >= 0 and s[j] in " \t":
-                    j -= 1
-                if j < 0 or s[j] in ":-,?[{\n":
-                    depth, start = 1, i
-        elif c in "[{":
-            depth += 1
-        else:
-            depth -= 1
-            if depth == 0:
-                total += s.count(",", start, i)
-    if depth:
-        total += s.count(",", start)
-    return total
-
-
-def yaml_nodes_at_least(text: str) -> int:
-    """A lower bound on the YAML nodes of `text`, from its separators, in a few passes of
-    C string code (well under a second for 60 MB): every comma in a flow collection,
-    every `key: ` (a key and its value) and every `- ` item at a line's start stands for
-    nodes of its own. Quoted text and comments are left out first. 0 when even an upper
-    bound (twice the separators, and the brackets) is under MAX_YAML_NODES — every
-    ordinary file; a part is counted only when it could pass the limit."""
-    commas, colons, dashes = text.count(","), text.count(":"), text.count("-")
-    if 2 * (commas + colons + dashes) + text.count("[") + text.count("{") + 1 <= MAX_YAML_NODES:
-        return 0
-    s = _QUOTED.sub("''", text) if ('"' in text or "'" in text) else text
-    s = _COMMENT.sub(r"\1", s) if "#" in s else s
-    if commas > MAX_YAML_NODES and ("[" in s or "{" in s):
-        flow = _flow_commas(s)  # (in a flow mapping these separate pairs: max with those, not sum)
-        if flow > MAX_YAML_NODES:
-            return flow
-    if 2 * colons + dashes <= MAX_YAML_NODES:
-        return 0
-    pairs = items = 0  # a key and its value are two nodes; an item at a line's start one
-
-    def count_pairs() -> int:
-        return s.count(": ") + s.count(":\n") + s.count(":\t")
-
-    if 2 * colons > MAX_YAML_NODES:  # the part that may pass the limit alone goes first
-        pairs = count_pairs()
-        if 2 * pairs > MAX_YAML_NODES:
-            return 2 * pairs
-    for w in (2, 0, 4, 6, 8, 10, 12, 14, 16):  # block items at the usual indents, likeliest first
-        if 2 * pairs + items > MAX_YAML_NODES or 2 * pairs + dashes <= MAX_YAML_NODES:
-            break
-        items += s.count("\n" + " " * w + "- ")
-    if 2 * colons <= MAX_YAML_NODES and 2 * pairs + items <= MAX_YAML_NODES < 2 * colons + items:
-        pairs = count_pairs()
-    return 2 * pairs + items
-
-
-def _prescan_yaml(text: str, file: str) -> None:
-    """Refuse, before libyaml sees it, a YAML text whose size alone is the problem: a line
-    over MAX_LINE_CHARS (a 60 MB key, a 5 MB robot id), or more nodes than
-    MAX_YAML_NODES by `yaml_nodes_at_least` (a flow list of 3.2M scalars)."""
-    if (line := long_line(text)) is not None:
-        raise OsdagError(Problem(file, f"the line is longer than {MAX_LINE_CHARS:,} characters (no id, "
-                                       "label or key is that long); refused before parsing (a long list "
-                                       "reads as one item per line, or as .json)", line=line))
-    n = yaml_nodes_at_least(text)
-    if n > MAX_YAML_NODES:
-        raise OsdagError(Problem(file, f"more than {MAX_YAML_NODES:,} YAML nodes (at least {n:,} from its "
-                                       "separators); refused before parsing (big plans read faster, and up "
-                                       "to the task limit, as .json)"))
-
-
 def parse_yaml(text: str, file: str) -> Any:
     """Plain data from YAML text, under the rules of this module; OsdagError otherwise."""
-    _prescan_yaml(text, file)
+    prescan_yaml(text, file)
     loader = _Loader(text)
     try:
         node = loader.get_single_node()
@@ -520,18 +425,9 @@ def _line_of(text: str, needle: str) -> int | None:
     return text.count("\n", 0, i) + 1 if i >= 0 else None
 
 
-_LONG_JSON_TEXT = re.compile(r'"[^"\n]{%d}' % (MAX_LINE_CHARS + 1))  # from each quote: linear
-
-
 def parse_json(text: str, file: str) -> Any:
     """Plain data from JSON text, under the rules of this module; OsdagError otherwise."""
-    bound = text.count(",") + text.count("[") + text.count("{") + 1
-    if bound > MAX_JSON_VALUES:
-        raise OsdagError(Problem(file, f"more than {MAX_JSON_VALUES:,} JSON values; refused before parsing"))
-    if len(text) > MAX_LINE_CHARS and (m := _LONG_JSON_TEXT.search(text)):
-        raise OsdagError(Problem(file, f"a text is longer than {MAX_LINE_CHARS:,} characters (no id, label "
-                                       "or key is that long); refused before parsing",
-                                 line=text.count("\n", 0, m.start()) + 1))
+    prescan_json(text, file)
     try:
         data = json.loads(text, object_pairs_hook=_pairs, parse_int=_json_int,
                           parse_float=_json_float, parse_constant=_json_constant)
