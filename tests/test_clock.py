@@ -9,43 +9,13 @@ import random
 from pathlib import Path
 
 import pytest
-
-simpy = pytest.importorskip("simpy", reason="the reference clock is SimPy's (pip install simpy)")
-
-from osdag.files.load import load_plan  # noqa: E402
-from osdag.model import DurationModel, Plan, Robot, Scene, SceneObject, Skill, Task, toy_plan  # noqa: E402
-from osdag.run.clock import Clock  # noqa: E402
-from osdag.run.sim import noisy, simulate, with_faults  # noqa: E402
+from osdag.files.load import load_plan
+from osdag.model import DurationModel, Plan, Robot, Scene, SceneObject, Skill, Task, toy_plan
+from osdag.run.clock import Clock, SimPyClock
+from osdag.run.sim import noisy, simulate, with_faults
 
 ROOT = Path(__file__).resolve().parent.parent
 POLICIES = ("online", "critical-path", "fixed", "sequential")
-
-
-class SimPyClock:
-    """The clock interface on SimPy's Environment: each event a `timeout` whose one
-    callback hands its value on — what `osdag.run.sim` did before it had `Clock`."""
-
-    def __init__(self) -> None:
-        self.env = simpy.Environment()
-        self.handler = None
-
-    @property
-    def now(self) -> float:
-        return self.env.now
-
-    def schedule(self, delay: float, value) -> None:
-        ev = self.env.timeout(delay, value=value)
-        ev.callbacks.append(lambda e: self.handler(e.value))
-
-    def peek(self) -> float:
-        return self.env.peek()
-
-    def run(self, handler) -> None:
-        self.handler = handler
-        self.env.run()
-
-    def resync(self) -> None:
-        pass
 
 
 def same_runs(plan: Plan, policy: str, make_hooks=dict) -> None:
@@ -147,3 +117,21 @@ def test_the_clock_orders_ties_as_they_were_scheduled_and_refuses_the_past():
     assert c.peek() == float("inf")
     with pytest.raises(ValueError):
         c.schedule(-0.1, "past")
+
+
+def test_osdag_clock_simpy_runs_the_dry_run_on_simpy(monkeypatch):
+    import osdag.run.clock as clock
+
+    made = []
+
+    class Spy(SimPyClock):
+        def __init__(self):
+            made.append(self)
+            super().__init__()
+
+    monkeypatch.setattr(clock, "SimPyClock", Spy)
+    plan = load_plan(ROOT / "plans" / "task1.yaml")
+    ours = simulate(plan).makespan
+    assert made == []
+    monkeypatch.setenv("OSDAG_CLOCK", "simpy")
+    assert simulate(plan).makespan == ours > 0 and len(made) == 1

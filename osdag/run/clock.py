@@ -6,8 +6,10 @@ did that job through its general event machinery (an event object, a callbacks l
 priority per event, and importing it costs ~60 ms, a third of `osdag simulate`'s
 start). `Clock` keeps SimPy's ordering exactly — events by time, then in the order they
 were scheduled; an event's time is `now + delay` as SimPy adds it — so a run gives the
-same schedule, bit for bit (tests/test_clock.py drives the dry run on SimPy's own
-`Environment` through `SimPyClock` and compares on many random plans).
+same schedule, bit for bit: `SimPyClock` is the same interface on SimPy's own
+`Environment` (what the dry run ran on before), tests/test_clock.py compares the two
+on many random plans, and `OSDAG_CLOCK=simpy` (or `simulate(clock=SimPyClock)`) runs
+the dry run on SimPy.
 
     >>> c = Clock(); seen = []
     >>> c.schedule(2.0, "b"); c.schedule(1.0, "a"); c.schedule(2.0, "c")
@@ -76,3 +78,42 @@ class Paced(Clock):
                 time.sleep(min(wait, 0.25))
             self.now, _, value = heappop(queue)
             handler(value)
+
+
+class SimPyClock:
+    """The same clock on SimPy's `Environment`: each event a `timeout` whose one
+    callback hands its value on (the reference `Clock` is checked against)."""
+
+    def __init__(self) -> None:
+        import simpy
+
+        self.env = simpy.Environment()
+        self.handler: Callable[[Any], None] | None = None
+
+    @property
+    def now(self) -> float:
+        return self.env.now
+
+    def schedule(self, delay: float, value: Any) -> None:
+        ev = self.env.timeout(delay, value=value)
+        ev.callbacks.append(self._hand_on)
+
+    def _hand_on(self, ev) -> None:
+        self.handler(ev.value)  # type: ignore[misc]
+
+    def peek(self) -> float:
+        return self.env.peek()
+
+    def run(self, handler: Callable[[Any], None]) -> None:
+        self.handler = handler
+        self.env.run()
+
+    def resync(self) -> None:
+        """Nothing to do: not paced."""
+
+
+def default_clock() -> Callable[[], Any]:
+    """`Clock`, or `SimPyClock` when the environment says OSDAG_CLOCK=simpy."""
+    import os
+
+    return SimPyClock if os.environ.get("OSDAG_CLOCK", "").strip().lower() == "simpy" else Clock

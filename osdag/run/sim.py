@@ -29,7 +29,7 @@ from dataclasses import asdict, dataclass, field
 from typing import TYPE_CHECKING, Callable
 
 from osdag.core.dispatch import Dispatcher, Policy, Start
-from osdag.run.clock import Clock, Paced
+from osdag.run.clock import Clock, Paced, default_clock
 from osdag.core.schedule import Schedule, ScheduledTask
 from osdag.core.zones import ZoneBook
 from osdag.model import Plan
@@ -167,10 +167,10 @@ def simulate(
     `durations` (a `Timed`): each task's duration from that source instead of its skill
     model (before `perturb`), and its zone share; `extra["durations"]` says which
     model timed the run ("manifest" without). `clock` makes the event clock (default
-    `osdag.run.clock.Clock`, or `Paced` with `realtime`; tests/test_clock.py passes one
-    on SimPy's `Environment`).
+    `osdag.run.clock.Clock`, `SimPyClock` with OSDAG_CLOCK=simpy, `Paced` with
+    `realtime`); every one gives the same schedule (tests/test_clock.py).
     """
-    env = clock() if clock is not None else Clock() if realtime is None else Paced(realtime)
+    env = clock() if clock is not None else default_clock()() if realtime is None else Paced(realtime)
     d = Dispatcher(plan, make_policy(policy), check_preconditions=check_preconditions)
     rows: dict[int, ScheduledTask] = {}
     retried: list[ScheduledTask] = []
