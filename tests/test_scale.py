@@ -93,7 +93,11 @@ def test_a_fan_in_longer_than_a_line_is_read_and_a_text_that_long_is_refused(tmp
     assert max(map(len, path.read_text().splitlines())) > 1000
     plan = load_plan(path)
     assert len(plan.tasks) == 400 and len(plan.tasks[-1].dependencies) == 398
-    text = path.read_text().replace('"robot": "r', '"robot": "' + "r" * 1500, 1)
-    path.write_text(text)
-    with pytest.raises(OsdagError, match="a text is longer than 1,000 characters"):
-        load_plan(path)
+    fan = path.read_text()
+    escaped = fan.replace('"name": "', '"instruction": "say \\"go\\"", "name": "', 1)  # escapes: strings matched
+    path.write_text(escaped)
+    assert load_plan(path).instruction == 'say "go"'
+    for text in (fan, escaped):
+        path.write_text(text.replace('"robot": "r', '"robot": "' + "r" * 1500, 1))
+        with pytest.raises(OsdagError, match="a text is longer than 1,000 characters"):
+            load_plan(path)

@@ -56,6 +56,8 @@ from osdag.core.world import World, duration_of
 from osdag.errors import PlanError, Problem
 from osdag.model import Plan, Task
 
+_new_tuple = tuple.__new__  # a NamedTuple's own __new__ is a Python function: the hot path skips it
+
 __all__ = [
     "Start", "Blocked", "Policy", "ReadySet", "ByPriority", "PerRobotOrder", "OneAtATime",
     "DispatcherView", "Dispatcher",
@@ -220,7 +222,12 @@ class Dispatcher:
                                         f"{', '.join(robots) or 'no robots'})",
                                         line=t.line, task=t.id))
             deps = t.dependencies
-            out[t.id] = len({d for d in deps if d in tasks}) if deps else 0
+            if not deps:
+                out[t.id] = 0
+            elif len(deps) == 1:
+                out[t.id] = 1 if deps[0] in tasks else 0
+            else:
+                out[t.id] = len({d for d in deps if d in tasks})
         return out
 
     # -- who may do a task ------------------------------------------------------------
@@ -287,7 +294,7 @@ class Dispatcher:
 
     def _start(self, task: Task, robot: str, now: float) -> Start:
         dur = task.duration if task.duration is not None else self.expected_duration(task, robot)
-        s = Start(task, robot, now, dur)
+        s = _new_tuple(Start, (task, robot, now, dur))  # Start(task, robot, now, dur), at C speed
         self.running[task.id] = s
         self.free.discard(robot)
         self.world.handling[task.object] = robot

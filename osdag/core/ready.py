@@ -178,12 +178,19 @@ class ByPriority(ReadySet):
         done, running, failed = d.done, d.running, d.failed
         skipped = None
         task = None
+        skills = d._skills_of[robot]
+        # no precondition to check for any task of this run's skills that has none: only
+        # the skill (`_why_not`'s first test); the rest go through `_why_not`
+        checked = d._pre if d.check_preconditions and not d._pool_pre else None
         while heap:
             entry = heapq.heappop(heap)
             tid = entry[1]
             if tid in done or tid in running or (failed and (tid in failed or tid in d.cancelled)):
                 continue  # taken by another robot of its pool, or cancelled
             t = d.tasks[tid]
+            if checked is not None and t.action in skills and t.action not in checked:
+                task = t
+                break
             why = d._why_not(t, robot)
             if why is None:
                 task = t

@@ -30,7 +30,7 @@ from osdag.core.pools import listed
 from osdag.core.rollforward import RollForward, roll_forward
 from osdag.core.world import EFFECTS, PRECONDITIONS, VOCABULARY, distance, too_far
 from osdag.errors import Problem, short_id
-from osdag.model import Plan, Scene, Task
+from osdag.model import ANY, Plan, Scene, Task
 
 __all__ = ["validate", "roll_forward", "RollForward", "scene_problems", "handoff_problems", "goal_problems"]
 
@@ -132,6 +132,26 @@ def _scene_problems(plan: Plan) -> list[Problem]:
 
 def _task_problems(plan: Plan, t: Task, file: str | None, robots: dict, objects: set,
                    duplicated: frozenset = frozenset()) -> list[Problem]:
+    """What is wrong with task `t` on its own (names, skill, destination, dependencies)."""
+    robot = t.robot
+    if type(robot) is str and robot != ANY and (r := robots.get(robot)) is not None and t.action in r.skills \
+            and t.object in objects and (skill := plan.scene.skills.get(t.action)) is not None:
+        # the usual task, that every check below passes, told in one pass (a plan of
+        # 100,000 tasks): a task this does not clear goes through every check
+        dest = t.destination
+        if (dest != robot if dest in robots else (dest in objects and dest != t.object)) \
+                if skill.needs_destination else not dest:
+            tid, ids = t.id, plan.by_id
+            for d in t.dependencies:
+                if d == tid or d not in ids:
+                    break
+            else:
+                return []
+    return _each_check(plan, t, file, robots, objects, duplicated)
+
+
+def _each_check(plan: Plan, t: Task, file: str | None, robots: dict, objects: set,
+                duplicated: frozenset) -> list[Problem]:
     scene = plan.scene
 
     def p(msg: str, hint: str | None = None, code: str | None = None) -> Problem:
@@ -211,6 +231,8 @@ def handoff_problems(plan: Plan, rf: RollForward) -> list[Problem]:
     """Handoffs: each needs a declared point (unless the scene has `handoff_defaults`),
     and the next robot to take a handed-over object is the one it was handed to."""
     scene = plan.scene
+    if not any("release" in k.effects for k in scene.skills.values()):
+        return []  # nothing is handed over (nor put down): no task below could be named
     file = str(plan.source) if plan.source else None
     robots = set(scene.robot_ids)
     declared = {(h.giver, h.receiver) for h in scene.handoffs}
@@ -311,8 +333,9 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
     robots = {r.id: r for r in plan.scene.robots}
     objects = set(plan.scene.object_ids)
     bad: set[int] = set(duplicated)
+    dup = frozenset(duplicated)
     for t in plan.tasks:
-        found = _task_problems(plan, t, file, robots, objects, frozenset(duplicated))
+        found = _task_problems(plan, t, file, robots, objects, dup)
         out.extend(found)
         if found:
             bad.add(t.id)

@@ -354,6 +354,18 @@ def parse_yaml(text: str, file: str) -> Any:
 # -- JSON -------------------------------------------------------------------------------
 
 
+_DIGITS_AS_0 = bytes.maketrans(b"123456789", b"000000000")
+
+
+def _numbers_to_check(text: str) -> tuple[bool, bool]:
+    """Whether `text` may hold an integer past MAX_INT (a run of 16 digits) and a float
+    that overflows (a 3-digit exponent, or 300 digits), found with C string search over
+    the text with every digit made 0 (a regular expression takes 10× longer)."""
+    b = text.encode("utf-8", "surrogatepass").translate(_DIGITS_AS_0)
+    big_float = b"0" * 300 in b or any(e in b for e in (b"0e000", b"0E000", b"0e+000", b"0E+000"))
+    return b"0" * 16 in b, big_float
+
+
 def _json_int(s: str) -> int:
     if len(s) > 17 or abs(n := int(s)) > MAX_INT:
         raise _Refused(f"the integer {s[:24]}{'…' if len(s) > 24 else ''} is out of range "
@@ -429,8 +441,12 @@ def parse_json(text: str, file: str) -> Any:
     """Plain data from JSON text, under the rules of this module; OsdagError otherwise."""
     prescan_json(text, file)
     try:
-        data = json.loads(text, object_pairs_hook=_pairs, parse_int=_json_int,
-                          parse_float=_json_float, parse_constant=_json_constant)
+        # the number checks only where a number could fail them: an integer needs 16
+        # digits to pass MAX_INT, a float a 3-digit exponent or 300 digits to overflow
+        # (a plan of 100,000 tasks has neither: its numbers are read at C speed)
+        ints, floats = _numbers_to_check(text)
+        data = json.loads(text, object_pairs_hook=_pairs, parse_int=_json_int if ints else None,
+                          parse_float=_json_float if floats else None, parse_constant=_json_constant)
     except _DuplicateKey as e:  # the line of the key's second occurrence
         hits = re.finditer(re.escape(e.needle or "") + r"\s*:", text)
         second = next(hits, None) and next(hits, None)

@@ -431,27 +431,20 @@ def plan_from_data(
     if problems:
         raise OsdagError(problems)
     tasks = []
+    append = tasks.append
     for t in data["tasks"]:
-        line = getattr(t, "line", None)
-        bad = task_value_problems(t, file, line)
-        if bad:
-            problems += bad
-            continue
-        dur = t.get("duration")
-        dur = float(dur) if dur is not None else None
+        line = None if type(t) is dict else t.line  # a LineDict (YAML) knows its line; JSON's dicts do not
+        tid, deps, dur = t["id"], t["dependencies"], t.get("duration")
+        # what `task_value_problems` refuses, cleared in one test for the usual task
+        if not (type(tid) is int and (dur is None or (type(dur) is float or type(dur) is int)
+                                      and 0.0 <= dur <= MAX_SECONDS) and all(type(d) is int for d in deps)):
+            bad = task_value_problems(t, file, line)
+            if bad:
+                problems += bad
+                continue
         robot = t["robot"]
-        tasks.append(
-            Task(
-                t["id"],
-                tuple(robot) if isinstance(robot, list) else robot,
-                t["action"],
-                t["object"],
-                t.get("destination"),
-                tuple(t["dependencies"]),
-                dur,
-                line,
-            )
-        )
+        append(Task(tid, tuple(robot) if isinstance(robot, list) else robot, t["action"], t["object"],
+                    t.get("destination"), tuple(deps), float(dur) if dur is not None else None, line))
     if problems:
         raise OsdagError(with_task_lines(problems, src))
     if scene is None:

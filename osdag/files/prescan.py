@@ -123,9 +123,9 @@ _JSON_STRING = re.compile(r'"(?:[^"\\\n]+|\\.)*"')
 
 def long_json_string(text: str, limit: int | None = None) -> int | None:
     """The offset of a JSON string in `text` longer than `limit` characters (default
-    MAX_LINE_CHARS), or None. A cheap search for a long run after any quote first; only
-    when one is found are the strings themselves matched, from the start, to tell an
-    opening quote from a closing one (linear either way).
+    MAX_LINE_CHARS), or None. The gaps between quotes around each multiple of `limit`
+    first; only a text with escapes and a gap that long has its strings matched, from
+    the start, to tell an opening quote from a closing one (linear either way).
 
     >>> long_json_string('{"k": "' + "x" * 20 + '"}', 10), long_json_string('{"k": [' + "1, " * 9 + '1]}', 10)
     (6, None)
@@ -133,9 +133,19 @@ def long_json_string(text: str, limit: int | None = None) -> int | None:
     limit = limits.MAX_LINE_CHARS if limit is None else limit
     if len(text) <= limit:
         return None
-    # a run of more than `limit` characters after a quote, none of them a quote: where a
-    # long string would be (or the text after a string's closing quote)
-    if not re.search('"[^"\n]{%d}' % (limit + 1), text):
+    # a string that long spans a multiple of `limit` with no quote around it: only the
+    # gaps between quotes around each multiple are measured (C string search)
+    plain = "\\" not in text  # no escapes: a quote opens a string when an odd number lead to it
+    for i in range(limit, len(text), limit):
+        a = text.rfind('"', 0, i)
+        b = text.find('"', i)
+        b = len(text) if b < 0 else b  # (a string left open runs to the end)
+        if a >= 0 and b > a + limit + 1:
+            if not plain:
+                break  # escapes: match the strings themselves, below
+            if text.count('"', 0, a + 1) % 2 == 1 and text.find("\n", a, b) < 0:
+                return a
+    else:
         return None
     for m in _JSON_STRING.finditer(text):
         if m.end() - m.start() - 2 > limit:

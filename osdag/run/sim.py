@@ -178,13 +178,15 @@ def simulate(
     # Every instant is kept on a 1e-9 grid (`end` is rounded when a task starts), and
     # the dispatcher is told that grid value, never the clock's float sum now + delay,
     # which can miss it by one unit in the last place and split one instant into two.
+    complete, peek = d.complete, env.peek
+
     def on_done(value) -> None:
         s, end = value
-        why = outcome(s, end) if outcome is not None else None
+        why = None if outcome is None else outcome(s, end)
         if realtime is not None and outcome is not None:
             env.resync()  # waiting on the outcome (a person) is not simulated time
         if why is None:
-            d.complete(s.task.id, end)
+            complete(s.task.id, end)
         else:
             retry = d.attempts[s.task.id] <= max_retries
             d.fail(s.task.id, end, why, retry=retry)
@@ -194,28 +196,31 @@ def simulate(
                 retried.append(row)
         if feed is not None:
             feed.ended(s.task.id, end, "done" if why is None else rows[s.task.id].status, why)
-        if round(env.peek(), _GRID) > end:  # the last completion of this instant
+        if round(peek(), _GRID) > end:  # the last completion of this instant
             decide(end)
 
     zones = ZoneBook(plan, None if durations is None else durations.zones)
+    zoned = bool(zones.windows or zones.per_task)  # else every wait is 0: not asked
+    dispatch, attempts, schedule = d.dispatch, d.attempts, env.schedule
 
     def decide(now: float) -> None:
-        for s in d.dispatch(now):
+        for s in dispatch(now):
             if durations is not None:
                 s = durations.start(s)
             dur = s.duration if perturb is None else perturb(s)
             # as in physics, a robot that comes to a zone another robot works over waits
             # there, inside its task (`core.zones`)
-            wait = zones.wait(s.task, s.robot, d.world, now, dur)
-            end = round(now + wait + dur, _GRID)
-            rows[s.task.id] = ScheduledTask(
-                s.task.id, s.robot, now, end, attempts=d.attempts[s.task.id]
-            )
+            if zoned:
+                end = round(now + zones.wait(s.task, s.robot, d.world, now, dur) + dur, _GRID)
+            else:
+                end = round(now + dur, _GRID)
+            tid = s.task.id
+            rows[tid] = ScheduledTask(tid, s.robot, now, end, attempts=attempts[tid])
             if feed is not None:
-                feed.started(s, d.attempts[s.task.id], end)
+                feed.started(s, attempts[tid], end)
             if on_start is not None:
                 on_start(s)
-            env.schedule(max(0.0, end - env.now), (s, end))
+            schedule(max(0.0, end - env.now), (s, end))
         if feed is not None:
             feed.sync(d, now)
 

@@ -1,0 +1,59 @@
+"""The shortcuts validation takes at scale say what the full checks say.
+
+`validate._task_problems` clears the usual task in one pass and sends every other
+through `_each_check`; `handoff_problems` answers at once for a scene where no skill
+releases anything. Random tasks, valid and broken every way the checks know (unknown
+robot, pool, `any`, skill, object, destination missing or extra or a robot or itself,
+self- and missing dependencies, duplicated ids), must get the same problems both ways."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+
+from osdag.core import validate as v
+from osdag.core.rollforward import roll_forward
+from osdag.model import ANY, DurationModel, Plan, Robot, Scene, SceneObject, Skill, Task
+
+
+def scene() -> Scene:
+    robots = (Robot("a", "manipulator", (0.0, 0.0, 0.0), 5.0, ("pick", "place", "work")),
+              Robot("b", "manipulator", (1.0, 0.0, 0.0), 5.0, ("work",)))
+    objs = tuple(SceneObject(o, "cube", (0.2, 0.1 * i, 0.0)) for i, o in enumerate(("c1", "c2", "bowl")))
+    skills = {"pick": Skill("pick", False, DurationModel(1.0)), "place": Skill("place", True, DurationModel(1.0)),
+              "work": Skill("work", False, DurationModel(1.0))}
+    return Scene("s", robots, objs, skills)
+
+
+def random_task(rng: random.Random, tid: int, n: int) -> Task:
+    robot = rng.choice(["a", "b", "a", "b", "zz", ANY, ("a", "b"), ("a", "zz"), ""])
+    action = rng.choice(["pick", "place", "work", "work", "fly"])
+    obj = rng.choice(["c1", "c2", "bowl", "a", "nope"])
+    dest = rng.choice([None, None, "bowl", "c1", "a", "b", "nowhere", ""])
+    deps = tuple(rng.choice([tid, n + 5, *range(1, n + 1)]) for _ in range(rng.randint(0, 3)))
+    return Task(tid, robot, action, obj, dest, deps, 1.0)
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_the_one_pass_clears_only_tasks_every_check_clears(seed):
+    rng = random.Random(seed)
+    n = 40
+    tasks = tuple(random_task(rng, rng.randint(1, n) if rng.random() < 0.1 else i, n) for i in range(1, n + 1))
+    plan = Plan("p", scene(), tasks)
+    robots = {r.id: r for r in plan.scene.robots}
+    objects = set(plan.scene.object_ids)
+    ids = [t.id for t in tasks]
+    dup = frozenset(i for i in ids if ids.count(i) > 1)
+    cleared = 0
+    for t in tasks:
+        fast = v._task_problems(plan, t, "p.yaml", robots, objects, dup)
+        assert fast == v._each_check(plan, t, "p.yaml", robots, objects, dup), t
+        cleared += not fast
+    assert 0 < cleared < n  # both kinds were drawn
+
+
+def test_a_scene_where_nothing_is_released_has_no_handoff_problems_to_find():
+    tasks = tuple(Task(i, "a", "work", "c1", None, (i - 1,) if i > 1 else (), 1.0) for i in range(1, 6))
+    plan = Plan("p", scene(), tasks)
+    assert v.handoff_problems(plan, roll_forward(plan)) == []
