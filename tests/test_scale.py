@@ -61,7 +61,8 @@ def test_no_stage_grows_faster_than_n_log_n(tmp_path, shape, robots):
 
 def test_the_measure_catches_a_quadratic_path(tmp_path, monkeypatch):
     """With a roll-forward view rebuilt per lookup, as `handoff_problems` once had it,
-    validation's ratio is past the limit (validation alone is timed: the rest is as above)."""
+    validation's ratio is past the limit (validation alone is timed: the rest is as above;
+    the handoff shape, since a scene where nothing is handed over skips that pass)."""
     from osdag.core import rollforward
     from osdag.core.validate import validate
     from osdag.files.load import load_plan
@@ -71,7 +72,7 @@ def test_the_measure_catches_a_quadratic_path(tmp_path, monkeypatch):
     small, big = 400, 3200  # 8× as above: the quadratic path makes 3,200 take ~10 s alone
     t = {}
     for n, repeats in ((small, 2), (big, 1)):
-        plan = load_plan(scale.write_shape(tmp_path / f"q{n}", "random", n)[0])
+        plan = load_plan(scale.write_shape(tmp_path / f"q{n}", "handoff", n)[0])  # (cubes handed on)
         t[n] = math.inf
         for _ in range(repeats):
             t0 = time.process_time()

@@ -22,10 +22,13 @@ from __future__ import annotations
 
 import shutil
 from pathlib import Path
-from typing import Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Iterable, Mapping, Sequence
 
 from osdag.core.schedule import Schedule, ScheduledTask
 from osdag.errors import printable
+
+if TYPE_CHECKING:
+    from osdag.model import Task
 
 _EPS = 1e-6
 PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
@@ -73,6 +76,26 @@ def schedule_critical_path(s: Schedule, dependencies: Mapping[int, Sequence[int]
     return chain[::-1]
 
 
+class TaskLabels(Mapping):
+    """id → `action object` of each task, made when asked (a Gantt of 100,000 tasks
+    shows a few hundred)."""
+
+    def __init__(self, tasks: Mapping[int, "Task"]):
+        self.tasks = tasks
+
+    def __getitem__(self, tid: int) -> str:
+        return self.tasks[tid].label()
+
+    def __contains__(self, tid: object) -> bool:
+        return tid in self.tasks
+
+    def __iter__(self):
+        return iter(self.tasks)
+
+    def __len__(self) -> int:
+        return len(self.tasks)
+
+
 def _robot_order(s: Schedule, robots: Sequence[str] | None) -> list[str]:
     present = {t.robot for t in s.tasks} | {t.robot for t in s.retried}
     order = [r for r in (robots or ()) if r in present]
@@ -109,8 +132,6 @@ def terminal_gantt(
     order = _robot_order(s, robots)
     shown = {r: one_line(r) for r in order}
     name_w = max((len(x) for x in shown.values()), default=5)
-    if labels is not None:
-        labels = {k: one_line(v) for k, v in labels.items()}
     if width is None:
         cols = shutil.get_terminal_size((100, 24)).columns
         width = max(30, min(cols, 240) - name_w - 2)
@@ -133,8 +154,8 @@ def terminal_gantt(
             lane[a] = "#" if fill == "=" else "|"
             room = b - a - 1
             tid = str(t.id)
-            text = f"{tid} {labels[t.id]}" if labels and t.id in labels else tid
-            if room >= len(tid):
+            if room >= len(tid):  # (a label is made one line only for a bar it may go in)
+                text = f"{tid} {one_line(labels[t.id])}" if labels is not None and t.id in labels else tid
                 for j, ch in enumerate(_fit(text, room)):
                     lane[a + 1 + j] = ch
             else:

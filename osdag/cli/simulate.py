@@ -265,7 +265,7 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
         if csv_out is not None:
             write_output(schedule_csv(sched, p, crit), csv_out, inputs)
             written.append(f"CSV written to {csv_out}")
-    out = sched.to_json()
+    out = sched.to_json() if as_json or live is not None else {}  # (the text report does without it)
     out["critical_path"] = crit
     if dist is not None:
         out["monte_carlo"] = {"noise_pct": noise, "seed": seed, **dist.summary()}
@@ -356,9 +356,9 @@ def _monte_carlo(plan, policy, noise, runs, seed, quiet, faults=None, durations=
 
 
 def _save_gantt(plan, sched, crit, path: Path, inputs=()):
-    from osdag.analysis.report import save_gantt
+    from osdag.analysis.report import TaskLabels, save_gantt
 
-    return save_gantt([sched], path, labels={t.id: t.label() for t in plan.tasks},
+    return save_gantt([sched], path, labels=TaskLabels(plan.by_id),
                       critical=[crit], robots=list(plan.scene.robot_ids), inputs=inputs)
 
 
@@ -385,7 +385,7 @@ def _chain(ids: list[int], most: int = 40) -> str:
 
 def _print_schedule(plan, sched, crit, dist, noise, seed, faults=None) -> None:
     from osdag.core.graph import critical_path
-    from osdag.analysis.report import one_line, summary_rows, terminal_gantt
+    from osdag.analysis.report import TaskLabels, one_line, summary_rows, terminal_gantt
     from osdag.core.rollforward import roll_forward
 
     robots = list(plan.scene.robot_ids)
@@ -397,7 +397,7 @@ def _print_schedule(plan, sched, crit, dist, noise, seed, faults=None) -> None:
         note = sched.extra.get("durations_note")
         typer.echo(printable(f"durations: {model} ({WHAT.get(model, model)})" + (f"; {note}" if note else "")))
     typer.echo("")
-    typer.echo(terminal_gantt(sched, critical=crit, labels={t.id: t.label() for t in plan.tasks},
+    typer.echo(terminal_gantt(sched, critical=crit, labels=TaskLabels(plan.by_id),
                               robots=robots))
     typer.echo("")
     typer.echo(f"{'robot':<12} {'tasks':>5} {'busy':>8} {'idle':>8}")

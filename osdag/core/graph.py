@@ -31,16 +31,22 @@ def successors(tasks: Iterable[Task]) -> dict[int, list[int]]:
     return out
 
 
-def topological_order(tasks: Iterable[Task]) -> list[int]:
+def topological_order(tasks: Iterable[Task], succ: dict[int, list[int]] | None = None) -> list[int]:
     """Kahn's algorithm with a min-heap: always the smallest ready id first.
 
     This is the order FORMATS.md uses for the `fixed` and `sequential` policies. Tasks on
-    a cycle (or depending on one) are left out; `find_cycle` names it.
+    a cycle (or depending on one) are left out; `find_cycle` names it. `succ`: the
+    tasks' `successors`, when the caller has them.
     """
     tasks = list(tasks)
-    succ = successors(tasks)
-    ids = set(succ)
-    missing = {t.id: sum(1 for d in set(t.dependencies) if d in ids) for t in tasks}
+    return _kahn(tasks, successors(tasks) if succ is None else succ)
+
+
+def _kahn(tasks: list[Task], succ: dict[int, list[int]]) -> list[int]:
+    """`topological_order` given the tasks' `successors`."""
+    ids = succ
+    missing = {t.id: len({d for d in t.dependencies if d in ids}) if len(t.dependencies) > 1
+               else (1 if t.dependencies and t.dependencies[0] in ids else 0) for t in tasks}
     heap = [tid for tid, n in missing.items() if n == 0]
     heapq.heapify(heap)
     order = []
@@ -95,12 +101,16 @@ def find_cycle(tasks: Iterable[Task]) -> list[int] | None:
     return None
 
 
-def tails(tasks: Sequence[Task], durations: Mapping[int, float]) -> dict[int, float]:
-    """Longest path from each task to the end of the plan, its own duration included."""
-    succ = successors(tasks)
+def tails(tasks: Sequence[Task], durations: Mapping[int, float],
+          succ: dict[int, list[int]] | None = None) -> dict[int, float]:
+    """Longest path from each task to the end of the plan, its own duration included
+    (`succ`: the tasks' `successors`, when the caller has them)."""
+    tasks = list(tasks)
+    succ = successors(tasks) if succ is None else succ
     out: dict[int, float] = {}
-    for tid in reversed(topological_order(tasks)):
-        out[tid] = durations[tid] + max((out[s] for s in succ[tid]), default=0.0)
+    for tid in reversed(_kahn(tasks, succ)):
+        after = succ[tid]
+        out[tid] = durations[tid] + (max([out[s] for s in after]) if after else 0.0)
     return out
 
 
@@ -108,8 +118,8 @@ def critical_path(tasks: Sequence[Task], durations: Mapping[int, float]) -> list
     """The ids on one longest dependency chain, first to last (ties: smallest id)."""
     if not tasks:
         return []
-    tl = tails(tasks, durations)
     succ = successors(tasks)
+    tl = tails(tasks, durations, succ)
     by_id = {t.id: t for t in tasks}
     starts = [t.id for t in tasks if not any(d in by_id for d in t.dependencies)]
     node = min(starts, key=lambda i: (-tl[i], i))

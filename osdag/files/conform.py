@@ -59,6 +59,7 @@ class _Compiler:
         self.consts: dict[str, Any] = {"_equal": _equal, "re": re}
         self.names: dict[int, str] = {}
         self.defs: dict[str, str] = {}
+        self.tables: list[str] = []  # constants mapping a key to the name of its function
         self.count = 0
 
     def fresh(self) -> str:
@@ -130,12 +131,18 @@ class _Compiler:
 
     def _object(self, s: dict, emit) -> None:
         emit("if isinstance(v, dict):")
-        for k in s.get("required", ()):
+        required = list(s.get("required", ()))
+        if len(required) > 1:  # one set comparison at C speed
+            emit(f"    if not v.keys() >= {self.const(frozenset(required))}: return False")
+        for k in required if len(required) == 1 else ():
             emit(f"    if {k!r} not in v: return False")
         props = {k: self.function(sub) for k, sub in s.get("properties", {}).items()}
         pats = [(p, self.function(sub)) for p, sub in s.get("patternProperties", {}).items()]
         extra = s.get("additionalProperties", True)
         extra_f = self.function(extra) if isinstance(extra, dict) else None
+        if len(props) > 2 and not any(re.search(p, k) for p, _f in pats for k in props):
+            self._object_by_table(props, pats, extra, extra_f, emit)
+            return
         emit("    for k, x in v.items():")
         emit("        matched = False")
         first = True
@@ -156,6 +163,33 @@ class _Compiler:
             emit("        if not matched: return False")
         elif extra_f is not None:
             emit(f"        if not matched and not {extra_f}(x): return False")
+
+    def _object_by_table(self, props: dict, pats: list, extra, extra_f, emit) -> None:
+        """The property loop when no pattern matches a named property: each key's check
+        found in a table (one dict look-up, not a chain of comparisons); the patterns
+        and `additionalProperties` only for the keys it does not name."""
+        table = self.const(props)  # filled with the functions once they exist (see `source`)
+        self.tables.append(table)
+        emit("    for k, x in v.items():")
+        emit(f"        f = {table}.get(k)")
+        emit("        if f is not None:")
+        emit("            if not f(x): return False")
+        emit("            continue")
+        if pats:
+            emit("        matched = False")
+        for p, f in pats:
+            if _LITERAL_PREFIX.match(p):
+                test = f"k.startswith({p[1:]!r})"
+            else:
+                test = f"{self.const(re.compile(p))}.search(k) is not None"
+            emit(f"        if isinstance(k, str) and {test}:")
+            emit(f"            if not {f}(x): return False")
+            emit("            matched = True")
+        unmatched = "not matched" if pats else "True"
+        if extra is False:
+            emit(f"        if {unmatched}: return False")
+        elif extra_f is not None:
+            emit(f"        if {unmatched} and not {extra_f}(x): return False")
 
     def _array(self, s: dict, emit) -> None:
         emit("if isinstance(v, list):")
@@ -185,6 +219,8 @@ def compile_schema(schema: dict) -> tuple[Callable[[Any], bool], str]:
         source = "\n".join(c.lines)
         namespace = dict(c.consts)
         exec(compile(source, f"<osdag schema {schema.get('$id', '')}>", "exec"), namespace)
+        for t in c.tables:  # key → function name, now key → the function
+            namespace[t] = {k: namespace[f] for k, f in namespace[t].items()}
         hit = (schema, namespace[entry], source)
         _CACHE[id(schema)] = hit
     return hit[1], hit[2]

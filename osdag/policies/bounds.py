@@ -101,8 +101,8 @@ def estimate(plan: Plan, *, hands: bool = True, relax: bool = False) -> Instance
     scene = plan.scene
     robots = {r.id: r for r in scene.robots}
     tasks = plan.by_id
-    order = topological_order(plan.tasks)
     succ = successors(plan.tasks)
+    order = topological_order(plan.tasks, succ)
     preds = {t.id: tuple(dict.fromkeys(d for d in t.dependencies if d in tasks)) for t in plan.tasks}
     inst = Instance(order, tasks, tuple(robots), {}, {}, succ, preds)
     skills = scene.skills
