@@ -59,7 +59,8 @@ class _Compiler:
         self.consts: dict[str, Any] = {"_equal": _equal, "re": re}
         self.names: dict[int, str] = {}
         self.defs: dict[str, str] = {}
-        self.tables: list[str] = []  # constants mapping a key to the name of its function
+        self.tables: list[str] = []
+        self.bodies: dict[tuple[str, ...], str] = {}  # a function's body → its name  # constants mapping a key to the name of its function
         self.count = 0
 
     def fresh(self) -> str:
@@ -82,6 +83,7 @@ class _Compiler:
 
     def function(self, s: dict, name: str | None = None) -> str:
         """Emit `def NAME(v)` for subschema `s`; return NAME."""
+        explicit = name is not None  # the entry point and each $def keep their own name
         if name is None:
             if id(s) in self.names:
                 return self.names[id(s)]
@@ -123,6 +125,12 @@ class _Compiler:
         if "anyOf" in s:
             subs = [self.function(x) for x in s["anyOf"]]
             emit(f"if not ({' or '.join(f'{f}(v)' for f in subs)}): return False")
+        if not explicit:  # a subschema that checks what another does shares its function
+            same = self.bodies.get(tuple(body))
+            if same is not None:
+                self.names[id(s)] = same
+                return same
+            self.bodies[tuple(body)] = name
         self.lines.append(f"def {name}(v):")
         self.lines.extend("    " + b for b in body)
         self.lines.append("    return True")
