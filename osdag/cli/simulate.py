@@ -384,6 +384,13 @@ def _chain(ids: list[int], most: int = 40) -> str:
 
 
 def _print_schedule(plan, sched, crit, dist, noise, seed, faults=None) -> None:
+    from osdag.files.bulk import gc_paused
+
+    with gc_paused():  # (a table of 100,000 tasks: see osdag.files.bulk)
+        _print_tables(plan, sched, crit, dist, noise, seed, faults)
+
+
+def _print_tables(plan, sched, crit, dist, noise, seed, faults=None) -> None:
     from osdag.core.graph import critical_path
     from osdag.analysis.report import TaskLabels, one_line, summary_rows, terminal_gantt
     from osdag.core.rollforward import roll_forward

@@ -30,6 +30,7 @@ from osdag.core.pools import listed
 from osdag.core.rollforward import RollForward, roll_forward
 from osdag.core.world import EFFECTS, PRECONDITIONS, VOCABULARY, distance, too_far
 from osdag.errors import Problem, short_id
+from osdag.files.bulk import paused_gc
 from osdag.model import ANY, Plan, Scene, Task
 
 __all__ = ["validate", "roll_forward", "RollForward", "scene_problems", "handoff_problems", "goal_problems"]
@@ -285,6 +286,7 @@ def goal_problems(plan: Plan, rf: RollForward) -> list[Problem]:
             for why in rf.world.unmet_goals()]
 
 
+@paused_gc
 def validate(plan: Plan, *, goal: bool = False) -> list[Problem]:
     """Every problem found in the plan; an empty list means it is valid.
 

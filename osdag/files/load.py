@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from osdag.errors import FileError as OsdagError, Problem  # every error raised here is a FileError
+from osdag.files.bulk import paused_gc
 from osdag.files.conform import compile_schema
 from osdag.files.document import (  # noqa: F401  (re-exported: the loader's public names)
     EXTENSIONS,
@@ -470,6 +471,7 @@ def plan_from_data(
     )
 
 
+@paused_gc
 def load_plan(path: Path | str, *, scene: Scene | None = None, allow_outside: bool = False) -> Plan:
     """Read a plan file and the scene (and manifests) it names.
 

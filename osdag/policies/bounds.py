@@ -39,6 +39,7 @@ from osdag.core.graph import successors, topological_order
 from osdag.core.pools import capable, preconditions_for
 from osdag.core.rollforward import roll_forward
 from osdag.errors import PlanError, Problem
+from osdag.files.bulk import paused_gc
 from osdag.model import Plan, Task, toy_plan
 
 __all__ = ["Instance", "estimate", "durations", "lower_bounds", "best_bound", "gap",
@@ -293,6 +294,7 @@ def gap(makespan: float, plan: Plan, bound: float | None = None) -> tuple[float,
     return lb, (makespan - lb) / lb
 
 
+@paused_gc
 def attach_gap(sched, plan: Plan) -> None:
     """Put into a finished schedule's `extra` the best lower bound on `plan` (or the one
     the policy proved, when higher: `optimal`'s) as `lower_bound`, and the makespan's

@@ -29,11 +29,12 @@ from dataclasses import asdict, dataclass, field
 from typing import TYPE_CHECKING, Callable
 
 from osdag.core.dispatch import Dispatcher, Policy, Start
-from osdag.run.clock import Clock, Paced, default_clock
 from osdag.core.schedule import Schedule, ScheduledTask
 from osdag.core.zones import ZoneBook
+from osdag.files.bulk import gc_paused
 from osdag.model import Plan
 from osdag.policies.registry import make_policy
+from osdag.run.clock import Clock, Paced, default_clock
 
 if TYPE_CHECKING:
     import random
@@ -170,72 +171,75 @@ def simulate(
     `osdag.run.clock.Clock`, `SimPyClock` with OSDAG_CLOCK=simpy, `Paced` with
     `realtime`); every one gives the same schedule (tests/test_clock.py).
     """
-    env = clock() if clock is not None else default_clock()() if realtime is None else Paced(realtime)
-    d = Dispatcher(plan, make_policy(policy), check_preconditions=check_preconditions)
-    rows: dict[int, ScheduledTask] = {}
-    retried: list[ScheduledTask] = []
+    # the collector paused for the run (`osdag.files.bulk`), unless a live run, which
+    # may wait on a person for minutes
+    with gc_paused(realtime is None):
+        env = clock() if clock is not None else default_clock()() if realtime is None else Paced(realtime)
+        d = Dispatcher(plan, make_policy(policy), check_preconditions=check_preconditions)
+        rows: dict[int, ScheduledTask] = {}
+        retried: list[ScheduledTask] = []
 
-    # Every instant is kept on a 1e-9 grid (`end` is rounded when a task starts), and
-    # the dispatcher is told that grid value, never the clock's float sum now + delay,
-    # which can miss it by one unit in the last place and split one instant into two.
-    complete, peek = d.complete, env.peek
+        # Every instant is kept on a 1e-9 grid (`end` is rounded when a task starts), and
+        # the dispatcher is told that grid value, never the clock's float sum now + delay,
+        # which can miss it by one unit in the last place and split one instant into two.
+        complete, peek = d.complete, env.peek
 
-    def on_done(value) -> None:
-        s, end = value
-        why = None if outcome is None else outcome(s, end)
-        if realtime is not None and outcome is not None:
-            env.resync()  # waiting on the outcome (a person) is not simulated time
-        if why is None:
-            complete(s.task.id, end)
-        else:
-            retry = d.attempts[s.task.id] <= max_retries
-            d.fail(s.task.id, end, why, retry=retry)
-            row = rows[s.task.id]
-            row.status, row.note = ("retried" if retry else "failed"), why
-            if retry:
-                retried.append(row)
-        if feed is not None:
-            feed.ended(s.task.id, end, "done" if why is None else rows[s.task.id].status, why)
-        if round(peek(), _GRID) > end:  # the last completion of this instant
-            decide(end)
-
-    zones = ZoneBook(plan, None if durations is None else durations.zones)
-    zoned = bool(zones.windows or zones.per_task)  # else every wait is 0: not asked
-    dispatch, attempts, schedule = d.dispatch, d.attempts, env.schedule
-
-    def decide(now: float) -> None:
-        for s in dispatch(now):
-            if durations is not None:
-                s = durations.start(s)
-            dur = s.duration if perturb is None else perturb(s)
-            # as in physics, a robot that comes to a zone another robot works over waits
-            # there, inside its task (`core.zones`)
-            if zoned:
-                end = round(now + zones.wait(s.task, s.robot, d.world, now, dur) + dur, _GRID)
+        def on_done(value) -> None:
+            s, end = value
+            why = None if outcome is None else outcome(s, end)
+            if realtime is not None and outcome is not None:
+                env.resync()  # waiting on the outcome (a person) is not simulated time
+            if why is None:
+                complete(s.task.id, end)
             else:
-                end = round(now + dur, _GRID)
-            tid = s.task.id
-            rows[tid] = ScheduledTask(tid, s.robot, now, end, attempts=attempts[tid])
+                retry = d.attempts[s.task.id] <= max_retries
+                d.fail(s.task.id, end, why, retry=retry)
+                row = rows[s.task.id]
+                row.status, row.note = ("retried" if retry else "failed"), why
+                if retry:
+                    retried.append(row)
             if feed is not None:
-                feed.started(s, attempts[tid], end)
-            if on_start is not None:
-                on_start(s)
-            schedule(max(0.0, end - env.now), (s, end))
-        if feed is not None:
-            feed.sync(d, now)
+                feed.ended(s.task.id, end, "done" if why is None else rows[s.task.id].status, why)
+            if round(peek(), _GRID) > end:  # the last completion of this instant
+                decide(end)
 
-    decide(0.0)
-    env.run(on_done)
-    sched = Schedule(plan.name, d.policy.name, sorted(rows.values(), key=lambda t: t.id))
-    sched.retried = retried
-    if not d.all_done:
-        sched.blocked = [{"id": b.task.id, "reason": b.reason} for b in d.blocked()]
-    sched.unmet_goals = d.world.unmet_goals()
-    sched.extra["durations"] = "manifest" if durations is None else durations.model
-    finish = getattr(d.policy, "finish", None)  # e.g. `optimal` adds its proven bound
-    if finish is not None:
-        finish(sched)
-    return sched
+        zones = ZoneBook(plan, None if durations is None else durations.zones)
+        zoned = bool(zones.windows or zones.per_task)  # else every wait is 0: not asked
+        dispatch, attempts, schedule = d.dispatch, d.attempts, env.schedule
+
+        def decide(now: float) -> None:
+            for s in dispatch(now):
+                if durations is not None:
+                    s = durations.start(s)
+                dur = s.duration if perturb is None else perturb(s)
+                # as in physics, a robot that comes to a zone another robot works over waits
+                # there, inside its task (`core.zones`)
+                if zoned:
+                    end = round(now + zones.wait(s.task, s.robot, d.world, now, dur) + dur, _GRID)
+                else:
+                    end = round(now + dur, _GRID)
+                tid = s.task.id
+                rows[tid] = ScheduledTask(tid, s.robot, now, end, attempts=attempts[tid])
+                if feed is not None:
+                    feed.started(s, attempts[tid], end)
+                if on_start is not None:
+                    on_start(s)
+                schedule(max(0.0, end - env.now), (s, end))
+            if feed is not None:
+                feed.sync(d, now)
+
+        decide(0.0)
+        env.run(on_done)
+        sched = Schedule(plan.name, d.policy.name, sorted(rows.values(), key=lambda t: t.id))
+        sched.retried = retried
+        if not d.all_done:
+            sched.blocked = [{"id": b.task.id, "reason": b.reason} for b in d.blocked()]
+        sched.unmet_goals = d.world.unmet_goals()
+        sched.extra["durations"] = "manifest" if durations is None else durations.model
+        finish = getattr(d.policy, "finish", None)  # e.g. `optimal` adds its proven bound
+        if finish is not None:
+            finish(sched)
+        return sched
 
 
 @dataclass(frozen=True)
