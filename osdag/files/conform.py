@@ -159,18 +159,7 @@ class _Compiler:
             emit(f"            if not {f}(x): return False")
             emit("            matched = True")
             first = False
-        for p, f in pats:
-            if _LITERAL_PREFIX.match(p):
-                test = f"k.startswith({p[1:]!r})"
-            else:
-                test = f"{self.const(re.compile(p))}.search(k) is not None"
-            emit(f"        if isinstance(k, str) and {test}:")
-            emit(f"            if not {f}(x): return False")
-            emit("            matched = True")
-        if extra is False:
-            emit("        if not matched: return False")
-        elif extra_f is not None:
-            emit(f"        if not matched and not {extra_f}(x): return False")
+        self._unnamed_keys(pats, extra, extra_f, emit)
 
     def _object_by_table(self, props: dict, pats: list, extra, extra_f, emit) -> None:
         """The property loop when no pattern matches a named property: each key's check
@@ -185,6 +174,11 @@ class _Compiler:
         emit("            continue")
         if pats:
             emit("        matched = False")
+        self._unnamed_keys(pats, extra, extra_f, emit, "not matched" if pats else "True")
+
+    def _unnamed_keys(self, pats: list, extra, extra_f, emit, unmatched: str = "not matched") -> None:
+        """Inside the property loop: `patternProperties`, then `additionalProperties`
+        for a key `unmatched` (an expression) says nothing checked."""
         for p, f in pats:
             if _LITERAL_PREFIX.match(p):
                 test = f"k.startswith({p[1:]!r})"
@@ -193,7 +187,6 @@ class _Compiler:
             emit(f"        if isinstance(k, str) and {test}:")
             emit(f"            if not {f}(x): return False")
             emit("            matched = True")
-        unmatched = "not matched" if pats else "True"
         if extra is False:
             emit(f"        if {unmatched}: return False")
         elif extra_f is not None:
