@@ -61,7 +61,8 @@ def test_no_stage_grows_faster_than_n_log_n(tmp_path, shape, robots):
 
 def test_the_measure_catches_a_quadratic_path(tmp_path, monkeypatch):
     """With a roll-forward view rebuilt per lookup, as `handoff_problems` once had it,
-    validation's ratio is past the limit (validation alone is timed: the rest is as above)."""
+    validation's ratio is past the limit (validation alone is timed: the rest is as above;
+    the handoff shape, since a scene where nothing is handed over skips that pass)."""
     from osdag.core import rollforward
     from osdag.core.validate import validate
     from osdag.files.load import load_plan
@@ -71,10 +72,33 @@ def test_the_measure_catches_a_quadratic_path(tmp_path, monkeypatch):
     small, big = 400, 3200  # 8× as above: the quadratic path makes 3,200 take ~10 s alone
     t = {}
     for n, repeats in ((small, 2), (big, 1)):
-        plan = load_plan(scale.write_shape(tmp_path / f"q{n}", "random", n)[0])
+        plan = load_plan(scale.write_shape(tmp_path / f"q{n}", "handoff", n)[0])  # (cubes handed on)
         t[n] = math.inf
         for _ in range(repeats):
             t0 = time.process_time()
             validate(plan)
             t[n] = min(t[n], time.process_time() - t0)
     assert t[big] / t[small] > FACTOR * big * math.log(big) / (small * math.log(small)), t
+
+
+def test_a_fan_in_longer_than_a_line_is_read_and_a_text_that_long_is_refused(tmp_path, monkeypatch):
+    """The fan shape's last task lists every other task: on one line of JSON that list
+    passes MAX_LINE_CHARS at 100k tasks. Only a string that long is refused (the check
+    once took the run after a key's closing quote for a string)."""
+    from osdag.errors import OsdagError
+    from osdag.files import limits
+    from osdag.files.load import load_plan
+
+    monkeypatch.setattr(limits, "MAX_LINE_CHARS", 1000)
+    path, _ = scale.write_shape(tmp_path, "fan", 400)  # the last task's list: ~2,000 characters
+    assert max(map(len, path.read_text().splitlines())) > 1000
+    plan = load_plan(path)
+    assert len(plan.tasks) == 400 and len(plan.tasks[-1].dependencies) == 398
+    fan = path.read_text()
+    escaped = fan.replace('"name": "', '"instruction": "say \\"go\\"", "name": "', 1)  # escapes: strings matched
+    path.write_text(escaped)
+    assert load_plan(path).instruction == 'say "go"'
+    for text in (fan, escaped):
+        path.write_text(text.replace('"robot": "r', '"robot": "' + "r" * 1500, 1))
+        with pytest.raises(OsdagError, match="a text is longer than 1,000 characters"):
+            load_plan(path)

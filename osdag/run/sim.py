@@ -1,10 +1,12 @@
-"""The dry run: the dispatcher driven by a SimPy discrete-event clock.
+"""The dry run: the dispatcher driven by a discrete-event clock.
 
-Each started task is one SimPy timeout of its duration (the task's `duration`, or its
+Each started task is one timed event of its duration (the task's `duration`, or its
 skill's model × the robot's speed, optionally with noise). When the last event of an
 instant has been processed — so every task finishing at t has been reported — the
 dispatcher is asked what starts at t. No process per robot and no polling: the cost is
-one SimPy event per task. A skill whose model has `zone` works over a zone one robot
+one event per task. The clock (`osdag.run.clock`) orders events as SimPy's
+`Environment` does, which this module drove until it was found to be a third of
+`osdag simulate`'s start-up and half of its dry run's time. A skill whose model has `zone` works over a zone one robot
 at a time (`core.zones`), for the share of its duration the model gives: a task
 that comes to its zone while another robot's task holds it waits inside the task, as
 the arm does in physics, and ends that much later.
@@ -23,16 +25,19 @@ schedule's `extra["durations"]` names the model that timed the run.
 
 from __future__ import annotations
 
-import random
-import statistics
 from dataclasses import asdict, dataclass, field
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 from osdag.core.dispatch import Dispatcher, Policy, Start
 from osdag.core.schedule import Schedule, ScheduledTask
 from osdag.core.zones import ZoneBook
+from osdag.files.bulk import gc_paused
 from osdag.model import Plan
 from osdag.policies.registry import make_policy
+from osdag.run.clock import Clock, Paced, default_clock
+
+if TYPE_CHECKING:
+    import random
 
 # End times are rounded to this grid so that tasks finishing "at the same time" by
 # different sums of floats really do finish at the same instant.
@@ -166,9 +171,10 @@ def simulate(
     feed=None,
     realtime: float | None = None,
     durations: Timed | None = None,
+    clock: Callable[[], Clock] | None = None,
 ) -> Schedule:
-    """Run `plan` under `policy` (a name or a `Policy`) on a SimPy clock; return the
-    schedule it gives.
+    """Run `plan` under `policy` (a name or a `Policy`) on a discrete-event clock;
+    return the schedule it gives.
 
     `outcome(start, now)` may judge each task as it ends: None for done, else the
     reason it failed (a person answering at a terminal, an injected fault). A failed
@@ -180,96 +186,79 @@ def simulate(
     (None: as fast as it goes); time spent waiting on `outcome` (a person) does not count.
     `durations` (a `Timed`): each task's duration from that source instead of its skill
     model (before `perturb`), and its zone share; `extra["durations"]` says which
-    model timed the run ("manifest" without).
+    model timed the run ("manifest" without). `clock` makes the event clock (default
+    `osdag.run.clock.Clock`, `SimPyClock` with OSDAG_CLOCK=simpy, `Paced` with
+    `realtime`); every one gives the same schedule (tests/test_clock.py).
     """
-    import simpy
+    # the collector paused for the run (`osdag.files.bulk`), unless a live run, which
+    # may wait on a person for minutes
+    with gc_paused(realtime is None):
+        env = clock() if clock is not None else default_clock()() if realtime is None else Paced(realtime)
+        d = Dispatcher(plan, make_policy(policy), check_preconditions=check_preconditions)
+        rows: dict[int, ScheduledTask] = {}
+        retried: list[ScheduledTask] = []
 
-    env = simpy.Environment() if realtime is None else _paced(simpy, realtime)
-    d = Dispatcher(plan, make_policy(policy), check_preconditions=check_preconditions)
-    rows: dict[int, ScheduledTask] = {}
-    retried: list[ScheduledTask] = []
+        # Every instant is kept on a 1e-9 grid (`end` is rounded when a task starts), and
+        # the dispatcher is told that grid value, never the clock's float sum now + delay,
+        # which can miss it by one unit in the last place and split one instant into two.
+        complete, peek = d.complete, env.peek
 
-    # Every instant is kept on a 1e-9 grid (`end` is rounded when a task starts), and
-    # the dispatcher is told that grid value, never SimPy's float sum now + delay, which
-    # can miss it by one unit in the last place and split one instant into two.
-    def on_done(ev) -> None:
-        s, end = ev.value
-        why = outcome(s, end) if outcome is not None else None
-        if realtime is not None and outcome is not None:
-            env.resync()  # waiting on the outcome (a person) is not simulated time
-        if why is None:
-            d.complete(s.task.id, end)
-        else:
-            retry = d.attempts[s.task.id] <= max_retries
-            d.fail(s.task.id, end, why, retry=retry)
-            row = rows[s.task.id]
-            row.status, row.note = ("retried" if retry else "failed"), why
-            if retry:
-                retried.append(row)
-        if feed is not None:
-            feed.ended(s.task.id, end, "done" if why is None else rows[s.task.id].status, why)
-        if round(env.peek(), _GRID) > end:  # the last completion of this instant
-            decide(end)
-
-    zones = ZoneBook(plan, None if durations is None else durations.zones)
-
-    def decide(now: float) -> None:
-        for s in d.dispatch(now):
-            if durations is not None:
-                s = durations.start(s)
-            dur = s.duration if perturb is None else perturb(s)
-            # as in physics, a robot that comes to a zone another robot works over waits
-            # there, inside its task (`core.zones`)
-            wait = zones.wait(s.task, s.robot, d.world, now, dur)
-            end = round(now + wait + dur, _GRID)
-            rows[s.task.id] = ScheduledTask(
-                s.task.id, s.robot, now, end, attempts=d.attempts[s.task.id]
-            )
+        def on_done(value) -> None:
+            s, end = value
+            why = None if outcome is None else outcome(s, end)
+            if realtime is not None and outcome is not None:
+                env.resync()  # waiting on the outcome (a person) is not simulated time
+            if why is None:
+                complete(s.task.id, end)
+            else:
+                retry = d.attempts[s.task.id] <= max_retries
+                d.fail(s.task.id, end, why, retry=retry)
+                row = rows[s.task.id]
+                row.status, row.note = ("retried" if retry else "failed"), why
+                if retry:
+                    retried.append(row)
             if feed is not None:
-                feed.started(s, d.attempts[s.task.id], end)
-            if on_start is not None:
-                on_start(s)
-            ev = env.timeout(max(0.0, end - env.now), value=(s, end))
-            ev.callbacks.append(on_done)
-        if feed is not None:
-            feed.sync(d, now)
+                feed.ended(s.task.id, end, "done" if why is None else rows[s.task.id].status, why)
+            if round(peek(), _GRID) > end:  # the last completion of this instant
+                decide(end)
 
-    decide(0.0)
-    env.run()
-    sched = Schedule(plan.name, d.policy.name, sorted(rows.values(), key=lambda t: t.id))
-    sched.retried = retried
-    if not d.all_done:
-        sched.blocked = [{"id": b.task.id, "reason": b.reason} for b in d.blocked()]
-    sched.unmet_goals = d.world.unmet_goals()
-    sched.extra["durations"] = "manifest" if durations is None else durations.model
-    finish = getattr(d.policy, "finish", None)  # e.g. `optimal` adds its proven bound
-    if finish is not None:
-        finish(sched)
-    return sched
+        zones = ZoneBook(plan, None if durations is None else durations.zones)
+        zoned = bool(zones.windows or zones.per_task)  # else every wait is 0: not asked
+        dispatch, attempts, schedule = d.dispatch, d.attempts, env.schedule
 
+        def decide(now: float) -> None:
+            for s in dispatch(now):
+                if durations is not None:
+                    s = durations.start(s)
+                dur = s.duration if perturb is None else perturb(s)
+                # as in physics, a robot that comes to a zone another robot works over waits
+                # there, inside its task (`core.zones`)
+                if zoned:
+                    end = round(now + zones.wait(s.task, s.robot, d.world, now, dur) + dur, _GRID)
+                else:
+                    end = round(now + dur, _GRID)
+                tid = s.task.id
+                rows[tid] = ScheduledTask(tid, s.robot, now, end, attempts=attempts[tid])
+                if feed is not None:
+                    feed.started(s, attempts[tid], end)
+                if on_start is not None:
+                    on_start(s)
+                schedule(max(0.0, end - env.now), (s, end))
+            if feed is not None:
+                feed.sync(d, now)
 
-def _paced(simpy, speed: float):
-    """A SimPy environment that steps no faster than `speed` simulated s per wall s."""
-    import time
-
-    class Paced(simpy.Environment):
-        def __init__(self) -> None:
-            super().__init__()
-            self.resync()
-
-        def resync(self) -> None:
-            """From now on, pace from this instant (time spent outside the clock is lost)."""
-            self.origin = (self.now, time.monotonic())
-
-        def step(self) -> None:
-            t = self.peek()
-            if t != float("inf"):
-                due = self.origin[1] + (t - self.origin[0]) / speed
-                while (wait := due - time.monotonic()) > 0:
-                    time.sleep(min(wait, 0.25))
-            super().step()
-
-    return Paced()
+        decide(0.0)
+        env.run(on_done)
+        sched = Schedule(plan.name, d.policy.name, sorted(rows.values(), key=lambda t: t.id))
+        sched.retried = retried
+        if not d.all_done:
+            sched.blocked = [{"id": b.task.id, "reason": b.reason} for b in d.blocked()]
+        sched.unmet_goals = d.world.unmet_goals()
+        sched.extra["durations"] = "manifest" if durations is None else durations.model
+        finish = getattr(d.policy, "finish", None)  # e.g. `optimal` adds its proven bound
+        if finish is not None:
+            finish(sched)
+        return sched
 
 
 @dataclass(frozen=True)
@@ -391,6 +380,8 @@ def monte_carlo(
 
     `workers` > 1: the runs go to that many local processes in blocks, through the sweep
     engine's pool (`osdag.run.blocks`), with the same draws, so the same numbers."""
+    import statistics
+
     if workers > 1:
         from osdag.run.blocks import block_runs
 
