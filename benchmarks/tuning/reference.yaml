@@ -1,0 +1,14 @@
+category: reference
+cases:
+  - {id: t-rf1, split: dev, scene: ../../examples/scenes/task1.yaml, instruction: "Put the red cube in the blue bowl and everything else in the green bowl.", judge: {goal: [{object: red_cube, in: blue_bowl}, {object: blue_cube, in: green_bowl}, {object: green_cube, in: green_bowl}, {object: yellow_cube, in: green_bowl}]}}
+  - {id: t-rf2, split: dev, scene: ../../examples/scenes/task1.yaml, instruction: "Put the red and blue cubes into each other's bowls.", judge: {goal: [{object: red_cube, in: blue_bowl}, {object: blue_cube, in: red_bowl}]}}
+  - {id: t-rf3, split: dev, scene: ../../examples/scenes/task1.yaml, instruction: "The cube which is green goes into the bowl which is red.", judge: {goal: [{object: green_cube, in: red_bowl}]}}
+  - {id: t-rf4, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Take the apple and put it in the box.", judge: {goal: [{object: apple, in: box}]}}
+  - {id: t-rf5, split: dev, scene: ../../examples/scenes/task1.yaml, instruction: "Put the yellow cube in the green bowl and the remaining cubes in the red bowl.", judge: {goal: [{object: yellow_cube, in: green_bowl}, {object: red_cube, in: red_bowl}, {object: blue_cube, in: red_bowl}, {object: green_cube, in: red_bowl}]}}
+  - {id: t-rf6, split: dev, scene: ../../examples/scenes/task1.yaml, instruction: "Swap the places of the green and yellow cubes' bowls... no, just put the green cube in the yellow bowl and vice versa.", judge: {goal: [{object: green_cube, in: yellow_bowl}, {object: yellow_cube, in: green_bowl}]}}
+  - {id: t-rf7, split: dev, scene: ../../examples/scenes/task1.yaml, instruction: "Pick up the blue cube and drop it in the yellow bowl.", judge: {goal: [{object: blue_cube, in: yellow_bowl}]}}
+  - {id: t-rf8, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Grab the banana and the cup, and put both in the box.", judge: {goal: [{object: banana, in: box}, {object: cup, in: box}]}}
+  - {id: t-rf9, split: dev, scene: ../../examples/scenes/task1.yaml, instruction: "Put the red cube and the blue cube in the green bowl and leave the others.", judge: {goal: [{object: red_cube, in: green_bowl}, {object: blue_cube, in: green_bowl}]}}
+  - {id: t-rf10, split: dev, scene: ../../examples/scenes/task1.yaml, instruction: "Put the cube nearest to the blue bowl in the red bowl.", judge: {goal: [{object: blue_cube, in: red_bowl}]}}
+  - {id: t-rf11, split: dev, scene: ../../examples/scenes/task1.yaml, instruction: "Put both the green and the yellow cube in the blue bowl.", judge: {goal: [{object: green_cube, in: blue_bowl}, {object: yellow_cube, in: blue_bowl}]}}
+  - {id: t-rf12, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "The apple, the banana and the cup: put them all in the box.", judge: {goal: [{object: apple, in: box}, {object: banana, in: box}, {object: cup, in: box}]}}
