@@ -77,8 +77,8 @@ def answers_for(i):
 
 # the read method asks the model only what the words leave open: these do
 OPEN = [
-    (3, "Put the fruit into the drawer."),
-    (4, "Put the fruit in the box and leave the cup."),
+    (3, "Put the groceries into the drawer."),
+    (4, "Put the groceries in the box and leave the cup."),
 ]
 
 

@@ -142,25 +142,36 @@ class FakeScorer(Backend):
         return [(-1.0 if any(f in prefix for f in fruit) else -8.0) - 0.01 * len(o) for o in options]
 
 
-def test_eval_replays_a_recorded_model(tmp_path, cases):
+def test_eval_replays_a_recorded_model(tmp_path):
+    # "the groceries" is a word the reader does not know (no kind, no category): the
+    # model is asked about each candidate of the desk scene, and its answers recorded
+    bench = tmp_path / "bench"
+    bench.mkdir()
+    desk = ROOT / "benchmarks/instructions/scenes/desk.yaml"
+    (bench / "subset.yaml").write_text(
+        "category: subset\ncases:\n"
+        f"  - {{id: g1, split: dev, scene: '{desk}', instruction: Put the groceries into the basket.,\n"
+        "     judge: {goal: [{object: apple, in: basket}, {object: banana, in: basket}]}}\n"
+        f"  - {{id: g2, split: dev, scene: '{desk}', instruction: Put only the green cube into the basket.,\n"
+        "     judge: {goal: [{object: green_cube, in: basket}]}}\n")
+    few = load_cases(bench)
     rec = tmp_path / "scores.jsonl"
-    few = [case(cases, i) for i in ("subset-d3", "subset-d1")]  # "the fruit" asks the model
     be = FakeScorer("fake-1", record=rec)
     trs = evaluate(few, ["model"], lambda t: be)
     assert [t.success for t in trs] == [True, True]
     assert rec.read_text().count('"scores"') == 12  # one question per candidate in desk
-    r = CliRunner().invoke(app, ["eval", "--split", "dev", "--category", "subset", "-p", "model,reader",
+    r = CliRunner().invoke(app, ["eval", "--bench", str(bench), "--split", "dev", "-p", "model,reader",
                                  "-b", "replay", "--replay", str(rec), "--no-paper", "--json"],
                            env={"OSDAG_LLM_CONFIG": ""})
     assert r.exit_code == 0, r.output
     assert r.exception is None or isinstance(r.exception, SystemExit)
     out = json.loads(r.output)
     by = {(x["arm"], x["category"]): x for x in out["rows"]}
-    # subset dev: 4 cases; only "the fruit" needs the model; the reader alone misses it
-    assert (by[("model", "subset")]["successes"], by[("model", "subset")]["n"]) == (4, 4)
-    assert (by[("reader", "subset")]["successes"], by[("reader", "subset")]["n"]) == (3, 4)
-    fruit = [t for t in out["trials"] if t["case"] == "subset-d3" and t["arm"] == "model"][0]
-    assert fruit["success"] and fruit["attempts"] == 1
+    # only "the groceries" needs the model; the reader alone asks instead
+    assert (by[("model", "subset")]["successes"], by[("model", "subset")]["n"]) == (2, 2)
+    assert (by[("reader", "subset")]["successes"], by[("reader", "subset")]["n"]) == (1, 2)
+    groceries = [t for t in out["trials"] if t["case"] == "g1" and t["arm"] == "model"][0]
+    assert groceries["success"] and groceries["attempts"] == 1
 
 
 def test_eval_prints_the_table_and_the_papers(tmp_path):

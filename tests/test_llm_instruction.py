@@ -105,10 +105,10 @@ def test_nested_containers_and_drawer_states():
 
 
 def test_a_word_for_no_kind_of_the_scene_is_an_open_question():
-    r = read("Put the fruit into the basket.", scene("desk"))
+    r = read("Put the groceries into the basket.", scene("desk"))
     assert not r.settled and r.moved == ()
     q = r.questions[0]
-    assert (q.kind, q.phrase, q.many) == ("members", "fruit", True)
+    assert (q.kind, q.phrase, q.many) == ("members", "grocery", True)
     assert "apple" in q.options and "basket" not in q.options
     m = r.meaning({q.key: ("apple", "banana")})
     assert {(x.object, x.destination) for x in m.moves} == {("apple", "basket"), ("banana", "basket")}

@@ -128,6 +128,17 @@ def meaning(instruction: str, scene: str) -> str:
     ("Drop the red one in the blue bowl.", "task1", "red_cube into blue_bowl"),
     # blue_cube is 0.25 m from the blue bowl, the next cube (yellow) 0.46 m: clearly nearest
     ("Put the cube next to the blue bowl into the green bowl.", "task1", "blue_cube into green_bowl"),
+    # categories of kinds: the fruit (a mass noun: all of it), the toys; colour groups
+    ("Put all the fruit into the box.", "task4", "apple into box; banana into box"),
+    ("Put the fruits on the plate.", "kitchen", "apple into plate; pear into plate; banana into plate"),
+    ("Put the toys in the basket.", "desk", "teddy into basket; toy_car into basket"),
+    ("Put the cool-coloured cubes in their own bowls.", "task2",
+     "blue_cube into blue_bowl; green_cube into green_bowl; purple_cube into purple_bowl"),
+    # exceptions and retractions in other words
+    ("Everything goes in the box besides the cup.", "task4", "apple into box; banana into box; cup untouched"),
+    ("Put the apple and the cup in the box. Actually, forget the cup.", "task4", "apple into box; cup untouched"),
+    ("Put the banana in the box. Cancel that, put the apple in the box.", "task4", "apple into box"),
+    ("Put the green cube in the red bowl - correction, in the yellow bowl.", "task1", "green_cube into yellow_bowl"),
 ])
 def test_each_construct_is_read_in_plain_order(instruction, scene, expected):
     assert meaning(instruction, scene) == expected

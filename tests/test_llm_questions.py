@@ -174,9 +174,9 @@ def test_an_unsure_model_hands_the_question_to_the_user():
             return None
 
     with pytest.raises(NeedsAnswer) as e:
-        make_plan("Put the fruit into the box.", sc, None, method="read", chooser=Unsure())
+        make_plan("Put the groceries into the box.", sc, None, method="read", chooser=Unsure())
     (q,) = e.value.questions
-    assert q.phrase == "fruit" and "none of these" in q.text
+    assert q.phrase == "grocery" and "none of these" in q.text
 
 
 def test_the_model_chooser_says_none_or_unsure_by_its_scores():
@@ -222,8 +222,8 @@ def test_a_word_near_two_words_or_none_is_not_guessed():
 
 
 def test_unknown_words_before_a_kind_are_asked_with_the_whole_phrase():
-    (q,) = asked("Put the warm-coloured cubes in their own bowls.", scene="task2")
-    assert (q.phrase, q.kind) == ("the warm-coloured cubes", "unknown")
+    (q,) = asked("Put the shiny cubes in their own bowls.", scene="task2")
+    assert (q.phrase, q.kind) == ("the shiny cubes", "unknown")
     assert len(q.candidates) == 6  # the six cubes of task2
 
 

@@ -48,7 +48,7 @@ import re
 from osdag.model import Scene
 from osdag.llm.lexicon import (  # noqa: F401  (the word classes, re-exported)
     ADJECTIVES, COLOURS, DETERMINERS, HOLDER_WORDS, NEGATORS, NOT_HEADS, QUANTIFIERS, SPATIAL,
-    SYNONYMS, THING_WORDS, VAGUE, VERBS_MOVE, Lexicon as _Lexicon, Tok, _is_plural, _sing, _tokens, _words,
+    CATEGORIES, MASS, SYNONYMS, THING_WORDS, VAGUE, VERBS_MOVE, Lexicon as _Lexicon, Tok, _is_plural, _sing, _tokens, _words,
 )
 from osdag.llm.gaps import _questions
 from osdag.llm.order import _order
@@ -157,7 +157,7 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
     # multiword ids and kinds first (longest match), then single words
     id_seqs = sorted(((ws, oid) for oid, ws in lex.id_words.items()), key=lambda x: -len(x[0]))
     kind_seqs = sorted(lex.kinds, key=len, reverse=True)
-    syn_words = sorted({w for g in SYNONYMS for w in g} | HOLDER_WORDS, key=lambda w: -len(w.split()))
+    syn_words = sorted({w for g in SYNONYMS for w in g} | HOLDER_WORDS | set(CATEGORIES), key=lambda w: -len(w.split()))
     i = 0
     while i < n:
         if clause_of[i] in policy_clauses or words[i] in marks and marks[i] == "inorder":
@@ -259,7 +259,7 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
             j -= 1
         while start < a and words[start] in (",", "and", "or"):
             start += 1
-        plural = _is_plural(words[b]) or quant or words[b] == "ones" or len(colours) > 1
+        plural = _is_plural(words[b]) or quant or words[b] == "ones" or len(colours) > 1 or words[b] in MASS
         r = Ref(start, b, " ".join(words[start:b + 1]), head=" ".join(head), plural=plural, how=how)
         r.vague = tuple(reversed(vague))
         if objs is not None and colours and any(lex.colour[o] and lex.colour[o] not in colours for o in objs):

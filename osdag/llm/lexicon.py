@@ -33,6 +33,17 @@ SYNONYMS: tuple[frozenset[str], ...] = tuple(frozenset(g.split("|")) for g in (
     "basket|bin|hamper", "cup|mug|glass", "teddy bear|teddy|bear|stuffed animal",
     "toy car|car", "drawer", "ball|sphere",
 ))
+#: words for a category of kinds ("the fruit", "the toys"): every object of one of its
+#: kinds; plain word knowledge, the same in every scene (kinds starting "toy " are toys)
+CATEGORIES: dict[str, frozenset[str]] = {w: frozenset(ks.split("|")) for w, ks in (
+    ("fruit", "apple|banana|pear|orange|lemon|lime|peach|plum|mango|kiwi|grape|grapes|cherry|strawberry"),
+    ("toy", "teddy bear|teddy|toy car|ball|doll|toy"),
+    ("cutlery", "spoon|fork|knife"), ("utensil", "spoon|fork|knife"), ("silverware", "spoon|fork|knife"),
+)}
+#: category words that are mass nouns: "the fruit" is all of it, never "which fruit?"
+MASS = frozenset("fruit cutlery silverware".split())
+#: colours people group ("the warm-coloured cubes"): the colour wheel's two halves
+COLOUR_GROUPS = {"warm": ("red", "orange", "yellow"), "cool": ("blue", "green", "purple")}
 #: words for "anything that holds things"
 HOLDER_WORDS = frozenset("container receptacle holder".split())
 #: words for "any of the things" (with all / every / the ... s)
@@ -89,9 +100,13 @@ class Tok:
 # -- tokens ---------------------------------------------------------------------------
 
 _REWRITES = [
+    (r"\bwarm[- ]?(?:colou?red|toned)\b", "red orange yellow"),
+    (r"\bcool[- ]?(?:colou?red|toned)\b", "blue green purple"),
     (r"\bdon'?t\b", "do not"), (r"\bdoesn'?t\b", "does not"), (r"\bshouldn'?t\b", "should not"),
     (r"\bmustn'?t\b", "must not"), (r"\bnever\b", "never"), (r"\bsame[- ]colou?red\b", "same colour"),
     (r"\bcolor\b", "colour"), (r"\bcolors\b", "colours"), (r"\bhand[- ]over\b", "handover"),
+    (r"\bwarm[- ]?(?:colou?red|toned)\b", "red orange yellow"),
+    (r"\bcool[- ]?(?:colou?red|toned)\b", "blue green purple"),
     (r"\bin to\b", "into"), (r"\bon to\b", "onto"), (r"\s*(?:->|=>|\u2192)\s*", " into "),
 ]
 
@@ -150,7 +165,7 @@ class Lexicon:
         self.robots = {r.lower(): r for r in scene.robot_ids}
         scene_words = {w for ws in self.id_words.values() for w in ws} | {
             w for k in self.kinds for w in k} | {c for c in self.colour.values() if c}
-        syn = {w for g in SYNONYMS for x in g for w in x.split()} | set(HOLDER_WORDS) | set(THING_WORDS)
+        syn = {w for g in SYNONYMS for x in g for w in x.split()} | set(HOLDER_WORDS) | set(THING_WORDS) | set(CATEGORIES)
         closed = (set(DETERMINERS) | set(QUANTIFIERS) | set(SPATIAL) | set(VERBS_MOVE) | set(ADJECTIVES)
                   | {w for n in NEGATORS for w in n.split()} | set(ORDER_WORDS) | set(NOT_HEADS)
                   | set(COLOURS) | {"close", "shut", "open", "opened", "closed", "leave", "keep", "touch"})
@@ -188,6 +203,10 @@ class Lexicon:
         word = " ".join(head)
         if word in HOLDER_WORDS:
             return [o.id for o in self.scene.objects if o.id in self.holders], "synonym"
+        if word in CATEGORIES:
+            found = [o.id for o in self.scene.objects if o.id in self.movables and (
+                self.kind[o.id] in CATEGORIES[word] or (word == "toy" and self.kind[o.id].startswith("toy ")))]
+            return (found, "category") if found else None
         for grp in SYNONYMS:
             if word in grp:
                 found = [o.id for o in self.scene.objects if self.kind[o.id] in grp]

@@ -88,7 +88,14 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
                 i += len(key)
                 break
         else:
-            if (w[i] in ("forget", "skip") and i + 1 < len(w) and w[i + 1] in DETERMINERS) or (
+            if w[i] in ("forget", "skip", "omit") and w[i + 1:i + 2] and w[i + 1] in DETERMINERS and (
+                    i == 0 or w[i - 1] in PUNCT | {"actually", "oh", "and", "just", "but"}):
+                notes.append(f"'{w[i]}' read as 'leave'")  # "…. Actually, forget the cup.": taken out
+                out.append("leave")
+            elif w[i] == "besides" and any(x in ("everything", "all", "every", "each", "anything") for x in out[-8:]):
+                notes.append("'besides' read as 'except'")  # "everything … besides the cup"
+                out.append("except")
+            elif (w[i] in ("forget", "skip") and i + 1 < len(w) and w[i + 1] in DETERMINERS) or (
                     w[i:i + 2] == ["never", "mind"] and w[i + 2:i + 3] and w[i + 2] in ("the", "a", "an")):
                 if w[i] == "never":
                     i += 1

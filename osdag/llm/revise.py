@@ -29,7 +29,8 @@ VERBS = VERBS_MOVE | {"close", "shut", "open", "leave", "keep", "stash", "stow",
 PREPS = frozenset(SPATIAL - {"to"}) | {"inside"}
 FILLERS = frozenset("instead too also as well please".split())
 #: markers that take back what came before wherever they stand
-ANYWHERE = (("scratch", "that"), ("forget", "that"), ("never", "mind"), ("no", "wait"))
+ANYWHERE = (("scratch", "that"), ("forget", "that"), ("never", "mind"), ("no", "wait"), ("cancel", "that"),
+            ("strike", "that"), ("ignore", "that"), ("disregard", "that"), ("correction",))
 #: words after a marker that only introduce the correction ("sorry, I meant the blue bowl")
 LEAD_INS = (("i", "meant"), ("i", "mean"), ("make", "it"), ("make", "that"), ("it", "should", "be"),
             ("it", "is"), ("use",))
