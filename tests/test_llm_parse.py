@@ -139,6 +139,27 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the apple and the cup in the box. Actually, forget the cup.", "task4", "apple into box; cup untouched"),
     ("Put the banana in the box. Cancel that, put the apple in the box.", "task4", "apple into box"),
     ("Put the green cube in the red bowl - correction, in the yellow bowl.", "task1", "green_cube into yellow_bowl"),
+    ("Put the red cube in the green bowl; wait, actually the blue bowl.", "task1", "red_cube into blue_bowl"),
+    ("Put every cube except the green one into its own bowl, barring the yellow one too.", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube, yellow_cube untouched"),
+    ("Sort the cubes into same-coloured bowls, leaving out the red cube.", "task1",
+     "blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl; red_cube untouched"),
+    # order words: initially / later, once you've, when you're done; sorting after a place
+    ("Initially put the cup into the box, and later the banana.", "task4", "cup into box; banana into box after cup"),
+    ("Put the cup in the box once you've put the banana in the box.", "task4", "cup into box after banana; banana into box"),
+    ("Please put the red cube in the blue bowl, then, when you're done, the green cube in the yellow bowl.", "task1",
+     "red_cube into blue_bowl; green_cube into yellow_bowl after red_cube"),
+    ("Put the orange cube in the orange bowl first and then sort the others by colour.", "task2",
+     "orange_cube into orange_bowl; red_cube into red_bowl after orange_cube; blue_cube into blue_bowl after orange_cube; "
+     "green_cube into green_bowl after orange_cube; yellow_cube into yellow_bowl after orange_cube; "
+     "purple_cube into purple_bowl after orange_cube"),
+    # "do the same with": the last command for other things (a literal place, or a relation)
+    ("Put the apple in the box and do the same with the banana.", "task4", "apple into box; banana into box"),
+    ("Put the red cube in its own bowl, and do the same for the others.", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
+    # politeness that conditions nothing
+    ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
 ])
 def test_each_construct_is_read_in_plain_order(instruction, scene, expected):
     assert meaning(instruction, scene) == expected

@@ -408,6 +408,7 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
             tail = " ".join(words[r.last + 1:r.last + 7])
             mods = " ".join(words[r.first:r.last + 1])
             if (any(x in mods.split() for x in ("its", "their", "matching", "own")) and not r._colours) \
+                    or ("same colour" in mods and not r._colours) \
                     or re.match(r"(of|with|in|that has) (the )?(same|its|their|matching|own)\b", tail) \
                     or tail.startswith("whose colour") or tail.startswith(("that match", "which match")) \
                     or re.match(r"(that|which) (is|are) the same colour", tail) \
@@ -424,6 +425,10 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
         for r in refs:
             if r.role == "place" and not r._colours:
                 r.relation = "colour"
+
+
+def _sorts(words) -> bool:
+    return any(w in ("sort", "sorting", "sorted", "match") for w in words) or "by colour" in " ".join(words)
 
 
 def _place_follows(words, j: int) -> bool:
@@ -468,9 +473,12 @@ def _pair_places(rd: Reading, words, lex: _Lexicon, marks) -> None:
             pending = []
             last_place = i
     for t in pending:
-        if last_place is not None:
+        # "…, then sort the others by colour": a theme after the last place, in words that
+        # sort, goes by colour, not to that place
+        if last_place is not None and not (rd.refs[t].first > rd.refs[last_place].last
+                                           and _sorts(words[rd.refs[last_place].last + 1:])):
             rd._place_of[t] = last_place
-    if any(w in ("sort", "sorting", "sorted", "match") for w in words) or "by colour" in " ".join(words):
+    if _sorts(words):
         rd._implicit_place = "colour"
 
 

@@ -87,6 +87,7 @@ COMMON = frozenset("""
     pile fetch insert unload unpack person human robot worker operator care goes belongs stays
     whose whom itself themselves each every vice versa respectively otherwise sure ends end up want
     should must shall may might lie lies sits stands contents inside outside top bottom
+    barring excepting leaving omitting exclusive including initially begin later
     """.split())
 
 
@@ -100,13 +101,13 @@ class Tok:
 # -- tokens ---------------------------------------------------------------------------
 
 _REWRITES = [
+    (r"\u2019", "'"), (r"\bi'm\b", "i am"), (r"\b(\w+)'re\b", r"\1 are"), (r"\b(\w+)'ve\b", r"\1 have"),
+    (r"\b(\w+)'ll\b", r"\1 will"), (r"\b(i|you|we|they|he|she|it)'d\b", r"\1 would"),
     (r"\bwarm[- ]?(?:colou?red|toned)\b", "red orange yellow"),
     (r"\bcool[- ]?(?:colou?red|toned)\b", "blue green purple"),
     (r"\bdon'?t\b", "do not"), (r"\bdoesn'?t\b", "does not"), (r"\bshouldn'?t\b", "should not"),
     (r"\bmustn'?t\b", "must not"), (r"\bnever\b", "never"), (r"\bsame[- ]colou?red\b", "same colour"),
     (r"\bcolor\b", "colour"), (r"\bcolors\b", "colours"), (r"\bhand[- ]over\b", "handover"),
-    (r"\bwarm[- ]?(?:colou?red|toned)\b", "red orange yellow"),
-    (r"\bcool[- ]?(?:colou?red|toned)\b", "blue green purple"),
     (r"\bin to\b", "into"), (r"\bon to\b", "onto"), (r"\s*(?:->|=>|\u2192)\s*", " into "),
 ]
 

@@ -51,7 +51,24 @@ NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["e
             ("in", "this", "sequence"): ["in", "that", "order"], ("in", "that", "sequence"): ["in", "that", "order"],
             ("in", "sequence"): ["in", "that", "order"], ("in", "the", "order", "given"): ["in", "that", "order"],
             ("in", "the", "order", "listed"): ["in", "that", "order"], ("last", "of", "all"): ["last"],
-            ("first", "of", "all"): ["first"], ("after", "all"): [], ("at", "the", "end"): ["last"]}
+            ("first", "of", "all"): ["first"], ("after", "all"): [], ("at", "the", "end"): ["last"],
+            # other exception and order words for the same readings
+            ("barring",): ["except"], ("excepting",): ["except"], ("leaving", "out"): ["except"],
+            ("not", "including"): ["except"], ("omitting",): ["except"], ("exclusive", "of"): ["except"],
+            ("initially",): ["first"], ("to", "begin", "with"): ["first"], ("to", "start", "with"): ["first"],
+            ("at", "first"): ["first"], ("later",): ["then"], ("later", "on"): ["then"],
+            ("once", "you", "have"): ["after", "you", "have"], ("once", "you", "ve"): ["after", "you", "have"],
+            ("when", "you", "have"): ["after", "you", "have"], ("when", "you", "ve"): ["after", "you", "have"],
+            ("as", "soon", "as", "you", "have"): ["after", "you", "have"],
+            ("when", "you", "re", "done"): ["then"], ("when", "you", "are", "done"): ["then"],
+            ("once", "you", "re", "done"): ["then"], ("once", "you", "are", "done"): ["then"],
+            ("when", "you", "re", "finished"): ["then"], ("when", "you", "are", "finished"): ["then"],
+            ("when", "done"): ["then"], ("once", "done"): ["then"], ("then", ",", "then"): ["then"],
+            # politeness that conditions nothing
+            ("if", "you", "can"): [], ("if", "you", "could"): [], ("if", "possible"): [],
+            ("if", "you", "would"): [], ("if", "you", "please"): [], ("if", "you", "do", "not", "mind"): [],
+            ("when", "you", "get", "a", "chance"): [], ("when", "you", "can"): [], ("whenever", "you", "can"): [],
+            ("real", "quick"): [], ("for", "me"): []}
 
 
 def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
@@ -82,7 +99,7 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
                 if key[0] == "all" and i + 2 < len(w) and w[i + 2] not in DETERMINERS and w[i + 2] not in COLOURS:
                     continue
                 notes.append(f"'{' '.join(key)}' read as '{' '.join(rep)}'")
-                if rep[0] == "everything" and out and out[-1] == "put":
+                if rep[:1] == ["everything"] and out and out[-1] == "put":
                     pass
                 out += rep
                 i += len(key)
@@ -136,8 +153,25 @@ def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     out: list[str] = []
     last_place: list[str] | None = None
     i = 0
+    last_verb, verb_at, theme_colours = "", 0, set()
     while i < len(w):
         x = w[i]
+        same = _same_as_before(w, i)
+        # "the red cube in the red bowl, then the same for the others": the same bowl or
+        # each its own colour's? asked (left to the questions)
+        if same and last_place and last_verb not in ("open", "close", "shut", "leave", "keep") \
+                and not (set(last_place) & COLOURS & theme_colours):
+            j = i + same
+            while j < len(w) and w[j] not in PUNCT and w[j] != "then" and not (w[j] == "and" and w[j + 1:j + 2]
+                                                                              and w[j + 1] in VERBS):
+                j += 1
+            if j > i + same:  # "do the same with the banana": the last command, for the banana
+                notes.append(f"'{' '.join(w[i:j])}' read as 'put {' '.join(w[i + same:j] + last_place)}'")
+                out += ["put"] + w[i + same:j] + last_place
+                i = j
+                continue
+        if x in VERBS:
+            last_verb, verb_at = x, len(out)
         if x in ("open", "opened") and i + 2 < len(w) and w[i + 1] in ("the", "a"):
             j = i + 2
             while j < len(w) and w[j] not in PUNCT and w[j] not in ("and", "then"):
@@ -156,10 +190,23 @@ def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
                     i += 1
                 continue
             if j > i + 1:
-                last_place = w[i:j]
+                last_place, theme_colours = w[i:j], set(out[verb_at:]) & COLOURS
         out.append(x)
         i += 1
     return out
+
+
+#: words that repeat the last command for other things: "do the same with the banana"
+SAME_AS_BEFORE = (("do", "the", "same", "with"), ("do", "the", "same", "for"), ("do", "the", "same", "to"),
+                  ("the", "same", "goes", "for"), ("same", "goes", "for"), ("same", "for"), ("the", "same", "for"),
+                  ("same", "with"), ("likewise", "with"), ("likewise", "for"), ("repeat", "that", "with"),
+                  ("repeat", "that", "for"), ("repeat", "with"), ("repeat", "for"))
+
+
+def _same_as_before(w: list[str], i: int) -> int:
+    if i and w[i - 1] not in PUNCT | {"and", "then", "now", "please", "also"}:
+        return 0
+    return next((len(m) for m in SAME_AS_BEFORE if tuple(w[i:i + len(m)]) == m), 0)
 
 
 def _colon_pairs(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:

@@ -31,6 +31,8 @@ FILLERS = frozenset("instead too also as well please".split())
 #: markers that take back what came before wherever they stand
 ANYWHERE = (("scratch", "that"), ("forget", "that"), ("never", "mind"), ("no", "wait"), ("cancel", "that"),
             ("strike", "that"), ("ignore", "that"), ("disregard", "that"), ("correction",))
+#: markers that follow another with no comma: "wait, actually the blue bowl"
+CHAINED = (("actually",), ("rather",), ("sorry",), ("no",), ("i", "mean"))
 #: words after a marker that only introduce the correction ("sorry, I meant the blue bowl")
 LEAD_INS = (("i", "meant"), ("i", "mean"), ("make", "it"), ("make", "that"), ("it", "should", "be"),
             ("it", "is"), ("use",))
@@ -106,7 +108,8 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             while k < len(w) and w[k] in (",", ":"):
                 k += 1
             more = next((len(x) for x in MARKERS + ANYWHERE if tuple(w[k:k + len(x)]) == x
-                         and k + len(x) < len(w) and w[k + len(x)] in (",", ":")), 0)
+                         and k + len(x) < len(w) and (w[k + len(x)] in (",", ":") or (
+                             x in CHAINED and w[k + len(x)] in DETERMINERS | PREPS))), 0)
             if not more:
                 break
             k += more
