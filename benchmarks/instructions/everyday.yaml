@@ -178,3 +178,89 @@ cases:
         - {object: red_cube, in: bowl}
         - {object: cup, in: box}
       untouched: [apple, pear, banana]
+  # Round 2 dev cases (issue 23), written before any rule that reads them: typos,
+  # politeness, corrections, "the rest", relative clauses, landmarks, order words,
+  # who does what, counts, things that are not there.
+  - id: everyday-d7
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: "could you pls put the yelow cube into the grean bowl, thx"
+    judge:
+      goal:
+        - {object: yellow_cube, in: green_bowl}
+      untouched: [red_cube, blue_cube, green_cube]
+  - id: everyday-d8
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: "Tidy up: everything goes in the box."
+    judge:
+      goal:
+        - {object: apple, in: box}
+        - {object: cup, in: box}
+        - {object: banana, in: box}
+  - id: everyday-d9
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: "Chuck the red block in the bowl."
+    judge:
+      goal:
+        - {object: red_cube, in: bowl}
+  - id: everyday-d10
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: "Put the stuffed bear and the toy car in the basket."
+    judge:
+      goal:
+        - {object: teddy, in: basket}
+        - {object: toy_car, in: basket}
+  - id: everyday-d11
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: "Pop the apple in the drawer and shut it."
+    judge:
+      goal:
+        - {object: apple, in: drawer}
+        - {object: drawer, state: {open: false}}
+      untouched: [red_cube, cup, banana]
+  - id: everyday-d12
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: "Could you put the mug on the plate?"
+    judge:
+      goal:
+        - {object: cup, in: plate}
+  - id: everyday-d13
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: "The spoon belongs in the top drawer."
+    judge:
+      goal:
+        - {object: spoon, in: top_drawer}
+  - id: everyday-d14
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: "Match each cube with its bowl, please."
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: blue_bowl}
+        - {object: green_cube, in: green_bowl}
+        - {object: yellow_cube, in: yellow_bowl}
+        - {object: purple_cube, in: purple_bowl}
+        - {object: orange_cube, in: orange_bowl}
+  - id: everyday-d15
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: "Put the fruit and the spoon in the basket."
+    judge:
+      goal:
+        - {object: apple, in: basket}
+        - {object: banana, in: basket}
+        - {object: spoon, in: basket}
+  - id: everyday-d16
+    split: dev
+    scene: scenes/handoff2.yaml
+    instruction: "Stick the apple on the plate, would you?"
+    judge:
+      goal:
+        - {object: apple, in: plate}

@@ -188,3 +188,69 @@ cases:
         - {object: red_cube, in: blue_bowl}
         - {object: blue_cube, in: red_bowl}
       untouched: [green_cube]
+  # Round 2 dev cases (issue 23), written before any rule that reads them: typos,
+  # politeness, corrections, "the rest", relative clauses, landmarks, order words,
+  # who does what, counts, things that are not there.
+  - id: peer-d6
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: "put the blue blocks in a green bowl"
+    judge:
+      goal:
+        - {object: blue_cube, in: green_bowl}
+      untouched: [red_cube, green_cube, yellow_cube]
+  - id: peer-d7
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: "place the green block on the yellow tray"
+    judge:
+      goal:
+        - {object: green_block, in: yellow_tray}
+  - id: peer-d8
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: "How would you put the red block in the blue bowl?"
+    judge:
+      goal:
+        - {object: red_cube, in: blue_bowl}
+  - id: peer-d9
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: "move the block closest to the purple bowl into it"
+    judge:
+      goal:
+        - {object: orange_cube, in: purple_bowl}
+  - id: peer-d10
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: "Put all objects with the same color as the red bowl into it."
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: apple, in: red_bowl}
+        - {object: toy_car, in: red_bowl}
+  - id: peer-d11
+    split: dev
+    scene: ../../examples/scenes/task5.yaml
+    instruction: "bring the green cube to the green bowl"
+    judge:
+      goal:
+        - {object: green_cube, in: green_bowl}
+  - id: peer-d12
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: "put the fruits in the bowl that is blue"
+    judge:
+      goal:
+        - {object: apple, in: blue_bowl}
+        - {object: banana, in: blue_bowl}
+  - id: peer-d13
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: "put all the blocks in their matching bowls; the bowls stay where they are"
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: blue_bowl}
+        - {object: green_cube, in: green_bowl}
+        - {object: yellow_cube, in: yellow_bowl}

@@ -146,3 +146,71 @@ cases:
     scene: scenes/blocks.yaml
     instruction: Put the three blocks on the red tray.
     judge: {expect: question, phrase: three}
+  # Round 2 dev cases (issue 23), written before any rule that reads them: typos,
+  # politeness, corrections, "the rest", relative clauses, landmarks, order words,
+  # who does what, counts, things that are not there.
+  - id: question-d8
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: "Put the blue cube in the bowl."
+    judge: {expect: question, phrase: bowl}
+  - id: question-d9
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: "Put the orange in the box."
+    judge: {expect: question, phrase: orange}
+  - id: question-d10
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: "Put a couple of the cubes in the green bowl."
+    judge: {expect: question, phrase: couple}
+  - id: question-d11
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: "Put the cup in the fridge."
+    judge: {expect: question, phrase: fridge}
+  - id: question-d12
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: "Put the red thing in the basket."
+    judge: {expect: question, phrase: red thing}
+  - id: question-d13
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: "Put the knife in the drawer."
+    judge: {expect: question, phrase: knife}
+  - id: question-d14
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: "Put the apple in the drawer."
+    judge: {expect: question, phrase: drawer}
+  - id: question-d15
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: "Put the green cube in the blue bowl and the green cube in the red bowl."
+    judge: {expect: question, phrase: green cube}
+  - id: question-d16
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: "Put the block on the tray."
+    judge: {expect: question, phrase: [block, tray]}
+  - id: question-d17
+    split: dev
+    scene: ../../examples/scenes/human-robot.yaml
+    instruction: "Have the robot arm_c put the red cube in its bowl."
+    judge: {expect: question, phrase: arm_c}
+  - id: question-d18
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: "Put the pink cube in the purple bowl."
+    judge: {expect: question, phrase: pink}
+  - id: question-d19
+    split: dev
+    scene: scenes/handoff2.yaml
+    instruction: "Put the cup in the bowl."
+    judge: {expect: question, phrase: bowl}
+  - id: question-d20
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: "Pleas put the fruit in the bowl."
+    judge: {expect: question, phrase: bowl}

@@ -183,3 +183,104 @@ cases:
         - {object: green_cube, in: green_bowl}
         - {object: orange_cube, in: orange_bowl}
       untouched: [red_cube, blue_cube, purple_cube]
+  # Round 2 dev cases (issue 23), written before any rule that reads them: typos,
+  # politeness, corrections, "the rest", relative clauses, landmarks, order words,
+  # who does what, counts, things that are not there.
+  - id: reference-d6
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: "Put the red cube in the red bowl and the rest of the cubes in the green bowl."
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: green_bowl}
+        - {object: green_cube, in: green_bowl}
+        - {object: yellow_cube, in: green_bowl}
+  - id: reference-d7
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: "Yellow cube goes in the blue bowl; the others stay put."
+    judge:
+      goal:
+        - {object: yellow_cube, in: blue_bowl}
+      untouched: [red_cube, blue_cube, green_cube]
+  - id: reference-d8
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: "Put the red block on the blue tray and all the other blocks on the yellow tray."
+    judge:
+      goal:
+        - {object: red_block, in: blue_tray}
+        - {object: blue_block, in: yellow_tray}
+        - {object: green_block, in: yellow_tray}
+        - {object: yellow_block, in: yellow_tray}
+  - id: reference-d9
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: "Swap them round: the red and green cubes go into each other's bowls."
+    judge:
+      goal:
+        - {object: red_cube, in: green_bowl}
+        - {object: green_cube, in: red_bowl}
+      untouched: [blue_cube, yellow_cube]
+  - id: reference-d10
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: "Put the cube nearest the orange bowl into the purple bowl."
+    judge:
+      goal:
+        - {object: purple_cube, in: purple_bowl}
+      untouched: [red_cube, blue_cube, green_cube, yellow_cube, orange_cube]
+  - id: reference-d11
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: "The cube sitting beside the yellow bowl goes into the green bowl."
+    judge:
+      goal:
+        - {object: green_cube, in: green_bowl}
+      untouched: [red_cube, blue_cube, yellow_cube, purple_cube, orange_cube]
+  - id: reference-d12
+    split: dev
+    scene: ../../examples/scenes/human-robot.yaml
+    instruction: "Let the worker handle the yellow cube and arm_a the red one, each into its own bowl."
+    judge:
+      goal:
+        - {object: yellow_cube, in: yellow_bowl}
+        - {object: red_cube, in: red_bowl}
+      untouched: [blue_cube, green_cube]
+      by: {yellow_cube: worker, red_cube: arm_a}
+  - id: reference-d13
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: "Let arm_b put the cup in the box."
+    judge:
+      goal:
+        - {object: cup, in: box}
+      untouched: [apple, pear, banana, red_cube]
+      by: {cup: arm_b}
+  - id: reference-d14
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: "Put the fruit that is yellow on the plate."
+    judge:
+      goal:
+        - {object: banana, in: plate}
+      untouched: [apple, pear, cup, red_cube]
+  - id: reference-d15
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: "Put the three cubes in the basket."
+    judge:
+      goal:
+        - {object: red_cube, in: basket}
+        - {object: blue_cube, in: basket}
+        - {object: green_cube, in: basket}
+  - id: reference-d16
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: "Put both fruits in the box and leave the cup."
+    judge:
+      goal:
+        - {object: apple, in: box}
+        - {object: banana, in: box}
+      untouched: [cup]

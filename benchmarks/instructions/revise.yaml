@@ -100,3 +100,72 @@ cases:
       goal:
         - {object: banana, in: plate}
       untouched: [drawer, apple, pear, cup, red_cube]
+  # Round 2 dev cases (issue 23), written before any rule that reads them: typos,
+  # politeness, corrections, "the rest", relative clauses, landmarks, order words,
+  # who does what, counts, things that are not there.
+  - id: revise-d5
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: "Put the red cube in the blue bowl - wait, I meant the green bowl."
+    judge:
+      goal:
+        - {object: red_cube, in: green_bowl}
+      untouched: [blue_cube, green_cube, yellow_cube]
+  - id: revise-d6
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: "Put the pear in the box. Scratch that, put it on the plate."
+    judge:
+      goal:
+        - {object: pear, in: plate}
+      untouched: [apple, cup, banana, red_cube]
+  - id: revise-d7
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: "Put the apple and the cup in the box. Actually, leave the cup."
+    judge:
+      goal:
+        - {object: apple, in: box}
+      untouched: [cup, banana]
+  - id: revise-d8
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: "Put the teddy in the basket, no, the box."
+    judge:
+      goal:
+        - {object: teddy, in: box}
+  - id: revise-d9
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: "Put the purple cube in the red bowl. Sorry, I mean the orange cube."
+    judge:
+      goal:
+        - {object: orange_cube, in: red_bowl}
+      untouched: [purple_cube, red_cube, blue_cube, green_cube, yellow_cube]
+  - id: revise-d10
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: "Put the banana in the drawer and close it. Actually don't close it."
+    judge:
+      goal:
+        - {object: banana, in: drawer}
+        - {object: drawer, state: {open: true}}
+      untouched: [red_cube, cup, apple]
+  - id: revise-d11
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: "Green block onto the red tray... make that the yellow tray."
+    judge:
+      goal:
+        - {object: green_block, in: yellow_tray}
+      untouched: [red_block, blue_block, yellow_block]
+  - id: revise-d12
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: "Put all the cubes in their bowls. Oh, except the yellow one, leave that."
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: blue_bowl}
+        - {object: green_cube, in: green_bowl}
+      untouched: [yellow_cube]

@@ -128,3 +128,81 @@ cases:
         - {object: green_cube, in: yellow_bowl}
         - {object: red_cube, in: red_bowl}
         - {object: blue_cube, in: blue_bowl}
+  # Round 2 dev cases (issue 23), written before any rule that reads them: typos,
+  # politeness, corrections, "the rest", relative clauses, landmarks, order words,
+  # who does what, counts, things that are not there.
+  - id: sequence-d4
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: "Put the green cube in its bowl, but do the blue one first."
+    judge:
+      goal:
+        - {object: blue_cube, in: blue_bowl}
+        - {object: green_cube, in: green_bowl}
+      untouched: [red_cube, yellow_cube]
+      order: [[blue_cube, green_cube]]
+  - id: sequence-d5
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: "Before anything else put the apple in the box, then the cup and the banana."
+    judge:
+      goal:
+        - {object: apple, in: box}
+        - {object: cup, in: box}
+        - {object: banana, in: box}
+      order: [[apple, cup], [apple, banana]]
+  - id: sequence-d6
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: "Once the banana is on the plate, put the apple on it too."
+    judge:
+      goal:
+        - {object: banana, in: plate}
+        - {object: apple, in: plate}
+      order: [[banana, apple]]
+  - id: sequence-d7
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: "Open the drawer, put the cube in, and close it again."
+    judge:
+      goal:
+        - {object: red_cube, in: drawer}
+        - {object: drawer, state: {open: false}}
+      untouched: [cup, apple, banana]
+  - id: sequence-d8
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: "Last, the yellow block goes on the yellow tray; first the blue block on the blue tray."
+    judge:
+      goal:
+        - {object: blue_block, in: blue_tray}
+        - {object: yellow_block, in: yellow_tray}
+      untouched: [red_block, green_block]
+      order: [[blue_block, yellow_block]]
+  - id: sequence-d9
+    split: dev
+    scene: ../../examples/scenes/task5.yaml
+    instruction: "Sort the red and blue cubes, blue first."
+    judge:
+      goal:
+        - {object: blue_cube, in: blue_bowl}
+        - {object: red_cube, in: red_bowl}
+      order: [[blue_cube, red_cube]]
+  - id: sequence-d10
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: "After you've put the spoon in the cup, put the cup into the box."
+    judge:
+      goal:
+        - {object: spoon, in: cup}
+        - {object: cup, in: box}
+      order: [[spoon, cup]]
+  - id: sequence-d11
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: "Put the orange cube in the orange bowl and then, finally, the purple cube in the purple bowl."
+    judge:
+      goal:
+        - {object: orange_cube, in: orange_bowl}
+        - {object: purple_cube, in: purple_bowl}
+      order: [[orange_cube, purple_cube]]

@@ -75,3 +75,48 @@ cases:
         - {object: blue_cube, in: box}
         - {object: green_cube, in: box}
         - {object: yellow_cube, in: box}
+  # Round 2 dev cases (issue 23), written before any rule that reads them: typos,
+  # politeness, corrections, "the rest", relative clauses, landmarks, order words,
+  # who does what, counts, things that are not there.
+  - id: three-d5
+    split: dev
+    scene: scenes/chain3.yaml
+    instruction: "Move the red cube over to the basket."
+    judge:
+      goal:
+        - {object: red_cube, in: basket}
+  - id: three-d6
+    split: dev
+    scene: scenes/chain3.yaml
+    instruction: "Put the yellow cube in the bowl and the blue cube in the box."
+    judge:
+      goal:
+        - {object: yellow_cube, in: bowl}
+        - {object: blue_cube, in: box}
+  - id: three-d7
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: "arm_c, sort the purple and orange cubes into their bowls."
+    judge:
+      goal:
+        - {object: purple_cube, in: purple_bowl}
+        - {object: orange_cube, in: orange_bowl}
+      by: {purple_cube: arm_c, orange_cube: arm_c}
+  - id: three-d8
+    split: dev
+    scene: scenes/chain3.yaml
+    instruction: "All the cubes except the green one into the box."
+    judge:
+      goal:
+        - {object: red_cube, in: box}
+        - {object: blue_cube, in: box}
+        - {object: yellow_cube, in: box}
+      untouched: [green_cube]
+  - id: three-d9
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: "Green cube to the orange bowl, orange cube to the green bowl."
+    judge:
+      goal:
+        - {object: green_cube, in: orange_bowl}
+        - {object: orange_cube, in: green_bowl}
