@@ -344,3 +344,50 @@ def test_splits_are_parsed_and_loaded_in_order():
     cs = load_splits(default_folder(), ["test", "reworded"], categories=["order"])
     assert [c.split for c in cs] == ["test"] * 5 + ["reworded"] * 5
     assert [c.id for c in cs][5:] == [f"order-t{i}-rw" for i in range(1, 6)]
+
+
+def test_the_fresh_split_is_held_out_new_and_asks_at_least_15_questions():
+    # issue 23, round 2: 84 cases in every category of the benchmark, in their own folder,
+    # loaded only when --split fresh is asked for; none repeats a dev, test or reworded case
+    fresh = load_cases(default_folder(), split="fresh")
+    assert len(fresh) == 84 and all(c.split == "fresh" for c in fresh)
+    others = load_cases(default_folder()) + load_cases(default_folder(), split="reworded")
+    assert {c.category for c in fresh} == {c.category for c in others}  # all 18
+    qs = [c for c in fresh if c.expect == "question"]
+    assert len(qs) == 18 and {c.category for c in qs} == {"question"} and all(c.phrases for c in qs)
+    seen = {c.instruction.lower().strip(" .") for c in others}
+    assert not [c.id for c in fresh if c.instruction.lower().strip(" .") in seen]
+    assert not [c for c in others if c.split == "fresh"]
+    for c in fresh:  # every plan judge is reachable, as for the other splits
+        if c.expect == "plan":
+            comp = compile_goal(c.scene)
+            v = judge(Plan(c.id, c.scene, tuple(comp.tasks)), c)
+            assert comp.problems == [] and v.goal_met and v.untouched_kept, (c.id, v.problems)
+
+
+def test_fresh_is_a_split_name_beside_the_others():
+    from osdag.llm.bench import SPLITS, load_splits, parse_splits
+
+    assert SPLITS[:3] == ("dev", "test", "reworded") and "fresh" in SPLITS
+    assert parse_splits("test,reworded,fresh") == ["test", "reworded", "fresh"]
+    assert parse_splits("all") == ["dev", "test"]  # all is still dev and test only
+    cs = load_splits(default_folder(), ["test", "fresh"], categories=["nested"])
+    assert [c.split for c in cs] == ["test"] * 5 + ["fresh"] * 3
+    r = CliRunner().invoke(app, ["eval", "--split", "test,reworded,fresh", "--category", "question",
+                                 "-p", "first", "--no-paper"], env={"OSDAG_LLM_CONFIG": ""})
+    assert r.exit_code == 0, r.output
+    # three columns side by side; "first" writes nothing and asks nothing
+    assert "question         0/21 w0     0/21 w0     0/18 w0" in r.output
+    assert "first     fresh       18   0.0%           0     0            0/18                  0" in r.output
+
+
+def test_a_fresh_case_file_with_another_split_is_refused_by_name(tmp_path):
+    from osdag.errors import OsdagError
+
+    (tmp_path / "fresh").mkdir()
+    (tmp_path / "fresh" / "x.yaml").write_text(
+        "category: order\ncases:\n  - {id: a, split: test, scene: s.yaml, instruction: x, judge: {}}\n")
+    with pytest.raises(OsdagError, match=r"x.yaml: case a: split must be fresh, not 'test'"):
+        load_cases(tmp_path, split="fresh")
+    with pytest.raises(OsdagError, match="no fresh cases here"):
+        load_cases(tmp_path / "fresh", split="fresh")

@@ -51,10 +51,16 @@ from pathlib import Path
 from osdag.errors import OsdagError, Problem
 from osdag.model import Goal, Plan, Scene
 
-SPLITS = ("dev", "test", "reworded")
+SPLITS = ("dev", "test", "reworded", "fresh")
 #: the reworded split is generated (`python benchmarks/reword.py --seed 0`) into this
 #: folder of the benchmark; it is read only when that split is asked for
 GENERATED = "generated"
+#: the fresh split: held-out cases written after the reader's round of tuning, in other
+#: groups' wording styles, that nobody tunes on; read only when that split is asked for
+FRESH = "fresh"
+#: the splits kept in a folder of their own (each case names its category), not in the
+#: category files beside dev and test
+FOLDERS = {"reworded": GENERATED, "fresh": FRESH}
 #: what a judge may expect: a plan (the goal, untouched, order, by) or a question
 EXPECTS = ("plan", "question")
 
@@ -99,8 +105,9 @@ def default_folder() -> Path:
 
 def load_cases(folder: Path, *, split: str | None = None, categories=None) -> list[Case]:
     """Every case under `folder` (`*.yaml`), in file and case order; `split`: only dev,
-    only test (None: both), or only `reworded` (the generated `folder/generated/*.yaml`,
-    each case keeping its original's category). Bad files raise `OsdagError` naming the
+    only test (None: both), only `reworded` (the generated `folder/generated/*.yaml`,
+    each case keeping its original's category) or only `fresh` (`folder/fresh/*.yaml`,
+    the held-out cases nobody tuned on). Bad files raise `OsdagError` naming the
     file, the case and why."""
     import yaml
 
@@ -112,11 +119,11 @@ def load_cases(folder: Path, *, split: str | None = None, categories=None) -> li
     scenes: dict[Path, Scene] = {}
     out: list[Case] = []
     seen: set[str] = set()
-    generated = split == "reworded"
-    files = sorted((folder / GENERATED).glob("*.yaml")) if generated else sorted(folder.glob("*.yaml"))
+    generated = split in FOLDERS  # a split with a folder of its own
+    files = sorted((folder / FOLDERS[split]).glob("*.yaml")) if generated else sorted(folder.glob("*.yaml"))
     if generated and not files:
-        raise OsdagError(Problem(str(folder / GENERATED), "no reworded cases here: make them with "
-                                 "`python benchmarks/reword.py --seed 0`"))
+        raise OsdagError(Problem(str(folder / FOLDERS[split]), f"no {split} cases here" + (
+            ": make them with `python benchmarks/reword.py --seed 0`" if split == "reworded" else "")))
     for f in files:
         try:
             data = yaml.safe_load(f.read_text(encoding="utf-8")) or {}
@@ -139,8 +146,8 @@ def load_cases(folder: Path, *, split: str | None = None, categories=None) -> li
             if c["id"] in seen:
                 bad("duplicate id")
             seen.add(c["id"])
-            if c["split"] != "reworded" if generated else c["split"] not in ("dev", "test"):
-                bad(f"split must be {'reworded' if generated else 'dev or test'}, not {c['split']!r}")
+            if c["split"] != split if generated else c["split"] not in ("dev", "test"):
+                bad(f"split must be {split if generated else 'dev or test'}, not {c['split']!r}")
             cat = str(c.get("category") or file_cat) if generated else file_cat
             if categories and cat not in categories:
                 continue
@@ -202,14 +209,16 @@ def load_cases(folder: Path, *, split: str | None = None, categories=None) -> li
 
 
 def parse_splits(text: str) -> list[str]:
-    """The splits a `--split` value names: dev, test, reworded, all (dev and test), or
-    several joined by commas ("test,reworded"); ValueError saying why for anything else."""
+    """The splits a `--split` value names: dev, test, reworded, fresh, all (dev and test),
+    or several joined by commas ("test,reworded,fresh"); ValueError saying why for anything
+    else."""
     out: list[str] = []
     for part in (x.strip() for x in str(text).split(",")):
         names = ["dev", "test"] if part == "all" else [part]
         for n in names:
             if n not in SPLITS:
-                raise ValueError(f"unknown split {part!r} (dev, test, reworded or all; several joined by commas)")
+                raise ValueError(f"unknown split {part!r} (dev, test, reworded, fresh or all; several "
+                                 "joined by commas)")
             if n not in out:
                 out.append(n)
     if not out:
