@@ -157,6 +157,16 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the apple in the box and do the same with the banana.", "task4", "apple into box; banana into box"),
     ("Put the red cube in its own bowl, and do the same for the others.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
+    # "the red things": the colour said filters the things; "the brown thing": the only one
+    ("Put the red things in the basket.", "desk", "red_cube into basket; apple into basket; toy_car into basket"),
+    ("Put the brown thing in the basket.", "desk", "teddy into basket"),
+    # a correction to a container is a place; "wait" and "I meant" anywhere
+    ("Put the teddy in the basket, no, the box.", "desk", "teddy into box"),
+    ("Put the red cube in the blue bowl - wait, I meant the green bowl.", "task1", "red_cube into green_bowl"),
+    # a condition said first: its own step, then the command
+    ("As soon as the cup is in the box, put the banana in it.", "task4", "cup into box; banana into box after cup"),
+    ("Before anything else put the apple in the box, then the cup and the banana.", "task4",
+     "apple into box; cup into box after apple; banana into box after apple"),
     # politeness that conditions nothing
     ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),

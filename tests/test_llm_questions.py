@@ -257,8 +257,9 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     ("Put half of the things in the box.", "task4", "half of the things", "count"),
     ("Put the green apple in the box.", "task4", "the green apple", "missing"),  # the apple is red
     ("Put the apple in the box and then take it out again.", "task4", "take it out again", "unknown"),
-    ("Put the red cube in the blue bowl and the red cube in the green bowl.", "task1", "red_cube", "ambiguous"),
+    ("Put the red cube in the blue bowl and the red cube in the green bowl.", "task1", "the red cube", "ambiguous"),
     ("Put the red cube in the red bowl then the same for the others.", "task2", "the same for the others", "unknown"),
+    ("Put the red thing in the drawer.", "task3", "the red thing", "ambiguous"),  # red_cube or apple
 ])
 def test_what_the_scene_cannot_settle_is_asked(instruction, scene, phrase, kind):
     qs = asked(instruction, scene=scene)

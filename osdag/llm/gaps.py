@@ -126,7 +126,8 @@ def _conflicting_places(rd: Reading) -> None:
         for o in rd.refs[t].objects:
             if o in seen and seen[o] != place.objects[0]:
                 opts = (seen[o], place.objects[0])
-                rd.questions.append(Question(f"conflict:{o}", "members", o, opts, many=False, user="ambiguous",
+                said = rd.refs[t].text if rd.refs[t].objects == (o,) else o  # the words, where they name it alone
+                rd.questions.append(Question(f"conflict:{o}", "members", said, opts, many=False, user="ambiguous",
                                              text=f"{o} is to go into {opts[0]} and into {opts[1]}: which one?"))
                 return
             seen.setdefault(o, place.objects[0])

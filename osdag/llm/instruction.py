@@ -200,6 +200,8 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
                 hit = (i, i, None, "everything", (w,))
             elif _sing(w) in THING_WORDS and _is_plural(w) or (i and words[i - 1] in ("every", "each", "all")):
                 hit = (i, i, None, "everything", (w,))
+            elif w in THING_WORDS and w != "stuff" and i and (words[i - 1] in COLOURS or words[i - 1] in ("the", "a", "an")):
+                hit = (i, i, None, "thing", (w,))  # "the red thing": one of the things, which?
         if hit is None and w == "table" and i >= 2 and words[i - 2] in ("clear", "tidy") and words[i - 1] == "the":
             hit = (i, i, None, "everything", (w,))
         if hit is None and i + 1 < n and words[i + 1] == "one":  # "the bottom one": bottom_drawer
@@ -267,6 +269,10 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
             r.how, r.head, r.objects, r.candidates = "kind", lex.kind[objs[0]], (), ()
         elif objs is not None:
             r.objects = objs
+        elif how == "thing":  # one thing (of the colours said): the only one, else asked
+            found = [o for o in lex.scene.object_ids if o in lex.movables and o not in lex.containers
+                     and (not colours or lex.colour[o] in colours)]
+            r.how, r.objects, r.candidates = "kind", tuple(found) if len(found) == 1 else (), tuple(found)
         elif how == "kind":
             found, r.how = lex.by_kind(head)
             if colours:
@@ -275,7 +281,7 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
             if not r.objects:
                 r.candidates = tuple(found)
             r.plural = plural
-        r._colours = colours  # type: ignore[attr-defined]
+        r._colours = colours
         refs.append(r)
         for k in range(start, b + 1):
             used[k] = True
@@ -294,7 +300,7 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
             while words[last] not in COLOURS:
                 last -= 1
             r = Ref(i, last, " ".join(words[i:last + 1]), how="context", head="", plural=len(cols) > 1)
-            r._colours = cols  # type: ignore[attr-defined]
+            r._colours = cols
             refs.append(r)
             for k in range(i, last + 1):
                 used[k] = True
@@ -302,9 +308,6 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
         else:
             i += 1
     refs.sort(key=lambda r: r.first)
-    for r in refs:
-        if not hasattr(r, "_colours"):
-            r._colours = []  # type: ignore[attr-defined]
     return refs
 
 

@@ -29,8 +29,8 @@ COLOURS = frozenset(
 #: words for the same kind of thing; used only when the scene has no object of the
 #: word's own kind ("block" names the cubes of a scene without blocks)
 SYNONYMS: tuple[frozenset[str], ...] = tuple(frozenset(g.split("|")) for g in (
-    "cube|block|brick", "bowl|tray|dish|basin|plate", "box|crate|case|carton",
-    "basket|bin|hamper", "cup|mug|glass", "teddy bear|teddy|bear|stuffed animal",
+    "cube|block|brick", "bowl|tray|dish|basin", "plate|dish|tray|saucer|platter", "box|crate|case|carton",
+    "basket|bin|hamper", "cup|mug|glass", "teddy bear|teddy|bear|stuffed animal|stuffed bear|stuffed toy|plush|plushie|soft toy",
     "toy car|car", "drawer", "ball|sphere",
 ))
 #: words for a category of kinds ("the fruit", "the toys"): every object of one of its

@@ -68,7 +68,10 @@ NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["e
             ("if", "you", "can"): [], ("if", "you", "could"): [], ("if", "possible"): [],
             ("if", "you", "would"): [], ("if", "you", "please"): [], ("if", "you", "do", "not", "mind"): [],
             ("when", "you", "get", "a", "chance"): [], ("when", "you", "can"): [], ("whenever", "you", "can"): [],
-            ("real", "quick"): [], ("for", "me"): []}
+            ("real", "quick"): [], ("for", "me"): [],
+            ("before", "anything", "else"): ["first"], ("before", "everything", "else"): ["first"],
+            ("first", "and", "foremost"): ["first"], ("above", "all"): ["first"],
+            ("as", "soon", "as"): ["once"]}
 
 
 def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
@@ -293,7 +296,13 @@ def _condition(w: list[str], notes: list[str]) -> list[str]:
     """'Put the blue cube in the blue bowl once the red cube is in the red bowl': the
     condition is a step of its own, first."""
     for i, x in enumerate(w):
-        if x not in ("once", "when", "after") or i == 0:
+        if x not in ("once", "when", "after"):
+            continue
+        if i == 0 or w[i - 1] in ENDS:  # "Once the banana is on the plate, put the apple on it."
+            fronted = _fronted_condition(w, i)
+            if fronted is not None:
+                notes.append(f"'{' '.join(w[i:i + 6])}…' read as a step first")
+                return fronted
             continue
         k = i + 1
         while k < len(w) and w[k] not in ("is", "are", "has", "have") and w[k] not in PUNCT:
@@ -316,6 +325,22 @@ def _condition(w: list[str], notes: list[str]) -> list[str]:
         notes.append(f"'{' '.join(w[i:end])}' read as a step before '{' '.join(main)}'")
         return w[:s0] + cond + [",", "then"] + [x for x in main if x != ","] + w[end:]
     return w
+
+
+def _fronted_condition(w: list[str], i: int) -> list[str] | None:
+    """'once A is in B, put C …' → 'put A in B, then put C …' (None: not that shape)."""
+    k = i + 1
+    while k < len(w) and w[k] not in ("is", "are") and w[k] not in PUNCT:
+        k += 1
+    m = k + 1
+    if m < len(w) and w[m] in ("already", "safely", "now"):
+        m += 1
+    if k >= len(w) or w[k] not in ("is", "are") or k == i + 1 or m >= len(w) or w[m] not in PREPS:
+        return None
+    comma = _span_end(w, m)
+    if comma >= len(w) or w[comma] != "," or comma + 1 >= len(w) or w[comma + 1] not in VERBS:
+        return None
+    return w[:i] + ["put"] + w[i + 1:k] + w[m:comma] + [",", "then"] + w[comma + 1:]
 
 
 _ENDS_WITH = {"starting": "first", "beginning": "first", "start": "first", "begin": "first",

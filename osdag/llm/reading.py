@@ -63,6 +63,7 @@ class Ref:
     by_words: str = ""
     vague: tuple[str, ...] = ()  # sizes or sides the scene does not record ("the big cube")
     also_place: int | None = None  # a place coordinated with another ("in the red bowl or the blue bowl")
+    _colours: list = field(default_factory=list)  # the colour words said before the head ("the red things")
 
     @property
     def is_open_question(self) -> bool:
@@ -265,7 +266,10 @@ def _settle(rd: Reading, extra_places: dict[str, str]) -> None:
             continue
         if r.how == "everything":
             objs = _everything(rd.scene, lex, places_named)
-            rd.names_everything = True
+            cols = r._colours
+            if cols:  # "the red things": only those of the colours said
+                objs = [o for o in objs if lex.colour[o] in cols]
+            rd.names_everything = not cols
         else:
             objs = [o for o in r.objects if o in lex.movables]
         theme_objs[i] = [o for o in objs if o not in negated]

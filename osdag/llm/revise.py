@@ -30,12 +30,13 @@ PREPS = frozenset(SPATIAL - {"to"}) | {"inside"}
 FILLERS = frozenset("instead too also as well please".split())
 #: markers that take back what came before wherever they stand
 ANYWHERE = (("scratch", "that"), ("forget", "that"), ("never", "mind"), ("no", "wait"), ("cancel", "that"),
-            ("strike", "that"), ("ignore", "that"), ("disregard", "that"), ("correction",))
+            ("strike", "that"), ("ignore", "that"), ("disregard", "that"), ("correction",), ("wait",),
+            ("i", "meant"), ("i", "mean"))
 #: markers that follow another with no comma: "wait, actually the blue bowl"
 CHAINED = (("actually",), ("rather",), ("sorry",), ("no",), ("i", "mean"))
 #: words after a marker that only introduce the correction ("sorry, I meant the blue bowl")
 LEAD_INS = (("i", "meant"), ("i", "mean"), ("make", "it"), ("make", "that"), ("it", "should", "be"),
-            ("it", "is"), ("use",))
+            ("it", "is"), ("use",), ("just",), ("simply",))
 
 
 def _clause_start(w: list[str], i: int) -> bool:
@@ -57,7 +58,7 @@ def _marker_at(w: list[str], i: int) -> int:
             k = i + len(m)
             nxt = w[k] if k < len(w) else ""
             if m in (("no",), ("wait",), ("actually",), ("rather",), ("oh",)) \
-                    and nxt not in PUNCT | VERBS | DETERMINERS | PREPS | {"not"}:
+                    and nxt not in PUNCT | VERBS | DETERMINERS | PREPS | {"not", "just", "simply"}:
                 return 0
             if m == ("no",) and nxt in DETERMINERS and nxt not in ("the", "a", "an"):
                 return 0  # "no other cube"
@@ -82,6 +83,8 @@ def _kind_of(lex: Lexicon, phrase: list[str]) -> str:
         found = lex.by_kind((s,))
         if found:
             objs = found[0]
+            if objs and all(o in lex.containers for o in objs):
+                return "place"  # "…, no, the box": a container is where things go
             if objs and all(o in lex.holders and o not in lex.movables for o in objs):
                 return "place"
             if objs and all(o in lex.holders for o in objs) and not any(o in lex.movables for o in objs):
