@@ -114,12 +114,41 @@ def test_in_a_terminal_the_question_is_asked_and_the_answer_planned(workspace, m
     # a wrong answer first (not a choice), then the number of blue_cube
     r, out = plan_cli(workspace, "Put the cube into the red bowl.", input="purple_cube\n2\n")
     assert r.exit_code == 0, r.output
-    assert "not one of the choices: purple_cube" in r.output
+    assert "not one of the choices (purple_cube); the choices are 1-4, " + CUBES.replace(" or", ",") + " or 'none'" \
+        in r.output
     plan = load_plan(out)
     assert [(t.action, t.object, t.destination) for t in sorted(plan.tasks, key=lambda t: t.id)] == \
         [("pick", "blue_cube", None), ("place", "blue_cube", "red_bowl")]
     assert plan.provenance["answers"] == [{"question": f"'the cube' could be {CUBES}: which?",
                                            "answer": ["blue_cube"]}]
+
+
+def test_an_answer_to_a_question_without_choices_must_be_none(workspace, monkeypatch):
+    import osdag.cli.llm as cli
+
+    monkeypatch.setattr(cli, "_stdin_is_terminal", lambda: True)
+    # nothing here plans taking things out: only 'none' (plan without it) is an answer;
+    # 'apple' used to be taken as none silently
+    r, out = plan_cli(workspace, "Put the apple in the box and then take it out again.", scene="task4",
+                      input="apple\nnone\n")
+    assert r.exit_code == 0, r.output
+    assert "'apple' is no answer this question can use: type 'none' to plan without 'take it out again'" in r.output
+    plan = load_plan(out)
+    assert [(t.action, t.object) for t in sorted(plan.tasks, key=lambda t: t.id)] == [("pick", "apple"), ("place", "apple")]
+
+
+def test_an_answer_outside_the_choices_is_asked_again_with_the_reason():
+    sc = load_scene(ROOT / "examples/scenes/task1.yaml")
+    with pytest.raises(NeedsAnswer) as e:
+        make_plan("Put the cube into the red bowl.", sc, None, method="read", chooser="none",
+                  answers={"the cube": ["purple_cube"]})
+    (q,) = e.value.questions
+    assert q.phrase == "the cube" and q.candidates == ["red_cube", "blue_cube", "green_cube", "yellow_cube"]
+    assert q.text == ("'purple_cube' is not one of the choices (red_cube, blue_cube, green_cube, yellow_cube, "
+                      f"or none): 'the cube' could be {CUBES}: which?")
+    ok = make_plan("Put the cube into the red bowl.", sc, None, method="read", chooser="none",
+                   answers={"the cube": ["green_cube"]})
+    assert ok.ok and explain(ok.meaning) == "green_cube into red_bowl"
 
 
 def test_no_input_refuses_even_in_a_terminal(workspace, monkeypatch):

@@ -326,22 +326,29 @@ def _ask(question) -> list[str]:
     typer.echo(printable(question.text), err=True)
     for i, c in enumerate(cands, 1):
         typer.echo(printable(f"  {i}. {c}"), err=True)
+    by_name = {c.lower(): c for c in cands}
     while True:
-        raw = typer.prompt("answer (ids or numbers, comma-separated; 'none' for none of these)",
-                           err=True).strip()
+        raw = typer.prompt("answer (ids or numbers, comma-separated; 'none' for none of these)"
+                           if cands else "answer ('none' to plan without it)", err=True).strip()
         if raw.lower() in ("none", "none of these", "nothing", "-"):
             return []
+        if not cands:  # nothing to pick from: only 'none' can be used
+            typer.echo(printable(f"  '{raw}' is no answer this question can use: type 'none' to plan without "
+                                 f"'{question.phrase}', or press Ctrl-C and say the instruction another way"),
+                       err=True)
+            continue
         picked, bad = [], []
         for part in [p for p in raw.replace(",", " ").split() if p and p.lower() != "and"]:
             if part.isdigit() and 1 <= int(part) <= len(cands):
                 picked.append(cands[int(part) - 1])
-            elif part in cands or not cands:
-                picked.append(part)
+            elif part.lower() in by_name:
+                picked.append(by_name[part.lower()])
             else:
                 bad.append(part)
         if picked and not bad:
             return list(dict.fromkeys(picked))
-        typer.echo(printable(f"  not one of the choices: {' '.join(bad) or raw}"), err=True)
+        typer.echo(printable(f"  not one of the choices ({', '.join(bad) or raw}); the choices are "
+                             f"1-{len(cands)}, {', '.join(cands)} or 'none'"), err=True)
 
 
 def _write(plan, scene: Path, output: Optional[Path], makespan: Optional[float] = None,

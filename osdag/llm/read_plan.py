@@ -25,6 +25,17 @@ def _user_answer(answers: dict, q) -> tuple[str, ...] | None:
     return None
 
 
+def _not_a_choice(q, outside):
+    """`q` again, saying why the answer given could not be used."""
+    from osdag.llm.questions import Question as UserQuestion
+
+    asked = q.for_user()
+    said = ", ".join(outside)
+    why = (f"'{said}' is not one of the choices ({', '.join(asked.candidates)}, or none)" if asked.candidates
+           else f"'{said}' cannot be used here (only 'none', to plan without it)")
+    return UserQuestion(asked.phrase, asked.kind, asked.candidates, f"{why}: {asked.text}")
+
+
 def _nothing_to_do(instruction: str, scene: Scene):
     from osdag.llm.ground import Grounding
     from osdag.llm.questions import Question as UserQuestion, either
@@ -64,7 +75,10 @@ def _read_plan(instruction, scene, backend, reading: Reading, chooser, attempts,
                     continue
                 mine = _user_answer(answers, q)
                 if mine is not None:
-                    got[q.key] = tuple(o for o in mine if o in q.options)
+                    outside = [o for o in mine if o not in q.options]
+                    if outside:  # never read as "none": asked again, with the reason and the choices
+                        raise NeedsAnswer([_not_a_choice(q, outside)])
+                    got[q.key] = tuple(mine)
                     if n == 1:
                         given.append({"question": q.for_user().text, "answer": list(got[q.key])})
                     continue
