@@ -167,6 +167,11 @@ def meaning(instruction: str, scene: str) -> str:
     ("As soon as the cup is in the box, put the banana in it.", "task4", "cup into box; banana into box after cup"),
     ("Before anything else put the apple in the box, then the cup and the banana.", "task4",
      "apple into box; cup into box after apple; banana into box after apple"),
+    # what is not to move, said other ways (each of these wrote a wrong plan)
+    ("Instead of the banana, put the apple in the box.", "task4", "apple into box; banana untouched"),
+    ("Put the apple rather than the banana in the box.", "task4", "apple into box; banana untouched"),
+    ("Put neither the cup nor the banana in the box, only the apple.", "task4", "apple into box; cup, banana untouched"),
+    ("Put the apple in the box, but not before the banana is in it.", "task4", "banana into box; apple into box after banana"),
     # politeness that conditions nothing
     ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),

@@ -289,6 +289,8 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     ("Put the red cube in the blue bowl and the red cube in the green bowl.", "task1", "the red cube", "ambiguous"),
     ("Put the red cube in the red bowl then the same for the others.", "task2", "the same for the others", "unknown"),
     ("Put the red thing in the drawer.", "task3", "the red thing", "ambiguous"),  # red_cube or apple
+    # a word no lexicon here knows, where a command starts, with no place: not skipped
+    ("Put the apple in the box and juggle the cup.", "task4", "juggle the cup", "unknown"),
 ])
 def test_what_the_scene_cannot_settle_is_asked(instruction, scene, phrase, kind):
     qs = asked(instruction, scene=scene)

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import re
 
-from osdag.llm.lexicon import _CONCRETE, DETERMINERS, QUANTIFIERS, Lexicon as _Lexicon
+from osdag.llm.lexicon import _CONCRETE, DETERMINERS, QUANTIFIERS, SPATIAL, Lexicon as _Lexicon
 from osdag.llm.reading import Question, Reading, Ref
 
 
@@ -94,13 +94,30 @@ def _conditions(rd: Reading, words, policy_clauses=()) -> None:
 OUT_VERBS = frozenset("remove unpack unload empty".split())
 
 
-def _unplannable(rd: Reading, words) -> None:
+def _unknown_verb(words, k: int, lex) -> bool:
+    """'… and juggle the cup': a word the lexicon does not know where a command starts,
+    before a thing, with no place after it (a verb with a place, "deposit the cube in
+    the bowl", reads as a put)."""
+    w = words[k]
+    if not w.isalpha() or lex.knows(w) or k + 1 >= len(words) or words[k + 1] not in DETERMINERS:
+        return False
+    if k and words[k - 1] not in (",", ";", ".", "!", "?", "and", "then", "also", "please", "now"):
+        return False
+    end = k + 1
+    while end < len(words) and words[end] not in (",", ";", ".", "!", "?", "and", "then"):
+        end += 1
+    return not any(x in SPATIAL or x in ("by", "with", "there", "where", "away") for x in words[k + 1:end])
+
+
+def _unplannable(rd: Reading, words, lex=None) -> None:
     """'take it out again', 'remove the apple', 'do the same for the others': nothing here
     plans taking things out, or repeats an action the words do not spell out."""
     for k, w in enumerate(words):
         what = None
         if w in OUT_VERBS or (w in ("take", "get", "pull", "lift") and "out" in words[k + 1:k + 5]):
             what = "taking things out"
+        elif lex is not None and _unknown_verb(words, k, lex):
+            what = f"'{w}', a word I do not know as an action,"
         elif w == "same" and k and words[k - 1] == "the" and words[k + 1:k + 2] and words[k + 1] in ("for", "with", "to", ".", ",") \
                 or (w == "same" and words[k - 2:k] == ["do", "the"]):
             what = "repeating what 'the same' means"
@@ -145,7 +162,7 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     kept = {o for r in rd.refs if r.role == "negated" and r.how in ("id", "kind", "synonym", "context")
             for o in r.objects}
     _conditions(rd, words)
-    _unplannable(rd, words)
+    _unplannable(rd, words, lex)
     _conflicting_places(rd)
     for k in range(len(words) - 1):  # "where the red cube was": a place the scene does not name
         if words[k] == "where" and words[k + 1] in ("the", "a", "an") and k and words[k - 1] not in ("leave", "keep"):

@@ -87,7 +87,8 @@ COMMON = frozenset("""
     pile fetch insert unload unpack person human robot worker operator care goes belongs stays
     whose whom itself themselves each every vice versa respectively otherwise sure ends end up want
     should must shall may might lie lies sits stands contents inside outside top bottom
-    barring excepting leaving omitting exclusive including initially begin later
+    barring excepting leaving omitting exclusive including initially begin later neither nor instead
+    group classify categorise categorize separate distribute divide split
     """.split())
 
 

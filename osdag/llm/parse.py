@@ -71,7 +71,10 @@ NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["e
             ("real", "quick"): [], ("for", "me"): [],
             ("before", "anything", "else"): ["first"], ("before", "everything", "else"): ["first"],
             ("first", "and", "foremost"): ["first"], ("above", "all"): ["first"],
-            ("as", "soon", "as"): ["once"]}
+            ("as", "soon", "as"): ["once"],
+            ("instead", "of"): ["except"], ("rather", "than"): ["except"], ("in", "place", "of"): ["except"],
+            ("neither",): ["not"], ("nor",): ["and", "not"],
+            ("not", "before"): ["after"], ("not", "until"): ["after"], ("only", "after"): ["after"]}
 
 
 def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
