@@ -172,6 +172,12 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the apple rather than the banana in the box.", "task4", "apple into box; banana untouched"),
     ("Put neither the cup nor the banana in the box, only the apple.", "task4", "apple into box; cup, banana untouched"),
     ("Put the apple in the box, but not before the banana is in it.", "task4", "banana into box; apple into box after banana"),
+    # "the same colour as", "the same bowl", "Oh, except …" after the command
+    ("Put the things of the same colour as the apple in the basket.", "desk",
+     "red_cube into basket; toy_car into basket; apple untouched"),
+    ("Put the red cube in the blue bowl and the green cube in the same bowl.", "task1",
+     "red_cube into blue_bowl; green_cube into blue_bowl"),
+    ("Put everything in the box. Actually, except the cup.", "task4", "apple into box; banana into box; cup untouched"),
     # politeness that conditions nothing
     ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),

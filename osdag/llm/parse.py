@@ -84,6 +84,7 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _phrases(w, notes)
     w = _corrections(w, lex, notes)
     w = _relative(w, lex, notes)
+    w = _same_colour_as(w, lex, notes)
     w = _colon_pairs(w, lex, notes)
     w = _vice_versa(w, lex, notes)
     w = _ellipsis(w, lex, notes)
@@ -128,6 +129,38 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
                 out.append(w[i])
             i += 1
     return out
+
+
+def _same_colour_as(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'all objects with the same colour as the red bowl into it' → 'all red objects into
+    the red bowl': the colour of the thing named (said, or the one thing of that kind)."""
+    for k in range(2, len(w) - 3):
+        if w[k:k + 3] != ["same", "colour", "as"] or w[k - 1] != "the" or w[k - 2] not in ("with", "of", "in", "having"):
+            continue
+        head = k - 3
+        e = k + 3
+        while e < len(w) and w[e] not in PUNCT and w[e] not in PREPS and w[e] not in VERBS and w[e] != "and":
+            e += 1
+        np = w[k + 3:e]
+        said = [x for x in np if x in COLOURS]
+        found = lex.by_kind((_sing(np[-1]),)) if np else None
+        objs = found[0] if found else [lex.ids[x] for x in np if x in lex.ids]
+        if said:
+            objs = [o for o in objs if lex.colour[o] in said]
+        else:
+            said = [lex.colour[objs[0]]] if len(objs) == 1 and lex.colour[objs[0]] else []
+        if head < 0 or len(set(said)) != 1:
+            continue
+        rest = list(w[e:])
+        for j in range(len(rest) - 1):
+            if rest[j] in PREPS and rest[j + 1] in ("it", "that"):  # "… into it": the thing named
+                rest = rest[:j + 1] + np + rest[j + 2:]
+                break
+        if len(objs) == 1 and objs[0] in lex.movables and objs[0] not in lex.containers:
+            rest = ["except"] + np + rest  # the things like the banana, not the banana itself
+        notes.append(f"'{' '.join(w[head:e])}' read as '{said[0]} {w[head]}'")
+        return w[:head] + [said[0], w[head]] + rest
+    return w
 
 
 def _relative(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
@@ -183,6 +216,13 @@ def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             while j < len(w) and w[j] not in PUNCT and w[j] not in ("and", "then"):
                 j += 1
             last_place = ["into"] + w[i + 1:j]  # "open the drawer, put the cup in"
+        if x in PREPS and last_place and w[i + 1:i + 3] == ["the", "same"] and i + 3 < len(w) \
+                and w[i + 3] not in ("colour", "way", "time") and (i + 4 >= len(w) or w[i + 4] not in ("as", "colour")):
+            # "…, and the green cube in the same bowl": the place said last
+            notes.append(f"'{' '.join(w[i:i + 4])}' read as '{' '.join(last_place)}'")
+            out += last_place
+            i += 4
+            continue
         if x in PREPS:
             j = i + 1
             while j < len(w) and w[j] not in PUNCT and w[j] not in PREPS and w[j] not in ("and", "then", "but") \

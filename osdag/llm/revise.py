@@ -132,6 +132,10 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
         if j == 0:
             i += 1
             continue
+        if new[0] in ("except", "excluding") and len(new) > 1:  # "Oh, except the yellow one": as "not"
+            new = ["not"] + new[1:]
+            if k < end and w[end:end + 3] in ([",", "leave", "that"], [",", "leave", "it"], [",", "leave", "those"]):
+                end += 3  # "…, leave that": the same thing again
         if new[0] in VERBS or new[0] == "not" or new[:2] == ["do", "not"]:
             s0 = j
             while s0 > 0 and not (w[s0 - 1] in ENDS or (w[s0 - 1] == "," and s0 < len(w) and w[s0] in VERBS)):
