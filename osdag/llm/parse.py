@@ -18,7 +18,12 @@ over the scene's goal):
 * **exception and order words** — "all but" / "everything but" / "save for" / "aside
   from" / "forget" / "never mind" / "skip" read as "except"; "once that's done", "when
   that is done", "after that's done", "afterwards" before a command read as "then";
-  "starting with X" as "X first", "finishing/ending with Y" as "Y last".
+  "starting with X" as "X first", "finishing/ending with Y" as "Y last" (the phrase
+  table is `osdag.llm.phrases`);
+* **repeats and references to what was said** — "do the same with the banana" (the last
+  command again), "in the same bowl" (the place said last), "the things with the same
+  colour as the apple" (its colour); a condition said first ("Once the banana is on the
+  plate, put the apple on it") is a step of its own, first.
 
 `restructure(words, lex)` returns the new words and a note per change (for provenance:
 the reading lists them as `rewrites`).
@@ -36,46 +41,12 @@ the reading lists them as `rewrites`).
 from __future__ import annotations
 
 from osdag.llm.lexicon import COLOURS, DETERMINERS, Lexicon, _sing
+from osdag.llm.phrases import _phrases, _same_as_before
 from osdag.llm.revise import (
     ENDS, FILLERS, PREPS, PUNCT, VERBS, _clause_start, _corrections, _span_end,
 )
 
 __all__ = ["restructure"]
-
-NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["everything", "except"],
-            ("anything", "but"): ["everything", "except"], ("save", "for"): ["except"],
-            ("aside", "from"): ["except"], ("forget", "about"): ["except"],
-            ("with", "the", "exception", "of"): ["except"], ("prior", "to"): ["before"],
-            ("ahead", "of"): ["before"], ("followed", "by"): ["then"], ("after", "which"): ["then"],
-            ("subsequently",): ["then"], ("lastly",): ["finally"], ("ajar",): ["open"],
-            ("in", "this", "sequence"): ["in", "that", "order"], ("in", "that", "sequence"): ["in", "that", "order"],
-            ("in", "sequence"): ["in", "that", "order"], ("in", "the", "order", "given"): ["in", "that", "order"],
-            ("in", "the", "order", "listed"): ["in", "that", "order"], ("last", "of", "all"): ["last"],
-            ("first", "of", "all"): ["first"], ("after", "all"): [], ("at", "the", "end"): ["last"],
-            # other exception and order words for the same readings
-            ("barring",): ["except"], ("excepting",): ["except"], ("leaving", "out"): ["except"],
-            ("not", "including"): ["except"], ("omitting",): ["except"], ("exclusive", "of"): ["except"],
-            ("initially",): ["first"], ("to", "begin", "with"): ["first"], ("to", "start", "with"): ["first"],
-            ("at", "first"): ["first"], ("later",): ["then"], ("later", "on"): ["then"],
-            ("once", "you", "have"): ["after", "you", "have"], ("once", "you", "ve"): ["after", "you", "have"],
-            ("when", "you", "have"): ["after", "you", "have"], ("when", "you", "ve"): ["after", "you", "have"],
-            ("as", "soon", "as", "you", "have"): ["after", "you", "have"],
-            ("when", "you", "re", "done"): ["then"], ("when", "you", "are", "done"): ["then"],
-            ("once", "you", "re", "done"): ["then"], ("once", "you", "are", "done"): ["then"],
-            ("when", "you", "re", "finished"): ["then"], ("when", "you", "are", "finished"): ["then"],
-            ("when", "done"): ["then"], ("once", "done"): ["then"], ("then", ",", "then"): ["then"],
-            # politeness that conditions nothing
-            ("if", "you", "can"): [], ("if", "you", "could"): [], ("if", "possible"): [],
-            ("if", "you", "would"): [], ("if", "you", "please"): [], ("if", "you", "do", "not", "mind"): [],
-            ("when", "you", "get", "a", "chance"): [], ("when", "you", "can"): [], ("whenever", "you", "can"): [],
-            ("real", "quick"): [], ("for", "me"): [],
-            ("before", "anything", "else"): ["first"], ("before", "everything", "else"): ["first"],
-            ("first", "and", "foremost"): ["first"], ("above", "all"): ["first"],
-            ("as", "soon", "as"): ["once"],
-            ("instead", "of"): ["except"], ("rather", "than"): ["except"], ("in", "place", "of"): ["except"],
-            ("neither",): ["not"], ("nor",): ["and", "not"],
-            ("not", "before"): ["after"], ("not", "until"): ["after"], ("only", "after"): ["after"]}
-
 
 def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     """The words in plain order (see the module's docstring), and a note per change."""
@@ -95,40 +66,6 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _holder_subject(w, lex, notes)
     w = _order_words(w, notes)
     return w, notes
-
-
-def _phrases(w: list[str], notes: list[str]) -> list[str]:
-    out: list[str] = []
-    i = 0
-    while i < len(w):
-        for key, rep in NEGATING.items():
-            if tuple(w[i:i + len(key)]) == key:
-                if key[0] == "all" and i + 2 < len(w) and w[i + 2] not in DETERMINERS and w[i + 2] not in COLOURS:
-                    continue
-                notes.append(f"'{' '.join(key)}' read as '{' '.join(rep)}'")
-                if rep[:1] == ["everything"] and out and out[-1] == "put":
-                    pass
-                out += rep
-                i += len(key)
-                break
-        else:
-            if w[i] in ("forget", "skip", "omit") and w[i + 1:i + 2] and w[i + 1] in DETERMINERS and (
-                    i == 0 or w[i - 1] in PUNCT | {"actually", "oh", "and", "just", "but"}):
-                notes.append(f"'{w[i]}' read as 'leave'")  # "…. Actually, forget the cup.": taken out
-                out.append("leave")
-            elif w[i] == "besides" and any(x in ("everything", "all", "every", "each", "anything") for x in out[-8:]):
-                notes.append("'besides' read as 'except'")  # "everything … besides the cup"
-                out.append("except")
-            elif (w[i] in ("forget", "skip") and i + 1 < len(w) and w[i + 1] in DETERMINERS) or (
-                    w[i:i + 2] == ["never", "mind"] and w[i + 2:i + 3] and w[i + 2] in ("the", "a", "an")):
-                if w[i] == "never":
-                    i += 1
-                notes.append(f"'{w[i]}' read as 'except'")
-                out.append("except")
-            else:
-                out.append(w[i])
-            i += 1
-    return out
 
 
 def _same_colour_as(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
@@ -240,19 +177,6 @@ def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
         out.append(x)
         i += 1
     return out
-
-
-#: words that repeat the last command for other things: "do the same with the banana"
-SAME_AS_BEFORE = (("do", "the", "same", "with"), ("do", "the", "same", "for"), ("do", "the", "same", "to"),
-                  ("the", "same", "goes", "for"), ("same", "goes", "for"), ("same", "for"), ("the", "same", "for"),
-                  ("same", "with"), ("likewise", "with"), ("likewise", "for"), ("repeat", "that", "with"),
-                  ("repeat", "that", "for"), ("repeat", "with"), ("repeat", "for"))
-
-
-def _same_as_before(w: list[str], i: int) -> int:
-    if i and w[i - 1] not in PUNCT | {"and", "then", "now", "please", "also"}:
-        return 0
-    return next((len(m) for m in SAME_AS_BEFORE if tuple(w[i:i + len(m)]) == m), 0)
 
 
 def _colon_pairs(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
