@@ -178,6 +178,13 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the red cube in the blue bowl and the green cube in the same bowl.", "task1",
      "red_cube into blue_bowl; green_cube into blue_bowl"),
     ("Put everything in the box. Actually, except the cup.", "task4", "apple into box; banana into box; cup untouched"),
+    # corrections said other ways; a dash is a clause break (both wrote wrong plans)
+    ("Put the red cube in the blue bowl; change that to the yellow bowl.", "task1", "red_cube into yellow_bowl"),
+    ("Put the cup in the box, actually make it the apple.", "task4", "apple into box"),
+    ("Put the red cube in the blue bowl. No! The green bowl.", "task1", "red_cube into green_bowl"),
+    ("Put the blue cube \u2014 no, the red cube \u2014 in the green bowl.", "task1", "red_cube into green_bowl"),
+    ("put all the blocks in their matching colored bowls", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
     # politeness that conditions nothing
     ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),

@@ -291,6 +291,8 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     ("Put the red thing in the drawer.", "task3", "the red thing", "ambiguous"),  # red_cube or apple
     # a word no lexicon here knows, where a command starts, with no place: not skipped
     ("Put the apple in the box and juggle the cup.", "task4", "juggle the cup", "unknown"),
+    # a sentence that only names a thing: also, or instead? (the green bowl was moved)
+    ("Put the red cube in the blue bowl. The green bowl.", "task1", "The green bowl", "unknown"),
 ])
 def test_what_the_scene_cannot_settle_is_asked(instruction, scene, phrase, kind):
     qs = asked(instruction, scene=scene)

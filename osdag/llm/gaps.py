@@ -109,6 +109,30 @@ def _unknown_verb(words, k: int, lex) -> bool:
     return not any(x in SPATIAL or x in ("by", "with", "there", "where", "away") for x in words[k + 1:end])
 
 
+#: words that make a sentence say something about its things (beside the verbs of moving)
+_VERBISH = frozenset(":; stay stays remain remains too also take takes handle handles do does can could should "
+                     "will would must get gets deal deals goes go belong belongs want wants need needs have has "
+                     "let make is are next then first last finally afterwards after before".split())
+
+
+def _verbless(rd: Reading, words) -> None:
+    """'Put the apple in the box. The cup.': a sentence after the first that names a thing
+    and says nothing about it (no verb, no place, no colon) — also, or instead? asked."""
+    from osdag.llm.revise import VERBS
+
+    start = 0
+    for end in [k for k, x in enumerate(words) if x in (".", "!", "?", ";")] + [len(words)]:
+        part = words[start:end]
+        if start and part and not any(x in VERBS or x in SPATIAL or x in _VERBISH for x in part) \
+                and any(r.role == "theme" and start <= r.first < end for r in rd.refs):
+            phrase = _verbatim(rd.instruction, " ".join(part))
+            rd.questions.append(Question(f"if:{start}", "members", phrase, (), many=True, user="unknown",
+                                         text=f"'{phrase}' says nothing to do with it: answer 'none' to plan "
+                                              f"without it, or say it another way"))
+            return
+        start = end + 1
+
+
 def _unplannable(rd: Reading, words, lex=None) -> None:
     """'take it out again', 'remove the apple', 'do the same for the others': nothing here
     plans taking things out, or repeats an action the words do not spell out."""
@@ -163,6 +187,7 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
             for o in r.objects}
     _conditions(rd, words)
     _unplannable(rd, words, lex)
+    _verbless(rd, words)
     _conflicting_places(rd)
     for k in range(len(words) - 1):  # "where the red cube was": a place the scene does not name
         if words[k] == "where" and words[k + 1] in ("the", "a", "an") and k and words[k - 1] not in ("leave", "keep"):

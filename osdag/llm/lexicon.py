@@ -55,7 +55,8 @@ NOT_HEADS = frozenset(
     "work job task tasks place places spot shape size number person human worker operator someone "
     "somebody colleague machine care lot bunch favour favor moment minute bit".split())
 #: words that can stand between a determiner and a head noun
-ADJECTIVES = frozenset("small big large little empty full matching own other same remaining".split())
+ADJECTIVES = frozenset("small big large little empty full matching own other same remaining coloured "
+                       "corresponding respective".split())
 DETERMINERS = frozenset("the a an all each every any some both your its their this that these those".split())
 QUANTIFIERS = frozenset("all each every both".split())
 SPATIAL = frozenset("in into on onto inside to".split())
@@ -102,13 +103,14 @@ class Tok:
 # -- tokens ---------------------------------------------------------------------------
 
 _REWRITES = [
+    (r"\s+-+\s+|\s*[\u2013\u2014]\s*", " , "),  # a dash between words is a clause break: "the red cube - wait, …"
     (r"\u2019", "'"), (r"\bi'm\b", "i am"), (r"\b(\w+)'re\b", r"\1 are"), (r"\b(\w+)'ve\b", r"\1 have"),
     (r"\b(\w+)'ll\b", r"\1 will"), (r"\b(i|you|we|they|he|she|it)'d\b", r"\1 would"),
     (r"\bwarm[- ]?(?:colou?red|toned)\b", "red orange yellow"),
     (r"\bcool[- ]?(?:colou?red|toned)\b", "blue green purple"),
     (r"\bdon'?t\b", "do not"), (r"\bdoesn'?t\b", "does not"), (r"\bshouldn'?t\b", "should not"),
     (r"\bmustn'?t\b", "must not"), (r"\bnever\b", "never"), (r"\bsame[- ]colou?red\b", "same colour"),
-    (r"\bcolor\b", "colour"), (r"\bcolors\b", "colours"), (r"\bhand[- ]over\b", "handover"),
+    (r"\bcolor\b", "colour"), (r"\bcolors\b", "colours"), (r"\bcolored\b", "coloured"), (r"\bhand[- ]over\b", "handover"),
     (r"\bin to\b", "into"), (r"\bon to\b", "onto"), (r"\s*(?:->|=>|\u2192)\s*", " into "),
 ]
 

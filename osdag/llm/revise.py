@@ -31,7 +31,8 @@ FILLERS = frozenset("instead too also as well please".split())
 #: markers that take back what came before wherever they stand
 ANYWHERE = (("scratch", "that"), ("forget", "that"), ("never", "mind"), ("no", "wait"), ("cancel", "that"),
             ("strike", "that"), ("ignore", "that"), ("disregard", "that"), ("correction",), ("wait",),
-            ("i", "meant"), ("i", "mean"))
+            ("i", "meant"), ("i", "mean"), ("change", "that", "to"), ("change", "it", "to"), ("make", "that"),
+            ("make", "it"))
 #: markers that follow another with no comma: "wait, actually the blue bowl"
 CHAINED = (("actually",), ("rather",), ("sorry",), ("no",), ("i", "mean"))
 #: words after a marker that only introduce the correction ("sorry, I meant the blue bowl")
@@ -58,7 +59,8 @@ def _marker_at(w: list[str], i: int) -> int:
             k = i + len(m)
             nxt = w[k] if k < len(w) else ""
             if m in (("no",), ("wait",), ("actually",), ("rather",), ("oh",)) \
-                    and nxt not in PUNCT | VERBS | DETERMINERS | PREPS | {"not", "just", "simply"}:
+                    and nxt not in PUNCT | VERBS | DETERMINERS | PREPS | {"not", "just", "simply"} \
+                    and not any(tuple(w[k:k + len(x)]) == x for x in LEAD_INS):  # "actually make it the apple"
                 return 0
             if m == ("no",) and nxt in DETERMINERS and nxt not in ("the", "a", "an"):
                 return 0  # "no other cube"
@@ -108,7 +110,7 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             continue
         k = i + m
         while True:  # "Wait, no: …": one marker after another
-            while k < len(w) and w[k] in (",", ":"):
+            while k < len(w) and (w[k] in (",", ":") or (w[k] in ("!", ".") and k == i + m)):  # "No! The green bowl."
                 k += 1
             more = next((len(x) for x in MARKERS + ANYWHERE if tuple(w[k:k + len(x)]) == x
                          and k + len(x) < len(w) and (w[k + len(x)] in (",", ":") or (
