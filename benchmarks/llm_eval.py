@@ -4,6 +4,8 @@
     python benchmarks/llm_eval.py --split dev --arms model,reader,overlap
     python benchmarks/llm_eval.py --arms reader,random,first,overlap --category question
     python benchmarks/llm_eval.py --json results.json
+    python benchmarks/llm_eval.py --split dev,test,reworded,fresh --arms model,reader,random,first,overlap
+                                                           # issue 23's "done when" table, with and without the model
 
 For each arm (see `osdag.llm.evaluate.ARMS`) and category: strict SR (goal met in the
 rolled-forward end state, nothing else moved, order kept, each `by` object placed by its
@@ -12,7 +14,10 @@ success-weighted step efficiency), RT (seconds asking the model: mean, median, m
 attempts; each split beside the other (the held-out test split and its reworded copy,
 `python benchmarks/reword.py --seed 0`) with the wrong plans written (exit 0 with a
 plan that misses the instruction, empty plans included; any plan for a question case)
-and the questions asked correctly; then the instruction checks' own precision and
+and the questions asked correctly; the issue's "done when" table (strict SR per split
+and category in %, the categories under 80 % marked, wrong plans as a count and a share
+of the cases, empty plans, question cases asked about their phrase, each split against
+its target); then the instruction checks' own precision and
 recall, and the paper's Table 1 and Table 2 beside ours. The model is Gemma 3 270M Q4_K_M through
 llama-cpp-python on the CPU (`--threads`, default 2), greedy. The machine's load is
 printed before and after: timings on a shared machine are only as good as that.
@@ -36,6 +41,7 @@ from osdag.llm.backends import LlamaCppBackend  # noqa: E402
 from osdag.llm.bench import default_folder, load_splits, parse_splits  # noqa: E402
 from osdag.llm.evaluate import (ARMS, check_quality, check_quality_table, evaluate,  # noqa: E402
                                 paper_tables, rows, side_by_side, split_rows, table)
+from osdag.llm.targets import done_rows, done_when  # noqa: E402
 
 ALL = ("model", "reader", "ask", "ask-0shot", "json", "tasks", "tasks-plain", "random", "first", "overlap")
 
@@ -89,6 +95,8 @@ def main() -> int:
     print()
     print(side_by_side(trials))
     print()
+    print(done_when(trials))
+    print()
     print("instruction checks (the reader alone) against the judges (cases that want a plan):")
     print(check_quality_table(check_quality([c for c in cases if c.expect == "plan"])))
     print()
@@ -99,6 +107,7 @@ def main() -> int:
         a.json.write_text(json.dumps({"split": a.split, "model": model, "threads": a.threads,
                                       "rows": [r.as_dict() for r in rows(trials)],
                                       "split_rows": [r.as_dict() for r in split_rows(trials)],
+                                      "done_when": done_rows(trials),
                                       "trials": [dataclasses.asdict(t) for t in trials]}, indent=1))
     return 0
 

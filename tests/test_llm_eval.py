@@ -391,3 +391,69 @@ def test_a_fresh_case_file_with_another_split_is_refused_by_name(tmp_path):
         load_cases(tmp_path, split="fresh")
     with pytest.raises(OsdagError, match="no fresh cases here"):
         load_cases(tmp_path / "fresh", split="fresh")
+
+
+def test_a_question_case_reads_an_id_as_its_words_and_counts_an_empty_plan_as_empty(tmp_path):
+    q1 = {c.id: c for c in load_cases(_bench(tmp_path, Q_CASES))}["q1"]  # phrase: the cube
+    assert judge(None, q1, [_Q("THE_CUBE")]).asked_right  # an id's underscores are spaces
+    assert not judge(None, q1, [_Q("cube")]).success  # a part of the phrase is not the phrase
+    v = judge(Plan("p", q1.scene, ()), q1)  # an empty plan for a question case: wrong and empty
+    assert not v.success and v.wrong_plan and not v.asked
+    assert v.problems == ["an empty plan was written",
+                          "a plan was written; the right answer is a question about 'the cube'"]
+
+
+def _trial(cat, ok, *, split="test", arm="reader", wrong=False, expect="plan", asked_right=False,
+           empty=False):
+    from osdag.llm.evaluate import Trial
+
+    return Trial(f"{cat}-{id(object())}", cat, arm, 0, ok, 1.0 if ok else 0.0, 0.0, 1, not ok,
+                 ["an empty plan was written"] if empty else [], split=split, expect=expect,
+                 wrong_plan=wrong, asked=asked_right, asked_right=asked_right)
+
+
+def test_the_done_when_table_has_every_measure_worked_out_by_hand():
+    from osdag.llm.targets import done_rows, done_when
+
+    # test: order 10/10; question 9/10 (9 asked right, 1 plan written: wrong); revise 7/10
+    # (2 wrong plans, 1 of them empty) -> 26/30 = 86.7 % < 95 %, revise 70 % under the
+    # floor, 3 wrong plans = 10.0 % of 30, 1 empty, questions 9/10: not met
+    trs = [_trial("order", True) for _ in range(10)]
+    trs += [_trial("question", True, expect="question", asked_right=True) for _ in range(9)]
+    trs += [_trial("question", False, expect="question", wrong=True)]
+    trs += [_trial("revise", True) for _ in range(7)]
+    trs += [_trial("revise", False, wrong=True), _trial("revise", False, wrong=True, empty=True),
+            _trial("revise", False)]
+    # reworded: 99/100 in one category, the miss a wrong plan: 1 % <= 1 %, SR 99 % >= 85 %: met
+    trs += [_trial("order", True, split="reworded") for _ in range(99)]
+    trs += [_trial("order", False, split="reworded", wrong=True)]
+    # dev: no target
+    trs += [_trial("order", False, split="dev")]
+    d = {r["split"]: r for r in done_rows(trs)}
+    t = d["test"]
+    assert (t["n"], t["successes"], t["SR"], t["target"]) == (30, 26, 0.867, 0.95)
+    assert t["categories_under"] == [{"category": "revise", "successes": 7, "n": 10, "SR": 0.7}]
+    assert (t["wrong_plans"], t["wrong_share"], t["empty_plans"]) == (3, 0.1, 1)
+    assert (t["questions_right"], t["questions_n"], t["met"]) == (9, 10, False)
+    r = d["reworded"]
+    assert (r["SR"], r["wrong_plans"], r["wrong_share"], r["categories_under"], r["met"]) == \
+        (0.99, 1, 0.01, [], True)
+    assert d["dev"]["target"] is None and d["dev"]["met"] is None
+    text = done_when(trs)
+    assert "revise           70%*" in text and "order           100%      99%       0%*" in text
+    assert "reader    test        30  86.7%    95%    3 (10.0%)     1            9/10   no  revise 70%" in text
+    assert "reader    reworded   100  99.0%    85%    1 ( 1.0%)     0               —  yes  none" in text
+    assert "reader    dev          1   0.0%      —    0 ( 0.0%)     0               —    —  order 0%" in text
+
+
+def test_eval_prints_the_done_when_table_and_its_json():
+    r = CliRunner().invoke(app, ["eval", "--split", "test,fresh", "--category", "question",
+                                 "-p", "first", "--no-paper"], env={"OSDAG_LLM_CONFIG": ""})
+    assert r.exit_code == 0, r.output
+    assert "done when (issue 23)" in r.output
+    assert "first     fresh       18   0.0%    95%    0 ( 0.0%)     0            0/18   no  question 0%" in r.output
+    r = CliRunner().invoke(app, ["eval", "--split", "fresh", "--category", "question", "-p", "first",
+                                 "--no-paper", "--json"], env={"OSDAG_LLM_CONFIG": ""})
+    (row,) = json.loads(r.output)["done_when"]
+    assert (row["split"], row["n"], row["questions_n"], row["questions_right"], row["met"]) == \
+        ("fresh", 18, 18, 0, False)

@@ -241,6 +241,7 @@ def register(app: typer.Typer) -> None:
         from osdag.llm.backends import LLMError, make_backend, settings
         from osdag.llm.bench import default_folder, load_splits, parse_splits
         from osdag.llm.evaluate import ARMS, evaluate, paper_tables, rows, side_by_side, split_rows, table
+        from osdag.llm.targets import done_rows, done_when
 
         arms = [a.strip() for a in planners.split(",") if a.strip()]
         bad = [a for a in arms if a not in ARMS]
@@ -287,6 +288,7 @@ def register(app: typer.Typer) -> None:
             typer.echo(json.dumps({"bench": str(folder), "split": split, "backend": cfg["backend"],
                                    "model": model_name, "rows": [r.as_dict() for r in rws],
                                    "split_rows": [r.as_dict() for r in split_rows(trs)],
+                                   "done_when": done_rows(trs),
                                    "trials": [dataclasses.asdict(t) for t in trs]}, indent=1))
             return
         typer.echo(f"{len(cases)} cases ({split}) from {folder}; model arms: {cfg['backend']} "
@@ -294,6 +296,8 @@ def register(app: typer.Typer) -> None:
         typer.echo(table(rws, per_category=len(splits) == 1))
         typer.echo("")
         typer.echo(side_by_side(trs))
+        typer.echo("")
+        typer.echo(done_when(trs))
         if not no_paper:
             typer.echo("")
             typer.echo(paper_tables(trs, arm=next((a for a in arms if a in ("model", "json", "ask", "tasks", "reader")), "model")))

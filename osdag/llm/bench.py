@@ -22,8 +22,9 @@ lacks, a count the words leave open, a contradiction) has instead::
         judge: {expect: question, phrase: the cube}   # or phrase: [cube, bowl] (any of)
 
 It succeeds when the planner raises `osdag.errors.NeedsAnswer` with a question whose
-phrase contains the text (case-insensitive) and writes no plan; any plan written for it
-is a **wrong plan written**. For every other case a question is a miss but not a wrong
+phrase contains the text (case-insensitive, an id's underscores read as spaces: a
+question about "green_cube" names "green cube") and writes no plan; any plan written for
+it, an empty one too, is a **wrong plan written**. For every other case a question is a miss but not a wrong
 plan, and a plan written that misses the instruction is a wrong plan, an empty plan
 (no tasks) always.
 
@@ -274,6 +275,12 @@ def phrase_of(q) -> str:
     return str(q.get("phrase", "") if isinstance(q, dict) else getattr(q, "phrase", ""))
 
 
+def _words(text: str) -> str:
+    """A phrase as words: lower case, an id's underscores as spaces ("green_cube" names
+    the phrase "green cube"), runs of spaces as one."""
+    return " ".join(text.lower().replace("_", " ").split())
+
+
 def judge(plan: Plan | None, case: Case, questions=None) -> Verdict:
     """Score what a planner did for a case strictly: the plan it wrote (made for the
     case's scene, whatever goal it carried; None when it wrote none) and the questions
@@ -281,11 +288,12 @@ def judge(plan: Plan | None, case: Case, questions=None) -> Verdict:
     asked = bool(questions)
     phrases = [phrase_of(q) for q in questions or ()]
     if case.expect == "question":
-        if plan is not None:
+        if plan is not None:  # any plan, an empty one too, is a wrong plan written
             return Verdict(False, wrong_plan=True, asked=asked,
-                           problems=[f"a plan was written; the right answer is a question about "
-                                     f"{' or '.join(repr(x) for x in case.phrases)}"])
-        hit = any(w.lower() in p.lower() for w in case.phrases for p in phrases)
+                           problems=(["an empty plan was written"] if not plan.tasks else [])
+                           + [f"a plan was written; the right answer is a question about "
+                              f"{' or '.join(repr(x) for x in case.phrases)}"])
+        hit = any(_words(w) in _words(p) for w in case.phrases for p in phrases)
         if hit:
             return Verdict(True, asked=True, asked_right=True)
         return Verdict(False, asked=asked, problems=[
