@@ -31,6 +31,28 @@ def case(cases, cid):
     return next(c for c in cases if c.id == cid)
 
 
+def eval_first(split, category, *more):
+    """`osdag eval` of the `first` control (always 0, writes and asks nothing: its table
+    does not depend on the reader) on a split and category, without the paper's tables."""
+    r = CliRunner().invoke(app, ["eval", "--split", split, "--category", category, "-p", "first",
+                                 "--no-paper", *more], env={"OSDAG_LLM_CONFIG": ""})
+    assert r.exit_code == 0, r.output
+    return r
+
+
+def assert_reachable(cases):
+    """The plan compiled from each judge's goal passes that judge: no case asks the impossible."""
+    for c in cases:
+        if c.expect == "question":  # the right answer is a question: there is no goal
+            assert c.phrases and reference_steps(c) is None, c.id
+            continue
+        comp = compile_goal(c.scene)
+        assert comp.problems == [], c.id
+        v = judge(Plan(c.id, c.scene, tuple(comp.tasks)), c)
+        assert v.goal_met and v.untouched_kept, (c.id, v.problems)
+        assert reference_steps(c) >= 1
+
+
 def test_the_benchmark_is_big_enough_and_split(cases):
     cats = {c.category for c in cases}
     assert len(cases) >= 60 and len(cats) >= 10
@@ -55,16 +77,7 @@ def test_the_benchmark_is_big_enough_and_split(cases):
 
 
 def test_every_judge_is_reachable(cases):
-    # the plan compiled from each judge's goal passes that judge: no case asks the impossible
-    for c in cases:
-        if c.expect == "question":  # the right answer is a question: there is no goal
-            assert c.phrases and reference_steps(c) is None, c.id
-            continue
-        comp = compile_goal(c.scene)
-        assert comp.problems == [], c.id
-        v = judge(Plan(c.id, c.scene, tuple(comp.tasks)), c)
-        assert v.goal_met and v.untouched_kept, (c.id, v.problems)
-        assert reference_steps(c) >= 1
+    assert_reachable(cases)
 
 
 def test_the_judge_is_strict(cases):
@@ -358,11 +371,7 @@ def test_the_fresh_split_is_held_out_new_and_asks_at_least_15_questions():
     seen = {c.instruction.lower().strip(" .") for c in others}
     assert not [c.id for c in fresh if c.instruction.lower().strip(" .") in seen]
     assert not [c for c in others if c.split == "fresh"]
-    for c in fresh:  # every plan judge is reachable, as for the other splits
-        if c.expect == "plan":
-            comp = compile_goal(c.scene)
-            v = judge(Plan(c.id, c.scene, tuple(comp.tasks)), c)
-            assert comp.problems == [] and v.goal_met and v.untouched_kept, (c.id, v.problems)
+    assert_reachable(fresh)  # as for the other splits
 
 
 def test_fresh_is_a_split_name_beside_the_others():
@@ -373,9 +382,7 @@ def test_fresh_is_a_split_name_beside_the_others():
     assert parse_splits("all") == ["dev", "test"]  # all is still dev and test only
     cs = load_splits(default_folder(), ["test", "fresh"], categories=["nested"])
     assert [c.split for c in cs] == ["test"] * 5 + ["fresh"] * 3
-    r = CliRunner().invoke(app, ["eval", "--split", "test,reworded,fresh", "--category", "question",
-                                 "-p", "first", "--no-paper"], env={"OSDAG_LLM_CONFIG": ""})
-    assert r.exit_code == 0, r.output
+    r = eval_first("test,reworded,fresh", "question")
     # three columns side by side; "first" writes nothing and asks nothing
     assert "question         0/21 w0     0/21 w0     0/18 w0" in r.output
     assert "first     fresh       18   0.0%           0     0            0/18                  0" in r.output
@@ -447,13 +454,9 @@ def test_the_done_when_table_has_every_measure_worked_out_by_hand():
 
 
 def test_eval_prints_the_done_when_table_and_its_json():
-    r = CliRunner().invoke(app, ["eval", "--split", "test,fresh", "--category", "question",
-                                 "-p", "first", "--no-paper"], env={"OSDAG_LLM_CONFIG": ""})
-    assert r.exit_code == 0, r.output
+    r = eval_first("test,fresh", "question")
     assert "done when (issue 23)" in r.output
     assert "first     fresh       18   0.0%    95%    0 ( 0.0%)     0            0/18   no  question 0%" in r.output
-    r = CliRunner().invoke(app, ["eval", "--split", "fresh", "--category", "question", "-p", "first",
-                                 "--no-paper", "--json"], env={"OSDAG_LLM_CONFIG": ""})
-    (row,) = json.loads(r.output)["done_when"]
+    (row,) = json.loads(eval_first("fresh", "question", "--json").output)["done_when"]
     assert (row["split"], row["n"], row["questions_n"], row["questions_right"], row["met"]) == \
         ("fresh", 18, 18, 0, False)

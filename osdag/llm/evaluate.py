@@ -235,6 +235,21 @@ def split_rows(trials: list[Trial]) -> list[Row]:
     return list(out.values())
 
 
+def category_grid(rws: list[Row], title: str, cell: Callable[[Row], str], missing: str, cw: int) -> list[str]:
+    """The lines of a table of `split_rows`: a row per category (and `all`), a column per
+    arm and split, each cell `cell(row)` (`missing` where the arm has no such cases)."""
+    arms = list(dict.fromkeys(r.arm for r in rws))
+    splits = list(dict.fromkeys(r.split for r in rws))
+    cats = list(dict.fromkeys(r.category for r in rws if r.category != "all")) + ["all"]
+    by = {(r.arm, r.split, r.category): r for r in rws}
+    head2 = f"{'category':<12}" + "".join(f"{sp:>{cw}}" for _ in arms for sp in splits)
+    lines = [title, f"{'':<12}" + "".join(f"{a:^{cw * len(splits)}}" for a in arms), head2, "-" * len(head2)]
+    for c in cats:
+        cells = [by.get((a, sp, c)) for a in arms for sp in splits]
+        lines.append(f"{c:<12}" + "".join(f"{(cell(r) if r else missing):>{cw}}" for r in cells))
+    return lines
+
+
 def side_by_side(trials: list[Trial]) -> str:
     """Per category and arm, each split's strict successes/trials and wrong plans
     written (`w`: exit 0 with a plan that misses the instruction, empty plans included;
@@ -243,20 +258,10 @@ def side_by_side(trials: list[Trial]) -> str:
     rws = split_rows(trials)
     arms = list(dict.fromkeys(r.arm for r in rws))
     splits = list(dict.fromkeys(r.split for r in rws))
-    cats = list(dict.fromkeys(r.category for r in rws if r.category != "all")) + ["all"]
     by = {(r.arm, r.split, r.category): r for r in rws}
-    cw = 12
-    head1 = f"{'':<12}" + "".join(f"{a:^{cw * len(splits)}}" for a in arms)
-    head2 = f"{'category':<12}" + "".join(f"{sp:>{cw}}" for _ in arms for sp in splits)
-    lines = ["strict successes/trials per category, split beside split (w: wrong plans written)",
-             head1, head2, "-" * len(head2)]
-    for c in cats:
-        cells = []
-        for a in arms:
-            for sp in splits:
-                r = by.get((a, sp, c))
-                cells.append(f"{(f'{r.successes}/{r.n} w{sum(t.wrong_plan for t in r.trials)}' if r else '—'):>{cw}}")
-        lines.append(f"{c:<12}" + "".join(cells))
+    lines = category_grid(rws, "strict successes/trials per category, split beside split (w: wrong plans "
+                          "written)", lambda r: f"{r.successes}/{r.n} w{sum(t.wrong_plan for t in r.trials)}",
+                          "—", 12)
     lines.append("")
     h = (f"{'arm':<9} {'split':<9} {'n':>4} {'SR':>6} {'wrong plans':>11} {'empty':>5} "
          f"{'questions right':>15} {'asked, plan wanted':>18}")

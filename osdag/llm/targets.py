@@ -14,7 +14,7 @@ model and the three controls side by side (`osdag eval -p model,reader,random,fi
 
 from __future__ import annotations
 
-from osdag.llm.evaluate import Trial, split_rows
+from osdag.llm.evaluate import Trial, category_grid, split_rows
 
 #: issue 23's "done when", per split: the strict SR a held-out split must reach (dev is
 #: for tuning: no target), every category's floor, the most wrong plans written
@@ -46,7 +46,8 @@ def done_rows(trials: list[Trial]) -> list[dict]:
             r.sr >= target and not low and wrong_share <= WRONG_MAX and d["empty_plans"] == 0
             and d["questions_right"] == d["questions_n"])
         out.append({"arm": r.arm, "split": r.split, "n": d["n"], "successes": d["successes"],
-                    "SR": d["SR"], "target": target, "categories_under": low,
+                    "SR": d["SR"], "target": target, "categories_n": len(cats[(r.arm, r.split)]),
+                    "categories_under": low,
                     "wrong_plans": d["wrong_plans"], "wrong_share": round(wrong_share, 4),
                     "empty_plans": d["empty_plans"], "questions_n": d["questions_n"],
                     "questions_right": d["questions_right"], "met": met})
@@ -58,24 +59,9 @@ def done_when(trials: list[Trial]) -> str:
     (`*`: under the 80 % floor), then per arm and split SR against its target, wrong
     plans written (count, % of the cases run), empty plans, question cases asked about
     their phrase, and whether every target is met."""
-    rws = split_rows(trials)
-    arms = list(dict.fromkeys(r.arm for r in rws))
-    splits = list(dict.fromkeys(r.split for r in rws))
-    cats = list(dict.fromkeys(r.category for r in rws if r.category != "all")) + ["all"]
-    by = {(r.arm, r.split, r.category): r for r in rws}
-    cw = 9
-    lines = [f"done when (issue 23): strict SR % per category, split beside split "
-             f"(* under {CATEGORY_FLOOR:.0%})",
-             f"{'':<12}" + "".join(f"{a:^{cw * len(splits)}}" for a in arms),
-             f"{'category':<12}" + "".join(f"{sp:>{cw}}" for _ in arms for sp in splits)]
-    lines.append("-" * len(lines[-1]))
-    for c in cats:
-        cells = []
-        for a in arms:
-            for sp in splits:
-                r = by.get((a, sp, c))
-                cells.append(f"{(f'{r.sr:.0%}' + ('*' if r.sr < CATEGORY_FLOOR else ' ') if r else '— '):>{cw}}")
-        lines.append(f"{c:<12}" + "".join(cells))
+    lines = category_grid(split_rows(trials), f"done when (issue 23): strict SR % per category, split "
+                          f"beside split (* under {CATEGORY_FLOOR:.0%})",
+                          lambda r: f"{r.sr:.0%}" + ("*" if r.sr < CATEGORY_FLOOR else " "), "— ", 9)
     lines.append("")
     h = (f"{'arm':<9} {'split':<9} {'n':>4} {'SR':>6} {'target':>6} {'wrong plans':>13} {'empty':>5} "
          f"{'questions right':>15} {'met':>4}  categories under {CATEGORY_FLOOR:.0%}")
@@ -86,8 +72,8 @@ def done_when(trials: list[Trial]) -> str:
         qs = f"{d['questions_right']}/{d['questions_n']}" if d["questions_n"] else "—"
         tgt = "—" if d["target"] is None else f"{d['target']:.0%}"
         met = {None: "—", True: "yes", False: "no"}[d["met"]]
-        low, n_cats = d["categories_under"], sum(1 for c in cats if c != "all" and (d["arm"], d["split"], c) in by)
-        under = (f"{len(low)} of {n_cats} categories" if len(low) > 6 else
+        low = d["categories_under"]
+        under = (f"{len(low)} of {d['categories_n']} categories" if len(low) > 6 else
                  ", ".join(f"{c['category']} {c['SR']:.0%}" for c in low) or "none")
         lines.append(f"{d['arm']:<9} {d['split']:<9} {d['n']:>4} {d['SR'] * 100:>5.1f}% {tgt:>6} "
                      f"{d['wrong_plans']:>4} ({d['wrong_share']:>5.1%}) {d['empty_plans']:>5} {qs:>15} "
