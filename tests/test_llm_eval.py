@@ -31,6 +31,28 @@ def case(cases, cid):
     return next(c for c in cases if c.id == cid)
 
 
+def eval_first(split, category, *more):
+    """`osdag eval` of the `first` control (always 0, writes and asks nothing: its table
+    does not depend on the reader) on a split and category, without the paper's tables."""
+    r = CliRunner().invoke(app, ["eval", "--split", split, "--category", category, "-p", "first",
+                                 "--no-paper", *more], env={"OSDAG_LLM_CONFIG": ""})
+    assert r.exit_code == 0, r.output
+    return r
+
+
+def assert_reachable(cases):
+    """The plan compiled from each judge's goal passes that judge: no case asks the impossible."""
+    for c in cases:
+        if c.expect == "question":  # the right answer is a question: there is no goal
+            assert c.phrases and reference_steps(c) is None, c.id
+            continue
+        comp = compile_goal(c.scene)
+        assert comp.problems == [], c.id
+        v = judge(Plan(c.id, c.scene, tuple(comp.tasks)), c)
+        assert v.goal_met and v.untouched_kept, (c.id, v.problems)
+        assert reference_steps(c) >= 1
+
+
 def test_the_benchmark_is_big_enough_and_split(cases):
     cats = {c.category for c in cases}
     assert len(cases) >= 60 and len(cats) >= 10
@@ -55,16 +77,7 @@ def test_the_benchmark_is_big_enough_and_split(cases):
 
 
 def test_every_judge_is_reachable(cases):
-    # the plan compiled from each judge's goal passes that judge: no case asks the impossible
-    for c in cases:
-        if c.expect == "question":  # the right answer is a question: there is no goal
-            assert c.phrases and reference_steps(c) is None, c.id
-            continue
-        comp = compile_goal(c.scene)
-        assert comp.problems == [], c.id
-        v = judge(Plan(c.id, c.scene, tuple(comp.tasks)), c)
-        assert v.goal_met and v.untouched_kept, (c.id, v.problems)
-        assert reference_steps(c) >= 1
+    assert_reachable(cases)
 
 
 def test_the_judge_is_strict(cases):
@@ -369,11 +382,7 @@ def test_the_fresh_split_is_held_out_new_and_asks_at_least_15_questions():
     seen = {c.instruction.lower().strip(" .") for c in others}
     assert not [c.id for c in fresh if c.instruction.lower().strip(" .") in seen]
     assert not [c for c in others if c.split == "fresh"]
-    for c in fresh:  # every plan judge is reachable, as for the other splits
-        if c.expect == "plan":
-            comp = compile_goal(c.scene)
-            v = judge(Plan(c.id, c.scene, tuple(comp.tasks)), c)
-            assert comp.problems == [] and v.goal_met and v.untouched_kept, (c.id, v.problems)
+    assert_reachable(fresh)  # as for the other splits
 
 
 def test_fresh_is_a_split_name_beside_the_others():
@@ -384,9 +393,7 @@ def test_fresh_is_a_split_name_beside_the_others():
     assert parse_splits("all") == ["dev", "test"]  # all is still dev and test only
     cs = load_splits(default_folder(), ["test", "fresh"], categories=["nested"])
     assert [c.split for c in cs] == ["test"] * 5 + ["fresh"] * 3
-    r = CliRunner().invoke(app, ["eval", "--split", "test,reworded,fresh", "--category", "question",
-                                 "-p", "first", "--no-paper"], env={"OSDAG_LLM_CONFIG": ""})
-    assert r.exit_code == 0, r.output
+    r = eval_first("test,reworded,fresh", "question")
     # three columns side by side; "first" writes nothing and asks nothing
     assert "question         0/21 w0     0/21 w0     0/18 w0" in r.output
     assert "first     fresh       18   0.0%           0     0            0/18                  0" in r.output
@@ -402,3 +409,65 @@ def test_a_fresh_case_file_with_another_split_is_refused_by_name(tmp_path):
         load_cases(tmp_path, split="fresh")
     with pytest.raises(OsdagError, match="no fresh cases here"):
         load_cases(tmp_path / "fresh", split="fresh")
+
+
+def test_a_question_case_reads_an_id_as_its_words_and_counts_an_empty_plan_as_empty(tmp_path):
+    q1 = {c.id: c for c in load_cases(_bench(tmp_path, Q_CASES))}["q1"]  # phrase: the cube
+    assert judge(None, q1, [_Q("THE_CUBE")]).asked_right  # an id's underscores are spaces
+    assert not judge(None, q1, [_Q("cube")]).success  # a part of the phrase is not the phrase
+    v = judge(Plan("p", q1.scene, ()), q1)  # an empty plan for a question case: wrong and empty
+    assert not v.success and v.wrong_plan and not v.asked
+    assert v.problems == ["an empty plan was written",
+                          "a plan was written; the right answer is a question about 'the cube'"]
+
+
+def _trial(cat, ok, *, split="test", arm="reader", wrong=False, expect="plan", asked_right=False,
+           empty=False):
+    from osdag.llm.evaluate import Trial
+
+    return Trial(f"{cat}-{id(object())}", cat, arm, 0, ok, 1.0 if ok else 0.0, 0.0, 1, not ok,
+                 ["an empty plan was written"] if empty else [], split=split, expect=expect,
+                 wrong_plan=wrong, asked=asked_right, asked_right=asked_right)
+
+
+def test_the_done_when_table_has_every_measure_worked_out_by_hand():
+    from osdag.llm.targets import done_rows, done_when
+
+    # test: order 10/10; question 9/10 (9 asked right, 1 plan written: wrong); revise 7/10
+    # (2 wrong plans, 1 of them empty) -> 26/30 = 86.7 % < 95 %, revise 70 % under the
+    # floor, 3 wrong plans = 10.0 % of 30, 1 empty, questions 9/10: not met
+    trs = [_trial("order", True) for _ in range(10)]
+    trs += [_trial("question", True, expect="question", asked_right=True) for _ in range(9)]
+    trs += [_trial("question", False, expect="question", wrong=True)]
+    trs += [_trial("revise", True) for _ in range(7)]
+    trs += [_trial("revise", False, wrong=True), _trial("revise", False, wrong=True, empty=True),
+            _trial("revise", False)]
+    # reworded: 99/100 in one category, the miss a wrong plan: 1 % <= 1 %, SR 99 % >= 85 %: met
+    trs += [_trial("order", True, split="reworded") for _ in range(99)]
+    trs += [_trial("order", False, split="reworded", wrong=True)]
+    # dev: no target
+    trs += [_trial("order", False, split="dev")]
+    d = {r["split"]: r for r in done_rows(trs)}
+    t = d["test"]
+    assert (t["n"], t["successes"], t["SR"], t["target"]) == (30, 26, 0.867, 0.95)
+    assert t["categories_under"] == [{"category": "revise", "successes": 7, "n": 10, "SR": 0.7}]
+    assert (t["wrong_plans"], t["wrong_share"], t["empty_plans"]) == (3, 0.1, 1)
+    assert (t["questions_right"], t["questions_n"], t["met"]) == (9, 10, False)
+    r = d["reworded"]
+    assert (r["SR"], r["wrong_plans"], r["wrong_share"], r["categories_under"], r["met"]) == \
+        (0.99, 1, 0.01, [], True)
+    assert d["dev"]["target"] is None and d["dev"]["met"] is None
+    text = done_when(trs)
+    assert "revise           70%*" in text and "order           100%      99%       0%*" in text
+    assert "reader    test        30  86.7%    95%    3 (10.0%)     1            9/10   no  revise 70%" in text
+    assert "reader    reworded   100  99.0%    85%    1 ( 1.0%)     0               —  yes  none" in text
+    assert "reader    dev          1   0.0%      —    0 ( 0.0%)     0               —    —  order 0%" in text
+
+
+def test_eval_prints_the_done_when_table_and_its_json():
+    r = eval_first("test,fresh", "question")
+    assert "done when (issue 23)" in r.output
+    assert "first     fresh       18   0.0%    95%    0 ( 0.0%)     0            0/18   no  question 0%" in r.output
+    (row,) = json.loads(eval_first("fresh", "question", "--json").output)["done_when"]
+    assert (row["split"], row["n"], row["questions_n"], row["questions_right"], row["met"]) == \
+        ("fresh", 18, 18, 0, False)
