@@ -133,6 +133,23 @@ def _verbless(rd: Reading, words) -> None:
         start = end + 1
 
 
+def _placeless(rd: Reading) -> None:
+    """'… and the rest of them in the green bowl' where 'the rest of them' was not read: a
+    place that nothing is put into means words were skipped — asked, never dropped."""
+    used = set(rd._place_of.values()) | {r.also_place for r in rd.refs if r.also_place is not None}
+    for i, r in enumerate(rd.refs):
+        if r.role != "place" or i in used or rd._implicit_place or r.relation:
+            continue
+        before = [x for x in rd.refs[:i] if x.role in ("theme", "pronoun")]
+        if not before and rd._place_of:  # "into the box, put …": a place said first, paired later
+            continue
+        phrase = _verbatim(rd.instruction, r.text)
+        rd.questions.append(Question(f"if:place{i}", "members", phrase, (), many=True, user="unknown",
+                                     text=f"I cannot tell what goes into '{phrase}': answer 'none' to plan "
+                                          f"without it, or say it another way"))
+        return
+
+
 def _unplannable(rd: Reading, words, lex=None) -> None:
     """'take it out again', 'remove the apple', 'do the same for the others': nothing here
     plans taking things out, or repeats an action the words do not spell out."""
@@ -188,6 +205,7 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     _conditions(rd, words)
     _unplannable(rd, words, lex)
     _verbless(rd, words)
+    _placeless(rd)
     _conflicting_places(rd)
     for k in range(len(words) - 1):  # "where the red cube was": a place the scene does not name
         if words[k] == "where" and words[k + 1] in ("the", "a", "an") and k and words[k - 1] not in ("leave", "keep"):

@@ -44,6 +44,12 @@ NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["e
             ("as", "soon", "as"): ["once"],
             ("instead", "of"): ["except"], ("rather", "than"): ["except"], ("in", "place", "of"): ["except"],
             ("neither",): ["not"], ("nor",): ["and", "not"],
+            ("the", "rest", "of", "them"): ["the", "rest"], ("the", "rest", "of", "it"): ["the", "rest"],
+            ("whatever", "is", "left"): ["everything", "else"], ("whatever", "remains"): ["everything", "else"],
+            ("what", "is", "left"): ["everything", "else"], ("what", "remains"): ["everything", "else"],
+            ("everything", "that", "is", "left"): ["everything", "else"], ("all", "that", "is", "left"): ["everything", "else"],
+            ("all", "that", "remains"): ["everything", "else"], ("everything", "left"): ["everything", "else"],
+            ("what", "left"): ["everything", "else"], ("whatever", "left"): ["everything", "else"],
             ("not", "before"): ["after"], ("not", "until"): ["after"], ("only", "after"): ["after"]}
 
 
