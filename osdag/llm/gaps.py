@@ -133,6 +133,28 @@ def _verbless(rd: Reading, words) -> None:
         start = end + 1
 
 
+#: words that say an order; one in an instruction whose reading has none was not read
+ORDER_CUES = frozenset("after before first last once until follows follow following followed earlier later "
+                       "second third finally next then beforehand precede precedes preceding afterwards "
+                       "lastly sequence order".split())
+
+
+def _order_unread(rd: Reading, words) -> None:
+    """'The banana goes in the box; the apple follows it.': order words, two things to
+    move, and no order read — asked, never dropped."""
+    said = [w for w in words if w in ORDER_CUES]
+    themes = [r for r in rd.refs if r.role == "theme"]
+    if not said or rd._ref_pairs or len(themes) < 2 or any(r.role == "state" for r in rd.refs) \
+            or any(q.key.startswith("if:") for q in rd.questions) \
+            or any(r.first_mark or r.last_mark for r in rd.refs) or len({r.step for r in themes}) > 1:
+        return
+    if len({o for r in themes for o in (r.objects or r.candidates)}) < 2 and not any(r.plural for r in themes):
+        return
+    rd.questions.append(Question("if:order", "members", said[0], (), many=True, user="unknown",
+                                 text=f"I could not read the order '{said[0]}' asks for: answer 'none' to plan "
+                                      f"in any order, or say it another way"))
+
+
 def _placeless(rd: Reading) -> None:
     """'… and the rest of them in the green bowl' where 'the rest of them' was not read: a
     place that nothing is put into means words were skipped — asked, never dropped."""
@@ -206,6 +228,7 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     _unplannable(rd, words, lex)
     _verbless(rd, words)
     _placeless(rd)
+    _order_unread(rd, words)
     _conflicting_places(rd)
     for k in range(len(words) - 1):  # "where the red cube was": a place the scene does not name
         if words[k] == "where" and words[k + 1] in ("the", "a", "an") and k and words[k - 1] not in ("leave", "keep"):
