@@ -189,6 +189,7 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the red cube in the blue bowl and the rest of them in the green bowl.", "task1",
      "red_cube into blue_bowl; blue_cube into green_bowl; green_cube into green_bowl; yellow_cube into green_bowl"),
     ("Put the apple in the cup; what's left goes in the box.", "task4", "apple into cup; banana into box"),
+    ("Put the apple in the box and then put the banana on top of it.", "task4", "apple into box; banana into box after apple"),
     # politeness that conditions nothing
     ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),

@@ -133,6 +133,36 @@ def _verbless(rd: Reading, words) -> None:
         start = end + 1
 
 
+#: where things can be put beside in / on, which no plan here makes
+RELATIONS = (("next", "to"), ("beside",), ("under",), ("underneath",), ("below",), ("beneath",), ("behind",),
+             ("in", "front", "of"), ("near",), ("nearby",), ("left", "of"), ("right", "of"), ("to", "the", "left", "of"),
+             ("to", "the", "right", "of"), ("above",), ("over",), ("around",), ("between",), ("against",),
+             ("alongside",), ("close", "to"))
+
+
+def _relation_place(rd: Reading, words, holders) -> None:
+    """'Put the apple next to the box': a place no plan here makes (things go in or on a
+    holder) — asked with the words said, never read as a move somewhere else."""
+    from osdag.llm.questions import either
+
+    for i, r in enumerate(rd.refs):
+        if r.role != "theme" or i in rd._place_of:
+            continue
+        k = r.last + 1
+        rel = next((m for m in RELATIONS if tuple(words[k:k + len(m)]) == m), None)
+        if rel is None:
+            continue
+        end = k + len(rel)
+        while end < len(words) and words[end] not in (",", ".", ";", "!", "?", "and", "then"):
+            end += 1
+        phrase = _verbatim(rd.instruction, " ".join(words[k:end]))
+        rd.questions.append(Question(f"if:rel{i}", "members", phrase, (), many=True, user="missing",
+                                     text=f"'{phrase}' is no place I can plan: things go into or onto "
+                                          f"{either(list(holders))} (answer 'none', then say which when asked, "
+                                          f"or say it another way)"))
+        return
+
+
 #: words that say an order; one in an instruction whose reading has none was not read
 ORDER_CUES = frozenset("after before first last once until follows follow following followed earlier later "
                        "second third finally next then beforehand precede precedes preceding afterwards "
@@ -229,6 +259,7 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     _verbless(rd, words)
     _placeless(rd)
     _order_unread(rd, words)
+    _relation_place(rd, words, holders)
     _conflicting_places(rd)
     for k in range(len(words) - 1):  # "where the red cube was": a place the scene does not name
         if words[k] == "where" and words[k + 1] in ("the", "a", "an") and k and words[k - 1] not in ("leave", "keep"):

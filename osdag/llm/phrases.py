@@ -50,6 +50,7 @@ NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["e
             ("everything", "that", "is", "left"): ["everything", "else"], ("all", "that", "is", "left"): ["everything", "else"],
             ("all", "that", "remains"): ["everything", "else"], ("everything", "left"): ["everything", "else"],
             ("what", "left"): ["everything", "else"], ("whatever", "left"): ["everything", "else"],
+            ("on", "top", "of"): ["onto"],
             ("not", "before"): ["after"], ("not", "until"): ["after"], ("only", "after"): ["after"]}
 
 
