@@ -56,7 +56,7 @@ NOT_HEADS = frozenset(
     "somebody colleague machine care lot bunch favour favor moment minute bit".split())
 #: words that can stand between a determiner and a head noun
 ADJECTIVES = frozenset("small big large little empty full matching own other same remaining coloured "
-                       "corresponding respective".split())
+                       "respective".split())
 DETERMINERS = frozenset("the a an all each every any some both your its their this that these those".split())
 QUANTIFIERS = frozenset("all each every both".split())
 SPATIAL = frozenset("in into on onto inside to".split())
