@@ -190,6 +190,10 @@ def meaning(instruction: str, scene: str) -> str:
      "red_cube into blue_bowl; blue_cube into green_bowl; green_cube into green_bowl; yellow_cube into green_bowl"),
     ("Put the apple in the cup; what's left goes in the box.", "task4", "apple into cup; banana into box"),
     ("Put the apple in the box and then put the banana on top of it.", "task4", "apple into box; banana into box after apple"),
+    ("Put the apple in the box; once it's in, put the cup in the box.", "task4", "apple into box; cup into box after apple"),
+    # a size that picks nothing out among one: "the little car" is the only car
+    ("Put the little car in the box.", "desk", "toy_car into box"),
+    ("Pop the pear and the apple onto the plate.", "kitchen", "pear into plate; apple into plate"),
     # politeness that conditions nothing
     ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),

@@ -98,13 +98,16 @@ def _unknown_verb(words, k: int, lex) -> bool:
     """'… and juggle the cup': a word the lexicon does not know where a command starts,
     before a thing, with no place after it (a verb with a place, "deposit the cube in
     the bowl", reads as a put)."""
+    from osdag.llm.revise import VERBS
+
     w = words[k]
-    if not w.isalpha() or lex.knows(w) or k + 1 >= len(words) or words[k + 1] not in DETERMINERS:
+    if not w.isalpha() or lex.knows(w) or w in VERBS or k + 1 >= len(words) or words[k + 1] not in DETERMINERS:
         return False
     if k and words[k - 1] not in (",", ";", ".", "!", "?", "and", "then", "also", "please", "now"):
         return False
-    end = k + 1
-    while end < len(words) and words[end] not in (",", ";", ".", "!", "?", "and", "then"):
+    end = k + 1  # to the next command: "the pear and the apple onto the plate" is one
+    while end < len(words) and words[end] not in (",", ";", ".", "!", "?", "then") \
+            and not (words[end] == "and" and end + 1 < len(words) and words[end + 1] in VERBS):
         end += 1
     return not any(x in SPATIAL or x in ("by", "with", "there", "where", "away") for x in words[k + 1:end])
 
@@ -320,7 +323,8 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
                                          opts, many=False, user="ambiguous",
                                          text=f"'{what}' is to go into {either(list(opts), 'and')}: which one?"))
             continue
-        if r.vague and r.role in ("theme", "negated", "place") and (r.objects or r.candidates):
+        if r.vague and r.role in ("theme", "negated", "place") and (r.objects or r.candidates) \
+                and not (not r.plural and len(r.objects or r.candidates) == 1):  # "the little car": the only car
             pool = list(r.objects or r.candidates)
             phrase = _verbatim(rd.instruction, r.text)
             rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(pool), many=r.plural, user="unknown",

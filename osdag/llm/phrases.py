@@ -51,6 +51,9 @@ NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["e
             ("all", "that", "remains"): ["everything", "else"], ("everything", "left"): ["everything", "else"],
             ("what", "left"): ["everything", "else"], ("whatever", "left"): ["everything", "else"],
             ("on", "top", "of"): ["onto"],
+            ("once", "it", "in"): ["then"], ("once", "it", "is", "in"): ["then"], ("when", "it", "in"): ["then"],
+            ("when", "it", "is", "in"): ["then"], ("once", "they", "are", "in"): ["then"],
+            ("when", "they", "are", "in"): ["then"],
             ("not", "before"): ["after"], ("not", "until"): ["after"], ("only", "after"): ["after"]}
 
 
