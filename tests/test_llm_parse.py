@@ -194,6 +194,11 @@ def meaning(instruction: str, scene: str) -> str:
     # a size that picks nothing out among one: "the little car" is the only car
     ("Put the little car in the box.", "desk", "toy_car into box"),
     ("Pop the pear and the apple onto the plate.", "kitchen", "pear into plate; apple into plate"),
+    # the former / the latter: the first / second of the last two things named; a landmark "it"
+    ("Put the apple and the banana in the box, the latter first.", "task4", "apple into box after banana; banana into box"),
+    ("Put the apple and the banana in the box, the former first.", "task4", "apple into box; banana into box after apple"),
+    # green_cube (.35, .3) is .25 m from green_bowl (.2, .1), .49 m from red_bowl (.15, -.15)
+    ("Place the green block in the bowl closest to it.", "task1", "green_cube into green_bowl"),
     # politeness that conditions nothing
     ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),

@@ -89,7 +89,7 @@ COMMON = frozenset("""
     whose whom itself themselves each every vice versa respectively otherwise sure ends end up want
     should must shall may might lie lies sits stands contents inside outside top bottom
     barring excepting leaving omitting exclusive including initially begin later neither nor instead
-    group classify categorise categorize separate distribute divide split
+    group classify categorise categorize separate distribute divide split former latter
     """.split())
 
 

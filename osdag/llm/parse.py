@@ -56,6 +56,7 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _corrections(w, lex, notes)
     w = _relative(w, lex, notes)
     w = _same_colour_as(w, lex, notes)
+    w = _former_latter(w, lex, notes)
     w = _colon_pairs(w, lex, notes)
     w = _vice_versa(w, lex, notes)
     w = _ellipsis(w, lex, notes)
@@ -66,6 +67,30 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _holder_subject(w, lex, notes)
     w = _order_words(w, notes)
     return w, notes
+
+
+def _former_latter(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'the apple and the banana …, the latter first': the second of the last two things
+    named (not places); the former, the first."""
+    out = list(w)
+    for i in range(1, len(out)):
+        if out[i] not in ("former", "latter") or out[i - 1] != "the":
+            continue
+        things = []  # (start, end) of noun phrases that are no place, before i
+        for j in range(i - 1):
+            x = out[j]
+            if (lex.by_kind((_sing(x),)) or x in lex.ids) and not (j + 1 < len(out) and lex.by_kind((_sing(out[j + 1]),))):
+                a = j
+                while a > 0 and (out[a - 1] in DETERMINERS or out[a - 1] in COLOURS):
+                    a -= 1
+                if not (a > 0 and out[a - 1] in PREPS):
+                    things.append((a, j + 1))
+        if len(things) < 2:
+            continue
+        a, b = things[-2] if out[i] == "former" else things[-1]
+        notes.append(f"'the {out[i]}' read as '{' '.join(out[a:b])}'")
+        return out[:i - 1] + out[a:b] + out[i + 1:]
+    return out
 
 
 def _same_colour_as(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:

@@ -78,6 +78,11 @@ def landmarks(words, refs, scene, questions_out: list) -> None:
         while k < n and words[k] in ("the", "a", "an"):
             k += 1
         land = next((x for x in refs[i + 1:] if x.first <= k <= x.last), None)
+        if land is not None and land.how == "pronoun" and not land.objects:
+            # "the bowl closest to it": the one thing named last before the phrase
+            before = next((x for x in reversed(refs[:i]) if len(x.objects) == 1), None)
+            if before is not None:
+                land.objects = before.objects
         if land is None or len(land.objects) != 1:
             continue
         pool = [o for o in (r.objects or r.candidates) if o != land.objects[0]]
