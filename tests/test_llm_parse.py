@@ -199,6 +199,13 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the apple and the banana in the box, the former first.", "task4", "apple into box; banana into box after apple"),
     # green_cube (.35, .3) is .25 m from green_bowl (.2, .1), .49 m from red_bowl (.15, -.15)
     ("Place the green block in the bowl closest to it.", "task1", "green_cube into green_bowl"),
+    # corrections: fillers, "forget it", "undo that", "or no", an addition after a marker
+    ("Put the cup in the box. Hmm, no, put the apple there instead.", "task4", "apple into box"),
+    ("Put the apple, um, the banana in the box.", "task4", "banana into box"),
+    ("Put the banana in the box. Forget it, put the cup in the box.", "task4", "cup into box"),
+    ("Put the apple in the box. Undo that. Put the banana in the box.", "task4", "banana into box"),
+    ("Put the red cube into the green bowl, or no, the yellow one.", "task1", "red_cube into yellow_bowl"),
+    ("Put the banana in the box. Oh, and the apple as well.", "task4", "banana into box; apple into box"),
     # politeness that conditions nothing
     ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),

@@ -295,6 +295,9 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     ("Put the red cube in the blue bowl. The green bowl.", "task1", "The green bowl", "unknown"),
     # a place nothing was read into: words were skipped ("the other three" is not read)
     ("Put the green cube in the red bowl; the other three go into the blue bowl.", "task1", "the blue bowl", "unknown"),
+    # one thing or the other: which? (both were moved)
+    ("Put the red cube or the green cube into the yellow bowl.", "task1", "the red cube or the green cube", "ambiguous"),
+    ("Put the red or the green cube into the yellow bowl.", "task1", "the red or the green cube", "ambiguous"),
     # a place no plan makes: asked with the words said
     ("Put the apple next to the box.", "task4", "next to the box", "missing"),
     ("Put the apple under the box.", "task4", "under the box", "missing"),

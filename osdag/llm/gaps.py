@@ -115,7 +115,7 @@ def _unknown_verb(words, k: int, lex) -> bool:
 #: words that make a sentence say something about its things (beside the verbs of moving)
 _VERBISH = frozenset(":; stay stays remain remains too also take takes handle handles do does can could should "
                      "will would must get gets deal deals goes go belong belongs want wants need needs have has "
-                     "let make is are next then first last finally afterwards after before".split())
+                     "let make is are next then first last finally afterwards after before well".split())
 
 
 def _verbless(rd: Reading, words) -> None:
@@ -193,7 +193,7 @@ def _placeless(rd: Reading) -> None:
     place that nothing is put into means words were skipped — asked, never dropped."""
     used = set(rd._place_of.values()) | {r.also_place for r in rd.refs if r.also_place is not None}
     for i, r in enumerate(rd.refs):
-        if r.role != "place" or i in used or rd._implicit_place or r.relation:
+        if r.role != "place" or i in used or rd._implicit_place or r.relation or r.also_place is not None:
             continue
         before = [x for x in rd.refs[:i] if x.role in ("theme", "pronoun")]
         if not before and rd._place_of:  # "into the box, put …": a place said first, paired later

@@ -118,7 +118,7 @@ def read(instruction: str, scene: Scene) -> Reading:
             if any(words[k] in ("when", "if", "where", "whenever") for k in cl):
                 policy_clauses.add(clause_of[i])
 
-    from osdag.llm.refer import drop_summaries, landmarks, mark_others, resolve_context
+    from osdag.llm.refer import choices, drop_summaries, landmarks, mark_others, resolve_context
 
     refs = drop_summaries(words, _find_refs(words, lex, policy_clauses, clause_of, marks))
     mark_others(words, refs)
@@ -126,6 +126,7 @@ def read(instruction: str, scene: Scene) -> Reading:
         r.sentence, r.step = sentence[r.first], step[r.first]
     landmarks(words, refs, scene, [])
     _roles(words, refs, lex, marks, clause_of)
+    choices(words, refs)
     resolve_context(refs, words, lex)
     from osdag.llm.refer import agents
 
@@ -239,7 +240,7 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
         # modifiers before the head: colours (a list of them), quantifiers, adjectives
         start = a
         colours: list[str] = []
-        quant = False
+        quant = either_or = False
         vague: list[str] = []
         j = a - 1
         while j >= 0 and not used[j]:
@@ -255,6 +256,7 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
             elif x in DETERMINERS or x in ADJECTIVES or x in (",", "and", "or"):
                 if x in (",", "and", "or") and not (j > 0 and (words[j - 1] in COLOURS or words[j - 1] == "the")):
                     break
+                either_or = either_or or x == "or"
             else:
                 break
             start = j
@@ -262,6 +264,8 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
         while start < a and words[start] in (",", "and", "or"):
             start += 1
         plural = _is_plural(words[b]) or quant or words[b] == "ones" or len(colours) > 1 or words[b] in MASS
+        if either_or and len(colours) > 1 and not _is_plural(words[b]):
+            plural = False  # "the red or the green cube": one of them, which? (asked)
         r = Ref(start, b, " ".join(words[start:b + 1]), head=" ".join(head), plural=plural, how=how)
         r.vague = tuple(reversed(vague))
         if objs is not None and colours and any(lex.colour[o] and lex.colour[o] not in colours for o in objs):

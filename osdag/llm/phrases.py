@@ -50,7 +50,7 @@ NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["e
             ("everything", "that", "is", "left"): ["everything", "else"], ("all", "that", "is", "left"): ["everything", "else"],
             ("all", "that", "remains"): ["everything", "else"], ("everything", "left"): ["everything", "else"],
             ("what", "left"): ["everything", "else"], ("whatever", "left"): ["everything", "else"],
-            ("on", "top", "of"): ["onto"],
+            ("on", "top", "of"): ["onto"], ("hmm",): [], ("hm",): [], ("ah",): [],
             ("once", "it", "in"): ["then"], ("once", "it", "is", "in"): ["then"], ("when", "it", "in"): ["then"],
             ("when", "it", "is", "in"): ["then"], ("once", "they", "are", "in"): ["then"],
             ("when", "they", "are", "in"): ["then"],

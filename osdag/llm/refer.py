@@ -9,6 +9,9 @@ instruction's words and the scene's objects (positions included), never its goal
 * **landmarks** — "the cube next to / near / beside / closest to the blue bowl": the
   candidate nearest the landmark, when it is clearly nearest (under `CLEAR` × the next
   one's distance); the landmark itself is neither moved nor a place (role `landmark`);
+  "the bowl closest to it": "it" is the one thing named last;
+* **one or the other** — "the red cube or the green cube": one phrase with both as
+  candidates, asked (`choices`), never both moved;
 * **summaries** — "two things: the spoon and the cup": the phrase before the colon is
   what the list after it says (dropped);
 * **reciprocals** — "the blue and yellow cubes go in each other's bowls": a place of
@@ -21,7 +24,7 @@ from __future__ import annotations
 
 from osdag.model import distance
 
-__all__ = ["mark_others", "landmarks", "drop_summaries", "subtract_named", "resolve_context", "agents", "CLEAR"]
+__all__ = ["mark_others", "landmarks", "choices", "drop_summaries", "subtract_named", "resolve_context", "agents", "CLEAR"]
 
 #: how much nearer the nearest candidate must be than the next to be "the one next to" it
 CLEAR = 0.75
@@ -99,6 +102,18 @@ def landmarks(words, refs, scene, questions_out: list) -> None:
             r.objects, r.candidates = (), tuple(ranked[:2])
             questions_out.append((i, f"'{r.text} {' '.join(rel)} {land.text}': {ranked[0]} and {ranked[1]} "
                                      f"are about as near: {either(ranked[:2])}?"))
+
+
+def choices(words, refs) -> None:
+    """'the red cube or the green cube': one of them, which? — one phrase with both as
+    candidates (asked), never both moved."""
+    for a, b in zip(refs, refs[1:]):
+        between = words[a.last + 1:b.first]
+        if a.role == b.role == "theme" and "or" in between and all(x in ("or", ",", "the", "a", "an") for x in between) \
+                and a.objects and b.objects and not a.plural and not b.plural:
+            a.candidates, a.objects = tuple(dict.fromkeys(a.objects + b.objects)), ()
+            a.text, a.last, a.how = " ".join(words[a.first:b.last + 1]), b.last, "kind"
+            b.role, b.objects = "landmark", ()
 
 
 def drop_summaries(words, refs) -> list:

@@ -22,7 +22,7 @@ ENDS = frozenset(".;!?")
 MARKERS = (("on", "second", "thought"), ("second", "thought"), ("change", "of", "plan"),
            ("i", "changed", "my", "mind"), ("no", "wait"), ("wait", "no"), ("oh", "no"), ("no", "sorry"),
            ("sorry",), ("i", "mean"), ("er",), ("erm",), ("um",), ("uh",), ("oh",),
-           ("actually", "no"), ("actually",), ("or", "rather"), ("rather",), ("make", "that"),
+           ("actually", "no"), ("actually",), ("or", "rather"), ("or", "no"), ("or", "actually"), ("rather",), ("make", "that"),
            ("oops",), ("no",), ("wait",), ("correction",))
 VERBS = VERBS_MOVE | {"close", "shut", "open", "leave", "keep", "stash", "stow", "drop", "toss", "throw",
                       "chuck", "pop", "stick", "transfer", "relocate", "return", "swap"}
@@ -32,7 +32,7 @@ FILLERS = frozenset("instead too also as well please".split())
 ANYWHERE = (("scratch", "that"), ("forget", "that"), ("never", "mind"), ("no", "wait"), ("cancel", "that"),
             ("strike", "that"), ("ignore", "that"), ("disregard", "that"), ("correction",), ("wait",),
             ("i", "meant"), ("i", "mean"), ("change", "that", "to"), ("change", "it", "to"), ("make", "that"),
-            ("make", "it"))
+            ("make", "it"), ("forget", "it"), ("undo", "that"), ("cancel", "it"))
 #: markers that follow another with no comma: "wait, actually the blue bowl"
 CHAINED = (("actually",), ("rather",), ("sorry",), ("no",), ("i", "mean"))
 #: words after a marker that only introduce the correction ("sorry, I meant the blue bowl")
@@ -138,6 +138,11 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             new = ["not"] + new[1:]
             if k < end and w[end:end + 3] in ([",", "leave", "that"], [",", "leave", "it"], [",", "leave", "those"]):
                 end += 3  # "…, leave that": the same thing again
+        if new[0] not in VERBS and (any(x in ("too", "also") for x in new) or "as well" in " ".join(new)):
+            # "Oh, and the apple as well": more, not instead — the marker goes
+            notes.append(f"'{' '.join(w[i:k])}' before an addition: nothing taken back")
+            w = w[:i] + w[k:]
+            continue
         if new[0] in VERBS or new[0] == "not" or new[:2] == ["do", "not"]:
             s0 = j
             while s0 > 0 and not (w[s0 - 1] in ENDS or (w[s0 - 1] == "," and s0 < len(w) and w[s0] in VERBS)):
@@ -178,8 +183,8 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             kind = "place"  # "the yellow bowl" after "in the red bowl"
         elif has_place and head and head == _head(w[:pp]):
             kind = "thing"
-        else:
-            kind = _kind_of(lex, new)
+        else:  # the correction's own noun phrase decides, not a place said after it
+            kind = _kind_of(lex, next((new[:q] for q in range(1, len(new)) if new[q] in PREPS), new))
         if kind == "place":
             if not has_place:
                 i += 1
