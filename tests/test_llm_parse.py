@@ -206,6 +206,7 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the apple in the box. Undo that. Put the banana in the box.", "task4", "banana into box"),
     ("Put the red cube into the green bowl, or no, the yellow one.", "task1", "red_cube into yellow_bowl"),
     ("Put the banana in the box. Oh, and the apple as well.", "task4", "banana into box; apple into box"),
+    ("Put the red cube in the blue bowl, and never the green cube.", "task1", "red_cube into blue_bowl; green_cube untouched"),
     # politeness that conditions nothing
     ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),

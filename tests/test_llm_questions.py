@@ -295,6 +295,13 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     ("Put the red cube in the blue bowl. The green bowl.", "task1", "The green bowl", "unknown"),
     # a place nothing was read into: words were skipped ("the other three" is not read)
     ("Put the green cube in the red bowl; the other three go into the blue bowl.", "task1", "the blue bowl", "unknown"),
+    # more than once, a count left out, where things are now, a verb with nothing read after
+    # it, "take" after a place (each wrote a plan the words did not ask for)
+    ("Put the red cube in the blue bowl twice.", "task1", "twice", "unknown"),
+    ("Put every cube except one in the red bowl.", "task1", "except one in the red bowl", "unknown"),
+    ("Put all the cubes in the blue bowl except for the ones that are already sorted.", "task1", "already sorted", "unknown"),
+    ("Put the red cube in the blue bowl and swap the other two.", "task1", "swap the other two", "unknown"),
+    ("Put the apple in the box, then take the banana.", "task4", "the banana", None),
     # one thing or the other: which? (both were moved)
     ("Put the red cube or the green cube into the yellow bowl.", "task1", "the red cube or the green cube", "ambiguous"),
     ("Put the red or the green cube into the yellow bowl.", "task1", "the red or the green cube", "ambiguous"),

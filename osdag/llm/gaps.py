@@ -205,6 +205,24 @@ def _placeless(rd: Reading) -> None:
         return
 
 
+NUMBER_WORDS = frozenset("one two three four five six seven eight nine ten 1 2 3 4 5 6 7 8 9 10".split())
+#: verbs that act on things: one with no phrase of the reader after it skipped its words
+ACTING = frozenset("put place move drop sort pack swap trade switch exchange stack arrange rearrange "
+                   "rotate shuffle".split())
+
+
+def _nothing_to_act_on(words, k: int, rd: Reading) -> bool:
+    """'… and swap the other two': a verb that acts on things, and no phrase the reader
+    read after it in its command."""
+    if words[k] not in ACTING or (k and words[k - 1] in ("to", "a", "the")):
+        return False
+    end = k + 1
+    while end < len(words) and words[end] not in (",", ";", ".", "!", "?", "then", "and"):
+        end += 1
+    return end > k + 1 and not any(k < r.first < end or k < r.last < end for r in rd.refs) \
+        and any(x.isalpha() for x in words[k + 1:end])
+
+
 def _unplannable(rd: Reading, words, lex=None) -> None:
     """'take it out again', 'remove the apple', 'do the same for the others': nothing here
     plans taking things out, or repeats an action the words do not spell out."""
@@ -214,6 +232,14 @@ def _unplannable(rd: Reading, words, lex=None) -> None:
             what = "taking things out"
         elif lex is not None and _unknown_verb(words, k, lex):
             what = f"'{w}', a word I do not know as an action,"
+        elif w in ("twice", "thrice") or (w == "times" and k and words[k - 1] in NUMBER_WORDS):
+            what = "doing a thing more than once"
+        elif w in ("already", "currently") or (w == "still" and words[k + 1:k + 2] and words[k + 1] in ("in", "on", "there")):
+            what = "checking where things are now"
+        elif w in ("except", "but") and words[k + 1:k + 2] and words[k + 1] in NUMBER_WORDS:
+            what = "leaving out a number of things without saying which"
+        elif lex is not None and _nothing_to_act_on(words, k, rd):
+            what = f"'{w}' with nothing I could read to {w}"
         elif w == "same" and k and words[k - 1] == "the" and words[k + 1:k + 2] and words[k + 1] in ("for", "with", "to", ".", ",") \
                 or (w == "same" and words[k - 2:k] == ["do", "the"]):
             what = "repeating what 'the same' means"

@@ -482,8 +482,12 @@ def _pair_places(rd: Reading, words, lex: _Lexicon, marks) -> None:
     for t in pending:
         # "…, then sort the others by colour": a theme after the last place, in words that
         # sort, goes by colour, not to that place
-        if last_place is not None and not (rd.refs[t].first > rd.refs[last_place].last
-                                           and _sorts(words[rd.refs[last_place].last + 1:])):
+        after = rd.refs[last_place].last if last_place is not None else 0
+        verb = next((words[k] for k in range(rd.refs[t].first - 1, -1, -1)
+                     if words[k] in VERBS_MOVE or words[k] in ("grab", "pick", "lift", "hold")), "")
+        if last_place is not None and not (rd.refs[t].first > after and _sorts(words[after + 1:])) \
+                and not (rd.refs[t].first > after and verb in ("take", "grab", "pick", "lift", "hold")):
+            # ("…, then take the banana": taken where? asked, not carried to the last place)
             rd._place_of[t] = last_place
     if _sorts(words):
         rd._implicit_place = "colour"

@@ -63,7 +63,7 @@ SPATIAL = frozenset("in into on onto inside to".split())
 VERBS_MOVE = frozenset("put place move drop sort pack bring carry take set go goes belong belongs "
                        "clear tidy stack load match pair".split())
 NEGATORS = ("except for", "except", "apart from", "other than", "but not", "excluding",
-            "without", "do not touch", "do not move", "do not put", "never move", "never touch",
+            "without", "do not touch", "do not move", "do not put", "never move", "never touch", "never the",
             "not the", "not", "nothing else")
 
 
