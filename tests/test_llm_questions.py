@@ -302,6 +302,12 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     ("Put all the cubes in the blue bowl except for the ones that are already sorted.", "task1", "already sorted", "unknown"),
     ("Put the red cube in the blue bowl and swap the other two.", "task1", "swap the other two", "unknown"),
     ("Put the apple in the box, then take the banana.", "task4", "the banana", None),
+    # places no plan makes, named as said: a person, the table, away, on each other
+    ("Bring me the apple.", "task4", "me the apple", "unknown"),
+    ("Give the worker the red cube.", "task1", "the worker the red cube", "unknown"),
+    ("Put the apple on the table.", "task4", "the table", "unknown"),
+    ("Throw away the banana.", "task4", "away the banana", "unknown"),
+    ("Stack the cubes.", "task1", "Stack the cubes", "unknown"),
     # one thing or the other: which? (both were moved)
     ("Put the red cube or the green cube into the yellow bowl.", "task1", "the red cube or the green cube", "ambiguous"),
     ("Put the red or the green cube into the yellow bowl.", "task1", "the red or the green cube", "ambiguous"),

@@ -211,6 +211,29 @@ ACTING = frozenset("put place move drop sort pack swap trade switch exchange sta
                    "rotate shuffle".split())
 
 
+def _to_a_person(words, k: int) -> bool:
+    """'Bring me the apple', 'give the worker the cube': a person as the place."""
+    return words[k] in ("bring", "give", "hand", "pass", "fetch") and k + 1 < len(words) and (
+        words[k + 1] in ("me", "us", "him", "her", "them") or (
+            words[k + 1] == "the" and words[k + 2:k + 3] and words[k + 2] in ("person", "worker", "human", "operator")))
+
+
+def _place_in_clause(words, k: int) -> bool:
+    end = k + 1
+    while end < len(words) and words[end] not in (",", ";", ".", "!", "?", "then"):
+        end += 1
+    return any(x in SPATIAL for x in words[k + 1:end])
+
+
+def _clause(words, k: int) -> list[str]:
+    a, b = k, k
+    while a > 0 and words[a - 1] not in (",", ";", ".", "!", "?"):
+        a -= 1
+    while b < len(words) and words[b] not in (",", ";", ".", "!", "?"):
+        b += 1
+    return words[a:b]
+
+
 def _nothing_to_act_on(words, k: int, rd: Reading) -> bool:
     """'… and swap the other two': a verb that acts on things, and no phrase the reader
     read after it in its command."""
@@ -232,6 +255,16 @@ def _unplannable(rd: Reading, words, lex=None) -> None:
             what = "taking things out"
         elif lex is not None and _unknown_verb(words, k, lex):
             what = f"'{w}', a word I do not know as an action,"
+        elif _to_a_person(words, k):
+            what, k = "handing things to a person", k + 1
+        elif w in ("stack", "pile") and not _place_in_clause(words, k):
+            what = "stacking things on each other"
+        elif w == "away" and k and words[k - 1] in ("throw", "toss", "chuck", "put") and not _place_in_clause(words, k):
+            what = "putting things away with no place said"
+        elif w in ("table", "floor", "ground") and k > 1 and words[k - 1] == "the" \
+                and words[k - 2] in SPATIAL and not (k > 2 and words[k - 3] in ("clear", "tidy")) \
+                and sum(x in SPATIAL for x in _clause(words, k)) == 1:  # "everything on the table in …": where they are
+            what, k = f"putting things on the {w} (no holder here)", k - 1
         elif w in ("twice", "thrice") or (w == "times" and k and words[k - 1] in NUMBER_WORDS):
             what = "doing a thing more than once"
         elif w in ("already", "currently") or (w == "still" and words[k + 1:k + 2] and words[k + 1] in ("in", "on", "there")):
