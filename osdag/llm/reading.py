@@ -252,7 +252,7 @@ class Reading:
 
 def _settle(rd: Reading, extra_places: dict[str, str]) -> None:
     """Objects from references: moved, untouched, places, order, states."""
-    from osdag.llm.gaps import _verbatim
+    from osdag.llm.skipped import _verbatim
     from osdag.llm.refer import subtract_named
 
     lex = _Lexicon(rd.scene)
