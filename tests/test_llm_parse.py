@@ -207,6 +207,10 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the red cube into the green bowl, or no, the yellow one.", "task1", "red_cube into yellow_bowl"),
     ("Put the banana in the box. Oh, and the apple as well.", "task4", "banana into box; apple into box"),
     ("Put the red cube in the blue bowl, and never the green cube.", "task1", "red_cube into blue_bowl; green_cube untouched"),
+    # a phrase restricted by a robot: what it reaches (task1: arm_a the y < 0 half); all four were moved
+    ("Put arm_a's cubes in the green bowl.", "task1", "red_cube into green_bowl; blue_cube into green_bowl"),
+    ("Put the cubes that arm_b can reach into the red bowl.", "task1", "green_cube into red_bowl; yellow_cube into red_bowl"),
+    ("Put the cubes closest to arm_a into the yellow bowl.", "task1", "red_cube into yellow_bowl; blue_cube into yellow_bowl"),
     # politeness that conditions nothing
     ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),

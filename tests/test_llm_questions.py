@@ -308,6 +308,8 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     ("Put the apple on the table.", "task4", "the table", "unknown"),
     ("Throw away the banana.", "task4", "away the banana", "unknown"),
     ("Stack the cubes.", "task1", "Stack the cubes", "unknown"),
+    # a restriction after a plural that was not read: asked, never all of them
+    ("Put the cubes lying by the window in the red bowl.", "task1", "the cubes lying by the window", "unknown"),
     # one thing or the other: which? (both were moved)
     ("Put the red cube or the green cube into the yellow bowl.", "task1", "the red cube or the green cube", "ambiguous"),
     ("Put the red or the green cube into the yellow bowl.", "task1", "the red or the green cube", "ambiguous"),

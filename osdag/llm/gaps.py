@@ -12,7 +12,9 @@ from __future__ import annotations
 
 from osdag.llm.lexicon import _CONCRETE, DETERMINERS, QUANTIFIERS, Lexicon as _Lexicon
 from osdag.llm.reading import Question, Reading, Ref
-from osdag.llm.skipped import _order_unread, _placeless, _relation_place, _unplannable, _verbatim, _verbless
+from osdag.llm.skipped import (
+    _order_unread, _placeless, _relation_place, _restriction_unread, _unplannable, _verbatim, _verbless,
+)
 
 
 NUMBERS = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
@@ -112,6 +114,7 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     _verbless(rd, words)
     _placeless(rd)
     _order_unread(rd, words)
+    _restriction_unread(rd, words)
     _relation_place(rd, words, holders)
     _conflicting_places(rd)
     for k in range(len(words) - 1):  # "where the red cube was": a place the scene does not name

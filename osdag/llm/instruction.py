@@ -344,13 +344,9 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
                 for k in range(i + 1, j):
                     negated_at[k] = True
         i += 1
-    # "the cubes on arm_b's side": what that robot reaches
-    for r in refs:
-        k = r.last + 1
-        if k + 1 < n and words[k] in ("on", "at", "near", "by", "from") and words[k + 1] in lex.robots:
-            rid = lex.robots[words[k + 1]]
-            if r.objects:
-                r.objects = tuple(o for o in r.objects if o in lex.g.reach[rid])
+    from osdag.llm.refer import robots_reach
+
+    robots_reach(words, refs, lex)  # "the cubes on arm_b's side", "arm_b's cubes"
     last_openable: str | None = None
     last_theme: tuple[str, ...] = ()
     last_holder: tuple[str, ...] = ()

@@ -10,6 +10,8 @@ instruction's words and the scene's objects (positions included), never its goal
   candidate nearest the landmark, when it is clearly nearest (under `CLEAR` × the next
   one's distance); the landmark itself is neither moved nor a place (role `landmark`);
   "the bowl closest to it": "it" is the one thing named last;
+* **a robot's things** — "arm_b's cubes", "the cubes on arm_b's side", "the cubes that
+  arm_b can reach": what that robot reaches (`robots_reach`);
 * **one or the other** — "the red cube or the green cube": one phrase with both as
   candidates, asked (`choices`), never both moved;
 * **summaries** — "two things: the spoon and the cup": the phrase before the colon is
@@ -24,7 +26,7 @@ from __future__ import annotations
 
 from osdag.model import distance
 
-__all__ = ["mark_others", "landmarks", "choices", "drop_summaries", "subtract_named", "resolve_context", "agents", "CLEAR"]
+__all__ = ["mark_others", "landmarks", "choices", "robots_reach", "drop_summaries", "subtract_named", "resolve_context", "agents", "CLEAR"]
 
 #: how much nearer the nearest candidate must be than the next to be "the one next to" it
 CLEAR = 0.75
@@ -114,6 +116,30 @@ def choices(words, refs) -> None:
             a.candidates, a.objects = tuple(dict.fromkeys(a.objects + b.objects)), ()
             a.text, a.last, a.how = " ".join(words[a.first:b.last + 1]), b.last, "kind"
             b.role, b.objects = "landmark", ()
+
+
+def robots_reach(words, refs, lex) -> None:
+    """'the cubes on arm_b's side', 'arm_b's cubes', 'the cubes that arm_b can reach',
+    'the cubes closest to arm_a': what that robot reaches."""
+    for r in refs:
+        rid = _robot_of(words, r, lex)
+        if rid is not None and (r.objects or r.candidates):
+            r.objects = tuple(o for o in r.objects if o in lex.g.reach[rid])
+            r.candidates = tuple(o for o in r.candidates if o in lex.g.reach[rid])
+            if not r.plural and not r.objects and len(r.candidates) == 1:
+                r.objects, r.candidates = r.candidates, ()
+
+
+def _robot_of(words, r, lex) -> str | None:
+    """The robot a phrase is restricted to by the words around it, or None."""
+    if r.first and words[r.first - 1] in lex.robots and (r.first < 2 or words[r.first - 2] not in (",",)):
+        return lex.robots[words[r.first - 1]]  # "arm_a's cubes"
+    k = r.last + 1
+    while k < len(words) and k <= r.last + 5 and words[k] in (
+            "on", "at", "near", "by", "from", "closest", "nearest", "next", "to", "within", "the", "side", "of",
+            "reach", "that", "which", "in", "front"):
+        k += 1
+    return lex.robots[words[k]] if k > r.last + 1 and k < len(words) and words[k] in lex.robots else None
 
 
 def drop_summaries(words, refs) -> list:

@@ -225,3 +225,29 @@ def _unplannable(rd: Reading, words, lex=None) -> None:
                                      text=f"I cannot plan {what} ('{phrase}'): answer 'none' to plan "
                                           f"without it, or say it another way"))
         return
+
+
+#: words that start a restriction after a noun ("the cubes that …", "the cubes lying …")
+RESTRICTS = frozenset("that which who whose closest nearest near lying sitting standing located placed "
+                      "furthest farthest".split())
+
+
+def _restriction_unread(rd: Reading, words) -> None:
+    """'the cubes that are already sorted', 'the cubes lying by the window': a plural
+    phrase whose restriction was not read — asked, never read as all of them."""
+    for i, r in enumerate(rd.refs):
+        k = r.last + 1
+        if r.role != "theme" or not r.plural or k >= len(words) or words[k] not in RESTRICTS:
+            continue
+        if any(x.role == "landmark" and x.first > r.last for x in rd.refs[i + 1:i + 2]) \
+                or {w.lower() for w in rd.scene.robot_ids} & set(words[k:k + 6]):
+            continue  # "the cubes next to the blue bowl", "the cubes that arm_b can reach": read
+        end = k
+        while end < len(words) and words[end] not in (",", ";", ".", "!", "?") and not (
+                words[end] in SPATIAL and end > k + 1 and words[end - 1] not in ("is", "are", "lying", "sitting")):
+            end += 1
+        phrase = _verbatim(rd.instruction, " ".join(words[r.first:end]))
+        rd.questions.append(Question(f"if:restrict{i}", "members", phrase, (), many=True, user="unknown",
+                                     text=f"I could not read which things '{phrase}' means: say which, or "
+                                          f"answer 'none' to plan without it"))
+        return
