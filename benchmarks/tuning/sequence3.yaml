@@ -1,0 +1,15 @@
+# my own sentences: more order constructions
+category: sequence3
+cases:
+  - {id: t-s1, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Start with the banana, then the apple, then the cup, all into the box.", judge: {goal: [{object: banana, in: box}, {object: apple, in: box}, {object: cup, in: box}], order: [[banana, apple], [apple, cup]]}}
+  - {id: t-s2, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Put them in the box in this order: the cup, the apple, the banana.", judge: {goal: [{object: cup, in: box}, {object: apple, in: box}, {object: banana, in: box}], order: [[cup, apple], [apple, banana]]}}
+  - {id: t-s3, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Put the cup in the box, followed by the apple.", judge: {goal: [{object: cup, in: box}, {object: apple, in: box}], order: [[cup, apple]]}}
+  - {id: t-s4, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Put the cup in the box before you put the apple in.", judge: {goal: [{object: cup, in: box}, {object: apple, in: box}], order: [[cup, apple]]}}
+  - {id: t-s5, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Wait until the apple is in the box before putting the banana in.", judge: {goal: [{object: apple, in: box}, {object: banana, in: box}], order: [[apple, banana]]}}
+  - {id: t-s6, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Put the apple and the cup in the box; do the cup before the apple.", judge: {goal: [{object: cup, in: box}, {object: apple, in: box}], order: [[cup, apple]]}}
+  - {id: t-s7, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "The apple must go in the box before the banana.", judge: {goal: [{object: apple, in: box}, {object: banana, in: box}], order: [[apple, banana]]}}
+  - {id: t-s8, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Put the banana in the box, and only then the apple.", judge: {goal: [{object: banana, in: box}, {object: apple, in: box}], order: [[banana, apple]]}}
+  - {id: t-s9, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Put the banana in the box; once done, the apple.", judge: {goal: [{object: banana, in: box}, {object: apple, in: box}], order: [[banana, apple]]}}
+  - {id: t-s10, split: dev, scene: ../../examples/scenes/task1.yaml, instruction: "Put the red cube in its bowl, the blue one next, and the green one after that.", judge: {goal: [{object: red_cube, in: red_bowl}, {object: blue_cube, in: blue_bowl}, {object: green_cube, in: green_bowl}], order: [[red_cube, blue_cube], [blue_cube, green_cube]]}}
+  - {id: t-s11, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "The cup goes in first, then the banana.", judge: {goal: [{object: cup, in: box}, {object: banana, in: box}], order: [[cup, banana]]}}
+  - {id: t-s12, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Put the apple in the box second and the cup first.", judge: {goal: [{object: cup, in: box}, {object: apple, in: box}], order: [[cup, apple]]}}
