@@ -211,6 +211,9 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put arm_a's cubes in the green bowl.", "task1", "red_cube into green_bowl; blue_cube into green_bowl"),
     ("Put the cubes that arm_b can reach into the red bowl.", "task1", "green_cube into red_bowl; yellow_cube into red_bowl"),
     ("Put the cubes closest to arm_a into the yellow bowl.", "task1", "red_cube into yellow_bowl; blue_cube into yellow_bowl"),
+    # a list said, then "all" and the place: the list goes there (a cycle of "after" lists before)
+    ("Start with the banana, then the apple, then the cup, all into the box.", "task4",
+     "banana into box; apple into box after banana; cup into box after apple, banana"),
     # politeness that conditions nothing
     ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
