@@ -214,6 +214,11 @@ def meaning(instruction: str, scene: str) -> str:
     # a list said, then "all" and the place: the list goes there (a cycle of "after" lists before)
     ("Start with the banana, then the apple, then the cup, all into the box.", "task4",
      "banana into box; apple into box after banana; cup into box after apple, banana"),
+    # drawers said other ways: pulled open / pushed closed, upper / lower, "ends up closed"
+    ("Pull the drawer open, put the banana inside and push it closed.", "task3", "banana into drawer; drawer left closed"),
+    ("Put the spoon in the upper drawer.", "twodrawers", "spoon into top_drawer"),
+    ("Put everything in the drawer and make sure the drawer ends up closed.", "task3",
+     "red_cube into drawer; cup into drawer; apple into drawer; banana into drawer; drawer left closed"),
     # politeness that conditions nothing
     ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),

@@ -66,6 +66,7 @@ def read(instruction: str, scene: Scene) -> Reading:
         if hit is not None:
             rd.matched.append((w, hit))
             words[k] = hit
+    words = [lex.aliases.get(w, w) for w in words]  # "the upper drawer" where an id says top
     from osdag.llm.parse import restructure
 
     words, rd.rewrites = restructure(words, lex)

@@ -30,7 +30,7 @@ COLOURS = frozenset(
 #: word's own kind ("block" names the cubes of a scene without blocks)
 SYNONYMS: tuple[frozenset[str], ...] = tuple(frozenset(g.split("|")) for g in (
     "cube|block|brick", "bowl|tray|dish|basin", "plate|dish|tray|saucer|platter", "box|crate|case|carton",
-    "basket|bin|hamper", "cup|mug|glass", "teddy bear|teddy|bear|stuffed animal|stuffed bear|stuffed toy|plush|plushie|soft toy",
+    "basket|bin|hamper", "cup|mug|glass", "teddy bear|teddy|bear|stuffed animal|stuffed bear|stuffed toy|plushie|soft toy",
     "toy car|car", "drawer", "ball|sphere",
 ))
 #: words for a category of kinds ("the fruit", "the toys"): every object of one of its
@@ -89,7 +89,7 @@ COMMON = frozenset("""
     whose whom itself themselves each every vice versa respectively otherwise sure ends end up want
     should must shall may might lie lies sits stands contents inside outside top bottom
     barring excepting leaving omitting exclusive including initially begin later neither nor instead
-    group classify categorise categorize separate distribute divide split former latter
+    group classify categorise categorize separate distribute divide split former latter pull push slide swing
     """.split())
 
 
@@ -167,6 +167,10 @@ class Lexicon:
         for o in scene.objects:
             self.kinds.setdefault(tuple(self.kind[o.id].split()), []).append(o.id)
         self.robots = {r.lower(): r for r in scene.robot_ids}
+        id_vocab = {w for ws in self.id_words.values() for w in ws}
+        #: words for the words of ids ("the upper drawer" is top_drawer)
+        self.aliases = {a: b for a, b in (("upper", "top"), ("lower", "bottom"), ("uppermost", "top"),
+                                          ("lowest", "bottom"), ("topmost", "top")) if b in id_vocab}
         scene_words = {w for ws in self.id_words.values() for w in ws} | {
             w for k in self.kinds for w in k} | {c for c in self.colour.values() if c}
         syn = {w for g in SYNONYMS for x in g for w in x.split()} | set(HOLDER_WORDS) | set(THING_WORDS) | set(CATEGORIES)
