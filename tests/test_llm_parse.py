@@ -219,6 +219,10 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the spoon in the upper drawer.", "twodrawers", "spoon into top_drawer"),
     ("Put everything in the drawer and make sure the drawer ends up closed.", "task3",
      "red_cube into drawer; cup into drawer; apple into drawer; banana into drawer; drawer left closed"),
+    # typos of the everyday words the readings turn on ("leavng out" moved the red cube)
+    ("Sort the cubes by colour, leavng out the red one.", "task1",
+     "blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl; red_cube untouched"),
+    ("Put evreything in the box.", "task4", "apple into box; cup into box; banana into box"),
     # politeness that conditions nothing
     ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),

@@ -93,6 +93,16 @@ COMMON = frozenset("""
     """.split())
 
 
+#: everyday words long and rare enough to be corrected to when misspelt ("leavng out",
+#: "evreything"); the rest of COMMON is only known, never a target (a tie or a misreading
+#: costs more than the typo: "hmm" is no "him")
+TYPO_TARGETS = frozenset("leaving excluding excepting barring omitting initially afterwards subsequently "
+                         "finally lastly instead rather besides without everything anything remaining "
+                         "matching colour".split())
+#: sounds that are no words to correct
+COMMON |= frozenset("hmm hm um umm uh er erm ah oh oops".split())
+
+
 @dataclass
 class Tok:
     text: str
@@ -182,7 +192,7 @@ class Lexicon:
         # candidates for a typo: the scene's own words first (a tie with one of them is
         # no tie: "yelow" is yellow in a scene with yellow things, whatever else is near)
         self._scene_vocab = tuple(sorted(scene_words | set(self.robots)))
-        self._other_vocab = tuple(sorted((syn | closed) - scene_words))
+        self._other_vocab = tuple(sorted((syn | closed | TYPO_TARGETS) - scene_words))
 
     def knows(self, word: str) -> bool:
         return word in self.known or _sing(word) in self.known or not word.isalpha()
