@@ -223,6 +223,10 @@ def meaning(instruction: str, scene: str) -> str:
     ("Sort the cubes by colour, leavng out the red one.", "task1",
      "blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl; red_cube untouched"),
     ("Put evreything in the box.", "task4", "apple into box; cup into box; banana into box"),
+    # a thing's holder by possessive or "of" (its colour's holder), colour relatives
+    ("Put the red cube into the blue cube's bowl.", "task1", "red_cube into blue_bowl"),
+    ("Move the red cube to the bowl of the blue cube.", "task1", "red_cube into blue_bowl"),
+    ("Put the cube whose colour is green in the bowl whose colour is red.", "task1", "green_cube into red_bowl"),
     # politeness that conditions nothing
     ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),

@@ -55,6 +55,7 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _phrases(w, notes)
     w = _corrections(w, lex, notes)
     w = _relative(w, lex, notes)
+    w = _their_holder(w, lex, notes)
     w = _same_colour_as(w, lex, notes)
     w = _former_latter(w, lex, notes)
     w = _states(w, lex, notes)
@@ -159,8 +160,15 @@ def _relative(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     i = 0
     while i < len(out) - 2:
         head = out[i]
-        if lex.by_kind((_sing(head),)) and out[i + 1] in ("that", "which", "who"):
+        if lex.by_kind((_sing(head),)) and (out[i + 1] in ("that", "which", "who", "whose", "of", "coloured")):
             k = i + 2
+            if out[i + 1] == "whose" and out[k:k + 2] in (["colour", "is"], ["colours", "are"]):
+                k += 2  # "the cube whose colour is green"
+            elif out[i + 1] == "of" and out[k:k + 1] == ["colour"]:
+                k += 1  # "the cube of colour green"
+            elif out[i + 1] in ("whose", "of"):
+                i += 1
+                continue
             if k < len(out) and out[k] in ("is", "are"):
                 k += 1
             cols = []
@@ -174,6 +182,29 @@ def _relative(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
                 i += len(cols) + 1
                 continue
         i += 1
+    return out
+
+
+def _their_holder(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'the blue cube's bowl' (tokens 'blue cube bowl'), 'the bowl of the blue cube' → 'the
+    blue bowl': the holder of that thing's colour, when the scene has one."""
+    out = list(w)
+    for i in range(len(out) - 2):
+        c, a, b = out[i], _sing(out[i + 1]), _sing(out[i + 2])
+        if c in COLOURS and (lex.by_kind((a,)) or ([], ""))[0] and (lex.by_kind((b,)) or ([], ""))[0]:
+            things, holders = lex.by_kind((a,))[0], lex.by_kind((b,))[0]
+            if all(o in lex.movables for o in things) and all(o in lex.holders for o in holders) \
+                    and any(lex.colour[h] == c for h in holders) and a != b:
+                notes.append(f"'{' '.join(out[i:i + 3])}' read as '{c} {out[i + 2]}'")
+                return out[:i] + [c, out[i + 2]] + out[i + 3:]
+    for i in range(len(out) - 4):
+        b = _sing(out[i])
+        if out[i + 1:i + 3] == ["of", "the"] and out[i + 3] in COLOURS and i + 4 < len(out):
+            found, things = lex.by_kind((b,)), lex.by_kind((_sing(out[i + 4]),))
+            if found and things and all(o in lex.holders for o in found[0]) \
+                    and all(o in lex.movables for o in things[0]) and any(lex.colour[h] == out[i + 3] for h in found[0]):
+                notes.append(f"'{' '.join(out[i:i + 5])}' read as '{out[i + 3]} {out[i]}'")
+                return out[:i] + [out[i + 3], out[i]] + out[i + 5:]
     return out
 
 
