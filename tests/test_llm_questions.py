@@ -208,6 +208,17 @@ def test_an_unsure_model_hands_the_question_to_the_user():
     assert q.phrase == "grocery" and "none of these" in q.text
 
 
+def test_a_model_answer_naming_half_the_candidates_or_more_is_asked_of_the_user():
+    sc = load_scene(ROOT / "examples/scenes/task4.yaml")
+
+    class Greedy(Fruit):  # apple and banana of apple, banana, cup, box: half of four
+        pass
+
+    with pytest.raises(NeedsAnswer) as e:
+        make_plan("Put the groceries into the box.", sc, None, method="read", chooser=Greedy())
+    assert [q.phrase for q in e.value.questions] == ["grocery"]
+
+
 def test_the_model_chooser_says_none_or_unsure_by_its_scores():
     from osdag.llm.ask import MARGIN, NONE_BELOW, ModelChooser
 

@@ -89,6 +89,11 @@ def _read_plan(instruction, scene, backend, reading: Reading, chooser, attempts,
                 # 270M model's place answers were wrong where it was tried: para-t4)
                 if ask is not None and q.user is None and opts and q.kind == "members":
                     ans = ask.members(scene, q.phrase, opts, q.many)
+                    if ans and len(opts) > 2 and 2 * len(ans) >= len(opts):
+                        # half the scene's things or more: no category the 270M model is to be
+                        # trusted on ("the food" was apple, banana, cup, spoon and both bowls) —
+                        # the user says which
+                        ans = None
                 if ans:  # None: unsure (below the margin); (): none of these
                     got[q.key] = tuple(ans)
                 else:
