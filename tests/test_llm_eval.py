@@ -31,16 +31,39 @@ def case(cases, cid):
     return next(c for c in cases if c.id == cid)
 
 
+def eval_first(split, category, *more):
+    """`osdag eval` of the `first` control (always 0, writes and asks nothing: its table
+    does not depend on the reader) on a split and category, without the paper's tables."""
+    r = CliRunner().invoke(app, ["eval", "--split", split, "--category", category, "-p", "first",
+                                 "--no-paper", *more], env={"OSDAG_LLM_CONFIG": ""})
+    assert r.exit_code == 0, r.output
+    return r
+
+
+def assert_reachable(cases):
+    """The plan compiled from each judge's goal passes that judge: no case asks the impossible."""
+    for c in cases:
+        if c.expect == "question":  # the right answer is a question: there is no goal
+            assert c.phrases and reference_steps(c) is None, c.id
+            continue
+        comp = compile_goal(c.scene)
+        assert comp.problems == [], c.id
+        v = judge(Plan(c.id, c.scene, tuple(comp.tasks)), c)
+        assert v.goal_met and v.untouched_kept, (c.id, v.problems)
+        assert reference_steps(c) >= 1
+
+
 def test_the_benchmark_is_big_enough_and_split(cases):
     cats = {c.category for c in cases}
     assert len(cases) >= 60 and len(cats) >= 10
     # issue 23: 110 cases in 6 categories written outside the reader's phrasing, 28 of them
-    # requests whose right answer is a question (no goal: the judge names the phrase)
+    # requests whose right answer is a question (no goal: the judge names the phrase); round 2
+    # added 63 dev cases (58 in these six, 5 in three), 13 of them questions
     new = ("everyday", "revise", "sequence", "reference", "peer", "question")
-    assert [sum(c.category == k for c in cases) for k in new] == [19, 12, 12, 19, 20, 28]
+    assert [sum(c.category == k for c in cases) for k in new] == [29, 20, 20, 30, 28, 41]
     qs = [c for c in cases if c.expect == "question"]
     assert {c.category for c in qs} == {"question"} and all(c.phrases and not c.goal for c in qs)
-    assert (sum(c.split == "dev" for c in cases), sum(c.split == "test" for c in cases)) == (77, 140)
+    assert (sum(c.split == "dev" for c in cases), sum(c.split == "test" for c in cases)) == (140, 140)
     for cat in cats:
         splits = {c.split for c in cases if c.category == cat}
         assert splits == {"dev", "test"}, cat
@@ -54,16 +77,7 @@ def test_the_benchmark_is_big_enough_and_split(cases):
 
 
 def test_every_judge_is_reachable(cases):
-    # the plan compiled from each judge's goal passes that judge: no case asks the impossible
-    for c in cases:
-        if c.expect == "question":  # the right answer is a question: there is no goal
-            assert c.phrases and reference_steps(c) is None, c.id
-            continue
-        comp = compile_goal(c.scene)
-        assert comp.problems == [], c.id
-        v = judge(Plan(c.id, c.scene, tuple(comp.tasks)), c)
-        assert v.goal_met and v.untouched_kept, (c.id, v.problems)
-        assert reference_steps(c) >= 1
+    assert_reachable(cases)
 
 
 def test_the_judge_is_strict(cases):
@@ -142,25 +156,36 @@ class FakeScorer(Backend):
         return [(-1.0 if any(f in prefix for f in fruit) else -8.0) - 0.01 * len(o) for o in options]
 
 
-def test_eval_replays_a_recorded_model(tmp_path, cases):
+def test_eval_replays_a_recorded_model(tmp_path):
+    # "the groceries" is a word the reader does not know (no kind, no category): the
+    # model is asked about each candidate of the desk scene, and its answers recorded
+    bench = tmp_path / "bench"
+    bench.mkdir()
+    desk = ROOT / "benchmarks/instructions/scenes/desk.yaml"
+    (bench / "subset.yaml").write_text(
+        "category: subset\ncases:\n"
+        f"  - {{id: g1, split: dev, scene: '{desk}', instruction: Put the groceries into the basket.,\n"
+        "     judge: {goal: [{object: apple, in: basket}, {object: banana, in: basket}]}}\n"
+        f"  - {{id: g2, split: dev, scene: '{desk}', instruction: Put only the green cube into the basket.,\n"
+        "     judge: {goal: [{object: green_cube, in: basket}]}}\n")
+    few = load_cases(bench)
     rec = tmp_path / "scores.jsonl"
-    few = [case(cases, i) for i in ("subset-d3", "subset-d1")]  # "the fruit" asks the model
     be = FakeScorer("fake-1", record=rec)
     trs = evaluate(few, ["model"], lambda t: be)
     assert [t.success for t in trs] == [True, True]
     assert rec.read_text().count('"scores"') == 12  # one question per candidate in desk
-    r = CliRunner().invoke(app, ["eval", "--split", "dev", "--category", "subset", "-p", "model,reader",
+    r = CliRunner().invoke(app, ["eval", "--bench", str(bench), "--split", "dev", "-p", "model,reader",
                                  "-b", "replay", "--replay", str(rec), "--no-paper", "--json"],
                            env={"OSDAG_LLM_CONFIG": ""})
     assert r.exit_code == 0, r.output
     assert r.exception is None or isinstance(r.exception, SystemExit)
     out = json.loads(r.output)
     by = {(x["arm"], x["category"]): x for x in out["rows"]}
-    # subset dev: 4 cases; only "the fruit" needs the model; the reader alone misses it
-    assert (by[("model", "subset")]["successes"], by[("model", "subset")]["n"]) == (4, 4)
-    assert (by[("reader", "subset")]["successes"], by[("reader", "subset")]["n"]) == (3, 4)
-    fruit = [t for t in out["trials"] if t["case"] == "subset-d3" and t["arm"] == "model"][0]
-    assert fruit["success"] and fruit["attempts"] == 1
+    # only "the groceries" needs the model; the reader alone asks instead
+    assert (by[("model", "subset")]["successes"], by[("model", "subset")]["n"]) == (2, 2)
+    assert (by[("reader", "subset")]["successes"], by[("reader", "subset")]["n"]) == (1, 2)
+    groceries = [t for t in out["trials"] if t["case"] == "g1" and t["arm"] == "model"][0]
+    assert groceries["success"] and groceries["attempts"] == 1
 
 
 def test_eval_prints_the_table_and_the_papers(tmp_path):
@@ -343,3 +368,106 @@ def test_splits_are_parsed_and_loaded_in_order():
     cs = load_splits(default_folder(), ["test", "reworded"], categories=["order"])
     assert [c.split for c in cs] == ["test"] * 5 + ["reworded"] * 5
     assert [c.id for c in cs][5:] == [f"order-t{i}-rw" for i in range(1, 6)]
+
+
+def test_the_fresh_split_is_held_out_new_and_asks_at_least_15_questions():
+    # issue 23, round 2: 84 cases in every category of the benchmark, in their own folder,
+    # loaded only when --split fresh is asked for; none repeats a dev, test or reworded case
+    fresh = load_cases(default_folder(), split="fresh")
+    assert len(fresh) == 84 and all(c.split == "fresh" for c in fresh)
+    others = load_cases(default_folder()) + load_cases(default_folder(), split="reworded")
+    assert {c.category for c in fresh} == {c.category for c in others}  # all 18
+    qs = [c for c in fresh if c.expect == "question"]
+    assert len(qs) == 18 and {c.category for c in qs} == {"question"} and all(c.phrases for c in qs)
+    seen = {c.instruction.lower().strip(" .") for c in others}
+    assert not [c.id for c in fresh if c.instruction.lower().strip(" .") in seen]
+    assert not [c for c in others if c.split == "fresh"]
+    assert_reachable(fresh)  # as for the other splits
+
+
+def test_fresh_is_a_split_name_beside_the_others():
+    from osdag.llm.bench import SPLITS, load_splits, parse_splits
+
+    assert SPLITS[:3] == ("dev", "test", "reworded") and "fresh" in SPLITS
+    assert parse_splits("test,reworded,fresh") == ["test", "reworded", "fresh"]
+    assert parse_splits("all") == ["dev", "test"]  # all is still dev and test only
+    cs = load_splits(default_folder(), ["test", "fresh"], categories=["nested"])
+    assert [c.split for c in cs] == ["test"] * 5 + ["fresh"] * 3
+    r = eval_first("test,reworded,fresh", "question")
+    # three columns side by side; "first" writes nothing and asks nothing
+    assert "question         0/21 w0     0/21 w0     0/18 w0" in r.output
+    assert "first     fresh       18   0.0%           0     0            0/18                  0" in r.output
+
+
+def test_a_fresh_case_file_with_another_split_is_refused_by_name(tmp_path):
+    from osdag.errors import OsdagError
+
+    (tmp_path / "fresh").mkdir()
+    (tmp_path / "fresh" / "x.yaml").write_text(
+        "category: order\ncases:\n  - {id: a, split: test, scene: s.yaml, instruction: x, judge: {}}\n")
+    with pytest.raises(OsdagError, match=r"x.yaml: case a: split must be fresh, not 'test'"):
+        load_cases(tmp_path, split="fresh")
+    with pytest.raises(OsdagError, match="no fresh cases here"):
+        load_cases(tmp_path / "fresh", split="fresh")
+
+
+def test_a_question_case_reads_an_id_as_its_words_and_counts_an_empty_plan_as_empty(tmp_path):
+    q1 = {c.id: c for c in load_cases(_bench(tmp_path, Q_CASES))}["q1"]  # phrase: the cube
+    assert judge(None, q1, [_Q("THE_CUBE")]).asked_right  # an id's underscores are spaces
+    assert not judge(None, q1, [_Q("cube")]).success  # a part of the phrase is not the phrase
+    v = judge(Plan("p", q1.scene, ()), q1)  # an empty plan for a question case: wrong and empty
+    assert not v.success and v.wrong_plan and not v.asked
+    assert v.problems == ["an empty plan was written",
+                          "a plan was written; the right answer is a question about 'the cube'"]
+
+
+def _trial(cat, ok, *, split="test", arm="reader", wrong=False, expect="plan", asked_right=False,
+           empty=False):
+    from osdag.llm.evaluate import Trial
+
+    return Trial(f"{cat}-{id(object())}", cat, arm, 0, ok, 1.0 if ok else 0.0, 0.0, 1, not ok,
+                 ["an empty plan was written"] if empty else [], split=split, expect=expect,
+                 wrong_plan=wrong, asked=asked_right, asked_right=asked_right)
+
+
+def test_the_done_when_table_has_every_measure_worked_out_by_hand():
+    from osdag.llm.targets import done_rows, done_when
+
+    # test: order 10/10; question 9/10 (9 asked right, 1 plan written: wrong); revise 7/10
+    # (2 wrong plans, 1 of them empty) -> 26/30 = 86.7 % < 95 %, revise 70 % under the
+    # floor, 3 wrong plans = 10.0 % of 30, 1 empty, questions 9/10: not met
+    trs = [_trial("order", True) for _ in range(10)]
+    trs += [_trial("question", True, expect="question", asked_right=True) for _ in range(9)]
+    trs += [_trial("question", False, expect="question", wrong=True)]
+    trs += [_trial("revise", True) for _ in range(7)]
+    trs += [_trial("revise", False, wrong=True), _trial("revise", False, wrong=True, empty=True),
+            _trial("revise", False)]
+    # reworded: 99/100 in one category, the miss a wrong plan: 1 % <= 1 %, SR 99 % >= 85 %: met
+    trs += [_trial("order", True, split="reworded") for _ in range(99)]
+    trs += [_trial("order", False, split="reworded", wrong=True)]
+    # dev: no target
+    trs += [_trial("order", False, split="dev")]
+    d = {r["split"]: r for r in done_rows(trs)}
+    t = d["test"]
+    assert (t["n"], t["successes"], t["SR"], t["target"]) == (30, 26, 0.867, 0.95)
+    assert t["categories_under"] == [{"category": "revise", "successes": 7, "n": 10, "SR": 0.7}]
+    assert (t["wrong_plans"], t["wrong_share"], t["empty_plans"]) == (3, 0.1, 1)
+    assert (t["questions_right"], t["questions_n"], t["met"]) == (9, 10, False)
+    r = d["reworded"]
+    assert (r["SR"], r["wrong_plans"], r["wrong_share"], r["categories_under"], r["met"]) == \
+        (0.99, 1, 0.01, [], True)
+    assert d["dev"]["target"] is None and d["dev"]["met"] is None
+    text = done_when(trs)
+    assert "revise           70%*" in text and "order           100%      99%       0%*" in text
+    assert "reader    test        30  86.7%    95%    3 (10.0%)     1            9/10   no  revise 70%" in text
+    assert "reader    reworded   100  99.0%    85%    1 ( 1.0%)     0               —  yes  none" in text
+    assert "reader    dev          1   0.0%      —    0 ( 0.0%)     0               —    —  order 0%" in text
+
+
+def test_eval_prints_the_done_when_table_and_its_json():
+    r = eval_first("test,fresh", "question")
+    assert "done when (issue 23)" in r.output
+    assert "first     fresh       18   0.0%    95%    0 ( 0.0%)     0            0/18   no  question 0%" in r.output
+    (row,) = json.loads(eval_first("fresh", "question", "--json").output)["done_when"]
+    assert (row["split"], row["n"], row["questions_n"], row["questions_right"], row["met"]) == \
+        ("fresh", 18, 18, 0, False)

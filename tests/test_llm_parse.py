@@ -128,6 +128,108 @@ def meaning(instruction: str, scene: str) -> str:
     ("Drop the red one in the blue bowl.", "task1", "red_cube into blue_bowl"),
     # blue_cube is 0.25 m from the blue bowl, the next cube (yellow) 0.46 m: clearly nearest
     ("Put the cube next to the blue bowl into the green bowl.", "task1", "blue_cube into green_bowl"),
+    # categories of kinds: the fruit (a mass noun: all of it), the toys; colour groups
+    ("Put all the fruit into the box.", "task4", "apple into box; banana into box"),
+    ("Put the fruits on the plate.", "kitchen", "apple into plate; pear into plate; banana into plate"),
+    ("Put the toys in the basket.", "desk", "teddy into basket; toy_car into basket"),
+    ("Put the cool-coloured cubes in their own bowls.", "task2",
+     "blue_cube into blue_bowl; green_cube into green_bowl; purple_cube into purple_bowl"),
+    # exceptions and retractions in other words
+    ("Everything goes in the box besides the cup.", "task4", "apple into box; banana into box; cup untouched"),
+    ("Put the apple and the cup in the box. Actually, forget the cup.", "task4", "apple into box; cup untouched"),
+    ("Put the banana in the box. Cancel that, put the apple in the box.", "task4", "apple into box"),
+    ("Put the green cube in the red bowl - correction, in the yellow bowl.", "task1", "green_cube into yellow_bowl"),
+    ("Put the red cube in the green bowl; wait, actually the blue bowl.", "task1", "red_cube into blue_bowl"),
+    ("Put every cube except the green one into its own bowl, barring the yellow one too.", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube, yellow_cube untouched"),
+    ("Sort the cubes into same-coloured bowls, leaving out the red cube.", "task1",
+     "blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl; red_cube untouched"),
+    # order words: initially / later, once you've, when you're done; sorting after a place
+    ("Initially put the cup into the box, and later the banana.", "task4", "cup into box; banana into box after cup"),
+    ("Put the cup in the box once you've put the banana in the box.", "task4", "cup into box after banana; banana into box"),
+    ("Please put the red cube in the blue bowl, then, when you're done, the green cube in the yellow bowl.", "task1",
+     "red_cube into blue_bowl; green_cube into yellow_bowl after red_cube"),
+    ("Put the orange cube in the orange bowl first and then sort the others by colour.", "task2",
+     "orange_cube into orange_bowl; red_cube into red_bowl after orange_cube; blue_cube into blue_bowl after orange_cube; "
+     "green_cube into green_bowl after orange_cube; yellow_cube into yellow_bowl after orange_cube; "
+     "purple_cube into purple_bowl after orange_cube"),
+    # "do the same with": the last command for other things (a literal place, or a relation)
+    ("Put the apple in the box and do the same with the banana.", "task4", "apple into box; banana into box"),
+    ("Put the red cube in its own bowl, and do the same for the others.", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
+    # "the red things": the colour said filters the things; "the brown thing": the only one
+    ("Put the red things in the basket.", "desk", "red_cube into basket; apple into basket; toy_car into basket"),
+    ("Put the brown thing in the basket.", "desk", "teddy into basket"),
+    # a correction to a container is a place; "wait" and "I meant" anywhere
+    ("Put the teddy in the basket, no, the box.", "desk", "teddy into box"),
+    ("Put the red cube in the blue bowl - wait, I meant the green bowl.", "task1", "red_cube into green_bowl"),
+    # a condition said first: its own step, then the command
+    ("As soon as the cup is in the box, put the banana in it.", "task4", "cup into box; banana into box after cup"),
+    ("Before anything else put the apple in the box, then the cup and the banana.", "task4",
+     "apple into box; cup into box after apple; banana into box after apple"),
+    # what is not to move, said other ways (each of these wrote a wrong plan)
+    ("Instead of the banana, put the apple in the box.", "task4", "apple into box; banana untouched"),
+    ("Put the apple rather than the banana in the box.", "task4", "apple into box; banana untouched"),
+    ("Put neither the cup nor the banana in the box, only the apple.", "task4", "apple into box; cup, banana untouched"),
+    ("Put the apple in the box, but not before the banana is in it.", "task4", "banana into box; apple into box after banana"),
+    # "the same colour as", "the same bowl", "Oh, except …" after the command
+    ("Put the things of the same colour as the apple in the basket.", "desk",
+     "red_cube into basket; toy_car into basket; apple untouched"),
+    ("Put the red cube in the blue bowl and the green cube in the same bowl.", "task1",
+     "red_cube into blue_bowl; green_cube into blue_bowl"),
+    ("Put everything in the box. Actually, except the cup.", "task4", "apple into box; banana into box; cup untouched"),
+    # corrections said other ways; a dash is a clause break (both wrote wrong plans)
+    ("Put the red cube in the blue bowl; change that to the yellow bowl.", "task1", "red_cube into yellow_bowl"),
+    ("Put the cup in the box, actually make it the apple.", "task4", "apple into box"),
+    ("Put the red cube in the blue bowl. No! The green bowl.", "task1", "red_cube into green_bowl"),
+    ("Put the blue cube \u2014 no, the red cube \u2014 in the green bowl.", "task1", "red_cube into green_bowl"),
+    ("put all the blocks in their matching colored bowls", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
+    # the rest said other ways
+    ("Put the red cube in the blue bowl and the rest of them in the green bowl.", "task1",
+     "red_cube into blue_bowl; blue_cube into green_bowl; green_cube into green_bowl; yellow_cube into green_bowl"),
+    ("Put the apple in the cup; what's left goes in the box.", "task4", "apple into cup; banana into box"),
+    ("Put the apple in the box and then put the banana on top of it.", "task4", "apple into box; banana into box after apple"),
+    ("Put the apple in the box; once it's in, put the cup in the box.", "task4", "apple into box; cup into box after apple"),
+    # a size that picks nothing out among one: "the little car" is the only car
+    ("Put the little car in the box.", "desk", "toy_car into box"),
+    ("Pop the pear and the apple onto the plate.", "kitchen", "pear into plate; apple into plate"),
+    # the former / the latter: the first / second of the last two things named; a landmark "it"
+    ("Put the apple and the banana in the box, the latter first.", "task4", "apple into box after banana; banana into box"),
+    ("Put the apple and the banana in the box, the former first.", "task4", "apple into box; banana into box after apple"),
+    # green_cube (.35, .3) is .25 m from green_bowl (.2, .1), .49 m from red_bowl (.15, -.15)
+    ("Place the green block in the bowl closest to it.", "task1", "green_cube into green_bowl"),
+    # corrections: fillers, "forget it", "undo that", "or no", an addition after a marker
+    ("Put the cup in the box. Hmm, no, put the apple there instead.", "task4", "apple into box"),
+    ("Put the apple, um, the banana in the box.", "task4", "banana into box"),
+    ("Put the banana in the box. Forget it, put the cup in the box.", "task4", "cup into box"),
+    ("Put the apple in the box. Undo that. Put the banana in the box.", "task4", "banana into box"),
+    ("Put the red cube into the green bowl, or no, the yellow one.", "task1", "red_cube into yellow_bowl"),
+    ("Put the banana in the box. Oh, and the apple as well.", "task4", "banana into box; apple into box"),
+    ("Put the red cube in the blue bowl, and never the green cube.", "task1", "red_cube into blue_bowl; green_cube untouched"),
+    # a phrase restricted by a robot: what it reaches (task1: arm_a the y < 0 half); all four were moved
+    ("Put arm_a's cubes in the green bowl.", "task1", "red_cube into green_bowl; blue_cube into green_bowl"),
+    ("Put the cubes that arm_b can reach into the red bowl.", "task1", "green_cube into red_bowl; yellow_cube into red_bowl"),
+    ("Put the cubes closest to arm_a into the yellow bowl.", "task1", "red_cube into yellow_bowl; blue_cube into yellow_bowl"),
+    # a list said, then "all" and the place: the list goes there (a cycle of "after" lists before)
+    ("Start with the banana, then the apple, then the cup, all into the box.", "task4",
+     "banana into box; apple into box after banana; cup into box after apple, banana"),
+    # drawers said other ways: pulled open / pushed closed, upper / lower, "ends up closed"
+    ("Pull the drawer open, put the banana inside and push it closed.", "task3", "banana into drawer; drawer left closed"),
+    ("Put the spoon in the upper drawer.", "twodrawers", "spoon into top_drawer"),
+    ("Put everything in the drawer and make sure the drawer ends up closed.", "task3",
+     "red_cube into drawer; cup into drawer; apple into drawer; banana into drawer; drawer left closed"),
+    # typos of the everyday words the readings turn on ("leavng out" moved the red cube)
+    ("Sort the cubes by colour, leavng out the red one.", "task1",
+     "blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl; red_cube untouched"),
+    ("Put evreything in the box.", "task4", "apple into box; cup into box; banana into box"),
+    # a thing's holder by possessive or "of" (its colour's holder), colour relatives
+    ("Put the red cube into the blue cube's bowl.", "task1", "red_cube into blue_bowl"),
+    ("Move the red cube to the bowl of the blue cube.", "task1", "red_cube into blue_bowl"),
+    ("Put the cube whose colour is green in the bowl whose colour is red.", "task1", "green_cube into red_bowl"),
+    # politeness that conditions nothing
+    ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),
 ])
 def test_each_construct_is_read_in_plain_order(instruction, scene, expected):
     assert meaning(instruction, scene) == expected

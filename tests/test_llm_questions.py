@@ -114,12 +114,41 @@ def test_in_a_terminal_the_question_is_asked_and_the_answer_planned(workspace, m
     # a wrong answer first (not a choice), then the number of blue_cube
     r, out = plan_cli(workspace, "Put the cube into the red bowl.", input="purple_cube\n2\n")
     assert r.exit_code == 0, r.output
-    assert "not one of the choices: purple_cube" in r.output
+    assert "not one of the choices (purple_cube); the choices are 1-4, " + CUBES.replace(" or", ",") + " or 'none'" \
+        in r.output
     plan = load_plan(out)
     assert [(t.action, t.object, t.destination) for t in sorted(plan.tasks, key=lambda t: t.id)] == \
         [("pick", "blue_cube", None), ("place", "blue_cube", "red_bowl")]
     assert plan.provenance["answers"] == [{"question": f"'the cube' could be {CUBES}: which?",
                                            "answer": ["blue_cube"]}]
+
+
+def test_an_answer_to_a_question_without_choices_must_be_none(workspace, monkeypatch):
+    import osdag.cli.llm as cli
+
+    monkeypatch.setattr(cli, "_stdin_is_terminal", lambda: True)
+    # nothing here plans taking things out: only 'none' (plan without it) is an answer;
+    # 'apple' used to be taken as none silently
+    r, out = plan_cli(workspace, "Put the apple in the box and then take it out again.", scene="task4",
+                      input="apple\nnone\n")
+    assert r.exit_code == 0, r.output
+    assert "'apple' is no answer this question can use: type 'none' to plan without 'take it out again'" in r.output
+    plan = load_plan(out)
+    assert [(t.action, t.object) for t in sorted(plan.tasks, key=lambda t: t.id)] == [("pick", "apple"), ("place", "apple")]
+
+
+def test_an_answer_outside_the_choices_is_asked_again_with_the_reason():
+    sc = load_scene(ROOT / "examples/scenes/task1.yaml")
+    with pytest.raises(NeedsAnswer) as e:
+        make_plan("Put the cube into the red bowl.", sc, None, method="read", chooser="none",
+                  answers={"the cube": ["purple_cube"]})
+    (q,) = e.value.questions
+    assert q.phrase == "the cube" and q.candidates == ["red_cube", "blue_cube", "green_cube", "yellow_cube"]
+    assert q.text == ("'purple_cube' is not one of the choices (red_cube, blue_cube, green_cube, yellow_cube, "
+                      f"or none): 'the cube' could be {CUBES}: which?")
+    ok = make_plan("Put the cube into the red bowl.", sc, None, method="read", chooser="none",
+                   answers={"the cube": ["green_cube"]})
+    assert ok.ok and explain(ok.meaning) == "green_cube into red_bowl"
 
 
 def test_no_input_refuses_even_in_a_terminal(workspace, monkeypatch):
@@ -174,9 +203,20 @@ def test_an_unsure_model_hands_the_question_to_the_user():
             return None
 
     with pytest.raises(NeedsAnswer) as e:
-        make_plan("Put the fruit into the box.", sc, None, method="read", chooser=Unsure())
+        make_plan("Put the groceries into the box.", sc, None, method="read", chooser=Unsure())
     (q,) = e.value.questions
-    assert q.phrase == "fruit" and "none of these" in q.text
+    assert q.phrase == "grocery" and "none of these" in q.text
+
+
+def test_a_model_answer_naming_half_the_candidates_or_more_is_asked_of_the_user():
+    sc = load_scene(ROOT / "examples/scenes/task4.yaml")
+
+    class Greedy(Fruit):  # apple and banana of apple, banana, cup, box: half of four
+        pass
+
+    with pytest.raises(NeedsAnswer) as e:
+        make_plan("Put the groceries into the box.", sc, None, method="read", chooser=Greedy())
+    assert [q.phrase for q in e.value.questions] == ["grocery"]
 
 
 def test_the_model_chooser_says_none_or_unsure_by_its_scores():
@@ -222,8 +262,8 @@ def test_a_word_near_two_words_or_none_is_not_guessed():
 
 
 def test_unknown_words_before_a_kind_are_asked_with_the_whole_phrase():
-    (q,) = asked("Put the warm-coloured cubes in their own bowls.", scene="task2")
-    assert (q.phrase, q.kind) == ("the warm-coloured cubes", "unknown")
+    (q,) = asked("Put the shiny cubes in their own bowls.", scene="task2")
+    assert (q.phrase, q.kind) == ("the shiny cubes", "unknown")
     assert len(q.candidates) == 6  # the six cubes of task2
 
 
@@ -257,8 +297,39 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     ("Put half of the things in the box.", "task4", "half of the things", "count"),
     ("Put the green apple in the box.", "task4", "the green apple", "missing"),  # the apple is red
     ("Put the apple in the box and then take it out again.", "task4", "take it out again", "unknown"),
-    ("Put the red cube in the blue bowl and the red cube in the green bowl.", "task1", "red_cube", "ambiguous"),
+    ("Put the red cube in the blue bowl and the red cube in the green bowl.", "task1", "the red cube", "ambiguous"),
     ("Put the red cube in the red bowl then the same for the others.", "task2", "the same for the others", "unknown"),
+    ("Put the red thing in the drawer.", "task3", "the red thing", "ambiguous"),  # red_cube or apple
+    # a word no lexicon here knows, where a command starts, with no place: not skipped
+    ("Put the apple in the box and juggle the cup.", "task4", "juggle the cup", "unknown"),
+    # a sentence that only names a thing: also, or instead? (the green bowl was moved)
+    ("Put the red cube in the blue bowl. The green bowl.", "task1", "The green bowl", "unknown"),
+    # a place nothing was read into: words were skipped ("the other three" is not read)
+    ("Put the green cube in the red bowl; the other three go into the blue bowl.", "task1", "the blue bowl", "unknown"),
+    # more than once, a count left out, where things are now, a verb with nothing read after
+    # it, "take" after a place (each wrote a plan the words did not ask for)
+    ("Put the red cube in the blue bowl twice.", "task1", "twice", "unknown"),
+    ("Put every cube except one in the red bowl.", "task1", "except one in the red bowl", "unknown"),
+    ("Put all the cubes in the blue bowl except for the ones that are already sorted.", "task1", "already sorted", "unknown"),
+    ("Put the red cube in the blue bowl and swap the other two.", "task1", "swap the other two", "unknown"),
+    ("Put the apple in the box, then take the banana.", "task4", "the banana", None),
+    # places no plan makes, named as said: a person, the table, away, on each other
+    ("Bring me the apple.", "task4", "me the apple", "unknown"),
+    ("Give the worker the red cube.", "task1", "the worker the red cube", "unknown"),
+    ("Put the apple on the table.", "task4", "the table", "unknown"),
+    ("Throw away the banana.", "task4", "away the banana", "unknown"),
+    ("Stack the cubes.", "task1", "Stack the cubes", "unknown"),
+    # a restriction after a plural that was not read: asked, never all of them
+    ("Put the cubes lying by the window in the red bowl.", "task1", "the cubes lying by the window", "unknown"),
+    # one thing or the other: which? (both were moved)
+    ("Put the red cube or the green cube into the yellow bowl.", "task1", "the red cube or the green cube", "ambiguous"),
+    ("Put the red or the green cube into the yellow bowl.", "task1", "the red or the green cube", "ambiguous"),
+    # a place no plan makes: asked with the words said
+    ("Put the apple next to the box.", "task4", "next to the box", "missing"),
+    ("Put the apple under the box.", "task4", "under the box", "missing"),
+    # order words and no order read: asked, not planned in any order
+    ("Put the apple and the banana in the box, the banana preceding the apple.", "task4", "preceding", "unknown"),
+    ("Put the apple and the banana into the box in alphabetical order.", "task4", "order", "unknown"),
 ])
 def test_what_the_scene_cannot_settle_is_asked(instruction, scene, phrase, kind):
     qs = asked(instruction, scene=scene)

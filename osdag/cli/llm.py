@@ -215,7 +215,7 @@ def register(app: typer.Typer) -> None:
     @app.command("eval")
     def eval_cmd(
         bench: Optional[Path] = typer.Option(None, "--bench", help="Folder of benchmark case files [default: benchmarks/instructions of this checkout]."),
-        split: str = typer.Option("test", "--split", help="test (the held-out cases, the default), dev (the tuning cases), all (both), reworded (the test cases reworded by benchmarks/reword.py), or several joined by commas: test,reworded prints them side by side."),
+        split: str = typer.Option("test", "--split", help="test (the held-out cases, the default), dev (the tuning cases), all (both), reworded (the test cases reworded by benchmarks/reword.py), fresh (held-out cases in other wording styles that nobody tuned on), or several joined by commas: test,reworded,fresh prints them side by side."),
         planners: str = typer.Option(",".join(("model", "random", "first", "overlap")), "--planners", "-p",
                                      help="Comma-separated arms: model, reader, ask, ask-0shot, json, tasks, random, first, overlap."),
         category: Optional[str] = typer.Option(None, "--category", help="Only these categories (comma-separated)."),
@@ -245,6 +245,7 @@ def register(app: typer.Typer) -> None:
         from osdag.llm.backends import LLMError, make_backend, settings
         from osdag.llm.bench import default_folder, load_splits, parse_splits
         from osdag.llm.evaluate import ARMS, evaluate, paper_tables, rows, side_by_side, split_rows, table
+        from osdag.llm.targets import done_rows, done_when
 
         arms = [a.strip() for a in planners.split(",") if a.strip()]
         bad = [a for a in arms if a not in ARMS]
@@ -291,6 +292,7 @@ def register(app: typer.Typer) -> None:
             typer.echo(json.dumps({"bench": str(folder), "split": split, "backend": cfg["backend"],
                                    "model": model_name, "rows": [r.as_dict() for r in rws],
                                    "split_rows": [r.as_dict() for r in split_rows(trs)],
+                                   "done_when": done_rows(trs),
                                    "trials": [dataclasses.asdict(t) for t in trs]}, indent=1))
             return
         typer.echo(f"{len(cases)} cases ({split}) from {folder}; model arms: {cfg['backend']} "
@@ -298,6 +300,8 @@ def register(app: typer.Typer) -> None:
         typer.echo(table(rws, per_category=len(splits) == 1))
         typer.echo("")
         typer.echo(side_by_side(trs))
+        typer.echo("")
+        typer.echo(done_when(trs))
         if not no_paper:
             typer.echo("")
             typer.echo(paper_tables(trs, arm=next((a for a in arms if a in ("model", "json", "ask", "tasks", "reader")), "model")))
@@ -330,22 +334,29 @@ def _ask(question) -> list[str]:
     typer.echo(printable(question.text), err=True)
     for i, c in enumerate(cands, 1):
         typer.echo(printable(f"  {i}. {c}"), err=True)
+    by_name = {c.lower(): c for c in cands}
     while True:
-        raw = typer.prompt("answer (ids or numbers, comma-separated; 'none' for none of these)",
-                           err=True).strip()
+        raw = typer.prompt("answer (ids or numbers, comma-separated; 'none' for none of these)"
+                           if cands else "answer ('none' to plan without it)", err=True).strip()
         if raw.lower() in ("none", "none of these", "nothing", "-"):
             return []
+        if not cands:  # nothing to pick from: only 'none' can be used
+            typer.echo(printable(f"  '{raw}' is no answer this question can use: type 'none' to plan without "
+                                 f"'{question.phrase}', or press Ctrl-C and say the instruction another way"),
+                       err=True)
+            continue
         picked, bad = [], []
         for part in [p for p in raw.replace(",", " ").split() if p and p.lower() != "and"]:
             if part.isdigit() and 1 <= int(part) <= len(cands):
                 picked.append(cands[int(part) - 1])
-            elif part in cands or not cands:
-                picked.append(part)
+            elif part.lower() in by_name:
+                picked.append(by_name[part.lower()])
             else:
                 bad.append(part)
         if picked and not bad:
             return list(dict.fromkeys(picked))
-        typer.echo(printable(f"  not one of the choices: {' '.join(bad) or raw}"), err=True)
+        typer.echo(printable(f"  not one of the choices ({', '.join(bad) or raw}); the choices are "
+                             f"1-{len(cands)}, {', '.join(cands)} or 'none'"), err=True)
 
 
 def _write(plan, scene: Path, output: Optional[Path], makespan: Optional[float] = None,

@@ -10,24 +10,15 @@ thing, or a person the scene lacks is for the user.
 
 from __future__ import annotations
 
-import re
-
 from osdag.llm.lexicon import _CONCRETE, DETERMINERS, QUANTIFIERS, Lexicon as _Lexicon
 from osdag.llm.reading import Question, Reading, Ref
+from osdag.llm.skipped import (
+    _order_unread, _placeless, _relation_place, _restriction_unread, _unplannable, _verbatim, _verbless,
+)
 
 
 NUMBERS = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
            "nine": 9, "ten": 10, "a couple": 2, "a pair": 2}
-
-
-def _verbatim(instruction: str, text: str) -> str:
-    """The words `text` (lowered, tokenised) as the instruction writes them."""
-    ws = [w for w in text.split() if w]
-    if not ws:
-        return text
-    pat = r"\W+".join(re.escape(w) + ("(?:'s)?" if w.isalpha() else "") for w in ws)
-    m = re.search(r"(?<![a-z0-9_])" + pat + r"(?![a-z0-9_])", instruction, re.I)
-    return m.group(0) if m else text
 
 
 def _plural_of(kind: str) -> str:
@@ -90,32 +81,6 @@ def _conditions(rd: Reading, words, policy_clauses=()) -> None:
                 break
 
 
-#: verbs that take things out or repeat an action the words do not spell out
-OUT_VERBS = frozenset("remove unpack unload empty".split())
-
-
-def _unplannable(rd: Reading, words) -> None:
-    """'take it out again', 'remove the apple', 'do the same for the others': nothing here
-    plans taking things out, or repeats an action the words do not spell out."""
-    for k, w in enumerate(words):
-        what = None
-        if w in OUT_VERBS or (w in ("take", "get", "pull", "lift") and "out" in words[k + 1:k + 5]):
-            what = "taking things out"
-        elif w == "same" and k and words[k - 1] == "the" and words[k + 1:k + 2] and words[k + 1] in ("for", "with", "to", ".", ",") \
-                or (w == "same" and words[k - 2:k] == ["do", "the"]):
-            what = "repeating what 'the same' means"
-        if what is None:
-            continue
-        end = k
-        while end < len(words) and words[end] not in (",", ".", ";", "!", "?"):
-            end += 1
-        phrase = _verbatim(rd.instruction, " ".join(words[max(0, k - 1) if w == "same" else k:end]))
-        rd.questions.append(Question(f"if:{k}", "members", phrase, (), many=True, user="unknown",
-                                     text=f"I cannot plan {what} ('{phrase}'): answer 'none' to plan "
-                                          f"without it, or say it another way"))
-        return
-
-
 def _conflicting_places(rd: Reading) -> None:
     """'the red cube in the blue bowl and the red cube in the green bowl': which one?"""
     seen: dict[str, str] = {}
@@ -126,7 +91,8 @@ def _conflicting_places(rd: Reading) -> None:
         for o in rd.refs[t].objects:
             if o in seen and seen[o] != place.objects[0]:
                 opts = (seen[o], place.objects[0])
-                rd.questions.append(Question(f"conflict:{o}", "members", o, opts, many=False, user="ambiguous",
+                said = rd.refs[t].text if rd.refs[t].objects == (o,) else o  # the words, where they name it alone
+                rd.questions.append(Question(f"conflict:{o}", "members", said, opts, many=False, user="ambiguous",
                                              text=f"{o} is to go into {opts[0]} and into {opts[1]}: which one?"))
                 return
             seen.setdefault(o, place.objects[0])
@@ -144,7 +110,12 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     kept = {o for r in rd.refs if r.role == "negated" and r.how in ("id", "kind", "synonym", "context")
             for o in r.objects}
     _conditions(rd, words)
-    _unplannable(rd, words)
+    _unplannable(rd, words, lex)
+    _verbless(rd, words)
+    _placeless(rd)
+    _order_unread(rd, words)
+    _restriction_unread(rd, words)
+    _relation_place(rd, words, holders)
     _conflicting_places(rd)
     for k in range(len(words) - 1):  # "where the red cube was": a place the scene does not name
         if words[k] == "where" and words[k + 1] in ("the", "a", "an") and k and words[k - 1] not in ("leave", "keep"):
@@ -205,7 +176,8 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
                                          opts, many=False, user="ambiguous",
                                          text=f"'{what}' is to go into {either(list(opts), 'and')}: which one?"))
             continue
-        if r.vague and r.role in ("theme", "negated", "place") and (r.objects or r.candidates):
+        if r.vague and r.role in ("theme", "negated", "place") and (r.objects or r.candidates) \
+                and not (not r.plural and len(r.objects or r.candidates) == 1):  # "the little car": the only car
             pool = list(r.objects or r.candidates)
             phrase = _verbatim(rd.instruction, r.text)
             rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(pool), many=r.plural, user="unknown",

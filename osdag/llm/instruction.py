@@ -48,7 +48,7 @@ import re
 from osdag.model import Scene
 from osdag.llm.lexicon import (  # noqa: F401  (the word classes, re-exported)
     ADJECTIVES, COLOURS, DETERMINERS, HOLDER_WORDS, NEGATORS, NOT_HEADS, QUANTIFIERS, SPATIAL,
-    SYNONYMS, THING_WORDS, VAGUE, VERBS_MOVE, Lexicon as _Lexicon, Tok, _is_plural, _sing, _tokens, _words,
+    CATEGORIES, MASS, SYNONYMS, THING_WORDS, VAGUE, VERBS_MOVE, Lexicon as _Lexicon, Tok, _is_plural, _sing, _tokens, _words,
 )
 from osdag.llm.gaps import _questions
 from osdag.llm.order import _order
@@ -66,6 +66,7 @@ def read(instruction: str, scene: Scene) -> Reading:
         if hit is not None:
             rd.matched.append((w, hit))
             words[k] = hit
+    words = [lex.aliases.get(w, w) for w in words]  # "the upper drawer" where an id says top
     from osdag.llm.parse import restructure
 
     words, rd.rewrites = restructure(words, lex)
@@ -118,7 +119,7 @@ def read(instruction: str, scene: Scene) -> Reading:
             if any(words[k] in ("when", "if", "where", "whenever") for k in cl):
                 policy_clauses.add(clause_of[i])
 
-    from osdag.llm.refer import drop_summaries, landmarks, mark_others, resolve_context
+    from osdag.llm.refer import choices, drop_summaries, landmarks, mark_others, resolve_context
 
     refs = drop_summaries(words, _find_refs(words, lex, policy_clauses, clause_of, marks))
     mark_others(words, refs)
@@ -126,6 +127,7 @@ def read(instruction: str, scene: Scene) -> Reading:
         r.sentence, r.step = sentence[r.first], step[r.first]
     landmarks(words, refs, scene, [])
     _roles(words, refs, lex, marks, clause_of)
+    choices(words, refs)
     resolve_context(refs, words, lex)
     from osdag.llm.refer import agents
 
@@ -157,7 +159,7 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
     # multiword ids and kinds first (longest match), then single words
     id_seqs = sorted(((ws, oid) for oid, ws in lex.id_words.items()), key=lambda x: -len(x[0]))
     kind_seqs = sorted(lex.kinds, key=len, reverse=True)
-    syn_words = sorted({w for g in SYNONYMS for w in g} | HOLDER_WORDS, key=lambda w: -len(w.split()))
+    syn_words = sorted({w for g in SYNONYMS for w in g} | HOLDER_WORDS | set(CATEGORIES), key=lambda w: -len(w.split()))
     i = 0
     while i < n:
         if clause_of[i] in policy_clauses or words[i] in marks and marks[i] == "inorder":
@@ -200,6 +202,8 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
                 hit = (i, i, None, "everything", (w,))
             elif _sing(w) in THING_WORDS and _is_plural(w) or (i and words[i - 1] in ("every", "each", "all")):
                 hit = (i, i, None, "everything", (w,))
+            elif w in THING_WORDS and w != "stuff" and i and (words[i - 1] in COLOURS or words[i - 1] in ("the", "a", "an")):
+                hit = (i, i, None, "thing", (w,))  # "the red thing": one of the things, which?
         if hit is None and w == "table" and i >= 2 and words[i - 2] in ("clear", "tidy") and words[i - 1] == "the":
             hit = (i, i, None, "everything", (w,))
         if hit is None and i + 1 < n and words[i + 1] == "one":  # "the bottom one": bottom_drawer
@@ -237,7 +241,7 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
         # modifiers before the head: colours (a list of them), quantifiers, adjectives
         start = a
         colours: list[str] = []
-        quant = False
+        quant = either_or = False
         vague: list[str] = []
         j = a - 1
         while j >= 0 and not used[j]:
@@ -253,13 +257,16 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
             elif x in DETERMINERS or x in ADJECTIVES or x in (",", "and", "or"):
                 if x in (",", "and", "or") and not (j > 0 and (words[j - 1] in COLOURS or words[j - 1] == "the")):
                     break
+                either_or = either_or or x == "or"
             else:
                 break
             start = j
             j -= 1
         while start < a and words[start] in (",", "and", "or"):
             start += 1
-        plural = _is_plural(words[b]) or quant or words[b] == "ones" or len(colours) > 1
+        plural = _is_plural(words[b]) or quant or words[b] == "ones" or len(colours) > 1 or words[b] in MASS
+        if either_or and len(colours) > 1 and not _is_plural(words[b]):
+            plural = False  # "the red or the green cube": one of them, which? (asked)
         r = Ref(start, b, " ".join(words[start:b + 1]), head=" ".join(head), plural=plural, how=how)
         r.vague = tuple(reversed(vague))
         if objs is not None and colours and any(lex.colour[o] and lex.colour[o] not in colours for o in objs):
@@ -267,6 +274,10 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
             r.how, r.head, r.objects, r.candidates = "kind", lex.kind[objs[0]], (), ()
         elif objs is not None:
             r.objects = objs
+        elif how == "thing":  # one thing (of the colours said): the only one, else asked
+            found = [o for o in lex.scene.object_ids if o in lex.movables and o not in lex.containers
+                     and (not colours or lex.colour[o] in colours)]
+            r.how, r.objects, r.candidates = "kind", tuple(found) if len(found) == 1 else (), tuple(found)
         elif how == "kind":
             found, r.how = lex.by_kind(head)
             if colours:
@@ -275,7 +286,7 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
             if not r.objects:
                 r.candidates = tuple(found)
             r.plural = plural
-        r._colours = colours  # type: ignore[attr-defined]
+        r._colours = colours
         refs.append(r)
         for k in range(start, b + 1):
             used[k] = True
@@ -294,7 +305,7 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
             while words[last] not in COLOURS:
                 last -= 1
             r = Ref(i, last, " ".join(words[i:last + 1]), how="context", head="", plural=len(cols) > 1)
-            r._colours = cols  # type: ignore[attr-defined]
+            r._colours = cols
             refs.append(r)
             for k in range(i, last + 1):
                 used[k] = True
@@ -302,9 +313,6 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
         else:
             i += 1
     refs.sort(key=lambda r: r.first)
-    for r in refs:
-        if not hasattr(r, "_colours"):
-            r._colours = []  # type: ignore[attr-defined]
     return refs
 
 
@@ -337,13 +345,9 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
                 for k in range(i + 1, j):
                     negated_at[k] = True
         i += 1
-    # "the cubes on arm_b's side": what that robot reaches
-    for r in refs:
-        k = r.last + 1
-        if k + 1 < n and words[k] in ("on", "at", "near", "by", "from") and words[k + 1] in lex.robots:
-            rid = lex.robots[words[k + 1]]
-            if r.objects:
-                r.objects = tuple(o for o in r.objects if o in lex.g.reach[rid])
+    from osdag.llm.refer import robots_reach
+
+    robots_reach(words, refs, lex)  # "the cubes on arm_b's side", "arm_b's cubes"
     last_openable: str | None = None
     last_theme: tuple[str, ...] = ()
     last_holder: tuple[str, ...] = ()
@@ -408,6 +412,7 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
             tail = " ".join(words[r.last + 1:r.last + 7])
             mods = " ".join(words[r.first:r.last + 1])
             if (any(x in mods.split() for x in ("its", "their", "matching", "own")) and not r._colours) \
+                    or ("same colour" in mods and not r._colours) \
                     or re.match(r"(of|with|in|that has) (the )?(same|its|their|matching|own)\b", tail) \
                     or tail.startswith("whose colour") or tail.startswith(("that match", "which match")) \
                     or re.match(r"(that|which) (is|are) the same colour", tail) \
@@ -424,6 +429,10 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
         for r in refs:
             if r.role == "place" and not r._colours:
                 r.relation = "colour"
+
+
+def _sorts(words) -> bool:
+    return any(w in ("sort", "sorting", "sorted", "match") for w in words) or "by colour" in " ".join(words)
 
 
 def _place_follows(words, j: int) -> bool:
@@ -468,9 +477,16 @@ def _pair_places(rd: Reading, words, lex: _Lexicon, marks) -> None:
             pending = []
             last_place = i
     for t in pending:
-        if last_place is not None:
+        # "…, then sort the others by colour": a theme after the last place, in words that
+        # sort, goes by colour, not to that place
+        after = rd.refs[last_place].last if last_place is not None else 0
+        verb = next((words[k] for k in range(rd.refs[t].first - 1, -1, -1)
+                     if words[k] in VERBS_MOVE or words[k] in ("grab", "pick", "lift", "hold")), "")
+        if last_place is not None and not (rd.refs[t].first > after and _sorts(words[after + 1:])) \
+                and not (rd.refs[t].first > after and verb in ("take", "grab", "pick", "lift", "hold")):
+            # ("…, then take the banana": taken where? asked, not carried to the last place)
             rd._place_of[t] = last_place
-    if any(w in ("sort", "sorting", "sorted", "match") for w in words) or "by colour" in " ".join(words):
+    if _sorts(words):
         rd._implicit_place = "colour"
 
 

@@ -29,10 +29,21 @@ COLOURS = frozenset(
 #: words for the same kind of thing; used only when the scene has no object of the
 #: word's own kind ("block" names the cubes of a scene without blocks)
 SYNONYMS: tuple[frozenset[str], ...] = tuple(frozenset(g.split("|")) for g in (
-    "cube|block|brick", "bowl|tray|dish|basin|plate", "box|crate|case|carton",
-    "basket|bin|hamper", "cup|mug|glass", "teddy bear|teddy|bear|stuffed animal",
+    "cube|block|brick", "bowl|tray|dish|basin", "plate|dish|tray|saucer|platter", "box|crate|case|carton",
+    "basket|bin|hamper", "cup|mug|glass", "teddy bear|teddy|bear|stuffed animal|stuffed bear|stuffed toy|plushie|soft toy",
     "toy car|car", "drawer", "ball|sphere",
 ))
+#: words for a category of kinds ("the fruit", "the toys"): every object of one of its
+#: kinds; plain word knowledge, the same in every scene (kinds starting "toy " are toys)
+CATEGORIES: dict[str, frozenset[str]] = {w: frozenset(ks.split("|")) for w, ks in (
+    ("fruit", "apple|banana|pear|orange|lemon|lime|peach|plum|mango|kiwi|grape|grapes|cherry|strawberry"),
+    ("toy", "teddy bear|teddy|toy car|ball|doll|toy"),
+    ("cutlery", "spoon|fork|knife"), ("utensil", "spoon|fork|knife"), ("silverware", "spoon|fork|knife"),
+)}
+#: category words that are mass nouns: "the fruit" is all of it, never "which fruit?"
+MASS = frozenset("fruit cutlery silverware".split())
+#: colours people group ("the warm-coloured cubes"): the colour wheel's two halves
+COLOUR_GROUPS = {"warm": ("red", "orange", "yellow"), "cool": ("blue", "green", "purple")}
 #: words for "anything that holds things"
 HOLDER_WORDS = frozenset("container receptacle holder".split())
 #: words for "any of the things" (with all / every / the ... s)
@@ -44,14 +55,15 @@ NOT_HEADS = frozenset(
     "work job task tasks place places spot shape size number person human worker operator someone "
     "somebody colleague machine care lot bunch favour favor moment minute bit".split())
 #: words that can stand between a determiner and a head noun
-ADJECTIVES = frozenset("small big large little empty full matching own other same remaining".split())
+ADJECTIVES = frozenset("small big large little empty full matching own other same remaining coloured "
+                       "respective".split())
 DETERMINERS = frozenset("the a an all each every any some both your its their this that these those".split())
 QUANTIFIERS = frozenset("all each every both".split())
 SPATIAL = frozenset("in into on onto inside to".split())
 VERBS_MOVE = frozenset("put place move drop sort pack bring carry take set go goes belong belongs "
                        "clear tidy stack load match pair".split())
 NEGATORS = ("except for", "except", "apart from", "other than", "but not", "excluding",
-            "without", "do not touch", "do not move", "do not put", "never move", "never touch",
+            "without", "do not touch", "do not move", "do not put", "never move", "never touch", "never the",
             "not the", "not", "nothing else")
 
 
@@ -76,7 +88,19 @@ COMMON = frozenset("""
     pile fetch insert unload unpack person human robot worker operator care goes belongs stays
     whose whom itself themselves each every vice versa respectively otherwise sure ends end up want
     should must shall may might lie lies sits stands contents inside outside top bottom
+    barring excepting leaving omitting exclusive including initially begin later neither nor instead
+    group classify categorise categorize separate distribute divide split former latter pull push slide swing
     """.split())
+
+
+#: everyday words long and rare enough to be corrected to when misspelt ("leavng out",
+#: "evreything"); the rest of COMMON is only known, never a target (a tie or a misreading
+#: costs more than the typo: "hmm" is no "him")
+TYPO_TARGETS = frozenset("leaving excluding excepting barring omitting initially afterwards subsequently "
+                         "finally lastly instead rather besides without everything anything remaining "
+                         "matching colour".split())
+#: sounds that are no words to correct
+COMMON |= frozenset("hmm hm um umm uh er erm ah oh oops".split())
 
 
 @dataclass
@@ -89,9 +113,14 @@ class Tok:
 # -- tokens ---------------------------------------------------------------------------
 
 _REWRITES = [
+    (r"\s+-+\s+|\s*[\u2013\u2014]\s*", " , "),  # a dash between words is a clause break: "the red cube - wait, …"
+    (r"\u2019", "'"), (r"\bi'm\b", "i am"), (r"\b(\w+)'re\b", r"\1 are"), (r"\b(\w+)'ve\b", r"\1 have"),
+    (r"\b(\w+)'ll\b", r"\1 will"), (r"\b(i|you|we|they|he|she|it)'d\b", r"\1 would"),
+    (r"\bwarm[- ]?(?:colou?red|toned)\b", "red orange yellow"),
+    (r"\bcool[- ]?(?:colou?red|toned)\b", "blue green purple"),
     (r"\bdon'?t\b", "do not"), (r"\bdoesn'?t\b", "does not"), (r"\bshouldn'?t\b", "should not"),
     (r"\bmustn'?t\b", "must not"), (r"\bnever\b", "never"), (r"\bsame[- ]colou?red\b", "same colour"),
-    (r"\bcolor\b", "colour"), (r"\bcolors\b", "colours"), (r"\bhand[- ]over\b", "handover"),
+    (r"\bcolor\b", "colour"), (r"\bcolors\b", "colours"), (r"\bcolored\b", "coloured"), (r"\bhand[- ]over\b", "handover"),
     (r"\bin to\b", "into"), (r"\bon to\b", "onto"), (r"\s*(?:->|=>|\u2192)\s*", " into "),
 ]
 
@@ -148,9 +177,13 @@ class Lexicon:
         for o in scene.objects:
             self.kinds.setdefault(tuple(self.kind[o.id].split()), []).append(o.id)
         self.robots = {r.lower(): r for r in scene.robot_ids}
+        id_vocab = {w for ws in self.id_words.values() for w in ws}
+        #: words for the words of ids ("the upper drawer" is top_drawer)
+        self.aliases = {a: b for a, b in (("upper", "top"), ("lower", "bottom"), ("uppermost", "top"),
+                                          ("lowest", "bottom"), ("topmost", "top")) if b in id_vocab}
         scene_words = {w for ws in self.id_words.values() for w in ws} | {
             w for k in self.kinds for w in k} | {c for c in self.colour.values() if c}
-        syn = {w for g in SYNONYMS for x in g for w in x.split()} | set(HOLDER_WORDS) | set(THING_WORDS)
+        syn = {w for g in SYNONYMS for x in g for w in x.split()} | set(HOLDER_WORDS) | set(THING_WORDS) | set(CATEGORIES)
         closed = (set(DETERMINERS) | set(QUANTIFIERS) | set(SPATIAL) | set(VERBS_MOVE) | set(ADJECTIVES)
                   | {w for n in NEGATORS for w in n.split()} | set(ORDER_WORDS) | set(NOT_HEADS)
                   | set(COLOURS) | {"close", "shut", "open", "opened", "closed", "leave", "keep", "touch"})
@@ -159,7 +192,7 @@ class Lexicon:
         # candidates for a typo: the scene's own words first (a tie with one of them is
         # no tie: "yelow" is yellow in a scene with yellow things, whatever else is near)
         self._scene_vocab = tuple(sorted(scene_words | set(self.robots)))
-        self._other_vocab = tuple(sorted((syn | closed) - scene_words))
+        self._other_vocab = tuple(sorted((syn | closed | TYPO_TARGETS) - scene_words))
 
     def knows(self, word: str) -> bool:
         return word in self.known or _sing(word) in self.known or not word.isalpha()
@@ -188,6 +221,10 @@ class Lexicon:
         word = " ".join(head)
         if word in HOLDER_WORDS:
             return [o.id for o in self.scene.objects if o.id in self.holders], "synonym"
+        if word in CATEGORIES:
+            found = [o.id for o in self.scene.objects if o.id in self.movables and (
+                self.kind[o.id] in CATEGORIES[word] or (word == "toy" and self.kind[o.id].startswith("toy ")))]
+            return (found, "category") if found else None
         for grp in SYNONYMS:
             if word in grp:
                 found = [o.id for o in self.scene.objects if self.kind[o.id] in grp]

@@ -18,7 +18,12 @@ over the scene's goal):
 * **exception and order words** — "all but" / "everything but" / "save for" / "aside
   from" / "forget" / "never mind" / "skip" read as "except"; "once that's done", "when
   that is done", "after that's done", "afterwards" before a command read as "then";
-  "starting with X" as "X first", "finishing/ending with Y" as "Y last".
+  "starting with X" as "X first", "finishing/ending with Y" as "Y last" (the phrase
+  table is `osdag.llm.phrases`);
+* **repeats and references to what was said** — "do the same with the banana" (the last
+  command again), "in the same bowl" (the place said last), "the things with the same
+  colour as the apple" (its colour); a condition said first ("Once the banana is on the
+  plate, put the apple on it") is a step of its own, first.
 
 `restructure(words, lex)` returns the new words and a note per change (for provenance:
 the reading lists them as `rewrites`).
@@ -36,23 +41,12 @@ the reading lists them as `rewrites`).
 from __future__ import annotations
 
 from osdag.llm.lexicon import COLOURS, DETERMINERS, Lexicon, _sing
+from osdag.llm.phrases import _phrases, _same_as_before
 from osdag.llm.revise import (
     ENDS, FILLERS, PREPS, PUNCT, VERBS, _clause_start, _corrections, _span_end,
 )
 
 __all__ = ["restructure"]
-
-NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["everything", "except"],
-            ("anything", "but"): ["everything", "except"], ("save", "for"): ["except"],
-            ("aside", "from"): ["except"], ("forget", "about"): ["except"],
-            ("with", "the", "exception", "of"): ["except"], ("prior", "to"): ["before"],
-            ("ahead", "of"): ["before"], ("followed", "by"): ["then"], ("after", "which"): ["then"],
-            ("subsequently",): ["then"], ("lastly",): ["finally"], ("ajar",): ["open"],
-            ("in", "this", "sequence"): ["in", "that", "order"], ("in", "that", "sequence"): ["in", "that", "order"],
-            ("in", "sequence"): ["in", "that", "order"], ("in", "the", "order", "given"): ["in", "that", "order"],
-            ("in", "the", "order", "listed"): ["in", "that", "order"], ("last", "of", "all"): ["last"],
-            ("first", "of", "all"): ["first"], ("after", "all"): [], ("at", "the", "end"): ["last"]}
-
 
 def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     """The words in plain order (see the module's docstring), and a note per change."""
@@ -61,6 +55,10 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _phrases(w, notes)
     w = _corrections(w, lex, notes)
     w = _relative(w, lex, notes)
+    w = _their_holder(w, lex, notes)
+    w = _same_colour_as(w, lex, notes)
+    w = _former_latter(w, lex, notes)
+    w = _states(w, lex, notes)
     w = _colon_pairs(w, lex, notes)
     w = _vice_versa(w, lex, notes)
     w = _ellipsis(w, lex, notes)
@@ -73,31 +71,87 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     return w, notes
 
 
-def _phrases(w: list[str], notes: list[str]) -> list[str]:
-    out: list[str] = []
+_PUSHED = {"open": "open", "closed": "close", "shut": "close"}
+
+
+def _states(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'pull the drawer open' / 'push it closed' → 'open the drawer' / 'close it'; 'make
+    sure the drawer is (ends up) closed' → 'the drawer stays closed' (a final state)."""
+    out = list(w)
     i = 0
-    while i < len(w):
-        for key, rep in NEGATING.items():
-            if tuple(w[i:i + len(key)]) == key:
-                if key[0] == "all" and i + 2 < len(w) and w[i + 2] not in DETERMINERS and w[i + 2] not in COLOURS:
-                    continue
-                notes.append(f"'{' '.join(key)}' read as '{' '.join(rep)}'")
-                if rep[0] == "everything" and out and out[-1] == "put":
-                    pass
-                out += rep
-                i += len(key)
-                break
-        else:
-            if (w[i] in ("forget", "skip") and i + 1 < len(w) and w[i + 1] in DETERMINERS) or (
-                    w[i:i + 2] == ["never", "mind"] and w[i + 2:i + 3] and w[i + 2] in ("the", "a", "an")):
-                if w[i] == "never":
-                    i += 1
-                notes.append(f"'{w[i]}' read as 'except'")
-                out.append("except")
-            else:
-                out.append(w[i])
-            i += 1
+    while i < len(out) - 2:
+        if out[i] in ("pull", "push", "slide", "swing", "pop"):
+            j = next((j for j in range(i + 2, min(i + 5, len(out))) if out[j] in _PUSHED and out[j - 1] not in DETERMINERS
+                      and not any(x in PUNCT for x in out[i + 1:j])), None)
+            if j is not None:
+                notes.append(f"'{' '.join(out[i:j + 1])}' read as '{_PUSHED[out[j]]} {' '.join(out[i + 1:j])}'")
+                out[i:j + 1] = [_PUSHED[out[j]]] + out[i + 1:j]
+        i += 1
+    opening = {w for o in lex.openable for w in lex.id_words[o]} | {lex.kind[o] for o in lex.openable}
+    for i in range(1, len(out) - 1):
+        k = i + (2 if out[i:i + 2] in (["ends", "up"], ["end", "up"]) else 1)
+        if out[i] in ("is", "are", "ends", "end") and k < len(out) and out[k] in ("closed", "open", "shut") \
+                and out[i - 1] in opening | {"it"} and not any(
+                    c in ("once", "when", "after", "if", "unless", "until", "while") for c in out[max(0, i - 6):i]):
+            notes.append(f"'{' '.join(out[i:k + 1])}' read as 'stays {out[k]}'")
+            return out[:i] + ["stays", out[k]] + out[k + 1:]
     return out
+
+
+def _former_latter(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'the apple and the banana …, the latter first': the second of the last two things
+    named (not places); the former, the first."""
+    out = list(w)
+    for i in range(1, len(out)):
+        if out[i] not in ("former", "latter") or out[i - 1] != "the":
+            continue
+        things = []  # (start, end) of noun phrases that are no place, before i
+        for j in range(i - 1):
+            x = out[j]
+            if (lex.by_kind((_sing(x),)) or x in lex.ids) and not (j + 1 < len(out) and lex.by_kind((_sing(out[j + 1]),))):
+                a = j
+                while a > 0 and (out[a - 1] in DETERMINERS or out[a - 1] in COLOURS):
+                    a -= 1
+                if not (a > 0 and out[a - 1] in PREPS):
+                    things.append((a, j + 1))
+        if len(things) < 2:
+            continue
+        a, b = things[-2] if out[i] == "former" else things[-1]
+        notes.append(f"'the {out[i]}' read as '{' '.join(out[a:b])}'")
+        return out[:i - 1] + out[a:b] + out[i + 1:]
+    return out
+
+
+def _same_colour_as(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'all objects with the same colour as the red bowl into it' → 'all red objects into
+    the red bowl': the colour of the thing named (said, or the one thing of that kind)."""
+    for k in range(2, len(w) - 3):
+        if w[k:k + 3] != ["same", "colour", "as"] or w[k - 1] != "the" or w[k - 2] not in ("with", "of", "in", "having"):
+            continue
+        head = k - 3
+        e = k + 3
+        while e < len(w) and w[e] not in PUNCT and w[e] not in PREPS and w[e] not in VERBS and w[e] != "and":
+            e += 1
+        np = w[k + 3:e]
+        said = [x for x in np if x in COLOURS]
+        found = lex.by_kind((_sing(np[-1]),)) if np else None
+        objs = found[0] if found else [lex.ids[x] for x in np if x in lex.ids]
+        if said:
+            objs = [o for o in objs if lex.colour[o] in said]
+        else:
+            said = [lex.colour[objs[0]]] if len(objs) == 1 and lex.colour[objs[0]] else []
+        if head < 0 or len(set(said)) != 1:
+            continue
+        rest = list(w[e:])
+        for j in range(len(rest) - 1):
+            if rest[j] in PREPS and rest[j + 1] in ("it", "that"):  # "… into it": the thing named
+                rest = rest[:j + 1] + np + rest[j + 2:]
+                break
+        if len(objs) == 1 and objs[0] in lex.movables and objs[0] not in lex.containers:
+            rest = ["except"] + np + rest  # the things like the banana, not the banana itself
+        notes.append(f"'{' '.join(w[head:e])}' read as '{said[0]} {w[head]}'")
+        return w[:head] + [said[0], w[head]] + rest
+    return w
 
 
 def _relative(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
@@ -106,8 +160,15 @@ def _relative(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     i = 0
     while i < len(out) - 2:
         head = out[i]
-        if lex.by_kind((_sing(head),)) and out[i + 1] in ("that", "which", "who"):
+        if lex.by_kind((_sing(head),)) and (out[i + 1] in ("that", "which", "who", "whose", "of", "coloured")):
             k = i + 2
+            if out[i + 1] == "whose" and out[k:k + 2] in (["colour", "is"], ["colours", "are"]):
+                k += 2  # "the cube whose colour is green"
+            elif out[i + 1] == "of" and out[k:k + 1] == ["colour"]:
+                k += 1  # "the cube of colour green"
+            elif out[i + 1] in ("whose", "of"):
+                i += 1
+                continue
             if k < len(out) and out[k] in ("is", "are"):
                 k += 1
             cols = []
@@ -124,18 +185,65 @@ def _relative(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     return out
 
 
+def _their_holder(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    """'the blue cube's bowl' (tokens 'blue cube bowl'), 'the bowl of the blue cube' → 'the
+    blue bowl': the holder of that thing's colour, when the scene has one."""
+    out = list(w)
+    for i in range(len(out) - 2):
+        c, a, b = out[i], _sing(out[i + 1]), _sing(out[i + 2])
+        if c in COLOURS and (lex.by_kind((a,)) or ([], ""))[0] and (lex.by_kind((b,)) or ([], ""))[0]:
+            things, holders = lex.by_kind((a,))[0], lex.by_kind((b,))[0]
+            if all(o in lex.movables for o in things) and all(o in lex.holders for o in holders) \
+                    and any(lex.colour[h] == c for h in holders) and a != b:
+                notes.append(f"'{' '.join(out[i:i + 3])}' read as '{c} {out[i + 2]}'")
+                return out[:i] + [c, out[i + 2]] + out[i + 3:]
+    for i in range(len(out) - 4):
+        b = _sing(out[i])
+        if out[i + 1:i + 3] == ["of", "the"] and out[i + 3] in COLOURS and i + 4 < len(out):
+            found, things = lex.by_kind((b,)), lex.by_kind((_sing(out[i + 4]),))
+            if found and things and all(o in lex.holders for o in found[0]) \
+                    and all(o in lex.movables for o in things[0]) and any(lex.colour[h] == out[i + 3] for h in found[0]):
+                notes.append(f"'{' '.join(out[i:i + 5])}' read as '{out[i + 3]} {out[i]}'")
+                return out[:i] + [out[i + 3], out[i]] + out[i + 5:]
+    return out
+
+
 def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     """'put the apple in too': the last place named."""
     out: list[str] = []
     last_place: list[str] | None = None
     i = 0
+    last_verb, verb_at, theme_colours = "", 0, set()
     while i < len(w):
         x = w[i]
+        same = _same_as_before(w, i)
+        # "the red cube in the red bowl, then the same for the others": the same bowl or
+        # each its own colour's? asked (left to the questions)
+        if same and last_place and last_verb not in ("open", "close", "shut", "leave", "keep") \
+                and not (set(last_place) & COLOURS & theme_colours):
+            j = i + same
+            while j < len(w) and w[j] not in PUNCT and w[j] != "then" and not (w[j] == "and" and w[j + 1:j + 2]
+                                                                              and w[j + 1] in VERBS):
+                j += 1
+            if j > i + same:  # "do the same with the banana": the last command, for the banana
+                notes.append(f"'{' '.join(w[i:j])}' read as 'put {' '.join(w[i + same:j] + last_place)}'")
+                out += ["put"] + w[i + same:j] + last_place
+                i = j
+                continue
+        if x in VERBS:
+            last_verb, verb_at = x, len(out)
         if x in ("open", "opened") and i + 2 < len(w) and w[i + 1] in ("the", "a"):
             j = i + 2
             while j < len(w) and w[j] not in PUNCT and w[j] not in ("and", "then"):
                 j += 1
             last_place = ["into"] + w[i + 1:j]  # "open the drawer, put the cup in"
+        if x in PREPS and last_place and w[i + 1:i + 3] == ["the", "same"] and i + 3 < len(w) \
+                and w[i + 3] not in ("colour", "way", "time") and (i + 4 >= len(w) or w[i + 4] not in ("as", "colour")):
+            # "…, and the green cube in the same bowl": the place said last
+            notes.append(f"'{' '.join(w[i:i + 4])}' read as '{' '.join(last_place)}'")
+            out += last_place
+            i += 4
+            continue
         if x in PREPS:
             j = i + 1
             while j < len(w) and w[j] not in PUNCT and w[j] not in PREPS and w[j] not in ("and", "then", "but") \
@@ -149,7 +257,7 @@ def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
                     i += 1
                 continue
             if j > i + 1:
-                last_place = w[i:j]
+                last_place, theme_colours = w[i:j], set(out[verb_at:]) & COLOURS
         out.append(x)
         i += 1
     return out
@@ -239,7 +347,13 @@ def _condition(w: list[str], notes: list[str]) -> list[str]:
     """'Put the blue cube in the blue bowl once the red cube is in the red bowl': the
     condition is a step of its own, first."""
     for i, x in enumerate(w):
-        if x not in ("once", "when", "after") or i == 0:
+        if x not in ("once", "when", "after"):
+            continue
+        if i == 0 or w[i - 1] in ENDS:  # "Once the banana is on the plate, put the apple on it."
+            fronted = _fronted_condition(w, i)
+            if fronted is not None:
+                notes.append(f"'{' '.join(w[i:i + 6])}…' read as a step first")
+                return fronted
             continue
         k = i + 1
         while k < len(w) and w[k] not in ("is", "are", "has", "have") and w[k] not in PUNCT:
@@ -262,6 +376,22 @@ def _condition(w: list[str], notes: list[str]) -> list[str]:
         notes.append(f"'{' '.join(w[i:end])}' read as a step before '{' '.join(main)}'")
         return w[:s0] + cond + [",", "then"] + [x for x in main if x != ","] + w[end:]
     return w
+
+
+def _fronted_condition(w: list[str], i: int) -> list[str] | None:
+    """'once A is in B, put C …' → 'put A in B, then put C …' (None: not that shape)."""
+    k = i + 1
+    while k < len(w) and w[k] not in ("is", "are") and w[k] not in PUNCT:
+        k += 1
+    m = k + 1
+    if m < len(w) and w[m] in ("already", "safely", "now"):
+        m += 1
+    if k >= len(w) or w[k] not in ("is", "are") or k == i + 1 or m >= len(w) or w[m] not in PREPS:
+        return None
+    comma = _span_end(w, m)
+    if comma >= len(w) or w[comma] != "," or comma + 1 >= len(w) or w[comma + 1] not in VERBS:
+        return None
+    return w[:i] + ["put"] + w[i + 1:k] + w[m:comma] + [",", "then"] + w[comma + 1:]
 
 
 _ENDS_WITH = {"starting": "first", "beginning": "first", "start": "first", "begin": "first",

@@ -9,6 +9,11 @@ instruction's words and the scene's objects (positions included), never its goal
 * **landmarks** — "the cube next to / near / beside / closest to the blue bowl": the
   candidate nearest the landmark, when it is clearly nearest (under `CLEAR` × the next
   one's distance); the landmark itself is neither moved nor a place (role `landmark`);
+  "the bowl closest to it": "it" is the one thing named last;
+* **a robot's things** — "arm_b's cubes", "the cubes on arm_b's side", "the cubes that
+  arm_b can reach": what that robot reaches (`robots_reach`);
+* **one or the other** — "the red cube or the green cube": one phrase with both as
+  candidates, asked (`choices`), never both moved;
 * **summaries** — "two things: the spoon and the cup": the phrase before the colon is
   what the list after it says (dropped);
 * **reciprocals** — "the blue and yellow cubes go in each other's bowls": a place of
@@ -21,7 +26,7 @@ from __future__ import annotations
 
 from osdag.model import distance
 
-__all__ = ["mark_others", "landmarks", "drop_summaries", "subtract_named", "resolve_context", "agents", "CLEAR"]
+__all__ = ["mark_others", "landmarks", "choices", "robots_reach", "drop_summaries", "subtract_named", "resolve_context", "agents", "CLEAR"]
 
 #: how much nearer the nearest candidate must be than the next to be "the one next to" it
 CLEAR = 0.75
@@ -78,6 +83,11 @@ def landmarks(words, refs, scene, questions_out: list) -> None:
         while k < n and words[k] in ("the", "a", "an"):
             k += 1
         land = next((x for x in refs[i + 1:] if x.first <= k <= x.last), None)
+        if land is not None and land.how == "pronoun" and not land.objects:
+            # "the bowl closest to it": the one thing named last before the phrase
+            before = next((x for x in reversed(refs[:i]) if len(x.objects) == 1), None)
+            if before is not None:
+                land.objects = before.objects
         if land is None or len(land.objects) != 1:
             continue
         pool = [o for o in (r.objects or r.candidates) if o != land.objects[0]]
@@ -96,6 +106,42 @@ def landmarks(words, refs, scene, questions_out: list) -> None:
                                      f"are about as near: {either(ranked[:2])}?"))
 
 
+def choices(words, refs) -> None:
+    """'the red cube or the green cube': one of them, which? — one phrase with both as
+    candidates (asked), never both moved."""
+    for a, b in zip(refs, refs[1:]):
+        between = words[a.last + 1:b.first]
+        if a.role == b.role == "theme" and "or" in between and all(x in ("or", ",", "the", "a", "an") for x in between) \
+                and a.objects and b.objects and not a.plural and not b.plural:
+            a.candidates, a.objects = tuple(dict.fromkeys(a.objects + b.objects)), ()
+            a.text, a.last, a.how = " ".join(words[a.first:b.last + 1]), b.last, "kind"
+            b.role, b.objects = "landmark", ()
+
+
+def robots_reach(words, refs, lex) -> None:
+    """'the cubes on arm_b's side', 'arm_b's cubes', 'the cubes that arm_b can reach',
+    'the cubes closest to arm_a': what that robot reaches."""
+    for r in refs:
+        rid = _robot_of(words, r, lex)
+        if rid is not None and (r.objects or r.candidates):
+            r.objects = tuple(o for o in r.objects if o in lex.g.reach[rid])
+            r.candidates = tuple(o for o in r.candidates if o in lex.g.reach[rid])
+            if not r.plural and not r.objects and len(r.candidates) == 1:
+                r.objects, r.candidates = r.candidates, ()
+
+
+def _robot_of(words, r, lex) -> str | None:
+    """The robot a phrase is restricted to by the words around it, or None."""
+    if r.first and words[r.first - 1] in lex.robots and (r.first < 2 or words[r.first - 2] not in (",",)):
+        return lex.robots[words[r.first - 1]]  # "arm_a's cubes"
+    k = r.last + 1
+    while k < len(words) and k <= r.last + 5 and words[k] in (
+            "on", "at", "near", "by", "from", "closest", "nearest", "next", "to", "within", "the", "side", "of",
+            "reach", "that", "which", "in", "front"):
+        k += 1
+    return lex.robots[words[k]] if k > r.last + 1 and k < len(words) and words[k] in lex.robots else None
+
+
 def drop_summaries(words, refs) -> list:
     """'two things: the spoon and the cup': the phrase before the colon says what follows."""
     out = []
@@ -107,6 +153,9 @@ def drop_summaries(words, refs) -> list:
                 k += 1
             if k < n and words[k] == ":" and any(x.first > k for x in refs[i + 1:]):
                 continue
+            if r.first == r.last and words[r.first] in ("all", "both") and words[r.first - 1] == "," and out \
+                    and not any(x in (".", ";", "!", "?") for x in words[out[-1].last:r.first]):
+                continue  # "the banana, then the apple, then the cup, all into the box": the list said
         out.append(r)
     return out
 

@@ -22,17 +22,22 @@ ENDS = frozenset(".;!?")
 MARKERS = (("on", "second", "thought"), ("second", "thought"), ("change", "of", "plan"),
            ("i", "changed", "my", "mind"), ("no", "wait"), ("wait", "no"), ("oh", "no"), ("no", "sorry"),
            ("sorry",), ("i", "mean"), ("er",), ("erm",), ("um",), ("uh",), ("oh",),
-           ("actually", "no"), ("actually",), ("or", "rather"), ("rather",), ("make", "that"),
+           ("actually", "no"), ("actually",), ("or", "rather"), ("or", "no"), ("or", "actually"), ("rather",), ("make", "that"),
            ("oops",), ("no",), ("wait",), ("correction",))
 VERBS = VERBS_MOVE | {"close", "shut", "open", "leave", "keep", "stash", "stow", "drop", "toss", "throw",
                       "chuck", "pop", "stick", "transfer", "relocate", "return", "swap"}
 PREPS = frozenset(SPATIAL - {"to"}) | {"inside"}
 FILLERS = frozenset("instead too also as well please".split())
 #: markers that take back what came before wherever they stand
-ANYWHERE = (("scratch", "that"), ("forget", "that"), ("never", "mind"), ("no", "wait"))
+ANYWHERE = (("scratch", "that"), ("forget", "that"), ("never", "mind"), ("no", "wait"), ("cancel", "that"),
+            ("strike", "that"), ("ignore", "that"), ("disregard", "that"), ("correction",), ("wait",),
+            ("i", "meant"), ("i", "mean"), ("change", "that", "to"), ("change", "it", "to"), ("make", "that"),
+            ("make", "it"), ("forget", "it"), ("undo", "that"), ("cancel", "it"))
+#: markers that follow another with no comma: "wait, actually the blue bowl"
+CHAINED = (("actually",), ("rather",), ("sorry",), ("no",), ("i", "mean"))
 #: words after a marker that only introduce the correction ("sorry, I meant the blue bowl")
 LEAD_INS = (("i", "meant"), ("i", "mean"), ("make", "it"), ("make", "that"), ("it", "should", "be"),
-            ("it", "is"), ("use",))
+            ("it", "is"), ("use",), ("just",), ("simply",))
 
 
 def _clause_start(w: list[str], i: int) -> bool:
@@ -54,7 +59,8 @@ def _marker_at(w: list[str], i: int) -> int:
             k = i + len(m)
             nxt = w[k] if k < len(w) else ""
             if m in (("no",), ("wait",), ("actually",), ("rather",), ("oh",)) \
-                    and nxt not in PUNCT | VERBS | DETERMINERS | PREPS | {"not"}:
+                    and nxt not in PUNCT | VERBS | DETERMINERS | PREPS | {"not", "just", "simply"} \
+                    and not any(tuple(w[k:k + len(x)]) == x for x in LEAD_INS):  # "actually make it the apple"
                 return 0
             if m == ("no",) and nxt in DETERMINERS and nxt not in ("the", "a", "an"):
                 return 0  # "no other cube"
@@ -79,6 +85,8 @@ def _kind_of(lex: Lexicon, phrase: list[str]) -> str:
         found = lex.by_kind((s,))
         if found:
             objs = found[0]
+            if objs and all(o in lex.containers for o in objs):
+                return "place"  # "…, no, the box": a container is where things go
             if objs and all(o in lex.holders and o not in lex.movables for o in objs):
                 return "place"
             if objs and all(o in lex.holders for o in objs) and not any(o in lex.movables for o in objs):
@@ -102,10 +110,11 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             continue
         k = i + m
         while True:  # "Wait, no: …": one marker after another
-            while k < len(w) and w[k] in (",", ":"):
+            while k < len(w) and (w[k] in (",", ":") or (w[k] in ("!", ".") and k == i + m)):  # "No! The green bowl."
                 k += 1
             more = next((len(x) for x in MARKERS + ANYWHERE if tuple(w[k:k + len(x)]) == x
-                         and k + len(x) < len(w) and w[k + len(x)] in (",", ":")), 0)
+                         and k + len(x) < len(w) and (w[k + len(x)] in (",", ":") or (
+                             x in CHAINED and w[k + len(x)] in DETERMINERS | PREPS))), 0)
             if not more:
                 break
             k += more
@@ -124,6 +133,15 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             j -= 1
         if j == 0:
             i += 1
+            continue
+        if new[0] in ("except", "excluding") and len(new) > 1:  # "Oh, except the yellow one": as "not"
+            new = ["not"] + new[1:]
+            if k < end and w[end:end + 3] in ([",", "leave", "that"], [",", "leave", "it"], [",", "leave", "those"]):
+                end += 3  # "…, leave that": the same thing again
+        if new[0] not in VERBS and (any(x in ("too", "also") for x in new) or "as well" in " ".join(new)):
+            # "Oh, and the apple as well": more, not instead — the marker goes
+            notes.append(f"'{' '.join(w[i:k])}' before an addition: nothing taken back")
+            w = w[:i] + w[k:]
             continue
         if new[0] in VERBS or new[0] == "not" or new[:2] == ["do", "not"]:
             s0 = j
@@ -165,8 +183,8 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             kind = "place"  # "the yellow bowl" after "in the red bowl"
         elif has_place and head and head == _head(w[:pp]):
             kind = "thing"
-        else:
-            kind = _kind_of(lex, new)
+        else:  # the correction's own noun phrase decides, not a place said after it
+            kind = _kind_of(lex, next((new[:q] for q in range(1, len(new)) if new[q] in PREPS), new))
         if kind == "place":
             if not has_place:
                 i += 1
