@@ -329,7 +329,7 @@ def noisy_hooks(plan: Plan, noise_pct: float | str, seed: int, *, faults: float 
 
 
 def noisy_runs(plan: Plan, policy: str | Policy, hooks: dict, runs: int, *, durations: Timed | None = None,
-               progress: Callable[[int], None] | None = None, done: int = 0) -> tuple[list, list, int]:
+               progress: Callable[[int], None] | None = None) -> tuple[list, list, int]:
     """`runs` dry runs, one after the other, drawing on `hooks`' streams (`noisy_hooks`):
     every run's makespan, whether it finished, and the attempts that failed."""
     spans, finished, faulted = [], [], 0
@@ -339,7 +339,7 @@ def noisy_runs(plan: Plan, policy: str | Policy, hooks: dict, runs: int, *, dura
         finished.append(s.complete)
         faulted += len(s.retried) + sum(t.status == "failed" for t in s.tasks)
         if progress:
-            progress(done + i + 1)
+            progress(i + 1)
     return spans, finished, faulted
 
 

@@ -11,8 +11,8 @@ of the plan, its scene, robot and skill manifests and models, the skills folder)
 after an edit to any of them, `--resume` runs the rows that read it again.
 
 The order is plans (or cases) outermost, then the axes in `spec.AXES` order, seed
-innermost: rows of one plan are neighbours, which lets a physics worker that builds
-the plan's scene once reuse it for the next rows it gets.
+innermost: rows of one plan are neighbours (the engine may send them out in another
+order, longest first, and writes the table in this one).
 
 >>> from pathlib import Path
 >>> from osdag.sweep.spec import Sweep
