@@ -123,7 +123,7 @@ class ByPriority(ReadySet):
 
     def add(self, task: Task) -> None:
         tid = task.id
-        entry = (tid, tid) if self.by_id else (self.key(task), tid)
+        entry = tid if self.by_id else (self.key(task), tid)  # an id alone: int comparisons in the heap
         d = self.d
         pool = d._pools.get(tid) if d._pools else None
         if pool is None:
@@ -138,11 +138,12 @@ class ByPriority(ReadySet):
         d = self.d
         heap = self.heaps[robot]
         settled = d._settled
+        by_id = self.by_id
         skipped = []
         try:
             while heap:
                 entry = heapq.heappop(heap)
-                tid = entry[1]
+                tid = entry if by_id else entry[1]
                 if settled(tid):
                     continue  # taken by another robot of its pool, or cancelled
                 skipped.append(entry)
@@ -155,7 +156,7 @@ class ByPriority(ReadySet):
                     d._world_waiters.add(robot)
         finally:
             for e in skipped:
-                if not settled(e[1]):
+                if not settled(e if by_id else e[1]):
                     heapq.heappush(heap, e)
 
     def take(self, robot: str, now: float) -> Start | None:
@@ -179,12 +180,13 @@ class ByPriority(ReadySet):
         skipped = None
         task = None
         skills = d._skills_of[robot]
+        by_id = self.by_id
         # no precondition to check for any task of this run's skills that has none: only
         # the skill (`_why_not`'s first test); the rest go through `_why_not`
         checked = d._pre if d.check_preconditions and not d._pool_pre else None
         while heap:
             entry = heapq.heappop(heap)
-            tid = entry[1]
+            tid = entry if by_id else entry[1]
             if tid in done or tid in running or (failed and (tid in failed or tid in d.cancelled)):
                 continue  # taken by another robot of its pool, or cancelled
             t = d.tasks[tid]
