@@ -337,25 +337,26 @@ class Dispatcher:
 
     def complete(self, tid: int, now: float) -> None:
         s = self.running.pop(tid)  # _release, inlined: this is the hot path
-        robot = s.robot
+        robot, task, world = s.robot, s.task, self.world
         self.free.add(robot)
         self._dirty.add(robot)
-        handling = self.world.handling
-        if handling.get(s.task.object) == robot:
-            del handling[s.task.object]
+        handling = world.handling
+        if handling.get(task.object) == robot:
+            del handling[task.object]
         if self._world_waiters:
             self._dirty |= self._world_waiters
             self._world_waiters.clear()
-        effects = self._effects.get(s.task.action)
+        effects = self._effects.get(task.action)
         if effects:
-            self.world.apply(effects, s.robot, s.task)
+            world.apply(effects, robot, task)
         else:  # a task with no effects ends where it worked, not at an open/close's handle
-            self.world.hand_at.pop(robot, None)
+            world.hand_at.pop(robot, None)
         self.done[tid] = now
         missing = self._missing
         for succ in self._succ[tid]:
-            missing[succ] -= 1
-            if missing[succ] == 0:
+            m = missing[succ] - 1
+            missing[succ] = m
+            if m == 0:
                 self._add(self.tasks[succ])
 
     def fail(self, tid: int, now: float, reason: str, retry: bool = False) -> None:
