@@ -30,10 +30,8 @@ give them; 100 robots unless said):
     python benchmarks/scale.py                       # every shape at 10k, 20k, 50k, 100k
     python benchmarks/scale.py --shapes random,fan 10000 20000
     python benchmarks/scale.py --cpu                 # CPU seconds instead of wall
-    OSDAG_CLOCK=simpy python benchmarks/scale.py     # the dry run on SimPy's Environment
 
-The dry run's own clock (`osdag.run.clock`) gives SimPy's schedules bit for bit
-(tests/test_clock.py); `OSDAG_CLOCK=simpy` times the simulate stage on SimPy itself.
+The dry run runs on SimPy's Environment (`osdag.run.clock`), as the floor's loop does.
 The stages run with Python's cyclic garbage collector paused, as the commands do
 (`osdag.files.bulk`); the floor is the plain json.load + SimPy loop, collector on.
 """

@@ -1,7 +1,8 @@
-"""The dry run's own clock (`osdag.run.clock`) gives the same schedules, bit for bit, as
-SimPy's `Environment`, which drove the dry run before it: on many random plans (ties in
-time on purpose, pools, preconditions, zones, noise, injected faults with retries) and
-the shipped plans, under every policy that runs without a solver."""
+"""The dry run's clock (`osdag.run.clock`, SimPy's `Environment`): events by time, then as
+scheduled; the paced clock of the live view gives the same schedules, bit for bit, as the
+unpaced one on many random plans (ties in time on purpose, pools, preconditions, zones,
+noise, injected faults with retries) and the shipped plans, under every policy that runs
+without a solver; and the dry run really runs on SimPy."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ from pathlib import Path
 import pytest
 from osdag.files.load import load_plan
 from osdag.model import DurationModel, Plan, Robot, Scene, SceneObject, Skill, Task, toy_plan
-from osdag.run.clock import Clock, SimPyClock
+from osdag.run.clock import Clock, Paced
 from osdag.run.sim import noisy, simulate, with_faults
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -19,9 +20,10 @@ POLICIES = ("online", "critical-path", "fixed", "sequential")
 
 
 def same_runs(plan: Plan, policy: str, make_hooks=dict) -> None:
-    """The schedule on `Clock` and on SimPy, with fresh (equally seeded) hooks each."""
-    ours = simulate(plan, policy, clock=Clock, **make_hooks())
-    ref = simulate(plan, policy, clock=SimPyClock, **make_hooks())
+    """The schedule on `Clock` and on a `Paced` clock (too fast to wait), with fresh
+    (equally seeded) hooks each."""
+    ours = simulate(plan, policy, clock=lambda: Paced(1e12), **make_hooks())
+    ref = simulate(plan, policy, clock=Clock, **make_hooks())
     assert [vars(t) for t in ours.tasks] == [vars(t) for t in ref.tasks]
     assert [vars(t) for t in ours.retried] == [vars(t) for t in ref.retried]
     assert ours.blocked == ref.blocked and ours.unmet_goals == ref.unmet_goals
@@ -44,7 +46,7 @@ def random_plan(rng: random.Random, n: int) -> Plan:
 
 
 @pytest.mark.parametrize("seed", range(40))
-def test_random_plans_give_the_same_schedule_on_both_clocks(seed):
+def test_random_plans_give_the_same_schedule_paced_or_not(seed):
     rng = random.Random(seed)
     plan = random_plan(rng, rng.randint(5, 120))
     for policy in POLICIES:
@@ -119,19 +121,17 @@ def test_the_clock_orders_ties_as_they_were_scheduled_and_refuses_the_past():
         c.schedule(-0.1, "past")
 
 
-def test_osdag_clock_simpy_runs_the_dry_run_on_simpy(monkeypatch):
-    import osdag.run.clock as clock
+def test_the_dry_run_runs_on_simpys_environment(monkeypatch):
+    import simpy
 
     made = []
 
-    class Spy(SimPyClock):
-        def __init__(self):
+    class Spy(simpy.Environment):
+        def __init__(self, *a, **k):
             made.append(self)
-            super().__init__()
+            super().__init__(*a, **k)
 
-    monkeypatch.setattr(clock, "SimPyClock", Spy)
+    monkeypatch.setattr(simpy, "Environment", Spy)
     plan = load_plan(ROOT / "plans" / "task1.yaml")
-    ours = simulate(plan).makespan
-    assert made == []
-    monkeypatch.setenv("OSDAG_CLOCK", "simpy")
-    assert simulate(plan).makespan == ours > 0 and len(made) == 1
+    assert simulate(plan).makespan > 0 and len(made) == 1
+    assert made[0].now == simulate(plan).makespan

@@ -4,9 +4,7 @@ Each started task is one timed event of its duration (the task's `duration`, or 
 skill's model × the robot's speed, optionally with noise). When the last event of an
 instant has been processed — so every task finishing at t has been reported — the
 dispatcher is asked what starts at t. No process per robot and no polling: the cost is
-one event per task. The clock (`osdag.run.clock`) orders events as SimPy's
-`Environment` does, which this module drove until it was found to be a third of
-`osdag simulate`'s start-up and half of its dry run's time. A skill whose model has `zone` works over a zone one robot
+one event per task, on SimPy's `Environment` (`osdag.run.clock`). A skill whose model has `zone` works over a zone one robot
 at a time (`core.zones`), for the share of its duration the model gives: a task
 that comes to its zone while another robot's task holds it waits inside the task, as
 the arm does in physics, and ends that much later.
@@ -187,8 +185,7 @@ def simulate(
     `durations` (a `Timed`): each task's duration from that source instead of its skill
     model (before `perturb`), and its zone share; `extra["durations"]` says which
     model timed the run ("manifest" without). `clock` makes the event clock (default
-    `osdag.run.clock.Clock`, `SimPyClock` with OSDAG_CLOCK=simpy, `Paced` with
-    `realtime`); every one gives the same schedule (tests/test_clock.py).
+    `osdag.run.clock.Clock`, SimPy's Environment; `Paced` with `realtime`).
     """
     # the collector paused for the run (`osdag.files.bulk`), unless a live run, which
     # may wait on a person for minutes
