@@ -227,6 +227,9 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the red cube into the blue cube's bowl.", "task1", "red_cube into blue_bowl"),
     ("Move the red cube to the bowl of the blue cube.", "task1", "red_cube into blue_bowl"),
     ("Put the cube whose colour is green in the bowl whose colour is red.", "task1", "green_cube into red_bowl"),
+    # "the other red things": the colour said filters the rest too (8 objects were moved)
+    ("Put the red cube in the basket and the other red things in the box.", "desk",
+     "red_cube into basket; apple into box; toy_car into box"),
     # politeness that conditions nothing
     ("I'd like you to place each block in the dish of its colour, if you can.", "task1",
      "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube into yellow_bowl"),

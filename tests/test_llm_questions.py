@@ -36,7 +36,8 @@ def plan_cli(workspace, instruction, *more, scene="task1", input=None):
 
 
 def asked(instruction, scene="task1", **kw) -> list[Question]:
-    sc = load_scene(ROOT / f"examples/scenes/{scene}.yaml")
+    shipped = ROOT / f"examples/scenes/{scene}.yaml"
+    sc = load_scene(shipped if shipped.exists() else ROOT / f"benchmarks/instructions/scenes/{scene}.yaml")
     with pytest.raises(NeedsAnswer) as e:
         make_plan(instruction, sc, None, method="read", chooser="none", **kw)
     assert isinstance(e.value, OsdagError)
@@ -321,6 +322,12 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     ("Stack the cubes.", "task1", "Stack the cubes", "unknown"),
     # a restriction after a plural that was not read: asked, never all of them
     ("Put the cubes lying by the window in the red bowl.", "task1", "the cubes lying by the window", "unknown"),
+    # review findings: a word in two synonym groups is asked ("the tray": bowl or plate in
+    # kitchen — it went to the bowl), a condition after "if you can" is no politeness, a
+    # relation after an adverb is still a relation ("right next to": it went into the box)
+    ("Put the apple on the tray.", "kitchen", "the tray", "ambiguous"),
+    ("Put the cup in the box if you can't reach the bowl.", "kitchen", "if you can't reach the bowl", None),
+    ("Put the apple right next to the box.", "task4", "next to the box", "missing"),
     # one thing or the other: which? (both were moved)
     ("Put the red cube or the green cube into the yellow bowl.", "task1", "the red cube or the green cube", "ambiguous"),
     ("Put the red or the green cube into the yellow bowl.", "task1", "the red or the green cube", "ambiguous"),

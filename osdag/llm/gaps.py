@@ -212,7 +212,8 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
         phrase = _verbatim(rd.instruction, r.text)
         n = _count_before(words, r) if words else None
         pool = list(r.objects or r.candidates)
-        if n is not None and r.how in ("kind", "synonym", "context") and r.plural and len(pool) != n:
+        if n is not None and r.how in ("kind", "synonym", "context", "rest", "everything", "category") \
+                and r.plural and len(pool) != n and (pool or r.how not in ("rest", "everything")):
             k = r.first - (2 if words[r.first - 1:r.first] == ["of"] else 1)
             phrase = _verbatim(rd.instruction, " ".join(words[k:r.last + 1]))
             if len(pool) > n:
@@ -220,7 +221,9 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
                                              text=f"'{phrase}': which {words[k]} of {either(pool, 'and')}?"))
             else:
                 rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(pool), many=True, user="missing",
-                                             text=f"there are only {len(pool)} {_plural_of(r.head)} here ({either(pool, 'and')}), "
+                                             text=f"there are only {len(pool)} "
+                                                  f"{_plural_of(r.head) if r.how in ('kind', 'synonym') else 'things'} "
+                                                  f"here ({either(pool, 'and')}), "
                                                   f"not {n}: which?"))
             r.objects = ()
             continue

@@ -139,7 +139,7 @@ def read(instruction: str, scene: Scene) -> Reading:
     from osdag.llm.refer import subtract_named
 
     subtract_named(refs, [o for o in scene.object_ids if o in lex.movables],
-                   {o for r in refs if r.role == "place" for o in r.objects}, lex.containers)
+                   {o for r in refs if r.role == "place" for o in r.objects}, lex.containers, lex.colour)
     _questions(rd, lex, words)
     _settle(rd, {})
     return rd

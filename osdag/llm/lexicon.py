@@ -225,12 +225,10 @@ class Lexicon:
             found = [o.id for o in self.scene.objects if o.id in self.movables and (
                 self.kind[o.id] in CATEGORIES[word] or (word == "toy" and self.kind[o.id].startswith("toy ")))]
             return (found, "category") if found else None
-        for grp in SYNONYMS:
-            if word in grp:
-                found = [o.id for o in self.scene.objects if self.kind[o.id] in grp]
-                if found:
-                    return found, "synonym"
-        return None
+        # a word in two groups ("tray": a bowl or a plate) names what both find: a singular
+        # phrase among them is asked, never the first group's
+        found = [o.id for o in self.scene.objects if any(word in g and self.kind[o.id] in g for g in SYNONYMS)]
+        return (found, "synonym") if found else None
 
 
 

@@ -57,6 +57,9 @@ NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["e
             ("not", "before"): ["after"], ("not", "until"): ["after"], ("only", "after"): ["after"]}
 
 
+#: politeness dropped only where it ends a clause ("…, if you can." — not "if you can reach …")
+POLITE = frozenset(k for k, v in NEGATING.items() if not v and k[0] in ("if", "when", "whenever", "for", "real"))
+
 _LONGEST_FIRST = sorted(NEGATING.items(), key=lambda kv: -len(kv[0]))
 
 
@@ -66,6 +69,8 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
     while i < len(w):
         for key, rep in _LONGEST_FIRST:
             if tuple(w[i:i + len(key)]) == key:
+                if key in POLITE and i + len(key) < len(w) and w[i + len(key)] not in PUNCT:
+                    continue  # "… if you can't reach the bowl": a condition, not politeness
                 if key[0] == "all" and i + 2 < len(w) and w[i + 2] not in DETERMINERS and w[i + 2] not in COLOURS:
                     continue
                 notes.append(f"'{' '.join(key)}' read as '{' '.join(rep)}'")

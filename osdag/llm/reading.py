@@ -258,7 +258,7 @@ def _settle(rd: Reading, extra_places: dict[str, str]) -> None:
     lex = _Lexicon(rd.scene)
     refs = rd.refs
     places_named = {o for r in refs if r.role == "place" for o in r.objects}
-    subtract_named(refs, [o for o in rd.scene.object_ids if o in lex.movables], places_named, lex.containers)
+    subtract_named(refs, [o for o in rd.scene.object_ids if o in lex.movables], places_named, lex.containers, lex.colour)
     negated = [o for r in refs if r.role == "negated" for o in r.objects]
     theme_objs: dict[int, list[str]] = {}
     for i, r in enumerate(refs):

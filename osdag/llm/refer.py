@@ -50,7 +50,7 @@ def mark_others(words, refs) -> None:
             r.others = True
 
 
-def subtract_named(refs, movables, places_named, containers=()) -> None:
+def subtract_named(refs, movables, places_named, containers=(), colour_of=None) -> None:
     """The objects of each `others` phrase, less those named by the instruction's other phrases."""
     named = {o for r in refs if not r.others and r.how != "everything" for o in r.objects}
     for r in refs:
@@ -59,6 +59,8 @@ def subtract_named(refs, movables, places_named, containers=()) -> None:
         if r.how in ("everything", "rest"):  # the small things, as "everything" (not the containers)
             base = [o for o in movables if o not in places_named and o not in containers] or \
                 [o for o in movables if o not in places_named]
+            if r._colours and colour_of is not None:  # "the other red things"
+                base = [o for o in base if colour_of[o] in r._colours]
         else:
             base = list(r.objects or r.candidates)
         r.objects = tuple(o for o in base if o not in named)

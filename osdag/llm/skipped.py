@@ -78,7 +78,7 @@ def _verbless(rd: Reading, words) -> None:
 #: where things can be put beside in / on, which no plan here makes
 RELATIONS = (("next", "to"), ("beside",), ("under",), ("underneath",), ("below",), ("beneath",), ("behind",),
              ("in", "front", "of"), ("near",), ("nearby",), ("left", "of"), ("right", "of"), ("to", "the", "left", "of"),
-             ("to", "the", "right", "of"), ("above",), ("over",), ("around",), ("between",), ("against",),
+             ("to", "the", "right", "of"), ("above",), ("around",), ("between",), ("against",),
              ("alongside",), ("close", "to"))
 
 
@@ -88,12 +88,15 @@ def _relation_place(rd: Reading, words, holders) -> None:
     from osdag.llm.questions import either
 
     for i, r in enumerate(rd.refs):
-        if r.role != "theme" or i in rd._place_of:
-            continue
+        if r.role != "theme" or (i in rd._place_of and any(x.role == "landmark" for x in rd.refs[i + 1:i + 2])):
+            continue  # "the cube next to the blue bowl into …": a landmark, read
         k = r.last + 1
+        while k < len(words) and words[k] in ("right", "just", "carefully", "gently", "directly", "exactly", "somewhere",
+                                              "up", "down", "neatly"):
+            k += 1  # "right next to", "carefully behind"
         rel = next((m for m in RELATIONS if tuple(words[k:k + len(m)]) == m), None)
-        if rel is None:
-            continue
+        if rel is None or {x.lower() for x in rd.scene.robot_ids} & set(words[k + len(rel):k + len(rel) + 2]):
+            continue  # "the cubes near arm_a": a robot's things, read
         end = k + len(rel)
         while end < len(words) and words[end] not in (",", ".", ";", "!", "?", "and", "then"):
             end += 1
