@@ -152,6 +152,27 @@ def test_an_answer_outside_the_choices_is_asked_again_with_the_reason():
     assert ok.ok and explain(ok.meaning) == "green_cube into red_bowl"
 
 
+def test_backend_none_plans_with_the_reader_alone(workspace):
+    out = workspace / "none.yaml"
+    r = CliRunner().invoke(app, ["plan", "Put the red cube in the blue bowl.", "-s",
+                                 str(workspace / "examples/scenes/task1.yaml"), "--backend", "none", "-o", str(out)],
+                           env={"OSDAG_LLM_CONFIG": ""})
+    assert r.exit_code == 0, r.output
+    plan = load_plan(out)
+    assert [(t.action, t.object, t.destination) for t in sorted(plan.tasks, key=lambda t: t.id)] == \
+        [("pick", "red_cube", None), ("place", "red_cube", "blue_bowl")]
+    assert plan.provenance["backend"] == "none" and plan.provenance["method"] == "read"
+    # what the words leave open is asked (no model to answer "the groceries"): exit 5
+    asked = CliRunner().invoke(app, ["plan", "Put the groceries in the box.", "-s",
+                                     str(workspace / "examples/scenes/task4.yaml"), "-b", "none", "--no-input"],
+                               env={"OSDAG_LLM_CONFIG": ""})
+    assert asked.exit_code == 5 and "groceries" in asked.output
+    bad = CliRunner().invoke(app, ["plan", "Put the red cube in the blue bowl.", "-s",
+                                   str(workspace / "examples/scenes/task1.yaml"), "-b", "none", "--mode", "tasks"],
+                             env={"OSDAG_LLM_CONFIG": ""})
+    assert bad.exit_code == 2 and "--backend none is the instruction reader alone" in bad.output
+
+
 def test_no_input_refuses_even_in_a_terminal(workspace, monkeypatch):
     import osdag.cli.llm as cli
 

@@ -51,7 +51,7 @@ def register(app: typer.Typer) -> None:
         instruction: Optional[str] = typer.Argument(None, help="What the robots should do, in plain words."),
         scene: Path = typer.Option(..., "--scene", "-s", help="The scene file (robots, objects, state)."),
         output: Optional[Path] = typer.Option(None, "--output", "-o", help="Write the plan here (else print it)."),
-        backend: Optional[str] = typer.Option(None, "--backend", "-b", help="ollama, openai, llamacpp or replay [env OSDAG_LLM_BACKEND; default ollama]."),
+        backend: Optional[str] = typer.Option(None, "--backend", "-b", help="ollama, openai, llamacpp or replay [env OSDAG_LLM_BACKEND; default ollama]; none: the instruction reader alone, no model (what the words leave open is asked)."),
         model: Optional[str] = typer.Option(None, "--model", "-m", help="Model name (llamacpp: a GGUF path) [env OSDAG_LLM_MODEL]."),
         mode: Optional[str] = typer.Option(None, "--mode", callback=_mode, help="tasks: the model writes the task list; goals: it says what moves where and OSDAG compiles the tasks [default goals]."),
         method: Optional[str] = typer.Option(None, "--method", callback=_method, help="goals mode: read (the instruction reader; the model answers what the words leave open), ask (the model alone, object by object) or json (the model writes the whole answer) [default read for llamacpp, json for the others]."),
@@ -104,8 +104,9 @@ def register(app: typer.Typer) -> None:
                      f"at character {e.start + 1}): write it in UTF-8; no model was asked", 2)
         if clash := one_path_each([("--output", output), ("--record", record)]):
             fail(clash, 2)
+        reader_only = (backend or "").strip().lower() == "none"  # no model at all
         try:
-            cfg = settings(backend=backend, model=model, mode=mode, attempts=attempts,
+            cfg = settings(backend=None if reader_only else backend, model=model, mode=mode, attempts=attempts,
                            timeout=timeout, temperature=temperature, seed=seed, max_tokens=max_tokens,
                            replay=str(replay) if replay else None,
                            record=str(record) if record else None)
@@ -168,13 +169,16 @@ def register(app: typer.Typer) -> None:
 
         if method is not None and cfg["mode"] == "tasks":
             fail("--method is for --mode goals (tasks mode: the model writes the task list)", 2)
+        if reader_only and (cfg["mode"] == "tasks" or method not in (None, "read")):
+            fail("--backend none is the instruction reader alone: it plans in goals mode with --method read "
+                 "(a model writes tasks and the json/ask answers)", 2)
         from osdag.errors import NeedsAnswer
 
         answers: dict[str, list[str]] = {}
         try:
-            be = make_backend(cfg)
+            be = None if reader_only else make_backend(cfg)
             if method is None:
-                method = "read" if be.name == "llamacpp" else "json"
+                method = "read" if be is None or be.name == "llamacpp" else "json"
             for _round in range(8):
                 try:
                     res = make_plan(instruction, sc, be, mode=cfg["mode"], method=method,
