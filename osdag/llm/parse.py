@@ -355,16 +355,10 @@ def _condition(w: list[str], notes: list[str]) -> list[str]:
                 notes.append(f"'{' '.join(w[i:i + 6])}…' read as a step first")
                 return fronted
             continue
-        k = i + 1
-        while k < len(w) and w[k] not in ("is", "are", "has", "have") and w[k] not in PUNCT:
-            k += 1
-        if k >= len(w) or w[k] not in ("is", "are") or k == i + 1:
+        km = _is_in(w, i)
+        if km is None:
             continue
-        m = k + 1
-        if m < len(w) and w[m] in ("already", "safely", "now"):
-            m += 1
-        if m >= len(w) or w[m] not in PREPS:
-            continue
+        k, m = km
         end = _span_end(w, m)
         s0 = i
         while s0 > 0 and w[s0 - 1] not in ENDS:
@@ -378,16 +372,25 @@ def _condition(w: list[str], notes: list[str]) -> list[str]:
     return w
 
 
-def _fronted_condition(w: list[str], i: int) -> list[str] | None:
-    """'once A is in B, put C …' → 'put A in B, then put C …' (None: not that shape)."""
+def _is_in(w: list[str], i: int) -> tuple[int, int] | None:
+    """After 'once' at `i`: 'A is (already) in B' — the positions of 'is' and of 'in'."""
     k = i + 1
-    while k < len(w) and w[k] not in ("is", "are") and w[k] not in PUNCT:
+    while k < len(w) and w[k] not in ("is", "are", "has", "have") and w[k] not in PUNCT:
         k += 1
     m = k + 1
     if m < len(w) and w[m] in ("already", "safely", "now"):
         m += 1
     if k >= len(w) or w[k] not in ("is", "are") or k == i + 1 or m >= len(w) or w[m] not in PREPS:
         return None
+    return k, m
+
+
+def _fronted_condition(w: list[str], i: int) -> list[str] | None:
+    """'once A is in B, put C …' → 'put A in B, then put C …' (None: not that shape)."""
+    km = _is_in(w, i)
+    if km is None:
+        return None
+    k, m = km
     comma = _span_end(w, m)
     if comma >= len(w) or w[comma] != "," or comma + 1 >= len(w) or w[comma + 1] not in VERBS:
         return None

@@ -89,8 +89,6 @@ def _kind_of(lex: Lexicon, phrase: list[str]) -> str:
                 return "place"  # "…, no, the box": a container is where things go
             if objs and all(o in lex.holders and o not in lex.movables for o in objs):
                 return "place"
-            if objs and all(o in lex.holders for o in objs) and not any(o in lex.movables for o in objs):
-                return "place"
             return "thing"
     return "thing"
 

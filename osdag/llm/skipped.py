@@ -17,6 +17,7 @@ import re
 
 from osdag.llm.lexicon import DETERMINERS, SPATIAL
 from osdag.llm.reading import Question, Reading
+from osdag.llm.refer import NEAR
 
 
 def _verbatim(instruction: str, text: str) -> str:
@@ -76,10 +77,10 @@ def _verbless(rd: Reading, words) -> None:
 
 
 #: where things can be put beside in / on, which no plan here makes
-RELATIONS = (("next", "to"), ("beside",), ("under",), ("underneath",), ("below",), ("beneath",), ("behind",),
-             ("in", "front", "of"), ("near",), ("nearby",), ("left", "of"), ("right", "of"), ("to", "the", "left", "of"),
-             ("to", "the", "right", "of"), ("above",), ("around",), ("between",), ("against",),
-             ("alongside",), ("close", "to"))
+RELATIONS = tuple(sorted(set(NEAR) - {("by",), ("nearest",), ("closest",)} | {
+    ("under",), ("underneath",), ("below",), ("beneath",), ("behind",), ("in", "front", "of"), ("nearby",),
+    ("left", "of"), ("right", "of"), ("to", "the", "left", "of"), ("to", "the", "right", "of"), ("above",),
+    ("around",), ("between",), ("alongside",)}, key=lambda m: (-len(m), m)))
 
 
 def _relation_place(rd: Reading, words, holders) -> None:
