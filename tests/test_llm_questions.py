@@ -152,6 +152,21 @@ def test_an_answer_outside_the_choices_is_asked_again_with_the_reason():
     assert ok.ok and explain(ok.meaning) == "green_cube into red_bowl"
 
 
+def test_a_count_of_the_others_is_checked_and_its_answer_planned():
+    # task1: the others of the green cube are red, blue and yellow (three); "two of them"
+    # moved all three before
+    sc = load_scene(ROOT / "examples/scenes/task1.yaml")
+    ins = "Put the green cube in the red bowl and two of the others in the blue bowl."
+    with pytest.raises(NeedsAnswer) as e:
+        make_plan(ins, sc, None, method="read", chooser="none")
+    (q,) = e.value.questions
+    assert (q.phrase, q.kind, q.candidates) == ("two of the others", "count", ["red_cube", "blue_cube", "yellow_cube"])
+    res = make_plan(ins, sc, None, method="read", chooser="none", answers={"two of the others": ["red_cube", "blue_cube"]})
+    assert explain(res.meaning) == "green_cube into red_bowl; red_cube into blue_bowl; blue_cube into blue_bowl"
+    all3 = make_plan(ins.replace("two", "three"), sc, None, method="read", chooser="none")
+    assert explain(all3.meaning).endswith("yellow_cube into blue_bowl")
+
+
 def test_backend_none_plans_with_the_reader_alone(workspace):
     out = workspace / "none.yaml"
     r = CliRunner().invoke(app, ["plan", "Put the red cube in the blue bowl.", "-s",

@@ -212,18 +212,25 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
         phrase = _verbatim(rd.instruction, r.text)
         n = _count_before(words, r) if words else None
         pool = list(r.objects or r.candidates)
+        if n is not None and not pool and r.how in ("rest", "everything") and r.role == "theme":
+            named = {o for x in rd.refs if x is not r and x.how != "everything" for o in x.objects}
+            pool = [o for o in lex.scene.object_ids if o in lex.movables and o not in lex.containers
+                    and o not in places_named and o not in named]  # "two of the others": of which?
+            if len(pool) == n:
+                pool = []  # all of them: read as said
         if n is not None and r.how in ("kind", "synonym", "context", "rest", "everything", "category") \
                 and r.plural and len(pool) != n and (pool or r.how not in ("rest", "everything")):
             k = r.first - (2 if words[r.first - 1:r.first] == ["of"] else 1)
             phrase = _verbatim(rd.instruction, " ".join(words[k:r.last + 1]))
+            things = _plural_of(r.head) if r.how in ("kind", "synonym") else "things"
+            if r.how in ("rest", "everything"):
+                r.how = "kind"  # the answer names them (an "everything" phrase would ignore it)
             if len(pool) > n:
                 rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(pool), many=True, user="count",
                                              text=f"'{phrase}': which {words[k]} of {either(pool, 'and')}?"))
             else:
                 rd.questions.append(Question(f"ref:{i}", "members", phrase, tuple(pool), many=True, user="missing",
-                                             text=f"there are only {len(pool)} "
-                                                  f"{_plural_of(r.head) if r.how in ('kind', 'synonym') else 'things'} "
-                                                  f"here ({either(pool, 'and')}), "
+                                             text=f"there are only {len(pool)} {things} here ({either(pool, 'and')}), "
                                                   f"not {n}: which?"))
             r.objects = ()
             continue
