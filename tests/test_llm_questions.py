@@ -373,6 +373,8 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     # order words and no order read: asked, not planned in any order
     ("Put the apple and the banana in the box, the banana preceding the apple.", "task4", "preceding", "unknown"),
     ("Put the apple and the banana into the box in alphabetical order.", "task4", "order", "unknown"),
+    # the question quotes the user's word ("later"), not the reading's ("then")
+    ("Put the apple and the banana in the box and the cup later, preceding nothing.", "task4", "later", "unknown"),
 ])
 def test_what_the_scene_cannot_settle_is_asked(instruction, scene, phrase, kind):
     qs = asked(instruction, scene=scene)

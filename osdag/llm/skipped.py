@@ -126,8 +126,10 @@ def _order_unread(rd: Reading, words) -> None:
         return
     if len({o for r in themes for o in (r.objects or r.candidates)}) < 2 and not any(r.plural for r in themes):
         return
-    rd.questions.append(Question("if:order", "members", said[0], (), many=True, user="unknown",
-                                 text=f"I could not read the order '{said[0]}' asks for: answer 'none' to plan "
+    word = next((n.split("'")[1] for n in rd.rewrites if n.endswith(f"read as '{said[0]}'")), said[0])
+    phrase = _verbatim(rd.instruction, word)  # the user's words ("later"), not the reading's ("then")
+    rd.questions.append(Question("if:order", "members", phrase, (), many=True, user="unknown",
+                                 text=f"I could not read the order '{phrase}' asks for: answer 'none' to plan "
                                       f"in any order, or say it another way"))
 
 
