@@ -36,7 +36,8 @@ def plan_cli(workspace, instruction, *more, scene="task1", input=None):
 
 
 def asked(instruction, scene="task1", **kw) -> list[Question]:
-    sc = load_scene(ROOT / f"examples/scenes/{scene}.yaml")
+    shipped = ROOT / f"examples/scenes/{scene}.yaml"
+    sc = load_scene(shipped if shipped.exists() else ROOT / f"benchmarks/instructions/scenes/{scene}.yaml")
     with pytest.raises(NeedsAnswer) as e:
         make_plan(instruction, sc, None, method="read", chooser="none", **kw)
     assert isinstance(e.value, OsdagError)
@@ -149,6 +150,42 @@ def test_an_answer_outside_the_choices_is_asked_again_with_the_reason():
     ok = make_plan("Put the cube into the red bowl.", sc, None, method="read", chooser="none",
                    answers={"the cube": ["green_cube"]})
     assert ok.ok and explain(ok.meaning) == "green_cube into red_bowl"
+
+
+def test_a_count_of_the_others_is_checked_and_its_answer_planned():
+    # task1: the others of the green cube are red, blue and yellow (three); "two of them"
+    # moved all three before
+    sc = load_scene(ROOT / "examples/scenes/task1.yaml")
+    ins = "Put the green cube in the red bowl and two of the others in the blue bowl."
+    with pytest.raises(NeedsAnswer) as e:
+        make_plan(ins, sc, None, method="read", chooser="none")
+    (q,) = e.value.questions
+    assert (q.phrase, q.kind, q.candidates) == ("two of the others", "count", ["red_cube", "blue_cube", "yellow_cube"])
+    res = make_plan(ins, sc, None, method="read", chooser="none", answers={"two of the others": ["red_cube", "blue_cube"]})
+    assert explain(res.meaning) == "green_cube into red_bowl; red_cube into blue_bowl; blue_cube into blue_bowl"
+    all3 = make_plan(ins.replace("two", "three"), sc, None, method="read", chooser="none")
+    assert explain(all3.meaning).endswith("yellow_cube into blue_bowl")
+
+
+def test_backend_none_plans_with_the_reader_alone(workspace):
+    out = workspace / "none.yaml"
+    r = CliRunner().invoke(app, ["plan", "Put the red cube in the blue bowl.", "-s",
+                                 str(workspace / "examples/scenes/task1.yaml"), "--backend", "none", "-o", str(out)],
+                           env={"OSDAG_LLM_CONFIG": ""})
+    assert r.exit_code == 0, r.output
+    plan = load_plan(out)
+    assert [(t.action, t.object, t.destination) for t in sorted(plan.tasks, key=lambda t: t.id)] == \
+        [("pick", "red_cube", None), ("place", "red_cube", "blue_bowl")]
+    assert plan.provenance["backend"] == "none" and plan.provenance["method"] == "read"
+    # what the words leave open is asked (no model to answer "the groceries"): exit 5
+    asked = CliRunner().invoke(app, ["plan", "Put the groceries in the box.", "-s",
+                                     str(workspace / "examples/scenes/task4.yaml"), "-b", "none", "--no-input"],
+                               env={"OSDAG_LLM_CONFIG": ""})
+    assert asked.exit_code == 5 and "groceries" in asked.output
+    bad = CliRunner().invoke(app, ["plan", "Put the red cube in the blue bowl.", "-s",
+                                   str(workspace / "examples/scenes/task1.yaml"), "-b", "none", "--mode", "tasks"],
+                             env={"OSDAG_LLM_CONFIG": ""})
+    assert bad.exit_code == 2 and "--backend none is the instruction reader alone" in bad.output
 
 
 def test_no_input_refuses_even_in_a_terminal(workspace, monkeypatch):
@@ -321,6 +358,12 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     ("Stack the cubes.", "task1", "Stack the cubes", "unknown"),
     # a restriction after a plural that was not read: asked, never all of them
     ("Put the cubes lying by the window in the red bowl.", "task1", "the cubes lying by the window", "unknown"),
+    # review findings: a word in two synonym groups is asked ("the tray": bowl or plate in
+    # kitchen — it went to the bowl), a condition after "if you can" is no politeness, a
+    # relation after an adverb is still a relation ("right next to": it went into the box)
+    ("Put the apple on the tray.", "kitchen", "the tray", "ambiguous"),
+    ("Put the cup in the box if you can't reach the bowl.", "kitchen", "if you can't reach the bowl", None),
+    ("Put the apple right next to the box.", "task4", "next to the box", "missing"),
     # one thing or the other: which? (both were moved)
     ("Put the red cube or the green cube into the yellow bowl.", "task1", "the red cube or the green cube", "ambiguous"),
     ("Put the red or the green cube into the yellow bowl.", "task1", "the red or the green cube", "ambiguous"),
@@ -330,6 +373,8 @@ def test_a_thing_to_move_and_to_leave_is_asked_about_and_the_answer_decides():
     # order words and no order read: asked, not planned in any order
     ("Put the apple and the banana in the box, the banana preceding the apple.", "task4", "preceding", "unknown"),
     ("Put the apple and the banana into the box in alphabetical order.", "task4", "order", "unknown"),
+    # the question quotes the user's word ("later"), not the reading's ("then")
+    ("Put the apple and the banana in the box and the cup later, preceding nothing.", "task4", "later", "unknown"),
 ])
 def test_what_the_scene_cannot_settle_is_asked(instruction, scene, phrase, kind):
     qs = asked(instruction, scene=scene)

@@ -17,6 +17,7 @@ import re
 
 from osdag.llm.lexicon import DETERMINERS, SPATIAL
 from osdag.llm.reading import Question, Reading
+from osdag.llm.refer import NEAR
 
 
 def _verbatim(instruction: str, text: str) -> str:
@@ -76,10 +77,10 @@ def _verbless(rd: Reading, words) -> None:
 
 
 #: where things can be put beside in / on, which no plan here makes
-RELATIONS = (("next", "to"), ("beside",), ("under",), ("underneath",), ("below",), ("beneath",), ("behind",),
-             ("in", "front", "of"), ("near",), ("nearby",), ("left", "of"), ("right", "of"), ("to", "the", "left", "of"),
-             ("to", "the", "right", "of"), ("above",), ("over",), ("around",), ("between",), ("against",),
-             ("alongside",), ("close", "to"))
+RELATIONS = tuple(sorted(set(NEAR) - {("by",), ("nearest",), ("closest",)} | {
+    ("under",), ("underneath",), ("below",), ("beneath",), ("behind",), ("in", "front", "of"), ("nearby",),
+    ("left", "of"), ("right", "of"), ("to", "the", "left", "of"), ("to", "the", "right", "of"), ("above",),
+    ("around",), ("between",), ("alongside",)}, key=lambda m: (-len(m), m)))
 
 
 def _relation_place(rd: Reading, words, holders) -> None:
@@ -88,12 +89,15 @@ def _relation_place(rd: Reading, words, holders) -> None:
     from osdag.llm.questions import either
 
     for i, r in enumerate(rd.refs):
-        if r.role != "theme" or i in rd._place_of:
-            continue
+        if r.role != "theme" or (i in rd._place_of and any(x.role == "landmark" for x in rd.refs[i + 1:i + 2])):
+            continue  # "the cube next to the blue bowl into …": a landmark, read
         k = r.last + 1
+        while k < len(words) and words[k] in ("right", "just", "carefully", "gently", "directly", "exactly", "somewhere",
+                                              "up", "down", "neatly"):
+            k += 1  # "right next to", "carefully behind"
         rel = next((m for m in RELATIONS if tuple(words[k:k + len(m)]) == m), None)
-        if rel is None:
-            continue
+        if rel is None or {x.lower() for x in rd.scene.robot_ids} & set(words[k + len(rel):k + len(rel) + 2]):
+            continue  # "the cubes near arm_a": a robot's things, read
         end = k + len(rel)
         while end < len(words) and words[end] not in (",", ".", ";", "!", "?", "and", "then"):
             end += 1
@@ -122,8 +126,10 @@ def _order_unread(rd: Reading, words) -> None:
         return
     if len({o for r in themes for o in (r.objects or r.candidates)}) < 2 and not any(r.plural for r in themes):
         return
-    rd.questions.append(Question("if:order", "members", said[0], (), many=True, user="unknown",
-                                 text=f"I could not read the order '{said[0]}' asks for: answer 'none' to plan "
+    word = next((n.split("'")[1] for n in rd.rewrites if n.endswith(f"read as '{said[0]}'")), said[0])
+    phrase = _verbatim(rd.instruction, word)  # the user's words ("later"), not the reading's ("then")
+    rd.questions.append(Question("if:order", "members", phrase, (), many=True, user="unknown",
+                                 text=f"I could not read the order '{phrase}' asks for: answer 'none' to plan "
                                       f"in any order, or say it another way"))
 
 
