@@ -303,6 +303,13 @@ def effect_of(scene: Scene, task: Task) -> str | None:
     return next((e for e in ("grasp", "release", "open", "close") if e in eff), None)
 
 
+def has_effect(scene: Scene, task: Task, effect: str) -> bool:
+    """Whether `task`'s skill lists `effect` among its effects (a skill may list
+    several: `effect_of` names only the first of grasp, release, open, close)."""
+    sk = scene.skills.get(task.action)
+    return bool(sk) and effect in sk.effects
+
+
 def scene_facts(scene: Scene) -> dict:
     """What a `World` reads of `scene`, as plain JSON data: the robots (bases, reach,
     skills), the objects (where they lie, their states) and the handoff points.

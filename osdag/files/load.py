@@ -434,7 +434,7 @@ def plan_from_data(
     tasks = []
     append = tasks.append
     for t in data["tasks"]:
-        line = None if type(t) is dict else t.line  # a LineDict (YAML) knows its line; JSON's dicts do not
+        line = None if type(t) is dict else getattr(t, "line", None)  # a LineDict (YAML) knows its line
         tid, deps, dur = t["id"], t["dependencies"], t.get("duration")
         # what `task_value_problems` refuses, cleared in one test for the usual task
         if not (type(tid) is int and (dur is None or (type(dur) is float or type(dur) is int)

@@ -117,8 +117,10 @@ def prescan_yaml(text: str, file: str) -> None:
                                        "to the task limit, as .json)"))
 
 
-#: a JSON string, escapes and all (JSON strings hold no raw newline)
-_JSON_STRING = re.compile(r'"(?:[^"\\\n]+|\\.)*"')
+#: a JSON string, escapes and all (JSON strings hold no raw newline); one character per
+#: step, the two alternatives disjoint, so a string left open fails in linear time (a
+#: `+` inside the `*` made that exponential)
+_JSON_STRING = re.compile(r'"(?:[^"\\\n]|\\.)*"')
 
 
 def long_json_string(text: str, limit: int | None = None) -> int | None:

@@ -311,7 +311,7 @@ def of_plan(plan) -> Meaning:
     the dry run's to name). Used to check tasks-mode answers against the instruction, and
     by the judge."""
     from osdag.core.rollforward import roll_forward
-    from osdag.core.world import World, effect_of
+    from osdag.core.world import World, effect_of, has_effect
 
     robots = set(plan.scene.robot_ids)
     by = {t.id: t for t in plan.tasks}
@@ -325,7 +325,7 @@ def of_plan(plan) -> Meaning:
     last: dict[str, int] = {}
     for tid in order:
         t = by[tid]
-        if effect_of(plan.scene, t) == "release" and t.destination and t.destination not in robots:
+        if has_effect(plan.scene, t, "release") and t.destination and t.destination not in robots:
             last[t.object] = tid
     if world is not None and not (set(by) - ran_set):  # it all ran: the world says where things are
         last = {o: tid for o, tid in last.items()

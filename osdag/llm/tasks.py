@@ -9,7 +9,7 @@ self dependencies dropped); `_order_deps` the order the instruction states.
 
 from __future__ import annotations
 
-from osdag.core.world import World, effect_of
+from osdag.core.world import World, effect_of, has_effect
 from osdag.model import Scene, Task
 from osdag.llm.reading import Reading
 
@@ -95,6 +95,7 @@ def repair_tasks(tasks: list[Task], scene: Scene) -> tuple[list[Task], list[str]
     last_release: dict[str, int] = {}  # robot → its last release
     put_by: dict[str, int] = {}  # object → the release that put it where it lies
     opened_by: dict[str, int] = {}  # container → the task that opened it
+    unrun_into: dict[str, list[int]] = {}  # container → releases into it the world could not run yet
     for t in order:
         r = t.robot if isinstance(t.robot, str) else None
         k = kind[t.id]
@@ -118,15 +119,17 @@ def repair_tasks(tasks: list[Task], scene: Scene) -> tuple[list[Task], list[str]
             if t.destination in opened_by:
                 add(t, opened_by[t.destination], f"{t.destination} must be open")
             last_release[r] = t.id
-            if r in w.holding and t.object in w.where and (
+            if r in w.holding and t.object in w.where and w.holding[r] == t.object and (
                     t.destination in robots or (t.destination in w.where and not w.inside(t.destination, t.object))):
                 w.apply(("release",), r, t)
                 put_by[t.object] = t.id
+            elif t.destination not in robots:  # listed before its pick: it still goes in
+                unrun_into.setdefault(t.destination, []).append(t.id)
         elif k == "open":
             opened_by[t.object] = t.id
         elif k == "close":
-            for p in sorted(put_by[o] for o, (how, arg) in w.where.items() if how == "in" and arg == t.object
-                            and o in put_by):
+            for p in sorted({put_by[o] for o, (how, arg) in w.where.items() if how == "in" and arg == t.object
+                             and o in put_by} | set(unrun_into.get(t.object, ()))):
                 add(t, p, f"what goes into {t.object} must be in before it is closed")
     out = [Task(t.id, t.robot, t.action, t.object, t.destination,
                 tuple(sorted(set(deps[t.id]))), t.duration) for t in tasks]
@@ -139,7 +142,7 @@ def _order_deps(tasks: list[Task], reading: Reading, scene: Scene) -> tuple[list
     robots = set(scene.robot_ids)
     last: dict[str, Task] = {}
     for t in sorted(tasks, key=lambda t: t.id):
-        if effect_of(scene, t) == "release" and t.destination and t.destination not in robots:
+        if has_effect(scene, t, "release") and t.destination and t.destination not in robots:
             last[t.object] = t
     add: dict[int, set[int]] = {}
     notes = []
