@@ -344,16 +344,18 @@ def test_waits_for_another_arm_in_the_way_stay_in_the_durations(cache):
 
 
 def test_a_zone_wait_is_never_counted_as_a_wait_for_an_arm(cache, monkeypatch):
-    """Task5's handoff waits 3.57 s for the shared stand (a work zone, booked again by
-    the dry run). Were `skills.acquire` to mark that wait with `waiting_for` too (as a
-    wait for the zone's holder), the kinematic world must still count it as a zone wait
-    and not keep it in the task's seconds as well (it would count twice)."""
+    """Task5's handoff waits for the shared stand (a work zone, booked again by the dry
+    run). Were `skills.acquire` to mark that wait with `waiting_for` too (as a wait for
+    the zone's holder), the kinematic world must still count it as a zone wait and not
+    keep it in the task's seconds as well (it would count twice): the waits for an arm
+    in the way and the durations come out as without the mark."""
     pytest.importorskip("sapien")
     from osdag.physics import skills
     from osdag.physics.kinematic import kinematic_run, timed_of
 
     plan = load_plan(ROOT / "plans" / "task5.yaml")
-    plain = timed_of(plan, kinematic_run(plan).schedule)
+    first = kinematic_run(plan).schedule
+    plain = timed_of(plan, first)
     orig = skills.acquire
 
     def marked(world, arm, zone, limit=30.0):
@@ -366,5 +368,6 @@ def test_a_zone_wait_is_never_counted_as_a_wait_for_an_arm(cache, monkeypatch):
     monkeypatch.setattr(skills, "acquire", marked)
     res = kinematic_run(plan)
     assert sum(o["waited"] for o in res.outcomes) > 3.0  # the stand wait is there ...
-    assert not any(res.schedule.extra["share_waited"].values())  # ... and no arm-in-the-way wait
+    # ... and the waits for an arm in the way are what they were without the mark
+    assert res.schedule.extra["share_waited"] == pytest.approx(first.extra["share_waited"], abs=1e-9)
     assert timed_of(plan, res.schedule).seconds == pytest.approx(plain.seconds, abs=1e-9)
