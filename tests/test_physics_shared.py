@@ -293,3 +293,39 @@ def test_two_arms_with_no_way_round_each_other_do_not_both_wait(monkeypatch):
     assert ticks * w.tick < 3.0  # not the 15 s hold
     assert any("arm_b: no way round arm_a, which wait too: retreats" in n for n in w.motion.notes)
     assert "arm_a" in w.no_way and not motion.tucked(a)  # the smaller id waits on
+
+
+def test_validate_refuses_a_move_the_motion_planner_finds_no_path_for(monkeypatch):
+    """validate's reach check asks the executor's path question: for each joint move the
+    executor will make (home to above the grasp, ...) `motion.plan` with the other arms
+    left out. Where it finds no collision-free path (here: made to say so for the move
+    above arm_a's first grasp), the plan is refused for that task, naming what the
+    straight move meets; every other move is asked too and passes."""
+    import numpy as np
+
+    from osdag.files.load import load_plan
+    from osdag.physics import reach
+    from pathlib import Path
+
+    plan = load_plan(Path(__file__).resolve().parents[1] / "plans" / "task1.yaml")
+    assert reach.reach_problems(plan) == []
+    asked = []
+    real = motion.plan
+
+    def plan_(world, arm, q_goal, *, exclude=(), held=None, others=True, q_start=None):
+        asked.append((arm.id, others))
+        if len(asked) == 1:
+            world.motion.last_block = "the_wall"
+            return [np.asarray(q_start, dtype=float), np.asarray(q_goal, dtype=float)], False
+        return real(world, arm, q_goal, exclude=exclude, held=held, others=others, q_start=q_start)
+    monkeypatch.setattr(motion, "plan", plan_)
+    probs = reach.reach_problems(plan)
+    assert len(probs) == 1, [p.message for p in probs]
+    first = plan.tasks[0]
+    assert probs[0].task == first.id and first.action == "pick"
+    assert "no collision-free joint path to above its grasp of" in probs[0].message
+    assert "the_wall" in probs[0].message and "(motion planner)" in probs[0].message
+    # 4 picks (1 move each) and 4 places (2 each: to above the set-down, then tucked) = 12;
+    # after the refused pick, arm_a's next place starts from a posture not known: only
+    # its move to tucked (from above the set-down) is asked, 11
+    assert len(asked) == 11 and not any(o for _a, o in asked)

@@ -210,6 +210,9 @@ class ArmBody:
         if not per_link:
             return False
         self._links = [(i, c) for i, c, _r in per_link]
+        self._link_ids = [i for i, _c, _r in per_link]
+        self._link_of = np.concatenate([np.full(len(c), k) for k, (_i, c, _r) in enumerate(per_link)])
+        self._link_c = np.vstack([c for _i, c, _r in per_link])
         counts = [len(c) for _i, c, _r in per_link]
         skel_r = np.concatenate([r for _i, _c, r in per_link])
         col = np.concatenate([np.full(k, flag) for k, flag in zip(counts, column)])
@@ -231,12 +234,10 @@ class ArmBody:
             self._layout()
         pin = self.arm.pin
         pin.compute_forward_kinematics(self.arm.seeded(q_arm))
-        if self._ia is None:  # the links' own spheres (`_hull_layout`)
-            parts = []
-            for i, cl in self._links:
-                m = pin.get_link_pose(i).to_transformation_matrix()
-                parts.append(cl @ m[:3, :3].T + m[:3, 3])
-            skel = np.vstack(parts)
+        if self._ia is None:  # the links' own spheres (`_hull_layout`), placed in one go
+            m = np.array([pin.get_link_pose(i).to_transformation_matrix() for i in self._link_ids])
+            m = m[self._link_of]
+            skel = np.einsum("nij,nj->ni", m[:, :3, :3], self._link_c) + m[:, :3, 3]
         else:
             pts = np.array([pin.get_link_pose(i).p for i in self.chain], dtype=float)
             skel = pts[self._ia] + (pts[self._ib] - pts[self._ia]) * self._f
@@ -315,8 +316,30 @@ class Scene:
         self.keep_spheres &= ~sph
 
     def collides(self, c, r) -> bool:
-        box, sph = self.hits(c, r)
-        return bool((box & self.keep_boxes).any() or (sph & self.keep_spheres).any())
+        """Whether the spheres (c, r) meet a kept obstacle (the same test as `hits`, on
+        the kept boxes, then the kept spheres, only as far as needed)."""
+        import numpy as np
+
+        key = (self.keep_boxes.tobytes(), self.keep_spheres.tobytes())
+        if getattr(self, "_kept_key", None) != key:
+            kb, ks = self.keep_boxes, self.keep_spheres
+            self._kept = (self.c[kb], self.h[kb], self.cos[kb], self.sin[kb], self.sc[ks], self.sr[ks])
+            self._kept_key = key
+        bc, bh, cos, sin, sc, sr = self._kept
+        if len(bc):
+            d = c[None, :, :] - bc[:, None, :]
+            lx = cos[:, None] * d[..., 0] + sin[:, None] * d[..., 1]
+            ly = -sin[:, None] * d[..., 0] + cos[:, None] * d[..., 1]
+            ex = np.maximum(np.abs(lx) - bh[:, None, 0], 0.0)
+            ey = np.maximum(np.abs(ly) - bh[:, None, 1], 0.0)
+            ez = np.maximum(np.abs(d[..., 2]) - bh[:, None, 2], 0.0)
+            if ((ex * ex + ey * ey + ez * ez) < (r[None, :] ** 2)).any():
+                return True
+        if len(sr):
+            dd = np.linalg.norm(c[None, :, :] - sc[:, None, :], axis=2)
+            if (dd < r[None, :] + sr[:, None]).any():
+                return True
+        return False
 
     def what(self, c, r) -> str:
         box, sph = self.hits(c, r)
