@@ -110,6 +110,11 @@ def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, neare
         tried.append(q)
         if best is not None and path_seconds(arm, [now, q[arm.arm_idx]]) + 2 * least >= best[0]:
             continue  # even a quick line down could not make this posture the quickest
+        # a posture above that already folds the wrist into the column fails the check
+        # below whatever its line (the line's first posture is it): not planned at all
+        # (near the base, 248 of 250 such rejections were of the posture above)
+        if body_of(arm).self_clash(q[arm.arm_idx]):
+            continue
         # fine steps: close to the base a 2 cm step in joint space bows the line by a
         # centimetre or more, enough for a finger to knock the object away
         qs, _p = plan_line(arm, q, above, grasp, yaw, step=DESCENT_STEP, tilt=tilt, max_jump=MAX_JUMP)
