@@ -212,7 +212,8 @@ def register(app: typer.Typer) -> None:
             unmet = simulate(res.plan, "online").unmet_goals
             if unmet:  # a warning: the instruction is what the user wants now
                 typer.echo(printable(f"osdag: warning: the plan follows the instruction; the scene's goal "
-                                     f"is not reached ({'; '.join(unmet)}) — planning never reads it"),
+                                     f"is not reached ({'; '.join(unmet)}) — planning never reads it; `osdag validate` and "
+                                     f"`osdag simulate` judge by that goal unless given --no-goal"),
                            err=True)
         _write(res.plan, scene, output, res.makespan, inputs=inputs_of(sc, replay, record))
 

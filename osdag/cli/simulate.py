@@ -109,6 +109,9 @@ def simulate(
         "calibrated with --skills; OSDAG_DURATIONS=kinematic makes kinematic the default where it "
         "can time the plan. The output says which timed the run.",
     ),
+    no_goal: bool = typer.Option(False, "--no-goal", help="Exit 0 when every task finished even if the "
+                                 "scene's goal does not hold (a plan made for another instruction than "
+                                 "the scene's goal); the unmet goal is still printed, as a note."),
     allow_outside: bool = allow_outside_option(),
 ) -> None:
     """Dry-run a plan on a discrete-event clock: makespan, schedule, Gantt.
@@ -116,7 +119,8 @@ def simulate(
     Durations are each task's `duration`, else its skill's model × the robot's speed
     (`--durations manifest`, the default), or the motion the executor would run
     (`--durations kinematic`, with the physics extra).
-    Exit 0 when every task finished and the scene's goal holds, 3 when the run ends short.
+    Exit 0 when every task finished and the scene's goal holds (--no-goal: goal not judged),
+    3 when the run ends short.
 
     \b
     Examples:  osdag simulate plans/task4.yaml --policy fixed --gantt task4.png
@@ -202,7 +206,7 @@ def simulate(
         _report(p, plan, sched, live, as_json=as_json, gantt=gantt, histogram=histogram, trace=trace,
                 csv_out=csv_out, policy=policy, noise=noise_v, runs=runs, seed=seed or 0,
                 faults=None if faults is None else (faults, FAULT_RETRIES if max_retries is None else max_retries),
-                durations=timed, workers=workers or 1)
+                durations=timed, workers=workers or 1, no_goal=no_goal)
     finally:
         if live is not None:
             live.close()
@@ -217,7 +221,7 @@ def critical_path_ids(p, sched) -> list[int]:
 
 
 def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, policy, noise, runs,
-            seed, faults=None, durations=None, workers=1) -> None:
+            seed, faults=None, durations=None, workers=1, no_goal=False) -> None:
     """What `simulate` prints after the run (and shows on the live page), then its exit."""
     from osdag.files.atomic import inputs_of
     from osdag.files.save import json_text
@@ -284,7 +288,10 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
         _print_schedule(p, sched, crit, dist, noise, seed, faults)
         for w in written:
             typer.echo(printable(w))
-    short = not sched.complete or bool(sched.unmet_goals)
+    short = not sched.complete or (bool(sched.unmet_goals) and not no_goal)
+    if not short and sched.unmet_goals and not as_json:
+        typer.echo(printable(f"{plan}: note: the scene's goal is not reached (not judged: --no-goal): "
+                             + "; ".join(sched.unmet_goals)), err=True)
     if short and not as_json:  # with --json the object says it: complete, blocked, unmet_goals
         for t in sched.tasks:
             if t.status != "done":

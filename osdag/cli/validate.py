@@ -44,6 +44,9 @@ def validate(
                                "the plan runs in physics and in the dry run) or dry-run (what `osdag "
                                "simulate` needs: a problem that matters only in physics — the scene's "
                                "geometry, reach by IK — is printed as a warning and does not fail)."),
+    no_goal: bool = typer.Option(False, "--no-goal", help="Do not judge a plan by its scene's goal "
+                                 "(a plan made for another instruction than the scene's goal, e.g. by "
+                                 "`osdag plan`): every other check still runs."),
     allow_outside: bool = allow_outside_option(),
 ) -> None:
     """Check plans or scenes: every problem at once, in file order, with a fix hint.
@@ -61,6 +64,7 @@ def validate(
     In CI:  osdag validate plans/*.yaml --format github
             osdag validate plans/*.yaml --format sarif > osdag.sarif
             osdag validate plans/*.yaml --for dry-run    # physics-only problems warn
+            osdag validate mine.yaml --no-goal          # a plan for your own instruction
     """
     from osdag.cli.check import check_file
 
@@ -72,7 +76,7 @@ def validate(
         usage_error("--reach prints a table for people: leave out --format/--json")
     results = []
     for f in files:
-        kind, obj, problems = check_file(f, allow_outside=allow_outside)
+        kind, obj, problems = check_file(f, goal=not no_goal, allow_outside=allow_outside)
         phys, how = _physical_checks(kind, obj, plan_ok=not problems) if obj is not None else ([], None)
         phys = [dataclasses.replace(p, message="for physics: " + p.message, code=p.code or "physics")
                 for p in phys]
@@ -115,7 +119,8 @@ def validate(
                     n_robots = len({t.robot if isinstance(t.robot, str) else tuple(t.robot) for t in obj.tasks})
                     typer.echo(printable(f"{f}: valid — {len(obj.tasks)} tasks, {n_robots} robot assignment(s), "
                                          f"scene {obj.scene.name}"))
-                    typer.echo(f"  checks: schema, references, dependencies, roll-forward, handoffs, goal, scene "
+                    goal = "goal not judged (--no-goal)" if no_goal else "goal"
+                    typer.echo(f"  checks: schema, references, dependencies, roll-forward, handoffs, {goal}, scene "
                                f"geometry (no overlaps, nothing in a drawer's travel); reach {how}")
             if reach and scene is not None and (problems or phys or not quiet):
                 typer.echo(_reach_table(scene))
