@@ -508,3 +508,23 @@ def test_eval_trials_on_workers_are_the_trials_of_one_process():
     assert len(one) == len(cases) * (1 + 2 + 1 + 1)
     assert plain(one) == plain(two)
     assert 0 < sum(t.success for t in one) < len(one)  # the controls fail some, the reader passes some
+
+
+def test_monte_carlo_blocks_predict_quantile_draws_too():
+    # kinematic-style durations whose skills draw from measured quantiles (one uniform a
+    # start) beside skills drawn from a normal: every block's start is predicted right
+    from osdag.files.load import load_plan
+    from osdag.run import blocks
+    from osdag.run.sim import CALIBRATED, Timed, monte_carlo
+
+    plan = load_plan(ROOT / "plans" / "task5.yaml")
+    actions = sorted({t.action for t in plan.tasks})
+    timed = Timed("kinematic", {t.id: 1.0 + 0.1 * t.id for t in plan.tasks},
+                  noise_pct={a: 5.0 for a in actions}, spread={actions[0]: (0.9, 1.0, 1.0, 1.4)})
+    assert 0 < sum(t.action == actions[0] for t in plan.tasks) < len(plan.tasks)  # a real mix
+    want = monte_carlo(plan, noise_pct=CALIBRATED, runs=200, seed=3, durations=timed)
+    spans, finished, _, again = blocks.block_runs(
+        plan, "online", noise_pct=CALIBRATED, runs=200, seed=3, progress=None, faults=0.0, max_retries=3,
+        fault_cost=1.17, durations=timed, workers=2)
+    assert (tuple(spans), tuple(finished)) == (want.makespans, want.finished)
+    assert again == 0
