@@ -511,13 +511,15 @@ def test_eval_trials_on_workers_are_the_trials_of_one_process():
 
 
 def test_monte_carlo_blocks_predict_quantile_draws_too():
-    # kinematic-style durations whose skills draw from measured quantiles (one uniform a
-    # start) beside skills drawn from a normal: every block's start is predicted right
+    # kinematic-style durations whose skills draw from measured quantiles beside skills
+    # drawn from a normal, an odd count of each (a uniform drawn as such, between the
+    # normals, left the stream's cached second normal where no prediction could tell):
+    # every block's start is predicted right
     from osdag.files.load import load_plan
     from osdag.run import blocks
     from osdag.run.sim import CALIBRATED, Timed, monte_carlo
 
-    plan = load_plan(ROOT / "plans" / "task5.yaml")
+    plan = load_plan(ROOT / "plans" / "task4.yaml")  # 3 picks, 3 places: an odd count of each
     actions = sorted({t.action for t in plan.tasks})
     timed = Timed("kinematic", {t.id: 1.0 + 0.1 * t.id for t in plan.tasks},
                   noise_pct={a: 5.0 for a in actions}, spread={actions[0]: (0.9, 1.0, 1.0, 1.4)})

@@ -3,10 +3,8 @@
 `monte_carlo` draws every run from one stream (`osdag.run.sim.streams`): run i starts
 where run i-1's draws ended. To run blocks of runs side by side, each block is given
 the stream as it is *predicted* to be at its first run — a noisy run starts each task
-once and draws once per start (a normal, or a uniform for a skill drawn from measured
-quantiles, `--noise calibrated` with kinematic durations; the stream's state after a
-mix of the two does not depend on their order), so run i starts after i × (tasks)
-draws, found by drawing them here, which takes microseconds a run — and it reports the stream as
+once and draws one normal per start, so run i starts after i × (tasks) draws, found
+by drawing them here, which takes microseconds a run — and it reports the stream as
 its runs left it. Blocks are taken in order: a block whose predicted start is not the
 stream as the block before it really left it (a run whose task failed for good, so
 drew less; a retried fault, which draws more) is run again, here, from the real state.
@@ -46,10 +44,9 @@ def block_job(context: dict, row: dict) -> dict:
     return {"spans": spans, "finished": finished, "faulted": faulted, "end": tuple(r.getstate() for r in rngs)}
 
 
-def predicted(seed: int, starts_per_run: int, counts: list[int], uniforms_per_run: int = 0) -> list[tuple]:
+def predicted(seed: int, starts_per_run: int, counts: list[int]) -> list[tuple]:
     """The streams' states at each block's first run, if every run draws one normal per
-    task start (`starts_per_run` of them), `uniforms_per_run` uniforms besides (the
-    starts of skills drawn from quantiles), and no fault.
+    task start (`starts_per_run`) and no fault.
 
     >>> import random
     >>> from osdag.run.sim import streams
@@ -65,11 +62,8 @@ def predicted(seed: int, starts_per_run: int, counts: list[int], uniforms_per_ru
     out = []
     for n in counts:
         out.append((noise.getstate(), faults.getstate()))
-        for _ in range(n):
-            for _ in range(starts_per_run):
-                noise.gauss(0.0, 1.0)  # the state after a gauss draw does not depend on μ, σ
-            for _ in range(uniforms_per_run):
-                noise.random()  # (a gauss keeps its second normal across these: order-free)
+        for _ in range(n * starts_per_run):
+            noise.gauss(0.0, 1.0)  # the state after a gauss draw does not depend on μ, σ
     return out
 
 
@@ -90,11 +84,7 @@ def block_runs(plan: Plan, policy: Any, *, noise_pct: float | str, runs: int, se
         return (*noisy_runs(plan, policy, hooks, runs, durations=durations, progress=progress), 0)
     size = math.ceil(runs / nblocks)
     counts = [min(size, runs - i) for i in range(0, runs, size)]
-    from osdag.run.sim import CALIBRATED
-
-    spread = durations.spread if noise_pct == CALIBRATED and durations is not None and durations.spread else {}
-    uniforms = sum(1 for t in plan.tasks if spread.get(t.action))
-    states = predicted(seed, len(plan.tasks) - uniforms, counts, uniforms)
+    states = predicted(seed, len(plan.tasks), counts)
     rows = [{"row": k, "count": n, "state": st} for k, (n, st) in enumerate(zip(counts, states))]
     got: dict[int, dict] = {}
     pool = Pool(workers)

@@ -123,12 +123,16 @@ def noisy_by_quantiles(spread: dict[str, tuple[float, ...]], sigmas: dict[str, f
                        rng: random.Random) -> Callable[[Start], float]:
     """A started task's duration × a ratio drawn from its skill's quantiles in `spread`
     (inverse CDF: `percentile` of the table at a uniform draw); a skill not in it as
-    `noisy_by_skill` with `sigmas`. One uniform draw per task either way."""
+    `noisy_by_skill` with `sigmas`. One normal draw per task either way — the uniform
+    is a standard normal's CDF — so a run draws the stream as every other noisy run
+    does and `osdag.run.blocks` can tell where each block of runs starts."""
+    from math import erf, sqrt
 
     def f(s: Start) -> float:
         q = spread.get(s.task.action)
         if q:
-            return s.duration * max(0.1, percentile(list(q), 100.0 * rng.random()))
+            u = 0.5 * (1.0 + erf(rng.gauss(0.0, 1.0) / sqrt(2.0)))
+            return s.duration * max(0.1, percentile(list(q), 100.0 * u))
         return s.duration * max(0.1, 1.0 + rng.gauss(0.0, sigmas.get(s.task.action, 0.0) / 100.0))
 
     return f
