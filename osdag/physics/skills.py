@@ -361,15 +361,25 @@ def grasp_shortfall(arm: Arm, grasp) -> float:
 
 
 def acquire(world: PhysicsWorld, arm: Arm, zone: str, limit: float = 30.0) -> Ticks:
-    """Wait (holding still) until no other robot works over `zone`, then take it."""
+    """Wait (holding still) until no other robot works over `zone`, then take it. While
+    it waits it counts as waiting (`PhysicsWorld.waiting_for`): the zone's holder does
+    not wait for it in turn (shared~301: the holder waited 15 s for this arm to clear its
+    way while this arm waited 30 s for the zone)."""
     waited = 0.0
     world.zone_times.setdefault(arm.id, [world.now, world.now])[0] = world.now
-    while world.zones.get(zone, arm.id) != arm.id:
-        if waited > limit:
-            raise SkillFailed(f"waited {limit:g} s for robot {world.zones[zone]} to clear {zone}")
-        yield
-        waited += world.tick
-        world.waited[arm.id] = world.waited.get(arm.id, 0.0) + world.tick
+    marked = False
+    try:
+        while world.zones.get(zone, arm.id) != arm.id:
+            if waited > limit:
+                raise SkillFailed(f"waited {limit:g} s for robot {world.zones[zone]} to clear {zone}")
+            world.waiting_for[arm.id] = world.zones[zone]
+            marked = True
+            yield
+            waited += world.tick
+            world.waited[arm.id] = world.waited.get(arm.id, 0.0) + world.tick
+    finally:
+        if marked:
+            world.waiting_for.pop(arm.id, None)
     world.zones[zone] = arm.id
     return Outcome(True)
 
