@@ -204,5 +204,8 @@ def test_calibrate_in_physics_writes_valid_models_that_predict_a_layout_left_out
     real = execute(held).schedule
     assert real.extra["success"]
     pred = predict(held, models_of(res["fits"]))
-    assert abs(pred - real.makespan) / real.makespan < 0.10, (pred, real.makespan)
+    # within 15 %: the per-metre models cannot see the waits between arms that pass close
+    # (physics' arm model is the links' own hulls since issue 27's round 2: this layout
+    # waits 1.9 s more than the models say; docs/physics.md's leave-one-out table)
+    assert abs(pred - real.makespan) / real.makespan < 0.15, (pred, real.makespan)
     assert fit_models(samples_of(held, real))["pick"].samples == 4
