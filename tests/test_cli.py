@@ -148,6 +148,18 @@ def test_human_who_stops_answering_fails_the_task_without_hanging():
                         "--max-retries", "0"], input="done\n", capture_output=True, text=True, timeout=60)
     assert r.returncode == 3  # the run ended short (osdag.cli.exits)
     assert "task 4: failed: no answer from the person (input ended)" in r.stderr
+
+
+def test_after_the_input_ends_no_task_of_a_person_is_asked_again():
+    # with retries, an ended input used to be asked again on every attempt (a prompt
+    # printed, nothing read, the same failure): now it is asked once, said once
+    plan = str(ROOT / "plans" / "human-robot.yaml")
+    r = subprocess.run([sys.executable, "-m", "osdag", "simulate", plan, "--ask-humans", "--max-retries", "3"],
+                       input="done\n", capture_output=True, text=True, timeout=60)
+    assert r.returncode == 3
+    assert r.stdout.count("done? [done/failed]") == 2  # task 3 answered, task 4 asked once
+    assert r.stdout.count("input ended: no further task of a person is asked") == 1
+    assert "task 4: failed: no answer from the person (input ended)" in r.stderr
     assert "Traceback" not in r.stderr
 
 

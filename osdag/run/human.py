@@ -37,6 +37,7 @@ class TerminalHumans:
         self.humans = {r.id for r in plan.scene.robots if r.kind == "human"}
         self.ask, self.tell = ask, tell
         self.answers: list[tuple[int, str]] = []
+        self.ended = False  # the input ended: nobody is there to ask again
 
     def on_start(self, s: Start) -> None:
         if s.robot in self.humans:
@@ -46,13 +47,18 @@ class TerminalHumans:
     def outcome(self, s: Start, now: float) -> str | None:
         if s.robot not in self.humans:
             return None
+        if self.ended:  # asked once after the end: the next attempts are not asked again
+            self.answers.append((s.task.id, "<end of input>"))
+            return "no answer from the person (input ended)"
         while True:
             self.tell.write(printable(f"[t={now:.1f} s] {s.robot}, is task {s.task.id} ({s.task.label()}) "
                                       "done? [done/failed]: "))
             self.tell.flush()
             line = self.ask.readline()
             if not line:
-                self.tell.write("\n")
+                self.ended = True
+                self.tell.write("\n  (input ended: no further task of a person is asked; each counts as "
+                                "not done)\n")
                 self.answers.append((s.task.id, "<end of input>"))
                 return "no answer from the person (input ended)"
             word = line.strip().lower()
