@@ -1,0 +1,143 @@
+"""`osdag validate` says every independent problem of a file in one pass (issue 25):
+a misspelt top-level key and a YAML 1.1 value no longer hide the problems of the tasks.
+Each test runs the CLI on a file with several problems at once and checks every line."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+from osdag.cli.app import app
+
+from conftest import ROOT
+
+runner = CliRunner()
+
+
+def run(*args):
+    r = runner.invoke(app, [str(a) for a in args])
+    assert "Traceback" not in r.output and (r.exception is None or isinstance(r.exception, SystemExit)), r.output
+    return r
+
+
+def _cell(tmp: Path) -> Path:
+    """A workspace with the shipped task1 scene (robots arm_a, arm_b), robots and skills."""
+    for d in ("examples", "robots", "skills"):
+        shutil.copytree(ROOT / d, tmp / d)
+    (tmp / "osdag.toml").write_text("")
+    (tmp / "plans").mkdir()
+    return tmp
+
+
+TASKS = """\
+tasks:
+  - id: 1
+    robot: arm_a
+    action: pik
+    object: red_cube
+    dependencies: []
+  - id: 1
+    robot: arm_a
+    action: pick
+    object: red_cub
+    dependencies: [9]
+  - id: 3
+    robot: arm_c
+    action: pick
+    object: green_cube
+    dependencies: []
+"""
+
+
+def _lines(r) -> list[str]:
+    return r.stderr.splitlines()
+
+
+def _has(lines: list[str], start: str, text: str) -> bool:
+    return any(ln.startswith(start) and text in ln for ln in lines)
+
+
+def test_a_misspelt_scene_key_hides_no_task_problem(tmp_path):
+    plan = _cell(tmp_path) / "plans" / "broken.yaml"
+    plan.write_text("osdag: 1\nname: p\nscen: ../examples/scenes/task1.yaml\n" + TASKS)
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    err = _lines(r)
+    f = str(plan)
+    # the two lines of before, exactly as before
+    assert f"{f}:1: missing required field 'scene'" in err, err
+    assert f"{f}:3:1: unknown field 'scen'; did you mean scene?" in err, err
+    # and the tasks' problems in the same pass (lines: task 1 at 5, the second task 1 at 10, task 3 at 15)
+    assert _has(err, f"{f}:5", "task 1: robot arm_a has no skill 'pik'"), err
+    assert _has(err, f"{f}:10", "task 1: duplicate task id 1 (first on line 5)"), err
+    assert _has(err, f"{f}:10", "task 1: unknown object 'red_cub'"), err
+    assert _has(err, f"{f}:10", "task 1: depends on task 9, which the plan does not have"), err
+    assert _has(err, f"{f}:15", "task 3: unknown robot 'arm_c'"), err
+    # it says which scene it went on with
+    assert any("scen" in ln and "task1.yaml" in ln and "read" in ln for ln in err), err
+
+
+def test_with_no_scene_at_all_the_checks_that_need_none_still_run(tmp_path):
+    plan = _cell(tmp_path) / "plans" / "broken.yaml"
+    plan.write_text("osdag: 1\nname: p\n" + TASKS)
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    err = _lines(r)
+    f = str(plan)
+    assert f"{f}:1: missing required field 'scene'" in err, err
+    assert _has(err, f"{f}:10", "task 1: duplicate task id 1 (first on line 5)"), err
+    assert _has(err, f"{f}:10", "task 1: depends on task 9, which the plan does not have"), err
+    # robots, skills and objects need the scene: not judged without one
+    assert not any("arm_c" in ln or "red_cub" in ln or "'pik'" in ln for ln in err), err
+
+
+def test_a_yaml_1_1_value_is_said_with_line_column_and_task_and_the_rest_is_checked(tmp_path):
+    plan = _cell(tmp_path) / "plans" / "broken2.yaml"
+    plan.write_text("""\
+osdag: 1
+name: p
+scene: ../examples/scenes/task1.yaml
+tasks:
+  - id: 1
+    robot: on
+    action: pick
+    object: red_cube
+    dependencies: []
+  - id: 010
+    robot: arm_a
+    action: pik
+    object: red_cube
+    dependencies: [7]
+""")
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    err = _lines(r)
+    f = str(plan)
+    assert (f"{f}:6:12: task 1: 'on' is a YAML 1.1 boolean (yes/no/on/off): write true or false, "
+            "or \"on\" in quotes for the text") in err, err
+    # `id: 010` is said at its line and column; the task is the one it would be in YAML 1.2 (10)
+    assert _has(err, f"{f}:10:9:", "'010' has a leading zero: YAML 1.1 reads it as an octal number"), err
+    assert _has(err, f"{f}:12", "task 10: robot arm_a has no skill 'pik'"), err
+    assert _has(err, f"{f}:14", "task 10: depends on task 7, which the plan does not have"), err
+
+
+def test_all_at_once_misspelt_scene_and_yaml_1_1(tmp_path):
+    plan = _cell(tmp_path) / "plans" / "broken3.yaml"
+    plan.write_text("osdag: 1\nname: p\nscen: ../examples/scenes/task1.yaml\n" + TASKS
+                    + "  - {id: 4, robot: off, action: pick, object: blue_cube, dependencies: []}\n")
+    r = run("validate", plan)
+    assert r.exit_code == 1
+    err = _lines(r)
+    f = str(plan)
+    assert f"{f}:1: missing required field 'scene'" in err, err
+    assert _has(err, f"{f}:20:21: task 4:", "'off' is a YAML 1.1 boolean"), err
+    assert _has(err, f"{f}:10", "task 1: duplicate task id 1"), err
+    assert _has(err, f"{f}:15", "task 3: unknown robot 'arm_c'"), err
+    assert _has(err, f"{f}:5", "task 1: robot arm_a has no skill 'pik'"), err
+
+
+def test_a_valid_plan_is_still_valid():
+    r = run("validate", ROOT / "plans" / "task1.yaml")
+    assert r.exit_code == 0, r.output
