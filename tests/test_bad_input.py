@@ -73,7 +73,7 @@ CASES = {
                                 "task 2: place needs a destination"),
     "unknown-field": (HEAD + PICK1.replace("robot:", "robto: arm_a, robot:"), "unknown field 'robto'"),
     "yaml-boolean": (HEAD + PICK1.replace("object: red_cube", "object: on"),
-                     "bad.yaml:5: 'on' is a YAML 1.1 boolean (yes/no/on/off): write true or false, "
+                     "bad.yaml:5:49: task 1: 'on' is a YAML 1.1 boolean (yes/no/on/off): write true or false, "
                      "or \"on\" in quotes"),
     "destination-on-pick": (HEAD + PICK1.replace("dependencies: []", "destination: red_bowl, dependencies: []"),
                             "task 1: pick takes no destination (got 'red_bowl')"),

@@ -362,14 +362,15 @@ def test_the_workspace_is_the_folder_above_the_plans_without_a_marker(workspace:
 # -- inputs: what the values mean ---------------------------------------------------------
 
 YAML_CASES = {
-    # YAML 1.1 quirks: refused with a hint, never read as another value
+    # YAML 1.1 quirks: refused with a hint, never read as another value; said at the value
+    # (line:column) with the task, which is read on (010 as 10, 0x1F as 31) for the other checks
     "octal-id": (PICK.replace("id: 1,", "id: 010,"),
-                 "bad.yaml:5: '010' has a leading zero: YAML 1.1 reads it as an octal number"),
+                 "bad.yaml:5:10: task 10: '010' has a leading zero: YAML 1.1 reads it as an octal number"),
     "sexagesimal": (PICK.replace("[]}", "[], duration: 1:30}"),
-                    "bad.yaml:5: '1:30' is a base-60 number in YAML 1.1 (1:30 reads as 90)"),
-    "hex": (PICK.replace("id: 1,", "id: 0x1F,"), "bad.yaml:5: '0x1F' is a hexadecimal number"),
+                    "bad.yaml:5:87: task 1: '1:30' is a base-60 number in YAML 1.1 (1:30 reads as 90)"),
+    "hex": (PICK.replace("id: 1,", "id: 0x1F,"), "bad.yaml:5:10: task 31: '0x1F' is a hexadecimal number"),
     "digit-separators": (PICK.replace("id: 1,", "id: 1_000,"), "'1_000' has digit separators"),
-    "yes-no": (PICK.replace("object: red_cube", "object: yes"), "bad.yaml:5: 'yes' is a YAML 1.1 boolean"),
+    "yes-no": (PICK.replace("object: red_cube", "object: yes"), "bad.yaml:5:49: task 1: 'yes' is a YAML 1.1 boolean"),
     "boolean-key": (PICK.replace("{id: 1,", "{on: 1, id: 1,"), "bad.yaml:5: key 'on' is a YAML 1.1 boolean"),
     # tags beyond the JSON types
     "binary": (PICK.replace("object: red_cube", "object: !!binary aGVsbG8="),

@@ -69,14 +69,17 @@ def test_a_misspelt_scene_key_hides_no_task_problem(tmp_path):
     # the two lines of before, exactly as before
     assert f"{f}:1: missing required field 'scene'" in err, err
     assert f"{f}:3:1: unknown field 'scen'; did you mean scene?" in err, err
-    # and the tasks' problems in the same pass (lines: task 1 at 5, the second task 1 at 10, task 3 at 15)
-    assert _has(err, f"{f}:5", "task 1: robot arm_a has no skill 'pik'"), err
-    assert _has(err, f"{f}:10", "task 1: duplicate task id 1 (first on line 5)"), err
-    assert _has(err, f"{f}:10", "task 1: unknown object 'red_cub'"), err
-    assert _has(err, f"{f}:10", "task 1: depends on task 9, which the plan does not have"), err
-    assert _has(err, f"{f}:15", "task 3: unknown robot 'arm_c'"), err
-    # it says which scene it went on with
-    assert any("scen" in ln and "task1.yaml" in ln and "read" in ln for ln in err), err
+    # and the tasks' problems in the same pass, each at its token (task 1 from line 5, the
+    # second task 1 from line 10, task 3 from 15; `    action: pik`: column 13)
+    assert _has(err, f"{f}:7:13: ", "task 1: robot arm_a has no skill 'pik'"), err
+    assert _has(err, f"{f}:10:9: ", "task 1: duplicate task id 1 (first on line 5)"), err
+    assert _has(err, f"{f}:13:13: ", "task 1: unknown object 'red_cub'"), err
+    assert _has(err, f"{f}:14:20: ", "task 1: depends on task 9, which the plan does not have"), err
+    assert _has(err, f"{f}:16:12: ", "task 3: unknown robot 'arm_c'"), err
+    # it says which scene it went on with, at the misspelt key's value
+    assert (f"{f}:3:7: the scene that 'scen' names is read for the checks of the tasks "
+            "(../examples/scenes/task1.yaml); rename 'scen' to scene") in err, err
+    assert err[-1] == "8 problems", err
 
 
 def test_with_no_scene_at_all_the_checks_that_need_none_still_run(tmp_path):
@@ -87,8 +90,9 @@ def test_with_no_scene_at_all_the_checks_that_need_none_still_run(tmp_path):
     err = _lines(r)
     f = str(plan)
     assert f"{f}:1: missing required field 'scene'" in err, err
-    assert _has(err, f"{f}:10", "task 1: duplicate task id 1 (first on line 5)"), err
-    assert _has(err, f"{f}:10", "task 1: depends on task 9, which the plan does not have"), err
+    assert _has(err, f"{f}:9:9: ", "task 1: duplicate task id 1 (first on line 4)"), err
+    assert _has(err, f"{f}:13:20: ", "task 1: depends on task 9, which the plan does not have"), err
+    assert err[-1] == "3 problems", err
     # robots, skills and objects need the scene: not judged without one
     assert not any("arm_c" in ln or "red_cub" in ln or "'pik'" in ln for ln in err), err
 
@@ -119,8 +123,11 @@ tasks:
             "or \"on\" in quotes for the text") in err, err
     # `id: 010` is said at its line and column; the task is the one it would be in YAML 1.2 (10)
     assert _has(err, f"{f}:10:9:", "'010' has a leading zero: YAML 1.1 reads it as an octal number"), err
-    assert _has(err, f"{f}:12", "task 10: robot arm_a has no skill 'pik'"), err
-    assert _has(err, f"{f}:14", "task 10: depends on task 7, which the plan does not have"), err
+    assert _has(err, f"{f}:12:13: ", "task 10: robot arm_a has no skill 'pik'"), err
+    assert _has(err, f"{f}:14:20: ", "task 10: depends on task 7, which the plan does not have"), err
+    # no follow-on of the value read on as the text "on" (an unknown robot 'on')
+    assert not any(ln.startswith(f"{f}:6:") and "YAML 1.1" not in ln for ln in err), err
+    assert err[-1] == "4 problems", err
 
 
 def test_all_at_once_misspelt_scene_and_yaml_1_1(tmp_path):
@@ -132,10 +139,10 @@ def test_all_at_once_misspelt_scene_and_yaml_1_1(tmp_path):
     err = _lines(r)
     f = str(plan)
     assert f"{f}:1: missing required field 'scene'" in err, err
-    assert _has(err, f"{f}:20:21: task 4:", "'off' is a YAML 1.1 boolean"), err
-    assert _has(err, f"{f}:10", "task 1: duplicate task id 1"), err
-    assert _has(err, f"{f}:15", "task 3: unknown robot 'arm_c'"), err
-    assert _has(err, f"{f}:5", "task 1: robot arm_a has no skill 'pik'"), err
+    assert _has(err, f"{f}:20:20: task 4:", "'off' is a YAML 1.1 boolean"), err
+    assert _has(err, f"{f}:10:9: ", "task 1: duplicate task id 1"), err
+    assert _has(err, f"{f}:16:12: ", "task 3: unknown robot 'arm_c'"), err
+    assert _has(err, f"{f}:7:13: ", "task 1: robot arm_a has no skill 'pik'"), err
 
 
 def test_a_valid_plan_is_still_valid():

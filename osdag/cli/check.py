@@ -105,7 +105,8 @@ def read_data(path: Path, kind: str) -> tuple[Any, str | None, list[Problem]]:
     except OsdagError as e:
         first = e.problems
     if not any(p.message.startswith("YAML syntax error") for p in first):
-        return None, None, first
+        past = _past_yaml11(path, kind) if path.suffix.lower() != ".json" else None
+        return past or (None, None, first)
     text = read_text(path, kind)  # it was read once already: a regular file, within the cap
     tabs = _tab_problems(text, file)
     syntax = yaml_problem(text, file)
@@ -120,6 +121,44 @@ def read_data(path: Path, kind: str) -> tuple[Any, str | None, list[Problem]]:
     if tabs and syntax is not None and syntax.line in {t.line for t in tabs}:
         return None, text, tabs  # the tab is the syntax error: said once
     return None, text, tabs + [syntax or first[0]]
+
+
+def _past_yaml11(path: Path, kind: str) -> tuple[Any, str, list[Problem]] | None:
+    """(data, text, problems) for a file refused for its YAML 1.1 values (`on`, `010`):
+    each such value with its line, column and task, the data read as YAML 1.2 reads them
+    so the checks after it still run; None where it cannot be read that way."""
+    from osdag.files.document import parse_yaml_quirks
+    from osdag.files.paths import read_text
+
+    text = read_text(path, kind)
+    try:
+        data, quirks = parse_yaml_quirks(text, str(path))
+    except OsdagError:
+        return None
+    if not quirks or not isinstance(data, dict) or "osdag" not in data:
+        return None
+    return data, text, _in_tasks(data, quirks)
+
+
+def _in_tasks(data: dict, problems: list[Problem]) -> list[Problem]:
+    """`problems` each with the task whose lines it stands in (a task runs from its line to
+    the next task's, the last one to the next top-level key after `tasks:`)."""
+    tasks = data.get("tasks")
+    if not isinstance(tasks, list):
+        return problems
+    starts = [(t.line, _int(t.get("id"))) for t in tasks if isinstance(t, dict) and getattr(t, "line", None)]
+    keys = getattr(data, "key_lines", {})
+    after = [ln for ln in keys.values() if ln > keys.get("tasks", 0)]
+    end = min(after, default=None)
+    out = []
+    for p in problems:
+        tid = None
+        if p.line is not None and (end is None or p.line < end):
+            for line, i in starts:
+                if line <= p.line:
+                    tid = i
+        out.append(dataclasses.replace(p, task=tid) if p.task is None and tid is not None else p)
+    return out
 
 
 # -- pointing at a column --------------------------------------------------------------
@@ -360,11 +399,17 @@ def _check_plan_stages(path: Path, ws, goal: bool,
     if data is None:
         return None, _sorted(problems, path)
     problems += _schema_hints(schema_problems(data, "plan", file, path))
-    ref = data.get("scene")
+    ref, key = data.get("scene"), "scene"
     if not isinstance(ref, str):
-        return None, _sorted([_locate(text, p) for p in problems], path)
+        ref, key = _misspelt_scene(data, problems, path)
+    if not isinstance(ref, str):
+        return None, _sorted([_locate(text, p) for p in problems + _sceneless(data, file, path, problems)], path)
     spath = Path(os.path.normpath(path.parent / ref))
-    line, col = _key_line(text, "scene")
+    line, col = _key_line(text, key)
+    if key != "scene":  # said, so the problems of the scene below are read for what they are
+        problems.append(Problem(file, f"the scene that '{key}' names is read for the checks of the tasks "
+                                      f"({ref})", line=line, column=col, code="scene-guess",
+                                hint=f"rename '{key}' to scene"))
     try:
         ws.check(spath, "scene", file, ref, line)
     except OsdagError as e:
@@ -393,7 +438,48 @@ def _check_plan_stages(path: Path, ws, goal: bool,
         problems += _located(validate(plan, goal=goal and not problems), plan)
     else:
         problems += scene_probs
-    return plan, _sorted([_locate(text, p) if p.file == file else p for p in problems], path)
+    return plan, _sorted(_one_per_yaml11_value([_locate(text, p) if p.file == file else p for p in problems]),
+                         path)
+
+
+def _one_per_yaml11_value(problems: list[Problem]) -> list[Problem]:
+    """Without the follow-ons of a YAML 1.1 value (`robot: on` read on as the robot "on"):
+    its own line says what to write; what it was read as is no one's intent."""
+    quirks = [p for p in problems if p.code == "yaml11"]
+    if not quirks:
+        return problems
+    at = {(p.file, p.line, p.column) for p in quirks}
+    said = {(p.file, p.line, f'"{v}"') for p in quirks
+            for v in [p.message.split("' ", 1)[0].strip("'")]}  # the message starts with 'value'
+
+    def follows(p: Problem) -> bool:  # at the value, or a schema line quoting it ("'duration' must be …")
+        return (p.file, p.line, p.column) in at or any((f, ln) == (p.file, p.line) and v in p.message
+                                                       for f, ln, v in said)
+    return [p for p in problems if p.code == "yaml11" or not follows(p)]
+
+
+def _misspelt_scene(data: dict, problems: list[Problem], path: Path) -> tuple[str | None, str]:
+    """A top-level key the schema took for a misspelt `scene:` (`scen:`), naming a file
+    that exists: (its value, the key); else (None, "scene")."""
+    for p in problems:
+        m = re.match(r"unknown field '([^']+)'$", p.message)
+        if m and p.task is None and "did you mean scene?" in (p.hint or ""):
+            ref = data.get(m.group(1))
+            if isinstance(ref, str) and Path(os.path.normpath(path.parent / ref)).is_file():
+                return ref, m.group(1)
+    return None, "scene"
+
+
+def _sceneless(data: dict, file: str, path: Path, problems: list[Problem]) -> list[Problem]:
+    """For a plan with no scene to read: the checks that need none (`validate.graph_problems`)."""
+    from osdag.core.validate import graph_problems
+
+    tasks = tuple(_tasks(data, file, problems))
+    if not tasks:
+        return []
+    plan = Plan(name=path.stem, scene=Scene(name="", robots=(), objects=(), skills={}),
+                tasks=tasks, source=path)
+    return graph_problems(plan)
 
 
 def looks_like_scene(path: Path) -> bool:

@@ -199,16 +199,23 @@ def _each_check(plan: Plan, t: Task, file: str | None, robots: dict, objects: se
                                       "objects and robots"), "unknown-object"))
         elif t.destination == t.object:
             out.append(p(f"{t.object} cannot go into itself", code="destination"))
+    return out + _dependency_problems(plan, t, file, duplicated)
+
+
+def _dependency_problems(plan: Plan, t: Task, file: str | None, duplicated) -> list[Problem]:
+    out = []
     ids = plan.by_id
     for d in t.dependencies:
         if d == t.id:
             if t.id not in duplicated:  # a copied task whose id was not changed: the duplicate says it
-                out.append(p("depends on itself", "remove its own id from dependencies", "dependency"))
+                out.append(Problem(file, "depends on itself", line=t.line, task=t.id,
+                                   hint="remove its own id from dependencies", code="dependency"))
         elif d not in ids:
             near = did_you_mean(str(d), _near_ids(d, ids))
-            out.append(p(f"depends on task {d}, which the plan does not have",
-                         near.replace("did you mean ", "did you mean task ") if near.startswith("did") else None,
-                         "dependency"))
+            out.append(Problem(file, f"depends on task {d}, which the plan does not have", line=t.line,
+                               task=t.id, code="dependency",
+                               hint=near.replace("did you mean ", "did you mean task ") if near.startswith("did")
+                               else None))
     return out
 
 
@@ -318,9 +325,8 @@ def _cycle_problem(plan: Plan, duplicated: set, file) -> tuple[Problem | None, l
                     task=cyc[0], code="cycle", hint="remove one of these dependencies"), cyc)
 
 
-def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
-    file = str(plan.source) if plan.source else None
-    out = _scene_problems(plan)
+def _duplicate_problems(plan: Plan, file: str | None) -> tuple[list[Problem], set[int]]:
+    out = []
     seen: dict[int, int | None] = {}
     duplicated = set()
     unused = max(plan.by_id, default=0) + 1
@@ -332,6 +338,26 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
             duplicated.add(t.id)
         else:
             seen[t.id] = t.line
+    return out, duplicated
+
+
+def graph_problems(plan: Plan) -> list[Problem]:
+    """The problems that need no scene: duplicate ids, dependencies on tasks the plan does
+    not have (or on the task itself), a cycle. For a plan whose scene cannot be read;
+    `plan.scene` is not looked at."""
+    file = str(plan.source) if plan.source else None
+    out, duplicated = _duplicate_problems(plan, file)
+    for t in plan.tasks:
+        out.extend(_dependency_problems(plan, t, file, duplicated))
+    cycle, _ids = _cycle_problem(plan, duplicated, file)
+    return out + ([cycle] if cycle else [])
+
+
+def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
+    file = str(plan.source) if plan.source else None
+    out = _scene_problems(plan)
+    dups, duplicated = _duplicate_problems(plan, file)
+    out.extend(dups)
     robots = {r.id: r for r in plan.scene.robots}
     objects = set(plan.scene.object_ids)
     bad: set[int] = set(duplicated)

@@ -351,6 +351,51 @@ def parse_yaml(text: str, file: str) -> Any:
         loader.dispose()
 
 
+
+class _Lenient(_Loader):
+    """`_Loader`, but a YAML 1.1 value (`on`, `010`) is noted where it stands and read on
+    (`010` as 10, `0x1F` as 31, `on` and `1:30` as text), so the checks after it still run."""
+
+    def __init__(self, stream):
+        super().__init__(stream)
+        self.quirks: list[tuple[str, int, int]] = []  # (hint, line, column)
+
+
+def _c_quirk(loader, node):
+    if node.tag != QUIRK or not isinstance(node, yaml.ScalarNode):
+        return _c_refuse(loader, node)
+    v = node.value
+    loader.quirks.append((quirk_hint(v), _line(node), node.start_mark.column + 1))
+    if re.fullmatch(r"[-+]?[0-9]+", v):
+        return int(v)  # 010 is 10
+    try:  # 0x1F, 0o17, 0b101: the number (its id or dependency is then still seen)
+        return int(v, 0) if v.lstrip("+-")[:2].lower() in ("0x", "0o", "0b") else v
+    except ValueError:
+        return v
+
+
+_Lenient.add_constructor(None, _c_quirk)
+
+
+def parse_yaml_quirks(text: str, file: str) -> tuple[Any, list[Problem]]:
+    """Plain data from YAML text as `parse_yaml` reads it, except that each YAML 1.1 value
+    is a problem (line and column) and is read on as `_Lenient` says; OsdagError for the rest.
+    For `osdag validate`, to go on past such a value (the loader refuses the file)."""
+    prescan_yaml(text, file)
+    loader = _Lenient(text)
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            return None, []
+        if "*" in text:
+            _expanded_size(node, {}, MAX_YAML_NODES)
+        data = loader.construct_document(node)
+    except (_Refused, yaml.YAMLError, RecursionError):
+        raise OsdagError(Problem(file, "not readable past its YAML 1.1 values")) from None
+    finally:
+        loader.dispose()
+    return data, [Problem(file, h, line=ln, column=col, code="yaml11") for h, ln, col in loader.quirks]
+
 # -- JSON -------------------------------------------------------------------------------
 
 
