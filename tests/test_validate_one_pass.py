@@ -4,31 +4,10 @@ Each test runs the CLI on a file with several problems at once and checks every 
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
-from typer.testing import CliRunner
-
-from osdag.cli.app import app
-
 from conftest import ROOT
-
-runner = CliRunner()
-
-
-def run(*args):
-    r = runner.invoke(app, [str(a) for a in args])
-    assert "Traceback" not in r.output and (r.exception is None or isinstance(r.exception, SystemExit)), r.output
-    return r
-
-
-def _cell(tmp: Path) -> Path:
-    """A workspace with the shipped task1 scene (robots arm_a, arm_b), robots and skills."""
-    for d in ("examples", "robots", "skills"):
-        shutil.copytree(ROOT / d, tmp / d)
-    (tmp / "osdag.toml").write_text("")
-    (tmp / "plans").mkdir()
-    return tmp
+from test_first_hour import _cell, run  # the CLI without a traceback; a workspace with task1
 
 
 TASKS = """\
@@ -51,8 +30,13 @@ tasks:
 """
 
 
-def _lines(r) -> list[str]:
-    return r.stderr.splitlines()
+def _validate(tmp: Path, name: str, text: str) -> tuple[list[str], str]:
+    """(the stderr lines, the file's name) of `osdag validate` on a plan in a workspace; exit 1."""
+    plan = _cell(tmp) / "plans" / name
+    plan.write_text(text)
+    r = run("validate", plan)
+    assert r.exit_code == 1, r.output
+    return r.stderr.splitlines(), str(plan)
 
 
 def _has(lines: list[str], start: str, text: str) -> bool:
@@ -60,12 +44,7 @@ def _has(lines: list[str], start: str, text: str) -> bool:
 
 
 def test_a_misspelt_scene_key_hides_no_task_problem(tmp_path):
-    plan = _cell(tmp_path) / "plans" / "broken.yaml"
-    plan.write_text("osdag: 1\nname: p\nscen: ../examples/scenes/task1.yaml\n" + TASKS)
-    r = run("validate", plan)
-    assert r.exit_code == 1
-    err = _lines(r)
-    f = str(plan)
+    err, f = _validate(tmp_path, "broken.yaml", "osdag: 1\nname: p\nscen: ../examples/scenes/task1.yaml\n" + TASKS)
     # the two lines of before, exactly as before
     assert f"{f}:1: missing required field 'scene'" in err, err
     assert f"{f}:3:1: unknown field 'scen'; did you mean scene?" in err, err
@@ -83,12 +62,7 @@ def test_a_misspelt_scene_key_hides_no_task_problem(tmp_path):
 
 
 def test_with_no_scene_at_all_the_checks_that_need_none_still_run(tmp_path):
-    plan = _cell(tmp_path) / "plans" / "broken.yaml"
-    plan.write_text("osdag: 1\nname: p\n" + TASKS)
-    r = run("validate", plan)
-    assert r.exit_code == 1
-    err = _lines(r)
-    f = str(plan)
+    err, f = _validate(tmp_path, "broken.yaml", "osdag: 1\nname: p\n" + TASKS)
     assert f"{f}:1: missing required field 'scene'" in err, err
     assert _has(err, f"{f}:9:9: ", "task 1: duplicate task id 1 (first on line 4)"), err
     assert _has(err, f"{f}:13:20: ", "task 1: depends on task 9, which the plan does not have"), err
@@ -98,8 +72,7 @@ def test_with_no_scene_at_all_the_checks_that_need_none_still_run(tmp_path):
 
 
 def test_a_yaml_1_1_value_is_said_with_line_column_and_task_and_the_rest_is_checked(tmp_path):
-    plan = _cell(tmp_path) / "plans" / "broken2.yaml"
-    plan.write_text("""\
+    err, f = _validate(tmp_path, "broken2.yaml", """\
 osdag: 1
 name: p
 scene: ../examples/scenes/task1.yaml
@@ -115,10 +88,6 @@ tasks:
     object: red_cube
     dependencies: [7]
 """)
-    r = run("validate", plan)
-    assert r.exit_code == 1
-    err = _lines(r)
-    f = str(plan)
     assert (f"{f}:6:12: task 1: 'on' is a YAML 1.1 boolean (yes/no/on/off): write true or false, "
             "or \"on\" in quotes for the text") in err, err
     # `id: 010` is said at its line and column; the task is the one it would be in YAML 1.2 (10)
@@ -131,18 +100,25 @@ tasks:
 
 
 def test_all_at_once_misspelt_scene_and_yaml_1_1(tmp_path):
-    plan = _cell(tmp_path) / "plans" / "broken3.yaml"
-    plan.write_text("osdag: 1\nname: p\nscen: ../examples/scenes/task1.yaml\n" + TASKS
+    err, f = _validate(tmp_path, "broken3.yaml", "osdag: 1\nname: p\nscen: ../examples/scenes/task1.yaml\n" + TASKS
                     + "  - {id: 4, robot: off, action: pick, object: blue_cube, dependencies: []}\n")
-    r = run("validate", plan)
-    assert r.exit_code == 1
-    err = _lines(r)
-    f = str(plan)
     assert f"{f}:1: missing required field 'scene'" in err, err
     assert _has(err, f"{f}:20:20: task 4:", "'off' is a YAML 1.1 boolean"), err
     assert _has(err, f"{f}:10:9: ", "task 1: duplicate task id 1"), err
     assert _has(err, f"{f}:16:12: ", "task 3: unknown robot 'arm_c'"), err
     assert _has(err, f"{f}:7:13: ", "task 1: robot arm_a has no skill 'pik'"), err
+
+
+def test_a_scene_with_a_yaml_1_1_value_is_said_once_and_read_on(tmp_path):
+    scene = _cell(tmp_path) / "examples" / "scenes" / "q.yaml"
+    scene.write_text("osdag: 1\nname: s\nrobots: on\n")
+    r = run("validate", scene)
+    assert r.exit_code == 1
+    f = str(scene)
+    assert r.stderr.splitlines() == [
+        f"{f}:1: missing required field 'objects'",
+        f"{f}:3:9: 'on' is a YAML 1.1 boolean (yes/no/on/off): write true or false, or \"on\" in quotes for the text",
+        "2 problems"], r.stderr
 
 
 def test_a_valid_plan_is_still_valid():

@@ -310,7 +310,7 @@ def check_scene(path: Path | str, *, allow_outside: bool = False,
             return None, _sorted(problems, path)
         problems += _schema_hints(schema_problems(data, "scene", str(path), path))
         # the schema's problems with hints where it is the schema that refused, else the loader's
-        return None, _sorted([_locate(text, p) for p in problems or refused], path)
+        return None, _sorted(_one_per_yaml11_value([_locate(text, p) for p in problems or refused]), path)
     text = None
     try:
         from osdag.files.paths import read_text
