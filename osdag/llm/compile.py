@@ -171,7 +171,9 @@ class _Builder:
         """Why the chain `via` cannot carry `obj` to `dest` (None when it can)."""
         first, last = via[0], via[-1]
         if not self.g.pick_skill(first) or not self.reaches(first, self.point_of(obj)):
-            return f"{first} cannot pick up {obj} where it is"
+            who = [r for r in self.load if self.g.pick_skill(r) and self.reaches(r, self.point_of(obj))]
+            return f"{first} cannot pick up {obj} where it is" + (
+                f" ({obj} is reached by {', '.join(who)}, which could hand it over)" if who else "")
         for a, b in zip(via, via[1:]):
             if b not in self.g.handoff_edges.get(a, ()):
                 return f"{a} cannot hand {obj} to {b} (not both reach the handoff point)"

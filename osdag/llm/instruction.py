@@ -126,6 +126,9 @@ def read(instruction: str, scene: Scene) -> Reading:
     for r in refs:
         r.sentence, r.step = sentence[r.first], step[r.first]
     landmarks(words, refs, scene, [])
+    from osdag.llm.handover import mark
+
+    mark(words, refs, lex)  # "give the apple to arm_b": before "to arm_b" is read as a restriction
     _roles(words, refs, lex, marks, clause_of)
     choices(words, refs)
     resolve_context(refs, words, lex)

@@ -61,6 +61,12 @@ class Ref:
     others: bool = False  # "everything else", "the other cubes": less what is named elsewhere
     by: tuple[str, ...] = ()  # the robots the clause's subject can mean ("the person should put …")
     by_words: str = ""
+    #: a handoff asked for ("give it to arm_b", `osdag.llm.handover`): the receiver (a robot
+    #: id, "other" for "the other arm", "" for an id of no robot here), the giver, the words
+    hand_to: str | None = None
+    hand_from: str | None = None
+    hand_words: str = ""
+    hand_then: str | None = None  # who puts it away, said after ("…, and arm_b puts it in the box")
     vague: tuple[str, ...] = ()  # sizes or sides the scene does not record ("the big cube")
     also_place: int | None = None  # a place coordinated with another ("in the red bowl or the blue bowl")
     _colours: list = field(default_factory=list)  # the colour words said before the head ("the red things")
@@ -115,6 +121,8 @@ class Reading:
     states: dict[str, bool] = field(default_factory=dict)
     #: who carries what, when the instruction says ("the person should put …"): object → robot
     agents: dict[str, str] = field(default_factory=dict)
+    #: the handoffs the instruction asks for: object → (giver, receiver) (`osdag.llm.handover`)
+    chains: dict[str, tuple[str, ...]] = field(default_factory=dict)
     names_everything: bool = False
     #: words read as a near word of the lexicon (a typo): (as written, as read)
     matched: list[tuple[str, str]] = field(default_factory=list)
@@ -181,6 +189,12 @@ class Reading:
                     if r.role == "negated":
                         r.objects = tuple(o for o in r.objects if o not in got)
                 out.refs[i].objects = got
+            elif q.key.startswith(("hand:", "from:")):  # who takes it, who hands it over
+                r = out.refs[int(q.key.split(":")[1])]
+                if got and q.key.startswith("hand:"):
+                    r.hand_to = got[0]
+                elif got:
+                    r.hand_from = got[0]
             elif q.kind == "members" and q.key.startswith("by:"):
                 out.refs[int(q.key.split(":")[1])].by = got[:1]
             elif q.kind == "members":
@@ -199,7 +213,7 @@ class Reading:
         for a, b in r.order:
             before.setdefault(b, []).append(a)
         moves = tuple(Move(o, r.places[o], tuple(dict.fromkeys(before.get(o, ()))),
-                           via=(r.agents[o],) if o in r.agents else None)
+                           via=r.chains.get(o) or ((r.agents[o],) if o in r.agents else None))
                       for o in r.moved if o in r.places)
         return Meaning(moves, r.untouched, dict(r.states))
 
@@ -348,7 +362,11 @@ def _settle(rd: Reading, extra_places: dict[str, str]) -> None:
     # a negated openable stays as it is: no state to set for it
     rd.moved, rd.untouched, rd.places = tuple(moved), tuple(dict.fromkeys(untouched)), places
     rd.order, rd.states = order, states
-    rd.agents = {o: r.by[0] for i, r in enumerate(refs) if len(r.by) == 1 for o in theme_objs.get(i, [])}
+    rd.agents = {o: r.by[0] for i, r in enumerate(refs) if len(r.by) == 1 and r.hand_to is None
+                 for o in theme_objs.get(i, [])}  # the subject of "arm_a hands X to …" gives it
+    from osdag.llm.handover import settle
+
+    settle(rd, lex)
 
 
 def _everything(scene: Scene, lex: _Lexicon, places_named) -> list[str]:

@@ -124,7 +124,7 @@ def robots_reach(words, refs, lex) -> None:
     """'the cubes on arm_b's side', 'arm_b's cubes', 'the cubes that arm_b can reach',
     'the cubes closest to arm_a': what that robot reaches."""
     for r in refs:
-        rid = _robot_of(words, r, lex)
+        rid = _robot_of(words, r, lex) if r.hand_to is None else None  # "give X to arm_b": no restriction
         if rid is not None and (r.objects or r.candidates):
             r.objects = tuple(o for o in r.objects if o in lex.g.reach[rid])
             r.candidates = tuple(o for o in r.candidates if o in lex.g.reach[rid])
