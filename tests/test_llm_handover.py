@@ -53,3 +53,19 @@ def test_a_robot_that_reaches_it_puts_it_away_itself():
 def test_a_handoff_the_scene_does_not_settle_is_asked(text, n, phrase):
     r = read(text, task(n))
     assert [q.phrase for q in r.questions] == [phrase]
+
+
+def test_without_a_handoff_point_it_is_asked_or_refused_never_dropped():
+    from dataclasses import replace
+
+    from osdag.llm.compile import compile_moves
+
+    sc = replace(task(4), handoff_defaults=False)  # task4 declares no handoff point of its own
+    r = read("Give the apple to the other arm and put it in the box", sc)
+    assert [q.phrase for q in r.questions] == ["the other arm"]
+    assert "no handoff point" in r.questions[0].text
+    r = read("Have arm_b put the apple in the box.", sc)  # no giver: arm_b alone, refused with the reason
+    assert r.settled and r.meaning().moves[0].via == ("arm_b",)
+    c = compile_moves(r.meaning().to_data(), sc)
+    assert c.problems == ["the move of apple into box via arm_b: arm_b cannot pick up apple where it is "
+                          "(apple is reached by arm_a; no handoff point joins it to arm_b)"]

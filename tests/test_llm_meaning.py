@@ -123,7 +123,7 @@ def test_handoff_asked_for_forbidden_or_routed_by_name():
     assert c.problems == ["no one robot reaches both red_cube and red_bowl: it needs a handoff"]
     c = compile_moves({"moves": [{"object": "red_cube", "destination": "red_bowl", "via": ["arm_b"]}]}, sc5)
     assert c.problems == ["the move of red_cube into red_bowl via arm_b: arm_b cannot pick up red_cube where it is "
-                          "(red_cube is reached by arm_a, which could hand it over)"]
+                          "(red_cube is reached by arm_a, which could hand it to arm_b)"]
     c = compile_moves({"moves": [{"object": "red_cube", "destination": "red_bowl",
                                   "via": ["arm_a", "arm_b"]}]}, sc5)
     assert c.problems == [] and [t.action for t in c.tasks] == ["pick", "handoff", "pick", "place"]

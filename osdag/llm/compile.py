@@ -172,8 +172,11 @@ class _Builder:
         first, last = via[0], via[-1]
         if not self.g.pick_skill(first) or not self.reaches(first, self.point_of(obj)):
             who = [r for r in self.load if self.g.pick_skill(r) and self.reaches(r, self.point_of(obj))]
+            can = [r for r in who if first in self.g.handoff_edges.get(r, ())]
             return f"{first} cannot pick up {obj} where it is" + (
-                f" ({obj} is reached by {', '.join(who)}, which could hand it over)" if who else "")
+                f" ({obj} is reached by {', '.join(who)}" + (f", which could hand it to {first})" if can else
+                                                            f"; no handoff point joins it to {first})")
+                if who else "")
         for a, b in zip(via, via[1:]):
             if b not in self.g.handoff_edges.get(a, ()):
                 return f"{a} cannot hand {obj} to {b} (not both reach the handoff point)"

@@ -107,7 +107,7 @@ def settle(rd, lex) -> None:
                     who = either(_reachers(lex, o), 'and') or "no robot"
                     ask(f"from:{i}", r.hand_words, cands or machines,
                         f"who should hand {o} to {r.hand_to}? {o} is reached by {who}"
-                        + ("" if cands else f"; no other robot that reaches it can hand it to {r.hand_to} here"))
+                        + ("" if cands else f"; none of them can hand it to {r.hand_to} here (no handoff point for them)"))
                     continue
             chain = (r.hand_from or _giver(lex, o, r.hand_to)[0], r.hand_to)
             doer = rd.agents.get(o) or r.hand_then
