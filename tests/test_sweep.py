@@ -399,6 +399,8 @@ def test_ctrl_c_after_a_crash_ends_the_fresh_pools_workers_too():
     procs = list(pool._inner._ex._processes.values())
     assert procs and all(p.is_alive() for p in procs)
     pool.close()
+    for p in procs:  # ended (terminated by close); a loaded machine may take a moment to reap them
+        p.join(timeout=10)
     assert not any(p.is_alive() for p in procs)
     assert pool._inner is None and pool._ex is None
 
