@@ -177,3 +177,11 @@ def test_the_world_model_is_core_s_one_class():
             if {"where", "holding"} <= keeps(cls):
                 owners.append(f"{mod}.{cls.name}")
     assert owners == ["osdag.core.world.World"]
+
+
+def test_no_module_of_the_package_is_over_600_lines():
+    # one concept per module: a module past 600 lines is two (issue 25); llm/ keeps to 500
+    # (tests/test_llm_world.py)
+    long = {str(p.relative_to(PKG)): n for p in sorted(PKG.rglob("*.py"))
+            if (n := len(p.read_text(encoding="utf-8").splitlines())) > 600}
+    assert not long, long

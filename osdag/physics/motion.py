@@ -72,26 +72,21 @@ FINGER_OUT = 0.045
 #: top plus `COLUMN_ABOVE`, meets the column (PhysX holds it there, the joint stalls)
 WRIST_CLEAR = 0.2
 COLUMN_ABOVE = 0.1
-#: joint-space resolution (rad, max-norm) at which a path is checked
-CHECK_STEP = 0.04
-#: RRT-Connect: step (rad), iterations, and its budget in posture checks (one check:
-#: the arm's spheres against the scene plus its self-collision test, the planner's unit
-#: of work). A count, not wall seconds, so that a run is a pure function of the plan,
-#: the scene and the seed however loaded the machine is (a wall-clock budget let a busy
-#: CPU cut a search short: a different path, or none). A check costs 0.25-0.45 ms of
-#: CPU, so 1000 are about the 0.3 s the wall budget allowed on a quiet core; shortcut tries
-RRT_STEP = 0.25
-RRT_ITERS = 3000
+#: the search's constants (`osdag.physics.rrt`): CHECK_STEP, RRT_STEP, RRT_ITERS,
+#: SHORTCUTS; RRT_CHECKS — the posture checks one `plan` may spend — is read here, at
+#: each search, so it can be changed on this module
+from osdag.physics.rrt import CHECK_STEP, RRT_ITERS, RRT_STEP, SHORTCUTS  # noqa: E402
+from osdag.physics.rrt import OutOfChecks as _OutOfChecks  # noqa: E402,F401
+from osdag.physics.rrt import edge_free as _edge_free  # noqa: E402
+from osdag.physics.rrt import rrt_connect as _rrt_connect  # noqa: E402
+from osdag.physics.rrt import rrt_search as _rrt_search  # noqa: E402,F401
+from osdag.physics.rrt import shortcut as _shortcut  # noqa: E402
+
 RRT_CHECKS = 1000
-SHORTCUTS = 60
-#: share of the URDF velocity limit a planned motion may reach, and of its effort
-#: limit the acceleration may take (the rest: what the drives need to track, and what
-#: a held object weighs)
-VELOCITY_SHARE = 0.7
-EFFORT_SHARE = 0.5
-#: a minimum-jerk move's peak speed and acceleration over D/T and D/T²
-MINJERK_PEAK = 1.875
-MINJERK_ACCEL = 5.7735
+#: how fast a planned motion may go (`osdag.physics.pace`): VELOCITY_SHARE, EFFORT_SHARE,
+#: MINJERK_PEAK, MINJERK_ACCEL and `path_seconds`
+from osdag.physics.pace import EFFORT_SHARE, MINJERK_ACCEL, MINJERK_PEAK, VELOCITY_SHARE  # noqa: E402,F401
+from osdag.physics.pace import path_seconds  # noqa: E402,F401
 
 
 @dataclass
@@ -542,104 +537,6 @@ def body_of(arm) -> ArmBody:
     return arm._body
 
 
-class _OutOfChecks(Exception):
-    """The search spent its `RRT_CHECKS`."""
-
-
-def _edge_free(body, scene, a, b, held, budget=None) -> bool:
-    """Whether the straight joint line a -> b is clear (checked every `CHECK_STEP`);
-    `budget` (a one-item list: the posture checks left) is spent one per posture, and
-    `_OutOfChecks` raised when none is left."""
-    import numpy as np
-
-    n = max(1, int(math.ceil(float(np.max(np.abs(b - a))) / CHECK_STEP)))
-    for k in range(1, n + 1):
-        if budget is not None:
-            if budget[0] <= 0:
-                raise _OutOfChecks
-            budget[0] -= 1
-        q = a + (b - a) * k / n
-        c, r = body.spheres(q, held=held)
-        if scene.collides(c, r) or (scene.self_check and body.arm.clashes(body.arm.seeded(q))):
-            return False
-    return True
-
-
-def _rrt_connect(body, scene, q0, q1, lo, hi, rng, held, budget):
-    """RRT-Connect between q0 and q1 (both collision-free); a list of waypoints, or None
-    when none is found within `RRT_ITERS` iterations and the posture checks `budget`
-    (a one-item list, spent by `_edge_free`)."""
-    try:
-        return _rrt_search(body, scene, q0, q1, lo, hi, rng, held, budget)
-    except _OutOfChecks:
-        return None
-
-
-def _rrt_search(body, scene, q0, q1, lo, hi, rng, held, budget):
-    import numpy as np
-
-    trees = [([q0], [-1]), ([q1], [-1])]
-
-    def nearest(tree, q):
-        nodes = np.asarray(tree[0])
-        return int(np.argmin(np.max(np.abs(nodes - q), axis=1)))
-
-    def steer(a, b):
-        d = b - a
-        m = float(np.max(np.abs(d)))
-        return b if m <= RRT_STEP else a + d * (RRT_STEP / m)
-
-    def extend(tree, q):
-        i = nearest(tree, q)
-        new = steer(tree[0][i], q)
-        if not _edge_free(body, scene, tree[0][i], new, held, budget):
-            return None, "trapped"
-        tree[0].append(new)
-        tree[1].append(i)
-        return len(tree[0]) - 1, ("reached" if np.allclose(new, q) else "advanced")
-
-    def connect(tree, q):
-        while True:
-            i, st = extend(tree, q)
-            if st != "advanced":
-                return i, st
-
-    def path(tree, i):
-        out = []
-        while i != -1:
-            out.append(tree[0][i])
-            i = tree[1][i]
-        return out
-
-    for it in range(RRT_ITERS):
-        a, b = trees[it % 2], trees[(it + 1) % 2]
-        sample = lo + rng.random(len(lo)) * (hi - lo)
-        i, st = extend(a, sample)
-        if st == "trapped":
-            continue
-        j, st2 = connect(b, a[0][i])
-        if st2 == "reached":
-            pa, pb = path(a, i), path(b, j)
-            p = pa[::-1] + pb[1:]
-            return p if it % 2 == 0 else p[::-1]
-    return None
-
-
-def _shortcut(body, scene, qs, rng, held):
-    import numpy as np
-
-    qs = list(qs)
-    for _ in range(SHORTCUTS):
-        if len(qs) <= 2:
-            break
-        i, j = sorted(rng.choice(len(qs), 2, replace=False))
-        if j - i < 2:
-            continue
-        if _edge_free(body, scene, qs[i], qs[j], held):
-            qs = qs[: i + 1] + qs[j:]
-    return [np.asarray(q) for q in qs]
-
-
 def plan(world, arm, q_goal, *, exclude=(), held=None, others: bool = True, q_start=None):
     """Joint waypoints from where `arm` is (or arm joints `q_start`) to `q_goal` avoiding
     the obstacles, and whether they are collision-free by the model (see the module
@@ -697,31 +594,3 @@ def plan(world, arm, q_goal, *, exclude=(), held=None, others: bool = True, q_st
         return [q0, q1], False
     stats.planned += 1
     return path, True
-
-
-def path_seconds(arm, qs) -> float:
-    """The shortest time a minimum-jerk run along joint waypoints `qs` may take:
-    every joint under `VELOCITY_SHARE` of its URDF velocity limit, and the torque to
-    accelerate the arm (mass matrix at each waypoint) under `EFFORT_SHARE` of its
-    effort limit."""
-    import numpy as np
-
-    qs = [np.asarray(q, dtype=float) for q in qs]
-    seg = [b - a for a, b in zip(qs, qs[1:])]
-    total = sum(float(np.linalg.norm(s)) for s in seg)
-    if total <= 1e-9:
-        return 0.0
-    vmax = np.asarray(arm.vmax) * VELOCITY_SHARE
-    effort = np.asarray(arm.effort) * EFFORT_SHARE
-    t = 0.0
-    for a, s in zip(qs, seg):
-        n = float(np.linalg.norm(s))
-        if n <= 1e-12:
-            continue
-        u = np.abs(s) / n  # joint speed per unit of path speed
-        t = max(t, MINJERK_PEAK * total * float(np.max(u / vmax)))
-        full = arm.seeded(a)
-        M = np.asarray(arm.pin.compute_generalized_mass_matrix(full))[np.ix_(arm.arm_idx, arm.arm_idx)]
-        tau = np.abs(M @ (s / n))  # torque per unit of path acceleration
-        t = max(t, math.sqrt(MINJERK_ACCEL * total * float(np.max(tau / effort))))
-    return t

@@ -14,6 +14,10 @@ for facing arms is over the middle of the table) is moved aside, to its tucked p
 by the arm it is in the way of (`make_way`; its own next task waits until it is tucked).
 Two working arms that each find no way round the other (`PhysicsWorld.no_way`) do not
 both wait: the one with the larger id retreats to its tucked posture first.
+
+A work zone (a drawer, a handoff stand, a destination: `core.zones`) is one robot's at a
+time: `acquire` holds the arm still until no other robot works over it (counting as
+waiting, so the zone's holder does not wait for it in turn), `release_zone` gives it up.
 """
 
 from __future__ import annotations
@@ -170,3 +174,39 @@ def _retreat(world, arm, held=None):
         yield from follow(world, arm, path, max(JOINT_MOVE_MIN, motion.path_seconds(arm, path)), "a retreat")
     except SkillFailed:
         pass
+
+
+# -- work zones: one robot at a time over a drawer, a handoff stand, a destination ---------
+
+
+def acquire(world, arm, zone: str, limit: float = 30.0):
+    """Wait (holding still) until no other robot works over `zone`, then take it. While
+    it waits it counts as waiting (`PhysicsWorld.waiting_for`): the zone's holder does
+    not wait for it in turn (shared~301: the holder waited 15 s for this arm to clear its
+    way while this arm waited 30 s for the zone)."""
+    from osdag.physics.skills import Outcome, SkillFailed
+
+    waited = 0.0
+    world.zone_times.setdefault(arm.id, [world.now, world.now])[0] = world.now
+    marked = False
+    try:
+        while world.zones.get(zone, arm.id) != arm.id:
+            if waited > limit:
+                raise SkillFailed(f"waited {limit:g} s for robot {world.zones[zone]} to clear {zone}")
+            world.waiting_for[arm.id] = world.zones[zone]
+            marked = True
+            yield
+            waited += world.tick
+            world.waited[arm.id] = world.waited.get(arm.id, 0.0) + world.tick
+    finally:
+        if marked:
+            world.waiting_for.pop(arm.id, None)
+    world.zones[zone] = arm.id
+    return Outcome(True)
+
+
+def release_zone(world, arm, zone: str) -> None:
+    """Give `zone` up if `arm` holds it (and note when its work there ended)."""
+    if world.zones.get(zone) == arm.id:
+        del world.zones[zone]
+        world.zone_times.setdefault(arm.id, [world.now, world.now])[1] = world.now

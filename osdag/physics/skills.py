@@ -44,7 +44,7 @@ from osdag.physics.arm import Arm
 from osdag.physics.geometry import hand_tilt, hand_yaw
 from osdag.physics import motion
 from osdag.physics.motion import path_seconds
-from osdag.physics.share import SHARE_WAIT, clear_path, wait_clear, while_aside  # noqa: F401
+from osdag.physics.share import SHARE_WAIT, acquire, clear_path, release_zone, wait_clear, while_aside  # noqa: F401
 # the planning halves, re-exported: skills.plan_descent, skills.choose_grasp, ... as before
 from osdag.physics.lines import (  # noqa: F401
     APPROACH, DESCENT_STEP, LINE_MIN, LINE_SPEED, MAX_JUMP, SLOW_LINE, line_seconds, plan_descent, plan_line)
@@ -358,36 +358,6 @@ STALL_SHORT = 0.008
 def grasp_shortfall(arm: Arm, grasp) -> float:
     """How far (m) the grasp frame is from the grasp point `grasp` now."""
     return math.dist([float(v) for v in arm.ee_position()], [float(v) for v in grasp])
-
-
-def acquire(world: PhysicsWorld, arm: Arm, zone: str, limit: float = 30.0) -> Ticks:
-    """Wait (holding still) until no other robot works over `zone`, then take it. While
-    it waits it counts as waiting (`PhysicsWorld.waiting_for`): the zone's holder does
-    not wait for it in turn (shared~301: the holder waited 15 s for this arm to clear its
-    way while this arm waited 30 s for the zone)."""
-    waited = 0.0
-    world.zone_times.setdefault(arm.id, [world.now, world.now])[0] = world.now
-    marked = False
-    try:
-        while world.zones.get(zone, arm.id) != arm.id:
-            if waited > limit:
-                raise SkillFailed(f"waited {limit:g} s for robot {world.zones[zone]} to clear {zone}")
-            world.waiting_for[arm.id] = world.zones[zone]
-            marked = True
-            yield
-            waited += world.tick
-            world.waited[arm.id] = world.waited.get(arm.id, 0.0) + world.tick
-    finally:
-        if marked:
-            world.waiting_for.pop(arm.id, None)
-    world.zones[zone] = arm.id
-    return Outcome(True)
-
-
-def release_zone(world: PhysicsWorld, arm: Arm, zone: str) -> None:
-    if world.zones.get(zone) == arm.id:
-        del world.zones[zone]
-        world.zone_times.setdefault(arm.id, [world.now, world.now])[1] = world.now
 
 
 def _release_into(world: PhysicsWorld, arm: Arm, oid: str, zone: str, spot, floor_z: float,
