@@ -89,6 +89,7 @@ def _die_with(parent: int) -> None:
 def _start_worker(track, counter, own_session: bool = True, parent: int | None = None) -> None:
     global _TRACK
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the sweep's process handles Ctrl-C
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # ends when the pool closes, whatever the parent set
     if parent is not None:
         _die_with(parent)
     if own_session:
@@ -209,6 +210,10 @@ class Pool:
                 p.terminate()
         for p in procs:
             p.join(timeout=5)
+        for p in procs:  # one that outlived SIGTERM (stuck in C code): killed, not left running
+            if p.is_alive():
+                p.kill()
+                p.join(timeout=5)
 
 
 def local(workers: int | None) -> "Serial | Pool":
