@@ -48,6 +48,7 @@ import time
 from dataclasses import dataclass, field
 
 from osdag.physics.geometry import rotation_matrix as _rot
+from osdag.physics.selfcollide import link_vertices
 
 #: radius (m) of the spheres along the arm's skeleton, and their spacing
 LINK_RADIUS = 0.06
@@ -180,17 +181,9 @@ class ArmBody:
         for i in self.chain:
             if i == self.hand or names[i] in fingers:
                 continue
-            vs = []
-            for sh in links[i].collision_shapes:
-                v = getattr(sh, "vertices", None)
-                if v is None:
-                    continue
-                pose = sh.get_local_pose()
-                v = np.asarray(v, dtype=float) * np.asarray(sh.scale, dtype=float)
-                vs.append(v @ _rot(pose.q).T + np.asarray(pose.p, dtype=float))
-            if not vs:
+            V = link_vertices(links[i])
+            if V is None:
                 continue
-            V = np.vstack(vs)
             mid = V.mean(axis=0)
             axis = np.linalg.svd(V - mid, full_matrices=False)[2][0]
             t = (V - mid) @ axis

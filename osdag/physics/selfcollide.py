@@ -56,6 +56,22 @@ def _directions(n: int):
     return np.column_stack([r * np.cos(a), r * np.sin(a), z])
 
 
+
+def link_vertices(link):
+    """Every vertex of `link`'s convex collision shapes, scaled and placed in the link's
+    own frame (one array), or None for a link with none."""
+    import numpy as np
+
+    vs = []
+    for sh in link.collision_shapes:
+        v = getattr(sh, "vertices", None)
+        if v is None:
+            continue
+        pose = sh.get_local_pose()
+        v = np.asarray(v, dtype=float) * np.asarray(sh.scale, dtype=float)
+        vs.append(v @ _rot(pose.q).T + np.asarray(pose.p, dtype=float))
+    return np.vstack(vs) if vs else None
+
 class _Hull:
     def __init__(self, index: int, verts, dirs):
         import numpy as np
@@ -79,16 +95,9 @@ class SelfModel:
         self._few = self.dirs[::FEW]
         hulls: dict[str, _Hull] = {}
         for i, ln in enumerate(articulation.links):
-            vs = []
-            for s in ln.collision_shapes:
-                v = getattr(s, "vertices", None)
-                if v is None:
-                    continue
-                pose = s.get_local_pose()
-                v = np.asarray(v, dtype=float) * np.asarray(s.scale, dtype=float)
-                vs.append(v @ _rot(pose.q).T + np.asarray(pose.p, dtype=float))
-            if vs:
-                hulls[ln.name] = _Hull(i, np.vstack(vs), self.dirs)
+            V = link_vertices(ln)
+            if V is not None:
+                hulls[ln.name] = _Hull(i, V, self.dirs)
 
         def pick(ends):
             return [h for n, h in hulls.items() if any(n.endswith(e) for e in ends)]
