@@ -401,7 +401,15 @@ def test_ctrl_c_after_a_crash_ends_the_fresh_pools_workers_too():
     pool.close()
     for p in procs:  # ended (terminated by close); a loaded machine may take a moment to reap them
         p.join(timeout=10)
-    assert not any(p.is_alive() for p in procs)
+
+    def running(pid: int) -> bool:  # by the kernel's word: is_alive() cannot tell a child that
+        try:  # another waiter of this test process has already reaped
+            with open(f"/proc/{pid}/stat") as f:
+                return f.read().rsplit(")", 1)[1].split()[0] not in ("Z", "X")
+        except FileNotFoundError:
+            return False
+
+    assert not any(running(p.pid) for p in procs)
     assert pool._inner is None and pool._ex is None
 
 
