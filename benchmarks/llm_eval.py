@@ -57,7 +57,7 @@ def load() -> str:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--split", default="test,reworded",
-                    help="dev, test, reworded, fresh, all (dev and test), or several joined by commas "
+                    help="dev, test, reworded, fresh, outside, all (dev and test), or several joined by commas "
                          "[default: test,reworded, side by side]")
     ap.add_argument("--arms", default=",".join(ALL))
     ap.add_argument("--category", default=None, help="comma-separated categories")

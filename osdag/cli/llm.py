@@ -220,7 +220,7 @@ def register(app: typer.Typer) -> None:
     @app.command("eval")
     def eval_cmd(
         bench: Optional[Path] = typer.Option(None, "--bench", help="Folder of benchmark case files [default: benchmarks/instructions of this checkout]."),
-        split: str = typer.Option("test", "--split", help="test (the held-out cases, the default), dev (the tuning cases), all (both), reworded (the test cases reworded by benchmarks/reword.py), fresh (held-out cases in other wording styles that nobody tuned on), or several joined by commas: test,reworded,fresh prints them side by side."),
+        split: str = typer.Option("test", "--split", help="test (the held-out cases, the default), dev (the tuning cases), all (both), reworded (the test cases reworded by benchmarks/reword.py), fresh (held-out cases in other wording styles that nobody tuned on), outside (held-out cases written as strangers write, round 3), or several joined by commas: test,reworded,fresh,outside prints them side by side."),
         planners: str = typer.Option(",".join(("model", "random", "first", "overlap")), "--planners", "-p",
                                      help="Comma-separated arms: model, reader, ask, ask-0shot, json, tasks, random, first, overlap."),
         category: Optional[str] = typer.Option(None, "--category", help="Only these categories (comma-separated)."),

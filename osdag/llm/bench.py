@@ -52,16 +52,19 @@ from pathlib import Path
 from osdag.errors import OsdagError, Problem
 from osdag.model import Goal, Plan, Scene
 
-SPLITS = ("dev", "test", "reworded", "fresh")
+SPLITS = ("dev", "test", "reworded", "fresh", "outside")
 #: the reworded split is generated (`python benchmarks/reword.py --seed 0`) into this
 #: folder of the benchmark; it is read only when that split is asked for
 GENERATED = "generated"
 #: the fresh split: held-out cases written after the reader's round of tuning, in other
 #: groups' wording styles, that nobody tunes on; read only when that split is asked for
 FRESH = "fresh"
+#: the outside split: held-out cases written in round 3 as strangers write (other voices,
+#: other groups' benchmark styles), that nobody tunes on; read only when asked for
+OUTSIDE = "outside"
 #: the splits kept in a folder of their own (each case names its category), not in the
 #: category files beside dev and test
-FOLDERS = {"reworded": GENERATED, "fresh": FRESH}
+FOLDERS = {"reworded": GENERATED, "fresh": FRESH, "outside": OUTSIDE}
 #: what a judge may expect: a plan (the goal, untouched, order, by) or a question
 EXPECTS = ("plan", "question")
 
@@ -107,8 +110,9 @@ def default_folder() -> Path:
 def load_cases(folder: Path, *, split: str | None = None, categories=None) -> list[Case]:
     """Every case under `folder` (`*.yaml`), in file and case order; `split`: only dev,
     only test (None: both), only `reworded` (the generated `folder/generated/*.yaml`,
-    each case keeping its original's category) or only `fresh` (`folder/fresh/*.yaml`,
-    the held-out cases nobody tuned on). Bad files raise `OsdagError` naming the
+    each case keeping its original's category), only `fresh` (`folder/fresh/*.yaml`,
+    the held-out cases nobody tuned on) or only `outside` (`folder/outside/*.yaml`, the
+    same, written in round 3). Bad files raise `OsdagError` naming the
     file, the case and why."""
     import yaml
 
@@ -210,15 +214,15 @@ def load_cases(folder: Path, *, split: str | None = None, categories=None) -> li
 
 
 def parse_splits(text: str) -> list[str]:
-    """The splits a `--split` value names: dev, test, reworded, fresh, all (dev and test),
-    or several joined by commas ("test,reworded,fresh"); ValueError saying why for anything
-    else."""
+    """The splits a `--split` value names: dev, test, reworded, fresh, outside, all (dev
+    and test), or several joined by commas ("test,reworded,fresh,outside"); ValueError
+    saying why for anything else."""
     out: list[str] = []
     for part in (x.strip() for x in str(text).split(",")):
         names = ["dev", "test"] if part == "all" else [part]
         for n in names:
             if n not in SPLITS:
-                raise ValueError(f"unknown split {part!r} (dev, test, reworded, fresh or all; several "
+                raise ValueError(f"unknown split {part!r} (dev, test, reworded, fresh, outside or all; several "
                                  "joined by commas)")
             if n not in out:
                 out.append(n)

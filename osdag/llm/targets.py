@@ -3,7 +3,7 @@ holds each arm and split to them.
 
 Per category and split, each arm's strict SR in % (a `*` marks a category under the
 80 % floor); per arm and split, the strict SR against the split's target (95 % on the
-held-out splits, test and fresh; 85 % on the reworded one; none on dev, the tuning
+held-out splits, test, fresh and outside; 85 % on the reworded one; none on dev, the tuning
 split), the categories under the floor, the wrong plans written (exit 0 with a plan that
 misses the instruction, empty plans included, any plan for a question case) as a count
 and as a share of the cases run, the empty plans written, the question cases asked about
@@ -18,7 +18,7 @@ from osdag.llm.evaluate import Trial, category_grid, split_rows
 
 #: issue 23's "done when", per split: the strict SR a held-out split must reach (dev is
 #: for tuning: no target), every category's floor, the most wrong plans written
-TARGETS = {"test": 0.95, "fresh": 0.95, "reworded": 0.85}
+TARGETS = {"test": 0.95, "fresh": 0.95, "outside": 0.95, "reworded": 0.85}
 CATEGORY_FLOOR = 0.80
 WRONG_MAX = 0.01
 
@@ -65,7 +65,7 @@ def done_when(trials: list[Trial]) -> str:
     lines.append("")
     h = (f"{'arm':<9} {'split':<9} {'n':>4} {'SR':>6} {'target':>6} {'wrong plans':>13} {'empty':>5} "
          f"{'questions right':>15} {'met':>4}  categories under {CATEGORY_FLOOR:.0%}")
-    lines += [f"targets: SR >= {TARGETS['test']:.0%} held out (test, fresh), >= {TARGETS['reworded']:.0%} "
+    lines += [f"targets: SR >= {TARGETS['test']:.0%} held out (test, fresh, outside), >= {TARGETS['reworded']:.0%} "
               f"reworded; every category >= {CATEGORY_FLOOR:.0%}; wrong plans <= {WRONG_MAX:.0%} of the "
               f"cases; no empty plan; every question case asked about its phrase", h, "-" * len(h)]
     for d in done_rows(trials):
