@@ -58,12 +58,13 @@ def test_the_benchmark_is_big_enough_and_split(cases):
     assert len(cases) >= 60 and len(cats) >= 10
     # issue 23: 110 cases in 6 categories written outside the reader's phrasing, 28 of them
     # requests whose right answer is a question (no goal: the judge names the phrase); round 2
-    # added 63 dev cases (58 in these six, 5 in three), 13 of them questions
+    # added 63 dev cases (58 in these six, 5 in three), 13 of them questions; round 3 added
+    # 45 dev cases in other constructions: reference 17, sequence 14, revise 14
     new = ("everyday", "revise", "sequence", "reference", "peer", "question")
-    assert [sum(c.category == k for c in cases) for k in new] == [29, 20, 20, 30, 28, 41]
+    assert [sum(c.category == k for c in cases) for k in new] == [29, 34, 34, 47, 28, 41]
     qs = [c for c in cases if c.expect == "question"]
     assert {c.category for c in qs} == {"question"} and all(c.phrases and not c.goal for c in qs)
-    assert (sum(c.split == "dev" for c in cases), sum(c.split == "test" for c in cases)) == (140, 140)
+    assert (sum(c.split == "dev" for c in cases), sum(c.split == "test" for c in cases)) == (185, 140)
     for cat in cats:
         splits = {c.split for c in cases if c.category == cat}
         assert splits == {"dev", "test"}, cat

@@ -284,3 +284,157 @@ cases:
         - {object: apple, in: box}
         - {object: banana, in: box}
       untouched: [cup]
+  # round 3 (h23dev): more dev cases, each a different construction — free relatives
+  # ("whichever"), state ("the drawer that is open"), reach ("that arm_a can reach"),
+  # a passive with its agent, pronouns across sentences, negated colour lists,
+  # a distributive "nearest to it", kind plurals ("both toys")
+  - id: reference-d17
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Whichever cube is closest to arm_b, put it in the red bowl.
+    judge:
+      goal:
+        - {object: yellow_cube, in: red_bowl}
+      untouched: [red_cube, blue_cube, green_cube]
+  - id: reference-d18
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: The thing right next to the banana goes in the box.
+    judge:
+      goal:
+        - {object: spoon, in: box}
+      untouched: [banana, red_cube]
+  - id: reference-d19
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Take the fruit from arm_a's side of the table and put it in the bowl.
+    judge:
+      goal:
+        - {object: apple, in: bowl}
+        - {object: pear, in: bowl}
+      untouched: [banana, cup, red_cube]
+  - id: reference-d20
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: There is a cube right beside the yellow bowl. Put that cube into the blue bowl.
+    judge:
+      goal:
+        - {object: green_cube, in: blue_bowl}
+      untouched: [red_cube, blue_cube, yellow_cube, purple_cube, orange_cube]
+  - id: reference-d21
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Both toys go in the basket.
+    judge:
+      goal:
+        - {object: teddy, in: basket}
+        - {object: toy_car, in: basket}
+      untouched: [red_cube, blue_cube, green_cube, apple, banana, cup, spoon]
+  - id: reference-d22
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: Put the blocks that are on arm_a's side onto the green tray.
+    judge:
+      goal:
+        - {object: red_block, in: green_tray}
+        - {object: blue_block, in: green_tray}
+      untouched: [green_block, yellow_block]
+  - id: reference-d23
+    split: dev
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Every cube that arm_a can reach goes into the purple bowl.
+    judge:
+      goal:
+        - {object: red_cube, in: purple_bowl}
+        - {object: blue_cube, in: purple_bowl}
+        - {object: purple_cube, in: purple_bowl}
+      untouched: [yellow_cube, green_cube, orange_cube]
+  - id: reference-d24
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: See the pear? Put it in the bowl. Then the apple goes in with it.
+    judge:
+      goal:
+        - {object: pear, in: bowl}
+        - {object: apple, in: bowl}
+      untouched: [cup, banana, red_cube]
+      order: [[pear, apple]]
+  - id: reference-d25
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the cube that isn't red, blue or green into the red bowl.
+    judge:
+      goal:
+        - {object: yellow_cube, in: red_bowl}
+      untouched: [red_cube, blue_cube, green_cube]
+  - id: reference-d26
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Pick up the purple cube and the cube nearest to it, and put both of them in the orange bowl.
+    judge:
+      goal:
+        - {object: purple_cube, in: orange_bowl}
+        - {object: blue_cube, in: orange_bowl}
+      untouched: [red_cube, green_cube, yellow_cube, orange_cube]
+  - id: reference-d27
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: 'The two cubes on arm_a''s side: the red one to the red bowl, the blue one to the basket.'
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: basket}
+      untouched: [green_cube]
+  - id: reference-d28
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: Move each block onto the tray nearest to it.
+    judge:
+      goal:
+        - {object: red_block, in: red_tray}
+        - {object: blue_block, in: blue_tray}
+        - {object: green_block, in: green_tray}
+        - {object: yellow_block, in: yellow_tray}
+  - id: reference-d29
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: The cup should be put in the bowl by arm_b.
+    judge:
+      goal:
+        - {object: cup, in: bowl}
+      untouched: [apple, pear, banana, red_cube]
+      by: {cup: arm_b}
+  - id: reference-d30
+    split: dev
+    scene: ../../examples/scenes/human-robot.yaml
+    instruction: You put the red cube in the green bowl, and the worker will do the yellow one, same bowl.
+    judge:
+      goal:
+        - {object: red_cube, in: green_bowl}
+        - {object: yellow_cube, in: green_bowl}
+      untouched: [blue_cube, green_cube]
+      by: {red_cube: arm_a, yellow_cube: worker}
+  - id: reference-d31
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Put the thing that's closest to the box into it.
+    judge:
+      goal:
+        - {object: cup, in: box}
+      untouched: [apple, banana]
+  - id: reference-d32
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: Put the cup in whichever drawer is open.
+    judge:
+      goal:
+        - {object: cup, in: bottom_drawer}
+      untouched: [plate, apple, spoon, red_cube]
+  - id: reference-d33
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: 'The closed drawer: put the apple in it.'
+    judge:
+      goal:
+        - {object: apple, in: top_drawer}
+      untouched: [cup, plate, spoon, red_cube]

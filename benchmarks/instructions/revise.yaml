@@ -169,3 +169,119 @@ cases:
         - {object: blue_cube, in: blue_bowl}
         - {object: green_cube, in: green_bowl}
       untouched: [yellow_cube]
+  # round 3 (h23dev): more dev cases, each a different way of taking something back —
+  # "on second thought, make it", "not X, Y", "or rather", "wait, not the pear",
+  # "forget the cup", "correction:", "change of plan", a whole command dropped
+  # ("never mind, leave it"), "only do the first part", a reason given with it
+  - id: revise-d13
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the blue cube in the green bowl. Hmm, on second thought, make it the yellow bowl.
+    judge:
+      goal:
+        - {object: blue_cube, in: yellow_bowl}
+      untouched: [red_cube, green_cube, yellow_cube]
+  - id: revise-d14
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put the spoon in the box, not the box, the basket.
+    judge:
+      goal:
+        - {object: spoon, in: basket}
+  - id: revise-d15
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Put the yellow cube in the green bowl, or rather in the purple one.
+    judge:
+      goal:
+        - {object: yellow_cube, in: purple_bowl}
+      untouched: [red_cube, blue_cube, green_cube, purple_cube, orange_cube]
+  - id: revise-d16
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Move the apple and the pear to the bowl. Wait, not the pear.
+    judge:
+      goal:
+        - {object: apple, in: bowl}
+      untouched: [pear, cup, banana, red_cube]
+  - id: revise-d17
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Put the banana in the box. Oh, and the cup too. No, forget the cup.
+    judge:
+      goal:
+        - {object: banana, in: box}
+      untouched: [cup, apple]
+  - id: revise-d18
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: 'Put the teddy bear in the basket. Correction: the toy car, not the teddy bear.'
+    judge:
+      goal:
+        - {object: toy_car, in: basket}
+      untouched: [teddy]
+  - id: revise-d19
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: 'Blue block on the red tray. Change of plan: put it on the green tray instead.'
+    judge:
+      goal:
+        - {object: blue_block, in: green_tray}
+      untouched: [red_block, green_block, yellow_block]
+  - id: revise-d20
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Put the cup in the drawer and leave it open. Actually, close it after all.
+    judge:
+      goal:
+        - {object: cup, in: drawer}
+        - {object: drawer, state: {open: false}}
+      untouched: [red_cube, apple, banana]
+  - id: revise-d21
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the cup on the plate; no, I want it in the box.
+    judge:
+      goal:
+        - {object: cup, in: box}
+      untouched: [apple, pear, banana, red_cube]
+  - id: revise-d22
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the red and the green cube in the blue bowl. Sorry, the red and the yellow cube.
+    judge:
+      goal:
+        - {object: red_cube, in: blue_bowl}
+        - {object: yellow_cube, in: blue_bowl}
+      untouched: [green_cube, blue_cube]
+  - id: revise-d23
+    split: dev
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Put the orange cube in the orange bowl. Never mind, leave it; put the purple cube in the purple bowl.
+    judge:
+      goal:
+        - {object: purple_cube, in: purple_bowl}
+      untouched: [orange_cube, red_cube, yellow_cube, blue_cube, green_cube]
+  - id: revise-d24
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put the apple in the red bowl, no wait, the blue bowl is closer, use that one.
+    judge:
+      goal:
+        - {object: apple, in: blue_bowl}
+  - id: revise-d25
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: Put the spoon into the top drawer. Hmm, the bottom one would be better.
+    judge:
+      goal:
+        - {object: spoon, in: bottom_drawer}
+      untouched: [cup, plate, apple, red_cube]
+  - id: revise-d26
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Put the purple cube in the orange bowl, then the orange cube in the purple bowl. Actually, only do the first part.
+    judge:
+      goal:
+        - {object: purple_cube, in: orange_bowl}
+      untouched: [orange_cube, red_cube, blue_cube, green_cube, yellow_cube]

@@ -206,3 +206,150 @@ cases:
         - {object: orange_cube, in: orange_bowl}
         - {object: purple_cube, in: purple_bowl}
       order: [[orange_cube, purple_cube]]
+  # round 3 (h23dev): more dev cases, each a different construction — "last" said
+  # first, "until", "only after", "before you close", ordinal lists, "after you
+  # put ...", first/last around a free middle, sentence-by-sentence ellipsis,
+  # "in the opposite order", "before either of them"
+  - id: sequence-d12
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: The banana goes in the box last; before that, the cup and the apple.
+    judge:
+      goal:
+        - {object: banana, in: box}
+        - {object: cup, in: box}
+        - {object: apple, in: box}
+      order: [[cup, banana], [apple, banana]]
+  - id: sequence-d13
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Start by putting the yellow cube in its bowl. When you're done with that, do the green cube.
+    judge:
+      goal:
+        - {object: yellow_cube, in: yellow_bowl}
+        - {object: green_cube, in: green_bowl}
+      untouched: [red_cube, blue_cube]
+      order: [[yellow_cube, green_cube]]
+  - id: sequence-d14
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Don't put the apple in the bowl until the pear is in there.
+    judge:
+      goal:
+        - {object: pear, in: bowl}
+        - {object: apple, in: bowl}
+      untouched: [cup, banana, red_cube]
+      order: [[pear, apple]]
+  - id: sequence-d15
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put the cup in the basket, but only after the apple is in it.
+    judge:
+      goal:
+        - {object: apple, in: basket}
+        - {object: cup, in: basket}
+      order: [[apple, cup]]
+  - id: sequence-d16
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Before you close the drawer, put the banana and the red cube in it.
+    judge:
+      goal:
+        - {object: banana, in: drawer}
+        - {object: red_cube, in: drawer}
+        - {object: drawer, state: {open: false}}
+      untouched: [cup, apple]
+  - id: sequence-d17
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: 'Put each block on the tray of its colour in this order: green, yellow, blue, red.'
+    judge:
+      goal:
+        - {object: green_block, in: green_tray}
+        - {object: yellow_block, in: yellow_tray}
+        - {object: blue_block, in: blue_tray}
+        - {object: red_block, in: red_tray}
+      order: [[green_block, yellow_block], [yellow_block, blue_block], [blue_block, red_block]]
+  - id: sequence-d18
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: First the blue cube into the blue bowl, second the red cube into the red bowl, third the green cube into the green bowl.
+    judge:
+      goal:
+        - {object: blue_cube, in: blue_bowl}
+        - {object: red_cube, in: red_bowl}
+        - {object: green_cube, in: green_bowl}
+      untouched: [yellow_cube, purple_cube, orange_cube]
+      order: [[blue_cube, red_cube], [red_cube, green_cube]]
+  - id: sequence-d19
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the banana on the plate after you put the cup in the box.
+    judge:
+      goal:
+        - {object: cup, in: box}
+        - {object: banana, in: plate}
+      untouched: [apple, pear, red_cube]
+      order: [[cup, banana]]
+  - id: sequence-d20
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: The spoon has to be in the cup before the cup goes in the box.
+    judge:
+      goal:
+        - {object: spoon, in: cup}
+        - {object: cup, in: box}
+      order: [[spoon, cup]]
+  - id: sequence-d21
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Every cube into its own bowl. Do the blue one first and the red one last; the other two whenever.
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: blue_bowl}
+        - {object: green_cube, in: green_bowl}
+        - {object: yellow_cube, in: yellow_bowl}
+      order: [[blue_cube, green_cube], [blue_cube, yellow_cube], [blue_cube, red_cube],
+              [green_cube, red_cube], [yellow_cube, red_cube]]
+  - id: sequence-d22
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the apple on the plate. Next, the pear. Lastly the cup, also on the plate.
+    judge:
+      goal:
+        - {object: apple, in: plate}
+        - {object: pear, in: plate}
+        - {object: cup, in: plate}
+      untouched: [banana, red_cube]
+      order: [[apple, pear], [pear, cup]]
+  - id: sequence-d23
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the cup in the box and the pear in the box, but in the opposite order.
+    judge:
+      goal:
+        - {object: cup, in: box}
+        - {object: pear, in: box}
+      untouched: [apple, banana, red_cube]
+      order: [[pear, cup]]
+  - id: sequence-d24
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Apple in the box, then banana in the box, but the cup has to go in before either of them.
+    judge:
+      goal:
+        - {object: apple, in: box}
+        - {object: banana, in: box}
+        - {object: cup, in: box}
+      order: [[cup, apple], [cup, banana], [apple, banana]]
+  - id: sequence-d25
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: Once the spoon is in the bottom drawer, the red cube can follow it.
+    judge:
+      goal:
+        - {object: spoon, in: bottom_drawer}
+        - {object: red_cube, in: bottom_drawer}
+      untouched: [cup, plate, apple]
+      order: [[spoon, red_cube]]
