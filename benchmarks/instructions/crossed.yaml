@@ -73,3 +73,38 @@ cases:
       goal:
         - {object: apple, in: plate}
         - {object: banana, in: bowl}
+  # round 3 (h23dev): more dev cases — "and vice versa", a terse list with "to",
+  # relative clauses for the colours ("the tray that's yellow"), "each ... into
+  # the other one's bowl"
+  - id: cross-d5
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: The yellow cube belongs in the green bowl and vice versa.
+    judge:
+      goal:
+        - {object: yellow_cube, in: green_bowl}
+        - {object: green_cube, in: yellow_bowl}
+  - id: cross-d6
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Red cube to the yellow bowl, yellow cube to the red bowl.
+    judge:
+      goal:
+        - {object: red_cube, in: yellow_bowl}
+        - {object: yellow_cube, in: red_bowl}
+  - id: cross-d7
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: Put the blue block on the tray that's yellow, and the yellow block on the tray that's blue.
+    judge:
+      goal:
+        - {object: blue_block, in: yellow_tray}
+        - {object: yellow_block, in: blue_tray}
+  - id: cross-d8
+    split: dev
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Put each of the purple and orange cubes into the other one's bowl.
+    judge:
+      goal:
+        - {object: purple_cube, in: orange_bowl}
+        - {object: orange_cube, in: purple_bowl}

@@ -73,3 +73,47 @@ cases:
         - {object: plate, in: bottom_drawer}
         - {object: top_drawer, state: {open: false}}
         - {object: bottom_drawer, state: {open: true}}
+  # round 3 (h23dev): more dev cases — a state change alone on one of two drawers,
+  # "leave it that way", "don't close it afterwards", a drawer by its state
+  # ("the drawer that's open ... the other one"), a question form with "then shut it"
+  - id: drawer-d5
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: Push the bottom drawer shut, please.
+    judge:
+      goal:
+        - {object: bottom_drawer, state: {open: false}}
+  - id: drawer-d6
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Open the drawer, put the pear inside and leave it that way.
+    judge:
+      goal:
+        - {object: pear, in: drawer}
+        - {object: drawer, state: {open: true}}
+  - id: drawer-d7
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: Put the apple in the top drawer but don't close it afterwards.
+    judge:
+      goal:
+        - {object: apple, in: top_drawer}
+        - {object: top_drawer, state: {open: true}}
+  - id: drawer-d8
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: Shut the drawer that's open, then open the other one.
+    judge:
+      goal:
+        - {object: bottom_drawer, state: {open: false}}
+        - {object: top_drawer, state: {open: true}}
+  - id: drawer-d9
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Could you get the red cube and the apple into the drawer, then shut it?
+    judge:
+      goal:
+        - {object: red_cube, in: drawer}
+        - {object: apple, in: drawer}
+        - {object: drawer, state: {open: false}}
+      untouched: [cup, banana]

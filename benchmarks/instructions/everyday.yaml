@@ -264,3 +264,67 @@ cases:
     judge:
       goal:
         - {object: apple, in: plate}
+  # round 3 (h23dev): more dev cases in other registers — a request to "someone",
+  # a need stated first, non-native word order ("cube of yellow colour"), arrow
+  # shorthand, a complaint that names the right place, a long chatty conditional,
+  # "would ya", a phrasal verb ("tuck ... away")
+  - id: everyday-d17
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Can someone get the banana into the basket? Cheers.
+    judge:
+      goal:
+        - {object: banana, in: basket}
+  - id: everyday-d18
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: I need the cup off the table, stick it in the drawer for me.
+    judge:
+      goal:
+        - {object: cup, in: drawer}
+      untouched: [apple, pear, banana, red_cube]
+  - id: everyday-d19
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Please you put cube of yellow colour inside the bowl of green colour.
+    judge:
+      goal:
+        - {object: yellow_cube, in: green_bowl}
+      untouched: [red_cube, blue_cube, green_cube]
+  - id: everyday-d20
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: yellow blk -> blue tray
+    judge:
+      goal:
+        - {object: yellow_block, in: blue_tray}
+      untouched: [red_block, blue_block, green_block]
+  - id: everyday-d21
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: The apple's in the wrong place, it belongs in the blue bowl.
+    judge:
+      goal:
+        - {object: apple, in: blue_bowl}
+  - id: everyday-d22
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Hi! So, I'm tidying up, and if you could grab the apple and drop it in the box that'd be great, thanks a lot.
+    judge:
+      goal:
+        - {object: apple, in: box}
+      untouched: [cup, banana]
+  - id: everyday-d23
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Get the red cube into the box, would ya
+    judge:
+      goal:
+        - {object: red_cube, in: box}
+  - id: everyday-d24
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: Tuck the spoon away in the bottom drawer.
+    judge:
+      goal:
+        - {object: spoon, in: bottom_drawer}

@@ -92,3 +92,75 @@ cases:
         - {object: apple, in: box}
         - {object: pear, in: box}
       untouched: [banana]
+  # round 3 (h23dev): more dev cases, other exception constructions — "all but",
+  # "except for the one on arm_b's side", a fronted "apart from", "other than"
+  # after the verb phrase, "not the banana though", a negated imperative first
+  # ("Don't touch ...; everything else ..."), "leave ... alone and put the rest"
+  - id: except-d5
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: All but the blue cube go in their matching bowls.
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: green_cube, in: green_bowl}
+        - {object: yellow_cube, in: yellow_bowl}
+      untouched: [blue_cube]
+  - id: except-d6
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put the cubes into the box, except for the one on arm_b's side.
+    judge:
+      goal:
+        - {object: red_cube, in: box}
+        - {object: blue_cube, in: box}
+      untouched: [green_cube]
+  - id: except-d7
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Apart from the cup, everything goes in the box.
+    judge:
+      goal:
+        - {object: apple, in: box}
+        - {object: banana, in: box}
+      untouched: [cup]
+  - id: except-d8
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Sort every cube into its bowl, other than the purple and orange ones.
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: blue_bowl}
+        - {object: green_cube, in: green_bowl}
+        - {object: yellow_cube, in: yellow_bowl}
+      untouched: [purple_cube, orange_cube]
+  - id: except-d9
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put the fruit in the basket, not the banana though.
+    judge:
+      goal:
+        - {object: apple, in: basket}
+      untouched: [banana]
+  - id: except-d10
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Don't touch the cup; everything else goes into the drawer, and close it afterwards.
+    judge:
+      goal:
+        - {object: red_cube, in: drawer}
+        - {object: apple, in: drawer}
+        - {object: banana, in: drawer}
+        - {object: drawer, state: {open: false}}
+      untouched: [cup]
+  - id: except-d11
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: Leave the red block alone and put the rest on the yellow tray.
+    judge:
+      goal:
+        - {object: blue_block, in: yellow_tray}
+        - {object: green_block, in: yellow_tray}
+        - {object: yellow_block, in: yellow_tray}
+      untouched: [red_block]

@@ -83,3 +83,53 @@ cases:
         - {object: red_cube, in: plate}
         - {object: plate, in: box}
       order: [[red_cube, plate]]
+  # round 3 (h23dev): more dev cases — a relative "which then goes", "load ... and
+  # carry the plate over", "after putting" (a gerund), a passive "gets closed",
+  # two sentences with "Now"
+  - id: nested-d5
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: The spoon goes into the cup, which then goes into the box.
+    judge:
+      goal:
+        - {object: spoon, in: cup}
+        - {object: cup, in: box}
+      order: [[spoon, cup]]
+  - id: nested-d6
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Load the banana onto the plate and carry the plate over to the box.
+    judge:
+      goal:
+        - {object: banana, in: plate}
+        - {object: plate, in: box}
+      order: [[banana, plate]]
+  - id: nested-d7
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the cup in the box after putting the apple in the cup.
+    judge:
+      goal:
+        - {object: apple, in: cup}
+        - {object: cup, in: box}
+      order: [[apple, cup]]
+  - id: nested-d8
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: The apple goes into the cup first; the cup then goes into the drawer, and the drawer gets closed.
+    judge:
+      goal:
+        - {object: apple, in: cup}
+        - {object: cup, in: drawer}
+        - {object: drawer, state: {open: false}}
+      untouched: [red_cube, banana]
+      order: [[apple, cup]]
+  - id: nested-d9
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Drop the spoon in the cup. Now put the cup into the red bowl.
+    judge:
+      goal:
+        - {object: spoon, in: cup}
+        - {object: cup, in: red_bowl}
+      order: [[spoon, cup]]

@@ -87,3 +87,61 @@ cases:
         - {object: green_cube, in: green_bowl}
         - {object: purple_cube, in: purple_bowl}
         - {object: orange_cube, in: orange_bowl}
+  # round 3 (h23dev): more dev cases on the paper's scenes in other words — a
+  # hand-over said as "pass them across", "clear the table into", the person and
+  # the robot sharing, a count, who does what ("with arm_c handling ...")
+  - id: paper-d4
+    split: dev
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Get every cube into the bowl that matches it; pass them across when the other arm has to finish.
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: yellow_cube, in: yellow_bowl}
+        - {object: blue_cube, in: blue_bowl}
+        - {object: green_cube, in: green_bowl}
+        - {object: purple_cube, in: purple_bowl}
+        - {object: orange_cube, in: orange_bowl}
+  - id: paper-d5
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Everything lying on the table goes away in the drawer, and then that drawer gets closed.
+    judge:
+      goal:
+        - {object: red_cube, in: drawer}
+        - {object: cup, in: drawer}
+        - {object: apple, in: drawer}
+        - {object: banana, in: drawer}
+        - {object: drawer, state: {open: false}}
+  - id: paper-d6
+    split: dev
+    scene: ../../examples/scenes/human-robot.yaml
+    instruction: 'The person and the robot share the sorting: each cube to its own colour of bowl.'
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: blue_bowl}
+        - {object: green_cube, in: green_bowl}
+        - {object: yellow_cube, in: yellow_bowl}
+  - id: paper-d7
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Put all three things in the box.
+    judge:
+      goal:
+        - {object: apple, in: box}
+        - {object: cup, in: box}
+        - {object: banana, in: box}
+  - id: paper-d8
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Every cube to its bowl, with arm_c handling the purple and orange ones.
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: blue_bowl}
+        - {object: green_cube, in: green_bowl}
+        - {object: yellow_cube, in: yellow_bowl}
+        - {object: purple_cube, in: purple_bowl}
+        - {object: orange_cube, in: orange_bowl}
+      by: {purple_cube: arm_c, orange_cube: arm_c}

@@ -99,3 +99,46 @@ cases:
         - {object: banana, in: box}
         - {object: cup, in: box}
       order: [[apple, banana], [banana, cup]]
+  # round 3 (h23dev): more dev cases — a question form with "whose colour it
+  # shares", "fill the box with everything", "give every cube a home", "get ...
+  # off the table and into"
+  - id: para-d5
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Could you tidy the cubes away, each into the bowl whose colour it shares?
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: blue_bowl}
+        - {object: green_cube, in: green_bowl}
+        - {object: yellow_cube, in: yellow_bowl}
+  - id: para-d6
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Fill the box with everything on the table.
+    judge:
+      goal:
+        - {object: apple, in: box}
+        - {object: cup, in: box}
+        - {object: banana, in: box}
+  - id: para-d7
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Give every cube a home in the bowl of the same colour.
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: blue_bowl}
+        - {object: green_cube, in: green_bowl}
+        - {object: yellow_cube, in: yellow_bowl}
+        - {object: purple_cube, in: purple_bowl}
+        - {object: orange_cube, in: orange_bowl}
+  - id: para-d8
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Get the cubes off the table and into the basket.
+    judge:
+      goal:
+        - {object: red_cube, in: basket}
+        - {object: blue_cube, in: basket}
+        - {object: green_cube, in: basket}

@@ -254,3 +254,60 @@ cases:
         - {object: blue_cube, in: blue_bowl}
         - {object: green_cube, in: green_bowl}
         - {object: yellow_cube, in: yellow_bowl}
+  # round 3 (h23dev): more dev cases in other groups' styles, other constructions —
+  # pick-and-place with two verbs, SayCan "put ... away ... for me", a side phrase
+  # with "stack ... onto", a superlative ("furthest from arm_a"), Ravens "pack",
+  # GenSim "the bowl with the same color", SayCan "bring ... over to" (a hand-over)
+  - id: peer-d14
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: pick the green block and place it in the yellow bowl.
+    judge:
+      goal:
+        - {object: green_cube, in: yellow_bowl}
+  - id: peer-d15
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Could you put the apple away in the basket for me?
+    judge:
+      goal:
+        - {object: apple, in: basket}
+  - id: peer-d16
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: stack the blocks on arm_b's side onto the red tray
+    judge:
+      goal:
+        - {object: green_block, in: red_tray}
+        - {object: yellow_block, in: red_tray}
+      untouched: [red_block, blue_block]
+  - id: peer-d17
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: put the cube that is furthest from arm_a into the blue bowl
+    judge:
+      goal:
+        - {object: green_cube, in: blue_bowl}
+      untouched: [red_cube, blue_cube]
+  - id: peer-d18
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: pack the pear and the cup into the box
+    judge:
+      goal:
+        - {object: pear, in: box}
+        - {object: cup, in: box}
+  - id: peer-d19
+    split: dev
+    scene: ../../examples/scenes/task5.yaml
+    instruction: place the purple block in the bowl with the same color
+    judge:
+      goal:
+        - {object: purple_cube, in: purple_bowl}
+  - id: peer-d20
+    split: dev
+    scene: scenes/handoff2.yaml
+    instruction: Can you bring the banana over to the basket?
+    judge:
+      goal:
+        - {object: banana, in: basket}

@@ -214,3 +214,53 @@ cases:
     scene: scenes/desk.yaml
     instruction: "Pleas put the fruit in the bowl."
     judge: {expect: question, phrase: bowl}
+  # round 3 (h23dev): more dev cases whose right answer is a question naming the
+  # phrase — a place the scene lacks (a box in task2, a middle drawer), one of two
+  # bowls, "both cubes" where there is one, a count ("three of the cubes"), a robot
+  # that cannot reach ("arm_a" in chain3), "the red one" among four red things, a
+  # colour that is not there, a viewpoint word ("to the left of")
+  - id: question-d21
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Put the red cube in the box.
+    judge: {expect: question, phrase: box}
+  - id: question-d22
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put the green cube in the bowl.
+    judge: {expect: question, phrase: bowl}
+  - id: question-d23
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put both cubes on the plate.
+    judge: {expect: question, phrase: cubes}
+  - id: question-d24
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put three of the cubes in the blue bowl.
+    judge: {expect: question, phrase: three}
+  - id: question-d25
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: Put the cup in the middle drawer.
+    judge: {expect: question, phrase: middle}
+  - id: question-d26
+    split: dev
+    scene: scenes/chain3.yaml
+    instruction: Have arm_a put the yellow cube in the basket.
+    judge: {expect: question, phrase: arm_a}
+  - id: question-d27
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put the red one in the box.
+    judge: {expect: question, phrase: red one}
+  - id: question-d28
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: Put the purple block on the red tray.
+    judge: {expect: question, phrase: purple}
+  - id: question-d29
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Put the cube to the left of the red bowl into it.
+    judge: {expect: question, phrase: left}
