@@ -61,14 +61,15 @@ def test_the_benchmark_is_big_enough_and_split(cases):
     # added 63 dev cases (58 in these six, 5 in three), 13 of them questions; round 3 added
     # 45 dev cases in other constructions: reference 17, sequence 14, revise 14, then 54 more:
     # everyday 8, peer 7, exception 7, drawer 5, nested 5, paper 5, crossed 4, paraphrase 4,
-    # question 9
+    # question 9, then 34 more: reference 8, sequence 7, revise 7, everyday 6, handoff, subset and
+    # three 2 each
     new = ("everyday", "revise", "sequence", "reference", "peer", "question")
-    assert [sum(c.category == k for c in cases) for k in new] == [37, 34, 34, 47, 35, 50]
-    widened = ("exception", "drawer", "nested", "paper", "crossed", "paraphrase")
-    assert [sum(c.category == k and c.split == "dev" for c in cases) for k in widened] == [11, 9, 9, 8, 8, 8]
+    assert [sum(c.category == k for c in cases) for k in new] == [43, 41, 41, 55, 35, 50]
+    widened = ("exception", "drawer", "nested", "paper", "crossed", "paraphrase", "handoff", "subset", "three")
+    assert [sum(c.category == k and c.split == "dev" for c in cases) for k in widened] == [11, 9, 9, 8, 8, 8, 6, 6, 11]
     qs = [c for c in cases if c.expect == "question"]
     assert {c.category for c in qs} == {"question"} and all(c.phrases and not c.goal for c in qs)
-    assert (sum(c.split == "dev" for c in cases), sum(c.split == "test" for c in cases)) == (239, 140)
+    assert (sum(c.split == "dev" for c in cases), sum(c.split == "test" for c in cases)) == (273, 140)
     for cat in cats:
         splits = {c.split for c in cases if c.category == cat}
         assert splits == {"dev", "test"}, cat

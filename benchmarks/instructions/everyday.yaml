@@ -328,3 +328,51 @@ cases:
     judge:
       goal:
         - {object: spoon, in: bottom_drawer}
+  # round 3 (h23dev), batch 3: no articles ("put apple in drawer pls"), a hedge
+  # ("if that's ok"), a reason after the request, "Box everything up", a verbless
+  # list with "quick as you can", a formal register ("Kindly ... atop")
+  - id: everyday-d25
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: put apple in drawer pls
+    judge:
+      goal:
+        - {object: apple, in: drawer}
+  - id: everyday-d26
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: The banana should go on the plate, if that's ok.
+    judge:
+      goal:
+        - {object: banana, in: plate}
+  - id: everyday-d27
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Could you please move the toy car into the box? It's in the way.
+    judge:
+      goal:
+        - {object: toy_car, in: box}
+  - id: everyday-d28
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Box everything up.
+    judge:
+      goal:
+        - {object: apple, in: box}
+        - {object: cup, in: box}
+        - {object: banana, in: box}
+  - id: everyday-d29
+    split: dev
+    scene: scenes/handoff2.yaml
+    instruction: Banana on the plate, apple in the box, quick as you can.
+    judge:
+      goal:
+        - {object: banana, in: plate}
+        - {object: apple, in: box}
+  - id: everyday-d30
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: Kindly place the red block atop the blue tray.
+    judge:
+      goal:
+        - {object: red_block, in: blue_tray}

@@ -69,3 +69,19 @@ cases:
     judge:
       goal:
         - {object: yellow_cube, in: yellow_bowl}
+  # round 3 (h23dev): a hand-over asked for in other words — "needs to end up in",
+  # a question with "Hand it across if you must"
+  - id: handoff-d5
+    split: dev
+    scene: scenes/handoff2.yaml
+    instruction: The banana needs to end up in the basket.
+    judge:
+      goal:
+        - {object: banana, in: basket}
+  - id: handoff-d6
+    split: dev
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Could the yellow cube go in the yellow bowl? Hand it across if you must.
+    judge:
+      goal:
+        - {object: yellow_cube, in: yellow_bowl}

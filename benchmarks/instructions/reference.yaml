@@ -438,3 +438,76 @@ cases:
       goal:
         - {object: apple, in: top_drawer}
       untouched: [cup, plate, spoon, red_cube]
+  # round 3 (h23dev), batch 3: colour as the class with an exception, "the two
+  # cubes closest to arm_c each into the bowl right next to it", a plural pronoun
+  # across sentences, a vocative agent at the end, "the block nearest the ... tray
+  # on it", "nobody but arm_c can reach", "the former ... the latter", "the same place"
+  - id: reference-d34
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put every red thing except the bowl into the box.
+    judge:
+      goal:
+        - {object: red_cube, in: box}
+        - {object: apple, in: box}
+        - {object: toy_car, in: box}
+      untouched: [red_bowl]
+  - id: reference-d35
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Put the two cubes closest to arm_c each into the bowl right next to it.
+    judge:
+      goal:
+        - {object: purple_cube, in: orange_bowl}
+        - {object: orange_cube, in: purple_bowl}
+      untouched: [red_cube, blue_cube, green_cube, yellow_cube]
+  - id: reference-d36
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Take the red and blue cubes. Put them both in the green bowl.
+    judge:
+      goal:
+        - {object: red_cube, in: green_bowl}
+        - {object: blue_cube, in: green_bowl}
+      untouched: [green_cube, yellow_cube]
+  - id: reference-d37
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the cup on the plate yourself, arm_a.
+    judge:
+      goal:
+        - {object: cup, in: plate}
+      by: {cup: arm_a}
+  - id: reference-d38
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: Put the block nearest the yellow tray on it, and the block nearest the red tray on that one.
+    judge:
+      goal:
+        - {object: yellow_block, in: yellow_tray}
+        - {object: red_block, in: red_tray}
+      untouched: [blue_block, green_block]
+  - id: reference-d39
+    split: dev
+    scene: scenes/chain3.yaml
+    instruction: The cube nobody but arm_c can reach goes in the basket.
+    judge:
+      goal:
+        - {object: yellow_cube, in: basket}
+      untouched: [red_cube, blue_cube, green_cube]
+  - id: reference-d40
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Take the pear and the apple; put the former in the bowl and the latter on the plate.
+    judge:
+      goal:
+        - {object: pear, in: bowl}
+        - {object: apple, in: plate}
+  - id: reference-d41
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put the banana in the box and the spoon in the same place.
+    judge:
+      goal:
+        - {object: banana, in: box}
+        - {object: spoon, in: box}

@@ -285,3 +285,62 @@ cases:
       goal:
         - {object: purple_cube, in: orange_bowl}
       untouched: [orange_cube, red_cube, blue_cube, green_cube, yellow_cube]
+  # round 3 (h23dev), batch 3: "ugh, no, the pear" then restated, a rhetorical
+  # question inside a correction, "actually, just the banana", an addition ("put
+  # the cup in as well"), "I got the colour wrong: ...", "Scratch the second part",
+  # a contrastive "not on the green one"
+  - id: revise-d27
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the apple in the box... ugh, no, the pear. The pear goes in the box.
+    judge:
+      goal:
+        - {object: pear, in: box}
+      untouched: [apple]
+  - id: revise-d28
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the yellow cube in the blue bowl. Wait, the blue bowl? No, the green one.
+    judge:
+      goal:
+        - {object: yellow_cube, in: green_bowl}
+  - id: revise-d29
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Move the spoon and the banana to the red bowl; actually, just the banana.
+    judge:
+      goal:
+        - {object: banana, in: red_bowl}
+      untouched: [spoon]
+  - id: revise-d30
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Put the apple in the drawer. Oh, put the cup in as well. And then close it.
+    judge:
+      goal:
+        - {object: apple, in: drawer}
+        - {object: cup, in: drawer}
+        - {object: drawer, state: {open: false}}
+      untouched: [red_cube, banana]
+  - id: revise-d31
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: 'Green cube into the green bowl. Ah, I got the colour wrong: the yellow bowl.'
+    judge:
+      goal:
+        - {object: green_cube, in: yellow_bowl}
+  - id: revise-d32
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the banana on the plate and the cup in the box. Scratch the second part.
+    judge:
+      goal:
+        - {object: banana, in: plate}
+      untouched: [cup]
+  - id: revise-d33
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: Put the green block on the yellow tray, not on the green one.
+    judge:
+      goal:
+        - {object: green_block, in: yellow_tray}

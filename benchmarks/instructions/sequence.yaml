@@ -353,3 +353,72 @@ cases:
         - {object: red_cube, in: bottom_drawer}
       untouched: [cup, plate, apple]
       order: [[spoon, red_cube]]
+  # round 3 (h23dev), batch 3: "When that's finished, the banana ... at the very
+  # end", "The moment ...", a perfect participle ("having first put"), "must not ...
+  # before", "in that order" after a pair, two "after" clauses chained, "only then"
+  - id: sequence-d26
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Put the apple in the box. When that's finished, the banana. The cup goes in at the very end.
+    judge:
+      goal:
+        - {object: apple, in: box}
+        - {object: banana, in: box}
+        - {object: cup, in: box}
+      order: [[apple, banana], [banana, cup]]
+  - id: sequence-d27
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: The moment the cup is in the box, put the pear in the bowl.
+    judge:
+      goal:
+        - {object: cup, in: box}
+        - {object: pear, in: bowl}
+      order: [[cup, pear]]
+  - id: sequence-d28
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put the teddy in the basket, having first put the toy car there.
+    judge:
+      goal:
+        - {object: toy_car, in: basket}
+        - {object: teddy, in: basket}
+      order: [[toy_car, teddy]]
+  - id: sequence-d29
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: The green cube must not go into its bowl before the yellow cube is in its own.
+    judge:
+      goal:
+        - {object: yellow_cube, in: yellow_bowl}
+        - {object: green_cube, in: green_bowl}
+      untouched: [red_cube, blue_cube]
+      order: [[yellow_cube, green_cube]]
+  - id: sequence-d30
+    split: dev
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Do the purple cube, then the red one, into their bowls, in that order.
+    judge:
+      goal:
+        - {object: purple_cube, in: purple_bowl}
+        - {object: red_cube, in: red_bowl}
+      order: [[purple_cube, red_cube]]
+  - id: sequence-d31
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: Red block on the red tray after the green block is on the green tray, and the blue block on the blue tray after that.
+    judge:
+      goal:
+        - {object: green_block, in: green_tray}
+        - {object: red_block, in: red_tray}
+        - {object: blue_block, in: blue_tray}
+      untouched: [yellow_block]
+      order: [[green_block, red_block], [red_block, blue_block]]
+  - id: sequence-d32
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: First open the top drawer, and only then put the cup in it.
+    judge:
+      goal:
+        - {object: cup, in: top_drawer}
+        - {object: top_drawer, state: {open: true}}

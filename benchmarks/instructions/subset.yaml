@@ -71,3 +71,21 @@ cases:
       goal:
         - {object: apple, in: drawer}
         - {object: banana, in: drawer}
+  # round 3 (h23dev): "Just sort the two cubes arm_c can reach", "Only ...;
+  # nothing else moves"
+  - id: subset-d5
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Just sort the two cubes arm_c can reach.
+    judge:
+      goal:
+        - {object: purple_cube, in: purple_bowl}
+        - {object: orange_cube, in: orange_bowl}
+      untouched: [red_cube, blue_cube, green_cube, yellow_cube]
+  - id: subset-d6
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Only the blue cube goes in the basket; nothing else moves.
+    judge:
+      goal:
+        - {object: blue_cube, in: basket}

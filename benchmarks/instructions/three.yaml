@@ -120,3 +120,20 @@ cases:
       goal:
         - {object: green_cube, in: orange_bowl}
         - {object: orange_cube, in: green_bowl}
+  # round 3 (h23dev): an agent by vocative + "yourself", "let arm_c do it"
+  - id: three-d10
+    split: dev
+    scene: scenes/chain3.yaml
+    instruction: arm_b, put the green cube in the box yourself.
+    judge:
+      goal:
+        - {object: green_cube, in: box}
+      by: {green_cube: arm_b}
+  - id: three-d11
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: The purple cube goes to the purple bowl; let arm_c do it.
+    judge:
+      goal:
+        - {object: purple_cube, in: purple_bowl}
+      by: {purple_cube: arm_c}
