@@ -12,7 +12,7 @@ from typer.testing import CliRunner
 from osdag.cli.app import app
 from osdag.llm.ask import OverlapChooser, load_pool
 from osdag.llm.backends import Backend
-from osdag.llm.bench import default_folder, judge, load_cases, reference_steps, sse
+from osdag.llm.bench import compile_reference, default_folder, judge, load_cases, reference_steps, sse
 from osdag.llm.compile import compile_goal, compile_moves
 from osdag.llm.evaluate import check_quality, evaluate, rows
 from osdag.model import Plan, Task
@@ -84,6 +84,36 @@ def test_the_benchmark_is_big_enough_and_split(cases):
 
 def test_every_judge_is_reachable(cases):
     assert_reachable(cases)
+
+
+def order_and_agent_problems(c) -> list:
+    """Why a plan case's order or `by` cannot be kept: the plan compiled from its goal with
+    its order (each move after the ones the order puts before it) must keep goal, untouched
+    and order, and each `by` agent must reach the place it puts its object in."""
+    comp = compile_reference(c)
+    if comp.problems:
+        return list(comp.problems)
+    v = judge(Plan(c.id, c.scene, tuple(comp.tasks)), c)
+    out = [] if v.goal_met and v.untouched_kept and v.order_kept else list(v.problems)
+    where = {o.id: o.position for o in c.scene.objects}
+    robots = {r.id: r for r in c.scene.robots}
+    dest = {g.object: g.inside for g in c.goal if g.inside}
+    return out + [f"{a} cannot reach {dest[o]}" for o, a in c.by if not robots[a].reaches(where[dest[o]])]
+
+
+def test_every_order_and_agent_of_a_judge_can_be_kept(cases):
+    from dataclasses import replace
+
+    plans = [c for c in cases if c.expect == "plan"]
+    assert sum(bool(c.order) for c in plans) >= 40 and sum(bool(c.by) for c in plans) >= 10
+    assert {c.id: order_and_agent_problems(c) for c in plans if order_and_agent_problems(c)} == {}
+    # and it finds what it looks for: in handoff2 arm_a does not reach the basket (an
+    # 0.85 m arm, the basket 1.09 m from its base); order-d1's cup, apple, banana with
+    # "banana before cup" added is a cycle, which no plan keeps
+    c = case(cases, "handoff-d1")  # the apple into the basket
+    assert order_and_agent_problems(replace(c, by=(("apple", "arm_a"),))) == ["arm_a cannot reach basket"]
+    c = case(cases, "order-d1")  # cup, apple, banana into the box
+    assert order_and_agent_problems(replace(c, order=c.order + (("banana", "cup"),)))
 
 
 def test_the_judge_is_strict(cases):

@@ -245,22 +245,28 @@ def _unit_steps(plan: Plan) -> float | None:
     return s.makespan if not s.blocked else None
 
 
-def reference_steps(case: Case) -> float | None:
-    """Steps of the plan compiled from the judge's goal and order (None for a case
-    whose right answer is a question)."""
+def compile_reference(case: Case):
+    """The judge's goal compiled with its order (each move after the moves the order puts
+    before it): the compiler's result, its `problems` empty when it compiles."""
     from osdag.llm.compile import compile_meaning
 
     from osdag.llm.meaning import Meaning, Move, from_goal
 
-    if case.expect == "question":
-        return None
     m = from_goal(case.scene)
     before: dict[str, list[str]] = {}
     for a, b in case.order:
         before.setdefault(b, []).append(a)
     m = Meaning(tuple(Move(x.object, x.destination, tuple(before.get(x.object, ()))) for x in m.moves),
                 (), m.states)
-    c = compile_meaning(m, case.scene)
+    return compile_meaning(m, case.scene)
+
+
+def reference_steps(case: Case) -> float | None:
+    """Steps of the plan compiled from the judge's goal and order (None for a case
+    whose right answer is a question)."""
+    if case.expect == "question":
+        return None
+    c = compile_reference(case)
     if c.problems:
         raise OsdagError(Problem(str(case.source), f"case {case.id}: its goal cannot be compiled: "
                                  + "; ".join(c.problems)))
