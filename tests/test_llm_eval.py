@@ -12,7 +12,7 @@ from typer.testing import CliRunner
 from osdag.cli.app import app
 from osdag.llm.ask import OverlapChooser, load_pool
 from osdag.llm.backends import Backend
-from osdag.llm.bench import default_folder, judge, load_cases, reference_steps, sse
+from osdag.llm.bench import compile_reference, default_folder, judge, load_cases, reference_steps, sse
 from osdag.llm.compile import compile_goal, compile_moves
 from osdag.llm.evaluate import check_quality, evaluate, rows
 from osdag.model import Plan, Task
@@ -58,12 +58,18 @@ def test_the_benchmark_is_big_enough_and_split(cases):
     assert len(cases) >= 60 and len(cats) >= 10
     # issue 23: 110 cases in 6 categories written outside the reader's phrasing, 28 of them
     # requests whose right answer is a question (no goal: the judge names the phrase); round 2
-    # added 63 dev cases (58 in these six, 5 in three), 13 of them questions
+    # added 63 dev cases (58 in these six, 5 in three), 13 of them questions; round 3 added
+    # 45 dev cases in other constructions: reference 17, sequence 14, revise 14, then 54 more:
+    # everyday 8, peer 7, exception 7, drawer 5, nested 5, paper 5, crossed 4, paraphrase 4,
+    # question 9, then 34 more: reference 8, sequence 7, revise 7, everyday 6, handoff, subset and
+    # three 2 each
     new = ("everyday", "revise", "sequence", "reference", "peer", "question")
-    assert [sum(c.category == k for c in cases) for k in new] == [29, 20, 20, 30, 28, 41]
+    assert [sum(c.category == k for c in cases) for k in new] == [43, 41, 41, 55, 35, 50]
+    widened = ("exception", "drawer", "nested", "paper", "crossed", "paraphrase", "handoff", "subset", "three")
+    assert [sum(c.category == k and c.split == "dev" for c in cases) for k in widened] == [11, 9, 9, 8, 8, 8, 6, 6, 11]
     qs = [c for c in cases if c.expect == "question"]
     assert {c.category for c in qs} == {"question"} and all(c.phrases and not c.goal for c in qs)
-    assert (sum(c.split == "dev" for c in cases), sum(c.split == "test" for c in cases)) == (140, 140)
+    assert (sum(c.split == "dev" for c in cases), sum(c.split == "test" for c in cases)) == (273, 140)
     for cat in cats:
         splits = {c.split for c in cases if c.category == cat}
         assert splits == {"dev", "test"}, cat
@@ -78,6 +84,36 @@ def test_the_benchmark_is_big_enough_and_split(cases):
 
 def test_every_judge_is_reachable(cases):
     assert_reachable(cases)
+
+
+def order_and_agent_problems(c) -> list:
+    """Why a plan case's order or `by` cannot be kept: the plan compiled from its goal with
+    its order (each move after the ones the order puts before it) must keep goal, untouched
+    and order, and each `by` agent must reach the place it puts its object in."""
+    comp = compile_reference(c)
+    if comp.problems:
+        return list(comp.problems)
+    v = judge(Plan(c.id, c.scene, tuple(comp.tasks)), c)
+    out = [] if v.goal_met and v.untouched_kept and v.order_kept else list(v.problems)
+    where = {o.id: o.position for o in c.scene.objects}
+    robots = {r.id: r for r in c.scene.robots}
+    dest = {g.object: g.inside for g in c.goal if g.inside}
+    return out + [f"{a} cannot reach {dest[o]}" for o, a in c.by if not robots[a].reaches(where[dest[o]])]
+
+
+def test_every_order_and_agent_of_a_judge_can_be_kept(cases):
+    from dataclasses import replace
+
+    plans = [c for c in cases if c.expect == "plan"]
+    assert sum(bool(c.order) for c in plans) >= 40 and sum(bool(c.by) for c in plans) >= 10
+    assert {c.id: order_and_agent_problems(c) for c in plans if order_and_agent_problems(c)} == {}
+    # and it finds what it looks for: in handoff2 arm_a does not reach the basket (an
+    # 0.85 m arm, the basket 1.09 m from its base); order-d1's cup, apple, banana with
+    # "banana before cup" added is a cycle, which no plan keeps
+    c = case(cases, "handoff-d1")  # the apple into the basket
+    assert order_and_agent_problems(replace(c, by=(("apple", "arm_a"),))) == ["arm_a cannot reach basket"]
+    c = case(cases, "order-d1")  # cup, apple, banana into the box
+    assert order_and_agent_problems(replace(c, order=c.order + (("banana", "cup"),)))
 
 
 def test_the_judge_is_strict(cases):
