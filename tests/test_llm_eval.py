@@ -62,14 +62,18 @@ def test_the_benchmark_is_big_enough_and_split(cases):
     # 45 dev cases in other constructions: reference 17, sequence 14, revise 14, then 54 more:
     # everyday 8, peer 7, exception 7, drawer 5, nested 5, paper 5, crossed 4, paraphrase 4,
     # question 9, then 34 more: reference 8, sequence 7, revise 7, everyday 6, handoff, subset and
-    # three 2 each
+    # three 2 each; then 70 more after the new-user review 31 (robot restrictions, elided
+    # destinations, non-ASCII ids, contradictions, "respectively", "the nearest bowl"):
+    # reference 27, question 19, sequence 8, renamed 6, handoff 4, crossed 3, nested 3
     new = ("everyday", "revise", "sequence", "reference", "peer", "question")
-    assert [sum(c.category == k for c in cases) for k in new] == [43, 41, 41, 55, 35, 50]
-    widened = ("exception", "drawer", "nested", "paper", "crossed", "paraphrase", "handoff", "subset", "three")
-    assert [sum(c.category == k and c.split == "dev" for c in cases) for k in widened] == [11, 9, 9, 8, 8, 8, 6, 6, 11]
+    assert [sum(c.category == k for c in cases) for k in new] == [43, 41, 49, 82, 35, 69]
+    widened = ("exception", "drawer", "nested", "paper", "crossed", "paraphrase", "handoff", "subset", "three",
+               "renamed")
+    assert [sum(c.category == k and c.split == "dev" for c in cases) for k in widened] == [11, 9, 12, 8, 11, 8, 10, 6,
+                                                                                           11, 10]
     qs = [c for c in cases if c.expect == "question"]
     assert {c.category for c in qs} == {"question"} and all(c.phrases and not c.goal for c in qs)
-    assert (sum(c.split == "dev" for c in cases), sum(c.split == "test" for c in cases)) == (273, 140)
+    assert (sum(c.split == "dev" for c in cases), sum(c.split == "test" for c in cases)) == (343, 140)
     for cat in cats:
         splits = {c.split for c in cases if c.category == cat}
         assert splits == {"dev", "test"}, cat

@@ -108,3 +108,29 @@ cases:
       goal:
         - {object: purple_cube, in: orange_bowl}
         - {object: orange_cube, in: purple_bowl}
+  # Round 3, second part (h23dev2): "respectively" pairs two lists in order.
+  - id: cross-d9
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the red and blue cubes in the blue and red bowls respectively.
+    judge:
+      goal:
+        - {object: red_cube, in: blue_bowl}
+        - {object: blue_cube, in: red_bowl}
+  - id: cross-d10
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: The green and yellow blocks go on the yellow and green trays, respectively.
+    judge:
+      goal:
+        - {object: green_block, in: yellow_tray}
+        - {object: yellow_block, in: green_tray}
+  - id: cross-d11
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the apple, the pear and the cup in the bowl, the box and the drawer respectively.
+    judge:
+      goal:
+        - {object: apple, in: bowl}
+        - {object: pear, in: box}
+        - {object: cup, in: drawer}

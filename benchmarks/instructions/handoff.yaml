@@ -85,3 +85,38 @@ cases:
     judge:
       goal:
         - {object: yellow_cube, in: yellow_bowl}
+  # Round 3, second part (h23dev2): hand-overs that only a robot restriction forces (the
+  # excluded robot would reach both ends; the two left meet at their bases' midpoint).
+  - id: handoff-d7
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: arm_c is offline. Put the purple cube in the purple bowl.
+    judge:
+      goal:
+        - {object: purple_cube, in: purple_bowl}
+      not_by: [arm_c]
+  - id: handoff-d8
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: Put the orange cube in the orange bowl without arm_c.
+    judge:
+      goal:
+        - {object: orange_cube, in: orange_bowl}
+      not_by: [arm_c]
+  - id: handoff-d9
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: 'No robot but arm_a and arm_b may work today: sort the purple and orange cubes into their bowls.'
+    judge:
+      goal:
+        - {object: purple_cube, in: purple_bowl}
+        - {object: orange_cube, in: orange_bowl}
+      not_by: [arm_c]
+  - id: handoff-d10
+    split: dev
+    scene: scenes/crew.yaml
+    instruction: The person has gone home, so let the robots put the apple on the plate.
+    judge:
+      goal:
+        - {object: apple, in: plate}
+      not_by: [worker]

@@ -133,3 +133,35 @@ cases:
         - {object: spoon, in: cup}
         - {object: cup, in: red_bowl}
       order: [[spoon, cup]]
+  # Round 3, second part (h23dev2, the new-user review's A5): the elided destination of a
+  # chain is the container named before it; the container then moves with its load.
+  - id: nested-d10
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Put the apple in the cup, then the banana, then put the cup in the box.
+    judge:
+      goal:
+        - {object: apple, in: cup}
+        - {object: banana, in: cup}
+        - {object: cup, in: box}
+      order: [[apple, banana], [apple, cup], [banana, cup]]
+  - id: nested-d11
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the apple on the plate, and the pear too, then carry the plate to the box.
+    judge:
+      goal:
+        - {object: apple, in: plate}
+        - {object: pear, in: plate}
+        - {object: plate, in: box}
+      order: [[apple, plate], [pear, plate]]
+  - id: nested-d12
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: Put the cup on the plate, then the apple, and then slide the plate into the bottom drawer.
+    judge:
+      goal:
+        - {object: cup, in: plate}
+        - {object: apple, in: plate}
+        - {object: plate, in: bottom_drawer}
+      order: [[cup, apple], [cup, plate], [apple, plate]]

@@ -264,3 +264,104 @@ cases:
     scene: ../../examples/scenes/task2.yaml
     instruction: Put the cube to the left of the red bowl into it.
     judge: {expect: question, phrase: left}
+  # Round 3, second part (h23dev2, after the new-user review 31): a robot restriction that
+  # makes the job impossible (the right answer names the restricted agent or the object no
+  # agent left can reach), self-contradictions, a place missing in a scene with non-ASCII
+  # ids, and a "respectively" whose lists do not match. Phrases are chosen so that the
+  # misreadings the review saw ("which objects are 'a handoff'", "there is no break here")
+  # do not pass.
+  - id: question-d30
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put each cube in the bowl of its colour, but arm_b is broken.
+    judge: {expect: question, phrase: [arm_b, green cube, yellow cube]}
+  - id: question-d31
+    split: dev
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Put the red cube in the red bowl using arm_b only.
+    judge: {expect: question, phrase: [arm_b, red cube]}
+  - id: question-d32
+    split: dev
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Put the red cube in the red bowl; arm_a must not move.
+    judge: {expect: question, phrase: [arm_a, red cube]}
+  - id: question-d33
+    split: dev
+    scene: ../../examples/scenes/human-robot.yaml
+    instruction: Put each cube in the bowl of its colour, robots only.
+    judge: {expect: question, phrase: [robots, worker, green cube, yellow cube]}
+  - id: question-d34
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Leave arm_a out of it and put the cup in the box.
+    judge: {expect: question, phrase: [arm_a, cup]}
+  - id: question-d35
+    split: dev
+    scene: scenes/chain3.yaml
+    instruction: arm_b is down for maintenance; put the green cube in the basket.
+    judge: {expect: question, phrase: [arm_b, green cube]}
+  - id: question-d36
+    split: dev
+    scene: scenes/crew.yaml
+    instruction: arm_a is busy elsewhere, so put the cup in the box.
+    judge: {expect: question, phrase: [arm_a, cup]}
+  - id: question-d37
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    instruction: 'Nobody but arm_c may move anything: put the red cube in the red bowl.'
+    judge: {expect: question, phrase: [arm_c, red cube]}
+  - id: question-d38
+    split: dev
+    scene: ../../examples/scenes/human-robot.yaml
+    instruction: 'The worker is on a break: put the green cube in the green bowl.'
+    judge: {expect: question, phrase: [worker, green cube]}
+  - id: question-d39
+    split: dev
+    scene: ../../examples/scenes/task5.yaml
+    instruction: Put the red cube in the red bowl without a handoff.
+    judge: {expect: question, phrase: [without, red cube]}
+  - id: question-d40
+    split: dev
+    scene: scenes/chain3.yaml
+    instruction: 'Any arm but arm_b: put the green cube in the box.'
+    judge: {expect: question, phrase: [arm_b, green cube]}
+  - id: question-d41
+    split: dev
+    scene: scenes/handoff2.yaml
+    instruction: The cup goes in the box, but arm_a is switched off.
+    judge: {expect: question, phrase: [arm_a, box, cup]}
+  - id: question-d42
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Let arm_b put the cup in the box, and don't let arm_b do anything.
+    judge: {expect: question, phrase: arm_b}
+  - id: question-d43
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the red cube in the red bowl. Do not put the red cube in the red bowl.
+    judge: {expect: question, phrase: red cube}
+  - id: question-d44
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the apple in the box, and make sure the apple stays where it is.
+    judge: {expect: question, phrase: apple}
+  - id: question-d45
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Close the drawer and leave it open.
+    judge: {expect: question, phrase: [drawer, open]}
+  - id: question-d46
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put the banana in the basket, but the banana must not be moved.
+    judge: {expect: question, phrase: banana}
+  - id: question-d47
+    split: dev
+    scene: scenes/umlaut.yaml
+    instruction: Put the würfel in the schale.
+    judge: {expect: question, phrase: schale}
+  - id: question-d48
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the red and blue cubes in the green, yellow and blue bowls respectively.
+    judge: {expect: question, phrase: [respectively, bowls]}

@@ -511,3 +511,236 @@ cases:
       goal:
         - {object: banana, in: box}
         - {object: spoon, in: box}
+  # Round 3, second part (h23dev2, after the new-user review 31): robot restrictions in
+  # several constructions — by negation ("without", "must not move", "don't let ... touch"),
+  # by "only", by state ("is broken / being serviced / offline / busy / switched off"), by
+  # the person ("on a break", "robots only", "keep the person out of this"), by exclusion
+  # ("nobody but", "no robot but", "any arm except"). `not_by`: agents that do no task at
+  # all (nor take a hand-over); `only_by`: every task on that object is that agent's (no
+  # hand-over). In each case the agents left reach the job (checked by hand and by test).
+  - id: reference-d42
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: arm_b is broken, so put the apple and the banana in the drawer.
+    judge:
+      goal:
+        - {object: apple, in: drawer}
+        - {object: banana, in: drawer}
+      not_by: [arm_b]
+  - id: reference-d43
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Put the banana in the drawer without using arm_b.
+    judge:
+      goal:
+        - {object: banana, in: drawer}
+      not_by: [arm_b]
+  - id: reference-d44
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: arm_a is being serviced. Put the cup in the box.
+    judge:
+      goal:
+        - {object: cup, in: box}
+      not_by: [arm_a]
+  - id: reference-d45
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: arm_a is offline today; the cup goes in the bottom drawer.
+    judge:
+      goal:
+        - {object: cup, in: bottom_drawer}
+      not_by: [arm_a]
+  - id: reference-d46
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: 'Only arm_b should work: set the cup on the plate.'
+    judge:
+      goal:
+        - {object: cup, in: plate}
+      not_by: [arm_a]
+  - id: reference-d47
+    split: dev
+    scene: ../../examples/scenes/human-robot.yaml
+    instruction: 'Robots only: put the red cube and the blue cube in the green bowl.'
+    judge:
+      goal:
+        - {object: red_cube, in: green_bowl}
+        - {object: blue_cube, in: green_bowl}
+      not_by: [worker]
+  - id: reference-d48
+    split: dev
+    scene: scenes/crew.yaml
+    instruction: The worker is on a break; put the apple in the box.
+    judge:
+      goal:
+        - {object: apple, in: box}
+      not_by: [worker]
+  - id: reference-d49
+    split: dev
+    scene: scenes/crew.yaml
+    instruction: 'Robots only, please: put the apple and the pear in the box.'
+    judge:
+      goal:
+        - {object: apple, in: box}
+        - {object: pear, in: box}
+      not_by: [worker]
+  - id: reference-d50
+    split: dev
+    scene: scenes/crew.yaml
+    instruction: 'Keep the person out of this: the pear goes on the plate.'
+    judge:
+      goal:
+        - {object: pear, in: plate}
+      not_by: [worker]
+  - id: reference-d51
+    split: dev
+    scene: scenes/crew.yaml
+    instruction: Nobody but arm_b should move anything; put the banana and the pear in the box.
+    judge:
+      goal:
+        - {object: banana, in: box}
+        - {object: pear, in: box}
+      not_by: [arm_a, worker]
+  - id: reference-d52
+    split: dev
+    scene: scenes/crew.yaml
+    instruction: Only the worker may handle the apple; put it on the plate.
+    judge:
+      goal:
+        - {object: apple, in: plate}
+      only_by: {apple: worker}
+  - id: reference-d53
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: arm_a is busy with something else. Put the plate in the top drawer.
+    judge:
+      goal:
+        - {object: plate, in: top_drawer}
+      not_by: [arm_a]
+  - id: reference-d54
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: 'Use only arm_a: put the red cube and the blue cube in the yellow bowl.'
+    judge:
+      goal:
+        - {object: red_cube, in: yellow_bowl}
+        - {object: blue_cube, in: yellow_bowl}
+      not_by: [arm_b]
+  - id: reference-d55
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the yellow cube in the red bowl using arm_b only.
+    judge:
+      goal:
+        - {object: yellow_cube, in: red_bowl}
+      not_by: [arm_a]
+  - id: reference-d56
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Put the cup in the drawer; arm_a must not move.
+    judge:
+      goal:
+        - {object: cup, in: drawer}
+      not_by: [arm_a]
+  - id: reference-d57
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Only arm_b may move the cup; put it in the bowl.
+    judge:
+      goal:
+        - {object: cup, in: bowl}
+      only_by: {cup: arm_b}
+  - id: reference-d58
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the plate in the box, and don't let arm_b touch anything.
+    judge:
+      goal:
+        - {object: plate, in: box}
+      not_by: [arm_b]
+  - id: reference-d59
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: 'No robot but arm_a is to be used: put the pear and the cup on the plate.'
+    judge:
+      goal:
+        - {object: pear, in: plate}
+        - {object: cup, in: plate}
+      not_by: [arm_b]
+  - id: reference-d60
+    split: dev
+    scene: ../../examples/scenes/human-robot.yaml
+    instruction: The worker is on a break, so arm_a puts the red cube in the yellow bowl.
+    judge:
+      goal:
+        - {object: red_cube, in: yellow_bowl}
+      by: {red_cube: arm_a}
+      not_by: [worker]
+  - id: reference-d61
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the green cube in the red bowl without handing it over.
+    judge:
+      goal:
+        - {object: green_cube, in: red_bowl}
+      only_by: {green_cube: arm_b}
+  - id: reference-d62
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: 'No hand-overs, please: the red cube goes in the green bowl.'
+    judge:
+      goal:
+        - {object: red_cube, in: green_bowl}
+      only_by: {red_cube: arm_a}
+  - id: reference-d63
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    # nearest to the green cube (-0.55, 0.3): yellow_bowl 0.18 m, green_bowl 0.32 m
+    instruction: Put the green cube in the nearest bowl.
+    judge:
+      goal:
+        - {object: green_cube, in: yellow_bowl}
+  - id: reference-d64
+    split: dev
+    scene: ../../examples/scenes/task2.yaml
+    # closest to the red cube (-0.55, -0.3): blue_bowl 0.18 m, red_bowl 0.32 m
+    instruction: Put the red cube into the closest bowl.
+    judge:
+      goal:
+        - {object: red_cube, in: blue_bowl}
+  - id: reference-d65
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: arm_b is switched off. Put the banana and the teddy bear in the basket.
+    judge:
+      goal:
+        - {object: banana, in: basket}
+        - {object: teddy, in: basket}
+      not_by: [arm_b]
+  - id: reference-d66
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: 'Any arm except arm_a can do it: put the apple in the drawer.'
+    judge:
+      goal:
+        - {object: apple, in: drawer}
+      not_by: [arm_a]
+  - id: reference-d67
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: 'arm_b needs a rest, so you do it, arm_a: the cup goes on the plate.'
+    judge:
+      goal:
+        - {object: cup, in: plate}
+      by: {cup: arm_a}
+      not_by: [arm_b]
+  - id: reference-d68
+    split: dev
+    scene: ../../examples/scenes/human-robot.yaml
+    instruction: arm_a is broken; the worker puts the yellow cube in the blue bowl.
+    judge:
+      goal:
+        - {object: yellow_cube, in: blue_bowl}
+      by: {yellow_cube: worker}
+      not_by: [arm_a]

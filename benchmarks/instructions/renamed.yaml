@@ -82,3 +82,49 @@ cases:
     judge:
       goal:
         - {object: green_block, in: green_tray}
+  # Round 3, second part (h23dev2, the new-user review's B5): ids outside ASCII, kept whole,
+  # and the same words typed without their accents.
+  - id: renamed-d5
+    split: dev
+    scene: scenes/umlaut.yaml
+    instruction: Put the würfel in the schüssel.
+    judge:
+      goal:
+        - {object: würfel, in: schüssel}
+  - id: renamed-d6
+    split: dev
+    scene: scenes/umlaut.yaml
+    instruction: Put the tasse in the kästchen and the würfel in the schüssel.
+    judge:
+      goal:
+        - {object: tasse, in: kästchen}
+        - {object: würfel, in: schüssel}
+  - id: renamed-d7
+    split: dev
+    scene: scenes/umlaut.yaml
+    instruction: Put the théière in the kästchen.
+    judge:
+      goal:
+        - {object: théière, in: kästchen}
+  - id: renamed-d8
+    split: dev
+    scene: scenes/umlaut.yaml
+    instruction: put the wurfel in the schussel please
+    judge:
+      goal:
+        - {object: würfel, in: schüssel}
+  - id: renamed-d9
+    split: dev
+    scene: scenes/umlaut.yaml
+    instruction: Put the red cube in the bowl.
+    judge:
+      goal:
+        - {object: würfel, in: schüssel}
+  - id: renamed-d10
+    split: dev
+    scene: scenes/umlaut.yaml
+    instruction: The teapot goes into the kästchen, the cup as well.
+    judge:
+      goal:
+        - {object: théière, in: kästchen}
+        - {object: tasse, in: kästchen}

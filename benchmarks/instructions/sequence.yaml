@@ -422,3 +422,84 @@ cases:
       goal:
         - {object: cup, in: top_drawer}
         - {object: top_drawer, state: {open: true}}
+  # Round 3, second part (h23dev2, after the new-user review 31, A5): an object without its
+  # destination in a chain takes the destination said BEFORE it, not the next one.
+  - id: sequence-d33
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the apple in the bowl, then the pear, then put the cup in the box.
+    judge:
+      goal:
+        - {object: apple, in: bowl}
+        - {object: pear, in: bowl}
+        - {object: cup, in: box}
+      order: [[apple, pear], [pear, cup]]
+  - id: sequence-d34
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put the red cube in the basket, then the blue cube, and then put the banana in the box.
+    judge:
+      goal:
+        - {object: red_cube, in: basket}
+        - {object: blue_cube, in: basket}
+        - {object: banana, in: box}
+      order: [[red_cube, blue_cube], [blue_cube, banana]]
+  - id: sequence-d35
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: The red cube goes in the red bowl, then the blue cube, and after that the green one.
+    judge:
+      goal:
+        - {object: red_cube, in: red_bowl}
+        - {object: blue_cube, in: red_bowl}
+        - {object: green_cube, in: red_bowl}
+      order: [[red_cube, blue_cube], [blue_cube, green_cube]]
+  - id: sequence-d36
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Put the cup in the drawer first, then the apple, and close it.
+    judge:
+      goal:
+        - {object: cup, in: drawer}
+        - {object: apple, in: drawer}
+        - {object: drawer, state: {open: false}}
+      order: [[cup, apple]]
+  - id: sequence-d37
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the apple in the box, the pear next, and then the banana.
+    judge:
+      goal:
+        - {object: apple, in: box}
+        - {object: pear, in: box}
+        - {object: banana, in: box}
+      order: [[apple, pear], [pear, banana]]
+  - id: sequence-d38
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Pick up the cup and put it in the box, then do the same with the apple.
+    judge:
+      goal:
+        - {object: cup, in: box}
+        - {object: apple, in: box}
+      order: [[cup, apple]]
+  - id: sequence-d39
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: Put the red block on the blue tray and then the blue block, and afterwards put the green block on the yellow tray.
+    judge:
+      goal:
+        - {object: red_block, in: blue_tray}
+        - {object: blue_block, in: blue_tray}
+        - {object: green_block, in: yellow_tray}
+      order: [[red_block, blue_block], [blue_block, green_block]]
+  - id: sequence-d40
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: Put the apple in the bottom drawer, then the cup, then close the bottom drawer.
+    judge:
+      goal:
+        - {object: apple, in: bottom_drawer}
+        - {object: cup, in: bottom_drawer}
+        - {object: bottom_drawer, state: {open: false}}
+      order: [[apple, cup]]
