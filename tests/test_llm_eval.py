@@ -102,7 +102,10 @@ def order_and_agent_problems(c) -> list:
     where = {o.id: o.position for o in c.scene.objects}
     robots = {r.id: r for r in c.scene.robots}
     dest = {g.object: g.inside for g in c.goal if g.inside}
-    return out + [f"{a} cannot reach {dest[o]}" for o, a in c.by if not robots[a].reaches(where[dest[o]])]
+    # an only_by agent handles its object alone: it must reach the object and its place
+    alone = [f"{a} cannot reach {x}" for o, a in c.only_by for x in (o, dest.get(o))
+             if x and not robots[a].reaches(where[x])]
+    return out + [f"{a} cannot reach {dest[o]}" for o, a in c.by if not robots[a].reaches(where[dest[o]])] + alone
 
 
 def test_every_order_and_agent_of_a_judge_can_be_kept(cases):
@@ -118,6 +121,14 @@ def test_every_order_and_agent_of_a_judge_can_be_kept(cases):
     assert order_and_agent_problems(replace(c, by=(("apple", "arm_a"),))) == ["arm_a cannot reach basket"]
     c = case(cases, "order-d1")  # cup, apple, banana into the box
     assert order_and_agent_problems(replace(c, order=c.order + (("banana", "cup"),)))
+    # the restrictions: the reference is compiled without the agents not_by leaves out,
+    # so a case whose job those agents are needed for does not compile; in task2 only arm_a
+    # (0.79 m) and arm_c (0.42 m) reach the purple cube
+    assert sum(bool(c.not_by) for c in plans) >= 20 and sum(bool(c.only_by) for c in plans) >= 4
+    c = case(cases, "handoff-d7")  # the purple cube into its bowl, arm_c offline
+    assert order_and_agent_problems(replace(c, not_by=("arm_c", "arm_a")))
+    c = case(cases, "reference-d61")  # task1: the green cube into the red bowl by arm_b alone
+    assert order_and_agent_problems(replace(c, only_by=(("green_cube", "arm_a"),))) == ["arm_a cannot reach green_cube"]
 
 
 def test_the_judge_is_strict(cases):
@@ -323,7 +334,75 @@ def test_by_checks_who_puts_the_object_in_its_place(tmp_path):
     assert v.success and v.agents_kept, v.problems
 
 
+R_CASES = """
+category: r
+cases:
+  - id: r1
+    split: test
+    scene: SCENES/task1.yaml
+    instruction: Put the red cube in the green bowl, but arm_b is broken.
+    judge:
+      goal: [{object: red_cube, in: green_bowl}]
+      not_by: [arm_b]
+  - id: r2
+    split: test
+    scene: SCENES/task1.yaml
+    instruction: Put the red cube in the green bowl without handing it over.
+    judge:
+      goal: [{object: red_cube, in: green_bowl}]
+      only_by: {red_cube: arm_a}
+  - id: r3
+    split: test
+    scene: SCENES/task2.yaml
+    instruction: arm_c is offline. Put the purple cube in the purple bowl.
+    judge:
+      goal: [{object: purple_cube, in: purple_bowl}]
+      not_by: [arm_c]
+"""
+
+
+def test_not_by_and_only_by_keep_the_left_out_agents_out(tmp_path):
+    cs = {c.id: c for c in load_cases(_bench(tmp_path, R_CASES))}
+    r1, r2, r3 = cs["r1"], cs["r2"], cs["r3"]
+    assert r1.not_by == ("arm_b",) and r2.only_by == (("red_cube", "arm_a"),)
+    # arm_a reaches the red cube (0.38 m) and the green bowl (0.63 m): its plan keeps both
+    alone = (Task(1, "arm_a", "pick", "red_cube"), Task(2, "arm_a", "place", "red_cube", "green_bowl", (1,)))
+    for c in (r1, r2):
+        v = judge(Plan("p", c.scene, alone), c)
+        assert v.success and v.agents_kept, v.problems
+    # handed to arm_b, which is nearer the green bowl (0.45 m): the goal holds, the restriction not
+    handed = (Task(1, "arm_a", "pick", "red_cube"), Task(2, "arm_a", "handoff", "red_cube", "arm_b", (1,)),
+              Task(3, "arm_b", "pick", "red_cube", None, (2,)),
+              Task(4, "arm_b", "place", "red_cube", "green_bowl", (3,)))
+    v = judge(Plan("p", r1.scene, handed), r1)
+    assert v.goal_met and v.untouched_kept and not v.agents_kept and not v.success and v.wrong_plan
+    assert v.problems == ["restriction: arm_b is left out, yet may do task(s) 2, 3, 4"]
+    v = judge(Plan("p", r2.scene, handed), r2)
+    assert v.goal_met and not v.success and v.wrong_plan
+    assert v.problems == ["restriction: only arm_a may handle red_cube, yet task(s) 2, 3, 4 are not its alone"]
+    # a pool that names the left-out agent, or `any`, lets the scheduler give it the task
+    for robot in (("arm_a", "arm_b"), "any"):
+        pooled = (Task(1, robot, "pick", "red_cube"), Task(2, robot, "place", "red_cube", "green_bowl", (1,)))
+        v = judge(Plan("p", r1.scene, pooled), r1)
+        assert not v.success and v.problems[-1] == "restriction: arm_b is left out, yet may do task(s) 1, 2"
+    # the reference leaves arm_c out too: arm_a picks the purple cube and hands it to arm_b
+    # at their bases' midpoint (pick, hand over, pick, place: 4 steps, not arm_c's 2)
+    from dataclasses import replace
+
+    assert reference_steps(r3) == 4 and reference_steps(replace(r3, not_by=())) == 2
+    assert {t.robot for t in compile_reference(r3).tasks} == {"arm_a", "arm_b"}
+
+
 @pytest.mark.parametrize("judge_text, why", [
+    ("{goal: [{object: red_cube, in: red_bowl}], not_by: arm_b}", "judge not_by must list agents"),
+    ("{goal: [{object: red_cube, in: red_bowl}], not_by: [arm_z]}", "judge not_by names unknown agent 'arm_z'"),
+    ("{goal: [{object: red_cube, in: red_bowl}], by: {red_cube: arm_a}, not_by: [arm_a]}",
+     "judge not_by names 'arm_a', which its by gives an object"),
+    ("{goal: [{object: red_cube, in: red_bowl}], only_by: [arm_a]}", "judge only_by must map objects to agents"),
+    ("{goal: [{object: red_cube, in: red_bowl}], only_by: {blue_cube: arm_a}}",
+     "judge only_by names 'blue_cube', which the goal does not name"),
+    ("{goal: [{object: red_cube, in: red_bowl}], only_by: {red_cube: arm_b}, not_by: [arm_b]}",
+     "judge only_by names left-out agent 'arm_b'"),
     ("{expect: question}", "a question judge needs phrase: the words asked about (a string or a list)"),
     ("{expect: question, phrase: cube, goal: [{object: red_cube, in: red_bowl}]}",
      "a question judge has only expect and phrase, not goal"),

@@ -15,6 +15,10 @@ A case file (`benchmarks/instructions/*.yaml`) holds one category of cases::
           untouched: [green_cube]       # optional: objects the instruction excepts
           order: [[red_cube, blue_cube]]  # optional: a's final place before b's
           by: {red_cube: arm_a}         # optional: who puts the object in its place
+          not_by: [arm_b]               # optional: agents that do no task at all ("arm_b
+                                        # is broken"), nor take a hand-over
+          only_by: {red_cube: arm_a}    # optional: every task on the object is that
+                                        # agent's ("only arm_a may touch it": no hand-over)
 
 A case whose right answer is a question (an ambiguous reference, a thing the scene
 lacks, a count the words leave open, a contradiction) has instead::
@@ -34,7 +38,10 @@ runs, the judge's goal holds, no object outside the goal was picked, opened, clo
 moved (the explicit `untouched` list and every other object the goal does not name; a
 place the goal puts things into may be opened and closed, not moved), and
 each ordered pair is kept by the plan's dependencies (b's final place waits on a's, so
-every schedule keeps it).
+every schedule keeps it), and the agents are kept: each `by` object is put in its place by
+its agent, no `not_by` agent may do any task or take a hand-over (a pool naming it, or
+`any`, breaks it: the scheduler may give it the task), and every task on an `only_by`
+object is that agent's alone.
 
 **SSE** (the paper's success-weighted step efficiency, after SPL): per trial,
 success × reference steps / max(reference steps, steps taken), where the steps of a
@@ -79,6 +86,8 @@ class Case:
     expect: str = "plan"  # or "question": the right answer is a question, no plan
     phrases: tuple[str, ...] = ()  # expect question: the phrase asked about (any of)
     by: tuple[tuple[str, str], ...] = ()  # (object, agent): who puts it in its place
+    not_by: tuple[str, ...] = ()  # agents the instruction leaves out: they do no task
+    only_by: tuple[tuple[str, str], ...] = ()  # (object, agent): every task on it is the agent's
 
     @property
     def goal(self) -> tuple[Goal, ...]:
@@ -96,7 +105,7 @@ class Verdict:
     wrong_plan: bool = False  # a plan was written (exit 0) that misses the instruction
     asked: bool = False  # the planner asked instead of planning
     asked_right: bool = False  # a question case, asked about its phrase, no plan
-    agents_kept: bool = True  # every `by` object put in place by its agent
+    agents_kept: bool = True  # every `by` object put in place by its agent, `not_by`/`only_by` kept
 
 
 def default_folder() -> Path:
@@ -203,9 +212,27 @@ def load_cases(folder: Path, *, split: str | None = None, categories=None) -> li
                     bad(f"judge by names {o!r}, which the goal does not put anywhere")
                 if a not in agents:
                     bad(f"judge by names unknown agent {a!r}")
+            not_by = j.get("not_by") or []
+            if not isinstance(not_by, list) or not all(isinstance(a, str) for a in not_by):
+                bad("judge not_by must list agents")
+            for a in not_by:
+                if a not in agents:
+                    bad(f"judge not_by names unknown agent {a!r}")
+                if a in by_.values():
+                    bad(f"judge not_by names {a!r}, which its by gives an object")
+            only = j.get("only_by") or {}
+            if not isinstance(only, dict):
+                bad("judge only_by must map objects to agents")
+            for o, a in only.items():
+                if o not in {g.object for g in goal}:
+                    bad(f"judge only_by names {o!r}, which the goal does not name")
+                if a not in agents or a in not_by:
+                    bad(f"judge only_by names {'unknown' if a not in agents else 'left-out'} agent {a!r}")
             out.append(Case(c["id"], cat, c["split"], str(c["instruction"]),
                             replace(sc, goal=tuple(goal)), unt, order, f,
-                            by=tuple((str(o), str(a)) for o, a in by_.items())))
+                            by=tuple((str(o), str(a)) for o, a in by_.items()),
+                            not_by=tuple(map(str, not_by)),
+                            only_by=tuple((str(o), str(a)) for o, a in only.items())))
     return out
 
 
@@ -247,18 +274,24 @@ def _unit_steps(plan: Plan) -> float | None:
 
 def compile_reference(case: Case):
     """The judge's goal compiled with its order (each move after the moves the order puts
-    before it): the compiler's result, its `problems` empty when it compiles."""
+    before it), on the scene without the agents `not_by` leaves out: the compiler's
+    result, its `problems` empty when it compiles."""
     from osdag.llm.compile import compile_meaning
 
     from osdag.llm.meaning import Meaning, Move, from_goal
 
     m = from_goal(case.scene)
+    scene = case.scene
+    if case.not_by:
+        out = set(case.not_by)
+        scene = replace(scene, robots=tuple(r for r in scene.robots if r.id not in out),
+                        handoffs=tuple(h for h in scene.handoffs if not {h.giver, h.receiver} & out))
     before: dict[str, list[str]] = {}
     for a, b in case.order:
         before.setdefault(b, []).append(a)
     m = Meaning(tuple(Move(x.object, x.destination, tuple(before.get(x.object, ()))) for x in m.moves),
                 (), m.states)
-    return compile_meaning(m, case.scene)
+    return compile_meaning(m, scene)
 
 
 def reference_steps(case: Case) -> float | None:
@@ -364,9 +397,43 @@ def _judge_plan(plan: Plan, case: Case) -> Verdict:
             v.agents_kept = False
             v.problems.append(f"{o} is put in {dest[o]} by {', '.join(map(str, doers)) or 'no one'}, "
                               f"not {agent}")
+    kept_out = _restriction_problems(p, case)
+    if kept_out:
+        v.agents_kept = False
+        v.problems += kept_out
     v.success = v.goal_met and v.untouched_kept and v.order_kept and v.agents_kept
     v.steps = _unit_steps(p)
     return v
+
+
+def _doers(task) -> set[str]:
+    """Who may do a task, or takes its object: its robot (every robot of a pool, any robot
+    for `any`) and a hand-over's receiver."""
+    from osdag.model import ANY
+
+    if task.robot == ANY:
+        return {"*"}
+    out = {task.robot} if isinstance(task.robot, str) else set(task.robot)
+    if task.action == "handoff" and task.destination:
+        out.add(task.destination)
+    return out
+
+
+def _restriction_problems(plan: Plan, case: Case) -> list[str]:
+    """The restriction problems of a plan: a task a `not_by` agent may do (a pool naming
+    it or `any` counts: the scheduler may give it the task) or a hand-over to it, and a
+    task on an `only_by` object that is not that agent's alone."""
+    out = []
+    for a in case.not_by:
+        hit = [t.id for t in plan.tasks if a in _doers(t) or "*" in _doers(t)]
+        if hit:
+            out.append(f"restriction: {a} is left out, yet may do task(s) {', '.join(map(str, hit))}")
+    for o, a in case.only_by:
+        hit = [t.id for t in plan.tasks if t.object == o and _doers(t) != {a}]
+        if hit:
+            out.append(f"restriction: only {a} may handle {o}, yet task(s) {', '.join(map(str, hit))} "
+                       "are not its alone")
+    return out
 
 
 def sse(verdict: Verdict, ref_steps: float) -> float:
