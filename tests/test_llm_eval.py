@@ -64,16 +64,17 @@ def test_the_benchmark_is_big_enough_and_split(cases):
     # question 9, then 34 more: reference 8, sequence 7, revise 7, everyday 6, handoff, subset and
     # three 2 each; then 70 more after the new-user review 31 (robot restrictions, elided
     # destinations, non-ASCII ids, contradictions, "respectively", "the nearest bowl"):
-    # reference 27, question 19, sequence 8, renamed 6, handoff 4, crossed 3, nested 3
+    # reference 27, question 19, sequence 8, renamed 6, handoff 4, crossed 3, nested 3; then 15 more:
+    # reference 4, question 4, sequence 3, drawer 2, nested 1, handoff 1
     new = ("everyday", "revise", "sequence", "reference", "peer", "question")
-    assert [sum(c.category == k for c in cases) for k in new] == [43, 41, 49, 82, 35, 69]
+    assert [sum(c.category == k for c in cases) for k in new] == [43, 41, 52, 86, 35, 73]
     widened = ("exception", "drawer", "nested", "paper", "crossed", "paraphrase", "handoff", "subset", "three",
                "renamed")
-    assert [sum(c.category == k and c.split == "dev" for c in cases) for k in widened] == [11, 9, 12, 8, 11, 8, 10, 6,
+    assert [sum(c.category == k and c.split == "dev" for c in cases) for k in widened] == [11, 11, 13, 8, 11, 8, 11, 6,
                                                                                            11, 10]
     qs = [c for c in cases if c.expect == "question"]
     assert {c.category for c in qs} == {"question"} and all(c.phrases and not c.goal for c in qs)
-    assert (sum(c.split == "dev" for c in cases), sum(c.split == "test" for c in cases)) == (343, 140)
+    assert (sum(c.split == "dev" for c in cases), sum(c.split == "test" for c in cases)) == (358, 140)
     for cat in cats:
         splits = {c.split for c in cases if c.category == cat}
         assert splits == {"dev", "test"}, cat

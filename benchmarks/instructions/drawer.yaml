@@ -117,3 +117,23 @@ cases:
         - {object: apple, in: drawer}
         - {object: drawer, state: {open: false}}
       untouched: [cup, banana]
+  # Round 3, second part (h23dev2): "put X in" with its destination left out — the drawer
+  # just opened.
+  - id: drawer-d10
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: Open the drawer, put the cup in, and close it.
+    judge:
+      goal:
+        - {object: cup, in: drawer}
+        - {object: drawer, state: {open: false}}
+  - id: drawer-d11
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: Open the top drawer and drop the apple in, then the spoon, then shut it.
+    judge:
+      goal:
+        - {object: apple, in: top_drawer}
+        - {object: spoon, in: top_drawer}
+        - {object: top_drawer, state: {open: false}}
+      order: [[apple, spoon]]

@@ -120,3 +120,11 @@ cases:
       goal:
         - {object: apple, in: plate}
       not_by: [worker]
+  - id: handoff-d11
+    split: dev
+    scene: scenes/crew.yaml
+    instruction: No humans, please — the apple goes on the plate.
+    judge:
+      goal:
+        - {object: apple, in: plate}
+      not_by: [worker]

@@ -165,3 +165,13 @@ cases:
         - {object: apple, in: plate}
         - {object: plate, in: bottom_drawer}
       order: [[cup, apple], [cup, plate], [apple, plate]]
+  - id: nested-d13
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Put the spoon in the red bowl, then the banana, then put the red bowl in the box.
+    judge:
+      goal:
+        - {object: spoon, in: red_bowl}
+        - {object: banana, in: red_bowl}
+        - {object: red_bowl, in: box}
+      order: [[spoon, banana], [spoon, red_bowl], [banana, red_bowl]]

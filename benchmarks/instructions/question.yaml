@@ -365,3 +365,23 @@ cases:
     scene: ../../examples/scenes/task1.yaml
     instruction: Put the red and blue cubes in the green, yellow and blue bowls respectively.
     judge: {expect: question, phrase: [respectively, bowls]}
+  - id: question-d49
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: arm_b is broken; put the banana in the box.
+    judge: {expect: question, phrase: [arm_b, banana]}
+  - id: question-d50
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: 'Only arm_a may work: put the cup in the basket.'
+    judge: {expect: question, phrase: [arm_a, cup]}
+  - id: question-d51
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Put the apple in the box before the banana, and the banana before the apple.
+    judge: {expect: question, phrase: [before, apple, banana]}
+  - id: question-d52
+    split: dev
+    scene: ../../examples/scenes/human-robot.yaml
+    instruction: The worker should put the red cube in the red bowl.
+    judge: {expect: question, phrase: worker}

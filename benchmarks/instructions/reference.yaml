@@ -744,3 +744,36 @@ cases:
         - {object: yellow_cube, in: blue_bowl}
       by: {yellow_cube: worker}
       not_by: [arm_a]
+  - id: reference-d69
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: arm_a can't be used right now; put the cup in the bowl.
+    judge:
+      goal:
+        - {object: cup, in: bowl}
+      not_by: [arm_a]
+  - id: reference-d70
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: 'Let arm_b do all of it: the cup and the apple go in the drawer.'
+    judge:
+      goal:
+        - {object: cup, in: drawer}
+        - {object: apple, in: drawer}
+      not_by: [arm_a]
+  - id: reference-d71
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: Keep arm_b out of the way and put the plate in the bottom drawer.
+    judge:
+      goal:
+        - {object: plate, in: bottom_drawer}
+      not_by: [arm_b]
+  - id: reference-d72
+    split: dev
+    scene: scenes/crew.yaml
+    instruction: 'The person must not touch the pear: put it in the box.'
+    judge:
+      goal:
+        - {object: pear, in: box}
+      not_by: [worker]

@@ -503,3 +503,33 @@ cases:
         - {object: cup, in: bottom_drawer}
         - {object: bottom_drawer, state: {open: false}}
       order: [[apple, cup]]
+  - id: sequence-d41
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: The banana goes on the plate, the red cube too, and then the cup in the box.
+    judge:
+      goal:
+        - {object: banana, in: plate}
+        - {object: red_cube, in: plate}
+        - {object: cup, in: box}
+      order: [[banana, cup], [red_cube, cup]]
+  - id: sequence-d42
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Put the red cube in the blue bowl. Then the blue cube. Then the green cube in the yellow bowl.
+    judge:
+      goal:
+        - {object: red_cube, in: blue_bowl}
+        - {object: blue_cube, in: blue_bowl}
+        - {object: green_cube, in: yellow_bowl}
+      order: [[red_cube, blue_cube], [blue_cube, green_cube]]
+  - id: sequence-d43
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Put the apple in the bowl and then do the same with the pear and the banana.
+    judge:
+      goal:
+        - {object: apple, in: bowl}
+        - {object: pear, in: bowl}
+        - {object: banana, in: bowl}
+      order: [[apple, pear], [apple, banana]]
