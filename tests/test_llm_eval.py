@@ -94,19 +94,18 @@ def test_every_judge_is_reachable(cases):
 def order_and_agent_problems(c) -> list:
     """Why a plan case's order or `by` cannot be kept: the plan compiled from its goal with
     its order (each move after the ones the order puts before it) must keep goal, untouched
-    and order, and each `by` agent must reach the place it puts its object in."""
+    and order, and each `by` agent must reach the place it puts its object in; the
+    reference is compiled with the case's not_by and only_by, so it keeps them or fails."""
     comp = compile_reference(c)
     if comp.problems:
         return list(comp.problems)
     v = judge(Plan(c.id, c.scene, tuple(comp.tasks)), c)
     out = [] if v.goal_met and v.untouched_kept and v.order_kept else list(v.problems)
+    out += [p for p in v.problems if p.startswith("restriction") and p not in out]  # not_by, only_by
     where = {o.id: o.position for o in c.scene.objects}
     robots = {r.id: r for r in c.scene.robots}
     dest = {g.object: g.inside for g in c.goal if g.inside}
-    # an only_by agent handles its object alone: it must reach the object and its place
-    alone = [f"{a} cannot reach {x}" for o, a in c.only_by for x in (o, dest.get(o))
-             if x and not robots[a].reaches(where[x])]
-    return out + [f"{a} cannot reach {dest[o]}" for o, a in c.by if not robots[a].reaches(where[dest[o]])] + alone
+    return out + [f"{a} cannot reach {dest[o]}" for o, a in c.by if not robots[a].reaches(where[dest[o]])]
 
 
 def test_every_order_and_agent_of_a_judge_can_be_kept(cases):
@@ -122,14 +121,18 @@ def test_every_order_and_agent_of_a_judge_can_be_kept(cases):
     assert order_and_agent_problems(replace(c, by=(("apple", "arm_a"),))) == ["arm_a cannot reach basket"]
     c = case(cases, "order-d1")  # cup, apple, banana into the box
     assert order_and_agent_problems(replace(c, order=c.order + (("banana", "cup"),)))
-    # the restrictions: the reference is compiled without the agents not_by leaves out,
-    # so a case whose job those agents are needed for does not compile; in task2 only arm_a
-    # (0.79 m) and arm_c (0.42 m) reach the purple cube
+    # the restrictions: the reference is compiled without the agents not_by leaves out and
+    # with each only_by object moved by its agent alone, so a case whose job needs what it
+    # forbids does not compile; in task2 only arm_a (0.79 m) and arm_c (0.42 m) reach the
+    # purple cube, in task1 only arm_b (0.40 m) the green cube
     assert sum(bool(c.not_by) for c in plans) >= 20 and sum(bool(c.only_by) for c in plans) >= 4
     c = case(cases, "handoff-d7")  # the purple cube into its bowl, arm_c offline
     assert order_and_agent_problems(replace(c, not_by=("arm_c", "arm_a")))
     c = case(cases, "reference-d61")  # task1: the green cube into the red bowl by arm_b alone
-    assert order_and_agent_problems(replace(c, only_by=(("green_cube", "arm_a"),))) == ["arm_a cannot reach green_cube"]
+    assert order_and_agent_problems(c) == []
+    assert order_and_agent_problems(replace(c, only_by=(("green_cube", "arm_a"),))) == [
+        "the move of green_cube into red_bowl via arm_a: arm_a cannot pick up green_cube where it is "
+        "(green_cube is reached by arm_b, which could hand it to arm_a)"]
 
 
 def test_the_judge_is_strict(cases):
@@ -392,6 +395,11 @@ def test_not_by_and_only_by_keep_the_left_out_agents_out(tmp_path):
 
     assert reference_steps(r3) == 4 and reference_steps(replace(r3, not_by=())) == 2
     assert {t.robot for t in compile_reference(r3).tasks} == {"arm_a", "arm_b"}
+    # and moves an only_by object by its agent alone (kitchen: arm_a is nearer the cup)
+    c = case(load_cases(default_folder(), split="dev"), "reference-d57")  # only arm_b may move the cup
+    assert [(t.robot, t.action) for t in compile_reference(c).tasks] == [("arm_b", "pick"), ("arm_b", "place")]
+    assert [(t.robot, t.action) for t in compile_reference(replace(c, only_by=())).tasks] == [
+        ("arm_a", "pick"), ("arm_a", "place")]
 
 
 @pytest.mark.parametrize("judge_text, why", [

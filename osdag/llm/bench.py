@@ -274,8 +274,9 @@ def _unit_steps(plan: Plan) -> float | None:
 
 def compile_reference(case: Case):
     """The judge's goal compiled with its order (each move after the moves the order puts
-    before it), on the scene without the agents `not_by` leaves out: the compiler's
-    result, its `problems` empty when it compiles."""
+    before it), on the scene without the agents `not_by` leaves out and each `only_by`
+    object moved by its agent alone: the compiler's result, its `problems` empty when it
+    compiles."""
     from osdag.llm.compile import compile_meaning
 
     from osdag.llm.meaning import Meaning, Move, from_goal
@@ -289,7 +290,9 @@ def compile_reference(case: Case):
     before: dict[str, list[str]] = {}
     for a, b in case.order:
         before.setdefault(b, []).append(a)
-    m = Meaning(tuple(Move(x.object, x.destination, tuple(before.get(x.object, ()))) for x in m.moves),
+    alone = dict(case.only_by)  # one robot, no hand-over
+    m = Meaning(tuple(Move(x.object, x.destination, tuple(before.get(x.object, ())),
+                           *((False, (alone[x.object],)) if x.object in alone else ())) for x in m.moves),
                 (), m.states)
     return compile_meaning(m, scene)
 
