@@ -62,14 +62,19 @@ def test_the_benchmark_is_big_enough_and_split(cases):
     # 45 dev cases in other constructions: reference 17, sequence 14, revise 14, then 54 more:
     # everyday 8, peer 7, exception 7, drawer 5, nested 5, paper 5, crossed 4, paraphrase 4,
     # question 9, then 34 more: reference 8, sequence 7, revise 7, everyday 6, handoff, subset and
-    # three 2 each
+    # three 2 each; then 70 more after the new-user review 31 (robot restrictions, elided
+    # destinations, non-ASCII ids, contradictions, "respectively", "the nearest bowl"):
+    # reference 27, question 19, sequence 8, renamed 6, handoff 4, crossed 3, nested 3; then 15 more:
+    # reference 4, question 4, sequence 3, drawer 2, nested 1, handoff 1
     new = ("everyday", "revise", "sequence", "reference", "peer", "question")
-    assert [sum(c.category == k for c in cases) for k in new] == [43, 41, 41, 55, 35, 50]
-    widened = ("exception", "drawer", "nested", "paper", "crossed", "paraphrase", "handoff", "subset", "three")
-    assert [sum(c.category == k and c.split == "dev" for c in cases) for k in widened] == [11, 9, 9, 8, 8, 8, 6, 6, 11]
+    assert [sum(c.category == k for c in cases) for k in new] == [43, 41, 52, 86, 35, 73]
+    widened = ("exception", "drawer", "nested", "paper", "crossed", "paraphrase", "handoff", "subset", "three",
+               "renamed")
+    assert [sum(c.category == k and c.split == "dev" for c in cases) for k in widened] == [11, 11, 13, 8, 11, 8, 11, 6,
+                                                                                           11, 10]
     qs = [c for c in cases if c.expect == "question"]
     assert {c.category for c in qs} == {"question"} and all(c.phrases and not c.goal for c in qs)
-    assert (sum(c.split == "dev" for c in cases), sum(c.split == "test" for c in cases)) == (273, 140)
+    assert (sum(c.split == "dev" for c in cases), sum(c.split == "test" for c in cases)) == (358, 140)
     for cat in cats:
         splits = {c.split for c in cases if c.category == cat}
         assert splits == {"dev", "test"}, cat
@@ -89,12 +94,14 @@ def test_every_judge_is_reachable(cases):
 def order_and_agent_problems(c) -> list:
     """Why a plan case's order or `by` cannot be kept: the plan compiled from its goal with
     its order (each move after the ones the order puts before it) must keep goal, untouched
-    and order, and each `by` agent must reach the place it puts its object in."""
+    and order, and each `by` agent must reach the place it puts its object in; the
+    reference is compiled with the case's not_by and only_by, so it keeps them or fails."""
     comp = compile_reference(c)
     if comp.problems:
         return list(comp.problems)
     v = judge(Plan(c.id, c.scene, tuple(comp.tasks)), c)
     out = [] if v.goal_met and v.untouched_kept and v.order_kept else list(v.problems)
+    out += [p for p in v.problems if p.startswith("restriction") and p not in out]  # not_by, only_by
     where = {o.id: o.position for o in c.scene.objects}
     robots = {r.id: r for r in c.scene.robots}
     dest = {g.object: g.inside for g in c.goal if g.inside}
@@ -114,6 +121,18 @@ def test_every_order_and_agent_of_a_judge_can_be_kept(cases):
     assert order_and_agent_problems(replace(c, by=(("apple", "arm_a"),))) == ["arm_a cannot reach basket"]
     c = case(cases, "order-d1")  # cup, apple, banana into the box
     assert order_and_agent_problems(replace(c, order=c.order + (("banana", "cup"),)))
+    # the restrictions: the reference is compiled without the agents not_by leaves out and
+    # with each only_by object moved by its agent alone, so a case whose job needs what it
+    # forbids does not compile; in task2 only arm_a (0.79 m) and arm_c (0.42 m) reach the
+    # purple cube, in task1 only arm_b (0.40 m) the green cube
+    assert sum(bool(c.not_by) for c in plans) >= 20 and sum(bool(c.only_by) for c in plans) >= 4
+    c = case(cases, "handoff-d7")  # the purple cube into its bowl, arm_c offline
+    assert order_and_agent_problems(replace(c, not_by=("arm_c", "arm_a")))
+    c = case(cases, "reference-d61")  # task1: the green cube into the red bowl by arm_b alone
+    assert order_and_agent_problems(c) == []
+    assert order_and_agent_problems(replace(c, only_by=(("green_cube", "arm_a"),))) == [
+        "the move of green_cube into red_bowl via arm_a: arm_a cannot pick up green_cube where it is "
+        "(green_cube is reached by arm_b, which could hand it to arm_a)"]
 
 
 def test_the_judge_is_strict(cases):
@@ -319,7 +338,80 @@ def test_by_checks_who_puts_the_object_in_its_place(tmp_path):
     assert v.success and v.agents_kept, v.problems
 
 
+R_CASES = """
+category: r
+cases:
+  - id: r1
+    split: test
+    scene: SCENES/task1.yaml
+    instruction: Put the red cube in the green bowl, but arm_b is broken.
+    judge:
+      goal: [{object: red_cube, in: green_bowl}]
+      not_by: [arm_b]
+  - id: r2
+    split: test
+    scene: SCENES/task1.yaml
+    instruction: Put the red cube in the green bowl without handing it over.
+    judge:
+      goal: [{object: red_cube, in: green_bowl}]
+      only_by: {red_cube: arm_a}
+  - id: r3
+    split: test
+    scene: SCENES/task2.yaml
+    instruction: arm_c is offline. Put the purple cube in the purple bowl.
+    judge:
+      goal: [{object: purple_cube, in: purple_bowl}]
+      not_by: [arm_c]
+"""
+
+
+def test_not_by_and_only_by_keep_the_left_out_agents_out(tmp_path):
+    cs = {c.id: c for c in load_cases(_bench(tmp_path, R_CASES))}
+    r1, r2, r3 = cs["r1"], cs["r2"], cs["r3"]
+    assert r1.not_by == ("arm_b",) and r2.only_by == (("red_cube", "arm_a"),)
+    # arm_a reaches the red cube (0.38 m) and the green bowl (0.63 m): its plan keeps both
+    alone = (Task(1, "arm_a", "pick", "red_cube"), Task(2, "arm_a", "place", "red_cube", "green_bowl", (1,)))
+    for c in (r1, r2):
+        v = judge(Plan("p", c.scene, alone), c)
+        assert v.success and v.agents_kept, v.problems
+    # handed to arm_b, which is nearer the green bowl (0.45 m): the goal holds, the restriction not
+    handed = (Task(1, "arm_a", "pick", "red_cube"), Task(2, "arm_a", "handoff", "red_cube", "arm_b", (1,)),
+              Task(3, "arm_b", "pick", "red_cube", None, (2,)),
+              Task(4, "arm_b", "place", "red_cube", "green_bowl", (3,)))
+    v = judge(Plan("p", r1.scene, handed), r1)
+    assert v.goal_met and v.untouched_kept and not v.agents_kept and not v.success and v.wrong_plan
+    assert v.problems == ["restriction: arm_b is left out, yet may do task(s) 2, 3, 4"]
+    v = judge(Plan("p", r2.scene, handed), r2)
+    assert v.goal_met and not v.success and v.wrong_plan
+    assert v.problems == ["restriction: only arm_a may handle red_cube, yet task(s) 2, 3, 4 are not its alone"]
+    # a pool that names the left-out agent, or `any`, lets the scheduler give it the task
+    for robot in (("arm_a", "arm_b"), "any"):
+        pooled = (Task(1, robot, "pick", "red_cube"), Task(2, robot, "place", "red_cube", "green_bowl", (1,)))
+        v = judge(Plan("p", r1.scene, pooled), r1)
+        assert not v.success and v.problems[-1] == "restriction: arm_b is left out, yet may do task(s) 1, 2"
+    # the reference leaves arm_c out too: arm_a picks the purple cube and hands it to arm_b
+    # at their bases' midpoint (pick, hand over, pick, place: 4 steps, not arm_c's 2)
+    from dataclasses import replace
+
+    assert reference_steps(r3) == 4 and reference_steps(replace(r3, not_by=())) == 2
+    assert {t.robot for t in compile_reference(r3).tasks} == {"arm_a", "arm_b"}
+    # and moves an only_by object by its agent alone (kitchen: arm_a is nearer the cup)
+    c = case(load_cases(default_folder(), split="dev"), "reference-d57")  # only arm_b may move the cup
+    assert [(t.robot, t.action) for t in compile_reference(c).tasks] == [("arm_b", "pick"), ("arm_b", "place")]
+    assert [(t.robot, t.action) for t in compile_reference(replace(c, only_by=())).tasks] == [
+        ("arm_a", "pick"), ("arm_a", "place")]
+
+
 @pytest.mark.parametrize("judge_text, why", [
+    ("{goal: [{object: red_cube, in: red_bowl}], not_by: arm_b}", "judge not_by must list agents"),
+    ("{goal: [{object: red_cube, in: red_bowl}], not_by: [arm_z]}", "judge not_by names unknown agent 'arm_z'"),
+    ("{goal: [{object: red_cube, in: red_bowl}], by: {red_cube: arm_a}, not_by: [arm_a]}",
+     "judge not_by names 'arm_a', which its by gives an object"),
+    ("{goal: [{object: red_cube, in: red_bowl}], only_by: [arm_a]}", "judge only_by must map objects to agents"),
+    ("{goal: [{object: red_cube, in: red_bowl}], only_by: {blue_cube: arm_a}}",
+     "judge only_by names 'blue_cube', which the goal does not name"),
+    ("{goal: [{object: red_cube, in: red_bowl}], only_by: {red_cube: arm_b}, not_by: [arm_b]}",
+     "judge only_by names left-out agent 'arm_b'"),
     ("{expect: question}", "a question judge needs phrase: the words asked about (a string or a list)"),
     ("{expect: question, phrase: cube, goal: [{object: red_cube, in: red_bowl}]}",
      "a question judge has only expect and phrase, not goal"),
