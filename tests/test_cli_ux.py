@@ -211,8 +211,11 @@ def test_the_critical_path_is_the_chain_that_sets_the_makespan():
     text = run("simulate", TASK5, "--policy", "fixed").output
     assert f"critical path of this schedule ({js['makespan']:.2f} s" in text
     assert " → ".join(map(str, chain)) in text
-    # the longest dependency chain is named as such: 5 → 6 → 7 → 8 = 2.81 + 3.09 + 3.23 + 2.77
-    assert "longest dependency chain (11.90 s, a lower bound on any schedule): 5 → 6 → 7 → 8" in text
+    # the longest dependency chain is the plan's, whichever policy ran: 1 → 2 → 3 → 4 =
+    # 2.81 + 3.09 + 3.19 + 2.81 = 11.90 (5 → 6 → 7 → 8 ties with it: smallest id first)
+    assert "longest dependency chain (11.90 s, a lower bound on any schedule): 1 → 2 → 3 → 4" in text
+    assert "longest dependency chain (11.90 s, a lower bound on any schedule): 1 → 2 → 3 → 4" in run(
+        "simulate", TASK5, "--policy", "critical-path").output
 
 
 def test_svg_gantt_has_action_object_labels_a_robot_key_and_the_critical_path(tmp_path: Path):

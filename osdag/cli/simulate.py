@@ -226,17 +226,23 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
     from osdag.files.atomic import inputs_of
     from osdag.files.save import json_text
 
+    bounds_of = p  # the bounds and the longest chain: the plan at the durations that timed the run
+    if durations is not None:  # (each task's own, as measured)
+        import dataclasses
+
+        bounds_of = dataclasses.replace(p, tasks=tuple(
+            dataclasses.replace(t, duration=durations.seconds[t.id]) if t.duration is None
+            and t.id in durations.seconds else t for t in p.tasks))
+    inst = None
+    if sched.complete or not as_json:
+        from osdag.policies.bounds import bound_instance
+
+        inst = bound_instance(bounds_of)  # worked out once, for the gap and the chain
     if sched.complete:  # how far above the best lower bound (issue: bounds for every plan)
         from osdag.policies.bounds import attach_gap
 
-        if durations is None:
-            attach_gap(sched, p)
-        else:  # the bound under the durations that timed the run (each task's own, as measured)
-            import dataclasses
-
-            attach_gap(sched, dataclasses.replace(p, tasks=tuple(
-                dataclasses.replace(t, duration=durations.seconds[t.id]) if t.duration is None
-                and t.id in durations.seconds else t for t in p.tasks)))
+        # a policy's own bound (optimal's) was proven under the manifests' durations
+        attach_gap(sched, bounds_of, inst, policy_bound=durations is None)
     crit = critical_path_ids(p, sched)
     inputs = inputs_of(p)  # no output may be written over one of these
     dist = None
@@ -285,7 +291,9 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
     if as_json:
         typer.echo(json_text(out))  # stdout is this object alone (strict JSON): no other line
     else:
-        _print_schedule(p, sched, crit, dist, noise, seed, faults)
+        _print_schedule(p, sched, crit, dist, noise, seed, faults,
+                        chain=_chain_line(bounds_of, inst, pooled_timed=durations is not None
+                                          and any(t.is_pooled for t in p.tasks)))
         for w in written:
             typer.echo(printable(w))
     short = not sched.complete or (bool(sched.unmet_goals) and not no_goal)
@@ -395,17 +403,26 @@ def _chain(ids: list[int], most: int = 40) -> str:
             + " → ".join(map(str, tail)) + f" ({len(ids)} tasks; --json has them all)")
 
 
-def _print_schedule(plan, sched, crit, dist, noise, seed, faults=None) -> None:
+def _chain_line(plan, inst, *, pooled_timed: bool = False) -> str:
+    """The longest dependency chain of the plan, every task at its fastest robot (the
+    critical-path bound: the same whichever policy ran, never above the lower bound)."""
+    from osdag.policies.bounds import longest_chain
+
+    ids, secs = longest_chain(plan, inst)
+    what = ("a lower bound at the durations this run measured, pooled tasks on the robots it chose"
+            if pooled_timed else "a lower bound on any schedule")
+    return f"longest dependency chain ({secs:.2f} s, {what}): " + _chain(ids)
+
+
+def _print_schedule(plan, sched, crit, dist, noise, seed, faults=None, chain=None) -> None:
     from osdag.files.bulk import gc_paused
 
     with gc_paused():  # (a table of 100,000 tasks: see osdag.files.bulk)
-        _print_tables(plan, sched, crit, dist, noise, seed, faults)
+        _print_tables(plan, sched, crit, dist, noise, seed, faults, chain)
 
 
-def _print_tables(plan, sched, crit, dist, noise, seed, faults=None) -> None:
-    from osdag.core.graph import critical_path
+def _print_tables(plan, sched, crit, dist, noise, seed, faults=None, chain=None) -> None:
     from osdag.analysis.report import TaskLabels, one_line, summary_rows, terminal_gantt
-    from osdag.core.rollforward import roll_forward
 
     robots = list(plan.scene.robot_ids)
     typer.echo(printable(f"{plan.name} — policy {sched.policy}: makespan {sched.makespan:.2f} s"))
@@ -426,13 +443,8 @@ def _print_tables(plan, sched, crit, dist, noise, seed, faults=None) -> None:
     on_path = sum(done[i].duration for i in crit if i in done)
     typer.echo(f"critical path of this schedule ({on_path:.2f} s, drawn = above; each task starts as the "
                "one before it ends): " + _chain(crit))
-    est = {t.id: t.duration for t in sched.tasks}  # what this schedule really took
-    if len(est) < len(plan.tasks):  # tasks that never ran: their estimated durations
-        est = {**roll_forward(plan).durations, **est}
-    if len(est) >= len(plan.by_id):
-        chain = critical_path(plan.tasks, est)
-        typer.echo(f"longest dependency chain ({sum(est[i] for i in chain):.2f} s, a lower bound on any "
-                   "schedule): " + _chain(chain))
+    if chain:
+        typer.echo(printable(chain))
     if "lower_bound" in sched.extra:
         proven = " (proven optimal)" if sched.extra.get("optimal") else ""
         typer.echo(f"lower bound {sched.extra['lower_bound']:.2f} s; makespan is "

@@ -32,17 +32,19 @@ from __future__ import annotations
 
 import heapq
 import math
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Mapping
 
-from osdag.core.graph import successors, topological_order
-from osdag.core.pools import capable, preconditions_for
+from osdag.core.graph import critical_path, successors, topological_order
+from osdag.core.pools import capable, pools, preconditions_for
 from osdag.core.rollforward import roll_forward
 from osdag.errors import PlanError, Problem
 from osdag.files.bulk import paused_gc
 from osdag.model import Plan, Task, toy_plan
 
-__all__ = ["Instance", "estimate", "durations", "lower_bounds", "best_bound", "gap",
+__all__ = ["Instance", "estimate", "durations", "bound_instance", "longest_chain", "lower_bounds",
+           "best_bound", "gap",
            "jackson_preemptive", "pooled_moves", "random_job_shop", "toy_plan"]
 
 
@@ -122,10 +124,12 @@ def estimate(plan: Plan, *, hands: bool = True, relax: bool = False) -> Instance
             if "holding_object" in pre:
                 inst.needs_hold.add(t.id)
 
+    pool_of = pools(plan)  # the dispatcher's own candidates for each pooled task
+
     def static_cands(t: Task) -> tuple[str, ...]:
         if not t.is_pooled:
             return (t.robot,) if t.robot in robots else ()  # type: ignore[return-value]
-        return tuple(capable(t, scene))
+        return tuple(pool_of.get(t.id) or capable(t, scene))
 
     # a task's heading depends on where the robot's previous task left its hand (an
     # open/close leaves it at the handle, `World.hand_at`): a bound takes the least over
@@ -164,18 +168,33 @@ def estimate(plan: Plan, *, hands: bool = True, relax: bool = False) -> Instance
                 inst.dur[t.id] = {r: float(t.duration) for r in cands}
             else:
                 inst.dur[t.id] = {r: least_duration(t, robots[r], scene) for r in cands}
+        _same_hand(inst, plan)
         return inst
 
     def on_start(view, s) -> None:
         t = s.task
         cands = static_cands(t)
-        if t.is_pooled and cands:  # the dispatcher's own preconditions for a pooled task
-            reach = [n for n in preconditions_for(t, scene) if n in _REACH]
-            ok = tuple(r for r in cands if view.world.first_unmet(reach, r, t) is None)
-            cands = ok or cands
-        inst.cand[t.id] = cands
-        inst.dur[t.id] = ({r: float(t.duration) for r in cands} if t.duration is not None
-                          else measure(t, cands, view.world))
+        if not t.is_pooled or not cands:
+            inst.cand[t.id] = cands
+            inst.dur[t.id] = ({r: float(t.duration) for r in cands} if t.duration is not None
+                              else measure(t, cands, view.world))
+            return
+        # a pooled task: each robot of its pool judged (reach, duration) as if it were the
+        # one that had done the object's earlier tasks (held it), not only the robot the
+        # roll-forward happened to give them — every allocation is the solver's to choose
+        reach = [n for n in preconditions_for(t, scene) if n in _REACH]
+        world = view.world
+        dur: dict[str, float] = {}
+        for r in cands:
+            with _as_holder(world, r, t.object):
+                if world.first_unmet(reach, r, t) is None:
+                    dur[r] = float(t.duration) if t.duration is not None else measure(t, (r,), world)[r]
+        if not dur:  # nobody reaches it here: every robot of the pool, as the dispatcher says
+            for r in cands:
+                with _as_holder(world, r, t.object):
+                    dur[r] = float(t.duration) if t.duration is not None else measure(t, (r,), world)[r]
+        inst.cand[t.id] = tuple(dur)
+        inst.dur[t.id] = dur
 
     rf = roll_forward(plan, on_start=on_start)
     for t in plan.tasks:  # never started: measured where the roll-forward ended
@@ -184,7 +203,45 @@ def estimate(plan: Plan, *, hands: bool = True, relax: bool = False) -> Instance
             inst.cand[t.id] = cands
             inst.dur[t.id] = ({r: float(t.duration) for r in cands} if t.duration is not None
                               else measure(t, cands, rf.world))
+    _same_hand(inst, plan)
     return inst
+
+
+@contextmanager
+def _as_holder(world, robot: str, obj: str):
+    """`world` as if `robot` held `obj` where another robot holds it (and back after):
+    who picked a pooled object up is the allocation's choice, not the roll-forward's."""
+    how, holder = world.where.get(obj, (None, None))
+    if how != "held" or holder == robot:
+        yield world
+        return
+    saved = (world.holding.get(holder), world.holding.get(robot), world.where[obj])
+    world.holding[holder], world.holding[robot], world.where[obj] = None, obj, ("held", robot)
+    try:
+        yield world
+    finally:
+        world.holding[holder], world.holding[robot], world.where[obj] = saved
+
+
+def _same_hand(inst: Instance, plan: Plan) -> None:
+    """A task that needs the object in hand, right after (depending on) the grasp of
+    it, is done by the robot that grasped it: keep only the robots both may do (when
+    some may)."""
+    skills = plan.scene.skills
+    for t in plan.tasks:
+        sk = skills.get(t.action)
+        if sk is None or "holding_object" not in sk.preconditions:
+            continue
+        for d in inst.preds[t.id]:
+            g = inst.tasks[d]
+            gs = skills.get(g.action)
+            if g.object != t.object or gs is None or "grasp" not in gs.effects:
+                continue
+            both = [r for r in inst.cand[t.id] if r in inst.cand[d]]
+            if both and (len(both) < len(inst.cand[t.id]) or len(both) < len(inst.cand[d])):
+                for x in (t.id, d):
+                    inst.cand[x] = tuple(both)
+                    inst.dur[x] = {r: inst.dur[x][r] for r in both}
 
 
 def durations(plan: Plan) -> dict[int, float]:
@@ -237,19 +294,49 @@ def jackson_preemptive(jobs: list[tuple[float, float, float]]) -> float:
 
 
 def pooled_moves(plan: Plan) -> bool:
-    """True when a pooled task without a fixed duration moves an object (releases it)."""
+    """True when a pooled task puts an object down where the robot that does it decides:
+    a release with no destination (at the robot's base) or to a robot (at the handoff
+    point of the pair). Then where the object is later, and so every later duration,
+    depends on the allocation, and bounds relax the durations (`estimate(relax=True)`).
+    A pooled place into a scene object leaves it in the same place whoever does it."""
     skills = plan.scene.skills
+    robots = set(plan.scene.robot_ids)
     return any(
         t.is_pooled and "release" in getattr(skills.get(t.action), "effects", ())
+        and (not t.destination or t.destination in robots)
         for t in plan.tasks
     )
 
 
+def bound_instance(plan: Plan) -> Instance:
+    """The instance every bound of a plan is worked out on: each task on each robot that
+    may do it in some allocation, at the least it can take there (relaxed where pooled
+    tasks decide where objects go: `pooled_moves`). Never one schedule's durations."""
+    return estimate(plan, hands=False, relax=pooled_moves(plan))
+
+
+def longest_chain(plan: Plan, inst: Instance | None = None) -> tuple[list[int], float]:
+    """(ids, seconds) of the longest dependency chain, every task at its fastest robot:
+    the `critical_path` bound (before rounding), the same whichever policy runs.
+
+    >>> p = toy_plan([Task(1, "r1", "work", "a", duration=3.0),
+    ...               Task(2, "r2", "work", "b", dependencies=(1,), duration=4.0),
+    ...               Task(3, "r1", "work", "c", duration=5.0)])
+    >>> longest_chain(p)
+    ([1, 2], 7.0)
+    """
+    if not plan.tasks:
+        return [], 0.0
+    p = (inst or bound_instance(plan)).min_dur()
+    ids = critical_path(plan.tasks, p)
+    return ids, sum(p[i] for i in ids)
+
+
 def lower_bounds(plan: Plan, inst: Instance | None = None) -> dict[str, float]:
-    """The three bounds of this module's docstring, in seconds."""
+    """The three bounds of this module's docstring, in seconds (on `bound_instance`)."""
     if not plan.tasks:
         return {"critical_path": 0.0, "robot_load": 0.0, "head_load_tail": 0.0}
-    inst = inst or estimate(plan, hands=False, relax=pooled_moves(plan))
+    inst = inst or bound_instance(plan)
     p = inst.min_dur()
     head, tail = _heads_tails(inst, p)
     cp = max((head[t] + p[t] + tail[t] for t in inst.order), default=0.0)
@@ -295,13 +382,20 @@ def gap(makespan: float, plan: Plan, bound: float | None = None) -> tuple[float,
 
 
 @paused_gc
-def attach_gap(sched, plan: Plan) -> None:
+def attach_gap(sched, plan: Plan, inst: Instance | None = None, *, policy_bound: bool = True) -> None:
     """Put into a finished schedule's `extra` the best lower bound on `plan` (or the one
     the policy proved, when higher: `optimal`'s) as `lower_bound`, and the makespan's
-    relative `gap` above it, as `osdag simulate --json` reports them."""
-    lb, g = gap(sched.makespan, plan, max(best_bound(plan), sched.extra.get("lower_bound", 0.0)))
+    relative `gap` above it, as `osdag simulate --json` reports them.
+
+    `policy_bound=False`: the run was timed by other durations than the ones the policy
+    planned with (`--durations kinematic`), so its proven bound is no bound here: only
+    `plan`'s own counts, and `optimal` holds only where the makespan meets it."""
+    own = best_bound(plan, inst)
+    lb, g = gap(sched.makespan, plan, max(own, sched.extra.get("lower_bound", 0.0)) if policy_bound else own)
     sched.extra["lower_bound"] = round(lb, 9)
     sched.extra["gap"] = round(g, 6) if g > 1e-9 else 0.0
+    if not policy_bound and "optimal" in sched.extra:
+        sched.extra["optimal"] = bool(sched.complete and sched.makespan <= lb + 1e-6)
 
 
 # -- building pure scheduling plans in code -------------------------------------------

@@ -155,7 +155,9 @@ class Rollout(CriticalPath):
         best ready candidate would (Giffler-Thompson: only those can make waiting pay):
         [(expected ready time, id)], best critical-path keys first."""
         inst = self.inst
-        horizon = now + min(inst.dur[t.id][robot] for t in cands)
+        # (a robot the estimate did not count on for a task: that task's least time)
+        horizon = now + min(inst.dur[t.id].get(robot, min(inst.dur[t.id].values(), default=0.0))
+                            for t in cands)
         ends = {tid: max(s.time + s.duration, now) for tid, s in d.running.items()}
         others = [r for r in d.free if r != robot]
         if others:

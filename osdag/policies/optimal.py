@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 from osdag.core.dispatch import DispatcherView, PerRobotOrder, Policy
 from osdag.errors import SchedulingError
 from osdag.model import Plan
-from osdag.policies.bounds import Instance, best_bound, estimate
+from osdag.policies.bounds import Instance, best_bound, estimate, pooled_moves
 
 __all__ = ["Optimal", "Solution", "solve", "hold_pairs", "finish_extra"]
 
@@ -225,8 +225,13 @@ def solve(plan: Plan, time_limit: float = 10.0, *, inst: Instance | None = None,
     for t in sorted(ids, key=lambda t: (solver.Value(start[t]), solver.Value(end[t]), pos[t])):
         orders[assign[t]].append(t)
     ms = solver.Value(mk) / scale
-    lb = max(solver.BestObjectiveBound() / scale, best_bound(plan, inst))
-    proven = status == cp_model.OPTIMAL and exact
+    if pooled_moves(plan):
+        # where a pooled task leaves an object depends on who does it, so the model's
+        # durations are one allocation's: its bound is no bound; the plan's relaxed one is
+        lb, proven = best_bound(plan), False
+    else:
+        lb = max(solver.BestObjectiveBound() / scale, best_bound(plan, inst))
+        proven = status == cp_model.OPTIMAL and exact
     return Solution(orders, assign, starts, ms, lb, proven, name, secs)
 
 

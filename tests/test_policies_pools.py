@@ -1,0 +1,267 @@
+"""Capability pools (`robot: any` or a list) with hands and distances: `optimal` against
+an optimum worked out by hand and by brute force, every bound below it, every policy
+finishing with a valid schedule (new-user review 31, A2–A4)."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import pytest
+
+from osdag.model import ANY, DurationModel, Plan, Robot, Scene, SceneObject, Skill, Task
+from osdag.policies import make_policy
+from osdag.policies.bounds import best_bound, longest_chain, lower_bounds
+from osdag.run.sim import simulate
+
+POLICIES = ("online", "fixed", "sequential", "critical-path", "rollout", "optimal")
+
+# -- a small pool plan, worked out by hand ----------------------------------------------
+#
+# Three arms on a line: a at x=0 and b at x=10 (reach 4.5), c between them at x=5
+# (reach 3). pick and place take 1 s + 1 s per metre from the base to the target.
+#
+#   red cube x=3, red bowl x=4      a: 3 m, 4 m   c: 2 m, 1 m   (b: too far)
+#   green cube x=7, green bowl x=6  b: 3 m, 4 m   c: 2 m, 1 m   (a: too far)
+#   blue cube x=1, blue bowl x=1.5  a only (c: 4 m, 3.5 m: too far)
+#   yellow cube x=9, bowl x=8.5     b only
+#
+# An arm holds one cube at a time, so each cube's pick and place go to one arm:
+#   red on a: 4 + 5 = 9 s, on c: 3 + 2 = 5 s; green on b: 9 s, on c: 5 s;
+#   blue on a: 2 + 2.5 = 4.5 s; yellow on b: 4.5 s.
+# Placing green (task 4) also waits for blue to be placed (task 6).
+# Allocations: c takes red and green (a: blue 4.5, b: yellow 4.5, c: 5 + 5):
+#   red first: pick green at 5..8, blue is placed at 4.5, place green 8..10 -> 10 s;
+#   green first: pick 0..3, wait for blue (4.5), place 4.5..6.5, red 6.5..11.5 -> 11.5 s.
+# c takes one: the other cube's 9 s on its own side after 4.5 s -> 13.5 s; none: 13.5 s.
+# The optimum is 10 s, and it needs the third arm for both cubes.
+OPTIMUM = 10.0
+
+
+def _skill(name, dest, pre, eff):
+    return Skill(name, dest, DurationModel(1.0, 1.0), pre, eff)
+
+
+PICK = _skill("pick", False, ("hand_empty", "object_reachable", "object_free"), ("grasp",))
+PLACE = _skill("place", True, ("holding_object", "destination_reachable", "object_free"), ("release",))
+
+
+def line_plan(cross_dependency: bool = True) -> Plan:
+    robots = (Robot("a", "manipulator", (0.0, 0.0, 0.0), 4.5, ("pick", "place")),
+              Robot("b", "manipulator", (10.0, 0.0, 0.0), 4.5, ("pick", "place")),
+              Robot("c", "manipulator", (5.0, 0.0, 0.0), 3.0, ("pick", "place")))
+    at = {"red": (3.0, 4.0), "green": (7.0, 6.0), "blue": (1.0, 1.5), "yellow": (9.0, 8.5)}
+    objs = []
+    for colour, (cube, bowl) in at.items():
+        objs += [SceneObject(f"{colour}_cube", "cube", (cube, 0.0, 0.0)),
+                 SceneObject(f"{colour}_bowl", "bowl", (bowl, 0.0, 0.0))]
+    scene = Scene("line", robots, tuple(objs), {"pick": PICK, "place": PLACE})
+    tasks = []
+    for i, colour in enumerate(at):
+        deps = (2 * i + 1,) + ((6,) if cross_dependency and colour == "green" else ())
+        tasks += [Task(2 * i + 1, ANY, "pick", f"{colour}_cube"),
+                  Task(2 * i + 2, ANY, "place", f"{colour}_cube", f"{colour}_bowl", deps)]
+    return Plan("line", scene, tuple(tasks))
+
+
+def brute_force_pairs(plan: Plan) -> float:
+    """The optimum over every allocation of each cube's pick+place to an arm that
+    reaches both, and every order of each arm's cubes: a semi-active schedule (each task
+    as early as its arm and its dependencies allow), durations from the geometry."""
+    scene = plan.scene
+    by = plan.by_id
+    pos = {o.id: o.position for o in scene.objects}
+    pairs = [(t.id, t.id + 1) for t in plan.tasks if t.action == "pick"]
+
+    def dur(task, r):
+        target = pos[task.destination] if task.destination else pos[task.object]
+        return 1.0 + math.dist(r.base, target)
+
+    def can(r, pair):
+        return all(r.reaches(pos[by[t].destination or by[t].object]) for t in pair)
+
+    best = math.inf
+    for alloc in itertools.product(*([r for r in scene.robots if can(r, pq)] for pq in pairs)):
+        per = {r.id: [pq for pq, who in zip(pairs, alloc) if who is r] for r in scene.robots}
+        for orders in itertools.product(*(itertools.permutations(v) for v in per.values())):
+            seq = {r.id: list(o) for r, o in zip(scene.robots, orders)}
+            end: dict[int, float] = {}
+            free = dict.fromkeys(seq, 0.0)
+            progressed = True
+            while progressed:  # the arms in turn, each pair once its dependencies ended
+                progressed = False
+                for r in scene.robots:
+                    while seq[r.id]:
+                        p, q = seq[r.id][0]
+                        deps = [d for t in (p, q) for d in by[t].dependencies if d not in (p, q)]
+                        if any(d not in end for d in deps):
+                            break
+                        s = max([free[r.id]] + [end[d] for d in by[p].dependencies])
+                        end[p] = s + dur(by[p], r)
+                        s = max([end[p]] + [end[d] for d in by[q].dependencies])
+                        end[q] = free[r.id] = s + dur(by[q], r)
+                        seq[r.id].pop(0)
+                        progressed = True
+            if len(end) == len(by):
+                best = min(best, max(end.values()))
+    return best
+
+
+def check_schedule(plan: Plan, sched) -> None:
+    """A valid schedule: every task done once, by a robot of its pool that reaches
+    it, after its dependencies; one task at a time per robot; a cube's place by the
+    arm that picked it, which picks nothing else in between."""
+    assert sched.complete, sched.blocked
+    by = {t.id: t for t in sched.tasks}
+    assert sorted(by) == sorted(plan.by_id)
+    for t in plan.tasks:
+        s = by[t.id]
+        if t.is_pooled:
+            assert t.robot == ANY or s.robot in t.robot
+        else:
+            assert s.robot == t.robot
+        for d in t.dependencies:
+            assert s.start >= by[d].end - 1e-9, (t.id, d)
+    for r in plan.scene.robot_ids:
+        mine = sorted((s for s in sched.tasks if s.robot == r), key=lambda s: s.start)
+        for x, y in zip(mine, mine[1:]):
+            assert y.start >= x.end - 1e-9, (r, x.id, y.id)
+    for t in plan.tasks:
+        if t.action == "pick":
+            place = next(u for u in plan.tasks if u.action == "place" and u.object == t.object)
+            p, q = by[t.id], by[place.id]
+            assert p.robot == q.robot
+            assert not any(s.robot == p.robot and p.end - 1e-9 < s.start < q.start - 1e-9
+                           for s in sched.tasks if plan.by_id[s.id].action == "pick")
+
+
+def test_brute_force_agrees_with_the_hand_worked_optimum():
+    assert brute_force_pairs(line_plan()) == pytest.approx(OPTIMUM)
+    # without the cross dependency the order no longer matters: still c for red and green
+    assert brute_force_pairs(line_plan(cross_dependency=False)) == pytest.approx(10.0)
+
+
+def test_optimal_lets_every_robot_of_the_pool_take_a_pooled_pair():
+    p = line_plan()
+    s = simulate(p, make_policy("optimal", time_limit=10.0))
+    check_schedule(p, s)
+    assert s.makespan == pytest.approx(OPTIMUM)
+    by = s.by_id()
+    assert {by[i].robot for i in (1, 2, 3, 4)} == {"c"}  # the third arm takes red and green
+    assert [by[i].start for i in (1, 2, 3, 4)] == pytest.approx([0.0, 3.0, 5.0, 8.0])
+    # durations are multiples of 0.5 s: the model is exact, and the optimum proven
+    assert s.extra["optimal"] is True and s.extra["lower_bound"] == pytest.approx(OPTIMUM)
+
+
+@pytest.mark.parametrize("policy", POLICIES)
+def test_every_policy_finishes_a_valid_schedule_no_better_than_the_optimum(policy):
+    p = line_plan()
+    s = simulate(p, make_policy(policy, time_limit=10.0))
+    check_schedule(p, s)
+    assert s.makespan >= OPTIMUM - 1e-9
+
+
+def test_every_bound_is_below_the_optimum_and_the_same_for_every_policy():
+    p = line_plan()
+    b = lower_bounds(p)
+    # critical path, each task at its fastest arm: blue's pick 2 + place 2.5, then
+    # green's place (it waits for blue's) on c 2 = 6.5 s (red or green alone: 5 s)
+    assert b["critical_path"] == pytest.approx(6.5)
+    # load: a or c must do red and blue, b or c green and yellow, at their fastest:
+    # (3 + 2 + 4.5) / 2 = 4.75 (no task may go to all three arms)
+    assert b["robot_load"] == pytest.approx(4.75)
+    # head + load + tail on a alone: blue's pick [0, 2] then 4.5 s after, its place
+    # from 2 for 2.5 s then 2 s after: 6.5 s
+    assert b["head_load_tail"] == pytest.approx(6.5)
+    assert best_bound(p) == pytest.approx(6.5) and best_bound(p) <= OPTIMUM
+    assert longest_chain(p) == ([5, 6, 4], pytest.approx(6.5))
+    for policy in ("online", "critical-path"):  # the chain is the plan's, not a schedule's
+        s = simulate(p, policy)
+        assert s.makespan >= best_bound(p)
+
+
+# -- the reviewer's plan: task1's scene plus a third arm, 8 pooled tasks ---------------
+
+THREE = """\
+osdag: 1
+name: three
+robots:
+  - {id: arm_a, manifest: ../../robots/arm.yaml, base: [0.0, -0.5, 0.0]}
+  - {id: arm_b, manifest: ../../robots/arm.yaml, base: [0.0, 0.5, 0.0]}
+  - {id: arm_c, manifest: ../../robots/arm.yaml, base: [0.6, 0.0, 0.0], reach: 0.5}
+objects:
+  - {id: red_cube, kind: cube, color: red, position: [0.35, -0.35, 0.02]}
+  - {id: red_bowl, kind: bowl, color: red, position: [0.15, -0.15, 0.03]}
+  - {id: blue_cube, kind: cube, color: blue, position: [-0.35, -0.3, 0.02]}
+  - {id: blue_bowl, kind: bowl, color: blue, position: [-0.2, -0.1, 0.03]}
+  - {id: green_cube, kind: cube, color: green, position: [0.35, 0.3, 0.02]}
+  - {id: green_bowl, kind: bowl, color: green, position: [0.2, 0.1, 0.03]}
+  - {id: yellow_cube, kind: cube, color: yellow, position: [-0.3, 0.35, 0.02]}
+  - {id: yellow_bowl, kind: bowl, color: yellow, position: [-0.15, 0.15, 0.03]}
+"""
+
+POOL = """\
+osdag: 1
+name: pool
+scene: ../examples/scenes/three.yaml
+tasks:
+  - {id: 1, robot: any, action: pick, object: red_cube, dependencies: []}
+  - {id: 2, robot: any, action: place, object: red_cube, destination: red_bowl, dependencies: [1]}
+  - {id: 3, robot: any, action: pick, object: green_cube, dependencies: []}
+  - {id: 4, robot: any, action: place, object: green_cube, destination: green_bowl, dependencies: [3]}
+  - {id: 5, robot: [arm_a, arm_c], action: pick, object: blue_cube, dependencies: []}
+  - {id: 6, robot: any, action: place, object: blue_cube, destination: blue_bowl, dependencies: [5]}
+  - {id: 7, robot: any, action: pick, object: yellow_cube, dependencies: []}
+  - {id: 8, robot: any, action: place, object: yellow_cube, destination: yellow_bowl, dependencies: [7]}
+"""
+
+
+@pytest.fixture
+def pool_plan(workspace):
+    from osdag.files.load import load_plan
+
+    (workspace / "examples" / "scenes" / "three.yaml").write_text(THREE)
+    (workspace / "plans" / "pool.yaml").write_text(POOL)
+    return load_plan(workspace / "plans" / "pool.yaml")
+
+
+def _pair_seconds(plan: Plan, obj: str, robot: str) -> float:
+    """A cube's pick then place by `robot`, timed by the dispatcher itself: the plan
+    with that one pair fixed to `robot` and nothing else."""
+    import dataclasses
+
+    tasks = tuple(dataclasses.replace(t, robot=robot) for t in plan.tasks if t.object == obj)
+    return simulate(dataclasses.replace(plan, tasks=tasks), "online").makespan
+
+
+def test_the_reviewers_pool_plan_optimum_by_brute_force_over_allocations(pool_plan):
+    p = pool_plan
+    # who reaches what (0.85 m; arm_c 0.5 m): red a|c, green b|c, blue a, yellow b —
+    # the cubes are independent, so the optimum is the best split of the pairs, an arm
+    # doing its pairs one after another
+    options = {"red_cube": ("arm_a", "arm_c"), "green_cube": ("arm_b", "arm_c"),
+                "blue_cube": ("arm_a",), "yellow_cube": ("arm_b",)}
+    secs = {(o, r): _pair_seconds(p, o, r) for o, rs in options.items() for r in rs}
+    best = min(
+        max(sum(secs[o, r] for o, r in zip(options, alloc) if r == arm) for arm in ("arm_a", "arm_b", "arm_c"))
+        for alloc in itertools.product(*options.values()))
+    # red on c, green on b: b 5.70 + 5.44 = 11.14 s (red on a instead: a 11.23 s)
+    assert best == pytest.approx(secs["green_cube", "arm_b"] + secs["yellow_cube", "arm_b"])
+    assert best == pytest.approx(11.1396, abs=1e-3)
+    runs = {pol: simulate(p, make_policy(pol, time_limit=10.0)) for pol in POLICIES}
+    for pol, s in runs.items():  # none raises (rollout did: KeyError 'arm_c'), each valid
+        check_schedule(p, s)
+        assert s.makespan >= best - 1e-6, pol
+    assert runs["optimal"].makespan == pytest.approx(best, abs=1e-6)
+    assert {t.robot for t in runs["optimal"].tasks} == {"arm_a", "arm_b", "arm_c"}
+    lb = best_bound(p)
+    assert lb <= best + 1e-9 and runs["optimal"].extra["lower_bound"] <= best + 1e-6
+    chain = longest_chain(p)[1]
+    assert chain <= lb + 1e-9  # the chain is the critical-path bound, never above the best bound
+
+
+def test_rollout_with_a_robot_that_has_nothing_to_do(pool_plan):
+    # arm_c may take red or green; rollout asked each robot about tasks the estimate's
+    # candidates did not list and raised KeyError: 'arm_c'
+    s = simulate(pool_plan, make_policy("rollout"))
+    check_schedule(pool_plan, s)
