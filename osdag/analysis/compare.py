@@ -13,7 +13,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from osdag.policies.bounds import lower_bounds
+from osdag.policies.bounds import gap, lower_bounds
 from osdag.model import Plan
 
 DEFAULT_POLICIES = ("online", "fixed", "sequential", "critical-path", "rollout", "optimal")
@@ -21,6 +21,9 @@ DEFAULT_POLICIES = ("online", "fixed", "sequential", "critical-path", "rollout",
 
 @dataclass
 class Row:
+    """One policy's run. `gap` is None for a run that did not complete (a makespan of
+    the tasks that ran is no makespan of the plan); `why` then says what stopped it."""
+
     policy: str
     makespan: float
     seconds: float
@@ -28,6 +31,26 @@ class Row:
     schedule: object = None
     gap: float | None = None
     extra: dict = field(default_factory=dict)
+    why: str | None = None
+
+
+def incomplete_reason(sched) -> str:
+    """Why a run ended short, in one line: its first blocked or failed task."""
+    if sched.blocked:
+        b = sched.blocked[0]
+        more = f" (and {len(sched.blocked) - 1} more)" if len(sched.blocked) > 1 else ""
+        return f"task {b['id']}: {b['reason']}{more}"
+    bad = [t for t in sched.tasks if t.status != "done"]
+    if bad:
+        return f"task {bad[0].id}: {bad[0].status}" + (f": {bad[0].note}" if bad[0].note else "")
+    return "not every task finished"
+
+
+def percent(g: float | None) -> str:
+    """A gap as the tables print it: one decimal, never `-0.0%`; `—` for none."""
+    if g is None:
+        return "—"
+    return f"{round(100 * g, 1) + 0.0:.1f}%"
 
 
 @dataclass
@@ -45,8 +68,10 @@ class Comparison:
             "bounds": {k: round(v, 9) for k, v in self.bounds.items()},
             "optimal_known": self.optimal,
             "policies": [
-                {"policy": r.policy, "makespan": round(r.makespan, 9), "gap": None if r.gap is None else round(r.gap, 6),
-                 "complete": r.complete, "seconds": round(r.seconds, 4), **r.extra}
+                {"policy": r.policy, "makespan": round(r.makespan, 9),
+                 "gap": None if r.gap is None else round(r.gap, 6) + 0.0,
+                 "complete": r.complete, "seconds": round(r.seconds, 4), **r.extra,
+                 **({} if r.why is None else {"incomplete": r.why})}
                 for r in self.rows
             ],
         }
@@ -73,9 +98,10 @@ def compare(plan: Plan, policies=DEFAULT_POLICIES, *, time_limit: float | None =
             extra = {k: sched.extra[k] for k in ("lower_bound", "optimal") if k in sched.extra}
             lb = max(lb, extra.get("lower_bound", 0.0))
             proven = proven or bool(extra.get("optimal"))
-        rows.append(Row(name, sched.makespan, secs, sched.complete, sched, extra=extra))
-    for r in rows:
-        r.gap = (r.makespan - lb) / lb if lb > 0 else 0.0
+        rows.append(Row(name, sched.makespan, secs, sched.complete, sched, extra=extra,
+                        why=None if sched.complete else incomplete_reason(sched)))
+    for r in rows:  # no gap for a run that did not finish: it has no makespan of the plan
+        r.gap = gap(r.makespan, plan, lb)[1] if r.complete else None
     return Comparison(plan.name, lb, bounds, rows, proven)
 
 
@@ -86,8 +112,8 @@ def gantt_stack(comp: Comparison, path: Path | str, plan: Plan | None = None, in
     from osdag.analysis.report import save_gantt, schedule_critical_path
 
     rows = [r for r in comp.rows if r.schedule is not None]
-    titles = [f"{r.policy}: makespan {r.makespan:.2f} s" + ("" if r.gap is None else f", gap {100 * r.gap:.1f}%")
-              for r in rows]
+    titles = [f"{r.policy}: makespan {r.makespan:.2f} s" + (", INCOMPLETE" if not r.complete else
+                                                           f", gap {percent(r.gap)}") for r in rows]
     labels = robots = None
     critical = None
     if plan is not None:

@@ -336,7 +336,7 @@ def bench(
     if as_json:
         typer.echo(json_text([
             {"plan": r.plan, "file": r.file, **r.makespans, "reduction": r.reduction,
-             "paper": r.paper} for r in rows]))
+             "paper": r.paper, **({"incomplete": r.incomplete} if r.incomplete else {})} for r in rows]))
     else:
         typer.echo(format_table(rows))
 

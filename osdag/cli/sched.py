@@ -14,7 +14,7 @@ from typing import Optional
 
 import typer
 
-from osdag.cli.exits import USAGE, fail as _fail
+from osdag.cli.exits import SHORT, USAGE, fail as _fail
 from osdag.errors import OsdagError, printable
 from osdag.cli.exits import UsageError
 from osdag.files.limits import MAX_ROBOTS, MAX_TIME_LIMIT
@@ -107,15 +107,22 @@ def compare_cmd(
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
     allow_outside: bool = typer.Option(False, "--allow-outside", help="Read files the plan names "
                                        "outside its workspace."),
+    no_goal: bool = typer.Option(False, "--no-goal", help="Do not judge the runs by the scene's goal "
+                                 "(a plan made for another instruction than the scene's goal): a run "
+                                 "that finished every task counts although the goal does not hold."),
 ) -> None:
     """Makespan of each policy on PLAN, with the best lower bound and the gap to it.
+
+    A run that did not finish every task has no gap (its note says why); a run that
+    misses the scene's goal is noted (not with --no-goal). Exit 0 when some policy
+    finished (and reached the goal, unless --no-goal), else 3.
 
     Example:  osdag compare plans/task5.yaml -p online -p fixed --gantt cmp.png
     """
     from osdag.cli.app import load_valid_plan
     from osdag.files.atomic import inputs_of
     from osdag.files.save import json_text
-    from osdag.analysis.compare import DEFAULT_POLICIES, compare, gantt_stack
+    from osdag.analysis.compare import DEFAULT_POLICIES, compare, gantt_stack, percent
     from osdag.policies.registry import POLICIES, available, names as all_names, needs_hint
 
     if time_limit is not None and policy and "optimal" not in policy:
@@ -149,8 +156,14 @@ def compare_cmd(
             _fail(f"{gantt}: {e}")
         except OSError as e:
             _fail(f"{gantt}: cannot write the chart: {e.strerror or e}")
+    goal_of = {r.policy: ([] if no_goal else list(getattr(r.schedule, "unmet_goals", None) or []))
+               for r in comp.rows}
     if as_json:
-        typer.echo(json_text(comp.to_json()))
+        out = comp.to_json()
+        for row in out["policies"]:  # (added keys: the contract's stay as they were)
+            if goal_of[row["policy"]]:
+                row["unmet_goals"] = goal_of[row["policy"]]
+        typer.echo(json_text(out))
     else:
         from rich.console import Console
         from rich.table import Table
@@ -164,11 +177,19 @@ def compare_cmd(
             if r.extra.get("optimal"):
                 note.append("optimal")
             if not r.complete:
-                note.append("INCOMPLETE")
-            t.add_row(r.policy, f"{r.makespan:.2f} s", f"{100 * r.gap:.1f}%", f"{r.seconds:.3f}", ", ".join(note))
+                note.append(f"INCOMPLETE: {r.why}")
+            elif goal_of[r.policy]:
+                miss = goal_of[r.policy]
+                note.append(f"goal not reached: {miss[0]}" + (f" (and {len(miss) - 1} more)" if len(miss) > 1 else ""))
+            t.add_row(r.policy, f"{r.makespan:.2f} s", percent(r.gap), f"{r.seconds:.3f}",
+                      printable(", ".join(note)))
         Console().print(t)
         if gantt is not None:
             typer.echo(printable(f"Gantt charts written to {gantt}"))
+    if not any(r.complete and not goal_of[r.policy] for r in comp.rows):
+        why = ("no policy finished every task" if not any(r.complete for r in comp.rows)
+               else "no policy reached the scene's goal (--no-goal: do not judge it)")
+        _fail(f"{plan}: {why}", SHORT)
 
 
 def register(app: typer.Typer) -> None:

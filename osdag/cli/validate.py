@@ -81,6 +81,7 @@ def validate(
         phys = [dataclasses.replace(p, message="for physics: " + p.message, code=p.code or "physics")
                 for p in phys]
         results.append((f, kind, obj, problems, phys, how))
+    cautions = _policy_warnings(results)  # a valid plan that fixed/sequential cannot finish
     every = [p for r in results for p in r[3] + r[4]]
     warn = {i for i, p in enumerate(every) if target == "dry-run" and p.message.startswith("for physics: ")}
     failing = [p for i, p in enumerate(every) if i not in warn]
@@ -90,19 +91,26 @@ def validate(
             for f, k, _, ps, ph, _ in results],
             "problems": [{**p.to_json(), "target": "physics" if p.message.startswith("for physics: ")
                           else "dry-run and physics", "fails": i not in warn}
-                         for i, p in enumerate(every)]}, indent=1))
+                         for i, p in enumerate(every)],
+            "warnings": [p.to_json() for p in cautions]}, indent=1))
     elif fmt in ("github", "sarif"):
         from osdag.analysis.export import github_annotation, sarif
 
         if fmt == "github":
             for i, p in enumerate(every):
                 typer.echo(github_annotation(p, "warning" if i in warn else "error"))
+            for p in cautions:
+                typer.echo(github_annotation(p, "warning"))
         else:
             from osdag import __version__
 
-            typer.echo(json.dumps(sarif(every, __version__, warn), indent=1))
+            n = len(every)
+            typer.echo(json.dumps(sarif(every + cautions, __version__,
+                                        warn | set(range(n, n + len(cautions)))), indent=1))
     else:
         for p in every:
+            typer.echo(str(p), err=True)
+        for p in cautions:
             typer.echo(str(p), err=True)
         for f, kind, obj, problems, phys, how in results:
             scene = (obj if kind == "scene" else obj.scene) if obj is not None else None
@@ -131,6 +139,21 @@ def validate(
             typer.echo(f"{len(every)} problems" + (f" ({len(warn)} for physics only: warnings with --for "
                                                    "dry-run)" if warn else ""), err=True)
         raise typer.Exit(exits.INPUT)
+
+
+def _policy_warnings(results) -> list[Problem]:
+    """Warnings (never failures: online finishes the plan) for each valid plan that a
+    shipped policy keeping to one order cannot finish (`osdag.policies.stuck`)."""
+    from osdag.policies.stuck import stuck_policies
+
+    out = []
+    for f, kind, obj, problems, _phys, _how in results:
+        if kind != "plan" or obj is None or problems:
+            continue
+        for w in stuck_policies(obj):
+            out.append(Problem(str(f), "warning: " + w.message(), line=obj.by_id[w.task].line,
+                               task=w.task, hint=w.hint(), code="stuck-policy"))
+    return out
 
 
 def _physical_checks(kind: str, obj, plan_ok: bool = True) -> tuple[list[Problem], str]:

@@ -373,10 +373,17 @@ def best_bound(plan: Plan, inst: Instance | None = None) -> float:
     return max(lower_bounds(plan, inst).values())
 
 
-def gap(makespan: float, plan: Plan, bound: float | None = None) -> tuple[float, float]:
-    """(best lower bound, relative gap of `makespan` above it; 0.0 when both are 0)."""
+def gap(makespan: float, plan: Plan | None, bound: float | None = None) -> tuple[float, float]:
+    """(best lower bound, relative gap of `makespan` above it; 0.0 when both are 0).
+
+    A makespan within float rounding of the bound (the same seconds summed in another
+    order) has gap 0.0, never a negative epsilon: `-0.0%` is printed nowhere.
+
+    >>> gap(14.48, None, 14.480000000000002)
+    (14.480000000000002, 0.0)
+    """
     lb = best_bound(plan) if bound is None else bound
-    if lb <= 0:
+    if lb <= 0 or abs(makespan - lb) <= 1e-9 * max(1.0, lb):
         return lb, 0.0
     return lb, (makespan - lb) / lb
 
@@ -393,7 +400,7 @@ def attach_gap(sched, plan: Plan, inst: Instance | None = None, *, policy_bound:
     own = best_bound(plan, inst)
     lb, g = gap(sched.makespan, plan, max(own, sched.extra.get("lower_bound", 0.0)) if policy_bound else own)
     sched.extra["lower_bound"] = round(lb, 9)
-    sched.extra["gap"] = round(g, 6) if g > 1e-9 else 0.0
+    sched.extra["gap"] = round(g, 6) + 0.0 if g > 1e-9 else 0.0
     if not policy_bound and "optimal" in sched.extra:
         sched.extra["optimal"] = bool(sched.complete and sched.makespan <= lb + 1e-6)
 
