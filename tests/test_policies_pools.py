@@ -253,6 +253,7 @@ def test_the_reviewers_pool_plan_optimum_by_brute_force_over_allocations(pool_pl
         check_schedule(p, s)
         assert s.makespan >= best - 1e-6, pol
     assert runs["optimal"].makespan == pytest.approx(best, abs=1e-6)
+    assert runs["optimal"].extra["optimal"] is True  # durations at 10 ns: the bound meets it
     assert {t.robot for t in runs["optimal"].tasks} == {"arm_a", "arm_b", "arm_c"}
     lb = best_bound(p)
     assert lb <= best + 1e-9 and runs["optimal"].extra["lower_bound"] <= best + 1e-6

@@ -16,7 +16,7 @@ The model (`solve`):
 * minimise the makespan, within `time_limit` seconds.
 
 Durations are integers in the model: scaled by the smallest power of ten (up to 10^3)
-that makes them all integral, else scaled by 10^3 and rounded *down*, so the solver's
+that makes them all integral, else scaled by 10^8 and rounded *down*, so the solver's
 bound is still a valid lower bound on the real plan (but then `optimal` can only be
 claimed when the replayed makespan meets that bound).
 
@@ -59,11 +59,18 @@ class Solution:
     extra: dict = field(default_factory=dict)
 
 
+#: the scale of durations no power of ten up to 10^3 makes integral (the manifests'
+#: formula gives irrational seconds): rounded down to 10 ns, a 100-task chain is at most
+#: 1 µs short, so the bound meets the replayed makespan where the schedule is optimal
+#: (at 10^3 it stayed 1–2 ms below: "OPTIMAL" but never `optimal`)
+FINE = 10**8
+
+
 def _scale(values) -> tuple[int, bool]:
     for s in (1, 10, 100, 1000):
         if all(abs(v * s - round(v * s)) < 1e-9 for v in values):
             return s, True
-    return 1000, False
+    return FINE, False
 
 
 def hold_pairs(inst: Instance) -> list[tuple[int, int | None]]:
