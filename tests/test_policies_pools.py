@@ -65,8 +65,8 @@ def line_plan(cross_dependency: bool = True) -> Plan:
 
 
 def brute_force_pairs(plan: Plan) -> float:
-    """The optimum over every allocation of each cube's pick+place to an arm that
-    reaches both, and every order of each arm's cubes: a semi-active schedule (each task
+    """The optimum over every allocation of each cube's pick+place to an arm of its
+    pool that reaches both, and every order of each arm's cubes: a semi-active schedule (each task
     as early as its arm and its dependencies allow), durations from the geometry."""
     scene = plan.scene
     by = plan.by_id
@@ -78,7 +78,9 @@ def brute_force_pairs(plan: Plan) -> float:
         return 1.0 + math.dist(r.base, target)
 
     def can(r, pair):
-        return all(r.reaches(pos[by[t].destination or by[t].object]) for t in pair)
+        pool = by[pair[0]].robot
+        mine = r.id == pool if isinstance(pool, str) and pool != ANY else pool == ANY or r.id in pool
+        return mine and all(r.reaches(pos[by[t].destination or by[t].object]) for t in pair)
 
     best = math.inf
     for alloc in itertools.product(*([r for r in scene.robots if can(r, pq)] for pq in pairs)):
@@ -266,3 +268,40 @@ def test_rollout_with_a_robot_that_has_nothing_to_do(pool_plan):
     # candidates did not list and raised KeyError: 'arm_c'
     s = simulate(pool_plan, make_policy("rollout"))
     check_schedule(pool_plan, s)
+
+
+def random_line_plan(seed: int, cubes: int = 3) -> Plan:
+    """`line_plan`'s three arms, `cubes` cubes and bowls at random half-metre points each
+    reached by some arm, every task `any` or a random pair of arms, and a random place
+    waiting for an earlier cube's place."""
+    import random
+
+    rng = random.Random(seed)
+    robots = line_plan().scene.robots
+    objs, tasks = [], []
+    for i in range(cubes):
+        while True:  # some arm of the pool reaches both the cube and its bowl
+            cube, bowl = rng.randrange(0, 21) / 2, rng.randrange(0, 21) / 2
+            pool = ANY if rng.random() < 0.5 else tuple(rng.sample(["a", "b", "c"], 2))
+            if any(r.reaches((cube, 0.0, 0.0)) and r.reaches((bowl, 0.0, 0.0))
+                   for r in robots if pool == ANY or r.id in pool):
+                break
+        objs += [SceneObject(f"c{i}", "cube", (cube, 0.0, 0.0)), SceneObject(f"b{i}", "bowl", (bowl, 0.0, 0.0))]
+        deps = (2 * i + 1,) + ((2 * rng.randrange(i) + 2,) if i and rng.random() < 0.5 else ())
+        tasks += [Task(2 * i + 1, pool, "pick", f"c{i}"), Task(2 * i + 2, pool, "place", f"c{i}", f"b{i}", deps)]
+    scene = Scene("rline", robots, tuple(objs), {"pick": PICK, "place": PLACE})
+    return Plan(f"rline{seed}", scene, tuple(tasks))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_optimal_equals_the_brute_force_on_random_pool_plans(seed):
+    p = random_line_plan(seed)
+    opt = brute_force_pairs(p)
+    s = simulate(p, make_policy("optimal", time_limit=10.0))
+    check_schedule(p, s)
+    assert s.makespan == pytest.approx(opt, abs=1e-9)
+    assert best_bound(p) <= opt + 1e-9 and s.extra["lower_bound"] <= opt + 1e-9
+    for policy in POLICIES[:-1]:
+        r = simulate(p, make_policy(policy))
+        check_schedule(p, r)
+        assert r.makespan >= opt - 1e-9
