@@ -80,6 +80,8 @@ def main(args: list[str]) -> None:
         ("import osdag", [sys.executable, "-c", "import osdag"]),
         ("import typer", [sys.executable, "-c", "import typer"]),
         ("import simpy", [sys.executable, "-c", "import simpy"]),
+        # what the command cannot start without: its CLI, its file format and its engine
+        ("import typer, yaml, simpy", [sys.executable, "-c", "import typer, yaml, simpy"]),
         ("osdag " + " ".join(cmd), [sys.executable, "-m", "osdag", *cmd]),
     ]
     print(f"{'command':<40} {'wall best':>9} {'median':>7} {'cpu best':>9} {'median':>7} {'× yaml':>6}"

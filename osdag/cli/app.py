@@ -207,9 +207,11 @@ def usage_error(message: str) -> None:
 
 def picture_path(value: Optional[Path]) -> Optional[Path]:
     """Option callback: a picture is written as .png, .svg or .pdf."""
+    if value is None:
+        return None
     from osdag.analysis.report import PICTURE_SUFFIXES
 
-    if value is not None and value.suffix.lower() not in PICTURE_SUFFIXES:
+    if value.suffix.lower() not in PICTURE_SUFFIXES:
         got = f"'{value.suffix}'" if value.suffix else "no extension"
         raise typer.BadParameter(f"{value}: pictures are written as .png, .svg or .pdf (this name has {got})")
     return value

@@ -7,8 +7,6 @@ bound and gap attached by `osdag.policies.bounds.attach_gap`, and the report pri
 a run that ends short exits 3. Registered on the app by `register(app)`.
 """
 
-from __future__ import annotations
-
 import sys
 from pathlib import Path
 from typing import Optional
@@ -35,6 +33,8 @@ __all__ = ["simulate", "register", "critical_path_ids"]
 
 def _durations_choice(value: Optional[str]) -> Optional[str]:
     """`--durations`: kinematic, manifest or calibrated."""
+    if value is None:
+        return None
     from osdag.cli.durations import check_choice
 
     return check_choice(value)

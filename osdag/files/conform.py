@@ -16,6 +16,7 @@ anything else, and a property test holds the answers equal to jsonschema's.
 
 from __future__ import annotations
 
+import os
 import re
 from typing import Any, Callable
 
@@ -208,6 +209,73 @@ class _Compiler:
             emit("            if _equal(v[i], v[j]): return False")
 
 
+def _cache_folder() -> str:
+    from importlib.util import cache_from_source
+
+    return os.path.dirname(cache_from_source(__file__))
+
+
+_PATTERN = "\0re"  # marks a compiled pattern among the constants kept on disk
+
+
+def _build(schema: dict) -> tuple[str, str, Any, dict[str, Any], list[str]]:
+    """The compiler's output for `schema`: entry name, source, code, constants, tables."""
+    c = _Compiler(schema)
+    entry = c.function(schema, name="check")
+    source = "\n".join(c.lines)
+    code = compile(source, f"<osdag schema {schema.get('$id', '')}>", "exec")
+    return entry, source, code, c.consts, c.tables
+
+
+def _kept(schema: dict) -> tuple[str, str, Any, dict[str, Any], list[str]]:
+    """`_build(schema)`, kept between runs as Python keeps a module's bytecode.
+
+    Writing and compiling the four schemas' checks was most of a small plan's load
+    (~10 ms of `osdag simulate plans/task1.yaml`). The output is marshalled next to
+    this module's own `.pyc` (`__pycache__`; `sys.pycache_prefix` honoured), named by
+    the schema's CRC and the interpreter's cache tag; it holds the schema's text and
+    this module's size and time, and is used only when both are the same (a changed
+    schema or compiler builds it again). A folder that cannot be written (a read-only
+    install, PYTHONDONTWRITEBYTECODE) just builds it each time.
+    """
+    import marshal
+    import sys
+    import zlib
+
+    text = repr(schema)
+    own = os.stat(__file__)
+    stamp = (text, own.st_size, own.st_mtime_ns)
+    folder = _cache_folder()
+    path = os.path.join(folder, f"conform-{zlib.crc32(text.encode()):08x}.{sys.implementation.cache_tag}.marshal")
+    try:
+        with open(path, "rb") as f:
+            kept, entry, source, code, plain, tables = marshal.load(f)
+        if kept == stamp:
+            consts = {"_equal": _equal, "re": re}
+            for k, v in plain.items():
+                consts[k] = re.compile(v[1]) if isinstance(v, tuple) and v[:1] == (_PATTERN,) else v
+            return entry, source, code, consts, tables
+    except (OSError, EOFError, ValueError, TypeError):
+        pass
+    built = _build(schema)
+    entry, source, code, consts, tables = built
+    if not sys.dont_write_bytecode:
+        plain = {k: (_PATTERN, v.pattern) if isinstance(v, re.Pattern) else v
+                 for k, v in consts.items() if k not in ("_equal", "re")}
+        tmp = f"{path}.{os.getpid()}.tmp"
+        try:
+            os.makedirs(folder, exist_ok=True)
+            with open(tmp, "wb") as f:
+                marshal.dump((stamp, entry, source, code, plain, tables), f)
+            os.replace(tmp, path)  # whole or not at all: another process may read it now
+        except (OSError, ValueError):  # ValueError: a constant marshal cannot write
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+    return built
+
+
 _CACHE: dict[int, tuple[dict, Callable[[Any], bool], str]] = {}
 
 
@@ -215,12 +283,10 @@ def compile_schema(schema: dict) -> tuple[Callable[[Any], bool], str]:
     """The checking function for `schema` and its generated source (for the curious)."""
     hit = _CACHE.get(id(schema))
     if hit is None or hit[0] is not schema:
-        c = _Compiler(schema)
-        entry = c.function(schema, name="check")
-        source = "\n".join(c.lines)
-        namespace = dict(c.consts)
-        exec(compile(source, f"<osdag schema {schema.get('$id', '')}>", "exec"), namespace)
-        for t in c.tables:  # key → function name, now key → the function
+        entry, source, code, consts, tables = _kept(schema)
+        namespace = dict(consts)
+        exec(code, namespace)
+        for t in tables:  # key → function name, now key → the function
             namespace[t] = {k: namespace[f] for k, f in namespace[t].items()}
         hit = (schema, namespace[entry], source)
         _CACHE[id(schema)] = hit
