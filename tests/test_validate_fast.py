@@ -57,3 +57,50 @@ def test_a_scene_where_nothing_is_released_has_no_handoff_problems_to_find():
     tasks = tuple(Task(i, "a", "work", "c1", None, (i - 1,) if i > 1 else (), 1.0) for i in range(1, 6))
     plan = Plan("p", scene(), tasks)
     assert v.handoff_problems(plan, roll_forward(plan)) == []
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_a_plan_with_nothing_to_roll_forward_gets_the_problems_of_the_full_path(seed, monkeypatch):
+    # mostly sound tasks of a scene whose skills have no preconditions and no effects, a
+    # few broken every way (random_task), dependencies back and, in some plans, forward
+    # (a cycle now and then): validate without the roll-forward says what it says with it
+    rng = random.Random(1000 + seed)
+    n = rng.choice((10, 40, 120))
+    forward = seed % 3 == 0
+    tasks = []
+    for i in range(1, n + 1):
+        if rng.random() < (0.05 if seed % 2 else 0.0):
+            tasks.append(random_task(rng, i, n))
+            continue
+        hi = n if forward else i - 1
+        deps = tuple(sorted({rng.randint(1, hi) for _ in range(rng.randint(0, 2))} - {i})) if hi >= 1 else ()
+        tasks.append(Task(i, rng.choice(["a", "b"]), "work", rng.choice(["c1", "c2"]), None, deps, 1.0))
+    plan = Plan("p", scene(), tuple(tasks))
+    took = []
+    real = v._nothing_to_roll
+    monkeypatch.setattr(v, "_nothing_to_roll", lambda p, d: took.append(real(p, d)) or took[-1])
+    quick = v.validate(plan)
+    quick_taken = took[:]
+    monkeypatch.setattr(v, "QUICK", False)
+    full = v.validate(plan)
+    assert [str(p) for p in quick] == [str(p) for p in full]
+    assert [p.code for p in quick] == [p.code for p in full]
+    if not forward and not seed % 2:  # sound and acyclic: the quick path is taken, and finds nothing
+        assert quick_taken == [True] and quick == []
+
+
+def test_the_quick_path_is_taken_and_refused_where_it_should_be():
+    a = Task(1, "a", "work", "c1", None, (), 1.0)
+    b = Task(2, "b", "work", "c2", None, (1,), 1.0)
+    assert v._nothing_to_roll(Plan("p", scene(), (a, b)), set())
+    cyc = (Task(1, "a", "work", "c1", None, (2,), 1.0), b)
+    assert not v._nothing_to_roll(Plan("p", scene(), cyc), set())  # a cycle: the full path names it
+    up = (Task(1, "a", "work", "c1", None, (2,), 1.0), Task(2, "b", "work", "c2", None, (), 1.0))
+    assert v._nothing_to_roll(Plan("p", scene(), up), set())  # a dependency up, but no cycle
+    pooled = (a, Task(2, ANY, "work", "c2", None, (1,), 1.0))
+    assert not v._nothing_to_roll(Plan("p", scene(), pooled), set())
+    assert not v._nothing_to_roll(Plan("p", scene(), (a, b)), {1})  # a duplicated id
+    s = scene()
+    held = Scene(s.name, s.robots, s.objects, {**s.skills, "work": Skill("work", False, DurationModel(1.0),
+                                                                         preconditions=("reachable",))})
+    assert not v._nothing_to_roll(Plan("p", held, (a, b)), set())  # a precondition: roll forward

@@ -373,6 +373,8 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
         # judge it, so what can still be said is a cycle
         cycle, _ids = _cycle_problem(plan, duplicated, file)
         return out + ([cycle] if cycle else [])
+    if _nothing_to_roll(plan, duplicated):
+        return out
     rf, sub, tainted = _roll_forward_around(plan, bad)
     if not rf.finished:  # tasks left over: a cycle is the first thing to name
         cycle, cyc = _cycle_problem(plan, duplicated, file)  # a self-dependency is named above
@@ -394,6 +396,29 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
     if goal and not out and rf.finished:
         out.extend(goal_problems(plan, rf))
     return out
+
+
+#: False: always roll forward (tests compare both ways)
+QUICK = True
+
+
+def _nothing_to_roll(plan: Plan, duplicated: set) -> bool:
+    """True when the roll-forward can find no problem: no skill of the scene has a
+    precondition or an effect (nothing in the world can stop a task, nor change),
+    no task is left to the scheduler to place, no id is written twice, and every
+    dependency is on a task of smaller id or the dependencies make no cycle. Every task
+    then runs once those it depends on have, whatever the order, so the roll-forward of
+    such a plan (a dispatcher run: ~0.5 s at 100,000 tasks) is not made; what it would
+    report (a cycle, what is stuck behind one) is reported by the full path, which any
+    doubt takes. `tests/test_validate_fast.py` compares the answers of both paths."""
+    if not QUICK or duplicated or any(k.preconditions or k.effects for k in plan.scene.skills.values()):
+        return False
+    tasks = plan.tasks
+    if any(t.is_pooled for t in tasks):
+        return False
+    if all(d < t.id for t in tasks for d in t.dependencies):
+        return True  # no cycle can run through ids that only go down
+    return find_cycle(tasks) is None
 
 
 def _who_reaches(plan: Plan, rf: RollForward, t: Task, why: str) -> str | None:
