@@ -310,7 +310,9 @@ class Dispatcher:
         if self.ready.asks_everyone:
             asked = sorted(self.free, key=self._robot_order.__getitem__)
         else:
-            asked = sorted(self._dirty & self.free, key=self._robot_order.__getitem__)
+            asked = self._dirty & self.free
+            if len(asked) > 1:  # one robot (most instants of a big plan): no sort
+                asked = sorted(asked, key=self._robot_order.__getitem__)
         self._dirty.clear()
         starts = []
         take = self.ready.take

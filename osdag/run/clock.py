@@ -31,6 +31,7 @@ class Clock:
 
         self.env = simpy.Environment()
         self.handler: Callable[[Any], None] | None = None
+        self.peek = self.env.peek  # SimPy's own, not a call through this class (once per event)
 
     @property
     def now(self) -> float:

@@ -228,6 +228,7 @@ def simulate(
         dispatch, attempts, schedule = d.dispatch, d.attempts, env.schedule
 
         def decide(now: float) -> None:
+            at = env.now  # the clock's own time of this instant (its float sum, not `now`)
             for s in dispatch(now):
                 if durations is not None:
                     s = durations.start(s)
@@ -239,12 +240,12 @@ def simulate(
                 else:
                     end = round(now + dur, _GRID)
                 tid = s.task.id
-                rows[tid] = ScheduledTask(tid, s.robot, now, end, attempts=attempts[tid])
+                rows[tid] = ScheduledTask(tid, s.robot, now, end, "done", attempts[tid])
                 if feed is not None:
                     feed.started(s, attempts[tid], end)
                 if on_start is not None:
                     on_start(s)
-                schedule(max(0.0, end - env.now), (s, end))
+                schedule(max(0.0, end - at), (s, end))
             if feed is not None:
                 feed.sync(d, now)
 
