@@ -152,3 +152,47 @@ def test_a_terminal_gantt_label_that_does_not_fit_is_marked_cut():
     lanes = [ln for ln in run("simulate", ROOT / "plans" / "task1.yaml").stdout.splitlines()
              if ln.startswith("arm_")]
     assert lanes and all("→ re|" not in ln and "→ |" not in ln for ln in lanes)
+
+
+GOAL = ["plan", "--from-goal", "--scene", "examples/scenes/task1.yaml"]  # compiled: no model asked
+
+
+def test_plan_refuses_to_replace_a_file_before_asking_and_force_replaces_it(tmp_path, monkeypatch):
+    run("examples", tmp_path / "cell")
+    monkeypatch.chdir(tmp_path / "cell")
+    mine = Path("plans/mine.yaml")
+    mine.write_text("# my edits\n")
+    r = run(*GOAL, "-o", mine)
+    assert r.exit_code == 1
+    assert r.stderr.strip() == ("plans/mine.yaml: already exists; no model was asked and nothing was written "
+                                "(--force replaces it, or choose another path)")
+    assert mine.read_text() == "# my edits\n"
+    r = run(*GOAL, "-o", mine, "--force")
+    assert r.exit_code == 0 and "tasks:" in mine.read_text()
+    assert run("validate", mine).exit_code == 0
+    r = run(*GOAL, "-o", "new/deeper/p.yaml")  # a folder that is not there yet is made
+    assert r.exit_code == 0 and run("validate", "new/deeper/p.yaml").exit_code == 0
+
+
+def test_a_printed_plan_saved_to_a_file_names_its_scene_from_that_file(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    if not os.path.exists("/proc/self/fd/1"):
+        import pytest
+        pytest.skip("the system does not say which file standard output is (no /proc)")
+    run("examples", tmp_path / "cell")
+    cell = tmp_path / "cell"
+    (cell / "mine").mkdir()
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    with open(cell / "mine" / "p.yaml", "w") as out:  # osdag plan ... > mine/p.yaml
+        r = subprocess.run([sys.executable, "-m", "osdag", *GOAL], cwd=cell, env=env, stdout=out,
+                           stderr=subprocess.PIPE, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert "scene: ../examples/scenes/task1.yaml" in (cell / "mine" / "p.yaml").read_text()
+    assert run("validate", cell / "mine" / "p.yaml").exit_code == 0
+    # into a pipe: the reference as given, from the current folder (where a piped plan is read)
+    r = subprocess.run([sys.executable, "-m", "osdag", *GOAL], cwd=cell, env=env, capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 0 and "scene: examples/scenes/task1.yaml" in r.stdout and "note:" not in r.stderr

@@ -76,6 +76,8 @@ def register(app: typer.Typer) -> None:
                                       "(also when stdin is not a terminal)."),
         as_json: bool = typer.Option(False, "--json", help="When the planner needs an answer, print "
                                      '{"questions": [...]} on stdout (and exit 5).'),
+        force: bool = typer.Option(False, "--force", help="Replace the file -o names when it is already there "
+                                   "(else it is refused before any model is asked)."),
     ):
         """Ask an LLM for a plan and write it as a plan file with provenance.
 
@@ -105,6 +107,12 @@ def register(app: typer.Typer) -> None:
                      f"at character {e.start + 1}): write it in UTF-8; no model was asked", 2)
         if clash := one_path_each([("--output", output), ("--record", record)]):
             fail(clash, 2)
+        if output is not None and not force and not show_prompt:
+            from osdag.files.save import already_there
+
+            if already_there(output):  # a plan there may hold the user's edits
+                fail(f"already exists; no model was asked and nothing was written (--force replaces it, "
+                     "or choose another path)", file=output)
         reader_only = (backend or "").strip().lower() == "none"  # no model at all
         try:
             cfg = settings(backend=None if reader_only else backend, model=model, mode=mode, attempts=attempts,
@@ -367,10 +375,13 @@ def _ask(question) -> list[str]:
 def _write(plan, scene: Path, output: Optional[Path], makespan: Optional[float] = None,
            inputs=()) -> None:
     """Print the plan, or write it to `output` (atomically, never over one of `inputs`)."""
-    from osdag.files.save import dumps, plan_to_data, write_plan
+    from osdag.files.save import dumps, plan_to_data, printed_scene_reference, write_plan
 
     if output is None:
-        sys.stdout.write(dumps(plan_to_data(plan, str(Path(scene)))))
+        ref, note = printed_scene_reference(scene)
+        sys.stdout.write(dumps(plan_to_data(plan, ref)))
+        if note:
+            typer.echo(note, err=True)
         return
     try:
         write_plan(plan, output, scene_path=scene, inputs=inputs)

@@ -140,6 +140,53 @@ def scene_reference(plan_path: Path | str, scene_path: Path | str, allow_outside
     return os.path.relpath(real, Path(os.path.realpath(plan_path.parent if str(plan_path.parent) else ".")))
 
 
+def stdout_file() -> Path | None:
+    """The regular file standard output is redirected to (`osdag plan ... > p.yaml`), where
+    the system says which (Linux: /proc/self/fd/1); None for a terminal, a pipe, or elsewhere."""
+    import stat
+
+    try:
+        if not stat.S_ISREG(os.fstat(1).st_mode):
+            return None
+        target = Path(os.readlink("/proc/self/fd/1"))
+    except OSError:
+        return None
+    try:  # the name must still be the file written to (not deleted, not replaced)
+        same = os.path.samestat(os.stat(target), os.fstat(1))
+    except OSError:
+        return None
+    return target if same and target.is_absolute() else None
+
+
+def printed_scene_reference(scene_path: Path | str) -> tuple[str, str | None]:
+    """The `scene:` of a plan printed on standard output, and a note for the user or None.
+
+    Redirected to a file the system names, the reference is from that file's folder, as
+    `-o` writes it, so the saved plan reads wherever it was saved. Otherwise it is the
+    path as given (from the current folder); on a terminal the note says so, since a
+    plan copied elsewhere would not find its scene."""
+    target = stdout_file()
+    if target is not None:
+        return os.path.relpath(os.path.realpath(scene_path), os.path.realpath(target.parent)), None
+    ref = str(Path(scene_path))
+    note = None
+    if os.isatty(1):
+        note = (f"note: the plan names its scene as {ref}, from this folder: save it here, or write it "
+                "with -o PLAN, which names the scene from the plan's own folder")
+    return ref, note
+
+
+def already_there(path: Path | str) -> bool:
+    """A file (or anything, a dangling link too) is at `path`."""
+    try:
+        os.lstat(path)
+    except FileNotFoundError:
+        return False
+    except OSError:
+        return True  # cannot tell: the writer will say why
+    return True
+
+
 def write_plan(plan: Plan, path: Path | str, scene_path: Path | str | None = None, *,
                inputs: Iterable[Path | str] = ()) -> Path:
     """Write a plan file; its `scene:` is made relative to the plan's folder."""
