@@ -4,7 +4,10 @@ For each plan shape and size it writes a JSON plan (and its scene and manifests)
 times, in this process, the stages `osdag simulate PLAN` runs:
 
   * load      `load_plan`: parse, schema, limits, the model (the scene and manifests too)
-  * validate  `validate`: references, cycles, the symbolic roll-forward, handoffs
+  * validate  `validate`: references, cycles, the symbolic roll-forward, handoffs (the
+              roll-forward only where it can find something: a skill with preconditions or
+              effects, a pooled task, a duplicated id or a cycle; so of these shapes only
+              `handoff` has it: the `work` skill of the others has neither)
   * simulate  the online dispatcher on the SimPy clock
   * report    what the command prints: the lower bound and gap, the critical path, the
               terminal Gantt, the table per robot, the chains (and the `--json` object)
