@@ -104,3 +104,15 @@ def test_the_quick_path_is_taken_and_refused_where_it_should_be():
     held = Scene(s.name, s.robots, s.objects, {**s.skills, "work": Skill("work", False, DurationModel(1.0),
                                                                          preconditions=("reachable",))})
     assert not v._nothing_to_roll(Plan("p", held, (a, b)), set())  # a precondition: roll forward
+
+
+def test_with_the_goal_asked_a_scene_goal_is_judged_on_the_rolled_forward_end_state():
+    # `osdag validate` asks for the goal: a plan of skills without effects leaves c1 where
+    # it is, so a goal of c1 in the bowl is unmet, quick path or not
+    from osdag.model import Goal
+
+    s = scene()
+    goal_scene = Scene(s.name, s.robots, s.objects, s.skills, goal=(Goal("c1", inside="bowl"),))
+    plan = Plan("p", goal_scene, (Task(1, "a", "work", "c1", None, (), 1.0),))
+    assert [p.code for p in v.validate(plan, goal=True)] == ["goal"]
+    assert v.validate(plan) == []  # without the goal asked: nothing to say

@@ -373,8 +373,8 @@ def _validate(plan: Plan, goal: bool = False) -> list[Problem]:
         # judge it, so what can still be said is a cycle
         cycle, _ids = _cycle_problem(plan, duplicated, file)
         return out + ([cycle] if cycle else [])
-    if _nothing_to_roll(plan, duplicated):
-        return out
+    if not (goal and plan.scene.goal) and _nothing_to_roll(plan, duplicated):
+        return out  # (the goal is judged on the rolled-forward end state: not without it)
     rf, sub, tainted = _roll_forward_around(plan, bad)
     if not rf.finished:  # tasks left over: a cycle is the first thing to name
         cycle, cyc = _cycle_problem(plan, duplicated, file)  # a self-dependency is named above
