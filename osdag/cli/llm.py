@@ -107,12 +107,6 @@ def register(app: typer.Typer) -> None:
                      f"at character {e.start + 1}): write it in UTF-8; no model was asked", 2)
         if clash := one_path_each([("--output", output), ("--record", record)]):
             fail(clash, 2)
-        if output is not None and not force and not show_prompt:
-            from osdag.files.save import already_there
-
-            if already_there(output):  # a plan there may hold the user's edits
-                fail(f"already exists; no model was asked and nothing was written (--force replaces it, "
-                     "or choose another path)", file=output)
         reader_only = (backend or "").strip().lower() == "none"  # no model at all
         try:
             cfg = settings(backend=None if reader_only else backend, model=model, mode=mode, attempts=attempts,
@@ -133,6 +127,16 @@ def register(app: typer.Typer) -> None:
             sc = load_scene(scene, allow_outside=allow_outside)
         except OsdagError as e:
             fail(e)
+        if output is not None:  # what writing would refuse, said before any model is asked
+            from osdag.files.atomic import check_target
+
+            try:
+                there = check_target(output, inputs_of(sc, replay, record))
+            except OsdagError as e:
+                fail(e)
+            if there is not None and not force:  # a plan there may hold the user's edits
+                fail("already exists; no model was asked and nothing was written (--force replaces it, "
+                     "or choose another path)", file=output)
         if output is not None:  # a plan that reading will refuse without --allow-outside: say so first
             from osdag.files.save import scene_reference
 

@@ -176,17 +176,6 @@ def printed_scene_reference(scene_path: Path | str) -> tuple[str, str | None]:
     return ref, note
 
 
-def already_there(path: Path | str) -> bool:
-    """A file (or anything, a dangling link too) is at `path`."""
-    try:
-        os.lstat(path)
-    except FileNotFoundError:
-        return False
-    except OSError:
-        return True  # cannot tell: the writer will say why
-    return True
-
-
 def write_plan(plan: Plan, path: Path | str, scene_path: Path | str | None = None, *,
                inputs: Iterable[Path | str] = ()) -> Path:
     """Write a plan file; its `scene:` is made relative to the plan's folder."""
