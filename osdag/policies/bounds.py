@@ -198,12 +198,30 @@ def durations(plan: Plan) -> dict[int, float]:
 
 
 def _heads_tails(inst: Instance, p: Mapping[int, float]):
+    """Each task's head (longest path before it starts) and tail (after it ends). A task
+    with one neighbour takes its sum directly (most tasks of a big plan: no max call)."""
     head: dict[int, float] = {}
+    preds = inst.preds
     for tid in inst.order:
-        head[tid] = max((head[d] + p[d] for d in inst.preds[tid]), default=0.0)
+        ds = preds[tid]
+        if not ds:
+            head[tid] = 0.0
+        elif len(ds) == 1:
+            d = ds[0]
+            head[tid] = head[d] + p[d]
+        else:
+            head[tid] = max([head[d] + p[d] for d in ds])
     tail: dict[int, float] = {}  # after the task ends
+    succ = inst.succ
     for tid in reversed(inst.order):
-        tail[tid] = max((tail[s] + p[s] for s in inst.succ[tid]), default=0.0)
+        ss = succ[tid]
+        if not ss:
+            tail[tid] = 0.0
+        elif len(ss) == 1:
+            s = ss[0]
+            tail[tid] = tail[s] + p[s]
+        else:
+            tail[tid] = max([tail[s] + p[s] for s in ss])
     return head, tail
 
 
