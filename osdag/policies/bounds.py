@@ -33,7 +33,7 @@ from __future__ import annotations
 import heapq
 import math
 from dataclasses import dataclass, field
-from typing import Mapping
+from typing import Mapping, Sequence
 
 from osdag.core.graph import successors, topological_order
 from osdag.core.pools import capable, preconditions_for
@@ -198,31 +198,25 @@ def durations(plan: Plan) -> dict[int, float]:
 
 
 def _heads_tails(inst: Instance, p: Mapping[int, float]):
-    """Each task's head (longest path before it starts) and tail (after it ends). A task
-    with one neighbour takes its sum directly (most tasks of a big plan: no max call)."""
-    head: dict[int, float] = {}
-    preds = inst.preds
-    for tid in inst.order:
-        ds = preds[tid]
-        if not ds:
-            head[tid] = 0.0
-        elif len(ds) == 1:
-            d = ds[0]
-            head[tid] = head[d] + p[d]
+    """Each task's head (longest path before it starts) and tail (after it ends)."""
+    return _longest(inst.order, inst.preds, p), _longest(reversed(inst.order), inst.succ, p)
+
+
+def _longest(order, nbrs: Mapping[int, Sequence[int]], p: Mapping[int, float]) -> dict[int, float]:
+    """For each task in `order`, the longest sum of `p` along its `nbrs` (done before it
+    in `order`). A task with one neighbour takes its sum directly (most tasks of a big
+    plan: no max call)."""
+    out: dict[int, float] = {}
+    for tid in order:
+        ns = nbrs[tid]
+        if not ns:
+            out[tid] = 0.0
+        elif len(ns) == 1:
+            n = ns[0]
+            out[tid] = out[n] + p[n]
         else:
-            head[tid] = max([head[d] + p[d] for d in ds])
-    tail: dict[int, float] = {}  # after the task ends
-    succ = inst.succ
-    for tid in reversed(inst.order):
-        ss = succ[tid]
-        if not ss:
-            tail[tid] = 0.0
-        elif len(ss) == 1:
-            s = ss[0]
-            tail[tid] = tail[s] + p[s]
-        else:
-            tail[tid] = max([tail[s] + p[s] for s in ss])
-    return head, tail
+            out[tid] = max([out[n] + p[n] for n in ns])
+    return out
 
 
 def jackson_preemptive(jobs: list[tuple[float, float, float]]) -> float:
