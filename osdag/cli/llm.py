@@ -76,6 +76,8 @@ def register(app: typer.Typer) -> None:
                                       "(also when stdin is not a terminal)."),
         as_json: bool = typer.Option(False, "--json", help="When the planner needs an answer, print "
                                      '{"questions": [...]} on stdout (and exit 5).'),
+        force: bool = typer.Option(False, "--force", help="Replace the file -o names when it is already there "
+                                   "(else it is refused before any model is asked)."),
     ):
         """Ask an LLM for a plan and write it as a plan file with provenance.
 
@@ -125,6 +127,16 @@ def register(app: typer.Typer) -> None:
             sc = load_scene(scene, allow_outside=allow_outside)
         except OsdagError as e:
             fail(e)
+        if output is not None:  # what writing would refuse, said before any model is asked
+            from osdag.files.atomic import check_target
+
+            try:
+                there = check_target(output, inputs_of(sc, replay, record))
+            except OsdagError as e:
+                fail(e)
+            if there is not None and not force:  # a plan there may hold the user's edits
+                fail("already exists; no model was asked and nothing was written (--force replaces it, "
+                     "or choose another path)", file=output)
         if output is not None:  # a plan that reading will refuse without --allow-outside: say so first
             from osdag.files.save import scene_reference
 
@@ -367,10 +379,13 @@ def _ask(question) -> list[str]:
 def _write(plan, scene: Path, output: Optional[Path], makespan: Optional[float] = None,
            inputs=()) -> None:
     """Print the plan, or write it to `output` (atomically, never over one of `inputs`)."""
-    from osdag.files.save import dumps, plan_to_data, write_plan
+    from osdag.files.save import dumps, plan_to_data, printed_scene_reference, write_plan
 
     if output is None:
-        sys.stdout.write(dumps(plan_to_data(plan, str(Path(scene)))))
+        ref, note = printed_scene_reference(scene)
+        sys.stdout.write(dumps(plan_to_data(plan, ref)))
+        if note:
+            typer.echo(note, err=True)
         return
     try:
         write_plan(plan, output, scene_path=scene, inputs=inputs)

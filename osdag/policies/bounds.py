@@ -34,7 +34,7 @@ import heapq
 import math
 from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Mapping
+from typing import Mapping, Sequence
 
 from osdag.core.graph import critical_path, successors, topological_order
 from osdag.core.pools import capable, pools, preconditions_for
@@ -255,13 +255,25 @@ def durations(plan: Plan) -> dict[int, float]:
 
 
 def _heads_tails(inst: Instance, p: Mapping[int, float]):
-    head: dict[int, float] = {}
-    for tid in inst.order:
-        head[tid] = max((head[d] + p[d] for d in inst.preds[tid]), default=0.0)
-    tail: dict[int, float] = {}  # after the task ends
-    for tid in reversed(inst.order):
-        tail[tid] = max((tail[s] + p[s] for s in inst.succ[tid]), default=0.0)
-    return head, tail
+    """Each task's head (longest path before it starts) and tail (after it ends)."""
+    return _longest(inst.order, inst.preds, p), _longest(reversed(inst.order), inst.succ, p)
+
+
+def _longest(order, nbrs: Mapping[int, Sequence[int]], p: Mapping[int, float]) -> dict[int, float]:
+    """For each task in `order`, the longest sum of `p` along its `nbrs` (done before it
+    in `order`). A task with one neighbour takes its sum directly (most tasks of a big
+    plan: no max call)."""
+    out: dict[int, float] = {}
+    for tid in order:
+        ns = nbrs[tid]
+        if not ns:
+            out[tid] = 0.0
+        elif len(ns) == 1:
+            n = ns[0]
+            out[tid] = out[n] + p[n]
+        else:
+            out[tid] = max([out[n] + p[n] for n in ns])
+    return out
 
 
 def jackson_preemptive(jobs: list[tuple[float, float, float]]) -> float:
