@@ -119,16 +119,21 @@ def plan(instruction: str, scene: Scene | str | Path, *, backend: str | None = N
 
     `backend` is ollama, openai, llamacpp or replay (defaults and the other `settings`
     — timeout, temperature, seed, replay, record — as `osdag plan`'s options and its
-    OSDAG_LLM_* variables). The plan passed validation and a dry run; its `provenance`
-    says how it was made. Raises `LLMError` when the model cannot be asked or no
-    answer held up within `attempts`.
+    OSDAG_LLM_* variables), or none: the instruction reader alone, no model (as
+    `osdag plan --backend none`). The plan passed validation and a dry run; its
+    `provenance` says how it was made. Raises `NeedsAnswer` (its `questions`) when the
+    words leave something open, `LLMError` when the model cannot be asked or no answer
+    held up within `attempts`.
     """
-    from osdag.llm.backends import LLMError, make_backend, settings as llm_settings
+    from osdag.llm.backends import NO_MODEL, LLMError, make_backend, settings as llm_settings
     from osdag.llm.answerer import Answerer
     from osdag.llm.planner import make_plan
 
     sc = scene if isinstance(scene, Scene) else load_scene(scene)
-    cfg = llm_settings(backend=backend, model=model, mode=mode, attempts=attempts, **settings)
+    cfg = llm_settings(allow_none=True, backend=backend, model=model, mode=mode, attempts=attempts, **settings)
+    if cfg["backend"] == NO_MODEL and cfg["mode"] != "goals":
+        raise LLMError("backend none is the instruction reader alone: it plans in goals mode "
+                       "(a model writes tasks)")
     res = make_plan(instruction, sc, Answerer.of(make_backend(cfg), mode=cfg["mode"], attempts=cfg["attempts"]))
     if res.plan is None:
         why = "; ".join(res.problems[:3]) or "no answer"

@@ -90,7 +90,7 @@ def register(app: typer.Typer) -> None:
         exit status is 5."""
         from osdag.files.atomic import inputs_of
         from osdag.files.load import load_scene
-        from osdag.llm.backends import LLMError, make_backend, settings
+        from osdag.llm.backends import NO_MODEL, LLMError, make_backend, settings
         from osdag.llm.answerer import Answerer
         from osdag.llm.planner import make_plan
         from osdag.llm.prompt import build_prompt
@@ -105,14 +105,14 @@ def register(app: typer.Typer) -> None:
                      f"at character {e.start + 1}): write it in UTF-8; no model was asked", 2)
         if clash := one_path_each([("--output", output), ("--record", record)]):
             fail(clash, 2)
-        reader_only = (backend or "").strip().lower() == "none"  # no model at all
         try:
-            cfg = settings(backend=None if reader_only else backend, model=model, mode=mode, attempts=attempts,
+            cfg = settings(allow_none=True, backend=backend, model=model, mode=mode, attempts=attempts,
                            timeout=timeout, temperature=temperature, seed=seed, max_tokens=max_tokens,
                            replay=str(replay) if replay else None,
                            record=str(record) if record else None)
         except LLMError as e:
             fail(str(e), 2)
+        reader_only = cfg["backend"] == NO_MODEL  # no model at all (--backend none)
         if cfg["mode"] not in ("tasks", "goals"):
             fail(f"unknown mode {cfg['mode']!r}; choose tasks or goals", 2)
         if flat and cfg["mode"] != "tasks":
@@ -177,7 +177,7 @@ def register(app: typer.Typer) -> None:
 
         answers: dict[str, list[str]] = {}
         try:
-            be = None if reader_only else make_backend(cfg)
+            be = make_backend(cfg)
             if method is None:
                 method = "read" if be is None or be.name == "llamacpp" else "json"
             answerer = Answerer.of(be, mode=cfg["mode"], method=method, attempts=cfg["attempts"],

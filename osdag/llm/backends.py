@@ -59,6 +59,9 @@ DEFAULT_MODELS = {
     "replay": "replay",
 }
 BACKENDS = tuple(DEFAULT_MODELS)
+#: the backend name that asks no model: the instruction reader alone plans (goals mode,
+#: method read; what the words leave open is put to the user)
+NO_MODEL = "none"
 
 
 class LLMError(OsdagError):
@@ -116,9 +119,10 @@ def _keep_inside(cf: Path, data: dict, out: dict) -> None:
                        f"OSDAG_LLM_RECORD)")
 
 
-def settings(**overrides: Any) -> dict[str, Any]:
+def settings(*, allow_none: bool = False, **overrides: Any) -> dict[str, Any]:
     """The effective settings: defaults < config file < OSDAG_LLM_* < `overrides`
-    (None values in `overrides` are ignored)."""
+    (None values in `overrides` are ignored). `allow_none`: backend `none` (`NO_MODEL`,
+    the reader alone) is a choice here (planning); elsewhere it is unknown."""
     out: dict[str, Any] = {"backend": "ollama", "mode": "goals", "timeout": 120.0,
                            "attempts": 3, "temperature": 0.0, "seed": 0}
     cf = _config_file()
@@ -163,8 +167,13 @@ def settings(**overrides: Any) -> dict[str, Any]:
         raise LLMError(f"threads must be at least 1 (got {out['threads']})")
     if out.get("max_tokens") is not None and out["max_tokens"] < 1:
         raise LLMError(f"max_tokens must be at least 1 (got {out['max_tokens']})")
+    if allow_none and str(out["backend"]).strip().lower() == NO_MODEL:
+        out["backend"] = NO_MODEL
+        out["model"] = None
+        return out
     if out["backend"] not in BACKENDS:
-        raise LLMError(f"unknown backend {out['backend']!r} (known: {', '.join(BACKENDS)})")
+        known = BACKENDS + ((NO_MODEL + " (the instruction reader alone, no model)",) if allow_none else ())
+        raise LLMError(f"unknown backend {out['backend']!r} (known: {', '.join(known)})")
     out.setdefault("model", None)
     if not out.get("model"):
         out["model"] = DEFAULT_MODELS[out["backend"]]
@@ -434,8 +443,10 @@ class LlamaCppBackend(Backend):
         return self.call("score", messages, prefix, list(options))
 
 
-def make_backend(cfg: dict[str, Any]) -> Backend:
-    """A backend from `settings()`."""
+def make_backend(cfg: dict[str, Any]) -> "Backend | None":
+    """A backend from `settings()`; None for `NO_MODEL` (the reader alone)."""
+    if cfg["backend"] == NO_MODEL:
+        return None
     kw = dict(timeout=cfg["timeout"], temperature=cfg["temperature"], seed=cfg["seed"],
               record=cfg.get("record"))
     name, model = cfg["backend"], cfg["model"]
