@@ -510,7 +510,8 @@ def test_validate_json_lists_every_problem_with_its_place():
     r = run("validate", TASK1, "--json")
     assert r.exit_code == 0
     assert json.loads(r.stdout) == {"valid": True, "for": "physics",
-                                    "files": [{"file": TASK1, "kind": "plan", "valid": True}], "problems": []}
+                                    "files": [{"file": TASK1, "kind": "plan", "valid": True}], "problems": [],
+                                    "warnings": []}
 
 
 def test_validate_json_on_a_bad_plan(tmp_path: Path):
