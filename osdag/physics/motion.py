@@ -247,6 +247,49 @@ class ArmBody:
         return c, r
 
 
+    def spheres_many(self, qs, base_column: bool = False, held=None, fingers: bool = True):
+        """`spheres` at each of the arm-joint postures `qs` at once: (centres (N, n, 3),
+        radii (n,)), the same spheres in the same order, placed by one batched forward
+        kinematics (`osdag.physics.fk`; one posture at a time through pinocchio where
+        the chain cannot be reproduced)."""
+        import numpy as np
+
+        if not hasattr(self, "_radii"):
+            self._layout()
+        if not hasattr(self, "_fk"):
+            from osdag.physics.fk import ChainFK
+
+            self._fk = ChainFK.for_arm(self.arm) if self._ia is None else None
+        qs = [np.asarray(q, dtype=float) for q in qs]
+        if self._fk is None or not qs:
+            cr = [self.spheres(q, base_column=base_column, held=held, fingers=fingers) for q in qs]
+            r = cr[0][1] if cr else self._radii[:0]
+            return np.array([c for c, _ in cr]).reshape(len(cr), -1, 3), r
+        arm = self.arm
+        full = np.repeat(arm.home[None, :], len(qs), axis=0)
+        full[:, arm.arm_idx] = np.array(qs)
+        T = self._fk.poses(full, self._link_ids + [arm.ee_index, self.hand])
+        m = T[:, :len(self._link_ids)][:, self._link_of]
+        skel = np.einsum("knij,nj->kni", m[..., :3, :3], self._link_c) + m[..., :3, 3]
+        ee, hand = T[:, -2], T[:, -1]
+        hand_s = hand[:, None, :3, 3] + np.einsum("nj,kij->kni", self._hand, hand[:, :3, :3])
+        ee_p = ee[:, :3, 3]
+        parts = [skel, hand_s]
+        if fingers:
+            parts.append(ee_p[:, None, :] + np.einsum("nj,kij->kni", self._fingers, ee[:, :3, :3]))
+        c = np.concatenate(parts, axis=1) @ self.R.T + self.t
+        r = self._radii if fingers else self._radii[:-2]
+        if not base_column:
+            keep = np.concatenate([self._upper, np.arange(len(self._link_c), len(r))])
+            c, r = c[:, keep], r[keep]
+        if held is not None:
+            off, rad = held
+            e = ee_p @ self.R.T + self.t + np.asarray(off, dtype=float)
+            c = np.concatenate([c, e[:, None, :]], axis=1)
+            r = np.append(r, rad)
+        return c, r
+
+
 class Scene:
     """The obstacles of one move, as arrays: boxes (centre, half, yaw) and spheres."""
 
@@ -329,6 +372,33 @@ class Scene:
                 return True
         return False
 
+    def collides_each(self, cs, r):
+        """`collides` for each of N sets of spheres at once: cs (N, n, 3), radii r (n,)
+        shared; a boolean per set (the same element-wise test, so the same answers)."""
+        import numpy as np
+
+        cs = np.asarray(cs, dtype=float)
+        N, n = cs.shape[0], cs.shape[1]
+        if not N:
+            return np.zeros(0, dtype=bool)
+        self.collides(cs[0], r)  # (the kept obstacles, made as `collides` makes them)
+        bc, bh, cos, sin, sc, sr = self._kept
+        out = np.zeros(N, dtype=bool)
+        c = cs.reshape(-1, 3)
+        rr = np.tile(r, N)
+        if len(bc):
+            d = c[None, :, :] - bc[:, None, :]
+            lx = cos[:, None] * d[..., 0] + sin[:, None] * d[..., 1]
+            ly = -sin[:, None] * d[..., 0] + cos[:, None] * d[..., 1]
+            ex = np.maximum(np.abs(lx) - bh[:, None, 0], 0.0)
+            ey = np.maximum(np.abs(ly) - bh[:, None, 1], 0.0)
+            ez = np.maximum(np.abs(d[..., 2]) - bh[:, None, 2], 0.0)
+            out |= ((ex * ex + ey * ey + ez * ez) < (rr[None, :] ** 2)).reshape(len(bc), N, n).any(axis=(0, 2))
+        if len(sr):
+            dd = np.linalg.norm(c[None, :, :] - sc[:, None, :], axis=2)
+            out |= (dd < rr[None, :] + sr[:, None]).reshape(len(sr), N, n).any(axis=(0, 2))
+        return out
+
     def what(self, c, r) -> str:
         box, sph = self.hits(c, r)
         hit = [self.names[i] for i in range(self.n) if box[i] and self.keep_boxes[i]]
@@ -353,157 +423,6 @@ def move_scene(world, arm, exclude=(), held=None, others: bool = True):
     return Scene(boxes, spheres)
 
 
-#: the other arms' committed motions are checked at this joint-space step (rad)
-SWEEP_STEP = 0.04
-
-
-def sweep_spheres(world, other):
-    """The spheres `other` arm sweeps along the motion it follows now (its committed
-    joint waypoints, `PhysicsWorld.sweeps`), base column included, merged on a 2 cm grid;
-    None when it stands still. Worked out once per motion."""
-    import numpy as np
-
-    qs = world.sweeps.get(other.id)
-    if qs is None:
-        return None
-    cache = getattr(world, "_sweep_cache", {})
-    world._sweep_cache = cache
-    hit = cache.get(other.id)
-    if hit is not None and hit[0] is qs:
-        return hit[1]
-    out = _merged(path_spheres(other, qs, held=world.carrying.get(other.id), base_column=True, first=True))
-    cache[other.id] = (qs, out)
-    return out
-
-
-def _merged(cr):
-    """Spheres (c, r) merged on a 2 cm grid: one per cell, the largest radius, grown by
-    the cell's half diagonal."""
-    import numpy as np
-
-    c, r = cr
-    keys = np.round(c / 0.02).astype(np.int64)
-    _u, idx, inv = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    rr = np.zeros(len(idx))
-    np.maximum.at(rr, inv.ravel(), r)
-    return _u * 0.02, rr + 0.0175
-
-
-def path_spheres(arm, path, held=None, base_column: bool = False, first: bool = False):
-    """Every sphere of `arm` along the joint path `path` sampled at `SWEEP_STEP` (from the
-    first step on; `first` includes the start), stacked: (centres, radii)."""
-    import numpy as np
-
-    body = body_of(arm)
-    qs = [np.asarray(q, dtype=float) for q in path]
-    steps = qs[:1] if first or len(qs) < 2 else []
-    for a, b in zip(qs, qs[1:]):
-        n = max(1, int(math.ceil(float(np.max(np.abs(b - a))) / SWEEP_STEP)))
-        steps += [a + (b - a) * k / n for k in range(1, n + 1)]
-    cr = [body.spheres(q, base_column=base_column, held=held) for q in steps]
-    return np.vstack([c for c, _ in cr]), np.concatenate([r for _, r in cr])
-
-
-def _meets(c, r, sc, sr) -> bool:
-    """Whether spheres (c, r) meet any of spheres (sc, sr) (a box prefilter, then
-    squared distances by one matrix product per block)."""
-    import numpy as np
-
-    lo, hi = sc.min(axis=0) - 0.15, sc.max(axis=0) + 0.15
-    near = np.all((c >= lo) & (c <= hi), axis=1)
-    if not near.any():
-        return False
-    c, r = c[near], r[near]
-    # two meet only where every coordinate differs by less than their radii: keep the
-    # spheres of each set within the other set's bounding box grown by those (exact)
-    g = float(sr.max())
-    near = np.all((c >= sc.min(axis=0) - r[:, None] - g) & (c <= sc.max(axis=0) + r[:, None] + g), axis=1)
-    if not near.any():
-        return False
-    c, r = c[near], r[near]
-    g = float(r.max())
-    near = np.all((sc >= c.min(axis=0) - sr[:, None] - g) & (sc <= c.max(axis=0) + sr[:, None] + g), axis=1)
-    if not near.any():
-        return False
-    sc, sr = sc[near], sr[near]
-    cc = (c * c).sum(axis=1)
-    ss = (sc * sc).sum(axis=1)
-    for k in range(0, len(c), 1024):
-        d2 = cc[k:k + 1024, None] + ss[None, :] - 2.0 * (c[k:k + 1024] @ sc.T)
-        lim = r[k:k + 1024, None] + sr[None, :]
-        if (d2 < lim * lim).any():
-            return True
-    return False
-
-
-def at_rest(arm) -> bool:
-    """Whether `arm` stands at (within `AT_REST` rad of) its home or tucked posture
-    (parked: waiting for it to move is no use)."""
-    import numpy as np
-
-    q = np.asarray(arm.arm_qpos(), dtype=float)
-    return any(float(np.max(np.abs(q - rest[arm.arm_idx]))) <= AT_REST for rest in (arm.tucked, arm.home))
-
-
-def tucked(arm) -> bool:
-    """Whether `arm` stands within `AT_REST` rad of its tucked posture."""
-    import numpy as np
-
-    q = np.asarray(arm.arm_qpos(), dtype=float)
-    return float(np.max(np.abs(q - arm.tucked[arm.arm_idx]))) <= AT_REST
-
-
-def meets_arm(other, spheres, start=None) -> bool:
-    """Whether `other` arm's body where it stands now (base column included) meets
-    `spheres` (centres, radii: `path_spheres` of another arm's path); with `start` (the
-    spheres of that path's first posture) those of its spheres the start already
-    touches are left out (as `plan` leaves out the contacts a move begins with)."""
-    import numpy as np
-
-    c, r = body_of(other).spheres(other.arm_qpos(), base_column=True)
-    if start is not None:
-        keep = np.array([not _meets(start[0], start[1], c[i:i + 1], r[i:i + 1]) for i in range(len(c))])
-        c, r = c[keep], r[keep]
-        if not len(c):
-            return False
-    return _meets(*spheres, c, r)
-
-
-#: how near its home or tucked posture (rad, any joint) an arm counts as parked (an arm
-#: just built sags 0.17 rad from home at joint 6 before its drives settle)
-AT_REST = 0.25
-
-
-def in_the_way(world, arm, path, held=None, mine=None):
-    """The other arm whose committed motion (`sweep_spheres`) the joint path `path` of
-    `arm` would meet, or whose body stands where the path ends while it works (it is
-    away from its rest posture and not itself waiting: no two arms wait for each
-    other); None when no arm is
-    in the way. `mine`: the path's `path_spheres`, when known. `osdag.physics.skills.
-    joint_move` waits while one is."""
-    import numpy as np
-
-    if len(world.arms) < 2:
-        return None
-    c_all, r_all = mine if mine is not None else path_spheres(arm, path, held)
-    c_end, r_end = None, None
-    for other in world.arms.values():
-        if other is arm:
-            continue
-        sw = sweep_spheres(world, other)
-        if sw is not None and _meets(c_all, r_all, *sw):
-            return other.id
-        if sw is None and other.id not in world.waiting_for:  # a waiting arm is not waited for
-            q_o = np.asarray(other.arm_qpos(), dtype=float)
-            if not at_rest(other):
-                if c_end is None:
-                    c_end, r_end = body_of(arm).spheres(np.asarray(path[-1], dtype=float), held=held)
-                oc, orr = body_of(other).spheres(q_o, base_column=True, held=world.carrying.get(other.id))
-                if _meets(c_end, r_end, oc, orr):
-                    return other.id
-    return None
-
-
 def postures_clear(arm, postures, scene: Scene, fingers: bool = True) -> bool:
     """Whether the arm at each of arm joints `postures` is clear, by the model, of the
     obstacles of `scene` (a place checks its line down against the world's boxes
@@ -516,11 +435,11 @@ def first_blocked(arm, postures, scene: Scene, fingers: bool = True) -> str | No
     """What the arm at the first of `postures` that meets an obstacle of `scene`
     meets (its name), or None when every posture is clear."""
     body = body_of(arm)
-    for q in postures:
-        c, r = body.spheres(q, fingers=fingers)
-        if scene.collides(c, r):
-            return scene.what(c, r)
-    return None
+    if not len(postures):
+        return None
+    cs, r = body.spheres_many(postures, fingers=fingers)
+    hit = scene.collides_each(cs, r)
+    return scene.what(cs[int(hit.argmax())], r) if hit.any() else None
 
 
 def body_of(arm) -> ArmBody:
@@ -587,3 +506,9 @@ def plan(world, arm, q_goal, *, exclude=(), held=None, others: bool = True, q_st
         return [q0, q1], False
     stats.planned += 1
     return path, True
+
+
+# arms that share space (issue 27): the swept-volume checks, in their own module,
+# re-exported here (`motion.in_the_way`, `motion.path_spheres`, ... as before)
+from osdag.physics.sweeps import AT_REST, SWEEP_STEP, _meets, _merged, at_rest, in_the_way  # noqa: E402,F401
+from osdag.physics.sweeps import meets_arm, path_spheres, sweep_spheres, tucked  # noqa: E402,F401

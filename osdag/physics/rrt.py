@@ -35,15 +35,22 @@ def edge_free(body, scene, a, b, held, budget=None) -> bool:
     import numpy as np
 
     n = max(1, int(math.ceil(float(np.max(np.abs(b - a))) / CHECK_STEP)))
-    for k in range(1, n + 1):
+    # the postures' spheres placed all at once (`ArmBody.spheres_many`), then checked
+    # one by one in order, as far as the first that meets something, each spending one
+    # check: the same answer and the same checks spent as one at a time
+    qs = [a + (b - a) * k / n for k in range(1, n + 1)]
+    if budget is not None:
+        qs = qs[:max(0, budget[0])]
+    if qs:
+        cs, r = body.spheres_many(qs, held=held)
+        hit = scene.collides_each(cs, r)
+    for k, q in enumerate(qs):
         if budget is not None:
-            if budget[0] <= 0:
-                raise OutOfChecks
             budget[0] -= 1
-        q = a + (b - a) * k / n
-        c, r = body.spheres(q, held=held)
-        if scene.collides(c, r) or (scene.self_check and body.arm.clashes(body.arm.seeded(q))):
+        if hit[k] or (scene.self_check and body.arm.clashes(body.arm.seeded(q))):
             return False
+    if len(qs) < n:
+        raise OutOfChecks
     return True
 
 
