@@ -290,6 +290,10 @@ class ArmBody:
         return c, r
 
 
+#: `Scene.collides_each` checks this many postures at a time
+EACH_BLOCK = 8
+
+
 class Scene:
     """The obstacles of one move, as arrays: boxes (centre, half, yaw) and spheres."""
 
@@ -373,16 +377,28 @@ class Scene:
         return False
 
     def collides_each(self, cs, r):
-        """`collides` for each of N sets of spheres at once: cs (N, n, 3), radii r (n,)
-        shared; a boolean per set (the same element-wise test, so the same answers)."""
+        """`collides` for each of N sets of spheres (cs (N, n, 3), radii r (n,) shared), in
+        order, `EACH_BLOCK` sets at a time, as far as the first block with one that
+        collides: a boolean per set, exact up to the first True (the same element-wise
+        test as `collides`), False after it."""
         import numpy as np
 
         cs = np.asarray(cs, dtype=float)
-        N, n = cs.shape[0], cs.shape[1]
-        if not N:
-            return np.zeros(0, dtype=bool)
+        out = np.zeros(len(cs), dtype=bool)
+        if not len(cs):
+            return out
         self.collides(cs[0], r)  # (the kept obstacles, made as `collides` makes them)
+        for k in range(0, len(cs), EACH_BLOCK):
+            out[k:k + EACH_BLOCK] = self._collides_block(cs[k:k + EACH_BLOCK], r)
+            if out[k:k + EACH_BLOCK].any():
+                break
+        return out
+
+    def _collides_block(self, cs, r):
+        import numpy as np
+
         bc, bh, cos, sin, sc, sr = self._kept
+        N, n = cs.shape[0], cs.shape[1]
         out = np.zeros(N, dtype=bool)
         c = cs.reshape(-1, 3)
         rr = np.tile(r, N)
@@ -395,7 +411,8 @@ class Scene:
             ez = np.maximum(np.abs(d[..., 2]) - bh[:, None, 2], 0.0)
             out |= ((ex * ex + ey * ey + ez * ez) < (rr[None, :] ** 2)).reshape(len(bc), N, n).any(axis=(0, 2))
         if len(sr):
-            dd = np.linalg.norm(c[None, :, :] - sc[:, None, :], axis=2)
+            d = c[None, :, :] - sc[:, None, :]
+            dd = np.sqrt((d * d).sum(axis=2))  # np.linalg.norm's own sum, without its checks
             out |= (dd < rr[None, :] + sr[:, None]).reshape(len(sr), N, n).any(axis=(0, 2))
         return out
 

@@ -94,14 +94,33 @@ def _meets(c, r, sc, sr) -> bool:
     if not near.any():
         return False
     sc, sr = sc[near], sr[near]
+    # both sets sorted by x: a block of `MEETS_BLOCK` of (c, r) can meet only the
+    # spheres of (sc, sr) within its x span grown by the radii (exact, as above), and
+    # the first block with a pair that meets ends it (most calls meet: 6 -> 1 ms)
+    o = np.argsort(sc[:, 0], kind="stable")
+    sc, sr = sc[o], sr[o]
+    o = np.argsort(c[:, 0], kind="stable")
+    c, r = c[o], r[o]
+    sx = sc[:, 0]
     cc = (c * c).sum(axis=1)
     ss = (sc * sc).sum(axis=1)
-    for k in range(0, len(c), 1024):
-        d2 = cc[k:k + 1024, None] + ss[None, :] - 2.0 * (c[k:k + 1024] @ sc.T)
-        lim = r[k:k + 1024, None] + sr[None, :]
+    g = float(sr.max())
+    for k in range(0, len(c), MEETS_BLOCK):
+        cb, rb = c[k:k + MEETS_BLOCK], r[k:k + MEETS_BLOCK]
+        reach = float(rb.max()) + g
+        a = int(np.searchsorted(sx, cb[0, 0] - reach, side="left"))
+        b = int(np.searchsorted(sx, cb[-1, 0] + reach, side="right"))
+        if a >= b:
+            continue
+        d2 = cc[k:k + MEETS_BLOCK, None] + ss[None, a:b] - 2.0 * (cb @ sc[a:b].T)
+        lim = rb[:, None] + sr[None, a:b]
         if (d2 < lim * lim).any():
             return True
     return False
+
+
+#: `_meets` checks the spheres of a path this many at a time
+MEETS_BLOCK = 128
 
 
 def at_rest(arm) -> bool:
