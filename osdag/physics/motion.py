@@ -355,12 +355,7 @@ class Scene:
         the kept boxes, then the kept spheres, only as far as needed)."""
         import numpy as np
 
-        key = (self.keep_boxes.tobytes(), self.keep_spheres.tobytes())
-        if getattr(self, "_kept_key", None) != key:
-            kb, ks = self.keep_boxes, self.keep_spheres
-            self._kept = (self.c[kb], self.h[kb], self.cos[kb], self.sin[kb], self.sc[ks], self.sr[ks])
-            self._kept_key = key
-        bc, bh, cos, sin, sc, sr = self._kept
+        bc, bh, cos, sin, sc, sr = self._near(c, r)
         if len(bc):
             d = c[None, :, :] - bc[:, None, :]
             lx = cos[:, None] * d[..., 0] + sin[:, None] * d[..., 1]
@@ -376,6 +371,29 @@ class Scene:
                 return True
         return False
 
+    def _near(self, c, r):
+        """The kept obstacles (box centres, halves, cos, sin of their yaw; sphere centres,
+        radii) whose bounding boxes meet the bounding box of the spheres (c, r) (any
+        (..., 3) shape): the only ones the element-wise tests can find met (exact)."""
+        import numpy as np
+
+        key = (self.keep_boxes.tobytes(), self.keep_spheres.tobytes())
+        if getattr(self, "_kept_key", None) != key:
+            kb, ks = self.keep_boxes, self.keep_spheres
+            self._kept = (self.c[kb], self.h[kb], self.cos[kb], self.sin[kb], self.sc[ks], self.sr[ks])
+            bc, bh, cos, sin, sc, sr = self._kept
+            ext = np.column_stack([np.abs(cos) * bh[:, 0] + np.abs(sin) * bh[:, 1],
+                                   np.abs(sin) * bh[:, 0] + np.abs(cos) * bh[:, 1], bh[:, 2]]) + 1e-9
+            self._bounds = (bc - ext, bc + ext, sc - sr[:, None] - 1e-9, sc + sr[:, None] + 1e-9)
+            self._kept_key = key
+        bc, bh, cos, sin, sc, sr = self._kept
+        blo, bhi, slo, shi = self._bounds
+        flat, rr = c.reshape(-1, 3), np.broadcast_to(r, c.shape[:-1]).reshape(-1, 1)
+        lo, hi = (flat - rr).min(axis=0), (flat + rr).max(axis=0)
+        kb = np.all((blo <= hi) & (bhi >= lo), axis=1)
+        ks = np.all((slo <= hi) & (shi >= lo), axis=1)
+        return bc[kb], bh[kb], cos[kb], sin[kb], sc[ks], sr[ks]
+
     def collides_each(self, cs, r):
         """`collides` for each of N sets of spheres (cs (N, n, 3), radii r (n,) shared), in
         order, `EACH_BLOCK` sets at a time, as far as the first block with one that
@@ -387,7 +405,6 @@ class Scene:
         out = np.zeros(len(cs), dtype=bool)
         if not len(cs):
             return out
-        self.collides(cs[0], r)  # (the kept obstacles, made as `collides` makes them)
         for k in range(0, len(cs), EACH_BLOCK):
             out[k:k + EACH_BLOCK] = self._collides_block(cs[k:k + EACH_BLOCK], r)
             if out[k:k + EACH_BLOCK].any():
@@ -397,7 +414,7 @@ class Scene:
     def _collides_block(self, cs, r):
         import numpy as np
 
-        bc, bh, cos, sin, sc, sr = self._kept
+        bc, bh, cos, sin, sc, sr = self._near(cs, np.broadcast_to(r, cs.shape[:-1]))
         N, n = cs.shape[0], cs.shape[1]
         out = np.zeros(N, dtype=bool)
         c = cs.reshape(-1, 3)
