@@ -82,6 +82,7 @@ def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, neare
     `flip` as for `Arm.ik`: the hand at `yaw` or half a turn round, whichever is nearer."""
     import numpy as np
 
+    body = body_of(arm)
     now = arm.qpos()[arm.arm_idx]
     least = line_seconds(float(np.linalg.norm(np.asarray(above, dtype=float) - np.asarray(grasp, dtype=float))))
     best = None  # (seconds, q, qs)
@@ -92,9 +93,16 @@ def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, neare
         # fall back to every other seed: the postures the first call found already)
         import numpy as np
 
+        # the nearest solution that does not clash (`Arm.clashes`, the costly check:
+        # asked nearest first, only as far as needed); none when every solution folds
+        # the wrist into the column (`self_clash`: the loop below would skip any of
+        # them; near the base most do)
         got = [q for y in ((yaw, yaw + math.pi) if flip else (yaw,))
-               if (q := arm.ik_step(above, y, seed, tilt)) is not None]
-        return min(got, key=lambda q: float(np.max(np.abs((q - seed)[arm.arm_idx]))), default=None)
+               if (q := arm.ik_step(above, y, seed, tilt, check=False)) is not None]
+        if all(body.self_clash(q[arm.arm_idx]) for q in got):
+            return None
+        got.sort(key=lambda q: float(np.max(np.abs((q - seed)[arm.arm_idx]))))
+        return next((q for q in got if not arm.clashes(q)), None)
 
     def cands():
         first = arm.ik(above, yaw, flip=flip, tilt=tilt)  # every seed: none, no posture above
@@ -113,13 +121,13 @@ def plan_descent(arm: Arm, above, grasp, yaw: float, tilt: float = 0.0, *, neare
         # a posture above that already folds the wrist into the column fails the check
         # below whatever its line (the line's first posture is it): not planned at all
         # (near the base, 248 of 250 such rejections were of the posture above)
-        if body_of(arm).self_clash(q[arm.arm_idx]):
+        if body.self_clash(q[arm.arm_idx]):
             continue
         # fine steps: close to the base a 2 cm step in joint space bows the line by a
         # centimetre or more, enough for a finger to knock the object away
         qs, _p = plan_line(arm, q, above, grasp, yaw, step=DESCENT_STEP, tilt=tilt, max_jump=MAX_JUMP)
         # a descent that folds the wrist into the arm's own base column stalls there
-        if qs is None or any(body_of(arm).self_clash(v) for v in qs[::4] + [qs[-1]]):
+        if qs is None or any(body.self_clash(v) for v in qs[::4] + [qs[-1]]):
             continue
         if not quickest:
             return q, qs
