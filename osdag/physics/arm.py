@@ -157,6 +157,13 @@ class Arm:
         for k, j in enumerate(self.fingers):
             j.set_drive_target(self.finger_open[k] * fraction)
 
+    def limits(self):
+        """The arm joints' (lower, upper) limits (read from the articulation once)."""
+        if getattr(self, "_lims", None) is None:
+            joints = self.art.get_active_joints()
+            self._lims = [joints[i].limit[0] for i in self.arm_idx]
+        return self._lims
+
     def ik_step(self, position, yaw: float, seed, tilt: float = 0.0, check: bool = True):
         """One IK solve from `seed` (full joint positions) for the grasp frame at
         `position`, pointing down at `yaw` (no flip, no other seed): the next step of a
@@ -167,9 +174,6 @@ class Arm:
         import numpy as np
         import sapien
 
-        if getattr(self, "_lims", None) is None:
-            joints = self.art.get_active_joints()
-            self._lims = [joints[i].limit[0] for i in self.arm_idx]
         target = self.base_inv * sapien.Pose(list(map(float, position)), list(grasp_quat(yaw, tilt)))
         q, ok, _err = self.pin.compute_inverse_kinematics(
             self.ee_index, target, initial_qpos=np.asarray(seed, dtype=float), active_qmask=self.mask,
@@ -178,7 +182,7 @@ class Arm:
         if not ok:
             return None
         q = np.asarray(q)
-        if not all(lo - 1e-3 <= q[i] <= hi + 1e-3 for i, (lo, hi) in zip(self.arm_idx, self._lims)):
+        if not all(lo - 1e-3 <= q[i] <= hi + 1e-3 for i, (lo, hi) in zip(self.arm_idx, self.limits())):
             return None
         return None if check and self.clashes(q) else q
 
@@ -192,8 +196,7 @@ class Arm:
         import numpy as np
         import sapien
 
-        joints = self.art.get_active_joints()
-        lims = [joints[i].limit[0] for i in self.arm_idx]
+        lims = self.limits()
         cur = self.art.get_qpos()
         seeds = []
         if seed is not None:

@@ -512,8 +512,7 @@ def plan(world, arm, q_goal, *, exclude=(), held=None, others: bool = True, q_st
     if _edge_free(body, scene, q0, q1, held):
         stats.straight += 1
         return [q0, q1], True
-    joints = arm.art.get_active_joints()
-    lim = np.array([joints[i].limit[0] for i in arm.arm_idx], dtype=float)
+    lim = np.array(arm.limits(), dtype=float)
     rng = np.random.default_rng([world.steps, sum(map(ord, arm.id))])
     budget = [RRT_CHECKS]
     path = _rrt_connect(body, scene, q0, q1, lim[:, 0], lim[:, 1], rng, held, budget)
