@@ -352,24 +352,8 @@ class Scene:
 
     def collides(self, c, r) -> bool:
         """Whether the spheres (c, r) meet a kept obstacle (the same test as `hits`, on
-        the kept boxes, then the kept spheres, only as far as needed)."""
-        import numpy as np
-
-        bc, bh, cos, sin, sc, sr = self._near(c, r)
-        if len(bc):
-            d = c[None, :, :] - bc[:, None, :]
-            lx = cos[:, None] * d[..., 0] + sin[:, None] * d[..., 1]
-            ly = -sin[:, None] * d[..., 0] + cos[:, None] * d[..., 1]
-            ex = np.maximum(np.abs(lx) - bh[:, None, 0], 0.0)
-            ey = np.maximum(np.abs(ly) - bh[:, None, 1], 0.0)
-            ez = np.maximum(np.abs(d[..., 2]) - bh[:, None, 2], 0.0)
-            if ((ex * ex + ey * ey + ez * ez) < (r[None, :] ** 2)).any():
-                return True
-        if len(sr):
-            dd = np.linalg.norm(c[None, :, :] - sc[:, None, :], axis=2)
-            if (dd < r[None, :] + sr[:, None]).any():
-                return True
-        return False
+        the kept boxes and spheres near them: `_near`)."""
+        return bool(self._collides_block(c[None], r)[0])
 
     def _near(self, c, r):
         """The kept obstacles (box centres, halves, cos, sin of their yaw; sphere centres,
@@ -412,6 +396,7 @@ class Scene:
         return out
 
     def _collides_block(self, cs, r):
+        """`collides` of each of the sets of spheres cs (N, n, 3), radii r (n,)."""
         import numpy as np
 
         bc, bh, cos, sin, sc, sr = self._near(cs, np.broadcast_to(r, cs.shape[:-1]))
