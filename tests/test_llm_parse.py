@@ -283,3 +283,27 @@ def test_a_person_in_a_scene_without_one_is_a_question():
 def test_the_robot_among_two_arms_leaves_it_to_reach():
     res = plan_of("The robot puts the red cube in the red bowl.", "task1")
     assert explain(res.meaning) == "red_cube into red_bowl"
+
+
+@pytest.mark.parametrize("instruction, scene, expected", [
+    # a clause of order that points back ("before you do that"): the main clause after it first
+    ("Put the green cube in the yellow bowl, but before you do that, put the red cube in the blue bowl.", "task1",
+     "green_cube into yellow_bowl after red_cube; red_cube into blue_bowl"),
+    # a verb of taking back with what it takes back: "forget what I said", "on second thought"
+    ("Put the banana in the box. Forget what I said, put the cup in the box.", "task4", "cup into box"),
+    ("Put the cup in the box. On second thought, put the apple in instead.", "task4", "apple into box"),
+    # "not X, Y" after a marker: Y replaces X ("one" is X's head)
+    ("Put the green cube in the red bowl. No, not the red bowl, the blue one.", "task1", "green_cube into blue_bowl"),
+    # "the ones" with a restriction: the kind said last, then the restriction (arm_a reaches y < 0)
+    ("Put the cubes in the red bowl, except the ones arm_a can reach.", "task1",
+     "green_cube into red_bowl; yellow_cube into red_bowl; red_cube, blue_cube untouched"),
+    ("Put the red cube in the blue bowl and the other ones in the green bowl.", "task1",
+     "red_cube into blue_bowl; blue_cube into green_bowl; green_cube into green_bowl; yellow_cube into green_bowl"),
+    # a holder "that has the same colour as X": X's colour
+    ("Move the yellow cube into the bowl that has the same colour as the green cube.", "task1",
+     "yellow_cube into green_bowl; green_cube untouched"),
+    # "leave X for last": an order, not an exception
+    ("Leave the cup for last; put the apple and the cup in the box.", "task4", "cup into box after apple; apple into box"),
+])
+def test_round_3_constructs_are_read(instruction, scene, expected):
+    assert meaning(instruction, scene) == expected

@@ -48,10 +48,12 @@ def mark(words, refs, lex) -> None:
             continue
         theme.hand_to, theme.hand_words = to, " ".join(words[k + 1:end + 1])
         theme.hand_from = lex.robots[words[i - 1]] if i and words[i - 1] in lex.robots else None
+        theme.used = theme.used + tuple(range(i - (theme.hand_from is not None), i)) + tuple(range(theme.last + 1, end + 1))
         j = end + 1  # "…, and arm_b puts it in the box": who puts it away, said after
         while j + 1 < n and words[j] not in ".;!?":
             if words[j] in lex.robots and words[j + 1] in _PUT:
                 theme.hand_then = lex.robots[words[j]]
+                theme.used = theme.used + (j,)
                 break
             j += 1
 

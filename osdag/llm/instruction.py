@@ -51,7 +51,12 @@ from osdag.llm.lexicon import (  # noqa: F401  (the word classes, re-exported)
     CATEGORIES, MASS, SYNONYMS, THING_WORDS, VAGUE, VERBS_MOVE, Lexicon as _Lexicon, Tok, _is_plural, _sing, _tokens, _words,
 )
 from osdag.llm.gaps import _questions
+from osdag.llm.handover import mark
 from osdag.llm.order import _order
+from osdag.llm.residue import residue
+from osdag.llm.refer import (
+    RESTRICTS as _RESTRICTS, agents, choices, drop_summaries, landmarks, mark_others, resolve_context, subtract_named,
+)
 from osdag.llm.reading import Question, Reading, Ref, _closure, _settle  # noqa: F401  (re-exported)
 
 
@@ -119,31 +124,27 @@ def read(instruction: str, scene: Scene) -> Reading:
             if any(words[k] in ("when", "if", "where", "whenever") for k in cl):
                 policy_clauses.add(clause_of[i])
 
-    from osdag.llm.refer import choices, drop_summaries, landmarks, mark_others, resolve_context
-
-    refs = drop_summaries(words, _find_refs(words, lex, policy_clauses, clause_of, marks))
+    found = _find_refs(words, lex, policy_clauses, clause_of, marks)
+    refs = drop_summaries(words, found)
+    also_used = {k for r in found if all(r is not x for x in refs) for k in range(r.first - 1, r.last + 1)} \
+        | {k for k in range(n) if clause_of[k] in policy_clauses}  # a summary, how to hand over: read
     mark_others(words, refs)
     for r in refs:
         r.sentence, r.step = sentence[r.first], step[r.first]
     landmarks(words, refs, scene, [])
-    from osdag.llm.handover import mark
-
     mark(words, refs, lex)  # "give the apple to arm_b": before "to arm_b" is read as a restriction
     _roles(words, refs, lex, marks, clause_of)
     choices(words, refs)
     resolve_context(refs, words, lex)
-    from osdag.llm.refer import agents
-
     for k, who, said in agents(words, refs, scene):
         refs[k].by, refs[k].by_words = who, said
     rd.refs = refs
     _pair_places(rd, words, lex, marks)
     _order(rd, words, marks, sentence, step, clause_of)
-    from osdag.llm.refer import subtract_named
-
     subtract_named(refs, [o for o in scene.object_ids if o in lex.movables],
                    {o for r in refs if r.role == "place" for o in r.objects}, lex.containers, lex.colour)
     _questions(rd, lex, words)
+    residue(rd, words, lex, marks, also_used)  # every content word read by a pass, or asked
     _settle(rd, {})
     return rd
 
@@ -213,7 +214,9 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
             named = [o for o, ws in lex.id_words.items() if len(ws) > 1 and w == ws[0]]
             if len(named) == 1:
                 hit = (i, i + 1, (named[0],), "id", (w, "one"))
-        if hit is None and w in ("one", "ones") and i and (words[i - 1] in COLOURS or words[i - 1] in ("other",)):
+        if hit is None and w in ("one", "ones") and i and (words[i - 1] in COLOURS or words[i - 1] in ("other",) or (
+                words[i - 1] == "the" and words[i + 1:i + 2] and (words[i + 1] in _RESTRICTS or words[i + 1] in lex.robots))):
+            # "the red one", "the other ones", "the ones arm_a can reach": the kind said last
             hit = (i, i, None, "context", (w,))
         if hit is None and w in ("rest", "others", "remainder") and i and words[i - 1] == "the" \
                 and words[i + 1:i + 2] != ["of"]:

@@ -10,6 +10,9 @@ from __future__ import annotations
 
 from osdag.llm.reading import Reading
 
+#: words with which a clause of order points back at the command before it
+ANAPHORS = frozenset("that this it so those them".split())
+
 
 def _order(rd: Reading, words, marks, sentence, step, clause_of) -> None:
     refs = rd.refs
@@ -48,6 +51,13 @@ def _order(rd: Reading, words, marks, sentence, step, clause_of) -> None:
             x = [t for t in in_sent if refs[t].first < i and refs[t].step == st]
             y = [t for t in in_sent if refs[t].first > i and refs[t].step == st]
             first, second = (x, y) if m == "before" else (y, x)
+            comma = next((k for k in range(i, len(words)) if words[k] in (",", ";", ":") or sentence[k] != sent), None)
+            if comma is not None and words[comma] == "," and not any(i < refs[t].first < comma for t in themes) \
+                    and any(w in ANAPHORS for w in words[i + 1:comma]):
+                # "X, but before you do that, Y": the clause with "before" points back at X,
+                # and Y is the main clause after it: Y first ("after doing so, Y": X first)
+                y = [t for t in in_sent if refs[t].first > comma]
+                first, second = (y, x) if m == "before" else (x, y)
         for a in first:
             for b in second:
                 add(a, b)

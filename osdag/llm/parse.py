@@ -126,9 +126,14 @@ def _same_colour_as(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     """'all objects with the same colour as the red bowl into it' → 'all red objects into
     the red bowl': the colour of the thing named (said, or the one thing of that kind)."""
     for k in range(2, len(w) - 3):
-        if w[k:k + 3] != ["same", "colour", "as"] or w[k - 1] != "the" or w[k - 2] not in ("with", "of", "in", "having"):
+        if w[k:k + 3] != ["same", "colour", "as"] or w[k - 1] != "the":
             continue
-        head = k - 3
+        if w[k - 2] in ("with", "of", "in", "having"):
+            head = k - 3
+        elif k >= 4 and w[k - 3] in ("that", "which") and w[k - 2] in ("has", "have", "is", "are"):
+            head = k - 4  # "the bowl that has the same colour as the green cube"
+        else:
+            continue
         e = k + 3
         while e < len(w) and w[e] not in PUNCT and w[e] not in PREPS and w[e] not in VERBS and w[e] != "and":
             e += 1

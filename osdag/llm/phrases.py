@@ -96,7 +96,27 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
             else:
                 out.append(w[i])
             i += 1
-    return out
+    return _for_last(out, notes)
+
+
+#: "leave / save / keep X for last", "… till the end": X is done last
+_FOR_LAST = (("for", "last"), ("till", "last"), ("until", "last"), ("for", "the", "end"), ("till", "the", "end"),
+             ("until", "the", "end"), ("to", "the", "end"), ("for", "the", "very", "end"), ("to", "last"))
+
+
+def _for_last(w: list[str], notes: list[str]) -> list[str]:
+    """'Leave the cup for last; put …' → 'the cup last; put …': an order, not an exception."""
+    for i, x in enumerate(w):
+        if x not in ("leave", "save", "keep") or (i and w[i - 1] not in PUNCT | {"and", "but", "please", "just"}):
+            continue
+        for j in range(i + 2, min(i + 7, len(w))):
+            if w[j] in PUNCT:
+                break
+            tail = next((t for t in _FOR_LAST if tuple(w[j:j + len(t)]) == t), None)
+            if tail and w[i + 1] in DETERMINERS | {"it", "them"}:
+                notes.append(f"'{' '.join(w[i:j + len(tail)])}' read as '{' '.join(w[i + 1:j])} last'")
+                return w[:i] + w[i + 1:j] + ["last"] + w[j + len(tail):]
+    return w
 
 
 #: words that repeat the last command for other things: "do the same with the banana"

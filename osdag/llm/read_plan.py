@@ -146,13 +146,15 @@ def _ask_user_first(reading: Reading, answers, backend=None, scene: Scene | None
     from osdag.llm.ask import ModelChooser
     from osdag.llm.backends import LLMError
 
-    open_qs = [q.for_user() for q in reading.questions if q.user is not None and _user_answer(answers, q) is None]
+    # words only the reader could not read (`osdag.llm.residue`) are the model's to read here
+    asks = [q for q in reading.questions if not q.key.startswith("if:res")]
+    open_qs = [q.for_user() for q in asks if q.user is not None and _user_answer(answers, q) is None]
     if open_qs:
         raise NeedsAnswer(open_qs)
-    got = {q.key: _user_answer(answers, q) for q in reading.questions}
+    got = {q.key: _user_answer(answers, q) for q in asks}
     if ask_model and backend is not None and any(v is None for v in got.values()):
         ask = ModelChooser(backend)
-        for q in reading.questions:
+        for q in asks:
             if got[q.key] is not None or q.user is not None or q.kind != "members":
                 continue
             try:
@@ -162,6 +164,6 @@ def _ask_user_first(reading: Reading, answers, backend=None, scene: Scene | None
             if not ans:
                 raise NeedsAnswer([q.for_user("missing" if ans == () else None)])
             got[q.key] = ans
-    if reading.questions and all(v is not None for v in got.values()):  # every one answered: settled
+    if asks and all(v is not None for v in got.values()):  # every one answered: settled
         return reading.resolve({k: tuple(o for o in v) for k, v in got.items()})
     return reading

@@ -69,6 +69,7 @@ class Ref:
     hand_then: str | None = None  # who puts it away, said after ("…, and arm_b puts it in the box")
     vague: tuple[str, ...] = ()  # sizes or sides the scene does not record ("the big cube")
     also_place: int | None = None  # a place coordinated with another ("in the red bowl or the blue bowl")
+    used: tuple[int, ...] = ()  # words a pass took for this phrase (`osdag.llm.residue`): a robot's reach, a relation
     _colours: list = field(default_factory=list)  # the colour words said before the head ("the red things")
 
     @property

@@ -30,6 +30,8 @@ __all__ = ["mark_others", "landmarks", "choices", "robots_reach", "drop_summarie
 
 #: how much nearer the nearest candidate must be than the next to be "the one next to" it
 CLEAR = 0.75
+#: words that start a restriction after "the one(s)" ("the ones that …", "the one on …")
+RESTRICTS = frozenset("that which who on in near closest nearest next beside by lying sitting".split())
 NEAR = (("next", "to"), ("close", "to"), ("closest", "to"), ("nearest", "to"), ("near", "to"), ("near",),
         ("beside",), ("by",), ("nearest",), ("closest",), ("against",))
 FILL = frozenset("lying sitting standing placed that which is are the one".split())
@@ -69,12 +71,15 @@ def subtract_named(refs, movables, places_named, containers=(), colour_of=None) 
             r.how = "rest"
 
 
-def landmarks(words, refs, scene, questions_out: list) -> None:
-    """'the cube next to the blue bowl': the candidate nearest the landmark."""
+def landmarks(words, refs, scene, questions_out: list, only=None) -> None:
+    """'the cube next to the blue bowl': the candidate nearest the landmark (`only`: for
+    these refs alone)."""
     from osdag.llm.questions import either
 
     n = len(words)
     for i, r in enumerate(refs[:-1]):
+        if only is not None and all(r is not x for x in only):
+            continue
         k = r.last + 1
         while k < n and words[k] in FILL:
             k += 1
@@ -98,6 +103,7 @@ def landmarks(words, refs, scene, questions_out: list) -> None:
         at = scene.object(land.objects[0]).position
         ranked = sorted(pool, key=lambda o: distance(scene.object(o).position, at))
         land.role = "landmark"
+        r.used = r.used + tuple(range(r.last + 1, land.first))  # "lying next to the": the relation read
         d0 = distance(scene.object(ranked[0]).position, at)
         d1 = distance(scene.object(ranked[1]).position, at) if len(ranked) > 1 else float("inf")
         if d0 < CLEAR * d1:
@@ -124,24 +130,44 @@ def robots_reach(words, refs, lex) -> None:
     """'the cubes on arm_b's side', 'arm_b's cubes', 'the cubes that arm_b can reach',
     'the cubes closest to arm_a': what that robot reaches."""
     for r in refs:
-        rid = _robot_of(words, r, lex) if r.hand_to is None else None  # "give X to arm_b": no restriction
+        got = _robot_of(words, r, lex) if r.hand_to is None else None  # "give X to arm_b": no restriction
+        rid, span = got if got is not None else (None, ())
         if rid is not None and (r.objects or r.candidates):
+            r.used = r.used + span  # "on arm_b's side", "that arm_b can reach": read
             r.objects = tuple(o for o in r.objects if o in lex.g.reach[rid])
             r.candidates = tuple(o for o in r.candidates if o in lex.g.reach[rid])
             if not r.plural and not r.objects and len(r.candidates) == 1:
                 r.objects, r.candidates = r.candidates, ()
 
 
-def _robot_of(words, r, lex) -> str | None:
-    """The robot a phrase is restricted to by the words around it, or None."""
+#: words after a robot's id that say what it reaches ("that arm_b can reach", "on arm_b's side")
+REACH_AFTER = (("can", "reach"), ("could", "reach"), ("reaches",), ("can", "get", "to"), ("side",), ("s", "side"),
+               ("is", "able", "to", "reach"), ("can", "grab"), ("can", "get"))
+
+
+def _robot_of(words, r, lex) -> tuple[str, tuple[int, ...]] | None:
+    """The robot a phrase is restricted to by the words around it, and the positions of
+    the words read for it (`Ref.used`), or None. "the cubes that arm_b cannot reach" is
+    none: the negation is not read here (the residue check asks)."""
     if r.first and words[r.first - 1] in lex.robots and (r.first < 2 or words[r.first - 2] not in (",",)):
-        return lex.robots[words[r.first - 1]]  # "arm_a's cubes"
+        return lex.robots[words[r.first - 1]], (r.first - 1,)  # "arm_a's cubes"
     k = r.last + 1
     while k < len(words) and k <= r.last + 5 and words[k] in (
             "on", "at", "near", "by", "from", "closest", "nearest", "next", "to", "within", "the", "side", "of",
             "reach", "that", "which", "in", "front"):
         k += 1
-    return lex.robots[words[k]] if k > r.last + 1 and k < len(words) and words[k] in lex.robots else None
+    if not (k < len(words) and words[k] in lex.robots):
+        return None
+    end = k + 1
+    for tail in REACH_AFTER:
+        if tuple(words[end:end + len(tail)]) == tail:
+            end += len(tail)
+            break
+    else:
+        if k == r.last + 1 or words[end:end + 1] and words[end] in ("can", "could", "cannot", "t", "not", "doesn",
+                                                                   "isn", "won"):
+            return None  # "… that arm_b cannot reach", "… can't reach": not the robot's things
+    return lex.robots[words[k]], tuple(range(r.last + 1, end))
 
 
 def drop_summaries(words, refs) -> list:
@@ -217,6 +243,7 @@ def agents(words, refs, scene) -> list[tuple[int, tuple[str, ...], str]]:
         for x, r in enumerate(refs):
             if r.role == "theme" and i < r.first < j:
                 out.append((x, who, " ".join(words[start:i + 1])))
+                r.used = r.used + tuple(range(start, i + 1))  # the subject: read
     return out
 
 
@@ -232,20 +259,25 @@ def resolve_context(refs, words, lex) -> None:
         if r.how == "context" and r.role == "place" and last_place_kind is not None:
             # "… into the red one": the kind of the last place named
             found, _ = lex.by_kind(last_place_kind) or ([], "")
-            found = [o for o in found if lex.colour[o] in r._colours]
+            found = [o for o in found if not r._colours or lex.colour[o] in r._colours]
             r.objects, r.candidates = (tuple(found), ()) if r.plural or len(found) <= 1 else ((), tuple(found))
             continue
         if r.how == "context":
             if last_kind is None:
                 # no kind named before: the movable things of these colours (a bowl of
                 # that colour only when no smaller thing has it)
-                found = [o for o in lex.scene.object_ids if o in lex.movables and lex.colour[o] in r._colours]
+                found = [o for o in lex.scene.object_ids if o in lex.movables
+                         and (not r._colours or lex.colour[o] in r._colours)]
                 things = [o for o in found if o not in lex.containers]
                 found = things if r.role == "theme" and things else found
             else:
                 found, _ = lex.by_kind(last_kind) or ([], "")
-                found = [o for o in found if lex.colour[o] in r._colours]
+                found = [o for o in found if not r._colours or lex.colour[o] in r._colours]  # "the ones …": all
             if not r.plural and len(found) > 1:  # "the red one" and two red things: asked
                 r.objects, r.candidates = (), tuple(found)
             else:
                 r.objects = tuple(found)
+    late = [r for r in refs if r.how == "context" and r.head in ("one", "ones")]
+    if late:  # "the ones arm_a can reach", "the one next to the box": their kind is known now
+        robots_reach(words, late, lex)
+        landmarks(words, refs, lex.scene, [], only=late)

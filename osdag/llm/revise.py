@@ -14,7 +14,7 @@ Also the token classes the clause passes (`osdag.llm.parse`) share.
 
 from __future__ import annotations
 
-from osdag.llm.lexicon import DETERMINERS, SPATIAL, VERBS_MOVE, Lexicon, _sing
+from osdag.llm.lexicon import COLOURS, DETERMINERS, SPATIAL, VERBS_MOVE, Lexicon, _sing
 
 PUNCT = frozenset(",;:.!?")
 ENDS = frozenset(".;!?")
@@ -29,10 +29,16 @@ VERBS = VERBS_MOVE | {"close", "shut", "open", "leave", "keep", "stash", "stow",
 PREPS = frozenset(SPATIAL - {"to"}) | {"inside"}
 FILLERS = frozenset("instead too also as well please".split())
 #: markers that take back what came before wherever they stand
-ANYWHERE = (("scratch", "that"), ("forget", "that"), ("never", "mind"), ("no", "wait"), ("cancel", "that"),
-            ("strike", "that"), ("ignore", "that"), ("disregard", "that"), ("correction",), ("wait",),
-            ("i", "meant"), ("i", "mean"), ("change", "that", "to"), ("change", "it", "to"), ("make", "that"),
-            ("make", "it"), ("forget", "it"), ("undo", "that"), ("cancel", "it"))
+#: a verb of taking back and what it takes back ("scratch that", "forget what I said",
+#: "ignore that last part"): every pair is a marker
+RETRACT_VERBS = ("scratch", "forget", "cancel", "strike", "ignore", "disregard", "undo", "erase")
+RETRACT_WHAT = (("that",), ("it",), ("this",), ("what", "i", "said"), ("what", "i", "just", "said"),
+                ("all", "that"), ("everything", "i", "said"), ("that", "last", "part"), ("the", "last", "part"),
+                ("that", "last", "bit"), ("my", "last", "instruction"), ("the", "above"), ("all", "of", "that"))
+ANYWHERE = tuple(sorted({(v,) + o for v in RETRACT_VERBS for o in RETRACT_WHAT} | {
+    ("never", "mind"), ("no", "wait"), ("correction",), ("wait",), ("i", "meant"), ("i", "mean"),
+    ("change", "that", "to"), ("change", "it", "to"), ("make", "that"), ("make", "it"), ("on", "second", "thought"),
+    ("on", "second", "thoughts"), ("second", "thought")}, key=lambda m: -len(m)))
 #: markers that follow another with no comma: "wait, actually the blue bowl"
 CHAINED = (("actually",), ("rather",), ("sorry",), ("no",), ("i", "mean"))
 #: words after a marker that only introduce the correction ("sorry, I meant the blue bowl")
@@ -97,6 +103,21 @@ def _head(words: list[str]) -> str:
     return _sing(next((x for x in reversed(words) if x.isalpha() and x not in ("one", "ones")), ""))
 
 
+def _contrast(w: list[str], new: list[str], end: int) -> tuple[list[str], int] | None:
+    """'not X, (but) Y' after a marker, Y a noun phrase: Y (its "one" as X's head) and
+    where it ends; None when the words are no such contrast."""
+    if new[0] != "not" or len(new) < 2 or end >= len(w) or w[end] != ",":
+        return None
+    k = end + 1 + (w[end + 1:end + 2] == ["but"])
+    stop = _span_end(w, k)
+    alt = w[k:stop]
+    if not alt or alt[0] not in DETERMINERS | COLOURS or any(x in VERBS for x in alt):
+        return None
+    if alt[-1] in ("one", "ones") and _head(new[1:]):
+        alt = alt[:-1] + [_head(new[1:])]
+    return alt, stop
+
+
 def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     i = 0
     while i < len(w):
@@ -125,6 +146,9 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
         if not new:
             i += 1
             continue
+        alt = _contrast(w, new, end)
+        if alt is not None:  # "No, not the red bowl, the blue one": the second replaces the first
+            new, end = alt
         # what came before the marker: the clause or sentence it corrects
         j = i
         while j > 0 and w[j - 1] in PUNCT:

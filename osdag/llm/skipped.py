@@ -118,7 +118,7 @@ ORDER_CUES = frozenset("after before first last once until follows follow follow
 def _order_unread(rd: Reading, words) -> None:
     """'The banana goes in the box; the apple follows it.': order words, two things to
     move, and no order read — asked, never dropped."""
-    said = [w for w in words if w in ORDER_CUES]
+    said = [w for k, w in enumerate(words) if w in ORDER_CUES and not (w == "next" and words[k + 1:k + 2] == ["to"])]
     themes = [r for r in rd.refs if r.role == "theme"]
     if not said or rd._ref_pairs or len(themes) < 2 or any(r.role == "state" for r in rd.refs) \
             or any(q.key.startswith("if:") for q in rd.questions) \

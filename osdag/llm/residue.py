@@ -1,0 +1,145 @@
+"""What the reading did not use: every content word is read by some pass, or asked.
+
+The passes read the constructions they know and skip the rest. Skipping a word that
+says nothing ("carefully", "please", "for me") is right; skipping one that restricts,
+relates, counts or conditions ("the cubes *that arm_b cannot reach*", "the cube *on the
+left side*", "*only after lunch*") writes a plan the words did not ask for. So after
+reading, each word of the (restructured) instruction is accounted for:
+
+* **used** — inside a noun phrase the reader resolved (`Ref.first`…`Ref.last`), or in
+  the words a pass took for that phrase (`Ref.used`: a robot's reach, a landmark's
+  relation), or an order word the reader marked;
+* **grammar** — a closed-class word whose job the passes do wherever it stands
+  (determiners, conjunctions, prepositions of place, auxiliaries, pronouns, the verbs of
+  moving and of state, negators, order and correction words, politeness), or a manner
+  word (an adverb in -ly other than "only"), which changes no plan.
+
+Any other word left over is a *residue*: its run of words (with the grammar words around
+it, to the clause's edge) becomes a question naming them ('none' plans without them),
+unless a question already names those words. One check over the whole parse, in place
+of a net per construction.
+
+>>> from osdag.model import Scene, SceneObject
+>>> objs = [("red_cube", "cube", "red"), ("blue_cube", "cube", "blue"), ("red_bowl", "bowl", "red")]
+>>> s = Scene("s", (), tuple(SceneObject(i, k, (0.0, 0.0, 0.0), c) for i, k, c in objs), {})
+>>> from osdag.llm.instruction import read
+>>> [q.phrase for q in read("Put the cubes on the left side in the red bowl.", s).questions]
+['on the left side']
+>>> read("Carefully put the red cube in the red bowl, thanks.", s).questions
+[]
+"""
+
+from __future__ import annotations
+
+from osdag.llm.lexicon import DETERMINERS, NEGATORS, ORDER_WORDS, QUANTIFIERS, SPATIAL, VERBS_MOVE
+from osdag.llm.reading import Question, Reading
+
+#: words whose job the passes do wherever they stand (or that say nothing to plan)
+GRAMMAR = frozenset(
+    "and or nor of to is are be been being was were am it them they their its it's you i we me us my our "
+    "your he she him her his this that these those there here where what which who whom whose lot bunch much very "
+    "please thanks thank cheers kindly ok okay so now just also too as well then yes hey hi hello "
+    "can could would will should must shall may might need needs want wants wanted like let lets "
+    "have has had having do does did doing done make makes made sure get gets got go goes going gone "
+    "end ends up into onto out away back over for with by from at if when once "
+    "hmm hm um umm uh er erm ah oh oops alright "
+    "no not never nothing else except excepting excluding apart other than but without besides barring "
+    "save leaving omitting touch touching alone untouched stays stay stayed remain remains remaining "
+    "same colour color colours colors coloured colored matching match matches matched own respective "
+    "each every all both either any some none one ones others rest remainder whatever "
+    "sorry wait actually mean meant rather instead correction scratch forget mind oh well "
+    "first last next finally afterwards after before later earlier order sequence lastly "
+    "robot robots arm arms person human worker operator someone somebody "
+    "thing things item items object objects stuff everything anything "
+    "hand hands pass give handover handoff over "
+    "open opened close closed shut leave left keep kept "
+    "ajar where it whichever only how again round around down ahead along pretty until second third fourth fifth said say told tell plz pls thx "
+    "fast quick slow careful gentle soon possible asap".split()) | DETERMINERS | QUANTIFIERS | SPATIAL | VERBS_MOVE | ORDER_WORDS \
+    | frozenset(w for n in NEGATORS for w in n.split())
+#: verbs of acting on things the passes read (or the nets ask about) wherever they stand
+ACTIONS = frozenset("fill stash stow grab bring lift hold clean empty swap trade switch arrange organise organize "
+                    "collect gather return remove tidy toss throw lay shift carry deliver store hide pile fetch "
+                    "insert unload unpack group classify categorise categorize separate distribute divide split "
+                    "pull push slide swing pick set sort place put move drop stick pop chuck transfer relocate "
+                    "ensure belong belongs goes sit sits lie lies rest placed put putting moving placing "
+                    "taking take takes grab grabbing start starting begin beginning finish finishing ending "
+                    "deal handle care love prefer tuck deposit slot shove plonk plop dump".split())
+#: where everything is: "everything on the table" restricts nothing
+PLACES_AROUND = frozenset("table desk workspace scene surface counter".split()) - {"counter"}
+#: grammar words a typo may stand for without changing the plan
+_POLITE = ("please", "thanks", "could", "would", "should")
+#: adverbs in -ly that say how, not which or when
+_NOT_MANNER = frozenset("only early".split())
+
+
+def _grammar(w: str, lex) -> bool:
+    from osdag.llm.revise import VERBS
+
+    if not w.isalpha() or w in GRAMMAR or w in VERBS or w in ACTIONS \
+            or (w.endswith("ly") and len(w) > 4 and w not in _NOT_MANNER):
+        return True
+    for end in ("s", "es", "ing", "ed"):  # "puts", "placing", "moved"
+        stem = w[:-len(end)] if w.endswith(end) else ""
+        if stem and (stem in VERBS or stem in ACTIONS or stem in GRAMMAR or stem + "e" in VERBS or stem + "e" in ACTIONS
+                     or (len(stem) > 2 and stem[-1] == stem[-2] and stem[:-1] in VERBS | ACTIONS)):
+            return True
+    if not lex.knows(w):  # a typo of a grammar word ("plase", "int"): what the grammar words say
+        from rapidfuzz.distance import OSA
+
+        return any(w[0] == g[0] and OSA.distance(w, g) <= (1 if len(w) < 7 else 2) for g in _POLITE)
+    return False
+
+
+def used_tokens(rd: Reading, words, marks) -> set[int]:
+    """The token positions a pass read: phrases, the words taken for them, order marks."""
+    from osdag.llm.gaps import NUMBERS
+
+    used = set(marks)
+    for r in rd.refs:
+        used.update(range(r.first, r.last + 1))
+        used.update(r.used)
+        k = r.first - 1 - (words[r.first - 1:r.first] == ["of"])
+        if k >= 0 and (words[k] in NUMBERS or words[k].isdigit()):
+            used.update(range(k, r.first))  # "two of the cubes": the count, read (or asked) by gaps
+    for k, w in enumerate(words):
+        if w in PLACES_AROUND and k >= 2 and words[k - 1] == "the" and words[k - 2] in ("on", "from", "off", "at"):
+            used.update((k - 1, k))  # "everything on the table": where things are, not which
+        if w == "right" and words[k - 1:k] != ["the"] and words[k + 1:k + 2] and words[k + 1] in ("next", "beside", "by", "near", "into", "in", "on",
+                                                                "onto", "inside", "now", "away", "there", "here"):
+            used.add(k)  # "right next to", "right now": no side
+        if w.endswith("ing") and k and words[k - 1] == "without":
+            used.add(k)  # "without spilling": how, not what
+    return used
+
+
+def residue(rd: Reading, words, lex, marks, also_used=()) -> None:
+    """Ask about each run of content words no pass read (see the module's docstring);
+    `also_used`: positions read by passes that keep no phrase (a summary, a clause on how
+    to hand over)."""
+    if not any(r.role in ("theme", "state") for r in rd.refs):
+        return  # nothing would be planned: the question of what to do is asked instead
+    used = used_tokens(rd, words, marks) | set(also_used)
+    n = len(words)
+    left = [i for i in range(n) if i not in used and not _grammar(words[i], lex)]
+    asked = " ".join(q.phrase.lower() for q in rd.questions)
+    from osdag.llm.skipped import _verbatim
+
+    done: set[int] = set()
+    for i in left:
+        if i in done:
+            continue
+        a = b = i
+        while b + 1 < n and b + 1 not in used and words[b + 1] not in (",", ";", ".", "!", "?", ":") \
+                and not (words[b + 1] in ("and", "then") and b + 2 < n and (words[b + 2] in VERBS_MOVE)):
+            b += 1  # the run of words no pass read, to the clause's edge
+        while a - 1 >= 0 and a - 1 not in used and words[a - 1] not in (",", ";", ".", "!", "?", ":"):
+            a -= 1
+        while b > i and _grammar(words[b], lex) and words[b] not in ("one", "ones"):
+            b -= 1  # "… on the left side and" → "on the left side"
+        done.update(range(a, b + 1))
+        phrase = _verbatim(rd.instruction, " ".join(words[a:b + 1]))
+        if any(w in asked for w in words[i:b + 1] if w.isalpha() and not _grammar(w, lex)):
+            continue  # a question already names these words
+        rd.questions.append(Question(f"if:res{a}", "members", phrase, (), many=True, user="unknown",
+                                     text=f"I could not read '{phrase}' here: answer 'none' to plan "
+                                          f"without it, or say it another way"))

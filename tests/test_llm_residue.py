@@ -1,0 +1,71 @@
+"""Every content word is read by a pass or asked about (`osdag.llm.residue`): a
+restriction, a side, a relation, a condition the reader does not consume becomes a
+question naming those words, never a plan that drops them; words that change nothing
+("carefully", "thanks", a typo of "please") do not stop a plan. Sentences written for
+these tests over examples/scenes/task1.yaml (arm_a at y = -0.5 reaches red_cube and
+blue_cube, arm_b at y = +0.5 reaches green_cube and yellow_cube)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from osdag.errors import NeedsAnswer
+from osdag.files.load import load_scene
+from osdag.llm.meaning import explain
+from osdag.llm.planner import make_plan
+
+ROOT = Path(__file__).resolve().parents[1]
+
+pytestmark = pytest.mark.usefixtures("no_user_llm_settings")
+
+
+def _scene(name="task1"):
+    return load_scene(ROOT / f"examples/scenes/{name}.yaml")
+
+
+def _asked(instruction, scene="task1"):
+    with pytest.raises(NeedsAnswer) as e:
+        make_plan(instruction, _scene(scene), None, method="read", chooser="none")
+    return [q.phrase for q in e.value.questions]
+
+
+@pytest.mark.parametrize("instruction, phrase", [
+    ("Put the cubes on the left side in the blue bowl.", "on the left side"),
+    ("Put the cubes on the right into the green bowl.", "on the right"),
+    ("Put the cubes that arm_b cannot reach in the red bowl.", "that arm_b cannot reach"),
+    ("Put the cubes that arm_b can't reach into the yellow bowl.", "that arm_b can't reach"),
+    ("Put the red cube in the blue bowl, but only after lunch.", "lunch"),
+    ("Put the red cube in the blue bowl upside down.", "upside"),
+    ("Wash the red cube in the blue bowl.", "Wash"),
+    ("Put the cubes which are far from the bowls into the red bowl.", "far from"),
+])
+def test_words_no_pass_read_are_asked_by_name_and_nothing_is_planned(instruction, phrase):
+    phrases = _asked(instruction)
+    assert any(phrase.lower() in p.lower() for p in phrases), phrases
+
+
+def test_a_robots_reach_said_as_a_relative_clause_is_read_not_asked():
+    res = make_plan("Put the cubes that arm_b can reach in the red bowl.", _scene(), None,
+                    method="read", chooser="none")
+    assert sorted(res.meaning.moved) == ["green_cube", "yellow_cube"]  # arm_b's half, y > 0
+
+
+@pytest.mark.parametrize("instruction", [
+    "Carefully put the red cube in the blue bowl, thanks.",
+    "Put the red cube in the blue bowl as fast as you can.",
+    "Plase put the red cube in the blue bowl, thnaks.",  # typos of "please" and "thanks"
+    "Put the red cube right into the blue bowl.",
+    "Put the red cube into the blue bowl without spilling anything.",
+])
+def test_words_that_change_nothing_do_not_stop_a_plan(instruction):
+    res = make_plan(instruction, _scene(), None, method="read", chooser="none")
+    assert explain(res.meaning) == "red_cube into blue_bowl"
+
+
+def test_answering_none_plans_without_the_words():
+    (phrase,) = _asked("Put the red cube in the blue bowl upside down.")
+    res = make_plan("Put the red cube in the blue bowl upside down.", _scene(), None, method="read",
+                    chooser="none", answers={phrase: []})
+    assert explain(res.meaning) == "red_cube into blue_bowl"
