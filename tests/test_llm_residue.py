@@ -40,6 +40,8 @@ def _asked(instruction, scene="task1"):
     ("Put the red cube in the blue bowl upside down.", "upside"),
     ("Wash the red cube in the blue bowl.", "Wash"),
     ("Put the cubes which are far from the bowls into the red bowl.", "far from"),
+    ("On the left side, put the red cube in the blue bowl.", "On the left side"),  # its own clause, but a side
+    ("Put the red cube in the blue bowl, but only after lunch.", "lunch"),  # a clause of when, never an aside
 ])
 def test_words_no_pass_read_are_asked_by_name_and_nothing_is_planned(instruction, phrase):
     phrases = _asked(instruction)
@@ -58,6 +60,13 @@ def test_a_robots_reach_said_as_a_relative_clause_is_read_not_asked():
     "Plase put the red cube in the blue bowl, thnaks.",  # typos of "please" and "thanks"
     "Put the red cube right into the blue bowl.",
     "Put the red cube into the blue bowl without spilling anything.",
+    # asides: a clause about no thing, a wrapper before the command
+    "Put the red cube in the blue bowl, that would be great.",
+    "When you have a moment, put the red cube in the blue bowl.",
+    "Quick task for you: put the red cube in the blue bowl. Thank you so much!",
+    "Do me a favour and put the red cube in the blue bowl.",
+    "Be a dear and put the red cube in the blue bowl.",
+    "I would really appreciate it if you put the red cube in the blue bowl.",
 ])
 def test_words_that_change_nothing_do_not_stop_a_plan(instruction):
     res = make_plan(instruction, _scene(), None, method="read", chooser="none")

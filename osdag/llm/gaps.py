@@ -72,6 +72,10 @@ def _conditions(rd: Reading, words, policy_clauses=()) -> None:
                     end += 1
                 if any(w in ("hand", "handover", "handoff", "pass") for w in words[k:end]):
                     continue  # how to hand over: the compiler's business
+                if c == ("if",) and words[k + 1:k + 2] == ["you"] and (
+                        words[max(0, k - 2):k] in (["appreciate", "it"], ["love", "it"], ["like", "it"])
+                        or k and words[k - 1] in ("great", "good", "nice", "helpful")):
+                    continue  # "I would appreciate it if you put …": the request itself, no condition
                 clause = _verbatim(rd.instruction, " ".join(words[k:end]))
                 key = f"if:{k}"
                 if not any(q.key == key for q in rd.questions):

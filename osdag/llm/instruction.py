@@ -152,6 +152,7 @@ def read(instruction: str, scene: Scene) -> Reading:
 #: words that end a noun phrase the lexicon does not know
 _NOT_IN_NP = DETERMINERS | SPATIAL | VERBS_MOVE | COLOURS | frozenset(
     "and or of with is are be that which to from then first last next before after except but not "
+    "would could should will can may might must shall was were been am do does did have has had "
     "it them too also instead please where there here so one two three four five six seven eight "
     "nine ten both".split())
 
@@ -229,7 +230,8 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
                 and w not in NOT_HEADS and w not in DETERMINERS and w not in COLOURS \
                 and w not in SPATIAL and w not in VERBS_MOVE and w not in ADJECTIVES \
                 and w not in ("and", "or", "of", "with", "is", "are", "be", "other", "same", "rest") \
-                and w not in _NOT_IN_NP:
+                and w not in _NOT_IN_NP and not (i >= 2 and words[i - 2] in ("be", "is", "are", "was", "being")
+                                                 and words[i - 1] in ("a", "an")):  # "be a dear": said of no thing
             # a head noun the scene has no kind for: "the fruit", "the toys", "the top
             # shelf"; or words it does not know before a kind ("the warm-coloured cubes")
             j, kind_head = i, None

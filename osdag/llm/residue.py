@@ -63,7 +63,7 @@ ACTIONS = frozenset("fill stash stow grab bring lift hold clean empty swap trade
                     "pull push slide swing pick set sort place put move drop stick pop chuck transfer relocate "
                     "ensure belong belongs goes sit sits lie lies rest placed put putting moving placing "
                     "taking take takes grab grabbing start starting begin beginning finish finishing ending "
-                    "deal handle care love prefer tuck deposit slot shove plonk plop dump".split())
+                    "deal handle care love prefer appreciate wish tuck deposit slot shove plonk plop dump".split())
 #: where everything is: "everything on the table" restricts nothing
 PLACES_AROUND = frozenset("table desk workspace scene surface counter".split()) - {"counter"}
 #: grammar words a typo may stand for without changing the plan
@@ -96,6 +96,8 @@ def used_tokens(rd: Reading, words, marks) -> set[int]:
 
     used = set(marks)
     for r in rd.refs:
+        if r.role == "pronoun":
+            continue  # "check it is clean": a pronoun no pass tied to anything reads nothing
         used.update(range(r.first, r.last + 1))
         used.update(r.used)
         k = r.first - 1 - (words[r.first - 1:r.first] == ["of"])
@@ -137,9 +139,53 @@ def residue(rd: Reading, words, lex, marks, also_used=()) -> None:
         while b > i and _grammar(words[b], lex) and words[b] not in ("one", "ones"):
             b -= 1  # "… on the left side and" → "on the left side"
         done.update(range(a, b + 1))
+        if _aside(rd, words, a, b, lex):
+            continue
         phrase = _verbatim(rd.instruction, " ".join(words[a:b + 1]))
         if any(w in asked for w in words[i:b + 1] if w.isalpha() and not _grammar(w, lex)):
             continue  # a question already names these words
         rd.questions.append(Question(f"if:res{a}", "members", phrase, (), many=True, user="unknown",
                                      text=f"I could not read '{phrase}' here: answer 'none' to plan "
                                           f"without it, or say it another way"))
+
+
+#: words that place, count or pick out things: never an aside
+SIDES = frozenset("left right side sides top bottom front back middle centre center corner edge edges near far "
+                  "behind under above below beside between outside opposite upside nearest closest furthest "
+                  "farthest".split())
+_PUNCT = frozenset(",;.!?:")
+#: words that make a clause say when or whether (never an aside)
+_TIMING = frozenset("after before until till once unless if only since while during except without".split())
+
+
+def _aside(rd: Reading, words, a: int, b: int, lex) -> bool:
+    """Whether the run `a`…`b` is an aside that changes no plan: a clause of its own that
+    names no thing ("that would be great", "when you have a moment", "Quick task for
+    you:"), or a wrapper before the command ("Do me a favour and put …", "I would
+    appreciate it if you put …"). Never one that places, counts or names ("On the left
+    side, …", "use arm_a"), nor a word that acts on what follows ("Wash the cube")."""
+    from osdag.llm.gaps import NUMBERS
+    from osdag.llm.revise import VERBS
+
+    n = len(words)
+    content = [w for w in words[a:b + 1] if w.isalpha() and not _grammar(w, lex)]
+    if any(w in SIDES or w in NUMBERS or w in lex.robots or w in lex._scene_vocab or lex.correct(w) is not None
+           for w in content):
+        return False
+    nxt = words[b + 1] if b + 1 < n else ""
+    if nxt in DETERMINERS or nxt in ("it", "them", "this", "these", "those") or any(r.first == b + 1 for r in rd.refs):
+        return False  # "wash the cube", "check it": it acts on a thing
+    c0, c1 = a, b
+    while c0 > 0 and words[c0 - 1] not in _PUNCT:
+        c0 -= 1
+    while c1 + 1 < n and words[c1 + 1] not in _PUNCT:
+        c1 += 1
+    if any(w in _TIMING and words[k + 1:k + 2] not in (["you"], ["we"]) for k, w in enumerate(words[:c1 + 1]) if k >= c0):
+        return False  # "but only after lunch", "unless …": when or whether ("when you have a moment": an aside)
+    things = [r for r in rd.refs if r.how != "pronoun" and c0 <= r.first <= c1]
+    if not things:
+        return True  # a clause about no thing
+    if any(r.last < a for r in things):
+        return False  # after a thing, in its clause: it may restrict it
+    first = min(r.first for r in things)
+    return any(w in VERBS or w in ACTIONS for w in words[b + 1:first])  # a wrapper before the command
