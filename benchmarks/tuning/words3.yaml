@@ -1,0 +1,18 @@
+# my own sentences (round 3), written before the rules: other order and exception words,
+# and typos of everyday words that change nothing
+category: words3
+cases:
+  - {id: t-r3w1, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Put the apple in the box; afterward, put the banana in the box.", judge: {goal: [{object: apple, in: box}, {object: banana, in: box}], order: [[apple, banana]]}}
+  - {id: t-r3w2, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Put the cup in the box and thereafter the apple.", judge: {goal: [{object: cup, in: box}, {object: apple, in: box}], order: [[cup, apple]]}}
+  - {id: t-r3w3, split: dev, scene: ../../examples/scenes/task1.yaml, instruction: "Put the red cube in the green bowl. Following that, put the blue cube in the yellow bowl.", judge: {goal: [{object: red_cube, in: green_bowl}, {object: blue_cube, in: yellow_bowl}], order: [[red_cube, blue_cube]]}}
+  - {id: t-r3w4, split: dev, scene: ../../examples/scenes/task1.yaml, instruction: "Put the yellow cube in the red bowl; after this, the green cube goes in the blue bowl.", judge: {goal: [{object: yellow_cube, in: red_bowl}, {object: green_cube, in: blue_bowl}], order: [[yellow_cube, green_cube]]}}
+  - {id: t-r3w5, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Put the banana in the box, and in the end the cup.", judge: {goal: [{object: banana, in: box}, {object: cup, in: box}], order: [[banana, cup]]}}
+  - {id: t-r3w6, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Put everything bar the cup in the box.", judge: {goal: [{object: apple, in: box}, {object: banana, in: box}], untouched: [cup]}}
+  - {id: t-r3w7, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Put everything in the box, not counting the banana.", judge: {goal: [{object: apple, in: box}, {object: cup, in: box}], untouched: [banana]}}
+  - {id: t-r3w8, split: dev, scene: ../../examples/scenes/task1.yaml, instruction: "Put all the cubes in the red bowl, leaving aside the yellow cube.", judge: {goal: [{object: red_cube, in: red_bowl}, {object: blue_cube, in: red_bowl}, {object: green_cube, in: red_bowl}], untouched: [yellow_cube]}}
+  - {id: t-r3w9, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Everything minus the apple goes in the box.", judge: {goal: [{object: banana, in: box}, {object: cup, in: box}], untouched: [apple]}}
+  - {id: t-r3w10, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Put the apple in the box, and eventually the banana too.", judge: {goal: [{object: apple, in: box}, {object: banana, in: box}], order: [[apple, banana]]}}
+  - {id: t-r3w11, split: dev, scene: ../../examples/scenes/task1.yaml, instruction: "Leave the green cube alnoe and put the red cube in the blue bowl.", judge: {goal: [{object: red_cube, in: blue_bowl}], untouched: [green_cube]}}
+  - {id: t-r3w12, split: dev, scene: ../../examples/scenes/task1.yaml, instruction: "Put the red cube in the blue bowl, pleasee, thankss.", judge: {goal: [{object: red_cube, in: blue_bowl}]}}
+  - {id: t-r3w13, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "Put the banana in the box at the very end, and the apple and the cup before that.", judge: {goal: [{object: banana, in: box}, {object: apple, in: box}, {object: cup, in: box}], order: [[apple, banana], [cup, banana]]}}
+  - {id: t-r3w14, split: dev, scene: ../../examples/scenes/task4.yaml, instruction: "To begin, put the cup in the box; to finish, put the apple in it.", judge: {goal: [{object: cup, in: box}, {object: apple, in: box}], order: [[cup, apple]]}}
