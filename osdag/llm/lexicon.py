@@ -90,7 +90,7 @@ COMMON = frozenset("""
     should must shall may might lie lies sits stands contents inside outside top bottom
     barring excepting leaving omitting exclusive including initially begin later neither nor instead
     group classify categorise categorize separate distribute divide split former latter pull push slide swing
-    far fast edge corner lid close part bit thought thoughts instruction said told save till until
+    far fast edge corner lid close part bit thought thoughts instruction said told save till until bar minus counting aside
     """.split())
 
 

@@ -51,6 +51,12 @@ def _order(rd: Reading, words, marks, sentence, step, clause_of) -> None:
             x = [t for t in in_sent if refs[t].first < i and refs[t].step == st]
             y = [t for t in in_sent if refs[t].first > i and refs[t].step == st]
             first, second = (x, y) if m == "before" else (y, x)
+            if words[i + 1:i + 2] and words[i + 1] in ANAPHORS and (i + 2 >= len(words) or words[i + 2] in ".;!?,"):
+                # "…, and the apple and the cup before that.": before (after) the clauses said before this one
+                earlier = [t for t in x if clause_of[refs[t].first] < clause_of[i]]
+                this = [t for t in x if clause_of[refs[t].first] == clause_of[i]]
+                if earlier and this:
+                    first, second = (this, earlier) if m == "before" else (earlier, this)
             comma = next((k for k in range(i, len(words)) if words[k] in (",", ";", ":") or sentence[k] != sent), None)
             if comma is not None and words[comma] == "," and not any(i < refs[t].first < comma for t in themes) \
                     and any(w in ANAPHORS for w in words[i + 1:comma]):

@@ -54,7 +54,15 @@ NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["e
             ("once", "it", "in"): ["then"], ("once", "it", "is", "in"): ["then"], ("when", "it", "in"): ["then"],
             ("when", "it", "is", "in"): ["then"], ("once", "they", "are", "in"): ["then"],
             ("when", "they", "are", "in"): ["then"],
-            ("not", "before"): ["after"], ("not", "until"): ["after"], ("only", "after"): ["after"]}
+            ("not", "before"): ["after"], ("not", "until"): ["after"], ("only", "after"): ["after"],
+            # more of the same (round 3)
+            ("afterward",): ["then"], ("thereafter",): ["then"], ("following", "that"): ["then"],
+            ("following", "this"): ["then"], ("after", "this"): ["after", "that"], ("in", "the", "end"): ["finally"],
+            ("eventually",): ["finally"], ("ultimately",): ["finally"], ("at", "the", "very", "end"): ["last"],
+            ("to", "finish"): ["finally"], ("to", "begin"): ["first"], ("to", "start"): ["first"],
+            ("everything", "bar"): ["everything", "except"], ("all", "bar"): ["everything", "except"],
+            ("not", "counting"): ["except"], ("leaving", "aside"): ["except"], ("setting", "aside"): ["except"],
+            ("minus",): ["except"], ("before", "this"): ["before", "that"]}
 
 
 #: politeness dropped only where it ends a clause ("…, if you can." — not "if you can reach …")

@@ -68,6 +68,8 @@ ACTIONS = frozenset("fill stash stow grab bring lift hold clean empty swap trade
 PLACES_AROUND = frozenset("table desk workspace scene surface counter".split()) - {"counter"}
 #: grammar words a typo may stand for without changing the plan
 _POLITE = ("please", "thanks", "could", "would", "should")
+#: the grammar words long enough to be told from a content word by one or two edits
+_LONG_GRAMMAR = tuple(sorted(w for w in GRAMMAR | ACTIONS if len(w) >= 5 and w.isalpha()))
 #: adverbs in -ly that say how, not which or when
 _NOT_MANNER = frozenset("only early".split())
 
@@ -83,11 +85,23 @@ def _grammar(w: str, lex) -> bool:
         if stem and (stem in VERBS or stem in ACTIONS or stem in GRAMMAR or stem + "e" in VERBS or stem + "e" in ACTIONS
                      or (len(stem) > 2 and stem[-1] == stem[-2] and stem[:-1] in VERBS | ACTIONS)):
             return True
-    if not lex.knows(w):  # a typo of a grammar word ("plase", "int"): what the grammar words say
+    if not lex.knows(w):  # a typo of a grammar word ("plase", "alnoe"): what the grammar words say
         from rapidfuzz.distance import OSA
+        from osdag.llm.lexicon import _near
 
-        return any(w[0] == g[0] and OSA.distance(w, g) <= (1 if len(w) < 7 else 2) for g in _POLITE)
+        return any(w[0] == g[0] and OSA.distance(w, g) <= (1 if len(w) < 7 else 2) for g in _POLITE) \
+            or (len(w) >= 5 and _slip(w, _near(w, _LONG_GRAMMAR)))
     return False
+
+
+def _slip(w: str, g: str | None) -> bool:
+    """Whether `w` is `g` with a letter doubled, dropped or two swapped — the slips of
+    typing; a letter changed makes other words too ("check" is no "chuck")."""
+    if g is None:
+        return False
+    if len(w) == len(g):
+        return sorted(w) == sorted(g) and sum(a != b for a, b in zip(w, g)) == 2
+    return abs(len(w) - len(g)) == 1
 
 
 def used_tokens(rd: Reading, words, marks) -> set[int]:
