@@ -264,3 +264,115 @@ cases:
     judge:
       goal:
         - {object: apple, in: plate}
+  # round 3 (h23dev): more dev cases in other registers — a request to "someone",
+  # a need stated first, non-native word order ("cube of yellow colour"), arrow
+  # shorthand, a complaint that names the right place, a long chatty conditional,
+  # "would ya", a phrasal verb ("tuck ... away")
+  - id: everyday-d17
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Can someone get the banana into the basket? Cheers.
+    judge:
+      goal:
+        - {object: banana, in: basket}
+  - id: everyday-d18
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: I need the cup off the table, stick it in the drawer for me.
+    judge:
+      goal:
+        - {object: cup, in: drawer}
+      untouched: [apple, pear, banana, red_cube]
+  - id: everyday-d19
+    split: dev
+    scene: ../../examples/scenes/task1.yaml
+    instruction: Please you put cube of yellow colour inside the bowl of green colour.
+    judge:
+      goal:
+        - {object: yellow_cube, in: green_bowl}
+      untouched: [red_cube, blue_cube, green_cube]
+  - id: everyday-d20
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: yellow blk -> blue tray
+    judge:
+      goal:
+        - {object: yellow_block, in: blue_tray}
+      untouched: [red_block, blue_block, green_block]
+  - id: everyday-d21
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: The apple's in the wrong place, it belongs in the blue bowl.
+    judge:
+      goal:
+        - {object: apple, in: blue_bowl}
+  - id: everyday-d22
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Hi! So, I'm tidying up, and if you could grab the apple and drop it in the box that'd be great, thanks a lot.
+    judge:
+      goal:
+        - {object: apple, in: box}
+      untouched: [cup, banana]
+  - id: everyday-d23
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: Get the red cube into the box, would ya
+    judge:
+      goal:
+        - {object: red_cube, in: box}
+  - id: everyday-d24
+    split: dev
+    scene: scenes/twodrawers.yaml
+    instruction: Tuck the spoon away in the bottom drawer.
+    judge:
+      goal:
+        - {object: spoon, in: bottom_drawer}
+  # round 3 (h23dev), batch 3: no articles ("put apple in drawer pls"), a hedge
+  # ("if that's ok"), a reason after the request, "Box everything up", a verbless
+  # list with "quick as you can", a formal register ("Kindly ... atop")
+  - id: everyday-d25
+    split: dev
+    scene: ../../examples/scenes/task3.yaml
+    instruction: put apple in drawer pls
+    judge:
+      goal:
+        - {object: apple, in: drawer}
+  - id: everyday-d26
+    split: dev
+    scene: scenes/kitchen.yaml
+    instruction: The banana should go on the plate, if that's ok.
+    judge:
+      goal:
+        - {object: banana, in: plate}
+  - id: everyday-d27
+    split: dev
+    scene: scenes/desk.yaml
+    instruction: Could you please move the toy car into the box? It's in the way.
+    judge:
+      goal:
+        - {object: toy_car, in: box}
+  - id: everyday-d28
+    split: dev
+    scene: ../../examples/scenes/task4.yaml
+    instruction: Box everything up.
+    judge:
+      goal:
+        - {object: apple, in: box}
+        - {object: cup, in: box}
+        - {object: banana, in: box}
+  - id: everyday-d29
+    split: dev
+    scene: scenes/handoff2.yaml
+    instruction: Banana on the plate, apple in the box, quick as you can.
+    judge:
+      goal:
+        - {object: banana, in: plate}
+        - {object: apple, in: box}
+  - id: everyday-d30
+    split: dev
+    scene: scenes/blocks.yaml
+    instruction: Kindly place the red block atop the blue tray.
+    judge:
+      goal:
+        - {object: red_block, in: blue_tray}
