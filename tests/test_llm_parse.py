@@ -123,7 +123,7 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the spoon in the top drawer and the apple in the bottom one.", "twodrawers",
      "spoon into top_drawer; apple into bottom_drawer"),
     # opening first is a step, not how to leave the drawer (the compiler closes what it opened)
-    ("Put the cup into the drawer, but first open it.", "task3", "cup into drawer"),
+    ("Put the cup into the drawer, but first open it.", "task3", "cup into drawer; drawer left open"),  # asked opened, never closed (dev sequence-d32)
     # "the red one" with no kind before: the red thing, not the red bowl
     ("Drop the red one in the blue bowl.", "task1", "red_cube into blue_bowl"),
     # blue_cube is 0.25 m from the blue bowl, the next cube (yellow) 0.46 m: clearly nearest

@@ -27,6 +27,8 @@ def _plural_of(kind: str) -> str:
 
 def _count_before(words, r: Ref) -> int | None:
     """N in "two of the cubes", "two cubes", "3 cubes"."""
+    if words[r.first] == "both" and r.first < r.last:
+        return 2  # "both cubes": two of them
     k = r.first - 1
     if k >= 1 and words[k] == "of":
         k -= 1

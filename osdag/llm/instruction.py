@@ -222,8 +222,8 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
         if hit is None and w in ("rest", "others", "remainder") and i and words[i - 1] == "the" \
                 and words[i + 1:i + 2] != ["of"]:
             hit = (i, i, None, "everything", (w,))
-        if hit is None and w in ("it", "them"):
-            hit = (i, i, None, "pronoun", (w,))
+        if hit is None and (w in ("it", "them") or w == "one" and i and words[i - 1] in ("that", "this")):
+            hit = (i - (w == "one"), i, None, "pronoun", (w,))  # "on that one": as "on it"
         relative = i >= 2 and words[i - 1] in ("that", "which") and words[i - 2].isalpha() \
             and words[i - 2] not in DETERMINERS | SPATIAL | VERBS_MOVE  # "the bowl that matches"
         if hit is None and i and not relative and words[i - 1] in DETERMINERS | COLOURS and w.isalpha() \
@@ -389,9 +389,7 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
                                                for w in tail3[:k]) \
                     and any(w in ("stay", "stays", "remain", "remains", "left", "kept", "be") for w in tail3[:k]):
                 st = tail3[k] in ("open", "opened")
-        if st is True and vb and ("first" in words[max(0, r.first - 3):r.first] or words[r.last + 1:r.last + 2] == ["first"]):
-            r.role = "landmark"  # "but first open it": a step on the way, not how to leave it
-        elif st is not None and (r.objects or r.candidates) and all(o in lex.openable for o in (r.objects or r.candidates)):
+        if st is not None and (r.objects or r.candidates) and all(o in lex.openable for o in (r.objects or r.candidates)):
             r.role, r.state = "state", st
         elif r.how == "pronoun" and before in VERBS_MOVE and last_theme:
             r.role, r.objects = "theme", last_theme  # "take the cup and put it in the box"

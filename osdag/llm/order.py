@@ -51,10 +51,14 @@ def _order(rd: Reading, words, marks, sentence, step, clause_of) -> None:
             x = [t for t in in_sent if refs[t].first < i and refs[t].step == st]
             y = [t for t in in_sent if refs[t].first > i and refs[t].step == st]
             first, second = (x, y) if m == "before" else (y, x)
-            if words[i + 1:i + 2] and words[i + 1] in ANAPHORS and (i + 2 >= len(words) or words[i + 2] in ".;!?,"):
-                # "…, and the apple and the cup before that.": before (after) the clauses said before this one
-                earlier = [t for t in x if clause_of[refs[t].first] < clause_of[i]]
-                this = [t for t in x if clause_of[refs[t].first] == clause_of[i]]
+            k = i + 1 + (2 if words[i + 1:i + 3] and words[i + 1] in ("either", "both", "all", "each", "any")
+                         and words[i + 2] == "of" else 0)
+            if words[k:k + 1] and words[k] in ANAPHORS and (k + 1 >= len(words) or words[k + 1] in ".;!?,"):
+                # "…, and the apple and the cup before that", "… before either of them": before (after)
+                # the clauses said before this one
+                before_i = [t for t in in_sent if refs[t].first < i]
+                earlier = [t for t in before_i if clause_of[refs[t].first] < clause_of[i]]
+                this = [t for t in before_i if clause_of[refs[t].first] == clause_of[i]]
                 if earlier and this:
                     first, second = (this, earlier) if m == "before" else (earlier, this)
             comma = next((k for k in range(i, len(words)) if words[k] in (",", ";", ":") or sentence[k] != sent), None)
@@ -66,6 +70,8 @@ def _order(rd: Reading, words, marks, sentence, step, clause_of) -> None:
                 first, second = (y, x) if m == "before" else (x, y)
         for a in first:
             for b in second:
+                if (b, a) in pairs:
+                    pairs.remove((b, a))  # said outright: it overrides the steps ("…, then B, but C before them")
                 add(a, b)
     # first / last next to a theme
     for i, m in marks.items():

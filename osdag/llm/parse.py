@@ -41,7 +41,7 @@ the reading lists them as `rewrites`).
 from __future__ import annotations
 
 from osdag.llm.lexicon import COLOURS, DETERMINERS, Lexicon, _sing
-from osdag.llm.phrases import _phrases, _same_as_before
+from osdag.llm.phrases import ORDINALS, _ordinals, _phrases, _same_as_before  # noqa: F401
 from osdag.llm.revise import (
     ENDS, FILLERS, PREPS, PUNCT, VERBS, _clause_start, _corrections, _span_end,
 )
@@ -404,27 +404,6 @@ def _fronted_condition(w: list[str], i: int) -> list[str] | None:
 
 _ENDS_WITH = {"starting": "first", "beginning": "first", "start": "first", "begin": "first",
               "finishing": "last", "ending": "last", "finish": "last", "end": "last"}
-
-
-ORDINALS = ("second", "third", "fourth", "fifth", "sixth")
-
-
-def _ordinals(w: list[str], notes: list[str]) -> list[str]:
-    """'the banana first, the cup second, the apple third': each ranked clause a step."""
-    out = list(w)
-    k = 0
-    while k < len(out):
-        if out[k] in ORDINALS and (k + 1 == len(out) or out[k + 1] in PUNCT) and k > 0:
-            s0 = k
-            while s0 > 0 and out[s0 - 1] not in PUNCT:
-                s0 -= 1
-            if s0 > 0:
-                notes.append(f"'{' '.join(out[s0:k + 1])}' read as 'then {' '.join(out[s0:k])}'")
-                out = out[:s0] + ["then"] + out[s0:k] + out[k + 1:]
-                k += 1
-                continue
-        k += 1
-    return out
 
 
 def _holder_subject(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:

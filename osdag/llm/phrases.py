@@ -104,7 +104,56 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
             else:
                 out.append(w[i])
             i += 1
-    return _for_last(out, notes)
+    return _order_list(_final_then(_not_before(_for_last(out, notes), notes), notes), notes)
+
+
+def _not_before(w: list[str], notes: list[str]) -> list[str]:
+    """'X must not go in before Y is in' → 'X must go in after Y is in' (the order, not a negation)."""
+    for i, x in enumerate(w):
+        if x == "not" and i and w[i - 1] in ("must", "should", "can", "may", "do", "does", "shall", "will", "cannot"):
+            j = next((j for j in range(i + 1, len(w)) if w[j] in PUNCT or w[j] in ("before", "until", "till")), None)
+            if j is not None and w[j] not in PUNCT:
+                notes.append(f"'not … {w[j]}' read as 'after'")
+                return w[:i] + w[i + 1:j] + ["after"] + w[j + 1:]
+    return w
+
+
+def _final_then(w: list[str], notes: list[str]) -> list[str]:
+    """'…, and the blue block on the blue tray after that.' → '…, and then the blue block …':
+    "after that" ending a clause orders that clause after the one before."""
+    for i in range(1, len(w) - 1):
+        if w[i:i + 2] in (["after", "that"], ["after", "this"]) and (i + 2 == len(w) or w[i + 2] in PUNCT) \
+                and w[i - 1] not in PUNCT:
+            s0 = i
+            while s0 > 0 and w[s0 - 1] not in PUNCT:
+                s0 -= 1
+            s0 += 1 if w[s0] == "and" else 0
+            if s0 > 0:
+                notes.append(f"'{' '.join(w[s0:i + 2])}' read as 'then {' '.join(w[s0:i])}'")
+                return w[:s0] + ["then"] + w[s0:i] + w[i + 2:]
+    return w
+
+
+def _order_list(w: list[str], notes: list[str]) -> list[str]:
+    """'Put each block on … in this order: green, yellow, blue, red' → 'Put the green block,
+    the yellow block, the blue block and the red block on … in that order'."""
+    for j in range(len(w) - 4):
+        if w[j:j + 4] not in (["in", "that", "order", ":"], ["in", "this", "order", ":"], ["in", "the", "order", ":"]):
+            continue
+        e = j + 4
+        while e < len(w) and (w[e] in COLOURS or w[e] in (",", "and", "then")):
+            e += 1
+        cols = [x for x in w[j + 4:e] if x in COLOURS]
+        q = next((q for q in range(j) if w[q] in ("each", "every", "all") and w[q + 1].isalpha()), None)
+        if len(cols) < 2 or q is None:
+            continue
+        h = q + 1 + (w[q + 1] == "the")
+        noun = w[h][:-1] if w[h].endswith("s") and w[q] == "all" else w[h]
+        listed = [x for c in cols for x in (",", "the", c, noun)][1:]
+        listed[-4] = "and" if len(cols) > 1 else listed[-4]
+        notes.append(f"'{' '.join(w[q:h + 1])} … {' '.join(w[j:e])}' read as '{' '.join(listed)} … in that order'")
+        return w[:q] + listed + w[h + 1:j] + ["in", "that", "order"] + w[e:]
+    return w
 
 
 #: "leave / save / keep X for last", "… till the end": X is done last
@@ -140,3 +189,25 @@ def _same_as_before(w: list[str], i: int) -> int:
     return next((len(m) for m in SAME_AS_BEFORE if tuple(w[i:i + len(m)]) == m), 0)
 
 
+ORDINALS = ("second", "third", "fourth", "fifth", "sixth")
+
+
+def _ordinals(w: list[str], notes: list[str]) -> list[str]:
+    """'the banana first, the cup second, the apple third': each ranked clause a step."""
+    out = list(w)
+    k = 0
+    while k < len(out):
+        if out[k] in ORDINALS and (k + 1 == len(out) or out[k + 1] in PUNCT) and k > 0:
+            s0 = k
+            while s0 > 0 and out[s0 - 1] not in PUNCT:
+                s0 -= 1
+            if s0 > 0:
+                notes.append(f"'{' '.join(out[s0:k + 1])}' read as 'then {' '.join(out[s0:k])}'")
+                out = out[:s0] + ["then"] + out[s0:k] + out[k + 1:]
+                k += 1
+                continue
+        if out[k] in ORDINALS and k > 0 and out[k - 1] in PUNCT and k + 1 < len(out):
+            notes.append(f"'{out[k]}' read as 'then'")  # "First X, second Y, third Z"
+            out[k] = "then"
+        k += 1
+    return out

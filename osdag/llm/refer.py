@@ -235,6 +235,15 @@ def agents(words, refs, scene) -> list[tuple[int, tuple[str, ...], str]]:
             continue
         subjects.append((start, i, who))
     out = []
+    for i, w in enumerate(words):  # "the cup should be put in the bowl by arm_b": the agent of a passive
+        if w in ids and i and words[i - 1] == "by" and i >= 2 and any(r.last == i - 2 and r.role == "place" for r in refs):
+            c0 = i
+            while c0 > 0 and words[c0 - 1] not in _CLAUSE_END | {","}:
+                c0 -= 1
+            for x, r in enumerate(refs):
+                if r.role == "theme" and c0 <= r.first < i:
+                    out.append((x, (ids[w],), f"by {w}"))
+                    r.used = r.used + (i - 1, i)
     for k, (start, i, who) in enumerate(subjects):
         j = i + 1
         stop = subjects[k + 1][0] if k + 1 < len(subjects) else n

@@ -46,7 +46,7 @@ GRAMMAR = frozenset(
     "no not never nothing else except excepting excluding apart other than but without besides barring "
     "save leaving omitting touch touching alone untouched stays stay stayed remain remains remaining "
     "same colour color colours colors coloured colored matching match matches matched own respective "
-    "each every all both either any some none one ones others rest remainder whatever "
+    "each every all both either any some none others rest remainder whatever "
     "sorry wait actually mean meant rather instead correction scratch forget mind oh well "
     "first last next finally afterwards after before later earlier order sequence lastly "
     "robot robots arm arms person human worker operator someone somebody "

@@ -124,6 +124,9 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
         m = _marker_at(w, i)
         if not m and w[i] in VERBS and i > 0 and w[i - 1] in ENDS and "instead" in w[i:_span_end(w, i)]:
             m = 0  # "… . Put the banana in the box instead.": a command that replaces the last
+        elif not m and w[i] == "not" and i > 0 and w[i - 1] == "," and _contrast(w, w[i:_span_end(w, i)],
+                                                                               _span_end(w, i)) is not None:
+            m = 0  # "Put the spoon in the box, not the box, the basket.": no marker, the same correction
         elif not m:
             i += 1
             continue
@@ -178,10 +181,21 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             if new[0] in ("leave", "keep", "not") or new[:2] == ["do", "not"]:
                 # "Actually, leave the banana." / "Oh, not the cup.": take that thing back out
                 thing = _np_after(new)
+                if thing in (["it"], ["that"], ["them"], ["this"]) and old and old[0] in VERBS:
+                    # "Never mind, leave it": the thing of the command taken back
+                    thing = old[1:next((q for q in range(1, len(old)) if old[q] in PREPS or old[q] in PUNCT), len(old))]
                 old2 = _without(old, thing)
                 notes.append(f"'{' '.join(w[i:end])}' takes '{' '.join(thing)}' out of '{' '.join(old)}'")
                 w = w[:s0] + old2 + w[j:i] + (new if new[0] != "not" else ["leave"] + new[1:]) + w[end:]
                 i = s0 + len(old2) + (i - j) + len(new) + 1
+                continue
+            st = next((q for q in range(len(old)) if old[q] in ("leave", "keep") and "and" in old[:q]), None)
+            if new[0] in ("close", "shut", "open") and st is not None:
+                # "… and leave it open. Actually, close it": only how it is left is taken back
+                kept = old[:max(q for q in range(st) if old[q] == "and")]
+                notes.append(f"'{' '.join(w[i:end])}' replaces '{' '.join(old[len(kept):])}'")
+                w = w[:s0] + kept + w[j:i] + new + w[end:]
+                i = s0 + len(kept) + (i - j) + len(new)
                 continue
             # a whole command again: it replaces the last one
             new = _fill_place(new, old, lex)
