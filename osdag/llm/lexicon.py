@@ -91,6 +91,7 @@ COMMON = frozenset("""
     barring excepting leaving omitting exclusive including initially begin later neither nor instead
     group classify categorise categorize separate distribute divide split former latter pull push slide swing
     far fast edge corner lid close part bit thought thoughts instruction said told save till until bar minus counting aside
+    share shares shared sharing finish wrong
     """.split())
 
 

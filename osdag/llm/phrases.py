@@ -62,11 +62,17 @@ NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["e
             ("to", "finish"): ["finally"], ("to", "begin"): ["first"], ("to", "start"): ["first"],
             ("everything", "bar"): ["everything", "except"], ("all", "bar"): ["everything", "except"],
             ("not", "counting"): ["except"], ("leaving", "aside"): ["except"], ("setting", "aside"): ["except"],
-            ("minus",): ["except"], ("before", "this"): ["before", "that"]}
+            ("minus",): ["except"], ("before", "this"): ["before", "that"],
+            ("if", "you", "must"): [], ("if", "that", "s", "ok"): [], ("if", "that", "is", "ok"): [],
+            ("if", "that", "s", "okay"): [], ("if", "that", "is", "okay"): [], ("if", "that", "s", "alright"): [],
+            ("if", "that", "is", "alright"): [], ("if", "that", "works"): [], ("if", "you", "like"): [],
+            ("the", "moment"): ["once"], ("the", "instant"): ["once"], ("atop",): ["onto"], ("upon",): ["onto"]}
 
 
 #: politeness dropped only where it ends a clause ("…, if you can." — not "if you can reach …")
 POLITE = frozenset(k for k, v in NEGATING.items() if not v and k[0] in ("if", "when", "whenever", "for", "real"))
+#: phrases read only where a clause starts ("The moment the cup is in …")
+AT_START = frozenset({("the", "moment"), ("the", "instant"), ("to", "finish"), ("to", "begin"), ("to", "start")})
 
 _LONGEST_FIRST = sorted(NEGATING.items(), key=lambda kv: -len(kv[0]))
 
@@ -79,6 +85,8 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
             if tuple(w[i:i + len(key)]) == key:
                 if key in POLITE and i + len(key) < len(w) and w[i + len(key)] not in PUNCT:
                     continue  # "… if you can't reach the bowl": a condition, not politeness
+                if key in AT_START and i and w[i - 1] not in PUNCT:
+                    continue
                 if key[0] == "all" and i + 2 < len(w) and w[i + 2] not in DETERMINERS and w[i + 2] not in COLOURS:
                     continue
                 notes.append(f"'{' '.join(key)}' read as '{' '.join(rep)}'")
@@ -104,7 +112,53 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
             else:
                 out.append(w[i])
             i += 1
-    return _order_list(_final_then(_not_before(_for_last(out, notes), notes), notes), notes)
+    return _which(_of_colour(_fill_with(_order_list(_final_then(_not_before(_for_last(out, notes), notes), notes),
+                                                    notes), notes), notes), notes)
+
+
+def _fill_with(w: list[str], notes: list[str]) -> list[str]:
+    """'Fill the box with everything on the table' → 'put everything on the table in the box'."""
+    for i, x in enumerate(w):
+        if x != "fill" or not w[i + 1:i + 2] or w[i + 1] not in DETERMINERS:
+            continue
+        j = next((j for j in range(i + 2, min(i + 6, len(w))) if w[j] == "with" or w[j] in PUNCT), None)
+        if j is None or w[j] != "with":
+            continue
+        e = j + 1
+        while e < len(w) and w[e] not in PUNCT:
+            e += 1
+        notes.append(f"'{' '.join(w[i:e])}' read as 'put {' '.join(w[j + 1:e])} in {' '.join(w[i + 1:j])}'")
+        return w[:i] + ["put"] + w[j + 1:e] + ["in"] + w[i + 1:j] + w[e:]
+    return w
+
+
+def _of_colour(w: list[str], notes: list[str]) -> list[str]:
+    """'the bowl of green colour', 'cube of yellow colour' → 'the green bowl', 'yellow cube'."""
+    for i in range(len(w) - 3):
+        if w[i].isalpha() and w[i + 1] == "of" and w[i + 2] in COLOURS and w[i + 3] in ("colour", "color"):
+            notes.append(f"'{' '.join(w[i:i + 4])}' read as '{w[i + 2]} {w[i]}'")
+            return _of_colour(w[:i] + [w[i + 2], w[i]] + w[i + 4:], notes)
+    return w
+
+
+def _which(w: list[str], notes: list[str]) -> list[str]:
+    """'The spoon goes into the cup, which then goes into the box' → '…, then the cup goes
+    into the box': "which" after a comma is the thing said just before it."""
+    for i in range(2, len(w) - 1):
+        if w[i] != "which" or w[i - 1] != "," or w[i + 1] not in ("then", "goes", "go", "gets", "should", "must", "is"):
+            continue
+        a = i - 1
+        while a > 0 and w[a - 1] not in PUNCT and w[a - 1] not in DETERMINERS:
+            a -= 1
+        if a == 0 or w[a - 1] not in DETERMINERS:
+            continue
+        np = w[a - 1:i - 1]
+        rest = w[i + 1:]
+        if rest[:1] == ["then"]:
+            rest = rest[1:]
+        notes.append(f"'which' read as 'then {' '.join(np)}'")
+        return w[:i] + ["then"] + np + rest
+    return w
 
 
 def _not_before(w: list[str], notes: list[str]) -> list[str]:

@@ -192,6 +192,8 @@ def drop_summaries(words, refs) -> list:
 PERSON_WORDS = frozenset("person human worker operator someone somebody colleague".split())
 ROBOT_WORDS = frozenset("robot arm machine".split())
 _CLAUSE_END = frozenset(".;!?")
+#: what a robot named beside a command does to its things ("with arm_c handling …")
+_DOING = frozenset("handling handle handles doing taking moving putting carrying".split())
 
 
 def _looks_like_an_id(word: str) -> bool:
@@ -236,14 +238,35 @@ def agents(words, refs, scene) -> list[tuple[int, tuple[str, ...], str]]:
         subjects.append((start, i, who))
     out = []
     for i, w in enumerate(words):  # "the cup should be put in the bowl by arm_b": the agent of a passive
-        if w in ids and i and words[i - 1] == "by" and i >= 2 and any(r.last == i - 2 and r.role == "place" for r in refs):
-            c0 = i
-            while c0 > 0 and words[c0 - 1] not in _CLAUSE_END | {","}:
+        vocative = w in ids and i and words[i - 1] == "," and (i + 1 == n or words[i + 1] in _CLAUSE_END)
+        if vocative or w in ids and i and words[i - 1] == "by" and i >= 2 and any(
+                r.last == i - 2 and r.role == "place" for r in refs):  # "…, arm_a.": who is spoken to
+            c0 = i - 1 if vocative else i
+            while c0 > 0 and words[c0 - 1] not in _CLAUSE_END | ({","} if not vocative else set()):
                 c0 -= 1
             for x, r in enumerate(refs):
                 if r.role == "theme" and c0 <= r.first < i:
-                    out.append((x, (ids[w],), f"by {w}"))
+                    out.append((x, (ids[w],), w if vocative else f"by {w}"))
                     r.used = r.used + (i - 1, i)
+    for i, w in enumerate(words):
+        if w not in ids or i + 1 >= n:
+            continue
+        if words[i - 1:i] == ["with"] and words[i + 1] in _DOING:  # "…, with arm_c handling the purple ones"
+            j = i + 2
+            while j < n and words[j] not in _CLAUSE_END | {","}:
+                j += 1
+            mine = [x for x, r in enumerate(refs) if r.role == "theme" and i < r.first < j]
+        elif words[i + 1] in _DOING | {"do", "does", "take", "takes", "deal"} and any(
+                x in ("it", "that", "this", "them", "those") for x in words[i + 2:i + 5]):  # "let arm_c do it"
+            s0 = i
+            while s0 > 0 and words[s0 - 1] not in ".!?":
+                s0 -= 1
+            mine = [x for x, r in enumerate(refs) if r.role == "theme" and s0 <= r.first < i]
+        else:
+            continue
+        for x in mine:
+            out.append((x, (ids[w],), w))
+            refs[x].used = refs[x].used + (i, i + 1)
     for k, (start, i, who) in enumerate(subjects):
         j = i + 1
         stop = subjects[k + 1][0] if k + 1 < len(subjects) else n

@@ -53,7 +53,7 @@ GRAMMAR = frozenset(
     "thing things item items object objects stuff everything anything "
     "hand hands pass give handover handoff over "
     "open opened close closed shut leave left keep kept "
-    "ajar where it whichever only how again round around down ahead along pretty until second third fourth fifth said say told tell plz pls thx "
+    "ajar where it whichever yourself yourselves though wrong see notice spot only how again round around down ahead along pretty until second third fourth fifth said say told tell plz pls thx "
     "fast quick slow careful gentle soon possible asap".split()) | DETERMINERS | QUANTIFIERS | SPATIAL | VERBS_MOVE | ORDER_WORDS \
     | frozenset(w for n in NEGATORS for w in n.split())
 #: verbs of acting on things the passes read (or the nets ask about) wherever they stand
@@ -77,7 +77,7 @@ _NOT_MANNER = frozenset("only early".split())
 def _grammar(w: str, lex) -> bool:
     from osdag.llm.revise import VERBS
 
-    if not w.isalpha() or w in GRAMMAR or w in VERBS or w in ACTIONS \
+    if not any(c.isalnum() for c in w) or w in GRAMMAR or w in VERBS or w in ACTIONS \
             or (w.endswith("ly") and len(w) > 4 and w not in _NOT_MANNER):
         return True
     for end in ("s", "es", "ing", "ed"):  # "puts", "placing", "moved"
@@ -85,6 +85,8 @@ def _grammar(w: str, lex) -> bool:
         if stem and (stem in VERBS or stem in ACTIONS or stem in GRAMMAR or stem + "e" in VERBS or stem + "e" in ACTIONS
                      or (len(stem) > 2 and stem[-1] == stem[-2] and stem[:-1] in VERBS | ACTIONS)):
             return True
+    if not w.isalpha():
+        return False  # an id ("arm_a"), a number
     if not lex.knows(w):  # a typo of a grammar word ("plase", "alnoe"): what the grammar words say
         from rapidfuzz.distance import OSA
         from osdag.llm.lexicon import _near
@@ -118,8 +120,8 @@ def used_tokens(rd: Reading, words, marks) -> set[int]:
         if k >= 0 and (words[k] in NUMBERS or words[k].isdigit()):
             used.update(range(k, r.first))  # "two of the cubes": the count, read (or asked) by gaps
     for k, w in enumerate(words):
-        if w in PLACES_AROUND and k >= 2 and words[k - 1] == "the" and words[k - 2] in ("on", "from", "off", "at"):
-            used.update((k - 1, k))  # "everything on the table": where things are, not which
+        if w in PLACES_AROUND and k >= 2 and words[k - 1] == "the" and words[k - 2] in ("on", "from", "off", "at", "of"):
+            used.update((k - 2, k - 1, k))  # "everything on the table", "off the table": where things are, not which
         if w == "right" and words[k - 1:k] != ["the"] and words[k + 1:k + 2] and words[k + 1] in ("next", "beside", "by", "near", "into", "in", "on",
                                                                 "onto", "inside", "now", "away", "there", "here"):
             used.add(k)  # "right next to", "right now": no side
@@ -156,7 +158,7 @@ def residue(rd: Reading, words, lex, marks, also_used=()) -> None:
         if _aside(rd, words, a, b, lex):
             continue
         phrase = _verbatim(rd.instruction, " ".join(words[a:b + 1]))
-        if any(w in asked for w in words[i:b + 1] if w.isalpha() and not _grammar(w, lex)):
+        if any(w in asked for w in words[i:b + 1] if not _grammar(w, lex)):
             continue  # a question already names these words
         rd.questions.append(Question(f"if:res{a}", "members", phrase, (), many=True, user="unknown",
                                      text=f"I could not read '{phrase}' here: answer 'none' to plan "
@@ -182,8 +184,8 @@ def _aside(rd: Reading, words, a: int, b: int, lex) -> bool:
     from osdag.llm.revise import VERBS
 
     n = len(words)
-    content = [w for w in words[a:b + 1] if w.isalpha() and not _grammar(w, lex)]
-    if any(w in SIDES or w in NUMBERS or w in lex.robots or w in lex._scene_vocab or lex.correct(w) is not None
+    content = [w for w in words[a:b + 1] if not _grammar(w, lex)]
+    if any(not w.isalpha() or w in SIDES or w in NUMBERS or w in lex.robots or w in lex._scene_vocab or lex.correct(w) is not None
            for w in content):
         return False
     nxt = words[b + 1] if b + 1 < n else ""

@@ -159,7 +159,7 @@ ACTING = frozenset("put place move drop sort pack swap trade switch exchange sta
 def _to_a_person(words, k: int) -> bool:
     """'Bring me the apple', 'give the worker the cube': a person as the place."""
     return words[k] in ("bring", "give", "hand", "pass", "fetch") and k + 1 < len(words) and (
-        words[k + 1] in ("me", "us", "him", "her", "them") or (
+        words[k + 1] in ("me", "us", "him", "her") or (
             words[k + 1] == "the" and words[k + 2:k + 3] and words[k + 2] in ("person", "worker", "human", "operator")))
 
 
