@@ -48,6 +48,8 @@ def _count_before(words, r: Ref) -> int | None:
 VAGUE_AMOUNTS = frozenset("some most several few many couple half".split())
 #: what a scene records to sort by: colours (kinds are the objects' own, not an order)
 SORT_BY = ("colour", "color", "colours", "their", "its", "matching")
+#: verbs of a request said as "if you could …" (no condition: the request itself)
+_ASKED_TO = frozenset("put place move drop grab pick take bring carry stick pop set get".split())
 #: conditions the planner cannot check ("unless it is full")
 CONDITIONS = (("unless",), ("if",), ("provided",), ("in", "case"), ("as", "long", "as"), ("only", "if"))
 
@@ -74,6 +76,9 @@ def _conditions(rd: Reading, words, policy_clauses=()) -> None:
                     end += 1
                 if any(w in ("hand", "handover", "handoff", "pass") for w in words[k:end]):
                     continue  # how to hand over: the compiler's business
+                if c == ("if",) and words[k + 1:k + 2] == ["you"] and words[k + 2:k + 3] and words[k + 2] in (
+                        "could", "would", "can", "will") and words[k + 3:k + 4] and words[k + 3] in _ASKED_TO:
+                    continue  # "… if you could grab the apple and drop it in the box": the request itself
                 if c == ("if",) and words[k + 1:k + 2] == ["you"] and (
                         words[max(0, k - 2):k] in (["appreciate", "it"], ["love", "it"], ["like", "it"])
                         or k and words[k - 1] in ("great", "good", "nice", "helpful")):

@@ -53,7 +53,7 @@ NOT_HEADS = frozenset(
     "same other others rest colour color colours colors table order way end left right "
     "side half middle time one ones first last next whole robot robots arm arms bowl's "
     "work job task tasks place places spot shape size number person human worker operator someone "
-    "somebody colleague machine care lot bunch favour favor moment minute bit".split())
+    "somebody colleague machine care lot bunch favour favor moment minute bit wrong".split())
 #: words that can stand between a determiner and a head noun
 ADJECTIVES = frozenset("small big large little empty full matching own other same remaining coloured "
                        "respective".split())
@@ -91,7 +91,7 @@ COMMON = frozenset("""
     barring excepting leaving omitting exclusive including initially begin later neither nor instead
     group classify categorise categorize separate distribute divide split former latter pull push slide swing
     far fast edge corner lid close part bit thought thoughts instruction said told save till until bar minus counting aside
-    share shares shared sharing finish wrong
+    share shares shared sharing finish wrong sorting sorted opposite reverse home
     """.split())
 
 

@@ -90,6 +90,9 @@ def _order(rd: Reading, words, marks, sentence, step, clause_of) -> None:
             refs[t].first_mark = True
         else:
             refs[t].last_mark = True
+    if any(words[k:k + 3] == ["in", "reverse", "order"] for k in range(len(words))):
+        for a, b in zip(themes, themes[1:]):  # "…, but in the opposite order": last named first
+            add(b, a)
     # in that order / one after the other: as named
     if any(m == "inorder" for m in marks.values()):
         for a, b in zip(themes, themes[1:]):

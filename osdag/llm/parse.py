@@ -90,7 +90,7 @@ def _states(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     opening = {w for o in lex.openable for w in lex.id_words[o]} | {lex.kind[o] for o in lex.openable}
     for i in range(1, len(out) - 1):
         k = i + (2 if out[i:i + 2] in (["ends", "up"], ["end", "up"]) else 1)
-        if out[i] in ("is", "are", "ends", "end") and k < len(out) and out[k] in ("closed", "open", "shut") \
+        if out[i] in ("is", "are", "ends", "end", "gets", "get") and k < len(out) and out[k] in ("closed", "open", "shut") \
                 and out[i - 1] in opening | {"it"} and not any(
                     c in ("once", "when", "after", "if", "unless", "until", "while") for c in out[max(0, i - 6):i]):
             notes.append(f"'{' '.join(out[i:k + 1])}' read as 'stays {out[k]}'")
@@ -318,7 +318,7 @@ def _noun_verbs(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     while i < len(out) - 1:
         x = out[i]
         starts = _clause_start(out, i) or out[i - 1] in ("then", "and")
-        if starts and out[i + 1] in DETERMINERS and x not in VERBS:
+        if starts and (out[i + 1] in DETERMINERS or out[i + 1] in ("everything", "it", "them")) and x not in VERBS:
             found = lex.by_kind((x,))
             if found and len(found[0]) == 1 and found[0][0] in lex.holders:
                 end = _span_end(out, i + 1)

@@ -66,11 +66,15 @@ NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["e
             ("if", "you", "must"): [], ("if", "that", "s", "ok"): [], ("if", "that", "is", "ok"): [],
             ("if", "that", "s", "okay"): [], ("if", "that", "is", "okay"): [], ("if", "that", "s", "alright"): [],
             ("if", "that", "is", "alright"): [], ("if", "that", "works"): [], ("if", "you", "like"): [],
+            **{("that", d, "be", g): [] for d in ("d", "would") for g in ("great", "lovely", "nice", "helpful", "perfect")},
+            ("if", "that", "ok"): [], ("if", "that", "okay"): [], ("a", "home", "in"): ["in"],
+            ("a", "home", "on"): ["onto"], ("in", "the", "opposite", "order"): ["in", "reverse", "order"],
+            ("in", "the", "reverse", "order"): ["in", "reverse", "order"], ("in", "opposite", "order"): ["in", "reverse", "order"],
             ("the", "moment"): ["once"], ("the", "instant"): ["once"], ("atop",): ["onto"], ("upon",): ["onto"]}
 
 
 #: politeness dropped only where it ends a clause ("…, if you can." — not "if you can reach …")
-POLITE = frozenset(k for k, v in NEGATING.items() if not v and k[0] in ("if", "when", "whenever", "for", "real"))
+POLITE = frozenset(k for k, v in NEGATING.items() if not v and k[0] in ("if", "when", "whenever", "for", "real", "that"))
 #: phrases read only where a clause starts ("The moment the cup is in …")
 AT_START = frozenset({("the", "moment"), ("the", "instant"), ("to", "finish"), ("to", "begin"), ("to", "start")})
 
@@ -112,8 +116,30 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
             else:
                 out.append(w[i])
             i += 1
-    return _which(_of_colour(_fill_with(_order_list(_final_then(_not_before(_for_last(out, notes), notes), notes),
-                                                    notes), notes), notes), notes)
+    return _better(_which(_of_colour(_fill_with(_order_list(_final_then(_not_before(_for_last(out, notes), notes), notes),
+                                                    notes), notes), notes), notes), notes)
+
+
+_BETTER = (("would", "be", "better"), ("would", "be", "best"), ("is", "better"), ("works", "better"),
+           ("would", "work", "better"), ("is", "the", "one"))
+
+
+def _better(w: list[str], notes: list[str]) -> list[str]:
+    """'Hmm, the bottom one would be better.' → 'actually, the bottom one': a correction."""
+    for j in range(1, len(w)):
+        tail = next((t for t in _BETTER if tuple(w[j:j + len(t)]) == t), None)
+        if tail is None or not (j + len(tail) == len(w) or w[j + len(tail)] in PUNCT):
+            continue
+        s0 = j
+        while s0 > 0 and w[s0 - 1] not in ".!?;":
+            s0 -= 1
+        while s0 < j and w[s0] in PUNCT:
+            s0 += 1
+        if s0 == 0 or w[s0] not in DETERMINERS | COLOURS or any(x in PUNCT for x in w[s0:j]):
+            continue
+        notes.append(f"'{' '.join(w[s0:j + len(tail)])}' read as 'actually, {' '.join(w[s0:j])}'")
+        return w[:s0] + ["actually", ","] + w[s0:j] + w[j + len(tail):]
+    return w
 
 
 def _fill_with(w: list[str], notes: list[str]) -> list[str]:

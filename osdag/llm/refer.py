@@ -154,7 +154,7 @@ def _robot_of(words, r, lex) -> tuple[str, tuple[int, ...]] | None:
     k = r.last + 1
     while k < len(words) and k <= r.last + 5 and words[k] in (
             "on", "at", "near", "by", "from", "closest", "nearest", "next", "to", "within", "the", "side", "of",
-            "reach", "that", "which", "in", "front"):
+            "reach", "that", "which", "in", "front", "are", "is", "lie", "lying", "sit", "sitting"):
         k += 1
     if not (k < len(words) and words[k] in lex.robots):
         return None

@@ -53,7 +53,7 @@ GRAMMAR = frozenset(
     "thing things item items object objects stuff everything anything "
     "hand hands pass give handover handoff over "
     "open opened close closed shut leave left keep kept "
-    "ajar where it whichever yourself yourselves though wrong see notice spot only how again round around down ahead along pretty until second third fourth fifth said say told tell plz pls thx "
+    "ajar where it whichever shares share shared lying sitting standing located yourself yourselves though wrong see notice spot only how again round around down ahead along pretty until second third fourth fifth said say told tell plz pls thx "
     "fast quick slow careful gentle soon possible asap".split()) | DETERMINERS | QUANTIFIERS | SPATIAL | VERBS_MOVE | ORDER_WORDS \
     | frozenset(w for n in NEGATORS for w in n.split())
 #: verbs of acting on things the passes read (or the nets ask about) wherever they stand

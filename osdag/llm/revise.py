@@ -38,11 +38,13 @@ RETRACT_WHAT = (("that",), ("it",), ("this",), ("what", "i", "said"), ("what", "
 ANYWHERE = tuple(sorted({(v,) + o for v in RETRACT_VERBS for o in RETRACT_WHAT} | {
     ("never", "mind"), ("no", "wait"), ("correction",), ("wait",), ("i", "meant"), ("i", "mean"),
     ("change", "that", "to"), ("change", "it", "to"), ("make", "that"), ("make", "it"), ("on", "second", "thought"),
-    ("on", "second", "thoughts"), ("second", "thought")}, key=lambda m: -len(m)))
+    ("on", "second", "thoughts"), ("second", "thought"), ("change", "of", "plan"), ("my", "mistake"), ("my", "bad"),
+    ("on", "reflection")}, key=lambda m: -len(m)))
 #: markers that follow another with no comma: "wait, actually the blue bowl"
 CHAINED = (("actually",), ("rather",), ("sorry",), ("no",), ("i", "mean"))
 #: words after a marker that only introduce the correction ("sorry, I meant the blue bowl")
-LEAD_INS = (("i", "meant"), ("i", "mean"), ("make", "it"), ("make", "that"), ("it", "should", "be"),
+LEAD_INS = (("i", "want", "it"), ("i", "want", "them"), ("i", "would", "like", "it"), ("i", "d", "like", "it"),
+            ("i", "meant"), ("i", "mean"), ("make", "it"), ("make", "that"), ("it", "should", "be"),
             ("it", "is"), ("use",), ("just",), ("simply",))
 
 
@@ -52,6 +54,8 @@ def _clause_start(w: list[str], i: int) -> bool:
 
 def _marker_at(w: list[str], i: int) -> int:
     """The length of the correction marker at `i` (0: none)."""
+    if w[i:i + 2] == ["i", "got"] and i and "wrong" in w[i + 2:i + 6]:
+        return w.index("wrong", i) - i + 1  # "Ah, I got the colour wrong: the yellow bowl"
     for m in ANYWHERE:
         if tuple(w[i:i + len(m)]) == m and i > 0 and (i + len(m) == len(w) or w[i + len(m)] in PUNCT | VERBS | PREPS
                                                       | {"the", "a", "an"}):
@@ -124,6 +128,11 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
         m = _marker_at(w, i)
         if not m and w[i] in VERBS and i > 0 and w[i - 1] in ENDS and "instead" in w[i:_span_end(w, i)]:
             m = 0  # "… . Put the banana in the box instead.": a command that replaces the last
+        elif not m and w[i] == "not" and i > 0 and w[i - 1] == "," and w[i + 1:i + 2] and w[i + 1] in PREPS \
+                and any(x in PREPS for x in w[max(0, i - 8):i - 1]) and _span_end(w, i) == len(w) - (w[-1] in PUNCT):
+            notes.append(f"'{' '.join(w[i:_span_end(w, i)])}' says where not: dropped")
+            w = w[:i - 1] + w[_span_end(w, i):]
+            continue
         elif not m and w[i] == "not" and i > 0 and w[i - 1] == "," and _contrast(w, w[i:_span_end(w, i)],
                                                                                _span_end(w, i)) is not None:
             m = 0  # "Put the spoon in the box, not the box, the basket.": no marker, the same correction
@@ -206,9 +215,10 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             continue
         # the last place phrase (a preposition and what follows it) and the thing before it
         pp = j - 1
-        while pp >= 0 and w[pp] not in PREPS and w[pp] not in ENDS:
+        while pp >= 0 and w[pp] not in PREPS and w[pp] not in ENDS and not (
+                w[pp] == "to" and w[pp + 1:pp + 2] and w[pp + 1] in DETERMINERS):  # "… to the red bowl"
             pp -= 1
-        has_place = pp >= 0 and w[pp] in PREPS
+        has_place = pp >= 0 and (w[pp] in PREPS or w[pp] == "to")
         head = _head(new)
         headless = new[-1] in ("one", "ones") or not lex.by_kind((head,))
         if new[0] in PREPS:
@@ -264,10 +274,11 @@ def _fill_place(new: list[str], old: list[str], lex: Lexicon) -> list[str]:
 
 def _fill_pronoun(new: list[str], old: list[str]) -> list[str]:
     """'Never mind, put it in the green bowl': "it" is the thing of the command replaced."""
-    if not any(x in ("it", "them") for x in new) or not old or old[0] not in VERBS:
+    if not any(x in ("it", "them") for x in new) or not old:
         return new
+    v = 1 if old[0] in VERBS else 0  # "Blue block on the red tray.": a command with no verb
     p = next((k for k in range(1, len(old)) if old[k] in PREPS), len(old))
-    thing = [x for x in old[1:p] if x not in PUNCT]
+    thing = [x for x in old[v:p] if x not in PUNCT]
     if not thing:
         return new
     k = next((k for k, x in enumerate(new) if x in ("it", "them") and k and new[k - 1] in VERBS), None)
