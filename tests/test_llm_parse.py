@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from osdag.errors import NeedsAnswer
 from osdag.files.load import load_scene
 from osdag.llm.meaning import explain
 from osdag.llm.planner import make_plan
@@ -304,6 +305,24 @@ def test_the_robot_among_two_arms_leaves_it_to_reach():
      "yellow_cube into green_bowl; green_cube untouched"),
     # "leave X for last": an order, not an exception
     ("Leave the cup for last; put the apple and the cup in the box.", "task4", "cup into box after apple; apple into box"),
+    # a robot as the landmark of a superlative: arm_a's base (0, -0.5); green_cube 0.87 m away,
+    # blue 0.40, red 0.38 — clearly the furthest
+    ("put the cube that is furthest from arm_a into the blue bowl", "desk", "green_cube into blue_bowl"),
+    # "the tray nearest to it", each thing its own (each block's tray is 0.28 m or nearer, the next >= 0.45)
+    ("Move each block onto the tray nearest to it.", "blocks",
+     "red_block into red_tray; blue_block into blue_tray; green_block into green_tray; yellow_block into yellow_tray"),
+    # a state picks the thing: twodrawers' bottom drawer is open, the top one closed
+    ("Put the cup in whichever drawer is open.", "twodrawers", "cup into bottom_drawer"),
+    ("The closed drawer: put the apple in it.", "twodrawers", "apple into top_drawer"),
 ])
 def test_round_3_constructs_are_read(instruction, scene, expected):
     assert meaning(instruction, scene) == expected
+
+
+def test_a_superlative_from_a_robot_that_is_not_clear_is_asked():
+    # task1, arm_b's base (0, 0.5): yellow_cube 0.34 m, green_cube 0.40 m — not clearly nearer
+    sc = load_scene(scene_path("task1"))
+    with pytest.raises(NeedsAnswer) as e:
+        make_plan("Put the cube closest to arm_b in the red bowl.", sc, None, method="read", chooser="none")
+    (q,) = e.value.questions
+    assert set(q.candidates) == {"yellow_cube", "green_cube"}

@@ -41,6 +41,7 @@ the reading lists them as `rewrites`).
 from __future__ import annotations
 
 from osdag.llm.lexicon import COLOURS, DETERMINERS, Lexicon, _sing
+from osdag.llm.statewords import _by_state, _states  # noqa: F401
 from osdag.llm.phrases import ORDINALS, _ordinals, _phrases, _same_as_before  # noqa: F401
 from osdag.llm.revise import (
     ENDS, FILLERS, PREPS, PUNCT, VERBS, _clause_start, _corrections, _span_end,
@@ -55,6 +56,7 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _phrases(w, notes)
     w = _corrections(w, lex, notes)
     w = _relative(w, lex, notes)
+    w = _by_state(w, lex, notes)
     w = _their_holder(w, lex, notes)
     w = _same_colour_as(w, lex, notes)
     w = _former_latter(w, lex, notes)
@@ -69,33 +71,6 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _holder_subject(w, lex, notes)
     w = _order_words(w, notes)
     return w, notes
-
-
-_PUSHED = {"open": "open", "closed": "close", "shut": "close"}
-
-
-def _states(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
-    """'pull the drawer open' / 'push it closed' → 'open the drawer' / 'close it'; 'make
-    sure the drawer is (ends up) closed' → 'the drawer stays closed' (a final state)."""
-    out = list(w)
-    i = 0
-    while i < len(out) - 2:
-        if out[i] in ("pull", "push", "slide", "swing", "pop"):
-            j = next((j for j in range(i + 2, min(i + 5, len(out))) if out[j] in _PUSHED and out[j - 1] not in DETERMINERS
-                      and not any(x in PUNCT for x in out[i + 1:j])), None)
-            if j is not None:
-                notes.append(f"'{' '.join(out[i:j + 1])}' read as '{_PUSHED[out[j]]} {' '.join(out[i + 1:j])}'")
-                out[i:j + 1] = [_PUSHED[out[j]]] + out[i + 1:j]
-        i += 1
-    opening = {w for o in lex.openable for w in lex.id_words[o]} | {lex.kind[o] for o in lex.openable}
-    for i in range(1, len(out) - 1):
-        k = i + (2 if out[i:i + 2] in (["ends", "up"], ["end", "up"]) else 1)
-        if out[i] in ("is", "are", "ends", "end", "gets", "get") and k < len(out) and out[k] in ("closed", "open", "shut") \
-                and out[i - 1] in opening | {"it"} and not any(
-                    c in ("once", "when", "after", "if", "unless", "until", "while") for c in out[max(0, i - 6):i]):
-            notes.append(f"'{' '.join(out[i:k + 1])}' read as 'stays {out[k]}'")
-            return out[:i] + ["stays", out[k]] + out[k + 1:]
-    return out
 
 
 def _former_latter(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:

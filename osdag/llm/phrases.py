@@ -116,8 +116,8 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
             else:
                 out.append(w[i])
             i += 1
-    return _better(_which(_of_colour(_fill_with(_order_list(_final_then(_not_before(_for_last(out, notes), notes), notes),
-                                                    notes), notes), notes), notes), notes)
+    return _topic(_better(_which(_of_colour(_fill_with(_order_list(_final_then(_not_before(_for_last(out, notes), notes), notes),
+                                                    notes), notes), notes), notes), notes), notes)
 
 
 _BETTER = (("would", "be", "better"), ("would", "be", "best"), ("is", "better"), ("works", "better"),
@@ -139,6 +139,24 @@ def _better(w: list[str], notes: list[str]) -> list[str]:
             continue
         notes.append(f"'{' '.join(w[s0:j + len(tail)])}' read as 'actually, {' '.join(w[s0:j])}'")
         return w[:s0] + ["actually", ","] + w[s0:j] + w[j + len(tail):]
+    return w
+
+
+def _topic(w: list[str], notes: list[str]) -> list[str]:
+    """'The top drawer: put the apple in it.' → 'put the apple in the top drawer.'"""
+    for c, x in enumerate(w):
+        if x != ":" or c < 2:
+            continue
+        s0 = c
+        while s0 > 0 and w[s0 - 1] not in ".!?;":
+            s0 -= 1
+        e = next((e for e in range(c + 1, len(w)) if w[e] in ".!?;"), len(w))
+        it = next((k for k in range(c + 1, e) if w[k] == "it" and w[k - 1] in ("in", "into", "on", "onto", "inside")), None)
+        if w[s0] not in DETERMINERS or any(y in PUNCT for y in w[s0:c]) or it is None:
+            continue
+        np = w[s0:c]
+        notes.append(f"'{' '.join(np)} :' read as the 'it' after it")
+        return w[:s0] + w[c + 1:it] + np + w[it + 1:]
     return w
 
 

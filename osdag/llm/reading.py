@@ -318,6 +318,16 @@ def _settle(rd: Reading, extra_places: dict[str, str]) -> None:
                 match = [h for h in pool if h != o and lex.colour[h] and lex.colour[h] == lex.colour[o]]
                 if len(match) == 1:
                     places.setdefault(o, match[0])
+            elif pref is not None and pref.relation == "near":  # the holder of that kind nearest to it
+                from osdag.model import distance
+                from osdag.llm.refer import CLEAR
+
+                at = rd.scene.object(o).position
+                ranked = sorted((h for h in (pref.objects or pref.candidates) if h != o),
+                                key=lambda h: distance(rd.scene.object(h).position, at))
+                d = [distance(rd.scene.object(h).position, at) for h in ranked[:2]]
+                if ranked and (len(d) < 2 or d[0] < CLEAR * d[1]):
+                    places.setdefault(o, ranked[0])
             elif pref is not None and len(pref.objects) == 1 and pref.objects[0] != o:
                 places.setdefault(o, pref.objects[0])
     for o, p in extra_places.items():

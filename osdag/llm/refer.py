@@ -114,6 +114,26 @@ def landmarks(words, refs, scene, questions_out: list, only=None) -> None:
                                      f"are about as near: {either(ranked[:2])}?"))
 
 
+def _near_each(words, refs) -> None:
+    """'each block onto the tray nearest to it', 'into the bowl right next to it': a place
+    of relation `near` — each thing into the holder of that kind nearest to it."""
+    for r in refs:
+        if r.role != "place":
+            continue
+        k = r.last + 1
+        while k < len(words) and words[k] in ("right", "just", "directly", "that", "is"):
+            k += 1
+        rel = next((m for m in NEAR if tuple(words[k:k + len(m)]) == m), None)
+        if rel is None:
+            continue
+        e = k + len(rel)
+        if words[e:e + 1] and words[e] in ("it", "them", "each"):
+            r.relation, r.used = "near", r.used + tuple(range(r.last + 1, e + 1))
+            for x in refs:
+                if x.first == e:
+                    x.role, x.objects = "landmark", ()
+
+
 def choices(words, refs) -> None:
     """'the red cube or the green cube': one of them, which? — one phrase with both as
     candidates (asked), never both moved."""
@@ -132,12 +152,40 @@ def robots_reach(words, refs, lex) -> None:
     for r in refs:
         got = _robot_of(words, r, lex) if r.hand_to is None else None  # "give X to arm_b": no restriction
         rid, span = got if got is not None else (None, ())
+        if rid is not None and (r.objects or r.candidates) and _by_distance(words, r, lex, rid, span):
+            continue  # "the cube closest to arm_b", "the two cubes furthest from arm_a": by the robot's base
         if rid is not None and (r.objects or r.candidates):
             r.used = r.used + span  # "on arm_b's side", "that arm_b can reach": read
             r.objects = tuple(o for o in r.objects if o in lex.g.reach[rid])
             r.candidates = tuple(o for o in r.candidates if o in lex.g.reach[rid])
             if not r.plural and not r.objects and len(r.candidates) == 1:
                 r.objects, r.candidates = r.candidates, ()
+
+
+def _by_distance(words, r, lex, rid, span) -> bool:
+    """'the cube closest to arm_b' (one), 'the two cubes furthest from arm_a' (a count): the
+    candidates ranked by distance from the robot's base, the clearly nearest (farthest)
+    taken, else the two asked about. False: no superlative, or a plural with no count
+    ("the cubes closest to arm_a" are the ones it reaches)."""
+    from osdag.llm.gaps import _count_before
+
+    said = {words[k] for k in span}
+    far = bool(said & {"furthest", "farthest"})
+    if not far and not said & {"closest", "nearest"}:
+        return False
+    n = _count_before(words, r) if r.plural else 1
+    if n is None:
+        return False
+    base = next(x.base for x in lex.scene.robots if x.id == rid)
+    pool = list(r.objects or r.candidates)
+    ranked = sorted(pool, key=lambda o: distance(lex.scene.object(o).position, base), reverse=far)
+    d = [distance(lex.scene.object(o).position, base) for o in ranked]
+    r.used = r.used + span
+    if len(ranked) <= n or (d[n - 1] < CLEAR * d[n] if not far else d[n] < CLEAR * d[n - 1]):
+        r.objects, r.candidates = tuple(ranked[:n]), ()
+    else:
+        r.objects, r.candidates = (), tuple(ranked[:n + 1])
+    return True
 
 
 #: words after a robot's id that say what it reaches ("that arm_b can reach", "on arm_b's side")
@@ -154,7 +202,8 @@ def _robot_of(words, r, lex) -> tuple[str, tuple[int, ...]] | None:
     k = r.last + 1
     while k < len(words) and k <= r.last + 5 and words[k] in (
             "on", "at", "near", "by", "from", "closest", "nearest", "next", "to", "within", "the", "side", "of",
-            "reach", "that", "which", "in", "front", "are", "is", "lie", "lying", "sit", "sitting"):
+            "reach", "that", "which", "in", "front", "are", "is", "lie", "lying", "sit", "sitting", "furthest",
+            "farthest"):
         k += 1
     if not (k < len(words) and words[k] in lex.robots):
         return None
@@ -309,6 +358,7 @@ def resolve_context(refs, words, lex) -> None:
                 r.objects, r.candidates = (), tuple(found)
             else:
                 r.objects = tuple(found)
+    _near_each(words, refs)
     late = [r for r in refs if r.how == "context" and r.head in ("one", "ones")]
     if late:  # "the ones arm_a can reach", "the one next to the box": their kind is known now
         robots_reach(words, late, lex)
