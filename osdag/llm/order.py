@@ -56,7 +56,7 @@ def _order(rd: Reading, words, marks, sentence, step, clause_of) -> None:
             if words[k:k + 1] and words[k] in ANAPHORS and (k + 1 >= len(words) or words[k + 1] in ".;!?,"):
                 # "…, and the apple and the cup before that", "… before either of them": before (after)
                 # the clauses said before this one
-                before_i = [t for t in in_sent if refs[t].first < i]
+                before_i = [t for t in themes if refs[t].first < i and refs[t].sentence >= sent - 1]
                 earlier = [t for t in before_i if clause_of[refs[t].first] < clause_of[i]]
                 this = [t for t in before_i if clause_of[refs[t].first] == clause_of[i]]
                 if earlier and this:

@@ -256,7 +256,8 @@ def _colon_pairs(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
         while e < len(out) and out[e] not in PUNCT:
             e += 1
         left, right = out[s0:k], out[k + 1:e]
-        if not left or not right or len(left) > 4 or len(right) > 4 or any(x in VERBS for x in left + right):
+        if not left or not right or len(left) > 4 or len(right) > 4 or any(x in VERBS for x in left + right) \
+                or right[0] in ("all", "both", "everything", "each"):  # "…, then the banana: all into the box"
             continue
         lk, rk = lex.by_kind((_sing(left[-1]),)), lex.by_kind((_sing(right[-1]),))
         if lk and rk and not all(o in lex.holders for o in lk[0]) and all(o in lex.holders for o in rk[0]):

@@ -70,6 +70,9 @@ NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["e
             ("if", "that", "ok"): [], ("if", "that", "okay"): [], ("a", "home", "in"): ["in"],
             ("a", "home", "on"): ["onto"], ("in", "the", "opposite", "order"): ["in", "reverse", "order"],
             ("in", "the", "reverse", "order"): ["in", "reverse", "order"], ("in", "opposite", "order"): ["in", "reverse", "order"],
+            ("beforehand",): ["before", "that"], ("follows", "it"): ["after", "it"], ("follows",): ["after"],
+            ("can", "follow", "it"): ["after", "it"], ("comes", "after"): ["after"], ("comes", "before"): ["before"],
+            ("precedes",): ["before"], ("should", "follow"): ["after"],
             ("the", "moment"): ["once"], ("the", "instant"): ["once"], ("atop",): ["onto"], ("upon",): ["onto"]}
 
 
@@ -116,8 +119,8 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
             else:
                 out.append(w[i])
             i += 1
-    return _topic(_better(_which(_of_colour(_fill_with(_order_list(_final_then(_not_before(_for_last(out, notes), notes), notes),
-                                                    notes), notes), notes), notes), notes), notes)
+    return _dont_but(_topic(_better(_which(_of_colour(_fill_with(_order_list(_final_then(_not_before(_for_last(out, notes), notes), notes),
+                                                    notes), notes), notes), notes), notes), notes), notes)
 
 
 _BETTER = (("would", "be", "better"), ("would", "be", "best"), ("is", "better"), ("works", "better"),
@@ -157,6 +160,23 @@ def _topic(w: list[str], notes: list[str]) -> list[str]:
         np = w[s0:c]
         notes.append(f"'{' '.join(np)} :' read as the 'it' after it")
         return w[:s0] + w[c + 1:it] + np + w[it + 1:]
+    return w
+
+
+def _dont_but(w: list[str], notes: list[str]) -> list[str]:
+    """"Don't put the red cube in the blue bowl; put it in the green bowl." → "put the red
+    cube in the green bowl": the second command says where instead."""
+    for i in range(len(w) - 4):
+        if w[i:i + 3] != ["do", "not", "put"] or (i and w[i - 1] not in PUNCT):
+            continue
+        c = next((c for c in range(i + 3, len(w)) if w[c] in PUNCT), None)
+        if c is None or c + 3 >= len(w) or w[c + 1] not in ("put", "place", "move") or w[c + 2] != "it":
+            continue
+        p = next((p for p in range(i + 3, c) if w[p] in ("in", "into", "on", "onto", "inside")), None)
+        if p is None:
+            continue
+        notes.append(f"'{' '.join(w[i:c + 3])}' read as 'put {' '.join(w[i + 3:p])}'")
+        return w[:i] + ["put"] + w[i + 3:p] + w[c + 3:]
     return w
 
 

@@ -230,7 +230,7 @@ def drop_summaries(words, refs) -> list:
                 k += 1
             if k < n and words[k] == ":" and any(x.first > k for x in refs[i + 1:]):
                 continue
-            if r.first == r.last and words[r.first] in ("all", "both") and words[r.first - 1] == "," and out \
+            if r.first == r.last and words[r.first] in ("all", "both") and words[r.first - 1] in (",", ":") and out \
                     and not any(x in (".", ";", "!", "?") for x in words[out[-1].last:r.first]):
                 continue  # "the banana, then the apple, then the cup, all into the box": the list said
         out.append(r)
