@@ -326,3 +326,12 @@ def test_a_superlative_from_a_robot_that_is_not_clear_is_asked():
         make_plan("Put the cube closest to arm_b in the red bowl.", sc, None, method="read", chooser="none")
     (q,) = e.value.questions
     assert set(q.candidates) == {"yellow_cube", "green_cube"}
+
+
+def test_a_landmark_it_with_two_things_before_it_is_asked():
+    # "it" could be the red cube or the blue bowl: the cube next to which?
+    sc = load_scene(scene_path("task1"))
+    with pytest.raises(NeedsAnswer) as e:
+        make_plan("Put the red cube in the blue bowl, and the cube next to it in the red bowl.", sc, None,
+                  method="read", chooser="none")
+    assert any("next to it" in q.phrase for q in e.value.questions)

@@ -79,6 +79,8 @@ def _order(rd: Reading, words, marks, sentence, step, clause_of) -> None:
             continue
         cl = clause_of[i]
         near = [t for t in themes if refs[t].last < i and clause_of[refs[t].last] == cl]
+        if not near and words[max(0, i - 2):i] in (["do", "that"], ["do", "this"], ["do", "it"]):
+            near = [t for t in themes if refs[t].last < i]  # "Put the apple in. Do that first, …": what was said
         if near:
             t = near[-1]
         else:

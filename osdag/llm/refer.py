@@ -34,7 +34,8 @@ CLEAR = 0.75
 RESTRICTS = frozenset("that which who on in near closest nearest next beside by lying sitting".split())
 NEAR = (("next", "to"), ("close", "to"), ("closest", "to"), ("nearest", "to"), ("near", "to"), ("near",),
         ("beside",), ("by",), ("nearest",), ("closest",), ("against",))
-FILL = frozenset("lying sitting standing placed that which is are the one".split())
+FILL = frozenset("lying sitting standing placed located resting sits lies stands rests that which is are the one "
+                 "right just directly".split())
 
 
 def mark_others(words, refs) -> None:
@@ -91,8 +92,15 @@ def landmarks(words, refs, scene, questions_out: list, only=None) -> None:
             k += 1
         land = next((x for x in refs[i + 1:] if x.first <= k <= x.last), None)
         if land is not None and land.how == "pronoun" and not land.objects:
-            # "the bowl closest to it": the one thing named last before the phrase
+            # "the bowl closest to it": the one thing named last before the phrase; two named
+            # before it in its sentence ("the red cube in the blue bowl, and the cube next to it"): asked
+            said = {x.objects for x in refs[:i] if len(x.objects) == 1 and x.sentence == r.sentence
+                    and x.role in ("theme", "place")}
             before = next((x for x in reversed(refs[:i]) if len(x.objects) == 1), None)
+            if len(said) > 1:
+                r.objects, r.candidates = (), tuple(r.objects or r.candidates)
+                r.text = " ".join(words[r.first:land.last + 1])
+                continue
             if before is not None:
                 land.objects = before.objects
         if land is None or len(land.objects) != 1:

@@ -38,7 +38,7 @@ RETRACT_WHAT = (("that",), ("it",), ("this",), ("what", "i", "said"), ("what", "
 ANYWHERE = tuple(sorted({(v,) + o for v in RETRACT_VERBS for o in RETRACT_WHAT} | {
     ("never", "mind"), ("no", "wait"), ("correction",), ("wait",), ("i", "meant"), ("i", "mean"),
     ("change", "that", "to"), ("change", "it", "to"), ("make", "that"), ("make", "it"), ("on", "second", "thought"),
-    ("on", "second", "thoughts"), ("second", "thought"), ("change", "of", "plan"), ("my", "mistake"), ("my", "bad"),
+    ("on", "second", "thoughts"), ("second", "thought"), ("change", "of", "plan"), ("hold", "on"), ("my", "mistake"), ("my", "bad"),
     ("on", "reflection")}, key=lambda m: -len(m)))
 #: markers that follow another with no comma: "wait, actually the blue bowl"
 CHAINED = (("actually",), ("rather",), ("sorry",), ("no",), ("i", "mean"))
