@@ -465,7 +465,7 @@ def _pair_places(rd: Reading, words, lex: _Lexicon, marks) -> None:
         prev = rd.refs[i - 1] if i else None
         after = words[r.last + 1] if r.last + 1 < len(words) else ""
         if r.role == "theme" and prev is not None and prev.role == "place" and not pending \
-                and after not in SPATIAL and r.objects and all(o in lex.holders for o in r.objects) \
+                and after not in SPATIAL | {"goes", "go", "gets", "is", "should", "must"} and r.objects and all(o in lex.holders for o in r.objects) \
                 and all(w in ("and", "or", ",", "the", "a", "an") for w in words[prev.last + 1:r.first]) \
                 and any(w in ("and", "or") for w in words[prev.last + 1:r.first]):
             r.role, r.also_place = "place", prev.also_place if prev.also_place is not None else i - 1

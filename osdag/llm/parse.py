@@ -188,6 +188,10 @@ def _their_holder(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     return out
 
 
+#: words that end a place phrase: "… goes in after the apple" names no place after "in"
+_AFTER_PLACE = frozenset("and then but after before once until first last next".split())
+
+
 def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     """'put the apple in too': the last place named."""
     out: list[str] = []
@@ -226,10 +230,10 @@ def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             continue
         if x in PREPS:
             j = i + 1
-            while j < len(w) and w[j] not in PUNCT and w[j] not in PREPS and w[j] not in ("and", "then", "but") \
+            while j < len(w) and w[j] not in PUNCT and w[j] not in PREPS and w[j] not in _AFTER_PLACE \
                     and w[j] not in FILLERS:
                 j += 1
-            if j == i + 1 and last_place and (j == len(w) or w[j] in PUNCT or w[j] in FILLERS or w[j] in ("and", "then")):
+            if j == i + 1 and last_place and (j == len(w) or w[j] in PUNCT or w[j] in FILLERS or w[j] in _AFTER_PLACE):
                 notes.append(f"'{x}' with nothing after it: '{' '.join(last_place)}'")
                 out += last_place
                 i += 1

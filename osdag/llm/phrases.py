@@ -73,7 +73,7 @@ NEGATING = {("all", "but"): ["everything", "except"], ("everything", "but"): ["e
             ("beforehand",): ["before", "that"], ("follows", "it"): ["after", "it"], ("follows",): ["after"],
             ("can", "follow", "it"): ["after", "it"], ("comes", "after"): ["after"], ("comes", "before"): ["before"],
             ("precedes",): ["before"], ("should", "follow"): ["after"],
-            ("the", "moment"): ["once"], ("the", "instant"): ["once"], ("atop",): ["onto"], ("upon",): ["onto"]}
+            ("only", "once"): ["once"], ("the", "moment"): ["once"], ("the", "instant"): ["once"], ("atop",): ["onto"], ("upon",): ["onto"]}
 
 
 #: politeness dropped only where it ends a clause ("…, if you can." — not "if you can reach …")
@@ -119,8 +119,8 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
             else:
                 out.append(w[i])
             i += 1
-    return _dont_but(_topic(_better(_which(_of_colour(_fill_with(_order_list(_final_then(_not_before(_for_last(out, notes), notes), notes),
-                                                    notes), notes), notes), notes), notes), notes), notes)
+    return _inverted(_dont_but(_topic(_better(_which(_of_colour(_fill_with(_order_list(_final_then(_not_before(_for_last(out, notes), notes), notes),
+                                                    notes), notes), notes), notes), notes), notes), notes), notes)
 
 
 _BETTER = (("would", "be", "better"), ("would", "be", "best"), ("is", "better"), ("works", "better"),
@@ -177,6 +177,21 @@ def _dont_but(w: list[str], notes: list[str]) -> list[str]:
             continue
         notes.append(f"'{' '.join(w[i:c + 3])}' read as 'put {' '.join(w[i + 3:p])}'")
         return w[:i] + ["put"] + w[i + 3:p] + w[c + 3:]
+    return w
+
+
+def _inverted(w: list[str], notes: list[str]) -> list[str]:
+    """'Only once the cup is in the box should you put the apple in.' → '… box , put the apple
+    in': the condition said first, the command after its inverted verb."""
+    for i in range(1, len(w) - 1):
+        if w[i] in ("should", "can", "do", "will", "may") and w[i + 1] == "you":
+            s0 = i
+            while s0 > 0 and w[s0 - 1] not in ".!?;":
+                s0 -= 1
+            first = w[s0 + (w[s0:s0 + 1] == ["only"])]
+            if first in ("once", "after", "when", "until") and not any(x in PUNCT for x in w[s0:i]):
+                notes.append(f"'{w[i]} you' after '{first} …' read as ','")
+                return w[:i] + [","] + w[i + 2:]
     return w
 
 
