@@ -91,7 +91,7 @@ COMMON = frozenset("""
     barring excepting leaving omitting exclusive including initially begin later neither nor instead
     group classify categorise categorize separate distribute divide split former latter pull push slide swing
     far fast edge corner lid close part bit thought thoughts instruction said told save till until bar minus counting aside
-    share shares shared sharing finish wrong sorting sorted opposite reverse home
+    share shares shared sharing finish wrong sorting sorted opposite reverse home whoops pardon apologies
     """.split())
 
 
@@ -116,7 +116,8 @@ class Tok:
 
 _REWRITES = [
     (r"\s+-+\s+|\s*[\u2013\u2014]\s*", " , "),  # a dash between words is a clause break: "the red cube - wait, …"
-    (r"\u2019", "'"), (r"(?i)\bthe other(?: one)?'s\b", "each other's"),  # "into the other's bowl": a swap
+    (r"\u2019", "'"), (r"\s*[()\[\]]\s*", " , "),  # a bracket is a clause break: "the red cube (sorry, the blue one)"
+    (r"(?i)\bthe other(?: one)?'s\b", "each other's"),  # "into the other's bowl": a swap
     (r"\bi'm\b", "i am"), (r"\b(\w+)'re\b", r"\1 are"), (r"\b(\w+)'ve\b", r"\1 have"),
     (r"\b(\w+)'ll\b", r"\1 will"), (r"\b(i|you|we|they|he|she|it)'d\b", r"\1 would"),
     (r"\bwarm[- ]?(?:colou?red|toned)\b", "red orange yellow"),

@@ -199,6 +199,9 @@ def _aside(rd: Reading, words, a: int, b: int, lex) -> bool:
     if any(w in _TIMING and words[k + 1:k + 2] not in (["you"], ["we"]) for k, w in enumerate(words[:c1 + 1]) if k >= c0):
         return False  # "but only after lunch", "unless …": when or whether ("when you have a moment": an aside)
     things = [r for r in rd.refs if r.how != "pronoun" and c0 <= r.first <= c1]
+    if not things and c0 >= 2 and c1 + 2 < n and words[c0 - 1] == words[c1 + 1] == "," \
+            and any(r.last == c0 - 2 for r in rd.refs) and any(r.first in (c1 + 2, c1 + 3) for r in rd.refs):
+        return False  # "the red cube, whoops, the blue cube": between two phrases it may take one back
     if not things:
         return True  # a clause about no thing
     if any(r.last < a for r in things):

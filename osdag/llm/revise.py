@@ -23,7 +23,8 @@ MARKERS = (("on", "second", "thought"), ("second", "thought"), ("change", "of", 
            ("i", "changed", "my", "mind"), ("no", "wait"), ("wait", "no"), ("oh", "no"), ("no", "sorry"),
            ("sorry",), ("i", "mean"), ("er",), ("erm",), ("um",), ("uh",), ("oh",),
            ("actually", "no"), ("actually",), ("or", "rather"), ("or", "no"), ("or", "actually"), ("rather",), ("make", "that"),
-           ("oops",), ("no",), ("wait",), ("correction",))
+           ("oops",), ("whoops",), ("pardon",), ("apologies",), ("my", "apologies"), ("excuse", "me"),
+           ("that", "is"), ("i", "e"), ("oh", "wait"), ("no",), ("wait",), ("correction",))
 VERBS = VERBS_MOVE | {"close", "shut", "open", "leave", "keep", "stash", "stow", "drop", "toss", "throw",
                       "chuck", "pop", "stick", "transfer", "relocate", "return", "swap"}
 PREPS = frozenset(SPATIAL - {"to"}) | {"inside"}
