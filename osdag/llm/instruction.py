@@ -53,6 +53,7 @@ from osdag.llm.lexicon import (  # noqa: F401  (the word classes, re-exported)
 from osdag.llm.gaps import _questions
 from osdag.llm.handover import mark
 from osdag.llm.order import _order
+from osdag.llm.pairing import _pair_places, _sorts  # noqa: F401
 from osdag.llm.residue import residue
 from osdag.llm.refer import (
     RESTRICTS as _RESTRICTS, agents, choices, drop_summaries, landmarks, mark_others, resolve_context, subtract_named,
@@ -437,10 +438,6 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
                 r.relation = "colour"
 
 
-def _sorts(words) -> bool:
-    return any(w in ("sort", "sorting", "sorted", "match") for w in words) or "by colour" in " ".join(words)
-
-
 def _place_follows(words, j: int) -> bool:
     """Whether a place phrase (in / into / on …) follows in the clause from `j`:
     "load the cup and the banana into the box" loads the box, not the cup."""
@@ -455,44 +452,3 @@ def _next_command(words, j: int) -> bool:
     """Whether a new command starts at `j`: "and put ...", "but move ...", "and then"."""
     return words[j] in ("and", "but", "or") and j + 1 < len(words) and (
         words[j + 1] in VERBS_MOVE or words[j + 1] in ("then", "close", "shut", "open", "leave", "keep"))
-
-
-def _pair_places(rd: Reading, words, lex: _Lexicon, marks) -> None:
-    """Each theme to the next place named after it (the last one when none follows)."""
-    pending: list[int] = []
-    last_place = None
-    for i, r in enumerate(rd.refs):
-        prev = rd.refs[i - 1] if i else None
-        after = words[r.last + 1] if r.last + 1 < len(words) else ""
-        if r.role == "theme" and prev is not None and prev.role == "place" and not pending \
-                and after not in SPATIAL | {"goes", "go", "gets", "is", "should", "must"} and r.objects and all(o in lex.holders for o in r.objects) \
-                and all(w in ("and", "or", ",", "the", "a", "an") for w in words[prev.last + 1:r.first]) \
-                and any(w in ("and", "or") for w in words[prev.last + 1:r.first]):
-            r.role, r.also_place = "place", prev.also_place if prev.also_place is not None else i - 1
-            continue  # "in the red bowl and the blue bowl": two places for one thing, asked
-        if r.role == "place" and not pending and prev is not None and prev.role == "place" \
-                and all(w in ("and", "or", ",", "the", "a", "an") or w in SPATIAL for w in words[prev.last + 1:r.first]) \
-                and any(w in ("and", "or") for w in words[prev.last + 1:r.first]):
-            r.also_place = prev.also_place if prev.also_place is not None else i - 1
-            continue  # "in the blue bowl and in the green bowl": two places, asked
-        if r.role == "theme":
-            pending.append(i)
-        elif r.role == "place":
-            for t in pending:
-                rd._place_of[t] = i
-            pending = []
-            last_place = i
-    for t in pending:
-        # "…, then sort the others by colour": a theme after the last place, in words that
-        # sort, goes by colour, not to that place
-        after = rd.refs[last_place].last if last_place is not None else 0
-        verb = next((words[k] for k in range(rd.refs[t].first - 1, -1, -1)
-                     if words[k] in VERBS_MOVE or words[k] in ("grab", "pick", "lift", "hold")), "")
-        if last_place is not None and not (rd.refs[t].first > after and _sorts(words[after + 1:])) \
-                and not (rd.refs[t].first > after and verb in ("take", "grab", "pick", "lift", "hold")):
-            # ("…, then take the banana": taken where? asked, not carried to the last place)
-            rd._place_of[t] = last_place
-    if _sorts(words):
-        rd._implicit_place = "colour"
-
-
