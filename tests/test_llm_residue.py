@@ -78,3 +78,28 @@ def test_answering_none_plans_without_the_words():
     res = make_plan("Put the red cube in the blue bowl upside down.", _scene(), None, method="read",
                     chooser="none", answers={phrase: []})
     assert explain(res.meaning) == "red_cube into blue_bowl"
+
+
+@pytest.mark.parametrize("instruction, scene, phrase", [
+    # who may do the work, said and not read: asked, never planned with everyone
+    ("arm_b is broken, so put the apple in the box.", "task4", "arm_b is broken"),
+    ("The person has gone home, so put the apple in the box.", "task4", "The person has gone home"),
+    ("Put the cubes in the red bowl, robots only.", "human-robot", "robots only"),
+    # contradictions: closed and left open; moved and not to be moved
+    ("Close the drawer and leave it open.", "task3", "the drawer"),
+    ("Put the banana in the box, but the banana must not be moved.", "task4", "the banana"),
+])
+def test_what_the_words_forbid_or_contradict_is_asked(instruction, scene, phrase):
+    assert any(phrase.lower() in p.lower() for p in _asked(instruction, scene))
+
+
+@pytest.mark.parametrize("instruction, scene, expected", [
+    # gapping: a thing with no verb and no place before a new command goes where the one before put things
+    ("Put the apple in the cup, then the banana, then put the cup in the box.", "task4",
+     "apple into cup; banana into cup after apple; cup into box after banana"),
+    ("Put the red cube in the blue bowl. Then the blue cube. Then the green cube in the yellow bowl.", "task1",
+     "red_cube into blue_bowl; blue_cube into blue_bowl after red_cube; green_cube into yellow_bowl after blue_cube"),
+])
+def test_a_thing_said_alone_before_a_new_command_keeps_the_place_before(instruction, scene, expected):
+    res = make_plan(instruction, _scene(scene), None, method="read", chooser="none")
+    assert explain(res.meaning) == expected

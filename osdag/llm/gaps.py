@@ -128,6 +128,15 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     _restriction_unread(rd, words)
     _relation_place(rd, words, holders)
     _conflicting_places(rd)
+    seen_state: dict[str, tuple[bool, str]] = {}
+    for r in rd.refs:  # "Close the drawer and leave it open": which?
+        for o in (r.objects if r.role == "state" else ()):
+            left_so = any(x in ("leave", "keep", "stay", "stays", "remain") for x in words[max(0, r.first - 3):r.first + 4])
+            if o in seen_state and seen_state[o][0] != r.state and left_so and not seen_state[o][0]:
+                rd.questions.append(Question(f"if:state:{o}", "members", _verbatim(rd.instruction, seen_state[o][1]), (),
+                                             many=True, user="ambiguous", text=f"{o} is to be left both open and closed: "
+                                             f"which? (say it again with one)"))
+            seen_state.setdefault(o, (bool(r.state), r.text))
     for k in range(len(words) - 1):  # "where the red cube was": a place the scene does not name
         if words[k] == "where" and words[k + 1] in ("the", "a", "an") and k and words[k - 1] not in ("leave", "keep"):
             end = k

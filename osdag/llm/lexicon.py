@@ -199,7 +199,14 @@ class Lexicon:
         self._other_vocab = tuple(sorted((syn | closed | TYPO_TARGETS) - scene_words))
 
     def knows(self, word: str) -> bool:
-        return word in self.known or _sing(word) in self.known or not word.isalpha()
+        if word in self.known or _sing(word) in self.known or not word.isalpha():
+            return True
+        for end in ("ed", "d", "ing"):  # "moved", "placing": a word it knows, inflected (no typo)
+            stem = word[:-len(end)] if word.endswith(end) and len(word) > len(end) + 2 else ""
+            if stem and (stem in self.known or stem + "e" in self.known
+                         or (len(stem) > 2 and stem[-1] == stem[-2] and stem[:-1] in self.known)):
+                return True
+        return False
 
     def correct(self, word: str) -> str | None:
         """The lexicon's word that `word` is a typo of, or None (known, or no clear match)."""

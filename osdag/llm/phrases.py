@@ -119,8 +119,8 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
             else:
                 out.append(w[i])
             i += 1
-    return _inverted(_dont_but(_topic(_better(_which(_of_colour(_fill_with(_order_list(_final_then(_not_before(_for_last(out, notes), notes), notes),
-                                                    notes), notes), notes), notes), notes), notes), notes), notes)
+    return _must_not_move(_inverted(_dont_but(_topic(_better(_which(_of_colour(_fill_with(_order_list(_final_then(_not_before(_for_last(out, notes), notes), notes),
+                                                    notes), notes), notes), notes), notes), notes), notes), notes), notes)
 
 
 _BETTER = (("would", "be", "better"), ("would", "be", "best"), ("is", "better"), ("works", "better"),
@@ -237,6 +237,25 @@ def _which(w: list[str], notes: list[str]) -> list[str]:
             rest = rest[1:]
         notes.append(f"'which' read as 'then {' '.join(np)}'")
         return w[:i] + ["then"] + np + rest
+    return w
+
+
+_NOT_MOVED = (("not", "be", "moved"), ("not", "be", "touched"), ("not", "move"), ("not", "be", "taken"))
+
+
+def _must_not_move(w: list[str], notes: list[str]) -> list[str]:
+    """'…, but the banana must not be moved' → '…, but leave the banana': it stays."""
+    for j in range(2, len(w)):
+        tail = next((t for t in _NOT_MOVED if tuple(w[j:j + len(t)]) == t), None)
+        if tail is None or w[j - 1] not in ("must", "should", "can", "may", "shall") or not (
+                j + len(tail) == len(w) or w[j + len(tail)] in PUNCT):
+            continue
+        s0 = j - 1
+        while s0 > 0 and w[s0 - 1] not in PUNCT and w[s0 - 1] not in ("but", "and"):
+            s0 -= 1
+        if w[s0] in DETERMINERS:
+            notes.append(f"'{' '.join(w[s0:j + len(tail)])}' read as 'leave {' '.join(w[s0:j - 1])}'")
+            return w[:s0] + ["leave"] + w[s0:j - 1] + w[j + len(tail):]
     return w
 
 

@@ -288,6 +288,10 @@ def agents(words, refs, scene) -> list[tuple[int, tuple[str, ...], str]]:
         start = i - 1 if det else i
         if who is not None and w not in PERSON_WORDS | ROBOT_WORDS and i and words[i - 1] in ROBOT_WORDS:
             start = i - 2 if i > 1 and words[i - 2] in ("the", "a", "one") else i - 1  # "the robot arm_b"
+        if words[i + 1:i + 2] and (words[i + 1] in ("is", "are", "was", "has", "had", "isn") and not (
+                words[i + 2:i + 3] and (words[i + 2] in _DOING or words[i + 2] in ("to", "going", "putting")))
+                or words[i + 1] in ("cannot", "won") or words[i + 1:i + 3] == ["can", "t"]):
+            continue  # "arm_b is broken, so …", "the person has gone home": about the robot, not who does it
         # the subject of its clause: nothing but a determiner (or "have", "let") before it
         if start > 0 and words[start - 1] not in _CLAUSE_END | {",", "and", "then", "while", "have", "let",
                                                                  "get", "ask", "tell"}:

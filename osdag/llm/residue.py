@@ -170,6 +170,9 @@ SIDES = frozenset("left right side sides top bottom front back middle centre cen
                   "behind under above below beside between outside opposite upside nearest closest furthest "
                   "farthest".split())
 _PUNCT = frozenset(",;.!?:")
+#: words for who does the work: a clause about them says who may, never an aside
+_AGENTS = frozenset("robot robots arm arms person people human humans worker workers operator someone somebody "
+                    "nobody everyone".split())
 #: words that make a clause say when or whether (never an aside)
 _TIMING = frozenset("after before until till once unless if only since while during except without".split())
 
@@ -196,6 +199,8 @@ def _aside(rd: Reading, words, a: int, b: int, lex) -> bool:
         c0 -= 1
     while c1 + 1 < n and words[c1 + 1] not in _PUNCT:
         c1 += 1
+    if any(w in _AGENTS or w in lex.robots for w in words[c0:c1 + 1]):
+        return False  # "The person has gone home, so …": about who does the work
     if any(w in _TIMING and words[k + 1:k + 2] not in (["you"], ["we"]) for k, w in enumerate(words[:c1 + 1]) if k >= c0):
         return False  # "but only after lunch", "unless …": when or whether ("when you have a moment": an aside)
     things = [r for r in rd.refs if r.how != "pronoun" and c0 <= r.first <= c1]

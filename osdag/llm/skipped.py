@@ -150,6 +150,8 @@ def _placeless(rd: Reading) -> None:
         return
 
 
+#: who does the work ("robots only", "no humans", "without the worker")
+_AGENT_WORDS = frozenset("robot robots person people human humans worker workers operator".split())
 NUMBER_WORDS = frozenset("one two three four five six seven eight nine ten 1 2 3 4 5 6 7 8 9 10".split())
 #: verbs that act on things: one with no phrase of the reader after it skipped its words
 ACTING = frozenset("put place move drop sort pack swap trade switch exchange stack arrange rearrange "
@@ -210,6 +212,9 @@ def _unplannable(rd: Reading, words, lex=None) -> None:
                 and words[k - 2] in SPATIAL and not (k > 2 and words[k - 3] in ("clear", "tidy")) \
                 and sum(x in SPATIAL for x in _clause(words, k)) == 1:  # "everything on the table in …": where they are
             what, k = f"putting things on the {w} (no holder here)", k - 1
+        elif (w in _AGENT_WORDS or (lex is not None and w in lex.robots)) and (
+                words[k + 1:k + 2] == ["only"] or (k and words[k - 1] in ("only", "just", "no", "without", "except", "but"))):
+            what, k = "leaving robots or people out (say who may carry what)", k - (k > 0 and words[k - 1].isalpha())
         elif w in ("twice", "thrice") or (w == "times" and k and words[k - 1] in NUMBER_WORDS):
             what = "doing a thing more than once"
         elif w in ("already", "currently") or (w == "still" and words[k + 1:k + 2] and words[k + 1] in ("in", "on", "there")):
