@@ -82,8 +82,7 @@ def test_answering_none_plans_without_the_words():
 
 @pytest.mark.parametrize("instruction, scene, phrase", [
     # who may do the work, said and not read: asked, never planned with everyone
-    ("arm_b is broken, so put the apple in the box.", "task4", "arm_b is broken"),
-    ("The person has gone home, so put the apple in the box.", "task4", "The person has gone home"),
+    ("The person has gone home, so put the apple in the box.", "task4", "The person has gone home"),  # no person here
     ("Put the cubes in the red bowl, robots only.", "human-robot", "robots only"),
     # contradictions: closed and left open; moved and not to be moved
     ("Close the drawer and leave it open.", "task3", "the drawer"),

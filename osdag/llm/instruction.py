@@ -137,7 +137,11 @@ def read(instruction: str, scene: Scene) -> Reading:
     _roles(words, refs, lex, marks, clause_of)
     choices(words, refs)
     resolve_context(refs, words, lex)
-    for k, who, said in agents(words, refs, scene):
+    from osdag.llm.crew import left_out
+
+    gone, crew_used, rd.excluded_words = left_out(words, lex)  # "arm_b is broken", "robots only": who may not work
+    rd.excluded = tuple(sorted(gone))
+    for k, who, said in agents(words, refs, scene, skip=crew_used):
         refs[k].by, refs[k].by_words = who, said
     rd.refs = refs
     _pair_places(rd, words, lex, marks)
@@ -145,7 +149,7 @@ def read(instruction: str, scene: Scene) -> Reading:
     subtract_named(refs, [o for o in scene.object_ids if o in lex.movables],
                    {o for r in refs if r.role == "place" for o in r.objects}, lex.containers, lex.colour)
     _questions(rd, lex, words)
-    residue(rd, words, lex, marks, also_used)  # every content word read by a pass, or asked
+    residue(rd, words, lex, marks, also_used | crew_used)  # every content word read by a pass, or asked
     _settle(rd, {})
     return rd
 

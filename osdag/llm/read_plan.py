@@ -111,8 +111,27 @@ def _read_plan(instruction, scene, backend, reading: Reading, chooser, attempts,
         res.reading = resolved
         if mr.is_empty and not mr.states:  # an empty plan is never written
             raise NeedsAnswer([_nothing_to_do(instruction, scene)])
-        plan, sched = _finish(res, mr, scene, resolved, checks, name, json.dumps(mr.to_data()),
-                              secs, n, on_attempt)
+        from osdag.llm.crew import stuck, without
+
+        # the robots the words leave out get no task: planned on the scene without them
+        gone = resolved.excluded
+        both = sorted({r for m in mr.moves for r in (m.via or ()) if r in gone})
+        if both:  # "arm_b is broken … arm_b puts the cup": which?
+            from osdag.llm.questions import Question as UserQuestion
+
+            raise NeedsAnswer([UserQuestion(" and ".join(both), "ambiguous", both,
+                                            f"{' and '.join(both)} is left out and also named to do the work: which?")])
+        from osdag.llm.skipped import _verbatim
+
+        q = stuck(scene, gone, [m.object for m in mr.moves], _verbatim(instruction, resolved.excluded_words)) \
+            if gone else None
+        if q is not None:
+            said = next((v for k, v in (answers or {}).items() if k in (q.text, q.phrase)), None)
+            if said is None:
+                raise NeedsAnswer([q])
+            gone = tuple(r for r in gone if r not in (said if not isinstance(said, str) else (said,)))
+        plan, sched = _finish(res, mr, without(scene, gone), resolved, checks, name,
+                              json.dumps(mr.to_data()), secs, n, on_attempt)
         if plan is not None:
             res.makespan = sched.makespan
             res.asked = list(ask.log) if ask is not None else []

@@ -124,6 +124,9 @@ class Reading:
     agents: dict[str, str] = field(default_factory=dict)
     #: the handoffs the instruction asks for: object → (giver, receiver) (`osdag.llm.handover`)
     chains: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    #: the robots (and people) the instruction leaves out: no task goes to them (`osdag.llm.crew`)
+    excluded: tuple[str, ...] = ()
+    excluded_words: str = ""  # the words that say so ("using arm_b only")
     names_everything: bool = False
     #: words read as a near word of the lexicon (a typo): (as written, as read)
     matched: list[tuple[str, str]] = field(default_factory=list)
@@ -147,7 +150,8 @@ class Reading:
                       [Ref(**{k: getattr(r, k) for k in r.__dataclass_fields__}) for r in self.refs],
                       [], _ref_pairs=list(self._ref_pairs), _place_of=dict(self._place_of),
                       _implicit_place=self._implicit_place, names_everything=self.names_everything,
-                      matched=list(self.matched), rewrites=list(self.rewrites))
+                      matched=list(self.matched), rewrites=list(self.rewrites), excluded=self.excluded,
+                      excluded_words=self.excluded_words)
         extra_places: dict[str, str] = {}
         for q in self.questions:
             got = tuple(answers.get(q.key, ()))

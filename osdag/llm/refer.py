@@ -258,7 +258,7 @@ def _looks_like_an_id(word: str) -> bool:
     return any(c.isalpha() for c in word) and ("_" in word or any(c.isdigit() for c in word))
 
 
-def agents(words, refs, scene) -> list[tuple[int, tuple[str, ...], str]]:
+def agents(words, refs, scene, skip=()) -> list[tuple[int, tuple[str, ...], str]]:
     """Who does what: for each theme in a clause whose subject is a person ("the person
     should put …"), a robot ("the robot takes care of …", when the scene has one) or a
     robot's id, the robots that word can mean: (ref index, robot ids, the words). One id:
@@ -272,6 +272,8 @@ def agents(words, refs, scene) -> list[tuple[int, tuple[str, ...], str]]:
     n = len(words)
     subjects = []  # (start, position, robots)
     for i, w in enumerate(words):
+        if i in skip:
+            continue  # "no robot but arm_a and arm_b may work": who may, not who does (`osdag.llm.crew`)
         det = i and words[i - 1] in ("the", "a", "one")
         if w in PERSON_WORDS and (i == 0 or det or words[i - 1] in _CLAUSE_END | {","}):
             who = humans

@@ -212,7 +212,7 @@ def _unplannable(rd: Reading, words, lex=None) -> None:
                 and words[k - 2] in SPATIAL and not (k > 2 and words[k - 3] in ("clear", "tidy")) \
                 and sum(x in SPATIAL for x in _clause(words, k)) == 1:  # "everything on the table in …": where they are
             what, k = f"putting things on the {w} (no holder here)", k - 1
-        elif (w in _AGENT_WORDS or (lex is not None and w in lex.robots)) and (
+        elif (w in _AGENT_WORDS or (lex is not None and w in lex.robots)) and not rd.excluded and (
                 words[k + 1:k + 2] == ["only"] or (k and words[k - 1] in ("only", "just", "no", "without", "except", "but"))):
             what, k = "leaving robots or people out (say who may carry what)", k - (k > 0 and words[k - 1].isalpha())
         elif w in ("twice", "thrice") or (w == "times" and k and words[k - 1] in NUMBER_WORDS):
