@@ -50,3 +50,8 @@ def test_when_the_others_reach_nothing_the_planner_asks_and_an_answer_lets_it_ba
 def test_a_robot_named_to_do_the_work_is_not_left_out():
     res = _plan("Have arm_a put the red cube in the blue bowl.")
     assert res.reading.excluded == () and {t.robot for t in res.plan.tasks} == {"arm_a"}
+
+
+def test_the_robots_left_out_are_in_the_plans_provenance():
+    res = _plan("arm_b is broken, so put the red cube in the blue bowl.")
+    assert res.plan.provenance["left_out"] == ["arm_b"]

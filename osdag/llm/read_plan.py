@@ -140,6 +140,8 @@ def _read_plan(instruction, scene, backend, reading: Reading, chooser, attempts,
                 extra["answers"] = given
             if reading.matched:
                 extra["matched"] = [{"word": w, "as": m} for w, m in reading.matched]
+            if gone:  # the robots the words left out (`osdag.llm.crew`)
+                extra["left_out"] = list(gone)
             prov = _provenance(backend if res.asked else None, "goals", "read", n,
                                res.reasoning_seconds, res.repairs, **extra)
             res.plan = Plan(name, scene, plan.tasks, provenance=prov)
