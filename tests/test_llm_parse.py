@@ -314,6 +314,9 @@ def test_the_robot_among_two_arms_leaves_it_to_reach():
     # a state picks the thing: twodrawers' bottom drawer is open, the top one closed
     ("Put the cup in whichever drawer is open.", "twodrawers", "cup into bottom_drawer"),
     ("The closed drawer: put the apple in it.", "twodrawers", "apple into top_drawer"),
+    # "respectively": the n-th thing into the n-th place
+    ("Put the red and blue cubes in the blue and red bowls respectively.", "task1",
+     "red_cube into blue_bowl; blue_cube into red_bowl"),
 ])
 def test_round_3_constructs_are_read(instruction, scene, expected):
     assert meaning(instruction, scene) == expected

@@ -135,7 +135,7 @@ def _tokens(text: str) -> list[Tok]:
     for pat, rep in _REWRITES:
         low = re.sub(pat, rep, low)
     out = []
-    for m in re.finditer(r"[a-z0-9_]+(?:'s)?|[,;:.!?]", low):
+    for m in re.finditer(r"\w+(?:'s)?|[,;:.!?]", low):  # \w: any letter (würfel, théière)
         t = m.group(0)
         if t.endswith("'s"):
             t = t[:-2]

@@ -119,8 +119,9 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
             else:
                 out.append(w[i])
             i += 1
-    return _must_not_move(_inverted(_dont_but(_topic(_better(_which(_of_colour(_fill_with(_order_list(_final_then(_not_before(_for_last(out, notes), notes), notes),
-                                                    notes), notes), notes), notes), notes), notes), notes), notes), notes)
+    return _respectively(_must_not_move(_inverted(_dont_but(_topic(_better(_which(_of_colour(_fill_with(_order_list(_final_then(_not_before(_for_last(out, notes), notes), notes),
+                                                    notes), notes), notes), notes), notes), notes), notes), notes), notes),
+                         notes)
 
 
 _BETTER = (("would", "be", "better"), ("would", "be", "best"), ("is", "better"), ("works", "better"),
@@ -192,6 +193,58 @@ def _inverted(w: list[str], notes: list[str]) -> list[str]:
             if first in ("once", "after", "when", "until") and not any(x in PUNCT for x in w[s0:i]):
                 notes.append(f"'{w[i]} you' after '{first} …' read as ','")
                 return w[:i] + [","] + w[i + 2:]
+    return w
+
+
+def _items(np: list[str]) -> list[list[str]]:
+    """'the apple, the pear and the cup' → three phrases; 'the red and blue cubes' → 'the red
+    cube', 'the blue cube' (a colour list before one plural head)."""
+    parts, cur = [], []
+    for x in np:
+        if x in (",", "and"):
+            if cur:
+                parts.append(cur)
+            cur = []
+        else:
+            cur.append(x)
+    if cur:
+        parts.append(cur)
+    if len(parts) > 1 and all(len(p) <= 2 and p[-1] in COLOURS for p in parts[:-1]) and len(parts[-1]) >= 2 \
+            and parts[-1][-2] in COLOURS:  # "the red and blue cubes"
+        head = parts[-1][-1][:-1] if parts[-1][-1].endswith("s") else parts[-1][-1]
+        cols = [p[-1] for p in parts[:-1]] + [parts[-1][-2]]
+        return [["the", c, head] for c in cols]
+    return parts
+
+
+def _respectively(w: list[str], notes: list[str]) -> list[str]:
+    """'Put A and B in X and Y respectively' → 'put A in X , put B in Y' (as many of each;
+    else "respectively" is left unread, and asked)."""
+    for r in range(3, len(w)):
+        if w[r] != "respectively":
+            continue
+        s0 = r
+        while s0 > 0 and w[s0 - 1] not in ".;!?":
+            s0 -= 1
+        seg = [x for x in w[s0:r] if True]
+        while seg and seg[-1] == ",":
+            seg = seg[:-1]
+        p = next((k for k in range(len(seg)) if seg[k] in ("in", "into", "on", "onto", "to")), None)
+        if p is None or p < 2:
+            continue
+        if seg[0] in DETERMINERS | COLOURS:  # "The green and yellow blocks go on …": the subject first
+            v = next((k for k in range(p) if seg[k] in ("go", "goes", "belong", "belongs", "should", "must", "get")), p)
+            verb, things = "put", _items(seg[:v])
+        else:
+            verb, things = seg[0], _items(seg[1:p])
+        places = _items(seg[p + 1:])
+        if len(things) != len(places) or len(things) < 2:
+            continue
+        out = []
+        for a, b in zip(things, places):
+            out += ([","] if out else []) + [verb] + a + [seg[p]] + b
+        notes.append(f"'{' '.join(w[s0:r + 1])}' read as '{' '.join(out)}'")
+        return w[:s0] + out + w[r + 1:]
     return w
 
 

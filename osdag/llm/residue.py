@@ -71,7 +71,7 @@ _POLITE = ("please", "thanks", "could", "would", "should")
 #: the grammar words long enough to be told from a content word by one or two edits
 _LONG_GRAMMAR = tuple(sorted(w for w in GRAMMAR | ACTIONS if len(w) >= 5 and w.isalpha()))
 #: adverbs in -ly that say how, not which or when
-_NOT_MANNER = frozenset("only early".split())
+_NOT_MANNER = frozenset("only early respectively".split())
 
 
 def _grammar(w: str, lex) -> bool:
