@@ -141,6 +141,9 @@ def read(instruction: str, scene: Scene) -> Reading:
 
     gone, crew_used, rd.excluded_words = left_out(words, lex)  # "arm_b is broken", "robots only": who may not work
     rd.excluded = tuple(sorted(gone))
+    for r in refs:  # "the worker is on a break": the words say who may work, they name no thing
+        if r.how in ("open", "open-mod") and set(range(r.first, r.last + 1)) <= crew_used:
+            r.role = "landmark"
     for k, who, said in agents(words, refs, scene, skip=crew_used):
         refs[k].by, refs[k].by_words = who, said
     rd.refs = refs
@@ -351,7 +354,7 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
             # leave X (where it is / alone): negated, up to the next command ("leave the
             # cup and put the apple into the box"); leave X open/closed: a state
             j = i + 1
-            while j < n and words[j] not in (",", ";", ".", "!", "?", "open", "closed", "shut", "opened") \
+            while j < n and words[j] not in (",", ";", ":", ".", "!", "?", "open", "closed", "shut", "opened") \
                     and marks.get(j) != "then" and not _next_command(words, j):
                 j += 1
             if not (j < n and words[j] in ("open", "closed", "shut", "opened")):

@@ -119,9 +119,10 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
             else:
                 out.append(w[i])
             i += 1
-    return _respectively(_must_not_move(_inverted(_dont_but(_topic(_better(_which(_of_colour(_fill_with(_order_list(_final_then(_not_before(_for_last(out, notes), notes), notes),
-                                                    notes), notes), notes), notes), notes), notes), notes), notes), notes),
-                         notes)
+    for step in (_for_last, _not_before, _final_then, _order_list, _fill_with, _of_colour, _which, _better,
+                 _topic, _dont_but, _inverted, _must_not_move, _respectively, _nearest_holder):
+        out = step(out, notes)  # the constructions a table cannot say, in this order
+    return out
 
 
 _BETTER = (("would", "be", "better"), ("would", "be", "best"), ("is", "better"), ("works", "better"),
@@ -245,6 +246,16 @@ def _respectively(w: list[str], notes: list[str]) -> list[str]:
             out += ([","] if out else []) + [verb] + a + [seg[p]] + b
         notes.append(f"'{' '.join(w[s0:r + 1])}' read as '{' '.join(out)}'")
         return w[:s0] + out + w[r + 1:]
+    return w
+
+
+def _nearest_holder(w: list[str], notes: list[str]) -> list[str]:
+    """'Put the green cube in the nearest bowl' → '… in the bowl nearest to it'."""
+    for i in range(1, len(w) - 2):
+        if w[i] == "the" and w[i - 1] in ("in", "into", "on", "onto") and w[i + 1] in ("nearest", "closest") \
+                and w[i + 2].isalpha() and w[i + 3:i + 4] not in (["to"], ["of"]):
+            notes.append(f"'the {w[i + 1]} {w[i + 2]}' read as 'the {w[i + 2]} nearest to it'")
+            return w[:i] + ["the", w[i + 2], "nearest", "to", "it"] + w[i + 3:]
     return w
 
 

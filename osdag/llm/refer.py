@@ -295,7 +295,7 @@ def agents(words, refs, scene, skip=()) -> list[tuple[int, tuple[str, ...], str]
                 or words[i + 1] in ("cannot", "won") or words[i + 1:i + 3] == ["can", "t"]):
             continue  # "arm_b is broken, so …", "the person has gone home": about the robot, not who does it
         # the subject of its clause: nothing but a determiner (or "have", "let") before it
-        if start > 0 and words[start - 1] not in _CLAUSE_END | {",", "and", "then", "while", "have", "let",
+        if start > 0 and words[start - 1] not in _CLAUSE_END | {",", "and", "then", "while", "have", "let", "so",
                                                                  "get", "ask", "tell"}:
             continue
         subjects.append((start, i, who))

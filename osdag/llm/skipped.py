@@ -184,7 +184,7 @@ def _clause(words, k: int) -> list[str]:
 def _nothing_to_act_on(words, k: int, rd: Reading) -> bool:
     """'… and swap the other two': a verb that acts on things, and no phrase the reader
     read after it in its command."""
-    if words[k] not in ACTING or (k and words[k - 1] in ("to", "a", "the")):
+    if words[k] not in ACTING or (k and words[k - 1] in ("to", "a", "the", "should", "may", "can", "must")):
         return False
     end = k + 1
     while end < len(words) and words[end] not in (",", ";", ".", "!", "?", "then", "and"):
