@@ -314,6 +314,10 @@ def test_the_robot_among_two_arms_leaves_it_to_reach():
     # a state picks the thing: twodrawers' bottom drawer is open, the top one closed
     ("Put the cup in whichever drawer is open.", "twodrawers", "cup into bottom_drawer"),
     ("The closed drawer: put the apple in it.", "twodrawers", "apple into top_drawer"),
+    # a part of the sentence before taken back
+    ("Put the apple in the box and the banana in the box. Scratch the second part.", "task4", "apple into box"),
+    ("Put the apple in the box, then the banana in the box. Actually, only do the first part.", "task4",
+     "apple into box"),
     # "respectively": the n-th thing into the n-th place
     ("Put the red and blue cubes in the blue and red bowls respectively.", "task1",
      "red_cube into blue_bowl; blue_cube into red_bowl"),

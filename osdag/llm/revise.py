@@ -123,7 +123,51 @@ def _contrast(w: list[str], new: list[str], end: int) -> tuple[list[str], int] |
     return alt, stop
 
 
+_PART = ("part", "bit", "half", "one")
+
+
+def _conjuncts(w: list[str], a: int, b: int) -> list[int]:
+    """Where the commands of w[a:b] start: after ", then", "then", ";", or "and" before a verb
+    or a thing ("put the banana on the plate and the cup in the box")."""
+    starts = [a]
+    for k in range(a + 1, b):
+        if w[k] == "then" or (w[k] in (";", ",") and w[k + 1:k + 2] and w[k + 1] in VERBS) or (
+                w[k] == "and" and w[k + 1:k + 2] and (w[k + 1] in VERBS or w[k + 1] in ("the", "a", "an"))
+                and any(x in PREPS for x in w[starts[-1]:k])):
+            starts.append(k)
+    return starts
+
+
+def _parts(w: list[str], notes: list[str]) -> list[str]:
+    """'Scratch the second part.' / 'Actually, only do the first part.': the last command of
+    the sentence before taken back, or all but its first."""
+    for i in range(1, len(w) - 3):
+        last = w[i:i + 4] in ([v, "the", n, p] for v in RETRACT_VERBS for n in ("second", "last") for p in _PART)
+        first = w[i:i + 5] in (["only", "do", "the", "first", p] for p in _PART) or \
+            w[i:i + 5] in (["just", "do", "the", "first", p] for p in _PART)
+        if not (last or first) or w[i - 1] not in PUNCT | {"actually", "no"}:
+            continue
+        s1 = i
+        while s1 > 0 and w[s1 - 1] not in ENDS:
+            s1 -= 1
+        e0 = s1 - 1
+        while e0 > 0 and w[e0 - 1] in PUNCT:
+            e0 -= 1
+        s0 = e0
+        while s0 > 0 and w[s0 - 1] not in ENDS:
+            s0 -= 1
+        starts = _conjuncts(w, s0, e0)
+        if len(starts) < 2:
+            continue
+        keep = w[s0:starts[-1]] if last else w[s0:starts[1]]
+        end = next((k for k in range(i, len(w)) if w[k] in ENDS), len(w))
+        notes.append(f"'{' '.join(w[s1:end])}' keeps '{' '.join(keep)}'")
+        return w[:s0] + keep + w[e0:s1] + w[end + 1:]
+    return w
+
+
 def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    w = _parts(w, notes)
     i = 0
     while i < len(w):
         m = _marker_at(w, i)
