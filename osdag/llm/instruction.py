@@ -213,7 +213,8 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
         if hit is None and (_sing(w) in THING_WORDS or w in ("everything", "all")):
             if w == "everything" or (w == "all" and (i + 1 >= n or words[i + 1] in (",", ".", "into", "in", "on", "except", "but"))):
                 hit = (i, i, None, "everything", (w,))
-            elif _sing(w) in THING_WORDS and _is_plural(w) or (i and words[i - 1] in ("every", "each", "all")):
+            elif _sing(w) in THING_WORDS and _is_plural(w) or (i and words[i - 1] in ("every", "each", "all")) \
+                    or (i > 1 and words[i - 1] in COLOURS and words[i - 2] in ("every", "each", "all")):  # "every red thing"
                 hit = (i, i, None, "everything", (w,))
             elif w in THING_WORDS and w != "stuff" and i and (words[i - 1] in COLOURS or words[i - 1] in ("the", "a", "an")):
                 hit = (i, i, None, "thing", (w,))  # "the red thing": one of the things, which?

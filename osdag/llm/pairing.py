@@ -71,6 +71,9 @@ def _pair_places(rd: Reading, words, lex: _Lexicon, marks) -> None:
             pending.append(i)
         elif r.role == "place":
             for t in pending:
+                if rd.refs[t].objects and any(x in ".;!?" for x in words[rd.refs[t].last + 1:r.first]) \
+                        and any(x.role == "theme" and x.objects == rd.refs[t].objects for x in rd.refs[t + 1:]):
+                    continue  # "Take the pear …; put the former in the bowl": said again, with its place
                 rd._place_of[t] = i
             pending = []
             last_place = i

@@ -91,9 +91,12 @@ def _former_latter(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
                     things.append((a, j + 1))
         if len(things) < 2:
             continue
-        a, b = things[-2] if out[i] == "former" else things[-1]
-        notes.append(f"'the {out[i]}' read as '{' '.join(out[a:b])}'")
-        return out[:i - 1] + out[a:b] + out[i + 1:]
+        pair = {"former": out[things[-2][0]:things[-2][1]], "latter": out[things[-1][0]:things[-1][1]]}
+        for k in range(len(out) - 1, i - 1, -1):  # both, named by the things before the first of them
+            if out[k] in pair and out[k - 1] == "the":
+                notes.append(f"'the {out[k]}' read as '{' '.join(pair[out[k]])}'")
+                out = out[:k - 1] + pair[out[k]] + out[k + 1:]
+        return out
     return out
 
 

@@ -373,6 +373,12 @@ def resolve_context(refs, words, lex) -> None:
             else:
                 r.objects = tuple(found)
     _near_each(words, refs)
+    for k, r in enumerate(refs):  # "every red thing except the bowl": the one of them of those colours
+        if r.role == "negated" and not r.objects and len(r.candidates) > 1:
+            cols = next((x._colours for x in reversed(refs[:k]) if x.role == "theme" and x._colours), None)
+            fit = [o for o in r.candidates if cols and lex.colour[o] in cols]
+            if len(fit) == 1:
+                r.objects, r.candidates = tuple(fit), ()
     late = [r for r in refs if r.how == "context" and r.head in ("one", "ones")]
     if late:  # "the ones arm_a can reach", "the one next to the box": their kind is known now
         robots_reach(words, late, lex)
