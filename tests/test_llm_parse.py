@@ -318,6 +318,9 @@ def test_the_robot_among_two_arms_leaves_it_to_reach():
     ("Put the apple in the box and the banana in the box. Scratch the second part.", "task4", "apple into box"),
     ("Put the apple in the box, then the banana in the box. Actually, only do the first part.", "task4",
      "apple into box"),
+    # "There is a cube …. Put that cube …": the cube said first (task1: blue_cube 0.25 m from the
+    # blue bowl, the next 0.46 m)
+    ("There is a cube next to the blue bowl. Put that cube into the red bowl.", "task1", "blue_cube into red_bowl"),
     # "respectively": the n-th thing into the n-th place
     ("Put the red and blue cubes in the blue and red bowls respectively.", "task1",
      "red_cube into blue_bowl; blue_cube into red_bowl"),

@@ -120,7 +120,7 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
                 out.append(w[i])
             i += 1
     for step in (_for_last, _not_before, _final_then, _order_list, _fill_with, _of_colour, _which, _better,
-                 _topic, _dont_but, _inverted, _must_not_move, _respectively, _nearest_holder):
+                 _topic, _dont_but, _inverted, _must_not_move, _respectively, _nearest_holder, _there_is):
         out = step(out, notes)  # the constructions a table cannot say, in this order
     return out
 
@@ -256,6 +256,25 @@ def _nearest_holder(w: list[str], notes: list[str]) -> list[str]:
                 and w[i + 2].isalpha() and w[i + 3:i + 4] not in (["to"], ["of"]):
             notes.append(f"'the {w[i + 1]} {w[i + 2]}' read as 'the {w[i + 2]} nearest to it'")
             return w[:i] + ["the", w[i + 2], "nearest", "to", "it"] + w[i + 3:]
+    return w
+
+
+def _there_is(w: list[str], notes: list[str]) -> list[str]:
+    """'There is a cube right beside the yellow bowl. Put that cube into the blue bowl.' →
+    'Put the cube right beside the yellow bowl into the blue bowl.'"""
+    for i in range(len(w) - 4):
+        if w[i:i + 2] not in (["there", "is"], ["there", "s"]) or w[i + 2] not in ("a", "an", "one") \
+                or (i and w[i - 1] not in ".!?;"):
+            continue
+        e = next((e for e in range(i + 3, len(w)) if w[e] in ".!?;"), None)
+        if e is None:
+            continue
+        head, rest = w[i + 3], w[i + 4:e]
+        k = next((k for k in range(e + 1, len(w) - 1) if w[k] in ("that", "this") and w[k + 1] == head), None)
+        if k is None:
+            continue
+        notes.append(f"'{' '.join(w[i:e])}' names what '{w[k]} {head}' means")
+        return w[:i] + w[e + 1:k] + ["the", head] + rest + w[k + 2:]
     return w
 
 
