@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from osdag.errors import NeedsAnswer
 from osdag.files.load import load_scene
 from osdag.llm.meaning import explain
 from osdag.llm.planner import make_plan
@@ -123,7 +124,7 @@ def meaning(instruction: str, scene: str) -> str:
     ("Put the spoon in the top drawer and the apple in the bottom one.", "twodrawers",
      "spoon into top_drawer; apple into bottom_drawer"),
     # opening first is a step, not how to leave the drawer (the compiler closes what it opened)
-    ("Put the cup into the drawer, but first open it.", "task3", "cup into drawer"),
+    ("Put the cup into the drawer, but first open it.", "task3", "cup into drawer; drawer left open"),  # asked opened, never closed (dev sequence-d32)
     # "the red one" with no kind before: the red thing, not the red bowl
     ("Drop the red one in the blue bowl.", "task1", "red_cube into blue_bowl"),
     # blue_cube is 0.25 m from the blue bowl, the next cube (yellow) 0.46 m: clearly nearest
@@ -283,3 +284,64 @@ def test_a_person_in_a_scene_without_one_is_a_question():
 def test_the_robot_among_two_arms_leaves_it_to_reach():
     res = plan_of("The robot puts the red cube in the red bowl.", "task1")
     assert explain(res.meaning) == "red_cube into red_bowl"
+
+
+@pytest.mark.parametrize("instruction, scene, expected", [
+    # a clause of order that points back ("before you do that"): the main clause after it first
+    ("Put the green cube in the yellow bowl, but before you do that, put the red cube in the blue bowl.", "task1",
+     "green_cube into yellow_bowl after red_cube; red_cube into blue_bowl"),
+    # a verb of taking back with what it takes back: "forget what I said", "on second thought"
+    ("Put the banana in the box. Forget what I said, put the cup in the box.", "task4", "cup into box"),
+    ("Put the cup in the box. On second thought, put the apple in instead.", "task4", "apple into box"),
+    # "not X, Y" after a marker: Y replaces X ("one" is X's head)
+    ("Put the green cube in the red bowl. No, not the red bowl, the blue one.", "task1", "green_cube into blue_bowl"),
+    # "the ones" with a restriction: the kind said last, then the restriction (arm_a reaches y < 0)
+    ("Put the cubes in the red bowl, except the ones arm_a can reach.", "task1",
+     "green_cube into red_bowl; yellow_cube into red_bowl; red_cube, blue_cube untouched"),
+    ("Put the red cube in the blue bowl and the other ones in the green bowl.", "task1",
+     "red_cube into blue_bowl; blue_cube into green_bowl; green_cube into green_bowl; yellow_cube into green_bowl"),
+    # a holder "that has the same colour as X": X's colour
+    ("Move the yellow cube into the bowl that has the same colour as the green cube.", "task1",
+     "yellow_cube into green_bowl; green_cube untouched"),
+    # "leave X for last": an order, not an exception
+    ("Leave the cup for last; put the apple and the cup in the box.", "task4", "cup into box after apple; apple into box"),
+    # a robot as the landmark of a superlative: arm_a's base (0, -0.5); green_cube 0.87 m away,
+    # blue 0.40, red 0.38 — clearly the furthest
+    ("put the cube that is furthest from arm_a into the blue bowl", "desk", "green_cube into blue_bowl"),
+    # "the tray nearest to it", each thing its own (each block's tray is 0.28 m or nearer, the next >= 0.45)
+    ("Move each block onto the tray nearest to it.", "blocks",
+     "red_block into red_tray; blue_block into blue_tray; green_block into green_tray; yellow_block into yellow_tray"),
+    # a state picks the thing: twodrawers' bottom drawer is open, the top one closed
+    ("Put the cup in whichever drawer is open.", "twodrawers", "cup into bottom_drawer"),
+    ("The closed drawer: put the apple in it.", "twodrawers", "apple into top_drawer"),
+    # a part of the sentence before taken back
+    ("Put the apple in the box and the banana in the box. Scratch the second part.", "task4", "apple into box"),
+    ("Put the apple in the box, then the banana in the box. Actually, only do the first part.", "task4",
+     "apple into box"),
+    # "There is a cube …. Put that cube …": the cube said first (task1: blue_cube 0.25 m from the
+    # blue bowl, the next 0.46 m)
+    ("There is a cube next to the blue bowl. Put that cube into the red bowl.", "task1", "blue_cube into red_bowl"),
+    # "respectively": the n-th thing into the n-th place
+    ("Put the red and blue cubes in the blue and red bowls respectively.", "task1",
+     "red_cube into blue_bowl; blue_cube into red_bowl"),
+])
+def test_round_3_constructs_are_read(instruction, scene, expected):
+    assert meaning(instruction, scene) == expected
+
+
+def test_a_superlative_from_a_robot_that_is_not_clear_is_asked():
+    # task1, arm_b's base (0, 0.5): yellow_cube 0.34 m, green_cube 0.40 m — not clearly nearer
+    sc = load_scene(scene_path("task1"))
+    with pytest.raises(NeedsAnswer) as e:
+        make_plan("Put the cube closest to arm_b in the red bowl.", sc, None, method="read", chooser="none")
+    (q,) = e.value.questions
+    assert set(q.candidates) == {"yellow_cube", "green_cube"}
+
+
+def test_a_landmark_it_with_two_things_before_it_is_asked():
+    # "it" could be the red cube or the blue bowl: the cube next to which?
+    sc = load_scene(scene_path("task1"))
+    with pytest.raises(NeedsAnswer) as e:
+        make_plan("Put the red cube in the blue bowl, and the cube next to it in the red bowl.", sc, None,
+                  method="read", chooser="none")
+    assert any("next to it" in q.phrase for q in e.value.questions)

@@ -27,6 +27,8 @@ def _plural_of(kind: str) -> str:
 
 def _count_before(words, r: Ref) -> int | None:
     """N in "two of the cubes", "two cubes", "3 cubes"."""
+    if words[r.first] == "both" and r.first < r.last:
+        return 2  # "both cubes": two of them
     k = r.first - 1
     if k >= 1 and words[k] == "of":
         k -= 1
@@ -46,6 +48,8 @@ def _count_before(words, r: Ref) -> int | None:
 VAGUE_AMOUNTS = frozenset("some most several few many couple half".split())
 #: what a scene records to sort by: colours (kinds are the objects' own, not an order)
 SORT_BY = ("colour", "color", "colours", "their", "its", "matching")
+#: verbs of a request said as "if you could …" (no condition: the request itself)
+_ASKED_TO = frozenset("put place move drop grab pick take bring carry stick pop set get".split())
 #: conditions the planner cannot check ("unless it is full")
 CONDITIONS = (("unless",), ("if",), ("provided",), ("in", "case"), ("as", "long", "as"), ("only", "if"))
 
@@ -72,6 +76,13 @@ def _conditions(rd: Reading, words, policy_clauses=()) -> None:
                     end += 1
                 if any(w in ("hand", "handover", "handoff", "pass") for w in words[k:end]):
                     continue  # how to hand over: the compiler's business
+                if c == ("if",) and words[k + 1:k + 2] == ["you"] and words[k + 2:k + 3] and words[k + 2] in (
+                        "could", "would", "can", "will") and words[k + 3:k + 4] and words[k + 3] in _ASKED_TO:
+                    continue  # "… if you could grab the apple and drop it in the box": the request itself
+                if c == ("if",) and words[k + 1:k + 2] == ["you"] and (
+                        words[max(0, k - 2):k] in (["appreciate", "it"], ["love", "it"], ["like", "it"])
+                        or k and words[k - 1] in ("great", "good", "nice", "helpful")):
+                    continue  # "I would appreciate it if you put …": the request itself, no condition
                 clause = _verbatim(rd.instruction, " ".join(words[k:end]))
                 key = f"if:{k}"
                 if not any(q.key == key for q in rd.questions):
@@ -117,6 +128,15 @@ def _questions(rd: Reading, lex: _Lexicon, words=()) -> None:
     _restriction_unread(rd, words)
     _relation_place(rd, words, holders)
     _conflicting_places(rd)
+    seen_state: dict[str, tuple[bool, str]] = {}
+    for r in rd.refs:  # "Close the drawer and leave it open": which?
+        for o in (r.objects if r.role == "state" else ()):
+            left_so = any(x in ("leave", "keep", "stay", "stays", "remain") for x in words[max(0, r.first - 3):r.first + 4])
+            if o in seen_state and seen_state[o][0] != r.state and left_so and not seen_state[o][0]:
+                rd.questions.append(Question(f"if:state:{o}", "members", _verbatim(rd.instruction, seen_state[o][1]), (),
+                                             many=True, user="ambiguous", text=f"{o} is to be left both open and closed: "
+                                             f"which? (say it again with one)"))
+            seen_state.setdefault(o, (bool(r.state), r.text))
     for k in range(len(words) - 1):  # "where the red cube was": a place the scene does not name
         if words[k] == "where" and words[k + 1] in ("the", "a", "an") and k and words[k - 1] not in ("leave", "keep"):
             end = k

@@ -51,7 +51,13 @@ from osdag.llm.lexicon import (  # noqa: F401  (the word classes, re-exported)
     CATEGORIES, MASS, SYNONYMS, THING_WORDS, VAGUE, VERBS_MOVE, Lexicon as _Lexicon, Tok, _is_plural, _sing, _tokens, _words,
 )
 from osdag.llm.gaps import _questions
+from osdag.llm.handover import mark
 from osdag.llm.order import _order
+from osdag.llm.pairing import _pair_places, _sorts  # noqa: F401
+from osdag.llm.residue import residue
+from osdag.llm.refer import (
+    RESTRICTS as _RESTRICTS, agents, choices, drop_summaries, landmarks, mark_others, resolve_context, subtract_named,
+)
 from osdag.llm.reading import Question, Reading, Ref, _closure, _settle  # noqa: F401  (re-exported)
 
 
@@ -119,31 +125,34 @@ def read(instruction: str, scene: Scene) -> Reading:
             if any(words[k] in ("when", "if", "where", "whenever") for k in cl):
                 policy_clauses.add(clause_of[i])
 
-    from osdag.llm.refer import choices, drop_summaries, landmarks, mark_others, resolve_context
-
-    refs = drop_summaries(words, _find_refs(words, lex, policy_clauses, clause_of, marks))
+    found = _find_refs(words, lex, policy_clauses, clause_of, marks)
+    refs = drop_summaries(words, found)
+    also_used = {k for r in found if all(r is not x for x in refs) for k in range(r.first - 1, r.last + 1)} \
+        | {k for k in range(n) if clause_of[k] in policy_clauses}  # a summary, how to hand over: read
     mark_others(words, refs)
     for r in refs:
         r.sentence, r.step = sentence[r.first], step[r.first]
     landmarks(words, refs, scene, [])
-    from osdag.llm.handover import mark
-
     mark(words, refs, lex)  # "give the apple to arm_b": before "to arm_b" is read as a restriction
     _roles(words, refs, lex, marks, clause_of)
     choices(words, refs)
     resolve_context(refs, words, lex)
-    from osdag.llm.refer import agents
+    from osdag.llm.crew import left_out
 
-    for k, who, said in agents(words, refs, scene):
+    gone, crew_used, rd.excluded_words = left_out(words, lex)  # "arm_b is broken", "robots only": who may not work
+    rd.excluded = tuple(sorted(gone))
+    for r in refs:  # "the worker is on a break": the words say who may work, they name no thing
+        if r.how in ("open", "open-mod") and set(range(r.first, r.last + 1)) <= crew_used:
+            r.role = "landmark"
+    for k, who, said in agents(words, refs, scene, skip=crew_used):
         refs[k].by, refs[k].by_words = who, said
     rd.refs = refs
     _pair_places(rd, words, lex, marks)
     _order(rd, words, marks, sentence, step, clause_of)
-    from osdag.llm.refer import subtract_named
-
     subtract_named(refs, [o for o in scene.object_ids if o in lex.movables],
                    {o for r in refs if r.role == "place" for o in r.objects}, lex.containers, lex.colour)
     _questions(rd, lex, words)
+    residue(rd, words, lex, marks, also_used | crew_used)  # every content word read by a pass, or asked
     _settle(rd, {})
     return rd
 
@@ -151,6 +160,7 @@ def read(instruction: str, scene: Scene) -> Reading:
 #: words that end a noun phrase the lexicon does not know
 _NOT_IN_NP = DETERMINERS | SPATIAL | VERBS_MOVE | COLOURS | frozenset(
     "and or of with is are be that which to from then first last next before after except but not "
+    "would could should will can may might must shall was were been am do does did have has had "
     "it them too also instead please where there here so one two three four five six seven eight "
     "nine ten both".split())
 
@@ -203,7 +213,8 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
         if hit is None and (_sing(w) in THING_WORDS or w in ("everything", "all")):
             if w == "everything" or (w == "all" and (i + 1 >= n or words[i + 1] in (",", ".", "into", "in", "on", "except", "but"))):
                 hit = (i, i, None, "everything", (w,))
-            elif _sing(w) in THING_WORDS and _is_plural(w) or (i and words[i - 1] in ("every", "each", "all")):
+            elif _sing(w) in THING_WORDS and _is_plural(w) or (i and words[i - 1] in ("every", "each", "all")) \
+                    or (i > 1 and words[i - 1] in COLOURS and words[i - 2] in ("every", "each", "all")):  # "every red thing"
                 hit = (i, i, None, "everything", (w,))
             elif w in THING_WORDS and w != "stuff" and i and (words[i - 1] in COLOURS or words[i - 1] in ("the", "a", "an")):
                 hit = (i, i, None, "thing", (w,))  # "the red thing": one of the things, which?
@@ -213,20 +224,23 @@ def _find_refs(words, lex: _Lexicon, policy_clauses, clause_of, marks) -> list[R
             named = [o for o, ws in lex.id_words.items() if len(ws) > 1 and w == ws[0]]
             if len(named) == 1:
                 hit = (i, i + 1, (named[0],), "id", (w, "one"))
-        if hit is None and w in ("one", "ones") and i and (words[i - 1] in COLOURS or words[i - 1] in ("other",)):
+        if hit is None and w in ("one", "ones") and i and (words[i - 1] in COLOURS or words[i - 1] in ("other",) or (
+                words[i - 1] == "the" and words[i + 1:i + 2] and (words[i + 1] in _RESTRICTS or words[i + 1] in lex.robots))):
+            # "the red one", "the other ones", "the ones arm_a can reach": the kind said last
             hit = (i, i, None, "context", (w,))
         if hit is None and w in ("rest", "others", "remainder") and i and words[i - 1] == "the" \
                 and words[i + 1:i + 2] != ["of"]:
             hit = (i, i, None, "everything", (w,))
-        if hit is None and w in ("it", "them"):
-            hit = (i, i, None, "pronoun", (w,))
+        if hit is None and (w in ("it", "them") or w == "one" and i and words[i - 1] in ("that", "this")):
+            hit = (i - (w == "one"), i, None, "pronoun", (w,))  # "on that one": as "on it"
         relative = i >= 2 and words[i - 1] in ("that", "which") and words[i - 2].isalpha() \
             and words[i - 2] not in DETERMINERS | SPATIAL | VERBS_MOVE  # "the bowl that matches"
         if hit is None and i and not relative and words[i - 1] in DETERMINERS | COLOURS and w.isalpha() \
                 and w not in NOT_HEADS and w not in DETERMINERS and w not in COLOURS \
                 and w not in SPATIAL and w not in VERBS_MOVE and w not in ADJECTIVES \
                 and w not in ("and", "or", "of", "with", "is", "are", "be", "other", "same", "rest") \
-                and w not in _NOT_IN_NP:
+                and w not in _NOT_IN_NP and not (i >= 2 and words[i - 2] in ("be", "is", "are", "was", "being")
+                                                 and words[i - 1] in ("a", "an")):  # "be a dear": said of no thing
             # a head noun the scene has no kind for: "the fruit", "the toys", "the top
             # shelf"; or words it does not know before a kind ("the warm-coloured cubes")
             j, kind_head = i, None
@@ -341,7 +355,7 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
             # leave X (where it is / alone): negated, up to the next command ("leave the
             # cup and put the apple into the box"); leave X open/closed: a state
             j = i + 1
-            while j < n and words[j] not in (",", ";", ".", "!", "?", "open", "closed", "shut", "opened") \
+            while j < n and words[j] not in (",", ";", ":", ".", "!", "?", "open", "closed", "shut", "opened") \
                     and marks.get(j) != "then" and not _next_command(words, j):
                 j += 1
             if not (j < n and words[j] in ("open", "closed", "shut", "opened")):
@@ -384,9 +398,7 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
                                                for w in tail3[:k]) \
                     and any(w in ("stay", "stays", "remain", "remains", "left", "kept", "be") for w in tail3[:k]):
                 st = tail3[k] in ("open", "opened")
-        if st is True and vb and ("first" in words[max(0, r.first - 3):r.first] or words[r.last + 1:r.last + 2] == ["first"]):
-            r.role = "landmark"  # "but first open it": a step on the way, not how to leave it
-        elif st is not None and (r.objects or r.candidates) and all(o in lex.openable for o in (r.objects or r.candidates)):
+        if st is not None and (r.objects or r.candidates) and all(o in lex.openable for o in (r.objects or r.candidates)):
             r.role, r.state = "state", st
         elif r.how == "pronoun" and before in VERBS_MOVE and last_theme:
             r.role, r.objects = "theme", last_theme  # "take the cup and put it in the box"
@@ -434,10 +446,6 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
                 r.relation = "colour"
 
 
-def _sorts(words) -> bool:
-    return any(w in ("sort", "sorting", "sorted", "match") for w in words) or "by colour" in " ".join(words)
-
-
 def _place_follows(words, j: int) -> bool:
     """Whether a place phrase (in / into / on …) follows in the clause from `j`:
     "load the cup and the banana into the box" loads the box, not the cup."""
@@ -452,44 +460,3 @@ def _next_command(words, j: int) -> bool:
     """Whether a new command starts at `j`: "and put ...", "but move ...", "and then"."""
     return words[j] in ("and", "but", "or") and j + 1 < len(words) and (
         words[j + 1] in VERBS_MOVE or words[j + 1] in ("then", "close", "shut", "open", "leave", "keep"))
-
-
-def _pair_places(rd: Reading, words, lex: _Lexicon, marks) -> None:
-    """Each theme to the next place named after it (the last one when none follows)."""
-    pending: list[int] = []
-    last_place = None
-    for i, r in enumerate(rd.refs):
-        prev = rd.refs[i - 1] if i else None
-        after = words[r.last + 1] if r.last + 1 < len(words) else ""
-        if r.role == "theme" and prev is not None and prev.role == "place" and not pending \
-                and after not in SPATIAL and r.objects and all(o in lex.holders for o in r.objects) \
-                and all(w in ("and", "or", ",", "the", "a", "an") for w in words[prev.last + 1:r.first]) \
-                and any(w in ("and", "or") for w in words[prev.last + 1:r.first]):
-            r.role, r.also_place = "place", prev.also_place if prev.also_place is not None else i - 1
-            continue  # "in the red bowl and the blue bowl": two places for one thing, asked
-        if r.role == "place" and not pending and prev is not None and prev.role == "place" \
-                and all(w in ("and", "or", ",", "the", "a", "an") or w in SPATIAL for w in words[prev.last + 1:r.first]) \
-                and any(w in ("and", "or") for w in words[prev.last + 1:r.first]):
-            r.also_place = prev.also_place if prev.also_place is not None else i - 1
-            continue  # "in the blue bowl and in the green bowl": two places, asked
-        if r.role == "theme":
-            pending.append(i)
-        elif r.role == "place":
-            for t in pending:
-                rd._place_of[t] = i
-            pending = []
-            last_place = i
-    for t in pending:
-        # "…, then sort the others by colour": a theme after the last place, in words that
-        # sort, goes by colour, not to that place
-        after = rd.refs[last_place].last if last_place is not None else 0
-        verb = next((words[k] for k in range(rd.refs[t].first - 1, -1, -1)
-                     if words[k] in VERBS_MOVE or words[k] in ("grab", "pick", "lift", "hold")), "")
-        if last_place is not None and not (rd.refs[t].first > after and _sorts(words[after + 1:])) \
-                and not (rd.refs[t].first > after and verb in ("take", "grab", "pick", "lift", "hold")):
-            # ("…, then take the banana": taken where? asked, not carried to the last place)
-            rd._place_of[t] = last_place
-    if _sorts(words):
-        rd._implicit_place = "colour"
-
-

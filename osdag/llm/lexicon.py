@@ -53,7 +53,7 @@ NOT_HEADS = frozenset(
     "same other others rest colour color colours colors table order way end left right "
     "side half middle time one ones first last next whole robot robots arm arms bowl's "
     "work job task tasks place places spot shape size number person human worker operator someone "
-    "somebody colleague machine care lot bunch favour favor moment minute bit".split())
+    "somebody colleague machine care lot bunch favour favor moment minute bit wrong".split())
 #: words that can stand between a determiner and a head noun
 ADJECTIVES = frozenset("small big large little empty full matching own other same remaining coloured "
                        "respective".split())
@@ -90,6 +90,8 @@ COMMON = frozenset("""
     should must shall may might lie lies sits stands contents inside outside top bottom
     barring excepting leaving omitting exclusive including initially begin later neither nor instead
     group classify categorise categorize separate distribute divide split former latter pull push slide swing
+    far fast edge corner lid close part bit thought thoughts instruction said told save till until bar minus counting aside
+    share shares shared sharing finish wrong sorting sorted opposite reverse home whoops pardon apologies
     """.split())
 
 
@@ -114,7 +116,9 @@ class Tok:
 
 _REWRITES = [
     (r"\s+-+\s+|\s*[\u2013\u2014]\s*", " , "),  # a dash between words is a clause break: "the red cube - wait, …"
-    (r"\u2019", "'"), (r"\bi'm\b", "i am"), (r"\b(\w+)'re\b", r"\1 are"), (r"\b(\w+)'ve\b", r"\1 have"),
+    (r"\u2019", "'"), (r"\s*[()\[\]]\s*", " , "),  # a bracket is a clause break: "the red cube (sorry, the blue one)"
+    (r"(?i)\bthe other(?: one)?'s\b", "each other's"),  # "into the other's bowl": a swap
+    (r"\bi'm\b", "i am"), (r"\b(\w+)'re\b", r"\1 are"), (r"\b(\w+)'ve\b", r"\1 have"),
     (r"\b(\w+)'ll\b", r"\1 will"), (r"\b(i|you|we|they|he|she|it)'d\b", r"\1 would"),
     (r"\bwarm[- ]?(?:colou?red|toned)\b", "red orange yellow"),
     (r"\bcool[- ]?(?:colou?red|toned)\b", "blue green purple"),
@@ -131,7 +135,7 @@ def _tokens(text: str) -> list[Tok]:
     for pat, rep in _REWRITES:
         low = re.sub(pat, rep, low)
     out = []
-    for m in re.finditer(r"[a-z0-9_]+(?:'s)?|[,;:.!?]", low):
+    for m in re.finditer(r"\w+(?:'s)?|[,;:.!?]", low):  # \w: any letter (würfel, théière)
         t = m.group(0)
         if t.endswith("'s"):
             t = t[:-2]
@@ -195,7 +199,14 @@ class Lexicon:
         self._other_vocab = tuple(sorted((syn | closed | TYPO_TARGETS) - scene_words))
 
     def knows(self, word: str) -> bool:
-        return word in self.known or _sing(word) in self.known or not word.isalpha()
+        if word in self.known or _sing(word) in self.known or not word.isalpha():
+            return True
+        for end in ("ed", "d", "ing"):  # "moved", "placing": a word it knows, inflected (no typo)
+            stem = word[:-len(end)] if word.endswith(end) and len(word) > len(end) + 2 else ""
+            if stem and (stem in self.known or stem + "e" in self.known
+                         or (len(stem) > 2 and stem[-1] == stem[-2] and stem[:-1] in self.known)):
+                return True
+        return False
 
     def correct(self, word: str) -> str | None:
         """The lexicon's word that `word` is a typo of, or None (known, or no clear match)."""

@@ -41,7 +41,8 @@ the reading lists them as `rewrites`).
 from __future__ import annotations
 
 from osdag.llm.lexicon import COLOURS, DETERMINERS, Lexicon, _sing
-from osdag.llm.phrases import _phrases, _same_as_before
+from osdag.llm.statewords import _by_state, _states  # noqa: F401
+from osdag.llm.phrases import ORDINALS, _ordinals, _phrases, _same_as_before  # noqa: F401
 from osdag.llm.revise import (
     ENDS, FILLERS, PREPS, PUNCT, VERBS, _clause_start, _corrections, _span_end,
 )
@@ -55,6 +56,7 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _phrases(w, notes)
     w = _corrections(w, lex, notes)
     w = _relative(w, lex, notes)
+    w = _by_state(w, lex, notes)
     w = _their_holder(w, lex, notes)
     w = _same_colour_as(w, lex, notes)
     w = _former_latter(w, lex, notes)
@@ -69,33 +71,6 @@ def restructure(words: list[str], lex: Lexicon) -> tuple[list[str], list[str]]:
     w = _holder_subject(w, lex, notes)
     w = _order_words(w, notes)
     return w, notes
-
-
-_PUSHED = {"open": "open", "closed": "close", "shut": "close"}
-
-
-def _states(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
-    """'pull the drawer open' / 'push it closed' → 'open the drawer' / 'close it'; 'make
-    sure the drawer is (ends up) closed' → 'the drawer stays closed' (a final state)."""
-    out = list(w)
-    i = 0
-    while i < len(out) - 2:
-        if out[i] in ("pull", "push", "slide", "swing", "pop"):
-            j = next((j for j in range(i + 2, min(i + 5, len(out))) if out[j] in _PUSHED and out[j - 1] not in DETERMINERS
-                      and not any(x in PUNCT for x in out[i + 1:j])), None)
-            if j is not None:
-                notes.append(f"'{' '.join(out[i:j + 1])}' read as '{_PUSHED[out[j]]} {' '.join(out[i + 1:j])}'")
-                out[i:j + 1] = [_PUSHED[out[j]]] + out[i + 1:j]
-        i += 1
-    opening = {w for o in lex.openable for w in lex.id_words[o]} | {lex.kind[o] for o in lex.openable}
-    for i in range(1, len(out) - 1):
-        k = i + (2 if out[i:i + 2] in (["ends", "up"], ["end", "up"]) else 1)
-        if out[i] in ("is", "are", "ends", "end") and k < len(out) and out[k] in ("closed", "open", "shut") \
-                and out[i - 1] in opening | {"it"} and not any(
-                    c in ("once", "when", "after", "if", "unless", "until", "while") for c in out[max(0, i - 6):i]):
-            notes.append(f"'{' '.join(out[i:k + 1])}' read as 'stays {out[k]}'")
-            return out[:i] + ["stays", out[k]] + out[k + 1:]
-    return out
 
 
 def _former_latter(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
@@ -116,9 +91,12 @@ def _former_latter(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
                     things.append((a, j + 1))
         if len(things) < 2:
             continue
-        a, b = things[-2] if out[i] == "former" else things[-1]
-        notes.append(f"'the {out[i]}' read as '{' '.join(out[a:b])}'")
-        return out[:i - 1] + out[a:b] + out[i + 1:]
+        pair = {"former": out[things[-2][0]:things[-2][1]], "latter": out[things[-1][0]:things[-1][1]]}
+        for k in range(len(out) - 1, i - 1, -1):  # both, named by the things before the first of them
+            if out[k] in pair and out[k - 1] == "the":
+                notes.append(f"'the {out[k]}' read as '{' '.join(pair[out[k]])}'")
+                out = out[:k - 1] + pair[out[k]] + out[k + 1:]
+        return out
     return out
 
 
@@ -126,9 +104,14 @@ def _same_colour_as(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     """'all objects with the same colour as the red bowl into it' → 'all red objects into
     the red bowl': the colour of the thing named (said, or the one thing of that kind)."""
     for k in range(2, len(w) - 3):
-        if w[k:k + 3] != ["same", "colour", "as"] or w[k - 1] != "the" or w[k - 2] not in ("with", "of", "in", "having"):
+        if w[k:k + 3] != ["same", "colour", "as"] or w[k - 1] != "the":
             continue
-        head = k - 3
+        if w[k - 2] in ("with", "of", "in", "having"):
+            head = k - 3
+        elif k >= 4 and w[k - 3] in ("that", "which") and w[k - 2] in ("has", "have", "is", "are"):
+            head = k - 4  # "the bowl that has the same colour as the green cube"
+        else:
+            continue
         e = k + 3
         while e < len(w) and w[e] not in PUNCT and w[e] not in PREPS and w[e] not in VERBS and w[e] != "and":
             e += 1
@@ -208,6 +191,10 @@ def _their_holder(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     return out
 
 
+#: words that end a place phrase: "… goes in after the apple" names no place after "in"
+_AFTER_PLACE = frozenset("and then but after before once until first last next".split())
+
+
 def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     """'put the apple in too': the last place named."""
     out: list[str] = []
@@ -246,10 +233,10 @@ def _ellipsis(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             continue
         if x in PREPS:
             j = i + 1
-            while j < len(w) and w[j] not in PUNCT and w[j] not in PREPS and w[j] not in ("and", "then", "but") \
+            while j < len(w) and w[j] not in PUNCT and w[j] not in PREPS and w[j] not in _AFTER_PLACE \
                     and w[j] not in FILLERS:
                 j += 1
-            if j == i + 1 and last_place and (j == len(w) or w[j] in PUNCT or w[j] in FILLERS or w[j] in ("and", "then")):
+            if j == i + 1 and last_place and (j == len(w) or w[j] in PUNCT or w[j] in FILLERS or w[j] in _AFTER_PLACE):
                 notes.append(f"'{x}' with nothing after it: '{' '.join(last_place)}'")
                 out += last_place
                 i += 1
@@ -276,7 +263,8 @@ def _colon_pairs(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
         while e < len(out) and out[e] not in PUNCT:
             e += 1
         left, right = out[s0:k], out[k + 1:e]
-        if not left or not right or len(left) > 4 or len(right) > 4 or any(x in VERBS for x in left + right):
+        if not left or not right or len(left) > 4 or len(right) > 4 or any(x in VERBS for x in left + right) \
+                or right[0] in ("all", "both", "everything", "each"):  # "…, then the banana: all into the box"
             continue
         lk, rk = lex.by_kind((_sing(left[-1]),)), lex.by_kind((_sing(right[-1]),))
         if lk and rk and not all(o in lex.holders for o in lk[0]) and all(o in lex.holders for o in rk[0]):
@@ -313,7 +301,7 @@ def _noun_verbs(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
     while i < len(out) - 1:
         x = out[i]
         starts = _clause_start(out, i) or out[i - 1] in ("then", "and")
-        if starts and out[i + 1] in DETERMINERS and x not in VERBS:
+        if starts and (out[i + 1] in DETERMINERS or out[i + 1] in ("everything", "it", "them")) and x not in VERBS:
             found = lex.by_kind((x,))
             if found and len(found[0]) == 1 and found[0][0] in lex.holders:
                 end = _span_end(out, i + 1)
@@ -399,27 +387,6 @@ def _fronted_condition(w: list[str], i: int) -> list[str] | None:
 
 _ENDS_WITH = {"starting": "first", "beginning": "first", "start": "first", "begin": "first",
               "finishing": "last", "ending": "last", "finish": "last", "end": "last"}
-
-
-ORDINALS = ("second", "third", "fourth", "fifth", "sixth")
-
-
-def _ordinals(w: list[str], notes: list[str]) -> list[str]:
-    """'the banana first, the cup second, the apple third': each ranked clause a step."""
-    out = list(w)
-    k = 0
-    while k < len(out):
-        if out[k] in ORDINALS and (k + 1 == len(out) or out[k + 1] in PUNCT) and k > 0:
-            s0 = k
-            while s0 > 0 and out[s0 - 1] not in PUNCT:
-                s0 -= 1
-            if s0 > 0:
-                notes.append(f"'{' '.join(out[s0:k + 1])}' read as 'then {' '.join(out[s0:k])}'")
-                out = out[:s0] + ["then"] + out[s0:k] + out[k + 1:]
-                k += 1
-                continue
-        k += 1
-    return out
 
 
 def _holder_subject(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:

@@ -111,8 +111,27 @@ def _read_plan(instruction, scene, backend, reading: Reading, chooser, attempts,
         res.reading = resolved
         if mr.is_empty and not mr.states:  # an empty plan is never written
             raise NeedsAnswer([_nothing_to_do(instruction, scene)])
-        plan, sched = _finish(res, mr, scene, resolved, checks, name, json.dumps(mr.to_data()),
-                              secs, n, on_attempt)
+        from osdag.llm.crew import stuck, without
+
+        # the robots the words leave out get no task: planned on the scene without them
+        gone = resolved.excluded
+        both = sorted({r for m in mr.moves for r in (m.via or ()) if r in gone})
+        if both:  # "arm_b is broken … arm_b puts the cup": which?
+            from osdag.llm.questions import Question as UserQuestion
+
+            raise NeedsAnswer([UserQuestion(" and ".join(both), "ambiguous", both,
+                                            f"{' and '.join(both)} is left out and also named to do the work: which?")])
+        from osdag.llm.skipped import _verbatim
+
+        q = stuck(scene, gone, [m.object for m in mr.moves], _verbatim(instruction, resolved.excluded_words)) \
+            if gone else None
+        if q is not None:
+            said = next((v for k, v in (answers or {}).items() if k in (q.text, q.phrase)), None)
+            if said is None:
+                raise NeedsAnswer([q])
+            gone = tuple(r for r in gone if r not in (said if not isinstance(said, str) else (said,)))
+        plan, sched = _finish(res, mr, without(scene, gone), resolved, checks, name,
+                              json.dumps(mr.to_data()), secs, n, on_attempt)
         if plan is not None:
             res.makespan = sched.makespan
             res.asked = list(ask.log) if ask is not None else []
@@ -121,6 +140,8 @@ def _read_plan(instruction, scene, backend, reading: Reading, chooser, attempts,
                 extra["answers"] = given
             if reading.matched:
                 extra["matched"] = [{"word": w, "as": m} for w, m in reading.matched]
+            if gone:  # the robots the words left out (`osdag.llm.crew`)
+                extra["left_out"] = list(gone)
             prov = _provenance(backend if res.asked else None, "goals", "read", n,
                                res.reasoning_seconds, res.repairs, **extra)
             res.plan = Plan(name, scene, plan.tasks, provenance=prov)
@@ -146,13 +167,15 @@ def _ask_user_first(reading: Reading, answers, backend=None, scene: Scene | None
     from osdag.llm.ask import ModelChooser
     from osdag.llm.backends import LLMError
 
-    open_qs = [q.for_user() for q in reading.questions if q.user is not None and _user_answer(answers, q) is None]
+    # words only the reader could not read (`osdag.llm.residue`) are the model's to read here
+    asks = [q for q in reading.questions if not q.key.startswith("if:res")]
+    open_qs = [q.for_user() for q in asks if q.user is not None and _user_answer(answers, q) is None]
     if open_qs:
         raise NeedsAnswer(open_qs)
-    got = {q.key: _user_answer(answers, q) for q in reading.questions}
+    got = {q.key: _user_answer(answers, q) for q in asks}
     if ask_model and backend is not None and any(v is None for v in got.values()):
         ask = ModelChooser(backend)
-        for q in reading.questions:
+        for q in asks:
             if got[q.key] is not None or q.user is not None or q.kind != "members":
                 continue
             try:
@@ -162,6 +185,6 @@ def _ask_user_first(reading: Reading, answers, backend=None, scene: Scene | None
             if not ans:
                 raise NeedsAnswer([q.for_user("missing" if ans == () else None)])
             got[q.key] = ans
-    if reading.questions and all(v is not None for v in got.values()):  # every one answered: settled
+    if asks and all(v is not None for v in got.values()):  # every one answered: settled
         return reading.resolve({k: tuple(o for o in v) for k, v in got.items()})
     return reading

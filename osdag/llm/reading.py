@@ -69,6 +69,7 @@ class Ref:
     hand_then: str | None = None  # who puts it away, said after ("…, and arm_b puts it in the box")
     vague: tuple[str, ...] = ()  # sizes or sides the scene does not record ("the big cube")
     also_place: int | None = None  # a place coordinated with another ("in the red bowl or the blue bowl")
+    used: tuple[int, ...] = ()  # words a pass took for this phrase (`osdag.llm.residue`): a robot's reach, a relation
     _colours: list = field(default_factory=list)  # the colour words said before the head ("the red things")
 
     @property
@@ -123,6 +124,9 @@ class Reading:
     agents: dict[str, str] = field(default_factory=dict)
     #: the handoffs the instruction asks for: object → (giver, receiver) (`osdag.llm.handover`)
     chains: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    #: the robots (and people) the instruction leaves out: no task goes to them (`osdag.llm.crew`)
+    excluded: tuple[str, ...] = ()
+    excluded_words: str = ""  # the words that say so ("using arm_b only")
     names_everything: bool = False
     #: words read as a near word of the lexicon (a typo): (as written, as read)
     matched: list[tuple[str, str]] = field(default_factory=list)
@@ -146,7 +150,8 @@ class Reading:
                       [Ref(**{k: getattr(r, k) for k in r.__dataclass_fields__}) for r in self.refs],
                       [], _ref_pairs=list(self._ref_pairs), _place_of=dict(self._place_of),
                       _implicit_place=self._implicit_place, names_everything=self.names_everything,
-                      matched=list(self.matched), rewrites=list(self.rewrites))
+                      matched=list(self.matched), rewrites=list(self.rewrites), excluded=self.excluded,
+                      excluded_words=self.excluded_words)
         extra_places: dict[str, str] = {}
         for q in self.questions:
             got = tuple(answers.get(q.key, ()))
@@ -317,6 +322,16 @@ def _settle(rd: Reading, extra_places: dict[str, str]) -> None:
                 match = [h for h in pool if h != o and lex.colour[h] and lex.colour[h] == lex.colour[o]]
                 if len(match) == 1:
                     places.setdefault(o, match[0])
+            elif pref is not None and pref.relation == "near":  # the holder of that kind nearest to it
+                from osdag.model import distance
+                from osdag.llm.refer import CLEAR
+
+                at = rd.scene.object(o).position
+                ranked = sorted((h for h in (pref.objects or pref.candidates) if h != o),
+                                key=lambda h: distance(rd.scene.object(h).position, at))
+                d = [distance(rd.scene.object(h).position, at) for h in ranked[:2]]
+                if ranked and (len(d) < 2 or d[0] < CLEAR * d[1]):
+                    places.setdefault(o, ranked[0])
             elif pref is not None and len(pref.objects) == 1 and pref.objects[0] != o:
                 places.setdefault(o, pref.objects[0])
     for o, p in extra_places.items():

@@ -14,7 +14,7 @@ Also the token classes the clause passes (`osdag.llm.parse`) share.
 
 from __future__ import annotations
 
-from osdag.llm.lexicon import DETERMINERS, SPATIAL, VERBS_MOVE, Lexicon, _sing
+from osdag.llm.lexicon import COLOURS, DETERMINERS, SPATIAL, VERBS_MOVE, Lexicon, _sing
 
 PUNCT = frozenset(",;:.!?")
 ENDS = frozenset(".;!?")
@@ -23,20 +23,29 @@ MARKERS = (("on", "second", "thought"), ("second", "thought"), ("change", "of", 
            ("i", "changed", "my", "mind"), ("no", "wait"), ("wait", "no"), ("oh", "no"), ("no", "sorry"),
            ("sorry",), ("i", "mean"), ("er",), ("erm",), ("um",), ("uh",), ("oh",),
            ("actually", "no"), ("actually",), ("or", "rather"), ("or", "no"), ("or", "actually"), ("rather",), ("make", "that"),
-           ("oops",), ("no",), ("wait",), ("correction",))
+           ("oops",), ("whoops",), ("pardon",), ("apologies",), ("my", "apologies"), ("excuse", "me"),
+           ("that", "is"), ("i", "e"), ("oh", "wait"), ("no",), ("wait",), ("correction",))
 VERBS = VERBS_MOVE | {"close", "shut", "open", "leave", "keep", "stash", "stow", "drop", "toss", "throw",
                       "chuck", "pop", "stick", "transfer", "relocate", "return", "swap"}
 PREPS = frozenset(SPATIAL - {"to"}) | {"inside"}
 FILLERS = frozenset("instead too also as well please".split())
 #: markers that take back what came before wherever they stand
-ANYWHERE = (("scratch", "that"), ("forget", "that"), ("never", "mind"), ("no", "wait"), ("cancel", "that"),
-            ("strike", "that"), ("ignore", "that"), ("disregard", "that"), ("correction",), ("wait",),
-            ("i", "meant"), ("i", "mean"), ("change", "that", "to"), ("change", "it", "to"), ("make", "that"),
-            ("make", "it"), ("forget", "it"), ("undo", "that"), ("cancel", "it"))
+#: a verb of taking back and what it takes back ("scratch that", "forget what I said",
+#: "ignore that last part"): every pair is a marker
+RETRACT_VERBS = ("scratch", "forget", "cancel", "strike", "ignore", "disregard", "undo", "erase")
+RETRACT_WHAT = (("that",), ("it",), ("this",), ("what", "i", "said"), ("what", "i", "just", "said"),
+                ("all", "that"), ("everything", "i", "said"), ("that", "last", "part"), ("the", "last", "part"),
+                ("that", "last", "bit"), ("my", "last", "instruction"), ("the", "above"), ("all", "of", "that"))
+ANYWHERE = tuple(sorted({(v,) + o for v in RETRACT_VERBS for o in RETRACT_WHAT} | {
+    ("never", "mind"), ("no", "wait"), ("correction",), ("wait",), ("i", "meant"), ("i", "mean"),
+    ("change", "that", "to"), ("change", "it", "to"), ("make", "that"), ("make", "it"), ("on", "second", "thought"),
+    ("on", "second", "thoughts"), ("second", "thought"), ("change", "of", "plan"), ("hold", "on"), ("my", "mistake"), ("my", "bad"),
+    ("on", "reflection")}, key=lambda m: -len(m)))
 #: markers that follow another with no comma: "wait, actually the blue bowl"
 CHAINED = (("actually",), ("rather",), ("sorry",), ("no",), ("i", "mean"))
 #: words after a marker that only introduce the correction ("sorry, I meant the blue bowl")
-LEAD_INS = (("i", "meant"), ("i", "mean"), ("make", "it"), ("make", "that"), ("it", "should", "be"),
+LEAD_INS = (("i", "want", "it"), ("i", "want", "them"), ("i", "would", "like", "it"), ("i", "d", "like", "it"),
+            ("i", "meant"), ("i", "mean"), ("make", "it"), ("make", "that"), ("it", "should", "be"),
             ("it", "is"), ("use",), ("just",), ("simply",))
 
 
@@ -46,6 +55,8 @@ def _clause_start(w: list[str], i: int) -> bool:
 
 def _marker_at(w: list[str], i: int) -> int:
     """The length of the correction marker at `i` (0: none)."""
+    if w[i:i + 2] == ["i", "got"] and i and "wrong" in w[i + 2:i + 6]:
+        return w.index("wrong", i) - i + 1  # "Ah, I got the colour wrong: the yellow bowl"
     for m in ANYWHERE:
         if tuple(w[i:i + len(m)]) == m and i > 0 and (i + len(m) == len(w) or w[i + len(m)] in PUNCT | VERBS | PREPS
                                                       | {"the", "a", "an"}):
@@ -97,12 +108,79 @@ def _head(words: list[str]) -> str:
     return _sing(next((x for x in reversed(words) if x.isalpha() and x not in ("one", "ones")), ""))
 
 
+def _contrast(w: list[str], new: list[str], end: int) -> tuple[list[str], int] | None:
+    """'not X, (but) Y' after a marker, Y a noun phrase: Y (its "one" as X's head) and
+    where it ends; None when the words are no such contrast."""
+    if new[0] != "not" or len(new) < 2 or end >= len(w) or w[end] != ",":
+        return None
+    k = end + 1 + (w[end + 1:end + 2] == ["but"])
+    stop = _span_end(w, k)
+    alt = w[k:stop]
+    if not alt or alt[0] not in DETERMINERS | COLOURS or any(x in VERBS for x in alt):
+        return None
+    if alt[-1] in ("one", "ones") and _head(new[1:]):
+        alt = alt[:-1] + [_head(new[1:])]
+    return alt, stop
+
+
+_PART = ("part", "bit", "half", "one")
+
+
+def _conjuncts(w: list[str], a: int, b: int) -> list[int]:
+    """Where the commands of w[a:b] start: after ", then", "then", ";", or "and" before a verb
+    or a thing ("put the banana on the plate and the cup in the box")."""
+    starts = [a]
+    for k in range(a + 1, b):
+        if w[k] == "then" or (w[k] in (";", ",") and w[k + 1:k + 2] and w[k + 1] in VERBS) or (
+                w[k] == "and" and w[k + 1:k + 2] and (w[k + 1] in VERBS or w[k + 1] in ("the", "a", "an"))
+                and any(x in PREPS for x in w[starts[-1]:k])):
+            starts.append(k)
+    return starts
+
+
+def _parts(w: list[str], notes: list[str]) -> list[str]:
+    """'Scratch the second part.' / 'Actually, only do the first part.': the last command of
+    the sentence before taken back, or all but its first."""
+    for i in range(1, len(w) - 3):
+        last = w[i:i + 4] in ([v, "the", n, p] for v in RETRACT_VERBS for n in ("second", "last") for p in _PART)
+        first = w[i:i + 5] in (["only", "do", "the", "first", p] for p in _PART) or \
+            w[i:i + 5] in (["just", "do", "the", "first", p] for p in _PART)
+        if not (last or first) or w[i - 1] not in PUNCT | {"actually", "no"}:
+            continue
+        s1 = i
+        while s1 > 0 and w[s1 - 1] not in ENDS:
+            s1 -= 1
+        e0 = s1 - 1
+        while e0 > 0 and w[e0 - 1] in PUNCT:
+            e0 -= 1
+        s0 = e0
+        while s0 > 0 and w[s0 - 1] not in ENDS:
+            s0 -= 1
+        starts = _conjuncts(w, s0, e0)
+        if len(starts) < 2:
+            continue
+        keep = w[s0:starts[-1]] if last else w[s0:starts[1]]
+        end = next((k for k in range(i, len(w)) if w[k] in ENDS), len(w))
+        notes.append(f"'{' '.join(w[s1:end])}' keeps '{' '.join(keep)}'")
+        return w[:s0] + keep + w[e0:s1] + w[end + 1:]
+    return w
+
+
 def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
+    w = _parts(w, notes)
     i = 0
     while i < len(w):
         m = _marker_at(w, i)
         if not m and w[i] in VERBS and i > 0 and w[i - 1] in ENDS and "instead" in w[i:_span_end(w, i)]:
             m = 0  # "… . Put the banana in the box instead.": a command that replaces the last
+        elif not m and w[i] == "not" and i > 0 and w[i - 1] == "," and w[i + 1:i + 2] and w[i + 1] in PREPS \
+                and any(x in PREPS for x in w[max(0, i - 8):i - 1]) and _span_end(w, i) == len(w) - (w[-1] in PUNCT):
+            notes.append(f"'{' '.join(w[i:_span_end(w, i)])}' says where not: dropped")
+            w = w[:i - 1] + w[_span_end(w, i):]
+            continue
+        elif not m and w[i] == "not" and i > 0 and w[i - 1] == "," and _contrast(w, w[i:_span_end(w, i)],
+                                                                               _span_end(w, i)) is not None:
+            m = 0  # "Put the spoon in the box, not the box, the basket.": no marker, the same correction
         elif not m:
             i += 1
             continue
@@ -125,6 +203,9 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
         if not new:
             i += 1
             continue
+        alt = _contrast(w, new, end)
+        if alt is not None:  # "No, not the red bowl, the blue one": the second replaces the first
+            new, end = alt
         # what came before the marker: the clause or sentence it corrects
         j = i
         while j > 0 and w[j - 1] in PUNCT:
@@ -154,10 +235,21 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             if new[0] in ("leave", "keep", "not") or new[:2] == ["do", "not"]:
                 # "Actually, leave the banana." / "Oh, not the cup.": take that thing back out
                 thing = _np_after(new)
+                if thing in (["it"], ["that"], ["them"], ["this"]) and old and old[0] in VERBS:
+                    # "Never mind, leave it": the thing of the command taken back
+                    thing = old[1:next((q for q in range(1, len(old)) if old[q] in PREPS or old[q] in PUNCT), len(old))]
                 old2 = _without(old, thing)
                 notes.append(f"'{' '.join(w[i:end])}' takes '{' '.join(thing)}' out of '{' '.join(old)}'")
                 w = w[:s0] + old2 + w[j:i] + (new if new[0] != "not" else ["leave"] + new[1:]) + w[end:]
                 i = s0 + len(old2) + (i - j) + len(new) + 1
+                continue
+            st = next((q for q in range(len(old)) if old[q] in ("leave", "keep") and "and" in old[:q]), None)
+            if new[0] in ("close", "shut", "open") and st is not None:
+                # "… and leave it open. Actually, close it": only how it is left is taken back
+                kept = old[:max(q for q in range(st) if old[q] == "and")]
+                notes.append(f"'{' '.join(w[i:end])}' replaces '{' '.join(old[len(kept):])}'")
+                w = w[:s0] + kept + w[j:i] + new + w[end:]
+                i = s0 + len(kept) + (i - j) + len(new)
                 continue
             # a whole command again: it replaces the last one
             new = _fill_place(new, old, lex)
@@ -168,9 +260,10 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
             continue
         # the last place phrase (a preposition and what follows it) and the thing before it
         pp = j - 1
-        while pp >= 0 and w[pp] not in PREPS and w[pp] not in ENDS:
+        while pp >= 0 and w[pp] not in PREPS and w[pp] not in ENDS and not (
+                w[pp] == "to" and w[pp + 1:pp + 2] and w[pp + 1] in DETERMINERS):  # "… to the red bowl"
             pp -= 1
-        has_place = pp >= 0 and w[pp] in PREPS
+        has_place = pp >= 0 and (w[pp] in PREPS or w[pp] == "to")
         head = _head(new)
         headless = new[-1] in ("one", "ones") or not lex.by_kind((head,))
         if new[0] in PREPS:
@@ -226,10 +319,11 @@ def _fill_place(new: list[str], old: list[str], lex: Lexicon) -> list[str]:
 
 def _fill_pronoun(new: list[str], old: list[str]) -> list[str]:
     """'Never mind, put it in the green bowl': "it" is the thing of the command replaced."""
-    if not any(x in ("it", "them") for x in new) or not old or old[0] not in VERBS:
+    if not any(x in ("it", "them") for x in new) or not old:
         return new
+    v = 1 if old[0] in VERBS else 0  # "Blue block on the red tray.": a command with no verb
     p = next((k for k in range(1, len(old)) if old[k] in PREPS), len(old))
-    thing = [x for x in old[1:p] if x not in PUNCT]
+    thing = [x for x in old[v:p] if x not in PUNCT]
     if not thing:
         return new
     k = next((k for k, x in enumerate(new) if x in ("it", "them") and k and new[k - 1] in VERBS), None)

@@ -118,7 +118,7 @@ ORDER_CUES = frozenset("after before first last once until follows follow follow
 def _order_unread(rd: Reading, words) -> None:
     """'The banana goes in the box; the apple follows it.': order words, two things to
     move, and no order read — asked, never dropped."""
-    said = [w for w in words if w in ORDER_CUES]
+    said = [w for k, w in enumerate(words) if w in ORDER_CUES and not (w == "next" and words[k + 1:k + 2] == ["to"])]
     themes = [r for r in rd.refs if r.role == "theme"]
     if not said or rd._ref_pairs or len(themes) < 2 or any(r.role == "state" for r in rd.refs) \
             or any(q.key.startswith("if:") for q in rd.questions) \
@@ -150,6 +150,8 @@ def _placeless(rd: Reading) -> None:
         return
 
 
+#: who does the work ("robots only", "no humans", "without the worker")
+_AGENT_WORDS = frozenset("robot robots person people human humans worker workers operator".split())
 NUMBER_WORDS = frozenset("one two three four five six seven eight nine ten 1 2 3 4 5 6 7 8 9 10".split())
 #: verbs that act on things: one with no phrase of the reader after it skipped its words
 ACTING = frozenset("put place move drop sort pack swap trade switch exchange stack arrange rearrange "
@@ -159,7 +161,7 @@ ACTING = frozenset("put place move drop sort pack swap trade switch exchange sta
 def _to_a_person(words, k: int) -> bool:
     """'Bring me the apple', 'give the worker the cube': a person as the place."""
     return words[k] in ("bring", "give", "hand", "pass", "fetch") and k + 1 < len(words) and (
-        words[k + 1] in ("me", "us", "him", "her", "them") or (
+        words[k + 1] in ("me", "us", "him", "her") or (
             words[k + 1] == "the" and words[k + 2:k + 3] and words[k + 2] in ("person", "worker", "human", "operator")))
 
 
@@ -182,7 +184,7 @@ def _clause(words, k: int) -> list[str]:
 def _nothing_to_act_on(words, k: int, rd: Reading) -> bool:
     """'… and swap the other two': a verb that acts on things, and no phrase the reader
     read after it in its command."""
-    if words[k] not in ACTING or (k and words[k - 1] in ("to", "a", "the")):
+    if words[k] not in ACTING or (k and words[k - 1] in ("to", "a", "the", "should", "may", "can", "must")):
         return False
     end = k + 1
     while end < len(words) and words[end] not in (",", ";", ".", "!", "?", "then", "and"):
@@ -210,6 +212,9 @@ def _unplannable(rd: Reading, words, lex=None) -> None:
                 and words[k - 2] in SPATIAL and not (k > 2 and words[k - 3] in ("clear", "tidy")) \
                 and sum(x in SPATIAL for x in _clause(words, k)) == 1:  # "everything on the table in …": where they are
             what, k = f"putting things on the {w} (no holder here)", k - 1
+        elif (w in _AGENT_WORDS or (lex is not None and w in lex.robots)) and not rd.excluded and (
+                words[k + 1:k + 2] == ["only"] or (k and words[k - 1] in ("only", "just", "no", "without", "except", "but"))):
+            what, k = "leaving robots or people out (say who may carry what)", k - (k > 0 and words[k - 1].isalpha())
         elif w in ("twice", "thrice") or (w == "times" and k and words[k - 1] in NUMBER_WORDS):
             what = "doing a thing more than once"
         elif w in ("already", "currently") or (w == "still" and words[k + 1:k + 2] and words[k + 1] in ("in", "on", "there")):
