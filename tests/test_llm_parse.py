@@ -345,3 +345,26 @@ def test_a_landmark_it_with_two_things_before_it_is_asked():
         make_plan("Put the red cube in the blue bowl, and the cube next to it in the red bowl.", sc, None,
                   method="read", chooser="none")
     assert any("next to it" in q.phrase for q in e.value.questions)
+
+
+@pytest.mark.parametrize("instruction, scene, expected", [
+    # 'but' after a universal quantifier in its clause takes things out (it was read as a
+    # grammar word: the pear, the red cube moved — wrong plans written with exit 0)
+    ("Put all the fruit but the pear in the box.", "kitchen", "apple into box; banana into box; pear untouched"),
+    ("Put every cube but the blue one in the red bowl.", "task1",
+     "red_cube into red_bowl; green_cube into red_bowl; yellow_cube into red_bowl; blue_cube untouched"),
+    ("Put each cube but the yellow one in the bowl of its colour", "task1",
+     "red_cube into red_bowl; blue_cube into blue_bowl; green_cube into green_bowl; yellow_cube untouched"),
+])
+def test_but_after_all_every_each_is_an_exception(instruction, scene, expected):
+    assert meaning(instruction, scene) == expected
+
+
+def test_but_after_a_comma_is_a_clause_of_its_own_not_an_exception():
+    """'Put all the cubes in the yellow bowl, but the red one goes in the red bowl': the red
+    cube is not left out; the two places said for it are asked about, never guessed."""
+    sc = load_scene(scene_path("task1"))
+    with pytest.raises(NeedsAnswer) as e:
+        make_plan("Put all the cubes in the yellow bowl, but the red one goes in the red bowl.", sc, None,
+                  method="read", chooser="none")
+    assert any("red_cube" in q.text for q in e.value.questions)

@@ -107,6 +107,10 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
                     i == 0 or w[i - 1] in PUNCT | {"actually", "oh", "and", "just", "but"}):
                 notes.append(f"'{w[i]}' read as 'leave'")  # "…. Actually, forget the cup.": taken out
                 out.append("leave")
+            elif w[i] == "but" and w[i + 1:i + 2] and (w[i + 1] in DETERMINERS | COLOURS) \
+                    and _universal_in_clause(out):
+                notes.append("'but' read as 'except'")  # "all the fruit but the pear", "every cube but the blue one"
+                out.append("except")
             elif w[i] == "besides" and any(x in ("everything", "all", "every", "each", "anything") for x in out[-8:]):
                 notes.append("'besides' read as 'except'")  # "everything … besides the cup"
                 out.append("except")
@@ -123,6 +127,18 @@ def _phrases(w: list[str], notes: list[str]) -> list[str]:
                  _topic, _dont_but, _inverted, _must_not_move, _respectively, _nearest_holder, _there_is):
         out = step(out, notes)  # the constructions a table cannot say, in this order
     return out
+
+
+def _universal_in_clause(out: list[str]) -> bool:
+    """Whether the clause so far (since the last punctuation) has a universal quantifier:
+    then 'but the X' takes X out of it ("put every cube but the blue one …"), where after a
+    comma 'but' starts a clause of its own ("…, but the red one goes in the box")."""
+    for x in reversed(out):
+        if x in PUNCT:
+            return False
+        if x in ("all", "every", "each", "everything", "anything", "any"):
+            return True
+    return False
 
 
 _BETTER = (("would", "be", "better"), ("would", "be", "best"), ("is", "better"), ("works", "better"),
