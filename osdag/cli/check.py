@@ -130,7 +130,10 @@ def _past_yaml11(path: Path, kind: str) -> tuple[Any, str, list[Problem]] | None
     from osdag.files.document import parse_yaml_quirks
     from osdag.files.paths import read_text
 
-    text = read_text(path, kind)
+    try:  # a missing file or a directory: read_document's problem stands (said by the caller)
+        text = read_text(path, kind)
+    except OsdagError:
+        return None
     try:
         data, quirks = parse_yaml_quirks(text, str(path))
     except OsdagError:

@@ -76,7 +76,10 @@ def validate(
         usage_error("--reach prints a table for people: leave out --format/--json")
     results = []
     for f in files:
-        kind, obj, problems = check_file(f, goal=not no_goal, allow_outside=allow_outside)
+        try:  # check_file raises for no bad input; were it to, this file's problem is one among the rest
+            kind, obj, problems = check_file(f, goal=not no_goal, allow_outside=allow_outside)
+        except OsdagError as e:
+            kind, obj, problems = "plan", None, list(e.problems)
         phys, how = _physical_checks(kind, obj, plan_ok=not problems) if obj is not None else ([], None)
         phys = [dataclasses.replace(p, message="for physics: " + p.message, code=p.code or "physics")
                 for p in phys]

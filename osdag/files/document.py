@@ -524,6 +524,8 @@ def read_document(path: Path | str, kind: str = "file") -> dict:
     path = Path(path)
     file = str(path)
     if path.suffix.lower() not in EXTENSIONS:
+        if path.is_dir():  # not "must be a .yaml file": say what it is and what to give
+            raise OsdagError(Problem(file, f"is a directory, not a {kind}", hint=f"give the files in it: {file}/*.yaml"))
         raise OsdagError(Problem(file, f"a {kind} must be a .yaml, .yml or .json file"))
     text = read_text(path, kind)
     if not text or text.isspace():  # (no copy of a 60 MB text)
