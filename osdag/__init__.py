@@ -16,7 +16,7 @@ SimPy, no Typer.
 
 import typing as _typing
 
-__version__ = "0.1.0"
+from osdag.shipped import VERSION as __version__
 
 #: public name → (module, attribute), imported on first use
 _LAZY = {

@@ -6,7 +6,8 @@ plan as a `Plan` or as the path of a plan file, and raises an `OsdagError` subcl
 (never a bare `KeyError`) when the input cannot be used:
 
 * `load_plan(path)` — read a plan and its scene and manifests (`FileError`);
-* `validate(plan)` — every problem, as a list of `Problem` (empty: valid);
+* `validate(plan)` — every problem of a plan (or scene) or its file, as a list of
+  `Problem` (empty: valid);
 * `simulate(plan, policy)` — the dry run on a discrete-event clock: a `Schedule`;
 * `execute(plan, policy)` — the same plan in SAPIEN physics: a `Schedule`;
 * `plan(instruction, scene)` — ask an LLM for a plan: a `Plan` (write it with
@@ -52,12 +53,26 @@ def _plan(p: Plan | str | Path) -> Plan:
     return p if isinstance(p, Plan) else load_plan(p)
 
 
-def validate(plan: Plan | str | Path) -> list[Problem]:
+def validate(plan: Plan | Scene | str | Path) -> list[Problem]:
     """Every problem that keeps `plan` from running, each naming the file, the line and
-    the task; an empty list means the plan is valid."""
+    the task; an empty list means the plan is valid.
+
+    A path is checked as `osdag validate` checks it (`osdag.cli.check`): a file that
+    cannot be read or does not follow its schema gives its problems too (all of them,
+    not the loader's first stage), and a scene file (robots and objects, no tasks) is
+    checked as a scene. Only the physics-only checks of `validate --for physics` (the
+    scene's geometry, reach by IK) are left out."""
+    if isinstance(plan, (str, Path)):
+        from osdag.cli.check import check_file
+
+        return check_file(plan)[2]
+    if isinstance(plan, Scene):
+        from osdag.core.validate import scene_problems
+
+        return list(scene_problems(plan))
     from osdag.core.validate import validate as _validate
 
-    return _validate(_plan(plan))
+    return _validate(plan)
 
 
 def _checked(plan: Plan | str | Path, check: bool) -> Plan:
@@ -78,13 +93,19 @@ def simulate(plan: Plan | str | Path, policy: Any = "online", *, check: bool = T
     says who did what when (`tasks`), the `makespan`, whether every task finished
     (`complete`) and the scene's goals that do not hold at the end (`unmet_goals`).
     Raises `ValidationError` (unless `check=False`), `SchedulingError` for an unknown
-    policy, `PlanError` for a plan that names what the scene lacks.
+    policy, `PlanError` for a plan that names what the scene lacks, and `OsdagError`
+    for a setting out of the range `osdag simulate` allows (`osdag.run.ranges`: noise
+    0 to 1000 %, a whole seed ≥ 0, a time limit of 0.01 s to a day).
     """
     import random
 
     from osdag.policies.registry import make_policy
+    from osdag.run import ranges
     from osdag.run.sim import noisy, simulate as _simulate
 
+    noise, seed = ranges.noise_pct(noise), ranges.seed(seed)  # the CLI's ranges, checked by the same code
+    if time_limit is not None:
+        time_limit = ranges.time_limit(time_limit)
     p = _checked(plan, check)
     pol = make_policy(policy, time_limit=time_limit)
     perturb = noisy(noise, random.Random(seed)) if noise else None
@@ -103,6 +124,10 @@ def execute(plan: Plan | str | Path, policy: Any = "online", *, check: bool = Tr
 
     from osdag.policies.registry import make_policy
 
+    if "seed" in options:
+        from osdag.run.ranges import seed
+
+        options["seed"] = seed(options["seed"])
     p = _checked(plan, check)
     pol = make_policy(policy)
     if importlib.util.find_spec("sapien") is None:

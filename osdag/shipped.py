@@ -18,7 +18,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["shipped", "EXAMPLE_PARTS", "example_files"]
+__all__ = ["shipped", "EXAMPLE_PARTS", "example_files", "VERSION"]
+
+#: the release (pyproject.toml's version; `osdag.__version__`): here, in the lowest layer,
+#: so the CLI names it without importing the package's API (tests/test_architecture.py)
+VERSION = "0.1.0"
 
 _PACKAGE = Path(__file__).resolve().parent
 #: What a user's folder gets from `osdag examples`: the shipped trees, the reference, and

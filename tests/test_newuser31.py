@@ -63,3 +63,65 @@ def test_validate_json_and_sarif_print_their_document_with_a_missing_file(far_pl
     sarif = json.loads(run("validate", far_plan, missing, "--format", "sarif").stdout)
     texts = [x["message"]["text"] for x in sarif["runs"][0]["results"]]
     assert any("arm_x" in t for t in texts) and len(texts) >= 2
+
+
+# -- A6: the Python API refuses the settings the CLI refuses, by the same check ------------
+
+
+@pytest.mark.parametrize("kw, says", [
+    (dict(noise=float("nan")), "noise must be a finite percentage from 0 to 1000, not nan"),
+    (dict(noise=-5), "noise must be a percentage from 0 to 1000, not -5"),
+    (dict(noise=1e9), "noise must be a percentage from 0 to 1000"),
+    (dict(noise=5, seed="x"), "seed must be a whole number from 0"),
+    (dict(noise=5, seed=-1), "seed must be a whole number from 0"),
+    (dict(policy="optimal", time_limit=-1), "time_limit must be a finite number of seconds from 0.01"),
+])
+def test_the_api_refuses_settings_out_of_range(kw, says):
+    import osdag
+
+    with pytest.raises(osdag.OsdagError) as e:
+        osdag.simulate(TASK1, **kw)
+    assert says in str(e.value)
+
+
+def test_the_api_still_runs_settings_in_range():
+    import osdag
+
+    base = osdag.simulate(TASK1).makespan
+    assert round(base, 2) == 11.23
+    noisy = osdag.simulate(TASK1, noise=10, seed=1).makespan
+    assert noisy != base and 0.5 * base < noisy < 2 * base  # σ 10 %: near the nominal, not 1/10 of it
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--noise", "nan", "--runs", "3"], "--noise must be a finite percentage from 0 to 1000"),
+    (["--noise", "5", "--runs", "3", "--seed", "-1"], "must be a whole number from 0"),
+    (["--policy", "optimal", "--time-limit", "-1"], "must be a finite number of seconds from 0.01"),
+])
+def test_the_cli_refuses_the_same_ranges_as_a_usage_error(args, says):
+    r = run("simulate", TASK1, *args)
+    assert r.exit_code == 2 and says in r.output
+
+
+# -- C3: osdag.validate returns the problems it documents, for a bad file and a scene -------
+
+
+def test_api_validate_returns_every_problem_of_a_schema_invalid_file(workspace):
+    import osdag
+
+    bad = workspace / "plans" / "bad.yaml"
+    text = (workspace / "plans" / "task1.yaml").read_text()
+    bad.write_text(text.replace("robot: arm_b", "robot: arm_x", 1).replace("osdag: 1\n", "osdag: 1\ncolour: red\n", 1)
+                   .replace("dependencies: []", "dependencies: [99]", 1))
+    problems = osdag.validate(bad)  # returned, not raised
+    words = " | ".join(p.message for p in problems)
+    assert "arm_x" in words and "99" in words and "colour" in words, words
+    assert all(p.file == str(bad) for p in problems)
+
+
+def test_api_validate_checks_a_scene_file_as_the_cli_does():
+    import osdag
+
+    assert osdag.validate(SCENE1) == []
+    assert osdag.validate(osdag.load_scene(SCENE1)) == []
+    assert osdag.validate(TASK1) == []

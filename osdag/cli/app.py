@@ -113,7 +113,7 @@ def _version(value: bool) -> None:
     if value:
         from importlib.metadata import PackageNotFoundError, version
 
-        from osdag import __version__
+        from osdag.shipped import VERSION as __version__
 
         try:
             v = version("osdag")

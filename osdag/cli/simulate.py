@@ -28,7 +28,7 @@ from osdag.cli.app import (
 )
 from osdag.cli.exits import fail
 from osdag.errors import OsdagError, Problem, printable
-from osdag.files.limits import MAX_NOISE_PCT, MAX_RUNS, MAX_TIME_LIMIT
+from osdag.files.limits import MAX_RUNS, MAX_TIME_LIMIT
 
 __all__ = ["simulate", "register", "critical_path_ids"]
 
@@ -38,6 +38,21 @@ def _durations_choice(value: Optional[str]) -> Optional[str]:
     from osdag.cli.durations import check_choice
 
     return check_choice(value)
+
+
+def in_range(check: str, flag: str):
+    """An option callback from a check of `osdag.run.ranges` (the one the Python API runs):
+    its refusal is a usage error (exit 2)."""
+    def callback(value):
+        if value is None:
+            return value
+        from osdag.run import ranges
+
+        try:
+            return getattr(ranges, check)(value, flag)
+        except OsdagError as e:
+            raise typer.BadParameter(e.problems[0].message.removeprefix(flag + " ")) from None
+    return callback
 
 
 def simulate(
@@ -68,7 +83,8 @@ def simulate(
         "as `osdag execute --faults P` injects in physics (a failed attempt takes 1.17× its duration, "
         "as measured there; retries: --max-retries, default 3).",
     ),
-    seed: Optional[int] = typer.Option(None, "--seed", help="Monte Carlo (with --runs): random seed [default 0]."),
+    seed: Optional[int] = typer.Option(None, "--seed", callback=in_range("seed", "--seed"),
+                                       help="Monte Carlo (with --runs): random seed [default 0]."),
     workers: Optional[int] = typer.Option(None, "--workers", "-w", min=1, max=4096,
                                           help="Monte Carlo (with --runs): share the runs among this many local "
                                           "processes (the sweep engine's pool); the same draws, so the same "
@@ -76,9 +92,9 @@ def simulate(
     histogram: Optional[Path] = typer.Option(None, "--histogram", callback=picture_path,
                                              help="Monte Carlo (with --runs): draw the makespan histogram "
                                              "to this .png, .svg or .pdf."),
-    time_limit: Optional[float] = finite_option(
-        None, "--time-limit", 0.01, MAX_TIME_LIMIT,
-        f"With --policy optimal: seconds CP-SAT may search [default 10; at most {MAX_TIME_LIMIT:g}]."
+    time_limit: Optional[float] = typer.Option(
+        None, "--time-limit", callback=in_range("time_limit", "--time-limit"),
+        help=f"With --policy optimal: seconds CP-SAT may search [default 10; at most {MAX_TIME_LIMIT:g}]."
     ),
     skills: Optional[Path] = typer.Option(
         None, "--skills", help="A folder of skill manifests (e.g. from `osdag calibrate`) "
@@ -307,20 +323,13 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
 
 
 def _noise(text: str) -> float | str:
-    """`--noise`: a σ in % (0 to MAX_NOISE_PCT), or `calibrated`."""
-    from osdag.run.sim import CALIBRATED
+    """`--noise`: a σ in % (0 to MAX_NOISE_PCT), or `calibrated` (`osdag.run.ranges`, as the API)."""
+    from osdag.run.ranges import noise_pct
 
-    if text.strip().lower() == CALIBRATED:
-        return CALIBRATED
     try:
-        v = float(text)
-    except ValueError:
-        v = -1.0
-    if not 0.0 <= v <= MAX_NOISE_PCT:  # nan and inf fail this too
-        finite = " finite" if v != v or v in (float("inf"), float("-inf")) else ""
-        usage_error(f"--noise must be a{finite} percentage from 0 to {MAX_NOISE_PCT:g} or 'calibrated', "
-                    f"not {text!r}")
-    return v
+        return noise_pct(text, "--noise", calibrated=True)
+    except OsdagError as e:
+        usage_error(e.problems[0].message)
 
 
 def _noise_label(noise: float | str) -> str:

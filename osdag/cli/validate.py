@@ -101,7 +101,7 @@ def validate(
             for i, p in enumerate(every):
                 typer.echo(github_annotation(p, "warning" if i in warn else "error"))
         else:
-            from osdag import __version__
+            from osdag.shipped import VERSION as __version__
 
             typer.echo(json.dumps(sarif(every, __version__, warn), indent=1))
     else:
