@@ -125,3 +125,53 @@ def test_api_validate_checks_a_scene_file_as_the_cli_does():
     assert osdag.validate(SCENE1) == []
     assert osdag.validate(osdag.load_scene(SCENE1)) == []
     assert osdag.validate(TASK1) == []
+
+
+# -- A9: a skill physics has no handler for: validate says so, execute stops at once -----------
+
+
+@pytest.fixture
+def custom_skill_plan(tmp_path) -> Path:
+    (tmp_path / "osdag.toml").write_text("")
+    for d in ("skills", "robots", "scenes", "plans"):
+        (tmp_path / d).mkdir()
+    (tmp_path / "skills" / "work.yaml").write_text(
+        "osdag: 1\nname: work\nneeds_destination: false\nduration: {base: 1.0}\npreconditions: []\neffects: []\n")
+    (tmp_path / "robots" / "bot.yaml").write_text("osdag: 1\nname: bot\nkind: mobile\nreach: 10\nskills: [work]\n")
+    (tmp_path / "scenes" / "s.yaml").write_text(
+        "osdag: 1\nname: s\nrobots:\n  - {id: r0, manifest: ../robots/bot.yaml, base: [0.0, 0.0, 0.0]}\n"
+        "objects:\n  - {id: o0, kind: part, position: [0.5, 1.0, 0.0]}\n"
+        "  - {id: o1, kind: part, position: [1.5, 1.0, 0.0]}\n")
+    plan = tmp_path / "plans" / "p.yaml"
+    plan.write_text("osdag: 1\nname: p\nscene: ../scenes/s.yaml\ntasks:\n"
+                    + "".join(f"  - {{id: {i}, robot: r0, action: work, object: o{i % 2}, dependencies: "
+                              f"[{i - 1 if i > 1 else ''}]}}\n" for i in range(1, 31)))
+    return plan
+
+
+def test_validate_says_physics_has_no_handler_for_a_custom_skill(custom_skill_plan):
+    r = run("validate", custom_skill_plan)
+    assert r.exit_code == 1
+    assert "task 1: for physics: skill work has no physics handler (30 tasks use it" in r.stderr
+    ok = run("validate", custom_skill_plan, "--for", "dry-run")
+    assert ok.exit_code == 0  # the dry run can run it
+    doc = json.loads(run("validate", custom_skill_plan, "--json").stdout)
+    assert [p["code"] for p in doc["problems"]] == ["physics-skill"]
+    assert run("simulate", custom_skill_plan).exit_code == 0
+
+
+def test_execute_refuses_a_custom_skill_before_building_a_world(custom_skill_plan):
+    pytest.importorskip("sapien", reason="osdag execute needs the physics extra")
+    r = run("execute", custom_skill_plan)
+    assert r.exit_code == 1
+    lines = [ln for ln in r.output.splitlines() if ln.strip()]
+    assert len(lines) == 1 and "skill work has no physics handler" in lines[0], r.output
+    assert "cancelled" not in r.output
+
+
+def test_the_api_execute_raises_a_physics_error_for_a_custom_skill(custom_skill_plan):
+    pytest.importorskip("sapien", reason="osdag.execute needs the physics extra")
+    import osdag
+
+    with pytest.raises(osdag.PhysicsError, match="skill work has no physics handler"):
+        osdag.execute(custom_skill_plan)

@@ -142,8 +142,15 @@ def _physical_checks(kind: str, obj, plan_ok: bool = True) -> tuple[list[Problem
     for a plan with no other problem where the physics extra is installed, reach by the
     arms' IK for every grasp and set-down. The problems, and which reach check ran, in words."""
     from osdag.physics.footprint import scene_check
+    from osdag.physics.handled import unhandled
 
     scene = obj if kind == "scene" else obj.scene
+    skills = unhandled(obj) if kind == "plan" and plan_ok else []  # a skill physics has no motion for
+    problems, how = _geometry_and_reach(kind, obj, scene, scene_check, plan_ok)
+    return skills + problems, how
+
+
+def _geometry_and_reach(kind, obj, scene, scene_check, plan_ok):
     try:
         problems = list(scene_check(scene))
     except (KeyError, ValueError, TypeError):

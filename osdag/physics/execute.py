@@ -146,6 +146,9 @@ class PhysicsRun:
         self.on_event, self.humans = on_event, humans
         self.people = {r.id for r in plan.scene.robots if r.kind == "human"}
         self._refuse_people_without_humans()
+        from osdag.physics.handled import refuse_unhandled
+
+        refuse_unhandled(plan)  # before the world is built: one message, not a cancelled run
         self.wall0 = time.perf_counter()
         live = False  # live frames for the page, where a render device exists
         if world is None and feed is not None:
