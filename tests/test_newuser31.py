@@ -175,3 +175,27 @@ def test_the_api_execute_raises_a_physics_error_for_a_custom_skill(custom_skill_
 
     with pytest.raises(osdag.PhysicsError, match="skill work has no physics handler"):
         osdag.execute(custom_skill_plan)
+
+
+# -- A10: --from-goal reads no instruction: given one, it is refused, never recorded ----------
+
+
+def test_from_goal_with_an_instruction_is_a_usage_error_and_writes_nothing(workspace):
+    out = workspace / "plans" / "g.yaml"
+    r = run("plan", "Put the apple in the box", "--from-goal", "--scene",
+            workspace / "examples" / "scenes" / "task3.yaml", "-o", out)
+    assert r.exit_code == 2
+    assert "--from-goal compiles the scene's goal and reads no instruction" in r.output
+    assert not out.exists()
+
+
+def test_from_goal_alone_writes_a_plan_without_an_instruction(workspace):
+    import osdag
+
+    out = workspace / "plans" / "g.yaml"
+    r = run("plan", "--from-goal", "--scene", workspace / "examples" / "scenes" / "task3.yaml", "-o", out)
+    assert r.exit_code == 0, r.output
+    assert "tasks compiled from the scene's goal (no model asked)" in r.stdout
+    assert "from-goal none" not in r.stdout and "0 attempt(s)" not in r.stdout
+    plan = osdag.load_plan(out)
+    assert plan.instruction is None and plan.provenance["backend"] == "from-goal"

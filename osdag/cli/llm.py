@@ -119,6 +119,9 @@ def register(app: typer.Typer) -> None:
             fail("--flat is for --mode tasks (goals are compiled with dependencies)", 2)
         if no_repair and cfg["mode"] != "tasks":
             fail("--no-repair is for --mode tasks (goals are compiled, nothing to repair)", 2)
+        if from_goal and instruction is not None and instruction.strip():
+            fail("--from-goal compiles the scene's goal and reads no instruction: give the instruction "
+                 "or --from-goal, not both", 2)
         if show_prompt and output is not None:
             fail("--show-prompt asks no model and writes no plan: leave out -o/--output", 2)
         try:
@@ -134,7 +137,7 @@ def register(app: typer.Typer) -> None:
                 for p in e.problems:
                     typer.echo(printable(f"note: {p}"), err=True)
         if from_goal:
-            _write(_from_goal(sc, instruction, _plan_name(output, sc.name)), scene, output,
+            _write(_from_goal(sc, None, _plan_name(output, sc.name)), scene, output,
                    inputs=inputs_of(sc))
             return
         if instruction is None or not instruction.strip():
@@ -379,6 +382,9 @@ def _write(plan, scene: Path, output: Optional[Path], makespan: Optional[float] 
             typer.echo(str(p), err=True)
         raise typer.Exit(1)
     prov = plan.provenance
+    if prov["backend"] == "from-goal":  # compiled: no one was asked, no attempt made
+        typer.echo(printable(f"{output}: {len(plan.tasks)} tasks compiled from the scene's goal (no model asked)"))
+        return
     who = "the instruction reader (no model asked)" if prov["backend"] == "none" else \
         f"{prov['backend']} {prov['model']}"
     typer.echo(printable(f"{output}: {len(plan.tasks)} tasks from {who} "
