@@ -199,3 +199,45 @@ def test_from_goal_alone_writes_a_plan_without_an_instruction(workspace):
     assert "from-goal none" not in r.stdout and "0 attempt(s)" not in r.stdout
     plan = osdag.load_plan(out)
     assert plan.instruction is None and plan.provenance["backend"] == "from-goal"
+
+
+# -- B1, B13: a self-dependency hides no other cycle; the duplicate-id hint creates no new fault -
+
+
+def _plan_file(workspace, name: str, tasks: str) -> Path:
+    p = workspace / "plans" / name
+    p.write_text(f"osdag: 1\nname: {name.split('.')[0]}\nscene: ../examples/scenes/task1.yaml\ntasks:\n{tasks}")
+    return p
+
+
+def test_a_self_dependency_does_not_hide_a_cycle_elsewhere(workspace):
+    p = _plan_file(workspace, "cyc3.yaml",
+                   "  - {id: 1, robot: arm_a, action: pick, object: red_cube, dependencies: [2]}\n"
+                   "  - {id: 2, robot: arm_a, action: place, object: red_cube, destination: red_bowl, "
+                   "dependencies: [1]}\n"
+                   "  - {id: 3, robot: arm_a, action: pick, object: blue_cube, dependencies: [3]}\n")
+    r = run("validate", p)
+    assert r.exit_code == 1
+    assert "task 1: dependency cycle 1 → 2 → 1" in r.stderr
+    assert "task 3: depends on itself" in r.stderr
+    assert "wait on those" not in r.stderr  # tasks 1 and 2 wait on each other, not on task 3
+
+
+def test_the_duplicate_id_hint_names_the_id_another_task_waits_for(workspace):
+    p = _plan_file(workspace, "dup.yaml",
+                   "  - {id: 5, robot: arm_a, action: pick, object: blue_cube, dependencies: []}\n"
+                   "  - {id: 6, robot: arm_a, action: place, object: blue_cube, destination: blue_bowl, "
+                   "dependencies: [5]}\n"
+                   "  - {id: 6, robot: arm_b, action: pick, object: yellow_cube, dependencies: [9]}\n"
+                   "  - {id: 8, robot: arm_b, action: place, object: yellow_cube, destination: yellow_bowl, "
+                   "dependencies: [7]}\n")
+    r = run("validate", p)
+    # not 9: the duplicate itself depends on 9, so 9 would make it depend on itself
+    assert "duplicate task id 6 (first on line 6); give it an unused id: 7? (task 8 depends on 7" in r.stderr
+    alone = _plan_file(workspace, "dup2.yaml",
+                       "  - {id: 1, robot: arm_a, action: pick, object: blue_cube, dependencies: []}\n"
+                       "  - {id: 1, robot: arm_a, action: place, object: blue_cube, destination: blue_bowl, "
+                       "dependencies: [2]}\n"
+                       "  - {id: 2, robot: arm_b, action: pick, object: red_cube, dependencies: []}\n")
+    r = run("validate", alone)
+    assert "give it an unused id, e.g. 3" in r.stderr  # 3 = the largest id + 1, not one it waits on

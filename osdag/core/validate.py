@@ -315,7 +315,10 @@ def _unknown_names(skill) -> tuple[list[str], list[str]]:
 def _cycle_problem(plan: Plan, duplicated: set, file) -> tuple[Problem | None, list[int]]:
     """The plan's first dependency cycle as a problem (None: none, or a self-dependency,
     named with the task), and the ids on it."""
-    cyc = find_cycle([t for t in plan.tasks if t.id not in duplicated])
+    # a self-dependency is said with its task: looked past, so a cycle elsewhere is found too
+    cyc = find_cycle([t if t.id not in t.dependencies else
+                      dataclasses.replace(t, dependencies=tuple(d for d in t.dependencies if d != t.id))
+                      for t in plan.tasks if t.id not in duplicated])
     if not cyc or cyc[0] == cyc[1]:
         return None, []
     first = plan.task(cyc[0])
@@ -330,11 +333,19 @@ def _duplicate_problems(plan: Plan, file: str | None) -> tuple[list[Problem], se
     seen: dict[int, int | None] = {}
     duplicated = set()
     unused = max(plan.by_id, default=0) + 1
+    ids = {t.id for t in plan.tasks}
+    # an id that another task waits on and no task has is likely the one meant
+    wanted = {d: t.id for t in plan.tasks for d in t.dependencies if d not in ids and d != t.id}
     for t in plan.tasks:
         if t.id in seen:
             where = f" (first on line {seen[t.id]})" if seen[t.id] else ""
+            meant = sorted((d, by) for d, by in wanted.items() if d not in t.dependencies and by != t.id)
+            fresh = next(i for i in range(unused, unused + len(t.dependencies) + 2) if i not in t.dependencies)
+            hint = (f"give it an unused id: {meant[0][0]}? (task {meant[0][1]} depends on {meant[0][0]}, which no task has)"
+                    if meant
+                    else f"give it an unused id, e.g. {fresh}")
             out.append(Problem(file, f"duplicate task id {t.id}{where}", line=t.line, task=t.id,
-                               code="duplicate-id", hint=f"give it an unused id, e.g. {unused}"))
+                               code="duplicate-id", hint=hint))
             duplicated.add(t.id)
         else:
             seen[t.id] = t.line
