@@ -39,6 +39,15 @@ __all__ = [
 _UNPRINTABLE = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]")
 
 
+def counted(n: int, noun: str, plural: str | None = None) -> str:
+    """`n` and the noun in its number, for messages: "1 robot", "3 robots", "2 handoff points".
+
+    >>> counted(1, "task"), counted(3_000, "task"), counted(2, "child", "children")
+    ('1 task', '3,000 tasks', '2 children')
+    """
+    return f"{n:,} {noun if n == 1 else plural or noun + 's'}"
+
+
 def printable(text: str) -> str:
     """`text` with every character that would act on a terminal written as an escape.
 

@@ -141,7 +141,7 @@ def test_wrong_extension(tmp_path: Path):
 def test_bad_robot_manifest_names_its_file(workspace: Path):
     (workspace / "robots" / "arm.yaml").write_text("osdag: 1\nname: arm\nkind: manipulator\nreach: -1\nskills: [pick, warp]\n")
     out = run_validate(workspace / "plans" / "task1.yaml").output
-    assert "arm.yaml" in out and "'reach' must be ≥" in out
+    assert "arm.yaml" in out and "'reach' must be > 0, not -1" in out
 
 
 def test_unknown_skill_file_is_named(workspace: Path):

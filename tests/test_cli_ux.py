@@ -487,7 +487,7 @@ def test_a_handoff_needs_a_declared_point_unless_the_scene_opts_into_midpoints(t
 def test_validate_checks_a_scene_alone(tmp_path: Path):
     ok = run("validate", SCENE1)
     assert ok.exit_code == 0
-    assert f"{SCENE1}: valid scene — 2 robots, 8 objects, 0 handoff point(s), 4 goal(s)" in ok.stdout
+    assert f"{SCENE1}: valid scene — 2 robots, 8 objects, 0 handoff points, 4 goals" in ok.stdout
     scene = tmp_path / "scene.yaml"
     scene.write_text((SCENES / "task1.yaml").read_text().replace("../../robots", str(ROOT / "robots"))
                      .replace("{object: red_cube, in: red_bowl}", "{object: red_cub, in: red_bowl}"))

@@ -94,7 +94,7 @@ def test_a_physics_only_problem_says_its_target_and_for_dry_run_passes(tmp_path)
     strict = run("validate", plan, "--allow-outside")
     assert strict.exit_code == 1
     assert "for physics: scene clash: box at [0.300, 0.000, 0.050] overlaps cup" in strict.stderr
-    assert f"{plan}: the dry run is fine (osdag simulate runs it); for physics: 1 problem(s) above; " \
+    assert f"{plan}: the dry run is fine (osdag simulate runs it); for physics: 1 problem above; " \
            "--for physics fails: validate --for dry-run passes it" in strict.stderr
     loose = run("validate", plan, "--allow-outside", "--for", "dry-run")
     assert loose.exit_code == 0 and "for physics: scene clash" in loose.stderr

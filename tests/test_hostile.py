@@ -173,7 +173,9 @@ def test_import_writes_atomically_and_never_through_links(tmp_path: Path, monkey
     plan = out_dir / "plans" / "ft.yaml"
     good = plan.read_bytes()
     assert (out_dir / "osdag.toml").is_file()
-    cli("validate", plan, ok=True)  # the imported folder is a workspace of its own
+    # the imported folder is a workspace of its own; a job-shop machine's `work` runs in the
+    # dry run only, so the physics target (the default) says so (review-newuser-31 A9)
+    cli("validate", plan, "--for", "dry-run", ok=True)
     # a full disk half-way: nothing changes, no temporary file is left
     import osdag.files.atomic as atomic
 

@@ -241,3 +241,87 @@ def test_the_duplicate_id_hint_names_the_id_another_task_waits_for(workspace):
                        "  - {id: 2, robot: arm_b, action: pick, object: red_cube, dependencies: []}\n")
     r = run("validate", alone)
     assert "give it an unused id, e.g. 3" in r.stderr  # 3 = the largest id + 1, not one it waits on
+
+
+# -- B2, B3: schema refusals say what is wanted ------------------------------------------------
+
+
+def _scene_file(workspace, edit) -> Path:
+    text = (workspace / "examples" / "scenes" / "task1.yaml").read_text()
+    new = edit(text)
+    assert new != text
+    p = workspace / "examples" / "scenes" / "edited.yaml"
+    p.write_text(new)
+    return p
+
+
+def test_a_zero_reach_is_told_it_must_be_above_zero(workspace):
+    import re
+
+    p = _scene_file(workspace, lambda t: re.sub(r"(base: \[[^]]*\])", r"\1, reach: 0", t, count=1))
+    r = run("validate", p)
+    assert r.exit_code == 1
+    assert "'reach' must be > 0, not 0" in r.stderr and "≥ 0, not 0" not in r.stderr
+
+
+def test_a_goal_entry_without_in_or_state_says_it_needs_one(workspace):
+    import re
+
+    p = _scene_file(workspace, lambda t: re.sub(r"\{object: red_cube, in: red_bowl\}", "{object: red_cube}", t))
+    r = run("validate", p)
+    assert "a goal entry needs 'in'" in r.stderr and "'state'" in r.stderr
+    assert "is not valid under any of the given schemas" not in r.stderr
+
+
+def _sweep(workspace, body: str) -> Path:
+    d = workspace / "examples" / "sweeps"
+    d.mkdir(exist_ok=True)
+    p = d / "s.yaml"
+    p.write_text("osdag: 1\nname: s\nrun: simulate\nplans: [../../plans/task1.yaml]\n" + body)
+    return p
+
+
+def test_sweep_schema_refusals_are_in_words_in_line_order_and_counted(workspace):
+    p = _sweep(workspace, "axes:\n  noise: [-1, 10]\n  seed: {from: 0, count: 0}\nsettings:\n  colour: red\n")
+    r = run("sweep", p, "--list")
+    assert r.exit_code == 1
+    lines = r.stderr.strip().splitlines()
+    assert "'noise' values must be numbers ≥ 0 (σ in %) or 'calibrated', not -1" in lines[0]
+    assert "'seed' must be a list of whole numbers ≥ 0 or {from: N ≥ 0, count: N ≥ 1}" in lines[1]
+    assert "unknown field 'colour'" in lines[2]
+    assert lines[3] == "3 problems"
+    assert "is not valid under any" not in r.stderr
+
+
+def test_a_huge_seed_count_is_refused_from_its_size_not_after_expanding_it(workspace):
+    import time
+
+    p = _sweep(workspace, "axes:\n  noise: [0, 10]\n  seed: {from: 0, count: 100000000}\n")
+    t0 = time.process_time()
+    r = run("sweep", p, "--list")
+    assert r.exit_code == 1 and "the grid has 200,000,000 runs, over the limit of 1,000,000" in r.stderr
+    assert time.process_time() - t0 < 5  # expanding 10^8 seeds first took minutes and GBs
+
+
+def test_the_sweep_progress_line_reads_as_english(workspace):
+    p = _sweep(workspace, "axes:\n  policy: [online]\n")
+    r = run("sweep", p, "-o", workspace / "out", "--workers", "1")
+    assert r.exit_code == 0, r.output
+    assert "s: 1 simulate run in this process →" in r.stderr
+    r = run("sweep", p, "-o", workspace / "out2", "--workers", "2")
+    assert "s: 1 simulate run on 2 local workers →" in r.stderr
+
+
+# -- B10, plurals: the summary of a valid file -----------------------------------------------------
+
+
+def test_validate_summaries_count_in_words_and_name_a_pools_robots(workspace):
+    r = run("validate", SCENE1, TASK1)
+    assert f"{SCENE1}: valid scene — 2 robots, 8 objects, 0 handoff points, 4 goals" in r.stdout
+    assert f"{TASK1}: valid — 8 tasks for 2 robots (arm_a, arm_b), scene task1" in r.stdout
+    pooled = workspace / "plans" / "pool.yaml"
+    pooled.write_text((workspace / "plans" / "task1.yaml").read_text().replace("robot: arm_b", "robot: any"))
+    r = run("validate", pooled)
+    assert r.exit_code == 0, r.output
+    assert "valid — 8 tasks for 2 robots (arm_a, arm_b), 4 of them pooled" in r.stdout
+    assert "robot assignment(s)" not in r.stdout

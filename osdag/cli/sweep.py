@@ -16,7 +16,8 @@ from typing import Optional
 import typer
 from typer.core import TyperCommand
 
-from osdag.cli.exits import INTERRUPTED, SHORT, USAGE, fail
+from osdag.cli.exits import INPUT, INTERRUPTED, SHORT, USAGE, fail, report
+from osdag.errors import OsdagError, counted
 
 #: `--ray` alone: start a local Ray cluster (`ray.init()`)
 LOCAL = "local"
@@ -120,7 +121,13 @@ def sweep_cmd(
     from osdag.sweep.spec import load_sweep
     from osdag.sweep.summary import text_table
 
-    sweep = load_sweep(file, allow_outside=allow_outside)
+    try:
+        sweep = load_sweep(file, allow_outside=allow_outside)
+    except OsdagError as e:  # every problem of the file, in line order, and how many
+        report(e)
+        if len(e.problems) > 1:
+            typer.echo(counted(len(e.problems), "problem"), err=True)
+        raise typer.Exit(INPUT) from None
     context: dict = {"root": str(sweep.root)}
     cases = None
     if sweep.run == "eval":
@@ -136,10 +143,10 @@ def sweep_cmd(
     folder = output or sweep.output or Path(f"sweep-{sweep.name}")
     backend = _backend(workers, ray, sweep.root, folder)  # a missing extra stops here, before the folder
     check_folder(folder, resume=resume, force=force)
-    where = {"serial": "in this process", "pool": f"{backend.workers} local workers",
-             "ray": "Ray" + ("" if ray == LOCAL else f" at {ray}")}[backend.name]
+    where = {"serial": "in this process", "pool": f"on {counted(backend.workers, 'local worker')}",
+             "ray": "on Ray" + ("" if ray == LOCAL else f" at {ray}")}[backend.name]
     if not quiet and not as_json:
-        typer.echo(f"{sweep.name}: {len(rows)} {sweep.run} runs on {where} → {folder}/", err=True)
+        typer.echo(f"{sweep.name}: {counted(len(rows), sweep.run + ' run')} {where} → {folder}/", err=True)
     target = "case" if sweep.run == "eval" else "plan"
     res = run_sweep(rows, JOBS[sweep.run], backend, folder, context=context, target=target, axes=sweep.crossed,
                     measures=measures, extra=EXTRA[sweep.run], slow=sweep.run in SLOW, resume=resume,

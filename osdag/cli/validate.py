@@ -16,7 +16,7 @@ import typer
 
 from osdag.cli import exits
 from osdag.cli.app import _one_of, allow_outside_option, usage_error
-from osdag.errors import OsdagError, Problem, printable
+from osdag.errors import OsdagError, Problem, counted, printable
 
 __all__ = ["validate", "register", "VALIDATE_FORMATS", "VALIDATE_TARGETS"]
 
@@ -112,17 +112,26 @@ def validate(
             if not problems and phys:
                 verdict = ("passes" if target == "dry-run" else "fails: validate --for dry-run passes it")
                 typer.echo(printable(f"{f}: the dry run is fine (osdag simulate runs it); for physics: "
-                                     f"{len(phys)} problem(s) above; --for {target} {verdict}"),
+                                     f"{counted(len(phys), 'problem')} above; --for {target} {verdict}"),
                            err=target == "physics")
             elif not problems and not quiet:
                 if kind == "scene":
-                    typer.echo(printable(f"{f}: valid scene — {len(obj.robots)} robots, {len(obj.objects)} "
-                                         f"objects, {len(obj.handoffs)} handoff point(s), {len(obj.goal)} goal(s)"))
+                    typer.echo(printable(f"{f}: valid scene — {counted(len(obj.robots), 'robot')}, "
+                                         f"{counted(len(obj.objects), 'object')}, "
+                                         f"{counted(len(obj.handoffs), 'handoff point')}, {counted(len(obj.goal), 'goal')}"))
                 else:
-                    n_robots = len({t.robot if isinstance(t.robot, str) else tuple(t.robot) for t in obj.tasks})
-                    typer.echo(printable(f"{f}: valid — {len(obj.tasks)} tasks, {n_robots} robot assignment(s), "
-                                         f"scene {obj.scene.name}"))
-                    goal = "goal not judged (--no-goal)" if no_goal else "goal"
+                    from osdag.core.pools import pools
+
+                    may = pools(obj)  # a pooled task: the robots that may do it
+                    used = {r for t in obj.tasks for r in (may.get(t.id) if t.is_pooled else [t.robot])}
+                    who = ", ".join(r for r in obj.scene.robot_ids if r in used)
+                    pooled = sum(t.is_pooled for t in obj.tasks)
+                    typer.echo(printable(f"{f}: valid — {counted(len(obj.tasks), 'task')} for "
+                                         f"{counted(len(used), 'robot')} ({who})"
+                                         + (f", {pooled} of them pooled" if pooled else "")
+                                         + f", scene {obj.scene.name}"))
+                    goal = ("goal not judged (--no-goal)" if no_goal else "goal" if obj.scene.goal
+                            else "no goal (the scene has none)")
                     typer.echo(f"  checks: schema, references, dependencies, roll-forward, handoffs, {goal}, scene "
                                f"geometry (no overlaps, nothing in a drawer's travel); reach {how}")
             if reach and scene is not None and (problems or phys or not quiet):
@@ -131,7 +140,7 @@ def validate(
                 typer.echo(printable(f"{f}: no reach matrix: the scene could not be read"), err=True)
     if failing:
         if fmt == "text" and len(every) > 1:
-            typer.echo(f"{len(every)} problems" + (f" ({len(warn)} for physics only: warnings with --for "
+            typer.echo(counted(len(every), "problem") + (f" ({len(warn)} for physics only: warnings with --for "
                                                    "dry-run)" if warn else ""), err=True)
         raise typer.Exit(exits.INPUT)
 

@@ -143,8 +143,17 @@ def _describe(err, path: tuple) -> str:
         )
     if v == "minItems" and err.validator_value == 1:
         return f"'{where}' must not be empty"
-    if v in ("minimum", "exclusiveMinimum"):
+    if v == "minimum":
         return f"'{where}' must be ≥ {err.validator_value}, not {err.instance}"
+    if v == "exclusiveMinimum":  # "≥ 0, not 0" said nothing
+        return f"'{where}' must be > {err.validator_value}, not {err.instance}"
+    if v == "anyOf" and where == "goal":
+        return ("a goal entry needs 'in' (the container the object ends up in) or 'state' (the state it "
+                f"ends up in), not only {_brief(err.instance)}")
+    if v == "oneOf" and where == "noise":
+        return f"'noise' values must be numbers ≥ 0 (σ in %) or 'calibrated', not {_brief(err.instance)}"
+    if v == "oneOf" and where == "seed":
+        return f"'seed' must be a list of whole numbers ≥ 0 or {{from: N ≥ 0, count: N ≥ 1}}, not {_brief(err.instance)}"
     if v == "maximum":
         return f"'{where}' must be ≤ {err.validator_value}, not {err.instance}"
     if v == "pattern" and where == "name":

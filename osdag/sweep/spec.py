@@ -9,11 +9,12 @@ the file, its line and the key; `load_sweep` raises one `OsdagError` listing the
 
 from __future__ import annotations
 
+import dataclasses
 import glob
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 from osdag.errors import FileError, OsdagError, Problem
 from osdag.files.document import LineDict, read_document
@@ -73,9 +74,11 @@ class Sweep:
         return n
 
 
-def _seeds(v: Any) -> tuple[int, ...]:
+def _seeds(v: Any) -> Sequence[int]:
+    """A list of seeds, or {from, count} as a range: its size is known before it is
+    expanded (a count of 10^8 is refused at once, not after building 10^8 seeds)."""
     if isinstance(v, dict):
-        return tuple(range(int(v["from"]), int(v["from"]) + int(v["count"])))
+        return range(int(v["from"]), int(v["from"]) + int(v["count"]))
     return tuple(int(x) for x in v)
 
 
@@ -116,7 +119,7 @@ def load_sweep(path: Path | str, *, allow_outside: bool = False) -> Sweep:
     data = read_document(path, "sweep")
     problems = schema_problems(data, "sweep", file)
     if problems:
-        raise FileError(problems)
+        raise FileError(sorted(problems, key=lambda p: (p.line is None, p.line or 0)))
     kind = data["run"]
     axes_in = data.get("axes") or {}
     for a in axes_in:
@@ -173,7 +176,7 @@ def load_sweep(path: Path | str, *, allow_outside: bool = False) -> Sweep:
             axes[a] = tuple(vals)
         else:
             axes[a] = tuple(axes_in[a])
-        if len(set(map(repr, axes[a]))) != len(axes[a]):
+        if not isinstance(axes[a], range) and len(set(map(repr, axes[a]))) != len(axes[a]):
             problems.append(Problem(file, f"axes.{a}: a value is given twice", line=_line(axes_in, a)))
     if "policy" in axes_in or "policies" in settings:
         from osdag.policies.registry import names
@@ -196,7 +199,7 @@ def load_sweep(path: Path | str, *, allow_outside: bool = False) -> Sweep:
         except OsdagError as e:
             problems.extend(e.problems)
     if problems:
-        raise FileError(problems)
+        raise FileError(sorted(problems, key=lambda p: (p.line is None, p.line or 0)))  # in file order
     sw = Sweep(name=data["name"], run=kind, source=path, root=ws.root, plans=tuple(plans),
                cases=tuple(data.get("cases", ())), split=data.get("split", "test"), axes=axes,
                settings=settings, output=output,
@@ -204,4 +207,4 @@ def load_sweep(path: Path | str, *, allow_outside: bool = False) -> Sweep:
     if sw.size > MAX_RUNS:
         raise FileError(Problem(file, f"the grid has {sw.size:,} runs, over the limit of {MAX_RUNS:,}",
                                 line=_line(data, "axes")))
-    return sw
+    return dataclasses.replace(sw, axes={a: tuple(v) for a, v in sw.axes.items()})  # a range, expanded
