@@ -325,3 +325,26 @@ def test_validate_summaries_count_in_words_and_name_a_pools_robots(workspace):
     assert r.exit_code == 0, r.output
     assert "valid — 8 tasks for 2 robots (arm_a, arm_b), 4 of them pooled" in r.stdout
     assert "robot assignment(s)" not in r.stdout
+
+
+# -- B4: a scene, a sweep or a manifest given as a plan: what it is and what to run ----------------
+
+
+@pytest.mark.parametrize("command", ["simulate", "validate"])
+@pytest.mark.parametrize("rel, what, todo", [
+    ("robots/arm.yaml", "this is a robot manifest, not a plan", "osdag schema robot"),
+    ("skills/pick.yaml", "this is a skill manifest, not a plan", "osdag schema skill"),
+    ("examples/sweeps/policies.yaml", "this is a sweep, not a plan", "osdag sweep"),
+])
+def test_another_kind_of_file_given_as_a_plan_is_named(command, rel, what, todo):
+    r = run(command, ROOT / rel)
+    assert r.exit_code == 1
+    assert what in r.stderr and todo in r.stderr
+    assert "missing required field 'tasks'" not in r.stderr and "unknown field" not in r.stderr
+
+
+def test_a_scene_given_to_simulate_says_how_to_get_a_plan():
+    r = run("simulate", SCENE1)
+    assert r.exit_code == 1
+    assert "this is a scene, not a plan" in r.stderr and "osdag plan --from-goal --scene" in r.stderr
+    assert "missing required field" not in r.stderr

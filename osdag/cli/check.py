@@ -361,6 +361,8 @@ def check_plan(path: Path | str, *, goal: bool = True,
         return None, _sorted(e.problems, path)
     if any(p.code == "limit" for p in refused):  # a count over `osdag.files.limits`: no more work
         return None, _sorted(refused, path)
+    if (other := not_a_plan(path)) is not None:  # a scene or a manifest: not a plan's missing fields
+        return None, [other]
     # the stages below find the rest again with the loader's own functions, in its words
     # (`load.task_value_problems`, `load_scene`), so nothing is matched by its text
     # the stages look for less than the loader in places (e.g. a handoff naming an unknown
@@ -485,16 +487,47 @@ def _sceneless(data: dict, file: str, path: Path, problems: list[Problem]) -> li
     return graph_problems(plan)
 
 
-def looks_like_scene(path: Path) -> bool:
-    """A file that lists robots or objects and no tasks is a scene."""
+def _top_keys(path: Path) -> set[str]:
     from osdag.files.paths import read_text
 
     try:  # a regular file only (never a FIFO or a device), within the size cap
         head = read_text(path)[:200_000]
     except OsdagError:
-        return False  # read_document then says why
-    keys = set(re.findall(r'^"?(\w+)"?\s*:', head, flags=re.M)) | set(re.findall(r'"(\w+)"\s*:', head))
+        return set()  # read_document then says why
+    return set(re.findall(r'^"?(\w+)"?\s*:', head, flags=re.M)) | set(re.findall(r'"(\w+)"\s*:', head))
+
+
+def looks_like_scene(path: Path) -> bool:
+    """A file that lists robots or objects and no tasks is a scene."""
+    keys = _top_keys(path)
     return "tasks" not in keys and ("robots" in keys or "objects" in keys)
+
+
+#: the other kinds of OSDAG file, by the keys only they have, and what to do with one
+_OTHER_KINDS = (
+    ("a scene", {"robots"}, "a plan is wanted here: write one for it with `osdag plan --from-goal --scene {f}` "
+                            "(or an instruction), or check the scene with `osdag validate {f}`"),
+    ("a scene", {"objects"}, "a plan is wanted here: write one for it with `osdag plan --from-goal --scene {f}` "
+                             "(or an instruction), or check the scene with `osdag validate {f}`"),
+    ("a sweep", {"run"}, "run it with `osdag sweep {f}` (its format: `osdag schema sweep`)"),
+    ("a robot manifest", {"reach", "skills"}, "a scene names it under robots: (manifest: {f}); "
+                                              "its format: `osdag schema robot`"),
+    ("a skill manifest", {"needs_destination"}, "a robot manifest lists it under skills:; "
+                                                "its format: `osdag schema skill`"),
+)
+
+
+def not_a_plan(path: Path) -> Problem | None:
+    """For a file that is some other kind of OSDAG file (a scene, a sweep, a manifest)
+    given where a plan is wanted: one problem saying what it is and what to run."""
+    keys = _top_keys(path)
+    if not keys or "tasks" in keys or "scene" in keys:
+        return None
+    for what, has, todo in _OTHER_KINDS:
+        if has <= keys:
+            return Problem(str(path), f"this is {what}, not a plan", hint=todo.format(f=path),
+                           code="not-a-plan")
+    return None
 
 
 def check_file(path: Path | str, *, goal: bool = True,
@@ -503,6 +536,8 @@ def check_file(path: Path | str, *, goal: bool = True,
     path = Path(path)
     if looks_like_scene(path):
         return ("scene", *check_scene(path, allow_outside=allow_outside))
+    if (other := not_a_plan(path)) is not None:  # a sweep or a manifest
+        return ("plan", None, [other])
     return ("plan", *check_plan(path, goal=goal, allow_outside=allow_outside))
 
 
