@@ -25,6 +25,7 @@ No other exception type should reach a user.
 
 from __future__ import annotations
 
+import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -84,6 +85,19 @@ def _cut_long_tokens(text: str) -> str:
     return _LONG_TOKEN.sub(lambda m: short_id(m.group()), text)
 
 
+def _shown(file: str | None) -> str | None:
+    """A file as people read it: an absolute path inside the working folder relative to
+    it (a manifest found through the workspace is named by its real path), as the files
+    the user named are; any other path as it is. `to_json` keeps the path itself."""
+    if not file or not os.path.isabs(file):
+        return file
+    try:
+        rel = os.path.relpath(file)
+    except ValueError:  # another drive (Windows)
+        return file
+    return file if rel.startswith("..") else rel
+
+
 @dataclass(frozen=True)
 class Problem:
     """One thing wrong: where (file, line, column, task), what, and how to fix it.
@@ -101,7 +115,7 @@ class Problem:
     code: str | None = None
 
     def __str__(self) -> str:
-        where = self.file or ("<input>" if self.line is not None or self.task is not None else "osdag")
+        where = _shown(self.file) or ("<input>" if self.line is not None or self.task is not None else "osdag")
         if self.line is not None:
             where += f":{self.line}"
             if self.column is not None:

@@ -348,3 +348,27 @@ def test_a_scene_given_to_simulate_says_how_to_get_a_plan():
     assert r.exit_code == 1
     assert "this is a scene, not a plan" in r.stderr and "osdag plan --from-goal --scene" in r.stderr
     assert "missing required field" not in r.stderr
+
+
+# -- D: paths as people read them; B11: the known names once --------------------------------
+
+
+def test_a_manifest_problem_is_named_by_a_relative_path_and_says_the_known_names_once(workspace, monkeypatch):
+    skill = workspace / "skills" / "pick.yaml"
+    skill.write_text(skill.read_text().replace("hand_empty", "is_hot"))
+    monkeypatch.chdir(workspace)
+    r = run("validate", "plans/task1.yaml")
+    line = next(ln for ln in r.stderr.splitlines() if "is_hot" in ln)
+    assert line.startswith("skills/pick.yaml: skill pick: unknown precondition 'is_hot'; known: "), line
+    assert line.count("destination_open") == 1  # was listed in the message and again in the hint
+    assert str(workspace) not in r.stderr
+
+
+def test_the_scene_a_plan_names_is_shown_normalised(workspace):
+    scene = workspace / "examples" / "scenes" / "task1.yaml"
+    scene.write_text(scene.read_text().replace("goal:", "handoffs:\n  - {from: arm_a, to: arm_b, "
+                                                        "position: [0.55, -0.2, 0.8]}\ngoal:", 1))
+    r = run("validate", workspace / "plans" / "task1.yaml")
+    assert r.exit_code == 1
+    assert f"{scene}: robot arm_a cannot reach its handoff point" in r.stderr
+    assert "plans/../" not in r.stderr

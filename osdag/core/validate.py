@@ -98,8 +98,7 @@ def scene_problems(scene: Scene) -> list[Problem]:
         f = str(skill.source) if skill.source else None
         pre, eff = _unknown_names(skill)
         for name in pre:
-            out.append(Problem(f, f"skill {skill.name}: unknown precondition {name!r} "
-                                  f"(known: {', '.join(sorted(PRECONDITIONS))})", code="vocabulary",
+            out.append(Problem(f, f"skill {skill.name}: unknown precondition {name!r}", code="vocabulary",
                                hint=did_you_mean(name, sorted(PRECONDITIONS)).replace("the scene has", "known")))
         for name in eff:
             out.append(Problem(f, f"skill {skill.name}: unknown effect {name!r}", code="vocabulary",

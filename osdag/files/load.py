@@ -23,6 +23,7 @@ sense (robots exist, objects are reachable, it can finish) is `osdag.core.valida
 from __future__ import annotations
 
 import math
+import os
 import re
 from functools import lru_cache
 from pathlib import Path
@@ -451,7 +452,7 @@ def plan_from_data(
     if scene is None:
         base = src.parent if src is not None else Path.cwd()
         ws = workspace or Workspace.of(src if src is not None else base / "plan.yaml", allow_outside)
-        spath = base / data["scene"]
+        spath = Path(os.path.normpath(base / data["scene"]))  # plans/../x.yaml is x.yaml, as said
         ws.check(spath, "scene", file, data["scene"], getattr(data, "line", None))
         try:
             scene = load_scene(spath, workspace=ws)
