@@ -372,3 +372,49 @@ def test_the_scene_a_plan_names_is_shown_normalised(workspace):
     assert r.exit_code == 1
     assert f"{scene}: robot arm_a cannot reach its handoff point" in r.stderr
     assert "plans/../" not in r.stderr
+
+
+# -- D: conflicting and bad option values are usage errors; B12, B14, B9: the words -----------
+
+
+def test_json_and_an_explicit_format_text_conflict():
+    r = run("validate", TASK1, "--json", "--format", "text")
+    assert r.exit_code == 2 and "--json and --format text ask for two outputs" in r.output
+    assert run("validate", TASK1, "--json").exit_code == 0
+    assert run("validate", TASK1, "--json", "--format", "json").exit_code == 0
+
+
+@pytest.mark.parametrize("command", ["simulate", "execute"])
+def test_a_bad_serve_address_is_a_usage_error(command):
+    r = run(command, TASK1, "--serve", "1.2.3.4:99999")
+    assert r.exit_code == 2 and "the port must be a number from 0 to 65535" in r.output
+
+
+def test_a_bad_max_file_bytes_is_said_not_ignored_silently():
+    import subprocess
+    import sys
+
+    env = {**__import__("os").environ, "OSDAG_MAX_FILE_BYTES": "abc", "PYTHONPATH": str(ROOT)}
+    out = subprocess.run([sys.executable, "-c", "import osdag.files.limits as l; print(l.MAX_FILE_BYTES)"],
+                         capture_output=True, text=True, env=env, timeout=60)
+    assert out.stdout.strip() == str(128 * 1024 * 1024)
+    assert "OSDAG_MAX_FILE_BYTES='abc' is not a whole number above 0: ignored" in out.stderr
+
+
+def test_an_unknown_backend_lists_none_too(no_user_llm_settings):
+    r = run("plan", "put the red cube in the red bowl", "--scene", SCENE1, "--backend", "gpt")
+    assert r.exit_code != 0
+    assert "unknown backend 'gpt' (known: ollama, openai, llamacpp, replay; or none:" in r.output
+
+
+def test_bench_with_a_missing_plans_folder_says_no_such_folder(tmp_path):
+    r = run("bench", "--plans", tmp_path / "nope")
+    assert r.exit_code == 1 and f"{tmp_path / 'nope'}: no such folder" in r.stderr
+
+
+def test_skills_given_by_hand_are_not_called_fitted_in_physics(workspace):
+    r = run("simulate", workspace / "plans" / "task1.yaml", "--skills", workspace / "skills")
+    assert r.exit_code == 0, r.output
+    assert "the models fitted in physics" not in r.output
+    assert "the skill manifests of --skills DIR: fitted in physics by `osdag calibrate`, or written by hand" \
+        in r.output

@@ -200,6 +200,19 @@ def check_policy(name):
 _check_policy = check_policy
 
 
+def serve_address(value: Optional[str]) -> Optional[str]:
+    """Option callback of --serve: a [HOST:]PORT the live view can parse, else a usage error
+    (exit 2, as any bad option value), before the plan is read."""
+    if value is not None:
+        from osdag.live.session import parse_address
+
+        try:
+            parse_address(value)
+        except ValueError as e:
+            raise typer.BadParameter(str(e)) from None
+    return value
+
+
 def usage_error(message: str) -> None:
     """Options that conflict or would do nothing: a usage error, exit 2."""
     raise exits.UsageError(message)
@@ -328,6 +341,9 @@ def bench(
         from osdag.shipped import shipped
 
         plans = Path("plans") if scenario_files("plans") else shipped("plans")
+    if not plans.is_dir():
+        fail([Problem(str(plans), "no such folder" if not plans.exists() else "not a folder: --plans takes "
+                                  "the folder of task*.yaml scenario plans")])
     files = scenario_files(plans)
     if not files:
         fail([Problem(str(plans), "no task*.yaml scenario plans in this folder")])

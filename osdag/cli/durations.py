@@ -28,7 +28,7 @@ ENV = "OSDAG_DURATIONS"
 WHAT = {
     "kinematic": "the motions the executor would run, timed without physics",
     "manifest": "the skill manifests' duration models",
-    "calibrated": "the models fitted in physics (--skills)",
+    "calibrated": "the skill manifests of --skills DIR: fitted in physics by `osdag calibrate`, or written by hand",
 }
 
 

@@ -29,6 +29,12 @@ def _check_policy(name: str) -> str:
     return check_policy(name)
 
 
+def _serve_address(value: Optional[str]) -> Optional[str]:
+    from osdag.cli.app import serve_address
+
+    return serve_address(value)
+
+
 def _need_sapien() -> None:
     try:
         import sapien  # noqa: F401
@@ -52,7 +58,7 @@ def execute_cmd(
     ask_humans: bool = typer.Option(False, "--ask-humans", help="Show the tasks of `kind: human` "
                                     "robots on the terminal and ask the person done/failed when "
                                     "each is due (simulated time); the arms go on meanwhile."),
-    serve: Optional[str] = typer.Option(None, "--serve", metavar="[HOST:PORT]", help="Show the run "
+    serve: Optional[str] = typer.Option(None, "--serve", metavar="[HOST:PORT]", callback=_serve_address, help="Show the run "
                                         "live in the browser at HOST:PORT (default 127.0.0.1:8765; "
                                         ":0 picks a free port), with the latest rendered frame where "
                                         "a render device exists; people (kind: human) answer on their "

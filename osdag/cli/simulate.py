@@ -23,6 +23,7 @@ from osdag.cli.app import (
     finite_option,
     load_valid_plan,
     picture_path,
+    serve_address,
     usage_error,
     write_output,
 )
@@ -109,7 +110,7 @@ def simulate(
                                               help="With --ask-humans: retries of a failed task [default 1]; "
                                               "with --faults: [default 3, as osdag execute]."),
     serve: Optional[str] = typer.Option(
-        None, "--serve", metavar="[HOST:PORT]", help="Show the run live in the browser at "
+        None, "--serve", metavar="[HOST:PORT]", callback=serve_address, help="Show the run live in the browser at "
         f"HOST:PORT (default {SERVE_DEFAULT}; :0 picks a free port), paced at real time × "
         "--speed; people (kind: human) answer on their worker pages instead of the terminal. "
         "Off loopback every request needs the token printed at start.",

@@ -29,6 +29,7 @@ _validate_target = _one_of("target", VALIDATE_TARGETS)
 
 
 def validate(
+    ctx: typer.Context,
     files: list[Path] = typer.Argument(..., help="Plan or scene files (.yaml, .yml or .json); a file "
                                        "with robots/objects and no tasks is checked as a scene."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing when valid."),
@@ -69,7 +70,9 @@ def validate(
     from osdag.cli.check import check_file
 
     if as_json:
-        if fmt not in ("text", "json"):
+        # given on the command line (typer's click may be its own copy: compare by name)
+        given = getattr(ctx.get_parameter_source("fmt"), "name", "DEFAULT") not in ("DEFAULT", "DEFAULT_MAP")
+        if fmt not in ("text", "json") or (fmt == "text" and given):
             usage_error(f"--json and --format {fmt} ask for two outputs: give one")
         fmt = "json"
     if reach and fmt != "text":

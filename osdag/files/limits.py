@@ -13,11 +13,21 @@ import os
 
 
 def _env_int(name: str, default: int) -> int:
-    try:
-        v = int(os.environ.get(name, default))
-    except ValueError:
+    """The variable's whole number above 0; else the default, said on stderr (not silently)."""
+    raw = os.environ.get(name)
+    if raw is None:
         return default
-    return v if v > 0 else default
+    try:
+        v = int(raw.replace("_", "").replace(",", ""))
+    except ValueError:
+        v = 0
+    if v > 0:
+        return v
+    import sys
+
+    sys.stderr.write(f"osdag: {name}={raw!r} is not a whole number above 0: ignored, the limit stays "
+                     f"{default:,}\n")
+    return default
 
 
 #: bytes of one file (plan, scene, manifest, importer input); `OSDAG_MAX_FILE_BYTES`

@@ -61,6 +61,13 @@ DEFAULT_MODELS = {
 BACKENDS = tuple(DEFAULT_MODELS)
 
 
+def unknown_backend(name: str) -> str:
+    """The refusal of a backend name, with the ones there are — `none` (the CLI's
+    instruction reader with no model) included."""
+    return (f"unknown backend {name!r} (known: {', '.join(BACKENDS)}; or none: `osdag plan --backend none` "
+            "reads the instruction by rules, asking no model)")
+
+
 class LLMError(OsdagError):
     """The model could not be asked (or answered nothing usable); one clear sentence."""
 
@@ -164,7 +171,7 @@ def settings(**overrides: Any) -> dict[str, Any]:
     if out.get("max_tokens") is not None and out["max_tokens"] < 1:
         raise LLMError(f"max_tokens must be at least 1 (got {out['max_tokens']})")
     if out["backend"] not in BACKENDS:
-        raise LLMError(f"unknown backend {out['backend']!r} (known: {', '.join(BACKENDS)})")
+        raise LLMError(unknown_backend(out["backend"]))
     out.setdefault("model", None)
     if not out.get("model"):
         out["model"] = DEFAULT_MODELS[out["backend"]]
@@ -454,7 +461,7 @@ def make_backend(cfg: dict[str, Any]) -> Backend:
         from osdag.llm.replay_backend import ReplayBackend
 
         return ReplayBackend(model, path=cfg.get("replay"), **kw)
-    raise LLMError(f"unknown backend {name!r} (known: {', '.join(BACKENDS)})")
+    raise LLMError(unknown_backend(name))
 
 
 def __getattr__(name: str):
