@@ -418,3 +418,30 @@ def test_skills_given_by_hand_are_not_called_fitted_in_physics(workspace):
     assert "the models fitted in physics" not in r.output
     assert "the skill manifests of --skills DIR: fitted in physics by `osdag calibrate`, or written by hand" \
         in r.output
+
+
+# -- B15 (decided: documented), C6, C7, C8: the docs and --help say what the tools do --------------
+
+
+def test_monte_carlo_exit_status_is_the_nominal_runs_as_formats_md_says():
+    # a guard of the documented decision (it behaved so before): every noisy run incomplete,
+    # the nominal run complete → exit 0, complete true, monte_carlo.incomplete = runs
+    r = run("simulate", ROOT / "plans" / "task5.yaml", "--faults", "1", "--runs", "3", "--json")
+    doc = json.loads(r.stdout)
+    assert r.exit_code == 0 and doc["complete"] is True and doc["monte_carlo"]["incomplete"] == 3
+    text = (ROOT / "docs" / "formats.md").read_text()
+    assert "the exit status and `complete` are those of the nominal run" in text
+
+
+def test_help_and_schemas_name_a_file_users_have():
+    assert "FORMATS.md" not in run("simulate", "--help").output
+    assert "FORMATS.md" not in run("schema", "plan").stdout
+    assert "that breaks\n    the format" in run("graph", "--help").output or \
+        "breaks the format" in " ".join(run("graph", "--help").output.split())
+
+
+def test_limits_md_gives_the_runs_range_the_cli_takes():
+    limits = (ROOT / "docs" / "limits.md").read_text()
+    assert "| `osdag simulate --runs` | 1 to MAX_RUNS" in limits
+    r = run("simulate", TASK1, "--noise", "5", "--runs", "0")
+    assert r.exit_code == 2

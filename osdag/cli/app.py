@@ -288,9 +288,10 @@ def graph(
     Mermaid pastes into a pull request or an issue (GitHub renders it); DOT goes to
     Graphviz:  osdag graph plans/task5.yaml -f dot | dot -Tsvg > task5.svg
 
-    An invalid plan is drawn too, with the tasks that have problems and the wrong
-    dependency edges (cycles, missing tasks) in dashed red; its problems go to stderr
-    and the exit status is 1.
+    A plan that follows the file format but is invalid is drawn too, with the tasks
+    that have problems and the wrong dependency edges (cycles, missing tasks) in
+    dashed red; its problems go to stderr and the exit status is 1. A file that breaks
+    the format (a misspelt field, a bad name) is not drawn: its problems are printed.
     """
     from osdag.core.graph import bad_edges, critical_path, mark_invalid, to_dot, to_mermaid
     from osdag.core.validate import roll_forward, validate as check

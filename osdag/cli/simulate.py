@@ -63,7 +63,7 @@ def simulate(
         help="Scheduling policy: online (the paper's Algorithm 1), fixed, sequential, and any "
         "added ones (osdag policies lists them).",
     ),
-    as_json: bool = typer.Option(False, "--json", help="Print the FORMATS.md JSON object instead of the chart."),
+    as_json: bool = typer.Option(False, "--json", help="Print the schedule as one JSON object (its keys: docs/formats.md) instead of the chart."),
     gantt: Optional[Path] = typer.Option(None, "--gantt", callback=picture_path,
                                          help="Also draw the Gantt chart to this .png, .svg or .pdf."),
     trace: Optional[Path] = typer.Option(None, "--trace", help="Also write the schedule as Chrome-trace / "
