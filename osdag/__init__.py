@@ -16,10 +16,10 @@ SimPy, no Typer.
 
 import typing as _typing
 
-from osdag.shipped import VERSION as __version__
 
 #: public name → (module, attribute), imported on first use
 _LAZY = {
+    "__version__": ("osdag.shipped", "VERSION"),  # the release, where the CLI reads it too
     "load_plan": ("osdag.api", "load_plan"),
     "load_scene": ("osdag.api", "load_scene"),
     "validate": ("osdag.api", "validate"),
@@ -41,7 +41,7 @@ _LAZY = {
     "LLMError": ("osdag.llm.backends", "LLMError"),
 }
 
-__all__ = ["__version__", *_LAZY]
+__all__ = [*_LAZY]
 
 if _typing.TYPE_CHECKING:  # for type checkers and editors; at run time, __getattr__ below
     from osdag.api import execute, load_plan, load_scene, plan, simulate, validate  # noqa: F401
