@@ -85,10 +85,10 @@ def _cut_long_tokens(text: str) -> str:
     return _LONG_TOKEN.sub(lambda m: short_id(m.group()), text)
 
 
-def _shown(file: str | None) -> str | None:
-    """A file as people read it: an absolute path inside the working folder relative to
-    it (a manifest found through the workspace is named by its real path), as the files
-    the user named are; any other path as it is. `to_json` keeps the path itself."""
+def shown_path(file: str | None) -> str | None:
+    """A file OSDAG found itself (a skill manifest beside the robots, by its real path), as
+    people read it: relative to the working folder when inside it, as the files the user
+    named are; any other path as it is."""
     if not file or not os.path.isabs(file):
         return file
     try:
@@ -115,7 +115,7 @@ class Problem:
     code: str | None = None
 
     def __str__(self) -> str:
-        where = _shown(self.file) or ("<input>" if self.line is not None or self.task is not None else "osdag")
+        where = self.file or ("<input>" if self.line is not None or self.task is not None else "osdag")
         if self.line is not None:
             where += f":{self.line}"
             if self.column is not None:

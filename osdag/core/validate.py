@@ -29,7 +29,7 @@ from osdag.core.graph import find_cycle, successors
 from osdag.core.pools import listed
 from osdag.core.rollforward import RollForward, roll_forward
 from osdag.core.world import EFFECTS, PRECONDITIONS, VOCABULARY, distance, too_far
-from osdag.errors import Problem, short_id
+from osdag.errors import Problem, short_id, shown_path
 from osdag.files.bulk import paused_gc
 from osdag.model import ANY, Plan, Scene, Task
 
@@ -95,7 +95,7 @@ def scene_problems(scene: Scene) -> list[Problem]:
                 out.append(Problem(sfile, f"id {i!r} is used twice ({seen[i]} and {kind})", code="duplicate-id"))
             seen[i] = kind
     for skill in scene.skills.values():
-        f = str(skill.source) if skill.source else None
+        f = shown_path(str(skill.source)) if skill.source else None  # found by OSDAG: not absolute
         pre, eff = _unknown_names(skill)
         for name in pre:
             out.append(Problem(f, f"skill {skill.name}: unknown precondition {name!r}", code="vocabulary",

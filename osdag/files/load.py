@@ -29,7 +29,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from osdag.errors import FileError as OsdagError, Problem  # every error raised here is a FileError
+from osdag.errors import FileError as OsdagError, Problem, shown_path  # every error raised here is a FileError
 from osdag.files.bulk import paused_gc
 from osdag.files.conform import compile_schema
 from osdag.files.document import (  # noqa: F401  (re-exported: the loader's public names)
@@ -490,7 +490,7 @@ def load_named_skill(path: Path, name: str) -> Skill:
     """`load_skill(path)`, refused unless the manifest's name is `name` (its file's)."""
     sk = load_skill(path)
     if sk.name != name:
-        raise OsdagError(Problem(str(path), f"the file for skill {name!r} says name: {sk.name!r}; "
+        raise OsdagError(Problem(shown_path(str(path)), f"the file for skill {name!r} says name: {sk.name!r}; "
                                             "a skill's name and its file name must match"))
     return sk
 
