@@ -384,7 +384,8 @@ def test_cli_refuses_what_does_not_fit():
     r = cli("simulate", HUMAN, "--serve", "127.0.0.1:http")
     assert r.returncode != 0 and "Traceback" not in r.stderr
     r = cli("simulate", HUMAN, "--serve", "127.0.0.1:99999")
-    assert r.returncode == 1 and "--serve: '127.0.0.1:99999': the port must be a number" in r.stderr
+    # a bad option value: a usage error, exit 2, as every other (review-newuser-31 D; it was 1)
+    assert r.returncode == 2 and "'--serve': '127.0.0.1:99999': the port must be a number" in r.stderr
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         s.listen(1)
