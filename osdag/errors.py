@@ -25,6 +25,7 @@ No other exception type should reach a user.
 
 from __future__ import annotations
 
+import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,6 +38,15 @@ __all__ = [
 # C0/C1 controls (tab and newline aside), DEL, and the bidirectional overrides that make
 # text read differently from what it is ("Trojan source")
 _UNPRINTABLE = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]")
+
+
+def counted(n: int, noun: str, plural: str | None = None) -> str:
+    """`n` and the noun in its number, for messages: "1 robot", "3 robots", "2 handoff points".
+
+    >>> counted(1, "task"), counted(3_000, "task"), counted(2, "child", "children")
+    ('1 task', '3,000 tasks', '2 children')
+    """
+    return f"{n:,} {noun if n == 1 else plural or noun + 's'}"
 
 
 def printable(text: str) -> str:
@@ -73,6 +83,19 @@ def _cut_long_tokens(text: str) -> str:
     if len(text) <= MAX_SHOWN_TOKEN:
         return text
     return _LONG_TOKEN.sub(lambda m: short_id(m.group()), text)
+
+
+def shown_path(file: str | None) -> str | None:
+    """A file OSDAG found itself (a skill manifest beside the robots, by its real path), as
+    people read it: relative to the working folder when inside it, as the files the user
+    named are; any other path as it is."""
+    if not file or not os.path.isabs(file):
+        return file
+    try:
+        rel = os.path.relpath(file)
+    except ValueError:  # another drive (Windows)
+        return file
+    return file if rel.startswith("..") else rel
 
 
 @dataclass(frozen=True)

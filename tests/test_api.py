@@ -57,7 +57,7 @@ def test_backend_none_is_one_choice_for_the_api_the_cli_and_the_environment(monk
     assert e.value.questions[0].phrase == "the cube"
     with pytest.raises(LLMError, match=r"tasks"):
         osdag.plan("Put the red cube in the red bowl", ROOT / "examples/scenes/task1.yaml", backend="none", mode="tasks")
-    with pytest.raises(LLMError, match=r"known: ollama, openai, llamacpp, replay, none"):
+    with pytest.raises(LLMError, match=r"known: ollama, openai, llamacpp, replay; or none"):
         settings(allow_none=True, backend="gpt")
     with pytest.raises(LLMError) as e2:
         settings(backend="none")

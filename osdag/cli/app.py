@@ -113,7 +113,7 @@ def _version(value: bool) -> None:
     if value:
         from importlib.metadata import PackageNotFoundError, version
 
-        from osdag import __version__
+        from osdag.shipped import VERSION as __version__
 
         try:
             v = version("osdag")
@@ -200,6 +200,19 @@ def check_policy(name):
 _check_policy = check_policy
 
 
+def serve_address(value: Optional[str]) -> Optional[str]:
+    """Option callback of --serve: a [HOST:]PORT the live view can parse, else a usage error
+    (exit 2, as any bad option value), before the plan is read."""
+    if value is not None:
+        from osdag.live.session import parse_address
+
+        try:
+            parse_address(value)
+        except ValueError as e:
+            raise typer.BadParameter(str(e)) from None
+    return value
+
+
 def usage_error(message: str) -> None:
     """Options that conflict or would do nothing: a usage error, exit 2."""
     raise exits.UsageError(message)
@@ -277,9 +290,10 @@ def graph(
     Mermaid pastes into a pull request or an issue (GitHub renders it); DOT goes to
     Graphviz:  osdag graph plans/task5.yaml -f dot | dot -Tsvg > task5.svg
 
-    An invalid plan is drawn too, with the tasks that have problems and the wrong
-    dependency edges (cycles, missing tasks) in dashed red; its problems go to stderr
-    and the exit status is 1.
+    A plan that follows the file format but is invalid is drawn too, with the tasks
+    that have problems and the wrong dependency edges (cycles, missing tasks) in
+    dashed red; its problems go to stderr and the exit status is 1. A file that breaks
+    the format (a misspelt field, a bad name) is not drawn: its problems are printed.
     """
     from osdag.core.graph import bad_edges, critical_path, mark_invalid, to_dot, to_mermaid
     from osdag.core.validate import roll_forward, validate as check
@@ -330,6 +344,9 @@ def bench(
         from osdag.shipped import shipped
 
         plans = Path("plans") if scenario_files("plans") else shipped("plans")
+    if not plans.is_dir():
+        fail([Problem(str(plans), "no such folder" if not plans.exists() else "not a folder: --plans takes "
+                                  "the folder of task*.yaml scenario plans")])
     files = scenario_files(plans)
     if not files:
         fail([Problem(str(plans), "no task*.yaml scenario plans in this folder")])

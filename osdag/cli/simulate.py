@@ -21,12 +21,13 @@ from osdag.cli.app import (
     finite_option,
     load_valid_plan,
     picture_path,
+    serve_address,
     usage_error,
     write_output,
 )
 from osdag.cli.exits import fail
 from osdag.errors import OsdagError, Problem, printable
-from osdag.files.limits import MAX_NOISE_PCT, MAX_RUNS, MAX_TIME_LIMIT
+from osdag.files.limits import MAX_RUNS, MAX_TIME_LIMIT
 
 __all__ = ["simulate", "register", "critical_path_ids"]
 
@@ -40,6 +41,21 @@ def _durations_choice(value: Optional[str]) -> Optional[str]:
     return check_choice(value)
 
 
+def in_range(check: str, flag: str):
+    """An option callback from a check of `osdag.run.ranges` (the one the Python API runs):
+    its refusal is a usage error (exit 2)."""
+    def callback(value):
+        if value is None:
+            return value
+        from osdag.run import ranges
+
+        try:
+            return getattr(ranges, check)(value, flag)
+        except OsdagError as e:
+            raise typer.BadParameter(e.problems[0].message.removeprefix(flag + " ")) from None
+    return callback
+
+
 def simulate(
     plan: Path = typer.Argument(..., help="The plan file to dry-run."),
     policy: str = typer.Option(
@@ -47,7 +63,7 @@ def simulate(
         help="Scheduling policy: online (the paper's Algorithm 1), fixed, sequential, and any "
         "added ones (osdag policies lists them).",
     ),
-    as_json: bool = typer.Option(False, "--json", help="Print the FORMATS.md JSON object instead of the chart."),
+    as_json: bool = typer.Option(False, "--json", help="Print the schedule as one JSON object (its keys: docs/formats.md) instead of the chart."),
     gantt: Optional[Path] = typer.Option(None, "--gantt", callback=picture_path,
                                          help="Also draw the Gantt chart to this .png, .svg or .pdf."),
     trace: Optional[Path] = typer.Option(None, "--trace", help="Also write the schedule as Chrome-trace / "
@@ -68,7 +84,8 @@ def simulate(
         "as `osdag execute --faults P` injects in physics (a failed attempt takes 1.17× its duration, "
         "as measured there; retries: --max-retries, default 3).",
     ),
-    seed: Optional[int] = typer.Option(None, "--seed", help="Monte Carlo (with --runs): random seed [default 0]."),
+    seed: Optional[int] = typer.Option(None, "--seed", callback=in_range("seed", "--seed"),
+                                       help="Monte Carlo (with --runs): random seed [default 0]."),
     workers: Optional[int] = typer.Option(None, "--workers", "-w", min=1, max=4096,
                                           help="Monte Carlo (with --runs): share the runs among this many local "
                                           "processes (the sweep engine's pool); the same draws, so the same "
@@ -76,9 +93,9 @@ def simulate(
     histogram: Optional[Path] = typer.Option(None, "--histogram", callback=picture_path,
                                              help="Monte Carlo (with --runs): draw the makespan histogram "
                                              "to this .png, .svg or .pdf."),
-    time_limit: Optional[float] = finite_option(
-        None, "--time-limit", 0.01, MAX_TIME_LIMIT,
-        f"With --policy optimal: seconds CP-SAT may search [default 10; at most {MAX_TIME_LIMIT:g}]."
+    time_limit: Optional[float] = typer.Option(
+        None, "--time-limit", callback=in_range("time_limit", "--time-limit"),
+        help=f"With --policy optimal: seconds CP-SAT may search [default 10; at most {MAX_TIME_LIMIT:g}]."
     ),
     skills: Optional[Path] = typer.Option(
         None, "--skills", help="A folder of skill manifests (e.g. from `osdag calibrate`) "
@@ -93,7 +110,7 @@ def simulate(
                                               help="With --ask-humans: retries of a failed task [default 1]; "
                                               "with --faults: [default 3, as osdag execute]."),
     serve: Optional[str] = typer.Option(
-        None, "--serve", metavar="[HOST:PORT]", help="Show the run live in the browser at "
+        None, "--serve", metavar="[HOST:PORT]", callback=serve_address, help="Show the run live in the browser at "
         f"HOST:PORT (default {SERVE_DEFAULT}; :0 picks a free port), paced at real time × "
         "--speed; people (kind: human) answer on their worker pages instead of the terminal. "
         "Off loopback every request needs the token printed at start.",
@@ -315,20 +332,13 @@ def _report(p, plan, sched, live, *, as_json, gantt, histogram, trace, csv_out, 
 
 
 def _noise(text: str) -> float | str:
-    """`--noise`: a σ in % (0 to MAX_NOISE_PCT), or `calibrated`."""
-    from osdag.run.sim import CALIBRATED
+    """`--noise`: a σ in % (0 to MAX_NOISE_PCT), or `calibrated` (`osdag.run.ranges`, as the API)."""
+    from osdag.run.ranges import noise_pct
 
-    if text.strip().lower() == CALIBRATED:
-        return CALIBRATED
     try:
-        v = float(text)
-    except ValueError:
-        v = -1.0
-    if not 0.0 <= v <= MAX_NOISE_PCT:  # nan and inf fail this too
-        finite = " finite" if v != v or v in (float("inf"), float("-inf")) else ""
-        usage_error(f"--noise must be a{finite} percentage from 0 to {MAX_NOISE_PCT:g} or 'calibrated', "
-                    f"not {text!r}")
-    return v
+        return noise_pct(text, "--noise", calibrated=True)
+    except OsdagError as e:
+        usage_error(e.problems[0].message)
 
 
 def _noise_label(noise: float | str) -> str:

@@ -16,7 +16,7 @@ import typer
 
 from osdag.cli import exits
 from osdag.cli.app import _one_of, allow_outside_option, usage_error
-from osdag.errors import OsdagError, Problem, printable
+from osdag.errors import OsdagError, Problem, counted, printable
 
 __all__ = ["validate", "register", "VALIDATE_FORMATS", "VALIDATE_TARGETS"]
 
@@ -29,6 +29,7 @@ _validate_target = _one_of("target", VALIDATE_TARGETS)
 
 
 def validate(
+    ctx: typer.Context,
     files: list[Path] = typer.Argument(..., help="Plan or scene files (.yaml, .yml or .json); a file "
                                        "with robots/objects and no tasks is checked as a scene."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing when valid."),
@@ -69,14 +70,19 @@ def validate(
     from osdag.cli.check import check_file
 
     if as_json:
-        if fmt not in ("text", "json"):
+        # given on the command line (typer's click may be its own copy: compare by name)
+        given = getattr(ctx.get_parameter_source("fmt"), "name", "DEFAULT") not in ("DEFAULT", "DEFAULT_MAP")
+        if fmt not in ("text", "json") or (fmt == "text" and given):
             usage_error(f"--json and --format {fmt} ask for two outputs: give one")
         fmt = "json"
     if reach and fmt != "text":
         usage_error("--reach prints a table for people: leave out --format/--json")
     results = []
     for f in files:
-        kind, obj, problems = check_file(f, goal=not no_goal, allow_outside=allow_outside)
+        try:  # check_file raises for no bad input; were it to, this file's problem is one among the rest
+            kind, obj, problems = check_file(f, goal=not no_goal, allow_outside=allow_outside)
+        except OsdagError as e:
+            kind, obj, problems = "plan", None, list(e.problems)
         phys, how = _physical_checks(kind, obj, plan_ok=not problems) if obj is not None else ([], None)
         phys = [dataclasses.replace(p, message="for physics: " + p.message, code=p.code or "physics")
                 for p in phys]
@@ -102,7 +108,7 @@ def validate(
             for p in cautions:
                 typer.echo(github_annotation(p, "warning"))
         else:
-            from osdag import __version__
+            from osdag.shipped import VERSION as __version__
 
             n = len(every)
             typer.echo(json.dumps(sarif(every + cautions, __version__,
@@ -117,17 +123,26 @@ def validate(
             if not problems and phys:
                 verdict = ("passes" if target == "dry-run" else "fails: validate --for dry-run passes it")
                 typer.echo(printable(f"{f}: the dry run is fine (osdag simulate runs it); for physics: "
-                                     f"{len(phys)} problem(s) above; --for {target} {verdict}"),
+                                     f"{counted(len(phys), 'problem')} above; --for {target} {verdict}"),
                            err=target == "physics")
             elif not problems and not quiet:
                 if kind == "scene":
-                    typer.echo(printable(f"{f}: valid scene — {len(obj.robots)} robots, {len(obj.objects)} "
-                                         f"objects, {len(obj.handoffs)} handoff point(s), {len(obj.goal)} goal(s)"))
+                    typer.echo(printable(f"{f}: valid scene — {counted(len(obj.robots), 'robot')}, "
+                                         f"{counted(len(obj.objects), 'object')}, "
+                                         f"{counted(len(obj.handoffs), 'handoff point')}, {counted(len(obj.goal), 'goal')}"))
                 else:
-                    n_robots = len({t.robot if isinstance(t.robot, str) else tuple(t.robot) for t in obj.tasks})
-                    typer.echo(printable(f"{f}: valid — {len(obj.tasks)} tasks, {n_robots} robot assignment(s), "
-                                         f"scene {obj.scene.name}"))
-                    goal = "goal not judged (--no-goal)" if no_goal else "goal"
+                    from osdag.core.pools import pools
+
+                    may = pools(obj)  # a pooled task: the robots that may do it
+                    used = {r for t in obj.tasks for r in (may.get(t.id) if t.is_pooled else [t.robot])}
+                    who = ", ".join(r for r in obj.scene.robot_ids if r in used)
+                    pooled = sum(t.is_pooled for t in obj.tasks)
+                    typer.echo(printable(f"{f}: valid — {counted(len(obj.tasks), 'task')} for "
+                                         f"{counted(len(used), 'robot')} ({who})"
+                                         + (f", {pooled} of them pooled" if pooled else "")
+                                         + f", scene {obj.scene.name}"))
+                    goal = ("goal not judged (--no-goal)" if no_goal else "goal" if obj.scene.goal
+                            else "no goal (the scene has none)")
                     typer.echo(f"  checks: schema, references, dependencies, roll-forward, handoffs, {goal}, scene "
                                f"geometry (no overlaps, nothing in a drawer's travel); reach {how}")
             if reach and scene is not None and (problems or phys or not quiet):
@@ -136,7 +151,7 @@ def validate(
                 typer.echo(printable(f"{f}: no reach matrix: the scene could not be read"), err=True)
     if failing:
         if fmt == "text" and len(every) > 1:
-            typer.echo(f"{len(every)} problems" + (f" ({len(warn)} for physics only: warnings with --for "
+            typer.echo(counted(len(every), "problem") + (f" ({len(warn)} for physics only: warnings with --for "
                                                    "dry-run)" if warn else ""), err=True)
         raise typer.Exit(exits.INPUT)
 
@@ -162,8 +177,15 @@ def _physical_checks(kind: str, obj, plan_ok: bool = True) -> tuple[list[Problem
     for a plan with no other problem where the physics extra is installed, reach by the
     arms' IK for every grasp and set-down. The problems, and which reach check ran, in words."""
     from osdag.physics.footprint import scene_check
+    from osdag.physics.handled import unhandled
 
     scene = obj if kind == "scene" else obj.scene
+    skills = unhandled(obj) if kind == "plan" and plan_ok else []  # a skill physics has no motion for
+    problems, how = _geometry_and_reach(kind, obj, scene, scene_check, plan_ok)
+    return skills + problems, how
+
+
+def _geometry_and_reach(kind, obj, scene, scene_check, plan_ok):
     try:
         problems = list(scene_check(scene))
     except (KeyError, ValueError, TypeError):

@@ -64,6 +64,14 @@ BACKENDS = tuple(DEFAULT_MODELS)
 NO_MODEL = "none"
 
 
+def unknown_backend(name: str, none: bool = False) -> str:
+    """The refusal of a backend name, with the ones there are — with `none` (`NO_MODEL`:
+    the instruction reader with no model) where planning takes it."""
+    tail = ("; or none: `osdag plan --backend none` reads the instruction by rules, asking no model"
+            if none else "")
+    return f"unknown backend {name!r} (known: {', '.join(BACKENDS)}{tail})"
+
+
 class LLMError(OsdagError):
     """The model could not be asked (or answered nothing usable); one clear sentence."""
 
@@ -172,8 +180,7 @@ def settings(*, allow_none: bool = False, **overrides: Any) -> dict[str, Any]:
         out["model"] = None
         return out
     if out["backend"] not in BACKENDS:
-        known = BACKENDS + ((NO_MODEL + " (the instruction reader alone, no model)",) if allow_none else ())
-        raise LLMError(f"unknown backend {out['backend']!r} (known: {', '.join(known)})")
+        raise LLMError(unknown_backend(out["backend"], none=allow_none))
     out.setdefault("model", None)
     if not out.get("model"):
         out["model"] = DEFAULT_MODELS[out["backend"]]
@@ -465,7 +472,7 @@ def make_backend(cfg: dict[str, Any]) -> "Backend | None":
         from osdag.llm.replay_backend import ReplayBackend
 
         return ReplayBackend(model, path=cfg.get("replay"), **kw)
-    raise LLMError(f"unknown backend {name!r} (known: {', '.join(BACKENDS)})")
+    raise LLMError(unknown_backend(name))
 
 
 def __getattr__(name: str):
