@@ -237,7 +237,7 @@ cases:
   - id: question-d24
     split: dev
     scene: ../../examples/scenes/task1.yaml
-    instruction: Put three of the cubes in the blue bowl.
+    instruction: Move three of the blocks into the green bowl.
     judge: {expect: question, phrase: three}
   - id: question-d25
     split: dev
