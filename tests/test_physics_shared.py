@@ -199,8 +199,10 @@ def test_no_wait_for_an_arm_parked_at_rest(monkeypatch):
     except StopIteration:
         pass
     assert ticks == 0  # arm_b is at home: no use waiting for it
-    w.arms["arm_b"].art.set_qpos(w.arms["arm_b"].seeded(w.arms["arm_b"].ik([0.0, 0.1, 0.2], 0.0)[
-        w.arms["arm_b"].arm_idx]))
+    b = w.arms["arm_b"]
+    q_b = b.ik([0.0, 0.1, 0.2], 0.0)[b.arm_idx]
+    b.art.set_qpos(b.seeded(q_b))
+    b.set_arm_target(q_b, None)  # the shared-space model reads the commanded joints (Arm.commanded)
     gen = share.clear_path(w, a, goal)
     for _ in range(20):
         next(gen)  # arm_b works away from rest: a holds still, waiting for it

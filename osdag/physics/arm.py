@@ -121,6 +121,14 @@ class Arm:
         """The arm joints' positions (no fingers)."""
         return self.art.get_qpos()[self.arm_idx]
 
+    def commanded(self):
+        """The arm joints its drives were last told to hold (`set_arm_target`): where the
+        arm stands when nothing stops it, and where it will stand after a tracking lag.
+        The shared-space model (`osdag.physics.share`) reads the other arms here, not at
+        `arm_qpos`, so physics and the kinematic dry run (whose arms stand exactly at
+        their targets) take the same decisions from the same state."""
+        return self.target[self.arm_idx].copy()
+
     def ee_position(self):
         return self.ee_link.entity.pose.p
 

@@ -346,7 +346,7 @@ def move_scene(world, arm, exclude=(), held=None, others: bool = True):
     for other in world.arms.values():
         if other is arm or not others:
             continue
-        c, r = body_of(other).spheres(other.arm_qpos(), base_column=True, held=world.carrying.get(other.id))
+        c, r = body_of(other).spheres(other.commanded(), base_column=True, held=world.carrying.get(other.id))
         cs.append(c)
         rs.append(r)
     spheres = (np.vstack(cs), np.concatenate(rs)) if cs else None
@@ -438,29 +438,30 @@ def _meets(c, r, sc, sr) -> bool:
 
 def at_rest(arm) -> bool:
     """Whether `arm` stands at (within `AT_REST` rad of) its home or tucked posture
-    (parked: waiting for it to move is no use)."""
+    (parked: waiting for it to move is no use); by its commanded joints (`Arm.commanded`)."""
     import numpy as np
 
-    q = np.asarray(arm.arm_qpos(), dtype=float)
+    q = np.asarray(arm.commanded(), dtype=float)
     return any(float(np.max(np.abs(q - rest[arm.arm_idx]))) <= AT_REST for rest in (arm.tucked, arm.home))
 
 
 def tucked(arm) -> bool:
-    """Whether `arm` stands within `AT_REST` rad of its tucked posture."""
+    """Whether `arm` stands within `AT_REST` rad of its tucked posture (commanded joints)."""
     import numpy as np
 
-    q = np.asarray(arm.arm_qpos(), dtype=float)
+    q = np.asarray(arm.commanded(), dtype=float)
     return float(np.max(np.abs(q - arm.tucked[arm.arm_idx]))) <= AT_REST
 
 
-def meets_arm(other, spheres, start=None) -> bool:
-    """Whether `other` arm's body where it stands now (base column included) meets
-    `spheres` (centres, radii: `path_spheres` of another arm's path); with `start` (the
-    spheres of that path's first posture) those of its spheres the start already
-    touches are left out (as `plan` leaves out the contacts a move begins with)."""
+def meets_arm(other, spheres, start=None, q=None) -> bool:
+    """Whether `other` arm's body where it stands now (base column included; at arm
+    joints `q` when given) meets `spheres` (centres, radii: `path_spheres` of another
+    arm's path); with `start` (the spheres of that path's first posture) those of its
+    spheres the start already touches are left out (as `plan` leaves out the contacts a
+    move begins with)."""
     import numpy as np
 
-    c, r = body_of(other).spheres(other.arm_qpos(), base_column=True)
+    c, r = body_of(other).spheres(other.commanded() if q is None else q, base_column=True)
     if start is not None:
         keep = np.array([not _meets(start[0], start[1], c[i:i + 1], r[i:i + 1]) for i in range(len(c))])
         c, r = c[keep], r[keep]
@@ -494,7 +495,7 @@ def in_the_way(world, arm, path, held=None, mine=None):
         if sw is not None and _meets(c_all, r_all, *sw):
             return other.id
         if sw is None and other.id not in world.waiting_for:  # a waiting arm is not waited for
-            q_o = np.asarray(other.arm_qpos(), dtype=float)
+            q_o = np.asarray(other.commanded(), dtype=float)
             if not at_rest(other):
                 if c_end is None:
                     c_end, r_end = body_of(arm).spheres(np.asarray(path[-1], dtype=float), held=held)

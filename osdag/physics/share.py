@@ -22,6 +22,8 @@ waiting, so the zone's holder does not wait for it in turn), `release_zone` give
 
 from __future__ import annotations
 
+import math
+
 from osdag.physics import motion
 
 #: the longest a motion waits (s) for another arm to clear its way (8 s was short:
@@ -81,18 +83,69 @@ def _idle_in_the_way(world, arm, path, held=None, along=None):
     return out
 
 
-def make_way(world, arm, others):
-    """Move each arm of `others` (idle, in the way of `arm`) to its tucked posture, one
-    after the other, `arm` holding still meanwhile (a generator over control ticks)."""
+def _parked_in_the_way(world, arm, path, held=None):
+    """The other arm parked (at its home or tucked posture by its commanded joints, no
+    motion committed, not itself waiting or being moved aside) whose body meets `arm`
+    where the joint path `path` ends — but for what it meets of it where the path
+    starts — or None. The planner lets a move end touching another arm (it leaves the
+    touched spheres out); in physics that is a push, and the pushed arm's drives then
+    fight the mover's (crossing2~103: the mover's next motions took 2 s longer)."""
+    body = motion.body_of(arm)
+    start = body.spheres(path[0], held=held)
+    end = body.spheres(path[-1], held=held)
+    for other in world.arms.values():
+        if (other is arm or other.id in world.sweeps or other.id in world.aside or other.id in world.waiting_for
+                or not motion.at_rest(other)):
+            continue
+        if motion.meets_arm(other, end, start):
+            return other
+    return None
+
+
+def parking_postures(other):
+    """(name, arm joints) where an idle arm may wait out of another's way: tucked, home,
+    and (a 7-joint arm) tucked with its first joint turned a quarter turn either way,
+    within its limits (folded over its base, reaching neither forward nor back)."""
+    import numpy as np
+
+    out = [("tucked", other.tucked[other.arm_idx]), ("home", other.home[other.arm_idx])]
+    if other.n_arm == 7:
+        lo, hi = (float(v) for v in other.art.get_active_joints()[other.arm_idx[0]].limit[0])
+        for turn, name in ((math.pi / 2, "tucked, turned left"), (-math.pi / 2, "tucked, turned right")):
+            q = np.array(other.tucked[other.arm_idx], dtype=float)
+            q[0] = min(max(q[0] + turn, lo), hi)
+            out.append((name, q))
+    return out
+
+
+def _aside_posture(world, other, along, start):
+    """The first of `parking_postures(other)` (but where it stands) whose body meets
+    neither the spheres `along` (another arm's path, `start`: the spheres of its first
+    posture, whose contacts are left out) nor the world's boxes: (name, joints), or None."""
+    import numpy as np
+
+    here = np.asarray(other.commanded(), dtype=float)
+    boxes = motion.move_scene(world, other, others=False)
+    for name, q in parking_postures(other):
+        if float(np.max(np.abs(np.asarray(q) - here))) <= 1e-6:
+            continue
+        if not motion.meets_arm(other, along, start, q=q) and motion.postures_clear(other, [q], boxes):
+            return name, q
+    return None
+
+
+def make_way(world, arm, others, goal=None, label: str = "tucked"):
+    """Move each arm of `others` (idle, in the way of `arm`) to its tucked posture (or
+    arm joints `goal`, named `label`), one after the other, `arm` holding still
+    meanwhile (a generator over control ticks)."""
     from osdag.physics.skills import JOINT_MOVE_MIN, SkillFailed, follow
 
     for other in others:
         world.aside[other.id] = arm.id
         world.waiting_for[arm.id] = other.id
-        world.motion.notes.append(f"t={world.now:.2f} {arm.id}: moves idle {other.id} aside (tucked)")
+        world.motion.notes.append(f"t={world.now:.2f} {arm.id}: moves idle {other.id} aside ({label})")
         try:
-            goal = other.tucked[other.arm_idx]
-            path, _clear = motion.plan(world, other, goal)
+            path, _clear = motion.plan(world, other, other.tucked[other.arm_idx] if goal is None else goal)
             yield from follow(world, other, path, max(JOINT_MOVE_MIN, motion.path_seconds(other, path)),
                               "its tucked posture")
         except SkillFailed:
@@ -153,6 +206,17 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
                         who, pause = "another arm", max(every, round(SHARE_REPLAN / world.tick))
                         world.motion.unplanned -= 1  # counted once, when it goes
                         world.no_way.add(arm.id)
+                if who is None:
+                    parked = _parked_in_the_way(world, arm, path, held)
+                    if parked is not None and parked.id in world.busy:
+                        who = parked.id  # parked between the motions of its task: it moves on soon
+                    elif parked is not None and parked.id not in moved:
+                        moved.add(parked.id)
+                        aside = _aside_posture(world, parked, motion.path_spheres(arm, path, held, first=True),
+                                               motion.body_of(arm).spheres(path[0], held=held))
+                        if aside is not None:  # idle: moved to a parking posture clear of this move
+                            yield from make_way(world, arm, [parked], aside[1], aside[0])
+                            continue
                 if who is None:
                     return path
             yield from _hold(world, arm, who, pause)
