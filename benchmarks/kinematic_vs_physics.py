@@ -339,13 +339,17 @@ def report(runs) -> None:
     worst: list[tuple[float, str]] = []
     fams: dict[str, list[tuple[float, float]]] = {}
     spans: dict[tuple[str, str, str], tuple[float, float]] = {}
+    shapes: dict[str, list[float]] = {}
     failed = []
     for fam, p, pol, s in runs:
         if not s.extra.get("success"):
             failed.append(f"{p.name} ({pol})")
             continue
-        kin = kinematic_simulate(p, pol).makespan
+        ks = kinematic_simulate(p, pol)
+        kin = ks.makespan
         man = simulate(p, pol).makespan
+        if pol == "online":
+            shapes.setdefault(fam, []).extend(_shifts(s, ks))
         e, c = pct(kin, s.makespan), pct(man, s.makespan)
         if pol == "online":
             errs.append(e)
@@ -375,6 +379,12 @@ def report(runs) -> None:
         print(f"| {fam} | {len(xs)} | {statistics.fmean(k):.1f} % | {max(k):.1f} % | "
               f"{sum(x <= PER_PLAN for x in k)}/{len(k)} | {statistics.fmean(abs(x[1]) for x in xs):.1f} % |")
     print()
+    print(f"| family | tasks | start and end within {SAME_TIME:g} s of physics' | largest shift (s) |")
+    print("| --- | --- | --- | --- |")
+    every = [x for xs in shapes.values() for x in xs]
+    for fam, xs in list(shapes.items()) + ([("**all**", every)] if every else []):
+        print(f"| {fam} | {len(xs)} | {sum(x <= SAME_TIME for x in xs)}/{len(xs)} | {max(xs):.2f} |")
+    print()
     print("| plan | physics online/fixed | kinematic dry online/fixed | difference |")
     print("| --- | --- | --- | --- |")
     for name in RATIO_PLANS:
@@ -385,6 +395,18 @@ def report(runs) -> None:
         rp, rd = on[0] / fx[0], on[1] / fx[1]
         print(f"| {name} | {rp:.3f} | {rd:.3f} | {rd - rp:+.3f} (≤ {RATIO:g}) |")
     return [name for _e, name in sorted(worst, reverse=True)]
+
+
+#: a dry-run task "at the same time" as physics' starts and ends within this (s)
+SAME_TIME = 0.05
+
+
+def _shifts(phys, dry) -> list[float]:
+    """Per task both schedules ran: the larger of |start − start'| and |end − end'|
+    (s) between the physics schedule `phys` and the dry run's `dry` — the schedule's
+    shape (who waits, when), not only its length."""
+    d = {t.id: t for t in dry.tasks}
+    return [max(abs(t.start - d[t.id].start), abs(t.end - d[t.id].end)) for t in phys.tasks if t.id in d]
 
 
 def per_task(runs, rows, names) -> None:
