@@ -371,3 +371,40 @@ def test_a_zone_wait_is_never_counted_as_a_wait_for_an_arm(cache, monkeypatch):
     # ... and the waits for an arm in the way are what they were without the mark
     assert res.schedule.extra["share_waited"] == pytest.approx(first.extra["share_waited"], abs=1e-9)
     assert timed_of(plan, res.schedule).seconds == pytest.approx(plain.seconds, abs=1e-9)
+
+
+def test_crossing_carries_wait_the_same_in_physics_and_the_dry_run(cache):
+    """Two arms whose carries cross (crossing2, layouts 103 and 201). Before: physics
+    read the other arm's PhysX pose, so on 103 arm_a pushed the tucked arm_b 0.28 rad off
+    its target and then waited the full 15 s for the pushed arm (physics 33.09 s, the
+    dry run 15.94 s); on 201 arm_b moved into arm_a, which stood waiting, and was blocked
+    twice (physics 37.15 s, 14.82 s dry). Now the shared-space model reads the commanded
+    state, a move waits for an arm standing where it ends, and an idle arm is parked clear
+    first: physics and the kinematic dry run give the same schedule, task by task, with
+    no failed attempt, and 103's idle arm_b is turned aside rather than pushed."""
+    pytest.importorskip("sapien")
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from physics_robust import crossing
+
+    from osdag.physics.execute import execute
+    from osdag.physics.kinematic import kinematic_durations
+
+    t1 = load_plan(ROOT / "plans" / "task1.yaml")
+    for seed in (103, 201):
+        plan = crossing(t1, seed)
+        phys = execute(plan, "online")
+        assert phys.schedule.extra["success"]
+        assert not any(o.get("failures") for o in phys.outcomes)
+        dry = simulate(plan, durations=kinematic_durations(plan))
+        assert dry.makespan == pytest.approx(phys.schedule.makespan, abs=1e-6)
+        by_id = {t.id: t for t in dry.tasks}
+        for t in phys.schedule.tasks:
+            assert (t.start, t.end) == pytest.approx((by_id[t.id].start, by_id[t.id].end), abs=1e-6)
+    from osdag.physics.build import build
+    from osdag.physics.execute import PhysicsRun
+    from osdag.physics.kinematic import KinematicWorld
+
+    plan = crossing(t1, 103)
+    w = KinematicWorld.of(build(plan.scene))
+    PhysicsRun(plan, "online", world=w).run()
+    assert any("moves idle arm_b aside (tucked, turned" in n for n in w.motion.notes)

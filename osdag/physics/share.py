@@ -84,18 +84,20 @@ def _idle_in_the_way(world, arm, path, held=None, along=None):
 
 
 def _parked_in_the_way(world, arm, path, held=None):
-    """The other arm parked (at its home or tucked posture by its commanded joints, no
-    motion committed, not itself waiting or being moved aside) whose body meets `arm`
-    where the joint path `path` ends — but for what it meets of it where the path
-    starts — or None. The planner lets a move end touching another arm (it leaves the
-    touched spheres out); in physics that is a push, and the pushed arm's drives then
-    fight the mover's (crossing2~103: the mover's next motions took 2 s longer)."""
+    """The other arm that stands — no motion committed, not being moved aside, and
+    either parked (at its home or tucked posture by its commanded joints) or holding
+    still waiting — whose body meets `arm` where the joint path `path` ends (but for
+    what it meets of it where the path starts), or None. (One that stands away from
+    rest and does not wait is `motion.in_the_way`'s.) The planner lets a move end
+    touching another arm (it leaves the touched spheres out); in physics that is a
+    push, and the pushed arm's drives then fight the mover's (crossing2~103: the
+    mover's next motions took 2 s longer; crossing2~201: the mover was blocked)."""
     body = motion.body_of(arm)
     start = body.spheres(path[0], held=held)
     end = body.spheres(path[-1], held=held)
     for other in world.arms.values():
-        if (other is arm or other.id in world.sweeps or other.id in world.aside or other.id in world.waiting_for
-                or not motion.at_rest(other)):
+        if (other is arm or other.id in world.sweeps or other.id in world.aside
+                or not (other.id in world.waiting_for or motion.at_rest(other))):
             continue
         if motion.meets_arm(other, end, start):
             return other
@@ -208,7 +210,19 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
                         world.no_way.add(arm.id)
                 if who is None:
                     parked = _parked_in_the_way(world, arm, path, held)
-                    if parked is not None and parked.id in world.busy:
+                    if parked is not None and parked.id in world.waiting_for:
+                        # it holds still, waiting (for this arm, often): going into it would
+                        # push it (crossing2~201, ~301: both attempts blocked). Wait with no
+                        # way round; of two such, the larger id retreats (as above)
+                        if parked.id in world.no_way and arm.id > parked.id and not motion.tucked(arm):
+                            world.motion.notes.append(f"t={world.now:.2f} {arm.id}: its move ends in "
+                                                      f"{parked.id}, which waits too: retreats")
+                            world.no_way.discard(arm.id)
+                            yield from _retreat(world, arm, held)
+                            continue
+                        who, pause = parked.id, max(every, round(SHARE_REPLAN / world.tick))
+                        world.no_way.add(arm.id)
+                    elif parked is not None and parked.id in world.busy:
                         who = parked.id  # parked between the motions of its task: it moves on soon
                     elif parked is not None and parked.id not in moved:
                         moved.add(parked.id)
