@@ -177,6 +177,10 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
     moved: set[str] = set()  # the idle arms this move has moved aside already
     try:
         while world.now - t0 < SHARE_WAIT:
+            if (yield from _make_room(world, arm, held)):
+                straight[0] = np.asarray(arm.commanded(), dtype=float)
+                mine = motion.path_spheres(arm, straight, held)
+                continue
             who, pause = motion.in_the_way(world, arm, straight, held, mine=mine), every
             if who is None:
                 path, clear = motion.plan(world, arm, q_goal, exclude=exclude, held=held)
@@ -222,6 +226,10 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
                             continue
                         who, pause = parked.id, max(every, round(SHARE_REPLAN / world.tick))
                         world.no_way.add(arm.id)
+                        # and asks it to make room: it parks itself clear of this move
+                        # (`_make_room`, in its own wait), if it has a posture for that
+                        _rooms(world)[parked.id] = (motion.path_spheres(arm, path, held, first=True),
+                                                    motion.body_of(arm).spheres(path[0], held=held))
                     elif parked is not None and parked.id in world.busy:
                         who = parked.id  # parked between the motions of its task: it moves on soon
                     elif parked is not None and parked.id not in moved:
@@ -240,6 +248,35 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
     finally:
         world.waiting_for.pop(arm.id, None)
         world.no_way.discard(arm.id)
+
+
+def _rooms(world) -> dict:
+    """Arm id → (the spheres of a move that would end in it, of that move's start): the
+    requests for room an arm that waits still has to answer (`_make_room`)."""
+    return world.__dict__.setdefault("room_asked", {})
+
+
+def _make_room(world, arm, held=None):
+    """Answer a request for room made of waiting `arm` (crossing2~102: two arms each
+    wanted the other's place; the one with the larger id went back to tucked, which was
+    still in the other's way, and both held 15 s): move to the first parking posture clear
+    of the asking move (`_aside_posture`), planned round the others. Whether it moved."""
+    from osdag.physics.skills import JOINT_MOVE_MIN, SkillFailed, follow
+
+    ask = _rooms(world).pop(arm.id, None)
+    if ask is None:
+        return False
+    aside = _aside_posture(world, arm, *ask)
+    if aside is None:
+        return False
+    world.motion.notes.append(f"t={world.now:.2f} {arm.id}: makes room ({aside[0]})")
+    world.waiting_for.pop(arm.id, None)  # it moves: the others' committed motions count (`follow`)
+    path, _clear = motion.plan(world, arm, aside[1], held=held)
+    try:
+        yield from follow(world, arm, path, max(JOINT_MOVE_MIN, motion.path_seconds(arm, path)), "room")
+    except SkillFailed:
+        pass
+    return True
 
 
 def _retreat(world, arm, held=None):
