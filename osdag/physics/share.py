@@ -175,6 +175,7 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
     mine = motion.path_spheres(arm, straight, held) if len(world.arms) > 1 else None
     t0 = world.now
     moved: set[str] = set()  # the idle arms this move has moved aside already
+    _answers(world).add(arm.id)
     try:
         while world.now - t0 < SHARE_WAIT:
             if (yield from _make_room(world, arm, held)):
@@ -214,7 +215,9 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
                         world.no_way.add(arm.id)
                 if who is None:
                     parked = _parked_in_the_way(world, arm, path, held)
-                    if parked is not None and parked.id in world.waiting_for:
+                    if parked is not None and parked.id in world.waiting_for and parked.id not in _answers(world):
+                        pass  # it waits for a zone or on a line: it cannot make room (it is left out, as before)
+                    elif parked is not None and parked.id in world.waiting_for:
                         # it holds still, waiting (for this arm, often): going into it would
                         # push it (crossing2~201, ~301: both attempts blocked). Wait with no
                         # way round; of two such, the larger id retreats (as above)
@@ -248,6 +251,14 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
     finally:
         world.waiting_for.pop(arm.id, None)
         world.no_way.discard(arm.id)
+        _answers(world).discard(arm.id)
+        _rooms(world).pop(arm.id, None)
+
+
+def _answers(world) -> set:
+    """The arms waiting inside `clear_path` (a joint move not yet started), which answer
+    a request for room; one waiting for a zone or on a line does not."""
+    return world.__dict__.setdefault("room_answers", set())
 
 
 def _rooms(world) -> dict:
