@@ -215,8 +215,8 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
                         world.no_way.add(arm.id)
                 if who is None:
                     parked = _parked_in_the_way(world, arm, path, held)
-                    if parked is not None and parked.id in world.waiting_for and parked.id not in _answers(world):
-                        pass  # it waits for a zone or on a line: it cannot make room (it is left out, as before)
+                    if parked is not None and parked.id in world.waiting_for and parked.id in _zone_waits(world):
+                        pass  # it waits for a work zone: it will not move for this arm (left out, as before)
                     elif parked is not None and parked.id in world.waiting_for:
                         # it holds still, waiting (for this arm, often): going into it would
                         # push it (crossing2~201, ~301: both attempts blocked). Wait with no
@@ -257,8 +257,14 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
 
 def _answers(world) -> set:
     """The arms waiting inside `clear_path` (a joint move not yet started), which answer
-    a request for room; one waiting for a zone or on a line does not."""
+    a request for room (one waiting on a line answers it when its next joint move waits)."""
     return world.__dict__.setdefault("room_answers", set())
+
+
+def _zone_waits(world) -> set:
+    """The arms waiting in `acquire` for a work zone: not waited for, asked for no room
+    (shared~301..305: the mover would wait for the arm that waits for its zone)."""
+    return world.__dict__.setdefault("zone_waits", set())
 
 
 def _rooms(world) -> dict:
@@ -320,6 +326,7 @@ def acquire(world, arm, zone: str, limit: float = 30.0):
             if waited > limit:
                 raise SkillFailed(f"waited {limit:g} s for robot {world.zones[zone]} to clear {zone}")
             world.waiting_for[arm.id] = world.zones[zone]
+            _zone_waits(world).add(arm.id)
             marked = True
             yield
             waited += world.tick
@@ -327,6 +334,7 @@ def acquire(world, arm, zone: str, limit: float = 30.0):
     finally:
         if marked:
             world.waiting_for.pop(arm.id, None)
+            _zone_waits(world).discard(arm.id)
     world.zones[zone] = arm.id
     return Outcome(True)
 
