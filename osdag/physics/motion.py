@@ -435,7 +435,7 @@ def move_scene(world, arm, exclude=(), held=None, others: bool = True):
     for other in world.arms.values():
         if other is arm or not others:
             continue
-        c, r = body_of(other).spheres(other.arm_qpos(), base_column=True, held=world.carrying.get(other.id))
+        c, r = body_of(other).spheres(other.commanded(), base_column=True, held=world.carrying.get(other.id))
         cs.append(c)
         rs.append(r)
     spheres = (np.vstack(cs), np.concatenate(rs)) if cs else None

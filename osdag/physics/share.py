@@ -22,6 +22,8 @@ waiting, so the zone's holder does not wait for it in turn), `release_zone` give
 
 from __future__ import annotations
 
+import math
+
 from osdag.physics import motion
 
 #: the longest a motion waits (s) for another arm to clear its way (8 s was short:
@@ -81,18 +83,71 @@ def _idle_in_the_way(world, arm, path, held=None, along=None):
     return out
 
 
-def make_way(world, arm, others):
-    """Move each arm of `others` (idle, in the way of `arm`) to its tucked posture, one
-    after the other, `arm` holding still meanwhile (a generator over control ticks)."""
+def _parked_in_the_way(world, arm, path, held=None):
+    """The other arm that stands — no motion committed, not being moved aside, and
+    either parked (at its home or tucked posture by its commanded joints) or holding
+    still waiting — whose body meets `arm` where the joint path `path` ends (but for
+    what it meets of it where the path starts), or None. (One that stands away from
+    rest and does not wait is `motion.in_the_way`'s.) The planner lets a move end
+    touching another arm (it leaves the touched spheres out); in physics that is a
+    push, and the pushed arm's drives then fight the mover's (crossing2~103: the
+    mover's next motions took 2 s longer; crossing2~201: the mover was blocked)."""
+    body = motion.body_of(arm)
+    start = body.spheres(path[0], held=held)
+    end = body.spheres(path[-1], held=held)
+    for other in world.arms.values():
+        if (other is arm or other.id in world.sweeps or other.id in world.aside
+                or not (other.id in world.waiting_for or motion.at_rest(other))):
+            continue
+        if motion.meets_arm(other, end, start):
+            return other
+    return None
+
+
+def parking_postures(other):
+    """(name, arm joints) where an idle arm may wait out of another's way: tucked, home,
+    and (a 7-joint arm) tucked with its first joint turned a quarter turn either way,
+    within its limits (folded over its base, reaching neither forward nor back)."""
+    import numpy as np
+
+    out = [("tucked", other.tucked[other.arm_idx]), ("home", other.home[other.arm_idx])]
+    if other.n_arm == 7:
+        lo, hi = (float(v) for v in other.art.get_active_joints()[other.arm_idx[0]].limit[0])
+        for turn, name in ((math.pi / 2, "tucked, turned left"), (-math.pi / 2, "tucked, turned right")):
+            q = np.array(other.tucked[other.arm_idx], dtype=float)
+            q[0] = min(max(q[0] + turn, lo), hi)
+            out.append((name, q))
+    return out
+
+
+def _aside_posture(world, other, along, start):
+    """The first of `parking_postures(other)` (but where it stands) whose body meets
+    neither the spheres `along` (another arm's path, `start`: the spheres of its first
+    posture, whose contacts are left out) nor the world's boxes: (name, joints), or None."""
+    import numpy as np
+
+    here = np.asarray(other.commanded(), dtype=float)
+    boxes = motion.move_scene(world, other, others=False)
+    for name, q in parking_postures(other):
+        if float(np.max(np.abs(np.asarray(q) - here))) <= 1e-6:
+            continue
+        if not motion.meets_arm(other, along, start, q=q) and motion.postures_clear(other, [q], boxes):
+            return name, q
+    return None
+
+
+def make_way(world, arm, others, goal=None, label: str = "tucked"):
+    """Move each arm of `others` (idle, in the way of `arm`) to its tucked posture (or
+    arm joints `goal`, named `label`), one after the other, `arm` holding still
+    meanwhile (a generator over control ticks)."""
     from osdag.physics.skills import JOINT_MOVE_MIN, SkillFailed, follow
 
     for other in others:
         world.aside[other.id] = arm.id
         world.waiting_for[arm.id] = other.id
-        world.motion.notes.append(f"t={world.now:.2f} {arm.id}: moves idle {other.id} aside (tucked)")
+        world.motion.notes.append(f"t={world.now:.2f} {arm.id}: moves idle {other.id} aside ({label})")
         try:
-            goal = other.tucked[other.arm_idx]
-            path, _clear = motion.plan(world, other, goal)
+            path, _clear = motion.plan(world, other, other.tucked[other.arm_idx] if goal is None else goal)
             yield from follow(world, other, path, max(JOINT_MOVE_MIN, motion.path_seconds(other, path)),
                               "its tucked posture")
         except SkillFailed:
@@ -120,8 +175,13 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
     mine = motion.path_spheres(arm, straight, held) if len(world.arms) > 1 else None
     t0 = world.now
     moved: set[str] = set()  # the idle arms this move has moved aside already
+    _answers(world).add(arm.id)
     try:
         while world.now - t0 < SHARE_WAIT:
+            if (yield from _make_room(world, arm, held)):
+                straight[0] = np.asarray(arm.commanded(), dtype=float)
+                mine = motion.path_spheres(arm, straight, held)
+                continue
             who, pause = motion.in_the_way(world, arm, straight, held, mine=mine), every
             if who is None:
                 path, clear = motion.plan(world, arm, q_goal, exclude=exclude, held=held)
@@ -154,6 +214,35 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
                         world.motion.unplanned -= 1  # counted once, when it goes
                         world.no_way.add(arm.id)
                 if who is None:
+                    parked = _parked_in_the_way(world, arm, path, held)
+                    if parked is not None and parked.id in world.waiting_for and parked.id in _zone_waits(world):
+                        pass  # it waits for a work zone: it will not move for this arm (left out, as before)
+                    elif parked is not None and parked.id in world.waiting_for:
+                        # it holds still, waiting (for this arm, often): going into it would
+                        # push it (crossing2~201, ~301: both attempts blocked). Wait with no
+                        # way round; of two such, the larger id retreats (as above)
+                        if parked.id in world.no_way and arm.id > parked.id and not motion.tucked(arm):
+                            world.motion.notes.append(f"t={world.now:.2f} {arm.id}: its move ends in "
+                                                      f"{parked.id}, which waits too: retreats")
+                            world.no_way.discard(arm.id)
+                            yield from _retreat(world, arm, held)
+                            continue
+                        who, pause = parked.id, max(every, round(SHARE_REPLAN / world.tick))
+                        world.no_way.add(arm.id)
+                        # and asks it to make room: it parks itself clear of this move
+                        # (`_make_room`, in its own wait), if it has a posture for that
+                        _rooms(world)[parked.id] = (motion.path_spheres(arm, path, held, first=True),
+                                                    motion.body_of(arm).spheres(path[0], held=held))
+                    elif parked is not None and parked.id in world.busy:
+                        who = parked.id  # parked between the motions of its task: it moves on soon
+                    elif parked is not None and parked.id not in moved:
+                        moved.add(parked.id)
+                        aside = _aside_posture(world, parked, motion.path_spheres(arm, path, held, first=True),
+                                               motion.body_of(arm).spheres(path[0], held=held))
+                        if aside is not None:  # idle: moved to a parking posture clear of this move
+                            yield from make_way(world, arm, [parked], aside[1], aside[0])
+                            continue
+                if who is None:
                     return path
             yield from _hold(world, arm, who, pause)
         world.motion.notes.append(f"t={world.now:.2f} {arm.id}: waited {SHARE_WAIT:g} s for "
@@ -162,6 +251,49 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
     finally:
         world.waiting_for.pop(arm.id, None)
         world.no_way.discard(arm.id)
+        _answers(world).discard(arm.id)
+        _rooms(world).pop(arm.id, None)
+
+
+def _answers(world) -> set:
+    """The arms waiting inside `clear_path` (a joint move not yet started), which answer
+    a request for room (one waiting on a line answers it when its next joint move waits)."""
+    return world.__dict__.setdefault("room_answers", set())
+
+
+def _zone_waits(world) -> set:
+    """The arms waiting in `acquire` for a work zone: not waited for, asked for no room
+    (shared~301..305: the mover would wait for the arm that waits for its zone)."""
+    return world.__dict__.setdefault("zone_waits", set())
+
+
+def _rooms(world) -> dict:
+    """Arm id → (the spheres of a move that would end in it, of that move's start): the
+    requests for room an arm that waits still has to answer (`_make_room`)."""
+    return world.__dict__.setdefault("room_asked", {})
+
+
+def _make_room(world, arm, held=None):
+    """Answer a request for room made of waiting `arm` (crossing2~102: two arms each
+    wanted the other's place; the one with the larger id went back to tucked, which was
+    still in the other's way, and both held 15 s): move to the first parking posture clear
+    of the asking move (`_aside_posture`), planned round the others. Whether it moved."""
+    from osdag.physics.skills import JOINT_MOVE_MIN, SkillFailed, follow
+
+    ask = _rooms(world).pop(arm.id, None)
+    if ask is None:
+        return False
+    aside = _aside_posture(world, arm, *ask)
+    if aside is None:
+        return False
+    world.motion.notes.append(f"t={world.now:.2f} {arm.id}: makes room ({aside[0]})")
+    world.waiting_for.pop(arm.id, None)  # it moves: the others' committed motions count (`follow`)
+    path, _clear = motion.plan(world, arm, aside[1], held=held)
+    try:
+        yield from follow(world, arm, path, max(JOINT_MOVE_MIN, motion.path_seconds(arm, path)), "room")
+    except SkillFailed:
+        pass
+    return True
 
 
 def _retreat(world, arm, held=None):
@@ -194,6 +326,7 @@ def acquire(world, arm, zone: str, limit: float = 30.0):
             if waited > limit:
                 raise SkillFailed(f"waited {limit:g} s for robot {world.zones[zone]} to clear {zone}")
             world.waiting_for[arm.id] = world.zones[zone]
+            _zone_waits(world).add(arm.id)
             marked = True
             yield
             waited += world.tick
@@ -201,6 +334,7 @@ def acquire(world, arm, zone: str, limit: float = 30.0):
     finally:
         if marked:
             world.waiting_for.pop(arm.id, None)
+            _zone_waits(world).discard(arm.id)
     world.zones[zone] = arm.id
     return Outcome(True)
 
