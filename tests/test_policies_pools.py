@@ -305,3 +305,75 @@ def test_optimal_equals_the_brute_force_on_random_pool_plans(seed):
         r = simulate(p, make_policy(policy))
         check_schedule(p, r)
         assert r.makespan >= opt - 1e-9
+
+
+# -- review 31 #3/#8: a place that also depends on an earlier grasp of its object ---------
+
+REGRASP = """\
+osdag: 1
+name: regrasp
+scene: ../examples/scenes/task2.yaml
+tasks:
+  - {id: 1, robot: arm_a, action: pick, object: red_cube, dependencies: []}
+  - {id: 2, robot: arm_a, action: place, object: red_cube, destination: red_bowl, dependencies: [1]}
+  - {id: 3, robot: arm_b, action: pick, object: red_cube, dependencies: [2]}
+  - {id: 4, robot: any, action: place, object: red_cube, destination: green_bowl, dependencies: [1, 3]}
+"""
+
+
+def test_a_place_holds_the_last_grasp_not_an_earlier_one_it_also_depends_on(workspace):
+    """Task 4 depends on pick 1 (arm_a, transitively redundant) and on the re-grasp 3
+    (arm_b): arm_b holds the cube, so only arm_b can place it. The bound paired 4 with
+    1 (any grasp among its dependencies), narrowed 4 to arm_a: bound 12.43 s above the
+    11.63 s every policy reaches, and `optimal` blocked ("arm_a does not hold")."""
+    import dataclasses
+
+    from osdag.files.load import load_plan
+    from osdag.policies.bounds import attach_gap, bound_instance, estimate, hold_pairs
+
+    (workspace / "plans" / "regrasp.yaml").write_text(REGRASP)
+    p = load_plan(workspace / "plans" / "regrasp.yaml")
+    # the brute force: task 4 on each robot of its pool, timed by the dispatcher; only
+    # the holder (arm_b) finishes, the whole plan a chain 1→2→3→4
+    ends = {}
+    for r in p.scene.robot_ids:
+        fixed = dataclasses.replace(p, tasks=tuple(dataclasses.replace(t, robot=r) if t.id == 4 else t
+                                                   for t in p.tasks))
+        s = simulate(fixed, "online")
+        if s.complete:
+            ends[r] = s.makespan
+    assert list(ends) == ["arm_b"]
+    best = ends["arm_b"]
+    assert best == pytest.approx(11.632, abs=1e-3)
+    # the one pairing rule, used by the bound and by optimal's hand model
+    assert hold_pairs(estimate(p)) == [(1, 2), (3, 4)]
+    assert bound_instance(p).cand[4] == ("arm_b",)
+    lb = best_bound(p)
+    assert lb <= best + 1e-9
+    for pol in POLICIES:
+        s = simulate(p, make_policy(pol, time_limit=10.0))
+        assert s.complete, (pol, s.blocked)
+        assert s.makespan == pytest.approx(best, abs=1e-6), pol
+        attach_gap(s, p)  # a bound above the makespan would raise (BoundAboveMakespan)
+        assert s.extra["gap"] == 0.0 and s.extra["lower_bound"] <= best + 1e-6, pol
+    assert simulate(p, make_policy("optimal", time_limit=10.0)).extra["optimal"] is True
+
+
+def test_a_bound_above_a_reached_makespan_is_reported_not_rounded_to_zero(pool_plan):
+    """attach_gap with a bound 5 % above the makespan: a BoundAboveMakespan warning
+    (an error under the tests' filterwarnings) and a negative gap, never 0.0."""
+    import warnings
+
+    from osdag.policies.bounds import BoundAboveMakespan, attach_gap
+
+    s = simulate(pool_plan, "online")
+    s.extra["lower_bound"] = s.makespan * 1.05
+    with pytest.raises(BoundAboveMakespan, match="above the makespan"):
+        attach_gap(s, pool_plan)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", BoundAboveMakespan)
+        attach_gap(s, pool_plan)
+    assert s.extra["gap"] == pytest.approx(1 / 1.05 - 1, abs=1e-6)
+    s.extra["lower_bound"] = s.makespan * (1 + 1e-12)  # float rounding: 0.0, no warning
+    attach_gap(s, pool_plan)
+    assert s.extra["gap"] == 0.0

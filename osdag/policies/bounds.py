@@ -43,7 +43,7 @@ from osdag.errors import PlanError, Problem
 from osdag.files.bulk import paused_gc
 from osdag.model import Plan, Task, toy_plan
 
-__all__ = ["Instance", "estimate", "durations", "bound_instance", "longest_chain", "lower_bounds",
+__all__ = ["Instance", "BoundAboveMakespan", "estimate", "durations", "hold_pairs", "bound_instance", "longest_chain", "lower_bounds",
            "best_bound", "gap",
            "jackson_preemptive", "pooled_moves", "random_job_shop", "toy_plan"]
 
@@ -223,25 +223,48 @@ def _as_holder(world, robot: str, obj: str):
         world.holding[holder], world.holding[robot], world.where[obj] = saved
 
 
+def hold_pairs(inst: Instance, skills: Mapping | None = None) -> list[tuple[int, int | None]]:
+    """(grasp task, the next task releasing the same object, or None) in topological
+    order of the tasks of each object: which grasp a holding task's hand holds (the one
+    rule `optimal`'s hand model and the bounds' `_same_hand` both use). Grasps and
+    releases are `inst`'s, or by `skills`' effects where given (an instance built
+    without `hands`)."""
+    grasp, release = inst.grasp, inst.release
+    if skills is not None:
+        eff = {t: getattr(skills.get(inst.tasks[t].action), "effects", ()) for t in inst.order}
+        grasp = {t for t, e in eff.items() if "grasp" in e}
+        release = {t for t, e in eff.items() if "release" in e}
+    pos = {t: i for i, t in enumerate(inst.order)}
+    by_obj: dict[str, list[int]] = {}
+    for t in inst.order:
+        by_obj.setdefault(inst.tasks[t].object, []).append(t)
+    pairs = []
+    for ts in by_obj.values():
+        for i, p in enumerate(ts):
+            if p not in grasp:
+                continue
+            q = next((x for x in ts[i + 1:] if x in release and x != p), None)
+            pairs.append((p, q))
+    pairs.sort(key=lambda pq: pos[pq[0]])
+    return pairs
+
+
 def _same_hand(inst: Instance, plan: Plan) -> None:
-    """A task that needs the object in hand, right after (depending on) the grasp of
-    it, is done by the robot that grasped it: keep only the robots both may do (when
-    some may)."""
+    """A task that needs the object in hand, right after (depending on) the grasp whose
+    object it holds (`hold_pairs`: the last grasp before it, not any earlier one), is done
+    by the robot that grasped it: keep only the robots both may do (when some may)."""
     skills = plan.scene.skills
-    for t in plan.tasks:
-        sk = skills.get(t.action)
+    for d, t_id in hold_pairs(inst, skills):
+        if t_id is None or d not in inst.preds[t_id]:
+            continue
+        sk = skills.get(inst.tasks[t_id].action)
         if sk is None or "holding_object" not in sk.preconditions:
             continue
-        for d in inst.preds[t.id]:
-            g = inst.tasks[d]
-            gs = skills.get(g.action)
-            if g.object != t.object or gs is None or "grasp" not in gs.effects:
-                continue
-            both = [r for r in inst.cand[t.id] if r in inst.cand[d]]
-            if both and (len(both) < len(inst.cand[t.id]) or len(both) < len(inst.cand[d])):
-                for x in (t.id, d):
-                    inst.cand[x] = tuple(both)
-                    inst.dur[x] = {r: inst.dur[x][r] for r in both}
+        both = [r for r in inst.cand[t_id] if r in inst.cand[d]]
+        if both and (len(both) < len(inst.cand[t_id]) or len(both) < len(inst.cand[d])):
+            for x in (t_id, d):
+                inst.cand[x] = tuple(both)
+                inst.dur[x] = {r: inst.dur[x][r] for r in both}
 
 
 def durations(plan: Plan) -> dict[int, float]:
@@ -400,6 +423,11 @@ def gap(makespan: float, plan: Plan | None, bound: float | None = None) -> tuple
     return lb, (makespan - lb) / lb
 
 
+class BoundAboveMakespan(RuntimeWarning):
+    """A lower bound above a makespan that a valid schedule reached (beyond float
+    rounding): the bound is wrong. The tests turn it into an error (pyproject.toml)."""
+
+
 @paused_gc
 def attach_gap(sched, plan: Plan, inst: Instance | None = None, *, policy_bound: bool = True) -> None:
     """Put into a finished schedule's `extra` the best lower bound on `plan` (or the one
@@ -412,7 +440,13 @@ def attach_gap(sched, plan: Plan, inst: Instance | None = None, *, policy_bound:
     own = best_bound(plan, inst)
     lb, g = gap(sched.makespan, plan, max(own, sched.extra.get("lower_bound", 0.0)) if policy_bound else own)
     sched.extra["lower_bound"] = round(lb, 9)
-    sched.extra["gap"] = round(g, 6) + 0.0 if g > 1e-9 else 0.0
+    if g < -1e-9:  # a bound above a makespan a schedule reached: a bug, never hidden as 0
+        import warnings
+
+        warnings.warn(BoundAboveMakespan(
+            f"{plan.name}: lower bound {lb:.9g} s is above the makespan {sched.makespan:.9g} s a "
+            "schedule reached: the bound is wrong (please report this plan)"), stacklevel=2)
+    sched.extra["gap"] = round(g, 6) + 0.0 if abs(g) > 1e-9 else 0.0
     if not policy_bound and "optimal" in sched.extra:
         sched.extra["optimal"] = bool(sched.complete and sched.makespan <= lb + 1e-6)
 

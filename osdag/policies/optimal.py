@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 from osdag.core.dispatch import DispatcherView, PerRobotOrder, Policy
 from osdag.errors import SchedulingError
 from osdag.model import Plan
-from osdag.policies.bounds import Instance, best_bound, estimate, pooled_moves
+from osdag.policies.bounds import Instance, best_bound, estimate, hold_pairs, pooled_moves
 
 __all__ = ["Optimal", "Solution", "solve", "hold_pairs", "finish_extra"]
 
@@ -71,24 +71,6 @@ def _scale(values) -> tuple[int, bool]:
         if all(abs(v * s - round(v * s)) < 1e-9 for v in values):
             return s, True
     return FINE, False
-
-
-def hold_pairs(inst: Instance) -> list[tuple[int, int | None]]:
-    """(grasp task, the next task releasing the same object, or None) in topological
-    order of the tasks of each object."""
-    pos = {t: i for i, t in enumerate(inst.order)}
-    by_obj: dict[str, list[int]] = {}
-    for t in inst.order:
-        by_obj.setdefault(inst.tasks[t].object, []).append(t)
-    pairs = []
-    for ts in by_obj.values():
-        for i, p in enumerate(ts):
-            if p not in inst.grasp:
-                continue
-            q = next((x for x in ts[i + 1:] if x in inst.release and x != p), None)
-            pairs.append((p, q))
-    pairs.sort(key=lambda pq: pos[pq[0]])
-    return pairs
 
 
 def solve(plan: Plan, time_limit: float = 10.0, *, inst: Instance | None = None,
