@@ -253,3 +253,54 @@ def test_scenarios_with_every_task_pooled_still_finish(workspace, name):
     for policy in ("online", "fixed", "sequential", "critical-path", "rollout"):
         s = simulate(plan, policy)
         assert s.complete and s.unmet_goals == [], (policy, s.blocked, s.unmet_goals)
+
+
+# -- review 31 #4: durations up to the documented 1e9 s fit CP-SAT's integers ------------
+
+def _long_task2(workspace):
+    """plans/task2.yaml with its four arm_a/arm_b picks at 9e8 s each (the limit is 1e9)."""
+    import re
+
+    text = (workspace / "plans" / "task2.yaml").read_text()
+    text = re.sub(r"(\{id: (1|3|7|9), robot: arm_[ab], action: pick, [^}]*dependencies: \[\])",
+                  r"\1, duration: 900000000", text)
+    assert text.count("duration: 900000000") == 4
+    (workspace / "plans" / "long.yaml").write_text(text)
+    return load_plan(workspace / "plans" / "long.yaml")
+
+
+def test_optimal_solves_a_plan_of_9e8_second_tasks(workspace):
+    """Every other duration is a manifest's irrational seconds, so the scale was 10^8
+    and the horizon (~3.6e9 s) × 10^8 overflowed CP-SAT: MODEL_INVALID, reported as a
+    time-out. Each of arm_a and arm_b does its two 9e8 s picks one after the other
+    (the two places between them are a few seconds), so the optimum is 1.8e9 s plus
+    one arm's places; the bound (bounds.py, no CP-SAT) meets it."""
+    from osdag.policies.bounds import best_bound
+    from osdag.run.sim import simulate
+
+    p = _long_task2(workspace)
+    s = simulate(p, make_policy("optimal", time_limit=10.0))
+    assert s.complete
+    assert 1.8e9 < s.makespan < 1.8e9 + 10
+    assert s.makespan == pytest.approx(best_bound(p), rel=1e-12)
+    online = simulate(p, "online").makespan
+    assert s.makespan <= online + 1e-6
+
+
+def test_the_scale_keeps_the_horizon_inside_2_to_the_53():
+    from osdag.policies.optimal import FINE, MAX_SCALED, _scale
+
+    assert _scale([1.5, 2.25]) == (100, True)
+    assert _scale([0.1234567891, 2.0]) == (FINE, False)
+    s, exact = _scale([9e8 + 0.123456789] * 4 + [1.0 / 3])
+    assert not exact and s * (4 * 9e8) < MAX_SCALED and s * 10 * (4 * 9e8) >= MAX_SCALED
+    assert s == 10**6  # horizon 3.6e9 s: × 10^6 = 3.6e15 < 2^53 ≈ 9.0e15 ≤ × 10^7 = 3.6e16
+
+
+def test_a_model_cp_sat_refuses_is_named_so_not_a_time_out(workspace, monkeypatch):
+    import osdag.policies.optimal as opt
+
+    monkeypatch.setattr(opt, "MAX_SCALED", 2**80)  # the old scale: 10^8 on a 3.6e9 s horizon
+    with pytest.raises(SchedulingError, match="MODEL_INVALID") as e:
+        opt.solve(_long_task2(workspace), time_limit=10.0)
+    assert "--time-limit" not in str(e.value)

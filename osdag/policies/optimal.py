@@ -66,11 +66,26 @@ class Solution:
 FINE = 10**8
 
 
+#: the largest integer a scaled horizon may reach: well inside CP-SAT's int64 bounds
+#: (its sums of starts, ends and sizes stay exact, as in a double)
+MAX_SCALED = 2**53
+
+
 def _scale(values) -> tuple[int, bool]:
+    """(scale, exact): the first power of ten up to 10^3 that makes every duration
+    integral, else FINE — lowered by powers of ten while the horizon (the sum of the
+    durations) times the scale would pass MAX_SCALED (four tasks of 9e8 s: 10^6)."""
+    values = list(values)
+    total = sum(values) + 1.0
     for s in (1, 10, 100, 1000):
         if all(abs(v * s - round(v * s)) < 1e-9 for v in values):
-            return s, True
-    return FINE, False
+            if total * s < MAX_SCALED:
+                return s, True
+            break
+    s = FINE
+    while s > 1 and total * s >= MAX_SCALED:
+        s //= 10
+    return s, False
 
 
 def solve(plan: Plan, time_limit: float = 10.0, *, inst: Instance | None = None,
@@ -198,6 +213,10 @@ def solve(plan: Plan, time_limit: float = 10.0, *, inst: Instance | None = None,
     status = solver.Solve(m)
     name = solver.StatusName(status)
     secs = time.perf_counter() - t0
+    if status == cp_model.MODEL_INVALID:
+        raise SchedulingError(f"CP-SAT refused the model (MODEL_INVALID: {m.Validate() or 'no reason given'}); "
+                              f"the plan's durations add up to {horizon / scale:g} s at scale {scale}: "
+                              "please report this plan")
     if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
         raise SchedulingError(f"CP-SAT found no schedule within {time_limit:g} s ({name}); "
                          "give it more time with --time-limit")
