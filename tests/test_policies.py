@@ -304,3 +304,32 @@ def test_a_model_cp_sat_refuses_is_named_so_not_a_time_out(workspace, monkeypatc
     with pytest.raises(SchedulingError, match="MODEL_INVALID") as e:
         opt.solve(_long_task2(workspace), time_limit=10.0)
     assert "--time-limit" not in str(e.value)
+
+
+# -- review 31 #5: validate's stuck-policy warnings roll nothing forward where nothing can stop a task
+
+def test_stuck_policies_rolls_nothing_forward_where_no_skill_has_a_precondition(monkeypatch):
+    """A plan whose skills have no precondition and no effect (validate's quick path:
+    `core.validate._nothing_to_roll`) cannot stop any policy: no roll-forward is made
+    (each was a full dispatcher run, 2 per validate: 50k tasks 7.8 -> 4.0 s CPU). A
+    plan whose hands can stop `fixed` still gets its warning."""
+    import osdag.core.rollforward as rfm
+    from osdag.policies.stuck import stuck_policies
+
+    work = Skill("work", False, DurationModel(1.0), (), ())
+    s = Scene("s", (Robot("a", "manipulator", (0.0, 0.0, 0.0), 1.0, ("work",)),),
+              (SceneObject("x", "cube", (0.5, 0.0, 0.0)),), {"work": work})
+    p = Plan("p", s, tuple(Task(i, "a", "work", "x", dependencies=(i - 1,) if i > 1 else ())
+                           for i in range(1, 4)))
+    real = rfm.roll_forward
+    calls = []
+    monkeypatch.setattr(rfm, "roll_forward", lambda *a, **k: calls.append(1) or real(*a, **k))
+    assert stuck_policies(p) == [] and calls == []
+    pick = Skill("pick", False, DurationModel(1.0), ("hand_empty",), ("grasp",))
+    place = Skill("place", True, DurationModel(1.0), ("holding_object",), ("release",))
+    s2 = Scene("s", (Robot("a", "manipulator", (0.0, 0.0, 0.0), 1.0, ("pick", "place")),), tuple(SceneObject(o, "cube", (0.5, 0.0, 0.0)) for o in ("x", "y", "bin")),
+               {"pick": pick, "place": place})
+    p2 = Plan("p", s2, (Task(1, "a", "pick", "x"), Task(2, "a", "pick", "y"),
+                        Task(3, "a", "place", "y", "bin", (2,)), Task(4, "a", "place", "x", "bin", (1,))))
+    found = stuck_policies(p2)
+    assert [(w.policies, w.task, w.fix) for w in found] == [(("fixed", "sequential"), 2, 4)] and calls

@@ -54,8 +54,14 @@ class Stuck:
 
 
 def stuck_policies(plan: Plan, policies=CHECKED) -> list[Stuck]:
-    """One `Stuck` per (task, reason) where some of `policies` get stuck, in task order."""
+    """One `Stuck` per (task, reason) where some of `policies` get stuck, in task order.
+    None where nothing in the world can stop a task (validate's quick-path condition:
+    no skill with a precondition or an effect, nothing pooled): no roll-forward made."""
     from osdag.core.rollforward import roll_forward
+    from osdag.core.validate import _nothing_to_roll
+
+    if _nothing_to_roll(plan, frozenset()):
+        return []
     from osdag.policies.registry import make_policy
 
     found: dict[tuple[int, str], list[str]] = {}
