@@ -628,3 +628,21 @@ def test_out_of_reach_shows_enough_digits_to_tell_the_two_apart():
     assert too_far(arm, "x", (0.852, 0.0, 0.0)) == "robot arm_a cannot reach x (0.852 m > 0.850 m)"
     assert too_far(arm, "x", (0.92, 0.0, 0.0)) == "robot arm_a cannot reach x (0.92 m > 0.85 m)"
     assert too_far(arm, "x", (0.85, 0.0, 0.0)) is None  # on the boundary: reached
+
+
+# -- review 31 LOW: compare --time-limit and execute --seed take osdag.run.ranges' checks --
+
+@pytest.mark.parametrize("cmd,flag,value,says", [
+    ("compare", "--time-limit", "nan", "must be a finite number of seconds from 0.01 to 86400, not nan"),
+    ("compare", "--time-limit", "inf", "must be a finite number of seconds from 0.01 to 86400"),
+    ("compare", "--time-limit", "0.001", "must be a finite number of seconds from 0.01 to 86400"),
+    ("execute", "--seed", "-1", "must be a whole number from 0 to 9,007,199,254,740,991, not -1"),
+    ("execute", "--seed", "9007199254740992", "must be a whole number from 0 to 9,007,199,254,740,991"),
+])
+def test_compare_and_execute_check_their_settings_as_simulate_does(cmd, flag, value, says):
+    r = run(cmd, TASK1, flag, value)
+    assert r.exit_code == 2
+    assert says in " ".join(r.output.split()), r.output
+    assert says in " ".join(run("simulate", TASK1, "-p", "optimal" if flag == "--time-limit" else "online",
+                                *(["--noise", "5", "--runs", "2"] if flag == "--seed" else []),
+                                flag, value).output.split())

@@ -13,6 +13,7 @@ from typing import List, Optional
 import typer
 
 from osdag.cli.exits import INPUT, SHORT, USAGE, fail
+from osdag.cli.simulate import in_range
 from osdag.errors import printable
 
 
@@ -47,7 +48,7 @@ def execute_cmd(
     policy: str = typer.Option("online", "--policy", "-p", callback=_check_policy,
                                help="Scheduling policy: online, fixed, sequential, … (osdag policies lists them)."),
     json_out: bool = typer.Option(False, "--json", help="print the schedule as JSON"),
-    seed: int = typer.Option(0, "--seed", help="seed of the fault injection"),
+    seed: int = typer.Option(0, "--seed", callback=in_range("seed", "--seed"), help="seed of the fault injection"),
     faults: float = typer.Option(0.0, "--faults", help="probability that a pick attempt fails"),
     drops: float = typer.Option(0.0, "--drops", help="probability that a place/handoff drops its object"),
     max_retries: int = typer.Option(3, "--max-retries", help="retries of a failed task"),

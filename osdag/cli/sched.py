@@ -17,7 +17,8 @@ import typer
 from osdag.cli.exits import SHORT, USAGE, fail as _fail
 from osdag.errors import OsdagError, printable
 from osdag.cli.exits import UsageError
-from osdag.files.limits import MAX_ROBOTS, MAX_TIME_LIMIT
+from osdag.cli.simulate import in_range
+from osdag.files.limits import MAX_ROBOTS
 
 import_app = typer.Typer(help="Write public scheduling benchmarks as OSDAG plan, scene, robot and skill files.",
                          no_args_is_help=True)
@@ -102,7 +103,7 @@ def compare_cmd(
                                                help="A policy to compare; repeat for more (default: all installed)."),
     gantt: Optional[Path] = typer.Option(None, "--gantt", callback=_picture,
                                          help="Draw the policies' Gantt charts, stacked, to this .png, .svg or .pdf."),
-    time_limit: Optional[float] = typer.Option(None, "--time-limit", min=0.01, max=MAX_TIME_LIMIT,
+    time_limit: Optional[float] = typer.Option(None, "--time-limit", callback=in_range("time_limit", "--time-limit"),
                                                help="Seconds the optimal policy may search [default 10]."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
     allow_outside: bool = typer.Option(False, "--allow-outside", help="Read files the plan names "
