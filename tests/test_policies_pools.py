@@ -377,3 +377,61 @@ def test_a_bound_above_a_reached_makespan_is_reported_not_rounded_to_zero(pool_p
     s.extra["lower_bound"] = s.makespan * (1 + 1e-12)  # float rounding: 0.0, no warning
     attach_gap(s, pool_plan)
     assert s.extra["gap"] == 0.0
+
+
+def _regrasp_plan(workspace, seed: int) -> Plan:
+    """A re-grasp chain per cube (pick, place, pick again, place elsewhere), each task
+    on a random arm or left to the pool, the second place depending at random on the
+    first pick too (a transitive dependency, as #3's plan has)."""
+    import random
+
+    from osdag.files.load import load_plan
+
+    rng = random.Random(seed)
+    rows, i = [], 0
+    for cube, home, first, second in (("red_cube", "arm_a", "red_bowl", "green_bowl"),
+                                      ("green_cube", "arm_b", "green_bowl", "red_bowl")):
+        # the first grasp on the cube's own side, the re-grasp from the middle bowl by either
+        # arm; a place by the arm of its grasp or by the pool
+        g1, g2 = home, rng.choice(("arm_a", "arm_b", "any"))
+        who = [g1, rng.choice((g1, "any")), g2, rng.choice((g2, "any", "any"))]
+        ids = [i + 1, i + 2, i + 3, i + 4]
+        deps = [[], [ids[0]], [ids[1]], [ids[2]] + ([ids[0]] if rng.random() < 0.7 else [])]
+        acts = [("pick", ""), ("place", f", destination: {first}"), ("pick", ""), ("place", f", destination: {second}")]
+        for k in range(4):
+            rows.append(f"  - {{id: {ids[k]}, robot: {who[k]}, action: {acts[k][0]}, object: {cube}"
+                        f"{acts[k][1]}, dependencies: {deps[k]}}}")
+        i += 4
+    text = "osdag: 1\nname: regrasp{}\nscene: ../examples/scenes/task2.yaml\ntasks:\n{}\n".format(seed, "\n".join(rows))
+    (workspace / "plans" / f"regrasp{seed}.yaml").write_text(text)
+    return load_plan(workspace / "plans" / f"regrasp{seed}.yaml")
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_the_bound_is_below_every_makespan_a_brute_force_reaches_on_regrasp_plans(workspace, seed):
+    """Every allocation of the pooled tasks to the three arms, each timed by the
+    dispatcher: the best bound is below each makespan reached (a bound above one is a
+    wrong bound), and `optimal` finishes no later than the best of them. Before the one
+    pairing rule (`hold_pairs`), seeds 9 and 10 gave a bound of 15.14 s above 11.63 s."""
+    import dataclasses
+
+    from osdag.policies.bounds import attach_gap
+
+    p = _regrasp_plan(workspace, seed)
+    pooled = [t.id for t in p.tasks if t.is_pooled]
+    reached = []
+    for alloc in itertools.product(p.scene.robot_ids, repeat=len(pooled)):
+        fix = dict(zip(pooled, alloc))
+        s = simulate(dataclasses.replace(p, tasks=tuple(dataclasses.replace(t, robot=fix[t.id]) if t.id in fix
+                                                        else t for t in p.tasks)), "online")
+        if s.complete:
+            reached.append(s.makespan)
+    if not reached:
+        pytest.skip(f"seed {seed}: no allocation finishes (an arm is out of reach)")
+    best = min(reached)
+    assert best_bound(p) <= best + 1e-6
+    s = simulate(p, make_policy("optimal", time_limit=10.0))
+    assert s.complete, s.blocked
+    assert s.makespan <= best + 1e-6
+    attach_gap(s, p)  # BoundAboveMakespan is an error here
+    assert s.extra["lower_bound"] <= s.makespan + 1e-6
