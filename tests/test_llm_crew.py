@@ -55,3 +55,26 @@ def test_a_robot_named_to_do_the_work_is_not_left_out():
 def test_the_robots_left_out_are_in_the_plans_provenance():
     res = _plan("arm_b is broken, so put the red cube in the blue bowl.")
     assert res.plan.provenance["left_out"] == ["arm_b"]
+
+
+@pytest.mark.parametrize("instruction, robot", [
+    # a word of the command ("set … down") is no predicate of the robot that is told to do it
+    ("arm_c should set the purple cube down in the orange bowl.", "arm_c"),
+    # a negation turns the predicate round: the robot may work
+    ("Put the purple cube in the orange bowl, arm_c isn't busy.", "arm_c"),
+    ("arm_c is back from its break: put the purple cube in the orange bowl.", "arm_c"),
+    ("arm_b is no longer out of order. Put the green cube in the green bowl.", "arm_b"),
+])
+def test_a_word_not_said_of_the_robot_or_negated_leaves_nobody_out(instruction, robot):
+    """task2: arm_c alone reaches purple_cube at (0.2, 0.2) and arm_b green_cube; before,
+    'down' / 'busy' / 'break' / 'out' anywhere in the clause left them out (arm_a got the
+    purple cube, or the green cube was asked about)."""
+    res = _plan(instruction, scene="task2")
+    assert {t.robot for t in res.plan.tasks} == {robot}
+    assert res.reading.excluded == ()
+
+
+def test_a_robot_said_to_be_down_is_still_left_out():
+    res = _plan("arm_c is down, put the purple cube in the orange bowl.", scene="task2")
+    assert "arm_c" not in {t.robot for t in res.plan.tasks}
+    assert res.reading.excluded == ("arm_c",)

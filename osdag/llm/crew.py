@@ -60,6 +60,50 @@ def _who(words, k: int, lex) -> tuple[set[str], int] | None:
     return None
 
 
+_COPULAS = frozenset("is are has was must should can cannot needs isn".split())
+#: words between the copula and the predicate that change nothing ("is currently broken")
+_ADVERBS = frozenset("right now currently still again today presently".split())
+
+
+def _unavailable(after) -> bool | None:
+    """Whether the words after a robot ("is broken", "is not busy", "should put …") say it
+    cannot work: the predicate next to the copula or modal, turned round by a negation
+    ("not", "isn't", "no longer"); a word of the rest of the clause ("put it down") says nothing.
+    True: left out; False: said to be able to work ("is not broken"); None: neither."""
+    rest = list(after[1:])
+    neg = after[0] in ("cannot", "isn") or rest[:1] in (["not"], ["t"], ["never"])
+    while rest and rest[0] in ("not", "t", "never"):
+        rest = rest[1:]
+    if rest[:2] == ["no", "longer"]:
+        neg, rest = True, rest[2:]
+    while rest and rest[0] in _ADVERBS:
+        rest = rest[1:]
+    if not rest:
+        return None
+    if after[0] in ("must", "should", "can", "cannot") and neg:
+        return True if rest[0] in _DOING else None  # "arm_a can't be used", "arm_a must not move"
+    if after[0] in ("must", "should", "can", "cannot", "needs") and rest[0] == "be":
+        rest = rest[1:]  # "arm_b needs to be serviced", "arm_b must be charging"
+    if after[0] == "needs" and rest[:1] == ["to"]:
+        rest = rest[1:]
+    if rest[:1] == ["being"]:
+        rest = rest[1:]
+    if rest[:1] in (["off"], ["back"]) and "break" in rest[1:4] or rest[:1] == ["back"] and len(rest) < 3:
+        return None if neg else False  # "arm_c is off its break", "arm_c is back": at work again
+    if after[0] == "has" and rest[:1] == ["gone"]:
+        said = True  # "the person has gone home"
+    elif rest[0] in ("on", "at") and any(x in ("break", "lunch", "leave", "holiday", "vacation") for x in rest[1:4]):
+        said = True  # "arm_b is on a break"
+    elif rest[:3] == ["out", "of", "order"] or rest[:3] == ["out", "of", "service"]:
+        said = True
+    else:
+        said = rest[0] in UNAVAILABLE and not (rest[0] in ("out", "off", "down") and len(rest) > 1
+                                              and rest[1] not in ("now", "today", "for"))
+    if not said:
+        return None
+    return not neg
+
+
 def left_out(words, lex) -> tuple[set[str], set[int], str]:
     """The robot ids the words leave out, the positions read for it, and the first words
     that say so."""
@@ -76,6 +120,8 @@ def left_out(words, lex) -> tuple[set[str], set[int], str]:
         a, b = _clause(words, k)
         before, after = words[a:k], words[end + 1:b + 1]
         said = None
+        if after[:2] in (["isn", "t"], ["in", "t"], ["aren", "t"]):  # "isn't" (read "in t" by the spelling pass)
+            after = ["is", "not"] + after[2:]
         if after[:1] == ["but"]:
             continue  # "no robot but arm_a …": read at arm_a
         if before[-1:] in (["only"], ["just"]) or after[:1] == ["only"] or before[-2:] in (
@@ -87,12 +133,15 @@ def left_out(words, lex) -> tuple[set[str], set[int], str]:
         elif (before[-1:] == ["keep"] or before[-2:] == ["keep", "the"]) and "out" in after \
                 or before[-3:] == ["do", "not", "let"] and after[:1] and after[0] in _DOING:
             said = who  # "keep arm_b out of the way", "don't let arm_b touch anything"
-        elif after[:1] and after[0] in ("is", "are", "has", "was", "must", "should", "can", "cannot", "needs", "isn"):
-            rest = after[1:]
-            neg = after[0] == "cannot" or rest[:1] in (["not"], ["t"])
-            nxt = next((x for x in rest if x not in ("not", "t", "right", "now")), "")
-            if any(x in UNAVAILABLE for x in rest) or rest[:2] == ["being", "serviced"] or (neg and nxt in _DOING):
-                said = who  # "arm_b is broken", "arm_a must not move", "arm_a can't be used"
+        elif after[:1] and after[0] in _COPULAS or words[end + 1:end + 2] == [","] and words[end + 2:end + 3] in (
+                ["which"], ["who"]):
+            if not after:  # "arm_b, which is broken, …": the relative clause says it
+                a, b = _clause(words, end + 3)
+                after = words[end + 3:b + 1]
+            state = _unavailable(after) if after[:1] and after[0] in _COPULAS else None
+            if state is False:  # "arm_b is not broken", "arm_c is off its break now": read, nobody left out
+                used.update(range(a, b + 1))
+            said = who if state else None
         if said:
             if not out:
                 first = " ".join(words[a:b + 1])
