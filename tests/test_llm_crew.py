@@ -74,7 +74,12 @@ def test_a_word_not_said_of_the_robot_or_negated_leaves_nobody_out(instruction, 
     assert res.reading.excluded == ()
 
 
-def test_a_robot_said_to_be_down_is_still_left_out():
-    res = _plan("arm_c is down, put the purple cube in the orange bowl.", scene="task2")
+@pytest.mark.parametrize("instruction", [
+    "arm_c is down, put the purple cube in the orange bowl.",
+    "arm_c is powered down; put the purple cube in the orange bowl.",
+    "arm_c needs a break, so put the purple cube in the orange bowl.",
+])
+def test_a_robot_said_to_be_down_is_still_left_out(instruction):
+    res = _plan(instruction, scene="task2")
     assert "arm_c" not in {t.robot for t in res.plan.tasks}
     assert res.reading.excluded == ("arm_c",)

@@ -88,6 +88,13 @@ def _unavailable(after) -> bool | None:
         rest = rest[1:]
     if rest[:1] == ["being"]:
         rest = rest[1:]
+    if after[0] in ("needs", "has", "is") and rest[:1] in (["a"], ["an"], ["some"]) and len(rest) > 1:
+        rest = rest[1:]  # "arm_b needs a rest", "arm_b is on a break" (below)
+    if rest[:1] in (["switched"], ["turned"], ["powered"], ["shut"], ["broken"]) and rest[1:2] in (
+            ["off"], ["down"], ["out"]):
+        rest = rest[1:]  # "arm_b is switched off", "arm_b is powered down"
+    if after[0] == "needs" and rest[:1] in (["repair"], ["repairs"], ["charge"], ["recharging"], ["fixing"]):
+        rest = ["broken"]
     if rest[:1] in (["off"], ["back"]) and "break" in rest[1:4] or rest[:1] == ["back"] and len(rest) < 3:
         return None if neg else False  # "arm_c is off its break", "arm_c is back": at work again
     if after[0] == "has" and rest[:1] == ["gone"]:
