@@ -368,3 +368,34 @@ def test_but_after_a_comma_is_a_clause_of_its_own_not_an_exception():
         make_plan("Put all the cubes in the yellow bowl, but the red one goes in the red bowl.", sc, None,
                   method="read", chooser="none")
     assert any("red_cube" in q.text for q in e.value.questions)
+
+
+@pytest.mark.parametrize("instruction, expected", [
+    # three parts joined by commas and "and", or by "then": the first part is the first move
+    ("Put the yellow cube in the green bowl, the green cube in the red bowl and the red cube in the blue bowl. "
+     "Only do the first part.", "yellow_cube into green_bowl"),
+    ("Put the yellow cube in the green bowl, then the green cube in the red bowl, then the red cube in the blue "
+     "bowl. Just do the first part.", "yellow_cube into green_bowl"),
+    # "the last part" of three: the first two stay (the second depends on the first: "then")
+    ("Put the yellow cube in the green bowl, then the green cube in the red bowl, then the red cube in the blue "
+     "bowl. Scratch the last part.", "yellow_cube into green_bowl; green_cube into red_bowl after yellow_cube"),
+    # a bare retraction at the end takes back the command before it (the sentence's last)
+    ("Put the yellow cube in the green bowl. Put the green cube in the red bowl. Forget it.",
+     "yellow_cube into green_bowl"),
+    ("Put the red cube in the blue bowl. Move the blue cube into the yellow bowl. Never mind.",
+     "red_cube into blue_bowl"),
+])
+def test_a_part_or_the_last_command_taken_back(instruction, expected):
+    assert meaning(instruction, "task1") == expected
+
+
+@pytest.mark.parametrize("instruction", [
+    # "the second part" of three: which is it? asked, never the wrong one taken back
+    "Put the yellow cube in the green bowl, the green cube in the red bowl and the red cube in the blue bowl. "
+    "Scratch the second part.",
+    # a bare retraction of the only command: nothing left to plan, asked
+    "Put the yellow cube in the green bowl. Scratch that.",
+])
+def test_an_unclear_or_total_retraction_is_asked(instruction):
+    with pytest.raises(NeedsAnswer):
+        make_plan(instruction, load_scene(scene_path("task1")), None, method="read", chooser="none")

@@ -41,6 +41,9 @@ ANYWHERE = tuple(sorted({(v,) + o for v in RETRACT_VERBS for o in RETRACT_WHAT} 
     ("change", "that", "to"), ("change", "it", "to"), ("make", "that"), ("make", "it"), ("on", "second", "thought"),
     ("on", "second", "thoughts"), ("second", "thought"), ("change", "of", "plan"), ("hold", "on"), ("my", "mistake"), ("my", "bad"),
     ("on", "reflection")}, key=lambda m: -len(m)))
+#: markers that take back the last command when nothing follows them ("Forget it.")
+BARE = frozenset({(v,) + o for v in RETRACT_VERBS for o in RETRACT_WHAT if "part" not in o and "bit" not in o}
+                 | {("never", "mind")})
 #: markers that follow another with no comma: "wait, actually the blue bowl"
 CHAINED = (("actually",), ("rather",), ("sorry",), ("no",), ("i", "mean"))
 #: words after a marker that only introduce the correction ("sorry, I meant the blue bowl")
@@ -131,7 +134,8 @@ def _conjuncts(w: list[str], a: int, b: int) -> list[int]:
     or a thing ("put the banana on the plate and the cup in the box")."""
     starts = [a]
     for k in range(a + 1, b):
-        if w[k] == "then" or (w[k] in (";", ",") and w[k + 1:k + 2] and w[k + 1] in VERBS) or (
+        if w[k] == "then" or (w[k] in (";", ",") and w[k + 1:k + 2] and (w[k + 1] in VERBS or (
+                w[k + 1] in ("the", "a", "an") and any(x in PREPS for x in w[starts[-1]:k])))) or (
                 w[k] == "and" and w[k + 1:k + 2] and (w[k + 1] in VERBS or w[k + 1] in ("the", "a", "an"))
                 and any(x in PREPS for x in w[starts[-1]:k])):
             starts.append(k)
@@ -157,8 +161,8 @@ def _parts(w: list[str], notes: list[str]) -> list[str]:
         while s0 > 0 and w[s0 - 1] not in ENDS:
             s0 -= 1
         starts = _conjuncts(w, s0, e0)
-        if len(starts) < 2:
-            continue
+        if len(starts) < 2 or (len(starts) > 2 and w[i + 2] == "second"):
+            continue  # one command, or "the second part" of three: the residue asks
         keep = w[s0:starts[-1]] if last else w[s0:starts[1]]
         end = next((k for k in range(i, len(w)) if w[k] in ENDS), len(w))
         notes.append(f"'{' '.join(w[s1:end])}' keeps '{' '.join(keep)}'")
@@ -200,6 +204,21 @@ def _corrections(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
                 break
         end = _span_end(w, k)
         new = [x for x in w[k:end] if x not in ("instead",)]
+        if not new and k >= len(w) and tuple(w[i:i + m]) in BARE and i and w[i - 1] in PUNCT:
+            # "Put the red cube in the red bowl. Scratch that.": nothing new, the last command
+            # (what "Scratch that, put …" would replace) is taken back
+            j = i
+            while j > 0 and w[j - 1] in PUNCT:
+                j -= 1
+            s0 = j
+            while s0 > 0 and not (w[s0 - 1] in ENDS or (w[s0 - 1] == "," and w[s0] in VERBS)):
+                s0 -= 1
+            if s0 < j:
+                notes.append(f"'{' '.join(w[i:i + m])}' takes back '{' '.join(w[s0:j])}'")
+                w = w[:s0]
+                while w and w[-1] in PUNCT:
+                    w = w[:-1]
+                break
         if not new:
             i += 1
             continue
