@@ -102,3 +102,21 @@ def test_what_the_words_forbid_or_contradict_is_asked(instruction, scene, phrase
 def test_a_thing_said_alone_before_a_new_command_keeps_the_place_before(instruction, scene, expected):
     res = make_plan(instruction, _scene(scene), None, method="read", chooser="none")
     assert explain(res.meaning) == expected
+
+
+@pytest.mark.parametrize("instruction, phrase", [
+    # a command with no place on a thing a move before it already places: the compiled plan
+    # has no move for it, so it was dropped (the plan put the cube in the bowl and stopped)
+    ("Move the yellow cube into the green bowl, and afterwards return it.", "return it"),
+    ("Put the blue cube in the red bowl, then bring it back.", "bring it back"),
+    ("Place the green cube in the yellow bowl and then take it back.", "take it back"),
+])
+def test_a_command_to_no_place_after_a_move_is_asked_not_dropped(instruction, phrase):
+    phrases = _asked(instruction)
+    assert any(phrase.lower() in p.lower() for p in phrases), phrases
+
+
+def test_a_later_command_on_it_with_its_own_place_is_still_planned():
+    res = make_plan("Pick up the yellow cube and put it in the green bowl.", _scene(), None, method="read",
+                    chooser="none")
+    assert explain(res.meaning) == "yellow_cube into green_bowl"

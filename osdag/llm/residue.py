@@ -136,6 +136,7 @@ def residue(rd: Reading, words, lex, marks, also_used=()) -> None:
     to hand over)."""
     if not any(r.role in ("theme", "state") for r in rd.refs):
         return  # nothing would be planned: the question of what to do is asked instead
+    _placeless(rd, words)
     used = used_tokens(rd, words, marks) | set(also_used)
     n = len(words)
     left = [i for i in range(n) if i not in used and not _grammar(words[i], lex)]
@@ -213,3 +214,38 @@ def _aside(rd: Reading, words, a: int, b: int, lex) -> bool:
         return False  # after a thing, in its clause: it may restrict it
     first = min(r.first for r in things)
     return any(w in VERBS or w in ACTIONS for w in words[b + 1:first])  # a wrapper before the command
+
+
+#: verbs that send a thing somewhere: with no place of their own, after another command, the
+#: plan would not do them ("… and then return it", "then bring it back")
+_SENDING = frozenset("return bring put move send carry place set".split())
+
+
+def _placeless(rd: Reading, words) -> None:
+    """Ask about a command that moves a thing said before ("it", "them") to no place:
+    "Put the red cube in the red bowl and then return it" — the compiled plan has no move
+    for it, so it would be dropped."""
+    n = len(words)
+    for k, w in enumerate(words):
+        if w not in _SENDING and not (w == "take" and "back" in words[k + 1:k + 4]):
+            continue
+        if k == 0 or words[k + 1:k + 2] not in (["it"], ["them"], ["that"], ["this"], ["those"]):
+            continue
+        if not any(r.role == "place" and r.last < k for r in rd.refs):
+            continue  # no command before it with a place: the place is asked for
+        e = k + 1
+        while e + 1 < n and words[e + 1] not in _PUNCT and not (
+                words[e + 1] in ("and", "then") and e + 2 < n and words[e + 2] in VERBS_MOVE | _SENDING):
+            e += 1
+        if any(r.role == "place" and k <= r.first <= e for r in rd.refs) or any(
+                x in ("away", "aside", "down", "there", "here", "too", "also") for x in words[k:e + 1]):
+            continue
+        from osdag.llm.skipped import _verbatim
+
+        phrase = _verbatim(rd.instruction, " ".join(words[k:e + 1]))
+        if phrase.lower() in " ".join(q.phrase.lower() for q in rd.questions):
+            continue
+        rd.questions.append(Question(f"if:res{k}", "members", phrase, (), many=True, user="unknown",
+                                     text=f"I cannot plan '{phrase}': it says no place, and the move before "
+                                          f"it already puts the thing somewhere: answer 'none' to plan "
+                                          f"without it, or say where"))
