@@ -399,3 +399,14 @@ def test_a_part_or_the_last_command_taken_back(instruction, expected):
 def test_an_unclear_or_total_retraction_is_asked(instruction):
     with pytest.raises(NeedsAnswer):
         make_plan(instruction, load_scene(scene_path("task1")), None, method="read", chooser="none")
+
+
+@pytest.mark.parametrize("instruction, expected", [
+    # a place said once at the end of a list joined by ", then the" serves every thing, in order
+    # (before, "pack the banana, …" read the banana as the holder to pack and asked)
+    ("Pack the banana, then the cup, then the apple into the box.",
+     "banana into box; cup into box after banana; apple into box after cup"),
+    ("Load the cup, then the apple into the box.", "cup into box; apple into box after cup"),
+])
+def test_a_place_at_the_end_of_a_then_list_serves_all_of_it(instruction, expected):
+    assert meaning(instruction, "task4") == expected

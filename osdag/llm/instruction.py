@@ -448,8 +448,11 @@ def _roles(words, refs: list[Ref], lex: _Lexicon, marks, clause_of) -> None:
 
 def _place_follows(words, j: int) -> bool:
     """Whether a place phrase (in / into / on …) follows in the clause from `j`:
-    "load the cup and the banana into the box" loads the box, not the cup."""
-    while j < len(words) and words[j] not in (",", ";", ".", "!", "?"):
+    "load the cup and the banana into the box" loads the box, not the cup; a list of things
+    joined by ", then the" shares the place said at its end ("pack the apple, then the
+    banana, then the cup into the box")."""
+    while j < len(words) and (words[j] not in (",", ";", ".", "!", "?") or (
+            words[j] == "," and words[j + 1:j + 2] in (["then"], ["and"]) and words[j + 2:j + 3] in (["the"], ["a"], ["an"]))):
         if words[j] in SPATIAL and words[j] != "to":
             return True
         j += 1

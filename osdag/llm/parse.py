@@ -324,8 +324,10 @@ def _pack_alone(w: list[str], lex: Lexicon, notes: list[str]) -> list[str]:
                 k += 1
             head = out[k - 1] if k - 1 > i + 1 else ""
             found = lex.by_kind((_sing(head),)) if head else None
-            if k - i <= 4 and found and all(o in lex.holders for o in found[0]) and \
-                    (k == len(out) or out[k] in PUNCT):
+            listed = out[k:k + 1] == [","] and out[k + 1:k + 2] in (["then"], ["and"]) and any(
+                x in PREPS for x in out[k:next((q for q in range(k + 1, len(out)) if out[q] in ENDS), len(out))])
+            if k - i <= 4 and found and all(o in lex.holders for o in found[0]) and not listed and \
+                    (k == len(out) or out[k] in PUNCT):  # "load the cup, then the apple into the box": a list
                 notes.append(f"'{' '.join(out[i:k])}' read as 'put everything into {' '.join(out[i + 1:k])}'")
                 return out[:i] + ["put", "everything", "into"] + out[i + 1:k] + out[k:]
     return out
