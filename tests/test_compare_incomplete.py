@@ -113,6 +113,8 @@ def test_bench_gives_no_reduction_for_a_run_that_did_not_finish(dl, workspace):
 
 
 def test_validate_warns_which_policies_cannot_finish_and_how_to_fix_it(dl):
+    q = run("validate", dl, "--no-goal", "--quiet")  # --quiet: "print nothing when valid"
+    assert q.exit_code == 0 and q.stdout == "" and q.stderr == "", q.output
     r = run("validate", dl, "--no-goal")
     assert r.exit_code == 0, r.output  # valid: online finishes it
     assert ("task 2: warning: under --policy fixed and sequential the plan cannot finish: this task "

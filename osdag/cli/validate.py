@@ -116,7 +116,7 @@ def validate(
     else:
         for p in every:
             typer.echo(str(p), err=True)
-        for p in cautions:
+        for p in cautions if not quiet else ():  # --quiet: nothing when valid (warnings stay in --json)
             typer.echo(str(p), err=True)
         for f, kind, obj, problems, phys, how in results:
             scene = (obj if kind == "scene" else obj.scene) if obj is not None else None
