@@ -286,11 +286,9 @@ def compile_reference(case: Case):
     from osdag.llm.meaning import Meaning, Move, from_goal
 
     m = from_goal(case.scene)
-    scene = case.scene
-    if case.not_by:
-        out = set(case.not_by)
-        scene = replace(scene, robots=tuple(r for r in scene.robots if r.id not in out),
-                        handoffs=tuple(h for h in scene.handoffs if not {h.giver, h.receiver} & out))
+    from osdag.llm.crew import without
+
+    scene = without(case.scene, case.not_by)  # the agents a case leaves out, with their hand-over points
     before: dict[str, list[str]] = {}
     for a, b in case.order:
         before.setdefault(b, []).append(a)

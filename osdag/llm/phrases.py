@@ -243,7 +243,7 @@ def _respectively(w: list[str], notes: list[str]) -> list[str]:
         s0 = r
         while s0 > 0 and w[s0 - 1] not in ".;!?":
             s0 -= 1
-        seg = [x for x in w[s0:r] if True]
+        seg = list(w[s0:r])
         while seg and seg[-1] == ",":
             seg = seg[:-1]
         p = next((k for k in range(len(seg)) if seg[k] in ("in", "into", "on", "onto", "to")), None)
@@ -401,7 +401,7 @@ def _order_list(w: list[str], notes: list[str]) -> list[str]:
         h = q + 1 + (w[q + 1] == "the")
         noun = w[h][:-1] if w[h].endswith("s") and w[q] == "all" else w[h]
         listed = [x for c in cols for x in (",", "the", c, noun)][1:]
-        listed[-4] = "and" if len(cols) > 1 else listed[-4]
+        listed[-4] = "and"  # two colours or more (fewer were skipped above)
         notes.append(f"'{' '.join(w[q:h + 1])} … {' '.join(w[j:e])}' read as '{' '.join(listed)} … in that order'")
         return w[:q] + listed + w[h + 1:j] + ["in", "that", "order"] + w[e:]
     return w

@@ -197,7 +197,6 @@ class ArmBody:
             column.append(len(column) < 2)  # the base and the first link: the column
         if not per_link:
             return False
-        self._links = [(i, c) for i, c, _r in per_link]
         self._link_ids = [i for i, _c, _r in per_link]
         self._link_of = np.concatenate([np.full(len(c), k) for k, (_i, c, _r) in enumerate(per_link)])
         self._link_c = np.vstack([c for _i, c, _r in per_link])

@@ -112,7 +112,7 @@ def parking_postures(other):
 
     out = [("tucked", other.tucked[other.arm_idx]), ("home", other.home[other.arm_idx])]
     if other.n_arm == 7:
-        lo, hi = (float(v) for v in other.art.get_active_joints()[other.arm_idx[0]].limit[0])
+        lo, hi = (float(v) for v in other.limits()[0])
         for turn, name in ((math.pi / 2, "tucked, turned left"), (-math.pi / 2, "tucked, turned right")):
             q = np.array(other.tucked[other.arm_idx], dtype=float)
             q[0] = min(max(q[0] + turn, lo), hi)
@@ -175,7 +175,6 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
     mine = motion.path_spheres(arm, straight, held) if len(world.arms) > 1 else None
     t0 = world.now
     moved: set[str] = set()  # the idle arms this move has moved aside already
-    _answers(world).add(arm.id)
     try:
         while world.now - t0 < SHARE_WAIT:
             if (yield from _make_room(world, arm, held)):
@@ -251,14 +250,7 @@ def clear_path(world, arm, q_goal, *, exclude=(), held=None):
     finally:
         world.waiting_for.pop(arm.id, None)
         world.no_way.discard(arm.id)
-        _answers(world).discard(arm.id)
         _rooms(world).pop(arm.id, None)
-
-
-def _answers(world) -> set:
-    """The arms waiting inside `clear_path` (a joint move not yet started), which answer
-    a request for room (one waiting on a line answers it when its next joint move waits)."""
-    return world.__dict__.setdefault("room_answers", set())
 
 
 def _zone_waits(world) -> set:
