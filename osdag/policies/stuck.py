@@ -25,7 +25,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from osdag.core.graph import successors
 from osdag.model import Plan
 
 __all__ = ["Stuck", "stuck_policies", "CHECKED"]
@@ -108,20 +107,14 @@ def _fix(plan: Plan, tid: int, rf) -> int | None:
     held = world.holding.get(task.robot)
     if held is None:
         return None
+    from osdag.core.validate import _behind
+    from osdag.core.world import has_effect
+
     done = {s.task.id for s, _ in rf.starts}
-    skills = plan.scene.skills
     puts = [t.id for t in plan.tasks if t.object == held and t.id not in done
-            and "release" in getattr(skills.get(t.action), "effects", ())]
+            and has_effect(plan.scene, t, "release")]
     if len(puts) != 1:
         return None
-    succ = successors(plan.tasks)
-    seen, todo = set(), [tid]  # `puts[0]` must not come after the stuck task already
-    while todo:
-        n = todo.pop()
-        if n == puts[0]:
-            return None
-        for m in succ.get(n, ()):
-            if m not in seen:
-                seen.add(m)
-                todo.append(m)
+    if puts[0] == tid or puts[0] in _behind(plan, {tid}):  # it comes after the stuck task already
+        return None
     return puts[0]
