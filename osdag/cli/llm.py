@@ -149,7 +149,7 @@ def register(app: typer.Typer) -> None:
                 for p in e.problems:
                     typer.echo(printable(f"note: {p}"), err=True)
         if from_goal:
-            _write(_from_goal(sc, None, _plan_name(output, sc.name)), scene, output,
+            _write(_from_goal(sc, _plan_name(output, sc.name)), scene, output,
                    inputs=inputs_of(sc))
             return
         if instruction is None or not instruction.strip():
@@ -407,7 +407,7 @@ def _write(plan, scene: Path, output: Optional[Path], makespan: Optional[float] 
                          + (f"; makespan {makespan:.1f} s" if makespan is not None else "")))
 
 
-def _from_goal(sc, instruction: Optional[str], name: str):
+def _from_goal(sc, name: str):
     """The plan compiled from the scene's goal (no model), checked like any plan."""
     from datetime import datetime, timezone
 
@@ -425,7 +425,7 @@ def _from_goal(sc, instruction: Optional[str], name: str):
     prov = {"backend": "from-goal", "model": "none", "mode": "goals",
             "created": datetime.now(timezone.utc).replace(microsecond=0).isoformat().replace("+00:00", "Z"),
             "attempts": 0, "reasoning_seconds": 0.0, "repairs": list(c.repairs)}
-    plan = Plan(name, sc, tuple(c.tasks), instruction=instruction, provenance=prov)
+    plan = Plan(name, sc, tuple(c.tasks), provenance=prov)
     problems = [str(p) for p in validate(plan)]
     if not problems:
         s = simulate(plan, "online")
