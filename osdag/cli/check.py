@@ -497,9 +497,10 @@ def _top_keys(path: Path) -> set[str]:
     return set(re.findall(r'^"?(\w+)"?\s*:', head, flags=re.M)) | set(re.findall(r'"(\w+)"\s*:', head))
 
 
-def looks_like_scene(path: Path) -> bool:
-    """A file that lists robots or objects and no tasks is a scene."""
-    keys = _top_keys(path)
+def looks_like_scene(path: Path, keys: set[str] | None = None) -> bool:
+    """A file that lists robots or objects and no tasks is a scene (`keys`: its
+    `_top_keys`, when read already)."""
+    keys = _top_keys(path) if keys is None else keys
     return "tasks" not in keys and ("robots" in keys or "objects" in keys)
 
 
@@ -517,10 +518,11 @@ _OTHER_KINDS = (
 )
 
 
-def not_a_plan(path: Path) -> Problem | None:
+def not_a_plan(path: Path, keys: set[str] | None = None) -> Problem | None:
     """For a file that is some other kind of OSDAG file (a scene, a sweep, a manifest)
-    given where a plan is wanted: one problem saying what it is and what to run."""
-    keys = _top_keys(path)
+    given where a plan is wanted: one problem saying what it is and what to run (`keys`:
+    its `_top_keys`, when read already)."""
+    keys = _top_keys(path) if keys is None else keys
     if not keys or "tasks" in keys or "scene" in keys:
         return None
     for what, has, todo in _OTHER_KINDS:
@@ -534,9 +536,10 @@ def check_file(path: Path | str, *, goal: bool = True,
                allow_outside: bool = False) -> tuple[str, Plan | Scene | None, list[Problem]]:
     """('plan' or 'scene', the plan or scene when valid, every problem) for a file."""
     path = Path(path)
-    if looks_like_scene(path):
+    keys = _top_keys(path)  # read once for both questions
+    if looks_like_scene(path, keys):
         return ("scene", *check_scene(path, allow_outside=allow_outside))
-    if (other := not_a_plan(path)) is not None:  # a sweep or a manifest
+    if (other := not_a_plan(path, keys)) is not None:  # a sweep or a manifest
         return ("plan", None, [other])
     return ("plan", *check_plan(path, goal=goal, allow_outside=allow_outside))
 
